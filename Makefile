@@ -1,0 +1,70 @@
+# softlevel - elastocapillary levelling of thin viscous films on soft substrates.
+#
+#   make run      build and run the default deck (inputs/paper_fig5.deck)
+#   make test     build and run the Criterion test suite
+#   make deps     install the Debian packages the build needs (apt-get, as root)
+#
+# Every build target depends on `deps`, so a fresh Debian 12 machine needs
+# nothing but `make`.
+
+CC      ?= cc
+BUILD   ?= build
+BIN     ?= bin
+OPT     ?= -O2
+CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_POSIX_C_SOURCE=200809L \
+           -Iinclude -I/usr/include/suitesparse -I/usr/include/cjson $(EXTRA_CFLAGS)
+LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
+           -lsundials_sunlinsolspfgmr -lsundials_generic -lklu -lfftw3 -linih -ludunits2 \
+           -lcjson -lm -lpthread
+TESTLIBS = -lcriterion
+
+DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
+       libcjson-dev libcriterion-dev pkg-config gnuplot-nox
+
+SRC      := $(wildcard src/*.c)
+LIBSRC   := $(filter-out src/main.c,$(SRC))
+LIBOBJ   := $(LIBSRC:src/%.c=$(BUILD)/%.o)
+TESTSRC  := $(wildcard tests/test_*.c)
+TESTOBJ  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%.o)
+HEADERS  := $(wildcard include/*.h)
+
+.PHONY: all deps run test clean
+.DEFAULT_GOAL := all
+
+all: $(BIN)/softlevel
+
+# Installs only what is missing; silent when everything is there.
+deps: $(BUILD)/.deps
+$(BUILD)/.deps:
+	@missing=""; for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "deps: installing$$missing"; \
+	  if [ "$$(id -u)" != 0 ]; then echo "deps: run as root (apt-get)" >&2; exit 1; fi; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing >/dev/null || exit 1; \
+	fi
+	@mkdir -p $(BUILD) && touch $@
+
+$(BUILD)/%.o: src/%.c $(HEADERS) | $(BUILD)/.deps
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(BUILD)/tests/%.o: tests/%.c $(HEADERS) | $(BUILD)/.deps
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(BIN)/softlevel: $(LIBOBJ) $(BUILD)/main.o
+	@mkdir -p $(BIN)
+	$(CC) $(CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
+
+$(BUILD)/test_all: $(LIBOBJ) $(TESTOBJ)
+	$(CC) $(CFLAGS) $(LDFLAGS) $^ -o $@ $(TESTLIBS) $(LDLIBS)
+
+run: $(BIN)/softlevel
+	./$(BIN)/softlevel run inputs/paper_fig5.deck --force
+
+# The tests run decks through bin/softlevel too, so both are built.
+test: $(BUILD)/test_all $(BIN)/softlevel
+	./$(BUILD)/test_all --jobs=2
+
+clean:
+	rm -rf $(BUILD) $(BIN)

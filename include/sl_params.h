@@ -1,0 +1,65 @@
+/*
+ * sl_params.h - the effective parameters of one run, in SI units.
+ *
+ * Filled by the deck module (sl_deck_load) and read by every module below it;
+ * nothing downstream modifies it.  All lengths in m, times in s, pressures and
+ * moduli in Pa, surface tension in N/m, viscosity in Pa s.
+ */
+#ifndef SL_PARAMS_H
+#define SL_PARAMS_H
+
+#include <stddef.h>
+
+#define SL_MAX_OUTPUTS 1000
+#define SL_VERSION "0.1.0"
+
+typedef enum { SL_SUBSTRATE_ELASTIC = 0, SL_SUBSTRATE_RIGID = 1 } sl_substrate;
+typedef enum { SL_MOBILITY_NONLINEAR = 0, SL_MOBILITY_LINEAR = 1 } sl_mobility;
+typedef enum {
+  SL_DRAG_NONLINEAR = 0, /* (h0 + Delta) du_s/dt */
+  SL_DRAG_LINEAR = 1,    /* h0 du_s/dt */
+  SL_DRAG_OFF = 2
+} sl_drag;
+typedef enum { SL_LIQUID_LUBRICATION = 0, SL_LIQUID_STOKES = 1 } sl_liquid;
+
+typedef struct sl_params {
+  char deck_path[4096]; /* the deck file as given on the command line */
+
+  /* [film] */
+  double h1;    /* m, liquid thickness on the thin side (x < 0) */
+  double h2;    /* m, step height; thick side is h1 + h2 */
+  double gamma; /* N/m, liquid-air surface tension */
+  double eta;   /* Pa s, viscosity */
+
+  /* [substrate] */
+  sl_substrate substrate;
+  double mu; /* Pa, shear modulus (E/3 when E was given); 0 when rigid */
+  double s0; /* m, elastic layer thickness; 0 when rigid */
+
+  /* [model] */
+  sl_mobility mobility;
+  sl_drag drag;
+  sl_liquid liquid;
+
+  /* [grid] */
+  double xmin, xmax; /* m */
+  long cells;
+
+  /* [time] */
+  size_t n_outputs;
+  double t_out[SL_MAX_OUTPUTS]; /* s, strictly increasing, > 0 */
+
+  /* [solver] */
+  double rtol;   /* relative tolerance */
+  double atol;   /* m, absolute tolerance on Delta */
+  int maxl;      /* Krylov subspace size */
+  double epslin; /* CVodeSetEpsLin: Krylov tolerance factor */
+  int prec_band; /* half bandwidth of the elastic part of the preconditioner */
+  long max_steps;/* CVODE steps allowed between two outputs */
+  double inner_tol; /* relative tolerance of the drag mass-operator solve */
+} sl_params;
+
+/* Derived quantities. */
+static inline double sl_params_h0(const sl_params *p) { return p->h1 + 0.5 * p->h2; }
+
+#endif
