@@ -11,7 +11,7 @@ CC      ?= cc
 BUILD   ?= build
 BIN     ?= bin
 OPT     ?= -O2
-CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_POSIX_C_SOURCE=200809L \
+CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_XOPEN_SOURCE=700 \
            -Iinclude -I/usr/include/suitesparse -I/usr/include/cjson $(EXTRA_CFLAGS)
 LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
            -lsundials_sunlinsolspfgmr -lsundials_generic -lklu -lfftw3 -linih -ludunits2 \

@@ -1,0 +1,32 @@
+/*
+ * sl_driver.h - the integrator driver: owns the time loop of `run` (CVODE)
+ * and of `linear` (the Fourier solution), and hands every snapshot to the
+ * writers.
+ */
+#ifndef SL_DRIVER_H
+#define SL_DRIVER_H
+
+#include "sl_output.h"
+#include "sl_params.h"
+
+typedef struct sl_driver_opts {
+  const char *outdir; /* prepared by the caller (sl_output_prepare_dir) */
+  int progress;       /* 1: progress line on stderr */
+  int table;          /* 1: short table (t, w, max |delta|) on stdout */
+} sl_driver_opts;
+
+/* Install SIGINT/SIGTERM handlers that make a run stop at its next step. */
+void sl_driver_install_signals(void);
+
+/* Integrate the deck p from the sharp step and write the outputs.  Returns
+ * SL_OK, SL_ERR_SOLVER (the outputs so far are complete on disk and
+ * summary.json says "failed"), SL_ERR_INTERRUPTED ("interrupted") or another
+ * negative status (nothing could be written).  info (may be NULL) receives
+ * the summary. */
+int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info);
+
+/* Evaluate the linear Fourier solution at the deck's times and cells and
+ * write the same four files. */
+int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *info);
+
+#endif

@@ -1,0 +1,83 @@
+/*
+ * sl_elastic.h - the elastic layer on the finite-volume grid, through cosine
+ * and sine transforms (model.md sec. 3 and 8).
+ *
+ * Cell data are expanded in the cosine basis of the even extension (DCT-II,
+ * FFTW REDFT10; inverse REDFT01, the pair scaled by 2N), which makes the
+ * no-flux problem periodic with period 2 (xmax - xmin).  Mode m has
+ * lambda_m = pi m/(xmax - xmin) and the discrete Laplacian symbol
+ * -sigma_m^2 = -(4/dx^2) sin^2(pi m/(2N)).  Per mode, with a kernel pair
+ * (k~, i k_s~) evaluated at lambda_m:
+ *   a_m   = gamma sigma_m^2 k~/mu           (h - h0)^ = Delta^/(1 + a_m)
+ *   p^    = gamma sigma_m^2 (h - h0)^       (p = -gamma D2 h exactly)
+ *   delta^= -(k~/mu) p^ = (h - h0)^ - Delta^
+ *   u_s   = sum_m (i k_s~/mu) p^_m sin(lambda_m (x - xmin))   (sine series, 0 at the ends)
+ *   M0    = I + h0 D S, symbol 1 + h0 sigma_m (i k_s~/mu) gamma sigma_m^2/(1 + a_m)
+ * where S maps Delta to u_s at the faces and D is the face-to-cell difference.
+ * All plans and work arrays are made once (FFTW_ESTIMATE); no function below
+ * allocates.  Units: SI.
+ */
+#ifndef SL_ELASTIC_H
+#define SL_ELASTIC_H
+
+#include "sl_grid.h"
+#include "sl_params.h"
+
+/* A kernel pair: vertical (k~) and horizontal (i k_s~) response to a pressure
+ * mode, both in m, functions of lambda (1/m) and s0 (m).  Swappable, e.g. for
+ * the wall-shear-corrected pair of model.md sec. 9. */
+typedef struct sl_kernel {
+  double (*k)(double lambda, double s0);
+  double (*iks)(double lambda, double s0);
+} sl_kernel;
+
+/* The paper's pair: sl_green_k, sl_green_iks. */
+extern const sl_kernel sl_kernel_paper;
+
+typedef struct sl_elastic sl_elastic;
+
+/* Build symbols and FFTW plans for grid g and parameters p (elastic
+ * substrate).  kernel NULL means sl_kernel_paper.  Fails with SL_ERR_LIB if an
+ * FFTW plan cannot be made, SL_ERR_NOMEM. */
+int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
+                      const sl_kernel *kernel);
+void sl_elastic_destroy(sl_elastic **E);
+
+/* Pressure p (Pa) at cell centres from Delta (m): 2 transforms. */
+void sl_elastic_pressure(sl_elastic *E, const double *Delta, double *p);
+
+/* All fields at cell centres for output: h - h0, delta, u_s (m) and p (Pa);
+ * any output may be NULL. */
+void sl_elastic_fields(sl_elastic *E, const double *Delta, double *hmh0,
+                       double *delta, double *us, double *p);
+
+/* u_s at the N+1 faces (m), the end faces being 0. */
+void sl_elastic_us_faces(sl_elastic *E, const double *Delta, double *us_f);
+
+/* Solve M ydot = f for the drag mass operator M = I + D diag(h0 + dH) S.
+ * dH: N+1 face values of the thickness excess over h0 (dH[0], dH[N] unused),
+ * or NULL for the linear drag (M = M0, solved exactly in one pass).  The
+ * nonlinear case iterates y <- M0^{-1}(f - D diag(dH) S y) in cosine space
+ * until the relative L2 change is below tol, at most maxit times.  f and ydot
+ * may alias.  Returns the number of iterations (>= 1), or -1 if it did not
+ * converge. */
+int sl_elastic_mass_solve(sl_elastic *E, const double *f, const double *dH,
+                          double *ydot, double tol, int maxit);
+
+/* In-place multiplication by M0 and by (I + A) (A: the filter part, a_m). */
+void sl_elastic_apply_m0(sl_elastic *E, double *v);
+void sl_elastic_apply_one_plus_a(sl_elastic *E, double *v);
+/* In-place multiplication by M0 (I + A) in one transform pair. */
+void sl_elastic_apply_m0_one_plus_a(sl_elastic *E, double *v);
+
+/* beta[k], k = 0..N: the real-space kernel of the cosine-diagonal operator
+ * with symbol b_m = m0_m (1 + a_m) - 1 (m0 = 1 when with_m0 is 0), so that
+ * the operator's matrix is B_ij = beta[|i-j|] + beta[i+j+1] (index folded
+ * into 0..N by the 2N-periodicity and evenness).  beta must hold N+1 values. */
+int sl_elastic_band_kernel(const sl_elastic *E, int with_m0, double *beta);
+
+/* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
+const double *sl_elastic_symbol_a(const sl_elastic *E);
+const double *sl_elastic_symbol_m0(const sl_elastic *E);
+
+#endif

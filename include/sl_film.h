@@ -1,0 +1,63 @@
+/*
+ * sl_film.h - the film model: fluxes and the right-hand side of the
+ * semi-discrete nonlinear lubrication-elastic equation (model.md sec. 2).
+ *
+ *   M(Delta) dDelta/dt = f(Delta),  f = D [ mob G p ],  M = I + D diag(H_f) S
+ *
+ * with H = h0 + Delta the liquid thickness, mob the face mobility, G the
+ * cell-to-face gradient, D the face-to-cell divergence (no flux through the
+ * end faces), p the pressure (sl_elastic_pressure, or -gamma D2 Delta on a
+ * rigid substrate) and S the map Delta -> u_s at the faces.
+ */
+#ifndef SL_FILM_H
+#define SL_FILM_H
+
+#include "sl_elastic.h"
+#include "sl_grid.h"
+#include "sl_params.h"
+
+typedef struct sl_film {
+  const sl_params *p; /* borrowed */
+  const sl_grid *g;   /* borrowed */
+  sl_elastic *E;      /* owned; NULL on a rigid substrate */
+  long n;
+  double h0, dx;
+  double mob0;        /* h0^3/(3 eta), m^3/(Pa s) */
+  int nonlinear_mob;
+  sl_drag drag;       /* SL_DRAG_OFF on a rigid substrate */
+  double *pc;         /* n: pressure, Pa (last RHS) */
+  double *f;          /* n: f(Delta) */
+  double *dH;         /* n+1: face thickness excess over h0 (nonlinear drag) */
+  long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
+  long inner_fails;   /* drag solves that did not converge */
+  long recoverable;   /* RHS calls refused (thickness <= 0, NaN) */
+} sl_film;
+
+/* The face mobility of thicknesses Hl, Hr (m): mean of the cubes over 3 eta,
+ * positive whenever both are; and its partial derivatives. */
+static inline double sl_film_mob(double Hl, double Hr, double eta)
+{
+  return (Hl * Hl * Hl + Hr * Hr * Hr) / (6.0 * eta);
+}
+
+int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g);
+void sl_film_destroy(sl_film **F);
+
+/* The sharp step Delta(x, 0) = (h2/2) sign(x), averaged over each cell (the
+ * cell containing x = 0, if any, gets the exact mean). */
+void sl_film_initial(const sl_film *F, double *Delta);
+
+/* dDelta = M^-1 f(Delta).  Returns 0; 1 (recoverable: a thickness <= 0, a
+ * non-finite value, or a drag solve that did not converge) so that CVODE
+ * cuts its step. */
+int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta);
+
+/* Pressure at cell centres (Pa). */
+void sl_film_pressure(sl_film *F, const double *Delta, double *p);
+
+/* Output fields at cell centres: absolute surface height h, delta, u_s (m),
+ * pressure p (Pa), and the thickness h0 + Delta (m).  Any may be NULL. */
+void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,
+                    double *us, double *p, double *thick);
+
+#endif

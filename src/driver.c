@@ -1,0 +1,414 @@
+/*
+ * driver.c - the time loop: CVODE BDF with Newton-Krylov (SPGMR, left
+ * preconditioning with sl_precond) on the semi-discrete film equation, one
+ * CVode(..., tout, CV_NORMAL) call per output time, each snapshot handed to
+ * the observables and the writers.  Also the loop of the linear solution.
+ *
+ * Failure handling: a CVODE error stops the loop; the snapshots already
+ * written stay (sl_writer_finish renames them into place) and summary.json
+ * records the time, the flag and a sentence.  SIGINT/SIGTERM set a flag that
+ * the right-hand side reads: it returns an unrecoverable error, CVODE stops
+ * at once and the run is marked "interrupted".
+ */
+#include "sl_driver.h"
+
+#include <cvode/cvode.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+#include <sys/resource.h>
+#include <time.h>
+
+#include "sl_error.h"
+#include "sl_film.h"
+#include "sl_grid.h"
+#include "sl_linear.h"
+#include "sl_observables.h"
+#include "sl_precond.h"
+
+static volatile sig_atomic_t interrupted = 0;
+
+static void on_signal(int sig)
+{
+  (void)sig;
+  interrupted = 1;
+}
+
+void sl_driver_install_signals(void)
+{
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+}
+
+static double now_s(clockid_t clk)
+{
+  struct timespec ts;
+  clock_gettime(clk, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static long peak_rss_kb(void)
+{
+  struct rusage ru;
+  return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
+}
+
+/* Everything one run owns. */
+typedef struct run {
+  const sl_params *p;
+  const sl_driver_opts *o;
+  sl_grid *g;
+  sl_film *F;
+  sl_precond *P;
+  sl_writer *W;
+  SUNContext ctx;
+  void *cv;
+  N_Vector y;
+  SUNLinearSolver LS;
+  double *h, *delta, *us, *pr, *thick; /* output fields, n each */
+  long rhs_calls;
+  double t_last_progress, wall0;
+  char cv_msg[512]; /* CVODE's last error message */
+} run;
+
+static void progress(run *r, double t, int final)
+{
+  if (!r->o->progress) return;
+  double w = now_s(CLOCK_MONOTONIC);
+  if (!final && w - r->t_last_progress < 0.2) return;
+  r->t_last_progress = w;
+  long steps = 0;
+  if (r->cv) CVodeGetNumSteps(r->cv, &steps);
+  double tend = r->p->t_out[r->p->n_outputs - 1];
+  fprintf(stderr, "\r  t = %-11.4g s  steps %-7ld %5.1f %%  wall %.2f s%s", t, steps,
+          100.0 * t / tend, w - r->wall0, final ? "\n" : "");
+  fflush(stderr);
+}
+
+static int rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+  run *r = ud;
+  if (interrupted) return -1;
+  if ((++r->rhs_calls & 63) == 0) progress(r, t, 0);
+  return sl_film_rhs(r->F, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+static int psetup(realtype t, N_Vector y, N_Vector fy, booleantype jok,
+                  booleantype *jcur, realtype gamma, void *ud)
+{
+  (void)t;
+  (void)fy;
+  run *r = ud;
+  int cur = 0;
+  int rc = sl_precond_setup(r->P, N_VGetArrayPointer(y), gamma, jok, &cur);
+  *jcur = cur ? SUNTRUE : SUNFALSE;
+  return rc;
+}
+
+static int psolve(realtype t, N_Vector y, N_Vector fy, N_Vector rv, N_Vector zv,
+                  realtype gamma, realtype delta, int lr, void *ud)
+{
+  (void)t;
+  (void)y;
+  (void)fy;
+  (void)gamma;
+  (void)delta;
+  (void)lr;
+  run *r = ud;
+  return sl_precond_solve(r->P, N_VGetArrayPointer(rv), N_VGetArrayPointer(zv));
+}
+
+static void cv_err(int code, const char *module, const char *function, char *msg, void *ud)
+{
+  (void)code;
+  run *r = ud;
+  snprintf(r->cv_msg, sizeof r->cv_msg, "%s (%s): %s", function, module, msg);
+}
+
+/* A sentence a person can act on, for the common CVODE failures. */
+static const char *explain(int flag)
+{
+  switch (flag) {
+  case CV_TOO_MUCH_WORK:
+    return "CVODE took max_steps steps without reaching the next output time; raise "
+           "[solver] max_steps or loosen rtol";
+  case CV_TOO_MUCH_ACC:
+    return "the requested accuracy is below what double precision can give; raise rtol or atol";
+  case CV_ERR_FAILURE:
+    return "the error test failed repeatedly with the smallest step: the solution may be "
+           "singular (e.g. the film ruptures)";
+  case CV_CONV_FAILURE:
+  case CV_LSETUP_FAIL:
+  case CV_LSOLVE_FAIL:
+    return "the Newton-Krylov iteration failed repeatedly with the smallest step: the film "
+           "may be rupturing, or the preconditioner is too poor (try [solver] prec_band)";
+  case CV_RHSFUNC_FAIL:
+  case CV_REPTD_RHSFUNC_ERR:
+  case CV_UNREC_RHSFUNC_ERR:
+  case CV_FIRST_RHSFUNC_ERR:
+    return "the right-hand side failed repeatedly: the film thickness reached zero or a "
+           "value became non-finite";
+  default:
+    return "CVODE failed";
+  }
+}
+
+static void stats(run *r, sl_solver_stats *s)
+{
+  memset(s, 0, sizeof *s);
+  if (!r->cv) return;
+  CVodeGetNumSteps(r->cv, &s->steps);
+  CVodeGetNumRhsEvals(r->cv, &s->rhs_evals);
+  CVodeGetNumNonlinSolvIters(r->cv, &s->newton_iters);
+  CVodeGetNumLinIters(r->cv, &s->krylov_iters);
+  CVodeGetNumPrecEvals(r->cv, &s->prec_setups);
+  CVodeGetNumPrecSolves(r->cv, &s->prec_solves);
+  CVodeGetNumErrTestFails(r->cv, &s->err_test_fails);
+  CVodeGetNumNonlinSolvConvFails(r->cv, &s->newton_conv_fails);
+  CVodeGetNumLinConvFails(r->cv, &s->krylov_conv_fails);
+  CVodeGetNumJtimesEvals(r->cv, &s->jtimes_evals);
+  CVodeGetNumLinRhsEvals(r->cv, &s->rhs_evals_jtimes);
+  s->jac_evals = r->P ? sl_precond_factorizations(r->P) : 0;
+  s->inner_iters = r->F ? r->F->inner_iters : 0;
+  s->rhs_recoverable = r->F ? r->F->recoverable : 0;
+  CVodeGetLastOrder(r->cv, &s->last_order);
+  CVodeGetLastStep(r->cv, &s->last_step_s);
+  CVodeGetActualInitStep(r->cv, &s->first_step_s);
+}
+
+static int alloc_fields(run *r, long n)
+{
+  double **f[] = {&r->h, &r->delta, &r->us, &r->pr, &r->thick};
+  for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
+    *f[k] = malloc((size_t)n * sizeof(double));
+    if (!*f[k]) SL_ERROR(SL_ERR_NOMEM, "out of memory for %ld-cell output fields", n);
+  }
+  return SL_OK;
+}
+
+static void free_run(run *r)
+{
+  if (r->cv) CVodeFree(&r->cv);
+  if (r->LS) SUNLinSolFree(r->LS);
+  if (r->y) N_VDestroy(r->y);
+  if (r->ctx) SUNContext_Free(&r->ctx);
+  sl_writer_destroy(&r->W);
+  sl_precond_destroy(&r->P);
+  sl_film_destroy(&r->F);
+  sl_grid_destroy(&r->g);
+  free(r->h);
+  free(r->delta);
+  free(r->us);
+  free(r->pr);
+  free(r->thick);
+}
+
+static void table_header(const sl_driver_opts *o)
+{
+  if (o->table)
+    printf("%12s %12s %14s %12s %12s\n", "t [s]", "w [um]", "max|delta| [nm]", "h_dip [nm]",
+           "h_bump [nm]");
+}
+
+static void table_row(const sl_driver_opts *o, const sl_obs *ob)
+{
+  if (o->table)
+    printf("%12.4g %12.5g %14.5g %12.6g %12.6g\n", ob->t, ob->w * 1e6, ob->delta_max * 1e9,
+           ob->h_dip * 1e9, ob->h_bump * 1e9);
+}
+
+/* Derived fields, observables and one snapshot for the writers. */
+static int snapshot(run *r, double t, const double *Delta)
+{
+  long n = r->g->n;
+  sl_film_fields(r->F, Delta, r->h, r->delta, r->us, r->pr, r->thick);
+  sl_obs ob;
+  SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, r->p->h1, r->p->h2,
+                        t, &ob));
+  sl_snapshot s = {t, n, r->g->x, r->h, r->delta, r->us, r->pr};
+  SL_TRY(sl_writer_snapshot(r->W, &s, &ob));
+  table_row(r->o, &ob);
+  return SL_OK;
+}
+
+#define CV_CHECK(call, what)                                                   \
+  do {                                                                         \
+    int cv_rc_ = (call);                                                       \
+    if (cv_rc_ < 0) {                                                          \
+      rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,              \
+                        "CVODE set-up failed in %s (flag %d)", what, cv_rc_);  \
+      goto cleanup;                                                            \
+    }                                                                          \
+  } while (0)
+
+int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info_out)
+{
+  run R;
+  memset(&R, 0, sizeof R);
+  run *r = &R;
+  r->p = p;
+  r->o = o;
+  r->wall0 = now_s(CLOCK_MONOTONIC);
+  double cpu0 = now_s(CLOCK_PROCESS_CPUTIME_ID);
+  sl_run_info info;
+  memset(&info, 0, sizeof info);
+  info.command = "run";
+  info.status = "ok";
+  int rc = SL_OK;
+
+  long n = p->cells;
+  if ((rc = sl_grid_create(&r->g, n, p->xmin, p->xmax)) < 0) goto cleanup;
+  if ((rc = sl_film_create(&r->F, p, r->g)) < 0) goto cleanup;
+  if ((rc = sl_precond_create(&r->P, r->F, p->prec_band)) < 0) goto cleanup;
+  if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
+  if ((rc = sl_writer_open(&r->W, o->outdir, p)) < 0) goto cleanup;
+
+  if (SUNContext_Create(NULL, &r->ctx) < 0) {
+    rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__, "SUNContext_Create failed");
+    goto cleanup;
+  }
+  r->y = N_VNew_Serial(n, r->ctx);
+  if (!r->y) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "N_VNew_Serial failed");
+    goto cleanup;
+  }
+  double *Delta = N_VGetArrayPointer(r->y);
+  sl_film_initial(r->F, Delta);
+
+  table_header(o);
+  if ((rc = snapshot(r, 0.0, Delta)) < 0) goto cleanup;
+
+  r->cv = CVodeCreate(CV_BDF, r->ctx);
+  if (!r->cv) {
+    rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__, "CVodeCreate failed");
+    goto cleanup;
+  }
+  CV_CHECK(CVodeSetErrHandlerFn(r->cv, cv_err, r), "CVodeSetErrHandlerFn");
+  CV_CHECK(CVodeInit(r->cv, rhs, 0.0, r->y), "CVodeInit");
+  CV_CHECK(CVodeSStolerances(r->cv, p->rtol, p->atol), "CVodeSStolerances");
+  CV_CHECK(CVodeSetUserData(r->cv, r), "CVodeSetUserData");
+  CV_CHECK(CVodeSetMaxNumSteps(r->cv, p->max_steps), "CVodeSetMaxNumSteps");
+  r->LS = SUNLinSol_SPGMR(r->y, SUN_PREC_LEFT, p->maxl, r->ctx);
+  if (!r->LS) {
+    rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__, "SUNLinSol_SPGMR failed");
+    goto cleanup;
+  }
+  CV_CHECK(CVodeSetLinearSolver(r->cv, r->LS, NULL), "CVodeSetLinearSolver");
+  CV_CHECK(CVodeSetPreconditioner(r->cv, psetup, psolve), "CVodeSetPreconditioner");
+  CV_CHECK(CVodeSetEpsLin(r->cv, p->epslin), "CVodeSetEpsLin");
+
+  double t = 0.0;
+  for (size_t k = 0; k < p->n_outputs; k++) {
+    int flag = CVode(r->cv, p->t_out[k], r->y, &t, CV_NORMAL);
+    if (flag < 0) {
+      info.t_reached_s = t;
+      if (interrupted) {
+        info.status = "interrupted";
+        info.message = "interrupted by a signal; the output times completed before it are "
+                       "on disk";
+        rc = SL_ERR_INTERRUPTED;
+        sl_error_set(rc, __FILE__, __LINE__, __func__, "interrupted at t = %g s", t);
+      } else {
+        char *name = CVodeGetReturnFlagName(flag);
+        static char sentence[1024];
+        snprintf(sentence, sizeof sentence, "%s at t = %.6g s (%s). CVODE said: %s",
+                 explain(flag), t, name ? name : "?", r->cv_msg);
+        info.status = "failed";
+        info.message = sentence;
+        info.cvode_flag = flag;
+        static char flagname[64];
+        snprintf(flagname, sizeof flagname, "%s", name ? name : "?");
+        info.cvode_flag_name = flagname;
+        free(name);
+        rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__, "%s", sentence);
+      }
+      break;
+    }
+    info.t_reached_s = t;
+    progress(r, t, 0);
+    int src = snapshot(r, t, Delta);
+    if (src < 0) {
+      rc = src;
+      goto cleanup;
+    }
+  }
+  progress(r, t, 1);
+
+  info.has_stats = 1;
+  stats(r, &info.stats);
+  info.wall_s = now_s(CLOCK_MONOTONIC) - r->wall0;
+  info.cpu_s = now_s(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
+  info.peak_rss_kb = peak_rss_kb();
+  {
+    int frc = sl_writer_finish(r->W, p, &info);
+    if (frc < 0 && rc == SL_OK) rc = frc;
+  }
+  if (info_out) *info_out = info;
+
+cleanup:
+  free_run(r);
+  return rc;
+}
+
+int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *info_out)
+{
+  run R;
+  memset(&R, 0, sizeof R);
+  run *r = &R;
+  r->p = p;
+  r->o = o;
+  r->wall0 = now_s(CLOCK_MONOTONIC);
+  double cpu0 = now_s(CLOCK_PROCESS_CPUTIME_ID);
+  sl_run_info info;
+  memset(&info, 0, sizeof info);
+  info.command = "linear";
+  info.status = "ok";
+  sl_linear *L = NULL;
+  int rc = SL_OK;
+  long n = p->cells;
+  if ((rc = sl_grid_create(&r->g, n, p->xmin, p->xmax)) < 0) goto cleanup;
+  if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
+  if ((rc = sl_linear_create(&L, p)) < 0) goto cleanup;
+  if ((rc = sl_writer_open(&r->W, o->outdir, p)) < 0) goto cleanup;
+  table_header(o);
+  double h0 = sl_params_h0(p);
+  for (size_t k = 0; k <= p->n_outputs; k++) {
+    double t = k ? p->t_out[k - 1] : 0.0;
+    if (interrupted) {
+      info.status = "interrupted";
+      rc = sl_error_set(SL_ERR_INTERRUPTED, __FILE__, __LINE__, __func__, "interrupted");
+      break;
+    }
+    if ((rc = sl_linear_eval(L, t, n, r->g->x, r->h, r->delta, r->us, r->pr)) < 0) goto cleanup;
+    for (long i = 0; i < n; i++) r->thick[i] = r->h[i] - r->delta[i];
+    (void)h0;
+    sl_obs ob;
+    if ((rc = sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, p->h1, p->h2, t,
+                             &ob)) < 0)
+      goto cleanup;
+    sl_snapshot s = {t, n, r->g->x, r->h, r->delta, r->us, r->pr};
+    if ((rc = sl_writer_snapshot(r->W, &s, &ob)) < 0) goto cleanup;
+    table_row(o, &ob);
+    info.t_reached_s = t;
+  }
+  info.wall_s = now_s(CLOCK_MONOTONIC) - r->wall0;
+  info.cpu_s = now_s(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
+  info.peak_rss_kb = peak_rss_kb();
+  {
+    int frc = sl_writer_finish(r->W, p, &info);
+    if (frc < 0 && rc == SL_OK) rc = frc;
+  }
+  if (info_out) *info_out = info;
+cleanup:
+  sl_linear_destroy(&L);
+  free_run(r);
+  return rc;
+}

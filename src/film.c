@@ -1,0 +1,158 @@
+/*
+ * film.c - fluxes and right-hand side of the lubrication-elastic equation.
+ *
+ *   dDelta/dt + d/dx [ -(H^3/(3 eta)) dp/dx + H du_s/dt ] = 0,  H = h0 + Delta
+ *
+ * Finite volumes: cell i spans faces i and i+1.  Face j (1..N-1) joins cells
+ * j-1 and j; the capillary flux there is -mob_j (p_j - p_{j-1})/dx with
+ *   mob_j = (H_{j-1}^3 + H_j^3)/(6 eta)    (nonlinear; h0^3/(3 eta) if linear),
+ * which is positive whenever both thicknesses are.  The end faces carry no
+ * flux (dh/dx = d3h/dx3 = 0), so sum(dDelta/dt) dx = 0 up to round-off.
+ * The drag term's face thickness is H_f = h0 + (Delta_{j-1} + Delta_j)/2.
+ * Because u_s is an instantaneous linear function of Delta, the drag term
+ * contains dDelta/dt and the system is M dDelta/dt = f; M is solved in
+ * cosine space (sl_elastic_mass_solve).  Units: SI.
+ */
+#include "sl_film.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "sl_error.h"
+
+int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
+{
+  sl_film *f = calloc(1, sizeof *f);
+  if (!f) SL_ERROR(SL_ERR_NOMEM, "out of memory for the film model");
+  f->p = p;
+  f->g = g;
+  f->n = g->n;
+  f->h0 = sl_params_h0(p);
+  f->dx = g->dx;
+  f->mob0 = f->h0 * f->h0 * f->h0 / (3.0 * p->eta);
+  f->nonlinear_mob = p->mobility == SL_MOBILITY_NONLINEAR;
+  f->drag = p->substrate == SL_SUBSTRATE_RIGID ? SL_DRAG_OFF : p->drag;
+  f->pc = malloc((size_t)f->n * sizeof(double));
+  f->f = malloc((size_t)f->n * sizeof(double));
+  f->dH = calloc((size_t)f->n + 1, sizeof(double));
+  if (!f->pc || !f->f || !f->dH) {
+    sl_film_destroy(&f);
+    SL_ERROR(SL_ERR_NOMEM, "out of memory for the film model (%ld cells)", g->n);
+  }
+  if (p->substrate == SL_SUBSTRATE_ELASTIC) {
+    int rc = sl_elastic_create(&f->E, p, g, NULL);
+    if (rc < 0) {
+      sl_film_destroy(&f);
+      return rc;
+    }
+  }
+  *F = f;
+  return SL_OK;
+}
+
+void sl_film_destroy(sl_film **F)
+{
+  if (!F || !*F) return;
+  sl_elastic_destroy(&(*F)->E);
+  free((*F)->pc);
+  free((*F)->f);
+  free((*F)->dH);
+  free(*F);
+  *F = NULL;
+}
+
+void sl_film_initial(const sl_film *F, double *Delta)
+{
+  double half = 0.5 * F->p->h2, dx = F->dx;
+  for (long i = 0; i < F->n; i++) {
+    double xl = F->g->xmin + (double)i * dx, xr = xl + dx;
+    if (xr <= 0.0)
+      Delta[i] = -half;
+    else if (xl >= 0.0)
+      Delta[i] = half;
+    else /* the step falls inside this cell: exact average */
+      Delta[i] = half * (xr + xl) / dx;
+  }
+}
+
+void sl_film_pressure(sl_film *F, const double *Delta, double *p)
+{
+  long n = F->n;
+  if (F->E) {
+    sl_elastic_pressure(F->E, Delta, p);
+    return;
+  }
+  /* Rigid: p = -gamma D2 h with mirror (Neumann) ends; no transforms. */
+  double c = -F->p->gamma / (F->dx * F->dx);
+  p[0] = c * (Delta[1] - Delta[0]);
+  for (long i = 1; i < n - 1; i++) p[i] = c * (Delta[i - 1] - 2.0 * Delta[i] + Delta[i + 1]);
+  p[n - 1] = c * (Delta[n - 2] - Delta[n - 1]);
+}
+
+int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
+{
+  long n = F->n;
+  double h0 = F->h0, idx2 = 1.0 / (F->dx * F->dx), eta = F->p->eta;
+  for (long i = 0; i < n; i++) {
+    double H = h0 + Delta[i];
+    if (!(H > 0.0) || !isfinite(H)) { /* NaN fails H > 0 too */
+      F->recoverable++;
+      return 1;
+    }
+  }
+  double *p = F->pc;
+  sl_film_pressure(F, Delta, p);
+  /* q_j = mob_j (p_j - p_{j-1}); f_i = (q_{i+1} - q_i)/dx^2. */
+  double *f = F->drag == SL_DRAG_OFF ? dDelta : F->f;
+  double qprev = 0.0;
+  for (long j = 1; j < n; j++) {
+    double mob = F->nonlinear_mob ? sl_film_mob(h0 + Delta[j - 1], h0 + Delta[j], eta) : F->mob0;
+    double q = mob * (p[j] - p[j - 1]);
+    f[j - 1] = (q - qprev) * idx2;
+    qprev = q;
+  }
+  f[n - 1] = -qprev * idx2;
+
+  if (F->drag != SL_DRAG_OFF) {
+    const double *dH = NULL;
+    if (F->drag == SL_DRAG_NONLINEAR) {
+      for (long j = 1; j < n; j++) F->dH[j] = 0.5 * (Delta[j - 1] + Delta[j]);
+      dH = F->dH;
+    }
+    int it = sl_elastic_mass_solve(F->E, f, dH, dDelta, F->p->inner_tol, 200);
+    if (it < 0) {
+      F->inner_fails++;
+      F->recoverable++;
+      return 1;
+    }
+    F->inner_iters += it;
+  }
+  for (long i = 0; i < n; i++)
+    if (!isfinite(dDelta[i])) {
+      F->recoverable++;
+      return 1;
+    }
+  return 0;
+}
+
+void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,
+                    double *us, double *p, double *thick)
+{
+  long n = F->n;
+  double h0 = F->h0;
+  if (F->E) {
+    sl_elastic_fields(F->E, Delta, h, delta, us, p);
+    if (h)
+      for (long i = 0; i < n; i++) h[i] += h0;
+  } else {
+    if (h)
+      for (long i = 0; i < n; i++) h[i] = h0 + Delta[i];
+    for (long i = 0; i < n; i++) {
+      if (delta) delta[i] = 0.0;
+      if (us) us[i] = 0.0;
+    }
+    if (p) sl_film_pressure(F, Delta, p);
+  }
+  if (thick)
+    for (long i = 0; i < n; i++) thick[i] = h0 + Delta[i];
+}

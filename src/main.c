@@ -1,0 +1,224 @@
+/*
+ * main.c - the command line of softlevel (nothing else lives here).
+ *
+ *   softlevel run DECK [-o DIR] [--force] [-q]      integrate the nonlinear equation
+ *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
+ *   softlevel check DECK                            validate, print parameters in SI
+ *   softlevel compare DIR_A DIR_B [--tol X]         differences of two result directories
+ *   softlevel --help | --version
+ *
+ * Exit status: 0 done; 1 an input/output or library failure; 2 bad deck or
+ * bad command line (including a non-empty output directory without --force);
+ * 3 the solver failed; 130 interrupted.
+ */
+#include <errno.h>
+#include <libgen.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "sl_compare.h"
+#include "sl_deck.h"
+#include "sl_driver.h"
+#include "sl_error.h"
+#include "sl_output.h"
+#include "sl_params.h"
+
+enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRUPTED = 130 };
+
+static void usage(FILE *f)
+{
+  fprintf(f,
+          "usage: softlevel run DECK [-o DIR] [--force] [-q]\n"
+          "       softlevel linear DECK [-o DIR] [--force] [-q]\n"
+          "       softlevel check DECK\n"
+          "       softlevel compare DIR_A DIR_B [--tol X]\n"
+          "       softlevel --help | --version\n");
+}
+
+static void help(void)
+{
+  printf("softlevel %s - elastocapillary levelling of a thin viscous film with a step,\n"
+         "on a soft elastic layer bonded to a rigid wafer (Rivetti et al. 2017), solved in\n"
+         "full nonlinear lubrication form with CVODE (BDF, Newton-Krylov, KLU preconditioner).\n\n",
+         SL_VERSION);
+  usage(stdout);
+  printf("\ncommands:\n"
+         "  run      integrate from the sharp step; writes profiles.csv, series.csv,\n"
+         "           summary.json and deck.ini into DIR (default output/<deck name>/)\n"
+         "  linear   the linear Fourier solution (lubrication, Stokes or rigid) on the\n"
+         "           deck's grid and times, same files (default output/<deck name>_linear/)\n"
+         "  check    validate a deck and print its parameters in SI with derived quantities\n"
+         "  compare  max and RMS differences of h and delta between two result\n"
+         "           directories at their common output times; exit 1 if any max\n"
+         "           difference exceeds X (in units of h2, default 1e-4)\n\n"
+         "options:\n"
+         "  -o DIR   output directory\n"
+         "  --force  write into a non-empty DIR (files are replaced atomically)\n"
+         "  -q       no progress line and no table\n\n"
+         "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
+         "             3 the solver failed (outputs so far kept), 130 interrupted\n\n"
+         "deck keys (INI; every dimensional value needs a unit, e.g. 120 nm, 30 mN/m):\n");
+  sl_deck_print_help(stdout);
+}
+
+static int exit_code(int rc)
+{
+  switch (rc) {
+  case SL_OK: return EXIT_OK;
+  case SL_ERR_DECK:
+  case SL_ERR_USAGE:
+  case SL_ERR_EXISTS: return EXIT_USAGE;
+  case SL_ERR_SOLVER: return EXIT_SOLVER;
+  case SL_ERR_INTERRUPTED: return EXIT_INTERRUPTED;
+  default: return EXIT_FAIL;
+  }
+}
+
+static int report(int rc)
+{
+  if (rc < 0) {
+    const char *m = sl_error_message();
+    fprintf(stderr, "softlevel: %s\n", m[0] ? m : sl_strerror(rc));
+  }
+  return exit_code(rc);
+}
+
+/* output/<basename of deck without extension><suffix> */
+static void default_dir(const char *deck, const char *suffix, char *out, size_t len)
+{
+  char tmp[4096];
+  snprintf(tmp, sizeof tmp, "%s", deck);
+  char *b = basename(tmp);
+  char *dot = strrchr(b, '.');
+  if (dot && dot != b) *dot = '\0';
+  snprintf(out, len, "output/%s%s", b, suffix);
+}
+
+static int cmd_solve(int argc, char **argv, int linear)
+{
+  const char *deck = NULL, *dir = NULL;
+  int force = 0, quiet = 0;
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "-o")) {
+      if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                                  "-o needs a directory"));
+      dir = argv[i];
+    } else if (!strcmp(argv[i], "--force")) {
+      force = 1;
+    } else if (!strcmp(argv[i], "-q")) {
+      quiet = 1;
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                 "unknown option '%s' (see softlevel --help)", argv[i]));
+    } else if (!deck) {
+      deck = argv[i];
+    } else {
+      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                 "one deck only; unexpected '%s'", argv[i]));
+    }
+  }
+  if (!deck)
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
+
+  static sl_params p; /* large (the output-time table): keep it off the stack */
+  int rc = sl_deck_load(deck, &p);
+  if (rc < 0) return report(rc);
+  if (!linear && p.liquid == SL_LIQUID_STOKES)
+    return report(sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                               "%s: [model] liquid = stokes: `run` integrates the lubrication "
+                               "equation; the Stokes-elastic model is available as a linear "
+                               "solution only (softlevel linear %s)",
+                               deck, deck));
+  sl_deck_warn(stderr, &p);
+
+  char dbuf[4096];
+  if (!dir) {
+    default_dir(deck, linear ? "_linear" : "", dbuf, sizeof dbuf);
+    dir = dbuf;
+  }
+  if ((rc = sl_output_prepare_dir(dir, force)) < 0) return report(rc);
+
+  sl_driver_install_signals();
+  sl_driver_opts o = {dir, !quiet && isatty(STDERR_FILENO), !quiet};
+  sl_run_info info;
+  rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
+  if (rc >= 0 && !quiet && !linear)
+    printf("%ld steps, %.3f s wall, Krylov/Newton %.2f; results in %s/\n", info.stats.steps,
+           info.wall_s,
+           info.stats.newton_iters ? (double)info.stats.krylov_iters / (double)info.stats.newton_iters
+                                   : 0.0,
+           dir);
+  return report(rc);
+}
+
+static int cmd_check(int argc, char **argv)
+{
+  if (argc != 1)
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "check takes exactly one DECK"));
+  static sl_params p;
+  int rc = sl_deck_load(argv[0], &p);
+  if (rc < 0) return report(rc);
+  sl_deck_print_check(stdout, &p);
+  sl_deck_warn(stdout, &p);
+  return EXIT_OK;
+}
+
+static int cmd_compare(int argc, char **argv)
+{
+  const char *a = NULL, *b = NULL;
+  double tol = 1e-4;
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "--tol")) {
+      char *end = NULL;
+      if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                                  "--tol needs a number (in units of h2)"));
+      errno = 0;
+      tol = strtod(argv[i], &end);
+      if (end == argv[i] || *end || errno || !(tol >= 0))
+        return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                   "--tol: expected a non-negative number (units of h2), got '%s'",
+                                   argv[i]));
+    } else if (!a) {
+      a = argv[i];
+    } else if (!b) {
+      b = argv[i];
+    } else {
+      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                 "compare takes two directories; unexpected '%s'", argv[i]));
+    }
+  }
+  if (!a || !b)
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "compare needs DIR_A and DIR_B"));
+  int rc = sl_compare_dirs(a, b, tol, stdout);
+  if (rc < 0) return report(rc);
+  return rc; /* 0 within tolerance, 1 not */
+}
+
+int main(int argc, char **argv)
+{
+  if (argc < 2) {
+    usage(stderr);
+    return EXIT_USAGE;
+  }
+  const char *cmd = argv[1];
+  if (!strcmp(cmd, "--help") || !strcmp(cmd, "-h") || !strcmp(cmd, "help")) {
+    help();
+    return EXIT_OK;
+  }
+  if (!strcmp(cmd, "--version")) {
+    printf("softlevel %s\n", SL_VERSION);
+    return EXIT_OK;
+  }
+  if (!strcmp(cmd, "run")) return cmd_solve(argc - 2, argv + 2, 0);
+  if (!strcmp(cmd, "linear")) return cmd_solve(argc - 2, argv + 2, 1);
+  if (!strcmp(cmd, "check")) return cmd_check(argc - 2, argv + 2);
+  if (!strcmp(cmd, "compare")) return cmd_compare(argc - 2, argv + 2);
+  fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
+  usage(stderr);
+  return EXIT_USAGE;
+}

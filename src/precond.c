@@ -1,0 +1,228 @@
+/*
+ * precond.c - banded KLU preconditioner that sees the elastic filter.
+ *
+ * See sl_precond.h for the algebra.  The local Jacobian J_loc (half bandwidth
+ * 2) is obtained by probing the local operator with 5 interleaved combs of
+ * unit vectors, so its entries come from the same code as the model's flux
+ * and cannot drift from it.  The local operator, applied to v:
+ *   w   = -gamma D2 v                       (Neumann 3-point Laplacian)
+ *   q_j = mob_j (w_j - w_{j-1})/dx + (dmob_j/dH_{j-1} v_{j-1} + dmob_j/dH_j v_j) Gp_j
+ *   (J_f,loc v)_i = (q_{i+1} - q_i)/dx,     J_loc = -J_f,loc
+ * with Gp_j = (p_j - p_{j-1})/dx the current pressure gradient.
+ */
+#include "sl_precond.h"
+
+#include <klu.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sl_error.h"
+
+struct sl_precond {
+  sl_film *F;
+  long n;
+  int band, hb;      /* elastic half bandwidth, matrix half bandwidth */
+  double *Bt;        /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
+  double *Jl;        /* 5 x n band of J_loc */
+  double *mob, *dml, *dmr, *gp; /* n+1 face arrays */
+  double *v, *w;     /* n work vectors */
+  SuiteSparse_long *Ap, *Ai;
+  double *Ax;
+  klu_l_common common;
+  klu_l_symbolic *sym;
+  klu_l_numeric *num;
+  long nfact;
+};
+
+static long lmin(long a, long b) { return a < b ? a : b; }
+static long lmax(long a, long b) { return a > b ? a : b; }
+
+/* out = J_f,loc v (see the banner). */
+static void local_jac_apply(const sl_precond *P, const double *v, double *out, double *w)
+{
+  const sl_film *F = P->F;
+  long n = P->n;
+  double dx = F->dx, gam = F->p->gamma, c = -gam / (dx * dx);
+  w[0] = c * (v[1] - v[0]);
+  for (long i = 1; i < n - 1; i++) w[i] = c * (v[i - 1] - 2.0 * v[i] + v[i + 1]);
+  w[n - 1] = c * (v[n - 2] - v[n - 1]);
+  double qprev = 0.0;
+  for (long j = 1; j < n; j++) {
+    double q = P->mob[j] * (w[j] - w[j - 1]) / dx +
+               (P->dml[j] * v[j - 1] + P->dmr[j] * v[j]) * P->gp[j];
+    out[j - 1] = (q - qprev) / dx;
+    qprev = q;
+  }
+  out[n - 1] = -qprev / dx;
+}
+
+int sl_precond_create(sl_precond **PP, sl_film *F, int band)
+{
+  long n = F->n;
+  if (band < 0) band = 0;
+  if (band > n / 2) band = (int)(n / 2);
+  sl_precond *P = calloc(1, sizeof *P);
+  if (!P) SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner");
+  P->F = F;
+  P->n = n;
+  P->band = F->E ? band : 0;
+  P->hb = P->band > 2 ? P->band : 2;
+  long bw = 2 * P->hb + 1;
+  P->Bt = calloc((size_t)(bw * n), sizeof(double));
+  P->Jl = calloc((size_t)(5 * n), sizeof(double));
+  P->mob = calloc((size_t)n + 1, sizeof(double));
+  P->dml = calloc((size_t)n + 1, sizeof(double));
+  P->dmr = calloc((size_t)n + 1, sizeof(double));
+  P->gp = calloc((size_t)n + 1, sizeof(double));
+  P->v = calloc((size_t)n, sizeof(double));
+  P->w = calloc((size_t)n, sizeof(double));
+  P->Ap = malloc((size_t)(n + 1) * sizeof(SuiteSparse_long));
+  P->Ai = malloc((size_t)(bw * n) * sizeof(SuiteSparse_long));
+  P->Ax = malloc((size_t)(bw * n) * sizeof(double));
+  if (!P->Bt || !P->Jl || !P->mob || !P->dml || !P->dmr || !P->gp || !P->v || !P->w ||
+      !P->Ap || !P->Ai || !P->Ax) {
+    sl_precond_destroy(&P);
+    SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
+  }
+
+  /* The fixed band pattern, in compressed columns. */
+  SuiteSparse_long nz = 0;
+  for (long j = 0; j < n; j++) {
+    P->Ap[j] = nz;
+    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) P->Ai[nz++] = i;
+  }
+  P->Ap[n] = nz;
+
+  /* B~: the banded part of M0 (I + A) - I, columns summing to zero. */
+  if (P->band > 0) {
+    double *beta = malloc((size_t)(n + 1) * sizeof(double));
+    if (!beta) {
+      sl_precond_destroy(&P);
+      SL_ERROR(SL_ERR_NOMEM, "out of memory for the band kernel");
+    }
+    int rc = sl_elastic_band_kernel(F->E, F->drag != SL_DRAG_OFF, beta);
+    if (rc < 0) {
+      free(beta);
+      sl_precond_destroy(&P);
+      return rc;
+    }
+    for (long j = 0; j < n; j++) {
+      double colsum = 0.0;
+      for (long i = lmax(0, j - P->band); i <= lmin(n - 1, j + P->band); i++) {
+        long k = (i + j + 1) % (2 * n);
+        if (k > n) k = 2 * n - k;
+        double b = beta[labs(i - j)] + beta[k];
+        P->Bt[j * bw + (i - j + P->hb)] = b;
+        colsum += b;
+      }
+      P->Bt[j * bw + P->hb] -= colsum;
+    }
+    free(beta);
+  }
+
+  klu_l_defaults(&P->common);
+  P->sym = klu_l_analyze(n, P->Ap, P->Ai, &P->common);
+  if (!P->sym) {
+    int status = P->common.status;
+    sl_precond_destroy(&P);
+    SL_ERROR(SL_ERR_LIB, "KLU could not analyse the %ld x %ld preconditioner (status %d)", n,
+             n, status);
+  }
+  *PP = P;
+  return SL_OK;
+}
+
+void sl_precond_destroy(sl_precond **PP)
+{
+  if (!PP || !*PP) return;
+  sl_precond *P = *PP;
+  if (P->num) klu_l_free_numeric(&P->num, &P->common);
+  if (P->sym) klu_l_free_symbolic(&P->sym, &P->common);
+  free(P->Bt);
+  free(P->Jl);
+  free(P->mob);
+  free(P->dml);
+  free(P->dmr);
+  free(P->gp);
+  free(P->v);
+  free(P->w);
+  free(P->Ap);
+  free(P->Ai);
+  free(P->Ax);
+  free(P);
+  *PP = NULL;
+}
+
+/* Face coefficients and the probed local Jacobian at state Delta. */
+static void build_local(sl_precond *P, const double *Delta)
+{
+  sl_film *F = P->F;
+  long n = P->n;
+  double h0 = F->h0, eta = F->p->eta, dx = F->dx;
+  double *p = P->w; /* borrow w for the pressure */
+  sl_film_pressure(F, Delta, p);
+  for (long j = 1; j < n; j++) {
+    double Hl = h0 + Delta[j - 1], Hr = h0 + Delta[j];
+    if (F->nonlinear_mob) {
+      P->mob[j] = sl_film_mob(Hl, Hr, eta);
+      P->dml[j] = Hl * Hl / (2.0 * eta);
+      P->dmr[j] = Hr * Hr / (2.0 * eta);
+    } else {
+      P->mob[j] = F->mob0;
+      P->dml[j] = P->dmr[j] = 0.0;
+    }
+    P->gp[j] = (p[j] - p[j - 1]) / dx;
+  }
+  /* Probe with combs e_c + e_{c+5} + ...: columns 5 apart do not overlap in
+   * a pentadiagonal matrix. */
+  double *out = F->f; /* the film's scratch, not in use during a setup */
+  for (int c = 0; c < 5; c++) {
+    memset(P->v, 0, (size_t)n * sizeof(double));
+    for (long j = c; j < n; j += 5) P->v[j] = 1.0;
+    local_jac_apply(P, P->v, out, P->w);
+    for (long j = c; j < n; j += 5)
+      for (long i = lmax(0, j - 2); i <= lmin(n - 1, j + 2); i++)
+        P->Jl[j * 5 + (i - j + 2)] = -out[i];
+  }
+}
+
+int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int *jcur)
+{
+  long n = P->n, bw = 2 * P->hb + 1;
+  if (!jok) build_local(P, Delta);
+  if (jcur) *jcur = !jok;
+  SuiteSparse_long nz = 0;
+  for (long j = 0; j < n; j++)
+    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) {
+      double a = (i == j ? 1.0 : 0.0) + P->Bt[j * bw + (i - j + P->hb)];
+      if (labs(i - j) <= 2) a += g * P->Jl[j * 5 + (i - j + 2)];
+      P->Ax[nz++] = a;
+    }
+  if (P->num) {
+    if (klu_l_refactor(P->Ap, P->Ai, P->Ax, P->sym, P->num, &P->common) &&
+        P->common.status == KLU_OK) {
+      P->nfact++;
+      return 0;
+    }
+    klu_l_free_numeric(&P->num, &P->common);
+  }
+  P->num = klu_l_factor(P->Ap, P->Ai, P->Ax, P->sym, &P->common);
+  P->nfact++;
+  if (!P->num) return 1; /* singular: let CVODE retry with a smaller step */
+  return 0;
+}
+
+int sl_precond_solve(sl_precond *P, const double *r, double *z)
+{
+  sl_film *F = P->F;
+  long n = P->n;
+  if (!P->num) return 1;
+  if (z != r) memcpy(z, r, (size_t)n * sizeof(double));
+  if (F->E && F->drag != SL_DRAG_OFF) sl_elastic_apply_m0(F->E, z);
+  if (!klu_l_solve(P->sym, P->num, n, 1, z, &P->common)) return 1;
+  if (F->E) sl_elastic_apply_one_plus_a(F->E, z);
+  return 0;
+}
+
+long sl_precond_factorizations(const sl_precond *P) { return P->nfact; }
