@@ -61,7 +61,7 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
 {
   long n = F->n;
   if (band < 0) band = 0;
-  if (band > n / 2) band = (int)(n / 2);
+  if (band > n - 1) band = (int)(n - 1);
   sl_precond *P = calloc(1, sizeof *P);
   if (!P) SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner");
   P->F = F;

@@ -1,0 +1,195 @@
+/* The discrete elastic operator against naive O(N^2) cosine/sine sums that
+ * share no code with the FFTW path, and the exact identities of model.md
+ * sec. 8. */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "sl_elastic.h"
+#include "sl_green.h"
+
+#define N 48
+
+static sl_params P;
+static sl_grid *G;
+static sl_elastic *E;
+
+static void setup(void)
+{
+  P.h1 = 131e-9;
+  P.h2 = 97e-9;
+  P.gamma = 0.0317;
+  P.eta = 1.3e6;
+  P.mu = 4.1e3; /* soft: the drag and filter terms are large */
+  P.s0 = 1.7e-6;
+  P.substrate = SL_SUBSTRATE_ELASTIC;
+  cr_assert_eq(sl_grid_create(&G, N, -3.1e-6, 2.3e-6), 0);
+  cr_assert_eq(sl_elastic_create(&E, &P, G, NULL), 0);
+}
+
+static void teardown(void)
+{
+  sl_elastic_destroy(&E);
+  sl_grid_destroy(&G);
+  cr_assert_null(E);
+}
+
+/* A reproducible, high-entropy profile. */
+static void profile(double *v)
+{
+  for (int i = 0; i < N; i++) v[i] = 1e-8 * (sin(0.37 * i * i + 1.1) + 0.3 * cos(2.9 * i));
+}
+
+static double maxabs(const double *v, int n)
+{
+  double m = 0;
+  for (int i = 0; i < n; i++) m = fmax(m, fabs(v[i]));
+  return m;
+}
+
+/* Naive: coefficients c_m = (1/N) sum_i v_i cos(pi m (i+1/2)/N). */
+static void naive_coeffs(const double *v, double *c)
+{
+  for (int m = 0; m < N; m++) {
+    double s = 0;
+    for (int i = 0; i < N; i++) s += v[i] * cos(M_PI * m * (i + 0.5) / N);
+    c[m] = s / N;
+  }
+}
+
+static double lam(int m) { return M_PI * m / (G->xmax - G->xmin); }
+static double sig2(int m)
+{
+  double s = 2.0 / G->dx * sin(M_PI * m / (2.0 * N));
+  return s * s;
+}
+
+TestSuite(elastic, .init = setup, .fini = teardown);
+
+Test(elastic, fields_match_naive_series)
+{
+  double D[N], hm[N], de[N], us[N], p[N], c[N];
+  profile(D);
+  sl_elastic_fields(E, D, hm, de, us, p);
+  naive_coeffs(D, c);
+  double hn[N], dn[N], un[N], pn[N];
+  for (int i = 0; i < N; i++) {
+    hn[i] = dn[i] = un[i] = pn[i] = 0;
+    for (int m = 0; m < N; m++) {
+      double w = m ? 2.0 : 1.0, x = G->x[i] - G->xmin;
+      double k = m ? sl_green_k(lam(m), P.s0) : 0, iks = m ? sl_green_iks(lam(m), P.s0) : 0;
+      double a = P.gamma * sig2(m) * k / P.mu;
+      double hh = c[m] / (1 + a), pp = P.gamma * sig2(m) * hh;
+      hn[i] += w * hh * cos(lam(m) * x);
+      pn[i] += w * pp * cos(lam(m) * x);
+      dn[i] += w * (-k / P.mu) * pp * cos(lam(m) * x);
+      un[i] += w * (iks / P.mu) * pp * sin(lam(m) * x);
+    }
+  }
+  for (int i = 0; i < N; i++) {
+    cr_assert(fabs(hm[i] - hn[i]) < 1e-12 * maxabs(hn, N));
+    cr_assert(fabs(de[i] - dn[i]) < 1e-12 * maxabs(dn, N));
+    cr_assert(fabs(p[i] - pn[i]) < 1e-12 * maxabs(pn, N));
+    cr_assert(fabs(us[i] - un[i]) < 1e-12 * maxabs(un, N), "u_s at %d: %g vs %g", i, us[i], un[i]);
+  }
+}
+
+/* p = -gamma D2 h with the 3-point Neumann Laplacian, delta = h - h0 - Delta,
+ * and the pressure-only path equal to the full one. */
+Test(elastic, discrete_filter_identity)
+{
+  double D[N], hm[N], de[N], p[N], p2[N];
+  profile(D);
+  sl_elastic_fields(E, D, hm, de, NULL, p);
+  sl_elastic_pressure(E, D, p2);
+  double c = -P.gamma / (G->dx * G->dx), pm = maxabs(p, N);
+  for (int i = 0; i < N; i++) {
+    double l = hm[i > 0 ? i - 1 : 0], r = hm[i < N - 1 ? i + 1 : N - 1];
+    cr_assert(fabs(p[i] - c * (l - 2 * hm[i] + r)) < 1e-11 * pm, "cell %d", i);
+    cr_assert(fabs(de[i] - (hm[i] - D[i])) < 1e-13 * maxabs(D, N));
+    cr_assert(fabs(p2[i] - p[i]) < 1e-13 * pm);
+  }
+}
+
+Test(elastic, transform_round_trip_and_mass)
+{
+  double v[N], w[N];
+  profile(v);
+  for (int i = 0; i < N; i++) w[i] = v[i];
+  sl_elastic_apply_m0(E, w);
+  double sv = 0, sw = 0;
+  for (int i = 0; i < N; i++) {
+    sv += v[i];
+    sw += w[i];
+  }
+  cr_assert(fabs(sv - sw) < 1e-13 * maxabs(v, N) * N, "M0 keeps the mean");
+  /* M0 (I + A) equals M0 then (I + A). */
+  double a[N], b[N];
+  for (int i = 0; i < N; i++) a[i] = b[i] = v[i];
+  sl_elastic_apply_m0_one_plus_a(E, a);
+  sl_elastic_apply_m0(E, b);
+  sl_elastic_apply_one_plus_a(E, b);
+  for (int i = 0; i < N; i++) cr_assert(fabs(a[i] - b[i]) < 1e-13 * maxabs(a, N));
+}
+
+/* M0 v = v + h0 D S v, built from the face sine series. */
+Test(elastic, m0_is_identity_plus_h0_D_S)
+{
+  double v[N], w[N], uf[N + 1];
+  profile(v);
+  for (int i = 0; i < N; i++) w[i] = v[i];
+  sl_elastic_apply_m0(E, w);
+  sl_elastic_us_faces(E, v, uf);
+  cr_assert_eq(uf[0], 0.0);
+  cr_assert_eq(uf[N], 0.0);
+  double h0 = sl_params_h0(&P), dm = 0;
+  for (int i = 0; i < N; i++) dm = fmax(dm, fabs(w[i] - v[i]));
+  cr_assert(dm > 1e-4 * maxabs(v, N), "the drag term must be visible on this soft layer");
+  for (int i = 0; i < N; i++) {
+    double ref = v[i] + h0 * (uf[i + 1] - uf[i]) / G->dx;
+    cr_assert(fabs(w[i] - ref) < 1e-12 * maxabs(v, N), "cell %d", i);
+  }
+}
+
+/* The nonlinear mass operator: y + D(H_f S y) = f after the solve. */
+Test(elastic, mass_solve_residual)
+{
+  double f[N], y[N], uf[N + 1], dH[N + 1];
+  profile(f);
+  for (int j = 0; j <= N; j++) dH[j] = 0.4 * P.h2 * sin(0.7 * j + 0.2);
+  int it = sl_elastic_mass_solve(E, f, dH, y, 1e-13, 100);
+  cr_assert(it >= 2, "nonlinear drag needs iterations (%d)", it);
+  sl_elastic_us_faces(E, y, uf);
+  double h0 = sl_params_h0(&P);
+  for (int i = 0; i < N; i++) {
+    double fl = (h0 + dH[i]) * uf[i], fr = (h0 + dH[i + 1]) * uf[i + 1];
+    double res = y[i] + (fr - fl) / G->dx - f[i];
+    cr_assert(fabs(res) < 1e-11 * maxabs(f, N), "cell %d residual %g", i, res);
+  }
+  /* linear drag: one pass solves M0 y = f */
+  cr_assert_eq(sl_elastic_mass_solve(E, f, NULL, y, 1e-13, 100), 1);
+  sl_elastic_apply_m0(E, y);
+  for (int i = 0; i < N; i++) cr_assert(fabs(y[i] - f[i]) < 1e-12 * maxabs(f, N));
+  /* no convergence within 1 iteration must be reported */
+  cr_assert_eq(sl_elastic_mass_solve(E, f, dH, y, 1e-15, 1), -1);
+}
+
+/* B_ij = beta(|i-j|) + beta(i+j+1): columns of M0 (I + A) - I. */
+Test(elastic, band_kernel_is_toeplitz_plus_hankel)
+{
+  double beta[N + 1];
+  cr_assert_eq(sl_elastic_band_kernel(E, 1, beta), 0);
+  const int cols[] = {0, 1, 7, N / 2, N - 2, N - 1};
+  for (int c = 0; c < 6; c++) {
+    int j = cols[c];
+    double e[N];
+    for (int i = 0; i < N; i++) e[i] = i == j;
+    sl_elastic_apply_m0_one_plus_a(E, e);
+    for (int i = 0; i < N; i++) {
+      int k = (i + j + 1) % (2 * N);
+      if (k > N) k = 2 * N - k;
+      double b = beta[abs(i - j)] + beta[k];
+      cr_assert(fabs(e[i] - (i == j) - b) < 1e-12, "B[%d][%d] = %g vs %g", i, j, e[i] - (i == j), b);
+    }
+  }
+}

@@ -1,0 +1,153 @@
+/* The film's right-hand side: discrete eigenmodes, mass, positivity, the
+ * initial step. */
+#include <criterion/criterion.h>
+#include <math.h>
+
+#include "sl_film.h"
+#include "sl_green.h"
+
+#define N 64
+
+static sl_params base(void)
+{
+  sl_params p = {0};
+  p.h1 = 143e-9;
+  p.h2 = 111e-9;
+  p.gamma = 0.0291;
+  p.eta = 2.21e6;
+  p.substrate = SL_SUBSTRATE_ELASTIC;
+  p.mu = 17.3e3;
+  p.s0 = 1.93e-6;
+  p.mobility = SL_MOBILITY_NONLINEAR;
+  p.drag = SL_DRAG_NONLINEAR;
+  p.xmin = -4.7e-6;
+  p.xmax = 3.9e-6;
+  p.cells = N;
+  p.inner_tol = 1e-13;
+  return p;
+}
+
+static void mode(const sl_grid *g, int m, double amp, double *v)
+{
+  for (long i = 0; i < g->n; i++) v[i] = amp * cos(M_PI * m * (i + 0.5) / g->n);
+}
+
+/* With linear mobility and drag, a discrete cosine mode decays at exactly
+ * Omega_m = gamma mob0 sigma^4 / ((1 + a) m0). */
+static void check_mode_rate(sl_params p)
+{
+  sl_grid *g;
+  sl_film *F;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  double v[N], d[N];
+  const int ms[] = {1, 5, 17, N - 1};
+  for (int k = 0; k < 4; k++) {
+    int m = ms[k];
+    mode(g, m, 3e-9, v);
+    cr_assert_eq(sl_film_rhs(F, v, d), 0);
+    double s = 2.0 / g->dx * sin(M_PI * m / (2.0 * N)), s2 = s * s;
+    double h0 = sl_params_h0(&p), mob = h0 * h0 * h0 / (3 * p.eta), a = 0, m0 = 1;
+    if (p.substrate == SL_SUBSTRATE_ELASTIC) {
+      double lam = M_PI * m / (p.xmax - p.xmin);
+      a = p.gamma * s2 * sl_green_k(lam, p.s0) / p.mu;
+      if (p.drag != SL_DRAG_OFF)
+        m0 = 1 + h0 * s * (sl_green_iks(lam, p.s0) / p.mu) * p.gamma * s2 / (1 + a);
+    }
+    double om = p.gamma * mob * s2 * s2 / ((1 + a) * m0);
+    /* round-off of two nested second differences: eps gamma mob amp / dx^4 */
+    double dx4 = g->dx * g->dx * g->dx * g->dx;
+    double tol = 1e-10 * om * 3e-9 + 1e-14 * p.gamma * mob * 3e-9 / dx4;
+    for (int i = 0; i < N; i++)
+      cr_assert(fabs(d[i] + om * v[i]) < tol, "mode %d cell %d: %g vs %g", m, i, d[i], -om * v[i]);
+  }
+  sl_film_destroy(&F);
+  sl_grid_destroy(&g);
+}
+
+Test(film, linear_modes_rigid)
+{
+  sl_params p = base();
+  p.substrate = SL_SUBSTRATE_RIGID;
+  p.mobility = SL_MOBILITY_LINEAR;
+  check_mode_rate(p);
+}
+
+Test(film, linear_modes_elastic_no_drag)
+{
+  sl_params p = base();
+  p.mobility = SL_MOBILITY_LINEAR;
+  p.drag = SL_DRAG_OFF;
+  check_mode_rate(p);
+}
+
+Test(film, linear_modes_elastic_linear_drag)
+{
+  sl_params p = base();
+  p.mobility = SL_MOBILITY_LINEAR;
+  p.drag = SL_DRAG_LINEAR;
+  check_mode_rate(p);
+}
+
+/* sum dDelta/dt dx = 0 to round-off, for every model variant. */
+Test(film, rhs_conserves_mass)
+{
+  for (int var = 0; var < 4; var++) {
+    sl_params p = base();
+    if (var == 1) p.drag = SL_DRAG_LINEAR;
+    if (var == 2) p.drag = SL_DRAG_OFF;
+    if (var == 3) p.substrate = SL_SUBSTRATE_RIGID;
+    sl_grid *g;
+    sl_film *F;
+    cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+    cr_assert_eq(sl_film_create(&F, &p, g), 0);
+    double v[N], d[N], s = 0, sa = 0;
+    for (int i = 0; i < N; i++) v[i] = 0.45 * p.h2 * tanh((g->x[i] - 0.3e-6) / 0.4e-6);
+    cr_assert_eq(sl_film_rhs(F, v, d), 0);
+    for (int i = 0; i < N; i++) {
+      s += d[i];
+      sa += fabs(d[i]);
+    }
+    cr_assert(sa > 0);
+    cr_assert(fabs(s) < 1e-13 * sa, "variant %d: sum %g of %g", var, s, sa);
+    sl_film_destroy(&F);
+    sl_grid_destroy(&g);
+  }
+}
+
+Test(film, zero_or_negative_thickness_is_recoverable)
+{
+  sl_params p = base();
+  sl_grid *g;
+  sl_film *F;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  double v[N], d[N];
+  for (int i = 0; i < N; i++) v[i] = 0;
+  v[N / 3] = -sl_params_h0(&p); /* exactly zero thickness */
+  cr_assert_eq(sl_film_rhs(F, v, d), 1);
+  v[N / 3] = NAN;
+  cr_assert_eq(sl_film_rhs(F, v, d), 1);
+  cr_assert_eq(F->recoverable, 2);
+  sl_film_destroy(&F);
+  sl_grid_destroy(&g);
+}
+
+Test(film, initial_step_exact_cell_means)
+{
+  sl_params p = base(); /* the step at 0 falls inside a cell of this grid */
+  sl_grid *g;
+  sl_film *F;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  double v[N], s = 0;
+  sl_film_initial(F, v);
+  for (int i = 0; i < N; i++) s += v[i] * g->dx;
+  /* exact integral of (h2/2) sign(x) over the domain */
+  double ref = 0.5 * p.h2 * (p.xmax + p.xmin);
+  cr_assert(fabs(s - ref) < 1e-12 * p.h2 * (p.xmax - p.xmin));
+  cr_assert_eq(v[0], -0.5 * p.h2);
+  cr_assert_eq(v[N - 1], 0.5 * p.h2);
+  sl_film_destroy(&F);
+  sl_grid_destroy(&g);
+}

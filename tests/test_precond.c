@@ -1,0 +1,95 @@
+/* The preconditioner is exact where its approximations vanish: linear model,
+ * full band.  And it conserves mass with a truncated band. */
+#include <criterion/criterion.h>
+#include <math.h>
+
+#include "sl_film.h"
+#include "sl_precond.h"
+
+#define N 40
+
+static sl_params base(void)
+{
+  sl_params p = {0};
+  p.h1 = 117e-9;
+  p.h2 = 133e-9;
+  p.gamma = 0.0307;
+  p.eta = 2.7e6;
+  p.substrate = SL_SUBSTRATE_ELASTIC;
+  p.mu = 3.3e3;
+  p.s0 = 2.21e-6;
+  p.mobility = SL_MOBILITY_LINEAR;
+  p.drag = SL_DRAG_LINEAR;
+  p.xmin = -3.3e-6;
+  p.xmax = 4.1e-6;
+  p.cells = N;
+  p.inner_tol = 1e-13;
+  return p;
+}
+
+static double maxabs(const double *v)
+{
+  double m = 0;
+  for (int i = 0; i < N; i++) m = fmax(m, fabs(v[i]));
+  return m;
+}
+
+/* Returns max |(I - g J) z - r| / max |r| with z = P^-1 r, J z = rhs(z). */
+static double residual(sl_params p, int band, double g, double *sum_r, double *sum_z)
+{
+  sl_grid *G;
+  sl_film *F;
+  sl_precond *P;
+  cr_assert_eq(sl_grid_create(&G, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_film_create(&F, &p, G), 0);
+  cr_assert_eq(sl_precond_create(&P, F, band), 0);
+  double y[N] = {0}, r[N], z[N], fz[N];
+  int jcur = -1;
+  cr_assert_eq(sl_precond_setup(P, y, g, 0, &jcur), 0);
+  cr_assert_eq(jcur, 1);
+  for (int i = 0; i < N; i++) r[i] = 1e-9 * sin(1.7 * i + 0.4) * (1 + 0.1 * i);
+  cr_assert_eq(sl_precond_solve(P, r, z), 0);
+  cr_assert_eq(sl_film_rhs(F, z, fz), 0); /* linear model: rhs(z) = J z */
+  double res[N];
+  *sum_r = *sum_z = 0;
+  for (int i = 0; i < N; i++) {
+    res[i] = z[i] - g * fz[i] - r[i];
+    *sum_r += r[i];
+    *sum_z += z[i];
+  }
+  sl_precond_destroy(&P);
+  sl_film_destroy(&F);
+  sl_grid_destroy(&G);
+  return maxabs(res) / maxabs(r);
+}
+
+Test(precond, exact_on_rigid_linear)
+{
+  sl_params p = base();
+  p.substrate = SL_SUBSTRATE_RIGID;
+  double sr, sz;
+  cr_assert(residual(p, 0, 37.0, &sr, &sz) < 1e-10);
+}
+
+Test(precond, exact_on_elastic_linear_with_full_band)
+{
+  sl_params p = base();
+  double sr, sz;
+  for (double g = 1e-3; g < 1e5; g *= 31) {
+    double e = residual(p, N - 1, g, &sr, &sz);
+    cr_assert(e < 1e-9, "g = %g: residual %g", g, e);
+  }
+  p.drag = SL_DRAG_OFF;
+  cr_assert(residual(p, N - 1, 411.0, &sr, &sz) < 1e-9);
+}
+
+Test(precond, truncated_band_conserves_mass_and_helps)
+{
+  sl_params p = base();
+  double sr, sz;
+  double e0 = residual(p, 0, 500.0, &sr, &sz);
+  cr_assert(fabs(sr - sz) < 1e-13 * fabs(sr) + 1e-22, "sum r %g, sum z %g", sr, sz);
+  double e8 = residual(p, 8, 500.0, &sr, &sz);
+  cr_assert(fabs(sr - sz) < 1e-13 * fabs(sr) + 1e-22);
+  cr_assert(e8 < e0, "band 8 (%g) must beat band 0 (%g)", e8, e0);
+}
