@@ -28,6 +28,12 @@ typedef struct sl_film {
   double *pc;         /* n: pressure, Pa (last RHS) */
   double *f;          /* n: f(Delta) */
   double *dH;         /* n+1: face thickness excess over h0 (nonlinear drag) */
+  /* Face coefficients at the state of the last sl_film_faces() call
+   * (n+1 each, faces 1..n-1 used): mobility, its derivatives with respect to
+   * the left and right thickness, the pressure gradient, and (nonlinear drag)
+   * the rate of u_s implied by the last jtsetup's dDelta/dt. */
+  double *mob, *dml, *dmr, *gp, *usdot;
+  double *pv;         /* n: scratch for jtimes */
   long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
   long inner_fails;   /* drag solves that did not converge */
   long recoverable;   /* RHS calls refused (thickness <= 0, NaN) */
@@ -54,6 +60,19 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta);
 
 /* Pressure at cell centres (Pa). */
 void sl_film_pressure(sl_film *F, const double *Delta, double *p);
+
+/* Fill F->mob, dml, dmr, gp (faces) at state Delta: one pressure evaluation. */
+void sl_film_faces(sl_film *F, const double *Delta);
+
+/* Set up the approximate Jacobian-vector product at (Delta, dDelta = rhs):
+ * sl_film_faces plus, for the nonlinear drag, u_s rates at the faces. */
+void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta);
+
+/* Jv ~ M0^-1 [ J_f v - D (v_f dot(u_s)_f) ]: the exact Jacobian of M^-1 f
+ * but with M^-1 replaced by M0^-1 (the nonlinear drag's part of M is left
+ * out of the inverse only).  4 transforms instead of a difference quotient
+ * through the iterative mass solve.  Needs sl_film_jtsetup first. */
+void sl_film_jtimes(sl_film *F, const double *v, double *Jv);
 
 /* Output fields at cell centres: absolute surface height h, delta, u_s (m),
  * pressure p (Pa), and the thickness h0 + Delta (m).  Any may be NULL. */

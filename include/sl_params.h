@@ -57,6 +57,7 @@ typedef struct sl_params {
   int prec_band; /* half bandwidth of the elastic part of the preconditioner */
   long max_steps;/* CVODE steps allowed between two outputs */
   double inner_tol; /* relative tolerance of the drag mass-operator solve */
+  int jtimes_dq;    /* 1: CVODE's difference-quotient J v; 0: sl_film_jtimes */
 } sl_params;
 
 /* Derived quantities. */

@@ -126,6 +126,26 @@ static int psolve(realtype t, N_Vector y, N_Vector fy, N_Vector rv, N_Vector zv,
   return sl_precond_solve(r->P, N_VGetArrayPointer(rv), N_VGetArrayPointer(zv));
 }
 
+static int jtsetup(realtype t, N_Vector y, N_Vector fy, void *ud)
+{
+  (void)t;
+  run *r = ud;
+  sl_film_jtsetup(r->F, N_VGetArrayPointer(y), N_VGetArrayPointer(fy));
+  return 0;
+}
+
+static int jtimes(N_Vector v, N_Vector Jv, realtype t, N_Vector y, N_Vector fy, void *ud,
+                  N_Vector tmp)
+{
+  (void)t;
+  (void)y;
+  (void)fy;
+  (void)tmp;
+  run *r = ud;
+  sl_film_jtimes(r->F, N_VGetArrayPointer(v), N_VGetArrayPointer(Jv));
+  return 0;
+}
+
 static void cv_err(int code, const char *module, const char *function, char *msg, void *ud)
 {
   (void)code;
@@ -304,6 +324,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   CV_CHECK(CVodeSetLinearSolver(r->cv, r->LS, NULL), "CVodeSetLinearSolver");
   CV_CHECK(CVodeSetPreconditioner(r->cv, psetup, psolve), "CVodeSetPreconditioner");
   CV_CHECK(CVodeSetEpsLin(r->cv, p->epslin), "CVodeSetEpsLin");
+  if (!p->jtimes_dq) CV_CHECK(CVodeSetJacTimes(r->cv, jtsetup, jtimes), "CVodeSetJacTimes");
 
   double t = 0.0;
   for (size_t k = 0; k < p->n_outputs; k++) {

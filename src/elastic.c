@@ -8,11 +8,16 @@
  * (x - xmin = j dx, j = 1..N-1) that is RODFT00 of size N-1 (input index m-1);
  * at the cell centres it is RODFT01 of size N with the m = N input set to 0.
  * The face-to-cell difference of a face sine series with coefficients c_m is
- * the cosine series with coefficients sigma_m c_m, which makes M0 diagonal.
+ * the cosine series with coefficients sigma_m c_m, which makes M0 diagonal;
+ * conversely the face values are dx times the running sum of that cosine
+ * series over the cells (u_s = 0 on face 0), which is how they are computed:
+ * one cosine transform instead of a DST-I of the awkward size N-1.
  *
- * FFTW plans are made once with FFTW_ESTIMATE (FFTW_MEASURE costs 0.1-0.3 s
- * here, more than a whole run) on fftw_malloc'ed work arrays; callers' arrays
- * are copied in and out, which costs far less than a transform.
+ * The DCT-II and DCT-III (FFTW's REDFT10/REDFT01 conventions) are computed
+ * through one real FFT of size N each, by Makhoul's even/odd reordering
+ * (IEEE Trans. ASSP 28, 1980): FFTW's own REDFT10 measured 3-5 times slower
+ * than its r2c of the same size here.  Plans are made once with
+ * FFTW_ESTIMATE (FFTW_MEASURE costs 0.1-0.3 s, more than a whole run).
  */
 #include "sl_elastic.h"
 
@@ -34,10 +39,43 @@ struct sl_elastic {
   double *to_p;  /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
   double *to_h;  /* Delta coefficient (raw) -> (h - h0) coefficient, with 1/(2N) */
   double *to_us; /* Delta coefficient (normalised) -> u_s sine coefficient */
+  double *sig;   /* sigma_m */
   double *chat, *yhat; /* coefficient scratch, n each */
-  double *w0, *w1, *w2; /* transform buffers, n + 1 each */
-  fftw_plan dct, idct, dst_face, dst_cell;
+  double *w0, *w1, *w2; /* work, n + 1 each */
+  double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles cos/sin(pi k/(2N)) */
+  fftw_complex *fV;     /* n/2 + 1 */
+  fftw_plan r2c, c2r, dst_cell;
 };
+
+/* out = REDFT10(in) = 2 sum_j in_j cos(pi (2j+1) k/(2N)).  in may equal out. */
+static void dct2(sl_elastic *e, const double *in, double *out)
+{
+  long n = e->n;
+  double *v = e->fv;
+  for (long j = 0; 2 * j < n; j++) v[j] = in[2 * j];
+  for (long j = 0; 2 * j + 1 < n; j++) v[n - 1 - j] = in[2 * j + 1];
+  fftw_execute(e->r2c);
+  fftw_complex *V = e->fV;
+  for (long k = 0; k <= n / 2; k++) out[k] = 2.0 * (e->tc[k] * V[k][0] + e->ts[k] * V[k][1]);
+  for (long k = n / 2 + 1; k < n; k++)
+    out[k] = 2.0 * (e->tc[k] * V[n - k][0] - e->ts[k] * V[n - k][1]);
+}
+
+/* out = REDFT01(in) = in_0 + 2 sum_{m>=1} in_m cos(pi m (2k+1)/(2N)). */
+static void dct3(sl_elastic *e, const double *in, double *out)
+{
+  long n = e->n;
+  fftw_complex *V = e->fV;
+  for (long k = 0; k <= n / 2; k++) {
+    double a = in[k], b = k ? in[n - k] : 0.0;
+    V[k][0] = a * e->tc[k] + b * e->ts[k];
+    V[k][1] = a * e->ts[k] - b * e->tc[k];
+  }
+  fftw_execute(e->c2r);
+  const double *v = e->fv;
+  for (long j = 0; 2 * j < n; j++) out[2 * j] = v[j];
+  for (long j = 0; 2 * j + 1 < n; j++) out[2 * j + 1] = v[n - 1 - j];
+}
 
 static double *fftw_array(long n) { return fftw_malloc((size_t)n * sizeof(double)); }
 
@@ -53,8 +91,8 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   e->n = n;
   e->dx = g->dx;
   e->h0 = sl_params_h0(p);
-  double **arrs[] = {&e->a, &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->chat,
-                     &e->yhat, &e->w0, &e->w1, &e->w2};
+  double **arrs[] = {&e->a, &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
+                     &e->yhat, &e->w0, &e->w1, &e->w2, &e->fv, &e->tc, &e->ts};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) {
     *arrs[k] = fftw_array(n + 1);
     if (!*arrs[k]) {
@@ -62,13 +100,17 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
       SL_ERROR(SL_ERR_NOMEM, "out of memory for elastic symbols (%ld modes)", n);
     }
   }
+  e->fV = fftw_malloc((size_t)(n / 2 + 1) * sizeof(fftw_complex));
+  if (!e->fV) {
+    sl_elastic_destroy(&e);
+    SL_ERROR(SL_ERR_NOMEM, "out of memory for the FFT buffer (%ld points)", n);
+  }
   /* Plan before filling anything: planning may overwrite the arrays. */
-  int nn = (int)n, nm1 = (int)(n - 1);
-  e->dct = fftw_plan_r2r_1d(nn, e->w0, e->w1, FFTW_REDFT10, FFTW_ESTIMATE);
-  e->idct = fftw_plan_r2r_1d(nn, e->w1, e->w0, FFTW_REDFT01, FFTW_ESTIMATE);
-  e->dst_face = fftw_plan_r2r_1d(nm1, e->w1, e->w2, FFTW_RODFT00, FFTW_ESTIMATE);
+  int nn = (int)n;
+  e->r2c = fftw_plan_dft_r2c_1d(nn, e->fv, e->fV, FFTW_ESTIMATE);
+  e->c2r = fftw_plan_dft_c2r_1d(nn, e->fV, e->fv, FFTW_ESTIMATE);
   e->dst_cell = fftw_plan_r2r_1d(nn, e->w1, e->w2, FFTW_RODFT01, FFTW_ESTIMATE);
-  if (!e->dct || !e->idct || !e->dst_face || !e->dst_cell) {
+  if (!e->r2c || !e->c2r || !e->dst_cell) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_LIB, "FFTW could not make a plan for %ld points", n);
   }
@@ -83,6 +125,9 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     double iks = m ? kernel->iks(lam, s0) : 0.0;
     double a = gam * s2 * k / mu;
     double us = (iks / mu) * gam * s2 / (1.0 + a);
+    e->sig[m] = s;
+    e->tc[m] = cos(M_PI * (double)m / (2.0 * (double)n));
+    e->ts[m] = sin(M_PI * (double)m / (2.0 * (double)n));
     e->a[m] = a;
     e->to_h[m] = inv2n / (1.0 + a);
     e->to_p[m] = gam * s2 * e->to_h[m];
@@ -97,29 +142,34 @@ void sl_elastic_destroy(sl_elastic **E)
 {
   if (!E || !*E) return;
   sl_elastic *e = *E;
-  if (e->dct) fftw_destroy_plan(e->dct);
-  if (e->idct) fftw_destroy_plan(e->idct);
-  if (e->dst_face) fftw_destroy_plan(e->dst_face);
+  if (e->r2c) fftw_destroy_plan(e->r2c);
+  if (e->c2r) fftw_destroy_plan(e->c2r);
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
-  double *arrs[] = {e->a, e->m0, e->to_p, e->to_h, e->to_us, e->chat, e->yhat,
-                    e->w0, e->w1, e->w2};
+  double *arrs[] = {e->a, e->m0, e->to_p, e->to_h, e->to_us, e->sig, e->chat, e->yhat,
+                    e->w0, e->w1, e->w2, e->fv, e->tc, e->ts};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
+  fftw_free(e->fV);
   free(e);
   *E = NULL;
 }
 
 /* w1 <- raw REDFT10 coefficients of x. */
-static void forward(sl_elastic *e, const double *x)
-{
-  memcpy(e->w0, x, (size_t)e->n * sizeof(double));
-  fftw_execute(e->dct);
-}
+static void forward(sl_elastic *e, const double *x) { dct2(e, x, e->w1); }
 
 /* y <- REDFT01(w1). */
-static void backward(sl_elastic *e, double *y)
+static void backward(sl_elastic *e, double *y) { dct3(e, e->w1, y); }
+
+/* u[0..N] <- u_s at the faces from normalised Delta coefficients c: the
+ * running sum of the cosine series with coefficients sigma_m to_us_m c_m. */
+static void faces_from(sl_elastic *e, const double *c, double *u)
 {
-  fftw_execute(e->idct);
-  memcpy(y, e->w0, (size_t)e->n * sizeof(double));
+  long n = e->n;
+  e->w1[0] = 0.0;
+  for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->to_us[m] * c[m];
+  dct3(e, e->w1, e->w2);
+  u[0] = 0.0;
+  for (long j = 1; j < n; j++) u[j] = u[j - 1] + e->dx * e->w2[j - 1];
+  u[n] = 0.0; /* exactly; the running sum reaches it up to round-off */
 }
 
 /* v <- C^-1 diag(sym) C v, with sym the plain symbol (normalisation added). */
@@ -176,11 +226,8 @@ void sl_elastic_us_faces(sl_elastic *e, const double *Delta, double *us_f)
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
   forward(e, Delta);
-  for (long m = 1; m < n; m++) e->w1[m - 1] = e->to_us[m] * e->w1[m] * inv2n;
-  fftw_execute(e->dst_face);
-  us_f[0] = 0.0;
-  memcpy(us_f + 1, e->w2, (size_t)(n - 1) * sizeof(double));
-  us_f[n] = 0.0;
+  for (long m = 0; m < n; m++) e->chat[m] = e->w1[m] * inv2n;
+  faces_from(e, e->chat, us_f);
 }
 
 int sl_elastic_mass_solve(sl_elastic *e, const double *f, const double *dH,
@@ -188,22 +235,16 @@ int sl_elastic_mass_solve(sl_elastic *e, const double *f, const double *dH,
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n), idx = 1.0 / e->dx;
-  double *fh = e->chat, *yh = e->yhat;
+  double *fh = e->chat, *yh = e->yhat, *u = e->w0, *r = e->w2;
   forward(e, f);
   for (long m = 0; m < n; m++) yh[m] = fh[m] = e->w1[m] * inv2n / e->m0[m];
   int it = 1;
   if (dH) {
     int converged = 0;
     for (it = 1; it <= maxit && !converged; it++) {
-      /* u_s at faces 1..N-1 from the current estimate of ydot. */
-      for (long m = 1; m < n; m++) e->w1[m - 1] = e->to_us[m] * yh[m];
-      fftw_execute(e->dst_face);
-      /* r = D (dH u_s), with u_s = 0 on the end faces. */
-      const double *u = e->w2;
-      e->w0[0] = dH[1] * u[0] * idx;
-      for (long i = 1; i < n - 1; i++) e->w0[i] = (dH[i + 1] * u[i] - dH[i] * u[i - 1]) * idx;
-      e->w0[n - 1] = -dH[n - 1] * u[n - 2] * idx;
-      fftw_execute(e->dct);
+      faces_from(e, yh, u); /* u_s rate at the faces for the current ydot */
+      for (long i = 0; i < n; i++) r[i] = (dH[i + 1] * u[i + 1] - dH[i] * u[i]) * idx;
+      forward(e, r);
       double num = 0.0, den = 0.0;
       for (long m = 0; m < n; m++) {
         double y = fh[m] - e->w1[m] * inv2n / e->m0[m];
@@ -223,6 +264,14 @@ int sl_elastic_mass_solve(sl_elastic *e, const double *f, const double *dH,
 }
 
 void sl_elastic_apply_m0(sl_elastic *e, double *v) { apply_symbol(e, v, e->m0, NULL); }
+
+void sl_elastic_apply_m0_inv(sl_elastic *e, double *v)
+{
+  double inv2n = 1.0 / (2.0 * (double)e->n);
+  forward(e, v);
+  for (long m = 0; m < e->n; m++) e->w1[m] *= inv2n / e->m0[m];
+  backward(e, v);
+}
 
 void sl_elastic_apply_one_plus_a(sl_elastic *e, double *v)
 {

@@ -35,7 +35,12 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->pc = malloc((size_t)f->n * sizeof(double));
   f->f = malloc((size_t)f->n * sizeof(double));
   f->dH = calloc((size_t)f->n + 1, sizeof(double));
-  if (!f->pc || !f->f || !f->dH) {
+  f->pv = calloc((size_t)f->n, sizeof(double));
+  double **faces[] = {&f->mob, &f->dml, &f->dmr, &f->gp, &f->usdot};
+  int ok = f->pc && f->f && f->dH && f->pv;
+  for (size_t k = 0; k < sizeof faces / sizeof faces[0]; k++)
+    ok = ok && (*faces[k] = calloc((size_t)f->n + 1, sizeof(double)));
+  if (!ok) {
     sl_film_destroy(&f);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the film model (%ld cells)", g->n);
   }
@@ -57,6 +62,12 @@ void sl_film_destroy(sl_film **F)
   free((*F)->pc);
   free((*F)->f);
   free((*F)->dH);
+  free((*F)->pv);
+  free((*F)->mob);
+  free((*F)->dml);
+  free((*F)->dmr);
+  free((*F)->gp);
+  free((*F)->usdot);
   free(*F);
   *F = NULL;
 }
@@ -133,6 +144,51 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
       return 1;
     }
   return 0;
+}
+
+void sl_film_faces(sl_film *F, const double *Delta)
+{
+  long n = F->n;
+  double h0 = F->h0, eta = F->p->eta, dx = F->dx;
+  double *p = F->pc;
+  sl_film_pressure(F, Delta, p);
+  for (long j = 1; j < n; j++) {
+    double Hl = h0 + Delta[j - 1], Hr = h0 + Delta[j];
+    if (F->nonlinear_mob) {
+      F->mob[j] = sl_film_mob(Hl, Hr, eta);
+      F->dml[j] = Hl * Hl / (2.0 * eta);
+      F->dmr[j] = Hr * Hr / (2.0 * eta);
+    } else {
+      F->mob[j] = F->mob0;
+      F->dml[j] = F->dmr[j] = 0.0;
+    }
+    F->gp[j] = (p[j] - p[j - 1]) / dx;
+  }
+}
+
+void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
+{
+  sl_film_faces(F, Delta);
+  if (F->drag == SL_DRAG_NONLINEAR) sl_elastic_us_faces(F->E, dDelta, F->usdot);
+}
+
+void sl_film_jtimes(sl_film *F, const double *v, double *Jv)
+{
+  long n = F->n;
+  double dx = F->dx;
+  double *pv = F->pv;
+  sl_film_pressure(F, v, pv);
+  int nl_drag = F->drag == SL_DRAG_NONLINEAR;
+  double qprev = 0.0;
+  for (long j = 1; j < n; j++) {
+    double q = F->mob[j] * (pv[j] - pv[j - 1]) / dx +
+               (F->dml[j] * v[j - 1] + F->dmr[j] * v[j]) * F->gp[j];
+    if (nl_drag) q -= 0.5 * (v[j - 1] + v[j]) * F->usdot[j];
+    Jv[j - 1] = (q - qprev) / dx;
+    qprev = q;
+  }
+  Jv[n - 1] = -qprev / dx;
+  if (F->drag != SL_DRAG_OFF) sl_elastic_apply_m0_inv(F->E, Jv);
 }
 
 void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,

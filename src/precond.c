@@ -25,7 +25,6 @@ struct sl_precond {
   int band, hb;      /* elastic half bandwidth, matrix half bandwidth */
   double *Bt;        /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
   double *Jl;        /* 5 x n band of J_loc */
-  double *mob, *dml, *dmr, *gp; /* n+1 face arrays */
   double *v, *w;     /* n work vectors */
   SuiteSparse_long *Ap, *Ai;
   double *Ax;
@@ -49,8 +48,8 @@ static void local_jac_apply(const sl_precond *P, const double *v, double *out, d
   w[n - 1] = c * (v[n - 2] - v[n - 1]);
   double qprev = 0.0;
   for (long j = 1; j < n; j++) {
-    double q = P->mob[j] * (w[j] - w[j - 1]) / dx +
-               (P->dml[j] * v[j - 1] + P->dmr[j] * v[j]) * P->gp[j];
+    double q = F->mob[j] * (w[j] - w[j - 1]) / dx +
+               (F->dml[j] * v[j - 1] + F->dmr[j] * v[j]) * F->gp[j];
     out[j - 1] = (q - qprev) / dx;
     qprev = q;
   }
@@ -71,16 +70,12 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   long bw = 2 * P->hb + 1;
   P->Bt = calloc((size_t)(bw * n), sizeof(double));
   P->Jl = calloc((size_t)(5 * n), sizeof(double));
-  P->mob = calloc((size_t)n + 1, sizeof(double));
-  P->dml = calloc((size_t)n + 1, sizeof(double));
-  P->dmr = calloc((size_t)n + 1, sizeof(double));
-  P->gp = calloc((size_t)n + 1, sizeof(double));
   P->v = calloc((size_t)n, sizeof(double));
   P->w = calloc((size_t)n, sizeof(double));
   P->Ap = malloc((size_t)(n + 1) * sizeof(SuiteSparse_long));
   P->Ai = malloc((size_t)(bw * n) * sizeof(SuiteSparse_long));
   P->Ax = malloc((size_t)(bw * n) * sizeof(double));
-  if (!P->Bt || !P->Jl || !P->mob || !P->dml || !P->dmr || !P->gp || !P->v || !P->w ||
+  if (!P->Bt || !P->Jl || !P->v || !P->w ||
       !P->Ap || !P->Ai || !P->Ax) {
     sl_precond_destroy(&P);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
@@ -141,10 +136,6 @@ void sl_precond_destroy(sl_precond **PP)
   if (P->sym) klu_l_free_symbolic(&P->sym, &P->common);
   free(P->Bt);
   free(P->Jl);
-  free(P->mob);
-  free(P->dml);
-  free(P->dmr);
-  free(P->gp);
   free(P->v);
   free(P->w);
   free(P->Ap);
@@ -154,26 +145,12 @@ void sl_precond_destroy(sl_precond **PP)
   *PP = NULL;
 }
 
-/* Face coefficients and the probed local Jacobian at state Delta. */
+/* The probed local Jacobian at state Delta (face coefficients from the film). */
 static void build_local(sl_precond *P, const double *Delta)
 {
   sl_film *F = P->F;
   long n = P->n;
-  double h0 = F->h0, eta = F->p->eta, dx = F->dx;
-  double *p = P->w; /* borrow w for the pressure */
-  sl_film_pressure(F, Delta, p);
-  for (long j = 1; j < n; j++) {
-    double Hl = h0 + Delta[j - 1], Hr = h0 + Delta[j];
-    if (F->nonlinear_mob) {
-      P->mob[j] = sl_film_mob(Hl, Hr, eta);
-      P->dml[j] = Hl * Hl / (2.0 * eta);
-      P->dmr[j] = Hr * Hr / (2.0 * eta);
-    } else {
-      P->mob[j] = F->mob0;
-      P->dml[j] = P->dmr[j] = 0.0;
-    }
-    P->gp[j] = (p[j] - p[j - 1]) / dx;
-  }
+  sl_film_faces(F, Delta);
   /* Probe with combs e_c + e_{c+5} + ...: columns 5 apart do not overlap in
    * a pentadiagonal matrix. */
   double *out = F->f; /* the film's scratch, not in use during a setup */

@@ -47,15 +47,16 @@ static double maxabs(const double *v, int n)
   return m;
 }
 
-/* Naive: coefficients c_m = (1/N) sum_i v_i cos(pi m (i+1/2)/N). */
-static void naive_coeffs(const double *v, double *c)
+/* Naive: coefficients c_m = (1/n) sum_i v_i cos(pi m (i+1/2)/n). */
+static void naive_coeffs_n(const double *v, double *c, int n)
 {
-  for (int m = 0; m < N; m++) {
+  for (int m = 0; m < n; m++) {
     double s = 0;
-    for (int i = 0; i < N; i++) s += v[i] * cos(M_PI * m * (i + 0.5) / N);
-    c[m] = s / N;
+    for (int i = 0; i < n; i++) s += v[i] * cos(M_PI * m * (i + 0.5) / n);
+    c[m] = s / n;
   }
 }
+static void naive_coeffs(const double *v, double *c) { naive_coeffs_n(v, c, N); }
 
 static double lam(int m) { return M_PI * m / (G->xmax - G->xmin); }
 static double sig2(int m)
@@ -191,5 +192,41 @@ Test(elastic, band_kernel_is_toeplitz_plus_hankel)
       double b = beta[abs(i - j)] + beta[k];
       cr_assert(fabs(e[i] - (i == j) - b) < 1e-12, "B[%d][%d] = %g vs %g", i, j, e[i] - (i == j), b);
     }
+  }
+}
+
+/* Odd and small sizes go through the same FFT-based transforms. */
+Test(elastic, odd_sizes_match_naive_series)
+{
+  const int sizes[] = {37, 5, 101, 4};
+  for (int k = 0; k < 4; k++) {
+    int n = sizes[k];
+    sl_grid *g;
+    sl_elastic *e;
+    cr_assert_eq(sl_grid_create(&g, n, -1.3e-6, 2.9e-6), 0);
+    cr_assert_eq(sl_elastic_create(&e, &P, g, NULL), 0);
+    double v[101], p[101], c[101], uf[102];
+    for (int i = 0; i < n; i++) v[i] = 1e-8 * sin(0.61 * i * i + 0.3);
+    sl_elastic_pressure(e, v, p);
+    sl_elastic_us_faces(e, v, uf);
+    naive_coeffs_n(v, c, n);
+    double L = g->xmax - g->xmin, pm = 0, um = 0, pn[101], un[102];
+    for (int i = 0; i <= n; i++) {
+      pn[i] = un[i] = 0;
+      for (int m = 1; m < n; m++) {
+        double lm = M_PI * m / L, s = 2.0 / g->dx * sin(M_PI * m / (2.0 * n));
+        double a = P.gamma * s * s * sl_green_k(lm, P.s0) / P.mu;
+        double pp = P.gamma * s * s * c[m] / (1 + a);
+        if (i < n) pn[i] += 2 * pp * cos(lm * (g->x[i] - g->xmin));
+        un[i] += 2 * (sl_green_iks(lm, P.s0) / P.mu) * pp * sin(lm * i * g->dx);
+      }
+      if (i < n) pm = fmax(pm, fabs(pn[i]));
+      um = fmax(um, fabs(un[i]));
+    }
+    for (int i = 0; i < n; i++) cr_assert(fabs(p[i] - pn[i]) < 1e-12 * pm, "n = %d, cell %d", n, i);
+    for (int i = 0; i <= n; i++)
+      cr_assert(fabs(uf[i] - un[i]) < 1e-12 * um, "n = %d, face %d: %g vs %g", n, i, uf[i], un[i]);
+    sl_elastic_destroy(&e);
+    sl_grid_destroy(&g);
   }
 }
