@@ -1,0 +1,1254 @@
+/*
+ * deck.c - the input deck: INI text (inih) -> validated sl_params in SI units.
+ *
+ * One static table (keys[] below) drives parsing, validation, --help and the
+ * echo of the effective deck.  Loading goes in four steps:
+ *
+ *   1. read the whole file and check that it is text: no NUL byte, valid
+ *      UTF-8, no line longer than SL_DECK_MAX_LINE (inih would silently split
+ *      it), not empty.  '#' starts a comment anywhere on a line (Debian's inih
+ *      only strips inline ';' comments, so we strip '#' ourselves: no value
+ *      ever contains '#').
+ *   2. feed the cleaned lines to inih (ini_parse_stream with our own reader,
+ *      which also counts lines: inih is built without INI_HANDLER_LINENO),
+ *      collecting (section, key, value, line) in file order.  An indented line
+ *      without '=' continues the value of the key above it (inih's multi-line
+ *      values), so long output lists can be split over several lines.
+ *   3. convert each entry: numbers with strtod and an end-pointer check,
+ *      units with UDUNITS-2 (dimension checked, converted to SI), ranges.
+ *   4. checks that involve several keys (mu/E, rigid, domain, time forms)
+ *      and required sections and keys.
+ *
+ * Errors are collected with their line, and the one with the smallest line
+ * is reported (whole-file problems, which have no line, come last), so the
+ * user sees the first problem in file order.  Nothing is printed: the message
+ * goes to sl_error_message().
+ */
+#include "sl_deck.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ini.h>
+#include <udunits2.h>
+
+#include "sl_error.h"
+
+/* inih needs room for '\r', '\n' and '\0' in its INI_MAX_LINE buffer. */
+#define MAX_LINE (INI_MAX_LINE - 3)
+#define MAX_FILE (1L << 20)
+#define NO_LINE INT_MAX /* a whole-file problem */
+
+/* ---------------------------------------------------------------- the table */
+
+typedef enum {
+  K_LENGTH,    /* m */
+  K_TENSION,   /* N/m */
+  K_VISCOSITY, /* Pa s */
+  K_PRESSURE,  /* Pa */
+  K_TIME,      /* s */
+  K_TIMES,     /* comma-separated list of times */
+  K_REAL,      /* dimensionless real */
+  K_INT,       /* integer, no unit */
+  K_CHOICE     /* one word of a list */
+} kind;
+
+typedef enum {
+  REQ_NO,      /* has a default */
+  REQ_YES,     /* must be given */
+  REQ_ELASTIC, /* must be given when type = elastic (mu/E: one of the two) */
+  REQ_TIME     /* outputs, or first + last + count */
+} req;
+
+typedef enum { ST_NONE, ST_DOUBLE, ST_INT, ST_LONG } store;
+
+typedef struct {
+  const char *section, *key;
+  kind kind;
+  const char *unit;     /* SI unit written by sl_deck_write, "" if none */
+  req req;
+  double def;           /* SI default (or choice index) when req == REQ_NO */
+  const char *def_text; /* default as a person writes it */
+  double lo, hi;        /* allowed range (NAN lo: none) */
+  int lo_open, hi_open; /* 1: bound excluded */
+  const char *choices;  /* K_CHOICE: "a|b|c", first is index 0 */
+  store store;
+  size_t off;           /* offsetof(sl_params, field) when store != ST_NONE */
+  const char *help;
+} key_def;
+
+#define OFF(f) offsetof(sl_params, f)
+#define INF INFINITY
+
+static const key_def keys[] = {
+  {"film", "h1", K_LENGTH, "m", REQ_YES, 0, "required", 0, INF, 1, 1, NULL,
+   ST_DOUBLE, OFF(h1), "liquid thickness on the thin side (x < 0)"},
+  {"film", "h2", K_LENGTH, "m", REQ_YES, 0, "required", 0, INF, 1, 1, NULL,
+   ST_DOUBLE, OFF(h2), "step height; the thick side is h1 + h2"},
+  {"film", "gamma", K_TENSION, "N/m", REQ_YES, 0, "required", 0, INF, 1, 1,
+   NULL, ST_DOUBLE, OFF(gamma), "liquid-air surface tension"},
+  {"film", "eta", K_VISCOSITY, "Pa s", REQ_YES, 0, "required", 0, INF, 1, 1,
+   NULL, ST_DOUBLE, OFF(eta), "liquid viscosity"},
+
+  {"substrate", "type", K_CHOICE, "", REQ_NO, 0, "elastic", NAN, NAN, 0, 0,
+   "elastic|rigid", ST_NONE, 0, "elastic layer bonded to a rigid base, or rigid"},
+  {"substrate", "mu", K_PRESSURE, "Pa", REQ_ELASTIC, 0,
+   "required if elastic (or E)", 0, INF, 1, 1, NULL, ST_DOUBLE, OFF(mu),
+   "shear modulus of the layer; give mu or E, never both"},
+  {"substrate", "E", K_PRESSURE, "Pa", REQ_ELASTIC, 0,
+   "required if elastic (or mu)", 0, INF, 1, 1, NULL, ST_NONE, 0,
+   "Young's modulus of the incompressible layer, mu = E/3"},
+  {"substrate", "s0", K_LENGTH, "m", REQ_ELASTIC, 0, "required if elastic", 0,
+   INF, 1, 1, NULL, ST_DOUBLE, OFF(s0), "elastic layer thickness"},
+
+  {"model", "mobility", K_CHOICE, "", REQ_NO, 0, "nonlinear", NAN, NAN, 0, 0,
+   "nonlinear|linear", ST_NONE, 0, "nonlinear: (h0+Delta)^3 | linear: h0^3"},
+  {"model", "drag", K_CHOICE, "", REQ_NO, 0, "nonlinear", NAN, NAN, 0, 0,
+   "nonlinear|linear|off", ST_NONE, 0,
+   "substrate drag: (h0+Delta) du_s/dt | h0 du_s/dt | off"},
+  {"model", "liquid", K_CHOICE, "", REQ_NO, 0, "lubrication", NAN, NAN, 0, 0,
+   "lubrication|stokes", ST_NONE, 0, "liquid model"},
+
+  {"grid", "xmin", K_LENGTH, "m", REQ_NO, -20e-6, "-20 um", NAN, NAN, 0, 0,
+   NULL, ST_DOUBLE, OFF(xmin), "left end of the domain (< 0: the step is at 0)"},
+  {"grid", "xmax", K_LENGTH, "m", REQ_NO, 20e-6, "20 um", NAN, NAN, 0, 0, NULL,
+   ST_DOUBLE, OFF(xmax), "right end of the domain (> 0)"},
+  {"grid", "cells", K_INT, "", REQ_NO, 2048, "2048", 16, 1048576, 0, 0, NULL,
+   ST_LONG, OFF(cells), "number of finite-volume cells"},
+
+  {"time", "outputs", K_TIMES, "s", REQ_TIME, 0, "required (or first/last/count)",
+   0, INF, 1, 1, NULL, ST_NONE, 0,
+   "output times, comma-separated, each with its unit, > 0, increasing"},
+  {"time", "first", K_TIME, "s", REQ_TIME, 0, "or outputs", 0, INF, 1, 1, NULL,
+   ST_NONE, 0, "first output time of a log-spaced series"},
+  {"time", "last", K_TIME, "s", REQ_TIME, 0, "or outputs", 0, INF, 1, 1, NULL,
+   ST_NONE, 0, "last output time of a log-spaced series (> first)"},
+  {"time", "count", K_INT, "", REQ_TIME, 0, "or outputs", 2, SL_MAX_OUTPUTS, 0,
+   0, NULL, ST_NONE, 0, "number of log-spaced outputs, both ends included"},
+
+  {"solver", "rtol", K_REAL, "", REQ_NO, 1e-6, "1e-6", 1e-12, 1e-1, 0, 0, NULL,
+   ST_DOUBLE, OFF(rtol), "CVODE relative tolerance"},
+  {"solver", "atol", K_LENGTH, "m", REQ_NO, 1e-15, "1e-6 nm", 0, INF, 1, 1,
+   NULL, ST_DOUBLE, OFF(atol), "CVODE absolute tolerance on Delta"},
+  {"solver", "maxl", K_INT, "", REQ_NO, 10, "10", 1, 100, 0, 0, NULL, ST_INT,
+   OFF(maxl), "Krylov subspace size"},
+  {"solver", "epslin", K_REAL, "", REQ_NO, 0.01, "0.01", 0, 1, 1, 0, NULL,
+   ST_DOUBLE, OFF(epslin), "Krylov tolerance factor (CVodeSetEpsLin)"},
+  {"solver", "prec_band", K_INT, "", REQ_NO, 8, "8", 0, 64, 0, 0, NULL, ST_INT,
+   OFF(prec_band), "half bandwidth of the elastic part of the preconditioner"},
+  {"solver", "max_steps", K_INT, "", REQ_NO, 100000, "100000", 1, INF, 0, 1,
+   NULL, ST_LONG, OFF(max_steps), "CVODE steps allowed between two outputs"},
+  {"solver", "inner_tol", K_REAL, "", REQ_NO, 1e-12, "1e-12", 1e-15, 1e-3, 0, 0,
+   NULL, ST_DOUBLE, OFF(inner_tol),
+   "relative tolerance of the drag inner solve"},
+};
+
+#define NKEYS (sizeof keys / sizeof keys[0])
+
+static const struct {
+  const char *name;
+  int required;
+} sections[] = {{"film", 1},  {"substrate", 1}, {"model", 0},
+                {"grid", 0},  {"time", 1},      {"solver", 0}};
+
+#define NSECTIONS (sizeof sections / sizeof sections[0])
+
+static int key_index(const char *section, const char *key)
+{
+  for (size_t i = 0; i < NKEYS; i++)
+    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].key, key))
+      return (int)i;
+  return -1;
+}
+
+static int section_index(const char *section)
+{
+  for (size_t i = 0; i < NSECTIONS; i++)
+    if (!strcmp(sections[i].name, section)) return (int)i;
+  return -1;
+}
+
+static const char *kind_noun(kind k)
+{
+  switch (k) {
+  case K_LENGTH: return "a length";
+  case K_TENSION: return "a surface tension";
+  case K_VISCOSITY: return "a viscosity";
+  case K_PRESSURE: return "a modulus (pressure)";
+  case K_TIME: return "a time";
+  case K_TIMES: return "a time";
+  case K_REAL: return "a dimensionless number";
+  case K_INT: return "an integer";
+  case K_CHOICE: return "one of";
+  }
+  return "a value";
+}
+
+static const char *kind_example(kind k)
+{
+  switch (k) {
+  case K_LENGTH: return "120 nm";
+  case K_TENSION: return "30 mN/m";
+  case K_VISCOSITY: return "2.5e6 Pa s";
+  case K_PRESSURE: return "25 kPa";
+  case K_TIME: return "10 s";
+  case K_TIMES: return "1 s, 10 min, 1 h";
+  default: return "";
+  }
+}
+
+/* "> 0", "in [1e-12, 0.1]", ">= 1", "" (no range). */
+static void range_text(const key_def *d, char *buf, size_t n)
+{
+  int has_lo = !isnan(d->lo) && !isinf(d->lo);
+  int has_hi = !isnan(d->hi) && !isinf(d->hi);
+  if (has_lo && has_hi)
+    snprintf(buf, n, "in %c%.6g, %.6g%c", d->lo_open ? '(' : '[', d->lo, d->hi,
+             d->hi_open ? ')' : ']');
+  else if (has_lo)
+    snprintf(buf, n, "%s %.6g", d->lo_open ? ">" : ">=", d->lo);
+  else if (has_hi)
+    snprintf(buf, n, "%s %.6g", d->hi_open ? "<" : "<=", d->hi);
+  else
+    buf[0] = '\0';
+}
+
+static int in_range(const key_def *d, double v)
+{
+  if (!isnan(d->lo) && (d->lo_open ? !(v > d->lo) : !(v >= d->lo))) return 0;
+  if (!isnan(d->hi) && (d->hi_open ? !(v < d->hi) : !(v <= d->hi))) return 0;
+  return 1;
+}
+
+/* ------------------------------------------------------------ load context */
+
+typedef struct {
+  char *section, *key, *value;
+  int line;
+} entry;
+
+typedef struct {
+  char *name;
+  int line;
+} header;
+
+typedef struct {
+  const char *path;
+  /* the cleaned text, one line after another, and the reader's position */
+  char **lines;
+  int nlines, next;
+  char *cont; /* cont[i]: line i+1 continues the value above */
+  entry *ent;
+  int nent, cap;
+  header *hdr;
+  int nhdr;
+  int nomem;
+  /* the first error in file order */
+  int err_line;
+  char msg[2048];
+  /* per key: where it was seen (0: not given) and its converted value */
+  int seen[NKEYS];
+  const char *given[NKEYS]; /* the value text, for messages */
+  double val[NKEYS];
+  long ival[NKEYS];
+  int choice[NKEYS];
+  double times[SL_MAX_OUTPUTS];
+  size_t ntimes;
+  ut_system *units;
+} ctx;
+
+/* Remember an error at line (NO_LINE for the whole file) unless one at an
+ * earlier line is already known.  The message gets "FILE:LINE: " in front. */
+__attribute__((format(printf, 3, 4))) static void fail(ctx *c, int line,
+                                                       const char *fmt, ...)
+{
+  if (line >= c->err_line && c->err_line != 0) return;
+  char body[1536];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(body, sizeof body, fmt, ap);
+  va_end(ap);
+  if (line == NO_LINE)
+    snprintf(c->msg, sizeof c->msg, "%s: %s", c->path, body);
+  else
+    snprintf(c->msg, sizeof c->msg, "%s:%d: %s", c->path, line, body);
+  c->err_line = line;
+}
+
+static char *dup_str(ctx *c, const char *s)
+{
+  size_t n = strlen(s) + 1;
+  char *d = malloc(n);
+  if (!d) c->nomem = 1;
+  else memcpy(d, s, n);
+  return d;
+}
+
+static void ctx_free(ctx *c)
+{
+  for (int i = 0; i < c->nlines; i++) free(c->lines[i]);
+  free(c->lines);
+  free(c->cont);
+  for (int i = 0; i < c->nent; i++) {
+    free(c->ent[i].section);
+    free(c->ent[i].key);
+    free(c->ent[i].value);
+  }
+  free(c->ent);
+  for (int i = 0; i < c->nhdr; i++) free(c->hdr[i].name);
+  free(c->hdr);
+  if (c->units) ut_free_system(c->units);
+}
+
+/* ------------------------------------------------ step 1: text and lines */
+
+/* Length of the valid UTF-8 sequence at s (n bytes left), 0 if invalid. */
+static int utf8_len(const unsigned char *s, size_t n)
+{
+  unsigned char b = s[0];
+  int len;
+  uint32_t cp;
+  if (b < 0x80) return 1;
+  if (b >= 0xC2 && b <= 0xDF) len = 2, cp = b & 0x1F;
+  else if (b >= 0xE0 && b <= 0xEF) len = 3, cp = b & 0x0F;
+  else if (b >= 0xF0 && b <= 0xF4) len = 4, cp = b & 0x07;
+  else return 0;
+  if ((size_t)len > n) return 0;
+  for (int i = 1; i < len; i++) {
+    if ((s[i] & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (s[i] & 0x3F);
+  }
+  if ((len == 3 && cp < 0x800) || (len == 4 && cp < 0x10000) || cp > 0x10FFFF ||
+      (cp >= 0xD800 && cp <= 0xDFFF))
+    return 0;
+  return len;
+}
+
+/* The section and key a raw line is about, for messages ("[time] outputs: "),
+ * or "" when the line has no '='. */
+static void line_topic(const char *raw, size_t len, const char *section,
+                       char *buf, size_t n)
+{
+  const char *eq = memchr(raw, '=', len);
+  buf[0] = '\0';
+  if (!eq) return;
+  const char *a = raw, *b = eq;
+  while (a < b && isspace((unsigned char)*a)) a++;
+  while (b > a && isspace((unsigned char)b[-1])) b--;
+  int klen = (int)(b - a) > 64 ? 64 : (int)(b - a);
+  snprintf(buf, n, "[%s] %.*s: ", section, klen, a);
+}
+
+static int read_file(ctx *c, char **text, size_t *len)
+{
+  FILE *f = fopen(c->path, "rb");
+  if (!f) {
+    fail(c, NO_LINE, "cannot open the deck: %s", strerror(errno));
+    return -1;
+  }
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap);
+  if (!buf) {
+    fclose(f);
+    c->nomem = 1;
+    return -1;
+  }
+  for (;;) {
+    if (n == cap) {
+      if ((long)cap > MAX_FILE) break;
+      char *b2 = realloc(buf, cap * 2);
+      if (!b2) {
+        free(buf);
+        fclose(f);
+        c->nomem = 1;
+        return -1;
+      }
+      buf = b2;
+      cap *= 2;
+    }
+    size_t got = fread(buf + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) break;
+  }
+  int bad = ferror(f);
+  fclose(f);
+  if (bad) {
+    free(buf);
+    fail(c, NO_LINE, "cannot read the deck");
+    return -1;
+  }
+  if ((long)n > MAX_FILE) {
+    free(buf);
+    fail(c, NO_LINE, "expected a deck of at most %ld bytes, got a larger file",
+         MAX_FILE);
+    return -1;
+  }
+  *text = buf;
+  *len = n;
+  return 0;
+}
+
+/* Split the text into cleaned lines: comments after '#' removed, trailing
+ * blanks removed, indented key lines and section lines un-indented (so that
+ * inih's multi-line rule applies only to real continuation lines). */
+static int check_text(ctx *c, const char *text, size_t len)
+{
+  int lineno = 1, col = 1;
+  for (size_t i = 0; i < len;) {
+    if (text[i] == '\0') {
+      fail(c, lineno,
+           "expected a text deck, got a binary file (NUL byte in column %d)",
+           col);
+      return -1;
+    }
+    int l = utf8_len((const unsigned char *)text + i, len - i);
+    if (!l) {
+      fail(c, lineno,
+           "expected a UTF-8 text deck, got a binary file (invalid byte 0x%02X "
+           "in column %d)",
+           (unsigned)(unsigned char)text[i], col);
+      return -1;
+    }
+    if (text[i] == '\n') lineno++, col = 0;
+    i += (size_t)l;
+    col++;
+  }
+  return 0;
+}
+
+static int split_lines(ctx *c, const char *text, size_t len)
+{
+  size_t pos = 0;
+  /* A UTF-8 byte order mark is allowed, as inih allows it. */
+  if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3)) pos = 3;
+  int cap = 64, lineno = 0, content = 0;
+  char section[64] = "";
+  c->lines = malloc((size_t)cap * sizeof *c->lines);
+  c->cont = malloc((size_t)cap);
+  if (!c->lines || !c->cont) return c->nomem = 1, -1;
+  while (pos < len) {
+    const char *raw = text + pos;
+    const char *nl = memchr(raw, '\n', len - pos);
+    size_t rlen = nl ? (size_t)(nl - raw) : len - pos;
+    pos += rlen + (nl ? 1 : 0);
+    lineno++;
+    size_t clen = rlen;
+    if (clen && raw[clen - 1] == '\r') clen--;
+    char *line = malloc(MAX_LINE + 2);
+    if (!line) return c->nomem = 1, -1;
+    if (c->nlines == cap) {
+      cap *= 2;
+      char **l2 = realloc(c->lines, (size_t)cap * sizeof *l2);
+      if (l2) c->lines = l2;
+      char *c2 = realloc(c->cont, (size_t)cap);
+      if (c2) c->cont = c2;
+      if (!l2 || !c2) {
+        free(line);
+        return c->nomem = 1, -1;
+      }
+    }
+    c->lines[c->nlines] = line;
+    c->cont[c->nlines] = 0;
+    c->nlines++;
+    line[0] = '\0';
+    if (clen > MAX_LINE) {
+      char topic[96];
+      line_topic(raw, clen, section, topic, sizeof topic);
+      fail(c, lineno,
+           "%sexpected a line of at most %d characters, got %zu characters "
+           "(split a long value over indented continuation lines)",
+           topic, MAX_LINE, clen);
+      continue; /* parse the rest; the first error in file order wins */
+    }
+    memcpy(line, raw, clen);
+    line[clen] = '\0';
+    char *hash = strchr(line, '#');
+    if (hash) *hash = '\0';
+    size_t e = strlen(line);
+    while (e && isspace((unsigned char)line[e - 1])) line[--e] = '\0';
+    size_t s = 0;
+    while (isspace((unsigned char)line[s])) s++;
+    if (!line[s]) continue;
+    if (line[s] == ';') continue; /* inih's own comment character */
+    content = 1;
+    if (line[s] == '[' || strchr(line + s, '=') || strchr(line + s, ':')) {
+      memmove(line, line + s, e - s + 1);
+      if (line[0] == '[') {
+        const char *close = strchr(line, ']');
+        size_t nlen = close ? (size_t)(close - line - 1) : strlen(line) - 1;
+        if (nlen >= sizeof section) nlen = sizeof section - 1;
+        memcpy(section, line + 1, nlen);
+        section[nlen] = '\0';
+        header *h2 = realloc(c->hdr, (size_t)(c->nhdr + 1) * sizeof *h2);
+        if (!h2) return c->nomem = 1, -1;
+        c->hdr = h2;
+        c->hdr[c->nhdr].name = dup_str(c, section);
+        c->hdr[c->nhdr].line = lineno;
+        c->nhdr++;
+        if (c->nomem) return -1;
+        if (!close)
+          fail(c, lineno, "expected a section header '[name]', got '%s'", line);
+      }
+    } else if (s > 0) {
+      c->cont[c->nlines - 1] = 1;
+    }
+  }
+  if (!content) {
+    fail(c, NO_LINE,
+         "expected a deck with [film], [substrate] and [time] sections, got "
+         "an empty file (only blanks and comments)");
+    return -1;
+  }
+  return 0;
+}
+
+/* --------------------------------------------------- step 2: inih pass */
+
+static char *reader(char *str, int num, void *stream)
+{
+  ctx *c = stream;
+  if (c->next >= c->nlines) return NULL;
+  const char *l = c->lines[c->next++];
+  /* lines are at most MAX_LINE characters, which inih's buffer holds */
+  snprintf(str, (size_t)num, "%s\n", l);
+  return str;
+}
+
+static int handler(void *user, const char *section, const char *name,
+                   const char *value)
+{
+  ctx *c = user;
+  int line = c->next; /* the line inih is working on */
+  if (c->cont[line - 1] && c->nent > 0) {
+    entry *e = &c->ent[c->nent - 1];
+    size_t a = strlen(e->value), b = strlen(value);
+    char *v = realloc(e->value, a + b + 2);
+    if (!v) return c->nomem = 1, 0;
+    v[a] = ' ';
+    memcpy(v + a + 1, value, b + 1);
+    e->value = v;
+    return 1;
+  }
+  if (c->nent == c->cap) {
+    int cap = c->cap ? 2 * c->cap : 32;
+    entry *e2 = realloc(c->ent, (size_t)cap * sizeof *e2);
+    if (!e2) return c->nomem = 1, 0;
+    c->ent = e2;
+    c->cap = cap;
+  }
+  entry *e = &c->ent[c->nent];
+  e->section = dup_str(c, section);
+  e->key = dup_str(c, name);
+  e->value = dup_str(c, value);
+  e->line = line;
+  c->nent++;
+  return c->nomem ? 0 : 1;
+}
+
+/* ----------------------------------------------- step 3: value conversion */
+
+static const char *skip_blank(const char *s)
+{
+  while (isspace((unsigned char)*s)) s++;
+  return s;
+}
+
+/* x in the SI unit.  UDUNITS multiplies by the factor, and 1e-9 is not a
+ * double, so 120 nm would become 1.2000000000000002e-07 m; dividing by the
+ * integer 1e9 instead rounds once and gives the double nearest to 1.2e-7. */
+static double convert(cv_converter *cv, double x)
+{
+  double f = cv_convert_double(cv, 1.0);
+  if (cv_convert_double(cv, 0.0) == 0.0 && f > 0 && isfinite(f)) {
+    if (f >= 1 && f < 9007199254740992.0 && f == nearbyint(f)) return x * f;
+    double inv = 1.0 / f, r = nearbyint(inv);
+    if (f < 1 && r < 9007199254740992.0 && fabs(inv - r) <= 1e-12 * r)
+      return x / r;
+  }
+  return cv_convert_double(cv, x);
+}
+
+/* Read "<number> <unit>" of the given kind into SI.  Returns 0 or fails with
+ * a message about item (the text shown as "got '...'"). */
+static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
+                          double *out)
+{
+  const char *s = skip_blank(item);
+  char *end;
+  errno = 0;
+  double x = strtod(s, &end);
+  const char *noun = kind_noun(d->kind);
+  int dimensional = d->unit[0] != '\0';
+  if (end == s) {
+    if (dimensional)
+      fail(c, line, "[%s] %s: expected %s: a number and a unit (e.g. '%s'), got '%s'",
+           d->section, d->key, noun, kind_example(d->kind), item);
+    else
+      fail(c, line, "[%s] %s: expected %s, got '%s'", d->section, d->key, noun,
+           item);
+    return -1;
+  }
+  if (!isfinite(x) || errno == ERANGE) {
+    fail(c, line, "[%s] %s: expected a finite number, got '%s'", d->section,
+         d->key, item);
+    return -1;
+  }
+  const char *u = skip_blank(end);
+  if (!dimensional) {
+    if (*u) {
+      fail(c, line, "[%s] %s: expected %s without a unit, got '%s'", d->section,
+           d->key, noun, item);
+      return -1;
+    }
+    *out = x;
+    return 0;
+  }
+  if (!*u) {
+    fail(c, line,
+         "[%s] %s: expected %s with a unit (e.g. '%s'), got '%s' (no unit)",
+         d->section, d->key, noun, kind_example(d->kind), item);
+    return -1;
+  }
+  char ubuf[4 * MAX_LINE];
+  if (strlen(u) >= sizeof ubuf) {
+    fail(c, line, "[%s] %s: expected a unit of a few characters, got %zu",
+         d->section, d->key, strlen(u));
+    return -1;
+  }
+  snprintf(ubuf, sizeof ubuf, "%s", u);
+  ut_trim(ubuf, UT_UTF8);
+  ut_unit *given = ut_parse(c->units, ubuf, UT_UTF8);
+  if (!given) {
+    fail(c, line, "[%s] %s: expected %s with a unit (e.g. '%s'), got '%s' "
+         "(unknown unit '%s')",
+         d->section, d->key, noun, kind_example(d->kind), item, ubuf);
+    return -1;
+  }
+  ut_unit *si = ut_parse(c->units, d->unit, UT_ASCII);
+  if (!si) {
+    ut_free(given);
+    c->nomem = 1; /* the SI units of the table always parse */
+    return -1;
+  }
+  int rc = 0;
+  if (!ut_are_convertible(given, si)) {
+    fail(c, line, "[%s] %s: expected %s (a unit convertible to %s), got '%s'",
+         d->section, d->key, noun, d->unit, item);
+    rc = -1;
+  } else {
+    cv_converter *cv = ut_get_converter(given, si);
+    if (!cv) {
+      c->nomem = 1;
+      rc = -1;
+    } else {
+      *out = convert(cv, x);
+      cv_free(cv);
+      if (!isfinite(*out)) {
+        fail(c, line, "[%s] %s: expected a finite value, got '%s'", d->section,
+             d->key, item);
+        rc = -1;
+      }
+    }
+  }
+  ut_free(si);
+  ut_free(given);
+  return rc;
+}
+
+static int check_range(ctx *c, const key_def *d, double v, const char *item,
+                       int line)
+{
+  if (in_range(d, v)) return 0;
+  char r[64];
+  range_text(d, r, sizeof r);
+  fail(c, line, "[%s] %s: expected %s %s, got '%s'", d->section, d->key,
+       kind_noun(d->kind), r, item);
+  return -1;
+}
+
+static void convert_entry(ctx *c, int k, const entry *e)
+{
+  const key_def *d = &keys[k];
+  const char *v = e->value;
+  switch (d->kind) {
+  case K_CHOICE: {
+    const char *p = d->choices;
+    for (int i = 0;; i++) {
+      const char *bar = strchr(p, '|');
+      size_t n = bar ? (size_t)(bar - p) : strlen(p);
+      if (strlen(v) == n && !strncmp(v, p, n)) {
+        c->choice[k] = i;
+        c->seen[k] = e->line;
+        return;
+      }
+      if (!bar) break;
+      p = bar + 1;
+    }
+    fail(c, e->line, "[%s] %s: expected one of %s, got '%s'", d->section,
+         d->key, d->choices, v);
+    return;
+  }
+  case K_INT: {
+    const char *s = skip_blank(v);
+    char *end;
+    errno = 0;
+    long x = strtol(s, &end, 10);
+    if (end == s || *skip_blank(end) || errno == ERANGE) {
+      fail(c, e->line, "[%s] %s: expected an integer, got '%s'", d->section,
+           d->key, v);
+      return;
+    }
+    if (check_range(c, d, (double)x, v, e->line)) return;
+    c->ival[k] = x;
+    c->seen[k] = e->line;
+    return;
+  }
+  case K_TIMES: {
+    c->ntimes = 0;
+    const char *p = v;
+    for (;;) {
+      const char *comma = strchr(p, ',');
+      size_t n = comma ? (size_t)(comma - p) : strlen(p);
+      char item[4 * MAX_LINE];
+      if (n >= sizeof item) {
+        fail(c, e->line, "[%s] %s: expected times of a few characters, got "
+             "an item of %zu characters", d->section, d->key, n);
+        return;
+      }
+      snprintf(item, sizeof item, "%.*s", (int)n, p);
+      ut_trim(item, UT_UTF8);
+      if (!item[0]) {
+        fail(c, e->line,
+             "[%s] %s: expected a comma-separated list of times, each with "
+             "its unit (e.g. '%s'), got an empty item in '%s'",
+             d->section, d->key, kind_example(d->kind), v);
+        return;
+      }
+      double t;
+      if (parse_quantity(c, d, item, e->line, &t)) return;
+      if (check_range(c, d, t, item, e->line)) return;
+      if (c->ntimes == SL_MAX_OUTPUTS) {
+        fail(c, e->line, "[%s] %s: expected at most %d output times, got more",
+             d->section, d->key, SL_MAX_OUTPUTS);
+        return;
+      }
+      if (c->ntimes > 0 && !(t > c->times[c->ntimes - 1])) {
+        fail(c, e->line,
+             "[%s] %s: expected strictly increasing times, got '%s' after "
+             "%.17g s",
+             d->section, d->key, item, c->times[c->ntimes - 1]);
+        return;
+      }
+      c->times[c->ntimes++] = t;
+      if (!comma) break;
+      p = comma + 1;
+    }
+    c->seen[k] = e->line;
+    return;
+  }
+  default: {
+    double x;
+    if (parse_quantity(c, d, v, e->line, &x)) return;
+    if (check_range(c, d, x, v, e->line)) return;
+    c->val[k] = x;
+    c->seen[k] = e->line;
+    return;
+  }
+  }
+}
+
+/* ----------------------------------------- step 4: checks over several keys */
+
+#define K(name) key_index_checked(name)
+static int key_index_checked(const char *key)
+{
+  for (size_t i = 0; i < NKEYS; i++)
+    if (!strcmp(keys[i].key, key)) return (int)i;
+  return -1; /* not reached: every name used below is in the table */
+}
+
+static int later(int a, int b) { return a > b ? a : b; }
+
+static void cross_checks(ctx *c)
+{
+  int ktype = K("type"), kmu = K("mu"), kE = K("E"), ks0 = K("s0");
+  int rigid = c->seen[ktype] && c->choice[ktype] == SL_SUBSTRATE_RIGID;
+  int has_sub = 0, has_sec[NSECTIONS] = {0};
+  for (int i = 0; i < c->nhdr; i++) {
+    int s = section_index(c->hdr[i].name);
+    if (s >= 0) has_sec[s] = 1;
+  }
+  has_sub = has_sec[section_index("substrate")];
+
+  for (size_t s = 0; s < NSECTIONS; s++)
+    if (sections[s].required && !has_sec[s])
+      fail(c, NO_LINE, "[%s]: expected a [%s] section, got none",
+           sections[s].name, sections[s].name);
+
+  /* [film]: required keys */
+  for (size_t k = 0; k < NKEYS; k++)
+    if (keys[k].req == REQ_YES && !c->seen[k] &&
+        has_sec[section_index(keys[k].section)])
+      fail(c, NO_LINE, "[%s] %s: expected a value (%s), got none",
+           keys[k].section, keys[k].key, kind_noun(keys[k].kind));
+
+  /* [substrate] */
+  if (rigid) {
+    for (size_t k = 0; k < NKEYS; k++)
+      if (!strcmp(keys[k].section, "substrate") && (int)k != ktype && c->seen[k])
+        fail(c, c->seen[k],
+             "[substrate] %s: not allowed with type = rigid (line %d), got "
+             "'%s = %s'",
+             keys[k].key, c->seen[ktype], keys[k].key, c->given[k]);
+  } else if (has_sub) {
+    if (c->seen[kmu] && c->seen[kE])
+      fail(c, later(c->seen[kmu], c->seen[kE]),
+           "[substrate] mu and E: expected one of the two (mu = E/3), got both "
+           "(lines %d and %d)",
+           c->seen[kmu], c->seen[kE]);
+    if (!c->seen[kmu] && !c->seen[kE])
+      fail(c, NO_LINE,
+           "[substrate] mu or E: expected the shear modulus mu or Young's "
+           "modulus E for an elastic substrate, got neither");
+    if (!c->seen[ks0])
+      fail(c, NO_LINE,
+           "[substrate] s0: expected the elastic layer thickness for an "
+           "elastic substrate, got none");
+  }
+
+  /* [grid] */
+  int kxmin = K("xmin"), kxmax = K("xmax");
+  double xmin = c->seen[kxmin] ? c->val[kxmin] : keys[kxmin].def;
+  double xmax = c->seen[kxmax] ? c->val[kxmax] : keys[kxmax].def;
+  int gl = later(c->seen[kxmin], c->seen[kxmax]);
+  if (!gl) gl = NO_LINE;
+  if (!(xmin < xmax))
+    fail(c, gl, "[grid] xmin, xmax: expected xmin < xmax, got xmin = %.17g m, "
+         "xmax = %.17g m", xmin, xmax);
+  else if (!(xmin < 0 && 0 < xmax))
+    fail(c, gl,
+         "[grid] xmin, xmax: expected a domain containing the step at x = 0 "
+         "(xmin < 0 < xmax), got xmin = %.17g m, xmax = %.17g m",
+         xmin, xmax);
+
+  /* [time] */
+  int kout = K("outputs"), kfirst = K("first"), klast = K("last"),
+      kcount = K("count");
+  int any_log = c->seen[kfirst] || c->seen[klast] || c->seen[kcount];
+  if (c->seen[kout] && any_log) {
+    int l = c->seen[kfirst] ? c->seen[kfirst]
+                            : c->seen[klast] ? c->seen[klast] : c->seen[kcount];
+    fail(c, later(c->seen[kout], l),
+         "[time] outputs and first/last/count: expected one of the two forms, "
+         "got both (lines %d and %d)",
+         c->seen[kout], l);
+  } else if (any_log) {
+    int ks[3] = {kfirst, klast, kcount};
+    for (int i = 0; i < 3; i++)
+      if (!c->seen[ks[i]])
+        fail(c, NO_LINE,
+             "[time] %s: expected first, last and count together, got no %s",
+             keys[ks[i]].key, keys[ks[i]].key);
+    if (c->seen[kfirst] && c->seen[klast] && c->seen[kcount]) {
+      double a = c->val[kfirst], b = c->val[klast];
+      long n = c->ival[kcount];
+      if (!(a < b)) {
+        fail(c, later(c->seen[kfirst], c->seen[klast]),
+             "[time] first, last: expected first < last, got first = %.17g s, "
+             "last = %.17g s", a, b);
+      } else {
+        double la = log(a), lb = log(b);
+        c->ntimes = (size_t)n;
+        for (long i = 0; i < n; i++)
+          c->times[i] = exp(la + (lb - la) * (double)i / (double)(n - 1));
+        c->times[0] = a;
+        c->times[n - 1] = b;
+        for (long i = 1; i < n; i++)
+          if (!(c->times[i] > c->times[i - 1])) {
+            fail(c, c->seen[kcount],
+                 "[time] count: expected distinct log-spaced times, got %ld "
+                 "times between %.17g s and %.17g s that coincide",
+                 n, a, b);
+            break;
+          }
+      }
+    }
+  } else if (!c->seen[kout] && has_sec[section_index("time")]) {
+    fail(c, NO_LINE,
+         "[time] outputs: expected 'outputs = <times>' or first, last and "
+         "count, got none");
+  }
+}
+
+static void apply(const ctx *c, sl_params *p)
+{
+  for (size_t k = 0; k < NKEYS; k++) {
+    if (!c->seen[k] || keys[k].store == ST_NONE) continue;
+    char *f = (char *)p + keys[k].off;
+    switch (keys[k].store) {
+    case ST_DOUBLE: *(double *)(void *)f = c->val[k]; break;
+    case ST_INT: *(int *)(void *)f = (int)c->ival[k]; break;
+    case ST_LONG: *(long *)(void *)f = c->ival[k]; break;
+    case ST_NONE: break;
+    }
+  }
+  int k;
+  if (c->seen[k = K("type")]) p->substrate = (sl_substrate)c->choice[k];
+  if (c->seen[k = K("mobility")]) p->mobility = (sl_mobility)c->choice[k];
+  if (c->seen[k = K("drag")]) p->drag = (sl_drag)c->choice[k];
+  if (c->seen[k = K("liquid")]) p->liquid = (sl_liquid)c->choice[k];
+  if (c->seen[k = K("E")]) p->mu = c->val[k] / 3.0;
+  if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
+  p->n_outputs = c->ntimes;
+  memcpy(p->t_out, c->times, c->ntimes * sizeof c->times[0]);
+}
+
+/* --------------------------------------------------------------- public */
+
+void sl_deck_defaults(sl_params *p)
+{
+  memset(p, 0, sizeof *p);
+  for (size_t k = 0; k < NKEYS; k++) {
+    char *f = (char *)p + keys[k].off;
+    double v = keys[k].req == REQ_NO ? keys[k].def : NAN;
+    switch (keys[k].store) {
+    case ST_DOUBLE: *(double *)(void *)f = v; break;
+    case ST_INT: *(int *)(void *)f = keys[k].req == REQ_NO ? (int)v : 0; break;
+    case ST_LONG: *(long *)(void *)f = keys[k].req == REQ_NO ? (long)v : 0; break;
+    case ST_NONE: break;
+    }
+  }
+  p->substrate = SL_SUBSTRATE_ELASTIC;
+  p->mobility = SL_MOBILITY_NONLINEAR;
+  p->drag = SL_DRAG_NONLINEAR;
+  p->liquid = SL_LIQUID_LUBRICATION;
+  p->n_outputs = 0;
+}
+
+int sl_deck_load(const char *path, sl_params *p)
+{
+  if (!path || !p) SL_ERROR(SL_ERR_INVALID, "sl_deck_load: NULL argument");
+  if (strlen(path) >= sizeof p->deck_path)
+    SL_ERROR(SL_ERR_DECK, "%.64s...: expected a deck path of at most %zu bytes",
+             path, sizeof p->deck_path - 1);
+  ctx *c = calloc(1, sizeof *c);
+  if (!c) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the deck", path);
+  c->path = path;
+  sl_params *q = malloc(sizeof *q);
+  char *text = NULL;
+  size_t len = 0;
+  ut_error_message_handler old_handler = NULL;
+  int lib_status = 0;
+  if (!q) {
+    c->nomem = 1;
+    goto cleanup;
+  }
+  sl_deck_defaults(q);
+  snprintf(q->deck_path, sizeof q->deck_path, "%s", path);
+
+  if (read_file(c, &text, &len)) goto cleanup;
+  if (check_text(c, text, len) || split_lines(c, text, len)) goto cleanup;
+
+  old_handler = ut_set_error_message_handler(ut_ignore);
+  c->units = ut_read_xml(NULL);
+  if (!c->units) {
+    lib_status = (int)ut_get_status();
+    goto cleanup;
+  }
+
+  int syntax = ini_parse_stream(reader, c, handler, c);
+  if (c->nomem) goto cleanup;
+  if (syntax > 0)
+    fail(c, syntax, "expected 'key = value', '[section]' or a comment, got '%s'",
+         c->lines[syntax - 1]);
+
+  /* step 3, in file order */
+  for (int i = 0; i < c->nent; i++) {
+    const entry *e = &c->ent[i];
+    if (!e->section[0]) {
+      fail(c, e->line, "%s: expected a [section] header before the first key, "
+           "got '%s = %s'", e->key, e->key, e->value);
+      continue;
+    }
+    if (section_index(e->section) < 0) continue; /* reported at its header */
+    int k = key_index(e->section, e->key);
+    if (k < 0) {
+      char known[256] = "";
+      for (size_t j = 0; j < NKEYS; j++)
+        if (!strcmp(keys[j].section, e->section)) {
+          strncat(known, known[0] ? ", " : "", sizeof known - strlen(known) - 1);
+          strncat(known, keys[j].key, sizeof known - strlen(known) - 1);
+        }
+      fail(c, e->line, "[%s] %s: expected a key of [%s] (%s), got unknown key "
+           "'%s'", e->section, e->key, e->section, known, e->key);
+      continue;
+    }
+    if (c->seen[k]) {
+      fail(c, e->line, "[%s] %s: expected each key once, got it again "
+           "(first on line %d)", e->section, e->key, c->seen[k]);
+      continue;
+    }
+    c->given[k] = e->value;
+    convert_entry(c, k, e);
+    if (c->nomem) goto cleanup;
+    if (!c->seen[k]) c->seen[k] = -1; /* given but bad: no duplicate noise */
+  }
+  for (int i = 0; i < c->nhdr; i++)
+    if (section_index(c->hdr[i].name) < 0)
+      fail(c, c->hdr[i].line,
+           "[%s]: expected one of the sections [film], [substrate], [model], "
+           "[grid], [time], [solver], got unknown section '[%s]'",
+           c->hdr[i].name, c->hdr[i].name);
+  if (c->err_line) goto cleanup;
+  for (size_t k = 0; k < NKEYS; k++)
+    if (c->seen[k] < 0) c->seen[k] = 0;
+
+  cross_checks(c);
+  if (c->nomem || c->err_line) goto cleanup;
+  apply(c, q);
+  memcpy(p, q, sizeof *p);
+
+cleanup:;
+  int nomem = c->nomem, err = c->err_line != 0;
+  char msg[sizeof c->msg];
+  memcpy(msg, c->msg, sizeof msg);
+  free(text);
+  free(q);
+  ctx_free(c);
+  free(c);
+  if (old_handler) ut_set_error_message_handler(old_handler);
+  if (lib_status)
+    SL_ERROR(SL_ERR_LIB, "%s: cannot load the UDUNITS-2 unit database "
+             "(ut_read_xml status %d)", path, lib_status);
+  if (nomem) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the deck", path);
+  if (err) SL_ERROR(SL_ERR_DECK, "%s", msg);
+  return SL_OK;
+}
+
+/* ------------------------------------------------------ echo and help */
+
+/* The shortest "%.Ng" that reads back as exactly v (at most 17 digits). */
+static void fmt_num(char *buf, size_t n, double v)
+{
+  if (v == nearbyint(v) && fabs(v) < 1e15) {
+    snprintf(buf, n, "%.0f", v); /* 2500000, not 2.5e+06 */
+    return;
+  }
+  for (int prec = 1; prec <= 17; prec++) {
+    snprintf(buf, n, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v) return;
+  }
+}
+
+/* The word number i of "a|b|c", into buf. */
+static void choice_word(const char *choices, int i, char *buf, size_t n)
+{
+  const char *p = choices;
+  for (int j = 0; j < i && p; j++) {
+    p = strchr(p, '|');
+    if (p) p++;
+  }
+  if (!p || i < 0) {
+    snprintf(buf, n, "?");
+    return;
+  }
+  const char *bar = strchr(p, '|');
+  snprintf(buf, n, "%.*s", (int)(bar ? (size_t)(bar - p) : strlen(p)), p);
+}
+
+static int choice_of(const sl_params *p, const char *key)
+{
+  if (!strcmp(key, "type")) return (int)p->substrate;
+  if (!strcmp(key, "mobility")) return (int)p->mobility;
+  if (!strcmp(key, "drag")) return (int)p->drag;
+  return (int)p->liquid;
+}
+
+/* Is key part of the effective deck?  E is echoed as mu, first/last/count as
+ * the explicit list, and a rigid substrate has no elastic keys. */
+static int echoed(const sl_params *p, const key_def *d)
+{
+  if (!strcmp(d->key, "E") || !strcmp(d->key, "first") ||
+      !strcmp(d->key, "last") || !strcmp(d->key, "count"))
+    return 0;
+  if (p->substrate == SL_SUBSTRATE_RIGID && !strcmp(d->section, "substrate") &&
+      strcmp(d->key, "type"))
+    return 0;
+  return 1;
+}
+
+/* "key = value unit" lines of every echoed key of one section. */
+static void write_section(FILE *f, const sl_params *p, const char *section,
+                          const char *indent)
+{
+  char num[40];
+  for (size_t k = 0; k < NKEYS; k++) {
+    const key_def *d = &keys[k];
+    if (strcmp(d->section, section) || !echoed(p, d)) continue;
+    fprintf(f, "%s%-9s = ", indent, d->key);
+    const char *fld = (const char *)p + d->off;
+    if (d->kind == K_CHOICE) {
+      choice_word(d->choices, choice_of(p, d->key), num, sizeof num);
+      fprintf(f, "%s\n", num);
+    } else if (d->kind == K_TIMES) {
+      for (size_t i = 0; i < p->n_outputs; i++) {
+        fmt_num(num, sizeof num, p->t_out[i]);
+        /* four per line keeps every line far below inih's limit */
+        if (i + 1 == p->n_outputs) fprintf(f, "%s s\n", num);
+        else if (i % 4 == 3) fprintf(f, "%s s,\n%s            ", num, indent);
+        else fprintf(f, "%s s, ", num);
+      }
+      if (p->n_outputs == 0) fprintf(f, "\n");
+    } else if (d->store == ST_INT) {
+      fprintf(f, "%d\n", *(const int *)(const void *)fld);
+    } else if (d->store == ST_LONG) {
+      fprintf(f, "%ld\n", *(const long *)(const void *)fld);
+    } else {
+      fmt_num(num, sizeof num, *(const double *)(const void *)fld);
+      fprintf(f, "%s%s%s\n", num, d->unit[0] ? " " : "", d->unit);
+    }
+  }
+}
+
+int sl_deck_write(FILE *f, const sl_params *p)
+{
+  if (!f || !p) SL_ERROR(SL_ERR_INVALID, "sl_deck_write: NULL argument");
+  fprintf(f, "# The effective deck of\n");
+  /* the path in pieces, so that no line passes the deck's line limit, and
+   * without control characters, which would end the comment */
+  size_t n = strlen(p->deck_path);
+  for (size_t i = 0; i < n || i == 0; i += 120) {
+    fprintf(f, "#   ");
+    for (size_t j = i; j < n && j < i + 120; j++) {
+      unsigned char ch = (unsigned char)p->deck_path[j];
+      fputc(ch < 0x20 || ch == 0x7F ? '?' : ch, f);
+    }
+    fputc('\n', f);
+    if (n == 0) break;
+  }
+  fprintf(f, "# written by softlevel %s: every value in SI units, output times "
+          "listed.\n", SL_VERSION);
+  for (size_t s = 0; s < NSECTIONS; s++) {
+    fprintf(f, "[%s]\n", sections[s].name);
+    write_section(f, p, sections[s].name, "");
+  }
+  if (ferror(f) || fflush(f))
+    SL_ERROR(SL_ERR_IO, "cannot write the effective deck of %s", p->deck_path);
+  return SL_OK;
+}
+
+static const char *kind_word(kind k)
+{
+  switch (k) {
+  case K_LENGTH: return "length";
+  case K_TENSION: return "tension";
+  case K_VISCOSITY: return "viscosity";
+  case K_PRESSURE: return "pressure";
+  case K_TIME: return "time";
+  case K_TIMES: return "times";
+  case K_REAL: return "real";
+  case K_INT: return "integer";
+  case K_CHOICE: return "choice";
+  }
+  return "?";
+}
+
+void sl_deck_print_help(FILE *f)
+{
+  fprintf(f,
+          "Deck keys (INI; '#' starts a comment; a value with a dimension "
+          "needs a unit,\n"
+          "e.g. '120 nm', '30 mN/m', '2.5e6 Pa s', '10 min'; lines of at most "
+          "%d characters,\n"
+          "an indented line continues the value above):\n",
+          MAX_LINE);
+  for (size_t s = 0; s < NSECTIONS; s++) {
+    fprintf(f, "\n[%s]%s\n", sections[s].name,
+            sections[s].required ? "  (required)" : "  (optional)");
+    for (size_t k = 0; k < NKEYS; k++) {
+      const key_def *d = &keys[k];
+      if (strcmp(d->section, sections[s].name)) continue;
+      char r[64], what[64];
+      range_text(d, r, sizeof r);
+      if (d->kind == K_CHOICE) snprintf(r, sizeof r, "%s", d->choices);
+      if (d->unit[0])
+        snprintf(what, sizeof what, "%s [%s]", kind_word(d->kind), d->unit);
+      else
+        snprintf(what, sizeof what, "%s", kind_word(d->kind));
+      fprintf(f, "  %-10s %-18s default %-28s %s\n", d->key, what, d->def_text,
+              r);
+      fprintf(f, "  %-10s %s\n", "", d->help);
+    }
+  }
+}
+
+/* l_e = (gamma s0^3 / (3 mu))^(1/4), the elastic range; 0 when rigid. */
+static double elastic_range(const sl_params *p)
+{
+  if (p->substrate == SL_SUBSTRATE_RIGID || !(p->mu > 0)) return 0.0;
+  return pow(p->gamma * p->s0 * p->s0 * p->s0 / (3.0 * p->mu), 0.25);
+}
+
+void sl_deck_print_check(FILE *f, const sl_params *p)
+{
+  fprintf(f, "deck %s: effective parameters (SI units)\n", p->deck_path);
+  for (size_t s = 0; s < NSECTIONS; s++) {
+    fprintf(f, "[%s]\n", sections[s].name);
+    write_section(f, p, sections[s].name, "  ");
+  }
+  double h0 = sl_params_h0(p);
+  double cap = p->gamma * h0 * h0 * h0 / p->eta;
+  double half = fmin(-p->xmin, p->xmax);
+  fprintf(f, "derived\n");
+  fprintf(f, "  h0 = h1 + h2/2                  = %.6g m\n", h0);
+  fprintf(f, "  gamma h0^3/eta                  = %.6g m^4/s = %.6g um^4/s\n",
+          cap, cap * 1e24);
+  fprintf(f, "  dx = (xmax - xmin)/cells        = %.6g m\n",
+          (p->xmax - p->xmin) / (double)p->cells);
+  fprintf(f, "  half-length min(-xmin, xmax)    = %.6g m\n", half);
+  if (p->substrate == SL_SUBSTRATE_ELASTIC) {
+    double le = elastic_range(p);
+    fprintf(f, "  l_e = (gamma s0^3/(3 mu))^(1/4) = %.6g m\n", le);
+    fprintf(f, "  gamma/(2 mu)                    = %.6g m\n",
+            p->gamma / (2.0 * p->mu));
+    fprintf(f, "  half-length / l_e               = %.6g\n", half / le);
+  } else {
+    fprintf(f, "  rigid substrate: no elastic range\n");
+  }
+}
+
+int sl_deck_warn(FILE *f, const sl_params *p)
+{
+  int n = 0;
+  double half = fmin(-p->xmin, p->xmax);
+  if (p->substrate == SL_SUBSTRATE_ELASTIC) {
+    double le = elastic_range(p);
+    if (half < 15.0 * le) {
+      fprintf(f,
+              "warning: %s: the domain half-length min(-xmin, xmax) = %.3g m "
+              "is %.4g elastic ranges l_e = %.3g m, fewer than 15: end effects "
+              "pollute the solution\n",
+              p->deck_path, half, half / le, le);
+      n++;
+    }
+  }
+  if (p->n_outputs > 0) {
+    double h0 = sl_params_h0(p), t = p->t_out[p->n_outputs - 1];
+    double w = 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
+    if (half < 5.0 * w) {
+      fprintf(f,
+              "warning: %s: the domain half-length min(-xmin, xmax) = %.3g m "
+              "is %.4g levelling widths w = 0.53 (gamma h0^3 t/eta)^(1/4) = "
+              "%.3g m at the last output t = %.3g s, fewer than 5\n",
+              p->deck_path, half, half / w, w, t);
+      n++;
+    }
+  }
+  return n;
+}
