@@ -1,0 +1,677 @@
+/*
+ * test_deck.c - the input deck: values in SI, unit spellings, both time forms,
+ * the write -> load round trip, and every error path provoked on purpose
+ * (each message must name the file, the line where there is one, and the
+ * key).  Decks are written to mkstemp files in /tmp; the corpus of broken
+ * decks lives in tests/decks/bad/.  Run from the repository root.
+ */
+#include <criterion/criterion.h>
+#include <criterion/redirect.h>
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "sl_deck.h"
+#include "sl_error.h"
+
+#define FILM                                                                   \
+  "[film]\n"                                                                   \
+  "h1    = 120 nm   # thin side\n"                                             \
+  "h2    = 120 nm\n"                                                           \
+  "gamma = 30 mN/m\n"                                                          \
+  "eta   = 2.5e6 Pa s\n"
+#define SUB                                                                    \
+  "[substrate]\n"                                                              \
+  "type  = elastic\n"                                                          \
+  "mu    = 25 kPa\n"                                                           \
+  "s0    = 2 um\n"
+#define TIME                                                                   \
+  "[time]\n"                                                                   \
+  "outputs = 1 s, 10 s, 100 s\n"
+/* FILM is lines 1-5, SUB 6-9, TIME 10-11: errors after them are on line 12+ */
+
+static char tmp_path[64];
+
+/* Write len bytes to a fresh /tmp file; returns its name (static). */
+static const char *write_tmp_n(const char *text, size_t len)
+{
+  snprintf(tmp_path, sizeof tmp_path, "/tmp/sl_deck_test_XXXXXX");
+  int fd = mkstemp(tmp_path);
+  cr_assert(fd >= 0, "mkstemp failed");
+  FILE *f = fdopen(fd, "wb");
+  cr_assert(f);
+  cr_assert_eq(fwrite(text, 1, len, f), len);
+  cr_assert_eq(fclose(f), 0);
+  return tmp_path;
+}
+
+static const char *write_tmp(const char *text) { return write_tmp_n(text, strlen(text)); }
+
+static void rel_eq(double got, double want, double tol, const char *what)
+{
+  cr_assert(fabs(got - want) <= tol * fabs(want), "%s: got %.17g, want %.17g",
+            what, got, want);
+}
+
+/* Load text and expect SL_ERR_DECK naming the file, ":line:" (line > 0; 0:
+ * a whole-file message without a line; < 0: any) and every needle. */
+static void expect_error(const char *text, size_t len, int line,
+                         const char *needle1, const char *needle2)
+{
+  static sl_params p;
+  const char *path = write_tmp_n(text, len);
+  int rc = sl_deck_load(path, &p);
+  const char *msg = sl_error_message();
+  cr_expect_eq(rc, SL_ERR_DECK, "rc %d, message '%s'", rc, msg);
+  char head[128];
+  if (line > 0) snprintf(head, sizeof head, "%s:%d: ", path, line);
+  else if (line < 0) snprintf(head, sizeof head, "%s:", path); /* any line */
+  else snprintf(head, sizeof head, "%s: ", path);
+  cr_expect(strncmp(msg, head, strlen(head)) == 0, "'%s' does not start with '%s'",
+            msg, head);
+  if (needle1) cr_expect(strstr(msg, needle1), "'%s' lacks '%s'", msg, needle1);
+  if (needle2) cr_expect(strstr(msg, needle2), "'%s' lacks '%s'", msg, needle2);
+  unlink(path);
+}
+
+#define EXPECT_ERROR(text, line, n1, n2) expect_error(text, strlen(text), line, n1, n2)
+
+static void load_ok(const char *text, sl_params *p)
+{
+  const char *path = write_tmp(text);
+  int rc = sl_deck_load(path, p);
+  cr_assert_eq(rc, SL_OK, "load failed: %s", sl_error_message());
+  unlink(path);
+}
+
+/* ------------------------------------------------------------- good decks */
+
+Test(deck, default_deck_in_si)
+{
+  static sl_params p;
+  int rc = sl_deck_load("inputs/paper_fig5.deck", &p);
+  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  cr_expect_str_eq(p.deck_path, "inputs/paper_fig5.deck");
+  rel_eq(p.h1, 1.2e-7, 1e-15, "h1");
+  rel_eq(p.h2, 1.2e-7, 1e-15, "h2");
+  rel_eq(p.gamma, 0.03, 1e-15, "gamma");
+  cr_expect_eq(p.eta, 2.5e6);
+  cr_expect_eq(p.mu, 25e3);
+  rel_eq(p.s0, 2e-6, 1e-15, "s0");
+  cr_expect_eq(p.substrate, SL_SUBSTRATE_ELASTIC);
+  cr_expect_eq(p.mobility, SL_MOBILITY_NONLINEAR);
+  cr_expect_eq(p.drag, SL_DRAG_NONLINEAR);
+  cr_expect_eq(p.liquid, SL_LIQUID_LUBRICATION);
+  rel_eq(p.xmin, -20e-6, 1e-15, "xmin");
+  rel_eq(p.xmax, 20e-6, 1e-15, "xmax");
+  cr_expect_eq(p.cells, 2048);
+  cr_assert_eq(p.n_outputs, 6);
+  double t[6] = {1, 10, 100, 1000, 1e4, 1e5};
+  for (int i = 0; i < 6; i++) cr_expect_eq(p.t_out[i], t[i]);
+  cr_expect_eq(p.rtol, 1e-6);
+  rel_eq(p.atol, 1e-15, 1e-15, "atol");
+  cr_expect_eq(p.maxl, 10);
+  cr_expect_eq(p.epslin, 0.01);
+  cr_expect_eq(p.prec_band, 8);
+  cr_expect_eq(p.max_steps, 100000);
+  cr_expect_eq(p.inner_tol, 1e-12);
+}
+
+Test(deck, defaults_match_the_table)
+{
+  static sl_params p;
+  sl_deck_defaults(&p);
+  cr_expect(isnan(p.h1) && isnan(p.gamma) && isnan(p.eta));
+  cr_expect_eq(p.xmin, -20e-6);
+  cr_expect_eq(p.cells, 2048);
+  cr_expect_eq(p.atol, 1e-15);
+  cr_expect_eq(p.n_outputs, 0);
+}
+
+Test(deck, load_prints_nothing, .init = cr_redirect_stderr)
+{
+  static sl_params p;
+  cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nrtol = 3 furlong\n", 13, "rtol", NULL);
+  fflush(stderr);
+  cr_assert_stderr_eq_str("");
+}
+
+Test(deck, E_form_gives_mu_E_over_3)
+{
+  static sl_params p;
+  load_ok(FILM "[substrate]\nE = 71.55 kPa\ns0 = 2.385 um\n" TIME, &p);
+  rel_eq(p.mu, 71550.0 / 3.0, 1e-15, "mu");
+  rel_eq(p.s0, 2.385e-6, 1e-15, "s0");
+}
+
+Test(deck, unit_spellings)
+{
+  static sl_params p;
+  load_ok("[film]\n"
+          "h1 = 0.2385 um\n"
+          "h2 = 0.1135 micrometer\n"
+          "gamma = 0.0273 N/m\n"
+          "eta = 1.85e6 Pa.s\n"
+          "[substrate]\n"
+          "mu = 0.0347 MPa\n"
+          "s0 = 3150nm\n"
+          "[grid]\n"
+          "xmin = -0.0153 mm\n"
+          "xmax = 17.5 um\n"
+          "[time]\n"
+          "outputs = 2.5 s, 1 min, 1.5 h\n"
+          "[solver]\n"
+          "atol = 2.385e-16 m\n",
+          &p);
+  rel_eq(p.h1, 2.385e-7, 1e-15, "um");
+  rel_eq(p.h2, 1.135e-7, 1e-15, "micrometer");
+  rel_eq(p.gamma, 0.0273, 1e-15, "N/m");
+  rel_eq(p.eta, 1.85e6, 1e-15, "Pa.s");
+  rel_eq(p.mu, 34700, 1e-15, "MPa");
+  rel_eq(p.s0, 3.15e-6, 1e-15, "nm without a blank");
+  rel_eq(p.xmin, -1.53e-5, 1e-15, "mm");
+  rel_eq(p.xmax, 1.75e-5, 1e-15, "um");
+  cr_assert_eq(p.n_outputs, 3);
+  cr_expect_eq(p.t_out[0], 2.5);
+  cr_expect_eq(p.t_out[1], 60.0);
+  cr_expect_eq(p.t_out[2], 5400.0);
+  rel_eq(p.atol, 2.385e-16, 1e-15, "atol");
+  load_ok(FILM SUB "[time]\noutputs = 1 d\n", &p);
+  cr_expect_eq(p.t_out[0], 86400.0);
+}
+
+Test(deck, log_spaced_times)
+{
+  static sl_params p;
+  load_ok(FILM SUB "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 6\n", &p);
+  cr_assert_eq(p.n_outputs, 6);
+  cr_expect_eq(p.t_out[0], 1.0);
+  cr_expect_eq(p.t_out[5], 1e5);
+  for (int i = 1; i < 5; i++) rel_eq(p.t_out[i], pow(10.0, i), 1e-14, "log time");
+  load_ok(FILM SUB "[time]\ncount = 7\nlast = 2 h\nfirst = 2.385 s\n", &p);
+  cr_assert_eq(p.n_outputs, 7);
+  cr_expect_eq(p.t_out[0], 2.385);
+  cr_expect_eq(p.t_out[6], 7200.0);
+  for (int i = 1; i < 7; i++) {
+    cr_expect(p.t_out[i] > p.t_out[i - 1]);
+    rel_eq(p.t_out[i] / p.t_out[i - 1], pow(7200.0 / 2.385, 1.0 / 6.0), 1e-13,
+           "ratio");
+  }
+}
+
+Test(deck, comments_continuations_and_choices)
+{
+  static sl_params p;
+  load_ok("# leading comment\n"
+          "[film]   # section comment\n"
+          "  h1 = 120 nm ; inih comment\n"
+          "h2 = 60 nm#glued\n"
+          "gamma = 30 mN/m\r\n"
+          "eta = 2.5e6 Pa s\n"
+          "[substrate]\ntype = rigid\n"
+          "[model]\nmobility = linear\ndrag = off\nliquid = stokes\n"
+          "[time]\n"
+          "outputs = 1 s, 2 s,   # continued below\n"
+          "    3 s,\n"
+          "\n"
+          "    4 s\n",
+          &p);
+  cr_expect_eq(p.substrate, SL_SUBSTRATE_RIGID);
+  cr_expect_eq(p.mu, 0.0);
+  cr_expect_eq(p.s0, 0.0);
+  cr_expect_eq(p.mobility, SL_MOBILITY_LINEAR);
+  cr_expect_eq(p.drag, SL_DRAG_OFF);
+  cr_expect_eq(p.liquid, SL_LIQUID_STOKES);
+  rel_eq(p.h2, 6e-8, 1e-15, "h2");
+  rel_eq(p.gamma, 0.03, 1e-15, "CRLF");
+  cr_assert_eq(p.n_outputs, 4);
+  for (int i = 0; i < 4; i++) cr_expect_eq(p.t_out[i], i + 1.0);
+}
+
+/* ------------------------------------------------------------- round trip */
+
+static void assert_same(const sl_params *a, const sl_params *b)
+{
+  cr_expect_eq(a->h1, b->h1);
+  cr_expect_eq(a->h2, b->h2);
+  cr_expect_eq(a->gamma, b->gamma);
+  cr_expect_eq(a->eta, b->eta);
+  cr_expect_eq(a->substrate, b->substrate);
+  cr_expect_eq(a->mu, b->mu);
+  cr_expect_eq(a->s0, b->s0);
+  cr_expect_eq(a->mobility, b->mobility);
+  cr_expect_eq(a->drag, b->drag);
+  cr_expect_eq(a->liquid, b->liquid);
+  cr_expect_eq(a->xmin, b->xmin);
+  cr_expect_eq(a->xmax, b->xmax);
+  cr_expect_eq(a->cells, b->cells);
+  cr_assert_eq(a->n_outputs, b->n_outputs);
+  for (size_t i = 0; i < a->n_outputs; i++)
+    cr_expect_eq(a->t_out[i], b->t_out[i], "t_out[%zu]", i);
+  cr_expect_eq(a->rtol, b->rtol);
+  cr_expect_eq(a->atol, b->atol);
+  cr_expect_eq(a->maxl, b->maxl);
+  cr_expect_eq(a->epslin, b->epslin);
+  cr_expect_eq(a->prec_band, b->prec_band);
+  cr_expect_eq(a->max_steps, b->max_steps);
+  cr_expect_eq(a->inner_tol, b->inner_tol);
+}
+
+static void round_trip(const char *text)
+{
+  static sl_params a, b;
+  load_ok(text, &a);
+  char path[64];
+  snprintf(path, sizeof path, "/tmp/sl_deck_rt_XXXXXX");
+  int fd = mkstemp(path);
+  cr_assert(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  cr_assert_eq(sl_deck_write(f, &a), SL_OK);
+  cr_assert_eq(fclose(f), 0);
+  int rc = sl_deck_load(path, &b);
+  cr_assert_eq(rc, SL_OK, "reload of the written deck failed: %s",
+               sl_error_message());
+  assert_same(&a, &b);
+  unlink(path);
+}
+
+Test(deck, write_load_round_trip)
+{
+  round_trip("[film]\nh1 = 123.85 nm\nh2 = 0.0771 um\ngamma = 27.3 mN/m\n"
+             "eta = 1.234567e6 Pa s\n"
+             "[substrate]\nE = 71.3 kPa\ns0 = 2.385 um\n"
+             "[model]\nmobility = linear\ndrag = linear\nliquid = stokes\n"
+             "[grid]\nxmin = -17.3 um\nxmax = 23.9 um\ncells = 1234\n"
+             "[time]\nfirst = 1.7 s\nlast = 3.3 h\ncount = 57\n"
+             "[solver]\nrtol = 3.7e-7\natol = 2.2e-6 nm\nmaxl = 17\n"
+             "epslin = 0.037\nprec_band = 13\nmax_steps = 54321\n"
+             "inner_tol = 3.3e-13\n");
+  round_trip(FILM "[substrate]\ntype = rigid\n" TIME);
+  static sl_params p;
+  cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
+  round_trip("[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\n"
+             "eta = 2.5e6 Pa s\n" SUB "[time]\noutputs = 1 s, 10 s, 100 s, "
+             "1000 s, 1e4 s, 1e5 s\n");
+}
+
+Test(deck, written_deck_is_si_with_units)
+{
+  static sl_params p;
+  cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  cr_assert_eq(sl_deck_write(f, &p), SL_OK);
+  fclose(f);
+  cr_expect(strstr(buf, "inputs/paper_fig5.deck"), "%s", buf);
+  cr_expect(strstr(buf, "h1        = 1.2e-07 m\n"), "%s", buf);
+  cr_expect(strstr(buf, "eta       = 2500000 Pa s\n"), "%s", buf);
+  cr_expect(strstr(buf, "gamma     = 0.03 N/m\n"), "%s", buf);
+  cr_expect(strstr(buf, "mu        = 25000 Pa\n"), "%s", buf);
+  cr_expect(strstr(buf, "outputs   = 1 s, 10 s, 100 s"), "%s", buf);
+  free(buf);
+}
+
+/* ------------------------------------------------- help, check, warnings */
+
+static char *capture(void (*fn)(FILE *, const sl_params *), const sl_params *p)
+{
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  fn(f, p);
+  fclose(f);
+  return buf;
+}
+
+static void help_adapter(FILE *f, const sl_params *p)
+{
+  (void)p;
+  sl_deck_print_help(f);
+}
+
+Test(deck, help_lists_every_key)
+{
+  char *h = capture(help_adapter, NULL);
+  const char *k[] = {"h1", "h2", "gamma", "eta", "type", "mu", "s0", "mobility",
+                     "drag", "liquid", "xmin", "xmax", "cells", "outputs",
+                     "first", "last", "count", "rtol", "atol", "maxl", "epslin",
+                     "prec_band", "max_steps", "inner_tol", "Pa s", "N/m",
+                     "-20 um", "required"};
+  for (size_t i = 0; i < sizeof k / sizeof k[0]; i++)
+    cr_expect(strstr(h, k[i]), "help lacks '%s'", k[i]);
+  free(h);
+}
+
+Test(deck, check_prints_derived_quantities)
+{
+  static sl_params p;
+  cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
+  char *c = capture(sl_deck_print_check, &p);
+  /* l_e = (0.03 (2e-6)^3 / 75e3)^(1/4) = 1.33748e-6 m; gamma/(2 mu) = 6e-7 m */
+  cr_expect(strstr(c, "1.33748e-06 m"), "%s", c);
+  cr_expect(strstr(c, "6e-07 m"), "%s", c);
+  cr_expect(strstr(c, "1.8e-07 m"), "%s", c);       /* h0 */
+  cr_expect(strstr(c, "6.9984e-29 m^4/s"), "%s", c); /* gamma h0^3/eta */
+  cr_expect(strstr(c, "6.9984e-05 um^4/s"), "%s", c);
+  cr_expect(strstr(c, "1.95313e-08 m"), "%s", c);   /* dx = 1.953125e-8 */
+  cr_expect(strstr(c, "14.9535"), "%s", c);         /* half-length / l_e */
+  free(c);
+}
+
+Test(deck, warnings)
+{
+  static sl_params p;
+  char *buf = NULL;
+  size_t len = 0;
+  /* the paper's deck: 20 um is 14.95 l_e, just short of 15 */
+  cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
+  FILE *f = open_memstream(&buf, &len);
+  cr_expect_eq(sl_deck_warn(f, &p), 1);
+  fclose(f);
+  cr_expect(strncmp(buf, "warning:", 8) == 0, "%s", buf);
+  cr_expect(strstr(buf, "elastic range"), "%s", buf);
+  free(buf);
+  /* rigid, domain +-20 um, t = 1e9 s: w = 0.53 (7e-29 1e9)^(1/4) = 24 um */
+  load_ok(FILM "[substrate]\ntype = rigid\n[time]\noutputs = 1e9 s\n", &p);
+  f = open_memstream(&buf, &len);
+  cr_expect_eq(sl_deck_warn(f, &p), 1);
+  fclose(f);
+  cr_expect(strstr(buf, "warning:") == buf && strstr(buf, "levelling width"),
+            "%s", buf);
+  free(buf);
+  /* both */
+  load_ok(FILM SUB "[time]\noutputs = 1e9 s\n", &p);
+  f = open_memstream(&buf, &len);
+  cr_expect_eq(sl_deck_warn(f, &p), 2);
+  fclose(f);
+  free(buf);
+  /* none: wide domain, short times */
+  load_ok(FILM SUB "[grid]\nxmin = -40 um\nxmax = 40 um\n" TIME, &p);
+  f = open_memstream(&buf, &len);
+  cr_expect_eq(sl_deck_warn(f, &p), 0);
+  fclose(f);
+  cr_expect_eq(len, 0);
+  free(buf);
+}
+
+/* ------------------------------------------------------------ error paths */
+
+Test(deck, error_missing_unit)
+{
+  EXPECT_ERROR("[film]\nh1 = 120\n", 2, "[film] h1", "no unit");
+  EXPECT_ERROR(FILM SUB TIME "[solver]\natol = 1e-15\n", 13, "atol", "no unit");
+}
+
+Test(deck, error_wrong_dimension)
+{
+  EXPECT_ERROR("[film]\nh1 = 120 s\n", 2, "[film] h1", "120 s");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 10 m\n", 11, "outputs", "10 m");
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 mN/m\ns0 = 2 um\n" TIME, 7, "mu",
+               "25 mN/m");
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nrtol = 1e-6 m\n", 13, "rtol", "unit");
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[grid]\ncells = 100 m\n" TIME,
+               10, "cells", "100 m");
+}
+
+Test(deck, error_unknown_unit)
+{
+  EXPECT_ERROR("[film]\nh1 = 120 nmx\n", 2, "h1", "unknown unit 'nmx'");
+}
+
+Test(deck, error_nonpositive_thickness)
+{
+  EXPECT_ERROR("[film]\nh1 = -120 nm\n", 2, "[film] h1", "> 0");
+  EXPECT_ERROR("[film]\nh1 = 120 nm\nh2 = 0 um\n", 3, "[film] h2", "> 0");
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\ns0 = -1 um\n" TIME, 8, "s0", "> 0");
+}
+
+Test(deck, error_non_numeric)
+{
+  EXPECT_ERROR("[film]\nh1 = thick\n", 2, "[film] h1", "'thick'");
+  EXPECT_ERROR("[film]\nh1 = nan nm\n", 2, "h1", "finite");
+  EXPECT_ERROR("[film]\nh1 = inf nm\n", 2, "h1", "finite");
+  EXPECT_ERROR("[film]\nh1 =\n", 2, "h1", "''");
+  EXPECT_ERROR(FILM SUB "[grid]\ncells = 20.5\n" TIME, 11, "cells", "integer");
+  EXPECT_ERROR(FILM SUB "[grid]\ncells = many\n" TIME, 11, "cells", "integer");
+}
+
+Test(deck, error_unknown_section)
+{
+  EXPECT_ERROR(FILM "[films]\n" SUB TIME, 6, "[films]", "unknown section");
+}
+
+Test(deck, error_unknown_key)
+{
+  EXPECT_ERROR(FILM "h3 = 1 nm\n" SUB TIME, 6, "[film] h3", "unknown key");
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\nnu = 0.5\n", 8, "nu", "unknown");
+}
+
+Test(deck, error_key_outside_section)
+{
+  EXPECT_ERROR("h1 = 120 nm\n" FILM SUB TIME, 1, "h1", "section");
+}
+
+Test(deck, error_duplicated_key)
+{
+  EXPECT_ERROR(FILM "h1 = 100 nm\n" SUB TIME, 6, "[film] h1", "line 2");
+  /* even in a second [film] block */
+  EXPECT_ERROR(FILM SUB "[film]\ngamma = 1 N/m\n" TIME, 11, "gamma", "line 4");
+}
+
+Test(deck, error_mu_and_E)
+{
+  EXPECT_ERROR(FILM "[substrate]\nE = 75 kPa\ns0 = 2 um\nmu = 25 kPa\n" TIME, 9,
+               "mu", "E");
+}
+
+Test(deck, error_elastic_key_with_rigid)
+{
+  /* mu before type: checked after parsing */
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\ntype = rigid\n" TIME, 7,
+               "[substrate] mu", "rigid");
+  EXPECT_ERROR(FILM "[substrate]\ntype = rigid\ns0 = 2 um\n" TIME, 8,
+               "[substrate] s0", "rigid");
+  EXPECT_ERROR(FILM "[substrate]\ntype = rigid\nE = 2 kPa\n" TIME, 8,
+               "[substrate] E", "rigid");
+}
+
+Test(deck, error_elastic_keys_missing)
+{
+  EXPECT_ERROR(FILM "[substrate]\ns0 = 2 um\n" TIME, 0, "mu", "E");
+  EXPECT_ERROR(FILM "[substrate]\nmu = 2 kPa\n" TIME, 0, "s0", NULL);
+}
+
+Test(deck, error_bad_choice)
+{
+  EXPECT_ERROR(FILM "[substrate]\ntype = soft\n" TIME, 7, "type", "elastic|rigid");
+  EXPECT_ERROR(FILM SUB "[model]\ndrag = Nonlinear\n" TIME, 11, "drag", "off");
+}
+
+Test(deck, error_cells_out_of_range)
+{
+  EXPECT_ERROR(FILM SUB "[grid]\ncells = 15\n" TIME, 11, "[grid] cells", "'15'");
+  EXPECT_ERROR(FILM SUB "[grid]\ncells = 1048577\n" TIME, 11, "cells", "1048576");
+}
+
+Test(deck, error_xmin_not_below_xmax)
+{
+  EXPECT_ERROR(FILM SUB "[grid]\nxmin = 5 um\nxmax = 5 um\n" TIME, 12, "xmin",
+               "xmax");
+  EXPECT_ERROR(FILM SUB "[grid]\nxmin = -30 um\nxmax = -35 um\n" TIME, 12,
+               "xmin < xmax", NULL);
+}
+
+Test(deck, error_domain_without_step)
+{
+  EXPECT_ERROR(FILM SUB "[grid]\nxmin = 1 um\n" TIME, 11, "xmin", "x = 0");
+  EXPECT_ERROR(FILM SUB "[grid]\nxmax = -1 um\nxmin = -30 um\n" TIME, 12, "xmax",
+               "x = 0");
+  EXPECT_ERROR(FILM SUB "[grid]\nxmax = 0 um\n" TIME, 11, "xmax", "x = 0");
+}
+
+Test(deck, error_outputs_not_increasing)
+{
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 10 min, 100 s\n", 11,
+               "[time] outputs", "'100 s'");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 1 s\n", 11, "outputs", "increasing");
+}
+
+Test(deck, error_output_not_positive)
+{
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 0 s, 1 s\n", 11, "outputs", "'0 s'");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, -2 s\n", 11, "outputs", "'-2 s'");
+}
+
+Test(deck, error_output_list_syntax)
+{
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1, 10 s\n", 11, "outputs", "'1'");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, , 10 s\n", 11, "outputs", "empty");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s 10 s\n", 11, "outputs",
+               "1 s 10 s");
+}
+
+Test(deck, error_too_many_outputs)
+{
+  char *t = malloc(200000);
+  strcpy(t, FILM SUB "[time]\noutputs = 1 s");
+  for (int i = 2; i <= SL_MAX_OUTPUTS + 1; i++)
+    sprintf(t + strlen(t), ",%s%d s", i % 10 ? " " : "\n    ", i);
+  strcat(t, "\n");
+  EXPECT_ERROR(t, 11, "outputs", "at most");
+  free(t);
+}
+
+Test(deck, error_rtol_out_of_range)
+{
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nrtol = 0.2\n", 13, "[solver] rtol", "0.1");
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nrtol = 1e-13\n", 13, "rtol", "1e-12");
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nepslin = 0\n", 13, "epslin", "(0, 1]");
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nmaxl = 101\n", 13, "maxl", NULL);
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nprec_band = -1\n", 13, "prec_band", NULL);
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nmax_steps = 0\n", 13, "max_steps", NULL);
+  EXPECT_ERROR(FILM SUB TIME "[solver]\ninner_tol = 1e-2\n", 13, "inner_tol", NULL);
+}
+
+Test(deck, error_missing_section)
+{
+  EXPECT_ERROR(FILM SUB, 0, "[time]", "section");
+  EXPECT_ERROR(FILM TIME, 0, "[substrate]", "section");
+  EXPECT_ERROR(SUB TIME, 0, "[film]", "section");
+}
+
+Test(deck, error_missing_key)
+{
+  EXPECT_ERROR("[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\n" SUB TIME, 0,
+               "[film] eta", "none");
+  EXPECT_ERROR(FILM SUB "[time]\n", 0, "[time] outputs", "first");
+  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 s\ncount = 5\n", 0, "[time] last", NULL);
+}
+
+Test(deck, error_log_form)
+{
+  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 h\nlast = 10 min\ncount = 5\n", 12,
+               "first", "last");
+  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 s\nlast = 1 h\ncount = 1\n", 13,
+               "count", NULL);
+  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 s\nlast = 1 h\ncount = 3 s\n", 13,
+               "count", "integer");
+}
+
+Test(deck, error_empty_file)
+{
+  EXPECT_ERROR("", 0, "empty", NULL);
+  EXPECT_ERROR("\n  \n# only a comment\n", 0, "empty", NULL);
+}
+
+Test(deck, error_binary_file)
+{
+  const char nul[] = "[film]\nh1 = 1\0 nm\n";
+  expect_error(nul, sizeof nul - 1, 2, "binary", "NUL");
+  const char bad[] = "[film]\n\nh1 = 120 \xC3\x28 nm\n";
+  expect_error(bad, sizeof bad - 1, 3, "binary", "UTF-8");
+  const char surrogate[] = "[film]\nh1 = \xED\xA0\x80\n";
+  expect_error(surrogate, sizeof surrogate - 1, 2, "binary", NULL);
+  unsigned char junk[512];
+  for (size_t i = 0; i < sizeof junk; i++) junk[i] = (unsigned char)(i * 37 + 11);
+  expect_error((const char *)junk, sizeof junk, -1, "binary", NULL);
+}
+
+Test(deck, error_over_long_line)
+{
+  char t[4096] = FILM SUB "[time]\noutputs = 1 s";
+  for (int i = 2; i <= 40; i++) sprintf(t + strlen(t), ", %d s", i);
+  strcat(t, "\n");
+  EXPECT_ERROR(t, 11, "[time] outputs", "characters");
+  /* a long comment line is over-long too, but a 197-character line is fine */
+  char ok[512] = FILM SUB TIME "# ";
+  size_t n = strlen(ok);
+  memset(ok + n, 'x', 195);
+  ok[n + 195] = '\n';
+  ok[n + 196] = '\0';
+  static sl_params p;
+  load_ok(ok, &p);
+  ok[n + 195] = 'x';
+  ok[n + 196] = '\n';
+  ok[n + 197] = '\0';
+  EXPECT_ERROR(ok, 12, "198 characters", NULL);
+}
+
+Test(deck, error_both_time_forms)
+{
+  EXPECT_ERROR(FILM SUB TIME "first = 1 s\nlast = 1e5 s\ncount = 6\n", 12,
+               "outputs", "first");
+}
+
+Test(deck, error_not_key_value)
+{
+  EXPECT_ERROR(FILM "h2 120 nm\n" SUB TIME, 6, "h2 120 nm", NULL);
+  EXPECT_ERROR(FILM "[substrate\n" TIME, 6, "[substrate", NULL);
+}
+
+Test(deck, first_error_in_file_order)
+{
+  /* line 3 (bad unit) comes before line 6 (unknown key) and the missing [time] */
+  EXPECT_ERROR("[film]\nh1 = 120 nm\nh2 = 120 s\ngamma = 30 mN/m\neta = 1 Pa s\n"
+               "h9 = 1\n",
+               3, "h2", NULL);
+  /* the over-long line 2 comes before the unit error on line 3 */
+  char t[1024] = "[film]\n# ";
+  memset(t + strlen(t), 'y', 300);
+  strcat(t, "\nh1 = 1 s\n");
+  EXPECT_ERROR(t, 2, "characters", NULL);
+}
+
+Test(deck, error_missing_file)
+{
+  static sl_params p;
+  cr_assert_eq(sl_deck_load("/tmp/no/such/deck.deck", &p), SL_ERR_DECK);
+  cr_expect(strstr(sl_error_message(), "/tmp/no/such/deck.deck"));
+}
+
+/* Every deck in the corpus is rejected, and the message names its file. */
+Test(deck, bad_corpus_is_rejected)
+{
+  DIR *d = opendir("tests/decks/bad");
+  cr_assert(d, "tests/decks/bad not found (run from the repository root)");
+  struct dirent *e;
+  int n = 0;
+  static sl_params p;
+  while ((e = readdir(d))) {
+    size_t l = strlen(e->d_name);
+    if (l < 6 || strcmp(e->d_name + l - 5, ".deck")) continue;
+    char path[512];
+    snprintf(path, sizeof path, "tests/decks/bad/%s", e->d_name);
+    int rc = sl_deck_load(path, &p);
+    cr_expect_eq(rc, SL_ERR_DECK, "%s accepted", path);
+    cr_expect(strncmp(sl_error_message(), path, strlen(path)) == 0,
+              "%s: message '%s'", path, sl_error_message());
+    n++;
+  }
+  closedir(d);
+  cr_expect(n >= 25, "only %d decks in tests/decks/bad", n);
+}
