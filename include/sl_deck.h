@@ -6,6 +6,14 @@
  * Defaults are set first; unknown sections or keys are errors; every number is
  * read with strtod and an end-pointer check; dimensional values must carry a
  * unit of the right dimension and are converted to SI.
+ *
+ * Syntax: INI as read by inih.  '#' starts a comment anywhere on a line (no
+ * value contains '#'), and so does ';' at the start of a line or after a
+ * blank.  Lines are at most INI_MAX_LINE - 3 = 197 characters (inih would
+ * split longer ones silently, so they are an error); an indented line without
+ * '=' continues the value of the key above it (long output lists).  A value
+ * is a number (strtod) followed by a UDUNITS-2 unit: '120 nm', '2.5e6 Pa.s',
+ * '10 min'; output lists repeat the unit: 'outputs = 1 s, 10 s, 1 h'.
  */
 #ifndef SL_DECK_H
 #define SL_DECK_H
@@ -20,12 +28,19 @@ void sl_deck_defaults(sl_params *p);
 /* Load and validate the deck at path into *p (p->deck_path is set too).
  * Returns SL_OK, or SL_ERR_DECK with sl_error_message() of the form
  *   "FILE:LINE: [section] key: expected ..., got '...'"
- * (LINE omitted for whole-deck problems such as a missing section).
- * Reads the file only; writes nothing. */
+ * (LINE omitted for whole-deck problems such as a missing section); the first
+ * problem in file order is reported, and a file that cannot be opened is
+ * SL_ERR_DECK too.  SL_ERR_NOMEM or SL_ERR_LIB (UDUNITS-2 database not found)
+ * otherwise.  *p is written only on success.  Loads the UDUNITS-2 unit system
+ * for the call and frees it; reads the file only; writes nothing, not even to
+ * stderr. */
 int sl_deck_load(const char *path, sl_params *p);
 
 /* Write the effective deck, every value in SI with its unit, as INI text that
- * sl_deck_load accepts again.  Returns SL_OK or SL_ERR_IO. */
+ * sl_deck_load accepts again and that reproduces *p exactly (each number is
+ * the shortest of %.1g..%.17g that reads back to the same double; E is
+ * written as mu, first/last/count as the explicit list).  Returns SL_OK or
+ * SL_ERR_IO (checked with ferror/fflush). */
 int sl_deck_write(FILE *f, const sl_params *p);
 
 /* Print the key table (section, key, unit, default, range, help) for --help. */
@@ -35,8 +50,10 @@ void sl_deck_print_help(FILE *f);
  * range l_e = (gamma s0^3/(3 mu))^(1/4), gamma h0^3/eta, ...), for `check`. */
 void sl_deck_print_check(FILE *f, const sl_params *p);
 
-/* Warnings about a valid but questionable deck (e.g. a domain shorter than
- * many elastic ranges), one line each to f; returns how many were printed. */
+/* Warnings about a valid but questionable deck, one line each to f starting
+ * "warning:": elastic and min(-xmin, xmax) < 15 l_e (end effects), or
+ * min(-xmin, xmax) < 5 w with w = 0.53 (gamma h0^3 t_last/eta)^(1/4) the
+ * levelling width at the last output.  Returns how many were printed. */
 int sl_deck_warn(FILE *f, const sl_params *p);
 
 #endif

@@ -116,20 +116,21 @@ static const key_def keys[] = {
    "lubrication|stokes", ST_NONE, 0, "liquid model"},
 
   {"grid", "xmin", K_LENGTH, "m", REQ_NO, -20e-6, "-20 um", NAN, NAN, 0, 0,
-   NULL, ST_DOUBLE, OFF(xmin), "left end of the domain (< 0: the step is at 0)"},
+   NULL, ST_DOUBLE, OFF(xmin),
+   "left end of the domain, < 0 (the step is at x = 0), < xmax"},
   {"grid", "xmax", K_LENGTH, "m", REQ_NO, 20e-6, "20 um", NAN, NAN, 0, 0, NULL,
-   ST_DOUBLE, OFF(xmax), "right end of the domain (> 0)"},
+   ST_DOUBLE, OFF(xmax), "right end of the domain, > 0"},
   {"grid", "cells", K_INT, "", REQ_NO, 2048, "2048", 16, 1048576, 0, 0, NULL,
    ST_LONG, OFF(cells), "number of finite-volume cells"},
 
   {"time", "outputs", K_TIMES, "s", REQ_TIME, 0, "required (or first/last/count)",
    0, INF, 1, 1, NULL, ST_NONE, 0,
    "output times, comma-separated, each with its unit, > 0, increasing"},
-  {"time", "first", K_TIME, "s", REQ_TIME, 0, "or outputs", 0, INF, 1, 1, NULL,
+  {"time", "first", K_TIME, "s", REQ_TIME, 0, "instead of outputs", 0, INF, 1, 1, NULL,
    ST_NONE, 0, "first output time of a log-spaced series"},
-  {"time", "last", K_TIME, "s", REQ_TIME, 0, "or outputs", 0, INF, 1, 1, NULL,
+  {"time", "last", K_TIME, "s", REQ_TIME, 0, "instead of outputs", 0, INF, 1, 1, NULL,
    ST_NONE, 0, "last output time of a log-spaced series (> first)"},
-  {"time", "count", K_INT, "", REQ_TIME, 0, "or outputs", 2, SL_MAX_OUTPUTS, 0,
+  {"time", "count", K_INT, "", REQ_TIME, 0, "instead of outputs", 2, SL_MAX_OUTPUTS, 0,
    0, NULL, ST_NONE, 0, "number of log-spaced outputs, both ends included"},
 
   {"solver", "rtol", K_REAL, "", REQ_NO, 1e-6, "1e-6", 1e-12, 1e-1, 0, 0, NULL,
@@ -209,12 +210,12 @@ static void range_text(const key_def *d, char *buf, size_t n)
   int has_lo = !isnan(d->lo) && !isinf(d->lo);
   int has_hi = !isnan(d->hi) && !isinf(d->hi);
   if (has_lo && has_hi)
-    snprintf(buf, n, "in %c%.6g, %.6g%c", d->lo_open ? '(' : '[', d->lo, d->hi,
+    snprintf(buf, n, "in %c%.12g, %.12g%c", d->lo_open ? '(' : '[', d->lo, d->hi,
              d->hi_open ? ')' : ']');
   else if (has_lo)
-    snprintf(buf, n, "%s %.6g", d->lo_open ? ">" : ">=", d->lo);
+    snprintf(buf, n, "%s %.12g", d->lo_open ? ">" : ">=", d->lo);
   else if (has_hi)
-    snprintf(buf, n, "%s %.6g", d->hi_open ? "<" : "<=", d->hi);
+    snprintf(buf, n, "%s %.12g", d->hi_open ? "<" : "<=", d->hi);
   else
     buf[0] = '\0';
 }
@@ -741,7 +742,7 @@ static void convert_entry(ctx *c, int k, const entry *e)
       if (c->ntimes > 0 && !(t > c->times[c->ntimes - 1])) {
         fail(c, e->line,
              "[%s] %s: expected strictly increasing times, got '%s' after "
-             "%.17g s",
+             "%.12g s",
              d->section, d->key, item, c->times[c->ntimes - 1]);
         return;
       }
@@ -826,16 +827,18 @@ static void cross_checks(ctx *c)
   int kxmin = K("xmin"), kxmax = K("xmax");
   double xmin = c->seen[kxmin] ? c->val[kxmin] : keys[kxmin].def;
   double xmax = c->seen[kxmax] ? c->val[kxmax] : keys[kxmax].def;
+  const char *txmin = c->seen[kxmin] ? c->given[kxmin] : keys[kxmin].def_text;
+  const char *txmax = c->seen[kxmax] ? c->given[kxmax] : keys[kxmax].def_text;
   int gl = later(c->seen[kxmin], c->seen[kxmax]);
   if (!gl) gl = NO_LINE;
   if (!(xmin < xmax))
-    fail(c, gl, "[grid] xmin, xmax: expected xmin < xmax, got xmin = %.17g m, "
-         "xmax = %.17g m", xmin, xmax);
+    fail(c, gl, "[grid] xmin, xmax: expected xmin < xmax, got xmin = '%s', "
+         "xmax = '%s'", txmin, txmax);
   else if (!(xmin < 0 && 0 < xmax))
     fail(c, gl,
          "[grid] xmin, xmax: expected a domain containing the step at x = 0 "
-         "(xmin < 0 < xmax), got xmin = %.17g m, xmax = %.17g m",
-         xmin, xmax);
+         "(xmin < 0 < xmax), got xmin = '%s', xmax = '%s'",
+         txmin, txmax);
 
   /* [time] */
   int kout = K("outputs"), kfirst = K("first"), klast = K("last"),
@@ -860,8 +863,8 @@ static void cross_checks(ctx *c)
       long n = c->ival[kcount];
       if (!(a < b)) {
         fail(c, later(c->seen[kfirst], c->seen[klast]),
-             "[time] first, last: expected first < last, got first = %.17g s, "
-             "last = %.17g s", a, b);
+             "[time] first, last: expected first < last, got first = '%s', "
+             "last = '%s'", c->given[kfirst], c->given[klast]);
       } else {
         double la = log(a), lb = log(b);
         c->ntimes = (size_t)n;
@@ -1181,8 +1184,10 @@ void sl_deck_print_help(FILE *f)
         snprintf(what, sizeof what, "%s [%s]", kind_word(d->kind), d->unit);
       else
         snprintf(what, sizeof what, "%s", kind_word(d->kind));
-      fprintf(f, "  %-10s %-18s default %-28s %s\n", d->key, what, d->def_text,
-              r);
+      char def[64];
+      snprintf(def, sizeof def, "%s%s", d->req == REQ_NO ? "default " : "",
+               d->def_text);
+      fprintf(f, "  %-10s %-18s %-36s %s\n", d->key, what, def, r);
       fprintf(f, "  %-10s %s\n", "", d->help);
     }
   }
