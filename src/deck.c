@@ -462,7 +462,7 @@ static int split_lines(ctx *c, const char *text, size_t len)
       char topic[96];
       line_topic(raw, clen, section, topic, sizeof topic);
       fail(c, lineno,
-           "%sexpected a line of at most %d characters, got %zu characters "
+           "%sexpected a line of at most %d bytes, got %zu bytes "
            "(split a long value over indented continuation lines)",
            topic, MAX_LINE, clen);
       continue; /* parse the rest; the first error in file order wins */

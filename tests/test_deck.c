@@ -606,7 +606,7 @@ Test(deck, error_over_long_line)
   char t[4096] = FILM SUB "[time]\noutputs = 1 s";
   for (int i = 2; i <= 40; i++) sprintf(t + strlen(t), ", %d s", i);
   strcat(t, "\n");
-  EXPECT_ERROR(t, 11, "[time] outputs", "characters");
+  EXPECT_ERROR(t, 11, "[time] outputs", "bytes");
   /* a long comment line is over-long too, but a 197-character line is fine */
   char ok[512] = FILM SUB TIME "# ";
   size_t n = strlen(ok);
@@ -618,7 +618,7 @@ Test(deck, error_over_long_line)
   ok[n + 195] = 'x';
   ok[n + 196] = '\n';
   ok[n + 197] = '\0';
-  EXPECT_ERROR(ok, 12, "198 characters", NULL);
+  EXPECT_ERROR(ok, 12, "198 bytes", NULL);
 }
 
 Test(deck, error_both_time_forms)
@@ -643,7 +643,7 @@ Test(deck, first_error_in_file_order)
   char t[1024] = "[film]\n# ";
   memset(t + strlen(t), 'y', 300);
   strcat(t, "\nh1 = 1 s\n");
-  EXPECT_ERROR(t, 2, "characters", NULL);
+  EXPECT_ERROR(t, 2, "302 bytes", NULL);
 }
 
 Test(deck, error_missing_file)
