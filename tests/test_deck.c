@@ -675,3 +675,32 @@ Test(deck, bad_corpus_is_rejected)
   closedir(d);
   cr_expect(n >= 25, "only %d decks in tests/decks/bad", n);
 }
+
+Test(deck, failed_load_leaves_params_alone)
+{
+  static sl_params p, q;
+  cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
+  memcpy(&q, &p, sizeof q);
+  cr_assert_eq(sl_deck_load("tests/decks/bad/09-mu-and-E.deck", &p), SL_ERR_DECK);
+  cr_expect(memcmp(&p, &q, sizeof p) == 0);
+}
+
+Test(deck, written_header_survives_odd_paths)
+{
+  static sl_params a, b;
+  cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &a), SL_OK);
+  /* a path far longer than a deck line, with a newline in it */
+  memset(a.deck_path, 'p', 1000);
+  a.deck_path[500] = '\n';
+  a.deck_path[1000] = '\0';
+  char path[64];
+  snprintf(path, sizeof path, "/tmp/sl_deck_rt_XXXXXX");
+  int fd = mkstemp(path);
+  cr_assert(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  cr_assert_eq(sl_deck_write(f, &a), SL_OK);
+  cr_assert_eq(fclose(f), 0);
+  cr_assert_eq(sl_deck_load(path, &b), SL_OK, "%s", sl_error_message());
+  assert_same(&a, &b);
+  unlink(path);
+}
