@@ -29,4 +29,12 @@ int sl_linear_eval(sl_linear *L, double t, long n, const double *x, double *h,
 double sl_linear_omega(const sl_params *p, double lambda);
 double sl_linear_omega2(const sl_params *p, double lambda);
 
+/* The Stokes-elastic kernels of the paper, k2~ and i ks2~ (m; even and odd in
+ * lambda, 0 on a rigid substrate), and the surface filter
+ * 1/(1 + gamma lambda^2 k~/mu) of the model chosen by p->liquid (k2~ for
+ * Stokes; 1 on a rigid substrate).  Finite for every finite lambda. */
+double sl_linear_k2(const sl_params *p, double lambda);
+double sl_linear_iks2(const sl_params *p, double lambda);
+double sl_linear_filter(const sl_params *p, double lambda);
+
 #endif
