@@ -437,9 +437,9 @@ static void check_by_cosine_series(sl_liquid liq, double t)
     de = fmax(de, fabs(d - ds));
   }
   cr_expect(umax > 1e-10, "u_s is zero?");
-  cr_expect(ue <= 1e-8 * umax, "liquid %d t=%g: u_s off by %.3e of max %.3e m", liq, t,
+  cr_expect(ue <= 1e-10 * umax, "liquid %d t=%g: u_s off by %.3e of max %.3e m", liq, t,
             ue / umax, umax);
-  cr_expect(de <= 1e-8 * dmax, "liquid %d t=%g: delta off by %.3e of max %.3e m", liq, t,
+  cr_expect(de <= 1e-10 * dmax, "liquid %d t=%g: delta off by %.3e of max %.3e m", liq, t,
             de / dmax, dmax);
   free(pm);
   free(x);
