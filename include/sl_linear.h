@@ -4,8 +4,9 @@
  * Lubrication-elastic (Omega, k~, k_s~), Stokes-elastic (Omega_2, k2~, ks2~)
  * and rigid (mu -> infinity, where h = h1 + h2 F(U) exactly), chosen by
  * p->substrate and p->liquid.  The real-space integrals over lambda are done
- * panel by panel with Gauss-Legendre quadrature, truncated where Omega t > ~60,
- * accurate to 1e-9 of h2 for every x and t > 0.
+ * panel by panel with Gauss-Legendre quadrature, truncated where Omega t > ~60
+ * (closed-form tails where the integrand does not decay: deep-liquid Stokes,
+ * t = 0), accurate to better than 1e-12 of h2 for every x and t >= 0 (measured).
  */
 #ifndef SL_LINEAR_H
 #define SL_LINEAR_H
@@ -14,13 +15,25 @@
 
 typedef struct sl_linear sl_linear;
 
-/* Prepare the solution for the parameters p (copied). */
+/* Prepare the solution for the parameters p (copied; uses h1, h2, gamma,
+ * eta, substrate, mu, s0, liquid).  Fails with SL_ERR_INVALID (message names
+ * the values) unless h0 > 0, gamma > 0, eta > 0 and, on an elastic
+ * substrate, mu > 0 and s0 > 0.  Free with sl_linear_destroy (NULL-safe,
+ * sets *L to NULL). */
 int sl_linear_create(sl_linear **L, const sl_params *p);
 void sl_linear_destroy(sl_linear **L);
 
 /* Evaluate at time t (s, t >= 0; t = 0 gives the initial state at 0+ for the
  * substrate fields) at the n points x (m).  Outputs (each n values, any may be
- * NULL): h (absolute surface height, m), delta (m), us (m), p (Pa).  */
+ * NULL): h (absolute surface height, m), delta (m), us (m), p (Pa).
+ * Delta = h - h0 - delta is the exact step at t = 0; there h is smooth on an
+ * elastic substrate, and p (singular like 1/x at x = 0 then) is returned as 0
+ * at x = 0 and, on a rigid substrate, everywhere.  The quadrature nodes are
+ * chosen per call from t and max|x| (shared by all points); evenly spaced
+ * points take a faster path.  2048 points at six times of the Fig. 5 case:
+ * ~25 ms (lubrication), ~70 ms (Stokes).  Fails with SL_ERR_INVALID for a
+ * negative or non-finite t or x, or when more than 4e6 nodes would be needed
+ * (t below ~1e-9 s on a 40 um domain), SL_ERR_NOMEM on allocation failure. */
 int sl_linear_eval(sl_linear *L, double t, long n, const double *x, double *h,
                    double *delta, double *us, double *p_Pa);
 

@@ -45,7 +45,11 @@
  *    int_L^inf l sin(l x)/(1 + beta l)  = (1/beta)[cos(L x)/x
  *                 - b (cos(b x)(pi/2 - Si(U x)) + sin(b x) Ci(U x))].
  *    Delta(x, 0) is the step; delta = h - h0 - Delta.
- * The kernels are evaluated once per node per time and reused for all x.
+ * The kernels are evaluated once per node per time and reused for all x; on
+ * evenly spaced points sin(l x) and cos(l x) are advanced by a rotation
+ * through l dx (restarted every BLK points), so the cost is a few flops per
+ * node and point.  The number of nodes grows like max|x| L_end, i.e. like
+ * max|x| t^(-1/3) (elastic), t^(-1/4) (rigid) for small t.
  * Units: SI throughout (m, s, Pa).
  */
 #include "sl_linear.h"
@@ -63,7 +67,7 @@
 #define NGL 16          /* Gauss-Legendre nodes per panel */
 #define CUT_WT 60.0     /* truncate where W t exceeds this */
 #define PANEL_DWT 15.0  /* at most this much W t (and c l) across a panel */
-#define MAX_NODES 50000000L
+#define MAX_NODES 4000000L /* 160 MB of node arrays; t >~ 1e-9 s on a 40 um grid */
 #define BLK 64          /* points per block of the x loop */
 
 struct sl_linear {
