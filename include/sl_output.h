@@ -77,4 +77,10 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info);
  * Accepts NULL and sets *w to NULL. */
 void sl_writer_destroy(sl_writer **w);
 
+/* Write v into buf (at least 32 bytes) exactly as snprintf(buf, 32, "%.17g", v)
+ * would, NUL-terminated, and return the length.  A faster path for finite
+ * normal doubles (x87 long double arithmetic, round-to-nearest mode assumed),
+ * falling back to snprintf wherever it could not be sure of the last digit. */
+int sl_output_format_g17(char *buf, double v);
+
 #endif
