@@ -95,8 +95,10 @@ int sl_output_format_g17(char *buf, double v)
     if (k > 54 || k < -54) break;
     long double s = scale10(a, k);
     long double fl = floorl(s), fr = s - fl;
-    /* Too close to a rounding tie to be sure of the last digit. */
-    if (fabsl(fr - 0.5L) < 0.03125L) break;
+    /* Too close to a rounding tie to be sure of the last digit: the error
+     * bound is 10^17 2^-64 < 0.0055 after one rounding, < 0.011 after two,
+     * and the margin is about three times that. */
+    if (fabsl(fr - 0.5L) < (k > 27 || k < -27 ? 0.03125L : 0.015625L)) break;
     D = (uint64_t)fl + (fr > 0.5L);
     if (D < E16)
       X--;
@@ -107,11 +109,22 @@ int sl_output_format_g17(char *buf, double v)
   }
   if (!found) return snprintf(buf, NUM_CAP, "%.17g", v);
 
+  /* Digits two at a time, in 32-bit arithmetic: D = hi 10^8 + lo. */
+  static const char pairs[201] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
   char d[17];
-  for (int i = 16; i >= 0; i--) {
-    d[i] = (char)('0' + (int)(D % 10));
-    D /= 10;
+  uint32_t hi = (uint32_t)(D / 100000000u), lo = (uint32_t)(D % 100000000u);
+  for (int i = 15; i >= 9; i -= 2) {
+    memcpy(d + i, pairs + 2 * (lo % 100), 2);
+    lo /= 100;
   }
+  for (int i = 7; i >= 1; i -= 2) {
+    memcpy(d + i, pairs + 2 * (hi % 100), 2);
+    hi /= 100;
+  }
+  d[0] = (char)('0' + hi);
   int nd = 17; /* %g drops trailing zeros */
   while (nd > 1 && d[nd - 1] == '0') nd--;
 
