@@ -253,35 +253,53 @@ static double now_s(void)
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-/* Not a pass/fail test of speed (machines differ): prints the cost of one
- * 16384-cell snapshot so that a regression is visible in the log. */
+/* Burn CPU for sec seconds, as the solver would between two output times. */
+static void busy(double sec)
+{
+  volatile double acc = 0.0;
+  double t0 = now_s();
+  while (now_s() - t0 < sec) acc += 1.0;
+}
+
+/* Not a pass/fail test of speed (machines differ): prints what one
+ * 16384-cell snapshot costs, back to back (the formatting and writing
+ * throughput) and with 40 ms of simulated solver work between snapshots
+ * (what the caller waits for when the writer thread overlaps the solver). */
 Test(output, snapshot_cost_16384)
 {
-  char *dir = make_tmpdir();
   sl_params p = test_params();
   p.cells = 16384;
-  sl_writer *w = NULL;
-  cr_assert_eq(sl_writer_open(&w, dir, &p), SL_OK, "%s", sl_error_message());
   cols cc;
   sl_snapshot s = snap(&cc, p.cells, 0, 1.0);
   for (long i = 0; i < p.cells; i++) cc.h[i] = 1.385e-6 + 2.215e-6 * (double)i / 16384.0;
   sl_obs o = obs_for(1.0);
-  double t0 = now_s();
-  for (int k = 0; k < 6; k++) {
-    s.t = 1.7 * (k + 1);
-    cr_assert_eq(sl_writer_snapshot(w, &s, &o), SL_OK);
+  for (int mode = 0; mode < 2; mode++) {
+    char *dir = make_tmpdir();
+    sl_writer *w = NULL;
+    cr_assert_eq(sl_writer_open(&w, dir, &p), SL_OK, "%s", sl_error_message());
+    double in_calls = 0.0, t0 = now_s();
+    for (int k = 0; k < 6; k++) {
+      if (mode == 1) busy(0.04);
+      s.t = 1.7 * (k + 1);
+      double a = now_s();
+      cr_assert_eq(sl_writer_snapshot(w, &s, &o), SL_OK);
+      in_calls += now_s() - a;
+    }
+    double t1 = now_s();
+    sl_run_info in = ok_info();
+    cr_assert_eq(sl_writer_finish(w, &p, &in), SL_OK, "%s", sl_error_message());
+    double t2 = now_s();
+    if (mode == 0)
+      fprintf(stderr, "output: back to back, 6 x 16384-cell snapshots + finish: %.1f ms "
+              "(%.2f ms per snapshot, finish incl. fsync %.1f ms)\n",
+              (t2 - t0) * 1e3, (t2 - t0 - (t2 - t1)) / 6 * 1e3, (t2 - t1) * 1e3);
+    else
+      fprintf(stderr, "output: with solver work between, caller waits %.2f ms in 6 "
+              "snapshot calls + %.1f ms in finish\n", in_calls * 1e3, (t2 - t1) * 1e3);
+    sl_writer_destroy(&w);
+    rm_dir(dir);
   }
-  double t1 = now_s();
-  sl_run_info in = ok_info();
-  cr_assert_eq(sl_writer_finish(w, &p, &in), SL_OK, "%s", sl_error_message());
-  double t2 = now_s();
-  cr_log_info("16384 cells: %.2f ms per snapshot, %.2f ms finish", (t1 - t0) / 6 * 1e3,
-              (t2 - t1) * 1e3);
-  fprintf(stderr, "output: 16384-cell snapshot %.2f ms each (6 in %.1f ms), finish %.1f ms\n",
-          (t1 - t0) / 6 * 1e3, (t1 - t0) * 1e3, (t2 - t1) * 1e3);
-  sl_writer_destroy(&w);
   cols_free(&cc);
-  rm_dir(dir);
 }
 
 /* --------------------------------------------------------- prepare_dir */
