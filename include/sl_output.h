@@ -67,10 +67,6 @@ int sl_output_prepare_dir(const char *dir, int force);
 int sl_writer_open(sl_writer **w, const char *dir, const sl_params *p);
 
 /* Append one output time to both files and flush. */
-/* The arrays are copied and written by a background thread; the call returns
- * once the copy is made (waiting first if the previous snapshot is still being
- * written).  A write error of an earlier snapshot is returned here or by
- * sl_writer_finish. */
 int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o);
 
 /* Close and rename profiles/series into place and write summary.json

@@ -7,11 +7,7 @@
  * older file of that name stays intact until the rename replaces it.
  * profiles.csv and series.csv stay open under their .tmp names between
  * snapshots and are flushed (not fsync'ed: that would cost a disk round trip
- * per output time) after each one, by a writer thread: sl_writer_snapshot
- * copies the arrays and returns, the thread formats and writes while the
- * solver goes on, finish and destroy join it.  At most one snapshot is in
- * flight, so a crash loses at most the output time just handed over (its
- * .tmp file is never renamed then anyway).
+ * per output time) after each one.
  *
  * Numbers are printed exactly as printf("%.17g") prints them, but by a faster
  * formatter (sl_output_format_g17): one profile row costs 6 conversions and a
@@ -29,7 +25,6 @@
 #include <fcntl.h>
 #include <float.h>
 #include <math.h>
-#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -324,41 +319,13 @@ static void outfile_discard(outfile *o)
 
 /* ---------------------------------------------------------------- writer */
 
-/* One output time, copied so that the caller's arrays are free again as soon
- * as sl_writer_snapshot returns. */
-typedef struct job {
-  double t;
-  long n;
-  double *col;  /* 5 n values: x, h, delta, us, p */
-  size_t col_cap; /* values allocated in col */
-  sl_obs o;
-} job;
-
-/* The writer thread formats and writes one job while the caller goes on with
- * the next time step; sl_writer_snapshot only copies (about 0.1 ms for 16384
- * cells) and waits if the previous job is still being written.  A write error
- * in the thread is kept (code and message, since the error record is
- * thread-local) and returned by the next snapshot or by finish. */
 struct sl_writer {
   char dir[PATH_CAP];
   outfile prof, series;
-  char *buf; /* one formatted snapshot (writer thread only) */
+  char *buf; /* one formatted snapshot */
   size_t cap;
   int finished;
-
-  pthread_t thread;
-  int thread_started;
-  pthread_mutex_t mu;
-  pthread_cond_t cv;
-  int sync_ready; /* mu and cv initialised */
-  int pending;    /* job holds a snapshot not yet written */
-  int quit;       /* the thread should leave once idle */
-  job jb;
-  int werr;       /* first error of the writer thread, 0 if none */
-  char wmsg[2048];
 };
-
-static void *writer_main(void *arg);
 
 static int write_deck(const char *dir, const sl_params *p)
 {
@@ -394,16 +361,6 @@ int sl_writer_open(sl_writer **w, const char *dir, const sl_params *p)
   if (rc == SL_OK) rc = outfile_write(&q->series, SERIES_HEADER, sizeof SERIES_HEADER - 1);
   if (rc == SL_OK) rc = outfile_flush(&q->series);
   if (rc == SL_OK) rc = sync_dir(dir);
-  if (rc == SL_OK) {
-    int e = pthread_mutex_init(&q->mu, NULL);
-    if (e == 0 && (e = pthread_cond_init(&q->cv, NULL)) != 0) pthread_mutex_destroy(&q->mu);
-    if (e == 0) q->sync_ready = 1;
-    if (e == 0 && (e = pthread_create(&q->thread, NULL, writer_main, q)) == 0)
-      q->thread_started = 1;
-    if (e != 0)
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                        "cannot start the output writer thread: %s", strerror(e));
-  }
   if (rc != SL_OK) {
     sl_writer_destroy(&q);
     return rc;
@@ -422,118 +379,40 @@ static char *put_row(char *q, const double *v, int k)
   return q;
 }
 
-/* Format and write one job (writer thread). */
-static int write_job(sl_writer *w, const job *jb)
-{
-  /* Each row holds at most 6 numbers of NUM_CAP - 1 characters + separators. */
-  size_t need = (size_t)jb->n * (6 * NUM_CAP) + 1;
-  if (need > w->cap) {
-    char *nb = realloc(w->buf, need);
-    if (!nb) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell snapshot", jb->n);
-    w->buf = nb;
-    w->cap = need;
-  }
-  const long n = jb->n;
-  const double *x = jb->col, *h = x + n, *d = h + n, *us = d + n, *pr = us + n;
-  char tb[NUM_CAP];
-  size_t tl = (size_t)sl_output_format_g17(tb, jb->t);
-  char *q = w->buf;
-  for (long i = 0; i < n; i++) {
-    memcpy(q, tb, tl);
-    q += tl;
-    *q++ = ',';
-    double v[5] = {x[i], h[i], d[i], us[i], pr[i]};
-    q = put_row(q, v, 5);
-  }
-  SL_TRY(outfile_write(&w->prof, w->buf, (size_t)(q - w->buf)));
-  SL_TRY(outfile_flush(&w->prof));
-
-  const sl_obs *o = &jb->o;
-  double r[8] = {o->t, o->w, o->x_dip, o->h_dip, o->x_bump, o->h_bump,
-                 o->delta_max, o->volume};
-  char line[8 * NUM_CAP + 1];
-  char *e = put_row(line, r, 8);
-  SL_TRY(outfile_write(&w->series, line, (size_t)(e - line)));
-  SL_TRY(outfile_flush(&w->series));
-  return SL_OK;
-}
-
-static void *writer_main(void *arg)
-{
-  sl_writer *w = arg;
-  pthread_mutex_lock(&w->mu);
-  for (;;) {
-    while (!w->pending && !w->quit) pthread_cond_wait(&w->cv, &w->mu);
-    if (!w->pending) break;
-    pthread_mutex_unlock(&w->mu);
-    /* After an error the files are marked bad; later jobs are dropped. */
-    int rc = w->werr ? SL_OK : write_job(w, &w->jb);
-    pthread_mutex_lock(&w->mu);
-    if (rc < 0 && !w->werr) {
-      w->werr = rc;
-      snprintf(w->wmsg, sizeof w->wmsg, "%s", sl_error_message());
-    }
-    w->pending = 0;
-    pthread_cond_broadcast(&w->cv);
-  }
-  pthread_mutex_unlock(&w->mu);
-  return NULL;
-}
-
-/* Wait until the writer thread has no job; returns its error, if any. */
-static int wait_idle(sl_writer *w)
-{
-  if (!w->thread_started) return w->werr;
-  pthread_mutex_lock(&w->mu);
-  while (w->pending) pthread_cond_wait(&w->cv, &w->mu);
-  int rc = w->werr;
-  pthread_mutex_unlock(&w->mu);
-  return rc;
-}
-
-/* Let the writer thread finish its job and leave. */
-static void stop_thread(sl_writer *w)
-{
-  if (!w->thread_started) return;
-  pthread_mutex_lock(&w->mu);
-  w->quit = 1;
-  pthread_cond_broadcast(&w->cv);
-  pthread_mutex_unlock(&w->mu);
-  pthread_join(w->thread, NULL);
-  w->thread_started = 0;
-}
-
 int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
 {
   if (!w || !s || !o || s->n < 1 || !s->x || !s->h || !s->delta || !s->us || !s->p)
     SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: NULL argument or no cells");
   if (w->finished || !w->prof.f || !w->series.f)
     SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: the writer is already finished");
-  if (wait_idle(w) < 0) SL_ERROR(w->werr, "%s", w->wmsg);
 
-  /* The thread is idle: the job is ours until pending is set. */
-  job *jb = &w->jb;
-  size_t need = 5 * (size_t)s->n;
-  if (need > jb->col_cap) {
-    double *nc = realloc(jb->col, need * sizeof *nc);
-    if (!nc) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell snapshot", s->n);
-    jb->col = nc;
-    jb->col_cap = need;
+  /* Each row holds at most 6 numbers of NUM_CAP - 1 characters + separators. */
+  size_t need = (size_t)s->n * (6 * NUM_CAP) + 1;
+  if (need > w->cap) {
+    char *nb = realloc(w->buf, need);
+    if (!nb) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell snapshot", s->n);
+    w->buf = nb;
+    w->cap = need;
   }
-  size_t bytes = (size_t)s->n * sizeof(double);
-  memcpy(jb->col, s->x, bytes);
-  memcpy(jb->col + s->n, s->h, bytes);
-  memcpy(jb->col + 2 * s->n, s->delta, bytes);
-  memcpy(jb->col + 3 * s->n, s->us, bytes);
-  memcpy(jb->col + 4 * s->n, s->p, bytes);
-  jb->t = s->t;
-  jb->n = s->n;
-  jb->o = *o;
+  char tb[NUM_CAP];
+  size_t tl = (size_t)sl_output_format_g17(tb, s->t);
+  char *q = w->buf;
+  for (long i = 0; i < s->n; i++) {
+    memcpy(q, tb, tl);
+    q += tl;
+    *q++ = ',';
+    double v[5] = {s->x[i], s->h[i], s->delta[i], s->us[i], s->p[i]};
+    q = put_row(q, v, 5);
+  }
+  SL_TRY(outfile_write(&w->prof, w->buf, (size_t)(q - w->buf)));
+  SL_TRY(outfile_flush(&w->prof));
 
-  pthread_mutex_lock(&w->mu);
-  w->pending = 1;
-  pthread_cond_broadcast(&w->cv);
-  pthread_mutex_unlock(&w->mu);
+  double r[8] = {o->t, o->w, o->x_dip, o->h_dip, o->x_bump, o->h_bump,
+                 o->delta_max, o->volume};
+  char line[8 * NUM_CAP + 1];
+  char *e = put_row(line, r, 8);
+  SL_TRY(outfile_write(&w->series, line, (size_t)(e - line)));
+  SL_TRY(outfile_flush(&w->series));
   return SL_OK;
 }
 
@@ -708,8 +587,6 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info)
   if (!w || !p || !info) SL_ERROR(SL_ERR_INVALID, "sl_writer_finish: NULL argument");
   if (w->finished) SL_ERROR(SL_ERR_INVALID, "sl_writer_finish called twice");
   w->finished = 1; /* no more snapshots, whatever happens below */
-  stop_thread(w);
-  if (w->werr < 0) SL_ERROR(w->werr, "%s", w->wmsg);
   SL_TRY(outfile_commit(&w->prof));
   SL_TRY(outfile_commit(&w->series));
   SL_TRY(write_summary(w->dir, p, info));
@@ -720,12 +597,6 @@ void sl_writer_destroy(sl_writer **w)
 {
   if (!w || !*w) return;
   sl_writer *q = *w;
-  stop_thread(q);
-  if (q->sync_ready) {
-    pthread_cond_destroy(&q->cv);
-    pthread_mutex_destroy(&q->mu);
-  }
-  free(q->jb.col);
   outfile_discard(&q->prof);
   outfile_discard(&q->series);
   free(q->buf);

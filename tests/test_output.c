@@ -262,9 +262,8 @@ static void busy(double sec)
 }
 
 /* Not a pass/fail test of speed (machines differ): prints what one
- * 16384-cell snapshot costs, back to back (the formatting and writing
- * throughput) and with 40 ms of simulated solver work between snapshots
- * (what the caller waits for when the writer thread overlaps the solver). */
+ * 16384-cell snapshot costs, back to back and with 40 ms of simulated solver
+ * work between snapshots (cold caches, as in a run). */
 Test(output, snapshot_cost_16384)
 {
   sl_params p = test_params();
