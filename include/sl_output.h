@@ -83,4 +83,9 @@ void sl_writer_destroy(sl_writer **w);
  * falling back to snprintf wherever it could not be sure of the last digit. */
 int sl_output_format_g17(char *buf, double v);
 
+/* 1 when the fast path of sl_output_format_g17 is in use here (x87 long double
+ * with 64 bits at run time; 0 e.g. under valgrind, where every number goes
+ * through snprintf). */
+int sl_output_g17_fast(void);
+
 #endif

@@ -15,7 +15,8 @@
  * fast path scales |v| by an exact power of ten in x87 long double (64-bit
  * significand), which leaves an absolute error below 2^-6 on the 17-digit
  * integer; when the fractional part lies within 1/32 of one half (or the
- * value is zero, subnormal, huge, tiny, NaN or Inf) it hands over to
+ * value is zero, subnormal, huge, tiny, NaN or Inf, or long double turns
+ * out not to have 64 bits at run time, as under valgrind) it hands over to
  * snprintf, so every digit it prints is the correctly rounded one.
  */
 #include "sl_output.h"
@@ -75,9 +76,21 @@ static long double scale10(double a, int k)
   return s;
 }
 
-int sl_output_format_g17(char *buf, double v)
+/* Does long double arithmetic really carry a 64-bit significand right now?
+ * Checked at run time, on every call: valgrind emulates x87 with 53 bits, and
+ * the x87 precision-control word can be lowered by other code. */
+static int ld_is_64bit(void)
 {
-  if (LDBL_MANT_DIG < 64 || !isfinite(v) || v == 0.0 || fabs(v) < DBL_MIN)
+  if (LDBL_MANT_DIG < 64) return 0;
+  volatile long double big = 9223372036854775808.0L; /* 2^63 */
+  volatile long double sum = big + 1.0L;
+  return sum - big == 1.0L;
+}
+
+/* %.17g; the fast path only when ld64 (ld_is_64bit() checked by the caller). */
+static int format_g17(char *buf, double v, int ld64)
+{
+  if (!ld64 || !isfinite(v) || v == 0.0 || fabs(v) < DBL_MIN)
     return snprintf(buf, NUM_CAP, "%.17g", v);
 
   const uint64_t E16 = 10000000000000000ULL, E17 = 100000000000000000ULL;
@@ -163,6 +176,10 @@ int sl_output_format_g17(char *buf, double v)
   *q = '\0';
   return (int)(q - buf);
 }
+
+int sl_output_format_g17(char *buf, double v) { return format_g17(buf, v, ld_is_64bit()); }
+
+int sl_output_g17_fast(void) { return ld_is_64bit(); }
 
 /* ---------------------------------------------------------- directories */
 
@@ -370,10 +387,10 @@ int sl_writer_open(sl_writer **w, const char *dir, const sl_params *p)
 }
 
 /* Append text for each of the k numbers, comma separated, then '\n'. */
-static char *put_row(char *q, const double *v, int k)
+static char *put_row(char *q, const double *v, int k, int ld64)
 {
   for (int j = 0; j < k; j++) {
-    q += sl_output_format_g17(q, v[j]);
+    q += format_g17(q, v[j], ld64);
     *q++ = j + 1 < k ? ',' : '\n';
   }
   return q;
@@ -394,15 +411,16 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
     w->buf = nb;
     w->cap = need;
   }
+  const int ld64 = ld_is_64bit(); /* once per snapshot, not per number */
   char tb[NUM_CAP];
-  size_t tl = (size_t)sl_output_format_g17(tb, s->t);
+  size_t tl = (size_t)format_g17(tb, s->t, ld64);
   char *q = w->buf;
   for (long i = 0; i < s->n; i++) {
     memcpy(q, tb, tl);
     q += tl;
     *q++ = ',';
     double v[5] = {s->x[i], s->h[i], s->delta[i], s->us[i], s->p[i]};
-    q = put_row(q, v, 5);
+    q = put_row(q, v, 5, ld64);
   }
   SL_TRY(outfile_write(&w->prof, w->buf, (size_t)(q - w->buf)));
   SL_TRY(outfile_flush(&w->prof));
@@ -410,7 +428,7 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
   double r[8] = {o->t, o->w, o->x_dip, o->h_dip, o->x_bump, o->h_bump,
                  o->delta_max, o->volume};
   char line[8 * NUM_CAP + 1];
-  char *e = put_row(line, r, 8);
+  char *e = put_row(line, r, 8, ld64);
   SL_TRY(outfile_write(&w->series, line, (size_t)(e - line)));
   SL_TRY(outfile_flush(&w->series));
   return SL_OK;

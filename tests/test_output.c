@@ -230,6 +230,8 @@ Test(output, g17_matches_snprintf_on_random_doubles)
   /* 4 million: raw bit patterns (every exponent, subnormals, NaN payloads),
    * random signed values over 10^-30..10^30, and values in the ranges the
    * solver writes (m, Pa, s). */
+  fprintf(stderr, "output: %%.17g fast path %s\n",
+          sl_output_g17_fast() ? "active" : "OFF (everything via snprintf)");
   for (long i = 0; i < 4000000; i++) {
     uint64_t r = next();
     double v;
