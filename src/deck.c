@@ -148,6 +148,9 @@ static const key_def keys[] = {
   {"solver", "inner_tol", K_REAL, "", REQ_NO, 1e-12, "1e-12", 1e-15, 1e-3, 0, 0,
    NULL, ST_DOUBLE, OFF(inner_tol),
    "relative tolerance of the drag inner solve"},
+  {"solver", "jtimes", K_CHOICE, "", REQ_NO, 0, "approx", NAN, NAN, 0, 0, "approx|dq",
+   ST_NONE, 0,
+   "Krylov J v: approx = M0^-1 J_f v (4 transforms) | dq = difference quotient"},
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])
@@ -906,6 +909,7 @@ static void apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("mobility")]) p->mobility = (sl_mobility)c->choice[k];
   if (c->seen[k = K("drag")]) p->drag = (sl_drag)c->choice[k];
   if (c->seen[k = K("liquid")]) p->liquid = (sl_liquid)c->choice[k];
+  if (c->seen[k = K("jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("E")]) p->mu = c->val[k] / 3.0;
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
   p->n_outputs = c->ntimes;
@@ -1070,6 +1074,7 @@ static int choice_of(const sl_params *p, const char *key)
   if (!strcmp(key, "type")) return (int)p->substrate;
   if (!strcmp(key, "mobility")) return (int)p->mobility;
   if (!strcmp(key, "drag")) return (int)p->drag;
+  if (!strcmp(key, "jtimes")) return p->jtimes_dq;
   return (int)p->liquid;
 }
 
@@ -1234,11 +1239,13 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   double half = fmin(-p->xmin, p->xmax);
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = elastic_range(p);
-    if (half < 15.0 * le) {
+    /* model.md sec. 3: at t = 0+ a half-domain of 7.5 l_e leaves 8e-4 h2 of
+     * error at the ends, 15 l_e 2e-5 h2. */
+    if (half < 10.0 * le) {
       fprintf(f,
               "warning: %s: the domain half-length min(-xmin, xmax) = %.3g m "
-              "is %.4g elastic ranges l_e = %.3g m, fewer than 15: end effects "
-              "pollute the solution\n",
+              "is %.4g elastic ranges l_e = %.3g m, fewer than 10: end effects "
+              "of order 1e-4 h2 or more pollute the solution\n",
               p->deck_path, half, half / le, le);
       n++;
     }

@@ -368,9 +368,15 @@ Test(deck, warnings)
   static sl_params p;
   char *buf = NULL;
   size_t len = 0;
-  /* the paper's deck: 20 um is 14.95 l_e, just short of 15 */
+  /* the paper's deck: 20 um is 14.95 l_e, no warning */
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
   FILE *f = open_memstream(&buf, &len);
+  cr_expect_eq(sl_deck_warn(f, &p), 0);
+  fclose(f);
+  free(buf);
+  /* +-13 um is 9.72 l_e: warned */
+  load_ok(FILM SUB "[grid]\nxmin = -13 um\nxmax = 13 um\n" TIME, &p);
+  f = open_memstream(&buf, &len);
   cr_expect_eq(sl_deck_warn(f, &p), 1);
   fclose(f);
   cr_expect(strncmp(buf, "warning:", 8) == 0, "%s", buf);
@@ -385,7 +391,7 @@ Test(deck, warnings)
             "%s", buf);
   free(buf);
   /* both */
-  load_ok(FILM SUB "[time]\noutputs = 1e9 s\n", &p);
+  load_ok(FILM SUB "[grid]\nxmin = -13 um\nxmax = 13 um\n[time]\noutputs = 1e9 s\n", &p);
   f = open_memstream(&buf, &len);
   cr_expect_eq(sl_deck_warn(f, &p), 2);
   fclose(f);
