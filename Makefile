@@ -10,7 +10,7 @@
 CC      ?= cc
 BUILD   ?= build
 BIN     ?= bin
-OPT     ?= -O2
+OPT     ?= -O3
 CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_XOPEN_SOURCE=700 \
            -Iinclude -I/usr/include/suitesparse -I/usr/include/cjson $(EXTRA_CFLAGS)
 LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \

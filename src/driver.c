@@ -27,6 +27,7 @@
 #include "sl_film.h"
 #include "sl_grid.h"
 #include "sl_linear.h"
+#include "sl_nvector.h"
 #include "sl_observables.h"
 #include "sl_precond.h"
 
@@ -300,6 +301,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "N_VNew_Serial failed");
     goto cleanup;
   }
+  sl_nvector_optimize(r->y); /* before CVODE clones it */
   double *Delta = N_VGetArrayPointer(r->y);
   sl_film_initial(r->F, Delta);
 

@@ -42,37 +42,42 @@ struct sl_elastic {
   double *sig;   /* sigma_m */
   double *chat, *yhat; /* coefficient scratch, n each */
   double *w0, *w1, *w2; /* work, n + 1 each */
-  double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles cos/sin(pi k/(2N)) */
+  double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
   fftw_complex *fV;     /* n/2 + 1 */
   fftw_plan r2c, c2r, dst_cell;
 };
 
-/* out = REDFT10(in) = 2 sum_j in_j cos(pi (2j+1) k/(2N)).  in may equal out. */
+/* out = REDFT10(in) = 2 sum_j in_j cos(pi (2j+1) k/(2N)).  in may equal out.
+ * Local restrict pointers let the compiler keep everything in registers. */
 static void dct2(sl_elastic *e, const double *in, double *out)
 {
-  long n = e->n;
-  double *v = e->fv;
+  long n = e->n, h = n / 2;
+  double *restrict v = e->fv;
+  const double *restrict tc = e->tc, *restrict ts = e->ts;
+  const double *restrict V = (const double *)e->fV; /* re, im interleaved */
   for (long j = 0; 2 * j < n; j++) v[j] = in[2 * j];
   for (long j = 0; 2 * j + 1 < n; j++) v[n - 1 - j] = in[2 * j + 1];
   fftw_execute(e->r2c);
-  fftw_complex *V = e->fV;
-  for (long k = 0; k <= n / 2; k++) out[k] = 2.0 * (e->tc[k] * V[k][0] + e->ts[k] * V[k][1]);
-  for (long k = n / 2 + 1; k < n; k++)
-    out[k] = 2.0 * (e->tc[k] * V[n - k][0] - e->ts[k] * V[n - k][1]);
+  for (long k = 0; k <= h; k++) out[k] = tc[k] * V[2 * k] + ts[k] * V[2 * k + 1];
+  for (long k = h + 1; k < n; k++) out[k] = tc[k] * V[2 * (n - k)] - ts[k] * V[2 * (n - k) + 1];
 }
 
 /* out = REDFT01(in) = in_0 + 2 sum_{m>=1} in_m cos(pi m (2k+1)/(2N)). */
 static void dct3(sl_elastic *e, const double *in, double *out)
 {
-  long n = e->n;
-  fftw_complex *V = e->fV;
-  for (long k = 0; k <= n / 2; k++) {
-    double a = in[k], b = k ? in[n - k] : 0.0;
-    V[k][0] = a * e->tc[k] + b * e->ts[k];
-    V[k][1] = a * e->ts[k] - b * e->tc[k];
+  long n = e->n, h = n / 2;
+  double *restrict V = (double *)e->fV;
+  const double *restrict tc = e->tc, *restrict ts = e->ts;
+  /* tc, ts hold 2 cos, 2 sin (the DCT-II's factor 2): halve them here. */
+  V[0] = 0.5 * in[0] * tc[0];
+  V[1] = 0.5 * in[0] * ts[0];
+  for (long k = 1; k <= h; k++) {
+    double a = in[k], b = in[n - k];
+    V[2 * k] = 0.5 * (a * tc[k] + b * ts[k]);
+    V[2 * k + 1] = 0.5 * (a * ts[k] - b * tc[k]);
   }
   fftw_execute(e->c2r);
-  const double *v = e->fv;
+  const double *restrict v = e->fv;
   for (long j = 0; 2 * j < n; j++) out[2 * j] = v[j];
   for (long j = 0; 2 * j + 1 < n; j++) out[2 * j + 1] = v[n - 1 - j];
 }
@@ -126,8 +131,8 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     double a = gam * s2 * k / mu;
     double us = (iks / mu) * gam * s2 / (1.0 + a);
     e->sig[m] = s;
-    e->tc[m] = cos(M_PI * (double)m / (2.0 * (double)n));
-    e->ts[m] = sin(M_PI * (double)m / (2.0 * (double)n));
+    e->tc[m] = 2.0 * cos(M_PI * (double)m / (2.0 * (double)n));
+    e->ts[m] = 2.0 * sin(M_PI * (double)m / (2.0 * (double)n));
     e->a[m] = a;
     e->to_h[m] = inv2n / (1.0 + a);
     e->to_p[m] = gam * s2 * e->to_h[m];

@@ -117,7 +117,10 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   }
 
   klu_l_defaults(&P->common);
-  P->sym = klu_l_analyze(n, P->Ap, P->Ai, &P->common);
+  /* A band matrix is its own best ordering: natural order keeps L and U in
+   * the band, and it is irreducible, so the BTF search is wasted. */
+  P->common.btf = 0;
+  P->sym = klu_l_analyze_given(n, P->Ap, P->Ai, NULL, NULL, &P->common);
   if (!P->sym) {
     int status = P->common.status;
     sl_precond_destroy(&P);
