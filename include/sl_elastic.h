@@ -71,6 +71,15 @@ void sl_elastic_apply_one_plus_a(sl_elastic *E, double *v);
 /* In-place multiplication by M0 (I + A) in one transform pair. */
 void sl_elastic_apply_m0_one_plus_a(sl_elastic *E, double *v);
 
+/* The spectral frame of the preconditioner (sl_precond.h):
+ *   y = C^-1 diag(m0) C r        (m0 = 1 when with_m0 is 0)
+ *   solve(ctx, y)                (in place: y <- K~^-1 y)
+ *   z = C^-1 diag(1 + a) (C y + diag(c) C y0),  y0 = y before the solve
+ * with C the normalised cosine transform.  c (N values) may be NULL.  r and
+ * z may alias.  3 or 4 transforms.  Returns what solve returned (0 = ok). */
+int sl_elastic_prec_apply(sl_elastic *E, const double *r, double *z, int with_m0,
+                          const double *c, int (*solve)(void *ctx, double *y), void *ctx);
+
 /* beta[k], k = 0..N: the real-space kernel of the cosine-diagonal operator
  * with symbol b_m = m0_m (1 + a_m) - 1 (m0 = 1 when with_m0 is 0), so that
  * the operator's matrix is B_ij = beta[|i-j|] + beta[i+j+1] (index folded

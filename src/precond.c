@@ -26,6 +26,9 @@ struct sl_precond {
   double *Bt;        /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
   double *Jl;        /* 5 x n band of J_loc */
   double *v, *w;     /* n work vectors */
+  double *bs, *bts, *s4; /* symbols b_m, b~_m and gamma sigma_m^4 (elastic only) */
+  double *corr;      /* n: the cosine-space correction of the last setup */
+  double mob_ref;    /* mean face mobility at the last Jacobian evaluation */
   SuiteSparse_long *Ap, *Ai;
   double *Ax;
   klu_l_common common;
@@ -89,30 +92,41 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   }
   P->Ap[n] = nz;
 
-  /* B~: the banded part of M0 (I + A) - I, columns summing to zero. */
-  if (P->band > 0) {
+  /* B~: kernel of M0 (I + A) - I cut at the band; its symbol b~ and the
+   * exact one b, for the correction.  The cut drops the kernel's negative
+   * tail (~ -1/k^2), so b~ >= b at long waves: the correction is positive
+   * there, and at m = 0 it restores 1^T P^-1 = 1^T, i.e. mass. */
+  if (F->E) {
+    int with_m0 = F->drag != SL_DRAG_OFF;
+    P->bs = malloc((size_t)n * sizeof(double));
+    P->bts = malloc((size_t)n * sizeof(double));
+    P->s4 = malloc((size_t)n * sizeof(double));
+    P->corr = malloc((size_t)n * sizeof(double));
     double *beta = malloc((size_t)(n + 1) * sizeof(double));
-    if (!beta) {
-      sl_precond_destroy(&P);
-      SL_ERROR(SL_ERR_NOMEM, "out of memory for the band kernel");
-    }
-    int rc = sl_elastic_band_kernel(F->E, F->drag != SL_DRAG_OFF, beta);
+    int rc = P->bs && P->bts && P->s4 && P->corr && beta ? SL_OK : SL_ERR_NOMEM;
+    if (rc == SL_OK) rc = sl_elastic_band_kernel(F->E, with_m0, beta);
     if (rc < 0) {
       free(beta);
       sl_precond_destroy(&P);
+      if (rc == SL_ERR_NOMEM) SL_ERROR(rc, "out of memory for the preconditioner symbols");
       return rc;
     }
-    for (long j = 0; j < n; j++) {
-      double colsum = 0.0;
+    const double *a = sl_elastic_symbol_a(F->E), *m0 = sl_elastic_symbol_m0(F->E);
+    for (long m = 0; m < n; m++) {
+      double s = 2.0 / F->dx * sin(M_PI * (double)m / (2.0 * (double)n));
+      P->s4[m] = F->p->gamma * s * s * s * s;
+      P->bs[m] = (with_m0 ? m0[m] : 1.0) * (1.0 + a[m]) - 1.0;
+      double bt = beta[0];
+      for (int k = 1; k <= P->band; k++) bt += 2.0 * beta[k] * cos(M_PI * (double)m * k / (double)n);
+      P->bts[m] = bt;
+    }
+    for (long j = 0; j < n; j++)
       for (long i = lmax(0, j - P->band); i <= lmin(n - 1, j + P->band); i++) {
         long k = (i + j + 1) % (2 * n);
         if (k > n) k = 2 * n - k;
-        double b = beta[labs(i - j)] + beta[k];
+        double b = beta[labs(i - j)] + (k <= P->band ? beta[k] : 0.0);
         P->Bt[j * bw + (i - j + P->hb)] = b;
-        colsum += b;
       }
-      P->Bt[j * bw + P->hb] -= colsum;
-    }
     free(beta);
   }
 
@@ -141,6 +155,10 @@ void sl_precond_destroy(sl_precond **PP)
   free(P->Jl);
   free(P->v);
   free(P->w);
+  free(P->bs);
+  free(P->bts);
+  free(P->s4);
+  free(P->corr);
   free(P->Ap);
   free(P->Ai);
   free(P->Ax);
@@ -170,8 +188,18 @@ static void build_local(sl_precond *P, const double *Delta)
 int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int *jcur)
 {
   long n = P->n, bw = 2 * P->hb + 1;
-  if (!jok) build_local(P, Delta);
+  if (!jok) {
+    build_local(P, Delta);
+    double s = 0.0;
+    for (long j = 1; j < n; j++) s += P->F->mob[j];
+    P->mob_ref = s / (double)(n - 1);
+  }
   if (jcur) *jcur = !jok;
+  if (P->corr)
+    for (long m = 0; m < n; m++) {
+      double gs = g * P->mob_ref * P->s4[m];
+      P->corr[m] = 1.0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
+    }
   SuiteSparse_long nz = 0;
   for (long j = 0; j < n; j++)
     for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) {
@@ -193,16 +221,19 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
   return 0;
 }
 
+static int klu_solve_cb(void *ctx, double *y)
+{
+  sl_precond *P = ctx;
+  return klu_l_solve(P->sym, P->num, P->n, 1, y, &P->common) ? 0 : 1;
+}
+
 int sl_precond_solve(sl_precond *P, const double *r, double *z)
 {
   sl_film *F = P->F;
-  long n = P->n;
   if (!P->num) return 1;
-  if (z != r) memcpy(z, r, (size_t)n * sizeof(double));
-  if (F->E && F->drag != SL_DRAG_OFF) sl_elastic_apply_m0(F->E, z);
-  if (!klu_l_solve(P->sym, P->num, n, 1, z, &P->common)) return 1;
-  if (F->E) sl_elastic_apply_one_plus_a(F->E, z);
-  return 0;
+  if (F->E) return sl_elastic_prec_apply(F->E, r, z, F->drag != SL_DRAG_OFF, P->corr, klu_solve_cb, P);
+  if (z != r) memcpy(z, r, (size_t)P->n * sizeof(double));
+  return klu_solve_cb(P, z);
 }
 
 long sl_precond_factorizations(const sl_precond *P) { return P->nfact; }

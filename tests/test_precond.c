@@ -34,8 +34,11 @@ static double maxabs(const double *v)
   return m;
 }
 
-/* Returns max |(I - g J) z - r| / max |r| with z = P^-1 r, J z = rhs(z). */
-static double residual(sl_params p, int band, double g, double *sum_r, double *sum_z)
+/* Returns max |(I - g J) z - r| / max |r| with z = P^-1 r.  With step = 0
+ * (linear model, Delta = 0) J z = rhs(z); with step = 1 the state is a
+ * smoothed step and J z comes from sl_film_jtimes. */
+static double residual_at(sl_params p, int band, double g, double *sum_r, double *sum_z,
+                          int step)
 {
   sl_grid *G;
   sl_film *F;
@@ -44,12 +47,21 @@ static double residual(sl_params p, int band, double g, double *sum_r, double *s
   cr_assert_eq(sl_film_create(&F, &p, G), 0);
   cr_assert_eq(sl_precond_create(&P, F, band), 0);
   double y[N] = {0}, r[N], z[N], fz[N];
+  if (step)
+    for (int i = 0; i < N; i++) y[i] = 0.5 * p.h2 * tanh(G->x[i] / 0.3e-6);
   int jcur = -1;
   cr_assert_eq(sl_precond_setup(P, y, g, 0, &jcur), 0);
   cr_assert_eq(jcur, 1);
   for (int i = 0; i < N; i++) r[i] = 1e-9 * sin(1.7 * i + 0.4) * (1 + 0.1 * i);
   cr_assert_eq(sl_precond_solve(P, r, z), 0);
-  cr_assert_eq(sl_film_rhs(F, z, fz), 0); /* linear model: rhs(z) = J z */
+  if (step) {
+    double f0[N];
+    cr_assert_eq(sl_film_rhs(F, y, f0), 0);
+    sl_film_jtsetup(F, y, f0);
+    sl_film_jtimes(F, z, fz);
+  } else {
+    cr_assert_eq(sl_film_rhs(F, z, fz), 0); /* linear model: rhs(z) = J z */
+  }
   double res[N];
   *sum_r = *sum_z = 0;
   for (int i = 0; i < N; i++) {
@@ -63,6 +75,11 @@ static double residual(sl_params p, int band, double g, double *sum_r, double *s
   return maxabs(res) / maxabs(r);
 }
 
+static double residual(sl_params p, int band, double g, double *sum_r, double *sum_z)
+{
+  return residual_at(p, band, g, sum_r, sum_z, 0);
+}
+
 Test(precond, exact_on_rigid_linear)
 {
   sl_params p = base();
@@ -71,25 +88,33 @@ Test(precond, exact_on_rigid_linear)
   cr_assert(residual(p, 0, 37.0, &sr, &sz) < 1e-10);
 }
 
-Test(precond, exact_on_elastic_linear_with_full_band)
+/* With constant mobility the cosine-space correction makes it exact for any
+ * band, with and without the drag's M0. */
+Test(precond, exact_on_elastic_linear_for_any_band)
 {
   sl_params p = base();
   double sr, sz;
-  for (double g = 1e-3; g < 1e5; g *= 31) {
-    double e = residual(p, N - 1, g, &sr, &sz);
-    cr_assert(e < 1e-9, "g = %g: residual %g", g, e);
-  }
+  const int bands[] = {0, 3, 8, N - 1};
+  for (int b = 0; b < 4; b++)
+    for (double g = 1e-3; g < 1e5; g *= 31) {
+      double e = residual(p, bands[b], g, &sr, &sz);
+      cr_assert(e < 1e-9, "band %d, g = %g: residual %g", bands[b], g, e);
+    }
   p.drag = SL_DRAG_OFF;
-  cr_assert(residual(p, N - 1, 411.0, &sr, &sz) < 1e-9);
+  cr_assert(residual(p, 5, 411.0, &sr, &sz) < 1e-9);
 }
 
-Test(precond, truncated_band_conserves_mass_and_helps)
+/* Nonlinear mobility: approximate, but mass-conserving, and a band helps. */
+Test(precond, nonlinear_mobility_conserves_mass_and_band_helps)
 {
   sl_params p = base();
-  double sr, sz;
-  double e0 = residual(p, 0, 500.0, &sr, &sz);
-  cr_assert(fabs(sr - sz) < 1e-13 * fabs(sr) + 1e-22, "sum r %g, sum z %g", sr, sz);
-  double e8 = residual(p, 8, 500.0, &sr, &sz);
-  cr_assert(fabs(sr - sz) < 1e-13 * fabs(sr) + 1e-22);
-  cr_assert(e8 < e0, "band 8 (%g) must beat band 0 (%g)", e8, e0);
+  p.mobility = SL_MOBILITY_NONLINEAR;
+  double e[2], sr, sz;
+  const int bands[] = {0, 8};
+  for (int b = 0; b < 2; b++) {
+    e[b] = residual_at(p, bands[b], 500.0, &sr, &sz, 1);
+    cr_assert(fabs(sr - sz) < 1e-13 * fabs(sr) + 1e-22, "sum r %g, sum z %g", sr, sz);
+  }
+  cr_assert(e[1] < e[0], "band 8 (%g) must beat band 0 (%g)", e[1], e[0]);
+  cr_assert(e[1] > 1e-6, "variable mobility cannot be exact (%g)", e[1]);
 }
