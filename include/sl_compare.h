@@ -24,4 +24,15 @@
  * or on allocation failure. */
 int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *out);
 
+typedef enum { SL_COMPARE_TABLE = 0, SL_COMPARE_CSV = 1 } sl_compare_format;
+
+/* As sl_compare_dirs, with the output format chosen: SL_COMPARE_TABLE is the
+ * table above; SL_COMPARE_CSV prints the header
+ *   t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2
+ * then one row per shared time (t_s with %.17g, the differences in units of
+ * h2 with %.9e) and no comment or verdict line, so that a script can read it
+ * as it is.  Same return values; SL_ERR_INVALID for an unknown format. */
+int sl_compare_dirs_fmt(const char *dir_a, const char *dir_b, double tol_h2,
+                        sl_compare_format fmt, FILE *out);
+
 #endif

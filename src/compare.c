@@ -6,6 +6,9 @@
  *   max_i |hA - hB|,  rms = sqrt((1/N) sum_i (hA - hB)^2),  and the same for delta,
  * reported in m and in units of h2 (the step height of A's deck.ini).
  * The grids must agree: same N and |xA - xB| <= 1e-9 dx at every cell.
+ * Two output formats: a table for a person (with a verdict line) and CSV for
+ * scripts (header t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2, one row
+ * per shared time, nothing else: the verdict is the return value).
  * Files: profiles.csv (t_s,x_m,h_m,delta_m,us_m,p_Pa; one row per cell per
  * time, a time's rows contiguous, times increasing) and deck.ini.
  */
@@ -260,6 +263,14 @@ static int same_grid(const profiles *a, const profiles *b)
 
 int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *out)
 {
+  return sl_compare_dirs_fmt(dir_a, dir_b, tol_h2, SL_COMPARE_TABLE, out);
+}
+
+int sl_compare_dirs_fmt(const char *dir_a, const char *dir_b, double tol_h2,
+                        sl_compare_format fmt, FILE *out)
+{
+  if (fmt != SL_COMPARE_TABLE && fmt != SL_COMPARE_CSV)
+    SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs_fmt: unknown format %d", (int)fmt);
   if (!dir_a || !dir_b) SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: NULL directory");
   if (!(tol_h2 >= 0.0))
     SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: tolerance must be >= 0 (got %g)", tol_h2);
@@ -276,7 +287,9 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *o
   long n = a.ncells, shared = 0;
   double worst = 0.0;
   int over = 0;
-  if (out) {
+  if (out && fmt == SL_COMPARE_CSV) {
+    fprintf(out, "t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2\n");
+  } else if (out) {
     fprintf(out, "# A = %s, B = %s, h2 = %g m, %ld cells, tolerance %g h2\n", dir_a, dir_b, h2,
             n, tol_h2);
     fprintf(out, "# %-12s %12s %12s %12s %12s %12s %12s %12s %12s\n", "t_s", "max|dh|/h2",
@@ -307,7 +320,9 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *o
     shared++;
     if (!(mh <= tol_h2 * h2) || !(md <= tol_h2 * h2)) over = 1;
     worst = (isnan(mh) || isnan(md)) ? NAN : fmax(worst, fmax(mh, md) / h2);
-    if (out)
+    if (out && fmt == SL_COMPARE_CSV)
+      fprintf(out, "%.17g,%.9e,%.9e,%.9e,%.9e\n", t, mh / h2, sh / h2, md / h2, sd / h2);
+    else if (out)
       fprintf(out, "  %-12.6g %12.4e %12.4e %12.4e %12.4e %12.4e %12.4e %12.4e %12.4e\n", t,
               mh / h2, sh / h2, mh, sh, md / h2, sd / h2, md, sd);
     tb++;
@@ -317,7 +332,7 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *o
                       "%s and %s have no output time in common", dir_a, dir_b);
     goto done;
   }
-  if (out)
+  if (out && fmt == SL_COMPARE_TABLE)
     fprintf(out, "# %ld shared times; largest difference %.4e h2: %s (tolerance %g h2)\n",
             shared, worst, over ? "OVER" : "within", tol_h2);
   rc = over ? 1 : 0;

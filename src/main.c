@@ -4,7 +4,7 @@
  *   softlevel run DECK [-o DIR] [--force] [-q]      integrate the nonlinear equation
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
  *   softlevel check DECK                            validate, print parameters in SI
- *   softlevel compare DIR_A DIR_B [--tol X]         differences of two result directories
+ *   softlevel compare DIR_A DIR_B [--tol X] [--csv] differences of two result directories
  *   softlevel --help | --version
  *
  * Exit status: 0 done; 1 an input/output or library failure; 2 bad deck or
@@ -33,7 +33,7 @@ static void usage(FILE *f)
           "usage: softlevel run DECK [-o DIR] [--force] [-q]\n"
           "       softlevel linear DECK [-o DIR] [--force] [-q]\n"
           "       softlevel check DECK\n"
-          "       softlevel compare DIR_A DIR_B [--tol X]\n"
+          "       softlevel compare DIR_A DIR_B [--tol X] [--csv]\n"
           "       softlevel --help | --version\n");
 }
 
@@ -171,8 +171,11 @@ static int cmd_compare(int argc, char **argv)
 {
   const char *a = NULL, *b = NULL;
   double tol = 1e-4;
+  sl_compare_format fmt = SL_COMPARE_TABLE;
   for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "--tol")) {
+    if (!strcmp(argv[i], "--csv")) {
+      fmt = SL_COMPARE_CSV;
+    } else if (!strcmp(argv[i], "--tol")) {
       char *end = NULL;
       if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                                   "--tol needs a number (in units of h2)"));
@@ -194,7 +197,7 @@ static int cmd_compare(int argc, char **argv)
   if (!a || !b)
     return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                "compare needs DIR_A and DIR_B"));
-  int rc = sl_compare_dirs(a, b, tol, stdout);
+  int rc = sl_compare_dirs_fmt(a, b, tol, fmt, stdout);
   if (rc < 0) return report(rc);
   return rc; /* 0 within tolerance, 1 not */
 }
