@@ -68,3 +68,12 @@ test: $(BUILD)/test_all $(BIN)/softlevel
 
 clean:
 	rm -rf $(BUILD) $(BIN)
+
+# Verification against the paper's linear Fourier solutions (not part of
+# `make test`; about half a minute here): grid convergence of the linearised
+# elastic and rigid runs, the nonlinear model as h2/h0 -> 0, and the
+# Stokes-elastic solution as h0 -> 0.  Writes output/verify/verify.md and
+# PNG plots; fails when an observed order or the h2/h0 slope is off.
+.PHONY: verify
+verify: $(BIN)/softlevel
+	bash tests/verify/verify.sh

@@ -1,0 +1,286 @@
+#!/usr/bin/env bash
+# verify.sh - verification of softlevel against the paper's linear Fourier
+# solutions (run by `make verify`; not part of `make test`).
+#
+#   1. elastic, linearised model (mobility = drag = linear) against
+#      `softlevel linear`: grid convergence, observed order (must be in
+#      [1.7, 2.3] in the resolved range);
+#   2. the same on a rigid substrate;
+#   3. the nonlinear model against the linearised one as h2/h0 -> 0 (h1 fixed):
+#      max difference / h2 must fall like (h2/h0)^1 (slope in [0.8, 1.2]);
+#   4. the Stokes-elastic linear solution against the lubrication-elastic one
+#      as h0 -> 0 at fixed s0, mu and gamma h0^3 t/eta (reported, not checked).
+#
+# Writes output/verify/: verify.md (tables, orders, slopes, commands), the
+# filled decks (decks/), the compare --csv tables (csv/), gnuplot data and
+# PNG plots.  The runs themselves go to a temporary directory that is removed
+# at the end.  Exit status 0 when every check passes, 1 otherwise.
+#
+# Environment: SOFTLEVEL (the binary, default bin/softlevel), VERIFY_OUT
+# (default output/verify), TMPDIR.
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+HERE=$ROOT/tests/verify
+SL=${SOFTLEVEL:-$ROOT/bin/softlevel}
+OUT=${VERIFY_OUT:-$ROOT/output/verify}
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/sl_verify.XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+[ -x "$SL" ] || { echo "verify: $SL not built (make)" >&2; exit 1; }
+command -v gnuplot >/dev/null || { echo "verify: gnuplot not found (make deps)" >&2; exit 1; }
+rm -rf "$OUT/decks" "$OUT/csv"
+mkdir -p "$OUT/decks" "$OUT/csv"
+MD=$OUT/verify.md.tmp
+: > "$MD"
+status=0
+t_start=$SECONDS
+
+# The study settings.  Output times 10 s .. 1e5 s (t = 0 is written by every
+# run but left out of the studies: the sharp step makes it first order).
+OUTPUTS="10 s, 100 s, 1000 s, 1e4 s, 1e5 s"
+RTOL=1e-10           # time error well below the spatial error
+HALF_WIDE="40 um"    # +-40 um: end floor far below the finest grid's error
+CELLS_WIDE="512 1024 2048 4096 8192"   # dx 156 .. 9.8 nm, = 256 .. 4096 on +-20 um
+NMIN_WIDE=1024       # resolved range: pairs whose coarse grid has >= 1024 cells (dx <= 78 nm)
+CELLS_FIG5="256 512 1024 2048 4096"    # the Fig. 5 domain, +-20 um (informative: end floor)
+ORDER_LO=1.7 ORDER_HI=2.3
+SLOPE_LO=0.8 SLOPE_HI=1.2
+
+# deck TEMPLATE OUT KEY=VALUE...: fill @KEY@ placeholders of tests/verify/decks/TEMPLATE.
+deck() {
+  local tpl=$1 out=$2 kv args=()
+  shift 2
+  for kv in "$@"; do args+=(-e "s|@${kv%%=*}@|${kv#*=}|g"); done
+  sed "${args[@]}" "$HERE/decks/$tpl" > "$out"
+  if grep -q '@[A-Z0-9_]*@' "$out"; then
+    echo "verify: unfilled placeholder in $out" >&2
+    exit 1
+  fi
+}
+
+# solve run|linear DECK DIR
+solve() {
+  if ! "$SL" "$1" "$2" -o "$3" --force -q > "$3.log" 2>&1; then
+    echo "verify: softlevel $1 $2 failed:" >&2
+    cat "$3.log" >&2
+    exit 1
+  fi
+}
+
+# compare_csv A B PREFIX: the compare --csv rows of A against B, PREFIX in front.
+compare_csv() {
+  local rc=0
+  "$SL" compare "$1" "$2" --csv --tol 1e300 > "$WORK/cmp.csv" || rc=$?
+  if [ "$rc" -ne 0 ]; then
+    echo "verify: softlevel compare $1 $2 failed ($rc)" >&2
+    exit 1
+  fi
+  tail -n +2 "$WORK/cmp.csv" | sed "s/^/$3,/"
+}
+
+HEAD_CSV="t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2"
+
+# conv NAME TEMPLATE HALF "CELLS..." : linearised run against linear per grid.
+conv() {
+  local name=$1 tpl=$2 half=$3 n d
+  echo "cells,$HEAD_CSV" > "$OUT/csv/$name.csv"
+  for n in $4; do
+    d=$OUT/decks/$name-$n.deck
+    deck "$tpl" "$d" H1="120 nm" H2="120 nm" MOBILITY=linear DRAG=linear LIQUID=lubrication \
+      HALF="$half" CELLS="$n" OUTPUTS="$OUTPUTS" RTOL="$RTOL"
+    solve run "$d" "$WORK/$name-$n-run"
+    solve linear "$d" "$WORK/$name-$n-lin"
+    compare_csv "$WORK/$name-$n-run" "$WORK/$name-$n-lin" "$n" >> "$OUT/csv/$name.csv"
+  done
+}
+
+# order_table NAME TITLE LEN_UM NMIN [check]: markdown from order.awk; checks when asked.
+order_table() {
+  local rc=0 lo=-1e300 hi=1e300
+  if [ "${5:-}" = check ]; then lo=$ORDER_LO hi=$ORDER_HI; fi
+  tail -n +2 "$OUT/csv/$1.csv" |
+    awk -v title="$2" -v len_um="$3" -v nmin="$4" -v lo="$lo" -v hi="$hi" \
+      -v dat="$OUT/$1.dat" -f "$HERE/order.awk" >> "$MD" || rc=$?
+  [ "$rc" -eq 0 ] || status=1
+}
+
+cat >> "$MD" <<EOM
+# softlevel verification against the linear Fourier solutions
+
+Produced by \`make verify\` (tests/verify/verify.sh) with $("$SL" --version) at commit
+$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)$(git -C "$ROOT" diff --quiet HEAD 2>/dev/null || echo " (with uncommitted changes)").
+Errors are in units of h2 (each deck's own h2), max over the cells and over the output times
+10 s, 100 s, 1e3 s, 1e4 s, 1e5 s unless a table is per time; "|dh|" is the surface height h,
+"|d delta|" the solid displacement delta. The filled decks are in \`decks/\`, the raw
+\`softlevel compare --csv\` tables in \`csv/\`. To reproduce one row, e.g.
+
+    bin/softlevel run    output/verify/decks/elastic-2048.deck -o /tmp/a --force -q
+    bin/softlevel linear output/verify/decks/elastic-2048.deck -o /tmp/b --force -q
+    bin/softlevel compare /tmp/a /tmp/b --csv
+
+Common settings: Fig. 5 film (h1 = h2 = 120 nm, gamma = 30 mN/m, eta = 2.5e6 Pa s; mu = 25 kPa,
+s0 = 2 um when elastic), rtol = $RTOL, atol = 1e-6 nm. The time t = 0 (the sharp step, whose
+surface on an elastic layer has a log-singular slope) converges at first order only and is left
+out; it is in the csv files.
+
+EOM
+
+# ---- 1. elastic -------------------------------------------------------------
+echo "verify: 1/4 elastic, linearised run vs linear" >&2
+conv elastic elastic.deck.in "$HALF_WIDE" "$CELLS_WIDE"
+conv elastic-fig5domain elastic.deck.in "20 um" "$CELLS_FIG5"
+cat >> "$MD" <<EOM
+## 1. Elastic substrate: linearised run against \`softlevel linear\`
+
+\`[model] mobility = linear, drag = linear\`, domain +-40 um (the cell sizes of 256 .. 4096
+cells on the Fig. 5 domain +-20 um). Orders of pairs whose coarse grid has >= $NMIN_WIDE cells
+are checked to lie in [$ORDER_LO, $ORDER_HI].
+
+EOM
+order_table elastic "elastic +-40 um" 80 "$NMIN_WIDE" check
+cat >> "$MD" <<EOM
+
+For comparison, the Fig. 5 domain itself (+-20 um, 256 .. 4096 cells; not checked): at late times
+the error stops at the domain-end floor of about 1.5e-5 h2 (model.md sec. 3).
+
+EOM
+order_table elastic-fig5domain "elastic +-20 um" 40 1e300
+
+# ---- 2. rigid ---------------------------------------------------------------
+echo "verify: 2/4 rigid, linearised run vs linear" >&2
+conv rigid rigid.deck.in "$HALF_WIDE" "$CELLS_WIDE"
+cat >> "$MD" <<EOM
+
+## 2. Rigid substrate: linearised run against \`softlevel linear\` (h = h1 + h2 F(U))
+
+\`[substrate] type = rigid\`, \`mobility = linear\`, same grids and checks as in 1. (On +-20 um the
+rigid solution also has a floor, 2.5e-6 h2 at 1e5 s: F(U) - 1 is still 9e-6 at U = 15.)
+
+EOM
+order_table rigid "rigid +-40 um" 80 "$NMIN_WIDE" check
+
+# ---- 3. nonlinear -> linear as h2/h0 -> 0 ------------------------------------
+echo "verify: 3/4 nonlinear vs linearised as h2/h0 -> 0" >&2
+echo "h2_over_h0,$HEAD_CSV" > "$OUT/csv/nonlinear.csv"
+echo "h2_over_h0,$HEAD_CSV" > "$OUT/csv/nonlinear-vs-fourier.csv"
+for h2 in 120 60 30 15 7.5; do
+  r=$(awk -v h2="$h2" 'BEGIN { printf "%.10g", h2 / (120 + h2 / 2) }')
+  for m in nonlinear linear; do
+    d=$OUT/decks/nonlinear-h2_${h2}nm-$m.deck
+    deck elastic.deck.in "$d" H1="120 nm" H2="$h2 nm" MOBILITY=$m DRAG=$m LIQUID=lubrication \
+      HALF="20 um" CELLS=2048 OUTPUTS="$OUTPUTS" RTOL="$RTOL"
+    solve run "$d" "$WORK/nl-$h2-$m"
+  done
+  solve linear "$d" "$WORK/nl-$h2-fourier"
+  compare_csv "$WORK/nl-$h2-nonlinear" "$WORK/nl-$h2-linear" "$r" >> "$OUT/csv/nonlinear.csv"
+  compare_csv "$WORK/nl-$h2-nonlinear" "$WORK/nl-$h2-fourier" "$r" >> "$OUT/csv/nonlinear-vs-fourier.csv"
+done
+cat >> "$MD" <<EOM
+
+## 3. Nonlinear model against the linear one as h2/h0 -> 0
+
+h1 = 120 nm fixed, h2 = 120, 60, 30, 15, 7.5 nm, Fig. 5 domain +-20 um with 2048 cells. The
+nonlinear run (mobility and drag nonlinear) against the linearised run on the same grid (so that
+the discretisation error, the same in both, cancels); the slope is checked to lie in
+[$SLOPE_LO, $SLOPE_HI].
+
+EOM
+rc=0
+tail -n +2 "$OUT/csv/nonlinear.csv" |
+  awk -v title="nonlinear vs linearised" -v pname="h2/h0" -v lo="$SLOPE_LO" -v hi="$SLOPE_HI" \
+    -v dat="$OUT/nonlinear.dat" -f "$HERE/slope.awk" >> "$MD" || rc=$?
+[ "$rc" -eq 0 ] || status=1
+cat >> "$MD" <<EOM
+
+The same nonlinear runs against \`softlevel linear\` (includes the discretisation error of 2048
+cells, about 8e-4 h2 at 10 s, which flattens the curve at small h2/h0; not checked):
+
+EOM
+tail -n +2 "$OUT/csv/nonlinear-vs-fourier.csv" |
+  awk -v pname="h2/h0" -v dat="$OUT/nonlinear-fourier.dat" -f "$HERE/slope.awk" >> "$MD"
+
+# ---- 4. Stokes -> lubrication as h0 -> 0 ------------------------------------
+echo "verify: 4/4 Stokes-elastic vs lubrication-elastic linear solutions as h0 -> 0" >&2
+echo "h0_nm,$HEAD_CSV" > "$OUT/csv/stokes.csv"
+for h0 in 180 90 45 22.5 11.25; do
+  h=$(awk -v h0="$h0" 'BEGIN { printf "%.10g", h0 / 1.5 }')
+  outs=$(awk -v h0="$h0" 'BEGIN { f = (180 / h0) ^ 3; n = split("10 100 1000 1e4 1e5", b, " ")
+    for (i = 1; i <= n; i++) printf "%s%.10g s", (i > 1 ? ", " : ""), b[i] * f }')
+  for liq in stokes lubrication; do
+    d=$OUT/decks/stokes-h0_${h0}nm-$liq.deck
+    deck elastic.deck.in "$d" H1="$h nm" H2="$h nm" MOBILITY=linear DRAG=linear LIQUID=$liq \
+      HALF="20 um" CELLS=2048 OUTPUTS="$outs" RTOL="$RTOL"
+    solve linear "$d" "$WORK/st-$h0-$liq"
+  done
+  compare_csv "$WORK/st-$h0-stokes" "$WORK/st-$h0-lubrication" "$h0" >> "$OUT/csv/stokes.csv"
+done
+cat >> "$MD" <<EOM
+
+## 4. Stokes-elastic linear solution against the lubrication-elastic one as h0 -> 0
+
+\`[model] liquid = stokes\` against \`liquid = lubrication\`, both by \`softlevel linear\` (2048
+points on +-20 um), h1 = h2 = h0/1.5, h0 = 180 .. 11.25 nm, s0 = 2 um and mu = 25 kPa fixed,
+output times 10 s .. 1e5 s times (180 nm/h0)^3 (fixed gamma h0^3 t/eta). Reported, not checked;
+model.md sec. 4 and 9 predict a difference of order h0/s0 (the elastic term of Omega_2 is
+s0^2 (s0/3 + h0) against the paper's s0^2 (s0/3 + h0/2)).
+
+EOM
+tail -n +2 "$OUT/csv/stokes.csv" |
+  awk -v pname="h0 (nm)" -v dat="$OUT/stokes.dat" -f "$HERE/slope.awk" >> "$MD"
+
+# ---- plots -------------------------------------------------------------------
+cd "$OUT"
+gnuplot <<'EOG'
+set terminal pngcairo size 900,650 font "sans,11"
+set logscale xy
+set format y "10^{%L}"
+set grid
+set key outside right top
+set xlabel "cells on the +-40 um domain"
+set ylabel "max over x of max(|dh|, |d delta|) / h2"
+do for [s in "elastic rigid"] {
+  set output s.".png"
+  set title s." substrate: linearised run vs linear Fourier solution (+-40 um)"
+  stats s.".dat" using 1:3 nooutput
+  N0 = STATS_max_x; E0 = STATS_min_y
+  plot for [k=4:8] s.".dat" using 1:k with linespoints lw 1.5 pt 7 ps 0.8 \
+         title columnhead(k-1) noenhanced, \
+       s.".dat" using 1:3 with linespoints lw 3 pt 5 lc rgb "black" title "max over t", \
+       E0 * 2 * (N0 / x)**2 with lines dt 2 lw 2 lc rgb "gray40" title "slope -2", \
+       (s eq "elastic" ? "elastic-fig5domain.dat" : "/dev/null") using (2*$1):8 \
+         with linespoints dt 3 lw 2 pt 4 lc rgb "red" title "+-20 um, 1e5 s (same dx)"
+}
+set output "nonlinear.png"
+set title "nonlinear vs linear model, h1 = 120 nm, 2048 cells on +-20 um"
+set xlabel "h2 / h0"
+set ylabel "max difference / h2"
+stats "nonlinear.dat" using 1:2 nooutput
+X0 = STATS_min_x; Y0 = STATS_min_y
+plot "nonlinear.dat" using 1:2 with linespoints lw 2 pt 7 title "nonlinear vs linearised run", \
+     "nonlinear-fourier.dat" using 1:2 with linespoints lw 2 pt 6 title "nonlinear run vs softlevel linear", \
+     Y0 * (x / X0) with lines dt 2 lw 2 lc rgb "gray40" title "slope 1"
+set output "stokes.png"
+set title "Stokes-elastic vs lubrication-elastic linear solutions, fixed gamma h0^3 t/eta"
+set xlabel "h0 (nm)"
+stats "stokes.dat" using 1:2 nooutput
+X0 = STATS_min_x; Y0 = STATS_min_y
+plot "stokes.dat" using 1:2 with linespoints lw 2 pt 7 title "max difference / h2", \
+     Y0 * (x / X0) with lines dt 2 lw 2 lc rgb "gray40" title "slope 1"
+EOG
+cd - >/dev/null
+
+cat >> "$MD" <<EOM
+
+## Plots
+
+![elastic](elastic.png) ![rigid](rigid.png) ![nonlinear](nonlinear.png) ![stokes](stokes.png)
+
+## Verdict
+
+$([ "$status" -eq 0 ] && echo "All checks passed" || echo "**FAILED** (see the lines starting with verify: FAIL)")
+(observed orders in the resolved range within [$ORDER_LO, $ORDER_HI], h2/h0 slope within
+[$SLOPE_LO, $SLOPE_HI]); $((SECONDS - t_start)) s wall.
+EOM
+mv "$MD" "$OUT/verify.md"
+echo "verify: $([ "$status" -eq 0 ] && echo passed || echo FAILED); see $OUT/verify.md" >&2
+exit "$status"
