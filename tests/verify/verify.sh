@@ -28,7 +28,7 @@ WORK=$(mktemp -d "${TMPDIR:-/tmp}/sl_verify.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 [ -x "$SL" ] || { echo "verify: $SL not built (make)" >&2; exit 1; }
 command -v gnuplot >/dev/null || { echo "verify: gnuplot not found (make deps)" >&2; exit 1; }
-rm -rf "$OUT/decks" "$OUT/csv"
+rm -rf "$OUT/decks" "$OUT/csv" "$OUT/verify.md"
 mkdir -p "$OUT/decks" "$OUT/csv"
 MD=$OUT/verify.md.tmp
 : > "$MD"
@@ -45,6 +45,9 @@ NMIN_WIDE=1024       # resolved range: pairs whose coarse grid has >= 1024 cells
 CELLS_FIG5="256 512 1024 2048 4096"    # the Fig. 5 domain, +-20 um (informative: end floor)
 ORDER_LO=1.7 ORDER_HI=2.3
 SLOPE_LO=0.8 SLOPE_HI=1.2
+# Stokes study: base times (s, at h0 = 180 nm), scaled by (180 nm/h0)^3; the
+# last three reach the long-wave regime (width w = 2 .. 5 um, more than s0).
+STOKES_BASE="10 100 1000 1e4 1e5 1e6 1e7 1e8"
 
 # deck TEMPLATE OUT KEY=VALUE...: fill @KEY@ placeholders of tests/verify/decks/TEMPLATE.
 deck() {
@@ -204,7 +207,7 @@ echo "verify: 4/4 Stokes-elastic vs lubrication-elastic linear solutions as h0 -
 echo "h0_nm,$HEAD_CSV" > "$OUT/csv/stokes.csv"
 for h0 in 180 90 45 22.5 11.25; do
   h=$(awk -v h0="$h0" 'BEGIN { printf "%.10g", h0 / 1.5 }')
-  outs=$(awk -v h0="$h0" 'BEGIN { f = (180 / h0) ^ 3; n = split("10 100 1000 1e4 1e5", b, " ")
+  outs=$(awk -v h0="$h0" -v base="$STOKES_BASE" 'BEGIN { f = (180 / h0) ^ 3; n = split(base, b, " ")
     for (i = 1; i <= n; i++) printf "%s%.10g s", (i > 1 ? ", " : ""), b[i] * f }')
   for liq in stokes lubrication; do
     d=$OUT/decks/stokes-h0_${h0}nm-$liq.deck
@@ -220,53 +223,85 @@ cat >> "$MD" <<EOM
 
 \`[model] liquid = stokes\` against \`liquid = lubrication\`, both by \`softlevel linear\` (2048
 points on +-20 um), h1 = h2 = h0/1.5, h0 = 180 .. 11.25 nm, s0 = 2 um and mu = 25 kPa fixed,
-output times 10 s .. 1e5 s times (180 nm/h0)^3 (fixed gamma h0^3 t/eta). Reported, not checked;
-model.md sec. 4 and 9 predict a difference of order h0/s0 (the elastic term of Omega_2 is
-s0^2 (s0/3 + h0) against the paper's s0^2 (s0/3 + h0/2)).
+output times ($STOKES_BASE) s times (180 nm/h0)^3, i.e. at fixed rescaled times
+gamma h0^3 t/eta (the column headings). Reported, not checked. Max over x of
+max(|dh|, |d delta|)/h2 per rescaled time, and the slope of log(diff) against log(h0):
 
 EOM
 tail -n +2 "$OUT/csv/stokes.csv" |
-  awk -v pname="h0 (nm)" -v dat="$OUT/stokes.dat" -f "$HERE/slope.awk" >> "$MD"
+  awk -v g_over_eta="$(awk 'BEGIN { print 0.03 / 2.5e6 }')" -v dat="$OUT/stokes.dat" \
+    -f "$HERE/stokes.awk" >> "$MD"
+cat >> "$MD" <<EOM
+
+Reading: the two models differ at first order in h0 only through the wall-shear term
+lambda h0 (i k_s~) (model.md sec. 4 and 9: long-wave elastic term s0^2 (s0/3 + h0) against the
+paper's s0^2 (s0/3 + h0/2)), and i k_s~ is exponentially small for lambda s0 >> 1. At the two
+earliest rescaled times (w = 0.18 and 0.24 um, lambda s0 ~ 10) that term is negligible and the
+difference is the O((lambda h0)^2) remainder: local slope 2 at the smallest h0. From 0.7 um^4 on
+(w >= 0.5 um) the local slope of the two smallest h0 is 1.00 .. 1.06: first order in h0, as
+expected. The least-squares slopes over all h0 include h0 = 180 and 90 nm, where lambda h0 is not
+small at the early times and the late-time difference has not reached its asymptote.
+EOM
 
 # ---- plots -------------------------------------------------------------------
 cd "$OUT"
-gnuplot <<'EOG'
+TW=$(echo "$OUTPUTS" | sed 's/ s//g; s/,//g')
+cat > "$WORK/plots.gp" <<'EOG'
 set terminal pngcairo size 900,650 font "sans,11"
 set logscale xy
 set format y "10^{%L}"
+set format x "%g"
 set grid
-set key outside right top
-set xlabel "cells on the +-40 um domain"
+set key bottom left opaque box
 set ylabel "max over x of max(|dh|, |d delta|) / h2"
+nt = words(TW)
 do for [s in "elastic rigid"] {
   set output s.".png"
-  set title s." substrate: linearised run vs linear Fourier solution (+-40 um)"
+  set title s." substrate: linearised run vs linear Fourier solution, +-40 um"
+  set xlabel "cells on the +-40 um domain (the Fig. 5 domain +-20 um has half as many for the same dx)"
   stats s.".dat" using 1:3 nooutput
   N0 = STATS_max_x; E0 = STATS_min_y
-  plot for [k=4:8] s.".dat" using 1:k with linespoints lw 1.5 pt 7 ps 0.8 \
-         title columnhead(k-1) noenhanced, \
-       s.".dat" using 1:3 with linespoints lw 3 pt 5 lc rgb "black" title "max over t", \
-       E0 * 2 * (N0 / x)**2 with lines dt 2 lw 2 lc rgb "gray40" title "slope -2", \
-       (s eq "elastic" ? "elastic-fig5domain.dat" : "/dev/null") using (2*$1):8 \
-         with linespoints dt 3 lw 2 pt 4 lc rgb "red" title "+-20 um, 1e5 s (same dx)"
+  set xrange [400:10000]
+  set yrange [1e-7:0.3]
+  if (s eq "elastic") {
+    plot for [k=1:nt] s.".dat" using 1:(column(3+k)) with linespoints lw 1.5 pt 7 ps 0.8 \
+           title sprintf("t = %s s", word(TW, k)), \
+         s.".dat" using 1:3 with lines lw 4 lc rgb "gray70" title "max over t", \
+         E0 * 2 * (N0 / x)**2 with lines dt 2 lw 2 lc rgb "gray40" title "slope -2", \
+         "elastic-fig5domain.dat" using (2*$1):(column(3+nt)) with linespoints dt 3 lw 2 pt 4 \
+           lc rgb "red" title sprintf("+-20 um domain, t = %s s (end floor)", word(TW, nt))
+  } else {
+    plot for [k=1:nt] s.".dat" using 1:(column(3+k)) with linespoints lw 1.5 pt 7 ps 0.8 \
+           title sprintf("t = %s s", word(TW, k)), \
+         s.".dat" using 1:3 with lines lw 4 lc rgb "gray70" title "max over t", \
+         E0 * 2 * (N0 / x)**2 with lines dt 2 lw 2 lc rgb "gray40" title "slope -2"
+  }
 }
+unset xrange
+unset yrange
 set output "nonlinear.png"
-set title "nonlinear vs linear model, h1 = 120 nm, 2048 cells on +-20 um"
+set title "nonlinear vs linear model: h1 = 120 nm, h2 = 7.5 .. 120 nm, 2048 cells on +-20 um"
 set xlabel "h2 / h0"
-set ylabel "max difference / h2"
+set ylabel "max over x and t of max(|dh|, |d delta|) / h2"
+set key top left
 stats "nonlinear.dat" using 1:2 nooutput
 X0 = STATS_min_x; Y0 = STATS_min_y
-plot "nonlinear.dat" using 1:2 with linespoints lw 2 pt 7 title "nonlinear vs linearised run", \
+plot "nonlinear.dat" using 1:2 with linespoints lw 2 pt 7 title "nonlinear vs linearised run (same grid)", \
      "nonlinear-fourier.dat" using 1:2 with linespoints lw 2 pt 6 title "nonlinear run vs softlevel linear", \
      Y0 * (x / X0) with lines dt 2 lw 2 lc rgb "gray40" title "slope 1"
 set output "stokes.png"
-set title "Stokes-elastic vs lubrication-elastic linear solutions, fixed gamma h0^3 t/eta"
-set xlabel "h0 (nm)"
-stats "stokes.dat" using 1:2 nooutput
-X0 = STATS_min_x; Y0 = STATS_min_y
-plot "stokes.dat" using 1:2 with linespoints lw 2 pt 7 title "max difference / h2", \
-     Y0 * (x / X0) with lines dt 2 lw 2 lc rgb "gray40" title "slope 1"
+set title "Stokes-elastic vs lubrication-elastic linear solutions at fixed gamma h0^3 t / eta" noenhanced
+set xlabel "h0 (nm)   (s0 = 2 um, mu = 25 kPa; t scaled as h0^-3; key: t at h0 = 180 nm)" noenhanced
+set ylabel "max over x of max(|dh|, |d delta|) / h2"
+set key bottom right opaque box
+set xrange [8:250]
+ns = words(SB)
+plot for [k=1:ns] "stokes.dat" using 1:(column(1+k)) with linespoints lw 1.5 pt 7 ps 0.8 \
+       title sprintf("t = %s s", word(SB, k)), \
+     3e-4 * (x / 11.25) with lines dt 2 lw 2 lc rgb "gray40" title "slope 1", \
+     3e-4 * (x / 11.25)**2 with lines dt 4 lw 2 lc rgb "gray20" title "slope 2"
 EOG
+gnuplot -e "TW = '$TW'; SB = '$STOKES_BASE'" "$WORK/plots.gp"
 cd - >/dev/null
 
 cat >> "$MD" <<EOM
@@ -284,3 +319,4 @@ EOM
 mv "$MD" "$OUT/verify.md"
 echo "verify: $([ "$status" -eq 0 ] && echo passed || echo FAILED); see $OUT/verify.md" >&2
 exit "$status"
+
