@@ -27,6 +27,7 @@ struct sl_precond {
   double *Jl;        /* 5 x n band of J_loc */
   double *v, *w;     /* n work vectors */
   double *bs, *bts, *s4; /* symbols b_m, b~_m and gamma sigma_m^4 (elastic only) */
+  const double *m0;  /* M0 symbol, or NULL without drag */
   double *corr;      /* n: the cosine-space correction of the last setup */
   double mob_ref;    /* mean face mobility at the last Jacobian evaluation */
   SuiteSparse_long *Ap, *Ai;
@@ -92,19 +93,16 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   }
   P->Ap[n] = nz;
 
-  /* B~: kernel of M0 (I + A) - I cut at the band; its symbol b~ and the
-   * exact one b, for the correction.  The cut drops the kernel's negative
-   * tail (~ -1/k^2), so b~ >= b at long waves: the correction is positive
-   * there, and at m = 0 it restores 1^T P^-1 = 1^T, i.e. mass. */
+  /* A~ (stored in Bt): the kernel of A cut at the band; its symbol a~ (bts)
+   * and the exact m0 (1 + a) - 1 (bs), for the correction. */
   if (F->E) {
-    int with_m0 = F->drag != SL_DRAG_OFF;
     P->bs = malloc((size_t)n * sizeof(double));
     P->bts = malloc((size_t)n * sizeof(double));
     P->s4 = malloc((size_t)n * sizeof(double));
     P->corr = malloc((size_t)n * sizeof(double));
     double *beta = malloc((size_t)(n + 1) * sizeof(double));
     int rc = P->bs && P->bts && P->s4 && P->corr && beta ? SL_OK : SL_ERR_NOMEM;
-    if (rc == SL_OK) rc = sl_elastic_band_kernel(F->E, with_m0, beta);
+    if (rc == SL_OK) rc = sl_elastic_band_kernel(F->E, 0, beta);
     if (rc < 0) {
       free(beta);
       sl_precond_destroy(&P);
@@ -112,10 +110,11 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
       return rc;
     }
     const double *a = sl_elastic_symbol_a(F->E), *m0 = sl_elastic_symbol_m0(F->E);
+    P->m0 = F->drag != SL_DRAG_OFF ? m0 : NULL;
     for (long m = 0; m < n; m++) {
       double s = 2.0 / F->dx * sin(M_PI * (double)m / (2.0 * (double)n));
       P->s4[m] = F->p->gamma * s * s * s * s;
-      P->bs[m] = (with_m0 ? m0[m] : 1.0) * (1.0 + a[m]) - 1.0;
+      P->bs[m] = (P->m0 ? m0[m] : 1.0) * (1.0 + a[m]) - 1.0;
       double bt = beta[0];
       for (int k = 1; k <= P->band; k++) bt += 2.0 * beta[k] * cos(M_PI * (double)m * k / (double)n);
       P->bts[m] = bt;
@@ -198,7 +197,8 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
   if (P->corr)
     for (long m = 0; m < n; m++) {
       double gs = g * P->mob_ref * P->s4[m];
-      P->corr[m] = 1.0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
+      double m0 = P->m0 ? P->m0[m] : 1.0;
+      P->corr[m] = m0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
     }
   SuiteSparse_long nz = 0;
   for (long j = 0; j < n; j++)
@@ -231,7 +231,7 @@ int sl_precond_solve(sl_precond *P, const double *r, double *z)
 {
   sl_film *F = P->F;
   if (!P->num) return 1;
-  if (F->E) return sl_elastic_prec_apply(F->E, r, z, F->drag != SL_DRAG_OFF, P->corr, klu_solve_cb, P);
+  if (F->E) return sl_elastic_prec_apply(F->E, r, z, P->corr, klu_solve_cb, P);
   if (z != r) memcpy(z, r, (size_t)P->n * sizeof(double));
   return klu_solve_cb(P, z);
 }
