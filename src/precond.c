@@ -23,10 +23,10 @@ struct sl_precond {
   sl_film *F;
   long n;
   int band, hb;      /* elastic half bandwidth, matrix half bandwidth */
-  double *Bt;        /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
+  double *Bt;        /* (2hb+1) x n band of A~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
   double *Jl;        /* 5 x n band of J_loc */
   double *v, *w;     /* n work vectors */
-  double *bs, *bts, *s4; /* symbols b_m, b~_m and gamma sigma_m^4 (elastic only) */
+  double *bs, *bts, *s4; /* symbols m0 (1 + a) - 1, a~ and gamma sigma^4 (elastic only) */
   const double *m0;  /* M0 symbol, or NULL without drag */
   double *corr;      /* n: the cosine-space correction of the last setup */
   double mob_ref;    /* mean face mobility at the last Jacobian evaluation */
