@@ -68,3 +68,17 @@ test: $(BUILD)/test_all $(BIN)/softlevel
 
 clean:
 	rm -rf $(BUILD) $(BIN)
+
+# Benchmark (not a test; nothing fails on a slow machine): bench/bench.sh regenerates
+# bench/results.csv, bench/*.png, bench/profile.csv and docs/performance.md.
+#   make bench                  BENCH_REPS timed runs per point (default 5)
+#   make bench BENCH_QUICK=1    smoke version (fewer points, 2 runs, coarse reference)
+BENCH_REPS  ?=
+BENCH_QUICK ?= 0
+.PHONY: bench
+$(BUILD)/sl_err: bench/sl_err.c | $(BUILD)/.deps
+	$(CC) -std=c11 $(OPT) -Wall -Wextra -Wpedantic $< -o $@ -lm
+
+bench: $(BIN)/softlevel $(BUILD)/sl_err
+	BIN='$(CURDIR)/$(BIN)/softlevel' ERR='$(CURDIR)/$(BUILD)/sl_err' BENCH_REPS='$(BENCH_REPS)' \
+	  BENCH_QUICK='$(BENCH_QUICK)' BENCH_WORK='$(CURDIR)/$(BUILD)/bench' bash bench/bench.sh

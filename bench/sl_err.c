@@ -1,0 +1,150 @@
+/*
+ * sl_err.c - benchmark helper: error of h in one profiles.csv against a
+ * reference profiles.csv, in units of h2.
+ *
+ *   sl_err A/profiles.csv REF/profiles.csv H2_M [--with-t0]
+ *
+ * prints one line:  max_err_h2 rms_err_h2 t_at_max_s x_at_max_m n_times ratio
+ *
+ * Both files have the softlevel layout t_s,x_m,h_m,... with one row per cell per
+ * output time, rows of one time contiguous and ordered by x.  For every output
+ * time of A (t > 0 unless --with-t0; t = 0 is the initial condition, not an
+ * output time) the same time must be present in REF.  When REF has r times as
+ * many cells as A (r a positive integer; the grids of softlevel nest when the
+ * counts differ by a power of two on the same domain), the REF values are
+ * restricted to A's grid by averaging the r fine cells that make up each
+ * coarse cell.  h is a cell-centre value, so the average over the coarse cell
+ * is a second-order-consistent restriction.  The fine cells' mean x must equal
+ * the coarse cell centre (checked) or the grids do not nest and we fail.
+ *
+ * Exit status 0, or 1 with a message on stderr.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+  double t;
+  long first, n; /* rows [first, first + n) */
+} block;
+
+typedef struct {
+  double *t, *x, *h;
+  long rows, cap;
+  block *b;
+  long nb;
+} table;
+
+static void die(const char *msg, const char *arg)
+{
+  fprintf(stderr, "sl_err: %s%s%s\n", msg, arg ? ": " : "", arg ? arg : "");
+  exit(1);
+}
+
+static void load(const char *path, table *tb)
+{
+  FILE *f = fopen(path, "r");
+  if (!f) die("cannot open", path);
+  char line[1024];
+  if (!fgets(line, sizeof line, f) || strncmp(line, "t_s,x_m,h_m", 11)) die("not a profiles.csv", path);
+  memset(tb, 0, sizeof *tb);
+  while (fgets(line, sizeof line, f)) {
+    char *p = line, *e;
+    double t = strtod(p, &e);
+    if (e == p || *e != ',') die("bad row in", path);
+    p = e + 1;
+    double x = strtod(p, &e);
+    if (e == p || *e != ',') die("bad row in", path);
+    p = e + 1;
+    double h = strtod(p, &e);
+    if (e == p) die("bad row in", path);
+    if (tb->rows == tb->cap) {
+      tb->cap = tb->cap ? 2 * tb->cap : 65536;
+      tb->t = realloc(tb->t, (size_t)tb->cap * sizeof(double));
+      tb->x = realloc(tb->x, (size_t)tb->cap * sizeof(double));
+      tb->h = realloc(tb->h, (size_t)tb->cap * sizeof(double));
+      if (!tb->t || !tb->x || !tb->h) die("out of memory", NULL);
+    }
+    tb->t[tb->rows] = t;
+    tb->x[tb->rows] = x;
+    tb->h[tb->rows] = h;
+    tb->rows++;
+  }
+  fclose(f);
+  if (!tb->rows) die("no data in", path);
+  /* blocks of equal t */
+  tb->b = malloc((size_t)tb->rows * sizeof(block));
+  if (!tb->b) die("out of memory", NULL);
+  for (long i = 0; i < tb->rows; i++) {
+    if (tb->nb && tb->b[tb->nb - 1].t == tb->t[i]) {
+      tb->b[tb->nb - 1].n++;
+    } else {
+      tb->b[tb->nb].t = tb->t[i];
+      tb->b[tb->nb].first = i;
+      tb->b[tb->nb].n = 1;
+      tb->nb++;
+    }
+  }
+}
+
+static const block *find(const table *tb, double t)
+{
+  for (long k = 0; k < tb->nb; k++)
+    if (fabs(tb->b[k].t - t) <= 1e-12 * fabs(t) + 1e-300) return &tb->b[k];
+  return NULL;
+}
+
+int main(int argc, char **argv)
+{
+  if (argc < 4 || argc > 5 || (argc == 5 && strcmp(argv[4], "--with-t0")))
+    die("usage: sl_err A/profiles.csv REF/profiles.csv H2_M [--with-t0]", NULL);
+  int with_t0 = argc == 5;
+  char *e;
+  double h2 = strtod(argv[3], &e);
+  if (e == argv[3] || *e || !(h2 > 0)) die("H2_M must be a positive number (m)", argv[3]);
+  table a, r;
+  load(argv[1], &a);
+  load(argv[2], &r);
+  double emax = -1.0, tmax = 0.0, xmax = 0.0, ssq = 0.0;
+  long cnt = 0, ntimes = 0, ratio = 0;
+  for (long k = 0; k < a.nb; k++) {
+    const block *ba = &a.b[k];
+    if (ba->t == 0.0 && !with_t0) continue;
+    const block *br = find(&r, ba->t);
+    if (!br) {
+      char buf[64];
+      snprintf(buf, sizeof buf, "t = %g s", ba->t);
+      die("reference lacks output time", buf);
+    }
+    if (br->n % ba->n) die("reference cell count is not a multiple of the coarse one", NULL);
+    long q = br->n / ba->n;
+    if (ratio && q != ratio) die("cell counts change between output times", NULL);
+    ratio = q;
+    double dx = (a.x[ba->first + ba->n - 1] - a.x[ba->first]) / (double)(ba->n > 1 ? ba->n - 1 : 1);
+    for (long i = 0; i < ba->n; i++) {
+      double hs = 0.0, xs = 0.0;
+      for (long j = 0; j < q; j++) {
+        hs += r.h[br->first + i * q + j];
+        xs += r.x[br->first + i * q + j];
+      }
+      hs /= (double)q;
+      xs /= (double)q;
+      double xa = a.x[ba->first + i];
+      if (fabs(xs - xa) > 1e-6 * dx) die("grids do not nest (coarse centre != mean of fine centres)", NULL);
+      double d = fabs(a.h[ba->first + i] - hs) / h2;
+      if (!(d == d)) die("NaN in the data", NULL);
+      if (d > emax) {
+        emax = d;
+        tmax = ba->t;
+        xmax = xa;
+      }
+      ssq += d * d;
+      cnt++;
+    }
+    ntimes++;
+  }
+  if (!ntimes) die("no output times to compare", NULL);
+  printf("%.6e %.6e %.9g %.9g %ld %ld\n", emax, sqrt(ssq / (double)cnt), tmax, xmax, ntimes, ratio);
+  return 0;
+}
