@@ -261,7 +261,7 @@ done
 ref_w=$(awk '$1 == 2048 { print $2 }' "$WORK/plot/cc_fig5.dat")
 ref_t=$(awk '$1 == 2048 { print $3 }' "$WORK/plot/cc_fig5.dat")
 tag=""
-[ -n "$QUICK" ] && tag=" (BENCH_QUICK smoke run)"
+[ -n "$QUICK" ] && tag=" (quick smoke run)"
 gnuplot <<EOF
 set terminal pngcairo size 900,650 enhanced font 'Sans,11'
 set datafile missing '?'
@@ -281,7 +281,8 @@ set multiplot layout 1,2 title "Cost vs grid, rtol $CELL_SWEEP_RTOL${tag}"
 set xlabel 'cells N'
 set logscale xy
 set format y '%g'
-set key left top
+set key inside left top font ",9"
+set xrange [128:32768]
 set ylabel 'median wall time, end to end [s]'
 set title 'wall time'
 nlogn(x, a) = a * (x * log(x)) / (2048 * log(2048))
