@@ -1,0 +1,62 @@
+/*
+ * fuzz_deck.c - libFuzzer harness for the deck parser (sl_deck_load).
+ *
+ * Each input is written to an anonymous memory file (memfd_create) and loaded
+ * through its /proc/self/fd path, exactly as the command line loads a deck
+ * from disk.  The only oracle is the sanitizers (ASan, UBSan) plus a few
+ * contract checks: the status is one of the documented ones, a rejected deck
+ * leaves a non-empty message, and an accepted deck has finite, ordered
+ * parameters.  Build and run with `make fuzz` (clang, -fsanitize=fuzzer).
+ */
+#define _GNU_SOURCE
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include "sl_deck.h"
+#include "sl_error.h"
+#include "sl_params.h"
+
+static sl_params P; /* large: keep it off the stack */
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+  int fd = memfd_create("deck", 0);
+  if (fd < 0) abort();
+  size_t off = 0;
+  while (off < size) {
+    ssize_t k = write(fd, data + off, size - off);
+    if (k <= 0) abort();
+    off += (size_t)k;
+  }
+  char path[64];
+  snprintf(path, sizeof path, "/proc/self/fd/%d", fd);
+  memset(&P, 0xA5, sizeof P); /* poison: a success must overwrite everything used */
+  int rc = sl_deck_load(path, &P);
+  close(fd);
+  if (rc == SL_OK) {
+    if (!(P.h1 > 0 && P.h2 > 0 && P.gamma > 0 && P.eta > 0)) abort();
+    if (!(P.xmin < 0 && 0 < P.xmax) || P.cells < 16) abort();
+    if (P.n_outputs < 1 || P.n_outputs > SL_MAX_OUTPUTS) abort();
+    for (size_t k = 0; k < P.n_outputs; k++)
+      if (!isfinite(P.t_out[k]) || !(P.t_out[k] > 0) || (k && !(P.t_out[k] > P.t_out[k - 1])))
+        abort();
+    if (P.substrate == SL_SUBSTRATE_ELASTIC && !(P.mu > 0 && P.s0 > 0 && isfinite(P.mu)))
+      abort();
+    /* the echo must be writable too (sl_deck_write is run on every output dir) */
+    FILE *f = fopen("/dev/null", "w");
+    if (f) {
+      if (sl_deck_write(f, &P) != SL_OK) abort();
+      fclose(f);
+    }
+  } else if (rc == SL_ERR_DECK) {
+    if (!sl_error_message()[0]) abort();
+  } else if (rc != SL_ERR_NOMEM) {
+    abort(); /* SL_ERR_LIB would mean the unit database went missing */
+  }
+  return 0;
+}
