@@ -335,15 +335,19 @@ static int utf8_len(const unsigned char *s, size_t n)
 }
 
 /* The section and key a raw line is about, for messages ("[time] outputs: "),
- * or "" when the line has no '='. */
+ * or "" when the line has no '=' before any comment (an over-long comment
+ * line has no key: "# a = b" or "; a = b" must not name one). */
 static void line_topic(const char *raw, size_t len, const char *section,
                        char *buf, size_t n)
 {
+  const char *hash = memchr(raw, '#', len);
+  if (hash) len = (size_t)(hash - raw);
   const char *eq = memchr(raw, '=', len);
   buf[0] = '\0';
   if (!eq) return;
   const char *a = raw, *b = eq;
   while (a < b && isspace((unsigned char)*a)) a++;
+  if (a < b && *a == ';') return;
   while (b > a && isspace((unsigned char)b[-1])) b--;
   int klen = (int)(b - a) > 64 ? 64 : (int)(b - a);
   snprintf(buf, n, "[%s] %.*s: ", section, klen, a);

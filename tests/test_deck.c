@@ -625,6 +625,14 @@ Test(deck, error_over_long_line)
   ok[n + 196] = '\n';
   ok[n + 197] = '\0';
   EXPECT_ERROR(ok, 12, "198 bytes", NULL);
+  /* an over-long comment that contains '=' names no key (it used to give
+   * "[film] # a (mu: ..." from the text before the '=') */
+  char c[512] = FILM "# a comment (mu = E/3) ";
+  n = strlen(c);
+  memset(c + n, 'x', 200);
+  strcpy(c + n + 200, "\n" SUB TIME);
+  expect_error(c, strlen(c), 6, "bytes", NULL);
+  cr_expect(!strstr(sl_error_message(), "] "), "'%s' names a key", sl_error_message());
 }
 
 Test(deck, error_both_time_forms)
