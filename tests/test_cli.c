@@ -1,0 +1,568 @@
+/*
+ * test_cli.c - the command line as a user meets it: bin/softlevel is run with
+ * posix_spawn (stdout and stderr into files), and its exit status, messages
+ * and output directory are checked.
+ *
+ *   - every deck in tests/decks/bad/ (and tests/decks/fuzz/, crashers found
+ *     by tests/fuzz) is refused by `run DECK -o DIR` with exit 2, a message
+ *     naming the file, the line and the key, and no DIR created;
+ *   - usage errors exit 2, --help/--version/check exit 0, `run` with the
+ *     Stokes liquid exits 2 and says why;
+ *   - an existing non-empty directory is never written without --force;
+ *   - nothing lost: a solver failure (exit 3) and SIGINT/SIGTERM (exit 130)
+ *     leave summary.json with the status and complete files for every output
+ *     time reached, and no .tmp file.
+ *
+ * Run from the repository root after `make` (make test builds bin/softlevel).
+ */
+#include <criterion/criterion.h>
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+extern char **environ;
+
+#define BIN "bin/softlevel"
+
+/* ------------------------------------------------------------- helpers */
+
+static char *make_tmpdir(void)
+{
+  char tmpl[] = "/tmp/sl_test_cli_XXXXXX";
+  char *d = mkdtemp(tmpl);
+  cr_assert(d, "mkdtemp: %s", strerror(errno));
+  return strdup(d);
+}
+
+static char *join(const char *dir, const char *name)
+{
+  size_t n = strlen(dir) + strlen(name) + 2;
+  char *s = malloc(n);
+  cr_assert(s);
+  snprintf(s, n, "%s/%s", dir, name);
+  return s;
+}
+
+static int path_exists(const char *p)
+{
+  struct stat st;
+  return stat(p, &st) == 0;
+}
+
+/* The whole file as a string (NULL if it cannot be read). */
+static char *slurp(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  rewind(f);
+  char *s = malloc((size_t)n + 1);
+  cr_assert(s);
+  size_t got = fread(s, 1, (size_t)n, f);
+  s[got] = '\0';
+  fclose(f);
+  return s;
+}
+
+static long count_lines(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return -1;
+  long n = 0;
+  int c;
+  while ((c = getc(f)) != EOF)
+    if (c == '\n') n++;
+  fclose(f);
+  return n;
+}
+
+static void write_file(const char *path, const char *text)
+{
+  FILE *f = fopen(path, "w");
+  cr_assert(f, "cannot write %s", path);
+  fputs(text, f);
+  cr_assert_eq(fclose(f), 0);
+}
+
+/* rm -rf of a directory tree made by these tests (files and subdirectories). */
+static void rm_tree(const char *dir)
+{
+  DIR *d = opendir(dir);
+  if (d) {
+    struct dirent *e;
+    while ((e = readdir(d))) {
+      if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+      char *p = join(dir, e->d_name);
+      struct stat st;
+      if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode)) rm_tree(p);
+      else unlink(p);
+      free(p);
+    }
+    closedir(d);
+  }
+  rmdir(dir);
+}
+
+/* Start bin/softlevel with args (NULL-terminated, without argv[0]), stdout
+ * and stderr into files out and err.  Returns the pid. */
+static pid_t spawn_bin(const char *out, const char *err, const char *const *args)
+{
+  cr_assert(path_exists(BIN), BIN " not built (run `make test` from the repo root)");
+  const char *argv[32] = {BIN};
+  int k = 1;
+  for (; args[k - 1]; k++) {
+    cr_assert(k < 31);
+    argv[k] = args[k - 1];
+  }
+  argv[k] = NULL;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid;
+  int rc = posix_spawn(&pid, BIN, &fa, NULL, (char *const *)argv, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  cr_assert_eq(rc, 0, "posix_spawn: %s", strerror(rc));
+  return pid;
+}
+
+/* Exit status of pid: the code, or 128 + signal when killed. */
+static int wait_bin(pid_t pid)
+{
+  int st;
+  while (waitpid(pid, &st, 0) < 0)
+    cr_assert_eq(errno, EINTR, "waitpid: %s", strerror(errno));
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+/* Run to completion; out_text and err_text (if not NULL) receive stdout and stderr. */
+static int run_bin(const char *tmp, char **out_text, char **err_text, const char *const *args)
+{
+  char *out = join(tmp, "stdout.txt"), *err = join(tmp, "stderr.txt");
+  int rc = wait_bin(spawn_bin(out, err, args));
+  if (out_text) *out_text = slurp(out);
+  if (err_text) *err_text = slurp(err);
+  unlink(out);
+  unlink(err);
+  free(out);
+  free(err);
+  return rc;
+}
+
+#define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
+
+/* A small valid deck: 256 cells, outputs as given (a [time] body). */
+static void small_deck(const char *path, const char *time_and_solver)
+{
+  char text[2048];
+  snprintf(text, sizeof text,
+           "# test deck\n[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\n"
+           "eta = 2.5e6 Pa s\n[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
+           "[grid]\ncells = 256\n%s",
+           time_and_solver);
+  write_file(path, text);
+}
+
+/* No NAME.tmp left in dir. */
+static void expect_no_tmp(const char *dir)
+{
+  DIR *d = opendir(dir);
+  cr_assert(d, "cannot open %s", dir);
+  struct dirent *e;
+  while ((e = readdir(d))) {
+    size_t n = strlen(e->d_name);
+    cr_expect(!(n > 4 && !strcmp(e->d_name + n - 4, ".tmp")), "%s/%s left behind", dir,
+              e->d_name);
+  }
+  closedir(d);
+}
+
+/* The output times in dir/series.csv (after the header) and the rows of
+ * profiles.csv: every time in series.csv has exactly ncells contiguous rows in
+ * profiles.csv with the same t_s, in the same order.  Returns the number of
+ * times. */
+static long check_complete(const char *dir, long ncells)
+{
+  char *sp = join(dir, "series.csv"), *pp = join(dir, "profiles.csv");
+  FILE *s = fopen(sp, "r"), *p = fopen(pp, "r");
+  cr_assert(s && p, "%s or %s missing", sp, pp);
+  static char sl[4096], pl[4096];
+  cr_assert(fgets(sl, sizeof sl, s) && !strncmp(sl, "t_s,w_m", 7), "series header");
+  cr_assert(fgets(pl, sizeof pl, p) && !strncmp(pl, "t_s,x_m", 7), "profiles header");
+  long times = 0;
+  while (fgets(sl, sizeof sl, s)) {
+    cr_assert(strchr(sl, '\n'), "series.csv: a truncated row: '%s'", sl);
+    double t = strtod(sl, NULL);
+    for (long i = 0; i < ncells; i++) {
+      cr_assert(fgets(pl, sizeof pl, p), "profiles.csv: time %g has only %ld of %ld rows", t,
+                i, ncells);
+      cr_assert(strchr(pl, '\n'), "profiles.csv: a truncated row");
+      cr_assert_eq(strtod(pl, NULL), t, "profiles.csv: row %ld of time %g has t = %g", i, t,
+                   strtod(pl, NULL));
+      int commas = 0;
+      for (const char *c = pl; *c; c++) commas += *c == ',';
+      cr_assert_eq(commas, 5, "profiles.csv: a row with %d fields", commas + 1);
+    }
+    times++;
+  }
+  cr_expect(!fgets(pl, sizeof pl, p), "profiles.csv has rows beyond series.csv's times");
+  fclose(s);
+  fclose(p);
+  free(sp);
+  free(pp);
+  return times;
+}
+
+/* ------------------------------------------------------------ bad decks */
+
+/* What each broken deck's message must contain besides the file name: the
+ * line (0: a whole-file problem, no line) and the key, or for text-level
+ * problems (binary bytes, a line without '=') what is wrong. */
+static const struct {
+  const char *name;
+  int line;
+  const char *needle;
+} bad[] = {
+    {"01-missing-unit.deck", 3, "[film] h1"},
+    {"02-wrong-dimension.deck", 5, "[film] gamma"},
+    {"03-negative-thickness.deck", 3, "[film] h1"},
+    {"04-zero-thickness.deck", 4, "[film] h2"},
+    {"05-non-numeric.deck", 6, "[film] eta"},
+    {"06-unknown-section.deck", 7, "[films]"},
+    {"07-unknown-key.deck", 7, "[film] h3"},
+    {"08-duplicate-key.deck", 7, "[film] h1"},
+    {"09-mu-and-E.deck", 11, "[substrate] mu and E"},
+    {"10-rigid-with-elastic-keys.deck", 8, "[substrate] mu"},
+    {"11-too-few-cells.deck", 12, "[grid] cells"},
+    {"12-xmin-not-below-xmax.deck", 13, "[grid] xmin, xmax"},
+    {"13-step-outside-domain.deck", 13, "[grid] xmin, xmax"},
+    {"14-outputs-not-increasing.deck", 12, "[time] outputs"},
+    {"15-output-not-positive.deck", 12, "[time] outputs"},
+    {"16-rtol-out-of-range.deck", 14, "[solver] rtol"},
+    {"17-missing-section.deck", 0, "[time]"},
+    {"18-missing-key.deck", 0, "[film] eta"},
+    {"19-empty.deck", 0, "empty file"},
+    {"20-long-line.deck", 12, "[time] outputs"},
+    {"21-both-time-forms.deck", 13, "[time] outputs and first/last/count"},
+    {"22-log-count-too-small.deck", 14, "[time] count"},
+    {"23-unknown-unit.deck", 3, "[film] h1"},
+    {"24-time-without-unit.deck", 12, "[time] outputs"},
+    {"25-bad-choice.deck", 12, "[model] drag"},
+    {"26-binary-nul.deck", 3, "binary file (NUL byte"},
+    {"27-binary-utf8.deck", 3, "binary file (invalid byte"},
+    {"28-key-outside-section.deck", 2, "h1: expected a [section] header"},
+    {"29-no-equals.deck", 7, "expected 'key = value'"},
+    {"30-only-comments.deck", 0, "empty file"},
+    {"31-xmin-equals-xmax.deck", 15, "[grid] xmin, xmax"},
+    {"32-rtol-too-small.deck", 14, "[solver] rtol"},
+    {"33-outputs-equal.deck", 12, "[time] outputs"},
+    {"34-output-negative.deck", 12, "[time] outputs"},
+    {"35-rigid-with-E.deck", 9, "[substrate] E"},
+    {"36-negative-modulus.deck", 9, "[substrate] mu"},
+    {"37-cells-not-integer.deck", 14, "[grid] cells"},
+    {"38-cells-with-unit.deck", 14, "[grid] cells"},
+    {"39-s0-wrong-dimension.deck", 10, "[substrate] s0"},
+    {"40-overflow.deck", 6, "[film] eta"},
+    {"41-nan-value.deck", 3, "[film] h1"},
+    {"42-inf-value.deck", 6, "[film] eta"},
+    {"43-section-twice.deck", 14, "[film] h1"},
+    {"44-negative-step.deck", 4, "[film] h2"},
+    {"45-outputs-wrong-dimension.deck", 12, "[time] outputs"},
+    {"46-outputs-trailing-comma.deck", 12, "[time] outputs"},
+};
+
+static void expect_refused(const char *tmp, const char *deck, int line, const char *needle)
+{
+  char *out = join(tmp, "out");
+  char *err = NULL;
+  int rc = run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out, "-q"));
+  cr_assert(err);
+  cr_expect_eq(rc, 2, "%s: exit %d, want 2 (stderr: %s)", deck, rc, err);
+  char head[4200];
+  if (line > 0) snprintf(head, sizeof head, "softlevel: %s:%d: ", deck, line);
+  else snprintf(head, sizeof head, "softlevel: %s", deck);
+  cr_expect(!strncmp(err, head, strlen(head)), "%s: stderr '%s' does not start with '%s'",
+            deck, err, head);
+  if (needle) cr_expect(strstr(err, needle), "%s: stderr '%s' lacks '%s'", deck, err, needle);
+  cr_expect(!path_exists(out), "%s: the output directory was created", deck);
+  rm_tree(out);
+  free(err);
+  free(out);
+}
+
+Test(cli, bad_decks_refused_with_file_line_key_and_no_dir)
+{
+  char *tmp = make_tmpdir();
+  DIR *d = opendir("tests/decks/bad");
+  cr_assert(d, "tests/decks/bad not found (run from the repository root)");
+  struct dirent *e;
+  int n = 0;
+  while ((e = readdir(d))) {
+    if (e->d_name[0] == '.') continue;
+    size_t k = 0;
+    while (k < sizeof bad / sizeof bad[0] && strcmp(bad[k].name, e->d_name)) k++;
+    cr_expect(k < sizeof bad / sizeof bad[0],
+              "tests/decks/bad/%s has no expectation in test_cli.c's table", e->d_name);
+    char path[512];
+    snprintf(path, sizeof path, "tests/decks/bad/%s", e->d_name);
+    if (k < sizeof bad / sizeof bad[0]) expect_refused(tmp, path, bad[k].line, bad[k].needle);
+    n++;
+  }
+  closedir(d);
+  cr_expect_eq(n, (int)(sizeof bad / sizeof bad[0]), "%d decks for %zu table rows", n,
+               sizeof bad / sizeof bad[0]);
+  rm_tree(tmp);
+  free(tmp);
+}
+
+/* Inputs found by the fuzzer (tests/fuzz): any exit but a crash is acceptable
+ * for `check`; if refused, the message names the file. */
+Test(cli, fuzz_corpus_does_not_crash)
+{
+  DIR *d = opendir("tests/decks/fuzz");
+  if (!d) cr_skip_test("no tests/decks/fuzz");
+  char *tmp = make_tmpdir();
+  struct dirent *e;
+  while ((e = readdir(d))) {
+    if (e->d_name[0] == '.') continue;
+    char path[512];
+    snprintf(path, sizeof path, "tests/decks/fuzz/%s", e->d_name);
+    char *err = NULL;
+    int rc = run_bin(tmp, NULL, &err, ARGS("check", path));
+    cr_expect(rc == 0 || rc == 2, "%s: check exited %d (stderr: %s)", path, rc, err);
+    if (rc == 2) cr_expect(strstr(err, path), "%s: message '%s' lacks the file", path, err);
+    free(err);
+  }
+  closedir(d);
+  rm_tree(tmp);
+  free(tmp);
+}
+
+/* ----------------------------------------------------------- usage */
+
+Test(cli, usage_errors_exit_2)
+{
+  char *tmp = make_tmpdir();
+  char *err = NULL;
+  cr_expect_eq(run_bin(tmp, NULL, &err, ARGS("frobnicate")), 2);
+  cr_expect(strstr(err, "unknown command 'frobnicate'"), "stderr: %s", err);
+  free(err);
+  cr_expect_eq(run_bin(tmp, NULL, &err, ARGS("run", "inputs/paper_fig5.deck", "--fast")), 2);
+  cr_expect(strstr(err, "unknown option '--fast'"), "stderr: %s", err);
+  free(err);
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("run")), 2);
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("run", "inputs/paper_fig5.deck", "-o")), 2);
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("check")), 2);
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("compare", "a")), 2);
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("compare", "a", "b", "--tol", "x")), 2);
+  /* a deck that does not exist is a deck error: exit 2, named */
+  cr_expect_eq(run_bin(tmp, NULL, &err, ARGS("check", "no/such.deck")), 2);
+  cr_expect(strstr(err, "no/such.deck"), "stderr: %s", err);
+  free(err);
+  rm_tree(tmp);
+  free(tmp);
+}
+
+Test(cli, help_version_check_exit_0)
+{
+  char *tmp = make_tmpdir();
+  char *out = NULL;
+  cr_expect_eq(run_bin(tmp, &out, NULL, ARGS("--help")), 0);
+  cr_expect(strstr(out, "usage: softlevel run") && strstr(out, "exit status"), "%s", out);
+  free(out);
+  cr_expect_eq(run_bin(tmp, &out, NULL, ARGS("--version")), 0);
+  cr_expect(!strncmp(out, "softlevel ", 10), "%s", out);
+  free(out);
+  cr_expect_eq(run_bin(tmp, &out, NULL, ARGS("check", "inputs/paper_fig5.deck")), 0);
+  cr_expect(strstr(out, "l_e"), "%s", out);
+  free(out);
+  rm_tree(tmp);
+  free(tmp);
+}
+
+Test(cli, run_with_stokes_liquid_exits_2_and_says_why)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "stokes.deck"), *out = join(tmp, "out");
+  small_deck(deck, "[model]\nliquid = stokes\n[time]\noutputs = 1 s\n");
+  char *err = NULL;
+  cr_expect_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out)), 2);
+  cr_expect(strstr(err, deck) && strstr(err, "stokes") && strstr(err, "linear"),
+            "stderr: %s", err);
+  cr_expect(!path_exists(out), "an output directory was created");
+  free(err);
+  /* the linear Stokes solution is the way offered: it runs */
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("linear", deck, "-o", out, "-q")), 0);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
+/* ------------------------------------------------ never overwrite silently */
+
+Test(cli, nonempty_dir_needs_force_and_is_untouched)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "small.deck"), *out = join(tmp, "out");
+  small_deck(deck, "[time]\noutputs = 1 s, 10 s\n");
+  cr_assert_eq(mkdir(out, 0755), 0);
+  char *keep = join(out, "keep.txt"), *prof = join(out, "profiles.csv");
+  write_file(keep, "precious 2.385\n");
+  write_file(prof, "an old result\n");
+  char *err = NULL;
+  cr_expect_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out)), 2);
+  cr_expect(strstr(err, out) && strstr(err, "--force"), "stderr: %s", err);
+  free(err);
+  char *a = slurp(keep), *b = slurp(prof);
+  cr_expect_str_eq(a, "precious 2.385\n");
+  cr_expect_str_eq(b, "an old result\n");
+  free(a);
+  free(b);
+  /* only the two files: nothing was added */
+  DIR *d = opendir(out);
+  int n = 0;
+  struct dirent *e;
+  while ((e = readdir(d))) n += e->d_name[0] != '.';
+  closedir(d);
+  cr_expect_eq(n, 2, "%d entries in the refused directory", n);
+
+  /* --force: the run replaces its own files, leaves the others */
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", out, "--force", "-q")), 0);
+  cr_expect_eq(check_complete(out, 256), 3);
+  a = slurp(keep);
+  cr_expect_str_eq(a, "precious 2.385\n");
+  free(a);
+  expect_no_tmp(out);
+
+  /* a finished run's directory is non-empty too: a second run is refused */
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", out, "-q")), 2);
+  /* a regular file where the directory should be: refused even with --force */
+  cr_expect_neq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", keep, "--force", "-q")), 0);
+  a = slurp(keep);
+  cr_expect_str_eq(a, "precious 2.385\n");
+  free(a);
+  rm_tree(tmp);
+  free(keep);
+  free(prof);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
+/* ------------------------------------------------------- nothing lost */
+
+/* rtol = 1e-12 with max_steps = 10: the first outputs (1e-3 .. 1 s) are
+ * reached, then CVODE gives up (CV_TOO_MUCH_WORK) before 10 s. */
+Test(cli, solver_failure_exits_3_and_keeps_completed_outputs)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "fail.deck"), *out = join(tmp, "out");
+  small_deck(deck, "[time]\nfirst = 1e-3 s\nlast = 1e5 s\ncount = 9\n"
+                   "[solver]\nrtol = 1e-12\nmax_steps = 10\n");
+  char *err = NULL;
+  cr_assert_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out, "-q")), 3, "stderr: %s",
+               err);
+  cr_expect(strstr(err, "max_steps"), "stderr: %s", err);
+  free(err);
+  char *sj = join(out, "summary.json");
+  char *s = slurp(sj);
+  cr_assert(s, "no summary.json");
+  cr_expect(strstr(s, "\"status\":\t\"failed\""), "%s", s);
+  cr_expect(strstr(s, "\"cvode_flag_name\":\t\"CV_TOO_MUCH_WORK\""), "%s", s);
+  cr_expect(strstr(s, "\"cvode_flag\":\t-1"), "%s", s);
+  cr_expect(strstr(s, "raise [solver] max_steps"), "no sentence: %s", s);
+  const char *tr = strstr(s, "\"t_reached_s\":");
+  cr_assert(tr, "no t_reached_s");
+  double t_fail = strtod(tr + strlen("\"t_reached_s\":"), NULL);
+  long times = check_complete(out, 256);
+  /* t = 0 plus the outputs 1e-3, 1e-2, ... below the failure time */
+  long want = 1;
+  for (double t = 1e-3; t <= t_fail * (1 + 1e-12); t *= 10) want++;
+  cr_expect(times >= 2, "only %ld times on disk", times);
+  cr_expect_eq(times, want, "%ld times on disk, %ld outputs reached before t = %g s", times,
+               want, t_fail);
+  expect_no_tmp(out);
+  free(s);
+  free(sj);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
+/* A deck that runs for several seconds: 65536 cells. */
+static void interrupt_test(int sig)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "long.deck"), *out = join(tmp, "out");
+  write_file(deck, "# long run for the signal tests\n[film]\nh1 = 120 nm\nh2 = 120 nm\n"
+                   "gamma = 30 mN/m\neta = 2.5e6 Pa s\n[substrate]\ntype = elastic\n"
+                   "mu = 25 kPa\ns0 = 2 um\n[grid]\ncells = 65536\n[time]\n"
+                   "first = 1e-3 s\nlast = 1e5 s\ncount = 9\n");
+  char *so = join(tmp, "stdout.txt"), *se = join(tmp, "stderr.txt");
+  char *series_tmp = join(out, "series.csv.tmp");
+  pid_t pid = spawn_bin(so, se, ARGS("run", deck, "-o", out, "-q"));
+  /* wait for two output times (t = 0 and 1e-3 s) to be on disk */
+  struct timespec pause = {0, 20 * 1000 * 1000};
+  int ready = 0;
+  for (int i = 0; i < 6000 && !ready; i++) {
+    ready = count_lines(series_tmp) >= 3;
+    if (!ready) nanosleep(&pause, NULL);
+    int st;
+    cr_assert_eq(waitpid(pid, &st, WNOHANG), 0, "the run ended before it was interrupted");
+  }
+  cr_assert(ready, "no output after 120 s");
+  cr_assert_eq(kill(pid, sig), 0);
+  int rc = wait_bin(pid);
+  char *err = slurp(se);
+  cr_expect_eq(rc, 130, "exit %d after signal %d (stderr: %s)", rc, sig, err);
+  cr_expect(strstr(err, "interrupted"), "stderr: %s", err);
+  char *sj = join(out, "summary.json");
+  char *s = slurp(sj);
+  cr_assert(s, "no summary.json");
+  cr_expect(strstr(s, "\"status\":\t\"interrupted\""), "%s", s);
+  long times = check_complete(out, 65536);
+  cr_expect(times >= 2, "%ld output times kept", times);
+  expect_no_tmp(out);
+  /* the interrupted directory is not overwritten by a later run without --force */
+  char *prof = join(out, "profiles.csv");
+  struct stat before, after;
+  cr_assert_eq(stat(prof, &before), 0);
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", out, "-q")), 2);
+  cr_assert_eq(stat(prof, &after), 0);
+  cr_expect(before.st_size == after.st_size && before.st_mtime == after.st_mtime &&
+                before.st_ino == after.st_ino,
+            "profiles.csv changed");
+  free(prof);
+  free(s);
+  free(sj);
+  free(err);
+  free(series_tmp);
+  free(so);
+  free(se);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
+Test(cli, sigint_exits_130_and_keeps_completed_outputs, .timeout = 240)
+{
+  interrupt_test(SIGINT);
+}
+
+Test(cli, sigterm_exits_130_and_keeps_completed_outputs, .timeout = 240)
+{
+  interrupt_test(SIGTERM);
+}
