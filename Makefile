@@ -68,3 +68,61 @@ test: $(BUILD)/test_all $(BIN)/softlevel
 
 clean:
 	rm -rf $(BUILD) $(BIN)
+
+# ---------------------------------------------------------------- hard cases, fuzzing, tools
+#
+#   make stress     the numerical hard cases (inputs/hard/*.deck) at N, 2N, 4N
+#                   cells with their checks and a table (tests/stress/stress.sh);
+#                   a few minutes, sequential
+#   make fuzz       libFuzzer on sl_deck_load for FUZZ_SECONDS (default 600),
+#                   seeded with inputs/*.deck and tests/decks/bad/*; crashers
+#                   go to build-fuzz/artifacts/ (make them tests/decks/fuzz/ files)
+#   make sanitize   the test suite and bin/softlevel built with ASan + UBSan into
+#                   build-san/ and run there
+#   make valgrind   a short run (256 cells, 3 outputs) of bin/softlevel under
+#                   valgrind --leak-check=full, which must be clean
+.PHONY: stress fuzz sanitize valgrind
+
+stress: $(BIN)/softlevel
+	BIN=$(BIN) sh tests/stress/stress.sh
+
+FUZZ_SECONDS ?= 600
+FUZZ_CC      ?= clang
+FUZZ_DIR     := build-fuzz
+$(FUZZ_DIR)/fuzz_deck: tests/fuzz/fuzz_deck.c src/deck.c src/error.c $(HEADERS) | $(BUILD)/.deps
+	@mkdir -p $(FUZZ_DIR)
+	$(FUZZ_CC) -std=c11 -g -O1 -D_XOPEN_SOURCE=700 -Iinclude \
+	  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+	  tests/fuzz/fuzz_deck.c src/deck.c src/error.c -o $@ -linih -ludunits2 -lm
+
+# The working corpus (build-fuzz/corpus) grows between runs; the seeds are
+# read only.  -max_len: decks are small; -timeout: a deck taking 5 s is a bug.
+fuzz: $(FUZZ_DIR)/fuzz_deck
+	@mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/artifacts
+	./$(FUZZ_DIR)/fuzz_deck -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -timeout=5 \
+	  -max_len=4096 -dict=tests/fuzz/deck.dict -print_final_stats=1 \
+	  -artifact_prefix=$(FUZZ_DIR)/artifacts/ $(FUZZ_DIR)/corpus tests/decks/bad inputs
+
+# A separate build directory, so the sanitized objects never mix with build/.
+# detect_leaks: LeakSanitizer runs at exit of every test process.
+SAN_FLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+sanitize:
+	$(MAKE) BUILD=build-san BIN=build-san/bin OPT=-O1 EXTRA_CFLAGS="$(SAN_FLAGS)" \
+	  LDFLAGS="$(SAN_FLAGS)" build-san/test_all build-san/bin/softlevel
+	rm -rf build-san/test-bin && mkdir -p build-san/test-bin
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1 \
+	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	SOFTLEVEL_BIN=build-san/bin/softlevel ./build-san/test_all --jobs=2
+
+# UDUNITS-2 keeps ~2 KB of its unit tables reachable through static pointers
+# after ut_free_system ("possibly lost"): tests/valgrind.supp suppresses only
+# those, by their allocation stack in libudunits2.
+VALGRIND_DIR := build/valgrind
+valgrind: $(BIN)/softlevel
+	@command -v valgrind >/dev/null || { echo "valgrind: not installed" >&2; exit 1; }
+	@mkdir -p $(VALGRIND_DIR)
+	sed 's/^cells *=.*/cells = 256/; s/^outputs *=.*/outputs = 1 s, 100 s, 1e4 s/' \
+	  inputs/paper_fig5.deck > $(VALGRIND_DIR)/short.deck
+	valgrind --error-exitcode=1 --leak-check=full --show-leak-kinds=definite,indirect,possible \
+	  --errors-for-leak-kinds=definite,indirect,possible --suppressions=tests/valgrind.supp \
+	  ./$(BIN)/softlevel run $(VALGRIND_DIR)/short.deck -o $(VALGRIND_DIR)/out --force -q

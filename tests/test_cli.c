@@ -13,7 +13,8 @@
  *     leave summary.json with the status and complete files for every output
  *     time reached, and no .tmp file.
  *
- * Run from the repository root after `make` (make test builds bin/softlevel).
+ * Run from the repository root after `make` (make test builds bin/softlevel;
+ * $SOFTLEVEL_BIN names another binary, e.g. the sanitized one).
  */
 #include <criterion/criterion.h>
 #include <dirent.h>
@@ -31,7 +32,13 @@
 
 extern char **environ;
 
-#define BIN "bin/softlevel"
+/* The binary under test: $SOFTLEVEL_BIN (make sanitize points it at the
+ * sanitized build) or bin/softlevel. */
+static const char *bin_path(void)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  return b && b[0] ? b : "bin/softlevel";
+}
 
 /* ------------------------------------------------------------- helpers */
 
@@ -117,8 +124,9 @@ static void rm_tree(const char *dir)
  * and stderr into files out and err.  Returns the pid. */
 static pid_t spawn_bin(const char *out, const char *err, const char *const *args)
 {
-  cr_assert(path_exists(BIN), BIN " not built (run `make test` from the repo root)");
-  const char *argv[32] = {BIN};
+  const char *bin = bin_path();
+  cr_assert(path_exists(bin), "%s not built (run `make test` from the repo root)", bin);
+  const char *argv[32] = {bin};
   int k = 1;
   for (; args[k - 1]; k++) {
     cr_assert(k < 31);
@@ -130,7 +138,7 @@ static pid_t spawn_bin(const char *out, const char *err, const char *const *args
   posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out, O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err, O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid;
-  int rc = posix_spawn(&pid, BIN, &fa, NULL, (char *const *)argv, environ);
+  int rc = posix_spawn(&pid, bin, &fa, NULL, (char *const *)argv, environ);
   posix_spawn_file_actions_destroy(&fa);
   cr_assert_eq(rc, 0, "posix_spawn: %s", strerror(rc));
   return pid;
