@@ -340,8 +340,12 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
       } else {
         char *name = CVodeGetReturnFlagName(flag);
         static char sentence[1024];
-        snprintf(sentence, sizeof sentence, "%s at t = %.6g s (%s). CVODE said: %s",
-                 explain(flag), t, name ? name : "?", r->cv_msg);
+        /* time and flag first, then the advice as its own sentence, so that
+         * "... or loosen rtol" is not read as "rtol at t = ..." */
+        snprintf(sentence, sizeof sentence,
+                 "the solver failed at t = %.6g s on the way to the output time %.6g s "
+                 "(%s): %s. CVODE said: %s",
+                 t, p->t_out[k], name ? name : "?", explain(flag), r->cv_msg);
         info.status = "failed";
         info.message = sentence;
         info.cvode_flag = flag;

@@ -490,6 +490,8 @@ Test(cli, solver_failure_exits_3_and_keeps_completed_outputs)
   cr_expect(strstr(s, "\"cvode_flag_name\":\t\"CV_TOO_MUCH_WORK\""), "%s", s);
   cr_expect(strstr(s, "\"cvode_flag\":\t-1"), "%s", s);
   cr_expect(strstr(s, "raise [solver] max_steps"), "no sentence: %s", s);
+  cr_expect(strstr(s, "the solver failed at t = ") && strstr(s, "on the way to the output time"),
+            "the message does not say when: %s", s);
   const char *tr = strstr(s, "\"t_reached_s\":");
   cr_assert(tr, "no t_reached_s");
   double t_fail = strtod(tr + strlen("\"t_reached_s\":"), NULL);
