@@ -210,7 +210,7 @@ Test(elastic, odd_sizes_match_naive_series)
     sl_elastic_pressure(e, v, p);
     sl_elastic_us_faces(e, v, uf);
     naive_coeffs_n(v, c, n);
-    double L = g->xmax - g->xmin, pm = 0, um = 0, pn[101], un[102];
+    double L = g->xmax - g->xmin, pm = 0, um = 0, pn[102], un[102]; /* i runs to n */
     for (int i = 0; i <= n; i++) {
       pn[i] = un[i] = 0;
       for (int m = 1; m < n; m++) {
