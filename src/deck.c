@@ -28,6 +28,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -593,6 +594,13 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
   double x = strtod(s, &end);
   const char *noun = kind_noun(d->kind);
   int dimensional = d->unit[0] != '\0';
+  /* strtod also reads C99 hex floats ("0x10" = 16): a deck is decimal. */
+  const char *digits = s + (*s == '+' || *s == '-');
+  if (end != s && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
+    fail(c, line, "[%s] %s: expected a decimal number, got '%s' (hexadecimal)",
+         d->section, d->key, item);
+    return -1;
+  }
   if (end == s) {
     if (dimensional)
       fail(c, line, "[%s] %s: expected %s: a number and a unit (e.g. '%s'), got '%s'",
@@ -600,6 +608,12 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
     else
       fail(c, line, "[%s] %s: expected %s, got '%s'", d->section, d->key, noun,
            item);
+    return -1;
+  }
+  if (errno == ERANGE && isfinite(x) && fabs(x) < 1.0) {
+    fail(c, line, "[%s] %s: expected a number of at least %.3g in magnitude, "
+         "got '%s' (it underflows double precision)", d->section, d->key, DBL_MIN,
+         item);
     return -1;
   }
   if (!isfinite(x) || errno == ERANGE) {
@@ -660,6 +674,12 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
       if (!isfinite(*out)) {
         fail(c, line, "[%s] %s: expected a finite value, got '%s'", d->section,
              d->key, item);
+        rc = -1;
+      } else if (*out != 0.0 && fabs(*out) < DBL_MIN) {
+        /* '1e-300 fm' is 1e-315 m, subnormal: > 0 but zero for the solver */
+        fail(c, line, "[%s] %s: expected a value of at least %.3g %s in magnitude, "
+             "got '%s' (%.3g %s, below double precision's normal range)",
+             d->section, d->key, DBL_MIN, d->unit, item, *out, d->unit);
         rc = -1;
       }
     }

@@ -287,6 +287,9 @@ static const struct {
     {"44-negative-step.deck", 4, "[film] h2"},
     {"45-outputs-wrong-dimension.deck", 12, "[time] outputs"},
     {"46-outputs-trailing-comma.deck", 12, "[time] outputs"},
+    {"47-hex-number.deck", 3, "[film] h1"},
+    {"48-underflow.deck", 12, "[time] outputs"},
+    {"49-subnormal-si-value.deck", 3, "[film] h1"},
 };
 
 static void expect_refused(const char *tmp, const char *deck, int line, const char *needle)

@@ -635,6 +635,24 @@ Test(deck, error_over_long_line)
   cr_expect(!strstr(sl_error_message(), "] "), "'%s' names a key", sl_error_message());
 }
 
+/* strtod reads more than a deck should mean: hex floats, and numbers whose
+ * SI value is subnormal (> 0, but zero to the solver). */
+Test(deck, error_hex_underflow_subnormal)
+{
+  EXPECT_ERROR("[film]\nh1 = 0x10 nm\n", 2, "[film] h1", "hexadecimal");
+  EXPECT_ERROR("[film]\nh1 = -0X1.8p3 nm\n", 2, "[film] h1", "hexadecimal");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 1e-400 s\n", 11, "[time] outputs",
+               "underflows");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1e-320 s\n", 11, "[time] outputs", "underflows");
+  /* 1e-300 fm is a normal double, but 1e-315 m is not */
+  EXPECT_ERROR("[film]\nh1 = 1e-300 fm\n", 2, "[film] h1", "normal range");
+  /* the smallest normal SI value is still accepted (then refused by range or not) */
+  static sl_params p;
+  load_ok("[film]\nh1 = 3e-308 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME,
+          &p);
+  rel_eq(p.h1, 3e-308, 1e-15, "h1");
+}
+
 Test(deck, error_both_time_forms)
 {
   EXPECT_ERROR(FILM SUB TIME "first = 1 s\nlast = 1e5 s\ncount = 6\n", 12,
