@@ -12,6 +12,8 @@
 # (volume_m2 in series.csv) conserved to 1e-12 relative at every output.
 # Refinement: e1 = |coarse - restricted(2x finer)| and e2 the same one level up
 # (max over outputs t > 0 and cells, in units of h2); the check is e2 < e1.
+# The table shows, per case, the finest run's cells, wall time and steps, the
+# worst mass error and smallest thickness over the three runs, e_N and e_2N.
 # Extra checks: very_stiff agrees with reference/very_stiff_rigid.deck to
 # 1e-4 h2 (softlevel compare); complete_levelling ends flat to 1e-6 h2;
 # short_domain warns on stderr.  Prints one table row per case; exits 1 if
@@ -42,6 +44,7 @@ for c in $cases; do
   n=$(sed -n 's/^cells *= *\([0-9]*\).*/\1/p' "$deck")
   if [ "$n" -ge 16384 ]; then levels="$((n / 4)) $((n / 2)) $n"; else levels="$n $((2 * n)) $((4 * n))"; fi
   why=""
+  row_mass="" row_min=""
   prev=""
   errs=""
   for m in $levels; do
@@ -66,9 +69,11 @@ for c in $cases; do
       errs="$errs $1"
     fi
     prev=$d
-    # the row shows the finest run (wall time and steps from its summary.json)
-    row_cells=$m row_wall=$(num "$d" wall_s) row_steps=$(num "$d" steps)
-    row_mass=$mass row_min=$minth row_flat=$flat
+    # the row shows the finest run's cells, wall time and steps (from its
+    # summary.json), and the worst mass error and thinnest film of the three
+    row_cells=$m row_wall=$(num "$d" wall_s) row_steps=$(num "$d" steps) row_flat=$flat
+    row_mass=$(awk -v a="${row_mass:-0}" -v b="$mass" 'BEGIN { print (b > a ? b : a) }')
+    row_min=$(awk -v a="${row_min:-}" -v b="$minth" 'BEGIN { print (a == "" || b < a ? b : a) }')
   done
   set -- $errs
   e1=${1:-nan} e2=${2:-nan}
