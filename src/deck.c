@@ -28,6 +28,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -335,15 +336,19 @@ static int utf8_len(const unsigned char *s, size_t n)
 }
 
 /* The section and key a raw line is about, for messages ("[time] outputs: "),
- * or "" when the line has no '='. */
+ * or "" when the line has no '=' before any comment (an over-long comment
+ * line has no key: "# a = b" or "; a = b" must not name one). */
 static void line_topic(const char *raw, size_t len, const char *section,
                        char *buf, size_t n)
 {
+  const char *hash = memchr(raw, '#', len);
+  if (hash) len = (size_t)(hash - raw);
   const char *eq = memchr(raw, '=', len);
   buf[0] = '\0';
   if (!eq) return;
   const char *a = raw, *b = eq;
   while (a < b && isspace((unsigned char)*a)) a++;
+  if (a < b && *a == ';') return;
   while (b > a && isspace((unsigned char)b[-1])) b--;
   int klen = (int)(b - a) > 64 ? 64 : (int)(b - a);
   snprintf(buf, n, "[%s] %.*s: ", section, klen, a);
@@ -589,6 +594,13 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
   double x = strtod(s, &end);
   const char *noun = kind_noun(d->kind);
   int dimensional = d->unit[0] != '\0';
+  /* strtod also reads C99 hex floats ("0x10" = 16): a deck is decimal. */
+  const char *digits = s + (*s == '+' || *s == '-');
+  if (end != s && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
+    fail(c, line, "[%s] %s: expected a decimal number, got '%s' (hexadecimal)",
+         d->section, d->key, item);
+    return -1;
+  }
   if (end == s) {
     if (dimensional)
       fail(c, line, "[%s] %s: expected %s: a number and a unit (e.g. '%s'), got '%s'",
@@ -596,6 +608,12 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
     else
       fail(c, line, "[%s] %s: expected %s, got '%s'", d->section, d->key, noun,
            item);
+    return -1;
+  }
+  if (errno == ERANGE && isfinite(x) && fabs(x) < 1.0) {
+    fail(c, line, "[%s] %s: expected a number of at least %.3g in magnitude, "
+         "got '%s' (it underflows double precision)", d->section, d->key, DBL_MIN,
+         item);
     return -1;
   }
   if (!isfinite(x) || errno == ERANGE) {
@@ -656,6 +674,12 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
       if (!isfinite(*out)) {
         fail(c, line, "[%s] %s: expected a finite value, got '%s'", d->section,
              d->key, item);
+        rc = -1;
+      } else if (*out != 0.0 && fabs(*out) < DBL_MIN) {
+        /* '1e-300 fm' is 1e-315 m, subnormal: > 0 but zero for the solver */
+        fail(c, line, "[%s] %s: expected a value of at least %.3g %s in magnitude, "
+             "got '%s' (%.3g %s, below double precision's normal range)",
+             d->section, d->key, DBL_MIN, d->unit, item, *out, d->unit);
         rc = -1;
       }
     }
