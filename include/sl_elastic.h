@@ -66,7 +66,6 @@ int sl_elastic_mass_solve(sl_elastic *E, const double *f, const double *dH,
 
 /* In-place multiplication by M0 and by (I + A) (A: the filter part, a_m). */
 void sl_elastic_apply_m0(sl_elastic *E, double *v);
-void sl_elastic_apply_m0_inv(sl_elastic *E, double *v);
 void sl_elastic_apply_one_plus_a(sl_elastic *E, double *v);
 /* In-place multiplication by M0 (I + A) in one transform pair. */
 void sl_elastic_apply_m0_one_plus_a(sl_elastic *E, double *v);

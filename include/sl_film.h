@@ -33,6 +33,7 @@ typedef struct sl_film {
    * the left and right thickness, the pressure gradient, and (nonlinear drag)
    * the rate of u_s implied by the last jtsetup's dDelta/dt. */
   double *mob, *dml, *dmr, *gp, *usdot;
+  double *dHj;        /* n+1: face thickness excess at the jtsetup state */
   double *pv;         /* n: scratch for jtimes */
   long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
   long inner_fails;   /* drag solves that did not converge */
@@ -48,6 +49,20 @@ static inline double sl_film_mob(double Hl, double Hr, double eta)
 
 int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g);
 void sl_film_destroy(sl_film **F);
+
+/* v <- v + (target - mean(v)): the operators of this model conserve the mean
+ * exactly in exact arithmetic (fluxes telescope, M0 and the preconditioner
+ * keep the m = 0 mode); in floating point their results carry a mean of
+ * round-off size, which the Newton systems of very long steps (condition
+ * ~1e15) would amplify into a mass drift.  Resetting the mean to its exact
+ * value removes that; it changes each value by round-off only. */
+void sl_film_set_mean(double *v, long n, double target);
+static inline double sl_film_mean(const double *v, long n)
+{
+  double s = 0.0;
+  for (long i = 0; i < n; i++) s += v[i];
+  return s / (double)n;
+}
 
 /* The sharp step Delta(x, 0) = (h2/2) sign(x), averaged over each cell (the
  * cell containing x = 0, if any, gets the exact mean). */
@@ -68,11 +83,16 @@ void sl_film_faces(sl_film *F, const double *Delta);
  * sl_film_faces plus, for the nonlinear drag, u_s rates at the faces. */
 void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta);
 
-/* Jv ~ M0^-1 [ J_f v - D (v_f dot(u_s)_f) ]: the exact Jacobian of M^-1 f
- * but with M^-1 replaced by M0^-1 (the nonlinear drag's part of M is left
- * out of the inverse only).  4 transforms instead of a difference quotient
- * through the iterative mass solve.  Needs sl_film_jtsetup first. */
-void sl_film_jtimes(sl_film *F, const double *v, double *Jv);
+/* Jv = M^-1 [ J_f v - D (v_f dot(u_s)_f) ], the Jacobian of M^-1 f at the
+ * jtsetup state: the local part exactly, the mass operator M solved to a
+ * relative change of 1e-2 (its fixed point contracts by |dH|/h0 (m0-1)/m0,
+ * 0.6 % on the paper's layer, ~30 % on a 20 nm layer, so the product is
+ * accurate to 1e-4 and 1e-2 * 0.3 respectively; one pass on a stiff layer,
+ * a few on a thin one).  With linear drag M = M0 is exact in one pass.
+ * Much cheaper than a difference quotient through the tight RHS solve.
+ * Returns 0, or 1 if the mass solve did not converge.  Needs
+ * sl_film_jtsetup first. */
+int sl_film_jtimes(sl_film *F, const double *v, double *Jv);
 
 /* Output fields at cell centres: absolute surface height h, delta, u_s (m),
  * pressure p (Pa), and the thickness h0 + Delta (m).  Any may be NULL. */

@@ -143,8 +143,7 @@ static int jtimes(N_Vector v, N_Vector Jv, realtype t, N_Vector y, N_Vector fy, 
   (void)fy;
   (void)tmp;
   run *r = ud;
-  sl_film_jtimes(r->F, N_VGetArrayPointer(v), N_VGetArrayPointer(Jv));
-  return 0;
+  return sl_film_jtimes(r->F, N_VGetArrayPointer(v), N_VGetArrayPointer(Jv));
 }
 
 static void cv_err(int code, const char *module, const char *function, char *msg, void *ud)
@@ -361,7 +360,9 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     }
     info.t_reached_s = t;
     progress(r, t, 0);
-    int src = snapshot(r, t, Delta);
+    /* CVODE returns tout up to round-off (1e8 s came back as 100000000.00000018):
+     * report the requested time. */
+    int src = snapshot(r, p->t_out[k], Delta);
     if (src < 0) {
       rc = src;
       goto cleanup;

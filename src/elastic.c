@@ -270,14 +270,6 @@ int sl_elastic_mass_solve(sl_elastic *e, const double *f, const double *dH,
 
 void sl_elastic_apply_m0(sl_elastic *e, double *v) { apply_symbol(e, v, e->m0, NULL); }
 
-void sl_elastic_apply_m0_inv(sl_elastic *e, double *v)
-{
-  double inv2n = 1.0 / (2.0 * (double)e->n);
-  forward(e, v);
-  for (long m = 0; m < e->n; m++) e->w1[m] *= inv2n / e->m0[m];
-  backward(e, v);
-}
-
 void sl_elastic_apply_one_plus_a(sl_elastic *e, double *v)
 {
   /* 1 + a = 1/(2N to_h): use a local symbol without allocating. */

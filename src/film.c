@@ -36,7 +36,7 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->f = malloc((size_t)f->n * sizeof(double));
   f->dH = calloc((size_t)f->n + 1, sizeof(double));
   f->pv = calloc((size_t)f->n, sizeof(double));
-  double **faces[] = {&f->mob, &f->dml, &f->dmr, &f->gp, &f->usdot};
+  double **faces[] = {&f->mob, &f->dml, &f->dmr, &f->gp, &f->usdot, &f->dHj};
   int ok = f->pc && f->f && f->dH && f->pv;
   for (size_t k = 0; k < sizeof faces / sizeof faces[0]; k++)
     ok = ok && (*faces[k] = calloc((size_t)f->n + 1, sizeof(double)));
@@ -68,8 +68,15 @@ void sl_film_destroy(sl_film **F)
   free((*F)->dmr);
   free((*F)->gp);
   free((*F)->usdot);
+  free((*F)->dHj);
   free(*F);
   *F = NULL;
+}
+
+void sl_film_set_mean(double *v, long n, double target)
+{
+  double d = target - sl_film_mean(v, n);
+  for (long i = 0; i < n; i++) v[i] += d;
 }
 
 void sl_film_initial(const sl_film *F, double *Delta)
@@ -143,6 +150,7 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
       F->recoverable++;
       return 1;
     }
+  sl_film_set_mean(dDelta, n, 0.0); /* mass: see sl_film_set_mean */
   return 0;
 }
 
@@ -169,10 +177,13 @@ void sl_film_faces(sl_film *F, const double *Delta)
 void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
 {
   sl_film_faces(F, Delta);
-  if (F->drag == SL_DRAG_NONLINEAR) sl_elastic_us_faces(F->E, dDelta, F->usdot);
+  if (F->drag == SL_DRAG_NONLINEAR) {
+    sl_elastic_us_faces(F->E, dDelta, F->usdot);
+    for (long j = 1; j < F->n; j++) F->dHj[j] = 0.5 * (Delta[j - 1] + Delta[j]);
+  }
 }
 
-void sl_film_jtimes(sl_film *F, const double *v, double *Jv)
+int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
 {
   long n = F->n;
   double dx = F->dx;
@@ -188,7 +199,16 @@ void sl_film_jtimes(sl_film *F, const double *v, double *Jv)
     qprev = q;
   }
   Jv[n - 1] = -qprev / dx;
-  if (F->drag != SL_DRAG_OFF) sl_elastic_apply_m0_inv(F->E, Jv);
+  if (F->drag != SL_DRAG_OFF) {
+    int it = sl_elastic_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, Jv, 1e-2, 200);
+    if (it < 0) {
+      F->inner_fails++;
+      return 1;
+    }
+    F->inner_iters += it;
+  }
+  sl_film_set_mean(Jv, n, 0.0);
+  return 0;
 }
 
 void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,

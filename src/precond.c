@@ -230,10 +230,18 @@ static int klu_solve_cb(void *ctx, double *y)
 int sl_precond_solve(sl_precond *P, const double *r, double *z)
 {
   sl_film *F = P->F;
+  long n = P->n;
   if (!P->num) return 1;
-  if (F->E) return sl_elastic_prec_apply(F->E, r, z, P->corr, klu_solve_cb, P);
-  if (z != r) memcpy(z, r, (size_t)P->n * sizeof(double));
-  return klu_solve_cb(P, z);
+  double rmean = sl_film_mean(r, n); /* P keeps the mean exactly: enforce it */
+  int rc;
+  if (F->E) {
+    rc = sl_elastic_prec_apply(F->E, r, z, P->corr, klu_solve_cb, P);
+  } else {
+    if (z != r) memcpy(z, r, (size_t)n * sizeof(double));
+    rc = klu_solve_cb(P, z);
+  }
+  if (rc == 0) sl_film_set_mean(z, n, rmean);
+  return rc;
 }
 
 long sl_precond_factorizations(const sl_precond *P) { return P->nfact; }

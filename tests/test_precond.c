@@ -58,7 +58,7 @@ static double residual_at(sl_params p, int band, double g, double *sum_r, double
     double f0[N];
     cr_assert_eq(sl_film_rhs(F, y, f0), 0);
     sl_film_jtsetup(F, y, f0);
-    sl_film_jtimes(F, z, fz);
+    cr_assert_eq(sl_film_jtimes(F, z, fz), 0);
   } else {
     cr_assert_eq(sl_film_rhs(F, z, fz), 0); /* linear model: rhs(z) = J z */
   }
