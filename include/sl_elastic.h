@@ -71,12 +71,14 @@ void sl_elastic_apply_one_plus_a(sl_elastic *E, double *v);
 void sl_elastic_apply_m0_one_plus_a(sl_elastic *E, double *v);
 
 /* The spectral frame of the preconditioner (sl_precond.h):
- *   w = r;  solve(ctx, w)        (in place: w <- K~^-1 r)
- *   z = C^-1 diag(1 + a) (C w + diag(c) C r)
+ *   y = C^-1 diag(m0) C r        (y = r when with_m0 is 0)
+ *   w = y;  solve(ctx, w)        (in place: w <- K~^-1 y)
+ *   z = C^-1 diag(1 + a) (C w + diag(c) C y)
  * with C the normalised cosine transform and c (N values) the correction.
- * r and z may alias.  3 transforms.  Returns what solve returned (0 = ok). */
-int sl_elastic_prec_apply(sl_elastic *E, const double *r, double *z, const double *c,
-                          int (*solve)(void *ctx, double *y), void *ctx);
+ * r and z may alias.  4 transforms (3 without M0).  Returns what solve
+ * returned (0 = ok). */
+int sl_elastic_prec_apply(sl_elastic *E, const double *r, double *z, int with_m0,
+                          const double *c, int (*solve)(void *ctx, double *y), void *ctx);
 
 /* beta[k], k = 0..N: the real-space kernel of the cosine-diagonal operator
  * with symbol b_m = m0_m (1 + a_m) - 1 (m0 = 1 when with_m0 is 0), so that

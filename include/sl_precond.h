@@ -7,21 +7,25 @@
  * M ~ M0 (diagonal in cosine space, commuting with A),
  *   (I - g J)^-1 ~ (I + A) K^-1 M0,   K = M0 (I + A) + g gamma Q - g J_mob,
  * Q = D mob G D2 pentadiagonal.  With s_m = gamma mob_ref sigma_m^4 (a frozen
- * mobility mob_ref, the mean face mobility) and k_m = m0_m (1 + a_m) + g s_m
- * the cosine symbol of K for that mobility, the preconditioner is
- *   P^-1 = (I + A) [ K~^-1 + diag_cos(m0_m/k_m - 1/k~_m) ]
+ * mobility mob_ref, the mean face mobility), b_m = m0_m (1 + a_m) - 1 and
+ * k_m = 1 + b_m + g s_m the cosine symbol of K for that mobility,
+ *   K^-1 ~ K~^-1 + diag_cos(1/k_m - 1/k~_m)
  * with the sparse
- *   K~ = I + A~ + g J_loc,   J_loc = gamma Q - J_mob      (KLU)
- * and k~_m = 1 + a~_m + g s_m its symbol for the frozen mobility.  A~ is the
- * real-space matrix of A with its kernel cut to the half bandwidth `band`;
- * it stays exactly diagonal in cosine space, with the known symbol a~_m.
- * K~ carries the variable mobility and its derivative where they matter (the
- * stiff, local part); the cosine-space term undoes, for the frozen mobility,
- * both the cut of the kernel and the leaving out of M0 from K~.  So:
+ *   K~ = I + B~ + g J_loc,   J_loc = gamma Q - J_mob      (KLU)
+ * and k~_m = 1 + b~_m + g s_m its symbol for the frozen mobility.  B~ is the
+ * real-space matrix of M0 (I + A) - I with its kernel cut to the half
+ * bandwidth `band`; it stays exactly diagonal in cosine space, with the
+ * known symbol b~_m.  K~ carries the variable mobility and its derivative
+ * (the stiff, local part); the cosine-space term undoes the cut for the
+ * frozen mobility.  So:
  * - for the linearised equation (constant mobility) P is exact, any band;
  * - at m = 0 the correction restores 1^T P^-1 = 1^T: mass is conserved;
- * - P costs one KLU solve and 3 transforms (sl_elastic_prec_apply).
- * The cut drops the kernel's negative tail (~ -1/k^2), so a~ >= a at long
+ * - P costs one KLU solve and 4 transforms (3 without drag).
+ * M0 is kept outside K~ (applied in cosine space) rather than folded into
+ * the correction: on thin layers M0 reaches 1 + 3 h0/(2 s0) at fine scales,
+ * and a frozen-mobility treatment of it lost the variable mobility there
+ * (20 nm layer, 4096 cells: 9.7 Krylov per Newton, 2.5e5 failures).
+ * The cut drops the kernel's negative tail (~ -1/k^2), so b~ >= b at long
  * waves and the correction is positive there.  K~ is factored by KLU
  * (klu_l_*): analysed once in natural order (a band needs no other),
  * refactored at every setup.  On a rigid substrate A = 0, M0 = I, no
@@ -34,7 +38,7 @@
 
 typedef struct sl_precond sl_precond;
 
-/* band: half bandwidth of A~ (0: only its diagonal). */
+/* band: half bandwidth of B~ (0: only its diagonal). */
 int sl_precond_create(sl_precond **P, sl_film *F, int band);
 void sl_precond_destroy(sl_precond **P);
 

@@ -245,11 +245,11 @@ static void table_row(const sl_driver_opts *o, const sl_obs *ob)
            ob->h_dip * 1e9, ob->h_bump * 1e9);
 }
 
-/* Derived fields, observables and one snapshot for the writers. */
-static int snapshot(run *r, double t, const double *Delta)
+/* Observables of the fields in r->h, delta, us, pr, thick; one snapshot to
+ * the writers; one table row. */
+static int emit(run *r, double t)
 {
   long n = r->g->n;
-  sl_film_fields(r->F, Delta, r->h, r->delta, r->us, r->pr, r->thick);
   sl_obs ob;
   SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, r->p->h1, r->p->h2,
                         t, &ob));
@@ -257,6 +257,40 @@ static int snapshot(run *r, double t, const double *Delta)
   SL_TRY(sl_writer_snapshot(r->W, &s, &ob));
   table_row(r->o, &ob);
   return SL_OK;
+}
+
+/* The film's derived fields at state Delta, then emit. */
+static int snapshot(run *r, double t, const double *Delta)
+{
+  sl_film_fields(r->F, Delta, r->h, r->delta, r->us, r->pr, r->thick);
+  return emit(r, t);
+}
+
+/* Start a run record; returns the CPU clock at the start. */
+static double begin(run *r, const sl_params *p, const sl_driver_opts *o, sl_run_info *info,
+                    const char *command)
+{
+  memset(r, 0, sizeof *r);
+  r->p = p;
+  r->o = o;
+  r->wall0 = now_s(CLOCK_MONOTONIC);
+  memset(info, 0, sizeof *info);
+  info->command = command;
+  info->status = "ok";
+  return now_s(CLOCK_PROCESS_CPUTIME_ID);
+}
+
+/* Times and memory into info, then the writers' last step (on success,
+ * failure or interruption alike).  Returns rc, or the writers' error. */
+static int finish(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out)
+{
+  info->wall_s = now_s(CLOCK_MONOTONIC) - r->wall0;
+  info->cpu_s = now_s(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
+  info->peak_rss_kb = peak_rss_kb();
+  int frc = sl_writer_finish(r->W, r->p, info);
+  if (frc < 0 && rc == SL_OK) rc = frc;
+  if (info_out) *info_out = *info;
+  return rc;
 }
 
 #define CV_CHECK(call, what)                                                   \
@@ -271,17 +305,9 @@ static int snapshot(run *r, double t, const double *Delta)
 
 int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info_out)
 {
-  run R;
-  memset(&R, 0, sizeof R);
-  run *r = &R;
-  r->p = p;
-  r->o = o;
-  r->wall0 = now_s(CLOCK_MONOTONIC);
-  double cpu0 = now_s(CLOCK_PROCESS_CPUTIME_ID);
+  run R, *r = &R;
   sl_run_info info;
-  memset(&info, 0, sizeof info);
-  info.command = "run";
-  info.status = "ok";
+  double cpu0 = begin(r, p, o, &info, "run");
   int rc = SL_OK;
 
   long n = p->cells;
@@ -372,14 +398,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
 
   info.has_stats = 1;
   stats(r, &info.stats);
-  info.wall_s = now_s(CLOCK_MONOTONIC) - r->wall0;
-  info.cpu_s = now_s(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
-  info.peak_rss_kb = peak_rss_kb();
-  {
-    int frc = sl_writer_finish(r->W, p, &info);
-    if (frc < 0 && rc == SL_OK) rc = frc;
-  }
-  if (info_out) *info_out = info;
+  rc = finish(r, &info, cpu0, rc, info_out);
 
 cleanup:
   free_run(r);
@@ -388,17 +407,9 @@ cleanup:
 
 int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *info_out)
 {
-  run R;
-  memset(&R, 0, sizeof R);
-  run *r = &R;
-  r->p = p;
-  r->o = o;
-  r->wall0 = now_s(CLOCK_MONOTONIC);
-  double cpu0 = now_s(CLOCK_PROCESS_CPUTIME_ID);
+  run R, *r = &R;
   sl_run_info info;
-  memset(&info, 0, sizeof info);
-  info.command = "linear";
-  info.status = "ok";
+  double cpu0 = begin(r, p, o, &info, "linear");
   sl_linear *L = NULL;
   int rc = SL_OK;
   long n = p->cells;
@@ -407,7 +418,6 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
   if ((rc = sl_linear_create(&L, p)) < 0) goto cleanup;
   if ((rc = sl_writer_open(&r->W, o->outdir, p)) < 0) goto cleanup;
   table_header(o);
-  double h0 = sl_params_h0(p);
   for (size_t k = 0; k <= p->n_outputs; k++) {
     double t = k ? p->t_out[k - 1] : 0.0;
     if (interrupted) {
@@ -417,24 +427,10 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
     }
     if ((rc = sl_linear_eval(L, t, n, r->g->x, r->h, r->delta, r->us, r->pr)) < 0) goto cleanup;
     for (long i = 0; i < n; i++) r->thick[i] = r->h[i] - r->delta[i];
-    (void)h0;
-    sl_obs ob;
-    if ((rc = sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, p->h1, p->h2, t,
-                             &ob)) < 0)
-      goto cleanup;
-    sl_snapshot s = {t, n, r->g->x, r->h, r->delta, r->us, r->pr};
-    if ((rc = sl_writer_snapshot(r->W, &s, &ob)) < 0) goto cleanup;
-    table_row(o, &ob);
+    if ((rc = emit(r, t)) < 0) goto cleanup;
     info.t_reached_s = t;
   }
-  info.wall_s = now_s(CLOCK_MONOTONIC) - r->wall0;
-  info.cpu_s = now_s(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
-  info.peak_rss_kb = peak_rss_kb();
-  {
-    int frc = sl_writer_finish(r->W, p, &info);
-    if (frc < 0 && rc == SL_OK) rc = frc;
-  }
-  if (info_out) *info_out = info;
+  rc = finish(r, &info, cpu0, rc, info_out);
 cleanup:
   sl_linear_destroy(&L);
   free_run(r);

@@ -287,19 +287,22 @@ void sl_elastic_apply_m0_one_plus_a(sl_elastic *e, double *v)
   backward(e, v);
 }
 
-int sl_elastic_prec_apply(sl_elastic *e, const double *r, double *z, const double *c,
-                          int (*solve)(void *ctx, double *y), void *ctx)
+int sl_elastic_prec_apply(sl_elastic *e, const double *r, double *z, int with_m0,
+                          const double *c, int (*solve)(void *ctx, double *y), void *ctx)
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
-  double *r0 = e->yhat; /* normalised coefficients of r */
+  double *y0 = e->yhat; /* normalised coefficients of y = M0 r */
   forward(e, r);
-  for (long m = 0; m < n; m++) r0[m] = e->w1[m] * inv2n;
-  if (z != r) memcpy(z, r, (size_t)n * sizeof(double));
+  for (long m = 0; m < n; m++) y0[m] = e->w1[m] * inv2n * (with_m0 ? e->m0[m] : 1.0);
+  if (with_m0)
+    dct3(e, y0, z);
+  else if (z != r)
+    memcpy(z, r, (size_t)n * sizeof(double));
   int rc = solve(ctx, z);
   if (rc) return rc;
   forward(e, z);
-  for (long m = 0; m < n; m++) e->w1[m] = (1.0 + e->a[m]) * (e->w1[m] * inv2n + c[m] * r0[m]);
+  for (long m = 0; m < n; m++) e->w1[m] = (1.0 + e->a[m]) * (e->w1[m] * inv2n + c[m] * y0[m]);
   backward(e, z);
   return 0;
 }

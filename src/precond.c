@@ -23,10 +23,10 @@ struct sl_precond {
   sl_film *F;
   long n;
   int band, hb;      /* elastic half bandwidth, matrix half bandwidth */
-  double *Bt;        /* (2hb+1) x n band of A~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
+  double *Bt;        /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
   double *Jl;        /* 5 x n band of J_loc */
   double *v, *w;     /* n work vectors */
-  double *bs, *bts, *s4; /* symbols m0 (1 + a) - 1, a~ and gamma sigma^4 (elastic only) */
+  double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
   const double *m0;  /* M0 symbol, or NULL without drag */
   double *corr;      /* n: the cosine-space correction of the last setup */
   double mob_ref;    /* mean face mobility at the last Jacobian evaluation */
@@ -93,8 +93,8 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   }
   P->Ap[n] = nz;
 
-  /* A~ (stored in Bt): the kernel of A cut at the band; its symbol a~ (bts)
-   * and the exact m0 (1 + a) - 1 (bs), for the correction. */
+  /* B~ (stored in Bt): the kernel of M0 (I + A) - I cut at the band; its
+   * symbol b~ (bts) and the exact one b (bs), for the correction. */
   if (F->E) {
     P->bs = malloc((size_t)n * sizeof(double));
     P->bts = malloc((size_t)n * sizeof(double));
@@ -102,7 +102,7 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
     P->corr = malloc((size_t)n * sizeof(double));
     double *beta = malloc((size_t)(n + 1) * sizeof(double));
     int rc = P->bs && P->bts && P->s4 && P->corr && beta ? SL_OK : SL_ERR_NOMEM;
-    if (rc == SL_OK) rc = sl_elastic_band_kernel(F->E, 0, beta);
+    if (rc == SL_OK) rc = sl_elastic_band_kernel(F->E, F->drag != SL_DRAG_OFF, beta);
     if (rc < 0) {
       free(beta);
       sl_precond_destroy(&P);
@@ -119,11 +119,19 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
       for (int k = 1; k <= P->band; k++) bt += 2.0 * beta[k] * cos(M_PI * (double)m * k / (double)n);
       P->bts[m] = bt;
     }
+    /* The cut kernel's symbol can dip below 0 (b >= 0 exactly), most on thin
+     * layers, whose kernel oscillates; 1 + b~ + g s then nearly vanishes for
+     * some g and K~ is close to singular (seen: band 2 or 4 on a 20 nm layer
+     * stalled CVODE).  A diagonal shift keeps b~ >= 0 and stays exactly
+     * cosine-diagonal, so the correction still accounts for it. */
+    double shift = 0.0;
+    for (long m = 0; m < n; m++) shift = fmax(shift, -P->bts[m]);
+    for (long m = 0; m < n; m++) P->bts[m] += shift;
     for (long j = 0; j < n; j++)
       for (long i = lmax(0, j - P->band); i <= lmin(n - 1, j + P->band); i++) {
         long k = (i + j + 1) % (2 * n);
         if (k > n) k = 2 * n - k;
-        double b = beta[labs(i - j)] + (k <= P->band ? beta[k] : 0.0);
+        double b = beta[labs(i - j)] + (k <= P->band ? beta[k] : 0.0) + (i == j ? shift : 0.0);
         P->Bt[j * bw + (i - j + P->hb)] = b;
       }
     free(beta);
@@ -197,8 +205,7 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
   if (P->corr)
     for (long m = 0; m < n; m++) {
       double gs = g * P->mob_ref * P->s4[m];
-      double m0 = P->m0 ? P->m0[m] : 1.0;
-      P->corr[m] = m0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
+      P->corr[m] = 1.0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
     }
   SuiteSparse_long nz = 0;
   for (long j = 0; j < n; j++)
@@ -235,7 +242,7 @@ int sl_precond_solve(sl_precond *P, const double *r, double *z)
   double rmean = sl_film_mean(r, n); /* P keeps the mean exactly: enforce it */
   int rc;
   if (F->E) {
-    rc = sl_elastic_prec_apply(F->E, r, z, P->corr, klu_solve_cb, P);
+    rc = sl_elastic_prec_apply(F->E, r, z, P->m0 != NULL, P->corr, klu_solve_cb, P);
   } else {
     if (z != r) memcpy(z, r, (size_t)n * sizeof(double));
     rc = klu_solve_cb(P, z);
