@@ -14,7 +14,7 @@ awk -F, -v quick="$(m quick)" -v reps="$(m reps)" -v refn="$(m ref_cells)" -v re
   -v cpu="$(m cpu_model)" -v mem="$(m mem_total)" -v kern="$(m kernel)" \
   -v load_start="$(m load_start)" -v load_end="$(m load_end)" -v commit="$(m git_commit)" \
   -v dirty="$(m git_dirty)" -v branch="$(m git_branch)" -v ver="$(m softlevel_version)" \
-  -v cc="$(m cc)" -v elapsed="$(m bench_elapsed_s)" -v PROF="$PROF" '
+  -v cc="$(m cc)" -v opt="$(awk '/^OPT[ \t]*[?]?=/ {print $NF; exit}' "$(dirname "$0")/../Makefile")" -v elapsed="$(m bench_elapsed_s)" -v PROF="$PROF" '
 function v(c, sw, cmd, n, rt, col,   k) { k = c SUBSEP sw SUBSEP cmd SUBSEP n SUBSEP rt; return (k in row) ? val[k, col] : "" }
 function yn(ok) { return ok ? "**met**" : "**not met**" }
 function fmt(x, f) { return (x == "") ? "n/a" : sprintf(f, x) }
@@ -76,7 +76,7 @@ END {
   print "| load average 1/5/15 min, start | " load_start " |"
   print "| load average 1/5/15 min, end | " load_end " |"
   print "| git | " branch " @ " commit (dirty == "yes" ? " (with uncommitted changes to tracked files)" : "") " |"
-  print "| softlevel | " ver ", " cc ", Makefile flags (-O2) |"
+  print "| softlevel | " ver ", " cc ", Makefile optimisation " opt " |"
   print "| benchmark | " reps " timed runs per point after one untimed warm-up run; whole `make bench` took " elapsed " s |"
   print ""
 
