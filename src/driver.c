@@ -83,14 +83,19 @@ typedef struct run {
 static void progress(run *r, double t, int final)
 {
   if (!r->o->progress) return;
+  if (final) { /* the caller prints the summary: just erase the line */
+    fputs("\r\033[K", stderr);
+    fflush(stderr);
+    return;
+  }
   double w = now_s(CLOCK_MONOTONIC);
-  if (!final && w - r->t_last_progress < 0.2) return;
+  if (w - r->t_last_progress < 0.2) return;
   r->t_last_progress = w;
   long steps = 0;
   if (r->cv) CVodeGetNumSteps(r->cv, &steps);
   double tend = r->p->t_out[r->p->n_outputs - 1];
-  fprintf(stderr, "\r  t = %-11.4g s  steps %-7ld %5.1f %%  wall %.2f s%s", t, steps,
-          100.0 * t / tend, w - r->wall0, final ? "\n" : "");
+  fprintf(stderr, "\r  t = %-11.4g s  steps %-7ld %5.1f %%  wall %.2f s", t, steps,
+          100.0 * t / tend, w - r->wall0);
   fflush(stderr);
 }
 
@@ -240,9 +245,14 @@ static void table_header(const sl_driver_opts *o)
 
 static void table_row(const sl_driver_opts *o, const sl_obs *ob)
 {
-  if (o->table)
-    printf("%12.4g %12.5g %14.5g %12.6g %12.6g\n", ob->t, ob->w * 1e6, ob->delta_max * 1e9,
-           ob->h_dip * 1e9, ob->h_bump * 1e9);
+  if (!o->table) return;
+  if (o->progress) { /* clear the progress line so the row starts clean */
+    fputs("\r\033[K", stderr);
+    fflush(stderr);
+  }
+  printf("%12.4g %12.5g %14.5g %12.6g %12.6g\n", ob->t, ob->w * 1e6, ob->delta_max * 1e9,
+         ob->h_dip * 1e9, ob->h_bump * 1e9);
+  fflush(stdout);
 }
 
 /* Observables of the fields in r->h, delta, us, pr, thick; one snapshot to
