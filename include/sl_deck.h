@@ -36,6 +36,10 @@ void sl_deck_defaults(sl_params *p);
  * stderr. */
 int sl_deck_load(const char *path, sl_params *p);
 
+/* Free the UDUNITS-2 unit system that sl_deck_load reads once per process
+ * and keeps; sl_deck_load reads it again if called afterwards. */
+void sl_deck_finalize(void);
+
 /* Write the effective deck, every value in SI with its unit, as INI text that
  * sl_deck_load accepts again and that reproduces *p exactly (each number is
  * the shortest of %.1g..%.17g that reads back to the same double; E is

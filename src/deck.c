@@ -308,7 +308,7 @@ static void ctx_free(ctx *c)
   free(c->ent);
   for (int i = 0; i < c->nhdr; i++) free(c->hdr[i].name);
   free(c->hdr);
-  if (c->units) ut_free_system(c->units);
+  /* c->units is the process-wide system (units_system()): not freed here */
 }
 
 /* ------------------------------------------------ step 1: text and lines */
@@ -962,6 +962,23 @@ void sl_deck_defaults(sl_params *p)
   p->n_outputs = 0;
 }
 
+/* The UDUNITS-2 database, read once per process: ut_read_xml parses several
+ * XML files (16 ms here, 75 ms under ASan), which dominated a `check` and
+ * throttled fuzzing to ~10 decks/s.  Freed by sl_deck_finalize(). */
+static ut_system *cached_units;
+
+static ut_system *units_system(void)
+{
+  if (!cached_units) cached_units = ut_read_xml(NULL);
+  return cached_units;
+}
+
+void sl_deck_finalize(void)
+{
+  if (cached_units) ut_free_system(cached_units);
+  cached_units = NULL;
+}
+
 int sl_deck_load(const char *path, sl_params *p)
 {
   if (!path || !p) SL_ERROR(SL_ERR_INVALID, "sl_deck_load: NULL argument");
@@ -987,7 +1004,7 @@ int sl_deck_load(const char *path, sl_params *p)
   if (check_text(c, text, len) || split_lines(c, text, len)) goto cleanup;
 
   old_handler = ut_set_error_message_handler(ut_ignore);
-  c->units = ut_read_xml(NULL);
+  c->units = units_system();
   if (!c->units) {
     lib_status = (int)ut_get_status();
     goto cleanup;

@@ -217,9 +217,15 @@ int main(int argc, char **argv)
     printf("softlevel %s\n", SL_VERSION);
     return EXIT_OK;
   }
-  if (!strcmp(cmd, "run")) return cmd_solve(argc - 2, argv + 2, 0);
-  if (!strcmp(cmd, "linear")) return cmd_solve(argc - 2, argv + 2, 1);
-  if (!strcmp(cmd, "check")) return cmd_check(argc - 2, argv + 2);
+  int rc;
+  if (!strcmp(cmd, "run") || !strcmp(cmd, "linear") || !strcmp(cmd, "check")) {
+    if (!strcmp(cmd, "check"))
+      rc = cmd_check(argc - 2, argv + 2);
+    else
+      rc = cmd_solve(argc - 2, argv + 2, !strcmp(cmd, "linear"));
+    sl_deck_finalize();
+    return rc;
+  }
   if (!strcmp(cmd, "compare")) return cmd_compare(argc - 2, argv + 2);
   fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
   usage(stderr);

@@ -185,11 +185,11 @@ int sl_output_g17_fast(void) { return ld_is_64bit(); }
 
 int sl_output_prepare_dir(const char *dir, int force)
 {
-  if (!dir || !*dir) SL_ERROR(SL_ERR_INVALID, "no output directory given");
+  if (!dir || !*dir) SL_ERROR(SL_ERR_USAGE, "-o: expected an output directory, got an empty name");
   struct stat st;
   if (stat(dir, &st) == 0) {
     if (!S_ISDIR(st.st_mode))
-      SL_ERROR(SL_ERR_IO, "output path '%s' exists and is not a directory", dir);
+      SL_ERROR(SL_ERR_USAGE, "output path '%s' exists and is not a directory", dir);
     DIR *dp = opendir(dir);
     if (!dp)
       SL_ERROR(SL_ERR_IO, "cannot open output directory '%s': %s", dir,
