@@ -349,8 +349,8 @@ Test(output, prepare_dir_refuses_regular_file_even_with_force)
   /* a command-line problem (exit 2), not an I/O failure */
   cr_expect_eq(sl_output_prepare_dir(f, 0), SL_ERR_USAGE);
   cr_expect_eq(sl_output_prepare_dir(f, 1), SL_ERR_USAGE);
-  cr_expect_eq(sl_output_prepare_dir("", 1), SL_ERR_USAGE);
   cr_expect(strstr(sl_error_message(), f) != NULL, "message: %s", sl_error_message());
+  cr_expect_eq(sl_output_prepare_dir("", 1), SL_ERR_USAGE);
   char *under = join(f, "sub");
   cr_expect_lt(sl_output_prepare_dir(under, 1), 0);
   free(under);
