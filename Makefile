@@ -122,7 +122,7 @@ $(FUZZ_DIR)/fuzz_deck: tests/fuzz/fuzz_deck.c src/deck.c src/error.c $(HEADERS) 
 # read only.  -max_len: decks are small; -timeout: a deck taking 5 s is a bug.
 fuzz: $(FUZZ_DIR)/fuzz_deck
 	@mkdir -p $(FUZZ_DIR)/corpus $(FUZZ_DIR)/artifacts
-	./$(FUZZ_DIR)/fuzz_deck -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -timeout=5 \
+	LSAN_OPTIONS=suppressions=tests/fuzz/lsan.supp ./$(FUZZ_DIR)/fuzz_deck -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=2048 -timeout=5 \
 	  -max_len=4096 -dict=tests/fuzz/deck.dict -print_final_stats=1 \
 	  -artifact_prefix=$(FUZZ_DIR)/artifacts/ $(FUZZ_DIR)/corpus tests/decks/bad inputs
 
@@ -134,6 +134,7 @@ sanitize:
 	  LDFLAGS="$(SAN_FLAGS)" build-san/test_all build-san/bin/softlevel
 	rm -rf build-san/test-bin && mkdir -p build-san/test-bin
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1 \
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	SOFTLEVEL_BIN=build-san/bin/softlevel ./build-san/test_all --jobs=2
 

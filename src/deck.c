@@ -1018,6 +1018,10 @@ int sl_deck_load(const char *path, sl_params *p)
 
   /* step 3, in file order */
   for (int i = 0; i < c->nent; i++) {
+    /* Entries come in file order, so after an error none can displace it;
+     * stopping also spares UDUNITS-2 2.2's parser, which leaks a token when
+     * a parse follows a failed one. */
+    if (c->err_line) break;
     const entry *e = &c->ent[i];
     if (!e->section[0]) {
       fail(c, e->line, "%s: expected a [section] header before the first key, "

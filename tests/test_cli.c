@@ -290,6 +290,7 @@ static const struct {
     {"47-hex-number.deck", 3, "[film] h1"},
     {"48-underflow.deck", 12, "[time] outputs"},
     {"49-subnormal-si-value.deck", 3, "[film] h1"},
+    {"50-fuzz-unit-after-failed-unit.deck", 11, "[grid] xmax"},
 };
 
 static void expect_refused(const char *tmp, const char *deck, int line, const char *needle)
