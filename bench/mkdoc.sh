@@ -133,6 +133,21 @@ END {
   lw = v("fig5", "io", "linear", nmax, rt6, "wall_median_s"); bound = (lw != "" && w > 0) ? lw / w : ""
   print "| output writing (6 output times + t = 0, " nmax " cells), share of the fig5 run | " fmt(est * 100, "%.1f %%") " estimate; upper bound " fmt(bound * 100, "%.1f %%") " | < 10 % | " (est == "" ? "n/a" : yn(est < 0.10)) " |"
   print ""
+  # Why the elastic/rigid ratio falls short, with the step counts of this run.
+  se = v("fig5", "cells", "run", base, rt6, "steps"); sr = v("rigid", "cells", "run", base, rt6, "steps")
+  tpe = v("fig5", "cells", "run", base, rt6, "time_per_step_ms"); tpr = v("rigid", "cells", "run", base, rt6, "time_per_step_ms")
+  print "**Elastic / rigid >= 3: what was tried and what limits it.** A rigid deck makes no"
+  print "transforms and no drag solve, and its preconditioner is the exact local Jacobian. But it"
+  print "takes more steps (" se " elastic, " sr " rigid at " base " cells: the elastic filter softens the"
+  print "grid-scale stiffness), and the rest of a step (CVODE, GMRES, the KLU solve, the stencil) is"
+  print "the same machinery in both, so the cost per step differs only by " fmt(tpe / tpr, "%.1f") "x (" fmt(tpe, "%.3f") " ms"
+  print "against " fmt(tpr, "%.3f") " ms, end to end). Start-up (the UDUNITS-2 database, about 15 ms) and"
+  print "output writing are common to both. The elastic path was made about three times faster"
+  print "(optimised vector kernels, real-FFT transforms, the cosine-corrected preconditioner), which"
+  print "is what narrowed the ratio. Tried for the rigid case: the matrix-based Newton solver of CVODE with"
+  print "SUNLinSol_KLU and the exact Jacobian (no Krylov at all) took about 1.7 times more steps and was"
+  print "no faster; more frequent preconditioner set-ups (CVodeSetLSetupFrequency 1 to 10) were no faster."
+  print ""
   print "How the output share is measured: (a) **estimate** = (on-CPU share of samples whose call"
   print "chain passes through `sl_writer_*`/`sl_output_*` in the perf profile of the " nmax "-cell run, " fmt(share, "%.2f") " %,"
   print "times the median CPU time of the run, " fmt(cpuw, "%.3f") " s, plus the wall time spent inside `fsync`, " fmt(fs, "%.4f") " s,"
