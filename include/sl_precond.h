@@ -26,7 +26,9 @@
  * and a frozen-mobility treatment of it lost the variable mobility there
  * (20 nm layer, 4096 cells: 9.7 Krylov per Newton, 2.5e5 failures).
  * The cut drops the kernel's negative tail (~ -1/k^2), so b~ >= b at long
- * waves and the correction is positive there.  K~ is factored by KLU
+ * waves and the correction is positive there; where the cut symbol dips
+ * below 0 (thin layers) B~ is shifted by a multiple of I to keep b~ >= 0,
+ * which keeps K~ away from singular and stays exactly cosine-diagonal.  K~ is factored by KLU
  * (klu_l_*): analysed once in natural order (a band needs no other),
  * refactored at every setup.  On a rigid substrate A = 0, M0 = I, no
  * correction, and the solve is one KLU solve.
@@ -47,7 +49,8 @@ void sl_precond_destroy(sl_precond **P);
  * recomputed.  Returns 0, 1 (recoverable: singular factorisation) or < 0. */
 int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int *jcur);
 
-/* z = (I + A) K~^-1 M0 r.  r and z may alias.  Returns 0 or 1. */
+/* z = (I + A) [K~^-1 + diag_cos(1/k - 1/k~)] M0 r, its mean reset to that
+ * of r (exact in exact arithmetic).  r and z may alias.  Returns 0 or 1. */
 int sl_precond_solve(sl_precond *P, const double *r, double *z);
 
 /* Statistics: factorisations (full / refactor) and the last rcond estimate. */
