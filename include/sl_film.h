@@ -76,6 +76,17 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta);
 /* Pressure at cell centres (Pa). */
 void sl_film_pressure(sl_film *F, const double *Delta, double *p);
 
+/* p = -gamma D2 v, the 3-point Laplacian with mirror ends (the rigid
+ * pressure, and the local part of the elastic one). */
+void sl_film_pressure_stencil(const sl_film *F, const double *v, double *p);
+
+/* out = D [ mob G pv + (dmob/dH_l v_l + dmob/dH_r v_r) Gp - (v_f usdot) ],
+ * the linearised flux divergence for a perturbation v with pressure pv,
+ * from the face coefficients of the last sl_film_faces(); usdot NULL leaves
+ * the drag term out.  Shared by J v and the preconditioner's local Jacobian. */
+void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv,
+                             const double *usdot, double *out);
+
 /* Fill F->mob, dml, dmr, gp (faces) at state Delta: one pressure evaluation. */
 void sl_film_faces(sl_film *F, const double *Delta);
 

@@ -93,18 +93,36 @@ void sl_film_initial(const sl_film *F, double *Delta)
   }
 }
 
-void sl_film_pressure(sl_film *F, const double *Delta, double *p)
+void sl_film_pressure_stencil(const sl_film *F, const double *v, double *p)
 {
   long n = F->n;
-  if (F->E) {
-    sl_elastic_pressure(F->E, Delta, p);
-    return;
-  }
-  /* Rigid: p = -gamma D2 h with mirror (Neumann) ends; no transforms. */
   double c = -F->p->gamma / (F->dx * F->dx);
-  p[0] = c * (Delta[1] - Delta[0]);
-  for (long i = 1; i < n - 1; i++) p[i] = c * (Delta[i - 1] - 2.0 * Delta[i] + Delta[i + 1]);
-  p[n - 1] = c * (Delta[n - 2] - Delta[n - 1]);
+  p[0] = c * (v[1] - v[0]);
+  for (long i = 1; i < n - 1; i++) p[i] = c * (v[i - 1] - 2.0 * v[i] + v[i + 1]);
+  p[n - 1] = c * (v[n - 2] - v[n - 1]);
+}
+
+void sl_film_pressure(sl_film *F, const double *Delta, double *p)
+{
+  if (F->E)
+    sl_elastic_pressure(F->E, Delta, p);
+  else /* rigid: no transforms */
+    sl_film_pressure_stencil(F, Delta, p);
+}
+
+void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv,
+                             const double *usdot, double *out)
+{
+  long n = F->n;
+  double dx = F->dx, qprev = 0.0;
+  for (long j = 1; j < n; j++) {
+    double q = F->mob[j] * (pv[j] - pv[j - 1]) / dx +
+               (F->dml[j] * v[j - 1] + F->dmr[j] * v[j]) * F->gp[j];
+    if (usdot) q -= 0.5 * (v[j - 1] + v[j]) * usdot[j];
+    out[j - 1] = (q - qprev) / dx;
+    qprev = q;
+  }
+  out[n - 1] = -qprev / dx;
 }
 
 int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
@@ -186,19 +204,9 @@ void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
 int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
 {
   long n = F->n;
-  double dx = F->dx;
-  double *pv = F->pv;
-  sl_film_pressure(F, v, pv);
   int nl_drag = F->drag == SL_DRAG_NONLINEAR;
-  double qprev = 0.0;
-  for (long j = 1; j < n; j++) {
-    double q = F->mob[j] * (pv[j] - pv[j - 1]) / dx +
-               (F->dml[j] * v[j - 1] + F->dmr[j] * v[j]) * F->gp[j];
-    if (nl_drag) q -= 0.5 * (v[j - 1] + v[j]) * F->usdot[j];
-    Jv[j - 1] = (q - qprev) / dx;
-    qprev = q;
-  }
-  Jv[n - 1] = -qprev / dx;
+  sl_film_pressure(F, v, F->pv);
+  sl_film_flux_divergence(F, v, F->pv, nl_drag ? F->usdot : NULL, Jv);
   if (F->drag != SL_DRAG_OFF) {
     int it = sl_elastic_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, Jv, 1e-2, 200);
     if (it < 0) {

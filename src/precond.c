@@ -41,23 +41,12 @@ struct sl_precond {
 static long lmin(long a, long b) { return a < b ? a : b; }
 static long lmax(long a, long b) { return a > b ? a : b; }
 
-/* out = J_f,loc v (see the banner). */
+/* out = J_f,loc v (see the banner): the film's own linearised flux with the
+ * local (rigid-stencil) pressure; w is scratch. */
 static void local_jac_apply(const sl_precond *P, const double *v, double *out, double *w)
 {
-  const sl_film *F = P->F;
-  long n = P->n;
-  double dx = F->dx, gam = F->p->gamma, c = -gam / (dx * dx);
-  w[0] = c * (v[1] - v[0]);
-  for (long i = 1; i < n - 1; i++) w[i] = c * (v[i - 1] - 2.0 * v[i] + v[i + 1]);
-  w[n - 1] = c * (v[n - 2] - v[n - 1]);
-  double qprev = 0.0;
-  for (long j = 1; j < n; j++) {
-    double q = F->mob[j] * (w[j] - w[j - 1]) / dx +
-               (F->dml[j] * v[j - 1] + F->dmr[j] * v[j]) * F->gp[j];
-    out[j - 1] = (q - qprev) / dx;
-    qprev = q;
-  }
-  out[n - 1] = -qprev / dx;
+  sl_film_pressure_stencil(P->F, v, w);
+  sl_film_flux_divergence(P->F, v, w, NULL, out);
 }
 
 int sl_precond_create(sl_precond **PP, sl_film *F, int band)
