@@ -9,6 +9,7 @@
  * checked with a cosine series on a large periodic domain.
  */
 #include <criterion/criterion.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -59,11 +60,9 @@ typedef struct {
 
 static int load_reference(ref_row *rows, int cap)
 {
-  const char *paths[] = {"../shared/data/linear_fig5_reference.csv",
-                         "/work/shared/data/linear_fig5_reference.csv"};
-  FILE *f = NULL;
-  for (int i = 0; i < 2 && !f; i++) f = fopen(paths[i], "r");
-  cr_assert(f != NULL, "linear_fig5_reference.csv not found beside the repository");
+  /* the tests run from the repository's top (make test) */
+  FILE *f = fopen("tests/data/linear_fig5_reference.csv", "r");
+  cr_assert(f != NULL, "tests/data/linear_fig5_reference.csv: %s", strerror(errno));
   char line[512];
   int n = 0, header = 0;
   while (fgets(line, sizeof line, f)) {
