@@ -1,5 +1,4 @@
-{ "$BIN" compare "$OUT/$c.$n" "$r" --tol 1e-4 > "$OUT/$c.compare" 2>&1; [ $? -le 1 ]; } &&
-      awk '!/^#/ && $1 > 0 { n++; if ($2 > 1e-4 || $6 > 1e-4) bad++ } END { exit !(n > 0 && !bad) }' "$OUT/$c.compare" ||#!/bin/sh
+#!/bin/sh
 # stress.sh - run the numerical hard cases (inputs/hard/*.deck) and check them.
 #
 #   tests/stress/stress.sh [CASE ...]      (from the repository root; `make stress`)
