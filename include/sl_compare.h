@@ -1,38 +1,63 @@
 /*
  * sl_compare.h - compare the profiles of two output directories.
  *
- * Each directory holds profiles.csv (header t_s,x_m,h_m,delta_m,us_m,p_Pa;
- * one row per cell centre per output time, the rows of one time together)
- * and deck.ini (the effective deck; h2 is read from its [film] section,
- * "h2 = <number> m").  Used to check a run against another run or against
- * the linear solution written on the same grid.
+ * Each directory is a result as sl_output.h writes it: summary.json (status,
+ * parameters.h2_m, grid.cells, output_times_s are read), profiles.csv
+ * (header t_s,x_m,h_m,delta_m,us_m,p_Pa; one row per cell centre per output
+ * time, the rows of one time together) and series.csv (its t_s column).
+ * Used to check a run against another run or against the linear solution
+ * written on the same grid.
  */
 #ifndef SL_COMPARE_H
 #define SL_COMPARE_H
 
 #include <stdio.h>
 
-/* Compare dir_a and dir_b at every output time both contain (equal t_s to
- * 1e-12 relative).  Prints to out (may be NULL) one table row per shared
- * time: t_s, max |dh| and rms dh in units of h2 (h2 from dir_a/deck.ini) and
- * in m, and the same for delta; then a verdict line.
- * Returns 0 when every max |dh| and max |d delta| is <= tol_h2 (in units of
- * h2), 1 when one is not (or is NaN), and a negative sl_status with an
- * SL_ERROR message when a directory or file is missing or malformed
- * (SL_ERR_IO), when the grids differ or no time is shared (SL_ERR_INVALID;
- * the message says how: "A has 2048 cells on [-2e-05, 2e-05] m, B has ..."),
- * or on allocation failure. */
-int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *out);
-
 typedef enum { SL_COMPARE_TABLE = 0, SL_COMPARE_CSV = 1 } sl_compare_format;
 
-/* As sl_compare_dirs, with the output format chosen: SL_COMPARE_TABLE is the
- * table above; SL_COMPARE_CSV prints the header
- *   t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2
- * then one row per shared time (t_s with %.17g, the differences in units of
- * h2 with %.9e) and no comment or verdict line, so that a script can read it
- * as it is.  Same return values; SL_ERR_INVALID for an unknown format. */
+typedef struct {
+  double tol;               /* allowed max |dh| and max |d delta|, in units of the scale, >= 0 */
+  sl_compare_format format; /* SL_COMPARE_TABLE or SL_COMPARE_CSV */
+  int allow_incomplete;     /* 1: accept a summary.json status other than "ok" */
+  double scale_m;           /* > 0: the length (m) differences are measured in;
+                               0: h2, which A and B must then share */
+} sl_compare_opts;
+
+/* Compare dir_a and dir_b at every output time both contain (equal t_s to
+ * 1e-12 relative).  Prints to out (may be NULL) in o->format:
+ *   SL_COMPARE_TABLE: a header comment, one row per shared time (t_s, max |dh|
+ *     and rms dh in units of the scale and in m, the same for delta), then the
+ *     verdict line "# N shared output times t > 0 (and t = 0); largest
+ *     difference X h2: within|OVER (tolerance T h2)";
+ *   SL_COMPARE_CSV: the header t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2
+ *     ("_scale" for "_h2" when o->scale_m > 0), one row per shared time (t_s
+ *     with %.17g, the differences with %.9e), nothing else.
+ * Returns 0 when every max difference is <= o->tol, 1 when one is not, and a
+ * negative sl_status with an SL_ERROR message naming the file when the
+ * comparison cannot be made:
+ *   SL_ERR_IO: a file missing, unreadable, unparsable or truncated (its last
+ *     line cut, a profile cut, fewer output times than summary.json's
+ *     output_times_s when the status is ok, profiles.csv and series.csv
+ *     disagreeing), a non-finite t_s, x_m, h_m or delta_m, or out not written;
+ *   SL_ERR_INVALID: a status other than "ok" without o->allow_incomplete, the
+ *     grids differ ("A has 2048 cells on [-2e-05, 2e-05] m, B has ..."), h2
+ *     differs and o->scale_m is 0, no shared output time t > 0 (t = 0 is the
+ *     initial condition and does not count), or a bad argument;
+ *   SL_ERR_NOMEM.
+ * On a refusal nothing is printed. */
+int sl_compare_dirs_opts(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
+                         FILE *out);
+
+/* sl_compare_dirs_opts with {tol_h2, fmt, allow_incomplete 0, scale 0}. */
 int sl_compare_dirs_fmt(const char *dir_a, const char *dir_b, double tol_h2,
                         sl_compare_format fmt, FILE *out);
+
+/* sl_compare_dirs_fmt as a table. */
+int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *out);
+
+/* A length for --scale: a positive number, optional blanks, and one of the
+ * units m, mm, um (or µm), nm, pm ("120nm", "0.12 um").  SL_OK and *m in
+ * metres, or SL_ERR_USAGE with a message quoting text. */
+int sl_compare_parse_length(const char *text, double *m);
 
 #endif

@@ -4,25 +4,54 @@
  * For every output time t shared by A and B (|tA - tB| <= 1e-12 max(|tA|,|tB|))
  * and cells i = 1..N of the common grid:
  *   max_i |hA - hB|,  rms = sqrt((1/N) sum_i (hA - hB)^2),  and the same for delta,
- * reported in m and in units of h2 (the step height of A's deck.ini).
+ * reported in m and in units of a length scale L: the step height h2, which A
+ * and B must share, or the length given as --scale.
  * The grids must agree: same N and |xA - xB| <= 1e-9 dx at every cell.
  * Two output formats: a table for a person (with a verdict line) and CSV for
- * scripts (header t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2, one row
- * per shared time, nothing else: the verdict is the return value).
- * Files: profiles.csv (t_s,x_m,h_m,delta_m,us_m,p_Pa; one row per cell per
- * time, a time's rows contiguous, times increasing) and deck.ini.
+ * scripts (header t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2 - "_scale"
+ * for "_h2" with --scale - one row per shared time, nothing else: the verdict
+ * is the return value).
+ *
+ * The comparison is refused (a negative status, never a verdict) unless it
+ * means something:
+ *   - each directory holds summary.json (status, parameters.h2_m, grid.cells,
+ *     output_times_s), profiles.csv (t_s,x_m,h_m,delta_m,us_m,p_Pa; one row
+ *     per cell per time, a time's rows contiguous, times increasing) and
+ *     series.csv (t_s first, one row per output time), all parseable, every
+ *     line complete;
+ *   - status "ok" (unless allow_incomplete), and then profiles.csv holds t = 0
+ *     and every time of output_times_s; otherwise a leading part of that list;
+ *     series.csv has the same times: a file cut at a block boundary is found
+ *     this way, one cut inside a block by the block structure and grid.cells;
+ *   - t_s, x_m, h_m and delta_m are finite numbers;
+ *   - the grids agree, h2 agrees (or a scale is given), and at least one
+ *     shared time is t > 0: t = 0 is the initial condition, identical by
+ *     construction for two runs of one deck, so it proves nothing.
  */
 #include "sl_compare.h"
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <cJSON.h>
+
 #include "sl_error.h"
 
 #define PROFILE_HEADER "t_s,x_m,h_m,delta_m,us_m,p_Pa"
+#define SERIES_HEADER_START "t_s,"
+
+/* What compare needs from one summary.json. */
+typedef struct {
+  char status[32]; /* "ok", "failed", "interrupted", ... (cut to fit) */
+  double h2;       /* m */
+  long cells;
+  long n_out;
+  double *t_out; /* s, n_out output times (t = 0 not included) */
+} summary;
 
 typedef struct {
   long nrows, cap;
@@ -37,6 +66,11 @@ static void profiles_free(profiles *p)
   free(p->h);
   free(p->d);
   memset(p, 0, sizeof *p);
+}
+
+static int same_time(double a, double b)
+{
+  return fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b));
 }
 
 static int join(char *buf, size_t n, const char *dir, const char *file)
@@ -54,62 +88,111 @@ static char *trim(char *s)
   return s;
 }
 
-/* h2 (m) from the [film] section of dir/deck.ini: "h2 = <number> [m]". */
-static int read_h2(const char *dir, double *h2)
+/* The whole of path, NUL-terminated, into *text (the caller frees). */
+static int slurp(const char *path, char **text)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+  size_t len = 0, cap = 4096;
+  char *s = malloc(cap);
+  int rc = s ? SL_OK : sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                                    "out of memory reading %s", path);
+  while (rc == SL_OK) {
+    if (cap - len < 2) {
+      char *q = realloc(s, cap *= 2);
+      if (!q) {
+        rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                          "out of memory reading %s", path);
+        break;
+      }
+      s = q;
+    }
+    size_t k = fread(s + len, 1, cap - len - 1, f);
+    len += k;
+    if (k == 0) {
+      if (ferror(f))
+        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
+      break;
+    }
+  }
+  fclose(f);
+  if (rc < 0) {
+    free(s);
+    return rc;
+  }
+  s[len] = '\0';
+  *text = s;
+  return SL_OK;
+}
+
+static void summary_free(summary *s)
+{
+  free(s->t_out);
+  memset(s, 0, sizeof *s);
+}
+
+/* The one place that reads summary.json (as written by sl_writer_finish):
+ * status, parameters.h2_m (m, > 0), grid.cells (>= 1) and output_times_s
+ * (increasing, > 0).  Anything missing or of the wrong type is SL_ERR_IO
+ * naming the file and the field. */
+static int read_summary(const char *dir, summary *s)
 {
   char path[4096];
-  SL_TRY(join(path, sizeof path, dir, "deck.ini"));
-  FILE *f = fopen(path, "r");
-  if (!f) SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
-  char *line = NULL;
-  size_t cap = 0;
-  long ln = 0;
-  int in_film = 0, found = 0, rc = SL_OK;
-  while (getline(&line, &cap, f) != -1) {
-    ln++;
-    char *s = line, *c = strpbrk(s, "#;");
-    if (c) *c = '\0';
-    s = trim(s);
-    if (*s == '[') {
-      char *e = strchr(s, ']');
-      if (!e) {
-        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                          "%s:%ld: unterminated section header", path, ln);
-        goto done;
-      }
-      *e = '\0';
-      in_film = strcmp(trim(s + 1), "film") == 0;
-      continue;
-    }
-    char *eq = strchr(s, '=');
-    if (!in_film || !eq) continue;
-    *eq = '\0';
-    if (strcmp(trim(s), "h2") != 0) continue;
-    char *v = trim(eq + 1), *end;
-    errno = 0;
-    double val = strtod(v, &end);
-    char *unit = trim(end);
-    if (end == v || errno == ERANGE || !isfinite(val) || !(val > 0.0)) {
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s:%ld: h2 must be a positive number of metres, got \"%s\"", path,
-                        ln, v);
-      goto done;
-    }
-    if (*unit && strcmp(unit, "m") != 0) {
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s:%ld: h2 unit \"%s\" is not m (the effective deck is in SI)",
-                        path, ln, unit);
-      goto done;
-    }
-    *h2 = val;
-    found = 1;
+  memset(s, 0, sizeof *s);
+  SL_TRY(join(path, sizeof path, dir, "summary.json"));
+  char *text = NULL;
+  SL_TRY(slurp(path, &text));
+  cJSON *root = cJSON_Parse(text);
+  free(text);
+  if (!root) SL_ERROR(SL_ERR_IO, "%s: not valid JSON (truncated or not written by softlevel)", path);
+  int rc = SL_OK;
+  const char *what = NULL;
+  const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");
+  const cJSON *h2 = cJSON_GetObjectItemCaseSensitive(
+      cJSON_GetObjectItemCaseSensitive(root, "parameters"), "h2_m");
+  const cJSON *cells =
+      cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(root, "grid"), "cells");
+  const cJSON *times = cJSON_GetObjectItemCaseSensitive(root, "output_times_s");
+  if (!cJSON_IsString(st) || !st->valuestring)
+    what = "\"status\" is missing or not a string";
+  else if (!cJSON_IsNumber(h2) || !isfinite(h2->valuedouble) || !(h2->valuedouble > 0.0))
+    what = "\"parameters\": \"h2_m\" is missing or not a positive number of metres";
+  else if (!cJSON_IsNumber(cells) || !(cells->valuedouble >= 1.0) ||
+           cells->valuedouble > 1e15 || cells->valuedouble != floor(cells->valuedouble))
+    what = "\"grid\": \"cells\" is missing or not a positive whole number";
+  else if (!cJSON_IsArray(times))
+    what = "\"output_times_s\" is missing or not an array";
+  if (what) {
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s: %s", path, what);
+    goto done;
   }
-  if (!found)
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s: no h2 in section [film]",
+  snprintf(s->status, sizeof s->status, "%s", st->valuestring);
+  s->h2 = h2->valuedouble;
+  s->cells = (long)cells->valuedouble;
+  s->n_out = cJSON_GetArraySize(times);
+  s->t_out = malloc((size_t)(s->n_out ? s->n_out : 1) * sizeof *s->t_out);
+  if (!s->t_out) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory reading %s",
                       path);
+    goto done;
+  }
+  long k = 0;
+  const cJSON *item;
+  cJSON_ArrayForEach(item, times)
+  {
+    double t = cJSON_IsNumber(item) ? item->valuedouble : NAN;
+    if (!isfinite(t) || !(t > (k ? s->t_out[k - 1] : 0.0))) {
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "%s: \"output_times_s\"[%ld] is not a number above the one before "
+                        "(and above 0 s)",
+                        path, k);
+      goto done;
+    }
+    s->t_out[k++] = t;
+  }
 done:
-  free(line);
-  fclose(f);
+  cJSON_Delete(root);
+  if (rc < 0) summary_free(s);
   return rc;
 }
 
@@ -133,14 +216,23 @@ static int push(profiles *p, const double *v)
   return SL_OK;
 }
 
-/* Six comma-separated numbers, nothing else. */
+/* strtod with the end pointer; an underflow (a subnormal or zero written as
+ * such) is a number, an overflow is not. */
+static int number(const char *s, char **end, double *v)
+{
+  errno = 0;
+  *v = strtod(s, end);
+  if (*end == s) return -1;
+  if (errno == ERANGE && fabs(*v) > DBL_MIN) return -1;
+  return 0;
+}
+
+/* Six comma-separated numbers, nothing else.  Returns 0 or -(field number). */
 static int parse_row(char *s, double *v)
 {
   for (int k = 0; k < 6; k++) {
     char *end;
-    errno = 0;
-    v[k] = strtod(s, &end);
-    if (end == s || errno == ERANGE) return -1 - k;
+    if (number(s, &end, &v[k]) < 0) return -1 - k;
     while (*end == ' ' || *end == '\t') end++;
     if (k < 5) {
       if (*end != ',') return -1 - k;
@@ -152,6 +244,8 @@ static int parse_row(char *s, double *v)
   return 0;
 }
 
+static const char *const profile_column[] = {"t_s", "x_m", "h_m", "delta_m"};
+
 static int read_profiles(const char *dir, profiles *p)
 {
   char path[4096];
@@ -162,14 +256,23 @@ static int read_profiles(const char *dir, profiles *p)
   char *line = NULL;
   size_t cap = 0;
   long ln = 0;
+  ssize_t got;
   int rc = SL_OK;
   if (getline(&line, &cap, f) == -1 || (ln = 1, strcmp(trim(line), PROFILE_HEADER) != 0)) {
     rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
                       "%s:1: header is not \"%s\"", path, PROFILE_HEADER);
     goto done;
   }
-  while (getline(&line, &cap, f) != -1) {
+  while ((got = getline(&line, &cap, f)) != -1) {
     ln++;
+    /* a last line without its newline is a file cut short, maybe inside a number */
+    if (line[got - 1] != '\n') {
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "%s:%ld: the last line is cut short (no end of line): the file is "
+                        "truncated",
+                        path, ln);
+      goto done;
+    }
     if (*trim(line) == '\0') continue;
     double v[6];
     int k = parse_row(line, v);
@@ -179,7 +282,19 @@ static int read_profiles(const char *dir, profiles *p)
                         -k < 6 ? "a comma" : "the end of the line");
       goto done;
     }
+    for (int c = 0; c < 4; c++)
+      if (!isfinite(v[c])) {
+        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                          "%s:%ld: %s is %g, not a finite number: nothing can be compared "
+                          "with it",
+                          path, ln, profile_column[c], v[c]);
+        goto done;
+      }
     if ((rc = push(p, v)) < 0) goto done;
+  }
+  if (ferror(f)) {
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
+    goto done;
   }
   if (p->nrows == 0) {
     rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s: no data rows", path);
@@ -190,8 +305,8 @@ static int read_profiles(const char *dir, profiles *p)
   while (n < p->nrows && p->t[n] == p->t[0]) n++;
   if (p->nrows % n != 0) {
     rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "%s: %ld rows are not a whole number of %ld-cell profiles", path,
-                      p->nrows, n);
+                      "%s: %ld rows are not a whole number of %ld-cell profiles (truncated?)",
+                      path, p->nrows, n);
     goto done;
   }
   p->ncells = n;
@@ -224,6 +339,133 @@ done:
   free(line);
   fclose(f);
   if (rc < 0) profiles_free(p);
+  return rc;
+}
+
+/* The t_s column of dir/series.csv into *t (the caller frees), *n rows. */
+static int read_series_times(const char *dir, double **t, long *n)
+{
+  char path[4096];
+  *t = NULL;
+  *n = 0;
+  SL_TRY(join(path, sizeof path, dir, "series.csv"));
+  FILE *f = fopen(path, "r");
+  if (!f) SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+  char *line = NULL;
+  size_t cap = 0;
+  long ln = 0, tcap = 0;
+  ssize_t got;
+  int rc = SL_OK;
+  if (getline(&line, &cap, f) == -1 ||
+      (ln = 1, strncmp(line, SERIES_HEADER_START, strlen(SERIES_HEADER_START)) != 0)) {
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                      "%s:1: header does not start with \"%s\"", path, SERIES_HEADER_START);
+    goto done;
+  }
+  while ((got = getline(&line, &cap, f)) != -1) {
+    ln++;
+    char *end;
+    double v;
+    if (line[got - 1] != '\n' || number(line, &end, &v) < 0 || *end != ',' || !isfinite(v)) {
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "%s:%ld: %s", path, ln,
+                        line[got - 1] != '\n' ? "the last line is cut short (truncated)"
+                                              : "t_s is not a finite number followed by a comma");
+      goto done;
+    }
+    if (*n == tcap) {
+      tcap = tcap ? 2 * tcap : 64;
+      double *q = realloc(*t, (size_t)tcap * sizeof *q);
+      if (!q) {
+        rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                          "out of memory reading %s", path);
+        goto done;
+      }
+      *t = q;
+    }
+    (*t)[(*n)++] = v;
+  }
+  if (ferror(f))
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
+done:
+  free(line);
+  fclose(f);
+  if (rc < 0) {
+    free(*t);
+    *t = NULL;
+    *n = 0;
+  }
+  return rc;
+}
+
+/* profiles.csv is the whole of what summary.json and series.csv say was
+ * written: t = 0 then output_times_s in order (all of them when the status is
+ * ok), the same times in series.csv, and grid.cells cells per time. */
+static int check_whole(const char *dir, const summary *s, const profiles *p)
+{
+  if (p->ncells != s->cells)
+    SL_ERROR(SL_ERR_IO,
+             "%s/profiles.csv has %ld cells per output time but %s/summary.json says %ld "
+             "(truncated, or from another run)",
+             dir, p->ncells, dir, s->cells);
+  long n = p->ncells;
+  if (p->ntimes > s->n_out + 1)
+    SL_ERROR(SL_ERR_IO,
+             "%s/profiles.csv holds %ld output times, but %s/summary.json lists only %ld "
+             "(t = 0 and %ld outputs): the files are from different runs",
+             dir, p->ntimes, dir, s->n_out + 1, s->n_out);
+  for (long b = 0; b < p->ntimes; b++) {
+    double t = p->t[b * n], want = b == 0 ? 0.0 : s->t_out[b - 1];
+    if (!same_time(t, want))
+      SL_ERROR(SL_ERR_IO,
+               "%s/profiles.csv: output time %ld is t = %.17g s, but %s/summary.json lists "
+               "%.17g s there: the files are from different runs",
+               dir, b, t, dir, want);
+  }
+  if (!strcmp(s->status, "ok") && p->ntimes != s->n_out + 1)
+    SL_ERROR(SL_ERR_IO,
+             "%s/profiles.csv holds %ld complete output times, but %s/summary.json says the run "
+             "finished (status ok) with %ld (t = 0 and %ld outputs): the file is truncated",
+             dir, p->ntimes, dir, s->n_out + 1, s->n_out);
+  double *ts = NULL;
+  long nt = 0;
+  SL_TRY(read_series_times(dir, &ts, &nt));
+  int rc = SL_OK;
+  if (nt != p->ntimes)
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                      "%s/profiles.csv holds %ld complete output times but %s/series.csv has %ld "
+                      "rows: one of them is truncated",
+                      dir, p->ntimes, dir, nt);
+  for (long b = 0; rc == SL_OK && b < nt; b++)
+    if (!same_time(ts[b], p->t[b * n]))
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
+                        "%s/profiles.csv is %.17g s (from another run?)",
+                        dir, b + 2, ts[b], b, dir, p->t[b * n]);
+  free(ts);
+  return rc;
+}
+
+/* One result directory, read and checked as a whole (see the top of the file). */
+static int read_result(const char *dir, int allow_incomplete, summary *s, profiles *p)
+{
+  SL_TRY(read_summary(dir, s));
+  int rc = SL_OK;
+  if (strcmp(s->status, "ok") != 0 && !allow_incomplete) {
+    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
+                      "%s/summary.json: status \"%s\", not \"ok\": the run did not finish "
+                      "(--allow-incomplete compares the output times it completed)",
+                      dir, s->status);
+    goto fail;
+  }
+  if ((rc = read_profiles(dir, p)) < 0) goto fail;
+  if ((rc = check_whole(dir, s, p)) < 0) {
+    profiles_free(p);
+    goto fail;
+  }
+  return SL_OK;
+fail:
+  summary_free(s);
   return rc;
 }
 
@@ -261,6 +503,34 @@ static int same_grid(const profiles *a, const profiles *b)
   return SL_OK;
 }
 
+/* A length with its unit: a number, optional blanks, then m, mm, um (or µm),
+ * nm or pm.  The deck's UDUNITS-2 reader is not exposed beyond decks, and a
+ * length scale needs no more than these. */
+int sl_compare_parse_length(const char *text, double *m)
+{
+  static const struct {
+    const char *unit;
+    double m;
+  } units[] = {{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}, {"\xc2\xb5m", 1e-6}, {"nm", 1e-9},
+               {"pm", 1e-12}};
+  if (!text || !m) SL_ERROR(SL_ERR_INVALID, "sl_compare_parse_length: NULL argument");
+  char *end;
+  errno = 0;
+  double v = strtod(text, &end);
+  int ok = end != text && errno == 0 && isfinite(v) && v > 0.0;
+  while (*end == ' ') end++;
+  double f = 0.0;
+  for (size_t i = 0; ok && i < sizeof units / sizeof units[0]; i++)
+    if (!strcmp(end, units[i].unit)) f = units[i].m;
+  if (!ok || f == 0.0 || !isfinite(v * f) || !(v * f >= DBL_MIN))
+    SL_ERROR(SL_ERR_USAGE,
+             "--scale: expected a positive length with its unit (m, mm, um, nm or pm), "
+             "e.g. 120nm, got '%s'",
+             text);
+  *m = v * f;
+  return SL_OK;
+}
+
 int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *out)
 {
   return sl_compare_dirs_fmt(dir_a, dir_b, tol_h2, SL_COMPARE_TABLE, out);
@@ -269,74 +539,134 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *o
 int sl_compare_dirs_fmt(const char *dir_a, const char *dir_b, double tol_h2,
                         sl_compare_format fmt, FILE *out)
 {
+  sl_compare_opts o = {tol_h2, fmt, 0, 0.0};
+  return sl_compare_dirs_opts(dir_a, dir_b, &o, out);
+}
+
+int sl_compare_dirs_opts(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
+                         FILE *out)
+{
+  if (!o) SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs_opts: NULL options");
+  sl_compare_format fmt = o->format;
+  double tol = o->tol;
   if (fmt != SL_COMPARE_TABLE && fmt != SL_COMPARE_CSV)
-    SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs_fmt: unknown format %d", (int)fmt);
+    SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: unknown format %d", (int)fmt);
   if (!dir_a || !dir_b) SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: NULL directory");
-  if (!(tol_h2 >= 0.0))
-    SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: tolerance must be >= 0 (got %g)", tol_h2);
-  double h2;
-  SL_TRY(read_h2(dir_a, &h2));
+  if (!(tol >= 0.0))
+    SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: tolerance must be >= 0 (got %g)", tol);
+  if (!(o->scale_m >= 0.0) || !isfinite(o->scale_m))
+    SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: scale must be 0 or a length > 0 (got %g m)",
+             o->scale_m);
+  summary sa, sb;
   profiles a, b;
-  SL_TRY(read_profiles(dir_a, &a));
-  int rc = read_profiles(dir_b, &b);
+  SL_TRY(read_result(dir_a, o->allow_incomplete, &sa, &a));
+  int rc = read_result(dir_b, o->allow_incomplete, &sb, &b);
   if (rc < 0) {
+    summary_free(&sa);
     profiles_free(&a);
     return rc;
   }
   if ((rc = same_grid(&a, &b)) < 0) goto done;
-  long n = a.ncells, shared = 0;
-  double worst = 0.0;
-  int over = 0;
-  if (out && fmt == SL_COMPARE_CSV) {
-    fprintf(out, "t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2\n");
-  } else if (out) {
-    fprintf(out, "# A = %s, B = %s, h2 = %g m, %ld cells, tolerance %g h2\n", dir_a, dir_b, h2,
-            n, tol_h2);
-    fprintf(out, "# %-12s %12s %12s %12s %12s %12s %12s %12s %12s\n", "t_s", "max|dh|/h2",
-            "rms_dh/h2", "max|dh|_m", "rms_dh_m", "max|dd|/h2", "rms_dd/h2", "max|dd|_m",
-            "rms_dd_m");
+  /* the unit of the differences: h2 only when it is one number for both */
+  double L = o->scale_m;
+  const char *lab = o->scale_m > 0.0 ? "scale" : "h2";
+  if (L == 0.0) {
+    if (!(fabs(sa.h2 - sb.h2) <= 1e-12 * fmax(sa.h2, sb.h2))) {
+      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
+                        "the step heights differ: %s/summary.json has h2 = %g m, "
+                        "%s/summary.json h2 = %g m, so \"units of h2\" means nothing; give "
+                        "the length the differences are measured in, e.g. --scale %gnm",
+                        dir_a, sa.h2, dir_b, sb.h2, sa.h2 * 1e9);
+      goto done;
+    }
+    L = sa.h2;
+  }
+  /* the shared times first: a refusal prints nothing */
+  long n = a.ncells, shared = 0, shared_pos = 0;
+  long *pair = malloc((size_t)(2 * a.ntimes) * sizeof *pair); /* (index in A, index in B) */
+  if (!pair) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    goto done;
   }
   for (long ta = 0, tb = 0; ta < a.ntimes; ta++) {
     double t = a.t[ta * n];
-    while (tb < b.ntimes && b.t[tb * n] < t &&
-           !(fabs(b.t[tb * n] - t) <= 1e-12 * fmax(fabs(t), fabs(b.t[tb * n]))))
-      tb++;
+    while (tb < b.ntimes && b.t[tb * n] < t && !same_time(b.t[tb * n], t)) tb++;
     if (tb == b.ntimes) break;
-    double tB = b.t[tb * n];
-    if (!(fabs(tB - t) <= 1e-12 * fmax(fabs(t), fabs(tB)))) continue;
+    if (!same_time(b.t[tb * n], t)) continue;
+    pair[2 * shared] = ta;
+    pair[2 * shared + 1] = tb++;
+    shared++;
+    shared_pos += t > 0.0;
+  }
+  if (shared_pos == 0) {
+    free(pair);
+    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
+                      "%s and %s have no output time t > 0 in common (%ld and %ld output times, "
+                      "%ld shared%s): nothing to compare",
+                      dir_a, dir_b, a.ntimes, b.ntimes, shared,
+                      shared ? ", t = 0 only, the initial condition" : "");
+    goto done;
+  }
+  double worst = 0.0;
+  int over = 0;
+  if (out && fmt == SL_COMPARE_CSV) {
+    fprintf(out, "t_s,max_dh_%s,rms_dh_%s,max_ddelta_%s,rms_ddelta_%s\n", lab, lab, lab, lab);
+  } else if (out) {
+    if (o->scale_m > 0.0)
+      fprintf(out, "# A = %s, B = %s, scale = %g m (--scale; h2 = %g m in A, %g m in B), %ld "
+                   "cells, tolerance %g scale\n",
+              dir_a, dir_b, L, sa.h2, sb.h2, n, tol);
+    else
+      fprintf(out, "# A = %s, B = %s, h2 = %g m, %ld cells, tolerance %g h2\n", dir_a, dir_b,
+              L, n, tol);
+    char c[4][24];
+    snprintf(c[0], sizeof c[0], "max|dh|/%s", lab);
+    snprintf(c[1], sizeof c[1], "rms_dh/%s", lab);
+    snprintf(c[2], sizeof c[2], "max|dd|/%s", lab);
+    snprintf(c[3], sizeof c[3], "rms_dd/%s", lab);
+    fprintf(out, "# %-12s %13s %13s %13s %13s %13s %13s %13s %13s\n", "t_s", c[0], c[1],
+            "max|dh|_m", "rms_dh_m", c[2], c[3], "max|dd|_m", "rms_dd_m");
+  }
+  for (long k = 0; k < shared; k++) {
+    long ta = pair[2 * k], tb = pair[2 * k + 1];
+    double t = a.t[ta * n];
     const double *ha = a.h + ta * n, *hb = b.h + tb * n;
     const double *da = a.d + ta * n, *db = b.d + tb * n;
+    /* every value is finite (read_profiles), so these are too */
     double mh = 0.0, sh = 0.0, md = 0.0, sd = 0.0;
     for (long i = 0; i < n; i++) {
       double eh = ha[i] - hb[i], ed = da[i] - db[i];
-      /* NaN must not compare as small */
-      mh = (fabs(eh) > mh || isnan(eh)) ? fabs(eh) : mh;
-      md = (fabs(ed) > md || isnan(ed)) ? fabs(ed) : md;
+      mh = fmax(mh, fabs(eh));
+      md = fmax(md, fabs(ed));
       sh += eh * eh;
       sd += ed * ed;
     }
     sh = sqrt(sh / n);
     sd = sqrt(sd / n);
-    shared++;
-    if (!(mh <= tol_h2 * h2) || !(md <= tol_h2 * h2)) over = 1;
-    worst = (isnan(mh) || isnan(md)) ? NAN : fmax(worst, fmax(mh, md) / h2);
+    if (!(mh <= tol * L) || !(md <= tol * L)) over = 1;
+    worst = fmax(worst, fmax(mh, md) / L);
     if (out && fmt == SL_COMPARE_CSV)
-      fprintf(out, "%.17g,%.9e,%.9e,%.9e,%.9e\n", t, mh / h2, sh / h2, md / h2, sd / h2);
+      fprintf(out, "%.17g,%.9e,%.9e,%.9e,%.9e\n", t, mh / L, sh / L, md / L, sd / L);
     else if (out)
-      fprintf(out, "  %-12.6g %12.4e %12.4e %12.4e %12.4e %12.4e %12.4e %12.4e %12.4e\n", t,
-              mh / h2, sh / h2, mh, sh, md / h2, sd / h2, md, sd);
-    tb++;
+      fprintf(out, "  %-12.6g %13.4e %13.4e %13.4e %13.4e %13.4e %13.4e %13.4e %13.4e\n", t,
+              mh / L, sh / L, mh, sh, md / L, sd / L, md, sd);
   }
-  if (shared == 0) {
-    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                      "%s and %s have no output time in common", dir_a, dir_b);
+  free(pair);
+  if (out && fmt == SL_COMPARE_TABLE)
+    fprintf(out,
+            "# %ld shared output times t > 0%s; largest difference %.4e %s: %s (tolerance %g "
+            "%s)\n",
+            shared_pos, shared > shared_pos ? " (and t = 0)" : "", worst, lab,
+            over ? "OVER" : "within", tol, lab);
+  if (out && (fflush(out) != 0 || ferror(out))) {
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                      "cannot write the comparison: %s", strerror(errno));
     goto done;
   }
-  if (out && fmt == SL_COMPARE_TABLE)
-    fprintf(out, "# %ld shared times; largest difference %.4e h2: %s (tolerance %g h2)\n",
-            shared, worst, over ? "OVER" : "within", tol_h2);
   rc = over ? 1 : 0;
 done:
+  summary_free(&sa);
+  summary_free(&sb);
   profiles_free(&a);
   profiles_free(&b);
   return rc;

@@ -4,15 +4,18 @@
  *   softlevel run DECK [-o DIR] [--force] [-q]      integrate the nonlinear equation
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
  *   softlevel check DECK                            validate, print parameters in SI
- *   softlevel compare DIR_A DIR_B [--tol X] [--csv] differences of two result directories
+ *   softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]
+ *                                                   differences of two result directories
  *   softlevel --help | --version
  *
  * Exit status: 0 done; 1 an input/output or library failure; 2 bad deck or
  * bad command line (including a non-empty output directory without --force);
- * 3 the solver failed; 130 interrupted.
+ * 3 the solver failed; 130 interrupted.  compare: 0 within tolerance, 1 over,
+ * 2 the comparison cannot be made.
  */
 #include <errno.h>
 #include <libgen.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,7 +36,7 @@ static void usage(FILE *f)
           "usage: softlevel run DECK [-o DIR] [--force] [-q]\n"
           "       softlevel linear DECK [-o DIR] [--force] [-q]\n"
           "       softlevel check DECK\n"
-          "       softlevel compare DIR_A DIR_B [--tol X] [--csv]\n"
+          "       softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]\n"
           "       softlevel --help | --version\n");
 }
 
@@ -51,14 +54,21 @@ static void help(void)
          "           deck's grid and times, same files (default output/<deck name>_linear/)\n"
          "  check    validate a deck and print its parameters in SI with derived quantities\n"
          "  compare  max and RMS differences of h and delta between two result\n"
-         "           directories at their common output times; exit 1 if any max\n"
-         "           difference exceeds X (in units of h2, default 1e-4)\n\n"
+         "           directories at their common output times, in units of h2 (A and B\n"
+         "           must have the same h2) or of --scale L (a length: 120nm, 0.5um);\n"
+         "           --tol X is the allowed max difference (default 1e-4); --csv prints\n"
+         "           rows for scripts; --allow-incomplete accepts a summary.json status\n"
+         "           other than ok.  Exit 0 within X, 1 over X, 2 when the comparison\n"
+         "           cannot be made (command line, a file missing, unparsable or\n"
+         "           truncated, a NaN, different grids or h2, an incomplete run, no\n"
+         "           shared output time t > 0); the message says which file and why\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (files are replaced atomically)\n"
          "  -q       no progress line and no table\n\n"
          "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
-         "             3 the solver failed (outputs so far kept), 130 interrupted\n\n"
+         "             3 the solver failed (outputs so far kept), 130 interrupted;\n"
+         "             compare: 0 within, 1 over tolerance, 2 cannot compare\n\n"
          "deck keys (INI; every dimensional value needs a unit, e.g. 120 nm, 30 mN/m):\n");
   sl_deck_print_help(stdout);
 }
@@ -167,38 +177,58 @@ static int cmd_check(int argc, char **argv)
   return EXIT_OK;
 }
 
+/* compare has its own exit codes: 0 within tolerance, 1 over, 2 when the
+ * comparison cannot be made (any error, the command line included). */
 static int cmd_compare(int argc, char **argv)
 {
   const char *a = NULL, *b = NULL;
-  double tol = 1e-4;
-  sl_compare_format fmt = SL_COMPARE_TABLE;
-  for (int i = 0; i < argc; i++) {
+  sl_compare_opts o = {1e-4, SL_COMPARE_TABLE, 0, 0.0};
+  int rc = SL_OK;
+  for (int i = 0; i < argc && rc == SL_OK; i++) {
     if (!strcmp(argv[i], "--csv")) {
-      fmt = SL_COMPARE_CSV;
+      o.format = SL_COMPARE_CSV;
+    } else if (!strcmp(argv[i], "--allow-incomplete")) {
+      o.allow_incomplete = 1;
+    } else if (!strcmp(argv[i], "--scale")) {
+      if (++i >= argc)
+        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                          "--scale needs a length with its unit, e.g. --scale 120nm");
+      else
+        rc = sl_compare_parse_length(argv[i], &o.scale_m);
     } else if (!strcmp(argv[i], "--tol")) {
       char *end = NULL;
-      if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                                  "--tol needs a number (in units of h2)"));
+      if (++i >= argc) {
+        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                          "--tol needs a number (in units of h2, or of --scale)");
+        break;
+      }
       errno = 0;
-      tol = strtod(argv[i], &end);
-      if (end == argv[i] || *end || errno || !(tol >= 0))
-        return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                   "--tol: expected a non-negative number (units of h2), got '%s'",
-                                   argv[i]));
+      o.tol = strtod(argv[i], &end);
+      if (end == argv[i] || *end || errno || !(o.tol >= 0) || !isfinite(o.tol))
+        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                          "--tol: expected a non-negative number (units of h2, or of "
+                          "--scale), got '%s'",
+                          argv[i]);
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "unknown option '%s' (see softlevel --help)", argv[i]);
     } else if (!a) {
       a = argv[i];
     } else if (!b) {
       b = argv[i];
     } else {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "compare takes two directories; unexpected '%s'", argv[i]));
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "compare takes two directories; unexpected '%s'", argv[i]);
     }
   }
-  if (!a || !b)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "compare needs DIR_A and DIR_B"));
-  int rc = sl_compare_dirs_fmt(a, b, tol, fmt, stdout);
-  if (rc < 0) return report(rc);
+  if (rc == SL_OK && (!a || !b))
+    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                      "compare needs DIR_A and DIR_B");
+  if (rc == SL_OK) rc = sl_compare_dirs_opts(a, b, &o, stdout);
+  if (rc < 0) {
+    report(rc);
+    return EXIT_USAGE;
+  }
   return rc; /* 0 within tolerance, 1 not */
 }
 

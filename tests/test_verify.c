@@ -8,8 +8,8 @@
  *     order in [1.7, 2.3] (measured 2.0);
  *   - rigid, linear mobility: h = h1 + h2 F(U) to 1e-4 h2, with F computed
  *     here by Gauss-Legendre quadrature (not by sl_linear);
- *   - nonlinear elastic run: volume_m2 of series.csv constant to 1e-12;
- *   - softlevel compare --csv (sl_compare_dirs_fmt) on hand-made directories.
+ *   - nonlinear elastic run: volume_m2 of series.csv constant to 1e-12.
+ * (compare --csv is tested in test_compare.c.)
  *
  * Each run writes a deck into a mkdtemp directory, loads it with sl_deck_load
  * and runs sl_driver_run into a subdirectory; everything is removed after.
@@ -22,7 +22,6 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "sl_compare.h"
 #include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_error.h"
@@ -276,77 +275,4 @@ Test(verify, nonlinear_mass_conservation)
   cr_assert(rows == 7, "%d rows (t = 0 and six outputs expected)", rows);
   cr_assert(vmax <= 1e-12, "volume drifts by %.3e relative", vmax);
   work_remove(&w);
-}
-
-/* ------------------------------------------------------- compare --csv */
-
-static void write_dir(const char *dir, double bump)
-{
-  char p[128];
-  snprintf(p, sizeof p, "%s/deck.ini", dir);
-  FILE *f = fopen(p, "w");
-  cr_assert(f);
-  fprintf(f, "[film]\nh1 = 1.2e-07 m\nh2 = 2.385e-07 m\n");
-  fclose(f);
-  snprintf(p, sizeof p, "%s/profiles.csv", dir);
-  f = fopen(p, "w");
-  cr_assert(f);
-  fprintf(f, "t_s,x_m,h_m,delta_m,us_m,p_Pa\n");
-  const double ts[] = {0.0, 2.5};
-  for (int k = 0; k < 2; k++)
-    for (int i = 0; i < 4; i++) {
-      double x = -1.5e-6 + 1e-6 * i;
-      /* at t = 2.5 s: h of cell 1 off by bump, delta of cell 2 by bump/2 */
-      double h = 3e-7 + (k == 1 && i == 1 ? bump : 0.0);
-      double d = -1e-9 + (k == 1 && i == 2 ? 0.5 * bump : 0.0);
-      fprintf(f, "%.17g,%.17g,%.17g,%.17g,0,0\n", ts[k], x, h, d);
-    }
-  fclose(f);
-}
-
-static void remove_dir(const char *dir)
-{
-  char p[128];
-  snprintf(p, sizeof p, "%s/deck.ini", dir);
-  remove(p);
-  snprintf(p, sizeof p, "%s/profiles.csv", dir);
-  remove(p);
-  rmdir(dir);
-}
-
-Test(verify, compare_csv_format)
-{
-  char a[] = "/tmp/sl_vcmp_XXXXXX", b[] = "/tmp/sl_vcmp_XXXXXX";
-  cr_assert(mkdtemp(a) && mkdtemp(b));
-  write_dir(a, 0.0);
-  write_dir(b, 2.385e-10); /* 1e-3 h2 */
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *out = open_memstream(&buf, &len);
-  cr_assert(out);
-  int rc = sl_compare_dirs_fmt(a, b, 2e-3, SL_COMPARE_CSV, out);
-  fclose(out);
-  cr_assert(rc == 0, "rc %d: %s", rc, sl_error_message());
-  const char *lines[3];
-  char *save = NULL, *s = buf;
-  int nl = 0;
-  for (char *tok; nl < 3 && (tok = strtok_r(s, "\n", &save)); s = NULL) lines[nl++] = tok;
-  cr_assert(nl == 3 && strtok_r(NULL, "\n", &save) == NULL, "three lines expected:\n%s", buf);
-  cr_assert_str_eq(lines[0], "t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2");
-  double v[5];
-  cr_assert(sscanf(lines[1], "%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4) == 5);
-  cr_assert(v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0 && v[3] == 0.0 && v[4] == 0.0,
-            "t = 0: %s", lines[1]);
-  cr_assert(sscanf(lines[2], "%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4) == 5);
-  cr_assert(v[0] == 2.5, "%s", lines[2]);
-  /* one cell of four off: max e, rms e/2 */
-  cr_assert(fabs(v[1] - 1e-3) < 1e-9 && fabs(v[2] - 5e-4) < 1e-9, "h: %s", lines[2]);
-  cr_assert(fabs(v[3] - 5e-4) < 1e-9 && fabs(v[4] - 2.5e-4) < 1e-9, "delta: %s", lines[2]);
-  free(buf);
-  /* the verdict is the return value only */
-  rc = sl_compare_dirs_fmt(a, b, 5e-4, SL_COMPARE_CSV, NULL);
-  cr_assert(rc == 1, "over tolerance: rc %d", rc);
-  cr_assert(sl_compare_dirs_fmt(a, b, 1.0, (sl_compare_format)7, NULL) == SL_ERR_INVALID);
-  remove_dir(a);
-  remove_dir(b);
 }
