@@ -580,3 +580,158 @@ Test(cli, sigterm_exits_130_and_keeps_completed_outputs, .timeout = 240)
 {
   interrupt_test(SIGTERM);
 }
+
+/* ------------------------------------------------------------- compare */
+
+/* dst/NAME = src/NAME for the four files of a result, dst created. */
+static void copy_result(const char *src, const char *dst)
+{
+  cr_assert_eq(mkdir(dst, 0755), 0, "mkdir %s: %s", dst, strerror(errno));
+  const char *names[] = {"profiles.csv", "series.csv", "summary.json", "deck.ini"};
+  for (int i = 0; i < 4; i++) {
+    char *s = join(src, names[i]), *d = join(dst, names[i]);
+    char *text = slurp(s);
+    cr_assert(text, "cannot read %s", s);
+    write_file(d, text);
+    free(text);
+    free(s);
+    free(d);
+  }
+}
+
+/* compare's exit status, stdout and stderr. */
+static int compare_bin(const char *tmp, char **out, char **err, const char *const *args)
+{
+  char *o = NULL, *e = NULL;
+  int rc = run_bin(tmp, &o, &e, args);
+  cr_assert(o && e);
+  if (out) *out = o;
+  else free(o);
+  if (err) *err = e;
+  else free(e);
+  return rc;
+}
+
+/* Exit 2 and a message containing needle (and dir when not NULL); nothing on stdout. */
+static void expect_cannot_compare(const char *tmp, const char *needle, const char *dir,
+                                  const char *const *args)
+{
+  char *out = NULL, *err = NULL;
+  int rc = compare_bin(tmp, &out, &err, args);
+  cr_expect_eq(rc, 2, "exit %d, want 2 (stderr: %s, stdout: %s)", rc, err, out);
+  cr_expect(strstr(err, needle), "stderr '%s' lacks '%s'", err, needle);
+  if (dir) cr_expect(strstr(err, dir), "stderr '%s' does not name %s", err, dir);
+  cr_expect_str_eq(out, "", "stdout of a refusal: %s", out);
+  free(out);
+  free(err);
+}
+
+/* Every finding of issue 8 section 3 with real runs of a 256-cell deck: exit 0
+ * within tolerance, 1 over, 2 whenever the comparison cannot be made. */
+Test(cli, compare_exit_codes_and_refusals, .timeout = 120)
+{
+  char *tmp = make_tmpdir();
+  char *da = join(tmp, "a.deck"), *db = join(tmp, "b.deck"), *dh = join(tmp, "h.deck"),
+       *df = join(tmp, "f.deck");
+  char *A = join(tmp, "A"), *B = join(tmp, "B"), *H = join(tmp, "H"), *F = join(tmp, "F"),
+       *T = join(tmp, "T"), *N = join(tmp, "N");
+  small_deck(da, "[time]\noutputs = 1 s, 10 s\n");
+  small_deck(db, "[time]\noutputs = 2 s, 20 s\n");
+  /* interrupted at t = 0: the solver gives up before the first output */
+  small_deck(df, "[time]\noutputs = 1 s, 10 s\n[solver]\nmax_steps = 1\n");
+  write_file(dh, "[film]\nh1 = 120 nm\nh2 = 60 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                 "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n[grid]\ncells = 256\n"
+                 "[time]\noutputs = 1 s, 10 s\n");
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", da, "-o", A, "-q")), 0);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", db, "-o", B, "-q")), 0);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", dh, "-o", H, "-q")), 0);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", df, "-o", F, "-q")), 3);
+  cr_assert_eq(check_complete(F, 256), 1, "F should hold t = 0 only");
+
+  /* 0: within */
+  char *out = NULL;
+  cr_expect_eq(compare_bin(tmp, &out, NULL, ARGS("compare", A, A)), 0);
+  cr_expect(strstr(out, "# 2 shared output times t > 0 (and t = 0); largest difference "
+                        "0.0000e+00 h2: within"),
+            "%s", out);
+  free(out);
+
+  /* complete against interrupted at t = 0: refused twice over */
+  expect_cannot_compare(tmp, "status \"failed\", not \"ok\"", F, ARGS("compare", A, F));
+  expect_cannot_compare(tmp, "no output time t > 0 in common", F,
+                        ARGS("compare", A, F, "--allow-incomplete"));
+  expect_cannot_compare(tmp, "no output time t > 0 in common", NULL,
+                        ARGS("compare", F, A, "--allow-incomplete", "--csv"));
+  /* no output time t > 0 shared */
+  expect_cannot_compare(tmp, "no output time t > 0 in common", B, ARGS("compare", A, B));
+
+  /* h2 of both: refused without a scale; over (1) and within (0) with one.
+   * The thick sides differ by 60 nm, half of 120 nm. */
+  expect_cannot_compare(tmp, "the step heights differ", H, ARGS("compare", A, H));
+  expect_cannot_compare(tmp, "the step heights differ", A, ARGS("compare", H, A, "--csv"));
+  cr_expect_eq(compare_bin(tmp, &out, NULL, ARGS("compare", A, H, "--scale", "120nm")), 1);
+  cr_expect(strstr(out, "largest difference 5.0") && strstr(out, "scale: OVER"), "%s", out);
+  free(out);
+  cr_expect_eq(compare_bin(tmp, NULL, NULL, ARGS("compare", H, A, "--scale", "0.12 um", "--tol",
+                                                 "0.6")),
+               0);
+
+  /* profiles.csv cut at a block boundary (t = 0 and 1 s of three times) */
+  copy_result(A, T);
+  char *tp = join(T, "profiles.csv");
+  char *text = slurp(tp);
+  char *c = text;
+  for (int l = 0; l < 1 + 2 * 256; l++) c = strchr(c, '\n') + 1;
+  *c = '\0';
+  write_file(tp, text);
+  expect_cannot_compare(tmp, "profiles.csv holds 2 complete output times", T,
+                        ARGS("compare", A, T));
+  /* ... and inside a number of the last line */
+  c[-40] = '\0';
+  write_file(tp, text);
+  expect_cannot_compare(tmp, "the last line is cut short", T, ARGS("compare", T, A));
+  free(text);
+
+  /* a NaN in h at t = 10 s: refused, no verdict printed */
+  copy_result(A, N);
+  char *np = join(N, "profiles.csv");
+  text = slurp(np);
+  c = text;
+  for (int l = 0; l < 1 + 2 * 256 + 100; l++) c = strchr(c, '\n') + 1;
+  char *h = strchr(strchr(c, ',') + 1, ',') + 1; /* the h_m field */
+  char *end = strchr(h, ',');
+  FILE *f = fopen(np, "w");
+  cr_assert(f);
+  fwrite(text, 1, (size_t)(h - text), f);
+  fprintf(f, "nan%s", end);
+  cr_assert_eq(fclose(f), 0);
+  free(text);
+  expect_cannot_compare(tmp, "profiles.csv:614: h_m is nan", N,
+                        ARGS("compare", A, N, "--tol", "1e300"));
+
+  /* errors are 2, not 1: the command line, a missing directory */
+  expect_cannot_compare(tmp, "--tol", NULL, ARGS("compare", A, A, "--tol", "-1"));
+  expect_cannot_compare(tmp, "--scale", NULL, ARGS("compare", A, A, "--scale"));
+  expect_cannot_compare(tmp, "--scale", NULL, ARGS("compare", A, A, "--scale", "120"));
+  expect_cannot_compare(tmp, "unknown option '--tolerance'", NULL,
+                        ARGS("compare", A, A, "--tolerance", "1"));
+  expect_cannot_compare(tmp, "needs DIR_A and DIR_B", NULL, ARGS("compare", A));
+  expect_cannot_compare(tmp, "no/such/dir/summary.json", NULL,
+                        ARGS("compare", A, "no/such/dir"));
+
+  /* stdout that cannot be written: not a verdict either */
+  char *se = join(tmp, "stderr.txt");
+  int rc = wait_bin(spawn_bin("/dev/full", se, ARGS("compare", A, A)));
+  char *err = slurp(se);
+  cr_expect_eq(rc, 2, "exit %d with stdout on /dev/full (stderr: %s)", rc, err);
+  cr_expect(strstr(err, "cannot write the comparison"), "stderr: %s", err);
+  free(err);
+  free(se);
+
+  free(tp);
+  free(np);
+  free(da), free(db), free(dh), free(df);
+  free(A), free(B), free(H), free(F), free(T), free(N);
+  rm_tree(tmp);
+  free(tmp);
+}
