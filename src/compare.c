@@ -144,7 +144,8 @@ static int read_summary(const char *dir, summary *s)
   SL_TRY(slurp(path, &text));
   cJSON *root = cJSON_Parse(text);
   free(text);
-  if (!root) SL_ERROR(SL_ERR_IO, "%s: not valid JSON (truncated or not written by softlevel)", path);
+  if (!root)
+    SL_ERROR(SL_ERR_IO, "%s: not valid JSON (truncated, or not written by softlevel)", path);
   int rc = SL_OK;
   const char *what = NULL;
   const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");

@@ -36,7 +36,8 @@ static void usage(FILE *f)
           "usage: softlevel run DECK [-o DIR] [--force] [-q]\n"
           "       softlevel linear DECK [-o DIR] [--force] [-q]\n"
           "       softlevel check DECK\n"
-          "       softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]\n"
+          "       softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L]\n"
+          "                         [--allow-incomplete]\n"
           "       softlevel --help | --version\n");
 }
 

@@ -719,6 +719,14 @@ Test(cli, compare_exit_codes_and_refusals, .timeout = 120)
   expect_cannot_compare(tmp, "no/such/dir/summary.json", NULL,
                         ARGS("compare", A, "no/such/dir"));
 
+  /* --help says all of it */
+  cr_expect_eq(compare_bin(tmp, &out, NULL, ARGS("--help")), 0);
+  cr_expect(strstr(out, "[--scale L]") && strstr(out, "[--allow-incomplete]") &&
+                strstr(out, "compare: 0 within, 1 over tolerance, 2 cannot compare") &&
+                strstr(out, "shared output time t > 0"),
+            "%s", out);
+  free(out);
+
   /* stdout that cannot be written: not a verdict either */
   char *se = join(tmp, "stderr.txt");
   int rc = wait_bin(spawn_bin("/dev/full", se, ARGS("compare", A, A)));

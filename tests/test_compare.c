@@ -73,8 +73,8 @@ static void write_summary(const tmpdir *d, const fixture *x)
   FILE *f = open_w(d, "summary.json", "w");
   fprintf(f, "{\n\t\"status\":\t\"%s\",\n\t\"message\":\tnull,\n\t\"t_reached_s\":\t%.17g,\n"
              "\t\"parameters\":\t{\n\t\t\"h1_m\":\t1.2e-07,\n\t\t\"h2_m\":\t%.17g\n\t},\n"
-             "\t\"grid\":\t{\n\t\t\"cells\":\t%ld,\n\t\t\"xmin_m\":\t%.17g,\n\t\t\"xmax_m\":\t%.17g\n"
-             "\t},\n\t\"output_times_s\":\t[",
+             "\t\"grid\":\t{\n\t\t\"cells\":\t%ld,\n\t\t\"xmin_m\":\t%.17g,\n"
+             "\t\t\"xmax_m\":\t%.17g\n\t},\n\t\"output_times_s\":\t[",
           x->status, x->written > 1 ? x->outs[x->written - 2] : 0.0, x->h2, x->cells, -x->L,
           x->L);
   for (int k = 0; k < x->nout; k++) fprintf(f, "%s%.17g", k ? ", " : "", x->outs[k]);
