@@ -44,16 +44,9 @@ typedef struct {
  *     differs and o->scale_m is 0, no shared output time t > 0 (t = 0 is the
  *     initial condition and does not count), or a bad argument;
  *   SL_ERR_NOMEM.
- * On a refusal nothing is printed. */
-int sl_compare_dirs_opts(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
-                         FILE *out);
-
-/* sl_compare_dirs_opts with {tol_h2, fmt, allow_incomplete 0, scale 0}. */
-int sl_compare_dirs_fmt(const char *dir_a, const char *dir_b, double tol_h2,
-                        sl_compare_format fmt, FILE *out);
-
-/* sl_compare_dirs_fmt as a table. */
-int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *out);
+ * A refusal prints nothing (a failed write may leave part of the output). */
+int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
+                    FILE *out);
 
 /* A length for --scale: a positive number, optional blanks, and one of the
  * units m, mm, um (or µm), nm, pm ("120nm", "0.12 um").  SL_OK and *m in

@@ -532,22 +532,10 @@ int sl_compare_parse_length(const char *text, double *m)
   return SL_OK;
 }
 
-int sl_compare_dirs(const char *dir_a, const char *dir_b, double tol_h2, FILE *out)
+int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
+                    FILE *out)
 {
-  return sl_compare_dirs_fmt(dir_a, dir_b, tol_h2, SL_COMPARE_TABLE, out);
-}
-
-int sl_compare_dirs_fmt(const char *dir_a, const char *dir_b, double tol_h2,
-                        sl_compare_format fmt, FILE *out)
-{
-  sl_compare_opts o = {tol_h2, fmt, 0, 0.0};
-  return sl_compare_dirs_opts(dir_a, dir_b, &o, out);
-}
-
-int sl_compare_dirs_opts(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
-                         FILE *out)
-{
-  if (!o) SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs_opts: NULL options");
+  if (!o) SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: NULL options");
   sl_compare_format fmt = o->format;
   double tol = o->tol;
   if (fmt != SL_COMPARE_TABLE && fmt != SL_COMPARE_CSV)

@@ -225,7 +225,7 @@ static int cmd_compare(int argc, char **argv)
   if (rc == SL_OK && (!a || !b))
     rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                       "compare needs DIR_A and DIR_B");
-  if (rc == SL_OK) rc = sl_compare_dirs_opts(a, b, &o, stdout);
+  if (rc == SL_OK) rc = sl_compare_dirs(a, b, &o, stdout);
   if (rc < 0) {
     report(rc);
     return EXIT_USAGE;

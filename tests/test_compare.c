@@ -1,5 +1,5 @@
 /*
- * test_compare.c - sl_compare_dirs_opts on small hand-made output directories
+ * test_compare.c - sl_compare_dirs on small hand-made output directories
  * (summary.json, profiles.csv, series.csv and deck.ini as sl_output writes
  * them), every refusal provoked on purpose.
  */
@@ -126,7 +126,7 @@ static result compare(const tmpdir *a, const tmpdir *b, const sl_compare_opts *o
   FILE *out = tmpfile();
   cr_assert(out);
   sl_error_clear();
-  r.rc = sl_compare_dirs_opts(a->path, b->path, o, out);
+  r.rc = sl_compare_dirs(a->path, b->path, o, out);
   rewind(out);
   size_t k = fread(r.text, 1, sizeof r.text - 1, out);
   r.text[k] = '\0';
@@ -179,12 +179,12 @@ Test(compare, within_and_over_tolerance)
   write_result(&a, &x);
   fixture y = std_fixture();
   write_result(&b, &y);
-  cr_assert(sl_compare_dirs(a.path, b.path, 1e-12, NULL) == 0, "identical: %s",
-            sl_error_message());
+  sl_compare_opts o = {1e-12, SL_COMPARE_TABLE, 0, 0.0};
+  cr_assert(compare(&a, &b, &o).rc == 0, "identical: %s", sl_error_message());
   /* a difference of 1.2e-15 m = 1e-8 h2 at the last shared time only */
   y.bump = 1.2e-15;
   write_result(&b, &y);
-  sl_compare_opts o = {2e-8, SL_COMPARE_TABLE, 0, 0.0};
+  o.tol = 2e-8;
   cr_assert(compare(&a, &b, &o).rc == 0, "%s", sl_error_message());
   o.tol = 5e-9;
   result r = compare(&a, &b, &o);
@@ -608,7 +608,7 @@ Test(compare, failed_write_is_an_error)
   write_result(&a, &x);
   FILE *full = fopen("/dev/full", "w");
   if (!full) cr_skip_test("no /dev/full");
-  int rc = sl_compare_dirs_opts(a.path, a.path, &strict, full);
+  int rc = sl_compare_dirs(a.path, a.path, &strict, full);
   fclose(full);
   cr_expect_eq(rc, SL_ERR_IO, "rc %d", rc);
   cr_expect(strstr(sl_error_message(), "cannot write the comparison"), "%s",
