@@ -50,4 +50,49 @@ double sl_linear_k2(const sl_params *p, double lambda);
 double sl_linear_iks2(const sl_params *p, double lambda);
 double sl_linear_filter(const sl_params *p, double lambda);
 
+
+/* ------------------------------------------------ finite domain, any start
+ * The linearised equation (same models as above) solved exactly on the
+ * domain [p->xmin, p->xmax] with no-flux ends, mode by mode in the cosine
+ * basis cos(pi m (x - xmin)/(xmax - xmin)) (src/linear_modal.c): no
+ * domain-end error, the mean (volume) conserved exactly. */
+typedef struct sl_linear_modal sl_linear_modal;
+
+/* Prepare the solution for the parameters p (copied; as sl_linear_create,
+ * plus xmin < xmax) and the initial excess liquid thickness Delta0 (m,
+ * relative to h0 = sl_params_h0(p)), piecewise linear through the n >= 2
+ * samples (x[k], delta0[k]) (copied).  x is nondecreasing; two equal x make a
+ * jump (a sharp step: x = {xmin, 0, 0, xmax}, delta0 = {-h2/2, -h2/2, h2/2,
+ * h2/2} is the deck's step), three are refused; x[0] <= xmin and
+ * x[n-1] >= xmax (the part outside the domain is ignored).  The cosine
+ * coefficients are exact integrals over the segments.  Fails with
+ * SL_ERR_INVALID (message names the sample) or SL_ERR_NOMEM; *M is NULL then.
+ * Free with sl_linear_modal_destroy (NULL-safe, sets *M to NULL). */
+int sl_linear_modal_create(sl_linear_modal **M, const sl_params *p, long n, const double *x,
+                           const double *delta0);
+
+/* The same from the n cosine coefficients a[m] (m), Delta0 = a[0] +
+ * sum_{m>=1} a[m] cos(pi m (x - xmin)/(xmax - xmin)) (e.g. from
+ * sl_linear_modal_modes, to continue from a later time); exact at every t. */
+int sl_linear_modal_create_modes(sl_linear_modal **M, const sl_params *p, long n,
+                                 const double *a);
+void sl_linear_modal_destroy(sl_linear_modal **M);
+
+/* Evaluate at time t (s, t >= 0) at the n points x (m, inside [xmin, xmax]),
+ * with the outputs and conventions of sl_linear_eval (h, delta, us, p_Pa; any
+ * may be NULL).  t > 0: the modes with Omega t < 60 (truncation below e^-60
+ * of the coefficients).  t = 0 for a sample-given Delta0: Delta = Delta0
+ * exactly, the surface and solid fields from 2^17 modes (h to the accuracy
+ * measured in tests/test_linear_modal.c; p converged only where Delta0 is
+ * smooth, 0 on a rigid substrate).  Cost ~ n x modes (Fig. 5 case on
+ * +-20 um: 1.5e3 modes at t = 1 s, lubrication; 1.3e5, Stokes).  Fails with
+ * SL_ERR_INVALID for a negative or non-finite t, a point outside the domain,
+ * or more than 2^20 modes (t too small), SL_ERR_NOMEM. */
+int sl_linear_modal_eval(sl_linear_modal *M, double t, long n, const double *x, double *h,
+                         double *delta, double *us, double *p_Pa);
+
+/* The cosine coefficients of Delta at time t (m): a[m] for 0 <= m < n
+ * (n <= 2^20), exact (no truncation). */
+int sl_linear_modal_modes(sl_linear_modal *M, double t, long n, double *a);
+
 #endif
