@@ -60,8 +60,11 @@
  * exp(-36 (m/T0_MODES)^2) (Gaussian summation: the pressure of Delta0 smoothed
  * over ~L/T0_MODES, which converges to the true pressure away from jumps and
  * kinks, where it is singular: 1/x at an elastic jump, a Dirac at a rigid
- * kink); rigid: p = 0.  The accuracy of h and p at t = 0 is measured against
- * the infinite-line step in tests/test_linear_modal.c.
+ * kink); rigid: p = 0.  Measured against the infinite-line step's exact t = 0
+ * (tests/test_linear_modal.c): h within 3.7e-7 h2 at 10 nm from the jump on
+ * +-20 um (2.6e-8 h2 at 0.1 um), ten times more on +-200 um (the error goes
+ * like L / T0_MODES); p within 8e-5 (+-20 um) and 9e-3 (+-200 um) relative
+ * at 0.1 um from the jump.
  * A solution created from coefficients (sl_linear_modal_create_modes) has only
  * those modes and is exact at t = 0 as well.
  *

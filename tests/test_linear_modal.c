@@ -172,8 +172,9 @@ Test(linear_modal, rigid_matches_quadrature)
  * the solid's response to the step reaches them (elastic range l_e = 1.3 um,
  * decay e^(-0.7 x/l_e)), so the two differ by the quadrature's domain-end
  * floor, measured 1.7e-5 h2 at x = -20 um at every t in 1..100 s, 3.8e-7 h2
- * for |x| < 10 um.  The modal solution is the one with no-flux ends: zero
- * slope of h at both ends and exact volume, which the quadrature lacks. */
+ * for |x| < 10 um (and at t = 0: the solid responds at once).  The modal
+ * solution is the one with no-flux ends: zero slope of h at both ends, which
+ * the quadrature lacks, and exact volume (zero for the step). */
 Test(linear_modal, step_domain_end_floor_20um)
 {
   sl_params p = fig5(SL_LIQUID_LUBRICATION, SL_SUBSTRATE_ELASTIC, 20e-6);
@@ -187,13 +188,12 @@ Test(linear_modal, step_domain_end_floor_20um)
   for (int k = 0; k < 3; k++) {
     eval_modal(M, t[k], n, x, &a);
     eval_quad(L, t[k], n, x, &b);
-    double emax = 0.0, ecen = 0.0, vol = 0.0, volq = 0.0, dx = (p.xmax - p.xmin) / n;
+    double emax = 0.0, ecen = 0.0, vol = 0.0, dx = (p.xmax - p.xmin) / n;
     for (long i = 0; i < n; i++) {
       double d = fabs(a.h[i] - b.h[i]);
       emax = fmax(emax, d);
       if (fabs(x[i]) < 10e-6) ecen = fmax(ecen, d);
       vol += (a.h[i] - a.d[i] - sl_params_h0(&p)) * dx;
-      volq += (b.h[i] - b.d[i] - sl_params_h0(&p)) * dx;
     }
     cr_expect(emax > 5e-6 * p.h2 && emax < 3e-5 * p.h2,
               "t = %g s: the floor max |h_modal - h_quad| = %.3g h2, expected ~1.7e-5", t[k],
@@ -203,7 +203,6 @@ Test(linear_modal, step_domain_end_floor_20um)
      * below 2 n exactly */
     cr_expect(fabs(vol) < 1e-13 * p.h2 * (p.xmax - p.xmin), "t = %g s: modal volume %.3g m2",
               t[k], vol);
-    (void)volq;
     /* no-flux ends: dh/dx = 0 (a one-sided difference over 0.2 nm) */
     for (int s = 0; s < 2; s++) {
       double xx[2] = {ends[s] + (s ? -2e-10 : 0.0), ends[s] + (s ? 0.0 : 2e-10)};
