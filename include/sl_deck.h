@@ -5,7 +5,8 @@
  * drives parsing, validation, --help and the echo of the effective deck.
  * Defaults are set first; unknown sections or keys are errors; every number is
  * read with strtod and an end-pointer check; dimensional values must carry a
- * unit of the right dimension and are converted to SI.
+ * unit of the right dimension that is a pure multiple of the SI unit (no
+ * offset, timestamp or logarithmic unit) and are converted to SI.
  *
  * Syntax: INI as read by inih.  '#' starts a comment anywhere on a line (no
  * value contains '#'), and so does ';' at the start of a line or after a

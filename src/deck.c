@@ -583,6 +583,87 @@ static double convert(cv_converter *cv, double x)
   return cv_convert_double(cv, x);
 }
 
+/* Why the conversion of a unit to SI is not a pure scale x -> a x (a > 0),
+ * into why (empty when it is one).  ut_are_convertible also accepts, for a
+ * length, units with an origin ('nm @ 5', 'nm since 2000', 'nm from 100':
+ * x -> a x + b) and logarithmic units ('log(re 1 nm)': x -> r 10^x); a deck
+ * value must not depend on such a choice of zero or be an exponent.  The
+ * test is on the converter itself (cv(0) = 0, cv(2) = 2 cv(1) to rounding,
+ * cv(1) > 0), so nothing that is not a scale passes, however UDUNITS-2
+ * builds it; the visitor only names the kind of unit for the message. */
+typedef struct {
+  char *why;
+  size_t n;
+} scale_why;
+
+static ut_status why_basic(const ut_unit *u, void *a)
+{
+  (void)u;
+  (void)a;
+  return UT_SUCCESS;
+}
+
+static ut_status why_product(const ut_unit *u, int count, const ut_unit *const *b,
+                             const int *pw, void *a)
+{
+  (void)u, (void)count, (void)b, (void)pw, (void)a;
+  return UT_SUCCESS;
+}
+
+static ut_status why_galilean(const ut_unit *u, double scale, const ut_unit *under,
+                              double offset, void *a)
+{
+  (void)u, (void)under;
+  scale_why *w = a;
+  if (offset != 0.0)
+    snprintf(w->why, w->n, "an offset unit: its zero is shifted by %.6g of the underlying "
+             "unit", offset);
+  else if (!(scale > 0.0))
+    snprintf(w->why, w->n, "a unit with a negative scale (%.6g)", scale);
+  return UT_SUCCESS;
+}
+
+static ut_status why_timestamp(const ut_unit *u, const ut_unit *tu, double origin, void *a)
+{
+  (void)u, (void)tu, (void)origin;
+  scale_why *w = a;
+  snprintf(w->why, w->n, "a timestamp unit: a date, not a duration");
+  return UT_SUCCESS;
+}
+
+static ut_status why_log(const ut_unit *u, double base, const ut_unit *ref, void *a)
+{
+  (void)u, (void)ref;
+  scale_why *w = a;
+  snprintf(w->why, w->n, "a logarithmic unit (base %.6g): the number would be an exponent",
+           base);
+  return UT_SUCCESS;
+}
+
+/* What makes given not a plain scaled unit (offset, timestamp, logarithm,
+ * negative scale), or "" for a plain one. */
+static void unit_kind_why(const ut_unit *given, char *why, size_t n)
+{
+  why[0] = '\0';
+  scale_why w = {why, n};
+  ut_visitor v = {why_basic, why_product, why_galilean, why_timestamp, why_log};
+  ut_accept_visitor(given, &v, &w);
+}
+
+static void not_a_scale(const ut_unit *given, cv_converter *cv, char *why, size_t n)
+{
+  why[0] = '\0';
+  double c0 = cv_convert_double(cv, 0.0), c1 = cv_convert_double(cv, 1.0),
+         c2 = cv_convert_double(cv, 2.0);
+  if (c0 == 0.0 && c1 > 0.0 && isfinite(c1) && isfinite(c2) &&
+      fabs(c2 - 2.0 * c1) <= 8.0 * DBL_EPSILON * c2)
+    return;
+  unit_kind_why(given, why, n);
+  if (!why[0])
+    snprintf(why, n, "its conversion is not a multiple: 0 -> %.6g, 1 -> %.6g, 2 -> %.6g",
+             c0, c1, c2);
+}
+
 /* Read "<number> <unit>" of the given kind into SI.  Returns 0 or fails with
  * a message about item (the text shown as "got '...'"). */
 static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
@@ -660,8 +741,11 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
   }
   int rc = 0;
   if (!ut_are_convertible(given, si)) {
-    fail(c, line, "[%s] %s: expected %s (a unit convertible to %s), got '%s'",
-         d->section, d->key, noun, d->unit, item);
+    char why[160], note[sizeof ubuf + 200] = "";
+    unit_kind_why(given, why, sizeof why); /* 's @ 3' is a date: say so */
+    if (why[0]) snprintf(note, sizeof note, " ('%s' is %s)", ubuf, why);
+    fail(c, line, "[%s] %s: expected %s (a unit convertible to %s), got '%s'%s",
+         d->section, d->key, noun, d->unit, item, note);
     rc = -1;
   } else {
     cv_converter *cv = ut_get_converter(given, si);
@@ -669,9 +753,16 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
       c->nomem = 1;
       rc = -1;
     } else {
-      *out = convert(cv, x);
+      char why[160];
+      not_a_scale(given, cv, why, sizeof why);
+      *out = why[0] ? NAN : convert(cv, x);
       cv_free(cv);
-      if (!isfinite(*out)) {
+      if (why[0]) {
+        fail(c, line, "[%s] %s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
+             "got '%s' ('%s' is %s)",
+             d->section, d->key, noun, d->unit, kind_example(d->kind), item, ubuf, why);
+        rc = -1;
+      } else if (!isfinite(*out)) {
         fail(c, line, "[%s] %s: expected a finite value, got '%s'", d->section,
              d->key, item);
         rc = -1;

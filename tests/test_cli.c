@@ -291,6 +291,11 @@ static const struct {
     {"48-underflow.deck", 12, "[time] outputs"},
     {"49-subnormal-si-value.deck", 3, "[film] h1"},
     {"50-fuzz-unit-after-failed-unit.deck", 11, "[grid] xmax"},
+    {"51-offset-unit.deck", 3, "[film] h1"},
+    {"52-since-unit.deck", 4, "[film] h2"},
+    {"53-from-unit.deck", 10, "[substrate] s0"},
+    {"54-log-unit.deck", 3, "[film] h1"},
+    {"55-offset-time.deck", 12, "[time] outputs"},
 };
 
 static void expect_refused(const char *tmp, const char *deck, int line, const char *needle)

@@ -429,6 +429,29 @@ Test(deck, error_unknown_unit)
   EXPECT_ERROR("[film]\nh1 = 120 nmx\n", 2, "h1", "unknown unit 'nmx'");
 }
 
+/* UDUNITS-2 converts these to metres, but not by a scale: 120 nm @ 5 would
+ * be 125 nm, nm since 2000 2.12 um, nm from 100 220 nm, log(re 1 nm) 1e111 m. */
+Test(deck, error_unit_not_a_scale)
+{
+  EXPECT_ERROR("[film]\nh1 = 120 nm @ 5\n", 2, "[film] h1", "offset unit");
+  EXPECT_ERROR("[film]\nh1 = 120 nm since 2000\n", 2, "[film] h1", "offset unit");
+  EXPECT_ERROR("[film]\nh1 = 120 nm\nh2 = 120 nm from 100\n", 3, "[film] h2", "offset unit");
+  EXPECT_ERROR("[film]\nh1 = 120 log(re 1 nm)\n", 2, "[film] h1", "logarithmic unit");
+  EXPECT_ERROR("[film]\nh1 = 120 lg(re 1 nm)\n", 2, "multiple of m", "logarithmic");
+  EXPECT_ERROR("[film]\nh1 = 120 -1 nm\n", 2, "[film] h1", "negative scale");
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa @ 3\ns0 = 2 um\n" TIME, 7, "[substrate] mu",
+               "offset unit");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 10 s @ 3\n", 11, "[time] outputs",
+               "timestamp unit");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 10 ln(re 1 s)\n", 11, "[time] outputs",
+               "logarithmic unit");
+  /* a zero offset is a scale: accepted, and exactly 120 nm */
+  static sl_params p;
+  load_ok("[film]\nh1 = 120 nm @ 0\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME,
+          &p);
+  cr_expect_eq(p.h1, 1.2e-7);
+}
+
 Test(deck, error_nonpositive_thickness)
 {
   EXPECT_ERROR("[film]\nh1 = -120 nm\n", 2, "[film] h1", "> 0");
