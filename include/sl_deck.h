@@ -27,6 +27,11 @@
 void sl_deck_defaults(sl_params *p);
 
 /* Load and validate the deck at path into *p (p->deck_path is set too).
+ * Besides each key's range, values whose combination the solvers cannot
+ * represent or the model does not cover are refused: h0^3, gamma h0^3/eta,
+ * l_e and gamma/(2 mu) must be finite normal doubles; with the lubrication
+ * liquid the thick side h1 + h2 must be shorter than xmax - xmin; the last
+ * output at most 1e6 relaxation times of the domain's longest mode.
  * Returns SL_OK, or SL_ERR_DECK with sl_error_message() of the form
  *   "FILE:LINE: [section] key: expected ..., got '...'"
  * (LINE omitted for whole-deck problems such as a missing section); the first
@@ -56,9 +61,11 @@ void sl_deck_print_help(FILE *f);
 void sl_deck_print_check(FILE *f, const sl_params *p);
 
 /* Warnings about a valid but questionable deck, one line each to f starting
- * "warning:": elastic and min(-xmin, xmax) < 15 l_e (end effects), or
- * min(-xmin, xmax) < 5 w with w = 0.53 (gamma h0^3 t_last/eta)^(1/4) the
- * levelling width at the last output.  Returns how many were printed. */
+ * "warning:" (never containing "error"): elastic and min(-xmin, xmax) < 10 l_e
+ * (end effects); min(-xmin, xmax) < 5 w(t_last), with w(t) = 0.53 (gamma
+ * h0^3 t/eta)^(1/4) the levelling width; under-resolution: dx > l_e/2
+ * (elastic) or dx > w(t_first)/2; atol > 1e-3 h2.  Returns how many were
+ * printed. */
 int sl_deck_warn(FILE *f, const sl_params *p);
 
 #endif

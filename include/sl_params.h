@@ -8,6 +8,7 @@
 #ifndef SL_PARAMS_H
 #define SL_PARAMS_H
 
+#include <math.h>
 #include <stddef.h>
 
 #define SL_MAX_OUTPUTS 1000
@@ -62,5 +63,13 @@ typedef struct sl_params {
 
 /* Derived quantities. */
 static inline double sl_params_h0(const sl_params *p) { return p->h1 + 0.5 * p->h2; }
+
+/* The elastic range l_e = (gamma s0^3 / (3 mu))^(1/4), m: the length over
+ * which the layer spreads a point load (model.md); 0 on a rigid substrate. */
+static inline double sl_params_elastic_range(const sl_params *p)
+{
+  if (p->substrate == SL_SUBSTRATE_RIGID || !(p->mu > 0)) return 0.0;
+  return pow(p->gamma * p->s0 * p->s0 * p->s0 / (3.0 * p->mu), 0.25);
+}
 
 #endif

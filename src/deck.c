@@ -18,6 +18,8 @@
  *      units with UDUNITS-2 (dimension checked, converted to SI), ranges.
  *   4. checks that involve several keys (mu/E, rigid, domain, time forms)
  *      and required sections and keys.
+ *   5. physical scales: combinations of valid values that overflow the
+ *      solvers' doubles or leave the model (physical_checks).
  *
  * Errors are collected with their line, and the one with the smallest line
  * is reported (whole-file problems, which have no line, come last), so the
@@ -1007,6 +1009,91 @@ static void cross_checks(ctx *c)
   }
 }
 
+/* ------------------------------------------------ step 5: physical scales */
+
+/* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4): the
+ * self-similar width of a levelling step on a rigid substrate (model.md).
+ * On an elastic one the substrate slows the short waves, so the excess
+ * thickness Delta is no wider than this at early times. */
+static double levelling_width(const sl_params *p, double t)
+{
+  double h0 = sl_params_h0(p);
+  return 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
+}
+
+/* The relaxation time of the longest mode of the domain (s), l = pi/L with
+ * L = xmax - xmin: tau_L = 1/W(l), W = gamma h0^3 l^4/(3 eta) slowed by the
+ * substrate by at most 1 + (l l_e)^4 + gamma l/(2 mu) (the thin-layer and
+ * half-space limits of gamma l^2 k~/mu, added), and never below the
+ * deep-liquid Stokes time 2 eta/(gamma l).  After 40 tau_L the step has
+ * decayed to e^-40 = 4e-18 of h2: the film is flat to double precision. */
+static double relaxation_time(const sl_params *p)
+{
+  double h0 = sl_params_h0(p), l = 3.14159265358979323846 / (p->xmax - p->xmin);
+  double le = sl_params_elastic_range(p), l4 = l * l * l * l;
+  double slow = 1.0;
+  if (p->substrate == SL_SUBSTRATE_ELASTIC)
+    slow += l4 * le * le * le * le + p->gamma * l / (2.0 * p->mu);
+  double lub = 3.0 * p->eta * slow / (p->gamma * h0 * h0 * h0 * l4);
+  return fmax(lub, 2.0 * p->eta / (p->gamma * l));
+}
+
+/* Output times beyond this many tau_L are refused: the film stopped changing
+ * long before, and CVODE would spend max_steps steps on nothing. */
+#define MAX_RELAXATIONS 1e6
+
+/* Values each in range whose combination leaves the model or double
+ * precision: a deck `check` passes must not end in a library failure. */
+static void physical_checks(ctx *c, const sl_params *p)
+{
+  int l_film = later(later(c->seen[K("h1")], c->seen[K("h2")]),
+                     later(c->seen[K("gamma")], c->seen[K("eta")]));
+  double h0 = sl_params_h0(p), cube = h0 * h0 * h0, rate = p->gamma * cube / p->eta;
+  if (!(isfinite(rate) && rate >= DBL_MIN && isfinite(cube) && cube >= DBL_MIN)) {
+    fail(c, l_film ? l_film : NO_LINE,
+         "[film] h1, h2, gamma, eta: expected a film whose h0^3 and capillary rate "
+         "gamma h0^3/eta (h0 = h1 + h2/2) are finite doubles of normal size, got "
+         "h0 = %.3g m, h0^3 = %.3g m^3, gamma h0^3/eta = %.3g m^4/s",
+         h0, cube, rate);
+    return;
+  }
+  double L = p->xmax - p->xmin;
+  int l_grid = later(c->seen[K("xmin")], c->seen[K("xmax")]);
+  if (p->liquid == SL_LIQUID_LUBRICATION && !(p->h1 + p->h2 < L)) {
+    int l = later(later(c->seen[K("h1")], c->seen[K("h2")]), l_grid);
+    fail(c, l ? l : NO_LINE,
+         "[film] h1, h2: expected a film thinner than the domain is long (the lubrication "
+         "equation assumes a film much thinner than its lateral scales), got the thick "
+         "side h1 + h2 = %.3g m on xmax - xmin = %.3g m (for a thick liquid: [model] "
+         "liquid = stokes with `softlevel linear`)",
+         p->h1 + p->h2, L);
+    return;
+  }
+  if (p->substrate == SL_SUBSTRATE_ELASTIC) {
+    double le = sl_params_elastic_range(p), b = p->gamma / (2.0 * p->mu);
+    int ks = later(later(c->seen[K("mu")], c->seen[K("E")]), c->seen[K("s0")]);
+    if (!(isfinite(le) && le >= DBL_MIN && isfinite(b) && b >= DBL_MIN)) {
+      fail(c, later(ks, c->seen[K("gamma")]) ? later(ks, c->seen[K("gamma")]) : NO_LINE,
+           "[substrate] mu, s0: expected an elastic range l_e = (gamma s0^3/(3 mu))^(1/4) "
+           "and a length gamma/(2 mu) that are finite doubles of normal size, got "
+           "l_e = %.3g m, gamma/(2 mu) = %.3g m",
+           le, b);
+      return;
+    }
+  }
+  if (p->n_outputs > 0) {
+    double tau = relaxation_time(p), t = p->t_out[p->n_outputs - 1];
+    int lt = c->seen[K("outputs")] ? c->seen[K("outputs")] : c->seen[K("last")];
+    if (!(t <= MAX_RELAXATIONS * tau))
+      fail(c, lt ? lt : NO_LINE,
+           "[time] %s: expected output times up to %.0g relaxation times of the domain's "
+           "longest mode, tau_L ~ 3 eta (L/pi)^4/(gamma h0^3) = %.3g s (after 40 tau_L = "
+           "%.3g s the film is flat to double precision), got %.6g s = %.3g tau_L",
+           c->seen[K("outputs")] ? "outputs" : "last", MAX_RELAXATIONS, tau, 40.0 * tau, t,
+           t / tau);
+  }
+}
+
 static void apply(const ctx *c, sl_params *p)
 {
   for (size_t k = 0; k < NKEYS; k++) {
@@ -1155,6 +1242,8 @@ int sl_deck_load(const char *path, sl_params *p)
   cross_checks(c);
   if (c->nomem || c->err_line) goto cleanup;
   apply(c, q);
+  physical_checks(c, q);
+  if (c->err_line) goto cleanup;
   memcpy(p, q, sizeof *p);
 
 cleanup:;
@@ -1334,12 +1423,6 @@ void sl_deck_print_help(FILE *f)
   }
 }
 
-/* l_e = (gamma s0^3 / (3 mu))^(1/4), the elastic range; 0 when rigid. */
-static double elastic_range(const sl_params *p)
-{
-  if (p->substrate == SL_SUBSTRATE_RIGID || !(p->mu > 0)) return 0.0;
-  return pow(p->gamma * p->s0 * p->s0 * p->s0 / (3.0 * p->mu), 0.25);
-}
 
 void sl_deck_print_check(FILE *f, const sl_params *p)
 {
@@ -1359,7 +1442,7 @@ void sl_deck_print_check(FILE *f, const sl_params *p)
           (p->xmax - p->xmin) / (double)p->cells);
   fprintf(f, "  half-length min(-xmin, xmax)    = %.6g m\n", half);
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
-    double le = elastic_range(p);
+    double le = sl_params_elastic_range(p);
     fprintf(f, "  l_e = (gamma s0^3/(3 mu))^(1/4) = %.6g m\n", le);
     fprintf(f, "  gamma/(2 mu)                    = %.6g m\n",
             p->gamma / (2.0 * p->mu));
@@ -1374,7 +1457,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   int n = 0;
   double half = fmin(-p->xmin, p->xmax);
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
-    double le = elastic_range(p);
+    double le = sl_params_elastic_range(p);
     /* model.md sec. 3: at t = 0+ a half-domain of 7.5 l_e leaves 8e-4 h2 of
      * error at the ends, 15 l_e 2e-5 h2. */
     if (half < 10.0 * le) {
@@ -1387,8 +1470,8 @@ int sl_deck_warn(FILE *f, const sl_params *p)
     }
   }
   if (p->n_outputs > 0) {
-    double h0 = sl_params_h0(p), t = p->t_out[p->n_outputs - 1];
-    double w = 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
+    double t = p->t_out[p->n_outputs - 1];
+    double w = levelling_width(p, t);
     if (half < 5.0 * w) {
       fprintf(f,
               "warning: %s: the domain half-length min(-xmin, xmax) = %.3g m "
@@ -1397,6 +1480,43 @@ int sl_deck_warn(FILE *f, const sl_params *p)
               p->deck_path, half, half / w, w, t);
       n++;
     }
+  }
+  /* Resolution: a second-order scheme needs a few cells across the
+   * narrowest feature; with fewer than 2 the profile is a staircase and w,
+   * dip and bump are grid artefacts (16 cells on +-1 km report w = 25 m). */
+  double dx = (p->xmax - p->xmin) / (double)p->cells;
+  if (p->substrate == SL_SUBSTRATE_ELASTIC) {
+    double le = sl_params_elastic_range(p);
+    if (dx > 0.5 * le) {
+      fprintf(f,
+              "warning: %s: the cell size dx = (xmax - xmin)/cells = %.3g m is %.3g elastic "
+              "ranges l_e = %.3g m, fewer than 2 cells per l_e: the substrate's response is "
+              "not resolved (raise cells)\n",
+              p->deck_path, dx, dx / le, le);
+      n++;
+    }
+  }
+  if (p->n_outputs > 0) {
+    double t = p->t_out[0], w = levelling_width(p, t);
+    if (dx > 0.5 * w) {
+      fprintf(f,
+              "warning: %s: the cell size dx = (xmax - xmin)/cells = %.3g m is %.3g levelling "
+              "widths w = 0.53 (gamma h0^3 t/eta)^(1/4) = %.3g m at the first output t = "
+              "%.3g s, fewer than 2 cells per width: the early outputs are not resolved "
+              "(raise cells or start the outputs later)\n",
+              p->deck_path, dx, dx / w, w, t);
+      n++;
+    }
+  }
+  /* Delta varies by h2; an absolute tolerance near it lets CVODE take steps
+   * that make the film negative (the run then fails, not by rupture). */
+  if (p->atol > 1e-3 * p->h2) {
+    fprintf(f,
+            "warning: %s: [solver] atol = %.3g m is %.3g h2: the absolute tolerance on Delta, "
+            "which varies by h2, hardly limits the steps; use atol below 1e-3 h2 (default "
+            "1e-6 nm)\n",
+            p->deck_path, p->atol, p->atol / p->h2);
+    n++;
   }
   return n;
 }

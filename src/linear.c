@@ -377,7 +377,7 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
   double sig = INFINITY; /* envelope scale */
   if (t > 0.0) sig = fmin(sig, solve_rate(L, t, 1.0));
   if (!L->rigid) {
-    double le = pow(p->gamma * p->s0 * p->s0 * p->s0 / (3.0 * p->mu), 0.25);
+    double le = sl_params_elastic_range(p);
     sig = fmin(sig, fmin(1.0 / p->s0, fmin(1.0 / le, 2.0 * p->mu / p->gamma)));
   }
   if (L->stokes) {

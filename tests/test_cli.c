@@ -296,6 +296,9 @@ static const struct {
     {"53-from-unit.deck", 10, "[substrate] s0"},
     {"54-log-unit.deck", 3, "[film] h1"},
     {"55-offset-time.deck", 12, "[time] outputs"},
+    {"56-thickness-overflows.deck", 6, "[film] h1, h2, gamma, eta"},
+    {"57-output-after-levelling.deck", 12, "[time] outputs"},
+    {"58-film-thicker-than-domain.deck", 15, "[film] h1, h2"},
 };
 
 static void expect_refused(const char *tmp, const char *deck, int line, const char *needle)

@@ -396,8 +396,8 @@ Test(deck, warnings)
   cr_expect_eq(sl_deck_warn(f, &p), 2);
   fclose(f);
   free(buf);
-  /* none: wide domain, short times */
-  load_ok(FILM SUB "[grid]\nxmin = -40 um\nxmax = 40 um\n" TIME, &p);
+  /* none: wide domain, short times, dx = 19.5 nm below w(1 s)/2 = 24 nm */
+  load_ok(FILM SUB "[grid]\nxmin = -40 um\nxmax = 40 um\ncells = 4096\n" TIME, &p);
   f = open_memstream(&buf, &len);
   cr_expect_eq(sl_deck_warn(f, &p), 0);
   fclose(f);
@@ -405,7 +405,101 @@ Test(deck, warnings)
   free(buf);
 }
 
+/* The number of warnings for deck text, their text into *buf (caller frees). */
+static int warnings_of(const char *text, char **buf)
+{
+  static sl_params p;
+  load_ok(text, &p);
+  size_t len = 0;
+  FILE *f = open_memstream(buf, &len);
+  cr_assert(f);
+  int n = sl_deck_warn(f, &p);
+  fclose(f);
+  return n;
+}
+
+/* Under-resolution is warned: 16 cells on +-1 km (dx = 125 m against
+ * l_e = 1.34 um and w(1 s) = 48.5 nm), a first output at 1e-12 s (w =
+ * 4.85e-11 m), and at the edge: dx = 0.7 l_e (thin layer), dx = 0.55 w. */
+Test(deck, warnings_under_resolution)
+{
+  char *buf = NULL;
+  cr_expect_eq(warnings_of(FILM SUB "[grid]\nxmin = -1 km\nxmax = 1 km\ncells = 16\n" TIME,
+                           &buf), 2, "%s", buf);
+  cr_expect(strstr(buf, "dx = (xmax - xmin)/cells = 125 m") && strstr(buf, "elastic ranges") &&
+                strstr(buf, "levelling widths") && strstr(buf, "first output t = 1 s"),
+            "%s", buf);
+  cr_expect(!strstr(buf, "error"), "stress.sh takes 'error' on stderr for a failure: %s", buf);
+  free(buf);
+  cr_expect_eq(warnings_of(FILM SUB "[time]\noutputs = 1e-12 s, 1 s\n", &buf), 1, "%s", buf);
+  cr_expect(strstr(buf, "4.85e-11 m at the first output t = 1e-12 s"), "%s", buf);
+  free(buf);
+  /* s0 = 10 nm: l_e = 25.1 nm (gamma s0^3/(3 mu) = 4e-31 m^4): dx = 19.5 nm is 0.78 l_e */
+  cr_expect_eq(warnings_of(FILM "[substrate]\nmu = 25 kPa\ns0 = 10 nm\n" TIME, &buf), 1,
+               "%s", buf);
+  cr_expect(strstr(buf, "fewer than 2 cells per l_e"), "%s", buf);
+  free(buf);
+  /* 1792 cells on +-20 um: dx = 22.3 nm, w(1 s)/2 = 24.3 nm: none; 1536: 26 nm, warned */
+  cr_expect_eq(warnings_of(FILM SUB "[grid]\ncells = 1792\n" TIME, &buf), 0, "%s", buf);
+  free(buf);
+  cr_expect_eq(warnings_of(FILM SUB "[grid]\ncells = 1536\n" TIME, &buf), 1, "%s", buf);
+  free(buf);
+  /* rigid: no elastic range, the width only */
+  cr_expect_eq(warnings_of(FILM "[substrate]\ntype = rigid\n[grid]\ncells = 16\n" TIME, &buf),
+               1, "%s", buf);
+  cr_expect(strstr(buf, "levelling widths") && !strstr(buf, "elastic"), "%s", buf);
+  free(buf);
+}
+
+/* An atol of the order of h2 leaves Delta uncontrolled: warned. */
+Test(deck, warnings_loose_atol)
+{
+  char *buf = NULL;
+  cr_expect_eq(warnings_of(FILM SUB TIME "[solver]\natol = 1 m\n", &buf), 1, "%s", buf);
+  cr_expect(strstr(buf, "[solver] atol = 1 m is 8.33e+06 h2"), "%s", buf);
+  free(buf);
+  cr_expect_eq(warnings_of(FILM SUB TIME "[solver]\natol = 0.1 nm\n", &buf), 0, "%s", buf);
+  free(buf);
+  cr_expect_eq(warnings_of(FILM SUB TIME "[solver]\natol = 0.13 nm\n", &buf), 1, "%s", buf);
+  free(buf);
+}
+
 /* ------------------------------------------------------------ error paths */
+
+/* Values each in range whose combination the solvers cannot represent or
+ * the model does not cover: refused with the keys and the numbers. */
+Test(deck, error_physical_bounds)
+{
+  /* h0^3 overflows: 1e300 m */
+  EXPECT_ERROR("[film]\nh1 = 1e300 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB
+               TIME, 5, "[film] h1, h2, gamma, eta", "h0^3 = inf m^3");
+  /* gamma h0^3/eta overflows though h0^3 does not */
+  EXPECT_ERROR("[film]\nh1 = 1e100 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 1e-300 Pa s\n"
+               SUB TIME, 5, "[film] h1, h2, gamma, eta", "gamma h0^3/eta = inf");
+  /* h0^3 underflows: 1e-110 m */
+  EXPECT_ERROR("[film]\nh1 = 1e-110 m\nh2 = 1e-110 m\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+               SUB TIME, 5, "[film] h1, h2, gamma, eta", "normal size");
+  /* a film 30 um thick on a 40 um domain is no lubrication film */
+  EXPECT_ERROR("[film]\nh1 = 20 um\nh2 = 20 um\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB
+               TIME, 3, "[film] h1, h2", "h1 + h2 = 4e-05 m on xmax - xmin = 4e-05 m");
+  EXPECT_ERROR(FILM SUB "[grid]\nxmin = -50 nm\nxmax = 50 nm\n" TIME, 12, "[film] h1, h2",
+               "liquid = stokes");
+  /* ... but the Stokes model takes it (linear solution only) */
+  static sl_params p;
+  load_ok("[film]\nh1 = 20 um\nh2 = 20 um\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB
+          "[model]\nliquid = stokes\n" TIME, &p);
+  /* s0^3 overflows */
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\ns0 = 1e200 m\n" TIME, 8, "[substrate] mu, s0",
+               "l_e = inf m");
+  /* 1e300 s: tau_L = 1.18e9 s on +-20 um; 1e15 s is 8.5e5 tau_L, accepted */
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 1e300 s\n", 11, "[time] outputs",
+               "tau_L ~ 3 eta (L/pi)^4/(gamma h0^3) = 1.18e+09 s");
+  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 s\nlast = 1e16 s\ncount = 3\n", 12, "[time] last",
+               "= 8.48e+06 tau_L");
+  load_ok(FILM SUB "[time]\noutputs = 1 s, 1e15 s\n", &p);
+}
+
+
 
 Test(deck, error_missing_unit)
 {
