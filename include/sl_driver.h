@@ -26,7 +26,10 @@ void sl_driver_install_signals(void);
 int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info);
 
 /* Evaluate the linear Fourier solution at the deck's times and cells and
- * write the same four files. */
+ * write the same four files.  Returns as sl_driver_run: SL_ERR_SOLVER when
+ * the solution cannot be evaluated at an output time (e.g. the quadrature
+ * node limit of sl_linear_eval), the times before it (t = 0 at least) kept
+ * and summary.json "failed" with the reason. */
 int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *info);
 
 #endif

@@ -33,7 +33,8 @@ void sl_linear_destroy(sl_linear **L);
  * points take a faster path.  2048 points at six times of the Fig. 5 case:
  * ~25 ms (lubrication), ~70 ms (Stokes).  Fails with SL_ERR_INVALID for a
  * negative or non-finite t or x, or when more than 4e6 nodes would be needed
- * (t below ~1e-9 s on a 40 um domain), SL_ERR_NOMEM on allocation failure. */
+ * (t below ~1e-9 s on a 40 um domain; the message says what to change),
+ * SL_ERR_NOMEM on allocation failure. */
 int sl_linear_eval(sl_linear *L, double t, long n, const double *x, double *h,
                    double *delta, double *us, double *p_Pa);
 

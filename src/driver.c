@@ -435,7 +435,22 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
       rc = sl_error_set(SL_ERR_INTERRUPTED, __FILE__, __LINE__, __func__, "interrupted");
       break;
     }
-    if ((rc = sl_linear_eval(L, t, n, r->g->x, r->h, r->delta, r->us, r->pr)) < 0) goto cleanup;
+    if ((rc = sl_linear_eval(L, t, n, r->g->x, r->h, r->delta, r->us, r->pr)) < 0) {
+      /* A deck that passed the checks (first output 1e-12 s): the solution
+       * at this time cannot be evaluated.  Like a CVODE failure, the times
+       * done stay on disk with a "failed" summary and exit 3; out of memory
+       * stays a library failure (exit 1), with the same record. */
+      static char sentence[1024];
+      snprintf(sentence, sizeof sentence,
+               "the linear solution failed at the output time %.6g s (the output times "
+               "before it, %zu with t = 0, are on disk): %s",
+               t, k, sl_error_message());
+      info.status = "failed";
+      info.message = sentence;
+      if (rc != SL_ERR_NOMEM) rc = SL_ERR_SOLVER;
+      sl_error_set(rc, __FILE__, __LINE__, __func__, "%s", sentence);
+      break;
+    }
     for (long i = 0; i < n; i++) r->thick[i] = r->h[i] - r->delta[i];
     if ((rc = emit(r, t)) < 0) goto cleanup;
     info.t_reached_s = t;

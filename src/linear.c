@@ -414,7 +414,14 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
         w *= 0.5;
       ga = gb;
     }
-    SL_TRY(grow(L, L->m + NGL));
+    int grc = grow(L, L->m + NGL);
+    if (grc == SL_ERR_INVALID)
+      SL_ERROR(SL_ERR_INVALID,
+               "at t = %.3g s the quadrature needs more than %ld nodes for |x| up to %.3g m "
+               "(their number grows like max|x| t^(-1/3) as t -> 0); start the outputs later, "
+               "shorten the domain, or use `softlevel run`, which has no such limit",
+               t, MAX_NODES, xmax);
+    if (grc < 0) return grc;
     double mid = a + 0.5 * w, half = 0.5 * w;
     for (int i = 0; i < NGL; i++) {
       double l = mid + half * L->glx[i], wt = half * L->glw[i];

@@ -523,6 +523,37 @@ Test(cli, solver_failure_exits_3_and_keeps_completed_outputs)
   free(tmp);
 }
 
+/* `linear` on a deck `check` passes but whose first output (1e-12 s) the
+ * quadrature cannot reach: exit 3 with the usual record, t = 0 kept (it
+ * was exit 1, no summary, nothing kept). */
+Test(cli, linear_failure_exits_3_and_keeps_t0)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "tiny.deck"), *out = join(tmp, "out");
+  small_deck(deck, "[time]\noutputs = 1e-12 s, 1 s\n");
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("check", deck)), 0);
+  char *err = NULL;
+  cr_assert_eq(run_bin(tmp, NULL, &err, ARGS("linear", deck, "-o", out, "-q")), 3, "stderr: %s",
+               err);
+  cr_expect(strstr(err, "output time 1e-12 s") && strstr(err, "start the outputs later"),
+            "stderr: %s", err);
+  free(err);
+  char *sj = join(out, "summary.json");
+  char *s = slurp(sj);
+  cr_assert(s, "no summary.json");
+  cr_expect(strstr(s, "\"status\":\t\"failed\""), "%s", s);
+  cr_expect(strstr(s, "\"command\":\t\"linear\""), "%s", s);
+  cr_expect(strstr(s, "\"t_reached_s\":\t0,"), "%s", s);
+  cr_expect_eq(check_complete(out, 256), 1, "t = 0 not kept alone");
+  expect_no_tmp(out);
+  free(s);
+  free(sj);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
 /* A deck that runs for several seconds: 65536 cells. */
 static void interrupt_test(int sig)
 {
