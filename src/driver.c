@@ -6,7 +6,9 @@
  *
  * Failure handling: a CVODE error stops the loop; the snapshots already
  * written stay (sl_writer_finish renames them into place) and summary.json
- * records the time, the flag and a sentence.  SIGINT/SIGTERM set a flag that
+ * records the time, the flag and sentences saying what CVODE reported and
+ * what to change (explain(): rupture only when the thinnest film of the
+ * last accepted state is near zero).  SIGINT/SIGTERM set a flag that
  * the right-hand side reads: it returns an unrecoverable error, CVODE stops
  * at once and the run is marked "interrupted".
  */
@@ -158,31 +160,93 @@ static void cv_err(int code, const char *module, const char *function, char *msg
   snprintf(r->cv_msg, sizeof r->cv_msg, "%s (%s): %s", function, module, msg);
 }
 
-/* A sentence a person can act on, for the common CVODE failures. */
-static const char *explain(int flag)
+/* The film counts as rupturing when its thinnest point at the last accepted
+ * step is below this fraction of h1 (the thin side's thickness). */
+#define RUPTURE_FRACTION 0.05
+
+/* Sentences a person can act on, for a CVODE failure with this flag: what
+ * CVODE reported, in words, then what to change.  Rupture is named only when
+ * the thinnest film of the last accepted state Delta (what CVODE returns on
+ * failure) approached zero; otherwise the refused trial states come from the
+ * step-size control, and the tolerances are what to change. */
+static void explain(const run *r, int flag, const double *Delta, char *buf, size_t n)
 {
+  const sl_params *p = r->p;
+  double h0 = sl_params_h0(p), thin = INFINITY;
+  for (long i = 0; i < r->g->n; i++) thin = fmin(thin, h0 + Delta[i]);
+  /* A film that ruptures thins to zero; an accepted state far below zero (or
+   * not finite) is the error control letting garbage through, not physics. */
+  int garbage = !(thin >= -RUPTURE_FRACTION * p->h1);
+  int rupture = !garbage && thin < RUPTURE_FRACTION * p->h1;
+  char state[400];
+  if (garbage)
+    snprintf(state, sizeof state,
+             "this is not a rupture: CVODE accepted a step to a state whose thinnest film is "
+             "%.3g m (%.2g h1), far below zero, so the tolerances do not control the "
+             "solution; %s",
+             thin, thin / p->h1,
+             p->atol > 1e-3 * p->h2 ? "[solver] atol is larger than 1e-3 h2: lower it (default "
+                                      "1e-6 nm)"
+                                    : "tighten rtol and atol");
+  else if (rupture)
+    snprintf(state, sizeof state,
+             "the film is rupturing: its thinnest point is %.3g m (%.2g h1) at the last "
+             "accepted step; a thinner h1, a larger h2 or a softer substrate is beyond this "
+             "model, which has no disjoining pressure",
+             thin, thin / p->h1);
+  else if (p->atol > 1e-3 * p->h2)
+    snprintf(state, sizeof state,
+             "this is not a rupture (the thinnest film is %.3g m, %.2g h1, at the last accepted "
+             "step): [solver] atol = %.3g m is %.3g h2 and lets CVODE try steps that take "
+             "the thickness below zero; lower atol below 1e-3 h2 (default 1e-6 nm)",
+             thin, thin / p->h1, p->atol, p->atol / p->h2);
+  else
+    snprintf(state, sizeof state,
+             "this is not a rupture (the thinnest film is %.3g m, %.2g h1, at the last accepted "
+             "step): the trial steps are too large for the solution; tighten rtol or atol, or "
+             "raise cells if the deck warns of under-resolution",
+             thin, thin / p->h1);
+  long refused = r->F ? r->F->recoverable : 0, inner = r->F ? r->F->inner_fails : 0;
   switch (flag) {
   case CV_TOO_MUCH_WORK:
-    return "CVODE took max_steps steps without reaching the next output time; raise "
-           "[solver] max_steps or loosen rtol";
+    snprintf(buf, n,
+             "CVODE took max_steps = %ld steps without reaching the next output time; raise "
+             "[solver] max_steps or loosen rtol",
+             p->max_steps);
+    return;
   case CV_TOO_MUCH_ACC:
-    return "the requested accuracy is below what double precision can give; raise rtol or atol";
+    snprintf(buf, n, "the requested accuracy is below what double precision can give; raise "
+             "rtol or atol");
+    return;
   case CV_ERR_FAILURE:
-    return "the error test failed repeatedly with the smallest step: the solution may be "
-           "singular (e.g. the film ruptures)";
+    snprintf(buf, n, "the local error test failed repeatedly at the smallest step size; %s",
+             state);
+    return;
   case CV_CONV_FAILURE:
   case CV_LSETUP_FAIL:
   case CV_LSOLVE_FAIL:
-    return "the Newton-Krylov iteration failed repeatedly with the smallest step: the film "
-           "may be rupturing, or the preconditioner is too poor (try [solver] prec_band)";
+    snprintf(buf, n,
+             "the Newton-Krylov iteration failed to converge repeatedly at the smallest step "
+             "size (the preconditioner may be too weak: try [solver] prec_band or maxl); %s",
+             state);
+    return;
+  case CV_FIRST_RHSFUNC_ERR:
+    snprintf(buf, n,
+             "the right-hand side could not be evaluated at the initial state (a thickness "
+             "<= 0 or a value out of double range): check the deck's thicknesses and units");
+    return;
   case CV_RHSFUNC_FAIL:
   case CV_REPTD_RHSFUNC_ERR:
   case CV_UNREC_RHSFUNC_ERR:
-  case CV_FIRST_RHSFUNC_ERR:
-    return "the right-hand side failed repeatedly: the film thickness reached zero or a "
-           "value became non-finite";
+    snprintf(buf, n,
+             "the right-hand side refused CVODE's trial states repeatedly (%ld refusals so "
+             "far: a liquid thickness <= 0 or a non-finite value in a trial state, %ld drag "
+             "solves that did not converge); %s",
+             refused, inner, state);
+    return;
   default:
-    return "CVODE failed";
+    snprintf(buf, n, "CVODE failed");
+    return;
   }
 }
 
@@ -376,13 +440,15 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
         sl_error_set(rc, __FILE__, __LINE__, __func__, "interrupted at t = %g s", t);
       } else {
         char *name = CVodeGetReturnFlagName(flag);
-        static char sentence[1024];
+        static char sentence[1536];
         /* time and flag first, then the advice as its own sentence, so that
          * "... or loosen rtol" is not read as "rtol at t = ..." */
+        char why[768];
+        explain(r, flag, Delta, why, sizeof why);
         snprintf(sentence, sizeof sentence,
                  "the solver failed at t = %.6g s on the way to the output time %.6g s "
                  "(%s): %s. CVODE said: %s",
-                 t, p->t_out[k], name ? name : "?", explain(flag), r->cv_msg);
+                 t, p->t_out[k], name ? name : "?", why, r->cv_msg);
         info.status = "failed";
         info.message = sentence;
         info.cvode_flag = flag;

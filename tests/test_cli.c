@@ -523,6 +523,36 @@ Test(cli, solver_failure_exits_3_and_keeps_completed_outputs)
   free(tmp);
 }
 
+/* atol = 1 m: CVODE accepts garbage (a thickness of -7.6 h1) until the
+ * right-hand side refuses its trial states.  It is no rupture and must not
+ * be called one ("film thickness reached zero" was printed); the message
+ * says what CVODE reported and to lower atol. */
+Test(cli, loose_atol_failure_is_not_called_a_rupture)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "atol.deck"), *out = join(tmp, "out");
+  small_deck(deck, "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s\n[solver]\natol = 1 m\n");
+  char *err = NULL;
+  cr_assert_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out, "-q")), 3, "stderr: %s",
+               err);
+  cr_expect(strstr(err, "warning:") && strstr(err, "[solver] atol = 1 m"), "no warning: %s", err);
+  cr_expect(strstr(err, "right-hand side refused CVODE's trial states repeatedly"), "%s", err);
+  cr_expect(strstr(err, "not a rupture") && strstr(err, "lower it"), "%s", err);
+  cr_expect(!strstr(err, "rupturing") && !strstr(err, "reached zero"), "%s", err);
+  free(err);
+  char *sj = join(out, "summary.json");
+  char *s = slurp(sj);
+  cr_assert(s, "no summary.json");
+  cr_expect(strstr(s, "\"status\":\t\"failed\"") && strstr(s, "not a rupture"), "%s", s);
+  cr_expect(check_complete(out, 256) >= 2, "the outputs before the failure are lost");
+  free(s);
+  free(sj);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
 /* `linear` on a deck `check` passes but whose first output (1e-12 s) the
  * quadrature cannot reach: exit 3 with the usual record, t = 0 kept (it
  * was exit 1, no summary, nothing kept). */
