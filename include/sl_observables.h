@@ -13,7 +13,7 @@
 
 typedef struct sl_obs {
   double t;         /* s */
-  double w;         /* m; NaN when a crossing is not found */
+  double w;         /* m; NaN when a crossing is not found (series.csv: empty) */
   double x_dip, h_dip;   /* m */
   double x_bump, h_bump; /* m */
   double delta_max; /* m */

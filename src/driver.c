@@ -314,8 +314,16 @@ static void table_row(const sl_driver_opts *o, const sl_obs *ob)
     fputs("\r\033[K", stderr);
     fflush(stderr);
   }
-  printf("%12.4g %12.5g %14.5g %12.6g %12.6g\n", ob->t, ob->w * 1e6, ob->delta_max * 1e9,
-         ob->h_dip * 1e9, ob->h_bump * 1e9);
+  /* an undefined observable (NaN: w of a profile without the crossings) is
+   * "-", as it is an empty field in series.csv */
+  const double v[5] = {ob->t, ob->w * 1e6, ob->delta_max * 1e9, ob->h_dip * 1e9,
+                       ob->h_bump * 1e9};
+  const int width[5] = {12, 12, 14, 12, 12}, prec[5] = {4, 5, 5, 6, 6};
+  for (int k = 0; k < 5; k++) {
+    if (isfinite(v[k])) printf("%s%*.*g", k ? " " : "", width[k], prec[k], v[k]);
+    else printf("%s%*s", k ? " " : "", width[k], "-");
+  }
+  printf("\n");
   fflush(stdout);
 }
 

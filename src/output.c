@@ -396,6 +396,18 @@ static char *put_row(char *q, const double *v, int k, int ld64)
   return q;
 }
 
+/* A series.csv row: an undefined observable (NaN, e.g. w when h has no
+ * crossing of h1 + 0.4 h2 or h1 + 0.6 h2) is an empty field, which CSV
+ * readers take as missing, never the text "nan". */
+static char *put_series_row(char *q, const double *v, int k, int ld64)
+{
+  for (int j = 0; j < k; j++) {
+    if (isfinite(v[j])) q += format_g17(q, v[j], ld64);
+    *q++ = j + 1 < k ? ',' : '\n';
+  }
+  return q;
+}
+
 int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
 {
   if (!w || !s || !o || s->n < 1 || !s->x || !s->h || !s->delta || !s->us || !s->p)
@@ -428,7 +440,7 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
   double r[8] = {o->t, o->w, o->x_dip, o->h_dip, o->x_bump, o->h_bump,
                  o->delta_max, o->volume};
   char line[8 * NUM_CAP + 1];
-  char *e = put_row(line, r, 8, ld64);
+  char *e = put_series_row(line, r, 8, ld64);
   SL_TRY(outfile_write(&w->series, line, (size_t)(e - line)));
   SL_TRY(outfile_flush(&w->series));
   return SL_OK;

@@ -523,6 +523,48 @@ Test(cli, solver_failure_exits_3_and_keeps_completed_outputs)
   free(tmp);
 }
 
+/* +-1 um: the film is flat by 1e5 s and h crosses neither h1 + 0.4 h2 nor
+ * h1 + 0.6 h2, so w is undefined: an empty field in series.csv and "-" in
+ * the table (it was "nan" in both, undocumented); the short domain is warned. */
+Test(cli, undefined_width_is_empty_and_short_domain_warned)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "um.deck"), *out = join(tmp, "out");
+  small_deck(deck, "xmin = -1 um\nxmax = 1 um\n[time]\noutputs = 1 s, 1e5 s\n");
+  char *so = NULL, *err = NULL;
+  cr_assert_eq(run_bin(tmp, &so, &err, ARGS("run", deck, "-o", out)), 0, "stderr: %s", err);
+  cr_expect(strstr(err, "warning:") && strstr(err, "elastic ranges"), "stderr: %s", err);
+  cr_expect(!strstr(so, "nan"), "stdout: %s", so);
+  const char *last = strstr(so, "1e+05");
+  cr_assert(last, "no row at 1e5 s: %s", so);
+  cr_expect(!strncmp(last + 5, "            -", 13), "w at 1e5 s not '-': %s", so);
+  char *sp = join(out, "series.csv");
+  char *s = slurp(sp);
+  cr_assert(s);
+  cr_expect(!strstr(s, "nan"), "%s", s);
+  cr_expect(strstr(s, "\n100000,,"), "w at 1e5 s not an empty field: %s", s);
+  cr_expect_eq(check_complete(out, 256), 3);
+  free(s);
+  free(sp);
+  free(so);
+  free(err);
+  /* 16 cells on +-1 km run, but not silently */
+  char *deck2 = join(tmp, "km.deck"), *out2 = join(tmp, "out2");
+  write_file(deck2, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                    "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[grid]\nxmin = -1 km\nxmax = 1 km\n"
+                    "cells = 16\n[time]\noutputs = 1 s\n");
+  cr_expect_eq(run_bin(tmp, NULL, &err, ARGS("run", deck2, "-o", out2, "-q")), 0, "%s", err);
+  cr_expect(strstr(err, "dx = (xmax - xmin)/cells = 125 m") && strstr(err, "not resolved"),
+            "stderr: %s", err);
+  free(err);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(deck2);
+  free(out2);
+  free(tmp);
+}
+
 /* atol = 1 m: CVODE accepts garbage (a thickness of -7.6 h1) until the
  * right-hand side refuses its trial states.  It is no rupture and must not
  * be called one ("film thickness reached zero" was printed); the message

@@ -61,7 +61,7 @@ static void rm_dir(const char *dir)
 }
 
 /* Count non-finite fields of one CSV line (skip_field: 1-based column that
- * may be NaN, 0 none). */
+ * may be undefined, 0 none). */
 static long nonfinite_fields(char *line, int skip_field)
 {
   long bad = 0;
@@ -69,6 +69,22 @@ static long nonfinite_fields(char *line, int skip_field)
   for (char *s = strtok(line, ",\n"); s; s = strtok(NULL, ",\n"), k++)
     if (k != skip_field && !isfinite(strtod(s, NULL))) bad++;
   return bad;
+}
+
+/* The 8 fields of a series.csv row into v: an empty field (an undefined
+ * observable, w of a flat profile) is NaN.  Returns the number of fields. */
+static int series_fields(const char *line, double *v)
+{
+  int k = 0;
+  for (const char *s = line; k < 8;) {
+    char *end;
+    v[k] = strtod(s, &end);
+    if (end == s) v[k] = NAN;
+    k++;
+    if (*end != ',') break;
+    s = end + 1;
+  }
+  return k;
 }
 
 static void read_result(const char *dir, long ncells, result *r)
@@ -90,12 +106,10 @@ static void read_result(const char *dir, long ncells, result *r)
       cr_assert(r->t && r->volume);
     }
     double v[8];
-    cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3],
-                        &v[4], &v[5], &v[6], &v[7]),
-                 8, "series.csv: '%s'", line);
+    cr_assert_eq(series_fields(line, v), 8, "series.csv: '%s'", line);
     r->t[r->ntimes] = v[0];
     r->volume[r->ntimes] = v[7];
-    r->nonfinite += nonfinite_fields(line, 2);
+    for (int k = 0; k < 8; k++) r->nonfinite += k != 1 && !isfinite(v[k]); /* w may be empty */
     r->ntimes++;
   }
   fclose(f);

@@ -428,13 +428,17 @@ Test(output, full_cycle_round_trips)
   while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
     sl_obs o = obs_for(p.t_out[row]);
     double e[8] = {o.t, o.w, o.x_dip, o.h_dip, o.x_bump, o.h_bump, o.delta_max, o.volume};
-    char *s2 = NULL, *f = strtok_r(line, ",", &s2);
-    for (int col = 0; f; f = strtok_r(NULL, ",", &s2), col++) {
+    /* fields split by hand: strtok_r would skip the empty one */
+    char *f = line;
+    int col = 0;
+    for (char *c; f; f = c ? c + 1 : NULL, col++) {
+      if ((c = strchr(f, ','))) *c = '\0';
       if (row == 1 && col == 1)
-        cr_expect(isnan(strtod(f, NULL)), "NaN width written as '%s'", f);
+        cr_expect(f[0] == '\0', "an undefined (NaN) width written as '%s', not empty", f);
       else
         check_bits(f, e[col], row, col);
     }
+    cr_expect_eq(col, 8, "series row %ld has %d fields", row, col);
     row++;
   }
   cr_expect_eq(row, 3);

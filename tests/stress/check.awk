@@ -12,7 +12,7 @@
 #       measured against the grid twice as fine.
 BEGIN { FS = ","; nonfinite = 0; maxerr = 0 }
 FNR == 1 { file++; next }
-# w_m (series.csv column 2) is NaN by contract when the profile has no crossing
+# w_m (series.csv column 2) is empty (undefined) by contract when the profile has no crossing
 {
   for (k = 1; k <= NF; k++) if (!(mode == "run" && file == 1 && k == 2)) if ($k ~ /[nN][aA][nN]|[iI][nN][fF]/) nonfinite++
 }
