@@ -5,7 +5,7 @@
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
  *   softlevel check DECK                            validate, print parameters in SI
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] differences of two result directories
- *   softlevel --help | --version
+ *   softlevel --help | --version | CMD --help   (CMD --help: that command alone)
  *
  * Exit status: 0 done; 1 an input/output or library failure; 2 bad deck or
  * bad command line (including a non-empty output directory without --force);
@@ -27,14 +27,54 @@
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRUPTED = 130 };
 
+/* One row per command: its synopsis (usage, --help) and its own help
+ * (softlevel CMD --help). */
+static const struct {
+  const char *name, *synopsis, *help;
+  const char *exits; /* NULL: exit_text */
+} commands[] = {
+    {"run", "softlevel run DECK [-o DIR] [--force] [-q]",
+     "Integrate the nonlinear equation from the sharp step with CVODE and write\n"
+     "profiles.csv, series.csv, summary.json and deck.ini into DIR.\n\n"
+     "  -o DIR   output directory (default output/<deck name>/, relative to the\n"
+     "           current directory)\n"
+     "  --force  write into a non-empty DIR (files are replaced atomically)\n"
+     "  -q       no progress line and no table\n",
+     NULL},
+    {"linear", "softlevel linear DECK [-o DIR] [--force] [-q]",
+     "Evaluate the paper's linear Fourier solution (lubrication, Stokes with\n"
+     "[model] liquid = stokes, or rigid) on the deck's grid and output times and\n"
+     "write the same four files as run.\n\n"
+     "  -o DIR   output directory (default output/<deck name>_linear/)\n"
+     "  --force  write into a non-empty DIR\n"
+     "  -q       no table\n",
+     NULL},
+    {"check", "softlevel check DECK",
+     "Validate a deck and print its parameters in SI with derived quantities\n"
+     "(h0, l_e, dx, ...) and any warnings; writes nothing.  The deck keys are\n"
+     "listed by softlevel --help.\n",
+     "exit status: 0 a valid deck (warnings do not count), 2 a bad deck or command line\n"},
+    {"compare", "softlevel compare DIR_A DIR_B [--tol X] [--csv]",
+     "Max and RMS differences of h and delta between two result directories at\n"
+     "their common output times, in units of h2 and in metres.\n\n"
+     "  --tol X  largest max difference allowed, in units of h2 (default 1e-4)\n"
+     "  --csv    machine-readable rows t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,\n"
+     "           rms_ddelta_h2 instead of the table\n",
+     "exit status: 0 every max difference within X, 1 a difference over X or a\n"
+     "             directory that cannot be read, 2 bad command line\n"},
+};
+
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+static const char exit_text[] =
+    "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
+    "             3 the solver failed (outputs so far kept), 130 interrupted\n";
+
 static void usage(FILE *f)
 {
-  fprintf(f,
-          "usage: softlevel run DECK [-o DIR] [--force] [-q]\n"
-          "       softlevel linear DECK [-o DIR] [--force] [-q]\n"
-          "       softlevel check DECK\n"
-          "       softlevel compare DIR_A DIR_B [--tol X] [--csv]\n"
-          "       softlevel --help | --version\n");
+  for (size_t i = 0; i < NCOMMANDS; i++)
+    fprintf(f, "%s %s\n", i ? "      " : "usage:", commands[i].synopsis);
+  fprintf(f, "       softlevel --help | --version | CMD --help\n");
 }
 
 static void help(void)
@@ -44,7 +84,7 @@ static void help(void)
          "full nonlinear lubrication form with CVODE (BDF, Newton-Krylov, KLU preconditioner).\n\n",
          SL_VERSION);
   usage(stdout);
-  printf("\ncommands:\n"
+  printf("\ncommands (softlevel CMD --help for one):\n"
          "  run      integrate from the sharp step; writes profiles.csv, series.csv,\n"
          "           summary.json and deck.ini into DIR (default output/<deck name>/)\n"
          "  linear   the linear Fourier solution (lubrication, Stokes or rigid) on the\n"
@@ -57,10 +97,21 @@ static void help(void)
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (files are replaced atomically)\n"
          "  -q       no progress line and no table\n\n"
-         "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
-         "             3 the solver failed (outputs so far kept), 130 interrupted\n\n"
-         "deck keys (INI; every dimensional value needs a unit, e.g. 120 nm, 30 mN/m):\n");
+         "%s\n",
+         exit_text);
   sl_deck_print_help(stdout);
+}
+
+/* softlevel CMD --help: 1 if CMD is a command (its help printed), else 0. */
+static int command_help(const char *cmd)
+{
+  for (size_t i = 0; i < NCOMMANDS; i++)
+    if (!strcmp(cmd, commands[i].name)) {
+      printf("usage: %s\n\n%s\n%s", commands[i].synopsis, commands[i].help,
+             commands[i].exits ? commands[i].exits : exit_text);
+      return 1;
+    }
+  return 0;
 }
 
 static int exit_code(int rc)
@@ -217,6 +268,9 @@ int main(int argc, char **argv)
     printf("softlevel %s\n", SL_VERSION);
     return EXIT_OK;
   }
+  for (int i = 2; i < argc; i++)
+    if ((!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) && command_help(cmd))
+      return EXIT_OK;
   int rc;
   if (!strcmp(cmd, "run") || !strcmp(cmd, "linear") || !strcmp(cmd, "check")) {
     if (!strcmp(cmd, "check"))

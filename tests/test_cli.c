@@ -410,6 +410,40 @@ Test(cli, help_version_check_exit_0)
   free(tmp);
 }
 
+/* --help shows the deck-key heading once; CMD --help is that command's help
+ * (exit 0, nothing run or written, even after a deck argument). */
+Test(cli, help_per_command)
+{
+  char *tmp = make_tmpdir();
+  char *out = NULL, *err = NULL;
+  cr_expect_eq(run_bin(tmp, &out, NULL, ARGS("--help")), 0);
+  int n = 0;
+  for (const char *c = out; (c = strstr(c, "eck keys")); c++) n++;
+  cr_expect_eq(n, 1, "the deck-key heading %d times: %s", n, out);
+  free(out);
+  const char *cmds[] = {"run", "linear", "check", "compare"};
+  for (int i = 0; i < 4; i++) {
+    const char *flag = i % 2 ? "-h" : "--help";
+    cr_expect_eq(run_bin(tmp, &out, &err, ARGS(cmds[i], flag)), 0, "%s %s: %s", cmds[i], flag,
+                 err);
+    char head[64];
+    snprintf(head, sizeof head, "usage: softlevel %s ", cmds[i]);
+    cr_expect(!strncmp(out, head, strlen(head)) && strstr(out, "exit status"), "%s", out);
+    cr_expect_eq(err[0], '\0', "%s --help wrote to stderr: %s", cmds[i], err);
+    free(out);
+    free(err);
+  }
+  char *o = join(tmp, "o");
+  cr_expect_eq(run_bin(tmp, &out, NULL, ARGS("run", "inputs/paper_fig5.deck", "-o", o, "--help")),
+               0);
+  cr_expect(strstr(out, "-o DIR") && !strstr(out, "steps"), "%s", out);
+  cr_expect(!path_exists(o), "run --help wrote an output directory");
+  free(out);
+  free(o);
+  rm_tree(tmp);
+  free(tmp);
+}
+
 Test(cli, run_with_stokes_liquid_exits_2_and_says_why)
 {
   char *tmp = make_tmpdir();
