@@ -6,7 +6,7 @@
  *   softlevel check DECK                            validate, print parameters in SI
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]
  *                                                   differences of two result directories
- *   softlevel --help | --version
+ *   softlevel --help | --version | CMD --help   (CMD --help: that command alone)
  *
  * Exit status: 0 done; 1 an input/output or library failure; 2 bad deck or
  * bad command line (including a non-empty output directory without --force);
@@ -30,15 +30,64 @@
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRUPTED = 130 };
 
+/* One row per command: its synopsis (usage, --help) and its own help
+ * (softlevel CMD --help). */
+static const struct {
+  const char *name, *synopsis, *help;
+  const char *exits; /* NULL: exit_text */
+} commands[] = {
+    {"run", "softlevel run DECK [-o DIR] [--force] [-q]",
+     "Integrate the nonlinear equation from the sharp step with CVODE and write\n"
+     "profiles.csv, series.csv, summary.json and deck.ini into DIR.\n\n"
+     "  -o DIR   output directory (default output/<deck name>/, relative to the\n"
+     "           current directory)\n"
+     "  --force  write into a non-empty DIR (files are replaced atomically)\n"
+     "  -q       no progress line and no table\n",
+     NULL},
+    {"linear", "softlevel linear DECK [-o DIR] [--force] [-q]",
+     "Evaluate the paper's linear Fourier solution (lubrication, Stokes with\n"
+     "[model] liquid = stokes, or rigid) on the deck's grid and output times and\n"
+     "write the same four files as run.\n\n"
+     "  -o DIR   output directory (default output/<deck name>_linear/)\n"
+     "  --force  write into a non-empty DIR\n"
+     "  -q       no table\n",
+     NULL},
+    {"check", "softlevel check DECK",
+     "Validate a deck and print its parameters in SI with derived quantities\n"
+     "(h0, l_e, dx, ...) and any warnings; writes nothing.  The deck keys are\n"
+     "listed by softlevel --help.\n",
+     "exit status: 0 a valid deck (warnings do not count), 2 a bad deck or command line\n"},
+    {"compare", "softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]",
+     "Max and RMS differences of h and delta between two result directories at\n"
+     "their common output times t > 0, in units of h2 (A and B must have the same\n"
+     "h2) and in metres.\n\n"
+     "  --tol X             largest max difference allowed, in units of h2 or of\n"
+     "                      --scale (default 1e-4)\n"
+     "  --csv               machine-readable rows t_s,max_dh_h2,rms_dh_h2,\n"
+     "                      max_ddelta_h2,rms_ddelta_h2 instead of the table\n"
+     "  --scale L           measure differences in units of the length L (120nm,\n"
+     "                      0.5um) instead of h2; needed when the h2 differ\n"
+     "  --allow-incomplete  accept a summary.json status other than ok and compare\n"
+     "                      the output times that were completed\n",
+     "exit status: 0 every max difference within X, 1 a difference over X,\n"
+     "             2 the comparison cannot be made (command line, a file missing,\n"
+     "             unparsable or truncated, a NaN, different grids or h2, an\n"
+     "             incomplete run, no shared output time t > 0): the message says\n"
+     "             which file and why\n"},
+};
+
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+static const char exit_text[] =
+    "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
+    "             3 the solver failed (outputs so far kept), 130 interrupted\n";
+
+
 static void usage(FILE *f)
 {
-  fprintf(f,
-          "usage: softlevel run DECK [-o DIR] [--force] [-q]\n"
-          "       softlevel linear DECK [-o DIR] [--force] [-q]\n"
-          "       softlevel check DECK\n"
-          "       softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L]\n"
-          "                         [--allow-incomplete]\n"
-          "       softlevel --help | --version\n");
+  for (size_t i = 0; i < NCOMMANDS; i++)
+    fprintf(f, "%s %s\n", i ? "      " : "usage:", commands[i].synopsis);
+  fprintf(f, "       softlevel --help | --version | CMD --help\n");
 }
 
 static void help(void)
@@ -48,30 +97,33 @@ static void help(void)
          "full nonlinear lubrication form with CVODE (BDF, Newton-Krylov, KLU preconditioner).\n\n",
          SL_VERSION);
   usage(stdout);
-  printf("\ncommands:\n"
+  printf("\ncommands (softlevel CMD --help for one):\n"
          "  run      integrate from the sharp step; writes profiles.csv, series.csv,\n"
          "           summary.json and deck.ini into DIR (default output/<deck name>/)\n"
          "  linear   the linear Fourier solution (lubrication, Stokes or rigid) on the\n"
          "           deck's grid and times, same files (default output/<deck name>_linear/)\n"
          "  check    validate a deck and print its parameters in SI with derived quantities\n"
          "  compare  max and RMS differences of h and delta between two result\n"
-         "           directories at their common output times, in units of h2 (A and B\n"
-         "           must have the same h2) or of --scale L (a length: 120nm, 0.5um);\n"
-         "           --tol X is the allowed max difference (default 1e-4); --csv prints\n"
-         "           rows for scripts; --allow-incomplete accepts a summary.json status\n"
-         "           other than ok.  Exit 0 within X, 1 over X, 2 when the comparison\n"
-         "           cannot be made (command line, a file missing, unparsable or\n"
-         "           truncated, a NaN, different grids or h2, an incomplete run, no\n"
-         "           shared output time t > 0); the message says which file and why\n\n"
+         "           directories at their common output times t > 0, in units of h2\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (files are replaced atomically)\n"
          "  -q       no progress line and no table\n\n"
-         "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
-         "             3 the solver failed (outputs so far kept), 130 interrupted;\n"
-         "             compare: 0 within, 1 over tolerance, 2 cannot compare\n\n"
-         "deck keys (INI; every dimensional value needs a unit, e.g. 120 nm, 30 mN/m):\n");
+         "%s             compare: 0 within, 1 over tolerance, 2 cannot compare\n\n",
+         exit_text);
   sl_deck_print_help(stdout);
+}
+
+/* softlevel CMD --help: 1 if CMD is a command (its help printed), else 0. */
+static int command_help(const char *cmd)
+{
+  for (size_t i = 0; i < NCOMMANDS; i++)
+    if (!strcmp(cmd, commands[i].name)) {
+      printf("usage: %s\n\n%s\n%s", commands[i].synopsis, commands[i].help,
+             commands[i].exits ? commands[i].exits : exit_text);
+      return 1;
+    }
+  return 0;
 }
 
 static int exit_code(int rc)
@@ -248,6 +300,9 @@ int main(int argc, char **argv)
     printf("softlevel %s\n", SL_VERSION);
     return EXIT_OK;
   }
+  for (int i = 2; i < argc; i++)
+    if ((!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) && command_help(cmd))
+      return EXIT_OK;
   int rc;
   if (!strcmp(cmd, "run") || !strcmp(cmd, "linear") || !strcmp(cmd, "check")) {
     if (!strcmp(cmd, "check"))

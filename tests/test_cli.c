@@ -291,6 +291,14 @@ static const struct {
     {"48-underflow.deck", 12, "[time] outputs"},
     {"49-subnormal-si-value.deck", 3, "[film] h1"},
     {"50-fuzz-unit-after-failed-unit.deck", 11, "[grid] xmax"},
+    {"51-offset-unit.deck", 3, "[film] h1"},
+    {"52-since-unit.deck", 4, "[film] h2"},
+    {"53-from-unit.deck", 10, "[substrate] s0"},
+    {"54-log-unit.deck", 3, "[film] h1"},
+    {"55-offset-time.deck", 12, "[time] outputs"},
+    {"56-thickness-overflows.deck", 6, "[film] h1, h2, gamma, eta"},
+    {"57-output-after-levelling.deck", 12, "[time] outputs"},
+    {"58-film-thicker-than-domain.deck", 15, "[film] h1, h2"},
 };
 
 static void expect_refused(const char *tmp, const char *deck, int line, const char *needle)
@@ -402,6 +410,40 @@ Test(cli, help_version_check_exit_0)
   free(tmp);
 }
 
+/* --help shows the deck-key heading once; CMD --help is that command's help
+ * (exit 0, nothing run or written, even after a deck argument). */
+Test(cli, help_per_command)
+{
+  char *tmp = make_tmpdir();
+  char *out = NULL, *err = NULL;
+  cr_expect_eq(run_bin(tmp, &out, NULL, ARGS("--help")), 0);
+  int n = 0;
+  for (const char *c = out; (c = strstr(c, "eck keys")); c++) n++;
+  cr_expect_eq(n, 1, "the deck-key heading %d times: %s", n, out);
+  free(out);
+  const char *cmds[] = {"run", "linear", "check", "compare"};
+  for (int i = 0; i < 4; i++) {
+    const char *flag = i % 2 ? "-h" : "--help";
+    cr_expect_eq(run_bin(tmp, &out, &err, ARGS(cmds[i], flag)), 0, "%s %s: %s", cmds[i], flag,
+                 err);
+    char head[64];
+    snprintf(head, sizeof head, "usage: softlevel %s ", cmds[i]);
+    cr_expect(!strncmp(out, head, strlen(head)) && strstr(out, "exit status"), "%s", out);
+    cr_expect_eq(err[0], '\0', "%s --help wrote to stderr: %s", cmds[i], err);
+    free(out);
+    free(err);
+  }
+  char *o = join(tmp, "o");
+  cr_expect_eq(run_bin(tmp, &out, NULL, ARGS("run", "inputs/paper_fig5.deck", "-o", o, "--help")),
+               0);
+  cr_expect(strstr(out, "-o DIR") && !strstr(out, "steps"), "%s", out);
+  cr_expect(!path_exists(o), "run --help wrote an output directory");
+  free(out);
+  free(o);
+  rm_tree(tmp);
+  free(tmp);
+}
+
 Test(cli, run_with_stokes_liquid_exits_2_and_says_why)
 {
   char *tmp = make_tmpdir();
@@ -506,6 +548,109 @@ Test(cli, solver_failure_exits_3_and_keeps_completed_outputs)
   cr_expect(times >= 2, "only %ld times on disk", times);
   cr_expect_eq(times, want, "%ld times on disk, %ld outputs reached before t = %g s", times,
                want, t_fail);
+  expect_no_tmp(out);
+  free(s);
+  free(sj);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
+/* +-1 um: the film is flat by 1e5 s and h crosses neither h1 + 0.4 h2 nor
+ * h1 + 0.6 h2, so w is undefined: an empty field in series.csv and "-" in
+ * the table (it was "nan" in both, undocumented); the short domain is warned. */
+Test(cli, undefined_width_is_empty_and_short_domain_warned)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "um.deck"), *out = join(tmp, "out");
+  small_deck(deck, "xmin = -1 um\nxmax = 1 um\n[time]\noutputs = 1 s, 1e5 s\n");
+  char *so = NULL, *err = NULL;
+  cr_assert_eq(run_bin(tmp, &so, &err, ARGS("run", deck, "-o", out)), 0, "stderr: %s", err);
+  cr_expect(strstr(err, "warning:") && strstr(err, "elastic ranges"), "stderr: %s", err);
+  cr_expect(!strstr(so, "nan"), "stdout: %s", so);
+  const char *last = strstr(so, "1e+05");
+  cr_assert(last, "no row at 1e5 s: %s", so);
+  cr_expect(!strncmp(last + 5, "            -", 13), "w at 1e5 s not '-': %s", so);
+  char *sp = join(out, "series.csv");
+  char *s = slurp(sp);
+  cr_assert(s);
+  cr_expect(!strstr(s, "nan"), "%s", s);
+  cr_expect(strstr(s, "\n100000,,"), "w at 1e5 s not an empty field: %s", s);
+  cr_expect_eq(check_complete(out, 256), 3);
+  free(s);
+  free(sp);
+  free(so);
+  free(err);
+  /* 16 cells on +-1 km run, but not silently */
+  char *deck2 = join(tmp, "km.deck"), *out2 = join(tmp, "out2");
+  write_file(deck2, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                    "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[grid]\nxmin = -1 km\nxmax = 1 km\n"
+                    "cells = 16\n[time]\noutputs = 1 s\n");
+  cr_expect_eq(run_bin(tmp, NULL, &err, ARGS("run", deck2, "-o", out2, "-q")), 0, "%s", err);
+  cr_expect(strstr(err, "dx = (xmax - xmin)/cells = 125 m") && strstr(err, "not resolved"),
+            "stderr: %s", err);
+  free(err);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(deck2);
+  free(out2);
+  free(tmp);
+}
+
+/* atol = 1 m: CVODE accepts garbage (a thickness of -7.6 h1) until the
+ * right-hand side refuses its trial states.  It is no rupture and must not
+ * be called one ("film thickness reached zero" was printed); the message
+ * says what CVODE reported and to lower atol. */
+Test(cli, loose_atol_failure_is_not_called_a_rupture)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "atol.deck"), *out = join(tmp, "out");
+  small_deck(deck, "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s\n[solver]\natol = 1 m\n");
+  char *err = NULL;
+  cr_assert_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out, "-q")), 3, "stderr: %s",
+               err);
+  cr_expect(strstr(err, "warning:") && strstr(err, "[solver] atol = 1 m"), "no warning: %s", err);
+  cr_expect(strstr(err, "right-hand side refused CVODE's trial states repeatedly"), "%s", err);
+  cr_expect(strstr(err, "not a rupture") && strstr(err, "lower it"), "%s", err);
+  cr_expect(!strstr(err, "rupturing") && !strstr(err, "reached zero"), "%s", err);
+  free(err);
+  char *sj = join(out, "summary.json");
+  char *s = slurp(sj);
+  cr_assert(s, "no summary.json");
+  cr_expect(strstr(s, "\"status\":\t\"failed\"") && strstr(s, "not a rupture"), "%s", s);
+  cr_expect(check_complete(out, 256) >= 2, "the outputs before the failure are lost");
+  free(s);
+  free(sj);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
+/* `linear` on a deck `check` passes but whose first output (1e-12 s) the
+ * quadrature cannot reach: exit 3 with the usual record, t = 0 kept (it
+ * was exit 1, no summary, nothing kept). */
+Test(cli, linear_failure_exits_3_and_keeps_t0)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "tiny.deck"), *out = join(tmp, "out");
+  small_deck(deck, "[time]\noutputs = 1e-12 s, 1 s\n");
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("check", deck)), 0);
+  char *err = NULL;
+  cr_assert_eq(run_bin(tmp, NULL, &err, ARGS("linear", deck, "-o", out, "-q")), 3, "stderr: %s",
+               err);
+  cr_expect(strstr(err, "output time 1e-12 s") && strstr(err, "start the outputs later"),
+            "stderr: %s", err);
+  free(err);
+  char *sj = join(out, "summary.json");
+  char *s = slurp(sj);
+  cr_assert(s, "no summary.json");
+  cr_expect(strstr(s, "\"status\":\t\"failed\""), "%s", s);
+  cr_expect(strstr(s, "\"command\":\t\"linear\""), "%s", s);
+  cr_expect(strstr(s, "\"t_reached_s\":\t0,"), "%s", s);
+  cr_expect_eq(check_complete(out, 256), 1, "t = 0 not kept alone");
   expect_no_tmp(out);
   free(s);
   free(sj);
@@ -722,7 +867,12 @@ Test(cli, compare_exit_codes_and_refusals, .timeout = 120)
   /* --help says all of it */
   cr_expect_eq(compare_bin(tmp, &out, NULL, ARGS("--help")), 0);
   cr_expect(strstr(out, "[--scale L]") && strstr(out, "[--allow-incomplete]") &&
-                strstr(out, "compare: 0 within, 1 over tolerance, 2 cannot compare") &&
+                strstr(out, "compare: 0 within, 1 over tolerance, 2 cannot compare"),
+            "%s", out);
+  free(out);
+  cr_expect_eq(compare_bin(tmp, &out, NULL, ARGS("compare", "--help")), 0);
+  cr_expect(strstr(out, "--scale L") && strstr(out, "--allow-incomplete") &&
+                strstr(out, "2 the comparison cannot be made") &&
                 strstr(out, "shared output time t > 0"),
             "%s", out);
   free(out);
