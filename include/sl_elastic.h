@@ -1,6 +1,6 @@
 /*
  * sl_elastic.h - the elastic layer on the finite-volume grid, through cosine
- * and sine transforms (model.md sec. 3 and 8).
+ * and sine transforms (docs/model.md §4 and §9).
  *
  * Cell data are expanded in the cosine basis of the even extension (DCT-II,
  * FFTW REDFT10; inverse REDFT01, the pair scaled by 2N), which makes the
@@ -25,7 +25,7 @@
 
 /* A kernel pair: vertical (k~) and horizontal (i k_s~) response to a pressure
  * mode, both in m, functions of lambda (1/m) and s0 (m).  Swappable, e.g. for
- * the wall-shear-corrected pair of model.md sec. 9. */
+ * the wall-shear-corrected pair of docs/model.md §11. */
 typedef struct sl_kernel {
   double (*k)(double lambda, double s0);
   double (*iks)(double lambda, double s0);

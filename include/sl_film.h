@@ -1,6 +1,6 @@
 /*
  * sl_film.h - the film model: fluxes and the right-hand side of the
- * semi-discrete nonlinear lubrication-elastic equation (model.md sec. 2).
+ * semi-discrete nonlinear lubrication-elastic equation (docs/model.md §3, §9).
  *
  *   M(Delta) dDelta/dt = f(Delta),  f = D [ mob G p ],  M = I + D diag(H_f) S
  *

@@ -1,14 +1,14 @@
 /*
  * sl_green.h - Fourier transforms of the elastic layer's Green's functions.
  *
- * Convention (model.md sec. 3): f~(lambda) = (1/sqrt(2 pi)) int f(x) e^{i lambda x} dx,
+ * Convention (docs/model.md §4): f~(lambda) = (1/sqrt(2 pi)) int f(x) e^{i lambda x} dx,
  * delta~ = -k~ p~ / mu and u_s~ = -k_s~ p~ / mu for an incompressible layer of
  * thickness s0 bonded to a rigid wafer, with a shear-free top surface.
  * With q = lambda s0:
  *   k~(lambda)     = (1/(2 lambda)) (sinh q cosh q - q) / (cosh^2 q + q^2)   (even, > 0)
  *   i k_s~(lambda) = lambda s0^2 / (2 (cosh^2 q + q^2))                      (odd, real)
  *   T~(lambda)     = (sinh 2q + 2q) / (2 lambda (cosh 2q + 2 q^2 + 1))      (even, > 0)
- * (T~: tangential displacement under a tangential line load, model.md sec. 9.)
+ * (T~: tangential displacement under a tangential line load, docs/model.md §11.)
  * All are evaluated at |q| in overflow-safe forms (exp(-2q) scaling for q >= 1,
  * series for small q) and the parity restored.  Units: m (k~, T~) and m (i k_s~).
  * Valid for any finite lambda (including 0) and s0 > 0.

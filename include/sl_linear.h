@@ -1,5 +1,5 @@
 /*
- * sl_linear.h - the paper's linear Fourier solutions for the step (model.md sec. 4, 5).
+ * sl_linear.h - the paper's linear Fourier solutions for the step (docs/model.md §5, §6).
  *
  * Lubrication-elastic (Omega, k~, k_s~), Stokes-elastic (Omega_2, k2~, ks2~)
  * and rigid (mu -> infinity, where h = h1 + h2 F(U) exactly), chosen by

@@ -1,5 +1,5 @@
 /*
- * sl_observables.h - what the paper measures on a profile (model.md sec. 6).
+ * sl_observables.h - what the paper measures on a profile (docs/model.md §7).
  *
  * Width w = x(h = h1 + 0.6 h2) - x(h = h1 + 0.4 h2), the crossings taken on the
  * central (monotone) part of the profile, nearest to the step at x = 0, located

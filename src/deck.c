@@ -1284,7 +1284,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   double half = fmin(-p->xmin, p->xmax);
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = elastic_range(p);
-    /* model.md sec. 3: at t = 0+ a half-domain of 7.5 l_e leaves 8e-4 h2 of
+    /* docs/model.md §4: at t = 0+ a half-domain of 7.5 l_e leaves 8e-4 h2 of
      * error at the ends, 15 l_e 2e-5 h2. */
     if (half < 10.0 * le) {
       fprintf(f,

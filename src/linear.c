@@ -1,6 +1,6 @@
 /*
  * linear.c - the paper's linear Fourier solution for the levelling of a step
- * (model.md sec. 4, 5, 9; paper, supplementary "Stokes-elastic model").
+ * (docs/model.md §5, §6, §11; paper, supplementary "Stokes-elastic model").
  *
  * Initial condition Delta(x,0) = (h2/2) sign(x), h0 = h1 + h2/2.  Per mode
  * Delta~ decays as exp(-W t) and the surface is filtered by F = 1/(1 + a):
@@ -11,13 +11,13 @@
  *   u_s    = -(gamma h2/(pi mu)) int_0^inf l (i ks~) cos(l x) E F dl
  *
  * (u_s: a pressure sin(l x) = cos(l(x - pi/(2l))) displaces the surface by
- * -(i ks~/mu) cos(l x), model.md sec. 3; the integrand is O(l^2) at l = 0.)
+ * -(i ks~/mu) cos(l x), docs/model.md §4; the integrand is O(l^2) at l = 0.)
  *
  * Lubrication-elastic (paper):  W = (gamma l^4 h0^3/(3 eta)) /
  *     (1 + (gamma l^2/mu)(k~ + l h0 i ks~)),  a = gamma l^2 k~/mu.
  * Stokes-elastic: with X = l h0, ch = cosh X, sh = sinh X, Bh = ch^2 + X^2,
  * r1 = X ch/Bh, r2 = (ch + X sh)/Bh (both O(X e^-X) for X >> 1) the paper's
- * kernels are, in terms of the lubrication ones (green.c, T~ of sec. 9),
+ * kernels are, in terms of the lubrication ones (green.c, T~ of docs/model.md §11),
  *     k2~    = r1 (i ks~) + r2 k~,      i ks2~ = r1 T~ + r2 (i ks~),
  *     W2     = (gamma l/(2 eta)) (A/B) / (1 + (gamma l^2/mu) C/B),
  *     A/B    = (ch sh - X)/Bh,          C/B = r2 k2~ + r1 (i ks2~),

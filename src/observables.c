@@ -1,6 +1,6 @@
 /*
  * observables.c - width, dip, bump, largest displacement and volume of one
- * profile (model.md sec. 6; see sl_observables.h).
+ * profile (docs/model.md §7; see sl_observables.h).
  *
  * Width: w = x(h1 + 0.6 h2) - x(h1 + 0.4 h2).  The crossings are searched on
  * the central monotone part: the run of cells around the cell nearest x = 0

@@ -1,6 +1,6 @@
 /* The discrete elastic operator against naive O(N^2) cosine/sine sums that
- * share no code with the FFTW path, and the exact identities of model.md
- * sec. 8. */
+ * share no code with the FFTW path, and the exact identities of
+ * docs/model.md §9. */
 #include <criterion/criterion.h>
 #include <math.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* Green's functions: the independent values and limits of model.md sec. 3. */
+/* Green's functions: the independent values and limits of docs/model.md §4. */
 #include <criterion/criterion.h>
 #include <math.h>
 

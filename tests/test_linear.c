@@ -4,7 +4,7 @@
  * Independent checks: the reference table of the Fig. 5 case (its own
  * quadrature), extended-precision values of the Stokes integral (mpmath, from
  * the paper's formulas as printed), the rigid similarity function F(U) of
- * model.md sec. 5, the long-wave and deep-liquid limits of Omega_2 and k2~,
+ * docs/model.md §6, the long-wave and deep-liquid limits of Omega_2 and k2~,
  * and the relations p = -gamma h'', u_s~ = -ks~ p~/mu, delta~ = -k~ p~/mu
  * checked with a cosine series on a large periodic domain.
  */
@@ -220,7 +220,7 @@ Test(linear, stokes_equals_lubrication_long_wave_rigid)
 
 Test(linear, stokes_wall_shear_long_wave_elastic)
 {
-  /* model.md sec. 9: k2~/k~ -> 1 + 3 h0/(2 s0), ks2~/ks~ -> 1 + 2 h0/s0 */
+  /* docs/model.md §11: k2~/k~ -> 1 + 3 h0/(2 s0), ks2~/ks~ -> 1 + 2 h0/s0 */
   sl_params p = fig5(SL_LIQUID_STOKES, SL_SUBSTRATE_ELASTIC);
   double h0 = sl_params_h0(&p), s0 = p.s0;
   double l = 1e-4 / h0;
@@ -398,7 +398,7 @@ Test(linear, pressure_is_minus_gamma_curvature)
   }
 }
 
-/* u_s and delta from p through the mode-by-mode relations of model.md sec. 3,
+/* u_s and delta from p through the mode-by-mode relations of docs/model.md §4,
  * on a periodic domain 2(xmax - xmin) long (cosine series of cell-centred
  * data): p = sum p_m cos(l_m (x - xmin)) gives
  * delta = -sum (k~/mu) p_m cos(.), u_s = +sum (i ks~/mu) p_m sin(.). */

@@ -159,7 +159,7 @@ Test(verify, elastic_linearised_second_order)
             e1, e2);
 }
 
-/* F(U) = 1/2 + (1/pi) int_0^inf sin(qU) exp(-q^4)/q dq (model.md sec. 5):
+/* F(U) = 1/2 + (1/pi) int_0^inf sin(qU) exp(-q^4)/q dq (docs/model.md §6):
  * 20-point Gauss-Legendre on 300 panels of [0, 6] (exp(-6^4) is nothing; a
  * panel is 0.02 wide, 1/10 of the shortest period 2 pi/U for |U| <= 31). */
 static double F_rigid(double U)
@@ -202,7 +202,7 @@ static double F_rigid(double U)
 
 Test(verify, rigid_similarity_function)
 {
-  /* model.md sec. 5, to its 6 digits */
+  /* docs/model.md §6, to its 6 digits */
   cr_assert(fabs(F_rigid(0.5) - 0.642246) < 1e-6, "F(0.5) = %.8f", F_rigid(0.5));
   cr_assert(fabs(F_rigid(1.0) - 0.772851) < 1e-6, "F(1) = %.8f", F_rigid(1.0));
   cr_assert(fabs(F_rigid(2.0) - 0.964511) < 1e-6, "F(2) = %.8f", F_rigid(2.0));

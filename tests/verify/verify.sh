@@ -144,7 +144,7 @@ order_table elastic "elastic +-40 um" 80 "$NMIN_WIDE" check
 cat >> "$MD" <<EOM
 
 For comparison, the Fig. 5 domain itself (+-20 um, 256 .. 4096 cells; not checked): at late times
-the error stops at the domain-end floor of about 1.5e-5 h2 (model.md sec. 3).
+the error stops at the domain-end floor of about 1.5e-5 h2 (docs/model.md §4, §9).
 
 EOM
 order_table elastic-fig5domain "elastic +-20 um" 40 1e300
@@ -234,8 +234,8 @@ tail -n +2 "$OUT/csv/stokes.csv" |
 cat >> "$MD" <<EOM
 
 Reading: the two models differ at first order in h0 only through the wall-shear term
-lambda h0 (i k_s~) (model.md sec. 4 and 9: long-wave elastic term s0^2 (s0/3 + h0) against the
-paper's s0^2 (s0/3 + h0/2)), and i k_s~ is exponentially small for lambda s0 >> 1. At the two
+lambda h0 (i k_s~) (docs/model.md §5 and §11: long-wave elastic term s0^3/3 + h0 s0^2 + h0^2 s0,
+i.e. s0^2 (s0/3 + h0) at first order in h0, against the paper's s0^2 (s0/3 + h0/2)), and i k_s~ is exponentially small for lambda s0 >> 1. At the two
 earliest rescaled times (w = 0.18 and 0.24 um, lambda s0 ~ 10) that term is negligible and the
 difference is the O((lambda h0)^2) remainder: local slope 2 at the smallest h0. From 0.7 um^4 on
 (w >= 0.5 um) the local slope of the two smallest h0 is 1.00 .. 1.06: first order in h0, as
