@@ -65,7 +65,7 @@ typedef struct sl_params {
 static inline double sl_params_h0(const sl_params *p) { return p->h1 + 0.5 * p->h2; }
 
 /* The elastic range l_e = (gamma s0^3 / (3 mu))^(1/4), m: the length over
- * which the layer spreads a point load (model.md); 0 on a rigid substrate. */
+ * which the layer spreads a point load (docs/model.md §4); 0 on a rigid substrate. */
 static inline double sl_params_elastic_range(const sl_params *p)
 {
   if (p->substrate == SL_SUBSTRATE_RIGID || !(p->mu > 0)) return 0.0;

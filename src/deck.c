@@ -1012,7 +1012,7 @@ static void cross_checks(ctx *c)
 /* ------------------------------------------------ step 5: physical scales */
 
 /* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4): the
- * self-similar width of a levelling step on a rigid substrate (model.md).
+ * self-similar width of a levelling step on a rigid substrate (docs/model.md §6).
  * On an elastic one the substrate slows the short waves, so the excess
  * thickness Delta is no wider than this at early times. */
 static double levelling_width(const sl_params *p, double t)
@@ -1458,7 +1458,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   double half = fmin(-p->xmin, p->xmax);
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = sl_params_elastic_range(p);
-    /* model.md sec. 3: at t = 0+ a half-domain of 7.5 l_e leaves 8e-4 h2 of
+    /* docs/model.md §4: at t = 0+ a half-domain of 7.5 l_e leaves 8e-4 h2 of
      * error at the ends, 15 l_e 2e-5 h2. */
     if (half < 10.0 * le) {
       fprintf(f,

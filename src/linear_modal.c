@@ -1,7 +1,7 @@
 /*
  * linear_modal.c - the linearised equation solved exactly on the deck's
  * finite domain [xmin, xmax] with no-flux ends, mode by mode in the cosine
- * basis, for any initial excess thickness Delta0 (model.md sec. 3-5, 9).
+ * basis, for any initial excess thickness Delta0 (docs/model.md §4–§6, §11).
  *
  * Equation.  The linearised lubrication-elastic model (paper S4; Stokes-elastic
  * and rigid likewise) is translation invariant and linear, so every Fourier
@@ -10,13 +10,13 @@
  * p~ = gamma l^2 h~, with the rate W and the filter F = 1/(1 + a) of linear.c
  * (sl_linear_omega, sl_linear_omega2, sl_linear_filter: lubrication-elastic,
  * Stokes-elastic or rigid).  A pressure cos(l x) moves the solid surface
- * sideways by +(i ks~/mu) sin(l x) (model.md sec. 3; i ks2~ for Stokes).
+ * sideways by +(i ks~/mu) sin(l x) (docs/model.md §4; i ks2~ for Stokes).
  *
  * Finite domain.  With xi = x - xmin, L = xmax - xmin and l_m = pi m / L, the
  * functions cos(l_m xi) satisfy every no-flux condition of the solver
  * (dh/dx = d3h/dx3 = 0 and no liquid flux at both ends) and are the modes of
- * the elastic layer's even extension (the solver's elastic operator, model.md
- * sec. 7); for Stokes they are the flows with symmetry planes at the ends.  So
+ * the elastic layer's even extension (the solver's elastic operator, docs/model.md
+ * §9); for Stokes they are the flows with symmetry planes at the ends.  So
  *
  *   Delta0(x) = a_0 + sum_{m>=1} a_m cos(l_m xi)
  *   h(x,t)    = h0 + sum_m a_m E_m F_m cos(l_m xi),     E_m = exp(-W(l_m) t)

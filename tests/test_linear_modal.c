@@ -374,8 +374,8 @@ Test(linear_modal, volume_exact_tanh_and_piecewise_linear)
 /* ------------------------------------------------------- mode by mode */
 
 /* One mode a cos(l_3 (x - xmin)) plus a mean: every field against Omega, the
- * filter and i ks~ at l_3 = 3 pi/L, formulas written out here (model.md sec.
- * 3: a pressure cos(l x) moves the surface by +(i ks~/mu) sin(l x)). */
+ * filter and i ks~ at l_3 = 3 pi/L, formulas written out here (docs/model.md
+ * §4: a pressure cos(l x) moves the surface by +(i ks~/mu) sin(l x)). */
 static void single_mode(sl_liquid liq, sl_substrate sub)
 {
   sl_params p = fig5(liq, sub, 20e-6);
