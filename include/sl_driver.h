@@ -10,19 +10,24 @@
 #include "sl_params.h"
 
 typedef struct sl_driver_opts {
-  const char *outdir; /* prepared by the caller (sl_output_prepare_dir) */
+  sl_outdir *outdir;  /* opened and locked by the caller (sl_outdir_open) */
   int progress;       /* 1: progress line on stderr */
   int table;          /* 1: short table (t, w, max |delta|) on stdout */
 } sl_driver_opts;
 
-/* Install SIGINT/SIGTERM handlers that make a run stop at its next step. */
+/* Install SIGINT/SIGTERM/SIGHUP handlers that make a run stop at its next
+ * step, and ignore SIGPIPE and SIGXFSZ: a closed pipe on stdout or a file
+ * size limit becomes a failed write (the table is then no longer printed;
+ * a file that cannot grow ends the run with "failed"), not a lost run. */
 void sl_driver_install_signals(void);
 
 /* Integrate the deck p from the sharp step and write the outputs.  Returns
  * SL_OK, SL_ERR_SOLVER (the outputs so far are complete on disk and
- * summary.json says "failed"), SL_ERR_INTERRUPTED ("interrupted") or another
- * negative status (nothing could be written).  info (may be NULL) receives
- * the summary. */
+ * summary.json says "failed"), SL_ERR_INTERRUPTED ("interrupted"), SL_ERR_IO
+ * (a write failed: the output times before it are kept, and summary.json
+ * says "failed" with the reason when it could still be written) or another
+ * negative status (summary.json "failed" when the writer had been opened).
+ * info (may be NULL) receives the summary. */
 int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info);
 
 /* Evaluate the linear Fourier solution at the deck's times and cells and

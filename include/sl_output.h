@@ -6,12 +6,23 @@
  *   summary.json  status, parameters (SI), grid, wall time, version, solver stats
  *   deck.ini      the effective deck, every value in SI
  *
- * Numbers are written with %.17g.  Each file is written under a temporary
- * name (NAME.tmp) and renamed into place when complete, so a crash never
- * leaves a half-written file where a good one was.  profiles.csv and
- * series.csv are flushed after every snapshot and renamed by
- * sl_writer_finish(), which is also called after a solver failure or an
- * interruption, so every completed output time survives.
+ * The rule a reader relies on: the files of DIR belong to the run summary.json
+ * describes, and they are complete (every output time in them whole) exactly
+ * when its "status" is "ok", "failed" or "interrupted"; "running" (or no
+ * summary.json) means incomplete.  To keep it whatever stops the process:
+ *   - one run per directory: DIR/.lock is locked (fcntl, exclusive) from
+ *     sl_outdir_open to sl_outdir_close; a second run fails at once;
+ *   - sl_writer_open first replaces summary.json by a "running" one, then
+ *     removes the previous profiles.csv, series.csv and deck.ini, and only
+ *     then writes anything new, so two runs never share a directory;
+ *   - every file is written under a unique temporary name NAME.XXXXXXXX.tmp
+ *     created with O_CREAT|O_EXCL|O_NOFOLLOW relative to the directory opened
+ *     once (never through a symbolic link, never outside DIR) and renamed
+ *     into place within DIR when complete; summary.json is renamed last;
+ *   - an I/O failure in a snapshot keeps the output times completed before
+ *     it, and summary.json says "failed" with the reason (its space is
+ *     reserved when the writer opens, so a full disk still leaves it).
+ * Numbers are written with %.17g.
  */
 #ifndef SL_OUTPUT_H
 #define SL_OUTPUT_H
@@ -56,26 +67,59 @@ typedef struct sl_run_info {
 } sl_run_info;
 
 typedef struct sl_writer sl_writer;
+typedef struct sl_outdir sl_outdir;
 
-/* Make sure dir can take the outputs: create it (and parents) if missing;
- * refuse with SL_ERR_EXISTS if it exists and is not empty, unless force.
- * A regular file at dir is refused even with force. */
-int sl_output_prepare_dir(const char *dir, int force);
+/* Open the output directory path for one run: create it (and its parents)
+ * if missing, open it once (every file below is made relative to that
+ * descriptor), take its lock, and refuse with SL_ERR_EXISTS if it holds
+ * anything but its lock file, unless force.  SL_ERR_USAGE: an empty name, or
+ * a path that exists and is not a directory (even with force).  SL_ERR_IO:
+ * it cannot be created or read, its .lock is not a regular file, or it is
+ * locked: "output directory 'DIR' is in use by process N", and then nothing
+ * in it was touched.  *d is NULL on failure. */
+int sl_outdir_open(sl_outdir **d, const char *path, int force);
 
-/* Start writing into dir (already prepared): writes deck.ini (atomically) and
- * opens profiles.csv.tmp and series.csv.tmp with their headers. */
-int sl_writer_open(sl_writer **w, const char *dir, const sl_params *p);
+/* The path as given to sl_outdir_open (raw bytes; print it with
+ * sl_text_printable). */
+const char *sl_outdir_path(const sl_outdir *d);
 
-/* Append one output time to both files and flush. */
+/* Release the lock (its file is removed) and close.  Accepts NULL, sets *d
+ * to NULL.  Close the writers first. */
+void sl_outdir_close(sl_outdir **d);
+
+/* Start writing into d (borrowed: it must outlive the writer): summary.json
+ * "running" (for command, with p's parameters), the previous outputs
+ * removed, deck.ini written, profiles and series opened under temporary
+ * names with their headers.  On a failure after summary.json was replaced it
+ * tries to leave a "failed" one with the reason. */
+int sl_writer_open(sl_writer **w, sl_outdir *d, const sl_params *p, const char *command);
+
+/* Append one output time to both files.  On a write error (disk full, file
+ * too large) returns SL_ERR_IO; the output times before this one stay
+ * complete and sl_writer_finish keeps them. */
 int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o);
 
-/* Close and rename profiles/series into place and write summary.json
- * (atomically) from p and info.  Call it on success, failure or interruption. */
+/* Put profiles.csv and series.csv into place (cut back to their last
+ * complete output time) and then write summary.json from p and info.  Call
+ * it on success, failure or interruption.  If putting a file into place
+ * fails, summary.json says "failed" with the reason (when it can still be
+ * written) and the error is returned. */
 int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info);
 
-/* Frees w; removes the .tmp files if sl_writer_finish was never called.
- * Accepts NULL and sets *w to NULL. */
+/* Frees w; removes its temporary files.  A writer destroyed without
+ * sl_writer_finish leaves summary.json "running": incomplete.  Accepts NULL
+ * and sets *w to NULL. */
 void sl_writer_destroy(sl_writer **w);
+
+/* The default output directory of a run of deck: "output/STEM" + suffix,
+ * with STEM the deck's file name without its extension, made safe: a leading
+ * '.' becomes '_' (so "..deck", "...deck" and ".deck" give "output/_",
+ * "output/__" and "output/_deck", never output/ itself or its parent),
+ * control characters, bytes that are not UTF-8 and anything that is not a
+ * printable character become '_', an empty stem is "deck", and the name is cut
+ * to 200 bytes.  Always one new component below output/.  Returns SL_OK or
+ * SL_ERR_INVALID when cap is too small. */
+int sl_output_default_dir(char *out, size_t cap, const char *deck, const char *suffix);
 
 /* Write v into buf (at least 32 bytes) exactly as snprintf(buf, 32, "%.17g", v)
  * would, NUL-terminated, and return the length.  A faster path for finite

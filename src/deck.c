@@ -40,6 +40,7 @@
 #include <udunits2.h>
 
 #include "sl_error.h"
+#include "sl_text.h"
 
 /* inih needs room for '\r', '\n' and '\0' in its INI_MAX_LINE buffer. */
 #define MAX_LINE (INI_MAX_LINE - 3)
@@ -314,27 +315,6 @@ static void ctx_free(ctx *c)
 /* ------------------------------------------------ step 1: text and lines */
 
 /* Length of the valid UTF-8 sequence at s (n bytes left), 0 if invalid. */
-static int utf8_len(const unsigned char *s, size_t n)
-{
-  unsigned char b = s[0];
-  int len;
-  uint32_t cp;
-  if (b < 0x80) return 1;
-  if (b >= 0xC2 && b <= 0xDF) len = 2, cp = b & 0x1F;
-  else if (b >= 0xE0 && b <= 0xEF) len = 3, cp = b & 0x0F;
-  else if (b >= 0xF0 && b <= 0xF4) len = 4, cp = b & 0x07;
-  else return 0;
-  if ((size_t)len > n) return 0;
-  for (int i = 1; i < len; i++) {
-    if ((s[i] & 0xC0) != 0x80) return 0;
-    cp = (cp << 6) | (s[i] & 0x3F);
-  }
-  if ((len == 3 && cp < 0x800) || (len == 4 && cp < 0x10000) || cp > 0x10FFFF ||
-      (cp >= 0xD800 && cp <= 0xDFFF))
-    return 0;
-  return len;
-}
-
 /* The section and key a raw line is about, for messages ("[time] outputs: "),
  * or "" when the line has no '=' before any comment (an over-long comment
  * line has no key: "# a = b" or "; a = b" must not name one). */
@@ -416,7 +396,7 @@ static int check_text(ctx *c, const char *text, size_t len)
            col);
       return -1;
     }
-    int l = utf8_len((const unsigned char *)text + i, len - i);
+    int l = sl_text_utf8_len((const unsigned char *)text + i, len - i);
     if (!l) {
       fail(c, lineno,
            "expected a UTF-8 text deck, got a binary file (invalid byte 0x%02X "
@@ -1173,17 +1153,19 @@ int sl_deck_write(FILE *f, const sl_params *p)
 {
   if (!f || !p) SL_ERROR(SL_ERR_INVALID, "sl_deck_write: NULL argument");
   fprintf(f, "# The effective deck of\n");
-  /* the path in pieces, so that no line passes the deck's line limit, and
-   * without control characters, which would end the comment */
-  size_t n = strlen(p->deck_path);
-  for (size_t i = 0; i < n || i == 0; i += 120) {
-    fprintf(f, "#   ");
-    for (size_t j = i; j < n && j < i + 120; j++) {
-      unsigned char ch = (unsigned char)p->deck_path[j];
-      fputc(ch < 0x20 || ch == 0x7F ? '?' : ch, f);
-    }
-    fputc('\n', f);
-    if (n == 0) break;
+  /* the path in its printable form (sl_text.h: valid UTF-8, no control
+   * character, which would end the comment), in pieces of at most 120 bytes
+   * cut between characters, so that no line passes the deck's line limit
+   * and the file loads again whatever bytes the path has */
+  static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
+  sl_text_printable(shown, sizeof shown, p->deck_path);
+  size_t n = strlen(shown);
+  for (size_t i = 0; i < n || i == 0;) {
+    size_t j = i + 120 < n ? i + 120 : n;
+    while (j > i && j < n && ((unsigned char)shown[j] & 0xC0) == 0x80) j--;
+    fprintf(f, "#   %.*s\n", (int)(j - i), shown + i);
+    if (j == i) break;
+    i = j;
   }
   fprintf(f, "# written by softlevel %s: every value in SI units, output times "
           "listed.\n", SL_VERSION);
@@ -1252,7 +1234,9 @@ static double elastic_range(const sl_params *p)
 
 void sl_deck_print_check(FILE *f, const sl_params *p)
 {
-  fprintf(f, "deck %s: effective parameters (SI units)\n", p->deck_path);
+  static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
+  fprintf(f, "deck %s: effective parameters (SI units)\n",
+          sl_text_printable(shown, sizeof shown, p->deck_path));
   for (size_t s = 0; s < NSECTIONS; s++) {
     fprintf(f, "[%s]\n", sections[s].name);
     write_section(f, p, sections[s].name, "  ");
@@ -1281,6 +1265,8 @@ void sl_deck_print_check(FILE *f, const sl_params *p)
 int sl_deck_warn(FILE *f, const sl_params *p)
 {
   int n = 0;
+  static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
+  sl_text_printable(shown, sizeof shown, p->deck_path);
   double half = fmin(-p->xmin, p->xmax);
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = elastic_range(p);
@@ -1291,7 +1277,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
               "warning: %s: the domain half-length min(-xmin, xmax) = %.3g m "
               "is %.4g elastic ranges l_e = %.3g m, fewer than 10: end effects "
               "of order 1e-4 h2 or more pollute the solution\n",
-              p->deck_path, half, half / le, le);
+              shown, half, half / le, le);
       n++;
     }
   }
@@ -1303,7 +1289,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
               "warning: %s: the domain half-length min(-xmin, xmax) = %.3g m "
               "is %.4g levelling widths w = 0.53 (gamma h0^3 t/eta)^(1/4) = "
               "%.3g m at the last output t = %.3g s, fewer than 5\n",
-              p->deck_path, half, half / w, w, t);
+              shown, half, half / w, w, t);
       n++;
     }
   }

@@ -6,9 +6,12 @@
  *
  * Failure handling: a CVODE error stops the loop; the snapshots already
  * written stay (sl_writer_finish renames them into place) and summary.json
- * records the time, the flag and a sentence.  SIGINT/SIGTERM set a flag that
- * the right-hand side reads: it returns an unrecoverable error, CVODE stops
- * at once and the run is marked "interrupted".
+ * records the time, the flag and a sentence.  A snapshot that cannot be
+ * written (disk full) ends the run the same way, as "failed" with the
+ * reason.  SIGINT/SIGTERM/SIGHUP set a flag that the right-hand side reads:
+ * it returns an unrecoverable error, CVODE stops at once and the run is
+ * marked "interrupted".  SIGPIPE and SIGXFSZ are ignored: the write fails
+ * instead (a table on a closed pipe stops being printed; main reports it).
  */
 #include "sl_driver.h"
 
@@ -47,6 +50,9 @@ void sl_driver_install_signals(void)
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  sigaction(SIGHUP, &sa, NULL);
+  signal(SIGPIPE, SIG_IGN);
+  signal(SIGXFSZ, SIG_IGN);
 }
 
 static double now_s(clockid_t clk)
@@ -78,6 +84,7 @@ typedef struct run {
   long rhs_calls;
   double t_last_progress, wall0;
   char cv_msg[512]; /* CVODE's last error message */
+  int finished;     /* the writers' last step is done */
 } run;
 
 static void progress(run *r, double t, int final)
@@ -245,7 +252,9 @@ static void table_header(const sl_driver_opts *o)
 
 static void table_row(const sl_driver_opts *o, const sl_obs *ob)
 {
-  if (!o->table) return;
+  /* after a failed write (closed pipe, full disk) the table is lost but the
+   * run goes on: its results are on disk; main reports the error at the end */
+  if (!o->table || ferror(stdout)) return;
   if (o->progress) { /* clear the progress line so the row starts clean */
     fputs("\r\033[K", stderr);
     fflush(stderr);
@@ -294,12 +303,30 @@ static double begin(run *r, const sl_params *p, const sl_driver_opts *o, sl_run_
  * failure or interruption alike).  Returns rc, or the writers' error. */
 static int finish(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out)
 {
+  r->finished = 1;
   info->wall_s = now_s(CLOCK_MONOTONIC) - r->wall0;
   info->cpu_s = now_s(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
   info->peak_rss_kb = peak_rss_kb();
-  int frc = sl_writer_finish(r->W, r->p, info);
+  int frc = r->W ? sl_writer_finish(r->W, r->p, info) : SL_OK;
   if (frc < 0 && rc == SL_OK) rc = frc;
   if (info_out) *info_out = *info;
+  return rc;
+}
+
+/* A failure after the writers opened (a snapshot that could not be written,
+ * a library set-up, the linear evaluation): the output times so far are
+ * kept and summary.json says "failed" with the recorded error as reason. */
+static int finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out)
+{
+  static char why[2048];
+  snprintf(why, sizeof why, "%s", sl_error_message());
+  info->status = "failed";
+  info->message = why;
+  if (r->cv) {
+    info->has_stats = 1;
+    stats(r, &info->stats);
+  }
+  rc = finish(r, info, cpu0, rc, info_out);
   return rc;
 }
 
@@ -325,7 +352,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   if ((rc = sl_film_create(&r->F, p, r->g)) < 0) goto cleanup;
   if ((rc = sl_precond_create(&r->P, r->F, p->prec_band)) < 0) goto cleanup;
   if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
-  if ((rc = sl_writer_open(&r->W, o->outdir, p)) < 0) goto cleanup;
+  if ((rc = sl_writer_open(&r->W, o->outdir, p, "run")) < 0) goto cleanup;
 
   if (SUNContext_Create(NULL, &r->ctx) < 0) {
     rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__, "SUNContext_Create failed");
@@ -398,11 +425,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     progress(r, t, 0);
     /* CVODE returns tout up to round-off (1e8 s came back as 100000000.00000018):
      * report the requested time. */
-    int src = snapshot(r, p->t_out[k], Delta);
-    if (src < 0) {
-      rc = src;
-      goto cleanup;
-    }
+    if ((rc = snapshot(r, p->t_out[k], Delta)) < 0) goto cleanup;
   }
   progress(r, t, 1);
 
@@ -411,6 +434,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   rc = finish(r, &info, cpu0, rc, info_out);
 
 cleanup:
+  if (r->W && !r->finished) rc = finish_failed(r, &info, cpu0, rc, info_out);
   free_run(r);
   return rc;
 }
@@ -426,7 +450,7 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
   if ((rc = sl_grid_create(&r->g, n, p->xmin, p->xmax)) < 0) goto cleanup;
   if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
   if ((rc = sl_linear_create(&L, p)) < 0) goto cleanup;
-  if ((rc = sl_writer_open(&r->W, o->outdir, p)) < 0) goto cleanup;
+  if ((rc = sl_writer_open(&r->W, o->outdir, p, "linear")) < 0) goto cleanup;
   table_header(o);
   for (size_t k = 0; k <= p->n_outputs; k++) {
     double t = k ? p->t_out[k - 1] : 0.0;
@@ -442,6 +466,7 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
   }
   rc = finish(r, &info, cpu0, rc, info_out);
 cleanup:
+  if (r->W && !r->finished) rc = finish_failed(r, &info, cpu0, rc, info_out);
   sl_linear_destroy(&L);
   free_run(r);
   return rc;

@@ -9,7 +9,10 @@
  *
  * Exit status: 0 done; 1 an input/output or library failure; 2 bad deck or
  * bad command line (including a non-empty output directory without --force);
- * 3 the solver failed; 130 interrupted.
+ * 3 the solver failed; 130 interrupted (SIGINT, SIGTERM, SIGHUP).  A failed
+ * write to stdout (a full disk, a closed pipe) is an error too: exit 1 when
+ * nothing else went wrong (for compare, 2: its 1 means "over tolerance").
+ * Every message that names a path prints it through sl_text_printable.
  */
 #include <errno.h>
 #include <libgen.h>
@@ -24,6 +27,7 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_params.h"
+#include "sl_text.h"
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRUPTED = 130 };
 
@@ -79,21 +83,14 @@ static int exit_code(int rc)
 static int report(int rc)
 {
   if (rc < 0) {
+    /* the message names paths and quotes deck text: no control character
+     * of theirs reaches the terminal */
+    static char shown[SL_TEXT_CAP(2048)];
     const char *m = sl_error_message();
-    fprintf(stderr, "softlevel: %s\n", m[0] ? m : sl_strerror(rc));
+    fprintf(stderr, "softlevel: %s\n",
+            m[0] ? sl_text_printable(shown, sizeof shown, m) : sl_strerror(rc));
   }
   return exit_code(rc);
-}
-
-/* output/<basename of deck without extension><suffix> */
-static void default_dir(const char *deck, const char *suffix, char *out, size_t len)
-{
-  char tmp[4096];
-  snprintf(tmp, sizeof tmp, "%s", deck);
-  char *b = basename(tmp);
-  char *dot = strrchr(b, '.');
-  if (dot && dot != b) *dot = '\0';
-  snprintf(out, len, "output/%s%s", b, suffix);
 }
 
 static int cmd_solve(int argc, char **argv, int linear)
@@ -136,21 +133,25 @@ static int cmd_solve(int argc, char **argv, int linear)
 
   char dbuf[4096];
   if (!dir) {
-    default_dir(deck, linear ? "_linear" : "", dbuf, sizeof dbuf);
+    if ((rc = sl_output_default_dir(dbuf, sizeof dbuf, deck, linear ? "_linear" : "")) < 0)
+      return report(rc);
     dir = dbuf;
   }
-  if ((rc = sl_output_prepare_dir(dir, force)) < 0) return report(rc);
+  sl_outdir *od = NULL;
+  if ((rc = sl_outdir_open(&od, dir, force)) < 0) return report(rc);
 
   sl_driver_install_signals();
-  sl_driver_opts o = {dir, !quiet && isatty(STDERR_FILENO), !quiet};
+  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet};
   sl_run_info info;
   rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
+  sl_outdir_close(&od);
+  static char shown[SL_TEXT_CAP(sizeof dbuf)];
   if (rc >= 0 && !quiet && !linear)
     printf("%ld steps, %.3f s wall, Krylov/Newton %.2f; results in %s/\n", info.stats.steps,
            info.wall_s,
            info.stats.newton_iters ? (double)info.stats.krylov_iters / (double)info.stats.newton_iters
                                    : 0.0,
-           dir);
+           sl_text_printable(shown, sizeof shown, dir));
   return report(rc);
 }
 
@@ -202,7 +203,21 @@ static int cmd_compare(int argc, char **argv)
   return rc; /* 0 within tolerance, 1 not */
 }
 
-int main(int argc, char **argv)
+/* The exit status after a command whose output went to stdout: a write
+ * that failed there (checked once, at the end, so that a run's results are
+ * written whatever happens to its table) turns success into fail_code. */
+static int stdout_checked(int code, int fail_code)
+{
+  errno = 0;
+  int flushed = fflush(stdout) == 0;
+  if (flushed && !ferror(stdout)) return code;
+  fprintf(stderr, "softlevel: cannot write to standard output%s%s\n", flushed ? "" : ": ",
+          flushed ? " (a write failed earlier)" : strerror(errno));
+  return code == EXIT_OK ? fail_code : code;
+}
+
+/* The command; its exit status. */
+static int dispatch(int argc, char **argv)
 {
   if (argc < 2) {
     usage(stderr);
@@ -230,4 +245,10 @@ int main(int argc, char **argv)
   fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
   usage(stderr);
   return EXIT_USAGE;
+}
+
+int main(int argc, char **argv)
+{
+  int rc = dispatch(argc, argv);
+  return stdout_checked(rc, argc >= 2 && !strcmp(argv[1], "compare") ? EXIT_USAGE : EXIT_FAIL);
 }

@@ -1,13 +1,17 @@
 /*
- * output.c - the output directory and its four files (see sl_output.h).
+ * output.c - the output directory and its four files (see sl_output.h for
+ * the contract a reader relies on).
  *
- * Every file goes through the same life cycle: created as DIR/NAME.tmp,
- * written, then fflush + fsync + fclose + rename(NAME.tmp, NAME) and an fsync
- * of the directory, so a final name only ever holds a complete file and an
- * older file of that name stays intact until the rename replaces it.
- * profiles.csv and series.csv stay open under their .tmp names between
- * snapshots and are flushed (not fsync'ed: that would cost a disk round trip
- * per output time) after each one.
+ * Every file goes through the same life cycle: created under a unique name
+ * NAME.XXXXXXXX.tmp with openat(dir, O_CREAT|O_EXCL|O_NOFOLLOW), written with
+ * write(2), cut back to its last complete record, fsync'ed, closed and
+ * renameat() into place within the directory, then an fsync of the directory.
+ * The directory is opened once, so nothing a path component does later
+ * (a rename, a symbolic link swapped in) can send a write elsewhere.
+ * profiles.csv and series.csv stay open under their temporary names between
+ * snapshots; each snapshot is one write per file, not fsync'ed (a disk round
+ * trip per output time), and counted complete only when both writes are
+ * whole, so a failed write leaves the earlier output times intact.
  *
  * Numbers are printed exactly as printf("%.17g") prints them, but by a faster
  * formatter (sl_output_format_g17): one profile row costs 6 conversions and a
@@ -22,6 +26,7 @@
 #include "sl_output.h"
 
 #include <dirent.h>
+#include <inttypes.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <float.h>
@@ -30,14 +35,17 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/random.h>
 #include <sys/stat.h>
 #include <sys/types.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cJSON.h>
 
 #include "sl_deck.h"
 #include "sl_error.h"
+#include "sl_text.h"
 
 #define PATH_CAP 4200
 /* The longest %.17g text: "-1.2345678901234567e-308". */
@@ -183,44 +191,24 @@ int sl_output_g17_fast(void) { return ld_is_64bit(); }
 
 /* ---------------------------------------------------------- directories */
 
-int sl_output_prepare_dir(const char *dir, int force)
-{
-  if (!dir || !*dir) SL_ERROR(SL_ERR_USAGE, "-o: expected an output directory, got an empty name");
-  struct stat st;
-  if (stat(dir, &st) == 0) {
-    if (!S_ISDIR(st.st_mode))
-      SL_ERROR(SL_ERR_USAGE, "output path '%s' exists and is not a directory", dir);
-    DIR *dp = opendir(dir);
-    if (!dp)
-      SL_ERROR(SL_ERR_IO, "cannot open output directory '%s': %s", dir,
-               strerror(errno));
-    int empty = 1;
-    struct dirent *e;
-    errno = 0;
-    while ((e = readdir(dp)) != NULL) {
-      if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0) {
-        empty = 0;
-        break;
-      }
-    }
-    int rerr = errno;
-    closedir(dp);
-    if (empty && rerr != 0)
-      SL_ERROR(SL_ERR_IO, "cannot read output directory '%s': %s", dir,
-               strerror(rerr));
-    if (!empty && !force)
-      SL_ERROR(SL_ERR_EXISTS,
-               "output directory '%s' exists and is not empty; use --force to "
-               "write into it (files of the same name are replaced)",
-               dir);
-    return SL_OK;
-  }
-  if (errno != ENOENT)
-    SL_ERROR(SL_ERR_IO, "cannot examine output directory '%s': %s", dir,
-             strerror(errno));
+#define LOCK_NAME ".lock"
 
-  /* mkdir -p: create each missing component in turn. */
+struct sl_outdir {
+  char path[PATH_CAP]; /* as given */
+  int dfd;             /* the directory, opened once */
+  int lockfd;          /* DIR/.lock, locked while open */
+};
+
+static const char *shown(char *buf, size_t cap, const char *s)
+{
+  return sl_text_printable(buf, cap, s);
+}
+
+/* mkdir -p: create each missing component in turn. */
+static int make_dirs(const char *dir)
+{
   char path[PATH_CAP];
+  struct stat st;
   size_t len = strlen(dir);
   if (len >= sizeof path)
     SL_ERROR(SL_ERR_INVALID, "output directory name too long (%zu characters)", len);
@@ -240,84 +228,308 @@ int sl_output_prepare_dir(const char *dir, int force)
   return SL_OK;
 }
 
-/* Make what was renamed into dir durable. */
-static int sync_dir(const char *dir)
+/* Lock DIR/.lock.  The holder removes the file when it ends (while still
+ * holding it), so a lock taken on a file that is no longer the one at
+ * DIR/.lock is worthless: check the inode after locking and start again.
+ * *made: 1 when this call created the file. */
+static int take_lock(sl_outdir *d, int *made)
 {
-  int fd = open(dir, O_RDONLY);
-  if (fd < 0)
-    SL_ERROR(SL_ERR_IO, "cannot open directory '%s': %s", dir, strerror(errno));
-  if (fsync(fd) != 0 && errno != EINVAL) {
-    int err = errno;
-    close(fd);
-    SL_ERROR(SL_ERR_IO, "cannot fsync directory '%s': %s", dir, strerror(err));
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  for (int attempt = 0; attempt < 1000; attempt++) {
+    *made = 1;
+    int fd = openat(d->dfd, LOCK_NAME, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0 && errno == EEXIST) {
+      *made = 0;
+      fd = openat(d->dfd, LOCK_NAME, O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+      if (fd < 0 && errno == ENOENT) continue; /* removed meanwhile */
+    }
+    if (fd < 0)
+      SL_ERROR(SL_ERR_IO, "cannot open the lock file '%s/" LOCK_NAME "': %s",
+               shown(sp, sizeof sp, d->path),
+               errno == ELOOP ? "it is a symbolic link" : strerror(errno));
+    struct stat a, b;
+    if (fstat(fd, &a) != 0 || !S_ISREG(a.st_mode)) {
+      close(fd);
+      SL_ERROR(SL_ERR_IO, "'%s/" LOCK_NAME "' is not a regular file", shown(sp, sizeof sp, d->path));
+    }
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fcntl(fd, F_SETLK, &fl) != 0) {
+      int err = errno;
+      if (err != EACCES && err != EAGAIN) {
+        close(fd);
+        SL_ERROR(SL_ERR_IO, "cannot lock '%s/" LOCK_NAME "': %s", shown(sp, sizeof sp, d->path),
+                 strerror(err));
+      }
+      struct flock q;
+      memset(&q, 0, sizeof q);
+      q.l_type = F_WRLCK;
+      q.l_whence = SEEK_SET;
+      long pid = fcntl(fd, F_GETLK, &q) == 0 && q.l_type != F_UNLCK ? (long)q.l_pid : 0;
+      close(fd);
+      if (pid > 0)
+        SL_ERROR(SL_ERR_IO,
+                 "%s is in use by process %ld (another softlevel run writes it); wait for "
+                 "it to end or choose another -o DIR",
+                 shown(sp, sizeof sp, d->path), pid);
+      SL_ERROR(SL_ERR_IO,
+               "%s is in use by another process; wait for it to end or choose another -o DIR",
+               shown(sp, sizeof sp, d->path));
+    }
+    if (fstatat(d->dfd, LOCK_NAME, &b, AT_SYMLINK_NOFOLLOW) != 0 || a.st_ino != b.st_ino ||
+        a.st_dev != b.st_dev) {
+      close(fd);
+      continue;
+    }
+    d->lockfd = fd;
+    /* for a person who looks: who holds it */
+    char text[32];
+    int n = snprintf(text, sizeof text, "%ld\n", (long)getpid());
+    if (ftruncate(fd, 0) == 0 && pwrite(fd, text, (size_t)n, 0) != n) {
+      /* the pid in the file is informative only; the lock is what counts */
+    }
+    return SL_OK;
   }
-  if (close(fd) != 0)
-    SL_ERROR(SL_ERR_IO, "cannot close directory '%s': %s", dir, strerror(errno));
+  SL_ERROR(SL_ERR_IO, "cannot lock '%s/" LOCK_NAME "': it keeps being replaced",
+           shown(sp, sizeof sp, d->path));
+}
+
+/* 1 when the directory holds nothing but its lock file, 0 when it holds
+ * more, < 0 on error. */
+static int dir_is_empty(sl_outdir *d)
+{
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  int fd = dup(d->dfd);
+  DIR *dp = fd >= 0 ? fdopendir(fd) : NULL;
+  if (!dp) {
+    if (fd >= 0) close(fd);
+    SL_ERROR(SL_ERR_IO, "cannot read output directory '%s': %s", shown(sp, sizeof sp, d->path),
+             strerror(errno));
+  }
+  rewinddir(dp);
+  int empty = 1;
+  struct dirent *e;
+  errno = 0;
+  while ((e = readdir(dp)) != NULL) {
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && strcmp(e->d_name, LOCK_NAME)) {
+      empty = 0;
+      break;
+    }
+  }
+  int rerr = errno;
+  closedir(dp);
+  if (empty && rerr != 0)
+    SL_ERROR(SL_ERR_IO, "cannot read output directory '%s': %s", shown(sp, sizeof sp, d->path),
+             strerror(rerr));
+  return empty;
+}
+
+int sl_outdir_open(sl_outdir **out, const char *path, int force)
+{
+  if (!out) SL_ERROR(SL_ERR_INVALID, "sl_outdir_open: NULL argument");
+  *out = NULL;
+  if (!path || !*path)
+    SL_ERROR(SL_ERR_USAGE, "-o: expected an output directory, got an empty name");
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  size_t len = strlen(path);
+  if (len + 64 >= PATH_CAP)
+    SL_ERROR(SL_ERR_INVALID, "output directory name too long (%zu characters)", len);
+  struct stat st;
+  if (stat(path, &st) == 0) {
+    if (!S_ISDIR(st.st_mode))
+      SL_ERROR(SL_ERR_USAGE, "output path '%s' exists and is not a directory",
+               shown(sp, sizeof sp, path));
+  } else if (errno == ENOENT) {
+    SL_TRY(make_dirs(path));
+  } else {
+    SL_ERROR(SL_ERR_IO, "cannot examine output directory '%s': %s", shown(sp, sizeof sp, path),
+             strerror(errno));
+  }
+  sl_outdir *d = calloc(1, sizeof *d);
+  if (!d) SL_ERROR(SL_ERR_NOMEM, "out of memory for the output directory");
+  memcpy(d->path, path, len + 1);
+  d->lockfd = -1;
+  d->dfd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (d->dfd < 0) {
+    int err = errno;
+    free(d);
+    if (err == ENOTDIR)
+      SL_ERROR(SL_ERR_USAGE, "output path '%s' exists and is not a directory",
+               shown(sp, sizeof sp, path));
+    SL_ERROR(SL_ERR_IO, "cannot open output directory '%s': %s", shown(sp, sizeof sp, path),
+             strerror(err));
+  }
+  int made = 0;
+  int rc = take_lock(d, &made);
+  if (rc == SL_OK) {
+    int empty = dir_is_empty(d);
+    if (empty < 0) rc = empty;
+    else if (!empty && !force)
+      rc = sl_error_set(SL_ERR_EXISTS, __FILE__, __LINE__, __func__,
+                        "output directory '%s' exists and is not empty; use --force to "
+                        "write into it (its previous results are removed first)",
+                        shown(sp, sizeof sp, path));
+  }
+  if (rc != SL_OK) {
+    if (d->lockfd >= 0) {
+      if (made) unlinkat(d->dfd, LOCK_NAME, 0); /* leave it as found */
+      close(d->lockfd);
+    }
+    close(d->dfd);
+    free(d);
+    return rc;
+  }
+  *out = d;
+  return SL_OK;
+}
+
+const char *sl_outdir_path(const sl_outdir *d) { return d ? d->path : ""; }
+
+void sl_outdir_close(sl_outdir **d)
+{
+  if (!d || !*d) return;
+  sl_outdir *q = *d;
+  if (q->lockfd >= 0) {
+    /* removed while held: a process waiting on the old file sees the inode
+     * change and locks afresh (take_lock) */
+    unlinkat(q->dfd, LOCK_NAME, 0);
+    close(q->lockfd);
+  }
+  if (q->dfd >= 0) close(q->dfd);
+  free(q);
+  *d = NULL;
+}
+
+/* Make what was renamed into the directory durable. */
+static int sync_dir(const sl_outdir *d)
+{
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  if (fsync(d->dfd) != 0 && errno != EINVAL)
+    SL_ERROR(SL_ERR_IO, "cannot fsync directory '%s': %s", shown(sp, sizeof sp, d->path),
+             strerror(errno));
+  return SL_OK;
+}
+
+int sl_output_default_dir(char *out, size_t cap, const char *deck, const char *suffix)
+{
+  if (!out || !deck || !suffix) SL_ERROR(SL_ERR_INVALID, "sl_output_default_dir: NULL argument");
+  /* the file name: after the last '/' (a trailing '/' cannot name a deck) */
+  const char *b = strrchr(deck, '/');
+  b = b ? b + 1 : deck;
+  size_t n = strlen(b);
+  const char *dot = strrchr(b, '.');
+  if (dot && dot != b) n = (size_t)(dot - b);
+  char stem[256];
+  size_t at = 0;
+  for (size_t i = 0; i < n;) {
+    int l = sl_text_plain_len(b + i, n - i);
+    if (l > 0 && at + (size_t)l <= 200) {
+      memcpy(stem + at, b + i, (size_t)l);
+      at += (size_t)l;
+    } else if (at < 200) {
+      stem[at++] = '_';
+    } else {
+      break;
+    }
+    /* an escaped character counts its whole UTF-8 sequence, or one byte */
+    int step = l > 0 ? l : sl_text_utf8_len((const unsigned char *)b + i, n - i);
+    i += step > 0 ? (size_t)step : 1;
+  }
+  stem[at] = '\0';
+  /* "." and ".." are not new directories, and a hidden one would surprise */
+  for (size_t i = 0; i < at && stem[i] == '.'; i++) stem[i] = '_';
+  if (at == 0) snprintf(stem, sizeof stem, "deck");
+  int k = snprintf(out, cap, "output/%s%s", stem, suffix);
+  if (k < 0 || (size_t)k >= cap)
+    SL_ERROR(SL_ERR_INVALID, "sl_output_default_dir: %zu bytes are not enough", cap);
   return SL_OK;
 }
 
 /* ------------------------------------------------------ one output file */
 
+/* A file being written under a unique temporary name in the directory. */
 typedef struct outfile {
-  char tmp[PATH_CAP]; /* DIR/NAME.tmp */
-  char fin[PATH_CAP]; /* DIR/NAME */
-  FILE *f;            /* open while being written */
-  int created;        /* tmp exists on disk and is ours */
-  int renamed;        /* tmp has become fin */
-  int bad;            /* a write failed: never rename it into place */
+  const sl_outdir *d;
+  char name[32]; /* final name, e.g. "profiles.csv" */
+  char tmp[64];  /* NAME.XXXXXXXX.tmp */
+  int fd;        /* open while being written, else -1 */
+  off_t good;    /* bytes that make complete records */
+  int created;   /* tmp exists and is ours */
+  int renamed;   /* tmp has become name */
 } outfile;
 
-static int outfile_open(outfile *o, const char *dir, const char *name)
+/* A message naming DIR/NAME in printable form. */
+static const char *where(char *buf, size_t cap, const outfile *o, int tmp)
+{
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  snprintf(buf, cap, "%s/%s", shown(sp, sizeof sp, o->d->path), tmp ? o->tmp : o->name);
+  return buf;
+}
+#define WHERE_CAP (SL_TEXT_CAP(PATH_CAP) + 64)
+
+static uint32_t random32(void)
+{
+  uint32_t r;
+  if (getrandom(&r, sizeof r, GRND_NONBLOCK) == (ssize_t)sizeof r) return r;
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  static uint32_t counter;
+  return (uint32_t)ts.tv_nsec ^ ((uint32_t)getpid() << 16) ^ (++counter * 2654435761u);
+}
+
+/* Create the temporary file: O_EXCL never opens an existing file nor
+ * follows a symbolic link, dangling or not; a name taken is tried again. */
+static int outfile_create(outfile *o, const sl_outdir *d, const char *name)
 {
   memset(o, 0, sizeof *o);
-  int a = snprintf(o->fin, sizeof o->fin, "%s/%s", dir, name);
-  int b = snprintf(o->tmp, sizeof o->tmp, "%s/%s.tmp", dir, name);
-  if (a < 0 || b < 0 || (size_t)b >= sizeof o->tmp)
-    SL_ERROR(SL_ERR_INVALID, "output path '%s/%s.tmp' too long", dir, name);
-  o->f = fopen(o->tmp, "w");
-  if (!o->f)
-    SL_ERROR(SL_ERR_IO, "cannot create '%s': %s", o->tmp, strerror(errno));
-  o->created = 1;
-  return SL_OK;
+  o->d = d;
+  o->fd = -1;
+  snprintf(o->name, sizeof o->name, "%s", name);
+  char wb[WHERE_CAP];
+  for (int k = 0; k < 100; k++) {
+    snprintf(o->tmp, sizeof o->tmp, "%s.%08" PRIx32 ".tmp", name, random32());
+    o->fd = openat(d->dfd, o->tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (o->fd >= 0) {
+      o->created = 1;
+      return SL_OK;
+    }
+    if (errno != EEXIST) break;
+  }
+  SL_ERROR(SL_ERR_IO, "cannot create '%s': %s", where(wb, sizeof wb, o, 1), strerror(errno));
 }
 
+/* All of text at the end of the file; the error names the final file. */
 static int outfile_write(outfile *o, const char *text, size_t len)
 {
-  if (fwrite(text, 1, len, o->f) != len) {
-    o->bad = 1;
-    SL_ERROR(SL_ERR_IO, "cannot write '%s': %s", o->tmp, strerror(errno));
+  char wb[WHERE_CAP];
+  while (len > 0) {
+    ssize_t k = write(o->fd, text, len);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0)
+      SL_ERROR(SL_ERR_IO, "cannot write %s: %s", where(wb, sizeof wb, o, 0),
+               k < 0 ? strerror(errno) : "nothing written");
+    text += k;
+    len -= (size_t)k;
   }
   return SL_OK;
 }
 
-static int outfile_flush(outfile *o)
-{
-  if (fflush(o->f) != 0) {
-    o->bad = 1;
-    SL_ERROR(SL_ERR_IO, "cannot write '%s': %s", o->tmp, strerror(errno));
-  }
-  return SL_OK;
-}
-
-/* fflush + fsync + fclose + rename into place. */
+/* Cut to the complete records, fsync, close, rename into place. */
 static int outfile_commit(outfile *o)
 {
-  if (o->bad)
-    SL_ERROR(SL_ERR_IO, "'%s' is incomplete after a write error; not renamed to '%s'",
-             o->tmp, o->fin);
-  SL_TRY(outfile_flush(o));
-  if (fsync(fileno(o->f)) != 0) {
-    o->bad = 1;
-    SL_ERROR(SL_ERR_IO, "cannot fsync '%s': %s", o->tmp, strerror(errno));
-  }
-  FILE *f = o->f;
-  o->f = NULL;
-  if (fclose(f) != 0) {
-    o->bad = 1;
-    SL_ERROR(SL_ERR_IO, "cannot close '%s': %s", o->tmp, strerror(errno));
-  }
-  if (rename(o->tmp, o->fin) != 0)
-    SL_ERROR(SL_ERR_IO, "cannot rename '%s' to '%s': %s", o->tmp, o->fin,
+  char wb[WHERE_CAP];
+  if (ftruncate(o->fd, o->good) != 0)
+    SL_ERROR(SL_ERR_IO, "cannot truncate %s: %s", where(wb, sizeof wb, o, 1), strerror(errno));
+  if (fsync(o->fd) != 0)
+    SL_ERROR(SL_ERR_IO, "cannot write %s: %s", where(wb, sizeof wb, o, 0), strerror(errno));
+  int fd = o->fd;
+  o->fd = -1;
+  if (close(fd) != 0)
+    SL_ERROR(SL_ERR_IO, "cannot write %s: %s", where(wb, sizeof wb, o, 0), strerror(errno));
+  if (renameat(o->d->dfd, o->tmp, o->d->dfd, o->name) != 0)
+    SL_ERROR(SL_ERR_IO, "cannot rename %s to %s: %s", where(wb, sizeof wb, o, 1), o->name,
              strerror(errno));
   o->renamed = 1;
   return SL_OK;
@@ -326,112 +538,24 @@ static int outfile_commit(outfile *o)
 /* Close if open and remove the tmp file unless it became the final one. */
 static void outfile_discard(outfile *o)
 {
-  if (o->f) {
-    fclose(o->f);
-    o->f = NULL;
-  }
-  if (o->created && !o->renamed) unlink(o->tmp);
+  if (o->fd >= 0) close(o->fd);
+  o->fd = -1;
+  if (o->created && !o->renamed) unlinkat(o->d->dfd, o->tmp, 0);
   o->created = 0;
 }
 
-/* ---------------------------------------------------------------- writer */
-
-struct sl_writer {
-  char dir[PATH_CAP];
-  outfile prof, series;
-  char *buf; /* one formatted snapshot */
-  size_t cap;
-  int finished;
-};
-
-static int write_deck(const char *dir, const sl_params *p)
+/* The whole file name under a fresh temporary name, then into place. */
+static int outfile_put(const sl_outdir *d, const char *name, const char *text, size_t len)
 {
   outfile o;
-  int rc = outfile_open(&o, dir, "deck.ini");
-  if (rc == SL_OK) rc = sl_deck_write(o.f, p);
-  if (rc == SL_OK && ferror(o.f)) {
-    o.bad = 1;
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "cannot write '%s': %s", o.tmp, strerror(errno));
+  int rc = outfile_create(&o, d, name);
+  if (rc == SL_OK) rc = outfile_write(&o, text, len);
+  if (rc == SL_OK) {
+    o.good = (off_t)len;
+    rc = outfile_commit(&o);
   }
-  if (rc == SL_OK) rc = outfile_commit(&o);
   outfile_discard(&o);
   return rc;
-}
-
-int sl_writer_open(sl_writer **w, const char *dir, const sl_params *p)
-{
-  if (!w || !dir || !p) SL_ERROR(SL_ERR_INVALID, "sl_writer_open: NULL argument");
-  *w = NULL;
-  size_t len = strlen(dir);
-  if (len + 32 >= PATH_CAP)
-    SL_ERROR(SL_ERR_INVALID, "output directory name too long (%zu characters)", len);
-  sl_writer *q = calloc(1, sizeof *q);
-  if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory for the output writer");
-  memcpy(q->dir, dir, len + 1);
-
-  int rc = write_deck(dir, p);
-  if (rc == SL_OK) rc = outfile_open(&q->prof, dir, "profiles.csv");
-  if (rc == SL_OK) rc = outfile_write(&q->prof, PROFILES_HEADER, sizeof PROFILES_HEADER - 1);
-  if (rc == SL_OK) rc = outfile_flush(&q->prof);
-  if (rc == SL_OK) rc = outfile_open(&q->series, dir, "series.csv");
-  if (rc == SL_OK) rc = outfile_write(&q->series, SERIES_HEADER, sizeof SERIES_HEADER - 1);
-  if (rc == SL_OK) rc = outfile_flush(&q->series);
-  if (rc == SL_OK) rc = sync_dir(dir);
-  if (rc != SL_OK) {
-    sl_writer_destroy(&q);
-    return rc;
-  }
-  *w = q;
-  return SL_OK;
-}
-
-/* Append text for each of the k numbers, comma separated, then '\n'. */
-static char *put_row(char *q, const double *v, int k, int ld64)
-{
-  for (int j = 0; j < k; j++) {
-    q += format_g17(q, v[j], ld64);
-    *q++ = j + 1 < k ? ',' : '\n';
-  }
-  return q;
-}
-
-int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
-{
-  if (!w || !s || !o || s->n < 1 || !s->x || !s->h || !s->delta || !s->us || !s->p)
-    SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: NULL argument or no cells");
-  if (w->finished || !w->prof.f || !w->series.f)
-    SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: the writer is already finished");
-
-  /* Each row holds at most 6 numbers of NUM_CAP - 1 characters + separators. */
-  size_t need = (size_t)s->n * (6 * NUM_CAP) + 1;
-  if (need > w->cap) {
-    char *nb = realloc(w->buf, need);
-    if (!nb) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell snapshot", s->n);
-    w->buf = nb;
-    w->cap = need;
-  }
-  const int ld64 = ld_is_64bit(); /* once per snapshot, not per number */
-  char tb[NUM_CAP];
-  size_t tl = (size_t)format_g17(tb, s->t, ld64);
-  char *q = w->buf;
-  for (long i = 0; i < s->n; i++) {
-    memcpy(q, tb, tl);
-    q += tl;
-    *q++ = ',';
-    double v[5] = {s->x[i], s->h[i], s->delta[i], s->us[i], s->p[i]};
-    q = put_row(q, v, 5, ld64);
-  }
-  SL_TRY(outfile_write(&w->prof, w->buf, (size_t)(q - w->buf)));
-  SL_TRY(outfile_flush(&w->prof));
-
-  double r[8] = {o->t, o->w, o->x_dip, o->h_dip, o->x_bump, o->h_bump,
-                 o->delta_max, o->volume};
-  char line[8 * NUM_CAP + 1];
-  char *e = put_row(line, r, 8, ld64);
-  SL_TRY(outfile_write(&w->series, line, (size_t)(e - line)));
-  SL_TRY(outfile_flush(&w->series));
-  return SL_OK;
 }
 
 /* ----------------------------------------------------------- summary.json */
@@ -496,9 +620,23 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   bad |= add_str(root, "message", info->message);
   bad |= add_str(root, "command", info->command);
   bad |= add_str(root, "version", SL_VERSION);
-  bad |= add_str(root, "deck", p->deck_path);
+  /* valid UTF-8 whatever the path's bytes: those that are not UTF-8 become
+   * U+FFFD, and then deck_hex holds the exact bytes */
+  static char deck_utf8[SL_TEXT_CAP(sizeof p->deck_path)];
+  if (sl_text_utf8(deck_utf8, sizeof deck_utf8, p->deck_path)) {
+    bad |= add_str(root, "deck", p->deck_path);
+  } else {
+    static char hex[2 * sizeof p->deck_path + 1];
+    size_t n = strlen(p->deck_path);
+    for (size_t i = 0; i < n; i++)
+      snprintf(hex + 2 * i, 3, "%02x", (unsigned)(unsigned char)p->deck_path[i]);
+    hex[2 * n] = '\0';
+    bad |= add_str(root, "deck", deck_utf8);
+    bad |= add_str(root, "deck_hex", hex);
+  }
+  if (!strcmp(status, "running")) bad |= add_num(root, "pid", (double)getpid());
   bad |= add_num(root, "t_reached_s", info->t_reached_s);
-  if (strcmp(status, "ok") != 0 || info->cvode_flag != 0) {
+  if ((strcmp(status, "ok") != 0 && strcmp(status, "running") != 0) || info->cvode_flag != 0) {
     bad |= add_num(root, "cvode_flag", info->cvode_flag);
     bad |= add_str(root, "cvode_flag_name", info->cvode_flag_name);
   }
@@ -583,21 +721,302 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   return root;
 }
 
-static int write_summary(const char *dir, const sl_params *p, const sl_run_info *info)
+/* ---------------------------------------------------------------- writer */
+
+static const char *const OUTPUTS[] = {"profiles.csv", "series.csv", "deck.ini"};
+
+struct sl_writer {
+  sl_outdir *d;
+  const char *command;
+  outfile prof, series;
+  outfile reserve; /* the space of the final summary.json, taken at open */
+  char *buf;       /* one formatted snapshot */
+  size_t cap;
+  long snapshots;  /* complete output times in the files */
+  double t_last;   /* s, the last of them */
+  int broken;      /* a snapshot could not be written */
+  char reason[2048];
+  int finished;
+};
+
+/* summary.json text for info (malloc'ed, cJSON_free), or NULL with the
+ * error recorded. */
+static char *summary_text(const sl_params *p, const sl_run_info *info)
 {
   cJSON *root = summary_build(p, info);
-  if (!root) SL_ERROR(SL_ERR_LIB, "cJSON could not build summary.json (out of memory)");
+  if (!root) {
+    sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
+                 "cJSON could not build summary.json (out of memory)");
+    return NULL;
+  }
   char *text = cJSON_Print(root);
   cJSON_Delete(root);
-  if (!text) SL_ERROR(SL_ERR_LIB, "cJSON could not print summary.json (out of memory)");
-  outfile o;
-  int rc = outfile_open(&o, dir, "summary.json");
-  if (rc == SL_OK) rc = outfile_write(&o, text, strlen(text));
-  if (rc == SL_OK) rc = outfile_write(&o, "\n", 1);
-  if (rc == SL_OK) rc = outfile_commit(&o);
-  outfile_discard(&o);
+  if (!text)
+    sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
+                 "cJSON could not print summary.json (out of memory)");
+  return text;
+}
+
+/* summary.json for a run that is still writing. */
+static int summary_running(sl_writer *w, const sl_params *p, char **text_out)
+{
+  sl_run_info in;
+  memset(&in, 0, sizeof in);
+  in.command = w->command;
+  in.status = "running";
+  static char msg[160];
+  snprintf(msg, sizeof msg,
+           "softlevel (process %ld) is writing this directory: its files are incomplete "
+           "until status is ok, failed or interrupted",
+           (long)getpid());
+  in.message = msg;
+  in.t_reached_s = 0.0;
+  char *text = summary_text(p, &in);
+  if (!text) return SL_ERR_LIB;
+  *text_out = text;
+  return SL_OK;
+}
+
+/* Remove what an earlier run left: its outputs (now disowned by the
+ * "running" summary) and temporary files of ours (nobody else holds the
+ * lock, so they are stale: a process killed mid-run). */
+static int remove_previous(sl_writer *w)
+{
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  for (size_t i = 0; i < sizeof OUTPUTS / sizeof *OUTPUTS; i++)
+    if (unlinkat(w->d->dfd, OUTPUTS[i], 0) != 0 && errno != ENOENT)
+      SL_ERROR(SL_ERR_IO, "cannot remove the previous %s/%s: %s",
+               shown(sp, sizeof sp, w->d->path), OUTPUTS[i], strerror(errno));
+  int fd = dup(w->d->dfd);
+  DIR *dp = fd >= 0 ? fdopendir(fd) : NULL;
+  if (!dp) {
+    if (fd >= 0) close(fd);
+    SL_ERROR(SL_ERR_IO, "cannot read output directory '%s': %s", shown(sp, sizeof sp, w->d->path),
+             strerror(errno));
+  }
+  rewinddir(dp);
+  static const char *const ours[] = {"profiles.csv.", "series.csv.", "deck.ini.",
+                                     "summary.json."};
+  struct dirent *e;
+  while ((e = readdir(dp)) != NULL) {
+    size_t n = strlen(e->d_name);
+    if (n < 5 || strcmp(e->d_name + n - 4, ".tmp")) continue;
+    for (size_t i = 0; i < sizeof ours / sizeof *ours; i++) {
+      size_t k = strlen(ours[i]);
+      /* NAME.tmp (softlevel 0.1.0) or NAME.XXXXXXXX.tmp */
+      if (strncmp(e->d_name, ours[i], k) || !(n == k + 3 || n == k + 12)) continue;
+      struct stat st;
+      if (fstatat(w->d->dfd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) == 0 &&
+          (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode)))
+        unlinkat(w->d->dfd, e->d_name, 0);
+    }
+  }
+  closedir(dp);
+  return SL_OK;
+}
+
+/* Reserve len bytes for the final summary.json: on a full disk the run can
+ * still say why it stopped. */
+static int reserve_summary(sl_writer *w, size_t len)
+{
+  SL_TRY(outfile_create(&w->reserve, w->d, "summary.json"));
+  int err = posix_fallocate(w->reserve.fd, 0, (off_t)len);
+  if (err == EOPNOTSUPP || err == EINVAL) { /* no fallocate here: write it */
+    char zero[4096] = {0};
+    for (size_t at = 0; at < len; at += sizeof zero) {
+      size_t k = len - at < sizeof zero ? len - at : sizeof zero;
+      SL_TRY(outfile_write(&w->reserve, zero, k));
+    }
+    err = 0;
+  }
+  char wb[WHERE_CAP];
+  if (err)
+    SL_ERROR(SL_ERR_IO, "cannot reserve %zu bytes for %s: %s", len,
+             where(wb, sizeof wb, &w->reserve, 0), strerror(err));
+  return SL_OK;
+}
+
+/* The final summary.json into the reserved file (overwriting its blocks
+ * needs no new space), then into place. */
+static int write_summary(sl_writer *w, const sl_params *p, const sl_run_info *info)
+{
+  char *text = summary_text(p, info);
+  if (!text) return SL_ERR_LIB;
+  size_t len = strlen(text);
+  outfile *o = &w->reserve;
+  int rc = SL_OK;
+  if (o->fd < 0) rc = outfile_create(o, w->d, "summary.json");
+  char wb[WHERE_CAP];
+  size_t done = 0;
+  while (rc == SL_OK && done < len) {
+    ssize_t k = pwrite(o->fd, text + done, len - done, (off_t)done);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0)
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+                        where(wb, sizeof wb, o, 0), k < 0 ? strerror(errno) : "nothing written");
+    else
+      done += (size_t)k;
+  }
+  if (rc == SL_OK && pwrite(o->fd, "\n", 1, (off_t)len) != 1)
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+                      where(wb, sizeof wb, o, 0), strerror(errno));
   cJSON_free(text);
+  if (rc == SL_OK) {
+    o->good = (off_t)len + 1;
+    rc = outfile_commit(o);
+  }
+  outfile_discard(o);
   return rc;
+}
+
+/* After a failure once summary.json says "running": leave "failed" and the
+ * reason if at all possible.  Keeps the recorded error. */
+static void summary_failed(sl_writer *w, const sl_params *p)
+{
+  static char saved[2048];
+  snprintf(saved, sizeof saved, "%s", sl_error_message());
+  sl_run_info in;
+  memset(&in, 0, sizeof in);
+  in.command = w->command;
+  in.status = "failed";
+  in.message = saved;
+  (void)write_summary(w, p, &in);
+  (void)sync_dir(w->d);
+  sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s", saved);
+}
+
+int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char *command)
+{
+  if (!wp || !d || !p || !command) SL_ERROR(SL_ERR_INVALID, "sl_writer_open: NULL argument");
+  *wp = NULL;
+  sl_writer *w = calloc(1, sizeof *w);
+  if (!w) SL_ERROR(SL_ERR_NOMEM, "out of memory for the output writer");
+  w->d = d;
+  w->command = command;
+  w->prof.fd = w->series.fd = w->reserve.fd = -1;
+  w->prof.d = w->series.d = w->reserve.d = d;
+
+  /* 1. the previous result is disowned before anything of this run is
+   * written: summary.json says "running" (atomically, durably) */
+  char *text = NULL;
+  int rc = summary_running(w, p, &text);
+  size_t running_len = text ? strlen(text) : 0;
+  if (rc == SL_OK) rc = outfile_put(d, "summary.json", text, running_len);
+  cJSON_free(text);
+  if (rc == SL_OK) rc = sync_dir(d);
+  if (rc != SL_OK) {
+    sl_writer_destroy(&w);
+    return rc;
+  }
+  /* 2. then its files go; 3. this run's deck and open files */
+  rc = remove_previous(w);
+  if (rc == SL_OK) rc = sync_dir(d);
+  if (rc == SL_OK) {
+    outfile deck;
+    char wb[WHERE_CAP];
+    rc = outfile_create(&deck, d, "deck.ini");
+    if (rc == SL_OK) {
+      int fd2 = dup(deck.fd);
+      FILE *f = fd2 >= 0 ? fdopen(fd2, "w") : NULL;
+      if (!f) {
+        if (fd2 >= 0) close(fd2);
+        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+                          where(wb, sizeof wb, &deck, 0), strerror(errno));
+      } else {
+        rc = sl_deck_write(f, p);
+        int cerr = fclose(f) != 0 ? errno : 0;
+        if (rc == SL_OK && cerr)
+          rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+                            where(wb, sizeof wb, &deck, 0), strerror(cerr));
+      }
+      if (rc == SL_OK) {
+        struct stat st;
+        deck.good = fstat(deck.fd, &st) == 0 ? st.st_size : 0;
+        rc = outfile_commit(&deck);
+      }
+      outfile_discard(&deck);
+    }
+  }
+  if (rc == SL_OK) rc = outfile_create(&w->prof, d, "profiles.csv");
+  if (rc == SL_OK) rc = outfile_write(&w->prof, PROFILES_HEADER, sizeof PROFILES_HEADER - 1);
+  if (rc == SL_OK) rc = outfile_create(&w->series, d, "series.csv");
+  if (rc == SL_OK) rc = outfile_write(&w->series, SERIES_HEADER, sizeof SERIES_HEADER - 1);
+  w->prof.good = sizeof PROFILES_HEADER - 1;
+  w->series.good = sizeof SERIES_HEADER - 1;
+  /* the final summary adds the message, the solver counters and times:
+   * a few kB beyond the running one */
+  if (rc == SL_OK) rc = reserve_summary(w, 2 * running_len + 16384);
+  if (rc == SL_OK) rc = sync_dir(d);
+  if (rc != SL_OK) {
+    outfile_discard(&w->prof);
+    outfile_discard(&w->series);
+    summary_failed(w, p);
+    rc = SL_ERR_IO;
+    sl_writer_destroy(&w);
+    return rc;
+  }
+  *wp = w;
+  return SL_OK;
+}
+
+/* Append text for each of the k numbers, comma separated, then '\n'. */
+static char *put_row(char *q, const double *v, int k, int ld64)
+{
+  for (int j = 0; j < k; j++) {
+    q += format_g17(q, v[j], ld64);
+    *q++ = j + 1 < k ? ',' : '\n';
+  }
+  return q;
+}
+
+int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
+{
+  if (!w || !s || !o || s->n < 1 || !s->x || !s->h || !s->delta || !s->us || !s->p)
+    SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: NULL argument or no cells");
+  if (w->finished || w->prof.fd < 0 || w->series.fd < 0)
+    SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: the writer is already finished");
+  if (w->broken)
+    SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: an earlier snapshot failed: %s", w->reason);
+
+  /* Each row holds at most 6 numbers of NUM_CAP - 1 characters + separators. */
+  size_t need = (size_t)s->n * (6 * NUM_CAP) + 1;
+  if (need > w->cap) {
+    char *nb = realloc(w->buf, need);
+    if (!nb) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell snapshot", s->n);
+    w->buf = nb;
+    w->cap = need;
+  }
+  const int ld64 = ld_is_64bit(); /* once per snapshot, not per number */
+  char tb[NUM_CAP];
+  size_t tl = (size_t)format_g17(tb, s->t, ld64);
+  char *q = w->buf;
+  for (long i = 0; i < s->n; i++) {
+    memcpy(q, tb, tl);
+    q += tl;
+    *q++ = ',';
+    double v[5] = {s->x[i], s->h[i], s->delta[i], s->us[i], s->p[i]};
+    q = put_row(q, v, 5, ld64);
+  }
+  double r[8] = {o->t, o->w, o->x_dip, o->h_dip, o->x_bump, o->h_bump,
+                 o->delta_max, o->volume};
+  char line[8 * NUM_CAP + 1];
+  char *e = put_row(line, r, 8, ld64);
+  size_t plen = (size_t)(q - w->buf), slen = (size_t)(e - line);
+  int rc = outfile_write(&w->prof, w->buf, plen);
+  if (rc == SL_OK) rc = outfile_write(&w->series, line, slen);
+  if (rc != SL_OK) {
+    /* the files end at the last complete output time (finish cuts them) */
+    w->broken = 1;
+    snprintf(w->reason, sizeof w->reason,
+             "%s; the %ld output times before t = %.6g s are kept", sl_error_message(),
+             w->snapshots, s->t);
+    return sl_error_set(rc, __FILE__, __LINE__, __func__, "%s", w->reason);
+  }
+  w->prof.good += (off_t)plen;
+  w->series.good += (off_t)slen;
+  w->snapshots++;
+  w->t_last = s->t;
+  return SL_OK;
 }
 
 int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info)
@@ -605,18 +1024,32 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info)
   if (!w || !p || !info) SL_ERROR(SL_ERR_INVALID, "sl_writer_finish: NULL argument");
   if (w->finished) SL_ERROR(SL_ERR_INVALID, "sl_writer_finish called twice");
   w->finished = 1; /* no more snapshots, whatever happens below */
-  SL_TRY(outfile_commit(&w->prof));
-  SL_TRY(outfile_commit(&w->series));
-  SL_TRY(write_summary(w->dir, p, info));
-  return sync_dir(w->dir);
+  int rc = outfile_commit(&w->prof);
+  if (rc == SL_OK) rc = outfile_commit(&w->series);
+  if (rc != SL_OK) {
+    /* a file could not be put into place: the directory is incomplete,
+     * and summary.json says so rather than "ok" */
+    outfile_discard(&w->prof);
+    outfile_discard(&w->series);
+    summary_failed(w, p);
+    return SL_ERR_IO;
+  }
+  sl_run_info in = *info;
+  if (w->broken && in.status && !strcmp(in.status, "ok")) {
+    in.status = "failed";
+    in.message = w->reason;
+  }
+  SL_TRY(write_summary(w, p, &in));
+  return sync_dir(w->d);
 }
 
 void sl_writer_destroy(sl_writer **w)
 {
   if (!w || !*w) return;
   sl_writer *q = *w;
-  outfile_discard(&q->prof);
-  outfile_discard(&q->series);
+  if (q->prof.d) outfile_discard(&q->prof);
+  if (q->series.d) outfile_discard(&q->series);
+  if (q->reserve.d) outfile_discard(&q->reserve);
   free(q->buf);
   free(q);
   *w = NULL;

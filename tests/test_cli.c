@@ -9,9 +9,17 @@
  *   - usage errors exit 2, --help/--version/check exit 0, `run` with the
  *     Stokes liquid exits 2 and says why;
  *   - an existing non-empty directory is never written without --force;
- *   - nothing lost: a solver failure (exit 3) and SIGINT/SIGTERM (exit 130)
- *     leave summary.json with the status and complete files for every output
- *     time reached, and no .tmp file.
+ *   - nothing lost: a solver failure (exit 3) and SIGINT/SIGTERM/SIGHUP (exit
+ *     130) leave summary.json with the status and complete files for every
+ *     output time reached, and no .tmp file;
+ *   - the output directory contract (sl_output.h): a second run on a busy
+ *     directory fails at once and touches nothing; kill -9 during a --force
+ *     rerun leaves "running", never the old "ok" beside the new deck; a
+ *     closed stdout pipe or a full stdout costs the table, not the results
+ *     (exit 1); a file size limit keeps the completed output times and says
+ *     "failed"; planted symbolic links are not followed; default directory
+ *     names stay below output/; paths with control or non-UTF-8 bytes are
+ *     printed escaped, and the deck.ini written for them loads again.
  *
  * Run from the repository root after `make` (make test builds bin/softlevel;
  * $SOFTLEVEL_BIN names another binary, e.g. the sanitized one).
@@ -25,6 +33,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -229,6 +238,79 @@ static long check_complete(const char *dir, long ncells)
   free(sp);
   free(pp);
   return times;
+}
+
+/* The path of the temporary file of name in dir (DIR/NAME.XXXXXXXX.tmp,
+ * malloc'ed), or NULL when there is none yet. */
+static char *tmp_path(const char *dir, const char *name)
+{
+  DIR *d = opendir(dir);
+  if (!d) return NULL;
+  struct dirent *e;
+  char *found = NULL;
+  size_t k = strlen(name);
+  while ((e = readdir(d)))
+    if (!found && !strncmp(e->d_name, name, k) && e->d_name[k] == '.' &&
+        strlen(e->d_name) == k + 13 && !strcmp(e->d_name + k + 9, ".tmp"))
+      found = join(dir, e->d_name);
+  closedir(d);
+  return found;
+}
+
+/* Lines in the temporary file of name in dir (-1 when none). */
+static long tmp_lines(const char *dir, const char *name)
+{
+  char *p = tmp_path(dir, name);
+  long n = p ? count_lines(p) : -1;
+  free(p);
+  return n;
+}
+
+/* "status" of dir/summary.json: a static copy, "" when there is none. */
+static const char *status_of(const char *dir)
+{
+  static char st[64];
+  st[0] = '\0';
+  char *sj = join(dir, "summary.json");
+  char *s = slurp(sj);
+  free(sj);
+  if (!s) return st;
+  const char *k = strstr(s, "\"status\":\t\"");
+  if (k) sscanf(k + strlen("\"status\":\t\""), "%63[^\"]", st);
+  free(s);
+  return st;
+}
+
+/* Start bin/softlevel (absolute path) with fork + exec: in directory cwd
+ * (NULL: here), stdout on fd out_fd (or the file out_path), stderr into
+ * err_path, and with RLIMIT_FSIZE = fsize bytes when fsize > 0. */
+static pid_t spawn_ex(const char *cwd, int out_fd, const char *out_path, const char *err_path,
+                      long fsize, const char *const *args)
+{
+  static char bin[4096];
+  cr_assert(realpath(bin_path(), bin), "%s not built", bin_path());
+  const char *argv[32] = {bin};
+  int k = 1;
+  for (; args[k - 1]; k++) {
+    cr_assert(k < 31);
+    argv[k] = args[k - 1];
+  }
+  argv[k] = NULL;
+  pid_t pid = fork();
+  cr_assert(pid >= 0, "fork: %s", strerror(errno));
+  if (pid == 0) {
+    int o = out_fd >= 0 ? out_fd : open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    int e = open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (o < 0 || e < 0 || dup2(o, STDOUT_FILENO) < 0 || dup2(e, STDERR_FILENO) < 0) _exit(120);
+    if (cwd && chdir(cwd) != 0) _exit(121);
+    if (fsize > 0) {
+      struct rlimit rl = {(rlim_t)fsize, (rlim_t)fsize};
+      if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(122);
+    }
+    execv(bin, (char *const *)argv);
+    _exit(123);
+  }
+  return pid;
 }
 
 /* ------------------------------------------------------------ bad decks */
@@ -524,19 +606,49 @@ static void interrupt_test(int sig)
                    "gamma = 30 mN/m\neta = 2.5e6 Pa s\n[substrate]\ntype = elastic\n"
                    "mu = 25 kPa\ns0 = 2 um\n[grid]\ncells = 65536\n[time]\n"
                    "first = 1e-3 s\nlast = 1e5 s\ncount = 9\n");
-  char *so = join(tmp, "stdout.txt"), *se = join(tmp, "stderr.txt");
-  char *series_tmp = join(out, "series.csv.tmp");
+  char *so = join(tmp, "long_stdout.txt"), *se = join(tmp, "long_stderr.txt");
   pid_t pid = spawn_bin(so, se, ARGS("run", deck, "-o", out, "-q"));
   /* wait for two output times (t = 0 and 1e-3 s) to be on disk */
   struct timespec pause = {0, 20 * 1000 * 1000};
   int ready = 0;
   for (int i = 0; i < 6000 && !ready; i++) {
-    ready = count_lines(series_tmp) >= 3;
+    ready = tmp_lines(out, "series.csv") >= 3;
     if (!ready) nanosleep(&pause, NULL);
     int st;
     cr_assert_eq(waitpid(pid, &st, WNOHANG), 0, "the run ended before it was interrupted");
   }
   cr_assert(ready, "no output after 120 s");
+  cr_expect_str_eq(status_of(out), "running");
+
+  /* reproduction 1 of issue 8: a second run on the busy directory, with and
+   * without --force, fails at once with the holder's pid and touches
+   * nothing */
+  char *small = join(tmp, "small.deck");
+  small_deck(small, "[time]\noutputs = 1 s\n");
+  char *sj0 = join(out, "summary.json"), *before_summary = slurp(sj0);
+  char *deck_ini = join(out, "deck.ini"), *before_deck = slurp(deck_ini);
+  char want[64];
+  snprintf(want, sizeof want, "is in use by process %ld", (long)pid);
+  for (int force = 0; force < 2; force++) {
+    char *err2 = NULL;
+    int rc2 = force ? run_bin(tmp, NULL, &err2, ARGS("run", small, "-o", out, "--force", "-q"))
+                    : run_bin(tmp, NULL, &err2, ARGS("run", small, "-o", out, "-q"));
+    cr_expect_eq(rc2, 1, "second run (force %d): exit %d (stderr: %s)", force, rc2, err2);
+    cr_expect(strstr(err2, want) && strstr(err2, out), "stderr: %s", err2);
+    free(err2);
+  }
+  char *after_summary = slurp(sj0), *after_deck = slurp(deck_ini);
+  cr_expect_str_eq(after_summary, before_summary);
+  cr_expect_str_eq(after_deck, before_deck);
+  cr_expect(strstr(after_deck, "cells     = 65536"), "%s", after_deck);
+  free(before_summary);
+  free(after_summary);
+  free(before_deck);
+  free(after_deck);
+  free(sj0);
+  free(deck_ini);
+  free(small);
+
   cr_assert_eq(kill(pid, sig), 0);
   int rc = wait_bin(pid);
   char *err = slurp(se);
@@ -562,7 +674,6 @@ static void interrupt_test(int sig)
   free(s);
   free(sj);
   free(err);
-  free(series_tmp);
   free(so);
   free(se);
   rm_tree(tmp);
@@ -579,4 +690,319 @@ Test(cli, sigint_exits_130_and_keeps_completed_outputs, .timeout = 240)
 Test(cli, sigterm_exits_130_and_keeps_completed_outputs, .timeout = 240)
 {
   interrupt_test(SIGTERM);
+}
+
+/* SIGHUP (the terminal went away) is an interruption like SIGTERM. */
+Test(cli, sighup_exits_130_and_keeps_completed_outputs, .timeout = 240)
+{
+  interrupt_test(SIGHUP);
+}
+
+/* Reproduction 2 of issue 8: kill -9 during a --force rerun over a complete
+ * older result.  Whatever the moment, the directory must not hold the new
+ * deck.ini beside the old profiles under the old "ok": here it is killed
+ * after two output times, and summary.json says "running", the old
+ * profiles and series are gone, deck.ini is the new one.  A later --force
+ * run cleans the stale temporary files up. */
+Test(cli, kill9_during_force_rerun_leaves_no_mixed_result, .timeout = 240)
+{
+  char *tmp = make_tmpdir();
+  char *old = join(tmp, "old.deck"), *deck = join(tmp, "long.deck"), *out = join(tmp, "out");
+  small_deck(old, "[time]\noutputs = 1 s, 10 s\n");
+  write_file(deck, "[film]\nh1 = 60 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                   "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n[grid]\n"
+                   "cells = 65536\n[time]\nfirst = 1e-3 s\nlast = 1e5 s\ncount = 9\n");
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", old, "-o", out, "-q")), 0);
+  cr_assert_str_eq(status_of(out), "ok");
+  char *so = join(tmp, "so.txt"), *se = join(tmp, "se.txt");
+  pid_t pid = spawn_bin(so, se, ARGS("run", deck, "-o", out, "--force", "-q"));
+  struct timespec pause = {0, 20 * 1000 * 1000};
+  int ready = 0;
+  for (int i = 0; i < 6000 && !ready; i++) {
+    ready = tmp_lines(out, "series.csv") >= 3;
+    if (!ready) nanosleep(&pause, NULL);
+  }
+  cr_assert(ready, "no output after 120 s");
+  cr_assert_eq(kill(pid, SIGKILL), 0);
+  cr_expect_eq(wait_bin(pid), 128 + SIGKILL);
+  cr_expect_str_eq(status_of(out), "running");
+  char *prof = join(out, "profiles.csv"), *ser = join(out, "series.csv");
+  char *ini = join(out, "deck.ini");
+  cr_expect(!path_exists(prof) && !path_exists(ser), "the old results sit beside the new deck");
+  char *d = slurp(ini);
+  cr_expect(d && strstr(d, "h1        = 6e-08 m"), "deck.ini: %s", d);
+  free(d);
+  /* a new run on it: needs --force, cleans up, ends complete */
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("run", old, "-o", out, "-q")), 2);
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("run", old, "-o", out, "--force", "-q")), 0);
+  cr_expect_str_eq(status_of(out), "ok");
+  cr_expect_eq(check_complete(out, 256), 3);
+  expect_no_tmp(out);
+  free(prof);
+  free(ser);
+  free(ini);
+  free(so);
+  free(se);
+  rm_tree(tmp);
+  free(old);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
+/* Reproduction 5: `softlevel run D | head -2`.  Here stdout is a pipe whose
+ * reader is gone before the first row: every table write fails (EPIPE,
+ * SIGPIPE ignored), the run still completes every output time, and the
+ * lost table is an error at the end: exit 1 and a message. */
+Test(cli, closed_stdout_pipe_keeps_results_and_exits_1)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "d.deck"), *out = join(tmp, "out"), *se = join(tmp, "se.txt");
+  small_deck(deck, "[time]\noutputs = 1 s, 10 s, 100 s\n");
+  int fds[2];
+  cr_assert_eq(pipe(fds), 0);
+  close(fds[0]);
+  pid_t pid = spawn_ex(NULL, fds[1], NULL, se, 0, ARGS("run", deck, "-o", out));
+  close(fds[1]);
+  int rc = wait_bin(pid);
+  char *err = slurp(se);
+  cr_expect_eq(rc, 1, "exit %d (stderr: %s)", rc, err);
+  cr_expect(strstr(err, "cannot write to standard output"), "stderr: %s", err);
+  cr_expect_str_eq(status_of(out), "ok");
+  cr_expect_eq(check_complete(out, 256), 4);
+  expect_no_tmp(out);
+  free(err);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(se);
+  free(tmp);
+}
+
+/* Reproduction 4, without root: RLIMIT_FSIZE makes profiles.csv unable to
+ * grow past 3.5 snapshots (as a full disk would; SIGXFSZ is ignored by
+ * softlevel, so the write fails with EFBIG).  Exit 1; the 3 complete output
+ * times are kept; summary.json says "failed" and why.  (A real full tmpfs:
+ * tests/stress/output.sh.) */
+Test(cli, file_size_limit_keeps_completed_outputs_and_says_failed)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "d.deck"), *out = join(tmp, "out"), *ref = join(tmp, "ref");
+  char *so = join(tmp, "so.txt"), *se = join(tmp, "se.txt");
+  small_deck(deck, "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 6\n");
+  /* the size of one snapshot, from a complete run */
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", ref, "-q")), 0);
+  char *rp = join(ref, "profiles.csv");
+  struct stat st;
+  cr_assert_eq(stat(rp, &st), 0);
+  long per = (st.st_size - 30) / 7;
+  pid_t pid = spawn_ex(NULL, -1, so, se, 30 + (long)(3.5 * (double)per),
+                       ARGS("run", deck, "-o", out, "-q"));
+  int rc = wait_bin(pid);
+  char *err = slurp(se);
+  cr_expect_eq(rc, 1, "exit %d (stderr: %s)", rc, err);
+  cr_expect(strstr(err, "profiles.csv") && strstr(err, "File too large"), "stderr: %s", err);
+  cr_expect_str_eq(status_of(out), "failed");
+  char *sj = join(out, "summary.json"), *s = slurp(sj);
+  cr_expect(s && strstr(s, "File too large") && strstr(s, "the 3 output times"), "%s", s);
+  cr_expect_eq(check_complete(out, 256), 3);
+  expect_no_tmp(out);
+  free(s);
+  free(sj);
+  free(err);
+  free(rp);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(ref);
+  free(so);
+  free(se);
+  free(tmp);
+}
+
+/* Reproduction 3: links planted in DIR where 0.1.0 put its temporary files,
+ * one to a file outside, one dangling: neither is written through. */
+Test(cli, planted_symbolic_links_are_not_followed)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "d.deck"), *out = join(tmp, "out"), *victim = join(tmp, "victim");
+  char *nowhere = join(tmp, "nowhere");
+  small_deck(deck, "[time]\noutputs = 1 s\n");
+  cr_assert_eq(mkdir(out, 0755), 0);
+  write_file(victim, "precious 2.385\n");
+  char *l1 = join(out, "profiles.csv.tmp"), *l2 = join(out, "series.csv.tmp");
+  cr_assert_eq(symlink(victim, l1), 0);
+  cr_assert_eq(symlink(nowhere, l2), 0);
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", out, "--force", "-q")), 0);
+  char *v = slurp(victim);
+  cr_expect_str_eq(v, "precious 2.385\n");
+  free(v);
+  cr_expect(!path_exists(nowhere), "a file was created through a dangling link");
+  char *prof = join(out, "profiles.csv");
+  struct stat st;
+  cr_expect(lstat(prof, &st) == 0 && S_ISREG(st.st_mode), "profiles.csv is not a regular file");
+  cr_expect_eq(check_complete(out, 256), 2);
+  free(prof);
+  free(l1);
+  free(l2);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(victim);
+  free(nowhere);
+  free(tmp);
+}
+
+/* Reproduction 6: decks named ..deck, ...deck and .deck, run without -o in a
+ * fresh directory, write into new subdirectories of output/, never into
+ * output/ itself or the current directory. */
+Test(cli, default_output_names_stay_below_output)
+{
+  char *tmp = make_tmpdir();
+  const char *names[] = {"..deck", "...deck", ".deck"};
+  const char *dirs[] = {"output/_", "output/__", "output/_deck"};
+  for (int i = 0; i < 3; i++) {
+    char *deck = join(tmp, names[i]);
+    small_deck(deck, "[time]\noutputs = 1 s\n");
+    free(deck);
+    char *so = join(tmp, "so.txt"), *se = join(tmp, "se.txt");
+    int rc = wait_bin(spawn_ex(tmp, -1, so, se, 0, ARGS("run", names[i], "--force", "-q")));
+    char *err = slurp(se);
+    cr_expect_eq(rc, 0, "%s: exit %d (stderr: %s)", names[i], rc, err);
+    free(err);
+    unlink(so);
+    unlink(se);
+    free(so);
+    free(se);
+    char *d = join(tmp, dirs[i]);
+    cr_expect_str_eq(status_of(d), "ok", "%s: no result in %s", names[i], dirs[i]);
+    free(d);
+  }
+  /* output/ holds the three directories only; the current directory no result file */
+  char *o = join(tmp, "output");
+  DIR *dp = opendir(o);
+  cr_assert(dp);
+  struct dirent *e;
+  int n = 0;
+  while ((e = readdir(dp))) {
+    if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+    char *p = join(o, e->d_name);
+    struct stat st;
+    cr_expect(lstat(p, &st) == 0 && S_ISDIR(st.st_mode), "output/%s is not a directory", e->d_name);
+    free(p);
+    n++;
+  }
+  closedir(dp);
+  cr_expect_eq(n, 3);
+  char *here = join(tmp, "profiles.csv"), *here2 = join(o, "profiles.csv");
+  cr_expect(!path_exists(here) && !path_exists(here2));
+  free(here);
+  free(here2);
+  free(o);
+  rm_tree(tmp);
+  free(tmp);
+}
+
+/* Reproduction 7: a deck path with an escape sequence, a newline and a byte
+ * that is not UTF-8.  Printed (check, warnings, errors) it is escaped: no
+ * raw control byte reaches the terminal and no line is forged;
+ * summary.json is valid UTF-8 JSON; the deck.ini written loads again. */
+Test(cli, odd_path_bytes_are_escaped_and_deck_ini_reloads)
+{
+  char *tmp = make_tmpdir();
+  char *sub = join(tmp, "d\x1b[31m\nstatus: ok\xff");
+  cr_assert_eq(mkdir(sub, 0755), 0);
+  char *deck = join(sub, "s.deck"), *out = join(tmp, "out"), *out2 = join(tmp, "out2");
+  /* a short domain: the run warns, naming the deck */
+  write_file(deck, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                   "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n[grid]\n"
+                   "xmin = -5 um\nxmax = 5 um\ncells = 128\n[time]\noutputs = 1 s\n");
+  char *o = NULL, *e = NULL;
+  cr_expect_eq(run_bin(tmp, &o, &e, ARGS("check", deck)), 0, "stderr: %s", e);
+  char want[4400];
+  snprintf(want, sizeof want, "deck %s/d\\x1B[31m\\x0Astatus: ok\\xFF/s.deck: effective", tmp);
+  cr_expect(!strncmp(o, want, strlen(want)), "check's first line: %s", o);
+  cr_expect(!strchr(o, '\x1b') && !strchr(o, '\xff'), "raw bytes in check's output");
+  free(o);
+  free(e);
+  cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "-q")), 0, "stderr: %s", e);
+  cr_expect(strstr(e, "warning:") && !strchr(e, '\x1b') && !strchr(e, '\xff'), "stderr: %s", e);
+  for (const char *c = e; *c; c++)
+    if (*c == '\n') cr_expect(!strncmp(c + 1, "warning:", 8) || !c[1], "a forged line: %s", e);
+  free(e);
+  char *sj = join(out, "summary.json"), *s = slurp(sj);
+  cr_assert(s);
+  /* only ASCII, and U+FFFD (EF BF BD) where the 0xFF byte was; ESC and the
+   * newline are JSON escapes */
+  for (size_t i = 0; s[i]; i++) {
+    unsigned char b = (unsigned char)s[i];
+    if (b >= 0x80) {
+      cr_assert(!memcmp(s + i, "\xef\xbf\xbd", 3), "byte 0x%02X at %zu in summary.json", b, i);
+      i += 2;
+    } else {
+      cr_assert(b >= 0x20 || b == '\t' || b == '\n', "raw control 0x%02X in summary.json", b);
+    }
+  }
+  cr_expect(strstr(s, "\\u001b[31m\\nstatus: ok\xef\xbf\xbd/s.deck"), "%s", s);
+  cr_expect(strstr(s, "\"deck_hex\":"), "%s", s);
+  free(s);
+  free(sj);
+  /* run DIR/deck.ini works */
+  char *ini = join(out, "deck.ini");
+  cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", ini, "-o", out2, "-q")), 0, "stderr: %s", e);
+  free(e);
+  /* an error naming such a path */
+  char *bad = join(tmp, "\x1b[2Jnope.deck");
+  cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("check", bad)), 2);
+  cr_expect(strstr(e, "\\x1B[2Jnope.deck") && !strchr(e, '\x1b'), "stderr: %s", e);
+  free(e);
+  free(bad);
+  free(ini);
+  rm_tree(tmp);
+  free(sub);
+  free(deck);
+  free(out);
+  free(out2);
+  free(tmp);
+}
+
+/* Reproduction 8: stdout on /dev/full.  check, run (its table) and --help
+ * exit 1, compare 2 (its 1 is "over tolerance"); run's results are complete
+ * all the same; run -q writes nothing to stdout and is fine. */
+Test(cli, full_stdout_is_an_error)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "d.deck"), *a = join(tmp, "a"), *b = join(tmp, "b");
+  char *se = join(tmp, "se.txt");
+  small_deck(deck, "[time]\noutputs = 1 s\n");
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", a, "-q")), 0);
+  struct {
+    int want;
+    const char *const *args;
+  } c[] = {
+      {1, ARGS("check", deck)},
+      {1, ARGS("run", deck, "-o", b)},
+      {2, ARGS("compare", a, b)},
+      {1, ARGS("--help")},
+      {1, ARGS("--version")},
+      {0, ARGS("run", deck, "-o", b, "--force", "-q")},
+  };
+  for (size_t i = 0; i < sizeof c / sizeof *c; i++) {
+    int rc = wait_bin(spawn_ex(NULL, -1, "/dev/full", se, 0, c[i].args));
+    char *err = slurp(se);
+    cr_expect_eq(rc, c[i].want, "%s %s: exit %d, want %d (stderr: %s)", c[i].args[0],
+                 c[i].args[1] ? c[i].args[1] : "", rc, c[i].want, err);
+    if (c[i].want) cr_expect(strstr(err, "cannot write to standard output"), "stderr: %s", err);
+    free(err);
+    if (i == 1) {
+      cr_expect_str_eq(status_of(b), "ok");
+      cr_expect_eq(check_complete(b, 256), 2);
+    }
+  }
+  rm_tree(tmp);
+  free(deck);
+  free(a);
+  free(b);
+  free(se);
+  free(tmp);
 }

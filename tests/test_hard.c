@@ -1,6 +1,6 @@
 /*
  * test_hard.c - the quick numerical hard cases of inputs/hard/ run in-process
- * (sl_deck_load -> sl_output_prepare_dir -> sl_driver_run into a mkdtemp
+ * (sl_deck_load -> sl_outdir_open -> sl_driver_run into a mkdtemp
  * directory) and checked on the files written: status ok, every number
  * finite (w_m excepted: NaN by contract when a profile has no crossing),
  * liquid thickness h - delta > 0 everywhere, volume (series.csv volume_m2)
@@ -135,10 +135,12 @@ static void run_case(const char *deck, long cells, result *r, sl_params *p_out)
   char tmpl[] = "/tmp/sl_test_hard_XXXXXX";
   char *dir = mkdtemp(tmpl);
   cr_assert(dir, "mkdtemp: %s", strerror(errno));
-  cr_assert_eq(sl_output_prepare_dir(dir, 1), SL_OK);
-  sl_driver_opts o = {dir, 0, 0};
+  sl_outdir *od = NULL;
+  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
+  sl_driver_opts o = {od, 0, 0};
   sl_run_info info;
   rc = sl_driver_run(&p, &o, &info);
+  sl_outdir_close(&od);
   cr_assert_eq(rc, SL_OK, "%s (%ld cells): %s", deck, p.cells, sl_error_message());
   cr_assert_str_eq(info.status, "ok");
   read_result(dir, p.cells, r);

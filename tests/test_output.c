@@ -1,7 +1,12 @@
 /*
  * test_output.c - the output directory and its files: the %.17g formatter
- * against snprintf, prepare_dir refusals, a whole writer cycle read back bit
- * for bit, the crash paths (destroy without finish) and JSON without NaN.
+ * against snprintf, sl_outdir_open refusals and its lock (a second process
+ * is refused and touches nothing), a whole writer cycle read back bit for
+ * bit, the contract of sl_output.h (summary.json "running" before anything
+ * else, previous results removed, no write through a symbolic link, a
+ * failed write or rename ends in "failed" with the completed output times
+ * kept), the crash paths (destroy without finish), JSON without NaN and
+ * valid UTF-8 for any path, default directory names and printable paths.
  */
 #include <criterion/criterion.h>
 #include <errno.h>
@@ -17,8 +22,15 @@
 
 #include <cJSON.h>
 
+#include <dirent.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+
 #include "sl_error.h"
 #include "sl_output.h"
+#include "sl_text.h"
 
 /* ------------------------------------------------------------- helpers */
 
@@ -75,19 +87,114 @@ static void put(const char *dir, const char *name, const char *text)
   free(p);
 }
 
-/* Remove dir and the files in it (no subdirectories are made here). */
+/* Remove dir and everything in it (files, links, one level of
+ * subdirectories), then free the name. */
 static void rm_dir(char *dir)
 {
-  const char *names[] = {"deck.ini", "deck.ini.tmp", "profiles.csv", "profiles.csv.tmp",
-                         "series.csv", "series.csv.tmp", "summary.json",
-                         "summary.json.tmp", "other.txt"};
-  for (size_t i = 0; i < sizeof names / sizeof *names; i++) {
-    char *p = join(dir, names[i]);
-    unlink(p);
-    free(p);
+  DIR *d = opendir(dir);
+  if (d) {
+    struct dirent *e;
+    while ((e = readdir(d))) {
+      if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+      char *p = join(dir, e->d_name);
+      struct stat st;
+      if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode)) {
+        DIR *d2 = opendir(p);
+        struct dirent *e2;
+        while (d2 && (e2 = readdir(d2))) {
+          char *q = join(p, e2->d_name);
+          unlink(q);
+          free(q);
+        }
+        if (d2) closedir(d2);
+        rmdir(p);
+      } else {
+        unlink(p);
+      }
+      free(p);
+    }
+    closedir(d);
   }
   rmdir(dir);
   free(dir);
+}
+
+/* The names in dir, sorted, one string "a b c" (no "." and ".."). */
+static char *listing(const char *dir)
+{
+  char names[64][256];
+  int n = 0;
+  DIR *d = opendir(dir);
+  cr_assert(d, "cannot open %s", dir);
+  struct dirent *e;
+  while ((e = readdir(d)) && n < 64)
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+      snprintf(names[n++], sizeof names[0], "%s", e->d_name);
+  closedir(d);
+  qsort(names, (size_t)n, sizeof names[0], (int (*)(const void *, const void *))strcmp);
+  char *out = calloc(1, 64 * 257 + 1);
+  cr_assert(out);
+  for (int i = 0; i < n; i++) {
+    if (i) strcat(out, " ");
+    strcat(out, names[i]);
+  }
+  return out;
+}
+
+/* The temporary file of name in dir ("NAME.XXXXXXXX.tmp", malloc'ed), or
+ * NULL when there is none. */
+static char *tmp_of(const char *dir, const char *name)
+{
+  DIR *d = opendir(dir);
+  cr_assert(d);
+  struct dirent *e;
+  char *found = NULL;
+  size_t k = strlen(name);
+  while ((e = readdir(d)))
+    if (!strncmp(e->d_name, name, k) && e->d_name[k] == '.' && strlen(e->d_name) == k + 13 &&
+        !strcmp(e->d_name + k + 9, ".tmp"))
+      found = strdup(e->d_name);
+  closedir(d);
+  return found;
+}
+
+/* No temporary file of any kind in dir. */
+static void expect_no_tmp(const char *dir)
+{
+  DIR *d = opendir(dir);
+  cr_assert(d);
+  struct dirent *e;
+  while ((e = readdir(d))) {
+    size_t n = strlen(e->d_name);
+    cr_expect(!(n > 4 && !strcmp(e->d_name + n - 4, ".tmp")), "%s/%s left behind", dir,
+              e->d_name);
+  }
+  closedir(d);
+}
+
+/* Open dir as an output directory (cr_assert on failure). */
+static sl_outdir *od_open(const char *dir, int force)
+{
+  sl_outdir *d = NULL;
+  cr_assert_eq(sl_outdir_open(&d, dir, force), SL_OK, "%s", sl_error_message());
+  return d;
+}
+
+/* The "status" of dir/summary.json (a static copy), or "" when none. */
+static const char *status_of(const char *dir)
+{
+  static char st[64];
+  st[0] = '\0';
+  if (!exists(dir, "summary.json")) return st;
+  char *text = slurp(dir, "summary.json");
+  cJSON *j = cJSON_Parse(text);
+  cr_assert_not_null(j, "summary.json does not parse:\n%s", text);
+  cJSON *s = cJSON_GetObjectItem(j, "status");
+  cr_assert(cJSON_IsString(s), "%s", text);
+  snprintf(st, sizeof st, "%s", s->valuestring);
+  cJSON_Delete(j);
+  free(text);
+  return st;
 }
 
 static sl_params test_params(void)
@@ -276,8 +383,9 @@ Test(output, snapshot_cost_16384)
   sl_obs o = obs_for(1.0);
   for (int mode = 0; mode < 2; mode++) {
     char *dir = make_tmpdir();
+    sl_outdir *od = od_open(dir, 0);
     sl_writer *w = NULL;
-    cr_assert_eq(sl_writer_open(&w, dir, &p), SL_OK, "%s", sl_error_message());
+    cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
     double in_calls = 0.0, t0 = now_s();
     for (int k = 0; k < 6; k++) {
       if (mode == 1) busy(0.04);
@@ -298,63 +406,163 @@ Test(output, snapshot_cost_16384)
       fprintf(stderr, "output: with solver work between, caller waits %.2f ms in 6 "
               "snapshot calls + %.1f ms in finish\n", in_calls * 1e3, (t2 - t1) * 1e3);
     sl_writer_destroy(&w);
+    sl_outdir_close(&od);
     rm_dir(dir);
   }
   cols_free(&cc);
 }
 
-/* --------------------------------------------------------- prepare_dir */
+/* ------------------------------------------------------ the directory */
 
-Test(output, prepare_dir_accepts_missing_and_empty)
+/* sl_outdir_open must succeed; then close it (the lock file goes too). */
+static void open_close(const char *dir, int force)
+{
+  sl_outdir *d = NULL;
+  cr_expect_eq(sl_outdir_open(&d, dir, force), SL_OK, "%s: %s", dir, sl_error_message());
+  sl_outdir_close(&d);
+  cr_expect_null(d);
+}
+
+Test(output, outdir_accepts_missing_and_empty)
 {
   char *base = make_tmpdir();
-  cr_expect_eq(sl_output_prepare_dir(base, 0), SL_OK, "empty dir: %s", sl_error_message());
+  open_close(base, 0);
+  cr_expect(!exists(base, ".lock"), "the lock file stays after close");
   char *a = join(base, "a"), *ab = join(a, "b"), *abc = join(ab, "c");
-  cr_expect_eq(sl_output_prepare_dir(abc, 0), SL_OK, "missing dir: %s", sl_error_message());
+  open_close(abc, 0);
   struct stat st;
   cr_expect(stat(abc, &st) == 0 && S_ISDIR(st.st_mode));
   char *slash = join(base, "d/");
-  cr_expect_eq(sl_output_prepare_dir(slash, 0), SL_OK, "trailing slash: %s", sl_error_message());
+  open_close(slash, 0);
+  /* a lock file left by a process killed with -9 is not "content" */
+  char *lk = join(abc, ".lock");
+  put(abc, ".lock", "12345\n");
+  open_close(abc, 0);
   rmdir(slash);
   rmdir(abc);
   rmdir(ab);
   rmdir(a);
+  free(lk);
   free(slash);
   free(abc);
   free(ab);
   free(a);
+  sl_outdir_close(NULL);
   rm_dir(base);
 }
 
-Test(output, prepare_dir_refuses_non_empty_without_force)
+Test(output, outdir_refuses_non_empty_without_force)
 {
   char *base = make_tmpdir();
   put(base, "other.txt", "keep me\n");
   sl_error_clear();
-  cr_expect_eq(sl_output_prepare_dir(base, 0), SL_ERR_EXISTS);
+  sl_outdir *d = NULL;
+  cr_expect_eq(sl_outdir_open(&d, base, 0), SL_ERR_EXISTS);
+  cr_expect_null(d);
   cr_expect(strstr(sl_error_message(), base) != NULL, "message: %s", sl_error_message());
   cr_expect(strstr(sl_error_message(), "--force") != NULL, "message: %s", sl_error_message());
-  cr_expect_eq(sl_output_prepare_dir(base, 1), SL_OK);
+  char *l = listing(base);
+  cr_expect_str_eq(l, "other.txt", "the refused directory was touched: %s", l);
+  free(l);
+  open_close(base, 1);
   char *s = slurp(base, "other.txt");
   cr_expect_str_eq(s, "keep me\n");
   free(s);
   rm_dir(base);
 }
 
-Test(output, prepare_dir_refuses_regular_file_even_with_force)
+Test(output, outdir_refuses_regular_file_even_with_force)
 {
   char *base = make_tmpdir();
   put(base, "other.txt", "x");
   char *f = join(base, "other.txt");
+  sl_outdir *d = NULL;
   /* a command-line problem (exit 2), not an I/O failure */
-  cr_expect_eq(sl_output_prepare_dir(f, 0), SL_ERR_USAGE);
-  cr_expect_eq(sl_output_prepare_dir(f, 1), SL_ERR_USAGE);
+  cr_expect_eq(sl_outdir_open(&d, f, 0), SL_ERR_USAGE);
+  cr_expect_eq(sl_outdir_open(&d, f, 1), SL_ERR_USAGE);
   cr_expect(strstr(sl_error_message(), f) != NULL, "message: %s", sl_error_message());
-  cr_expect_eq(sl_output_prepare_dir("", 1), SL_ERR_USAGE);
+  cr_expect_eq(sl_outdir_open(&d, "", 1), SL_ERR_USAGE);
   char *under = join(f, "sub");
-  cr_expect_lt(sl_output_prepare_dir(under, 1), 0);
+  cr_expect_lt(sl_outdir_open(&d, under, 1), 0);
+  cr_expect_null(d);
   free(under);
   free(f);
+  rm_dir(base);
+}
+
+/* A second process that opens a locked directory fails at once, names the
+ * holder's pid, and leaves the directory as it was (fcntl locks belong to a
+ * process, so the second opener must be another one: a child). */
+Test(output, outdir_lock_refuses_a_second_process)
+{
+  char *base = make_tmpdir();
+  put(base, "summary.json", "{\"status\": \"ok\"}\n");
+  sl_outdir *d = od_open(base, 1);
+  char *before = listing(base);
+  cr_expect_str_eq(before, ".lock summary.json");
+  int fds[2];
+  cr_assert_eq(pipe(fds), 0);
+  pid_t pid = fork();
+  cr_assert(pid >= 0);
+  if (pid == 0) {
+    close(fds[0]);
+    sl_outdir *d2 = NULL;
+    int rc = sl_outdir_open(&d2, base, 1);
+    const char *m = sl_error_message();
+    if (write(fds[1], m, strlen(m)) < 0) _exit(99);
+    _exit(rc == SL_ERR_IO && d2 == NULL ? 0 : 1);
+  }
+  close(fds[1]);
+  char msg[2048] = {0};
+  ssize_t got = read(fds[0], msg, sizeof msg - 1);
+  close(fds[0]);
+  int st;
+  cr_assert_eq(waitpid(pid, &st, 0), pid);
+  cr_expect(WIFEXITED(st) && WEXITSTATUS(st) == 0, "second open did not fail with SL_ERR_IO: %s",
+            msg);
+  char want[64];
+  snprintf(want, sizeof want, "is in use by process %ld", (long)getpid());
+  cr_expect(got > 0 && strstr(msg, want) && strstr(msg, base), "message: %s", msg);
+  char *after = listing(base);
+  cr_expect_str_eq(after, before);
+  char *t = slurp(base, "summary.json");
+  cr_expect_str_eq(t, "{\"status\": \"ok\"}\n");
+  free(t);
+  /* released: the next process gets it */
+  sl_outdir_close(&d);
+  pid = fork();
+  cr_assert(pid >= 0);
+  if (pid == 0) {
+    sl_outdir *d2 = NULL;
+    int rc = sl_outdir_open(&d2, base, 1);
+    sl_outdir_close(&d2);
+    _exit(rc == SL_OK ? 0 : 1);
+  }
+  cr_assert_eq(waitpid(pid, &st, 0), pid);
+  cr_expect(WIFEXITED(st) && WEXITSTATUS(st) == 0, "the released directory stays locked");
+  free(before);
+  free(after);
+  rm_dir(base);
+}
+
+Test(output, outdir_lock_file_never_follows_a_link)
+{
+  char *base = make_tmpdir();
+  char *out = join(base, "out"), *victim = join(base, "victim");
+  cr_assert_eq(mkdir(out, 0755), 0);
+  put(base, "victim", "precious\n");
+  char *lk = join(out, ".lock");
+  cr_assert_eq(symlink(victim, lk), 0);
+  sl_outdir *d = NULL;
+  cr_expect_eq(sl_outdir_open(&d, out, 1), SL_ERR_IO);
+  cr_expect(strstr(sl_error_message(), "symbolic link"), "message: %s", sl_error_message());
+  char *t = slurp(base, "victim");
+  cr_expect_str_eq(t, "precious\n");
+  free(t);
+  unlink(lk);
+  free(lk);
+  free(victim);
+  free(out);
   rm_dir(base);
 }
 
@@ -373,11 +581,18 @@ Test(output, full_cycle_round_trips)
 {
   char *dir = make_tmpdir();
   sl_params p = test_params();
-  cr_assert_eq(sl_output_prepare_dir(dir, 0), SL_OK);
+  sl_outdir *od = od_open(dir, 0);
   sl_writer *w = NULL;
-  cr_assert_eq(sl_writer_open(&w, dir, &p), SL_OK, "%s", sl_error_message());
-  cr_expect(exists(dir, "deck.ini") && !exists(dir, "deck.ini.tmp"));
-  cr_expect(exists(dir, "profiles.csv.tmp") && !exists(dir, "profiles.csv"));
+  cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
+  cr_expect(exists(dir, "deck.ini"));
+  char *t1 = tmp_of(dir, "profiles.csv"), *t2 = tmp_of(dir, "profiles.csv");
+  cr_expect(t1 && !exists(dir, "profiles.csv"));
+  free(t1);
+  free(t2);
+  t1 = tmp_of(dir, "deck.ini");
+  cr_expect_null(t1, "deck.ini's temporary file %s left", t1);
+  free(t1);
+  cr_expect_str_eq(status_of(dir), "running");
 
   for (int k = 0; k < 3; k++) {
     cols cc;
@@ -392,10 +607,10 @@ Test(output, full_cycle_round_trips)
   cr_expect_eq(sl_writer_finish(w, &p, &in), SL_ERR_INVALID);
   sl_writer_destroy(&w);
   cr_expect_null(w);
-
-  const char *tmps[] = {"deck.ini.tmp", "profiles.csv.tmp", "series.csv.tmp",
-                        "summary.json.tmp"};
-  for (int i = 0; i < 4; i++) cr_expect(!exists(dir, tmps[i]), "%s left behind", tmps[i]);
+  sl_outdir_close(&od);
+  char *l = listing(dir);
+  cr_expect_str_eq(l, "deck.ini profiles.csv series.csv summary.json");
+  free(l);
 
   /* profiles.csv: header, cells x snapshots rows, every number bit-exact. */
   char *text = slurp(dir, "profiles.csv");
@@ -474,8 +689,9 @@ Test(output, failed_run_with_nan_stats_gives_valid_json)
 {
   char *dir = make_tmpdir();
   sl_params p = test_params();
+  sl_outdir *od = od_open(dir, 0);
   sl_writer *w = NULL;
-  cr_assert_eq(sl_writer_open(&w, dir, &p), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
   sl_run_info in = ok_info();
   in.status = "failed";
   in.message = "CVODE failed at t = 3.2 s: \"convergence\"";
@@ -488,6 +704,7 @@ Test(output, failed_run_with_nan_stats_gives_valid_json)
   in.stats.newton_iters = 0; /* krylov_per_newton undefined */
   cr_assert_eq(sl_writer_finish(w, &p, &in), SL_OK, "%s", sl_error_message());
   sl_writer_destroy(&w);
+  sl_outdir_close(&od);
   char *text = slurp(dir, "summary.json");
   cr_expect(strstr(text, "nan") == NULL && strstr(text, "inf") == NULL, "%s", text);
   cJSON *j = cJSON_Parse(text);
@@ -516,13 +733,15 @@ Test(output, linear_command_has_no_solver_object)
 {
   char *dir = make_tmpdir();
   sl_params p = test_params();
+  sl_outdir *od = od_open(dir, 0);
   sl_writer *w = NULL;
-  cr_assert_eq(sl_writer_open(&w, dir, &p), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_writer_open(&w, od, &p, "linear"), SL_OK, "%s", sl_error_message());
   sl_run_info in = ok_info();
   in.command = "linear";
   in.has_stats = 0;
   cr_assert_eq(sl_writer_finish(w, &p, &in), SL_OK, "%s", sl_error_message());
   sl_writer_destroy(&w);
+  sl_outdir_close(&od);
   char *text = slurp(dir, "summary.json");
   cJSON *j = cJSON_Parse(text);
   cr_assert_not_null(j);
@@ -533,12 +752,13 @@ Test(output, linear_command_has_no_solver_object)
   rm_dir(dir);
 }
 
-Test(output, destroy_without_finish_leaves_no_csv)
+Test(output, destroy_without_finish_leaves_no_csv_and_says_running)
 {
   char *dir = make_tmpdir();
   sl_params p = test_params();
+  sl_outdir *od = od_open(dir, 0);
   sl_writer *w = NULL;
-  cr_assert_eq(sl_writer_open(&w, dir, &p), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
   cols cc;
   sl_snapshot s = snap(&cc, p.cells, 0, 1.5);
   sl_obs o = obs_for(1.5);
@@ -547,35 +767,206 @@ Test(output, destroy_without_finish_leaves_no_csv)
   sl_writer_destroy(&w);
   cr_expect_null(w);
   sl_writer_destroy(&w); /* NULL is accepted */
-  cr_expect(!exists(dir, "profiles.csv") && !exists(dir, "profiles.csv.tmp"));
-  cr_expect(!exists(dir, "series.csv") && !exists(dir, "series.csv.tmp"));
-  cr_expect(!exists(dir, "summary.json") && !exists(dir, "summary.json.tmp"));
+  sl_outdir_close(&od);
+  cr_expect(!exists(dir, "profiles.csv") && !exists(dir, "series.csv"));
+  expect_no_tmp(dir);
+  /* what a reader finds: incomplete, and said so */
+  cr_expect_str_eq(status_of(dir), "running");
+  char *l = listing(dir);
+  cr_expect_str_eq(l, "deck.ini summary.json");
+  free(l);
   rm_dir(dir);
 }
 
-Test(output, force_keeps_old_files_until_replaced)
+/* An old complete result in the directory: the moment the writer opens,
+ * summary.json no longer says "ok" and the old profiles, series and deck are
+ * gone (a reader never sees the new deck beside the old data), other files
+ * stay; the "running" summary already has the new parameters. */
+Test(output, force_invalidates_previous_result_first)
 {
   char *dir = make_tmpdir();
   put(dir, "profiles.csv", "OLD PROFILES\n");
-  put(dir, "summary.json", "{\"status\": \"old\"}\n");
-  cr_expect_eq(sl_output_prepare_dir(dir, 0), SL_ERR_EXISTS);
-  cr_assert_eq(sl_output_prepare_dir(dir, 1), SL_OK);
+  put(dir, "series.csv", "OLD SERIES\n");
+  put(dir, "deck.ini", "OLD DECK\n");
+  put(dir, "summary.json", "{\"status\": \"ok\"}\n");
+  put(dir, "other.txt", "keep me\n");
+  put(dir, "profiles.csv.tmp", "a stale temporary file of 0.1.0\n");
+  put(dir, "series.csv.0123abcd.tmp", "a stale temporary file\n");
+  sl_outdir *od = NULL;
+  cr_expect_eq(sl_outdir_open(&od, dir, 0), SL_ERR_EXISTS);
+  od = od_open(dir, 1);
   sl_params p = test_params();
   sl_writer *w = NULL;
-  cr_assert_eq(sl_writer_open(&w, dir, &p), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
+  char *text = slurp(dir, "summary.json");
+  cJSON *j = cJSON_Parse(text);
+  cr_assert_not_null(j, "%s", text);
+  cr_expect_str_eq(cJSON_GetObjectItem(j, "status")->valuestring, "running");
+  cr_expect_eq(cJSON_GetObjectItem(j, "pid")->valuedouble, (double)getpid());
+  cr_expect_eq(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "parameters"), "h1_m")->valuedouble,
+               p.h1);
+  cJSON_Delete(j);
+  free(text);
+  cr_expect(!exists(dir, "profiles.csv") && !exists(dir, "series.csv"));
+  cr_expect(!exists(dir, "profiles.csv.tmp") && !exists(dir, "series.csv.0123abcd.tmp"));
+  char *deck = slurp(dir, "deck.ini");
+  cr_expect(strstr(deck, "1.385e-06 m"), "deck.ini is not the new deck:\n%s", deck);
+  free(deck);
+  char *t = slurp(dir, "other.txt");
+  cr_expect_str_eq(t, "keep me\n");
+  free(t);
+  sl_writer_destroy(&w);
+  sl_outdir_close(&od);
+  rm_dir(dir);
+}
+
+/* Planted links (where the temporary names of 0.1.0 were, and at a final
+ * name, one dangling): nothing is written through them, nothing outside
+ * the directory appears, and the results are regular files. */
+Test(output, symbolic_links_are_never_followed)
+{
+  char *base = make_tmpdir();
+  char *dir = join(base, "out"), *victim = join(base, "victim"), *nowhere = join(base, "nowhere");
+  cr_assert_eq(mkdir(dir, 0755), 0);
+  put(base, "victim", "precious\n");
+  const char *links[] = {"profiles.csv.tmp", "series.csv.tmp", "summary.json.tmp", "deck.ini"};
+  for (int i = 0; i < 4; i++) {
+    char *l = join(dir, links[i]);
+    cr_assert_eq(symlink(i == 1 ? nowhere : victim, l), 0);
+    free(l);
+  }
+  char *sj = join(dir, "summary.json");
+  cr_assert_eq(symlink(victim, sj), 0);
+  sl_outdir *od = od_open(dir, 1);
+  sl_params p = test_params();
+  sl_writer *w = NULL;
+  cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
   cols cc;
   sl_snapshot s = snap(&cc, p.cells, 0, 1.5);
   sl_obs o = obs_for(1.5);
   cr_assert_eq(sl_writer_snapshot(w, &s, &o), SL_OK);
   cols_free(&cc);
+  sl_run_info in = ok_info();
+  cr_assert_eq(sl_writer_finish(w, &p, &in), SL_OK, "%s", sl_error_message());
   sl_writer_destroy(&w);
-  char *t = slurp(dir, "profiles.csv");
-  cr_expect_str_eq(t, "OLD PROFILES\n");
+  sl_outdir_close(&od);
+  char *t = slurp(base, "victim");
+  cr_expect_str_eq(t, "precious\n");
   free(t);
-  t = slurp(dir, "summary.json");
-  cr_expect_str_eq(t, "{\"status\": \"old\"}\n");
-  free(t);
-  cr_expect(!exists(dir, "profiles.csv.tmp"));
+  cr_expect(!exists(base, "nowhere"), "a file was created through a dangling link");
+  const char *fin[] = {"profiles.csv", "series.csv", "summary.json", "deck.ini"};
+  for (int i = 0; i < 4; i++) {
+    char *f = join(dir, fin[i]);
+    struct stat st;
+    cr_expect(lstat(f, &st) == 0 && S_ISREG(st.st_mode), "%s is not a regular file", f);
+    free(f);
+  }
+  cr_expect_str_eq(status_of(dir), "ok");
+  free(sj);
+  free(nowhere);
+  free(victim);
+  free(dir);
+  rm_dir(base);
+}
+
+/* A rename that fails at the end (a directory sits where profiles.csv goes):
+ * summary.json says "failed" and why, never "ok". */
+Test(output, failed_rename_leaves_failed_summary)
+{
+  char *dir = make_tmpdir();
+  sl_params p = test_params();
+  sl_outdir *od = od_open(dir, 0);
+  sl_writer *w = NULL;
+  cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
+  cols cc;
+  sl_snapshot s = snap(&cc, p.cells, 0, 1.5);
+  sl_obs o = obs_for(1.5);
+  cr_assert_eq(sl_writer_snapshot(w, &s, &o), SL_OK);
+  cols_free(&cc);
+  char *blocker = join(dir, "profiles.csv");
+  cr_assert_eq(mkdir(blocker, 0755), 0);
+  put(blocker, "x", "x");
+  sl_run_info in = ok_info();
+  cr_expect_eq(sl_writer_finish(w, &p, &in), SL_ERR_IO);
+  cr_expect(strstr(sl_error_message(), "rename"), "message: %s", sl_error_message());
+  sl_writer_destroy(&w);
+  sl_outdir_close(&od);
+  char *text = slurp(dir, "summary.json");
+  cJSON *j = cJSON_Parse(text);
+  cr_assert_not_null(j, "%s", text);
+  cr_expect_str_eq(cJSON_GetObjectItem(j, "status")->valuestring, "failed");
+  cr_expect(strstr(cJSON_GetObjectItem(j, "message")->valuestring, "profiles.csv"), "%s", text);
+  cJSON_Delete(j);
+  free(text);
+  expect_no_tmp(dir);
+  free(blocker);
+  rm_dir(dir);
+}
+
+/* A file that cannot grow (RLIMIT_FSIZE in a child, as a full disk would
+ * do): the snapshot fails with SL_ERR_IO, finish keeps the complete output
+ * times (the partial one is cut off) and summary.json says "failed" with the
+ * reason.  47 cells make about 5.5 kB a snapshot; the limit lets 3 through. */
+Test(output, write_failure_keeps_completed_times_and_says_failed)
+{
+  char *dir = make_tmpdir();
+  sl_params p = test_params();
+  p.cells = 47;
+  long limit = 0;
+  pid_t pid = fork();
+  cr_assert(pid >= 0);
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    sl_outdir *od = NULL;
+    if (sl_outdir_open(&od, dir, 0) != SL_OK) _exit(10);
+    sl_writer *w = NULL;
+    if (sl_writer_open(&w, od, &p, "run") != SL_OK) _exit(11);
+    cols cc;
+    sl_snapshot s = snap(&cc, p.cells, 0, 1.5);
+    /* the size of one profiles.csv snapshot, measured on the first */
+    char *tn = tmp_of(dir, "profiles.csv"), *tp = join(dir, tn);
+    struct stat st0, st1;
+    if (stat(tp, &st0) != 0) _exit(12);
+    sl_obs o = obs_for(1.5);
+    if (sl_writer_snapshot(w, &s, &o) != SL_OK) _exit(13);
+    if (stat(tp, &st1) != 0) _exit(14);
+    limit = (long)(st0.st_size + 3.5 * (double)(st1.st_size - st0.st_size));
+    struct rlimit rl = {(rlim_t)limit, (rlim_t)limit};
+    if (setrlimit(RLIMIT_FSIZE, &rl) != 0) _exit(15);
+    int k = 1, rc = SL_OK;
+    for (; k < 10 && (rc = sl_writer_snapshot(w, &s, &o)) == SL_OK; k++) s.t = 1.5 + k;
+    if (rc != SL_ERR_IO || k != 3) _exit(16);
+    if (!strstr(sl_error_message(), "profiles.csv")) _exit(17);
+    sl_run_info in = ok_info();
+    if (sl_writer_finish(w, &p, &in) != SL_OK) _exit(18);
+    sl_writer_destroy(&w);
+    sl_outdir_close(&od);
+    cols_free(&cc);
+    _exit(0);
+  }
+  int st;
+  cr_assert_eq(waitpid(pid, &st, 0), pid);
+  cr_assert(WIFEXITED(st), "the child died of signal %d", WTERMSIG(st));
+  cr_assert_eq(WEXITSTATUS(st), 0, "the child failed at step %d", WEXITSTATUS(st));
+  char *text = slurp(dir, "summary.json");
+  cJSON *j = cJSON_Parse(text);
+  cr_assert_not_null(j, "%s", text);
+  cr_expect_str_eq(cJSON_GetObjectItem(j, "status")->valuestring, "failed");
+  const char *m = cJSON_GetObjectItem(j, "message")->valuestring;
+  cr_expect(strstr(m, "File too large") && strstr(m, "3 output times"), "message: %s", m);
+  cJSON_Delete(j);
+  free(text);
+  /* exactly 3 complete snapshots: header + 3 x 47 rows, 3 series rows */
+  char *prof = slurp(dir, "profiles.csv"), *ser = slurp(dir, "series.csv");
+  long nl = 0, ns = 0;
+  for (char *c = prof; *c; c++) nl += *c == '\n';
+  for (char *c = ser; *c; c++) ns += *c == '\n';
+  cr_expect_eq(nl, 1 + 3 * 47);
+  cr_expect_eq(ns, 1 + 3);
+  cr_expect(prof[strlen(prof) - 1] == '\n');
+  free(prof);
+  free(ser);
+  expect_no_tmp(dir);
   rm_dir(dir);
 }
 
@@ -584,13 +975,11 @@ Test(output, misuse_is_refused)
   char *dir = make_tmpdir();
   sl_params p = test_params();
   sl_writer *w = NULL;
-  cr_expect_eq(sl_writer_open(&w, NULL, &p), SL_ERR_INVALID);
-  char *missing = join(dir, "no/such/dir");
-  cr_expect_eq(sl_writer_open(&w, missing, &p), SL_ERR_IO);
-  cr_expect(strstr(sl_error_message(), missing) != NULL, "message: %s", sl_error_message());
+  cr_expect_eq(sl_writer_open(&w, NULL, &p, "run"), SL_ERR_INVALID);
+  sl_outdir *od = od_open(dir, 0);
+  cr_expect_eq(sl_writer_open(&w, od, &p, NULL), SL_ERR_INVALID);
   cr_expect_null(w);
-  free(missing);
-  cr_assert_eq(sl_writer_open(&w, dir, &p), SL_OK);
+  cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK);
   sl_run_info in = ok_info();
   cr_assert_eq(sl_writer_finish(w, &p, &in), SL_OK);
   cols cc;
@@ -599,5 +988,103 @@ Test(output, misuse_is_refused)
   cr_expect_eq(sl_writer_snapshot(w, &s, &o), SL_ERR_INVALID);
   cols_free(&cc);
   sl_writer_destroy(&w);
+  sl_outdir_close(&od);
+  rm_dir(dir);
+}
+
+/* ------------------------------------------------- names and printing */
+
+Test(output, default_dir_is_a_safe_subdirectory)
+{
+  static const struct {
+    const char *deck, *suffix, *want;
+  } c[] = {
+      {"inputs/paper_fig5.deck", "", "output/paper_fig5"},
+      {"inputs/paper_fig5.deck", "_linear", "output/paper_fig5_linear"},
+      {"..deck", "", "output/_"},
+      {"...deck", "", "output/__"},
+      {".deck", "", "output/_deck"},
+      {"a/b/.hidden.deck", "", "output/_hidden"},
+      {"dir/x.y.deck", "", "output/x.y"},
+      {"noext", "", "output/noext"},
+      {"..", "", "output/_"},
+      {"d/..deck", "_linear", "output/__linear"},
+      {"e\x1b[2J\n.deck", "", "output/e_[2J_"},
+      {"bad\xff\xfe.deck", "", "output/bad__"},
+      {"caf\xc3\xa9.deck", "", "output/caf\xc3\xa9"},
+      {"\xe2\x80\xae" "evil.deck", "", "output/_evil"},
+      {"dir/.deck", "", "output/_deck"},
+  };
+  for (size_t i = 0; i < sizeof c / sizeof *c; i++) {
+    char out[512];
+    cr_expect_eq(sl_output_default_dir(out, sizeof out, c[i].deck, c[i].suffix), SL_OK);
+    cr_expect_str_eq(out, c[i].want, "deck '%s'", c[i].deck);
+  }
+  /* a long name is cut to 200 bytes, not inside a character */
+  char longname[600] = "";
+  for (int i = 0; i < 150; i++) strcat(longname, "\xc3\xa9");
+  strcat(longname, ".deck");
+  char out[512];
+  cr_expect_eq(sl_output_default_dir(out, sizeof out, longname, "_linear"), SL_OK);
+  cr_expect_eq(strlen(out), strlen("output/") + 200 + strlen("_linear"), "%zu", strlen(out));
+  char tiny[8];
+  cr_expect_eq(sl_output_default_dir(tiny, sizeof tiny, "abcdef.deck", ""), SL_ERR_INVALID);
+}
+
+Test(output, printable_escapes_controls_and_bad_bytes)
+{
+  char out[256];
+  cr_expect_str_eq(sl_text_printable(out, sizeof out, "plain/caf\xc3\xa9 1.deck"),
+                   "plain/caf\xc3\xa9 1.deck");
+  cr_expect_str_eq(sl_text_printable(out, sizeof out, "a\x1b[31mb\nc\td\x7f"),
+                   "a\\x1B[31mb\\x0Ac\\x09d\\x7F");
+  /* C1 (U+009B, the one-byte CSI), a bidi override, a lone continuation
+   * byte, a truncated sequence, an overlong '/' and a surrogate */
+  cr_expect_str_eq(sl_text_printable(out, sizeof out, "\xc2\x9b|\xe2\x80\xae|\x80|\xe2\x80|"
+                                                      "\xc0\xaf|\xed\xa0\x80"),
+                   "\\u009B|\\u202E|\\x80|\\xE2\\x80|\\xC0\\xAF|\\xED\\xA0\\x80");
+  /* never cut inside an escape or a character */
+  char small[6];
+  cr_expect_str_eq(sl_text_printable(small, sizeof small, "ab\n"), "ab");
+  cr_expect_str_eq(sl_text_printable(small, sizeof small, "abcd\xc3\xa9"), "abcd");
+  cr_expect_str_eq(sl_text_printable(small, 1, "abc"), "");
+  cr_expect_eq(sl_text_utf8(out, sizeof out, "ok\xc3\xa9"), 1);
+  cr_expect_eq(sl_text_utf8(out, sizeof out, "x\xffy\n"), 0);
+  cr_expect_str_eq(out, "x\xef\xbf\xbdy\n");
+}
+
+/* summary.json is valid UTF-8 JSON whatever the deck path's bytes: the
+ * bytes that are not UTF-8 become U+FFFD in "deck" and deck_hex has them
+ * all; a valid path is kept exactly and has no deck_hex. */
+Test(output, summary_is_valid_utf8_for_any_path)
+{
+  char *dir = make_tmpdir();
+  sl_params p = test_params();
+  snprintf(p.deck_path, sizeof p.deck_path, "x\x1b[31m\n\xff\xc3(.deck");
+  sl_outdir *od = od_open(dir, 0);
+  sl_writer *w = NULL;
+  cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
+  sl_run_info in = ok_info();
+  cr_assert_eq(sl_writer_finish(w, &p, &in), SL_OK, "%s", sl_error_message());
+  sl_writer_destroy(&w);
+  sl_outdir_close(&od);
+  char *text = slurp(dir, "summary.json");
+  /* every byte: ASCII or part of a valid UTF-8 sequence, no raw control but
+   * the printer's tabs and newlines */
+  for (size_t i = 0; text[i];) {
+    unsigned char b = (unsigned char)text[i];
+    cr_assert(b >= 0x20 || b == '\t' || b == '\n', "raw control 0x%02X at %zu", b, i);
+    int l = sl_text_utf8_len((const unsigned char *)text + i, strlen(text + i));
+    cr_assert_gt(l, 0, "invalid UTF-8 at byte %zu:\n%s", i, text);
+    i += (size_t)l;
+  }
+  cJSON *j = cJSON_Parse(text);
+  cr_assert_not_null(j, "%s", text);
+  cr_expect_str_eq(cJSON_GetObjectItem(j, "deck")->valuestring,
+                   "x\x1b[31m\n\xef\xbf\xbd\xef\xbf\xbd(.deck");
+  cr_expect_str_eq(cJSON_GetObjectItem(j, "deck_hex")->valuestring,
+                   "781b5b33316d0affc3282e6465636b");
+  cJSON_Delete(j);
+  free(text);
   rm_dir(dir);
 }

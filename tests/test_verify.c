@@ -79,11 +79,13 @@ static void run_deck(const workdir *w, sl_params *p)
 {
   int rc = sl_deck_load(w->deck, p);
   cr_assert(rc == SL_OK, "sl_deck_load: %s", sl_error_message());
-  rc = sl_output_prepare_dir(w->out, 0);
-  cr_assert(rc == SL_OK, "sl_output_prepare_dir: %s", sl_error_message());
-  sl_driver_opts o = {w->out, 0, 0};
+  sl_outdir *od = NULL;
+  rc = sl_outdir_open(&od, w->out, 0);
+  cr_assert(rc == SL_OK, "sl_outdir_open: %s", sl_error_message());
+  sl_driver_opts o = {od, 0, 0};
   sl_run_info info;
   rc = sl_driver_run(p, &o, &info);
+  sl_outdir_close(&od);
   cr_assert(rc == SL_OK, "sl_driver_run: %s", sl_error_message());
 }
 

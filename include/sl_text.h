@@ -1,0 +1,43 @@
+/*
+ * sl_text.h - bytes from outside (paths, deck text) shown to a person or put
+ * into a UTF-8 file.  One owner for "is this UTF-8" and "how is a path
+ * printed", used by every message, table and file that names a path.
+ *
+ * A path is any byte string but NUL.  Printed raw, a control character in it
+ * would move the cursor, recolour the terminal or forge a line of output;
+ * bytes that are not UTF-8 would make a JSON or deck file invalid.
+ */
+#ifndef SL_TEXT_H
+#define SL_TEXT_H
+
+#include <stddef.h>
+
+/* Length (1..4) of the valid UTF-8 sequence at s (n bytes available, n >= 1),
+ * or 0 when s[0] does not start one: overlong forms, surrogates and code
+ * points above U+10FFFF are invalid. */
+int sl_text_utf8_len(const unsigned char *s, size_t n);
+
+/* Length (1..4) of the character at s (n >= 1 bytes) when sl_text_printable
+ * copies it as it is, 0 when it would be escaped (see below). */
+int sl_text_plain_len(const char *s, size_t n);
+
+/* s for a terminal or a text file: valid UTF-8 is copied, except that
+ *   - C0 controls (U+0000..U+001F) and DEL are written \xNN (newline \x0A),
+ *   - C1 controls (U+0080..U+009F) and the bidirectional and line/paragraph
+ *     separator controls (U+2028..U+202E, U+2066..U+2069) are written \uNNNN,
+ *   - every byte that is not part of valid UTF-8 is written \xNN,
+ * so the result is printable UTF-8 on one line.  A backslash is copied as it
+ * is (the text is for reading, not for parsing back).  Writes at most cap - 1
+ * bytes and a NUL (cap >= 1), never cutting an escape or a UTF-8 sequence,
+ * and returns out.  SL_TEXT_CAP(n) bytes always suffice for n input bytes. */
+char *sl_text_printable(char *out, size_t cap, const char *s);
+#define SL_TEXT_CAP(n) (6 * (n) + 1)
+
+/* s as valid UTF-8 for a JSON string: valid UTF-8 is copied unchanged (the
+ * JSON printer escapes the controls), every byte that is not part of valid
+ * UTF-8 becomes U+FFFD.  Returns 1 when s was valid UTF-8 (out == s), 0 when
+ * something was replaced.  Same cap rules as sl_text_printable;
+ * SL_TEXT_CAP(n) bytes suffice. */
+int sl_text_utf8(char *out, size_t cap, const char *s);
+
+#endif
