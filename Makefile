@@ -96,7 +96,9 @@ bench: $(BIN)/softlevel $(BUILD)/sl_err
 #
 #   make stress     the numerical hard cases (inputs/hard/*.deck) at N, 2N, 4N
 #                   cells with their checks and a table (tests/stress/stress.sh);
-#                   a few minutes, sequential
+#                   a few minutes, sequential; then the output directory
+#                   contract under real kills, pipes and (as root) a full
+#                   tmpfs (tests/stress/output.sh, `make stress-output`)
 #   make fuzz       libFuzzer on sl_deck_load for FUZZ_SECONDS (default 600),
 #                   seeded with inputs/*.deck and tests/decks/bad/*; crashers
 #                   go to build-fuzz/artifacts/ (make them tests/decks/fuzz/ files)
@@ -104,10 +106,14 @@ bench: $(BIN)/softlevel $(BUILD)/sl_err
 #                   build-san/ and run there
 #   make valgrind   a short run (256 cells, 3 outputs) of bin/softlevel under
 #                   valgrind --leak-check=full, which must be clean
-.PHONY: stress fuzz sanitize valgrind
+.PHONY: stress stress-output fuzz sanitize valgrind
 
 stress: $(BIN)/softlevel
 	BIN=$(BIN) sh tests/stress/stress.sh
+	BIN=$(BIN) sh tests/stress/output.sh
+
+stress-output: $(BIN)/softlevel
+	BIN=$(BIN) sh tests/stress/output.sh
 
 FUZZ_SECONDS ?= 600
 FUZZ_CC      ?= clang
