@@ -59,7 +59,7 @@ static void help(void)
          "           difference exceeds X (in units of h2, default 1e-4)\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
-         "  --force  write into a non-empty DIR (files are replaced atomically)\n"
+         "  --force  write into a non-empty DIR (its previous results are removed first)\n"
          "  -q       no progress line and no table\n\n"
          "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
          "             3 the solver failed (outputs so far kept), 130 interrupted\n\n"
