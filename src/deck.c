@@ -314,7 +314,6 @@ static void ctx_free(ctx *c)
 
 /* ------------------------------------------------ step 1: text and lines */
 
-/* Length of the valid UTF-8 sequence at s (n bytes left), 0 if invalid. */
 /* The section and key a raw line is about, for messages ("[time] outputs: "),
  * or "" when the line has no '=' before any comment (an over-long comment
  * line has no key: "# a = b" or "; a = b" must not name one). */

@@ -28,6 +28,7 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include "sl_deck.h"
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_text.h"
@@ -1087,4 +1088,37 @@ Test(output, summary_is_valid_utf8_for_any_path)
   cJSON_Delete(j);
   free(text);
   rm_dir(dir);
+}
+
+/* `run DIR/deck.ini` works whatever bytes the deck's path had: control
+ * characters, bytes that are not UTF-8, and a long path of two-byte
+ * characters (the comment is cut into lines between characters, never
+ * inside one, which would make both lines invalid UTF-8). */
+Test(output, deck_ini_loads_again_for_any_path)
+{
+  static sl_params p, q;
+  cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK, "%s", sl_error_message());
+  char odd[3][1200];
+  snprintf(odd[0], sizeof odd[0], "x\x1b[31m\nforged: ok\xff\xfe\x7f.deck");
+  snprintf(odd[1], sizeof odd[1], "x"); /* then byte 120 is inside an e-acute */
+  for (int i = 0; i < 100; i++) strcat(odd[1], "\xc3\xa9");
+  strcat(odd[1], ".deck");
+  odd[2][0] = '\0';
+  for (int i = 0; i < 300; i++) strcat(odd[2], "\xc3\xa9\xff");
+  for (int k = 0; k < 3; k++) {
+    snprintf(p.deck_path, sizeof p.deck_path, "%s", odd[k]);
+    char *dir = make_tmpdir();
+    sl_outdir *od = od_open(dir, 0);
+    sl_writer *w = NULL;
+    cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
+    sl_writer_destroy(&w);
+    sl_outdir_close(&od);
+    char *ini = join(dir, "deck.ini");
+    cr_expect_eq(sl_deck_load(ini, &q), SL_OK, "path %d: %s", k, sl_error_message());
+    cr_expect_eq(q.h1, p.h1);
+    cr_expect_eq(q.n_outputs, p.n_outputs);
+    free(ini);
+    rm_dir(dir);
+  }
+  sl_deck_finalize();
 }
