@@ -40,6 +40,7 @@
 #include <cJSON.h>
 
 #include "sl_error.h"
+#include "sl_text.h"
 
 #define PROFILE_HEADER "t_s,x_m,h_m,delta_m,us_m,p_Pa"
 #define SERIES_HEADER_START "t_s,"
@@ -601,13 +602,25 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
   if (out && fmt == SL_COMPARE_CSV) {
     fprintf(out, "t_s,max_dh_%s,rms_dh_%s,max_ddelta_%s,rms_ddelta_%s\n", lab, lab, lab, lab);
   } else if (out) {
+    /* the directory names as a terminal may show them (control bytes escaped) */
+    char *ea = malloc(SL_TEXT_CAP(strlen(dir_a))), *eb = malloc(SL_TEXT_CAP(strlen(dir_b)));
+    if (!ea || !eb) {
+      free(ea);
+      free(eb);
+      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+      goto done;
+    }
+    sl_text_printable(ea, SL_TEXT_CAP(strlen(dir_a)), dir_a);
+    sl_text_printable(eb, SL_TEXT_CAP(strlen(dir_b)), dir_b);
     if (o->scale_m > 0.0)
       fprintf(out, "# A = %s, B = %s, scale = %g m (--scale; h2 = %g m in A, %g m in B), %ld "
                    "cells, tolerance %g scale\n",
-              dir_a, dir_b, L, sa.h2, sb.h2, n, tol);
+              ea, eb, L, sa.h2, sb.h2, n, tol);
     else
-      fprintf(out, "# A = %s, B = %s, h2 = %g m, %ld cells, tolerance %g h2\n", dir_a, dir_b,
-              L, n, tol);
+      fprintf(out, "# A = %s, B = %s, h2 = %g m, %ld cells, tolerance %g h2\n", ea, eb, L, n,
+              tol);
+    free(ea);
+    free(eb);
     char c[4][24];
     snprintf(c[0], sizeof c[0], "max|dh|/%s", lab);
     snprintf(c[1], sizeof c[1], "rms_dh/%s", lab);
