@@ -42,6 +42,17 @@ void sl_deck_defaults(sl_params *p);
  * stderr. */
 int sl_deck_load(const char *path, sl_params *p);
 
+/* The factor of a UDUNITS-2 unit (text, e.g. "um") to the SI unit si (e.g.
+ * "m"), by the deck's own rules (a pure multiple: no offset, timestamp or
+ * logarithmic unit): a value x in unit is x * (*mul) / (*div) in si, the
+ * division by an integer where that rounds once (120 nm -> 1.2e-7 m exactly
+ * as a deck value).  Returns SL_OK; SL_ERR_INVALID with why (a phrase such as
+ * "unknown unit 'furlongz'" or "'s' is not convertible to m") filled;
+ * SL_ERR_LIB (no unit database) or SL_ERR_NOMEM.  Uses the unit system that
+ * sl_deck_load keeps (sl_deck_finalize frees it). */
+int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *div, char *why,
+                        size_t nwhy);
+
 /* Free the UDUNITS-2 unit system that sl_deck_load reads once per process
  * and keeps; sl_deck_load reads it again if called afterwards. */
 void sl_deck_finalize(void);

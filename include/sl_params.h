@@ -22,12 +22,20 @@ typedef enum {
   SL_DRAG_OFF = 2
 } sl_drag;
 typedef enum { SL_LIQUID_LUBRICATION = 0, SL_LIQUID_STOKES = 1 } sl_liquid;
+/* [initial] shape, in the deck's order of choices */
+typedef enum {
+  SL_INITIAL_STEP = 0,        /* sharp step at x_step */
+  SL_INITIAL_SMOOTH_STEP = 1, /* h1 + (h2/2)(1 + tanh((x - x_step)/width)) */
+  SL_INITIAL_PROFILE = 2,     /* a CSV profile (sl_initial.h) */
+  SL_INITIAL_RESTART = 3      /* a result directory's state */
+} sl_initial_shape;
 
 typedef struct sl_params {
   char deck_path[4096]; /* the deck file as given on the command line */
 
   /* [film] */
-  double h1;    /* m, liquid thickness on the thin side (x < 0) */
+  double h1;    /* m, liquid thickness on the thin side (x < x_step); with a profile
+                   or a restart, the far fields the deck's checks and h0 use */
   double h2;    /* m, step height; thick side is h1 + h2 */
   double gamma; /* N/m, liquid-air surface tension */
   double eta;   /* Pa s, viscosity */
@@ -41,6 +49,15 @@ typedef struct sl_params {
   sl_mobility mobility;
   sl_drag drag;
   sl_liquid liquid;
+
+  /* [initial] (sl_initial.h) */
+  sl_initial_shape initial;
+  double x_step;          /* m, step position (step, smooth_step, restart's observables) */
+  double width;           /* m, smooth_step's tanh width; NaN otherwise */
+  char initial_file[4096];/* profile: the CSV, resolved against the deck's directory */
+  char from_dir[4096];    /* restart: the result directory, resolved likewise */
+  double from_time;       /* s, restart: the output time to continue from; NaN: the last
+                             complete one */
 
   /* [grid] */
   double xmin, xmax; /* m */

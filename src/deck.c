@@ -37,6 +37,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <ini.h>
 #include <udunits2.h>
@@ -60,17 +61,19 @@ typedef enum {
   K_TIMES,     /* comma-separated list of times */
   K_REAL,      /* dimensionless real */
   K_INT,       /* integer, no unit */
-  K_CHOICE     /* one word of a list */
+  K_CHOICE,    /* one word of a list */
+  K_PATH       /* a file or directory, relative to the deck's directory or absolute */
 } kind;
 
 typedef enum {
   REQ_NO,      /* has a default */
   REQ_YES,     /* must be given */
   REQ_ELASTIC, /* must be given when type = elastic (mu/E: one of the two) */
-  REQ_TIME     /* outputs, or first + last + count */
+  REQ_TIME,    /* outputs, or first + last + count */
+  REQ_SHAPE    /* [initial]: required by one shape, not allowed with the others */
 } req;
 
-typedef enum { ST_NONE, ST_DOUBLE, ST_INT, ST_LONG } store;
+typedef enum { ST_NONE, ST_DOUBLE, ST_INT, ST_LONG, ST_PATH } store;
 
 typedef struct {
   const char *section, *key;
@@ -119,11 +122,29 @@ static const key_def keys[] = {
   {"model", "liquid", K_CHOICE, "", REQ_NO, 0, "lubrication", NAN, NAN, 0, 0,
    "lubrication|stokes", ST_NONE, 0, "liquid model"},
 
+  {"initial", "shape", K_CHOICE, "", REQ_NO, 0, "step", NAN, NAN, 0, 0,
+   "step|smooth_step|profile|restart", ST_NONE, 0,
+   "the liquid at t = 0: sharp step | tanh step | CSV profile (file) | a result (from)"},
+  {"initial", "x_step", K_LENGTH, "m", REQ_NO, 0, "0 um", NAN, NAN, 0, 0, NULL,
+   ST_DOUBLE, OFF(x_step),
+   "step position, xmin < x_step < xmax (step, smooth_step; restart: observables)"},
+  {"initial", "width", K_LENGTH, "m", REQ_SHAPE, 0, "required if smooth_step", 0, INF, 1, 1,
+   NULL, ST_DOUBLE, OFF(width),
+   "smooth_step: thickness h1 + (h2/2)(1 + tanh((x - x_step)/width))"},
+  {"initial", "file", K_PATH, "", REQ_SHAPE, 0, "required if profile", NAN, NAN, 0, 0, NULL,
+   ST_PATH, OFF(initial_file),
+   "profile: CSV 'x [unit],h [unit]' or 'x [unit],thickness [unit]' (README)"},
+  {"initial", "from", K_PATH, "", REQ_SHAPE, 0, "required if restart", NAN, NAN, 0, 0, NULL,
+   ST_PATH, OFF(from_dir), "restart: a result directory of `softlevel run`"},
+  {"initial", "from_time", K_TIME, "s", REQ_SHAPE, 0, "restart: its last complete time", 0,
+   INF, 0, 1, NULL, ST_DOUBLE, OFF(from_time),
+   "restart: one of the result's output times to continue from"},
+
   {"grid", "xmin", K_LENGTH, "m", REQ_NO, -20e-6, "-20 um", NAN, NAN, 0, 0,
    NULL, ST_DOUBLE, OFF(xmin),
-   "left end of the domain, < 0 (the step is at x = 0), < xmax"},
+   "left end of the domain, < xmax (and < x_step)"},
   {"grid", "xmax", K_LENGTH, "m", REQ_NO, 20e-6, "20 um", NAN, NAN, 0, 0, NULL,
-   ST_DOUBLE, OFF(xmax), "right end of the domain, > 0"},
+   ST_DOUBLE, OFF(xmax), "right end of the domain (> x_step)"},
   {"grid", "cells", K_INT, "", REQ_NO, 2048, "2048", 16, 1048576, 0, 0, NULL,
    ST_LONG, OFF(cells), "number of finite-volume cells"},
 
@@ -159,11 +180,13 @@ static const key_def keys[] = {
 
 #define NKEYS (sizeof keys / sizeof keys[0])
 
+static void choice_word(const char *choices, int i, char *buf, size_t n);
+
 static const struct {
   const char *name;
   int required;
-} sections[] = {{"film", 1},  {"substrate", 1}, {"model", 0},
-                {"grid", 0},  {"time", 1},      {"solver", 0}};
+} sections[] = {{"film", 1}, {"substrate", 1}, {"model", 0}, {"initial", 0},
+                {"grid", 0}, {"time", 1},      {"solver", 0}};
 
 #define NSECTIONS (sizeof sections / sizeof sections[0])
 
@@ -194,6 +217,7 @@ static const char *kind_noun(kind k)
   case K_REAL: return "a dimensionless number";
   case K_INT: return "an integer";
   case K_CHOICE: return "one of";
+  case K_PATH: return "a path";
   }
   return "a value";
 }
@@ -263,6 +287,7 @@ typedef struct {
   /* per key: where it was seen (0: not given) and its converted value */
   int seen[NKEYS];
   const char *given[NKEYS]; /* the value text, for messages */
+  char *pathv[NKEYS];       /* K_PATH: the path resolved against the deck's directory */
   double val[NKEYS];
   long ival[NKEYS];
   int choice[NKEYS];
@@ -311,6 +336,7 @@ static void ctx_free(ctx *c)
   free(c->ent);
   for (int i = 0; i < c->nhdr; i++) free(c->hdr[i].name);
   free(c->hdr);
+  for (size_t k = 0; k < NKEYS; k++) free(c->pathv[k]);
   /* c->units is the process-wide system (units_system()): not freed here */
 }
 
@@ -549,20 +575,10 @@ static const char *skip_blank(const char *s)
   return s;
 }
 
-/* x in the SI unit.  UDUNITS multiplies by the factor, and 1e-9 is not a
+/* Values in the SI unit.  UDUNITS multiplies by the factor, and 1e-9 is not a
  * double, so 120 nm would become 1.2000000000000002e-07 m; dividing by the
- * integer 1e9 instead rounds once and gives the double nearest to 1.2e-7. */
-static double convert(cv_converter *cv, double x)
-{
-  double f = cv_convert_double(cv, 1.0);
-  if (cv_convert_double(cv, 0.0) == 0.0 && f > 0 && isfinite(f)) {
-    if (f >= 1 && f < 9007199254740992.0 && f == nearbyint(f)) return x * f;
-    double inv = 1.0 / f, r = nearbyint(inv);
-    if (f < 1 && r < 9007199254740992.0 && fabs(inv - r) <= 1e-12 * r)
-      return x / r;
-  }
-  return cv_convert_double(cv, x);
-}
+ * integer 1e9 instead rounds once and gives the double nearest to 1.2e-7
+ * (unit_factor below returns that integer as div). */
 
 /* Why the conversion of a unit to SI is not a pure scale x -> a x (a > 0),
  * into why (empty when it is one).  ut_are_convertible also accepts, for a
@@ -645,6 +661,55 @@ static void not_a_scale(const ut_unit *given, cv_converter *cv, char *why, size_
              c0, c1, c2);
 }
 
+typedef enum { U_OK, U_UNKNOWN, U_DIMENSION, U_NOT_SCALE, U_NOMEM } unit_status;
+
+/* The scale of the unit text u (trimmed) to the SI unit si: a value x in u is
+ * x * mul / div in si, with div an integer when 1/scale is one (convert()),
+ * else mul the scale and div 1.  U_DIMENSION and U_NOT_SCALE say why in why
+ * (U_DIMENSION: "" unless u is an offset, timestamp or logarithmic unit). */
+static unit_status unit_factor(ut_system *sys, const char *u, const char *si_text, double *mul,
+                               double *div, char *why, size_t n)
+{
+  why[0] = '\0';
+  ut_unit *given = ut_parse(sys, u, UT_UTF8);
+  if (!given) return U_UNKNOWN;
+  ut_unit *si = ut_parse(sys, si_text, UT_ASCII);
+  if (!si) {
+    ut_free(given);
+    return U_NOMEM;
+  }
+  unit_status st = U_OK;
+  if (!ut_are_convertible(given, si)) {
+    unit_kind_why(given, why, n); /* 's @ 3' is a date: say so */
+    st = U_DIMENSION;
+  } else {
+    cv_converter *cv = ut_get_converter(given, si);
+    if (!cv) {
+      st = U_NOMEM;
+    } else {
+      not_a_scale(given, cv, why, n);
+      if (why[0]) {
+        st = U_NOT_SCALE;
+      } else {
+        /* the same arithmetic as convert(): x * f for an integer f, x / r
+         * when 1/f is the integer r */
+        double f = cv_convert_double(cv, 1.0), inv = 1.0 / f, r = nearbyint(inv);
+        *mul = f;
+        *div = 1.0;
+        if (!(f >= 1 && f < 9007199254740992.0 && f == nearbyint(f)) && f < 1 &&
+            r < 9007199254740992.0 && fabs(inv - r) <= 1e-12 * r) {
+          *mul = 1.0;
+          *div = r;
+        }
+      }
+      cv_free(cv);
+    }
+  }
+  ut_free(si);
+  ut_free(given);
+  return st;
+}
+
 /* Read "<number> <unit>" of the given kind into SI.  Returns 0 or fails with
  * a message about item (the text shown as "got '...'"). */
 static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
@@ -707,58 +772,44 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
   }
   snprintf(ubuf, sizeof ubuf, "%s", u);
   ut_trim(ubuf, UT_UTF8);
-  ut_unit *given = ut_parse(c->units, ubuf, UT_UTF8);
-  if (!given) {
+  double mul = 1.0, div = 1.0;
+  char why[160];
+  switch (unit_factor(c->units, ubuf, d->unit, &mul, &div, why, sizeof why)) {
+  case U_NOMEM:
+    c->nomem = 1; /* the SI units of the table always parse */
+    return -1;
+  case U_UNKNOWN:
     fail(c, line, "[%s] %s: expected %s with a unit (e.g. '%s'), got '%s' "
          "(unknown unit '%s')",
          d->section, d->key, noun, kind_example(d->kind), item, ubuf);
     return -1;
-  }
-  ut_unit *si = ut_parse(c->units, d->unit, UT_ASCII);
-  if (!si) {
-    ut_free(given);
-    c->nomem = 1; /* the SI units of the table always parse */
-    return -1;
-  }
-  int rc = 0;
-  if (!ut_are_convertible(given, si)) {
-    char why[160], note[sizeof ubuf + 200] = "";
-    unit_kind_why(given, why, sizeof why); /* 's @ 3' is a date: say so */
+  case U_DIMENSION: {
+    char note[sizeof ubuf + 200] = "";
     if (why[0]) snprintf(note, sizeof note, " ('%s' is %s)", ubuf, why);
     fail(c, line, "[%s] %s: expected %s (a unit convertible to %s), got '%s'%s",
          d->section, d->key, noun, d->unit, item, note);
-    rc = -1;
-  } else {
-    cv_converter *cv = ut_get_converter(given, si);
-    if (!cv) {
-      c->nomem = 1;
-      rc = -1;
-    } else {
-      char why[160];
-      not_a_scale(given, cv, why, sizeof why);
-      *out = why[0] ? NAN : convert(cv, x);
-      cv_free(cv);
-      if (why[0]) {
-        fail(c, line, "[%s] %s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
-             "got '%s' ('%s' is %s)",
-             d->section, d->key, noun, d->unit, kind_example(d->kind), item, ubuf, why);
-        rc = -1;
-      } else if (!isfinite(*out)) {
-        fail(c, line, "[%s] %s: expected a finite value, got '%s'", d->section,
-             d->key, item);
-        rc = -1;
-      } else if (*out != 0.0 && fabs(*out) < DBL_MIN) {
-        /* '1e-300 fm' is 1e-315 m, subnormal: > 0 but zero for the solver */
-        fail(c, line, "[%s] %s: expected a value of at least %.3g %s in magnitude, "
-             "got '%s' (%.3g %s, below double precision's normal range)",
-             d->section, d->key, DBL_MIN, d->unit, item, *out, d->unit);
-        rc = -1;
-      }
-    }
+    return -1;
   }
-  ut_free(si);
-  ut_free(given);
-  return rc;
+  case U_NOT_SCALE:
+    fail(c, line, "[%s] %s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
+         "got '%s' ('%s' is %s)",
+         d->section, d->key, noun, d->unit, kind_example(d->kind), item, ubuf, why);
+    return -1;
+  case U_OK: break;
+  }
+  *out = x * mul / div;
+  if (!isfinite(*out)) {
+    fail(c, line, "[%s] %s: expected a finite value, got '%s'", d->section, d->key, item);
+    return -1;
+  }
+  if (*out != 0.0 && fabs(*out) < DBL_MIN) {
+    /* '1e-300 fm' is 1e-315 m, subnormal: > 0 but zero for the solver */
+    fail(c, line, "[%s] %s: expected a value of at least %.3g %s in magnitude, "
+         "got '%s' (%.3g %s, below double precision's normal range)",
+         d->section, d->key, DBL_MIN, d->unit, item, *out, d->unit);
+    return -1;
+  }
+  return 0;
 }
 
 static int check_range(ctx *c, const key_def *d, double v, const char *item,
@@ -772,11 +823,57 @@ static int check_range(ctx *c, const key_def *d, double v, const char *item,
   return -1;
 }
 
+/* A path value, resolved: absolute as given, else relative to the deck's
+ * directory, made absolute with the working directory so that the effective
+ * deck (written into the output directory) names the same file when it is
+ * loaded again from there.  Nothing is opened here: the module that reads
+ * the path reports what it finds (sl_initial). */
+#define PATH_CAP sizeof(((sl_params *)0)->initial_file)
+static int resolve_path(ctx *c, const key_def *d, const char *v, int line, char **out)
+{
+  if (!v[0]) {
+    fail(c, line, "[%s] %s: expected %s (e.g. 'scan.csv'), got an empty value", d->section,
+         d->key, kind_noun(d->kind));
+    return -1;
+  }
+  char cwd[PATH_CAP] = "";
+  size_t dl = 0; /* the deck's directory: c->path up to its last '/' */
+  const char *slash = strrchr(c->path, '/');
+  if (slash) dl = (size_t)(slash - c->path);
+  if (v[0] != '/' && c->path[0] != '/' && !getcwd(cwd, sizeof cwd)) {
+    fail(c, line, "[%s] %s: expected a path the working directory can resolve, got '%s' "
+         "(getcwd: %s)", d->section, d->key, v, strerror(errno));
+    return -1;
+  }
+  char *r = malloc(PATH_CAP);
+  if (!r) return c->nomem = 1, -1;
+  int n;
+  if (v[0] == '/') n = snprintf(r, PATH_CAP, "%s", v);
+  else if (c->path[0] == '/') n = snprintf(r, PATH_CAP, "%.*s/%s", (int)dl, c->path, v);
+  else if (slash) n = snprintf(r, PATH_CAP, "%s/%.*s/%s", cwd, (int)dl, c->path, v);
+  else n = snprintf(r, PATH_CAP, "%s/%s", cwd, v);
+  if (n < 0 || (size_t)n >= PATH_CAP) {
+    free(r);
+    fail(c, line, "[%s] %s: expected a path of at most %zu bytes once resolved against the "
+         "deck's directory, got '%s'", d->section, d->key, PATH_CAP - 1, v);
+    return -1;
+  }
+  *out = r;
+  return 0;
+}
+
 static void convert_entry(ctx *c, int k, const entry *e)
 {
   const key_def *d = &keys[k];
   const char *v = e->value;
   switch (d->kind) {
+  case K_PATH: {
+    char *r = NULL;
+    if (resolve_path(c, d, v, e->line, &r)) return;
+    c->pathv[k] = r;
+    c->seen[k] = e->line;
+    return;
+  }
   case K_CHOICE: {
     const char *p = d->choices;
     for (int i = 0;; i++) {
@@ -865,19 +962,73 @@ static void convert_entry(ctx *c, int k, const entry *e)
 
 /* ----------------------------------------- step 4: checks over several keys */
 
-#define K(name) key_index_checked(name)
-static int key_index_checked(const char *key)
-{
-  for (size_t i = 0; i < NKEYS; i++)
-    if (!strcmp(keys[i].key, key)) return (int)i;
-  return -1; /* not reached: every name used below is in the table */
-}
+/* The table index of [section] key: the section is part of the name, so a key
+ * of one section never stands for a same-named key of another ([initial] shape,
+ * [substrate] type).  Every name used below is in the table; a misspelt one is a
+ * programming error caught by the tests (index -1 would be out of bounds). */
+#define K(section, name) key_index(section, name)
 
 static int later(int a, int b) { return a > b ? a : b; }
 
+/* Which [initial] keys go with which shape: each key of a shape-bound key is
+ * refused with the other shapes; required ones are an error when missing. */
+static const struct {
+  const char *key;
+  unsigned shapes; /* bit s: allowed with shape s (sl_initial_shape) */
+  int required;    /* 1: required with those shapes */
+} shape_keys[] = {
+    {"x_step", 1u << SL_INITIAL_STEP | 1u << SL_INITIAL_SMOOTH_STEP | 1u << SL_INITIAL_RESTART, 0},
+    {"width", 1u << SL_INITIAL_SMOOTH_STEP, 1},
+    {"file", 1u << SL_INITIAL_PROFILE, 1},
+    {"from", 1u << SL_INITIAL_RESTART, 1},
+    {"from_time", 1u << SL_INITIAL_RESTART, 0},
+};
+
+/* [initial]: keys for the shape, and a step inside the domain [xmin, xmax]
+ * (given as texts txmin, txmax for messages; gl: their line). */
+static void initial_checks(ctx *c, double xmin, double xmax, const char *txmin,
+                           const char *txmax, int gl)
+{
+  int ks = K("initial", "shape");
+  int shape = c->seen[ks] ? c->choice[ks] : SL_INITIAL_STEP;
+  char sname[32];
+  choice_word(keys[ks].choices, shape, sname, sizeof sname);
+  for (size_t i = 0; i < sizeof shape_keys / sizeof shape_keys[0]; i++) {
+    int k = K("initial", shape_keys[i].key);
+    int ok = (shape_keys[i].shapes >> shape) & 1u;
+    if (c->seen[k] && !ok) {
+      char with[96] = "";
+      for (int s = 0; s <= SL_INITIAL_RESTART; s++)
+        if ((shape_keys[i].shapes >> s) & 1u) {
+          char w[32];
+          choice_word(keys[ks].choices, s, w, sizeof w);
+          strncat(with, with[0] ? " or " : "", sizeof with - strlen(with) - 1);
+          strncat(with, w, sizeof with - strlen(with) - 1);
+        }
+      fail(c, c->seen[k], "[initial] %s: expected only with shape = %s, got it with shape = "
+           "%s%s", keys[k].key, with, sname, c->seen[ks] ? "" : " (the default)");
+    } else if (!c->seen[k] && ok && shape_keys[i].required) {
+      fail(c, c->seen[ks] ? c->seen[ks] : NO_LINE,
+           "[initial] %s: expected %s with shape = %s, got none", keys[k].key,
+           kind_noun(keys[k].kind), sname);
+    }
+  }
+  int kx = K("initial", "x_step");
+  if (shape == SL_INITIAL_STEP || shape == SL_INITIAL_SMOOTH_STEP) {
+    double xs = c->seen[kx] ? c->val[kx] : keys[kx].def;
+    if (!(xmin < xs && xs < xmax)) {
+      int l = later(gl == NO_LINE ? 0 : gl, c->seen[kx]);
+      fail(c, l ? l : NO_LINE,
+           "[initial] x_step: expected a step inside the domain (xmin < x_step < xmax), "
+           "got x_step = '%s', xmin = '%s', xmax = '%s'",
+           c->seen[kx] ? c->given[kx] : keys[kx].def_text, txmin, txmax);
+    }
+  }
+}
+
 static void cross_checks(ctx *c)
 {
-  int ktype = K("type"), kmu = K("mu"), kE = K("E"), ks0 = K("s0");
+  int ktype = K("substrate", "type"), kmu = K("substrate", "mu"), kE = K("substrate", "E"), ks0 = K("substrate", "s0");
   int rigid = c->seen[ktype] && c->choice[ktype] == SL_SUBSTRATE_RIGID;
   int has_sub = 0, has_sec[NSECTIONS] = {0};
   for (int i = 0; i < c->nhdr; i++) {
@@ -923,7 +1074,7 @@ static void cross_checks(ctx *c)
   }
 
   /* [grid] */
-  int kxmin = K("xmin"), kxmax = K("xmax");
+  int kxmin = K("grid", "xmin"), kxmax = K("grid", "xmax");
   double xmin = c->seen[kxmin] ? c->val[kxmin] : keys[kxmin].def;
   double xmax = c->seen[kxmax] ? c->val[kxmax] : keys[kxmax].def;
   const char *txmin = c->seen[kxmin] ? c->given[kxmin] : keys[kxmin].def_text;
@@ -933,15 +1084,12 @@ static void cross_checks(ctx *c)
   if (!(xmin < xmax))
     fail(c, gl, "[grid] xmin, xmax: expected xmin < xmax, got xmin = '%s', "
          "xmax = '%s'", txmin, txmax);
-  else if (!(xmin < 0 && 0 < xmax))
-    fail(c, gl,
-         "[grid] xmin, xmax: expected a domain containing the step at x = 0 "
-         "(xmin < 0 < xmax), got xmin = '%s', xmax = '%s'",
-         txmin, txmax);
+  else
+    initial_checks(c, xmin, xmax, txmin, txmax, gl);
 
   /* [time] */
-  int kout = K("outputs"), kfirst = K("first"), klast = K("last"),
-      kcount = K("count");
+  int kout = K("time", "outputs"), kfirst = K("time", "first"), klast = K("time", "last"),
+      kcount = K("time", "count");
   int any_log = c->seen[kfirst] || c->seen[klast] || c->seen[kcount];
   if (c->seen[kout] && any_log) {
     int l = c->seen[kfirst] ? c->seen[kfirst]
@@ -1025,8 +1173,8 @@ static double relaxation_time(const sl_params *p)
  * precision: a deck `check` passes must not end in a library failure. */
 static void physical_checks(ctx *c, const sl_params *p)
 {
-  int l_film = later(later(c->seen[K("h1")], c->seen[K("h2")]),
-                     later(c->seen[K("gamma")], c->seen[K("eta")]));
+  int l_film = later(later(c->seen[K("film", "h1")], c->seen[K("film", "h2")]),
+                     later(c->seen[K("film", "gamma")], c->seen[K("film", "eta")]));
   double h0 = sl_params_h0(p), cube = h0 * h0 * h0, rate = p->gamma * cube / p->eta;
   if (!(isfinite(rate) && rate >= DBL_MIN && isfinite(cube) && cube >= DBL_MIN)) {
     fail(c, l_film ? l_film : NO_LINE,
@@ -1037,9 +1185,9 @@ static void physical_checks(ctx *c, const sl_params *p)
     return;
   }
   double L = p->xmax - p->xmin;
-  int l_grid = later(c->seen[K("xmin")], c->seen[K("xmax")]);
+  int l_grid = later(c->seen[K("grid", "xmin")], c->seen[K("grid", "xmax")]);
   if (p->liquid == SL_LIQUID_LUBRICATION && !(p->h1 + p->h2 < L)) {
-    int l = later(later(c->seen[K("h1")], c->seen[K("h2")]), l_grid);
+    int l = later(later(c->seen[K("film", "h1")], c->seen[K("film", "h2")]), l_grid);
     fail(c, l ? l : NO_LINE,
          "[film] h1, h2: expected a film thinner than the domain is long (the lubrication "
          "equation assumes a film much thinner than its lateral scales), got the thick "
@@ -1050,9 +1198,9 @@ static void physical_checks(ctx *c, const sl_params *p)
   }
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = sl_params_elastic_range(p), b = p->gamma / (2.0 * p->mu);
-    int ks = later(later(c->seen[K("mu")], c->seen[K("E")]), c->seen[K("s0")]);
+    int ks = later(later(c->seen[K("substrate", "mu")], c->seen[K("substrate", "E")]), c->seen[K("substrate", "s0")]);
     if (!(isfinite(le) && le >= DBL_MIN && isfinite(b) && b >= DBL_MIN)) {
-      fail(c, later(ks, c->seen[K("gamma")]) ? later(ks, c->seen[K("gamma")]) : NO_LINE,
+      fail(c, later(ks, c->seen[K("film", "gamma")]) ? later(ks, c->seen[K("film", "gamma")]) : NO_LINE,
            "[substrate] mu, s0: expected an elastic range l_e = (gamma s0^3/(3 mu))^(1/4) "
            "and a length gamma/(2 mu) that are finite doubles of normal size, got "
            "l_e = %.3g m, gamma/(2 mu) = %.3g m",
@@ -1062,13 +1210,13 @@ static void physical_checks(ctx *c, const sl_params *p)
   }
   if (p->n_outputs > 0) {
     double tau = relaxation_time(p), t = p->t_out[p->n_outputs - 1];
-    int lt = c->seen[K("outputs")] ? c->seen[K("outputs")] : c->seen[K("last")];
+    int lt = c->seen[K("time", "outputs")] ? c->seen[K("time", "outputs")] : c->seen[K("time", "last")];
     if (!(t <= MAX_RELAXATIONS * tau))
       fail(c, lt ? lt : NO_LINE,
            "[time] %s: expected output times up to %.0g relaxation times of the domain's "
            "longest mode, tau_L ~ 3 eta (L/pi)^4/(gamma h0^3) = %.3g s (after 40 tau_L = "
            "%.3g s the film is flat to double precision), got %.6g s = %.3g tau_L",
-           c->seen[K("outputs")] ? "outputs" : "last", MAX_RELAXATIONS, tau, 40.0 * tau, t,
+           c->seen[K("time", "outputs")] ? "outputs" : "last", MAX_RELAXATIONS, tau, 40.0 * tau, t,
            t / tau);
   }
 }
@@ -1082,16 +1230,18 @@ static void apply(const ctx *c, sl_params *p)
     case ST_DOUBLE: *(double *)(void *)f = c->val[k]; break;
     case ST_INT: *(int *)(void *)f = (int)c->ival[k]; break;
     case ST_LONG: *(long *)(void *)f = c->ival[k]; break;
+    case ST_PATH: snprintf(f, PATH_CAP, "%s", c->pathv[k]); break;
     case ST_NONE: break;
     }
   }
   int k;
-  if (c->seen[k = K("type")]) p->substrate = (sl_substrate)c->choice[k];
-  if (c->seen[k = K("mobility")]) p->mobility = (sl_mobility)c->choice[k];
-  if (c->seen[k = K("drag")]) p->drag = (sl_drag)c->choice[k];
-  if (c->seen[k = K("liquid")]) p->liquid = (sl_liquid)c->choice[k];
-  if (c->seen[k = K("jtimes")]) p->jtimes_dq = c->choice[k];
-  if (c->seen[k = K("E")]) p->mu = c->val[k] / 3.0;
+  if (c->seen[k = K("initial", "shape")]) p->initial = (sl_initial_shape)c->choice[k];
+  if (c->seen[k = K("substrate", "type")]) p->substrate = (sl_substrate)c->choice[k];
+  if (c->seen[k = K("model", "mobility")]) p->mobility = (sl_mobility)c->choice[k];
+  if (c->seen[k = K("model", "drag")]) p->drag = (sl_drag)c->choice[k];
+  if (c->seen[k = K("model", "liquid")]) p->liquid = (sl_liquid)c->choice[k];
+  if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
+  if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
   p->n_outputs = c->ntimes;
   memcpy(p->t_out, c->times, c->ntimes * sizeof c->times[0]);
@@ -1109,6 +1259,7 @@ void sl_deck_defaults(sl_params *p)
     case ST_DOUBLE: *(double *)(void *)f = v; break;
     case ST_INT: *(int *)(void *)f = keys[k].req == REQ_NO ? (int)v : 0; break;
     case ST_LONG: *(long *)(void *)f = keys[k].req == REQ_NO ? (long)v : 0; break;
+    case ST_PATH: f[0] = '\0'; break;
     case ST_NONE: break;
     }
   }
@@ -1116,6 +1267,7 @@ void sl_deck_defaults(sl_params *p)
   p->mobility = SL_MOBILITY_NONLINEAR;
   p->drag = SL_DRAG_NONLINEAR;
   p->liquid = SL_LIQUID_LUBRICATION;
+  p->initial = SL_INITIAL_STEP;
   p->n_outputs = 0;
 }
 
@@ -1128,6 +1280,44 @@ static ut_system *units_system(void)
 {
   if (!cached_units) cached_units = ut_read_xml(NULL);
   return cached_units;
+}
+
+int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *div, char *why,
+                        size_t nwhy)
+{
+  if (!unit || !si || !mul || !div || !why || nwhy == 0)
+    SL_ERROR(SL_ERR_INVALID, "sl_deck_unit_factor: NULL argument");
+  char ubuf[256];
+  if (strlen(unit) >= sizeof ubuf) {
+    snprintf(why, nwhy, "a unit of %zu bytes (at most %zu)", strlen(unit), sizeof ubuf - 1);
+    return SL_ERR_INVALID;
+  }
+  snprintf(ubuf, sizeof ubuf, "%s", unit);
+  ut_trim(ubuf, UT_UTF8);
+  ut_error_message_handler old = ut_set_error_message_handler(ut_ignore);
+  ut_system *sys = units_system();
+  int rc = SL_OK;
+  if (!sys) {
+    int st = (int)ut_get_status();
+    ut_set_error_message_handler(old);
+    SL_ERROR(SL_ERR_LIB, "cannot load the UDUNITS-2 unit database (ut_read_xml status %d)", st);
+  }
+  char w[160];
+  switch (unit_factor(sys, ubuf, si, mul, div, w, sizeof w)) {
+  case U_OK: why[0] = '\0'; break;
+  case U_NOMEM: rc = SL_ERR_NOMEM; snprintf(why, nwhy, "out of memory"); break;
+  case U_UNKNOWN: rc = SL_ERR_INVALID; snprintf(why, nwhy, "unknown unit '%s'", ubuf); break;
+  case U_DIMENSION:
+    rc = SL_ERR_INVALID;
+    snprintf(why, nwhy, "'%s' is not convertible to %s%s%s", ubuf, si, w[0] ? ": " : "", w);
+    break;
+  case U_NOT_SCALE:
+    rc = SL_ERR_INVALID;
+    snprintf(why, nwhy, "'%s' is not a multiple of %s: %s", ubuf, si, w);
+    break;
+  }
+  ut_set_error_message_handler(old);
+  return rc;
 }
 
 void sl_deck_finalize(void)
@@ -1212,7 +1402,7 @@ int sl_deck_load(const char *path, sl_params *p)
     if (section_index(c->hdr[i].name) < 0)
       fail(c, c->hdr[i].line,
            "[%s]: expected one of the sections [film], [substrate], [model], "
-           "[grid], [time], [solver], got unknown section '[%s]'",
+           "[initial], [grid], [time], [solver], got unknown section '[%s]'",
            c->hdr[i].name, c->hdr[i].name);
   if (c->err_line) goto cleanup;
   for (size_t k = 0; k < NKEYS; k++)
@@ -1273,12 +1463,13 @@ static void choice_word(const char *choices, int i, char *buf, size_t n)
   snprintf(buf, n, "%.*s", (int)(bar ? (size_t)(bar - p) : strlen(p)), p);
 }
 
-static int choice_of(const sl_params *p, const char *key)
+static int choice_of(const sl_params *p, const key_def *d)
 {
-  if (!strcmp(key, "type")) return (int)p->substrate;
-  if (!strcmp(key, "mobility")) return (int)p->mobility;
-  if (!strcmp(key, "drag")) return (int)p->drag;
-  if (!strcmp(key, "jtimes")) return p->jtimes_dq;
+  if (d == &keys[K("substrate", "type")]) return (int)p->substrate;
+  if (d == &keys[K("model", "mobility")]) return (int)p->mobility;
+  if (d == &keys[K("model", "drag")]) return (int)p->drag;
+  if (d == &keys[K("solver", "jtimes")]) return p->jtimes_dq;
+  if (d == &keys[K("initial", "shape")]) return (int)p->initial;
   return (int)p->liquid;
 }
 
@@ -1292,6 +1483,11 @@ static int echoed(const sl_params *p, const key_def *d)
   if (p->substrate == SL_SUBSTRATE_RIGID && !strcmp(d->section, "substrate") &&
       strcmp(d->key, "type"))
     return 0;
+  if (!strcmp(d->section, "initial")) { /* the shape and the keys of that shape */
+    if (!strcmp(d->key, "from_time") && isnan(p->from_time)) return 0;
+    for (size_t i = 0; i < sizeof shape_keys / sizeof shape_keys[0]; i++)
+      if (!strcmp(d->key, shape_keys[i].key)) return (shape_keys[i].shapes >> p->initial) & 1u;
+  }
   return 1;
 }
 
@@ -1306,7 +1502,7 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
     fprintf(f, "%s%-9s = ", indent, d->key);
     const char *fld = (const char *)p + d->off;
     if (d->kind == K_CHOICE) {
-      choice_word(d->choices, choice_of(p, d->key), num, sizeof num);
+      choice_word(d->choices, choice_of(p, d), num, sizeof num);
       fprintf(f, "%s\n", num);
     } else if (d->kind == K_TIMES) {
       for (size_t i = 0; i < p->n_outputs; i++) {
@@ -1317,6 +1513,8 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
         else fprintf(f, "%s s, ", num);
       }
       if (p->n_outputs == 0) fprintf(f, "\n");
+    } else if (d->store == ST_PATH) {
+      fprintf(f, "%s\n", fld);
     } else if (d->store == ST_INT) {
       fprintf(f, "%d\n", *(const int *)(const void *)fld);
     } else if (d->store == ST_LONG) {
@@ -1369,6 +1567,7 @@ static const char *kind_word(kind k)
   case K_REAL: return "real";
   case K_INT: return "integer";
   case K_CHOICE: return "choice";
+  case K_PATH: return "path";
   }
   return "?";
 }
@@ -1405,6 +1604,15 @@ void sl_deck_print_help(FILE *f)
 }
 
 
+/* The distance from the step to the nearer end of the domain (x_step: step,
+ * smooth_step, restart), or half the domain for a profile, whose features may
+ * lie anywhere: the length the end-effect warnings measure. */
+static double half_length(const sl_params *p)
+{
+  if (p->initial == SL_INITIAL_PROFILE) return 0.5 * (p->xmax - p->xmin);
+  return fmin(p->x_step - p->xmin, p->xmax - p->x_step);
+}
+
 void sl_deck_print_check(FILE *f, const sl_params *p)
 {
   static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
@@ -1416,14 +1624,16 @@ void sl_deck_print_check(FILE *f, const sl_params *p)
   }
   double h0 = sl_params_h0(p);
   double cap = p->gamma * h0 * h0 * h0 / p->eta;
-  double half = fmin(-p->xmin, p->xmax);
+  double half = half_length(p);
   fprintf(f, "derived\n");
   fprintf(f, "  h0 = h1 + h2/2                  = %.6g m\n", h0);
   fprintf(f, "  gamma h0^3/eta                  = %.6g m^4/s = %.6g um^4/s\n",
           cap, cap * 1e24);
   fprintf(f, "  dx = (xmax - xmin)/cells        = %.6g m\n",
           (p->xmax - p->xmin) / (double)p->cells);
-  fprintf(f, "  half-length min(-xmin, xmax)    = %.6g m\n", half);
+  fprintf(f, "  %s = %.6g m\n",
+          p->initial == SL_INITIAL_PROFILE ? "half-length (xmax - xmin)/2    "
+                                           : "min(x_step - xmin, xmax - x_step)", half);
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = sl_params_elastic_range(p);
     fprintf(f, "  l_e = (gamma s0^3/(3 mu))^(1/4) = %.6g m\n", le);
@@ -1440,17 +1650,19 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   int n = 0;
   static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
   sl_text_printable(shown, sizeof shown, p->deck_path);
-  double half = fmin(-p->xmin, p->xmax);
+  double half = half_length(p);
+  const char *half_name = p->initial == SL_INITIAL_PROFILE ? "(xmax - xmin)/2"
+                                                          : "min(x_step - xmin, xmax - x_step)";
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = sl_params_elastic_range(p);
     /* docs/model.md §4: at t = 0+ a half-domain of 7.5 l_e leaves 8e-4 h2 of
      * error at the ends, 15 l_e 2e-5 h2. */
     if (half < 10.0 * le) {
       fprintf(f,
-              "warning: %s: the domain half-length min(-xmin, xmax) = %.3g m "
+              "warning: %s: the domain half-length %s = %.3g m "
               "is %.4g elastic ranges l_e = %.3g m, fewer than 10: end effects "
               "of order 1e-4 h2 or more pollute the solution\n",
-              shown, half, half / le, le);
+              shown, half_name, half, half / le, le);
       n++;
     }
   }
@@ -1459,10 +1671,10 @@ int sl_deck_warn(FILE *f, const sl_params *p)
     double w = levelling_width(p, t);
     if (half < 5.0 * w) {
       fprintf(f,
-              "warning: %s: the domain half-length min(-xmin, xmax) = %.3g m "
+              "warning: %s: the domain half-length %s = %.3g m "
               "is %.4g levelling widths w = 0.53 (gamma h0^3 t/eta)^(1/4) = "
               "%.3g m at the last output t = %.3g s, fewer than 5\n",
-              shown, half, half / w, w, t);
+              shown, half_name, half, half / w, w, t);
       n++;
     }
   }

@@ -629,12 +629,125 @@ Test(deck, error_xmin_not_below_xmax)
                "xmin < xmax", NULL);
 }
 
-Test(deck, error_domain_without_step)
+/* The rule "the domain contains x = 0" became "x_step inside the domain" for
+ * the step-like shapes: the default x_step = 0 outside [xmin, xmax] fails on
+ * the later of the lines involved, a step moved inside passes. */
+Test(deck, error_step_outside_domain)
 {
-  EXPECT_ERROR(FILM SUB "[grid]\nxmin = 1 um\n" TIME, 11, "xmin", "x = 0");
-  EXPECT_ERROR(FILM SUB "[grid]\nxmax = -1 um\nxmin = -30 um\n" TIME, 12, "xmax",
-               "x = 0");
-  EXPECT_ERROR(FILM SUB "[grid]\nxmax = 0 um\n" TIME, 11, "xmax", "x = 0");
+  EXPECT_ERROR(FILM SUB "[grid]\nxmin = 1 um\n" TIME, 11, "[initial] x_step", "'1 um'");
+  EXPECT_ERROR(FILM SUB "[grid]\nxmax = -1 um\nxmin = -30 um\n" TIME, 12, "x_step",
+               "xmin < x_step < xmax");
+  EXPECT_ERROR(FILM SUB "[grid]\nxmax = 0 um\n" TIME, 11, "x_step", "'0 um'");
+  EXPECT_ERROR(FILM SUB "[initial]\nx_step = 20 um\n" TIME, 11, "x_step", "'20 um'");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth_step\nwidth = 1 um\nx_step = -21 um\n"
+               "[grid]\nxmin = -20 um\n" TIME, 15, "x_step", "'-21 um'");
+  static sl_params p;
+  load_ok(FILM SUB "[initial]\nx_step = 3.25 um\n[grid]\nxmin = 1 um\nxmax = 7 um\n" TIME, &p);
+  rel_eq(p.x_step, 3.25e-6, 1e-15, "x_step");
+  cr_expect_eq(p.initial, SL_INITIAL_STEP);
+}
+
+/* [initial]: each shape's keys, the defaults, and the keys that do not go
+ * with a shape; section-aware names ([initial] shape never reads as another
+ * section's key, and a [substrate] key named like an [initial] one is unknown). */
+Test(deck, initial_shapes_and_keys)
+{
+  static sl_params p;
+  load_ok(FILM SUB TIME, &p);
+  cr_expect_eq(p.initial, SL_INITIAL_STEP);
+  cr_expect_eq(p.x_step, 0.0);
+  cr_expect(isnan(p.width) && !p.initial_file[0] && !p.from_dir[0] && isnan(p.from_time));
+  load_ok(FILM SUB "[initial]\nshape = smooth_step\nwidth = 52.5 nm\nx_step = -1.5 um\n" TIME,
+          &p);
+  cr_expect_eq(p.initial, SL_INITIAL_SMOOTH_STEP);
+  rel_eq(p.width, 52.5e-9, 1e-15, "width");
+  rel_eq(p.x_step, -1.5e-6, 1e-15, "x_step");
+  load_ok(FILM SUB "[initial]\nshape = profile\nfile = scans/a b.csv\n" TIME, &p);
+  cr_expect_eq(p.initial, SL_INITIAL_PROFILE);
+  /* relative to the deck's directory (/tmp), made absolute */
+  cr_expect_str_eq(p.initial_file, "/tmp/scans/a b.csv");
+  load_ok(FILM SUB "[initial]\nshape = restart\nfrom = /data/run1\nfrom_time = 100 s\n" TIME,
+          &p);
+  cr_expect_eq(p.initial, SL_INITIAL_RESTART);
+  cr_expect_str_eq(p.from_dir, "/data/run1");
+  cr_expect_eq(p.from_time, 100.0);
+
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth\n" TIME, 11, "[initial] shape",
+               "step|smooth_step|profile|restart");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth_step\n" TIME, 11, "[initial] width",
+               "with shape = smooth_step, got none");
+  EXPECT_ERROR(FILM SUB "[initial]\nwidth = 50 nm\n" TIME, 11, "[initial] width",
+               "only with shape = smooth_step, got it with shape = step (the default)");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth_step\nwidth = 0 nm\n" TIME, 12, "width",
+               "> 0");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth_step\nwidth = 5 s\n" TIME, 12, "width",
+               "a length");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\n" TIME, 11, "[initial] file", "none");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\nfile = a.csv\nx_step = 1 um\n" TIME, 13,
+               "[initial] x_step", "got it with shape = profile");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = step\nfile = a.csv\n" TIME, 12, "[initial] file",
+               "only with shape = profile");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = restart\n" TIME, 11, "[initial] from", "none");
+  EXPECT_ERROR(FILM SUB "[initial]\nfrom_time = 1 s\n" TIME, 11, "[initial] from_time",
+               "only with shape = restart");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = restart\nfrom = r\nfrom_time = 1 um\n" TIME, 13,
+               "from_time", "a time");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = restart\nfrom = r\nfrom_time = -1 s\n" TIME, 13,
+               "from_time", "'-1 s'");
+  EXPECT_ERROR(FILM SUB "[initial]\ntype = rigid\n" TIME, 11, "[initial] type",
+               "unknown key");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = restart\nfrom =\n" TIME, 12, "[initial] from",
+               "empty");
+  EXPECT_ERROR(FILM "[substrate]\ntype = rigid\nshape = step\n" TIME, 8, "[substrate] shape",
+               "unknown key");
+}
+
+/* The effective deck of every shape loads again to the same parameters. */
+Test(deck, initial_write_round_trip)
+{
+  const char *decks[] = {
+      FILM SUB "[initial]\nshape = smooth_step\nwidth = 52.5 nm\nx_step = -1.5 um\n" TIME,
+      FILM SUB "[initial]\nshape = profile\nfile = x.csv\n" TIME,
+      FILM SUB "[initial]\nshape = restart\nfrom = r1\nfrom_time = 1e2 s\n" TIME,
+      FILM SUB "[initial]\nshape = restart\nfrom = r1\n" TIME};
+  for (size_t i = 0; i < sizeof decks / sizeof decks[0]; i++) {
+    static sl_params p, q;
+    load_ok(decks[i], &p);
+    char path[] = "/tmp/sl_deck_rt_XXXXXX";
+    int fd = mkstemp(path);
+    cr_assert(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    cr_assert_eq(sl_deck_write(f, &p), SL_OK);
+    fclose(f);
+    cr_assert_eq(sl_deck_load(path, &q), SL_OK, "%s", sl_error_message());
+    unlink(path);
+    cr_expect_eq(q.initial, p.initial);
+    cr_expect(q.x_step == p.x_step);
+    cr_expect(q.width == p.width || (isnan(q.width) && isnan(p.width)));
+    cr_expect_str_eq(q.initial_file, p.initial_file);
+    cr_expect_str_eq(q.from_dir, p.from_dir);
+    cr_expect(q.from_time == p.from_time || (isnan(q.from_time) && isnan(p.from_time)));
+  }
+}
+
+/* The unit factor that the profile reader uses: the deck's arithmetic and
+ * refusals. */
+Test(deck, unit_factor)
+{
+  double mul, div;
+  char why[200];
+  cr_assert_eq(sl_deck_unit_factor("nm", "m", &mul, &div, why, sizeof why), SL_OK, "%s", why);
+  cr_expect(120.0 * mul / div == 1.2e-7, "120 nm -> %.17g", 120.0 * mul / div);
+  cr_assert_eq(sl_deck_unit_factor(" um ", "m", &mul, &div, why, sizeof why), SL_OK);
+  cr_expect(2.5 * mul / div == 2.5e-6);
+  cr_assert_eq(sl_deck_unit_factor("angstrom", "m", &mul, &div, why, sizeof why), SL_OK);
+  cr_expect(fabs(3.0 * mul / div - 3e-10) < 1e-25);
+  cr_expect_eq(sl_deck_unit_factor("furlongz", "m", &mul, &div, why, sizeof why), SL_ERR_INVALID);
+  cr_expect(strstr(why, "unknown unit 'furlongz'"), "%s", why);
+  cr_expect_eq(sl_deck_unit_factor("s", "m", &mul, &div, why, sizeof why), SL_ERR_INVALID);
+  cr_expect(strstr(why, "not convertible to m"), "%s", why);
+  cr_expect_eq(sl_deck_unit_factor("nm @ 5", "m", &mul, &div, why, sizeof why), SL_ERR_INVALID);
+  cr_expect(strstr(why, "offset"), "%s", why);
 }
 
 Test(deck, error_outputs_not_increasing)

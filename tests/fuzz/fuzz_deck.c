@@ -40,7 +40,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
   close(fd);
   if (rc == SL_OK) {
     if (!(P.h1 > 0 && P.h2 > 0 && P.gamma > 0 && P.eta > 0)) abort();
-    if (!(P.xmin < 0 && 0 < P.xmax) || P.cells < 16) abort();
+    if (!(P.xmin < P.xmax) || P.cells < 16) abort();
+    if ((P.initial == SL_INITIAL_STEP || P.initial == SL_INITIAL_SMOOTH_STEP) &&
+        !(P.xmin < P.x_step && P.x_step < P.xmax))
+      abort();
+    if (P.initial == SL_INITIAL_SMOOTH_STEP && !(P.width > 0)) abort();
     if (P.n_outputs < 1 || P.n_outputs > SL_MAX_OUTPUTS) abort();
     for (size_t k = 0; k < P.n_outputs; k++)
       if (!isfinite(P.t_out[k]) || !(P.t_out[k] > 0) || (k && !(P.t_out[k] > P.t_out[k - 1])))
