@@ -64,10 +64,6 @@ static inline double sl_film_mean(const double *v, long n)
   return s / (double)n;
 }
 
-/* The sharp step Delta(x, 0) = (h2/2) sign(x), averaged over each cell (the
- * cell containing x = 0, if any, gets the exact mean). */
-void sl_film_initial(const sl_film *F, double *Delta);
-
 /* dDelta = M^-1 f(Delta).  Returns 0; 1 (recoverable: a thickness <= 0, a
  * non-finite value, or a drag solve that did not converge) so that CVODE
  * cuts its step. */

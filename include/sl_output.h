@@ -58,6 +58,9 @@ typedef struct sl_run_info {
   const char *status;   /* "ok", "failed" or "interrupted" */
   const char *message;  /* a sentence for a person, or NULL when ok */
   double t_reached_s;   /* last time the solution reached */
+  double scale_m;       /* m, the length the observables are normalised by
+                           (sl_scene.scale: h2, or a profile's height range);
+                           0 before the initial state is known */
   int cvode_flag;       /* 0 when none */
   const char *cvode_flag_name; /* CVodeGetReturnFlagName, or NULL */
   double wall_s, cpu_s; /* whole run */

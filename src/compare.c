@@ -4,8 +4,10 @@
  * For every output time t shared by A and B (|tA - tB| <= 1e-12 max(|tA|,|tB|))
  * and cells i = 1..N of the common grid:
  *   max_i |hA - hB|,  rms = sqrt((1/N) sum_i (hA - hB)^2),  and the same for delta,
- * reported in m and in units of a length scale L: the step height h2, which A
- * and B must share, or the length given as --scale.
+ * reported in m and in units of a length scale L: the normalising scale the
+ * runs report (summary.json scale_m: h2 for a step-like start, a profile's
+ * height range otherwise), which A and B must share, or the length given as
+ * --scale.  The unit is called "h2" when that scale is the runs' h2.
  * The grids must agree: same N and |xA - xB| <= 1e-9 dx at every cell.
  * Two output formats: a table for a person (with a verdict line) and CSV for
  * scripts (header t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2 - "_scale"
@@ -14,7 +16,7 @@
  *
  * The comparison is refused (a negative status, never a verdict) unless it
  * means something:
- *   - each directory holds summary.json (status, parameters.h2_m, grid.cells,
+ *   - each directory holds summary.json (status, scale_m, grid.cells,
  *     output_times_s), profiles.csv (t_s,x_m,h_m,delta_m,us_m,p_Pa; one row
  *     per cell per time, a time's rows contiguous, times increasing) and
  *     series.csv (t_s first, one row per output time), all parseable, every
@@ -24,7 +26,7 @@
  *     series.csv has the same times: a file cut at a block boundary is found
  *     this way, one cut inside a block by the block structure and grid.cells;
  *   - t_s, x_m, h_m and delta_m are finite numbers;
- *   - the grids agree, h2 agrees (or a scale is given), and at least one
+ *   - the grids agree, scale_m agrees (or a scale is given), and at least one
  *     shared time is t > 0: t = 0 is the initial condition, identical by
  *     construction for two runs of one deck, so it proves nothing.
  */
@@ -48,7 +50,8 @@
 /* What compare needs from one summary.json. */
 typedef struct {
   char status[32]; /* "ok", "failed", "interrupted", ... (cut to fit) */
-  double h2;       /* m */
+  double scale;    /* m, scale_m; NaN when absent (results of older versions) */
+  double h2;       /* m, parameters.h2_m; NaN when absent */
   long cells;
   long n_out;
   double *t_out; /* s, n_out output times (t = 0 not included) */
@@ -133,7 +136,8 @@ static void summary_free(summary *s)
 }
 
 /* The one place that reads summary.json (as written by sl_writer_finish):
- * status, parameters.h2_m (m, > 0), grid.cells (>= 1) and output_times_s
+ * status, scale_m (m, > 0, or absent), parameters.h2_m (optional, for the
+ * unit's name), grid.cells (>= 1) and output_times_s
  * (increasing, > 0).  Anything missing or of the wrong type is SL_ERR_IO
  * naming the file and the field. */
 static int read_summary(const char *dir, summary *s)
@@ -152,13 +156,15 @@ static int read_summary(const char *dir, summary *s)
   const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");
   const cJSON *h2 = cJSON_GetObjectItemCaseSensitive(
       cJSON_GetObjectItemCaseSensitive(root, "parameters"), "h2_m");
+  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(root, "scale_m");
   const cJSON *cells =
       cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(root, "grid"), "cells");
   const cJSON *times = cJSON_GetObjectItemCaseSensitive(root, "output_times_s");
   if (!cJSON_IsString(st) || !st->valuestring)
     what = "\"status\" is missing or not a string";
-  else if (!cJSON_IsNumber(h2) || !isfinite(h2->valuedouble) || !(h2->valuedouble > 0.0))
-    what = "\"parameters\": \"h2_m\" is missing or not a positive number of metres";
+  else if (sc && (!cJSON_IsNumber(sc) || !isfinite(sc->valuedouble) ||
+                  !(sc->valuedouble > 0.0)))
+    what = "\"scale_m\" is not a positive number of metres";
   else if (!cJSON_IsNumber(cells) || !(cells->valuedouble >= 1.0) ||
            cells->valuedouble > 1e15 || cells->valuedouble != floor(cells->valuedouble))
     what = "\"grid\": \"cells\" is missing or not a positive whole number";
@@ -169,7 +175,8 @@ static int read_summary(const char *dir, summary *s)
     goto done;
   }
   snprintf(s->status, sizeof s->status, "%s", st->valuestring);
-  s->h2 = h2->valuedouble;
+  s->scale = sc ? sc->valuedouble : NAN;
+  s->h2 = cJSON_IsNumber(h2) ? h2->valuedouble : NAN;
   s->cells = (long)cells->valuedouble;
   s->n_out = cJSON_GetArraySize(times);
   s->t_out = malloc((size_t)(s->n_out ? s->n_out : 1) * sizeof *s->t_out);
@@ -557,19 +564,31 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
     return rc;
   }
   if ((rc = same_grid(&a, &b)) < 0) goto done;
-  /* the unit of the differences: h2 only when it is one number for both */
+  /* the unit of the differences: the runs' scale only when it is one number
+   * for both; named h2 when it is their h2 (a step-like start) */
   double L = o->scale_m;
-  const char *lab = o->scale_m > 0.0 ? "scale" : "h2";
+  const char *lab = "scale";
   if (L == 0.0) {
-    if (!(fabs(sa.h2 - sb.h2) <= 1e-12 * fmax(sa.h2, sb.h2))) {
+    const char *absent = isnan(sa.scale) ? dir_a : isnan(sb.scale) ? dir_b : NULL;
+    if (absent) {
       rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                        "the step heights differ: %s/summary.json has h2 = %g m, "
-                        "%s/summary.json h2 = %g m, so \"units of h2\" means nothing; give "
-                        "the length the differences are measured in, e.g. --scale %gnm",
-                        dir_a, sa.h2, dir_b, sb.h2, sa.h2 * 1e9);
+                        "%s/summary.json has no \"scale_m\" (the normalising scale of the "
+                        "run, written since the [initial] section: an older result?); give "
+                        "the length the differences are measured in, e.g. --scale 120nm",
+                        absent);
       goto done;
     }
-    L = sa.h2;
+    if (!(fabs(sa.scale - sb.scale) <= 1e-12 * fmax(sa.scale, sb.scale))) {
+      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
+                        "the normalising scales differ: %s/summary.json has scale_m = %g m, "
+                        "%s/summary.json scale_m = %g m (h2 = %g m and %g m), so \"units of "
+                        "the scale\" means nothing; give the length the differences are "
+                        "measured in, e.g. --scale %gnm",
+                        dir_a, sa.scale, dir_b, sb.scale, sa.h2, sb.h2, sa.scale * 1e9);
+      goto done;
+    }
+    L = sa.scale;
+    if (L == sa.h2) lab = "h2";
   }
   /* the shared times first: a refusal prints nothing */
   long n = a.ncells, shared = 0, shared_pos = 0;
@@ -613,12 +632,12 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
     sl_text_printable(ea, SL_TEXT_CAP(strlen(dir_a)), dir_a);
     sl_text_printable(eb, SL_TEXT_CAP(strlen(dir_b)), dir_b);
     if (o->scale_m > 0.0)
-      fprintf(out, "# A = %s, B = %s, scale = %g m (--scale; h2 = %g m in A, %g m in B), %ld "
-                   "cells, tolerance %g scale\n",
-              ea, eb, L, sa.h2, sb.h2, n, tol);
+      fprintf(out, "# A = %s, B = %s, scale = %g m (--scale; scale_m = %g m in A, %g m in B), "
+                   "%ld cells, tolerance %g scale\n",
+              ea, eb, L, sa.scale, sb.scale, n, tol);
     else
-      fprintf(out, "# A = %s, B = %s, h2 = %g m, %ld cells, tolerance %g h2\n", ea, eb, L, n,
-              tol);
+      fprintf(out, "# A = %s, B = %s, %s = %g m (scale_m), %ld cells, tolerance %g %s\n", ea, eb,
+              lab, L, n, tol, lab);
     free(ea);
     free(eb);
     char c[4][24];

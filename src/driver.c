@@ -31,6 +31,7 @@
 #include "sl_error.h"
 #include "sl_film.h"
 #include "sl_grid.h"
+#include "sl_initial.h"
 #include "sl_linear.h"
 #include "sl_nvector.h"
 #include "sl_observables.h"
@@ -83,6 +84,7 @@ typedef struct run {
   N_Vector y;
   SUNLinearSolver LS;
   double *h, *delta, *us, *pr, *thick; /* output fields, n each */
+  sl_scene scene;                      /* what the observables measure from */
   long rhs_calls;
   double t_last_progress, wall0;
   char cv_msg[512]; /* CVODE's last error message */
@@ -342,8 +344,7 @@ static int emit(run *r, double t)
 {
   long n = r->g->n;
   sl_obs ob;
-  SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, r->p->h1, r->p->h2,
-                        t, &ob));
+  SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, &ob));
   sl_snapshot s = {t, n, r->g->x, r->h, r->delta, r->us, r->pr};
   SL_TRY(sl_writer_snapshot(r->W, &s, &ob));
   table_row(r->o, &ob);
@@ -436,11 +437,12 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     goto cleanup;
   }
   sl_nvector_optimize(r->y); /* before CVODE clones it */
-  double *Delta = N_VGetArrayPointer(r->y);
-  sl_film_initial(r->F, Delta);
+  double *Delta = N_VGetArrayPointer(r->y), t0 = 0.0;
+  if ((rc = sl_initial_state(p, r->g, Delta, &t0, &r->scene)) < 0) goto cleanup;
+  info.scale_m = r->scene.scale;
 
   table_header(o);
-  if ((rc = snapshot(r, 0.0, Delta)) < 0) goto cleanup;
+  if ((rc = snapshot(r, t0, Delta)) < 0) goto cleanup;
 
   r->cv = CVodeCreate(CV_BDF, r->ctx);
   if (!r->cv) {
@@ -448,7 +450,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     goto cleanup;
   }
   CV_CHECK(CVodeSetErrHandlerFn(r->cv, cv_err, r), "CVodeSetErrHandlerFn");
-  CV_CHECK(CVodeInit(r->cv, rhs, 0.0, r->y), "CVodeInit");
+  CV_CHECK(CVodeInit(r->cv, rhs, t0, r->y), "CVodeInit");
   CV_CHECK(CVodeSStolerances(r->cv, p->rtol, p->atol), "CVodeSStolerances");
   CV_CHECK(CVodeSetUserData(r->cv, r), "CVodeSetUserData");
   CV_CHECK(CVodeSetMaxNumSteps(r->cv, p->max_steps), "CVodeSetMaxNumSteps");
@@ -462,8 +464,9 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   CV_CHECK(CVodeSetEpsLin(r->cv, p->epslin), "CVodeSetEpsLin");
   if (!p->jtimes_dq) CV_CHECK(CVodeSetJacTimes(r->cv, jtsetup, jtimes), "CVodeSetJacTimes");
 
-  double t = 0.0;
+  double t = t0;
   for (size_t k = 0; k < p->n_outputs; k++) {
+    if (!(p->t_out[k] > t0)) continue; /* a restart continues after its start */
     int flag = CVode(r->cv, p->t_out[k], r->y, &t, CV_NORMAL);
     if (flag < 0) {
       info.t_reached_s = t;
@@ -513,27 +516,75 @@ cleanup:
   return rc;
 }
 
+/* The linear solution's initial state for a start other than the step: the
+ * cell averages of sl_initial_state as a staircase (piecewise constant, a
+ * jump at every inner face: 2n samples), the very state `run` integrates,
+ * for the exact finite-domain cosine-series solution (sl_linear_modal). */
+static int linear_modal_start(run *r, sl_linear_modal **M, double *t0)
+{
+  const sl_params *p = r->p;
+  long n = r->g->n;
+  double *Delta = malloc((size_t)n * sizeof *Delta), *xs = malloc((size_t)(2 * n) * sizeof *xs),
+         *ds = malloc((size_t)(2 * n) * sizeof *ds);
+  int rc = SL_OK;
+  if (!Delta || !xs || !ds) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                      "out of memory for the %ld-cell initial state", n);
+    goto done;
+  }
+  if ((rc = sl_initial_state(p, r->g, Delta, t0, &r->scene)) < 0) goto done;
+  for (long i = 0; i < n; i++) {
+    xs[2 * i] = i ? xs[2 * i - 1] : p->xmin;
+    xs[2 * i + 1] = i + 1 == n ? p->xmax : p->xmin + (double)(i + 1) * r->g->dx;
+    ds[2 * i] = ds[2 * i + 1] = Delta[i];
+  }
+  rc = sl_linear_modal_create(M, p, 2 * n, xs, ds);
+done:
+  free(Delta);
+  free(xs);
+  free(ds);
+  return rc;
+}
+
 int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *info_out)
 {
   run R, *r = &R;
   sl_run_info info;
   double cpu0 = begin(r, p, o, &info, "linear");
   sl_linear *L = NULL;
+  sl_linear_modal *M = NULL;
+  double *xq = NULL, t0 = 0.0;
   int rc = SL_OK;
   long n = p->cells;
   if ((rc = sl_grid_create(&r->g, n, p->xmin, p->xmax)) < 0) goto cleanup;
   if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
-  if ((rc = sl_linear_create(&L, p)) < 0) goto cleanup;
+  if (p->initial == SL_INITIAL_STEP) {
+    /* the step: the infinite-line solution by quadrature, the reference of
+     * the paper's figures, in the step's frame x - x_step */
+    r->scene = (sl_scene){1, p->x_step, p->h1, p->h2, p->h2};
+    if ((rc = sl_linear_create(&L, p)) < 0) goto cleanup;
+    if (!(xq = malloc((size_t)n * sizeof *xq))) {
+      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+      goto cleanup;
+    }
+    for (long i = 0; i < n; i++) xq[i] = r->g->x[i] - p->x_step;
+  } else if ((rc = linear_modal_start(r, &M, &t0)) < 0) {
+    goto cleanup;
+  }
+  info.scale_m = r->scene.scale;
   if ((rc = sl_writer_open(&r->W, o->outdir, p, "linear")) < 0) goto cleanup;
   table_header(o);
   for (size_t k = 0; k <= p->n_outputs; k++) {
-    double t = k ? p->t_out[k - 1] : 0.0;
+    double t = k ? p->t_out[k - 1] : t0;
+    if (k && !(t > t0)) continue; /* a restart continues after its start */
     if (interrupted) {
       info.status = "interrupted";
       rc = sl_error_set(SL_ERR_INTERRUPTED, __FILE__, __LINE__, __func__, "interrupted");
       break;
     }
-    if ((rc = sl_linear_eval(L, t, n, r->g->x, r->h, r->delta, r->us, r->pr)) < 0) {
+    rc = L ? sl_linear_eval(L, t, n, xq, r->h, r->delta, r->us, r->pr)
+           : sl_linear_modal_eval(M, t - t0, n, r->g->x, r->h, r->delta, r->us, r->pr);
+    if (rc < 0) {
       /* A deck that passed the checks (first output 1e-12 s): the solution
        * at this time cannot be evaluated.  Like a CVODE failure, the times
        * done stay on disk with a "failed" summary and exit 3; out of memory
@@ -557,6 +608,8 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
 cleanup:
   if (r->W && !r->finished) rc = finish_failed(r, &info, cpu0, rc, info_out);
   sl_linear_destroy(&L);
+  sl_linear_modal_destroy(&M);
+  free(xq);
   free_run(r);
   return rc;
 }

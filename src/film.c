@@ -79,20 +79,6 @@ void sl_film_set_mean(double *v, long n, double target)
   for (long i = 0; i < n; i++) v[i] += d;
 }
 
-void sl_film_initial(const sl_film *F, double *Delta)
-{
-  double half = 0.5 * F->p->h2, dx = F->dx;
-  for (long i = 0; i < F->n; i++) {
-    double xl = F->g->xmin + (double)i * dx, xr = xl + dx;
-    if (xr <= 0.0)
-      Delta[i] = -half;
-    else if (xl >= 0.0)
-      Delta[i] = half;
-    else /* the step falls inside this cell: exact average */
-      Delta[i] = half * (xr + xl) / dx;
-  }
-}
-
 void sl_film_pressure_stencil(const sl_film *F, const double *v, double *p)
 {
   long n = F->n;

@@ -27,6 +27,7 @@
 #include "sl_compare.h"
 #include "sl_deck.h"
 #include "sl_driver.h"
+#include "sl_initial.h"
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_params.h"
@@ -192,6 +193,8 @@ static int cmd_solve(int argc, char **argv, int linear)
                                "equation; the Stokes-elastic model is available as a linear "
                                "solution only (softlevel linear %s)",
                                deck, deck));
+  /* a bad profile is a bad deck: refused before the output directory is touched */
+  if ((rc = sl_initial_check(&p)) < 0) return report(rc);
   sl_deck_warn(stderr, &p);
 
   char dbuf[4096];
@@ -226,6 +229,7 @@ static int cmd_check(int argc, char **argv)
   static sl_params p;
   int rc = sl_deck_load(argv[0], &p);
   if (rc < 0) return report(rc);
+  if ((rc = sl_initial_check(&p)) < 0) return report(rc);
   sl_deck_print_check(stdout, &p);
   sl_deck_warn(stdout, &p);
   return EXIT_OK;

@@ -2,13 +2,18 @@
  * observables.c - width, dip, bump, largest displacement and volume of one
  * profile (docs/model.md §7; see sl_observables.h).
  *
- * Width: w = x(h1 + 0.6 h2) - x(h1 + 0.4 h2).  The crossings are searched on
- * the central monotone part: the run of cells around the cell nearest x = 0
- * over which h keeps the sense of its central slope (ties allowed, so an
- * initial sharp step is one monotone run).  Within that run the crossing
- * nearest x = 0 is taken, by linear interpolation between cell centres.
+ * Levels and sides come from the scene of the start (sl_initial.h): centre
+ * x_c, left far field h_left, rise dh (x_step, h1, h2 for a step).
  *
- * Dip / bump: the extreme cell on x < 0 (min) or x > 0 (max), refined by the
+ * Width: w = x(h_left + 0.6 dh) - x(h_left + 0.4 dh), positive for a rise
+ * either way (0.6 of the way from the left far field lies further right).  The
+ * crossings are searched on the central monotone part: the run of cells around
+ * the cell nearest x_c over which h keeps the sense of its central slope (ties
+ * allowed, so an initial sharp step is one monotone run).  Within that run the
+ * crossing nearest x_c is taken, by linear interpolation between cell centres.
+ *
+ * Dip / bump: the extreme cell on the low side (min) or the high side (max) of
+ * x_c (x < x_c is low when dh > 0; with dh = 0 the whole domain), refined by the
  * vertex of the parabola through that cell and its two neighbours, uniform
  * spacing dx:  x* = x_i + dx (f- - f+) / (2 (f- - 2 f0 + f+)),
  *              h* = f0 - (f- - f+)^2 / (8 (f- - 2 f0 + f+)).
@@ -25,10 +30,10 @@
 
 #include "sl_error.h"
 
-/* Crossing of h = level nearest x = 0 among segments [i, i+1], lo <= i < hi;
+/* Crossing of h = level nearest x = xc among segments [i, i+1], lo <= i < hi;
  * NaN when there is none. */
 static double crossing(const double *x, const double *h, long lo, long hi,
-                       double level)
+                       double level, double xc0)
 {
   double best = NAN;
   for (long i = lo; i <= hi; i++) {
@@ -41,7 +46,7 @@ static double crossing(const double *x, const double *h, long lo, long hi,
     } else {
       continue;
     }
-    if (isnan(best) || fabs(xc) < fabs(best)) best = xc;
+    if (isnan(best) || fabs(xc - xc0) < fabs(best - xc0)) best = xc;
   }
   return best;
 }
@@ -63,18 +68,19 @@ static void refine(long n, const double *x, double dx, const double *h,
 }
 
 int sl_observables(long n, const double *x, double dx, const double *h,
-                   const double *delta, const double *thick, double h1,
-                   double h2, double t, sl_obs *o)
+                   const double *delta, const double *thick, const sl_scene *scene,
+                   double t, sl_obs *o)
 {
-  if (n < 3 || !x || !h || !delta || !thick || !o)
+  if (n < 3 || !x || !h || !delta || !thick || !scene || !o)
     SL_ERROR(SL_ERR_INVALID, "observables need at least 3 cells and non-NULL arrays");
 
   o->t = t;
+  double xc = scene->x_c, h1 = scene->h_left, h2 = scene->dh;
 
-  /* Central monotone run around the cell nearest x = 0. */
+  /* Central monotone run around the cell nearest x_c. */
   long c = 0;
   for (long i = 1; i < n; i++)
-    if (fabs(x[i]) < fabs(x[c])) c = i;
+    if (fabs(x[i] - xc) < fabs(x[c] - xc)) c = i;
   long cm = c > 0 ? c - 1 : c, cp = c < n - 1 ? c + 1 : c;
   double s = h[cp] - h[cm];
   long lo = 0, hi = n - 1;
@@ -84,14 +90,18 @@ int sl_observables(long n, const double *x, double dx, const double *h,
     hi = cp;
     while (hi < n - 1 && s * (h[hi + 1] - h[hi]) >= 0.0) hi++;
   }
-  double x6 = crossing(x, h, lo, hi, h1 + 0.6 * h2);
-  double x4 = crossing(x, h, lo, hi, h1 + 0.4 * h2);
-  o->w = (isnan(x6) || isnan(x4)) ? NAN : x6 - x4;
+  double x6 = crossing(x, h, lo, hi, h1 + 0.6 * h2, xc);
+  double x4 = crossing(x, h, lo, hi, h1 + 0.4 * h2, xc);
+  o->w = (isnan(x6) || isnan(x4) || h2 == 0.0) ? NAN : x6 - x4;
 
+  /* low side: sense -1 (x < xc), +1 (x > xc), 0 (everywhere) */
+  int low = h2 > 0.0 ? -1 : h2 < 0.0 ? 1 : 0;
   long imin = -1, imax = -1;
   for (long i = 0; i < n; i++) {
-    if (x[i] < 0.0 && (imin < 0 || h[i] < h[imin])) imin = i;
-    if (x[i] > 0.0 && (imax < 0 || h[i] > h[imax])) imax = i;
+    int side = x[i] < xc ? -1 : x[i] > xc ? 1 : 2; /* a centre on x_c is on no side */
+    int on_low = low == 0 || side == low, on_high = low == 0 || side == -low;
+    if (on_low && (imin < 0 || h[i] < h[imin])) imin = i;
+    if (on_high && (imax < 0 || h[i] > h[imax])) imax = i;
   }
   o->x_dip = o->h_dip = o->x_bump = o->h_bump = NAN;
   if (imin >= 0) refine(n, x, dx, h, imin, -1, &o->x_dip, &o->h_dip);

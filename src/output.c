@@ -667,6 +667,10 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_num(par, "inner_tol", p->inner_tol);
   }
 
+  /* the scale of the start (h2, or a profile's height range): what compare
+   * measures differences in; absent while it is not known */
+  if (info->scale_m > 0.0) bad |= add_num(root, "scale_m", info->scale_m);
+
   cJSON *grid = cJSON_AddObjectToObject(root, "grid");
   if (!grid) bad = 1;
   else {

@@ -335,7 +335,7 @@ static const struct {
     {"10-rigid-with-elastic-keys.deck", 8, "[substrate] mu"},
     {"11-too-few-cells.deck", 12, "[grid] cells"},
     {"12-xmin-not-below-xmax.deck", 13, "[grid] xmin, xmax"},
-    {"13-step-outside-domain.deck", 13, "[grid] xmin, xmax"},
+    {"13-step-outside-domain.deck", 13, "[initial] x_step"},
     {"14-outputs-not-increasing.deck", 12, "[time] outputs"},
     {"15-output-not-positive.deck", 12, "[time] outputs"},
     {"16-rtol-out-of-range.deck", 14, "[solver] rtol"},
@@ -923,8 +923,8 @@ Test(cli, compare_exit_codes_and_refusals, .timeout = 120)
 
   /* h2 of both: refused without a scale; over (1) and within (0) with one.
    * The thick sides differ by 60 nm, half of 120 nm. */
-  expect_cannot_compare(tmp, "the step heights differ", H, ARGS("compare", A, H));
-  expect_cannot_compare(tmp, "the step heights differ", A, ARGS("compare", H, A, "--csv"));
+  expect_cannot_compare(tmp, "the normalising scales differ", H, ARGS("compare", A, H));
+  expect_cannot_compare(tmp, "the normalising scales differ", A, ARGS("compare", H, A, "--csv"));
   cr_expect_eq(compare_bin(tmp, &out, NULL, ARGS("compare", A, H, "--scale", "120nm")), 1);
   cr_expect(strstr(out, "largest difference 5.0") && strstr(out, "scale: OVER"), "%s", out);
   free(out);

@@ -59,11 +59,12 @@ typedef struct {
   const char *status;
   int written; /* output times on disk (t = 0 included), <= 1 + nout */
   double bump; /* m, added to h on the thick side at the last written time */
+  double scale; /* m, summary.json's scale_m; 0: h2 (a step-like start) */
 } fixture;
 
 static fixture std_fixture(void)
 {
-  fixture x = {1.2e-7, 16, 2e-5, 2, {0.5, 2.385}, "ok", 3, 0.0};
+  fixture x = {1.2e-7, 16, 2e-5, 2, {0.5, 2.385}, "ok", 3, 0.0, 0.0};
   return x;
 }
 
@@ -73,9 +74,11 @@ static void write_summary(const tmpdir *d, const fixture *x)
   FILE *f = open_w(d, "summary.json", "w");
   fprintf(f, "{\n\t\"status\":\t\"%s\",\n\t\"message\":\tnull,\n\t\"t_reached_s\":\t%.17g,\n"
              "\t\"parameters\":\t{\n\t\t\"h1_m\":\t1.2e-07,\n\t\t\"h2_m\":\t%.17g\n\t},\n"
+             "\t\"scale_m\":\t%.17g,\n"
              "\t\"grid\":\t{\n\t\t\"cells\":\t%ld,\n\t\t\"xmin_m\":\t%.17g,\n"
              "\t\t\"xmax_m\":\t%.17g\n\t},\n\t\"output_times_s\":\t[",
-          x->status, x->written > 1 ? x->outs[x->written - 2] : 0.0, x->h2, x->cells, -x->L,
+          x->status, x->written > 1 ? x->outs[x->written - 2] : 0.0, x->h2,
+          x->scale > 0.0 ? x->scale : x->h2, x->cells, -x->L,
           x->L);
   for (int k = 0; k < x->nout; k++) fprintf(f, "%s%.17g", k ? ", " : "", x->outs[k]);
   fprintf(f, "]\n}\n");
@@ -294,23 +297,24 @@ Test(compare, missing_and_malformed_files)
   r = compare(&a, &b, &strict);
   expect_refused(&r, SL_ERR_IO, "profiles.csv:1: header", NULL);
   write_result(&b, &x);
-  /* summary.json: cut short, or without h2 */
+  /* summary.json: cut short, or without a scale */
   cut(&b, "summary.json", 5, 3);
   r = compare(&a, &b, &strict);
   expect_refused(&r, SL_ERR_IO, "summary.json: not valid JSON", NULL);
   f = open_w(&b, "summary.json", "w");
-  fprintf(f, "{\"status\": \"ok\", \"parameters\": {\"h1_m\": 1e-7}, \"grid\": {\"cells\": 16},"
+  fprintf(f, "{\"status\": \"ok\", \"parameters\": {\"h2_m\": 1.2e-7}, \"grid\": {\"cells\": 16},"
              " \"output_times_s\": [0.5, 2.385]}\n");
   fclose(f);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "summary.json: \"parameters\": \"h2_m\"", NULL);
-  /* h2 written as null (how summary.json writes a NaN) */
+  expect_refused(&r, SL_ERR_INVALID, "summary.json has no \"scale_m\"", "--scale");
+  cr_expect(strstr(sl_error_message(), b.path), "%s", sl_error_message());
+  /* the scale written as null (how summary.json writes a NaN) */
   f = open_w(&b, "summary.json", "w");
-  fprintf(f, "{\"status\": \"ok\", \"parameters\": {\"h2_m\": null}, \"grid\": {\"cells\": 16},"
+  fprintf(f, "{\"status\": \"ok\", \"scale_m\": null, \"grid\": {\"cells\": 16},"
              " \"output_times_s\": [0.5, 2.385]}\n");
   fclose(f);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "h2_m", NULL);
+  expect_refused(&r, SL_ERR_IO, "summary.json: \"scale_m\" is not a positive number", NULL);
   /* a series.csv row without its t_s */
   write_result(&b, &x);
   f = open_w(&b, "series.csv", "a");
@@ -527,19 +531,19 @@ Test(compare, different_h2_needs_a_scale)
   y.h2 = 2.4e-7;
   write_result(&b, &y);
   result r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_INVALID, "h2 = 1.2e-07 m", "h2 = 2.4e-07 m");
+  expect_refused(&r, SL_ERR_INVALID, "scale_m = 1.2e-07 m", "scale_m = 2.4e-07 m");
   cr_expect(strstr(sl_error_message(), "--scale"), "%s", sl_error_message());
   cr_expect(strstr(sl_error_message(), b.path), "%s", sl_error_message());
   /* B against A: the same refusal (the old code measured in B's h2 then) */
   r = compare(&b, &a, &strict);
-  expect_refused(&r, SL_ERR_INVALID, "the step heights differ", NULL);
+  expect_refused(&r, SL_ERR_INVALID, "the normalising scales differ", NULL);
   /* with a scale: measured in it, in both orders.  On the thick side h differs by
    * (2.4e-7 - 1.2e-7) m (1 + tanh(x/3e-7))/2, largest at the last cell
    * (x = 1.875e-5 m, tanh = 1 to round-off): 1.2e-7 m = 0.5 of 2.4e-7 m */
   sl_compare_opts o = {0.6, SL_COMPARE_TABLE, 0, 2.4e-7};
   r = compare(&a, &b, &o);
   cr_expect_eq(r.rc, 0, "rc %d: %s", r.rc, sl_error_message());
-  cr_expect(strstr(r.text, "scale = 2.4e-07 m (--scale; h2 = 1.2e-07 m in A, 2.4e-07 m in B)"),
+  cr_expect(strstr(r.text, "scale = 2.4e-07 m (--scale; scale_m = 1.2e-07 m in A, 2.4e-07 m in B)"),
             "%s", r.text);
   cr_expect(strstr(r.text, "largest difference 5.0000e-01 scale: within (tolerance 0.6 scale)"),
             "%s", r.text);
@@ -557,7 +561,7 @@ Test(compare, different_h2_needs_a_scale)
   y.h2 = 1.2e-7 * (1 + 1e-9);
   write_result(&b, &y);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_INVALID, "the step heights differ", NULL);
+  expect_refused(&r, SL_ERR_INVALID, "the normalising scales differ", NULL);
   /* a scale with equal h2: a bump of 2.4e-15 m is 1e-8 of 2.4e-7 m */
   y = x;
   y.bump = 2.4e-15;

@@ -1,5 +1,5 @@
-/* The film's right-hand side: discrete eigenmodes, mass, positivity, the
- * initial step. */
+/* The film's right-hand side: discrete eigenmodes, mass and
+ * positivity. */
 #include <criterion/criterion.h>
 #include <math.h>
 
@@ -129,25 +129,6 @@ Test(film, zero_or_negative_thickness_is_recoverable)
   v[N / 3] = NAN;
   cr_assert_eq(sl_film_rhs(F, v, d), 1);
   cr_assert_eq(F->recoverable, 2);
-  sl_film_destroy(&F);
-  sl_grid_destroy(&g);
-}
-
-Test(film, initial_step_exact_cell_means)
-{
-  sl_params p = base(); /* the step at 0 falls inside a cell of this grid */
-  sl_grid *g;
-  sl_film *F;
-  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&F, &p, g), 0);
-  double v[N], s = 0;
-  sl_film_initial(F, v);
-  for (int i = 0; i < N; i++) s += v[i] * g->dx;
-  /* exact integral of (h2/2) sign(x) over the domain */
-  double ref = 0.5 * p.h2 * (p.xmax + p.xmin);
-  cr_assert(fabs(s - ref) < 1e-12 * p.h2 * (p.xmax - p.xmin));
-  cr_assert_eq(v[0], -0.5 * p.h2);
-  cr_assert_eq(v[N - 1], 0.5 * p.h2);
   sl_film_destroy(&F);
   sl_grid_destroy(&g);
 }

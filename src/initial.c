@@ -1,0 +1,502 @@
+/*
+ * initial.c - the state at t = 0 for every [initial] shape (sl_initial.h).
+ *
+ * Cells.  Cell i spans [x_i, x_{i+1}], x_i = xmin + i dx (x_N = xmax); the
+ * state is the cell average of the excess thickness Delta = H - h0, so the
+ * liquid volume sum (h0 + Delta_i) dx is the exact integral of the chosen
+ * thickness over the domain (conservative starts).
+ *
+ * Step.  Delta = (h2/2) sign(x - s): -h2/2 or +h2/2, and the cell holding s
+ * gets (h2/2)((x_{i+1} - s) - (s - x_i))/dx.
+ *
+ * Smooth step.  Delta = (h2/2) tanh(u), u = (x - s)/w, whose integral is
+ * (h2/2) w log cosh u.  The cell average is
+ *     (h2/2) (w/dx) [Lc(u_{i+1}) - Lc(u_i)],   Lc(u) = log cosh u,
+ * with Lc(u) = |u| + log1p(exp(-2|u|)) - log 2, which neither overflows (cosh
+ * does beyond |u| ~ 710) nor loses the small terms; the log 2 cancels in the
+ * difference and is left out.  Where both ends are on the same side far from
+ * s (|u| > 20), |u_{i+1}| - |u_i| = dx/w and the average is +-h2/2 (1 - O(e^-40)).
+ *
+ * Profile.  A CSV file: '#' lines and blank lines are skipped; the first
+ * other line is the header, naming each column "name [unit]"; the columns
+ * x and one of h (the liquid-air surface height above the undeformed solid,
+ * as profiles.csv's h_m) or thickness are read, in any UDUNITS-2 length unit
+ * (sl_deck_unit_factor: the deck's own conversion), the others ignored.
+ * Every row has the header's number of fields; x strictly increases, and the
+ * samples cover [xmin, xmax].  Between samples the profile is linear; the
+ * cell averages are exact integrals of that interpolant, segment piece by
+ * segment piece (so the pieces of all cells add up to the integral over the
+ * domain: mass exact to round-off).  A surface height h becomes the
+ * thickness through the solid's instantaneous response to the Laplace
+ * pressure (docs/model.md §9, sl_elastic.h): per cosine mode m,
+ * (h - h0)^ = Delta^/(1 + a_m), so Delta = (I + A)(h - h0), one transform
+ * pair of src/elastic.c (A = 0 on a rigid substrate); a_0 = 0 keeps the mean,
+ * which is then reset to its exact value (sl_film_set_mean).  The thickness
+ * h0 + Delta must be > 0 in every cell (and a thickness column >= 0 at every
+ * sample).  Errors are SL_ERR_DECK "FILE:LINE: ...".
+ *
+ * Scene (sl_scene): the deck's h1, h2 and x_step for step-like starts; for a
+ * profile the t = 0 surface's end cells, its mid-level crossing nearest the
+ * domain's centre and its height range.  Units: SI.
+ */
+#include "sl_initial.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sl_deck.h"
+#include "sl_elastic.h"
+#include "sl_error.h"
+#include "sl_film.h"
+
+/* The restart module provides sl_restart_state; until it is linked in, the
+ * weak reference is NULL and shape = restart is refused (sl_initial.h). */
+#pragma weak sl_restart_state
+
+#define MAX_CSV (256L << 20) /* bytes: a profile of millions of rows */
+#define MAX_COLS 64
+
+/* ------------------------------------------------------------- analytic */
+
+static double face(const sl_grid *g, long i)
+{
+  return i == g->n ? g->xmax : g->xmin + (double)i * g->dx;
+}
+
+static void step(const sl_params *p, const sl_grid *g, double *Delta)
+{
+  double half = 0.5 * p->h2, dx = g->dx, s = p->x_step;
+  for (long i = 0; i < g->n; i++) {
+    double xl = g->xmin + (double)i * dx, xr = xl + dx;
+    if (xr <= s)
+      Delta[i] = -half;
+    else if (xl >= s)
+      Delta[i] = half;
+    else /* the step falls inside this cell: exact average */
+      Delta[i] = half * (xr + xl - 2.0 * s) / dx;
+  }
+}
+
+/* log cosh u + log 2, overflow-safe (see the banner). */
+static double lcosh(double u)
+{
+  double a = fabs(u);
+  return a + log1p(exp(-2.0 * a));
+}
+
+static void smooth_step(const sl_params *p, const sl_grid *g, double *Delta)
+{
+  double half = 0.5 * p->h2, w = p->width, s = p->x_step;
+  double ul = (face(g, 0) - s) / w;
+  for (long i = 0; i < g->n; i++) {
+    double ur = (face(g, i + 1) - s) / w, dxw = (face(g, i + 1) - face(g, i)) / w;
+    /* same side: d = |ur| - |ul| + [log1p terms], the log1p terms being
+     * below 1e-17 when both |u| > 20 */
+    Delta[i] = half * (lcosh(ur) - lcosh(ul)) / dxw;
+    ul = ur;
+  }
+}
+
+/* ------------------------------------------------------------- profile */
+
+typedef struct {
+  const char *path;
+  long n, cap;
+  double *x, *v; /* m: positions and values (h or thickness) */
+  long *line;    /* the file line of each sample */
+  int is_h;      /* 1: v is the surface height h; 0: the thickness */
+} profile;
+
+static void profile_free(profile *pr)
+{
+  free(pr->x);
+  free(pr->v);
+  free(pr->line);
+  memset(pr, 0, sizeof *pr);
+}
+
+static char *trim(char *s)
+{
+  while (*s == ' ' || *s == '\t') s++;
+  size_t n = strlen(s);
+  while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r')) s[--n] = '\0';
+  return s;
+}
+
+/* Split line at commas in place into at most MAX_COLS fields; returns the count
+ * (MAX_COLS + 1 when there are more). */
+static int split(char *line, char **f)
+{
+  int n = 0;
+  for (char *p = line;;) {
+    char *c = strchr(p, ',');
+    if (c) *c = '\0';
+    if (n == MAX_COLS) return MAX_COLS + 1;
+    f[n++] = trim(p);
+    if (!c) return n;
+    p = c + 1;
+  }
+}
+
+/* "name [unit]" into name and unit (both trimmed, in place); unit NULL when
+ * there are no brackets. */
+static void name_unit(char *field, char **name, char **unit)
+{
+  char *open = strchr(field, '[');
+  *unit = NULL;
+  if (open) {
+    char *close = strrchr(open, ']');
+    *open = '\0';
+    if (close) {
+      *close = '\0';
+      *unit = trim(open + 1);
+    }
+  }
+  *name = trim(field);
+}
+
+static int read_all(const char *path, char **text, size_t *len)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) SL_ERROR(SL_ERR_DECK, "%s: cannot open the profile: %s", path, strerror(errno));
+  size_t cap = 1 << 16, n = 0;
+  char *buf = malloc(cap + 1);
+  if (!buf) {
+    fclose(f);
+    SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the profile", path);
+  }
+  for (;;) {
+    if (n == cap) {
+      if ((long)cap >= MAX_CSV) break;
+      char *b2 = realloc(buf, 2 * cap + 1);
+      if (!b2) {
+        free(buf);
+        fclose(f);
+        SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the profile", path);
+      }
+      buf = b2;
+      cap *= 2;
+    }
+    size_t got = fread(buf + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) break;
+  }
+  int bad = ferror(f);
+  fclose(f);
+  if (bad) {
+    free(buf);
+    SL_ERROR(SL_ERR_DECK, "%s: cannot read the profile", path);
+  }
+  if ((long)n >= MAX_CSV) {
+    free(buf);
+    SL_ERROR(SL_ERR_DECK, "%s: expected a profile of less than %ld bytes, got a larger file",
+             path, MAX_CSV);
+  }
+  if (memchr(buf, '\0', n)) {
+    free(buf);
+    SL_ERROR(SL_ERR_DECK, "%s: expected a CSV text file, got a binary file (NUL byte)", path);
+  }
+  buf[n] = '\0';
+  *text = buf;
+  *len = n;
+  return SL_OK;
+}
+
+/* One number of a data field, in m: strtod with an end check, then the unit
+ * factor; non-finite values are refused. */
+static int number(const profile *pr, long line, const char *col, const char *field, double mul,
+                  double div, double *out)
+{
+  char *end;
+  errno = 0;
+  double v = strtod(field, &end);
+  if (end == field || *end)
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a number, got '%s'", pr->path, line,
+             col, field);
+  double si = v * mul / div;
+  if (!isfinite(v) || !isfinite(si))
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a finite number, got '%s'", pr->path,
+             line, col, field);
+  *out = si;
+  return SL_OK;
+}
+
+static int push(profile *pr, double x, double v, long line)
+{
+  if (pr->n == pr->cap) {
+    long cap = pr->cap ? 2 * pr->cap : 1024;
+    double *x2 = realloc(pr->x, (size_t)cap * sizeof *x2);
+    if (x2) pr->x = x2;
+    double *v2 = realloc(pr->v, (size_t)cap * sizeof *v2);
+    if (v2) pr->v = v2;
+    long *l2 = realloc(pr->line, (size_t)cap * sizeof *l2);
+    if (l2) pr->line = l2;
+    if (!x2 || !v2 || !l2) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory", pr->path);
+    pr->cap = cap;
+  }
+  pr->x[pr->n] = x;
+  pr->v[pr->n] = v;
+  pr->line[pr->n] = line;
+  pr->n++;
+  return SL_OK;
+}
+
+/* The unit factor of column col ("x" or the value column) of the header at
+ * line 'line'. */
+static int column_unit(const profile *pr, long line, const char *col, const char *unit,
+                       double *mul, double *div)
+{
+  if (!unit || !unit[0])
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected its unit in brackets, e.g. '%s [%s]', "
+             "got none", pr->path, line, col, col, strcmp(col, "x") ? "nm" : "um");
+  char why[300];
+  int rc = sl_deck_unit_factor(unit, "m", mul, div, why, sizeof why);
+  if (rc == SL_ERR_INVALID)
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s [%s]': expected a length unit (e.g. nm, um), got "
+             "%s", pr->path, line, col, unit, why);
+  return rc;
+}
+
+/* Parse the CSV text into pr (x increasing, values in m). */
+static int parse_profile(profile *pr, char *text, const sl_params *p)
+{
+  char *fields[MAX_COLS + 1];
+  long line = 0, header_line = 0;
+  int ncol = 0, ix = -1, iv = -1;
+  double xmul = 1, xdiv = 1, vmul = 1, vdiv = 1;
+  const char *vname = "h";
+  char *save = text;
+  while (save) {
+    char *l = save, *nl = strchr(l, '\n');
+    save = nl ? nl + 1 : NULL;
+    if (nl) *nl = '\0';
+    line++;
+    l = trim(l);
+    if (!l[0] || l[0] == '#') continue;
+    if (!header_line) {
+      if (line == 1 && !strncmp(l, "\xEF\xBB\xBF", 3)) l += 3; /* a byte order mark */
+      header_line = line;
+      ncol = split(l, fields);
+      if (ncol > MAX_COLS)
+        SL_ERROR(SL_ERR_DECK, "%s:%ld: expected a header of at most %d columns, got more",
+                 pr->path, line, MAX_COLS);
+      char *units[MAX_COLS];
+      for (int c = 0; c < ncol; c++) {
+        char *name;
+        name_unit(fields[c], &name, &units[c]);
+        int isx = !strcmp(name, "x"), ish = !strcmp(name, "h"), ist = !strcmp(name, "thickness");
+        if (isx && ix >= 0)
+          SL_ERROR(SL_ERR_DECK, "%s:%ld: expected one column 'x', got two (columns %d and %d)",
+                   pr->path, line, ix + 1, c + 1);
+        if ((ish || ist) && iv >= 0)
+          SL_ERROR(SL_ERR_DECK, "%s:%ld: expected one column 'h' or 'thickness', got '%s' "
+                   "(column %d) and '%s' (column %d)", pr->path, line, vname, iv + 1, name,
+                   c + 1);
+        if (isx) ix = c;
+        if (ish || ist) {
+          iv = c;
+          vname = ish ? "h" : "thickness";
+          pr->is_h = ish;
+        }
+      }
+      if (ix < 0)
+        SL_ERROR(SL_ERR_DECK, "%s:%ld: expected a header naming the columns 'x [unit]' and "
+                 "'h [unit]' (or 'thickness [unit]'), got no column 'x'", pr->path, line);
+      if (iv < 0)
+        SL_ERROR(SL_ERR_DECK, "%s:%ld: expected a column 'h [unit]' (surface height) or "
+                 "'thickness [unit]', got neither", pr->path, line);
+      SL_TRY(column_unit(pr, line, "x", units[ix], &xmul, &xdiv));
+      SL_TRY(column_unit(pr, line, vname, units[iv], &vmul, &vdiv));
+      continue;
+    }
+    int nf = split(l, fields);
+    if (nf != ncol)
+      SL_ERROR(SL_ERR_DECK, "%s:%ld: expected %d comma-separated fields as in the header "
+               "(line %ld), got %d", pr->path, line, ncol, header_line, nf > MAX_COLS ? -1 : nf);
+    double x, v;
+    SL_TRY(number(pr, line, "x", fields[ix], xmul, xdiv, &x));
+    SL_TRY(number(pr, line, vname, fields[iv], vmul, vdiv, &v));
+    if (pr->n > 0 && !(x > pr->x[pr->n - 1]))
+      SL_ERROR(SL_ERR_DECK, "%s:%ld: expected x strictly increasing, got x = %.9g m after "
+               "%.9g m (line %ld)", pr->path, line, x, pr->x[pr->n - 1], pr->line[pr->n - 1]);
+    if (!pr->is_h && v < 0.0)
+      SL_ERROR(SL_ERR_DECK, "%s:%ld: column 'thickness': expected a thickness >= 0, got '%s'",
+               pr->path, line, fields[iv]);
+    SL_TRY(push(pr, x, v, line));
+  }
+  if (!header_line)
+    SL_ERROR(SL_ERR_DECK, "%s: expected a CSV profile with a header such as 'x [um],h [nm]', "
+             "got an empty file", pr->path);
+  if (pr->n < 2)
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: expected at least 2 data rows after the header, got %ld",
+             pr->path, line, pr->n);
+  if (pr->x[0] > p->xmin || pr->x[pr->n - 1] < p->xmax)
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: expected samples covering the domain [xmin, xmax] = "
+             "[%.9g, %.9g] m, got x from %.9g m (line %ld) to %.9g m (line %ld)", pr->path,
+             pr->x[0] > p->xmin ? pr->line[0] : pr->line[pr->n - 1], p->xmin, p->xmax,
+             pr->x[0], pr->line[0], pr->x[pr->n - 1], pr->line[pr->n - 1]);
+  return SL_OK;
+}
+
+/* The integral of the linear interpolant of segment k over [a, b] inside it. */
+static double piece(const profile *pr, long k, double a, double b)
+{
+  double x0 = pr->x[k], x1 = pr->x[k + 1], s = (pr->v[k + 1] - pr->v[k]) / (x1 - x0);
+  double va = pr->v[k] + s * (a - x0), vb = pr->v[k] + s * (b - x0);
+  return 0.5 * (va + vb) * (b - a);
+}
+
+/* Cell averages of the interpolant into avg; the integral over the domain
+ * into *total (the sum of the same pieces, Neumaier-compensated). */
+static void cell_averages(const profile *pr, const sl_grid *g, double *avg, double *total)
+{
+  long k = 0;
+  double sum = 0.0, comp = 0.0;
+  for (long i = 0; i < g->n; i++) {
+    double a = face(g, i), b = face(g, i + 1), in = 0.0;
+    while (k + 1 < pr->n - 1 && pr->x[k + 1] <= a) k++;
+    for (long j = k; j + 1 < pr->n && pr->x[j] < b; j++) {
+      double lo = fmax(a, pr->x[j]), hi = fmin(b, pr->x[j + 1]);
+      if (hi > lo) in += piece(pr, j, lo, hi);
+    }
+    avg[i] = in / (b - a);
+    double t = sum + in;
+    comp += fabs(sum) >= fabs(in) ? (sum - t) + in : (in - t) + sum;
+    sum = t;
+  }
+  *total = sum + comp;
+}
+
+/* The sample nearest x: its line, for messages. */
+static long line_near(const profile *pr, double x)
+{
+  long best = 0;
+  for (long k = 1; k < pr->n; k++)
+    if (fabs(pr->x[k] - x) < fabs(pr->x[best] - x)) best = k;
+  return pr->line[best];
+}
+
+static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, double *hsurf)
+{
+  profile pr = {0};
+  pr.path = p->initial_file;
+  char *text = NULL;
+  size_t len = 0;
+  sl_elastic *E = NULL;
+  int rc = read_all(pr.path, &text, &len);
+  if (rc < 0) return rc;
+  if ((rc = parse_profile(&pr, text, p)) < 0) goto done;
+  double h0 = sl_params_h0(p), total;
+  long n = g->n;
+  cell_averages(&pr, g, Delta, &total);
+  double mean = total / (p->xmax - p->xmin) - h0;
+  for (long i = 0; i < n; i++) Delta[i] -= h0;
+  if (p->substrate == SL_SUBSTRATE_ELASTIC && (rc = sl_elastic_create(&E, p, g, NULL)) < 0)
+    goto done;
+  if (pr.is_h) {
+    if (hsurf) memcpy(hsurf, Delta, (size_t)n * sizeof *hsurf); /* h - h0 */
+    if (E) sl_elastic_apply_one_plus_a(E, Delta);
+  } else if (hsurf) {
+    if (E) sl_elastic_fields(E, Delta, hsurf, NULL, NULL, NULL);
+    else memcpy(hsurf, Delta, (size_t)n * sizeof *hsurf);
+  }
+  sl_film_set_mean(Delta, n, mean);
+  for (long i = 0; i < n; i++)
+    if (!(h0 + Delta[i] > 0.0)) {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s:%ld: expected a film thicker than zero everywhere, got a thickness "
+                        "of %.6g m in the cell at x = %.6g m%s", pr.path,
+                        line_near(&pr, g->x[i]), h0 + Delta[i], g->x[i],
+                        pr.is_h ? " (derived from the surface height h: on a soft substrate "
+                                  "the liquid under a short bump of h is much thicker or "
+                                  "thinner than the bump)"
+                                : "");
+      goto done;
+    }
+  if (hsurf)
+    for (long i = 0; i < n; i++) hsurf[i] += h0;
+done:
+  sl_elastic_destroy(&E);
+  profile_free(&pr);
+  free(text);
+  return rc;
+}
+
+/* ------------------------------------------------------------- scene */
+
+static void profile_scene(const sl_grid *g, const double *h, sl_scene *s)
+{
+  long n = g->n;
+  double lo = h[0], hi = h[0];
+  for (long i = 1; i < n; i++) lo = fmin(lo, h[i]), hi = fmax(hi, h[i]);
+  s->step_like = 0;
+  s->h_left = h[0];
+  s->dh = h[n - 1] - h[0];
+  s->scale = hi - lo;
+  double mid = 0.5 * (g->xmin + g->xmax), level = h[0] + 0.5 * s->dh;
+  s->x_c = mid;
+  double best = INFINITY;
+  for (long i = 0; i + 1 < n; i++) {
+    double a = h[i] - level, b = h[i + 1] - level;
+    if (a == 0.0 || (a < 0.0) != (b < 0.0)) {
+      double xc = a == 0.0 ? g->x[i] : g->x[i] + (g->x[i + 1] - g->x[i]) * a / (a - b);
+      if (fabs(xc - mid) < best) best = fabs(xc - mid), s->x_c = xc;
+    }
+  }
+}
+
+/* ------------------------------------------------------------- public */
+
+int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double *t0_s,
+                     sl_scene *scene)
+{
+  if (!p || !g || !Delta || !t0_s)
+    SL_ERROR(SL_ERR_INVALID, "sl_initial_state: NULL argument");
+  if (g->n != p->cells || g->xmin != p->xmin || g->xmax != p->xmax)
+    SL_ERROR(SL_ERR_INVALID, "sl_initial_state: the grid is not the deck's");
+  *t0_s = 0.0;
+  sl_scene s = {1, p->x_step, p->h1, p->h2, p->h2};
+  switch (p->initial) {
+  case SL_INITIAL_STEP: step(p, g, Delta); break;
+  case SL_INITIAL_SMOOTH_STEP: smooth_step(p, g, Delta); break;
+  case SL_INITIAL_PROFILE: {
+    double *h = malloc((size_t)g->n * sizeof *h);
+    if (!h) SL_ERROR(SL_ERR_NOMEM, "out of memory for the initial profile");
+    int rc = from_profile(p, g, Delta, h);
+    if (rc == SL_OK) profile_scene(g, h, &s);
+    free(h);
+    if (rc < 0) return rc;
+    if (!(s.scale > 0.0))
+      SL_ERROR(SL_ERR_DECK, "%s: expected a profile whose surface height varies over the "
+               "domain, got a flat one (height range 0 m): nothing would level",
+               p->initial_file);
+    break;
+  }
+  case SL_INITIAL_RESTART:
+    if (!sl_restart_state)
+      SL_ERROR(SL_ERR_DECK, "%s: [initial] shape = restart: not available in this build "
+               "(the restart module is not linked in)", p->deck_path);
+    SL_TRY(sl_restart_state(p->from_dir, p->from_time, p, Delta, t0_s));
+    break;
+  default: SL_ERROR(SL_ERR_INVALID, "sl_initial_state: unknown shape %d", (int)p->initial);
+  }
+  if (scene) *scene = s;
+  return SL_OK;
+}
+
+int sl_initial_check(const sl_params *p)
+{
+  if (!p) SL_ERROR(SL_ERR_INVALID, "sl_initial_check: NULL argument");
+  if (p->initial == SL_INITIAL_STEP || p->initial == SL_INITIAL_SMOOTH_STEP) return SL_OK;
+  sl_grid *g = NULL;
+  SL_TRY(sl_grid_create(&g, p->cells, p->xmin, p->xmax));
+  double *Delta = malloc((size_t)p->cells * sizeof *Delta), t0;
+  int rc = Delta ? sl_initial_state(p, g, Delta, &t0, NULL)
+                 : sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+  free(Delta);
+  sl_grid_destroy(&g);
+  return rc;
+}
