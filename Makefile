@@ -16,7 +16,7 @@ CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_XOPEN_SOURCE=700 \
 LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
            -lsundials_sunlinsolspfgmr -lsundials_generic -lklu -lfftw3 -linih -ludunits2 \
            -lcjson -lm -lpthread
-TESTLIBS = -lcriterion
+TESTLIBS = -lcriterion -lsundials_sunlinsolband -lsundials_sunmatrixband
 
 DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
        libcjson-dev libcriterion-dev pkg-config gnuplot-nox

@@ -274,10 +274,10 @@ static int parse_profile(profile *pr, char *text, const sl_params *p)
     save = nl ? nl + 1 : NULL;
     if (nl) *nl = '\0';
     line++;
+    if (line == 1 && !strncmp(l, "\xEF\xBB\xBF", 3)) l += 3; /* a byte order mark */
     l = trim(l);
     if (!l[0] || l[0] == '#') continue;
     if (!header_line) {
-      if (line == 1 && !strncmp(l, "\xEF\xBB\xBF", 3)) l += 3; /* a byte order mark */
       header_line = line;
       ncol = split(l, fields);
       if (ncol > MAX_COLS)
@@ -332,7 +332,7 @@ static int parse_profile(profile *pr, char *text, const sl_params *p)
              "got an empty file", pr->path);
   if (pr->n < 2)
     SL_ERROR(SL_ERR_DECK, "%s:%ld: expected at least 2 data rows after the header, got %ld",
-             pr->path, line, pr->n);
+             pr->path, pr->n ? pr->line[0] : header_line, pr->n);
   if (pr->x[0] > p->xmin || pr->x[pr->n - 1] < p->xmax)
     SL_ERROR(SL_ERR_DECK, "%s:%ld: expected samples covering the domain [xmin, xmax] = "
              "[%.9g, %.9g] m, got x from %.9g m (line %ld) to %.9g m (line %ld)", pr->path,
@@ -469,7 +469,8 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
     if (rc == SL_OK) profile_scene(g, h, &s);
     free(h);
     if (rc < 0) return rc;
-    if (!(s.scale > 0.0))
+    /* flat to round-off: the cell averages of a constant differ in their last bits */
+    if (!(s.scale > 1e-12 * (fabs(s.h_left) + fabs(s.h_left + s.dh))))
       SL_ERROR(SL_ERR_DECK, "%s: expected a profile whose surface height varies over the "
                "domain, got a flat one (height range 0 m): nothing would level",
                p->initial_file);
