@@ -36,6 +36,31 @@ void sl_deck_defaults(sl_params *p);
  * stderr. */
 int sl_deck_load(const char *path, sl_params *p);
 
+/* sl_deck_load with overrides: sets[0..nsets) are "section.key=value"
+ * strings (the command line's --set), each entered as the line "key = value"
+ * of [section] would be, after the file's lines, and converted and checked
+ * exactly like it; an error in one is reported as
+ *   "--set section.key=value: [section] key: expected ..., got '...'"
+ * (after any error of the file itself).  A set replaces the deck's line of
+ * the same key, and of the key stating the same fact (mu for E and E for mu;
+ * outputs for first/last/count and the reverse); substrate.type=rigid also
+ * drops the deck's other [substrate] keys.  For every set that dropped keys
+ * other than its own, one line "note: --set ...: dropped the deck's [section]
+ * key (line N), ..." is appended to note (note_len bytes, NUL-terminated;
+ * note may be NULL); nothing is printed.  Otherwise as sl_deck_load. */
+int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
+                     sl_params *p, char *note, size_t note_len);
+
+/* One value text of the deck key [section] key, read as a deck line would be
+ * (number, unit of the key's dimension, range; a word of a choice key), for
+ * tools that make decks (the sweep).  On success *si is the value in SI (NAN
+ * for a choice key), *unit the SI unit ("" when dimensionless; NULL for a
+ * choice key) and *integer 1 for an integer key.  SL_ERR_DECK, with the
+ * message "WHERE: [section] key: expected ..., got '...'", for a bad value,
+ * an unknown key, or the list [time] outputs. */
+int sl_deck_value(const char *where, const char *section, const char *key,
+                  const char *text, double *si, const char **unit, int *integer);
+
 /* Free the UDUNITS-2 unit system that sl_deck_load reads once per process
  * and keeps; sl_deck_load reads it again if called afterwards. */
 void sl_deck_finalize(void);

@@ -266,6 +266,11 @@ typedef struct {
   double times[SL_MAX_OUTPUTS];
   size_t ntimes;
   ut_system *units;
+  /* --set overrides (add_sets): sets[i] is entered at the pseudo line
+   * nlines + 1 + i, past the file's last line, so it is checked after the
+   * file's entries and fail() names it instead of a file line */
+  const char *const *sets;
+  int nsets;
 } ctx;
 
 /* Remember an error at line (NO_LINE for the whole file) unless one at an
@@ -281,6 +286,8 @@ __attribute__((format(printf, 3, 4))) static void fail(ctx *c, int line,
   va_end(ap);
   if (line == NO_LINE)
     snprintf(c->msg, sizeof c->msg, "%s: %s", c->path, body);
+  else if (c->nsets && line > c->nlines)
+    snprintf(c->msg, sizeof c->msg, "--set %s: %s", c->sets[line - c->nlines - 1], body);
   else
     snprintf(c->msg, sizeof c->msg, "%s:%d: %s", c->path, line, body);
   c->err_line = line;
@@ -529,6 +536,26 @@ static char *reader(char *str, int num, void *stream)
   return str;
 }
 
+/* Append (section, key, value, line) to the entries; 1, or 0 out of memory. */
+static int add_entry(ctx *c, const char *section, const char *name,
+                     const char *value, int line)
+{
+  if (c->nent == c->cap) {
+    int cap = c->cap ? 2 * c->cap : 32;
+    entry *e2 = realloc(c->ent, (size_t)cap * sizeof *e2);
+    if (!e2) return c->nomem = 1, 0;
+    c->ent = e2;
+    c->cap = cap;
+  }
+  entry *e = &c->ent[c->nent];
+  e->section = dup_str(c, section);
+  e->key = dup_str(c, name);
+  e->value = dup_str(c, value);
+  e->line = line;
+  c->nent++;
+  return c->nomem ? 0 : 1;
+}
+
 static int handler(void *user, const char *section, const char *name,
                    const char *value)
 {
@@ -544,20 +571,99 @@ static int handler(void *user, const char *section, const char *name,
     e->value = v;
     return 1;
   }
-  if (c->nent == c->cap) {
-    int cap = c->cap ? 2 * c->cap : 32;
-    entry *e2 = realloc(c->ent, (size_t)cap * sizeof *e2);
-    if (!e2) return c->nomem = 1, 0;
-    c->ent = e2;
-    c->cap = cap;
+  return add_entry(c, section, name, value, line);
+}
+
+/* ------------------------------------- step 2b: command-line overrides */
+
+/* Do keys a and b of one section state the same fact?  mu and E are one
+ * modulus; outputs and first/last/count are one list of times. */
+static int same_fact(const char *a, const char *b)
+{
+  if (!strcmp(a, b)) return 1;
+  int am = !strcmp(a, "mu") || !strcmp(a, "E"), bm = !strcmp(b, "mu") || !strcmp(b, "E");
+  if (am && bm) return 1;
+  int at = !strcmp(a, "outputs"), bt = !strcmp(b, "outputs");
+  int al = !strcmp(a, "first") || !strcmp(a, "last") || !strcmp(a, "count");
+  int bl = !strcmp(b, "first") || !strcmp(b, "last") || !strcmp(b, "count");
+  return (at && bl) || (al && bt);
+}
+
+/* s[0..n) without surrounding blanks into buf; 0, or -1 if it does not fit. */
+static int trimmed(const char *s, size_t n, char *buf, size_t len)
+{
+  while (n && isspace((unsigned char)*s)) s++, n--;
+  while (n && isspace((unsigned char)s[n - 1])) n--;
+  if (n >= len) return -1;
+  memcpy(buf, s, n);
+  buf[n] = '\0';
+  return 0;
+}
+
+/* Enter each "section.key=value" of c->sets as the deck line "key = value" of
+ * [section] would be entered (then converted and checked like it), at the
+ * pseudo line nlines + 1 + i.  A set replaces the deck's line of its key and
+ * of keys stating the same fact (same_fact); substrate.type=rigid also drops
+ * the deck's other [substrate] keys, which a rigid substrate does not allow.
+ * A set that drops keys other than its own appends one "note: ..." line to
+ * note (if not NULL). */
+static void add_sets(ctx *c, char *note, size_t note_len)
+{
+  for (int i = 0; i < c->nsets; i++) {
+    int line = c->nlines + 1 + i;
+    const char *s = c->sets[i];
+    const char *eq = strchr(s, '=');
+    const char *dot = eq ? memchr(s, '.', (size_t)(eq - s)) : NULL;
+    char sec[64], key[64], val[MAX_LINE + 1];
+    if (!dot || trimmed(s, (size_t)(dot - s), sec, sizeof sec) ||
+        trimmed(dot + 1, (size_t)(eq - dot - 1), key, sizeof key) || !sec[0] || !key[0]) {
+      fail(c, line, "expected section.key=value (e.g. substrate.mu=10 kPa), got '%s'", s);
+      return;
+    }
+    if (trimmed(eq + 1, strlen(eq + 1), val, sizeof val)) {
+      fail(c, line, "[%s] %s: expected a value of at most %d bytes, got %zu", sec, key,
+           MAX_LINE, strlen(eq + 1));
+      return;
+    }
+    if (section_index(sec) < 0) {
+      char known[128] = "";
+      for (size_t j = 0; j < NSECTIONS; j++)
+        snprintf(known + strlen(known), sizeof known - strlen(known), "%s[%s]",
+                 j ? ", " : "", sections[j].name);
+      fail(c, line, "[%s]: expected one of the sections %s, got unknown section '[%s]'",
+           sec, known, sec);
+      return;
+    }
+    for (int j = 0; j < c->nent; j++)
+      if (c->ent[j].line > c->nlines && !strcmp(c->ent[j].section, sec) &&
+          !strcmp(c->ent[j].key, key)) {
+        fail(c, line, "[%s] %s: expected each key once, got it again (--set %s)", sec, key,
+             c->sets[c->ent[j].line - c->nlines - 1]);
+        return;
+      }
+    int rigid = !strcmp(sec, "substrate") && !strcmp(key, "type") && !strcmp(val, "rigid");
+    char dropped[256] = "";
+    for (int j = 0; j < c->nent;) {
+      entry *e = &c->ent[j];
+      if (e->line > c->nlines || strcmp(e->section, sec) ||
+          !(same_fact(key, e->key) || (rigid && strcmp(e->key, "type")))) {
+        j++;
+        continue;
+      }
+      if (strcmp(e->key, key))
+        snprintf(dropped + strlen(dropped), sizeof dropped - strlen(dropped), "%s%s (line %d)",
+                 dropped[0] ? ", " : "", e->key, e->line);
+      free(e->section);
+      free(e->key);
+      free(e->value);
+      memmove(e, e + 1, (size_t)(c->nent - j - 1) * sizeof *e);
+      c->nent--;
+    }
+    if (dropped[0] && note)
+      snprintf(note + strlen(note), note_len - strlen(note),
+               "note: --set %s: dropped the deck's [%s] %s\n", s, sec, dropped);
+    if (!add_entry(c, sec, key, val, line)) return;
   }
-  entry *e = &c->ent[c->nent];
-  e->section = dup_str(c, section);
-  e->key = dup_str(c, name);
-  e->value = dup_str(c, value);
-  e->line = line;
-  c->nent++;
-  return c->nomem ? 0 : 1;
 }
 
 /* ----------------------------------------------- step 3: value conversion */
@@ -981,6 +1087,13 @@ void sl_deck_finalize(void)
 
 int sl_deck_load(const char *path, sl_params *p)
 {
+  return sl_deck_load_set(path, NULL, 0, p, NULL, 0);
+}
+
+int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
+                     sl_params *p, char *note, size_t note_len)
+{
+  if (note && note_len) note[0] = '\0';
   if (!path || !p) SL_ERROR(SL_ERR_INVALID, "sl_deck_load: NULL argument");
   if (strlen(path) >= sizeof p->deck_path)
     SL_ERROR(SL_ERR_DECK, "%.64s...: expected a deck path of at most %zu bytes",
@@ -988,6 +1101,8 @@ int sl_deck_load(const char *path, sl_params *p)
   ctx *c = calloc(1, sizeof *c);
   if (!c) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the deck", path);
   c->path = path;
+  c->sets = sets;
+  c->nsets = nsets > 0 && sets ? nsets : 0;
   sl_params *q = malloc(sizeof *q);
   char *text = NULL;
   size_t len = 0;
@@ -1015,6 +1130,8 @@ int sl_deck_load(const char *path, sl_params *p)
   if (syntax > 0)
     fail(c, syntax, "expected 'key = value', '[section]' or a comment, got '%s'",
          c->lines[syntax - 1]);
+  add_sets(c, note, note_len);
+  if (c->nomem) goto cleanup;
 
   /* step 3, in file order */
   for (int i = 0; i < c->nent; i++) {
@@ -1081,6 +1198,47 @@ cleanup:;
   if (nomem) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the deck", path);
   if (err) SL_ERROR(SL_ERR_DECK, "%s", msg);
   return SL_OK;
+}
+
+int sl_deck_value(const char *where, const char *section, const char *key,
+                  const char *text, double *si, const char **unit, int *integer)
+{
+  if (!where || !section || !key || !text || !si || !unit || !integer)
+    SL_ERROR(SL_ERR_INVALID, "sl_deck_value: NULL argument");
+  int k = section_index(section) < 0 ? -1 : key_index(section, key);
+  if (k < 0)
+    SL_ERROR(SL_ERR_DECK, "%s: expected a deck key as section.key (softlevel --help "
+             "lists them), got unknown key '%s.%s'", where, section, key);
+  if (keys[k].kind == K_TIMES)
+    SL_ERROR(SL_ERR_DECK, "%s: [%s] %s: expected a key with one value, got the list "
+             "of output times (sweep time.last or time.count instead)", where, section, key);
+  ctx *c = calloc(1, sizeof *c);
+  if (!c) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory", where);
+  c->path = where;
+  ut_error_message_handler old = ut_set_error_message_handler(ut_ignore);
+  c->units = units_system();
+  int rc = SL_OK;
+  if (!c->units) {
+    rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
+                      "%s: cannot load the UDUNITS-2 unit database", where);
+  } else {
+    entry e = {(char *)section, (char *)key, (char *)text, NO_LINE};
+    convert_entry(c, k, &e);
+    if (c->nomem) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                                    "%s: out of memory", where);
+    else if (c->err_line) rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                                            "%s", c->msg);
+  }
+  ut_set_error_message_handler(old);
+  if (rc == SL_OK) {
+    *integer = keys[k].kind == K_INT;
+    *unit = keys[k].kind == K_CHOICE ? NULL : keys[k].unit;
+    *si = keys[k].kind == K_CHOICE ? NAN
+          : keys[k].kind == K_INT  ? (double)c->ival[k]
+                                   : c->val[k];
+  }
+  free(c);
+  return rc;
 }
 
 /* ------------------------------------------------------ echo and help */

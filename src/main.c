@@ -30,9 +30,9 @@ enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRU
 static void usage(FILE *f)
 {
   fprintf(f,
-          "usage: softlevel run DECK [-o DIR] [--force] [-q]\n"
-          "       softlevel linear DECK [-o DIR] [--force] [-q]\n"
-          "       softlevel check DECK\n"
+          "usage: softlevel run DECK [--set S.K=V]... [-o DIR] [--force] [-q]\n"
+          "       softlevel linear DECK [--set S.K=V]... [-o DIR] [--force] [-q]\n"
+          "       softlevel check DECK [--set S.K=V]...\n"
           "       softlevel compare DIR_A DIR_B [--tol X] [--csv]\n"
           "       softlevel --help | --version\n");
 }
@@ -56,7 +56,10 @@ static void help(void)
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (files are replaced atomically)\n"
-         "  -q       no progress line and no table\n\n"
+         "  -q       no progress line and no table\n"
+         "  --set section.key=value\n"
+         "           override one deck key (repeatable), checked like a deck line;\n"
+         "           substrate.type=rigid drops the deck's elastic keys\n\n"
          "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
          "             3 the solver failed (outputs so far kept), 130 interrupted\n\n"
          "deck keys (INI; every dimensional value needs a unit, e.g. 120 nm, 30 mN/m):\n");
@@ -96,12 +99,48 @@ static void default_dir(const char *deck, const char *suffix, char *out, size_t 
   snprintf(out, len, "output/%s%s", b, suffix);
 }
 
+/* ---------------------------------------------------------- --set overrides
+ * `--set section.key=value` (repeatable) for run, linear and check: the
+ * strings go to sl_deck_load_set, which checks them like deck lines. */
+#define MAX_SETS 256
+
+typedef struct {
+  const char *v[MAX_SETS];
+  int n;
+} set_list;
+
+/* argv[*i] is "--set": take its argument.  SL_OK or SL_ERR_USAGE. */
+static int take_set(int argc, char **argv, int *i, set_list *s)
+{
+  if (++*i >= argc)
+    return sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "--set needs section.key=value (e.g. --set substrate.mu=10kPa)");
+  if (s->n == MAX_SETS)
+    return sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "--set: expected at most %d overrides, got more", MAX_SETS);
+  s->v[s->n++] = argv[*i];
+  return SL_OK;
+}
+
+/* Load deck with the overrides; their notes (keys dropped) go to stderr. */
+static int load_deck(const char *deck, const set_list *s, sl_params *p)
+{
+  char note[2048];
+  int rc = sl_deck_load_set(deck, s->v, s->n, p, note, sizeof note);
+  if (rc == SL_OK && note[0]) fprintf(stderr, "softlevel: %s", note);
+  return rc;
+}
+
 static int cmd_solve(int argc, char **argv, int linear)
 {
   const char *deck = NULL, *dir = NULL;
   int force = 0, quiet = 0;
+  set_list sets = {.n = 0};
   for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "-o")) {
+    if (!strcmp(argv[i], "--set")) {
+      int rc = take_set(argc, argv, &i, &sets);
+      if (rc < 0) return report(rc);
+    } else if (!strcmp(argv[i], "-o")) {
       if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                                   "-o needs a directory"));
       dir = argv[i];
@@ -124,7 +163,7 @@ static int cmd_solve(int argc, char **argv, int linear)
                                "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
 
   static sl_params p; /* large (the output-time table): keep it off the stack */
-  int rc = sl_deck_load(deck, &p);
+  int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   if (!linear && p.liquid == SL_LIQUID_STOKES)
     return report(sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
@@ -156,11 +195,25 @@ static int cmd_solve(int argc, char **argv, int linear)
 
 static int cmd_check(int argc, char **argv)
 {
-  if (argc != 1)
+  const char *deck = NULL;
+  set_list sets = {.n = 0};
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "--set")) {
+      int rc = take_set(argc, argv, &i, &sets);
+      if (rc < 0) return report(rc);
+    } else if (deck || (argv[i][0] == '-' && argv[i][1])) {
+      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                 "check takes exactly one DECK and --set options; "
+                                 "unexpected '%s'", argv[i]));
+    } else {
+      deck = argv[i];
+    }
+  }
+  if (!deck)
     return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                "check takes exactly one DECK"));
   static sl_params p;
-  int rc = sl_deck_load(argv[0], &p);
+  int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   sl_deck_print_check(stdout, &p);
   sl_deck_warn(stdout, &p);

@@ -1,0 +1,285 @@
+/*
+ * test_override.c - `--set section.key=value` (sl_deck_load_set and the
+ * command line): an override gives the same parameters as the deck line it
+ * replaces, bad overrides are refused with a message naming --set and the
+ * key, keys stating the same fact are dropped (with a note), and the
+ * effective value reaches deck.ini and summary.json of a run.
+ */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "sl_deck.h"
+#include "sl_error.h"
+
+/* A deck with every section, mu given, explicit outputs; line numbers
+ * matter below (mu on line 7, s0 on line 8, outputs on line 10). */
+static const char *base_deck =
+    "[film]\n"                                  /* 1 */
+    "h1 = 118.5 nm\n"                           /* 2 */
+    "h2 = 93.25 nm\n"                           /* 3 */
+    "gamma = 31.7 mN/m\n"                       /* 4 */
+    "eta = 2.385e6 Pa s\n"                      /* 5 */
+    "[substrate]\n"                             /* 6 */
+    "mu = 23.85 kPa\n"                          /* 7 */
+    "s0 = 1.93 um\n"                            /* 8 */
+    "[time]\n"                                  /* 9 */
+    "outputs = 1.5 s, 17 s, 230 s\n"            /* 10 */
+    "[grid]\n"                                  /* 11 */
+    "cells = 256\n";                            /* 12 */
+
+static char deck_path[64];
+
+static const char *write_deck(const char *text)
+{
+  snprintf(deck_path, sizeof deck_path, "/tmp/sl_test_override_XXXXXX");
+  int fd = mkstemp(deck_path);
+  cr_assert(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  cr_assert(f);
+  fputs(text, f);
+  cr_assert_eq(fclose(f), 0);
+  return deck_path;
+}
+
+/* base_deck with line `from` replaced by `to` (both whole lines). */
+static const char *deck_with(const char *from, const char *to)
+{
+  static char buf[2048];
+  const char *at = strstr(base_deck, from);
+  cr_assert(at, "no '%s' in the base deck", from);
+  snprintf(buf, sizeof buf, "%.*s%s%s", (int)(at - base_deck), base_deck, to, at + strlen(from));
+  return write_deck(buf);
+}
+
+static sl_params p, q;
+
+static int load(const char *path, const char *const *sets, int n, char *note, size_t len)
+{
+  return sl_deck_load_set(path, sets, n, &p, note, len);
+}
+
+/* The parameters of two loads agree in every field but the deck path. */
+static void same_params(const sl_params *a, const sl_params *b)
+{
+  sl_params x = *a, y = *b;
+  memset(x.deck_path, 0, sizeof x.deck_path);
+  memset(y.deck_path, 0, sizeof y.deck_path);
+  cr_assert(!memcmp(&x, &y, sizeof x), "the parameters differ");
+}
+
+Test(override, set_equals_the_deck_line_it_replaces)
+{
+  const struct {
+    const char *set, *from, *to;
+  } cases[] = {
+      {"substrate.mu=7.31 kPa", "mu = 23.85 kPa\n", "mu = 7.31 kPa\n"},
+      {" film.h2 = 61.7 nm ", "h2 = 93.25 nm\n", "h2 = 61.7 nm\n"},
+      {"grid.cells=384", "cells = 256\n", "cells = 384\n"},
+      {"time.outputs=2 s, 3 min", "outputs = 1.5 s, 17 s, 230 s\n", "outputs = 2 s, 3 min\n"},
+      {"model.drag=off", "[grid]\n", "[model]\ndrag = off\n[grid]\n"},
+      {"solver.rtol=3.7e-7", "[grid]\n", "[solver]\nrtol = 3.7e-7\n[grid]\n"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    const char *sets[] = {cases[i].set};
+    char note[256] = "x";
+    cr_assert_eq(load(write_deck(base_deck), sets, 1, note, sizeof note), SL_OK, "%s: %s",
+                 cases[i].set, sl_error_message());
+    unlink(deck_path);
+    cr_assert_str_empty(note, "%s: nothing dropped, but note '%s'", cases[i].set, note);
+    cr_assert_eq(sl_deck_load(deck_with(cases[i].from, cases[i].to), &q), SL_OK, "%s",
+                 sl_error_message());
+    unlink(deck_path);
+    same_params(&p, &q);
+  }
+  sl_deck_finalize();
+}
+
+Test(override, bad_sets_name_set_and_the_key)
+{
+  const struct {
+    const char *set, *want;
+  } cases[] = {
+      {"substrate.mu=10", "[substrate] mu: expected a modulus (pressure) with a unit"},
+      {"substrate.mu=3.2 nm", "[substrate] mu: expected a modulus (pressure) (a unit convertible"},
+      {"substrate.mu=-4.1 kPa", "[substrate] mu: expected a modulus (pressure) > 0"},
+      {"film.h1=", "[film] h1: expected a length"},
+      {"film.thickness=1 nm", "[film] thickness: expected a key of [film]"},
+      {"surface.h1=1 nm", "[surface]: expected one of the sections"},
+      {"film", "expected section.key=value"},
+      {"=3 nm", "expected section.key=value"},
+      {".h1=3 nm", "expected section.key=value"},
+      {"film.=3 nm", "expected section.key=value"},
+      {"model.drag=sometimes", "[model] drag: expected one of nonlinear|linear|off"},
+      {"grid.cells=300.5", "[grid] cells: expected an integer"},
+      {"grid.xmin=25 um", "[grid] xmin, xmax: expected xmin < xmax"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    const char *sets[] = {"film.h2=77 nm", cases[i].set};
+    cr_assert_eq(load(write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK, "%s accepted",
+                 cases[i].set);
+    unlink(deck_path);
+    const char *m = sl_error_message();
+    char head[256];
+    snprintf(head, sizeof head, "--set %s: ", cases[i].set);
+    cr_assert(strstr(m, head) == m, "%s: expected '%s...', got '%s'", cases[i].set, head, m);
+    cr_assert(strstr(m, cases[i].want), "%s: expected '%s' in '%s'", cases[i].set,
+              cases[i].want, m);
+  }
+  sl_deck_finalize();
+}
+
+Test(override, a_key_set_twice_is_refused)
+{
+  const char *sets[] = {"film.h1=101 nm", "film.h1=102 nm"};
+  cr_assert_eq(load(write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK);
+  unlink(deck_path);
+  cr_assert(strstr(sl_error_message(), "--set film.h1=102 nm: [film] h1: expected each key once"),
+            "%s", sl_error_message());
+  sl_deck_finalize();
+}
+
+Test(override, the_deck_errors_come_first)
+{
+  const char *sets[] = {"substrate.mu=oops"};
+  cr_assert_eq(load(deck_with("h2 = 93.25 nm\n", "h2 = 93.25\n"), sets, 1, NULL, 0),
+               SL_ERR_DECK);
+  unlink(deck_path);
+  char head[128];
+  snprintf(head, sizeof head, "%s:3: [film] h2:", deck_path);
+  cr_assert(strstr(sl_error_message(), head) == sl_error_message(), "%s", sl_error_message());
+  sl_deck_finalize();
+}
+
+Test(override, rigid_drops_the_elastic_keys_with_a_note)
+{
+  const char *sets[] = {"substrate.type=rigid"};
+  char note[256];
+  cr_assert_eq(load(write_deck(base_deck), sets, 1, note, sizeof note), SL_OK, "%s",
+               sl_error_message());
+  unlink(deck_path);
+  cr_assert_eq(p.substrate, SL_SUBSTRATE_RIGID);
+  cr_assert(p.mu == 0.0 && p.s0 == 0.0);
+  cr_assert_str_eq(note, "note: --set substrate.type=rigid: dropped the deck's [substrate] "
+                         "mu (line 7), s0 (line 8)\n");
+  /* one line, as the deck would say it */
+  cr_assert_eq(sl_deck_load(deck_with("mu = 23.85 kPa\ns0 = 1.93 um\n", "type = rigid\n"), &q),
+               SL_OK, "%s", sl_error_message());
+  unlink(deck_path);
+  same_params(&p, &q);
+
+  /* an elastic key given with the override is still not allowed */
+  const char *both[] = {"substrate.type=rigid", "substrate.s0=2.2 um"};
+  cr_assert_eq(load(write_deck(base_deck), both, 2, note, sizeof note), SL_ERR_DECK);
+  unlink(deck_path);
+  cr_assert(strstr(sl_error_message(), "--set substrate.s0=2.2 um: [substrate] s0: not allowed "
+                                       "with type = rigid") == sl_error_message(),
+            "%s", sl_error_message());
+  sl_deck_finalize();
+}
+
+Test(override, one_fact_one_key)
+{
+  char note[256];
+  const char *e[] = {"substrate.E=61.5 kPa"};
+  cr_assert_eq(load(write_deck(base_deck), e, 1, note, sizeof note), SL_OK, "%s",
+               sl_error_message());
+  unlink(deck_path);
+  cr_assert_float_eq(p.mu, 61.5e3 / 3.0, 1e-12 * 61.5e3);
+  cr_assert_str_eq(note, "note: --set substrate.E=61.5 kPa: dropped the deck's [substrate] "
+                         "mu (line 7)\n");
+
+  const char *t[] = {"time.first=0.5 s", "time.last=500 s", "time.count=4"};
+  cr_assert_eq(load(write_deck(base_deck), t, 3, note, sizeof note), SL_OK, "%s",
+               sl_error_message());
+  unlink(deck_path);
+  cr_assert_eq(p.n_outputs, 4);
+  cr_assert(p.t_out[0] == 0.5 && p.t_out[3] == 500.0);
+  cr_assert(strstr(note, "dropped the deck's [time] outputs (line 10)"), "%s", note);
+  sl_deck_finalize();
+}
+
+Test(override, sl_deck_value_reads_one_value_like_a_deck_line)
+{
+  double v;
+  const char *u;
+  int integer;
+  cr_assert_eq(sl_deck_value("s.ini:4", "film", "h2", "61.7 nm", &v, &u, &integer), SL_OK);
+  cr_assert(v == 61.7e-9 && !strcmp(u, "m") && !integer);
+  cr_assert_eq(sl_deck_value("s.ini:4", "grid", "cells", "384", &v, &u, &integer), SL_OK);
+  cr_assert(v == 384 && !strcmp(u, "") && integer);
+  cr_assert_eq(sl_deck_value("s.ini:4", "model", "drag", "off", &v, &u, &integer), SL_OK);
+  cr_assert(isnan(v) && u == NULL);
+  cr_assert_eq(sl_deck_value("s.ini:5", "substrate", "mu", "4 s", &v, &u, &integer), SL_ERR_DECK);
+  cr_assert(strstr(sl_error_message(), "s.ini:5: [substrate] mu: expected a modulus") ==
+                sl_error_message(), "%s", sl_error_message());
+  cr_assert_eq(sl_deck_value("s.ini:6", "time", "outputs", "1 s", &v, &u, &integer), SL_ERR_DECK);
+  cr_assert_eq(sl_deck_value("s.ini:7", "film", "hh", "1 nm", &v, &u, &integer), SL_ERR_DECK);
+  cr_assert(strstr(sl_error_message(), "unknown key 'film.hh'"), "%s", sl_error_message());
+  sl_deck_finalize();
+}
+
+/* ------------------------------------------------------ the command line */
+
+static const char *bin_path(void)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  return b && b[0] ? b : "bin/softlevel";
+}
+
+static char *slurp(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  static char buf[65536];
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  buf[n] = '\0';
+  fclose(f);
+  return buf;
+}
+
+Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
+{
+  const char *deck = write_deck(base_deck);
+  char dir[] = "/tmp/sl_test_override_run_XXXXXX";
+  cr_assert(mkdtemp(dir));
+  char cmd[1024];
+  snprintf(cmd, sizeof cmd,
+           "%s run %s --set 'substrate.mu=7.31 kPa' --set substrate.type=elastic -o %s/out -q "
+           ">%s/stdout 2>%s/stderr",
+           bin_path(), deck, dir, dir, dir);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  char path[256];
+  snprintf(path, sizeof path, "%s/out/deck.ini", dir);
+  const char *ini = slurp(path);
+  cr_assert(ini && strstr(ini, "\nmu        = 7310 Pa\n"), "%s", ini ? ini : "no deck.ini");
+  snprintf(path, sizeof path, "%s/out/summary.json", dir);
+  const char *js = slurp(path);
+  cr_assert(js && strstr(js, "\"mu_Pa\":\t7310,"), "%s", js ? js : "no summary.json");
+
+  /* bad override: exit 2, the message on stderr names --set and the key, no output */
+  snprintf(cmd, sizeof cmd, "%s run %s --set substrate.mu=7.31 -o %s/bad -q 2>%s/stderr",
+           bin_path(), deck, dir, dir);
+  int st = system(cmd);
+  cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 2, "%s: status %d", cmd, st);
+  snprintf(path, sizeof path, "%s/stderr", dir);
+  const char *err = slurp(path);
+  cr_assert(err && strstr(err, "--set substrate.mu=7.31: [substrate] mu: expected"), "%s", err);
+  snprintf(path, sizeof path, "%s/bad", dir);
+  cr_assert(access(path, F_OK) != 0, "%s was created", path);
+
+  /* check: the rigid note on stderr, one line */
+  snprintf(cmd, sizeof cmd, "%s check %s --set substrate.type=rigid >%s/stdout 2>%s/stderr",
+           bin_path(), deck, dir, dir);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  snprintf(path, sizeof path, "%s/stderr", dir);
+  err = slurp(path);
+  cr_assert_str_eq(err, "softlevel: note: --set substrate.type=rigid: dropped the deck's "
+                        "[substrate] mu (line 7), s0 (line 8)\n");
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  cr_assert_eq(system(cmd), 0);
+  unlink(deck);
+}
