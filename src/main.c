@@ -5,6 +5,9 @@
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
  *   softlevel check DECK                            validate, print parameters in SI
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] differences of two result directories
+ *   softlevel sweep FILE [-o DIR] [--jobs N] [--resume] [--slurm] [--dry-run]
+ *                                                   a parameter study (sl_sweep.h)
+ *   softlevel collect DIR                           its table DIR/sweep.csv
  *   softlevel --help | --version
  *
  * Exit status: 0 done; 1 an input/output or library failure; 2 bad deck or
@@ -24,6 +27,7 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_params.h"
+#include "sl_sweep.h"
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRUPTED = 130 };
 
@@ -34,6 +38,8 @@ static void usage(FILE *f)
           "       softlevel linear DECK [--set S.K=V]... [-o DIR] [--force] [-q]\n"
           "       softlevel check DECK [--set S.K=V]...\n"
           "       softlevel compare DIR_A DIR_B [--tol X] [--csv]\n"
+          "       softlevel sweep FILE [-o DIR] [--jobs N] [--resume] [--slurm] [--dry-run]\n"
+          "       softlevel collect DIR\n"
           "       softlevel --help | --version\n");
 }
 
@@ -52,7 +58,13 @@ static void help(void)
          "  check    validate a deck and print its parameters in SI with derived quantities\n"
          "  compare  max and RMS differences of h and delta between two result\n"
          "           directories at their common output times; exit 1 if any max\n"
-         "           difference exceeds X (in units of h2, default 1e-4)\n\n"
+         "           difference exceeds X (in units of h2, default 1e-4)\n"
+         "  sweep    expand a sweep file into decks/, manifest.csv and the runs in DIR\n"
+         "           (default output/<sweep name>/) and run them with GNU parallel\n"
+         "           (--jobs N at once, default: the CPUs), or write a Slurm job array\n"
+         "           (--slurm); --resume reruns what is missing or failed; --dry-run\n"
+         "           lists what would run (README: sweep files)\n"
+         "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (files are replaced atomically)\n"
@@ -255,6 +267,73 @@ static int cmd_compare(int argc, char **argv)
   return rc; /* 0 within tolerance, 1 not */
 }
 
+/* ---------------------------------------------------------- sweep, collect */
+
+/* The absolute path of this binary, which a sweep's jobs call. */
+static int self_path(char *buf, size_t len)
+{
+  ssize_t n = readlink("/proc/self/exe", buf, len - 1);
+  if (n <= 0 || (size_t)n >= len - 1)
+    return sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "cannot find the absolute path of softlevel (/proc/self/exe)");
+  buf[n] = '\0';
+  return SL_OK;
+}
+
+static int cmd_sweep(int argc, char **argv)
+{
+  static char bin[4096];
+  long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  sl_sweep_opts o = {.jobs = cpus > 0 ? (int)cpus : 1, .bin = bin};
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "-o")) {
+      if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                                  "-o needs a directory"));
+      o.dir = argv[i];
+    } else if (!strcmp(argv[i], "--jobs") || !strcmp(argv[i], "-j")) {
+      char *end = NULL;
+      errno = 0;
+      long j = ++i < argc ? strtol(argv[i], &end, 10) : 0;
+      if (i >= argc || end == argv[i] || *end || errno || j < 1 || j > 100000)
+        return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                   "--jobs: expected a number of runs at once in [1, 100000], "
+                                   "got '%s'", i < argc ? argv[i] : ""));
+      o.jobs = (int)j;
+    } else if (!strcmp(argv[i], "--resume")) {
+      o.resume = 1;
+    } else if (!strcmp(argv[i], "--slurm")) {
+      o.slurm = 1;
+    } else if (!strcmp(argv[i], "--dry-run")) {
+      o.dry_run = 1;
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                 "unknown option '%s' (see softlevel --help)", argv[i]));
+    } else if (!o.file) {
+      o.file = argv[i];
+    } else {
+      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                 "one sweep file only; unexpected '%s'", argv[i]));
+    }
+  }
+  if (!o.file)
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "sweep needs a FILE (see softlevel --help)"));
+  int rc = self_path(bin, sizeof bin);
+  if (rc == SL_OK) rc = sl_sweep_run(&o, stdout);
+  sl_deck_finalize();
+  /* some runs failed: exit 1 (their own exit values are in DIR/joblog) */
+  return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
+}
+
+static int cmd_collect(int argc, char **argv)
+{
+  if (argc != 1)
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "collect takes exactly one sweep DIR"));
+  int rc = sl_sweep_collect(argv[0], stdout);
+  return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 2) {
@@ -280,6 +359,8 @@ int main(int argc, char **argv)
     return rc;
   }
   if (!strcmp(cmd, "compare")) return cmd_compare(argc - 2, argv + 2);
+  if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 2, argv + 2);
+  if (!strcmp(cmd, "collect")) return cmd_collect(argc - 2, argv + 2);
   fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
   usage(stderr);
   return EXIT_USAGE;

@@ -1,0 +1,1005 @@
+/*
+ * sweep.c - parameter studies (the file format and directory are described in
+ * sl_sweep.h).  softlevel does not schedule anything itself: it makes decks,
+ * writes one shell command per run, and hands the list to GNU parallel (its
+ * --joblog and --resume-failed are the resume rule: a run is done when its
+ * last joblog line has exit value 0) or to a Slurm job array (a task is done
+ * when runs/ID/summary.json says "ok", which is what exit value 0 means).
+ * `collect` joins manifest.csv, summary.json and series.csv into sweep.csv.
+ *
+ * log(A, B, N): x_i = exp(ln A + (ln B - ln A) i/(N-1)), i = 0..N-1, with
+ * x_0 = A and x_{N-1} = B set exactly (as the deck's first/last/count);
+ * lin(A, B, N): x_i = A + (B - A) i/(N-1), ends exact too.  Values are
+ * handed to the deck as "%.17g <SI unit>", which reads back to the same
+ * double.
+ */
+#define _GNU_SOURCE /* open_memstream is POSIX 2008; realpath */
+#include "sl_sweep.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <libgen.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cJSON.h>
+#include <ini.h>
+
+#include "sl_deck.h"
+#include "sl_error.h"
+#include "sl_output.h"
+#include "sl_params.h"
+
+#define MAX_PARAMS 32
+#define MAX_VALUES 10000
+#define MAX_RUNS 100000L
+#define PATH_CAP 4096
+
+typedef struct {
+  char section[64], key[64];
+  char col[128]; /* manifest column: key_unit ("mu_Pa", "eta_Pa_s", "cells") */
+  int line;
+  int n;
+  char **text; /* the value as handed to --set */
+  char **si;   /* the value in SI for the manifest ("%.17g", or the word) */
+} param;
+
+typedef struct {
+  const char *file;
+  int line; /* the reader's line */
+  char base[PATH_CAP];
+  int base_line;
+  int zip, linear;
+  char name[256];
+  param par[MAX_PARAMS];
+  int npar;
+  int nomem;
+  int err;
+  char msg[2048];
+} sweep;
+
+static void sweep_free(sweep *s)
+{
+  for (int i = 0; i < s->npar; i++) {
+    for (int j = 0; j < s->par[i].n; j++) {
+      free(s->par[i].text[j]);
+      free(s->par[i].si[j]);
+    }
+    free(s->par[i].text);
+    free(s->par[i].si);
+  }
+  s->npar = 0;
+}
+
+__attribute__((format(printf, 2, 3))) static void sfail(sweep *s, const char *fmt, ...)
+{
+  if (s->err) return; /* the first problem in file order */
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(s->msg, sizeof s->msg, fmt, ap);
+  va_end(ap);
+  s->err = 1;
+}
+
+/* ---------------------------------------------------------- the sweep file */
+
+typedef struct {
+  sweep *s;
+  FILE *f;
+} reader_ctx;
+
+/* fgets that counts lines and strips '#' comments (no value contains '#'). */
+static char *line_reader(char *str, int num, void *stream)
+{
+  reader_ctx *r = stream;
+  if (!fgets(str, num, r->f)) return NULL;
+  r->s->line++;
+  size_t n = strlen(str);
+  if (n + 1 == (size_t)num && str[n - 1] != '\n') {
+    sfail(r->s, "%s:%d: expected a line of at most %d characters", r->s->file, r->s->line,
+          num - 2);
+    int c;
+    while ((c = fgetc(r->f)) != EOF && c != '\n') {}
+  }
+  char *hash = strchr(str, '#');
+  if (hash) {
+    hash[0] = '\n';
+    hash[1] = '\0';
+  }
+  return str;
+}
+
+static char *dup_s(sweep *s, const char *t)
+{
+  char *d = strdup(t);
+  if (!d) s->nomem = 1;
+  return d;
+}
+
+/* t[0..n) trimmed into buf (len bytes); 0 or -1 when it does not fit. */
+static int trim_into(const char *t, size_t n, char *buf, size_t len)
+{
+  while (n && isspace((unsigned char)*t)) t++, n--;
+  while (n && isspace((unsigned char)t[n - 1])) n--;
+  if (n >= len) return -1;
+  memcpy(buf, t, n);
+  buf[n] = '\0';
+  return 0;
+}
+
+/* "mu" + "Pa" -> "mu_Pa"; "Pa s" -> "Pa_s", "N/m" -> "N_per_m" (summary.json's names). */
+static void column_name(const char *key, const char *unit, char *buf, size_t n)
+{
+  snprintf(buf, n, "%s", key);
+  if (!unit || !unit[0]) return;
+  strncat(buf, "_", n - strlen(buf) - 1);
+  for (const char *u = unit; *u; u++) {
+    if (*u == ' ') strncat(buf, "_", n - strlen(buf) - 1);
+    else if (*u == '/') strncat(buf, "_per_", n - strlen(buf) - 1);
+    else {
+      char c[2] = {*u, 0};
+      strncat(buf, c, n - strlen(buf) - 1);
+    }
+  }
+}
+
+static int add_value(sweep *s, param *p, const char *text, const char *si)
+{
+  if (p->n == MAX_VALUES) {
+    sfail(s, "%s:%d: %s.%s: expected at most %d values, got more", s->file, p->line,
+          p->section, p->key, MAX_VALUES);
+    return -1;
+  }
+  char **t2 = realloc(p->text, (size_t)(p->n + 1) * sizeof *t2);
+  if (t2) p->text = t2;
+  char **s2 = realloc(p->si, (size_t)(p->n + 1) * sizeof *s2);
+  if (s2) p->si = s2;
+  if (!t2 || !s2) return s->nomem = 1, -1;
+  p->text[p->n] = dup_s(s, text);
+  p->si[p->n] = dup_s(s, si);
+  p->n++;
+  return s->nomem ? -1 : 0;
+}
+
+/* One value text of p: checked like a deck line; its SI text into si. */
+static int check_value(sweep *s, param *p, const char *text, double *v, const char **unit,
+                       int *integer)
+{
+  char where[PATH_CAP + 32];
+  snprintf(where, sizeof where, "%s:%d", s->file, p->line);
+  if (sl_deck_value(where, p->section, p->key, text, v, unit, integer) < 0) {
+    sfail(s, "%s", sl_error_message());
+    return -1;
+  }
+  return 0;
+}
+
+/* value = "log(A, B, N)" or "lin(A, B, N)". */
+static int parse_range(sweep *s, param *p, const char *value, int geometric)
+{
+  const char *open = strchr(value, '('), *close = strrchr(value, ')');
+  char a[256], b[256], nt[64];
+  const char *c1 = open ? strchr(open, ',') : NULL, *c2 = c1 ? strchr(c1 + 1, ',') : NULL;
+  if (!close || close[1] || !c2 || c2 > close || strchr(c2 + 1, ',') ||
+      trim_into(open + 1, (size_t)(c1 - open - 1), a, sizeof a) ||
+      trim_into(c1 + 1, (size_t)(c2 - c1 - 1), b, sizeof b) ||
+      trim_into(c2 + 1, (size_t)(close - c2 - 1), nt, sizeof nt)) {
+    sfail(s, "%s:%d: %s.%s: expected %s(FIRST, LAST, COUNT) (e.g. %s(1 kPa, 100 kPa, 5)), "
+          "got '%s'", s->file, p->line, p->section, p->key, geometric ? "log" : "lin",
+          geometric ? "log" : "lin", value);
+    return -1;
+  }
+  double va, vb;
+  const char *unit;
+  int integer;
+  if (check_value(s, p, a, &va, &unit, &integer) || check_value(s, p, b, &vb, &unit, &integer))
+    return -1;
+  if (!unit) {
+    sfail(s, "%s:%d: %s.%s: expected a list of words for a choice key, got the range '%s'",
+          s->file, p->line, p->section, p->key, value);
+    return -1;
+  }
+  char *end;
+  errno = 0;
+  long n = strtol(nt, &end, 10);
+  if (end == nt || *end || errno || n < 2 || n > MAX_VALUES) {
+    sfail(s, "%s:%d: %s.%s: expected a COUNT of values in [2, %d], got '%s'", s->file,
+          p->line, p->section, p->key, MAX_VALUES, nt);
+    return -1;
+  }
+  if (geometric && !(va > 0 && vb > 0)) {
+    sfail(s, "%s:%d: %s.%s: expected log(FIRST, LAST, COUNT) with FIRST, LAST > 0, got '%s'",
+          s->file, p->line, p->section, p->key, value);
+    return -1;
+  }
+  if (!(va != vb)) {
+    sfail(s, "%s:%d: %s.%s: expected FIRST != LAST, got '%s'", s->file, p->line, p->section,
+          p->key, value);
+    return -1;
+  }
+  column_name(p->key, unit, p->col, sizeof p->col);
+  double prev = NAN;
+  for (long i = 0; i < n; i++) {
+    double f = (double)i / (double)(n - 1);
+    double x = geometric ? exp(log(va) + (log(vb) - log(va)) * f) : va + (vb - va) * f;
+    if (i == 0) x = va;
+    if (i == n - 1) x = vb;
+    if (integer) x = nearbyint(x);
+    if (x == prev) {
+      sfail(s, "%s:%d: %s.%s: expected %ld distinct values, got %.17g twice (an integer key: "
+            "fewer values)", s->file, p->line, p->section, p->key, n, x);
+      return -1;
+    }
+    prev = x;
+    char t[96], si[64];
+    snprintf(si, sizeof si, "%.17g", x);
+    snprintf(t, sizeof t, "%s%s%s", si, unit[0] ? " " : "", unit);
+    double chk;
+    if (check_value(s, p, t, &chk, &unit, &integer) || add_value(s, p, t, si)) return -1;
+  }
+  return 0;
+}
+
+static int parse_list(sweep *s, param *p, const char *value)
+{
+  const char *q = value;
+  for (;;) {
+    const char *comma = strchr(q, ',');
+    size_t n = comma ? (size_t)(comma - q) : strlen(q);
+    char item[256];
+    if (trim_into(q, n, item, sizeof item) || !item[0]) {
+      sfail(s, "%s:%d: %s.%s: expected a comma-separated list of values (e.g. 1 kPa, 10 kPa), "
+            "got %s in '%s'", s->file, p->line, p->section, p->key,
+            item[0] ? "a value too long" : "an empty item", value);
+      return -1;
+    }
+    double v;
+    const char *unit;
+    int integer;
+    if (check_value(s, p, item, &v, &unit, &integer)) return -1;
+    char si[256];
+    if (unit) snprintf(si, sizeof si, "%.17g", v);
+    else snprintf(si, sizeof si, "%s", item);
+    if (p->n == 0) column_name(p->key, unit, p->col, sizeof p->col);
+    if (add_value(s, p, item, si)) return -1;
+    if (!comma) return 0;
+    q = comma + 1;
+  }
+}
+
+static int handler(void *user, const char *section, const char *name, const char *value)
+{
+  sweep *s = user;
+  if (s->err || s->nomem) return 1;
+  if (strcmp(section, "sweep")) {
+    sfail(s, "%s:%d: expected keys in the section [sweep], got [%s] %s", s->file, s->line,
+          section, name);
+    return 1;
+  }
+  const char *dot = strchr(name, '.');
+  if (!dot) {
+    if (!strcmp(name, "base")) {
+      if (s->base_line) goto twice;
+      if (!value[0] || strlen(value) >= sizeof s->base) {
+        sfail(s, "%s:%d: base: expected the path of the base deck, got '%s'", s->file, s->line,
+              value);
+        return 1;
+      }
+      snprintf(s->base, sizeof s->base, "%s", value);
+      s->base_line = s->line;
+    } else if (!strcmp(name, "mode") || !strcmp(name, "command")) {
+      int mode = !strcmp(name, "mode");
+      const char *a = mode ? "product" : "run", *b = mode ? "zip" : "linear";
+      if (strcmp(value, a) && strcmp(value, b)) {
+        sfail(s, "%s:%d: %s: expected %s or %s, got '%s'", s->file, s->line, name, a, b, value);
+        return 1;
+      }
+      if (mode) s->zip = !strcmp(value, b);
+      else s->linear = !strcmp(value, b);
+    } else if (!strcmp(name, "name")) {
+      size_t n = strlen(value);
+      if (!n || n >= sizeof s->name || strchr(value, '/') || value[0] == '.') {
+        sfail(s, "%s:%d: name: expected a file name without '/' (the sweep directory is "
+              "output/NAME), got '%s'", s->file, s->line, value);
+        return 1;
+      }
+      snprintf(s->name, sizeof s->name, "%s", value);
+    } else {
+      sfail(s, "%s:%d: expected base, mode, command, name or a deck key section.key "
+            "(e.g. substrate.mu), got '%s'", s->file, s->line, name);
+    }
+    return 1;
+  }
+  for (int i = 0; i < s->npar; i++)
+    if ((size_t)(dot - name) == strlen(s->par[i].section) &&
+        !strncmp(name, s->par[i].section, (size_t)(dot - name)) &&
+        !strcmp(dot + 1, s->par[i].key)) {
+      sfail(s, "%s:%d: %s: expected each key once, got it again (first on line %d)", s->file,
+            s->line, name, s->par[i].line);
+      return 1;
+    }
+  if (s->npar == MAX_PARAMS) {
+    sfail(s, "%s:%d: expected at most %d swept keys, got more", s->file, s->line, MAX_PARAMS);
+    return 1;
+  }
+  param *p = &s->par[s->npar];
+  memset(p, 0, sizeof *p);
+  if (trim_into(name, (size_t)(dot - name), p->section, sizeof p->section) ||
+      trim_into(dot + 1, strlen(dot + 1), p->key, sizeof p->key)) {
+    sfail(s, "%s:%d: expected a deck key section.key, got '%s'", s->file, s->line, name);
+    return 1;
+  }
+  p->line = s->line;
+  s->npar++;
+  if (!strncmp(value, "log(", 4)) parse_range(s, p, value, 1);
+  else if (!strncmp(value, "lin(", 4)) parse_range(s, p, value, 0);
+  else parse_list(s, p, value);
+  return 1;
+twice:
+  sfail(s, "%s:%d: %s: expected each key once, got it again", s->file, s->line, name);
+  return 1;
+}
+
+/* Parse file into *s.  SL_OK or SL_ERR_DECK/NOMEM with the message set. */
+static int read_sweep(const char *file, sweep *s)
+{
+  memset(s, 0, sizeof *s);
+  s->file = file;
+  FILE *f = fopen(file, "r");
+  if (!f) SL_ERROR(SL_ERR_DECK, "%s: cannot open the sweep file: %s", file, strerror(errno));
+  reader_ctx r = {s, f};
+  int syntax = ini_parse_stream(line_reader, &r, handler, s);
+  fclose(f);
+  if (s->nomem) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory", file);
+  if (syntax > 0 && !s->err)
+    sfail(s, "%s:%d: expected 'key = value', '[sweep]' or a comment", file, syntax);
+  if (!s->err && !s->base_line) sfail(s, "%s: base: expected the base deck, got none", file);
+  if (!s->err && !s->npar)
+    sfail(s, "%s: expected at least one swept deck key (e.g. substrate.mu = 1 kPa, 10 kPa), "
+          "got none", file);
+  if (!s->err && s->zip) {
+    int n = 0;
+    for (int i = 0; i < s->npar; i++)
+      if (s->par[i].n > 1) {
+        if (n && s->par[i].n != n)
+          sfail(s, "%s:%d: %s.%s: mode = zip: expected %d values like the keys above, got %d",
+                file, s->par[i].line, s->par[i].section, s->par[i].key, n, s->par[i].n);
+        n = s->par[i].n;
+      }
+  }
+  if (!s->err && !s->name[0]) {
+    char tmp[PATH_CAP];
+    snprintf(tmp, sizeof tmp, "%s", file);
+    char *b = basename(tmp), *dot = strrchr(b, '.');
+    if (dot && dot != b) *dot = '\0';
+    snprintf(s->name, sizeof s->name, "%s", b);
+  }
+  if (s->err) {
+    sweep_free(s);
+    SL_ERROR(SL_ERR_DECK, "%s", s->msg);
+  }
+  return SL_OK;
+}
+
+static long run_count(const sweep *s)
+{
+  long n = 1;
+  for (int i = 0; i < s->npar; i++) {
+    if (s->zip) n = s->par[i].n > n ? s->par[i].n : n;
+    else if ((n *= s->par[i].n) > MAX_RUNS) return MAX_RUNS + 1;
+  }
+  return n;
+}
+
+/* The value index of parameter i in run r (0-based): product with the first
+ * parameter varying slowest, or zip. */
+static int value_index(const sweep *s, int i, long r)
+{
+  if (s->zip) return s->par[i].n == 1 ? 0 : (int)r;
+  long stride = 1;
+  for (int j = s->npar - 1; j > i; j--) stride *= s->par[j].n;
+  return (int)((r / stride) % s->par[i].n);
+}
+
+/* ---------------------------------------------------------- files */
+
+/* Write text to path atomically (path.tmp, then rename). */
+static int write_atomic(const char *path, const char *text, size_t len)
+{
+  char tmp[PATH_CAP + 8];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  if (!f) SL_ERROR(SL_ERR_IO, "cannot write %s: %s", tmp, strerror(errno));
+  size_t put = fwrite(text, 1, len, f);
+  int bad = put != len || ferror(f);
+  bad |= fclose(f) != 0;
+  if (bad || rename(tmp, path) != 0) {
+    int e = errno;
+    unlink(tmp);
+    SL_ERROR(SL_ERR_IO, "cannot write %s: %s", path, strerror(e));
+  }
+  return SL_OK;
+}
+
+/* The whole file (NUL-terminated, *len bytes) or NULL (errno set). */
+static char *slurp(const char *path, size_t *len)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  char *buf = NULL;
+  size_t n = 0;
+  FILE *m = open_memstream(&buf, &n);
+  if (!m) {
+    fclose(f);
+    return NULL;
+  }
+  char chunk[65536];
+  size_t got;
+  while ((got = fread(chunk, 1, sizeof chunk, f)) > 0) fwrite(chunk, 1, got, m);
+  int bad = ferror(f);
+  fclose(f);
+  if (fclose(m) || bad) {
+    free(buf);
+    return NULL;
+  }
+  if (len) *len = n;
+  return buf;
+}
+
+/* 'text' for a shell, with ' as '\''. */
+static void shell_quote(FILE *f, const char *t)
+{
+  fputc('\'', f);
+  for (; *t; t++)
+    if (*t == '\'') fputs("'\\''", f);
+    else fputc(*t, f);
+  fputc('\'', f);
+}
+
+/* ---------------------------------------------------------- the plan */
+
+typedef struct {
+  long n;
+  int width;
+  char *manifest; /* manifest.csv */
+  size_t manifest_len;
+  char **deck;    /* decks/ID.ini text */
+  size_t *deck_len;
+  char *jobs;     /* jobs.txt */
+  size_t jobs_len;
+} plan;
+
+static void plan_free(plan *pl)
+{
+  for (long i = 0; pl->deck && i < pl->n; i++) free(pl->deck[i]);
+  free(pl->deck);
+  free(pl->deck_len);
+  free(pl->manifest);
+  free(pl->jobs);
+  memset(pl, 0, sizeof *pl);
+}
+
+static void run_id(const plan *pl, long r, char *buf, size_t n)
+{
+  snprintf(buf, n, "%0*ld", pl->width, r + 1);
+}
+
+/* Every deck of the sweep (checked), the manifest and the job list. */
+static int make_plan(const sweep *s, const char *bin, plan *pl)
+{
+  memset(pl, 0, sizeof *pl);
+  long n = run_count(s);
+  if (n > MAX_RUNS)
+    SL_ERROR(SL_ERR_DECK, "%s: expected at most %ld runs, got more (mode = product)", s->file,
+             MAX_RUNS);
+  char base[PATH_CAP * 2];
+  if (s->base[0] == '/') snprintf(base, sizeof base, "%s", s->base);
+  else {
+    char tmp[PATH_CAP];
+    snprintf(tmp, sizeof tmp, "%s", s->file);
+    snprintf(base, sizeof base, "%s/%s", dirname(tmp), s->base);
+  }
+  pl->n = n;
+  pl->width = 4;
+  for (long m = n; m >= 10000; m /= 10) pl->width++;
+  pl->deck = calloc((size_t)n, sizeof *pl->deck);
+  pl->deck_len = calloc((size_t)n, sizeof *pl->deck_len);
+  FILE *man = open_memstream(&pl->manifest, &pl->manifest_len);
+  FILE *jobs = open_memstream(&pl->jobs, &pl->jobs_len);
+  static sl_params p;
+  int rc = SL_OK;
+  char last_note[2048] = "";
+  if (!pl->deck || !pl->deck_len || !man || !jobs) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    goto done;
+  }
+  fprintf(man, "run");
+  for (int i = 0; i < s->npar; i++) fprintf(man, ",%s", s->par[i].col);
+  fprintf(man, ",deck,output\n");
+  for (long r = 0; r < n && rc == SL_OK; r++) {
+    const char *sets[MAX_PARAMS];
+    char setbuf[MAX_PARAMS][400];
+    char id[32], prov[PATH_CAP];
+    run_id(pl, r, id, sizeof id);
+    size_t pos = (size_t)snprintf(prov, sizeof prov, "%s", base);
+    for (int i = 0; i < s->npar; i++) {
+      const param *q = &s->par[i];
+      snprintf(setbuf[i], sizeof setbuf[i], "%s.%s=%s", q->section, q->key,
+               q->text[value_index(s, i, r)]);
+      sets[i] = setbuf[i];
+      if (pos < sizeof prov)
+        pos += (size_t)snprintf(prov + pos, sizeof prov - pos, " --set %s", setbuf[i]);
+    }
+    char note[2048];
+    if (sl_deck_load_set(base, sets, s->npar, &p, note, sizeof note) < 0) {
+      char m[2048];
+      snprintf(m, sizeof m, "%s", sl_error_message());
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s: run %s: %s", s->file,
+                        id, m);
+      break;
+    }
+    if (note[0] && strcmp(note, last_note)) {
+      fprintf(stderr, "softlevel sweep: run %s: %s", id, note);
+      snprintf(last_note, sizeof last_note, "%s", note);
+    }
+    if (!s->linear && p.liquid == SL_LIQUID_STOKES) {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s: run %s: [model] liquid = stokes needs command = linear", s->file,
+                        id);
+      break;
+    }
+    /* the deck records where it came from: base and the run's --set */
+    snprintf(p.deck_path, sizeof p.deck_path, "%s", prov);
+    FILE *d = open_memstream(&pl->deck[r], &pl->deck_len[r]);
+    if (!d) {
+      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+      break;
+    }
+    rc = sl_deck_write(d, &p);
+    if (fclose(d) && rc == SL_OK)
+      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    fprintf(man, "%s", id);
+    for (int i = 0; i < s->npar; i++) fprintf(man, ",%s", s->par[i].si[value_index(s, i, r)]);
+    fprintf(man, ",decks/%s.ini,runs/%s\n", id, id);
+    shell_quote(jobs, bin);
+    fprintf(jobs, " %s decks/%s.ini -o runs/%s --force -q >logs/%s.log 2>&1\n",
+            s->linear ? "linear" : "run", id, id, id);
+  }
+done:
+  if (man && fclose(man) && rc == SL_OK)
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+  if (jobs && fclose(jobs) && rc == SL_OK)
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+  if (rc < 0) plan_free(pl);
+  return rc;
+}
+
+/* ---------------------------------------------------------- the job log */
+
+/* done[r] = 1 when the last joblog line of run r+1 has exit value 0 and no
+ * signal (GNU parallel's --resume-failed rule).  A missing log: none done. */
+static int read_joblog(const char *path, long n, char *done)
+{
+  memset(done, 0, (size_t)n);
+  FILE *f = fopen(path, "r");
+  if (!f) {
+    if (errno == ENOENT) return SL_OK;
+    SL_ERROR(SL_ERR_IO, "cannot read %s: %s", path, strerror(errno));
+  }
+  char line[8192];
+  int first = 1;
+  while (fgets(line, sizeof line, f)) {
+    if (first) { /* the header: Seq Host Starttime JobRuntime Send Receive Exitval Signal Command */
+      first = 0;
+      continue;
+    }
+    char *field[9] = {0}, *save = NULL, *t = strtok_r(line, "\t", &save);
+    for (int i = 0; t && i < 9; i++, t = strtok_r(NULL, "\t", &save)) field[i] = t;
+    if (!field[7]) continue;
+    long seq = strtol(field[0], NULL, 10);
+    if (seq < 1 || seq > n) continue;
+    done[seq - 1] = strtol(field[6], NULL, 10) == 0 && strtol(field[7], NULL, 10) == 0;
+  }
+  fclose(f);
+  return SL_OK;
+}
+
+/* done[r] = 1 when runs/ID/summary.json has "status": "ok" (the Slurm rule). */
+static void read_summaries(const char *dir, const plan *pl, char *done)
+{
+  for (long r = 0; r < pl->n; r++) {
+    char id[32], path[PATH_CAP + 64];
+    run_id(pl, r, id, sizeof id);
+    snprintf(path, sizeof path, "%s/runs/%s/summary.json", dir, id);
+    char *js = slurp(path, NULL);
+    cJSON *root = js ? cJSON_Parse(js) : NULL;
+    const cJSON *st = root ? cJSON_GetObjectItemCaseSensitive(root, "status") : NULL;
+    done[r] = cJSON_IsString(st) && !strcmp(st->valuestring, "ok");
+    cJSON_Delete(root);
+    free(js);
+  }
+}
+
+/* ---------------------------------------------------------- running */
+
+static int run_parallel(const char *dir, int jobs, FILE *out)
+{
+  char jarg[32];
+  snprintf(jarg, sizeof jarg, "%d", jobs);
+  fflush(out);
+  fflush(stderr);
+  /* Ctrl-C reaches parallel and the runs (one process group): parallel stops
+   * them, they write their status; we wait for it and report. */
+  struct sigaction ign = {.sa_handler = SIG_IGN}, old_int, old_term;
+  sigemptyset(&ign.sa_mask);
+  sigaction(SIGINT, &ign, &old_int);
+  sigaction(SIGTERM, &ign, &old_term);
+  pid_t pid = fork();
+  if (pid == 0) {
+    sigaction(SIGINT, &old_int, NULL);
+    sigaction(SIGTERM, &old_term, NULL);
+    if (chdir(dir) != 0) _exit(126);
+    execlp("parallel", "parallel", "--will-cite", "--jobs", jarg, "--joblog", "joblog",
+           "--resume-failed", "--arg-file", "jobs.txt", (char *)NULL);
+    _exit(127);
+  }
+  int status = 0;
+  int waited = pid > 0 ? (int)waitpid(pid, &status, 0) : -1;
+  sigaction(SIGINT, &old_int, NULL);
+  sigaction(SIGTERM, &old_term, NULL);
+  if (pid < 0 || waited < 0)
+    SL_ERROR(SL_ERR_IO, "cannot start GNU parallel: %s", strerror(errno));
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+    SL_ERROR(SL_ERR_LIB, "GNU parallel not found: install Debian's 'parallel' (make deps)");
+  if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) >= 255))
+    SL_ERROR(SL_ERR_INTERRUPTED, "the sweep was interrupted; softlevel sweep --resume "
+             "continues it");
+  return SL_OK; /* parallel's exit value counts failed jobs: the joblog says which */
+}
+
+static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const char *done,
+                        int jobs, const char *bin)
+{
+  char absdir[PATH_CAP];
+  if (!realpath(dir, absdir)) SL_ERROR(SL_ERR_IO, "%s: %s", dir, strerror(errno));
+  char *text = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&text, &len);
+  if (!f) SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  fprintf(f, "#!/bin/bash\n"
+             "# Slurm job array of the sweep %s, written by softlevel sweep --slurm:\n"
+             "# one task per run not done yet, at most %d at once.  Submit with\n"
+             "#   sbatch %s/sweep.sbatch\n"
+             "# (sbatch options on the command line, e.g. --partition or --time,\n"
+             "# override the ones below).  A task whose runs/ID/summary.json says\n"
+             "# \"ok\" is done and exits at once; softlevel sweep FILE --slurm --resume\n"
+             "# writes the array again with only the runs that are not done.\n",
+          s->name, jobs, absdir);
+  fprintf(f, "#SBATCH --job-name=%s\n#SBATCH --chdir=%s\n", s->name, absdir);
+  fprintf(f, "#SBATCH --output=logs/slurm-%%A_%%a.out\n#SBATCH --ntasks=1\n"
+             "#SBATCH --cpus-per-task=1\n#SBATCH --array=");
+  int first = 1;
+  for (long r = 0; r < pl->n; r++) {
+    if (done[r]) continue;
+    long e = r;
+    while (e + 1 < pl->n && !done[e + 1]) e++;
+    if (e > r) fprintf(f, "%s%ld-%ld", first ? "" : ",", r + 1, e + 1);
+    else fprintf(f, "%s%ld", first ? "" : ",", r + 1);
+    first = 0;
+    r = e;
+  }
+  fprintf(f, "%%%d\n", jobs);
+  fprintf(f, "set -u\nid=$(printf '%%0%dd' \"$SLURM_ARRAY_TASK_ID\")\n", pl->width);
+  fprintf(f, "if grep -q '\"status\":[[:space:]]*\"ok\"' \"runs/$id/summary.json\" "
+             "2>/dev/null; then\n  echo \"run $id: done\"\n  exit 0\nfi\nexec ");
+  shell_quote(f, bin);
+  fprintf(f, " %s \"decks/$id.ini\" -o \"runs/$id\" --force -q >\"logs/$id.log\" 2>&1\n",
+          s->linear ? "linear" : "run");
+  int bad = ferror(f);
+  if (fclose(f) || bad) {
+    free(text);
+    SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  }
+  char path[PATH_CAP + 32];
+  snprintf(path, sizeof path, "%s/sweep.sbatch", dir);
+  int rc = write_atomic(path, text, len);
+  free(text);
+  if (rc == SL_OK) chmod(path, 0755);
+  return rc;
+}
+
+/* ---------------------------------------------------------- sl_sweep_run */
+
+/* Does dir hold exactly the files of plan pl (a sweep made from the same
+ * sweep file)?  SL_OK or SL_ERR_EXISTS. */
+static int same_sweep(const char *dir, const plan *pl)
+{
+  char path[PATH_CAP + 64];
+  const char *names[2] = {"manifest.csv", "jobs.txt"};
+  const char *texts[2] = {pl->manifest, pl->jobs};
+  size_t lens[2] = {pl->manifest_len, pl->jobs_len};
+  for (long r = -2; r < pl->n; r++) {
+    char id[32];
+    const char *want;
+    size_t wlen;
+    if (r < 0) {
+      snprintf(path, sizeof path, "%s/%s", dir, names[r + 2]);
+      want = texts[r + 2], wlen = lens[r + 2];
+    } else {
+      run_id(pl, r, id, sizeof id);
+      snprintf(path, sizeof path, "%s/decks/%s.ini", dir, id);
+      want = pl->deck[r], wlen = pl->deck_len[r];
+    }
+    size_t len = 0;
+    char *have = slurp(path, &len);
+    int same = have && len == wlen && !memcmp(have, want, len);
+    free(have);
+    if (!same)
+      SL_ERROR(SL_ERR_EXISTS, "%s: not the sweep this sweep file makes (%s differs: the sweep "
+               "file, the base deck or the softlevel binary changed); start a new one with "
+               "-o DIR", dir, path + strlen(dir) + 1);
+  }
+  return SL_OK;
+}
+
+static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl)
+{
+  char path[PATH_CAP + 64];
+  SL_TRY(sl_output_prepare_dir(dir, 0));
+  const char *sub[3] = {"decks", "runs", "logs"};
+  for (int i = 0; i < 3; i++) {
+    snprintf(path, sizeof path, "%s/%s", dir, sub[i]);
+    SL_TRY(sl_output_prepare_dir(path, 0));
+  }
+  size_t len = 0;
+  char *src = slurp(s->file, &len);
+  if (!src) SL_ERROR(SL_ERR_IO, "cannot read %s: %s", s->file, strerror(errno));
+  snprintf(path, sizeof path, "%s/sweep.ini", dir);
+  int rc = write_atomic(path, src, len);
+  free(src);
+  SL_TRY(rc);
+  for (long r = 0; r < pl->n; r++) {
+    char id[32];
+    run_id(pl, r, id, sizeof id);
+    snprintf(path, sizeof path, "%s/decks/%s.ini", dir, id);
+    SL_TRY(write_atomic(path, pl->deck[r], pl->deck_len[r]));
+  }
+  snprintf(path, sizeof path, "%s/jobs.txt", dir);
+  SL_TRY(write_atomic(path, pl->jobs, pl->jobs_len));
+  /* the manifest last: its presence marks a complete sweep directory */
+  snprintf(path, sizeof path, "%s/manifest.csv", dir);
+  return write_atomic(path, pl->manifest, pl->manifest_len);
+}
+
+int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
+{
+  if (!o || !o->file || !o->bin || o->bin[0] != '/' || o->jobs < 1)
+    SL_ERROR(SL_ERR_INVALID, "sl_sweep_run: bad options");
+  static sweep s;
+  SL_TRY(read_sweep(o->file, &s));
+  plan pl;
+  int rc = make_plan(&s, o->bin, &pl);
+  if (rc < 0) {
+    sweep_free(&s);
+    return rc;
+  }
+  char dbuf[PATH_CAP];
+  const char *dir = o->dir;
+  if (!dir) {
+    snprintf(dbuf, sizeof dbuf, "output/%s", s.name);
+    dir = dbuf;
+  }
+  char path[PATH_CAP + 64];
+  snprintf(path, sizeof path, "%s/manifest.csv", dir);
+  int exists = access(path, F_OK) == 0;
+  char *done = calloc((size_t)pl.n, 1);
+  if (!done) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    goto cleanup;
+  }
+  if (exists && !o->resume) {
+    rc = sl_error_set(SL_ERR_EXISTS, __FILE__, __LINE__, __func__,
+                      "%s holds a sweep already: --resume continues it (runs missing or "
+                      "failed), or choose another -o DIR", dir);
+    goto cleanup;
+  }
+  if (exists) {
+    if ((rc = same_sweep(dir, &pl)) < 0) goto cleanup;
+    snprintf(path, sizeof path, "%s/joblog", dir);
+    if (o->slurm) read_summaries(dir, &pl, done);
+    else if ((rc = read_joblog(path, pl.n, done)) < 0) goto cleanup;
+  } else if (!o->dry_run) {
+    /* a new or empty directory; anything else is not ours (SL_ERR_EXISTS) */
+    if ((rc = write_sweep_dir(dir, &s, &pl)) < 0) goto cleanup;
+  }
+  long todo = 0;
+  for (long r = 0; r < pl.n; r++) todo += !done[r];
+  fprintf(out, "sweep %s: %ld runs (%s), %ld done, %ld to run%s\n", dir, pl.n,
+          s.zip ? "zip" : "product", pl.n - todo, todo,
+          o->dry_run ? " (dry run: nothing written)" : "");
+  if (o->dry_run) {
+    /* the manifest's rows of the runs to do, then their commands */
+    const char *line = pl.manifest;
+    for (long r = -1; r < pl.n && line; r++) {
+      const char *nl = strchr(line, '\n');
+      if (r < 0 || !done[r]) fprintf(out, "  %.*s\n", (int)(nl - line), line);
+      line = nl ? nl + 1 : NULL;
+    }
+    fprintf(out, "commands (run in %s):\n", dir);
+    line = pl.jobs;
+    for (long r = 0; r < pl.n && line; r++) {
+      const char *nl = strchr(line, '\n');
+      if (!done[r]) fprintf(out, "  %.*s\n", (int)(nl - line), line);
+      line = nl ? nl + 1 : NULL;
+    }
+    goto cleanup;
+  }
+  if (o->slurm) {
+    if (todo == 0) {
+      fprintf(out, "sweep %s: every run is done; no job array written\n", dir);
+      goto cleanup;
+    }
+    if ((rc = write_sbatch(dir, &s, &pl, done, o->jobs, o->bin)) < 0) goto cleanup;
+    fprintf(out, "wrote %s/sweep.sbatch (%ld tasks, at most %d at once); submit it with\n"
+                 "  sbatch %s/sweep.sbatch\nthen softlevel collect %s\n",
+            dir, todo, o->jobs, dir, dir);
+    goto cleanup;
+  }
+  if (todo == 0) {
+    fprintf(out, "sweep %s: every run is done; nothing to run\n", dir);
+    goto cleanup;
+  }
+  rc = run_parallel(dir, o->jobs, out);
+  snprintf(path, sizeof path, "%s/joblog", dir);
+  int rj = read_joblog(path, pl.n, done);
+  if (rc == SL_OK) rc = rj;
+  if (rc < 0) goto cleanup;
+  long bad = 0;
+  for (long r = 0; r < pl.n; r++) bad += !done[r];
+  fprintf(out, "sweep %s: %ld of %ld runs done\n", dir, pl.n - bad, pl.n);
+  if (bad)
+    rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
+                      "%s: %ld of %ld runs did not finish (their logs are in %s/logs/, exit "
+                      "values in %s/joblog); softlevel sweep %s --resume reruns them",
+                      dir, bad, pl.n, dir, dir, o->file);
+cleanup:
+  free(done);
+  plan_free(&pl);
+  sweep_free(&s);
+  return rc;
+}
+
+/* ---------------------------------------------------------- collect */
+
+int sl_sweep_collect(const char *dir, FILE *out)
+{
+  char path[PATH_CAP + 64];
+  snprintf(path, sizeof path, "%s/manifest.csv", dir);
+  char *man = slurp(path, NULL);
+  if (!man)
+    SL_ERROR(SL_ERR_IO, "%s: not a sweep directory (cannot read %s: %s)", dir, path,
+             strerror(errno));
+  char *text = NULL, *series_header = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&text, &len);
+  int rc = SL_OK;
+  long nrun = 0, nbad = 0;
+  if (!f) {
+    free(man);
+    SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  }
+  char *save = NULL, *line = strtok_r(man, "\n", &save);
+  if (!line || strncmp(line, "run,", 4)) {
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s: expected a header 'run,...,deck,output', got '%.80s'", path,
+                      line ? line : "");
+    goto done;
+  }
+  /* the manifest header without ",deck,output" */
+  char *hdr_end = strstr(line, ",deck,output");
+  if (!hdr_end || hdr_end[12]) {
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s: expected a header ending in ',deck,output'", path);
+    goto done;
+  }
+  *hdr_end = '\0';
+  char *params_header = line;
+  int first_row = 1;
+  while ((line = strtok_r(NULL, "\n", &save))) {
+    /* run,<values>,deck,output: the last two fields are the paths */
+    char *out_dir = strrchr(line, ',');
+    if (!out_dir) continue;
+    *out_dir++ = '\0';
+    char *deck = strrchr(line, ',');
+    if (!deck) continue;
+    *deck = '\0';
+    const char *params = line; /* run,<values> */
+    char id[64];
+    snprintf(id, sizeof id, "%.*s", (int)strcspn(params, ","), params);
+    nrun++;
+    /* status and wall time from summary.json */
+    char status[32] = "missing", wall[64] = "";
+    snprintf(path, sizeof path, "%s/%s/summary.json", dir, out_dir);
+    char *js = slurp(path, NULL);
+    cJSON *root = js ? cJSON_Parse(js) : NULL;
+    const cJSON *st = root ? cJSON_GetObjectItemCaseSensitive(root, "status") : NULL;
+    const cJSON *w = root ? cJSON_GetObjectItemCaseSensitive(root, "wall_s") : NULL;
+    if (cJSON_IsString(st)) snprintf(status, sizeof status, "%s", st->valuestring);
+    if (cJSON_IsNumber(w)) snprintf(wall, sizeof wall, "%.17g", w->valuedouble);
+    cJSON_Delete(root);
+    free(js);
+    /* the series rows */
+    snprintf(path, sizeof path, "%s/%s/series.csv", dir, out_dir);
+    char *series = slurp(path, NULL);
+    char *ssave = NULL, *sl = series ? strtok_r(series, "\n", &ssave) : NULL;
+    if (sl) {
+      if (!series_header) {
+        series_header = strdup(sl);
+        if (!series_header) {
+          free(series);
+          rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+          goto done;
+        }
+      } else if (strcmp(sl, series_header)) {
+        free(series);
+        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                          "%s: expected the columns '%s' of the other runs, got '%s'", path,
+                          series_header, sl);
+        goto done;
+      }
+    }
+    if (first_row) {
+      fprintf(f, "%s,status,wall_s,%s\n", params_header,
+              series_header ? series_header
+                            : "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2");
+      first_row = 0;
+    }
+    long rows = 0;
+    while (sl && (sl = strtok_r(NULL, "\n", &ssave))) {
+      fprintf(f, "%s,%s,%s,%s\n", params, status, wall, sl);
+      rows++;
+    }
+    if (!rows) {
+      /* no output time: the run is listed all the same, series columns empty */
+      int ncol = 1;
+      const char *h = series_header ? series_header : "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,"
+                                                      "h_bump_m,delta_max_m,volume_m2";
+      for (const char *c = h; *c; c++) ncol += *c == ',';
+      fprintf(f, "%s,%s,%s", params, status, wall);
+      for (int i = 0; i < ncol; i++) fputc(',', f);
+      fputc('\n', f);
+    }
+    free(series);
+    if (strcmp(status, "ok")) {
+      nbad++;
+      fprintf(out, "run %s: %s (%ld output times; log %s/logs/%s.log)\n", id, status, rows, dir,
+              id);
+    }
+  }
+done:;
+  int bad = ferror(f);
+  if (fclose(f) || bad) {
+    if (rc == SL_OK) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+  }
+  if (rc == SL_OK) {
+    snprintf(path, sizeof path, "%s/sweep.csv", dir);
+    rc = write_atomic(path, text, len);
+  }
+  if (rc == SL_OK) {
+    fprintf(out, "wrote %s/sweep.csv: %ld runs, %ld ok, %ld not ok\n", dir, nrun, nrun - nbad,
+            nbad);
+    if (nbad)
+      rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
+                        "%s: %ld of %ld runs are not ok (listed above)", dir, nbad, nrun);
+  }
+  free(text);
+  free(series_header);
+  free(man);
+  return rc;
+}
