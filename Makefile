@@ -3,6 +3,7 @@
 #   make run      build and run the default deck (inputs/paper_fig5.deck)
 #   make test     build and run the Criterion test suite
 #   make deps     install the Debian packages the build needs (apt-get, as root)
+#   make install  copy bin/softlevel to $(DESTDIR)$(PREFIX)/bin (PREFIX=/usr/local)
 #
 # Every build target depends on `deps`, so a fresh Debian 12 machine needs
 # nothing but `make`.
@@ -19,7 +20,7 @@ LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
 TESTLIBS = -lcriterion
 
 DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
-       libcjson-dev libcriterion-dev pkg-config gnuplot-nox
+       libcjson-dev libcriterion-dev pkg-config gnuplot-nox parallel
 
 SRC      := $(wildcard src/*.c)
 LIBSRC   := $(filter-out src/main.c,$(SRC))
@@ -150,3 +151,19 @@ valgrind: $(BIN)/softlevel
 	valgrind --error-exitcode=1 --leak-check=full --show-leak-kinds=definite,indirect,possible \
 	  --errors-for-leak-kinds=definite,indirect,possible --suppressions=tests/valgrind.supp \
 	  ./$(BIN)/softlevel run $(VALGRIND_DIR)/short.deck -o $(VALGRIND_DIR)/out --force -q
+
+# ---------------------------------------------------------------- install
+#
+#   make install [PREFIX=/usr/local] [DESTDIR=]    bin/softlevel -> $(DESTDIR)$(PREFIX)/bin/
+#   make uninstall                                 removes that file
+# A sweep's jobs call the absolute path of the softlevel that made the sweep,
+# so install first and sweep with the installed one.
+PREFIX  ?= /usr/local
+DESTDIR ?=
+.PHONY: install uninstall
+install: $(BIN)/softlevel
+	install -d '$(DESTDIR)$(PREFIX)/bin'
+	install -m 0755 $(BIN)/softlevel '$(DESTDIR)$(PREFIX)/bin/softlevel'
+
+uninstall:
+	rm -f '$(DESTDIR)$(PREFIX)/bin/softlevel'

@@ -1,0 +1,47 @@
+/*
+ * test_sweep.c - `softlevel sweep` and `softlevel collect` end to end: runs
+ * tests/sweep/e2e.sh (bad sweep files, a 2 x 2 sweep on two jobs through GNU
+ * parallel with one run interrupted mid-way and resumed, sweep.csv against
+ * the same runs made one by one, a missing run listed).  The script says
+ * what failed on stderr.  Run from the repository root; $SOFTLEVEL_BIN names
+ * another binary (made absolute here: a sweep's jobs call an absolute path).
+ */
+#include <criterion/criterion.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+
+Test(sweep, end_to_end_with_an_interrupted_run_resumed, .timeout = 240)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  char bin[PATH_MAX];
+  cr_assert(realpath(b && b[0] ? b : "bin/softlevel", bin),
+            "bin/softlevel not built (run `make test` from the repo root)");
+  char cmd[PATH_MAX + 64];
+  snprintf(cmd, sizeof cmd, "bash tests/sweep/e2e.sh '%s'", bin);
+  int st = system(cmd);
+  cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "tests/sweep/e2e.sh failed (status %d)", st);
+}
+
+/* make install puts the binary under $(DESTDIR)$(PREFIX)/bin, and a sweep
+ * made by the installed binary has jobs calling that absolute path. */
+Test(sweep, make_install_and_jobs_call_the_installed_binary, .timeout = 120)
+{
+  char tmpl[] = "/tmp/sl_test_install_XXXXXX";
+  cr_assert(mkdtemp(tmpl));
+  char cmd[1024];
+  snprintf(cmd, sizeof cmd, "make -s install DESTDIR=%s PREFIX=/opt/sl-test >/dev/null", tmpl);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  snprintf(cmd, sizeof cmd,
+           "set -e; cd %s; b=$PWD/opt/sl-test/bin/softlevel; test -x $b;"
+           " sed 's/^cells *=.*/cells = 64/' \"$OLDPWD/inputs/paper_fig5.deck\" > d.deck;"
+           " printf '[sweep]\\nbase = d.deck\\nsubstrate.mu = 4.1 kPa\\n' > s.ini;"
+           " $b sweep s.ini --dry-run > out.txt;"
+           " grep -qF \"  '$b' run decks/0001.ini -o runs/0001 --force -q\" out.txt",
+           tmpl);
+  int st = system(cmd);
+  cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "installed binary / dry run: %d", st);
+  snprintf(cmd, sizeof cmd, "rm -rf %s", tmpl);
+  cr_assert_eq(system(cmd), 0);
+}
