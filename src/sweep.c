@@ -628,7 +628,7 @@ static void read_summaries(const char *dir, const plan *pl, char *done)
 
 /* ---------------------------------------------------------- running */
 
-static int run_parallel(const char *dir, int jobs, FILE *out)
+static int run_parallel(const char *dir, const char *file, int jobs, FILE *out)
 {
   char jarg[32];
   snprintf(jarg, sizeof jarg, "%d", jobs);
@@ -658,8 +658,8 @@ static int run_parallel(const char *dir, int jobs, FILE *out)
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
     SL_ERROR(SL_ERR_LIB, "GNU parallel not found: install Debian's 'parallel' (make deps)");
   if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) >= 255))
-    SL_ERROR(SL_ERR_INTERRUPTED, "the sweep was interrupted; softlevel sweep --resume "
-             "continues it");
+    SL_ERROR(SL_ERR_INTERRUPTED, "the sweep %s was interrupted; softlevel sweep %s "
+             "--resume continues it", dir, file);
   return SL_OK; /* parallel's exit value counts failed jobs: the joblog says which */
 }
 
@@ -855,7 +855,7 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
     fprintf(out, "sweep %s: every run is done; nothing to run\n", dir);
     goto cleanup;
   }
-  rc = run_parallel(dir, o->jobs, out);
+  rc = run_parallel(dir, o->file, o->jobs, out);
   snprintf(path, sizeof path, "%s/joblog", dir);
   int rj = read_joblog(path, pl.n, done);
   if (rc == SL_OK) rc = rj;
