@@ -167,3 +167,12 @@ install: $(BIN)/softlevel
 
 uninstall:
 	rm -f '$(DESTDIR)$(PREFIX)/bin/softlevel'
+
+# A real one-node Slurm (Debian's slurm-wlm and munge, installed if missing;
+# root) on this host with a generated slurm.conf, every file in a temporary
+# directory: a sweep's job array is submitted, waited for, collected and
+# compared with the same sweep run locally, then resumed (tests/slurm/slurm.sh;
+# about 20 s; not part of `make test`).
+.PHONY: test-slurm
+test-slurm: $(BIN)/softlevel
+	bash tests/slurm/slurm.sh '$(CURDIR)/$(BIN)/softlevel'
