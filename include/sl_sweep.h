@@ -20,7 +20,9 @@
  * or lin(A, B, N) (arithmetic), A and B with their units.  Integer keys get
  * the nearest integers.  product: every combination, the first parameter
  * varying slowest; zip: the i-th values together (lists of one value are
- * repeated).  [time] outputs cannot be swept (its value is a list).
+ * repeated).  [time] outputs cannot be swept (its value is a list).  '#'
+ * starts a comment; one line per key (at most 198 characters, no
+ * continuation lines: use a range for long lists).
  *
  * The sweep directory DIR (default output/<name>/):
  *   sweep.ini     a copy of the sweep file
@@ -62,9 +64,9 @@ typedef struct sl_sweep_opts {
 int sl_sweep_run(const sl_sweep_opts *o, FILE *out);
 
 /* Write dir/sweep.csv (atomically): run,<manifest's swept columns>,status,
- * wall_s, then every column of the runs' series.csv, one row per run and
- * output time; a run without series rows gets one row with empty series
- * columns.  status is summary.json's ("ok", "failed", "interrupted") or
+ * wall_s, then every column of the runs' series.csv (one header for all;
+ * none when no run wrote one), one row per run and output time; a run without
+ * series rows gets one row with empty series columns.  status is summary.json's ("ok", "failed", "interrupted") or
  * "missing" when there is no summary.json.  Lists every run not ok on out.
  * Returns SL_OK when all runs are ok, SL_ERR_SOLVER when the table was
  * written but some runs are not ok, SL_ERR_IO / SL_ERR_DECK (not a sweep

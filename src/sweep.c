@@ -7,8 +7,9 @@
  * when runs/ID/summary.json says "ok", which is what exit value 0 means).
  * `collect` joins manifest.csv, summary.json and series.csv into sweep.csv.
  *
- * log(A, B, N): x_i = exp(ln A + (ln B - ln A) i/(N-1)), i = 0..N-1, with
- * x_0 = A and x_{N-1} = B set exactly (as the deck's first/last/count);
+ * log(A, B, N): x_i = A (B/A)^(i/(N-1)), i = 0..N-1 (pow keeps decades exact:
+ * log(1 kPa, 100 kPa, 3) has 10000 Pa in the middle, where exp/log would give
+ * 10000.000000000009), with x_0 = A and x_{N-1} = B set exactly;
  * lin(A, B, N): x_i = A + (B - A) i/(N-1), ends exact too.  Values are
  * handed to the deck as "%.17g <SI unit>", which reads back to the same
  * double.
@@ -227,7 +228,7 @@ static int parse_range(sweep *s, param *p, const char *value, int geometric)
   double prev = NAN;
   for (long i = 0; i < n; i++) {
     double f = (double)i / (double)(n - 1);
-    double x = geometric ? exp(log(va) + (log(vb) - log(va)) * f) : va + (vb - va) * f;
+    double x = geometric ? va * pow(vb / va, f) : va + (vb - va) * f;
     if (i == 0) x = va;
     if (i == n - 1) x = vb;
     if (integer) x = nearbyint(x);
@@ -857,6 +858,12 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   }
   rc = run_parallel(dir, o->file, o->jobs, out);
   snprintf(path, sizeof path, "%s/joblog", dir);
+  if (rc == SL_OK && access(path, F_OK) != 0) {
+    rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
+                      "%s: parallel wrote no joblog: is `parallel` GNU parallel (Debian's "
+                      "package 'parallel'; moreutils has another program of that name)?", dir);
+    goto cleanup;
+  }
   int rj = read_joblog(path, pl.n, done);
   if (rc == SL_OK) rc = rj;
   if (rc < 0) goto cleanup;
@@ -877,6 +884,28 @@ cleanup:
 
 /* ---------------------------------------------------------- collect */
 
+/* The first line of path without its newline, malloc'd; NULL if none. */
+static char *first_line(const char *path)
+{
+  FILE *f = fopen(path, "r");
+  if (!f) return NULL;
+  char *line = NULL;
+  size_t cap = 0;
+  ssize_t n = getline(&line, &cap, f);
+  fclose(f);
+  if (n <= 0) {
+    free(line);
+    return NULL;
+  }
+  line[strcspn(line, "\r\n")] = '\0';
+  return line;
+}
+
+typedef struct {
+  char *params; /* "run,<values>" */
+  char *out;    /* the run's output directory, relative to the sweep directory */
+} manifest_row;
+
 int sl_sweep_collect(const char *dir, FILE *out)
 {
   char path[PATH_CAP + 64];
@@ -887,45 +916,77 @@ int sl_sweep_collect(const char *dir, FILE *out)
              strerror(errno));
   char *text = NULL, *series_header = NULL;
   size_t len = 0;
-  FILE *f = open_memstream(&text, &len);
-  int rc = SL_OK;
+  manifest_row *rows = NULL;
   long nrun = 0, nbad = 0;
+  int rc = SL_OK;
+  FILE *f = open_memstream(&text, &len);
   if (!f) {
     free(man);
     SL_ERROR(SL_ERR_NOMEM, "out of memory");
   }
+
+  /* the manifest: run,<swept columns>,deck,output */
   char *save = NULL, *line = strtok_r(man, "\n", &save);
-  if (!line || strncmp(line, "run,", 4)) {
+  char *hdr_end = line ? strstr(line, ",deck,output") : NULL;
+  if (!line || strncmp(line, "run,", 4) || !hdr_end || hdr_end[12]) {
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
                       "%s: expected a header 'run,...,deck,output', got '%.80s'", path,
                       line ? line : "");
     goto done;
   }
-  /* the manifest header without ",deck,output" */
-  char *hdr_end = strstr(line, ",deck,output");
-  if (!hdr_end || hdr_end[12]) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s: expected a header ending in ',deck,output'", path);
-    goto done;
-  }
   *hdr_end = '\0';
-  char *params_header = line;
-  int first_row = 1;
+  const char *params_header = line;
   while ((line = strtok_r(NULL, "\n", &save))) {
-    /* run,<values>,deck,output: the last two fields are the paths */
-    char *out_dir = strrchr(line, ',');
-    if (!out_dir) continue;
-    *out_dir++ = '\0';
-    char *deck = strrchr(line, ',');
-    if (!deck) continue;
-    *deck = '\0';
-    const char *params = line; /* run,<values> */
+    char *o = strrchr(line, ','), *d = o ? (*o = '\0', strrchr(line, ',')) : NULL;
+    if (!d) {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s: expected rows 'run,...,deck,output', got '%.80s'", path, line);
+      goto done;
+    }
+    *d = '\0';
+    manifest_row *r2 = realloc(rows, (size_t)(nrun + 1) * sizeof *r2);
+    if (!r2) {
+      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+      goto done;
+    }
+    rows = r2;
+    rows[nrun].params = line;
+    rows[nrun].out = o + 1;
+    nrun++;
+  }
+
+  /* the series columns: the runs' series.csv header, which must be one */
+  for (long r = 0; r < nrun; r++) {
+    snprintf(path, sizeof path, "%s/%s/series.csv", dir, rows[r].out);
+    char *h = first_line(path);
+    if (!h) continue;
+    if (!series_header) {
+      series_header = h;
+    } else {
+      int same = !strcmp(h, series_header);
+      if (!same)
+        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                          "%s: expected the columns '%s' of the other runs, got '%s'", path,
+                          series_header, h);
+      free(h);
+      if (!same) goto done;
+    }
+  }
+  int ncol = 0;
+  if (series_header) {
+    ncol = 1;
+    for (const char *c = series_header; *c; c++) ncol += *c == ',';
+  }
+  fprintf(f, "%s,status,wall_s%s%s\n", params_header, ncol ? "," : "",
+          ncol ? series_header : "");
+
+  for (long r = 0; r < nrun; r++) {
+    const char *params = rows[r].params;
     char id[64];
     snprintf(id, sizeof id, "%.*s", (int)strcspn(params, ","), params);
-    nrun++;
     /* status and wall time from summary.json */
     char status[32] = "missing", wall[64] = "";
-    snprintf(path, sizeof path, "%s/%s/summary.json", dir, out_dir);
+    snprintf(path, sizeof path, "%s/%s/summary.json", dir, rows[r].out);
     char *js = slurp(path, NULL);
     cJSON *root = js ? cJSON_Parse(js) : NULL;
     const cJSON *st = root ? cJSON_GetObjectItemCaseSensitive(root, "status") : NULL;
@@ -934,59 +995,31 @@ int sl_sweep_collect(const char *dir, FILE *out)
     if (cJSON_IsNumber(w)) snprintf(wall, sizeof wall, "%.17g", w->valuedouble);
     cJSON_Delete(root);
     free(js);
-    /* the series rows */
-    snprintf(path, sizeof path, "%s/%s/series.csv", dir, out_dir);
+    /* a row per output time of series.csv (after its header) */
+    snprintf(path, sizeof path, "%s/%s/series.csv", dir, rows[r].out);
     char *series = slurp(path, NULL);
     char *ssave = NULL, *sl = series ? strtok_r(series, "\n", &ssave) : NULL;
-    if (sl) {
-      if (!series_header) {
-        series_header = strdup(sl);
-        if (!series_header) {
-          free(series);
-          rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-          goto done;
-        }
-      } else if (strcmp(sl, series_header)) {
-        free(series);
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s: expected the columns '%s' of the other runs, got '%s'", path,
-                          series_header, sl);
-        goto done;
-      }
-    }
-    if (first_row) {
-      fprintf(f, "%s,status,wall_s,%s\n", params_header,
-              series_header ? series_header
-                            : "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2");
-      first_row = 0;
-    }
-    long rows = 0;
+    long nrows = 0;
     while (sl && (sl = strtok_r(NULL, "\n", &ssave))) {
       fprintf(f, "%s,%s,%s,%s\n", params, status, wall, sl);
-      rows++;
+      nrows++;
     }
-    if (!rows) {
-      /* no output time: the run is listed all the same, series columns empty */
-      int ncol = 1;
-      const char *h = series_header ? series_header : "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,"
-                                                      "h_bump_m,delta_max_m,volume_m2";
-      for (const char *c = h; *c; c++) ncol += *c == ',';
+    free(series);
+    if (!nrows) { /* no output time: listed all the same, series columns empty */
       fprintf(f, "%s,%s,%s", params, status, wall);
       for (int i = 0; i < ncol; i++) fputc(',', f);
       fputc('\n', f);
     }
-    free(series);
     if (strcmp(status, "ok")) {
       nbad++;
-      fprintf(out, "run %s: %s (%ld output times; log %s/logs/%s.log)\n", id, status, rows, dir,
-              id);
+      fprintf(out, "run %s: %s (%ld output times; log %s/logs/%s.log)\n", id, status, nrows,
+              dir, id);
     }
   }
 done:;
   int bad = ferror(f);
-  if (fclose(f) || bad) {
-    if (rc == SL_OK) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-  }
+  if ((fclose(f) || bad) && rc == SL_OK)
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
   if (rc == SL_OK) {
     snprintf(path, sizeof path, "%s/sweep.csv", dir);
     rc = write_atomic(path, text, len);
@@ -998,6 +1031,7 @@ done:;
       rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
                         "%s: %ld of %ld runs are not ok (listed above)", dir, nbad, nrun);
   }
+  free(rows);
   free(text);
   free(series_header);
   free(man);

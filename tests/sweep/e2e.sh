@@ -49,6 +49,18 @@ expect_bad combo "combo.ini: run 0001: --set substrate.mu=3 kPa: [substrate] mu:
 expect_bad nobase "nobase.ini: base: expected the base deck, got none" \
   $'[sweep]\nfilm.h2 = 1 nm'
 
+# zip, a log range with exact decades, an integer lin range, choice words; a dry run writes nothing
+printf '%s\n' '[sweep]' 'base = base.deck' 'mode = zip' 'substrate.mu = log(1 kPa, 100 kPa, 3)' \
+  'film.h2 = 75 nm' 'model.drag = nonlinear, linear, off' 'grid.cells = lin(256, 1024, 3)' > zip.ini
+"$BIN" sweep zip.ini -o zsw --dry-run > zip.out 2>&1 || fail "zip dry run: $(cat zip.out)"
+[ ! -e zsw ] || fail "a dry run wrote zsw"
+printf '%s\n' 'sweep zsw: 3 runs (zip), 0 done, 3 to run (dry run: nothing written)' \
+  '  run,mu_Pa,h2_m,drag,cells,deck,output' \
+  '  0001,1000,7.4999999999999997e-08,nonlinear,256,decks/0001.ini,runs/0001' \
+  '  0002,10000,7.4999999999999997e-08,linear,640,decks/0002.ini,runs/0002' \
+  '  0003,100000,7.4999999999999997e-08,off,1024,decks/0003.ini,runs/0003' > zip.want
+head -5 zip.out | diff zip.want - > zip.diff || fail "zip dry run: $(cat zip.diff)"
+
 # ------------------------------------------------------------ 2. the sweep
 cat > study.ini <<'EOF'
 [sweep]
