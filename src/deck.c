@@ -909,6 +909,14 @@ static int key_index_checked(const char *key)
 
 static int later(int a, int b) { return a > b ? a : b; }
 
+/* "line N" for a deck line, "--set S.K=V" for an override's pseudo line. */
+static const char *where(const ctx *c, int line, char *buf, size_t n)
+{
+  if (c->nsets && line > c->nlines) snprintf(buf, n, "--set %s", c->sets[line - c->nlines - 1]);
+  else snprintf(buf, n, "line %d", line);
+  return buf;
+}
+
 static void cross_checks(ctx *c)
 {
   int ktype = K("type"), kmu = K("mu"), kE = K("E"), ks0 = K("s0");
@@ -933,19 +941,20 @@ static void cross_checks(ctx *c)
            keys[k].section, keys[k].key, kind_noun(keys[k].kind));
 
   /* [substrate] */
+  char w1[256], w2[256];
   if (rigid) {
     for (size_t k = 0; k < NKEYS; k++)
       if (!strcmp(keys[k].section, "substrate") && (int)k != ktype && c->seen[k])
         fail(c, c->seen[k],
-             "[substrate] %s: not allowed with type = rigid (line %d), got "
+             "[substrate] %s: not allowed with type = rigid (%s), got "
              "'%s = %s'",
-             keys[k].key, c->seen[ktype], keys[k].key, c->given[k]);
+             keys[k].key, where(c, c->seen[ktype], w1, sizeof w1), keys[k].key, c->given[k]);
   } else if (has_sub) {
     if (c->seen[kmu] && c->seen[kE])
       fail(c, later(c->seen[kmu], c->seen[kE]),
            "[substrate] mu and E: expected one of the two (mu = E/3), got both "
-           "(lines %d and %d)",
-           c->seen[kmu], c->seen[kE]);
+           "(%s and %s)",
+           where(c, c->seen[kmu], w1, sizeof w1), where(c, c->seen[kE], w2, sizeof w2));
     if (!c->seen[kmu] && !c->seen[kE])
       fail(c, NO_LINE,
            "[substrate] mu or E: expected the shear modulus mu or Young's "
@@ -982,8 +991,8 @@ static void cross_checks(ctx *c)
                             : c->seen[klast] ? c->seen[klast] : c->seen[kcount];
     fail(c, later(c->seen[kout], l),
          "[time] outputs and first/last/count: expected one of the two forms, "
-         "got both (lines %d and %d)",
-         c->seen[kout], l);
+         "got both (%s and %s)",
+         where(c, c->seen[kout], w1, sizeof w1), where(c, l, w2, sizeof w2));
   } else if (any_log) {
     int ks[3] = {kfirst, klast, kcount};
     for (int i = 0; i < 3; i++)

@@ -752,7 +752,11 @@ static int same_sweep(const char *dir, const plan *pl)
 static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl)
 {
   char path[PATH_CAP + 64];
-  SL_TRY(sl_output_prepare_dir(dir, 0));
+  int rc = sl_output_prepare_dir(dir, 0);
+  if (rc == SL_ERR_EXISTS) /* no --force here: a sweep never writes into other files */
+    SL_ERROR(SL_ERR_EXISTS, "%s exists, is not empty and holds no sweep (no manifest.csv); "
+             "choose another -o DIR", dir);
+  SL_TRY(rc);
   const char *sub[3] = {"decks", "runs", "logs"};
   for (int i = 0; i < 3; i++) {
     snprintf(path, sizeof path, "%s/%s", dir, sub[i]);
@@ -762,7 +766,7 @@ static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl)
   char *src = slurp(s->file, &len);
   if (!src) SL_ERROR(SL_ERR_IO, "cannot read %s: %s", s->file, strerror(errno));
   snprintf(path, sizeof path, "%s/sweep.ini", dir);
-  int rc = write_atomic(path, src, len);
+  rc = write_atomic(path, src, len);
   free(src);
   SL_TRY(rc);
   for (long r = 0; r < pl->n; r++) {

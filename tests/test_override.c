@@ -175,9 +175,15 @@ Test(override, rigid_drops_the_elastic_keys_with_a_note)
   const char *both[] = {"substrate.type=rigid", "substrate.s0=2.2 um"};
   cr_assert_eq(load(write_deck(base_deck), both, 2, note, sizeof note), SL_ERR_DECK);
   unlink(deck_path);
-  cr_assert(strstr(sl_error_message(), "--set substrate.s0=2.2 um: [substrate] s0: not allowed "
-                                       "with type = rigid") == sl_error_message(),
-            "%s", sl_error_message());
+  cr_assert_str_eq(sl_error_message(), "--set substrate.s0=2.2 um: [substrate] s0: not allowed "
+                                        "with type = rigid (--set substrate.type=rigid), got "
+                                        "'s0 = 2.2 um'");
+  /* mu and E both given by --set: the message names the two sets */
+  const char *me[] = {"substrate.mu=3 kPa", "substrate.E=9 kPa"};
+  cr_assert_eq(load(write_deck(base_deck), me, 2, NULL, 0), SL_ERR_DECK);
+  unlink(deck_path);
+  cr_assert(strstr(sl_error_message(), "got both (--set substrate.mu=3 kPa and --set "
+                                       "substrate.E=9 kPa)"), "%s", sl_error_message());
   sl_deck_finalize();
 }
 

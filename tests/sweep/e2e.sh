@@ -49,6 +49,14 @@ expect_bad combo "combo.ini: run 0001: --set substrate.mu=3 kPa: [substrate] mu:
 expect_bad nobase "nobase.ini: base: expected the base deck, got none" \
   $'[sweep]\nfilm.h2 = 1 nm'
 
+# a directory that is not empty and not a sweep is refused, untouched
+mkdir other && echo keep > other/file
+printf '%s\n' '[sweep]' 'base = base.deck' 'film.h2 = 61 nm' > one.ini
+"$BIN" sweep one.ini -o other > other.out 2>&1
+[ $? -eq 2 ] && grep -qF "other exists, is not empty and holds no sweep" other.out ||
+  fail "non-empty directory: $(cat other.out)"
+[ "$(ls other)" = file ] || fail "the non-empty directory was written"
+
 # zip, a log range with exact decades, an integer lin range, choice words; a dry run writes nothing
 printf '%s\n' '[sweep]' 'base = base.deck' 'mode = zip' 'substrate.mu = log(1 kPa, 100 kPa, 3)' \
   'film.h2 = 75 nm' 'model.drag = nonlinear, linear, off' 'grid.cells = lin(256, 1024, 3)' > zip.ini
