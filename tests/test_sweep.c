@@ -12,21 +12,24 @@
 #include <stdlib.h>
 #include <sys/wait.h>
 
-Test(sweep, end_to_end_with_an_interrupted_run_resumed, .timeout = 240)
+/* No .timeout: Criterion 2.4 leaks a timer record (48 bytes, LeakSanitizer in
+ * make sanitize) when two tests with timeouts overlap; timeout(1) bounds the
+ * script instead. */
+Test(sweep, end_to_end_with_an_interrupted_run_resumed)
 {
   const char *b = getenv("SOFTLEVEL_BIN");
   char bin[PATH_MAX];
   cr_assert(realpath(b && b[0] ? b : "bin/softlevel", bin),
             "bin/softlevel not built (run `make test` from the repo root)");
   char cmd[PATH_MAX + 64];
-  snprintf(cmd, sizeof cmd, "bash tests/sweep/e2e.sh '%s'", bin);
+  snprintf(cmd, sizeof cmd, "timeout 240 bash tests/sweep/e2e.sh '%s'", bin);
   int st = system(cmd);
   cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "tests/sweep/e2e.sh failed (status %d)", st);
 }
 
 /* make install puts the binary under $(DESTDIR)$(PREFIX)/bin, and a sweep
  * made by the installed binary has jobs calling that absolute path. */
-Test(sweep, make_install_and_jobs_call_the_installed_binary, .timeout = 120)
+Test(sweep, make_install_and_jobs_call_the_installed_binary)
 {
   char tmpl[] = "/tmp/sl_test_install_XXXXXX";
   cr_assert(mkdtemp(tmpl));
