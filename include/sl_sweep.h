@@ -35,6 +35,7 @@
  *   logs/ID.log   each run's stdout and stderr
  *   sweep.sbatch  the Slurm job array (--slurm)
  *   sweep.csv     written by collect
+ *   sweep.lock    flock'd while a sweep works on DIR (one at a time)
  */
 #ifndef SL_SWEEP_H
 #define SL_SWEEP_H
@@ -58,7 +59,8 @@ typedef struct sl_sweep_opts {
  * SL_ERR_DECK for a bad sweep file or a combination that is no valid deck
  * ("FILE:LINE: ..." or "FILE: run ID (--set ...): ..."); SL_ERR_EXISTS when
  * dir holds something else, or a sweep without resume, or a sweep made from
- * a different sweep file; SL_ERR_SOLVER when some runs failed (the message
+ * a different sweep file; SL_ERR_IO when another sweep holds dir's lock;
+ * SL_ERR_SOLVER when some runs failed (the message
  * counts them); SL_ERR_INTERRUPTED; SL_ERR_IO / SL_ERR_LIB (parallel not
  * found) otherwise. */
 int sl_sweep_run(const sl_sweep_opts *o, FILE *out);

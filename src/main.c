@@ -73,7 +73,8 @@ static void help(void)
          "           override one deck key (repeatable), checked like a deck line;\n"
          "           substrate.type=rigid drops the deck's elastic keys\n\n"
          "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
-         "             3 the solver failed (outputs so far kept), 130 interrupted\n\n"
+         "             3 the solver failed (outputs so far kept), 130 interrupted;\n"
+         "             sweep and collect: 1 when some runs did not finish or are not ok\n\n"
          "deck keys (INI; every dimensional value needs a unit, e.g. 120 nm, 30 mN/m):\n");
   sl_deck_print_help(stdout);
 }

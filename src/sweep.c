@@ -25,6 +25,8 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -749,7 +751,28 @@ static int same_sweep(const char *dir, const plan *pl)
   return SL_OK;
 }
 
-static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl)
+/* Take DIR/sweep.lock (flock, released when the process ends or *fd is
+ * closed), so that two sweeps never work on one directory at once.  SL_OK, or
+ * SL_ERR_IO when another process holds it. */
+static int lock_dir(const char *dir, int *fd)
+{
+  char path[PATH_CAP + 32];
+  snprintf(path, sizeof path, "%s/sweep.lock", dir);
+  *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (*fd < 0) SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+  if (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
+    int e = errno;
+    close(*fd);
+    *fd = -1;
+    if (e == EWOULDBLOCK)
+      SL_ERROR(SL_ERR_IO, "%s is in use by another softlevel sweep (%s is locked); wait for "
+               "it to end", dir, path);
+    SL_ERROR(SL_ERR_IO, "cannot lock %s: %s", path, strerror(e));
+  }
+  return SL_OK;
+}
+
+static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl, int *lock)
 {
   char path[PATH_CAP + 64];
   int rc = sl_output_prepare_dir(dir, 0);
@@ -757,6 +780,7 @@ static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl)
     SL_ERROR(SL_ERR_EXISTS, "%s exists, is not empty and holds no sweep (no manifest.csv); "
              "choose another -o DIR", dir);
   SL_TRY(rc);
+  SL_TRY(lock_dir(dir, lock));
   const char *sub[3] = {"decks", "runs", "logs"};
   for (int i = 0; i < 3; i++) {
     snprintf(path, sizeof path, "%s/%s", dir, sub[i]);
@@ -803,6 +827,7 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   char path[PATH_CAP + 64];
   snprintf(path, sizeof path, "%s/manifest.csv", dir);
   int exists = access(path, F_OK) == 0;
+  int lock = -1;
   char *done = calloc((size_t)pl.n, 1);
   if (!done) {
     rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
@@ -815,13 +840,14 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
     goto cleanup;
   }
   if (exists) {
+    if (!o->dry_run && (rc = lock_dir(dir, &lock)) < 0) goto cleanup;
     if ((rc = same_sweep(dir, &pl)) < 0) goto cleanup;
     snprintf(path, sizeof path, "%s/joblog", dir);
     if (o->slurm) read_summaries(dir, &pl, done);
     else if ((rc = read_joblog(path, pl.n, done)) < 0) goto cleanup;
   } else if (!o->dry_run) {
     /* a new or empty directory; anything else is not ours (SL_ERR_EXISTS) */
-    if ((rc = write_sweep_dir(dir, &s, &pl)) < 0) goto cleanup;
+    if ((rc = write_sweep_dir(dir, &s, &pl, &lock)) < 0) goto cleanup;
   }
   long todo = 0;
   for (long r = 0; r < pl.n; r++) todo += !done[r];
@@ -880,6 +906,7 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
                       "values in %s/joblog); softlevel sweep %s --resume reruns them",
                       dir, bad, pl.n, dir, dir, o->file);
 cleanup:
+  if (lock >= 0) close(lock);
   free(done);
   plan_free(&pl);
   sweep_free(&s);

@@ -79,6 +79,13 @@ EOF
 "$BIN" sweep study.ini -o sw --jobs 2 > sweep1.out 2> sweep1.err &
 sweep_pid=$!
 
+# a second sweep on the directory in use is refused while the first runs
+for _ in $(seq 1 2000); do [ -f sw/manifest.csv ] && break; sleep 0.005; done
+"$BIN" sweep study.ini -o sw --jobs 2 --resume > busy.out 2>&1
+rc=$?
+[ $rc -eq 1 ] && grep -qF "sw is in use by another softlevel sweep" busy.out ||
+  fail "concurrent resume: exit $rc: $(cat busy.out)"
+
 # wait until run 0003 has written two output times, then stop it with SIGTERM
 # (the process: this binary on decks/0003.ini, its working directory our sw/)
 victim=
