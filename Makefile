@@ -20,7 +20,7 @@ LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
 TESTLIBS = -lcriterion
 
 DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
-       libcjson-dev libcriterion-dev pkg-config gnuplot-nox parallel
+       libcjson-dev libcriterion-dev pkg-config gnuplot-nox parallel procps
 
 SRC      := $(wildcard src/*.c)
 LIBSRC   := $(filter-out src/main.c,$(SRC))
@@ -34,9 +34,11 @@ HEADERS  := $(wildcard include/*.h)
 
 all: $(BIN)/softlevel
 
-# Installs only what is missing; silent when everything is there.
+# Installs only what is missing; silent when everything is there.  The stamp
+# depends on the Makefile, so a package added to DEBS is installed on the next
+# build.  parallel: softlevel sweep; procps (pgrep): the sweep test.
 deps: $(BUILD)/.deps
-$(BUILD)/.deps:
+$(BUILD)/.deps: Makefile
 	@missing=""; for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "deps: installing$$missing"; \
