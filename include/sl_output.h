@@ -87,6 +87,14 @@ const char *sl_outdir_path(const sl_outdir *d);
  * to NULL.  Close the writers first. */
 void sl_outdir_close(sl_outdir **d);
 
+/* Write the whole file path (len bytes of text) the way the result files are
+ * written: under a unique temporary name created with O_EXCL|O_NOFOLLOW in
+ * the file's directory, renamed into place when complete (never through a
+ * symbolic link; a failure leaves no temporary file and the old file, if
+ * any, as it was).  No lock is taken: the caller owns the directory.
+ * SL_OK, SL_ERR_IO or SL_ERR_INVALID. */
+int sl_output_put_file(const char *path, const char *text, size_t len);
+
 /* Start writing into d (borrowed: it must outlive the writer): summary.json
  * "running" (for command, with p's parameters), the previous outputs
  * removed, deck.ini written, profiles and series opened under temporary

@@ -558,6 +558,31 @@ static int outfile_put(const sl_outdir *d, const char *name, const char *text, s
   return rc;
 }
 
+int sl_output_put_file(const char *path, const char *text, size_t len)
+{
+  if (!path || !*path || (!text && len)) SL_ERROR(SL_ERR_INVALID, "sl_output_put_file: bad argument");
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  size_t n = strlen(path);
+  if (n + 64 >= PATH_CAP)
+    SL_ERROR(SL_ERR_INVALID, "file name too long (%zu characters): %s", n,
+             shown(sp, sizeof sp, path));
+  const char *slash = strrchr(path, '/');
+  const char *base = slash ? slash + 1 : path;
+  if (!*base) SL_ERROR(SL_ERR_INVALID, "'%s' names a directory, not a file", shown(sp, sizeof sp, path));
+  /* a directory handle without a lock: the caller owns the directory */
+  sl_outdir d = {.dfd = -1, .lockfd = -1};
+  if (!slash) snprintf(d.path, sizeof d.path, ".");
+  else if (slash == path) snprintf(d.path, sizeof d.path, "/");
+  else snprintf(d.path, sizeof d.path, "%.*s", (int)(slash - path), path);
+  d.dfd = open(d.path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (d.dfd < 0)
+    SL_ERROR(SL_ERR_IO, "cannot open directory '%s': %s", shown(sp, sizeof sp, d.path),
+             strerror(errno));
+  int rc = outfile_put(&d, base, text ? text : "", len);
+  close(d.dfd);
+  return rc;
+}
+
 /* ----------------------------------------------------------- summary.json */
 
 /* A number as JSON text.  JSON has no NaN or Inf: those become null.  The
