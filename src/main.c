@@ -6,7 +6,11 @@
  *   softlevel check DECK                            validate, print parameters in SI
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]
  *                                                   differences of two result directories
+ *   softlevel sweep FILE [-o DIR] [--jobs N] [--resume] [--slurm] [--dry-run]
+ *                                                   a parameter study (sl_sweep.h)
+ *   softlevel collect DIR                           its table DIR/sweep.csv
  *   softlevel --help | --version | CMD --help   (CMD --help: that command alone)
+ *   run, linear and check take --set section.key=value (repeatable).
  *
  * Exit status: 0 done; 1 an input/output or library failure; 2 bad deck or
  * bad command line (including a non-empty output directory without --force);
@@ -32,6 +36,7 @@
 #include "sl_output.h"
 #include "sl_params.h"
 #include "sl_text.h"
+#include "sl_sweep.h"
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRUPTED = 130 };
 
@@ -41,26 +46,33 @@ static const struct {
   const char *name, *synopsis, *help;
   const char *exits; /* NULL: exit_text */
 } commands[] = {
-    {"run", "softlevel run DECK [-o DIR] [--force] [-q]",
+    {"run", "softlevel run DECK [--set S.K=V]... [-o DIR] [--force] [-q]",
      "Integrate the nonlinear equation from the sharp step with CVODE and write\n"
      "profiles.csv, series.csv, summary.json and deck.ini into DIR.\n\n"
      "  -o DIR   output directory (default output/<deck name>/, relative to the\n"
      "           current directory)\n"
-     "  --force  write into a non-empty DIR (files are replaced atomically)\n"
-     "  -q       no progress line and no table\n",
+     "  --force  write into a non-empty DIR (its previous results are removed first)\n"
+     "  -q       no progress line and no table\n"
+     "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
+     "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
      NULL},
-    {"linear", "softlevel linear DECK [-o DIR] [--force] [-q]",
+    {"linear", "softlevel linear DECK [--set S.K=V]... [-o DIR] [--force] [-q]",
      "Evaluate the paper's linear Fourier solution (lubrication, Stokes with\n"
      "[model] liquid = stokes, or rigid) on the deck's grid and output times and\n"
      "write the same four files as run.\n\n"
      "  -o DIR   output directory (default output/<deck name>_linear/)\n"
      "  --force  write into a non-empty DIR\n"
-     "  -q       no table\n",
+     "  -q       no table\n"
+     "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
+     "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
      NULL},
-    {"check", "softlevel check DECK",
+    {"check", "softlevel check DECK [--set S.K=V]...",
      "Validate a deck and print its parameters in SI with derived quantities\n"
      "(h0, l_e, dx, ...) and any warnings; writes nothing.  The deck keys are\n"
-     "listed by softlevel --help.\n",
+     "listed by softlevel --help.\n\n"
+     "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
+     "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
+
      "exit status: 0 a valid deck (warnings do not count), 2 a bad deck or command line\n"},
     {"compare", "softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]",
      "Max and RMS differences of h and delta between two result directories at\n"
@@ -79,6 +91,22 @@ static const struct {
      "             unparsable or truncated, a NaN, different grids or h2, an\n"
      "             incomplete run, no shared output time t > 0): the message says\n"
      "             which file and why\n"},
+    {"sweep", "softlevel sweep FILE [-o DIR] [--jobs N] [--resume] [--slurm] [--dry-run]",
+     "Expand a sweep file (INI: [sweep] base = DECK, section.key = values, mode =\n"
+     "product | zip) into DIR/decks/, DIR/manifest.csv and the runs in DIR/runs/\n"
+     "(DIR default output/<sweep name>/), and run them with GNU parallel.\n\n"
+     "  -o DIR      sweep directory\n"
+     "  --jobs N    runs at once (default: the CPUs)\n"
+     "  --resume    rerun only what is missing or failed (a finished sweep: nothing)\n"
+     "  --slurm     write an sbatch job-array script instead of running\n"
+     "  --dry-run   list what would run; write nothing\n",
+     "exit status: 0 every run ok, 1 some runs did not finish or are not ok (their\n"
+     "             own exit values are in DIR/joblog), 2 a bad sweep file or command line\n"},
+    {"collect", "softlevel collect DIR",
+     "Join a sweep's runs into DIR/sweep.csv: a row per run and output time, the\n"
+     "swept parameters (SI) and every series.csv column, status and wall time;\n"
+     "failed or missing runs are listed, never dropped.\n",
+     "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep\n"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
@@ -109,12 +137,20 @@ static void help(void)
          "           deck's grid and times, same files (default output/<deck name>_linear/)\n"
          "  check    validate a deck and print its parameters in SI with derived quantities\n"
          "  compare  max and RMS differences of h and delta between two result\n"
-         "           directories at their common output times t > 0, in units of h2\n\n"
+         "           directories at their common output times t > 0, in units of h2\n"
+         "  sweep    expand a sweep file into decks/, manifest.csv and the runs in DIR\n"
+         "           (default output/<sweep name>/) and run them with GNU parallel, or\n"
+         "           write a Slurm job array (README: Parameter studies)\n"
+         "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (its previous results are removed first)\n"
-         "  -q       no progress line and no table\n\n"
-         "%s             compare: 0 within, 1 over tolerance, 2 cannot compare\n\n",
+         "  -q       no progress line and no table\n"
+         "  --set section.key=value\n"
+         "           override one deck key (repeatable), checked like a deck line;\n"
+         "           substrate.type=rigid drops the deck's elastic keys\n\n"
+         "%s             compare: 0 within, 1 over tolerance, 2 cannot compare;\n"
+         "             sweep and collect: 1 when some runs did not finish or are not ok\n\n",
          exit_text);
   sl_deck_print_help(stdout);
 }
@@ -157,12 +193,48 @@ static int report(int rc)
   return exit_code(rc);
 }
 
+/* ---------------------------------------------------------- --set overrides
+ * `--set section.key=value` (repeatable) for run, linear and check: the
+ * strings go to sl_deck_load_set, which checks them like deck lines. */
+#define MAX_SETS 256
+
+typedef struct {
+  const char *v[MAX_SETS];
+  int n;
+} set_list;
+
+/* argv[*i] is "--set": take its argument.  SL_OK or SL_ERR_USAGE. */
+static int take_set(int argc, char **argv, int *i, set_list *s)
+{
+  if (++*i >= argc)
+    return sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "--set needs section.key=value (e.g. --set substrate.mu=10kPa)");
+  if (s->n == MAX_SETS)
+    return sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "--set: expected at most %d overrides, got more", MAX_SETS);
+  s->v[s->n++] = argv[*i];
+  return SL_OK;
+}
+
+/* Load deck with the overrides; their notes (keys dropped) go to stderr. */
+static int load_deck(const char *deck, const set_list *s, sl_params *p)
+{
+  char note[2048];
+  int rc = sl_deck_load_set(deck, s->v, s->n, p, note, sizeof note);
+  if (rc == SL_OK && note[0]) fprintf(stderr, "softlevel: %s", note);
+  return rc;
+}
+
 static int cmd_solve(int argc, char **argv, int linear)
 {
   const char *deck = NULL, *dir = NULL;
   int force = 0, quiet = 0;
+  set_list sets = {.n = 0};
   for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "-o")) {
+    if (!strcmp(argv[i], "--set")) {
+      int rc = take_set(argc, argv, &i, &sets);
+      if (rc < 0) return report(rc);
+    } else if (!strcmp(argv[i], "-o")) {
       if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                                   "-o needs a directory"));
       dir = argv[i];
@@ -185,7 +257,7 @@ static int cmd_solve(int argc, char **argv, int linear)
                                "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
 
   static sl_params p; /* large (the output-time table): keep it off the stack */
-  int rc = sl_deck_load(deck, &p);
+  int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   if (!linear && p.liquid == SL_LIQUID_STOKES)
     return report(sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
@@ -223,11 +295,25 @@ static int cmd_solve(int argc, char **argv, int linear)
 
 static int cmd_check(int argc, char **argv)
 {
-  if (argc != 1)
+  const char *deck = NULL;
+  set_list sets = {.n = 0};
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "--set")) {
+      int rc = take_set(argc, argv, &i, &sets);
+      if (rc < 0) return report(rc);
+    } else if (deck || (argv[i][0] == '-' && argv[i][1])) {
+      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                 "check takes exactly one DECK and --set options; "
+                                 "unexpected '%s'", argv[i]));
+    } else {
+      deck = argv[i];
+    }
+  }
+  if (!deck)
     return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                "check takes exactly one DECK"));
   static sl_params p;
-  int rc = sl_deck_load(argv[0], &p);
+  int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   if ((rc = sl_initial_check(&p)) < 0) return report(rc);
   sl_deck_print_check(stdout, &p);
@@ -290,6 +376,73 @@ static int cmd_compare(int argc, char **argv)
   return rc; /* 0 within tolerance, 1 not */
 }
 
+/* ---------------------------------------------------------- sweep, collect */
+
+/* The absolute path of this binary, which a sweep's jobs call. */
+static int self_path(char *buf, size_t len)
+{
+  ssize_t n = readlink("/proc/self/exe", buf, len - 1);
+  if (n <= 0 || (size_t)n >= len - 1)
+    return sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "cannot find the absolute path of softlevel (/proc/self/exe)");
+  buf[n] = '\0';
+  return SL_OK;
+}
+
+static int cmd_sweep(int argc, char **argv)
+{
+  static char bin[4096];
+  long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  sl_sweep_opts o = {.jobs = cpus > 0 ? (int)cpus : 1, .bin = bin};
+  for (int i = 0; i < argc; i++) {
+    if (!strcmp(argv[i], "-o")) {
+      if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                                  "-o needs a directory"));
+      o.dir = argv[i];
+    } else if (!strcmp(argv[i], "--jobs") || !strcmp(argv[i], "-j")) {
+      char *end = NULL;
+      errno = 0;
+      long j = ++i < argc ? strtol(argv[i], &end, 10) : 0;
+      if (i >= argc || end == argv[i] || *end || errno || j < 1 || j > 100000)
+        return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                   "--jobs: expected a number of runs at once in [1, 100000], "
+                                   "got '%s'", i < argc ? argv[i] : ""));
+      o.jobs = (int)j;
+    } else if (!strcmp(argv[i], "--resume")) {
+      o.resume = 1;
+    } else if (!strcmp(argv[i], "--slurm")) {
+      o.slurm = 1;
+    } else if (!strcmp(argv[i], "--dry-run")) {
+      o.dry_run = 1;
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                 "unknown option '%s' (see softlevel --help)", argv[i]));
+    } else if (!o.file) {
+      o.file = argv[i];
+    } else {
+      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                                 "one sweep file only; unexpected '%s'", argv[i]));
+    }
+  }
+  if (!o.file)
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "sweep needs a FILE (see softlevel --help)"));
+  int rc = self_path(bin, sizeof bin);
+  if (rc == SL_OK) rc = sl_sweep_run(&o, stdout);
+  sl_deck_finalize();
+  /* some runs failed: exit 1 (their own exit values are in DIR/joblog) */
+  return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
+}
+
+static int cmd_collect(int argc, char **argv)
+{
+  if (argc != 1)
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "collect takes exactly one sweep DIR"));
+  int rc = sl_sweep_collect(argv[0], stdout);
+  return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
+}
+
 /* The exit status after a command whose output went to stdout: a write
  * that failed there (checked once, at the end, so that a run's results are
  * written whatever happens to its table) turns success into fail_code. */
@@ -332,6 +485,8 @@ static int dispatch(int argc, char **argv)
     return rc;
   }
   if (!strcmp(cmd, "compare")) return cmd_compare(argc - 2, argv + 2);
+  if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 2, argv + 2);
+  if (!strcmp(cmd, "collect")) return cmd_collect(argc - 2, argv + 2);
   fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
   usage(stderr);
   return EXIT_USAGE;
