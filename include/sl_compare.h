@@ -2,7 +2,7 @@
  * sl_compare.h - compare the profiles of two output directories.
  *
  * Each directory is a result as sl_output.h writes it: summary.json (status,
- * parameters.h2_m, grid.cells, output_times_s are read), profiles.csv
+ * scale_m, parameters.h2_m, grid.cells, output_times_s are read), profiles.csv
  * (header t_s,x_m,h_m,delta_m,us_m,p_Pa; one row per cell centre per output
  * time, the rows of one time together) and series.csv (its t_s column).
  * Used to check a run against another run or against the linear solution
@@ -20,7 +20,8 @@ typedef struct {
   sl_compare_format format; /* SL_COMPARE_TABLE or SL_COMPARE_CSV */
   int allow_incomplete;     /* 1: accept a summary.json status other than "ok" */
   double scale_m;           /* > 0: the length (m) differences are measured in;
-                               0: h2, which A and B must then share */
+                               0: the runs' scale_m (summary.json), which A
+                               and B must then share ("h2" when it is their h2) */
 } sl_compare_opts;
 
 /* Compare dir_a and dir_b at every output time both contain (equal t_s to
@@ -40,8 +41,8 @@ typedef struct {
  *     output_times_s when the status is ok, profiles.csv and series.csv
  *     disagreeing), a non-finite t_s, x_m, h_m or delta_m, or out not written;
  *   SL_ERR_INVALID: a status other than "ok" without o->allow_incomplete, the
- *     grids differ ("A has 2048 cells on [-2e-05, 2e-05] m, B has ..."), h2
- *     differs and o->scale_m is 0, no shared output time t > 0 (t = 0 is the
+ *     grids differ ("A has 2048 cells on [-2e-05, 2e-05] m, B has ..."), scale_m
+ *     differs or is missing and o->scale_m is 0, no shared output time t > 0 (t = 0 is the
  *     initial condition and does not count), or a bad argument;
  *   SL_ERR_NOMEM.
  * A refusal prints nothing (a failed write may leave part of the output). */

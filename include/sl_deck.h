@@ -97,8 +97,9 @@ void sl_deck_print_help(FILE *f);
 void sl_deck_print_check(FILE *f, const sl_params *p);
 
 /* Warnings about a valid but questionable deck, one line each to f starting
- * "warning:" (never containing "error"): elastic and min(-xmin, xmax) < 10 l_e
- * (end effects); min(-xmin, xmax) < 5 w(t_last), with w(t) = 0.53 (gamma
+ * "warning:" (never containing "error"): elastic and the half-length
+ * min(x_step - xmin, xmax - x_step) ((xmax - xmin)/2 for a profile) < 10 l_e
+ * (end effects); that half-length < 5 w(t_last), with w(t) = 0.53 (gamma
  * h0^3 t/eta)^(1/4) the levelling width; under-resolution: dx > l_e/2
  * (elastic) or dx > w(t_first)/2; atol > 1e-3 h2.  Returns how many were
  * printed. */

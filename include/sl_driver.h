@@ -21,7 +21,9 @@ typedef struct sl_driver_opts {
  * a file that cannot grow ends the run with "failed"), not a lost run. */
 void sl_driver_install_signals(void);
 
-/* Integrate the deck p from the sharp step and write the outputs.  Returns
+/* Integrate the deck p from its starting state (sl_initial_state: the step,
+ * a smooth step, a profile or a restart, whose time t0 the integration starts
+ * at, output times up to t0 skipped) and write the outputs.  Returns
  * SL_OK, SL_ERR_SOLVER (the outputs so far are complete on disk and
  * summary.json says "failed"), SL_ERR_INTERRUPTED ("interrupted"), SL_ERR_IO
  * (a write failed: the output times before it are kept, and summary.json
@@ -31,7 +33,10 @@ void sl_driver_install_signals(void);
 int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info);
 
 /* Evaluate the linear Fourier solution at the deck's times and cells and
- * write the same four files.  Returns as sl_driver_run: SL_ERR_SOLVER when
+ * write the same four files: for the sharp step the infinite-line solution
+ * (sl_linear_eval, at x - x_step), for any other start the finite-domain
+ * cosine-series solution (sl_linear_modal) of the cell averages that `run`
+ * starts from.  Returns as sl_driver_run: SL_ERR_SOLVER when
  * the solution cannot be evaluated at an output time (e.g. the quadrature
  * node limit of sl_linear_eval), the times before it (t = 0 at least) kept
  * and summary.json "failed" with the reason. */

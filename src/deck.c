@@ -16,8 +16,10 @@
  *      values), so long output lists can be split over several lines.
  *   3. convert each entry: numbers with strtod and an end-pointer check,
  *      units with UDUNITS-2 (dimension checked, converted to SI), ranges.
- *   4. checks that involve several keys (mu/E, rigid, domain, time forms)
- *      and required sections and keys.
+ *   4. checks that involve several keys (mu/E, rigid, domain, time forms,
+ *      [initial]: the keys of each shape, x_step inside the domain) and
+ *      required sections and keys.  Keys are named by section and key
+ *      (K(section, key)): a key never stands for a same-named one elsewhere.
  *   5. physical scales: combinations of valid values that overflow the
  *      solvers' doubles or leave the model (physical_checks).
  *

@@ -619,3 +619,28 @@ Test(compare, failed_write_is_an_error)
             sl_error_message());
   remove_dir(&a);
 }
+
+/* The unit is the runs' scale_m: named h2 when it is their h2, "scale" when
+ * it is not (a profile's height range), and the differences are divided by it. */
+Test(compare, unit_is_summary_scale)
+{
+  tmpdir a, b;
+  make_dir(&a);
+  make_dir(&b);
+  fixture x = std_fixture();
+  x.scale = 4.77e-7; /* four times h2 */
+  write_result(&a, &x);
+  x.bump = 2.385e-10; /* 5e-4 of the scale */
+  write_result(&b, &x);
+  sl_compare_opts o = {1e-3, SL_COMPARE_CSV, 0, 0.0};
+  result r = compare(&a, &b, &o);
+  cr_assert_eq(r.rc, 0, "rc %d: %s", r.rc, sl_error_message());
+  cr_expect(!strncmp(r.text, "t_s,max_dh_scale,rms_dh_scale,max_ddelta_scale,rms_ddelta_scale\n",
+                     64), "%s", r.text);
+  o.format = SL_COMPARE_TABLE;
+  r = compare(&a, &b, &o);
+  cr_expect(strstr(r.text, "scale = 4.77e-07 m (scale_m)"), "%s", r.text);
+  cr_expect(strstr(r.text, "largest difference 5.0000e-04 scale: within"), "%s", r.text);
+  remove_dir(&a);
+  remove_dir(&b);
+}

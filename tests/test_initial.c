@@ -708,3 +708,22 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
   cr_expect(worst[1] > 1e-7 && worst[1] < 1e-4, "+-20 um: the floor is %.3g h2", worst[1]);
   rmdir(dir);
 }
+
+/* The README's AFM example loads, its scan reads, and its scale is the scan's
+ * height range (h2 and the noise). */
+Test(initial, afm_example_deck)
+{
+  static sl_params p;
+  cr_assert_eq(sl_deck_load("inputs/afm_example.deck", &p), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(p.initial, SL_INITIAL_PROFILE);
+  cr_assert_eq(sl_initial_check(&p), SL_OK, "%s", sl_error_message());
+  sl_grid *g;
+  cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), SL_OK);
+  double *D = malloc((size_t)p.cells * sizeof *D), t0;
+  sl_scene sc;
+  cr_assert_eq(sl_initial_state(&p, g, D, &t0, &sc), SL_OK, "%s", sl_error_message());
+  cr_expect(fabs(sc.scale - p.h2) < 0.01 * p.h2, "scale %g", sc.scale);
+  cr_expect(fabs(sc.x_c - 0.5e-6) < 0.02e-6, "centre %g", sc.x_c);
+  free(D);
+  sl_grid_destroy(&g);
+}
