@@ -13,6 +13,15 @@ typedef struct sl_driver_opts {
   sl_outdir *outdir;  /* opened and locked by the caller (sl_outdir_open) */
   int progress;       /* 1: progress line on stderr */
   int table;          /* 1: short table (t, w, max |delta|) on stdout */
+  /* Where the run starts.  Delta0 NULL: the deck's initial state at t = 0.
+   * Otherwise the state Delta0 (p->cells values, m, borrowed) at t0_s >= 0
+   * (sl_restart_state), and only the output times after t0_s are computed.
+   * resume 0: a new result whose first block is the t0_s state; 1: the
+   * result in outdir up to t0_s is kept and continued (sl_writer_resume),
+   * the t0_s block not written again. */
+  const double *Delta0;
+  double t0_s;
+  int resume;
 } sl_driver_opts;
 
 /* Install SIGINT/SIGTERM/SIGHUP handlers that make a run stop at its next
@@ -21,7 +30,8 @@ typedef struct sl_driver_opts {
  * a file that cannot grow ends the run with "failed"), not a lost run. */
 void sl_driver_install_signals(void);
 
-/* Integrate the deck p from the sharp step and write the outputs.  Returns
+/* Integrate the deck p from the sharp step (or o's start) and write the
+ * outputs.  Returns
  * SL_OK, SL_ERR_SOLVER (the outputs so far are complete on disk and
  * summary.json says "failed"), SL_ERR_INTERRUPTED ("interrupted"), SL_ERR_IO
  * (a write failed: the output times before it are kept, and summary.json

@@ -19,6 +19,8 @@
  *     created with O_CREAT|O_EXCL|O_NOFOLLOW relative to the directory opened
  *     once (never through a symbolic link, never outside DIR) and renamed
  *     into place within DIR when complete; summary.json is renamed last;
+ *   - a resumed run (sl_writer_resume) leaves the previous result whole
+ *     until its end, and then goes through "running" like any other;
  *   - an I/O failure in a snapshot keeps the output times completed before
  *     it, and summary.json says "failed" with the reason (its space is
  *     reserved when the writer opens, so a full disk still leaves it).
@@ -94,6 +96,22 @@ void sl_outdir_close(sl_outdir **d);
  * tries to leave a "failed" one with the reason. */
 int sl_writer_open(sl_writer **w, sl_outdir *d, const sl_params *p, const char *command);
 
+/* Continue the result in d (for `run --resume`; the caller has checked
+ * that it is a run of p, sl_restart_resumable): profiles.csv and series.csv
+ * are copied into new temporary files up to their output time t_keep_s
+ * (rows with t_s <= t_keep_s, which must end both files' copies at that very
+ * time, with p->cells profile rows per series row), and later snapshots are
+ * appended to them.  Unlike sl_writer_open, nothing in d changes until
+ * sl_writer_finish: the previous result (summary.json "interrupted" or
+ * "failed", its deck.ini, which stays) stands whole while the run goes on,
+ * and a kill leaves it so, with stale temporary files the next writer
+ * removes.  sl_writer_finish then writes summary.json "running", renames the
+ * two files into place and writes the final summary.  SL_ERR_DECK when the
+ * files are not what softlevel writes, SL_ERR_IO, SL_ERR_NOMEM; on failure
+ * nothing in d has changed (but stale temporary files are gone). */
+int sl_writer_resume(sl_writer **w, sl_outdir *d, const sl_params *p, const char *command,
+                     double t_keep_s);
+
 /* Append one output time to both files.  On a write error (disk full, file
  * too large) returns SL_ERR_IO; the output times before this one stay
  * complete and sl_writer_finish keeps them. */
@@ -110,6 +128,13 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info);
  * sl_writer_finish leaves summary.json "running": incomplete.  Accepts NULL
  * and sets *w to NULL. */
 void sl_writer_destroy(sl_writer **w);
+
+/* The names summary.json gives the choices of [substrate] type and [model]
+ * mobility, drag and liquid (constant strings). */
+const char *sl_output_substrate_name(sl_substrate s);
+const char *sl_output_mobility_name(sl_mobility m);
+const char *sl_output_drag_name(sl_drag d);
+const char *sl_output_liquid_name(sl_liquid l);
 
 /* The default output directory of a run of deck: "output/STEM" + suffix,
  * with STEM the deck's file name without its extension, made safe: a leading

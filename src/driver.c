@@ -424,7 +424,10 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   if ((rc = sl_film_create(&r->F, p, r->g)) < 0) goto cleanup;
   if ((rc = sl_precond_create(&r->P, r->F, p->prec_band)) < 0) goto cleanup;
   if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
-  if ((rc = sl_writer_open(&r->W, o->outdir, p, "run")) < 0) goto cleanup;
+  double t0 = o->Delta0 ? o->t0_s : 0.0;
+  if ((rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0)
+                      : sl_writer_open(&r->W, o->outdir, p, "run")) < 0)
+    goto cleanup;
 
   if (SUNContext_Create(NULL, &r->ctx) < 0) {
     rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__, "SUNContext_Create failed");
@@ -437,10 +440,11 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   }
   sl_nvector_optimize(r->y); /* before CVODE clones it */
   double *Delta = N_VGetArrayPointer(r->y);
-  sl_film_initial(r->F, Delta);
+  if (o->Delta0) memcpy(Delta, o->Delta0, (size_t)n * sizeof *Delta);
+  else sl_film_initial(r->F, Delta);
 
   table_header(o);
-  if ((rc = snapshot(r, 0.0, Delta)) < 0) goto cleanup;
+  if (!o->resume && (rc = snapshot(r, t0, Delta)) < 0) goto cleanup;
 
   r->cv = CVodeCreate(CV_BDF, r->ctx);
   if (!r->cv) {
@@ -448,7 +452,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     goto cleanup;
   }
   CV_CHECK(CVodeSetErrHandlerFn(r->cv, cv_err, r), "CVodeSetErrHandlerFn");
-  CV_CHECK(CVodeInit(r->cv, rhs, 0.0, r->y), "CVodeInit");
+  CV_CHECK(CVodeInit(r->cv, rhs, t0, r->y), "CVodeInit");
   CV_CHECK(CVodeSStolerances(r->cv, p->rtol, p->atol), "CVodeSStolerances");
   CV_CHECK(CVodeSetUserData(r->cv, r), "CVodeSetUserData");
   CV_CHECK(CVodeSetMaxNumSteps(r->cv, p->max_steps), "CVodeSetMaxNumSteps");
@@ -462,8 +466,10 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   CV_CHECK(CVodeSetEpsLin(r->cv, p->epslin), "CVodeSetEpsLin");
   if (!p->jtimes_dq) CV_CHECK(CVodeSetJacTimes(r->cv, jtsetup, jtimes), "CVodeSetJacTimes");
 
-  double t = 0.0;
+  double t = t0;
+  info.t_reached_s = t0;
   for (size_t k = 0; k < p->n_outputs; k++) {
+    if (p->t_out[k] <= t0) continue; /* before the start */
     int flag = CVode(r->cv, p->t_out[k], r->y, &t, CV_NORMAL);
     if (flag < 0) {
       info.t_reached_s = t;

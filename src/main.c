@@ -1,7 +1,8 @@
 /*
  * main.c - the command line of softlevel (nothing else lives here).
  *
- *   softlevel run DECK [-o DIR] [--force] [-q]      integrate the nonlinear equation
+ *   softlevel run DECK [-o DIR] [--force | --resume] [-q]
+ *                                                   integrate the nonlinear equation
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
  *   softlevel check DECK                            validate, print parameters in SI
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]
@@ -22,6 +23,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "sl_compare.h"
@@ -30,6 +32,7 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_params.h"
+#include "sl_restart.h"
 #include "sl_text.h"
 
 enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRUPTED = 130 };
@@ -40,12 +43,15 @@ static const struct {
   const char *name, *synopsis, *help;
   const char *exits; /* NULL: exit_text */
 } commands[] = {
-    {"run", "softlevel run DECK [-o DIR] [--force] [-q]",
+    {"run", "softlevel run DECK [-o DIR] [--force | --resume] [-q]",
      "Integrate the nonlinear equation from the sharp step with CVODE and write\n"
      "profiles.csv, series.csv, summary.json and deck.ini into DIR.\n\n"
      "  -o DIR   output directory (default output/<deck name>/, relative to the\n"
      "           current directory)\n"
      "  --force  write into a non-empty DIR (files are replaced atomically)\n"
+     "  --resume continue the interrupted or failed run in DIR from its last\n"
+     "           complete output time (same deck required; a complete run is\n"
+     "           left as it is)\n"
      "  -q       no progress line and no table\n",
      NULL},
     {"linear", "softlevel linear DECK [-o DIR] [--force] [-q]",
@@ -112,6 +118,7 @@ static void help(void)
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (its previous results are removed first)\n"
+         "  --resume (run) continue the interrupted or failed run in DIR (same deck)\n"
          "  -q       no progress line and no table\n\n"
          "%s             compare: 0 within, 1 over tolerance, 2 cannot compare\n\n",
          exit_text);
@@ -159,7 +166,7 @@ static int report(int rc)
 static int cmd_solve(int argc, char **argv, int linear)
 {
   const char *deck = NULL, *dir = NULL;
-  int force = 0, quiet = 0;
+  int force = 0, quiet = 0, resume = 0;
   for (int i = 0; i < argc; i++) {
     if (!strcmp(argv[i], "-o")) {
       if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
@@ -169,6 +176,8 @@ static int cmd_solve(int argc, char **argv, int linear)
       force = 1;
     } else if (!strcmp(argv[i], "-q")) {
       quiet = 1;
+    } else if (!strcmp(argv[i], "--resume") && !linear) {
+      resume = 1;
     } else if (argv[i][0] == '-' && argv[i][1]) {
       return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                  "unknown option '%s' (see softlevel --help)", argv[i]));
@@ -182,6 +191,10 @@ static int cmd_solve(int argc, char **argv, int linear)
   if (!deck)
     return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
+  if (resume && force)
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "--resume continues the run in DIR, --force replaces it: "
+                               "choose one"));
 
   static sl_params p; /* large (the output-time table): keep it off the stack */
   int rc = sl_deck_load(deck, &p);
@@ -200,21 +213,50 @@ static int cmd_solve(int argc, char **argv, int linear)
       return report(rc);
     dir = dbuf;
   }
+  static char shown[SL_TEXT_CAP(sizeof dbuf)];
+  sl_text_printable(shown, sizeof shown, dir);
+  struct stat st;
+  if (resume && (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "--resume: nothing to resume: %s is not a directory", shown));
   sl_outdir *od = NULL;
-  if ((rc = sl_outdir_open(&od, dir, force)) < 0) return report(rc);
+  if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) return report(rc);
 
   sl_driver_install_signals();
-  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet};
+  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0};
+  /* --resume: checked and read under DIR's lock */
+  double *Delta0 = NULL;
+  if (resume) {
+    int done = 0;
+    rc = sl_restart_resumable(dir, &p, &done);
+    if (rc == SL_OK && done) {
+      sl_outdir_close(&od);
+      if (!quiet) printf("%s/ holds a complete run of this deck (status ok): nothing to resume\n",
+                         shown);
+      return EXIT_OK;
+    }
+    if (rc == SL_OK && !(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
+      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    if (rc == SL_OK) rc = sl_restart_state(dir, NAN, &p, Delta0, &o.t0_s);
+    if (rc < 0) {
+      free(Delta0);
+      sl_outdir_close(&od);
+      return report(rc);
+    }
+    o.Delta0 = Delta0;
+    o.resume = 1;
+    if (!quiet) printf("resuming %s/ from t = %.6g s\n", shown, o.t0_s);
+  }
   sl_run_info info;
   rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
+  free(Delta0);
   sl_outdir_close(&od);
-  static char shown[SL_TEXT_CAP(sizeof dbuf)];
   if (rc >= 0 && !quiet && !linear)
     printf("%ld steps, %.3f s wall, Krylov/Newton %.2f; results in %s/\n", info.stats.steps,
            info.wall_s,
            info.stats.newton_iters ? (double)info.stats.krylov_iters / (double)info.stats.newton_iters
                                    : 0.0,
-           sl_text_printable(shown, sizeof shown, dir));
+           shown);
   return report(rc);
 }
 

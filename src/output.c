@@ -592,19 +592,19 @@ static int add_str(cJSON *obj, const char *name, const char *s)
   return 0;
 }
 
-static const char *substrate_name(sl_substrate s)
+const char *sl_output_substrate_name(sl_substrate s)
 {
   return s == SL_SUBSTRATE_RIGID ? "rigid" : "elastic";
 }
-static const char *mobility_name(sl_mobility m)
+const char *sl_output_mobility_name(sl_mobility m)
 {
   return m == SL_MOBILITY_LINEAR ? "linear" : "nonlinear";
 }
-static const char *drag_name(sl_drag d)
+const char *sl_output_drag_name(sl_drag d)
 {
   return d == SL_DRAG_LINEAR ? "linear" : d == SL_DRAG_OFF ? "off" : "nonlinear";
 }
-static const char *liquid_name(sl_liquid l)
+const char *sl_output_liquid_name(sl_liquid l)
 {
   return l == SL_LIQUID_STOKES ? "stokes" : "lubrication";
 }
@@ -652,12 +652,12 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_num(par, "h0_m", sl_params_h0(p));
     bad |= add_num(par, "gamma_N_per_m", p->gamma);
     bad |= add_num(par, "eta_Pa_s", p->eta);
-    bad |= add_str(par, "substrate", substrate_name(p->substrate));
+    bad |= add_str(par, "substrate", sl_output_substrate_name(p->substrate));
     bad |= add_num(par, "mu_Pa", p->mu);
     bad |= add_num(par, "s0_m", p->s0);
-    bad |= add_str(par, "mobility", mobility_name(p->mobility));
-    bad |= add_str(par, "drag", drag_name(p->drag));
-    bad |= add_str(par, "liquid", liquid_name(p->liquid));
+    bad |= add_str(par, "mobility", sl_output_mobility_name(p->mobility));
+    bad |= add_str(par, "drag", sl_output_drag_name(p->drag));
+    bad |= add_str(par, "liquid", sl_output_liquid_name(p->liquid));
     bad |= add_num(par, "rtol", p->rtol);
     bad |= add_num(par, "atol_m", p->atol);
     bad |= add_num(par, "maxl", p->maxl);
@@ -737,6 +737,7 @@ struct sl_writer {
   int broken;      /* a snapshot could not be written */
   char reason[2048];
   int finished;
+  int resume;      /* sl_writer_resume: the previous result stays until finish */
 };
 
 /* summary.json text for info (malloc'ed, cJSON_free), or NULL with the
@@ -777,16 +778,11 @@ static int summary_running(sl_writer *w, const sl_params *p, char **text_out)
   return SL_OK;
 }
 
-/* Remove what an earlier run left: its outputs (now disowned by the
- * "running" summary) and temporary files of ours (nobody else holds the
- * lock, so they are stale: a process killed mid-run). */
-static int remove_previous(sl_writer *w)
+/* Remove temporary files of ours (nobody else holds the lock, so they are
+ * stale: a process killed mid-run). */
+static int remove_stale(sl_writer *w)
 {
   char sp[SL_TEXT_CAP(PATH_CAP)];
-  for (size_t i = 0; i < sizeof OUTPUTS / sizeof *OUTPUTS; i++)
-    if (unlinkat(w->d->dfd, OUTPUTS[i], 0) != 0 && errno != ENOENT)
-      SL_ERROR(SL_ERR_IO, "cannot remove the previous %s/%s: %s",
-               shown(sp, sizeof sp, w->d->path), OUTPUTS[i], strerror(errno));
   int fd = dup(w->d->dfd);
   DIR *dp = fd >= 0 ? fdopendir(fd) : NULL;
   if (!dp) {
@@ -813,6 +809,18 @@ static int remove_previous(sl_writer *w)
   }
   closedir(dp);
   return SL_OK;
+}
+
+/* Remove what an earlier run left: its outputs (now disowned by the
+ * "running" summary) and its stale temporary files. */
+static int remove_previous(sl_writer *w)
+{
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  for (size_t i = 0; i < sizeof OUTPUTS / sizeof *OUTPUTS; i++)
+    if (unlinkat(w->d->dfd, OUTPUTS[i], 0) != 0 && errno != ENOENT)
+      SL_ERROR(SL_ERR_IO, "cannot remove the previous %s/%s: %s",
+               shown(sp, sizeof sp, w->d->path), OUTPUTS[i], strerror(errno));
+  return remove_stale(w);
 }
 
 /* Reserve len bytes for the final summary.json: on a full disk the run can
@@ -959,6 +967,118 @@ int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char 
   return SL_OK;
 }
 
+/* Copy into o (after its header) the rows of DIR/name whose t_s, the first
+ * field, is at most t_keep; *rows receives their number, *t_last the last
+ * t_s copied.  The file is one softlevel wrote and renamed into place, so
+ * every row in it is whole; a row without its '\n' is refused all the
+ * same. */
+static int copy_rows(outfile *o, const sl_outdir *d, const char *name, const char *header,
+                     double t_keep, long *rows, double *t_last)
+{
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  int fd = openat(d->dfd, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
+  if (!f) {
+    int err = errno;
+    if (fd >= 0) close(fd);
+    SL_ERROR(SL_ERR_DECK, "--resume: cannot read %s/%s: %s", shown(sp, sizeof sp, d->path), name,
+             strerror(err));
+  }
+  char *line = NULL, *buf = NULL;
+  size_t cap = 0, used = 0;
+  const size_t bufcap = (size_t)1 << 20; /* one write per MiB */
+  int rc = SL_OK;
+  long ln = 1;
+  *rows = 0;
+  *t_last = NAN;
+  buf = malloc(bufcap);
+  if (!buf) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+  if (rc == SL_OK && (getline(&line, &cap, f) < 0 || strcmp(line, header)))
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "--resume: %s/%s:1: not the header softlevel writes",
+                      shown(sp, sizeof sp, d->path), name);
+  ssize_t len;
+  while (rc == SL_OK && (len = getline(&line, &cap, f)) >= 0) {
+    ln++;
+    char *end;
+    double t = strtod(line, &end);
+    if (end == line || *end != ',' || line[len - 1] != '\n') {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "--resume: %s/%s:%ld: not a complete row", shown(sp, sizeof sp, d->path),
+                        name, ln);
+      break;
+    }
+    if (t > t_keep) break;
+    if (used + (size_t)len > bufcap) {
+      rc = outfile_write(o, buf, used);
+      used = 0;
+    }
+    if (rc != SL_OK) break;
+    if ((size_t)len > bufcap) {
+      rc = outfile_write(o, line, (size_t)len);
+    } else {
+      memcpy(buf + used, line, (size_t)len);
+      used += (size_t)len;
+    }
+    o->good += (off_t)len;
+    ++*rows;
+    *t_last = t;
+  }
+  if (rc == SL_OK && ferror(f))
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s/%s: %s",
+                      shown(sp, sizeof sp, d->path), name, strerror(errno));
+  if (rc == SL_OK && used) rc = outfile_write(o, buf, used);
+  free(buf);
+  free(line);
+  fclose(f);
+  return rc;
+}
+
+int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const char *command,
+                     double t_keep_s)
+{
+  if (!wp || !d || !p || !command) SL_ERROR(SL_ERR_INVALID, "sl_writer_resume: NULL argument");
+  *wp = NULL;
+  sl_writer *w = calloc(1, sizeof *w);
+  if (!w) SL_ERROR(SL_ERR_NOMEM, "out of memory for the output writer");
+  w->d = d;
+  w->command = command;
+  w->resume = 1;
+  w->prof.fd = w->series.fd = w->reserve.fd = -1;
+  w->prof.d = w->series.d = w->reserve.d = d;
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  long prow = 0, srow = 0;
+  double pt = NAN, st = NAN;
+  int rc = remove_stale(w);
+  if (rc == SL_OK) rc = outfile_create(&w->prof, d, "profiles.csv");
+  if (rc == SL_OK) rc = outfile_write(&w->prof, PROFILES_HEADER, sizeof PROFILES_HEADER - 1);
+  w->prof.good = sizeof PROFILES_HEADER - 1;
+  if (rc == SL_OK) rc = copy_rows(&w->prof, d, "profiles.csv", PROFILES_HEADER, t_keep_s, &prow, &pt);
+  if (rc == SL_OK) rc = outfile_create(&w->series, d, "series.csv");
+  if (rc == SL_OK) rc = outfile_write(&w->series, SERIES_HEADER, sizeof SERIES_HEADER - 1);
+  w->series.good = sizeof SERIES_HEADER - 1;
+  if (rc == SL_OK) rc = copy_rows(&w->series, d, "series.csv", SERIES_HEADER, t_keep_s, &srow, &st);
+  /* both files end at t_keep, with one block of cells rows per series row */
+  if (rc == SL_OK && (pt != t_keep_s || st != t_keep_s || prow != srow * p->cells))
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "--resume: %s/profiles.csv (%ld rows up to t = %.17g s) and series.csv "
+                      "(%ld rows up to t = %.17g s) do not hold the same output times of %ld "
+                      "cells each, up to %.17g s",
+                      shown(sp, sizeof sp, d->path), prow, pt, srow, st, p->cells, t_keep_s);
+  char *text = NULL;
+  if (rc == SL_OK) rc = summary_running(w, p, &text);
+  if (rc == SL_OK) rc = reserve_summary(w, 2 * strlen(text) + 16384);
+  cJSON_free(text);
+  if (rc != SL_OK) { /* nothing was put in place: the previous result stands */
+    sl_writer_destroy(&w);
+    return rc;
+  }
+  w->snapshots = srow;
+  w->t_last = t_keep_s;
+  *wp = w;
+  return SL_OK;
+}
+
 /* Append text for each of the k numbers, comma separated, then '\n'. */
 static char *put_row(char *q, const double *v, int k, int ld64)
 {
@@ -1036,7 +1156,18 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info)
   if (!w || !p || !info) SL_ERROR(SL_ERR_INVALID, "sl_writer_finish: NULL argument");
   if (w->finished) SL_ERROR(SL_ERR_INVALID, "sl_writer_finish called twice");
   w->finished = 1; /* no more snapshots, whatever happens below */
-  int rc = outfile_commit(&w->prof);
+  int rc = SL_OK;
+  if (w->resume) {
+    /* the previous result stood until now; from here the files are this
+     * run's: disown them first, as sl_writer_open does */
+    char *text = NULL;
+    rc = summary_running(w, p, &text);
+    if (rc == SL_OK) rc = outfile_put(w->d, "summary.json", text, strlen(text));
+    cJSON_free(text);
+    if (rc == SL_OK) rc = sync_dir(w->d);
+    if (rc != SL_OK) return rc; /* the previous result still stands */
+  }
+  rc = outfile_commit(&w->prof);
   if (rc == SL_OK) rc = outfile_commit(&w->series);
   if (rc != SL_OK) {
     /* a file could not be put into place: the directory is incomplete,

@@ -151,7 +151,7 @@ static void run_case(const char *deck, long cells, result *r, sl_params *p_out)
   cr_assert(dir, "mkdtemp: %s", strerror(errno));
   sl_outdir *od = NULL;
   cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {od, 0, 0};
+  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
   rc = sl_driver_run(&p, &o, &info);
   sl_outdir_close(&od);

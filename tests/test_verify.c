@@ -81,7 +81,7 @@ static void run_deck(const workdir *w, sl_params *p)
   sl_outdir *od = NULL;
   rc = sl_outdir_open(&od, w->out, 0);
   cr_assert(rc == SL_OK, "sl_outdir_open: %s", sl_error_message());
-  sl_driver_opts o = {od, 0, 0};
+  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
   rc = sl_driver_run(p, &o, &info);
   sl_outdir_close(&od);

@@ -1,0 +1,58 @@
+/*
+ * sl_restart.h - the state of a finished result directory, to continue from:
+ * the `restart` initial shape ([initial] from, from_time) and `run --resume`.
+ *
+ * A result directory (sl_output.h) holds the liquid surface h_m and the solid
+ * surface delta_m of every output time in profiles.csv, both measured from
+ * the undeformed solid; the liquid thickness is their difference
+ * (docs/model.md §1, sl_film_fields: h = h0 + Delta + delta), so
+ *
+ *   Delta_i = (h_i - delta_i) - h0,   h0 = h1 + h2/2,
+ *
+ * from the %.17g text, which reads back to the very doubles that were
+ * written.  The two subtractions round once each: |Delta - Delta_written| <=
+ * ulp(h) + ulp(h0)/2, about 4e-23 m = 3e-16 h2 on the paper's film (measured
+ * in tests/test_restart.c).  The elastic fields are not read: they follow
+ * from Delta (the solid responds at once).
+ */
+#ifndef SL_RESTART_H
+#define SL_RESTART_H
+
+#include "sl_params.h"
+
+/* The state Delta (p->cells values, m, caller's array) of the result
+ * directory dir at the output time from_time_s, or at its last complete
+ * output time when from_time_s is NaN; *t0_s receives that time (the one in
+ * the file).  A time matches when it is within 1e-12 relative of from_time_s
+ * (an absolute 1e-300 s for t = 0).
+ *
+ * dir/summary.json must have status "ok", "failed" or "interrupted" (a
+ * "running" or missing one means the files are incomplete) and the same grid
+ * ([grid] xmin, xmax, cells) and physics ([film] h1, h2, gamma, eta;
+ * [substrate] type, mu, s0; [model] mobility, drag, liquid) as p: lengths and
+ * moduli equal to 1e-12 relative, the rest exactly.  profiles.csv must hold
+ * whole blocks of p->cells rows, on p's cell centres, with finite values and
+ * a positive thickness.
+ *
+ * Returns SL_OK, SL_ERR_DECK (exit 2: the directory is missing, incomplete,
+ * unreadable or malformed, of another grid or physics, or lacks the time;
+ * the message names the file, and for a mismatch the key with both values,
+ * e.g. "[grid] cells: the result has 512, the deck has 256"), or
+ * SL_ERR_NOMEM.  Delta and *t0_s are written only on success.  Reads only. */
+int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, double *Delta,
+                     double *t0_s);
+
+/* For `run DECK -o dir --resume`: is dir a run of the deck p that can be
+ * continued?  Reads dir/summary.json and dir/deck.ini (the caller holds
+ * dir's lock).  *done = 1 when the run is complete (status "ok": nothing to
+ * do), else 0.  The deck must be the same in both cases: dir/deck.ini is loaded with
+ * sl_deck_load and written back with sl_deck_write beside p, and the two
+ * texts must agree line for line (comments, which name the deck's path,
+ * aside), so every key counts and equal means the same doubles.  Returns
+ * SL_OK, SL_ERR_DECK (no result there, status "running": a run killed or
+ * still writing, or the first differing key with both values: "[grid]
+ * cells: DIR/deck.ini has 512, the deck has 256"), SL_ERR_NOMEM or
+ * SL_ERR_IO. */
+int sl_restart_resumable(const char *dir, const sl_params *p, int *done);
+
+#endif

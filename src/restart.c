@@ -1,0 +1,461 @@
+/*
+ * restart.c - the state of a result directory at one of its output times,
+ * for the `restart` initial shape and `run --resume` (see sl_restart.h).
+ *
+ * The liquid thickness is reconstructed from the two surfaces written for
+ * every cell, H = h_m - delta_m, and Delta = H - h0 (docs/model.md §1: h is
+ * the liquid-air interface and delta the solid-liquid one, both above the
+ * undeformed solid).  Every number in profiles.csv is %.17g, which strtod
+ * reads back to the double that was printed, so the only error is the
+ * rounding of the two subtractions (sl_restart.h).
+ *
+ * profiles.csv is read as a stream, one line at a time: only the block being
+ * read and the best one so far are held (two arrays of cells doubles), so a
+ * long run's file of gigabytes costs its reading time, not its size in
+ * memory.  The grid and physics come from summary.json (%.17g numbers and
+ * the choice names output.c writes); the deck of a resumed run from
+ * deck.ini, through the deck module itself.
+ */
+#include "sl_restart.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <cJSON.h>
+
+#include "sl_deck.h"
+#include "sl_error.h"
+#include "sl_output.h"
+#include "sl_text.h"
+
+#define PATH_CAP 4200
+#define REL_TOL 1e-12
+
+/* dir/name into buf. */
+static int join(char *buf, size_t cap, const char *dir, const char *name)
+{
+  int k = snprintf(buf, cap, "%s/%s", dir, name);
+  if (k < 0 || (size_t)k >= cap)
+    SL_ERROR(SL_ERR_DECK, "result directory name too long (%zu bytes)", strlen(dir));
+  return SL_OK;
+}
+
+/* The whole file (malloc'ed, NUL-terminated) or NULL with errno set. */
+static char *slurp(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  size_t cap = 4096, len = 0;
+  char *s = malloc(cap);
+  while (s) {
+    len += fread(s + len, 1, cap - len - 1, f);
+    if (ferror(f) || feof(f)) break;
+    char *ns = cap < ((size_t)1 << 26) ? realloc(s, 2 * cap) : NULL;
+    if (!ns) {
+      free(s);
+      s = NULL;
+      errno = ENOMEM;
+      break;
+    }
+    s = ns;
+    cap *= 2;
+  }
+  int err = ferror(f) ? EIO : 0;
+  fclose(f);
+  if (s && err) {
+    free(s);
+    errno = err;
+    return NULL;
+  }
+  if (s) s[len] = '\0';
+  return s;
+}
+
+/* dir/summary.json parsed, its status checked.  *status points into the
+ * returned tree. */
+static int load_summary(const char *dir, cJSON **root, const char **status)
+{
+  char path[PATH_CAP], sp[SL_TEXT_CAP(PATH_CAP)];
+  SL_TRY(join(path, sizeof path, dir, "summary.json"));
+  sl_text_printable(sp, sizeof sp, path);
+  char *text = slurp(path);
+  if (!text) {
+    if (errno == ENOMEM) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", sp);
+    SL_ERROR(SL_ERR_DECK, "cannot read %s: %s (is it a softlevel result directory?)", sp,
+             strerror(errno));
+  }
+  cJSON *r = cJSON_Parse(text);
+  free(text);
+  cJSON *st = r ? cJSON_GetObjectItemCaseSensitive(r, "status") : NULL;
+  if (!cJSON_IsString(st)) {
+    cJSON_Delete(r);
+    SL_ERROR(SL_ERR_DECK, "%s: not a softlevel summary (no \"status\" string)", sp);
+  }
+  *root = r;
+  *status = st->valuestring;
+  return SL_OK;
+}
+
+static int status_complete(const char *s)
+{
+  return !strcmp(s, "ok") || !strcmp(s, "failed") || !strcmp(s, "interrupted");
+}
+
+static int same(double a, double b)
+{
+  return a == b || fabs(a - b) <= REL_TOL * fmax(fabs(a), fabs(b));
+}
+
+/* One number of summary.json (object obj, field name) against the deck's
+ * value v of [section] key. */
+static int check_num(const cJSON *obj, const char *name, const char *key, double v,
+                     const char *unit, const char *where)
+{
+  const cJSON *it = obj ? cJSON_GetObjectItemCaseSensitive(obj, name) : NULL;
+  if (!cJSON_IsNumber(it))
+    SL_ERROR(SL_ERR_DECK, "%s: no number %s in summary.json", where, name);
+  if (!same(it->valuedouble, v))
+    SL_ERROR(SL_ERR_DECK,
+             "%s: %s differs: the result has %.17g %s, the deck has %.17g %s (a restart needs "
+             "the same grid and physics)",
+             where, key, it->valuedouble, unit, v, unit);
+  return SL_OK;
+}
+
+static int check_str(const cJSON *obj, const char *name, const char *key, const char *v,
+                     const char *where)
+{
+  const cJSON *it = obj ? cJSON_GetObjectItemCaseSensitive(obj, name) : NULL;
+  if (!cJSON_IsString(it))
+    SL_ERROR(SL_ERR_DECK, "%s: no string %s in summary.json", where, name);
+  if (strcmp(it->valuestring, v))
+    SL_ERROR(SL_ERR_DECK,
+             "%s: %s differs: the result has %s, the deck has %s (a restart needs the same "
+             "grid and physics)",
+             where, key, it->valuestring, v);
+  return SL_OK;
+}
+
+/* The grid and the physics of summary.json against p. */
+static int check_summary(const cJSON *root, const sl_params *p, const char *where)
+{
+  const cJSON *g = cJSON_GetObjectItemCaseSensitive(root, "grid");
+  const cJSON *c = g ? cJSON_GetObjectItemCaseSensitive(g, "cells") : NULL;
+  if (!cJSON_IsNumber(c)) SL_ERROR(SL_ERR_DECK, "%s: no grid.cells in summary.json", where);
+  if (c->valuedouble != (double)p->cells)
+    SL_ERROR(SL_ERR_DECK,
+             "%s: [grid] cells differs: the result has %.17g, the deck has %ld (a restart "
+             "needs the same grid and physics)",
+             where, c->valuedouble, p->cells);
+  SL_TRY(check_num(g, "xmin_m", "[grid] xmin", p->xmin, "m", where));
+  SL_TRY(check_num(g, "xmax_m", "[grid] xmax", p->xmax, "m", where));
+  const cJSON *par = cJSON_GetObjectItemCaseSensitive(root, "parameters");
+  SL_TRY(check_num(par, "h1_m", "[film] h1", p->h1, "m", where));
+  SL_TRY(check_num(par, "h2_m", "[film] h2", p->h2, "m", where));
+  SL_TRY(check_num(par, "gamma_N_per_m", "[film] gamma", p->gamma, "N/m", where));
+  SL_TRY(check_num(par, "eta_Pa_s", "[film] eta", p->eta, "Pa s", where));
+  SL_TRY(check_str(par, "substrate", "[substrate] type", sl_output_substrate_name(p->substrate),
+                   where));
+  SL_TRY(check_num(par, "mu_Pa", "[substrate] mu", p->mu, "Pa", where));
+  SL_TRY(check_num(par, "s0_m", "[substrate] s0", p->s0, "m", where));
+  SL_TRY(check_str(par, "mobility", "[model] mobility", sl_output_mobility_name(p->mobility),
+                   where));
+  SL_TRY(check_str(par, "drag", "[model] drag", sl_output_drag_name(p->drag), where));
+  SL_TRY(check_str(par, "liquid", "[model] liquid", sl_output_liquid_name(p->liquid), where));
+  return SL_OK;
+}
+
+/* Fields of one profiles.csv row: t, x, h, delta (us and p checked, unused). */
+static int parse_row(char *s, double v[6])
+{
+  for (int k = 0; k < 6; k++) {
+    char *end;
+    errno = 0;
+    v[k] = strtod(s, &end);
+    if (end == s || errno == ERANGE || !isfinite(v[k])) return -1;
+    if (*end != (k < 5 ? ',' : '\n') && !(k == 5 && *end == '\0')) return -1;
+    s = end + 1;
+  }
+  return 0;
+}
+
+static const char PROFILES_HEADER[] = "t_s,x_m,h_m,delta_m,us_m,p_Pa\n";
+
+/* Read dir/profiles.csv for the block at from (NaN: the last one). */
+static int read_block(const char *dir, double from, const sl_params *p, double *Delta,
+                      double *t0)
+{
+  char path[PATH_CAP], sp[SL_TEXT_CAP(PATH_CAP)];
+  SL_TRY(join(path, sizeof path, dir, "profiles.csv"));
+  sl_text_printable(sp, sizeof sp, path);
+  FILE *f = fopen(path, "r");
+  if (!f) SL_ERROR(SL_ERR_DECK, "cannot read %s: %s", sp, strerror(errno));
+  long n = p->cells;
+  double h0 = sl_params_h0(p), dx = (p->xmax - p->xmin) / (double)n;
+  double *cur = malloc((size_t)n * sizeof *cur), *best = malloc((size_t)n * sizeof *best);
+  char *line = NULL;
+  size_t cap = 0;
+  int rc = SL_OK;
+  if (!cur || !best) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                      "out of memory for a %ld-cell state", n);
+    goto done;
+  }
+  long ln = 1;
+  if (getline(&line, &cap, f) < 0 || strcmp(line, PROFILES_HEADER)) {
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s:1: expected the header t_s,x_m,h_m,delta_m,us_m,p_Pa", sp);
+    goto done;
+  }
+  long row = 0, blocks = 0;
+  double tb = NAN, tprev = NAN, tfirst = NAN, tbest = NAN;
+  int found = 0;
+  while (!found && getline(&line, &cap, f) >= 0) {
+    ln++;
+    double v[6];
+    if (parse_row(line, v) != 0) {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s:%ld: expected six finite numbers t_s,x_m,h_m,delta_m,us_m,p_Pa", sp,
+                        ln);
+      goto done;
+    }
+    if (row == 0) {
+      tb = v[0];
+      if (blocks > 0 && !(tb > tprev)) {
+        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                          "%s:%ld: t = %.17g s does not follow the previous time %.17g s", sp,
+                          ln, tb, tprev);
+        goto done;
+      }
+    } else if (v[0] != tb) {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s:%ld: the output time %.17g s has %ld rows, expected %ld (one per "
+                        "cell)",
+                        sp, ln, tb, row, n);
+      goto done;
+    }
+    double xc = p->xmin + ((double)row + 0.5) * dx;
+    if (!(fabs(v[1] - xc) <= 1e-9 * dx)) {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s:%ld: x = %.17g m is not the deck's cell centre %.17g m", sp, ln,
+                        v[1], xc);
+      goto done;
+    }
+    double H = v[2] - v[3];
+    if (!(H > 0.0)) {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s:%ld: the liquid thickness h_m - delta_m = %.17g m is not positive",
+                        sp, ln, H);
+      goto done;
+    }
+    cur[row] = H - h0;
+    if (++row < n) continue;
+    /* a whole block */
+    row = 0;
+    if (blocks++ == 0) tfirst = tb;
+    tprev = tb;
+    int match = isnan(from) ||
+                (from == 0.0 ? fabs(tb) <= 1e-300 : same(tb, from));
+    if (match) {
+      double *sw = best;
+      best = cur;
+      cur = sw;
+      tbest = tb;
+      found = !isnan(from);
+    }
+  }
+  if (!found && ferror(f)) {
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "cannot read %s: %s", sp,
+                      strerror(errno));
+    goto done;
+  }
+  if (!found && row != 0) {
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s:%ld: the file ends inside the output time %.17g s (%ld of %ld rows)",
+                      sp, ln, tb, row, n);
+    goto done;
+  }
+  if (isnan(tbest)) {
+    if (blocks == 0)
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s: no output time in it",
+                        sp);
+    else
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s has no output time %.17g s (it has %ld, from %.17g s to %.17g s)",
+                        sp, from, blocks, tfirst, tprev);
+    goto done;
+  }
+  memcpy(Delta, best, (size_t)n * sizeof *Delta);
+  *t0 = tbest;
+done:
+  free(line);
+  free(cur);
+  free(best);
+  fclose(f);
+  return rc;
+}
+
+int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, double *Delta,
+                     double *t0_s)
+{
+  if (!dir || !p || !Delta || !t0_s) SL_ERROR(SL_ERR_INVALID, "sl_restart_state: NULL argument");
+  if (!isnan(from_time_s) && !(from_time_s >= 0.0 && isfinite(from_time_s)))
+    SL_ERROR(SL_ERR_DECK, "restart: from_time = %g s is not an output time (t >= 0)",
+             from_time_s);
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  sl_text_printable(sp, sizeof sp, dir);
+  char where[sizeof sp + 64];
+  snprintf(where, sizeof where, "restart from %s", sp);
+  cJSON *root = NULL;
+  const char *status = NULL;
+  SL_TRY(load_summary(dir, &root, &status));
+  int rc = SL_OK;
+  if (!status_complete(status))
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s: its summary.json says \"%s\": the files are incomplete (a run still "
+                      "writing, or killed); restart from a result with status ok, failed or "
+                      "interrupted",
+                      where, status);
+  if (rc == SL_OK) rc = check_summary(root, p, where);
+  cJSON_Delete(root);
+  if (rc == SL_OK) rc = read_block(dir, from_time_s, p, Delta, t0_s);
+  return rc;
+}
+
+/* ---------------------------------------------------------------- resume */
+
+/* The effective deck p as sl_deck_write text (malloc'ed). */
+static char *deck_text(const sl_params *p)
+{
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f) return NULL;
+  int rc = sl_deck_write(f, p);
+  if (fclose(f) != 0 || rc < 0) {
+    free(buf);
+    return NULL;
+  }
+  return buf;
+}
+
+/* The next line of *s that is not a comment, as [b, e) without '\n'; 0 at
+ * the end. */
+static int next_line(const char **s, const char **b, const char **e)
+{
+  while (**s) {
+    const char *l = *s, *nl = strchr(l, '\n');
+    const char *end = nl ? nl : l + strlen(l);
+    *s = nl ? nl + 1 : end;
+    if (*l == '#') continue;
+    *b = l;
+    *e = end;
+    return 1;
+  }
+  return 0;
+}
+
+/* The value of a "key = value" line (or the whole continuation line),
+ * without the blanks around it, into out. */
+static void value_of(const char *b, const char *e, char *out, size_t cap)
+{
+  const char *eq = memchr(b, '=', (size_t)(e - b));
+  const char *v = eq ? eq + 1 : b;
+  while (v < e && (*v == ' ' || *v == '\t')) v++;
+  while (e > v && (e[-1] == ' ' || e[-1] == '\t')) e--;
+  snprintf(out, cap, "%.*s", (int)(e - v), v);
+}
+
+/* The first line where the two deck texts differ: its [section] key and both
+ * values, as an error. */
+static int compare_decks(const char *old, const char *new, const char *dsp, const char *deck)
+{
+  char section[64] = "", key[64] = "";
+  const char *a = old, *b = new;
+  for (;;) {
+    const char *ab = NULL, *ae = NULL, *bb = NULL, *be = NULL;
+    int ha = next_line(&a, &ab, &ae), hb = next_line(&b, &bb, &be);
+    if (!ha && !hb) return SL_OK;
+    const char *lb = ha ? ab : bb, *le = ha ? ae : be;
+    if (*lb == '[') {
+      snprintf(section, sizeof section, "%.*s", (int)(le - lb), lb);
+    } else if (memchr(lb, '=', (size_t)(le - lb)) && *lb != ' ') {
+      const char *k = lb, *ke = memchr(lb, '=', (size_t)(le - lb));
+      while (ke > k && ke[-1] == ' ') ke--;
+      snprintf(key, sizeof key, "%.*s", (int)(ke - k), k);
+    }
+    if (ha && hb && ae - ab == be - bb && !memcmp(ab, bb, (size_t)(ae - ab))) continue;
+    char va[256] = "(nothing)", vb[256] = "(nothing)";
+    if (ha) value_of(ab, ae, va, sizeof va);
+    if (hb) value_of(bb, be, vb, sizeof vb);
+    if (ha && hb && *ab == '[')
+      SL_ERROR(SL_ERR_DECK,
+               "--resume: %s is not the deck of %s: the sections differ (%.*s there, %.*s "
+               "here); resume needs the same deck",
+               deck, dsp, (int)(ae - ab), ab, (int)(be - bb), bb);
+    SL_ERROR(SL_ERR_DECK,
+             "--resume: %s is not the deck of %s: %s %s differs: %s/deck.ini has %s, the deck "
+             "has %s; resume needs the same deck (run it into another directory, or with "
+             "--force instead of --resume to start again)",
+             deck, dsp, section, key, dsp, va, vb);
+  }
+}
+
+int sl_restart_resumable(const char *dir, const sl_params *p, int *done)
+{
+  if (!dir || !p || !done) SL_ERROR(SL_ERR_INVALID, "sl_restart_resumable: NULL argument");
+  char dsp[SL_TEXT_CAP(PATH_CAP)], deck[SL_TEXT_CAP(sizeof p->deck_path)];
+  sl_text_printable(dsp, sizeof dsp, dir);
+  sl_text_printable(deck, sizeof deck, p->deck_path);
+  char path[PATH_CAP];
+  SL_TRY(join(path, sizeof path, dir, "summary.json"));
+  struct stat st;
+  if (stat(path, &st) != 0)
+    SL_ERROR(SL_ERR_DECK, "--resume: nothing to resume in %s: it has no summary.json (%s)",
+             dsp, strerror(errno));
+  cJSON *root = NULL;
+  const char *status = NULL;
+  SL_TRY(load_summary(dir, &root, &status));
+  int rc = SL_OK;
+  *done = 0;
+  if (!strcmp(status, "ok")) {
+    *done = 1;
+  } else if (!status_complete(status)) {
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "--resume: %s/summary.json says \"%s\": that run was killed before it "
+                      "could close its files, so nothing in %s is complete enough to resume "
+                      "from; run it again with --force",
+                      dsp, status, dsp);
+  }
+  cJSON_Delete(root);
+  if (rc != SL_OK) return rc;
+
+  SL_TRY(join(path, sizeof path, dir, "deck.ini"));
+  sl_params *q = malloc(sizeof *q);
+  if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory for a deck");
+  rc = sl_deck_load(path, q);
+  if (rc == SL_ERR_DECK) {
+    static char why[2048];
+    snprintf(why, sizeof why, "%s", sl_error_message());
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "--resume: the deck of %s cannot be read back: %s", dsp, why);
+  }
+  char *ta = NULL, *tb = NULL;
+  if (rc == SL_OK) {
+    ta = deck_text(q);
+    tb = deck_text(p);
+    if (!ta || !tb)
+      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                        "out of memory comparing the decks");
+  }
+  if (rc == SL_OK) rc = compare_decks(ta, tb, dsp, deck);
+  if (rc != SL_OK) *done = 0;
+  free(ta);
+  free(tb);
+  free(q);
+  return rc;
+}
