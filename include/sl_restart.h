@@ -11,8 +11,8 @@
  *
  * from the %.17g text, which reads back to the very doubles that were
  * written.  The two subtractions round once each: |Delta - Delta_written| <=
- * ulp(h) + ulp(h0)/2, about 4e-23 m = 3e-16 h2 on the paper's film (measured
- * in tests/test_restart.c).  The elastic fields are not read: they follow
+ * 2 eps max|h|; measured 7.9e-23 m = 6.6e-16 h2 on the paper's film
+ * (tests/test_restart.c).  The elastic fields are not read: they follow
  * from Delta (the solid responds at once).
  */
 #ifndef SL_RESTART_H

@@ -105,6 +105,23 @@ static int status_complete(const char *s)
   return !strcmp(s, "ok") || !strcmp(s, "failed") || !strcmp(s, "interrupted");
 }
 
+/* v as the shortest %.Ng text that reads back to it (for messages: -2e-05,
+ * not -2.0000000000000002e-05).  buf holds at least 32 bytes. */
+static const char *num(char *buf, double v)
+{
+  for (int prec = 1; prec <= 17; prec++) {
+    snprintf(buf, 32, "%.*g", prec, v);
+    if (strtod(buf, NULL) == v) {
+      /* 50, not 5e+01 */
+      double a = fabs(v);
+      int d = a >= 1.0 && a < 1e16 ? (int)floor(log10(a)) + 1 : 0;
+      if (d > prec) snprintf(buf, 32, "%.*g", d, v);
+      break;
+    }
+  }
+  return buf;
+}
+
 static int same(double a, double b)
 {
   return a == b || fabs(a - b) <= REL_TOL * fmax(fabs(a), fabs(b));
@@ -118,11 +135,12 @@ static int check_num(const cJSON *obj, const char *name, const char *key, double
   const cJSON *it = obj ? cJSON_GetObjectItemCaseSensitive(obj, name) : NULL;
   if (!cJSON_IsNumber(it))
     SL_ERROR(SL_ERR_DECK, "%s: no number %s in summary.json", where, name);
+  char na[32], nb[32];
   if (!same(it->valuedouble, v))
     SL_ERROR(SL_ERR_DECK,
-             "%s: %s differs: the result has %.17g %s, the deck has %.17g %s (a restart needs "
+             "%s: %s differs: the result has %s %s, the deck has %s %s (a restart needs "
              "the same grid and physics)",
-             where, key, it->valuedouble, unit, v, unit);
+             where, key, num(na, it->valuedouble), unit, num(nb, v), unit);
   return SL_OK;
 }
 
@@ -240,9 +258,10 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
     }
     double xc = p->xmin + ((double)row + 0.5) * dx;
     if (!(fabs(v[1] - xc) <= 1e-9 * dx)) {
+      char na[32], nb[32];
       rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: x = %.17g m is not the deck's cell centre %.17g m", sp, ln,
-                        v[1], xc);
+                        "%s:%ld: x = %s m is not the deck's cell centre %s m", sp, ln,
+                        num(na, v[1]), num(nb, xc));
       goto done;
     }
     double H = v[2] - v[3];
@@ -275,7 +294,7 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
   }
   if (!found && row != 0) {
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s:%ld: the file ends inside the output time %.17g s (%ld of %ld rows)",
+                      "%s:%ld: the file ends inside the output time %g s (%ld of %ld rows)",
                       sp, ln, tb, row, n);
     goto done;
   }
@@ -284,9 +303,12 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
       rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s: no output time in it",
                         sp);
     else
+    {
+      char a[32], b[32], c[32];
       rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s has no output time %.17g s (it has %ld, from %.17g s to %.17g s)",
-                        sp, from, blocks, tfirst, tprev);
+                        "%s has no output time %s s (it has %ld, from %s s to %s s)", sp,
+                        num(a, from), blocks, num(b, tfirst), num(c, tprev));
+    }
     goto done;
   }
   memcpy(Delta, best, (size_t)n * sizeof *Delta);
