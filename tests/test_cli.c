@@ -25,6 +25,7 @@
  * $SOFTLEVEL_BIN names another binary, e.g. the sanitized one).
  */
 #include <criterion/criterion.h>
+#include <criterion/logging.h>
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -1316,5 +1317,201 @@ Test(cli, full_stdout_is_an_error)
   free(a);
   free(b);
   free(se);
+  free(tmp);
+}
+
+/* ------------------------------------------------------------- --resume */
+
+/* The deck of the resume tests: 4096 cells, outputs 1e-3 s .. 1e4 s (under
+ * a second here), rtol 1e-6. */
+static void resume_deck(const char *path)
+{
+  write_file(path, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                   "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n[grid]\n"
+                   "cells = 4096\n[time]\nfirst = 1e-3 s\nlast = 1e4 s\ncount = 8\n"
+                   "[solver]\nrtol = 1e-6\n");
+}
+
+/* Wait until the temporary series.csv of dir has at least lines lines
+ * (header included), the process pid still running. */
+static void wait_tmp_series(const char *dir, long lines, pid_t pid)
+{
+  struct timespec pause = {0, 5 * 1000 * 1000};
+  for (int i = 0; i < 24000; i++) {
+    if (tmp_lines(dir, "series.csv") >= lines) return;
+    int st;
+    cr_assert_eq(waitpid(pid, &st, WNOHANG), 0, "the run ended before it could be stopped");
+    nanosleep(&pause, NULL);
+  }
+  cr_assert(0, "no output after 120 s");
+}
+
+/* Issue 9: SIGINT after the second output time, then a resume killed with
+ * kill -9 (the interrupted result stays whole, beside stale temporary
+ * files), then a resume to the end: the same files as an uninterrupted run
+ * (compare to 1e-5 h2), the kept output times byte for byte, no duplicated
+ * row, deck.ini untouched; a resume of the finished run does nothing. */
+Test(cli, resume_after_sigint_and_kill9_matches_the_uninterrupted_run, .timeout = 240)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "r.deck"), *ref = join(tmp, "ref"), *out = join(tmp, "out");
+  resume_deck(deck);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", ref, "-q")), 0);
+  char *so = join(tmp, "so.txt"), *se = join(tmp, "se.txt");
+  pid_t pid = spawn_bin(so, se, ARGS("run", deck, "-o", out, "-q"));
+  wait_tmp_series(out, 3, pid); /* t = 0 and 1e-3 s */
+  cr_assert_eq(kill(pid, SIGINT), 0);
+  cr_assert_eq(wait_bin(pid), 130);
+  cr_assert_str_eq(status_of(out), "interrupted");
+  long kept = check_complete(out, 4096);
+  cr_assert(kept >= 2 && kept < 9, "%ld output times kept", kept);
+  cr_log_info("resume test: %ld output times kept after SIGINT", kept);
+  char *pf = join(out, "profiles.csv"), *sf = join(out, "series.csv"), *di = join(out, "deck.ini");
+  char *sj = join(out, "summary.json");
+  char *prof0 = slurp(pf), *ser0 = slurp(sf), *deck0 = slurp(di), *sum0 = slurp(sj);
+  cr_assert(prof0 && ser0 && deck0 && sum0);
+
+  /* kill -9 in the middle of a resume: the interrupted result stands */
+  if (kept < 8) {
+    pid = spawn_bin(so, se, ARGS("run", deck, "-o", out, "--resume", "-q"));
+    wait_tmp_series(out, kept + 2, pid); /* the copy and one new output time */
+    cr_log_info("resume test: kill -9 with %ld series lines in the resume's file",
+                tmp_lines(out, "series.csv"));
+    cr_assert_eq(kill(pid, SIGKILL), 0);
+    cr_expect_eq(wait_bin(pid), 128 + SIGKILL);
+    char *p1 = slurp(pf), *s1 = slurp(sf), *j1 = slurp(sj);
+    cr_expect_str_eq(status_of(out), "interrupted");
+    cr_expect(p1 && !strcmp(p1, prof0), "profiles.csv changed by a killed resume");
+    cr_expect(s1 && !strcmp(s1, ser0), "series.csv changed by a killed resume");
+    cr_expect(j1 && !strcmp(j1, sum0), "summary.json changed by a killed resume");
+    cr_expect_eq(check_complete(out, 4096), kept);
+    free(p1);
+    free(s1);
+    free(j1);
+  }
+
+  char *o = NULL, *e = NULL;
+  int rc = run_bin(tmp, &o, &e, ARGS("run", deck, "-o", out, "--resume"));
+  cr_expect_eq(rc, 0, "resume: exit %d (stderr: %s)", rc, e);
+  cr_expect(strstr(o, "resuming") && strstr(o, out), "stdout: %s", o);
+  free(o);
+  free(e);
+  cr_expect_str_eq(status_of(out), "ok");
+  cr_expect_eq(check_complete(out, 4096), 9, "every output time once");
+  char *rpf = join(ref, "profiles.csv");
+  cr_expect_eq(count_lines(pf), count_lines(rpf));
+  free(rpf);
+  expect_no_tmp(out);
+  char *prof1 = slurp(pf), *ser1 = slurp(sf), *deck1 = slurp(di);
+  cr_expect(!strncmp(prof1, prof0, strlen(prof0)), "the kept output times were rewritten");
+  cr_expect(!strncmp(ser1, ser0, strlen(ser0)), "the kept series rows were rewritten");
+  cr_expect_str_eq(deck1, deck0);
+  char *co = NULL, *ce = NULL;
+  rc = compare_bin(tmp, &co, &ce, ARGS("compare", ref, out, "--tol", "1e-5"));
+  cr_expect_eq(rc, 0, "resumed vs uninterrupted: exit %d\n%s%s", rc, co, ce);
+  free(co);
+  free(ce);
+
+  /* nothing left to do: said, exit 0, nothing touched */
+  struct stat a, b;
+  cr_assert_eq(stat(pf, &a), 0);
+  rc = run_bin(tmp, &o, NULL, ARGS("run", deck, "-o", out, "--resume"));
+  cr_expect_eq(rc, 0);
+  cr_expect(strstr(o, "nothing to resume"), "stdout: %s", o);
+  free(o);
+  cr_assert_eq(stat(pf, &b), 0);
+  cr_expect(a.st_ino == b.st_ino && a.st_mtime == b.st_mtime, "profiles.csv rewritten");
+
+  free(prof0);
+  free(ser0);
+  free(deck0);
+  free(sum0);
+  free(prof1);
+  free(ser1);
+  free(deck1);
+  free(pf);
+  free(sf);
+  free(di);
+  free(sj);
+  free(so);
+  free(se);
+  rm_tree(tmp);
+  free(deck);
+  free(ref);
+  free(out);
+  free(tmp);
+}
+
+/* --resume refuses, with exit 2 and nothing touched: another deck (the
+ * first differing key named with both values), --force beside it, a
+ * directory that does not exist (not created), a killed run ("running"),
+ * and `linear`. */
+Test(cli, resume_refusals_exit_2_and_touch_nothing)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "s.deck"), *other = join(tmp, "o.deck"), *out = join(tmp, "out");
+  small_deck(deck, "[time]\noutputs = 1 s, 10 s\n");
+  small_deck(other, "[time]\noutputs = 1 s, 10 s\n[solver]\nrtol = 1e-7\n");
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", out, "-q")), 0);
+  char *sj = join(out, "summary.json"), *pf = join(out, "profiles.csv");
+  char *s0 = slurp(sj), *p0 = slurp(pf);
+  char *e = NULL;
+  /* a finished run of another deck is not "nothing to do" */
+  cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", other, "-o", out, "--resume", "-q")), 2);
+  cr_expect(strstr(e, "[solver] rtol") && strstr(e, "1e-06") && strstr(e, "1e-07") &&
+                strstr(e, out),
+            "stderr: %s", e);
+  free(e);
+  /* an interrupted one: the same */
+  char *text = slurp(sj);
+  char *k = strstr(text, "\"status\":\t\"ok\"");
+  cr_assert(k);
+  char *edited = malloc(strlen(text) + 16);
+  sprintf(edited, "%.*s\"status\":\t\"interrupted\"%s", (int)(k - text), text,
+          k + strlen("\"status\":\t\"ok\""));
+  write_file(sj, edited);
+  free(s0);
+  s0 = slurp(sj);
+  cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", other, "-o", out, "--resume", "-q")), 2);
+  cr_expect(strstr(e, "[solver] rtol"), "stderr: %s", e);
+  free(e);
+  cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "--resume", "--force")), 2);
+  cr_expect(strstr(e, "choose one"), "stderr: %s", e);
+  free(e);
+  char *none = join(tmp, "none");
+  cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", none, "--resume")), 2);
+  cr_expect(strstr(e, "nothing to resume"), "stderr: %s", e);
+  cr_expect(!path_exists(none), "--resume created %s", none);
+  free(e);
+  cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("linear", deck, "-o", out, "--resume")), 2);
+  cr_expect(strstr(e, "unknown option '--resume'"), "stderr: %s", e);
+  free(e);
+  char *s1 = slurp(sj), *p1 = slurp(pf);
+  cr_expect_str_eq(s1, s0);
+  cr_expect_str_eq(p1, p0);
+  free(s1);
+  free(p1);
+  /* a killed run: nothing complete to resume from */
+  k = strstr(text, "\"status\":\t\"ok\"");
+  sprintf(edited, "%.*s\"status\":\t\"running\"%s", (int)(k - text), text,
+          k + strlen("\"status\":\t\"ok\""));
+  write_file(sj, edited);
+  cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "--resume")), 2);
+  cr_expect(strstr(e, "running") && strstr(e, "--force"), "stderr: %s", e);
+  free(e);
+  p1 = slurp(pf);
+  cr_expect_str_eq(p1, p0);
+  free(p1);
+  free(text);
+  free(edited);
+  free(none);
+  free(s0);
+  free(p0);
+  free(sj);
+  free(pf);
+  rm_tree(tmp);
+  free(deck);
+  free(other);
+  free(out);
   free(tmp);
 }
