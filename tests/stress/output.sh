@@ -13,6 +13,11 @@
 #      or deck.ini, summary.json and profiles.csv all belong to one run;
 #   3. `run | head -2` exits 1 with every output time complete; kill -HUP
 #      exits 130 with "interrupted";
+#   5. kill -9 at KILLS random moments of a --resume of an interrupted run:
+#      after each, either the interrupted result is there byte for byte, or
+#      (the instant of the renames) "running" with whole blocks only, or a
+#      complete "ok"; a last --resume ends "ok" with every output time once
+#      and agrees with the uninterrupted run (compare, 1e-5 h2);
 #   4. (root, tmpfs) a 200 kB disk with 256 cells and a 2 MB disk with 4096
 #      cells fill up mid-run: exit 1, summary.json "failed" with the reason,
 #      the completed output times complete, no temporary file.
@@ -107,6 +112,52 @@ wait $p; ru=$?
 n=$(complete u 4096) && [ $ru -eq 130 ] && [ "$(status u)" = interrupted ] && no_tmp u &&
   pass "kill -HUP: exit 130, interrupted, $n output times complete" ||
   fail "kill -HUP: exit $ru, status $(status u)"
+
+# 5. kill -9 at random moments of a --resume
+"$BIN" run A.deck -o r0 --force -q 2>/dev/null & p=$!
+i=0 # until three output times (t = 0, 1 s, 2.2 s) are written
+while [ $i -lt 3000 ]; do
+  t=$(ls r0/series.csv.*.tmp 2>/dev/null | head -1)
+  [ -n "$t" ] && [ "$(wc -l < "$t")" -ge 4 ] && break
+  sleep 0.02; i=$((i + 1))
+done
+kill -INT $p
+wait $p; r0=$?
+n0=$(complete r0 4096)
+if [ $r0 -ne 130 ] || [ "$(status r0)" != interrupted ]; then
+  fail "kill -9 of --resume: the run to resume did not stop as interrupted (exit $r0)"
+else
+  bad=0 seen="" i=0
+  while [ $i -lt "$KILLS" ]; do
+    rm -rf r && cp -r r0 r
+    delay=$(awk -v s="$i" 'BEGIN { srand(9385 + s); printf "%.3f", 1.0 * rand() }')
+    "$BIN" run A.deck -o r --resume -q 2>/dev/null & p=$!
+    sleep "$delay"
+    kill -9 $p 2>/dev/null
+    wait $p 2>/dev/null
+    st=$(status r)
+    seen="$seen ${st:-none}"
+    case "$st" in
+      interrupted)
+        for f in profiles.csv series.csv summary.json deck.ini; do
+          cmp -s r0/$f r/$f || { bad=$((bad + 1)); echo "  kill at $delay s: $f changed"; }
+        done ;;
+      running|ok)
+        n=$(complete r 4096) || { bad=$((bad + 1)); echo "  kill at $delay s: $st, rows not whole"; }
+        [ "$st" = running ] || [ "$n" -eq 13 ] || { bad=$((bad + 1)); echo "  kill at $delay s: ok with $n times"; } ;;
+      *) bad=$((bad + 1)); echo "  kill at $delay s: status '$st'" ;;
+    esac
+    i=$((i + 1))
+  done
+  if [ $bad -eq 0 ]; then pass "kill -9 of --resume x $KILLS ($n0 times kept): never a mixed directory (statuses:$seen)"
+  else fail "kill -9 of --resume: $bad bad of $KILLS (statuses:$seen)"; fi
+  rm -rf r && cp -r r0 r && "$BIN" run A.deck -o r --resume -q 2>/dev/null &&
+    "$BIN" run A.deck -o r --resume -q 2>/dev/null &&
+    ! ls r/*.tmp >/dev/null 2>&1 && [ "$(status r)" = ok ] && [ "$(complete r 4096)" -eq 13 ] &&
+    "$BIN" compare k r --tol 1e-5 > r.cmp &&
+    pass "--resume to the end: ok, 13 times once, as the uninterrupted run to 1e-5 h2 ($(tail -1 r.cmp))" ||
+    fail "--resume to the end: status $(status r) ($(tail -1 r.cmp 2>/dev/null))"
+fi
 
 # 4. a full disk (root: a small tmpfs)
 full() { # SIZE DECK CELLS
