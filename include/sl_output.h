@@ -60,6 +60,8 @@ typedef struct sl_run_info {
   const char *status;   /* "ok", "failed" or "interrupted" */
   const char *message;  /* a sentence for a person, or NULL when ok */
   double t_reached_s;   /* last time the solution reached */
+  double t_start_s;     /* the first output block's time: 0, or a restart's start
+                         * (sl_writer_finish sets it from what was written) */
   int cvode_flag;       /* 0 when none */
   const char *cvode_flag_name; /* CVodeGetReturnFlagName, or NULL */
   double wall_s, cpu_s; /* whole run */

@@ -19,8 +19,9 @@
  *     per cell per time, a time's rows contiguous, times increasing) and
  *     series.csv (t_s first, one row per output time), all parseable, every
  *     line complete;
- *   - status "ok" (unless allow_incomplete), and then profiles.csv holds t = 0
- *     and every time of output_times_s; otherwise a leading part of that list;
+ *   - status "ok" (unless allow_incomplete), and then profiles.csv holds
+ *     t_start_s (0, or where a restart began; 0 when absent) and every time of
+ *     output_times_s after it; otherwise a leading part of that list;
  *     series.csv has the same times: a file cut at a block boundary is found
  *     this way, one cut inside a block by the block structure and grid.cells;
  *   - t_s, x_m, h_m and delta_m are finite numbers;
@@ -51,7 +52,8 @@ typedef struct {
   double h2;       /* m */
   long cells;
   long n_out;
-  double *t_out; /* s, n_out output times (t = 0 not included) */
+  double *t_out; /* s, n_out output times after t_start */
+  double t_start; /* s, the first block's time: 0, or where a restart began */
 } summary;
 
 typedef struct {
@@ -133,8 +135,8 @@ static void summary_free(summary *s)
 }
 
 /* The one place that reads summary.json (as written by sl_writer_finish):
- * status, parameters.h2_m (m, > 0), grid.cells (>= 1) and output_times_s
- * (increasing, > 0).  Anything missing or of the wrong type is SL_ERR_IO
+ * status, parameters.h2_m (m, > 0), grid.cells (>= 1), output_times_s
+ * (increasing, > 0; kept: those after t_start_s) and t_start_s (>= 0).  Anything missing or of the wrong type is SL_ERR_IO
  * naming the file and the field. */
 static int read_summary(const char *dir, summary *s)
 {
@@ -155,6 +157,8 @@ static int read_summary(const char *dir, summary *s)
   const cJSON *cells =
       cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(root, "grid"), "cells");
   const cJSON *times = cJSON_GetObjectItemCaseSensitive(root, "output_times_s");
+  /* absent before 0.1.0's restarts: 0 */
+  const cJSON *t0 = cJSON_GetObjectItemCaseSensitive(root, "t_start_s");
   if (!cJSON_IsString(st) || !st->valuestring)
     what = "\"status\" is missing or not a string";
   else if (!cJSON_IsNumber(h2) || !isfinite(h2->valuedouble) || !(h2->valuedouble > 0.0))
@@ -164,6 +168,8 @@ static int read_summary(const char *dir, summary *s)
     what = "\"grid\": \"cells\" is missing or not a positive whole number";
   else if (!cJSON_IsArray(times))
     what = "\"output_times_s\" is missing or not an array";
+  else if (t0 && !(cJSON_IsNumber(t0) && isfinite(t0->valuedouble) && t0->valuedouble >= 0.0))
+    what = "\"t_start_s\" is not a time >= 0 s";
   if (what) {
     rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s: %s", path, what);
     goto done;
@@ -171,6 +177,7 @@ static int read_summary(const char *dir, summary *s)
   snprintf(s->status, sizeof s->status, "%s", st->valuestring);
   s->h2 = h2->valuedouble;
   s->cells = (long)cells->valuedouble;
+  s->t_start = t0 ? t0->valuedouble : 0.0;
   s->n_out = cJSON_GetArraySize(times);
   s->t_out = malloc((size_t)(s->n_out ? s->n_out : 1) * sizeof *s->t_out);
   if (!s->t_out) {
@@ -178,20 +185,25 @@ static int read_summary(const char *dir, summary *s)
                       path);
     goto done;
   }
-  long k = 0;
+  long k = 0, i = 0;
+  double prev = 0.0;
   const cJSON *item;
   cJSON_ArrayForEach(item, times)
   {
     double t = cJSON_IsNumber(item) ? item->valuedouble : NAN;
-    if (!isfinite(t) || !(t > (k ? s->t_out[k - 1] : 0.0))) {
+    if (!isfinite(t) || !(t > prev)) {
       rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
                         "%s: \"output_times_s\"[%ld] is not a number above the one before "
                         "(and above 0 s)",
-                        path, k);
+                        path, i);
       goto done;
     }
-    s->t_out[k++] = t;
+    prev = t;
+    i++;
+    /* a restart writes its start, then the output times after it */
+    if (t > s->t_start) s->t_out[k++] = t;
   }
+  s->n_out = k;
 done:
   cJSON_Delete(root);
   if (rc < 0) summary_free(s);
@@ -417,7 +429,7 @@ static int check_whole(const char *dir, const summary *s, const profiles *p)
              "(t = 0 and %ld outputs): the files are from different runs",
              dir, p->ntimes, dir, s->n_out + 1, s->n_out);
   for (long b = 0; b < p->ntimes; b++) {
-    double t = p->t[b * n], want = b == 0 ? 0.0 : s->t_out[b - 1];
+    double t = p->t[b * n], want = b == 0 ? s->t_start : s->t_out[b - 1];
     if (!same_time(t, want))
       SL_ERROR(SL_ERR_IO,
                "%s/profiles.csv: output time %ld is t = %.17g s, but %s/summary.json lists "

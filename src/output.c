@@ -636,6 +636,7 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   }
   if (!strcmp(status, "running")) bad |= add_num(root, "pid", (double)getpid());
   bad |= add_num(root, "t_reached_s", info->t_reached_s);
+  bad |= add_num(root, "t_start_s", info->t_start_s);
   if ((strcmp(status, "ok") != 0 && strcmp(status, "running") != 0) || info->cvode_flag != 0) {
     bad |= add_num(root, "cvode_flag", info->cvode_flag);
     bad |= add_str(root, "cvode_flag_name", info->cvode_flag_name);
@@ -733,6 +734,7 @@ struct sl_writer {
   char *buf;       /* one formatted snapshot */
   size_t cap;
   long snapshots;  /* complete output times in the files */
+  double t_first;  /* s, the first of them (t_start_s in summary.json) */
   double t_last;   /* s, the last of them */
   int broken;      /* a snapshot could not be written */
   char reason[2048];
@@ -973,7 +975,7 @@ int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char 
  * every row in it is whole; a row without its '\n' is refused all the
  * same. */
 static int copy_rows(outfile *o, const sl_outdir *d, const char *name, const char *header,
-                     double t_keep, long *rows, double *t_last)
+                     double t_keep, long *rows, double *t_first, double *t_last)
 {
   char sp[SL_TEXT_CAP(PATH_CAP)];
   int fd = openat(d->dfd, name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
@@ -990,7 +992,7 @@ static int copy_rows(outfile *o, const sl_outdir *d, const char *name, const cha
   int rc = SL_OK;
   long ln = 1;
   *rows = 0;
-  *t_last = NAN;
+  *t_first = *t_last = NAN;
   buf = malloc(bufcap);
   if (!buf) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
   if (rc == SL_OK && (getline(&line, &cap, f) < 0 || strcmp(line, header)))
@@ -1021,7 +1023,7 @@ static int copy_rows(outfile *o, const sl_outdir *d, const char *name, const cha
       used += (size_t)len;
     }
     o->good += (off_t)len;
-    ++*rows;
+    if (++*rows == 1) *t_first = t;
     *t_last = t;
   }
   if (rc == SL_OK && ferror(f))
@@ -1048,18 +1050,19 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
   w->prof.d = w->series.d = w->reserve.d = d;
   char sp[SL_TEXT_CAP(PATH_CAP)];
   long prow = 0, srow = 0;
-  double pt = NAN, st = NAN;
+  double pt = NAN, st = NAN, t_first = NAN, st0 = NAN;
   int rc = remove_stale(w);
   if (rc == SL_OK) rc = outfile_create(&w->prof, d, "profiles.csv");
   if (rc == SL_OK) rc = outfile_write(&w->prof, PROFILES_HEADER, sizeof PROFILES_HEADER - 1);
   w->prof.good = sizeof PROFILES_HEADER - 1;
-  if (rc == SL_OK) rc = copy_rows(&w->prof, d, "profiles.csv", PROFILES_HEADER, t_keep_s, &prow, &pt);
+  if (rc == SL_OK) rc = copy_rows(&w->prof, d, "profiles.csv", PROFILES_HEADER, t_keep_s, &prow, &t_first, &pt);
   if (rc == SL_OK) rc = outfile_create(&w->series, d, "series.csv");
   if (rc == SL_OK) rc = outfile_write(&w->series, SERIES_HEADER, sizeof SERIES_HEADER - 1);
   w->series.good = sizeof SERIES_HEADER - 1;
-  if (rc == SL_OK) rc = copy_rows(&w->series, d, "series.csv", SERIES_HEADER, t_keep_s, &srow, &st);
+  if (rc == SL_OK) rc = copy_rows(&w->series, d, "series.csv", SERIES_HEADER, t_keep_s, &srow, &st0, &st);
   /* both files end at t_keep, with one block of cells rows per series row */
-  if (rc == SL_OK && (pt != t_keep_s || st != t_keep_s || prow != srow * p->cells))
+  if (rc == SL_OK &&
+      (pt != t_keep_s || st != t_keep_s || st0 != t_first || prow != srow * p->cells))
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
                       "--resume: %s/profiles.csv (%ld rows up to t = %.17g s) and series.csv "
                       "(%ld rows up to t = %.17g s) do not hold the same output times of %ld "
@@ -1074,6 +1077,7 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
     return rc;
   }
   w->snapshots = srow;
+  w->t_first = t_first;
   w->t_last = t_keep_s;
   *wp = w;
   return SL_OK;
@@ -1146,6 +1150,7 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
   }
   w->prof.good += (off_t)plen;
   w->series.good += (off_t)slen;
+  if (w->snapshots == 0) w->t_first = s->t;
   w->snapshots++;
   w->t_last = s->t;
   return SL_OK;
@@ -1178,6 +1183,7 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info)
     return SL_ERR_IO;
   }
   sl_run_info in = *info;
+  in.t_start_s = w->t_first;
   if (w->broken && in.status && !strcmp(in.status, "ok")) {
     in.status = "failed";
     in.message = w->reason;

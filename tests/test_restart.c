@@ -26,6 +26,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "sl_compare.h"
 #include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_error.h"
@@ -74,6 +75,28 @@ static void write_file(const char *path, const char *text)
   cr_assert(f, "cannot write %s", path);
   fputs(text, f);
   cr_assert_eq(fclose(f), 0);
+}
+
+/* Replace the text old by new in file path (first occurrence). */
+static void edit_file(const char *path, const char *old, const char *new)
+{
+  FILE *f = fopen(path, "rb");
+  cr_assert(f);
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  rewind(f);
+  char *s = malloc((size_t)n + 1);
+  cr_assert(s && fread(s, 1, (size_t)n, f) == (size_t)n);
+  s[n] = '\0';
+  fclose(f);
+  char *k = strstr(s, old);
+  cr_assert(k, "'%s' not in %s", old, path);
+  f = fopen(path, "wb");
+  fwrite(s, 1, (size_t)(k - s), f);
+  fputs(new, f);
+  fputs(k + strlen(old), f);
+  fclose(f);
+  free(s);
 }
 
 /* The test deck: 512 cells on the paper's film and layer, rtol 1e-6. */
@@ -256,6 +279,35 @@ Test(restart, from_100s_reproduces_the_uninterrupted_run, .timeout = 60)
   }
   /* and it is not the same run by accident: the state changed since 100 s */
   cr_expect(max_diff(&A, block_of(&A, 100.0), &B, 2, 0) > 1e-3 * p.h2);
+  /* the restart is a result directory of its own: summary.json says where it
+   * starts, and compare takes it (100 s, 1000 s, 1e4 s shared) */
+  char *sj = join(b, "summary.json");
+  FILE *f = fopen(sj, "r");
+  cr_assert(f);
+  char text[65536];
+  text[fread(text, 1, sizeof text - 1, f)] = '\0';
+  fclose(f);
+  free(sj);
+  cr_expect(strstr(text, "\"t_start_s\":\t100,"), "%s", text);
+  FILE *sink = tmpfile();
+  sl_compare_opts co = {1e-5, SL_COMPARE_CSV, 0, 0.0};
+  int crc = sl_compare_dirs(a, b, &co, sink);
+  cr_expect_eq(crc, 0, "compare A B: %d (%s)", crc, sl_error_message());
+  rewind(sink);
+  char line[256];
+  int rows = 0;
+  while (fgets(line, sizeof line, sink)) rows++;
+  fclose(sink);
+  cr_expect_eq(rows, 1 + 3, "compare: the header and 3 shared times");
+  /* a start that is not the first block is a directory of different runs */
+  sj = join(b, "summary.json");
+  edit_file(sj, "\"t_start_s\":\t100,", "\"t_start_s\":\t10,");
+  free(sj);
+  sink = tmpfile();
+  crc = sl_compare_dirs(a, b, &co, sink);
+  fclose(sink);
+  cr_expect(crc == SL_ERR_IO && strstr(sl_error_message(), "different runs"), "%d %s", crc,
+            sl_error_message());
 
   free(A.h);
   free(A.delta);
@@ -377,28 +429,6 @@ Test(restart, from_time_matches_to_1e12_relative_nan_is_the_last)
   rm_dir(tmp);
   free(a);
   free(tmp);
-}
-
-/* Replace the text old by new in file path (first occurrence). */
-static void edit_file(const char *path, const char *old, const char *new)
-{
-  FILE *f = fopen(path, "rb");
-  cr_assert(f);
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  rewind(f);
-  char *s = malloc((size_t)n + 1);
-  cr_assert(s && fread(s, 1, (size_t)n, f) == (size_t)n);
-  s[n] = '\0';
-  fclose(f);
-  char *k = strstr(s, old);
-  cr_assert(k, "'%s' not in %s", old, path);
-  f = fopen(path, "wb");
-  fwrite(s, 1, (size_t)(k - s), f);
-  fputs(new, f);
-  fputs(k + strlen(old), f);
-  fclose(f);
-  free(s);
 }
 
 Test(restart, incomplete_or_damaged_results_are_refused)
