@@ -1120,6 +1120,20 @@ Test(cli, file_size_limit_keeps_completed_outputs_and_says_failed)
   cr_expect(s && strstr(s, "File too large") && strstr(s, "the 3 output times"), "%s", s);
   cr_expect_eq(check_complete(out, 256), 3);
   expect_no_tmp(out);
+  /* issue 9: a failed run is resumed once the limit is gone */
+  char *o = NULL, *e = NULL;
+  rc = run_bin(tmp, &o, &e, ARGS("run", deck, "-o", out, "--resume"));
+  cr_expect_eq(rc, 0, "resume: exit %d (stderr: %s)", rc, e);
+  cr_expect(strstr(o, "resuming") && strstr(o, "from t = 10 s"), "stdout: %s", o);
+  free(o);
+  free(e);
+  cr_expect_str_eq(status_of(out), "ok");
+  cr_expect_eq(check_complete(out, 256), 7);
+  expect_no_tmp(out);
+  rc = compare_bin(tmp, &o, &e, ARGS("compare", ref, out, "--tol", "1e-5"));
+  cr_expect_eq(rc, 0, "exit %d: %s%s", rc, o, e);
+  free(o);
+  free(e);
   free(s);
   free(sj);
   free(err);
