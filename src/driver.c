@@ -476,9 +476,11 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
       if (interrupted) {
         info.status = "interrupted";
         info.message = "interrupted by a signal; the output times completed before it are "
-                       "on disk";
+                       "on disk (softlevel run DECK -o DIR --resume continues the run)";
         rc = SL_ERR_INTERRUPTED;
-        sl_error_set(rc, __FILE__, __LINE__, __func__, "interrupted at t = %g s", t);
+        sl_error_set(rc, __FILE__, __LINE__, __func__,
+                     "interrupted at t = %g s (--resume continues from the last output time)",
+                     t);
       } else {
         char *name = CVodeGetReturnFlagName(flag);
         static char sentence[1536];
