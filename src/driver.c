@@ -3,6 +3,11 @@
  * preconditioning with sl_precond) on the semi-discrete film equation, one
  * CVode(..., tout, CV_NORMAL) call per output time, each snapshot handed to
  * the observables and the writers.  Also the loop of the linear solution.
+ * A run starts from the deck's step at t = 0 or from a given state at t0
+ * (a restart: the t0 state is the first block; --resume: the result so far
+ * is kept by sl_writer_resume and continued after t0); CVODE starts afresh
+ * there either way, so a continuation agrees with the uninterrupted run to
+ * the tolerances, not bit for bit.
  *
  * Failure handling: a CVODE error stops the loop; the snapshots already
  * written stay (sl_writer_finish renames them into place) and summary.json
