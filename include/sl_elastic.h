@@ -86,6 +86,18 @@ int sl_elastic_prec_apply(sl_elastic *E, const double *r, double *z, int with_m0
  * into 0..N by the 2N-periodicity and evenness).  beta must hold N+1 values. */
 int sl_elastic_band_kernel(const sl_elastic *E, int with_m0, double *beta);
 
+/* The transforms themselves, for modules that work mode by mode on cell data
+ * (the field inside the layer, sl_field.h); lambda_m = pi m/(xmax - xmin).
+ *   sl_elastic_cos_coefficients: X (N values) with
+ *       x_i = X_0 + 2 sum_{m=1}^{N-1} X_m cos(lambda_m (x_i - xmin));
+ *   sl_elastic_cos_series: x from X (its exact inverse, up to round-off);
+ *   sl_elastic_sin_series: x_i = 2 sum_{m=1}^{N-1} S_m sin(lambda_m (x_i - xmin))
+ *       (S[0] is ignored; the series u_s is made of).
+ * x and X may alias.  No allocation. */
+void sl_elastic_cos_coefficients(sl_elastic *E, const double *x, double *X);
+void sl_elastic_cos_series(sl_elastic *E, const double *X, double *x);
+void sl_elastic_sin_series(sl_elastic *E, const double *S, double *x);
+
 /* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
 const double *sl_elastic_symbol_a(const sl_elastic *E);
 const double *sl_elastic_symbol_m0(const sl_elastic *E);

@@ -331,3 +331,25 @@ int sl_elastic_band_kernel(const sl_elastic *e, int with_m0, double *beta)
 const double *sl_elastic_symbol_a(const sl_elastic *e) { return e->a; }
 
 const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }
+
+void sl_elastic_cos_coefficients(sl_elastic *e, const double *x, double *X)
+{
+  double inv2n = 1.0 / (2.0 * (double)e->n);
+  forward(e, x);
+  for (long m = 0; m < e->n; m++) X[m] = e->w1[m] * inv2n;
+}
+
+void sl_elastic_cos_series(sl_elastic *e, const double *X, double *x)
+{
+  memcpy(e->w1, X, (size_t)e->n * sizeof(double));
+  backward(e, x);
+}
+
+void sl_elastic_sin_series(sl_elastic *e, const double *S, double *x)
+{
+  long n = e->n;
+  for (long m = 1; m < n; m++) e->w1[m - 1] = S[m];
+  e->w1[n - 1] = 0.0; /* as in sl_elastic_fields: no m = N mode */
+  fftw_execute(e->dst_cell);
+  memcpy(x, e->w2, (size_t)n * sizeof(double));
+}

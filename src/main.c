@@ -6,6 +6,8 @@
  *   softlevel check DECK                            validate, print parameters in SI
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]
  *                                                   differences of two result directories
+ *   softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]
+ *                                                   displacement field inside the layer
  *   softlevel --help | --version | CMD --help   (CMD --help: that command alone)
  *
  * Exit status: 0 done; 1 an input/output or library failure; 2 bad deck or
@@ -25,6 +27,7 @@
 #include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_error.h"
+#include "sl_field.h"
 #include "sl_output.h"
 #include "sl_params.h"
 
@@ -104,7 +107,8 @@ static void help(void)
          "           deck's grid and times, same files (default output/<deck name>_linear/)\n"
          "  check    validate a deck and print its parameters in SI with derived quantities\n"
          "  compare  max and RMS differences of h and delta between two result\n"
-         "           directories at their common output times t > 0, in units of h2\n\n"
+         "           directories at their common output times t > 0, in units of h2\n"
+         "  field    the displacement field inside the elastic layer of a result (CSV, PNG)\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (files are replaced atomically)\n"
@@ -285,6 +289,58 @@ static int cmd_compare(int argc, char **argv)
   return rc; /* 0 within tolerance, 1 not */
 }
 
+/* softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png] */
+static int cmd_field(int argc, char **argv)
+{
+  sl_field_opts o = {0, 0.0, 32, NULL, 1};
+  const char *dir = NULL;
+  int rc = SL_OK;
+  for (int i = 0; i < argc && rc == SL_OK; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--no-png")) {
+      o.png = 0;
+    } else if (!strcmp(a, "--time") || !strcmp(a, "--nz") || !strcmp(a, "-o")) {
+      if (++i >= argc) {
+        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "%s needs a value", a);
+        break;
+      }
+      char *end = NULL;
+      errno = 0;
+      if (!strcmp(a, "-o")) {
+        o.csv_path = argv[i];
+      } else if (!strcmp(a, "--time")) {
+        o.has_time = 1;
+        o.time_s = strtod(argv[i], &end);
+        if (end && !strcmp(end, "s")) end++; /* "100s" */
+        if (end == argv[i] || *end || errno || !(o.time_s >= 0) || !isfinite(o.time_s))
+          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                            "--time: expected a time >= 0 in seconds, got '%s'", argv[i]);
+      } else {
+        long v = strtol(argv[i], &end, 10);
+        if (end == argv[i] || *end || errno || v < 1 || v > 100000)
+          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                            "--nz: expected a whole number of depth intervals from 1 to "
+                            "100000, got '%s'",
+                            argv[i]);
+        o.nz = v;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "unknown option '%s' (see softlevel field --help)", a);
+    } else if (!dir) {
+      dir = a;
+    } else {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "field takes one result directory; unexpected '%s'", a);
+    }
+  }
+  if (rc == SL_OK && !dir)
+    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                      "field needs a result DIR (see softlevel field --help)");
+  if (rc == SL_OK) rc = sl_field_write(dir, &o, stdout);
+  return report(rc);
+}
+
 int main(int argc, char **argv)
 {
   if (argc < 2) {
@@ -313,6 +369,11 @@ int main(int argc, char **argv)
     return rc;
   }
   if (!strcmp(cmd, "compare")) return cmd_compare(argc - 2, argv + 2);
+  if (!strcmp(cmd, "field")) {
+    rc = cmd_field(argc - 2, argv + 2);
+    sl_deck_finalize();
+    return rc;
+  }
   fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
   usage(stderr);
   return EXIT_USAGE;

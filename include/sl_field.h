@@ -1,0 +1,81 @@
+/*
+ * sl_field.h - the displacement field inside the elastic layer (docs/model.md
+ * §4, "The field inside the layer"), from the surface loads of a result.
+ *
+ * Coordinates and signs: x along the film as everywhere; z is the DEPTH below
+ * the undeformed solid surface, z = 0 at the surface, z = s0 at the wafer.
+ * ux is positive along +x and uz positive UP (like delta_m), so at z = 0
+ * (ux, uz) = (u_s, delta) and at z = s0 both vanish (bonded).  In these
+ * coordinates incompressibility reads d ux/dx = d uz/dz (the divergence
+ * d ux/dx + d uz/dZ with the upward Z = -z).
+ *
+ * Mode by mode, for a normal load P cos(lambda x) (a pressure, pushing down)
+ * and a tangential traction S sin(lambda x) (on the solid, along +x):
+ *   uz(x, z) = -(kzp P + kzs S)/mu  cos(lambda x)
+ *   ux(x, z) = +(kxp P + kxs S)/mu  sin(lambda x)
+ * with the four transfer functions of sl_field_transfer (m).  At z = 0 they
+ * are k~, i k_s~, i k_s~, T~ of sl_green.h; at z = s0 all four are 0.
+ * Units: SI.
+ */
+#ifndef SL_FIELD_H
+#define SL_FIELD_H
+
+#include <stdio.h>
+
+#include "sl_grid.h"
+#include "sl_params.h"
+
+/* The transfer functions of one mode at one depth, m. */
+typedef struct sl_field_tf {
+  double kzp, kzs; /* uz per normal / tangential load */
+  double kxp, kxs; /* ux per normal / tangential load */
+} sl_field_tf;
+
+/* Transfer functions of the mode lambda >= 0 (1/m) at depth z (0 <= z <= s0,
+ * clamped) of a layer of thickness s0 > 0.  Overflow-safe for any finite
+ * lambda s0 (every hyperbolic scaled by exp(-lambda s0)); lambda = 0 gives 0
+ * (a uniform pressure does not deform an incompressible bonded layer, and
+ * sin(0 x) carries no traction). */
+sl_field_tf sl_field_transfer(double lambda, double s0, double z);
+
+typedef struct sl_field sl_field;
+
+/* The field operator on grid g for the elastic substrate of p (mu, s0).
+ * Fails with SL_ERR_USAGE on a rigid substrate (no field to compute),
+ * SL_ERR_NOMEM, SL_ERR_LIB (FFTW). */
+int sl_field_create(sl_field **F, const sl_params *p, const sl_grid *g);
+void sl_field_destroy(sl_field **F);
+
+/* Set the surface loads: p, the pressure at the N cell centres (Pa, pushing
+ * down on the solid), expanded in the solver's cosine series (sl_elastic.h);
+ * S, NULL (no tangential load, the paper's model) or the N sine coefficients
+ * S_m (Pa) of the tangential traction tau(x) = 2 sum_{m>=1} S_m
+ * sin(lambda_m (x - xmin)) (S[0] ignored). */
+void sl_field_set_load(sl_field *F, const double *p, const double *S);
+
+/* ux, uz (m) at the N cell centres at depth z (m), for the loads last set. */
+void sl_field_at_depth(sl_field *F, double z, double *ux, double *uz);
+
+/* What `softlevel field` does. */
+typedef struct sl_field_opts {
+  int has_time;         /* 1: only the output time time_s */
+  double time_s;        /* s; must equal an output time to 1e-9 relative */
+  long nz;              /* depth intervals: nz + 1 depths z_j = j s0/nz, >= 1 */
+  const char *csv_path; /* NULL: DIR/field.csv */
+  int png;              /* 1: also the map FILE.png (FILE without .csv) via gnuplot */
+} sl_field_opts;
+
+/* Read the result in dir (deck.ini, profiles.csv), write the field at every
+ * output time (or at o->time_s) as CSV t_s,x_m,z_m,ux_m,uz_m (rows grouped by
+ * time, then depth, then x; %.17g), and the PNG map (|u| in colour, arrows
+ * (ux, uz)) of the time given, or of the last output time.  Each file is
+ * written under a unique temporary name (mkstemp) next to it and renamed into
+ * place when complete.  log (may be NULL) receives one line per file written.
+ * Fails with SL_ERR_USAGE when dir is not a result (deck.ini or profiles.csv
+ * missing or unreadable, profiles.csv not matching the deck's grid), the
+ * substrate is rigid, or time_s is not an output time (the message lists
+ * them); SL_ERR_DECK when deck.ini does not load; SL_ERR_IO when a file cannot
+ * be written or gnuplot fails (the CSV is then already in place). */
+int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log);
+
+#endif
