@@ -411,13 +411,13 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
                      const double *ux, const double *uz, const sl_params *p)
 {
   long n = g->n;
-  /* window: where |u| (largest over depth) exceeds 1% of its maximum, widened */
+  /* window: where |u| (largest over depth) exceeds 3% of its maximum, widened */
   double umax = 0.0;
   for (long k = 0; k < (nz + 1) * n; k++) umax = fmax(umax, hypot(ux[k], uz[k]));
   long ia = n - 1, ib = 0;
   for (long j = 0; j <= nz; j++)
     for (long i = 0; i < n; i++)
-      if (hypot(ux[j * n + i], uz[j * n + i]) >= 1e-2 * umax) {
+      if (hypot(ux[j * n + i], uz[j * n + i]) >= 3e-2 * umax) {
         if (i < ia) ia = i;
         if (i > ib) ib = i;
       }

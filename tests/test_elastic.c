@@ -230,3 +230,22 @@ Test(elastic, odd_sizes_match_naive_series)
     sl_grid_destroy(&g);
   }
 }
+
+/* The transforms exposed for mode-by-mode work (sl_field): against the naive
+ * sums, and the cosine pair a round trip. */
+Test(elastic, exposed_transforms_match_naive_sums)
+{
+  double v[N], X[N], back[N], c[N], s[N];
+  profile(v);
+  sl_elastic_cos_coefficients(E, v, X);
+  naive_coeffs(v, c);
+  for (int m = 0; m < N; m++) cr_assert(fabs(X[m] - c[m]) < 1e-14 * maxabs(v, N), "X_%d", m);
+  sl_elastic_cos_series(E, X, back);
+  for (int i = 0; i < N; i++) cr_assert(fabs(back[i] - v[i]) < 1e-14 * maxabs(v, N));
+  sl_elastic_sin_series(E, X, s); /* X as sine coefficients; X[0] ignored */
+  for (int i = 0; i < N; i++) {
+    double xi = G->x[i] - G->xmin, sum = 0;
+    for (int m = 1; m < N; m++) sum += 2 * X[m] * sin(lam(m) * xi);
+    cr_assert(fabs(s[i] - sum) < 1e-14 * maxabs(v, N) * N, "sine series at cell %d", i);
+  }
+}

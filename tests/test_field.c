@@ -1,0 +1,468 @@
+/*
+ * test_field.c - the displacement field inside the elastic layer
+ * (sl_field.h, docs/model.md §4 "The field inside the layer").
+ *
+ *   - per mode: the surface values are k~, i k_s~, T~ of sl_green.h; zero at
+ *     the wafer; divergence-free (lambda kx + d kz/dz = 0, second-order
+ *     convergence of a central difference); the surface shear traction is 0
+ *     under a pressure and S under a tangential load; the two evaluation forms
+ *     meet at t = 1; the half-space (Boussinesq/Flamant, nu = 1/2) and
+ *     thin-layer limits; no overflow;
+ *   - on a real small run made here: field.csv at z = 0 equals delta_m and
+ *     us_m to 1e-12 of max|delta|, is 0 at z = s0, and its depth derivative
+ *     gives back ux through the solver's transforms to second order in dz;
+ *   - `softlevel field` refuses (exit 2) what is not a result, a --time that
+ *     is not an output time and a rigid substrate, and leaves no temporary file.
+ *
+ * Run from the repository root after `make` (bin/softlevel, or $SOFTLEVEL_BIN).
+ */
+#include <criterion/criterion.h>
+#include <dirent.h>
+#include <stdarg.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "sl_deck.h"
+#include "sl_elastic.h"
+#include "sl_field.h"
+#include "sl_green.h"
+#include "sl_grid.h"
+
+static const double s0 = 2e-6;
+
+static double rel(double a, double b, double scale) { return fabs(a - b) / scale; }
+
+/* ------------------------------------------------------------ per mode */
+
+Test(field, surface_values_are_the_green_functions)
+{
+  const double q[] = {1e-6, 1e-3, 0.05, 0.5, 0.999, 1.0, 2.0, 10.0, 50.0, 800.0};
+  for (size_t i = 0; i < sizeof q / sizeof q[0]; i++) {
+    double l = q[i] / s0;
+    sl_field_tf k = sl_field_transfer(l, s0, 0.0);
+    double gk = sl_green_k(l, s0), gs = sl_green_iks(l, s0), gt = sl_green_t(l, s0);
+    /* scale: the largest of the pair, so that an underflowed i k_s~ (q = 800)
+     * is compared absolutely */
+    /* green.c's direct k~ for 1e-2 <= q < 1 loses ~1.5 eps/q^2 to the
+     * cancellation sinh q cosh q - q (docs/model.md §4); ours does not */
+    double tol_k = 2e-14 + (q[i] >= 1e-2 && q[i] < 1.0 ? 4e-16 / (q[i] * q[i]) : 0.0);
+    cr_assert(rel(k.kzp, gk, gk) < tol_k, "kzp(0) %.17g vs k~ %.17g at q = %g", k.kzp, gk, q[i]);
+    cr_assert(rel(k.kxp, gs, fmax(gs, 1e-300 + 1e-16 * gk)) < 2e-14, "kxp(0) at q = %g", q[i]);
+    cr_assert(rel(k.kzs, gs, fmax(gs, 1e-300 + 1e-16 * gk)) < 2e-14, "kzs(0) at q = %g", q[i]);
+    cr_assert(rel(k.kxs, gt, gt) < 2e-14, "kxs(0) %.17g vs T~ %.17g at q = %g", k.kxs, gt, q[i]);
+    sl_field_tf w = sl_field_transfer(l, s0, s0);
+    cr_assert(w.kzp == 0 && w.kxp == 0 && w.kzs == 0 && w.kxs == 0, "not 0 at the wafer, q = %g",
+              q[i]);
+  }
+  sl_field_tf z = sl_field_transfer(0.0, s0, 0.3 * s0);
+  cr_assert(z.kzp == 0 && z.kxp == 0 && z.kzs == 0 && z.kxs == 0, "lambda = 0 must give 0");
+}
+
+/* Central-difference residuals of the divergence, lambda kx + d kz/dz, and of
+ * the surface shear traction, lambda kz - d kx/dz (one-sided, second order),
+ * relative to the largest transfer function. */
+static void residuals(double l, double z, double h, double *div_p, double *div_s)
+{
+  sl_field_tf a = sl_field_transfer(l, s0, z - h), b = sl_field_transfer(l, s0, z + h),
+              c = sl_field_transfer(l, s0, z);
+  double scale = fmax(fabs(c.kzp), fabs(c.kxs)) + fabs(c.kxp);
+  *div_p = fabs(l * c.kxp + (b.kzp - a.kzp) / (2 * h)) / (l * scale);
+  *div_s = fabs(l * c.kxs + (b.kzs - a.kzs) / (2 * h)) / (l * scale);
+}
+
+Test(field, divergence_free_per_mode_second_order)
+{
+  const double q[] = {0.01, 0.3, 1.0, 3.0, 30.0};
+  const double zf[] = {0.1, 0.5, 0.9};
+  for (size_t i = 0; i < sizeof q / sizeof q[0]; i++)
+    for (size_t j = 0; j < 3; j++) {
+      double l = q[i] / s0, z = zf[j] * s0;
+      double hmax = 0.02 / l < 0.05 * s0 ? 0.02 / l : 0.05 * s0;
+      double p1, s1, p2, s2;
+      residuals(l, z, hmax, &p1, &s1);
+      residuals(l, z, hmax / 4, &p2, &s2);
+      /* second order: a factor 16 for h/4 (>= 12 allowing the next term),
+       * unless already at round-off */
+      cr_assert(p2 < 1e-10 || p1 / p2 > 12, "P: %g -> %g, q = %g, z = %g s0", p1, p2, q[i], zf[j]);
+      cr_assert(s2 < 1e-10 || s1 / s2 > 12, "S: %g -> %g, q = %g, z = %g s0", s1, s2, q[i], zf[j]);
+      cr_assert(p2 < 1e-4 && s2 < 1e-4, "q = %g z = %g s0: %g %g", q[i], zf[j], p2, s2);
+    }
+}
+
+Test(field, surface_shear_traction_is_the_tangential_load)
+{
+  const double q[] = {0.05, 0.5, 2.0, 20.0};
+  for (size_t i = 0; i < sizeof q / sizeof q[0]; i++) {
+    double l = q[i] / s0;
+    double tr_p[2], tr_s[2];
+    for (int r = 0; r < 2; r++) {
+      double h = (r ? 0.25 : 1.0) * fmin(0.01 / l, 0.01 * s0);
+      sl_field_tf k0 = sl_field_transfer(l, s0, 0.0), k1 = sl_field_transfer(l, s0, h),
+                  k2 = sl_field_transfer(l, s0, 2 * h);
+      /* d/dz at z = 0, second order one-sided */
+      double dkxp = (-3 * k0.kxp + 4 * k1.kxp - k2.kxp) / (2 * h);
+      double dkxs = (-3 * k0.kxs + 4 * k1.kxs - k2.kxs) / (2 * h);
+      tr_p[r] = l * k0.kzp - dkxp; /* sigma_xz / (P sin): must be 0 */
+      tr_s[r] = l * k0.kzs - dkxs; /* sigma_xz / (S sin): must be 1 */
+    }
+    cr_assert(fabs(tr_p[1]) < 1e-5 && fabs(tr_s[1] - 1) < 1e-5, "q = %g: %g, %g", q[i], tr_p[1],
+              tr_s[1]);
+    cr_assert(fabs(tr_s[1] - 1) < fabs(tr_s[0] - 1) / 8 || fabs(tr_s[1] - 1) < 1e-10,
+              "not converging at q = %g", q[i]);
+  }
+}
+
+Test(field, the_two_forms_meet_at_t_equal_1)
+{
+  const double q[] = {1.5, 2.0, 10.0, 100.0, 300.0};
+  for (size_t i = 0; i < sizeof q / sizeof q[0]; i++) {
+    double l = q[i] / s0;
+    double zb = (q[i] - 1.0) / l; /* t = 1 */
+    /* four ulps of z either side: form B (t >= 1) and form A (t < 1); the
+     * field itself changes there by up to ~2 (lambda z) 1e-15 relative
+     * (1.6e-13 at q = 100); a wrong form would be off by O(1) */
+    sl_field_tf a = sl_field_transfer(l, s0, zb * (1 - 4.5e-16)),
+                b = sl_field_transfer(l, s0, zb * (1 + 4.5e-16));
+    double sc = fabs(a.kzp) + fabs(a.kxs), tol = 1e-13 * (1 + q[i]);
+    cr_assert(sc > 0, "underflow at q = %g", q[i]);
+    cr_assert(rel(a.kzp, b.kzp, sc) < tol && rel(a.kxp, b.kxp, sc) < tol &&
+                  rel(a.kzs, b.kzs, sc) < tol && rel(a.kxs, b.kxs, sc) < tol,
+              "forms disagree at t = 1, q = %g: kzp %.17g %.17g", q[i], a.kzp, b.kzp);
+  }
+}
+
+Test(field, half_space_limit)
+{
+  /* fixed lambda and depth, s0 -> inf: kzp -> (1 + u) e^-u/(2 lambda),
+   * kxp -> u e^-u/(2 lambda), kzs -> -u e^-u/(2 lambda),
+   * kxs -> (1 - u) e^-u/(2 lambda), u = lambda z (Boussinesq/Flamant, nu = 1/2) */
+  const double l = 1e6;
+  const double u[] = {0.0, 0.3, 1.0, 3.0};
+  for (size_t j = 0; j < 4; j++) {
+    double e = exp(-u[j]) / (2 * l), z = u[j] / l;
+    double hs[4] = {(1 + u[j]) * e, u[j] * e, -u[j] * e, (1 - u[j]) * e};
+    double prev = INFINITY;
+    for (double q = 6.0; q <= 48.0; q *= 2) {
+      sl_field_tf k = sl_field_transfer(l, q / l, z);
+      double v[4] = {k.kzp, k.kxp, k.kzs, k.kxs}, err = 0;
+      for (int c = 0; c < 4; c++) err = fmax(err, fabs(v[c] - hs[c]) * 2 * l);
+      cr_assert(err < prev || err < 1e-15, "u = %g: error %g after %g at q = %g", u[j], err,
+                prev, q);
+      prev = err;
+    }
+    cr_assert(prev < 1e-14, "u = %g: half-space limit missed by %g", u[j], prev);
+  }
+  /* no overflow at a grid-scale wavenumber of a very thick layer */
+  sl_field_tf k = sl_field_transfer(1e10, 1e-3, 1e-10);
+  cr_assert(isfinite(k.kzp) && isfinite(k.kxs) && fabs(k.kzp * 2e10 - 2 * exp(-1)) < 1e-14);
+}
+
+Test(field, thin_layer_limit)
+{
+  /* q -> 0: ux = -(1/mu) dp/dx zeta (2 s0 - zeta)/2 (zeta = s0 - z), a
+   * parabolic shear profile; kxp/lambda -> zeta (2 s0 - zeta)/2 */
+  for (double zf = 0.0; zf <= 1.0; zf += 0.25) {
+    double zeta = (1 - zf) * s0, expect = zeta * (2 * s0 - zeta) / 2, errs[2];
+    for (int r = 0; r < 2; r++) {
+      double q = r ? 1e-3 : 1e-2, l = q / s0;
+      errs[r] = fabs(sl_field_transfer(l, s0, zf * s0).kxp / l - expect) / (s0 * s0);
+    }
+    cr_assert(errs[1] < 1e-6 && (errs[1] < 1e-14 || errs[0] / errs[1] > 90),
+              "z = %g s0: %g, %g", zf, errs[0], errs[1]);
+  }
+}
+
+/* ---------------------------------------------------- on a real result */
+
+static const char *bin(void)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  return b && b[0] ? b : "bin/softlevel";
+}
+
+/* Run a shell command line, its output into dir/out.txt; the exit status. */
+static int sh(const char *dir, const char *fmt, ...)
+{
+  char cmd[8192], line[8000];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  snprintf(cmd, sizeof cmd, "%s >%s/out.txt 2>&1", line, dir);
+  int st = system(cmd);
+  cr_assert(WIFEXITED(st), "'%s' did not exit", line);
+  return WEXITSTATUS(st);
+}
+
+static char *slurp_text(const char *path)
+{
+  FILE *f = fopen(path, "r");
+  if (!f) return strdup("");
+  static char buf[1 << 16];
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  buf[n] = '\0';
+  fclose(f);
+  return strdup(buf);
+}
+
+static const char deck_fmt[] = "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                               "[substrate]\n%s\n[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
+                               "[time]\noutputs = 100 s, 1000 s\n";
+
+/* A small run of the Fig. 5 parameters on 128 cells, in a fresh directory. */
+static char *make_run(const char *substrate)
+{
+  char tmpl[] = "/tmp/sl_test_field_XXXXXX";
+  char *d = mkdtemp(tmpl);
+  cr_assert(d);
+  d = strdup(d);
+  char deck[512];
+  snprintf(deck, sizeof deck, "%s/small.deck", d);
+  FILE *f = fopen(deck, "w");
+  cr_assert(f);
+  fprintf(f, deck_fmt, substrate);
+  fclose(f);
+  int rc = sh(d, "%s run %s -o %s/res -q", bin(), deck, d);
+  char out[600];
+  snprintf(out, sizeof out, "%s/out.txt", d);
+  cr_assert_eq(rc, 0, "the run failed: %s", slurp_text(out));
+  return d;
+}
+
+static void remove_tree(const char *d)
+{
+  char cmd[4200];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
+  cr_assert_eq(system(cmd), 0);
+}
+
+/* Names in dir that are not among the expected ones (a temporary left
+ * behind); 0 when none. */
+static int strays(const char *dir, const char *const *ok, int nok)
+{
+  DIR *dp = opendir(dir);
+  cr_assert(dp, "cannot list %s", dir);
+  int bad = 0;
+  struct dirent *e;
+  while ((e = readdir(dp))) {
+    if (e->d_name[0] == '.') continue;
+    int found = 0;
+    for (int i = 0; i < nok; i++) found |= !strcmp(e->d_name, ok[i]);
+    if (!found) {
+      cr_log_error("unexpected file %s/%s", dir, e->d_name);
+      bad++;
+    }
+  }
+  closedir(dp);
+  return bad;
+}
+
+/* field.csv (rows t, z, x grouped) into arrays: nt times x (nz+1) x n. */
+typedef struct {
+  long rows;
+  double *t, *x, *z, *ux, *uz;
+} fieldcsv;
+
+static void read_field(const char *path, fieldcsv *c)
+{
+  FILE *f = fopen(path, "r");
+  cr_assert(f, "no %s", path);
+  char head[64];
+  cr_assert(fgets(head, sizeof head, f) && !strcmp(head, "t_s,x_m,z_m,ux_m,uz_m\n"),
+            "header of %s", path);
+  long cap = 1 << 16;
+  memset(c, 0, sizeof *c);
+  double **a[5] = {&c->t, &c->x, &c->z, &c->ux, &c->uz};
+  for (int k = 0; k < 5; k++) *a[k] = malloc((size_t)cap * sizeof(double));
+  double v[5];
+  while (fscanf(f, "%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4]) == 5) {
+    if (c->rows == cap) {
+      cap *= 2;
+      for (int k = 0; k < 5; k++) *a[k] = realloc(*a[k], (size_t)cap * sizeof(double));
+    }
+    for (int k = 0; k < 5; k++) (*a[k])[c->rows] = v[k];
+    c->rows++;
+  }
+  cr_assert(feof(f), "%s: a row is not five numbers", path);
+  fclose(f);
+}
+
+static void free_field(fieldcsv *c)
+{
+  free(c->t);
+  free(c->x);
+  free(c->z);
+  free(c->ux);
+  free(c->uz);
+}
+
+/* profiles.csv columns delta_m and us_m, t = 0 and the two outputs. */
+static void read_profiles(const char *path, long n, double *delta, double *us)
+{
+  FILE *f = fopen(path, "r");
+  cr_assert(f);
+  char head[64];
+  cr_assert(fgets(head, sizeof head, f));
+  double v[6];
+  long r = 0;
+  while (fscanf(f, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]) == 6) {
+    cr_assert(r < 3 * n);
+    delta[r] = v[3];
+    us[r] = v[4];
+    r++;
+  }
+  fclose(f);
+  cr_assert_eq(r, 3 * n);
+}
+
+Test(field, surface_and_wafer_on_a_real_run)
+{
+  char *d = make_run("type = elastic\nmu = 25 kPa\ns0 = 2 um");
+  const long n = 128, nz = 16;
+  cr_assert_eq(sh(d, "%s field %s/res --nz %ld", bin(), d, nz), 0, "field failed");
+  const char *ok[] = {"deck.ini", "profiles.csv", "series.csv", "summary.json", "field.csv",
+                      "field.png"};
+  char res[4200], path[4300];
+  snprintf(res, sizeof res, "%s/res", d);
+  cr_assert_eq(strays(res, ok, 6), 0);
+  snprintf(path, sizeof path, "%s/field.png", res);
+  char *png = slurp_text(path);
+  cr_assert(!strncmp(png + 1, "PNG", 3), "field.png is not a PNG");
+  free(png);
+  snprintf(path, sizeof path, "%s/field.csv", res);
+  fieldcsv c;
+  read_field(path, &c);
+  cr_assert_eq(c.rows, 3 * (nz + 1) * n, "rows: %ld", c.rows);
+  double delta[3 * 128], us[3 * 128];
+  snprintf(path, sizeof path, "%s/profiles.csv", res);
+  read_profiles(path, n, delta, us);
+  for (int b = 0; b < 3; b++) {
+    double md = 0, e_uz = 0, e_ux = 0, wafer = 0;
+    for (long i = 0; i < n; i++) md = fmax(md, fabs(delta[b * n + i]));
+    for (long i = 0; i < n; i++) {
+      long r0 = (b * (nz + 1)) * n + i, rw = (b * (nz + 1) + nz) * n + i;
+      cr_assert(c.z[r0] == 0.0 && c.z[rw] == 2e-6, "depth columns");
+      e_uz = fmax(e_uz, fabs(c.uz[r0] - delta[b * n + i]));
+      e_ux = fmax(e_ux, fabs(c.ux[r0] - us[b * n + i]));
+      wafer = fmax(wafer, fabs(c.ux[rw]) + fabs(c.uz[rw]));
+    }
+    cr_log_info("time %d: max|delta| %.3g m, surface |uz - delta| %.3g, |ux - us| %.3g "
+                "(units of max|delta|)", b, md, e_uz / md, e_ux / md);
+    cr_assert(md > 1e-9, "no deformation to test at time %d", b);
+    cr_assert(e_uz <= 1e-12 * md, "uz(z=0) - delta_m = %g max|delta|", e_uz / md);
+    cr_assert(e_ux <= 1e-12 * md, "ux(z=0) - us_m = %g max|delta|", e_ux / md);
+    cr_assert(wafer == 0.0, "not zero at the wafer: %g m", wafer);
+  }
+  free_field(&c);
+  remove_tree(d);
+}
+
+/* The divergence of the CSV field at z = s0/2: ux from d uz/dz (central
+ * difference of the CSV rows) through the solver's transforms, the x
+ * derivative done per mode (d ux/dx = d uz/dz, z the depth); relative to
+ * max|ux|. */
+static double csv_divergence(const char *res, long nz, sl_elastic *E, const sl_grid *g)
+{
+  char path[4300];
+  snprintf(path, sizeof path, "%s/f%ld.csv", res, nz);
+  fieldcsv c;
+  read_field(path, &c);
+  long n = g->n, j = nz / 2;
+  cr_assert_eq(c.rows, (nz + 1) * n);
+  double hz = 2e-6 / (double)nz;
+  double dz[128], X[128], ux[128], umax = 0, err = 0;
+  for (long i = 0; i < n; i++) dz[i] = (c.uz[(j + 1) * n + i] - c.uz[(j - 1) * n + i]) / (2 * hz);
+  sl_elastic_cos_coefficients(E, dz, X);
+  for (long m = 1; m < n; m++) X[m] /= M_PI * (double)m / (g->xmax - g->xmin);
+  sl_elastic_sin_series(E, X, ux);
+  for (long i = 0; i < n; i++) {
+    umax = fmax(umax, fabs(c.ux[j * n + i]));
+    err = fmax(err, fabs(ux[i] - c.ux[j * n + i]));
+  }
+  free_field(&c);
+  return err / umax;
+}
+
+Test(field, csv_divergence_converges_at_second_order)
+{
+  char *d = make_run("type = elastic\nmu = 25 kPa\ns0 = 2 um");
+  char res[4200], deck[4300];
+  snprintf(res, sizeof res, "%s/res", d);
+  snprintf(deck, sizeof deck, "%s/deck.ini", res);
+  static sl_params p;
+  cr_assert_eq(sl_deck_load(deck, &p), 0);
+  sl_grid *g = NULL;
+  sl_elastic *E = NULL;
+  cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+  double e[4];
+  for (int k = 0; k < 4; k++) {
+    long nz = 8L << k;
+    cr_assert_eq(sh(d, "%s field %s --time 1000 --nz %ld -o %s/f%ld.csv --no-png", bin(), res,
+                    nz, res, nz),
+                 0);
+    e[k] = csv_divergence(res, nz, E, g);
+    cr_log_info("nz = %ld: divergence residual %.3e max|ux|", nz, e[k]);
+  }
+  for (int k = 1; k < 4; k++)
+    cr_assert(e[k - 1] / e[k] > 3.5, "not second order: %g -> %g", e[k - 1], e[k]);
+  cr_assert(e[3] < 1e-3, "residual %g at nz = 64", e[3]);
+  sl_elastic_destroy(&E);
+  sl_grid_destroy(&g);
+  sl_deck_finalize();
+  remove_tree(d);
+}
+
+/* ------------------------------------------------------------ refusals */
+
+Test(field, refuses_what_it_cannot_compute)
+{
+  char *d = make_run("type = elastic\nmu = 25 kPa\ns0 = 2 um");
+  char res[4200], path[4300];
+  snprintf(res, sizeof res, "%s/res", d);
+  const char *ok[] = {"deck.ini", "profiles.csv", "series.csv", "summary.json"};
+
+  /* not a result: an empty directory, a missing directory, the deck alone */
+  cr_assert_eq(sh(d, "mkdir -p %s/empty && %s field %s/empty", d, bin(), d), 2);
+  snprintf(path, sizeof path, "%s/out.txt", d);
+  char *msg = slurp_text(path);
+  cr_assert(strstr(msg, "not a result directory"), "message: %s", msg);
+  free(msg);
+  cr_assert_eq(sh(d, "%s field %s/nonexistent", bin(), d), 2);
+  cr_assert_eq(sh(d, "mkdir -p %s/deckonly && cp %s/deck.ini %s/deckonly/ && %s field %s/deckonly",
+                  d, res, d, bin(), d),
+               2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "profiles.csv"), "message: %s", msg);
+  free(msg);
+  /* a profiles.csv cut inside a profile */
+  cr_assert_eq(sh(d, "mkdir -p %s/cut && cp %s/deck.ini %s/cut/ && head -n 200 %s/profiles.csv "
+                  "> %s/cut/profiles.csv && %s field %s/cut",
+                  d, res, d, res, d, bin(), d),
+               2);
+
+  /* --time that is not an output time: the message lists them */
+  cr_assert_eq(sh(d, "%s field %s --time 500", bin(), res), 2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "not an output time") && strstr(msg, "0, 100, 1000"), "message: %s", msg);
+  free(msg);
+  cr_assert_eq(sh(d, "%s field %s --time abc", bin(), res), 2);
+  cr_assert_eq(sh(d, "%s field %s --nz 0", bin(), res), 2);
+  cr_assert_eq(strays(res, ok, 4), 0, "a refusal left a file");
+  remove_tree(d);
+
+  /* a rigid substrate: nothing to compute */
+  d = make_run("type = rigid");
+  snprintf(res, sizeof res, "%s/res", d);
+  snprintf(path, sizeof path, "%s/out.txt", d);
+  cr_assert_eq(sh(d, "%s field %s", bin(), res), 2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "rigid"), "message: %s", msg);
+  free(msg);
+  cr_assert_eq(strays(res, ok, 4), 0, "a refusal left a file");
+  remove_tree(d);
+}
