@@ -45,6 +45,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -463,8 +464,16 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
     unlink(img.tmp);
     SL_ERROR(SL_ERR_IO, "cannot write the plot data '%s'", dat.tmp);
   }
+  /* a gnuplot that is missing or dies closes the pipe: that must be a
+   * write error here, not a SIGPIPE that kills softlevel */
+  struct sigaction ign, old_pipe;
+  memset(&ign, 0, sizeof ign);
+  ign.sa_handler = SIG_IGN;
+  sigemptyset(&ign.sa_mask);
+  sigaction(SIGPIPE, &ign, &old_pipe);
   FILE *gp = popen("gnuplot", "w");
   if (!gp) {
+    sigaction(SIGPIPE, &old_pipe, NULL);
     unlink(dat.tmp);
     unlink(img.tmp);
     SL_ERROR(SL_ERR_IO, "cannot start gnuplot: %s", strerror(errno));
@@ -487,7 +496,9 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
   fprintf(gp, " using 1:2:3 with image, '' every %ld:%ld using 1:2:4:5 with vectors "
               "head filled size screen 0.006,20 lc rgb 'white' lw 1.2\n",
           ix, iz);
+  fflush(gp);
   int st = pclose(gp);
+  sigaction(SIGPIPE, &old_pipe, NULL);
   unlink(dat.tmp);
   struct stat sb;
   if (st != 0 || stat(img.tmp, &sb) != 0 || sb.st_size == 0) {
@@ -538,6 +549,17 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
     snprintf(png, sizeof png, "%.*s.png", (int)(lc - 4), csv);
   else
     snprintf(png, sizeof png, "%s.png", csv);
+
+  /* never replace the result itself (-o DIR/profiles.csv) */
+  static const char *const own[] = {"profiles.csv", "series.csv", "summary.json", "deck.ini"};
+  for (size_t k = 0; k < sizeof own / sizeof own[0]; k++) {
+    struct stat a, b;
+    SL_TRY(join(path, sizeof path, dir, own[k]));
+    if (stat(path, &a) != 0) continue;
+    if ((stat(csv, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) ||
+        (stat(png, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino))
+      SL_ERROR(SL_ERR_USAGE, "-o %s would replace the result's own %s", csv, path);
+  }
 
   sl_grid *g = NULL;
   sl_field *F = NULL;

@@ -77,6 +77,20 @@ static const struct {
      "             unparsable or truncated, a NaN, different grids or h2, an\n"
      "             incomplete run, no shared output time t > 0): the message says\n"
      "             which file and why\n"},
+    {"field", "softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]",
+     "The displacement field inside the elastic layer of a result (docs/model.md\n"
+     "§4), from its surface pressure at every output time: DIR/field.csv with\n"
+     "t_s,x_m,z_m,ux_m,uz_m (z the depth: 0 at the surface, s0 at the wafer; ux\n"
+     "along +x, uz positive up like delta_m) and the map DIR/field.png (|u| and\n"
+     "arrows) of the last output time, or of --time.\n\n"
+     "  --time T   only the output time T (seconds; must be one of DIR's output\n"
+     "             times to 1e-9 relative, the message lists them)\n"
+     "  --nz N     N depth intervals, N + 1 depths (default 32)\n"
+     "  -o FILE    the CSV path (default DIR/field.csv); the PNG is FILE with .png\n"
+     "  --no-png   no map (gnuplot not needed)\n",
+     "exit status: 0 done, 1 a file could not be written or gnuplot failed,\n"
+     "             2 bad command line, DIR not a result, a rigid substrate, or T\n"
+     "             not an output time\n"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])

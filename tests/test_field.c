@@ -451,6 +451,27 @@ Test(field, refuses_what_it_cannot_compute)
   cr_assert(strstr(msg, "not an output time") && strstr(msg, "0, 100, 1000"), "message: %s", msg);
   free(msg);
   cr_assert_eq(sh(d, "%s field %s --time abc", bin(), res), 2);
+  /* -o must not replace the result's own files */
+  cr_assert_eq(sh(d, "%s field %s -o %s/profiles.csv --no-png", bin(), res, res), 2);
+  cr_assert_eq(sh(d, "%s field %s -o %s/series.csv", bin(), res, res), 2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "would replace"), "message: %s", msg);
+  free(msg);
+  /* gnuplot missing: exit 1, the CSV in place, no temporary left */
+  cr_assert_eq(sh(d, "PATH=/nonexistent %s field %s --time 100", bin(), res), 1);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "gnuplot"), "message: %s", msg);
+  free(msg);
+  const char *with_csv[] = {"deck.ini", "profiles.csv", "series.csv", "summary.json", "field.csv"};
+  cr_assert_eq(strays(res, with_csv, 5), 0, "a failed map left a file");
+  char csvp[4300];
+  snprintf(csvp, sizeof csvp, "%s/field.csv", res);
+  cr_assert_eq(unlink(csvp), 0);
+  /* its own help: exit 0 */
+  cr_assert_eq(sh(d, "%s field --help", bin()), 0);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "--nz N") && strstr(msg, "positive up"), "help: %s", msg);
+  free(msg);
   cr_assert_eq(sh(d, "%s field %s --nz 0", bin(), res), 2);
   cr_assert_eq(strays(res, ok, 4), 0, "a refusal left a file");
   remove_tree(d);
