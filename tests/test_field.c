@@ -7,7 +7,8 @@
  *     convergence of a central difference); the surface shear traction is 0
  *     under a pressure and S under a tangential load; the two evaluation forms
  *     meet at t = 1; the half-space (Boussinesq/Flamant, nu = 1/2) and
- *     thin-layer limits; no overflow;
+ *     thin-layer limits; no overflow; a tangential load through the operator
+ *     gives T~ and i k_s~ at the surface (the wall shear's entry point);
  *   - on a real small run made here: field.csv at z = 0 equals delta_m and
  *     us_m to 1e-12 of max|delta|, is 0 at z = s0, and its depth derivative
  *     gives back ux through the solver's transforms to second order in dz;
@@ -28,6 +29,7 @@
 
 #include "sl_deck.h"
 #include "sl_elastic.h"
+#include "sl_error.h"
 #include "sl_field.h"
 #include "sl_green.h"
 #include "sl_grid.h"
@@ -486,4 +488,56 @@ Test(field, refuses_what_it_cannot_compute)
   free(msg);
   cr_assert_eq(strays(res, ok, 4), 0, "a refusal left a file");
   remove_tree(d);
+}
+
+/* The tangential load through the operator (S = 0 in the paper's model, the
+ * wall shear's entry point): at z = 0, ux = 2 sum T~ S_m/mu sin and
+ * uz = -2 sum i k_s~ S_m/mu cos (docs/model.md §11), against naive sums;
+ * with a pressure too, the responses add. */
+Test(field, tangential_load_through_the_operator)
+{
+  static sl_params p;
+  p.substrate = SL_SUBSTRATE_ELASTIC;
+  p.mu = 4.1e3;
+  p.s0 = 1.7e-6;
+  p.gamma = 0.03;
+  p.h1 = p.h2 = 1e-7;
+  enum { n = 40 };
+  sl_grid *g = NULL;
+  sl_field *F = NULL;
+  cr_assert_eq(sl_grid_create(&g, n, -3.1e-6, 2.3e-6), 0);
+  cr_assert_eq(sl_field_create(&F, &p, g), 0);
+  double S[n], pr[n], ux[n], uz[n], L = g->xmax - g->xmin;
+  for (int m = 0; m < n; m++) S[m] = m ? 7.0 * sin(0.7 * m * m) / (1 + m) : 99.0; /* S[0] ignored */
+  for (int i = 0; i < n; i++) pr[i] = 30.0 * cos(2.1 * i) + 5.0;
+  double P[n]; /* the pressure's cosine coefficients, naive */
+  for (int m = 0; m < n; m++) {
+    P[m] = 0;
+    for (int i = 0; i < n; i++) P[m] += pr[i] * cos(M_PI * m * (i + 0.5) / n) / n;
+  }
+  sl_field_set_load(F, pr, S);
+  sl_field_at_depth(F, 0.0, ux, uz);
+  double sc = 0, err = 0;
+  for (int i = 0; i < n; i++) {
+    double xi = g->x[i] - g->xmin, ex = 0, ez = 0;
+    for (int m = 1; m < n; m++) {
+      double l = M_PI * m / L, c = cos(l * xi), s = sin(l * xi);
+      ex += 2 * (sl_green_iks(l, p.s0) * P[m] + sl_green_t(l, p.s0) * S[m]) / p.mu * s;
+      ez -= 2 * (sl_green_k(l, p.s0) * P[m] + sl_green_iks(l, p.s0) * S[m]) / p.mu * c;
+    }
+    sc = fmax(sc, fmax(fabs(ex), fabs(ez)));
+    err = fmax(err, fmax(fabs(ux[i] - ex), fabs(uz[i] - ez)));
+  }
+  cr_assert(sc > 0 && err < 1e-13 * sc, "surface response off by %g of %g m", err, sc);
+  sl_field_at_depth(F, p.s0, ux, uz);
+  for (int i = 0; i < n; i++) cr_assert(ux[i] == 0 && uz[i] == 0, "not 0 at the wafer");
+  sl_field_destroy(&F);
+  cr_assert_null(F);
+  sl_grid_destroy(&g);
+  /* a rigid substrate has no field */
+  p.substrate = SL_SUBSTRATE_RIGID;
+  p.mu = p.s0 = 0;
+  cr_assert_eq(sl_grid_create(&g, n, -3.1e-6, 2.3e-6), 0);
+  cr_assert_eq(sl_field_create(&F, &p, g), SL_ERR_USAGE);
+  sl_grid_destroy(&g);
 }
