@@ -235,11 +235,13 @@ static char *make_run(const char *substrate)
   return d;
 }
 
-static void remove_tree(const char *d)
+/* Remove a directory of make_run and free its name. */
+static void remove_tree(char *d)
 {
   char cmd[4200];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
   cr_assert_eq(system(cmd), 0);
+  free(d);
 }
 
 /* Names in dir that are not among the expected ones (a temporary left
