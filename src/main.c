@@ -10,6 +10,8 @@
  *   softlevel sweep FILE [-o DIR] [--jobs N] [--resume] [--slurm] [--dry-run]
  *                                                   a parameter study (sl_sweep.h)
  *   softlevel collect DIR                           its table DIR/sweep.csv
+ *   softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]
+ *                                                   displacement field inside the layer
  *   softlevel --help | --version | CMD --help   (CMD --help: that command alone)
  *   run, linear and check take --set section.key=value (repeatable).
  *
@@ -34,6 +36,7 @@
 #include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_error.h"
+#include "sl_field.h"
 #include "sl_output.h"
 #include "sl_params.h"
 #include "sl_restart.h"
@@ -112,6 +115,20 @@ static const struct {
      "swept parameters (SI) and every series.csv column, status and wall time;\n"
      "failed or missing runs are listed, never dropped.\n",
      "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep\n"},
+    {"field", "softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]",
+     "The displacement field inside the elastic layer of a result (docs/model.md\n"
+     "§4), from its surface pressure at every output time: DIR/field.csv with\n"
+     "t_s,x_m,z_m,ux_m,uz_m (z the depth: 0 at the surface, s0 at the wafer; ux\n"
+     "along +x, uz positive up like delta_m) and the map DIR/field.png (|u| and\n"
+     "arrows) of the last output time, or of --time.\n\n"
+     "  --time T   only the output time T (seconds; must be one of DIR's output\n"
+     "             times to 1e-9 relative, the message lists them)\n"
+     "  --nz N     N depth intervals, N + 1 depths (default 32)\n"
+     "  -o FILE    the CSV path (default DIR/field.csv); the PNG is FILE with .png\n"
+     "  --no-png   no map (gnuplot not needed)\n",
+     "exit status: 0 done, 1 a file could not be written or gnuplot failed,\n"
+     "             2 bad command line, DIR not a result, a rigid substrate, or T\n"
+     "             not an output time\n"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
@@ -146,7 +163,8 @@ static void help(void)
          "  sweep    expand a sweep file into decks/, manifest.csv and the runs in DIR\n"
          "           (default output/<sweep name>/) and run them with GNU parallel, or\n"
          "           write a Slurm job array (README: Parameter studies)\n"
-         "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n\n"
+         "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n"
+         "  field    the displacement field inside the elastic layer of a result (CSV, PNG)\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (its previous results are removed first)\n"
@@ -481,6 +499,59 @@ static int cmd_collect(int argc, char **argv)
   return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
 }
 
+/* softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png] */
+static int cmd_field(int argc, char **argv)
+{
+  sl_field_opts o = {0, 0.0, 32, NULL, 1};
+  const char *dir = NULL;
+  int rc = SL_OK;
+  for (int i = 0; i < argc && rc == SL_OK; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--no-png")) {
+      o.png = 0;
+    } else if (!strcmp(a, "--time") || !strcmp(a, "--nz") || !strcmp(a, "-o")) {
+      if (++i >= argc) {
+        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "%s needs a value", a);
+        break;
+      }
+      char *end = NULL;
+      errno = 0;
+      if (!strcmp(a, "-o")) {
+        o.csv_path = argv[i];
+      } else if (!strcmp(a, "--time")) {
+        o.has_time = 1;
+        o.time_s = strtod(argv[i], &end);
+        if (end && !strcmp(end, "s")) end++; /* "100s" */
+        if (end == argv[i] || *end || errno || !(o.time_s >= 0) || !isfinite(o.time_s))
+          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                            "--time: expected a time >= 0 in seconds, got '%s'", argv[i]);
+      } else {
+        long v = strtol(argv[i], &end, 10);
+        if (end == argv[i] || *end || errno || v < 1 || v > 100000)
+          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                            "--nz: expected a whole number of depth intervals from 1 to "
+                            "100000, got '%s'",
+                            argv[i]);
+        o.nz = v;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "unknown option '%s' (see softlevel field --help)", a);
+    } else if (!dir) {
+      dir = a;
+    } else {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "field takes one result directory; unexpected '%s'", a);
+    }
+  }
+  if (rc == SL_OK && !dir)
+    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                      "field needs a result DIR (see softlevel field --help)");
+  if (rc == SL_OK) rc = sl_field_write(dir, &o, stdout);
+  return report(rc);
+}
+
+
 /* The exit status after a command whose output went to stdout: a write
  * that failed there (checked once, at the end, so that a run's results are
  * written whatever happens to its table) turns success into fail_code. */
@@ -525,6 +596,11 @@ static int dispatch(int argc, char **argv)
   if (!strcmp(cmd, "compare")) return cmd_compare(argc - 2, argv + 2);
   if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 2, argv + 2);
   if (!strcmp(cmd, "collect")) return cmd_collect(argc - 2, argv + 2);
+  if (!strcmp(cmd, "field")) {
+    rc = cmd_field(argc - 2, argv + 2);
+    sl_deck_finalize();
+    return rc;
+  }
   fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
   usage(stderr);
   return EXIT_USAGE;
