@@ -37,7 +37,7 @@ typedef struct sl_scene {
  *                averaged exactly over each cell; a surface height column h is
  *                turned into the thickness Delta = (1 + a)(h - h0) in the cosine
  *                basis (src/elastic.c; a = 0 on a rigid substrate);
- *   restart      sl_restart_state below.
+ *   restart      sl_restart_state (sl_restart.h): the state of a result directory.
  * The film must be thicker than zero in every cell.  Returns SL_OK;
  * SL_ERR_DECK for a bad profile, with the message "FILE:LINE: what was
  * expected, got what" (no LINE for whole-file problems); whatever
@@ -48,14 +48,5 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
 /* The checks of sl_initial_state without a caller's grid (it makes one):
  * `check`, and `run` and `linear` before they touch the output directory. */
 int sl_initial_check(const sl_params *p);
-
-/* Provided by the restart module (not by initial.c): the state of the result
- * directory dir at its output time from_time_s (NaN: its last complete one)
- * for the deck p, whose grid and physics must match the result's: Delta
- * (p->cells values, m, relative to sl_params_h0(p)) and the time *t0_s.
- * Until that module is linked in, shape = restart fails with SL_ERR_DECK
- * ("restart: not available in this build"). */
-int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, double *Delta,
-                     double *t0_s);
 
 #endif

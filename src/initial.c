@@ -51,10 +51,7 @@
 #include "sl_elastic.h"
 #include "sl_error.h"
 #include "sl_film.h"
-
-/* The restart module provides sl_restart_state; until it is linked in, the
- * weak reference is NULL and shape = restart is refused (sl_initial.h). */
-#pragma weak sl_restart_state
+#include "sl_restart.h"
 
 #define MAX_CSV (256L << 20) /* bytes: a profile of millions of rows */
 #define MAX_COLS 64
@@ -477,9 +474,6 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
     break;
   }
   case SL_INITIAL_RESTART:
-    if (!sl_restart_state)
-      SL_ERROR(SL_ERR_DECK, "%s: [initial] shape = restart: not available in this build "
-               "(the restart module is not linked in)", p->deck_path);
     SL_TRY(sl_restart_state(p->from_dir, p->from_time, p, Delta, t0_s));
     break;
   default: SL_ERROR(SL_ERR_INVALID, "sl_initial_state: unknown shape %d", (int)p->initial);

@@ -1,7 +1,8 @@
 /*
  * main.c - the command line of softlevel (nothing else lives here).
  *
- *   softlevel run DECK [-o DIR] [--force] [-q]      integrate the nonlinear equation
+ *   softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [-q]
+ *                                                   integrate the nonlinear equation
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
  *   softlevel check DECK                            validate, print parameters in SI
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]
@@ -9,6 +10,8 @@
  *   softlevel sweep FILE [-o DIR] [--jobs N] [--resume] [--slurm] [--dry-run]
  *                                                   a parameter study (sl_sweep.h)
  *   softlevel collect DIR                           its table DIR/sweep.csv
+ *   softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]
+ *                                                   displacement field inside the layer
  *   softlevel --help | --version | CMD --help   (CMD --help: that command alone)
  *   run, linear and check take --set section.key=value (repeatable).
  *
@@ -26,6 +29,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "sl_compare.h"
@@ -33,8 +37,10 @@
 #include "sl_driver.h"
 #include "sl_initial.h"
 #include "sl_error.h"
+#include "sl_field.h"
 #include "sl_output.h"
 #include "sl_params.h"
+#include "sl_restart.h"
 #include "sl_text.h"
 #include "sl_sweep.h"
 
@@ -46,12 +52,15 @@ static const struct {
   const char *name, *synopsis, *help;
   const char *exits; /* NULL: exit_text */
 } commands[] = {
-    {"run", "softlevel run DECK [--set S.K=V]... [-o DIR] [--force] [-q]",
+    {"run", "softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [-q]",
      "Integrate the nonlinear equation from the sharp step with CVODE and write\n"
      "profiles.csv, series.csv, summary.json and deck.ini into DIR.\n\n"
      "  -o DIR   output directory (default output/<deck name>/, relative to the\n"
      "           current directory)\n"
      "  --force  write into a non-empty DIR (its previous results are removed first)\n"
+     "  --resume continue the interrupted or failed run in DIR from its last\n"
+     "           complete output time (same deck, --set included; a complete run\n"
+     "           is left as it is)\n"
      "  -q       no progress line and no table\n"
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
@@ -107,6 +116,20 @@ static const struct {
      "swept parameters (SI) and every series.csv column, status and wall time;\n"
      "failed or missing runs are listed, never dropped.\n",
      "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep\n"},
+    {"field", "softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]",
+     "The displacement field inside the elastic layer of a result (docs/model.md\n"
+     "§4), from its surface pressure at every output time: DIR/field.csv with\n"
+     "t_s,x_m,z_m,ux_m,uz_m (z the depth: 0 at the surface, s0 at the wafer; ux\n"
+     "along +x, uz positive up like delta_m) and the map DIR/field.png (|u| and\n"
+     "arrows) of the last output time, or of --time.\n\n"
+     "  --time T   only the output time T (seconds; must be one of DIR's output\n"
+     "             times to 1e-9 relative, the message lists them)\n"
+     "  --nz N     N depth intervals, N + 1 depths (default 32)\n"
+     "  -o FILE    the CSV path (default DIR/field.csv); the PNG is FILE with .png\n"
+     "  --no-png   no map (gnuplot not needed)\n",
+     "exit status: 0 done, 1 a file could not be written or gnuplot failed,\n"
+     "             2 bad command line, DIR not a result, a rigid substrate, or T\n"
+     "             not an output time\n"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
@@ -141,10 +164,12 @@ static void help(void)
          "  sweep    expand a sweep file into decks/, manifest.csv and the runs in DIR\n"
          "           (default output/<sweep name>/) and run them with GNU parallel, or\n"
          "           write a Slurm job array (README: Parameter studies)\n"
-         "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n\n"
+         "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n"
+         "  field    the displacement field inside the elastic layer of a result (CSV, PNG)\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (its previous results are removed first)\n"
+         "  --resume (run) continue the interrupted or failed run in DIR (same deck)\n"
          "  -q       no progress line and no table\n"
          "  --set section.key=value\n"
          "           override one deck key (repeatable), checked like a deck line;\n"
@@ -228,7 +253,7 @@ static int load_deck(const char *deck, const set_list *s, sl_params *p)
 static int cmd_solve(int argc, char **argv, int linear)
 {
   const char *deck = NULL, *dir = NULL;
-  int force = 0, quiet = 0;
+  int force = 0, quiet = 0, resume = 0;
   set_list sets = {.n = 0};
   for (int i = 0; i < argc; i++) {
     if (!strcmp(argv[i], "--set")) {
@@ -242,6 +267,8 @@ static int cmd_solve(int argc, char **argv, int linear)
       force = 1;
     } else if (!strcmp(argv[i], "-q")) {
       quiet = 1;
+    } else if (!strcmp(argv[i], "--resume") && !linear) {
+      resume = 1;
     } else if (argv[i][0] == '-' && argv[i][1]) {
       return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                  "unknown option '%s' (see softlevel --help)", argv[i]));
@@ -255,6 +282,10 @@ static int cmd_solve(int argc, char **argv, int linear)
   if (!deck)
     return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
+  if (resume && force)
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "--resume continues the run in DIR, --force replaces it: "
+                               "choose one"));
 
   static sl_params p; /* large (the output-time table): keep it off the stack */
   int rc = load_deck(deck, &sets, &p);
@@ -275,21 +306,50 @@ static int cmd_solve(int argc, char **argv, int linear)
       return report(rc);
     dir = dbuf;
   }
+  static char shown[SL_TEXT_CAP(sizeof dbuf)];
+  sl_text_printable(shown, sizeof shown, dir);
+  struct stat st;
+  if (resume && (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
+    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                               "--resume: nothing to resume: %s is not a directory", shown));
   sl_outdir *od = NULL;
-  if ((rc = sl_outdir_open(&od, dir, force)) < 0) return report(rc);
+  if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) return report(rc);
 
   sl_driver_install_signals();
-  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet};
+  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0};
+  /* --resume: checked and read under DIR's lock */
+  double *Delta0 = NULL;
+  if (resume) {
+    int done = 0;
+    rc = sl_restart_resumable(dir, &p, &done);
+    if (rc == SL_OK && done) {
+      sl_outdir_close(&od);
+      if (!quiet) printf("%s/ holds a complete run of this deck (status ok): nothing to resume\n",
+                         shown);
+      return EXIT_OK;
+    }
+    if (rc == SL_OK && !(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
+      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    if (rc == SL_OK) rc = sl_restart_state(dir, NAN, &p, Delta0, &o.t0_s);
+    if (rc < 0) {
+      free(Delta0);
+      sl_outdir_close(&od);
+      return report(rc);
+    }
+    o.Delta0 = Delta0;
+    o.resume = 1;
+    if (!quiet) printf("resuming %s/ from t = %.6g s\n", shown, o.t0_s);
+  }
   sl_run_info info;
   rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
+  free(Delta0);
   sl_outdir_close(&od);
-  static char shown[SL_TEXT_CAP(sizeof dbuf)];
   if (rc >= 0 && !quiet && !linear)
     printf("%ld steps, %.3f s wall, Krylov/Newton %.2f; results in %s/\n", info.stats.steps,
            info.wall_s,
            info.stats.newton_iters ? (double)info.stats.krylov_iters / (double)info.stats.newton_iters
                                    : 0.0,
-           sl_text_printable(shown, sizeof shown, dir));
+           shown);
   return report(rc);
 }
 
@@ -443,6 +503,59 @@ static int cmd_collect(int argc, char **argv)
   return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
 }
 
+/* softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png] */
+static int cmd_field(int argc, char **argv)
+{
+  sl_field_opts o = {0, 0.0, 32, NULL, 1};
+  const char *dir = NULL;
+  int rc = SL_OK;
+  for (int i = 0; i < argc && rc == SL_OK; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--no-png")) {
+      o.png = 0;
+    } else if (!strcmp(a, "--time") || !strcmp(a, "--nz") || !strcmp(a, "-o")) {
+      if (++i >= argc) {
+        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "%s needs a value", a);
+        break;
+      }
+      char *end = NULL;
+      errno = 0;
+      if (!strcmp(a, "-o")) {
+        o.csv_path = argv[i];
+      } else if (!strcmp(a, "--time")) {
+        o.has_time = 1;
+        o.time_s = strtod(argv[i], &end);
+        if (end && !strcmp(end, "s")) end++; /* "100s" */
+        if (end == argv[i] || *end || errno || !(o.time_s >= 0) || !isfinite(o.time_s))
+          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                            "--time: expected a time >= 0 in seconds, got '%s'", argv[i]);
+      } else {
+        long v = strtol(argv[i], &end, 10);
+        if (end == argv[i] || *end || errno || v < 1 || v > 100000)
+          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                            "--nz: expected a whole number of depth intervals from 1 to "
+                            "100000, got '%s'",
+                            argv[i]);
+        o.nz = v;
+      }
+    } else if (a[0] == '-' && a[1]) {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "unknown option '%s' (see softlevel field --help)", a);
+    } else if (!dir) {
+      dir = a;
+    } else {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "field takes one result directory; unexpected '%s'", a);
+    }
+  }
+  if (rc == SL_OK && !dir)
+    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                      "field needs a result DIR (see softlevel field --help)");
+  if (rc == SL_OK) rc = sl_field_write(dir, &o, stdout);
+  return report(rc);
+}
+
+
 /* The exit status after a command whose output went to stdout: a write
  * that failed there (checked once, at the end, so that a run's results are
  * written whatever happens to its table) turns success into fail_code. */
@@ -487,6 +600,11 @@ static int dispatch(int argc, char **argv)
   if (!strcmp(cmd, "compare")) return cmd_compare(argc - 2, argv + 2);
   if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 2, argv + 2);
   if (!strcmp(cmd, "collect")) return cmd_collect(argc - 2, argv + 2);
+  if (!strcmp(cmd, "field")) {
+    rc = cmd_field(argc - 2, argv + 2);
+    sl_deck_finalize();
+    return rc;
+  }
   fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
   usage(stderr);
   return EXIT_USAGE;
