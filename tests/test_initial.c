@@ -727,3 +727,54 @@ Test(initial, afm_example_deck)
   free(D);
   sl_grid_destroy(&g);
 }
+
+/* shape = restart: a run continued from its own output at 100 s reproduces
+ * the uninterrupted run at the later times to 1e-5 h2 (rtol 1e-6, the
+ * deck's default; measured 8.4e-8 and 9.7e-8 h2 at 1000 s and 1e4 s); its
+ * first block, the state read back at 100 s, agrees to the read-back's
+ * rounding (4.4e-16 h2 measured; 1e-14 asked); the restarted result starts
+ * at 100 s and measures in h2. */
+Test(initial, restart_from_100_s_reproduces_the_run)
+{
+  char *dir = make_dir();
+  char path[4200], out[4200], deck[2048];
+  const char *common = FILM_DECK ELASTIC_DECK "[grid]\ncells = 512\n"
+      "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s\n";
+  /* the uninterrupted run, kept in dir/full */
+  snprintf(path, sizeof path, "%s/full.deck", dir);
+  FILE *f = fopen(path, "w");
+  cr_assert(f);
+  fputs(common, f);
+  fclose(f);
+  static sl_params p;
+  cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
+  snprintf(out, sizeof out, "%s/full", dir);
+  sl_outdir *od = NULL;
+  cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
+  sl_driver_opts o = {od, 0, 0, NULL, 0.0, 0};
+  sl_run_info info;
+  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
+  sl_outdir_close(&od);
+  result a, b;
+  read_result(out, p.cells, &a);
+  snprintf(deck, sizeof deck, "%s[initial]\nshape = restart\nfrom = full\nfrom_time = 100 s\n",
+           common);
+  run_deck(dir, deck, 0, &b, NULL);
+  cr_assert_eq(a.nt, 6);
+  cr_assert_eq(b.nt, 3, "t = 100 s, 1000 s, 1e4 s: %ld times", b.nt);
+  cr_expect_eq(b.t[0], 100.0);
+  cr_expect_eq(b.scale, 120e-9);
+  for (long k = 0; k < 3; k++) {
+    cr_expect_eq(b.t[k], a.t[k + 3]);
+    double m = 0;
+    for (long i = 0; i < a.n; i++) m = fmax(m, fabs(a.h[(k + 3) * a.n + i] - b.h[k * b.n + i]));
+    fprintf(stderr, "initial: restart from 100 s vs the full run at t = %g s: %.3g h2\n",
+            b.t[k], m / 120e-9);
+    cr_expect(m < (k ? 1e-5 : 1e-14) * 120e-9, "t = %g s: %.3g h2", b.t[k], m / 120e-9);
+  }
+  free(a.h);
+  free(b.h);
+  rm_dir(out);
+  unlink(path);
+  rmdir(dir);
+}
