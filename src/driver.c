@@ -576,8 +576,9 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
   if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
   if (p->initial == SL_INITIAL_STEP) {
     /* the step: the infinite-line solution by quadrature, the reference of
-     * the paper's figures, in the step's frame x - x_step */
-    r->scene = (sl_scene){1, p->x_step, p->h1, p->h2, p->h2};
+     * the paper's figures, in the step's frame x - x_step (the cell
+     * averages are not used: only the scene) */
+    if ((rc = sl_initial_state(p, r->g, r->thick, &t0, &r->scene)) < 0) goto cleanup;
     if ((rc = sl_linear_create(&L, p)) < 0) goto cleanup;
     if (!(xq = malloc((size_t)n * sizeof *xq))) {
       rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
