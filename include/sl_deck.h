@@ -42,6 +42,17 @@ void sl_deck_defaults(sl_params *p);
  * stderr. */
 int sl_deck_load(const char *path, sl_params *p);
 
+/* The factor of a UDUNITS-2 unit (text, e.g. "um") to the SI unit si (e.g.
+ * "m"), by the deck's own rules (a pure multiple: no offset, timestamp or
+ * logarithmic unit): a value x in unit is x * (*mul) / (*div) in si, the
+ * division by an integer where that rounds once (120 nm -> 1.2e-7 m exactly
+ * as a deck value).  Returns SL_OK; SL_ERR_INVALID with why (a phrase such as
+ * "unknown unit 'furlongz'" or "'s' is not convertible to m") filled;
+ * SL_ERR_LIB (no unit database) or SL_ERR_NOMEM.  Uses the unit system that
+ * sl_deck_load keeps (sl_deck_finalize frees it). */
+int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *div, char *why,
+                        size_t nwhy);
+
 /* sl_deck_load with overrides: sets[0..nsets) are "section.key=value"
  * strings (the command line's --set), each entered as the line "key = value"
  * of [section] would be, after the file's lines, and converted and checked
@@ -86,8 +97,9 @@ void sl_deck_print_help(FILE *f);
 void sl_deck_print_check(FILE *f, const sl_params *p);
 
 /* Warnings about a valid but questionable deck, one line each to f starting
- * "warning:" (never containing "error"): elastic and min(-xmin, xmax) < 10 l_e
- * (end effects); min(-xmin, xmax) < 5 w(t_last), with w(t) = 0.53 (gamma
+ * "warning:" (never containing "error"): elastic and the half-length
+ * min(x_step - xmin, xmax - x_step) ((xmax - xmin)/2 for a profile) < 10 l_e
+ * (end effects); that half-length < 5 w(t_last), with w(t) = 0.53 (gamma
  * h0^3 t/eta)^(1/4) the levelling width; under-resolution: dx > l_e/2
  * (elastic) or dx > w(t_first)/2; atol > 1e-3 h2.  Returns how many were
  * printed. */

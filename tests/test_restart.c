@@ -31,6 +31,7 @@
 #include "sl_driver.h"
 #include "sl_error.h"
 #include "sl_film.h"
+#include "sl_initial.h"
 #include "sl_grid.h"
 #include "sl_observables.h"
 #include "sl_output.h"
@@ -209,7 +210,8 @@ Test(restart, thickness_read_back_is_the_state_written_to_rounding)
   for (int k = 0; k < 2; k++) {
     sl_film_fields(F, D, h, de, us, pr, th);
     sl_obs ob;
-    cr_assert_eq(sl_observables(n, g->x, g->dx, h, de, th, p.h1, p.h2, times[k], &ob), SL_OK);
+    const sl_scene sc = {1, p.x_step, p.h1, p.h2, p.h2};
+    cr_assert_eq(sl_observables(n, g->x, g->dx, h, de, th, &sc, times[k], &ob), SL_OK);
     sl_snapshot s = {times[k], n, g->x, h, de, us, pr};
     cr_assert_eq(sl_writer_snapshot(W, &s, &ob), SL_OK);
   }
@@ -416,8 +418,8 @@ Test(restart, from_time_matches_to_1e12_relative_nan_is_the_last)
   sl_film *F = NULL;
   cr_assert_eq(sl_grid_create(&g, n, p.xmin, p.xmax), SL_OK);
   cr_assert_eq(sl_film_create(&F, &p, g), SL_OK);
-  double *S = malloc((size_t)n * sizeof *S), err = 0;
-  sl_film_initial(F, S);
+  double *S = malloc((size_t)n * sizeof *S), err = 0, t_init;
+  cr_assert_eq(sl_initial_state(&p, g, S, &t_init, NULL), SL_OK, "%s", sl_error_message());
   for (long i = 0; i < n; i++) err = fmax(err, fabs(S[i] - D[i]));
   cr_expect(err <= 4 * DBL_EPSILON * (p.h1 + p.h2), "t = 0 read back: %.3g m from the step",
             err);
