@@ -7,7 +7,8 @@
  * prints one line:  max_err_h2 rms_err_h2 t_at_max_s x_at_max_m n_times ratio
  *
  * Both files have the softlevel layout t_s,x_m,h_m,... with one row per cell per
- * output time, rows of one time contiguous and ordered by x.  For every output
+ * output time, rows of one time contiguous and ordered by x (two empty lines
+ * between two times are skipped; older files have none).  For every output
  * time of A (t > 0 unless --with-t0; t = 0 is the initial condition, not an
  * output time) the same time must be present in REF.  When REF has r times as
  * many cells as A (r a positive integer; the grids of softlevel nest when the
@@ -50,6 +51,7 @@ static void load(const char *path, table *tb)
   if (!fgets(line, sizeof line, f) || strncmp(line, "t_s,x_m,h_m", 11)) die("not a profiles.csv", path);
   memset(tb, 0, sizeof *tb);
   while (fgets(line, sizeof line, f)) {
+    if (line[0] == '\n') continue; /* the two empty lines between two time blocks */
     char *p = line, *e;
     double t = strtod(p, &e);
     if (e == p || *e != ',') die("bad row in", path);

@@ -1,7 +1,9 @@
 /*
  * sl_output.h - the output directory and its four files (a contract):
  *
- *   profiles.csv  t_s,x_m,h_m,delta_m,us_m,p_Pa   one row per cell per output time
+ *   profiles.csv  t_s,x_m,h_m,delta_m,us_m,p_Pa   one row per cell per output time;
+ *                 after every time block except the last, two empty lines
+ *                 (SL_PROFILES_BLOCK_SEP), so gnuplot's `index k` is block k
  *   series.csv    t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2
  *   summary.json  status, parameters (SI), grid, wall time, version, solver stats
  *   deck.ini      the effective deck, every value in SI
@@ -29,6 +31,12 @@
 
 #include "sl_observables.h"
 #include "sl_params.h"
+
+/* What profiles.csv holds between two time blocks: two empty lines.  The
+ * file never ends with it (the last block ends with its row's newline), so
+ * a file ending in an empty line was cut; readers (compare, field, restart)
+ * check the pair at every change of t_s.  softlevel 0.1.0 wrote none. */
+#define SL_PROFILES_BLOCK_SEP "\n\n"
 
 /* One output time: n cell values, all in SI (borrowed, not copied beyond the
  * call). */

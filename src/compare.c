@@ -16,7 +16,9 @@
  * means something:
  *   - each directory holds summary.json (status, parameters.h2_m, grid.cells,
  *     output_times_s), profiles.csv (t_s,x_m,h_m,delta_m,us_m,p_Pa; one row
- *     per cell per time, a time's rows contiguous, times increasing) and
+ *     per cell per time, a time's rows contiguous, times increasing, two
+ *     empty lines at every change of time and nowhere else - or none at all,
+ *     as softlevel 0.1.0 wrote it) and
  *     series.csv (t_s first, one row per output time), all parseable, every
  *     line complete;
  *   - status "ok" (unless allow_incomplete), and then profiles.csv holds t = 0
@@ -40,6 +42,7 @@
 #include <cJSON.h>
 
 #include "sl_error.h"
+#include "sl_output.h"
 #include "sl_text.h"
 
 #define PROFILE_HEADER "t_s,x_m,h_m,delta_m,us_m,p_Pa"
@@ -58,6 +61,7 @@ typedef struct {
   long nrows, cap;
   double *t, *x, *h, *d; /* one per row */
   long ncells, ntimes;   /* rows = ncells * ntimes */
+  long sep;              /* empty lines between two blocks: 2, or 0 (softlevel 0.1.0) */
 } profiles;
 
 static void profiles_free(profiles *p)
@@ -265,6 +269,12 @@ static int read_profiles(const char *dir, profiles *p)
                       "%s:1: header is not \"%s\"", path, PROFILE_HEADER);
     goto done;
   }
+  /* The block separator (SL_PROFILES_BLOCK_SEP): `blank` empty lines just
+   * read; the first change of t_s fixes p->sep (2, or 0 for a file of 0.1.0),
+   * and every later one must have the same, so the block count stays exact. */
+  const long want_sep = (long)strlen(SL_PROFILES_BLOCK_SEP);
+  long blank = 0;
+  p->sep = -1;
   while ((got = getline(&line, &cap, f)) != -1) {
     ln++;
     /* a last line without its newline is a file cut short, maybe inside a number */
@@ -275,7 +285,10 @@ static int read_profiles(const char *dir, profiles *p)
                         path, ln);
       goto done;
     }
-    if (*trim(line) == '\0') continue;
+    if (*trim(line) == '\0') {
+      blank++;
+      continue;
+    }
     double v[6];
     int k = parse_row(line, v);
     if (k) {
@@ -292,12 +305,40 @@ static int read_profiles(const char *dir, profiles *p)
                           path, ln, profile_column[c], v[c]);
         goto done;
       }
+    int new_block = p->nrows > 0 && v[0] != p->t[p->nrows - 1];
+    if (blank && (p->nrows == 0 || !new_block || blank != want_sep)) {
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "%s:%ld: %ld empty line%s before this row; the file has exactly %ld "
+                        "between two output times and nowhere else",
+                        path, ln, blank, blank == 1 ? "" : "s", want_sep);
+      goto done;
+    }
+    if (new_block) {
+      if (p->sep < 0) p->sep = blank;
+      if (blank != p->sep) {
+        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                          "%s:%ld: %ld empty lines before this output time but %ld before "
+                          "the first one: the file has %ld at every change of time (or none, "
+                          "as softlevel 0.1.0 wrote it)",
+                          path, ln, blank, p->sep, want_sep);
+        goto done;
+      }
+    }
+    blank = 0;
     if ((rc = push(p, v)) < 0) goto done;
   }
   if (ferror(f)) {
     rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
     goto done;
   }
+  if (blank && p->nrows > 0) {
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                      "%s:%ld: the file ends with an empty line: it was cut after a block "
+                      "separator (truncated)",
+                      path, ln);
+    goto done;
+  }
+  if (p->sep < 0) p->sep = want_sep; /* one block: no separator to see */
   if (p->nrows == 0) {
     rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s: no data rows", path);
     goto done;
@@ -320,14 +361,14 @@ static int read_profiles(const char *dir, profiles *p)
       if (p->t[r] != p->t[b * n] || fabs(p->x[r] - p->x[i]) > 1e-9 * fabs(dx)) {
         rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
                           "%s:%ld: row %ld breaks the %ld-cell profile of t = %g s", path,
-                          r + 2, r + 1, n, p->t[b * n]);
+                          r + 2 + b * p->sep, r + 1, n, p->t[b * n]);
         goto done;
       }
     }
     if (b > 0 && !(p->t[b * n] > p->t[(b - 1) * n])) {
       rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
                         "%s:%ld: output times are not increasing (%g s after %g s)", path,
-                        b * n + 2, p->t[b * n], p->t[(b - 1) * n]);
+                        b * n + 2 + b * p->sep, p->t[b * n], p->t[(b - 1) * n]);
       goto done;
     }
   }

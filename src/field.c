@@ -217,7 +217,9 @@ static int parse_row(const char *s, double *v)
 }
 
 /* profiles.csv of dir, checked against grid g: whole profiles of g->n rows
- * at the cell centres, increasing times. */
+ * at the cell centres, increasing times, the block separator
+ * (SL_PROFILES_BLOCK_SEP, two empty lines) between two profiles and nowhere
+ * else - or no empty line at all (softlevel 0.1.0). */
 static int read_loads(const char *dir, const sl_grid *g, loads *l)
 {
   char path[4096];
@@ -239,6 +241,8 @@ static int read_loads(const char *dir, const sl_grid *g, loads *l)
                       PROFILE_HEADER);
     goto done;
   }
+  const long want_sep = (long)strlen(SL_PROFILES_BLOCK_SEP);
+  long blank = 0, sep = -1; /* sep: fixed at the first block boundary */
   while ((got = getline(&line, &cap, f)) != -1) {
     ln++;
     if (line[got - 1] != '\n') {
@@ -247,6 +251,20 @@ static int read_loads(const char *dir, const sl_grid *g, loads *l)
                         path, ln);
       goto done;
     }
+    if (strspn(line, "\r\n") == (size_t)got) {
+      blank++;
+      continue;
+    }
+    if (row > 0 && row % n == 0 && sep < 0 && (blank == 0 || blank == want_sep)) sep = blank;
+    if (blank != (row > 0 && row % n == 0 ? sep : 0)) {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "%s:%ld: %ld empty line%s before this row, but the file has %ld "
+                        "between two %ld-cell profiles and none elsewhere (cut, or not the "
+                        "deck's grid)",
+                        path, ln, blank, blank == 1 ? "" : "s", want_sep, n);
+      goto done;
+    }
+    blank = 0;
     double v[6];
     int bad = parse_row(line, v);
     if (bad) {
@@ -296,6 +314,12 @@ static int read_loads(const char *dir, const sl_grid *g, loads *l)
   }
   if (ferror(f)) {
     rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
+    goto done;
+  }
+  if (blank) {
+    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                      "%s:%ld: the file ends with an empty line: it was cut (truncated)", path,
+                      ln);
     goto done;
   }
   if (row == 0 || row % n) {

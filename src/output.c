@@ -12,6 +12,10 @@
  * snapshots; each snapshot is one write per file, not fsync'ed (a disk round
  * trip per output time), and counted complete only when both writes are
  * whole, so a failed write leaves the earlier output times intact.
+ * profiles.csv: every snapshot but the first starts with the block separator
+ * SL_PROFILES_BLOCK_SEP (two empty lines, for gnuplot's `index`), written in
+ * the same write as its rows: after every block except the last, "\n\n",
+ * and a file cut back to its complete records never ends with one.
  *
  * Numbers are printed exactly as printf("%.17g") prints them, but by a faster
  * formatter (sl_output_format_g17): one profile row costs 6 conversions and a
@@ -1015,8 +1019,9 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
   if (w->broken)
     SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: an earlier snapshot failed: %s", w->reason);
 
-  /* Each row holds at most 6 numbers of NUM_CAP - 1 characters + separators. */
-  size_t need = (size_t)s->n * (6 * NUM_CAP) + 1;
+  /* Each row holds at most 6 numbers of NUM_CAP - 1 characters + separators;
+   * then the block separator and a NUL. */
+  size_t need = (size_t)s->n * (6 * NUM_CAP) + sizeof SL_PROFILES_BLOCK_SEP;
   if (need > w->cap) {
     char *nb = realloc(w->buf, need);
     if (!nb) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell snapshot", s->n);
@@ -1027,6 +1032,10 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
   char tb[NUM_CAP];
   size_t tl = (size_t)format_g17(tb, s->t, ld64);
   char *q = w->buf;
+  if (w->snapshots > 0) {
+    memcpy(q, SL_PROFILES_BLOCK_SEP, sizeof SL_PROFILES_BLOCK_SEP - 1);
+    q += sizeof SL_PROFILES_BLOCK_SEP - 1;
+  }
   for (long i = 0; i < s->n; i++) {
     memcpy(q, tb, tl);
     q += tl;

@@ -206,7 +206,8 @@ static void expect_no_tmp(const char *dir)
 
 /* The output times in dir/series.csv (after the header) and the rows of
  * profiles.csv: every time in series.csv has exactly ncells contiguous rows in
- * profiles.csv with the same t_s, in the same order.  Returns the number of
+ * profiles.csv with the same t_s, in the same order, two empty lines before
+ * every block but the first and none after the last.  Returns the number of
  * times. */
 static long check_complete(const char *dir, long ncells)
 {
@@ -220,6 +221,9 @@ static long check_complete(const char *dir, long ncells)
   while (fgets(sl, sizeof sl, s)) {
     cr_assert(strchr(sl, '\n'), "series.csv: a truncated row: '%s'", sl);
     double t = strtod(sl, NULL);
+    for (int e = 0; times > 0 && e < 2; e++)
+      cr_assert(fgets(pl, sizeof pl, p) && !strcmp(pl, "\n"),
+                "profiles.csv: empty line %d before time %g is '%s'", e + 1, t, pl);
     for (long i = 0; i < ncells; i++) {
       cr_assert(fgets(pl, sizeof pl, p), "profiles.csv: time %g has only %ld of %ld rows", t,
                 i, ncells);
@@ -937,7 +941,7 @@ Test(cli, compare_exit_codes_and_refusals, .timeout = 120)
   char *tp = join(T, "profiles.csv");
   char *text = slurp(tp);
   char *c = text;
-  for (int l = 0; l < 1 + 2 * 256; l++) c = strchr(c, '\n') + 1;
+  for (int l = 0; l < 1 + 2 * 256 + 2; l++) c = strchr(c, '\n') + 1; /* + the separator */
   *c = '\0';
   write_file(tp, text);
   expect_cannot_compare(tmp, "profiles.csv holds 2 complete output times", T,

@@ -93,6 +93,7 @@ static void write_profiles(const tmpdir *d, const fixture *x)
   fprintf(f, "t_s,x_m,h_m,delta_m,us_m,p_Pa\n");
   for (int k = 0; k < x->written; k++)
     for (long i = 0; i < x->cells; i++) {
+      if (k > 0 && i == 0) fputs("\n\n", f); /* the block separator */
       double xc = -x->L + (i + 0.5) * 2.0 * x->L / x->cells;
       double h = 1.2e-7 + 0.5 * x->h2 * (1.0 + tanh(xc / (1e-7 * (k + 1))));
       if (k == x->written - 1 && xc > 0.0) h += x->bump;
@@ -281,12 +282,12 @@ Test(compare, missing_and_malformed_files)
   result r;
   r = compare(&(tmpdir){"/nonexistent/sl_dir"}, &b, &strict);
   expect_refused(&r, SL_ERR_IO, "/nonexistent/sl_dir/summary.json", NULL);
-  /* a bad number on line 18 */
+  /* a bad number on line 54, after the 53 lines of 3 blocks and 2 separators */
   FILE *f = open_w(&b, "profiles.csv", "a");
   fprintf(f, "2.385,1e-6,1.8e-7x,0,0,0\n");
   fclose(f);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:50: field 3", NULL);
+  expect_refused(&r, SL_ERR_IO, "profiles.csv:54: field 3", NULL);
   /* a wrong header */
   f = open_w(&b, "profiles.csv", "w");
   fprintf(f, "t,x,h\n0,0,0\n");
@@ -335,7 +336,7 @@ Test(compare, nan_is_refused)
   write_result(&b, &x);
   result r = compare(&a, &b, &(sl_compare_opts){1e300, SL_COMPARE_TABLE, 0, 0.0});
   char want[160];
-  snprintf(want, sizeof want, "%s/profiles.csv:42: h_m is nan", b.path);
+  snprintf(want, sizeof want, "%s/profiles.csv:46: h_m is nan", b.path);
   expect_refused(&r, SL_ERR_IO, want, "not a finite number");
   /* in A, and in delta_m, and an infinity */
   x = std_fixture();
@@ -346,14 +347,14 @@ Test(compare, nan_is_refused)
                        "0.5,-1.9e-05,1.2e-07,-inf,0,0"};
   for (int i = 0; i < 3; i++) {
     write_result(&a, &x);
-    /* replace row 2 of the t = 0.5 s block (line 19) */
+    /* replace row 2 of the t = 0.5 s block (line 21: header, 16 rows, 2 empty lines) */
     char *text = NULL;
     size_t len = 0;
     FILE *in = fopen(p, "r");
     FILE *mem = open_memstream(&text, &len);
     char line[512];
     for (int ln = 1; fgets(line, sizeof line, in); ln++)
-      if (ln == 19) fprintf(mem, "%s\n", bad[i]);
+      if (ln == 21) fprintf(mem, "%s\n", bad[i]);
       else fputs(line, mem);
     fclose(in);
     fclose(mem);
@@ -362,7 +363,7 @@ Test(compare, nan_is_refused)
     fclose(f);
     free(text);
     r = compare(&a, &b, &strict);
-    snprintf(want, sizeof want, "%s/profiles.csv:19: %s", a.path, i == 1 ? "h_m" : "delta_m");
+    snprintf(want, sizeof want, "%s/profiles.csv:21: %s", a.path, i == 1 ? "h_m" : "delta_m");
     expect_refused(&r, SL_ERR_IO, want, "not a finite number");
   }
   remove_dir(&a);
@@ -431,8 +432,9 @@ Test(compare, no_shared_time_above_zero_is_refused)
   remove_dir(&b);
 }
 
-/* profiles.csv (1 header + 3 blocks of 16 rows) cut at a block boundary: a
- * whole number of profiles, which the old code took as complete. */
+/* profiles.csv (1 header + 3 blocks of 16 rows, 2 empty lines between two)
+ * cut at a block boundary: a whole number of profiles, which the old code
+ * took as complete. */
 Test(compare, truncated_at_block_boundary_is_refused)
 {
   tmpdir a, b;
@@ -441,7 +443,7 @@ Test(compare, truncated_at_block_boundary_is_refused)
   fixture x = std_fixture();
   write_result(&a, &x);
   write_result(&b, &x);
-  cut(&b, "profiles.csv", 1 + 2 * 16, 0);
+  cut(&b, "profiles.csv", 1 + 2 * 16 + 2, 0);
   result r = compare(&a, &b, &strict);
   expect_refused(&r, SL_ERR_IO, "profiles.csv holds 2 complete output times",
                  "summary.json says the run finished (status ok) with 3");
@@ -460,7 +462,7 @@ Test(compare, truncated_at_block_boundary_is_refused)
   /* ... but not when profiles.csv lost a block that series.csv has */
   write_profiles(&b, &(fixture){.h2 = 1.2e-7, .cells = 16, .L = 2e-5, .nout = 2,
                                  .outs = {0.5, 2.385}, .status = "failed", .written = 3});
-  cut(&b, "profiles.csv", 1 + 2 * 16, 0);
+  cut(&b, "profiles.csv", 1 + 2 * 16 + 2, 0);
   r = compare(&a, &b, &o);
   expect_refused(&r, SL_ERR_IO, "profiles.csv holds 2 complete output times but",
                  "series.csv has 3 rows");
@@ -495,11 +497,11 @@ Test(compare, truncated_inside_a_block_is_refused)
   write_result(&a, &x);
   write_result(&b, &x);
   /* inside a number of the last line: it still parses, but has no newline */
-  cut(&b, "profiles.csv", 1 + 3 * 16 - 1, 30);
+  cut(&b, "profiles.csv", 1 + 3 * 16 + 2 * 2 - 1, 30);
   result r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:49: the last line is cut short", NULL);
+  expect_refused(&r, SL_ERR_IO, "profiles.csv:53: the last line is cut short", NULL);
   /* after a whole line inside the last block */
-  cut(&b, "profiles.csv", 1 + 2 * 16 + 5, 0);
+  cut(&b, "profiles.csv", 1 + 2 * 16 + 2 * 2 + 5, 0);
   r = compare(&a, &b, &strict);
   expect_refused(&r, SL_ERR_IO, "37 rows are not a whole number of 16-cell profiles", NULL);
   /* inside the first block: one short profile, which grid.cells exposes */
@@ -614,4 +616,85 @@ Test(compare, failed_write_is_an_error)
   cr_expect(strstr(sl_error_message(), "cannot write the comparison"), "%s",
             sl_error_message());
   remove_dir(&a);
+}
+
+/* A profiles.csv rewritten with its blank lines (the block separator, two
+ * empty lines) changed; result b of fixture x, rows as write_profiles writes
+ * them.  sep[k] empty lines go before block k + 1; tail after the last. */
+static void write_separated(const tmpdir *d, const fixture *x, const int *sep, int tail)
+{
+  write_result(d, x);
+  char p[128];
+  file_path(p, sizeof p, d, "profiles.csv");
+  FILE *in = fopen(p, "r");
+  char *text = NULL;
+  size_t len = 0;
+  FILE *mem = open_memstream(&text, &len);
+  char line[512];
+  long row = 0;
+  cr_assert(fgets(line, sizeof line, in));
+  fputs(line, mem);
+  while (fgets(line, sizeof line, in)) {
+    if (!strcmp(line, "\n")) continue;
+    if (row > 0 && row % x->cells == 0)
+      for (int e = 0; e < sep[row / x->cells - 1]; e++) fputs("\n", mem);
+    fputs(line, mem);
+    row++;
+  }
+  for (int e = 0; e < tail; e++) fputs("\n", mem);
+  fclose(in);
+  fclose(mem);
+  FILE *f = fopen(p, "w");
+  fputs(text, f);
+  fclose(f);
+  free(text);
+}
+
+/* The block separator is exact: two empty lines at every change of time and
+ * nowhere else; a file of softlevel 0.1.0 (none at all) is still read; a
+ * file cut just after a separator (which the writer never leaves) is
+ * refused. */
+Test(compare, block_separator_is_exact)
+{
+  tmpdir a, b;
+  make_dir(&a);
+  make_dir(&b);
+  fixture x = std_fixture();
+  write_result(&a, &x);
+  /* 0.1.0: no separator anywhere */
+  write_separated(&b, &x, (int[]){0, 0}, 0);
+  result r = compare(&a, &b, &strict);
+  cr_expect_eq(r.rc, 0, "rc %d: %s", r.rc, sl_error_message());
+  /* one of the two separators missing */
+  write_separated(&b, &x, (int[]){2, 0}, 0);
+  r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_IO, "profiles.csv:36: 0 empty lines before this output time but 2",
+                 NULL);
+  write_separated(&b, &x, (int[]){0, 2}, 0);
+  r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_IO, "profiles.csv:36: 2 empty lines before this output time but 0",
+                 NULL);
+  /* one empty line, or three */
+  write_separated(&b, &x, (int[]){2, 1}, 0);
+  r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_IO, "profiles.csv:37: 1 empty line before this row", NULL);
+  write_separated(&b, &x, (int[]){3, 2}, 0);
+  r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_IO, "profiles.csv:21: 3 empty lines before this row", NULL);
+  /* cut after the separator of the last block */
+  write_separated(&b, &x, (int[]){2, 2}, 2);
+  r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_IO, "profiles.csv:55: the file ends with an empty line", NULL);
+  /* an empty line inside a block */
+  write_result(&b, &x);
+  char p[128];
+  file_path(p, sizeof p, &b, "profiles.csv");
+  cut(&b, "profiles.csv", 5, 0);
+  FILE *f = fopen(p, "a");
+  fputs("\n\n0,1e-6,1.8e-7,0,0,0\n", f);
+  fclose(f);
+  r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_IO, "profiles.csv:8: 2 empty lines before this row", NULL);
+  remove_dir(&a);
+  remove_dir(&b);
 }

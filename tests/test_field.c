@@ -448,6 +448,31 @@ Test(field, refuses_what_it_cannot_compute)
                   "> %s/cut/profiles.csv && %s field %s/cut",
                   d, res, d, res, d, bin(), d),
                2);
+  /* cut just after a block separator (1 header + 128 rows + 2 empty lines),
+   * a separator of one empty line, and one inside a profile */
+  cr_assert_eq(sh(d, "head -n 131 %s/profiles.csv > %s/cut/profiles.csv && %s field %s/cut", res,
+                  d, bin(), d),
+               2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "profiles.csv:131: the file ends with an empty line"), "message: %s", msg);
+  free(msg);
+  cr_assert_eq(sh(d, "sed 130d %s/profiles.csv > %s/cut/profiles.csv && %s field %s/cut", res, d,
+                  bin(), d),
+               2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "profiles.csv:131: 1 empty line before this row"), "message: %s", msg);
+  free(msg);
+  cr_assert_eq(sh(d, "sed '50s/$/\\n/' %s/profiles.csv > %s/cut/profiles.csv && %s field %s/cut",
+                  res, d, bin(), d),
+               2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "profiles.csv:52: 1 empty line before this row"), "message: %s", msg);
+  free(msg);
+  /* and a file of softlevel 0.1.0 (no empty lines) is read */
+  cr_assert_eq(sh(d, "cp %s/summary.json %s/series.csv %s/cut/ && grep -v '^$' %s/profiles.csv > "
+                  "%s/cut/profiles.csv && %s field %s/cut --no-png -o %s/old.csv",
+                  res, res, d, res, d, bin(), d, d),
+               0);
 
   /* --time that is not an output time: the message lists them */
   cr_assert_eq(sh(d, "%s field %s --time 500", bin(), res), 2);

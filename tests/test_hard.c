@@ -123,6 +123,7 @@ static void read_result(const char *dir, long ncells, result *r)
   cr_assert(r->h && r->delta);
   size_t i = 0;
   while (fgets(line, sizeof line, f)) {
+    if (!strcmp(line, "\n")) continue; /* the block separator (checked in test_cli) */
     cr_assert(i < n, "profiles.csv has more than %zu rows", n);
     double v[6];
     cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4],

@@ -613,8 +613,15 @@ Test(output, full_cycle_round_trips)
   cr_expect_str_eq(l, "deck.ini profiles.csv series.csv summary.json");
   free(l);
 
-  /* profiles.csv: header, cells x snapshots rows, every number bit-exact. */
+  /* profiles.csv: header, cells x snapshots rows, every number bit-exact;
+   * the blocks apart by exactly two empty lines ("\n\n\n" twice, never
+   * four newlines), nothing after the last. */
   char *text = slurp(dir, "profiles.csv");
+  long seps = 0;
+  for (const char *c = text; (c = strstr(c, "\n\n\n")); c++) seps++;
+  cr_expect_eq(seps, 2, "%ld block separators", seps);
+  cr_expect_null(strstr(text, "\n\n\n\n"));
+  cr_expect(text[strlen(text) - 1] == '\n' && text[strlen(text) - 2] != '\n');
   char *save = NULL, *line = strtok_r(text, "\n", &save);
   cr_assert_str_eq(line, "t_s,x_m,h_m,delta_m,us_m,p_Pa");
   long row = 0;
@@ -961,12 +968,14 @@ Test(output, write_failure_keeps_completed_times_and_says_failed)
   cr_expect(strstr(m, "File too large") && strstr(m, "3 output times"), "message: %s", m);
   cJSON_Delete(j);
   free(text);
-  /* exactly 3 complete snapshots: header + 3 x 47 rows, 3 series rows */
+  /* exactly 3 complete snapshots: header + 3 x 47 rows + 2 separators of 2
+   * empty lines, 3 series rows */
   char *prof = slurp(dir, "profiles.csv"), *ser = slurp(dir, "series.csv");
   long nl = 0, ns = 0;
   for (char *c = prof; *c; c++) nl += *c == '\n';
   for (char *c = ser; *c; c++) ns += *c == '\n';
-  cr_expect_eq(nl, 1 + 3 * 47);
+  cr_expect_eq(nl, 1 + 3 * 47 + 2 * 2);
+  cr_expect(strlen(prof) > 2 && strcmp(prof + strlen(prof) - 2, "\n\n"), "ends with a separator");
   cr_expect_eq(ns, 1 + 3);
   cr_expect(prof[strlen(prof) - 1] == '\n');
   free(prof);

@@ -101,6 +101,7 @@ static long read_profile(const char *dir, double t, long n, double *x, double *h
   cr_assert(strncmp(line, "t_s,x_m,h_m,delta_m,us_m,p_Pa", 29) == 0, "header: %s", line);
   long k = 0;
   while (fgets(line, sizeof line, f)) {
+    if (!strcmp(line, "\n")) continue; /* the block separator (checked in test_cli) */
     double v[6];
     cr_assert(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4, v + 5) ==
                   6,

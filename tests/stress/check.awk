@@ -12,6 +12,8 @@
 #       measured against the grid twice as fine.
 BEGIN { FS = ","; nonfinite = 0; maxerr = 0 }
 FNR == 1 { file++; next }
+# profiles.csv: two empty lines between two time blocks (gnuplot's index)
+NF == 0 { next }
 # w_m (series.csv column 2) is empty (undefined) by contract when the profile has no crossing
 {
   for (k = 1; k <= NF; k++) if (!(mode == "run" && file == 1 && k == 2)) if ($k ~ /[nN][aA][nN]|[iI][nN][fF]/) nonfinite++

@@ -46,12 +46,16 @@ same_run() {
   awk -v d="$d" -v s="$s" -v p="$p" 'BEGIN { ok = d != "" && s != "" && p != "" &&
     (d - s) ^ 2 < (1e-4 * d) ^ 2 && (d - p) ^ 2 < (1e-4 * d) ^ 2; exit !ok }'
 }
-# the completed times: series rows, and profile rows = cells x that
+# the completed times: series rows, and profile rows = cells x that, two
+# empty lines between two blocks (none at the end: the last line is a row)
 complete() { # DIR CELLS -> prints the number of times, fails if inconsistent
   n=$(($(wc -l < "$1/series.csv") - 1))
-  r=$(($(wc -l < "$1/profiles.csv") - 1))
+  r=$(($(grep -c . "$1/profiles.csv") - 1))
+  e=$(grep -c '^$' "$1/profiles.csv")
   echo "$n"
-  [ "$r" -eq $((n * $2)) ] && [ "$(tail -c 1 "$1/profiles.csv" | od -An -c | tr -d ' ')" = '\n' ]
+  [ "$r" -eq $((n * $2)) ] && [ "$e" -eq $((n > 0 ? 2 * (n - 1) : 0)) ] &&
+    [ -n "$(tail -n 1 "$1/profiles.csv")" ] &&
+    [ "$(tail -c 1 "$1/profiles.csv" | od -An -c | tr -d ' ')" = '\n' ]
 }
 no_tmp() { ! ls "$1" | grep -q '\.tmp$'; }
 
