@@ -27,7 +27,7 @@ LIBSRC   := $(filter-out src/main.c,$(SRC))
 LIBOBJ   := $(LIBSRC:src/%.c=$(BUILD)/%.o)
 TESTSRC  := $(wildcard tests/test_*.c)
 TESTOBJ  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%.o)
-HEADERS  := $(wildcard include/*.h)
+HEADERS  := $(wildcard include/*.h src/*.h)
 
 .PHONY: all deps run test clean
 .DEFAULT_GOAL := all

@@ -17,6 +17,8 @@
  */
 #include "sl_driver.h"
 
+#include "progress.h"
+
 #include <cvode/cvode.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -85,6 +87,7 @@ typedef struct run {
   double *h, *delta, *us, *pr, *thick; /* output fields, n each */
   long rhs_calls;
   double t_last_progress, wall0;
+  double prog_lo, prog_wall_lo; /* s: lower end of the log-time progress, wall clock there */
   char cv_msg[512]; /* CVODE's last error message */
   int finished;     /* the writers' last step is done */
 } run;
@@ -97,14 +100,29 @@ static void progress(run *r, double t, int final)
     fflush(stderr);
     return;
   }
+  /* progress in log t (progress.h): from the first output time, or for a
+   * single output from the first t > 0 seen here (about CVODE's first step),
+   * to the last; the time left from the wall time spent since lo */
   double w = now_s(CLOCK_MONOTONIC);
+  const double *to = r->p->t_out;
+  const size_t nout = r->p->n_outputs;
+  if (r->prog_wall_lo == 0.0 && t > 0.0 && (nout == 1 || t >= to[0])) {
+    r->prog_lo = nout == 1 ? t : to[0];
+    r->prog_wall_lo = w;
+  }
   if (w - r->t_last_progress < 0.2) return;
   r->t_last_progress = w;
   long steps = 0;
   if (r->cv) CVodeGetNumSteps(r->cv, &steps);
-  double tend = r->p->t_out[r->p->n_outputs - 1];
-  fprintf(stderr, "\r  t = %-11.4g s  steps %-7ld %5.1f %%  wall %.2f s", t, steps,
-          100.0 * t / tend, w - r->wall0);
+  double lo = r->prog_wall_lo > 0.0 ? r->prog_lo : (nout == 1 ? 0.0 : to[0]);
+  double hi = to[nout - 1];
+  char left[32];
+  sl_progress_duration(left, sizeof left,
+                       r->prog_wall_lo > 0.0
+                           ? sl_progress_left(t, lo, hi, w - r->prog_wall_lo)
+                           : NAN);
+  fprintf(stderr, "\r\033[K  t = %-11.4g s  steps %-7ld %5.1f %% of log t  left %-9s wall %.2f s",
+          t, steps, 100.0 * sl_progress_fraction(t, lo, hi), left, w - r->wall0);
   fflush(stderr);
 }
 
