@@ -11,6 +11,7 @@
  *   softlevel collect DIR                           its table DIR/sweep.csv
  *   softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]
  *                                                   displacement field inside the layer
+ *   softlevel plot DIR [DIR ...] [-o FILE.png]      pictures of results (sl_plot.h)
  *   softlevel --help | --version | CMD --help   (CMD --help: that command alone)
  *   run, linear and check take --set section.key=value (repeatable).
  *
@@ -35,6 +36,7 @@
 #include "sl_driver.h"
 #include "sl_error.h"
 #include "sl_field.h"
+#include "sl_plot.h"
 #include "sl_output.h"
 #include "sl_params.h"
 #include "sl_text.h"
@@ -123,6 +125,14 @@ static const struct {
      "exit status: 0 done, 1 a file could not be written or gnuplot failed,\n"
      "             2 bad command line, DIR not a result, a rigid substrate, or T\n"
      "             not an output time\n"},
+    {"plot", "softlevel plot DIR [DIR ...] [-o FILE.png]",
+     "One PNG of six panels (README: Pictures): h and delta at the output times, the\n"
+     "close-ups of the dip and the bump, the width against gamma h0^3 t/eta (log-log,\n"
+     "slopes 1/4 and 1/6) and the local exponent d ln w/d ln t against t. Several\n"
+     "DIRs are overlaid, a colour each, their names in the legends. Drawn by gnuplot.\n\n"
+     "  -o FILE.png  the picture (default: the first DIR's plot.png)\n",
+     "exit status: 0 done, 1 gnuplot missing or failed, or the file could not be\n"
+     "             written, 2 bad command line or a DIR that is not a whole result\n"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
@@ -158,7 +168,8 @@ static void help(void)
          "           (default output/<sweep name>/) and run them with GNU parallel, or\n"
          "           write a Slurm job array (README: Parameter studies)\n"
          "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n"
-         "  field    the displacement field inside the elastic layer of a result (CSV, PNG)\n\n"
+         "  field    the displacement field inside the elastic layer of a result (CSV, PNG)\n"
+         "  plot     profiles, dip and bump, width and local exponent of results (PNG)\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (its previous results are removed first)\n"
@@ -510,6 +521,35 @@ static int cmd_field(int argc, char **argv)
 }
 
 
+/* softlevel plot DIR [DIR ...] [-o FILE.png] */
+static int cmd_plot(int argc, char **argv)
+{
+  const char *out = NULL;
+  int nd = 0, rc = SL_OK;
+  const char **dirs = calloc((size_t)argc + 1, sizeof *dirs);
+  if (!dirs) return report(sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory"));
+  for (int i = 0; i < argc && rc == SL_OK; i++) {
+    if (!strcmp(argv[i], "-o")) {
+      if (++i >= argc || out)
+        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                          out ? "-o given twice" : "-o needs a FILE.png");
+      else
+        out = argv[i];
+    } else if (argv[i][0] == '-' && argv[i][1]) {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "unknown option '%s' (see softlevel plot --help)", argv[i]);
+    } else {
+      dirs[nd++] = argv[i];
+    }
+  }
+  if (rc == SL_OK && nd == 0)
+    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                      "plot needs at least one result DIR (see softlevel plot --help)");
+  if (rc == SL_OK) rc = sl_plot_write(dirs, nd, out, stdout);
+  free(dirs);
+  return report(rc);
+}
+
 /* The exit status after a command whose output went to stdout: a write
  * that failed there (checked once, at the end, so that a run's results are
  * written whatever happens to its table) turns success into fail_code. */
@@ -559,6 +599,7 @@ static int dispatch(int argc, char **argv)
     sl_deck_finalize();
     return rc;
   }
+  if (!strcmp(cmd, "plot")) return cmd_plot(argc - 2, argv + 2);
   fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
   usage(stderr);
   return EXIT_USAGE;

@@ -1,0 +1,572 @@
+/*
+ * plot.c - `softlevel plot`: the pictures of one or several results (see
+ * sl_plot.h for the panels and the formulas).
+ *
+ * gnuplot reads profiles.csv itself: its time blocks are apart by two empty
+ * lines (SL_PROFILES_BLOCK_SEP), so `index k` is output time k.  What needs
+ * arithmetic (T = gamma h0^3 t/eta, the local exponent) is computed here and
+ * handed over in a small data file, one gnuplot index per result.
+ *
+ * Units in the pictures: x in um, h and delta in nm, w in um, T in um^4, t
+ * in s.  Files: the script, the data and the PNG are created with mkstemp
+ * next to the PNG's final name; gnuplot writes the PNG under its temporary
+ * name, which is renamed into place once gnuplot has exited 0 and the file
+ * starts with the PNG signature.  The temporary files are removed on every
+ * path.
+ */
+#include "sl_plot.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <spawn.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cJSON.h>
+
+#include "sl_compare.h"
+#include "sl_error.h"
+#include "sl_text.h"
+
+extern char **environ;
+
+#define PATH_CAP 4096
+
+/* What the pictures need from one result. */
+typedef struct {
+  const char *dir;
+  double h0, h1, h2, gamma, eta, x_step; /* SI */
+  char status[32];
+  long ntimes;                   /* series rows = profiles.csv blocks (t = 0 included) */
+  double *t, *w, *xd, *hd, *xb, *hb, *n; /* ntimes each; NaN where undefined */
+  int has_exponent_column;
+} result;
+
+static void result_free(result *r)
+{
+  double **a[] = {&r->t, &r->w, &r->xd, &r->hd, &r->xb, &r->hb, &r->n};
+  for (size_t i = 0; i < sizeof a / sizeof a[0]; i++) {
+    free(*a[i]);
+    *a[i] = NULL;
+  }
+}
+
+static int join(char *out, size_t cap, const char *dir, const char *name)
+{
+  int k = snprintf(out, cap, "%s/%s", dir, name);
+  if (k < 0 || (size_t)k >= cap) SL_ERROR(SL_ERR_USAGE, "path too long: %s/%s", dir, name);
+  return SL_OK;
+}
+
+/* The whole of a small text file (malloc'ed), or NULL (errno set). */
+static char *slurp(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  char *buf = NULL;
+  size_t len = 0, cap = 0;
+  for (;;) {
+    if (len + 4097 > cap) {
+      cap = 2 * cap + 8192;
+      char *nb = realloc(buf, cap);
+      if (!nb) {
+        free(buf);
+        fclose(f);
+        errno = ENOMEM;
+        return NULL;
+      }
+      buf = nb;
+    }
+    size_t k = fread(buf + len, 1, 4096, f);
+    len += k;
+    if (k < 4096) break;
+  }
+  int bad = ferror(f);
+  fclose(f);
+  if (bad) {
+    free(buf);
+    errno = EIO;
+    return NULL;
+  }
+  buf[len] = '\0';
+  return buf;
+}
+
+static double json_number(const cJSON *o, const char *key)
+{
+  const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+  return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* [initial] x_step = NUMBER m in deck.ini, or NAN when there is none. */
+static double deck_x_step(const char *dir)
+{
+  char path[PATH_CAP];
+  if (join(path, sizeof path, dir, "deck.ini") < 0) return NAN;
+  FILE *f = fopen(path, "r");
+  if (!f) return NAN;
+  char line[512];
+  int in_initial = 0;
+  double x = NAN;
+  while (fgets(line, sizeof line, f)) {
+    char *s = line + strspn(line, " \t");
+    if (*s == '[') {
+      in_initial = !strncmp(s, "[initial]", 9);
+      continue;
+    }
+    if (!in_initial || strncmp(s, "x_step", 6)) continue;
+    s += 6 + strspn(s + 6, " \t");
+    if (*s != '=') continue;
+    char *end;
+    double v = strtod(s + 1, &end);
+    end += strspn(end, " \t");
+    if (end != s + 1 && *end == 'm' && isfinite(v)) x = v;
+  }
+  fclose(f);
+  return x;
+}
+
+/* summary.json: the parameters, status and x_step. */
+static int read_summary(const char *dir, result *r)
+{
+  char path[PATH_CAP];
+  SL_TRY(join(path, sizeof path, dir, "summary.json"));
+  char *text = slurp(path);
+  if (!text)
+    SL_ERROR(SL_ERR_USAGE, "'%s' is not a result directory: cannot read %s: %s", dir, path,
+             strerror(errno));
+  cJSON *root = cJSON_Parse(text);
+  free(text);
+  const cJSON *par = root ? cJSON_GetObjectItemCaseSensitive(root, "parameters") : NULL;
+  const cJSON *st = root ? cJSON_GetObjectItemCaseSensitive(root, "status") : NULL;
+  if (!cJSON_IsObject(par) || !cJSON_IsString(st)) {
+    cJSON_Delete(root);
+    SL_ERROR(SL_ERR_USAGE, "%s: not a softlevel summary (no \"parameters\" or \"status\")", path);
+  }
+  snprintf(r->status, sizeof r->status, "%s", st->valuestring);
+  r->h1 = json_number(par, "h1_m");
+  r->h2 = json_number(par, "h2_m");
+  r->h0 = json_number(par, "h0_m");
+  if (!isfinite(r->h0)) r->h0 = r->h1 + 0.5 * r->h2;
+  r->gamma = json_number(par, "gamma_N_per_m");
+  r->eta = json_number(par, "eta_Pa_s");
+  r->x_step = json_number(par, "x_step_m");
+  cJSON_Delete(root);
+  if (!isfinite(r->x_step)) r->x_step = deck_x_step(dir);
+  if (!isfinite(r->x_step)) r->x_step = 0.0;
+  const char *bad = !(r->h1 > 0) ? "h1_m" : !(r->h2 > 0) ? "h2_m" : !(r->h0 > 0) ? "h0_m"
+                    : !(r->gamma > 0) ? "gamma_N_per_m" : !(r->eta > 0) ? "eta_Pa_s" : NULL;
+  if (bad) SL_ERROR(SL_ERR_USAGE, "%s: parameters.%s is not a positive number", path, bad);
+  return SL_OK;
+}
+
+/* The columns of series.csv the pictures use, by name (a later version may
+ * add columns anywhere); empty fields are NaN. */
+static int read_series(const char *dir, result *r)
+{
+  char path[PATH_CAP];
+  SL_TRY(join(path, sizeof path, dir, "series.csv"));
+  char *text = slurp(path);
+  if (!text) SL_ERROR(SL_ERR_USAGE, "cannot read %s: %s", path, strerror(errno));
+  static const char *const want[] = {"t_s", "w_m", "x_dip_m", "h_dip_m", "x_bump_m",
+                                     "h_bump_m", "w_exponent"};
+  enum { NW = sizeof want / sizeof want[0] };
+  int col[NW];
+  for (int k = 0; k < NW; k++) col[k] = -1;
+  char *save = NULL, *line = strtok_r(text, "\n", &save);
+  int ncol = 0;
+  for (char *c = line, *e; c; c = e ? e + 1 : NULL, ncol++) {
+    e = strchr(c, ',');
+    size_t len = e ? (size_t)(e - c) : strcspn(c, "\r");
+    for (int k = 0; k < NW; k++)
+      if (strlen(want[k]) == len && !strncmp(c, want[k], len)) col[k] = ncol;
+  }
+  int rc = SL_OK;
+  for (int k = 0; k < NW - 1 && rc == SL_OK; k++)
+    if (col[k] < 0)
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "%s:1: no column %s: not a softlevel series", path, want[k]);
+  r->has_exponent_column = col[NW - 1] >= 0;
+  long cap = 0;
+  double **dst[NW] = {&r->t, &r->w, &r->xd, &r->hd, &r->xb, &r->hb, &r->n};
+  while (rc == SL_OK && (line = strtok_r(NULL, "\n", &save))) {
+    if (r->ntimes == cap) {
+      cap = cap ? 2 * cap : 64;
+      for (int k = 0; k < NW; k++) {
+        double *q = realloc(*dst[k], (size_t)cap * sizeof *q);
+        if (!q) {
+          rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                            "out of memory reading %s", path);
+          break;
+        }
+        *dst[k] = q;
+      }
+      if (rc) break;
+    }
+    for (int k = 0; k < NW; k++) (*dst[k])[r->ntimes] = NAN;
+    int c = 0;
+    for (char *f = line, *e; f; f = e ? e + 1 : NULL, c++) {
+      e = strchr(f, ',');
+      for (int k = 0; k < NW; k++)
+        if (col[k] == c) {
+          char *end;
+          double v = strtod(f, &end);
+          if (end != f) (*dst[k])[r->ntimes] = v;
+        }
+    }
+    r->ntimes++;
+  }
+  free(text);
+  if (rc == SL_OK && r->ntimes == 0)
+    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "%s: no rows", path);
+  if (rc == SL_OK && !r->has_exponent_column) {
+    /* d ln w / d ln t over the output times t > 0 where w is defined:
+     * centred where both neighbours are, one-sided at the ends */
+    for (long i = 0; i < r->ntimes; i++) {
+      r->n[i] = NAN;
+      if (!(r->t[i] > 0) || !(r->w[i] > 0)) continue;
+      long a = i, b = i;
+      if (i > 0 && r->t[i - 1] > 0 && r->w[i - 1] > 0) a = i - 1;
+      if (i + 1 < r->ntimes && r->w[i + 1] > 0) b = i + 1;
+      if (a != b) r->n[i] = log(r->w[b] / r->w[a]) / log(r->t[b] / r->t[a]);
+    }
+  }
+  return rc;
+}
+
+/* A path in a gnuplot single-quoted string ('' stands for ') - or, for a
+ * legend, the printable form of a name (sl_text_printable) the same way. */
+static void gp_quoted(FILE *f, const char *s)
+{
+  fputc('\'', f);
+  for (; *s; s++) {
+    if (*s == '\'') fputc('\'', f);
+    fputc(*s, f);
+  }
+  fputc('\'', f);
+}
+
+static void gp_label(FILE *f, const char *name)
+{
+  char shown[SL_TEXT_CAP(512)];
+  char cut[512];
+  snprintf(cut, sizeof cut, "%s", name);
+  gp_quoted(f, sl_text_printable(shown, sizeof shown, cut));
+}
+
+/* Colours: one per output time (one result, dark to light along a
+ * rainbow), or one per result (several: as far apart as possible). */
+static const char *const colour[] = {"#1b2a8c", "#1f78b4", "#33a02c", "#b2a300", "#ff7f00",
+                                     "#e31a1c", "#6a3d9a", "#8c564b", "#e377c2", "#17becf",
+                                     "#7f7f7f", "#000000"};
+#define NCOLOUR ((long)(sizeof colour / sizeof colour[0]))
+static const char *const dir_colour[] = {"#1f4e9c", "#d62728", "#2ca02c", "#ff7f00",
+                                         "#9467bd", "#8c564b", "#e377c2", "#17becf",
+                                         "#7f7f7f", "#bcbd22"};
+#define NDIRCOLOUR ((int)(sizeof dir_colour / sizeof dir_colour[0]))
+
+/* One plot clause per result and time: profiles.csv column col (3 h, 4
+ * delta) in nm against x in um. */
+static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_key)
+{
+  fputs("plot ", gp);
+  int first = 1;
+  for (int d = 0; d < nr; d++) {
+    char path[PATH_CAP];
+    snprintf(path, sizeof path, "%s/profiles.csv", r[d].dir);
+    for (long k = 0; k < r[d].ntimes; k++) {
+      if (!first) fputs(", \\\n     ", gp);
+      first = 0;
+      gp_quoted(gp, path);
+      fprintf(gp, " skip 1 index %ld using ($2*1e6):($%d*1e9) with lines lw %s lc rgb '%s'", k,
+              col, nr == 1 ? "1.6" : "1.2",
+              nr == 1 ? colour[k % NCOLOUR] : dir_colour[d % NDIRCOLOUR]);
+      if (!with_key) fputs(" notitle", gp);
+      else if (nr == 1) fprintf(gp, " title 't = %g s'", r[d].t[k]);
+      else if (k == 0) {
+        fputs(" title ", gp);
+        gp_label(gp, r[d].dir);
+      } else {
+        fputs(" notitle", gp);
+      }
+    }
+  }
+  fputc('\n', gp);
+}
+
+/* The script into gp: data is the file of the width and exponent. */
+static void write_script(FILE *gp, const result *r, int nr, const char *png, const char *data)
+{
+  fputs("if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+        "  set terminal pngcairo size 1500,1500 font ',11'\n"
+        "} else {\n  set terminal png size 1500,1500\n}\n",
+        gp);
+  fputs("set output ", gp);
+  gp_quoted(gp, png);
+  fputs("\nset datafile separator comma\nset grid lc rgb '#dddddd'\n"
+        "set key noenhanced\nset multiplot layout 3,2\n",
+        gp);
+
+  /* ranges of the close-ups, over every result and output time t > 0 */
+  double xs = r[0].x_step, dmin = INFINITY, dfar = -INFINITY, bmax = -INFINITY,
+         bfar = INFINITY, xdl = INFINITY, xbr = -INFINITY;
+  for (int d = 0; d < nr; d++) {
+    dfar = fmax(dfar, r[d].h1 * 1e9);
+    bfar = fmin(bfar, (r[d].h1 + r[d].h2) * 1e9);
+    for (long k = 0; k < r[d].ntimes; k++) {
+      if (!(r[d].t[k] > 0)) continue;
+      if (isfinite(r[d].hd[k])) dmin = fmin(dmin, r[d].hd[k] * 1e9);
+      if (isfinite(r[d].hb[k])) bmax = fmax(bmax, r[d].hb[k] * 1e9);
+      if (isfinite(r[d].xd[k])) xdl = fmin(xdl, r[d].xd[k] * 1e6);
+      if (isfinite(r[d].xb[k])) xbr = fmax(xbr, r[d].xb[k] * 1e6);
+    }
+  }
+  double xsu = xs * 1e6;
+
+  /* 1, 2: the profiles */
+  fprintf(gp, "set title 'surface height h at the output times%s'\n"
+              "set xlabel 'x (um)'\nset ylabel 'h (nm)'\nset key left top\n",
+          nr > 1 ? " (a colour per result)" : "");
+  plot_profiles(gp, r, nr, 3, 1);
+  fputs("set title 'vertical displacement of the solid surface delta'\n"
+        "set ylabel 'delta (nm)'\nset key right top\n",
+        gp);
+  plot_profiles(gp, r, nr, 4, 0);
+
+  /* 3, 4: close-ups; the window from the dips and bumps of series.csv */
+  if (isfinite(dmin) && isfinite(xdl) && xdl < xsu) {
+    double depth = fmax(dfar - dmin, 1e-3);
+    fprintf(gp, "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n", xsu - 1.4 * (xsu - xdl),
+            xsu, dmin - 0.6 * depth, dfar + 1.2 * depth);
+  }
+  fprintf(gp, "set title 'close-up: the dip on the thin side (step at x = %g um)'\n"
+              "set ylabel 'h (nm)'\nset key left bottom\n",
+          xsu);
+  plot_profiles(gp, r, nr, 3, 0);
+  fputs("set autoscale x\nset autoscale y\n", gp);
+  if (isfinite(bmax) && isfinite(xbr) && xbr > xsu) {
+    double height = fmax(bmax - bfar, 1e-3);
+    fprintf(gp, "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n", xsu, xsu + 1.4 * (xbr - xsu),
+            bfar - 1.2 * height, bmax + 0.6 * height);
+  }
+  fputs("set title 'close-up: the bump on the thick side'\n", gp);
+  plot_profiles(gp, r, nr, 3, 0);
+  fputs("set autoscale x\nset autoscale y\n", gp);
+
+  /* 5: w against T, with the slopes 1/4 and 1/6 through the first result's
+   * last point (times 0.7, below the data) */
+  double Ta = NAN, wa = NAN;
+  for (long k = r[0].ntimes - 1; k >= 0 && !isfinite(Ta); k--)
+    if (r[0].t[k] > 0 && r[0].w[k] > 0) {
+      Ta = r[0].gamma * pow(r[0].h0, 3) * r[0].t[k] / r[0].eta * 1e24;
+      wa = 0.7 * r[0].w[k] * 1e6;
+    }
+  fputs("set logscale xy\nset format x '10^{%T}'\nset format y '%g'\n"
+        "set title 'levelling width w = x(h1 + 0.6 h2) - x(h1 + 0.4 h2)'\n"
+        "set xlabel 'T = gamma h0^3 t / eta (um^4)'\nset ylabel 'w (um)'\nset key left top\n"
+        "plot ",
+        gp);
+  for (int d = 0; d < nr; d++) {
+    if (d) fputs(", \\\n     ", gp);
+    gp_quoted(gp, data);
+    fprintf(gp, " index %d using 1:2 with linespoints pt 7 ps 1.1 lw 1.6 lc rgb '%s' title ", d,
+            nr == 1 ? colour[0] : dir_colour[d % NDIRCOLOUR]);
+    gp_label(gp, nr > 1 ? r[d].dir : "w");
+  }
+  if (isfinite(Ta))
+    fprintf(gp, ", \\\n     %.9g*(x/%.9g)**0.25 with lines dt 2 lw 1.4 lc rgb '#444444' "
+                "title 'slope 1/4', \\\n     %.9g*(x/%.9g)**(1./6) with lines dt 4 lw 1.4 "
+                "lc rgb '#999999' title 'slope 1/6'",
+            wa, Ta, wa, Ta);
+  fputc('\n', gp);
+
+  /* 6: the local exponent */
+  fprintf(gp, "unset logscale y\nset format y '%%g'\nset logscale x\nset yrange [0:0.3<*]\n"
+              "set title 'local exponent d ln w / d ln t (%s)'\n"
+              "set xlabel 't (s)'\nset ylabel 'd ln w / d ln t'\nset key right top\nplot ",
+          r[0].has_exponent_column ? "series.csv w_exponent"
+                                   : "centred finite difference of the output times");
+  for (int d = 0; d < nr; d++) {
+    if (d) fputs(", \\\n     ", gp);
+    gp_quoted(gp, data);
+    fprintf(gp, " index %d using 3:4 with linespoints pt 7 ps 1.1 lw 1.6 lc rgb '%s' title ", d,
+            nr == 1 ? colour[0] : dir_colour[d % NDIRCOLOUR]);
+    gp_label(gp, nr > 1 ? r[d].dir : "d ln w / d ln t");
+  }
+  fputs(", \\\n     0.25 with lines dt 2 lw 1.4 lc rgb '#444444' title '1/4', \\\n"
+        "     1./6 with lines dt 4 lw 1.4 lc rgb '#999999' title '1/6'\n"
+        "unset multiplot\n",
+        gp);
+}
+
+/* The data of panels 5 and 6: T (um^4), w (um), t (s), exponent; one index
+ * per result; rows only where t > 0 and w is defined (the exponent may be
+ * NaN, which gnuplot skips). */
+static void write_data(FILE *f, const result *r, int nr)
+{
+  for (int d = 0; d < nr; d++) {
+    if (d) fputs("\n\n", f);
+    int rows = 0;
+    for (long k = 0; k < r[d].ntimes; k++) {
+      if (!(r[d].t[k] > 0) || !(r[d].w[k] > 0)) continue;
+      double T = r[d].gamma * pow(r[d].h0, 3) * r[d].t[k] / r[d].eta * 1e24;
+      fprintf(f, "%.9g,%.9g,%.9g,%.9g\n", T, r[d].w[k] * 1e6, r[d].t[k],
+              isfinite(r[d].n[k]) ? r[d].n[k] : NAN);
+      rows++;
+    }
+    /* an index without a point would stop gnuplot ("no valid points"):
+     * a row it cannot draw on log axes keeps the index */
+    if (!rows) fputs("nan,nan,nan,nan\n", f);
+  }
+}
+
+/* A temporary file "<png>.XXXXXX" (name into tmp, PATH_CAP + 8 bytes),
+ * opened for writing, or NULL with the error recorded. */
+static FILE *temp_file(char *tmp, const char *png)
+{
+  snprintf(tmp, PATH_CAP + 8, "%s.XXXXXX", png);
+  int fd = mkstemp(tmp);
+  FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+  if (!f) {
+    int err = errno;
+    if (fd >= 0) {
+      close(fd);
+      unlink(tmp);
+    }
+    tmp[0] = '\0';
+    sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot create a file next to '%s': %s",
+                 png, strerror(err));
+  }
+  return f;
+}
+
+/* Run `gnuplot script`; SL_OK when it exits 0. */
+static int run_gnuplot(const char *script, const char *png)
+{
+  char *argv[] = {"gnuplot", (char *)script, NULL};
+  pid_t pid;
+  int err = posix_spawnp(&pid, "gnuplot", NULL, NULL, argv, environ);
+  if (err == ENOENT)
+    SL_ERROR(SL_ERR_IO, "gnuplot is not on PATH: it draws '%s' (Debian: apt-get install "
+             "gnuplot-nox, or make deps)", png);
+  if (err) SL_ERROR(SL_ERR_IO, "cannot start gnuplot: %s", strerror(err));
+  int st;
+  while (waitpid(pid, &st, 0) < 0)
+    if (errno != EINTR) SL_ERROR(SL_ERR_IO, "waiting for gnuplot: %s", strerror(errno));
+  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 127)
+      SL_ERROR(SL_ERR_IO, "gnuplot is not on PATH: it draws '%s' (Debian: apt-get install "
+               "gnuplot-nox, or make deps)", png);
+    SL_ERROR(SL_ERR_IO, "gnuplot failed (%s %d) drawing '%s'",
+             WIFEXITED(st) ? "exit status" : "signal",
+             WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), png);
+  }
+  return SL_OK;
+}
+
+/* The image gnuplot wrote: a PNG, made durable, with the mode of a file
+ * created the ordinary way (0666 less the umask; mkstemp made it 0600). */
+static int check_png(const char *tmp, const char *png)
+{
+  mode_t um = umask(0);
+  umask(um);
+  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  int fd = open(tmp, O_RDONLY | O_NOFOLLOW);
+  if (fd >= 0) fchmod(fd, 0666 & ~um);
+  unsigned char head[8];
+  int ok = fd >= 0 && read(fd, head, 8) == 8 && !memcmp(head, sig, 8);
+  int synced = fd >= 0 && fsync(fd) == 0;
+  if (fd >= 0) close(fd);
+  if (!ok) SL_ERROR(SL_ERR_IO, "gnuplot wrote no PNG drawing '%s'", png);
+  if (!synced) SL_ERROR(SL_ERR_IO, "cannot write '%s': %s", png, strerror(errno));
+  return SL_OK;
+}
+
+int sl_plot_write(const char *const *dirs, int ndirs, const char *png, FILE *log)
+{
+  if (!dirs || ndirs < 1) SL_ERROR(SL_ERR_INVALID, "sl_plot_write: no directory");
+  char def[PATH_CAP];
+  if (!png) {
+    SL_TRY(join(def, sizeof def, dirs[0], "plot.png"));
+    png = def;
+  }
+  size_t pl = strlen(png);
+  if (pl < 4 || strcmp(png + pl - 4, ".png") != 0)
+    SL_ERROR(SL_ERR_USAGE, "-o '%s': the picture's name must end in .png", png);
+  if (pl >= PATH_CAP - 64) SL_ERROR(SL_ERR_USAGE, "path too long: %s", png);
+  if (strpbrk(png, "\n\r")) SL_ERROR(SL_ERR_USAGE, "-o: a name with a line break cannot be drawn");
+
+  result *r = calloc((size_t)ndirs, sizeof *r);
+  if (!r) SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  int rc = SL_OK;
+  for (int d = 0; d < ndirs && rc == SL_OK; d++) {
+    r[d].dir = dirs[d];
+    if (strpbrk(dirs[d], "\n\r")) {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "a directory name with a line break cannot be drawn by gnuplot");
+      break;
+    }
+    struct stat sb;
+    int there = stat(dirs[d], &sb) == 0;
+    if (!there || !S_ISDIR(sb.st_mode)) {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "'%s' is not a result directory: %s", dirs[d],
+                        there ? "not a directory" : strerror(errno));
+      break;
+    }
+    /* the whole result, as compare checks it: a directory against itself */
+    sl_compare_opts co = {1e300, SL_COMPARE_CSV, 1, 0.0};
+    int c = sl_compare_dirs(dirs[d], dirs[d], &co, NULL);
+    if (c < 0) {
+      char why[2048];
+      snprintf(why, sizeof why, "%s", sl_error_message());
+      rc = sl_error_set(c == SL_ERR_NOMEM ? c : SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "'%s' is not a result that can be drawn: %s", dirs[d], why);
+      break;
+    }
+    if ((rc = read_summary(dirs[d], &r[d])) < 0) break;
+    rc = read_series(dirs[d], &r[d]);
+  }
+
+  char script[PATH_CAP + 8] = "", data[PATH_CAP + 8] = "", img[PATH_CAP + 8] = "";
+  FILE *fs = NULL, *fd = NULL, *fi = NULL;
+  if (rc == SL_OK && !(fi = temp_file(img, png))) rc = SL_ERR_IO;
+  if (rc == SL_OK && !(fd = temp_file(data, png))) rc = SL_ERR_IO;
+  if (rc == SL_OK && !(fs = temp_file(script, png))) rc = SL_ERR_IO;
+  if (fi) fclose(fi); /* gnuplot writes it */
+  if (rc == SL_OK) {
+    write_data(fd, r, ndirs);
+    write_script(fs, r, ndirs, img, data);
+    int bad = ferror(fd) | ferror(fs);
+    bad |= fclose(fd) != 0;
+    bad |= fclose(fs) != 0;
+    fd = fs = NULL;
+    if (bad)
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "cannot write the gnuplot script next to '%s': %s", png,
+                        strerror(errno));
+  }
+  if (rc == SL_OK) rc = run_gnuplot(script, png);
+  if (rc == SL_OK) rc = check_png(img, png);
+  if (rc == SL_OK && rename(img, png) != 0)
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot rename '%s' to '%s': %s",
+                      img, png, strerror(errno));
+  else if (rc == SL_OK)
+    img[0] = '\0';
+  if (fd) fclose(fd);
+  if (fs) fclose(fs);
+  if (script[0]) unlink(script);
+  if (data[0]) unlink(data);
+  if (img[0]) unlink(img);
+  if (rc == SL_OK && log) {
+    char shown[SL_TEXT_CAP(PATH_CAP)];
+    fprintf(log, "wrote %s\n", sl_text_printable(shown, sizeof shown, png));
+  }
+  for (int d = 0; d < ndirs; d++) result_free(&r[d]);
+  free(r);
+  return rc;
+}

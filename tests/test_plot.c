@@ -1,0 +1,219 @@
+/*
+ * test_plot.c - `softlevel plot` end to end, on small real runs: valid PNGs
+ * (signature, IHDR size, not trivially small) for one and several results,
+ * directory names gnuplot must not read as syntax, the refusals (exit 2) of
+ * what is not a whole result, and gnuplot missing (exit 1).
+ */
+#include <criterion/criterion.h>
+#include <dirent.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static const char *bin(void)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  return b && b[0] ? b : "bin/softlevel";
+}
+
+/* A shell command line, its stdout and stderr into dir/out.txt; the exit status. */
+static int sh(const char *dir, const char *fmt, ...)
+{
+  char cmd[8192], line[8000];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  snprintf(cmd, sizeof cmd, "%s >'%s/out.txt' 2>&1", line, dir);
+  int st = system(cmd);
+  cr_assert(WIFEXITED(st), "'%s' did not exit", line);
+  return WEXITSTATUS(st);
+}
+
+static char *out_text(const char *dir)
+{
+  char path[4200];
+  snprintf(path, sizeof path, "%s/out.txt", dir);
+  FILE *f = fopen(path, "r");
+  static char buf[1 << 14];
+  size_t n = f ? fread(buf, 1, sizeof buf - 1, f) : 0;
+  buf[n] = '\0';
+  if (f) fclose(f);
+  return buf;
+}
+
+/* A fresh directory with two small runs (128 cells, 3 output times): res
+ * (elastic, nonlinear) and "it's rigid" (a quote and a space in its name). */
+static char *make_runs(void)
+{
+  char tmpl[] = "/tmp/sl_test_plot_XXXXXX";
+  char *d = mkdtemp(tmpl);
+  cr_assert(d);
+  d = strdup(d);
+  char deck[4200];
+  snprintf(deck, sizeof deck, "%s/small.deck", d);
+  FILE *f = fopen(deck, "w");
+  cr_assert(f);
+  fprintf(f, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+             "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
+             "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
+             "[time]\noutputs = 100 s, 1000 s, 1e4 s\n");
+  fclose(f);
+  cr_assert_eq(sh(d, "%s run %s -o %s/res -q", bin(), deck, d), 0, "%s", out_text(d));
+  cr_assert_eq(sh(d, "%s run %s -o \"%s/it's rigid\" -q --set substrate.type=rigid", bin(), deck,
+                  d),
+               0, "%s", out_text(d));
+  return d;
+}
+
+static void remove_tree(char *d)
+{
+  char cmd[4300];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
+  cr_expect_eq(system(cmd), 0);
+  free(d);
+}
+
+/* The PNG at path: signature, IHDR first with width x height; returns its
+ * size in bytes. */
+static long expect_png(const char *path, uint32_t width, uint32_t height)
+{
+  FILE *f = fopen(path, "rb");
+  cr_assert(f, "no %s", path);
+  unsigned char b[24];
+  cr_assert_eq(fread(b, 1, 24, f), 24, "%s is too short", path);
+  fseek(f, 0, SEEK_END);
+  long size = ftell(f);
+  fclose(f);
+  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  cr_expect(!memcmp(b, sig, 8), "%s: no PNG signature", path);
+  cr_expect(!memcmp(b + 8, "\0\0\0\rIHDR", 8), "%s: IHDR is not the first chunk", path);
+  uint32_t w = (uint32_t)b[16] << 24 | (uint32_t)b[17] << 16 | (uint32_t)b[18] << 8 | b[19];
+  uint32_t h = (uint32_t)b[20] << 24 | (uint32_t)b[21] << 16 | (uint32_t)b[22] << 8 | b[23];
+  cr_expect_eq(w, width, "%s: width %u", path, w);
+  cr_expect_eq(h, height, "%s: height %u", path, h);
+  /* six panels of curves and text: tens of kB; an empty canvas is ~10 kB */
+  cr_expect_gt(size, 40000, "%s: %ld bytes", path, size);
+  return size;
+}
+
+/* The names in dir, sorted, space separated. */
+static char *listing(const char *dir)
+{
+  struct dirent **e;
+  int n = scandir(dir, &e, NULL, alphasort);
+  cr_assert(n >= 0);
+  static char buf[4096];
+  buf[0] = '\0';
+  for (int i = 0; i < n; i++) {
+    if (e[i]->d_name[0] != '.') {
+      if (buf[0]) strcat(buf, " ");
+      strncat(buf, e[i]->d_name, sizeof buf - strlen(buf) - 2);
+    }
+    free(e[i]);
+  }
+  free(e);
+  return buf;
+}
+
+Test(plot, one_result_default_name, .timeout = 60)
+{
+  char *d = make_runs();
+  cr_assert_eq(sh(d, "%s plot %s/res", bin(), d), 0, "%s", out_text(d));
+  char png[4200];
+  snprintf(png, sizeof png, "%s/res/plot.png", d);
+  expect_png(png, 1500, 1500);
+  cr_expect(strstr(out_text(d), "wrote ") && strstr(out_text(d), "plot.png"), "%s", out_text(d));
+  /* nothing else left behind (the script, the data, the temporary PNG) */
+  char res[4200];
+  snprintf(res, sizeof res, "%s/res", d);
+  cr_expect_str_eq(listing(res), "deck.ini plot.png profiles.csv series.csv summary.json");
+  /* a readable file like any other, not mkstemp's 0600 */
+  struct stat st;
+  cr_assert_eq(stat(png, &st), 0);
+  cr_expect_eq(st.st_mode & 0044, 0044, "mode %o", (unsigned)st.st_mode);
+  remove_tree(d);
+}
+
+Test(plot, several_results_overlaid, .timeout = 60)
+{
+  char *d = make_runs();
+  cr_assert_eq(sh(d, "mkdir '%s/pics' && %s plot '%s/res' \"%s/it's rigid\" -o '%s/pics/both.png'",
+                  d, bin(), d, d, d),
+               0, "%s", out_text(d));
+  char png[4200], pics[4200];
+  snprintf(png, sizeof png, "%s/pics/both.png", d);
+  snprintf(pics, sizeof pics, "%s/pics", d);
+  long both = expect_png(png, 1500, 1500);
+  cr_expect_str_eq(listing(pics), "both.png");
+  /* more curves than one result's (the same picture size) */
+  cr_assert_eq(sh(d, "%s plot '%s/res' -o '%s/pics/one.png'", bin(), d, d), 0, "%s", out_text(d));
+  snprintf(png, sizeof png, "%s/pics/one.png", d);
+  long one = expect_png(png, 1500, 1500);
+  cr_expect_neq(one, both);
+  /* a second plot replaces the first */
+  cr_assert_eq(sh(d, "%s plot \"%s/it's rigid\" '%s/res' -o '%s/pics/both.png'", bin(), d, d, d),
+               0, "%s", out_text(d));
+  cr_expect_str_eq(listing(pics), "both.png one.png");
+  remove_tree(d);
+}
+
+Test(plot, refuses_what_is_not_a_result, .timeout = 60)
+{
+  char *d = make_runs();
+  /* no directory, a missing one, an empty one, one without profiles.csv */
+  cr_expect_eq(sh(d, "%s plot", bin()), 2);
+  cr_expect(strstr(out_text(d), "at least one result DIR"), "%s", out_text(d));
+  cr_expect_eq(sh(d, "%s plot %s/nonexistent", bin(), d), 2);
+  cr_expect(strstr(out_text(d), "not a result directory"), "%s", out_text(d));
+  cr_expect_eq(sh(d, "mkdir %s/empty && %s plot %s/empty", d, bin(), d), 2);
+  cr_expect(strstr(out_text(d), "summary.json"), "%s", out_text(d));
+  cr_expect_eq(sh(d, "mkdir %s/noprof && cp %s/res/summary.json %s/res/series.csv %s/noprof/ && "
+                  "%s plot %s/noprof",
+                  d, d, d, d, bin(), d),
+               2);
+  cr_expect(strstr(out_text(d), "profiles.csv"), "%s", out_text(d));
+  /* profiles.csv cut inside a block, and at a block boundary (before the
+   * separator of the last time: a whole number of profiles) */
+  cr_expect_eq(sh(d, "cp -r %s/res %s/cut && head -n 300 %s/res/profiles.csv > %s/cut/profiles.csv"
+                  " && %s plot %s/cut",
+                  d, d, d, d, bin(), d),
+               2);
+  cr_expect(strstr(out_text(d), "not a result that can be drawn") &&
+                strstr(out_text(d), "profiles.csv"),
+            "%s", out_text(d));
+  cr_expect_eq(sh(d, "head -n %d %s/res/profiles.csv > %s/cut/profiles.csv && %s plot %s/cut",
+                  1 + 3 * 128 + 2 * 2, d, d, bin(), d),
+               2);
+  cr_expect(strstr(out_text(d), "holds 3 complete output times"), "%s", out_text(d));
+  /* a picture not named .png; an unknown option */
+  cr_expect_eq(sh(d, "%s plot %s/res -o %s/res/profiles.csv", bin(), d, d), 2);
+  cr_expect(strstr(out_text(d), "must end in .png"), "%s", out_text(d));
+  cr_expect_eq(sh(d, "%s plot %s/res --wide", bin(), d), 2);
+  /* nothing was written anywhere */
+  char res[4200], cut[4200];
+  snprintf(res, sizeof res, "%s/res", d);
+  snprintf(cut, sizeof cut, "%s/cut", d);
+  cr_expect_str_eq(listing(res), "deck.ini profiles.csv series.csv summary.json");
+  cr_expect_str_eq(listing(cut), "deck.ini profiles.csv series.csv summary.json");
+  remove_tree(d);
+}
+
+Test(plot, gnuplot_missing_is_exit_1, .timeout = 60)
+{
+  char *d = make_runs();
+  /* softlevel by its absolute path, gnuplot nowhere on PATH */
+  char abs[4200];
+  cr_assert(realpath(bin(), abs), "no %s", bin());
+  cr_expect_eq(sh(d, "PATH=%s/nobin %s plot %s/res", d, abs, d), 1);
+  cr_expect(strstr(out_text(d), "gnuplot is not on PATH"), "%s", out_text(d));
+  char res[4200];
+  snprintf(res, sizeof res, "%s/res", d);
+  cr_expect_str_eq(listing(res), "deck.ini profiles.csv series.csv summary.json");
+  remove_tree(d);
+}
