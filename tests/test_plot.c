@@ -217,3 +217,24 @@ Test(plot, gnuplot_missing_is_exit_1, .timeout = 60)
   cr_expect_str_eq(listing(res), "deck.ini profiles.csv series.csv summary.json");
   remove_tree(d);
 }
+
+/* A w_exponent column in series.csv (a later softlevel writes one) is what
+ * the exponent panel draws: the same result with the column, at a value the
+ * finite difference does not give, is another picture; without it, the same. */
+Test(plot, exponent_column_is_used_when_present, .timeout = 60)
+{
+  char *d = make_runs();
+  cr_assert_eq(sh(d, "cp -r %s/res %s/col && cp -r %s/res %s/same && "
+                  "awk 'NR == 1 { print $0 \",w_exponent\"; next } { print $0 \",0.2385\" }' "
+                  "%s/res/series.csv > %s/col/series.csv && true",
+                  d, d, d, d, d, d),
+               0, "%s", out_text(d));
+  cr_assert_eq(sh(d, "%s plot %s/res && %s plot %s/col && %s plot %s/same", bin(), d, bin(), d,
+                  bin(), d),
+               0, "%s", out_text(d));
+  cr_expect_neq(sh(d, "cmp -s %s/res/plot.png %s/col/plot.png", d, d), 0,
+                "the w_exponent column made no difference");
+  cr_expect_eq(sh(d, "cmp -s %s/res/plot.png %s/same/plot.png", d, d), 0,
+               "two plots of one result differ");
+  remove_tree(d);
+}
