@@ -100,21 +100,16 @@ static void progress(run *r, double t, int final)
     fflush(stderr);
     return;
   }
-  /* progress in log t (progress.h): from the first output time, or for a
-   * single output from the first t > 0 seen here (about CVODE's first step),
-   * to the last; the time left from the wall time spent since lo */
+  /* progress in log t (progress.h) from lo (progress_start) to the last
+   * output time; the time left from the wall time spent since lo */
   double w = now_s(CLOCK_MONOTONIC);
   const double *to = r->p->t_out;
   const size_t nout = r->p->n_outputs;
-  if (r->prog_wall_lo == 0.0 && t > 0.0 && (nout == 1 || t >= to[0])) {
-    r->prog_lo = nout == 1 ? t : to[0];
-    r->prog_wall_lo = w;
-  }
   if (w - r->t_last_progress < 0.2) return;
   r->t_last_progress = w;
   long steps = 0;
   if (r->cv) CVodeGetNumSteps(r->cv, &steps);
-  double lo = r->prog_wall_lo > 0.0 ? r->prog_lo : (nout == 1 ? 0.0 : to[0]);
+  double lo = r->prog_wall_lo > 0.0 ? r->prog_lo : 0.0;
   double hi = to[nout - 1];
   char left[32];
   sl_progress_duration(left, sizeof left,
@@ -126,10 +121,26 @@ static void progress(run *r, double t, int final)
   fflush(stderr);
 }
 
+/* The lower end of the progress in log t: the time of the first
+ * right-hand side after CVODE's first accepted step (not the evaluations of
+ * its initial step estimate, at times far below), or the first output time
+ * if that is earlier.  A levelling run spends about as much wall time per
+ * decade before the first output as after it (the default deck on 8192
+ * cells: 0.27 s from 1e-3 s to 1 s, 0.60 s from 1 s to 1e5 s), so starting
+ * at the first output would show 0 % for a large part of the run. */
+static void progress_start(run *r, double t)
+{
+  long steps = 0;
+  if (!r->cv || CVodeGetNumSteps(r->cv, &steps) != CV_SUCCESS || steps < 1) return;
+  r->prog_lo = fmin(t, r->p->t_out[0]);
+  r->prog_wall_lo = now_s(CLOCK_MONOTONIC);
+}
+
 static int rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
 {
   run *r = ud;
   if (interrupted) return -1;
+  if (r->o->progress && r->prog_wall_lo == 0.0) progress_start(r, t);
   if ((++r->rhs_calls & 63) == 0) progress(r, t, 0);
   return sl_film_rhs(r->F, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
 }

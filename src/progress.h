@@ -10,9 +10,9 @@
  *
  *     f(t) = ln(t/lo) / ln(hi/lo),   clamped to [0, 1],
  *
- * with lo the first output time (or, for a single output, the first time
- * t > 0 the solver reaches, about its first step).  When ln(hi/lo) is not
- * positive (lo >= hi, or lo <= 0) the fraction falls back to t/hi.
+ * with lo about the end of the solver's first step (driver.c's
+ * progress_start).  When ln(hi/lo) is not positive (lo >= hi, or
+ * lo <= 0: not known yet) the fraction falls back to t/hi.
  *
  * The time left assumes the wall time per unit of ln t stays what it has
  * been since t passed lo:
