@@ -41,7 +41,7 @@ typedef struct {
   const char *dir;
   double h0, h1, h2, gamma, eta, x_step; /* SI */
   char status[32];
-  long ntimes;                   /* series rows = profiles.csv blocks (t = 0 included) */
+  long ntimes; /* series rows = profiles.csv blocks (t = 0 included) */
   double *t, *w, *xd, *hd, *xb, *hb, *n; /* ntimes each; NaN where undefined */
   int has_exponent_column;
 } result;
