@@ -12,6 +12,10 @@
  * snapshots; each snapshot is one write per file, not fsync'ed (a disk round
  * trip per output time), and counted complete only when both writes are
  * whole, so a failed write leaves the earlier output times intact.
+ * profiles.csv: every snapshot but the first starts with the block separator
+ * SL_PROFILES_BLOCK_SEP (two empty lines, for gnuplot's `index`), written in
+ * the same write as its rows: after every block except the last, "\n\n",
+ * and a file cut back to its complete records never ends with one.
  *
  * Numbers are printed exactly as printf("%.17g") prints them, but by a faster
  * formatter (sl_output_format_g17): one profile row costs 6 conversions and a
@@ -1029,8 +1033,13 @@ static int copy_rows(outfile *o, const sl_outdir *d, const char *name, const cha
                       "--resume: %s/%s:1: not the header softlevel writes",
                       shown(sp, sizeof sp, d->path), name);
   ssize_t len;
+  int blank = 0; /* empty lines (the block separator) not yet copied */
   while (rc == SL_OK && (len = getline(&line, &cap, f)) >= 0) {
     ln++;
+    if (!strcmp(line, "\n")) { /* copied only with the block that follows it */
+      blank++;
+      continue;
+    }
     char *end;
     double t = strtod(line, &end);
     if (end == line || *end != ',' || line[len - 1] != '\n') {
@@ -1040,6 +1049,24 @@ static int copy_rows(outfile *o, const sl_outdir *d, const char *name, const cha
       break;
     }
     if (t > t_keep) break;
+    if (blank) {
+      if (*rows == 0 || blank != 2) {
+        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                          "--resume: %s/%s:%ld: %d empty lines before this row (two separate "
+                          "output times, nothing else does)",
+                          shown(sp, sizeof sp, d->path), name, ln, blank);
+        break;
+      }
+      if (used + 2 > bufcap) {
+        rc = outfile_write(o, buf, used);
+        used = 0;
+        if (rc != SL_OK) break;
+      }
+      memcpy(buf + used, "\n\n", 2);
+      used += 2;
+      o->good += 2;
+      blank = 0;
+    }
     if (used + (size_t)len > bufcap) {
       rc = outfile_write(o, buf, used);
       used = 0;
@@ -1143,8 +1170,9 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
   if (w->broken)
     SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: an earlier snapshot failed: %s", w->reason);
 
-  /* Each row holds at most 6 numbers of NUM_CAP - 1 characters + separators. */
-  size_t need = (size_t)s->n * (6 * NUM_CAP) + 1;
+  /* Each row holds at most 6 numbers of NUM_CAP - 1 characters + separators;
+   * then the block separator and a NUL. */
+  size_t need = (size_t)s->n * (6 * NUM_CAP) + sizeof SL_PROFILES_BLOCK_SEP;
   if (need > w->cap) {
     char *nb = realloc(w->buf, need);
     if (!nb) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell snapshot", s->n);
@@ -1155,6 +1183,10 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
   char tb[NUM_CAP];
   size_t tl = (size_t)format_g17(tb, s->t, ld64);
   char *q = w->buf;
+  if (w->snapshots > 0) {
+    memcpy(q, SL_PROFILES_BLOCK_SEP, sizeof SL_PROFILES_BLOCK_SEP - 1);
+    q += sizeof SL_PROFILES_BLOCK_SEP - 1;
+  }
   for (long i = 0; i < s->n; i++) {
     memcpy(q, tb, tl);
     q += tl;

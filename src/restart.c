@@ -231,9 +231,27 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
   }
   long row = 0, blocks = 0;
   double tb = NAN, tprev = NAN, tfirst = NAN, tbest = NAN;
-  int found = 0;
+  int found = 0, blank = 0;
   while (!found && getline(&line, &cap, f) >= 0) {
     ln++;
+    /* the block separator: two empty lines between output times, nowhere else
+     * (none at all in a file of softlevel 0.1.0) */
+    if (!strcmp(line, "\n")) {
+      if (row != 0 || blocks == 0) {
+        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                          "%s:%ld: an empty line inside an output time", sp, ln);
+        goto done;
+      }
+      blank++;
+      continue;
+    }
+    if (row == 0 && blocks > 0 && blank != 0 && blank != 2) {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s:%ld: %d empty lines before this output time (two separate output "
+                        "times)", sp, ln, blank);
+      goto done;
+    }
+    blank = 0;
     double v[6];
     if (parse_row(line, v) != 0) {
       rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
@@ -290,6 +308,11 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
   if (!found && ferror(f)) {
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "cannot read %s: %s", sp,
                       strerror(errno));
+    goto done;
+  }
+  if (!found && blank) {
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s:%ld: the file ends with an empty line (cut after a separator)", sp, ln);
     goto done;
   }
   if (!found && row != 0) {

@@ -137,6 +137,7 @@ static void read_result(const char *dir, long n, result *r)
   long i = 0;
   double v[6];
   while (fgets(line, sizeof line, f)) {
+    if (!strcmp(line, "\n")) continue; /* the block separator */
     cr_assert(i < n * r->nt);
     cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4],
                         &v[5]), 6);

@@ -148,6 +148,7 @@ static void read_profiles(const char *dir, long n, profiles *r)
   cr_assert(fgets(line, sizeof line, f));
   long i = 0;
   while (fgets(line, sizeof line, f)) {
+    if (!strcmp(line, "\n")) continue; /* the block separator */
     double v[6];
     cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4, v + 5),
                  6);
@@ -441,12 +442,14 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   char *sj = join(a, "summary.json"), *pf = join(a, "profiles.csv");
   expect_refused("/nonexistent/sl_restart", NAN, &p, "/nonexistent/sl_restart/summary.json",
                  NULL, NULL);
-  /* cut profiles.csv in the middle of the last block: row 1 + 5*512 + 100 */
+  /* cut profiles.csv in the middle of the last block: the header, 5 blocks of
+   * 512 rows with their separators (2 empty lines before every block but the
+   * first), then 100 rows */
   char cmd[4096];
-  snprintf(cmd, sizeof cmd, "head -n %d '%s' > '%s.cut' && mv '%s.cut' '%s'", 1 + 5 * 512 + 100,
-           pf, pf, pf, pf);
+  snprintf(cmd, sizeof cmd, "head -n %d '%s' > '%s.cut' && mv '%s.cut' '%s'",
+           1 + 5 * 512 + 2 * 5 + 100, pf, pf, pf, pf);
   cr_assert_eq(system(cmd), 0);
-  expect_refused(a, NAN, &p, "profiles.csv:2661", "ends inside the output time 10000 s",
+  expect_refused(a, NAN, &p, "profiles.csv:2671", "ends inside the output time 10000 s",
                  "100 of 512");
   /* an earlier time is still there */
   double *D = malloc((size_t)p.cells * sizeof *D), t0;
@@ -457,12 +460,13 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   snprintf(cmd, sizeof cmd, "sed '0,/^1000,/s/^1000,[^,]*,/1000,-1e-5,/' '%s.keep' > '%s'", pf,
            pf);
   cr_assert_eq(system(cmd), 0);
-  expect_refused(a, 1000.0, &p, "profiles.csv:2050:", "x = -1e-05", "cell centre");
+  /* the first row of t = 1000 s: after 4 blocks and 4 separators */
+  expect_refused(a, 1000.0, &p, "profiles.csv:2058:", "x = -1e-05", "cell centre");
   snprintf(cmd, sizeof cmd,
            "sed '0,/^1000,/s/^1000,\\([^,]*\\),[^,]*,/1000,\\1,-1e-9,/' '%s.keep' > '%s'", pf,
            pf);
   cr_assert_eq(system(cmd), 0);
-  expect_refused(a, 1000.0, &p, "profiles.csv:2050:", "thickness", "not positive");
+  expect_refused(a, 1000.0, &p, "profiles.csv:2058:", "thickness", "not positive");
   /* status running: incomplete, whatever the files say */
   edit_file(sj, "\"status\":\t\"ok\"", "\"status\":\t\"running\"");
   expect_refused(a, 10.0, &p, "says \"running\"", "incomplete", NULL);
