@@ -25,7 +25,8 @@
 
 /* A kernel pair: vertical (k~) and horizontal (i k_s~) response to a pressure
  * mode, both in m, functions of lambda (1/m) and s0 (m).  Swappable, e.g. for
- * the wall-shear-corrected pair of docs/model.md §11. */
+ * another layer.  With p->wall_shear != off the operator adds the linear
+ * wall shear to it (sl_green_shear_pair with x = sigma_m h0 and T~). */
 typedef struct sl_kernel {
   double (*k)(double lambda, double s0);
   double (*iks)(double lambda, double s0);
@@ -85,6 +86,53 @@ int sl_elastic_prec_apply(sl_elastic *E, const double *r, double *z, int with_m0
  * the operator's matrix is B_ij = beta[|i-j|] + beta[i+j+1] (index folded
  * into 0..N by the 2N-periodicity and evenness).  beta must hold N+1 values. */
 int sl_elastic_band_kernel(const sl_elastic *E, int with_m0, double *beta);
+
+/* ---- the nonlinear wall shear tau = -(h0 + dH) G p (docs/model.md §13).
+ * Only for an operator made with p->wall_shear = SL_WALL_SHEAR_NONLINEAR;
+ * every symbol above is then the linear-shear one (k_eff, i k_s,eff).
+ *
+ * Solve the implicit pressure p (cell centres, Pa) of the thickness excess
+ * x (m): p = gamma D2-filter of x with the traction beyond -h0 G p,
+ * tau1 = -(dH G p + src), loading the surface, by the fixed point
+ *   P <- to_p C(x) - rr C(D tau1)
+ * (contraction ~ max|dH|/h0 (a_eff - a)/(1 + a_eff) < max|dH|/h0), until
+ * the relative L2 change of P is below tol, at most maxit times.  dH: N+1
+ * face values (dH[0], dH[N] unused); src: N+1 face values (Pa) or NULL.
+ * With x = Delta and src = NULL this is the state's pressure; with x = v,
+ * src = v_f (G p)_state and dH the state's, its linearisation.  Keeps the
+ * solution for sl_elastic_shear_fields.  Returns the iterations (>= 1) or
+ * -1 if not converged (p then holds the last iterate). */
+int sl_elastic_shear_pressure(sl_elastic *E, const double *x, const double *dH,
+                              const double *src, double *p, double tol, int maxit);
+
+/* The fields of the last sl_elastic_shear_pressure (with x = Delta):
+ * h - h0, delta, u_s at cell centres and u_s at the N+1 faces (m); any may
+ * be NULL.  Overwrites nothing the solve keeps. */
+void sl_elastic_shear_fields(sl_elastic *E, const double *Delta, double *hmh0, double *delta,
+                             double *us, double *us_f);
+
+/* Solve M ydot = f for the drag mass operator with the nonlinear wall
+ * shear: M y = y + D(H_f u_s'(y)), where the rate of u_s follows from the
+ * rate of the implicit pressure (tau1 rate -(y_f gp + dH G pdot)).  dHd:
+ * the drag's face excess (NULL: linear drag, H_f = h0); dH, gp: the state's
+ * face excess and pressure gradient (N+1 each).  A joint fixed point in
+ * (y, pdot), preconditioned by M0 (the linear-shear mass operator), until
+ * the preconditioned residual is below tol (restarted GMRES: the fixed
+ * point diverges on sharp profiles).  xsrc (N+1 face values, or NULL): an
+ * extra known term of the tau1 rate, -(y_f gp + dH G pdot + xsrc), as the
+ * linearisation of J v needs.  Returns iterations or -1.
+ * Clobbers the kept solution of sl_elastic_shear_pressure. */
+int sl_elastic_shear_mass_solve(sl_elastic *E, const double *f, const double *dHd,
+                                const double *dH, const double *gp, const double *xsrc,
+                                double *ydot, double tol, int maxit);
+
+/* The face u_s rate (N+1 values, m/s) implied by the rate ydot of Delta at
+ * the state (dH, gp as above): the pressure rate solves the linearised
+ * implicit pressure (sl_elastic_shear_pressure with x = ydot, src =
+ * ydot_f gp), by the same fixed point to tol; gpd (N+1): the gradient of
+ * the pressure rate at the faces.  Returns iterations or -1. */
+int sl_elastic_shear_us_rate(sl_elastic *E, const double *ydot, const double *dH,
+                             const double *gp, double *us_f, double *gpd, double tol, int maxit);
 
 /* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
 const double *sl_elastic_symbol_a(const sl_elastic *E);

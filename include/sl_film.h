@@ -25,6 +25,7 @@ typedef struct sl_film {
   double mob0;        /* h0^3/(3 eta), m^3/(Pa s) */
   int nonlinear_mob;
   sl_drag drag;       /* SL_DRAG_OFF on a rigid substrate */
+  sl_wall_shear shear;/* SL_WALL_SHEAR_OFF on a rigid substrate */
   double *pc;         /* n: pressure, Pa (last RHS) */
   double *f;          /* n: f(Delta) */
   double *dH;         /* n+1: face thickness excess over h0 (nonlinear drag) */
@@ -34,6 +35,10 @@ typedef struct sl_film {
    * the rate of u_s implied by the last jtsetup's dDelta/dt. */
   double *mob, *dml, *dmr, *gp, *usdot;
   double *dHj;        /* n+1: face thickness excess at the jtsetup state */
+  double *gpr;        /* n+1: pressure gradient of the last RHS state (nonlinear shear) */
+  double *gpdj, *yfj; /* n+1: pressure-rate gradient and dDelta/dt at the faces, jtsetup
+                       * state (nonlinear shear with drag) */
+  double *xs;         /* n+1: scratch for jtimes */
   double *pv;         /* n: scratch for jtimes */
   long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
   long inner_fails;   /* drag solves that did not converge */

@@ -20,4 +20,17 @@ double sl_green_k(double lambda, double s0);
 double sl_green_iks(double lambda, double s0);
 double sl_green_t(double lambda, double s0);
 
+/* The pair a pressure mode sees when the liquid's linear wall shear
+ * tau = -h0 dp/dx loads the surface too (docs/model.md §11): with
+ * x = lambda h0 (signed; the discrete operators use sigma h0) and the
+ * shear-free k~, i k_s~, T~ at lambda,
+ *   k_eff = k~ + x (i k_s~),   i k_s,eff = i k_s~ + x T~
+ * (even and odd in lambda, as k~ and i k_s~). */
+static inline void sl_green_shear_pair(double x, double k, double iks, double t, double *keff,
+                                       double *iks_eff)
+{
+  *keff = k + x * iks;
+  *iks_eff = iks + x * t;
+}
+
 #endif

@@ -1,7 +1,8 @@
 /*
  * sl_linear.h - the paper's linear Fourier solutions for the step (docs/model.md §5, §6).
  *
- * Lubrication-elastic (Omega, k~, k_s~), Stokes-elastic (Omega_2, k2~, ks2~)
+ * Lubrication-elastic (Omega, k~, k_s~; with [model] wall_shear the
+ * wall-shear pair k_eff, i k_s,eff), Stokes-elastic (Omega_2, k2~, ks2~)
  * and rigid (mu -> infinity, where h = h1 + h2 F(U) exactly), chosen by
  * p->substrate and p->liquid.  The real-space integrals over lambda are done
  * panel by panel with Gauss-Legendre quadrature, truncated where Omega t > ~60
@@ -50,6 +51,11 @@ double sl_linear_omega2(const sl_params *p, double lambda);
 double sl_linear_k2(const sl_params *p, double lambda);
 double sl_linear_iks2(const sl_params *p, double lambda);
 double sl_linear_filter(const sl_params *p, double lambda);
+/* The model's u_s kernel (m, odd): i ks~ of the lubrication model (with
+ * p->wall_shear != off: i k_s,eff, docs/model.md §11), i ks2~ for Stokes,
+ * 0 on a rigid substrate.  sl_linear_omega and sl_linear_filter use the
+ * matching pair. */
+double sl_linear_iks(const sl_params *p, double lambda);
 
 
 /* ------------------------------------------------ finite domain, any start

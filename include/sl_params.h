@@ -22,6 +22,12 @@ typedef enum {
   SL_DRAG_OFF = 2
 } sl_drag;
 typedef enum { SL_LIQUID_LUBRICATION = 0, SL_LIQUID_STOKES = 1 } sl_liquid;
+/* The liquid's shear traction on the solid (docs/model.md §11, §13). */
+typedef enum {
+  SL_WALL_SHEAR_OFF = 0,      /* the paper: the solid feels the pressure only */
+  SL_WALL_SHEAR_LINEAR = 1,   /* tau = -h0 dp/dx */
+  SL_WALL_SHEAR_NONLINEAR = 2 /* tau = -(h0 + Delta) dp/dx */
+} sl_wall_shear;
 
 typedef struct sl_params {
   char deck_path[4096]; /* the deck file as given on the command line */
@@ -41,6 +47,7 @@ typedef struct sl_params {
   sl_mobility mobility;
   sl_drag drag;
   sl_liquid liquid;
+  sl_wall_shear wall_shear;
 
   /* [grid] */
   double xmin, xmax; /* m */

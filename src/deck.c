@@ -117,6 +117,9 @@ static const key_def keys[] = {
    "substrate drag: (h0+Delta) du_s/dt | h0 du_s/dt | off"},
   {"model", "liquid", K_CHOICE, "", REQ_NO, 0, "lubrication", NAN, NAN, 0, 0,
    "lubrication|stokes", ST_NONE, 0, "liquid model"},
+  {"model", "wall_shear", K_CHOICE, "", REQ_NO, 0, "off", NAN, NAN, 0, 0,
+   "off|linear|nonlinear", ST_NONE, 0,
+   "liquid's shear on the solid: none | -h0 dp/dx | -(h0+Delta) dp/dx"},
 
   {"grid", "xmin", K_LENGTH, "m", REQ_NO, -20e-6, "-20 um", NAN, NAN, 0, 0,
    NULL, ST_DOUBLE, OFF(xmin),
@@ -1111,6 +1114,7 @@ static void apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("mobility")]) p->mobility = (sl_mobility)c->choice[k];
   if (c->seen[k = K("drag")]) p->drag = (sl_drag)c->choice[k];
   if (c->seen[k = K("liquid")]) p->liquid = (sl_liquid)c->choice[k];
+  if (c->seen[k = K("wall_shear")]) p->wall_shear = (sl_wall_shear)c->choice[k];
   if (c->seen[k = K("jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("E")]) p->mu = c->val[k] / 3.0;
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
@@ -1300,6 +1304,7 @@ static int choice_of(const sl_params *p, const char *key)
   if (!strcmp(key, "mobility")) return (int)p->mobility;
   if (!strcmp(key, "drag")) return (int)p->drag;
   if (!strcmp(key, "jtimes")) return p->jtimes_dq;
+  if (!strcmp(key, "wall_shear")) return (int)p->wall_shear;
   return (int)p->liquid;
 }
 

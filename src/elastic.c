@@ -33,7 +33,8 @@ const sl_kernel sl_kernel_paper = {sl_green_k, sl_green_iks};
 
 struct sl_elastic {
   long n;
-  double dx, h0;
+  double dx, h0, mu;
+  int shear;     /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
   double *a;     /* a_m */
   double *m0;    /* M0 symbol */
   double *to_p;  /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
@@ -45,7 +46,18 @@ struct sl_elastic {
   double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
   fftw_complex *fV;     /* n/2 + 1 */
   fftw_plan r2c, c2r, dst_cell;
+  /* Nonlinear wall shear only (NULL otherwise), n + 1 each: the shear-free
+   * i k_s~ and T~ at lambda_m, rr_m = gamma sigma_m i k_s~/(mu (1 + a_m)),
+   * the last solve's pressure coefficients P and traction divergence c, and
+   * scratch; kf = k_eff/mu and ikf = i k_s,eff/mu. */
+  double *iks0, *tt, *rr, *pc, *cc, *p0, *xr, *xq, *kf, *ikf;
+  /* GMRES of the mass solve: Krylov basis and work (SHEAR_KRYLOV + 2 vectors
+   * of 2N), Hessenberg and rotations, right-hand side and solution (2N). */
+  double *kv, *kh, *kb, *kz;
 };
+
+#define SHEAR_KRYLOV 30
+#define SHEAR_FLOOR 1e-10
 
 /* out = REDFT10(in) = 2 sum_j in_j cos(pi (2j+1) k/(2N)).  in may equal out.
  * Local restrict pointers let the compiler keep everything in registers. */
@@ -96,9 +108,15 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   e->n = n;
   e->dx = g->dx;
   e->h0 = sl_params_h0(p);
-  double **arrs[] = {&e->a, &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
-                     &e->yhat, &e->w0, &e->w1, &e->w2, &e->fv, &e->tc, &e->ts};
-  for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) {
+  e->mu = p->mu;
+  e->shear = p->wall_shear;
+  double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
+                     &e->yhat, &e->w0, &e->w1,   &e->w2,   &e->fv,    &e->tc,  &e->ts,
+                     &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,    &e->p0,  &e->xr,
+                     &e->xq,   &e->kf, &e->ikf};
+  size_t narr = sizeof arrs / sizeof arrs[0];
+  if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 10; /* the nonlinear-shear arrays */
+  for (size_t k = 0; k < narr; k++) {
     *arrs[k] = fftw_array(n + 1);
     if (!*arrs[k]) {
       sl_elastic_destroy(&e);
@@ -106,7 +124,14 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     }
   }
   e->fV = fftw_malloc((size_t)(n / 2 + 1) * sizeof(fftw_complex));
-  if (!e->fV) {
+  if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
+    size_t K = SHEAR_KRYLOV, n2 = 2 * (size_t)n;
+    e->kv = malloc((K + 2) * n2 * sizeof(double));
+    e->kh = malloc(((K + 1) * K + 3 * K + 1) * sizeof(double));
+    e->kb = malloc(n2 * sizeof(double));
+    e->kz = malloc(n2 * sizeof(double));
+  }
+  if (!e->fV || (e->shear == SL_WALL_SHEAR_NONLINEAR && !(e->kv && e->kh && e->kb && e->kz))) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the FFT buffer (%ld points)", n);
   }
@@ -128,6 +153,11 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     double s2 = s * s;
     double k = m ? kernel->k(lam, s0) : 0.0;
     double iks = m ? kernel->iks(lam, s0) : 0.0;
+    double t = 0.0, iks0 = iks;
+    if (e->shear != SL_WALL_SHEAR_OFF && m) { /* tau = -h0 G p: S = sigma h0 P */
+      t = sl_green_t(lam, s0);
+      sl_green_shear_pair(e->h0 * s, k, iks0, t, &k, &iks);
+    }
     double a = gam * s2 * k / mu;
     double us = (iks / mu) * gam * s2 / (1.0 + a);
     e->sig[m] = s;
@@ -138,6 +168,13 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     e->to_p[m] = gam * s2 * e->to_h[m];
     e->to_us[m] = us;
     e->m0[m] = 1.0 + e->h0 * s * us;
+    if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
+      e->iks0[m] = iks0;
+      e->tt[m] = t;
+      e->rr[m] = gam * s * iks0 / (mu * (1.0 + a));
+      e->kf[m] = k / mu;
+      e->ikf[m] = iks / mu;
+    }
   }
   *E = e;
   return SL_OK;
@@ -150,10 +187,15 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
-  double *arrs[] = {e->a, e->m0, e->to_p, e->to_h, e->to_us, e->sig, e->chat, e->yhat,
-                    e->w0, e->w1, e->w2, e->fv, e->tc, e->ts};
+  double *arrs[] = {e->a,  e->m0, e->to_p, e->to_h, e->to_us, e->sig,  e->chat, e->yhat,
+                    e->w0, e->w1, e->w2,   e->fv,   e->tc,    e->ts,   e->iks0, e->tt,
+                    e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   fftw_free(e->fV);
+  free(e->kv);
+  free(e->kh);
+  free(e->kb);
+  free(e->kz);
   free(e);
   *E = NULL;
 }
@@ -166,11 +208,20 @@ static void backward(sl_elastic *e, double *y) { dct3(e, e->w1, y); }
 
 /* u[0..N] <- u_s at the faces from normalised Delta coefficients c: the
  * running sum of the cosine series with coefficients sigma_m to_us_m c_m. */
+static void faces_from_w1(sl_elastic *e, double *u);
 static void faces_from(sl_elastic *e, const double *c, double *u)
 {
   long n = e->n;
   e->w1[0] = 0.0;
   for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->to_us[m] * c[m];
+  faces_from_w1(e, u);
+}
+
+/* u[0..N] <- the face values of the sine series whose face-to-cell
+ * difference has the cosine coefficients in w1 (w1[0] = 0). */
+static void faces_from_w1(sl_elastic *e, double *u)
+{
+  long n = e->n;
   dct3(e, e->w1, e->w2);
   u[0] = 0.0;
   for (long j = 1; j < n; j++) u[j] = u[j - 1] + e->dx * e->w2[j - 1];
@@ -331,3 +382,284 @@ int sl_elastic_band_kernel(const sl_elastic *e, int with_m0, double *beta)
 const double *sl_elastic_symbol_a(const sl_elastic *e) { return e->a; }
 
 const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }
+
+/* ------------------------------------------------ nonlinear wall shear
+ * docs/model.md §13.  With the linear-shear symbols above (a_m, to_p from
+ * k_eff; to_us, m0 from i k_s,eff) the part of the traction beyond
+ * -h0 G p, tau1 = -(dH G p + src) at the faces, enters through the
+ * cosine coefficients c_m of its face-to-cell difference D tau1 (c_m =
+ * sigma_m times its sine coefficient; c_0 = 0 because tau1 vanishes at
+ * both end faces):
+ *   P       = to_p C(x) - rr c
+ *   delta^  = -(k_eff P + i k_s~ c/sigma)/mu
+ *   sigma U = (sigma i k_s,eff P + T~ c)/mu     (U: sine coefficients of u_s)
+ */
+
+/* c (normalised, c[0] = 0) of D tau1, tau1_j = -(dH_j (G p)_j + src_j),
+ * for the cell field p; src may be NULL.  One transform. */
+static void shear_div(sl_elastic *e, const double *p, const double *dH, const double *src,
+                      double *c)
+{
+  long n = e->n;
+  double idx = 1.0 / e->dx, inv2n = 1.0 / (2.0 * (double)n), tprev = 0.0;
+  double *r = e->w2;
+  for (long j = 1; j < n; j++) {
+    double t = -(dH[j] * (p[j] - p[j - 1]) * idx + (src ? src[j] : 0.0));
+    r[j - 1] = (t - tprev) * idx;
+    tprev = t;
+  }
+  r[n - 1] = -tprev * idx;
+  forward(e, r);
+  c[0] = 0.0;
+  for (long m = 1; m < n; m++) c[m] = e->w1[m] * inv2n;
+}
+
+int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH,
+                              const double *src, double *p, double tol, int maxit)
+{
+  long n = e->n;
+  double *P = e->pc, *c = e->cc, *P0 = e->p0;
+  forward(e, x);
+  for (long m = 0; m < n; m++) P[m] = P0[m] = e->w1[m] * e->to_p[m];
+  int it, converged = 0;
+  for (it = 1; it <= maxit && !converged; it++) {
+    dct3(e, P, p);
+    shear_div(e, p, dH, src, c);
+    double num = 0.0, den = 0.0;
+    for (long m = 0; m < n; m++) {
+      double y = P0[m] - e->rr[m] * c[m], d = y - P[m];
+      num += d * d;
+      den += y * y;
+      P[m] = y;
+    }
+    converged = num <= tol * tol * den;
+  }
+  dct3(e, P, p);
+  return converged ? it - 1 : -1;
+}
+
+void sl_elastic_shear_fields(sl_elastic *e, const double *Delta, double *hmh0, double *delta,
+                             double *us, double *us_f)
+{
+  long n = e->n;
+  const double *P = e->pc, *c = e->cc;
+  double imu = 1.0 / e->mu;
+  if (delta || hmh0) {
+    e->w1[0] = 0.0;
+    for (long m = 1; m < n; m++) e->w1[m] = -(e->kf[m] * P[m] + e->iks0[m] * imu * c[m] / e->sig[m]);
+    double *d = delta ? delta : hmh0;
+    backward(e, d);
+    if (hmh0)
+      for (long i = 0; i < n; i++) hmh0[i] = Delta[i] + d[i];
+  }
+  if (us) {
+    for (long m = 1; m < n; m++) e->w1[m - 1] = e->ikf[m] * P[m] + e->tt[m] * imu * c[m] / e->sig[m];
+    e->w1[n - 1] = 0.0;
+    fftw_execute(e->dst_cell);
+    memcpy(us, e->w2, (size_t)n * sizeof(double));
+  }
+  if (us_f) {
+    e->w1[0] = 0.0;
+    for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->ikf[m] * P[m] + e->tt[m] * imu * c[m];
+    faces_from_w1(e, us_f);
+  }
+}
+
+/* The mass operator with the nonlinear wall shear, as a joint linear system
+ * for the rate y (cosine coefficients Y) and the pressure rate
+ * Pdot = to_pn q (to_pn = gamma sigma^2/(1 + a), so q is in m/s too):
+ *   A1 = q - Y + (i k_s~/(mu sigma)) cd                        = 0
+ *   A2 = Y + (m0 - 1) q + h0 (T~/mu) cd + C D(dHd u_s rate)    = C f
+ * cd = C D tau1rate, tau1rate = -(y_f gp + dH G pdot), and the face u_s
+ * rate from sigma U = (m0 - 1) q/h0 + T~ cd/mu (docs/model.md §13).  Its
+ * cd = 0, dHd = 0 part P1 = q - Y, P2 = Y + (m0 - 1) q is diagonal per mode
+ * and is the preconditioner. */
+typedef struct {
+  sl_elastic *e;
+  const double *dHd, *dH, *gp;
+  const double *xsrc; /* an extra face term in tau1rate = -(... + xsrc), or NULL */
+} shear_mass;
+
+static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
+{
+  sl_elastic *e = S->e;
+  long n = e->n;
+  double inv2n = 1.0 / (2.0 * (double)n), idx = 1.0 / e->dx, imu = 1.0 / e->mu;
+  const double *Y = z, *q = z + n;
+  double *y = e->xr, *pd = e->xq, *src = e->p0, *cd = e->cc, *Pd = e->pc, *u = e->w0;
+  for (long m = 0; m < n; m++) Pd[m] = 2.0 * (double)n * e->to_p[m] * q[m];
+  dct3(e, Y, y);
+  dct3(e, Pd, pd);
+  for (long j = 1; j < n; j++)
+    src[j] = 0.5 * (y[j - 1] + y[j]) * S->gp[j] + (S->xsrc ? S->xsrc[j] : 0.0);
+  shear_div(e, pd, S->dH, src, cd);
+  if (S->dHd) {
+    e->w1[0] = 0.0;
+    for (long m = 1; m < n; m++) e->w1[m] = (e->m0[m] - 1.0) * q[m] / e->h0 + e->tt[m] * imu * cd[m];
+    faces_from_w1(e, u);
+    double *r = e->w2;
+    for (long i = 0; i < n; i++) r[i] = (S->dHd[i + 1] * u[i + 1] - S->dHd[i] * u[i]) * idx;
+    forward(e, r);
+  } else
+    for (long m = 0; m < n; m++) e->w1[m] = 0.0;
+  out[0] = Y[0] + e->w1[0] * inv2n; /* the mean: m0 = 1, no pressure */
+  out[n] = q[0];
+  for (long m = 1; m < n; m++) {
+    out[m] = Y[m] + (e->m0[m] - 1.0) * q[m] + e->h0 * e->tt[m] * imu * cd[m] + e->w1[m] * inv2n;
+    out[n + m] = q[m] - Y[m] + e->iks0[m] * imu / e->sig[m] * cd[m];
+  }
+}
+
+/* z <- P^-1 r (the cd = 0, dHd = 0 part; in place allowed). */
+static void shear_mass_prec(const sl_elastic *e, const double *r, double *z)
+{
+  long n = e->n;
+  for (long m = 0; m < n; m++) {
+    double r1 = r[n + m], r2 = r[m];
+    double Y = (r2 - (e->m0[m] - 1.0) * r1) / e->m0[m];
+    z[m] = Y;
+    z[n + m] = r1 + Y;
+  }
+}
+
+static double dot(const double *a, const double *b, long n)
+{
+  double s = 0.0;
+  for (long i = 0; i < n; i++) s += a[i] * b[i];
+  return s;
+}
+
+/* Left-preconditioned restarted GMRES(SHEAR_KRYLOV) for A z = b, z holding
+ * the initial guess; stops when |P^-1 (b - A z)| <= tol |P^-1 b|.  Returns
+ * the iterations, or -1. */
+static int shear_gmres(const shear_mass *S, const double *b, double *z, double tol, int maxit)
+{
+  sl_elastic *e = S->e;
+  long N2 = 2 * e->n;
+  const int K = SHEAR_KRYLOV;
+  double *V = e->kv, *w = e->kv + (size_t)(K + 1) * N2, *H = e->kh, *cs = H + (K + 1) * K,
+         *sn = cs + K, *g = sn + K;
+  memcpy(w, b, (size_t)N2 * sizeof(double));
+  shear_mass_prec(e, w, w);
+  double bnorm = sqrt(dot(w, w, N2));
+  if (bnorm == 0.0) {
+    memset(z, 0, (size_t)N2 * sizeof(double));
+    return 0;
+  }
+  int it = 0;
+  double prev = INFINITY;
+  while (it < maxit) {
+    shear_mass_apply(S, z, V);
+    for (long i = 0; i < N2; i++) V[i] = b[i] - V[i];
+    shear_mass_prec(e, V, V);
+    double beta = sqrt(dot(V, V, N2));
+    /* Converged, or stagnant at round-off: the large grid-scale m0 (~ 1 +
+     * (h0 sigma)^2 with the wall shear) puts a floor of ~1e-12 (measured:
+     * 2e-12 at h0/dx = 15) under the relative residual. */
+    if (beta <= tol * bnorm || (beta <= SHEAR_FLOOR * bnorm && beta > 0.5 * prev)) return it;
+    prev = beta;
+    for (long i = 0; i < N2; i++) V[i] /= beta;
+    memset(g, 0, (size_t)(K + 1) * sizeof(double));
+    g[0] = beta;
+    int j;
+    for (j = 0; j < K && it < maxit; j++, it++) {
+      double *vj = V + (size_t)j * N2, *vn = V + (size_t)(j + 1) * N2;
+      shear_mass_apply(S, vj, vn);
+      shear_mass_prec(e, vn, vn);
+      for (int i = 0; i <= j; i++) { /* modified Gram-Schmidt */
+        double h = dot(vn, V + (size_t)i * N2, N2);
+        H[i * K + j] = h;
+        for (long k = 0; k < N2; k++) vn[k] -= h * V[(size_t)i * N2 + k];
+      }
+      double hn = sqrt(dot(vn, vn, N2));
+      H[(j + 1) * K + j] = hn;
+      if (hn > 0.0)
+        for (long k = 0; k < N2; k++) vn[k] /= hn;
+      for (int i = 0; i < j; i++) { /* previous rotations */
+        double a = H[i * K + j], c = H[(i + 1) * K + j];
+        H[i * K + j] = cs[i] * a + sn[i] * c;
+        H[(i + 1) * K + j] = -sn[i] * a + cs[i] * c;
+      }
+      double a = H[j * K + j], c = H[(j + 1) * K + j], r = hypot(a, c);
+      cs[j] = r > 0.0 ? a / r : 1.0;
+      sn[j] = r > 0.0 ? c / r : 0.0;
+      H[j * K + j] = r;
+      H[(j + 1) * K + j] = 0.0;
+      g[j + 1] = -sn[j] * g[j];
+      g[j] = cs[j] * g[j];
+      if (fabs(g[j + 1]) <= tol * bnorm) {
+        j++;
+        it++;
+        break;
+      }
+    }
+    for (int i = j - 1; i >= 0; i--) { /* back substitution; z += V y */
+      double sum = g[i];
+      for (int k = i + 1; k < j; k++) sum -= H[i * K + k] * g[k];
+      g[i] = sum / H[i * K + i];
+    }
+    for (int i = 0; i < j; i++)
+      for (long k = 0; k < N2; k++) z[k] += g[i] * V[(size_t)i * N2 + k];
+  }
+  /* final check */
+  shear_mass_apply(S, z, V);
+  for (long i = 0; i < N2; i++) V[i] = b[i] - V[i];
+  shear_mass_prec(e, V, V);
+  return sqrt(dot(V, V, N2)) <= fmax(tol, SHEAR_FLOOR) * bnorm ? it : -1;
+}
+
+int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dHd,
+                                const double *dH, const double *gp, const double *xsrc,
+                                double *ydot, double tol, int maxit)
+{
+  long n = e->n;
+  double inv2n = 1.0 / (2.0 * (double)n);
+  double *b = e->kb, *z = e->kz;
+  if (xsrc) { /* b = -A(0) with the extra term alone (z is scratch here) */
+    memset(z, 0, 2 * (size_t)n * sizeof(double));
+    shear_mass S0 = {e, dHd, dH, gp, xsrc};
+    shear_mass_apply(&S0, z, b);
+    for (long m = 0; m < 2 * n; m++) b[m] = -b[m];
+  } else
+    memset(b, 0, 2 * (size_t)n * sizeof(double));
+  forward(e, f);
+  for (long m = 0; m < n; m++) b[m] += e->w1[m] * inv2n;
+  shear_mass_prec(e, b, z); /* the linear-shear solution as the first guess */
+  shear_mass S = {e, dHd, dH, gp, NULL};
+  int it = shear_gmres(&S, b, z, tol, maxit);
+  if (it < 0) return -1;
+  memcpy(e->w1, z, (size_t)n * sizeof(double));
+  backward(e, ydot);
+  return it > 0 ? it : 1;
+}
+
+int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH,
+                             const double *gp, double *us_f, double *gpd, double tol, int maxit)
+{
+  long n = e->n;
+  double imu = 1.0 / e->mu;
+  double *Pd = e->pc, *cd = e->cc, *P0 = e->p0, *pd = e->xq, *src = e->xr;
+  for (long j = 1; j < n; j++) src[j] = 0.5 * (ydot[j - 1] + ydot[j]) * gp[j];
+  forward(e, ydot);
+  for (long m = 0; m < n; m++) Pd[m] = P0[m] = e->w1[m] * e->to_p[m];
+  int it, converged = 0;
+  for (it = 1; it <= maxit && !converged; it++) { /* Pd = to_p C(ydot) - rr cd, as the pressure */
+    dct3(e, Pd, pd);
+    shear_div(e, pd, dH, src, cd);
+    double num = 0.0, den = 0.0;
+    for (long m = 0; m < n; m++) {
+      double y = P0[m] - e->rr[m] * cd[m], d = y - Pd[m];
+      num += d * d;
+      den += y * y;
+      Pd[m] = y;
+    }
+    converged = num <= tol * tol * den;
+  }
+  dct3(e, Pd, pd);
+  gpd[0] = gpd[n] = 0.0;
+  for (long j = 1; j < n; j++) gpd[j] = (pd[j] - pd[j - 1]) / e->dx;
+  e->w1[0] = 0.0;
+  for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->ikf[m] * Pd[m] + e->tt[m] * imu * cd[m];
+  faces_from_w1(e, us_f);
+  return converged ? it - 1 : -1;
+}

@@ -32,11 +32,13 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->mob0 = f->h0 * f->h0 * f->h0 / (3.0 * p->eta);
   f->nonlinear_mob = p->mobility == SL_MOBILITY_NONLINEAR;
   f->drag = p->substrate == SL_SUBSTRATE_RIGID ? SL_DRAG_OFF : p->drag;
+  f->shear = p->substrate == SL_SUBSTRATE_RIGID ? SL_WALL_SHEAR_OFF : p->wall_shear;
   f->pc = malloc((size_t)f->n * sizeof(double));
   f->f = malloc((size_t)f->n * sizeof(double));
   f->dH = calloc((size_t)f->n + 1, sizeof(double));
   f->pv = calloc((size_t)f->n, sizeof(double));
-  double **faces[] = {&f->mob, &f->dml, &f->dmr, &f->gp, &f->usdot, &f->dHj};
+  double **faces[] = {&f->mob, &f->dml, &f->dmr, &f->gp, &f->usdot, &f->dHj, &f->gpr,
+                      &f->gpdj, &f->yfj, &f->xs};
   int ok = f->pc && f->f && f->dH && f->pv;
   for (size_t k = 0; k < sizeof faces / sizeof faces[0]; k++)
     ok = ok && (*faces[k] = calloc((size_t)f->n + 1, sizeof(double)));
@@ -69,6 +71,10 @@ void sl_film_destroy(sl_film **F)
   free((*F)->gp);
   free((*F)->usdot);
   free((*F)->dHj);
+  free((*F)->gpr);
+  free((*F)->gpdj);
+  free((*F)->yfj);
+  free((*F)->xs);
   free(*F);
   *F = NULL;
 }
@@ -102,9 +108,27 @@ void sl_film_pressure_stencil(const sl_film *F, const double *v, double *p)
   p[n - 1] = c * (v[n - 2] - v[n - 1]);
 }
 
+/* dH <- face thickness excess (Delta_{j-1} + Delta_j)/2, faces 1..N-1. */
+static void face_excess(const sl_film *F, const double *Delta, double *dH)
+{
+  for (long j = 1; j < F->n; j++) dH[j] = 0.5 * (Delta[j - 1] + Delta[j]);
+}
+
+/* The state's pressure with the nonlinear wall shear (F->dH set from
+ * Delta); returns the solve's iterations or -1. */
+static int shear_pressure(sl_film *F, const double *Delta, double *p)
+{
+  face_excess(F, Delta, F->dH);
+  int it = sl_elastic_shear_pressure(F->E, Delta, F->dH, NULL, p, F->p->inner_tol, 200);
+  if (it > 0) F->inner_iters += it;
+  return it;
+}
+
 void sl_film_pressure(sl_film *F, const double *Delta, double *p)
 {
-  if (F->E)
+  if (F->shear == SL_WALL_SHEAR_NONLINEAR) /* a failed solve leaves its last iterate */
+    shear_pressure(F, Delta, p);
+  else if (F->E)
     sl_elastic_pressure(F->E, Delta, p);
   else /* rigid: no transforms */
     sl_film_pressure_stencil(F, Delta, p);
@@ -137,7 +161,16 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
     }
   }
   double *p = F->pc;
-  sl_film_pressure(F, Delta, p);
+  int shear = F->shear == SL_WALL_SHEAR_NONLINEAR;
+  if (shear) {
+    if (shear_pressure(F, Delta, p) < 0) {
+      F->inner_fails++;
+      F->recoverable++;
+      return 1;
+    }
+    for (long j = 1; j < n; j++) F->gpr[j] = (p[j] - p[j - 1]) / F->dx;
+  } else
+    sl_film_pressure(F, Delta, p);
   /* q_j = mob_j (p_j - p_{j-1}); f_i = (q_{i+1} - q_i)/dx^2. */
   double *f = F->drag == SL_DRAG_OFF ? dDelta : F->f;
   double qprev = 0.0;
@@ -152,10 +185,12 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
   if (F->drag != SL_DRAG_OFF) {
     const double *dH = NULL;
     if (F->drag == SL_DRAG_NONLINEAR) {
-      for (long j = 1; j < n; j++) F->dH[j] = 0.5 * (Delta[j - 1] + Delta[j]);
+      face_excess(F, Delta, F->dH);
       dH = F->dH;
     }
-    int it = sl_elastic_mass_solve(F->E, f, dH, dDelta, F->p->inner_tol, 200);
+    int it = shear ? sl_elastic_shear_mass_solve(F->E, f, dH, F->dH, F->gpr, NULL, dDelta,
+                                                 F->p->inner_tol, 200)
+                   : sl_elastic_mass_solve(F->E, f, dH, dDelta, F->p->inner_tol, 200);
     if (it < 0) {
       F->inner_fails++;
       F->recoverable++;
@@ -195,20 +230,45 @@ void sl_film_faces(sl_film *F, const double *Delta)
 void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
 {
   sl_film_faces(F, Delta);
-  if (F->drag == SL_DRAG_NONLINEAR) {
+  if (F->drag == SL_DRAG_NONLINEAR || F->shear == SL_WALL_SHEAR_NONLINEAR)
+    face_excess(F, Delta, F->dHj);
+  if (F->drag != SL_DRAG_OFF && F->shear == SL_WALL_SHEAR_NONLINEAR) {
+    /* The rates at the state that J v needs: u_s and the pressure's (its
+     * gradient), and dDelta/dt at the faces.  F->gp: the state's pressure
+     * gradient, from sl_film_faces. */
+    int it = sl_elastic_shear_us_rate(F->E, dDelta, F->dHj, F->gp, F->usdot, F->gpdj, 1e-8, 200);
+    if (it > 0) F->inner_iters += it; /* a failure only makes J v less exact */
+    face_excess(F, dDelta, F->yfj);
+  } else if (F->drag == SL_DRAG_NONLINEAR)
     sl_elastic_us_faces(F->E, dDelta, F->usdot);
-    for (long j = 1; j < F->n; j++) F->dHj[j] = 0.5 * (Delta[j - 1] + Delta[j]);
-  }
 }
 
 int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
 {
   long n = F->n;
-  int nl_drag = F->drag == SL_DRAG_NONLINEAR;
-  sl_film_pressure(F, v, F->pv);
+  int nl_drag = F->drag == SL_DRAG_NONLINEAR, shear = F->shear == SL_WALL_SHEAR_NONLINEAR;
+  if (shear) { /* the linearised implicit pressure: src = v_f (G p)_state */
+    double *src = F->dH; /* free here: the RHS refills it */
+    for (long j = 1; j < n; j++) src[j] = 0.5 * (v[j - 1] + v[j]) * F->gp[j];
+    int it = sl_elastic_shear_pressure(F->E, v, F->dHj, src, F->pv, 1e-6, 200);
+    if (it < 0) {
+      F->inner_fails++;
+      return 1;
+    }
+    F->inner_iters += it;
+  } else
+    sl_film_pressure(F, v, F->pv);
   sl_film_flux_divergence(F, v, F->pv, nl_drag ? F->usdot : NULL, Jv);
   if (F->drag != SL_DRAG_OFF) {
-    int it = sl_elastic_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, Jv, 1e-2, 200);
+    double *xs = NULL;
+    if (shear) { /* the tau1 rate's own derivative: y_f G pv + v_f G pdot */
+      xs = F->xs;
+      for (long j = 1; j < n; j++)
+        xs[j] = F->yfj[j] * (F->pv[j] - F->pv[j - 1]) / F->dx + 0.5 * (v[j - 1] + v[j]) * F->gpdj[j];
+    }
+    int it = shear ? sl_elastic_shear_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, F->dHj,
+                                                 F->gp, xs, Jv, 1e-6, 200)
+                   : sl_elastic_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, Jv, 1e-2, 200);
     if (it < 0) {
       F->inner_fails++;
       return 1;
@@ -224,7 +284,13 @@ void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,
 {
   long n = F->n;
   double h0 = F->h0;
-  if (F->E) {
+  if (F->shear == SL_WALL_SHEAR_NONLINEAR) {
+    double *pp = p ? p : F->pv;
+    shear_pressure(F, Delta, pp); /* converged by the RHS at this state */
+    sl_elastic_shear_fields(F->E, Delta, h, delta, us, NULL);
+    if (h)
+      for (long i = 0; i < n; i++) h[i] += h0;
+  } else if (F->E) {
     sl_elastic_fields(F->E, Delta, h, delta, us, p);
     if (h)
       for (long i = 0; i < n; i++) h[i] += h0;

@@ -14,7 +14,10 @@
  * -(i ks~/mu) cos(l x), docs/model.md §4; the integrand is O(l^2) at l = 0.)
  *
  * Lubrication-elastic (paper):  W = (gamma l^4 h0^3/(3 eta)) /
- *     (1 + (gamma l^2/mu)(k~ + l h0 i ks~)),  a = gamma l^2 k~/mu.
+ *     (1 + (gamma l^2/mu)(k~ + l h0 i ks~)),  a = gamma l^2 k~/mu;
+ * with [model] wall_shear (linear or nonlinear, whose linearisation it is)
+ * the pair k~, i ks~ is k_eff, i k_s,eff everywhere (docs/model.md §11).
+ * Stokes already contains the wall shear: wall_shear is ignored there.
  * Stokes-elastic: with X = l h0, ch = cosh X, sh = sinh X, Bh = ch^2 + X^2,
  * r1 = X ch/Bh, r2 = (ch + X sh)/Bh (both O(X e^-X) for X >> 1) the paper's
  * kernels are, in terms of the lubrication ones (green.c, T~ of docs/model.md §11),
@@ -37,7 +40,8 @@
  *    S = exp(-c l), c = gamma t/(2 eta), whose integrals are exact:
  *    int sin(l x) S/l = atan(x/c), int l sin(l x) S = 2 c x/(c^2 + x^2)^2.
  *    At t = 0 (c = 0) this makes Delta the exact step.
- *  - lubrication-elastic at t = 0: beyond l s0 = 25, k~ = 1/(2l) to 1e-19 so
+ *  - lubrication-elastic at t = 0: beyond l s0 = 25, k~ = 1/(2l) to 1e-19
+ *    (with the wall shear too: l h0 i ks~ < 1e-18 k~ there) so
  *    F = 1/(1 + beta l), beta = gamma/(2 mu), and the tails are sine and
  *    cosine integrals (b = 1/beta, U = L + b, x > 0, odd in x):
  *    int_L^inf sin(l x)/(l(1 + beta l)) = pi/2 - Si(L x)
@@ -126,13 +130,25 @@ static stokes_k stokes_kernels(const sl_params *p, double h0, double lambda)
   return s;
 }
 
+/* The lubrication model's kernel pair at l >= 0: the paper's k~, i ks~, or
+ * with the wall shear (linear or nonlinear: its linearisation is the linear
+ * one) k_eff, i k_s,eff of docs/model.md §11. */
+static void lub_pair(const sl_params *p, double l, double *k, double *iks)
+{
+  *k = sl_green_k(l, p->s0);
+  *iks = sl_green_iks(l, p->s0);
+  if (p->wall_shear != SL_WALL_SHEAR_OFF)
+    sl_green_shear_pair(l * sl_params_h0(p), *k, *iks, sl_green_t(l, p->s0), k, iks);
+}
+
 double sl_linear_omega(const sl_params *p, double lambda)
 {
   double l = fabs(lambda), h0 = sl_params_h0(p);
   double l2 = l * l;
   double w = p->gamma * l2 * l2 * h0 * h0 * h0 / (3.0 * p->eta);
   if (p->substrate == SL_SUBSTRATE_RIGID || l == 0.0) return w;
-  double k = sl_green_k(l, p->s0), iks = sl_green_iks(l, p->s0);
+  double k, iks;
+  lub_pair(p, l, &k, &iks);
   return w / (1.0 + (p->gamma * l2 / p->mu) * (k + l * h0 * iks));
 }
 
@@ -158,9 +174,21 @@ double sl_linear_iks2(const sl_params *p, double lambda)
 double sl_linear_filter(const sl_params *p, double lambda)
 {
   if (p->substrate == SL_SUBSTRATE_RIGID) return 1.0;
-  double l = fabs(lambda);
-  double k = p->liquid == SL_LIQUID_STOKES ? sl_linear_k2(p, l) : sl_green_k(l, p->s0);
+  double l = fabs(lambda), k, iks;
+  if (p->liquid == SL_LIQUID_STOKES)
+    k = sl_linear_k2(p, l);
+  else
+    lub_pair(p, l, &k, &iks);
   return 1.0 / (1.0 + p->gamma * l * l * k / p->mu);
+}
+
+double sl_linear_iks(const sl_params *p, double lambda)
+{
+  if (p->substrate == SL_SUBSTRATE_RIGID) return 0.0;
+  if (p->liquid == SL_LIQUID_STOKES) return sl_linear_iks2(p, lambda);
+  double k, iks;
+  lub_pair(p, fabs(lambda), &k, &iks);
+  return lambda < 0.0 ? -iks : iks;
 }
 
 /* The model's rate, filter and u_s kernel at one wavenumber l > 0. */
@@ -183,8 +211,9 @@ static void node_kernels(const sl_linear *L, double l, double *w, double *f, dou
       *f = 1.0;
       *iks = 0.0;
     } else {
-      *f = 1.0 / (1.0 + p->gamma * l * l * sl_green_k(l, p->s0) / p->mu);
-      *iks = sl_green_iks(l, p->s0);
+      double k;
+      lub_pair(p, l, &k, iks);
+      *f = 1.0 / (1.0 + p->gamma * l * l * k / p->mu);
     }
   }
 }

@@ -109,11 +109,11 @@ static double rate(const sl_linear_modal *M, double l)
   return M->stokes ? sl_linear_omega2(&M->p, l) : sl_linear_omega(&M->p, l);
 }
 
-/* i ks~ (lubrication) or i ks2~ (Stokes) at l >= 0; 0 on a rigid substrate. */
+/* The model's u_s kernel at l >= 0 (sl_linear_iks); 0 on a rigid substrate. */
 static double iks(const sl_linear_modal *M, double l)
 {
   if (M->rigid) return 0.0;
-  return M->stokes ? sl_linear_iks2(&M->p, l) : sl_green_iks(l, M->p.s0);
+  return sl_linear_iks(&M->p, l);
 }
 
 /* The number of modes with W t < CUT_WT (W increases with l), or MAX_MODES + 1

@@ -532,6 +532,9 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_str(par, "mobility", mobility_name(p->mobility));
     bad |= add_str(par, "drag", drag_name(p->drag));
     bad |= add_str(par, "liquid", liquid_name(p->liquid));
+    bad |= add_str(par, "wall_shear", p->wall_shear == SL_WALL_SHEAR_NONLINEAR ? "nonlinear"
+                                      : p->wall_shear == SL_WALL_SHEAR_LINEAR  ? "linear"
+                                                                               : "off");
     bad |= add_num(par, "rtol", p->rtol);
     bad |= add_num(par, "atol_m", p->atol);
     bad |= add_num(par, "maxl", p->maxl);
