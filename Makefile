@@ -96,7 +96,8 @@ bench: $(BIN)/softlevel $(BUILD)/sl_err
 #
 #   make stress     the numerical hard cases (inputs/hard/*.deck) at N, 2N, 4N
 #                   cells with their checks and a table (tests/stress/stress.sh);
-#                   a few minutes, sequential
+#                   a few minutes, sequential; WALL_SHEAR=off|linear|nonlinear
+#                   runs them all with that [model] wall_shear
 #   make fuzz       libFuzzer on sl_deck_load for FUZZ_SECONDS (default 600),
 #                   seeded with inputs/*.deck and tests/decks/bad/*; crashers
 #                   go to build-fuzz/artifacts/ (make them tests/decks/fuzz/ files)
@@ -106,8 +107,9 @@ bench: $(BIN)/softlevel $(BUILD)/sl_err
 #                   valgrind --leak-check=full, which must be clean
 .PHONY: stress fuzz sanitize valgrind
 
+WALL_SHEAR ?=
 stress: $(BIN)/softlevel
-	BIN=$(BIN) sh tests/stress/stress.sh
+	BIN=$(BIN) WALL_SHEAR=$(WALL_SHEAR) sh tests/stress/stress.sh
 
 FUZZ_SECONDS ?= 600
 FUZZ_CC      ?= clang

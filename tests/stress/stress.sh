@@ -17,10 +17,19 @@
 # 1e-4 h2 (softlevel compare); complete_levelling ends flat to 1e-6 h2;
 # short_domain warns on stderr.  Prints one table row per case; exits 1 if
 # any check failed.  Runs are sequential (the machine is shared); results
-# are kept in $STRESS_DIR (default build/stress).
+# are kept in $STRESS_DIR (default build/stress, or build/stress-$WALL_SHEAR).
+#
+#   WALL_SHEAR=off|linear|nonlinear tests/stress/stress.sh   (make stress WALL_SHEAR=...)
+# runs every case with that [model] wall_shear (docs/model.md §13) put into
+# its deck (any wall_shear line of the deck replaced).
 set -u
 BIN=${BIN:-bin}/softlevel
-OUT=${STRESS_DIR:-build/stress}
+WALL_SHEAR=${WALL_SHEAR:-}
+case $WALL_SHEAR in
+''|off|linear|nonlinear) ;;
+*) echo "stress: WALL_SHEAR must be off, linear or nonlinear (got '$WALL_SHEAR')" >&2; exit 2 ;;
+esac
+OUT=${STRESS_DIR:-build/stress${WALL_SHEAR:+-$WALL_SHEAR}}
 HERE=$(dirname "$0")
 AWK="awk -f $HERE/check.awk"
 [ -x "$BIN" ] || { echo "stress: $BIN not built" >&2; exit 2; }
@@ -33,6 +42,16 @@ fi
 # h2 in m from the effective deck a run wrote
 h2_of() { sed -n 's/^h2 *= *\([^ ]*\) m.*/\1/p' "$1/deck.ini"; }
 num() { sed -n "s/.*\"$2\":[[:space:]]*\([-0-9.e+]*\).*/\1/p" "$1/summary.json" | head -1; }
+
+# the deck on stdout, with [model] wall_shear = $WALL_SHEAR when that is set
+with_shear() {
+  if [ -z "$WALL_SHEAR" ]; then cat "$1"
+  elif grep -q '^\[model\]' "$1"; then
+    sed -e '/^wall_shear *=/d' -e "/^\[model\]/a wall_shear = $WALL_SHEAR" "$1"
+  else
+    cat "$1"; printf '[model]\nwall_shear = %s\n' "$WALL_SHEAR"
+  fi
+}
 
 fail_all=0
 printf '%-20s %6s %8s %6s %10s %11s %10s %10s %6s  %s\n' case cells wall_s steps mass_err \
@@ -48,7 +67,7 @@ for c in $cases; do
   errs=""
   for m in $levels; do
     d=$OUT/$c.$m
-    sed "s/^cells *=.*/cells = $m/" "$deck" > "$OUT/$c.$m.deck"
+    with_shear "$deck" | sed "s/^cells *=.*/cells = $m/" > "$OUT/$c.$m.deck"
     rm -rf "$d"
     "$BIN" run "$OUT/$c.$m.deck" -o "$d" -q > "$d.stdout" 2> "$d.stderr"
     rc=$?
