@@ -57,7 +57,7 @@ struct sl_elastic {
 };
 
 #define SHEAR_KRYLOV 30
-#define SHEAR_FLOOR 1e-10
+#define SHEAR_FLOOR 1e-6
 
 /* out = REDFT10(in) = 2 sum_j in_j cos(pi (2j+1) k/(2N)).  in may equal out.
  * Local restrict pointers let the compiler keep everything in registers. */
@@ -553,9 +553,14 @@ static int shear_gmres(const shear_mass *S, const double *b, double *z, double t
     for (long i = 0; i < N2; i++) V[i] = b[i] - V[i];
     shear_mass_prec(e, V, V);
     double beta = sqrt(dot(V, V, N2));
-    /* Converged, or stagnant at round-off: the large grid-scale m0 (~ 1 +
-     * (h0 sigma)^2 with the wall shear) puts a floor of ~1e-12 (measured:
-     * 2e-12 at h0/dx = 15) under the relative residual. */
+    /* Converged, or stagnant at round-off: on the unresolved step of t = 0
+     * the term y_f G p carries the grid-scale pressure jump, whose
+     * round-off puts a floor under the relative residual that grows with
+     * the grid (measured on Fig. 5: 2e-12, 1.4e-11, 4e-9, 3e-8 at 2048,
+     * 4096, 16384, 65536 cells; below 1e-12 once the profile is resolved,
+     * e.g. a tanh of width 100 nm on 16384 cells).  Stagnation (a restart
+     * cycle that does not halve the residual) below SHEAR_FLOOR is
+     * accepted. */
     if (beta <= tol * bnorm || (beta <= SHEAR_FLOOR * bnorm && beta > 0.5 * prev)) return it;
     prev = beta;
     for (long i = 0; i < N2; i++) V[i] /= beta;

@@ -1,0 +1,419 @@
+/*
+ * test_wall_shear.c - [model] wall_shear (docs/model.md §11, §13).
+ *
+ * Independent checks: the linear-shear symbols against the kernel formulas
+ * built here from sl_green_*; the nonlinear implicit pressure and mass solve
+ * against the linear-shear operator of the shifted reference thickness
+ * h0 + d when the excess dH = d is uniform (then tau = -(h0 + d) G p is a
+ * linear shear exactly); the Jacobian-vector product against central
+ * differences of the right-hand side; mass; the linear solutions' kernel
+ * pair; the Stokes-elastic solution in the long-wave limit; the modal
+ * solution against the quadrature with the wall shear.
+ */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sl_elastic.h"
+#include "sl_error.h"
+#include "sl_film.h"
+#include "sl_green.h"
+#include "sl_linear.h"
+
+#define N 64
+
+/* A soft, thin layer under a thick film: every shear term is large. */
+static sl_params base(sl_wall_shear ws)
+{
+  sl_params p;
+  memset(&p, 0, sizeof p);
+  p.h1 = 310e-9;
+  p.h2 = 270e-9;
+  p.gamma = 0.0291;
+  p.eta = 2.21e6;
+  p.substrate = SL_SUBSTRATE_ELASTIC;
+  p.mu = 9.3e3;
+  p.s0 = 1.13e-6;
+  p.mobility = SL_MOBILITY_NONLINEAR;
+  p.drag = SL_DRAG_NONLINEAR;
+  p.wall_shear = ws;
+  p.xmin = -4.7e-6;
+  p.xmax = 3.9e-6;
+  p.cells = N;
+  p.inner_tol = 1e-13;
+  return p;
+}
+
+static double maxabs(const double *v, long n)
+{
+  double m = 0;
+  for (long i = 0; i < n; i++) m = fmax(m, fabs(v[i]));
+  return m;
+}
+
+static double maxdiff(const double *a, const double *b, long n)
+{
+  double m = 0;
+  for (long i = 0; i < n; i++) m = fmax(m, fabs(a[i] - b[i]));
+  return m;
+}
+
+/* A smooth, zero-mean perturbation-like profile. */
+static void profile(const sl_grid *g, double amp, double *v)
+{
+  for (long i = 0; i < g->n; i++) {
+    double x = g->xmin + (i + 0.5) * g->dx;
+    v[i] = amp * (tanh((x - 0.3e-6) / 0.45e-6) + 0.3 * sin(2.1e6 * x));
+  }
+}
+
+/* ---------------------------------------------------------------- linear */
+
+Test(wall_shear, linear_symbols_are_the_shear_pair)
+{
+  sl_params p = base(SL_WALL_SHEAR_LINEAR);
+  sl_grid *g;
+  sl_elastic *E;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+  const double *a = sl_elastic_symbol_a(E), *m0 = sl_elastic_symbol_m0(E);
+  double h0 = sl_params_h0(&p);
+  for (int m = 1; m < N; m++) {
+    double lam = M_PI * m / (p.xmax - p.xmin), s = 2.0 / g->dx * sin(M_PI * m / (2.0 * N));
+    double k = sl_green_k(lam, p.s0), ik = sl_green_iks(lam, p.s0), t = sl_green_t(lam, p.s0);
+    double ke = k + s * h0 * ik, ike = ik + s * h0 * t; /* docs/model.md §13 */
+    double ae = p.gamma * s * s * ke / p.mu;
+    double m0e = 1 + h0 * s * (ike / p.mu) * p.gamma * s * s / (1 + ae);
+    cr_expect(fabs(a[m] - ae) <= 1e-13 * ae, "m %d: a %.15g vs %.15g", m, a[m], ae);
+    cr_expect(fabs(m0[m] - m0e) <= 1e-13 * m0e, "m %d: m0 %.15g vs %.15g", m, m0[m], m0e);
+    /* and it is not the shear-free pair (i k_s~ decays like exp(-2 q): a
+     * differs at long waves, m0 at every scale through T~) */
+    if (m < 8) cr_expect(a[m] > p.gamma * s * s * k / p.mu * (1 + 1e-2), "m %d: a has no shear", m);
+    double m0f = 1 + h0 * s * (ik / p.mu) * p.gamma * s * s / (1 + p.gamma * s * s * k / p.mu);
+    cr_expect(m0[m] - 1 > (m0f - 1) * (1 + 1e-2), "m %d: m0 has no shear", m);
+  }
+  sl_elastic_destroy(&E);
+  sl_grid_destroy(&g);
+}
+
+/* The linear solutions use k_eff = k + l h0 ik, ik_eff = ik + l h0 T in the
+ * filter, Omega and u_s; off gives the paper's pair. */
+Test(wall_shear, linear_solution_kernels)
+{
+  sl_params p = base(SL_WALL_SHEAR_LINEAR), q = base(SL_WALL_SHEAR_OFF);
+  double h0 = sl_params_h0(&p);
+  const double ls[] = {1e4, 3e5, 2e6, 1.7e7, 4e8};
+  for (int i = 0; i < 5; i++) {
+    double l = ls[i], k = sl_green_k(l, p.s0), ik = sl_green_iks(l, p.s0), t = sl_green_t(l, p.s0);
+    double ke = k + l * h0 * ik, ike = ik + l * h0 * t;
+    double w0 = p.gamma * pow(l, 4) * h0 * h0 * h0 / (3 * p.eta);
+    double om = w0 / (1 + p.gamma * l * l / p.mu * (ke + l * h0 * ike));
+    double f = 1 / (1 + p.gamma * l * l * ke / p.mu);
+    cr_expect(fabs(sl_linear_omega(&p, l) - om) <= 1e-14 * om, "l %g: Omega", l);
+    cr_expect(fabs(sl_linear_filter(&p, l) - f) <= 1e-14 * f, "l %g: filter", l);
+    cr_expect(fabs(sl_linear_iks(&p, l) - ike) <= 1e-14 * ike, "l %g: iks", l);
+    cr_expect_eq(sl_linear_iks(&p, -l), -sl_linear_iks(&p, l), "iks odd");
+    cr_expect_eq(sl_linear_iks(&q, l), ik, "off: the paper's i k_s~");
+    double om0 = w0 / (1 + p.gamma * l * l / p.mu * (k + l * h0 * ik));
+    cr_expect_eq(sl_linear_omega(&q, l), om0, "off: the paper's Omega");
+  }
+  /* nonlinear's linear solution is the linear shear's */
+  sl_params r = base(SL_WALL_SHEAR_NONLINEAR);
+  cr_expect_eq(sl_linear_omega(&r, 2e6), sl_linear_omega(&p, 2e6));
+}
+
+/* Soft-minus-rigid profiles, Stokes against lubrication (h0/s0 = 0.2, the
+ * experiments' 200 nm film): without the shear the two differ by O(h0/s0)
+ * at every time; with it by O((lambda h0)^2), falling as the film levels
+ * (lambda^2 ~ t^(-1/2): a factor 10 from 1e2 to 1e4 um^4 of gamma h0^3 t/eta
+ * for second order, 3.2 for first).  Measured: off 0.250, 0.275; linear
+ * 4.9e-2, 7.6e-3 (relative to max |dh_Stokes|). */
+static void soft_minus_rigid_gap(double h0_over_s0, double tau_um4, double *off, double *ws)
+{
+  const long n = 401;
+  double x[401], a[401], b[401], c[401], d[401], e[401];
+  for (long i = 0; i < n; i++) x[i] = -20e-6 + i * 40e-6 / (n - 1);
+  sl_params p = base(SL_WALL_SHEAR_OFF);
+  p.s0 = 1.5e-6;
+  p.mu = 200e3;
+  p.gamma = 0.03;
+  p.eta = 2.5e6;
+  double h0 = h0_over_s0 * p.s0;
+  p.h1 = p.h2 = h0 / 1.5;
+  double t = tau_um4 * 1e-24 * p.eta / (p.gamma * h0 * h0 * h0);
+  sl_params r = p;
+  r.substrate = SL_SUBSTRATE_RIGID;
+  r.mu = r.s0 = 0;
+  double *out[5] = {a, b, c, d, e};
+  for (int k = 0; k < 5; k++) {
+    sl_params q = k == 2 || k == 4 ? r : p;
+    if (k == 1) q.wall_shear = SL_WALL_SHEAR_LINEAR;
+    if (k >= 3) q.liquid = SL_LIQUID_STOKES;
+    sl_linear *L;
+    cr_assert_eq(sl_linear_create(&L, &q), SL_OK, "%s", sl_error_message());
+    cr_assert_eq(sl_linear_eval(L, t, n, x, out[k], NULL, NULL, NULL), SL_OK, "%s",
+                 sl_error_message());
+    sl_linear_destroy(&L);
+  }
+  double m = 0, eo = 0, ew = 0;
+  for (long i = 0; i < n; i++) {
+    double ds = d[i] - e[i];
+    m = fmax(m, fabs(ds));
+    eo = fmax(eo, fabs(ds - (a[i] - c[i])));
+    ew = fmax(ew, fabs(ds - (b[i] - c[i])));
+  }
+  *off = eo / m;
+  *ws = ew / m;
+}
+
+Test(wall_shear, linear_agrees_with_stokes_at_long_waves)
+{
+  double off1, ws1, off2, ws2;
+  soft_minus_rigid_gap(0.2, 1e2, &off1, &ws1);
+  soft_minus_rigid_gap(0.2, 1e4, &off2, &ws2);
+  cr_expect(off1 > 0.1 && off2 > 0.1 && off1 / off2 < 2,
+            "off: the gap is O(h0/s0) and stays (%.3g, %.3g)", off1, off2);
+  cr_expect(ws2 < off2 / 10, "with the shear the gap is far smaller (%.3g vs %.3g)", ws2, off2);
+  cr_expect(ws1 / ws2 > 5, "second order in lambda h0: %.3g -> %.3g", ws1, ws2);
+}
+
+/* The modal (finite-domain) solution uses the same kernels: on +-200 um it
+ * agrees with the quadrature to round-off with the wall shear too. */
+Test(wall_shear, modal_matches_quadrature)
+{
+  sl_params p = base(SL_WALL_SHEAR_LINEAR);
+  p.xmin = -200e-6;
+  p.xmax = 200e-6;
+  const long n = 200;
+  double x[200], h1[200], h2[200], u1[200], u2[200];
+  for (long i = 0; i < n; i++) x[i] = -6e-6 + i * 12e-6 / n;
+  double xs[4] = {p.xmin, 0, 0, p.xmax}, ds[4] = {-p.h2 / 2, -p.h2 / 2, p.h2 / 2, p.h2 / 2};
+  sl_linear_modal *M;
+  sl_linear *L;
+  cr_assert_eq(sl_linear_modal_create(&M, &p, 4, xs, ds), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_linear_create(&L, &p), SL_OK);
+  p.wall_shear = SL_WALL_SHEAR_OFF;
+  sl_linear *L0;
+  cr_assert_eq(sl_linear_create(&L0, &p), SL_OK);
+  double h3[200];
+  cr_assert_eq(sl_linear_modal_eval(M, 10.0, n, x, h1, NULL, u1, NULL), SL_OK, "%s",
+               sl_error_message());
+  cr_assert_eq(sl_linear_eval(L, 10.0, n, x, h2, NULL, u2, NULL), SL_OK);
+  cr_assert_eq(sl_linear_eval(L0, 10.0, n, x, h3, NULL, NULL, NULL), SL_OK);
+  cr_expect(maxdiff(h1, h2, n) < 1e-12 * p.h2, "h: %.3g h2", maxdiff(h1, h2, n) / p.h2);
+  cr_expect(maxdiff(u1, u2, n) < 1e-11 * maxabs(u2, n), "u_s");
+  cr_expect(maxdiff(h2, h3, n) > 1e-4 * p.h2, "the shear changes h (%.3g h2)",
+            maxdiff(h2, h3, n) / p.h2);
+  sl_linear_destroy(&L);
+  sl_linear_destroy(&L0);
+  sl_linear_modal_destroy(&M);
+}
+
+/* ------------------------------------------------------------- nonlinear */
+
+/* With a uniform excess dH = d the nonlinear traction -(h0 + d) G p is the
+ * linear shear of the reference thickness h0 + d: pressure, delta, u_s
+ * (cells and faces) and the mass solve must agree with that operator. */
+Test(wall_shear, uniform_excess_is_linear_shear_of_h0_plus_d)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR), q = base(SL_WALL_SHEAR_LINEAR);
+  double d = 0.37 * p.h2;
+  q.h1 = p.h1 + d; /* h0 + d */
+  sl_grid *g;
+  sl_elastic *E, *Q;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+  cr_assert_eq(sl_elastic_create(&Q, &q, g, NULL), 0);
+  double D[N], dH[N + 1], pa[N], pb[N], ha[N], hb[N], da[N], db[N], ua[N], ub[N];
+  double fa[N + 1], fb[N + 1], ya[N], yb[N], gp[N + 1];
+  profile(g, 0.4 * p.h2, D);
+  for (int j = 0; j <= N; j++) dH[j] = d;
+  int it = sl_elastic_shear_pressure(E, D, dH, NULL, pa, 1e-15, 200);
+  cr_assert(it > 1, "the implicit pressure iterates (%d)", it);
+  sl_elastic_shear_fields(E, D, ha, da, ua, fa);
+  sl_elastic_fields(Q, D, hb, db, ub, pb);
+  sl_elastic_us_faces(Q, D, fb);
+  cr_expect(maxdiff(pa, pb, N) < 1e-12 * maxabs(pb, N), "p: %.3g", maxdiff(pa, pb, N) / maxabs(pb, N));
+  cr_expect(maxdiff(ha, hb, N) < 1e-12 * maxabs(hb, N), "h - h0");
+  cr_expect(maxdiff(da, db, N) < 1e-12 * maxabs(db, N), "delta");
+  cr_expect(maxdiff(ua, ub, N) < 1e-12 * maxabs(ub, N), "u_s");
+  cr_expect(maxdiff(fa, fb, N + 1) < 1e-12 * maxabs(fb, N + 1), "u_s at faces");
+  /* mass operator: drag thickness h0 + d, no pressure gradient term */
+  for (int j = 0; j <= N; j++) gp[j] = 0;
+  double f[N];
+  profile(g, 1e-12, f);
+  double mean = 0;
+  for (int i = 0; i < N; i++) mean += f[i] / N;
+  for (int i = 0; i < N; i++) f[i] -= mean;
+  cr_assert(sl_elastic_shear_mass_solve(E, f, dH, dH, gp, NULL, ya, 1e-14, 200) > 0);
+  cr_assert_eq(sl_elastic_mass_solve(Q, f, NULL, yb, 1e-14, 1), 1);
+  cr_expect(maxdiff(ya, yb, N) < 1e-11 * maxabs(yb, N), "mass solve: %.3g",
+            maxdiff(ya, yb, N) / maxabs(yb, N));
+  sl_elastic_destroy(&E);
+  sl_elastic_destroy(&Q);
+  sl_grid_destroy(&g);
+}
+
+/* dH = 0 everywhere: the nonlinear operator is the linear-shear one. */
+Test(wall_shear, zero_excess_is_linear_shear)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR), q = base(SL_WALL_SHEAR_LINEAR);
+  sl_grid *g;
+  sl_elastic *E, *Q;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+  cr_assert_eq(sl_elastic_create(&Q, &q, g, NULL), 0);
+  double D[N], dH[N + 1] = {0}, pa[N], pb[N];
+  profile(g, 0.4 * p.h2, D);
+  cr_assert_eq(sl_elastic_shear_pressure(E, D, dH, NULL, pa, 1e-15, 200), 1);
+  sl_elastic_pressure(Q, D, pb);
+  cr_expect(maxdiff(pa, pb, N) <= 1e-14 * maxabs(pb, N));
+  sl_elastic_destroy(&E);
+  sl_elastic_destroy(&Q);
+  sl_grid_destroy(&g);
+}
+
+/* The implicit pressure satisfies its defining equations: p = -gamma D2 h
+ * with h = h0 + Delta + delta, and the solid's response to (p, tau) with
+ * tau = -(h0 + dH) G p, checked through the linear-shear operator of the
+ * nonuniform part: delta^ = -(k_eff P + ik c/sigma)/mu is what the fields
+ * return, and D2 of h gives back p. */
+Test(wall_shear, implicit_pressure_is_minus_gamma_curvature)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+  sl_grid *g;
+  sl_film *F;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  double D[N], h[N], pr[N], q[N];
+  profile(g, 0.4 * p.h2, D);
+  sl_film_fields(F, D, h, NULL, NULL, pr, NULL);
+  sl_film_pressure_stencil(F, h, q);
+  cr_expect(maxdiff(pr, q, N) < 1e-10 * maxabs(pr, N), "p vs -gamma D2 h: %.3g",
+            maxdiff(pr, q, N) / maxabs(pr, N));
+  sl_film_destroy(&F);
+  sl_grid_destroy(&g);
+}
+
+/* J v against a central difference of the right-hand side, for every drag
+ * with the nonlinear shear (and the linear shear): exact up to the inner
+ * solves (1e-6) and the difference's own error. */
+Test(wall_shear, jtimes_matches_central_difference)
+{
+  const sl_drag drags[] = {SL_DRAG_NONLINEAR, SL_DRAG_LINEAR, SL_DRAG_OFF};
+  for (int w = 1; w <= 2; w++)
+    for (int k = 0; k < 3; k++) {
+      sl_params p = base((sl_wall_shear)w);
+      p.drag = drags[k];
+      p.cells = 128;
+      sl_grid *g;
+      sl_film *F;
+      cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), 0);
+      cr_assert_eq(sl_film_create(&F, &p, g), 0);
+      long n = p.cells;
+      double *D = malloc(n * 8), *Dp = malloc(n * 8), *y = malloc(n * 8), *yp = malloc(n * 8),
+             *ym = malloc(n * 8), *v = malloc(n * 8), *Jv = malloc(n * 8);
+      profile(g, 0.4 * p.h2, D);
+      for (long i = 0; i < n; i++) {
+        double x = g->xmin + (i + 0.5) * g->dx;
+        v[i] = 1e-9 * exp(-pow((x + 0.2e-6) / 0.5e-6, 2));
+      }
+      sl_film_set_mean(v, n, 0.0);
+      cr_assert_eq(sl_film_rhs(F, D, y), 0);
+      sl_film_jtsetup(F, D, y);
+      cr_assert_eq(sl_film_jtimes(F, v, Jv), 0);
+      double eps = 1e-3, num = 0, den = 0;
+      for (long i = 0; i < n; i++) Dp[i] = D[i] + eps * v[i];
+      cr_assert_eq(sl_film_rhs(F, Dp, yp), 0);
+      for (long i = 0; i < n; i++) Dp[i] = D[i] - eps * v[i];
+      cr_assert_eq(sl_film_rhs(F, Dp, ym), 0);
+      for (long i = 0; i < n; i++) {
+        double fd = (yp[i] - ym[i]) / (2 * eps);
+        num += (fd - Jv[i]) * (fd - Jv[i]);
+        den += fd * fd;
+      }
+      /* the linear shear with nonlinear drag keeps the drag's approximate
+       * product (mass solve to 1e-2, docs/model.md §9) */
+      double tol = w == 1 && k == 0 ? 2e-2 : 1e-5;
+      cr_expect(sqrt(num / den) < tol, "shear %d drag %d: |Jv - dq| = %.3g relative", w, k,
+                sqrt(num / den));
+      free(D), free(Dp), free(y), free(yp), free(ym), free(v), free(Jv);
+      sl_film_destroy(&F);
+      sl_grid_destroy(&g);
+    }
+}
+
+Test(wall_shear, rhs_conserves_mass_and_differs_from_off)
+{
+  double ref[N];
+  for (int w = 0; w <= 2; w++)
+    for (int k = 0; k < 3; k++) {
+      sl_params p = base((sl_wall_shear)w);
+      p.drag = (sl_drag)k;
+      sl_grid *g;
+      sl_film *F;
+      cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+      cr_assert_eq(sl_film_create(&F, &p, g), 0);
+      double D[N], d[N], s = 0, sa = 0;
+      profile(g, 0.4 * p.h2, D);
+      cr_assert_eq(sl_film_rhs(F, D, d), 0);
+      for (int i = 0; i < N; i++) {
+        s += d[i];
+        sa += fabs(d[i]);
+      }
+      cr_expect(fabs(s) < 1e-13 * sa, "shear %d drag %d: sum %g of %g", w, k, s, sa);
+      if (w == 0 && k == 0) memcpy(ref, d, sizeof ref);
+      if (w > 0 && k == 0)
+        cr_expect(maxdiff(ref, d, N) > 1e-3 * maxabs(ref, N), "shear %d changes the RHS", w);
+      sl_film_destroy(&F);
+      sl_grid_destroy(&g);
+    }
+}
+
+/* The 2x2 surface response (docs/model.md §11) by naive O(N^2) sums, sharing
+ * no code with the solver: from the solver's pressure p, the traction
+ * tau_j = -(h0 + dH_j)(p_j - p_{j-1})/dx at the faces, its sine
+ * coefficients S_m, and the shear-free k~, i k_s~, T~ at lambda_m:
+ *   delta^ = -(k~ P + i k_s~ S)/mu,   U = (i k_s~ P + T~ S)/mu. */
+Test(wall_shear, nonlinear_fields_are_the_2x2_response)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+  sl_grid *g;
+  sl_film *F;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  double D[N], h[N], de[N], us[N], pr[N], tau[N + 1], nd[N], nu[N];
+  double h0 = sl_params_h0(&p), L = p.xmax - p.xmin;
+  profile(g, 0.4 * p.h2, D);
+  sl_film_fields(F, D, h, de, us, pr, NULL);
+  tau[0] = tau[N] = 0;
+  for (int j = 1; j < N; j++) tau[j] = -(h0 + 0.5 * (D[j - 1] + D[j])) * (pr[j] - pr[j - 1]) / g->dx;
+  for (int i = 0; i < N; i++) nd[i] = nu[i] = 0;
+  for (int m = 1; m < N; m++) {
+    double P = 0, S = 0, lam = M_PI * m / L;
+    for (int i = 0; i < N; i++) P += pr[i] * cos(M_PI * m * (i + 0.5) / N) / N;
+    for (int j = 1; j < N; j++) S += tau[j] * sin(M_PI * m * j / (double)N) / N;
+    double k = sl_green_k(lam, p.s0), ik = sl_green_iks(lam, p.s0), t = sl_green_t(lam, p.s0);
+    double dm = -(k * P + ik * S) / p.mu, um = (ik * P + t * S) / p.mu;
+    for (int i = 0; i < N; i++) {
+      nd[i] += 2 * dm * cos(M_PI * m * (i + 0.5) / N);
+      nu[i] += 2 * um * sin(M_PI * m * (i + 0.5) / N);
+    }
+  }
+  cr_expect(maxdiff(de, nd, N) < 1e-10 * maxabs(nd, N), "delta: %.3g of max",
+            maxdiff(de, nd, N) / maxabs(nd, N));
+  cr_expect(maxdiff(us, nu, N) < 1e-10 * maxabs(nu, N), "u_s: %.3g of max",
+            maxdiff(us, nu, N) / maxabs(nu, N));
+  /* and the shear is not negligible here: the shear-free response differs */
+  double nd0[N] = {0};
+  for (int m = 1; m < N; m++) {
+    double P = 0, lam = M_PI * m / L;
+    for (int i = 0; i < N; i++) P += pr[i] * cos(M_PI * m * (i + 0.5) / N) / N;
+    for (int i = 0; i < N; i++)
+      nd0[i] += 2 * (-sl_green_k(lam, p.s0) * P / p.mu) * cos(M_PI * m * (i + 0.5) / N);
+  }
+  cr_expect(maxdiff(nd0, nd, N) > 1e-2 * maxabs(nd, N), "the shear matters in this test");
+  sl_film_destroy(&F);
+  sl_grid_destroy(&g);
+}
