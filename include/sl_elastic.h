@@ -26,7 +26,8 @@
 /* A kernel pair: vertical (k~) and horizontal (i k_s~) response to a pressure
  * mode, both in m, functions of lambda (1/m) and s0 (m).  Swappable, e.g. for
  * another layer.  With p->wall_shear != off the operator adds the linear
- * wall shear to it (sl_green_shear_pair with x = sigma_m h0 and T~). */
+ * wall shear to it (sl_green_shear_pair with the screened amplitude
+ * x = x(sigma_m h0) and T~, docs/model.md §13). */
 typedef struct sl_kernel {
   double (*k)(double lambda, double s0);
   double (*iks)(double lambda, double s0);
@@ -93,8 +94,9 @@ int sl_elastic_band_kernel(const sl_elastic *E, int with_m0, double *beta);
  *
  * Solve the implicit pressure p (cell centres, Pa) of the thickness excess
  * x (m): p = gamma D2-filter of x with the traction beyond -h0 G p,
- * tau1 = -(dH G p + src), loading the surface, by the fixed point
- *   P <- to_p C(x) - rr C(D tau1)
+ * tau1 = -(dH G p + src), screened by phi = x(sigma h0)/(sigma h0),
+ * loading the surface, by the fixed point
+ *   P <- to_p C(x) - rr phi C(D tau1)
  * (contraction ~ max|dH|/h0 (a_eff - a)/(1 + a_eff) < max|dH|/h0), until
  * the relative L2 change of P is below tol, at most maxit times.  dH: N+1
  * face values (dH[0], dH[N] unused); src: N+1 face values (Pa) or NULL.

@@ -20,10 +20,18 @@ double sl_green_k(double lambda, double s0);
 double sl_green_iks(double lambda, double s0);
 double sl_green_t(double lambda, double s0);
 
+/* The screened amplitude of the linear wall shear, S = x P for a pressure
+ * mode P (docs/model.md §13): x(X) = X/(1 + X^4), X = lambda h0 (odd).  The
+ * lubrication wall shear is S = X P; it holds for X << 1 (x = X to O(X^5))
+ * and grows without bound beyond, where lubrication itself fails (a deep
+ * liquid screens the solid: the Stokes amplitude decays like 2 X e^-X).
+ * Unscreened, the t = 0 step's u_s diverges like h0 h2/dx. */
+double sl_green_shear_amplitude(double X);
+
 /* The pair a pressure mode sees when the liquid's linear wall shear
- * tau = -h0 dp/dx loads the surface too (docs/model.md §11): with
- * x = lambda h0 (signed; the discrete operators use sigma h0) and the
- * shear-free k~, i k_s~, T~ at lambda,
+ * S = x P loads the surface too (docs/model.md §11, §13): with the shear
+ * amplitude x (signed; lambda h0 in the lubrication limit, screened as
+ * sl_green_shear_amplitude(lambda h0) by the code) and the shear-free k~, i k_s~, T~ at lambda,
  *   k_eff = k~ + x (i k_s~),   i k_s,eff = i k_s~ + x T~
  * (even and odd in lambda, as k~ and i k_s~). */
 static inline void sl_green_shear_pair(double x, double k, double iks, double t, double *keff,

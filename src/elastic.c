@@ -51,6 +51,7 @@ struct sl_elastic {
    * the last solve's pressure coefficients P and traction divergence c, and
    * scratch; kf = k_eff/mu and ikf = i k_s,eff/mu. */
   double *iks0, *tt, *rr, *pc, *cc, *p0, *xr, *xq, *kf, *ikf;
+  double *phi; /* the screening x(sigma h0)/(sigma h0) of the traction (sl_green_shear_amplitude) */
   /* GMRES of the mass solve: Krylov basis and work (SHEAR_KRYLOV + 2 vectors
    * of 2N), Hessenberg and rotations, right-hand side and solution (2N). */
   double *kv, *kh, *kb, *kz;
@@ -113,9 +114,9 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
                      &e->yhat, &e->w0, &e->w1,   &e->w2,   &e->fv,    &e->tc,  &e->ts,
                      &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,    &e->p0,  &e->xr,
-                     &e->xq,   &e->kf, &e->ikf};
+                     &e->xq,   &e->kf, &e->ikf,  &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
-  if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 10; /* the nonlinear-shear arrays */
+  if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
   for (size_t k = 0; k < narr; k++) {
     *arrs[k] = fftw_array(n + 1);
     if (!*arrs[k]) {
@@ -156,7 +157,9 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     double t = 0.0, iks0 = iks;
     if (e->shear != SL_WALL_SHEAR_OFF && m) { /* tau = -h0 G p: S = sigma h0 P */
       t = sl_green_t(lam, s0);
-      sl_green_shear_pair(e->h0 * s, k, iks0, t, &k, &iks);
+      double x = sl_green_shear_amplitude(e->h0 * s); /* screened sigma h0, §13 */
+      sl_green_shear_pair(x, k, iks0, t, &k, &iks);
+      if (e->shear == SL_WALL_SHEAR_NONLINEAR) e->phi[m] = x / (e->h0 * s);
     }
     double a = gam * s2 * k / mu;
     double us = (iks / mu) * gam * s2 / (1.0 + a);
@@ -189,7 +192,7 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
   double *arrs[] = {e->a,  e->m0, e->to_p, e->to_h, e->to_us, e->sig,  e->chat, e->yhat,
                     e->w0, e->w1, e->w2,   e->fv,   e->tc,    e->ts,   e->iks0, e->tt,
-                    e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf};
+                    e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf,  e->phi};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   fftw_free(e->fV);
   free(e->kv);
@@ -389,14 +392,17 @@ const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }
  * -h0 G p, tau1 = -(dH G p + src) at the faces, enters through the
  * cosine coefficients c_m of its face-to-cell difference D tau1 (c_m =
  * sigma_m times its sine coefficient; c_0 = 0 because tau1 vanishes at
- * both end faces):
+ * both end faces), screened like the linear part by phi_m =
+ * x(sigma_m h0)/(sigma_m h0) (sl_green_shear_amplitude):
  *   P       = to_p C(x) - rr c
  *   delta^  = -(k_eff P + i k_s~ c/sigma)/mu
  *   sigma U = (sigma i k_s,eff P + T~ c)/mu     (U: sine coefficients of u_s)
  */
 
-/* c (normalised, c[0] = 0) of D tau1, tau1_j = -(dH_j (G p)_j + src_j),
- * for the cell field p; src may be NULL.  One transform. */
+/* c (normalised, c[0] = 0): phi times the cosine coefficients of D tau1,
+ * tau1_j = -(dH_j (G p)_j + src_j), for the cell field p (phi: the
+ * screening of the traction, docs/model.md §13); src may be NULL.  One
+ * transform. */
 static void shear_div(sl_elastic *e, const double *p, const double *dH, const double *src,
                       double *c)
 {
@@ -411,7 +417,7 @@ static void shear_div(sl_elastic *e, const double *p, const double *dH, const do
   r[n - 1] = -tprev * idx;
   forward(e, r);
   c[0] = 0.0;
-  for (long m = 1; m < n; m++) c[m] = e->w1[m] * inv2n;
+  for (long m = 1; m < n; m++) c[m] = e->w1[m] * inv2n * e->phi[m];
 }
 
 int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH,

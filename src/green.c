@@ -60,3 +60,5 @@ double sl_green_t(double lambda, double s0)
   double den = 0.5 * (1.0 + e * e) + (2.0 * q * q + 1.0) * e;
   return num / (2.0 * l * den);
 }
+
+double sl_green_shear_amplitude(double X) { return X / (1.0 + X * X * X * X); }

@@ -132,13 +132,15 @@ static stokes_k stokes_kernels(const sl_params *p, double h0, double lambda)
 
 /* The lubrication model's kernel pair at l >= 0: the paper's k~, i ks~, or
  * with the wall shear (linear or nonlinear: its linearisation is the linear
- * one) k_eff, i k_s,eff of docs/model.md §11. */
+ * one) k_eff, i k_s,eff of docs/model.md §11 with the screened amplitude
+ * x(l h0) of §13. */
 static void lub_pair(const sl_params *p, double l, double *k, double *iks)
 {
   *k = sl_green_k(l, p->s0);
   *iks = sl_green_iks(l, p->s0);
   if (p->wall_shear != SL_WALL_SHEAR_OFF)
-    sl_green_shear_pair(l * sl_params_h0(p), *k, *iks, sl_green_t(l, p->s0), k, iks);
+    sl_green_shear_pair(sl_green_shear_amplitude(l * sl_params_h0(p)), *k, *iks,
+                        sl_green_t(l, p->s0), k, iks);
 }
 
 double sl_linear_omega(const sl_params *p, double lambda)

@@ -2,13 +2,12 @@
  * test_wall_shear.c - [model] wall_shear (docs/model.md §11, §13).
  *
  * Independent checks: the linear-shear symbols against the kernel formulas
- * built here from sl_green_*; the nonlinear implicit pressure and mass solve
- * against the linear-shear operator of the shifted reference thickness
- * h0 + d when the excess dH = d is uniform (then tau = -(h0 + d) G p is a
- * linear shear exactly); the Jacobian-vector product against central
- * differences of the right-hand side; mass; the linear solutions' kernel
- * pair; the Stokes-elastic solution in the long-wave limit; the modal
- * solution against the quadrature with the wall shear.
+ * built here from sl_green_*; the nonlinear fields against the 2x2 surface
+ * response by naive sums, the pressure against -gamma D2 h, the mass solve
+ * against a central difference of u_s; the Jacobian-vector product against
+ * central differences of the right-hand side; mass; the linear solutions'
+ * kernel pair; the Stokes-elastic solution in the long-wave limit; the
+ * modal solution against the quadrature with the wall shear.
  */
 #include <criterion/criterion.h>
 #include <math.h>
@@ -70,6 +69,19 @@ static void profile(const sl_grid *g, double amp, double *v)
 
 /* ---------------------------------------------------------------- linear */
 
+/* The screened amplitude X/(1 + X^4): X to O(X^5), decaying like X^-3. */
+Test(wall_shear, shear_amplitude)
+{
+  const double xs[] = {1e-3, 0.1, 0.5, 1.0, 3.0, 300.0};
+  for (int i = 0; i < 6; i++) {
+    double X = xs[i], a = sl_green_shear_amplitude(X);
+    cr_expect(fabs(a - X / (1 + pow(X, 4))) <= 1e-15 * a, "X %g", X);
+    cr_expect_eq(sl_green_shear_amplitude(-X), -a);
+  }
+  cr_expect(fabs(sl_green_shear_amplitude(0.06) / 0.06 - 1) < 1.3e-5, "long waves: X");
+  cr_expect_eq(sl_green_shear_amplitude(0.0), 0.0);
+}
+
 Test(wall_shear, linear_symbols_are_the_shear_pair)
 {
   sl_params p = base(SL_WALL_SHEAR_LINEAR);
@@ -82,7 +94,8 @@ Test(wall_shear, linear_symbols_are_the_shear_pair)
   for (int m = 1; m < N; m++) {
     double lam = M_PI * m / (p.xmax - p.xmin), s = 2.0 / g->dx * sin(M_PI * m / (2.0 * N));
     double k = sl_green_k(lam, p.s0), ik = sl_green_iks(lam, p.s0), t = sl_green_t(lam, p.s0);
-    double ke = k + s * h0 * ik, ike = ik + s * h0 * t; /* docs/model.md §13 */
+    double x = sl_green_shear_amplitude(s * h0); /* screened sigma h0, docs/model.md §13 */
+    double ke = k + x * ik, ike = ik + x * t;
     double ae = p.gamma * s * s * ke / p.mu;
     double m0e = 1 + h0 * s * (ike / p.mu) * p.gamma * s * s / (1 + ae);
     cr_expect(fabs(a[m] - ae) <= 1e-13 * ae, "m %d: a %.15g vs %.15g", m, a[m], ae);
@@ -97,8 +110,8 @@ Test(wall_shear, linear_symbols_are_the_shear_pair)
   sl_grid_destroy(&g);
 }
 
-/* The linear solutions use k_eff = k + l h0 ik, ik_eff = ik + l h0 T in the
- * filter, Omega and u_s; off gives the paper's pair. */
+/* The linear solutions use k_eff = k + x ik, ik_eff = ik + x T, x the
+ * screened l h0, in the filter, Omega and u_s; off gives the paper's pair. */
 Test(wall_shear, linear_solution_kernels)
 {
   sl_params p = base(SL_WALL_SHEAR_LINEAR), q = base(SL_WALL_SHEAR_OFF);
@@ -106,7 +119,8 @@ Test(wall_shear, linear_solution_kernels)
   const double ls[] = {1e4, 3e5, 2e6, 1.7e7, 4e8};
   for (int i = 0; i < 5; i++) {
     double l = ls[i], k = sl_green_k(l, p.s0), ik = sl_green_iks(l, p.s0), t = sl_green_t(l, p.s0);
-    double ke = k + l * h0 * ik, ike = ik + l * h0 * t;
+    double x = sl_green_shear_amplitude(l * h0);
+    double ke = k + x * ik, ike = ik + x * t;
     double w0 = p.gamma * pow(l, 4) * h0 * h0 * h0 / (3 * p.eta);
     double om = w0 / (1 + p.gamma * l * l / p.mu * (ke + l * h0 * ike));
     double f = 1 / (1 + p.gamma * l * l * ke / p.mu);
@@ -212,47 +226,46 @@ Test(wall_shear, modal_matches_quadrature)
 
 /* ------------------------------------------------------------- nonlinear */
 
-/* With a uniform excess dH = d the nonlinear traction -(h0 + d) G p is the
- * linear shear of the reference thickness h0 + d: pressure, delta, u_s
- * (cells and faces) and the mass solve must agree with that operator. */
-Test(wall_shear, uniform_excess_is_linear_shear_of_h0_plus_d)
+/* The mass solve solves M y = f with M y = y + D(H_f u_s'(Delta) y): the
+ * u_s rate here is a central difference of the solver's own u_s at the faces
+ * (the implicit pressure and fields at Delta +- eps y), H_f = h0 + dH
+ * (nonlinear drag) or h0 (linear). */
+Test(wall_shear, mass_solve_is_the_drag_of_the_u_s_rate)
 {
-  sl_params p = base(SL_WALL_SHEAR_NONLINEAR), q = base(SL_WALL_SHEAR_LINEAR);
-  double d = 0.37 * p.h2;
-  q.h1 = p.h1 + d; /* h0 + d */
-  sl_grid *g;
-  sl_elastic *E, *Q;
-  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
-  cr_assert_eq(sl_elastic_create(&Q, &q, g, NULL), 0);
-  double D[N], dH[N + 1], pa[N], pb[N], ha[N], hb[N], da[N], db[N], ua[N], ub[N];
-  double fa[N + 1], fb[N + 1], ya[N], yb[N], gp[N + 1];
-  profile(g, 0.4 * p.h2, D);
-  for (int j = 0; j <= N; j++) dH[j] = d;
-  int it = sl_elastic_shear_pressure(E, D, dH, NULL, pa, 1e-15, 200);
-  cr_assert(it > 1, "the implicit pressure iterates (%d)", it);
-  sl_elastic_shear_fields(E, D, ha, da, ua, fa);
-  sl_elastic_fields(Q, D, hb, db, ub, pb);
-  sl_elastic_us_faces(Q, D, fb);
-  cr_expect(maxdiff(pa, pb, N) < 1e-12 * maxabs(pb, N), "p: %.3g", maxdiff(pa, pb, N) / maxabs(pb, N));
-  cr_expect(maxdiff(ha, hb, N) < 1e-12 * maxabs(hb, N), "h - h0");
-  cr_expect(maxdiff(da, db, N) < 1e-12 * maxabs(db, N), "delta");
-  cr_expect(maxdiff(ua, ub, N) < 1e-12 * maxabs(ub, N), "u_s");
-  cr_expect(maxdiff(fa, fb, N + 1) < 1e-12 * maxabs(fb, N + 1), "u_s at faces");
-  /* mass operator: drag thickness h0 + d, no pressure gradient term */
-  for (int j = 0; j <= N; j++) gp[j] = 0;
-  double f[N];
-  profile(g, 1e-12, f);
-  double mean = 0;
-  for (int i = 0; i < N; i++) mean += f[i] / N;
-  for (int i = 0; i < N; i++) f[i] -= mean;
-  cr_assert(sl_elastic_shear_mass_solve(E, f, dH, dH, gp, NULL, ya, 1e-14, 200) > 0);
-  cr_assert_eq(sl_elastic_mass_solve(Q, f, NULL, yb, 1e-14, 1), 1);
-  cr_expect(maxdiff(ya, yb, N) < 1e-11 * maxabs(yb, N), "mass solve: %.3g",
-            maxdiff(ya, yb, N) / maxabs(yb, N));
-  sl_elastic_destroy(&E);
-  sl_elastic_destroy(&Q);
-  sl_grid_destroy(&g);
+  for (int k = 0; k < 2; k++) {
+    sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+    p.drag = k ? SL_DRAG_LINEAR : SL_DRAG_NONLINEAR;
+    sl_grid *g;
+    sl_film *F;
+    cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+    cr_assert_eq(sl_film_create(&F, &p, g), 0);
+    double D[N], y[N], f[N], Dp[N], up[N + 1], um[N + 1], dH[N + 1], pp[N], r[N];
+    double h0 = sl_params_h0(&p), eps = 1e-3;
+    profile(g, 0.4 * p.h2, D);
+    cr_assert_eq(sl_film_rhs(F, D, y), 0);
+    memcpy(f, F->f, sizeof f); /* the flux divergence of this state */
+    for (int j = 1; j < N; j++) dH[j] = 0.5 * (D[j - 1] + D[j]);
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      for (int i = 0; i < N; i++) Dp[i] = D[i] + sgn * eps * y[i];
+      double dHp[N + 1];
+      for (int j = 1; j < N; j++) dHp[j] = 0.5 * (Dp[j - 1] + Dp[j]);
+      cr_assert(sl_elastic_shear_pressure(F->E, Dp, dHp, NULL, pp, 1e-15, 200) > 0);
+      sl_elastic_shear_fields(F->E, Dp, NULL, NULL, NULL, sgn > 0 ? up : um);
+    }
+    double qprev = 0, rn = 0, fn = 0;
+    for (int j = 1; j <= N; j++) {
+      double Hf = j < N ? h0 + (k ? 0 : dH[j]) : 0, q = j < N ? Hf * (up[j] - um[j]) / (2 * eps) : 0;
+      r[j - 1] = y[j - 1] + (q - qprev) / g->dx - f[j - 1];
+      qprev = q;
+    }
+    for (int i = 0; i < N; i++) {
+      rn += r[i] * r[i];
+      fn += f[i] * f[i];
+    }
+    cr_expect(sqrt(rn / fn) < 1e-6, "drag %d: |M y - f|/|f| = %.3g", k, sqrt(rn / fn));
+    sl_film_destroy(&F);
+    sl_grid_destroy(&g);
+  }
 }
 
 /* dH = 0 everywhere: the nonlinear operator is the linear-shear one. */
@@ -395,6 +408,8 @@ Test(wall_shear, nonlinear_fields_are_the_2x2_response)
     for (int i = 0; i < N; i++) P += pr[i] * cos(M_PI * m * (i + 0.5) / N) / N;
     for (int j = 1; j < N; j++) S += tau[j] * sin(M_PI * m * j / (double)N) / N;
     double k = sl_green_k(lam, p.s0), ik = sl_green_iks(lam, p.s0), t = sl_green_t(lam, p.s0);
+    double sg = 2.0 / g->dx * sin(M_PI * m / (2.0 * N));
+    S *= sl_green_shear_amplitude(sg * h0) / (sg * h0); /* the screening, docs/model.md §13 */
     double dm = -(k * P + ik * S) / p.mu, um = (ik * P + t * S) / p.mu;
     for (int i = 0; i < N; i++) {
       nd[i] += 2 * dm * cos(M_PI * m * (i + 0.5) / N);
