@@ -9,7 +9,10 @@
 #   3. the nonlinear model against the linearised one as h2/h0 -> 0 (h1 fixed):
 #      max difference / h2 must fall like (h2/h0)^1 (slope in [0.8, 1.2]);
 #   4. the Stokes-elastic linear solution against the lubrication-elastic one
-#      as h0 -> 0 at fixed s0, mu and gamma h0^3 t/eta (reported, not checked).
+#      as h0 -> 0 at fixed s0, mu and gamma h0^3 t/eta (reported, not checked);
+#   5. [model] wall_shear = linear: the linearised run against `softlevel
+#      linear` (order in [1.7, 2.3]), and the soft-minus-rigid width change
+#      against Stokes (within 1 %; docs/model.md §13).
 #
 # Writes output/verify/: verify.md (tables, orders, slopes, commands), the
 # filled decks (decks/), the compare --csv tables (csv/), gnuplot data and
@@ -83,7 +86,8 @@ compare_csv() {
 
 HEAD_CSV="t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2"
 
-# conv NAME TEMPLATE HALF "CELLS..." : linearised run against linear per grid.
+# conv NAME TEMPLATE HALF "CELLS..." [WALL_SHEAR]: linearised run against linear per grid
+# (WALL_SHEAR: a [model] wall_shear put into the deck, docs/model.md §13).
 conv() {
   local name=$1 tpl=$2 half=$3 n d
   echo "cells,$HEAD_CSV" > "$OUT/csv/$name.csv"
@@ -91,6 +95,7 @@ conv() {
     d=$OUT/decks/$name-$n.deck
     deck "$tpl" "$d" H1="120 nm" H2="120 nm" MOBILITY=linear DRAG=linear LIQUID=lubrication \
       HALF="$half" CELLS="$n" OUTPUTS="$OUTPUTS" RTOL="$RTOL"
+    if [ -n "${5:-}" ]; then sed -i "/^liquid/a wall_shear = $5" "$d"; fi
     solve run "$d" "$WORK/$name-$n-run"
     solve linear "$d" "$WORK/$name-$n-lin"
     compare_csv "$WORK/$name-$n-run" "$WORK/$name-$n-lin" "$n" >> "$OUT/csv/$name.csv"
@@ -129,7 +134,7 @@ out; it is in the csv files.
 EOM
 
 # ---- 1. elastic -------------------------------------------------------------
-echo "verify: 1/4 elastic, linearised run vs linear" >&2
+echo "verify: 1/5 elastic, linearised run vs linear" >&2
 conv elastic elastic.deck.in "$HALF_WIDE" "$CELLS_WIDE"
 conv elastic-fig5domain elastic.deck.in "20 um" "$CELLS_FIG5"
 cat >> "$MD" <<EOM
@@ -150,7 +155,7 @@ EOM
 order_table elastic-fig5domain "elastic +-20 um" 40 1e300
 
 # ---- 2. rigid ---------------------------------------------------------------
-echo "verify: 2/4 rigid, linearised run vs linear" >&2
+echo "verify: 2/5 rigid, linearised run vs linear" >&2
 conv rigid rigid.deck.in "$HALF_WIDE" "$CELLS_WIDE"
 cat >> "$MD" <<EOM
 
@@ -163,7 +168,7 @@ EOM
 order_table rigid "rigid +-40 um" 80 "$NMIN_WIDE" check
 
 # ---- 3. nonlinear -> linear as h2/h0 -> 0 ------------------------------------
-echo "verify: 3/4 nonlinear vs linearised as h2/h0 -> 0" >&2
+echo "verify: 3/5 nonlinear vs linearised as h2/h0 -> 0" >&2
 echo "h2_over_h0,$HEAD_CSV" > "$OUT/csv/nonlinear.csv"
 echo "h2_over_h0,$HEAD_CSV" > "$OUT/csv/nonlinear-vs-fourier.csv"
 for h2 in 120 60 30 15 7.5; do
@@ -203,7 +208,7 @@ tail -n +2 "$OUT/csv/nonlinear-vs-fourier.csv" |
   awk -v pname="h2/h0" -v dat="$OUT/nonlinear-fourier.dat" -f "$HERE/slope.awk" >> "$MD"
 
 # ---- 4. Stokes -> lubrication as h0 -> 0 ------------------------------------
-echo "verify: 4/4 Stokes-elastic vs lubrication-elastic linear solutions as h0 -> 0" >&2
+echo "verify: 4/5 Stokes-elastic vs lubrication-elastic linear solutions as h0 -> 0" >&2
 echo "h0_nm,$HEAD_CSV" > "$OUT/csv/stokes.csv"
 for h0 in 180 90 45 22.5 11.25; do
   h=$(awk -v h0="$h0" 'BEGIN { printf "%.10g", h0 / 1.5 }')
@@ -242,6 +247,66 @@ difference is the O((lambda h0)^2) remainder: local slope 2 at the smallest h0. 
 expected. The least-squares slopes over all h0 include h0 = 180 and 90 nm, where lambda h0 is not
 small at the early times and the late-time difference has not reached its asymptote.
 EOM
+
+# ---- 5. wall shear -----------------------------------------------------------
+echo "verify: 5/5 wall shear: linearised run vs linear, and against Stokes" >&2
+conv wallshear elastic.deck.in "$HALF_WIDE" "1024 2048 4096" linear
+cat >> "$MD" <<EOM
+
+## 5. Wall shear (docs/model.md §11, §13)
+
+### 5a. Linearised run with \`wall_shear = linear\` against \`softlevel linear\` (same setting)
+
+As in 1 (+-40 um), on 1024, 2048, 4096 cells; the orders are checked to lie in
+[$ORDER_LO, $ORDER_HI].
+
+EOM
+order_table wallshear "wall_shear = linear, +-40 um" 80 1024 check
+# 5b. soft-minus-rigid width change, Stokes against lubrication without and with the shear, for
+# the experiments' layer (s0 = 1.5 um, E = 600 kPa) and h1 = h2 = 100, 200, 395 nm, at
+# gamma h0^3 t/eta = 1e4 um^4 (8192 points on +-20 um, `softlevel linear`).
+ws_deck() { # H2_NM LIQUID TYPE WALL_SHEAR OUT
+  local t
+  t=$(awk -v h="$1" 'BEGIN { h0 = 1.5 * h * 1e-9; printf "%.10g", 1e-20 * 2.5e6 / (0.03 * h0 ^ 3) }')
+  {
+    printf '[film]\nh1 = %s nm\nh2 = %s nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n' "$1" "$1"
+    if [ "$3" = elastic ]; then printf '[substrate]\ntype = elastic\nE = 600 kPa\ns0 = 1.5 um\n'
+    else printf '[substrate]\ntype = rigid\n'; fi
+    printf '[model]\nliquid = %s\nwall_shear = %s\n' "$2" "$4"
+    printf '[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 8192\n[time]\noutputs = %s s\n' "$t"
+  } > "$5"
+}
+width_of() { tail -n 1 "$1/series.csv" | cut -d, -f2; }
+cat >> "$MD" <<EOM
+
+### 5b. Soft-minus-rigid width change: Stokes against lubrication, without and with the shear
+
+\`softlevel linear\`, h1 = h2, s0 = 1.5 um, E = 600 kPa, +-20 um, 8192 points, at
+gamma h0^3 t/eta = 1e4 um^4; dw = w(elastic) - w(rigid) of each liquid model, as a ratio to the
+shear-free lubrication dw. Checked: with the shear the ratio matches Stokes to 1 %, without it
+does not (the paper's kernels miss the shear, §11).
+
+| h2 (nm) | h0/s0 | Stokes | lubrication + wall shear | Stokes / (lubrication + shear) - 1 |
+|---:|---:|---:|---:|---:|
+EOM
+for h2 in 100 200 395; do
+  for c in "lubrication elastic off" "lubrication elastic linear" "lubrication rigid off" \
+           "stokes elastic off" "stokes rigid off"; do
+    set -- $c
+    d=$OUT/decks/wallshear-w-${h2}nm-$1-$2-$3.deck
+    ws_deck "$h2" "$1" "$2" "$3" "$d"
+    solve linear "$d" "$WORK/ws-$h2-$1-$2-$3"
+  done
+  row=$(awk -v h2="$h2" -v lo="$(width_of "$WORK/ws-$h2-lubrication-elastic-off")" \
+    -v lw="$(width_of "$WORK/ws-$h2-lubrication-elastic-linear")" \
+    -v lr="$(width_of "$WORK/ws-$h2-lubrication-rigid-off")" \
+    -v so="$(width_of "$WORK/ws-$h2-stokes-elastic-off")" \
+    -v sr="$(width_of "$WORK/ws-$h2-stokes-rigid-off")" 'BEGIN {
+      s = (so - sr) / (lo - lr); w = (lw - lr) / (lo - lr)
+      printf "| %s | %.3f | %.4f | %.4f | %.2e |", h2, 1.5 * h2 / 1500, s, w, s / w - 1
+      bad = (s / w - 1 > 0.01 || s / w - 1 < -0.01 || s - 1 < 0.1); exit bad }') || status=1
+  echo "$row" >> "$MD"
+done
 
 # ---- plots -------------------------------------------------------------------
 cd "$OUT"
