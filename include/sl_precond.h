@@ -31,7 +31,9 @@
  * which keeps K~ away from singular and stays exactly cosine-diagonal.  K~ is factored by KLU
  * (klu_l_*): analysed once in natural order (a band needs no other),
  * refactored at every setup.  On a rigid substrate A = 0, M0 = I, no
- * correction, and the solve is one KLU solve.
+ * correction, and the solve is one KLU solve.  With [model] wall_shear the
+ * elastic symbols (a, m0) are the linear-shear ones, so P stays exact for the
+ * linearised equation (docs/model.md §13).
  */
 #ifndef SL_PRECOND_H
 #define SL_PRECOND_H

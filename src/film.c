@@ -11,7 +11,10 @@
  * The drag term's face thickness is H_f = h0 + (Delta_{j-1} + Delta_j)/2.
  * Because u_s is an instantaneous linear function of Delta, the drag term
  * contains dDelta/dt and the system is M dDelta/dt = f; M is solved in
- * cosine space (sl_elastic_mass_solve).  Units: SI.
+ * cosine space (sl_elastic_mass_solve).  With [model] wall_shear = nonlinear
+ * the pressure is implicit (sl_elastic_shear_pressure) and M is solved by
+ * sl_elastic_shear_mass_solve; J v is then the exact directional derivative
+ * (docs/model.md §13).  Units: SI.
  */
 #include "sl_film.h"
 

@@ -11,14 +11,19 @@
  */
 #include <criterion/criterion.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "sl_deck.h"
+#include "sl_driver.h"
 #include "sl_elastic.h"
 #include "sl_error.h"
 #include "sl_film.h"
 #include "sl_green.h"
 #include "sl_linear.h"
+#include "sl_output.h"
 
 #define N 64
 
@@ -431,4 +436,87 @@ Test(wall_shear, nonlinear_fields_are_the_2x2_response)
   cr_expect(maxdiff(nd0, nd, N) > 1e-2 * maxabs(nd, N), "the shear matters in this test");
   sl_film_destroy(&F);
   sl_grid_destroy(&g);
+}
+
+/* ------------------------------------------------------ deck and a run */
+
+static const char *deck_text(char *buf, size_t n, const char *model, long cells)
+{
+  snprintf(buf, n,
+           "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+           "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[model]\n%s\n[grid]\ncells = %ld\n"
+           "[time]\noutputs = 1 s, 100 s, 1e4 s\n",
+           model, cells);
+  return buf;
+}
+
+static int load_text(const char *text, sl_params *p)
+{
+  char path[] = "/tmp/sl_test_ws_XXXXXX";
+  int fd = mkstemp(path);
+  cr_assert(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  fputs(text, f);
+  fclose(f);
+  int rc = sl_deck_load(path, p);
+  unlink(path);
+  return rc;
+}
+
+Test(wall_shear, deck_key)
+{
+  char buf[1024];
+  sl_params p;
+  cr_assert_eq(load_text(deck_text(buf, sizeof buf, "mobility = linear", 256), &p), SL_OK);
+  cr_expect_eq(p.wall_shear, SL_WALL_SHEAR_OFF, "the default is the paper's model");
+  const char *w[] = {"off", "linear", "nonlinear"};
+  for (int k = 0; k < 3; k++) {
+    char line[64];
+    snprintf(line, sizeof line, "wall_shear = %s", w[k]);
+    cr_assert_eq(load_text(deck_text(buf, sizeof buf, line, 256), &p), SL_OK, "%s",
+                 sl_error_message());
+    cr_expect_eq(p.wall_shear, (sl_wall_shear)k, "%s", w[k]);
+  }
+  cr_expect_lt(load_text(deck_text(buf, sizeof buf, "wall_shear = on", 256), &p), 0);
+  const char *msg = sl_error_message();
+  cr_expect(strstr(msg, "wall_shear") && strstr(msg, "off|linear|nonlinear") && strstr(msg, ":10:"),
+            "message names the key, the choices and the line: %s", msg);
+}
+
+/* A whole run with the nonlinear shear: status ok, volume exact (the
+ * series' volume at every output equals the first to 1e-12). */
+Test(wall_shear, nonlinear_run_conserves_volume, .timeout = 120)
+{
+  char buf[1024], dir[] = "/tmp/sl_test_ws_run_XXXXXX";
+  sl_params p;
+  cr_assert_eq(load_text(deck_text(buf, sizeof buf, "wall_shear = nonlinear", 1024), &p), SL_OK);
+  cr_assert(mkdtemp(dir));
+  cr_assert_eq(sl_output_prepare_dir(dir, 1), SL_OK);
+  sl_driver_opts o = {dir, 0, 0};
+  sl_run_info info;
+  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
+  cr_expect_str_eq(info.status, "ok");
+  char path[256], line[512];
+  snprintf(path, sizeof path, "%s/series.csv", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert(f);
+  cr_assert(fgets(line, sizeof line, f));
+  double v0 = NAN, worst = 0;
+  int rows = 0;
+  while (fgets(line, sizeof line, f)) {
+    const char *c = strrchr(line, ',');
+    cr_assert(c);
+    double v = strtod(c + 1, NULL);
+    if (rows++ == 0) v0 = v;
+    worst = fmax(worst, fabs(v - v0) / v0);
+  }
+  fclose(f);
+  cr_expect_eq(rows, 4);
+  cr_expect(worst <= 1e-12, "volume changes by %.3g relative", worst);
+  const char *names[] = {"series.csv", "profiles.csv", "summary.json", "deck.ini"};
+  for (int k = 0; k < 4; k++) {
+    snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+    unlink(path);
+  }
+  rmdir(dir);
 }
