@@ -93,19 +93,21 @@ int sl_elastic_band_kernel(const sl_elastic *E, int with_m0, double *beta);
  * every symbol above is then the linear-shear one (k_eff, i k_s,eff).
  *
  * Solve the implicit pressure p (cell centres, Pa) of the thickness excess
- * x (m): p = gamma D2-filter of x with the traction beyond -h0 G p,
- * tau1 = -(dH G p + src), screened by phi = x(sigma h0)/(sigma h0),
- * loading the surface, by the fixed point
- *   P <- to_p C(x) - rr phi C(D tau1)
+ * x (m): p = gamma D2-filter of x with the traction beyond -h0 G p_s,
+ * tau1 = -(dH G p_s + src), loading the surface; p_s is p screened by
+ * phi = x(sigma h0)/(sigma h0) (the liquid passes no shear at scales below
+ * h0; unscreened, tau1 at the t = 0 step is not integrable).  Fixed point
+ *   P <- to_p C(x) - rr C(D tau1(P))
  * (contraction ~ max|dH|/h0 (a_eff - a)/(1 + a_eff) < max|dH|/h0), until
  * the relative L2 change of P is below tol, at most maxit times.  dH: N+1
  * face values (dH[0], dH[N] unused); src: N+1 face values (Pa) or NULL.
  * With x = Delta and src = NULL this is the state's pressure; with x = v,
  * src = v_f (G p)_state and dH the state's, its linearisation.  Keeps the
- * solution for sl_elastic_shear_fields.  Returns the iterations (>= 1) or
- * -1 if not converged (p then holds the last iterate). */
+ * solution for sl_elastic_shear_fields; gps (N+1 face values, or NULL)
+ * receives G p_s.  Returns the iterations (>= 1) or -1 if not converged
+ * (p then holds the last iterate). */
 int sl_elastic_shear_pressure(sl_elastic *E, const double *x, const double *dH,
-                              const double *src, double *p, double tol, int maxit);
+                              const double *src, double *p, double *gps, double tol, int maxit);
 
 /* The fields of the last sl_elastic_shear_pressure (with x = Delta):
  * h - h0, delta, u_s at cell centres and u_s at the N+1 faces (m); any may
@@ -115,9 +117,9 @@ void sl_elastic_shear_fields(sl_elastic *E, const double *Delta, double *hmh0, d
 
 /* Solve M ydot = f for the drag mass operator with the nonlinear wall
  * shear: M y = y + D(H_f u_s'(y)), where the rate of u_s follows from the
- * rate of the implicit pressure (tau1 rate -(y_f gp + dH G pdot)).  dHd:
- * the drag's face excess (NULL: linear drag, H_f = h0); dH, gp: the state's
- * face excess and pressure gradient (N+1 each).  A joint fixed point in
+ * rate of the implicit pressure (tau1 rate -(y_f gp + dH G pdot_s)).
+ * dHd: the drag's face excess (NULL: linear drag, H_f = h0); dH, gp: the
+ * state's face excess and screened pressure gradient G p_s (N+1 each).  A joint fixed point in
  * (y, pdot), preconditioned by M0 (the linear-shear mass operator), until
  * the preconditioned residual is below tol (restarted GMRES: the fixed
  * point diverges on sharp profiles).  xsrc (N+1 face values, or NULL): an
@@ -132,7 +134,7 @@ int sl_elastic_shear_mass_solve(sl_elastic *E, const double *f, const double *dH
  * the state (dH, gp as above): the pressure rate solves the linearised
  * implicit pressure (sl_elastic_shear_pressure with x = ydot, src =
  * ydot_f gp), by the same fixed point to tol; gpd (N+1): the gradient of
- * the pressure rate at the faces.  Returns iterations or -1. */
+ * the screened pressure rate at the faces.  Returns iterations or -1. */
 int sl_elastic_shear_us_rate(sl_elastic *E, const double *ydot, const double *dH,
                              const double *gp, double *us_f, double *gpd, double tol, int maxit);
 

@@ -35,10 +35,12 @@ typedef struct sl_film {
    * the rate of u_s implied by the last jtsetup's dDelta/dt. */
   double *mob, *dml, *dmr, *gp, *usdot;
   double *dHj;        /* n+1: face thickness excess at the jtsetup state */
-  double *gpr;        /* n+1: pressure gradient of the last RHS state (nonlinear shear) */
+  double *gpr;        /* n+1: screened pressure gradient of the last RHS state (nonlinear shear) */
   double *gpdj, *yfj; /* n+1: pressure-rate gradient and dDelta/dt at the faces, jtsetup
                        * state (nonlinear shear with drag) */
   double *xs;         /* n+1: scratch for jtimes */
+  double *gps, *gpv;  /* n+1: screened pressure gradient of the faces state, and of
+                       * jtimes' linearised pressure (nonlinear shear) */
   double *pv;         /* n: scratch for jtimes */
   long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
   long inner_fails;   /* drag solves that did not converge */

@@ -160,6 +160,8 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
       double x = sl_green_shear_amplitude(e->h0 * s); /* screened sigma h0, §13 */
       sl_green_shear_pair(x, k, iks0, t, &k, &iks);
       if (e->shear == SL_WALL_SHEAR_NONLINEAR) e->phi[m] = x / (e->h0 * s);
+    } else if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
+      e->phi[m] = 1.0; /* m = 0 */
     }
     double a = gam * s2 * k / mu;
     double us = (iks / mu) * gam * s2 / (1.0 + a);
@@ -399,10 +401,9 @@ const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }
  *   sigma U = (sigma i k_s,eff P + T~ c)/mu     (U: sine coefficients of u_s)
  */
 
-/* c (normalised, c[0] = 0): phi times the cosine coefficients of D tau1,
- * tau1_j = -(dH_j (G p)_j + src_j), for the cell field p (phi: the
- * screening of the traction, docs/model.md §13); src may be NULL.  One
- * transform. */
+/* c (normalised, c[0] = 0): the cosine coefficients of D tau1,
+ * tau1_j = -(dH_j (G p)_j + src_j), for the (screened) cell field p; src
+ * may be NULL.  One transform. */
 static void shear_div(sl_elastic *e, const double *p, const double *dH, const double *src,
                       double *c)
 {
@@ -417,20 +418,28 @@ static void shear_div(sl_elastic *e, const double *p, const double *dH, const do
   r[n - 1] = -tprev * idx;
   forward(e, r);
   c[0] = 0.0;
-  for (long m = 1; m < n; m++) c[m] = e->w1[m] * inv2n * e->phi[m];
+  for (long m = 1; m < n; m++) c[m] = e->w1[m] * inv2n;
+}
+
+/* out <- the screened cell field C^-1 diag(phi) P of normalised pressure
+ * coefficients P (w0 is the scratch). */
+static void screened(sl_elastic *e, const double *P, double *out)
+{
+  for (long m = 0; m < e->n; m++) e->w0[m] = e->phi[m] * P[m];
+  dct3(e, e->w0, out);
 }
 
 int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH,
-                              const double *src, double *p, double tol, int maxit)
+                              const double *src, double *p, double *gps, double tol, int maxit)
 {
   long n = e->n;
-  double *P = e->pc, *c = e->cc, *P0 = e->p0;
+  double *P = e->pc, *c = e->cc, *P0 = e->p0, *ps = e->xq;
   forward(e, x);
   for (long m = 0; m < n; m++) P[m] = P0[m] = e->w1[m] * e->to_p[m];
   int it, converged = 0;
   for (it = 1; it <= maxit && !converged; it++) {
-    dct3(e, P, p);
-    shear_div(e, p, dH, src, c);
+    screened(e, P, ps);
+    shear_div(e, ps, dH, src, c);
     double num = 0.0, den = 0.0;
     for (long m = 0; m < n; m++) {
       double y = P0[m] - e->rr[m] * c[m], d = y - P[m];
@@ -441,6 +450,11 @@ int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH,
     converged = num <= tol * tol * den;
   }
   dct3(e, P, p);
+  if (gps) {
+    screened(e, P, ps);
+    gps[0] = gps[n] = 0.0;
+    for (long j = 1; j < n; j++) gps[j] = (ps[j] - ps[j - 1]) / e->dx;
+  }
   return converged ? it - 1 : -1;
 }
 
@@ -495,7 +509,7 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
   double *y = e->xr, *pd = e->xq, *src = e->p0, *cd = e->cc, *Pd = e->pc, *u = e->w0;
   for (long m = 0; m < n; m++) Pd[m] = 2.0 * (double)n * e->to_p[m] * q[m];
   dct3(e, Y, y);
-  dct3(e, Pd, pd);
+  screened(e, Pd, pd);
   for (long j = 1; j < n; j++)
     src[j] = 0.5 * (y[j - 1] + y[j]) * S->gp[j] + (S->xsrc ? S->xsrc[j] : 0.0);
   shear_div(e, pd, S->dH, src, cd);
@@ -655,7 +669,7 @@ int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH
   for (long m = 0; m < n; m++) Pd[m] = P0[m] = e->w1[m] * e->to_p[m];
   int it, converged = 0;
   for (it = 1; it <= maxit && !converged; it++) { /* Pd = to_p C(ydot) - rr cd, as the pressure */
-    dct3(e, Pd, pd);
+    screened(e, Pd, pd);
     shear_div(e, pd, dH, src, cd);
     double num = 0.0, den = 0.0;
     for (long m = 0; m < n; m++) {
@@ -666,7 +680,7 @@ int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH
     }
     converged = num <= tol * tol * den;
   }
-  dct3(e, Pd, pd);
+  screened(e, Pd, pd);
   gpd[0] = gpd[n] = 0.0;
   for (long j = 1; j < n; j++) gpd[j] = (pd[j] - pd[j - 1]) / e->dx;
   e->w1[0] = 0.0;

@@ -41,7 +41,7 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->dH = calloc((size_t)f->n + 1, sizeof(double));
   f->pv = calloc((size_t)f->n, sizeof(double));
   double **faces[] = {&f->mob, &f->dml, &f->dmr, &f->gp, &f->usdot, &f->dHj, &f->gpr,
-                      &f->gpdj, &f->yfj, &f->xs};
+                      &f->gpdj, &f->yfj, &f->xs, &f->gps, &f->gpv};
   int ok = f->pc && f->f && f->dH && f->pv;
   for (size_t k = 0; k < sizeof faces / sizeof faces[0]; k++)
     ok = ok && (*faces[k] = calloc((size_t)f->n + 1, sizeof(double)));
@@ -78,6 +78,8 @@ void sl_film_destroy(sl_film **F)
   free((*F)->gpdj);
   free((*F)->yfj);
   free((*F)->xs);
+  free((*F)->gps);
+  free((*F)->gpv);
   free(*F);
   *F = NULL;
 }
@@ -118,11 +120,12 @@ static void face_excess(const sl_film *F, const double *Delta, double *dH)
 }
 
 /* The state's pressure with the nonlinear wall shear (F->dH set from
- * Delta); returns the solve's iterations or -1. */
-static int shear_pressure(sl_film *F, const double *Delta, double *p)
+ * Delta) and, if gps is not NULL, its screened gradient at the faces;
+ * returns the solve's iterations or -1. */
+static int shear_pressure(sl_film *F, const double *Delta, double *p, double *gps)
 {
   face_excess(F, Delta, F->dH);
-  int it = sl_elastic_shear_pressure(F->E, Delta, F->dH, NULL, p, F->p->inner_tol, 200);
+  int it = sl_elastic_shear_pressure(F->E, Delta, F->dH, NULL, p, gps, F->p->inner_tol, 200);
   if (it > 0) F->inner_iters += it;
   return it;
 }
@@ -130,7 +133,7 @@ static int shear_pressure(sl_film *F, const double *Delta, double *p)
 void sl_film_pressure(sl_film *F, const double *Delta, double *p)
 {
   if (F->shear == SL_WALL_SHEAR_NONLINEAR) /* a failed solve leaves its last iterate */
-    shear_pressure(F, Delta, p);
+    shear_pressure(F, Delta, p, F->gps);
   else if (F->E)
     sl_elastic_pressure(F->E, Delta, p);
   else /* rigid: no transforms */
@@ -166,12 +169,11 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
   double *p = F->pc;
   int shear = F->shear == SL_WALL_SHEAR_NONLINEAR;
   if (shear) {
-    if (shear_pressure(F, Delta, p) < 0) {
+    if (shear_pressure(F, Delta, p, F->gpr) < 0) {
       F->inner_fails++;
       F->recoverable++;
       return 1;
     }
-    for (long j = 1; j < n; j++) F->gpr[j] = (p[j] - p[j - 1]) / F->dx;
   } else
     sl_film_pressure(F, Delta, p);
   /* q_j = mob_j (p_j - p_{j-1}); f_i = (q_{i+1} - q_i)/dx^2. */
@@ -237,9 +239,9 @@ void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
     face_excess(F, Delta, F->dHj);
   if (F->drag != SL_DRAG_OFF && F->shear == SL_WALL_SHEAR_NONLINEAR) {
     /* The rates at the state that J v needs: u_s and the pressure's (its
-     * gradient), and dDelta/dt at the faces.  F->gp: the state's pressure
-     * gradient, from sl_film_faces. */
-    int it = sl_elastic_shear_us_rate(F->E, dDelta, F->dHj, F->gp, F->usdot, F->gpdj, 1e-8, 200);
+     * screened gradient), and dDelta/dt at the faces.  F->gps: the state's
+     * screened pressure gradient, from sl_film_faces. */
+    int it = sl_elastic_shear_us_rate(F->E, dDelta, F->dHj, F->gps, F->usdot, F->gpdj, 1e-8, 200);
     if (it > 0) F->inner_iters += it; /* a failure only makes J v less exact */
     face_excess(F, dDelta, F->yfj);
   } else if (F->drag == SL_DRAG_NONLINEAR)
@@ -250,10 +252,10 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
 {
   long n = F->n;
   int nl_drag = F->drag == SL_DRAG_NONLINEAR, shear = F->shear == SL_WALL_SHEAR_NONLINEAR;
-  if (shear) { /* the linearised implicit pressure: src = v_f (G p)_state */
+  if (shear) { /* the linearised implicit pressure: src = v_f (G p_s)_state */
     double *src = F->dH; /* free here: the RHS refills it */
-    for (long j = 1; j < n; j++) src[j] = 0.5 * (v[j - 1] + v[j]) * F->gp[j];
-    int it = sl_elastic_shear_pressure(F->E, v, F->dHj, src, F->pv, 1e-6, 200);
+    for (long j = 1; j < n; j++) src[j] = 0.5 * (v[j - 1] + v[j]) * F->gps[j];
+    int it = sl_elastic_shear_pressure(F->E, v, F->dHj, src, F->pv, F->gpv, 1e-6, 200);
     if (it < 0) {
       F->inner_fails++;
       return 1;
@@ -264,13 +266,13 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
   sl_film_flux_divergence(F, v, F->pv, nl_drag ? F->usdot : NULL, Jv);
   if (F->drag != SL_DRAG_OFF) {
     double *xs = NULL;
-    if (shear) { /* the tau1 rate's own derivative: y_f G pv + v_f G pdot */
+    if (shear) { /* the tau1 rate's own derivative: y_f G pv_s + v_f G pdot_s */
       xs = F->xs;
       for (long j = 1; j < n; j++)
-        xs[j] = F->yfj[j] * (F->pv[j] - F->pv[j - 1]) / F->dx + 0.5 * (v[j - 1] + v[j]) * F->gpdj[j];
+        xs[j] = F->yfj[j] * F->gpv[j] + 0.5 * (v[j - 1] + v[j]) * F->gpdj[j];
     }
     int it = shear ? sl_elastic_shear_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, F->dHj,
-                                                 F->gp, xs, Jv, 1e-6, 200)
+                                                 F->gps, xs, Jv, 1e-6, 200)
                    : sl_elastic_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, Jv, 1e-2, 200);
     if (it < 0) {
       F->inner_fails++;
@@ -289,7 +291,7 @@ void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,
   double h0 = F->h0;
   if (F->shear == SL_WALL_SHEAR_NONLINEAR) {
     double *pp = p ? p : F->pv;
-    shear_pressure(F, Delta, pp); /* converged by the RHS at this state */
+    shear_pressure(F, Delta, pp, NULL); /* converged by the RHS at this state */
     sl_elastic_shear_fields(F->E, Delta, h, delta, us, NULL);
     if (h)
       for (long i = 0; i < n; i++) h[i] += h0;

@@ -3,7 +3,8 @@
  *
  * Independent checks: the linear-shear symbols against the kernel formulas
  * built here from sl_green_*; the nonlinear fields against the 2x2 surface
- * response by naive sums, the pressure against -gamma D2 h, the mass solve
+ * response by naive sums (to the traction -(h0 + Delta) G p_s of the
+ * screened pressure), the pressure against -gamma D2 h, the mass solve
  * against a central difference of u_s; the Jacobian-vector product against
  * central differences of the right-hand side; mass; the linear solutions'
  * kernel pair; the Stokes-elastic solution in the long-wave limit; the
@@ -254,7 +255,7 @@ Test(wall_shear, mass_solve_is_the_drag_of_the_u_s_rate)
       for (int i = 0; i < N; i++) Dp[i] = D[i] + sgn * eps * y[i];
       double dHp[N + 1];
       for (int j = 1; j < N; j++) dHp[j] = 0.5 * (Dp[j - 1] + Dp[j]);
-      cr_assert(sl_elastic_shear_pressure(F->E, Dp, dHp, NULL, pp, 1e-15, 200) > 0);
+      cr_assert(sl_elastic_shear_pressure(F->E, Dp, dHp, NULL, pp, NULL, 1e-15, 200) > 0);
       sl_elastic_shear_fields(F->E, Dp, NULL, NULL, NULL, sgn > 0 ? up : um);
     }
     double qprev = 0, rn = 0, fn = 0;
@@ -284,7 +285,7 @@ Test(wall_shear, zero_excess_is_linear_shear)
   cr_assert_eq(sl_elastic_create(&Q, &q, g, NULL), 0);
   double D[N], dH[N + 1] = {0}, pa[N], pb[N];
   profile(g, 0.4 * p.h2, D);
-  cr_assert_eq(sl_elastic_shear_pressure(E, D, dH, NULL, pa, 1e-15, 200), 1);
+  cr_assert_eq(sl_elastic_shear_pressure(E, D, dH, NULL, pa, NULL, 1e-15, 200), 1);
   sl_elastic_pressure(Q, D, pb);
   cr_expect(maxdiff(pa, pb, N) <= 1e-14 * maxabs(pb, N));
   sl_elastic_destroy(&E);
@@ -390,8 +391,8 @@ Test(wall_shear, rhs_conserves_mass_and_differs_from_off)
 }
 
 /* The 2x2 surface response (docs/model.md §11) by naive O(N^2) sums, sharing
- * no code with the solver: from the solver's pressure p, the traction
- * tau_j = -(h0 + dH_j)(p_j - p_{j-1})/dx at the faces, its sine
+ * no code with the solver: from the solver's pressure p, screened to p_s,
+ * the traction tau_j = -(h0 + dH_j)(p_s,j - p_s,j-1)/dx at the faces, its sine
  * coefficients S_m, and the shear-free k~, i k_s~, T~ at lambda_m:
  *   delta^ = -(k~ P + i k_s~ S)/mu,   U = (i k_s~ P + T~ S)/mu. */
 Test(wall_shear, nonlinear_fields_are_the_2x2_response)
@@ -405,16 +406,27 @@ Test(wall_shear, nonlinear_fields_are_the_2x2_response)
   double h0 = sl_params_h0(&p), L = p.xmax - p.xmin;
   profile(g, 0.4 * p.h2, D);
   sl_film_fields(F, D, h, de, us, pr, NULL);
+  /* the pressure screened at scales below h0, p_s = sum phi_m P_m cos, whose
+   * gradient the liquid's shear follows (docs/model.md §13) */
+  double ps[N], Pm[N];
+  for (int m = 0; m < N; m++) {
+    Pm[m] = 0;
+    for (int i = 0; i < N; i++) Pm[m] += pr[i] * cos(M_PI * m * (i + 0.5) / N) / N;
+  }
+  for (int i = 0; i < N; i++) {
+    ps[i] = Pm[0];
+    for (int m = 1; m < N; m++) {
+      double sg = 2.0 / g->dx * sin(M_PI * m / (2.0 * N));
+      ps[i] += 2 * sl_green_shear_amplitude(sg * h0) / (sg * h0) * Pm[m] * cos(M_PI * m * (i + 0.5) / N);
+    }
+  }
   tau[0] = tau[N] = 0;
-  for (int j = 1; j < N; j++) tau[j] = -(h0 + 0.5 * (D[j - 1] + D[j])) * (pr[j] - pr[j - 1]) / g->dx;
+  for (int j = 1; j < N; j++) tau[j] = -(h0 + 0.5 * (D[j - 1] + D[j])) * (ps[j] - ps[j - 1]) / g->dx;
   for (int i = 0; i < N; i++) nd[i] = nu[i] = 0;
   for (int m = 1; m < N; m++) {
-    double P = 0, S = 0, lam = M_PI * m / L;
-    for (int i = 0; i < N; i++) P += pr[i] * cos(M_PI * m * (i + 0.5) / N) / N;
+    double P = Pm[m], S = 0, lam = M_PI * m / L;
     for (int j = 1; j < N; j++) S += tau[j] * sin(M_PI * m * j / (double)N) / N;
     double k = sl_green_k(lam, p.s0), ik = sl_green_iks(lam, p.s0), t = sl_green_t(lam, p.s0);
-    double sg = 2.0 / g->dx * sin(M_PI * m / (2.0 * N));
-    S *= sl_green_shear_amplitude(sg * h0) / (sg * h0); /* the screening, docs/model.md §13 */
     double dm = -(k * P + ik * S) / p.mu, um = (ik * P + t * S) / p.mu;
     for (int i = 0; i < N; i++) {
       nd[i] += 2 * dm * cos(M_PI * m * (i + 0.5) / N);
@@ -519,4 +531,72 @@ Test(wall_shear, nonlinear_run_conserves_volume, .timeout = 120)
     unlink(path);
   }
   rmdir(dir);
+}
+
+/* h (m) at the output times t > 0 of a run of the Fig. 5 film with
+ * wall_shear = nonlinear and the drag, on `cells` cells (+-20 um, outputs
+ * 1, 10, 100 s); h[k * cells + i]. */
+static double *run_h(long cells, int *ntimes)
+{
+  char buf[1024], dir[] = "/tmp/sl_test_ws_ref_XXXXXX", path[256];
+  snprintf(buf, sizeof buf,
+           "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+           "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = nonlinear\n"
+           "[grid]\ncells = %ld\n[time]\noutputs = 1 s, 10 s, 100 s\n",
+           cells);
+  sl_params p;
+  cr_assert_eq(load_text(buf, &p), SL_OK);
+  cr_assert(mkdtemp(dir));
+  cr_assert_eq(sl_output_prepare_dir(dir, 1), SL_OK);
+  sl_driver_opts o = {dir, 0, 0};
+  sl_run_info info;
+  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
+  snprintf(path, sizeof path, "%s/profiles.csv", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert(f);
+  static char line[512];
+  cr_assert(fgets(line, sizeof line, f));
+  double *h = malloc(3 * cells * sizeof(double));
+  long k = 0;
+  while (fgets(line, sizeof line, f)) {
+    double t, x, hh;
+    cr_assert_eq(sscanf(line, "%lf,%lf,%lf", &t, &x, &hh), 3);
+    if (t > 0) h[k++] = hh;
+  }
+  fclose(f);
+  cr_assert_eq(k, 3 * cells);
+  *ntimes = 3;
+  const char *names[] = {"series.csv", "profiles.csv", "summary.json", "deck.ini"};
+  for (int j = 0; j < 4; j++) {
+    snprintf(path, sizeof path, "%s/%s", dir, names[j]);
+    unlink(path);
+  }
+  rmdir(dir);
+  return h;
+}
+
+/* max over t > 0 and coarse cells of |h_coarse - mean of the two fine cells|, in m */
+static double refine_gap(const double *hc, const double *hf, long nc, int nt)
+{
+  double e = 0;
+  for (int k = 0; k < nt; k++)
+    for (long i = 0; i < nc; i++)
+      e = fmax(e, fabs(hc[k * nc + i] - 0.5 * (hf[k * 2 * nc + 2 * i] + hf[k * 2 * nc + 2 * i + 1])));
+  return e;
+}
+
+/* Grid convergence of the nonlinear shear with the drag (docs/model.md §13):
+ * with the traction of the unscreened pressure the grid-to-grid difference
+ * stayed at 7e-3 h2 on every grid (a log dx term from tau1 ~ 1/x^2 at the
+ * step); screened, it falls at second order (measured ratio ~4.5). */
+Test(wall_shear, nonlinear_converges_under_refinement, .timeout = 240)
+{
+  int nt;
+  double *a = run_h(512, &nt), *b = run_h(1024, &nt), *c = run_h(2048, &nt);
+  double e1 = refine_gap(a, b, 512, nt), e2 = refine_gap(b, c, 1024, nt);
+  cr_expect(e2 < e1 / 3, "grid-to-grid differences %.3g, %.3g h2: not converging", e1 / 120e-9,
+            e2 / 120e-9);
+  free(a);
+  free(b);
+  free(c);
 }
