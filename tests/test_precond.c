@@ -36,7 +36,8 @@ static double maxabs(const double *v)
 
 /* Returns max |(I - g J) z - r| / max |r| with z = P^-1 r.  With step = 0
  * (linear model, Delta = 0) J z = rhs(z); with step = 1 the state is a
- * smoothed step and J z comes from sl_film_jtimes. */
+ * smoothed step and J z comes from sl_film_jtimes; step = 2: Delta = 0 and
+ * J z from sl_film_jtimes (a model whose rhs is not linear in Delta). */
 static double residual_at(sl_params p, int band, double g, double *sum_r, double *sum_z,
                           int step)
 {
@@ -47,7 +48,7 @@ static double residual_at(sl_params p, int band, double g, double *sum_r, double
   cr_assert_eq(sl_film_create(&F, &p, G), 0);
   cr_assert_eq(sl_precond_create(&P, F, band), 0);
   double y[N] = {0}, r[N], z[N], fz[N];
-  if (step)
+  if (step == 1)
     for (int i = 0; i < N; i++) y[i] = 0.5 * p.h2 * tanh(G->x[i] / 0.3e-6);
   int jcur = -1;
   cr_assert_eq(sl_precond_setup(P, y, g, 0, &jcur), 0);
@@ -102,6 +103,25 @@ Test(precond, exact_on_elastic_linear_for_any_band)
     }
   p.drag = SL_DRAG_OFF;
   cr_assert(residual(p, 5, 411.0, &sr, &sz) < 1e-9);
+}
+
+/* With [model] wall_shear the symbols are the linear-shear ones: still exact
+ * for the linearised equation (docs/model.md §13), for the linear shear and
+ * for the linearisation of the nonlinear one about Delta = 0 (J v to 1e-6). */
+Test(precond, exact_with_wall_shear)
+{
+  sl_params p = base();
+  double sr, sz;
+  p.wall_shear = SL_WALL_SHEAR_LINEAR;
+  for (double g = 1e-3; g < 1e5; g *= 31) {
+    double e = residual(p, 3, g, &sr, &sz);
+    cr_expect(e < 1e-9, "linear shear, g = %g: residual %g", g, e);
+  }
+  p.wall_shear = SL_WALL_SHEAR_NONLINEAR;
+  for (double g = 1e-3; g < 1e5; g *= 31) {
+    double e = residual_at(p, 3, g, &sr, &sz, 2);
+    cr_expect(e < 1e-5, "nonlinear shear, g = %g: residual %g", g, e);
+  }
 }
 
 /* Nonlinear mobility: approximate, but mass-conserving, and a band helps. */
