@@ -98,7 +98,9 @@ void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv
 void sl_film_faces(sl_film *F, const double *Delta);
 
 /* Set up the approximate Jacobian-vector product at (Delta, dDelta = rhs):
- * sl_film_faces plus, for the nonlinear drag, u_s rates at the faces. */
+ * sl_film_faces plus, for the nonlinear drag, u_s rates at the faces (and,
+ * with the nonlinear wall shear and a drag, the pressure-rate gradient and
+ * dDelta/dt at the faces). */
 void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta);
 
 /* Jv = M^-1 [ J_f v - D (v_f dot(u_s)_f) ], the Jacobian of M^-1 f at the
@@ -108,7 +110,10 @@ void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta);
  * accurate to 1e-4 and 1e-2 * 0.3 respectively; one pass on a stiff layer,
  * a few on a thin one).  With linear drag M = M0 is exact in one pass.
  * Much cheaper than a difference quotient through the tight RHS solve.
- * Returns 0, or 1 if the mass solve did not converge.  Needs
+ * With the nonlinear wall shear (docs/model.md §13) it is the exact
+ * directional derivative instead: the linearised implicit pressure and the
+ * GMRES mass solve, both to 1e-6 (looser makes J v nonlinear in v).
+ * Returns 0, or 1 if an inner solve did not converge.  Needs
  * sl_film_jtsetup first. */
 int sl_film_jtimes(sl_film *F, const double *v, double *Jv);
 
