@@ -99,9 +99,10 @@ bench: $(BIN)/softlevel $(BUILD)/sl_err
 #
 #   make stress     the numerical hard cases (inputs/hard/*.deck) at N, 2N, 4N
 #                   cells with their checks and a table (tests/stress/stress.sh);
-#                   a few minutes, sequential; then the output directory
-#                   contract under real kills, pipes and (as root) a full
-#                   tmpfs (tests/stress/output.sh, `make stress-output`)
+#                   a few minutes, sequential; WALL_SHEAR=off|linear|nonlinear
+#                   runs them all with that [model] wall_shear; then the output
+#                   directory contract under real kills, pipes and (as root) a
+#                   full tmpfs (tests/stress/output.sh, `make stress-output`)
 #   make fuzz       libFuzzer on sl_deck_load for FUZZ_SECONDS (default 600),
 #                   seeded with inputs/*.deck and tests/decks/bad/*; crashers
 #                   go to build-fuzz/artifacts/ (make them tests/decks/fuzz/ files)
@@ -111,8 +112,9 @@ bench: $(BIN)/softlevel $(BUILD)/sl_err
 #                   valgrind --leak-check=full, which must be clean
 .PHONY: stress stress-output fuzz sanitize valgrind
 
+WALL_SHEAR ?=
 stress: $(BIN)/softlevel
-	BIN=$(BIN) sh tests/stress/stress.sh
+	BIN=$(BIN) WALL_SHEAR=$(WALL_SHEAR) sh tests/stress/stress.sh
 	BIN=$(BIN) sh tests/stress/output.sh
 
 stress-output: $(BIN)/softlevel

@@ -68,6 +68,12 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
 int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
                      sl_params *p, char *note, size_t note_len);
 
+/* The word of choice index of the choice key [section] key, from the key
+ * table (e.g. ("model", "drag", SL_DRAG_OFF) is "off"): the one owner of the
+ * names that deck.ini, summary.json and the restart check use.  "?" for an
+ * unknown key or index.  The string is constant for the process. */
+const char *sl_deck_choice_name(const char *section, const char *key, int index);
+
 /* One value text of the deck key [section] key, read as a deck line would be
  * (number, unit of the key's dimension, range; a word of a choice key), for
  * tools that make decks (the sweep).  On success *si is the value in SI (NAN

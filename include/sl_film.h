@@ -25,6 +25,7 @@ typedef struct sl_film {
   double mob0;        /* h0^3/(3 eta), m^3/(Pa s) */
   int nonlinear_mob;
   sl_drag drag;       /* SL_DRAG_OFF on a rigid substrate */
+  sl_wall_shear shear;/* SL_WALL_SHEAR_OFF on a rigid substrate */
   double *pc;         /* n: pressure, Pa (last RHS) */
   double *f;          /* n: f(Delta) */
   double *dH;         /* n+1: face thickness excess over h0 (nonlinear drag) */
@@ -34,6 +35,12 @@ typedef struct sl_film {
    * the rate of u_s implied by the last jtsetup's dDelta/dt. */
   double *mob, *dml, *dmr, *gp, *usdot;
   double *dHj;        /* n+1: face thickness excess at the jtsetup state */
+  double *gpr;        /* n+1: screened pressure gradient of the last RHS state (nonlinear shear) */
+  double *gpdj, *yfj; /* n+1: pressure-rate gradient and dDelta/dt at the faces, jtsetup
+                       * state (nonlinear shear with drag) */
+  double *xs;         /* n+1: scratch for jtimes */
+  double *gps, *gpv;  /* n+1: screened pressure gradient of the faces state, and of
+                       * jtimes' linearised pressure (nonlinear shear) */
   double *pv;         /* n: scratch for jtimes */
   long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
   long inner_fails;   /* drag solves that did not converge */
@@ -87,7 +94,9 @@ void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv
 void sl_film_faces(sl_film *F, const double *Delta);
 
 /* Set up the approximate Jacobian-vector product at (Delta, dDelta = rhs):
- * sl_film_faces plus, for the nonlinear drag, u_s rates at the faces. */
+ * sl_film_faces plus, for the nonlinear drag, u_s rates at the faces (and,
+ * with the nonlinear wall shear and a drag, the pressure-rate gradient and
+ * dDelta/dt at the faces). */
 void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta);
 
 /* Jv = M^-1 [ J_f v - D (v_f dot(u_s)_f) ], the Jacobian of M^-1 f at the
@@ -97,7 +106,10 @@ void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta);
  * accurate to 1e-4 and 1e-2 * 0.3 respectively; one pass on a stiff layer,
  * a few on a thin one).  With linear drag M = M0 is exact in one pass.
  * Much cheaper than a difference quotient through the tight RHS solve.
- * Returns 0, or 1 if the mass solve did not converge.  Needs
+ * With the nonlinear wall shear (docs/model.md §13) it is the exact
+ * directional derivative instead: the linearised implicit pressure and the
+ * GMRES mass solve, both to 1e-6 (looser makes J v nonlinear in v).
+ * Returns 0, or 1 if an inner solve did not converge.  Needs
  * sl_film_jtsetup first. */
 int sl_film_jtimes(sl_film *F, const double *v, double *Jv);
 

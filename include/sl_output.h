@@ -150,13 +150,6 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info);
  * and sets *w to NULL. */
 void sl_writer_destroy(sl_writer **w);
 
-/* The names summary.json gives the choices of [substrate] type and [model]
- * mobility, drag and liquid (constant strings). */
-const char *sl_output_substrate_name(sl_substrate s);
-const char *sl_output_mobility_name(sl_mobility m);
-const char *sl_output_drag_name(sl_drag d);
-const char *sl_output_liquid_name(sl_liquid l);
-
 /* The default output directory of a run of deck: "output/STEM" + suffix,
  * with STEM the deck's file name without its extension, made safe: a leading
  * '.' becomes '_' (so "..deck", "...deck" and ".deck" give "output/_",

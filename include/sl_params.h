@@ -30,6 +30,13 @@ typedef enum {
   SL_INITIAL_RESTART = 3      /* a result directory's state */
 } sl_initial_shape;
 
+/* The liquid's shear traction on the solid (docs/model.md §11, §13). */
+typedef enum {
+  SL_WALL_SHEAR_OFF = 0,      /* the paper: the solid feels the pressure only */
+  SL_WALL_SHEAR_LINEAR = 1,   /* tau = -h0 dp/dx */
+  SL_WALL_SHEAR_NONLINEAR = 2 /* tau = -(h0 + Delta) dp/dx */
+} sl_wall_shear;
+
 typedef struct sl_params {
   char deck_path[4096]; /* the deck file as given on the command line */
 
@@ -49,6 +56,7 @@ typedef struct sl_params {
   sl_mobility mobility;
   sl_drag drag;
   sl_liquid liquid;
+  sl_wall_shear wall_shear;
 
   /* [initial] (sl_initial.h) */
   sl_initial_shape initial;

@@ -123,6 +123,9 @@ static const key_def keys[] = {
    "substrate drag: (h0+Delta) du_s/dt | h0 du_s/dt | off"},
   {"model", "liquid", K_CHOICE, "", REQ_NO, 0, "lubrication", NAN, NAN, 0, 0,
    "lubrication|stokes", ST_NONE, 0, "liquid model"},
+  {"model", "wall_shear", K_CHOICE, "", REQ_NO, 0, "off", NAN, NAN, 0, 0,
+   "off|linear|nonlinear", ST_NONE, 0,
+   "liquid's shear on the solid: none | -h0 dp/dx | -(h0+Delta) dp/dx"},
 
   {"initial", "shape", K_CHOICE, "", REQ_NO, 0, "step", NAN, NAN, 0, 0,
    "step|smooth_step|profile|restart", ST_NONE, 0,
@@ -1357,6 +1360,7 @@ static void apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("model", "mobility")]) p->mobility = (sl_mobility)c->choice[k];
   if (c->seen[k = K("model", "drag")]) p->drag = (sl_drag)c->choice[k];
   if (c->seen[k = K("model", "liquid")]) p->liquid = (sl_liquid)c->choice[k];
+  if (c->seen[k = K("model", "wall_shear")]) p->wall_shear = (sl_wall_shear)c->choice[k];
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
@@ -1635,6 +1639,16 @@ static void choice_word(const char *choices, int i, char *buf, size_t n)
   snprintf(buf, n, "%.*s", (int)(bar ? (size_t)(bar - p) : strlen(p)), p);
 }
 
+const char *sl_deck_choice_name(const char *section, const char *key, int index)
+{
+  /* the words of every choice key, cut out of the table once */
+  static char words[NKEYS][8][24];
+  int k = section && key ? key_index(section, key) : -1;
+  if (k < 0 || keys[k].kind != K_CHOICE || index < 0 || index >= 8) return "?";
+  if (!words[k][index][0]) choice_word(keys[k].choices, index, words[k][index], sizeof words[k][index]);
+  return words[k][index];
+}
+
 static int choice_of(const sl_params *p, const key_def *d)
 {
   if (d == &keys[K("substrate", "type")]) return (int)p->substrate;
@@ -1642,6 +1656,7 @@ static int choice_of(const sl_params *p, const key_def *d)
   if (d == &keys[K("model", "drag")]) return (int)p->drag;
   if (d == &keys[K("solver", "jtimes")]) return p->jtimes_dq;
   if (d == &keys[K("initial", "shape")]) return (int)p->initial;
+  if (d == &keys[K("model", "wall_shear")]) return (int)p->wall_shear;
   return (int)p->liquid;
 }
 

@@ -564,6 +564,14 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
   if (p.substrate == SL_SUBSTRATE_RIGID)
     SL_ERROR(SL_ERR_USAGE, "%s: the substrate is rigid: there is no displacement field to "
              "compute", path);
+  /* with a wall shear the surface was also loaded tangentially, which the
+   * field would need as S: refuse rather than give a field whose surface
+   * values are not the run's */
+  if (p.wall_shear != SL_WALL_SHEAR_OFF)
+    SL_ERROR(SL_ERR_USAGE, "%s: [model] wall_shear = %s: the field inside the layer is computed "
+             "for the pressure load only (wall_shear = off); the tangential load of the wall "
+             "shear is not fed to it yet", path,
+             sl_deck_choice_name("model", "wall_shear", (int)p.wall_shear));
   if (o->csv_path)
     snprintf(csv, sizeof csv, "%s", o->csv_path);
   else

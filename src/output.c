@@ -621,23 +621,6 @@ static int add_str(cJSON *obj, const char *name, const char *s)
   return 0;
 }
 
-const char *sl_output_substrate_name(sl_substrate s)
-{
-  return s == SL_SUBSTRATE_RIGID ? "rigid" : "elastic";
-}
-const char *sl_output_mobility_name(sl_mobility m)
-{
-  return m == SL_MOBILITY_LINEAR ? "linear" : "nonlinear";
-}
-const char *sl_output_drag_name(sl_drag d)
-{
-  return d == SL_DRAG_LINEAR ? "linear" : d == SL_DRAG_OFF ? "off" : "nonlinear";
-}
-const char *sl_output_liquid_name(sl_liquid l)
-{
-  return l == SL_LIQUID_STOKES ? "stokes" : "lubrication";
-}
-
 /* Build the summary; NULL when cJSON runs out of memory. */
 static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
 {
@@ -682,12 +665,13 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_num(par, "h0_m", sl_params_h0(p));
     bad |= add_num(par, "gamma_N_per_m", p->gamma);
     bad |= add_num(par, "eta_Pa_s", p->eta);
-    bad |= add_str(par, "substrate", sl_output_substrate_name(p->substrate));
+    bad |= add_str(par, "substrate", sl_deck_choice_name("substrate", "type", (int)p->substrate));
     bad |= add_num(par, "mu_Pa", p->mu);
     bad |= add_num(par, "s0_m", p->s0);
-    bad |= add_str(par, "mobility", sl_output_mobility_name(p->mobility));
-    bad |= add_str(par, "drag", sl_output_drag_name(p->drag));
-    bad |= add_str(par, "liquid", sl_output_liquid_name(p->liquid));
+    bad |= add_str(par, "mobility", sl_deck_choice_name("model", "mobility", (int)p->mobility));
+    bad |= add_str(par, "drag", sl_deck_choice_name("model", "drag", (int)p->drag));
+    bad |= add_str(par, "liquid", sl_deck_choice_name("model", "liquid", (int)p->liquid));
+    bad |= add_str(par, "wall_shear", sl_deck_choice_name("model", "wall_shear", (int)p->wall_shear));
     bad |= add_num(par, "rtol", p->rtol);
     bad |= add_num(par, "atol_m", p->atol);
     bad |= add_num(par, "maxl", p->maxl);

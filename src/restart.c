@@ -158,6 +158,15 @@ static int check_str(const cJSON *obj, const char *name, const char *key, const 
   return SL_OK;
 }
 
+/* check_str for the choice key [section] key, named as the deck names it. */
+static int check_choice(const cJSON *obj, const char *name, const char *section,
+                        const char *key, int choice, const char *where)
+{
+  char label[64];
+  snprintf(label, sizeof label, "[%s] %s", section, key);
+  return check_str(obj, name, label, sl_deck_choice_name(section, key, choice), where);
+}
+
 /* The grid and the physics of summary.json against p. */
 static int check_summary(const cJSON *root, const sl_params *p, const char *where)
 {
@@ -176,14 +185,13 @@ static int check_summary(const cJSON *root, const sl_params *p, const char *wher
   SL_TRY(check_num(par, "h2_m", "[film] h2", p->h2, "m", where));
   SL_TRY(check_num(par, "gamma_N_per_m", "[film] gamma", p->gamma, "N/m", where));
   SL_TRY(check_num(par, "eta_Pa_s", "[film] eta", p->eta, "Pa s", where));
-  SL_TRY(check_str(par, "substrate", "[substrate] type", sl_output_substrate_name(p->substrate),
-                   where));
+  SL_TRY(check_choice(par, "substrate", "substrate", "type", (int)p->substrate, where));
   SL_TRY(check_num(par, "mu_Pa", "[substrate] mu", p->mu, "Pa", where));
   SL_TRY(check_num(par, "s0_m", "[substrate] s0", p->s0, "m", where));
-  SL_TRY(check_str(par, "mobility", "[model] mobility", sl_output_mobility_name(p->mobility),
-                   where));
-  SL_TRY(check_str(par, "drag", "[model] drag", sl_output_drag_name(p->drag), where));
-  SL_TRY(check_str(par, "liquid", "[model] liquid", sl_output_liquid_name(p->liquid), where));
+  SL_TRY(check_choice(par, "mobility", "model", "mobility", (int)p->mobility, where));
+  SL_TRY(check_choice(par, "drag", "model", "drag", (int)p->drag, where));
+  SL_TRY(check_choice(par, "liquid", "model", "liquid", (int)p->liquid, where));
+  SL_TRY(check_choice(par, "wall_shear", "model", "wall_shear", (int)p->wall_shear, where));
   return SL_OK;
 }
 

@@ -515,6 +515,17 @@ Test(field, refuses_what_it_cannot_compute)
   free(msg);
   cr_assert_eq(strays(res, ok, 4), 0, "a refusal left a file");
   remove_tree(d);
+
+  /* a run with the wall shear: its tangential load is not fed to the field */
+  d = make_run("mu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = linear");
+  snprintf(res, sizeof res, "%s/res", d);
+  snprintf(path, sizeof path, "%s/out.txt", d);
+  cr_assert_eq(sh(d, "%s field %s", bin(), res), 2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "wall_shear = linear"), "message: %s", msg);
+  free(msg);
+  cr_assert_eq(strays(res, ok, 4), 0, "a refusal left a file");
+  remove_tree(d);
 }
 
 /* The tangential load through the operator (S = 0 in the paper's model, the

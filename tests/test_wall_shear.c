@@ -1,0 +1,607 @@
+/*
+ * test_wall_shear.c - [model] wall_shear (docs/model.md §11, §13).
+ *
+ * Independent checks: the linear-shear symbols against the kernel formulas
+ * built here from sl_green_*; the nonlinear fields against the 2x2 surface
+ * response by naive sums (to the traction -(h0 + Delta) G p_s of the
+ * screened pressure), the pressure against -gamma D2 h, the mass solve
+ * against a central difference of u_s; the Jacobian-vector product against
+ * central differences of the right-hand side; mass; the linear solutions'
+ * kernel pair; the Stokes-elastic solution in the long-wave limit; the
+ * modal solution against the quadrature with the wall shear.
+ */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "sl_deck.h"
+#include "sl_driver.h"
+#include "sl_elastic.h"
+#include "sl_error.h"
+#include "sl_film.h"
+#include "sl_green.h"
+#include "sl_linear.h"
+#include "sl_output.h"
+
+#define N 64
+
+/* A soft, thin layer under a thick film: every shear term is large. */
+static sl_params base(sl_wall_shear ws)
+{
+  sl_params p;
+  memset(&p, 0, sizeof p);
+  p.h1 = 310e-9;
+  p.h2 = 270e-9;
+  p.gamma = 0.0291;
+  p.eta = 2.21e6;
+  p.substrate = SL_SUBSTRATE_ELASTIC;
+  p.mu = 9.3e3;
+  p.s0 = 1.13e-6;
+  p.mobility = SL_MOBILITY_NONLINEAR;
+  p.drag = SL_DRAG_NONLINEAR;
+  p.wall_shear = ws;
+  p.xmin = -4.7e-6;
+  p.xmax = 3.9e-6;
+  p.cells = N;
+  p.inner_tol = 1e-13;
+  return p;
+}
+
+static double maxabs(const double *v, long n)
+{
+  double m = 0;
+  for (long i = 0; i < n; i++) m = fmax(m, fabs(v[i]));
+  return m;
+}
+
+static double maxdiff(const double *a, const double *b, long n)
+{
+  double m = 0;
+  for (long i = 0; i < n; i++) m = fmax(m, fabs(a[i] - b[i]));
+  return m;
+}
+
+/* A smooth, zero-mean perturbation-like profile. */
+static void profile(const sl_grid *g, double amp, double *v)
+{
+  for (long i = 0; i < g->n; i++) {
+    double x = g->xmin + (i + 0.5) * g->dx;
+    v[i] = amp * (tanh((x - 0.3e-6) / 0.45e-6) + 0.3 * sin(2.1e6 * x));
+  }
+}
+
+/* ---------------------------------------------------------------- linear */
+
+/* The screened amplitude X/(1 + X^4): X to O(X^5), decaying like X^-3. */
+Test(wall_shear, shear_amplitude)
+{
+  const double xs[] = {1e-3, 0.1, 0.5, 1.0, 3.0, 300.0};
+  for (int i = 0; i < 6; i++) {
+    double X = xs[i], a = sl_green_shear_amplitude(X);
+    cr_expect(fabs(a - X / (1 + pow(X, 4))) <= 1e-15 * a, "X %g", X);
+    cr_expect_eq(sl_green_shear_amplitude(-X), -a);
+  }
+  cr_expect(fabs(sl_green_shear_amplitude(0.06) / 0.06 - 1) < 1.3e-5, "long waves: X");
+  cr_expect_eq(sl_green_shear_amplitude(0.0), 0.0);
+}
+
+Test(wall_shear, linear_symbols_are_the_shear_pair)
+{
+  sl_params p = base(SL_WALL_SHEAR_LINEAR);
+  sl_grid *g;
+  sl_elastic *E;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+  const double *a = sl_elastic_symbol_a(E), *m0 = sl_elastic_symbol_m0(E);
+  double h0 = sl_params_h0(&p);
+  for (int m = 1; m < N; m++) {
+    double lam = M_PI * m / (p.xmax - p.xmin), s = 2.0 / g->dx * sin(M_PI * m / (2.0 * N));
+    double k = sl_green_k(lam, p.s0), ik = sl_green_iks(lam, p.s0), t = sl_green_t(lam, p.s0);
+    double x = sl_green_shear_amplitude(s * h0); /* screened sigma h0, docs/model.md §13 */
+    double ke = k + x * ik, ike = ik + x * t;
+    double ae = p.gamma * s * s * ke / p.mu;
+    double m0e = 1 + h0 * s * (ike / p.mu) * p.gamma * s * s / (1 + ae);
+    cr_expect(fabs(a[m] - ae) <= 1e-13 * ae, "m %d: a %.15g vs %.15g", m, a[m], ae);
+    cr_expect(fabs(m0[m] - m0e) <= 1e-13 * m0e, "m %d: m0 %.15g vs %.15g", m, m0[m], m0e);
+    /* and it is not the shear-free pair (i k_s~ decays like exp(-2 q): a
+     * differs at long waves, m0 at every scale through T~) */
+    if (m < 8) cr_expect(a[m] > p.gamma * s * s * k / p.mu * (1 + 1e-2), "m %d: a has no shear", m);
+    double m0f = 1 + h0 * s * (ik / p.mu) * p.gamma * s * s / (1 + p.gamma * s * s * k / p.mu);
+    cr_expect(m0[m] - 1 > (m0f - 1) * (1 + 1e-2), "m %d: m0 has no shear", m);
+  }
+  sl_elastic_destroy(&E);
+  sl_grid_destroy(&g);
+}
+
+/* The linear solutions use k_eff = k + x ik, ik_eff = ik + x T, x the
+ * screened l h0, in the filter, Omega and u_s; off gives the paper's pair. */
+Test(wall_shear, linear_solution_kernels)
+{
+  sl_params p = base(SL_WALL_SHEAR_LINEAR), q = base(SL_WALL_SHEAR_OFF);
+  double h0 = sl_params_h0(&p);
+  const double ls[] = {1e4, 3e5, 2e6, 1.7e7, 4e8};
+  for (int i = 0; i < 5; i++) {
+    double l = ls[i], k = sl_green_k(l, p.s0), ik = sl_green_iks(l, p.s0), t = sl_green_t(l, p.s0);
+    double x = sl_green_shear_amplitude(l * h0);
+    double ke = k + x * ik, ike = ik + x * t;
+    double w0 = p.gamma * pow(l, 4) * h0 * h0 * h0 / (3 * p.eta);
+    double om = w0 / (1 + p.gamma * l * l / p.mu * (ke + l * h0 * ike));
+    double f = 1 / (1 + p.gamma * l * l * ke / p.mu);
+    cr_expect(fabs(sl_linear_omega(&p, l) - om) <= 1e-14 * om, "l %g: Omega", l);
+    cr_expect(fabs(sl_linear_filter(&p, l) - f) <= 1e-14 * f, "l %g: filter", l);
+    cr_expect(fabs(sl_linear_iks(&p, l) - ike) <= 1e-14 * ike, "l %g: iks", l);
+    cr_expect_eq(sl_linear_iks(&p, -l), -sl_linear_iks(&p, l), "iks odd");
+    cr_expect_eq(sl_linear_iks(&q, l), ik, "off: the paper's i k_s~");
+    double om0 = w0 / (1 + p.gamma * l * l / p.mu * (k + l * h0 * ik));
+    cr_expect_eq(sl_linear_omega(&q, l), om0, "off: the paper's Omega");
+  }
+  /* nonlinear's linear solution is the linear shear's */
+  sl_params r = base(SL_WALL_SHEAR_NONLINEAR);
+  cr_expect_eq(sl_linear_omega(&r, 2e6), sl_linear_omega(&p, 2e6));
+}
+
+/* Soft-minus-rigid profiles, Stokes against lubrication (h0/s0 = 0.2, the
+ * experiments' 200 nm film): without the shear the two differ by O(h0/s0)
+ * at every time; with it by O((lambda h0)^2), falling as the film levels
+ * (lambda^2 ~ t^(-1/2): a factor 10 from 1e2 to 1e4 um^4 of gamma h0^3 t/eta
+ * for second order, 3.2 for first).  Measured: off 0.250, 0.275; linear
+ * 4.9e-2, 7.6e-3 (relative to max |dh_Stokes|). */
+static void soft_minus_rigid_gap(double h0_over_s0, double tau_um4, double *off, double *ws)
+{
+  const long n = 401;
+  double x[401], a[401], b[401], c[401], d[401], e[401];
+  for (long i = 0; i < n; i++) x[i] = -20e-6 + i * 40e-6 / (n - 1);
+  sl_params p = base(SL_WALL_SHEAR_OFF);
+  p.s0 = 1.5e-6;
+  p.mu = 200e3;
+  p.gamma = 0.03;
+  p.eta = 2.5e6;
+  double h0 = h0_over_s0 * p.s0;
+  p.h1 = p.h2 = h0 / 1.5;
+  double t = tau_um4 * 1e-24 * p.eta / (p.gamma * h0 * h0 * h0);
+  sl_params r = p;
+  r.substrate = SL_SUBSTRATE_RIGID;
+  r.mu = r.s0 = 0;
+  double *out[5] = {a, b, c, d, e};
+  for (int k = 0; k < 5; k++) {
+    sl_params q = k == 2 || k == 4 ? r : p;
+    if (k == 1) q.wall_shear = SL_WALL_SHEAR_LINEAR;
+    if (k >= 3) q.liquid = SL_LIQUID_STOKES;
+    sl_linear *L;
+    cr_assert_eq(sl_linear_create(&L, &q), SL_OK, "%s", sl_error_message());
+    cr_assert_eq(sl_linear_eval(L, t, n, x, out[k], NULL, NULL, NULL), SL_OK, "%s",
+                 sl_error_message());
+    sl_linear_destroy(&L);
+  }
+  double m = 0, eo = 0, ew = 0;
+  for (long i = 0; i < n; i++) {
+    double ds = d[i] - e[i];
+    m = fmax(m, fabs(ds));
+    eo = fmax(eo, fabs(ds - (a[i] - c[i])));
+    ew = fmax(ew, fabs(ds - (b[i] - c[i])));
+  }
+  *off = eo / m;
+  *ws = ew / m;
+}
+
+Test(wall_shear, linear_agrees_with_stokes_at_long_waves)
+{
+  double off1, ws1, off2, ws2;
+  soft_minus_rigid_gap(0.2, 1e2, &off1, &ws1);
+  soft_minus_rigid_gap(0.2, 1e4, &off2, &ws2);
+  cr_expect(off1 > 0.1 && off2 > 0.1 && off1 / off2 < 2,
+            "off: the gap is O(h0/s0) and stays (%.3g, %.3g)", off1, off2);
+  cr_expect(ws2 < off2 / 10, "with the shear the gap is far smaller (%.3g vs %.3g)", ws2, off2);
+  cr_expect(ws1 / ws2 > 5, "second order in lambda h0: %.3g -> %.3g", ws1, ws2);
+}
+
+/* The modal (finite-domain) solution uses the same kernels: on +-200 um it
+ * agrees with the quadrature to round-off with the wall shear too. */
+Test(wall_shear, modal_matches_quadrature)
+{
+  sl_params p = base(SL_WALL_SHEAR_LINEAR);
+  p.xmin = -200e-6;
+  p.xmax = 200e-6;
+  const long n = 200;
+  double x[200], h1[200], h2[200], u1[200], u2[200];
+  for (long i = 0; i < n; i++) x[i] = -6e-6 + i * 12e-6 / n;
+  double xs[4] = {p.xmin, 0, 0, p.xmax}, ds[4] = {-p.h2 / 2, -p.h2 / 2, p.h2 / 2, p.h2 / 2};
+  sl_linear_modal *M;
+  sl_linear *L;
+  cr_assert_eq(sl_linear_modal_create(&M, &p, 4, xs, ds), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_linear_create(&L, &p), SL_OK);
+  p.wall_shear = SL_WALL_SHEAR_OFF;
+  sl_linear *L0;
+  cr_assert_eq(sl_linear_create(&L0, &p), SL_OK);
+  double h3[200];
+  cr_assert_eq(sl_linear_modal_eval(M, 10.0, n, x, h1, NULL, u1, NULL), SL_OK, "%s",
+               sl_error_message());
+  cr_assert_eq(sl_linear_eval(L, 10.0, n, x, h2, NULL, u2, NULL), SL_OK);
+  cr_assert_eq(sl_linear_eval(L0, 10.0, n, x, h3, NULL, NULL, NULL), SL_OK);
+  cr_expect(maxdiff(h1, h2, n) < 1e-12 * p.h2, "h: %.3g h2", maxdiff(h1, h2, n) / p.h2);
+  cr_expect(maxdiff(u1, u2, n) < 1e-11 * maxabs(u2, n), "u_s");
+  cr_expect(maxdiff(h2, h3, n) > 1e-4 * p.h2, "the shear changes h (%.3g h2)",
+            maxdiff(h2, h3, n) / p.h2);
+  sl_linear_destroy(&L);
+  sl_linear_destroy(&L0);
+  sl_linear_modal_destroy(&M);
+}
+
+/* ------------------------------------------------------------- nonlinear */
+
+/* The mass solve solves M y = f with M y = y + D(H_f u_s'(Delta) y): the
+ * u_s rate here is a central difference of the solver's own u_s at the faces
+ * (the implicit pressure and fields at Delta +- eps y), H_f = h0 + dH
+ * (nonlinear drag) or h0 (linear). */
+Test(wall_shear, mass_solve_is_the_drag_of_the_u_s_rate)
+{
+  for (int k = 0; k < 2; k++) {
+    sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+    p.drag = k ? SL_DRAG_LINEAR : SL_DRAG_NONLINEAR;
+    sl_grid *g;
+    sl_film *F;
+    cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+    cr_assert_eq(sl_film_create(&F, &p, g), 0);
+    double D[N], y[N], f[N], Dp[N], up[N + 1], um[N + 1], dH[N + 1], pp[N], r[N];
+    double h0 = sl_params_h0(&p), eps = 1e-3;
+    profile(g, 0.4 * p.h2, D);
+    cr_assert_eq(sl_film_rhs(F, D, y), 0);
+    memcpy(f, F->f, sizeof f); /* the flux divergence of this state */
+    for (int j = 1; j < N; j++) dH[j] = 0.5 * (D[j - 1] + D[j]);
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      for (int i = 0; i < N; i++) Dp[i] = D[i] + sgn * eps * y[i];
+      double dHp[N + 1];
+      for (int j = 1; j < N; j++) dHp[j] = 0.5 * (Dp[j - 1] + Dp[j]);
+      cr_assert(sl_elastic_shear_pressure(F->E, Dp, dHp, NULL, pp, NULL, 1e-15, 200) > 0);
+      sl_elastic_shear_fields(F->E, Dp, NULL, NULL, NULL, sgn > 0 ? up : um);
+    }
+    double qprev = 0, rn = 0, fn = 0;
+    for (int j = 1; j <= N; j++) {
+      double Hf = j < N ? h0 + (k ? 0 : dH[j]) : 0, q = j < N ? Hf * (up[j] - um[j]) / (2 * eps) : 0;
+      r[j - 1] = y[j - 1] + (q - qprev) / g->dx - f[j - 1];
+      qprev = q;
+    }
+    for (int i = 0; i < N; i++) {
+      rn += r[i] * r[i];
+      fn += f[i] * f[i];
+    }
+    cr_expect(sqrt(rn / fn) < 1e-6, "drag %d: |M y - f|/|f| = %.3g", k, sqrt(rn / fn));
+    sl_film_destroy(&F);
+    sl_grid_destroy(&g);
+  }
+}
+
+/* dH = 0 everywhere: the nonlinear operator is the linear-shear one. */
+Test(wall_shear, zero_excess_is_linear_shear)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR), q = base(SL_WALL_SHEAR_LINEAR);
+  sl_grid *g;
+  sl_elastic *E, *Q;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+  cr_assert_eq(sl_elastic_create(&Q, &q, g, NULL), 0);
+  double D[N], dH[N + 1] = {0}, pa[N], pb[N];
+  profile(g, 0.4 * p.h2, D);
+  cr_assert_eq(sl_elastic_shear_pressure(E, D, dH, NULL, pa, NULL, 1e-15, 200), 1);
+  sl_elastic_pressure(Q, D, pb);
+  cr_expect(maxdiff(pa, pb, N) <= 1e-14 * maxabs(pb, N));
+  sl_elastic_destroy(&E);
+  sl_elastic_destroy(&Q);
+  sl_grid_destroy(&g);
+}
+
+/* The implicit pressure satisfies its defining equations: p = -gamma D2 h
+ * with h = h0 + Delta + delta, and the solid's response to (p, tau) with
+ * tau = -(h0 + dH) G p, checked through the linear-shear operator of the
+ * nonuniform part: delta^ = -(k_eff P + ik c/sigma)/mu is what the fields
+ * return, and D2 of h gives back p. */
+Test(wall_shear, implicit_pressure_is_minus_gamma_curvature)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+  sl_grid *g;
+  sl_film *F;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  double D[N], h[N], pr[N], q[N];
+  profile(g, 0.4 * p.h2, D);
+  sl_film_fields(F, D, h, NULL, NULL, pr, NULL);
+  sl_film_pressure_stencil(F, h, q);
+  cr_expect(maxdiff(pr, q, N) < 1e-10 * maxabs(pr, N), "p vs -gamma D2 h: %.3g",
+            maxdiff(pr, q, N) / maxabs(pr, N));
+  sl_film_destroy(&F);
+  sl_grid_destroy(&g);
+}
+
+/* J v against a central difference of the right-hand side, for every drag
+ * with the nonlinear shear (and the linear shear): exact up to the inner
+ * solves (1e-6) and the difference's own error. */
+Test(wall_shear, jtimes_matches_central_difference)
+{
+  const sl_drag drags[] = {SL_DRAG_NONLINEAR, SL_DRAG_LINEAR, SL_DRAG_OFF};
+  for (int w = 1; w <= 2; w++)
+    for (int k = 0; k < 3; k++) {
+      sl_params p = base((sl_wall_shear)w);
+      p.drag = drags[k];
+      p.cells = 128;
+      sl_grid *g;
+      sl_film *F;
+      cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), 0);
+      cr_assert_eq(sl_film_create(&F, &p, g), 0);
+      long n = p.cells;
+      double *D = malloc(n * 8), *Dp = malloc(n * 8), *y = malloc(n * 8), *yp = malloc(n * 8),
+             *ym = malloc(n * 8), *v = malloc(n * 8), *Jv = malloc(n * 8);
+      profile(g, 0.4 * p.h2, D);
+      for (long i = 0; i < n; i++) {
+        double x = g->xmin + (i + 0.5) * g->dx;
+        v[i] = 1e-9 * exp(-pow((x + 0.2e-6) / 0.5e-6, 2));
+      }
+      sl_film_set_mean(v, n, 0.0);
+      cr_assert_eq(sl_film_rhs(F, D, y), 0);
+      sl_film_jtsetup(F, D, y);
+      cr_assert_eq(sl_film_jtimes(F, v, Jv), 0);
+      double eps = 1e-3, num = 0, den = 0;
+      for (long i = 0; i < n; i++) Dp[i] = D[i] + eps * v[i];
+      cr_assert_eq(sl_film_rhs(F, Dp, yp), 0);
+      for (long i = 0; i < n; i++) Dp[i] = D[i] - eps * v[i];
+      cr_assert_eq(sl_film_rhs(F, Dp, ym), 0);
+      for (long i = 0; i < n; i++) {
+        double fd = (yp[i] - ym[i]) / (2 * eps);
+        num += (fd - Jv[i]) * (fd - Jv[i]);
+        den += fd * fd;
+      }
+      /* the linear shear with nonlinear drag keeps the drag's approximate
+       * product (mass solve to 1e-2, docs/model.md §9) */
+      double tol = w == 1 && k == 0 ? 2e-2 : 1e-5;
+      cr_expect(sqrt(num / den) < tol, "shear %d drag %d: |Jv - dq| = %.3g relative", w, k,
+                sqrt(num / den));
+      free(D), free(Dp), free(y), free(yp), free(ym), free(v), free(Jv);
+      sl_film_destroy(&F);
+      sl_grid_destroy(&g);
+    }
+}
+
+Test(wall_shear, rhs_conserves_mass_and_differs_from_off)
+{
+  double ref[N];
+  for (int w = 0; w <= 2; w++)
+    for (int k = 0; k < 3; k++) {
+      sl_params p = base((sl_wall_shear)w);
+      p.drag = (sl_drag)k;
+      sl_grid *g;
+      sl_film *F;
+      cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+      cr_assert_eq(sl_film_create(&F, &p, g), 0);
+      double D[N], d[N], s = 0, sa = 0;
+      profile(g, 0.4 * p.h2, D);
+      cr_assert_eq(sl_film_rhs(F, D, d), 0);
+      for (int i = 0; i < N; i++) {
+        s += d[i];
+        sa += fabs(d[i]);
+      }
+      cr_expect(fabs(s) < 1e-13 * sa, "shear %d drag %d: sum %g of %g", w, k, s, sa);
+      if (w == 0 && k == 0) memcpy(ref, d, sizeof ref);
+      if (w > 0 && k == 0)
+        cr_expect(maxdiff(ref, d, N) > 1e-3 * maxabs(ref, N), "shear %d changes the RHS", w);
+      sl_film_destroy(&F);
+      sl_grid_destroy(&g);
+    }
+}
+
+/* The 2x2 surface response (docs/model.md §11) by naive O(N^2) sums, sharing
+ * no code with the solver: from the solver's pressure p, screened to p_s,
+ * the traction tau_j = -(h0 + dH_j)(p_s,j - p_s,j-1)/dx at the faces, its sine
+ * coefficients S_m, and the shear-free k~, i k_s~, T~ at lambda_m:
+ *   delta^ = -(k~ P + i k_s~ S)/mu,   U = (i k_s~ P + T~ S)/mu. */
+Test(wall_shear, nonlinear_fields_are_the_2x2_response)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+  sl_grid *g;
+  sl_film *F;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  double D[N], h[N], de[N], us[N], pr[N], tau[N + 1], nd[N], nu[N];
+  double h0 = sl_params_h0(&p), L = p.xmax - p.xmin;
+  profile(g, 0.4 * p.h2, D);
+  sl_film_fields(F, D, h, de, us, pr, NULL);
+  /* the pressure screened at scales below h0, p_s = sum phi_m P_m cos, whose
+   * gradient the liquid's shear follows (docs/model.md §13) */
+  double ps[N], Pm[N];
+  for (int m = 0; m < N; m++) {
+    Pm[m] = 0;
+    for (int i = 0; i < N; i++) Pm[m] += pr[i] * cos(M_PI * m * (i + 0.5) / N) / N;
+  }
+  for (int i = 0; i < N; i++) {
+    ps[i] = Pm[0];
+    for (int m = 1; m < N; m++) {
+      double sg = 2.0 / g->dx * sin(M_PI * m / (2.0 * N));
+      ps[i] += 2 * sl_green_shear_amplitude(sg * h0) / (sg * h0) * Pm[m] * cos(M_PI * m * (i + 0.5) / N);
+    }
+  }
+  tau[0] = tau[N] = 0;
+  for (int j = 1; j < N; j++) tau[j] = -(h0 + 0.5 * (D[j - 1] + D[j])) * (ps[j] - ps[j - 1]) / g->dx;
+  for (int i = 0; i < N; i++) nd[i] = nu[i] = 0;
+  for (int m = 1; m < N; m++) {
+    double P = Pm[m], S = 0, lam = M_PI * m / L;
+    for (int j = 1; j < N; j++) S += tau[j] * sin(M_PI * m * j / (double)N) / N;
+    double k = sl_green_k(lam, p.s0), ik = sl_green_iks(lam, p.s0), t = sl_green_t(lam, p.s0);
+    double dm = -(k * P + ik * S) / p.mu, um = (ik * P + t * S) / p.mu;
+    for (int i = 0; i < N; i++) {
+      nd[i] += 2 * dm * cos(M_PI * m * (i + 0.5) / N);
+      nu[i] += 2 * um * sin(M_PI * m * (i + 0.5) / N);
+    }
+  }
+  cr_expect(maxdiff(de, nd, N) < 1e-10 * maxabs(nd, N), "delta: %.3g of max",
+            maxdiff(de, nd, N) / maxabs(nd, N));
+  cr_expect(maxdiff(us, nu, N) < 1e-10 * maxabs(nu, N), "u_s: %.3g of max",
+            maxdiff(us, nu, N) / maxabs(nu, N));
+  /* and the shear is not negligible here: the shear-free response differs */
+  double nd0[N] = {0};
+  for (int m = 1; m < N; m++) {
+    double P = 0, lam = M_PI * m / L;
+    for (int i = 0; i < N; i++) P += pr[i] * cos(M_PI * m * (i + 0.5) / N) / N;
+    for (int i = 0; i < N; i++)
+      nd0[i] += 2 * (-sl_green_k(lam, p.s0) * P / p.mu) * cos(M_PI * m * (i + 0.5) / N);
+  }
+  cr_expect(maxdiff(nd0, nd, N) > 1e-2 * maxabs(nd, N), "the shear matters in this test");
+  sl_film_destroy(&F);
+  sl_grid_destroy(&g);
+}
+
+/* ------------------------------------------------------ deck and a run */
+
+static const char *deck_text(char *buf, size_t n, const char *model, long cells)
+{
+  snprintf(buf, n,
+           "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+           "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[model]\n%s\n[grid]\ncells = %ld\n"
+           "[time]\noutputs = 1 s, 100 s, 1e4 s\n",
+           model, cells);
+  return buf;
+}
+
+static int load_text(const char *text, sl_params *p)
+{
+  char path[] = "/tmp/sl_test_ws_XXXXXX";
+  int fd = mkstemp(path);
+  cr_assert(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  fputs(text, f);
+  fclose(f);
+  int rc = sl_deck_load(path, p);
+  unlink(path);
+  return rc;
+}
+
+Test(wall_shear, deck_key)
+{
+  char buf[1024];
+  sl_params p;
+  cr_assert_eq(load_text(deck_text(buf, sizeof buf, "mobility = linear", 256), &p), SL_OK);
+  cr_expect_eq(p.wall_shear, SL_WALL_SHEAR_OFF, "the default is the paper's model");
+  const char *w[] = {"off", "linear", "nonlinear"};
+  for (int k = 0; k < 3; k++) {
+    char line[64];
+    snprintf(line, sizeof line, "wall_shear = %s", w[k]);
+    cr_assert_eq(load_text(deck_text(buf, sizeof buf, line, 256), &p), SL_OK, "%s",
+                 sl_error_message());
+    cr_expect_eq(p.wall_shear, (sl_wall_shear)k, "%s", w[k]);
+  }
+  cr_expect_lt(load_text(deck_text(buf, sizeof buf, "wall_shear = on", 256), &p), 0);
+  const char *msg = sl_error_message();
+  cr_expect(strstr(msg, "wall_shear") && strstr(msg, "off|linear|nonlinear") && strstr(msg, ":10:"),
+            "message names the key, the choices and the line: %s", msg);
+}
+
+/* A whole run with the nonlinear shear: status ok, volume exact (the
+ * series' volume at every output equals the first to 1e-12). */
+Test(wall_shear, nonlinear_run_conserves_volume, .timeout = 120)
+{
+  char buf[1024], dir[] = "/tmp/sl_test_ws_run_XXXXXX";
+  sl_params p;
+  cr_assert_eq(load_text(deck_text(buf, sizeof buf, "wall_shear = nonlinear", 1024), &p), SL_OK);
+  cr_assert(mkdtemp(dir));
+  sl_outdir *od = NULL;
+  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
+  sl_driver_opts o = {.outdir = od};
+  sl_run_info info;
+  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
+  sl_outdir_close(&od);
+  cr_expect_str_eq(info.status, "ok");
+  char path[256], line[512];
+  snprintf(path, sizeof path, "%s/series.csv", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert(f);
+  cr_assert(fgets(line, sizeof line, f));
+  double v0 = NAN, worst = 0;
+  int rows = 0;
+  while (fgets(line, sizeof line, f)) {
+    const char *c = strrchr(line, ',');
+    cr_assert(c);
+    double v = strtod(c + 1, NULL);
+    if (rows++ == 0) v0 = v;
+    worst = fmax(worst, fabs(v - v0) / v0);
+  }
+  fclose(f);
+  cr_expect_eq(rows, 4);
+  cr_expect(worst <= 1e-12, "volume changes by %.3g relative", worst);
+  const char *names[] = {"series.csv", "profiles.csv", "summary.json", "deck.ini"};
+  for (int k = 0; k < 4; k++) {
+    snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+    unlink(path);
+  }
+  rmdir(dir);
+}
+
+/* h (m) at the output times t > 0 of a run of the Fig. 5 film with
+ * wall_shear = nonlinear and the drag, on `cells` cells (+-20 um, outputs
+ * 1, 10, 100 s); h[k * cells + i]. */
+static double *run_h(long cells, int *ntimes)
+{
+  char buf[1024], dir[] = "/tmp/sl_test_ws_ref_XXXXXX", path[256];
+  snprintf(buf, sizeof buf,
+           "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+           "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = nonlinear\n"
+           "[grid]\ncells = %ld\n[time]\noutputs = 1 s, 10 s, 100 s\n",
+           cells);
+  sl_params p;
+  cr_assert_eq(load_text(buf, &p), SL_OK);
+  cr_assert(mkdtemp(dir));
+  sl_outdir *od = NULL;
+  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
+  sl_driver_opts o = {.outdir = od};
+  sl_run_info info;
+  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
+  sl_outdir_close(&od);
+  snprintf(path, sizeof path, "%s/profiles.csv", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert(f);
+  static char line[512];
+  cr_assert(fgets(line, sizeof line, f));
+  double *h = malloc(3 * cells * sizeof(double));
+  long k = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (!strcmp(line, "\n")) continue; /* the block separator */
+    double t, x, hh;
+    cr_assert_eq(sscanf(line, "%lf,%lf,%lf", &t, &x, &hh), 3);
+    if (t > 0) h[k++] = hh;
+  }
+  fclose(f);
+  cr_assert_eq(k, 3 * cells);
+  *ntimes = 3;
+  const char *names[] = {"series.csv", "profiles.csv", "summary.json", "deck.ini"};
+  for (int j = 0; j < 4; j++) {
+    snprintf(path, sizeof path, "%s/%s", dir, names[j]);
+    unlink(path);
+  }
+  rmdir(dir);
+  return h;
+}
+
+/* max over t > 0 and coarse cells of |h_coarse - mean of the two fine cells|, in m */
+static double refine_gap(const double *hc, const double *hf, long nc, int nt)
+{
+  double e = 0;
+  for (int k = 0; k < nt; k++)
+    for (long i = 0; i < nc; i++)
+      e = fmax(e, fabs(hc[k * nc + i] - 0.5 * (hf[k * 2 * nc + 2 * i] + hf[k * 2 * nc + 2 * i + 1])));
+  return e;
+}
+
+/* Grid convergence of the nonlinear shear with the drag (docs/model.md §13):
+ * with the traction of the unscreened pressure the grid-to-grid difference
+ * stayed at 7e-3 h2 on every grid (a log dx term from tau1 ~ 1/x^2 at the
+ * step); screened, it falls at second order (measured ratio ~4.5). */
+Test(wall_shear, nonlinear_converges_under_refinement, .timeout = 240)
+{
+  int nt;
+  double *a = run_h(512, &nt), *b = run_h(1024, &nt), *c = run_h(2048, &nt);
+  double e1 = refine_gap(a, b, 512, nt), e2 = refine_gap(b, c, 1024, nt);
+  cr_expect(e2 < e1 / 3, "grid-to-grid differences %.3g, %.3g h2: not converging", e1 / 120e-9,
+            e2 / 120e-9);
+  free(a);
+  free(b);
+  free(c);
+}
