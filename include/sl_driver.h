@@ -10,7 +10,8 @@
 #include "sl_params.h"
 
 typedef struct sl_driver_opts {
-  sl_outdir *outdir;  /* opened and locked by the caller (sl_outdir_open) */
+  sl_outdir *outdir;  /* opened and locked by the caller (sl_outdir_open); NULL for
+                         sl_driver_run: no files (with h_out, an in-process run) */
   int progress;       /* 1: progress line on stderr */
   int table;          /* 1: short table (t, w, max |delta|) on stdout */
   /* Where the run starts.  Delta0 NULL: the deck's initial state at t = 0.
@@ -22,6 +23,10 @@ typedef struct sl_driver_opts {
   const double *Delta0;
   double t0_s;
   int resume;
+  /* sl_driver_run: when not NULL, the surface height h (m) at output time k
+   * goes to h_out[k * cells .. (k + 1) * cells) for k < n_outputs (rows of
+   * times before the start are left alone); delta_out likewise (may be NULL). */
+  double *h_out, *delta_out;
 } sl_driver_opts;
 
 /* Install SIGINT/SIGTERM/SIGHUP handlers that make a run stop at its next

@@ -84,6 +84,9 @@ typedef struct sl_params {
   long max_steps;/* CVODE steps allowed between two outputs */
   double inner_tol; /* relative tolerance of the drag mass-operator solve */
   int jtimes_dq;    /* 1: CVODE's difference-quotient J v; 0: sl_film_jtimes */
+
+  /* [check] */
+  double check_tol; /* in units of h2: `check` calls an effect below it droppable */
 } sl_params;
 
 /* Derived quantities. */

@@ -181,6 +181,9 @@ static const key_def keys[] = {
   {"solver", "jtimes", K_CHOICE, "", REQ_NO, 0, "approx", NAN, NAN, 0, 0, "approx|dq",
    ST_NONE, 0,
    "Krylov J v: approx = M0^-1 J_f v (4 transforms) | dq = difference quotient"},
+
+  {"check", "tolerance", K_REAL, "", REQ_NO, 1e-3, "1e-3", 0, 1, 1, 0, NULL, ST_DOUBLE,
+   OFF(check_tol), "`check`: an effect below this many h2 can be dropped (sl_scene.h)"},
 };
 
 #define NKEYS (sizeof keys / sizeof keys[0])
@@ -191,7 +194,7 @@ static const struct {
   const char *name;
   int required;
 } sections[] = {{"film", 1}, {"substrate", 1}, {"model", 0}, {"initial", 0},
-                {"grid", 0}, {"time", 1},      {"solver", 0}};
+                {"grid", 0}, {"time", 1},      {"solver", 0}, {"check", 0}};
 
 #define NSECTIONS (sizeof sections / sizeof sections[0])
 

@@ -380,7 +380,7 @@ static int emit(run *r, double t)
   sl_obs ob;
   SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, &ob));
   sl_snapshot s = {t, n, r->g->x, r->h, r->delta, r->us, r->pr};
-  SL_TRY(sl_writer_snapshot(r->W, &s, &ob));
+  if (r->W) SL_TRY(sl_writer_snapshot(r->W, &s, &ob));
   table_row(r->o, &ob);
   return SL_OK;
 }
@@ -460,8 +460,8 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   if ((rc = sl_precond_create(&r->P, r->F, p->prec_band)) < 0) goto cleanup;
   if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
   double t0 = o->Delta0 ? o->t0_s : 0.0;
-  if ((rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0)
-                      : sl_writer_open(&r->W, o->outdir, p, "run")) < 0)
+  if (o->outdir && (rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0)
+                                    : sl_writer_open(&r->W, o->outdir, p, "run")) < 0)
     goto cleanup;
 
   if (SUNContext_Create(NULL, &r->ctx) < 0) {
@@ -548,6 +548,8 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     /* CVODE returns tout up to round-off (1e8 s came back as 100000000.00000018):
      * report the requested time. */
     if ((rc = snapshot(r, p->t_out[k], Delta)) < 0) goto cleanup;
+    if (o->h_out) memcpy(o->h_out + k * (size_t)n, r->h, (size_t)n * sizeof *r->h);
+    if (o->delta_out) memcpy(o->delta_out + k * (size_t)n, r->delta, (size_t)n * sizeof *r->delta);
   }
   progress(r, t, 1);
 

@@ -43,6 +43,7 @@
 #include "sl_output.h"
 #include "sl_params.h"
 #include "sl_restart.h"
+#include "sl_scene.h"
 #include "sl_text.h"
 #include "sl_sweep.h"
 
@@ -327,7 +328,7 @@ static int cmd_solve(int argc, char **argv, int linear)
   if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) return report(rc);
 
   sl_driver_install_signals();
-  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0};
+  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0, NULL, NULL};
   /* --resume: checked and read under DIR's lock */
   double *Delta0 = NULL;
   if (resume) {
@@ -368,13 +369,16 @@ static int cmd_check(int argc, char **argv)
 {
   const char *deck = NULL;
   set_list sets = {.n = 0};
+  int json = 0;
   for (int i = 0; i < argc; i++) {
     if (!strcmp(argv[i], "--set")) {
       int rc = take_set(argc, argv, &i, &sets);
       if (rc < 0) return report(rc);
+    } else if (!strcmp(argv[i], "--json")) {
+      json = 1;
     } else if (deck || (argv[i][0] == '-' && argv[i][1])) {
       return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "check takes exactly one DECK and --set options; "
+                                 "check takes exactly one DECK, --json and --set options; "
                                  "unexpected '%s'", argv[i]));
     } else {
       deck = argv[i];
@@ -387,8 +391,20 @@ static int cmd_check(int argc, char **argv)
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   if ((rc = sl_initial_check(&p)) < 0) return report(rc);
-  sl_deck_print_check(stdout, &p);
-  sl_deck_warn(stdout, &p);
+  if (!json) {
+    sl_deck_print_check(stdout, &p);
+    sl_deck_warn(stdout, &p);
+    fflush(stdout);
+  }
+  /* what the scene needs (sl_scene.h): after the deck's own report */
+  static sl_scene_report sr;
+  sl_driver_install_signals();
+  if ((rc = sl_scene_assess(&p, &sr)) < 0) return report(rc);
+  if (json) {
+    if ((rc = sl_scene_print_json(stdout, &p, &sr)) < 0) return report(rc);
+  } else {
+    sl_scene_print(stdout, &p, &sr);
+  }
   return EXIT_OK;
 }
 

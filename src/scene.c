@@ -1,0 +1,583 @@
+/*
+ * scene.c - what a scene needs (sl_scene.h): each effect's size from the
+ * cheapest solution that shows it.
+ *
+ * Linear terms (elasticity, wall shear, Stokes, the domain's ends) change the
+ * linear solution as much as the nonlinear one to leading order in h2/h0, so
+ * the paper's Fourier solutions (sl_linear.h) give them: the infinite-line
+ * quadrature at the deck's cell centres (at most MAX_POINTS of them, evenly
+ * strided) for the deck's model with and without the term, and the
+ * finite-domain cosine series of the same step for the ends.
+ *
+ * Nonlinear terms (drag, its nonlinear factor, the nonlinear mobility) have
+ * no linear counterpart (the drag's is h0 du_s/dt, which the linear solution
+ * holds: it is the drag = linear vs off difference that must be run), so
+ * they come from pairs of short runs of the full model on a coarse grid G2
+ * (sl_driver_run in-process, no files), the term switched.  The
+ * difference of two runs of one grid carries that grid's error only at second
+ * order in the term, so a coarse grid suffices.
+ *
+ * Grid.  Runs of the deck's model on G1 = G3/4, G2 = G3/2 and G3 (G3 <= 1024,
+ * <= cells/2); a coarse cell is two fine ones, so the fine run restricted to
+ * the coarse grid (pair averages of h) is compared cell by cell:
+ * d12 = max|R h_G2 - h_G1|, d23 = max|R h_G3 - h_G2| at each output time.
+ * With the observed order q = log2(d12/d23) (clamped to [1, 4]: the sharp
+ * step makes the early times first order), the error of G3 is
+ * d23/(2^q - 1) and that of the deck's N cells (G3/N)^q times it.
+ *
+ * Costs: the wall time of each coarse run is measured; a switch saves
+ * 1 - t(without)/t(with).
+ */
+#include "sl_scene.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <cJSON.h>
+
+#include "sl_deck.h"
+#include "sl_driver.h"
+#include "sl_error.h"
+#include "sl_linear.h"
+#include "sl_text.h"
+
+#define MAX_POINTS 2048
+#define COARSE_RTOL 1e-6
+/* assumption thresholds (the README's "check") */
+#define LUB_LIMIT 0.3   /* h0 / w(t1) */
+#define DELTA_LIMIT 0.3 /* max|delta| / h1 */
+#define SLOPE_LIMIT 0.3 /* max|dh/dx| at t1 */
+
+static const char *const names[SL_EFFECT_COUNT] = {
+    "elasticity", "drag", "drag_nonlinear", "mobility_nonlinear",
+    "wall_shear", "stokes", "domain",        "grid"};
+
+static double now_s(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void warn(sl_scene_report *r, const char *fmt, double a, double b, double c)
+{
+  if (r->nwarn >= SL_SCENE_MAX_WARN) return;
+  snprintf(r->warn[r->nwarn++], sizeof r->warn[0], fmt, a, b, c);
+}
+
+/* The levelling width w(t) = 0.53 (gamma h0^3 t/eta)^(1/4) (sl_deck.h). */
+static double width_at(const sl_params *p, double t)
+{
+  double h0 = sl_params_h0(p);
+  return 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
+}
+
+/* ------------------------------------------------------------ linear */
+
+typedef struct {
+  long n;     /* evaluation points */
+  double *x;  /* m, absolute (cell centres) */
+  double *xs; /* m, x - x_step (the infinite-line solution's frame) */
+} points;
+
+/* The h of the infinite-line (modal = 0) or finite-domain (modal = 1)
+ * linear solution of q at every output time: h[k n .. (k + 1) n). */
+static int linear_h(const sl_params *q, const points *pt, int modal, double *h, double *delta)
+{
+  int rc = SL_OK;
+  sl_linear *L = NULL;
+  sl_linear_modal *M = NULL;
+  if (modal) {
+    const double xs[4] = {q->xmin, q->x_step, q->x_step, q->xmax};
+    const double ds[4] = {-0.5 * q->h2, -0.5 * q->h2, 0.5 * q->h2, 0.5 * q->h2};
+    rc = sl_linear_modal_create(&M, q, 4, xs, ds);
+  } else {
+    rc = sl_linear_create(&L, q);
+  }
+  for (size_t k = 0; rc == SL_OK && k < q->n_outputs; k++) {
+    double *hk = h + k * (size_t)pt->n, *dk = delta ? delta + k * (size_t)pt->n : NULL;
+    rc = modal ? sl_linear_modal_eval(M, q->t_out[k], pt->n, pt->x, hk, dk, NULL, NULL)
+               : sl_linear_eval(L, q->t_out[k], pt->n, pt->xs, hk, dk, NULL, NULL);
+  }
+  sl_linear_destroy(&L);
+  sl_linear_modal_destroy(&M);
+  return rc;
+}
+
+/* max over times and points of |a - b| / h2, and its time. */
+static double max_diff(const sl_params *p, long n, const double *a, const double *b, double *t)
+{
+  double m = 0.0;
+  *t = p->t_out[0];
+  for (size_t k = 0; k < p->n_outputs; k++)
+    for (long i = 0; i < n; i++) {
+      double d = fabs(a[k * (size_t)n + i] - b[k * (size_t)n + i]) / p->h2;
+      if (d > m || !isfinite(d)) {
+        m = d;
+        *t = p->t_out[k];
+      }
+    }
+  return m;
+}
+
+static void not_estimated(sl_effect *e, const char *why)
+{
+  e->max_h2 = NAN;
+  e->t_s = NAN;
+  snprintf(e->how, sizeof e->how, "not estimated: %.140s", why);
+}
+
+/* Effect = max|h(a) - h(b)| of two linear solutions; hb may be given
+ * (already computed, then b is not used). */
+static int linear_effect(sl_effect *e, const sl_params *p, const points *pt, const sl_params *a,
+                         int modal_a, const sl_params *b, const double *hb_given, double *ha,
+                         double *hb, const char *how)
+{
+  int rc = linear_h(a, pt, modal_a, ha, NULL);
+  if (rc == SL_OK && !hb_given) rc = linear_h(b, pt, 0, hb, NULL);
+  if (rc < 0) {
+    if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) return rc;
+    char why[sizeof e->how - 16];
+    snprintf(why, sizeof why, "%s", sl_error_message());
+    not_estimated(e, why);
+    return SL_OK;
+  }
+  e->max_h2 = max_diff(p, pt->n, ha, hb_given ? hb_given : hb, &e->t_s);
+  snprintf(e->how, sizeof e->how, "%s", how);
+  return SL_OK;
+}
+
+/* The linear effects and the assumption checks that read linear solutions. */
+static int assess_linear(const sl_params *p, sl_scene_report *r)
+{
+  sl_effect *e = r->e;
+  if (p->initial != SL_INITIAL_STEP) {
+    const char *why = "the linear estimates need [initial] shape = step";
+    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES,
+                 SL_EFFECT_DOMAIN};
+    for (size_t k = 0; k < sizeof lin / sizeof lin[0]; k++) not_estimated(&e[lin[k]], why);
+    return SL_OK;
+  }
+  long stride = (p->cells + MAX_POINTS - 1) / MAX_POINTS;
+  points pt = {(p->cells + stride - 1) / stride, NULL, NULL};
+  size_t nt = p->n_outputs * (size_t)pt.n;
+  double *hd = malloc(nt * sizeof *hd), *ha = malloc(nt * sizeof *ha),
+         *hb = malloc(nt * sizeof *hb), *dd = malloc(nt * sizeof *dd);
+  pt.x = malloc((size_t)pt.n * sizeof *pt.x);
+  pt.xs = malloc((size_t)pt.n * sizeof *pt.xs);
+  int rc = SL_OK;
+  if (!hd || !ha || !hb || !dd || !pt.x || !pt.xs) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                      "out of memory for the scene's linear solutions");
+    goto done;
+  }
+  double dx = (p->xmax - p->xmin) / (double)p->cells;
+  for (long i = 0; i < pt.n; i++) {
+    pt.x[i] = p->xmin + ((double)(i * stride) + 0.5) * dx;
+    pt.xs[i] = pt.x[i] - p->x_step;
+  }
+  /* the deck's model, linear (the lubrication liquid unless the deck says stokes) */
+  sl_params d = *p;
+  if (d.wall_shear == SL_WALL_SHEAR_NONLINEAR) d.wall_shear = SL_WALL_SHEAR_LINEAR;
+  if ((rc = linear_h(&d, &pt, 0, hd, dd)) < 0) {
+    if (rc == SL_ERR_NOMEM) goto done;
+    char why[160];
+    snprintf(why, sizeof why, "%s", sl_error_message());
+    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES,
+                 SL_EFFECT_DOMAIN};
+    for (size_t k = 0; k < sizeof lin / sizeof lin[0]; k++) not_estimated(&e[lin[k]], why);
+    rc = SL_OK;
+    goto done;
+  }
+  int elastic = p->substrate == SL_SUBSTRATE_ELASTIC;
+
+  if (elastic) {
+    sl_params q = d;
+    q.substrate = SL_SUBSTRATE_RIGID;
+    q.wall_shear = SL_WALL_SHEAR_OFF;
+    if ((rc = linear_effect(&e[SL_EFFECT_ELASTICITY], p, &pt, &q, 0, NULL, hd, ha, NULL,
+                            "linear: elastic vs rigid")) < 0)
+      goto done;
+    sl_params a = d, b = d;
+    a.liquid = b.liquid = SL_LIQUID_LUBRICATION;
+    a.wall_shear = SL_WALL_SHEAR_LINEAR;
+    b.wall_shear = SL_WALL_SHEAR_OFF;
+    if ((rc = linear_effect(&e[SL_EFFECT_WALL_SHEAR], p, &pt, &a, 0, &b, NULL, ha, hb,
+                            "linear: wall_shear = linear vs off")) < 0)
+      goto done;
+  } else {
+    e[SL_EFFECT_ELASTICITY].max_h2 = e[SL_EFFECT_WALL_SHEAR].max_h2 = 0.0;
+    snprintf(e[SL_EFFECT_ELASTICITY].how, sizeof e->how, "rigid substrate: no layer");
+    snprintf(e[SL_EFFECT_WALL_SHEAR].how, sizeof e->how, "rigid substrate: no layer");
+  }
+  {
+    sl_params a = d, b = d;
+    a.liquid = SL_LIQUID_STOKES;
+    b.liquid = SL_LIQUID_LUBRICATION;
+    if ((rc = linear_effect(&e[SL_EFFECT_STOKES], p, &pt, &a, 0, &b,
+                            d.liquid == SL_LIQUID_LUBRICATION ? hd : NULL, ha, hb,
+                            "linear: liquid = stokes vs lubrication")) < 0)
+      goto done;
+  }
+  if ((rc = linear_effect(&e[SL_EFFECT_DOMAIN], p, &pt, &d, 1, NULL, hd, ha, NULL,
+                          "linear: finite domain (modal) vs infinite line")) < 0)
+    goto done;
+
+  /* assumptions: lubrication at the first output's scale, the layer's
+   * deformation against the film, the slopes at the first output */
+  double h0 = sl_params_h0(p), w1 = width_at(p, p->t_out[0]);
+  if (h0 / w1 > LUB_LIMIT)
+    warn(r,
+         "lubrication is not enough at the first output: h0/w(t1) = %.3g > %.1f (w(t1) = "
+         "0.53 (gamma h0^3 t1/eta)^(1/4) = %.3g m); the film's thickness is not small "
+         "against its levelling width (compare `softlevel linear` with [model] liquid = "
+         "stokes, or start later)",
+         h0 / w1, LUB_LIMIT, w1);
+  double dmax = 0.0;
+  for (size_t i = 0; i < nt; i++) dmax = fmax(dmax, fabs(dd[i]));
+  if (elastic && dmax > DELTA_LIMIT * p->h1)
+    warn(r,
+         "the layer's deformation is comparable to the film: max|delta| = %.3g m (linear) "
+         "is %.2g h1 (> %.1f h1); the model's small-deformation assumptions are stretched",
+         dmax, dmax / p->h1, DELTA_LIMIT);
+  {
+    /* slopes: the linear solution at the first output on a fine local
+     * grid of +-10 w(t1) around the step (the steepest part) */
+    enum { NS = 2001 };
+    static double xs[NS], hs[NS];
+    double half = 10.0 * w1, ds = 2.0 * half / (NS - 1), smax = 0.0;
+    for (int i = 0; i < NS; i++) xs[i] = -half + ds * i;
+    sl_linear *L = NULL;
+    if (sl_linear_create(&L, &d) == SL_OK &&
+        sl_linear_eval(L, p->t_out[0], NS, xs, hs, NULL, NULL, NULL) == SL_OK) {
+      for (int i = 1; i < NS; i++) smax = fmax(smax, fabs(hs[i] - hs[i - 1]) / ds);
+      if (smax > SLOPE_LIMIT)
+        warn(r,
+             "slopes are not small at the first output: max|dh/dx| = %.3g (linear, t1 = "
+             "%.3g s) > %.1f; lubrication assumes small slopes",
+             smax, p->t_out[0], SLOPE_LIMIT);
+    }
+    sl_linear_destroy(&L);
+  }
+done:
+  free(hd);
+  free(ha);
+  free(hb);
+  free(dd);
+  free(pt.x);
+  free(pt.xs);
+  return rc;
+}
+
+/* ------------------------------------------------------------ coarse runs */
+
+typedef struct {
+  long n;
+  double *h;     /* n_outputs x n */
+  double *delta; /* n_outputs x n */
+  double wall_s;
+  int ok;
+  char why[160];
+} coarse;
+
+static int coarse_run(const sl_params *p, long cells, sl_mobility mob, sl_drag drag,
+                      sl_substrate sub, coarse *c)
+{
+  sl_params q = *p;
+  q.cells = cells;
+  q.mobility = mob;
+  q.drag = drag;
+  if (sub == SL_SUBSTRATE_RIGID) {
+    q.substrate = SL_SUBSTRATE_RIGID;
+    q.wall_shear = SL_WALL_SHEAR_OFF;
+  }
+  q.rtol = fmin(p->rtol, COARSE_RTOL);
+  memset(c, 0, sizeof *c);
+  c->n = cells;
+  size_t nt = p->n_outputs * (size_t)cells;
+  c->h = calloc(nt, sizeof *c->h);
+  c->delta = calloc(nt, sizeof *c->delta);
+  if (!c->h || !c->delta)
+    SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell coarse run", cells);
+  sl_driver_opts o = {0};
+  o.h_out = c->h;
+  o.delta_out = c->delta;
+  double w0 = now_s();
+  int rc = sl_driver_run(&q, &o, NULL);
+  c->wall_s = now_s() - w0;
+  if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) return rc;
+  c->ok = rc == SL_OK;
+  if (!c->ok) snprintf(c->why, sizeof c->why, "the coarse run failed: %s", sl_error_message());
+  return SL_OK;
+}
+
+static void coarse_free(coarse *c)
+{
+  free(c->h);
+  free(c->delta);
+  c->h = c->delta = NULL;
+}
+
+static void coarse_effect(sl_effect *e, const sl_params *p, const coarse *with,
+                          const coarse *without, const char *how)
+{
+  if (!with->ok || !without->ok) {
+    not_estimated(e, with->ok ? without->why : with->why);
+    return;
+  }
+  e->max_h2 = max_diff(p, with->n, with->h, without->h, &e->t_s);
+  snprintf(e->how, sizeof e->how, "%s (%ld cells)", how, with->n);
+  e->saves = with->wall_s > 0 ? 1.0 - without->wall_s / with->wall_s : NAN;
+  snprintf(e->saves_how, sizeof e->saves_how, "coarse runs: %.3g s with, %.3g s without",
+           with->wall_s, without->wall_s);
+}
+
+/* max over cells of |R fine - coarse| at output k (fine has 2 n cells). */
+static double restricted_diff(const coarse *fine, const coarse *c, size_t k)
+{
+  const double *hf = fine->h + k * (size_t)fine->n, *hc = c->h + k * (size_t)c->n;
+  double m = 0.0;
+  for (long i = 0; i < c->n; i++) m = fmax(m, fabs(0.5 * (hf[2 * i] + hf[2 * i + 1]) - hc[i]));
+  return m;
+}
+
+static void grid_effect(sl_effect *e, const sl_params *p, const coarse *g1, const coarse *g2,
+                        const coarse *g3)
+{
+  if (!g1->ok || !g2->ok || !g3->ok) {
+    not_estimated(e, !g1->ok ? g1->why : !g2->ok ? g2->why : g3->why);
+    return;
+  }
+  e->max_h2 = 0.0;
+  e->t_s = p->t_out[0];
+  for (size_t k = 0; k < p->n_outputs; k++) {
+    double d12 = restricted_diff(g2, g1, k), d23 = restricted_diff(g3, g2, k);
+    double q = d23 > 0 && d12 > 0 ? log2(d12 / d23) : 2.0;
+    q = fmin(4.0, fmax(1.0, q));
+    double err = d23 / (pow(2.0, q) - 1.0) * pow((double)g3->n / (double)p->cells, q) / p->h2;
+    if (err > e->max_h2 || !isfinite(err)) {
+      e->max_h2 = err;
+      e->t_s = p->t_out[k];
+    }
+  }
+  snprintf(e->how, sizeof e->how,
+           "Richardson from %ld, %ld, %ld cells (observed order, clamped to [1, 4])", g1->n,
+           g2->n, g3->n);
+}
+
+static int assess_runs(const sl_params *p, sl_scene_report *r)
+{
+  sl_effect *e = r->e;
+  int elastic = p->substrate == SL_SUBSTRATE_ELASTIC;
+  long g3 = p->cells / 2 < 1024 ? p->cells / 2 : 1024;
+  g3 -= g3 % 4;
+  long g2 = g3 / 2, g1 = g3 / 4;
+  enum { BASE, G1, G3, DRAG_NL, DRAG_LIN, DRAG_OFF, MOB_FLIP, RIGID, NRUNS };
+  coarse c[NRUNS];
+  memset(c, 0, sizeof c);
+  int rc = SL_OK;
+  if (g1 < 16) {
+    for (int k = SL_EFFECT_DRAG; k <= SL_EFFECT_MOBILITY_NONLINEAR; k++)
+      not_estimated(&e[k], "the deck's grid is too coarse for coarse runs (< 64 cells)");
+    not_estimated(&e[SL_EFFECT_GRID], "the deck's grid has < 64 cells");
+    return SL_OK;
+  }
+  r->coarse_cells[0] = g1;
+  r->coarse_cells[1] = g2;
+  r->coarse_cells[2] = g3;
+  sl_mobility mob_flip =
+      p->mobility == SL_MOBILITY_NONLINEAR ? SL_MOBILITY_LINEAR : SL_MOBILITY_NONLINEAR;
+  const sl_substrate S = p->substrate;
+#define RUN(i, cells, mob, drag, sub)                                                        \
+  do {                                                                                       \
+    if ((rc = coarse_run(p, cells, mob, drag, sub, &c[i])) < 0) goto done;                   \
+  } while (0)
+  RUN(BASE, g2, p->mobility, p->drag, S);
+  RUN(G1, g1, p->mobility, p->drag, S);
+  RUN(G3, g3, p->mobility, p->drag, S);
+  RUN(MOB_FLIP, g2, mob_flip, p->drag, S);
+  if (elastic) {
+    RUN(RIGID, g2, p->mobility, p->drag, SL_SUBSTRATE_RIGID);
+    for (int k = DRAG_NL; k <= DRAG_OFF; k++) {
+      sl_drag dr = k == DRAG_NL ? SL_DRAG_NONLINEAR : k == DRAG_LIN ? SL_DRAG_LINEAR : SL_DRAG_OFF;
+      if (dr == p->drag) continue; /* the base run */
+      RUN(k, g2, p->mobility, dr, S);
+    }
+  }
+#undef RUN
+  const coarse *drag_run[3] = {p->drag == SL_DRAG_NONLINEAR ? &c[BASE] : &c[DRAG_NL],
+                               p->drag == SL_DRAG_LINEAR ? &c[BASE] : &c[DRAG_LIN],
+                               p->drag == SL_DRAG_OFF ? &c[BASE] : &c[DRAG_OFF]};
+  if (elastic) {
+    coarse_effect(&e[SL_EFFECT_DRAG], p, drag_run[1], drag_run[2],
+                  "coarse runs: drag = linear vs off");
+    coarse_effect(&e[SL_EFFECT_DRAG_NONLINEAR], p, drag_run[0], drag_run[1],
+                  "coarse runs: drag = nonlinear vs linear");
+    if (c[BASE].ok && c[RIGID].ok && c[BASE].wall_s > 0) {
+      e[SL_EFFECT_ELASTICITY].saves = 1.0 - c[RIGID].wall_s / c[BASE].wall_s;
+      snprintf(e[SL_EFFECT_ELASTICITY].saves_how, sizeof e->saves_how,
+               "coarse runs: %.3g s elastic, %.3g s rigid", c[BASE].wall_s, c[RIGID].wall_s);
+    }
+  } else {
+    for (int k = SL_EFFECT_DRAG; k <= SL_EFFECT_DRAG_NONLINEAR; k++) {
+      e[k].max_h2 = 0.0;
+      snprintf(e[k].how, sizeof e->how, "rigid substrate: u_s = 0");
+    }
+  }
+  const coarse *mob_nl = p->mobility == SL_MOBILITY_NONLINEAR ? &c[BASE] : &c[MOB_FLIP];
+  const coarse *mob_lin = p->mobility == SL_MOBILITY_NONLINEAR ? &c[MOB_FLIP] : &c[BASE];
+  coarse_effect(&e[SL_EFFECT_MOBILITY_NONLINEAR], p, mob_nl, mob_lin,
+                "coarse runs: mobility = nonlinear vs linear");
+  grid_effect(&e[SL_EFFECT_GRID], p, &c[G1], &c[BASE], &c[G3]);
+  if (c[BASE].ok && c[G3].ok && c[G3].wall_s > 0) {
+    e[SL_EFFECT_GRID].saves = 1.0 - c[BASE].wall_s / c[G3].wall_s;
+    snprintf(e[SL_EFFECT_GRID].saves_how, sizeof e->saves_how,
+             "half the cells: coarse runs %.3g s (%ld cells), %.3g s (%ld)", c[G3].wall_s, g3,
+             c[BASE].wall_s, g2);
+  }
+  /* the layer's deformation in the full model (the linear check misses the
+   * nonlinear growth of delta under a thin film) */
+  if (elastic && c[G3].ok) {
+    double dmax = 0.0;
+    for (size_t i = 0; i < p->n_outputs * (size_t)g3; i++) dmax = fmax(dmax, fabs(c[G3].delta[i]));
+    int already = 0;
+    for (int k = 0; k < r->nwarn; k++) already |= strstr(r->warn[k], "max|delta|") != NULL;
+    if (!already && dmax > DELTA_LIMIT * p->h1)
+      warn(r,
+           "the layer's deformation is comparable to the film: max|delta| = %.3g m (coarse "
+           "run) is %.2g h1 (> %.1f h1); the model's small-deformation assumptions are "
+           "stretched",
+           dmax, dmax / p->h1, DELTA_LIMIT);
+  }
+done:
+  for (int k = 0; k < NRUNS; k++) coarse_free(&c[k]);
+  return rc;
+}
+
+/* ------------------------------------------------------------ report */
+
+int sl_scene_assess(const sl_params *p, sl_scene_report *r)
+{
+  double w0 = now_s();
+  memset(r, 0, sizeof *r);
+  r->tol_h2 = p->check_tol;
+  for (int k = 0; k < SL_EFFECT_COUNT; k++) {
+    r->e[k].name = names[k];
+    r->e[k].max_h2 = r->e[k].t_s = r->e[k].saves = NAN;
+  }
+  int elastic = p->substrate == SL_SUBSTRATE_ELASTIC;
+  r->e[SL_EFFECT_ELASTICITY].in_deck = elastic;
+  r->e[SL_EFFECT_DRAG].in_deck = elastic && p->drag != SL_DRAG_OFF;
+  r->e[SL_EFFECT_DRAG_NONLINEAR].in_deck = elastic && p->drag == SL_DRAG_NONLINEAR;
+  r->e[SL_EFFECT_MOBILITY_NONLINEAR].in_deck = p->mobility == SL_MOBILITY_NONLINEAR;
+  r->e[SL_EFFECT_WALL_SHEAR].in_deck = elastic && p->wall_shear != SL_WALL_SHEAR_OFF;
+  r->e[SL_EFFECT_STOKES].in_deck = p->liquid == SL_LIQUID_STOKES;
+  r->e[SL_EFFECT_DOMAIN].in_deck = r->e[SL_EFFECT_GRID].in_deck = 1;
+  snprintf(r->e[SL_EFFECT_WALL_SHEAR].saves_how, sizeof r->e->saves_how,
+           "none: wall_shear = linear costs what off does (same kernels)");
+  snprintf(r->e[SL_EFFECT_STOKES].saves_how, sizeof r->e->saves_how,
+           "none measured: `run` is lubrication only (stokes: `softlevel linear`)");
+  snprintf(r->e[SL_EFFECT_DOMAIN].saves_how, sizeof r->e->saves_how,
+           "not a switch: a shorter domain at the same dx saves in proportion");
+  int rc = assess_linear(p, r);
+  if (rc == SL_OK) rc = assess_runs(p, r);
+  if (rc < 0) return rc;
+  for (int k = 0; k < SL_EFFECT_COUNT; k++)
+    r->e[k].droppable = isfinite(r->e[k].max_h2) && r->e[k].max_h2 <= r->tol_h2;
+  /* what the deck leaves out but the scene needs */
+  const sl_effect *ws = &r->e[SL_EFFECT_WALL_SHEAR], *st = &r->e[SL_EFFECT_STOKES],
+                  *dom = &r->e[SL_EFFECT_DOMAIN], *gr = &r->e[SL_EFFECT_GRID];
+  if (!ws->in_deck && ws->max_h2 > r->tol_h2)
+    warn(r, "the scene needs the wall shear: it moves h by %.3g h2 (> tolerance %.3g h2); "
+            "set [model] wall_shear = linear%.0s",
+         ws->max_h2, r->tol_h2, 0.0);
+  if (!st->in_deck && st->max_h2 > r->tol_h2)
+    warn(r, "lubrication is not enough at tolerance %.3g h2: the Stokes solution differs by "
+            "%.3g h2 (at t = %.3g s)",
+         r->tol_h2, st->max_h2, st->t_s);
+  if (dom->max_h2 > r->tol_h2)
+    warn(r, "the domain's ends move h by %.3g h2 (> tolerance %.3g h2, at t = %.3g s): widen "
+            "[grid] xmin, xmax",
+         dom->max_h2, r->tol_h2, dom->t_s);
+  if (gr->max_h2 > r->tol_h2)
+    warn(r, "the grid error is about %.3g h2 (> tolerance %.3g h2, at t = %.3g s): raise "
+            "[grid] cells",
+         gr->max_h2, r->tol_h2, gr->t_s);
+  r->wall_s = now_s() - w0;
+  return SL_OK;
+}
+
+static void fmt_num(char *buf, size_t n, const char *f, double v)
+{
+  if (isfinite(v)) snprintf(buf, n, f, v);
+  else snprintf(buf, n, "-");
+}
+
+void sl_scene_print(FILE *f, const sl_params *p, const sl_scene_report *r)
+{
+  fprintf(f, "scene: the size of each effect over the output times t > 0 (tolerance %.3g h2 "
+             "= %.3g nm; %.2f s)\n",
+          r->tol_h2, r->tol_h2 * p->h2 * 1e9, r->wall_s);
+  fprintf(f, "  %-19s %-7s %11s %11s %10s %-9s %7s  %s\n", "effect", "in deck", "max|dh| [h2]",
+          "[nm]", "at t [s]", "drop?", "saves", "estimated from");
+  for (int k = 0; k < SL_EFFECT_COUNT; k++) {
+    const sl_effect *e = &r->e[k];
+    char a[32], b[32], c[32], s[32];
+    fmt_num(a, sizeof a, "%.3g", e->max_h2);
+    fmt_num(b, sizeof b, "%.3g", e->max_h2 * p->h2 * 1e9);
+    fmt_num(c, sizeof c, "%.3g", e->t_s);
+    fmt_num(s, sizeof s, "%.0f %%", 100.0 * e->saves);
+    const char *drop = !isfinite(e->max_h2) ? "?"
+                       : k >= SL_EFFECT_DOMAIN ? (e->droppable ? "ok" : "too big")
+                       : e->droppable          ? (e->in_deck ? "drop" : "off ok")
+                                               : (e->in_deck ? "keep" : "NEEDED");
+    fprintf(f, "  %-19s %-7s %11s %11s %10s %-9s %7s  %s\n", e->name, e->in_deck ? "yes" : "no",
+            a, b, c, drop, s, e->how);
+  }
+  for (int k = 0; k < r->nwarn; k++) fprintf(f, "warning: %s\n", r->warn[k]);
+}
+
+static cJSON *num_or_null(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull(); }
+
+int sl_scene_print_json(FILE *f, const sl_params *p, const sl_scene_report *r)
+{
+  cJSON *root = cJSON_CreateObject(), *eff = NULL, *w = NULL, *cc = NULL;
+  static char deck[SL_TEXT_CAP(sizeof p->deck_path)];
+  sl_text_utf8(deck, sizeof deck, p->deck_path);
+  int ok = root && cJSON_AddStringToObject(root, "deck", deck) &&
+           cJSON_AddNumberToObject(root, "tolerance_h2", r->tol_h2) &&
+           cJSON_AddNumberToObject(root, "h2_m", p->h2) &&
+           cJSON_AddNumberToObject(root, "wall_s", r->wall_s) &&
+           (cc = cJSON_AddArrayToObject(root, "coarse_cells")) &&
+           (eff = cJSON_AddObjectToObject(root, "effects")) &&
+           (w = cJSON_AddArrayToObject(root, "warnings"));
+  for (int k = 0; ok && k < 3; k++)
+    ok = r->coarse_cells[k] ? cJSON_AddItemToArray(cc, cJSON_CreateNumber((double)r->coarse_cells[k]))
+                            : 1;
+  for (int k = 0; ok && k < SL_EFFECT_COUNT; k++) {
+    const sl_effect *e = &r->e[k];
+    cJSON *o = cJSON_AddObjectToObject(eff, e->name);
+    ok = o && cJSON_AddItemToObject(o, "max_h2", num_or_null(e->max_h2)) &&
+         cJSON_AddItemToObject(o, "nm", num_or_null(e->max_h2 * p->h2 * 1e9)) &&
+         cJSON_AddItemToObject(o, "t_s", num_or_null(e->t_s)) &&
+         cJSON_AddBoolToObject(o, "in_deck", e->in_deck) &&
+         cJSON_AddBoolToObject(o, "droppable", e->droppable) &&
+         cJSON_AddItemToObject(o, "saves", num_or_null(e->saves)) &&
+         cJSON_AddStringToObject(o, "saves_how", e->saves_how) &&
+         cJSON_AddStringToObject(o, "how", e->how);
+  }
+  for (int k = 0; ok && k < r->nwarn; k++) {
+    char buf[SL_TEXT_CAP(sizeof r->warn[0])];
+    sl_text_utf8(buf, sizeof buf, r->warn[k]);
+    ok = cJSON_AddItemToArray(w, cJSON_CreateString(buf));
+  }
+  char *text = ok ? cJSON_Print(root) : NULL;
+  cJSON_Delete(root);
+  if (!text) SL_ERROR(SL_ERR_NOMEM, "out of memory for the scene's JSON");
+  fprintf(f, "%s\n", text);
+  free(text);
+  if (ferror(f) || fflush(f)) SL_ERROR(SL_ERR_IO, "cannot write the scene's JSON");
+  return SL_OK;
+}
