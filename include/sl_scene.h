@@ -14,7 +14,7 @@
  *   stokes              linear, liquid = stokes vs lubrication (deck's wall shear)
  *   domain              the finite-domain (modal) linear solution vs the
  *                       infinite line (the domain's ends)
- *   grid                the deck's grid error, Richardson from three coarse runs
+ *   grid                the deck's grid error, Richardson from three runs
  * (the sl_scene type of sl_initial.h is the observables' scene, another thing).
  */
 #ifndef SL_SCENE_H
@@ -54,8 +54,9 @@ typedef struct sl_effect {
 typedef struct sl_scene_report {
   double tol_h2; /* p->check_tol */
   sl_effect e[SL_EFFECT_COUNT];
-  long coarse_cells[3]; /* the grids of the coarse runs (0: not run) */
-  double wall_s;        /* wall time of the whole assessment */
+  long coarse_cells[3]; /* the grid's three runs (0: not run) */
+  long pair_cells;      /* the grid of the nonlinear terms' run pairs */
+  double wall_s, cpu_s; /* wall and CPU time of the whole assessment, s */
   int nwarn;
   char warn[SL_SCENE_MAX_WARN][480]; /* each a sentence, without "warning: " */
 } sl_scene_report;
@@ -70,8 +71,8 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r);
 /* The report as a table for a person, with its warnings ("warning: ..."). */
 void sl_scene_print(FILE *f, const sl_params *p, const sl_scene_report *r);
 
-/* The report as one JSON object: {"deck", "tolerance_h2", "h2_m", "wall_s",
- * "coarse_cells", "effects": {name: {"max_h2", "nm", "t_s", "in_deck",
+/* The report as one JSON object: {"deck", "tolerance_h2", "h2_m", "wall_s", "cpu_s",
+ * "grid_cells", "pair_cells", "effects": {name: {"max_h2", "nm", "t_s", "in_deck",
  * "droppable", "saves", "saves_how", "how"}}, "warnings": [...]}; numbers that
  * were not estimated are null.  Returns SL_OK or SL_ERR_NOMEM / SL_ERR_IO. */
 int sl_scene_print_json(FILE *f, const sl_params *p, const sl_scene_report *r);

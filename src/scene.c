@@ -12,13 +12,15 @@
  * Nonlinear terms (drag, its nonlinear factor, the nonlinear mobility) have
  * no linear counterpart (the drag's is h0 du_s/dt, which the linear solution
  * holds: it is the drag = linear vs off difference that must be run), so
- * they come from pairs of short runs of the full model on a coarse grid G2
- * (sl_driver_run in-process, no files), the term switched.  The
+ * they come from pairs of short runs of the full model on a coarse grid
+ * of PAIR_CELLS (sl_driver_run in-process, no files), the term switched.  The
  * difference of two runs of one grid carries that grid's error only at second
  * order in the term, so a coarse grid suffices.
  *
- * Grid.  Runs of the deck's model on G1 = G3/4, G2 = G3/2 and G3 (G3 <= 1024,
- * <= cells/2); a coarse cell is two fine ones, so the fine run restricted to
+ * Grid.  Runs of the deck's model on G1 = G3/4, G2 = G3/2 and G3 = the
+ * deck's cells (at most GRID_MAX: the early outputs of a sharp step are far
+ * from the asymptotic range on coarser grids, where the observed order and
+ * so the estimate would be off by more than 2); a coarse cell is two fine ones, so the fine run restricted to
  * the coarse grid (pair averages of h) is compared cell by cell:
  * d12 = max|R h_G2 - h_G1|, d23 = max|R h_G3 - h_G2| at each output time.
  * With the observed order q = log2(d12/d23) (clamped to [1, 4]: the sharp
@@ -45,6 +47,8 @@
 
 #define MAX_POINTS 2048
 #define COARSE_RTOL 1e-6
+#define PAIR_CELLS 512 /* the grid of the nonlinear terms' run pairs */
+#define GRID_MAX 2048  /* the finest of the grid's three runs */
 /* assumption thresholds (the README's "check") */
 #define LUB_LIMIT 0.3   /* h0 / w(t1) */
 #define DELTA_LIMIT 0.3 /* max|delta| / h1 */
@@ -54,10 +58,13 @@ static const char *const names[SL_EFFECT_COUNT] = {
     "elasticity", "drag", "drag_nonlinear", "mobility_nonlinear",
     "wall_shear", "stokes", "domain",        "grid"};
 
-static double now_s(void)
+static double clock_s(clockid_t clk);
+static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
+
+static double clock_s(clockid_t clk)
 {
   struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
+  clock_gettime(clk, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -371,10 +378,10 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
 {
   sl_effect *e = r->e;
   int elastic = p->substrate == SL_SUBSTRATE_ELASTIC;
-  long g3 = p->cells / 2 < 1024 ? p->cells / 2 : 1024;
+  long g3 = p->cells < GRID_MAX ? p->cells : GRID_MAX;
   g3 -= g3 % 4;
-  long g2 = g3 / 2, g1 = g3 / 4;
-  enum { BASE, G1, G3, DRAG_NL, DRAG_LIN, DRAG_OFF, MOB_FLIP, RIGID, NRUNS };
+  long g2 = g3 / 2, g1 = g3 / 4, gp = g2 < PAIR_CELLS ? g2 : PAIR_CELLS;
+  enum { BASE, G1, G2, G3, DRAG_NL, DRAG_LIN, DRAG_OFF, MOB_FLIP, RIGID, NRUNS };
   coarse c[NRUNS];
   memset(c, 0, sizeof c);
   int rc = SL_OK;
@@ -387,6 +394,7 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   r->coarse_cells[0] = g1;
   r->coarse_cells[1] = g2;
   r->coarse_cells[2] = g3;
+  r->pair_cells = gp;
   sl_mobility mob_flip =
       p->mobility == SL_MOBILITY_NONLINEAR ? SL_MOBILITY_LINEAR : SL_MOBILITY_NONLINEAR;
   const sl_substrate S = p->substrate;
@@ -394,16 +402,25 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   do {                                                                                       \
     if ((rc = coarse_run(p, cells, mob, drag, sub, &c[i])) < 0) goto done;                   \
   } while (0)
-  RUN(BASE, g2, p->mobility, p->drag, S);
-  RUN(G1, g1, p->mobility, p->drag, S);
-  RUN(G3, g3, p->mobility, p->drag, S);
-  RUN(MOB_FLIP, g2, mob_flip, p->drag, S);
+  RUN(BASE, gp, p->mobility, p->drag, S);
+  /* the grid's runs, the base run where it is one of them */
+  const coarse *gr[3];
+  const long gn[3] = {g1, g2, g3};
+  for (int k = 0; k < 3; k++) {
+    if (gn[k] == gp) {
+      gr[k] = &c[BASE];
+    } else {
+      RUN(G1 + k, gn[k], p->mobility, p->drag, S);
+      gr[k] = &c[G1 + k];
+    }
+  }
+  RUN(MOB_FLIP, gp, mob_flip, p->drag, S);
   if (elastic) {
-    RUN(RIGID, g2, p->mobility, p->drag, SL_SUBSTRATE_RIGID);
+    RUN(RIGID, gp, p->mobility, p->drag, SL_SUBSTRATE_RIGID);
     for (int k = DRAG_NL; k <= DRAG_OFF; k++) {
       sl_drag dr = k == DRAG_NL ? SL_DRAG_NONLINEAR : k == DRAG_LIN ? SL_DRAG_LINEAR : SL_DRAG_OFF;
       if (dr == p->drag) continue; /* the base run */
-      RUN(k, g2, p->mobility, dr, S);
+      RUN(k, gp, p->mobility, dr, S);
     }
   }
 #undef RUN
@@ -430,18 +447,18 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   const coarse *mob_lin = p->mobility == SL_MOBILITY_NONLINEAR ? &c[MOB_FLIP] : &c[BASE];
   coarse_effect(&e[SL_EFFECT_MOBILITY_NONLINEAR], p, mob_nl, mob_lin,
                 "coarse runs: mobility = nonlinear vs linear");
-  grid_effect(&e[SL_EFFECT_GRID], p, &c[G1], &c[BASE], &c[G3]);
-  if (c[BASE].ok && c[G3].ok && c[G3].wall_s > 0) {
-    e[SL_EFFECT_GRID].saves = 1.0 - c[BASE].wall_s / c[G3].wall_s;
+  grid_effect(&e[SL_EFFECT_GRID], p, gr[0], gr[1], gr[2]);
+  if (gr[1]->ok && gr[2]->ok && gr[2]->wall_s > 0) {
+    e[SL_EFFECT_GRID].saves = 1.0 - gr[1]->wall_s / gr[2]->wall_s;
     snprintf(e[SL_EFFECT_GRID].saves_how, sizeof e->saves_how,
-             "half the cells: coarse runs %.3g s (%ld cells), %.3g s (%ld)", c[G3].wall_s, g3,
-             c[BASE].wall_s, g2);
+             "half the cells: runs of %.3g s (%ld cells), %.3g s (%ld)", gr[2]->wall_s, g3,
+             gr[1]->wall_s, g2);
   }
   /* the layer's deformation in the full model (the linear check misses the
    * nonlinear growth of delta under a thin film) */
-  if (elastic && c[G3].ok) {
+  if (elastic && gr[2]->ok) {
     double dmax = 0.0;
-    for (size_t i = 0; i < p->n_outputs * (size_t)g3; i++) dmax = fmax(dmax, fabs(c[G3].delta[i]));
+    for (size_t i = 0; i < p->n_outputs * (size_t)g3; i++) dmax = fmax(dmax, fabs(gr[2]->delta[i]));
     int already = 0;
     for (int k = 0; k < r->nwarn; k++) already |= strstr(r->warn[k], "max|delta|") != NULL;
     if (!already && dmax > DELTA_LIMIT * p->h1)
@@ -460,7 +477,7 @@ done:
 
 int sl_scene_assess(const sl_params *p, sl_scene_report *r)
 {
-  double w0 = now_s();
+  double w0 = now_s(), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
   memset(r, 0, sizeof *r);
   r->tol_h2 = p->check_tol;
   for (int k = 0; k < SL_EFFECT_COUNT; k++) {
@@ -506,6 +523,7 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
             "[grid] cells",
          gr->max_h2, r->tol_h2, gr->t_s);
   r->wall_s = now_s() - w0;
+  r->cpu_s = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
   return SL_OK;
 }
 
@@ -518,8 +536,8 @@ static void fmt_num(char *buf, size_t n, const char *f, double v)
 void sl_scene_print(FILE *f, const sl_params *p, const sl_scene_report *r)
 {
   fprintf(f, "scene: the size of each effect over the output times t > 0 (tolerance %.3g h2 "
-             "= %.3g nm; %.2f s)\n",
-          r->tol_h2, r->tol_h2 * p->h2 * 1e9, r->wall_s);
+             "= %.3g nm; %.2f s wall, %.2f s CPU)\n",
+          r->tol_h2, r->tol_h2 * p->h2 * 1e9, r->wall_s, r->cpu_s);
   fprintf(f, "  %-19s %-7s %11s %11s %10s %-9s %7s  %s\n", "effect", "in deck", "max|dh| [h2]",
           "[nm]", "at t [s]", "drop?", "saves", "estimated from");
   for (int k = 0; k < SL_EFFECT_COUNT; k++) {
@@ -550,7 +568,9 @@ int sl_scene_print_json(FILE *f, const sl_params *p, const sl_scene_report *r)
            cJSON_AddNumberToObject(root, "tolerance_h2", r->tol_h2) &&
            cJSON_AddNumberToObject(root, "h2_m", p->h2) &&
            cJSON_AddNumberToObject(root, "wall_s", r->wall_s) &&
-           (cc = cJSON_AddArrayToObject(root, "coarse_cells")) &&
+           cJSON_AddNumberToObject(root, "cpu_s", r->cpu_s) &&
+           (cc = cJSON_AddArrayToObject(root, "grid_cells")) &&
+           cJSON_AddNumberToObject(root, "pair_cells", (double)r->pair_cells) &&
            (eff = cJSON_AddObjectToObject(root, "effects")) &&
            (w = cJSON_AddArrayToObject(root, "warnings"));
   for (int k = 0; ok && k < 3; k++)

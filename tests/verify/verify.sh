@@ -12,7 +12,9 @@
 #      as h0 -> 0 at fixed s0, mu and gamma h0^3 t/eta (reported, not checked);
 #   5. [model] wall_shear = linear: the linearised run against `softlevel
 #      linear` (order in [1.7, 2.3]), and the soft-minus-rigid width change
-#      against Stokes (within 1 %; docs/model.md §13).
+#      against Stokes (within 1 %; docs/model.md §13);
+#   6. `softlevel check`'s effect estimates against full runs (scene.sh:
+#      each within a factor of 2, on four scenes).
 #
 # Writes output/verify/: verify.md (tables, orders, slopes, commands), the
 # filled decks (decks/), the compare --csv tables (csv/), gnuplot data and
@@ -368,6 +370,23 @@ plot for [k=1:ns] "stokes.dat" using 1:(column(1+k)) with linespoints lw 1.5 pt 
 EOG
 gnuplot -e "TW = '$TW'; SB = '$STOKES_BASE'" "$WORK/plots.gp"
 cd - >/dev/null
+
+# 6. `check`'s scene estimates against full runs (tests/verify/scene.sh)
+cat >> "$MD" <<EOM
+
+## 6. \`softlevel check\`: each effect's estimate against full runs
+
+Estimate (src/scene.c: linear solutions, coarse run pairs, Richardson) over the effect measured
+by full runs of the deck's grid with the term switched (4x the cells for the grid, the domain
+doubled for the ends); every ratio must lie in [1/2, 2] (effects below 1e-4 h2 on both sides are
+tolerance noise and only reported).
+
+EOM
+if ! SOFTLEVEL="$SL" bash "$HERE/scene.sh" >> "$MD" 2> "$WORK/scene.err"; then
+  echo "verify: FAIL: check's scene estimates (see section 6)" >&2
+  cat "$WORK/scene.err" >&2
+  status=1
+fi
 
 cat >> "$MD" <<EOM
 

@@ -1,0 +1,191 @@
+/*
+ * test_scene.c - `check`'s scene report (sl_scene.h): the estimates against
+ * full runs of the deck's grid (the nonlinear mobility and the elasticity of
+ * the default deck, within a factor of 2; tests/verify/scene.sh does every
+ * effect on four scenes), the droppable verdicts against [check] tolerance,
+ * the rigid substrate's zeros, the assumption warnings, and the JSON of
+ * `softlevel check --json` (every key, valid even for a path that is not
+ * UTF-8).
+ */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cJSON.h>
+
+#include "sl_deck.h"
+#include "sl_driver.h"
+#include "sl_error.h"
+#include "sl_scene.h"
+
+#define DECK "inputs/paper_fig5.deck"
+
+static sl_params load(const char *const *sets, int n)
+{
+  static sl_params p;
+  int rc = sl_deck_load_set(DECK, sets, n, &p, NULL, 0);
+  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  return p;
+}
+
+/* The full run of q on its own grid, in-process; h at every output time. */
+static double *full_run(const sl_params *q)
+{
+  double *h = calloc(q->n_outputs * (size_t)q->cells, sizeof *h);
+  cr_assert(h);
+  sl_driver_opts o;
+  memset(&o, 0, sizeof o);
+  o.h_out = h;
+  cr_assert_eq(sl_driver_run(q, &o, NULL), SL_OK, "%s", sl_error_message());
+  return h;
+}
+
+static double max_h2(const sl_params *p, const double *a, const double *b)
+{
+  double m = 0;
+  for (size_t i = 0; i < p->n_outputs * (size_t)p->cells; i++)
+    m = fmax(m, fabs(a[i] - b[i]) / p->h2);
+  return m;
+}
+
+Test(scene, estimates_within_a_factor_2_of_full_runs, .timeout = 120)
+{
+  sl_params p = load(NULL, 0);
+  static sl_scene_report r;
+  cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+  double *h = full_run(&p);
+  sl_params q = p;
+  q.mobility = SL_MOBILITY_LINEAR;
+  double *hm = full_run(&q);
+  q = p;
+  q.substrate = SL_SUBSTRATE_RIGID;
+  double *hr = full_run(&q);
+  double mob = max_h2(&p, h, hm), ela = max_h2(&p, h, hr);
+  double em = r.e[SL_EFFECT_MOBILITY_NONLINEAR].max_h2, ee = r.e[SL_EFFECT_ELASTICITY].max_h2;
+  fprintf(stderr, "scene: mobility_nonlinear %.3g h2 estimated, %.3g measured; elasticity "
+                  "%.3g, %.3g\n", em, mob, ee, ela);
+  cr_expect(em > 0.5 * mob && em < 2 * mob, "mobility: %g estimated, %g measured", em, mob);
+  cr_expect(ee > 0.5 * ela && ee < 2 * ela, "elasticity: %g estimated, %g measured", ee, ela);
+  free(h);
+  free(hm);
+  free(hr);
+}
+
+Test(scene, droppable_follows_the_tolerance, .timeout = 60)
+{
+  const char *loose[] = {"check.tolerance=0.1"}, *tight[] = {"check.tolerance=1e-6"};
+  static sl_scene_report a, b;
+  sl_params p = load(loose, 1);
+  cr_assert_float_eq(p.check_tol, 0.1, 1e-15);
+  cr_assert_eq(sl_scene_assess(&p, &a), SL_OK, "%s", sl_error_message());
+  p = load(tight, 1);
+  cr_assert_eq(sl_scene_assess(&p, &b), SL_OK, "%s", sl_error_message());
+  for (int k = 0; k < SL_EFFECT_COUNT; k++) {
+    const sl_effect *e = &a.e[k];
+    cr_expect(isfinite(e->max_h2) && e->max_h2 >= 0, "%s: %g", e->name, e->max_h2);
+    cr_expect_eq(e->droppable, e->max_h2 <= 0.1, "%s", e->name);
+    cr_expect_eq(b.e[k].droppable, b.e[k].max_h2 <= 1e-6, "%s", e->name);
+  }
+  /* the mobility (~3e-2 h2) can go at 0.1 h2, not at 1e-6; the elasticity (~0.35) never */
+  cr_expect(a.e[SL_EFFECT_MOBILITY_NONLINEAR].droppable);
+  cr_expect(!b.e[SL_EFFECT_MOBILITY_NONLINEAR].droppable);
+  cr_expect(!a.e[SL_EFFECT_ELASTICITY].droppable);
+  /* the default is 1e-3 h2; 0 and a unit are refused */
+  cr_expect_float_eq(load(NULL, 0).check_tol, 1e-3, 1e-18);
+  const char *zero[] = {"check.tolerance=0"}, *unit[] = {"check.tolerance=1 nm"};
+  static sl_params q;
+  cr_expect_eq(sl_deck_load_set(DECK, zero, 1, &q, NULL, 0), SL_ERR_DECK);
+  cr_expect(strstr(sl_error_message(), "[check] tolerance"), "%s", sl_error_message());
+  cr_expect_eq(sl_deck_load_set(DECK, unit, 1, &q, NULL, 0), SL_ERR_DECK);
+}
+
+static int has_warning(const sl_scene_report *r, const char *what)
+{
+  for (int k = 0; k < r->nwarn; k++)
+    if (strstr(r->warn[k], what)) return 1;
+  return 0;
+}
+
+Test(scene, rigid_has_no_layer_terms_and_late_outputs_no_lubrication_warning, .timeout = 60)
+{
+  const char *sets[] = {"substrate.type=rigid", "time.outputs=1e5 s, 1e6 s"};
+  sl_params p = load(sets, 2);
+  static sl_scene_report r;
+  cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(r.e[SL_EFFECT_ELASTICITY].max_h2, 0.0);
+  cr_expect_eq(r.e[SL_EFFECT_DRAG].max_h2, 0.0);
+  cr_expect_eq(r.e[SL_EFFECT_WALL_SHEAR].max_h2, 0.0);
+  cr_expect(!r.e[SL_EFFECT_ELASTICITY].in_deck);
+  cr_expect(r.e[SL_EFFECT_MOBILITY_NONLINEAR].max_h2 > 1e-2);
+  /* h0/w(1e5 s) = 0.21 */
+  cr_expect(!has_warning(&r, "lubrication is not enough at the first output"));
+  cr_expect(!has_warning(&r, "max|delta|"));
+}
+
+Test(scene, warns_where_the_model_assumptions_fail, .timeout = 60)
+{
+  /* the default deck: h0/w(1 s) = 3.7; a 200 nm film on a very soft layer:
+   * max|delta| well above 0.3 h1 */
+  static sl_scene_report r;
+  sl_params p = load(NULL, 0);
+  cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+  cr_expect(has_warning(&r, "lubrication is not enough at the first output"));
+  const char *soft[] = {"film.h1=200 nm", "film.h2=200 nm", "substrate.mu=3 kPa"};
+  p = load(soft, 3);
+  cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+  cr_expect(has_warning(&r, "max|delta|"));
+  /* a stiff layer at late times: none of the three */
+  const char *stiff[] = {"substrate.mu=1 MPa", "time.outputs=1e5 s"};
+  p = load(stiff, 2);
+  cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+  cr_expect(!has_warning(&r, "max|delta|"));
+  cr_expect(!has_warning(&r, "slopes are not small"));
+  cr_expect(!has_warning(&r, "lubrication is not enough at the first output"));
+}
+
+/* `softlevel check DECK --json` on a copy of the deck whose name is not
+ * UTF-8: one valid JSON object with every effect and key. */
+Test(scene, check_json_is_valid_and_complete, .timeout = 60)
+{
+  const char *bin = getenv("SOFTLEVEL_BIN") ? getenv("SOFTLEVEL_BIN") : "bin/softlevel";
+  char dir[] = "/tmp/sl_test_scene_XXXXXX";
+  cr_assert(mkdtemp(dir));
+  char deck[512], cmd[2048], out[600];
+  snprintf(deck, sizeof deck, "%s/odd \xff\"name.deck", dir);
+  snprintf(out, sizeof out, "%s/out.json", dir);
+  snprintf(cmd, sizeof cmd, "cp " DECK " '%s' && '%s' check '%s' --json > '%s'", deck, bin, deck,
+           out);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  FILE *f = fopen(out, "rb");
+  cr_assert(f);
+  static char text[1 << 16];
+  size_t n = fread(text, 1, sizeof text - 1, f);
+  fclose(f);
+  text[n] = '\0';
+  cJSON *root = cJSON_Parse(text);
+  cr_assert(root, "not JSON: %s", text);
+  const cJSON *eff = cJSON_GetObjectItemCaseSensitive(root, "effects");
+  const char *keys[] = {"elasticity", "drag",       "drag_nonlinear", "mobility_nonlinear",
+                        "wall_shear", "stokes",     "domain",         "grid"};
+  for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+    const cJSON *e = cJSON_GetObjectItemCaseSensitive(eff, keys[k]);
+    cr_assert(e, "no effect %s", keys[k]);
+    cr_expect(cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(e, "max_h2")), "%s", keys[k]);
+    cr_expect(cJSON_IsNumber(cJSON_GetObjectItemCaseSensitive(e, "nm")), "%s", keys[k]);
+    cr_expect(cJSON_IsBool(cJSON_GetObjectItemCaseSensitive(e, "droppable")), "%s", keys[k]);
+    cr_expect(cJSON_GetObjectItemCaseSensitive(e, "saves"), "%s", keys[k]);
+    double h2 = cJSON_GetObjectItemCaseSensitive(e, "max_h2")->valuedouble;
+    double nm = cJSON_GetObjectItemCaseSensitive(e, "nm")->valuedouble;
+    cr_expect(fabs(nm - 120.0 * h2) <= 1e-9 * fabs(nm), "%s: %g nm for %g h2", keys[k], nm, h2);
+  }
+  cr_expect(cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(root, "warnings")));
+  const cJSON *d = cJSON_GetObjectItemCaseSensitive(root, "deck");
+  cr_expect(cJSON_IsString(d) && strstr(d->valuestring, "\xef\xbf\xbd\"name.deck"),
+            "deck: %s", cJSON_IsString(d) ? d->valuestring : "?");
+  cJSON_Delete(root);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+}
