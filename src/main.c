@@ -4,7 +4,8 @@
  *   softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [-q]
  *                                                   integrate the nonlinear equation
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
- *   softlevel check DECK                            validate, print parameters in SI
+ *   softlevel check DECK [--json]                   validate, print parameters in SI,
+ *                                                   what the scene needs (sl_scene.h)
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]
  *                                                   differences of two result directories
  *   softlevel sweep FILE [-o DIR] [--jobs N] [--resume] [--slurm] [--dry-run]
@@ -78,10 +79,14 @@ static const struct {
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
      NULL},
-    {"check", "softlevel check DECK [--set S.K=V]...",
+    {"check", "softlevel check DECK [--json] [--set S.K=V]...",
      "Validate a deck and print its parameters in SI with derived quantities\n"
-     "(h0, l_e, dx, ...) and any warnings; writes nothing.  The deck keys are\n"
-     "listed by softlevel --help.\n\n"
+     "(h0, l_e, dx, ...) and any warnings, then what the scene needs: the size\n"
+     "of each effect (elasticity, drag, nonlinear drag and mobility, wall shear,\n"
+     "Stokes, domain ends, grid error) in h2 and nm, which switches can be\n"
+     "dropped at [check] tolerance (default 1e-3 h2) and what each saves; writes\n"
+     "nothing.  The deck keys are listed by softlevel --help.\n\n"
+     "  --json       print the scene report only, as one JSON object\n"
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
 

@@ -100,7 +100,8 @@ for sc in "${SCENES[@]}"; do
       if (e == "null" || e == "") { print "-|FAIL (not estimated)"; exit }
       if (m < fl) { if (e < 2 * fl) print "-|ok (both below the floor)"; else print "-|FAIL (floor)"; exit }
       r = e / m; printf "%.3g|%s\n", r, (r >= 0.5 && r <= 2) ? "ok" : "FAIL" }')
-    printf '| %s | %s | %.3g | %.3g | %s | %s |\n' "$name" "$eff" "$e" "${meas[$eff]}" \
+    ef=$(awk -v e="$e" 'BEGIN { if (e == "" || e == "null") print "-"; else printf "%.3g", e }')
+    printf '| %s | %s | %s | %.3g | %s | %s |\n' "$name" "$eff" "$ef" "${meas[$eff]}" \
       "${verdict%%|*}" "${verdict#*|}"
     case $verdict in *FAIL*) status=1 ;; esac
   done
