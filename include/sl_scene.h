@@ -43,7 +43,7 @@ typedef struct sl_effect {
   double t_s;       /* the output time of max_h2 (NaN with it) */
   int in_deck;      /* 1: the deck's model has the term (grid, domain: 1) */
   int droppable;    /* 1: max_h2 <= tolerance (grid: the deck's grid error is) */
-  double saves;     /* fraction of the run's wall time the switch saves, measured on
+  double saves;     /* fraction of the run's CPU time the switch saves, measured on
                        the coarse runs; NaN when none is measured (saves_how says) */
   char how[160];    /* how max_h2 was estimated */
   char saves_how[160];

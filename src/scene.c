@@ -27,8 +27,9 @@
  * step makes the early times first order), the error of G3 is
  * d23/(2^q - 1) and that of the deck's N cells (G3/N)^q times it.
  *
- * Costs: the wall time of each coarse run is measured; a switch saves
- * 1 - t(without)/t(with).
+ * Costs: the CPU time of each coarse run is measured (the thread's clock,
+ * which other processes on a shared machine do not inflate as they do the
+ * wall clock); a switch saves 1 - t(without)/t(with).
  */
 #include "sl_scene.h"
 
@@ -284,7 +285,7 @@ typedef struct {
   long n;
   double *h;     /* n_outputs x n */
   double *delta; /* n_outputs x n */
-  double wall_s;
+  double cpu_s; /* CPU time of the run (this thread: not slowed by other processes) */
   int ok;
   char why[160];
 } coarse;
@@ -311,9 +312,9 @@ static int coarse_run(const sl_params *p, long cells, sl_mobility mob, sl_drag d
   sl_driver_opts o = {0};
   o.h_out = c->h;
   o.delta_out = c->delta;
-  double w0 = now_s();
+  double w0 = clock_s(CLOCK_THREAD_CPUTIME_ID);
   int rc = sl_driver_run(&q, &o, NULL);
-  c->wall_s = now_s() - w0;
+  c->cpu_s = clock_s(CLOCK_THREAD_CPUTIME_ID) - w0;
   if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) return rc;
   c->ok = rc == SL_OK;
   if (!c->ok) snprintf(c->why, sizeof c->why, "the coarse run failed: %s", sl_error_message());
@@ -336,9 +337,9 @@ static void coarse_effect(sl_effect *e, const sl_params *p, const coarse *with,
   }
   e->max_h2 = max_diff(p, with->n, with->h, without->h, &e->t_s);
   snprintf(e->how, sizeof e->how, "%s (%ld cells)", how, with->n);
-  e->saves = with->wall_s > 0 ? 1.0 - without->wall_s / with->wall_s : NAN;
-  snprintf(e->saves_how, sizeof e->saves_how, "coarse runs: %.3g s with, %.3g s without",
-           with->wall_s, without->wall_s);
+  e->saves = with->cpu_s > 0 ? 1.0 - without->cpu_s / with->cpu_s : NAN;
+  snprintf(e->saves_how, sizeof e->saves_how, "CPU of the runs: %.3g s with, %.3g s without",
+           with->cpu_s, without->cpu_s);
 }
 
 /* max over cells of |R fine - coarse| at output k (fine has 2 n cells). */
@@ -432,10 +433,10 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
                   "coarse runs: drag = linear vs off");
     coarse_effect(&e[SL_EFFECT_DRAG_NONLINEAR], p, drag_run[0], drag_run[1],
                   "coarse runs: drag = nonlinear vs linear");
-    if (c[BASE].ok && c[RIGID].ok && c[BASE].wall_s > 0) {
-      e[SL_EFFECT_ELASTICITY].saves = 1.0 - c[RIGID].wall_s / c[BASE].wall_s;
+    if (c[BASE].ok && c[RIGID].ok && c[BASE].cpu_s > 0) {
+      e[SL_EFFECT_ELASTICITY].saves = 1.0 - c[RIGID].cpu_s / c[BASE].cpu_s;
       snprintf(e[SL_EFFECT_ELASTICITY].saves_how, sizeof e->saves_how,
-               "coarse runs: %.3g s elastic, %.3g s rigid", c[BASE].wall_s, c[RIGID].wall_s);
+               "CPU of the runs: %.3g s elastic, %.3g s rigid", c[BASE].cpu_s, c[RIGID].cpu_s);
     }
   } else {
     for (int k = SL_EFFECT_DRAG; k <= SL_EFFECT_DRAG_NONLINEAR; k++) {
@@ -448,11 +449,11 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   coarse_effect(&e[SL_EFFECT_MOBILITY_NONLINEAR], p, mob_nl, mob_lin,
                 "coarse runs: mobility = nonlinear vs linear");
   grid_effect(&e[SL_EFFECT_GRID], p, gr[0], gr[1], gr[2]);
-  if (gr[1]->ok && gr[2]->ok && gr[2]->wall_s > 0) {
-    e[SL_EFFECT_GRID].saves = 1.0 - gr[1]->wall_s / gr[2]->wall_s;
+  if (gr[1]->ok && gr[2]->ok && gr[2]->cpu_s > 0) {
+    e[SL_EFFECT_GRID].saves = 1.0 - gr[1]->cpu_s / gr[2]->cpu_s;
     snprintf(e[SL_EFFECT_GRID].saves_how, sizeof e->saves_how,
-             "half the cells: runs of %.3g s (%ld cells), %.3g s (%ld)", gr[2]->wall_s, g3,
-             gr[1]->wall_s, g2);
+             "half the cells: CPU %.3g s (%ld cells), %.3g s (%ld)", gr[2]->cpu_s, g3,
+             gr[1]->cpu_s, g2);
   }
   /* the layer's deformation in the full model (the linear check misses the
    * nonlinear growth of delta under a thin film) */
