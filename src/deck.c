@@ -1,11 +1,11 @@
 /*
  * deck.c - the input deck: INI text (inih) -> validated sl_params in SI units.
  *
- * One static table (keys[] below) drives parsing, validation, --help and the
- * echo of the effective deck.  Loading goes in four steps:
+ * One static table of keys drives parsing, validation, --help and the echo of
+ * the effective deck.  Loading goes in five steps:
  *
  *   1. read the whole file and check that it is text: no NUL byte, valid
- *      UTF-8, no line longer than SL_DECK_MAX_LINE (inih would silently split
+ *      UTF-8, no line longer than DECK_MAX_LINE (inih would silently split
  *      it), not empty.  '#' starts a comment anywhere on a line (Debian's inih
  *      only strips inline ';' comments, so we strip '#' ourselves: no value
  *      ever contains '#').
@@ -13,7 +13,8 @@
  *      which also counts lines: inih is built without INI_HANDLER_LINENO),
  *      collecting (section, key, value, line) in file order.  An indented line
  *      without '=' continues the value of the key above it (inih's multi-line
- *      values), so long output lists can be split over several lines.
+ *      values), so long output lists can be split over several lines.  The
+ *      command line's --set overrides are entered after the file's lines.
  *   3. convert each entry: numbers with strtod and an end-pointer check,
  *      units with UDUNITS-2 (dimension checked, converted to SI), ranges.
  *   4. checks that involve several keys (mu/E, rigid, domain, time forms,
@@ -21,12 +22,19 @@
  *      required sections and keys.  Keys are named by section and key
  *      (K(section, key)): a key never stands for a same-named one elsewhere.
  *   5. physical scales: combinations of valid values that overflow the
- *      solvers' doubles or leave the model (physical_checks).
+ *      solvers' doubles or leave the model (deck_physical_checks).
  *
  * Errors are collected with their line, and the one with the smallest line
  * is reported (whole-file problems, which have no line, come last), so the
  * user sees the first problem in file order.  Nothing is printed: the message
  * goes to sl_error_message().
+ *
+ * The module's files, one job each (src/deck_internal.h is what they share):
+ *   deck_keys.c    the table: sections, keys, kinds, choices, defaults,
+ *                  ranges, help; the lookups K(section, key) and
+ *                  sl_deck_choice_name, sl_deck_defaults
+ *   deck.c         (this file) the load context and errors, step 3, and the
+ *                  entry points sl_deck_load, sl_deck_load_set, sl_deck_value
  */
 #include "sl_deck.h"
 
@@ -44,272 +52,15 @@
 #include <ini.h>
 #include <udunits2.h>
 
+#include "deck_internal.h"
 #include "sl_error.h"
 #include "sl_text.h"
 
-/* inih needs room for '\r', '\n' and '\0' in its INI_MAX_LINE buffer. */
-#define MAX_LINE (INI_MAX_LINE - 3)
 #define MAX_FILE (1L << 20)
-#define NO_LINE INT_MAX /* a whole-file problem */
 
-/* ---------------------------------------------------------------- the table */
-
-typedef enum {
-  K_LENGTH,    /* m */
-  K_TENSION,   /* N/m */
-  K_VISCOSITY, /* Pa s */
-  K_PRESSURE,  /* Pa */
-  K_TIME,      /* s */
-  K_TIMES,     /* comma-separated list of times */
-  K_REAL,      /* dimensionless real */
-  K_INT,       /* integer, no unit */
-  K_CHOICE,    /* one word of a list */
-  K_PATH       /* a file or directory, relative to the deck's directory or absolute */
-} kind;
-
-typedef enum {
-  REQ_NO,      /* has a default */
-  REQ_YES,     /* must be given */
-  REQ_ELASTIC, /* must be given when type = elastic (mu/E: one of the two) */
-  REQ_TIME,    /* outputs, or first + last + count */
-  REQ_SHAPE    /* [initial]: required by one shape, not allowed with the others */
-} req;
-
-typedef enum { ST_NONE, ST_DOUBLE, ST_INT, ST_LONG, ST_PATH } store;
-
-typedef struct {
-  const char *section, *key;
-  kind kind;
-  const char *unit;     /* SI unit written by sl_deck_write, "" if none */
-  req req;
-  double def;           /* SI default (or choice index) when req == REQ_NO */
-  const char *def_text; /* default as a person writes it */
-  double lo, hi;        /* allowed range (NAN lo: none) */
-  int lo_open, hi_open; /* 1: bound excluded */
-  const char *choices;  /* K_CHOICE: "a|b|c", first is index 0 */
-  store store;
-  size_t off;           /* offsetof(sl_params, field) when store != ST_NONE */
-  const char *help;
-} key_def;
-
-#define OFF(f) offsetof(sl_params, f)
-#define INF INFINITY
-
-static const key_def keys[] = {
-  {"film", "h1", K_LENGTH, "m", REQ_YES, 0, "required", 0, INF, 1, 1, NULL,
-   ST_DOUBLE, OFF(h1), "liquid thickness on the thin side (x < 0)"},
-  {"film", "h2", K_LENGTH, "m", REQ_YES, 0, "required", 0, INF, 1, 1, NULL,
-   ST_DOUBLE, OFF(h2), "step height; the thick side is h1 + h2"},
-  {"film", "gamma", K_TENSION, "N/m", REQ_YES, 0, "required", 0, INF, 1, 1,
-   NULL, ST_DOUBLE, OFF(gamma), "liquid-air surface tension"},
-  {"film", "eta", K_VISCOSITY, "Pa s", REQ_YES, 0, "required", 0, INF, 1, 1,
-   NULL, ST_DOUBLE, OFF(eta), "liquid viscosity"},
-
-  {"substrate", "type", K_CHOICE, "", REQ_NO, 0, "elastic", NAN, NAN, 0, 0,
-   "elastic|rigid", ST_NONE, 0, "elastic layer bonded to a rigid base, or rigid"},
-  {"substrate", "mu", K_PRESSURE, "Pa", REQ_ELASTIC, 0,
-   "required if elastic (or E)", 0, INF, 1, 1, NULL, ST_DOUBLE, OFF(mu),
-   "shear modulus of the layer; give mu or E, never both"},
-  {"substrate", "E", K_PRESSURE, "Pa", REQ_ELASTIC, 0,
-   "required if elastic (or mu)", 0, INF, 1, 1, NULL, ST_NONE, 0,
-   "Young's modulus of the incompressible layer, mu = E/3"},
-  {"substrate", "s0", K_LENGTH, "m", REQ_ELASTIC, 0, "required if elastic", 0,
-   INF, 1, 1, NULL, ST_DOUBLE, OFF(s0), "elastic layer thickness"},
-
-  {"model", "mobility", K_CHOICE, "", REQ_NO, 0, "nonlinear", NAN, NAN, 0, 0,
-   "nonlinear|linear", ST_NONE, 0, "nonlinear: (h0+Delta)^3 | linear: h0^3"},
-  {"model", "drag", K_CHOICE, "", REQ_NO, 0, "nonlinear", NAN, NAN, 0, 0,
-   "nonlinear|linear|off", ST_NONE, 0,
-   "substrate drag: (h0+Delta) du_s/dt | h0 du_s/dt | off"},
-  {"model", "liquid", K_CHOICE, "", REQ_NO, 0, "lubrication", NAN, NAN, 0, 0,
-   "lubrication|stokes", ST_NONE, 0, "liquid model"},
-  {"model", "wall_shear", K_CHOICE, "", REQ_NO, 0, "off", NAN, NAN, 0, 0,
-   "off|linear|nonlinear", ST_NONE, 0,
-   "liquid's shear on the solid: none | -h0 dp/dx | -(h0+Delta) dp/dx"},
-
-  {"initial", "shape", K_CHOICE, "", REQ_NO, 0, "step", NAN, NAN, 0, 0,
-   "step|smooth_step|profile|restart", ST_NONE, 0,
-   "the liquid at t = 0: sharp step | tanh step | CSV profile (file) | a result (from)"},
-  {"initial", "x_step", K_LENGTH, "m", REQ_NO, 0, "0 um", NAN, NAN, 0, 0, NULL,
-   ST_DOUBLE, OFF(x_step),
-   "step position, xmin < x_step < xmax (step, smooth_step; restart: observables)"},
-  {"initial", "width", K_LENGTH, "m", REQ_SHAPE, 0, "required if smooth_step", 0, INF, 1, 1,
-   NULL, ST_DOUBLE, OFF(width),
-   "smooth_step: thickness h1 + (h2/2)(1 + tanh((x - x_step)/width))"},
-  {"initial", "file", K_PATH, "", REQ_SHAPE, 0, "required if profile", NAN, NAN, 0, 0, NULL,
-   ST_PATH, OFF(initial_file),
-   "profile: CSV 'x [unit],h [unit]' or 'x [unit],thickness [unit]' (README)"},
-  {"initial", "from", K_PATH, "", REQ_SHAPE, 0, "required if restart", NAN, NAN, 0, 0, NULL,
-   ST_PATH, OFF(from_dir), "restart: a result directory of `softlevel run`"},
-  {"initial", "from_time", K_TIME, "s", REQ_SHAPE, 0, "restart: its last complete time", 0,
-   INF, 0, 1, NULL, ST_DOUBLE, OFF(from_time),
-   "restart: one of the result's output times to continue from"},
-
-  {"grid", "xmin", K_LENGTH, "m", REQ_NO, -20e-6, "-20 um", NAN, NAN, 0, 0,
-   NULL, ST_DOUBLE, OFF(xmin),
-   "left end of the domain, < xmax (and < x_step)"},
-  {"grid", "xmax", K_LENGTH, "m", REQ_NO, 20e-6, "20 um", NAN, NAN, 0, 0, NULL,
-   ST_DOUBLE, OFF(xmax), "right end of the domain (> x_step)"},
-  {"grid", "cells", K_INT, "", REQ_NO, 2048, "2048", 16, 1048576, 0, 0, NULL,
-   ST_LONG, OFF(cells), "number of finite-volume cells"},
-
-  {"time", "outputs", K_TIMES, "s", REQ_TIME, 0, "required (or first/last/count)",
-   0, INF, 1, 1, NULL, ST_NONE, 0,
-   "output times, comma-separated, each with its unit, > 0, increasing"},
-  {"time", "first", K_TIME, "s", REQ_TIME, 0, "instead of outputs", 0, INF, 1, 1, NULL,
-   ST_NONE, 0, "first output time of a log-spaced series"},
-  {"time", "last", K_TIME, "s", REQ_TIME, 0, "instead of outputs", 0, INF, 1, 1, NULL,
-   ST_NONE, 0, "last output time of a log-spaced series (> first)"},
-  {"time", "count", K_INT, "", REQ_TIME, 0, "instead of outputs", 2, SL_MAX_OUTPUTS, 0,
-   0, NULL, ST_NONE, 0, "number of log-spaced outputs, both ends included"},
-
-  {"solver", "rtol", K_REAL, "", REQ_NO, 1e-6, "1e-6", 1e-12, 1e-1, 0, 0, NULL,
-   ST_DOUBLE, OFF(rtol), "CVODE relative tolerance"},
-  {"solver", "atol", K_LENGTH, "m", REQ_NO, 1e-15, "1e-6 nm", 0, INF, 1, 1,
-   NULL, ST_DOUBLE, OFF(atol), "CVODE absolute tolerance on Delta"},
-  {"solver", "maxl", K_INT, "", REQ_NO, 10, "10", 1, 100, 0, 0, NULL, ST_INT,
-   OFF(maxl), "Krylov subspace size"},
-  {"solver", "epslin", K_REAL, "", REQ_NO, 0.01, "0.01", 0, 1, 1, 0, NULL,
-   ST_DOUBLE, OFF(epslin), "Krylov tolerance factor (CVodeSetEpsLin)"},
-  {"solver", "prec_band", K_INT, "", REQ_NO, 4, "4", 0, 64, 0, 0, NULL, ST_INT,
-   OFF(prec_band), "half bandwidth of the elastic part of the preconditioner"},
-  {"solver", "max_steps", K_INT, "", REQ_NO, 100000, "100000", 1, INF, 0, 1,
-   NULL, ST_LONG, OFF(max_steps), "CVODE steps allowed between two outputs"},
-  {"solver", "inner_tol", K_REAL, "", REQ_NO, 1e-12, "1e-12", 1e-15, 1e-3, 0, 0,
-   NULL, ST_DOUBLE, OFF(inner_tol),
-   "relative tolerance of the drag inner solve"},
-  {"solver", "jtimes", K_CHOICE, "", REQ_NO, 0, "approx", NAN, NAN, 0, 0, "approx|dq",
-   ST_NONE, 0,
-   "Krylov J v: approx = M0^-1 J_f v (4 transforms) | dq = difference quotient"},
-};
-
-#define NKEYS (sizeof keys / sizeof keys[0])
-
-static void choice_word(const char *choices, int i, char *buf, size_t n);
-
-static const struct {
-  const char *name;
-  int required;
-} sections[] = {{"film", 1}, {"substrate", 1}, {"model", 0}, {"initial", 0},
-                {"grid", 0}, {"time", 1},      {"solver", 0}};
-
-#define NSECTIONS (sizeof sections / sizeof sections[0])
-
-static int key_index(const char *section, const char *key)
-{
-  for (size_t i = 0; i < NKEYS; i++)
-    if (!strcmp(keys[i].section, section) && !strcmp(keys[i].key, key))
-      return (int)i;
-  return -1;
-}
-
-static int section_index(const char *section)
-{
-  for (size_t i = 0; i < NSECTIONS; i++)
-    if (!strcmp(sections[i].name, section)) return (int)i;
-  return -1;
-}
-
-static const char *kind_noun(kind k)
-{
-  switch (k) {
-  case K_LENGTH: return "a length";
-  case K_TENSION: return "a surface tension";
-  case K_VISCOSITY: return "a viscosity";
-  case K_PRESSURE: return "a modulus (pressure)";
-  case K_TIME: return "a time";
-  case K_TIMES: return "a time";
-  case K_REAL: return "a dimensionless number";
-  case K_INT: return "an integer";
-  case K_CHOICE: return "one of";
-  case K_PATH: return "a path";
-  }
-  return "a value";
-}
-
-static const char *kind_example(kind k)
-{
-  switch (k) {
-  case K_LENGTH: return "120 nm";
-  case K_TENSION: return "30 mN/m";
-  case K_VISCOSITY: return "2.5e6 Pa s";
-  case K_PRESSURE: return "25 kPa";
-  case K_TIME: return "10 s";
-  case K_TIMES: return "1 s, 10 min, 1 h";
-  default: return "";
-  }
-}
-
-/* "> 0", "in [1e-12, 0.1]", ">= 1", "" (no range). */
-static void range_text(const key_def *d, char *buf, size_t n)
-{
-  int has_lo = !isnan(d->lo) && !isinf(d->lo);
-  int has_hi = !isnan(d->hi) && !isinf(d->hi);
-  if (has_lo && has_hi)
-    snprintf(buf, n, "in %c%.12g, %.12g%c", d->lo_open ? '(' : '[', d->lo, d->hi,
-             d->hi_open ? ')' : ']');
-  else if (has_lo)
-    snprintf(buf, n, "%s %.12g", d->lo_open ? ">" : ">=", d->lo);
-  else if (has_hi)
-    snprintf(buf, n, "%s %.12g", d->hi_open ? "<" : "<=", d->hi);
-  else
-    buf[0] = '\0';
-}
-
-static int in_range(const key_def *d, double v)
-{
-  if (!isnan(d->lo) && (d->lo_open ? !(v > d->lo) : !(v >= d->lo))) return 0;
-  if (!isnan(d->hi) && (d->hi_open ? !(v < d->hi) : !(v <= d->hi))) return 0;
-  return 1;
-}
-
-/* ------------------------------------------------------------ load context */
-
-typedef struct {
-  char *section, *key, *value;
-  int line;
-} entry;
-
-typedef struct {
-  char *name;
-  int line;
-} header;
-
-typedef struct {
-  const char *path;
-  /* the cleaned text, one line after another, and the reader's position */
-  char **lines;
-  int nlines, next;
-  char *cont; /* cont[i]: line i+1 continues the value above */
-  entry *ent;
-  int nent, cap;
-  header *hdr;
-  int nhdr;
-  int nomem;
-  /* the first error in file order */
-  int err_line;
-  char msg[2048];
-  /* per key: where it was seen (0: not given) and its converted value */
-  int seen[NKEYS];
-  const char *given[NKEYS]; /* the value text, for messages */
-  char *pathv[NKEYS];       /* K_PATH: the path resolved against the deck's directory */
-  double val[NKEYS];
-  long ival[NKEYS];
-  int choice[NKEYS];
-  double times[SL_MAX_OUTPUTS];
-  size_t ntimes;
-  ut_system *units;
-  /* --set overrides (add_sets): sets[i] is entered at the pseudo line
-   * nlines + 1 + i, past the file's last line, so it is checked after the
-   * file's entries and fail() names it instead of a file line */
-  const char *const *sets;
-  int nsets;
-} ctx;
-
-/* Remember an error at line (NO_LINE for the whole file) unless one at an
+/* Remember an error at line (DECK_NO_LINE for the whole file) unless one at an
  * earlier line is already known.  The message gets "FILE:LINE: " in front. */
-__attribute__((format(printf, 3, 4))) static void fail(ctx *c, int line,
-                                                       const char *fmt, ...)
+void deck_fail(ctx *c, int line, const char *fmt, ...)
 {
   if (line >= c->err_line && c->err_line != 0) return;
   char body[1536];
@@ -317,7 +68,7 @@ __attribute__((format(printf, 3, 4))) static void fail(ctx *c, int line,
   va_start(ap, fmt);
   vsnprintf(body, sizeof body, fmt, ap);
   va_end(ap);
-  if (line == NO_LINE)
+  if (line == DECK_NO_LINE)
     snprintf(c->msg, sizeof c->msg, "%s: %s", c->path, body);
   else if (c->nsets && line > c->nlines)
     snprintf(c->msg, sizeof c->msg, "--set %s: %s", c->sets[line - c->nlines - 1], body);
@@ -326,7 +77,7 @@ __attribute__((format(printf, 3, 4))) static void fail(ctx *c, int line,
   c->err_line = line;
 }
 
-static char *dup_str(ctx *c, const char *s)
+char *deck_dup_str(ctx *c, const char *s)
 {
   size_t n = strlen(s) + 1;
   char *d = malloc(n);
@@ -348,8 +99,8 @@ static void ctx_free(ctx *c)
   free(c->ent);
   for (int i = 0; i < c->nhdr; i++) free(c->hdr[i].name);
   free(c->hdr);
-  for (size_t k = 0; k < NKEYS; k++) free(c->pathv[k]);
-  /* c->units is the process-wide system (units_system()): not freed here */
+  for (size_t k = 0; k < deck_nkeys; k++) free(c->pathv[k]);
+  /* c->units is the process-wide system (deck_units_system()): not freed here */
 }
 
 /* ------------------------------------------------ step 1: text and lines */
@@ -373,11 +124,11 @@ static void line_topic(const char *raw, size_t len, const char *section,
   snprintf(buf, n, "[%s] %.*s: ", section, klen, a);
 }
 
-static int read_file(ctx *c, char **text, size_t *len)
+static int deck_read_file(ctx *c, char **text, size_t *len)
 {
   FILE *f = fopen(c->path, "rb");
   if (!f) {
-    fail(c, NO_LINE, "cannot open the deck: %s", strerror(errno));
+    deck_fail(c, DECK_NO_LINE, "cannot open the deck: %s", strerror(errno));
     return -1;
   }
   size_t cap = 4096, n = 0;
@@ -408,12 +159,12 @@ static int read_file(ctx *c, char **text, size_t *len)
   fclose(f);
   if (bad) {
     free(buf);
-    fail(c, NO_LINE, "cannot read the deck");
+    deck_fail(c, DECK_NO_LINE, "cannot read the deck");
     return -1;
   }
   if ((long)n > MAX_FILE) {
     free(buf);
-    fail(c, NO_LINE, "expected a deck of at most %ld bytes, got a larger file",
+    deck_fail(c, DECK_NO_LINE, "expected a deck of at most %ld bytes, got a larger file",
          MAX_FILE);
     return -1;
   }
@@ -425,19 +176,19 @@ static int read_file(ctx *c, char **text, size_t *len)
 /* Split the text into cleaned lines: comments after '#' removed, trailing
  * blanks removed, indented key lines and section lines un-indented (so that
  * inih's multi-line rule applies only to real continuation lines). */
-static int check_text(ctx *c, const char *text, size_t len)
+static int deck_check_text(ctx *c, const char *text, size_t len)
 {
   int lineno = 1, col = 1;
   for (size_t i = 0; i < len;) {
     if (text[i] == '\0') {
-      fail(c, lineno,
+      deck_fail(c, lineno,
            "expected a text deck, got a binary file (NUL byte in column %d)",
            col);
       return -1;
     }
     int l = sl_text_utf8_len((const unsigned char *)text + i, len - i);
     if (!l) {
-      fail(c, lineno,
+      deck_fail(c, lineno,
            "expected a UTF-8 text deck, got a binary file (invalid byte 0x%02X "
            "in column %d)",
            (unsigned)(unsigned char)text[i], col);
@@ -450,7 +201,7 @@ static int check_text(ctx *c, const char *text, size_t len)
   return 0;
 }
 
-static int split_lines(ctx *c, const char *text, size_t len)
+static int deck_split_lines(ctx *c, const char *text, size_t len)
 {
   size_t pos = 0;
   /* A UTF-8 byte order mark is allowed, as inih allows it. */
@@ -468,7 +219,7 @@ static int split_lines(ctx *c, const char *text, size_t len)
     lineno++;
     size_t clen = rlen;
     if (clen && raw[clen - 1] == '\r') clen--;
-    char *line = malloc(MAX_LINE + 2);
+    char *line = malloc(DECK_MAX_LINE + 2);
     if (!line) return c->nomem = 1, -1;
     if (c->nlines == cap) {
       cap *= 2;
@@ -485,13 +236,13 @@ static int split_lines(ctx *c, const char *text, size_t len)
     c->cont[c->nlines] = 0;
     c->nlines++;
     line[0] = '\0';
-    if (clen > MAX_LINE) {
+    if (clen > DECK_MAX_LINE) {
       char topic[96];
       line_topic(raw, clen, section, topic, sizeof topic);
-      fail(c, lineno,
+      deck_fail(c, lineno,
            "%sexpected a line of at most %d bytes, got %zu bytes "
            "(split a long value over indented continuation lines)",
-           topic, MAX_LINE, clen);
+           topic, DECK_MAX_LINE, clen);
       continue; /* parse the rest; the first error in file order wins */
     }
     memcpy(line, raw, clen);
@@ -516,19 +267,19 @@ static int split_lines(ctx *c, const char *text, size_t len)
         header *h2 = realloc(c->hdr, (size_t)(c->nhdr + 1) * sizeof *h2);
         if (!h2) return c->nomem = 1, -1;
         c->hdr = h2;
-        c->hdr[c->nhdr].name = dup_str(c, section);
+        c->hdr[c->nhdr].name = deck_dup_str(c, section);
         c->hdr[c->nhdr].line = lineno;
         c->nhdr++;
         if (c->nomem) return -1;
         if (!close)
-          fail(c, lineno, "expected a section header '[name]', got '%s'", line);
+          deck_fail(c, lineno, "expected a section header '[name]', got '%s'", line);
       }
     } else if (s > 0) {
       c->cont[c->nlines - 1] = 1;
     }
   }
   if (!content) {
-    fail(c, NO_LINE,
+    deck_fail(c, DECK_NO_LINE,
          "expected a deck with [film], [substrate] and [time] sections, got "
          "an empty file (only blanks and comments)");
     return -1;
@@ -543,7 +294,7 @@ static char *reader(char *str, int num, void *stream)
   ctx *c = stream;
   if (c->next >= c->nlines) return NULL;
   const char *l = c->lines[c->next++];
-  /* lines are at most MAX_LINE characters, which inih's buffer holds */
+  /* lines are at most DECK_MAX_LINE characters, which inih's buffer holds */
   snprintf(str, (size_t)num, "%s\n", l);
   return str;
 }
@@ -560,9 +311,9 @@ static int add_entry(ctx *c, const char *section, const char *name,
     c->cap = cap;
   }
   entry *e = &c->ent[c->nent];
-  e->section = dup_str(c, section);
-  e->key = dup_str(c, name);
-  e->value = dup_str(c, value);
+  e->section = deck_dup_str(c, section);
+  e->key = deck_dup_str(c, name);
+  e->value = deck_dup_str(c, value);
   e->line = line;
   c->nent++;
   return c->nomem ? 0 : 1;
@@ -619,37 +370,37 @@ static int trimmed(const char *s, size_t n, char *buf, size_t len)
  * the deck's other [substrate] keys, which a rigid substrate does not allow.
  * A set that drops keys other than its own appends one "note: ..." line to
  * note (if not NULL). */
-static void add_sets(ctx *c, char *note, size_t note_len)
+static void deck_add_sets(ctx *c, char *note, size_t note_len)
 {
   for (int i = 0; i < c->nsets; i++) {
     int line = c->nlines + 1 + i;
     const char *s = c->sets[i];
     const char *eq = strchr(s, '=');
     const char *dot = eq ? memchr(s, '.', (size_t)(eq - s)) : NULL;
-    char sec[64], key[64], val[MAX_LINE + 1];
+    char sec[64], key[64], val[DECK_MAX_LINE + 1];
     if (!dot || trimmed(s, (size_t)(dot - s), sec, sizeof sec) ||
         trimmed(dot + 1, (size_t)(eq - dot - 1), key, sizeof key) || !sec[0] || !key[0]) {
-      fail(c, line, "expected section.key=value (e.g. substrate.mu=10 kPa), got '%s'", s);
+      deck_fail(c, line, "expected section.key=value (e.g. substrate.mu=10 kPa), got '%s'", s);
       return;
     }
     if (trimmed(eq + 1, strlen(eq + 1), val, sizeof val)) {
-      fail(c, line, "[%s] %s: expected a value of at most %d bytes, got %zu", sec, key,
-           MAX_LINE, strlen(eq + 1));
+      deck_fail(c, line, "[%s] %s: expected a value of at most %d bytes, got %zu", sec, key,
+           DECK_MAX_LINE, strlen(eq + 1));
       return;
     }
-    if (section_index(sec) < 0) {
+    if (deck_section_index(sec) < 0) {
       char known[128] = "";
-      for (size_t j = 0; j < NSECTIONS; j++)
+      for (size_t j = 0; j < deck_nsections; j++)
         snprintf(known + strlen(known), sizeof known - strlen(known), "%s[%s]",
-                 j ? ", " : "", sections[j].name);
-      fail(c, line, "[%s]: expected one of the sections %s, got unknown section '[%s]'",
+                 j ? ", " : "", deck_sections[j].name);
+      deck_fail(c, line, "[%s]: expected one of the sections %s, got unknown section '[%s]'",
            sec, known, sec);
       return;
     }
     for (int j = 0; j < c->nent; j++)
       if (c->ent[j].line > c->nlines && !strcmp(c->ent[j].section, sec) &&
           !strcmp(c->ent[j].key, key)) {
-        fail(c, line, "[%s] %s: expected each key once, got it again (--set %s)", sec, key,
+        deck_fail(c, line, "[%s] %s: expected each key once, got it again (--set %s)", sec, key,
              c->sets[c->ent[j].line - c->nlines - 1]);
         return;
       }
@@ -680,16 +431,10 @@ static void add_sets(ctx *c, char *note, size_t note_len)
 
 /* ----------------------------------------------- step 3: value conversion */
 
-static const char *skip_blank(const char *s)
-{
-  while (isspace((unsigned char)*s)) s++;
-  return s;
-}
-
 /* Values in the SI unit.  UDUNITS multiplies by the factor, and 1e-9 is not a
  * double, so 120 nm would become 1.2000000000000002e-07 m; dividing by the
  * integer 1e9 instead rounds once and gives the double nearest to 1.2e-7
- * (unit_factor below returns that integer as div). */
+ * (deck_unit_factor below returns that integer as div). */
 
 /* Why the conversion of a unit to SI is not a pure scale x -> a x (a > 0),
  * into why (empty when it is one).  ut_are_convertible also accepts, for a
@@ -778,7 +523,7 @@ typedef enum { U_OK, U_UNKNOWN, U_DIMENSION, U_NOT_SCALE, U_NOMEM } unit_status;
  * x * mul / div in si, with div an integer when 1/scale is one (convert()),
  * else mul the scale and div 1.  U_DIMENSION and U_NOT_SCALE say why in why
  * (U_DIMENSION: "" unless u is an offset, timestamp or logarithmic unit). */
-static unit_status unit_factor(ut_system *sys, const char *u, const char *si_text, double *mul,
+static unit_status deck_unit_factor(ut_system *sys, const char *u, const char *si_text, double *mul,
                                double *div, char *why, size_t n)
 {
   why[0] = '\0';
@@ -826,43 +571,43 @@ static unit_status unit_factor(ut_system *sys, const char *u, const char *si_tex
 static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
                           double *out)
 {
-  const char *s = skip_blank(item);
+  const char *s = deck_skip_blank(item);
   char *end;
   errno = 0;
   double x = strtod(s, &end);
-  const char *noun = kind_noun(d->kind);
+  const char *noun = deck_kind_noun(d->kind);
   int dimensional = d->unit[0] != '\0';
   /* strtod also reads C99 hex floats ("0x10" = 16): a deck is decimal. */
   const char *digits = s + (*s == '+' || *s == '-');
   if (end != s && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
-    fail(c, line, "[%s] %s: expected a decimal number, got '%s' (hexadecimal)",
+    deck_fail(c, line, "[%s] %s: expected a decimal number, got '%s' (hexadecimal)",
          d->section, d->key, item);
     return -1;
   }
   if (end == s) {
     if (dimensional)
-      fail(c, line, "[%s] %s: expected %s: a number and a unit (e.g. '%s'), got '%s'",
-           d->section, d->key, noun, kind_example(d->kind), item);
+      deck_fail(c, line, "[%s] %s: expected %s: a number and a unit (e.g. '%s'), got '%s'",
+           d->section, d->key, noun, deck_kind_example(d->kind), item);
     else
-      fail(c, line, "[%s] %s: expected %s, got '%s'", d->section, d->key, noun,
+      deck_fail(c, line, "[%s] %s: expected %s, got '%s'", d->section, d->key, noun,
            item);
     return -1;
   }
   if (errno == ERANGE && isfinite(x) && fabs(x) < 1.0) {
-    fail(c, line, "[%s] %s: expected a number of at least %.3g in magnitude, "
+    deck_fail(c, line, "[%s] %s: expected a number of at least %.3g in magnitude, "
          "got '%s' (it underflows double precision)", d->section, d->key, DBL_MIN,
          item);
     return -1;
   }
   if (!isfinite(x) || errno == ERANGE) {
-    fail(c, line, "[%s] %s: expected a finite number, got '%s'", d->section,
+    deck_fail(c, line, "[%s] %s: expected a finite number, got '%s'", d->section,
          d->key, item);
     return -1;
   }
-  const char *u = skip_blank(end);
+  const char *u = deck_skip_blank(end);
   if (!dimensional) {
     if (*u) {
-      fail(c, line, "[%s] %s: expected %s without a unit, got '%s'", d->section,
+      deck_fail(c, line, "[%s] %s: expected %s without a unit, got '%s'", d->section,
            d->key, noun, item);
       return -1;
     }
@@ -870,14 +615,14 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
     return 0;
   }
   if (!*u) {
-    fail(c, line,
+    deck_fail(c, line,
          "[%s] %s: expected %s with a unit (e.g. '%s'), got '%s' (no unit)",
-         d->section, d->key, noun, kind_example(d->kind), item);
+         d->section, d->key, noun, deck_kind_example(d->kind), item);
     return -1;
   }
-  char ubuf[4 * MAX_LINE];
+  char ubuf[4 * DECK_MAX_LINE];
   if (strlen(u) >= sizeof ubuf) {
-    fail(c, line, "[%s] %s: expected a unit of a few characters, got %zu",
+    deck_fail(c, line, "[%s] %s: expected a unit of a few characters, got %zu",
          d->section, d->key, strlen(u));
     return -1;
   }
@@ -885,37 +630,37 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
   ut_trim(ubuf, UT_UTF8);
   double mul = 1.0, div = 1.0;
   char why[160];
-  switch (unit_factor(c->units, ubuf, d->unit, &mul, &div, why, sizeof why)) {
+  switch (deck_unit_factor(c->units, ubuf, d->unit, &mul, &div, why, sizeof why)) {
   case U_NOMEM:
     c->nomem = 1; /* the SI units of the table always parse */
     return -1;
   case U_UNKNOWN:
-    fail(c, line, "[%s] %s: expected %s with a unit (e.g. '%s'), got '%s' "
+    deck_fail(c, line, "[%s] %s: expected %s with a unit (e.g. '%s'), got '%s' "
          "(unknown unit '%s')",
-         d->section, d->key, noun, kind_example(d->kind), item, ubuf);
+         d->section, d->key, noun, deck_kind_example(d->kind), item, ubuf);
     return -1;
   case U_DIMENSION: {
     char note[sizeof ubuf + 200] = "";
     if (why[0]) snprintf(note, sizeof note, " ('%s' is %s)", ubuf, why);
-    fail(c, line, "[%s] %s: expected %s (a unit convertible to %s), got '%s'%s",
+    deck_fail(c, line, "[%s] %s: expected %s (a unit convertible to %s), got '%s'%s",
          d->section, d->key, noun, d->unit, item, note);
     return -1;
   }
   case U_NOT_SCALE:
-    fail(c, line, "[%s] %s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
+    deck_fail(c, line, "[%s] %s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
          "got '%s' ('%s' is %s)",
-         d->section, d->key, noun, d->unit, kind_example(d->kind), item, ubuf, why);
+         d->section, d->key, noun, d->unit, deck_kind_example(d->kind), item, ubuf, why);
     return -1;
   case U_OK: break;
   }
   *out = x * mul / div;
   if (!isfinite(*out)) {
-    fail(c, line, "[%s] %s: expected a finite value, got '%s'", d->section, d->key, item);
+    deck_fail(c, line, "[%s] %s: expected a finite value, got '%s'", d->section, d->key, item);
     return -1;
   }
   if (*out != 0.0 && fabs(*out) < DBL_MIN) {
     /* '1e-300 fm' is 1e-315 m, subnormal: > 0 but zero for the solver */
-    fail(c, line, "[%s] %s: expected a value of at least %.3g %s in magnitude, "
+    deck_fail(c, line, "[%s] %s: expected a value of at least %.3g %s in magnitude, "
          "got '%s' (%.3g %s, below double precision's normal range)",
          d->section, d->key, DBL_MIN, d->unit, item, *out, d->unit);
     return -1;
@@ -926,11 +671,11 @@ static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
 static int check_range(ctx *c, const key_def *d, double v, const char *item,
                        int line)
 {
-  if (in_range(d, v)) return 0;
+  if (deck_in_range(d, v)) return 0;
   char r[64];
-  range_text(d, r, sizeof r);
-  fail(c, line, "[%s] %s: expected %s %s, got '%s'", d->section, d->key,
-       kind_noun(d->kind), r, item);
+  deck_range_text(d, r, sizeof r);
+  deck_fail(c, line, "[%s] %s: expected %s %s, got '%s'", d->section, d->key,
+       deck_kind_noun(d->kind), r, item);
   return -1;
 }
 
@@ -939,34 +684,33 @@ static int check_range(ctx *c, const key_def *d, double v, const char *item,
  * deck (written into the output directory) names the same file when it is
  * loaded again from there.  Nothing is opened here: the module that reads
  * the path reports what it finds (sl_initial). */
-#define PATH_CAP sizeof(((sl_params *)0)->initial_file)
 static int resolve_path(ctx *c, const key_def *d, const char *v, int line, char **out)
 {
   if (!v[0]) {
-    fail(c, line, "[%s] %s: expected %s (e.g. 'scan.csv'), got an empty value", d->section,
-         d->key, kind_noun(d->kind));
+    deck_fail(c, line, "[%s] %s: expected %s (e.g. 'scan.csv'), got an empty value", d->section,
+         d->key, deck_kind_noun(d->kind));
     return -1;
   }
-  char cwd[PATH_CAP] = "";
+  char cwd[DECK_PATH_CAP] = "";
   size_t dl = 0; /* the deck's directory: c->path up to its last '/' */
   const char *slash = strrchr(c->path, '/');
   if (slash) dl = (size_t)(slash - c->path);
   if (v[0] != '/' && c->path[0] != '/' && !getcwd(cwd, sizeof cwd)) {
-    fail(c, line, "[%s] %s: expected a path the working directory can resolve, got '%s' "
+    deck_fail(c, line, "[%s] %s: expected a path the working directory can resolve, got '%s' "
          "(getcwd: %s)", d->section, d->key, v, strerror(errno));
     return -1;
   }
-  char *r = malloc(PATH_CAP);
+  char *r = malloc(DECK_PATH_CAP);
   if (!r) return c->nomem = 1, -1;
   int n;
-  if (v[0] == '/') n = snprintf(r, PATH_CAP, "%s", v);
-  else if (c->path[0] == '/') n = snprintf(r, PATH_CAP, "%.*s/%s", (int)dl, c->path, v);
-  else if (slash) n = snprintf(r, PATH_CAP, "%s/%.*s/%s", cwd, (int)dl, c->path, v);
-  else n = snprintf(r, PATH_CAP, "%s/%s", cwd, v);
-  if (n < 0 || (size_t)n >= PATH_CAP) {
+  if (v[0] == '/') n = snprintf(r, DECK_PATH_CAP, "%s", v);
+  else if (c->path[0] == '/') n = snprintf(r, DECK_PATH_CAP, "%.*s/%s", (int)dl, c->path, v);
+  else if (slash) n = snprintf(r, DECK_PATH_CAP, "%s/%.*s/%s", cwd, (int)dl, c->path, v);
+  else n = snprintf(r, DECK_PATH_CAP, "%s/%s", cwd, v);
+  if (n < 0 || (size_t)n >= DECK_PATH_CAP) {
     free(r);
-    fail(c, line, "[%s] %s: expected a path of at most %zu bytes once resolved against the "
-         "deck's directory, got '%s'", d->section, d->key, PATH_CAP - 1, v);
+    deck_fail(c, line, "[%s] %s: expected a path of at most %zu bytes once resolved against the "
+         "deck's directory, got '%s'", d->section, d->key, DECK_PATH_CAP - 1, v);
     return -1;
   }
   *out = r;
@@ -975,7 +719,7 @@ static int resolve_path(ctx *c, const key_def *d, const char *v, int line, char 
 
 static void convert_entry(ctx *c, int k, const entry *e)
 {
-  const key_def *d = &keys[k];
+  const key_def *d = &deck_keys[k];
   const char *v = e->value;
   switch (d->kind) {
   case K_PATH: {
@@ -998,17 +742,17 @@ static void convert_entry(ctx *c, int k, const entry *e)
       if (!bar) break;
       p = bar + 1;
     }
-    fail(c, e->line, "[%s] %s: expected one of %s, got '%s'", d->section,
+    deck_fail(c, e->line, "[%s] %s: expected one of %s, got '%s'", d->section,
          d->key, d->choices, v);
     return;
   }
   case K_INT: {
-    const char *s = skip_blank(v);
+    const char *s = deck_skip_blank(v);
     char *end;
     errno = 0;
     long x = strtol(s, &end, 10);
-    if (end == s || *skip_blank(end) || errno == ERANGE) {
-      fail(c, e->line, "[%s] %s: expected an integer, got '%s'", d->section,
+    if (end == s || *deck_skip_blank(end) || errno == ERANGE) {
+      deck_fail(c, e->line, "[%s] %s: expected an integer, got '%s'", d->section,
            d->key, v);
       return;
     }
@@ -1023,31 +767,31 @@ static void convert_entry(ctx *c, int k, const entry *e)
     for (;;) {
       const char *comma = strchr(p, ',');
       size_t n = comma ? (size_t)(comma - p) : strlen(p);
-      char item[4 * MAX_LINE];
+      char item[4 * DECK_MAX_LINE];
       if (n >= sizeof item) {
-        fail(c, e->line, "[%s] %s: expected times of a few characters, got "
+        deck_fail(c, e->line, "[%s] %s: expected times of a few characters, got "
              "an item of %zu characters", d->section, d->key, n);
         return;
       }
       snprintf(item, sizeof item, "%.*s", (int)n, p);
       ut_trim(item, UT_UTF8);
       if (!item[0]) {
-        fail(c, e->line,
+        deck_fail(c, e->line,
              "[%s] %s: expected a comma-separated list of times, each with "
              "its unit (e.g. '%s'), got an empty item in '%s'",
-             d->section, d->key, kind_example(d->kind), v);
+             d->section, d->key, deck_kind_example(d->kind), v);
         return;
       }
       double t;
       if (parse_quantity(c, d, item, e->line, &t)) return;
       if (check_range(c, d, t, item, e->line)) return;
       if (c->ntimes == SL_MAX_OUTPUTS) {
-        fail(c, e->line, "[%s] %s: expected at most %d output times, got more",
+        deck_fail(c, e->line, "[%s] %s: expected at most %d output times, got more",
              d->section, d->key, SL_MAX_OUTPUTS);
         return;
       }
       if (c->ntimes > 0 && !(t > c->times[c->ntimes - 1])) {
-        fail(c, e->line,
+        deck_fail(c, e->line,
              "[%s] %s: expected strictly increasing times, got '%s' after "
              "%.12g s",
              d->section, d->key, item, c->times[c->ntimes - 1]);
@@ -1071,29 +815,7 @@ static void convert_entry(ctx *c, int k, const entry *e)
   }
 }
 
-/* ----------------------------------------- step 4: checks over several keys */
-
-/* The table index of [section] key: the section is part of the name, so a key
- * of one section never stands for a same-named key of another ([initial] shape,
- * [substrate] type).  Every name used below is in the table; a misspelt one is a
- * programming error caught by the tests (index -1 would be out of bounds). */
-#define K(section, name) key_index(section, name)
-
 static int later(int a, int b) { return a > b ? a : b; }
-
-/* Which [initial] keys go with which shape: each key of a shape-bound key is
- * refused with the other shapes; required ones are an error when missing. */
-static const struct {
-  const char *key;
-  unsigned shapes; /* bit s: allowed with shape s (sl_initial_shape) */
-  int required;    /* 1: required with those shapes */
-} shape_keys[] = {
-    {"x_step", 1u << SL_INITIAL_STEP | 1u << SL_INITIAL_SMOOTH_STEP | 1u << SL_INITIAL_RESTART, 0},
-    {"width", 1u << SL_INITIAL_SMOOTH_STEP, 1},
-    {"file", 1u << SL_INITIAL_PROFILE, 1},
-    {"from", 1u << SL_INITIAL_RESTART, 1},
-    {"from_time", 1u << SL_INITIAL_RESTART, 0},
-};
 
 /* [initial]: keys for the shape, and a step inside the domain [xmin, xmax]
  * (given as texts txmin, txmax for messages; gl: their line). */
@@ -1103,36 +825,36 @@ static void initial_checks(ctx *c, double xmin, double xmax, const char *txmin,
   int ks = K("initial", "shape");
   int shape = c->seen[ks] ? c->choice[ks] : SL_INITIAL_STEP;
   char sname[32];
-  choice_word(keys[ks].choices, shape, sname, sizeof sname);
-  for (size_t i = 0; i < sizeof shape_keys / sizeof shape_keys[0]; i++) {
-    int k = K("initial", shape_keys[i].key);
-    int ok = (shape_keys[i].shapes >> shape) & 1u;
+  deck_choice_word(deck_keys[ks].choices, shape, sname, sizeof sname);
+  for (size_t i = 0; i < deck_nshape_keys; i++) {
+    int k = K("initial", deck_shape_keys[i].key);
+    int ok = (deck_shape_keys[i].shapes >> shape) & 1u;
     if (c->seen[k] && !ok) {
       char with[96] = "";
       for (int s = 0; s <= SL_INITIAL_RESTART; s++)
-        if ((shape_keys[i].shapes >> s) & 1u) {
+        if ((deck_shape_keys[i].shapes >> s) & 1u) {
           char w[32];
-          choice_word(keys[ks].choices, s, w, sizeof w);
+          deck_choice_word(deck_keys[ks].choices, s, w, sizeof w);
           strncat(with, with[0] ? " or " : "", sizeof with - strlen(with) - 1);
           strncat(with, w, sizeof with - strlen(with) - 1);
         }
-      fail(c, c->seen[k], "[initial] %s: expected only with shape = %s, got it with shape = "
-           "%s%s", keys[k].key, with, sname, c->seen[ks] ? "" : " (the default)");
-    } else if (!c->seen[k] && ok && shape_keys[i].required) {
-      fail(c, c->seen[ks] ? c->seen[ks] : NO_LINE,
-           "[initial] %s: expected %s with shape = %s, got none", keys[k].key,
-           kind_noun(keys[k].kind), sname);
+      deck_fail(c, c->seen[k], "[initial] %s: expected only with shape = %s, got it with shape = "
+           "%s%s", deck_keys[k].key, with, sname, c->seen[ks] ? "" : " (the default)");
+    } else if (!c->seen[k] && ok && deck_shape_keys[i].required) {
+      deck_fail(c, c->seen[ks] ? c->seen[ks] : DECK_NO_LINE,
+           "[initial] %s: expected %s with shape = %s, got none", deck_keys[k].key,
+           deck_kind_noun(deck_keys[k].kind), sname);
     }
   }
   int kx = K("initial", "x_step");
   if (shape == SL_INITIAL_STEP || shape == SL_INITIAL_SMOOTH_STEP) {
-    double xs = c->seen[kx] ? c->val[kx] : keys[kx].def;
+    double xs = c->seen[kx] ? c->val[kx] : deck_keys[kx].def;
     if (!(xmin < xs && xs < xmax)) {
-      int l = later(gl == NO_LINE ? 0 : gl, c->seen[kx]);
-      fail(c, l ? l : NO_LINE,
+      int l = later(gl == DECK_NO_LINE ? 0 : gl, c->seen[kx]);
+      deck_fail(c, l ? l : DECK_NO_LINE,
            "[initial] x_step: expected a step inside the domain (xmin < x_step < xmax), "
            "got x_step = '%s', xmin = '%s', xmax = '%s'",
-           c->seen[kx] ? c->given[kx] : keys[kx].def_text, txmin, txmax);
+           c->seen[kx] ? c->given[kx] : deck_keys[kx].def_text, txmin, txmax);
     }
   }
 }
@@ -1145,64 +867,64 @@ static const char *where(const ctx *c, int line, char *buf, size_t n)
   return buf;
 }
 
-static void cross_checks(ctx *c)
+static void deck_cross_checks(ctx *c)
 {
   int ktype = K("substrate", "type"), kmu = K("substrate", "mu"), kE = K("substrate", "E"), ks0 = K("substrate", "s0");
   int rigid = c->seen[ktype] && c->choice[ktype] == SL_SUBSTRATE_RIGID;
-  int has_sub = 0, has_sec[NSECTIONS] = {0};
+  int has_sub = 0, has_sec[DECK_MAX_SECTIONS] = {0};
   for (int i = 0; i < c->nhdr; i++) {
-    int s = section_index(c->hdr[i].name);
+    int s = deck_section_index(c->hdr[i].name);
     if (s >= 0) has_sec[s] = 1;
   }
-  has_sub = has_sec[section_index("substrate")];
+  has_sub = has_sec[deck_section_index("substrate")];
 
-  for (size_t s = 0; s < NSECTIONS; s++)
-    if (sections[s].required && !has_sec[s])
-      fail(c, NO_LINE, "[%s]: expected a [%s] section, got none",
-           sections[s].name, sections[s].name);
+  for (size_t s = 0; s < deck_nsections; s++)
+    if (deck_sections[s].required && !has_sec[s])
+      deck_fail(c, DECK_NO_LINE, "[%s]: expected a [%s] section, got none",
+           deck_sections[s].name, deck_sections[s].name);
 
   /* [film]: required keys */
-  for (size_t k = 0; k < NKEYS; k++)
-    if (keys[k].req == REQ_YES && !c->seen[k] &&
-        has_sec[section_index(keys[k].section)])
-      fail(c, NO_LINE, "[%s] %s: expected a value (%s), got none",
-           keys[k].section, keys[k].key, kind_noun(keys[k].kind));
+  for (size_t k = 0; k < deck_nkeys; k++)
+    if (deck_keys[k].req == REQ_YES && !c->seen[k] &&
+        has_sec[deck_section_index(deck_keys[k].section)])
+      deck_fail(c, DECK_NO_LINE, "[%s] %s: expected a value (%s), got none",
+           deck_keys[k].section, deck_keys[k].key, deck_kind_noun(deck_keys[k].kind));
 
   /* [substrate] */
   char w1[256], w2[256];
   if (rigid) {
-    for (size_t k = 0; k < NKEYS; k++)
-      if (!strcmp(keys[k].section, "substrate") && (int)k != ktype && c->seen[k])
-        fail(c, c->seen[k],
+    for (size_t k = 0; k < deck_nkeys; k++)
+      if (!strcmp(deck_keys[k].section, "substrate") && (int)k != ktype && c->seen[k])
+        deck_fail(c, c->seen[k],
              "[substrate] %s: not allowed with type = rigid (%s), got "
              "'%s = %s'",
-             keys[k].key, where(c, c->seen[ktype], w1, sizeof w1), keys[k].key, c->given[k]);
+             deck_keys[k].key, where(c, c->seen[ktype], w1, sizeof w1), deck_keys[k].key, c->given[k]);
   } else if (has_sub) {
     if (c->seen[kmu] && c->seen[kE])
-      fail(c, later(c->seen[kmu], c->seen[kE]),
+      deck_fail(c, later(c->seen[kmu], c->seen[kE]),
            "[substrate] mu and E: expected one of the two (mu = E/3), got both "
            "(%s and %s)",
            where(c, c->seen[kmu], w1, sizeof w1), where(c, c->seen[kE], w2, sizeof w2));
     if (!c->seen[kmu] && !c->seen[kE])
-      fail(c, NO_LINE,
+      deck_fail(c, DECK_NO_LINE,
            "[substrate] mu or E: expected the shear modulus mu or Young's "
            "modulus E for an elastic substrate, got neither");
     if (!c->seen[ks0])
-      fail(c, NO_LINE,
+      deck_fail(c, DECK_NO_LINE,
            "[substrate] s0: expected the elastic layer thickness for an "
            "elastic substrate, got none");
   }
 
   /* [grid] */
   int kxmin = K("grid", "xmin"), kxmax = K("grid", "xmax");
-  double xmin = c->seen[kxmin] ? c->val[kxmin] : keys[kxmin].def;
-  double xmax = c->seen[kxmax] ? c->val[kxmax] : keys[kxmax].def;
-  const char *txmin = c->seen[kxmin] ? c->given[kxmin] : keys[kxmin].def_text;
-  const char *txmax = c->seen[kxmax] ? c->given[kxmax] : keys[kxmax].def_text;
+  double xmin = c->seen[kxmin] ? c->val[kxmin] : deck_keys[kxmin].def;
+  double xmax = c->seen[kxmax] ? c->val[kxmax] : deck_keys[kxmax].def;
+  const char *txmin = c->seen[kxmin] ? c->given[kxmin] : deck_keys[kxmin].def_text;
+  const char *txmax = c->seen[kxmax] ? c->given[kxmax] : deck_keys[kxmax].def_text;
   int gl = later(c->seen[kxmin], c->seen[kxmax]);
-  if (!gl) gl = NO_LINE;
+  if (!gl) gl = DECK_NO_LINE;
   if (!(xmin < xmax))
-    fail(c, gl, "[grid] xmin, xmax: expected xmin < xmax, got xmin = '%s', "
+    deck_fail(c, gl, "[grid] xmin, xmax: expected xmin < xmax, got xmin = '%s', "
          "xmax = '%s'", txmin, txmax);
   else
     initial_checks(c, xmin, xmax, txmin, txmax, gl);
@@ -1214,7 +936,7 @@ static void cross_checks(ctx *c)
   if (c->seen[kout] && any_log) {
     int l = c->seen[kfirst] ? c->seen[kfirst]
                             : c->seen[klast] ? c->seen[klast] : c->seen[kcount];
-    fail(c, later(c->seen[kout], l),
+    deck_fail(c, later(c->seen[kout], l),
          "[time] outputs and first/last/count: expected one of the two forms, "
          "got both (%s and %s)",
          where(c, c->seen[kout], w1, sizeof w1), where(c, l, w2, sizeof w2));
@@ -1222,14 +944,14 @@ static void cross_checks(ctx *c)
     int ks[3] = {kfirst, klast, kcount};
     for (int i = 0; i < 3; i++)
       if (!c->seen[ks[i]])
-        fail(c, NO_LINE,
+        deck_fail(c, DECK_NO_LINE,
              "[time] %s: expected first, last and count together, got no %s",
-             keys[ks[i]].key, keys[ks[i]].key);
+             deck_keys[ks[i]].key, deck_keys[ks[i]].key);
     if (c->seen[kfirst] && c->seen[klast] && c->seen[kcount]) {
       double a = c->val[kfirst], b = c->val[klast];
       long n = c->ival[kcount];
       if (!(a < b)) {
-        fail(c, later(c->seen[kfirst], c->seen[klast]),
+        deck_fail(c, later(c->seen[kfirst], c->seen[klast]),
              "[time] first, last: expected first < last, got first = '%s', "
              "last = '%s'", c->given[kfirst], c->given[klast]);
       } else {
@@ -1241,7 +963,7 @@ static void cross_checks(ctx *c)
         c->times[n - 1] = b;
         for (long i = 1; i < n; i++)
           if (!(c->times[i] > c->times[i - 1])) {
-            fail(c, c->seen[kcount],
+            deck_fail(c, c->seen[kcount],
                  "[time] count: expected distinct log-spaced times, got %ld "
                  "times between %.17g s and %.17g s that coincide",
                  n, a, b);
@@ -1249,8 +971,8 @@ static void cross_checks(ctx *c)
           }
       }
     }
-  } else if (!c->seen[kout] && has_sec[section_index("time")]) {
-    fail(c, NO_LINE,
+  } else if (!c->seen[kout] && has_sec[deck_section_index("time")]) {
+    deck_fail(c, DECK_NO_LINE,
          "[time] outputs: expected 'outputs = <times>' or first, last and "
          "count, got none");
   }
@@ -1291,13 +1013,13 @@ static double relaxation_time(const sl_params *p)
 
 /* Values each in range whose combination leaves the model or double
  * precision: a deck `check` passes must not end in a library failure. */
-static void physical_checks(ctx *c, const sl_params *p)
+static void deck_physical_checks(ctx *c, const sl_params *p)
 {
   int l_film = later(later(c->seen[K("film", "h1")], c->seen[K("film", "h2")]),
                      later(c->seen[K("film", "gamma")], c->seen[K("film", "eta")]));
   double h0 = sl_params_h0(p), cube = h0 * h0 * h0, rate = p->gamma * cube / p->eta;
   if (!(isfinite(rate) && rate >= DBL_MIN && isfinite(cube) && cube >= DBL_MIN)) {
-    fail(c, l_film ? l_film : NO_LINE,
+    deck_fail(c, l_film ? l_film : DECK_NO_LINE,
          "[film] h1, h2, gamma, eta: expected a film whose h0^3 and capillary rate "
          "gamma h0^3/eta (h0 = h1 + h2/2) are finite doubles of normal size, got "
          "h0 = %.3g m, h0^3 = %.3g m^3, gamma h0^3/eta = %.3g m^4/s",
@@ -1308,7 +1030,7 @@ static void physical_checks(ctx *c, const sl_params *p)
   int l_grid = later(c->seen[K("grid", "xmin")], c->seen[K("grid", "xmax")]);
   if (p->liquid == SL_LIQUID_LUBRICATION && !(p->h1 + p->h2 < L)) {
     int l = later(later(c->seen[K("film", "h1")], c->seen[K("film", "h2")]), l_grid);
-    fail(c, l ? l : NO_LINE,
+    deck_fail(c, l ? l : DECK_NO_LINE,
          "[film] h1, h2: expected a film thinner than the domain is long (the lubrication "
          "equation assumes a film much thinner than its lateral scales), got the thick "
          "side h1 + h2 = %.3g m on xmax - xmin = %.3g m (for a thick liquid: [model] "
@@ -1320,7 +1042,7 @@ static void physical_checks(ctx *c, const sl_params *p)
     double le = sl_params_elastic_range(p), b = p->gamma / (2.0 * p->mu);
     int ks = later(later(c->seen[K("substrate", "mu")], c->seen[K("substrate", "E")]), c->seen[K("substrate", "s0")]);
     if (!(isfinite(le) && le >= DBL_MIN && isfinite(b) && b >= DBL_MIN)) {
-      fail(c, later(ks, c->seen[K("film", "gamma")]) ? later(ks, c->seen[K("film", "gamma")]) : NO_LINE,
+      deck_fail(c, later(ks, c->seen[K("film", "gamma")]) ? later(ks, c->seen[K("film", "gamma")]) : DECK_NO_LINE,
            "[substrate] mu, s0: expected an elastic range l_e = (gamma s0^3/(3 mu))^(1/4) "
            "and a length gamma/(2 mu) that are finite doubles of normal size, got "
            "l_e = %.3g m, gamma/(2 mu) = %.3g m",
@@ -1332,7 +1054,7 @@ static void physical_checks(ctx *c, const sl_params *p)
     double tau = relaxation_time(p), t = p->t_out[p->n_outputs - 1];
     int lt = c->seen[K("time", "outputs")] ? c->seen[K("time", "outputs")] : c->seen[K("time", "last")];
     if (!(t <= MAX_RELAXATIONS * tau))
-      fail(c, lt ? lt : NO_LINE,
+      deck_fail(c, lt ? lt : DECK_NO_LINE,
            "[time] %s: expected output times up to %.0g relaxation times of the domain's "
            "longest mode, tau_L ~ 3 eta (L/pi)^4/(gamma h0^3) = %.3g s (after 40 tau_L = "
            "%.3g s the film is flat to double precision), got %.6g s = %.3g tau_L",
@@ -1341,16 +1063,16 @@ static void physical_checks(ctx *c, const sl_params *p)
   }
 }
 
-static void apply(const ctx *c, sl_params *p)
+static void deck_apply(const ctx *c, sl_params *p)
 {
-  for (size_t k = 0; k < NKEYS; k++) {
-    if (!c->seen[k] || keys[k].store == ST_NONE) continue;
-    char *f = (char *)p + keys[k].off;
-    switch (keys[k].store) {
+  for (size_t k = 0; k < deck_nkeys; k++) {
+    if (!c->seen[k] || deck_keys[k].store == ST_NONE) continue;
+    char *f = (char *)p + deck_keys[k].off;
+    switch (deck_keys[k].store) {
     case ST_DOUBLE: *(double *)(void *)f = c->val[k]; break;
     case ST_INT: *(int *)(void *)f = (int)c->ival[k]; break;
     case ST_LONG: *(long *)(void *)f = c->ival[k]; break;
-    case ST_PATH: snprintf(f, PATH_CAP, "%s", c->pathv[k]); break;
+    case ST_PATH: snprintf(f, DECK_PATH_CAP, "%s", c->pathv[k]); break;
     case ST_NONE: break;
     }
   }
@@ -1370,34 +1092,12 @@ static void apply(const ctx *c, sl_params *p)
 
 /* --------------------------------------------------------------- public */
 
-void sl_deck_defaults(sl_params *p)
-{
-  memset(p, 0, sizeof *p);
-  for (size_t k = 0; k < NKEYS; k++) {
-    char *f = (char *)p + keys[k].off;
-    double v = keys[k].req == REQ_NO ? keys[k].def : NAN;
-    switch (keys[k].store) {
-    case ST_DOUBLE: *(double *)(void *)f = v; break;
-    case ST_INT: *(int *)(void *)f = keys[k].req == REQ_NO ? (int)v : 0; break;
-    case ST_LONG: *(long *)(void *)f = keys[k].req == REQ_NO ? (long)v : 0; break;
-    case ST_PATH: f[0] = '\0'; break;
-    case ST_NONE: break;
-    }
-  }
-  p->substrate = SL_SUBSTRATE_ELASTIC;
-  p->mobility = SL_MOBILITY_NONLINEAR;
-  p->drag = SL_DRAG_NONLINEAR;
-  p->liquid = SL_LIQUID_LUBRICATION;
-  p->initial = SL_INITIAL_STEP;
-  p->n_outputs = 0;
-}
-
 /* The UDUNITS-2 database, read once per process: ut_read_xml parses several
  * XML files (16 ms here, 75 ms under ASan), which dominated a `check` and
  * throttled fuzzing to ~10 decks/s.  Freed by sl_deck_finalize(). */
 static ut_system *cached_units;
 
-static ut_system *units_system(void)
+static ut_system *deck_units_system(void)
 {
   if (!cached_units) cached_units = ut_read_xml(NULL);
   return cached_units;
@@ -1416,7 +1116,7 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
   snprintf(ubuf, sizeof ubuf, "%s", unit);
   ut_trim(ubuf, UT_UTF8);
   ut_error_message_handler old = ut_set_error_message_handler(ut_ignore);
-  ut_system *sys = units_system();
+  ut_system *sys = deck_units_system();
   int rc = SL_OK;
   if (!sys) {
     int st = (int)ut_get_status();
@@ -1424,7 +1124,7 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
     SL_ERROR(SL_ERR_LIB, "cannot load the UDUNITS-2 unit database (ut_read_xml status %d)", st);
   }
   char w[160];
-  switch (unit_factor(sys, ubuf, si, mul, div, w, sizeof w)) {
+  switch (deck_unit_factor(sys, ubuf, si, mul, div, w, sizeof w)) {
   case U_OK: why[0] = '\0'; break;
   case U_NOMEM: rc = SL_ERR_NOMEM; snprintf(why, nwhy, "out of memory"); break;
   case U_UNKNOWN: rc = SL_ERR_INVALID; snprintf(why, nwhy, "unknown unit '%s'", ubuf); break;
@@ -1477,11 +1177,11 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
   sl_deck_defaults(q);
   snprintf(q->deck_path, sizeof q->deck_path, "%s", path);
 
-  if (read_file(c, &text, &len)) goto cleanup;
-  if (check_text(c, text, len) || split_lines(c, text, len)) goto cleanup;
+  if (deck_read_file(c, &text, &len)) goto cleanup;
+  if (deck_check_text(c, text, len) || deck_split_lines(c, text, len)) goto cleanup;
 
   old_handler = ut_set_error_message_handler(ut_ignore);
-  c->units = units_system();
+  c->units = deck_units_system();
   if (!c->units) {
     lib_status = (int)ut_get_status();
     goto cleanup;
@@ -1490,9 +1190,9 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
   int syntax = ini_parse_stream(reader, c, handler, c);
   if (c->nomem) goto cleanup;
   if (syntax > 0)
-    fail(c, syntax, "expected 'key = value', '[section]' or a comment, got '%s'",
+    deck_fail(c, syntax, "expected 'key = value', '[section]' or a comment, got '%s'",
          c->lines[syntax - 1]);
-  add_sets(c, note, note_len);
+  deck_add_sets(c, note, note_len);
   if (c->nomem) goto cleanup;
 
   /* step 3, in file order */
@@ -1503,25 +1203,25 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
     if (c->err_line) break;
     const entry *e = &c->ent[i];
     if (!e->section[0]) {
-      fail(c, e->line, "%s: expected a [section] header before the first key, "
+      deck_fail(c, e->line, "%s: expected a [section] header before the first key, "
            "got '%s = %s'", e->key, e->key, e->value);
       continue;
     }
-    if (section_index(e->section) < 0) continue; /* reported at its header */
-    int k = key_index(e->section, e->key);
+    if (deck_section_index(e->section) < 0) continue; /* reported at its header */
+    int k = deck_key_index(e->section, e->key);
     if (k < 0) {
       char known[256] = "";
-      for (size_t j = 0; j < NKEYS; j++)
-        if (!strcmp(keys[j].section, e->section)) {
+      for (size_t j = 0; j < deck_nkeys; j++)
+        if (!strcmp(deck_keys[j].section, e->section)) {
           strncat(known, known[0] ? ", " : "", sizeof known - strlen(known) - 1);
-          strncat(known, keys[j].key, sizeof known - strlen(known) - 1);
+          strncat(known, deck_keys[j].key, sizeof known - strlen(known) - 1);
         }
-      fail(c, e->line, "[%s] %s: expected a key of [%s] (%s), got unknown key "
+      deck_fail(c, e->line, "[%s] %s: expected a key of [%s] (%s), got unknown key "
            "'%s'", e->section, e->key, e->section, known, e->key);
       continue;
     }
     if (c->seen[k]) {
-      fail(c, e->line, "[%s] %s: expected each key once, got it again "
+      deck_fail(c, e->line, "[%s] %s: expected each key once, got it again "
            "(first on line %d)", e->section, e->key, c->seen[k]);
       continue;
     }
@@ -1531,19 +1231,19 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
     if (!c->seen[k]) c->seen[k] = -1; /* given but bad: no duplicate noise */
   }
   for (int i = 0; i < c->nhdr; i++)
-    if (section_index(c->hdr[i].name) < 0)
-      fail(c, c->hdr[i].line,
+    if (deck_section_index(c->hdr[i].name) < 0)
+      deck_fail(c, c->hdr[i].line,
            "[%s]: expected one of the sections [film], [substrate], [model], "
            "[initial], [grid], [time], [solver], got unknown section '[%s]'",
            c->hdr[i].name, c->hdr[i].name);
   if (c->err_line) goto cleanup;
-  for (size_t k = 0; k < NKEYS; k++)
+  for (size_t k = 0; k < deck_nkeys; k++)
     if (c->seen[k] < 0) c->seen[k] = 0;
 
-  cross_checks(c);
+  deck_cross_checks(c);
   if (c->nomem || c->err_line) goto cleanup;
-  apply(c, q);
-  physical_checks(c, q);
+  deck_apply(c, q);
+  deck_physical_checks(c, q);
   if (c->err_line) goto cleanup;
   memcpy(p, q, sizeof *p);
 
@@ -1569,27 +1269,27 @@ int sl_deck_value(const char *where, const char *section, const char *key,
 {
   if (!where || !section || !key || !text || !si || !unit || !integer)
     SL_ERROR(SL_ERR_INVALID, "sl_deck_value: NULL argument");
-  int k = section_index(section) < 0 ? -1 : key_index(section, key);
+  int k = deck_section_index(section) < 0 ? -1 : deck_key_index(section, key);
   if (k < 0)
     SL_ERROR(SL_ERR_DECK, "%s: expected a deck key as section.key (softlevel --help "
              "lists them), got unknown key '%s.%s'", where, section, key);
-  if (keys[k].kind == K_TIMES)
+  if (deck_keys[k].kind == K_TIMES)
     SL_ERROR(SL_ERR_DECK, "%s: [%s] %s: expected a key with one value, got the list "
              "of output times (sweep time.last or time.count instead)", where, section, key);
-  if (keys[k].kind == K_PATH) /* a path has no SI value; --set takes it */
+  if (deck_keys[k].kind == K_PATH) /* a path has no SI value; --set takes it */
     SL_ERROR(SL_ERR_DECK, "%s: [%s] %s: expected a key with a number or a word, got a path "
              "(give it in the base deck or with --set)", where, section, key);
   ctx *c = calloc(1, sizeof *c);
   if (!c) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory", where);
   c->path = where;
   ut_error_message_handler old = ut_set_error_message_handler(ut_ignore);
-  c->units = units_system();
+  c->units = deck_units_system();
   int rc = SL_OK;
   if (!c->units) {
     rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
                       "%s: cannot load the UDUNITS-2 unit database", where);
   } else {
-    entry e = {(char *)section, (char *)key, (char *)text, NO_LINE};
+    entry e = {(char *)section, (char *)key, (char *)text, DECK_NO_LINE};
     convert_entry(c, k, &e);
     if (c->nomem) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
                                     "%s: out of memory", where);
@@ -1598,10 +1298,10 @@ int sl_deck_value(const char *where, const char *section, const char *key,
   }
   ut_set_error_message_handler(old);
   if (rc == SL_OK) {
-    *integer = keys[k].kind == K_INT;
-    *unit = keys[k].kind == K_CHOICE ? NULL : keys[k].unit;
-    *si = keys[k].kind == K_CHOICE ? NAN
-          : keys[k].kind == K_INT  ? (double)c->ival[k]
+    *integer = deck_keys[k].kind == K_INT;
+    *unit = deck_keys[k].kind == K_CHOICE ? NULL : deck_keys[k].unit;
+    *si = deck_keys[k].kind == K_CHOICE ? NAN
+          : deck_keys[k].kind == K_INT  ? (double)c->ival[k]
                                    : c->val[k];
   }
   free(c);
@@ -1623,40 +1323,14 @@ static void fmt_num(char *buf, size_t n, double v)
   }
 }
 
-/* The word number i of "a|b|c", into buf. */
-static void choice_word(const char *choices, int i, char *buf, size_t n)
-{
-  const char *p = choices;
-  for (int j = 0; j < i && p; j++) {
-    p = strchr(p, '|');
-    if (p) p++;
-  }
-  if (!p || i < 0) {
-    snprintf(buf, n, "?");
-    return;
-  }
-  const char *bar = strchr(p, '|');
-  snprintf(buf, n, "%.*s", (int)(bar ? (size_t)(bar - p) : strlen(p)), p);
-}
-
-const char *sl_deck_choice_name(const char *section, const char *key, int index)
-{
-  /* the words of every choice key, cut out of the table once */
-  static char words[NKEYS][8][24];
-  int k = section && key ? key_index(section, key) : -1;
-  if (k < 0 || keys[k].kind != K_CHOICE || index < 0 || index >= 8) return "?";
-  if (!words[k][index][0]) choice_word(keys[k].choices, index, words[k][index], sizeof words[k][index]);
-  return words[k][index];
-}
-
 static int choice_of(const sl_params *p, const key_def *d)
 {
-  if (d == &keys[K("substrate", "type")]) return (int)p->substrate;
-  if (d == &keys[K("model", "mobility")]) return (int)p->mobility;
-  if (d == &keys[K("model", "drag")]) return (int)p->drag;
-  if (d == &keys[K("solver", "jtimes")]) return p->jtimes_dq;
-  if (d == &keys[K("initial", "shape")]) return (int)p->initial;
-  if (d == &keys[K("model", "wall_shear")]) return (int)p->wall_shear;
+  if (d == &deck_keys[K("substrate", "type")]) return (int)p->substrate;
+  if (d == &deck_keys[K("model", "mobility")]) return (int)p->mobility;
+  if (d == &deck_keys[K("model", "drag")]) return (int)p->drag;
+  if (d == &deck_keys[K("solver", "jtimes")]) return p->jtimes_dq;
+  if (d == &deck_keys[K("initial", "shape")]) return (int)p->initial;
+  if (d == &deck_keys[K("model", "wall_shear")]) return (int)p->wall_shear;
   return (int)p->liquid;
 }
 
@@ -1672,8 +1346,8 @@ static int echoed(const sl_params *p, const key_def *d)
     return 0;
   if (!strcmp(d->section, "initial")) { /* the shape and the keys of that shape */
     if (!strcmp(d->key, "from_time") && isnan(p->from_time)) return 0;
-    for (size_t i = 0; i < sizeof shape_keys / sizeof shape_keys[0]; i++)
-      if (!strcmp(d->key, shape_keys[i].key)) return (shape_keys[i].shapes >> p->initial) & 1u;
+    for (size_t i = 0; i < deck_nshape_keys; i++)
+      if (!strcmp(d->key, deck_shape_keys[i].key)) return (deck_shape_keys[i].shapes >> p->initial) & 1u;
   }
   return 1;
 }
@@ -1683,13 +1357,13 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
                           const char *indent)
 {
   char num[40];
-  for (size_t k = 0; k < NKEYS; k++) {
-    const key_def *d = &keys[k];
+  for (size_t k = 0; k < deck_nkeys; k++) {
+    const key_def *d = &deck_keys[k];
     if (strcmp(d->section, section) || !echoed(p, d)) continue;
     fprintf(f, "%s%-9s = ", indent, d->key);
     const char *fld = (const char *)p + d->off;
     if (d->kind == K_CHOICE) {
-      choice_word(d->choices, choice_of(p, d), num, sizeof num);
+      deck_choice_word(d->choices, choice_of(p, d), num, sizeof num);
       fprintf(f, "%s\n", num);
     } else if (d->kind == K_TIMES) {
       for (size_t i = 0; i < p->n_outputs; i++) {
@@ -1733,30 +1407,13 @@ int sl_deck_write(FILE *f, const sl_params *p)
   }
   fprintf(f, "# written by softlevel %s: every value in SI units, output times "
           "listed.\n", SL_VERSION);
-  for (size_t s = 0; s < NSECTIONS; s++) {
-    fprintf(f, "[%s]\n", sections[s].name);
-    write_section(f, p, sections[s].name, "");
+  for (size_t s = 0; s < deck_nsections; s++) {
+    fprintf(f, "[%s]\n", deck_sections[s].name);
+    write_section(f, p, deck_sections[s].name, "");
   }
   if (ferror(f) || fflush(f))
     SL_ERROR(SL_ERR_IO, "cannot write the effective deck of %s", p->deck_path);
   return SL_OK;
-}
-
-static const char *kind_word(kind k)
-{
-  switch (k) {
-  case K_LENGTH: return "length";
-  case K_TENSION: return "tension";
-  case K_VISCOSITY: return "viscosity";
-  case K_PRESSURE: return "pressure";
-  case K_TIME: return "time";
-  case K_TIMES: return "times";
-  case K_REAL: return "real";
-  case K_INT: return "integer";
-  case K_CHOICE: return "choice";
-  case K_PATH: return "path";
-  }
-  return "?";
 }
 
 void sl_deck_print_help(FILE *f)
@@ -1767,20 +1424,20 @@ void sl_deck_print_help(FILE *f)
           "e.g. '120 nm', '30 mN/m', '2.5e6 Pa s', '10 min'; lines of at most "
           "%d characters,\n"
           "an indented line continues the value above):\n",
-          MAX_LINE);
-  for (size_t s = 0; s < NSECTIONS; s++) {
-    fprintf(f, "\n[%s]%s\n", sections[s].name,
-            sections[s].required ? "  (required)" : "  (optional)");
-    for (size_t k = 0; k < NKEYS; k++) {
-      const key_def *d = &keys[k];
-      if (strcmp(d->section, sections[s].name)) continue;
+          DECK_MAX_LINE);
+  for (size_t s = 0; s < deck_nsections; s++) {
+    fprintf(f, "\n[%s]%s\n", deck_sections[s].name,
+            deck_sections[s].required ? "  (required)" : "  (optional)");
+    for (size_t k = 0; k < deck_nkeys; k++) {
+      const key_def *d = &deck_keys[k];
+      if (strcmp(d->section, deck_sections[s].name)) continue;
       char r[64], what[64];
-      range_text(d, r, sizeof r);
+      deck_range_text(d, r, sizeof r);
       if (d->kind == K_CHOICE) snprintf(r, sizeof r, "%s", d->choices);
       if (d->unit[0])
-        snprintf(what, sizeof what, "%s [%s]", kind_word(d->kind), d->unit);
+        snprintf(what, sizeof what, "%s [%s]", deck_kind_word(d->kind), d->unit);
       else
-        snprintf(what, sizeof what, "%s", kind_word(d->kind));
+        snprintf(what, sizeof what, "%s", deck_kind_word(d->kind));
       char def[64];
       snprintf(def, sizeof def, "%s%s", d->req == REQ_NO ? "default " : "",
                d->def_text);
@@ -1789,7 +1446,6 @@ void sl_deck_print_help(FILE *f)
     }
   }
 }
-
 
 /* The distance from the step to the nearer end of the domain (x_step: step,
  * smooth_step, restart), or half the domain for a profile, whose features may
@@ -1805,9 +1461,9 @@ void sl_deck_print_check(FILE *f, const sl_params *p)
   static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
   fprintf(f, "deck %s: effective parameters (SI units)\n",
           sl_text_printable(shown, sizeof shown, p->deck_path));
-  for (size_t s = 0; s < NSECTIONS; s++) {
-    fprintf(f, "[%s]\n", sections[s].name);
-    write_section(f, p, sections[s].name, "  ");
+  for (size_t s = 0; s < deck_nsections; s++) {
+    fprintf(f, "[%s]\n", deck_sections[s].name);
+    write_section(f, p, deck_sections[s].name, "  ");
   }
   double h0 = sl_params_h0(p);
   double cap = p->gamma * h0 * h0 * h0 / p->eta;

@@ -1,0 +1,171 @@
+/*
+ * deck_internal.h - what the files of the deck module share.  Private: only
+ * src/deck*.c include it; the module's API is include/sl_deck.h.  deck.c says
+ * which file does which job.
+ */
+#ifndef SL_DECK_INTERNAL_H
+#define SL_DECK_INTERNAL_H
+
+#include <ctype.h>
+#include <limits.h>
+#include <stddef.h>
+
+#include <ini.h>
+#include <udunits2.h>
+
+#include "sl_params.h"
+
+/* inih needs room for '\r', '\n' and '\0' in its INI_MAX_LINE buffer. */
+#define DECK_MAX_LINE (INI_MAX_LINE - 3)
+#define DECK_NO_LINE INT_MAX /* a whole-file problem */
+/* At least the number of keys in the table (checked there): the load
+ * context keeps one slot per key. */
+#define DECK_MAX_KEYS 64
+#define DECK_MAX_SECTIONS 16 /* the same for the sections */
+
+/* ---------------------------------------------------------------- the table */
+
+typedef enum {
+  K_LENGTH,    /* m */
+  K_TENSION,   /* N/m */
+  K_VISCOSITY, /* Pa s */
+  K_PRESSURE,  /* Pa */
+  K_TIME,      /* s */
+  K_TIMES,     /* comma-separated list of times */
+  K_REAL,      /* dimensionless real */
+  K_INT,       /* integer, no unit */
+  K_CHOICE,    /* one word of a list */
+  K_PATH       /* a file or directory, relative to the deck's directory or absolute */
+} kind;
+
+typedef enum {
+  REQ_NO,      /* has a default */
+  REQ_YES,     /* must be given */
+  REQ_ELASTIC, /* must be given when type = elastic (mu/E: one of the two) */
+  REQ_TIME,    /* outputs, or first + last + count */
+  REQ_SHAPE    /* [initial]: required by one shape, not allowed with the others */
+} req;
+
+typedef enum { ST_NONE, ST_DOUBLE, ST_INT, ST_LONG, ST_PATH } store;
+
+typedef struct {
+  const char *section, *key;
+  kind kind;
+  const char *unit;     /* SI unit written by sl_deck_write, "" if none */
+  req req;
+  double def;           /* SI default (or choice index) when req == REQ_NO */
+  const char *def_text; /* default as a person writes it */
+  double lo, hi;        /* allowed range (NAN lo: none) */
+  int lo_open, hi_open; /* 1: bound excluded */
+  const char *choices;  /* K_CHOICE: "a|b|c", first is index 0 */
+  store store;
+  size_t off;           /* offsetof(sl_params, field) when store != ST_NONE */
+  const char *help;
+} key_def;
+
+/* ------------------------------------------------------------ load context */
+
+typedef struct {
+  char *section, *key, *value;
+  int line;
+} entry;
+
+typedef struct {
+  char *name;
+  int line;
+} header;
+
+typedef struct {
+  const char *path;
+  /* the cleaned text, one line after another, and the reader's position */
+  char **lines;
+  int nlines, next;
+  char *cont; /* cont[i]: line i+1 continues the value above */
+  entry *ent;
+  int nent, cap;
+  header *hdr;
+  int nhdr;
+  int nomem;
+  /* the first error in file order */
+  int err_line;
+  char msg[2048];
+  /* per key: where it was seen (0: not given) and its converted value */
+  int seen[DECK_MAX_KEYS];
+  const char *given[DECK_MAX_KEYS]; /* the value text, for messages */
+  char *pathv[DECK_MAX_KEYS];       /* K_PATH: the path resolved against the deck's directory */
+  double val[DECK_MAX_KEYS];
+  long ival[DECK_MAX_KEYS];
+  int choice[DECK_MAX_KEYS];
+  double times[SL_MAX_OUTPUTS];
+  size_t ntimes;
+  ut_system *units;
+  /* --set overrides (add_sets): sets[i] is entered at the pseudo line
+   * nlines + 1 + i, past the file's last line, so it is checked after the
+   * file's entries and deck_fail() names it instead of a file line */
+  const char *const *sets;
+  int nsets;
+} ctx;
+
+/* the size of a K_PATH field of sl_params */
+#define DECK_PATH_CAP sizeof(((sl_params *)0)->initial_file)
+
+/* The table index of [section] key: the section is part of the name, so a key
+ * of one section never stands for a same-named key of another ([initial] shape,
+ * [substrate] type).  Every name used is in the table; a misspelt one is a
+ * programming error caught by the tests (index -1 would be out of bounds). */
+#define K(section, name) deck_key_index(section, name)
+
+static inline const char *deck_skip_blank(const char *s)
+{
+  while (isspace((unsigned char)*s)) s++;
+  return s;
+}
+
+/* ------------------------------------------- deck_keys.c: the table itself */
+
+typedef struct {
+  const char *name;
+  int required;
+} deck_section;
+
+/* Which [initial] keys go with which shape: each key of a shape-bound key is
+ * refused with the other shapes; required ones are an error when missing. */
+typedef struct {
+  const char *key;
+  unsigned shapes; /* bit s: allowed with shape s (sl_initial_shape) */
+  int required;    /* 1: required with those shapes */
+} deck_shape_key;
+
+extern const key_def deck_keys[];
+extern const size_t deck_nkeys;
+extern const deck_section deck_sections[]; /* in the order deck.ini and --help list them */
+extern const size_t deck_nsections;
+extern const deck_shape_key deck_shape_keys[];
+extern const size_t deck_nshape_keys;
+
+/* The table index of [section] key, or -1. */
+int deck_key_index(const char *section, const char *key);
+/* The index of section in deck_sections, or -1. */
+int deck_section_index(const char *section);
+/* For messages: "a length"; an example value "120 nm" ("" for no unit). */
+const char *deck_kind_noun(kind k);
+const char *deck_kind_example(kind k);
+/* For --help: "length". */
+const char *deck_kind_word(kind k);
+/* "> 0", "in [1e-12, 0.1]", ">= 1", "" (no range). */
+void deck_range_text(const key_def *d, char *buf, size_t n);
+/* 1 if v is in d's range. */
+int deck_in_range(const key_def *d, double v);
+/* The word number i of "a|b|c" into buf ("?" for none). */
+void deck_choice_word(const char *choices, int i, char *buf, size_t n);
+
+/* ---------------------------------------------------- deck.c: the context */
+
+/* Remember an error at line (DECK_NO_LINE for the whole file) unless one at an
+ * earlier line is already known.  The message gets "FILE:LINE: " in front
+ * ("--set S.K=V: " for an override's pseudo line). */
+void deck_fail(ctx *c, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* A copy of s, or NULL with c->nomem set. */
+char *deck_dup_str(ctx *c, const char *s);
+
+#endif
