@@ -33,6 +33,9 @@
  *   deck_keys.c    the table: sections, keys, kinds, choices, defaults,
  *                  ranges, help; the lookups K(section, key) and
  *                  sl_deck_choice_name, sl_deck_defaults
+ *   deck_units.c   UDUNITS-2: the cached unit system, converters, the
+ *                  pure-scale check, one "number unit" value
+ *                  (sl_deck_unit_factor, sl_deck_parse_quantity)
  *   deck.c         (this file) the load context and errors, step 3, and the
  *                  entry points sl_deck_load, sl_deck_load_set, sl_deck_value
  */
@@ -431,241 +434,18 @@ static void deck_add_sets(ctx *c, char *note, size_t note_len)
 
 /* ----------------------------------------------- step 3: value conversion */
 
-/* Values in the SI unit.  UDUNITS multiplies by the factor, and 1e-9 is not a
- * double, so 120 nm would become 1.2000000000000002e-07 m; dividing by the
- * integer 1e9 instead rounds once and gives the double nearest to 1.2e-7
- * (deck_unit_factor below returns that integer as div). */
-
-/* Why the conversion of a unit to SI is not a pure scale x -> a x (a > 0),
- * into why (empty when it is one).  ut_are_convertible also accepts, for a
- * length, units with an origin ('nm @ 5', 'nm since 2000', 'nm from 100':
- * x -> a x + b) and logarithmic units ('log(re 1 nm)': x -> r 10^x); a deck
- * value must not depend on such a choice of zero or be an exponent.  The
- * test is on the converter itself (cv(0) = 0, cv(2) = 2 cv(1) to rounding,
- * cv(1) > 0), so nothing that is not a scale passes, however UDUNITS-2
- * builds it; the visitor only names the kind of unit for the message. */
-typedef struct {
-  char *why;
-  size_t n;
-} scale_why;
-
-static ut_status why_basic(const ut_unit *u, void *a)
-{
-  (void)u;
-  (void)a;
-  return UT_SUCCESS;
-}
-
-static ut_status why_product(const ut_unit *u, int count, const ut_unit *const *b,
-                             const int *pw, void *a)
-{
-  (void)u, (void)count, (void)b, (void)pw, (void)a;
-  return UT_SUCCESS;
-}
-
-static ut_status why_galilean(const ut_unit *u, double scale, const ut_unit *under,
-                              double offset, void *a)
-{
-  (void)u, (void)under;
-  scale_why *w = a;
-  if (offset != 0.0)
-    snprintf(w->why, w->n, "an offset unit: its zero is shifted by %.6g of the underlying "
-             "unit", offset);
-  else if (!(scale > 0.0))
-    snprintf(w->why, w->n, "a unit with a negative scale (%.6g)", scale);
-  return UT_SUCCESS;
-}
-
-static ut_status why_timestamp(const ut_unit *u, const ut_unit *tu, double origin, void *a)
-{
-  (void)u, (void)tu, (void)origin;
-  scale_why *w = a;
-  snprintf(w->why, w->n, "a timestamp unit: a date, not a duration");
-  return UT_SUCCESS;
-}
-
-static ut_status why_log(const ut_unit *u, double base, const ut_unit *ref, void *a)
-{
-  (void)u, (void)ref;
-  scale_why *w = a;
-  snprintf(w->why, w->n, "a logarithmic unit (base %.6g): the number would be an exponent",
-           base);
-  return UT_SUCCESS;
-}
-
-/* What makes given not a plain scaled unit (offset, timestamp, logarithm,
- * negative scale), or "" for a plain one. */
-static void unit_kind_why(const ut_unit *given, char *why, size_t n)
-{
-  why[0] = '\0';
-  scale_why w = {why, n};
-  ut_visitor v = {why_basic, why_product, why_galilean, why_timestamp, why_log};
-  ut_accept_visitor(given, &v, &w);
-}
-
-static void not_a_scale(const ut_unit *given, cv_converter *cv, char *why, size_t n)
-{
-  why[0] = '\0';
-  double c0 = cv_convert_double(cv, 0.0), c1 = cv_convert_double(cv, 1.0),
-         c2 = cv_convert_double(cv, 2.0);
-  if (c0 == 0.0 && c1 > 0.0 && isfinite(c1) && isfinite(c2) &&
-      fabs(c2 - 2.0 * c1) <= 8.0 * DBL_EPSILON * c2)
-    return;
-  unit_kind_why(given, why, n);
-  if (!why[0])
-    snprintf(why, n, "its conversion is not a multiple: 0 -> %.6g, 1 -> %.6g, 2 -> %.6g",
-             c0, c1, c2);
-}
-
-typedef enum { U_OK, U_UNKNOWN, U_DIMENSION, U_NOT_SCALE, U_NOMEM } unit_status;
-
-/* The scale of the unit text u (trimmed) to the SI unit si: a value x in u is
- * x * mul / div in si, with div an integer when 1/scale is one (convert()),
- * else mul the scale and div 1.  U_DIMENSION and U_NOT_SCALE say why in why
- * (U_DIMENSION: "" unless u is an offset, timestamp or logarithmic unit). */
-static unit_status deck_unit_factor(ut_system *sys, const char *u, const char *si_text, double *mul,
-                               double *div, char *why, size_t n)
-{
-  why[0] = '\0';
-  ut_unit *given = ut_parse(sys, u, UT_UTF8);
-  if (!given) return U_UNKNOWN;
-  ut_unit *si = ut_parse(sys, si_text, UT_ASCII);
-  if (!si) {
-    ut_free(given);
-    return U_NOMEM;
-  }
-  unit_status st = U_OK;
-  if (!ut_are_convertible(given, si)) {
-    unit_kind_why(given, why, n); /* 's @ 3' is a date: say so */
-    st = U_DIMENSION;
-  } else {
-    cv_converter *cv = ut_get_converter(given, si);
-    if (!cv) {
-      st = U_NOMEM;
-    } else {
-      not_a_scale(given, cv, why, n);
-      if (why[0]) {
-        st = U_NOT_SCALE;
-      } else {
-        /* the same arithmetic as convert(): x * f for an integer f, x / r
-         * when 1/f is the integer r */
-        double f = cv_convert_double(cv, 1.0), inv = 1.0 / f, r = nearbyint(inv);
-        *mul = f;
-        *div = 1.0;
-        if (!(f >= 1 && f < 9007199254740992.0 && f == nearbyint(f)) && f < 1 &&
-            r < 9007199254740992.0 && fabs(inv - r) <= 1e-12 * r) {
-          *mul = 1.0;
-          *div = r;
-        }
-      }
-      cv_free(cv);
-    }
-  }
-  ut_free(si);
-  ut_free(given);
-  return st;
-}
-
-/* Read "<number> <unit>" of the given kind into SI.  Returns 0 or fails with
- * a message about item (the text shown as "got '...'"). */
+/* Read "<number> <unit>" of d's kind into SI (deck_quantity).  Returns 0 or
+ * fails with a message about item (the text shown as "got '...'"). */
 static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
                           double *out)
 {
-  const char *s = deck_skip_blank(item);
-  char *end;
-  errno = 0;
-  double x = strtod(s, &end);
-  const char *noun = deck_kind_noun(d->kind);
-  int dimensional = d->unit[0] != '\0';
-  /* strtod also reads C99 hex floats ("0x10" = 16): a deck is decimal. */
-  const char *digits = s + (*s == '+' || *s == '-');
-  if (end != s && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
-    deck_fail(c, line, "[%s] %s: expected a decimal number, got '%s' (hexadecimal)",
-         d->section, d->key, item);
-    return -1;
-  }
-  if (end == s) {
-    if (dimensional)
-      deck_fail(c, line, "[%s] %s: expected %s: a number and a unit (e.g. '%s'), got '%s'",
-           d->section, d->key, noun, deck_kind_example(d->kind), item);
-    else
-      deck_fail(c, line, "[%s] %s: expected %s, got '%s'", d->section, d->key, noun,
-           item);
-    return -1;
-  }
-  if (errno == ERANGE && isfinite(x) && fabs(x) < 1.0) {
-    deck_fail(c, line, "[%s] %s: expected a number of at least %.3g in magnitude, "
-         "got '%s' (it underflows double precision)", d->section, d->key, DBL_MIN,
-         item);
-    return -1;
-  }
-  if (!isfinite(x) || errno == ERANGE) {
-    deck_fail(c, line, "[%s] %s: expected a finite number, got '%s'", d->section,
-         d->key, item);
-    return -1;
-  }
-  const char *u = deck_skip_blank(end);
-  if (!dimensional) {
-    if (*u) {
-      deck_fail(c, line, "[%s] %s: expected %s without a unit, got '%s'", d->section,
-           d->key, noun, item);
-      return -1;
-    }
-    *out = x;
-    return 0;
-  }
-  if (!*u) {
-    deck_fail(c, line,
-         "[%s] %s: expected %s with a unit (e.g. '%s'), got '%s' (no unit)",
-         d->section, d->key, noun, deck_kind_example(d->kind), item);
-    return -1;
-  }
-  char ubuf[4 * DECK_MAX_LINE];
-  if (strlen(u) >= sizeof ubuf) {
-    deck_fail(c, line, "[%s] %s: expected a unit of a few characters, got %zu",
-         d->section, d->key, strlen(u));
-    return -1;
-  }
-  snprintf(ubuf, sizeof ubuf, "%s", u);
-  ut_trim(ubuf, UT_UTF8);
-  double mul = 1.0, div = 1.0;
-  char why[160];
-  switch (deck_unit_factor(c->units, ubuf, d->unit, &mul, &div, why, sizeof why)) {
-  case U_NOMEM:
-    c->nomem = 1; /* the SI units of the table always parse */
-    return -1;
-  case U_UNKNOWN:
-    deck_fail(c, line, "[%s] %s: expected %s with a unit (e.g. '%s'), got '%s' "
-         "(unknown unit '%s')",
-         d->section, d->key, noun, deck_kind_example(d->kind), item, ubuf);
-    return -1;
-  case U_DIMENSION: {
-    char note[sizeof ubuf + 200] = "";
-    if (why[0]) snprintf(note, sizeof note, " ('%s' is %s)", ubuf, why);
-    deck_fail(c, line, "[%s] %s: expected %s (a unit convertible to %s), got '%s'%s",
-         d->section, d->key, noun, d->unit, item, note);
-    return -1;
-  }
-  case U_NOT_SCALE:
-    deck_fail(c, line, "[%s] %s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
-         "got '%s' ('%s' is %s)",
-         d->section, d->key, noun, d->unit, deck_kind_example(d->kind), item, ubuf, why);
-    return -1;
-  case U_OK: break;
-  }
-  *out = x * mul / div;
-  if (!isfinite(*out)) {
-    deck_fail(c, line, "[%s] %s: expected a finite value, got '%s'", d->section, d->key, item);
-    return -1;
-  }
-  if (*out != 0.0 && fabs(*out) < DBL_MIN) {
-    /* '1e-300 fm' is 1e-315 m, subnormal: > 0 but zero for the solver */
-    deck_fail(c, line, "[%s] %s: expected a value of at least %.3g %s in magnitude, "
-         "got '%s' (%.3g %s, below double precision's normal range)",
-         d->section, d->key, DBL_MIN, d->unit, item, *out, d->unit);
-    return -1;
-  }
-  return 0;
+  char subject[160], msg[1536];
+  snprintf(subject, sizeof subject, "[%s] %s", d->section, d->key);
+  int rc = deck_quantity(c->units, subject, deck_kind_noun(d->kind), deck_kind_example(d->kind),
+                         d->unit, item, out, msg, sizeof msg);
+  if (rc == -2) c->nomem = 1;
+  else if (rc) deck_fail(c, line, "%s", msg);
+  return rc ? -1 : 0;
 }
 
 static int check_range(ctx *c, const key_def *d, double v, const char *item,
@@ -1091,61 +871,6 @@ static void deck_apply(const ctx *c, sl_params *p)
 }
 
 /* --------------------------------------------------------------- public */
-
-/* The UDUNITS-2 database, read once per process: ut_read_xml parses several
- * XML files (16 ms here, 75 ms under ASan), which dominated a `check` and
- * throttled fuzzing to ~10 decks/s.  Freed by sl_deck_finalize(). */
-static ut_system *cached_units;
-
-static ut_system *deck_units_system(void)
-{
-  if (!cached_units) cached_units = ut_read_xml(NULL);
-  return cached_units;
-}
-
-int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *div, char *why,
-                        size_t nwhy)
-{
-  if (!unit || !si || !mul || !div || !why || nwhy == 0)
-    SL_ERROR(SL_ERR_INVALID, "sl_deck_unit_factor: NULL argument");
-  char ubuf[256];
-  if (strlen(unit) >= sizeof ubuf) {
-    snprintf(why, nwhy, "a unit of %zu bytes (at most %zu)", strlen(unit), sizeof ubuf - 1);
-    return SL_ERR_INVALID;
-  }
-  snprintf(ubuf, sizeof ubuf, "%s", unit);
-  ut_trim(ubuf, UT_UTF8);
-  ut_error_message_handler old = ut_set_error_message_handler(ut_ignore);
-  ut_system *sys = deck_units_system();
-  int rc = SL_OK;
-  if (!sys) {
-    int st = (int)ut_get_status();
-    ut_set_error_message_handler(old);
-    SL_ERROR(SL_ERR_LIB, "cannot load the UDUNITS-2 unit database (ut_read_xml status %d)", st);
-  }
-  char w[160];
-  switch (deck_unit_factor(sys, ubuf, si, mul, div, w, sizeof w)) {
-  case U_OK: why[0] = '\0'; break;
-  case U_NOMEM: rc = SL_ERR_NOMEM; snprintf(why, nwhy, "out of memory"); break;
-  case U_UNKNOWN: rc = SL_ERR_INVALID; snprintf(why, nwhy, "unknown unit '%s'", ubuf); break;
-  case U_DIMENSION:
-    rc = SL_ERR_INVALID;
-    snprintf(why, nwhy, "'%s' is not convertible to %s%s%s", ubuf, si, w[0] ? ": " : "", w);
-    break;
-  case U_NOT_SCALE:
-    rc = SL_ERR_INVALID;
-    snprintf(why, nwhy, "'%s' is not a multiple of %s: %s", ubuf, si, w);
-    break;
-  }
-  ut_set_error_message_handler(old);
-  return rc;
-}
-
-void sl_deck_finalize(void)
-{
-  if (cached_units) ut_free_system(cached_units);
-  cached_units = NULL;
-}
 
 int sl_deck_load(const char *path, sl_params *p)
 {

@@ -168,4 +168,23 @@ void deck_fail(ctx *c, int line, const char *fmt, ...) __attribute__((format(pri
 /* A copy of s, or NULL with c->nomem set. */
 char *deck_dup_str(ctx *c, const char *s);
 
+/* ---------------------------------------------------- deck_units.c: units */
+
+/* The process-wide UDUNITS-2 unit system (read on first use, freed by
+ * sl_deck_finalize), or NULL if the database cannot be read (ut_get_status).
+ * The caller silences UDUNITS' messages (ut_set_error_message_handler). */
+ut_system *deck_units_system(void);
+
+/* Read "<number> <unit>" into SI by the deck's rules for one value: a decimal
+ * number (strtod, not hexadecimal) that neither overflows nor underflows,
+ * then, unless si is "" (dimensionless: no unit allowed), a UDUNITS-2 unit
+ * convertible to si whose conversion is a pure scale, and a result that is
+ * finite and zero or of normal size.  subject names the value in the message
+ * ("[film] h1", "--scale"), noun and example say what is expected ("a
+ * length", "120 nm").  Returns 0 with *out set; -1 with the message
+ * "SUBJECT: expected ..., got 'ITEM'..." in msg (nmsg bytes); -2 out of memory
+ * (or si does not parse). */
+int deck_quantity(ut_system *sys, const char *subject, const char *noun, const char *example,
+                  const char *si, const char *item, double *out, char *msg, size_t nmsg);
+
 #endif
