@@ -33,6 +33,7 @@
  *   deck_keys.c    the table: sections, keys, kinds, choices, defaults,
  *                  ranges, help; the lookups K(section, key) and
  *                  sl_deck_choice_name, sl_deck_defaults
+ *   deck_text.c    step 1: the file's bytes and lines
  *   deck_units.c   UDUNITS-2: the cached unit system, converters, the
  *                  pure-scale check, one "number unit" value
  *                  (sl_deck_unit_factor, sl_deck_parse_quantity)
@@ -58,8 +59,6 @@
 #include "deck_internal.h"
 #include "sl_error.h"
 #include "sl_text.h"
-
-#define MAX_FILE (1L << 20)
 
 /* Remember an error at line (DECK_NO_LINE for the whole file) unless one at an
  * earlier line is already known.  The message gets "FILE:LINE: " in front. */
@@ -104,190 +103,6 @@ static void ctx_free(ctx *c)
   free(c->hdr);
   for (size_t k = 0; k < deck_nkeys; k++) free(c->pathv[k]);
   /* c->units is the process-wide system (deck_units_system()): not freed here */
-}
-
-/* ------------------------------------------------ step 1: text and lines */
-
-/* The section and key a raw line is about, for messages ("[time] outputs: "),
- * or "" when the line has no '=' before any comment (an over-long comment
- * line has no key: "# a = b" or "; a = b" must not name one). */
-static void line_topic(const char *raw, size_t len, const char *section,
-                       char *buf, size_t n)
-{
-  const char *hash = memchr(raw, '#', len);
-  if (hash) len = (size_t)(hash - raw);
-  const char *eq = memchr(raw, '=', len);
-  buf[0] = '\0';
-  if (!eq) return;
-  const char *a = raw, *b = eq;
-  while (a < b && isspace((unsigned char)*a)) a++;
-  if (a < b && *a == ';') return;
-  while (b > a && isspace((unsigned char)b[-1])) b--;
-  int klen = (int)(b - a) > 64 ? 64 : (int)(b - a);
-  snprintf(buf, n, "[%s] %.*s: ", section, klen, a);
-}
-
-static int deck_read_file(ctx *c, char **text, size_t *len)
-{
-  FILE *f = fopen(c->path, "rb");
-  if (!f) {
-    deck_fail(c, DECK_NO_LINE, "cannot open the deck: %s", strerror(errno));
-    return -1;
-  }
-  size_t cap = 4096, n = 0;
-  char *buf = malloc(cap);
-  if (!buf) {
-    fclose(f);
-    c->nomem = 1;
-    return -1;
-  }
-  for (;;) {
-    if (n == cap) {
-      if ((long)cap > MAX_FILE) break;
-      char *b2 = realloc(buf, cap * 2);
-      if (!b2) {
-        free(buf);
-        fclose(f);
-        c->nomem = 1;
-        return -1;
-      }
-      buf = b2;
-      cap *= 2;
-    }
-    size_t got = fread(buf + n, 1, cap - n, f);
-    n += got;
-    if (got == 0) break;
-  }
-  int bad = ferror(f);
-  fclose(f);
-  if (bad) {
-    free(buf);
-    deck_fail(c, DECK_NO_LINE, "cannot read the deck");
-    return -1;
-  }
-  if ((long)n > MAX_FILE) {
-    free(buf);
-    deck_fail(c, DECK_NO_LINE, "expected a deck of at most %ld bytes, got a larger file",
-         MAX_FILE);
-    return -1;
-  }
-  *text = buf;
-  *len = n;
-  return 0;
-}
-
-/* Split the text into cleaned lines: comments after '#' removed, trailing
- * blanks removed, indented key lines and section lines un-indented (so that
- * inih's multi-line rule applies only to real continuation lines). */
-static int deck_check_text(ctx *c, const char *text, size_t len)
-{
-  int lineno = 1, col = 1;
-  for (size_t i = 0; i < len;) {
-    if (text[i] == '\0') {
-      deck_fail(c, lineno,
-           "expected a text deck, got a binary file (NUL byte in column %d)",
-           col);
-      return -1;
-    }
-    int l = sl_text_utf8_len((const unsigned char *)text + i, len - i);
-    if (!l) {
-      deck_fail(c, lineno,
-           "expected a UTF-8 text deck, got a binary file (invalid byte 0x%02X "
-           "in column %d)",
-           (unsigned)(unsigned char)text[i], col);
-      return -1;
-    }
-    if (text[i] == '\n') lineno++, col = 0;
-    i += (size_t)l;
-    col++;
-  }
-  return 0;
-}
-
-static int deck_split_lines(ctx *c, const char *text, size_t len)
-{
-  size_t pos = 0;
-  /* A UTF-8 byte order mark is allowed, as inih allows it. */
-  if (len >= 3 && !memcmp(text, "\xEF\xBB\xBF", 3)) pos = 3;
-  int cap = 64, lineno = 0, content = 0;
-  char section[64] = "";
-  c->lines = malloc((size_t)cap * sizeof *c->lines);
-  c->cont = malloc((size_t)cap);
-  if (!c->lines || !c->cont) return c->nomem = 1, -1;
-  while (pos < len) {
-    const char *raw = text + pos;
-    const char *nl = memchr(raw, '\n', len - pos);
-    size_t rlen = nl ? (size_t)(nl - raw) : len - pos;
-    pos += rlen + (nl ? 1 : 0);
-    lineno++;
-    size_t clen = rlen;
-    if (clen && raw[clen - 1] == '\r') clen--;
-    char *line = malloc(DECK_MAX_LINE + 2);
-    if (!line) return c->nomem = 1, -1;
-    if (c->nlines == cap) {
-      cap *= 2;
-      char **l2 = realloc(c->lines, (size_t)cap * sizeof *l2);
-      if (l2) c->lines = l2;
-      char *c2 = realloc(c->cont, (size_t)cap);
-      if (c2) c->cont = c2;
-      if (!l2 || !c2) {
-        free(line);
-        return c->nomem = 1, -1;
-      }
-    }
-    c->lines[c->nlines] = line;
-    c->cont[c->nlines] = 0;
-    c->nlines++;
-    line[0] = '\0';
-    if (clen > DECK_MAX_LINE) {
-      char topic[96];
-      line_topic(raw, clen, section, topic, sizeof topic);
-      deck_fail(c, lineno,
-           "%sexpected a line of at most %d bytes, got %zu bytes "
-           "(split a long value over indented continuation lines)",
-           topic, DECK_MAX_LINE, clen);
-      continue; /* parse the rest; the first error in file order wins */
-    }
-    memcpy(line, raw, clen);
-    line[clen] = '\0';
-    char *hash = strchr(line, '#');
-    if (hash) *hash = '\0';
-    size_t e = strlen(line);
-    while (e && isspace((unsigned char)line[e - 1])) line[--e] = '\0';
-    size_t s = 0;
-    while (isspace((unsigned char)line[s])) s++;
-    if (!line[s]) continue;
-    if (line[s] == ';') continue; /* inih's own comment character */
-    content = 1;
-    if (line[s] == '[' || strchr(line + s, '=') || strchr(line + s, ':')) {
-      memmove(line, line + s, e - s + 1);
-      if (line[0] == '[') {
-        const char *close = strchr(line, ']');
-        size_t nlen = close ? (size_t)(close - line - 1) : strlen(line) - 1;
-        if (nlen >= sizeof section) nlen = sizeof section - 1;
-        memcpy(section, line + 1, nlen);
-        section[nlen] = '\0';
-        header *h2 = realloc(c->hdr, (size_t)(c->nhdr + 1) * sizeof *h2);
-        if (!h2) return c->nomem = 1, -1;
-        c->hdr = h2;
-        c->hdr[c->nhdr].name = deck_dup_str(c, section);
-        c->hdr[c->nhdr].line = lineno;
-        c->nhdr++;
-        if (c->nomem) return -1;
-        if (!close)
-          deck_fail(c, lineno, "expected a section header '[name]', got '%s'", line);
-      }
-    } else if (s > 0) {
-      c->cont[c->nlines - 1] = 1;
-    }
-  }
-  if (!content) {
-    deck_fail(c, DECK_NO_LINE,
-         "expected a deck with [film], [substrate] and [time] sections, got "
-         "an empty file (only blanks and comments)");
-    return -1;
-  }
-  return 0;
 }
 
 /* --------------------------------------------------- step 2: inih pass */

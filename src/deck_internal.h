@@ -187,4 +187,16 @@ ut_system *deck_units_system(void);
 int deck_quantity(ut_system *sys, const char *subject, const char *noun, const char *example,
                   const char *si, const char *item, double *out, char *msg, size_t nmsg);
 
+/* ----------------------------------------- deck_text.c: step 1, the text */
+
+/* The whole file c->path into a new buffer *text (*len bytes); 0, or -1 with
+ * the error recorded (or c->nomem). */
+int deck_read_file(ctx *c, char **text, size_t *len);
+/* No NUL byte and valid UTF-8; 0, or -1 with the error at its line. */
+int deck_check_text(ctx *c, const char *text, size_t len);
+/* The cleaned lines into c->lines, c->cont and the section headers into
+ * c->hdr; 0, or -1 (empty deck, out of memory).  Over-long lines are errors
+ * but do not stop the split. */
+int deck_split_lines(ctx *c, const char *text, size_t len);
+
 #endif
