@@ -199,4 +199,13 @@ int deck_check_text(ctx *c, const char *text, size_t len);
  * but do not stop the split. */
 int deck_split_lines(ctx *c, const char *text, size_t len);
 
+/* ------------------------------------------ deck_ini.c: step 2, the entries */
+
+/* Run inih over c->lines, appending the entries to c->ent; a line inih cannot
+ * read is an error at that line. */
+void deck_ini_parse(ctx *c);
+/* Enter c->sets as entries past the file's last line (sl_deck_load_set),
+ * with notes of dropped deck keys appended to note (may be NULL). */
+void deck_add_sets(ctx *c, char *note, size_t note_len);
+
 #endif

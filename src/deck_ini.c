@@ -1,0 +1,167 @@
+/*
+ * deck_ini.c - step 2 of loading a deck: the inih glue.  inih reads the
+ * cleaned lines of deck_text.c through our reader (which also counts lines,
+ * since Debian's inih is built without INI_HANDLER_LINENO) and hands each
+ * "key = value" to the handler, which appends (section, key, value, line) to
+ * the entries, joining continuation lines to the value above.  The command
+ * line's --set overrides become entries too (deck_add_sets).
+ */
+#include <ctype.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ini.h>
+
+#include "deck_internal.h"
+
+/* --------------------------------------------------- step 2: inih pass */
+
+static char *reader(char *str, int num, void *stream)
+{
+  ctx *c = stream;
+  if (c->next >= c->nlines) return NULL;
+  const char *l = c->lines[c->next++];
+  /* lines are at most DECK_MAX_LINE characters, which inih's buffer holds */
+  snprintf(str, (size_t)num, "%s\n", l);
+  return str;
+}
+
+/* Append (section, key, value, line) to the entries; 1, or 0 out of memory. */
+static int add_entry(ctx *c, const char *section, const char *name,
+                     const char *value, int line)
+{
+  if (c->nent == c->cap) {
+    int cap = c->cap ? 2 * c->cap : 32;
+    entry *e2 = realloc(c->ent, (size_t)cap * sizeof *e2);
+    if (!e2) return c->nomem = 1, 0;
+    c->ent = e2;
+    c->cap = cap;
+  }
+  entry *e = &c->ent[c->nent];
+  e->section = deck_dup_str(c, section);
+  e->key = deck_dup_str(c, name);
+  e->value = deck_dup_str(c, value);
+  e->line = line;
+  c->nent++;
+  return c->nomem ? 0 : 1;
+}
+
+static int handler(void *user, const char *section, const char *name,
+                   const char *value)
+{
+  ctx *c = user;
+  int line = c->next; /* the line inih is working on */
+  if (c->cont[line - 1] && c->nent > 0) {
+    entry *e = &c->ent[c->nent - 1];
+    size_t a = strlen(e->value), b = strlen(value);
+    char *v = realloc(e->value, a + b + 2);
+    if (!v) return c->nomem = 1, 0;
+    v[a] = ' ';
+    memcpy(v + a + 1, value, b + 1);
+    e->value = v;
+    return 1;
+  }
+  return add_entry(c, section, name, value, line);
+}
+
+/* ------------------------------------- step 2b: command-line overrides */
+
+/* Do keys a and b of one section state the same fact?  mu and E are one
+ * modulus; outputs and first/last/count are one list of times. */
+static int same_fact(const char *a, const char *b)
+{
+  if (!strcmp(a, b)) return 1;
+  int am = !strcmp(a, "mu") || !strcmp(a, "E"), bm = !strcmp(b, "mu") || !strcmp(b, "E");
+  if (am && bm) return 1;
+  int at = !strcmp(a, "outputs"), bt = !strcmp(b, "outputs");
+  int al = !strcmp(a, "first") || !strcmp(a, "last") || !strcmp(a, "count");
+  int bl = !strcmp(b, "first") || !strcmp(b, "last") || !strcmp(b, "count");
+  return (at && bl) || (al && bt);
+}
+
+/* s[0..n) without surrounding blanks into buf; 0, or -1 if it does not fit. */
+static int trimmed(const char *s, size_t n, char *buf, size_t len)
+{
+  while (n && isspace((unsigned char)*s)) s++, n--;
+  while (n && isspace((unsigned char)s[n - 1])) n--;
+  if (n >= len) return -1;
+  memcpy(buf, s, n);
+  buf[n] = '\0';
+  return 0;
+}
+
+/* Enter each "section.key=value" of c->sets as the deck line "key = value" of
+ * [section] would be entered (then converted and checked like it), at the
+ * pseudo line nlines + 1 + i.  A set replaces the deck's line of its key and
+ * of keys stating the same fact (same_fact); substrate.type=rigid also drops
+ * the deck's other [substrate] keys, which a rigid substrate does not allow.
+ * A set that drops keys other than its own appends one "note: ..." line to
+ * note (if not NULL). */
+void deck_add_sets(ctx *c, char *note, size_t note_len)
+{
+  for (int i = 0; i < c->nsets; i++) {
+    int line = c->nlines + 1 + i;
+    const char *s = c->sets[i];
+    const char *eq = strchr(s, '=');
+    const char *dot = eq ? memchr(s, '.', (size_t)(eq - s)) : NULL;
+    char sec[64], key[64], val[DECK_MAX_LINE + 1];
+    if (!dot || trimmed(s, (size_t)(dot - s), sec, sizeof sec) ||
+        trimmed(dot + 1, (size_t)(eq - dot - 1), key, sizeof key) || !sec[0] || !key[0]) {
+      deck_fail(c, line, "expected section.key=value (e.g. substrate.mu=10 kPa), got '%s'", s);
+      return;
+    }
+    if (trimmed(eq + 1, strlen(eq + 1), val, sizeof val)) {
+      deck_fail(c, line, "[%s] %s: expected a value of at most %d bytes, got %zu", sec, key,
+           DECK_MAX_LINE, strlen(eq + 1));
+      return;
+    }
+    if (deck_section_index(sec) < 0) {
+      char known[128] = "";
+      for (size_t j = 0; j < deck_nsections; j++)
+        snprintf(known + strlen(known), sizeof known - strlen(known), "%s[%s]",
+                 j ? ", " : "", deck_sections[j].name);
+      deck_fail(c, line, "[%s]: expected one of the sections %s, got unknown section '[%s]'",
+           sec, known, sec);
+      return;
+    }
+    for (int j = 0; j < c->nent; j++)
+      if (c->ent[j].line > c->nlines && !strcmp(c->ent[j].section, sec) &&
+          !strcmp(c->ent[j].key, key)) {
+        deck_fail(c, line, "[%s] %s: expected each key once, got it again (--set %s)", sec, key,
+             c->sets[c->ent[j].line - c->nlines - 1]);
+        return;
+      }
+    int rigid = !strcmp(sec, "substrate") && !strcmp(key, "type") && !strcmp(val, "rigid");
+    char dropped[256] = "";
+    for (int j = 0; j < c->nent;) {
+      entry *e = &c->ent[j];
+      if (e->line > c->nlines || strcmp(e->section, sec) ||
+          !(same_fact(key, e->key) || (rigid && strcmp(e->key, "type")))) {
+        j++;
+        continue;
+      }
+      if (strcmp(e->key, key))
+        snprintf(dropped + strlen(dropped), sizeof dropped - strlen(dropped), "%s%s (line %d)",
+                 dropped[0] ? ", " : "", e->key, e->line);
+      free(e->section);
+      free(e->key);
+      free(e->value);
+      memmove(e, e + 1, (size_t)(c->nent - j - 1) * sizeof *e);
+      c->nent--;
+    }
+    if (dropped[0] && note)
+      snprintf(note + strlen(note), note_len - strlen(note),
+               "note: --set %s: dropped the deck's [%s] %s\n", s, sec, dropped);
+    if (!add_entry(c, sec, key, val, line)) return;
+  }
+}
+
+void deck_ini_parse(ctx *c)
+{
+  int syntax = ini_parse_stream(reader, c, handler, c);
+  if (c->nomem) return;
+  if (syntax > 0)
+    deck_fail(c, syntax, "expected 'key = value', '[section]' or a comment, got '%s'",
+              c->lines[syntax - 1]);
+}
