@@ -208,4 +208,14 @@ void deck_ini_parse(ctx *c);
  * with notes of dropped deck keys appended to note (may be NULL). */
 void deck_add_sets(ctx *c, char *note, size_t note_len);
 
+/* ------------------------------- deck_check.c: steps 4 and 5, and applying */
+
+/* The rules over several keys, on the converted values in c. */
+void deck_cross_checks(ctx *c);
+/* Copy every given value of c into p (which holds the defaults). */
+void deck_apply(const ctx *c, sl_params *p);
+/* Combinations of valid values in p (applied from c) that leave the model or
+ * double precision; errors at the lines of c. */
+void deck_physical_checks(ctx *c, const sl_params *p);
+
 #endif
