@@ -123,11 +123,14 @@ stress-output: $(BIN)/softlevel
 FUZZ_SECONDS ?= 600
 FUZZ_CC      ?= clang
 FUZZ_DIR     := build-fuzz
-$(FUZZ_DIR)/fuzz_deck: tests/fuzz/fuzz_deck.c src/deck.c src/error.c $(HEADERS) | $(BUILD)/.deps
+# The deck module's sources (src/deck.c says which file does what) and what
+# they call: the fuzzer links exactly these, so a new deck file goes here.
+DECK_SRC := $(wildcard src/deck*.c) src/text.c src/error.c
+$(FUZZ_DIR)/fuzz_deck: tests/fuzz/fuzz_deck.c $(DECK_SRC) $(HEADERS) | $(BUILD)/.deps
 	@mkdir -p $(FUZZ_DIR)
 	$(FUZZ_CC) -std=c11 -g -O1 -D_XOPEN_SOURCE=700 -Iinclude \
 	  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-	  tests/fuzz/fuzz_deck.c src/deck.c src/error.c -o $@ -linih -ludunits2 -lm
+	  tests/fuzz/fuzz_deck.c $(DECK_SRC) -o $@ -linih -ludunits2 -lm
 
 # The working corpus (build-fuzz/corpus) grows between runs; the seeds are
 # read only.  -max_len: decks are small; -timeout: a deck taking 5 s is a bug.
