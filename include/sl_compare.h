@@ -49,9 +49,11 @@ typedef struct {
 int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
                     FILE *out);
 
-/* A length for --scale: a positive number, optional blanks, and one of the
- * units m, mm, um (or µm), nm, pm ("120nm", "0.12 um").  SL_OK and *m in
- * metres, or SL_ERR_USAGE with a message quoting text. */
+/* A length for --scale, read as a deck length is (sl_deck_parse_quantity: a
+ * number and any UDUNITS-2 length unit that is a pure multiple of m, e.g.
+ * "120nm", "0.12 micrometer", "1200 angstrom"), and > 0.  SL_OK and *m in
+ * metres, or SL_ERR_USAGE with a message naming --scale and quoting text
+ * (*m untouched); SL_ERR_LIB without the unit database, SL_ERR_NOMEM. */
 int sl_compare_parse_length(const char *text, double *m);
 
 #endif

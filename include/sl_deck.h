@@ -53,6 +53,20 @@ int sl_deck_load(const char *path, sl_params *p);
 int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *div, char *why,
                         size_t nwhy);
 
+/* One quantity "<number> <unit>" (text, e.g. "0.12 micrometer", "1200
+ * angstrom") in SI by the rules of a deck value: a decimal number, then a
+ * UDUNITS-2 unit convertible to si_unit whose conversion is a pure multiple
+ * (no offset, timestamp or logarithmic unit: "120 nm @ 5" is refused), and a
+ * result that is finite and zero or of normal size; no range (the caller
+ * checks its own, e.g. > 0).  si_unit is the SI unit of a deck quantity:
+ * "m", "N/m", "Pa s", "Pa", "s", or "" for a dimensionless number.  On
+ * success *si is the value in si_unit; SL_ERR_DECK with the message
+ * "WHERE: expected a length ..., got 'TEXT' (...)" for a bad text (*si
+ * untouched); SL_ERR_INVALID (NULL argument, si_unit of no deck quantity),
+ * SL_ERR_LIB (no unit database) or SL_ERR_NOMEM.  Uses the unit system that
+ * sl_deck_load keeps (sl_deck_finalize frees it). */
+int sl_deck_parse_quantity(const char *where, const char *text, const char *si_unit, double *si);
+
 /* sl_deck_load with overrides: sets[0..nsets) are "section.key=value"
  * strings (the command line's --set), each entered as the line "key = value"
  * of [section] would be, after the file's lines, and converted and checked

@@ -44,6 +44,7 @@
 
 #include <cJSON.h>
 
+#include "sl_deck.h"
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_text.h"
@@ -566,31 +567,22 @@ static int same_grid(const profiles *a, const profiles *b)
   return SL_OK;
 }
 
-/* A length with its unit: a number, optional blanks, then m, mm, um (or µm),
- * nm or pm.  The deck's UDUNITS-2 reader is not exposed beyond decks, and a
- * length scale needs no more than these. */
+/* A length with its unit, by the deck's rules (sl_deck_parse_quantity: any
+ * UDUNITS-2 length that is a pure multiple of m), and > 0. */
 int sl_compare_parse_length(const char *text, double *m)
 {
-  static const struct {
-    const char *unit;
-    double m;
-  } units[] = {{"m", 1.0}, {"mm", 1e-3}, {"um", 1e-6}, {"\xc2\xb5m", 1e-6}, {"nm", 1e-9},
-               {"pm", 1e-12}};
   if (!text || !m) SL_ERROR(SL_ERR_INVALID, "sl_compare_parse_length: NULL argument");
-  char *end;
-  errno = 0;
-  double v = strtod(text, &end);
-  int ok = end != text && errno == 0 && isfinite(v) && v > 0.0;
-  while (*end == ' ') end++;
-  double f = 0.0;
-  for (size_t i = 0; ok && i < sizeof units / sizeof units[0]; i++)
-    if (!strcmp(end, units[i].unit)) f = units[i].m;
-  if (!ok || f == 0.0 || !isfinite(v * f) || !(v * f >= DBL_MIN))
-    SL_ERROR(SL_ERR_USAGE,
-             "--scale: expected a positive length with its unit (m, mm, um, nm or pm), "
-             "e.g. 120nm, got '%s'",
-             text);
-  *m = v * f;
+  double v = 0.0;
+  int rc = sl_deck_parse_quantity("--scale", text, "m", &v);
+  if (rc == SL_ERR_DECK) { /* a usage error here; the message names --scale and quotes text */
+    char msg[2048];
+    snprintf(msg, sizeof msg, "%s", sl_error_message());
+    SL_ERROR(SL_ERR_USAGE, "%s", msg);
+  }
+  if (rc != SL_OK) return rc;
+  if (!(v > 0.0))
+    SL_ERROR(SL_ERR_USAGE, "--scale: expected a positive length (e.g. 120 nm), got '%s'", text);
+  *m = v;
   return SL_OK;
 }
 

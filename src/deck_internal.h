@@ -156,6 +156,10 @@ const char *deck_kind_word(kind k);
 void deck_range_text(const key_def *d, char *buf, size_t n);
 /* 1 if v is in d's range. */
 int deck_in_range(const key_def *d, double v);
+/* The first key whose value is one quantity (not a list, word, integer or
+ * path) in the SI unit si ("m", "" for dimensionless), or NULL: what a
+ * quantity in si is called in messages. */
+const key_def *deck_key_of_unit(const char *si);
 /* The word number i of "a|b|c" into buf ("?" for none). */
 void deck_choice_word(const char *choices, int i, char *buf, size_t n);
 

@@ -186,6 +186,17 @@ int deck_in_range(const key_def *d, double v)
   return 1;
 }
 
+const key_def *deck_key_of_unit(const char *si)
+{
+  for (size_t i = 0; i < deck_nkeys; i++) {
+    kind k = deck_keys[i].kind;
+    if (k != K_TIMES && k != K_INT && k != K_CHOICE && k != K_PATH &&
+        !strcmp(deck_keys[i].unit, si))
+      return &deck_keys[i];
+  }
+  return NULL;
+}
+
 /* Which [initial] keys go with which shape: each key of a shape-bound key is
  * refused with the other shapes; required ones are an error when missing. */
 const deck_shape_key deck_shape_keys[] = {

@@ -305,3 +305,30 @@ void sl_deck_finalize(void)
   if (cached_units) ut_free_system(cached_units);
   cached_units = NULL;
 }
+
+int sl_deck_parse_quantity(const char *where, const char *text, const char *si_unit, double *si)
+{
+  if (!where || !text || !si_unit || !si)
+    SL_ERROR(SL_ERR_INVALID, "sl_deck_parse_quantity: NULL argument");
+  const key_def *d = deck_key_of_unit(si_unit);
+  if (!d)
+    SL_ERROR(SL_ERR_INVALID, "sl_deck_parse_quantity: '%s' is not the SI unit of a deck "
+             "quantity", si_unit);
+  ut_error_message_handler old = ut_set_error_message_handler(ut_ignore);
+  ut_system *sys = deck_units_system();
+  if (!sys) {
+    int st = (int)ut_get_status();
+    ut_set_error_message_handler(old);
+    SL_ERROR(SL_ERR_LIB, "%s: cannot load the UDUNITS-2 unit database (ut_read_xml status %d)",
+             where, st);
+  }
+  char msg[1536];
+  double v = 0.0;
+  int rc = deck_quantity(sys, where, deck_kind_noun(d->kind), deck_kind_example(d->kind), si_unit,
+                         text, &v, msg, sizeof msg);
+  ut_set_error_message_handler(old);
+  if (rc == -2) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory", where);
+  if (rc) SL_ERROR(SL_ERR_DECK, "%s", msg);
+  *si = v;
+  return SL_OK;
+}

@@ -94,7 +94,8 @@ static const struct {
      "  --csv               machine-readable rows t_s,max_dh_h2,rms_dh_h2,\n"
      "                      max_ddelta_h2,rms_ddelta_h2 instead of the table\n"
      "  --scale L           measure differences in units of the length L (120nm,\n"
-     "                      0.5um) instead of h2; needed when the h2 differ\n"
+     "                      0.5um, any UDUNITS-2 length as in a deck) instead of\n"
+     "                      h2; needed when the h2 differ\n"
      "  --allow-incomplete  accept a summary.json status other than ok and compare\n"
      "                      the output times that were completed\n",
      "exit status: 0 every max difference within X, 1 a difference over X,\n"

@@ -588,15 +588,16 @@ Test(compare, parse_length)
     const char *text;
     double m;
   } good[] = {{"120nm", 1.2e-7}, {"120 nm", 1.2e-7}, {"0.12um", 1.2e-7}, {"0.12 \xc2\xb5m", 1.2e-7},
-              {"2.385e-3 mm", 2.385e-6}, {"1 m", 1.0}, {"7pm", 7e-12}};
+              {"2.385e-3 mm", 2.385e-6}, {"1 m", 1.0}, {"7pm", 7e-12},
+              {"0.12 micrometer", 1.2e-7}, {"1200 angstrom", 1.2e-7}, {"1.2e-4 mm", 1.2e-7}};
   for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
     double m = 0.0;
     cr_expect_eq(sl_compare_parse_length(good[i].text, &m), SL_OK, "'%s': %s", good[i].text,
                  sl_error_message());
     cr_expect(fabs(m - good[i].m) <= 1e-15 * good[i].m, "'%s' -> %g m", good[i].text, m);
   }
-  const char *bad[] = {"120", "nm", "-1nm", "0 nm", "1 furlong", "1e400nm", "120 nmx", "",
-                       "nan nm", "1 s", "1e-320 m", " nm"};
+  const char *bad[] = {"120", "nm", "-1nm", "0 nm", "1 furlongz", "1e400nm", "120 nmx", "",
+                       "nan nm", "1 s", "1e-320 m", " nm", "120 s", "120 nm @ 5", "0x10 nm"};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     double m = 2.385;
     cr_expect_eq(sl_compare_parse_length(bad[i], &m), SL_ERR_USAGE, "'%s' accepted", bad[i]);
@@ -604,6 +605,30 @@ Test(compare, parse_length)
               "%s", sl_error_message());
     cr_expect_eq(m, 2.385, "'%s' wrote *m", bad[i]);
   }
+}
+
+/* --scale takes any UDUNITS-2 length a deck takes, and says why it refuses
+ * a time or a length with a shifted zero. */
+Test(compare, scale_is_read_as_a_deck_length)
+{
+  double a = 0.0, b = 0.0;
+  cr_assert_eq(sl_compare_parse_length("0.12 micrometer", &a), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_compare_parse_length("1200 angstrom", &b), SL_OK, "%s", sl_error_message());
+  cr_expect(a == b && fabs(a - 1.2e-7) <= 1e-22, "%.17g m, %.17g m", a, b);
+  /* a unit the old table of m, mm, um, nm, pm did not have; UDUNITS-2 defines
+   * it as 660 US survey feet of 1200/3937 m, a product of inexact factors */
+  cr_assert_eq(sl_compare_parse_length("1 furlong", &a), SL_OK, "%s", sl_error_message());
+  cr_expect(fabs(a - 660.0 * 1200.0 / 3937.0) <= 1e-12 * a, "%.17g m", a);
+  cr_expect_eq(sl_compare_parse_length("120 s", &a), SL_ERR_USAGE);
+  cr_expect(strstr(sl_error_message(), "--scale: expected a length") &&
+                strstr(sl_error_message(), "'120 s'") &&
+                strstr(sl_error_message(), "convertible to m"),
+            "%s", sl_error_message());
+  cr_expect_eq(sl_compare_parse_length("120 nm @ 5", &a), SL_ERR_USAGE);
+  cr_expect(strstr(sl_error_message(), "'120 nm @ 5'") && strstr(sl_error_message(), "offset"),
+            "%s", sl_error_message());
+  cr_expect_eq(sl_compare_parse_length("-0.12 micrometer", &a), SL_ERR_USAGE);
+  cr_expect(strstr(sl_error_message(), "positive"), "%s", sl_error_message());
 }
 
 Test(compare, failed_write_is_an_error)

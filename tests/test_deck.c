@@ -750,6 +750,58 @@ Test(deck, unit_factor)
   cr_expect(strstr(why, "offset"), "%s", why);
 }
 
+/* One quantity outside a deck (compare --scale): the rules of a deck value,
+ * to the bit, and its refusals. */
+Test(deck, parse_quantity)
+{
+  const struct {
+    const char *text, *si;
+    const char *section, *key; /* a deck key of that unit: the same text there */
+  } good[] = {{"0.12 micrometer", "m", "film", "h1"}, {"1200 angstrom", "m", "film", "h2"},
+              {"2.385 kPa", "Pa", "substrate", "mu"}, {"10 min", "s", "initial", "from_time"},
+              {"2.5e6 Pa.s", "Pa s", "film", "eta"}, {"30 mN/m", "N/m", "film", "gamma"},
+              {"0.0123", "", "solver", "epslin"}};
+  for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
+    double v = 0.0, w = 0.0;
+    const char *unit;
+    int integer;
+    cr_assert_eq(sl_deck_parse_quantity("here", good[i].text, good[i].si, &v), SL_OK, "'%s': %s",
+                 good[i].text, sl_error_message());
+    cr_assert_eq(sl_deck_value("here", good[i].section, good[i].key, good[i].text, &w, &unit,
+                               &integer), SL_OK, "%s", sl_error_message());
+    cr_expect(v == w, "'%s': %.17g, as a deck value %.17g", good[i].text, v, w);
+  }
+  double v = 0.0;
+  cr_assert_eq(sl_deck_parse_quantity("here", "1200 angstrom", "m", &v), SL_OK);
+  cr_expect(fabs(v - 1.2e-7) <= 1e-22, "%.17g", v);
+  cr_assert_eq(sl_deck_parse_quantity("here", "0.12 micrometer", "m", &v), SL_OK);
+  cr_expect(fabs(v - 1.2e-7) <= 1e-22, "%.17g", v);
+  const struct {
+    const char *text, *why;
+  } bad[] = {{"120 s", "convertible to m"}, {"120 nm @ 5", "offset"},
+             {"120 nm since 2000", "offset"}, {"0x10 nm", "hexadecimal"},
+             {"1e-320 m", "underflows"}, {"1e-300 fm", "normal range"}, {"nan nm", "finite"},
+             {"1e400 nm", "finite"}, {"120", "no unit"}, {"nm", "a number and a unit"},
+             {"120 furlongz", "unknown unit"}, {"", "a number"}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    double m = 2.385;
+    cr_expect_eq(sl_deck_parse_quantity("--x", bad[i].text, "m", &m), SL_ERR_DECK, "'%s' accepted",
+                 bad[i].text);
+    const char *msg = sl_error_message();
+    char quoted[64];
+    snprintf(quoted, sizeof quoted, "got '%s'", bad[i].text);
+    cr_expect(!strncmp(msg, "--x: expected ", 14) && strstr(msg, quoted) && strstr(msg, bad[i].why),
+              "'%s': %s", bad[i].text, msg);
+    cr_expect_eq(m, 2.385, "'%s' wrote *si", bad[i].text);
+  }
+  cr_expect_eq(sl_deck_parse_quantity("here", "10 s @ 3", "s", &v), SL_ERR_DECK);
+  cr_expect(strstr(sl_error_message(), "timestamp"), "%s", sl_error_message());
+  cr_expect_eq(sl_deck_parse_quantity("here", "0.0123 m", "", &v), SL_ERR_DECK);
+  cr_expect(strstr(sl_error_message(), "without a unit"), "%s", sl_error_message());
+  cr_expect_eq(sl_deck_parse_quantity("here", "1 kg", "kg", &v), SL_ERR_INVALID);
+  cr_expect_eq(sl_deck_parse_quantity("here", NULL, "m", &v), SL_ERR_INVALID);
+}
+
 Test(deck, error_outputs_not_increasing)
 {
   EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 10 min, 100 s\n", 11,
