@@ -13,6 +13,8 @@
 
 #include "deck_internal.h"
 
+/* ----------------------------------------- step 4: checks over several keys */
+
 static int later(int a, int b) { return a > b ? a : b; }
 
 /* [initial]: keys for the shape, and a step inside the domain [xmin, xmax]

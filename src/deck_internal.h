@@ -99,7 +99,7 @@ typedef struct {
   double times[SL_MAX_OUTPUTS];
   size_t ntimes;
   ut_system *units;
-  /* --set overrides (add_sets): sets[i] is entered at the pseudo line
+  /* --set overrides (deck_add_sets): sets[i] is entered at the pseudo line
    * nlines + 1 + i, past the file's last line, so it is checked after the
    * file's entries and deck_fail() names it instead of a file line */
   const char *const *sets;

@@ -15,6 +15,8 @@
 #include "sl_error.h"
 #include "sl_text.h"
 
+/* ------------------------------------------------------ echo and help */
+
 /* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4): the
  * self-similar width of a levelling step on a rigid substrate (docs/model.md §6).
  * On an elastic one the substrate slows the short waves, so the excess
@@ -24,8 +26,6 @@ static double levelling_width(const sl_params *p, double t)
   double h0 = sl_params_h0(p);
   return 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
 }
-
-/* ------------------------------------------------------ echo and help */
 
 /* The shortest "%.Ng" that reads back as exactly v (at most 17 digits). */
 static void fmt_num(char *buf, size_t n, double v)

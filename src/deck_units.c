@@ -22,7 +22,7 @@
 /* Values in the SI unit.  UDUNITS multiplies by the factor, and 1e-9 is not a
  * double, so 120 nm would become 1.2000000000000002e-07 m; dividing by the
  * integer 1e9 instead rounds once and gives the double nearest to 1.2e-7
- * (deck_unit_factor below returns that integer as div). */
+ * (unit_factor below returns that integer as div). */
 
 /* Why the conversion of a unit to SI is not a pure scale x -> a x (a > 0),
  * into why (empty when it is one).  ut_are_convertible also accepts, for a
@@ -111,7 +111,7 @@ typedef enum { U_OK, U_UNKNOWN, U_DIMENSION, U_NOT_SCALE, U_NOMEM } unit_status;
  * x * mul / div in si, with div an integer when 1/scale is one (convert()),
  * else mul the scale and div 1.  U_DIMENSION and U_NOT_SCALE say why in why
  * (U_DIMENSION: "" unless u is an offset, timestamp or logarithmic unit). */
-static unit_status deck_unit_factor(ut_system *sys, const char *u, const char *si_text, double *mul,
+static unit_status unit_factor(ut_system *sys, const char *u, const char *si_text, double *mul,
                                double *div, char *why, size_t n)
 {
   why[0] = '\0';
@@ -167,22 +167,22 @@ int deck_quantity(ut_system *sys, const char *subject, const char *noun, const c
   const char *digits = s + (*s == '+' || *s == '-');
   if (end != s && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
     snprintf(msg, nmsg, "%s: expected a decimal number, got '%s' (hexadecimal)",
-         subject, item);
+             subject, item);
     return -1;
   }
   if (end == s) {
     if (dimensional)
       snprintf(msg, nmsg, "%s: expected %s: a number and a unit (e.g. '%s'), got '%s'",
-           subject, noun, example, item);
+               subject, noun, example, item);
     else
       snprintf(msg, nmsg, "%s: expected %s, got '%s'", subject, noun,
-           item);
+               item);
     return -1;
   }
   if (errno == ERANGE && isfinite(x) && fabs(x) < 1.0) {
     snprintf(msg, nmsg, "%s: expected a number of at least %.3g in magnitude, "
-         "got '%s' (it underflows double precision)", subject, DBL_MIN,
-         item);
+             "got '%s' (it underflows double precision)", subject, DBL_MIN,
+             item);
     return -1;
   }
   if (!isfinite(x) || errno == ERANGE) {
@@ -200,39 +200,39 @@ int deck_quantity(ut_system *sys, const char *subject, const char *noun, const c
   }
   if (!*u) {
     snprintf(msg, nmsg,
-         "%s: expected %s with a unit (e.g. '%s'), got '%s' (no unit)",
-         subject, noun, example, item);
+             "%s: expected %s with a unit (e.g. '%s'), got '%s' (no unit)",
+             subject, noun, example, item);
     return -1;
   }
   char ubuf[4 * DECK_MAX_LINE];
   if (strlen(u) >= sizeof ubuf) {
     snprintf(msg, nmsg, "%s: expected a unit of a few characters, got %zu",
-         subject, strlen(u));
+             subject, strlen(u));
     return -1;
   }
   snprintf(ubuf, sizeof ubuf, "%s", u);
   ut_trim(ubuf, UT_UTF8);
   double mul = 1.0, div = 1.0;
   char why[160];
-  switch (deck_unit_factor(sys, ubuf, si, &mul, &div, why, sizeof why)) {
+  switch (unit_factor(sys, ubuf, si, &mul, &div, why, sizeof why)) {
   case U_NOMEM:
     return -2; /* si always parses */
   case U_UNKNOWN:
     snprintf(msg, nmsg, "%s: expected %s with a unit (e.g. '%s'), got '%s' "
-         "(unknown unit '%s')",
-         subject, noun, example, item, ubuf);
+             "(unknown unit '%s')",
+             subject, noun, example, item, ubuf);
     return -1;
   case U_DIMENSION: {
     char note[sizeof ubuf + 200] = "";
     if (why[0]) snprintf(note, sizeof note, " ('%s' is %s)", ubuf, why);
     snprintf(msg, nmsg, "%s: expected %s (a unit convertible to %s), got '%s'%s",
-         subject, noun, si, item, note);
+             subject, noun, si, item, note);
     return -1;
   }
   case U_NOT_SCALE:
     snprintf(msg, nmsg, "%s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
-         "got '%s' ('%s' is %s)",
-         subject, noun, si, example, item, ubuf, why);
+             "got '%s' ('%s' is %s)",
+             subject, noun, si, example, item, ubuf, why);
     return -1;
   case U_OK: break;
   }
@@ -244,8 +244,8 @@ int deck_quantity(ut_system *sys, const char *subject, const char *noun, const c
   if (*out != 0.0 && fabs(*out) < DBL_MIN) {
     /* '1e-300 fm' is 1e-315 m, subnormal: > 0 but zero for the solver */
     snprintf(msg, nmsg, "%s: expected a value of at least %.3g %s in magnitude, "
-         "got '%s' (%.3g %s, below double precision's normal range)",
-         subject, DBL_MIN, si, item, *out, si);
+             "got '%s' (%.3g %s, below double precision's normal range)",
+             subject, DBL_MIN, si, item, *out, si);
     return -1;
   }
   return 0;
@@ -283,7 +283,7 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
     SL_ERROR(SL_ERR_LIB, "cannot load the UDUNITS-2 unit database (ut_read_xml status %d)", st);
   }
   char w[160];
-  switch (deck_unit_factor(sys, ubuf, si, mul, div, w, sizeof w)) {
+  switch (unit_factor(sys, ubuf, si, mul, div, w, sizeof w)) {
   case U_OK: why[0] = '\0'; break;
   case U_NOMEM: rc = SL_ERR_NOMEM; snprintf(why, nwhy, "out of memory"); break;
   case U_UNKNOWN: rc = SL_ERR_INVALID; snprintf(why, nwhy, "unknown unit '%s'", ubuf); break;
