@@ -153,5 +153,9 @@ int sl_elastic_shear_us_rate(sl_elastic *E, const double *ydot, const double *dH
 /* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
 const double *sl_elastic_symbol_a(const sl_elastic *E);
 const double *sl_elastic_symbol_m0(const sl_elastic *E);
+/* sigma_m (1/m, m = 0..N-1), the discrete wavenumber of the header: the
+ * field inside the layer (sl_field.h) forms the wall shear's tangential
+ * load with it, as this operator does (docs/model.md §13). */
+const double *sl_elastic_symbol_sigma(const sl_elastic *E);
 
 #endif

@@ -53,6 +53,20 @@ void sl_field_destroy(sl_field **F);
  * sin(lambda_m (x - xmin)) (S[0] ignored). */
 void sl_field_set_load(sl_field *F, const double *p, const double *S);
 
+/* Set the surface loads of a solver state as the solver forms them
+ * (docs/model.md §13), for the operator's p->wall_shear:
+ *   off:       the pressure p alone (sl_field_set_load(F, p, NULL));
+ *   linear:    tau = -h0 G p_s, S_m = x(sigma_m h0) P_m (sl_green.h);
+ *   nonlinear: tau = -(h0 + dH) G p_s with the pressure re-solved from the
+ *              thickness excess Delta as the run solved it
+ *              (sl_elastic_shear_pressure to the deck's [solver] inner_tol,
+ *              at most 200 iterations; p is not read).
+ * p: the pressure at the N cell centres (Pa); Delta: the thickness excess
+ * h - delta - h0 (m, N values; read only for nonlinear, may be NULL
+ * otherwise).  Fails with SL_ERR_SOLVER when the implicit pressure does not
+ * converge, SL_ERR_INVALID on a missing argument. */
+int sl_field_set_state(sl_field *F, const double *Delta, const double *p);
+
 /* ux, uz (m) at the N cell centres at depth z (m), for the loads last set. */
 void sl_field_at_depth(sl_field *F, double z, double *ux, double *uz);
 
@@ -65,7 +79,10 @@ typedef struct sl_field_opts {
   int png;              /* 1: also the map FILE.png (FILE without .csv) via gnuplot */
 } sl_field_opts;
 
-/* Read the result in dir (deck.ini, profiles.csv), write the field at every
+/* Read the result in dir (deck.ini, profiles.csv), load the surface with
+ * each output time's state (sl_field_set_state: the pressure p_Pa and, with
+ * [model] wall_shear, the liquid's shear traction; the thickness excess is
+ * h_m - delta_m - h0), write the field at every
  * output time (or at o->time_s) as CSV t_s,x_m,z_m,ux_m,uz_m (rows grouped by
  * time, then depth, then x; %.17g), and the PNG map (|u| in colour, arrows
  * (ux, uz)) of the time given, or of the last output time.  Each file is
@@ -74,8 +91,10 @@ typedef struct sl_field_opts {
  * Fails with SL_ERR_USAGE when dir is not a result (deck.ini or profiles.csv
  * missing or unreadable, profiles.csv not matching the deck's grid), the
  * substrate is rigid, or time_s is not an output time (the message lists
- * them); SL_ERR_DECK when deck.ini does not load; SL_ERR_IO when a file cannot
- * be written or gnuplot fails (the CSV is then already in place). */
+ * them); SL_ERR_DECK when deck.ini does not load; SL_ERR_SOLVER when the
+ * implicit pressure of the nonlinear wall shear does not converge; SL_ERR_IO
+ * when a file cannot be written or gnuplot fails (the CSV is then already in
+ * place). */
 int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log);
 
 #endif

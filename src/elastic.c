@@ -388,6 +388,8 @@ const double *sl_elastic_symbol_a(const sl_elastic *e) { return e->a; }
 
 const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }
 
+const double *sl_elastic_symbol_sigma(const sl_elastic *e) { return e->sig; }
+
 void sl_elastic_cos_coefficients(sl_elastic *e, const double *x, double *X)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);

@@ -42,6 +42,7 @@
  */
 #include "sl_field.h"
 
+#include <cJSON.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -54,6 +55,7 @@
 #include "sl_deck.h"
 #include "sl_elastic.h"
 #include "sl_error.h"
+#include "sl_green.h"
 #include "sl_output.h"
 
 /* sinh t - t cosh t for 0 <= t < 1 by its series (the direct form loses
@@ -108,10 +110,14 @@ sl_field_tf sl_field_transfer(double lambda, double s0, double z)
 
 struct sl_field {
   long n;
-  double mu, s0, L;
-  sl_elastic *E;     /* its cosine/sine transforms */
-  double *P, *S;     /* load coefficients, n each */
-  double *cz, *cx;   /* coefficient scratch, n each */
+  double mu, s0, L, dx, h0, tol; /* tol: [solver] inner_tol */
+  sl_wall_shear shear; /* how the result's liquid loaded the surface tangentially */
+  int modal;           /* 1: a result of `softlevel linear`: x(lambda_m h0), not x(sigma_m h0) */
+  sl_elastic *E;       /* the solver's operator: transforms, sigma_m, the implicit pressure */
+  const double *sig;   /* sigma_m of E */
+  double *P, *S;       /* load coefficients, n each */
+  double *cz, *cx;     /* coefficient scratch, n each */
+  double *pr, *dH, *gps; /* wall_shear = nonlinear: pressure (n), face excess, G p_s (n + 1) */
 };
 
 int sl_field_create(sl_field **F, const sl_params *p, const sl_grid *g)
@@ -125,14 +131,19 @@ int sl_field_create(sl_field **F, const sl_params *p, const sl_grid *g)
   f->mu = p->mu;
   f->s0 = p->s0;
   f->L = g->xmax - g->xmin;
+  f->dx = g->dx;
+  f->h0 = sl_params_h0(p);
+  f->tol = p->inner_tol;
+  f->shear = p->wall_shear;
   int rc = sl_elastic_create(&f->E, p, g, NULL);
   if (rc < 0) {
     free(f);
     return rc;
   }
-  double **arrs[] = {&f->P, &f->S, &f->cz, &f->cx};
+  f->sig = sl_elastic_symbol_sigma(f->E);
+  double **arrs[] = {&f->P, &f->S, &f->cz, &f->cx, &f->pr, &f->dH, &f->gps};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++)
-    if (!(*arrs[k] = calloc((size_t)g->n, sizeof(double)))) {
+    if (!(*arrs[k] = calloc((size_t)g->n + 1, sizeof(double)))) {
       sl_field_destroy(&f);
       SL_ERROR(SL_ERR_NOMEM, "out of memory for the field of %ld cells", g->n);
     }
@@ -149,6 +160,9 @@ void sl_field_destroy(sl_field **F)
   free(f->S);
   free(f->cz);
   free(f->cx);
+  free(f->pr);
+  free(f->dH);
+  free(f->gps);
   free(f);
   *F = NULL;
 }
@@ -161,6 +175,65 @@ void sl_field_set_load(sl_field *f, const double *p, const double *S)
   else
     memset(f->S, 0, (size_t)f->n * sizeof(double));
   f->S[0] = 0.0;
+}
+
+/* The tangential load of a solver state (docs/model.md §13).  tau lives at
+ * the faces; a face sine series with coefficients S_m has the face-to-cell
+ * difference D tau with cosine coefficients sigma_m S_m, so S_m = c_m/sigma_m
+ * for the cosine coefficients c_m of D tau (c_0 = 0: tau vanishes at both end
+ * faces).
+ * - linear, tau = -h0 G p_s: a pressure mode P_m has G p with sine
+ *   coefficient -sigma_m P_m, and the screening turns sigma_m h0 into
+ *   x(sigma_m h0) (sl_green_shear_amplitude), so S_m = x(sigma_m h0) P_m:
+ *   the k_eff, i k_s,eff of the solver's symbols;
+ * - nonlinear, tau = -(h0 + dH) G p_s: the linear part as above with the
+ *   pressure of the implicit solve, plus tau1 = -dH G p_s, whose G p_s the
+ *   solve returns (screened by elastic.c, not here): S1_m = c_m/sigma_m, the
+ *   c/sigma that sl_elastic_shear_fields loads the surface with.
+ * dH is the face thickness excess of §9, (Delta_{j-1} + Delta_j)/2, as
+ * film.c forms it for the solve.  The solve is re-run from Delta exactly as
+ * the run's sl_film_fields ran it (same start, same inner_tol, same limit of
+ * 200 iterations), so it repeats the run's iterates and converges wherever
+ * the run's did.  A tighter tolerance here would not bring the field closer
+ * to the file: the run's delta_m, u_s are formed from its last iterate P and
+ * the c of the one before (sl_elastic_shear_fields), the field from P and
+ * c(P), so they differ by the contraction times the last change, below
+ * inner_tol.  Measured on the tests' 128-cell run (Fig. 5 parameters):
+ * 6e-14 max|delta| with the default inner_tol = 1e-12, whatever tolerance
+ * the field uses (1e-10 to 1e-14); 2e-15 for a run with inner_tol = 1e-14. */
+int sl_field_set_state(sl_field *f, const double *Delta, const double *p)
+{
+  long n = f->n;
+  if (f->shear == SL_WALL_SHEAR_NONLINEAR) {
+    if (!Delta) SL_ERROR(SL_ERR_INVALID, "sl_field_set_state: the nonlinear wall shear needs Delta");
+    f->dH[0] = f->dH[n] = 0.0;
+    for (long j = 1; j < n; j++) f->dH[j] = 0.5 * (Delta[j - 1] + Delta[j]);
+    int it = sl_elastic_shear_pressure(f->E, Delta, f->dH, NULL, f->pr, f->gps,
+                                       f->tol, 200);
+    if (it < 0)
+      SL_ERROR(SL_ERR_SOLVER, "the implicit pressure of the nonlinear wall shear did not "
+               "converge to inner_tol = %g in 200 iterations (docs/model.md §13)", f->tol);
+    p = f->pr;
+  }
+  if (!p) SL_ERROR(SL_ERR_INVALID, "sl_field_set_state: NULL pressure");
+  sl_field_set_load(f, p, NULL);
+  if (f->shear == SL_WALL_SHEAR_OFF) return SL_OK;
+  double *c = f->cz; /* the cosine coefficients of D tau1 */
+  memset(c, 0, (size_t)n * sizeof(double));
+  if (f->shear == SL_WALL_SHEAR_NONLINEAR) {
+    double tprev = 0.0, *r = f->cx;
+    for (long j = 1; j <= n; j++) {
+      double t = j < n ? -f->dH[j] * f->gps[j] : 0.0;
+      r[j - 1] = (t - tprev) / f->dx;
+      tprev = t;
+    }
+    sl_elastic_cos_coefficients(f->E, r, c);
+  }
+  for (long m = 1; m < n; m++) {
+    double X = f->h0 * (f->modal ? M_PI * (double)m / f->L : f->sig[m]);
+    f->S[m] = sl_green_shear_amplitude(X) * f->P[m] + c[m] / f->sig[m];
+  }
+  return SL_OK;
 }
 
 void sl_field_at_depth(sl_field *f, double z, double *ux, double *uz)
@@ -178,17 +251,19 @@ void sl_field_at_depth(sl_field *f, double z, double *ux, double *uz)
 
 #define PROFILE_HEADER "t_s,x_m,h_m,delta_m,us_m,p_Pa"
 
-/* The pressure of every output time of a result. */
+/* The surface state of every output time of a result. */
 typedef struct {
   long n, ntimes, cap; /* cells; output times; capacity of t (times) */
   double *t;           /* s, ntimes */
   double *p;           /* Pa, ntimes * n, the rows of one time together */
+  double *Delta;       /* m, likewise: the thickness excess h_m - delta_m - h0 */
 } loads;
 
 static void loads_free(loads *l)
 {
   free(l->t);
   free(l->p);
+  free(l->Delta);
   memset(l, 0, sizeof *l);
 }
 
@@ -220,7 +295,7 @@ static int parse_row(const char *s, double *v)
  * at the cell centres, increasing times, the block separator
  * (SL_PROFILES_BLOCK_SEP, two empty lines) between two profiles and nowhere
  * else - or no empty line at all (softlevel 0.1.0). */
-static int read_loads(const char *dir, const sl_grid *g, loads *l)
+static int read_loads(const char *dir, const sl_grid *g, double h0, loads *l)
 {
   char path[4096];
   SL_TRY(join(path, sizeof path, dir, "profiles.csv"));
@@ -280,12 +355,14 @@ static int read_loads(const char *dir, const sl_grid *g, loads *l)
         double *t2 = realloc(l->t, (size_t)c2 * sizeof *t2);
         double *p2 = t2 ? realloc(l->p, (size_t)(c2 * n) * sizeof *p2) : NULL;
         if (t2) l->t = t2;
-        if (!p2) {
+        if (p2) l->p = p2;
+        double *d2 = p2 ? realloc(l->Delta, (size_t)(c2 * n) * sizeof *d2) : NULL;
+        if (!d2) {
           rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
                             "out of memory reading %s (%ld output times)", path, c2);
           goto done;
         }
-        l->p = p2;
+        l->Delta = d2;
         l->cap = c2;
       }
       if (b > 0 && !(v[0] > l->t[b - 1])) {
@@ -310,6 +387,7 @@ static int read_loads(const char *dir, const sl_grid *g, loads *l)
       goto done;
     }
     l->p[b * n + i] = v[5];
+    l->Delta[b * n + i] = v[2] - v[3] - h0;
     row++;
   }
   if (ferror(f)) {
@@ -548,6 +626,41 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
 
 /* ------------------------------------------------------------ the command */
 
+/* *linear = 1 when dir/summary.json says the result was written by
+ * `softlevel linear` ("command": "linear"), 0 for `run`.  Only a wall shear
+ * asks: the linear solution loads the surface with x(lambda h0) P (linear.c,
+ * docs/model.md §13), a run with x(sigma_m h0) P (sigma_m - lambda_m is
+ * O(dx^2) but not small at the grid scale: on the tests' 128 cells it moves
+ * ux(z = 0) by 3e-2 max|delta| at t = 100 s); and with wall_shear =
+ * nonlinear the linear solution is the linearisation, tau = -h0 dp/dx,
+ * while a run's surface carries tau = -(h0 + Delta) dp/dx. */
+static int made_by_linear(const char *dir, int *linear)
+{
+  char path[4096];
+  SL_TRY(join(path, sizeof path, dir, "summary.json"));
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    SL_ERROR(SL_ERR_USAGE, "'%s' has a [model] wall_shear but no readable %s (%s): it is "
+             "needed to tell a run from a linear solution, which load the surface "
+             "differently", dir, path, strerror(errno));
+  static char text[1 << 16]; /* summary.json is a few kB */
+  size_t len = fread(text, 1, sizeof text - 1, f);
+  int bad = ferror(f) || len == sizeof text - 1;
+  fclose(f);
+  text[len] = '\0';
+  cJSON *root = bad ? NULL : cJSON_Parse(text);
+  const cJSON *cmd = root ? cJSON_GetObjectItemCaseSensitive(root, "command") : NULL;
+  int known = cJSON_IsString(cmd) && (!strcmp(cmd->valuestring, "run") ||
+                                      !strcmp(cmd->valuestring, "linear"));
+  if (known) *linear = !strcmp(cmd->valuestring, "linear");
+  cJSON_Delete(root);
+  if (!known)
+    SL_ERROR(SL_ERR_USAGE, "%s: no \"command\": \"run\" or \"linear\" (not a softlevel "
+             "result, or cut): with a [model] wall_shear the field needs to know which "
+             "command wrote the result", path);
+  return SL_OK;
+}
+
 int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
 {
   if (!dir || !o || o->nz < 1) SL_ERROR(SL_ERR_USAGE, "field: needs DIR and --nz >= 1");
@@ -564,14 +677,6 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
   if (p.substrate == SL_SUBSTRATE_RIGID)
     SL_ERROR(SL_ERR_USAGE, "%s: the substrate is rigid: there is no displacement field to "
              "compute", path);
-  /* with a wall shear the surface was also loaded tangentially, which the
-   * field would need as S: refuse rather than give a field whose surface
-   * values are not the run's */
-  if (p.wall_shear != SL_WALL_SHEAR_OFF)
-    SL_ERROR(SL_ERR_USAGE, "%s: [model] wall_shear = %s: the field inside the layer is computed "
-             "for the pressure load only (wall_shear = off); the tangential load of the wall "
-             "shear is not fed to it yet", path,
-             sl_deck_choice_name("model", "wall_shear", (int)p.wall_shear));
   if (o->csv_path)
     snprintf(csv, sizeof csv, "%s", o->csv_path);
   else
@@ -581,6 +686,15 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
     snprintf(png, sizeof png, "%.*s.png", (int)(lc - 4), csv);
   else
     snprintf(png, sizeof png, "%s.png", csv);
+
+  /* the wall shear that loaded the surface: with liquid = stokes the key has
+   * no effect (the Stokes kernels hold the liquid's traction, which the
+   * field is not given: pressure only, docs/model.md §4); a linear solution
+   * loads it as linear.c does */
+  int modal = 0;
+  if (p.liquid == SL_LIQUID_STOKES) p.wall_shear = SL_WALL_SHEAR_OFF;
+  if (p.wall_shear != SL_WALL_SHEAR_OFF) SL_TRY(made_by_linear(dir, &modal));
+  if (modal) p.wall_shear = SL_WALL_SHEAR_LINEAR;
 
   /* never replace the result itself (-o DIR/profiles.csv) */
   static const char *const own[] = {"profiles.csv", "series.csv", "summary.json", "deck.ini"};
@@ -600,7 +714,7 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
   atomic_file out;
   memset(&out, 0, sizeof out);
   int rc = sl_grid_create(&g, p.cells, p.xmin, p.xmax);
-  if (rc >= 0) rc = read_loads(dir, g, &L);
+  if (rc >= 0) rc = read_loads(dir, g, sl_params_h0(&p), &L);
   if (rc < 0) goto cleanup;
   long first = 0, last = L.ntimes - 1;
   if (o->has_time) {
@@ -629,10 +743,11 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
     goto cleanup;
   }
   if ((rc = sl_field_create(&F, &p, g)) < 0) goto cleanup;
+  F->modal = modal;
   if ((rc = tmp_open(&out, csv)) < 0) goto cleanup;
   fputs("t_s,x_m,z_m,ux_m,uz_m\n", out.f);
   for (long b = first; b <= last; b++) {
-    sl_field_set_load(F, L.p + b * n, NULL);
+    if ((rc = sl_field_set_state(F, L.Delta + b * n, L.p + b * n)) < 0) goto cleanup;
     for (long j = 0; j <= nz; j++) {
       double z = j == nz ? p.s0 : (double)j * p.s0 / (double)nz;
       sl_field_at_depth(F, z, ux + j * n, uz + j * n);

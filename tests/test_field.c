@@ -215,8 +215,9 @@ static const char deck_fmt[] = "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/
                                "[substrate]\n%s\n[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
                                "[time]\noutputs = 100 s, 1000 s\n";
 
-/* A small run of the Fig. 5 parameters on 128 cells, in a fresh directory. */
-static char *make_run(const char *substrate)
+/* A small result of `softlevel cmd` (run or linear) of the Fig. 5
+ * parameters on 128 cells, in a fresh directory (its res/). */
+static char *make_result(const char *cmd, const char *substrate)
 {
   char tmpl[] = "/tmp/sl_test_field_XXXXXX";
   char *d = mkdtemp(tmpl);
@@ -228,12 +229,14 @@ static char *make_run(const char *substrate)
   cr_assert(f);
   fprintf(f, deck_fmt, substrate);
   fclose(f);
-  int rc = sh(d, "%s run %s -o %s/res -q", bin(), deck, d);
+  int rc = sh(d, "%s %s %s -o %s/res -q", bin(), cmd, deck, d);
   char out[600];
   snprintf(out, sizeof out, "%s/out.txt", d);
   cr_assert_eq(rc, 0, "the run failed: %s", slurp_text(out));
   return d;
 }
+
+static char *make_run(const char *substrate) { return make_result("run", substrate); }
 
 /* Remove a directory of make_run and free its name. */
 static void remove_tree(char *d)
@@ -304,8 +307,9 @@ static void free_field(fieldcsv *c)
   free(c->uz);
 }
 
-/* profiles.csv columns delta_m and us_m, t = 0 and the two outputs. */
-static void read_profiles(const char *path, long n, double *delta, double *us)
+/* profiles.csv columns delta_m, us_m and p_Pa (p may be NULL), t = 0 and
+ * the two outputs. */
+static void read_profiles(const char *path, long n, double *delta, double *us, double *p)
 {
   FILE *f = fopen(path, "r");
   cr_assert(f);
@@ -317,15 +321,21 @@ static void read_profiles(const char *path, long n, double *delta, double *us)
     cr_assert(r < 3 * n);
     delta[r] = v[3];
     us[r] = v[4];
+    if (p) p[r] = v[5];
     r++;
   }
   fclose(f);
   cr_assert_eq(r, 3 * n);
 }
 
-Test(field, surface_and_wafer_on_a_real_run)
+/* `softlevel field` on a small run of the substrate (and [model]) given:
+ * field.csv at z = 0 is delta_m and us_m to 1e-12 of max|delta| at every
+ * output time, 0 at z = s0.  With a wall shear, also that the tangential
+ * load matters here: the pressure alone misses delta_m or us_m by more than
+ * 1e-3 max|delta| (so a field that dropped S could not pass). */
+static void surface_and_wafer(const char *substrate, int shear)
 {
-  char *d = make_run("type = elastic\nmu = 25 kPa\ns0 = 2 um");
+  char *d = make_run(substrate);
   const long n = 128, nz = 16;
   cr_assert_eq(sh(d, "%s field %s/res --nz %ld", bin(), d, nz), 0, "field failed");
   const char *ok[] = {"deck.ini", "profiles.csv", "series.csv", "summary.json", "field.csv",
@@ -341,11 +351,19 @@ Test(field, surface_and_wafer_on_a_real_run)
   fieldcsv c;
   read_field(path, &c);
   cr_assert_eq(c.rows, 3 * (nz + 1) * n, "rows: %ld", c.rows);
-  double delta[3 * 128], us[3 * 128];
+  double delta[3 * 128], us[3 * 128], pr[3 * 128];
   snprintf(path, sizeof path, "%s/profiles.csv", res);
-  read_profiles(path, n, delta, us);
+  read_profiles(path, n, delta, us, pr);
+  /* the pressure alone, through the operator */
+  static sl_params p;
+  sl_grid *g = NULL;
+  sl_field *F = NULL;
+  snprintf(path, sizeof path, "%s/deck.ini", res);
+  cr_assert_eq(sl_deck_load(path, &p), 0);
+  cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_field_create(&F, &p, g), 0);
   for (int b = 0; b < 3; b++) {
-    double md = 0, e_uz = 0, e_ux = 0, wafer = 0;
+    double md = 0, e_uz = 0, e_ux = 0, wafer = 0, e_p = 0, ux0[128], uz0[128];
     for (long i = 0; i < n; i++) md = fmax(md, fabs(delta[b * n + i]));
     for (long i = 0; i < n; i++) {
       long r0 = (b * (nz + 1)) * n + i, rw = (b * (nz + 1) + nz) * n + i;
@@ -354,15 +372,48 @@ Test(field, surface_and_wafer_on_a_real_run)
       e_ux = fmax(e_ux, fabs(c.ux[r0] - us[b * n + i]));
       wafer = fmax(wafer, fabs(c.ux[rw]) + fabs(c.uz[rw]));
     }
-    cr_log_info("time %d: max|delta| %.3g m, surface |uz - delta| %.3g, |ux - us| %.3g "
-                "(units of max|delta|)", b, md, e_uz / md, e_ux / md);
+    sl_field_set_load(F, pr + b * n, NULL);
+    sl_field_at_depth(F, 0.0, ux0, uz0);
+    for (long i = 0; i < n; i++)
+      e_p = fmax(e_p, fmax(fabs(uz0[i] - delta[b * n + i]), fabs(ux0[i] - us[b * n + i])));
+    cr_log_info("%s, time %d: max|delta| %.3g m, surface |uz - delta| %.3g, |ux - us| %.3g, "
+                "pressure alone %.3g (units of max|delta|)", substrate, b, md, e_uz / md,
+                e_ux / md, e_p / md);
     cr_assert(md > 1e-9, "no deformation to test at time %d", b);
     cr_assert(e_uz <= 1e-12 * md, "uz(z=0) - delta_m = %g max|delta|", e_uz / md);
     cr_assert(e_ux <= 1e-12 * md, "ux(z=0) - us_m = %g max|delta|", e_ux / md);
     cr_assert(wafer == 0.0, "not zero at the wafer: %g m", wafer);
+    if (shear)
+      cr_assert(e_p > 1e-3 * md, "the wall shear changes nothing here (%g max|delta|)", e_p / md);
+    else
+      cr_assert(e_p <= 1e-12 * md, "the pressure alone: %g max|delta|", e_p / md);
   }
+  sl_field_destroy(&F);
+  sl_grid_destroy(&g);
+  sl_deck_finalize();
   free_field(&c);
   remove_tree(d);
+}
+
+Test(field, surface_and_wafer_on_a_real_run)
+{
+  surface_and_wafer("type = elastic\nmu = 25 kPa\ns0 = 2 um", 0);
+}
+
+/* tau = -h0 G p_s: S_m = x(sigma_m h0) P_m (docs/model.md §13) */
+Test(field, surface_and_wafer_with_the_linear_wall_shear)
+{
+  surface_and_wafer("type = elastic\nmu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = linear", 1);
+}
+
+/* tau = -(h0 + dH) G p_s, the implicit pressure re-solved from h - delta.
+ * Measured: 2e-14 (uz) and 7e-14 (ux) of max|delta|, the run's own
+ * inner_tol = 1e-12 (its delta_m takes the traction of the iterate before
+ * its last pressure; 2e-15 with inner_tol = 1e-14). */
+Test(field, surface_and_wafer_with_the_nonlinear_wall_shear)
+{
+  surface_and_wafer("type = elastic\nmu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = nonlinear",
+                    1);
 }
 
 /* The divergence of the CSV field at z = s0/2: ux from d uz/dz (central
@@ -391,9 +442,11 @@ static double csv_divergence(const char *res, long nz, sl_elastic *E, const sl_g
   return err / umax;
 }
 
-Test(field, csv_divergence_converges_at_second_order)
+/* On a small run of the substrate given: the CSV field's divergence at
+ * z = s0/2 falls at second order in dz (it is divergence-free per mode). */
+static void csv_divergence_order(const char *substrate)
 {
-  char *d = make_run("type = elastic\nmu = 25 kPa\ns0 = 2 um");
+  char *d = make_run(substrate);
   char res[4200], deck[4300];
   snprintf(res, sizeof res, "%s/res", d);
   snprintf(deck, sizeof deck, "%s/deck.ini", res);
@@ -410,7 +463,7 @@ Test(field, csv_divergence_converges_at_second_order)
                     nz, res, nz),
                  0);
     e[k] = csv_divergence(res, nz, E, g);
-    cr_log_info("nz = %ld: divergence residual %.3e max|ux|", nz, e[k]);
+    cr_log_info("%s, nz = %ld: divergence residual %.3e max|ux|", substrate, nz, e[k]);
   }
   for (int k = 1; k < 4; k++)
     cr_assert(e[k - 1] / e[k] > 3.5, "not second order: %g -> %g", e[k - 1], e[k]);
@@ -419,6 +472,18 @@ Test(field, csv_divergence_converges_at_second_order)
   sl_grid_destroy(&g);
   sl_deck_finalize();
   remove_tree(d);
+}
+
+Test(field, csv_divergence_converges_at_second_order)
+{
+  csv_divergence_order("type = elastic\nmu = 25 kPa\ns0 = 2 um");
+}
+
+/* the tangential load too: the two wall shears */
+Test(field, csv_divergence_with_the_wall_shear)
+{
+  csv_divergence_order("type = elastic\nmu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = linear");
+  csv_divergence_order("type = elastic\nmu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = nonlinear");
 }
 
 /* ------------------------------------------------------------ refusals */
@@ -516,15 +581,82 @@ Test(field, refuses_what_it_cannot_compute)
   cr_assert_eq(strays(res, ok, 4), 0, "a refusal left a file");
   remove_tree(d);
 
-  /* a run with the wall shear: its tangential load is not fed to the field */
+  /* a run with the wall shear is computed (its tangential load fed: the
+   * surface_and_wafer tests), but needs summary.json to know which command
+   * wrote it; without one, or without its "command", it is refused */
   d = make_run("mu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = linear");
   snprintf(res, sizeof res, "%s/res", d);
   snprintf(path, sizeof path, "%s/out.txt", d);
-  cr_assert_eq(sh(d, "%s field %s", bin(), res), 2);
+  cr_assert_eq(sh(d, "%s field %s --no-png", bin(), res), 0);
   msg = slurp_text(path);
-  cr_assert(strstr(msg, "wall_shear = linear"), "message: %s", msg);
+  cr_assert(strstr(msg, "wrote ") && strstr(msg, "field.csv"), "message: %s", msg);
   free(msg);
+  snprintf(csvp, sizeof csvp, "%s/field.csv", res);
+  cr_assert_eq(unlink(csvp), 0);
+  cr_assert_eq(sh(d, "mkdir -p %s/nosum && cp %s/deck.ini %s/profiles.csv %s/nosum/ && "
+                  "%s field %s/nosum",
+                  d, res, res, d, bin(), d),
+               2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "summary.json") && strstr(msg, "wall_shear"), "message: %s", msg);
+  free(msg);
+  cr_assert_eq(sh(d, "grep -v '\"command\"' %s/summary.json > %s/nosum/summary.json && "
+                  "%s field %s/nosum",
+                  res, d, bin(), d),
+               2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "no \"command\""), "message: %s", msg);
+  free(msg);
+  const char *ok3[] = {"deck.ini", "profiles.csv", "summary.json"};
+  snprintf(path, sizeof path, "%s/nosum", d);
+  cr_assert_eq(strays(path, ok3, 3), 0, "a refusal left a file");
   cr_assert_eq(strays(res, ok, 4), 0, "a refusal left a file");
+  remove_tree(d);
+}
+
+/* max over x of |field(z = 0) - (delta_m, us_m)| at the last output time of
+ * the result res, in units of max|delta|. */
+static double surface_gap(const char *d, const char *res)
+{
+  const long n = 128;
+  cr_assert_eq(sh(d, "%s field %s --time 1000 --nz 2 --no-png -o %s/f.csv", bin(), res, d), 0);
+  char path[4300];
+  snprintf(path, sizeof path, "%s/f.csv", d);
+  fieldcsv c;
+  read_field(path, &c);
+  cr_assert_eq(c.rows, 3 * n);
+  double delta[3 * 128], us[3 * 128], md = 0, e = 0;
+  snprintf(path, sizeof path, "%s/profiles.csv", res);
+  read_profiles(path, n, delta, us, NULL);
+  for (long i = 0; i < n; i++) md = fmax(md, fabs(delta[2 * n + i]));
+  for (long i = 0; i < n; i++)
+    e = fmax(e, fmax(fabs(c.uz[i] - delta[2 * n + i]), fabs(c.ux[i] - us[2 * n + i])));
+  free_field(&c);
+  return e / md;
+}
+
+/* A result of `softlevel linear` with a wall shear is loaded as linear.c
+ * loads it: the linearised tau = -h0 dp/dx with x(lambda h0), whatever
+ * wall_shear says.  Its surface is then the linear solution's up to the
+ * grid's sampling (measured 2.6e-4 max|delta| at t = 1000 s, as with
+ * wall_shear = off: 2.3e-4); loaded as a run's (summary.json edited to say
+ * "run"), the nonlinear traction misses it by 9.6e-2. */
+Test(field, a_linear_solution_is_loaded_as_linear_c_loads_it)
+{
+  char *d = make_result("linear", "type = elastic\nmu = 25 kPa\ns0 = 2 um\n"
+                                  "[model]\nwall_shear = nonlinear");
+  char res[4200];
+  snprintf(res, sizeof res, "%s/res", d);
+  double as_linear = surface_gap(d, res);
+  cr_assert_eq(sh(d, "sed -i 's/\"command\":\\t\"linear\"/\"command\":\\t\"run\"/' %s/summary.json && "
+                  "grep -q '\"command\":.\"run\"' %s/summary.json",
+                  res, res),
+               0, "could not edit summary.json");
+  double as_run = surface_gap(d, res);
+  cr_log_info("linear solution, wall_shear = nonlinear: surface gap %.3g max|delta| loaded as "
+              "linear.c does, %.3g as a run", as_linear, as_run);
+  cr_assert(as_linear < 1e-3, "surface gap %g max|delta|", as_linear);
+  cr_assert(as_run > 1e-2, "the load of a run would do as well (%g)", as_run);
   remove_tree(d);
 }
 
@@ -577,5 +709,80 @@ Test(field, tangential_load_through_the_operator)
   p.mu = p.s0 = 0;
   cr_assert_eq(sl_grid_create(&g, n, -3.1e-6, 2.3e-6), 0);
   cr_assert_eq(sl_field_create(&F, &p, g), SL_ERR_USAGE);
+  sl_grid_destroy(&g);
+}
+
+/* sl_field_set_state against the solver's operator, no files: on a smooth,
+ * asymmetric Delta, the field at z = 0 is the operator's delta and u_s to
+ * 1e-14 of max|delta| - off and linear through sl_elastic_fields, nonlinear
+ * through sl_elastic_shear_pressure (to 1e-14) and sl_elastic_shear_fields;
+ * and the pressure passed is ignored for nonlinear (re-solved from Delta). */
+Test(field, set_state_is_the_operator_surface)
+{
+  static sl_params p;
+  p.substrate = SL_SUBSTRATE_ELASTIC;
+  p.mu = 7.3e3;
+  p.s0 = 1.3e-6;
+  p.gamma = 0.031;
+  p.h1 = 1.7e-7;
+  p.h2 = 2.1e-7;
+  enum { n = 96 };
+  sl_grid *g = NULL;
+  cr_assert_eq(sl_grid_create(&g, n, -4.3e-6, 5.1e-6), 0);
+  double Delta[n], dH[n + 1], pr[n], delta[n], us[n], ux[n], uz[n], junk[n];
+  for (int i = 0; i < n; i++) {
+    double x = g->x[i];
+    Delta[i] = 0.5 * p.h2 * tanh(x / 0.41e-6) + 1.3e-8 * sin(2.385e6 * x) - 1.1e-8;
+    junk[i] = 1e9 * cos(0.3 * i);
+  }
+  dH[0] = dH[n] = 0;
+  for (int j = 1; j < n; j++) dH[j] = 0.5 * (Delta[j - 1] + Delta[j]);
+  sl_wall_shear modes[] = {SL_WALL_SHEAR_OFF, SL_WALL_SHEAR_LINEAR, SL_WALL_SHEAR_NONLINEAR};
+  double shear_effect[3];
+  for (int k = 0; k < 3; k++) {
+    p.wall_shear = modes[k];
+    p.inner_tol = 1e-14;
+    sl_elastic *E = NULL;
+    sl_field *F = NULL;
+    cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+    cr_assert_eq(sl_field_create(&F, &p, g), 0);
+    if (modes[k] == SL_WALL_SHEAR_NONLINEAR) {
+      cr_assert(sl_elastic_shear_pressure(E, Delta, dH, NULL, pr, NULL, 1e-14, 200) > 0);
+      sl_elastic_shear_fields(E, Delta, NULL, delta, us, NULL);
+      cr_assert_eq(sl_field_set_state(F, Delta, junk), 0);
+    } else {
+      sl_elastic_fields(E, Delta, NULL, delta, us, pr);
+      cr_assert_eq(sl_field_set_state(F, NULL, pr), 0);
+    }
+    sl_field_at_depth(F, 0.0, ux, uz);
+    double md = 0, e = 0;
+    for (int i = 0; i < n; i++) {
+      md = fmax(md, fabs(delta[i]));
+      e = fmax(e, fmax(fabs(uz[i] - delta[i]), fabs(ux[i] - us[i])));
+    }
+    /* the same pressure without its tangential load */
+    sl_field_set_load(F, pr, NULL);
+    sl_field_at_depth(F, 0.0, ux, uz);
+    shear_effect[k] = 0;
+    for (int i = 0; i < n; i++)
+      shear_effect[k] = fmax(shear_effect[k], fmax(fabs(uz[i] - delta[i]), fabs(ux[i] - us[i])));
+    shear_effect[k] /= md;
+    cr_log_info("wall_shear %d: surface gap %.3g max|delta|, without S %.3g", k, e / md,
+                shear_effect[k]);
+    cr_assert(md > 1e-9);
+    cr_assert(e <= 1e-14 * md, "wall_shear %d: surface gap %g max|delta|", k, e / md);
+    sl_field_at_depth(F, p.s0, ux, uz);
+    for (int i = 0; i < n; i++) cr_assert(ux[i] == 0 && uz[i] == 0, "not 0 at the wafer");
+    sl_field_destroy(&F);
+    sl_elastic_destroy(&E);
+  }
+  cr_assert(shear_effect[0] <= 1e-13, "off: %g", shear_effect[0]);
+  cr_assert(shear_effect[1] > 1e-2 && shear_effect[2] > 1e-2, "the shear does nothing here");
+  /* the nonlinear load needs Delta */
+  p.wall_shear = SL_WALL_SHEAR_NONLINEAR;
+  sl_field *F = NULL;
+  cr_assert_eq(sl_field_create(&F, &p, g), 0);
+  cr_assert_eq(sl_field_set_state(F, NULL, pr), SL_ERR_INVALID);
+  sl_field_destroy(&F);
   sl_grid_destroy(&g);
 }
