@@ -9,11 +9,16 @@
  *     meet at t = 1; the half-space (Boussinesq/Flamant, nu = 1/2) and
  *     thin-layer limits; no overflow; a tangential load through the operator
  *     gives T~ and i k_s~ at the surface (the wall shear's entry point);
- *   - on a real small run made here: field.csv at z = 0 equals delta_m and
- *     us_m to 1e-12 of max|delta|, is 0 at z = s0, and its depth derivative
- *     gives back ux through the solver's transforms to second order in dz;
+ *   - on a real small run made here, with [model] wall_shear = off, linear
+ *     and nonlinear: field.csv at z = 0 equals delta_m and us_m to 1e-12 of
+ *     max|delta|, is 0 at z = s0, and its depth derivative gives back ux
+ *     through the solver's transforms to second order in dz; with the wall
+ *     shear the pressure alone would miss the surface;
+ *   - sl_field_set_state gives the operator's own surface for each wall
+ *     shear (no files); a linear solution is loaded as linear.c loads it;
  *   - `softlevel field` refuses (exit 2) what is not a result, a --time that
- *     is not an output time and a rigid substrate, and leaves no temporary file.
+ *     is not an output time, a rigid substrate and a wall-shear result
+ *     without summary.json's command, and leaves no temporary file.
  *
  * Run from the repository root after `make` (bin/softlevel, or $SOFTLEVEL_BIN).
  */
