@@ -120,7 +120,8 @@ static const struct {
      "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep\n"},
     {"field", "softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]",
      "The displacement field inside the elastic layer of a result (docs/model.md\n"
-     "§4), from its surface pressure at every output time: DIR/field.csv with\n"
+     "§4), from its surface loads (the pressure, and the wall shear's traction\n"
+     "when [model] wall_shear is set) at every output time: DIR/field.csv with\n"
      "t_s,x_m,z_m,ux_m,uz_m (z the depth: 0 at the surface, s0 at the wafer; ux\n"
      "along +x, uz positive up like delta_m) and the map DIR/field.png (|u| and\n"
      "arrows) of the last output time, or of --time.\n\n"
@@ -131,7 +132,8 @@ static const struct {
      "  --no-png   no map (gnuplot not needed)\n",
      "exit status: 0 done, 1 a file could not be written or gnuplot failed,\n"
      "             2 bad command line, DIR not a result, a rigid substrate, or T\n"
-     "             not an output time\n"},
+     "             not an output time, 3 the wall shear's implicit pressure did not\n"
+     "             converge\n"},
     {"plot", "softlevel plot DIR [DIR ...] [-o FILE.png]",
      "One PNG of six panels (README: Pictures): h and delta at the output times, the\n"
      "close-ups of the dip and the bump, the width against gamma h0^3 t/eta (log-log,\n"
