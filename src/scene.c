@@ -69,6 +69,7 @@ static double clock_s(clockid_t clk)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* One warning sentence; fmt takes exactly three doubles. */
 static void warn(sl_scene_report *r, const char *fmt, double a, double b, double c)
 {
   if (r->nwarn >= SL_SCENE_MAX_WARN) return;
@@ -464,7 +465,7 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
     for (int k = 0; k < r->nwarn; k++) already |= strstr(r->warn[k], "max|delta|") != NULL;
     if (!already && dmax > DELTA_LIMIT * p->h1)
       warn(r,
-           "the layer's deformation is comparable to the film: max|delta| = %.3g m (coarse "
+           "the layer's deformation is comparable to the film: max|delta| = %.3g m (nonlinear "
            "run) is %.2g h1 (> %.1f h1); the model's small-deformation assumptions are "
            "stretched",
            dmax, dmax / p->h1, DELTA_LIMIT);
@@ -508,9 +509,9 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
   const sl_effect *ws = &r->e[SL_EFFECT_WALL_SHEAR], *st = &r->e[SL_EFFECT_STOKES],
                   *dom = &r->e[SL_EFFECT_DOMAIN], *gr = &r->e[SL_EFFECT_GRID];
   if (!ws->in_deck && ws->max_h2 > r->tol_h2)
-    warn(r, "the scene needs the wall shear: it moves h by %.3g h2 (> tolerance %.3g h2); "
-            "set [model] wall_shear = linear%.0s",
-         ws->max_h2, r->tol_h2, 0.0);
+    warn(r, "the scene needs the wall shear: it moves h by %.3g h2 (> tolerance %.3g h2, at "
+            "t = %.3g s); set [model] wall_shear = linear",
+         ws->max_h2, r->tol_h2, ws->t_s);
   if (!st->in_deck && st->max_h2 > r->tol_h2)
     warn(r, "lubrication is not enough at tolerance %.3g h2: the Stokes solution differs by "
             "%.3g h2 (at t = %.3g s)",
