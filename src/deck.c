@@ -354,11 +354,12 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
     if (!c->seen[k]) c->seen[k] = -1; /* given but bad: no duplicate noise */
   }
   for (int i = 0; i < c->nhdr; i++)
-    if (deck_section_index(c->hdr[i].name) < 0)
-      deck_fail(c, c->hdr[i].line,
-           "[%s]: expected one of the sections [film], [substrate], [model], "
-           "[initial], [grid], [time], [solver], got unknown section '[%s]'",
-           c->hdr[i].name, c->hdr[i].name);
+    if (deck_section_index(c->hdr[i].name) < 0) {
+      char known[128];
+      deck_sections_text(known, sizeof known);
+      deck_fail(c, c->hdr[i].line, "[%s]: expected one of the sections %s, got unknown section '[%s]'",
+                c->hdr[i].name, known, c->hdr[i].name);
+    }
   if (c->err_line) goto cleanup;
   for (size_t k = 0; k < deck_nkeys; k++)
     if (c->seen[k] < 0) c->seen[k] = 0;

@@ -117,10 +117,8 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
       return;
     }
     if (deck_section_index(sec) < 0) {
-      char known[128] = "";
-      for (size_t j = 0; j < deck_nsections; j++)
-        snprintf(known + strlen(known), sizeof known - strlen(known), "%s[%s]",
-                 j ? ", " : "", deck_sections[j].name);
+      char known[128];
+      deck_sections_text(known, sizeof known);
       deck_fail(c, line, "[%s]: expected one of the sections %s, got unknown section '[%s]'",
            sec, known, sec);
       return;

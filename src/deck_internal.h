@@ -147,6 +147,10 @@ extern const size_t deck_nshape_keys;
 int deck_key_index(const char *section, const char *key);
 /* The index of section in deck_sections, or -1. */
 int deck_section_index(const char *section);
+
+/* "[film], [substrate], ..." from the section table, for messages (buf of n
+ * bytes, NUL-terminated; 128 bytes suffice). */
+void deck_sections_text(char *buf, size_t n);
 /* For messages: "a length"; an example value "120 nm" ("" for no unit). */
 const char *deck_kind_noun(kind k);
 const char *deck_kind_example(kind k);

@@ -133,6 +133,16 @@ int deck_section_index(const char *section)
   return -1;
 }
 
+void deck_sections_text(char *buf, size_t n)
+{
+  if (!n) return;
+  buf[0] = '\0';
+  for (size_t j = 0; j < deck_nsections; j++) {
+    size_t used = strlen(buf);
+    snprintf(buf + used, n - used, "%s[%s]", j ? ", " : "", deck_sections[j].name);
+  }
+}
+
 const char *deck_kind_noun(kind k)
 {
   switch (k) {
