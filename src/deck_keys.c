@@ -105,6 +105,9 @@ const key_def deck_keys[] = {
   {"solver", "jtimes", K_CHOICE, "", REQ_NO, 0, "approx", NAN, NAN, 0, 0, "approx|dq",
    ST_NONE, 0,
    "Krylov J v: approx = M0^-1 J_f v (4 transforms) | dq = difference quotient"},
+
+  {"check", "tolerance", K_REAL, "", REQ_NO, 1e-3, "1e-3", 0, 1, 1, 0, NULL, ST_DOUBLE,
+   OFF(check_tol), "`check`: an effect below this many h2 can be dropped (sl_scene.h)"},
 };
 
 const size_t deck_nkeys = sizeof deck_keys / sizeof deck_keys[0];
@@ -112,7 +115,7 @@ _Static_assert(sizeof deck_keys / sizeof deck_keys[0] <= DECK_MAX_KEYS,
                "raise DECK_MAX_KEYS in deck_internal.h");
 
 const deck_section deck_sections[] = {{"film", 1}, {"substrate", 1}, {"model", 0}, {"initial", 0},
-                {"grid", 0}, {"time", 1},      {"solver", 0}};
+                {"grid", 0}, {"time", 1},      {"solver", 0}, {"check", 0}};
 
 const size_t deck_nsections = sizeof deck_sections / sizeof deck_sections[0];
 _Static_assert(sizeof deck_sections / sizeof deck_sections[0] <= DECK_MAX_SECTIONS,
