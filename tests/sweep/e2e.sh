@@ -20,8 +20,9 @@ trap 'rm -rf "$T"' EXIT
 fail() { echo "e2e.sh: $*" >&2; exit 1; }
 cd "$T" || exit 1
 
-# 4096 cells: about 0.4 s a run on an idle machine, long enough to be caught mid-way
-sed 's/^cells *=.*/cells = 4096/' "$REPO/inputs/paper_fig5.deck" > base.deck
+# 8192 cells: about 0.9 s a run on an idle machine, long enough to be caught mid-way
+# (4096 cells, 0.4 s, was missed once under heavy load)
+sed 's/^cells *=.*/cells = 8192/' "$REPO/inputs/paper_fig5.deck" > base.deck
 
 # ------------------------------------------------------------ 1. bad input
 expect_bad() { # name, expected message part, sweep file text
