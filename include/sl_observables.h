@@ -10,7 +10,18 @@
  * interpolation between cell centres.  Dip: minimum of h on the low side (x < x_c
  * when dh > 0, x > x_c when dh < 0); bump: maximum of h on the high side; with
  * dh = 0 (no sides) the minimum and maximum over the domain.  Both refined by a
- * parabola through the extreme cell and its neighbours.  delta_max = max |delta|.
+ * parabola through the extreme cell and its neighbours, only when that cell is a
+ * strict interior extremum (both neighbours strictly above for a minimum, below
+ * for a maximum): a tie (the sharp step at t = 0) keeps the cell value, so the
+ * refined value never lies beyond the profile's (no overshoot).  These are the
+ * surface's dip and bump, what an AFM sees.
+ * Thickness dip / bump: the local extrema of the liquid thickness H = h0 + Delta
+ * nearest x_c on the low side (a strict local minimum below the low far field
+ * by more than 1e-9 |dh|) and on the high side (a strict local maximum above
+ * the high far field by as much), refined the same way; NaN where there is none
+ * (t = 0, dh = 0).  On a soft layer the surface may have no dip next to the
+ * step while the thickness has one (the layer's deformation fills it in).
+ * delta_max = max |delta|.
  * volume = sum over cells of (h0 + Delta) dx (liquid volume per unit length).
  */
 #ifndef SL_OBSERVABLES_H
@@ -25,6 +36,20 @@ typedef struct sl_obs {
   double x_bump, h_bump; /* m */
   double delta_max; /* m */
   double volume;    /* m^2 */
+  double x_thin_dip, thickness_dip;    /* m; NaN when there is none */
+  double x_thick_bump, thickness_bump; /* m; NaN when there is none */
+  /* The crossings of the width: the first cell i of the segment [i, i+1]
+   * of the h_left + 0.6 dh and h_left + 0.4 dh crossings (-1: none) and the
+   * fraction s of the way to i+1 at which each lies. */
+  long seg6, seg4;
+  double s6, s4;
+  /* Set by sl_observables_rate (NaN before): d ln w / d ln t. */
+  double w_exponent;
+  /* Set by the caller from the parameters (NaN by sl_observables):
+   * T_m4 = gamma h0^3 t / eta (m^4), tau = E t / eta with E = 3 mu
+   * (dimensionless; NaN on a rigid substrate), h_d_fixed = h at the fixed
+   * rescaled dip position (m, sl_observables_at). */
+  double T_m4, tau, h_d_fixed;
 } sl_obs;
 
 /* n cells with centres x (uniform spacing dx), surface height h (absolute, m),
@@ -33,5 +58,20 @@ typedef struct sl_obs {
 int sl_observables(long n, const double *x, double dx, const double *h,
                    const double *delta, const double *thick, const sl_scene *scene,
                    double t, sl_obs *o);
+
+/* The local exponent of the width, o->w_exponent = (t / w) dw/dt, from the
+ * time derivative hdot (m/s) of h at the cells of the crossings o->seg6 and
+ * o->seg4 found by sl_observables (and their right neighbours; the other
+ * values of hdot are not read).  The width being the difference of two linear
+ * interpolations, x = x_i + dx s with s = (L - h_i)/(h_i+1 - h_i), its exact
+ * time derivative is
+ *   dx/dt = -dx ((1 - s) hdot_i + s hdot_i+1) / (h_i+1 - h_i),
+ * so the exponent is that of the discrete w itself, however sparse the
+ * output times.  NaN when t <= 0, w is undefined or hdot is NULL. */
+void sl_observables_rate(const double *x, const double *h, const double *hdot, sl_obs *o);
+
+/* f at xq by linear interpolation between the n cell centres x (increasing);
+ * NaN outside [x[0], x[n-1]] or when xq is not finite. */
+double sl_observables_at(long n, const double *x, const double *f, double xq);
 
 #endif

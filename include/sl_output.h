@@ -4,7 +4,11 @@
  *   profiles.csv  t_s,x_m,h_m,delta_m,us_m,p_Pa   one row per cell per output time;
  *                 after every time block except the last, two empty lines
  *                 (SL_PROFILES_BLOCK_SEP), so gnuplot's `index k` is block k
- *   series.csv    t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2
+ *   series.csv    t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2,
+ *                 T_m4,tau,w_exponent,x_thin_dip_m,thickness_dip_m,x_thick_bump_m,
+ *                 thickness_bump_m,h_d_fixed_m (sl_obs; README "Outputs"): one row per
+ *                 output time, and one per [time] series time (sl_writer_series);
+ *                 the profiles' times are summary.json's output_times_s
  *   summary.json  status, parameters (SI), grid, wall time, version, solver stats
  *   deck.ini      the effective deck, every value in SI
  *
@@ -137,6 +141,10 @@ int sl_writer_resume(sl_writer **w, sl_outdir *d, const sl_params *p, const char
  * too large) returns SL_ERR_IO; the output times before this one stay
  * complete and sl_writer_finish keeps them. */
 int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o);
+
+/* Append one series.csv row only (a [time] series time between the output
+ * times: no profile).  Errors as sl_writer_snapshot. */
+int sl_writer_series(sl_writer *w, const sl_obs *o);
 
 /* Put profiles.csv and series.csv into place (cut back to their last
  * complete output time) and then write summary.json from p and info.  Call

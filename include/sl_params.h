@@ -74,6 +74,11 @@ typedef struct sl_params {
   /* [time] */
   size_t n_outputs;
   double t_out[SL_MAX_OUTPUTS]; /* s, strictly increasing, > 0 */
+  /* series.csv-only times (no profile): series_count log-spaced times from
+   * series_first to series_last (s, both included; sl_params_series_time);
+   * series_count = 0 (series_first, series_last NaN): none */
+  double series_first, series_last;
+  long series_count;
 
   /* [solver] */
   double rtol;   /* relative tolerance */
@@ -88,6 +93,15 @@ typedef struct sl_params {
 
 /* Derived quantities. */
 static inline double sl_params_h0(const sl_params *p) { return p->h1 + 0.5 * p->h2; }
+
+/* The k-th (0 <= k < series_count) series.csv-only time, s. */
+static inline double sl_params_series_time(const sl_params *p, long k)
+{
+  if (k <= 0) return p->series_first;
+  if (k >= p->series_count - 1) return p->series_last;
+  double la = log(p->series_first), lb = log(p->series_last);
+  return exp(la + (lb - la) * (double)k / (double)(p->series_count - 1));
+}
 
 /* The elastic range l_e = (gamma s0^3 / (3 mu))^(1/4), m: the length over
  * which the layer spreads a point load (docs/model.md §4); 0 on a rigid substrate. */

@@ -162,6 +162,12 @@ static const key_def keys[] = {
    ST_NONE, 0, "last output time of a log-spaced series (> first)"},
   {"time", "count", K_INT, "", REQ_TIME, 0, "instead of outputs", 2, SL_MAX_OUTPUTS, 0,
    0, NULL, ST_NONE, 0, "number of log-spaced outputs, both ends included"},
+  {"time", "series_first", K_TIME, "s", REQ_NO, NAN, "none", 0, INF, 1, 1, NULL, ST_DOUBLE,
+   OFF(series_first), "first of the log-spaced series.csv-only times (with series_last/count)"},
+  {"time", "series_last", K_TIME, "s", REQ_NO, NAN, "none", 0, INF, 1, 1, NULL, ST_DOUBLE,
+   OFF(series_last), "last series.csv-only time (> series_first, <= the last output)"},
+  {"time", "series_count", K_INT, "", REQ_NO, 0, "0 (none)", 2, 1000000, 0, 0, NULL, ST_LONG,
+   OFF(series_count), "log-spaced times, both ends included, of series.csv rows without profiles"},
 
   {"solver", "rtol", K_REAL, "", REQ_NO, 1e-6, "1e-6", 1e-12, 1e-1, 0, 0, NULL,
    ST_DOUBLE, OFF(rtol), "CVODE relative tolerance"},
@@ -1254,6 +1260,30 @@ static void cross_checks(ctx *c)
          "[time] outputs: expected 'outputs = <times>' or first, last and "
          "count, got none");
   }
+
+  /* the dense series: all three keys or none, first < last <= last output */
+  int sk[3] = {K("time", "series_first"), K("time", "series_last"), K("time", "series_count")};
+  if (c->seen[sk[0]] || c->seen[sk[1]] || c->seen[sk[2]]) {
+    for (int i = 0; i < 3; i++)
+      if (!c->seen[sk[i]])
+        fail(c, NO_LINE,
+             "[time] %s: expected series_first, series_last and series_count together, "
+             "got no %s",
+             keys[sk[i]].key, keys[sk[i]].key);
+    if (c->seen[sk[0]] && c->seen[sk[1]] && c->seen[sk[2]]) {
+      double a = c->val[sk[0]], b = c->val[sk[1]];
+      double tl = c->ntimes ? c->times[c->ntimes - 1] : NAN;
+      if (!(a < b))
+        fail(c, later(c->seen[sk[0]], c->seen[sk[1]]),
+             "[time] series_first, series_last: expected series_first < series_last, got "
+             "series_first = '%s', series_last = '%s'",
+             c->given[sk[0]], c->given[sk[1]]);
+      else if (c->ntimes && !(b <= tl))
+        fail(c, c->seen[sk[1]],
+             "[time] series_last: expected a time <= the last output time %.17g s, got '%s'",
+             tl, c->given[sk[1]]);
+    }
+  }
 }
 
 /* ------------------------------------------------ step 5: physical scales */
@@ -1667,6 +1697,7 @@ static int echoed(const sl_params *p, const key_def *d)
   if (!strcmp(d->key, "E") || !strcmp(d->key, "first") ||
       !strcmp(d->key, "last") || !strcmp(d->key, "count"))
     return 0;
+  if (!strncmp(d->key, "series_", 7) && p->series_count == 0) return 0;
   if (p->substrate == SL_SUBSTRATE_RIGID && !strcmp(d->section, "substrate") &&
       strcmp(d->key, "type"))
     return 0;

@@ -9,6 +9,27 @@
  * there either way, so a continuation agrees with the uninterrupted run to
  * the tolerances, not bit for bit.
  *
+ * Series rows without profiles ([time] series_first/last/count): CVode(...,
+ * ts, CV_NORMAL) to each series time ts between the output times too; with
+ * CV_NORMAL CVODE steps past ts and interpolates, so its steps (and the
+ * profiles) are the same with or without them.  Each row's rate of the
+ * surface comes from the interpolant's derivative, CVodeGetDky(k = 1) =
+ * dDelta/dt, through the same linear map as h - h0 = F Delta
+ * (sl_elastic_fields; h = h0 + Delta when rigid); with the nonlinear wall
+ * shear that map is not linear and w_exponent is left empty.  The linear
+ * solution's rate is a centred difference of the solution itself,
+ * (h(t (1 + e)) - h(t (1 - e))) / (2 e t), e = 1e-3 (truncation ~e^2, 1e-6
+ * relative), at the four cells of the width's crossings only.
+ *
+ * h_d_fixed: h at x_c + (x_d - x_c) (t / t_ref)^(1/6), the paper's fixed
+ * position in x / t^(1/6).  The paper takes x_d where the global minimum of
+ * the profile lies at the latest time of the levelling; a column written as
+ * the run goes cannot wait for its end, so x_d is the surface dip of the
+ * linear solution (same deck) at t_ref = the last output time, computed
+ * before the run: the same position for a run and its `linear` companion.
+ * A start other than the step (no linear reference by quadrature), or a
+ * domain too long for the quadrature at t_ref: empty.
+ *
  * Failure handling: a CVODE error stops the loop; the snapshots already
  * written stay (sl_writer_finish renames them into place) and summary.json
  * records the time, the flag and sentences saying what CVODE reported and
@@ -88,9 +109,11 @@ typedef struct run {
   sl_writer *W;
   SUNContext ctx;
   void *cv;
-  N_Vector y;
+  N_Vector y, ydot; /* ydot: CVodeGetDky's dDelta/dt */
   SUNLinearSolver LS;
   double *h, *delta, *us, *pr, *thick; /* output fields, n each */
+  double *hdot;                        /* n: dh/dt, m/s */
+  double xd_ref, t_ref;                /* m, s: h_d_fixed's dip position and time */
   sl_scene scene;                      /* what the observables measure from */
   long rhs_calls;
   double t_last_progress, wall0;
@@ -318,7 +341,7 @@ static void stats(run *r, sl_solver_stats *s)
 
 static int alloc_fields(run *r, long n)
 {
-  double **f[] = {&r->h, &r->delta, &r->us, &r->pr, &r->thick};
+  double **f[] = {&r->h, &r->delta, &r->us, &r->pr, &r->thick, &r->hdot};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
     *f[k] = malloc((size_t)n * sizeof(double));
     if (!*f[k]) SL_ERROR(SL_ERR_NOMEM, "out of memory for %ld-cell output fields", n);
@@ -331,6 +354,7 @@ static void free_run(run *r)
   if (r->cv) CVodeFree(&r->cv);
   if (r->LS) SUNLinSolFree(r->LS);
   if (r->y) N_VDestroy(r->y);
+  if (r->ydot) N_VDestroy(r->ydot);
   if (r->ctx) SUNContext_Free(&r->ctx);
   sl_writer_destroy(&r->W);
   sl_precond_destroy(&r->P);
@@ -341,6 +365,7 @@ static void free_run(run *r)
   free(r->us);
   free(r->pr);
   free(r->thick);
+  free(r->hdot);
 }
 
 static void table_header(const sl_driver_opts *o)
@@ -372,24 +397,105 @@ static void table_row(const sl_driver_opts *o, const sl_obs *ob)
   fflush(stdout);
 }
 
-/* Observables of the fields in r->h, delta, us, pr, thick; one snapshot to
- * the writers; one table row. */
-static int emit(run *r, double t)
+/* Observables of the fields in r->h, delta, thick at t, with the deck's
+ * T_m4, tau and h_d_fixed (the rate: the caller, sl_observables_rate). */
+static int observe(run *r, double t, sl_obs *ob)
 {
+  const sl_params *p = r->p;
   long n = r->g->n;
-  sl_obs ob;
-  SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, &ob));
-  sl_snapshot s = {t, n, r->g->x, r->h, r->delta, r->us, r->pr};
-  SL_TRY(sl_writer_snapshot(r->W, &s, &ob));
-  table_row(r->o, &ob);
+  SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, ob));
+  double h0 = sl_params_h0(p);
+  ob->T_m4 = p->gamma * h0 * h0 * h0 * t / p->eta;
+  ob->tau = p->substrate == SL_SUBSTRATE_RIGID ? NAN : 3.0 * p->mu * t / p->eta;
+  if (t > 0.0 && isfinite(r->xd_ref)) {
+    double xc = r->scene.x_c;
+    ob->h_d_fixed = sl_observables_at(n, r->g->x, r->h,
+                                      xc + (r->xd_ref - xc) * pow(t / r->t_ref, 1.0 / 6.0));
+  }
   return SL_OK;
 }
 
-/* The film's derived fields at state Delta, then emit. */
-static int snapshot(run *r, double t, const double *Delta)
+/* ob to the writers: a snapshot with the fields and a table row (profile),
+ * or a series.csv row only. */
+static int emit(run *r, const sl_obs *ob, int profile)
+{
+  if (!profile) return sl_writer_series(r->W, ob);
+  sl_snapshot s = {ob->t, r->g->n, r->g->x, r->h, r->delta, r->us, r->pr};
+  SL_TRY(sl_writer_snapshot(r->W, &s, ob));
+  table_row(r->o, ob);
+  return SL_OK;
+}
+
+/* dh/dt into r->hdot from dDelta/dt: the map of h - h0 = F Delta applied
+ * to the rate; NULL when that map is not linear (nonlinear wall shear). */
+static const double *surface_rate(run *r, const double *dDelta)
+{
+  long n = r->g->n;
+  if (r->F->shear == SL_WALL_SHEAR_NONLINEAR) return NULL;
+  if (r->F->E) sl_elastic_fields(r->F->E, dDelta, r->hdot, NULL, NULL, NULL);
+  else memcpy(r->hdot, dDelta, (size_t)n * sizeof *r->hdot);
+  return r->hdot;
+}
+
+/* The film's derived fields at state Delta (time t, rate dDelta or NULL),
+ * then emit at the reported time t_rep. */
+static int snapshot(run *r, double t_rep, const double *Delta, const double *dDelta,
+                    int profile)
 {
   sl_film_fields(r->F, Delta, r->h, r->delta, r->us, r->pr, r->thick);
-  return emit(r, t);
+  sl_obs ob;
+  SL_TRY(observe(r, t_rep, &ob));
+  sl_observables_rate(r->g->x, r->h, dDelta ? surface_rate(r, dDelta) : NULL, &ob);
+  return emit(r, &ob, profile);
+}
+
+/* The reference dip position of h_d_fixed (see the top of the file):
+ * r->xd_ref (NaN when there is none), r->t_ref. */
+static int dip_reference(run *r)
+{
+  const sl_params *p = r->p;
+  long n = r->g->n;
+  r->xd_ref = NAN;
+  r->t_ref = p->n_outputs ? p->t_out[p->n_outputs - 1] : NAN;
+  if (p->initial != SL_INITIAL_STEP || !(r->t_ref > 0.0)) return SL_OK;
+  sl_linear *L = NULL;
+  double *xq = malloc((size_t)n * sizeof *xq), *hl = malloc((size_t)n * sizeof *hl);
+  int rc = SL_OK;
+  if (!xq || !hl) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    goto done;
+  }
+  for (long i = 0; i < n; i++) xq[i] = r->g->x[i] - p->x_step;
+  if ((rc = sl_linear_create(&L, p)) < 0) goto done;
+  if ((rc = sl_linear_eval(L, r->t_ref, n, xq, hl, NULL, NULL, NULL)) < 0) {
+    /* a domain too long for the quadrature: no reference, h_d_fixed empty */
+    if (rc != SL_ERR_NOMEM) rc = SL_OK;
+    goto done;
+  }
+  sl_obs ob;
+  if ((rc = sl_observables(n, r->g->x, r->g->dx, hl, hl, hl, &r->scene, r->t_ref, &ob)) < 0)
+    goto done;
+  r->xd_ref = ob.x_dip;
+done:
+  sl_linear_destroy(&L);
+  free(xq);
+  free(hl);
+  return rc;
+}
+
+/* The series.csv-only times strictly between lo and hi (hi excluded, and
+ * any within 1e-12 of it, which the output at hi stands for): the first
+ * index from *ks on; returns the time or NaN when there is none. */
+static double next_series_time(const sl_params *p, long *ks, double lo, double hi)
+{
+  for (; *ks < p->series_count; ++*ks) {
+    double ts = sl_params_series_time(p, *ks);
+    if (!(ts > lo)) continue;
+    if (ts < hi * (1.0 - 1e-12)) return ts;
+    if (ts <= hi * (1.0 + 1e-12)) ++*ks; /* the output time itself */
+    return NAN;
+  }
+  return NAN;
 }
 
 /* Start a run record; returns the CPU clock at the start. */
@@ -474,6 +580,11 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     goto cleanup;
   }
   sl_nvector_optimize(r->y); /* before CVODE clones it */
+  r->ydot = N_VClone(r->y);
+  if (!r->ydot) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "N_VClone failed");
+    goto cleanup;
+  }
   double *Delta = N_VGetArrayPointer(r->y), t_init = 0.0;
   /* The deck's starting state, and the scene the observables measure from;
    * with --resume (o->Delta0) only the scene: the state is o's. */
@@ -483,8 +594,15 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   if (o->Delta0) memcpy(Delta, o->Delta0, (size_t)n * sizeof *Delta);
   else t0 = t_init;
 
+  if ((rc = dip_reference(r)) < 0) goto cleanup;
+
   table_header(o);
-  if (!o->resume && (rc = snapshot(r, t0, Delta)) < 0) goto cleanup;
+  if (!o->resume) {
+    /* the rate at the start: the right-hand side itself (t0 > 0: a restart) */
+    double *dD = N_VGetArrayPointer(r->ydot);
+    int frc = t0 > 0.0 ? sl_film_rhs(r->F, Delta, dD) : 1;
+    if ((rc = snapshot(r, t0, Delta, frc == 0 ? dD : NULL, 1)) < 0) goto cleanup;
+  }
 
   r->cv = CVodeCreate(CV_BDF, r->ctx);
   if (!r->cv) {
@@ -508,9 +626,15 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
 
   double t = t0;
   info.t_reached_s = t0;
-  for (size_t k = 0; k < p->n_outputs; k++) {
+  long ks = 0;     /* the next series.csv-only time */
+  int profile = 1; /* this step's target is output time k (else a series time) */
+  for (size_t k = 0; k < p->n_outputs; k += (size_t)profile) {
+    profile = 1;
     if (p->t_out[k] <= t0) continue; /* before the start */
-    int flag = CVode(r->cv, p->t_out[k], r->y, &t, CV_NORMAL);
+    double ts = next_series_time(p, &ks, fmax(t, t0), p->t_out[k]);
+    profile = isnan(ts);
+    double tout = profile ? p->t_out[k] : ts;
+    int flag = CVode(r->cv, tout, r->y, &t, CV_NORMAL);
     if (flag < 0) {
       info.t_reached_s = t;
       if (interrupted) {
@@ -531,7 +655,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
         snprintf(sentence, sizeof sentence,
                  "the solver failed at t = %.6g s on the way to the output time %.6g s "
                  "(%s): %s. CVODE said: %s",
-                 t, p->t_out[k], name ? name : "?", why, r->cv_msg);
+                 t, tout, name ? name : "?", why, r->cv_msg);
         info.status = "failed";
         info.message = sentence;
         info.cvode_flag = flag;
@@ -545,9 +669,14 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     }
     info.t_reached_s = t;
     progress(r, t, 0);
+    /* the rate at the time CVODE returned (within its last step) */
+    int drc = CVodeGetDky(r->cv, t, 1, r->ydot);
     /* CVODE returns tout up to round-off (1e8 s came back as 100000000.00000018):
      * report the requested time. */
-    if ((rc = snapshot(r, p->t_out[k], Delta)) < 0) goto cleanup;
+    if ((rc = snapshot(r, tout, Delta, drc == CV_SUCCESS ? N_VGetArrayPointer(r->ydot) : NULL,
+                       profile)) < 0)
+      goto cleanup;
+    if (!profile) ks++; /* and the output time k is still ahead */
   }
   progress(r, t, 1);
 
@@ -591,6 +720,31 @@ done:
   return rc;
 }
 
+/* Centred difference in t of the linear solution (L: infinite line at the
+ * points xq; M: modes on the grid) at the cells of the width's crossings,
+ * then ob->w_exponent (see the top of the file). */
+#define LINEAR_RATE_EPS 1e-3
+static int linear_rate(run *r, sl_linear *L, sl_linear_modal *M, double t, double t0,
+                       const double *xq, sl_obs *ob)
+{
+  if (!(t > 0.0) || ob->seg6 < 0 || ob->seg4 < 0 || !isfinite(ob->w)) return SL_OK;
+  long cell[4] = {ob->seg6, ob->seg6 + 1, ob->seg4, ob->seg4 + 1};
+  double xs[4], hp[4], hm[4], e = LINEAR_RATE_EPS;
+  for (int j = 0; j < 4; j++) xs[j] = L ? xq[cell[j]] : r->g->x[cell[j]];
+  double tp = t * (1.0 + e), tm = t * (1.0 - e);
+  if (L) {
+    SL_TRY(sl_linear_eval(L, tp, 4, xs, hp, NULL, NULL, NULL));
+    SL_TRY(sl_linear_eval(L, tm, 4, xs, hm, NULL, NULL, NULL));
+  } else {
+    if (!(tm > t0)) return SL_OK; /* the modal solution starts at t0 */
+    SL_TRY(sl_linear_modal_eval(M, tp - t0, 4, xs, hp, NULL, NULL, NULL));
+    SL_TRY(sl_linear_modal_eval(M, tm - t0, 4, xs, hm, NULL, NULL, NULL));
+  }
+  for (int j = 0; j < 4; j++) r->hdot[cell[j]] = (hp[j] - hm[j]) / (tp - tm);
+  sl_observables_rate(r->g->x, r->h, r->hdot, ob);
+  return SL_OK;
+}
+
 int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *info_out)
 {
   run R, *r = &R;
@@ -618,11 +772,22 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
     goto cleanup;
   }
   info.scale_m = r->scene.scale;
+  if ((rc = dip_reference(r)) < 0) goto cleanup;
   if ((rc = sl_writer_open(&r->W, o->outdir, p, "linear")) < 0) goto cleanup;
   table_header(o);
-  for (size_t k = 0; k <= p->n_outputs; k++) {
+  long ks = 0;     /* the next series.csv-only time */
+  int profile = 1; /* this time is output time k (else a series time) */
+  for (size_t k = 0; k <= p->n_outputs; k += (size_t)profile) {
+    profile = 1;
     double t = k ? p->t_out[k - 1] : t0;
     if (k && !(t > t0)) continue; /* a restart continues after its start */
+    if (k) {
+      double ts = next_series_time(p, &ks, info.t_reached_s > t0 ? info.t_reached_s : t0, t);
+      if (!isnan(ts)) {
+        profile = 0;
+        t = ts;
+      }
+    }
     if (interrupted) {
       info.status = "interrupted";
       rc = sl_error_set(SL_ERR_INTERRUPTED, __FILE__, __LINE__, __func__, "interrupted");
@@ -647,7 +812,11 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
       break;
     }
     for (long i = 0; i < n; i++) r->thick[i] = r->h[i] - r->delta[i];
-    if ((rc = emit(r, t)) < 0) goto cleanup;
+    sl_obs ob;
+    if ((rc = observe(r, t, &ob)) < 0) goto cleanup;
+    if ((rc = linear_rate(r, L, M, t, t0, xq, &ob)) < 0) goto cleanup;
+    if ((rc = emit(r, &ob, profile)) < 0) goto cleanup;
+    if (!profile) ks++;
     info.t_reached_s = t;
   }
   rc = finish(r, &info, cpu0, rc, info_out);

@@ -57,7 +57,9 @@
 
 static const char PROFILES_HEADER[] = "t_s,x_m,h_m,delta_m,us_m,p_Pa\n";
 static const char SERIES_HEADER[] =
-    "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2\n";
+    "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2,T_m4,tau,w_exponent,"
+    "x_thin_dip_m,thickness_dip_m,x_thick_bump_m,thickness_bump_m,h_d_fixed_m\n";
+#define SERIES_COLS 16
 
 /* ---------------------------------------------------------------- %.17g */
 
@@ -668,8 +670,13 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_str(par, "substrate", sl_deck_choice_name("substrate", "type", (int)p->substrate));
     bad |= add_num(par, "mu_Pa", p->mu);
     bad |= add_num(par, "s0_m", p->s0);
-    bad |= add_str(par, "mobility", sl_deck_choice_name("model", "mobility", (int)p->mobility));
-    bad |= add_str(par, "drag", sl_deck_choice_name("model", "drag", (int)p->drag));
+    /* `linear` solves the linearised equation whatever the deck says: the
+     * mobility h0^3/(3 eta) and the drag h0 du_s/dt (docs/model.md §5) */
+    int lin = info->command && !strcmp(info->command, "linear");
+    bad |= add_str(par, "mobility",
+                   lin ? "linear" : sl_deck_choice_name("model", "mobility", (int)p->mobility));
+    bad |= add_str(par, "drag",
+                   lin ? "linear" : sl_deck_choice_name("model", "drag", (int)p->drag));
     bad |= add_str(par, "liquid", sl_deck_choice_name("model", "liquid", (int)p->liquid));
     bad |= add_str(par, "wall_shear", sl_deck_choice_name("model", "wall_shear", (int)p->wall_shear));
     bad |= add_num(par, "rtol", p->rtol);
@@ -1100,9 +1107,13 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
   if (rc == SL_OK) rc = outfile_write(&w->series, SERIES_HEADER, sizeof SERIES_HEADER - 1);
   w->series.good = sizeof SERIES_HEADER - 1;
   if (rc == SL_OK) rc = copy_rows(&w->series, d, "series.csv", SERIES_HEADER, t_keep_s, &srow, &st0, &st);
-  /* both files end at t_keep, with one block of cells rows per series row */
+  /* both files end at t_keep, with one block of cells rows per series row
+   * (with a dense series, [time] series_count, at least as many series rows
+   * as blocks) */
+  long blocks = p->cells > 0 ? prow / p->cells : 0;
   if (rc == SL_OK &&
-      (pt != t_keep_s || st != t_keep_s || st0 != t_first || prow != srow * p->cells))
+      (pt != t_keep_s || st != t_keep_s || st0 != t_first || prow != blocks * p->cells ||
+       (p->series_count > 0 ? srow < blocks : srow != blocks)))
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
                       "--resume: %s/profiles.csv (%ld rows up to t = %.17g s) and series.csv "
                       "(%ld rows up to t = %.17g s) do not hold the same output times of %ld "
@@ -1116,7 +1127,7 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
     sl_writer_destroy(&w);
     return rc;
   }
-  w->snapshots = srow;
+  w->snapshots = blocks;
   w->t_first = t_first;
   w->t_last = t_keep_s;
   *wp = w;
@@ -1143,6 +1154,38 @@ static char *put_series_row(char *q, const double *v, int k, int ld64)
     *q++ = j + 1 < k ? ',' : '\n';
   }
   return q;
+}
+
+/* The series.csv row of o, in SERIES_HEADER's order; returns its end. */
+static char *series_line(char *line, const sl_obs *o, int ld64)
+{
+  double r[SERIES_COLS] = {o->t,          o->w,          o->x_dip,          o->h_dip,
+                           o->x_bump,     o->h_bump,     o->delta_max,      o->volume,
+                           o->T_m4,       o->tau,        o->w_exponent,     o->x_thin_dip,
+                           o->thickness_dip, o->x_thick_bump, o->thickness_bump, o->h_d_fixed};
+  return put_series_row(line, r, SERIES_COLS, ld64);
+}
+
+int sl_writer_series(sl_writer *w, const sl_obs *o)
+{
+  if (!w || !o) SL_ERROR(SL_ERR_INVALID, "sl_writer_series: NULL argument");
+  if (w->finished || w->series.fd < 0)
+    SL_ERROR(SL_ERR_INVALID, "sl_writer_series: the writer is already finished");
+  if (w->broken)
+    SL_ERROR(SL_ERR_INVALID, "sl_writer_series: an earlier snapshot failed: %s", w->reason);
+  char line[SERIES_COLS * NUM_CAP + 1];
+  char *e = series_line(line, o, ld_is_64bit());
+  size_t slen = (size_t)(e - line);
+  int rc = outfile_write(&w->series, line, slen);
+  if (rc != SL_OK) {
+    w->broken = 1;
+    snprintf(w->reason, sizeof w->reason,
+             "%s; the %ld output times before t = %.6g s are kept", sl_error_message(),
+             w->snapshots, o->t);
+    return sl_error_set(rc, __FILE__, __LINE__, __func__, "%s", w->reason);
+  }
+  w->series.good += (off_t)slen;
+  return SL_OK;
 }
 
 int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
@@ -1178,10 +1221,8 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
     double v[5] = {s->x[i], s->h[i], s->delta[i], s->us[i], s->p[i]};
     q = put_row(q, v, 5, ld64);
   }
-  double r[8] = {o->t, o->w, o->x_dip, o->h_dip, o->x_bump, o->h_bump,
-                 o->delta_max, o->volume};
-  char line[8 * NUM_CAP + 1];
-  char *e = put_series_row(line, r, 8, ld64);
+  char line[SERIES_COLS * NUM_CAP + 1];
+  char *e = series_line(line, o, ld64);
   size_t plen = (size_t)(q - w->buf), slen = (size_t)(e - line);
   int rc = outfile_write(&w->prof, w->buf, plen);
   if (rc == SL_OK) rc = outfile_write(&w->series, line, slen);

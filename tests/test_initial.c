@@ -124,8 +124,10 @@ static void read_result(const char *dir, long n, result *r)
   while (fgets(line, sizeof line, f)) {
     cr_assert(r->nt < 64);
     r->t[r->nt] = strtod(line, NULL);
-    char *c = strrchr(line, ',');
-    r->vol[r->nt++] = strtod(c + 1, NULL);
+    char *c = line; /* volume_m2 is the 8th column */
+    for (int k = 0; k < 7 && c; k++) c = strchr(c, ',') ? strchr(c, ',') + 1 : NULL;
+    cr_assert(c, "series.csv: '%s'", line);
+    r->vol[r->nt++] = strtod(c, NULL);
   }
   fclose(f);
   r->h = malloc((size_t)(n * r->nt) * sizeof *r->h);

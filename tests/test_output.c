@@ -283,7 +283,9 @@ static void cols_free(cols *cc)
 
 static sl_obs obs_for(double t)
 {
-  sl_obs o = {t, 1.234e-5, -2.5e-5, 1.2e-6, 2.7e-5, 3.7e-6, 4.4e-8, 2.1e-9};
+  sl_obs o = {t, 1.234e-5, -2.5e-5, 1.2e-6, 2.7e-5, 3.7e-6, 4.4e-8, 2.1e-9,
+              -1.17e-7, 1.1613e-7, NAN, 2.4417e-7, 0, 0, 0.0, 0.0,
+              0.1837, 6.9984e-29 * t, 0.03 * t, 1.1931e-7};
   return o;
 }
 
@@ -646,22 +648,27 @@ Test(output, full_cycle_round_trips)
   text = slurp(dir, "series.csv");
   save = NULL;
   line = strtok_r(text, "\n", &save);
-  cr_assert_str_eq(line, "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2");
+  cr_assert_str_eq(line, "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2,"
+                         "T_m4,tau,w_exponent,x_thin_dip_m,thickness_dip_m,x_thick_bump_m,"
+                         "thickness_bump_m,h_d_fixed_m");
   row = 0;
   while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
     sl_obs o = obs_for(p.t_out[row]);
-    double e[8] = {o.t, o.w, o.x_dip, o.h_dip, o.x_bump, o.h_bump, o.delta_max, o.volume};
+    double e[16] = {o.t,         o.w,          o.x_dip,         o.h_dip,
+                    o.x_bump,    o.h_bump,     o.delta_max,     o.volume,
+                    o.T_m4,      o.tau,        o.w_exponent,    o.x_thin_dip,
+                    o.thickness_dip, o.x_thick_bump, o.thickness_bump, o.h_d_fixed};
     /* fields split by hand: strtok_r would skip the empty one */
     char *f = line;
     int col = 0;
     for (char *c; f; f = c ? c + 1 : NULL, col++) {
       if ((c = strchr(f, ','))) *c = '\0';
-      if (row == 1 && col == 1)
-        cr_expect(f[0] == '\0', "an undefined (NaN) width written as '%s', not empty", f);
+      if ((row == 1 && col == 1) || col == 13)
+        cr_expect(f[0] == '\0', "an undefined (NaN) value written as '%s', not empty", f);
       else
         check_bits(f, e[col], row, col);
     }
-    cr_expect_eq(col, 8, "series row %ld has %d fields", row, col);
+    cr_expect_eq(col, 16, "series row %ld has %d fields", row, col);
     row++;
   }
   cr_expect_eq(row, 3);

@@ -518,9 +518,10 @@ Test(wall_shear, nonlinear_run_conserves_volume, .timeout = 120)
   double v0 = NAN, worst = 0;
   int rows = 0;
   while (fgets(line, sizeof line, f)) {
-    const char *c = strrchr(line, ',');
-    cr_assert(c);
-    double v = strtod(c + 1, NULL);
+    const char *c = line; /* volume_m2 is the 8th column */
+    for (int k = 0; k < 7 && c; k++) c = strchr(c, ',') ? strchr(c, ',') + 1 : NULL;
+    cr_assert(c, "series.csv: '%s'", line);
+    double v = strtod(c, NULL);
     if (rows++ == 0) v0 = v;
     worst = fmax(worst, fabs(v - v0) / v0);
   }
