@@ -21,12 +21,13 @@
  *     per cell per time, a time's rows contiguous, times increasing, two
  *     empty lines at every change of time and nowhere else - or none at all,
  *     as softlevel 0.1.0 wrote it) and
- *     series.csv (t_s first, one row per output time), all parseable, every
- *     line complete;
+ *     series.csv (t_s first, one row per output time, and more between them
+ *     with [time] series_count), all parseable, every line complete;
  *   - status "ok" (unless allow_incomplete), and then profiles.csv holds
  *     t_start_s (0, or where a restart began; 0 when absent) and every time of
  *     output_times_s after it; otherwise a leading part of that list;
- *     series.csv has the same times: a file cut at a block boundary is found
+ *     series.csv has a row at each of those times (the block times come
+ *     from summary.json, not from series.csv): a file cut at a block boundary is found
  *     this way, one cut inside a block by the block structure and grid.cells;
  *   - t_s, x_m, h_m and delta_m are finite numbers;
  *   - the grids agree, scale_m agrees (or a scale is given), and at least one
@@ -57,6 +58,7 @@ typedef struct {
   double scale;    /* m, scale_m; NaN when absent (results of older versions) */
   double h2;       /* m, parameters.h2_m; NaN when absent */
   long cells;
+  long series_count; /* parameters.series_count: rows between the blocks (0: none) */
   long n_out;
   double *t_out; /* s, n_out output times after t_start */
   double t_start; /* s, the first block's time: 0, or where a restart began */
@@ -190,6 +192,10 @@ static int read_summary(const char *dir, summary *s)
   s->h2 = cJSON_IsNumber(h2) ? h2->valuedouble : NAN;
   s->cells = (long)cells->valuedouble;
   s->t_start = t0 ? t0->valuedouble : 0.0;
+  /* absent before issue 11: no dense series */
+  const cJSON *sc_n = cJSON_GetObjectItemCaseSensitive(
+      cJSON_GetObjectItemCaseSensitive(root, "parameters"), "series_count");
+  s->series_count = cJSON_IsNumber(sc_n) && sc_n->valuedouble > 0 ? (long)sc_n->valuedouble : 0;
   s->n_out = cJSON_GetArraySize(times);
   s->t_out = malloc((size_t)(s->n_out ? s->n_out : 1) * sizeof *s->t_out);
   if (!s->t_out) {
@@ -463,7 +469,8 @@ done:
 
 /* profiles.csv is the whole of what summary.json and series.csv say was
  * written: t = 0 then output_times_s in order (all of them when the status is
- * ok), the same times in series.csv, and grid.cells cells per time. */
+ * ok), each of those times in series.csv (which may hold more: a dense
+ * series), and grid.cells cells per time. */
 static int check_whole(const char *dir, const summary *s, const profiles *p)
 {
   if (p->ncells != s->cells)
@@ -494,17 +501,62 @@ static int check_whole(const char *dir, const summary *s, const profiles *p)
   long nt = 0;
   SL_TRY(read_series_times(dir, &ts, &nt));
   int rc = SL_OK;
-  if (nt != p->ntimes)
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "%s/profiles.csv holds %ld complete output times but %s/series.csv has %ld "
-                      "rows: one of them is truncated",
-                      dir, p->ntimes, dir, nt);
-  for (long b = 0; rc == SL_OK && b < nt; b++)
-    if (!same_time(ts[b], p->t[b * n]))
+  if (s->series_count == 0) { /* one row per block, the blocks' times */
+    if (nt != p->ntimes)
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "%s/profiles.csv holds %ld complete output times but %s/series.csv has "
+                        "%ld rows: one of them is truncated",
+                        dir, p->ntimes, dir, nt);
+    for (long b = 0; rc == SL_OK && b < nt; b++)
+      if (!same_time(ts[b], p->t[b * n]))
+        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                          "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
+                          "%s/profiles.csv is %.17g s (from another run?)",
+                          dir, b + 2, ts[b], b, dir, p->t[b * n]);
+    free(ts);
+    return rc;
+  }
+  /* series.csv has a row at every block's time, in order, and may have more
+   * between them ([time] series_count: rows without profiles); its times
+   * increase; a run cut short may end with rows after the last block */
+  long j = 0;
+  for (long i = 1; rc == SL_OK && i < nt; i++)
+    if (!(ts[i] > ts[i - 1]))
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "%s/series.csv:%ld: t = %.17g s does not increase (from another run?)",
+                        dir, i + 2, ts[i]);
+  for (long b = 0; rc == SL_OK && b < p->ntimes; b++) {
+    double tb = p->t[b * n];
+    while (j < nt && ts[j] < tb && !same_time(ts[j], tb)) j++;
+    if (j == nt)
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                        "%s/profiles.csv holds %ld complete output times but %s/series.csv "
+                        "(%ld rows) has no row at output time %ld, t = %.17g s: one of them is "
+                        "truncated",
+                        dir, p->ntimes, dir, nt, b, tb);
+    else if (!same_time(ts[j], tb))
       rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
                         "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
                         "%s/profiles.csv is %.17g s (from another run?)",
-                        dir, b + 2, ts[b], b, dir, p->t[b * n]);
+                        dir, j + 2, ts[j], b, dir, tb);
+    else
+      j++;
+  }
+  /* a row after the last block at one of the output times: its block was lost */
+  for (long i = j; rc == SL_OK && i < nt; i++)
+    for (long b = p->ntimes; b <= s->n_out; b++)
+      if (same_time(ts[i], s->t_out[b - 1])) {
+        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                          "%s/profiles.csv holds %ld complete output times but %s/series.csv "
+                          "has a row at output time %ld, t = %.17g s: one of them is truncated",
+                          dir, p->ntimes, dir, b, ts[i]);
+        break;
+      }
+  if (rc == SL_OK && !strcmp(s->status, "ok") && j != nt)
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
+                      "%s/series.csv has %ld rows after the last output time %.17g s of a "
+                      "finished run: from another run",
+                      dir, nt - j, p->t[(p->ntimes - 1) * n]);
   free(ts);
   return rc;
 }

@@ -686,6 +686,10 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_num(par, "prec_band", p->prec_band);
     bad |= add_num(par, "max_steps", (double)p->max_steps);
     bad |= add_num(par, "inner_tol", p->inner_tol);
+    /* [time] series: series.csv rows between the profiles (compare, plot) */
+    bad |= add_num(par, "series_count", (double)p->series_count);
+    bad |= add_num(par, "series_first_s", p->series_count > 0 ? p->series_first : NAN);
+    bad |= add_num(par, "series_last_s", p->series_count > 0 ? p->series_last : NAN);
   }
 
   /* the scale of the start (h2, or a profile's height range): what compare

@@ -41,14 +41,20 @@ typedef struct {
   const char *dir;
   double h0, h1, h2, gamma, eta, x_step; /* SI */
   char status[32];
-  long ntimes; /* series rows = profiles.csv blocks (t = 0 included) */
+  long ntimes; /* series rows (a dense series has more than profiles.csv blocks) */
   double *t, *w, *xd, *hd, *xb, *hb, *n; /* ntimes each; NaN where undefined */
+  /* profiles.csv's blocks: summary.json's t_start_s and output_times_s after
+   * it, as far as series.csv has their rows (a block and its row are
+   * written together) */
+  long nblocks;
+  double *tb; /* nblocks (read: up to ntb) */
+  long ntb;
   int has_exponent_column;
 } result;
 
 static void result_free(result *r)
 {
-  double **a[] = {&r->t, &r->w, &r->xd, &r->hd, &r->xb, &r->hb, &r->n};
+  double **a[] = {&r->t, &r->w, &r->xd, &r->hd, &r->xb, &r->hb, &r->n, &r->tb};
   for (size_t i = 0; i < sizeof a / sizeof a[0]; i++) {
     free(*a[i]);
     *a[i] = NULL;
@@ -155,6 +161,20 @@ static int read_summary(const char *dir, result *r)
   r->gamma = json_number(par, "gamma_N_per_m");
   r->eta = json_number(par, "eta_Pa_s");
   r->x_step = json_number(par, "x_step_m");
+  /* the blocks' times: the start, then the output times after it */
+  const cJSON *times = cJSON_GetObjectItemCaseSensitive(root, "output_times_s"), *item;
+  double t0 = json_number(root, "t_start_s");
+  if (!isfinite(t0)) t0 = 0.0;
+  r->tb = malloc((size_t)(cJSON_GetArraySize(times) + 1) * sizeof *r->tb);
+  if (!r->tb) {
+    cJSON_Delete(root);
+    SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", path);
+  }
+  r->tb[r->ntb++] = t0;
+  cJSON_ArrayForEach(item, times)
+  {
+    if (cJSON_IsNumber(item) && item->valuedouble > t0) r->tb[r->ntb++] = item->valuedouble;
+  }
   cJSON_Delete(root);
   if (!isfinite(r->x_step)) r->x_step = deck_x_step(dir);
   if (!isfinite(r->x_step)) r->x_step = 0.0;
@@ -223,6 +243,12 @@ static int read_series(const char *dir, result *r)
   free(text);
   if (rc == SL_OK && r->ntimes == 0)
     rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "%s: no rows", path);
+  /* the blocks written: those of summary.json's times with a series row */
+  for (long i = 0; rc == SL_OK && r->nblocks < r->ntb; r->nblocks++) {
+    double tb = r->tb[r->nblocks];
+    while (i < r->ntimes && !(fabs(r->t[i] - tb) <= 1e-12 * fabs(tb))) i++;
+    if (i == r->ntimes) break;
+  }
   if (rc == SL_OK && !r->has_exponent_column) {
     /* d ln w / d ln t over the output times t > 0 where w is defined:
      * centred where both neighbours are, one-sided at the ends */
@@ -278,7 +304,7 @@ static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_k
   for (int d = 0; d < nr; d++) {
     char path[PATH_CAP];
     snprintf(path, sizeof path, "%s/profiles.csv", r[d].dir);
-    for (long k = 0; k < r[d].ntimes; k++) {
+    for (long k = 0; k < r[d].nblocks; k++) {
       if (!first) fputs(", \\\n     ", gp);
       first = 0;
       gp_quoted(gp, path);
@@ -286,7 +312,7 @@ static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_k
               col, nr == 1 ? "1.6" : "1.2",
               nr == 1 ? colour[k % NCOLOUR] : dir_colour[d % NDIRCOLOUR]);
       if (!with_key) fputs(" notitle", gp);
-      else if (nr == 1) fprintf(gp, " title 't = %g s'", r[d].t[k]);
+      else if (nr == 1) fprintf(gp, " title 't = %g s'", r[d].tb[k]);
       else if (k == 0) {
         fputs(" title ", gp);
         gp_label(gp, r[d].dir);

@@ -203,3 +203,122 @@ Test(observables, scene_centre_and_sides)
   cr_expect(o.h_bump >= H1 + H2 && o.h_dip <= H1, "bump %g dip %g", o.h_bump, o.h_dip);
   prof_free(&p);
 }
+
+/* The sharp step of t = 0 on a rigid substrate: the extreme cells have a
+ * neighbour equal to them, so no parabola is drawn through the jump (it put
+ * the bump h2/8 above the profile, the dip h2/8 below); the values are the
+ * profile's own extremes.  And the thickness has no dip or bump. */
+Test(observables, sharp_step_no_overshoot)
+{
+  prof p = prof_make(64, -1.0e-4, 1.0e-4);
+  for (long i = 0; i < p.n; i++) p.h[i] = p.x[i] < 0 ? H1 : H1 + H2;
+  sl_obs o;
+  cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.h, &SC, 0.0, &o), SL_OK);
+  cr_expect_eq(o.h_bump, H1 + H2, "h_bump %.17g, profile max %.17g", o.h_bump, H1 + H2);
+  cr_expect_eq(o.h_dip, H1, "h_dip %.17g, profile min %.17g", o.h_dip, H1);
+  cr_expect(isnan(o.thickness_dip) && isnan(o.x_thin_dip), "thickness dip %g", o.thickness_dip);
+  cr_expect(isnan(o.thickness_bump) && isnan(o.x_thick_bump));
+  prof_free(&p);
+}
+
+/* A thickness with two dips on the thin side (the nearer one shallower than
+ * the far one) and one bump on the thick side: the dip reported is the one
+ * nearest the step, refined to its vertex (parabolic: exact); the surface h
+ * (here without any dip: the thickness minus a bump of delta) keeps its own. */
+Test(observables, thickness_extrema_nearest_the_step)
+{
+  prof p = prof_make(800, -8.0e-6, 8.0e-6);
+  const double xn = -0.4137e-6, dn = 0.0341 * H2, xf = -3.91e-6, df = 0.08 * H2;
+  const double xb = 0.3913e-6, db = 0.0219 * H2, s = 0.05e-6;
+  for (long i = 0; i < p.n; i++) {
+    double x = p.x[i], r = 0.5 * (1.0 + tanh(x / 0.02e-6));
+    /* parabolic wells of half-width 2 s (5 cells), flat elsewhere */
+    double q1 = (x - xn) / (2 * s), q2 = (x - xf) / (4 * s), q3 = (x - xb) / (2 * s);
+    p.thick[i] = H1 + H2 * r - (fabs(q1) < 1 ? dn * (1 - q1 * q1) : 0.0) -
+                 (fabs(q2) < 1 ? df * (1 - q2 * q2) : 0.0) +
+                 (fabs(q3) < 1 ? db * (1 - q3 * q3) : 0.0);
+    p.h[i] = H1 + H2 * r;
+  }
+  sl_obs o;
+  cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.thick, &SC, 1.0, &o), SL_OK);
+  /* the vertex of a sampled parabola is exact */
+  cr_expect(fabs(o.x_thin_dip - xn) < 1e-6 * p.dx, "x_thin_dip %.9g, expected %.9g",
+            o.x_thin_dip, xn);
+  cr_expect(fabs(o.thickness_dip - (H1 - dn)) < 1e-12 * H1, "dip %.17g, expected %.17g",
+            o.thickness_dip, H1 - dn);
+  cr_expect(fabs(o.x_thick_bump - xb) < 1e-6 * p.dx, "x_thick_bump %.9g", o.x_thick_bump);
+  cr_expect(fabs(o.thickness_bump - (H1 + H2 + db)) < 1e-12 * H1, "bump %.17g",
+            o.thickness_bump);
+  /* the surface (a plain tanh) has no interior extremum: its dip is the
+   * thin side's lowest cell, not the thickness's */
+  cr_expect(o.x_dip < -7e-6 || o.x_dip > -0.1e-6, "surface dip at %g", o.x_dip);
+  prof_free(&p);
+}
+
+/* Round-off in the far field is not a dip: a thickness that only wiggles by
+ * 1e-20 m below h1 has none; a wiggle of 1e-13 m (1e-6 h2) is one. */
+Test(observables, thickness_dip_threshold)
+{
+  prof p = prof_make(256, -1.0e-5, 1.0e-5);
+  for (int k = 0; k < 2; k++) {
+    double a = k ? 1e-13 : 1e-20;
+    for (long i = 0; i < p.n; i++) {
+      double x = p.x[i];
+      p.h[i] = p.thick[i] = (x < 0 ? H1 : H1 + H2) - (x < 0 ? a * (1 + sin(3.1e6 * x)) : 0.0);
+    }
+    sl_obs o;
+    cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.thick, &SC, 1.0, &o), SL_OK);
+    if (k) cr_expect(o.thickness_dip < H1, "a 1e-13 m dip not found");
+    else cr_expect(isnan(o.thickness_dip), "round-off taken for a dip: %.17g", o.thickness_dip);
+  }
+  prof_free(&p);
+}
+
+/* The width's rate: on an erf step of width L(t) = L0 (t/t1)^0.3125 the
+ * exponent of the discrete w (the interpolated crossings) is the one of
+ * sl_observables_rate, exactly: against a centred difference in t of
+ * sl_observables' own w (step 1e-4 relative: error ~1e-8). */
+Test(observables, width_rate_is_the_derivative_of_the_discrete_width)
+{
+  const double L0 = 0.731e-6, t1 = 3.7, a = 0.3125, t = 11.3, e = 1e-4;
+  prof p = prof_make(301, -4e-6, 4e-6);
+  double *hd = malloc((size_t)p.n * sizeof *hd);
+  cr_assert(hd);
+  double w[2];
+  for (int k = 0; k < 3; k++) {
+    double tk = k == 0 ? t : t * (k == 1 ? 1 + e : 1 - e), L = L0 * pow(tk / t1, a);
+    for (long i = 0; i < p.n; i++) {
+      double z = p.x[i] / L;
+      p.h[i] = H1 + H2 * 0.5 * (1.0 + erf(z));
+      /* dh/dt = dh/dL dL/dt = -H2 z exp(-z^2)/sqrt(pi) (a / t) */
+      hd[i] = -H2 * z * exp(-z * z) / sqrt(PI) * a / tk;
+    }
+    sl_obs o;
+    cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.h, &SC, tk, &o), SL_OK);
+    if (k == 0) {
+      sl_observables_rate(p.x, p.h, hd, &o);
+      w[0] = o.w_exponent;
+      cr_expect(fabs(o.w_exponent - a) < 0.02, "exponent %g, continuum %g", o.w_exponent, a);
+      sl_observables_rate(p.x, p.h, NULL, &o);
+      cr_expect(isnan(o.w_exponent));
+    } else {
+      w[1] = k == 1 ? o.w : w[1];
+      if (k == 2) {
+        double fd = (log(w[1]) - log(o.w)) / (log(1 + e) - log(1 - e));
+        cr_expect(fabs(fd - w[0]) < 1e-7, "rate %.12g vs difference %.12g", w[0], fd);
+      }
+    }
+  }
+  free(hd);
+  prof_free(&p);
+}
+
+Test(observables, value_at_a_point)
+{
+  double x[4] = {-1.5, 0.25, 2.0, 7.75}, f[4] = {3.0, -1.0, 4.5, 2.0};
+  cr_expect_float_eq(sl_observables_at(4, x, f, 1.125), -1.0 + 5.5 * 0.5, 1e-15);
+  cr_expect_eq(sl_observables_at(4, x, f, -1.5), 3.0);
+  cr_expect_eq(sl_observables_at(4, x, f, 7.75), 2.0);
+  cr_expect(isnan(sl_observables_at(4, x, f, 7.76)));
+  cr_expect(isnan(sl_observables_at(4, x, f, NAN)));
+}
