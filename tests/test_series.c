@@ -187,6 +187,32 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
   cr_expect_lt(worst, 2e-3);
   cr_expect_lt(sum / m, 2e-4);
   cr_expect(isnan(tb->v[0][cn]), "an exponent at t = 0");
+  /* the linear solution's exponent (a centred difference of the solution at
+   * the crossings' cells): its w is odd about the step, both crossings pass
+   * a cell centre at once and the kinks of the discrete w are twice as large */
+  char lin[64];
+  sl_params pl;
+  run_into(text, 1, lin, &pl);
+  table *tlin = malloc(sizeof *tlin);
+  cr_assert(tlin);
+  snprintf(path, sizeof path, "%s/series.csv", lin);
+  read_table(path, tlin);
+  cr_expect_eq(tlin->nrows, 202);
+  double lworst = 0.0, lsum = 0.0;
+  for (int i = 2; i + 1 < tlin->nrows; i++) {
+    double fd = log(tlin->v[i + 1][cw] / tlin->v[i - 1][cw]) /
+                log(tlin->v[i + 1][ct] / tlin->v[i - 1][ct]);
+    double d = fabs(fd - tlin->v[i][cn]);
+    lworst = fmax(lworst, d);
+    lsum += d;
+  }
+  fprintf(stderr, "series: linear w_exponent vs centred difference: max %.3g, mean %.3g\n",
+          lworst, lsum / m);
+  cr_expect_lt(lworst, 4e-3);
+  cr_expect_lt(lsum / m, 2e-4);
+  free(tlin);
+  remove_dir(lin);
+
   long ssz = file_size(dense, "series.csv"), psz = file_size(dense, "profiles.csv");
   fprintf(stderr, "series: 202 series rows %ld bytes, 4 profile blocks %ld bytes\n", ssz, psz);
   cr_expect_lt(ssz, 100000);
