@@ -497,3 +497,30 @@ Test(series, deck_keys)
   cr_expect(!strstr(buf, "series_count") && !strstr(buf, "series_first"), "%s", buf);
   free(buf);
 }
+
+/* With the nonlinear wall shear h is not a linear map of Delta: the rate
+ * through that map would be wrong, so w_exponent is empty; the linear wall
+ * shear keeps it. */
+Test(series, exponent_with_the_wall_shear, .timeout = 60)
+{
+  for (int k = 0; k < 2; k++) {
+    char text[1024], dir[64], sub[128];
+    sl_params p;
+    snprintf(sub, sizeof sub, "mu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = %s",
+             k ? "nonlinear" : "linear");
+    snprintf(text, sizeof text, FIG5, sub, 256L, "outputs = 12.5 s, 2.385e3 s");
+    run_into(text, 0, dir, &p);
+    table *tb = malloc(sizeof *tb);
+    cr_assert(tb);
+    char path[512];
+    snprintf(path, sizeof path, "%s/series.csv", dir);
+    read_table(path, tb);
+    int cn = col(tb, "w_exponent");
+    for (int i = 1; i < tb->nrows; i++)
+      cr_expect(k ? isnan(tb->v[i][cn]) : tb->v[i][cn] > 0.05 && tb->v[i][cn] < 0.3,
+                "wall_shear %s, row %d: exponent %g", k ? "nonlinear" : "linear", i,
+                tb->v[i][cn]);
+    free(tb);
+    remove_dir(dir);
+  }
+}
