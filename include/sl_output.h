@@ -125,7 +125,8 @@ int sl_writer_open(sl_writer **w, sl_outdir *d, const sl_params *p, const char *
  * that it is a run of p, sl_restart_resumable): profiles.csv and series.csv
  * are copied into new temporary files up to their output time t_keep_s
  * (rows with t_s <= t_keep_s, which must end both files' copies at that very
- * time, with p->cells profile rows per series row), and later snapshots are
+ * time, with p->cells profile rows per series row, or, with p->series_count,
+ * at least one series row per block), and later snapshots are
  * appended to them.  Unlike sl_writer_open, nothing in d changes until
  * sl_writer_finish: the previous result (summary.json "interrupted" or
  * "failed", its deck.ini, which stays) stands whole while the run goes on,
