@@ -524,3 +524,83 @@ Test(series, exponent_with_the_wall_shear, .timeout = 60)
     remove_dir(dir);
   }
 }
+
+/* --resume of a dense-series run interrupted after its second block with
+ * series rows beyond it: the rows after the kept time are dropped and made
+ * again, so the result has the uninterrupted run's rows, time for time. */
+Test(series, resume_with_a_dense_series, .timeout = 120)
+{
+  char text[1024], dir[64], deck[] = "/tmp/sl_test_series_deck_XXXXXX";
+  sl_params p;
+  snprintf(text, sizeof text, FIG5, "mu = 25 kPa\ns0 = 2 um", 256L,
+           "outputs = 1 s, 100 s, 1e4 s\nseries_first = 0.5 s\nseries_last = 1e4 s\n"
+           "series_count = 40");
+  run_into(text, 0, dir, &p);
+  table *whole = malloc(sizeof *whole), *res = malloc(sizeof *res);
+  cr_assert(whole && res);
+  char path[512], cmd[1024];
+  snprintf(path, sizeof path, "%s/series.csv", dir);
+  read_table(path, whole);
+  /* cut profiles.csv after its second block (t = 1 s), series.csv after 30 s */
+  snprintf(path, sizeof path, "%s/profiles.csv", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert(f);
+  static char line[512];
+  long keep = 0, rows = 0;
+  while (fgets(line, sizeof line, f) && rows < 1 + 2 * p.cells) {
+    if (line[0] == '\n') continue; /* a block separator */
+    rows++;
+    keep = ftell(f);
+  }
+  fclose(f);
+  cr_assert_eq(truncate(path, keep), 0);
+  snprintf(path, sizeof path, "%s/series.csv", dir);
+  f = fopen(path, "r");
+  cr_assert(f);
+  keep = 0;
+  cr_assert(fgets(line, sizeof line, f));
+  keep = ftell(f);
+  while (fgets(line, sizeof line, f) && strtod(line, NULL) <= 30.0) keep = ftell(f);
+  fclose(f);
+  cr_assert_eq(truncate(path, keep), 0);
+  snprintf(path, sizeof path, "%s/summary.json", dir);
+  f = fopen(path, "r");
+  static char js[65536];
+  size_t n = fread(js, 1, sizeof js - 1, f);
+  js[n] = '\0';
+  fclose(f);
+  cJSON *root = cJSON_Parse(js);
+  cr_assert(root);
+  cJSON_ReplaceItemInObject(root, "status", cJSON_CreateString("interrupted"));
+  char *out = cJSON_Print(root);
+  f = fopen(path, "w");
+  fputs(out, f);
+  fclose(f);
+  cJSON_free(out);
+  cJSON_Delete(root);
+  /* the same deck, as a file, resumed */
+  int fd = mkstemp(deck);
+  cr_assert(fd >= 0);
+  f = fdopen(fd, "w");
+  fputs(text, f);
+  fclose(f);
+  const char *b = getenv("SOFTLEVEL_BIN");
+  snprintf(cmd, sizeof cmd, "%s run %s -o %s --resume > /dev/null",
+           b && b[0] ? b : "bin/softlevel", deck, dir);
+  cr_expect_eq(system(cmd), 0, "%s", cmd);
+  unlink(deck);
+  snprintf(path, sizeof path, "%s/series.csv", dir);
+  read_table(path, res);
+  cr_expect_eq(res->nrows, whole->nrows);
+  int ct = col(res, "t_s"), cw = col(res, "w_m");
+  for (int i = 0; i < res->nrows && i < whole->nrows; i++) {
+    cr_expect_eq(res->v[i][ct], whole->v[i][ct], "row %d", i);
+    /* CVODE starts afresh at 1 s: the tolerances, not the bits */
+    cr_expect(fabs(res->v[i][cw] - whole->v[i][cw]) < 1e-4 * whole->v[i][cw], "row %d: w %g %g",
+              i, res->v[i][cw], whole->v[i][cw]);
+  }
+  cr_expect_eq(profile_blocks(dir), 4);
+  free(whole);
+  free(res);
+  remove_dir(dir);
+}
