@@ -178,8 +178,6 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
     sum += d;
     m++;
   }
-  cr_log_info("series: w_exponent vs centred difference of 200 rows: max %.3g, mean %.3g", worst,
-              sum / m);
   fprintf(stderr, "series: w_exponent vs centred difference of 200 rows: max %.3g, mean %.3g\n",
           worst, sum / m);
   /* the difference quotient spans 2 rows (0.116 in ln t); the discrete w has a
