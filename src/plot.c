@@ -412,7 +412,7 @@ static void write_script(FILE *gp, const result *r, int nr, const char *png, con
 
   /* 6: the local exponent */
   fprintf(gp, "unset logscale y\nset format y '%%g'\nset logscale x\nset yrange [0:0.3<*]\n"
-              "set title 'local exponent d ln w / d ln t (%s)'\n"
+              "set title 'local exponent d ln w / d ln t (%s)' noenhanced\n"
               "set xlabel 't (s)'\nset ylabel 'd ln w / d ln t'\nset key right top\nplot ",
           r[0].has_exponent_column ? "series.csv w_exponent"
                                    : "centred finite difference of the output times");
