@@ -176,6 +176,31 @@ void deck_cross_checks(ctx *c)
          "[time] outputs: expected 'outputs = <times>' or first, last and "
          "count, got none");
   }
+
+  /* the dense series: all three keys or none, first < last <= last output */
+  int sk[3] = {K("time", "series_first"), K("time", "series_last"), K("time", "series_count")};
+  if (c->seen[sk[0]] || c->seen[sk[1]] || c->seen[sk[2]]) {
+    for (int i = 0; i < 3; i++)
+      if (!c->seen[sk[i]])
+        deck_fail(c, DECK_NO_LINE,
+                  "[time] %s: expected series_first, series_last and series_count together, "
+                  "got no %s",
+                  deck_keys[sk[i]].key, deck_keys[sk[i]].key);
+    if (c->seen[sk[0]] && c->seen[sk[1]] && c->seen[sk[2]]) {
+      double a = c->val[sk[0]], b = c->val[sk[1]];
+      double tl = c->ntimes ? c->times[c->ntimes - 1] : NAN;
+      if (!(a < b))
+        deck_fail(c, later(c->seen[sk[0]], c->seen[sk[1]]),
+                  "[time] series_first, series_last: expected series_first < series_last, got "
+                  "series_first = '%s', series_last = '%s'",
+                  c->given[sk[0]], c->given[sk[1]]);
+      else if (c->ntimes && !(b <= tl))
+        deck_fail(c, c->seen[sk[1]],
+                  "[time] series_last: expected a time <= the last output time %.17g s, got "
+                  "'%s'",
+                  tl, c->given[sk[1]]);
+    }
+  }
 }
 
 /* ------------------------------------------------ step 5: physical scales */

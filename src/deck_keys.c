@@ -86,6 +86,12 @@ const key_def deck_keys[] = {
    ST_NONE, 0, "last output time of a log-spaced series (> first)"},
   {"time", "count", K_INT, "", REQ_TIME, 0, "instead of outputs", 2, SL_MAX_OUTPUTS, 0,
    0, NULL, ST_NONE, 0, "number of log-spaced outputs, both ends included"},
+  {"time", "series_first", K_TIME, "s", REQ_NO, NAN, "none", 0, INF, 1, 1, NULL, ST_DOUBLE,
+   OFF(series_first), "first of the log-spaced series.csv-only times (with series_last/count)"},
+  {"time", "series_last", K_TIME, "s", REQ_NO, NAN, "none", 0, INF, 1, 1, NULL, ST_DOUBLE,
+   OFF(series_last), "last series.csv-only time (> series_first, <= the last output)"},
+  {"time", "series_count", K_INT, "", REQ_NO, 0, "0 (none)", 2, 1000000, 0, 0, NULL, ST_LONG,
+   OFF(series_count), "log-spaced times, both ends included, of series.csv rows without profiles"},
 
   {"solver", "rtol", K_REAL, "", REQ_NO, 1e-6, "1e-6", 1e-12, 1e-1, 0, 0, NULL,
    ST_DOUBLE, OFF(rtol), "CVODE relative tolerance"},

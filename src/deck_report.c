@@ -58,6 +58,7 @@ static int echoed(const sl_params *p, const key_def *d)
   if (!strcmp(d->key, "E") || !strcmp(d->key, "first") ||
       !strcmp(d->key, "last") || !strcmp(d->key, "count"))
     return 0;
+  if (!strncmp(d->key, "series_", 7) && p->series_count == 0) return 0;
   if (p->substrate == SL_SUBSTRATE_RIGID && !strcmp(d->section, "substrate") &&
       strcmp(d->key, "type"))
     return 0;
