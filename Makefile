@@ -81,6 +81,14 @@ clean:
 verify: $(BIN)/softlevel
 	bash tests/verify/verify.sh
 
+# The paper regenerated (not part of `make test`; a few minutes on 2 cores): every deck and
+# sweep of inputs/paper/ through `softlevel sweep --jobs 2`, the figures docs/paper/*.png and
+# docs/paper.md, written from the runs (docs/paper/gen.sh; runs in build/paper/).
+# PAPER_REUSE=1 redraws and rewrites from the runs already there.
+.PHONY: paper
+paper: $(BIN)/softlevel
+	PAPER_REUSE='$(PAPER_REUSE)' bash docs/paper/gen.sh $(BIN)/softlevel
+
 # Benchmark (not a test; nothing fails on a slow machine): bench/bench.sh regenerates
 # bench/results.csv, bench/*.png, bench/profile.csv and docs/performance.md.
 #   make bench                  BENCH_REPS timed runs per point (default 5)

@@ -1,0 +1,142 @@
+#!/usr/bin/env bash
+# gen.sh - make paper: every run behind docs/paper.md, its figures and the document itself.
+#
+#   bash docs/paper/gen.sh [BIN]     (from the repository root; BIN default bin/softlevel)
+#
+# The decks and sweep files are inputs/paper/*. A sweep file there holds a family's own axes;
+# this script makes the runs' sweep files from it (in $WORK/sweeps/) by appending single-valued
+# keys, the way `--set` changes a deck: the family's thickness (and times) and its companions:
+#   linearised  model.mobility = linear, model.drag = linear
+#   rigid       the substrate.* lines removed, substrate.type = rigid (with the nonlinear and
+#               the linear mobility: the rigid companion of a linearised run is linearised)
+# and runs each with `softlevel sweep --jobs 2`, then `softlevel collect` (which fails when a run
+# is not ok). docs/paper/rows.awk turns each run into rows of $WORK/all.csv, docs/paper/plots.sh
+# draws the figures, docs/paper/write.sh writes docs/paper.md. Runs and tables stay in $WORK
+# (build/paper, about 1 GB of profiles); only docs/paper.md and docs/paper/*.png are kept.
+# PAPER_WORK=DIR puts the runs elsewhere; PAPER_REUSE=1 and PAPER_DRY=1: see below.
+set -euo pipefail
+SL=$(realpath "${1:-bin/softlevel}")
+IN=$PWD/inputs/paper
+DOC=docs/paper
+WORK=${PAPER_WORK:-build/paper}
+T0=$(date +%s.%N)
+# PAPER_REUSE=1: keep $WORK's runs and rows, redo the figures and the document only.
+if [ "${PAPER_REUSE:-}" = 1 ] && [ -s "$WORK/all.csv" ]; then
+  T1=$T0 nruns=$(awk -F, 'NR > 1 { r[$3 FS $2] = 1 } END { print length(r) }' "$WORK/all.csv")
+else
+rm -rf "$WORK"
+mkdir -p "$WORK/sweeps"
+
+# mk NAME TEMPLATE STRIP_ERE [LINE ...]: $WORK/sweeps/NAME.sweep from inputs/paper/TEMPLATE
+mk() {
+  local name=$1 tpl=$2 strip=$3 l
+  shift 3
+  {
+    sed -e "s|^base *= *|base = $IN/|" "$IN/$tpl" | { if [ -n "$strip" ]; then grep -Ev "$strip"; else cat; fi; }
+    for l in "$@"; do printf '%s\n' "$l"; done
+    printf 'name = %s\n' "$name"
+  } > "$WORK/sweeps/$name.sweep"
+  echo "$name" >> "$WORK/sweeps.list"
+}
+LIN=("model.mobility = linear" "model.drag = linear")
+RIG="^substrate\."
+
+# Fig. 5
+mk fig5 fig5.sweep ""
+mk fig5_lin fig5.sweep "" "${LIN[@]}"
+mk fig5_rig fig5.sweep "$RIG" "substrate.type = rigid"
+mk fig5_riglin fig5.sweep "$RIG" "substrate.type = rigid" "${LIN[@]}"
+# The Fig. 6 family and the Stokes comparison, h1 = h2 = 120 and 240 nm
+for h in 120 240; do
+  # outputs from gamma h0^3 t/eta = 1e-3 to 100 um^4 at eta = 2.5e6 Pa s (1e-2 to 1e3 at 2.5e5)
+  read -r first last < <(awk -v h="$h" 'BEGIN { h0 = 1.5 * h * 1e-9; s = 2.5e6 / (0.03 * h0 ^ 3) * 1e-24
+    printf "%.6g %.6g\n", 1e-3 * s, 100 * s }')
+  H=("film.h1 = $h nm" "film.h2 = $h nm" "time.first = $first s" "time.last = $last s")
+  mk "fig6_h$h" fig6.sweep "" "${H[@]}"
+  mk "fig6_h${h}_lin" fig6.sweep "" "${H[@]}" "${LIN[@]}"
+  mk "fig6_h${h}_rig" fig6.sweep "$RIG" "${H[@]}" "substrate.type = rigid"
+  mk "fig6_h${h}_riglin" fig6.sweep "$RIG" "${H[@]}" "substrate.type = rigid" "${LIN[@]}"
+  mk "stokes_h$h" stokes.sweep "" "${H[@]}"
+  mk "stokes_h${h}_ws" stokes.sweep "^model\.liquid" "${H[@]}" "model.liquid = lubrication" "model.wall_shear = linear"
+  mk "stokes_h${h}_rig" stokes.sweep "$RIG" "${H[@]}" "substrate.type = rigid"
+done
+# The experiments: outputs from gamma h0^3 t/eta = 0.01 to 1e4 um^4 (eta and gamma of exp.deck)
+for h in 200 395; do
+  read -r first last < <(awk -v h="$h" 'BEGIN { h0 = 1.5 * h * 1e-9; s = 2.5e6 / (0.03 * h0 ^ 3) * 1e-24
+    printf "%.6g %.6g\n", 0.01 * s, 1e4 * s }')
+  H=("film.h1 = $h nm" "film.h2 = $h nm" "time.first = $first s" "time.last = $last s")
+  mk "exp_h$h" exp.sweep "" "${H[@]}"
+  mk "exp_h${h}_lin" exp.sweep "" "${H[@]}" "${LIN[@]}"
+  mk "exp_h${h}_ws" exp.sweep "" "${H[@]}" "model.wall_shear = linear"
+  mk "exp_h${h}_rig" exp.sweep "$RIG" "${H[@]}" "substrate.type = rigid"
+  mk "exp_h${h}_riglin" exp.sweep "$RIG" "${H[@]}" "substrate.type = rigid" "${LIN[@]}"
+done
+# The nonlinear study: h2/h0 = 0.1, 0.25, 0.5, 2/3, 1, 1.5 at h0 = 180 nm
+for r in 0.1 0.25 0.5 0.666667 1 1.5; do
+  read -r h1 h2 < <(awk -v r="$r" 'BEGIN { h0 = 180; if (r == 0.666667) { print 120, 120; exit }
+    printf "%.6g %.6g\n", h0 * (1 - r / 2), h0 * r }')
+  H=("film.h1 = $h1 nm" "film.h2 = $h2 nm")
+  mk "nl_r$r" nonlinear.sweep "" "${H[@]}"
+  mk "nl_r${r}_rig" nonlinear.sweep "^substrate\.|^model\.drag" "${H[@]}" "substrate.type = rigid"
+done
+
+# PAPER_DRY=1: check every sweep (softlevel sweep --dry-run: each combination loaded as a deck
+# would be) and stop; what the test suite does (tests/test_paper.c).
+if [ "${PAPER_DRY:-}" = 1 ]; then
+  while read -r s; do
+    "$SL" sweep "$WORK/sweeps/$s.sweep" -o "$WORK/$s" --dry-run > "$WORK/$s.dry" 2>&1 ||
+      { echo "paper: sweep $s: bad" >&2; cat "$WORK/$s.dry" >&2; exit 1; }
+  done < "$WORK/sweeps.list"
+  echo "paper: $(wc -l < "$WORK/sweeps.list") sweeps, $(cat "$WORK"/*.dry | grep -c '^  [0-9]') runs (dry run)" >&2
+  exit 0
+fi
+# Run every sweep on both cores; collect fails (exit 1) when a run is not ok.
+while read -r s; do
+  "$SL" sweep "$WORK/sweeps/$s.sweep" -o "$WORK/$s" --jobs 2 > "$WORK/$s.log" 2>&1 ||
+    { echo "paper: sweep $s failed, see $WORK/$s.log" >&2; cat "$WORK/$s.log" >&2; exit 1; }
+  "$SL" collect "$WORK/$s" >> "$WORK/$s.log" 2>&1 ||
+    { echo "paper: collect $s: some run is not ok, see $WORK/$s.log" >&2; exit 1; }
+done < "$WORK/sweeps.list"
+# The profile panels: Fig. 5 at the paper's output times, nonlinear, linearised, rigid.
+OUTS='time.outputs=1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s'
+"$SL" run "$IN/fig5.deck" --set "$OUTS" -o "$WORK/prof/fig5" --force -q
+"$SL" run "$IN/fig5.deck" --set "$OUTS" --set model.mobility=linear --set model.drag=linear \
+  -o "$WORK/prof/fig5_linearised" --force -q
+"$SL" run "$IN/fig5.deck" --set "$OUTS" --set substrate.type=rigid -o "$WORK/prof/fig5_rigid" --force -q 2> /dev/null
+T1=$(date +%s.%N)
+
+# Rows: every run, with its rigid companion (same film, mobility, liquid, grid and times).
+sig() { awk '/^\[/ { s = $0 } s ~ /film|grid|time/ || /^(mobility|liquid) / { print s, $0 }' "$1" | md5sum | cut -c1-32; }
+declare -A RIGID
+while read -r s; do
+  for d in "$WORK/$s"/runs/*/; do
+    grep -q '^type *= *rigid' "$d/deck.ini" && RIGID[$(sig "$d/deck.ini")]=$d
+  done
+done < "$WORK/sweeps.list"
+mkdir -p "$WORK/rows"
+n=0
+while read -r s; do
+  for d in "$WORK/$s"/runs/*/; do
+    rig=-
+    grep -q '^type *= *rigid' "$d/deck.ini" || rig=${RIGID[$(sig "$d/deck.ini")]:--}
+    n=$((n + 1))
+    printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$d" "$rig" "${s%%_*}" "$s" "$(basename "$d")" "$(printf %05d $n)"
+  done
+done < "$WORK/sweeps.list" > "$WORK/rows.jobs"
+# on both cores; a rig of - is none
+parallel --jobs 2 --colsep '\t' --halt now,fail=1 \
+  "awk -v dir={1} -v rig={2} -v set={3} -v variant={4} -v run={5} -f $DOC/rows.awk {1}/deck.ini > $WORK/rows/{6}.csv" \
+  < "$WORK/rows.jobs"
+{ awk -v header=1 -f "$DOC/rows.awk" /dev/null; cat "$WORK"/rows/*.csv; } > "$WORK/all.csv"
+T2=$(date +%s.%N)
+nruns=$(awk -F, 'NR > 1 { r[$3 FS $2] = 1 } END { print length(r) }' "$WORK/all.csv")
+echo "paper: $nruns runs in $(awk -v a="$T0" -v b="$T1" 'BEGIN { printf "%.0f", b - a }') s, rows in $(awk -v a="$T1" -v b="$T2" 'BEGIN { printf "%.0f", b - a }') s" >&2
+fi
+
+bash "$DOC/plots.sh" "$SL" "$WORK"
+T3=$(date +%s.%N)
+WALL=$(awk -v a="$T0" -v b="$T3" 'BEGIN { printf "%.0f", b - a }')
+RUNS_S=$(awk -v a="$T0" -v b="$T1" 'BEGIN { printf "%.0f", b - a }')
+WALL=$WALL RUNS_S=$RUNS_S NRUNS=$nruns bash "$DOC/write.sh" "$WORK" > docs/paper.md.tmp
+mv docs/paper.md.tmp docs/paper.md
+echo "paper: wrote docs/paper.md and $DOC/*.png in $WALL s" >&2

@@ -1,0 +1,173 @@
+/*
+ * test_paper.c - what `make paper` stands on, without running it (that takes
+ * minutes; `make paper` is not part of `make test`):
+ *
+ *   - every sweep docs/paper/gen.sh makes from inputs/paper/ loads (PAPER_DRY=1:
+ *     `softlevel sweep --dry-run` on each), and the companions are what gen.sh
+ *     says: the rigid one has no [substrate] key but type, the linearised one
+ *     both linear keys;
+ *   - docs/paper/rows.awk on a small run with its rigid companion: T and tau
+ *     from the deck, the local exponent as the centred difference of
+ *     series.csv's widths in ln t, the thickness dip as the minimum of h - delta
+ *     next to the step, and the rigid h at the fixed dip position as the linear
+ *     interpolation of the rigid profile - each recomputed here from the files.
+ *
+ * Run from the repository root ($SOFTLEVEL_BIN names another binary).
+ */
+#include <criterion/criterion.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static void binary(char *bin)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  cr_assert(realpath(b && b[0] ? b : "bin/softlevel", bin),
+            "bin/softlevel not built (run `make test` from the repo root)");
+}
+
+static void sh(const char *cmd)
+{
+  int st = system(cmd);
+  cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "failed (status %d): %s", st, cmd);
+}
+
+static char *slurp(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  cr_assert(f, "cannot open %s", path);
+  static char buf[1 << 16];
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  fclose(f);
+  buf[n] = '\0';
+  return buf;
+}
+
+Test(paper, every_sweep_and_companion_loads)
+{
+  char bin[PATH_MAX], tmp[] = "/tmp/sl_test_paper_XXXXXX", cmd[2 * PATH_MAX + 128];
+  binary(bin);
+  cr_assert(mkdtemp(tmp));
+  snprintf(cmd, sizeof cmd, "PAPER_DRY=1 PAPER_WORK=%s/w bash docs/paper/gen.sh '%s' 2>/dev/null", tmp, bin);
+  sh(cmd);
+  char p[PATH_MAX];
+  snprintf(p, sizeof p, "%s/w/sweeps/fig6_h120_rig.sweep", tmp);
+  char *s = slurp(p);
+  cr_expect(strstr(s, "substrate.type = rigid"), "%s: no rigid type", p);
+  cr_expect(!strstr(s, "substrate.mu"), "%s: a rigid companion with a modulus", p);
+  snprintf(p, sizeof p, "%s/w/sweeps/exp_h395_lin.sweep", tmp);
+  s = slurp(p);
+  cr_expect(strstr(s, "model.mobility = linear") && strstr(s, "model.drag = linear"), "%s: not linearised", p);
+  cr_expect(strstr(s, "film.h1 = 395 nm") && strstr(s, "film.h2 = 395 nm"), "%s: not h1 = h2 = 395 nm", p);
+  /* the dry run of the 1.5 um layers lists the three moduli */
+  snprintf(p, sizeof p, "%s/w/exp_h200.dry", tmp);
+  s = slurp(p);
+  cr_expect(strstr(s, ",1700000,") && strstr(s, ",600000,") && strstr(s, ",50000,"), "%s: moduli missing:\n%s", p, s);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
+  sh(cmd);
+}
+
+/* One block of a profiles.csv: the k-th time block (t = 0 is 0). */
+static int profile(const char *path, int k, double *x, double *h, double *d, int max)
+{
+  FILE *f = fopen(path, "r");
+  cr_assert(f, "cannot open %s", path);
+  char line[512];
+  int b = -1, n = 0;
+  double tprev = NAN;
+  while (fgets(line, sizeof line, f)) {
+    double t, xx, hh, dd;
+    if (sscanf(line, "%lf,%lf,%lf,%lf", &t, &xx, &hh, &dd) != 4) continue;
+    if (!(t == tprev)) { b++; tprev = t; }
+    if (b == k && n < max) { x[n] = xx; h[n] = hh; d[n] = dd; n++; }
+  }
+  fclose(f);
+  return n;
+}
+
+Test(paper, rows_of_a_run_recomputed)
+{
+  char bin[PATH_MAX], tmp[] = "/tmp/sl_test_paper_XXXXXX", cmd[4 * PATH_MAX];
+  binary(bin);
+  cr_assert(mkdtemp(tmp));
+  snprintf(cmd, sizeof cmd,
+           "set -e; S='%s'; D='%s'; O='--set grid.cells=1024 --set time.first=10s --set time.count=9 --set time.last=1e5s';"
+           " $S run inputs/paper/fig5.deck $O -o $D/soft -q --force;"
+           " $S run inputs/paper/fig5.deck $O --set substrate.type=rigid -o $D/rig -q --force 2>/dev/null;"
+           " awk -v dir=$D/soft -v rig=$D/rig -v set=t -v variant=v -v run=1 -f docs/paper/rows.awk $D/soft/deck.ini > $D/rows.csv",
+           bin, tmp);
+  sh(cmd);
+  char p[PATH_MAX];
+  /* series.csv: t and w */
+  double ts[16], ws[16];
+  int ns = 0;
+  snprintf(p, sizeof p, "%s/soft/series.csv", tmp);
+  FILE *f = fopen(p, "r");
+  cr_assert(f);
+  char line[4096];
+  while (fgets(line, sizeof line, f))
+    if (sscanf(line, "%lf,%lf", &ts[ns], &ws[ns]) == 2 && ts[ns] > 0 && ns < 15) ns++;
+  fclose(f);
+  cr_assert_eq(ns, 9);
+  snprintf(p, sizeof p, "%s/rows.csv", tmp);
+  f = fopen(p, "r");
+  cr_assert(f);
+  const double h1 = 120e-9, h2 = 120e-9, h0 = h1 + h2 / 2, gamma = 0.03, eta = 2.5e6, mu = 25e3;
+  static double x[1024], h[1024], d[1024], xr[1024], hr[1024], dr[1024];
+  int rows = 0;
+  while (fgets(line, sizeof line, f)) {
+    /* fields: 15 k, 16 t, 17 T, 18 tau, 19 w, 20 expo, 25 x_thd, 26 th_dip, 30 x_d, 32 h_d_rig */
+    char *fld[40];
+    int nf = 0;
+    for (char *c = line, *s = line;; c++)
+      if (*c == ',' || *c == '\n' || *c == '\0') {
+        int end = *c != ',';
+        *c = '\0';
+        if (nf < 40) fld[nf++] = s;
+        s = c + 1;
+        if (end) break;
+      }
+    cr_assert(nf >= 32, "row %d: %d fields", rows + 1, nf);
+    int k = atoi(fld[14]);
+    double t = atof(fld[15]);
+    cr_assert(k >= 1 && k <= ns && fabs(t - ts[k - 1]) <= 1e-9 * t, "row %d: k = %d, t = %g", rows + 1, k, t);
+    cr_expect(fabs(atof(fld[16]) - gamma * pow(h0, 3) * t / eta * 1e24) <= 1e-5 * atof(fld[16]), "T at t = %g", t);
+    cr_expect(fabs(atof(fld[17]) - 3 * mu * t / eta) <= 1e-5 * atof(fld[17]), "tau at t = %g", t);
+    int a = k > 1 ? k - 2 : k - 1, c = k < ns ? k : k - 1;
+    double ex = (log(ws[c]) - log(ws[a])) / (log(ts[c]) - log(ts[a]));
+    cr_expect(fabs(atof(fld[19]) - ex) < 1e-5, "exponent at t = %g: %s, expected %g", t, fld[19], ex);
+    /* the thickness dip: below h1, at most the smallest cell's thickness f0 and, for the
+     * parabola through it and its neighbours fm, fp (curvature fm - 2 f0 + fp >= |fm - fp|),
+     * at least f0 - |fm - fp|/8 */
+    snprintf(p, sizeof p, "%s/soft/profiles.csv", tmp);
+    int n = profile(p, k, x, h, d, 1024);
+    cr_assert_eq(n, 1024);
+    cr_assert(fld[25][0], "no thickness dip at t = %g", t);
+    double xd = atof(fld[24]), thd = atof(fld[25]), lo = INFINITY;
+    int im = -1;
+    for (int i = 1; i + 1 < n; i++)
+      if (fabs(x[i] - xd) < 2.5 * (x[1] - x[0]) && h[i] - d[i] < lo) { lo = h[i] - d[i]; im = i; }
+    cr_assert(im > 0, "no cell near the dip at t = %g", t);
+    double span = fabs((h[im - 1] - d[im - 1]) - (h[im + 1] - d[im + 1])) / 8;
+    cr_expect(thd < h1 && thd <= lo + 1e-18 && thd >= lo - span - 1e-18, "thickness dip %.12g at t = %g, cell %.12g, bound %g", thd, t, lo, span);
+    for (int i = 1; xd < 0 && i < n && x[i] < 0; i++)   /* nothing thinner between it and the step */
+      if (x[i] > xd + (x[1] - x[0])) cr_expect(h[i] - d[i] >= lo, "a thinner cell at %g, t = %g", x[i], t);
+    /* the rigid h at the fixed position */
+    snprintf(p, sizeof p, "%s/rig/profiles.csv", tmp);
+    cr_assert_eq(profile(p, k, xr, hr, dr, 1024), 1024);
+    double xf = atof(fld[29]), want = NAN;
+    for (int i = 0; i + 1 < 1024; i++)
+      if (xr[i] <= xf && xf <= xr[i + 1]) want = hr[i] + (hr[i + 1] - hr[i]) * (xf - xr[i]) / (xr[i + 1] - xr[i]);
+    /* rows.awk prints x_d to 10 digits: a slope of 0.01 times 1e-16 m */
+    cr_expect(fabs(atof(fld[31]) - want) < 1e-16, "rigid h at x_d = %g, t = %g: %s, expected %.12g", xf, t, fld[31], want);
+    rows++;
+  }
+  fclose(f);
+  cr_expect_eq(rows, ns);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
+  sh(cmd);
+}
