@@ -22,7 +22,7 @@ WORK=${PAPER_WORK:-build/paper}
 T0=$(date +%s.%N)
 # PAPER_REUSE=1: keep $WORK's runs and rows, redo the figures and the document only.
 if [ "${PAPER_REUSE:-}" = 1 ] && [ -s "$WORK/all.csv" ]; then
-  T1=$T0 nruns=$(awk -F, 'NR > 1 { r[$3 FS $2] = 1 } END { print length(r) }' "$WORK/all.csv")
+  T1=$T0 T0=$(awk -v t="$T0" '{ print t - $1 }' "$WORK/runs_s") nruns=$(awk -F, 'NR > 1 { r[$3 FS $2] = 1 } END { print length(r) }' "$WORK/all.csv")
 else
 rm -rf "$WORK"
 mkdir -p "$WORK/sweeps"
@@ -104,6 +104,7 @@ OUTS='time.outputs=1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s'
   -o "$WORK/prof/fig5_linearised" --force -q
 "$SL" run "$IN/fig5.deck" --set "$OUTS" --set substrate.type=rigid -o "$WORK/prof/fig5_rigid" --force -q 2> /dev/null
 T1=$(date +%s.%N)
+awk -v a="$T0" -v b="$T1" 'BEGIN { printf "%.3f\n", b - a }' > "$WORK/runs_s"    # for PAPER_REUSE=1
 
 # Rows: every run, with its rigid companion (same film, mobility, liquid, grid and times).
 sig() { awk '/^\[/ { s = $0 } s ~ /film|grid|time/ || /^(mobility|liquid) / { print s, $0 }' "$1" | md5sum | cut -c1-32; }

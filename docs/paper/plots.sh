@@ -14,7 +14,7 @@ A=$WORK/all.csv
 awk -F, -f "$DOC/nl.awk" "$A" > "$WORK/nl.csv"
 
 "$SL" plot "$WORK/prof/fig5" "$WORK/prof/fig5_linearised" "$WORK/prof/fig5_rigid" -o "$DOC/fig5_profiles.png"
-"$SL" plot "$WORK/exp_h395/runs/0001" "$WORK/exp_h395_rig/runs/0001" -o "$DOC/exp395_profiles.png" > /dev/null 2>&1 || true
+"$SL" plot "$WORK/exp_h395/runs/0001" "$WORK/exp_h395_rig/runs/0001" -o "$DOC/exp395_profiles.png"
 
 # curves FILE SEL_AWK XCOL YEXPR TITLE_EXPR: one block per run of the rows SEL selects
 curves() {
@@ -75,7 +75,7 @@ plot for [i=0:$ns-1] "$D/stokes.dat" index i using 1:4 with lines lw 1.5 lc i+1 
      for [i=0:$ns-1] "$D/stokes.dat" index i using 1:5 with lines lw 1.5 dt 2 lc i+1 notitle
 unset logscale y
 set ylabel "change of w / w_{rigid} from lubrication (%)"
-set title "Stokes (lines), lubrication + wall_shear = linear (points)"
+set title "Stokes (lines), lubrication + linear wall shear (points)"
 plot for [i=0:$ns-1] "$D/stokes.dat" index i using 1:6 with lines lw 1.5 lc i+1 title columnheader(1), \
      for [i=0:$ns-1] "$D/stokes.dat" index i using 1:3 with points pt 7 ps 0.6 lc i+1 notitle
 unset multiplot

@@ -76,6 +76,7 @@ read -r D1 D100 T25 T25L TT25 T22 < <(q "$F"'
     return "" }
   END { for (i = 1; i <= n["fig5"]; i++) if (abs(t["fig5", i] - 100) < 1e-6) d100 = d["fig5", i]
     printf "%.1f %.1f %.0f %.0f %.3g %.0f\n", d["fig5", 1], d100, when("fig5", 25, 0), when("fig5_lin", 25, 0), when("fig5", 25, 1), when("fig5", 22, 0) }')
+MONO=$(q '$2 == "fig5" { if (p != "" && $29 + 0 >= p + 0) up = 1; p = $29 } END { print up ? "does not fall at every output" : "falls from each output to the next" }')
 # early widening: w/w_rigid and the exponent at the first output, eta = 2.5e6 Pa s
 EARLY=$(q2 "$F$RW"'
   $1 == "fig6" && $10 != "rigid" && $11 == "nonlinear" && $15 == 1 && $8 == 2500000 { r[$6, $7] = $19 / rigw(); e[$6, $7] = $20 }
@@ -149,12 +150,12 @@ cat <<EOF
 
 | the paper says | softlevel computes (same case) |
 |---|---|
-| Fig. 5 (h1 = h2 = 120 nm, mu = 25 kPa, s0 = 2 um): the largest vertical solid displacement is about 25 nm and decreases in time (COMSOL, from the first profile's pressure: 22 nm) | max\|delta\| is $D1 nm at 1 s and $D100 nm at 100 s, falling all the time; it is **25 nm at t = $T25 s** (gamma h0^3 t/eta = $TT25 um^4; linearised: $T25L s) and 22 nm at $T22 s (sec. 2) |
+| Fig. 5 (h1 = h2 = 120 nm, mu = 25 kPa, s0 = 2 um): the largest vertical solid displacement is about 25 nm and decreases in time (COMSOL, from the first profile's pressure: 22 nm) | max\|delta\| is $D1 nm at 1 s and $D100 nm at 100 s and $MONO; it is **25 nm at t = $T25 s** (gamma h0^3 t/eta = $TT25 um^4; linearised: $T25L s) and 22 nm at $T22 s (sec. 2) |
 | the width on soft layers is larger than on a rigid substrate at early times, with a lower effective exponent | yes: at gamma h0^3 t/eta = 1e-3 um^4, $EARLY; rigid: 1/4 (sec. 3) |
 | at long times all datasets collapse on one master curve of slope 1/4 | yes: at the last output every case of the family is within $LMAX % of the rigid width (largest at $LTT um^4), exponents $LEMIN to $LEMAX; within 1 % of the rigid width (h0 = 180 nm) for $COLL (sec. 3) |
 | Fig. 4 (experiments): (h_d - h_d,rigid)/h0 falls with tau = E t/eta: above 20 % at small tau, below 1 % (the AFM's resolution) at large tau | on the experiments' six sets, the model's \|h_d - h_d,rigid\|/h0 is at most **$F4MAX %** ($F4WHERE), from tau = $F4TAU on (the earliest output); $F4WS % with the wall shear; nowhere near 20 % (on the Fig. 6 family, down to mu = 2.5 kPa on 2 um: up to $F4F6 %) (sec. 5) |
 | experiments: w ~ t^(1/6) above gamma h0^3 t/eta of about 5 um^4, over 3 to 4 decades, on all three PDMS | at 5 um^4 the local exponent is $E5RANGE on the experiments' sets (nonlinear model) and then goes to 1/4; the longest stretch within 1/6 ± 0.02 is $EXPSPANMAX decades (sec. 5) |
-| supplement: the Stokes–elastic model does not change the results notably and also tends to 1/4 | \`softlevel linear\`, Stokes against lubrication: the width differs by up to $SMAX % at gamma h0^3 t/eta ≥ 1e-2 um^4 (largest at $SMAXT um^4), but the rigid films differ as much ($RIG1 % at 1e-2, $RIG2 % at 1 um^4, h0 = 180 nm): that is the lubrication approximation at w ~ h0; from 1 um^4 on the elastic part w/w_rigid changes by at most $SEL % (earlier, on the softest layer, the two models' profiles differ in kind: table in sec. 4); at the last output the width by $SLAST %; both tend to 1/4 (sec. 4) |
+| supplement: the Stokes–elastic model does not change the results notably and also tends to 1/4 | \`softlevel linear\`, Stokes against lubrication: the width differs by up to $SMAX % at gamma h0^3 t/eta ≥ 1e-2 um^4 (largest at $SMAXT um^4), and the rigid films differ too ($RIG1 % at 1e-2, $RIG2 % at 1 um^4, h0 = 180 nm): that is the lubrication approximation at w ~ h0; from 1 um^4 on the elastic part w/w_rigid changes by at most $SEL % (earlier, on the softest layer, the two models' profiles differ in kind: table in sec. 4); at the last output the width by $SLAST %; both tend to 1/4 (sec. 4) |
 | the linearisation (h2 << h0) is not the origin of the missing 1/6 regime | right: at h1 = h2 on 25 kPa the nonlinear drag changes the width by at most $NLDW % and the nonlinear mobility by at most $NLMW % over 1 s to 1e5 s (sec. 6); the longest stretch of the local exponent within 1/6 ± 0.02 is $NLSPAN decades in the nonlinear study ($NLSPANRUN) and $F6SPAN in the Fig. 6 family ($F6SPANRUN); an extended t^(1/6) regime (3 decades or more) like the experiments': **$YESNO** |
 EOF
 
@@ -240,6 +241,11 @@ cat <<EOF
 ## 5. The experiments' sets: the 1/6 master curve and Fig. 4
 
 ![experiments: width and local exponent](paper/master.png)
+
+![experiments: 395 nm on 10:1 PDMS and rigid](paper/exp395_profiles.png)
+
+\`softlevel plot\` of h1 = h2 = 395 nm on 10:1 PDMS (E = 1.7 MPa; the paper's Fig. 1c) and on a
+rigid substrate, every output time from 0.01 to 1e4 um^4.
 
 \`inputs/paper/exp.sweep\`: PS films h1 = h2 = 200 and 395 nm on s0 = 1.5 um of PDMS 10:1, 20:1,
 40:1 (E = 1.7 MPa, 600 kPa, 50 kPa), gamma = 30 mN/m, eta = 2.5e6 Pa s, with the linearised,
@@ -363,7 +369,7 @@ cat <<EOF
   $NLW % and max|delta| by at most $NLD % over 1 s to 1e5 s, and the longest 1/6 stretch in the
   whole nonlinear study is $NLSPAN decades (sec. 6).
 - **The Stokes correction**: the Stokes width differs from the lubrication one by up to $SMAX %
-  at gamma h0^3 t/eta ≥ 1e-2 um^4, but on rigid films as much ($RIG1 % at 1e-2 um^4, h0 = 180 nm):
+  at gamma h0^3 t/eta ≥ 1e-2 um^4, and rigid films differ too ($RIG1 % at 1e-2 um^4, h0 = 180 nm):
   lubrication is not accurate while the width is of order h0. From 1 um^4 on the elastic part, w/w_rigid,
   changes by at most $SEL % (sec. 4), and both models go to 1/4: the lubrication approximation is not the
   source of the discrepancy either, as the supplement says. The wall shear (the liquid's shear
