@@ -4,7 +4,8 @@
  *   softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [-q]
  *                                                   integrate the nonlinear equation
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
- *   softlevel check DECK                            validate, print parameters in SI
+ *   softlevel check DECK [--json]                   validate, print parameters in SI,
+ *                                                   what the scene needs (sl_scene.h)
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]
  *                                                   differences of two result directories
  *   softlevel sweep FILE [-o DIR] [--jobs N] [--resume] [--slurm] [--dry-run]
@@ -43,6 +44,7 @@
 #include "sl_output.h"
 #include "sl_params.h"
 #include "sl_restart.h"
+#include "sl_scene.h"
 #include "sl_text.h"
 #include "sl_sweep.h"
 
@@ -77,10 +79,14 @@ static const struct {
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
      NULL},
-    {"check", "softlevel check DECK [--set S.K=V]...",
+    {"check", "softlevel check DECK [--json] [--set S.K=V]...",
      "Validate a deck and print its parameters in SI with derived quantities\n"
-     "(h0, l_e, dx, ...) and any warnings; writes nothing.  The deck keys are\n"
-     "listed by softlevel --help.\n\n"
+     "(h0, l_e, dx, ...) and any warnings, then what the scene needs: the size\n"
+     "of each effect (elasticity, drag, nonlinear drag and mobility, wall shear,\n"
+     "Stokes, domain ends, grid error) in h2 and nm, which switches can be\n"
+     "dropped at [check] tolerance (default 1e-3 h2) and what each saves; writes\n"
+     "nothing.  The deck keys are listed by softlevel --help.\n\n"
+     "  --json       print the scene report only, as one JSON object\n"
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
 
@@ -94,7 +100,8 @@ static const struct {
      "  --csv               machine-readable rows t_s,max_dh_h2,rms_dh_h2,\n"
      "                      max_ddelta_h2,rms_ddelta_h2 instead of the table\n"
      "  --scale L           measure differences in units of the length L (120nm,\n"
-     "                      0.5um) instead of h2; needed when the h2 differ\n"
+     "                      0.5um, any UDUNITS-2 length as in a deck) instead of\n"
+     "                      h2; needed when the h2 differ\n"
      "  --allow-incomplete  accept a summary.json status other than ok and compare\n"
      "                      the output times that were completed\n",
      "exit status: 0 every max difference within X, 1 a difference over X,\n"
@@ -120,7 +127,8 @@ static const struct {
      "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep\n"},
     {"field", "softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]",
      "The displacement field inside the elastic layer of a result (docs/model.md\n"
-     "§4), from its surface pressure at every output time: DIR/field.csv with\n"
+     "§4), from its surface loads (the pressure, and the wall shear's traction\n"
+     "when [model] wall_shear is set) at every output time: DIR/field.csv with\n"
      "t_s,x_m,z_m,ux_m,uz_m (z the depth: 0 at the surface, s0 at the wafer; ux\n"
      "along +x, uz positive up like delta_m) and the map DIR/field.png (|u| and\n"
      "arrows) of the last output time, or of --time.\n\n"
@@ -131,7 +139,8 @@ static const struct {
      "  --no-png   no map (gnuplot not needed)\n",
      "exit status: 0 done, 1 a file could not be written or gnuplot failed,\n"
      "             2 bad command line, DIR not a result, a rigid substrate, or T\n"
-     "             not an output time\n"},
+     "             not an output time, 3 the wall shear's implicit pressure did not\n"
+     "             converge\n"},
     {"plot", "softlevel plot DIR [DIR ...] [-o FILE.png]",
      "One PNG of six panels (README: Pictures): h and delta at the output times, the\n"
      "close-ups of the dip and the bump, the width against gamma h0^3 t/eta (log-log,\n"
@@ -327,7 +336,7 @@ static int cmd_solve(int argc, char **argv, int linear)
   if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) return report(rc);
 
   sl_driver_install_signals();
-  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0};
+  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0, NULL, NULL};
   /* --resume: checked and read under DIR's lock */
   double *Delta0 = NULL;
   if (resume) {
@@ -368,13 +377,16 @@ static int cmd_check(int argc, char **argv)
 {
   const char *deck = NULL;
   set_list sets = {.n = 0};
+  int json = 0;
   for (int i = 0; i < argc; i++) {
     if (!strcmp(argv[i], "--set")) {
       int rc = take_set(argc, argv, &i, &sets);
       if (rc < 0) return report(rc);
+    } else if (!strcmp(argv[i], "--json")) {
+      json = 1;
     } else if (deck || (argv[i][0] == '-' && argv[i][1])) {
       return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "check takes exactly one DECK and --set options; "
+                                 "check takes exactly one DECK, --json and --set options; "
                                  "unexpected '%s'", argv[i]));
     } else {
       deck = argv[i];
@@ -387,8 +399,20 @@ static int cmd_check(int argc, char **argv)
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   if ((rc = sl_initial_check(&p)) < 0) return report(rc);
-  sl_deck_print_check(stdout, &p);
-  sl_deck_warn(stdout, &p);
+  if (!json) {
+    sl_deck_print_check(stdout, &p);
+    sl_deck_warn(stdout, &p);
+    fflush(stdout);
+  }
+  /* what the scene needs (sl_scene.h): after the deck's own report */
+  static sl_scene_report sr;
+  sl_driver_install_signals();
+  if ((rc = sl_scene_assess(&p, &sr)) < 0) return report(rc);
+  if (json) {
+    if ((rc = sl_scene_print_json(stdout, &p, &sr)) < 0) return report(rc);
+  } else {
+    sl_scene_print(stdout, &p, &sr);
+  }
   return EXIT_OK;
 }
 

@@ -124,8 +124,10 @@ static void read_result(const char *dir, long n, result *r)
   while (fgets(line, sizeof line, f)) {
     cr_assert(r->nt < 64);
     r->t[r->nt] = strtod(line, NULL);
-    char *c = strrchr(line, ',');
-    r->vol[r->nt++] = strtod(c + 1, NULL);
+    char *c = line; /* volume_m2 is the 8th column */
+    for (int k = 0; k < 7 && c; k++) c = strchr(c, ',') ? strchr(c, ',') + 1 : NULL;
+    cr_assert(c, "series.csv: '%s'", line);
+    r->vol[r->nt++] = strtod(c, NULL);
   }
   fclose(f);
   r->h = malloc((size_t)(n * r->nt) * sizeof *r->h);
@@ -172,7 +174,7 @@ static void run_deck(const char *dir, const char *text, int linear, result *r, s
   snprintf(out, sizeof out, "%s/out", dir);
   sl_outdir *od = NULL;
   cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {od, 0, 0, NULL, 0.0, 0};
+  sl_driver_opts o = {od, 0, 0, NULL, 0.0, 0, NULL, NULL};
   sl_run_info info;
   int rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
   sl_outdir_close(&od);
@@ -752,7 +754,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   snprintf(out, sizeof out, "%s/full", dir);
   sl_outdir *od = NULL;
   cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {od, 0, 0, NULL, 0.0, 0};
+  sl_driver_opts o = {od, 0, 0, NULL, 0.0, 0, NULL, NULL};
   sl_run_info info;
   cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
   sl_outdir_close(&od);
