@@ -7,8 +7,8 @@
  *     says: the rigid one has no [substrate] key but type, the linearised one
  *     both linear keys;
  *   - docs/paper/rows.awk on a small run with its rigid companion: T and tau
- *     from the deck, the local exponent as the centred difference of
- *     series.csv's widths in ln t, the thickness dip as the minimum of h - delta
+ *     from the deck, the local exponent as series.csv's w_exponent (and near
+ *     the centred difference of its widths in ln t), the thickness dip as the minimum of h - delta
  *     next to the step, and the rigid h at the fixed dip position as the linear
  *     interpolation of the rigid profile - each recomputed here from the files.
  *
@@ -103,14 +103,19 @@ Test(paper, rows_of_a_run_recomputed)
   sh(cmd);
   char p[PATH_MAX];
   /* series.csv: t and w */
-  double ts[16], ws[16];
+  double ts[16], ws[16], we[16];
   int ns = 0;
   snprintf(p, sizeof p, "%s/soft/series.csv", tmp);
   FILE *f = fopen(p, "r");
   cr_assert(f);
   char line[4096];
-  while (fgets(line, sizeof line, f))
-    if (sscanf(line, "%lf,%lf", &ts[ns], &ws[ns]) == 2 && ts[ns] > 0 && ns < 15) ns++;
+  while (fgets(line, sizeof line, f)) {   /* t_s, w_m, 8 more, then w_exponent (11th) */
+    double v[11];
+    if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
+               &v[7], &v[8], &v[9], &v[10]) == 11 && v[0] > 0 && ns < 15) {
+      ts[ns] = v[0]; ws[ns] = v[1]; we[ns] = v[10]; ns++;
+    }
+  }
   fclose(f);
   cr_assert_eq(ns, 9);
   snprintf(p, sizeof p, "%s/rows.csv", tmp);
@@ -137,9 +142,13 @@ Test(paper, rows_of_a_run_recomputed)
     cr_assert(k >= 1 && k <= ns && fabs(t - ts[k - 1]) <= 1e-9 * t, "row %d: k = %d, t = %g", rows + 1, k, t);
     cr_expect(fabs(atof(fld[16]) - gamma * pow(h0, 3) * t / eta * 1e24) <= 1e-5 * atof(fld[16]), "T at t = %g", t);
     cr_expect(fabs(atof(fld[17]) - 3 * mu * t / eta) <= 1e-5 * atof(fld[17]), "tau at t = %g", t);
+    /* the exponent is series.csv's exact w_exponent: within the spread of the centred
+     * differences over the neighbouring outputs, half a decade apart here (inside: the
+     * one-sided ones at the ends are first order) */
     int a = k > 1 ? k - 2 : k - 1, c = k < ns ? k : k - 1;
     double ex = (log(ws[c]) - log(ws[a])) / (log(ts[c]) - log(ts[a]));
-    cr_expect(fabs(atof(fld[19]) - ex) < 1e-5, "exponent at t = %g: %s, expected %g", t, fld[19], ex);
+    if (k > 1 && k < ns) cr_expect(fabs(atof(fld[19]) - ex) < 0.01, "exponent at t = %g: %s, centred difference %g", t, fld[19], ex);
+    cr_expect(fabs(atof(fld[19]) - we[k - 1]) <= 1e-6 * fabs(we[k - 1]), "exponent at t = %g: %s, series.csv %g", t, fld[19], we[k - 1]);
     /* the thickness dip: below h1, at most the smallest cell's thickness f0 and, for the
      * parabola through it and its neighbours fm, fp (curvature fm - 2 f0 + fp >= |fm - fp|),
      * at least f0 - |fm - fp|/8 */

@@ -6,11 +6,14 @@
 # rig, RIGID_RUN/profiles.csv: the rigid companion at the same output times) and prints one CSV
 # row per output time t > 0 (columns: the header printed with -v header=1). What it derives:
 #   T_um4     gamma h0^3 t/eta in um^4; tau = E t/eta = 3 mu t/eta (empty when rigid);
-#   expo      d ln w/d ln t, centred difference over the neighbouring output times (one-sided at
-#             the ends): series.csv's w_exponent when it has one;
+#   expo      d ln w/d ln t: series.csv's w_exponent (exact, from the state and its derivative)
+#             when it has one, else the centred difference over the neighbouring output times
+#             (one-sided at the ends);
 #   th_dip_m, th_bump_m  the liquid thickness h - delta at its local minimum (thin side) and
-#             maximum (thick side) nearest the step, parabola through the extreme cell and its
-#             neighbours; empty when the nearest extremum is not below h1 (above h1 + h2);
+#             maximum (thick side) nearest the step: series.csv's thickness_dip_m and
+#             thickness_bump_m (with their x) when it has them, else found here: parabola through
+#             the extreme cell and its neighbours, empty when the nearest extremum is not below h1
+#             (above h1 + h2);
 #   x_d_m, h_d_m  the paper's fixed dip position (Sec. IV, Fig. 4): x_d = x_min (T/T_last)^(1/6),
 #             x_min = series.csv x_dip_m at the last output (the refined minimum of h on the thin side)
 #             time; h_d = h there (linear interpolation); h_d_rig_m the rigid companion's h at the
@@ -73,6 +76,8 @@ END {
     t[n] = f[C["t_s"]] + 0; w[n] = f[C["w_m"]]; xd[n] = f[C["x_dip_m"]]; hd[n] = f[C["h_dip_m"]]
     xb[n] = f[C["x_bump_m"]]; hb[n] = f[C["h_bump_m"]]; dm[n] = f[C["delta_max_m"]]
     we[n] = ("w_exponent" in C) ? f[C["w_exponent"]] : ""
+    if ("thickness_dip_m" in C) {
+      qxd[n] = f[C["x_thin_dip_m"]]; qd[n] = f[C["thickness_dip_m"]]; qxb[n] = f[C["x_thick_bump_m"]]; qb[n] = f[C["thickness_bump_m"]] }
     n++
   }
   close(dir "/series.csv"); n--
@@ -100,6 +105,7 @@ END {
     sb = ""; sxb = ""
     for (i = i0 + 1; i < nc; i++) if (th(i) > th(i - 1) && th(i) >= th(i + 1)) {
       vertex(i); if (VF > h1 + h2) { sxb = sprintf("%.10g", VX); sb = sprintf("%.12g", VF) }; break }
+    if ("thickness_dip_m" in C) { sxd = qxd[k]; sd = qd[k]; sxb = qxb[k]; sb = qb[k] }   # series.csv's own
     xfix = xlast * (T / Tl) ^ (1 / 6)
     hfix = interp(xfix, "s", nc); hrig = (rig != "") ? interp(xfix, "r", nr) : ""
     printf "%s,%s,%s,%.6g,%.6g,%.6g,%s,%.6g,%s,%s,%s,%s,%s,%s,%d,%.10g,%.6g,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%.10g,%s,%s,%.6g\n",

@@ -59,9 +59,10 @@ Grids (modest, so that the whole study takes minutes): Fig. 5 and the nonlinear 
 ±20 um with 2048 cells (dx = 19.5 nm), outputs 1 s to 1e5 s, 4 a decade; the Fig. 6 family and
 the Stokes comparison on ±40 um with 4096 cells (19.5 nm), gamma h0^3 t/eta from 1e-3 to 100 um^4
 (1e-2 to 1e3 at the lower viscosity), 4 a decade; the experiments' sets on ±80 um with 4096 cells
-(39 nm), from 0.01 to 1e4 um^4, 4 a decade. rtol = 1e-6. The local exponent d ln w/d ln t is the
-centred difference over the neighbouring outputs (an average over half a decade). The dip and
-bump of the study are those of the **liquid thickness** h - delta nearest the step (on a soft
+(39 nm), from 0.01 to 1e4 um^4, 4 a decade. rtol = 1e-6. The local exponent d ln w/d ln t is
+\`series.csv\`'s \`w_exponent\` (exact at each output, from the state and its time derivative). The
+dip and bump of the study are \`series.csv\`'s \`thickness_dip_m\` and \`thickness_bump_m\`: the
+**liquid thickness** h - delta at its extrema nearest the step (on a soft
 layer the surface h has no extremum there at early times: its only minimum on the thin side is
 the elastic undulation near the layer's edge of influence, see sec. 2).
 EOF
