@@ -11,6 +11,7 @@
 #define SL_TEXT_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 /* Length (1..4) of the valid UTF-8 sequence at s (n bytes available, n >= 1),
  * or 0 when s[0] does not start one: overlong forms, surrogates and code
@@ -39,5 +40,14 @@ char *sl_text_printable(char *out, size_t cap, const char *s);
  * something was replaced.  Same cap rules as sl_text_printable;
  * SL_TEXT_CAP(n) bytes suffice. */
 int sl_text_utf8(char *out, size_t cap, const char *s);
+
+/* The whole file at path, malloc'ed and NUL-terminated (*len bytes before
+ * the NUL; len may be NULL), or NULL with errno set: fopen's errno, EFBIG
+ * when the file holds more than max bytes, ENOMEM, or EIO for a read error.
+ * The one reader of whole files (decks, profiles, summaries, manifests). */
+char *sl_text_read_file(const char *path, size_t max, size_t *len);
+
+/* s as a gnuplot single-quoted string ('' stands for '), written to f. */
+void sl_text_gnuplot_quoted(FILE *f, const char *s);
 
 #endif

@@ -40,6 +40,7 @@
 #include <errno.h>
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -104,38 +105,11 @@ static char *trim(char *s)
 /* The whole of path, NUL-terminated, into *text (the caller frees). */
 static int slurp(const char *path, char **text)
 {
-  FILE *f = fopen(path, "rb");
-  if (!f) SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
-  size_t len = 0, cap = 4096;
-  char *s = malloc(cap);
-  int rc = s ? SL_OK : sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                                    "out of memory reading %s", path);
-  while (rc == SL_OK) {
-    if (cap - len < 2) {
-      char *q = realloc(s, cap *= 2);
-      if (!q) {
-        rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                          "out of memory reading %s", path);
-        break;
-      }
-      s = q;
-    }
-    size_t k = fread(s + len, 1, cap - len - 1, f);
-    len += k;
-    if (k == 0) {
-      if (ferror(f))
-        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
-      break;
-    }
-  }
-  fclose(f);
-  if (rc < 0) {
-    free(s);
-    return rc;
-  }
-  s[len] = '\0';
-  *text = s;
-  return SL_OK;
+  *text = sl_text_read_file(path, SIZE_MAX, NULL);
+  if (*text) return SL_OK;
+  if (errno == ENOMEM) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", path);
+  if (errno == EIO) SL_ERROR(SL_ERR_IO, "cannot read %s", path);
+  SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
 }
 
 static void summary_free(summary *s)

@@ -42,51 +42,15 @@ static void line_topic(const char *raw, size_t len, const char *section,
 
 int deck_read_file(ctx *c, char **text, size_t *len)
 {
-  FILE *f = fopen(c->path, "rb");
-  if (!f) {
-    deck_fail(c, DECK_NO_LINE, "cannot open the deck: %s", strerror(errno));
-    return -1;
-  }
-  size_t cap = 4096, n = 0;
-  char *buf = malloc(cap);
-  if (!buf) {
-    fclose(f);
-    c->nomem = 1;
-    return -1;
-  }
-  for (;;) {
-    if (n == cap) {
-      if ((long)cap > MAX_FILE) break;
-      char *b2 = realloc(buf, cap * 2);
-      if (!b2) {
-        free(buf);
-        fclose(f);
-        c->nomem = 1;
-        return -1;
-      }
-      buf = b2;
-      cap *= 2;
-    }
-    size_t got = fread(buf + n, 1, cap - n, f);
-    n += got;
-    if (got == 0) break;
-  }
-  int bad = ferror(f);
-  fclose(f);
-  if (bad) {
-    free(buf);
-    deck_fail(c, DECK_NO_LINE, "cannot read the deck");
-    return -1;
-  }
-  if ((long)n > MAX_FILE) {
-    free(buf);
+  *text = sl_text_read_file(c->path, MAX_FILE, len);
+  if (*text) return 0;
+  if (errno == ENOMEM) c->nomem = 1;
+  else if (errno == EFBIG)
     deck_fail(c, DECK_NO_LINE, "expected a deck of at most %ld bytes, got a larger file",
-         MAX_FILE);
-    return -1;
-  }
-  *text = buf;
-  *len = n;
-  return 0;
+              MAX_FILE);
+  else if (errno == EIO) deck_fail(c, DECK_NO_LINE, "cannot read the deck");
+  else deck_fail(c, DECK_NO_LINE, "cannot open the deck: %s", strerror(errno));
+  return -1;
 }
 
 /* Split the text into cleaned lines: comments after '#' removed, trailing

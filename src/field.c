@@ -55,6 +55,7 @@
 #include "sl_deck.h"
 #include "sl_elastic.h"
 #include "sl_error.h"
+#include "sl_text.h"
 #include "sl_green.h"
 #include "sl_output.h"
 
@@ -498,16 +499,6 @@ static void put_row(FILE *f, const double *v, int k)
   fwrite(buf, 1, (size_t)len, f);
 }
 
-/* A path inside a gnuplot single-quoted string ('' stands for '). */
-static void gp_quoted(FILE *f, const char *s)
-{
-  fputc('\'', f);
-  for (; *s; s++) {
-    if (*s == '\'') fputc('\'', f);
-    fputc(*s, f);
-  }
-  fputc('\'', f);
-}
 
 /* The map of one time: ux, uz (m) on nz + 1 depths x n cells, into png. */
 static int write_png(const char *png, const sl_grid *g, double s0, double t, long nz,
@@ -584,7 +575,7 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
               "  set terminal pngcairo size 1300,520 font ',11'\n"
               "} else {\n  set terminal png size 1300,520\n}\n");
   fputs("set output ", gp);
-  gp_quoted(gp, img.tmp);
+  sl_text_gnuplot_quoted(gp, img.tmp);
   fprintf(gp, "\nset title \"displacement in the elastic layer at t = %g s "
               "(mu = %g kPa, s0 = %g um): colour |u|, arrows (ux, uz) in true direction, "
               "longest %.3g nm\" noenhanced\n",
@@ -594,7 +585,7 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
               "set palette rgb 33,13,10\nunset key\n",
           g->x[ia] * 1e6, g->x[ib] * 1e6, -wz);
   fputs("plot ", gp);
-  gp_quoted(gp, dat.tmp);
+  sl_text_gnuplot_quoted(gp, dat.tmp);
   fprintf(gp, " using 1:2:3 with image, '' every %ld:%ld using 1:2:4:5 with vectors "
               "head filled size screen 0.006,20 lc rgb 'white' lw 1.2\n",
           ix, iz);

@@ -52,6 +52,7 @@
 #include "sl_error.h"
 #include "sl_film.h"
 #include "sl_restart.h"
+#include "sl_text.h"
 
 #define MAX_CSV (256L << 20) /* bytes: a profile of millions of rows */
 #define MAX_COLS 64
@@ -157,46 +158,20 @@ static void name_unit(char *field, char **name, char **unit)
 
 static int read_all(const char *path, char **text, size_t *len)
 {
-  FILE *f = fopen(path, "rb");
-  if (!f) SL_ERROR(SL_ERR_DECK, "%s: cannot open the profile: %s", path, strerror(errno));
-  size_t cap = 1 << 16, n = 0;
-  char *buf = malloc(cap + 1);
+  size_t n = 0;
+  char *buf = sl_text_read_file(path, (size_t)MAX_CSV - 1, &n);
   if (!buf) {
-    fclose(f);
-    SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the profile", path);
-  }
-  for (;;) {
-    if (n == cap) {
-      if ((long)cap >= MAX_CSV) break;
-      char *b2 = realloc(buf, 2 * cap + 1);
-      if (!b2) {
-        free(buf);
-        fclose(f);
-        SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the profile", path);
-      }
-      buf = b2;
-      cap *= 2;
-    }
-    size_t got = fread(buf + n, 1, cap - n, f);
-    n += got;
-    if (got == 0) break;
-  }
-  int bad = ferror(f);
-  fclose(f);
-  if (bad) {
-    free(buf);
-    SL_ERROR(SL_ERR_DECK, "%s: cannot read the profile", path);
-  }
-  if ((long)n >= MAX_CSV) {
-    free(buf);
-    SL_ERROR(SL_ERR_DECK, "%s: expected a profile of less than %ld bytes, got a larger file",
-             path, MAX_CSV);
+    if (errno == ENOMEM) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the profile", path);
+    if (errno == EFBIG)
+      SL_ERROR(SL_ERR_DECK, "%s: expected a profile of less than %ld bytes, got a larger file",
+               path, MAX_CSV);
+    if (errno == EIO) SL_ERROR(SL_ERR_DECK, "%s: cannot read the profile", path);
+    SL_ERROR(SL_ERR_DECK, "%s: cannot open the profile: %s", path, strerror(errno));
   }
   if (memchr(buf, '\0', n)) {
     free(buf);
     SL_ERROR(SL_ERR_DECK, "%s: expected a CSV text file, got a binary file (NUL byte)", path);
   }
-  buf[n] = '\0';
   *text = buf;
   *len = n;
   return SL_OK;

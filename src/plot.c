@@ -20,6 +20,7 @@
 #include <fcntl.h>
 #include <math.h>
 #include <spawn.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -68,40 +69,6 @@ static int join(char *out, size_t cap, const char *dir, const char *name)
   return SL_OK;
 }
 
-/* The whole of a small text file (malloc'ed), or NULL (errno set). */
-static char *slurp(const char *path)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  char *buf = NULL;
-  size_t len = 0, cap = 0;
-  for (;;) {
-    if (len + 4097 > cap) {
-      cap = 2 * cap + 8192;
-      char *nb = realloc(buf, cap);
-      if (!nb) {
-        free(buf);
-        fclose(f);
-        errno = ENOMEM;
-        return NULL;
-      }
-      buf = nb;
-    }
-    size_t k = fread(buf + len, 1, 4096, f);
-    len += k;
-    if (k < 4096) break;
-  }
-  int bad = ferror(f);
-  fclose(f);
-  if (bad) {
-    free(buf);
-    errno = EIO;
-    return NULL;
-  }
-  buf[len] = '\0';
-  return buf;
-}
-
 static double json_number(const cJSON *o, const char *key)
 {
   const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
@@ -141,7 +108,7 @@ static int read_summary(const char *dir, result *r)
 {
   char path[PATH_CAP];
   SL_TRY(join(path, sizeof path, dir, "summary.json"));
-  char *text = slurp(path);
+  char *text = sl_text_read_file(path, SIZE_MAX, NULL);
   if (!text)
     SL_ERROR(SL_ERR_USAGE, "'%s' is not a result directory: cannot read %s: %s", dir, path,
              strerror(errno));
@@ -190,7 +157,7 @@ static int read_series(const char *dir, result *r)
 {
   char path[PATH_CAP];
   SL_TRY(join(path, sizeof path, dir, "series.csv"));
-  char *text = slurp(path);
+  char *text = sl_text_read_file(path, SIZE_MAX, NULL);
   if (!text) SL_ERROR(SL_ERR_USAGE, "cannot read %s: %s", path, strerror(errno));
   static const char *const want[] = {"t_s", "w_m", "x_dip_m", "h_dip_m", "x_bump_m",
                                      "h_bump_m", "w_exponent"};
@@ -264,24 +231,13 @@ static int read_series(const char *dir, result *r)
   return rc;
 }
 
-/* A path in a gnuplot single-quoted string ('' stands for ') - or, for a
- * legend, the printable form of a name (sl_text_printable) the same way. */
-static void gp_quoted(FILE *f, const char *s)
-{
-  fputc('\'', f);
-  for (; *s; s++) {
-    if (*s == '\'') fputc('\'', f);
-    fputc(*s, f);
-  }
-  fputc('\'', f);
-}
 
 static void gp_label(FILE *f, const char *name)
 {
   char shown[SL_TEXT_CAP(512)];
   char cut[512];
   snprintf(cut, sizeof cut, "%s", name);
-  gp_quoted(f, sl_text_printable(shown, sizeof shown, cut));
+  sl_text_gnuplot_quoted(f, sl_text_printable(shown, sizeof shown, cut));
 }
 
 /* Colours: one per output time (one result, dark to light along a
@@ -307,7 +263,7 @@ static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_k
     for (long k = 0; k < r[d].nblocks; k++) {
       if (!first) fputs(", \\\n     ", gp);
       first = 0;
-      gp_quoted(gp, path);
+      sl_text_gnuplot_quoted(gp, path);
       fprintf(gp, " skip 1 index %ld using ($2*1e6):($%d*1e9) with lines lw %s lc rgb '%s'", k,
               col, nr == 1 ? "1.6" : "1.2",
               nr == 1 ? colour[k % NCOLOUR] : dir_colour[d % NDIRCOLOUR]);
@@ -332,7 +288,7 @@ static void write_script(FILE *gp, const result *r, int nr, const char *png, con
         "} else {\n  set terminal png size 1500,1500\n}\n",
         gp);
   fputs("set output ", gp);
-  gp_quoted(gp, png);
+  sl_text_gnuplot_quoted(gp, png);
   fputs("\nset datafile separator comma\nset grid lc rgb '#dddddd'\n"
         "set key noenhanced\nset multiplot layout 3,2\n",
         gp);
@@ -398,7 +354,7 @@ static void write_script(FILE *gp, const result *r, int nr, const char *png, con
         gp);
   for (int d = 0; d < nr; d++) {
     if (d) fputs(", \\\n     ", gp);
-    gp_quoted(gp, data);
+    sl_text_gnuplot_quoted(gp, data);
     fprintf(gp, " index %d using 1:2 with linespoints pt 7 ps 1.1 lw 1.6 lc rgb '%s' title ", d,
             nr == 1 ? colour[0] : dir_colour[d % NDIRCOLOUR]);
     gp_label(gp, nr > 1 ? r[d].dir : "w");
@@ -418,7 +374,7 @@ static void write_script(FILE *gp, const result *r, int nr, const char *png, con
                                    : "centred finite difference of the output times");
   for (int d = 0; d < nr; d++) {
     if (d) fputs(", \\\n     ", gp);
-    gp_quoted(gp, data);
+    sl_text_gnuplot_quoted(gp, data);
     fprintf(gp, " index %d using 3:4 with linespoints pt 7 ps 1.1 lw 1.6 lc rgb '%s' title ", d,
             nr == 1 ? colour[0] : dir_colour[d % NDIRCOLOUR]);
     gp_label(gp, nr > 1 ? r[d].dir : "d ln w / d ln t");

@@ -44,36 +44,6 @@ static int join(char *buf, size_t cap, const char *dir, const char *name)
   return SL_OK;
 }
 
-/* The whole file (malloc'ed, NUL-terminated) or NULL with errno set. */
-static char *slurp(const char *path)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  size_t cap = 4096, len = 0;
-  char *s = malloc(cap);
-  while (s) {
-    len += fread(s + len, 1, cap - len - 1, f);
-    if (ferror(f) || feof(f)) break;
-    char *ns = cap < ((size_t)1 << 26) ? realloc(s, 2 * cap) : NULL;
-    if (!ns) {
-      free(s);
-      s = NULL;
-      errno = ENOMEM;
-      break;
-    }
-    s = ns;
-    cap *= 2;
-  }
-  int err = ferror(f) ? EIO : 0;
-  fclose(f);
-  if (s && err) {
-    free(s);
-    errno = err;
-    return NULL;
-  }
-  if (s) s[len] = '\0';
-  return s;
-}
 
 /* dir/summary.json parsed, its status checked.  *status points into the
  * returned tree. */
@@ -82,7 +52,7 @@ static int load_summary(const char *dir, cJSON **root, const char **status)
   char path[PATH_CAP], sp[SL_TEXT_CAP(PATH_CAP)];
   SL_TRY(join(path, sizeof path, dir, "summary.json"));
   sl_text_printable(sp, sizeof sp, path);
-  char *text = slurp(path);
+  char *text = sl_text_read_file(path, ((size_t)1 << 26), NULL);
   if (!text) {
     if (errno == ENOMEM) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", sp);
     SL_ERROR(SL_ERR_DECK, "cannot read %s: %s (is it a softlevel result directory?)", sp,

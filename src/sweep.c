@@ -23,6 +23,7 @@
 #include <math.h>
 #include <signal.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <fcntl.h>
@@ -36,6 +37,7 @@
 
 #include "sl_deck.h"
 #include "sl_error.h"
+#include "sl_text.h"
 #include "sl_output.h"
 #include "sl_params.h"
 
@@ -414,30 +416,6 @@ static int value_index(const sweep *s, int i, long r)
 
 /* Write text to path atomically (path.tmp, then rename). */
 
-/* The whole file (NUL-terminated, *len bytes) or NULL (errno set). */
-static char *slurp(const char *path, size_t *len)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  char *buf = NULL;
-  size_t n = 0;
-  FILE *m = open_memstream(&buf, &n);
-  if (!m) {
-    fclose(f);
-    return NULL;
-  }
-  char chunk[65536];
-  size_t got;
-  while ((got = fread(chunk, 1, sizeof chunk, f)) > 0) fwrite(chunk, 1, got, m);
-  int bad = ferror(f);
-  fclose(f);
-  if (fclose(m) || bad) {
-    free(buf);
-    return NULL;
-  }
-  if (len) *len = n;
-  return buf;
-}
 
 /* 'text' for a shell, with ' as '\''. */
 static void shell_quote(FILE *f, const char *t)
@@ -604,7 +582,7 @@ static void read_summaries(const char *dir, const plan *pl, char *done)
     char id[32], path[PATH_CAP + 64];
     run_id(pl, r, id, sizeof id);
     snprintf(path, sizeof path, "%s/runs/%s/summary.json", dir, id);
-    char *js = slurp(path, NULL);
+    char *js = sl_text_read_file(path, SIZE_MAX, NULL);
     cJSON *root = js ? cJSON_Parse(js) : NULL;
     const cJSON *st = root ? cJSON_GetObjectItemCaseSensitive(root, "status") : NULL;
     done[r] = cJSON_IsString(st) && !strcmp(st->valuestring, "ok");
@@ -724,7 +702,7 @@ static int same_sweep(const char *dir, const plan *pl)
       want = pl->deck[r], wlen = pl->deck_len[r];
     }
     size_t len = 0;
-    char *have = slurp(path, &len);
+    char *have = sl_text_read_file(path, SIZE_MAX, &len);
     int same = have && len == wlen && !memcmp(have, want, len);
     free(have);
     if (!same)
@@ -781,7 +759,7 @@ static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl, int 
     SL_TRY(make_empty_dir(path));
   }
   size_t len = 0;
-  char *src = slurp(s->file, &len);
+  char *src = sl_text_read_file(s->file, SIZE_MAX, &len);
   if (!src) SL_ERROR(SL_ERR_IO, "cannot read %s: %s", s->file, strerror(errno));
   snprintf(path, sizeof path, "%s/sweep.ini", dir);
   rc = sl_output_put_file(path, src, len);
@@ -935,7 +913,7 @@ int sl_sweep_collect(const char *dir, FILE *out)
 {
   char path[PATH_CAP + 64];
   snprintf(path, sizeof path, "%s/manifest.csv", dir);
-  char *man = slurp(path, NULL);
+  char *man = sl_text_read_file(path, SIZE_MAX, NULL);
   if (!man)
     SL_ERROR(SL_ERR_IO, "%s: not a sweep directory (cannot read %s: %s)", dir, path,
              strerror(errno));
@@ -1012,7 +990,7 @@ int sl_sweep_collect(const char *dir, FILE *out)
     /* status and wall time from summary.json */
     char status[32] = "missing", wall[64] = "";
     snprintf(path, sizeof path, "%s/%s/summary.json", dir, rows[r].out);
-    char *js = slurp(path, NULL);
+    char *js = sl_text_read_file(path, SIZE_MAX, NULL);
     cJSON *root = js ? cJSON_Parse(js) : NULL;
     const cJSON *st = root ? cJSON_GetObjectItemCaseSensitive(root, "status") : NULL;
     const cJSON *w = root ? cJSON_GetObjectItemCaseSensitive(root, "wall_s") : NULL;
@@ -1022,7 +1000,7 @@ int sl_sweep_collect(const char *dir, FILE *out)
     free(js);
     /* a row per output time of series.csv (after its header) */
     snprintf(path, sizeof path, "%s/%s/series.csv", dir, rows[r].out);
-    char *series = slurp(path, NULL);
+    char *series = sl_text_read_file(path, SIZE_MAX, NULL);
     char *ssave = NULL, *sl = series ? strtok_r(series, "\n", &ssave) : NULL;
     long nrows = 0;
     while (sl && (sl = strtok_r(NULL, "\n", &ssave))) {

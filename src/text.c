@@ -3,8 +3,10 @@
  */
 #include "sl_text.h"
 
+#include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 int sl_text_utf8_len(const unsigned char *s, size_t n)
@@ -113,4 +115,49 @@ int sl_text_utf8(char *out, size_t cap, const char *s)
   }
   out[at] = '\0';
   return valid;
+}
+
+char *sl_text_read_file(const char *path, size_t max, size_t *len)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap + 1);
+  int err = buf ? 0 : ENOMEM;
+  while (!err) {
+    if (n == cap) {
+      if (cap > max) break; /* more than max bytes read: too large */
+      char *b2 = realloc(buf, 2 * cap + 1);
+      if (!b2) {
+        err = ENOMEM;
+        break;
+      }
+      buf = b2;
+      cap *= 2;
+    }
+    size_t got = fread(buf + n, 1, cap - n, f);
+    n += got;
+    if (got == 0) break;
+  }
+  if (!err && ferror(f)) err = EIO;
+  fclose(f);
+  if (!err && n > max) err = EFBIG;
+  if (err) {
+    free(buf);
+    errno = err;
+    return NULL;
+  }
+  buf[n] = '\0';
+  if (len) *len = n;
+  return buf;
+}
+
+void sl_text_gnuplot_quoted(FILE *f, const char *s)
+{
+  fputc('\'', f);
+  for (; *s; s++) {
+    if (*s == '\'') fputc('\'', f);
+    fputc(*s, f);
+  }
+  fputc('\'', f);
 }
