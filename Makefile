@@ -90,9 +90,12 @@ paper: $(BIN)/softlevel
 	PAPER_REUSE='$(PAPER_REUSE)' bash docs/paper/gen.sh $(BIN)/softlevel
 
 # Benchmark (not a test; nothing fails on a slow machine): bench/bench.sh regenerates
-# bench/results.csv, bench/*.png, bench/profile.csv and docs/performance.md.
-#   make bench                  BENCH_REPS timed runs per point (default 5)
-#   make bench BENCH_QUICK=1    smoke version (fewer points, 2 runs, coarse reference)
+# bench/results.csv, bench/*.png, bench/profile.csv and docs/performance.md: work-precision
+# of order 2, order 4 and softlevel 0.1.0 (built from this repository's history into
+# build/v0.1.0-src; skipped in a shallow clone), cost, memory and Krylov/Newton up to
+# 262144 cells, the targets of issue 13.  About 25 min on 2 cores.
+#   make bench                  BENCH_REPS timed runs per point (default 5, 3, 2: see bench.sh)
+#   make bench BENCH_QUICK=1    smoke version (fewer points, 2 runs, coarse references)
 BENCH_REPS  ?=
 BENCH_QUICK ?= 0
 .PHONY: bench

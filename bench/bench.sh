@@ -1,13 +1,36 @@
 #!/usr/bin/env bash
 # bench/bench.sh - the softlevel benchmark (not a test: nothing here fails on a slow machine).
 #
-#   make bench                      full benchmark (BENCH_REPS timed runs per point, default 5)
-#   make bench BENCH_QUICK=1        smoke version: fewer points, 2 reps, coarser reference
+#   make bench                      full benchmark (about 25 min on 2 cores)
+#   make bench BENCH_QUICK=1        smoke version: fewer points, 2 reps, coarse references
 #
-# Environment: BIN (softlevel binary), ERR (the sl_err helper), BENCH_REPS, BENCH_QUICK,
-# BENCH_WORK (scratch directory, wiped at the start; default build/bench).
+# Environment: BIN (softlevel binary), ERR (the sl_err helper), BENCH_REPS (timed runs per
+# point; default 5 for the small sweeps, 3 for the work-precision and cost sweeps, 2 at
+# >= 131072 cells), BENCH_QUICK, BENCH_WORK (scratch directory, wiped at the start; default
+# build/bench), BENCH_DRY_ORDER4=1 (only while `[grid] order` does not exist: run the
+# order-4 series with the second-order scheme, labelled as a dry run everywhere, to test
+# the tooling).
 #
-# Writes bench/results.csv, bench/work_precision.png, bench/cost_vs_cells.png,
+# Series ("scheme" column of results.csv):
+#   o2, o4  this softlevel with [grid] order = 2 or 4 written into the deck
+#   def     this softlevel on the deck as it is (its default order and tolerances)
+#   v010    softlevel 0.1.0 (commit V010_COMMIT of this repository), built from
+#           `git archive` into build/v0.1.0-src/; skipped (and said so) when the
+#           commit is not in this clone's history (shallow clone, source archive)
+# Sweeps ("sweep" column):
+#   ref      converged references: order 4 (o2 while order 4 does not exist) at the
+#            finest count and REF_RTOL, and the checks of that reference (order 4 at
+#            1/2 and 1/4 of the count, order 2 at the finest count)
+#   default  each work-precision deck as it is, this softlevel and 0.1.0
+#   wp       work-precision: every (cells, rtol) of WP_CELLS x WP_RTOLS, o2, o4, v010
+#   cost     fig5 at COST_CELLS (up to 262144), outputs COST_OUTPUTS only: cost per
+#            step, peak RSS, Krylov/Newton against N
+#   tiny     fig5 at TINY_CELLS with COST_OUTPUTS: the RSS and start-up of a run
+#            that holds almost no data
+#   oref, rtol, cells, linref, io   the earlier sweeps of five variants of the paper's
+#            deck (scheme def), kept as they were
+#
+# Writes bench/results.csv, bench/work_precision.png, bench/cost_vs_cells.png, bench/rtol_sweep.png,
 # bench/machine.txt, then runs bench/profile.sh (bench/profile.csv) and
 # bench/mkdoc.sh (docs/performance.md).  Everything is regenerated from scratch.
 set -euo pipefail
@@ -19,26 +42,49 @@ BIN=${BIN:-$ROOT/bin/softlevel}
 ERR=${ERR:-$ROOT/build/sl_err}
 QUICK=${BENCH_QUICK:-0}
 [ "$QUICK" = 0 ] && QUICK=""
-if [ -n "$QUICK" ]; then REPS=${BENCH_REPS:-2}; else REPS=${BENCH_REPS:-5}; fi
+DRY4=${BENCH_DRY_ORDER4:-0}
+[ "$DRY4" = 0 ] && DRY4=""
 WORK=${BENCH_WORK:-$ROOT/build/bench}
 OUT=$ROOT/bench
 TEMPLATE=$ROOT/inputs/paper_fig5.deck
-H2=1.2e-7 # m, the step height of the template deck (checked below)
+HARD=$ROOT/inputs/hard
+V010_COMMIT=d168b41 # softlevel 0.1.0
+V010_DIR=$ROOT/build/v0.1.0-src
 
 [ -x "$BIN" ] || { echo "bench: $BIN not built (make)" >&2; exit 1; }
 [ -x "$ERR" ] || { echo "bench: $ERR not built (make $ERR)" >&2; exit 1; }
-[[ "$REPS" =~ ^[1-9][0-9]*$ ]] || { echo "bench: BENCH_REPS must be a positive integer" >&2; exit 1; }
+if [ -n "${BENCH_REPS:-}" ]; then
+  [[ "$BENCH_REPS" =~ ^[1-9][0-9]*$ ]] || { echo "bench: BENCH_REPS must be a positive integer" >&2; exit 1; }
+  REPS=$BENCH_REPS WP_REPS=$BENCH_REPS BIG_REPS=$BENCH_REPS
+elif [ -n "$QUICK" ]; then
+  REPS=2 WP_REPS=2 BIG_REPS=1
+else
+  REPS=5 WP_REPS=3 BIG_REPS=2
+fi
+BIG_CELLS=131072 # from here on: no warm-up run, BIG_REPS timed runs
 
 # Sweeps.  The full set is what the targets in docs/performance.md refer to.
 if [ -n "$QUICK" ]; then
   RTOLS="1e-3 1e-6 1e-9"
   CELLS="256 2048 16384"
   REF_CELLS=8192 REF_RTOL=1e-9
+  WP_DECKS="fig5 thin_layer"
+  WP_CELLS="256 1024 4096"
+  WP_RTOLS="1e-4 1e-7"
+  CREF_CELLS_FIG5=8192 CREF_CELLS_HARD=8192 CREF_RTOL=1e-9
+  COST_CELLS="2048 16384"
 else
   RTOLS="1e-3 1e-4 1e-5 1e-6 1e-7 1e-8 1e-9"
   CELLS="256 512 1024 2048 4096 8192 16384"
   REF_CELLS=16384 REF_RTOL=1e-10
+  WP_DECKS="fig5 thin_layer very_soft"
+  WP_CELLS="256 512 1024 2048 4096 8192 16384"
+  WP_RTOLS="1e-3 1e-5 1e-7 1e-9"
+  CREF_CELLS_FIG5=65536 CREF_CELLS_HARD=32768 CREF_RTOL=1e-10
+  COST_CELLS="2048 8192 32768 262144"
 fi
+COST_OUTPUTS="1 s, 1e5 s"
+TINY_CELLS=64
 RTOL_SWEEP_CELLS=2048
 CELL_SWEEP_RTOL=1e-6
 CASES="fig5 linearised rigid verysoft dragoff"
@@ -48,6 +94,7 @@ mkdir -p "$WORK/decks" "$WORK/runs" "$WORK/plot"
 LOG=$WORK/bench.log
 : >"$LOG"
 T_START=$EPOCHREALTIME
+LOAD_MAX=0
 
 # ---------------------------------------------------------------- machine
 machine() { # $1 = start|end
@@ -65,51 +112,136 @@ machine() { # $1 = start|end
       echo "softlevel_version=$("$BIN" --version)"
       echo "cc=$(${CC:-cc} --version | head -1)"
       echo "reps=$REPS"
+      echo "wp_reps=$WP_REPS"
+      echo "big_reps=$BIG_REPS"
+      echo "big_cells=$BIG_CELLS"
       echo "quick=${QUICK:-0}"
       echo "ref_cells=$REF_CELLS"
       echo "ref_rtol=$REF_RTOL"
+      echo "cref_rtol=$CREF_RTOL"
+      echo "wp_decks=$WP_DECKS"
+      echo "wp_cells=$WP_CELLS"
+      echo "wp_rtols=$WP_RTOLS"
+      echo "cost_cells=$COST_CELLS"
+      echo "cost_outputs=$COST_OUTPUTS"
+      echo "tiny_cells=$TINY_CELLS"
     } >"$WORK/machine.txt"
   else
     {
       echo "load_end=$(cut -d' ' -f1-3 /proc/loadavg)"
+      echo "load_max=$LOAD_MAX"
       echo "date_end=$(date -u '+%Y-%m-%d %H:%M:%S UTC')"
     } >>"$WORK/machine.txt"
   fi
 }
 machine start
+mach() { echo "$1=$2" >>"$WORK/machine.txt"; }
+
+# ---------------------------------------------------------------- softlevel 0.1.0
+# Built once from the repository's own history into build/v0.1.0-src (kept between
+# bench runs; rebuilt when the stamp does not name the commit).  No history: skipped.
+BIN010=""
+if full=$(git -C "$ROOT" rev-parse --verify --quiet "$V010_COMMIT^{commit}" 2>/dev/null); then
+  if [ ! -x "$V010_DIR/bin/softlevel" ] || [ "$(cat "$V010_DIR/.bench_commit" 2>/dev/null)" != "$full" ]; then
+    echo "bench: building softlevel 0.1.0 ($V010_COMMIT) in $V010_DIR" | tee -a "$LOG"
+    rm -rf "$V010_DIR" "$V010_DIR.tmp"
+    mkdir -p "$V010_DIR.tmp"
+    git -C "$ROOT" archive "$full" | tar -x -C "$V010_DIR.tmp"
+    # its own Makefile's defaults, not this run's environment (BIN, BUILD, make's flags)
+    if env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -C "$V010_DIR.tmp" -j"$(nproc)" BIN=bin BUILD=build OPT=-O3 CC=cc \
+      bin/softlevel >>"$LOG" 2>&1; then
+      echo "$full" >"$V010_DIR.tmp/.bench_commit"
+      mv "$V010_DIR.tmp" "$V010_DIR"
+    else
+      echo "bench: building softlevel 0.1.0 failed (see $LOG); the 0.1.0 series is skipped" | tee -a "$LOG"
+      mach v010 "build of $V010_COMMIT failed"
+    fi
+  fi
+  [ -x "$V010_DIR/bin/softlevel" ] && [ -f "$V010_DIR/.bench_commit" ] && BIN010=$V010_DIR/bin/softlevel
+  [ -n "$BIN010" ] && mach v010 "$V010_COMMIT: $("$BIN010" --version)"
+else
+  echo "bench: commit $V010_COMMIT (softlevel 0.1.0) is not in this clone's history (shallow clone or" \
+    "source archive): the 0.1.0 series is skipped" | tee -a "$LOG"
+  mach v010 "commit $V010_COMMIT not in this clone's history (shallow clone or source archive): skipped"
+fi
 
 # ---------------------------------------------------------------- decks
-# make_deck CASE CELLS RTOL > file: the Fig. 5 template with the case's changes.
-make_deck() {
-  local c=$1 n=$2 rt=$3
-  local sedargs=(-e "s/^cells[ =].*/cells = $n/" -e "s/^rtol[ =].*/rtol  = $rt/")
+# base_deck CASE > text: the Fig. 5 template with the case's changes, or a hard deck.
+base_deck() {
+  local c=$1
+  local sedargs=(-e '')
   case $c in
   fig5) ;;
-  linearised) sedargs+=(-e 's/^mobility[ =].*/mobility = linear/' -e 's/^drag[ =].*/drag     = linear/') ;;
-  rigid) sedargs+=(-e 's/^type[ =].*/type  = rigid/' -e '/^mu[ =]/d' -e '/^E[ =]/d' -e '/^s0[ =]/d') ;;
-  verysoft) sedargs+=(-e 's/^mu[ =].*/mu    = 1 kPa/') ;;
-  dragoff) sedargs+=(-e 's/^drag[ =].*/drag     = off/') ;;
-  *) echo "bench: unknown case $c" >&2; exit 1 ;;
+  linearised) sedargs=(-e 's/^mobility[ =].*/mobility = linear/' -e 's/^drag[ =].*/drag     = linear/') ;;
+  rigid) sedargs=(-e 's/^type[ =].*/type  = rigid/' -e '/^mu[ =]/d' -e '/^E[ =]/d' -e '/^s0[ =]/d') ;;
+  verysoft) sedargs=(-e 's/^mu[ =].*/mu    = 1 kPa/') ;;
+  dragoff) sedargs=(-e 's/^drag[ =].*/drag     = off/') ;;
+  *)
+    [ -f "$HARD/$c.deck" ] || { echo "bench: unknown case $c (no $HARD/$c.deck)" >&2; exit 1; }
+    cat "$HARD/$c.deck"
+    return
+    ;;
   esac
   sed "${sedargs[@]}" "$TEMPLATE"
 }
 
-# Check the template still has the lines the cases edit, and h2 = 120 nm.
+# edit_deck CELLS RTOL ORDER OUTPUTS < deck > deck: set [grid] cells and order,
+# [solver] rtol and [time] outputs (replacing first/last/count); an empty value keeps
+# the deck's own.  The old lines (and their indented continuation lines) are dropped and
+# the new ones written right under the section header, or in a new section at the end.
+edit_deck() {
+  awk -v cells="$1" -v rtol="$2" -v order="$3" -v outs="$4" '
+    function emit(s) {
+      if (s == "grid") { if (cells != "") print "cells = " cells; if (order != "") print "order = " order; g = 1 }
+      if (s == "solver") { if (rtol != "") print "rtol = " rtol; v = 1 }
+      if (s == "time") { if (outs != "") print "outputs = " outs; t = 1 }
+    }
+    /^[ \t]*\[[^]]*\]/ { print; sec = $0; sub(/^[ \t]*\[[ \t]*/, "", sec); sub(/[ \t]*\].*$/, "", sec); emit(sec); cont = 0; next }
+    cont && /^[ \t]+[^ \t#;]/ { next }
+    { cont = 0; k = "" }
+    /^[ \t]*[A-Za-z_0-9]+[ \t]*=/ { k = $0; sub(/^[ \t]*/, "", k); sub(/[ \t]*=.*$/, "", k) }
+    (sec == "grid" && ((k == "cells" && cells != "") || (k == "order" && order != ""))) ||
+    (sec == "solver" && k == "rtol" && rtol != "") ||
+    (sec == "time" && outs != "" && (k == "outputs" || k == "first" || k == "last" || k == "count")) { cont = 1; next }
+    { print }
+    END {
+      if (!g && (cells != "" || order != "")) { print "[grid]"; emit("grid") }
+      if (!v && rtol != "") { print "[solver]"; emit("solver") }
+      if (!t && outs != "") { print "[time]"; emit("time") }
+    }'
+}
+
+# Check the template still has the lines the cases edit.
 for k in cells rtol mobility drag type mu s0 h2; do
   grep -q "^$k[ =]" "$TEMPLATE" || { echo "bench: $TEMPLATE has no '$k' line to edit" >&2; exit 1; }
 done
 chk=$("$BIN" check "$TEMPLATE" 2>&1) || { echo "$chk" >&2; exit 1; }
-deck_for() { # CASE CELLS RTOL -> path of the generated deck
-  local f="$WORK/decks/$1_n$2_rtol$3.deck"
-  [ -f "$f" ] || make_deck "$1" "$2" "$3" >"$f"
-  echo "$f"
+
+# Is `[grid] order` a key of this softlevel?  yes: o2 and o4 decks say order = 2 | 4.
+# no: o2 decks have no order line (the only scheme), o4 is skipped, or with
+# BENCH_DRY_ORDER4=1 run as order 2 and labelled "dry" (testing the tooling only).
+base_deck fig5 | edit_deck "" "" 4 "" >"$WORK/decks/order_probe.deck"
+if "$BIN" check "$WORK/decks/order_probe.deck" >/dev/null 2>&1; then
+  ORDER4=yes
+elif [ -n "$DRY4" ]; then
+  ORDER4=dry
+else
+  ORDER4=no
+fi
+mach order4 "$ORDER4"
+echo "bench: fourth-order scheme: $ORDER4" | tee -a "$LOG"
+# order_of SCHEME -> value of the order line ("" = none); "skip" = not measurable
+order_of() {
+  case $1 in
+  o2) [ "$ORDER4" = yes ] && echo 2 || echo "" ;;
+  o4) case $ORDER4 in yes) echo 4 ;; dry) echo "" ;; *) echo skip ;; esac ;;
+  def) echo "" ;;
+  v010) [ -n "$BIN010" ] && echo "" || echo skip ;;
+  esac
 }
-# h2 of the template, from `softlevel check` is awkward to parse; read it from a run's deck.ini.
-d=$(deck_for fig5 256 1e-3)
-"$BIN" run "$d" -o "$WORK/runs/h2probe" --force -q >>"$LOG" 2>&1
-H2=$(awk -F= '/^h2[ =]/ {gsub(/[ \t]/, "", $2); print $2 + 0; exit}' "$WORK/runs/h2probe/deck.ini")
-[ -n "$H2" ] || { echo "bench: cannot read h2 from deck.ini" >&2; exit 1; }
-echo "bench: h2 = $H2 m, $REPS timed runs per point, work dir $WORK" | tee -a "$LOG"
+# The best scheme available: the converged references use it.
+if [ "$ORDER4" = no ]; then REFS=o2; else REFS=o4; fi
+mach ref_scheme "$REFS"
 
 # ---------------------------------------------------------------- helpers
 jget() { # FILE KEY -> value of "KEY": in summary.json (first match)
@@ -119,181 +251,358 @@ jget() { # FILE KEY -> value of "KEY": in summary.json (first match)
 
 stats() { # list of numbers -> "median min max"
   tr ' ' '\n' | awk 'NF { v[++n] = $1 } END {
+    if (!n) { print "  "; exit }
     for (i = 2; i <= n; i++) { x = v[i]; j = i - 1; while (j > 0 && v[j] > x) { v[j + 1] = v[j]; j-- } v[j + 1] = x }
     med = (n % 2) ? v[(n + 1) / 2] : 0.5 * (v[n / 2] + v[n / 2 + 1]);
     printf "%.6f %.6f %.6f\n", med, v[1], v[n] }'
 }
 
-# run_once CMD DECK DIR -> sets RC, WALL (external, s), CPU (user+sys of the child, s)
+load_sample() { # keeps the largest 1-min load average seen at a point
+  local l
+  l=$(cut -d' ' -f1 /proc/loadavg)
+  LOAD_MAX=$(awk -v a="$LOAD_MAX" -v b="$l" 'BEGIN { print (b > a) ? b : a }')
+  LOAD_NOW=$l
+}
+
+# run_once EXE CMD DECK DIR -> sets RC, WALL (external, s), CPU (user+sys of the child, s)
 TIMEFORMAT='%3U %3S'
 run_once() {
-  local cmd=$1 deck=$2 dir=$3 t0 t1 tf=$WORK/time.$$
+  local exe=$1 cmd=$2 deck=$3 dir=$4 t0 t1 tf=$WORK/time.$$
   RC=0
   t0=$EPOCHREALTIME
-  { time "$BIN" "$cmd" "$deck" -o "$dir" --force -q >>"$LOG" 2>&1; } 2>"$tf" || RC=$?
+  { time "$exe" "$cmd" "$deck" -o "$dir" --force -q >>"$LOG" 2>&1; } 2>"$tf" || RC=$?
   t1=$EPOCHREALTIME
   WALL=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.6f", b - a }')
   CPU=$(awk '{ printf "%.3f", $1 + $2 }' "$tf")
   rm -f "$tf"
 }
 
-COLS="case,sweep,command,cells,rtol,reps,status,wall_median_s,wall_min_s,wall_max_s,cpu_median_s,inproc_wall_median_s,inproc_cpu_median_s,peak_rss_kB,steps,rhs_evals,newton_iters,krylov_iters,prec_setups,prec_solves,err_test_fails,newton_conv_fails,krylov_conv_fails,jtimes_evals,inner_iters,krylov_per_newton,time_per_step_ms,err_max_h2,err_rms_h2,err_t_at_max_s,err_reference,err_samegrid_max_h2"
+COLS="case,scheme,sweep,command,cells,rtol,outputs,reps,status,wall_median_s,wall_min_s,wall_max_s,cpu_median_s,inproc_wall_median_s,inproc_cpu_median_s,peak_rss_kB,steps,rhs_evals,newton_iters,krylov_iters,prec_setups,prec_solves,err_test_fails,newton_conv_fails,krylov_conv_fails,jtimes_evals,rhs_evals_jtimes,inner_iters,krylov_per_newton,time_per_step_ms,load_1min,h2_m,err_max_h2,err_rms_h2,err_t_at_max_s,err_reference,err_samegrid_max_h2"
 CSV=$WORK/results.csv
 echo "$COLS" >"$CSV"
+declare -A DONE # run id -> "reps|csv fields after the sweep column" (a point asked for twice)
 
-# point CASE SWEEP CMD CELLS RTOL NREPS -> measures one point, leaves its outputs in
-# $WORK/runs/<id>/ and sets PDIR; appends a row (errors filled in later by add_errors).
+# point CASE SCHEME SWEEP CMD CELLS RTOL NREPS
+# Globals read: P_OUTS (outputs to set, "" = the deck's; reported as "deck" or "few"),
+# P_DECK (use this deck file as it is: the default runs; CELLS and RTOL are then read
+# from summary.json), P_EREF (a run directory: error of h against it, restricted to this
+# grid), P_SREF (a run directory on the same grid: the time error alone).
+# Measures the point, leaves its outputs in $WORK/runs/<id>/ (PDIR, "" if skipped) and
+# appends a row to results.csv.
 point() {
-  local c=$1 sw=$2 cmd=$3 n=$4 rt=$5 nr=$6
-  local deck id dir walls="" cpus="" iwalls="" icpus="" rss=0 st=ok r rr v
-  deck=$(deck_for "$c" "$n" "$rt")
-  id="${c}_${cmd}_n${n}_rtol${rt}"
+  local c=$1 sch=$2 sw=$3 cmd=$4 n=$5 rt=$6 nr=$7
+  local ord exe deck id dir walls="" cpus="" iwalls="" icpus="" rss=0 st=ok r rr v tdir warm=1 key
+  PDIR=""
+  ord=$(order_of "$sch")
+  if [ "$ord" = skip ]; then
+    printf 'bench: %-10s %-4s %-7s %6s cells rtol %-6s skipped (scheme not available)\n' "$c" "$sch" "$sw" "$n" "$rt" | tee -a "$LOG"
+    return 0
+  fi
+  exe=$BIN
+  [ "$sch" = v010 ] && exe=$BIN010
+  local otag=deck
+  [ -n "${P_OUTS:-}" ] && otag=few
+  if [ -n "${P_DECK:-}" ]; then
+    id="${c}_${sch}_${cmd}_asis"
+    deck=$WORK/decks/$id.deck
+    cp "$P_DECK" "$deck"
+  else
+    id="${c}_${sch}_${cmd}_n${n}_rtol${rt}_${otag}"
+    deck=$WORK/decks/$id.deck
+    [ -f "$deck" ] || base_deck "$c" | edit_deck "$n" "$rt" "$ord" "${P_OUTS:-}" >"$deck"
+  fi
   dir=$WORK/runs/$id
   PDIR=$dir
-  # warm-up run (page cache, libraries); its outputs are kept for the error and counters
-  run_once "$cmd" "$deck" "$dir"
-  [ "$RC" = 0 ] || st="exit$RC"
+  key="$id|${P_EREF:-}|${P_SREF:-}"
+  if [ -n "${DONE[$key]:-}" ] && [ "${DONE[$key]%%|*}" -ge "$nr" ]; then
+    echo "$c,$sch,$sw,${DONE[$key]#*|}" >>"$CSV"
+    printf 'bench: %-10s %-4s %-7s %6s cells rtol %-6s (measured above)\n' "$c" "$sch" "$sw" "$n" "$rt" | tee -a "$LOG"
+    return 0
+  fi
+  load_sample
+  # warm-up run (page cache, libraries); its outputs are kept for the error and counters.
+  # From BIG_CELLS on there is none: the timed runs write into the point's directory.
+  if [ -z "${P_DECK:-}" ] && [ "$n" -ge "$BIG_CELLS" ]; then warm=0; fi
+  if [ "$warm" = 1 ]; then
+    run_once "$exe" "$cmd" "$deck" "$dir"
+    [ "$RC" = 0 ] || st="exit$RC"
+    tdir=$dir.t
+  else
+    tdir=$dir
+  fi
   for ((r = 0; r < nr; r++)); do
-    run_once "$cmd" "$deck" "$dir.t"
+    run_once "$exe" "$cmd" "$deck" "$tdir"
     [ "$RC" = 0 ] || st="exit$RC"
     walls+=" $WALL"
     cpus+=" $CPU"
-    if [ -f "$dir.t/summary.json" ]; then
-      iwalls+=" $(jget "$dir.t/summary.json" wall_s)"
-      icpus+=" $(jget "$dir.t/summary.json" cpu_s)"
-      rr=$(jget "$dir.t/summary.json" peak_rss_kB)
+    if [ -f "$tdir/summary.json" ]; then
+      iwalls+=" $(jget "$tdir/summary.json" wall_s)"
+      icpus+=" $(jget "$tdir/summary.json" cpu_s)"
+      rr=$(jget "$tdir/summary.json" peak_rss_kB)
+      rr=${rr%.*}
       [ "${rr:-0}" -gt "$rss" ] && rss=$rr
     fi
   done
-  rm -rf "$dir.t"
+  [ "$warm" = 1 ] && rm -rf "$dir.t"
   local sj=$dir/summary.json w c_ iw ic
   w=$(echo "$walls" | stats)
   c_=$(echo "$cpus" | stats | cut -d' ' -f1)
   iw=$(echo "$iwalls" | stats | cut -d' ' -f1)
   ic=$(echo "$icpus" | stats | cut -d' ' -f1)
-  [ -f "$sj" ] && [ "$(jget "$sj" status)" != ok ] && st=$(jget "$sj" status)
+  if [ -f "$sj" ]; then
+    [ "$(jget "$sj" status)" != ok ] && st=$(jget "$sj" status)
+    if [ -n "${P_DECK:-}" ]; then
+      n=$(jget "$sj" cells)
+      rt=$(awk -v r="$(jget "$sj" rtol)" 'BEGIN { printf "%g", r }')
+    fi
+  else
+    st=${st/#ok/nosummary}
+  fi
   local k vals=""
   for k in steps rhs_evals newton_iters krylov_iters prec_setups prec_solves err_test_fails \
-    newton_conv_fails krylov_conv_fails jtimes_evals inner_iters krylov_per_newton; do
+    newton_conv_fails krylov_conv_fails jtimes_evals rhs_evals_jtimes inner_iters krylov_per_newton; do
     v=""
     [ -f "$sj" ] && v=$(jget "$sj" "$k")
     vals+=",${v}"
   done
-  local steps
+  local steps tps="" h2="" e="" ref="" same="" ecols=",,"
   steps=$([ -f "$sj" ] && jget "$sj" steps || true)
-  local tps=""
   [ -n "$steps" ] && [ "$steps" != 0 ] && tps=$(awk -v w="${w%% *}" -v s="$steps" 'BEGIN { printf "%.6f", 1e3 * w / s }')
-  echo "$c,$sw,$cmd,$n,$rt,$nr,$st,${w// /,},$c_,$iw,$ic,$rss$vals,$tps,,,,," >>"$CSV"
-  printf 'bench: %-10s %-6s %-6s %6s cells rtol %-6s wall %s s (%s)\n' "$c" "$sw" "$cmd" "$n" "$rt" "${w%% *}" "$st" | tee -a "$LOG"
+  [ -f "$dir/deck.ini" ] && h2=$(awk -F= '/^h2[ =]/ {gsub(/[ \t]/, "", $2); print $2 + 0; exit}' "$dir/deck.ini")
+  if [ -n "$h2" ] && [ -f "$dir/profiles.csv" ]; then
+    if [ -n "${P_EREF:-}" ]; then
+      ref=${P_EREF##*/}
+      e=$("$ERR" "$dir/profiles.csv" "$P_EREF/profiles.csv" "$h2" 2>>"$LOG" || true)
+      # shellcheck disable=SC2086
+      [ -n "$e" ] && ecols=$(set -- $e && echo "$1,$2,$3")
+    fi
+    if [ -n "${P_SREF:-}" ]; then
+      same=$("$ERR" "$dir/profiles.csv" "$P_SREF/profiles.csv" "$h2" 2>>"$LOG" | cut -d' ' -f1 || true)
+    fi
+  fi
+  local rest="$cmd,$n,$rt,$otag,$nr,$st,${w// /,},$c_,$iw,$ic,$rss$vals,$tps,$LOAD_NOW,$h2,$ecols,$ref,$same"
+  echo "$c,$sch,$sw,$rest" >>"$CSV"
+  DONE[$key]="$nr|$rest"
+  printf 'bench: %-10s %-4s %-7s %6s cells rtol %-6s wall %s s (%s)%s\n' "$c" "$sch" "$sw" "$n" "$rt" "${w%% *}" "$st" \
+    "${e:+, err $(echo "$e" | cut -d' ' -f1) h2}" | tee -a "$LOG"
 }
+reset_p() { P_OUTS="" P_DECK="" P_EREF="" P_SREF=""; }
+reset_p
 
-# ---------------------------------------------------------------- references
-# Nonlinear cases: one run at REF_RTOL on REF_CELLS cells (all errors of the nonlinear
-# cases are against it).  Every case: one at REF_RTOL on the rtol-sweep grid (the
-# time-integration error alone, column err_samegrid_max_h2).
-echo "bench: reference runs ($REF_CELLS cells, rtol $REF_RTOL)" | tee -a "$LOG"
-for c in $CASES; do
-  [ "$c" != linearised ] && point "$c" ref run "$REF_CELLS" "$REF_RTOL" 1
-  point "$c" ref run "$RTOL_SWEEP_CELLS" "$REF_RTOL" 1
+# ---------------------------------------------------------------- converged references
+# Per work-precision deck: the best scheme at CREF cells and CREF_RTOL is the reference
+# of every error of that deck.  Its checks: the same scheme at 1/2 and 1/4 of the cells
+# (their differences to the reference fall at the scheme's observed order if the
+# reference is converged) and the second-order scheme at the finest count.
+declare -A CREF
+for d in $WP_DECKS; do
+  nref=$CREF_CELLS_HARD
+  [ "$d" = fig5 ] && nref=$CREF_CELLS_FIG5
+  echo "bench: converged reference of $d ($REFS, $nref cells, rtol $CREF_RTOL)" | tee -a "$LOG"
+  reset_p
+  point "$d" "$REFS" ref run "$nref" "$CREF_RTOL" 1
+  CREF[$d]=$PDIR
+  P_EREF=${CREF[$d]}
+  point "$d" "$REFS" ref run $((nref / 2)) "$CREF_RTOL" 1
+  point "$d" "$REFS" ref run $((nref / 4)) "$CREF_RTOL" 1
+  [ "$REFS" != o2 ] && point "$d" o2 ref run "$nref" "$CREF_RTOL" 1
+done
+mach cref_cells_fig5 "$CREF_CELLS_FIG5"
+mach cref_cells_hard "$CREF_CELLS_HARD"
+
+# ---------------------------------------------------------------- default runs, work-precision
+for d in $WP_DECKS; do
+  reset_p
+  P_EREF=${CREF[$d]}
+  if [ "$d" = fig5 ]; then src=$TEMPLATE; else src=$HARD/$d.deck; fi
+  P_DECK=$src
+  point "$d" def default run 0 0 "$WP_REPS"
+  point "$d" v010 default run 0 0 "$WP_REPS"
+  P_DECK=""
+  for sch in o2 o4 v010; do
+    for n in $WP_CELLS; do
+      for rt in $WP_RTOLS; do point "$d" "$sch" wp run "$n" "$rt" "$WP_REPS"; done
+    done
+  done
 done
 
-# ---------------------------------------------------------------- sweeps
-for c in $CASES; do
-  for rt in $RTOLS; do point "$c" rtol run "$RTOL_SWEEP_CELLS" "$rt" "$REPS"; done
-  for n in $CELLS; do point "$c" cells run "$n" "$CELL_SWEEP_RTOL" "$REPS"; done
+# ---------------------------------------------------------------- cost against N
+# fig5 with two output times: cost per step, memory and Krylov/Newton up to 262144 cells.
+reset_p
+P_OUTS=$COST_OUTPUTS
+for sch in o2 o4; do
+  point fig5 "$sch" tiny run "$TINY_CELLS" "$CELL_SWEEP_RTOL" "$REPS"
+  for n in $COST_CELLS; do
+    nr=$WP_REPS
+    [ "$n" -ge "$BIG_CELLS" ] && nr=$BIG_REPS
+    point fig5 "$sch" cost run "$n" "$CELL_SWEEP_RTOL" "$nr"
+  done
 done
-# The linear Fourier solution on each grid (reference of the linearised case), and the
-# cost of `softlevel linear` at the largest grid: it writes the same files at the same
-# times, so its wall time bounds the output cost from above (see docs/performance.md).
+
+# ---------------------------------------------------------------- earlier sweeps
+# Five variants of the paper's deck with this softlevel's defaults (scheme def).
+# References: the linear Fourier solution on the same grid (linearised), the converged
+# reference above (fig5), else a run at REF_RTOL on REF_CELLS cells; the time error
+# alone against a run at REF_RTOL on the same grid (column err_samegrid_max_h2).
+echo "bench: earlier sweeps (five variants of the paper's deck, default scheme)" | tee -a "$LOG"
+reset_p
+declare -A OREF SREF
 for n in $(echo "$CELLS $RTOL_SWEEP_CELLS" | tr ' ' '\n' | sort -un); do
   reps=1
   [ "$n" = "${CELLS##* }" ] && reps=$REPS
-  point linearised linref linear "$n" "$CELL_SWEEP_RTOL" "$reps"
+  point linearised def linref linear "$n" "$CELL_SWEEP_RTOL" "$reps"
+  OREF[linearised_$n]=$PDIR
 done
-point fig5 io linear "${CELLS##* }" "$CELL_SWEEP_RTOL" "$REPS"
-
-# ---------------------------------------------------------------- errors
-echo "bench: errors" | tee -a "$LOG"
-add_errors() {
-  local tmp=$CSV.tmp line c sw cmd n rt a ref e same
-  {
-    IFS= read -r line
-    echo "$line"
-    while IFS= read -r line; do
-      IFS=, read -r c sw cmd n rt _ <<<"$line"
-      a=$WORK/runs/${c}_${cmd}_n${n}_rtol${rt}/profiles.csv
-      e="" ref="" same=""
-      if [ "$cmd" = run ] && [ -f "$a" ]; then
-        if [ "$c" = linearised ]; then
-          ref=linear_n$n
-          e=$("$ERR" "$a" "$WORK/runs/linearised_linear_n${n}_rtol${CELL_SWEEP_RTOL}/profiles.csv" "$H2" 2>>"$LOG" || true)
-        elif [ "$n" -lt "$REF_CELLS" ] || { [ "$n" = "$REF_CELLS" ] && [ "$rt" != "$REF_RTOL" ]; }; then
-          ref=run_n${REF_CELLS}_rtol$REF_RTOL
-          e=$("$ERR" "$a" "$WORK/runs/${c}_run_n${REF_CELLS}_rtol${REF_RTOL}/profiles.csv" "$H2" 2>>"$LOG" || true)
-        fi
-        # time-integration error alone: against a run at REF_RTOL on the same grid
-        local sref=$WORK/runs/${c}_run_n${n}_rtol${REF_RTOL}/profiles.csv
-        if [ -f "$sref" ] && [ "$rt" != "$REF_RTOL" ]; then
-          same=$("$ERR" "$a" "$sref" "$H2" 2>>"$LOG" | cut -d' ' -f1 || true)
-        fi
-      fi
-      if [ -n "$e" ]; then
-        set -- $e
-        echo "${line%,,,,,},$1,$2,$3,$ref,$same"
-      else
-        echo "${line%,,,,,},,,,$ref,$same"
-      fi
-    done
-  } <"$CSV" >"$tmp"
-  mv "$tmp" "$CSV"
-}
-add_errors
+for c in $CASES; do
+  if [ "$c" = fig5 ]; then
+    OREF[$c]=${CREF[fig5]:-}
+  elif [ "$c" != linearised ]; then
+    point "$c" def oref run "$REF_CELLS" "$REF_RTOL" 1
+    OREF[$c]=$PDIR
+  fi
+  point "$c" def oref run "$RTOL_SWEEP_CELLS" "$REF_RTOL" 1
+  SREF[$c]=$PDIR
+done
+for c in $CASES; do
+  for rt in $RTOLS; do
+    P_EREF=${OREF[$c]:-} P_SREF=${SREF[$c]}
+    [ "$c" = linearised ] && P_EREF=${OREF[linearised_$RTOL_SWEEP_CELLS]}
+    [ "$rt" = "$REF_RTOL" ] && P_SREF=""
+    point "$c" def rtol run "$RTOL_SWEEP_CELLS" "$rt" "$REPS"
+  done
+  for n in $CELLS; do
+    P_EREF=${OREF[$c]:-} P_SREF=""
+    [ "$c" = linearised ] && P_EREF=${OREF[linearised_$n]}
+    point "$c" def cells run "$n" "$CELL_SWEEP_RTOL" "$REPS"
+  done
+done
+# The cost of `softlevel linear` at the largest grid: it writes the same files at the
+# same times, so its wall time bounds the output cost from above (docs/performance.md).
+reset_p
+point fig5 def io linear "${CELLS##* }" "$CELL_SWEEP_RTOL" "$REPS"
 cp "$CSV" "$OUT/results.csv"
 
 # ---------------------------------------------------------------- plots
 col() { head -1 "$CSV" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
-for c in $CASES; do
-  awk -F, -v c="$c" -v W="$(col wall_median_s)" -v E="$(col err_max_h2)" -v R="$(col rtol)" -v S="$(col err_samegrid_max_h2)" \
-    '$1 == c && $2 == "rtol" && $E != "" { print $W, $E, $R, ($S == "" ? "?" : $S) }' "$CSV" >"$WORK/plot/wp_$c.dat"
-  awk -F, -v c="$c" -v W="$(col wall_median_s)" -v T="$(col time_per_step_ms)" -v N="$(col cells)" \
-    '$1 == c && $2 == "cells" { print $N, $W, $T }' "$CSV" >"$WORK/plot/cc_$c.dat"
+CW=$(col wall_median_s) CE=$(col err_max_h2) CN=$(col cells) CR=$(col rtol) CS=$(col err_samegrid_max_h2)
+CT=$(col time_per_step_ms) CK=$(col krylov_per_newton) CM=$(col peak_rss_kB)
+# Work-precision: all points of a series, its front (the points no cheaper point beats),
+# and the default runs.
+for d in $WP_DECKS; do
+  for sch in o2 o4 v010; do
+    awk -F, -v d="$d" -v s="$sch" -v W="$CW" -v E="$CE" -v N="$CN" -v R="$CR" \
+      '$1 == d && $2 == s && $3 == "wp" && $E != "" && $9 == "ok" { print $W, $E, $N, $R }' "$CSV" |
+      sort -g >"$WORK/plot/wp_${d}_$sch.dat"
+    awk 'BEGIN { best = 1e300 } $2 < best { best = $2; print }' "$WORK/plot/wp_${d}_$sch.dat" >"$WORK/plot/front_${d}_$sch.dat"
+  done
+  for sch in def v010; do
+    awk -F, -v d="$d" -v s="$sch" -v W="$CW" -v E="$CE" -v N="$CN" -v R="$CR" \
+      '$1 == d && $2 == s && $3 == "default" && $E != "" { print $W, $E, $N, $R }' "$CSV" >"$WORK/plot/def_${d}_$sch.dat"
+  done
 done
-ref_w=$(awk '$1 == 2048 { print $2 }' "$WORK/plot/cc_fig5.dat")
-ref_t=$(awk '$1 == 2048 { print $3 }' "$WORK/plot/cc_fig5.dat")
+for sch in o2 o4; do
+  awk -F, -v s="$sch" -v N="$CN" -v T="$CT" -v K="$CK" -v M="$CM" \
+    '$1 == "fig5" && $2 == s && $3 == "cost" { print $N, $T, $K, 1.024 * $M / $N }' "$CSV" >"$WORK/plot/cost_$sch.dat"
+done
+for c in $CASES; do
+  awk -F, -v c="$c" -v W="$CW" -v E="$CE" -v R="$CR" -v S="$CS" \
+    '$1 == c && $2 == "def" && $3 == "rtol" && $E != "" { print $W, $E, $R, ($S == "" ? "?" : $S) }' "$CSV" >"$WORK/plot/rtol_$c.dat"
+done
 tag=""
 [ -n "$QUICK" ] && tag=" (quick smoke run)"
-gnuplot <<EOF
-set terminal pngcairo size 900,650 enhanced font 'Sans,11'
-set datafile missing '?'
+[ "$ORDER4" = dry ] && tag="$tag (DRY: order-4 series run with the second-order scheme)"
+ndeck=$(echo "$WP_DECKS" | wc -w)
+{
+  cat <<EOF
+set terminal pngcairo size $((560 * ndeck)),620 enhanced font 'Sans,10'
 set output '$OUT/work_precision.png'
+set datafile missing '?'
 set logscale xy
+set format x '10^{%L}'
 set format y '10^{%L}'
 set grid
+set key bottom left font ',9' spacing 1.1
+set xlabel 'median wall time, end to end [s]'
+set ylabel 'max |h - h_{ref}| over x and the output times [h_2]'
+set multiplot layout 1,$ndeck title "Work-precision: cells {${WP_CELLS// /, }} x rtol {${WP_RTOLS// /, }}${tag}\\nsmall points: every (cells, rtol); lines: the front (no cheaper point is more accurate); large: each deck's default run; dotted vertical: 1 s. Reference: ${REFS/o/order-} scheme, rtol $CREF_RTOL, finest grid"
+EOF
+  for d in $WP_DECKS; do
+    plot="plot"
+    sep=" "
+    i=0
+    for sch in o2 o4 v010; do
+      i=$((i + 1))
+      f=$WORK/plot/wp_${d}_$sch.dat fr=$WORK/plot/front_${d}_$sch.dat
+      case $sch in o2) lab="order 2" ;; o4) lab="order 4" ;; v010) lab="softlevel 0.1.0" ;; esac
+      [ "$sch" = o4 ] && [ "$ORDER4" = dry ] && lab="order 4 (DRY: order 2)"
+      if [ -s "$f" ]; then
+        plot+="$sep'$f' using 1:2 with points pt 6 ps 0.6 lc $i notitle, '$fr' using 1:2 with linespoints lw 2 pt 7 ps 0.8 lc $i title '$lab'"
+        sep=", "
+      fi
+    done
+    for sch in def v010; do
+      f=$WORK/plot/def_${d}_$sch.dat
+      case $sch in def) lab="default run, this softlevel" lc=4 pt=9 ;; v010) lab="default run, 0.1.0" lc=3 pt=5 ;; esac
+      if [ -s "$f" ]; then
+        plot+="$sep'$f' using 1:2 with points pt $pt ps 2.2 lc $lc title '$lab'"
+        sep=", "
+      fi
+    done
+    if [ "$d" = fig5 ]; then
+      plot+="$sep 2e-5 with lines dt 2 lc rgb 'gray40' title '2e-5 h_2', 1e-6 with lines dt 3 lc rgb 'gray40' title '1e-6 h_2'"
+      echo "set arrow 1 from 1, graph 0 to 1, graph 1 nohead dt 3 lc rgb 'gray40'"
+    else
+      echo "unset arrow 1"
+    fi
+    echo "set title '$d' noenhanced"
+    [ "$plot" = plot ] && plot="plot 1 with lines notitle"
+    echo "$plot"
+  done
+  echo "unset multiplot"
+  cat <<EOF
+set terminal pngcairo size 1500,520 enhanced font 'Sans,10'
+set output '$OUT/cost_vs_cells.png'
+unset arrow 1
+set format x '%g'
+set format y '%g'
+set xlabel 'cells N'
+set key top left font ',9'
+set multiplot layout 1,3 title "fig5 with outputs {$COST_OUTPUTS}, rtol $CELL_SWEEP_RTOL${tag}"
+set title 'wall time per step, end to end'
+set ylabel 'ms per step'
+nlogn(x) = x * log(x)
+EOF
+  c2=$(awk '$1 == 2048 { print $2 }' "$WORK/plot/cost_o2.dat")
+  c4=$(awk '$1 == 2048 { print $2 }' "$WORK/plot/cost_o4.dat")
+  p="plot '$WORK/plot/cost_o2.dat' using 1:2 with linespoints lw 2 pt 7 lc 1 title 'order 2'"
+  [ -s "$WORK/plot/cost_o4.dat" ] && p+=", '$WORK/plot/cost_o4.dat' using 1:2 with linespoints lw 2 pt 7 lc 2 title 'order 4'"
+  [ -n "$c2" ] && p+=", $c2 * nlogn(x) / nlogn(2048) with lines dt 2 lc 1 title 'N log N through order 2 at 2048', 1.3 * $c2 * nlogn(x) / nlogn(2048) with lines dt 3 lc 1 title '1.3 x that (the target)'"
+  [ -n "$c4" ] && p+=", $c4 * nlogn(x) / nlogn(2048) with lines dt 2 lc 2 title 'N log N through order 4 at 2048'"
+  echo "$p"
+  echo "set title 'Krylov iterations per Newton iteration'; set ylabel 'Krylov/Newton'; unset logscale y; set yrange [0:4]"
+  p="plot '$WORK/plot/cost_o2.dat' using 1:3 with linespoints lw 2 pt 7 lc 1 title 'order 2'"
+  [ -s "$WORK/plot/cost_o4.dat" ] && p+=", '$WORK/plot/cost_o4.dat' using 1:3 with linespoints lw 2 pt 7 lc 2 title 'order 4'"
+  echo "$p, 3 with lines dt 2 lc rgb 'gray40' title 'target 3'"
+  echo "set title 'peak RSS per cell (getrusage)'; set ylabel 'kB (1000 B) per cell'; set logscale y; set yrange [*:*]"
+  p="plot '$WORK/plot/cost_o2.dat' using 1:4 with linespoints lw 2 pt 7 lc 1 title 'order 2'"
+  [ -s "$WORK/plot/cost_o4.dat" ] && p+=", '$WORK/plot/cost_o4.dat' using 1:4 with linespoints lw 2 pt 7 lc 2 title 'order 4'"
+  echo "$p, 0.6 with lines dt 2 lc rgb 'gray40' title 'target 0.6 kB'"
+  echo "unset multiplot"
+  cat <<EOF
+set terminal pngcairo size 900,650 enhanced font 'Sans,11'
+set output '$OUT/rtol_sweep.png'
+set logscale xy
+set format x '10^{%L}'
+set format y '10^{%L}'
 set key outside right top
 set xlabel 'median wall time, end to end [s]'
 set ylabel 'max |h - h_{ref}| over x and output times [h_2]'
-set title "Work-precision, ${RTOL_SWEEP_CELLS} cells, rtol ${RTOLS// /, }${tag}\nsolid: against the linear Fourier solution (linearised) or rtol $REF_RTOL on $REF_CELLS cells (others)\ndashed: time error alone, against rtol $REF_RTOL on the same grid"
-plot for [i=1:words("$CASES")] '$WORK/plot/wp_'.word("$CASES", i).'.dat' using 1:2 with linespoints lw 2 pt 7 lc i title word("$CASES", i), \
-     for [i=1:words("$CASES")] '$WORK/plot/wp_'.word("$CASES", i).'.dat' using 1:4 with linespoints lw 1 dt 2 pt 6 lc i notitle
-set output '$OUT/cost_vs_cells.png'
-set terminal pngcairo size 1300,550 enhanced font 'Sans,11'
-set multiplot layout 1,2 title "Cost vs grid, rtol $CELL_SWEEP_RTOL${tag}"
-set xlabel 'cells N'
-set logscale xy
-set format y '%g'
-set key inside left top font ",9"
-set xrange [128:32768]
-set ylabel 'median wall time, end to end [s]'
-set title 'wall time'
-nlogn(x, a) = a * (x * log(x)) / (2048 * log(2048))
-plot for [c in "$CASES"] '$WORK/plot/cc_'.c.'.dat' using 1:2 with linespoints lw 2 pt 7 title c, \
-     nlogn(x, $ref_w) with lines dt 2 lc rgb 'black' title 'N log N (through fig5 at 2048)'
-set ylabel 'wall time per step [ms]'
-set title 'time per step'
-plot for [c in "$CASES"] '$WORK/plot/cc_'.c.'.dat' using 1:3 with linespoints lw 2 pt 7 title c, \
-     nlogn(x, $ref_t) with lines dt 2 lc rgb 'black' title 'N log N (through fig5 at 2048)'
-unset multiplot
+set title "rtol sweep, ${RTOL_SWEEP_CELLS} cells, rtol ${RTOLS// /, }, this softlevel's default scheme${tag}\nsolid: against the linear Fourier solution (linearised), the converged reference (fig5) or rtol $REF_RTOL on $REF_CELLS cells\ndashed: time error alone, against rtol $REF_RTOL on the same grid"
+plot for [c in "$CASES"] '$WORK/plot/rtol_'.c.'.dat' using 1:2 with linespoints lw 2 pt 7 title c, \\
+     for [c in "$CASES"] '$WORK/plot/rtol_'.c.'.dat' using 1:4 with linespoints lw 1 dt 2 pt 6 notitle
 EOF
+} >"$WORK/plot/plots.gp"
+gnuplot "$WORK/plot/plots.gp"
 
 # ---------------------------------------------------------------- profile, doc
 BIN=$BIN WORK=$WORK "$OUT/profile.sh" | tee -a "$LOG"
@@ -302,6 +611,7 @@ T_END=$EPOCHREALTIME
 echo "bench_elapsed_s=$(awk -v a="$T_START" -v b="$T_END" 'BEGIN { printf "%.0f", b - a }')" >>"$WORK/machine.txt"
 cp "$WORK/machine.txt" "$OUT/machine.txt"
 mkdir -p "$ROOT/docs"
-"$OUT/mkdoc.sh" "$OUT/results.csv" "$OUT/profile.csv" "$OUT/machine.txt" >"$ROOT/docs/performance.md"
+"$OUT/mkdoc.sh" "$OUT/results.csv" "$OUT/profile.csv" "$OUT/machine.txt" >"$WORK/performance.md"
+mv "$WORK/performance.md" "$ROOT/docs/performance.md"
 echo "bench: wrote bench/results.csv, bench/work_precision.png, bench/cost_vs_cells.png," \
   "bench/profile.csv, docs/performance.md in $(grep bench_elapsed_s "$OUT/machine.txt" | cut -d= -f2) s" | tee -a "$LOG"

@@ -14,9 +14,13 @@
  * many cells as A (r a positive integer; the grids of softlevel nest when the
  * counts differ by a power of two on the same domain), the REF values are
  * restricted to A's grid by averaging the r fine cells that make up each
- * coarse cell.  h is a cell-centre value, so the average over the coarse cell
- * is a second-order-consistent restriction.  The fine cells' mean x must equal
- * the coarse cell centre (checked) or the grids do not nest and we fail.
+ * coarse cell.  The state is the cell average of the thickness (src/initial.c:
+ * finite volumes, for the second- as for the fourth-order scheme), so the mean
+ * of the r fine averages is the average over the coarse cell itself: the
+ * restriction adds no error of its own, at any order of the schemes compared
+ * (a point value at the centre would differ from it by O(dx^2)).  The fine
+ * cells' mean x must equal the coarse cell centre (checked) or the grids do
+ * not nest and we fail.
  *
  * Exit status 0, or 1 with a message on stderr.
  */
