@@ -22,7 +22,8 @@
 #            finest count and REF_RTOL, and the checks of that reference (order 4 at
 #            1/2 and 1/4 of the count, order 2 at the finest count)
 #   default  each work-precision deck as it is, this softlevel and 0.1.0
-#   wp       work-precision: every (cells, rtol) of WP_CELLS x WP_RTOLS, o2, o4, v010
+#   wp       work-precision: every (cells, rtol) of WP_CELLS x WP_RTOLS (fig5) or
+#            WP_CELLS_HARD x WP_RTOLS_HARD (hard decks), o2, o4, v010
 #   cost     fig5 at COST_CELLS (up to 262144), outputs COST_OUTPUTS only: cost per
 #            step, peak RSS, Krylov/Newton against N
 #   tiny     fig5 at TINY_CELLS with COST_OUTPUTS: the RSS and start-up of a run
@@ -71,6 +72,7 @@ if [ -n "$QUICK" ]; then
   WP_DECKS="fig5 thin_layer"
   WP_CELLS="256 1024 4096"
   WP_RTOLS="1e-4 1e-7"
+  WP_CELLS_HARD=$WP_CELLS WP_RTOLS_HARD=$WP_RTOLS
   CREF_CELLS_FIG5=8192 CREF_CELLS_HARD=8192 CREF_RTOL=1e-9
   COST_CELLS="2048 16384"
 else
@@ -79,7 +81,9 @@ else
   REF_CELLS=16384 REF_RTOL=1e-10
   WP_DECKS="fig5 thin_layer very_soft"
   WP_CELLS="256 512 1024 2048 4096 8192 16384"
-  WP_RTOLS="1e-3 1e-5 1e-7 1e-9"
+  WP_RTOLS="1e-3 1e-4 1e-5 1e-6 1e-7 1e-8"
+  WP_CELLS_HARD="256 512 1024 2048 4096 8192"
+  WP_RTOLS_HARD="1e-3 1e-5 1e-7"
   CREF_CELLS_FIG5=65536 CREF_CELLS_HARD=32768 CREF_RTOL=1e-10
   COST_CELLS="2048 8192 32768 262144"
 fi
@@ -122,6 +126,8 @@ machine() { # $1 = start|end
       echo "wp_decks=$WP_DECKS"
       echo "wp_cells=$WP_CELLS"
       echo "wp_rtols=$WP_RTOLS"
+      echo "wp_cells_hard=$WP_CELLS_HARD"
+      echo "wp_rtols_hard=$WP_RTOLS_HARD"
       echo "cost_cells=$COST_CELLS"
       echo "cost_outputs=$COST_OUTPUTS"
       echo "tiny_cells=$TINY_CELLS"
@@ -283,7 +289,8 @@ echo "$COLS" >"$CSV"
 declare -A DONE # run id -> "reps|csv fields after the sweep column" (a point asked for twice)
 
 # point CASE SCHEME SWEEP CMD CELLS RTOL NREPS
-# Globals read: P_OUTS (outputs to set, "" = the deck's; reported as "deck" or "few"),
+# Globals read: P_NOWARM (non-empty: no warm-up run, the timed runs leave the outputs),
+# P_OUTS (outputs to set, "" = the deck's; reported as "deck" or "few"),
 # P_DECK (use this deck file as it is: the default runs; CELLS and RTOL are then read
 # from summary.json), P_EREF (a run directory: error of h against it, restricted to this
 # grid), P_SREF (a run directory on the same grid: the time error alone).
@@ -322,7 +329,7 @@ point() {
   load_sample
   # warm-up run (page cache, libraries); its outputs are kept for the error and counters.
   # From BIG_CELLS on there is none: the timed runs write into the point's directory.
-  if [ -z "${P_DECK:-}" ] && [ "$n" -ge "$BIG_CELLS" ]; then warm=0; fi
+  if [ -n "${P_NOWARM:-}" ] || { [ -z "${P_DECK:-}" ] && [ "$n" -ge "$BIG_CELLS" ]; }; then warm=0; fi
   if [ "$warm" = 1 ]; then
     run_once "$exe" "$cmd" "$deck" "$dir"
     [ "$RC" = 0 ] || st="exit$RC"
@@ -386,7 +393,7 @@ point() {
   printf 'bench: %-10s %-4s %-7s %6s cells rtol %-6s wall %s s (%s)%s\n' "$c" "$sch" "$sw" "$n" "$rt" "${w%% *}" "$st" \
     "${e:+, err $(echo "$e" | cut -d' ' -f1) h2}" | tee -a "$LOG"
 }
-reset_p() { P_OUTS="" P_DECK="" P_EREF="" P_SREF=""; }
+reset_p() { P_OUTS="" P_DECK="" P_EREF="" P_SREF="" P_NOWARM=""; }
 reset_p
 
 # ---------------------------------------------------------------- converged references
@@ -400,6 +407,7 @@ for d in $WP_DECKS; do
   [ "$d" = fig5 ] && nref=$CREF_CELLS_FIG5
   echo "bench: converged reference of $d ($REFS, $nref cells, rtol $CREF_RTOL)" | tee -a "$LOG"
   reset_p
+  P_NOWARM=1
   point "$d" "$REFS" ref run "$nref" "$CREF_RTOL" 1
   CREF[$d]=$PDIR
   P_EREF=${CREF[$d]}
@@ -420,8 +428,10 @@ for d in $WP_DECKS; do
   point "$d" v010 default run 0 0 "$WP_REPS"
   P_DECK=""
   for sch in o2 o4 v010; do
-    for n in $WP_CELLS; do
-      for rt in $WP_RTOLS; do point "$d" "$sch" wp run "$n" "$rt" "$WP_REPS"; done
+    wc=$WP_CELLS_HARD wr=$WP_RTOLS_HARD
+    [ "$d" = fig5 ] && wc=$WP_CELLS wr=$WP_RTOLS
+    for n in $wc; do
+      for rt in $wr; do point "$d" "$sch" wp run "$n" "$rt" "$WP_REPS"; done
     done
   done
 done
@@ -457,10 +467,13 @@ for c in $CASES; do
   if [ "$c" = fig5 ]; then
     OREF[$c]=${CREF[fig5]:-}
   elif [ "$c" != linearised ]; then
+    P_NOWARM=1
     point "$c" def oref run "$REF_CELLS" "$REF_RTOL" 1
     OREF[$c]=$PDIR
   fi
+  P_NOWARM=1
   point "$c" def oref run "$RTOL_SWEEP_CELLS" "$REF_RTOL" 1
+  P_NOWARM=""
   SREF[$c]=$PDIR
 done
 for c in $CASES; do
@@ -524,7 +537,7 @@ set grid
 set key bottom left font ',9' spacing 1.1
 set xlabel 'median wall time, end to end [s]'
 set ylabel 'max |h - h_{ref}| over x and the output times [h_2]'
-set multiplot layout 1,$ndeck title "Work-precision: cells {${WP_CELLS// /, }} x rtol {${WP_RTOLS// /, }}${tag}\\nsmall points: every (cells, rtol); lines: the front (no cheaper point is more accurate); large: each deck's default run; dotted vertical: 1 s. Reference: ${REFS/o/order-} scheme, rtol $CREF_RTOL, finest grid"
+set multiplot layout 1,$ndeck title "Work-precision: fig5 cells {${WP_CELLS// /, }} x rtol {${WP_RTOLS// /, }}; hard decks cells {${WP_CELLS_HARD// /, }} x rtol {${WP_RTOLS_HARD// /, }}${tag}\\nsmall points: every (cells, rtol); lines: the front (no cheaper point is more accurate); large: each deck's default run; dotted vertical: 1 s. Reference: ${REFS/o/order-} scheme, rtol $CREF_RTOL, finest grid"
 EOF
   for d in $WP_DECKS; do
     plot="plot"

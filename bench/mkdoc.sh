@@ -18,6 +18,7 @@ VARS=(-v quick="$(m quick)" -v reps="$(m reps)" -v refn="$(m ref_cells)" -v refr
   -v elapsed="$(m bench_elapsed_s)" -v PROF="$PROF"
   -v wp_reps="$(m wp_reps)" -v big_reps="$(m big_reps)" -v big_cells="$(m big_cells)"
   -v wp_decks="$(m wp_decks)" -v wp_cells="$(m wp_cells)" -v wp_rtols="$(m wp_rtols)"
+  -v wp_cells_hard="$(m wp_cells_hard)" -v wp_rtols_hard="$(m wp_rtols_hard)"
   -v cost_outputs="$(m cost_outputs)" -v tiny_cells="$(m tiny_cells)" -v cref_rtol="$(m cref_rtol)"
   -v order4="$(m order4)" -v refs="$(m ref_scheme)" -v v010="$(m v010)")
 
@@ -113,6 +114,7 @@ END {
   print "| default deck (inputs/paper_fig5.deck as it is): error, and wall against 0.1.0\047s default run | " m_ " | <= 2e-5 h2, wall <= 0.1.0\047s | " ((e == "" || w0 == "") ? "n/a" : yn(e <= 2e-5 && w <= w0 && ok(kd))) " |"
   for (i = 1; i <= ns; i++) {
     s = S[i]; bk = ""
+    if (s == "o4" && order4 == "no") continue
     for (r = 1; r <= nrow; r++) { k = R[r]; if (g(k, "case") == "fig5" && g(k, "scheme") == s && g(k, "sweep") == "wp" && ok(k) && g(k, "err_max_h2") != "" && g(k, "err_max_h2") <= 2e-5 && (bk == "" || g(k, "wall_median_s") < g(bk, "wall_median_s"))) bk = k }
     m_ = (bk == "") ? "no measured point reaches 2e-5 h2" : sprintf("%.3f s at %d cells, rtol %s (error %.2e h2)", g(bk, "wall_median_s"), g(bk, "cells"), g(bk, "rtol"), g(bk, "err_max_h2"))
     print "| (for comparison) cheapest " sname(s) " point on fig5 with error <= 2e-5 h2 | " m_ " | wall <= 0.1.0\047s " fmt(w0, "%.3f s") " | " ((bk == "" || w0 == "") ? "n/a" : yn(g(bk, "wall_median_s") <= w0)) " |"
@@ -181,7 +183,7 @@ END {
   print "|---|---|---|---|---|---|---|---|"
   for (i = 1; i <= nd; i++) {
     d = D[i]; nref = 0; delete rr
-    for (r = 1; r <= nrow; r++) { k = R[r]; if (g(k, "case") == d && g(k, "sweep") == "ref") rr[++nref] = k }
+    for (r = 1; r <= nrow; r++) { k = R[r]; if (g(k, "case") == d && g(k, "sweep") == "ref" && g(k, "scheme") ~ /^o[24]$/) rr[++nref] = k }
     for (j = 1; j <= nref; j++) {
       k = rr[j]
       lab = (g(k, "err_reference") == "") ? "**reference**, " sname(g(k, "scheme")) : sname(g(k, "scheme"))
@@ -191,11 +193,11 @@ END {
   print ""
   for (i = 1; i <= nd; i++) {
     d = D[i]; k1 = ""; d2 = ""; d4 = ""; do2 = ""
-    for (r = 1; r <= nrow; r++) { k = R[r]; if (g(k, "case") == d && g(k, "sweep") == "ref" && g(k, "err_reference") == "") k1 = k }
+    for (r = 1; r <= nrow; r++) { k = R[r]; if (g(k, "case") == d && g(k, "sweep") == "ref" && g(k, "scheme") == refs && g(k, "err_reference") == "") k1 = k }
     if (k1 == "") continue
     n1 = g(k1, "cells")
     for (r = 1; r <= nrow; r++) {
-      k = R[r]; if (g(k, "case") != d || g(k, "sweep") != "ref" || g(k, "err_max_h2") == "") continue
+      k = R[r]; if (g(k, "case") != d || g(k, "sweep") != "ref" || g(k, "scheme") !~ /^o[24]$/ || g(k, "err_max_h2") == "") continue
       if (g(k, "scheme") == refs && g(k, "cells") == n1 / 2) d2 = g(k, "err_max_h2")
       if (g(k, "scheme") == refs && g(k, "cells") == n1 / 4) d4 = g(k, "err_max_h2")
       if (g(k, "scheme") != refs) { do2 = g(k, "err_max_h2"); so = g(k, "scheme") }
@@ -216,7 +218,8 @@ END {
   print ""
   print "![work-precision](../bench/work_precision.png)"
   print ""
-  print "Every (cells, rtol) of cells {" wp_cells "} x rtol {" wp_rtols "} for each series and deck;"
+  print "Every (cells, rtol) of cells {" wp_cells "} x rtol {" wp_rtols "} (fig5) and cells {" wp_cells_hard "} x"
+  print "rtol {" wp_rtols_hard "} (the hard decks inputs/hard/*.deck named) for each series;"
   print "below, the front of each series (the points that no cheaper point of the same series beats)"
   print "and each deck\047s default run. All points are in bench/results.csv (sweep `wp`)."
   print ""
