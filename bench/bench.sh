@@ -296,10 +296,18 @@ declare -A DONE # run id -> "reps|csv fields after the sweep column" (a point as
 # grid), P_SREF (a run directory on the same grid: the time error alone).
 # Measures the point, leaves its outputs in $WORK/runs/<id>/ (PDIR, "" if skipped) and
 # appends a row to results.csv.
-point() {
-  local c=$1 sch=$2 sw=$3 cmd=$4 n=$5 rt=$6 nr=$7
-  local ord exe deck id dir walls="" cpus="" iwalls="" icpus="" rss=0 st=ok r rr v tdir warm=1 key
-  PDIR=""
+#
+# points_alternating "ARGS OF POINT" "ARGS OF POINT" ...: the same for several points,
+# with their timed runs taken in turn (A B A B ...) after the warm-ups, so that a change
+# of the machine's load falls on all of them alike: for the ratios of the targets.
+#
+# Phases, per slot i: pt_prep (deck, directory; skipped or already measured?), pt_warm,
+# pt_rep (one timed run), pt_emit (statistics, counters, error; the row).
+declare -A PT
+pt_prep() { # SLOT CASE SCHEME SWEEP CMD CELLS RTOL NREPS -> PT[i,state] = run|done|skip
+  local i=$1 c=$2 sch=$3 sw=$4 cmd=$5 n=$6 rt=$7 nr=$8 ord exe id deck dir key otag=deck
+  PT[$i,c]=$c PT[$i,sch]=$sch PT[$i,sw]=$sw PT[$i,cmd]=$cmd PT[$i,n]=$n PT[$i,rt]=$rt PT[$i,nr]=$nr
+  PT[$i,dir]="" PT[$i,state]=skip
   ord=$(order_of "$sch")
   if [ "$ord" = skip ]; then
     printf 'bench: %-10s %-4s %-7s %6s cells rtol %-6s skipped (scheme not available)\n' "$c" "$sch" "$sw" "$n" "$rt" | tee -a "$LOG"
@@ -307,7 +315,6 @@ point() {
   fi
   exe=$BIN
   [ "$sch" = v010 ] && exe=$BIN010
-  local otag=deck
   [ -n "${P_OUTS:-}" ] && otag=few
   if [ -n "${P_DECK:-}" ]; then
     id="${c}_${sch}_${cmd}_asis"
@@ -319,53 +326,71 @@ point() {
     [ -f "$deck" ] || base_deck "$c" | edit_deck "$n" "$rt" "$ord" "${P_OUTS:-}" >"$deck"
   fi
   dir=$WORK/runs/$id
-  PDIR=$dir
   key="$id|${P_EREF:-}|${P_SREF:-}"
+  PT[$i,exe]=$exe PT[$i,deck]=$deck PT[$i,dir]=$dir PT[$i,key]=$key PT[$i,otag]=$otag
+  PT[$i,walls]="" PT[$i,cpus]="" PT[$i,iwalls]="" PT[$i,icpus]="" PT[$i,rss]=0 PT[$i,st]=ok
+  PT[$i,eref]=${P_EREF:-} PT[$i,sref]=${P_SREF:-} PT[$i,asis]=${P_DECK:+1}
   if [ -n "${DONE[$key]:-}" ] && [ "${DONE[$key]%%|*}" -ge "$nr" ]; then
+    PT[$i,state]=done
+    return 0
+  fi
+  PT[$i,state]=run
+  # warm-up run (page cache, libraries); its outputs are kept for the error and counters.
+  # From BIG_CELLS on there is none: the timed runs write into the point's directory.
+  PT[$i,warm]=1 PT[$i,tdir]=$dir.t
+  if [ -n "${P_NOWARM:-}" ] || { [ -z "${P_DECK:-}" ] && [ "$n" -ge "$BIG_CELLS" ]; }; then
+    PT[$i,warm]=0 PT[$i,tdir]=$dir
+  fi
+}
+pt_warm() {
+  local i=$1
+  [ "${PT[$i,state]}" = run ] && [ "${PT[$i,warm]}" = 1 ] || return 0
+  run_once "${PT[$i,exe]}" "${PT[$i,cmd]}" "${PT[$i,deck]}" "${PT[$i,dir]}"
+  [ "$RC" = 0 ] || PT[$i,st]="exit$RC"
+}
+pt_rep() {
+  local i=$1 td rr
+  [ "${PT[$i,state]}" = run ] || return 0
+  td=${PT[$i,tdir]}
+  run_once "${PT[$i,exe]}" "${PT[$i,cmd]}" "${PT[$i,deck]}" "$td"
+  [ "$RC" = 0 ] || PT[$i,st]="exit$RC"
+  PT[$i,walls]+=" $WALL"
+  PT[$i,cpus]+=" $CPU"
+  if [ -f "$td/summary.json" ]; then
+    PT[$i,iwalls]+=" $(jget "$td/summary.json" wall_s)"
+    PT[$i,icpus]+=" $(jget "$td/summary.json" cpu_s)"
+    rr=$(jget "$td/summary.json" peak_rss_kB)
+    rr=${rr%.*}
+    [ "${rr:-0}" -gt "${PT[$i,rss]}" ] && PT[$i,rss]=$rr
+  fi
+}
+pt_emit() {
+  local i=$1 c=${PT[$1,c]} sch=${PT[$1,sch]} sw=${PT[$1,sw]} cmd=${PT[$1,cmd]} n=${PT[$1,n]} rt=${PT[$1,rt]} nr=${PT[$1,nr]}
+  local dir=${PT[$1,dir]} key=${PT[$1,key]:-} st=${PT[$1,st]:-} eref=${PT[$1,eref]:-} sref=${PT[$1,sref]:-}
+  PDIR=$dir
+  case ${PT[$i,state]} in
+  skip) return 0 ;;
+  done)
     echo "$c,$sch,$sw,${DONE[$key]#*|}" >>"$CSV"
     printf 'bench: %-10s %-4s %-7s %6s cells rtol %-6s (measured above)\n' "$c" "$sch" "$sw" "$n" "$rt" | tee -a "$LOG"
     return 0
-  fi
-  load_sample
-  # warm-up run (page cache, libraries); its outputs are kept for the error and counters.
-  # From BIG_CELLS on there is none: the timed runs write into the point's directory.
-  if [ -n "${P_NOWARM:-}" ] || { [ -z "${P_DECK:-}" ] && [ "$n" -ge "$BIG_CELLS" ]; }; then warm=0; fi
-  if [ "$warm" = 1 ]; then
-    run_once "$exe" "$cmd" "$deck" "$dir"
-    [ "$RC" = 0 ] || st="exit$RC"
-    tdir=$dir.t
-  else
-    tdir=$dir
-  fi
-  for ((r = 0; r < nr; r++)); do
-    run_once "$exe" "$cmd" "$deck" "$tdir"
-    [ "$RC" = 0 ] || st="exit$RC"
-    walls+=" $WALL"
-    cpus+=" $CPU"
-    if [ -f "$tdir/summary.json" ]; then
-      iwalls+=" $(jget "$tdir/summary.json" wall_s)"
-      icpus+=" $(jget "$tdir/summary.json" cpu_s)"
-      rr=$(jget "$tdir/summary.json" peak_rss_kB)
-      rr=${rr%.*}
-      [ "${rr:-0}" -gt "$rss" ] && rss=$rr
-    fi
-  done
-  [ "$warm" = 1 ] && rm -rf "$dir.t"
-  local sj=$dir/summary.json w c_ iw ic
-  w=$(echo "$walls" | stats)
-  c_=$(echo "$cpus" | stats | cut -d' ' -f1)
-  iw=$(echo "$iwalls" | stats | cut -d' ' -f1)
-  ic=$(echo "$icpus" | stats | cut -d' ' -f1)
+    ;;
+  esac
+  [ "${PT[$i,warm]}" = 1 ] && rm -rf "$dir.t"
+  local sj=$dir/summary.json w c_ iw ic k v vals=""
+  w=$(echo "${PT[$i,walls]}" | stats)
+  c_=$(echo "${PT[$i,cpus]}" | stats | cut -d' ' -f1)
+  iw=$(echo "${PT[$i,iwalls]}" | stats | cut -d' ' -f1)
+  ic=$(echo "${PT[$i,icpus]}" | stats | cut -d' ' -f1)
   if [ -f "$sj" ]; then
     [ "$(jget "$sj" status)" != ok ] && st=$(jget "$sj" status)
-    if [ -n "${P_DECK:-}" ]; then
+    if [ -n "${PT[$i,asis]}" ]; then
       n=$(jget "$sj" cells)
       rt=$(awk -v r="$(jget "$sj" rtol)" 'BEGIN { printf "%g", r }')
     fi
   else
     st=${st/#ok/nosummary}
   fi
-  local k vals=""
   for k in steps rhs_evals newton_iters krylov_iters prec_setups prec_solves err_test_fails \
     newton_conv_fails krylov_conv_fails jtimes_evals rhs_evals_jtimes inner_iters krylov_per_newton; do
     v=""
@@ -377,21 +402,40 @@ point() {
   [ -n "$steps" ] && [ "$steps" != 0 ] && tps=$(awk -v w="${w%% *}" -v s="$steps" 'BEGIN { printf "%.6f", 1e3 * w / s }')
   [ -f "$dir/deck.ini" ] && h2=$(awk -F= '/^h2[ =]/ {gsub(/[ \t]/, "", $2); print $2 + 0; exit}' "$dir/deck.ini")
   if [ -n "$h2" ] && [ -f "$dir/profiles.csv" ]; then
-    if [ -n "${P_EREF:-}" ]; then
-      ref=${P_EREF##*/}
-      e=$("$ERR" "$dir/profiles.csv" "$P_EREF/profiles.csv" "$h2" 2>>"$LOG" || true)
+    if [ -n "$eref" ]; then
+      ref=${eref##*/}
+      e=$("$ERR" "$dir/profiles.csv" "$eref/profiles.csv" "$h2" 2>>"$LOG" || true)
       # shellcheck disable=SC2086
       [ -n "$e" ] && ecols=$(set -- $e && echo "$1,$2,$3")
     fi
-    if [ -n "${P_SREF:-}" ]; then
-      same=$("$ERR" "$dir/profiles.csv" "$P_SREF/profiles.csv" "$h2" 2>>"$LOG" | cut -d' ' -f1 || true)
+    if [ -n "$sref" ]; then
+      same=$("$ERR" "$dir/profiles.csv" "$sref/profiles.csv" "$h2" 2>>"$LOG" | cut -d' ' -f1 || true)
     fi
   fi
-  local rest="$cmd,$n,$rt,$otag,$nr,$st,${w// /,},$c_,$iw,$ic,$rss$vals,$tps,$LOAD_NOW,$h2,$ecols,$ref,$same"
+  local rest="$cmd,$n,$rt,${PT[$i,otag]},$nr,$st,${w// /,},$c_,$iw,$ic,${PT[$i,rss]}$vals,$tps,$LOAD_NOW,$h2,$ecols,$ref,$same"
   echo "$c,$sch,$sw,$rest" >>"$CSV"
   DONE[$key]="$nr|$rest"
   printf 'bench: %-10s %-4s %-7s %6s cells rtol %-6s wall %s s (%s)%s\n' "$c" "$sch" "$sw" "$n" "$rt" "${w%% *}" "$st" \
     "${e:+, err $(echo "$e" | cut -d' ' -f1) h2}" | tee -a "$LOG"
+}
+point() {
+  points_alternating "$*"
+}
+points_alternating() {
+  local i=0 r nmax=0 np spec
+  load_sample
+  for spec in "$@"; do
+    # shellcheck disable=SC2086
+    pt_prep "$i" $spec
+    if [ "${PT[$i,state]}" = run ] && [ "${PT[$i,nr]}" -gt "$nmax" ]; then nmax=${PT[$i,nr]}; fi
+    i=$((i + 1))
+  done
+  np=$i
+  for ((i = 0; i < np; i++)); do pt_warm "$i"; done
+  for ((r = 0; r < nmax; r++)); do
+    for ((i = 0; i < np; i++)); do [ "$r" -lt "${PT[$i,nr]}" ] && pt_rep "$i"; done
+  done
+  for ((i = 0; i < np; i++)); do pt_emit "$i"; done
 }
 reset_p() { P_OUTS="" P_DECK="" P_EREF="" P_SREF="" P_NOWARM=""; }
 reset_p
@@ -424,8 +468,7 @@ for d in $WP_DECKS; do
   P_EREF=${CREF[$d]}
   if [ "$d" = fig5 ]; then src=$TEMPLATE; else src=$HARD/$d.deck; fi
   P_DECK=$src
-  point "$d" def default run 0 0 "$WP_REPS"
-  point "$d" v010 default run 0 0 "$WP_REPS"
+  points_alternating "$d def default run 0 0 $WP_REPS" "$d v010 default run 0 0 $WP_REPS"
   P_DECK=""
   for sch in o2 o4 v010; do
     wc=$WP_CELLS_HARD wr=$WP_RTOLS_HARD
