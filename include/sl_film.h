@@ -24,6 +24,7 @@ typedef struct sl_film {
   double h0, dx;
   double mob0;        /* h0^3/(3 eta), m^3/(Pa s) */
   int nonlinear_mob;
+  int order;          /* 2 or 4 ([grid] order, sl_stencil.h) */
   sl_drag drag;       /* SL_DRAG_OFF on a rigid substrate */
   sl_wall_shear shear;/* SL_WALL_SHEAR_OFF on a rigid substrate */
   double *pc;         /* n: pressure, Pa (last RHS) */
@@ -34,6 +35,10 @@ typedef struct sl_film {
    * the left and right thickness, the pressure gradient, and (nonlinear drag)
    * the rate of u_s implied by the last jtsetup's dDelta/dt. */
   double *mob, *dml, *dmr, *gp, *usdot;
+  /* Order 4: mob = H_f^3/(3 eta) of the 4-point face thickness, dml =
+   * dmob/dH_f = H_f^2/eta, dmr unused, guard the faces where H_f is held at
+   * half the thinner neighbour (film.c); order 2: guard unused. */
+  signed char *guard;
   double *dHj;        /* n+1: face thickness excess at the jtsetup state */
   double *gpr;        /* n+1: screened pressure gradient of the last RHS state (nonlinear shear) */
   double *gpdj, *yfj; /* n+1: pressure-rate gradient and dDelta/dt at the faces, jtsetup

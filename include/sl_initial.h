@@ -30,7 +30,9 @@ typedef struct sl_scene {
 /* The starting state of p on grid g (g->n cells of [p->xmin, p->xmax]):
  * Delta (n values, m, cell averages relative to h0 = sl_params_h0(p)), the
  * starting time *t0_s (0, except for a restart) and the scene (may be NULL).
- *   step         Delta = (h2/2) sign(x - x_step), exact cell averages;
+ *   step         Delta = (h2/2) sign(x - x_step), exact cell averages; at
+ *                [grid] order = 4 the cell averages of its cosine series cut
+ *                at the grid's modes (no aliases: src/initial.c, step_modes);
  *   smooth_step  Delta = (h2/2) tanh((x - x_step)/width), exact cell averages
  *                (the integral of tanh is log cosh, taken in an overflow-safe form);
  *   profile      the CSV p->initial_file, piecewise linear between its samples,

@@ -70,6 +70,7 @@ typedef struct sl_params {
   /* [grid] */
   double xmin, xmax; /* m */
   long cells;
+  int order;         /* 2 or 4: the finite-volume scheme (sl_stencil.h) */
 
   /* [time] */
   size_t n_outputs;

@@ -128,6 +128,15 @@ void deck_cross_checks(ctx *c)
          "xmax = '%s'", txmin, txmax);
   else
     initial_checks(c, xmin, xmax, txmin, txmax, gl);
+  int kord = K("grid", "order"), kws = K("model", "wall_shear");
+  if (c->seen[kord] && c->ival[kord] != 2 && c->ival[kord] != 4)
+    deck_fail(c, c->seen[kord], "[grid] order: expected 2 or 4, got '%s'", c->given[kord]);
+  else if ((c->seen[kord] ? c->ival[kord] : (long)deck_keys[kord].def) == 4 && c->seen[kws] &&
+           c->choice[kws] != SL_WALL_SHEAR_OFF)
+    deck_fail(c, later(c->seen[kws], c->seen[kord]),
+         "[model] wall_shear = %s: expected [grid] order = 2 with the wall shear (the "
+         "fourth-order scheme has no wall shear yet), got order = 4%s", c->given[kws],
+         c->seen[kord] ? "" : " (the default)");
 
   /* [time] */
   int kout = K("time", "outputs"), kfirst = K("time", "first"), klast = K("time", "last"),

@@ -76,6 +76,8 @@ const key_def deck_keys[] = {
    ST_DOUBLE, OFF(xmax), "right end of the domain (> x_step)"},
   {"grid", "cells", K_INT, "", REQ_NO, 2048, "2048", 16, 1048576, 0, 0, NULL,
    ST_LONG, OFF(cells), "number of finite-volume cells"},
+  {"grid", "order", K_INT, "", REQ_NO, 2, "2", 2, 4, 0, 0, NULL, ST_INT, OFF(order),
+   "order of the finite-volume scheme: 2 or 4 (sl_stencil.h)"},
 
   {"time", "outputs", K_TIMES, "s", REQ_TIME, 0, "required (or first/last/count)",
    0, INF, 1, 1, NULL, ST_NONE, 0,

@@ -28,6 +28,7 @@
 
 #include "sl_error.h"
 #include "sl_green.h"
+#include "sl_stencil.h"
 
 const sl_kernel sl_kernel_paper = {sl_green_k, sl_green_iks};
 
@@ -40,7 +41,9 @@ struct sl_elastic {
   double *to_p;  /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
   double *to_h;  /* Delta coefficient (raw) -> (h - h0) coefficient, with 1/(2N) */
   double *to_us; /* Delta coefficient (normalised) -> u_s sine coefficient */
+  int order;     /* [grid] order (sl_stencil.h) */
   double *sig;   /* sigma_m */
+  double *sigf;  /* sigma_m (order 2) or lambda_m (order 4): D of the face u_s (see create) */
   double *chat, *yhat; /* coefficient scratch, n each */
   double *w0, *w1, *w2; /* work, n + 1 each */
   double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
@@ -111,9 +114,14 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   e->h0 = sl_params_h0(p);
   e->mu = p->mu;
   e->shear = p->wall_shear;
+  e->order = p->order == 4 ? 4 : 2;
+  if (e->order == 4 && e->shear != SL_WALL_SHEAR_OFF) {
+    free(e);
+    SL_ERROR(SL_ERR_INVALID, "the fourth-order scheme has no wall shear ([grid] order = 2)");
+  }
   double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
                      &e->yhat, &e->w0, &e->w1,   &e->w2,   &e->fv,    &e->tc,  &e->ts,
-                     &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,    &e->p0,  &e->xr,
+                     &e->sigf, &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,    &e->p0,  &e->xr,
                      &e->xq,   &e->kf, &e->ikf,  &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
@@ -151,7 +159,14 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   for (long m = 0; m < n; m++) {
     double lam = M_PI * (double)m / L;
     double s = (2.0 / g->dx) * sin(M_PI * (double)m / (2.0 * (double)n));
-    double s2 = s * s;
+    /* s2: the scheme's -Laplacian (sl_stencil.h); sf: the factor from
+     * u_s's Delta coefficient to the cosine coefficient of D u_s at the
+     * faces, the face difference of the face point values (order 2: sigma;
+     * order 4: the faces carry point values, the sine coefficient of the
+     * cell averages divided by sinc(theta/2), and sigma/sinc(theta/2) =
+     * lambda exactly). */
+    double s2 = sl_stencil_laplacian_symbol(e->order, m, n, g->dx);
+    double sf = e->order == 4 ? lam : s;
     double k = m ? kernel->k(lam, s0) : 0.0;
     double iks = m ? kernel->iks(lam, s0) : 0.0;
     double t = 0.0, iks0 = iks;
@@ -166,13 +181,14 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     double a = gam * s2 * k / mu;
     double us = (iks / mu) * gam * s2 / (1.0 + a);
     e->sig[m] = s;
+    e->sigf[m] = sf;
     e->tc[m] = 2.0 * cos(M_PI * (double)m / (2.0 * (double)n));
     e->ts[m] = 2.0 * sin(M_PI * (double)m / (2.0 * (double)n));
     e->a[m] = a;
     e->to_h[m] = inv2n / (1.0 + a);
     e->to_p[m] = gam * s2 * e->to_h[m];
     e->to_us[m] = us;
-    e->m0[m] = 1.0 + e->h0 * s * us;
+    e->m0[m] = 1.0 + e->h0 * sf * us;
     if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
       e->iks0[m] = iks0;
       e->tt[m] = t;
@@ -194,7 +210,8 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
   double *arrs[] = {e->a,  e->m0, e->to_p, e->to_h, e->to_us, e->sig,  e->chat, e->yhat,
                     e->w0, e->w1, e->w2,   e->fv,   e->tc,    e->ts,   e->iks0, e->tt,
-                    e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf,  e->phi};
+                    e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf,  e->phi,
+                    e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   fftw_free(e->fV);
   free(e->kv);
@@ -218,7 +235,7 @@ static void faces_from(sl_elastic *e, const double *c, double *u)
 {
   long n = e->n;
   e->w1[0] = 0.0;
-  for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->to_us[m] * c[m];
+  for (long m = 1; m < n; m++) e->w1[m] = e->sigf[m] * e->to_us[m] * c[m];
   faces_from_w1(e, u);
 }
 

@@ -22,6 +22,7 @@
 #include <stdlib.h>
 
 #include "sl_error.h"
+#include "sl_stencil.h"
 
 int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
 {
@@ -34,6 +35,7 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->dx = g->dx;
   f->mob0 = f->h0 * f->h0 * f->h0 / (3.0 * p->eta);
   f->nonlinear_mob = p->mobility == SL_MOBILITY_NONLINEAR;
+  f->order = p->order == 4 ? 4 : 2;
   f->drag = p->substrate == SL_SUBSTRATE_RIGID ? SL_DRAG_OFF : p->drag;
   f->shear = p->substrate == SL_SUBSTRATE_RIGID ? SL_WALL_SHEAR_OFF : p->wall_shear;
   f->pc = malloc((size_t)f->n * sizeof(double));
@@ -42,7 +44,8 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->pv = calloc((size_t)f->n, sizeof(double));
   double **faces[] = {&f->mob, &f->dml, &f->dmr, &f->gp, &f->usdot, &f->dHj, &f->gpr,
                       &f->gpdj, &f->yfj, &f->xs, &f->gps, &f->gpv};
-  int ok = f->pc && f->f && f->dH && f->pv;
+  f->guard = calloc((size_t)f->n + 1, 1);
+  int ok = f->pc && f->f && f->dH && f->pv && f->guard;
   for (size_t k = 0; k < sizeof faces / sizeof faces[0]; k++)
     ok = ok && (*faces[k] = calloc((size_t)f->n + 1, sizeof(double)));
   if (!ok) {
@@ -80,6 +83,7 @@ void sl_film_destroy(sl_film **F)
   free((*F)->xs);
   free((*F)->gps);
   free((*F)->gpv);
+  free((*F)->guard);
   free(*F);
   *F = NULL;
 }
@@ -93,16 +97,54 @@ void sl_film_set_mean(double *v, long n, double target)
 void sl_film_pressure_stencil(const sl_film *F, const double *v, double *p)
 {
   long n = F->n;
+  if (F->order == 4) {
+    sl_stencil_laplacian(4, v, p, n, F->dx);
+    for (long i = 0; i < n; i++) p[i] *= -F->p->gamma;
+    return;
+  }
   double c = -F->p->gamma / (F->dx * F->dx);
   p[0] = c * (v[1] - v[0]);
   for (long i = 1; i < n - 1; i++) p[i] = c * (v[i - 1] - 2.0 * v[i] + v[i + 1]);
   p[n - 1] = c * (v[n - 2] - v[n - 1]);
 }
 
-/* dH <- face thickness excess (Delta_{j-1} + Delta_j)/2, faces 1..N-1. */
+/* The face value and face gradient of cell data v at face j (1..N-1) for
+ * the film's order (sl_stencil.h). */
+static inline double face_value(const sl_film *F, const double *v, long j)
+{
+  return F->order == 4 ? sl_stencil_face_value4(v, j, F->n) : 0.5 * (v[j - 1] + v[j]);
+}
+static inline double face_grad(const sl_film *F, const double *v, long j)
+{
+  return F->order == 4 ? sl_stencil_face_grad4(v, j, F->n, F->dx) : (v[j] - v[j - 1]) / F->dx;
+}
+
+/* dH <- face thickness excess over h0 (face_value of Delta), faces 1..N-1. */
 static void face_excess(const sl_film *F, const double *Delta, double *dH)
 {
-  for (long j = 1; j < F->n; j++) dH[j] = 0.5 * (Delta[j - 1] + Delta[j]);
+  for (long j = 1; j < F->n; j++) dH[j] = face_value(F, Delta, j);
+}
+
+/* Fourth order: the face thickness H_f = h0 + face_value4(Delta), the
+ * mobility H_f^3/(3 eta) (the point value at the face).  Its 4-point
+ * interpolation has negative weights, so at an unresolved dip (a cell
+ * thinner than 1/7 of its neighbours' mean) it could reach 0 or below and
+ * the mobility would change sign; it is kept >= half the thinner
+ * neighbour, a bound a resolved profile never reaches (there H_f is within
+ * O(dx^2 H'') of the neighbours' mean).  *g: 0, or 1 (2) when the bound
+ * of the left (right) cell is used. */
+static inline double face_thickness4(const sl_film *F, const double *Delta, long j,
+                                     signed char *g)
+{
+  double Hl = F->h0 + Delta[j - 1], Hr = F->h0 + Delta[j];
+  double H = F->h0 + sl_stencil_face_value4(Delta, j, F->n);
+  double lo = 0.5 * fmin(Hl, Hr);
+  *g = 0;
+  if (H < lo) {
+    H = lo;
+    *g = Hl <= Hr ? 1 : 2;
+  }
+  return H;
 }
 
 /* The state's pressure with the nonlinear wall shear (F->dH set from
@@ -131,6 +173,18 @@ void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv
 {
   long n = F->n;
   double dx = F->dx, qprev = 0.0;
+  if (F->order == 4) { /* dml: dmob/dH_f; H_f's weights, or the guard's 1/2 */
+    for (long j = 1; j < n; j++) {
+      double dHf = F->guard[j] ? 0.5 * v[F->guard[j] == 1 ? j - 1 : j]
+                               : sl_stencil_face_value4(v, j, n);
+      double q = F->mob[j] * sl_stencil_face_grad4(pv, j, n, dx) + F->dml[j] * dHf * F->gp[j];
+      if (usdot) q -= sl_stencil_face_value4(v, j, n) * usdot[j];
+      out[j - 1] = (q - qprev) / dx;
+      qprev = q;
+    }
+    out[n - 1] = -qprev / dx;
+    return;
+  }
   for (long j = 1; j < n; j++) {
     double q = F->mob[j] * (pv[j] - pv[j - 1]) / dx +
                (F->dml[j] * v[j - 1] + F->dmr[j] * v[j]) * F->gp[j];
@@ -165,13 +219,29 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
   /* q_j = mob_j (p_j - p_{j-1}); f_i = (q_{i+1} - q_i)/dx^2. */
   double *f = F->drag == SL_DRAG_OFF ? dDelta : F->f;
   double qprev = 0.0;
-  for (long j = 1; j < n; j++) {
-    double mob = F->nonlinear_mob ? sl_film_mob(h0 + Delta[j - 1], h0 + Delta[j], eta) : F->mob0;
-    double q = mob * (p[j] - p[j - 1]);
-    f[j - 1] = (q - qprev) * idx2;
-    qprev = q;
+  if (F->order == 4) { /* q_j = mob_j G4 p, as a flux (dx folded in below) */
+    double idx = 1.0 / F->dx;
+    for (long j = 1; j < n; j++) {
+      double mob = F->mob0;
+      if (F->nonlinear_mob) {
+        signed char g;
+        double H = face_thickness4(F, Delta, j, &g);
+        mob = H * H * H / (3.0 * eta);
+      }
+      double q = mob * sl_stencil_face_grad4(p, j, n, F->dx);
+      f[j - 1] = (q - qprev) * idx;
+      qprev = q;
+    }
+    f[n - 1] = -qprev * idx;
+  } else {
+    for (long j = 1; j < n; j++) {
+      double mob = F->nonlinear_mob ? sl_film_mob(h0 + Delta[j - 1], h0 + Delta[j], eta) : F->mob0;
+      double q = mob * (p[j] - p[j - 1]);
+      f[j - 1] = (q - qprev) * idx2;
+      qprev = q;
+    }
+    f[n - 1] = -qprev * idx2;
   }
-  f[n - 1] = -qprev * idx2;
 
   if (F->drag != SL_DRAG_OFF) {
     const double *dH = NULL;
@@ -204,6 +274,22 @@ void sl_film_faces(sl_film *F, const double *Delta)
   double h0 = F->h0, eta = F->p->eta, dx = F->dx;
   double *p = F->pc;
   sl_film_pressure(F, Delta, p);
+  if (F->order == 4) {
+    for (long j = 1; j < n; j++) {
+      F->guard[j] = 0;
+      if (F->nonlinear_mob) {
+        double H = face_thickness4(F, Delta, j, &F->guard[j]);
+        F->mob[j] = H * H * H / (3.0 * eta);
+        F->dml[j] = H * H / eta;
+      } else {
+        F->mob[j] = F->mob0;
+        F->dml[j] = 0.0;
+      }
+      F->dmr[j] = 0.0;
+      F->gp[j] = sl_stencil_face_grad4(p, j, n, dx);
+    }
+    return;
+  }
   for (long j = 1; j < n; j++) {
     double Hl = h0 + Delta[j - 1], Hr = h0 + Delta[j];
     if (F->nonlinear_mob) {
@@ -296,4 +382,8 @@ void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,
   }
   if (thick)
     for (long i = 0; i < n; i++) thick[i] = h0 + Delta[i];
+  /* The state is cell averages; the outputs are values at the centres. */
+  double *out[] = {h, delta, us, p, thick};
+  for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
+    if (out[k]) sl_stencil_to_points(F->order, out[k], out[k], n);
 }

@@ -42,6 +42,7 @@
 #include "sl_initial.h"
 
 #include <errno.h>
+#include <fftw3.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -76,6 +77,47 @@ static void step(const sl_params *p, const sl_grid *g, double *Delta)
     else /* the step falls inside this cell: exact average */
       Delta[i] = half * (xr + xl - 2.0 * s) / dx;
   }
+}
+
+/* The step for the fourth-order scheme: the cell averages of its cosine
+ * series cut at the grid's N modes.  Exact cell averages of a discontinuity
+ * put aliases of the modes 2N - m, 2N + m, ... (amplitude ~ h2/(2N - m))
+ * into every grid mode m; the scheme carries them as mode m, an O(dx^2)
+ * error of the long waves that never decays faster than they do, so the
+ * run would converge at second order whatever its stencils.  Without the
+ * aliases the error is the scheme's own.  With Delta = -h2/2 + h2 H(x - s)
+ * on [xmin, xmax] (L = xmax - xmin, lambda_m = pi m/L), the series
+ * Delta = c_0 + 2 sum_m c_m cos(lambda_m (x - xmin)) has
+ *   c_0 = -h2/2 + h2 (xmax - s)/L,  c_m = -(h2/L) sin(lambda_m (s - xmin))/lambda_m,
+ * and a cell average multiplies mode m by sinc(theta/2), theta = pi m/N.
+ * The mean (c_0) is the step's exactly, so is the mass.  The cut series
+ * rings (Gibbs, at most 9 % of h2 next to the step); the thickness stays
+ * positive whenever h1 > 0.09 h2 (checked: the film must be thicker than
+ * zero in every cell). */
+static int step_modes(const sl_params *p, const sl_grid *g, double *Delta)
+{
+  long n = g->n;
+  double *c = fftw_malloc((size_t)n * sizeof *c);
+  fftw_plan plan = c ? fftw_plan_r2r_1d((int)n, c, Delta, FFTW_REDFT01, FFTW_ESTIMATE) : NULL;
+  if (!plan) {
+    fftw_free(c);
+    SL_ERROR(SL_ERR_LIB, "could not plan the %ld-point cosine series of the step", n);
+  }
+  double h = p->h2, L = g->xmax - g->xmin, s = p->x_step - g->xmin;
+  c[0] = -0.5 * h + h * (g->xmax - p->x_step) / L;
+  for (long m = 1; m < n; m++) {
+    double lam = M_PI * (double)m / L, half = 0.5 * M_PI * (double)m / (double)n;
+    c[m] = -(h / L) * sin(lam * s) / lam * (sin(half) / half);
+  }
+  fftw_execute(plan); /* REDFT01: Delta_i = c_0 + 2 sum_m c_m cos(pi m (i + 1/2)/N) */
+  fftw_destroy_plan(plan);
+  fftw_free(c);
+  for (long i = 0; i < n; i++)
+    if (!(p->h1 + 0.5 * p->h2 + Delta[i] > 0.0))
+      SL_ERROR(SL_ERR_DECK, "%s: the fourth-order start of the step rings below zero "
+               "thickness (h1 = %g m is less than 9 %% of h2 = %g m): use [grid] order = 2",
+               p->deck_path, p->h1, p->h2);
+  return SL_OK;
 }
 
 /* log cosh u + log 2, overflow-safe (see the banner). */
@@ -432,7 +474,12 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
   *t0_s = 0.0;
   sl_scene s = {1, p->x_step, p->h1, p->h2, p->h2};
   switch (p->initial) {
-  case SL_INITIAL_STEP: step(p, g, Delta); break;
+  case SL_INITIAL_STEP:
+    if (p->order == 4)
+      SL_TRY(step_modes(p, g, Delta));
+    else
+      step(p, g, Delta);
+    break;
   case SL_INITIAL_SMOOTH_STEP: smooth_step(p, g, Delta); break;
   case SL_INITIAL_PROFILE: {
     double *h = malloc((size_t)g->n * sizeof *h);

@@ -2,9 +2,11 @@
  * precond.c - banded KLU preconditioner that sees the elastic filter.
  *
  * See sl_precond.h for the algebra.  The local Jacobian J_loc (half bandwidth
- * 2) is obtained by probing the local operator with 5 interleaved combs of
- * unit vectors, so its entries come from the same code as the model's flux
- * and cannot drift from it.  The local operator, applied to v:
+ * lw = sl_stencil_half_width: 2 at order 2, 4 at order 4) is obtained by
+ * probing the local operator with 2 lw + 1 interleaved combs of unit
+ * vectors, so its entries come from the same code as the model's flux and
+ * cannot drift from it.  The local operator, applied to v (order 2; order 4
+ * has the 5-point Laplacian, the 4-point G and face thickness, sl_stencil.h):
  *   w   = -gamma D2 v                       (Neumann 3-point Laplacian)
  *   q_j = mob_j (w_j - w_{j-1})/dx + (dmob_j/dH_{j-1} v_{j-1} + dmob_j/dH_j v_j) Gp_j
  *   (J_f,loc v)_i = (q_{i+1} - q_i)/dx,     J_loc = -J_f,loc
@@ -18,14 +20,16 @@
 #include <string.h>
 
 #include "sl_error.h"
+#include "sl_stencil.h"
 
 struct sl_precond {
   sl_film *F;
   long n;
   int band, hb;      /* elastic half bandwidth, matrix half bandwidth */
+  int lw;            /* half bandwidth of J_loc (sl_stencil_half_width) */
   double *Bt;        /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
-  double *Jl;        /* 5 x n band of J_loc */
-  double *v, *w;     /* n work vectors */
+  double *Jl;        /* (2 lw + 1) x n band of J_loc */
+  double *v, *w, *out; /* n work vectors */
   double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
   const double *m0;  /* M0 symbol, or NULL without drag */
   double *corr;      /* n: the cosine-space correction of the last setup */
@@ -59,16 +63,19 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   P->F = F;
   P->n = n;
   P->band = F->E ? band : 0;
-  P->hb = P->band > 2 ? P->band : 2;
+  P->lw = sl_stencil_half_width(F->order);
+  if (P->lw > n - 1) P->lw = (int)(n - 1);
+  P->hb = P->band > P->lw ? P->band : P->lw;
   long bw = 2 * P->hb + 1;
   P->Bt = calloc((size_t)(bw * n), sizeof(double));
-  P->Jl = calloc((size_t)(5 * n), sizeof(double));
+  P->Jl = calloc((size_t)((2 * P->lw + 1) * n), sizeof(double));
   P->v = calloc((size_t)n, sizeof(double));
   P->w = calloc((size_t)n, sizeof(double));
+  P->out = calloc((size_t)n, sizeof(double));
   P->Ap = malloc((size_t)(n + 1) * sizeof(SuiteSparse_long));
   P->Ai = malloc((size_t)(bw * n) * sizeof(SuiteSparse_long));
   P->Ax = malloc((size_t)(bw * n) * sizeof(double));
-  if (!P->Bt || !P->Jl || !P->v || !P->w ||
+  if (!P->Bt || !P->Jl || !P->v || !P->w || !P->out ||
       !P->Ap || !P->Ai || !P->Ax) {
     sl_precond_destroy(&P);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
@@ -101,8 +108,11 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
     const double *a = sl_elastic_symbol_a(F->E), *m0 = sl_elastic_symbol_m0(F->E);
     P->m0 = F->drag != SL_DRAG_OFF ? m0 : NULL;
     for (long m = 0; m < n; m++) {
-      double s = 2.0 / F->dx * sin(M_PI * (double)m / (2.0 * (double)n));
-      P->s4[m] = F->p->gamma * s * s * s * s;
+      double s2 = sl_stencil_laplacian_symbol(F->order, m, n, F->dx);
+      /* J_loc = gamma D mob G Lap at a frozen mobility: gamma s2^2 per mode
+       * (order 2 as s s s s: the same round-off as before order 4 existed). */
+      double s = sqrt(s2);
+      P->s4[m] = F->order == 4 ? F->p->gamma * s2 * s2 : F->p->gamma * s * s * s * s;
       P->bs[m] = (P->m0 ? m0[m] : 1.0) * (1.0 + a[m]) - 1.0;
       double bt = beta[0];
       for (int k = 1; k <= P->band; k++) bt += 2.0 * beta[k] * cos(M_PI * (double)m * k / (double)n);
@@ -151,6 +161,7 @@ void sl_precond_destroy(sl_precond **PP)
   free(P->Jl);
   free(P->v);
   free(P->w);
+  free(P->out);
   free(P->bs);
   free(P->bts);
   free(P->s4);
@@ -168,16 +179,16 @@ static void build_local(sl_precond *P, const double *Delta)
   sl_film *F = P->F;
   long n = P->n;
   sl_film_faces(F, Delta);
-  /* Probe with combs e_c + e_{c+5} + ...: columns 5 apart do not overlap in
-   * a pentadiagonal matrix. */
-  double *out = F->f; /* the film's scratch, not in use during a setup */
-  for (int c = 0; c < 5; c++) {
+  /* Probe with combs e_c + e_{c+nb} + ...: columns nb = 2 lw + 1 apart do
+   * not overlap in a matrix of half bandwidth lw. */
+  int lw = P->lw, nb = 2 * lw + 1;
+  for (int c = 0; c < nb; c++) {
     memset(P->v, 0, (size_t)n * sizeof(double));
-    for (long j = c; j < n; j += 5) P->v[j] = 1.0;
-    local_jac_apply(P, P->v, out, P->w);
-    for (long j = c; j < n; j += 5)
-      for (long i = lmax(0, j - 2); i <= lmin(n - 1, j + 2); i++)
-        P->Jl[j * 5 + (i - j + 2)] = -out[i];
+    for (long j = c; j < n; j += nb) P->v[j] = 1.0;
+    local_jac_apply(P, P->v, P->out, P->w);
+    for (long j = c; j < n; j += nb)
+      for (long i = lmax(0, j - lw); i <= lmin(n - 1, j + lw); i++)
+        P->Jl[j * nb + (i - j + lw)] = -P->out[i];
   }
 }
 
@@ -200,7 +211,7 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
   for (long j = 0; j < n; j++)
     for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) {
       double a = (i == j ? 1.0 : 0.0) + P->Bt[j * bw + (i - j + P->hb)];
-      if (labs(i - j) <= 2) a += g * P->Jl[j * 5 + (i - j + 2)];
+      if (labs(i - j) <= P->lw) a += g * P->Jl[j * (2 * P->lw + 1) + (i - j + P->lw)];
       P->Ax[nz++] = a;
     }
   if (P->num) {

@@ -1018,3 +1018,17 @@ Test(deck, written_header_survives_odd_paths)
   assert_same(&a, &b);
   unlink(path);
 }
+
+/* [grid] order: 2 or 4 only; the fourth-order scheme has no wall shear. */
+Test(deck, grid_order)
+{
+  static sl_params p;
+  load_ok(FILM SUB TIME, &p);
+  cr_expect_eq(p.order, 2, "default order %d", p.order);
+  load_ok(FILM SUB TIME "[grid]\norder = 4\n", &p);
+  cr_expect_eq(p.order, 4);
+  EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 3\n", 13, "[grid] order", "2 or 4");
+  EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 6\n", 13, "[grid] order", NULL);
+  EXPECT_ERROR(FILM SUB TIME "[model]\nwall_shear = linear\n[grid]\norder = 4\n", 15,
+               "wall_shear", "order = 2");
+}

@@ -138,3 +138,40 @@ Test(precond, nonlinear_mobility_conserves_mass_and_band_helps)
   cr_assert(e[1] < e[0], "band 8 (%g) must beat band 0 (%g)", e[1], e[0]);
   cr_assert(e[1] > 1e-6, "variable mobility cannot be exact (%g)", e[1]);
 }
+
+/* Fourth order ([grid] order = 4): the wider local band (half width 4) and
+ * the fourth-order symbols keep the preconditioner exact for the linearised
+ * equation at any band, rigid and elastic, with and without the drag. */
+Test(precond, exact_at_order_4_for_any_band)
+{
+  sl_params p = base();
+  p.order = 4;
+  double sr, sz;
+  const int bands[] = {0, 2, 4, 9, N - 1};
+  for (int b = 0; b < 5; b++)
+    for (double g = 1e-3; g < 1e5; g *= 31) {
+      double e = residual(p, bands[b], g, &sr, &sz);
+      cr_assert(e < 1e-9, "order 4, band %d, g = %g: residual %g", bands[b], g, e);
+    }
+  p.drag = SL_DRAG_OFF;
+  cr_assert(residual(p, 5, 411.0, &sr, &sz) < 1e-9);
+  p.substrate = SL_SUBSTRATE_RIGID;
+  cr_assert(residual(p, 0, 37.0, &sr, &sz) < 1e-10);
+}
+
+/* Order 4 with the nonlinear mobility: the probed local Jacobian is the
+ * film's own linearisation, so on a rigid substrate (no elastic cut) the
+ * preconditioner inverts I - g J to round-off at a smooth nonuniform state,
+ * and it keeps the mean. */
+Test(precond, order_4_nonlinear_mobility_rigid_is_exact_and_keeps_mass)
+{
+  sl_params p = base();
+  p.order = 4;
+  p.substrate = SL_SUBSTRATE_RIGID;
+  p.mobility = SL_MOBILITY_NONLINEAR;
+  p.drag = SL_DRAG_OFF;
+  double sr, sz;
+  double e = residual_at(p, 0, 53.0, &sr, &sz, 1);
+  cr_assert(e < 1e-9, "residual %g", e);
+  cr_assert(fabs(sr - sz) < 1e-12 * fabs(sr) + 1e-24, "mean kept: %g vs %g", sr, sz);
+}

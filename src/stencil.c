@@ -1,0 +1,64 @@
+/*
+ * stencil.c - the finite-volume stencils of each order (see sl_stencil.h).
+ */
+#include "sl_stencil.h"
+
+#include <string.h>
+
+double sl_stencil_laplacian_symbol(int order, long m, long n, double dx)
+{
+  if (order == 4) {
+    double th = M_PI * (double)m / (double)n;
+    return (30.0 - 32.0 * cos(th) + 2.0 * cos(2.0 * th)) / (12.0 * dx * dx);
+  }
+  double s = (2.0 / dx) * sin(M_PI * (double)m / (2.0 * (double)n));
+  return s * s;
+}
+
+void sl_stencil_laplacian(int order, const double *v, double *out, long n, double dx)
+{
+  if (order == 4) {
+    double c = 1.0 / (12.0 * dx * dx);
+    for (long i = 0; i < n; i++) {
+      if (i >= 2 && i < n - 2) {
+        out[i] = c * (-v[i - 2] + 16.0 * (v[i - 1] + v[i + 1]) - 30.0 * v[i] - v[i + 2]);
+        continue;
+      }
+      double vm2 = v[sl_stencil_mirror(i - 2, n)], vm1 = v[sl_stencil_mirror(i - 1, n)];
+      double vp1 = v[sl_stencil_mirror(i + 1, n)], vp2 = v[sl_stencil_mirror(i + 2, n)];
+      out[i] = c * (-vm2 + 16.0 * (vm1 + vp1) - 30.0 * v[i] - vp2);
+    }
+    return;
+  }
+  double c = 1.0 / (dx * dx);
+  out[0] = c * (v[1] - v[0]);
+  for (long i = 1; i < n - 1; i++) out[i] = c * (v[i - 1] - 2.0 * v[i] + v[i + 1]);
+  out[n - 1] = c * (v[n - 2] - v[n - 1]);
+}
+
+/* out_i = v_i + s (v_{i-1} - 2 v_i + v_{i+1}), mirror ends, in place allowed. */
+static void second_difference_add(const double *v, double *out, long n, double s)
+{
+  double prev = v[0]; /* v_{-1} = v_0 */
+  for (long i = 0; i < n; i++) {
+    double vi = v[i], next = i + 1 < n ? v[i + 1] : v[n - 1];
+    out[i] = vi + s * (prev - 2.0 * vi + next);
+    prev = vi;
+  }
+}
+
+void sl_stencil_to_points(int order, const double *avg, double *pt, long n)
+{
+  if (order == 4)
+    second_difference_add(avg, pt, n, -1.0 / 24.0);
+  else if (pt != avg)
+    memcpy(pt, avg, (size_t)n * sizeof(double));
+}
+
+void sl_stencil_to_averages(int order, const double *pt, double *avg, long n)
+{
+  if (order == 4)
+    second_difference_add(pt, avg, n, 1.0 / 24.0);
+  else if (avg != pt)
+    memcpy(avg, pt, (size_t)n * sizeof(double));
+}
