@@ -66,11 +66,14 @@ double sl_stencil_laplacian_symbol(int order, long m, long n, double dx);
 /* out = Laplacian of v (1/m^2 times v's unit), mirror ends; out != v. */
 void sl_stencil_laplacian(int order, const double *v, double *out, long n, double dx);
 
-/* Cell averages -> point values at the centres, and back (order 4; order 2
- * copies: its averages and point values agree to its order).  In place
- * allowed.  Both keep the sum exactly (the mirror second differences sum to
- * 0), so mass is unchanged. */
+/* Cell averages -> point values at the centres (order 4; order 2 copies:
+ * its averages and point values agree to its order), and back: the exact
+ * inverse (a tridiagonal solve, so a restart continues from the very state
+ * that was written, up to round-off).  In place allowed.  Both keep the sum
+ * exactly (the mirror second differences sum to 0), so mass is unchanged.
+ * to_averages returns 0, or -1 when out of memory (order 4 needs n doubles
+ * of scratch). */
 void sl_stencil_to_points(int order, const double *avg, double *pt, long n);
-void sl_stencil_to_averages(int order, const double *pt, double *avg, long n);
+int sl_stencil_to_averages(int order, const double *pt, double *avg, long n);
 
 #endif

@@ -700,6 +700,7 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   if (!grid) bad = 1;
   else {
     bad |= add_num(grid, "cells", (double)p->cells);
+    bad |= add_num(grid, "order", (double)(p->order == 4 ? 4 : 2));
     bad |= add_num(grid, "xmin_m", p->xmin);
     bad |= add_num(grid, "xmax_m", p->xmax);
     bad |= add_num(grid, "dx_m", p->cells > 0 ? (p->xmax - p->xmin) / (double)p->cells : NAN);

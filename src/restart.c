@@ -3,7 +3,8 @@
  * for the `restart` initial shape and `run --resume` (see sl_restart.h).
  *
  * The liquid thickness is reconstructed from the two surfaces written for
- * every cell, H = h_m - delta_m, and Delta = H - h0 (docs/model.md §1: h is
+ * every cell, H = h_m - delta_m, and Delta = H - h0, turned from values at
+ * the centres into cell averages for [grid] order = 4 (docs/model.md §1: h is
  * the liquid-air interface and delta the solid-liquid one, both above the
  * undeformed solid).  Every number in profiles.csv is %.17g, which strtod
  * reads back to the double that was printed, so the only error is the
@@ -28,6 +29,7 @@
 #include <cJSON.h>
 
 #include "sl_deck.h"
+#include "sl_stencil.h"
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_text.h"
@@ -312,7 +314,14 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
     }
     goto done;
   }
-  memcpy(Delta, best, (size_t)n * sizeof *Delta);
+  /* profiles.csv holds values at the centres; the state is cell averages
+   * (sl_stencil.h: at order 4 they differ by O(dx^2 h''), at order 2 they
+   * are the same numbers).  The conversion keeps the sum: the mass. */
+  if (sl_stencil_to_averages(p->order, best, Delta, n) < 0) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                      "out of memory for the %ld-cell restart state", n);
+    goto done;
+  }
   *t0 = tbest;
 done:
   free(line);

@@ -3,6 +3,7 @@
  */
 #include "sl_stencil.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 double sl_stencil_laplacian_symbol(int order, long m, long n, double dx)
@@ -55,10 +56,28 @@ void sl_stencil_to_points(int order, const double *avg, double *pt, long n)
     memcpy(pt, avg, (size_t)n * sizeof(double));
 }
 
-void sl_stencil_to_averages(int order, const double *pt, double *avg, long n)
+/* The exact inverse of sl_stencil_to_points at order 4: the tridiagonal
+ * system (26 v_i - v_{i-1} - v_{i+1})/24 = pt_i (mirror ends: 25 on the
+ * diagonal of the end rows), strictly diagonally dominant, by the Thomas
+ * algorithm; c holds the eliminated super-diagonal. */
+int sl_stencil_to_averages(int order, const double *pt, double *avg, long n)
 {
-  if (order == 4)
-    second_difference_add(pt, avg, n, 1.0 / 24.0);
-  else if (avg != pt)
-    memcpy(avg, pt, (size_t)n * sizeof(double));
+  if (order != 4) {
+    if (avg != pt) memcpy(avg, pt, (size_t)n * sizeof(double));
+    return 0;
+  }
+  double *c = malloc((size_t)n * sizeof *c);
+  if (!c) return -1;
+  const double off = -1.0 / 24.0;
+  double diag = 25.0 / 24.0;
+  c[0] = off / diag;
+  avg[0] = pt[0] / diag;
+  for (long i = 1; i < n; i++) {
+    double d = (i == n - 1 ? 25.0 / 24.0 : 26.0 / 24.0) - off * c[i - 1];
+    c[i] = off / d;
+    avg[i] = (pt[i] - off * avg[i - 1]) / d;
+  }
+  for (long i = n - 2; i >= 0; i--) avg[i] -= c[i] * avg[i + 1];
+  free(c);
+  return 0;
 }

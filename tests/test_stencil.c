@@ -68,14 +68,14 @@ Test(stencil, fourth_order_in_the_interior)
   }
 }
 
-/* To points and back keeps the sum exactly (mass) and inverts to O(dx^4). */
+/* To points and back keeps the sum exactly (mass) and is the identity. */
 Test(stencil, point_conversion_keeps_the_sum)
 {
   const long n = 50;
   double v[50], pt[50], back[50];
   for (long i = 0; i < n; i++) v[i] = exp(-0.01 * (double)((i - 20) * (i - 20))) + 0.1 * i;
   sl_stencil_to_points(4, v, pt, n);
-  sl_stencil_to_averages(4, pt, back, n);
+  cr_assert_eq(sl_stencil_to_averages(4, pt, back, n), 0);
   double s0 = 0, s1 = 0, s2 = 0, d = 0;
   for (long i = 0; i < n; i++) {
     s0 += v[i];
@@ -85,7 +85,7 @@ Test(stencil, point_conversion_keeps_the_sum)
   }
   cr_assert(fabs(s1 - s0) < 1e-12 * fabs(s0) && fabs(s2 - s0) < 1e-12 * fabs(s0),
             "sums %.17g %.17g %.17g", s0, s1, s2);
-  cr_assert(d < 2e-4, "round trip %g", d); /* O(second difference^2/576) */
+  cr_assert(d < 1e-14, "round trip %g", d); /* the exact inverse */
   sl_stencil_to_points(2, v, pt, n);
   for (long i = 0; i < n; i++) cr_assert_eq(pt[i], v[i]);
 }
