@@ -283,7 +283,7 @@ run_once() {
   rm -f "$tf"
 }
 
-COLS="case,scheme,sweep,command,cells,rtol,outputs,reps,status,wall_median_s,wall_min_s,wall_max_s,cpu_median_s,inproc_wall_median_s,inproc_cpu_median_s,peak_rss_kB,steps,rhs_evals,newton_iters,krylov_iters,prec_setups,prec_solves,err_test_fails,newton_conv_fails,krylov_conv_fails,jtimes_evals,rhs_evals_jtimes,inner_iters,krylov_per_newton,time_per_step_ms,load_1min,h2_m,err_max_h2,err_rms_h2,err_t_at_max_s,err_reference,err_samegrid_max_h2"
+COLS="case,scheme,sweep,command,cells,rtol,outputs,reps,status,wall_median_s,wall_min_s,wall_max_s,cpu_median_s,inproc_wall_median_s,inproc_cpu_median_s,peak_rss_kB,steps,rhs_evals,newton_iters,krylov_iters,prec_setups,prec_solves,err_test_fails,newton_conv_fails,krylov_conv_fails,jtimes_evals,rhs_evals_jtimes,inner_iters,krylov_per_newton,time_per_step_ms,load_1min,h2_m,err_max_h2,err_rms_h2,err_t_at_max_s,err_reference,err_samegrid_max_h2,grid_order"
 CSV=$WORK/results.csv
 echo "$COLS" >"$CSV"
 declare -A DONE # run id -> "reps|csv fields after the sweep column" (a point asked for twice)
@@ -397,22 +397,29 @@ pt_emit() {
     [ -f "$sj" ] && v=$(jget "$sj" "$k")
     vals+=",${v}"
   done
-  local steps tps="" h2="" e="" ref="" same="" ecols=",,"
+  local steps tps="" h2="" e="" ref="" same="" ecols=",," go pa=()
+  # order-4 runs write point values: sl_err turns them back into cell averages
+  go=$([ -f "$sj" ] && jget "$sj" order || true)
+  go=${go:-2}
+  [ "$go" = 4 ] && pa+=(--a-points)
+  [ -n "$eref" ] && [ "$(jget "$eref/summary.json" order)" = 4 ] && pa+=(--ref-points)
   steps=$([ -f "$sj" ] && jget "$sj" steps || true)
   [ -n "$steps" ] && [ "$steps" != 0 ] && tps=$(awk -v w="${w%% *}" -v s="$steps" 'BEGIN { printf "%.6f", 1e3 * w / s }')
   [ -f "$dir/deck.ini" ] && h2=$(awk -F= '/^h2[ =]/ {gsub(/[ \t]/, "", $2); print $2 + 0; exit}' "$dir/deck.ini")
   if [ -n "$h2" ] && [ -f "$dir/profiles.csv" ]; then
     if [ -n "$eref" ]; then
       ref=${eref##*/}
-      e=$("$ERR" "$dir/profiles.csv" "$eref/profiles.csv" "$h2" 2>>"$LOG" || true)
+      e=$("$ERR" "$dir/profiles.csv" "$eref/profiles.csv" "$h2" "${pa[@]}" 2>>"$LOG" || true)
       # shellcheck disable=SC2086
       [ -n "$e" ] && ecols=$(set -- $e && echo "$1,$2,$3")
     fi
     if [ -n "$sref" ]; then
-      same=$("$ERR" "$dir/profiles.csv" "$sref/profiles.csv" "$h2" 2>>"$LOG" | cut -d' ' -f1 || true)
+      local ps=()
+      [ "$go" = 4 ] && ps=(--a-points --ref-points) # same grid, same scheme
+      same=$("$ERR" "$dir/profiles.csv" "$sref/profiles.csv" "$h2" "${ps[@]}" 2>>"$LOG" | cut -d' ' -f1 || true)
     fi
   fi
-  local rest="$cmd,$n,$rt,${PT[$i,otag]},$nr,$st,${w// /,},$c_,$iw,$ic,${PT[$i,rss]}$vals,$tps,$LOAD_NOW,$h2,$ecols,$ref,$same"
+  local rest="$cmd,$n,$rt,${PT[$i,otag]},$nr,$st,${w// /,},$c_,$iw,$ic,${PT[$i,rss]}$vals,$tps,$LOAD_NOW,$h2,$ecols,$ref,$same,$go"
   echo "$c,$sch,$sw,$rest" >>"$CSV"
   DONE[$key]="$nr|$rest"
   printf 'bench: %-10s %-4s %-7s %6s cells rtol %-6s wall %s s (%s)%s\n' "$c" "$sch" "$sw" "$n" "$rt" "${w%% *}" "$st" \

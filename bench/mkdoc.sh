@@ -104,13 +104,17 @@ END {
   print "Wall times are medians over the timed runs, end to end (process start to exit, all"
   print "output written), measured outside the process, all in this one bench run. Errors are the"
   print "max over x and the output times t > 0 of |h - h_ref| in units of h2, h_ref the converged"
-  print "reference of the deck (next section) averaged onto the coarse grid (bench/sl_err.c)."
+  print "reference of the deck (next section) averaged onto the coarse grid (bench/sl_err.c). Errors are"
+  print "of cell averages, the state of every scheme: an order-4 run writes point values at the"
+  print "centres, which sl_err turns back into the averages they were written from (the exact inverse"
+  print "of include/sl_stencil.h, as a restart does); comparing point values with averages would add"
+  print "dx^2 h\047\047/24, a second-order difference, to a fourth-order error."
   print ""
   print "| target | measured | required | |"
   print "|---|---|---|---|"
   kd = dflt["fig5", "def"]; kv = dflt["fig5", "v010"]
   e = (kd != "") ? g(kd, "err_max_h2") : ""; w = (kd != "") ? g(kd, "wall_median_s") : ""; w0 = (kv != "") ? g(kv, "wall_median_s") : ""
-  m_ = "error " fmt(e, "%.2e h2") " (" g(kd, "cells") " cells, rtol " g(kd, "rtol") "), wall " fmt(w, "%.3f s") "; 0.1.0 on the same deck " fmt(w0, "%.3f s") (w0 > 0 && w != "" ? sprintf(" (ratio %.2f)", w / w0) : "")
+  m_ = "error " fmt(e, "%.2e h2") " (order " g(kd, "grid_order") ", " g(kd, "cells") " cells, rtol " g(kd, "rtol") "), wall " fmt(w, "%.3f s") "; 0.1.0 on the same deck " fmt(w0, "%.3f s") (w0 > 0 && w != "" ? sprintf(" (ratio %.2f)", w / w0) : "")
   print "| default deck (inputs/paper_fig5.deck as it is): error, and wall against 0.1.0\047s default run | " m_ " | <= 2e-5 h2, wall <= 0.1.0\047s | " ((e == "" || w0 == "") ? "n/a" : yn(e <= 2e-5 && w <= w0 && ok(kd))) " |"
   for (i = 1; i <= ns; i++) {
     s = S[i]; bk = ""
@@ -230,7 +234,7 @@ END {
     split("def v010", DS, " ")
     for (j = 1; j <= 2; j++) {
       k = dflt[d, DS[j]]; if (k == "") continue
-      print "| " d " | default run, " sname(DS[j]) " | " g(k, "cells") " | " g(k, "rtol") " | " fmt(g(k, "wall_median_s"), "%.3f") " | " fmt(g(k, "err_max_h2"), "%.2e") " | " g(k, "err_t_at_max_s") " | " g(k, "steps") " | " fmt(g(k, "krylov_per_newton"), "%.2f") " |"
+      print "| " d " | default run, " sname(DS[j]) (DS[j] == "def" ? " (order " g(k, "grid_order") ")" : "") " | " g(k, "cells") " | " g(k, "rtol") " | " fmt(g(k, "wall_median_s"), "%.3f") " | " fmt(g(k, "err_max_h2"), "%.2e") " | " g(k, "err_t_at_max_s") " | " g(k, "steps") " | " fmt(g(k, "krylov_per_newton"), "%.2f") " |"
     }
     split("o2 o4 v010", WS, " ")
     for (j = 1; j <= 3; j++) {

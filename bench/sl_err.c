@@ -2,7 +2,7 @@
  * sl_err.c - benchmark helper: error of h in one profiles.csv against a
  * reference profiles.csv, in units of h2.
  *
- *   sl_err A/profiles.csv REF/profiles.csv H2_M [--with-t0]
+ *   sl_err A/profiles.csv REF/profiles.csv H2_M [--with-t0] [--a-points] [--ref-points]
  *
  * prints one line:  max_err_h2 rms_err_h2 t_at_max_s x_at_max_m n_times ratio
  *
@@ -15,12 +15,27 @@
  * counts differ by a power of two on the same domain), the REF values are
  * restricted to A's grid by averaging the r fine cells that make up each
  * coarse cell.  The state is the cell average of the thickness (src/initial.c:
- * finite volumes, for the second- as for the fourth-order scheme), so the mean
+ * finite volumes, for the second- as for the fourth-order scheme; a file of
+ * point values is turned back into averages first, see below), so the mean
  * of the r fine averages is the average over the coarse cell itself: the
  * restriction adds no error of its own, at any order of the schemes compared
  * (a point value at the centre would differ from it by O(dx^2)).  The fine
  * cells' mean x must equal the coarse cell centre (checked) or the grids do
  * not nest and we fail.
+ *
+ * Point values.  A run with [grid] order = 4 writes values at the cell centres,
+ * not its state (summary.json grid.order says which; include/sl_stencil.h):
+ *     pt_i = v_i - (v_{i-1} - 2 v_i + v_{i+1})/24,   mirror ends (v_{-1} = v_0,
+ *     v_N = v_{N-1}),
+ * which is linear and diagonal in the cosine basis, so it maps the cell
+ * averages of h to the written h exactly as it maps those of Delta.  --a-points
+ * / --ref-points say that file A / REF holds such values: its h is turned back
+ * into cell averages by the exact inverse, the tridiagonal system
+ * (26 v_i - v_{i-1} - v_{i+1})/24 = pt_i (25 on the diagonal of the two end
+ * rows), solved per output time by the Thomas algorithm, before the
+ * restriction.  So every error is one of cell averages, whatever the scheme:
+ * comparing a point value with an average would add a difference of
+ * dx^2 h''/24, second order, to a fourth-order scheme's error.
  *
  * Exit status 0, or 1 with a message on stderr.
  */
@@ -94,6 +109,29 @@ static void load(const char *path, table *tb)
   }
 }
 
+/* h of every time block of tb: written point values -> cell averages (see top). */
+static void to_averages(table *tb)
+{
+  for (long k = 0; k < tb->nb; k++) {
+    double *v = tb->h + tb->b[k].first;
+    long n = tb->b[k].n;
+    if (n < 2) continue; /* one cell: its point value is its average */
+    double *c = malloc((size_t)n * sizeof *c);
+    if (!c) die("out of memory", NULL);
+    const double off = -1.0 / 24.0;
+    double d = 25.0 / 24.0;
+    c[0] = off / d;
+    v[0] = v[0] / d;
+    for (long i = 1; i < n; i++) {
+      d = (i == n - 1 ? 25.0 / 24.0 : 26.0 / 24.0) - off * c[i - 1];
+      c[i] = off / d;
+      v[i] = (v[i] - off * v[i - 1]) / d;
+    }
+    for (long i = n - 2; i >= 0; i--) v[i] -= c[i] * v[i + 1];
+    free(c);
+  }
+}
+
 static const block *find(const table *tb, double t)
 {
   for (long k = 0; k < tb->nb; k++)
@@ -103,15 +141,23 @@ static const block *find(const table *tb, double t)
 
 int main(int argc, char **argv)
 {
-  if (argc < 4 || argc > 5 || (argc == 5 && strcmp(argv[4], "--with-t0")))
-    die("usage: sl_err A/profiles.csv REF/profiles.csv H2_M [--with-t0]", NULL);
-  int with_t0 = argc == 5;
+  const char *usage = "usage: sl_err A/profiles.csv REF/profiles.csv H2_M [--with-t0] [--a-points] [--ref-points]";
+  if (argc < 4) die(usage, NULL);
+  int with_t0 = 0, a_points = 0, ref_points = 0;
+  for (int i = 4; i < argc; i++) {
+    if (!strcmp(argv[i], "--with-t0")) with_t0 = 1;
+    else if (!strcmp(argv[i], "--a-points")) a_points = 1;
+    else if (!strcmp(argv[i], "--ref-points")) ref_points = 1;
+    else die(usage, argv[i]);
+  }
   char *e;
   double h2 = strtod(argv[3], &e);
   if (e == argv[3] || *e || !(h2 > 0)) die("H2_M must be a positive number (m)", argv[3]);
   table a, r;
   load(argv[1], &a);
   load(argv[2], &r);
+  if (a_points) to_averages(&a);
+  if (ref_points) to_averages(&r);
   double emax = -1.0, tmax = 0.0, xmax = 0.0, ssq = 0.0;
   long cnt = 0, ntimes = 0, ratio = 0;
   for (long k = 0; k < a.nb; k++) {
