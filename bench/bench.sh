@@ -279,7 +279,7 @@ run_once() {
   { time "$exe" "$cmd" "$deck" -o "$dir" --force -q >>"$LOG" 2>&1; } 2>"$tf" || RC=$?
   t1=$EPOCHREALTIME
   WALL=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.6f", b - a }')
-  CPU=$(awk '{ printf "%.3f", $1 + $2 }' "$tf")
+  CPU=$(tail -n 1 "$tf" | awk '{ printf "%.3f", $1 + $2 }')
   rm -f "$tf"
 }
 
@@ -347,6 +347,7 @@ pt_warm() {
   [ "${PT[$i,state]}" = run ] && [ "${PT[$i,warm]}" = 1 ] || return 0
   run_once "${PT[$i,exe]}" "${PT[$i,cmd]}" "${PT[$i,deck]}" "${PT[$i,dir]}"
   [ "$RC" = 0 ] || PT[$i,st]="exit$RC"
+  return 0
 }
 pt_rep() {
   local i=$1 td rr
@@ -361,8 +362,9 @@ pt_rep() {
     PT[$i,icpus]+=" $(jget "$td/summary.json" cpu_s)"
     rr=$(jget "$td/summary.json" peak_rss_kB)
     rr=${rr%.*}
-    [ "${rr:-0}" -gt "${PT[$i,rss]}" ] && PT[$i,rss]=$rr
+    if [ "${rr:-0}" -gt "${PT[$i,rss]}" ]; then PT[$i,rss]=$rr; fi
   fi
+  return 0
 }
 pt_emit() {
   local i=$1 c=${PT[$1,c]} sch=${PT[$1,sch]} sw=${PT[$1,sw]} cmd=${PT[$1,cmd]} n=${PT[$1,n]} rt=${PT[$1,rt]} nr=${PT[$1,nr]}
@@ -440,7 +442,7 @@ points_alternating() {
   np=$i
   for ((i = 0; i < np; i++)); do pt_warm "$i"; done
   for ((r = 0; r < nmax; r++)); do
-    for ((i = 0; i < np; i++)); do [ "$r" -lt "${PT[$i,nr]}" ] && pt_rep "$i"; done
+    for ((i = 0; i < np; i++)); do if [ "$r" -lt "${PT[$i,nr]}" ]; then pt_rep "$i"; fi; done
   done
   for ((i = 0; i < np; i++)); do pt_emit "$i"; done
 }
@@ -587,7 +589,7 @@ set grid
 set key bottom left font ',9' spacing 1.1
 set xlabel 'median wall time, end to end [s]'
 set ylabel 'max |h - h_{ref}| over x and the output times [h_2]'
-set multiplot layout 1,$ndeck title "Work-precision: fig5 cells {${WP_CELLS// /, }} x rtol {${WP_RTOLS// /, }}; hard decks cells {${WP_CELLS_HARD// /, }} x rtol {${WP_RTOLS_HARD// /, }}${tag}\\nsmall points: every (cells, rtol); lines: the front (no cheaper point is more accurate); large: each deck's default run; dotted vertical: 1 s. Reference: ${REFS/o/order-} scheme, rtol $CREF_RTOL, finest grid"
+set multiplot layout 1,$ndeck title "Work-precision: fig5 cells {${WP_CELLS// /, }} x rtol {${WP_RTOLS// /, }}; hard decks cells {${WP_CELLS_HARD// /, }} x rtol {${WP_RTOLS_HARD// /, }}${tag}\\nsmall points: every (cells, rtol); lines: the front of each series (no cheaper point is more accurate); large: each deck's default run\\ndotted vertical: 1 s; reference: ${REFS/o/order-} scheme, rtol $CREF_RTOL, finest grid (cell averages compared)"
 EOF
   for d in $WP_DECKS; do
     plot="plot"
