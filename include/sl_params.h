@@ -81,7 +81,13 @@ typedef struct sl_params {
   long series_count;
 
   /* [solver] */
-  double rtol;   /* relative tolerance */
+  double rtol;   /* relative tolerance: the deck's number, or with rtol_auto the
+                    grid's (sl_deck_auto_rtol) */
+  int rtol_auto; /* 1: [solver] rtol = auto (the default) */
+  double accuracy; /* in units of h2: [solver] accuracy, the error the run must meet
+                      (sl_accuracy.h chooses cells and rtol); NaN: none */
+  int planned;     /* 1: cells and rtol were chosen for accuracy (sl_accuracy_plan);
+                      the effective deck then lists them, and accuracy as a comment */
   double atol;   /* m, absolute tolerance on Delta */
   int maxl;      /* Krylov subspace size */
   double epslin; /* CVodeSetEpsLin: Krylov tolerance factor */
@@ -96,6 +102,13 @@ typedef struct sl_params {
 
 /* Derived quantities. */
 static inline double sl_params_h0(const sl_params *p) { return p->h1 + 0.5 * p->h2; }
+
+/* The order of the spatial discretisation (2 until [grid] order lands). */
+static inline int sl_params_order(const sl_params *p)
+{
+  (void)p;
+  return 2;
+}
 
 /* The k-th (0 <= k < series_count) series.csv-only time, s. */
 static inline double sl_params_series_time(const sl_params *p, long k)

@@ -262,6 +262,12 @@ static void convert_entry(ctx *c, int k, const entry *e)
   }
   default: {
     double x;
+    if (d->kind == K_REAL_AUTO && !strcmp(deck_skip_blank(v), "auto")) {
+      /* inih strips the value's trailing blanks, deck_skip_blank the leading */
+      c->val[k] = NAN;
+      c->seen[k] = e->line;
+      return;
+    }
     if (parse_quantity(c, d, v, e->line, &x)) return;
     if (check_range(c, d, x, v, e->line)) return;
     c->val[k] = x;

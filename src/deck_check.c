@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "deck_internal.h"
+#include "sl_deck.h"
 
 /* ----------------------------------------- step 4: checks over several keys */
 
@@ -177,6 +178,29 @@ void deck_cross_checks(ctx *c)
          "count, got none");
   }
 
+  /* [solver] accuracy chooses the cells and rtol itself (sl_accuracy.h): a
+   * deck that also gives them states the resolution twice, and a restart
+   * continues a result on its own grid */
+  int kacc = K("solver", "accuracy");
+  if (c->seen[kacc]) {
+    int kc = K("grid", "cells"), kr = K("solver", "rtol"), ksh = K("initial", "shape");
+    if (c->seen[kc])
+      deck_fail(c, later(c->seen[kacc], c->seen[kc]),
+                "[solver] accuracy and [grid] cells: expected one of the two (accuracy "
+                "chooses the cells), got both (%s and %s)",
+                where(c, c->seen[kacc], w1, sizeof w1), where(c, c->seen[kc], w2, sizeof w2));
+    if (c->seen[kr] && !isnan(c->val[kr]))
+      deck_fail(c, later(c->seen[kacc], c->seen[kr]),
+                "[solver] accuracy and rtol: expected rtol = auto or no rtol with accuracy "
+                "(accuracy chooses rtol), got rtol = '%s' (%s)",
+                c->given[kr], where(c, c->seen[kr], w1, sizeof w1));
+    if (c->seen[ksh] && c->choice[ksh] == SL_INITIAL_RESTART)
+      deck_fail(c, later(c->seen[kacc], c->seen[ksh]),
+                "[solver] accuracy: expected a start the pilot grids can make (step, "
+                "smooth_step, profile), got shape = restart, which continues a result on its "
+                "own grid (give [grid] cells and rtol instead)");
+  }
+
   /* the dense series: all three keys or none, first < last <= last output */
   int sk[3] = {K("time", "series_first"), K("time", "series_last"), K("time", "series_count")};
   if (c->seen[sk[0]] || c->seen[sk[1]] || c->seen[sk[2]]) {
@@ -303,4 +327,62 @@ void deck_apply(const ctx *c, sl_params *p)
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
   p->n_outputs = c->ntimes;
   memcpy(p->t_out, c->times, c->ntimes * sizeof c->times[0]);
+  /* rtol = auto, given or by default: from the grid, now that it is known */
+  p->rtol_auto = isnan(p->rtol);
+  if (p->rtol_auto) p->rtol = sl_deck_auto_rtol(p);
+}
+
+/* ------------------------------------------------------ rtol = auto
+ *
+ * The rule.  On the bench decks the grid error of h (max over x and over the
+ * output times, in units of h2, against a 16384-cell run at rtol 1e-10) is
+ * largest at the first output time t1, where the levelling width
+ * w1 = 0.53 (gamma h0^3 t1/eta)^(1/4) is smallest, and falls as
+ *     E_grid = C (dx/w1)^q,   dx = (xmax - xmin)/cells,
+ * with the observed order q = 2.25 of the second-order scheme (2.17, 2.25,
+ * 2.25 from 512 to 4096 cells on inputs/paper_fig5.deck).  C, at 2048 or
+ * 4096 cells (in the asymptotic range), with q = 2.25: paper_fig5 3.7e-3,
+ * hard/short_domain 3.8e-3, hard/very_stiff 6.9e-3, hard/very_soft 5.1e-4;
+ * the rule takes the smallest, so that on every one of them the rule's
+ * rtol is at most 3 x its grid error.  CVODE's error at the output times is
+ * 0.01 to 0.5 rtol (measured against rtol 1e-11 on the same grid, 2048 and
+ * 8192 cells), so rtol = 3 E_grid keeps the time error at or below the grid
+ * error (paper_fig5 at 2048 cells: rtol 2.0e-4, E_grid 4.8e-4; the issue's
+ * 1e-3 there took 0.068 s against 0.140 s at 1e-6 for the same total
+ * error).  The result is held in [RTOL_AUTO_MIN, RTOL_AUTO_MAX]: below
+ * 1e-10 CVODE's own round-off dominates, and above 1e-3 (a first output the
+ * grid does not resolve, dx > w1) the later, resolved outputs would carry a
+ * time error of up to 5e-4 h2.  The constants are measured by
+ * build/meas-style runs described in docs/accuracy.md. */
+#define RTOL_AUTO_FACTOR 3.0 /* rtol over the expected grid error */
+#define RTOL_AUTO_MIN 1e-10
+#define RTOL_AUTO_MAX 1e-3
+
+typedef struct {
+  int order;  /* [grid] order */
+  double q;   /* observed order of the grid error */
+  double C;   /* E_grid = C (dx/w1)^q, in h2 */
+} grid_error_law;
+
+static const grid_error_law grid_error_laws[] = {
+    {2, 2.25, 5.1e-4},
+};
+
+double sl_deck_grid_error(const sl_params *p, double *q_out)
+{
+  const grid_error_law *g = &grid_error_laws[0];
+  for (size_t i = 0; i < sizeof grid_error_laws / sizeof grid_error_laws[0]; i++)
+    if (grid_error_laws[i].order == sl_params_order(p)) g = &grid_error_laws[i];
+  if (q_out) *q_out = g->q;
+  if (!(p->n_outputs > 0)) return NAN;
+  double dx = (p->xmax - p->xmin) / (double)p->cells;
+  double w1 = deck_levelling_width(p, p->t_out[0]);
+  return g->C * pow(dx / w1, g->q);
+}
+
+double sl_deck_auto_rtol(const sl_params *p)
+{
+  double e = sl_deck_grid_error(p, NULL);
+  if (!isfinite(e)) return NAN;
+  return fmin(RTOL_AUTO_MAX, fmax(RTOL_AUTO_MIN, RTOL_AUTO_FACTOR * e));
 }

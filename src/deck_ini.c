@@ -80,6 +80,40 @@ static int same_fact(const char *a, const char *b)
   return (at && bl) || (al && bt);
 }
 
+/* Does the set [sec] key drop the deck's [esec] ekey?  Within a section:
+ * the same fact (same_fact); across sections: [solver] accuracy chooses
+ * [grid] cells and [solver] rtol, so each of them drops the others' lines. */
+static int set_drops(const char *sec, const char *key, const char *esec, const char *ekey)
+{
+  if (!strcmp(sec, esec) && same_fact(key, ekey)) return 1;
+  int a = !strcmp(sec, "solver") && !strcmp(key, "accuracy");
+  int ea = !strcmp(esec, "solver") && !strcmp(ekey, "accuracy");
+  int r = (!strcmp(sec, "grid") && !strcmp(key, "cells")) ||
+          (!strcmp(sec, "solver") && !strcmp(key, "rtol"));
+  int er = (!strcmp(esec, "grid") && !strcmp(ekey, "cells")) ||
+           (!strcmp(esec, "solver") && !strcmp(ekey, "rtol"));
+  return (a && er) || (r && ea);
+}
+
+/* The dropped items "[s] a (line 9), [s] b (line 10)" written as
+ * "[s] a (line 9), b (line 10)" when all are of the set's section sec
+ * (in place; returns d). */
+static char *shorter(char *d, const char *sec)
+{
+  char tag[80];
+  snprintf(tag, sizeof tag, "[%s] ", sec);
+  size_t lt = strlen(tag);
+  for (const char *q = d; (q = strchr(q, '[')); q++)
+    if (strncmp(q, tag, lt)) return d; /* another section: keep every tag */
+  char *w = d + lt; /* keep the first tag */
+  for (const char *r = d + lt; *r;) {
+    if (!strncmp(r, tag, lt)) r += lt;
+    else *w++ = *r++;
+  }
+  *w = '\0';
+  return d;
+}
+
 /* s[0..n) without surrounding blanks into buf; 0, or -1 if it does not fit. */
 static int trimmed(const char *s, size_t n, char *buf, size_t len)
 {
@@ -134,14 +168,16 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
     char dropped[256] = "";
     for (int j = 0; j < c->nent;) {
       entry *e = &c->ent[j];
-      if (e->line > c->nlines || strcmp(e->section, sec) ||
-          !(same_fact(key, e->key) || (rigid && strcmp(e->key, "type")))) {
+      int same_sec = !strcmp(e->section, sec);
+      if (e->line > c->nlines ||
+          !(set_drops(sec, key, e->section, e->key) || (same_sec && rigid && strcmp(e->key, "type")))) {
         j++;
         continue;
       }
-      if (strcmp(e->key, key))
-        snprintf(dropped + strlen(dropped), sizeof dropped - strlen(dropped), "%s%s (line %d)",
-                 dropped[0] ? ", " : "", e->key, e->line);
+      /* every item names its section: "[grid] cells (line 17)" */
+      if (!same_sec || strcmp(e->key, key))
+        snprintf(dropped + strlen(dropped), sizeof dropped - strlen(dropped),
+                 "%s[%s] %s (line %d)", dropped[0] ? ", " : "", e->section, e->key, e->line);
       free(e->section);
       free(e->key);
       free(e->value);
@@ -150,7 +186,7 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
     }
     if (dropped[0] && note)
       snprintf(note + strlen(note), note_len - strlen(note),
-               "note: --set %s: dropped the deck's [%s] %s\n", s, sec, dropped);
+               "note: --set %s: dropped the deck's %s\n", s, shorter(dropped, sec));
     if (!add_entry(c, sec, key, val, line)) return;
   }
 }

@@ -33,6 +33,7 @@ typedef enum {
   K_TIME,      /* s */
   K_TIMES,     /* comma-separated list of times */
   K_REAL,      /* dimensionless real */
+  K_REAL_AUTO, /* dimensionless real, or the word "auto" (stored as NaN) */
   K_INT,       /* integer, no unit */
   K_CHOICE,    /* one word of a list */
   K_PATH       /* a file or directory, relative to the deck's directory or absolute */
@@ -166,6 +167,10 @@ int deck_in_range(const key_def *d, double v);
 const key_def *deck_key_of_unit(const char *si);
 /* The word number i of "a|b|c" into buf ("?" for none). */
 void deck_choice_word(const char *choices, int i, char *buf, size_t n);
+
+/* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4)
+ * (deck_report.c; docs/model.md §6). */
+double deck_levelling_width(const sl_params *p, double t);
 
 /* ---------------------------------------------------- deck.c: the context */
 

@@ -93,8 +93,12 @@ const key_def deck_keys[] = {
   {"time", "series_count", K_INT, "", REQ_NO, 0, "0 (none)", 2, 1000000, 0, 0, NULL, ST_LONG,
    OFF(series_count), "log-spaced times, both ends included, of series.csv rows without profiles"},
 
-  {"solver", "rtol", K_REAL, "", REQ_NO, 1e-6, "1e-6", 1e-12, 1e-1, 0, 0, NULL,
-   ST_DOUBLE, OFF(rtol), "CVODE relative tolerance"},
+  {"solver", "rtol", K_REAL_AUTO, "", REQ_NO, NAN, "auto", 1e-12, 1e-1, 0, 0, NULL,
+   ST_DOUBLE, OFF(rtol),
+   "CVODE relative tolerance; auto: balanced to the grid's error (README: Accuracy)"},
+  {"solver", "accuracy", K_REAL, "", REQ_NO, NAN, "none", 1e-9, 0.1, 0, 0, NULL, ST_DOUBLE,
+   OFF(accuracy),
+   "error to meet, in h2: picks cells and rtol by pilot runs (not with [grid] cells, rtol)"},
   {"solver", "atol", K_LENGTH, "m", REQ_NO, 1e-15, "1e-6 nm", 0, INF, 1, 1,
    NULL, ST_DOUBLE, OFF(atol), "CVODE absolute tolerance on Delta"},
   {"solver", "maxl", K_INT, "", REQ_NO, 10, "10", 1, 100, 0, 0, NULL, ST_INT,
@@ -162,6 +166,7 @@ const char *deck_kind_noun(kind k)
   case K_TIME: return "a time";
   case K_TIMES: return "a time";
   case K_REAL: return "a dimensionless number";
+  case K_REAL_AUTO: return "a dimensionless number or 'auto'";
   case K_INT: return "an integer";
   case K_CHOICE: return "one of";
   case K_PATH: return "a path";
@@ -247,6 +252,7 @@ void sl_deck_defaults(sl_params *p)
   p->liquid = SL_LIQUID_LUBRICATION;
   p->initial = SL_INITIAL_STEP;
   p->n_outputs = 0;
+  p->rtol_auto = 1; /* the table's default "auto", resolved by deck_apply */
 }
 
 /* The word number i of "a|b|c", into buf. */
@@ -285,6 +291,7 @@ const char *deck_kind_word(kind k)
   case K_TIME: return "time";
   case K_TIMES: return "times";
   case K_REAL: return "real";
+  case K_REAL_AUTO: return "real|auto";
   case K_INT: return "integer";
   case K_CHOICE: return "choice";
   case K_PATH: return "path";

@@ -21,7 +21,7 @@
  * self-similar width of a levelling step on a rigid substrate (docs/model.md §6).
  * On an elastic one the substrate slows the short waves, so the excess
  * thickness Delta is no wider than this at early times. */
-static double levelling_width(const sl_params *p, double t)
+double deck_levelling_width(const sl_params *p, double t)
 {
   double h0 = sl_params_h0(p);
   return 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
@@ -78,6 +78,27 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
   for (size_t k = 0; k < deck_nkeys; k++) {
     const key_def *d = &deck_keys[k];
     if (strcmp(d->section, section) || !echoed(p, d)) continue;
+    int acc = !isnan(p->accuracy);
+    if (d == &deck_keys[K("solver", "accuracy")]) {
+      if (!acc) continue;
+      fmt_num(num, sizeof num, p->accuracy);
+      /* planned: the cells and rtol it chose are the keys; a deck with both
+       * would be refused, and reloading runs them without pilots */
+      fprintf(f, "%s%s%-9s = %s%s\n", indent, p->planned ? "# " : "", d->key, num,
+              p->planned ? "  (h2; chose cells and rtol: summary.json accuracy)" : "");
+      continue;
+    }
+    if (d == &deck_keys[K("grid", "cells")] && acc && !p->planned) {
+      fprintf(f, "%s# cells     chosen by [solver] accuracy when the run starts (pilot runs)\n",
+              indent);
+      continue;
+    }
+    if (d == &deck_keys[K("solver", "rtol")] && p->rtol_auto) {
+      snprintf(num, sizeof num, "%.3g", p->rtol);
+      fprintf(f, "%s%-9s = auto  # %s for %ld cells: 3 x the expected grid error (README: "
+              "Accuracy)\n", indent, d->key, num, p->cells);
+      continue;
+    }
     fprintf(f, "%s%-9s = ", indent, d->key);
     const char *fld = (const char *)p + d->off;
     if (d->kind == K_CHOICE) {
@@ -97,7 +118,12 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
     } else if (d->store == ST_INT) {
       fprintf(f, "%d\n", *(const int *)(const void *)fld);
     } else if (d->store == ST_LONG) {
-      fprintf(f, "%ld\n", *(const long *)(const void *)fld);
+      fprintf(f, "%ld", *(const long *)(const void *)fld);
+      if (d == &deck_keys[K("grid", "cells")] && p->planned) {
+        fmt_num(num, sizeof num, p->accuracy);
+        fprintf(f, "  # chosen for [solver] accuracy = %s h2", num);
+      }
+      fprintf(f, "\n");
     } else {
       fmt_num(num, sizeof num, *(const double *)(const void *)fld);
       fprintf(f, "%s%s%s\n", num, d->unit[0] ? " " : "", d->unit);
@@ -229,7 +255,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   }
   if (p->n_outputs > 0) {
     double t = p->t_out[p->n_outputs - 1];
-    double w = levelling_width(p, t);
+    double w = deck_levelling_width(p, t);
     if (half < 5.0 * w) {
       fprintf(f,
               "warning: %s: the domain half-length %s = %.3g m "
@@ -255,7 +281,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
     }
   }
   if (p->n_outputs > 0) {
-    double t = p->t_out[0], w = levelling_width(p, t);
+    double t = p->t_out[0], w = deck_levelling_width(p, t);
     if (dx > 0.5 * w) {
       fprintf(f,
               "warning: %s: the cell size dx = (xmax - xmin)/cells = %.3g m is %.3g levelling "
