@@ -109,6 +109,11 @@ void sl_deck_finalize(void);
  * SL_ERR_IO (checked with ferror/fflush). */
 int sl_deck_write(FILE *f, const sl_params *p);
 
+/* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4): the
+ * self-similar width of a levelling step on a rigid substrate (docs/model.md
+ * §6), the length the warnings and rtol = auto measure the cells by. */
+double sl_deck_levelling_width(const sl_params *p, double t);
+
 /* The grid error the run is expected to have, in units of h2: the law
  * E = C (dx/w1)^q measured on the bench decks (deck_check.c has the
  * derivation and the constants; w1 the levelling width at the first output

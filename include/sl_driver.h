@@ -27,6 +27,11 @@ typedef struct sl_driver_opts {
    * goes to h_out[k * cells .. (k + 1) * cells) for k < n_outputs (rows of
    * times before the start are left alone); delta_out likewise (may be NULL). */
   double *h_out, *delta_out;
+  /* When not NULL: called once the last output time is done (not after a
+   * failure or an interruption), before summary.json is written, to add to
+   * info (sl_accuracy's estimate, info->extra_json); its error is the run's. */
+  int (*finish_hook)(void *ud, const sl_params *p, sl_run_info *info);
+  void *hook_ud;
 } sl_driver_opts;
 
 /* Install SIGINT/SIGTERM/SIGHUP handlers that make a run stop at its next

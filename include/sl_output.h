@@ -81,6 +81,8 @@ typedef struct sl_run_info {
   const char *cvode_flag_name; /* CVodeGetReturnFlagName, or NULL */
   double wall_s, cpu_s; /* whole run */
   long peak_rss_kb;     /* getrusage ru_maxrss */
+  const char *extra_json; /* a JSON object whose members are added to summary.json
+                             (sl_accuracy: "accuracy", "error_estimate"), or NULL */
   int has_stats;        /* 1 when stats below are meaningful (run) */
   sl_solver_stats stats;
 } sl_run_info;

@@ -376,7 +376,7 @@ double sl_deck_grid_error(const sl_params *p, double *q_out)
   if (q_out) *q_out = g->q;
   if (!(p->n_outputs > 0)) return NAN;
   double dx = (p->xmax - p->xmin) / (double)p->cells;
-  double w1 = deck_levelling_width(p, p->t_out[0]);
+  double w1 = sl_deck_levelling_width(p, p->t_out[0]);
   return g->C * pow(dx / w1, g->q);
 }
 

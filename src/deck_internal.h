@@ -168,10 +168,6 @@ const key_def *deck_key_of_unit(const char *si);
 /* The word number i of "a|b|c" into buf ("?" for none). */
 void deck_choice_word(const char *choices, int i, char *buf, size_t n);
 
-/* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4)
- * (deck_report.c; docs/model.md §6). */
-double deck_levelling_width(const sl_params *p, double t);
-
 /* ---------------------------------------------------- deck.c: the context */
 
 /* Remember an error at line (DECK_NO_LINE for the whole file) unless one at an

@@ -21,7 +21,7 @@
  * self-similar width of a levelling step on a rigid substrate (docs/model.md §6).
  * On an elastic one the substrate slows the short waves, so the excess
  * thickness Delta is no wider than this at early times. */
-double deck_levelling_width(const sl_params *p, double t)
+double sl_deck_levelling_width(const sl_params *p, double t)
 {
   double h0 = sl_params_h0(p);
   return 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
@@ -255,7 +255,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   }
   if (p->n_outputs > 0) {
     double t = p->t_out[p->n_outputs - 1];
-    double w = deck_levelling_width(p, t);
+    double w = sl_deck_levelling_width(p, t);
     if (half < 5.0 * w) {
       fprintf(f,
               "warning: %s: the domain half-length %s = %.3g m "
@@ -281,7 +281,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
     }
   }
   if (p->n_outputs > 0) {
-    double t = p->t_out[0], w = deck_levelling_width(p, t);
+    double t = p->t_out[0], w = sl_deck_levelling_width(p, t);
     if (dx > 0.5 * w) {
       fprintf(f,
               "warning: %s: the cell size dx = (xmax - xmin)/cells = %.3g m is %.3g levelling "

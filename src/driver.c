@@ -683,6 +683,8 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
       memcpy(o->delta_out + k * (size_t)n, r->delta, (size_t)n * sizeof *r->delta);
   }
   progress(r, t, 1);
+  if (rc == SL_OK && o->finish_hook && (rc = o->finish_hook(o->hook_ud, p, &info)) < 0)
+    goto cleanup;
 
   info.has_stats = 1;
   stats(r, &info.stats);

@@ -1,7 +1,7 @@
 /*
  * main.c - the command line of softlevel (nothing else lives here).
  *
- *   softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [-q]
+ *   softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [--estimate] [-q]
  *                                                   integrate the nonlinear equation
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
  *   softlevel check DECK [--json]                   validate, print parameters in SI,
@@ -34,6 +34,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "sl_accuracy.h"
 #include "sl_compare.h"
 #include "sl_deck.h"
 #include "sl_driver.h"
@@ -56,7 +57,7 @@ static const struct {
   const char *name, *synopsis, *help;
   const char *exits; /* NULL: exit_text */
 } commands[] = {
-    {"run", "softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [-q]",
+    {"run", "softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [--estimate] [-q]",
      "Integrate the nonlinear equation from the sharp step with CVODE and write\n"
      "profiles.csv, series.csv, summary.json and deck.ini into DIR.\n\n"
      "  -o DIR   output directory (default output/<deck name>/, relative to the\n"
@@ -65,9 +66,22 @@ static const struct {
      "  --resume continue the interrupted or failed run in DIR from its last\n"
      "           complete output time (same deck, --set included; a complete run\n"
      "           is left as it is)\n"
+     "  --estimate  also run cells/4 and cells/2 at rtol and cells/4 at rtol/10 and\n"
+     "           write an a-posteriori error estimate per output time into\n"
+     "           summary.json (error_estimate; cells divisible by 8, >= 64)\n"
      "  -q       no progress line and no table\n"
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
-     "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
+     "           a deck line; substrate.type=rigid drops the deck's elastic keys\n\n"
+     "Accuracy (README: Accuracy):\n"
+     "  [solver] rtol = auto (the default) is 3 x the grid error expected from the\n"
+     "           law E = C (dx/w1)^q measured on the bench decks (w1 the levelling\n"
+     "           width at the first output), held in [1e-10, 1e-3]; check prints it.\n"
+     "  [solver] accuracy = X (in h2, e.g. 1e-5) chooses the cells and rtol: pilot\n"
+     "           runs on three coarse grids (Richardson: observed order and error\n"
+     "           constant, and the time error per rtol), then the cheapest N and rtol\n"
+     "           meeting X; the choice is printed and goes to summary.json (accuracy),\n"
+     "           with the estimate of --estimate.  Not with [grid] cells or a\n"
+     "           numeric rtol (an error; --set solver.accuracy=X drops them).\n",
      NULL},
     {"linear", "softlevel linear DECK [--set S.K=V]... [-o DIR] [--force] [-q]",
      "Evaluate the paper's linear Fourier solution (lubrication, Stokes with\n"
@@ -273,7 +287,7 @@ static int load_deck(const char *deck, const set_list *s, sl_params *p)
 static int cmd_solve(int argc, char **argv, int linear)
 {
   const char *deck = NULL, *dir = NULL;
-  int force = 0, quiet = 0, resume = 0;
+  int force = 0, quiet = 0, resume = 0, estimate = 0;
   set_list sets = {.n = 0};
   for (int i = 0; i < argc; i++) {
     if (!strcmp(argv[i], "--set")) {
@@ -289,6 +303,8 @@ static int cmd_solve(int argc, char **argv, int linear)
       quiet = 1;
     } else if (!strcmp(argv[i], "--resume") && !linear) {
       resume = 1;
+    } else if (!strcmp(argv[i], "--estimate") && !linear) {
+      estimate = 1;
     } else if (argv[i][0] == '-' && argv[i][1]) {
       return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                  "unknown option '%s' (see softlevel --help)", argv[i]));
@@ -318,7 +334,8 @@ static int cmd_solve(int argc, char **argv, int linear)
                                deck, deck));
   /* a bad profile is a bad deck: refused before the output directory is touched */
   if ((rc = sl_initial_check(&p)) < 0) return report(rc);
-  sl_deck_warn(stderr, &p);
+  int accuracy = !linear && !isnan(p.accuracy);
+  if (!accuracy) sl_deck_warn(stderr, &p); /* with accuracy: once the cells are chosen */
 
   char dbuf[4096];
   if (!dir) {
@@ -336,7 +353,23 @@ static int cmd_solve(int argc, char **argv, int linear)
   if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) return report(rc);
 
   sl_driver_install_signals();
-  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0, NULL, NULL};
+  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0, NULL, NULL,
+                      NULL, NULL};
+  /* [solver] accuracy: the pilots choose the cells and rtol, and p becomes
+   * the final run's deck (sl_accuracy.h); --estimate: the estimate's runs */
+  sl_accuracy *acc = NULL;
+  if (accuracy || estimate) {
+    if (!quiet && accuracy)
+      fprintf(stderr, "softlevel: [solver] accuracy = %.3g h2: pilot runs...\n", p.accuracy);
+    rc = accuracy ? sl_accuracy_plan(&acc, &p, &p) : sl_accuracy_prepare(&acc, &p);
+    if (rc < 0) {
+      sl_outdir_close(&od);
+      return report(rc);
+    }
+    if (!quiet) printf("%s\n", sl_accuracy_line(acc));
+    if (accuracy) sl_deck_warn(stderr, &p);
+    sl_accuracy_driver_opts(acc, &o);
+  }
   /* --resume: checked and read under DIR's lock */
   double *Delta0 = NULL;
   if (resume) {
@@ -353,6 +386,7 @@ static int cmd_solve(int argc, char **argv, int linear)
     if (rc == SL_OK) rc = sl_restart_state(dir, NAN, &p, Delta0, &o.t0_s);
     if (rc < 0) {
       free(Delta0);
+      sl_accuracy_destroy(&acc);
       sl_outdir_close(&od);
       return report(rc);
     }
@@ -370,6 +404,10 @@ static int cmd_solve(int argc, char **argv, int linear)
            info.stats.newton_iters ? (double)info.stats.krylov_iters / (double)info.stats.newton_iters
                                    : 0.0,
            shown);
+  if (rc >= 0 && !quiet && acc && isfinite(sl_accuracy_max_estimate(acc)))
+    printf("estimated error: %.3g h2 = %.3g m at most (summary.json error_estimate)\n",
+           sl_accuracy_max_estimate(acc), sl_accuracy_max_estimate(acc) * p.h2);
+  sl_accuracy_destroy(&acc);
   return report(rc);
 }
 

@@ -743,6 +743,20 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
                                          : NAN);
     }
   }
+  if (info->extra_json) {
+    /* members made by another module (sl_accuracy), moved over whole */
+    cJSON *x = cJSON_Parse(info->extra_json);
+    if (!x) bad = 1;
+    while (x && x->child) {
+      cJSON *m = cJSON_DetachItemViaPointer(x, x->child);
+      if (!cJSON_AddItemToObject(root, m->string, m)) {
+        cJSON_Delete(m);
+        bad = 1;
+        break;
+      }
+    }
+    cJSON_Delete(x);
+  }
   if (bad) {
     cJSON_Delete(root);
     return NULL;

@@ -1,0 +1,439 @@
+/*
+ * accuracy.c - runs that meet a requested accuracy and the a-posteriori
+ * error estimate (sl_accuracy.h; README: Accuracy; docs/accuracy.md).
+ *
+ * Errors are max over x of |h - h_exact| at each output time, in units of
+ * h2 (h is a cell average; so is its restriction to a grid of half the cells:
+ * the average of each pair of cells, exact for cell averages).
+ *
+ * The estimate of a run of N cells at rtol (runs at N/4, N/2 at the same
+ * rtol, and N/4 at rtol/10):
+ *   grid.   d_lo = max|R h_{N/2} - h_{N/4}| (on the N/4 grid),
+ *           d_hi = max|R h_N - h_{N/2}| (on the N/2 grid).  With the error
+ *           e_M = K M^-q, d_hi = e_{N/2} - e_N (to leading order) =
+ *           e_N (2^q - 1) and d_lo/d_hi = 2^q: the observed order
+ *           q = log2(d_lo/d_hi) (held in [Q_MIN, Q_MAX]: outside it the grids
+ *           are not in the asymptotic range and the extrapolation is a guess,
+ *           which the summary marks), and e_N = d_hi/(2^q - 1).  The three
+ *           runs share rtol, and CVODE's error hardly depends on the cells
+ *           (0.01 to 0.5 rtol at 2048 and at 8192 cells, docs/accuracy.md),
+ *           so it cancels in the differences.
+ *   time.   t_N = max|h_{N/4}(rtol) - h_{N/4}(rtol/10)|: the time error at
+ *           rtol, measured on the coarsest grid (it depends little on the
+ *           grid, above), less the one of rtol/10 (about a tenth of it).
+ *   total.  e_N + t_N (the two may partly cancel; their sum bounds the error).
+ *
+ * Planning [solver] accuracy = X:
+ *   budget. CPU cost ~ N^1.1 (N log N over 2048 to 262144 cells) and ~ rtol^-B
+ *           (B = 0.1: rtol 1e-3 -> 1e-6 doubles the cost at 2048 cells, 1e-4 ->
+ *           1e-6 is 1.65x at 8192, the issue's measurements), with N ~ Xg^-1/q.
+ *           Minimising Xg^-(1.1/q) Xt^-B with Xg + Xt = X gives
+ *           Xt/Xg = B q/1.1: about 0.2 of the budget for time at q = 2.25.
+ *   pilots. N0, 2 N0, 4 N0 cells, N0 the larger of the cells that resolve the
+ *           first output's levelling width (dx <= w1: coarser grids are far
+ *           from the asymptotic range, 256 cells on the default deck show
+ *           order 1.3) and an eighth of the cells the law of rtol = auto
+ *           (sl_deck_grid_error) predicts for Xg; rtol0 = Xt / 0.5 (the
+ *           upper end of the time error per rtol measured on the default
+ *           deck) and N0 also at rtol0/10.
+ *   choice. At each output time, the pilots' order q_k and error e_k of the
+ *           4 N0 grid give the cells N_k = 4 N0 (e_k/Xg)^(1/q_k); N = max N_k
+ *           rounded up to a multiple of 8 (the estimate's N/4, even).  The pilots'
+ *           time error per rtol c = t/rtol0 gives rtol = Xt/c (held within
+ *           [rtol0/30, 3 rtol0]).  When N <= 4 N0 the final run is 4 N0 and,
+ *           rtol unchanged, the pilots are its estimate runs.
+ *   parity. The grids nest, but where the step falls in a cell of the
+ *           coarsest one changes its projection error: on the default deck
+ *           (the step at the domain's middle) N = 5780 made N/4 = 1445 odd,
+ *           the step mid-cell there and on a face of the finer grids, and
+ *           the observed order at t = 1 s came out 1.44 instead of about 2.2.
+ *           So N0 is even and N a multiple of 8: the middle is a face of
+ *           every grid.
+ */
+#include "sl_accuracy.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <cJSON.h>
+
+#include "sl_deck.h"
+#include "sl_error.h"
+
+#define Q_MIN 1.0 /* observed orders held in [Q_MIN, order + 2] */
+#define COST_CELLS 1.1 /* CPU ~ N^COST_CELLS */
+#define COST_RTOL 0.1  /* CPU ~ rtol^-COST_RTOL */
+#define TIME_PER_RTOL 0.5 /* the pilots' first guess of CVODE's error per rtol */
+#define TIGHT 10.0        /* the time error's reference run is at rtol/TIGHT */
+#define MAX_CELLS 1048576 /* [grid] cells' upper end (deck_keys.c) */
+
+typedef struct {
+  long n;
+  double rtol;
+  double *h; /* n_outputs x n, m (NaN: not computed) */
+  double cpu_s;
+} grid_run;
+
+struct sl_accuracy {
+  sl_params q; /* the final run's parameters */
+  int planned;
+  double X, Xg, Xt; /* h2: requested, grid and time budgets */
+  grid_run pil[4];  /* N0, 2N0, 4N0, N0 at rtol0/TIGHT */
+  double rtol0;
+  long pilot_cells[3];
+  double pilot_q, pilot_t, pilot_e; /* order, time, error of 4N0 where N was set */
+  double c_time;                     /* measured time error per rtol */
+  grid_run est[3];                   /* N/4, N/2, N/4 at rtol/TIGHT */
+  int est_from_pilots;
+  double *h_final;  /* n_outputs x N */
+  double max_est;   /* h2 */
+  double cpu_s;     /* the pilots and the estimate runs */
+  char line[768];
+  char *json;
+};
+
+static double cpu_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void run_free(grid_run *g)
+{
+  free(g->h);
+  g->h = NULL;
+}
+
+/* p's physics on n cells at rtol, in-process; h at every output time. */
+static int run_grid(const sl_params *p, long n, double rtol, grid_run *g)
+{
+  sl_params *q = malloc(sizeof *q);
+  if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory for a pilot run");
+  *q = *p;
+  q->cells = n;
+  q->rtol = rtol;
+  q->rtol_auto = 0;
+  g->n = n;
+  g->rtol = rtol;
+  size_t m = p->n_outputs * (size_t)n;
+  g->h = malloc(m * sizeof *g->h);
+  if (!g->h) {
+    free(q);
+    SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell pilot run", n);
+  }
+  for (size_t i = 0; i < m; i++) g->h[i] = NAN;
+  sl_driver_opts o;
+  memset(&o, 0, sizeof o);
+  o.h_out = g->h;
+  double c0 = cpu_now();
+  int rc = sl_driver_run(q, &o, NULL);
+  g->cpu_s = cpu_now() - c0;
+  free(q);
+  if (rc == SL_ERR_SOLVER)
+    return sl_error_set(rc, __FILE__, __LINE__, __func__,
+                        "the error estimate's run on %ld cells at rtol %.3g failed: %s", n,
+                        rtol, sl_error_message());
+  return rc;
+}
+
+/* max over the coarse cells of |R fine - coarse| at output k (fine has 2
+ * coarse->n cells), m; NaN when either is missing. */
+static double restricted_diff(const grid_run *fine, const grid_run *coarse, size_t k)
+{
+  const double *hf = fine->h + k * (size_t)fine->n, *hc = coarse->h + k * (size_t)coarse->n;
+  double m = 0.0;
+  for (long i = 0; i < coarse->n; i++) {
+    double d = fabs(0.5 * (hf[2 * i] + hf[2 * i + 1]) - hc[i]);
+    if (isnan(d)) return NAN;
+    m = fmax(m, d);
+  }
+  return m;
+}
+
+/* same-grid difference, m */
+static double same_diff(const grid_run *a, const grid_run *b, size_t k)
+{
+  const double *ha = a->h + k * (size_t)a->n, *hb = b->h + k * (size_t)b->n;
+  double m = 0.0;
+  for (long i = 0; i < a->n; i++) {
+    double d = fabs(ha[i] - hb[i]);
+    if (isnan(d)) return NAN;
+    m = fmax(m, d);
+  }
+  return m;
+}
+
+/* Richardson from the three grids at output k: the finest one's grid error
+ * (m) and the observed order (raw, before holding it in [Q_MIN, qmax]). */
+static double richardson(const grid_run *g1, const grid_run *g2, const grid_run *g3, size_t k,
+                         double qmax, double *q_raw, double *q_used)
+{
+  double d_lo = restricted_diff(g2, g1, k), d_hi = restricted_diff(g3, g2, k);
+  double q = d_lo > 0 && d_hi > 0 ? log2(d_lo / d_hi) : NAN;
+  *q_raw = q;
+  double qu = isnan(q) ? qmax : fmin(qmax, fmax(Q_MIN, q));
+  *q_used = qu;
+  return d_hi / (pow(2.0, qu) - 1.0);
+}
+
+static double qmax_of(const sl_params *p) { return (double)sl_params_order(p) + 2.0; }
+
+int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
+{
+  *out = NULL;
+  if (!(p->accuracy > 0))
+    SL_ERROR(SL_ERR_INVALID, "sl_accuracy_plan: no [solver] accuracy");
+  sl_accuracy *a = calloc(1, sizeof *a);
+  if (!a) SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  int rc = SL_OK;
+  double c0 = cpu_now();
+  const double h2 = p->h2, X = p->accuracy, qmax = qmax_of(p);
+  double q_law;
+  sl_params t = *p;
+  t.cells = 2048;
+  double e_law = sl_deck_grid_error(&t, &q_law); /* at 2048 cells */
+  a->X = X;
+  a->Xt = X * (COST_RTOL * q_law / COST_CELLS) / (1.0 + COST_RTOL * q_law / COST_CELLS);
+  a->Xg = X - a->Xt;
+  a->rtol0 = fmax(1e-12, fmin(0.1, a->Xt / TIME_PER_RTOL));
+  double L = p->xmax - p->xmin;
+  double w1 = sl_deck_levelling_width(p, p->t_out[0]);
+  double n_law = 2048.0 * pow(e_law / a->Xg, 1.0 / q_law);
+  double n0 = fmax(32.0, fmax(ceil(L / w1), ceil(n_law / 8.0)));
+  if (4.0 * n0 > MAX_CELLS) n0 = MAX_CELLS / 4;
+  long N0 = (long)n0 + (long)n0 % 2; /* even: see "parity" above */
+  long nn[4] = {N0, 2 * N0, 4 * N0, N0};
+  memcpy(a->pilot_cells, nn, sizeof a->pilot_cells);
+  for (int i = 0; i < 4 && rc == SL_OK; i++)
+    rc = run_grid(p, nn[i], i == 3 ? a->rtol0 / TIGHT : a->rtol0, &a->pil[i]);
+  if (rc < 0) goto fail;
+
+  /* the cells and the time error per rtol */
+  double N = 0.0, tmax = 0.0;
+  for (size_t k = 0; k < p->n_outputs; k++) {
+    double qr, qu;
+    double e = richardson(&a->pil[0], &a->pil[1], &a->pil[2], k, qmax, &qr, &qu) / h2;
+    double nk = e > a->Xg ? 4.0 * (double)N0 * pow(e / a->Xg, 1.0 / qu) : 0.0;
+    if (nk > N || k == 0) {
+      if (nk > N) N = nk;
+      a->pilot_q = qu;
+      a->pilot_t = p->t_out[k];
+      a->pilot_e = e;
+    }
+    tmax = fmax(tmax, same_diff(&a->pil[0], &a->pil[3], k) / h2);
+  }
+  a->c_time = fmax(tmax / a->rtol0, 1e-3);
+  double rtol = fmin(3.0 * a->rtol0, fmax(a->rtol0 / 30.0, a->Xt / a->c_time));
+  rtol = fmax(1e-12, fmin(0.1, rtol));
+  long Nf = N <= 4.0 * (double)N0 ? 4 * N0 : (long)ceil(N / 8.0) * 8;
+  if (N > (double)MAX_CELLS) {
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s: [solver] accuracy = %.3g h2 needs about %.0f cells (pilots on %ld, "
+                      "%ld, %ld cells: observed order %.2f at t = %.6g s), more than the "
+                      "[grid] cells limit of %d: ask for a larger accuracy",
+                      p->deck_path, X, N, nn[0], nn[1], nn[2], a->pilot_q, a->pilot_t,
+                      MAX_CELLS);
+    goto fail;
+  }
+  a->q = *p;
+  a->q.cells = Nf;
+  a->q.rtol = rtol;
+  a->q.rtol_auto = 0;
+  a->q.planned = 1;
+  a->planned = 1;
+
+  /* the estimate's runs */
+  if (Nf == 4 * N0 && rtol == a->rtol0) {
+    a->est[0] = a->pil[0];
+    a->est[1] = a->pil[1];
+    a->est[2] = a->pil[3];
+    memset(&a->pil[0], 0, sizeof a->pil[0]);
+    memset(&a->pil[1], 0, sizeof a->pil[1]);
+    memset(&a->pil[3], 0, sizeof a->pil[3]);
+    a->est_from_pilots = 1;
+  } else {
+    long ne[3] = {Nf / 4, Nf / 2, Nf / 4};
+    for (int i = 0; i < 3 && rc == SL_OK; i++)
+      rc = run_grid(&a->q, ne[i], i == 2 ? rtol / TIGHT : rtol, &a->est[i]);
+    if (rc < 0) goto fail;
+  }
+  for (int i = 0; i < 4; i++) run_free(&a->pil[i]);
+  a->cpu_s = cpu_now() - c0;
+  snprintf(a->line, sizeof a->line,
+           "accuracy %.3g h2: %ld cells and rtol %.3g (pilots on %ld, %ld, %ld cells: "
+           "observed order %.2f and grid error %.3g h2 on %ld cells at t = %.6g s; time error "
+           "%.2f rtol; budget %.3g h2 grid + %.3g h2 time; pilots and estimate runs %.2f s CPU)",
+           X, Nf, rtol, nn[0], nn[1], nn[2], a->pilot_q, a->pilot_e, nn[2], a->pilot_t,
+           a->c_time, a->Xg, a->Xt, a->cpu_s);
+  *q = a->q;
+  *out = a;
+  return SL_OK;
+fail:
+  sl_accuracy_destroy(&a);
+  return rc;
+}
+
+int sl_accuracy_prepare(sl_accuracy **out, const sl_params *p)
+{
+  *out = NULL;
+  if (p->cells % 8 || p->cells < 64)
+    SL_ERROR(SL_ERR_USAGE, "%s: --estimate needs [grid] cells divisible by 8 (runs on cells/4 "
+             "and cells/2, an even number of cells each) and at least 64, got %ld",
+             p->deck_path, p->cells);
+  sl_accuracy *a = calloc(1, sizeof *a);
+  if (!a) SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  a->q = *p;
+  double c0 = cpu_now();
+  long ne[3] = {p->cells / 4, p->cells / 2, p->cells / 4};
+  int rc = SL_OK;
+  for (int i = 0; i < 3 && rc == SL_OK; i++)
+    rc = run_grid(p, ne[i], i == 2 ? p->rtol / TIGHT : p->rtol, &a->est[i]);
+  if (rc < 0) {
+    sl_accuracy_destroy(&a);
+    return rc;
+  }
+  a->cpu_s = cpu_now() - c0;
+  snprintf(a->line, sizeof a->line,
+           "error estimate: runs on %ld and %ld cells at rtol %.3g and on %ld at rtol %.3g "
+           "(%.2f s CPU)", ne[0], ne[1], p->rtol, ne[0], p->rtol / TIGHT, a->cpu_s);
+  *out = a;
+  return SL_OK;
+}
+
+const char *sl_accuracy_line(const sl_accuracy *a) { return a ? a->line : ""; }
+
+double sl_accuracy_max_estimate(const sl_accuracy *a) { return a ? a->max_est : NAN; }
+
+static cJSON *num(double v)
+{
+  if (!isfinite(v)) return cJSON_CreateNull();
+  char t[40];
+  snprintf(t, sizeof t, "%.6g", v);
+  return cJSON_CreateRaw(t);
+}
+
+static int put(cJSON *o, const char *k, double v)
+{
+  cJSON *x = num(v);
+  if (!x || !cJSON_AddItemToObject(o, k, x)) {
+    cJSON_Delete(x);
+    return -1;
+  }
+  return 0;
+}
+
+static int put_cells(cJSON *o, const char *k, const long *n, int m)
+{
+  cJSON *arr = cJSON_AddArrayToObject(o, k);
+  if (!arr) return -1;
+  for (int i = 0; i < m; i++) {
+    cJSON *x = num((double)n[i]);
+    if (!x || !cJSON_AddItemToArray(arr, x)) {
+      cJSON_Delete(x);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+/* The driver's finish hook: the estimate of the final run into info. */
+static int finish_hook(void *ud, const sl_params *p, sl_run_info *info)
+{
+  sl_accuracy *a = ud;
+  const double h2 = p->h2, qmax = qmax_of(p);
+  grid_run fin = {p->cells, p->rtol, a->h_final, 0.0};
+  cJSON *root = cJSON_CreateObject();
+  int bad = !root;
+  if (a->planned && root) {
+    cJSON *ac = cJSON_AddObjectToObject(root, "accuracy");
+    bad |= !ac;
+    if (ac) {
+      bad |= put(ac, "requested_h2", a->X);
+      bad |= put(ac, "cells", (double)p->cells);
+      bad |= put(ac, "rtol", p->rtol);
+      bad |= put(ac, "grid_budget_h2", a->Xg);
+      bad |= put(ac, "time_budget_h2", a->Xt);
+      bad |= put_cells(ac, "pilot_cells", a->pilot_cells, 3);
+      bad |= put(ac, "pilot_order", a->pilot_q);
+      bad |= put(ac, "pilot_error_h2", a->pilot_e);
+      bad |= put(ac, "pilot_t_s", a->pilot_t);
+      bad |= put(ac, "time_error_per_rtol", a->c_time);
+      bad |= put(ac, "cpu_s", a->cpu_s);
+      bad |= !cJSON_AddStringToObject(ac, "why", a->line);
+    }
+  }
+  cJSON *es = root ? cJSON_AddObjectToObject(root, "error_estimate") : NULL;
+  bad |= !es;
+  double emax = NAN;
+  if (es) {
+    long nc[3] = {a->est[0].n, a->est[1].n, p->cells};
+    bad |= put_cells(es, "cells", nc, 3);
+    bad |= put(es, "rtol", p->rtol);
+    bad |= put(es, "tight_rtol", a->est[2].rtol);
+    bad |= !cJSON_AddStringToObject(
+        es, "method",
+        "Richardson from cells/4, cells/2 and cells at rtol (observed order, held in [1, "
+        "order + 2]), plus the time error max|h(rtol) - h(rtol/10)| on cells/4");
+    cJSON *arr = cJSON_AddArrayToObject(es, "outputs");
+    bad |= !arr;
+    for (size_t k = 0; arr && k < p->n_outputs; k++) {
+      double qr, qu;
+      double eg = richardson(&a->est[0], &a->est[1], &fin, k, qmax, &qr, &qu) / h2;
+      double et = same_diff(&a->est[0], &a->est[2], k) / h2;
+      double e = eg + et;
+      if (isfinite(e) && !(e <= emax)) emax = e;
+      cJSON *o = cJSON_CreateObject();
+      if (!o || !cJSON_AddItemToArray(arr, o)) {
+        cJSON_Delete(o);
+        bad = 1;
+        break;
+      }
+      bad |= put(o, "t_s", p->t_out[k]);
+      bad |= put(o, "error_h2", e);
+      bad |= put(o, "error_m", e * h2);
+      bad |= put(o, "grid_h2", eg);
+      bad |= put(o, "time_h2", et);
+      bad |= put(o, "order", qr);
+      bad |= !cJSON_AddBoolToObject(o, "asymptotic", isfinite(qr) && qr == qu);
+    }
+    bad |= put(es, "max_error_h2", emax);
+    bad |= put(es, "max_error_m", emax * h2);
+  }
+  a->max_est = emax;
+  if (!bad) {
+    free(a->json);
+    a->json = cJSON_PrintUnformatted(root);
+    bad = !a->json;
+  }
+  cJSON_Delete(root);
+  if (bad) SL_ERROR(SL_ERR_NOMEM, "out of memory for the error estimate");
+  info->extra_json = a->json;
+  return SL_OK;
+}
+
+void sl_accuracy_driver_opts(sl_accuracy *a, sl_driver_opts *o)
+{
+  size_t m = a->q.n_outputs * (size_t)a->q.cells;
+  free(a->h_final);
+  a->h_final = malloc(m * sizeof *a->h_final);
+  if (a->h_final)
+    for (size_t i = 0; i < m; i++) a->h_final[i] = NAN;
+  o->h_out = a->h_final; /* out of memory: no estimate (the hook is not set) */
+  o->finish_hook = a->h_final ? finish_hook : NULL;
+  o->hook_ud = a;
+}
+
+void sl_accuracy_destroy(sl_accuracy **a)
+{
+  if (!a || !*a) return;
+  for (int i = 0; i < 4; i++) run_free(&(*a)->pil[i]);
+  for (int i = 0; i < 3; i++) run_free(&(*a)->est[i]);
+  free((*a)->h_final);
+  free((*a)->json);
+  free(*a);
+  *a = NULL;
+}
