@@ -3,52 +3,61 @@
  * error estimate (sl_accuracy.h; README: Accuracy; docs/accuracy.md).
  *
  * Errors are max over x of |h - h_exact| at each output time, in units of
- * h2 (h is a cell average; so is its restriction to a grid of half the cells:
- * the average of each pair of cells, exact for cell averages).
+ * h2.  h is a cell average, and so is its restriction R to a grid of half
+ * the cells (the average of each pair of cells: exact for cell averages).
  *
- * The estimate of a run of N cells at rtol (runs at N/4, N/2 at the same
- * rtol, and N/4 at rtol/10):
- *   grid.   d_lo = max|R h_{N/2} - h_{N/4}| (on the N/4 grid),
- *           d_hi = max|R h_N - h_{N/2}| (on the N/2 grid).  With the error
- *           e_M = K M^-q, d_hi = e_{N/2} - e_N (to leading order) =
- *           e_N (2^q - 1) and d_lo/d_hi = 2^q: the observed order
- *           q = log2(d_lo/d_hi) (held in [Q_MIN, Q_MAX]: outside it the grids
- *           are not in the asymptotic range and the extrapolation is a guess,
- *           which the summary marks), and e_N = d_hi/(2^q - 1).  The three
- *           runs share rtol, and CVODE's error hardly depends on the cells
- *           (0.01 to 0.5 rtol at 2048 and at 8192 cells, docs/accuracy.md),
- *           so it cancels in the differences.
- *   time.   t_N = max|h_{N/4}(rtol) - h_{N/4}(rtol/10)|: the time error at
- *           rtol, measured on the coarsest grid (it depends little on the
- *           grid, above), less the one of rtol/10 (about a tenth of it).
- *   total.  e_N + t_N (the two may partly cancel; their sum bounds the error).
+ * The estimate of a run h_N of N cells at rtol: three runs at rtol/TIGHT on
+ * N/8, N/4 and N/2 cells (their time error a tenth of the run's or less).
+ * At each output time, on those grids the grid error is e_M = K M^-q, so
+ *   D_lo = R h_{N/4} - h_{N/8},  D_hi = R h_{N/2} - h_{N/4}  (fields),
+ *   q = log2(max|D_lo| / max|D_hi|)                 the observed order,
+ * held in [Q_MIN, order + 2], and
+ * "asymptotic" in the summary when q was inside it and the N/8 grid resolves
+ * the first output's levelling width w1 (dx <= w1; otherwise the estimate
+ * is a guess: 256 cells, dx = 3.2 w1, on the default deck give order 1.3), and
+ *   e_{N/2} = -D_hi/(2^q - 1),   u = h_{N/2} + P D_hi/(2^q - 1)
+ * the extrapolated solution on the N/2 grid (P: linear interpolation of
+ * D_hi's cell values to the cells of N/2, second order, D_hi being smooth).
+ * The run's error, grid and time together and with their signs, is then
+ *   E = R h_N - u                         error_h2 = max|E|/h2,
+ * of which the grid's share is e_N = 2^-q e_{N/2} (grid_h2 = max|e_N|/h2)
+ * and the rest the time's (time_h2 = max|E - R e_N|/h2).  Measured, not
+ * assumed: CVODE's error at an output time varies by more than 3x from one
+ * grid to another (hard/very_stiff, rtol 1e-4: 6.7e-5 h2 at 2048 cells,
+ * 1.8e-4 at 8192), so only the run itself shows its own.
  *
  * Planning [solver] accuracy = X:
- *   budget. CPU cost ~ N^1.1 (N log N over 2048 to 262144 cells) and ~ rtol^-B
- *           (B = 0.1: rtol 1e-3 -> 1e-6 doubles the cost at 2048 cells, 1e-4 ->
- *           1e-6 is 1.65x at 8192, the issue's measurements), with N ~ Xg^-1/q.
- *           Minimising Xg^-(1.1/q) Xt^-B with Xg + Xt = X gives
- *           Xt/Xg = B q/1.1: about 0.2 of the budget for time at q = 2.25.
- *   pilots. N0, 2 N0, 4 N0 cells, N0 the larger of the cells that resolve the
- *           first output's levelling width (dx <= w1: coarser grids are far
- *           from the asymptotic range, 256 cells on the default deck show
- *           order 1.3) and an eighth of the cells the law of rtol = auto
- *           (sl_deck_grid_error) predicts for Xg; rtol0 = Xt / 0.5 (the
- *           upper end of the time error per rtol measured on the default
- *           deck) and N0 also at rtol0/10.
- *   choice. At each output time, the pilots' order q_k and error e_k of the
- *           4 N0 grid give the cells N_k = 4 N0 (e_k/Xg)^(1/q_k); N = max N_k
- *           rounded up to a multiple of 8 (the estimate's N/4, even).  The pilots'
- *           time error per rtol c = t/rtol0 gives rtol = Xt/c (held within
- *           [rtol0/30, 3 rtol0]).  When N <= 4 N0 the final run is 4 N0 and,
- *           rtol unchanged, the pilots are its estimate runs.
+ *   budget. CPU cost ~ N^1.1 (N log N over 2048 to 262144 cells) and ~
+ *           rtol^-B (B = 0.1: rtol 1e-3 -> 1e-6 doubles the cost at 2048
+ *           cells, 1e-4 -> 1e-6 is 1.65x at 8192, the issue's measurements),
+ *           with N ~ Xg^-1/q.  Minimising Xg^-(1.1/q) Xt^-B with Xg + Xt = X
+ *           gives Xt/Xg = B q/1.1: about 0.2 of the budget for time at
+ *           q = 2.25.
+ *   pilots. N0, 2 N0, 4 N0 cells at rtol0/TIGHT and N0 at rtol0 = Xt/0.5
+ *           (0.5: the upper end of CVODE's error per rtol on the default
+ *           deck).  N0 is the larger of the cells that resolve the first
+ *           output's levelling width (dx = w1: coarser grids are far from
+ *           the asymptotic range, 256 cells on the default deck, dx = 3.2
+ *           w1, show order 1.3; 826 cells, dx = w1, 1.9) and an eighth of
+ *           the cells the law of rtol = auto (sl_deck_grid_error) predicts
+ *           for Xg.
+ *   choice. At each output time the pilots' order q_k and the grid error
+ *           e_k of 4 N0 (Richardson, as above) give N_k = 4 N0 (e_k/Xg)^(1/q_k);
+ *           N = max N_k, and at least 8 times the cells with dx = w1, so that
+ *           the estimate's coarsest grid N/8 resolves the first output (an
+ *           X that fewer cells would meet gets a more accurate run).  The pilots' time error per rtol c (N0 at rtol0
+ *           against rtol0/TIGHT) gives rtol = Xt/c (held in [rtol0/30,
+ *           3 rtol0]).  When 8 N0 meets X and costs no more than N and its
+ *           estimate runs (N <= 8 N0 <= 2.1 N) and rtol >= rtol0, the run is 8 N0
+ *           at rtol0 and the pilots are its estimate runs; otherwise N is
+ *           rounded up to a multiple of 16 and the estimate runs are made.
  *   parity. The grids nest, but where the step falls in a cell of the
- *           coarsest one changes its projection error: on the default deck
- *           (the step at the domain's middle) N = 5780 made N/4 = 1445 odd,
- *           the step mid-cell there and on a face of the finer grids, and
- *           the observed order at t = 1 s came out 1.44 instead of about 2.2.
- *           So N0 is even and N a multiple of 8: the middle is a face of
- *           every grid.
+ *           coarsest changes its projection error: on the default deck (the
+ *           step at the domain's middle) N = 5780 made N/4 = 1445 odd, the
+ *           step mid-cell there and on a face of the finer grids, and the
+ *           observed order at t = 1 s came out 1.44 instead of about 2.2.  So
+ *           every grid has an even number of cells (N0 even, N a multiple of
+ *           16): the middle is a face of each.
  */
 #include "sl_accuracy.h"
 
@@ -64,6 +73,7 @@
 #include "sl_error.h"
 
 #define Q_MIN 1.0 /* observed orders held in [Q_MIN, order + 2] */
+#define REUSE_COST 2.1 /* a run of N plus its estimate runs (N/8..N/2 at rtol/TIGHT), in runs of N */
 #define COST_CELLS 1.1 /* CPU ~ N^COST_CELLS */
 #define COST_RTOL 0.1  /* CPU ~ rtol^-COST_RTOL */
 #define TIME_PER_RTOL 0.5 /* the pilots' first guess of CVODE's error per rtol */
@@ -81,13 +91,14 @@ struct sl_accuracy {
   sl_params q; /* the final run's parameters */
   int planned;
   double X, Xg, Xt; /* h2: requested, grid and time budgets */
-  grid_run pil[4];  /* N0, 2N0, 4N0, N0 at rtol0/TIGHT */
+  grid_run pil[4];  /* N0, 2N0, 4N0 at rtol0/TIGHT, N0 at rtol0 */
   double rtol0;
   long pilot_cells[3];
   double pilot_q, pilot_t, pilot_e; /* order, time, error of 4N0 where N was set */
   double c_time;                     /* measured time error per rtol */
-  grid_run est[3];                   /* N/4, N/2, N/4 at rtol/TIGHT */
+  grid_run est[3];                   /* N/8, N/4, N/2 at rtol/TIGHT */
   int est_from_pilots;
+  int resolved; /* the estimate's N/8 grid has dx <= w1 */
   double *h_final;  /* n_outputs x N */
   double max_est;   /* h2 */
   double cpu_s;     /* the pilots and the estimate runs */
@@ -180,6 +191,12 @@ static double richardson(const grid_run *g1, const grid_run *g2, const grid_run 
   return d_hi / (pow(2.0, qu) - 1.0);
 }
 
+/* Does a grid of n cells resolve the first output's levelling width? */
+static int resolves(const sl_params *p, long n)
+{
+  return (p->xmax - p->xmin) / (double)n <= sl_deck_levelling_width(p, p->t_out[0]);
+}
+
 static double qmax_of(const sl_params *p) { return (double)sl_params_order(p) + 2.0; }
 
 int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
@@ -203,13 +220,14 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   double L = p->xmax - p->xmin;
   double w1 = sl_deck_levelling_width(p, p->t_out[0]);
   double n_law = 2048.0 * pow(e_law / a->Xg, 1.0 / q_law);
-  double n0 = fmax(32.0, fmax(ceil(L / w1), ceil(n_law / 8.0)));
-  if (4.0 * n0 > MAX_CELLS) n0 = MAX_CELLS / 4;
+  double floor_cells = ceil(L / w1); /* dx = w1 */
+  double n0 = fmax(32.0, fmax(floor_cells, ceil(n_law / 8.0)));
+  if (8.0 * n0 > MAX_CELLS) n0 = MAX_CELLS / 8;
   long N0 = (long)n0 + (long)n0 % 2; /* even: see "parity" above */
   long nn[4] = {N0, 2 * N0, 4 * N0, N0};
   memcpy(a->pilot_cells, nn, sizeof a->pilot_cells);
   for (int i = 0; i < 4 && rc == SL_OK; i++)
-    rc = run_grid(p, nn[i], i == 3 ? a->rtol0 / TIGHT : a->rtol0, &a->pil[i]);
+    rc = run_grid(p, nn[i], i == 3 ? a->rtol0 : a->rtol0 / TIGHT, &a->pil[i]);
   if (rc < 0) goto fail;
 
   /* the cells and the time error per rtol */
@@ -217,7 +235,7 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   for (size_t k = 0; k < p->n_outputs; k++) {
     double qr, qu;
     double e = richardson(&a->pil[0], &a->pil[1], &a->pil[2], k, qmax, &qr, &qu) / h2;
-    double nk = e > a->Xg ? 4.0 * (double)N0 * pow(e / a->Xg, 1.0 / qu) : 0.0;
+    double nk = 4.0 * (double)N0 * pow(e / a->Xg, 1.0 / qu);
     if (nk > N || k == 0) {
       if (nk > N) N = nk;
       a->pilot_q = qu;
@@ -229,7 +247,6 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   a->c_time = fmax(tmax / a->rtol0, 1e-3);
   double rtol = fmin(3.0 * a->rtol0, fmax(a->rtol0 / 30.0, a->Xt / a->c_time));
   rtol = fmax(1e-12, fmin(0.1, rtol));
-  long Nf = N <= 4.0 * (double)N0 ? 4 * N0 : (long)ceil(N / 8.0) * 8;
   if (N > (double)MAX_CELLS) {
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
                       "%s: [solver] accuracy = %.3g h2 needs about %.0f cells (pilots on %ld, "
@@ -239,6 +256,10 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
                       MAX_CELLS);
     goto fail;
   }
+  N = fmax(N, 8.0 * fmax(16.0, floor_cells)); /* the estimate's N/8 resolves w1 */
+  int reuse = N <= 8.0 * (double)N0 && 8.0 * (double)N0 <= REUSE_COST * N && rtol >= a->rtol0;
+  long Nf = reuse ? 8 * N0 : (long)ceil(N / 16.0) * 16;
+  if (reuse) rtol = a->rtol0;
   a->q = *p;
   a->q.cells = Nf;
   a->q.rtol = rtol;
@@ -247,21 +268,19 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   a->planned = 1;
 
   /* the estimate's runs */
-  if (Nf == 4 * N0 && rtol == a->rtol0) {
-    a->est[0] = a->pil[0];
-    a->est[1] = a->pil[1];
-    a->est[2] = a->pil[3];
-    memset(&a->pil[0], 0, sizeof a->pil[0]);
-    memset(&a->pil[1], 0, sizeof a->pil[1]);
-    memset(&a->pil[3], 0, sizeof a->pil[3]);
+  if (reuse) {
+    for (int i = 0; i < 3; i++) {
+      a->est[i] = a->pil[i];
+      memset(&a->pil[i], 0, sizeof a->pil[i]);
+    }
     a->est_from_pilots = 1;
   } else {
-    long ne[3] = {Nf / 4, Nf / 2, Nf / 4};
     for (int i = 0; i < 3 && rc == SL_OK; i++)
-      rc = run_grid(&a->q, ne[i], i == 2 ? rtol / TIGHT : rtol, &a->est[i]);
+      rc = run_grid(&a->q, Nf >> (3 - i), rtol / TIGHT, &a->est[i]);
     if (rc < 0) goto fail;
   }
   for (int i = 0; i < 4; i++) run_free(&a->pil[i]);
+  a->resolved = resolves(p, a->est[0].n);
   a->cpu_s = cpu_now() - c0;
   snprintf(a->line, sizeof a->line,
            "accuracy %.3g h2: %ld cells and rtol %.3g (pilots on %ld, %ld, %ld cells: "
@@ -280,26 +299,26 @@ fail:
 int sl_accuracy_prepare(sl_accuracy **out, const sl_params *p)
 {
   *out = NULL;
-  if (p->cells % 8 || p->cells < 64)
-    SL_ERROR(SL_ERR_USAGE, "%s: --estimate needs [grid] cells divisible by 8 (runs on cells/4 "
-             "and cells/2, an even number of cells each) and at least 64, got %ld",
+  if (p->cells % 16 || p->cells < 128)
+    SL_ERROR(SL_ERR_USAGE, "%s: --estimate needs [grid] cells divisible by 16 (runs on cells/8, "
+             "cells/4 and cells/2, an even number of cells each) and at least 128, got %ld",
              p->deck_path, p->cells);
   sl_accuracy *a = calloc(1, sizeof *a);
   if (!a) SL_ERROR(SL_ERR_NOMEM, "out of memory");
   a->q = *p;
   double c0 = cpu_now();
-  long ne[3] = {p->cells / 4, p->cells / 2, p->cells / 4};
   int rc = SL_OK;
   for (int i = 0; i < 3 && rc == SL_OK; i++)
-    rc = run_grid(p, ne[i], i == 2 ? p->rtol / TIGHT : p->rtol, &a->est[i]);
+    rc = run_grid(p, p->cells >> (3 - i), p->rtol / TIGHT, &a->est[i]);
   if (rc < 0) {
     sl_accuracy_destroy(&a);
     return rc;
   }
+  a->resolved = resolves(p, a->est[0].n);
   a->cpu_s = cpu_now() - c0;
   snprintf(a->line, sizeof a->line,
-           "error estimate: runs on %ld and %ld cells at rtol %.3g and on %ld at rtol %.3g "
-           "(%.2f s CPU)", ne[0], ne[1], p->rtol, ne[0], p->rtol / TIGHT, a->cpu_s);
+           "error estimate: runs on %ld, %ld and %ld cells at rtol %.3g (%.2f s CPU)",
+           p->cells / 8, p->cells / 4, p->cells / 2, p->rtol / TIGHT, a->cpu_s);
   *out = a;
   return SL_OK;
 }
@@ -340,6 +359,60 @@ static int put_cells(cJSON *o, const char *k, const long *n, int m)
   return 0;
 }
 
+typedef struct {
+  double total, grid, time; /* m */
+  double q_raw;
+  int asymptotic;
+} est_at;
+
+/* D = R fine - coarse at output k (coarse->n values). */
+static void diff_field(const grid_run *fine, const grid_run *coarse, size_t k, double *D)
+{
+  const double *hf = fine->h + k * (size_t)fine->n, *hc = coarse->h + k * (size_t)coarse->n;
+  for (long i = 0; i < coarse->n; i++) D[i] = 0.5 * (hf[2 * i] + hf[2 * i + 1]) - hc[i];
+}
+
+/* The estimate at output k (the top of the file) of the run fin, from a's
+ * runs on N/8, N/4, N/2. */
+static void estimate_at(const sl_accuracy *a, const grid_run *fin, size_t k, double qmax,
+                        est_at *r)
+{
+  const grid_run *g1 = &a->est[0], *g2 = &a->est[1], *g3 = &a->est[2];
+  r->total = r->grid = r->time = r->q_raw = NAN;
+  r->asymptotic = 0;
+  double *D = malloc((size_t)g2->n * sizeof *D);
+  if (!D) return;
+  double qu;
+  richardson(g1, g2, g3, k, qmax, &r->q_raw, &qu);
+  r->asymptotic = isfinite(r->q_raw) && r->q_raw == qu && a->resolved;
+  diff_field(g3, g2, k, D); /* D_hi on the N/4 grid */
+  const double *h3 = g3->h + k * (size_t)g3->n, *hN = fin->h + k * (size_t)fin->n;
+  double f = 1.0 / (pow(2.0, qu) - 1.0), s = pow(2.0, -qu);
+  double tot = 0.0, grid = 0.0, tim = 0.0;
+  long nc = g2->n;
+  for (long j = 0; j < g3->n; j++) {
+    /* P D_hi: linear between the coarse centres; fine cell j lies a quarter
+     * coarse cell left (j even) or right (odd) of its parent's centre, and
+     * takes the slope towards the neighbour on its side (at an end, the
+     * other one, extrapolated) */
+    long i = j / 2;
+    long nb = j % 2 ? (i + 1 < nc ? i + 1 : i - 1) : (i > 0 ? i - 1 : i + 1);
+    double w = (nb > i) == (j % 2 == 1) ? 0.25 : -0.25;
+    double Dp = D[i] + w * (D[nb] - D[i]);
+    double u = h3[j] + f * Dp;
+    double E = 0.5 * (hN[2 * j] + hN[2 * j + 1]) - u;
+    double eN = -s * f * Dp;
+    tot = fmax(tot, fabs(E));
+    grid = fmax(grid, fabs(eN));
+    tim = fmax(tim, fabs(E - eN));
+  }
+  free(D);
+  if (isnan(tot) || isnan(grid)) return;
+  r->total = tot;
+  r->grid = grid;
+  r->time = tim;
+}
+
 /* The driver's finish hook: the estimate of the final run into info. */
 static int finish_hook(void *ud, const sl_params *p, sl_run_info *info)
 {
@@ -369,22 +442,22 @@ static int finish_hook(void *ud, const sl_params *p, sl_run_info *info)
   cJSON *es = root ? cJSON_AddObjectToObject(root, "error_estimate") : NULL;
   bad |= !es;
   double emax = NAN;
+  est_at o_est;
   if (es) {
-    long nc[3] = {a->est[0].n, a->est[1].n, p->cells};
-    bad |= put_cells(es, "cells", nc, 3);
+    long nc[4] = {a->est[0].n, a->est[1].n, a->est[2].n, p->cells};
+    bad |= put_cells(es, "cells", nc, 4);
     bad |= put(es, "rtol", p->rtol);
-    bad |= put(es, "tight_rtol", a->est[2].rtol);
+    bad |= put(es, "estimate_rtol", a->est[2].rtol);
     bad |= !cJSON_AddStringToObject(
         es, "method",
-        "Richardson from cells/4, cells/2 and cells at rtol (observed order, held in [1, "
-        "order + 2]), plus the time error max|h(rtol) - h(rtol/10)| on cells/4");
+        "the run against the Richardson extrapolation of runs on cells/8, cells/4 and cells/2 "
+        "at estimate_rtol (observed order held in [1, order + 2]): grid and time error with "
+        "their signs");
     cJSON *arr = cJSON_AddArrayToObject(es, "outputs");
     bad |= !arr;
     for (size_t k = 0; arr && k < p->n_outputs; k++) {
-      double qr, qu;
-      double eg = richardson(&a->est[0], &a->est[1], &fin, k, qmax, &qr, &qu) / h2;
-      double et = same_diff(&a->est[0], &a->est[2], k) / h2;
-      double e = eg + et;
+      estimate_at(a, &fin, k, qmax, &o_est);
+      double e = o_est.total / h2;
       if (isfinite(e) && !(e <= emax)) emax = e;
       cJSON *o = cJSON_CreateObject();
       if (!o || !cJSON_AddItemToArray(arr, o)) {
@@ -395,10 +468,10 @@ static int finish_hook(void *ud, const sl_params *p, sl_run_info *info)
       bad |= put(o, "t_s", p->t_out[k]);
       bad |= put(o, "error_h2", e);
       bad |= put(o, "error_m", e * h2);
-      bad |= put(o, "grid_h2", eg);
-      bad |= put(o, "time_h2", et);
-      bad |= put(o, "order", qr);
-      bad |= !cJSON_AddBoolToObject(o, "asymptotic", isfinite(qr) && qr == qu);
+      bad |= put(o, "grid_h2", o_est.grid / h2);
+      bad |= put(o, "time_h2", o_est.time / h2);
+      bad |= put(o, "order", o_est.q_raw);
+      bad |= !cJSON_AddBoolToObject(o, "asymptotic", o_est.asymptotic);
     }
     bad |= put(es, "max_error_h2", emax);
     bad |= put(es, "max_error_m", emax * h2);
