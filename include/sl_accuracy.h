@@ -6,13 +6,13 @@
  * deck's physics on three coarse grids in-process, measures the observed
  * order and the error constant by Richardson extrapolation and the time
  * error per unit rtol, and chooses the cells N and the rtol that meet X at
- * the least cost; it also runs the N/4 and N/2 grids (and N/4 at rtol/10)
- * the estimate of the final run needs.  The final run itself is the
+ * the least cost; it also runs the N/8, N/4 and N/2 grids at rtol/10 the
+ * estimate of the final run needs (or the pilots are those).  The final run itself is the
  * caller's (sl_driver_run with sl_accuracy_driver_opts), whose finish hook
  * puts the estimate into summary.json.
  *
  * Without accuracy, sl_accuracy_prepare gives any run of N cells (N
- * divisible by 8) the same estimate (`softlevel run --estimate`).
+ * divisible by 16) the same estimate (`softlevel run --estimate`).
  */
 #ifndef SL_ACCURACY_H
 #define SL_ACCURACY_H
@@ -30,8 +30,12 @@ typedef struct sl_accuracy sl_accuracy;
  * SL_ERR_INTERRUPTED, SL_ERR_NOMEM. */
 int sl_accuracy_plan(sl_accuracy **a, const sl_params *p, sl_params *q);
 
-/* The estimate's coarse runs (N/4, N/2 at p's rtol; N/4 at rtol/10) for a
- * run of p as it is: p->cells must be divisible by 8 and at least 64
+/* SL_OK when a run of p can have the estimate (sl_accuracy_prepare), else
+ * SL_ERR_USAGE with the reason: for checking before anything is written. */
+int sl_accuracy_can_estimate(const sl_params *p);
+
+/* The estimate's coarse runs (N/8, N/4, N/2 at rtol/10) for a
+ * run of p as it is: p->cells must be divisible by 16 and at least 128
  * (SL_ERR_USAGE otherwise).  Errors as sl_accuracy_plan. */
 int sl_accuracy_prepare(sl_accuracy **a, const sl_params *p);
 

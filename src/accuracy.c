@@ -296,13 +296,19 @@ fail:
   return rc;
 }
 
-int sl_accuracy_prepare(sl_accuracy **out, const sl_params *p)
+int sl_accuracy_can_estimate(const sl_params *p)
 {
-  *out = NULL;
   if (p->cells % 16 || p->cells < 128)
     SL_ERROR(SL_ERR_USAGE, "%s: --estimate needs [grid] cells divisible by 16 (runs on cells/8, "
              "cells/4 and cells/2, an even number of cells each) and at least 128, got %ld",
              p->deck_path, p->cells);
+  return SL_OK;
+}
+
+int sl_accuracy_prepare(sl_accuracy **out, const sl_params *p)
+{
+  *out = NULL;
+  SL_TRY(sl_accuracy_can_estimate(p));
   sl_accuracy *a = calloc(1, sizeof *a);
   if (!a) SL_ERROR(SL_ERR_NOMEM, "out of memory");
   a->q = *p;

@@ -66,9 +66,9 @@ static const struct {
      "  --resume continue the interrupted or failed run in DIR from its last\n"
      "           complete output time (same deck, --set included; a complete run\n"
      "           is left as it is)\n"
-     "  --estimate  also run cells/4 and cells/2 at rtol and cells/4 at rtol/10 and\n"
-     "           write an a-posteriori error estimate per output time into\n"
-     "           summary.json (error_estimate; cells divisible by 8, >= 64)\n"
+     "  --estimate  also run cells/8, cells/4 and cells/2 at rtol/10 and write an\n"
+     "           a-posteriori error estimate per output time into summary.json\n"
+     "           (error_estimate; cells divisible by 16, >= 128)\n"
      "  -q       no progress line and no table\n"
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n\n"
@@ -336,6 +336,8 @@ static int cmd_solve(int argc, char **argv, int linear)
   if ((rc = sl_initial_check(&p)) < 0) return report(rc);
   int accuracy = !linear && !isnan(p.accuracy);
   if (!accuracy) sl_deck_warn(stderr, &p); /* with accuracy: once the cells are chosen */
+
+  if (estimate && !accuracy && (rc = sl_accuracy_can_estimate(&p)) < 0) return report(rc);
 
   char dbuf[4096];
   if (!dir) {

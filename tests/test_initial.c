@@ -174,7 +174,7 @@ static void run_deck(const char *dir, const char *text, int linear, result *r, s
   snprintf(out, sizeof out, "%s/out", dir);
   sl_outdir *od = NULL;
   cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {od, 0, 0, NULL, 0.0, 0, NULL, NULL};
+  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
   int rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
   sl_outdir_close(&od);
@@ -754,7 +754,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   snprintf(out, sizeof out, "%s/full", dir);
   sl_outdir *od = NULL;
   cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {od, 0, 0, NULL, 0.0, 0, NULL, NULL};
+  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
   cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
   sl_outdir_close(&od);

@@ -1,0 +1,369 @@
+/*
+ * test_accuracy.c - [solver] rtol = auto, [solver] accuracy and the error
+ * estimate (sl_accuracy.h):
+ *   - deck errors: bad accuracy values, accuracy with cells, with a numeric
+ *     rtol, with a restart; rtol = auto accepted, a misspelt word refused;
+ *     --set solver.accuracy drops the deck's cells and rtol (a note);
+ *   - the auto rule: an explicit rtol kept exactly, auto falling as the
+ *     grid error law's order, its limits, the effective value in `check` and
+ *     a deck.ini that reloads to the same rtol, and the issue's measured
+ *     facts (the default deck's grid error 4.8e-4 h2 at 2048 cells: the rule
+ *     is at most 3x it; above 1e5 cells 1e-6 is too loose);
+ *   - an accuracy run (in-process) on a short domain: the cells and rtol
+ *     chosen, the estimate at every output time, and the estimate within a
+ *     factor of 3 of the true error against a run on 8x the cells at rtol
+ *     1e-10 (the fast version of tests/verify/accuracy.sh);
+ *   - the CLI: the log line, summary.json's accuracy and error_estimate,
+ *     run --estimate.
+ */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cJSON.h>
+
+#include "sl_accuracy.h"
+#include "sl_deck.h"
+#include "sl_driver.h"
+#include "sl_error.h"
+
+#define FILM "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+#define SUB "[substrate]\nmu = 25 kPa\ns0 = 2 um\n"
+/* the paper's physics on a short domain (hard/short_domain's), few outputs */
+#define SHORT FILM SUB "[grid]\nxmin = -5 um\nxmax = 5 um\n[time]\noutputs = 1 s, 100 s, 1e4 s\n"
+
+static char *deck_file(const char *text)
+{
+  static char path[64];
+  snprintf(path, sizeof path, "/tmp/sl_test_acc_XXXXXX");
+  int fd = mkstemp(path);
+  cr_assert(fd >= 0);
+  FILE *f = fdopen(fd, "w");
+  fputs(text, f);
+  fclose(f);
+  return path;
+}
+
+static int load(const char *text, sl_params *p, const char *const *sets, int nsets, char *note)
+{
+  char *path = deck_file(text);
+  int rc = sl_deck_load_set(path, sets, nsets, p, note, note ? 1024 : 0);
+  unlink(path);
+  return rc;
+}
+
+#define EXPECT_DECK_ERROR(text, what1, what2)                                               \
+  do {                                                                                      \
+    static sl_params p_;                                                                    \
+    int rc_ = load(text, &p_, NULL, 0, NULL);                                               \
+    cr_expect_eq(rc_, SL_ERR_DECK, "accepted: %s", text);                                  \
+    cr_expect(strstr(sl_error_message(), what1) && strstr(sl_error_message(), what2),       \
+              "message '%s' lacks '%s' or '%s'", sl_error_message(), what1, what2);         \
+  } while (0)
+
+Test(accuracy, deck_errors)
+{
+  EXPECT_DECK_ERROR(SHORT "[solver]\naccuracy = 0\n", "[solver] accuracy", "1e-09");
+  EXPECT_DECK_ERROR(SHORT "[solver]\naccuracy = -1e-5\n", "[solver] accuracy", "1e-09");
+  EXPECT_DECK_ERROR(SHORT "[solver]\naccuracy = 0.5\n", "[solver] accuracy", "0.1");
+  EXPECT_DECK_ERROR(SHORT "[solver]\naccuracy = 1e-5 nm\n", "[solver] accuracy", "dimensionless");
+  EXPECT_DECK_ERROR(SHORT "[solver]\naccuracy = high\n", "[solver] accuracy", "high");
+  EXPECT_DECK_ERROR(SHORT "[solver]\naccuracy = auto\n", "[solver] accuracy", "auto");
+  /* the deck states the resolution twice: the later line is named */
+  EXPECT_DECK_ERROR(FILM SUB "[grid]\ncells = 512\n[time]\noutputs = 1 s\n[solver]\naccuracy = 1e-4\n",
+                    ":14: [solver] accuracy and [grid] cells", "got both");
+  EXPECT_DECK_ERROR(SHORT "[solver]\nrtol = 1e-6\naccuracy = 1e-4\n", "[solver] accuracy and rtol",
+                    "rtol = auto");
+  EXPECT_DECK_ERROR(SHORT "[initial]\nshape = restart\nfrom = somewhere\n[solver]\naccuracy = 1e-4\n",
+                    "[solver] accuracy", "restart");
+  EXPECT_DECK_ERROR(SHORT "[solver]\nrtol = Auto\n", "[solver] rtol", "'auto'");
+  EXPECT_DECK_ERROR(SHORT "[solver]\nrtol = 0.5\n", "[solver] rtol", "0.1");
+  static sl_params p;
+  cr_expect_eq(load(SHORT "[solver]\nrtol = auto\naccuracy = 1e-4\n", &p, NULL, 0, NULL), SL_OK,
+               "%s", sl_error_message());
+  cr_expect_eq(p.accuracy, 1e-4);
+  cr_expect(p.rtol_auto && !p.planned);
+}
+
+Test(accuracy, set_accuracy_drops_cells_and_rtol)
+{
+  static sl_params p;
+  char note[1024];
+  const char *sets[] = {"solver.accuracy=1e-4"};
+  int rc = load(FILM SUB "[grid]\ncells = 512\n[time]\noutputs = 1 s\n[solver]\nrtol = 1e-7\n", &p,
+                sets, 1, note);
+  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  cr_expect_eq(p.accuracy, 1e-4);
+  cr_expect(p.rtol_auto, "the deck's rtol was kept");
+  cr_expect(strstr(note, "[grid] cells (line 10)") && strstr(note, "[solver] rtol (line 14)"),
+            "note: %s", note);
+  /* and the reverse: a set cells drops the deck's accuracy */
+  const char *sets2[] = {"grid.cells=1024"};
+  rc = load(SHORT "[solver]\naccuracy = 1e-4\n", &p, sets2, 1, note);
+  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  cr_expect(isnan(p.accuracy) && p.cells == 1024);
+  cr_expect(strstr(note, "[solver] accuracy"), "note: %s", note);
+}
+
+Test(accuracy, explicit_rtol_is_kept_exactly)
+{
+  static sl_params p;
+  cr_assert_eq(load(SHORT "[solver]\nrtol = 3.7e-7\n", &p, NULL, 0, NULL), SL_OK);
+  cr_expect_eq(p.rtol, 3.7e-7);
+  cr_expect(!p.rtol_auto);
+}
+
+Test(accuracy, auto_rule_values)
+{
+  static sl_params p;
+  /* the default deck's physics (inputs/paper_fig5.deck without its rtol) */
+  const char *fig5 = FILM SUB "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s\n";
+  cr_assert_eq(load(fig5, &p, NULL, 0, NULL), SL_OK, "%s", sl_error_message());
+  cr_expect(p.rtol_auto && p.cells == 2048);
+  /* the issue's measurement: grid error 4.8e-4 h2 at 2048 cells, and rtol ~
+   * 3x that balances it; the rule (the smallest constant of the bench decks)
+   * is at most that and not far below */
+  cr_expect(p.rtol <= 3.0 * 4.8e-4 && p.rtol >= 0.1 * 4.8e-4, "rtol %g", p.rtol);
+  double q;
+  double e = sl_deck_grid_error(&p, &q);
+  cr_expect(fabs(p.rtol - 3.0 * e) <= 1e-15 * p.rtol, "rtol %g, 3 E %g", p.rtol, 3.0 * e);
+  /* it falls as the law's order: 2048 -> 8192 cells */
+  static sl_params p4;
+  const char *s4[] = {"grid.cells=8192"};
+  cr_assert_eq(load(fig5, &p4, s4, 1, NULL), SL_OK);
+  cr_expect(fabs(p.rtol / p4.rtol - pow(4.0, q)) < 1e-9 * pow(4.0, q), "ratio %g, 4^q %g",
+            p.rtol / p4.rtol, pow(4.0, q));
+  cr_expect(q >= 2.0, "order %g", q);
+  /* above ~1e5 cells 1e-6 is too loose (the issue) */
+  const char *s5[] = {"grid.cells=131072"};
+  cr_assert_eq(load(fig5, &p4, s5, 1, NULL), SL_OK);
+  cr_expect(p4.rtol < 1e-6, "rtol %g at 131072 cells", p4.rtol);
+  /* a first output the grid does not resolve: held at 1e-3 */
+  const char *s6[] = {"grid.cells=16"};
+  cr_assert_eq(load(fig5, &p4, s6, 1, NULL), SL_OK);
+  cr_expect_eq(p4.rtol, 1e-3);
+  /* recomputed for other cells: sl_deck_auto_rtol is the same rule */
+  p4 = p;
+  p4.cells = 8192;
+  const char *s7[] = {"grid.cells=8192"};
+  static sl_params p8;
+  cr_assert_eq(load(fig5, &p8, s7, 1, NULL), SL_OK);
+  cr_expect_eq(sl_deck_auto_rtol(&p4), p8.rtol);
+}
+
+Test(accuracy, auto_rtol_in_check_and_deck_ini)
+{
+  static sl_params p, q;
+  cr_assert_eq(load(SHORT, &p, NULL, 0, NULL), SL_OK);
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  cr_assert(f);
+  sl_deck_print_check(f, &p);
+  fclose(f);
+  char want[64];
+  snprintf(want, sizeof want, "rtol      = auto  # %.3g for 2048 cells", p.rtol);
+  cr_expect(strstr(buf, want), "check lacks '%s':\n%s", want, buf);
+  free(buf);
+  /* deck.ini: auto again, the same value on reload */
+  char path[] = "/tmp/sl_test_acc_ini_XXXXXX";
+  int fd = mkstemp(path);
+  f = fdopen(fd, "w");
+  cr_assert_eq(sl_deck_write(f, &p), SL_OK);
+  fclose(f);
+  cr_assert_eq(sl_deck_load(path, &q), SL_OK, "%s", sl_error_message());
+  unlink(path);
+  cr_expect(q.rtol_auto);
+  cr_expect_eq(q.rtol, p.rtol);
+}
+
+/* max over the coarse cells of |h - R^r href| / h2 at output k (href has r n cells) */
+static double true_error(const double *h, long n, const double *href, long r, size_t k, double h2)
+{
+  double m = 0.0;
+  const double *a = h + k * (size_t)n, *b = href + k * (size_t)(n * r);
+  for (long i = 0; i < n; i++) {
+    double s = 0.0;
+    for (long j = 0; j < r; j++) s += b[i * r + j];
+    m = fmax(m, fabs(a[i] - s / (double)r));
+  }
+  return m / h2;
+}
+
+/* The fast factor-of-3 check: the accuracy run of a short domain, planned
+ * and run in-process, against a reference on 8x its cells at rtol 1e-10. */
+Test(accuracy, estimate_within_3x_of_the_true_error, .timeout = 240)
+{
+  static sl_params p, q;
+  const double X = 1e-4;
+  char text[512];
+  snprintf(text, sizeof text, SHORT "[solver]\naccuracy = %g\n", X);
+  cr_assert_eq(load(text, &p, NULL, 0, NULL), SL_OK, "%s", sl_error_message());
+  sl_accuracy *a = NULL;
+  cr_assert_eq(sl_accuracy_plan(&a, &p, &q), SL_OK, "%s", sl_error_message());
+  cr_expect(q.planned && !q.rtol_auto && q.cells % 16 == 0 && q.cells >= 128, "cells %ld",
+            q.cells);
+  cr_expect(q.rtol > 0 && q.rtol <= X, "rtol %g", q.rtol);
+  cr_expect(strstr(sl_accuracy_line(a), "cells and rtol"), "%s", sl_accuracy_line(a));
+  sl_driver_opts o;
+  memset(&o, 0, sizeof o);
+  sl_accuracy_driver_opts(a, &o);
+  double *h = o.h_out;
+  sl_run_info info;
+  cr_assert_eq(sl_driver_run(&q, &o, &info), SL_OK, "%s", sl_error_message());
+  cr_assert(info.extra_json);
+  cJSON *j = cJSON_Parse(info.extra_json);
+  cr_assert(j);
+  const cJSON *acc = cJSON_GetObjectItem(j, "accuracy"), *es = cJSON_GetObjectItem(j, "error_estimate");
+  cr_assert(acc && es);
+  cr_expect_eq(cJSON_GetObjectItem(acc, "cells")->valuedouble, (double)q.cells);
+  cr_expect_eq(cJSON_GetObjectItem(acc, "requested_h2")->valuedouble, X);
+  const cJSON *outs = cJSON_GetObjectItem(es, "outputs");
+  cr_assert_eq(cJSON_GetArraySize(outs), (int)q.n_outputs);
+
+  /* the reference */
+  static sl_params r;
+  r = q;
+  const long R = 8;
+  r.cells = q.cells * R;
+  r.rtol = 1e-10;
+  double *href = malloc(q.n_outputs * (size_t)r.cells * sizeof *href);
+  cr_assert(href);
+  sl_driver_opts ro;
+  memset(&ro, 0, sizeof ro);
+  ro.h_out = href;
+  cr_assert_eq(sl_driver_run(&r, &ro, NULL), SL_OK, "%s", sl_error_message());
+  for (size_t k = 0; k < q.n_outputs; k++) {
+    const cJSON *o1 = cJSON_GetArrayItem(outs, (int)k);
+    double est = cJSON_GetObjectItem(o1, "error_h2")->valuedouble;
+    double em = cJSON_GetObjectItem(o1, "error_m")->valuedouble;
+    double tru = true_error(h, q.cells, href, R, k, q.h2);
+    cr_expect(fabs(em - est * q.h2) <= 1e-5 * em, "error_m %g, error_h2 %g", em, est);
+    cr_expect(cJSON_IsTrue(cJSON_GetObjectItem(o1, "asymptotic")), "t = %g s: not asymptotic",
+              q.t_out[k]);
+    cr_expect(tru <= X, "t = %g s: true error %g h2 over the requested %g", q.t_out[k], tru, X);
+    cr_expect(est >= tru / 3.0 && est <= 3.0 * tru,
+              "t = %g s: estimate %g h2, true %g h2 (ratio %.2f)", q.t_out[k], est, tru,
+              est / tru);
+  }
+  cJSON_Delete(j);
+  free(href);
+  sl_accuracy_destroy(&a);
+}
+
+static const char *bin_path(void)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  return b && b[0] ? b : "bin/softlevel";
+}
+
+static char *slurp(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  rewind(f);
+  char *s = malloc((size_t)n + 1);
+  size_t got = fread(s, 1, (size_t)n, f);
+  s[got] = '\0';
+  fclose(f);
+  return s;
+}
+
+/* `softlevel run` with accuracy: the log line, summary.json, deck.ini. */
+Test(accuracy, cli_log_line_and_summary, .timeout = 120)
+{
+  char dir[] = "/tmp/sl_test_acc_cli_XXXXXX";
+  cr_assert(mkdtemp(dir));
+  char *deck = deck_file(SHORT "[solver]\naccuracy = 1e-3\n");
+  char cmd[512];
+  snprintf(cmd, sizeof cmd, "%s run %s -o %s/r --force > %s/out 2> %s/err", bin_path(), deck,
+           dir, dir, dir);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  char path[256];
+  snprintf(path, sizeof path, "%s/out", dir);
+  char *out = slurp(path);
+  cr_assert(out);
+  cr_expect(strstr(out, "accuracy 0.001 h2: ") && strstr(out, "cells and rtol") &&
+                strstr(out, "estimated error: "),
+            "stdout: %s", out);
+  snprintf(path, sizeof path, "%s/r/summary.json", dir);
+  char *js = slurp(path);
+  cJSON *j = js ? cJSON_Parse(js) : NULL;
+  cr_assert(j, "summary.json");
+  const cJSON *acc = cJSON_GetObjectItem(j, "accuracy"), *es = cJSON_GetObjectItem(j, "error_estimate");
+  cr_assert(acc && es, "no accuracy/error_estimate in %s", js);
+  double cells = cJSON_GetObjectItem(cJSON_GetObjectItem(j, "grid"), "cells")->valuedouble;
+  cr_expect_eq(cJSON_GetObjectItem(acc, "cells")->valuedouble, cells);
+  cr_expect_eq(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "parameters"), "rtol")->valuedouble,
+               cJSON_GetObjectItem(acc, "rtol")->valuedouble);
+  cr_expect(cJSON_IsString(cJSON_GetObjectItem(acc, "why")));
+  const cJSON *outs = cJSON_GetObjectItem(es, "outputs");
+  cr_expect_eq(cJSON_GetArraySize(outs), 3);
+  for (int k = 0; k < cJSON_GetArraySize(outs); k++) {
+    const cJSON *o = cJSON_GetArrayItem(outs, k);
+    double e = cJSON_GetObjectItem(o, "error_h2")->valuedouble;
+    double g = cJSON_GetObjectItem(o, "grid_h2")->valuedouble;
+    double q = cJSON_GetObjectItem(o, "order")->valuedouble;
+    cr_expect(e > 0 && e < 1e-2 && isfinite(g) && g >= 0, "output %d: %g, grid %g", k, e, g);
+    cr_expect(q > 0 && q < 10, "order %g", q);
+  }
+  /* deck.ini: the chosen cells and rtol, accuracy as a comment */
+  snprintf(path, sizeof path, "%s/r/deck.ini", dir);
+  char *ini = slurp(path);
+  cr_assert(ini);
+  char want[64];
+  snprintf(want, sizeof want, "cells     = %.0f  # chosen for [solver] accuracy", cells);
+  cr_expect(strstr(ini, want) && strstr(ini, "# accuracy  = 0.001"), "deck.ini: %s", ini);
+  static sl_params back;
+  cr_expect_eq(sl_deck_load(path, &back), SL_OK, "%s", sl_error_message());
+  cr_expect(isnan(back.accuracy) && back.cells == (long)cells && !back.rtol_auto);
+  free(ini);
+  free(js);
+  cJSON_Delete(j);
+  free(out);
+  unlink(deck);
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  cr_expect_eq(system(cmd), 0);
+}
+
+Test(accuracy, cli_estimate_flag, .timeout = 120)
+{
+  char dir[] = "/tmp/sl_test_acc_est_XXXXXX";
+  cr_assert(mkdtemp(dir));
+  char *deck = deck_file(SHORT "[grid]\ncells = 1000\n");
+  char cmd[512];
+  /* 1000 cells: not divisible by 16, refused before anything is written */
+  snprintf(cmd, sizeof cmd, "%s run %s -o %s/r -q --estimate 2> %s/err", bin_path(), deck, dir,
+           dir);
+  int st = system(cmd);
+  cr_expect(WIFEXITED(st) && WEXITSTATUS(st) == 2, "status %d", st);
+  char path[256];
+  snprintf(path, sizeof path, "%s/err", dir);
+  char *err = slurp(path);
+  cr_expect(err && strstr(err, "--estimate needs [grid] cells divisible by 16"), "%s", err);
+  free(err);
+  snprintf(path, sizeof path, "%s/r", dir);
+  cr_expect(access(path, F_OK) != 0, "the output directory was made");
+  snprintf(cmd, sizeof cmd, "%s run %s --set grid.cells=1024 -o %s/r -q --force --estimate",
+           bin_path(), deck, dir);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  snprintf(path, sizeof path, "%s/r/summary.json", dir);
+  char *js = slurp(path);
+  cJSON *j = js ? cJSON_Parse(js) : NULL;
+  cr_assert(j);
+  cr_expect(!cJSON_GetObjectItem(j, "accuracy"));
+  const cJSON *es = cJSON_GetObjectItem(j, "error_estimate");
+  cr_assert(es);
+  cr_expect_eq(cJSON_GetArraySize(cJSON_GetObjectItem(es, "outputs")), 3);
+  cr_expect_eq(cJSON_GetArrayItem(cJSON_GetObjectItem(es, "cells"), 0)->valuedouble, 128.0);
+  cJSON_Delete(j);
+  free(js);
+  unlink(deck);
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  cr_expect_eq(system(cmd), 0);
+}
