@@ -81,6 +81,16 @@ clean:
 verify: $(BIN)/softlevel
 	bash tests/verify/verify.sh
 
+# The error estimate of [solver] accuracy against the true error (not part of
+# `make test`, which has a small version; about 3 minutes here): runs of
+# inputs/paper_fig5.deck and two hard decks with accuracy, each against a run
+# on 8x its cells at rtol 1e-10; fails unless every estimate is within a factor
+# of 3 of the true error and the true error meets the accuracy.  Writes
+# output/verify/accuracy.md.  ACC_CASES="deck:X ..." chooses the cases.
+.PHONY: verify-accuracy
+verify-accuracy: $(BIN)/softlevel
+	ACC_CASES='$(ACC_CASES)' bash tests/verify/accuracy.sh
+
 # The paper regenerated (not part of `make test`; a few minutes on 2 cores): every deck and
 # sweep of inputs/paper/ through `softlevel sweep --jobs 2`, the figures docs/paper/*.png and
 # docs/paper.md, written from the runs (docs/paper/gen.sh; runs in build/paper/).

@@ -104,12 +104,8 @@ typedef struct sl_params {
 /* Derived quantities. */
 static inline double sl_params_h0(const sl_params *p) { return p->h1 + 0.5 * p->h2; }
 
-/* The order of the spatial discretisation (2 until [grid] order lands). */
-static inline int sl_params_order(const sl_params *p)
-{
-  (void)p;
-  return 2;
-}
+/* The order of the spatial discretisation, [grid] order: 2 or 4. */
+static inline int sl_params_order(const sl_params *p) { return p->order == 4 ? 4 : 2; }
 
 /* The k-th (0 <= k < series_count) series.csv-only time, s. */
 static inline double sl_params_series_time(const sl_params *p, long k)

@@ -3,8 +3,12 @@
  * error estimate (sl_accuracy.h; README: Accuracy; docs/accuracy.md).
  *
  * Errors are max over x of |h - h_exact| at each output time, in units of
- * h2.  h is a cell average, and so is its restriction R to a grid of half
- * the cells (the average of each pair of cells: exact for cell averages).
+ * h2.  h is compared as cell averages, whose restriction R to a grid of half
+ * the cells is exact (the average of each pair of cells): the profiles of
+ * order 2 are cell averages, those of order 4 point values at the centres,
+ * turned back into averages by sl_stencil_to_averages (the exact inverse of
+ * what the writer did; an error in averages and in point values differ by
+ * dx^2/24 times its second difference, a relative O(dx^2)).
  *
  * The estimate of a run h_N of N cells at rtol: three runs at rtol/TIGHT on
  * N/8, N/4 and N/2 cells (their time error a tenth of the run's or less).
@@ -71,6 +75,7 @@
 
 #include "sl_deck.h"
 #include "sl_error.h"
+#include "sl_stencil.h"
 
 #define Q_MIN 1.0 /* observed orders held in [Q_MIN, order + 2] */
 #define REUSE_COST 2.1 /* a run of N plus its estimate runs (N/8..N/2 at rtol/TIGHT), in runs of N */
@@ -119,7 +124,18 @@ static void run_free(grid_run *g)
   g->h = NULL;
 }
 
-/* p's physics on n cells at rtol, in-process; h at every output time. */
+/* The outputs of g (point values with order 4) as cell averages, in place. */
+static int to_averages(const sl_params *p, grid_run *g)
+{
+  for (size_t k = 0; k < p->n_outputs; k++)
+    if (sl_stencil_to_averages(p->order, g->h + k * (size_t)g->n, g->h + k * (size_t)g->n,
+                               g->n) < 0)
+      SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  return SL_OK;
+}
+
+/* p's physics on n cells at rtol, in-process; h at every output time, as
+ * cell averages. */
 static int run_grid(const sl_params *p, long n, double rtol, grid_run *g)
 {
   sl_params *q = malloc(sizeof *q);
@@ -148,6 +164,7 @@ static int run_grid(const sl_params *p, long n, double rtol, grid_run *g)
     return sl_error_set(rc, __FILE__, __LINE__, __func__,
                         "the error estimate's run on %ld cells at rtol %.3g failed: %s", n,
                         rtol, sl_error_message());
+  if (rc == SL_OK) rc = to_averages(p, g);
   return rc;
 }
 
@@ -425,6 +442,7 @@ static int finish_hook(void *ud, const sl_params *p, sl_run_info *info)
   sl_accuracy *a = ud;
   const double h2 = p->h2, qmax = qmax_of(p);
   grid_run fin = {p->cells, p->rtol, a->h_final, 0.0};
+  SL_TRY(to_averages(p, &fin));
   cJSON *root = cJSON_CreateObject();
   int bad = !root;
   if (a->planned && root) {

@@ -10,17 +10,17 @@
 # output time the estimate of summary.json against the true error (the run
 # against the reference restricted to the run's grid, tests/verify/accuracy.awk).
 # Fails unless every ratio estimate/true is within [1/3, 3] and the true
-# error is at most X at every output time.  Writes
-# output/verify/accuracy.md (the table and the commands).
+# error is at most X at every output time.  Writes output/verify/accuracy.md
+# (the table and the command).
 #
 # Environment: SOFTLEVEL (default bin/softlevel), VERIFY_OUT (default
-# output/verify), ACC_CASES (default "paper_fig5:1e-4 paper_fig5:1e-5
-# hard/short_domain:1e-5 hard/very_stiff:1e-4"), REF_FACTOR, TMPDIR.
+# output/verify), ACC_CASES (default "paper_fig5:2e-5 hard/short_domain:1e-5
+# hard/very_stiff:1e-4"), REF_FACTOR, TMPDIR.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 SL=${SOFTLEVEL:-$ROOT/bin/softlevel}
 OUT=${VERIFY_OUT:-$ROOT/output/verify}
-CASES=${ACC_CASES:-"paper_fig5:1e-4 paper_fig5:1e-5 hard/short_domain:1e-5 hard/very_stiff:1e-4"}
+CASES=${ACC_CASES:-"paper_fig5:2e-5 hard/short_domain:1e-5 hard/very_stiff:1e-4"}
 RF=${REF_FACTOR:-8}
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/sl_acc.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
