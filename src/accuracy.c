@@ -162,7 +162,7 @@ static int run_grid(const sl_params *p, long n, double rtol, grid_run *g)
   free(q);
   if (rc == SL_ERR_SOLVER)
     return sl_error_set(rc, __FILE__, __LINE__, __func__,
-                        "the error estimate's run on %ld cells at rtol %.3g failed: %s", n,
+                        "a pilot or error-estimate run (%ld cells, rtol %.3g) failed: %s", n,
                         rtol, sl_error_message());
   if (rc == SL_OK) rc = to_averages(p, g);
   return rc;
@@ -350,11 +350,12 @@ const char *sl_accuracy_line(const sl_accuracy *a) { return a ? a->line : ""; }
 
 double sl_accuracy_max_estimate(const sl_accuracy *a) { return a ? a->max_est : NAN; }
 
+/* As summary.json writes numbers (%.17g; null for NaN). */
 static cJSON *num(double v)
 {
   if (!isfinite(v)) return cJSON_CreateNull();
   char t[40];
-  snprintf(t, sizeof t, "%.6g", v);
+  sl_output_format_g17(t, v);
   return cJSON_CreateRaw(t);
 }
 

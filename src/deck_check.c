@@ -349,20 +349,28 @@ void deck_apply(const ctx *c, sl_params *p)
  * w1 = 0.53 (gamma h0^3 t1/eta)^(1/4) is smallest, and falls as
  *     E_grid = C (dx/w1)^q,   dx = (xmax - xmin)/cells,
  * with the observed order q = 2.25 of the second-order scheme (2.17, 2.25,
- * 2.25 from 512 to 4096 cells on inputs/paper_fig5.deck).  C, at 2048 or
- * 4096 cells (in the asymptotic range), with q = 2.25: paper_fig5 3.7e-3,
- * hard/short_domain 3.8e-3, hard/very_stiff 6.9e-3, hard/very_soft 5.1e-4;
+ * 2.25 from 512 to 4096 cells on inputs/paper_fig5.deck).  C at 4096 cells
+ * (in the asymptotic range), with q = 2.25: paper_fig5 3.7e-3,
+ * hard/short_domain 3.5e-3, hard/very_stiff 8.0e-3, hard/very_soft 5.1e-4;
  * the rule takes the smallest, so that on every one of them the rule's
- * rtol is at most 3 x its grid error.  CVODE's error at the output times is
- * 0.01 to 0.5 rtol (measured against rtol 1e-11 on the same grid, 2048 and
- * 8192 cells), so rtol = 3 E_grid keeps the time error at or below the grid
+ * rtol is at most 3 x its grid error.  Order 4 (same runs, point values
+ * compared at the centres): from the sharp step it converges at about
+ * order 2 on the hard decks from 1024 to 4096 cells (short_domain 1.99,
+ * 1.85; very_soft 1.53, 2.10; very_stiff 2.13, 1.96; paper_fig5 4.16,
+ * 3.25), so its law has q = 2, and C at 4096 cells: paper_fig5 3.7e-5,
+ * short_domain 4.3e-5, very_soft 3.9e-5, very_stiff 8.9e-4; the smallest
+ * again.  CVODE's error at the output times is 0.01 to 0.5 rtol on
+ * paper_fig5, short_domain and very_soft and up to 1.8 rtol on very_stiff
+ * (against rtol 1e-11 on the same grid, 2048 and 8192 cells, rtol 1e-3 to
+ * 1e-8), so rtol = 3 E_grid keeps the time error at or below the grid
+ * error on each (very_stiff: its C is 16 x the rule's, 3 x 1.8/16 = 0.34)
  * error (paper_fig5 at 2048 cells: rtol 2.0e-4, E_grid 4.8e-4; the issue's
  * 1e-3 there took 0.068 s against 0.140 s at 1e-6 for the same total
  * error).  The result is held in [RTOL_AUTO_MIN, RTOL_AUTO_MAX]: below
  * 1e-10 CVODE's own round-off dominates, and above 1e-3 (a first output the
  * grid does not resolve, dx > w1) the later, resolved outputs would carry a
- * time error of up to 5e-4 h2.  The constants are measured by
- * build/meas-style runs described in docs/accuracy.md. */
+ * time error of up to 5e-4 h2.  The measurements: tests/verify/grid_law.sh
+ * (docs/accuracy.md has its tables). */
 #define RTOL_AUTO_FACTOR 3.0 /* rtol over the expected grid error */
 #define RTOL_AUTO_MIN 1e-10
 #define RTOL_AUTO_MAX 1e-3
@@ -375,6 +383,7 @@ typedef struct {
 
 static const grid_error_law grid_error_laws[] = {
     {2, 2.25, 5.1e-4},
+    {4, 2.0, 3.7e-5},
 };
 
 double sl_deck_grid_error(const sl_params *p, double *q_out)

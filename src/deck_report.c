@@ -93,6 +93,11 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
               indent);
       continue;
     }
+    if (d == &deck_keys[K("solver", "rtol")] && p->rtol_auto && acc && !p->planned) {
+      fprintf(f, "%s%-9s = auto  # chosen by [solver] accuracy when the run starts\n", indent,
+              d->key);
+      continue;
+    }
     if (d == &deck_keys[K("solver", "rtol")] && p->rtol_auto) {
       snprintf(num, sizeof num, "%.3g", p->rtol);
       fprintf(f, "%s%-9s = auto  # %s for %ld cells: 3 x the expected grid error (README: "

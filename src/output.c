@@ -623,6 +623,31 @@ static int add_str(cJSON *obj, const char *name, const char *s)
   return 0;
 }
 
+/* Every number below item as our own %.17g raw text (json_num): cJSON's
+ * parser reads them exactly, its printer would not write them back so.
+ * Returns -1 when out of memory. */
+static int numbers_raw(cJSON *item)
+{
+  for (cJSON *c = item->child; c; c = c->next) {
+    if (cJSON_IsNumber(c)) {
+      cJSON *r = json_num(c->valuedouble);
+      /* the member's name moves to the replacement (ViaPointer keeps none) */
+      if (r && c->string && !(r->string = strdup(c->string))) {
+        cJSON_Delete(r);
+        return -1;
+      }
+      if (!r || !cJSON_ReplaceItemViaPointer(item, c, r)) {
+        cJSON_Delete(r);
+        return -1;
+      }
+      c = r;
+    } else if (numbers_raw(c) < 0) {
+      return -1;
+    }
+  }
+  return 0;
+}
+
 /* Build the summary; NULL when cJSON runs out of memory. */
 static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
 {
@@ -747,7 +772,7 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   if (info->extra_json) {
     /* members made by another module (sl_accuracy), moved over whole */
     cJSON *x = cJSON_Parse(info->extra_json);
-    if (!x) bad = 1;
+    if (!x || numbers_raw(x) < 0) bad = 1;
     while (x && x->child) {
       cJSON *m = cJSON_DetachItemViaPointer(x, x->child);
       if (!cJSON_AddItemToObject(root, m->string, m)) {

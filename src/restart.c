@@ -392,11 +392,13 @@ static int next_line(const char **s, const char **b, const char **e)
 }
 
 /* The value of a "key = value" line (or the whole continuation line),
- * without the blanks around it, into out. */
+ * without the blanks around it and a trailing '#' comment, into out. */
 static void value_of(const char *b, const char *e, char *out, size_t cap)
 {
   const char *eq = memchr(b, '=', (size_t)(e - b));
   const char *v = eq ? eq + 1 : b;
+  const char *hash = memchr(v, '#', (size_t)(e - v)); /* rtol = auto's comment */
+  if (hash) e = hash;
   while (v < e && (*v == ' ' || *v == '\t')) v++;
   while (e > v && (e[-1] == ' ' || e[-1] == '\t')) e--;
   snprintf(out, cap, "%.*s", (int)(e - v), v);

@@ -349,7 +349,7 @@ Test(accuracy, cli_estimate_flag, .timeout = 120)
   free(err);
   snprintf(path, sizeof path, "%s/r", dir);
   cr_expect(access(path, F_OK) != 0, "the output directory was made");
-  snprintf(cmd, sizeof cmd, "%s run %s --set grid.cells=1024 -o %s/r -q --force --estimate",
+  snprintf(cmd, sizeof cmd, "%s run %s --set grid.cells=1024 -o %s/r -q --force --estimate 2>/dev/null",
            bin_path(), deck, dir);
   cr_assert_eq(system(cmd), 0, "%s", cmd);
   snprintf(path, sizeof path, "%s/r/summary.json", dir);

@@ -1106,7 +1106,8 @@ Test(cli, file_size_limit_keeps_completed_outputs_and_says_failed)
   char *tmp = make_tmpdir();
   char *deck = join(tmp, "d.deck"), *out = join(tmp, "out"), *ref = join(tmp, "ref");
   char *so = join(tmp, "so.txt"), *se = join(tmp, "se.txt");
-  small_deck(deck, "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 6\n");
+  /* rtol given (auto is 1e-3 on 256 cells): the resumed run agrees to it */
+  small_deck(deck, "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 6\n[solver]\nrtol = 1e-6\n");
   /* the size of one snapshot, from a complete run */
   cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", ref, "-q")), 0);
   char *rp = join(ref, "profiles.csv");
@@ -1468,7 +1469,7 @@ Test(cli, resume_refusals_exit_2_and_touch_nothing)
 {
   char *tmp = make_tmpdir();
   char *deck = join(tmp, "s.deck"), *other = join(tmp, "o.deck"), *out = join(tmp, "out");
-  small_deck(deck, "[time]\noutputs = 1 s, 10 s\n");
+  small_deck(deck, "[time]\noutputs = 1 s, 10 s\n[solver]\nrtol = 1e-6\n");
   small_deck(other, "[time]\noutputs = 1 s, 10 s\n[solver]\nrtol = 1e-7\n");
   cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", out, "-q")), 0);
   char *sj = join(out, "summary.json"), *pf = join(out, "profiles.csv");

@@ -732,8 +732,9 @@ Test(initial, afm_example_deck)
 }
 
 /* shape = restart: a run continued from its own output at 100 s reproduces
- * the uninterrupted run at the later times to 1e-5 h2 (rtol 1e-6, the
- * deck's default; measured 8.4e-8 and 9.7e-8 h2 at 1000 s and 1e4 s); its
+ * the uninterrupted run at the later times to 1e-5 h2 (rtol 1e-6, given:
+ * rtol = auto is 1e-3 on 512 cells; measured 8.4e-8 and 9.7e-8 h2 at 1000 s
+ * and 1e4 s); its
  * first block, the state read back at 100 s, agrees to the read-back's
  * rounding (4.4e-16 h2 measured; 1e-14 asked); the restarted result starts
  * at 100 s and measures in h2. */
@@ -742,7 +743,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   char *dir = make_dir();
   char path[4200], out[4200], deck[2048];
   const char *common = FILM_DECK ELASTIC_DECK "[grid]\ncells = 512\n"
-      "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s\n";
+      "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s\n[solver]\nrtol = 1e-6\n";
   /* the uninterrupted run, kept in dir/full */
   snprintf(path, sizeof path, "%s/full.deck", dir);
   FILE *f = fopen(path, "w");

@@ -532,7 +532,8 @@ Test(series, resume_with_a_dense_series, .timeout = 120)
   sl_params p;
   snprintf(text, sizeof text, FIG5, "mu = 25 kPa\ns0 = 2 um", 256L,
            "outputs = 1 s, 100 s, 1e4 s\nseries_first = 0.5 s\nseries_last = 1e4 s\n"
-           "series_count = 40");
+           "series_count = 40\n[solver]\nrtol = 1e-6"); /* not auto: the continuation agrees
+                                                      to the tolerances */
   run_into(text, 0, dir, &p);
   table *whole = malloc(sizeof *whole), *res = malloc(sizeof *res);
   cr_assert(whole && res);
