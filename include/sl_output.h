@@ -83,6 +83,10 @@ typedef struct sl_run_info {
   long peak_rss_kb;     /* getrusage ru_maxrss */
   int has_stats;        /* 1 when stats below are meaningful (run) */
   sl_solver_stats stats;
+  long layer_cells;     /* the initial layer's fine grid (driver.c), 0: none */
+  double layer_t_s;     /* s, its end */
+  double layer_wall_s;  /* s, its wall time */
+  sl_solver_stats layer;/* its solver's counters */
 } sl_run_info;
 
 typedef struct sl_writer sl_writer;

@@ -71,6 +71,7 @@ typedef struct sl_params {
   double xmin, xmax; /* m */
   long cells;
   int order;         /* 2 or 4: the finite-volume scheme (sl_stencil.h) */
+  int layer_refine;  /* order 4 from a step: the initial layer's refinement, 1 = none (driver.c) */
 
   /* [time] */
   size_t n_outputs;

@@ -128,15 +128,23 @@ void deck_cross_checks(ctx *c)
          "xmax = '%s'", txmin, txmax);
   else
     initial_checks(c, xmin, xmax, txmin, txmax, gl);
+  /* [grid] order and the fourth-order scheme's limits */
   int kord = K("grid", "order"), kws = K("model", "wall_shear");
-  if (c->seen[kord] && c->ival[kord] != 2 && c->ival[kord] != 4)
+  int kly = K("grid", "initial_layer"), ksh = K("initial", "shape");
+  long ord = c->seen[kord] ? c->ival[kord] : (long)deck_keys[kord].def;
+  const char *dflt = c->seen[kord] ? "" : " (the default)";
+  if (ord != 2 && ord != 4)
     deck_fail(c, c->seen[kord], "[grid] order: expected 2 or 4, got '%s'", c->given[kord]);
-  else if ((c->seen[kord] ? c->ival[kord] : (long)deck_keys[kord].def) == 4 && c->seen[kws] &&
-           c->choice[kws] != SL_WALL_SHEAR_OFF)
+  else if (ord == 4 && c->seen[kws] && c->choice[kws] != SL_WALL_SHEAR_OFF)
     deck_fail(c, later(c->seen[kws], c->seen[kord]),
          "[model] wall_shear = %s: expected [grid] order = 2 with the wall shear (the "
-         "fourth-order scheme has no wall shear yet), got order = 4%s", c->given[kws],
-         c->seen[kord] ? "" : " (the default)");
+         "fourth-order scheme has no wall shear yet), got order = 4%s", c->given[kws], dflt);
+  if (c->seen[kly] && c->ival[kly] > 1 &&
+      (ord != 4 || (c->seen[ksh] && c->choice[ksh] != SL_INITIAL_STEP)))
+    deck_fail(c, c->seen[kly],
+         "[grid] initial_layer = %s: expected only with order = 4 and shape = step (it is the "
+         "fourth-order start of the sharp step), got order = %ld%s, shape = %s", c->given[kly],
+         ord, dflt, c->seen[ksh] ? c->given[ksh] : "step");
 
   /* [time] */
   int kout = K("time", "outputs"), kfirst = K("time", "first"), klast = K("time", "last"),

@@ -78,6 +78,9 @@ const key_def deck_keys[] = {
    ST_LONG, OFF(cells), "number of finite-volume cells"},
   {"grid", "order", K_INT, "", REQ_NO, 2, "2", 2, 4, 0, 0, NULL, ST_INT, OFF(order),
    "order of the finite-volume scheme: 2 or 4 (sl_stencil.h)"},
+  {"grid", "initial_layer", K_INT, "", REQ_NO, 1, "1 (none)", 1, 16, 0, 0, NULL, ST_INT,
+   OFF(layer_refine),
+   "order 4 from a step: run the first instants on a grid this many times finer (README)"},
 
   {"time", "outputs", K_TIMES, "s", REQ_TIME, 0, "required (or first/last/count)",
    0, INF, 1, 1, NULL, ST_NONE, 0,

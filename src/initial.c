@@ -91,9 +91,9 @@ static void step(const sl_params *p, const sl_grid *g, double *Delta)
  *   c_0 = -h2/2 + h2 (xmax - s)/L,  c_m = -(h2/L) sin(lambda_m (s - xmin))/lambda_m,
  * and a cell average multiplies mode m by sinc(theta/2), theta = pi m/N.
  * The mean (c_0) is the step's exactly, so is the mass.  The cut series
- * rings (Gibbs, at most 9 % of h2 next to the step); the thickness stays
- * positive whenever h1 > 0.09 h2 (checked: the film must be thicker than
- * zero in every cell). */
+ * rings (Gibbs: the series overshoots by 9 % of h2, its cell averages by
+ * 1.6 % on the default deck); the thickness must stay positive in every
+ * cell (checked). */
 static int step_modes(const sl_params *p, const sl_grid *g, double *Delta)
 {
   long n = g->n;
@@ -114,9 +114,10 @@ static int step_modes(const sl_params *p, const sl_grid *g, double *Delta)
   fftw_free(c);
   for (long i = 0; i < n; i++)
     if (!(p->h1 + 0.5 * p->h2 + Delta[i] > 0.0))
-      SL_ERROR(SL_ERR_DECK, "%s: the fourth-order start of the step rings below zero "
-               "thickness (h1 = %g m is less than 9 %% of h2 = %g m): use [grid] order = 2",
-               p->deck_path, p->h1, p->h2);
+      SL_ERROR(SL_ERR_DECK, "%s: the fourth-order start of the step (its cosine series cut at "
+               "%ld modes) rings below zero thickness in cell %ld next to the step: h1 = %g m is "
+               "too thin beside h2 = %g m for it; use [grid] order = 2", p->deck_path, n, i,
+               p->h1, p->h2);
   return SL_OK;
 }
 

@@ -744,6 +744,23 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
                                          : NAN);
     }
   }
+  if (info->layer_cells > 0) { /* the initial layer of the fourth-order scheme (driver.c) */
+    const sl_solver_stats *s = &info->layer;
+    cJSON *ly = cJSON_AddObjectToObject(root, "initial_layer");
+    if (!ly) bad = 1;
+    else {
+      bad |= add_num(ly, "cells", (double)info->layer_cells);
+      bad |= add_num(ly, "t_end_s", info->layer_t_s);
+      bad |= add_num(ly, "steps", (double)s->steps);
+      bad |= add_num(ly, "rhs_evals", (double)s->rhs_evals);
+      bad |= add_num(ly, "newton_iters", (double)s->newton_iters);
+      bad |= add_num(ly, "krylov_iters", (double)s->krylov_iters);
+      bad |= add_num(ly, "prec_setups", (double)s->prec_setups);
+      bad |= add_num(ly, "err_test_fails", (double)s->err_test_fails);
+      bad |= add_num(ly, "newton_conv_fails", (double)s->newton_conv_fails);
+      bad |= add_num(ly, "wall_s", info->layer_wall_s);
+    }
+  }
   if (bad) {
     cJSON_Delete(root);
     return NULL;

@@ -279,3 +279,66 @@ Test(verify, nonlinear_mass_conservation)
   cr_assert(vmax <= 1e-12, "volume drifts by %.3e relative", vmax);
   work_remove(&w);
 }
+
+/* [grid] order = 4, linearised elastic model on +-20 um: self-convergence of
+ * h and delta at 100 s and 1000 s from the sharp step (its alias-free start)
+ * on 512, 1024 and 2048 cells.  The finer profile is brought to the coarser
+ * centres by the 4-point interpolation of point values (a coarse centre is
+ * a fine face); the ratio of successive differences gives the order
+ * (measured 3.9: differences 5.9e-5 and 3.9e-6 h2).  The exact linear
+ * solution is not the reference here: on +-20 um its domain-end floor,
+ * ~1.7e-5 h2, is above the fourth-order error of 2048 cells. */
+static double *order4_run(long cells, long *rows)
+{
+  workdir w;
+  work_make(&w);
+  FILE *f = fopen(w.deck, "w");
+  cr_assert(f);
+  fprintf(f, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+             "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[model]\nmobility = linear\ndrag = linear\n"
+             "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = %ld\norder = 4\n"
+             "[time]\noutputs = 100 s, 1000 s\n[solver]\nrtol = 1e-10\n", cells);
+  cr_assert(fclose(f) == 0);
+  static sl_params p;
+  run_deck(&w, &p);
+  double *v = malloc(2 * 2 * (size_t)cells * sizeof *v), *x = malloc((size_t)cells * sizeof *x);
+  cr_assert(v && x);
+  const double ts[] = {100.0, 1000.0};
+  for (int k = 0; k < 2; k++) /* h then delta, per time */
+    cr_assert(read_profile(w.out, ts[k], cells, x, v + (2 * k) * cells, v + (2 * k + 1) * cells) ==
+              cells);
+  free(x);
+  work_remove(&w);
+  *rows = cells;
+  return v;
+}
+
+/* max |coarse - fine at the coarse centres| / h2 over the 4 fields. */
+static double order4_difference(const double *c, long nc, const double *f, long nf)
+{
+  double e = 0.0;
+  for (int q = 0; q < 4; q++)
+    for (long i = 0; i < nc; i++) {
+      const double *g = f + q * nf;
+      long j = 2 * i + 1; /* fine cells j-1, j meet at the coarse centre */
+#define AT(k) g[(k) < 0 ? -1 - (k) : (k) >= nf ? 2 * nf - 1 - (k) : (k)]
+      double v = (-AT(j - 2) + 9.0 * (AT(j - 1) + AT(j)) - AT(j + 1)) / 16.0;
+#undef AT
+      e = fmax(e, fabs(c[q * nc + i] - v) / 120e-9);
+    }
+  return e;
+}
+
+Test(verify, order_4_linearised_fourth_order)
+{
+  long n1, n2, n3;
+  double *a = order4_run(512, &n1), *b = order4_run(1024, &n2), *c = order4_run(2048, &n3);
+  double d1 = order4_difference(a, n1, b, n2), d2 = order4_difference(b, n2, c, n3);
+  double order = log2(d1 / d2);
+  cr_log_info("order 4: differences %.4e, %.4e h2, order %.3f", d1, d2, order);
+  cr_assert(order >= 3.6 && order <= 4.4, "observed order %.3f (differences %.4e, %.4e h2)",
+            order, d1, d2);
+  free(a);
+  free(b);
+  free(c);
+}
