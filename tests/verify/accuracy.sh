@@ -15,13 +15,15 @@
 #
 # Environment: SOFTLEVEL (default bin/softlevel), VERIFY_OUT (default
 # output/verify), ACC_CASES (default "paper_fig5:2e-5 hard/short_domain:1e-5
-# hard/very_stiff:1e-4"), REF_FACTOR, TMPDIR.
+# hard/very_stiff:1e-4"), ACC_ORDER ([grid] order of every run, default 2),
+# REF_FACTOR, TMPDIR.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 SL=${SOFTLEVEL:-$ROOT/bin/softlevel}
 OUT=${VERIFY_OUT:-$ROOT/output/verify}
 CASES=${ACC_CASES:-"paper_fig5:2e-5 hard/short_domain:1e-5 hard/very_stiff:1e-4"}
 RF=${REF_FACTOR:-8}
+ORD=${ACC_ORDER:-2}
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/sl_acc.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 [ -x "$SL" ] || { echo "accuracy: $SL not built (make)" >&2; exit 1; }
@@ -30,7 +32,7 @@ MD=$OUT/accuracy.md.tmp
 {
   echo "# The error estimate against the true error"
   echo
-  echo "Written by tests/verify/accuracy.sh (make verify-accuracy). Reference: $RF x the"
+  echo "Written by tests/verify/accuracy.sh (make verify-accuracy), [grid] order $ORD. Reference: $RF x the"
   echo "chosen cells at rtol 1e-10; true = max over x of |h - R h_ref| / h2."
   echo
   echo "| deck | X (h2) | cells | rtol | t (s) | estimate (h2) | true (h2) | estimate/true |"
@@ -41,10 +43,12 @@ for c in $CASES; do
   d=${c%%:*}; X=${c##*:}; deck=$ROOT/inputs/$d.deck; n=$(basename "$d")
   h2=$("$SL" check "$deck" | awk '/^\[film\]/ { s = 1 } s && $1 == "h2" { print $3; exit }')
   run=$WORK/$n.$X
-  "$SL" run "$deck" --set solver.accuracy="$X" -o "$run" -q --force 2>/dev/null
+  "$SL" run "$deck" --set grid.order="$ORD" --set solver.accuracy="$X" -o "$run" -q --force \
+    2>/dev/null
   cells=$(awk '/"accuracy"/ { a = 1 } a && /"cells"/ { gsub(/[^0-9]/, "", $2); print $2; exit }' "$run/summary.json")
   rtol=$(awk '/"accuracy"/ { a = 1 } a && /"rtol"/ { gsub(/[^0-9.eE+-]/, "", $2); print $2; exit }' "$run/summary.json")
-  "$SL" run "$deck" --set grid.cells=$((cells * RF)) --set solver.rtol=1e-10 -o "$WORK/$n.$X.ref" \
+  "$SL" run "$deck" --set grid.order="$ORD" --set grid.cells=$((cells * RF)) --set solver.rtol=1e-10 \
+    -o "$WORK/$n.$X.ref" \
     -q --force 2>/dev/null
   while read -r t est tru ratio; do
     ok=$(awk -v r="$ratio" -v e="$tru" -v x="$X" 'BEGIN { print (r >= 1/3 && r <= 3 && e <= x) ? "" : " **FAIL**" }')
