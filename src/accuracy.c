@@ -17,8 +17,8 @@
  *   q = log2(max|D_lo| / max|D_hi|)                 the observed order,
  * held in [Q_MIN, order + 2], and
  * "asymptotic" in the summary when q was inside it and the N/8 grid resolves
- * the first output's levelling width w1 (dx <= w1; otherwise the estimate
- * is a guess: 256 cells, dx = 3.2 w1, on the default deck give order 1.3), and
+ * the first output's levelling width w1 (resolving_dx; otherwise the
+ * estimate is a guess), and
  *   e_{N/2} = -D_hi/(2^q - 1),   u = h_{N/2} + P D_hi/(2^q - 1)
  * the extrapolated solution on the N/2 grid (P: linear interpolation of
  * D_hi's cell values to the cells of N/2, second order, D_hi being smooth).
@@ -40,16 +40,14 @@
  *   pilots. N0, 2 N0, 4 N0 cells at rtol0/TIGHT and N0 at rtol0 = Xt/0.5
  *           (0.5: the upper end of CVODE's error per rtol on the default
  *           deck).  N0 is the larger of the cells that resolve the first
- *           output's levelling width (dx = w1: coarser grids are far from
- *           the asymptotic range, 256 cells on the default deck, dx = 3.2
- *           w1, show order 1.3; 826 cells, dx = w1, 1.9) and an eighth of
- *           the cells the law of rtol = auto (sl_deck_grid_error) predicts
- *           for Xg.
+ *           output's levelling width (resolving_dx: dx = w1, w1/2 with order
+ *           4) and an eighth of the cells the law of rtol = auto
+ *           (sl_deck_grid_error) predicts for Xg.
  *   choice. At each output time the pilots' order q_k and the grid error
  *           e_k of 4 N0 (Richardson, as above) give N_k = 4 N0 (e_k/Xg)^(1/q_k);
- *           N = max N_k, and at least 8 times the cells with dx = w1, so that
- *           the estimate's coarsest grid N/8 resolves the first output (an
- *           X that fewer cells would meet gets a more accurate run).  The pilots' time error per rtol c (N0 at rtol0
+ *           N = max N_k, and at least 8 times the cells with resolving_dx, so
+ *           that the estimate's coarsest grid N/8 resolves the first output
+ *           (an X that fewer cells would meet gets a more accurate run).  The pilots' time error per rtol c (N0 at rtol0
  *           against rtol0/TIGHT) gives rtol = Xt/c (held in [rtol0/30,
  *           3 rtol0]).  When 8 N0 meets X and costs no more than N and its
  *           estimate runs (N <= 8 N0 <= 2.1 N) and rtol >= rtol0, the run is 8 N0
@@ -103,7 +101,7 @@ struct sl_accuracy {
   double c_time;                     /* measured time error per rtol */
   grid_run est[3];                   /* N/8, N/4, N/2 at rtol/TIGHT */
   int est_from_pilots;
-  int resolved; /* the estimate's N/8 grid has dx <= w1 */
+  int resolved; /* the estimate's N/8 grid resolves w1 (resolves()) */
   double *h_final;  /* n_outputs x N */
   double max_est;   /* h2 */
   double cpu_s;     /* the pilots and the estimate runs */
@@ -208,10 +206,22 @@ static double richardson(const grid_run *g1, const grid_run *g2, const grid_run 
   return d_hi / (pow(2.0, qu) - 1.0);
 }
 
+/* The cell size, in levelling widths w1 of the first output, from which on
+ * the estimate's coarsest grid (and the pilots) are in the asymptotic range:
+ * order 2, dx = w1 (256 cells on the default deck, dx = 3.2 w1, show order
+ * 1.3; the estimate from 826 cells, dx = w1, is within 2.6x of the true
+ * error); order 4, dx = w1/2 (from dx = w1 the estimate at t1 was 8-9x the
+ * true error on paper_fig5 and hard/short_domain, from dx = w1/2 within
+ * 1.9x: the order still changes between the grids at dx = w1). */
+static double resolving_dx(const sl_params *p)
+{
+  return (sl_params_order(p) == 4 ? 0.5 : 1.0) * sl_deck_levelling_width(p, p->t_out[0]);
+}
+
 /* Does a grid of n cells resolve the first output's levelling width? */
 static int resolves(const sl_params *p, long n)
 {
-  return (p->xmax - p->xmin) / (double)n <= sl_deck_levelling_width(p, p->t_out[0]);
+  return (p->xmax - p->xmin) / (double)n <= resolving_dx(p) * (1.0 + 1e-12);
 }
 
 static double qmax_of(const sl_params *p) { return (double)sl_params_order(p) + 2.0; }
@@ -235,9 +245,9 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   a->Xg = X - a->Xt;
   a->rtol0 = fmax(1e-12, fmin(0.1, a->Xt / TIME_PER_RTOL));
   double L = p->xmax - p->xmin;
-  double w1 = sl_deck_levelling_width(p, p->t_out[0]);
+
   double n_law = 2048.0 * pow(e_law / a->Xg, 1.0 / q_law);
-  double floor_cells = ceil(L / w1); /* dx = w1 */
+  double floor_cells = ceil(L / resolving_dx(p)); /* dx = w1 (order 4: w1/2) */
   double n0 = fmax(32.0, fmax(floor_cells, ceil(n_law / 8.0)));
   if (8.0 * n0 > MAX_CELLS) n0 = MAX_CELLS / 8;
   long N0 = (long)n0 + (long)n0 % 2; /* even: see "parity" above */

@@ -39,6 +39,7 @@ for d in $DECKS; do
       -o "$WORK/$n.$N" -q --force 2>/dev/null
     # dx/w1 from the deck: (xmax - xmin)/N over 0.53 (gamma h0^3 t1/eta)^(1/4)
     r=$(echo "$chk" | awk -v N=$N '
+      $2 != "=" { next }  # the key lines only (not "gamma h0^3/eta = ...")
       $1 == "xmin" { a = $3 } $1 == "xmax" { b = $3 } $1 == "h1" { h1 = $3 } $1 == "h2" { h2 = $3 }
       $1 == "gamma" { g = $3 } $1 == "eta" { e = $3 } $1 == "outputs" { t = $3 + 0 }
       END { h0 = h1 + h2 / 2; print (b - a) / N / (0.53 * (g * h0 ^ 3 * t / e) ^ 0.25) }')
