@@ -43,8 +43,10 @@ int sl_accuracy_prepare(sl_accuracy **a, const sl_params *p);
  * runs were ("" when there is nothing to say). */
 const char *sl_accuracy_line(const sl_accuracy *a);
 
-/* o with the final run's hooks: its h goes to a's buffer, and the estimate
- * is put into info->extra_json before summary.json is written. */
+/* o with the final run's hooks: its h goes to a's buffer o->h_out (after
+ * the run: as cell averages, sl_stencil_to_averages of order 4's point
+ * values), and the estimate is put into info->extra_json before
+ * summary.json is written. */
 void sl_accuracy_driver_opts(sl_accuracy *a, sl_driver_opts *o);
 
 /* The largest estimated error over the output times, in h2 (NaN before the
