@@ -74,6 +74,9 @@ void sl_stencil_laplacian(int order, const double *v, double *out, long n, doubl
  * to_averages returns 0, or -1 when out of memory (order 4 needs n doubles
  * of scratch). */
 void sl_stencil_to_points(int order, const double *avg, double *pt, long n);
+/* The same for a field that is odd about both ends (u_s, a sine series
+ * vanishing at the end faces): odd mirrors.  It keeps no sum. */
+void sl_stencil_to_points_odd(int order, const double *avg, double *pt, long n);
 int sl_stencil_to_averages(int order, const double *pt, double *avg, long n);
 
 #endif

@@ -736,8 +736,14 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
     }
     sh = sqrt(sh / n);
     sd = sqrt(sd / n);
-    if (!(mh <= tol * L) || !(md <= tol * L)) over = 1;
-    worst = fmax(worst, fmax(mh, md) / L);
+    /* t = 0 is shown but not judged: the initial state is the scheme's
+     * projection of the start (at [grid] order = 4 the step's cut cosine
+     * series, which rings, against the exact step of `linear` or the cell
+     * averages of order 2), not a result */
+    if (t != 0.0) {
+      if (!(mh <= tol * L) || !(md <= tol * L)) over = 1;
+      worst = fmax(worst, fmax(mh, md) / L);
+    }
     if (out && fmt == SL_COMPARE_CSV)
       fprintf(out, "%.17g,%.9e,%.9e,%.9e,%.9e\n", t, mh / L, sh / L, md / L, sd / L);
     else if (out)

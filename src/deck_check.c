@@ -131,11 +131,13 @@ void deck_cross_checks(ctx *c)
   /* [grid] order and the fourth-order scheme's limits */
   int kord = K("grid", "order"), kws = K("model", "wall_shear");
   int kly = K("grid", "initial_layer"), ksh = K("initial", "shape");
-  long ord = c->seen[kord] ? c->ival[kord] : (long)deck_keys[kord].def;
+  /* the default is 4, but 2 with the wall shear, which only order 2 has */
+  int shear = c->seen[kws] && c->choice[kws] != SL_WALL_SHEAR_OFF;
+  long ord = c->seen[kord] ? c->ival[kord] : shear ? 2 : (long)deck_keys[kord].def;
   const char *dflt = c->seen[kord] ? "" : " (the default)";
   if (ord != 2 && ord != 4)
     deck_fail(c, c->seen[kord], "[grid] order: expected 2 or 4, got '%s'", c->given[kord]);
-  else if (ord == 4 && c->seen[kws] && c->choice[kws] != SL_WALL_SHEAR_OFF)
+  else if (ord == 4 && shear)
     deck_fail(c, later(c->seen[kws], c->seen[kord]),
          "[model] wall_shear = %s: expected [grid] order = 2 with the wall shear (the "
          "fourth-order scheme has no wall shear yet), got order = 4%s", c->given[kws], dflt);
@@ -315,6 +317,8 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("model", "drag")]) p->drag = (sl_drag)c->choice[k];
   if (c->seen[k = K("model", "liquid")]) p->liquid = (sl_liquid)c->choice[k];
   if (c->seen[k = K("model", "wall_shear")]) p->wall_shear = (sl_wall_shear)c->choice[k];
+  if (!c->seen[K("grid", "order")] && p->wall_shear != SL_WALL_SHEAR_OFF)
+    p->order = 2; /* the default with the wall shear (step 4's checks) */
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;

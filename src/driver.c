@@ -64,6 +64,7 @@
 #include "sl_nvector.h"
 #include "sl_observables.h"
 #include "sl_precond.h"
+#include "sl_stencil.h"
 
 static volatile sig_atomic_t interrupted = 0;
 
@@ -435,6 +436,7 @@ static const double *surface_rate(run *r, const double *dDelta)
   if (r->F->shear == SL_WALL_SHEAR_NONLINEAR) return NULL;
   if (r->F->E) sl_elastic_fields(r->F->E, dDelta, r->hdot, NULL, NULL, NULL);
   else memcpy(r->hdot, dDelta, (size_t)n * sizeof *r->hdot);
+  sl_stencil_to_points(r->p->order, r->hdot, r->hdot, n); /* as h itself (sl_film_fields) */
   return r->hdot;
 }
 

@@ -382,8 +382,10 @@ void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,
   }
   if (thick)
     for (long i = 0; i < n; i++) thick[i] = h0 + Delta[i];
-  /* The state is cell averages; the outputs are values at the centres. */
-  double *out[] = {h, delta, us, p, thick};
+  /* The state is cell averages; the outputs are values at the centres
+   * (u_s, a sine series, with odd mirrors). */
+  double *out[] = {h, delta, p, thick};
   for (size_t k = 0; k < sizeof out / sizeof out[0]; k++)
     if (out[k]) sl_stencil_to_points(F->order, out[k], out[k], n);
+  if (us) sl_stencil_to_points_odd(F->order, us, us, n);
 }

@@ -37,12 +37,13 @@ void sl_stencil_laplacian(int order, const double *v, double *out, long n, doubl
   out[n - 1] = c * (v[n - 2] - v[n - 1]);
 }
 
-/* out_i = v_i + s (v_{i-1} - 2 v_i + v_{i+1}), mirror ends, in place allowed. */
-static void second_difference_add(const double *v, double *out, long n, double s)
+/* out_i = v_i + s (v_{i-1} - 2 v_i + v_{i+1}), mirror ends (odd: v_{-1} =
+ * -v_0, v_n = -v_{n-1}), in place allowed. */
+static void second_difference_add(const double *v, double *out, long n, double s, double sign)
 {
-  double prev = v[0]; /* v_{-1} = v_0 */
+  double prev = sign * v[0]; /* v_{-1} */
   for (long i = 0; i < n; i++) {
-    double vi = v[i], next = i + 1 < n ? v[i + 1] : v[n - 1];
+    double vi = v[i], next = i + 1 < n ? v[i + 1] : sign * v[n - 1];
     out[i] = vi + s * (prev - 2.0 * vi + next);
     prev = vi;
   }
@@ -51,7 +52,15 @@ static void second_difference_add(const double *v, double *out, long n, double s
 void sl_stencil_to_points(int order, const double *avg, double *pt, long n)
 {
   if (order == 4)
-    second_difference_add(avg, pt, n, -1.0 / 24.0);
+    second_difference_add(avg, pt, n, -1.0 / 24.0, 1.0);
+  else if (pt != avg)
+    memcpy(pt, avg, (size_t)n * sizeof(double));
+}
+
+void sl_stencil_to_points_odd(int order, const double *avg, double *pt, long n)
+{
+  if (order == 4)
+    second_difference_add(avg, pt, n, -1.0 / 24.0, -1.0);
   else if (pt != avg)
     memcpy(pt, avg, (size_t)n * sizeof(double));
 }

@@ -1024,9 +1024,11 @@ Test(deck, grid_order)
 {
   static sl_params p;
   load_ok(FILM SUB TIME, &p);
-  cr_expect_eq(p.order, 2, "default order %d", p.order);
-  load_ok(FILM SUB TIME "[grid]\norder = 4\n", &p);
-  cr_expect_eq(p.order, 4);
+  cr_expect_eq(p.order, 4, "default order %d", p.order);
+  load_ok(FILM SUB TIME "[grid]\norder = 2\n", &p);
+  cr_expect_eq(p.order, 2);
+  load_ok(FILM SUB TIME "[model]\nwall_shear = linear\n", &p); /* the default is then 2 */
+  cr_expect_eq(p.order, 2);
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 3\n", 13, "[grid] order", "2 or 4");
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 6\n", 13, "[grid] order", NULL);
   EXPECT_ERROR(FILM SUB TIME "[model]\nwall_shear = linear\n[grid]\norder = 4\n", 15,
@@ -1034,7 +1036,8 @@ Test(deck, grid_order)
   /* the initial layer: order 4 from a step only */
   load_ok(FILM SUB TIME "[grid]\norder = 4\ninitial_layer = 4\n", &p);
   cr_expect_eq(p.layer_refine, 4);
-  EXPECT_ERROR(FILM SUB TIME "[grid]\ninitial_layer = 4\n", 13, "initial_layer", "order = 4");
+  EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 2\ninitial_layer = 4\n", 14, "initial_layer",
+               "order = 4");
   EXPECT_ERROR(FILM SUB TIME "[initial]\nshape = smooth_step\nwidth = 1 um\n"
                "[grid]\norder = 4\ninitial_layer = 2\n", 17, "initial_layer", "shape = step");
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 4\ninitial_layer = 0\n", 14, "initial_layer", NULL);

@@ -215,6 +215,7 @@ Test(initial, step_exact_cell_means)
   double steps[] = {0.0, 1.2345e-6, -4.7e-6 + 7 * 8.6e-6 / 96};
   for (int c = 0; c < 3; c++) {
     sl_params p = base();
+    p.order = 2; /* order 4 starts from the cut cosine series (the next test) */
     p.x_step = steps[c];
     sl_grid *g;
     cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), SL_OK);
@@ -239,6 +240,35 @@ Test(initial, step_exact_cell_means)
     cr_expect_eq(D[p.cells - 1], 0.5 * p.h2);
     sl_grid_destroy(&g);
   }
+}
+
+/* Order 4: the step is the cell averages of its cosine series cut at N
+ * modes.  Its volume is the step's exactly; it differs from the exact cell
+ * means only by the cut's ringing, which decays away from the step (the
+ * first mode left out, m = N, has wavelength 2 dx: it alternates cell to
+ * cell with amplitude ~ h2 dx/(pi d) at a distance d), so it is not the
+ * exact means even at the ends. */
+Test(initial, step_order_4_alias_free)
+{
+  sl_params p = base();
+  p.order = 4;
+  p.x_step = 0.0;
+  sl_grid *g;
+  cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), SL_OK);
+  double D[96], t0 = -1, s = 0;
+  cr_assert_eq(sl_initial_state(&p, g, D, &t0, NULL), SL_OK, "%s", sl_error_message());
+  double worst_far = 0;
+  for (long i = 0; i < p.cells; i++) {
+    s += D[i] * g->dx;
+    double d = fabs(g->x[i] - p.x_step);
+    double exact = g->x[i] < p.x_step ? -0.5 * p.h2 : 0.5 * p.h2;
+    if (d > 20 * g->dx) worst_far = fmax(worst_far, fabs(D[i] - exact) * d / (g->dx * p.h2));
+  }
+  double exact = 0.5 * p.h2 * ((p.xmax - p.x_step) - (p.x_step - p.xmin));
+  cr_expect(fabs(s - exact) < 1e-13 * p.h2 * (p.xmax - p.xmin), "volume %g vs %g", s, exact);
+  cr_expect(worst_far < 0.5, "ringing times distance/dx: %g h2 (expected ~1/pi)", worst_far);
+  cr_expect(fabs(D[0] + 0.5 * p.h2) > 1e-6 * p.h2, "order 4 is not the cell means");
+  sl_grid_destroy(&g);
 }
 
 /* Smooth step: the log-cosh averages against 8-point Gauss-Legendre of tanh
@@ -336,6 +366,7 @@ Test(initial, profile_surface_height_inverts_the_filter)
 {
   for (int rigid = 0; rigid < 2; rigid++) {
     sl_params p = base();
+    p.order = 2; /* at order 4 the film's fields are centre values, not cell averages */
     p.initial = SL_INITIAL_PROFILE;
     if (rigid) p.substrate = SL_SUBSTRATE_RIGID, p.mu = p.s0 = 0;
     static char csv[1 << 16], csvt[1 << 16];
@@ -611,7 +642,7 @@ static void mol_solve(mol *m, const double *H0, const double *t, long nt, double
 
 /* The smooth step and the sharp step (the level the step reaches today),
  * each run by softlevel (rigid, nonlinear mobility, 256 cells on +-6 um,
- * rtol 1e-10) and by the method of lines above, from cell averages computed
+ * rtol 1e-10, order 2: the method's own scheme) and by the method of lines above, from cell averages computed
  * here (Gauss-Legendre of tanh; the step's exact means).  Measured: the
  * smooth step agrees to 2.5e-8 h2 over 1, 10, 100 s, the sharp step to
  * 3.3e-8 h2 (both the integrators' tolerance level); the test asks 1e-6 h2 of
@@ -620,7 +651,7 @@ Test(initial, smooth_step_matches_independent_method_of_lines)
 {
   char *dir = make_dir();
   const char *common = FILM_DECK "[substrate]\ntype = rigid\n"
-      "[grid]\nxmin = -6 um\nxmax = 6 um\ncells = 256\n"
+      "[grid]\nxmin = -6 um\nxmax = 6 um\ncells = 256\norder = 2\n"
       "[time]\noutputs = 1 s, 10 s, 100 s\n[solver]\nrtol = 1e-10\n";
   const char *shapes[2] = {"[initial]\nshape = smooth_step\nwidth = 150 nm\nx_step = 0.37 um\n",
                            "[initial]\nshape = step\nx_step = 0.37 um\n"};

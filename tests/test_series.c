@@ -95,6 +95,10 @@ static int load_text(const char *text, sl_params *p)
 static const char FIG5[] = "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
                            "[substrate]\n%s\n[grid]\ncells = %ld\n[time]\n%s\n";
 
+static const char FIG5_ORDER2[] =
+    "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+    "[substrate]\n%s\n[grid]\ncells = %ld\norder = 2\n[time]\n%s\n";
+
 /* A run (or the linear solution) of text into a new directory dir. */
 static void run_into(const char *text, int linear, char *dir, sl_params *p)
 {
@@ -275,7 +279,10 @@ Test(series, T_and_tau_from_the_deck)
   for (int s = 0; s < 2; s++) {
     char text[1024], dir[64];
     sl_params p;
-    snprintf(text, sizeof text, FIG5, subs[s], 256L, "outputs = 12.5 s, 2.385e3 s, 7.3e4 s");
+    /* order 2: the t = 0 row of the sharp step's cell means (order 4 starts
+     * from its cut cosine series, whose ringing has extrema of its own) */
+    snprintf(text, sizeof text, FIG5_ORDER2, subs[s], 256L,
+             "outputs = 12.5 s, 2.385e3 s, 7.3e4 s");
     run_into(text, 0, dir, &p);
     table *tb = malloc(sizeof *tb);
     cr_assert(tb);

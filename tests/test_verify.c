@@ -67,8 +67,8 @@ static void write_deck(const workdir *w, const char *substrate, const char *mode
   fprintf(f, "[substrate]\ntype = %s\n", substrate);
   if (!strcmp(substrate, "elastic")) fprintf(f, "mu = 25 kPa\ns0 = 2 um\n");
   fprintf(f, "[model]\nmobility = %s\ndrag = %s\n", model, model);
-  fprintf(f, "[grid]\nxmin = -%.17g um\nxmax = %.17g um\ncells = %ld\n", half_um, half_um,
-          cells);
+  fprintf(f, "[grid]\nxmin = -%.17g um\nxmax = %.17g um\ncells = %ld\norder = 2\n", half_um,
+          half_um, cells); /* the second-order scheme's checks (order 4: below) */
   fprintf(f, "[time]\noutputs = %s\n[solver]\nrtol = %s\natol = 1e-6 nm\n", outputs, rtol);
   cr_assert(fclose(f) == 0);
 }
