@@ -567,6 +567,66 @@ static void domain(const profiles *p, double *lo, double *hi)
   *hi = p->x[n - 1] + 0.5 * dx;
 }
 
+/* B on a grid r >= 2 times finer than A's on the same domain (B's cells a
+ * multiple of A's, the same ends to 1e-9 of A's spacing): B's values are
+ * replaced by their values at A's centres.  A centre is a fine face when r
+ * is even, interpolated from the four fine centres around it by
+ * (-f[-2] + 9 f[-1] + 9 f[1] - f[2])/16 (fourth order for point values,
+ * mirror ends), and a fine centre when r is odd.  So a run compares with
+ * a finer run of itself: the difference is the coarse run's error, up to
+ * the fine one's and O(dx^4) of the fine grid. */
+static int restrict_finer(const profiles *a, profiles *b)
+{
+  double alo, ahi, blo, bhi;
+  domain(a, &alo, &ahi);
+  domain(b, &blo, &bhi);
+  long n = a->ncells, nf = b->ncells;
+  if (nf <= n || nf % n) return SL_OK; /* not finer: same_grid says why */
+  double dx = (ahi - alo) / (double)n;
+  if (!(fabs(alo - blo) <= 1e-9 * dx && fabs(ahi - bhi) <= 1e-9 * dx))
+    SL_ERROR(SL_ERR_INVALID,
+             "the grids differ: A has %ld cells on [%g, %g] m, B has %ld cells on [%g, %g] m "
+             "(a finer B must span the same domain)", n, alo, ahi, nf, blo, bhi);
+  long r = nf / n, nt = b->ntimes;
+  double *t = malloc((size_t)(n * nt) * sizeof *t), *x = malloc((size_t)(n * nt) * sizeof *x),
+         *h = malloc((size_t)(n * nt) * sizeof *h), *d = malloc((size_t)(n * nt) * sizeof *d);
+  if (!t || !x || !h || !d) {
+    free(t);
+    free(x);
+    free(h);
+    free(d);
+    SL_ERROR(SL_ERR_NOMEM, "out of memory for the %ld-cell restriction", n);
+  }
+  for (long k = 0; k < nt; k++) {
+    const double *fh = b->h + k * nf, *fd = b->d + k * nf;
+    for (long i = 0; i < n; i++) {
+      long row = k * n + i;
+      t[row] = b->t[k * nf];
+      x[row] = a->x[i];
+      if (r % 2) {
+        h[row] = fh[i * r + r / 2];
+        d[row] = fd[i * r + r / 2];
+        continue;
+      }
+      long j = i * r + r / 2; /* fine cells j-1, j meet at the coarse centre */
+      long m2 = j - 2 < 0 ? -1 - (j - 2) : j - 2, p1 = j + 1 >= nf ? 2 * nf - 1 - (j + 1) : j + 1;
+      h[row] = (-fh[m2] + 9.0 * (fh[j - 1] + fh[j]) - fh[p1]) / 16.0;
+      d[row] = (-fd[m2] + 9.0 * (fd[j - 1] + fd[j]) - fd[p1]) / 16.0;
+    }
+  }
+  free(b->t);
+  free(b->x);
+  free(b->h);
+  free(b->d);
+  b->t = t;
+  b->x = x;
+  b->h = h;
+  b->d = d;
+  b->ncells = n;
+  b->nrows = b->cap = n * nt;
+  return SL_OK;
+}
+
 static int same_grid(const profiles *a, const profiles *b)
 {
   double alo, ahi, blo, bhi;
@@ -635,7 +695,8 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
     profiles_free(&a);
     return rc;
   }
-  if ((rc = same_grid(&a, &b)) < 0) goto done;
+  long fine_cells = b.ncells;
+  if ((rc = restrict_finer(&a, &b)) < 0 || (rc = same_grid(&a, &b)) < 0) goto done;
   /* the unit of the differences: the runs' scale only when it is one number
    * for both; named h2 when it is their h2 (a step-like start) */
   double L = o->scale_m;
@@ -710,6 +771,9 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
     else
       fprintf(out, "# A = %s, B = %s, %s = %g m (scale_m), %ld cells, tolerance %g %s\n", ea, eb,
               lab, L, n, tol, lab);
+    if (fine_cells != n)
+      fprintf(out, "# B's %ld cells brought to A's %ld centres (4-point interpolation)\n",
+              fine_cells, n);
     free(ea);
     free(eb);
     char c[4][24];

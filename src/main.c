@@ -94,7 +94,9 @@ static const struct {
     {"compare", "softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]",
      "Max and RMS differences of h and delta between two result directories at\n"
      "their common output times t > 0, in units of h2 (A and B must have the same\n"
-     "h2) and in metres.\n\n"
+     "h2) and in metres.  The grids must be the same, or B's a multiple of A's on\n"
+     "the same domain (a finer run): B is then interpolated to A's centres, so the\n"
+     "difference is A's grid error.  The t = 0 row is shown, not judged.\n\n"
      "  --tol X             largest max difference allowed, in units of h2 or of\n"
      "                      --scale (default 1e-4)\n"
      "  --csv               machine-readable rows t_s,max_dh_h2,rms_dh_h2,\n"

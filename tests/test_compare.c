@@ -752,3 +752,44 @@ Test(compare, block_separator_is_exact)
   remove_dir(&a);
   remove_dir(&b);
 }
+
+/* A finer B on the same domain (cells a multiple of A's) is brought to A's
+ * centres: the tanh profiles of the fixture (widths 100-300 nm) at 1024
+ * cells against 4096 and 3072 (even and odd ratios) differ by the
+ * interpolation error only (the same function sampled: the 4-point rule's
+ * O(dx^4), measured 2.7e-7 h2, and round-off (3.5e-15) for the odd ratio,
+ * where the centres coincide); a different domain
+ * or a count that is not a multiple is refused. */
+Test(compare, finer_reference_is_interpolated)
+{
+  tmpdir a, b;
+  make_dir(&a);
+  make_dir(&b);
+  fixture x = std_fixture(), y = std_fixture();
+  x.cells = 1024;
+  write_result(&a, &x);
+  const long fine[] = {4096, 3072};
+  for (int c = 0; c < 2; c++) {
+    y.cells = fine[c];
+    write_result(&b, &y);
+    result r = compare(&a, &b, &strict);
+    cr_assert(strstr(r.text, "cells brought to A's 1024 centres"), "%s", r.text);
+    double big = c == 0 ? 1e-6 : 1e-12;
+    sl_compare_opts o = {big, SL_COMPARE_TABLE, 0, 0.0};
+    r = compare(&a, &b, &o);
+    const char *l = strstr(r.text, "largest difference");
+    cr_log_info("ratio %ld: %.40s", fine[c] / 1024, l ? l : "?");
+    cr_expect_eq(r.rc, 0, "ratio %ld: %s", fine[c] / 1024, r.text);
+  }
+  y.cells = 1536; /* not a multiple of 1024 */
+  write_result(&b, &y);
+  result r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_INVALID, "A has 1024 cells", "B has 1536 cells");
+  y.cells = 4096;
+  y.L = 2.1e-5; /* finer, but another domain */
+  write_result(&b, &y);
+  r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_INVALID, "must span the same domain", NULL);
+  remove_dir(&a);
+  remove_dir(&b);
+}
