@@ -82,12 +82,12 @@ verify: $(BIN)/softlevel
 	bash tests/verify/verify.sh
 
 # The error estimate of [solver] accuracy against the true error (not part of
-# `make test`, which has a small version; about 3 minutes here): runs of
+# `make test`, which has a small version; about 8 minutes here): runs of
 # inputs/paper_fig5.deck and two hard decks with accuracy, each against a run
 # on 8x its cells at rtol 1e-10; fails unless every estimate is within a factor
 # of 3 of the true error and the true error meets the accuracy.  Writes
 # output/verify/accuracy.md.  ACC_CASES="deck:X ..." chooses the cases,
-# ACC_ORDER=4 the fourth-order scheme.
+# ACC_ORDER the orders (default "2 4": every case with each).
 .PHONY: verify-accuracy
 verify-accuracy: $(BIN)/softlevel
 	ACC_CASES='$(ACC_CASES)' ACC_ORDER='$(ACC_ORDER)' bash tests/verify/accuracy.sh

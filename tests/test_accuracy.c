@@ -120,8 +120,9 @@ Test(accuracy, explicit_rtol_is_kept_exactly)
 Test(accuracy, auto_rule_values)
 {
   static sl_params p;
-  /* the default deck's physics (inputs/paper_fig5.deck without its rtol) */
-  const char *fig5 = FILM SUB "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s\n";
+  /* the default deck's physics (inputs/paper_fig5.deck without its rtol), order 2 */
+  const char *fig5 = FILM SUB "[grid]\norder = 2\n"
+                              "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s\n";
   cr_assert_eq(load(fig5, &p, NULL, 0, NULL), SL_OK, "%s", sl_error_message());
   cr_expect(p.rtol_auto && p.cells == 2048);
   /* the issue's measurement: grid error 4.8e-4 h2 at 2048 cells, and rtol ~
@@ -153,6 +154,12 @@ Test(accuracy, auto_rule_values)
   static sl_params p8;
   cr_assert_eq(load(fig5, &p8, s7, 1, NULL), SL_OK);
   cr_expect_eq(sl_deck_auto_rtol(&p4), p8.rtol);
+  /* order 4: its own law; the lead's measurement on the default deck, 1.4e-5
+   * h2 at 2048 cells (commit "Default [grid] order = 4") */
+  const char *s9[] = {"grid.order=4"};
+  cr_assert_eq(load(fig5, &p8, s9, 1, NULL), SL_OK);
+  cr_expect(p8.rtol <= 3.0 * 1.4e-5 && p8.rtol >= 0.1 * 1.4e-5, "order 4: rtol %g", p8.rtol);
+  cr_expect(p8.rtol < p.rtol, "order 4's rtol %g not below order 2's %g", p8.rtol, p.rtol);
 }
 
 Test(accuracy, auto_rtol_in_check_and_deck_ini)

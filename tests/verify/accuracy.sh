@@ -15,15 +15,15 @@
 #
 # Environment: SOFTLEVEL (default bin/softlevel), VERIFY_OUT (default
 # output/verify), ACC_CASES (default "paper_fig5:2e-5 hard/short_domain:1e-5
-# hard/very_stiff:1e-4"), ACC_ORDER ([grid] order of every run, default 2),
-# REF_FACTOR, TMPDIR.
+# hard/very_stiff:1e-4"), ACC_ORDER ([grid] orders, each case is run with
+# each; default "2 4"), REF_FACTOR, TMPDIR.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 SL=${SOFTLEVEL:-$ROOT/bin/softlevel}
 OUT=${VERIFY_OUT:-$ROOT/output/verify}
 CASES=${ACC_CASES:-"paper_fig5:2e-5 hard/short_domain:1e-5 hard/very_stiff:1e-4"}
 RF=${REF_FACTOR:-8}
-ORD=${ACC_ORDER:-2}
+ORDERS=${ACC_ORDER:-"2 4"}
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/sl_acc.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 [ -x "$SL" ] || { echo "accuracy: $SL not built (make)" >&2; exit 1; }
@@ -32,15 +32,16 @@ MD=$OUT/accuracy.md.tmp
 {
   echo "# The error estimate against the true error"
   echo
-  echo "Written by tests/verify/accuracy.sh (make verify-accuracy), [grid] order $ORD. Reference: $RF x the"
+  echo "Written by tests/verify/accuracy.sh (make verify-accuracy). Reference: $RF x the"
   echo "chosen cells at rtol 1e-10; true = max over x of |h - R h_ref| / h2."
   echo
-  echo "| deck | X (h2) | cells | rtol | t (s) | estimate (h2) | true (h2) | estimate/true |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "| deck | order | X (h2) | cells | rtol | t (s) | estimate (h2) | true (h2) | estimate/true |"
+  echo "|---|---|---|---|---|---|---|---|---|"
 } > "$MD"
 status=0
+for ORD in $ORDERS; do
 for c in $CASES; do
-  d=${c%%:*}; X=${c##*:}; deck=$ROOT/inputs/$d.deck; n=$(basename "$d")
+  d=${c%%:*}; X=${c##*:}; deck=$ROOT/inputs/$d.deck; n=$(basename "$d").o$ORD
   h2=$("$SL" check "$deck" | awk '/^\[film\]/ { s = 1 } s && $1 == "h2" { print $3; exit }')
   run=$WORK/$n.$X
   "$SL" run "$deck" --set grid.order="$ORD" --set solver.accuracy="$X" -o "$run" -q --force \
@@ -53,14 +54,15 @@ for c in $CASES; do
   while read -r t est tru ratio; do
     ok=$(awk -v r="$ratio" -v e="$tru" -v x="$X" 'BEGIN { print (r >= 1/3 && r <= 3 && e <= x) ? "" : " **FAIL**" }')
     [ -z "$ok" ] || status=1
-    echo "| $d | $X | $cells | $rtol | $t | $est | $tru | $ratio$ok |" >> "$MD"
-    echo "$d X=$X cells=$cells rtol=$rtol t=$t estimate=$est true=$tru ratio=$ratio$ok"
+    echo "| $d | $ORD | $X | $cells | $rtol | $t | $est | $tru | $ratio$ok |" >> "$MD"
+    echo "$d order=$ORD X=$X cells=$cells rtol=$rtol t=$t estimate=$est true=$tru ratio=$ratio$ok"
   done < <(awk -v h2="$h2" -f "$ROOT/tests/verify/accuracy.awk" "$run/summary.json" \
              "$WORK/$n.$X.ref/profiles.csv" "$run/profiles.csv")
 done
+done
 {
   echo
-  echo "Reproduce: \`make verify-accuracy\` (ACC_CASES=\"deck:X ...\", REF_FACTOR=$RF)."
+  echo "Reproduce: \`make verify-accuracy\` (ACC_CASES=\"deck:X ...\", ACC_ORDER=\"$ORDERS\", REF_FACTOR=$RF)."
   echo "Load when written: $(uptime | sed 's/.*load/load/')."
 } >> "$MD"
 mv "$MD" "$OUT/accuracy.md"
