@@ -6,10 +6,10 @@
  * deck's physics on three coarse grids in-process, measures the observed
  * order and the error constant by Richardson extrapolation and the time
  * error per unit rtol, and chooses the cells N and the rtol that meet X at
- * the least cost; it also runs the N/8, N/4 and N/2 grids at rtol/10 the
- * estimate of the final run needs (or the pilots are those).  The final run itself is the
- * caller's (sl_driver_run with sl_accuracy_driver_opts), whose finish hook
- * puts the estimate into summary.json.
+ * the least cost; it also runs the N/8, N/4 and N/2 grids at rtol/10 that
+ * the estimate of the final run needs (or the pilots are those).  The final
+ * run itself is the caller's (sl_driver_run with sl_accuracy_driver_opts),
+ * whose finish hook puts the estimate into summary.json.
  *
  * Without accuracy, sl_accuracy_prepare gives any run of N cells (N
  * divisible by 16) the same estimate (`softlevel run --estimate`).
