@@ -6,7 +6,9 @@
  * in cosine space; J_mob: the mobility's own derivative, tridiagonal) and
  * M ~ M0 (diagonal in cosine space, commuting with A),
  *   (I - g J)^-1 ~ (I + A) K^-1 M0,   K = M0 (I + A) + g gamma Q - g J_mob,
- * Q = D mob G D2 pentadiagonal.  With s_m = gamma mob_ref sigma_m^4 (a frozen
+ * Q = D mob G D2 pentadiagonal (order 4: the 4-point G of the 5-point
+ * Laplacian, half bandwidth 4, sl_stencil.h; sigma_m^4 below is then the
+ * square of its Laplacian symbol).  With s_m = gamma mob_ref sigma_m^4 (a frozen
  * mobility mob_ref, the mean face mobility), b_m = m0_m (1 + a_m) - 1 and
  * k_m = 1 + b_m + g s_m the cosine symbol of K for that mobility,
  *   K^-1 ~ K~^-1 + diag_cos(1/k_m - 1/k~_m)

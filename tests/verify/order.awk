@@ -5,12 +5,13 @@
 # order.  t = 0 is skipped (the sharp step: first order, see verify.md).
 # Variables: title, len_um (domain length, for dx), nmin (pairs whose coarse
 # grid has at least nmin cells are "resolved" and checked), lo, hi (allowed
-# order), dat (gnuplot data file).
+# order), dat (gnuplot data file), efloor (a per-time order is not checked, and marked *,
+# when the finer grid's error is below it: the reference's own level; default 0).
 # Output: markdown on stdout; "verify: FAIL ..." lines on stderr and exit 1
 # when an observed order in the resolved range is outside [lo, hi].
 # The error of a grid at a time is max over x of max(|dh|, |d delta|)/h2;
 # its order between grids N and M is log(e_N/e_M)/log(M/N).
-BEGIN { FS = ","; ng = 0; nt = 0; bad = 0 }
+BEGIN { FS = ","; ng = 0; nt = 0; bad = 0; efloor += 0 }
 $2 + 0 > 0 {
   n = $1 + 0; t = $2 + 0
   if (!(n in gi)) { gi[n] = ++ng; gn[ng] = n }
@@ -48,7 +49,11 @@ END {
   for (k = 1; k <= nt; k++) {
     printf "| %g |", tt[k]
     for (g = 1; g <= ng; g++) {
-      if (g < ng) { p = order(e[g, k], e[g + 1, k]); check(p, sprintf("t = %g s", tt[k])); printf " %.3e (%.2f) |", e[g, k], p }
+      if (g < ng) {
+        p = order(e[g, k], e[g + 1, k])
+        if (e[g + 1, k] >= efloor) check(p, sprintf("t = %g s", tt[k]))
+        printf " %.3e (%.2f%s) |", e[g, k], p, (e[g + 1, k] >= efloor ? "" : "*")
+      }
       else printf " %.3e |", e[g, k]
     }
     printf "\n"

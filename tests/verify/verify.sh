@@ -49,6 +49,9 @@ CELLS_WIDE="512 1024 2048 4096 8192"   # dx 156 .. 9.8 nm, = 256 .. 4096 on +-20
 NMIN_WIDE=1024       # resolved range: pairs whose coarse grid has >= 1024 cells (dx <= 78 nm)
 CELLS_FIG5="256 512 1024 2048 4096"    # the Fig. 5 domain, +-20 um (informative: end floor)
 ORDER_LO=1.7 ORDER_HI=2.3
+ORDER4_LO=3.6 ORDER4_HI=4.4 # the fourth-order scheme, linearised
+ORDER4_NL_LO=3.5            # the fourth-order scheme, nonlinear, with the initial layer
+ORDER4_FLOOR=1e-7           # h2: below, the references' own level (section 7)
 SLOPE_LO=0.8 SLOPE_HI=1.2
 # Stokes study: base times (s, at h0 = 180 nm), scaled by (180 nm/h0)^3; the
 # last three reach the long-wave regime (width w = 2 .. 5 um, more than s0).
@@ -59,6 +62,7 @@ deck() {
   local tpl=$1 out=$2 kv args=()
   shift 2
   for kv in "$@"; do args+=(-e "s|@${kv%%=*}@|${kv#*=}|g"); done
+  args+=(-e "s|@ORDER@|2|g") # the second-order studies unless ORDER= was given
   sed "${args[@]}" "$HERE/decks/$tpl" > "$out"
   if grep -q '@[A-Z0-9_]*@' "$out"; then
     echo "verify: unfilled placeholder in $out" >&2
@@ -96,7 +100,7 @@ conv() {
   for n in $4; do
     d=$OUT/decks/$name-$n.deck
     deck "$tpl" "$d" H1="120 nm" H2="120 nm" MOBILITY=linear DRAG=linear LIQUID=lubrication \
-      HALF="$half" CELLS="$n" OUTPUTS="$OUTPUTS" RTOL="$RTOL"
+      HALF="$half" CELLS="$n" OUTPUTS="$OUTPUTS" RTOL="$RTOL" ORDER="${CONV_ORDER:-2}"
     if [ -n "${5:-}" ]; then sed -i "/^liquid/a wall_shear = $5" "$d"; fi
     solve run "$d" "$WORK/$name-$n-run"
     solve linear "$d" "$WORK/$name-$n-lin"
@@ -104,12 +108,14 @@ conv() {
   done
 }
 
-# order_table NAME TITLE LEN_UM NMIN [check]: markdown from order.awk; checks when asked.
+# order_table NAME TITLE LEN_UM NMIN [check [LO HI]]: markdown from order.awk; checks when
+# asked, against [ORDER_LO, ORDER_HI] or [LO, HI]; FLOOR=e: per-time orders whose finer error
+# is below e are shown (marked *) but not checked.
 order_table() {
   local rc=0 lo=-1e300 hi=1e300
-  if [ "${5:-}" = check ]; then lo=$ORDER_LO hi=$ORDER_HI; fi
+  if [ "${5:-}" = check ]; then lo=${6:-$ORDER_LO} hi=${7:-$ORDER_HI}; fi
   tail -n +2 "$OUT/csv/$1.csv" |
-    awk -v title="$2" -v len_um="$3" -v nmin="$4" -v lo="$lo" -v hi="$hi" \
+    awk -v title="$2" -v len_um="$3" -v nmin="$4" -v lo="$lo" -v hi="$hi" -v efloor="${FLOOR:-0}" \
       -v dat="$OUT/$1.dat" -f "$HERE/order.awk" >> "$MD" || rc=$?
   [ "$rc" -eq 0 ] || status=1
 }
@@ -275,7 +281,7 @@ ws_deck() { # H2_NM LIQUID TYPE WALL_SHEAR OUT
     if [ "$3" = elastic ]; then printf '[substrate]\ntype = elastic\nE = 600 kPa\ns0 = 1.5 um\n'
     else printf '[substrate]\ntype = rigid\n'; fi
     printf '[model]\nliquid = %s\nwall_shear = %s\n' "$2" "$4"
-    printf '[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 8192\n[time]\noutputs = %s s\n' "$t"
+    printf '[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 8192\norder = 2\n[time]\noutputs = %s s\n' "$t"
   } > "$5"
 }
 width_of() { tail -n 1 "$1/series.csv" | cut -d, -f2; }
@@ -387,6 +393,66 @@ if ! SOFTLEVEL="$SL" bash "$HERE/scene.sh" >> "$MD" 2> "$WORK/scene.err"; then
   cat "$WORK/scene.err" >&2
   status=1
 fi
+
+# ---------------------------------------------------------------- 7. order 4
+CONV_ORDER=4 conv elastic4 elastic.deck.in "$HALF_WIDE" "512 1024 2048 4096"
+cat >> "$MD" <<EOM
+
+## 7. The fourth-order scheme (\`[grid] order = 4\`, the default)
+
+### 7a. Linearised run against \`softlevel linear\`
+
+As in 1 (elastic, +-40 um, output times 10 s .. 1e5 s, rtol 1e-10) with \`order = 4\`; orders of
+pairs whose coarse grid has >= 2048 cells (dx <= 39 nm) are checked to lie in
+[$ORDER4_LO, $ORDER4_HI] (1024 cells is not yet asymptotic), per output time only where the finer
+error is above $ORDER4_FLOOR h2 (marked * otherwise): below it the comparison meets the floor of the
+linear solution's quadrature on this domain and the time error, about 1e-8 to 3e-8 h2.
+
+EOM
+FLOOR=$ORDER4_FLOOR order_table elastic4 "order 4, elastic +-40 um" 80 2048 check "$ORDER4_LO" "$ORDER4_HI"
+
+# 7b: the nonlinear default deck from the sharp step against a finer run of itself, with
+# and without the initial layer (README, The scheme): compare interpolates the finer run.
+NL4_CELLS="1024 2048 4096 8192" NL4_REF=32768
+nl4() { # NAME LAYER: runs and the table rows against the reference
+  local name=$1 layer=$2 n d
+  echo "cells,$HEAD_CSV" > "$OUT/csv/$name.csv"
+  for n in $NL4_CELLS; do
+    d=$OUT/decks/$name-$n.deck
+    deck elastic.deck.in "$d" H1="120 nm" H2="120 nm" MOBILITY=nonlinear DRAG=nonlinear \
+      LIQUID=lubrication HALF="20 um" CELLS="$n" OUTPUTS="1 s, $OUTPUTS" RTOL="$RTOL" ORDER=4
+    sed -i "/^order/a initial_layer = $layer" "$d"
+    solve run "$d" "$WORK/$name-$n"
+    compare_csv "$WORK/$name-$n" "$WORK/nl4-ref" "$n" >> "$OUT/csv/$name.csv"
+  done
+}
+d=$OUT/decks/nl4-ref.deck
+deck elastic.deck.in "$d" H1="120 nm" H2="120 nm" MOBILITY=nonlinear DRAG=nonlinear \
+  LIQUID=lubrication HALF="20 um" CELLS="$NL4_REF" OUTPUTS="1 s, $OUTPUTS" RTOL="$RTOL" ORDER=4
+sed -i "/^order/a initial_layer = 4" "$d"
+solve run "$d" "$WORK/nl4-ref"
+nl4 nl4-layer 4
+nl4 nl4-plain 1
+cat >> "$MD" <<EOM
+
+### 7b. The nonlinear default deck (Fig. 5, +-20 um) from the sharp step
+
+Against a run of $NL4_REF cells (with \`initial_layer = 4\`) interpolated to each grid's centres by
+\`softlevel compare\`; output times 1 s .. 1e5 s, rtol 1e-10. With \`initial_layer = 4\` (the
+first instants on a grid four times finer, README "The scheme"); the orders of pairs whose coarse
+grid has >= 2048 cells are checked to be >= $ORDER4_NL_LO (per output time only where the finer
+error is above $ORDER4_FLOOR h2: below it, the reference's own error, about 1.5e-8 h2, and the time
+error take over):
+
+EOM
+FLOOR=$ORDER4_FLOOR order_table nl4-layer "order 4 + initial layer, nonlinear" 40 2048 check "$ORDER4_NL_LO" 1e300
+cat >> "$MD" <<EOM
+
+Without it (\`initial_layer = 1\`, the default; not checked): what the unresolved first instants
+leave in the long waves converges at second order, and takes over from about 4096 cells:
+
+EOM
+order_table nl4-plain "order 4, nonlinear" 40 1e300
 
 cat >> "$MD" <<EOM
 
