@@ -953,18 +953,24 @@ int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char 
   w->prof.d = w->series.d = w->reserve.d = d;
 
   /* 1. the previous result is disowned before anything of this run is
-   * written: summary.json says "running" (atomically, durably) */
+   * written: summary.json says "running" (atomically: its content is
+   * fsynced before the rename), 2. at once its files go, 3. one fsync of
+   * the directory makes both durable.  No fsync between 1 and 2: that left
+   * a window of the directory fsync's length (ms on a busy disk) in which a
+   * kill -9 left "running" beside the previous run's files (2 of 20 kills
+   * in tests/stress/output.sh); now it is two unlink calls.  A journalling
+   * filesystem commits the rename no later than the unlinks that follow it,
+   * so a crash cannot keep the unlinks without the rename.  4. this run's
+   * deck and open files. */
   char *text = NULL;
   int rc = summary_running(w, p, &text);
   size_t running_len = text ? strlen(text) : 0;
   if (rc == SL_OK) rc = outfile_put(d, "summary.json", text, running_len);
   cJSON_free(text);
-  if (rc == SL_OK) rc = sync_dir(d);
   if (rc != SL_OK) {
     sl_writer_destroy(&w);
     return rc;
   }
-  /* 2. then its files go; 3. this run's deck and open files */
   rc = remove_previous(w);
   if (rc == SL_OK) rc = sync_dir(d);
   if (rc == SL_OK) {
