@@ -613,13 +613,13 @@ static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
 
   sl_params pf = *p;
   pf.cells = nf;
-  sl_driver_opts of = *r->o;
-  of.progress = 0;
+  sl_driver_opts of = *r->o; /* its progress line shows the fine grid's t and steps */
   double w0 = now_s(CLOCK_MONOTONIC);
   run F = {0};
   F.p = &pf;
   F.o = &of;
   F.ctx = r->ctx;
+  F.wall0 = r->wall0;
   double t = 0.0;
   int rc;
   if ((rc = sl_grid_create(&F.g, nf, p->xmin, p->xmax)) < 0) goto done;
