@@ -111,7 +111,9 @@ Test(deck, default_deck_in_si)
   cr_assert_eq(p.n_outputs, 6);
   double t[6] = {1, 10, 100, 1000, 1e4, 1e5};
   for (int i = 0; i < 6; i++) cr_expect_eq(p.t_out[i], t[i]);
-  cr_expect_eq(p.rtol, 1e-6);
+  /* rtol = auto: 3 C (dx/w1)^2 of order 4 (README: Accuracy), 1.8e-5 here */
+  cr_expect_eq(p.rtol_auto, 1);
+  cr_expect(p.rtol > 1.75e-5 && p.rtol < 1.85e-5, "auto rtol %g", p.rtol);
   rel_eq(p.atol, 1e-15, 1e-15, "atol");
   cr_expect_eq(p.maxl, 10);
   cr_expect_eq(p.epslin, 0.01);
