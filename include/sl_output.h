@@ -81,8 +81,14 @@ typedef struct sl_run_info {
   const char *cvode_flag_name; /* CVodeGetReturnFlagName, or NULL */
   double wall_s, cpu_s; /* whole run */
   long peak_rss_kb;     /* getrusage ru_maxrss */
+  const char *extra_json; /* a JSON object whose members are added to summary.json
+                             (sl_accuracy: "accuracy", "error_estimate"), or NULL */
   int has_stats;        /* 1 when stats below are meaningful (run) */
   sl_solver_stats stats;
+  long layer_cells;     /* the initial layer's fine grid (driver.c), 0: none */
+  double layer_t_s;     /* s, its end */
+  double layer_wall_s;  /* s, its wall time */
+  sl_solver_stats layer;/* its solver's counters */
 } sl_run_info;
 
 typedef struct sl_writer sl_writer;

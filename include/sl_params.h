@@ -71,6 +71,7 @@ typedef struct sl_params {
   double xmin, xmax; /* m */
   long cells;
   int order;         /* 2 or 4: the finite-volume scheme (sl_stencil.h) */
+  int layer_refine;  /* order 4 from a step: the initial layer's refinement, 1 = none (driver.c) */
 
   /* [time] */
   size_t n_outputs;
@@ -82,7 +83,13 @@ typedef struct sl_params {
   long series_count;
 
   /* [solver] */
-  double rtol;   /* relative tolerance */
+  double rtol;   /* relative tolerance: the deck's number, or with rtol_auto the
+                    grid's (sl_deck_auto_rtol) */
+  int rtol_auto; /* 1: [solver] rtol = auto (the default) */
+  double accuracy; /* in units of h2: [solver] accuracy, the error the run must meet
+                      (sl_accuracy.h chooses cells and rtol); NaN: none */
+  int planned;     /* 1: cells and rtol were chosen for accuracy (sl_accuracy_plan);
+                      the effective deck then lists them, and accuracy as a comment */
   double atol;   /* m, absolute tolerance on Delta */
   int maxl;      /* Krylov subspace size */
   double epslin; /* CVodeSetEpsLin: Krylov tolerance factor */
@@ -97,6 +104,9 @@ typedef struct sl_params {
 
 /* Derived quantities. */
 static inline double sl_params_h0(const sl_params *p) { return p->h1 + 0.5 * p->h2; }
+
+/* The order of the spatial discretisation, [grid] order: 2 or 4. */
+static inline int sl_params_order(const sl_params *p) { return p->order == 4 ? 4 : 2; }
 
 /* The k-th (0 <= k < series_count) series.csv-only time, s. */
 static inline double sl_params_series_time(const sl_params *p, long k)

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "deck_internal.h"
+#include "sl_deck.h"
 
 /* ----------------------------------------- step 4: checks over several keys */
 
@@ -128,15 +129,25 @@ void deck_cross_checks(ctx *c)
          "xmax = '%s'", txmin, txmax);
   else
     initial_checks(c, xmin, xmax, txmin, txmax, gl);
+  /* [grid] order and the fourth-order scheme's limits */
   int kord = K("grid", "order"), kws = K("model", "wall_shear");
-  if (c->seen[kord] && c->ival[kord] != 2 && c->ival[kord] != 4)
+  int kly = K("grid", "initial_layer"), ksh = K("initial", "shape");
+  /* the default is 4, but 2 with the wall shear, which only order 2 has */
+  int shear = c->seen[kws] && c->choice[kws] != SL_WALL_SHEAR_OFF;
+  long ord = c->seen[kord] ? c->ival[kord] : shear ? 2 : (long)deck_keys[kord].def;
+  const char *dflt = c->seen[kord] ? "" : " (the default)";
+  if (ord != 2 && ord != 4)
     deck_fail(c, c->seen[kord], "[grid] order: expected 2 or 4, got '%s'", c->given[kord]);
-  else if ((c->seen[kord] ? c->ival[kord] : (long)deck_keys[kord].def) == 4 && c->seen[kws] &&
-           c->choice[kws] != SL_WALL_SHEAR_OFF)
+  else if (ord == 4 && shear)
     deck_fail(c, later(c->seen[kws], c->seen[kord]),
          "[model] wall_shear = %s: expected [grid] order = 2 with the wall shear (the "
-         "fourth-order scheme has no wall shear yet), got order = 4%s", c->given[kws],
-         c->seen[kord] ? "" : " (the default)");
+         "fourth-order scheme has no wall shear yet), got order = 4%s", c->given[kws], dflt);
+  if (c->seen[kly] && c->ival[kly] > 1 &&
+      (ord != 4 || (c->seen[ksh] && c->choice[ksh] != SL_INITIAL_STEP)))
+    deck_fail(c, c->seen[kly],
+         "[grid] initial_layer = %s: expected only with order = 4 and shape = step (it is the "
+         "fourth-order start of the sharp step), got order = %ld%s, shape = %s", c->given[kly],
+         ord, dflt, c->seen[ksh] ? c->given[ksh] : "step");
 
   /* [time] */
   int kout = K("time", "outputs"), kfirst = K("time", "first"), klast = K("time", "last"),
@@ -184,6 +195,29 @@ void deck_cross_checks(ctx *c)
     deck_fail(c, DECK_NO_LINE,
          "[time] outputs: expected 'outputs = <times>' or first, last and "
          "count, got none");
+  }
+
+  /* [solver] accuracy chooses the cells and rtol itself (sl_accuracy.h): a
+   * deck that also gives them states the resolution twice, and a restart
+   * continues a result on its own grid */
+  int kacc = K("solver", "accuracy");
+  if (c->seen[kacc]) {
+    int kc = K("grid", "cells"), kr = K("solver", "rtol"), ksh = K("initial", "shape");
+    if (c->seen[kc])
+      deck_fail(c, later(c->seen[kacc], c->seen[kc]),
+                "[solver] accuracy and [grid] cells: expected one of the two (accuracy "
+                "chooses the cells), got both (%s and %s)",
+                where(c, c->seen[kacc], w1, sizeof w1), where(c, c->seen[kc], w2, sizeof w2));
+    if (c->seen[kr] && !isnan(c->val[kr]))
+      deck_fail(c, later(c->seen[kacc], c->seen[kr]),
+                "[solver] accuracy and rtol: expected rtol = auto or no rtol with accuracy "
+                "(accuracy chooses rtol), got rtol = '%s' (%s)",
+                c->given[kr], where(c, c->seen[kr], w1, sizeof w1));
+    if (c->seen[ksh] && c->choice[ksh] == SL_INITIAL_RESTART)
+      deck_fail(c, later(c->seen[kacc], c->seen[ksh]),
+                "[solver] accuracy: expected a start the pilot grids can make (step, "
+                "smooth_step, profile), got shape = restart, which continues a result on its "
+                "own grid (give [grid] cells and rtol instead)");
   }
 
   /* the dense series: all three keys or none, first < last <= last output */
@@ -307,9 +341,78 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("model", "drag")]) p->drag = (sl_drag)c->choice[k];
   if (c->seen[k = K("model", "liquid")]) p->liquid = (sl_liquid)c->choice[k];
   if (c->seen[k = K("model", "wall_shear")]) p->wall_shear = (sl_wall_shear)c->choice[k];
+  if (!c->seen[K("grid", "order")] && p->wall_shear != SL_WALL_SHEAR_OFF)
+    p->order = 2; /* the default with the wall shear (step 4's checks) */
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
   p->n_outputs = c->ntimes;
   memcpy(p->t_out, c->times, c->ntimes * sizeof c->times[0]);
+  /* rtol = auto, given or by default: from the grid, now that it is known */
+  p->rtol_auto = isnan(p->rtol);
+  if (p->rtol_auto) p->rtol = sl_deck_auto_rtol(p);
+}
+
+/* ------------------------------------------------------ rtol = auto
+ *
+ * The rule.  On the bench decks the grid error of h (max over x and over the
+ * output times, in units of h2, against a 16384-cell run at rtol 1e-10) is
+ * largest at the first output time t1, where the levelling width
+ * w1 = 0.53 (gamma h0^3 t1/eta)^(1/4) is smallest, and falls as
+ *     E_grid = C (dx/w1)^q,   dx = (xmax - xmin)/cells,
+ * with the observed order q = 2.25 of the second-order scheme (2.17, 2.25,
+ * 2.25 from 512 to 4096 cells on inputs/paper_fig5.deck).  C at 4096 cells
+ * (in the asymptotic range), with q = 2.25: paper_fig5 3.7e-3,
+ * hard/short_domain 3.5e-3, hard/very_stiff 8.0e-3, hard/very_soft 5.1e-4;
+ * the rule takes the smallest, so that on every one of them the rule's
+ * rtol is at most 3 x its grid error.  Order 4 (same runs, point values
+ * compared at the centres): from the sharp step it converges at about
+ * order 2 on the hard decks from 1024 to 4096 cells (short_domain 1.99,
+ * 1.85; very_soft 1.53, 2.10; very_stiff 2.13, 1.96; paper_fig5 4.16,
+ * 3.25), so its law has q = 2, and C at 4096 cells: paper_fig5 3.7e-5,
+ * short_domain 4.3e-5, very_soft 3.9e-5, very_stiff 8.9e-4; the smallest
+ * again.  CVODE's error at the output times is 0.01 to 0.5 rtol on
+ * paper_fig5, short_domain and very_soft and up to 1.8 rtol on very_stiff
+ * (against rtol 1e-11 on the same grid, 2048 and 8192 cells, rtol 1e-3 to
+ * 1e-8), so rtol = 3 E_grid keeps the time error at or below the grid
+ * error on each (very_stiff: its C is 16 x the rule's, 3 x 1.8/16 = 0.34)
+ * error (paper_fig5 at 2048 cells: rtol 2.0e-4, E_grid 4.8e-4; the issue's
+ * 1e-3 there took 0.068 s against 0.140 s at 1e-6 for the same total
+ * error).  The result is held in [RTOL_AUTO_MIN, RTOL_AUTO_MAX]: below
+ * 1e-10 CVODE's own round-off dominates, and above 1e-3 (a first output the
+ * grid does not resolve, dx > w1) the later, resolved outputs would carry a
+ * time error of up to 5e-4 h2.  The measurements: tests/verify/grid_law.sh
+ * (docs/accuracy.md has its tables). */
+#define RTOL_AUTO_FACTOR 3.0 /* rtol over the expected grid error */
+#define RTOL_AUTO_MIN 1e-10
+#define RTOL_AUTO_MAX 1e-3
+
+typedef struct {
+  int order;  /* [grid] order */
+  double q;   /* observed order of the grid error */
+  double C;   /* E_grid = C (dx/w1)^q, in h2 */
+} grid_error_law;
+
+static const grid_error_law grid_error_laws[] = {
+    {2, 2.25, 5.1e-4},
+    {4, 2.0, 3.7e-5},
+};
+
+double sl_deck_grid_error(const sl_params *p, double *q_out)
+{
+  const grid_error_law *g = &grid_error_laws[0];
+  for (size_t i = 0; i < sizeof grid_error_laws / sizeof grid_error_laws[0]; i++)
+    if (grid_error_laws[i].order == sl_params_order(p)) g = &grid_error_laws[i];
+  if (q_out) *q_out = g->q;
+  if (!(p->n_outputs > 0)) return NAN;
+  double dx = (p->xmax - p->xmin) / (double)p->cells;
+  double w1 = sl_deck_levelling_width(p, p->t_out[0]);
+  return g->C * pow(dx / w1, g->q);
+}
+
+double sl_deck_auto_rtol(const sl_params *p)
+{
+  double e = sl_deck_grid_error(p, NULL);
+  if (!isfinite(e)) return NAN;
+  return fmin(RTOL_AUTO_MAX, fmax(RTOL_AUTO_MIN, RTOL_AUTO_FACTOR * e));
 }

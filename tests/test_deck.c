@@ -111,7 +111,9 @@ Test(deck, default_deck_in_si)
   cr_assert_eq(p.n_outputs, 6);
   double t[6] = {1, 10, 100, 1000, 1e4, 1e5};
   for (int i = 0; i < 6; i++) cr_expect_eq(p.t_out[i], t[i]);
-  cr_expect_eq(p.rtol, 1e-6);
+  /* rtol = auto: 3 C (dx/w1)^2 of order 4 (README: Accuracy), 1.8e-5 here */
+  cr_expect_eq(p.rtol_auto, 1);
+  cr_expect(p.rtol > 1.75e-5 && p.rtol < 1.85e-5, "auto rtol %g", p.rtol);
   rel_eq(p.atol, 1e-15, 1e-15, "atol");
   cr_expect_eq(p.maxl, 10);
   cr_expect_eq(p.epslin, 0.01);
@@ -1024,11 +1026,21 @@ Test(deck, grid_order)
 {
   static sl_params p;
   load_ok(FILM SUB TIME, &p);
-  cr_expect_eq(p.order, 2, "default order %d", p.order);
-  load_ok(FILM SUB TIME "[grid]\norder = 4\n", &p);
-  cr_expect_eq(p.order, 4);
+  cr_expect_eq(p.order, 4, "default order %d", p.order);
+  load_ok(FILM SUB TIME "[grid]\norder = 2\n", &p);
+  cr_expect_eq(p.order, 2);
+  load_ok(FILM SUB TIME "[model]\nwall_shear = linear\n", &p); /* the default is then 2 */
+  cr_expect_eq(p.order, 2);
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 3\n", 13, "[grid] order", "2 or 4");
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 6\n", 13, "[grid] order", NULL);
   EXPECT_ERROR(FILM SUB TIME "[model]\nwall_shear = linear\n[grid]\norder = 4\n", 15,
                "wall_shear", "order = 2");
+  /* the initial layer: order 4 from a step only */
+  load_ok(FILM SUB TIME "[grid]\norder = 4\ninitial_layer = 4\n", &p);
+  cr_expect_eq(p.layer_refine, 4);
+  EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 2\ninitial_layer = 4\n", 14, "initial_layer",
+               "order = 4");
+  EXPECT_ERROR(FILM SUB TIME "[initial]\nshape = smooth_step\nwidth = 1 um\n"
+               "[grid]\norder = 4\ninitial_layer = 2\n", 17, "initial_layer", "shape = step");
+  EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 4\ninitial_layer = 0\n", 14, "initial_layer", NULL);
 }
