@@ -140,11 +140,12 @@ END {
     if (a == "" || b == "") { if (s == "o4" && order4 == "no") continue; allok = 0; m_ = m_ sname(s) " n/a; "; continue }
     q = (pstep(b, "wall_median_s") / pstep(a, "wall_median_s")) / (nlogn(nmax) / nlogn(base))
     qn = (t != "") ? ((g(b, "wall_median_s") - g(t, "wall_median_s")) / g(b, "steps")) / ((g(a, "wall_median_s") - g(t, "wall_median_s")) / g(a, "steps")) / (nlogn(nmax) / nlogn(base)) : ""
+    qc = (g(a, "cpu_median_s") > 0) ? ((g(b, "cpu_median_s") / g(b, "steps")) / (g(a, "cpu_median_s") / g(a, "steps"))) / (nlogn(nmax) / nlogn(base)) : ""
     if (q > 1.3) allok = 0
-    m_ = m_ sprintf("%s %.2f (less the tiny run: %s); ", sname(s), q, fmt(qn, "%.2f"))
+    m_ = m_ sprintf("%s %.2f (less the tiny run: %s; CPU time instead of wall: %s); ", sname(s), q, fmt(qn, "%.2f"), fmt(qc, "%.2f"))
   }
   sub(/; $/, "", m_)
-  print "| cost per step (wall / steps) from " base " to " nmax " cells over the N log N growth (" sprintf("%.2f", nlogn(nmax) / nlogn(base)) "x), fig5 with outputs " cost_outputs " | " m_ " | <= 1.3 for each | " ((nmax != 262144) ? "n/a (largest grid " nmax ")" : yn(allok)) " |"
+  print "| cost per step (median wall / steps; judged on it, the CPU-time ratio shown as it suffers less from a loaded machine) from " base " to " nmax " cells over the N log N growth (" sprintf("%.2f", nlogn(nmax) / nlogn(base)) "x), fig5 with outputs " cost_outputs " | " m_ " | <= 1.3 for each | " ((nmax != 262144) ? "n/a (largest grid " nmax ")" : yn(allok)) " |"
   allok = 1; m_ = ""
   for (i = 1; i <= ns; i++) {
     s = S[i]; b = costk[s, nmax]; t = tiny[s]
@@ -261,20 +262,22 @@ END {
   print "fig5 with outputs " cost_outputs " only (so that output writing does not dominate at large N), rtol 1e-6."
   print "`/NlogN` = (ms per step / ms per step at " base ") / (N log N / " base " log " base "); `net` the same with the"
   print "median wall of the " tiny_cells "-cell run (start-up, FFTW planning, output of a few numbers) taken off"
-  print "first. Peak RSS from getrusage in summary.json (largest of the timed runs); `net` per cell = (peak RSS"
+  print "first; `CPU` the same with the median user + system time of the process (less sensitive to other"
+  print "work on the machine). Peak RSS from getrusage in summary.json (largest of the timed runs); `net` per cell = (peak RSS"
   print "- peak RSS of the " tiny_cells "-cell run) / N. 1 kB = 1000 B."
   print ""
-  print "| scheme | cells | timed runs | wall [s] | steps | ms/step | /NlogN | net /NlogN | Krylov/Newton | peak RSS [MB] | kB/cell | net kB/cell |"
-  print "|---|---|---|---|---|---|---|---|---|---|---|---|"
+  print "| scheme | cells | timed runs | wall [s] | steps | ms/step | /NlogN | net /NlogN | CPU /NlogN | Krylov/Newton | peak RSS [MB] | kB/cell | net kB/cell |"
+  print "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for (i = 1; i <= ns; i++) {
     s = S[i]; t = tiny[s]; a = costk[s, base]
-    if (t != "") print "| " sname(s) " | " g(t, "cells") " (tiny) | " g(t, "reps") " | " fmt(g(t, "wall_median_s"), "%.3f") " | " g(t, "steps") " | " fmt(g(t, "time_per_step_ms"), "%.3f") " | | | " fmt(g(t, "krylov_per_newton"), "%.2f") " | " fmt(g(t, "peak_rss_kB") * 1.024e-3, "%.1f") " | | |"
+    if (t != "") print "| " sname(s) " | " g(t, "cells") " (tiny) | " g(t, "reps") " | " fmt(g(t, "wall_median_s"), "%.3f") " | " g(t, "steps") " | " fmt(g(t, "time_per_step_ms"), "%.3f") " | | | | " fmt(g(t, "krylov_per_newton"), "%.2f") " | " fmt(g(t, "peak_rss_kB") * 1.024e-3, "%.1f") " | | |"
     for (j = 1; j <= nn; j++) {
       n = cl[j]; k = costk[s, n]; if (k == "") continue
       q = (a != "") ? (pstep(k, "wall_median_s") / pstep(a, "wall_median_s")) / (nlogn(n) / nlogn(base)) : ""
       qn = (a != "" && t != "") ? ((g(k, "wall_median_s") - g(t, "wall_median_s")) / g(k, "steps")) / ((g(a, "wall_median_s") - g(t, "wall_median_s")) / g(a, "steps")) / (nlogn(n) / nlogn(base)) : ""
       dk = (t != "") ? (g(k, "peak_rss_kB") - g(t, "peak_rss_kB")) * 1.024 / n : ""
-      print "| " sname(s) " | " n " | " g(k, "reps") " | " fmt(g(k, "wall_median_s"), "%.3f") " | " g(k, "steps") " | " fmt(g(k, "time_per_step_ms"), "%.3f") " | " fmt(q, "%.2f") " | " fmt(qn, "%.2f") " | " fmt(g(k, "krylov_per_newton"), "%.2f") " | " fmt(g(k, "peak_rss_kB") * 1.024e-3, "%.1f") " | " fmt(g(k, "peak_rss_kB") * 1.024 / n, "%.3f") " | " fmt(dk, "%.3f") " |" (ok(k) ? "" : " failed: " g(k, "status"))
+      qc = (a != "" && g(a, "cpu_median_s") > 0) ? ((g(k, "cpu_median_s") / g(k, "steps")) / (g(a, "cpu_median_s") / g(a, "steps"))) / (nlogn(n) / nlogn(base)) : ""
+      print "| " sname(s) " | " n " | " g(k, "reps") " | " fmt(g(k, "wall_median_s"), "%.3f") " | " g(k, "steps") " | " fmt(g(k, "time_per_step_ms"), "%.3f") " | " fmt(q, "%.2f") " | " fmt(qn, "%.2f") " | " fmt(qc, "%.2f") " | " fmt(g(k, "krylov_per_newton"), "%.2f") " | " fmt(g(k, "peak_rss_kB") * 1.024e-3, "%.1f") " | " fmt(g(k, "peak_rss_kB") * 1.024 / n, "%.3f") " | " fmt(dk, "%.3f") " |" (ok(k) ? "" : " failed: " g(k, "status"))
     }
   }
   print ""
