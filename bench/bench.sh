@@ -172,10 +172,19 @@ else
 fi
 
 # ---------------------------------------------------------------- decks
-# base_deck CASE > text: the Fig. 5 template with the case's changes, or a hard deck.
+# base_deck CASE [SCHEME] > text: the Fig. 5 template with the case's changes, or a hard
+# deck; for v010 the deck of the 0.1.0 tree where it has one (the same physics; a deck
+# of today may use keys or values 0.1.0 does not know, such as rtol = auto).
+src_deck() { # CASE SCHEME -> path of the deck file
+  local f=$TEMPLATE
+  case $1 in fig5 | linearised | rigid | verysoft | dragoff) ;; *) f=$HARD/$1.deck ;; esac
+  if [ "${2:-}" = v010 ] && [ -f "$V010_DIR/${f#"$ROOT"/}" ]; then f=$V010_DIR/${f#"$ROOT"/}; fi
+  echo "$f"
+}
 base_deck() {
-  local c=$1
+  local c=$1 src
   local sedargs=(-e '')
+  src=$(src_deck "$c" "${2:-}")
   case $c in
   fig5) ;;
   linearised) sedargs=(-e 's/^mobility[ =].*/mobility = linear/' -e 's/^drag[ =].*/drag     = linear/') ;;
@@ -183,12 +192,12 @@ base_deck() {
   verysoft) sedargs=(-e 's/^mu[ =].*/mu    = 1 kPa/') ;;
   dragoff) sedargs=(-e 's/^drag[ =].*/drag     = off/') ;;
   *)
-    [ -f "$HARD/$c.deck" ] || { echo "bench: unknown case $c (no $HARD/$c.deck)" >&2; exit 1; }
-    cat "$HARD/$c.deck"
+    [ -f "$src" ] || { echo "bench: unknown case $c (no $HARD/$c.deck)" >&2; exit 1; }
+    cat "$src"
     return
     ;;
   esac
-  sed "${sedargs[@]}" "$TEMPLATE"
+  sed "${sedargs[@]}" "$src"
 }
 
 # edit_deck CELLS RTOL ORDER OUTPUTS < deck > deck: set [grid] cells and order,
@@ -323,7 +332,7 @@ pt_prep() { # SLOT CASE SCHEME SWEEP CMD CELLS RTOL NREPS -> PT[i,state] = run|d
   else
     id="${c}_${sch}_${cmd}_n${n}_rtol${rt}_${otag}"
     deck=$WORK/decks/$id.deck
-    [ -f "$deck" ] || base_deck "$c" | edit_deck "$n" "$rt" "$ord" "${P_OUTS:-}" >"$deck"
+    [ -f "$deck" ] || base_deck "$c" "$sch" | edit_deck "$n" "$rt" "$ord" "${P_OUTS:-}" >"$deck"
   fi
   dir=$WORK/runs/$id
   key="$id|${P_EREF:-}|${P_SREF:-}"
@@ -431,15 +440,20 @@ point() {
   points_alternating "$*"
 }
 points_alternating() {
-  local i=0 r nmax=0 np spec
-  load_sample
+  local i=0 spec
   for spec in "$@"; do
     # shellcheck disable=SC2086
     pt_prep "$i" $spec
-    if [ "${PT[$i,state]}" = run ] && [ "${PT[$i,nr]}" -gt "$nmax" ]; then nmax=${PT[$i,nr]}; fi
     i=$((i + 1))
   done
-  np=$i
+  points_prepared "$i"
+}
+points_prepared() { # NSLOTS: slots 0 .. NSLOTS-1 prepared by pt_prep (each with its own P_*)
+  local i r nmax=0 np=$1
+  load_sample
+  for ((i = 0; i < np; i++)); do
+    if [ "${PT[$i,state]}" = run ] && [ "${PT[$i,nr]}" -gt "$nmax" ]; then nmax=${PT[$i,nr]}; fi
+  done
   for ((i = 0; i < np; i++)); do pt_warm "$i"; done
   for ((r = 0; r < nmax; r++)); do
     for ((i = 0; i < np; i++)); do if [ "$r" -lt "${PT[$i,nr]}" ]; then pt_rep "$i"; fi; done
@@ -475,9 +489,12 @@ mach cref_cells_hard "$CREF_CELLS_HARD"
 for d in $WP_DECKS; do
   reset_p
   P_EREF=${CREF[$d]}
-  if [ "$d" = fig5 ]; then src=$TEMPLATE; else src=$HARD/$d.deck; fi
-  P_DECK=$src
-  points_alternating "$d def default run 0 0 $WP_REPS" "$d v010 default run 0 0 $WP_REPS"
+  # each version on its own default deck (0.1.0's as of its commit)
+  P_DECK=$(src_deck "$d" def)
+  pt_prep 0 "$d" def default run 0 0 "$WP_REPS"
+  P_DECK=$(src_deck "$d" v010)
+  pt_prep 1 "$d" v010 default run 0 0 "$WP_REPS"
+  points_prepared 2
   P_DECK=""
   for sch in o2 o4 v010; do
     wc=$WP_CELLS_HARD wr=$WP_RTOLS_HARD

@@ -114,8 +114,8 @@ END {
   print "|---|---|---|---|"
   kd = dflt["fig5", "def"]; kv = dflt["fig5", "v010"]
   e = (kd != "") ? g(kd, "err_max_h2") : ""; w = (kd != "") ? g(kd, "wall_median_s") : ""; w0 = (kv != "") ? g(kv, "wall_median_s") : ""
-  m_ = "error " fmt(e, "%.2e h2") " (order " g(kd, "grid_order") ", " g(kd, "cells") " cells, rtol " g(kd, "rtol") "), wall " fmt(w, "%.3f s") "; 0.1.0 on the same deck " fmt(w0, "%.3f s") (w0 > 0 && w != "" ? sprintf(" (ratio %.2f)", w / w0) : "")
-  print "| default deck (inputs/paper_fig5.deck as it is): error, and wall against 0.1.0\047s default run | " m_ " | <= 2e-5 h2, wall <= 0.1.0\047s | " ((e == "" || w0 == "") ? "n/a" : yn(e <= 2e-5 && w <= w0 && ok(kd))) " |"
+  m_ = "error " fmt(e, "%.2e h2") " (order " g(kd, "grid_order") ", " g(kd, "cells") " cells, rtol " g(kd, "rtol") "), wall " fmt(w, "%.3f s") "; 0.1.0 on its own default deck (inputs/paper_fig5.deck of d168b41: " g(kv, "cells") " cells, rtol " g(kv, "rtol") ") " fmt(w0, "%.3f s") (w0 > 0 && w != "" ? sprintf(" (ratio %.2f)", w / w0) : "")
+  print "| default deck (inputs/paper_fig5.deck as it is): error, and wall against 0.1.0\047s default run (timed runs in turn) | " m_ " | <= 2e-5 h2, wall <= 0.1.0\047s | " ((e == "" || w0 == "") ? "n/a" : yn(e <= 2e-5 && w <= w0 && ok(kd))) " |"
   for (i = 1; i <= ns; i++) {
     s = S[i]; bk = ""
     if (s == "o4" && order4 == "no") continue
