@@ -17,7 +17,29 @@
  * through one real FFT of size N each, by Makhoul's even/odd reordering
  * (IEEE Trans. ASSP 28, 1980): FFTW's own REDFT10 measured 3-5 times slower
  * than its r2c of the same size here.  Plans are made once with
- * FFTW_ESTIMATE (FFTW_MEASURE costs 0.1-0.3 s, more than a whole run).
+ * FFTW_ESTIMATE (FFTW_MEASURE costs 0.1-0.3 s, more than a whole run, and
+ * 4-8 s at 262144 points; its choice depends on timings, so the output would
+ * not be reproducible).  From FFT_INPLACE_MIN points on the r2c/c2r pair
+ * works in place (fV overlays fv): FFTW_ESTIMATE's out-of-place plans for
+ * large sizes stride through memory badly; measured (r2c + c2r, medians,
+ * loaded 2-core machine) in-place/out-of-place time 1.3-1.5 at 131072
+ * points and 0.5 at 262144, but 0.8-1.2 at 2048-65536.
+ *
+ * Fused spectral passes.  The half-complex spectrum V of the reordered data
+ * holds the DCT-II coefficients in pairs: V_k gives X_k = tc_k Re V_k +
+ * ts_k Im V_k and X_{N-k} = tc_{N-k} Re V_k - ts_{N-k} Im V_k, and the DCT-III
+ * of coefficients Y needs exactly V'_k = (Y_k tc_k + Y_{N-k} ts_k,
+ * Y_k ts_k - Y_{N-k} tc_k)/2 (with Y_N = 0 for k = 0; for even N, k = N/2
+ * pairs with itself).  So an operation that is diagonal in cosine space
+ * (a symbol product, the drag iteration's update) is done in one pass over
+ * V, in place, between the r2c and the c2r (MODE_PASS below): no
+ * coefficient array is written and read back, and dct2's post-processing
+ * and dct3's pre-processing cost nothing extra.  The arithmetic per
+ * coefficient is the same as dct2, the diagonal operation, dct3 in turn
+ * (same operands, same order), so the results are the same to the bit.
+ * Likewise the even/odd reordering is folded into the real-space loops that
+ * produce the transform's input or consume its output (load(), store(),
+ * the drag iteration's face pass).
  */
 #include "sl_elastic.h"
 
@@ -44,7 +66,7 @@ struct sl_elastic {
   double *chat, *yhat; /* coefficient scratch, n each */
   double *w0, *w1, *w2; /* work, n + 1 each */
   double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
-  fftw_complex *fV;     /* n/2 + 1 */
+  fftw_complex *fV;     /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
   fftw_plan r2c, c2r, dst_cell;
   /* Nonlinear wall shear only (NULL otherwise), n + 1 each: the shear-free
    * i k_s~ and T~ at lambda_m, rr_m = gamma sigma_m i k_s~/(mu (1 + a_m)),
@@ -58,6 +80,7 @@ struct sl_elastic {
 };
 
 #define SHEAR_KRYLOV 30
+#define FFT_INPLACE_MIN 131072
 #define SHEAR_FLOOR 1e-6
 
 /* out = REDFT10(in) = 2 sum_j in_j cos(pi (2j+1) k/(2N)).  in may equal out.
@@ -95,6 +118,74 @@ static void dct3(sl_elastic *e, const double *in, double *out)
   for (long j = 0; 2 * j + 1 < n; j++) out[2 * j + 1] = v[n - 1 - j];
 }
 
+/* fV <- the r2c of the reordered x: dct2's first half. */
+static void load(sl_elastic *e, const double *x)
+{
+  long n = e->n;
+  double *restrict v = e->fv;
+  for (long j = 0; 2 * j < n; j++) v[j] = x[2 * j];
+  for (long j = 0; 2 * j + 1 < n; j++) v[n - 1 - j] = x[2 * j + 1];
+  fftw_execute(e->r2c);
+}
+
+/* y <- the c2r of fV, reordered back: dct3's second half. */
+static void store(sl_elastic *e, double *y)
+{
+  long n = e->n;
+  fftw_execute(e->c2r);
+  const double *restrict v = e->fv;
+  for (long j = 0; 2 * j < n; j++) y[2 * j] = v[j];
+  for (long j = 0; 2 * j + 1 < n; j++) y[2 * j + 1] = v[n - 1 - j];
+}
+
+/* One pass over the spectrum fV (see the banner): for every mode M (an
+ * index-valued name declared here) with raw DCT-II coefficient X (the value
+ * dct2 would give), BODY sets Y, the coefficient the following DCT-III
+ * takes; fV then holds that DCT-III's spectrum.  BODY runs for M = 0, then
+ * for the pairs (k, N - k) in turn, then for M = N/2 if N is even. */
+#define MODE_PASS(e, M, X, Y, BODY)                                                  \
+  do {                                                                               \
+    long n_ = (e)->n;                                                                \
+    double *restrict V_ = (double *)(e)->fV;                                         \
+    const double *restrict tc_ = (e)->tc, *restrict ts_ = (e)->ts;                   \
+    {                                                                                \
+      const long M = 0;                                                              \
+      const double X = tc_[0] * V_[0] + ts_[0] * V_[1];                              \
+      double Y;                                                                      \
+      BODY;                                                                          \
+      V_[0] = 0.5 * Y * tc_[0];                                                      \
+      V_[1] = 0.5 * Y * ts_[0];                                                      \
+    }                                                                                \
+    for (long k_ = 1; 2 * k_ < n_; k_++) {                                           \
+      long q_ = n_ - k_;                                                             \
+      double re_ = V_[2 * k_], im_ = V_[2 * k_ + 1], ya_, yb_;                       \
+      {                                                                              \
+        const long M = k_;                                                           \
+        const double X = tc_[k_] * re_ + ts_[k_] * im_;                              \
+        double Y;                                                                    \
+        BODY;                                                                        \
+        ya_ = Y;                                                                     \
+      }                                                                              \
+      {                                                                              \
+        const long M = q_;                                                           \
+        const double X = tc_[q_] * re_ - ts_[q_] * im_;                              \
+        double Y;                                                                    \
+        BODY;                                                                        \
+        yb_ = Y;                                                                     \
+      }                                                                              \
+      V_[2 * k_] = 0.5 * (ya_ * tc_[k_] + yb_ * ts_[k_]);                            \
+      V_[2 * k_ + 1] = 0.5 * (ya_ * ts_[k_] - yb_ * tc_[k_]);                        \
+    }                                                                                \
+    if (n_ % 2 == 0) {                                                               \
+      const long M = n_ / 2;                                                         \
+      const double X = tc_[M] * V_[2 * M] + ts_[M] * V_[2 * M + 1];                  \
+      double Y;                                                                      \
+      BODY;                                                                          \
+      V_[2 * M] = 0.5 * (Y * tc_[M] + Y * ts_[M]);                                   \
+      V_[2 * M + 1] = 0.5 * (Y * ts_[M] - Y * tc_[M]);                               \
+    }                                                                                \
+  } while (0)
+
 static double *fftw_array(long n) { return fftw_malloc((size_t)n * sizeof(double)); }
 
 int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
@@ -112,7 +203,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   e->mu = p->mu;
   e->shear = p->wall_shear;
   double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
-                     &e->yhat, &e->w0, &e->w1,   &e->w2,   &e->fv,    &e->tc,  &e->ts,
+                     &e->yhat, &e->w0, &e->w1,   &e->w2,   &e->tc,  &e->ts,
                      &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,    &e->p0,  &e->xr,
                      &e->xq,   &e->kf, &e->ikf,  &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
@@ -124,7 +215,10 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
       SL_ERROR(SL_ERR_NOMEM, "out of memory for elastic symbols (%ld modes)", n);
     }
   }
-  e->fV = fftw_malloc((size_t)(n / 2 + 1) * sizeof(fftw_complex));
+  /* fv: n reals, or the n/2 + 1 complex values over it when in place */
+  int inplace = n >= FFT_INPLACE_MIN;
+  e->fv = fftw_array(2 * (n / 2 + 1));
+  e->fV = inplace ? (fftw_complex *)e->fv : fftw_malloc((size_t)(n / 2 + 1) * sizeof(fftw_complex));
   if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
     size_t K = SHEAR_KRYLOV, n2 = 2 * (size_t)n;
     e->kv = malloc((K + 2) * n2 * sizeof(double));
@@ -132,7 +226,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     e->kb = malloc(n2 * sizeof(double));
     e->kz = malloc(n2 * sizeof(double));
   }
-  if (!e->fV || (e->shear == SL_WALL_SHEAR_NONLINEAR && !(e->kv && e->kh && e->kb && e->kz))) {
+  if (!e->fv || !e->fV || (e->shear == SL_WALL_SHEAR_NONLINEAR && !(e->kv && e->kh && e->kb && e->kz))) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the FFT buffer (%ld points)", n);
   }
@@ -193,10 +287,11 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->c2r) fftw_destroy_plan(e->c2r);
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
   double *arrs[] = {e->a,  e->m0, e->to_p, e->to_h, e->to_us, e->sig,  e->chat, e->yhat,
-                    e->w0, e->w1, e->w2,   e->fv,   e->tc,    e->ts,   e->iks0, e->tt,
+                    e->w0, e->w1, e->w2,   e->tc,   e->ts,    e->iks0, e->tt,
                     e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf,  e->phi};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
-  fftw_free(e->fV);
+  if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
+  fftw_free(e->fv);
   free(e->kv);
   free(e->kh);
   free(e->kb);
@@ -211,17 +306,6 @@ static void forward(sl_elastic *e, const double *x) { dct2(e, x, e->w1); }
 /* y <- REDFT01(w1). */
 static void backward(sl_elastic *e, double *y) { dct3(e, e->w1, y); }
 
-/* u[0..N] <- u_s at the faces from normalised Delta coefficients c: the
- * running sum of the cosine series with coefficients sigma_m to_us_m c_m. */
-static void faces_from_w1(sl_elastic *e, double *u);
-static void faces_from(sl_elastic *e, const double *c, double *u)
-{
-  long n = e->n;
-  e->w1[0] = 0.0;
-  for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->to_us[m] * c[m];
-  faces_from_w1(e, u);
-}
-
 /* u[0..N] <- the face values of the sine series whose face-to-cell
  * difference has the cosine coefficients in w1 (w1[0] = 0). */
 static void faces_from_w1(sl_elastic *e, double *u)
@@ -233,25 +317,47 @@ static void faces_from_w1(sl_elastic *e, double *u)
   u[n] = 0.0; /* exactly; the running sum reaches it up to round-off */
 }
 
+/* u[0..N] <- the running sum of the c2r of fV, as faces_from_w1 does it
+ * (fV holding the DCT-III spectrum of that face series' difference). */
+static void faces_from_spectrum(sl_elastic *e, double *u)
+{
+  long n = e->n;
+  double dx = e->dx;
+  fftw_execute(e->c2r);
+  const double *restrict v = e->fv; /* cell 2j at v[j], cell 2j+1 at v[n-1-j] */
+  double acc = 0.0;
+  u[0] = 0.0;
+  for (long j = 0; 2 * j + 1 < n; j++) { /* u[i+1] = u[i] + dx w_i, i = 0..n-2 */
+    acc = acc + dx * v[j];
+    u[2 * j + 1] = acc;
+    if (2 * j + 2 < n) {
+      acc = acc + dx * v[n - 1 - j];
+      u[2 * j + 2] = acc;
+    }
+  }
+  u[n] = 0.0; /* exactly; the running sum reaches it up to round-off */
+}
+
 /* v <- C^-1 diag(sym) C v, with sym the plain symbol (normalisation added). */
 static void apply_symbol(sl_elastic *e, double *v, const double *s1, const double *s2)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
-  forward(e, v);
-  for (long m = 0; m < e->n; m++) {
+  load(e, v);
+  MODE_PASS(e, m, x, y, {
     double f = inv2n;
     if (s1) f *= s1[m];
     if (s2) f *= s2[m];
-    e->w1[m] *= f;
-  }
-  backward(e, v);
+    y = x * f;
+  });
+  store(e, v);
 }
 
 void sl_elastic_pressure(sl_elastic *e, const double *Delta, double *p)
 {
-  forward(e, Delta);
-  for (long m = 0; m < e->n; m++) e->w1[m] *= e->to_p[m];
-  backward(e, p);
+  const double *restrict to_p = e->to_p;
+  load(e, Delta);
+  MODE_PASS(e, m, x, y, y = x * to_p[m]);
+  store(e, p);
 }
 
 void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0,
@@ -284,43 +390,74 @@ void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0,
 
 void sl_elastic_us_faces(sl_elastic *e, const double *Delta, double *us_f)
 {
-  long n = e->n;
-  double inv2n = 1.0 / (2.0 * (double)n);
-  forward(e, Delta);
-  for (long m = 0; m < n; m++) e->chat[m] = e->w1[m] * inv2n;
-  faces_from(e, e->chat, us_f);
+  double inv2n = 1.0 / (2.0 * (double)e->n);
+  const double *restrict sig = e->sig, *restrict to_us = e->to_us;
+  load(e, Delta); /* as faces_from(chat = C Delta / 2N) */
+  MODE_PASS(e, m, x, y, y = m ? sig[m] * to_us[m] * (x * inv2n) : 0.0);
+  faces_from_spectrum(e, us_f);
 }
 
+/* One drag iteration's real-space part, in place on the c2r output fv: the
+ * face u_s rate u (running sum of the series, u_0 = u_N = 0) and the cell
+ * values r_i = (dH_{i+1} u_{i+1} - dH_i u_i)/dx, written where the r2c input
+ * of cell i goes, which is where the c2r put cell i's value. */
+static void drag_faces_pass(sl_elastic *e, const double *dH)
+{
+  long n = e->n;
+  double dx = e->dx, idx = 1.0 / e->dx, u = 0.0;
+  double *restrict v = e->fv; /* cell 2j at v[j], cell 2j+1 at v[n-1-j] */
+  for (long j = 0; 2 * j < n; j++) {
+    long i = 2 * j;
+    double un = i + 1 < n ? u + dx * v[j] : 0.0; /* u_N = 0 exactly */
+    v[j] = (dH[i + 1] * un - dH[i] * u) * idx;
+    u = un;
+    if (++i < n) {
+      un = i + 1 < n ? u + dx * v[n - 1 - j] : 0.0;
+      v[n - 1 - j] = (dH[i + 1] * un - dH[i] * u) * idx;
+      u = un;
+    }
+  }
+}
+
+/* The fixed-point iteration below, per pass (see the banner):
+ *   r2c -> MODE_PASS [y = fh - C(r)/(2N m0), the convergence sums, the next
+ *   series sigma to_us y] -> c2r -> drag_faces_pass -> r2c ...
+ * i.e. two FFTW calls and two passes over memory per iteration. */
 int sl_elastic_mass_solve(sl_elastic *e, const double *f, const double *dH,
                           double *ydot, double tol, int maxit)
 {
-  long n = e->n;
-  double inv2n = 1.0 / (2.0 * (double)n), idx = 1.0 / e->dx;
-  double *fh = e->chat, *yh = e->yhat, *u = e->w0, *r = e->w2;
-  forward(e, f);
-  for (long m = 0; m < n; m++) yh[m] = fh[m] = e->w1[m] * inv2n / e->m0[m];
-  int it = 1;
-  if (dH) {
-    int converged = 0;
-    for (it = 1; it <= maxit && !converged; it++) {
-      faces_from(e, yh, u); /* u_s rate at the faces for the current ydot */
-      for (long i = 0; i < n; i++) r[i] = (dH[i + 1] * u[i + 1] - dH[i] * u[i]) * idx;
-      forward(e, r);
-      double num = 0.0, den = 0.0;
-      for (long m = 0; m < n; m++) {
-        double y = fh[m] - e->w1[m] * inv2n / e->m0[m];
-        double d = y - yh[m];
-        num += d * d;
-        den += y * y;
-        yh[m] = y;
-      }
-      converged = num <= tol * tol * den;
-    }
-    it--;
-    if (!converged) return -1;
+  double inv2n = 1.0 / (2.0 * (double)e->n);
+  double *restrict fh = e->chat, *restrict yh = e->yhat;
+  const double *restrict m0 = e->m0, *restrict sig = e->sig, *restrict to_us = e->to_us;
+  load(e, f);
+  if (!dH) { /* M = M0: exact in one pass */
+    MODE_PASS(e, m, x, y, y = x * inv2n / m0[m]);
+    store(e, ydot);
+    return 1;
   }
-  memcpy(e->w1, yh, (size_t)n * sizeof(double));
-  backward(e, ydot);
+  MODE_PASS(e, m, x, y, {
+    yh[m] = fh[m] = x * inv2n / m0[m];
+    y = m ? sig[m] * to_us[m] * yh[m] : 0.0; /* faces_from's series */
+  });
+  int it, converged = 0;
+  for (it = 1; it <= maxit && !converged; it++) {
+    fftw_execute(e->c2r);
+    drag_faces_pass(e, dH); /* u_s rate at the faces for the current ydot, and D(dH u) */
+    fftw_execute(e->r2c);
+    double num = 0.0, den = 0.0;
+    MODE_PASS(e, m, x, y, {
+      double yn = fh[m] - x * inv2n / m0[m];
+      double d = yn - yh[m];
+      num += d * d;
+      den += yn * yn;
+      yh[m] = yn;
+      y = m ? sig[m] * to_us[m] * yn : 0.0;
+    });
+    converged = num <= tol * tol * den;
+  }
+  it--;
+  if (!converged) return -1;
+  dct3(e, yh, ydot); /* fV held the next iteration's series: ydot is yh's */
   return it;
 }
 
@@ -348,18 +485,21 @@ int sl_elastic_prec_apply(sl_elastic *e, const double *r, double *z, int with_m0
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
-  double *y0 = e->yhat; /* normalised coefficients of y = M0 r */
-  forward(e, r);
-  for (long m = 0; m < n; m++) y0[m] = e->w1[m] * inv2n * (with_m0 ? e->m0[m] : 1.0);
-  if (with_m0)
-    dct3(e, y0, z);
-  else if (z != r)
-    memcpy(z, r, (size_t)n * sizeof(double));
+  double *restrict y0 = e->yhat; /* normalised coefficients of y = M0 r */
+  const double *restrict m0 = e->m0, *restrict a = e->a;
+  load(e, r);
+  if (with_m0) {
+    MODE_PASS(e, m, x, y, y = y0[m] = x * inv2n * m0[m]);
+    store(e, z);
+  } else {
+    MODE_PASS(e, m, x, y, y = y0[m] = x * inv2n * 1.0); /* fV is not used after this */
+    if (z != r) memcpy(z, r, (size_t)n * sizeof(double));
+  }
   int rc = solve(ctx, z);
   if (rc) return rc;
-  forward(e, z);
-  for (long m = 0; m < n; m++) e->w1[m] = (1.0 + e->a[m]) * (e->w1[m] * inv2n + c[m] * y0[m]);
-  backward(e, z);
+  load(e, z);
+  MODE_PASS(e, m, x, y, y = (1.0 + a[m]) * (x * inv2n + c[m] * y0[m]));
+  store(e, z);
   return 0;
 }
 

@@ -249,3 +249,57 @@ Test(elastic, exposed_transforms_match_naive_sums)
     cr_assert(fabs(s[i] - sum) < 1e-14 * maxabs(v, N) * N, "sine series at cell %d", i);
   }
 }
+
+/* Large sizes, even and odd, where elastic.c runs its FFTs in place
+ * (FFT_INPLACE_MIN): a few cosine coefficients against naive sums, the
+ * round trip, p = -gamma D2 (h - h0), and the nonlinear mass solve's
+ * residual.  O(N) checks only: the naive series would be O(N^2). */
+Test(elastic, large_in_place_sizes)
+{
+  const long sizes[] = {131072, 131075};
+  for (int k = 0; k < 2; k++) {
+    long n = sizes[k];
+    sl_grid *g;
+    sl_elastic *e;
+    cr_assert_eq(sl_grid_create(&g, n, -20e-6, 20e-6), 0);
+    cr_assert_eq(sl_elastic_create(&e, &P, g, NULL), 0);
+    double *v = malloc(8 * n), *X = malloc(8 * n), *w = malloc(8 * n), *hm = malloc(8 * n),
+           *p = malloc(8 * n), *y = malloc(8 * n), *uf = malloc(8 * (n + 1)),
+           *dH = malloc(8 * (n + 1));
+    cr_assert(v && X && w && hm && p && y && uf && dH);
+    for (long i = 0; i < n; i++) v[i] = 1e-8 * (tanh((g->x[i] - 1e-6) / 3e-7) + 0.1 * sin(0.37 * i));
+    double vm = maxabs(v, (int)n);
+    sl_elastic_cos_coefficients(e, v, X);
+    const long modes[] = {0, 1, 2, 777, n / 2, n - 2, n - 1};
+    for (int q = 0; q < 7; q++) {
+      long m = modes[q];
+      long double s = 0;
+      for (long i = 0; i < n; i++) s += v[i] * cosl(M_PI * (long double)m * (i + 0.5L) / n);
+      cr_assert(fabs(X[m] - (double)(s / n)) < 1e-13 * vm, "n = %ld, X_%ld", n, m);
+    }
+    sl_elastic_cos_series(e, X, w);
+    for (long i = 0; i < n; i++) cr_assert(fabs(w[i] - v[i]) < 1e-13 * vm, "n = %ld, cell %ld", n, i);
+    sl_elastic_fields(e, v, hm, NULL, NULL, NULL);
+    sl_elastic_pressure(e, v, p);
+    /* the stencil amplifies the round-off of h - h0 by 4 |c| */
+    double c = -P.gamma / (g->dx * g->dx), tol = 1e-13 * 4 * fabs(c) * maxabs(hm, (int)n);
+    cr_assert(tol < 1e-5 * maxabs(p, (int)n));
+    for (long i = 0; i < n; i++) {
+      double l = hm[i > 0 ? i - 1 : 0], r = hm[i < n - 1 ? i + 1 : n - 1];
+      cr_assert(fabs(p[i] - c * (l - 2 * hm[i] + r)) < tol, "n = %ld, cell %ld", n, i);
+    }
+    for (long j = 0; j <= n; j++) dH[j] = 0.4 * P.h2 * sin(1e-4 * j + 0.2);
+    int it = sl_elastic_mass_solve(e, v, dH, y, 1e-13, 100);
+    cr_assert(it >= 2, "n = %ld: %d iterations", n, it);
+    sl_elastic_us_faces(e, y, uf);
+    double h0 = sl_params_h0(&P);
+    for (long i = 0; i < n; i++) {
+      double fl = (h0 + dH[i]) * uf[i], fr = (h0 + dH[i + 1]) * uf[i + 1];
+      double res = y[i] + (fr - fl) / g->dx - v[i];
+      cr_assert(fabs(res) < 1e-10 * vm, "n = %ld, cell %ld residual %g", n, i, res);
+    }
+    free(v), free(X), free(w), free(hm), free(p), free(y), free(uf), free(dH);
+    sl_elastic_destroy(&e);
+    sl_grid_destroy(&g);
+  }
+}
