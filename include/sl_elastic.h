@@ -66,6 +66,15 @@ void sl_elastic_us_faces(sl_elastic *E, const double *Delta, double *us_f);
 int sl_elastic_mass_solve(sl_elastic *E, const double *f, const double *dH,
                           double *ydot, double tol, int maxit);
 
+/* As sl_elastic_mass_solve, but the iteration starts from the drag
+ * correction (M0^-1 D diag(dH) S y in cosine space) of the previous
+ * converged call of this function instead of from zero: the right-hand
+ * side's solves follow each other closely in state and rate.  Same
+ * stopping test, so the same accuracy; the result depends on the previous
+ * call only within the tolerance. */
+int sl_elastic_mass_solve_warm(sl_elastic *E, const double *f, const double *dH,
+                               double *ydot, double tol, int maxit);
+
 /* In-place multiplication by M0 and by (I + A) (A: the filter part, a_m). */
 void sl_elastic_apply_m0(sl_elastic *E, double *v);
 void sl_elastic_apply_one_plus_a(sl_elastic *E, double *v);

@@ -64,6 +64,8 @@ struct sl_elastic {
   double *to_us; /* Delta coefficient (normalised) -> u_s sine coefficient */
   double *sig;   /* sigma_m */
   double *chat, *yhat; /* coefficient scratch, n each */
+  double *warm;         /* n: the drag correction fh - yh of the last warm mass solve */
+  int warm_ok;          /* warm holds one */
   double *w0, *w1, *w2; /* work, n + 1 each */
   double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
   fftw_complex *fV;     /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
@@ -203,7 +205,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   e->mu = p->mu;
   e->shear = p->wall_shear;
   double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
-                     &e->yhat, &e->w0, &e->w1,   &e->w2,   &e->tc,  &e->ts,
+                     &e->yhat, &e->w0, &e->w1,   &e->w2,   &e->tc,  &e->ts,    &e->warm,
                      &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,    &e->p0,  &e->xr,
                      &e->xq,   &e->kf, &e->ikf,  &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
@@ -287,7 +289,7 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->c2r) fftw_destroy_plan(e->c2r);
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
   double *arrs[] = {e->a,  e->m0, e->to_p, e->to_h, e->to_us, e->sig,  e->chat, e->yhat,
-                    e->w0, e->w1, e->w2,   e->tc,   e->ts,    e->iks0, e->tt,
+                    e->w0, e->w1, e->w2,   e->tc,   e->ts,    e->warm, e->iks0, e->tt,
                     e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf,  e->phi};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
@@ -423,11 +425,11 @@ static void drag_faces_pass(sl_elastic *e, const double *dH)
  *   r2c -> MODE_PASS [y = fh - C(r)/(2N m0), the convergence sums, the next
  *   series sigma to_us y] -> c2r -> drag_faces_pass -> r2c ...
  * i.e. two FFTW calls and two passes over memory per iteration. */
-int sl_elastic_mass_solve(sl_elastic *e, const double *f, const double *dH,
-                          double *ydot, double tol, int maxit)
+static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *ydot, double tol,
+                      int maxit, int warm)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
-  double *restrict fh = e->chat, *restrict yh = e->yhat;
+  double *restrict fh = e->chat, *restrict yh = e->yhat, *restrict wc = e->warm;
   const double *restrict m0 = e->m0, *restrict sig = e->sig, *restrict to_us = e->to_us;
   load(e, f);
   if (!dH) { /* M = M0: exact in one pass */
@@ -435,8 +437,10 @@ int sl_elastic_mass_solve(sl_elastic *e, const double *f, const double *dH,
     store(e, ydot);
     return 1;
   }
+  int from_warm = warm && e->warm_ok;
   MODE_PASS(e, m, x, y, {
-    yh[m] = fh[m] = x * inv2n / m0[m];
+    fh[m] = x * inv2n / m0[m];
+    yh[m] = from_warm ? fh[m] - wc[m] : fh[m];
     y = m ? sig[m] * to_us[m] * yh[m] : 0.0; /* faces_from's series */
   });
   int it, converged = 0;
@@ -456,9 +460,24 @@ int sl_elastic_mass_solve(sl_elastic *e, const double *f, const double *dH,
     converged = num <= tol * tol * den;
   }
   it--;
+  if (warm) e->warm_ok = converged;
   if (!converged) return -1;
+  if (warm)
+    for (long m = 0; m < e->n; m++) wc[m] = fh[m] - yh[m];
   dct3(e, yh, ydot); /* fV held the next iteration's series: ydot is yh's */
   return it;
+}
+
+int sl_elastic_mass_solve(sl_elastic *e, const double *f, const double *dH, double *ydot,
+                          double tol, int maxit)
+{
+  return mass_solve(e, f, dH, ydot, tol, maxit, 0);
+}
+
+int sl_elastic_mass_solve_warm(sl_elastic *e, const double *f, const double *dH, double *ydot,
+                               double tol, int maxit)
+{
+  return mass_solve(e, f, dH, ydot, tol, maxit, 1);
 }
 
 void sl_elastic_apply_m0(sl_elastic *e, double *v) { apply_symbol(e, v, e->m0, NULL); }

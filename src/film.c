@@ -181,7 +181,7 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
     }
     int it = shear ? sl_elastic_shear_mass_solve(F->E, f, dH, F->dH, F->gpr, NULL, dDelta,
                                                  F->p->inner_tol, 200)
-                   : sl_elastic_mass_solve(F->E, f, dH, dDelta, F->p->inner_tol, 200);
+                   : sl_elastic_mass_solve_warm(F->E, f, dH, dDelta, F->p->inner_tol, 200);
     if (it < 0) {
       F->inner_fails++;
       F->recoverable++;

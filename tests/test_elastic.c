@@ -303,3 +303,20 @@ Test(elastic, large_in_place_sizes)
     sl_grid_destroy(&g);
   }
 }
+
+/* The warm mass solve: the same solution as the cold one within the
+ * tolerance, and fewer iterations for a right-hand side close to the last. */
+Test(elastic, warm_mass_solve)
+{
+  double f[N], y[N], yw[N], dH[N + 1];
+  profile(f);
+  for (int j = 0; j <= N; j++) dH[j] = 0.4 * P.h2 * sin(0.7 * j + 0.2);
+  int cold = sl_elastic_mass_solve(E, f, dH, y, 1e-13, 100);
+  cr_assert_eq(sl_elastic_mass_solve_warm(E, f, dH, yw, 1e-13, 100), cold, "first call: no history");
+  for (int i = 0; i < N; i++) f[i] *= 1.0 + 1e-6 * cos(0.3 * i); /* a nearby rate */
+  for (int j = 0; j <= N; j++) dH[j] *= 1.0 + 1e-6;
+  cold = sl_elastic_mass_solve(E, f, dH, y, 1e-13, 100);
+  int warm = sl_elastic_mass_solve_warm(E, f, dH, yw, 1e-13, 100);
+  cr_assert(warm >= 1 && warm < cold, "warm %d, cold %d iterations", warm, cold);
+  for (int i = 0; i < N; i++) cr_assert(fabs(yw[i] - y[i]) < 1e-12 * maxabs(y, N), "cell %d", i);
+}
