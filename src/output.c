@@ -54,6 +54,7 @@
 #define PATH_CAP 4200
 /* The longest %.17g text: "-1.2345678901234567e-308". */
 #define NUM_CAP 32
+#define SNAP_CHUNK 1024 /* profile rows per write() */
 
 static const char PROFILES_HEADER[] = "t_s,x_m,h_m,delta_m,us_m,p_Pa\n";
 static const char SERIES_HEADER[] =
@@ -1201,9 +1202,13 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
   if (w->broken)
     SL_ERROR(SL_ERR_INVALID, "sl_writer_snapshot: an earlier snapshot failed: %s", w->reason);
 
-  /* Each row holds at most 6 numbers of NUM_CAP - 1 characters + separators;
-   * then the block separator and a NUL. */
-  size_t need = (size_t)s->n * (6 * NUM_CAP) + sizeof SL_PROFILES_BLOCK_SEP;
+  /* The block goes out in pieces of SNAP_CHUNK rows through one buffer (a
+   * whole-block buffer was about 190 bytes per cell, the largest single
+   * allocation of a run); prof.good moves past the block only when all of
+   * it is written, so a failure in the middle is cut off by finish as
+   * before.  Each row holds at most 6 numbers of NUM_CAP - 1 characters +
+   * separators; then the block separator and a NUL. */
+  size_t need = (size_t)SNAP_CHUNK * (6 * NUM_CAP) + sizeof SL_PROFILES_BLOCK_SEP;
   if (need > w->cap) {
     char *nb = realloc(w->buf, need);
     if (!nb) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell snapshot", s->n);
@@ -1218,17 +1223,24 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
     memcpy(q, SL_PROFILES_BLOCK_SEP, sizeof SL_PROFILES_BLOCK_SEP - 1);
     q += sizeof SL_PROFILES_BLOCK_SEP - 1;
   }
-  for (long i = 0; i < s->n; i++) {
+  size_t plen = 0;
+  int rc = SL_OK;
+  for (long i = 0; i < s->n && rc == SL_OK; i++) {
     memcpy(q, tb, tl);
     q += tl;
     *q++ = ',';
     double v[5] = {s->x[i], s->h[i], s->delta[i], s->us[i], s->p[i]};
     q = put_row(q, v, 5, ld64);
+    if ((i + 1) % SNAP_CHUNK == 0 || i + 1 == s->n) {
+      size_t len = (size_t)(q - w->buf);
+      rc = outfile_write(&w->prof, w->buf, len);
+      plen += len;
+      q = w->buf;
+    }
   }
   char line[SERIES_COLS * NUM_CAP + 1];
   char *e = series_line(line, o, ld64);
-  size_t plen = (size_t)(q - w->buf), slen = (size_t)(e - line);
-  int rc = outfile_write(&w->prof, w->buf, plen);
+  size_t slen = (size_t)(e - line);
   if (rc == SL_OK) rc = outfile_write(&w->series, line, slen);
   if (rc != SL_OK) {
     /* the files end at the last complete output time (finish cuts them) */
