@@ -50,6 +50,7 @@
 
 #include "sl_error.h"
 #include "sl_green.h"
+#include "sl_stencil.h"
 
 const sl_kernel sl_kernel_paper = {sl_green_k, sl_green_iks};
 
@@ -62,7 +63,9 @@ struct sl_elastic {
   double *to_p;  /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
   double *to_h;  /* Delta coefficient (raw) -> (h - h0) coefficient, with 1/(2N) */
   double *to_us; /* Delta coefficient (normalised) -> u_s sine coefficient */
+  int order;     /* [grid] order (sl_stencil.h) */
   double *sig;   /* sigma_m */
+  double *sigf;  /* sigma_m (order 2) or lambda_m (order 4): D of the face u_s (see create) */
   double *chat, *yhat; /* coefficient scratch, n each */
   double *warm;         /* n: the drag correction fh - yh of the last warm mass solve */
   int warm_ok;          /* warm holds one */
@@ -204,9 +207,14 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   e->h0 = sl_params_h0(p);
   e->mu = p->mu;
   e->shear = p->wall_shear;
+  e->order = p->order == 4 ? 4 : 2;
+  if (e->order == 4 && e->shear != SL_WALL_SHEAR_OFF) {
+    free(e);
+    SL_ERROR(SL_ERR_INVALID, "the fourth-order scheme has no wall shear ([grid] order = 2)");
+  }
   double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
                      &e->yhat, &e->w0, &e->w1,   &e->w2,   &e->tc,  &e->ts,    &e->warm,
-                     &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,    &e->p0,  &e->xr,
+                     &e->sigf, &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,    &e->p0,  &e->xr,
                      &e->xq,   &e->kf, &e->ikf,  &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
@@ -247,7 +255,14 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   for (long m = 0; m < n; m++) {
     double lam = M_PI * (double)m / L;
     double s = (2.0 / g->dx) * sin(M_PI * (double)m / (2.0 * (double)n));
-    double s2 = s * s;
+    /* s2: the scheme's -Laplacian (sl_stencil.h); sf: the factor from
+     * u_s's Delta coefficient to the cosine coefficient of D u_s at the
+     * faces, the face difference of the face point values (order 2: sigma;
+     * order 4: the faces carry point values, the sine coefficient of the
+     * cell averages divided by sinc(theta/2), and sigma/sinc(theta/2) =
+     * lambda exactly). */
+    double s2 = sl_stencil_laplacian_symbol(e->order, m, n, g->dx);
+    double sf = e->order == 4 ? lam : s;
     double k = m ? kernel->k(lam, s0) : 0.0;
     double iks = m ? kernel->iks(lam, s0) : 0.0;
     double t = 0.0, iks0 = iks;
@@ -262,13 +277,14 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     double a = gam * s2 * k / mu;
     double us = (iks / mu) * gam * s2 / (1.0 + a);
     e->sig[m] = s;
+    e->sigf[m] = sf;
     e->tc[m] = 2.0 * cos(M_PI * (double)m / (2.0 * (double)n));
     e->ts[m] = 2.0 * sin(M_PI * (double)m / (2.0 * (double)n));
     e->a[m] = a;
     e->to_h[m] = inv2n / (1.0 + a);
     e->to_p[m] = gam * s2 * e->to_h[m];
     e->to_us[m] = us;
-    e->m0[m] = 1.0 + e->h0 * s * us;
+    e->m0[m] = 1.0 + e->h0 * sf * us;
     if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
       e->iks0[m] = iks0;
       e->tt[m] = t;
@@ -290,7 +306,8 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
   double *arrs[] = {e->a,  e->m0, e->to_p, e->to_h, e->to_us, e->sig,  e->chat, e->yhat,
                     e->w0, e->w1, e->w2,   e->tc,   e->ts,    e->warm, e->iks0, e->tt,
-                    e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf,  e->phi};
+                    e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf,  e->phi,
+                    e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);
@@ -393,9 +410,9 @@ void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0,
 void sl_elastic_us_faces(sl_elastic *e, const double *Delta, double *us_f)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
-  const double *restrict sig = e->sig, *restrict to_us = e->to_us;
-  load(e, Delta); /* as faces_from(chat = C Delta / 2N) */
-  MODE_PASS(e, m, x, y, y = m ? sig[m] * to_us[m] * (x * inv2n) : 0.0);
+  const double *restrict sigf = e->sigf, *restrict to_us = e->to_us;
+  load(e, Delta); /* the face series of chat = C Delta / 2N */
+  MODE_PASS(e, m, x, y, y = m ? sigf[m] * to_us[m] * (x * inv2n) : 0.0);
   faces_from_spectrum(e, us_f);
 }
 
@@ -430,7 +447,7 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
   double *restrict fh = e->chat, *restrict yh = e->yhat, *restrict wc = e->warm;
-  const double *restrict m0 = e->m0, *restrict sig = e->sig, *restrict to_us = e->to_us;
+  const double *restrict m0 = e->m0, *restrict sigf = e->sigf, *restrict to_us = e->to_us;
   load(e, f);
   if (!dH) { /* M = M0: exact in one pass */
     MODE_PASS(e, m, x, y, y = x * inv2n / m0[m]);
@@ -441,7 +458,7 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
   MODE_PASS(e, m, x, y, {
     fh[m] = x * inv2n / m0[m];
     yh[m] = from_warm ? fh[m] - wc[m] : fh[m];
-    y = m ? sig[m] * to_us[m] * yh[m] : 0.0; /* faces_from's series */
+    y = m ? sigf[m] * to_us[m] * yh[m] : 0.0; /* the face series of yh */
   });
   int it, converged = 0;
   for (it = 1; it <= maxit && !converged; it++) {
@@ -455,7 +472,7 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
       num += d * d;
       den += yn * yn;
       yh[m] = yn;
-      y = m ? sig[m] * to_us[m] * yn : 0.0;
+      y = m ? sigf[m] * to_us[m] * yn : 0.0;
     });
     converged = num <= tol * tol * den;
   }
