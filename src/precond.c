@@ -43,6 +43,7 @@ struct sl_precond {
   double **col;      /* n: column j of lu, as SUNDlsMat_bandGBTRF wants it */
   sunindextype *piv; /* n: the pivots */
   int factored;      /* lu holds the factors of the last setup */
+  long ku;           /* U's actual upper bandwidth in lu (hb .. 2 hb: pivoting fill) */
   double *Jl;        /* (2 lw + 1) x n band of J_loc */
   double *v, *w, *out; /* n work vectors */
   double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
@@ -180,8 +181,8 @@ static void build_local(sl_precond *P, const double *Delta)
  * the diagonal. */
 static double btilde(const sl_precond *P, long i, long j)
 {
-  long n = P->n, k = (i + j + 1) % (2 * n);
-  if (k > n) k = 2 * n - k;
+  long n = P->n, s = i + j + 1; /* in 1 .. 2n - 1: folded, k = s or 2n - s */
+  long k = s > n ? 2 * n - s : s;
   return P->beta[labs(i - j)] + (k <= P->band ? P->beta[k] : 0.0) + (i == j ? P->shift : 0.0);
 }
 
@@ -213,13 +214,46 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
   }
   P->nfact++;
   P->factored = SUNDlsMat_bandGBTRF(P->col, n, hb, hb, 2 * hb, P->piv) == 0;
-  return P->factored ? 0 : 1; /* singular: let CVODE retry with a smaller step */
+  if (!P->factored) return 1; /* singular: let CVODE retry with a smaller step */
+  /* U's rows above hb hold only the fill of row exchanges, mostly none:
+   * the solve skips the rows that are zero in every column. */
+  P->ku = hb;
+  for (long j = 0; j < n; j++)
+    for (long d = lmin(2 * hb, j); d > P->ku; d--)
+      if (P->col[j][2 * hb - d] != 0.0) {
+        P->ku = d;
+        break;
+      }
+  return 0;
 }
 
+/* y <- K~^-1 y from the factors: SUNDlsMat_bandGBTRS's arithmetic, in the
+ * same order, over U's actual bandwidth ku (the skipped products are with
+ * exact zeros). */
 static int band_solve_cb(void *ctx, double *y)
 {
-  sl_precond *P = ctx;
-  SUNDlsMat_bandGBTRS(P->col, P->n, 2 * P->hb, P->hb, P->piv, y);
+  const sl_precond *P = ctx;
+  long n = P->n, ml = P->hb, smu = 2 * P->hb, ku = P->ku;
+  const sunindextype *piv = P->piv;
+  double *restrict b = y;
+  for (long k = 0; k < n - 1; k++) { /* L y = P b */
+    long l = (long)piv[k];
+    double mult = b[l];
+    if (l != k) {
+      b[l] = b[k];
+      b[k] = mult;
+    }
+    const double *restrict d = P->col[k] + smu;
+    long last = k + ml < n - 1 ? k + ml : n - 1;
+    for (long i = k + 1; i <= last; i++) b[i] += mult * d[i - k];
+  }
+  for (long k = n - 1; k >= 0; k--) { /* U x = y */
+    const double *restrict d = P->col[k] + smu;
+    long first = k - ku > 0 ? k - ku : 0;
+    b[k] /= d[0];
+    double mult = -b[k];
+    for (long i = first; i <= k - 1; i++) b[i] += mult * d[i - k];
+  }
   return 0;
 }
 
