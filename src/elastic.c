@@ -36,7 +36,9 @@
  * coefficient array is written and read back, and dct2's post-processing
  * and dct3's pre-processing cost nothing extra.  The arithmetic per
  * coefficient is the same as dct2, the diagonal operation, dct3 in turn
- * (same operands, same order), so the results are the same to the bit.
+ * (same operands, same order), so the results are the same to the bit (the
+ * drag iteration's convergence sums alone run in pair order, which can move
+ * its stopping decision by one iteration where it is borderline).
  * Likewise the even/odd reordering is folded into the real-space loops that
  * produce the transform's input or consume its output (load(), store(),
  * the drag iteration's face pass).
@@ -440,7 +442,7 @@ static void drag_faces_pass(sl_elastic *e, const double *dH)
 
 /* The fixed-point iteration below, per pass (see the banner):
  *   r2c -> MODE_PASS [y = fh - C(r)/(2N m0), the convergence sums, the next
- *   series sigma to_us y] -> c2r -> drag_faces_pass -> r2c ...
+ *   series sigf to_us y] -> c2r -> drag_faces_pass -> r2c ...
  * i.e. two FFTW calls and two passes over memory per iteration. */
 static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *ydot, double tol,
                       int maxit, int warm)
