@@ -128,10 +128,13 @@ static void dct3(sl_elastic *e, const double *in, double *out)
 /* fV <- the r2c of the reordered x: dct2's first half. */
 static void load(sl_elastic *e, const double *x)
 {
-  long n = e->n;
+  long n = e->n, j;
   double *restrict v = e->fv;
-  for (long j = 0; 2 * j < n; j++) v[j] = x[2 * j];
-  for (long j = 0; 2 * j + 1 < n; j++) v[n - 1 - j] = x[2 * j + 1];
+  for (j = 0; 2 * j + 1 < n; j++) { /* one pass over x */
+    v[j] = x[2 * j];
+    v[n - 1 - j] = x[2 * j + 1];
+  }
+  if (2 * j < n) v[j] = x[2 * j]; /* odd n: the last even cell */
   fftw_execute(e->r2c);
 }
 
@@ -141,8 +144,12 @@ static void store(sl_elastic *e, double *y)
   long n = e->n;
   fftw_execute(e->c2r);
   const double *restrict v = e->fv;
-  for (long j = 0; 2 * j < n; j++) y[2 * j] = v[j];
-  for (long j = 0; 2 * j + 1 < n; j++) y[2 * j + 1] = v[n - 1 - j];
+  long j;
+  for (j = 0; 2 * j + 1 < n; j++) { /* one pass over y */
+    y[2 * j] = v[j];
+    y[2 * j + 1] = v[n - 1 - j];
+  }
+  if (2 * j < n) y[2 * j] = v[j];
 }
 
 /* One pass over the spectrum fV (see the banner): for every mode M (an
