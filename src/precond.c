@@ -43,7 +43,7 @@ struct sl_precond {
   double **col;      /* n: column j of lu, as SUNDlsMat_bandGBTRF wants it */
   sunindextype *piv; /* n: the pivots */
   int factored;      /* lu holds the factors of the last setup */
-  long ku;           /* U's actual upper bandwidth in lu (hb .. 2 hb: pivoting fill) */
+  unsigned char *ku; /* n: column j of U reaches ku[j] rows above the diagonal (<= 2 hb) */
   double *Jl;        /* (2 lw + 1) x n band of J_loc */
   double *v, *w, *out; /* n work vectors */
   double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
@@ -81,11 +81,12 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   P->lu = malloc((size_t)(ld * n) * sizeof(double));
   P->col = malloc((size_t)n * sizeof(double *));
   P->piv = malloc((size_t)n * sizeof(sunindextype));
+  P->ku = malloc((size_t)n);
   P->Jl = calloc((size_t)((2 * P->lw + 1) * n), sizeof(double));
   P->v = calloc((size_t)n, sizeof(double));
   P->w = calloc((size_t)n, sizeof(double));
   P->out = calloc((size_t)n, sizeof(double));
-  if (!P->lu || !P->col || !P->piv || !P->Jl || !P->v || !P->w || !P->out) {
+  if (!P->lu || !P->col || !P->piv || !P->ku || !P->Jl || !P->v || !P->w || !P->out) {
     sl_precond_destroy(&P);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
   }
@@ -145,6 +146,7 @@ void sl_precond_destroy(sl_precond **PP)
   free(P->lu);
   free(P->col);
   free(P->piv);
+  free(P->ku);
   free(P->Jl);
   free(P->v);
   free(P->w);
@@ -215,26 +217,27 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
   P->nfact++;
   P->factored = SUNDlsMat_bandGBTRF(P->col, n, hb, hb, 2 * hb, P->piv) == 0;
   if (!P->factored) return 1; /* singular: let CVODE retry with a smaller step */
-  /* U's rows above hb hold only the fill of row exchanges, mostly none:
-   * the solve skips the rows that are zero in every column. */
-  P->ku = hb;
-  for (long j = 0; j < n; j++)
-    for (long d = lmin(2 * hb, j); d > P->ku; d--)
-      if (P->col[j][2 * hb - d] != 0.0) {
-        P->ku = d;
-        break;
-      }
+  /* U's rows more than hb above the diagonal hold only the fill of row
+   * exchanges, mostly none: the solve stops each column at its last nonzero
+   * (2 hb <= 255 by the key's range). */
+  for (long j = 0; j < n; j++) {
+    long d = lmin(2 * hb, j);
+    while (d > 0 && P->col[j][2 * hb - d] == 0.0) d--;
+    P->ku[j] = (unsigned char)d;
+  }
   return 0;
 }
 
 /* y <- K~^-1 y from the factors: SUNDlsMat_bandGBTRS's arithmetic, in the
- * same order, over U's actual bandwidth ku (the skipped products are with
- * exact zeros). */
+ * same order, over each column's actual extent of U (the skipped products
+ * are with exact zeros). */
 static int band_solve_cb(void *ctx, double *y)
 {
   const sl_precond *P = ctx;
-  long n = P->n, ml = P->hb, smu = 2 * P->hb, ku = P->ku;
-  const sunindextype *piv = P->piv;
+  long n = P->n, ml = P->hb, smu = 2 * P->hb, ld = 3 * P->hb + 1;
+  const sunindextype *restrict piv = P->piv;
+  const unsigned char *restrict ku = P->ku;
+  const double *restrict lu = P->lu;
   double *restrict b = y;
   for (long k = 0; k < n - 1; k++) { /* L y = P b */
     long l = (long)piv[k];
@@ -243,16 +246,15 @@ static int band_solve_cb(void *ctx, double *y)
       b[l] = b[k];
       b[k] = mult;
     }
-    const double *restrict d = P->col[k] + smu;
-    long last = k + ml < n - 1 ? k + ml : n - 1;
-    for (long i = k + 1; i <= last; i++) b[i] += mult * d[i - k];
+    const double *d = lu + k * ld + smu;
+    long m = k + ml < n - 1 ? ml : n - 1 - k;
+    for (long t = 1; t <= m; t++) b[k + t] += mult * d[t];
   }
   for (long k = n - 1; k >= 0; k--) { /* U x = y */
-    const double *restrict d = P->col[k] + smu;
-    long first = k - ku > 0 ? k - ku : 0;
+    const double *d = lu + k * ld + smu;
     b[k] /= d[0];
     double mult = -b[k];
-    for (long i = first; i <= k - 1; i++) b[i] += mult * d[i - k];
+    for (long t = ku[k]; t >= 1; t--) b[k - t] += mult * d[-t];
   }
   return 0;
 }
