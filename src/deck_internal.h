@@ -33,6 +33,7 @@ typedef enum {
   K_TIME,      /* s */
   K_TIMES,     /* comma-separated list of times */
   K_REAL,      /* dimensionless real */
+  K_REAL_AUTO, /* dimensionless real, or the word "auto" (stored as NaN) */
   K_INT,       /* integer, no unit */
   K_CHOICE,    /* one word of a list */
   K_PATH       /* a file or directory, relative to the deck's directory or absolute */

@@ -624,6 +624,31 @@ static int add_str(cJSON *obj, const char *name, const char *s)
   return 0;
 }
 
+/* Every number below item as our own %.17g raw text (json_num): cJSON's
+ * parser reads them exactly, its printer would not write them back so.
+ * Returns -1 when out of memory. */
+static int numbers_raw(cJSON *item)
+{
+  for (cJSON *c = item->child; c; c = c->next) {
+    if (cJSON_IsNumber(c)) {
+      cJSON *r = json_num(c->valuedouble);
+      /* the member's name moves to the replacement (ViaPointer keeps none) */
+      if (r && c->string && !(r->string = strdup(c->string))) {
+        cJSON_Delete(r);
+        return -1;
+      }
+      if (!r || !cJSON_ReplaceItemViaPointer(item, c, r)) {
+        cJSON_Delete(r);
+        return -1;
+      }
+      c = r;
+    } else if (numbers_raw(c) < 0) {
+      return -1;
+    }
+  }
+  return 0;
+}
+
 /* Build the summary; NULL when cJSON runs out of memory. */
 static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
 {
@@ -761,6 +786,20 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
       bad |= add_num(ly, "newton_conv_fails", (double)s->newton_conv_fails);
       bad |= add_num(ly, "wall_s", info->layer_wall_s);
     }
+  }
+  if (info->extra_json) {
+    /* members made by another module (sl_accuracy), moved over whole */
+    cJSON *x = cJSON_Parse(info->extra_json);
+    if (!x || numbers_raw(x) < 0) bad = 1;
+    while (x && x->child) {
+      cJSON *m = cJSON_DetachItemViaPointer(x, x->child);
+      if (!cJSON_AddItemToObject(root, m->string, m)) {
+        cJSON_Delete(m);
+        bad = 1;
+        break;
+      }
+    }
+    cJSON_Delete(x);
   }
   if (bad) {
     cJSON_Delete(root);
@@ -954,18 +993,24 @@ int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char 
   w->prof.d = w->series.d = w->reserve.d = d;
 
   /* 1. the previous result is disowned before anything of this run is
-   * written: summary.json says "running" (atomically, durably) */
+   * written: summary.json says "running" (atomically: its content is
+   * fsynced before the rename), 2. at once its files go, 3. one fsync of
+   * the directory makes both durable.  No fsync between 1 and 2: that left
+   * a window of the directory fsync's length (ms on a busy disk) in which a
+   * kill -9 left "running" beside the previous run's files (2 of 20 kills
+   * in tests/stress/output.sh); now it is two unlink calls.  A journalling
+   * filesystem commits the rename no later than the unlinks that follow it,
+   * so a crash cannot keep the unlinks without the rename.  4. this run's
+   * deck and open files. */
   char *text = NULL;
   int rc = summary_running(w, p, &text);
   size_t running_len = text ? strlen(text) : 0;
   if (rc == SL_OK) rc = outfile_put(d, "summary.json", text, running_len);
   cJSON_free(text);
-  if (rc == SL_OK) rc = sync_dir(d);
   if (rc != SL_OK) {
     sl_writer_destroy(&w);
     return rc;
   }
-  /* 2. then its files go; 3. this run's deck and open files */
   rc = remove_previous(w);
   if (rc == SL_OK) rc = sync_dir(d);
   if (rc == SL_OK) {

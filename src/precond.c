@@ -6,7 +6,7 @@
  * storage (SUNDIALS' SUNDlsMat_bandGBTRF/GBTRS), (3 hb + 1) doubles per
  * column, assembled in place at every setup.  It replaced KLU (klu_l_*),
  * whose compressed-column pattern, values and L/U factors with their
- * indices took about 410 bytes per cell against 120 here (measured RSS at
+ * indices took about 410 bytes per cell against about 120 here (RSS at
  * 262144 cells, hb = 4); factor and solve times measured alike (262144
  * cells: KLU refactor 15 ms, solve 7.0 ms; band 19 ms, 6.9 ms).  B~ is not
  * stored: its entries come from the band kernel beta at each setup.

@@ -174,7 +174,7 @@ static void run_deck(const char *dir, const char *text, int linear, result *r, s
   snprintf(out, sizeof out, "%s/out", dir);
   sl_outdir *od = NULL;
   cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {od, 0, 0, NULL, 0.0, 0, NULL, NULL};
+  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
   int rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
   sl_outdir_close(&od);
@@ -763,8 +763,9 @@ Test(initial, afm_example_deck)
 }
 
 /* shape = restart: a run continued from its own output at 100 s reproduces
- * the uninterrupted run at the later times to 1e-5 h2 (rtol 1e-6, the
- * deck's default; measured 8.4e-8 and 9.7e-8 h2 at 1000 s and 1e4 s); its
+ * the uninterrupted run at the later times to 1e-5 h2 (rtol 1e-6, given:
+ * rtol = auto is 1e-3 on 512 cells; measured 8.4e-8 and 9.7e-8 h2 at 1000 s
+ * and 1e4 s); its
  * first block, the state read back at 100 s, agrees to the read-back's
  * rounding (4.4e-16 h2 measured; 1e-14 asked); the restarted result starts
  * at 100 s and measures in h2. */
@@ -773,7 +774,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   char *dir = make_dir();
   char path[4200], out[4200], deck[2048];
   const char *common = FILM_DECK ELASTIC_DECK "[grid]\ncells = 512\n"
-      "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s\n";
+      "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s\n[solver]\nrtol = 1e-6\n";
   /* the uninterrupted run, kept in dir/full */
   snprintf(path, sizeof path, "%s/full.deck", dir);
   FILE *f = fopen(path, "w");
@@ -785,7 +786,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   snprintf(out, sizeof out, "%s/full", dir);
   sl_outdir *od = NULL;
   cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {od, 0, 0, NULL, 0.0, 0, NULL, NULL};
+  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
   cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
   sl_outdir_close(&od);
