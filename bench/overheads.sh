@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # bench/overheads.sh - the per-step overheads of issue 13 over a cells sweep of the default deck.
 #
-#   bench/overheads.sh [-b BIN] [-r RUNS] [N ...]      (default: bin/softlevel, 3 runs, 2048 32768 262144)
+#   bench/overheads.sh [-b BIN] [-r RUNS] [-s S.K=V]... [N ...]
+#       (default: bin/softlevel, 3 runs, 2048 32768 262144; -s: extra --set overrides, e.g.
+#        -s grid.order=2 -s solver.rtol=1e-6)
 #
 # For each N: RUNS runs of `softlevel run inputs/paper_fig5.deck --set grid.cells=N -q` into a
 # scratch directory under build/overheads; prints one row with the solver counters of the
@@ -16,24 +18,26 @@ export LC_ALL=C
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=$ROOT/bin/softlevel
 RUNS=3
-while getopts b:r: o; do
+SETS=()
+while getopts b:r:s: o; do
   case $o in
   b) BIN=$OPTARG ;;
   r) RUNS=$OPTARG ;;
-  *) echo "usage: $0 [-b BIN] [-r RUNS] [N ...]" >&2; exit 2 ;;
+  s) SETS+=(--set "$OPTARG") ;;
+  *) echo "usage: $0 [-b BIN] [-r RUNS] [-s S.K=V]... [N ...]" >&2; exit 2 ;;
   esac
 done
 shift $((OPTIND - 1))
 [ $# -gt 0 ] || set -- 2048 32768 262144
 WORK=$ROOT/build/overheads
 mkdir -p "$WORK"
-echo "# $(basename "$BIN"): load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "# $(basename "$BIN") ${SETS[*]}: load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
 printf '%-8s %6s %7s %7s %8s %7s %8s %9s %9s %13s %10s\n' cells steps rhs/st Jv/st psolve/st K/N inner/sol wall_s cpu_s cpu/st/NlgN_ns rss_B/cell
 for n in "$@"; do
   rows=""
   for ((r = 0; r < RUNS; r++)); do
     d=$WORK/fig5_$n
-    "$BIN" run "$ROOT/inputs/paper_fig5.deck" --set grid.cells="$n" -o "$d" --force -q >/dev/null
+    "$BIN" run "$ROOT/inputs/paper_fig5.deck" "${SETS[@]}" --set grid.cells="$n" -o "$d" --force -q >/dev/null
     rows+="$(python3 -c "
 import json; s = json.load(open('$d/summary.json')); v = s['solver']
 print(v['steps'], v['rhs_evals'], v['jtimes_evals'], v['prec_solves'], v['krylov_per_newton'],
