@@ -13,13 +13,13 @@ BUILD   ?= build
 BIN     ?= bin
 OPT     ?= -O3
 CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_XOPEN_SOURCE=700 \
-           -Iinclude -I/usr/include/cjson $(EXTRA_CFLAGS)
+           -Iinclude -I/usr/include/suitesparse -I/usr/include/cjson $(EXTRA_CFLAGS)
 LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
-           -lsundials_sunlinsolspfgmr -lsundials_generic -lfftw3 -linih -ludunits2 \
+           -lsundials_sunlinsolspfgmr -lsundials_generic -lklu -lfftw3 -linih -ludunits2 \
            -lcjson -lm -lpthread
 TESTLIBS = -lcriterion -lsundials_sunlinsolband -lsundials_sunmatrixband
 
-DEBS = libsundials-dev libfftw3-dev libinih-dev libudunits2-dev \
+DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
        libcjson-dev libcriterion-dev pkg-config gnuplot-nox parallel procps
 
 SRC      := $(wildcard src/*.c)

@@ -12,7 +12,7 @@
 #                     includes number formatting, stdio and the kernel's write path)
 #   start-up/exit   - chain in the dynamic loader, deck loading (incl. the udunits
 #                     database), or exit handlers
-#   otherwise by the leaf: libfftw3 | DCT wrappers in elastic.c | band LU of the preconditioner |
+#   otherwise by the leaf: libfftw3 | DCT wrappers in elastic.c | KLU (+AMD/BTF/COLAMD) |
 #   SUNDIALS under SPGMR (Gram-Schmidt, N_Vector kernels) | other SUNDIALS (CVODE BDF,
 #   Newton, error norms) | softlevel by source file (film.c = RHS stencil, elastic.c,
 #   precond.c, other) | libc/libm | kernel | other.
@@ -63,7 +63,7 @@ prof() { # NAME DECK NRUNS
       for (i = 1; i <= nf; i++) if (dso[i] != "") { leafdso = dso[i]; break }
       if (leafdso ~ /ld-linux|libudunits|libexpat|libinih/) return "start-up and exit (loader; deck; udunits database)"
       if (leafdso ~ /libfftw3/) return "FFTW transforms (libfftw3)"
-      if (leafsym ~ /^SUNDlsMat_band/) return "band LU factorisation and solves (preconditioner)"
+      if (leafdso ~ /libklu|libamd|libbtf|libcolamd|libsuitesparseconfig/) return "KLU factorisation and solves"
       if (leafdso ~ /libsundials/) {
         if (chain ~ / SUNLinSolSolve_SPGMR /) return "SUNDIALS SPGMR (Gram-Schmidt; vector kernels)"
         return "SUNDIALS CVODE (BDF; Newton; norms; vector kernels)"

@@ -18,7 +18,7 @@ typedef enum {
   SL_ERR_NOMEM = -3,       /* allocation failed */
   SL_ERR_IO = -4,          /* a file could not be read or written */
   SL_ERR_SOLVER = -5,      /* CVODE (or an inner solve) failed */
-  SL_ERR_LIB = -6,         /* FFTW, SUNDIALS, UDUNITS or cJSON failed */
+  SL_ERR_LIB = -6,         /* FFTW, KLU, UDUNITS or cJSON failed */
   SL_ERR_INTERRUPTED = -7, /* SIGINT or SIGTERM received */
   SL_ERR_INVALID = -8,     /* a programming error: bad argument to a function */
   SL_ERR_EXISTS = -9       /* output directory exists and is not empty */

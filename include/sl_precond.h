@@ -13,7 +13,7 @@
  * k_m = 1 + b_m + g s_m the cosine symbol of K for that mobility,
  *   K^-1 ~ K~^-1 + diag_cos(1/k_m - 1/k~_m)
  * with the sparse
- *   K~ = I + B~ + g J_loc,   J_loc = gamma Q - J_mob      (band LU)
+ *   K~ = I + B~ + g J_loc,   J_loc = gamma Q - J_mob      (KLU)
  * and k~_m = 1 + b~_m + g s_m its symbol for the frozen mobility.  B~ is the
  * real-space matrix of M0 (I + A) - I with its kernel cut to the half
  * bandwidth `band`; it stays exactly diagonal in cosine space, with the
@@ -22,7 +22,7 @@
  * frozen mobility.  So:
  * - for the linearised equation (constant mobility) P is exact, any band;
  * - at m = 0 the correction restores 1^T P^-1 = 1^T: mass is conserved;
- * - P costs one band solve and 4 transforms (3 without drag).
+ * - P costs one KLU solve and 4 transforms (3 without drag).
  * M0 is kept outside K~ (applied in cosine space) rather than folded into
  * the correction: on thin layers M0 reaches 1 + 3 h0/(2 s0) at fine scales,
  * and a frozen-mobility treatment of it lost the variable mobility there
@@ -30,10 +30,10 @@
  * The cut drops the kernel's negative tail (~ -1/k^2), so b~ >= b at long
  * waves and the correction is positive there; where the cut symbol dips
  * below 0 (thin layers) B~ is shifted by a multiple of I to keep b~ >= 0,
- * which keeps K~ away from singular and stays exactly cosine-diagonal.  K~ is factored at
- * every setup by LU with partial pivoting in band storage (SUNDIALS'
- * SUNDlsMat_bandGBTRF; precond.c says why not KLU).  On a rigid substrate
- * A = 0, M0 = I, no correction, and the solve is one band solve.  With [model] wall_shear the
+ * which keeps K~ away from singular and stays exactly cosine-diagonal.  K~ is factored by KLU
+ * (klu_l_*): analysed once in natural order (a band needs no other),
+ * refactored at every setup.  On a rigid substrate A = 0, M0 = I, no
+ * correction, and the solve is one KLU solve.  With [model] wall_shear the
  * elastic symbols (a, m0) are the linear-shear ones, so P stays exact for the
  * linearised equation (docs/model.md §13).
  */

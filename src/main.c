@@ -185,7 +185,7 @@ static void help(void)
 {
   printf("softlevel %s - elastocapillary levelling of a thin viscous film with a step,\n"
          "on a soft elastic layer bonded to a rigid wafer (Rivetti et al. 2017), solved in\n"
-         "full nonlinear lubrication form with CVODE (BDF, Newton-Krylov, band preconditioner).\n\n",
+         "full nonlinear lubrication form with CVODE (BDF, Newton-Krylov, KLU preconditioner).\n\n",
          SL_VERSION);
   usage(stdout);
   printf("\ncommands (softlevel CMD --help for one):\n"

@@ -1,17 +1,7 @@
 /*
- * precond.c - banded preconditioner that sees the elastic filter.
+ * precond.c - banded KLU preconditioner that sees the elastic filter.
  *
- * See sl_precond.h for the algebra.  K~ is a band matrix (half bandwidth hb)
- * and is factored as one: LU with partial pivoting in LAPACK-style band
- * storage (SUNDIALS' SUNDlsMat_bandGBTRF/GBTRS), (3 hb + 1) doubles per
- * column, assembled in place at every setup.  It replaced KLU (klu_l_*),
- * whose compressed-column pattern, values and L/U factors with their
- * indices took about 410 bytes per cell against about 120 here (RSS at
- * 262144 cells, hb = 4); factor and solve times measured alike (262144
- * cells: KLU refactor 15 ms, solve 7.0 ms; band 19 ms, 6.9 ms).  B~ is not
- * stored: its entries come from the band kernel beta at each setup.
- *
- * The local Jacobian J_loc (half bandwidth
+ * See sl_precond.h for the algebra.  The local Jacobian J_loc (half bandwidth
  * lw = sl_stencil_half_width: 2 at order 2, 4 at order 4) is obtained by
  * probing the local operator with 2 lw + 1 interleaved combs of unit
  * vectors, so its entries come from the same code as the model's flux and
@@ -24,8 +14,8 @@
  */
 #include "sl_precond.h"
 
+#include <klu.h>
 #include <math.h>
-#include <sundials/sundials_band.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -37,19 +27,18 @@ struct sl_precond {
   long n;
   int band, hb;      /* elastic half bandwidth, matrix half bandwidth */
   int lw;            /* half bandwidth of J_loc (sl_stencil_half_width) */
-  double *beta;      /* band + 1: the kernel of B~ (sl_elastic_band_kernel) */
-  double shift;      /* added to B~'s diagonal (see sl_precond_create) */
-  double *lu;        /* (3hb+1) x n: K~ and then its LU factors, band storage */
-  double **col;      /* n: column j of lu, as SUNDlsMat_bandGBTRF wants it */
-  sunindextype *piv; /* n: the pivots */
-  int factored;      /* lu holds the factors of the last setup */
-  unsigned char *ku; /* n: column j of U reaches ku[j] rows above the diagonal (<= 2 hb) */
+  double *Bt;        /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
   double *Jl;        /* (2 lw + 1) x n band of J_loc */
   double *v, *w, *out; /* n work vectors */
   double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
   const double *m0;  /* M0 symbol, or NULL without drag */
   double *corr;      /* n: the cosine-space correction of the last setup */
   double mob_ref;    /* mean face mobility at the last Jacobian evaluation */
+  SuiteSparse_long *Ap, *Ai;
+  double *Ax;
+  klu_l_common common;
+  klu_l_symbolic *sym;
+  klu_l_numeric *num;
   long nfact;
 };
 
@@ -77,31 +66,38 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   P->lw = sl_stencil_half_width(F->order);
   if (P->lw > n - 1) P->lw = (int)(n - 1);
   P->hb = P->band > P->lw ? P->band : P->lw;
-  long ld = 3 * P->hb + 1; /* hb + hb rows above the diagonal (pivoting fill), hb below */
-  P->lu = malloc((size_t)(ld * n) * sizeof(double));
-  P->col = malloc((size_t)n * sizeof(double *));
-  P->piv = malloc((size_t)n * sizeof(sunindextype));
-  P->ku = malloc((size_t)n);
+  long bw = 2 * P->hb + 1;
+  P->Bt = calloc((size_t)(bw * n), sizeof(double));
   P->Jl = calloc((size_t)((2 * P->lw + 1) * n), sizeof(double));
   P->v = calloc((size_t)n, sizeof(double));
   P->w = calloc((size_t)n, sizeof(double));
   P->out = calloc((size_t)n, sizeof(double));
-  if (!P->lu || !P->col || !P->piv || !P->ku || !P->Jl || !P->v || !P->w || !P->out) {
+  P->Ap = malloc((size_t)(n + 1) * sizeof(SuiteSparse_long));
+  P->Ai = malloc((size_t)(bw * n) * sizeof(SuiteSparse_long));
+  P->Ax = malloc((size_t)(bw * n) * sizeof(double));
+  if (!P->Bt || !P->Jl || !P->v || !P->w || !P->out ||
+      !P->Ap || !P->Ai || !P->Ax) {
     sl_precond_destroy(&P);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
   }
-  for (long j = 0; j < n; j++) P->col[j] = P->lu + j * ld;
 
-  /* B~ (from beta and shift): the kernel of M0 (I + A) - I cut at the band;
-   * its symbol b~ (bts) and the exact one b (bs), for the correction. */
+  /* The fixed band pattern, in compressed columns. */
+  SuiteSparse_long nz = 0;
+  for (long j = 0; j < n; j++) {
+    P->Ap[j] = nz;
+    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) P->Ai[nz++] = i;
+  }
+  P->Ap[n] = nz;
+
+  /* B~ (stored in Bt): the kernel of M0 (I + A) - I cut at the band; its
+   * symbol b~ (bts) and the exact one b (bs), for the correction. */
   if (F->E) {
     P->bs = malloc((size_t)n * sizeof(double));
     P->bts = malloc((size_t)n * sizeof(double));
     P->s4 = malloc((size_t)n * sizeof(double));
     P->corr = malloc((size_t)n * sizeof(double));
     double *beta = malloc((size_t)(n + 1) * sizeof(double));
-    P->beta = malloc((size_t)(P->band + 1) * sizeof(double));
-    int rc = P->bs && P->bts && P->s4 && P->corr && beta && P->beta ? SL_OK : SL_ERR_NOMEM;
+    int rc = P->bs && P->bts && P->s4 && P->corr && beta ? SL_OK : SL_ERR_NOMEM;
     if (rc == SL_OK) rc = sl_elastic_band_kernel(F->E, F->drag != SL_DRAG_OFF, beta);
     if (rc < 0) {
       free(beta);
@@ -130,9 +126,26 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
     double shift = 0.0;
     for (long m = 0; m < n; m++) shift = fmax(shift, -P->bts[m]);
     for (long m = 0; m < n; m++) P->bts[m] += shift;
-    P->shift = shift;
-    memcpy(P->beta, beta, (size_t)(P->band + 1) * sizeof(double));
+    for (long j = 0; j < n; j++)
+      for (long i = lmax(0, j - P->band); i <= lmin(n - 1, j + P->band); i++) {
+        long k = (i + j + 1) % (2 * n);
+        if (k > n) k = 2 * n - k;
+        double b = beta[labs(i - j)] + (k <= P->band ? beta[k] : 0.0) + (i == j ? shift : 0.0);
+        P->Bt[j * bw + (i - j + P->hb)] = b;
+      }
     free(beta);
+  }
+
+  klu_l_defaults(&P->common);
+  /* A band matrix is its own best ordering: natural order keeps L and U in
+   * the band, and it is irreducible, so the BTF search is wasted. */
+  P->common.btf = 0;
+  P->sym = klu_l_analyze_given(n, P->Ap, P->Ai, NULL, NULL, &P->common);
+  if (!P->sym) {
+    int status = P->common.status;
+    sl_precond_destroy(&P);
+    SL_ERROR(SL_ERR_LIB, "KLU could not analyse the %ld x %ld preconditioner (status %d)", n,
+             n, status);
   }
   *PP = P;
   return SL_OK;
@@ -142,11 +155,9 @@ void sl_precond_destroy(sl_precond **PP)
 {
   if (!PP || !*PP) return;
   sl_precond *P = *PP;
-  free(P->beta);
-  free(P->lu);
-  free(P->col);
-  free(P->piv);
-  free(P->ku);
+  if (P->num) klu_l_free_numeric(&P->num, &P->common);
+  if (P->sym) klu_l_free_symbolic(&P->sym, &P->common);
+  free(P->Bt);
   free(P->Jl);
   free(P->v);
   free(P->w);
@@ -155,6 +166,9 @@ void sl_precond_destroy(sl_precond **PP)
   free(P->bts);
   free(P->s4);
   free(P->corr);
+  free(P->Ap);
+  free(P->Ai);
+  free(P->Ax);
   free(P);
   *PP = NULL;
 }
@@ -178,19 +192,9 @@ static void build_local(sl_precond *P, const double *Delta)
   }
 }
 
-/* B~_ij (|i - j| <= band): B_ij = beta(|i-j|) + beta(i+j+1) (the index
- * folded into 0..N, the Hankel part only within the band), plus the shift on
- * the diagonal. */
-static double btilde(const sl_precond *P, long i, long j)
-{
-  long n = P->n, s = i + j + 1; /* in 1 .. 2n - 1: folded, k = s or 2n - s */
-  long k = s > n ? 2 * n - s : s;
-  return P->beta[labs(i - j)] + (k <= P->band ? P->beta[k] : 0.0) + (i == j ? P->shift : 0.0);
-}
-
 int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int *jcur)
 {
-  long n = P->n, hb = P->hb, ld = 3 * hb + 1;
+  long n = P->n, bw = 2 * P->hb + 1;
   if (!jok) {
     build_local(P, Delta);
     double s = 0.0;
@@ -203,74 +207,45 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
       double gs = g * P->mob_ref * P->s4[m];
       P->corr[m] = 1.0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
     }
-  /* Column j of the band storage: rows j - 2 hb .. j + hb at col[j][i - j +
-   * 2 hb]; the top hb rows only receive the pivoting fill. */
-  for (long j = 0; j < n; j++) {
-    double *c = P->col[j] + hb; /* c[i - j + hb], i = j - hb .. j + hb */
-    memset(P->col[j], 0, (size_t)ld * sizeof(double));
-    for (long i = lmax(0, j - hb); i <= lmin(n - 1, j + hb); i++) {
-      double a = (i == j ? 1.0 : 0.0) + (P->beta && labs(i - j) <= P->band ? btilde(P, i, j) : 0.0);
+  SuiteSparse_long nz = 0;
+  for (long j = 0; j < n; j++)
+    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) {
+      double a = (i == j ? 1.0 : 0.0) + P->Bt[j * bw + (i - j + P->hb)];
       if (labs(i - j) <= P->lw) a += g * P->Jl[j * (2 * P->lw + 1) + (i - j + P->lw)];
-      c[i - j + hb] = a;
+      P->Ax[nz++] = a;
     }
+  if (P->num) {
+    if (klu_l_refactor(P->Ap, P->Ai, P->Ax, P->sym, P->num, &P->common) &&
+        P->common.status == KLU_OK) {
+      P->nfact++;
+      return 0;
+    }
+    klu_l_free_numeric(&P->num, &P->common);
   }
+  P->num = klu_l_factor(P->Ap, P->Ai, P->Ax, P->sym, &P->common);
   P->nfact++;
-  P->factored = SUNDlsMat_bandGBTRF(P->col, n, hb, hb, 2 * hb, P->piv) == 0;
-  if (!P->factored) return 1; /* singular: let CVODE retry with a smaller step */
-  /* U's rows more than hb above the diagonal hold only the fill of row
-   * exchanges, mostly none: the solve stops each column at its last nonzero
-   * (2 hb <= 255 by the key's range). */
-  for (long j = 0; j < n; j++) {
-    long d = lmin(2 * hb, j);
-    while (d > 0 && P->col[j][2 * hb - d] == 0.0) d--;
-    P->ku[j] = (unsigned char)d;
-  }
+  if (!P->num) return 1; /* singular: let CVODE retry with a smaller step */
   return 0;
 }
 
-/* y <- K~^-1 y from the factors: SUNDlsMat_bandGBTRS's arithmetic, in the
- * same order, over each column's actual extent of U (the skipped products
- * are with exact zeros). */
-static int band_solve_cb(void *ctx, double *y)
+static int klu_solve_cb(void *ctx, double *y)
 {
-  const sl_precond *P = ctx;
-  long n = P->n, ml = P->hb, smu = 2 * P->hb, ld = 3 * P->hb + 1;
-  const sunindextype *restrict piv = P->piv;
-  const unsigned char *restrict ku = P->ku;
-  const double *restrict lu = P->lu;
-  double *restrict b = y;
-  for (long k = 0; k < n - 1; k++) { /* L y = P b */
-    long l = (long)piv[k];
-    double mult = b[l];
-    if (l != k) {
-      b[l] = b[k];
-      b[k] = mult;
-    }
-    const double *d = lu + k * ld + smu;
-    long m = k + ml < n - 1 ? ml : n - 1 - k;
-    for (long t = 1; t <= m; t++) b[k + t] += mult * d[t];
-  }
-  for (long k = n - 1; k >= 0; k--) { /* U x = y */
-    const double *d = lu + k * ld + smu;
-    b[k] /= d[0];
-    double mult = -b[k];
-    for (long t = ku[k]; t >= 1; t--) b[k - t] += mult * d[-t];
-  }
-  return 0;
+  sl_precond *P = ctx;
+  return klu_l_solve(P->sym, P->num, P->n, 1, y, &P->common) ? 0 : 1;
 }
 
 int sl_precond_solve(sl_precond *P, const double *r, double *z)
 {
   sl_film *F = P->F;
   long n = P->n;
-  if (!P->factored) return 1;
+  if (!P->num) return 1;
   double rmean = sl_film_mean(r, n); /* P keeps the mean exactly: enforce it */
   int rc;
   if (F->E) {
-    rc = sl_elastic_prec_apply(F->E, r, z, P->m0 != NULL, P->corr, band_solve_cb, P);
+    rc = sl_elastic_prec_apply(F->E, r, z, P->m0 != NULL, P->corr, klu_solve_cb, P);
   } else {
     if (z != r) memcpy(z, r, (size_t)n * sizeof(double));
-    rc = band_solve_cb(P, z);
+    rc = klu_solve_cb(P, z);
   }
   if (rc == 0) sl_film_set_mean(z, n, rmean);
   return rc;
