@@ -71,7 +71,7 @@ prof() { # NAME DECK NRUNS
       if (leafdso ~ /softlevel$/) {
         for (i = 1; i <= nf; i++) {
           s = sym[i]
-          if (s == "dct2" || s == "dct3" || s == "forward" || s == "backward" || s ~ /^dst/) return "DCT pre/post-processing around FFTW (elastic.c)"
+          if (s == "dct2" || s == "dct3" || s == "forward" || s == "backward" || s == "load" || s == "store" || s ~ /^dst/) return "DCT pre/post-processing around FFTW (elastic.c)"
           if (s in file) {
             src = file[s]
             if (src == "film.c") return "RHS: thin-film stencil and J v (film.c)"
