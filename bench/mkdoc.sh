@@ -287,11 +287,12 @@ END {
   print ""
   print "Per BDF step: right-hand sides (`rhs_evals`; plus `rhs_evals_jtimes` if J v is by differences),"
   print "J v products, preconditioner solves and set-ups; the drag\047s inner (fixed-point) iterations per"
-  print "right-hand side (`inner_iters / rhs_evals`); Krylov per Newton iteration. Default deck as it is,"
+  print "right-hand side (`inner_iters / rhs_evals`, as issue 13 counts them) and per drag solve (the J v"
+  print "products solve it too: `inner_iters / (rhs_evals + jtimes_evals)`, as bench/overheads.sh); Krylov per Newton iteration. Default deck as it is,"
   print "then the cost sweep above."
   print ""
-  print "| scheme | run | cells | steps | RHS/step | J v/step | prec. solves/step | prec. set-ups | inner it./RHS | Krylov/Newton | ms/step |"
-  print "|---|---|---|---|---|---|---|---|---|---|---|"
+  print "| scheme | run | cells | steps | RHS/step | J v/step | prec. solves/step | prec. set-ups | inner it./RHS | inner it./(RHS + J v) | Krylov/Newton | ms/step |"
+  print "|---|---|---|---|---|---|---|---|---|---|---|---|"
   split("def v010", DS, " ")
   for (j = 1; j <= 2; j++) { k = dflt["fig5", DS[j]]; if (k != "") ovh(k, sname(DS[j]), "default deck") }
   for (i = 1; i <= ns; i++) for (j = 1; j <= nn; j++) { k = costk[S[i], cl[j]]; if (k != "") ovh(k, sname(S[i]), "cost sweep") }
@@ -299,7 +300,7 @@ END {
 }
 function ovh(k, lab, run,   rj) {
   rj = g(k, "rhs_evals_jtimes")
-  print "| " lab " | " run " | " g(k, "cells") " | " g(k, "steps") " | " fmt(pstep(k, "rhs_evals"), "%.2f") (rj > 0 ? sprintf(" + %.2f", pstep(k, "rhs_evals_jtimes")) : "") " | " fmt(pstep(k, "jtimes_evals"), "%.2f") " | " fmt(pstep(k, "prec_solves"), "%.2f") " | " g(k, "prec_setups") " | " fmt((g(k, "rhs_evals") > 0) ? g(k, "inner_iters") / g(k, "rhs_evals") : "", "%.2f") " | " fmt(g(k, "krylov_per_newton"), "%.2f") " | " fmt(g(k, "time_per_step_ms"), "%.3f") " |"
+  print "| " lab " | " run " | " g(k, "cells") " | " g(k, "steps") " | " fmt(pstep(k, "rhs_evals"), "%.2f") (rj > 0 ? sprintf(" + %.2f", pstep(k, "rhs_evals_jtimes")) : "") " | " fmt(pstep(k, "jtimes_evals"), "%.2f") " | " fmt(pstep(k, "prec_solves"), "%.2f") " | " g(k, "prec_setups") " | " fmt((g(k, "rhs_evals") > 0) ? g(k, "inner_iters") / g(k, "rhs_evals") : "", "%.2f") " | " fmt((g(k, "rhs_evals") + g(k, "jtimes_evals") > 0) ? g(k, "inner_iters") / (g(k, "rhs_evals") + g(k, "jtimes_evals")) : "", "%.2f") " | " fmt(g(k, "krylov_per_newton"), "%.2f") " | " fmt(g(k, "time_per_step_ms"), "%.3f") " |"
 }' "$RES"
 
 # ---------------------------------------------------------------------- part 2: earlier sweeps
