@@ -14,7 +14,11 @@
  * cosine space (sl_elastic_mass_solve).  With [model] wall_shear = nonlinear
  * the pressure is implicit (sl_elastic_shear_pressure) and M is solved by
  * sl_elastic_shear_mass_solve; J v is then the exact directional derivative
- * (docs/model.md §13).  Units: SI.
+ * (docs/model.md §13).  That is [grid] order = 2.  Order 4 (docs/model.md
+ * §9, sl_stencil.h) has the 4-point face gradient of p, the mobility
+ * H_f^3/(3 eta) and drag thickness of the 4-point face value H_f, and the
+ * 5-point Laplacian; the state stays cell averages, the outputs of
+ * sl_film_fields are centre values.  Units: SI.
  */
 #include "sl_film.h"
 
@@ -108,15 +112,11 @@ void sl_film_pressure_stencil(const sl_film *F, const double *v, double *p)
   p[n - 1] = c * (v[n - 2] - v[n - 1]);
 }
 
-/* The face value and face gradient of cell data v at face j (1..N-1) for
- * the film's order (sl_stencil.h). */
+/* The face value of cell data v at face j (1..N-1) for the film's order
+ * (sl_stencil.h). */
 static inline double face_value(const sl_film *F, const double *v, long j)
 {
   return F->order == 4 ? sl_stencil_face_value4(v, j, F->n) : 0.5 * (v[j - 1] + v[j]);
-}
-static inline double face_grad(const sl_film *F, const double *v, long j)
-{
-  return F->order == 4 ? sl_stencil_face_grad4(v, j, F->n, F->dx) : (v[j] - v[j - 1]) / F->dx;
 }
 
 /* dH <- face thickness excess over h0 (face_value of Delta), faces 1..N-1. */
@@ -216,7 +216,7 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
     }
   } else
     sl_film_pressure(F, Delta, p);
-  /* q_j = mob_j (p_j - p_{j-1}); f_i = (q_{i+1} - q_i)/dx^2. */
+  /* order 2: q_j = mob_j (p_j - p_{j-1}); f_i = (q_{i+1} - q_i)/dx^2. */
   double *f = F->drag == SL_DRAG_OFF ? dDelta : F->f;
   double qprev = 0.0;
   if (F->order == 4) { /* q_j = mob_j G4 p, as a flux (dx folded in below) */

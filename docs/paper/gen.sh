@@ -106,8 +106,9 @@ OUTS='time.outputs=1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s'
 T1=$(date +%s.%N)
 awk -v a="$T0" -v b="$T1" 'BEGIN { printf "%.3f\n", b - a }' > "$WORK/runs_s"    # for PAPER_REUSE=1
 
-# Rows: every run, with its rigid companion (same film, mobility, liquid, grid and times).
-sig() { awk '/^\[/ { s = $0 } s ~ /film|grid|time/ || /^(mobility|liquid) / { print s, $0 }' "$1" | md5sum | cut -c1-32; }
+# Rows: every run, with its rigid companion (same film, mobility, liquid, grid and times; the
+# grid's scheme may differ: a wall-shear run is order 2, its rigid companion order 4).
+sig() { awk '/^\[/ { s = $0 } (s ~ /film|grid|time/ || /^(mobility|liquid) /) && !/^(order|initial_layer) / { print s, $0 }' "$1" | md5sum | cut -c1-32; }
 declare -A RIGID
 while read -r s; do
   for d in "$WORK/$s"/runs/*/; do

@@ -33,8 +33,8 @@ fails=0
 pass() { echo "ok    $*"; }
 fail() { echo "FAIL  $*"; fails=$((fails + 1)); }
 
-deck() { # deck NAME H1 CELLS
-  sed "s/^h1 *=.*/h1 = $2/; s/^cells *=.*/cells = $3/; s/^outputs *=.*/first = 1 s\nlast = 1e5 s\ncount = 12/" \
+deck() { # deck NAME H1 CELLS (rtol 1e-6: the kills' timing and the resume's 1e-5 h2 assume it)
+  sed "s/^h1 *=.*/h1 = $2/; s/^cells *=.*/cells = $3/; s/^rtol *=.*/rtol = 1e-6/; s/^outputs *=.*/first = 1 s\nlast = 1e5 s\ncount = 12/" \
     "$OLDPWD/inputs/paper_fig5.deck" > "$1"
 }
 deck A.deck "120 nm" 4096
