@@ -638,8 +638,12 @@ static void screened(sl_elastic *e, const double *P, double *out)
   dct3(e, e->w0, out);
 }
 
-int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH,
-                              const double *src, double *p, double *gps, double tol, int maxit)
+/* The fixed point of sl_elastic_shear_pressure, P <- to_p C(x) - rr C(D tau1(P)),
+ * leaving P in e->pc and its traction divergence in e->cc (scratch e->p0,
+ * e->xq).  Returns the iterations (>= 1) or -1 if not converged (e->pc then
+ * holds the last iterate).  Shared by the state's pressure and the rate's. */
+static int shear_fixed_point(sl_elastic *e, const double *x, const double *dH,
+                             const double *src, double tol, int maxit)
 {
   long n = e->n;
   double *P = e->pc, *c = e->cc, *P0 = e->p0, *ps = e->xq;
@@ -658,13 +662,27 @@ int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH,
     }
     converged = num <= tol * tol * den;
   }
-  dct3(e, P, p);
-  if (gps) {
-    screened(e, P, ps);
-    gps[0] = gps[n] = 0.0;
-    for (long j = 1; j < n; j++) gps[j] = (ps[j] - ps[j - 1]) / e->dx;
-  }
   return converged ? it - 1 : -1;
+}
+
+/* g[0..N] <- the face gradient of the screened pressure of coefficients P
+ * (g[0] = g[N] = 0; scratch e->xq). */
+static void screened_gradient(sl_elastic *e, const double *P, double *g)
+{
+  long n = e->n;
+  double *ps = e->xq;
+  screened(e, P, ps);
+  g[0] = g[n] = 0.0;
+  for (long j = 1; j < n; j++) g[j] = (ps[j] - ps[j - 1]) / e->dx;
+}
+
+int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH,
+                              const double *src, double *p, double *gps, double tol, int maxit)
+{
+  int it = shear_fixed_point(e, x, dH, src, tol, maxit);
+  dct3(e, e->pc, p);
+  if (gps) screened_gradient(e, e->pc, gps);
+  return it;
 }
 
 void sl_elastic_shear_fields(sl_elastic *e, const double *Delta, double *hmh0, double *delta,
@@ -872,28 +890,13 @@ int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH
 {
   long n = e->n;
   double imu = 1.0 / e->mu;
-  double *Pd = e->pc, *cd = e->cc, *P0 = e->p0, *pd = e->xq, *src = e->xr;
+  double *Pd = e->pc, *cd = e->cc, *src = e->xr;
   for (long j = 1; j < n; j++) src[j] = 0.5 * (ydot[j - 1] + ydot[j]) * gp[j];
-  forward(e, ydot);
-  for (long m = 0; m < n; m++) Pd[m] = P0[m] = e->w1[m] * e->to_p[m];
-  int it, converged = 0;
-  for (it = 1; it <= maxit && !converged; it++) { /* Pd = to_p C(ydot) - rr cd, as the pressure */
-    screened(e, Pd, pd);
-    shear_div(e, pd, dH, src, cd);
-    double num = 0.0, den = 0.0;
-    for (long m = 0; m < n; m++) {
-      double y = P0[m] - e->rr[m] * cd[m], d = y - Pd[m];
-      num += d * d;
-      den += y * y;
-      Pd[m] = y;
-    }
-    converged = num <= tol * tol * den;
-  }
-  screened(e, Pd, pd);
-  gpd[0] = gpd[n] = 0.0;
-  for (long j = 1; j < n; j++) gpd[j] = (pd[j] - pd[j - 1]) / e->dx;
+  /* Pd = to_p C(ydot) - rr cd: the pressure's fixed point */
+  int it = shear_fixed_point(e, ydot, dH, src, tol, maxit);
+  screened_gradient(e, Pd, gpd);
   e->w1[0] = 0.0;
   for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->ikf[m] * Pd[m] + e->tt[m] * imu * cd[m];
   faces_from_w1(e, us_f);
-  return converged ? it - 1 : -1;
+  return it;
 }
