@@ -56,9 +56,6 @@ static inline double sl_stencil_face_grad4(const double *v, long j, long n, doub
   return (v[sl_stencil_mirror(j - 2, n)] - v[sl_stencil_mirror(j + 1, n)] +
           15.0 * (v[j] - v[j - 1])) / (12.0 * dx);
 }
-/* The weights of sl_stencil_face_value4 on cells j-2, j-1, j, j+1. */
-static const double sl_stencil_face_weights4[4] = {-1.0 / 12.0, 7.0 / 12.0, 7.0 / 12.0,
-                                                  -1.0 / 12.0};
 
 /* The symbol of -Laplacian for mode m of n cells of width dx (1/m^2). */
 double sl_stencil_laplacian_symbol(int order, long m, long n, double dx);

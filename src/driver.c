@@ -585,23 +585,20 @@ cleanup:
  * its own scale, and what it moves wrongly across the step (a dipole of
  * size ~ h2 dx^2) stays in the long waves, which decay only as the profile
  * itself does: at order 4 the run then converges at order 2 at every later
- * time (the default deck: 6.2e-7, 1.6e-7, 3.7e-8 h2 at 1000 s on 2048,
- * 4096, 8192 cells).  What: the first instants are run on a grid LAYER_REFINE
- * times finer (the same scheme, the step's alias-free start on that grid),
- * until the step has spread over LAYER_CELLS coarse cells, then the fine
- * cell averages are averaged over each coarse cell (the grids nest: this is
- * the exact coarse cell average of the fine state, so mass is exact) and
- * the run continues on its own grid.  The dipole is then the fine grid's,
- * LAYER_REFINE^2 smaller, and the coarse grid takes over a profile it
- * resolves.  When: at t_end, the time the linearised relaxation rate
- * (docs/model.md §4, the scheme's own symbols) of the wavelength
- * 2 LAYER_CELLS dx reaches 1/t_end, but before half the first output
- * (or series) time, so that no output falls into the layer.
+ * time (the default deck, h: 6.2e-7, 1.6e-7, 4.1e-8 h2 at 1000 s on 2048,
+ * 4096, 8192 cells).  What: the first instants are run on a grid
+ * R = [grid] initial_layer times finer (the same scheme, the step's
+ * alias-free start on that grid), then the fine cell averages are averaged
+ * over each coarse cell (the grids nest: this is the exact coarse cell
+ * average of the fine state, so mass is exact) and the run continues on
+ * its own grid.  The dipole is then the fine grid's, R^2 smaller.  When:
+ * at t_end = half the first output (or series) time, so that no output
+ * falls into the layer.  (A t_end from the resolution, when the linearised
+ * rate of a wavelength of a few coarse cells reaches 1/t, would be cheaper
+ * on fine grids; not built.)
  *
- * Only at order 4, from the step, at t = 0.  info gets the layer's
- * statistics; *t0 becomes t_end and Delta the coarse state there. */
-#define LAYER_REFINE 4
-#define LAYER_CELLS 8.0
+ * Only at order 4, from the step, at t = 0, with R >= 2.  info gets the
+ * layer's statistics; *t0 becomes t_end and Delta the coarse state there. */
 static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
 {
   const sl_params *p = r->p;
