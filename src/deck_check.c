@@ -18,6 +18,15 @@
 
 static int later(int a, int b) { return a > b ? a : b; }
 
+/* The run's [grid] order: the deck's, or the default, 4, but 2 with the wall
+ * shear, which only order 2 has (the checks of step 4 and deck_apply). */
+static long effective_order(const ctx *c)
+{
+  int kord = K("grid", "order"), kws = K("model", "wall_shear");
+  if (c->seen[kord]) return c->ival[kord];
+  return c->seen[kws] && c->choice[kws] != SL_WALL_SHEAR_OFF ? 2 : (long)deck_keys[kord].def;
+}
+
 /* [initial]: keys for the shape, and a step inside the domain [xmin, xmax]
  * (given as texts txmin, txmax for messages; gl: their line). */
 static void initial_checks(ctx *c, double xmin, double xmax, const char *txmin,
@@ -132,9 +141,8 @@ void deck_cross_checks(ctx *c)
   /* [grid] order and the fourth-order scheme's limits */
   int kord = K("grid", "order"), kws = K("model", "wall_shear");
   int kly = K("grid", "initial_layer"), ksh = K("initial", "shape");
-  /* the default is 4, but 2 with the wall shear, which only order 2 has */
   int shear = c->seen[kws] && c->choice[kws] != SL_WALL_SHEAR_OFF;
-  long ord = c->seen[kord] ? c->ival[kord] : shear ? 2 : (long)deck_keys[kord].def;
+  long ord = effective_order(c);
   const char *dflt = c->seen[kord] ? "" : " (the default)";
   if (ord != 2 && ord != 4)
     deck_fail(c, c->seen[kord], "[grid] order: expected 2 or 4, got '%s'", c->given[kord]);
@@ -341,8 +349,7 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("model", "drag")]) p->drag = (sl_drag)c->choice[k];
   if (c->seen[k = K("model", "liquid")]) p->liquid = (sl_liquid)c->choice[k];
   if (c->seen[k = K("model", "wall_shear")]) p->wall_shear = (sl_wall_shear)c->choice[k];
-  if (!c->seen[K("grid", "order")] && p->wall_shear != SL_WALL_SHEAR_OFF)
-    p->order = 2; /* the default with the wall shear (step 4's checks) */
+  p->order = (int)effective_order(c);
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
