@@ -6,19 +6,37 @@
 #   make install  copy bin/softlevel to $(DESTDIR)$(PREFIX)/bin (PREFIX=/usr/local)
 #
 # Every build target depends on `deps`, so a fresh Debian 12 machine needs
-# nothing but `make`.
+# nothing but `make`.  Where the libraries are installed already and there is
+# no dpkg or no root (a cluster), `make NO_DEPS=1 ...` skips that step.
+# Builds run in parallel on every core (JOBS=N to change it).
 
 CC      ?= cc
 BUILD   ?= build
 BIN     ?= bin
 OPT     ?= -O3
-CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_XOPEN_SOURCE=700 \
-           -Iinclude -I/usr/include/suitesparse -I/usr/include/cjson $(EXTRA_CFLAGS)
-LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
-           -lsundials_sunlinsolspfgmr -lsundials_generic -lklu -lfftw3 -linih -ludunits2 \
-           -lcjson -lm -lpthread
-TESTLIBS = -lcriterion -lsundials_sunlinsolband -lsundials_sunmatrixband
+JOBS    ?= $(shell nproc 2>/dev/null || echo 2)
+MAKEFLAGS += -j$(JOBS)
 
+# Flags from pkg-config for the packages that ship a .pc file, with the Debian
+# paths as the fallback; SUNDIALS and SuiteSparse ship none on Debian 12.
+pc_cflags = $(shell pkg-config --cflags $(1) 2>/dev/null || echo '$(2)')
+pc_libs   = $(shell pkg-config --libs $(1) 2>/dev/null || echo '$(2)')
+PC_CFLAGS := $(call pc_cflags,libcjson,-I/usr/include/cjson) $(call pc_cflags,fftw3 inih,)
+PC_LIBS   := $(call pc_libs,fftw3,-lfftw3) $(call pc_libs,inih,-linih) \
+             $(call pc_libs,libcjson,-lcjson)
+KLU_CFLAGS ?= -I/usr/include/suitesparse
+
+CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_XOPEN_SOURCE=700 -MMD -MP \
+           -Iinclude $(KLU_CFLAGS) $(PC_CFLAGS) $(EXTRA_CFLAGS)
+LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
+           -lsundials_sunlinsolspfgmr -lsundials_generic -lklu $(PC_LIBS) -ludunits2 \
+           -lm -lpthread
+TESTLIBS = $(call pc_libs,criterion,-lcriterion) -lsundials_sunlinsolband -lsundials_sunmatrixband
+
+# What each package is for: the solver's libraries, the test framework,
+# gnuplot for `plot` and `field`, GNU parallel for `sweep`, procps (pgrep) for
+# the sweep test.  Debian's libsundials-dev depends on MPI and PETSc, so a
+# fresh machine pulls about 250 packages (0.8 GB) for it.
 DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
        libcjson-dev libcriterion-dev pkg-config gnuplot-nox parallel procps
 
@@ -36,22 +54,27 @@ all: $(BIN)/softlevel
 
 # Installs only what is missing; silent when everything is there.  The stamp
 # depends on the Makefile, so a package added to DEBS is installed on the next
-# build.  parallel: softlevel sweep; procps (pgrep): the sweep test.
+# build.  apt's own output goes to $(BUILD)/deps.log (shown if it fails).
+NO_DEPS ?=
 deps: $(BUILD)/.deps
 $(BUILD)/.deps: Makefile
-	@missing=""; for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+ifeq ($(NO_DEPS),)
+	@mkdir -p $(BUILD); missing=""; for p in $(DEBS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
-	  echo "deps: installing$$missing"; \
-	  if [ "$$(id -u)" != 0 ]; then echo "deps: run as root (apt-get)" >&2; exit 1; fi; \
-	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing >/dev/null || exit 1; \
+	  echo "deps: installing$$missing with apt-get (libsundials-dev brings MPI and PETSc: ~250 packages, 0.8 GB; a few minutes)"; \
+	  if [ "$$(id -u)" != 0 ]; then echo "deps: run as root (apt-get), or install them yourself and use make NO_DEPS=1" >&2; exit 1; fi; \
+	  { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; } \
+	    >$(BUILD)/deps.log 2>&1 || { tail -20 $(BUILD)/deps.log >&2; echo "deps: apt-get failed (full log: $(BUILD)/deps.log)" >&2; exit 1; }; \
+	  echo "deps: done"; \
 	fi
+endif
 	@mkdir -p $(BUILD) && touch $@
 
-$(BUILD)/%.o: src/%.c $(HEADERS) | $(BUILD)/.deps
+$(BUILD)/%.o: src/%.c | $(BUILD)/.deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(BUILD)/tests/%.o: tests/%.c $(HEADERS) | $(BUILD)/.deps
+$(BUILD)/tests/%.o: tests/%.c | $(BUILD)/.deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
@@ -71,6 +94,9 @@ test: $(BUILD)/test_all $(BIN)/softlevel
 
 clean:
 	rm -rf $(BUILD) $(BIN)
+
+# The header dependencies the compiler wrote (-MMD -MP).
+-include $(LIBOBJ:.o=.d) $(BUILD)/main.d $(TESTOBJ:.o=.d)
 
 # Verification against the paper's linear Fourier solutions (not part of
 # `make test`; about half a minute here): grid convergence of the linearised
