@@ -47,11 +47,15 @@
 
 #include <fftw3.h>
 #include <math.h>
+#include <nvector/nvector_serial.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 
 #include "sl_error.h"
 #include "sl_green.h"
+#include "sl_nvector.h"
 #include "sl_stencil.h"
 
 const sl_kernel sl_kernel_paper = {sl_green_k, sl_green_iks};
@@ -81,12 +85,18 @@ struct sl_elastic {
    * scratch; kf = k_eff/mu and ikf = i k_s,eff/mu. */
   double *iks0, *tt, *rr, *pc, *cc, *p0, *xr, *xq, *kf, *ikf;
   double *phi; /* the screening x(sigma h0)/(sigma h0) of the traction (sl_green_shear_amplitude) */
-  /* GMRES of the mass solve: Krylov basis and work (SHEAR_KRYLOV + 2 vectors
-   * of 2N), Hessenberg and rotations, right-hand side and solution (2N). */
-  double *kv, *kh, *kb, *kz;
+  /* The mass solve's GMRES: SUNDIALS' SPGMR on serial vectors over kb (the
+   * right-hand side) and kz (the solution), 2N each; sm is the operator of
+   * the current solve, which SPGMR's callbacks read. */
+  double *kb, *kz;
+  SUNContext sunctx;
+  SUNLinearSolver ls;
+  N_Vector vb, vz;
+  const struct shear_mass *sm;
 };
 
 #define SHEAR_KRYLOV 30
+static int shear_krylov_create(sl_elastic *e);
 #define FFT_INPLACE_MIN 131072
 #define SHEAR_FLOOR 1e-6
 
@@ -239,15 +249,17 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
   e->fv = fftw_array(2 * (n / 2 + 1));
   e->fV = inplace ? (fftw_complex *)e->fv : fftw_malloc((size_t)(n / 2 + 1) * sizeof(fftw_complex));
   if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
-    size_t K = SHEAR_KRYLOV, n2 = 2 * (size_t)n;
-    e->kv = malloc((K + 2) * n2 * sizeof(double));
-    e->kh = malloc(((K + 1) * K + 3 * K + 1) * sizeof(double));
+    size_t n2 = 2 * (size_t)n;
     e->kb = malloc(n2 * sizeof(double));
     e->kz = malloc(n2 * sizeof(double));
   }
-  if (!e->fv || !e->fV || (e->shear == SL_WALL_SHEAR_NONLINEAR && !(e->kv && e->kh && e->kb && e->kz))) {
+  if (!e->fv || !e->fV || (e->shear == SL_WALL_SHEAR_NONLINEAR && !(e->kb && e->kz))) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the FFT buffer (%ld points)", n);
+  }
+  if (e->shear == SL_WALL_SHEAR_NONLINEAR && shear_krylov_create(e) != SL_OK) {
+    sl_elastic_destroy(&e);
+    SL_ERROR(SL_ERR_LIB, "SUNDIALS could not make the wall shear's SPGMR (%ld modes)", n);
   }
   /* Plan before filling anything: planning may overwrite the arrays. */
   int nn = (int)n;
@@ -320,8 +332,10 @@ void sl_elastic_destroy(sl_elastic **E)
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);
-  free(e->kv);
-  free(e->kh);
+  if (e->ls) SUNLinSolFree(e->ls);
+  if (e->vb) N_VDestroy(e->vb);
+  if (e->vz) N_VDestroy(e->vz);
+  if (e->sunctx) SUNContext_Free(&e->sunctx);
   free(e->kb);
   free(e->kz);
   free(e);
@@ -721,7 +735,7 @@ void sl_elastic_shear_fields(sl_elastic *e, const double *Delta, double *hmh0, d
  * rate from sigma U = (m0 - 1) q/h0 + T~ cd/mu (docs/model.md §13).  Its
  * cd = 0, dHd = 0 part P1 = q - Y, P2 = Y + (m0 - 1) q is diagonal per mode
  * and is the preconditioner. */
-typedef struct {
+typedef struct shear_mass {
   sl_elastic *e;
   const double *dHd, *dH, *gp;
   const double *xsrc; /* an extra face term in tau1rate = -(... + xsrc), or NULL */
@@ -776,88 +790,76 @@ static double dot(const double *a, const double *b, long n)
   return s;
 }
 
-/* Left-preconditioned restarted GMRES(SHEAR_KRYLOV) for A z = b, z holding
- * the initial guess; stops when |P^-1 (b - A z)| <= tol |P^-1 b|.  Returns
- * the iterations, or -1. */
-static int shear_gmres(const shear_mass *S, const double *b, double *z, double tol, int maxit)
+/* SPGMR's callbacks: A z and P^-1 r on the operator of the current solve. */
+static int shear_atimes(void *data, N_Vector v, N_Vector z)
 {
-  sl_elastic *e = S->e;
-  long N2 = 2 * e->n;
-  const int K = SHEAR_KRYLOV;
-  double *V = e->kv, *w = e->kv + (size_t)(K + 1) * N2, *H = e->kh, *cs = H + (K + 1) * K,
-         *sn = cs + K, *g = sn + K;
-  memcpy(w, b, (size_t)N2 * sizeof(double));
-  shear_mass_prec(e, w, w);
-  double bnorm = sqrt(dot(w, w, N2));
+  const sl_elastic *e = data;
+  shear_mass_apply(e->sm, N_VGetArrayPointer(v), N_VGetArrayPointer(z));
+  return 0;
+}
+
+static int shear_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr)
+{
+  (void)tol;
+  (void)lr;
+  shear_mass_prec(data, N_VGetArrayPointer(r), N_VGetArrayPointer(z));
+  return 0;
+}
+
+/* SPGMR(SHEAR_KRYLOV), left preconditioned, modified Gram-Schmidt, one
+ * restart cycle per SUNLinSolSolve call (shear_gmres runs the cycles, so
+ * that it can stop at stagnation), on vectors over kb and kz. */
+static int shear_krylov_create(sl_elastic *e)
+{
+  sunindextype n2 = 2 * (sunindextype)e->n;
+  if (SUNContext_Create(NULL, &e->sunctx) < 0) return SL_ERR_LIB;
+  e->vb = N_VMake_Serial(n2, e->kb, e->sunctx);
+  e->vz = N_VMake_Serial(n2, e->kz, e->sunctx);
+  if (!e->vb || !e->vz) return SL_ERR_LIB;
+  sl_nvector_optimize(e->vb);
+  sl_nvector_optimize(e->vz);
+  e->ls = SUNLinSol_SPGMR(e->vz, SUN_PREC_LEFT, SHEAR_KRYLOV, e->sunctx);
+  if (!e->ls || SUNLinSol_SPGMRSetGSType(e->ls, SUN_MODIFIED_GS) != 0 ||
+      SUNLinSol_SPGMRSetMaxRestarts(e->ls, 0) != 0 ||
+      SUNLinSolSetATimes(e->ls, e, shear_atimes) != 0 ||
+      SUNLinSolSetPreconditioner(e->ls, e, NULL, shear_psolve) != 0 ||
+      SUNLinSolInitialize(e->ls) != 0)
+    return SL_ERR_LIB;
+  return SL_OK;
+}
+
+/* Restarted GMRES(SHEAR_KRYLOV) for A kz = kb (SUNDIALS' SPGMR, left
+ * preconditioned by P), kz holding the initial guess, bnorm = |P^-1 kb|;
+ * stops when |P^-1 (kb - A kz)| <= tol bnorm.  SPGMR's own restarts would run to
+ * the last one when the residual stagnates, so each cycle is one call and
+ * the stagnation rule is applied between them.  Returns the iterations, or
+ * -1. */
+static int shear_gmres(sl_elastic *e, const shear_mass *S, double bnorm, double tol, int maxit)
+{
   if (bnorm == 0.0) {
-    memset(z, 0, (size_t)N2 * sizeof(double));
+    memset(e->kz, 0, 2 * (size_t)e->n * sizeof(double));
     return 0;
   }
+  e->sm = S;
   int it = 0;
   double prev = INFINITY;
   while (it < maxit) {
-    shear_mass_apply(S, z, V);
-    for (long i = 0; i < N2; i++) V[i] = b[i] - V[i];
-    shear_mass_prec(e, V, V);
-    double beta = sqrt(dot(V, V, N2));
-    /* Converged, or stagnant at round-off: on the unresolved step of t = 0
-     * the term y_f G p carries the grid-scale pressure jump, whose
-     * round-off puts a floor under the relative residual that grows with
-     * the grid (measured on Fig. 5: 2e-12, 1.4e-11, 4e-9, 3e-8 at 2048,
-     * 4096, 16384, 65536 cells; below 1e-12 once the profile is resolved,
-     * e.g. a tanh of width 100 nm on 16384 cells).  Stagnation (a restart
-     * cycle that does not halve the residual) below SHEAR_FLOOR is
-     * accepted. */
-    if (beta <= tol * bnorm || (beta <= SHEAR_FLOOR * bnorm && beta > 0.5 * prev)) return it;
-    prev = beta;
-    for (long i = 0; i < N2; i++) V[i] /= beta;
-    memset(g, 0, (size_t)(K + 1) * sizeof(double));
-    g[0] = beta;
-    int j;
-    for (j = 0; j < K && it < maxit; j++, it++) {
-      double *vj = V + (size_t)j * N2, *vn = V + (size_t)(j + 1) * N2;
-      shear_mass_apply(S, vj, vn);
-      shear_mass_prec(e, vn, vn);
-      for (int i = 0; i <= j; i++) { /* modified Gram-Schmidt */
-        double h = dot(vn, V + (size_t)i * N2, N2);
-        H[i * K + j] = h;
-        for (long k = 0; k < N2; k++) vn[k] -= h * V[(size_t)i * N2 + k];
-      }
-      double hn = sqrt(dot(vn, vn, N2));
-      H[(j + 1) * K + j] = hn;
-      if (hn > 0.0)
-        for (long k = 0; k < N2; k++) vn[k] /= hn;
-      for (int i = 0; i < j; i++) { /* previous rotations */
-        double a = H[i * K + j], c = H[(i + 1) * K + j];
-        H[i * K + j] = cs[i] * a + sn[i] * c;
-        H[(i + 1) * K + j] = -sn[i] * a + cs[i] * c;
-      }
-      double a = H[j * K + j], c = H[(j + 1) * K + j], r = hypot(a, c);
-      cs[j] = r > 0.0 ? a / r : 1.0;
-      sn[j] = r > 0.0 ? c / r : 0.0;
-      H[j * K + j] = r;
-      H[(j + 1) * K + j] = 0.0;
-      g[j + 1] = -sn[j] * g[j];
-      g[j] = cs[j] * g[j];
-      if (fabs(g[j + 1]) <= tol * bnorm) {
-        j++;
-        it++;
-        break;
-      }
-    }
-    for (int i = j - 1; i >= 0; i--) { /* back substitution; z += V y */
-      double sum = g[i];
-      for (int k = i + 1; k < j; k++) sum -= H[i * K + k] * g[k];
-      g[i] = sum / H[i * K + i];
-    }
-    for (int i = 0; i < j; i++)
-      for (long k = 0; k < N2; k++) z[k] += g[i] * V[(size_t)i * N2 + k];
+    int flag = SUNLinSolSolve(e->ls, NULL, e->vz, e->vb, tol * bnorm);
+    it += SUNLinSolNumIters(e->ls);
+    if (flag == SUNLS_SUCCESS) return it;
+    if (flag != SUNLS_RES_REDUCED && flag != SUNLS_CONV_FAIL) return -1;
+    /* Stagnant at round-off: on the unresolved step of t = 0 the term
+     * y_f G p carries the grid-scale pressure jump, whose round-off puts a
+     * floor under the relative residual that grows with the grid (measured
+     * on Fig. 5: 2e-12, 1.4e-11, 4e-9, 3e-8 at 2048, 4096, 16384, 65536
+     * cells; below 1e-12 once the profile is resolved, e.g. a tanh of width
+     * 100 nm on 16384 cells).  A cycle that does not halve the residual
+     * below SHEAR_FLOOR is accepted. */
+    double res = SUNLinSolResNorm(e->ls);
+    if (res <= SHEAR_FLOOR * bnorm && res > 0.5 * prev) return it;
+    prev = res;
   }
-  /* final check */
-  shear_mass_apply(S, z, V);
-  for (long i = 0; i < N2; i++) V[i] = b[i] - V[i];
-  shear_mass_prec(e, V, V);
-  return sqrt(dot(V, V, N2)) <= fmax(tol, SHEAR_FLOOR) * bnorm ? it : -1;
+  return prev <= fmax(tol, SHEAR_FLOOR) * bnorm ? it : -1;
 }
 
 int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dHd,
@@ -878,7 +880,7 @@ int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dH
   for (long m = 0; m < n; m++) b[m] += e->w1[m] * inv2n;
   shear_mass_prec(e, b, z); /* the linear-shear solution as the first guess */
   shear_mass S = {e, dHd, dH, gp, NULL};
-  int it = shear_gmres(&S, b, z, tol, maxit);
+  int it = shear_gmres(e, &S, sqrt(dot(z, z, 2 * n)), tol, maxit);
   if (it < 0) return -1;
   memcpy(e->w1, z, (size_t)n * sizeof(double));
   backward(e, ydot);
