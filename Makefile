@@ -26,8 +26,13 @@ PC_LIBS   := $(call pc_libs,fftw3,-lfftw3) $(call pc_libs,inih,-linih) \
              $(call pc_libs,libcjson,-lcjson)
 KLU_CFLAGS ?= -I/usr/include/suitesparse
 
+# src/LAYER/*.c and include/LAYER/*.h: the layers and what each may include
+# are in src/README.md, checked by `make layers` (part of `make test`).
+LAYERS  := base model linear input io solve analysis commands
+INCLUDES := $(addprefix -Iinclude/,$(LAYERS)) -Iinclude
+
 CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_XOPEN_SOURCE=700 -MMD -MP \
-           -Iinclude $(KLU_CFLAGS) $(PC_CFLAGS) $(EXTRA_CFLAGS)
+           $(INCLUDES) $(KLU_CFLAGS) $(PC_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
            -lsundials_sunlinsolspfgmr -lsundials_generic -lklu $(PC_LIBS) -ludunits2 \
            -lm -lpthread
@@ -40,12 +45,12 @@ TESTLIBS = $(call pc_libs,criterion,-lcriterion) -lsundials_sunlinsolband -lsund
 DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
        libcjson-dev libcriterion-dev pkg-config gnuplot-nox parallel procps
 
-SRC      := $(wildcard src/*.c)
-LIBSRC   := $(filter-out src/main.c,$(SRC))
+SRC      := $(wildcard src/*.c src/*/*.c)
+LIBSRC   := $(filter-out src/commands/main.c,$(SRC))
 LIBOBJ   := $(LIBSRC:src/%.c=$(BUILD)/%.o)
 TESTSRC  := $(wildcard tests/test_*.c)
 TESTOBJ  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%.o)
-HEADERS  := $(wildcard include/*.h src/*.h)
+HEADERS  := $(wildcard include/*.h include/*/*.h src/*.h src/*/*.h)
 
 .PHONY: all deps run test clean
 .DEFAULT_GOAL := all
@@ -78,7 +83,7 @@ $(BUILD)/tests/%.o: tests/%.c | $(BUILD)/.deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(BIN)/softlevel: $(LIBOBJ) $(BUILD)/main.o
+$(BIN)/softlevel: $(LIBOBJ) $(BUILD)/commands/main.o
 	@mkdir -p $(BIN)
 	$(CC) $(CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
 
@@ -89,14 +94,19 @@ run: $(BIN)/softlevel
 	./$(BIN)/softlevel run inputs/paper_fig5.deck --force
 
 # The tests run decks through bin/softlevel too, so both are built.
-test: $(BUILD)/test_all $(BIN)/softlevel
+test: layers $(BUILD)/test_all $(BIN)/softlevel
 	./$(BUILD)/test_all --jobs=2
+
+# The include rule between the layers of src/README.md (tests/layers/check.sh).
+.PHONY: layers
+layers:
+	@sh tests/layers/check.sh $(LAYERS)
 
 clean:
 	rm -rf $(BUILD) $(BIN)
 
 # The header dependencies the compiler wrote (-MMD -MP).
--include $(LIBOBJ:.o=.d) $(BUILD)/main.d $(TESTOBJ:.o=.d)
+-include $(LIBOBJ:.o=.d) $(BUILD)/commands/main.d $(TESTOBJ:.o=.d)
 
 # Verification against the paper's linear Fourier solutions (not part of
 # `make test`; about half a minute here): grid convergence of the linearised
@@ -171,12 +181,12 @@ stress-output: $(BIN)/softlevel
 FUZZ_SECONDS ?= 600
 FUZZ_CC      ?= clang
 FUZZ_DIR     := build-fuzz
-# The deck module's sources (src/deck.c says which file does what) and what
+# The deck module's sources (src/input/deck.c says which file does what) and what
 # they call: the fuzzer links exactly these, so a new deck file goes here.
-DECK_SRC := $(wildcard src/deck*.c) src/text.c src/error.c
+DECK_SRC := $(wildcard src/input/deck*.c) src/base/text.c src/base/error.c
 $(FUZZ_DIR)/fuzz_deck: tests/fuzz/fuzz_deck.c $(DECK_SRC) $(HEADERS) | $(BUILD)/.deps
 	@mkdir -p $(FUZZ_DIR)
-	$(FUZZ_CC) -std=c11 -g -O1 -D_XOPEN_SOURCE=700 -Iinclude \
+	$(FUZZ_CC) -std=c11 -g -O1 -D_XOPEN_SOURCE=700 $(INCLUDES) \
 	  -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
 	  tests/fuzz/fuzz_deck.c $(DECK_SRC) -o $@ -linih -ludunits2 -lm
 

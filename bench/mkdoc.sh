@@ -107,7 +107,7 @@ END {
   print "reference of the deck (next section) averaged onto the coarse grid (bench/sl_err.c). Errors are"
   print "of cell averages, the state of every scheme: an order-4 run writes point values at the"
   print "centres, which sl_err turns back into the averages they were written from (the exact inverse"
-  print "of include/sl_stencil.h, as a restart does); comparing point values with averages would add"
+  print "of include/model/sl_stencil.h, as a restart does); comparing point values with averages would add"
   print "dx^2 h\047\047/24, a second-order difference, to a fourth-order error."
   print ""
   print "| target | measured | required | |"

@@ -14,7 +14,7 @@
  * many cells as A (r a positive integer; the grids of softlevel nest when the
  * counts differ by a power of two on the same domain), the REF values are
  * restricted to A's grid by averaging the r fine cells that make up each
- * coarse cell.  The state is the cell average of the thickness (src/initial.c:
+ * coarse cell.  The state is the cell average of the thickness (src/solve/initial.c:
  * finite volumes, for the second- as for the fourth-order scheme; a file of
  * point values is turned back into averages first, see below), so the mean
  * of the r fine averages is the average over the coarse cell itself: the
@@ -24,7 +24,7 @@
  * not nest and we fail.
  *
  * Point values.  A run with [grid] order = 4 writes values at the cell centres,
- * not its state (summary.json grid.order says which; include/sl_stencil.h):
+ * not its state (summary.json grid.order says which; include/model/sl_stencil.h):
  *     pt_i = v_i - (v_{i-1} - 2 v_i + v_{i+1})/24,   mirror ends (v_{-1} = v_0,
  *     v_N = v_{N-1}),
  * which is linear and diagonal in the cosine basis, so it maps the cell

@@ -1,5 +1,5 @@
 /*
- * test_initial.c - the starting states of [initial] (src/initial.c) and what
+ * test_initial.c - the starting states of [initial] (src/solve/initial.c) and what
  * runs from them.
  *
  * Independent checks: the step's and the smooth step's cell averages against
@@ -220,7 +220,7 @@ Test(initial, step_exact_cell_means)
     sl_grid *g;
     cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), SL_OK);
     double D[96], t0 = -1;
-    sl_scene sc;
+    sl_frame sc;
     cr_assert_eq(sl_initial_state(&p, g, D, &t0, &sc), SL_OK, "%s", sl_error_message());
     cr_expect_eq(t0, 0.0);
     cr_expect(sc.step_like && sc.x_c == p.x_step && sc.h_left == p.h1 && sc.dh == p.h2 &&
@@ -331,7 +331,7 @@ Test(initial, profile_thickness_cell_averages_and_mass)
   sl_grid *g;
   cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), SL_OK);
   double D[37], t0;
-  sl_scene sc;
+  sl_frame sc;
   cr_assert_eq(sl_initial_state(&p, g, D, &t0, &sc), SL_OK, "%s", sl_error_message());
   /* the exact integral of the interpolant over [a, b], by sampling the
    * interpolant at the piece ends and Simpson (exact for linear pieces) */
@@ -754,7 +754,7 @@ Test(initial, afm_example_deck)
   sl_grid *g;
   cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), SL_OK);
   double *D = malloc((size_t)p.cells * sizeof *D), t0;
-  sl_scene sc;
+  sl_frame sc;
   cr_assert_eq(sl_initial_state(&p, g, D, &t0, &sc), SL_OK, "%s", sl_error_message());
   cr_expect(fabs(sc.scale - p.h2) < 0.01 * p.h2, "scale %g", sc.scale);
   cr_expect(fabs(sc.x_c - 0.5e-6) < 0.02e-6, "centre %g", sc.x_c);

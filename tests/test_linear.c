@@ -1,5 +1,5 @@
 /*
- * test_linear.c - the linear Fourier solution (src/linear.c).
+ * test_linear.c - the linear Fourier solution (src/linear/linear.c).
  *
  * Independent checks: the reference table of the Fig. 5 case (its own
  * quadrature), extended-precision values of the Stokes integral (mpmath, from

@@ -1,6 +1,6 @@
 /*
  * test_linear_modal.c - the modal (cosine-basis, finite-domain) linear
- * solution (src/linear_modal.c).
+ * solution (src/linear/linear_modal.c).
  *
  * Independent checks: the infinite-line quadrature of linear.c for the step
  * (on a domain wide enough that its ends do not matter the two are different

@@ -39,7 +39,7 @@ static void prof_free(prof *p)
 static const double PI = 3.14159265358979323846;
 static const double H1 = 1.385e-6, H2 = 2.215e-6;
 /* the step's scene: centre 0, far fields H1 and H1 + H2 */
-static const sl_scene SC = {1, 0.0, 1.385e-6, 2.215e-6, 2.215e-6}; /* H1, H2 */
+static const sl_frame SC = {1, 0.0, 1.385e-6, 2.215e-6, 2.215e-6}; /* H1, H2 */
 
 Test(observables, linear_ramp_width_is_exact)
 {
@@ -158,7 +158,7 @@ Test(observables, volume_is_compensated)
   for (long i = 0; i < n; i++) p.thick[i] = i == 0 ? 1.0 : ldexp(1.0, -60);
   for (long i = 0; i < n; i++) p.h[i] = 1.0;
   sl_obs o;
-  cr_assert_eq(sl_observables(n, p.x, p.dx, p.h, p.delta, p.thick, &(sl_scene){1, 0.0, 0.0, 1.0, 1.0}, 0.0, &o), SL_OK);
+  cr_assert_eq(sl_observables(n, p.x, p.dx, p.h, p.delta, p.thick, &(sl_frame){1, 0.0, 0.0, 1.0, 1.0}, 0.0, &o), SL_OK);
   cr_expect_eq(o.volume, 1.0 + (double)(n - 1) * ldexp(1.0, -60), "volume %.17g", o.volume);
   prof_free(&p);
 }
@@ -190,14 +190,14 @@ Test(observables, scene_centre_and_sides)
              0.02 * H2 * exp(-10 * (u + 2) * (u + 2));
     p.delta[i] = 0.0;
   }
-  sl_scene sc = {0, xs, H1 + H2, -H2, H2};
+  sl_frame sc = {0, xs, H1 + H2, -H2, H2};
   sl_obs o;
   cr_assert_eq(sl_observables(n, p.x, p.dx, p.h, p.delta, p.h, &sc, 0.0, &o), SL_OK);
   /* 0.4 and 0.6 of the way down: u = 0.2 - (-0.2), w = 0.4 * wid */
   cr_expect(fabs(o.w - 0.4 * wid) < 1e-9, "w %.17g", o.w);
   cr_expect(fabs(o.x_dip - (xs + 2 * wid)) < 0.05, "x_dip %g", o.x_dip);
   cr_expect(fabs(o.x_bump - (xs - 2 * wid)) < 0.05, "x_bump %g", o.x_bump);
-  sl_scene flat = {0, xs, H1, 0.0, H2};
+  sl_frame flat = {0, xs, H1, 0.0, H2};
   cr_assert_eq(sl_observables(n, p.x, p.dx, p.h, p.delta, p.h, &flat, 0.0, &o), SL_OK);
   cr_expect(isnan(o.w));
   cr_expect(o.h_bump >= H1 + H2 && o.h_dip <= H1, "bump %g dip %g", o.h_bump, o.h_dip);

@@ -1,5 +1,5 @@
 /*
- * test_progress.c - the progress line's arithmetic (src/progress.h, an
+ * test_progress.c - the progress line's arithmetic (src/solve/progress.h, an
  * internal header of driver.c: tested here directly rather than through a
  * terminal, since the line is only printed when stderr is one).
  */
@@ -7,7 +7,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "../src/progress.h"
+#include "../src/solve/progress.h"
 
 /* Log-spaced: each decade of 1 s .. 1e5 s is a fifth of the run. */
 Test(progress, fraction_is_linear_in_log_t)

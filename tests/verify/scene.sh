@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scene.sh - `softlevel check`'s effect estimates (src/scene.c) against the
+# scene.sh - `softlevel check`'s effect estimates (src/analysis/scene.c) against the
 # effects measured by full runs of the deck's grid (run by `make verify`, and
 # alone: bash tests/verify/scene.sh).
 #

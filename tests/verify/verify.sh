@@ -382,7 +382,7 @@ cat >> "$MD" <<EOM
 
 ## 6. \`softlevel check\`: each effect's estimate against full runs
 
-Estimate (src/scene.c: linear solutions, coarse run pairs, Richardson) over the effect measured
+Estimate (src/analysis/scene.c: linear solutions, coarse run pairs, Richardson) over the effect measured
 by full runs of the deck's grid with the term switched (4x the cells for the grid, the domain
 doubled for the ends); every ratio must lie in [1/2, 2] (effects below 1e-4 h2 on both sides are
 tolerance noise and only reported).

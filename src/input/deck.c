@@ -29,7 +29,7 @@
  * user sees the first problem in file order.  Nothing is printed: the message
  * goes to sl_error_message().
  *
- * The module's files, one job each (src/deck_internal.h is what they share):
+ * The module's files, one job each (src/input/deck_internal.h is what they share):
  *   deck_keys.c    the table: sections, keys, kinds, choices, defaults,
  *                  ranges, help; the lookups K(section, key) and
  *                  sl_deck_choice_name, sl_deck_defaults

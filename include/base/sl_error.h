@@ -36,7 +36,7 @@ int sl_error_set(int code, const char *file, int line, const char *func,
  * source), or "" when none.  Valid until the next sl_error_set() call. */
 const char *sl_error_message(void);
 
-/* Where the last error was raised in the C source ("src/deck.c:123 (fn)"). */
+/* Where the last error was raised in the C source ("src/input/deck.c:123 (fn)"). */
 const char *sl_error_origin(void);
 
 /* Forget the last error. */

@@ -92,7 +92,7 @@ static void refine(long n, const double *x, double dx, const double *h,
 }
 
 int sl_observables(long n, const double *x, double dx, const double *h,
-                   const double *delta, const double *thick, const sl_scene *scene,
+                   const double *delta, const double *thick, const sl_frame *scene,
                    double t, sl_obs *o)
 {
   if (n < 3 || !x || !h || !delta || !thick || !scene || !o)

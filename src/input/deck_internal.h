@@ -1,6 +1,6 @@
 /*
  * deck_internal.h - what the files of the deck module share.  Private: only
- * src/deck*.c include it; the module's API is include/sl_deck.h.  deck.c says
+ * src/deck*.c include it; the module's API is include/input/sl_deck.h.  deck.c says
  * which file does which job.
  */
 #ifndef SL_DECK_INTERNAL_H

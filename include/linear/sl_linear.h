@@ -61,7 +61,7 @@ double sl_linear_iks(const sl_params *p, double lambda);
 /* ------------------------------------------------ finite domain, any start
  * The linearised equation (same models as above) solved exactly on the
  * domain [p->xmin, p->xmax] with no-flux ends, mode by mode in the cosine
- * basis cos(pi m (x - xmin)/(xmax - xmin)) (src/linear_modal.c): no
+ * basis cos(pi m (x - xmin)/(xmax - xmin)) (src/linear/linear_modal.c): no
  * domain-end error, the mean (volume) conserved exactly. */
 typedef struct sl_linear_modal sl_linear_modal;
 

@@ -30,12 +30,12 @@
  * thickness through the solid's instantaneous response to the Laplace
  * pressure (docs/model.md §9, sl_elastic.h): per cosine mode m,
  * (h - h0)^ = Delta^/(1 + a_m), so Delta = (I + A)(h - h0), one transform
- * pair of src/elastic.c (A = 0 on a rigid substrate); a_0 = 0 keeps the mean,
+ * pair of src/model/elastic.c (A = 0 on a rigid substrate); a_0 = 0 keeps the mean,
  * which is then reset to its exact value (sl_film_set_mean).  The thickness
  * h0 + Delta must be > 0 in every cell (and a thickness column >= 0 at every
  * sample).  Errors are SL_ERR_DECK "FILE:LINE: ...".
  *
- * Scene (sl_scene): the deck's h1, h2 and x_step for step-like starts; for a
+ * Scene (sl_frame): the deck's h1, h2 and x_step for step-like starts; for a
  * profile the t = 0 surface's end cells, its mid-level crossing nearest the
  * domain's centre and its height range.  Units: SI.
  */
@@ -442,7 +442,7 @@ done:
 
 /* ------------------------------------------------------------- scene */
 
-static void profile_scene(const sl_grid *g, const double *h, sl_scene *s)
+static void profile_scene(const sl_grid *g, const double *h, sl_frame *s)
 {
   long n = g->n;
   double lo = h[0], hi = h[0];
@@ -466,14 +466,14 @@ static void profile_scene(const sl_grid *g, const double *h, sl_scene *s)
 /* ------------------------------------------------------------- public */
 
 int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double *t0_s,
-                     sl_scene *scene)
+                     sl_frame *scene)
 {
   if (!p || !g || !Delta || !t0_s)
     SL_ERROR(SL_ERR_INVALID, "sl_initial_state: NULL argument");
   if (g->n != p->cells || g->xmin != p->xmin || g->xmax != p->xmax)
     SL_ERROR(SL_ERR_INVALID, "sl_initial_state: the grid is not the deck's");
   *t0_s = 0.0;
-  sl_scene s = {1, p->x_step, p->h1, p->h2, p->h2};
+  sl_frame s = {1, p->x_step, p->h1, p->h2, p->h2};
   switch (p->initial) {
   case SL_INITIAL_STEP:
     if (p->order == 4)

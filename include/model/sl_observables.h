@@ -1,6 +1,6 @@
 /*
  * sl_observables.h - what the paper measures on a profile (docs/model.md §7),
- * relative to the scene of the start (sl_initial.h: the centre x_c, the left
+ * relative to the frame of the start (sl_frame below, set by sl_initial.h: the centre x_c, the left
  * far field h_left and the rise dh to the right one; for a step x_step, h1, h2).
  *
  * Width w = x(h = h_left + 0.6 dh) - x(h = h_left + 0.4 dh) (positive for a
@@ -27,7 +27,19 @@
 #ifndef SL_OBSERVABLES_H
 #define SL_OBSERVABLES_H
 
-#include "sl_initial.h"
+/* What the observables measure from, set by the start (sl_initial.h).  Step-like starts
+ * (step, smooth_step, restart) take the deck's far fields h1 (left) and
+ * h1 + h2 (right), the centre x_step and the scale h2; a profile takes the
+ * surface heights of its first and last cell as far fields, the crossing of
+ * their mean nearest the domain's centre as the centre, and its height range
+ * (max h - min h at t = 0) as the scale. */
+typedef struct sl_frame {
+  int step_like;  /* 1: from the deck's h1, h2, x_step; 0: from a profile */
+  double x_c;     /* m, the centre: sides, crossings and runs are found from it */
+  double h_left;  /* m, far-field surface height on the left */
+  double dh;      /* m, right far field minus left (h2 for a step; any sign) */
+  double scale;   /* m, > 0: the length differences are normalised by */
+} sl_frame;
 
 typedef struct sl_obs {
   double t;         /* s */
@@ -56,7 +68,7 @@ typedef struct sl_obs {
  * substrate displacement delta (m) and liquid thickness thick = h0 + Delta (m).
  * Returns SL_OK or SL_ERR_INVALID (n < 3, NULL arrays or scene). */
 int sl_observables(long n, const double *x, double dx, const double *h,
-                   const double *delta, const double *thick, const sl_scene *scene,
+                   const double *delta, const double *thick, const sl_frame *frame,
                    double t, sl_obs *o);
 
 /* The local exponent of the width, o->w_exponent = (t / w) dw/dt, from the

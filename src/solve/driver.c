@@ -115,7 +115,7 @@ typedef struct run {
   double *h, *delta, *us, *pr, *thick; /* output fields, n each */
   double *hdot;                        /* n: dh/dt, m/s */
   double xd_ref, t_ref;                /* m, s: h_d_fixed's dip position and time */
-  sl_scene scene;                      /* what the observables measure from */
+  sl_frame scene;                      /* what the observables measure from */
   long rhs_calls;
   double t_last_progress, wall0;
   double prog_lo, prog_wall_lo; /* s: lower end of the log-time progress, wall clock there */

@@ -1,8 +1,8 @@
 /*
  * sl_initial.h - the state at the start of a run: every [initial] shape of
  * the deck (step, smooth_step, profile, restart), as the excess liquid
- * thickness Delta = H - h0 in cell averages, and the scene the observables
- * measure from (src/initial.c; the README's [initial] section).
+ * thickness Delta = H - h0 in cell averages, and the frame the observables
+ * measure from (src/solve/initial.c; the README's [initial] section).
  *
  * The driver asks this module for Delta; nothing below it (film, observables,
  * output) knows which shape the run started from.
@@ -11,41 +11,28 @@
 #define SL_INITIAL_H
 
 #include "sl_grid.h"
+#include "sl_observables.h"
 #include "sl_params.h"
-
-/* What the observables (sl_observables.h) measure from.  Step-like starts
- * (step, smooth_step, restart) take the deck's far fields h1 (left) and
- * h1 + h2 (right), the centre x_step and the scale h2; a profile takes the
- * surface heights of its first and last cell as far fields, the crossing of
- * their mean nearest the domain's centre as the centre, and its height range
- * (max h - min h at t = 0) as the scale. */
-typedef struct sl_scene {
-  int step_like;  /* 1: from the deck's h1, h2, x_step; 0: from a profile */
-  double x_c;     /* m, the centre: sides, crossings and runs are found from it */
-  double h_left;  /* m, far-field surface height on the left */
-  double dh;      /* m, right far field minus left (h2 for a step; any sign) */
-  double scale;   /* m, > 0: the length differences are normalised by */
-} sl_scene;
 
 /* The starting state of p on grid g (g->n cells of [p->xmin, p->xmax]):
  * Delta (n values, m, cell averages relative to h0 = sl_params_h0(p)), the
- * starting time *t0_s (0, except for a restart) and the scene (may be NULL).
+ * starting time *t0_s (0, except for a restart) and the frame of the observables (may be NULL).
  *   step         Delta = (h2/2) sign(x - x_step), exact cell averages; at
  *                [grid] order = 4 the cell averages of its cosine series cut
- *                at the grid's modes (no aliases: src/initial.c, step_modes);
+ *                at the grid's modes (no aliases: src/solve/initial.c, step_modes);
  *   smooth_step  Delta = (h2/2) tanh((x - x_step)/width), exact cell averages
  *                (the integral of tanh is log cosh, taken in an overflow-safe form);
  *   profile      the CSV p->initial_file, piecewise linear between its samples,
  *                averaged exactly over each cell; a surface height column h is
  *                turned into the thickness Delta = (1 + a)(h - h0) in the cosine
- *                basis (src/elastic.c; a = 0 on a rigid substrate);
+ *                basis (src/model/elastic.c; a = 0 on a rigid substrate);
  *   restart      sl_restart_state (sl_restart.h): the state of a result directory.
  * The film must be thicker than zero in every cell.  Returns SL_OK;
  * SL_ERR_DECK for a bad profile, with the message "FILE:LINE: what was
  * expected, got what" (no LINE for whole-file problems); whatever
  * sl_restart_state returns; SL_ERR_NOMEM, SL_ERR_LIB (FFTW, UDUNITS-2). */
 int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double *t0_s,
-                     sl_scene *scene);
+                     sl_frame *frame);
 
 /* The checks of sl_initial_state without a caller's grid (it makes one):
  * `check`, and `run` and `linear` before they touch the output directory. */
