@@ -128,7 +128,7 @@ Test(film, zero_or_negative_thickness_is_recoverable)
   cr_assert_eq(sl_film_rhs(F, v, d), 1);
   v[N / 3] = NAN;
   cr_assert_eq(sl_film_rhs(F, v, d), 1);
-  cr_assert_eq(F->recoverable, 2);
+  cr_assert_eq(sl_film_get_counters(F).recoverable, 2);
   sl_film_destroy(&F);
   sl_grid_destroy(&g);
 }

@@ -21,6 +21,7 @@
 #include "sl_driver.h"
 #include "sl_elastic.h"
 #include "sl_error.h"
+#include "../src/model/film_internal.h" /* F->f, F->E: the film's last divergence and its layer */
 #include "sl_film.h"
 #include "sl_green.h"
 #include "sl_linear.h"

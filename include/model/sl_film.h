@@ -16,41 +16,22 @@
 #include "sl_grid.h"
 #include "sl_params.h"
 
-typedef struct sl_film {
-  const sl_params *p; /* borrowed */
-  const sl_grid *g;   /* borrowed */
-  sl_elastic *E;      /* owned; NULL on a rigid substrate */
-  long n;
-  double h0, dx;
-  double mob0;        /* h0^3/(3 eta), m^3/(Pa s) */
-  int nonlinear_mob;
-  int order;          /* 2 or 4 ([grid] order, sl_stencil.h) */
-  sl_drag drag;       /* SL_DRAG_OFF on a rigid substrate */
-  sl_wall_shear shear;/* SL_WALL_SHEAR_OFF on a rigid substrate */
-  double *pc;         /* n: pressure, Pa (last RHS) */
-  double *f;          /* n: f(Delta) */
-  double *dH;         /* n+1: face thickness excess over h0 (nonlinear drag) */
-  /* Face coefficients at the state of the last sl_film_faces() call
-   * (n+1 each, faces 1..n-1 used): mobility, its derivatives with respect to
-   * the left and right thickness, the pressure gradient, and (nonlinear drag)
-   * the rate of u_s implied by the last jtsetup's dDelta/dt. */
-  double *mob, *dml, *dmr, *gp, *usdot;
-  /* Order 4: mob = H_f^3/(3 eta) of the 4-point face thickness, dml =
-   * dmob/dH_f = H_f^2/eta, dmr unused, guard the faces where H_f is held at
-   * half the thinner neighbour (film.c); order 2: guard unused. */
-  signed char *guard;
-  double *dHj;        /* n+1: face thickness excess at the jtsetup state */
-  double *gpr;        /* n+1: screened pressure gradient of the last RHS state (nonlinear shear) */
-  double *gpdj, *yfj; /* n+1: pressure-rate gradient and dDelta/dt at the faces, jtsetup
-                       * state (nonlinear shear with drag) */
-  double *xs;         /* n+1: scratch for jtimes */
-  double *gps, *gpv;  /* n+1: screened pressure gradient of the faces state, and of
-                       * jtimes' linearised pressure (nonlinear shear) */
-  double *pv;         /* n: scratch for jtimes */
-  long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
-  long inner_fails;   /* drag solves that did not converge */
-  long recoverable;   /* RHS calls refused (thickness <= 0, NaN) */
-} sl_film;
+/* Opaque: its fields, shared with the preconditioner (same folder), are in
+ * src/model/film_internal.h. */
+typedef struct sl_film sl_film;
+
+/* The film's counters since create: fixed-point iterations of the drag solve,
+ * drag solves that did not converge, right-hand sides refused as recoverable
+ * (a thickness <= 0, a non-finite value). */
+typedef struct {
+  long inner_iters, inner_fails, recoverable;
+} sl_film_counters;
+sl_film_counters sl_film_get_counters(const sl_film *F);
+
+/* The elastic layer the film owns (NULL on a rigid substrate), and the wall
+ * shear model in force (SL_WALL_SHEAR_OFF on a rigid substrate). */
+sl_elastic *sl_film_elastic(const sl_film *F);
+sl_wall_shear sl_film_wall_shear(const sl_film *F);
 
 /* The face mobility of thicknesses Hl, Hr (m): mean of the cubes over 3 eta,
  * positive whenever both are; and its partial derivatives. */

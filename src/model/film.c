@@ -20,7 +20,7 @@
  * 5-point Laplacian; the state stays cell averages, the outputs of
  * sl_film_fields are centre values.  Units: SI.
  */
-#include "sl_film.h"
+#include "film_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -66,6 +66,15 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   *F = f;
   return SL_OK;
 }
+
+sl_film_counters sl_film_get_counters(const sl_film *F)
+{
+  return (sl_film_counters){F->inner_iters, F->inner_fails, F->recoverable};
+}
+
+sl_elastic *sl_film_elastic(const sl_film *F) { return F->E; }
+
+sl_wall_shear sl_film_wall_shear(const sl_film *F) { return F->shear; }
 
 void sl_film_destroy(sl_film **F)
 {

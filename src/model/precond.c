@@ -14,6 +14,8 @@
  */
 #include "sl_precond.h"
 
+#include "film_internal.h"
+
 #include <klu.h>
 #include <math.h>
 #include <stdlib.h>

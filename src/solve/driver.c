@@ -273,7 +273,8 @@ static void explain(const run *r, int flag, const double *Delta, char *buf, size
              "step): the trial steps are too large for the solution; tighten rtol or atol, or "
              "raise cells if the deck warns of under-resolution",
              thin, thin / p->h1);
-  long refused = r->F ? r->F->recoverable : 0, inner = r->F ? r->F->inner_fails : 0;
+  sl_film_counters fc = r->F ? sl_film_get_counters(r->F) : (sl_film_counters){0, 0, 0};
+  long refused = fc.recoverable, inner = fc.inner_fails;
   switch (flag) {
   case CV_TOO_MUCH_WORK:
     snprintf(buf, n,
@@ -333,8 +334,9 @@ static void stats(run *r, sl_solver_stats *s)
   CVodeGetNumJtimesEvals(r->cv, &s->jtimes_evals);
   CVodeGetNumLinRhsEvals(r->cv, &s->rhs_evals_jtimes);
   s->jac_evals = r->P ? sl_precond_factorizations(r->P) : 0;
-  s->inner_iters = r->F ? r->F->inner_iters : 0;
-  s->rhs_recoverable = r->F ? r->F->recoverable : 0;
+  sl_film_counters fc = r->F ? sl_film_get_counters(r->F) : (sl_film_counters){0, 0, 0};
+  s->inner_iters = fc.inner_iters;
+  s->rhs_recoverable = fc.recoverable;
   CVodeGetLastOrder(r->cv, &s->last_order);
   CVodeGetLastStep(r->cv, &s->last_step_s);
   CVodeGetActualInitStep(r->cv, &s->first_step_s);
@@ -433,8 +435,9 @@ static int emit(run *r, const sl_obs *ob, int profile)
 static const double *surface_rate(run *r, const double *dDelta)
 {
   long n = r->g->n;
-  if (r->F->shear == SL_WALL_SHEAR_NONLINEAR) return NULL;
-  if (r->F->E) sl_elastic_fields(r->F->E, dDelta, r->hdot, NULL, NULL, NULL);
+  if (sl_film_wall_shear(r->F) == SL_WALL_SHEAR_NONLINEAR) return NULL;
+  sl_elastic *E = sl_film_elastic(r->F);
+  if (E) sl_elastic_fields(E, dDelta, r->hdot, NULL, NULL, NULL);
   else memcpy(r->hdot, dDelta, (size_t)n * sizeof *r->hdot);
   sl_stencil_to_points(r->p->order, r->hdot, r->hdot, n); /* as h itself (sl_film_fields) */
   return r->hdot;
