@@ -1,0 +1,69 @@
+/*
+ * elastic_internal.h - the fields of sl_elastic (sl_elastic.h) and the
+ * transforms its two source files share: elastic.c (the symbols, the
+ * pressure, the drag, the preconditioner) and elastic_shear.c (the nonlinear
+ * wall shear).  Nothing outside src/model/elastic*.c includes it.
+ */
+#ifndef SL_ELASTIC_INTERNAL_H
+#define SL_ELASTIC_INTERNAL_H
+
+#include <fftw3.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+
+#include "sl_elastic.h"
+
+struct sl_elastic {
+  long n;
+  double dx, h0, mu;
+  int shear;     /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
+  double *a;     /* a_m */
+  double *m0;    /* M0 symbol */
+  double *to_p;  /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
+  double *to_h;  /* Delta coefficient (raw) -> (h - h0) coefficient, with 1/(2N) */
+  double *to_us; /* Delta coefficient (normalised) -> u_s sine coefficient */
+  int order;     /* [grid] order (sl_stencil.h) */
+  double *sig;   /* sigma_m */
+  double *sigf;  /* sigma_m (order 2) or lambda_m (order 4): D of the face u_s (see create) */
+  double *chat, *yhat; /* coefficient scratch, n each */
+  double *warm;         /* n: the drag correction fh - yh of the last warm mass solve */
+  int warm_ok;          /* warm holds one */
+  double *w0, *w1, *w2; /* work, n + 1 each */
+  double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
+  fftw_complex *fV;     /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
+  fftw_plan r2c, c2r, dst_cell;
+  /* Nonlinear wall shear only (NULL otherwise), n + 1 each: the shear-free
+   * i k_s~ and T~ at lambda_m, rr_m = gamma sigma_m i k_s~/(mu (1 + a_m)),
+   * the last solve's pressure coefficients P and traction divergence c, and
+   * scratch; kf = k_eff/mu and ikf = i k_s,eff/mu. */
+  double *iks0, *tt, *rr, *pc, *cc, *p0, *xr, *xq, *kf, *ikf;
+  double *phi; /* the screening x(sigma h0)/(sigma h0) of the traction (sl_green_shear_amplitude) */
+  /* The mass solve's GMRES: SUNDIALS' SPGMR on serial vectors over kb (the
+   * right-hand side) and kz (the solution), 2N each; sm is the operator of
+   * the current solve, which SPGMR's callbacks read. */
+  double *kb, *kz;
+  SUNContext sunctx;
+  SUNLinearSolver ls;
+  N_Vector vb, vz;
+  const struct shear_mass *sm;
+};
+
+/* The nonlinear wall shear's GMRES: Krylov dimension, and the relative
+ * residual below which stagnation is accepted (elastic_shear.c). */
+#define SHEAR_KRYLOV 30
+#define SHEAR_FLOOR 1e-6
+
+/* out = REDFT01(in) (elastic.c has the conventions); in may equal out. */
+void sl_elastic_dct3(sl_elastic *e, const double *in, double *out);
+/* w1 <- the cosine coefficients of cell data x; y <- the cell data of w1. */
+void sl_elastic_forward(sl_elastic *e, const double *x);
+void sl_elastic_backward(sl_elastic *e, double *y);
+/* Face values u (faces 0..n, u_0 = u_n = 0) of the face sine series whose
+ * face differences have the cosine coefficients w1. */
+void sl_elastic_faces_from_w1(sl_elastic *e, double *u);
+/* SPGMR and its vectors for the nonlinear wall shear (elastic_shear.c):
+ * SL_OK or SL_ERR_LIB; sl_elastic_destroy frees what it made. */
+int sl_elastic_shear_krylov_create(sl_elastic *e);
+
+#endif

@@ -1,0 +1,305 @@
+/*
+ * elastic_shear.c - the nonlinear wall shear of the elastic layer
+ * (sl_elastic.h, docs/model.md §13): the implicit pressure by a fixed point,
+ * the mass operator by GMRES (SUNDIALS' SPGMR), the fields and the u_s rate.
+ * The transforms and the symbols are elastic.c's (elastic_internal.h).
+ */
+#include <math.h>
+#include <string.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include "elastic_internal.h"
+#include "sl_error.h"
+#include "sl_nvector.h"
+
+/* ------------------------------------------------ nonlinear wall shear
+ * docs/model.md §13.  With the linear-shear symbols above (a_m, to_p from
+ * k_eff; to_us, m0 from i k_s,eff) the part of the traction beyond
+ * -h0 G p, tau1 = -(dH G p + src) at the faces, enters through the
+ * cosine coefficients c_m of its face-to-cell difference D tau1 (c_m =
+ * sigma_m times its sine coefficient; c_0 = 0 because tau1 vanishes at
+ * both end faces), screened like the linear part by phi_m =
+ * x(sigma_m h0)/(sigma_m h0) (sl_green_shear_amplitude):
+ *   P       = to_p C(x) - rr c
+ *   delta^  = -(k_eff P + i k_s~ c/sigma)/mu
+ *   sigma U = (sigma i k_s,eff P + T~ c)/mu     (U: sine coefficients of u_s)
+ */
+
+/* c (normalised, c[0] = 0): the cosine coefficients of D tau1,
+ * tau1_j = -(dH_j (G p)_j + src_j), for the (screened) cell field p; src
+ * may be NULL.  One transform. */
+static void shear_div(sl_elastic *e, const double *p, const double *dH, const double *src,
+                      double *c)
+{
+  long n = e->n;
+  double idx = 1.0 / e->dx, inv2n = 1.0 / (2.0 * (double)n), tprev = 0.0;
+  double *r = e->w2;
+  for (long j = 1; j < n; j++) {
+    double t = -(dH[j] * (p[j] - p[j - 1]) * idx + (src ? src[j] : 0.0));
+    r[j - 1] = (t - tprev) * idx;
+    tprev = t;
+  }
+  r[n - 1] = -tprev * idx;
+  sl_elastic_forward(e, r);
+  c[0] = 0.0;
+  for (long m = 1; m < n; m++) c[m] = e->w1[m] * inv2n;
+}
+
+/* out <- the screened cell field C^-1 diag(phi) P of normalised pressure
+ * coefficients P (w0 is the scratch). */
+static void screened(sl_elastic *e, const double *P, double *out)
+{
+  for (long m = 0; m < e->n; m++) e->w0[m] = e->phi[m] * P[m];
+  sl_elastic_dct3(e, e->w0, out);
+}
+
+/* The fixed point of sl_elastic_shear_pressure, P <- to_p C(x) - rr C(D tau1(P)),
+ * leaving P in e->pc and its traction divergence in e->cc (scratch e->p0,
+ * e->xq).  Returns the iterations (>= 1) or -1 if not converged (e->pc then
+ * holds the last iterate).  Shared by the state's pressure and the rate's. */
+static int shear_fixed_point(sl_elastic *e, const double *x, const double *dH,
+                             const double *src, double tol, int maxit)
+{
+  long n = e->n;
+  double *P = e->pc, *c = e->cc, *P0 = e->p0, *ps = e->xq;
+  sl_elastic_forward(e, x);
+  for (long m = 0; m < n; m++) P[m] = P0[m] = e->w1[m] * e->to_p[m];
+  int it, converged = 0;
+  for (it = 1; it <= maxit && !converged; it++) {
+    screened(e, P, ps);
+    shear_div(e, ps, dH, src, c);
+    double num = 0.0, den = 0.0;
+    for (long m = 0; m < n; m++) {
+      double y = P0[m] - e->rr[m] * c[m], d = y - P[m];
+      num += d * d;
+      den += y * y;
+      P[m] = y;
+    }
+    converged = num <= tol * tol * den;
+  }
+  return converged ? it - 1 : -1;
+}
+
+/* g[0..N] <- the face gradient of the screened pressure of coefficients P
+ * (g[0] = g[N] = 0; scratch e->xq). */
+static void screened_gradient(sl_elastic *e, const double *P, double *g)
+{
+  long n = e->n;
+  double *ps = e->xq;
+  screened(e, P, ps);
+  g[0] = g[n] = 0.0;
+  for (long j = 1; j < n; j++) g[j] = (ps[j] - ps[j - 1]) / e->dx;
+}
+
+int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH,
+                              const double *src, double *p, double *gps, double tol, int maxit)
+{
+  int it = shear_fixed_point(e, x, dH, src, tol, maxit);
+  sl_elastic_dct3(e, e->pc, p);
+  if (gps) screened_gradient(e, e->pc, gps);
+  return it;
+}
+
+void sl_elastic_shear_fields(sl_elastic *e, const double *Delta, double *hmh0, double *delta,
+                             double *us, double *us_f)
+{
+  long n = e->n;
+  const double *P = e->pc, *c = e->cc;
+  double imu = 1.0 / e->mu;
+  if (delta || hmh0) {
+    e->w1[0] = 0.0;
+    for (long m = 1; m < n; m++) e->w1[m] = -(e->kf[m] * P[m] + e->iks0[m] * imu * c[m] / e->sig[m]);
+    double *d = delta ? delta : hmh0;
+    sl_elastic_backward(e, d);
+    if (hmh0)
+      for (long i = 0; i < n; i++) hmh0[i] = Delta[i] + d[i];
+  }
+  if (us) {
+    for (long m = 1; m < n; m++) e->w1[m - 1] = e->ikf[m] * P[m] + e->tt[m] * imu * c[m] / e->sig[m];
+    e->w1[n - 1] = 0.0;
+    fftw_execute(e->dst_cell);
+    memcpy(us, e->w2, (size_t)n * sizeof(double));
+  }
+  if (us_f) {
+    e->w1[0] = 0.0;
+    for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->ikf[m] * P[m] + e->tt[m] * imu * c[m];
+    sl_elastic_faces_from_w1(e, us_f);
+  }
+}
+
+/* The mass operator with the nonlinear wall shear, as a joint linear system
+ * for the rate y (cosine coefficients Y) and the pressure rate
+ * Pdot = to_pn q (to_pn = gamma sigma^2/(1 + a), so q is in m/s too):
+ *   A1 = q - Y + (i k_s~/(mu sigma)) cd                        = 0
+ *   A2 = Y + (m0 - 1) q + h0 (T~/mu) cd + C D(dHd u_s rate)    = C f
+ * cd = C D tau1rate, tau1rate = -(y_f gp + dH G pdot), and the face u_s
+ * rate from sigma U = (m0 - 1) q/h0 + T~ cd/mu (docs/model.md §13).  Its
+ * cd = 0, dHd = 0 part P1 = q - Y, P2 = Y + (m0 - 1) q is diagonal per mode
+ * and is the preconditioner. */
+typedef struct shear_mass {
+  sl_elastic *e;
+  const double *dHd, *dH, *gp;
+  const double *xsrc; /* an extra face term in tau1rate = -(... + xsrc), or NULL */
+} shear_mass;
+
+static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
+{
+  sl_elastic *e = S->e;
+  long n = e->n;
+  double inv2n = 1.0 / (2.0 * (double)n), idx = 1.0 / e->dx, imu = 1.0 / e->mu;
+  const double *Y = z, *q = z + n;
+  double *y = e->xr, *pd = e->xq, *src = e->p0, *cd = e->cc, *Pd = e->pc, *u = e->w0;
+  for (long m = 0; m < n; m++) Pd[m] = 2.0 * (double)n * e->to_p[m] * q[m];
+  sl_elastic_dct3(e, Y, y);
+  screened(e, Pd, pd);
+  for (long j = 1; j < n; j++)
+    src[j] = 0.5 * (y[j - 1] + y[j]) * S->gp[j] + (S->xsrc ? S->xsrc[j] : 0.0);
+  shear_div(e, pd, S->dH, src, cd);
+  if (S->dHd) {
+    e->w1[0] = 0.0;
+    for (long m = 1; m < n; m++) e->w1[m] = (e->m0[m] - 1.0) * q[m] / e->h0 + e->tt[m] * imu * cd[m];
+    sl_elastic_faces_from_w1(e, u);
+    double *r = e->w2;
+    for (long i = 0; i < n; i++) r[i] = (S->dHd[i + 1] * u[i + 1] - S->dHd[i] * u[i]) * idx;
+    sl_elastic_forward(e, r);
+  } else
+    for (long m = 0; m < n; m++) e->w1[m] = 0.0;
+  out[0] = Y[0] + e->w1[0] * inv2n; /* the mean: m0 = 1, no pressure */
+  out[n] = q[0];
+  for (long m = 1; m < n; m++) {
+    out[m] = Y[m] + (e->m0[m] - 1.0) * q[m] + e->h0 * e->tt[m] * imu * cd[m] + e->w1[m] * inv2n;
+    out[n + m] = q[m] - Y[m] + e->iks0[m] * imu / e->sig[m] * cd[m];
+  }
+}
+
+/* z <- P^-1 r (the cd = 0, dHd = 0 part; in place allowed). */
+static void shear_mass_prec(const sl_elastic *e, const double *r, double *z)
+{
+  long n = e->n;
+  for (long m = 0; m < n; m++) {
+    double r1 = r[n + m], r2 = r[m];
+    double Y = (r2 - (e->m0[m] - 1.0) * r1) / e->m0[m];
+    z[m] = Y;
+    z[n + m] = r1 + Y;
+  }
+}
+
+static double dot(const double *a, const double *b, long n)
+{
+  double s = 0.0;
+  for (long i = 0; i < n; i++) s += a[i] * b[i];
+  return s;
+}
+
+/* SPGMR's callbacks: A z and P^-1 r on the operator of the current solve. */
+static int shear_atimes(void *data, N_Vector v, N_Vector z)
+{
+  const sl_elastic *e = data;
+  shear_mass_apply(e->sm, N_VGetArrayPointer(v), N_VGetArrayPointer(z));
+  return 0;
+}
+
+static int shear_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr)
+{
+  (void)tol;
+  (void)lr;
+  shear_mass_prec(data, N_VGetArrayPointer(r), N_VGetArrayPointer(z));
+  return 0;
+}
+
+/* SPGMR(SHEAR_KRYLOV), left preconditioned, modified Gram-Schmidt, one
+ * restart cycle per SUNLinSolSolve call (shear_gmres runs the cycles, so
+ * that it can stop at stagnation), on vectors over kb and kz. */
+int sl_elastic_shear_krylov_create(sl_elastic *e)
+{
+  sunindextype n2 = 2 * (sunindextype)e->n;
+  if (SUNContext_Create(NULL, &e->sunctx) < 0) return SL_ERR_LIB;
+  e->vb = N_VMake_Serial(n2, e->kb, e->sunctx);
+  e->vz = N_VMake_Serial(n2, e->kz, e->sunctx);
+  if (!e->vb || !e->vz) return SL_ERR_LIB;
+  sl_nvector_optimize(e->vb);
+  sl_nvector_optimize(e->vz);
+  e->ls = SUNLinSol_SPGMR(e->vz, SUN_PREC_LEFT, SHEAR_KRYLOV, e->sunctx);
+  if (!e->ls || SUNLinSol_SPGMRSetGSType(e->ls, SUN_MODIFIED_GS) != 0 ||
+      SUNLinSol_SPGMRSetMaxRestarts(e->ls, 0) != 0 ||
+      SUNLinSolSetATimes(e->ls, e, shear_atimes) != 0 ||
+      SUNLinSolSetPreconditioner(e->ls, e, NULL, shear_psolve) != 0 ||
+      SUNLinSolInitialize(e->ls) != 0)
+    return SL_ERR_LIB;
+  return SL_OK;
+}
+
+/* Restarted GMRES(SHEAR_KRYLOV) for A kz = kb (SUNDIALS' SPGMR, left
+ * preconditioned by P), kz holding the initial guess, bnorm = |P^-1 kb|;
+ * stops when |P^-1 (kb - A kz)| <= tol bnorm.  SPGMR's own restarts would run to
+ * the last one when the residual stagnates, so each cycle is one call and
+ * the stagnation rule is applied between them.  Returns the iterations, or
+ * -1. */
+static int shear_gmres(sl_elastic *e, const shear_mass *S, double bnorm, double tol, int maxit)
+{
+  if (bnorm == 0.0) {
+    memset(e->kz, 0, 2 * (size_t)e->n * sizeof(double));
+    return 0;
+  }
+  e->sm = S;
+  int it = 0;
+  double prev = INFINITY;
+  while (it < maxit) {
+    int flag = SUNLinSolSolve(e->ls, NULL, e->vz, e->vb, tol * bnorm);
+    it += SUNLinSolNumIters(e->ls);
+    if (flag == SUNLS_SUCCESS) return it;
+    if (flag != SUNLS_RES_REDUCED && flag != SUNLS_CONV_FAIL) return -1;
+    /* Stagnant at round-off: on the unresolved step of t = 0 the term
+     * y_f G p carries the grid-scale pressure jump, whose round-off puts a
+     * floor under the relative residual that grows with the grid (measured
+     * on Fig. 5: 2e-12, 1.4e-11, 4e-9, 3e-8 at 2048, 4096, 16384, 65536
+     * cells; below 1e-12 once the profile is resolved, e.g. a tanh of width
+     * 100 nm on 16384 cells).  A cycle that does not halve the residual
+     * below SHEAR_FLOOR is accepted. */
+    double res = SUNLinSolResNorm(e->ls);
+    if (res <= SHEAR_FLOOR * bnorm && res > 0.5 * prev) return it;
+    prev = res;
+  }
+  return prev <= fmax(tol, SHEAR_FLOOR) * bnorm ? it : -1;
+}
+
+int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dHd,
+                                const double *dH, const double *gp, const double *xsrc,
+                                double *ydot, double tol, int maxit)
+{
+  long n = e->n;
+  double inv2n = 1.0 / (2.0 * (double)n);
+  double *b = e->kb, *z = e->kz;
+  if (xsrc) { /* b = -A(0) with the extra term alone (z is scratch here) */
+    memset(z, 0, 2 * (size_t)n * sizeof(double));
+    shear_mass S0 = {e, dHd, dH, gp, xsrc};
+    shear_mass_apply(&S0, z, b);
+    for (long m = 0; m < 2 * n; m++) b[m] = -b[m];
+  } else
+    memset(b, 0, 2 * (size_t)n * sizeof(double));
+  sl_elastic_forward(e, f);
+  for (long m = 0; m < n; m++) b[m] += e->w1[m] * inv2n;
+  shear_mass_prec(e, b, z); /* the linear-shear solution as the first guess */
+  shear_mass S = {e, dHd, dH, gp, NULL};
+  int it = shear_gmres(e, &S, sqrt(dot(z, z, 2 * n)), tol, maxit);
+  if (it < 0) return -1;
+  memcpy(e->w1, z, (size_t)n * sizeof(double));
+  sl_elastic_backward(e, ydot);
+  return it > 0 ? it : 1;
+}
+
+int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH,
+                             const double *gp, double *us_f, double *gpd, double tol, int maxit)
+{
+  long n = e->n;
+  double imu = 1.0 / e->mu;
+  double *Pd = e->pc, *cd = e->cc, *src = e->xr;
+  for (long j = 1; j < n; j++) src[j] = 0.5 * (ydot[j - 1] + ydot[j]) * gp[j];
+  /* Pd = to_p C(ydot) - rr cd: the pressure's fixed point */
+  int it = shear_fixed_point(e, ydot, dH, src, tol, maxit);
+  screened_gradient(e, Pd, gpd);
+  e->w1[0] = 0.0;
+  for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->ikf[m] * Pd[m] + e->tt[m] * imu * cd[m];
+  sl_elastic_faces_from_w1(e, us_f);
+  return it;
+}
