@@ -44,7 +44,11 @@ int sl_deck_load(const char *path, sl_params *p);
 
 /* The factor of a UDUNITS-2 unit (text, e.g. "um") to the SI unit si (e.g.
  * "m"), by the deck's own rules (a pure multiple: no offset, timestamp or
- * logarithmic unit): a value x in unit is x * (*mul) / (*div) in si, the
+ * logarithmic unit), for a unit that stands alone (a CSV column's): it must
+ * be one plain unit name, ASCII letters with an optional micro or angstrom
+ * sign ("nm", "µm", "angstrom"), so "10 nm", "nm/rad" and "nm sr" are
+ * refused although UDUNITS-2 converts them.  A value x in unit is
+ * x * (*mul) / (*div) in si, the
  * division by an integer where that rounds once (120 nm -> 1.2e-7 m exactly
  * as a deck value).  Returns SL_OK; SL_ERR_INVALID with why (a phrase such as
  * "unknown unit 'furlongz'" or "'s' is not convertible to m") filled;
@@ -66,6 +70,15 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
  * SL_ERR_LIB (no unit database) or SL_ERR_NOMEM.  Uses the unit system that
  * sl_deck_load keeps (sl_deck_finalize frees it). */
 int sl_deck_parse_quantity(const char *where, const char *text, const char *si_unit, double *si);
+
+/* One number by the grammar of deck values: what strtod reads after blanks,
+ * but decimal only (no C99 hexadecimal "0x1p-3"), finite (no "inf", "nan",
+ * no overflow) and not an underflow ("1e-400").  On success returns 0 with
+ * *x set; -1 with *why a phrase ("not a number", "hexadecimal", "it
+ * underflows double precision", "not finite").  *end (may be NULL) points
+ * past the number either way (at text when there is none); why may be NULL.
+ * For the files the deck names (profile CSVs): one grammar for both. */
+int sl_deck_number(const char *text, double *x, const char **end, const char **why);
 
 /* sl_deck_load with overrides: sets[0..nsets) are "section.key=value"
  * strings (the command line's --set), each entered as the line "key = value"

@@ -34,6 +34,20 @@ int sl_text_plain_len(const char *s, size_t n);
 char *sl_text_printable(char *out, size_t cap, const char *s);
 #define SL_TEXT_CAP(n) (6 * (n) + 1)
 
+/* The first character of s that sl_text_printable would escape although it
+ * is valid UTF-8 (a C0 control other than the tab, DEL, a C1 control, a line
+ * or paragraph separator or a bidirectional control), or NULL when there is
+ * none: what a value that goes into a line-based file (deck.ini) must not
+ * hold.  Bytes that are not UTF-8 are not controls and are skipped. */
+const char *sl_text_find_control(const char *s);
+
+/* s for an echo in a message: s itself when it has at most max bytes, else
+ * its first max bytes (cut between UTF-8 sequences) and "... (N bytes)",
+ * so that a long value does not push the reason out of a message buffer.
+ * Writes at most cap - 1 bytes and a NUL (cap >= 32: the tail always fits)
+ * and returns out. */
+char *sl_text_shortened(char *out, size_t cap, const char *s, size_t max);
+
 /* s as valid UTF-8 for a JSON string: valid UTF-8 is copied unchanged (the
  * JSON printer escapes the controls), every byte that is not part of valid
  * UTF-8 becomes U+FFFD.  Returns 1 when s was valid UTF-8 (out == s), 0 when

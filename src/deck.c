@@ -75,11 +75,19 @@ void deck_fail(ctx *c, int line, const char *fmt, ...)
   va_end(ap);
   if (line == DECK_NO_LINE)
     snprintf(c->msg, sizeof c->msg, "%s: %s", c->path, body);
-  else if (c->nsets && line > c->nlines)
-    snprintf(c->msg, sizeof c->msg, "--set %s: %s", c->sets[line - c->nlines - 1], body);
+  else if (c->nsets && line > c->nlines) {
+    char set[DECK_SHOWN + 48];
+    snprintf(c->msg, sizeof c->msg, "--set %s: %s",
+             deck_shown(c->sets[line - c->nlines - 1], set, sizeof set), body);
+  }
   else
     snprintf(c->msg, sizeof c->msg, "%s:%d: %s", c->path, line, body);
   c->err_line = line;
+}
+
+const char *deck_shown(const char *s, char *buf, size_t n)
+{
+  return sl_text_shortened(buf, n, s, DECK_SHOWN);
 }
 
 char *deck_dup_str(ctx *c, const char *s)
@@ -135,13 +143,83 @@ static int check_range(ctx *c, const key_def *d, double v, const char *item,
   return -1;
 }
 
+static int hex_digit(int ch)
+{
+  if (ch >= '0' && ch <= '9') return ch - '0';
+  if (ch >= 'a' && ch <= 'f') return ch - 'a' + 10;
+  if (ch >= 'A' && ch <= 'F') return ch - 'A' + 10;
+  return -1;
+}
+
+/* The path a K_PATH value v stands for (sl_deck.h: plain, or quoted pieces
+ * with \xHH, \\ and \" escapes) into out (DECK_PATH_CAP bytes).  Returns 0,
+ * or -1 with the error recorded. */
+static int unquote_path(ctx *c, const key_def *d, const char *v, int line, char *out)
+{
+  char shown[DECK_SHOWN + 48];
+  size_t n = 0;
+  if (v[0] != '"') {
+    if (strlen(v) >= DECK_PATH_CAP) goto too_long;
+    memcpy(out, v, strlen(v) + 1);
+    return 0;
+  }
+  const char *why = NULL;
+  for (const char *p = v;;) {
+    p = deck_skip_blank(p);
+    if (!*p) break;
+    if (*p != '"') {
+      why = "text after a closing quote (a quoted path is one or more \"...\" pieces)";
+      break;
+    }
+    for (p++; *p != '"'; p++) {
+      int b = (unsigned char)*p;
+      if (!b) {
+        why = "no closing quote";
+        break;
+      }
+      if (b == '\\') {
+        int h1, h2;
+        if (p[1] == '\\' || p[1] == '"') b = (unsigned char)*++p;
+        else if (p[1] == 'x' && (h1 = hex_digit(p[2])) >= 0 && (h2 = hex_digit(p[3])) >= 0)
+          b = 16 * h1 + h2, p += 3;
+        else {
+          why = "an escape other than \\xHH, \\\\ or \\\"";
+          break;
+        }
+        if (!b) {
+          why = "the byte \\x00";
+          break;
+        }
+      }
+      if (n + 1 >= DECK_PATH_CAP) goto too_long;
+      out[n++] = (char)b;
+    }
+    if (why) break;
+    p++;
+  }
+  if (why) {
+    deck_fail(c, line, "[%s] %s: expected %s, plain or in double quotes with \\xHH escapes "
+              "(e.g. \"proj\\x231/scan.csv\"), got '%s' (%s)", d->section, d->key,
+              deck_kind_noun(d->kind), deck_shown(v, shown, sizeof shown), why);
+    return -1;
+  }
+  out[n] = '\0';
+  return 0;
+too_long:
+  deck_fail(c, line, "[%s] %s: expected a path of at most %zu bytes, got '%s'", d->section,
+            d->key, DECK_PATH_CAP - 1, deck_shown(v, shown, sizeof shown));
+  return -1;
+}
+
 /* A path value, resolved: absolute as given, else relative to the deck's
  * directory, made absolute with the working directory so that the effective
  * deck (written into the output directory) names the same file when it is
  * loaded again from there.  Nothing is opened here: the module that reads
  * the path reports what it finds (sl_initial). */
-static int resolve_path(ctx *c, const key_def *d, const char *v, int line, char **out)
+static int resolve_path(ctx *c, const key_def *d, const char *given, int line, char **out)
 {
+  char v[DECK_PATH_CAP], shown[DECK_SHOWN + 48];
+  if (unquote_path(c, d, given, line, v)) return -1;
   if (!v[0]) {
     deck_fail(c, line, "[%s] %s: expected %s (e.g. 'scan.csv'), got an empty value", d->section,
          d->key, deck_kind_noun(d->kind));
@@ -153,7 +231,8 @@ static int resolve_path(ctx *c, const key_def *d, const char *v, int line, char 
   if (slash) dl = (size_t)(slash - c->path);
   if (v[0] != '/' && c->path[0] != '/' && !getcwd(cwd, sizeof cwd)) {
     deck_fail(c, line, "[%s] %s: expected a path the working directory can resolve, got '%s' "
-         "(getcwd: %s)", d->section, d->key, v, strerror(errno));
+         "(getcwd: %s)", d->section, d->key, deck_shown(given, shown, sizeof shown),
+         strerror(errno));
     return -1;
   }
   char *r = malloc(DECK_PATH_CAP);
@@ -166,7 +245,8 @@ static int resolve_path(ctx *c, const key_def *d, const char *v, int line, char 
   if (n < 0 || (size_t)n >= DECK_PATH_CAP) {
     free(r);
     deck_fail(c, line, "[%s] %s: expected a path of at most %zu bytes once resolved against the "
-         "deck's directory, got '%s'", d->section, d->key, DECK_PATH_CAP - 1, v);
+         "deck's directory, got '%s'", d->section, d->key, DECK_PATH_CAP - 1,
+         deck_shown(given, shown, sizeof shown));
     return -1;
   }
   *out = r;
@@ -337,6 +417,16 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
       continue;
     }
     if (deck_section_index(e->section) < 0) continue; /* reported at its header */
+    const char *ctl = sl_text_find_control(e->value);
+    if (ctl) {
+      /* a newline of a --set would become deck lines of deck.ini */
+      char shown[DECK_SHOWN + 48];
+      deck_fail(c, e->line, "[%s] %s: expected a value without control characters, got '%s' "
+                "(byte 0x%02X at byte %zu)", e->section, e->key,
+                deck_shown(e->value, shown, sizeof shown), (unsigned)(unsigned char)*ctl,
+                (size_t)(ctl - e->value) + 1);
+      continue;
+    }
     int k = deck_key_index(e->section, e->key);
     if (k < 0) {
       char known[256] = "";

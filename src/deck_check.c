@@ -72,9 +72,19 @@ static void initial_checks(ctx *c, double xmin, double xmax, const char *txmin,
 /* "line N" for a deck line, "--set S.K=V" for an override's pseudo line. */
 static const char *where(const ctx *c, int line, char *buf, size_t n)
 {
-  if (c->nsets && line > c->nlines) snprintf(buf, n, "--set %s", c->sets[line - c->nlines - 1]);
+  char shown[DECK_SHOWN + 48];
+  if (c->nsets && line > c->nlines)
+    snprintf(buf, n, "--set %s", deck_shown(c->sets[line - c->nlines - 1], shown, sizeof shown));
   else snprintf(buf, n, "line %d", line);
   return buf;
+}
+
+/* The line to blame for a missing key that the key given at line asks for:
+ * that line when it is a --set's (the set made the deck incomplete, so the
+ * message names it), else the whole file (DECK_NO_LINE). */
+static int set_or_file(const ctx *c, int line)
+{
+  return c->nsets && line > c->nlines ? line : DECK_NO_LINE;
 }
 
 void deck_cross_checks(ctx *c)
@@ -116,11 +126,11 @@ void deck_cross_checks(ctx *c)
            "(%s and %s)",
            where(c, c->seen[kmu], w1, sizeof w1), where(c, c->seen[kE], w2, sizeof w2));
     if (!c->seen[kmu] && !c->seen[kE])
-      deck_fail(c, DECK_NO_LINE,
+      deck_fail(c, set_or_file(c, c->seen[ktype]),
            "[substrate] mu or E: expected the shear modulus mu or Young's "
            "modulus E for an elastic substrate, got neither");
     if (!c->seen[ks0])
-      deck_fail(c, DECK_NO_LINE,
+      deck_fail(c, set_or_file(c, c->seen[ktype]),
            "[substrate] s0: expected the elastic layer thickness for an "
            "elastic substrate, got none");
   }
@@ -170,9 +180,10 @@ void deck_cross_checks(ctx *c)
          where(c, c->seen[kout], w1, sizeof w1), where(c, l, w2, sizeof w2));
   } else if (any_log) {
     int ks[3] = {kfirst, klast, kcount};
+    int cause = set_or_file(c, later(later(c->seen[kfirst], c->seen[klast]), c->seen[kcount]));
     for (int i = 0; i < 3; i++)
       if (!c->seen[ks[i]])
-        deck_fail(c, DECK_NO_LINE,
+        deck_fail(c, cause,
              "[time] %s: expected first, last and count together, got no %s",
              deck_keys[ks[i]].key, deck_keys[ks[i]].key);
     if (c->seen[kfirst] && c->seen[klast] && c->seen[kcount]) {
@@ -231,9 +242,10 @@ void deck_cross_checks(ctx *c)
   /* the dense series: all three keys or none, first < last <= last output */
   int sk[3] = {K("time", "series_first"), K("time", "series_last"), K("time", "series_count")};
   if (c->seen[sk[0]] || c->seen[sk[1]] || c->seen[sk[2]]) {
+    int cause = set_or_file(c, later(later(c->seen[sk[0]], c->seen[sk[1]]), c->seen[sk[2]]));
     for (int i = 0; i < 3; i++)
       if (!c->seen[sk[i]])
-        deck_fail(c, DECK_NO_LINE,
+        deck_fail(c, cause,
                   "[time] %s: expected series_first, series_last and series_count together, "
                   "got no %s",
                   deck_keys[sk[i]].key, deck_keys[sk[i]].key);

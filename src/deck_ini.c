@@ -80,12 +80,16 @@ static int same_fact(const char *a, const char *b)
   return (at && bl) || (al && bt);
 }
 
-/* Does the set [sec] key drop the deck's [esec] ekey?  Within a section:
- * the same fact (same_fact); across sections: [solver] accuracy chooses
- * [grid] cells and [solver] rtol, so each of them drops the others' lines. */
-static int set_drops(const char *sec, const char *key, const char *esec, const char *ekey)
+/* Does the set [sec] key = val drop the deck's [esec] ekey?  Within a
+ * section: the same fact (same_fact); across sections: [solver] accuracy
+ * chooses [grid] cells and [solver] rtol, so each of them drops the others'
+ * lines, except that rtol = auto, which accuracy allows, keeps accuracy. */
+static int set_drops(const char *sec, const char *key, const char *val, const char *esec,
+                     const char *ekey)
 {
   if (!strcmp(sec, esec) && same_fact(key, ekey)) return 1;
+  /* rtol = auto is what accuracy asks for (deck_cross_checks): both stay */
+  if (!strcmp(sec, "solver") && !strcmp(key, "rtol") && !strcmp(val, "auto")) return 0;
   int a = !strcmp(sec, "solver") && !strcmp(key, "accuracy");
   int ea = !strcmp(esec, "solver") && !strcmp(ekey, "accuracy");
   int r = (!strcmp(sec, "grid") && !strcmp(key, "cells")) ||
@@ -139,10 +143,16 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
     const char *s = c->sets[i];
     const char *eq = strchr(s, '=');
     const char *dot = eq ? memchr(s, '.', (size_t)(eq - s)) : NULL;
-    char sec[64], key[64], val[DECK_MAX_LINE + 1];
-    if (!dot || trimmed(s, (size_t)(dot - s), sec, sizeof sec) ||
-        trimmed(dot + 1, (size_t)(eq - dot - 1), key, sizeof key) || !sec[0] || !key[0]) {
-      deck_fail(c, line, "expected section.key=value (e.g. substrate.mu=10 kPa), got '%s'", s);
+    char sec[64], key[64], val[DECK_MAX_LINE + 1], shown[DECK_SHOWN + 48];
+    if (dot && (trimmed(s, (size_t)(dot - s), sec, sizeof sec) ||
+                trimmed(dot + 1, (size_t)(eq - dot - 1), key, sizeof key))) {
+      deck_fail(c, line, "expected section.key=value with a section and a key of at most %zu "
+                "bytes each, got '%s'", sizeof sec - 1, deck_shown(s, shown, sizeof shown));
+      return;
+    }
+    if (!dot || !sec[0] || !key[0]) {
+      deck_fail(c, line, "expected section.key=value (e.g. substrate.mu=10 kPa), got '%s'",
+                deck_shown(s, shown, sizeof shown));
       return;
     }
     if (trimmed(eq + 1, strlen(eq + 1), val, sizeof val)) {
@@ -161,7 +171,7 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
       if (c->ent[j].line > c->nlines && !strcmp(c->ent[j].section, sec) &&
           !strcmp(c->ent[j].key, key)) {
         deck_fail(c, line, "[%s] %s: expected each key once, got it again (--set %s)", sec, key,
-             c->sets[c->ent[j].line - c->nlines - 1]);
+             deck_shown(c->sets[c->ent[j].line - c->nlines - 1], shown, sizeof shown));
         return;
       }
     int rigid = !strcmp(sec, "substrate") && !strcmp(key, "type") && !strcmp(val, "rigid");
@@ -170,7 +180,7 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
       entry *e = &c->ent[j];
       int same_sec = !strcmp(e->section, sec);
       if (e->line > c->nlines ||
-          !(set_drops(sec, key, e->section, e->key) || (same_sec && rigid && strcmp(e->key, "type")))) {
+          !(set_drops(sec, key, val, e->section, e->key) || (same_sec && rigid && strcmp(e->key, "type")))) {
         j++;
         continue;
       }
@@ -186,7 +196,8 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
     }
     if (dropped[0] && note)
       snprintf(note + strlen(note), note_len - strlen(note),
-               "note: --set %s: dropped the deck's %s\n", s, shorter(dropped, sec));
+               "note: --set %s: dropped the deck's %s\n", deck_shown(s, shown, sizeof shown),
+               shorter(dropped, sec));
     if (!add_entry(c, sec, key, val, line)) return;
   }
 }

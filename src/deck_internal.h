@@ -174,6 +174,11 @@ void deck_choice_word(const char *choices, int i, char *buf, size_t n);
  * earlier line is already known.  The message gets "FILE:LINE: " in front
  * ("--set S.K=V: " for an override's pseudo line). */
 void deck_fail(ctx *c, int line, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* s as echoed in a message: at most DECK_SHOWN bytes of it and "... (N
+ * bytes)" (sl_text_shortened), into buf of n >= DECK_SHOWN + 48 bytes, so
+ * that a long --set or value never pushes the reason out of c->msg. */
+#define DECK_SHOWN 80
+const char *deck_shown(const char *s, char *buf, size_t n);
 /* A copy of s, or NULL with c->nomem set. */
 char *deck_dup_str(ctx *c, const char *s);
 

@@ -6,6 +6,7 @@
  */
 #include "sl_deck.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -70,6 +71,60 @@ static int echoed(const sl_params *p, const key_def *d)
   return 1;
 }
 
+/* May path be written as it is after "key = "?  Not with a character the
+ * deck's grammar reads otherwise ('#', ';' and a leading '"' start a comment
+ * or a quoted path, blanks at the ends are trimmed), a character deck.ini
+ * must not hold (a control, bytes that are not UTF-8: sl_text_plain_len),
+ * or when the line would pass the deck's line limit. */
+static int plain_path(const char *path, size_t prefix)
+{
+  size_t n = strlen(path);
+  if (!n || path[0] == '"' || isspace((unsigned char)path[0]) ||
+      isspace((unsigned char)path[n - 1]) || prefix + n > DECK_MAX_LINE)
+    return 0;
+  for (size_t i = 0; i < n;) {
+    int l = sl_text_plain_len(path + i, n - i);
+    if (!l || path[i] == '#' || path[i] == ';') return 0;
+    i += (size_t)l;
+  }
+  return 1;
+}
+
+/* path as the value of a path key (sl_deck.h): as it is when plain_path,
+ * else in double quotes, every byte that is not a plain character and each
+ * of # ; " \ = : [ ] written \xHH (the last four would make a continuation
+ * line a key or section line), in pieces of at most 120 bytes cut between
+ * characters, one per line, the later ones indented (continuation lines). */
+static void write_path(FILE *f, const char *path, const char *indent, size_t prefix)
+{
+  if (plain_path(path, prefix)) {
+    fprintf(f, "%s\n", path);
+    return;
+  }
+  size_t n = strlen(path), used = 0;
+  fputc('"', f);
+  for (size_t i = 0; i < n;) {
+    char piece[8];
+    int l = sl_text_plain_len(path + i, n - i);
+    if (l == 1 && strchr("#;\"\\=:[]", path[i])) l = 0;
+    if (l > 0) {
+      memcpy(piece, path + i, (size_t)l);
+      piece[l] = '\0';
+    } else {
+      snprintf(piece, sizeof piece, "\\x%02X", (unsigned)(unsigned char)path[i]);
+      l = 1;
+    }
+    if (used + strlen(piece) > 120) {
+      fprintf(f, "\"\n%s%*s\"", indent, (int)prefix, "");
+      used = 0;
+    }
+    fputs(piece, f);
+    used += strlen(piece);
+    i += (size_t)l;
+  }
+  fputs("\"\n", f);
+}
+
 /* "key = value unit" lines of every echoed key of one section. */
 static void write_section(FILE *f, const sl_params *p, const char *section,
                           const char *indent)
@@ -119,7 +174,7 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
       }
       if (p->n_outputs == 0) fprintf(f, "\n");
     } else if (d->store == ST_PATH) {
-      fprintf(f, "%s\n", fld);
+      write_path(f, fld, indent, 12); /* "key       = " */
     } else if (d->store == ST_INT) {
       fprintf(f, "%d\n", *(const int *)(const void *)fld);
     } else if (d->store == ST_LONG) {

@@ -106,6 +106,7 @@ static void not_a_scale(const ut_unit *given, cv_converter *cv, char *why, size_
 }
 
 typedef enum { U_OK, U_UNKNOWN, U_DIMENSION, U_NOT_SCALE, U_NOMEM } unit_status;
+typedef enum { NUM_OK, NUM_NONE, NUM_HEX, NUM_UNDERFLOW, NUM_NOT_FINITE } deck_num;
 
 /* The scale of the unit text u (trimmed) to the SI unit si: a value x in u is
  * x * mul / div in si, with div an integer when 1/scale is one (convert()),
@@ -154,45 +155,72 @@ static unit_status unit_factor(ut_system *sys, const char *u, const char *si_tex
   return st;
 }
 
+/* The deck's number grammar (sl_deck_number): strtod, but decimal only
+ * (strtod also reads C99 hex floats, "0x10" = 16), finite, and not an
+ * underflow. */
+static deck_num read_number(const char *text, double *x, const char **end)
+{
+  const char *s = deck_skip_blank(text);
+  char *e;
+  errno = 0;
+  double v = strtod(s, &e);
+  *end = e;
+  if (e == s) return NUM_NONE;
+  const char *digits = s + (*s == '+' || *s == '-');
+  if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) return NUM_HEX;
+  if (errno == ERANGE && isfinite(v) && fabs(v) < 1.0) return NUM_UNDERFLOW;
+  if (!isfinite(v) || errno == ERANGE) return NUM_NOT_FINITE;
+  *x = v;
+  return NUM_OK;
+}
+
+int sl_deck_number(const char *text, double *x, const char **end, const char **why)
+{
+  double v = 0.0;
+  const char *e = text;
+  deck_num st = text ? read_number(text, &v, &e) : NUM_NONE;
+  static const char *const whys[] = {"", "not a number", "hexadecimal",
+                                     "it underflows double precision", "not finite"};
+  if (end) *end = e;
+  if (why) *why = whys[st];
+  if (st != NUM_OK) return -1;
+  *x = v;
+  return 0;
+}
+
 /* deck_quantity (deck_internal.h): one value "<number> <unit>" into SI. */
 int deck_quantity(ut_system *sys, const char *subject, const char *noun, const char *example,
                   const char *si, const char *item, double *out, char *msg, size_t nmsg)
 {
-  const char *s = deck_skip_blank(item);
-  char *end;
-  errno = 0;
-  double x = strtod(s, &end);
+  char shown[DECK_SHOWN + 48], ushown[DECK_SHOWN + 48];
+  const char *got = deck_shown(item, shown, sizeof shown); /* the echo */
+  const char *end;
+  double x = 0.0;
   int dimensional = si[0] != '\0';
-  /* strtod also reads C99 hex floats ("0x10" = 16): a deck is decimal. */
-  const char *digits = s + (*s == '+' || *s == '-');
-  if (end != s && digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
-    snprintf(msg, nmsg, "%s: expected a decimal number, got '%s' (hexadecimal)",
-             subject, item);
+  switch (read_number(item, &x, &end)) {
+  case NUM_HEX:
+    snprintf(msg, nmsg, "%s: expected a decimal number, got '%s' (hexadecimal)", subject, got);
     return -1;
-  }
-  if (end == s) {
+  case NUM_NONE:
     if (dimensional)
       snprintf(msg, nmsg, "%s: expected %s: a number and a unit (e.g. '%s'), got '%s'",
-               subject, noun, example, item);
+               subject, noun, example, got);
     else
-      snprintf(msg, nmsg, "%s: expected %s, got '%s'", subject, noun,
-               item);
+      snprintf(msg, nmsg, "%s: expected %s, got '%s'", subject, noun, got);
     return -1;
-  }
-  if (errno == ERANGE && isfinite(x) && fabs(x) < 1.0) {
+  case NUM_UNDERFLOW:
     snprintf(msg, nmsg, "%s: expected a number of at least %.3g in magnitude, "
-             "got '%s' (it underflows double precision)", subject, DBL_MIN,
-             item);
+             "got '%s' (it underflows double precision)", subject, DBL_MIN, got);
     return -1;
-  }
-  if (!isfinite(x) || errno == ERANGE) {
-    snprintf(msg, nmsg, "%s: expected a finite number, got '%s'", subject, item);
+  case NUM_NOT_FINITE:
+    snprintf(msg, nmsg, "%s: expected a finite number, got '%s'", subject, got);
     return -1;
+  case NUM_OK: break;
   }
   const char *u = deck_skip_blank(end);
   if (!dimensional) {
     if (*u) {
-      snprintf(msg, nmsg, "%s: expected %s without a unit, got '%s'", subject, noun, item);
+      snprintf(msg, nmsg, "%s: expected %s without a unit, got '%s'", subject, noun, got);
       return -1;
     }
     *out = x;
@@ -201,7 +229,7 @@ int deck_quantity(ut_system *sys, const char *subject, const char *noun, const c
   if (!*u) {
     snprintf(msg, nmsg,
              "%s: expected %s with a unit (e.g. '%s'), got '%s' (no unit)",
-             subject, noun, example, item);
+             subject, noun, example, got);
     return -1;
   }
   char ubuf[4 * DECK_MAX_LINE];
@@ -220,32 +248,32 @@ int deck_quantity(ut_system *sys, const char *subject, const char *noun, const c
   case U_UNKNOWN:
     snprintf(msg, nmsg, "%s: expected %s with a unit (e.g. '%s'), got '%s' "
              "(unknown unit '%s')",
-             subject, noun, example, item, ubuf);
+             subject, noun, example, got, deck_shown(ubuf, ushown, sizeof ushown));
     return -1;
   case U_DIMENSION: {
     char note[sizeof ubuf + 200] = "";
-    if (why[0]) snprintf(note, sizeof note, " ('%s' is %s)", ubuf, why);
+    if (why[0]) snprintf(note, sizeof note, " ('%s' is %s)", deck_shown(ubuf, ushown, sizeof ushown), why);
     snprintf(msg, nmsg, "%s: expected %s (a unit convertible to %s), got '%s'%s",
-             subject, noun, si, item, note);
+             subject, noun, si, got, note);
     return -1;
   }
   case U_NOT_SCALE:
     snprintf(msg, nmsg, "%s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
              "got '%s' ('%s' is %s)",
-             subject, noun, si, example, item, ubuf, why);
+             subject, noun, si, example, got, deck_shown(ubuf, ushown, sizeof ushown), why);
     return -1;
   case U_OK: break;
   }
   *out = x * mul / div;
   if (!isfinite(*out)) {
-    snprintf(msg, nmsg, "%s: expected a finite value, got '%s'", subject, item);
+    snprintf(msg, nmsg, "%s: expected a finite value, got '%s'", subject, got);
     return -1;
   }
   if (*out != 0.0 && fabs(*out) < DBL_MIN) {
     /* '1e-300 fm' is 1e-315 m, subnormal: > 0 but zero for the solver */
     snprintf(msg, nmsg, "%s: expected a value of at least %.3g %s in magnitude, "
              "got '%s' (%.3g %s, below double precision's normal range)",
-             subject, DBL_MIN, si, item, *out, si);
+             subject, DBL_MIN, si, got, *out, si);
     return -1;
   }
   return 0;
@@ -262,6 +290,30 @@ ut_system *deck_units_system(void)
   return cached_units;
 }
 
+/* Is u one plain unit name: ASCII letters and the micro and angstrom signs
+ * (a prefix and a name, "nm", "µm", "angstrom"), nothing else?  A number
+ * ("10 nm"), a blank ("nm sr"), an operator ("nm/rad", "nm.rad", "nm^1") or
+ * a dimensionless factor would make a column's unit something else than
+ * the length it names. */
+static int plain_unit_name(const char *u)
+{
+  static const char *const signs[] = {"\xC2\xB5", "\xCE\xBC", "\xC3\x85", "\xE2\x84\xAB"};
+  if (!*u) return 0;
+  while (*u) {
+    unsigned char b = (unsigned char)*u;
+    if ((b >= 'a' && b <= 'z') || (b >= 'A' && b <= 'Z') || b == '_') {
+      u++;
+      continue;
+    }
+    size_t k = 0;
+    for (size_t i = 0; i < sizeof signs / sizeof signs[0] && !k; i++)
+      if (!strncmp(u, signs[i], strlen(signs[i]))) k = strlen(signs[i]);
+    if (!k) return 0;
+    u += k;
+  }
+  return 1;
+}
+
 int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *div, char *why,
                         size_t nwhy)
 {
@@ -274,6 +326,11 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
   }
   snprintf(ubuf, sizeof ubuf, "%s", unit);
   ut_trim(ubuf, UT_UTF8);
+  if (!plain_unit_name(ubuf)) {
+    snprintf(why, nwhy, "'%s', which is not one plain unit name such as nm, um or angstrom "
+             "(a number, blank or operator in it)", ubuf);
+    return SL_ERR_INVALID;
+  }
   ut_error_message_handler old = ut_set_error_message_handler(ut_ignore);
   ut_system *sys = deck_units_system();
   int rc = SL_OK;

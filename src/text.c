@@ -94,6 +94,41 @@ char *sl_text_printable(char *out, size_t cap, const char *s)
   return out;
 }
 
+const char *sl_text_find_control(const char *s)
+{
+  size_t n = strlen(s);
+  for (size_t i = 0; i < n;) {
+    const unsigned char *u = (const unsigned char *)s + i;
+    int l = sl_text_utf8_len(u, n - i);
+    if (!l) { /* not UTF-8: not a control character */
+      i++;
+      continue;
+    }
+    if (u[0] != '\t' && !sl_text_plain_len(s + i, n - i)) return s + i;
+    i += (size_t)l;
+  }
+  return NULL;
+}
+
+char *sl_text_shortened(char *out, size_t cap, const char *s, size_t max)
+{
+  size_t n = strlen(s);
+  if (n <= max && n < cap) {
+    memcpy(out, s, n + 1);
+    return out;
+  }
+  char tail[48];
+  snprintf(tail, sizeof tail, "... (%zu bytes)", n);
+  size_t room = cap > strlen(tail) ? cap - strlen(tail) - 1 : 0;
+  size_t k = max < room ? max : room;
+  if (k > n) k = n;
+  /* back to the start of a UTF-8 sequence: never cut one */
+  while (k > 0 && k < n && ((unsigned char)s[k] & 0xC0) == 0x80) k--;
+  memcpy(out, s, k);
+  snprintf(out + k, cap - k, "%s", tail);
+  return out;
+}
+
 int sl_text_utf8(char *out, size_t cap, const char *s)
 {
   static const char replacement[] = "\xEF\xBF\xBD"; /* U+FFFD */
