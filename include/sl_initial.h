@@ -51,4 +51,13 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
  * `check`, and `run` and `linear` before they touch the output directory. */
 int sl_initial_check(const sl_params *p);
 
+/* A profile CSV is parsed once per process: sl_initial_state keeps the last
+ * one parsed and uses it again while the file at that path has the same
+ * device, inode, size and times (stat), so the check before a run, the
+ * run and `check`'s scene runs read it once.  sl_initial_finalize frees it
+ * (accepts being called when nothing is kept); sl_initial_profile_parses
+ * says how many profiles the process has parsed (for the tests). */
+void sl_initial_finalize(void);
+long sl_initial_profile_parses(void);
+
 #endif

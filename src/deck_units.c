@@ -326,11 +326,6 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
   }
   snprintf(ubuf, sizeof ubuf, "%s", unit);
   ut_trim(ubuf, UT_UTF8);
-  if (!plain_unit_name(ubuf)) {
-    snprintf(why, nwhy, "'%s', which is not one plain unit name such as nm, um or angstrom "
-             "(a number, blank or operator in it)", ubuf);
-    return SL_ERR_INVALID;
-  }
   ut_error_message_handler old = ut_set_error_message_handler(ut_ignore);
   ut_system *sys = deck_units_system();
   int rc = SL_OK;
@@ -341,7 +336,14 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
   }
   char w[160];
   switch (unit_factor(sys, ubuf, si, mul, div, w, sizeof w)) {
-  case U_OK: why[0] = '\0'; break;
+  case U_OK:
+    why[0] = '\0';
+    if (!plain_unit_name(ubuf)) { /* after UDUNITS' own reasons (offset, dimension) */
+      rc = SL_ERR_INVALID;
+      snprintf(why, nwhy, "'%s', which is not one plain unit name such as nm, um or angstrom "
+               "(a number, blank or operator in it)", ubuf);
+    }
+    break;
   case U_NOMEM: rc = SL_ERR_NOMEM; snprintf(why, nwhy, "out of memory"); break;
   case U_UNKNOWN: rc = SL_ERR_INVALID; snprintf(why, nwhy, "unknown unit '%s'", ubuf); break;
   case U_DIMENSION:

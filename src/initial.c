@@ -42,11 +42,13 @@
 #include "sl_initial.h"
 
 #include <errno.h>
+#include <float.h>
 #include <fftw3.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "sl_deck.h"
 #include "sl_elastic.h"
@@ -144,7 +146,7 @@ static void smooth_step(const sl_params *p, const sl_grid *g, double *Delta)
 /* ------------------------------------------------------------- profile */
 
 typedef struct {
-  const char *path;
+  const char *path; /* for messages */
   long n, cap;
   double *x, *v; /* m: positions and values (h or thickness) */
   long *line;    /* the file line of each sample */
@@ -220,21 +222,37 @@ static int read_all(const char *path, char **text, size_t *len)
   return SL_OK;
 }
 
-/* One number of a data field, in m: strtod with an end check, then the unit
- * factor; non-finite values are refused. */
+/* One number of a data field, in m: the deck's number grammar
+ * (sl_deck_number: decimal, finite, no underflow) with an end check, then
+ * the unit factor, and like a deck value a result that is finite and zero or
+ * of normal size. */
 static int number(const profile *pr, long line, const char *col, const char *field, double mul,
                   double div, double *out)
 {
-  char *end;
-  errno = 0;
-  double v = strtod(field, &end);
-  if (end == field || *end)
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a number, got '%s'", pr->path, line,
-             col, field);
+  const char *end, *why;
+  double v = 0.0;
+  char shown[160];
+  sl_text_shortened(shown, sizeof shown, field, 80);
+  const char *tab = strchr(field, '\t') ? " (a tab: the columns are separated by commas)" : "";
+  int bad = sl_deck_number(field, &v, &end, &why);
+  if (end == field || (!bad && *end))
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a number, got '%s'%s", pr->path, line,
+             col, shown, tab);
+  if (bad && !strcmp(why, "hexadecimal"))
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a decimal number, got '%s' "
+             "(hexadecimal)", pr->path, line, col, shown);
+  if (bad && !strcmp(why, "it underflows double precision"))
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a number of at least %.3g in "
+             "magnitude, got '%s' (it underflows double precision)", pr->path, line, col,
+             DBL_MIN, shown);
   double si = v * mul / div;
-  if (!isfinite(v) || !isfinite(si))
+  if (bad || !isfinite(si))
     SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a finite number, got '%s'", pr->path,
-             line, col, field);
+             line, col, shown);
+  if (si != 0.0 && fabs(si) < DBL_MIN)
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a value of at least %.3g m in "
+             "magnitude, got '%s' (%.3g m, below double precision's normal range)", pr->path,
+             line, col, DBL_MIN, shown, si);
   *out = si;
   return SL_OK;
 }
@@ -275,8 +293,9 @@ static int column_unit(const profile *pr, long line, const char *col, const char
   return rc;
 }
 
-/* Parse the CSV text into pr (x increasing, values in m). */
-static int parse_profile(profile *pr, char *text, const sl_params *p)
+/* Parse the CSV text into pr (x increasing, values in m): nothing of the
+ * deck is used, so the result holds for every deck naming the file. */
+static int parse_profile(profile *pr, char *text)
 {
   char *fields[MAX_COLS + 1];
   long line = 0, header_line = 0;
@@ -290,7 +309,11 @@ static int parse_profile(profile *pr, char *text, const sl_params *p)
     if (nl) *nl = '\0';
     line++;
     if (line == 1 && !strncmp(l, "\xEF\xBB\xBF", 3)) l += 3; /* a byte order mark */
-    l = trim(l);
+    l = trim(l); /* also the CR of a CR LF ending */
+    if (strchr(l, '\r'))
+      SL_ERROR(SL_ERR_DECK, "%s:%ld: expected lines that end in LF or CR LF, got a carriage "
+               "return (CR) inside the line: a file with CR-only line endings? (convert it, "
+               "e.g. tr '\\r' '\\n')", pr->path, line);
     if (!l[0] || l[0] == '#') continue;
     if (!header_line) {
       header_line = line;
@@ -301,6 +324,10 @@ static int parse_profile(profile *pr, char *text, const sl_params *p)
       char *units[MAX_COLS];
       for (int c = 0; c < ncol; c++) {
         char *name;
+        if (strchr(fields[c], '\t'))
+          SL_ERROR(SL_ERR_DECK, "%s:%ld: expected comma-separated columns, got a tab inside "
+                   "column %d of the header: a tab-separated file? (the columns are separated "
+                   "by commas)", pr->path, line, c + 1);
         name_unit(fields[c], &name, &units[c]);
         int isx = !strcmp(name, "x"), ish = !strcmp(name, "h"), ist = !strcmp(name, "thickness");
         if (isx && ix >= 0)
@@ -328,9 +355,13 @@ static int parse_profile(profile *pr, char *text, const sl_params *p)
       continue;
     }
     int nf = split(l, fields);
+    if (nf > MAX_COLS)
+      SL_ERROR(SL_ERR_DECK, "%s:%ld: expected %d comma-separated fields as in the header "
+               "(line %ld), got more than %d", pr->path, line, ncol, header_line, MAX_COLS);
     if (nf != ncol)
       SL_ERROR(SL_ERR_DECK, "%s:%ld: expected %d comma-separated fields as in the header "
-               "(line %ld), got %d", pr->path, line, ncol, header_line, nf > MAX_COLS ? -1 : nf);
+               "(line %ld), got %d%s", pr->path, line, ncol, header_line, nf,
+               nf == 1 && strchr(l, '\t') ? " (tabs: the columns are separated by commas)" : "");
     double x, v;
     SL_TRY(number(pr, line, "x", fields[ix], xmul, xdiv, &x));
     SL_TRY(number(pr, line, vname, fields[iv], vmul, vdiv, &v));
@@ -348,6 +379,12 @@ static int parse_profile(profile *pr, char *text, const sl_params *p)
   if (pr->n < 2)
     SL_ERROR(SL_ERR_DECK, "%s:%ld: expected at least 2 data rows after the header, got %ld",
              pr->path, pr->n ? pr->line[0] : header_line, pr->n);
+  return SL_OK;
+}
+
+/* Do the samples of pr cover p's domain? */
+static int covers(const profile *pr, const sl_params *p)
+{
   if (pr->x[0] > p->xmin || pr->x[pr->n - 1] < p->xmax)
     SL_ERROR(SL_ERR_DECK, "%s:%ld: expected samples covering the domain [xmin, xmax] = "
              "[%.9g, %.9g] m, got x from %.9g m (line %ld) to %.9g m (line %ld)", pr->path,
@@ -394,19 +431,98 @@ static long line_near(const profile *pr, double x)
   return pr->line[best];
 }
 
-static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, double *hsurf)
+/* The last profile parsed, kept for the process: `check` starts the deck's
+ * model from it several times (sl_scene's runs) and `run` once in the check
+ * before the output directory and once in the driver, and a profile of
+ * millions of rows takes seconds to parse.  It is used again only for the
+ * same path whose file has the same device, inode, size, modification and
+ * change times as when it was read (a stat before and after the read,
+ * which must agree, or nothing is kept). */
+static struct {
+  char path[sizeof(((sl_params *)0)->initial_file)];
+  struct stat st;
+  profile pr;
+  int valid;
+} cache;
+static long parses; /* profiles parsed (cache misses): sl_initial_profile_parses */
+
+static int same_file(const struct stat *a, const struct stat *b)
 {
-  profile pr = {0};
-  pr.path = p->initial_file;
+  return a->st_dev == b->st_dev && a->st_ino == b->st_ino && a->st_size == b->st_size &&
+         a->st_mtim.tv_sec == b->st_mtim.tv_sec && a->st_mtim.tv_nsec == b->st_mtim.tv_nsec &&
+         a->st_ctim.tv_sec == b->st_ctim.tv_sec && a->st_ctim.tv_nsec == b->st_ctim.tv_nsec;
+}
+
+void sl_initial_finalize(void)
+{
+  profile_free(&cache.pr);
+  cache.valid = 0;
+  cache.path[0] = '\0';
+}
+
+long sl_initial_profile_parses(void) { return parses; }
+
+/* The parsed profile of the CSV at path into *out (the cache's; valid until
+ * the next call or sl_initial_finalize). */
+static int load_profile(const char *path, const profile **out)
+{
+  struct stat before, after;
+  int known = stat(path, &before) == 0;
+  if (known && cache.valid && !strcmp(cache.path, path) && same_file(&before, &cache.st)) {
+    cache.pr.path = cache.path;
+    *out = &cache.pr;
+    return SL_OK;
+  }
   char *text = NULL;
   size_t len = 0;
+  SL_TRY(read_all(path, &text, &len));
+  known = known && stat(path, &after) == 0 && same_file(&before, &after);
+  profile pr = {0};
+  pr.path = path;
+  parses++;
+  int rc = parse_profile(&pr, text);
+  free(text);
+  if (rc < 0) {
+    profile_free(&pr);
+    return rc;
+  }
+  sl_initial_finalize();
+  if (strlen(path) >= sizeof cache.path) known = 0;
+  snprintf(cache.path, sizeof cache.path, "%s", path);
+  cache.st = before;
+  cache.pr = pr;
+  cache.pr.path = cache.path;
+  cache.valid = known; /* a file that changed while it was read is parsed again */
+  *out = &cache.pr;
+  return SL_OK;
+}
+
+/* The smallest thickness the start may have in a cell, relative to h0: the
+ * cell averages of a thickness column are exact, but the mean reset
+ * (sl_film_set_mean) and the solid's response of a height column add
+ * round-off of about 1e-16 h0 per step, which could turn a zero thickness
+ * into a tiny positive one that the solver then fails on. */
+#define THICKNESS_FLOOR 1e-12
+
+static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, double *hsurf)
+{
+  const profile *prp = NULL;
   sl_elastic *E = NULL;
-  int rc = read_all(pr.path, &text, &len);
+  int rc = load_profile(p->initial_file, &prp);
   if (rc < 0) return rc;
-  if ((rc = parse_profile(&pr, text, p)) < 0) goto done;
+  const profile pr = *prp;
+  if ((rc = covers(&pr, p)) < 0) return rc;
   double h0 = sl_params_h0(p), total;
   long n = g->n;
   cell_averages(&pr, g, Delta, &total);
+  if (!pr.is_h)
+    for (long i = 0; i < n; i++)
+      if (!(Delta[i] > THICKNESS_FLOOR * h0))
+        return sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                            "%s:%ld: expected a film thicker than zero everywhere, got a "
+                            "thickness of %.6g m in the cell at x = %.6g m", pr.path,
+                            line_near(&pr, g->x[i]),
+                            Delta[i], g->x[i]);
   double mean = total / (p->xmax - p->xmin) - h0;
   for (long i = 0; i < n; i++) Delta[i] -= h0;
   if (p->substrate == SL_SUBSTRATE_ELASTIC && (rc = sl_elastic_create(&E, p, g, NULL)) < 0)
@@ -420,7 +536,7 @@ static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, dou
   }
   sl_film_set_mean(Delta, n, mean);
   for (long i = 0; i < n; i++)
-    if (!(h0 + Delta[i] > 0.0)) {
+    if (!(h0 + Delta[i] > THICKNESS_FLOOR * h0)) {
       rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
                         "%s:%ld: expected a film thicker than zero everywhere, got a thickness "
                         "of %.6g m in the cell at x = %.6g m%s", pr.path,
@@ -435,8 +551,6 @@ static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, dou
     for (long i = 0; i < n; i++) hsurf[i] += h0;
 done:
   sl_elastic_destroy(&E);
-  profile_free(&pr);
-  free(text);
   return rc;
 }
 

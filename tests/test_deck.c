@@ -1044,3 +1044,140 @@ Test(deck, grid_order)
                "[grid]\norder = 4\ninitial_layer = 2\n", 17, "initial_layer", "shape = step");
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 4\ninitial_layer = 0\n", 14, "initial_layer", NULL);
 }
+
+/* ------------------------------------------------ issue 21: paths, controls */
+
+/* Write p with sl_deck_write and load it again into q; returns the text. */
+static char *write_and_load(const sl_params *p, sl_params *q)
+{
+  char path[] = "/tmp/sl_deck_rt_XXXXXX";
+  int fd = mkstemp(path);
+  cr_assert(fd >= 0);
+  FILE *f = fdopen(fd, "w+");
+  cr_assert_eq(sl_deck_write(f, p), SL_OK);
+  long n = ftell(f);
+  rewind(f);
+  char *text = calloc(1, (size_t)n + 1);
+  cr_assert(text && fread(text, 1, (size_t)n, f) == (size_t)n);
+  cr_assert_eq(fclose(f), 0);
+  int rc = sl_deck_load(path, q);
+  cr_expect_eq(rc, SL_OK, "deck.ini of path '%s' does not load: %s\n%s",
+               p->initial_file, sl_error_message(), text);
+  unlink(path);
+  return text;
+}
+
+/* deck.ini reproduces every path value, whatever it holds: '#' (a comment
+ * to the deck), ';' after a blank (inih's inline comment), quotes, blanks at
+ * the ends, a newline followed by deck lines (which must not become keys),
+ * a tab, a backslash, bytes that are not UTF-8, and a path far longer than a
+ * deck line. */
+Test(deck, path_values_round_trip_through_deck_ini)
+{
+  static sl_params p, q;
+  load_ok(FILM SUB "[initial]\nshape = profile\nfile = x.csv\n" TIME "[grid]\ncells = 256\n", &p);
+  static char odd[10][4000];
+  const char *tails[] = {"proj#1/scan.csv", "a ;b/scan.csv", "it's \"q\"/scan.csv",
+                         "  two  blanks  ", "x.csv\n[grid]\ncells = 300",
+                         "tab\there\\back\\x41", "\xff\xfe not utf8 \xc3(", "\"starts with a quote"};
+  size_t n = sizeof tails / sizeof tails[0];
+  for (size_t i = 0; i < n; i++) snprintf(odd[i], sizeof odd[i], "/tmp/d/%s", tails[i]);
+  /* long: 2100 bytes of '#', '=', ':', brackets and two-byte characters */
+  strcpy(odd[n], "/tmp/");
+  for (int i = 0; i < 600; i++) strcat(odd[n], i % 2 ? "\xc3\xa9#" : "=:[]");
+  n++;
+  for (size_t i = 0; i < n; i++) {
+    cr_assert(strlen(odd[i]) < sizeof p.initial_file);
+    strcpy(p.initial_file, odd[i]);
+    char *text = write_and_load(&p, &q);
+    cr_expect_str_eq(q.initial_file, p.initial_file, "path %zu:\n%s", i, text);
+    cr_expect_eq(q.cells, 256, "path %zu: cells %ld", i, q.cells);
+    for (const char *l = text; l; l = strchr(l, '\n') ? strchr(l, '\n') + 1 : NULL) {
+      size_t len = strchr(l, '\n') ? (size_t)(strchr(l, '\n') - l) : strlen(l);
+      cr_expect(len <= 197, "path %zu: a line of %zu bytes", i, len);
+    }
+    free(text);
+  }
+  /* the restart's directory, the other path key */
+  load_ok(FILM SUB "[initial]\nshape = restart\nfrom = r1\n" TIME, &p);
+  snprintf(p.from_dir, sizeof p.from_dir, "/tmp/proj#1; x/run 'a'");
+  free(write_and_load(&p, &q));
+  cr_expect_str_eq(q.from_dir, p.from_dir);
+}
+
+/* The quoted form of a path value as a person writes it, and its errors. */
+Test(deck, quoted_path_values)
+{
+  static sl_params p;
+  load_ok(FILM SUB "[initial]\nshape = profile\nfile = \"/tmp/proj\\x231/a\\\\b\\\"c.csv\"\n" TIME,
+          &p);
+  cr_expect_str_eq(p.initial_file, "/tmp/proj#1/a\\b\"c.csv");
+  load_ok(FILM SUB "[initial]\nshape = profile\nfile = \"/tmp/long \"\n   \"part\\x3Btwo\"  \n" TIME,
+          &p);
+  cr_expect_str_eq(p.initial_file, "/tmp/long part;two");
+  /* a plain path keeps its backslashes: only a leading quote starts the quoted form */
+  load_ok(FILM SUB "[initial]\nshape = profile\nfile = /tmp/a\\x23b\n" TIME, &p);
+  cr_expect_str_eq(p.initial_file, "/tmp/a\\x23b");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\nfile = \"/tmp/a\\q\"\n" TIME, 12,
+               "[initial] file: expected a path, plain or in double quotes", "an escape other");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\nfile = \"/tmp/a\n" TIME, 12,
+               "[initial] file:", "no closing quote");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\nfile = \"/tmp/a\" b\n" TIME, 12,
+               "[initial] file:", "text after a closing quote");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\nfile = \"/tmp/\\x00\"\n" TIME, 12,
+               "[initial] file:", "\\x00");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\nfile = \"\"\n" TIME, 12, "[initial] file",
+               "empty");
+}
+
+/* A control character in a value (here ESC and a CR inside a line) is
+ * refused at its line, naming the key. */
+Test(deck, control_characters_in_values)
+{
+  EXPECT_ERROR("[film]\nh1 = 120\x1b[31m nm\n", 2, "[film] h1: expected a value without control",
+               "0x1B");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\nfile = a\rb.csv\n" TIME, 12,
+               "[initial] file: expected a value without control", "0x0D");
+  /* a tab is a blank */
+  static sl_params p;
+  load_ok("[film]\nh1 =\t120\tnm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME, &p);
+  cr_expect_eq(p.h1, 1.2e-7);
+}
+
+/* A unit standing alone (a CSV column's) is one plain unit name: UDUNITS-2
+ * converts '10 nm', 'nm/rad' and 'nm sr' to m, but they are not the length
+ * the column names. */
+Test(deck, unit_factor_plain_names_only)
+{
+  double mul, div;
+  char why[200];
+  const char *bad[] = {"10 nm", "nm/rad", "nm sr", "nm.rad", "nm^1", "1e-9 m", "nm\xc2\xb7rad"};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    cr_expect_eq(sl_deck_unit_factor(bad[i], "m", &mul, &div, why, sizeof why), SL_ERR_INVALID,
+                 "'%s' accepted", bad[i]);
+    cr_expect(strstr(why, "not one plain unit name"), "%s: %s", bad[i], why);
+  }
+  const char *good[] = {"nm", "\xc2\xb5m", "\xce\xbcm", "\xc3\x85", "angstrom", "micrometer"};
+  for (size_t i = 0; i < sizeof good / sizeof good[0]; i++)
+    cr_expect_eq(sl_deck_unit_factor(good[i], "m", &mul, &div, why, sizeof why), SL_OK,
+                 "'%s': %s", good[i], why);
+}
+
+/* The deck's number grammar, public for the CSVs. */
+Test(deck, number_grammar)
+{
+  double x = 0;
+  const char *end, *why;
+  cr_expect_eq(sl_deck_number(" 2.385e-3 nm", &x, &end, &why), 0);
+  cr_expect_eq(x, 2.385e-3);
+  cr_expect_str_eq(end, " nm");
+  const struct {
+    const char *text, *why;
+  } bad[] = {{"0x1p7", "hexadecimal"}, {"-0X10", "hexadecimal"}, {"1e-400", "underflows"},
+             {"nan", "not finite"},    {"inf", "not finite"},   {"1e400", "not finite"},
+             {"abc", "not a number"},  {"", "not a number"}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    cr_expect_eq(sl_deck_number(bad[i].text, &x, &end, &why), -1, "'%s'", bad[i].text);
+    cr_expect(strstr(why, bad[i].why), "'%s': %s", bad[i].text, why);
+  }
+}

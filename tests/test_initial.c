@@ -35,6 +35,7 @@
 #include "sl_grid.h"
 #include "sl_initial.h"
 #include "sl_output.h"
+#include "sl_scene.h"
 
 /* ------------------------------------------------------------- helpers */
 
@@ -478,6 +479,56 @@ Test(initial, bad_profiles)
   expect_bad(NULL, 0, "cannot open the profile", SL_SUBSTRATE_ELASTIC);
 }
 
+/* Issue 21: files that passed the checks, or failed them with an unclear
+ * message. */
+Test(initial, bad_profiles_issue_21)
+{
+  /* zeros over several cells: the mean reset's round-off made them a tiny
+   * positive thickness, which passed the check and failed in the solver */
+  expect_bad("x [um],thickness [nm]\n-5,150\n-2,150\n-1.9,0\n1,0\n1.1,150\n4,150\n", 4,
+             "expected a film thicker than zero", SL_SUBSTRATE_RIGID);
+  expect_bad("x [um],thickness [nm]\n-5,150\n-2,150\n-1.9,0\n1,0\n1.1,150\n4,150\n", 4,
+             "expected a film thicker than zero", SL_SUBSTRATE_ELASTIC);
+  /* CR-only line endings, more than 64 fields, tab-separated columns */
+  expect_bad("x [um],h [nm]\r-5,100\r0,120\r4,140\r", 1, "a carriage return (CR) inside the "
+             "line: a file with CR-only line endings?", SL_SUBSTRATE_ELASTIC);
+  char wide[400] = "x [um],h [nm]\n-5,100\n0,120";
+  for (int i = 0; i < 70; i++) strcat(wide, ",1");
+  strcat(wide, "\n4,140\n");
+  expect_bad(wide, 3, "expected 2 comma-separated fields as in the header (line 1), got more "
+             "than 64", SL_SUBSTRATE_ELASTIC);
+  expect_bad("x [um]\th [nm]\n-5\t100\n0\t120\n4\t140\n", 1,
+             "expected comma-separated columns, got a tab inside column 1 of the header",
+             SL_SUBSTRATE_ELASTIC);
+  expect_bad("x [um],h [nm]\n-5,100\n0\t1,120\n4,140\n", 3,
+             "(a tab: the columns are separated by commas)", SL_SUBSTRATE_ELASTIC);
+  /* only plain length units */
+  expect_bad("x [um],h [10 nm]\n" OK_ROWS, 1, "column 'h [10 nm]': expected a length unit",
+             SL_SUBSTRATE_ELASTIC);
+  expect_bad("x [um],h [nm/rad]\n" OK_ROWS, 1, "not one plain unit name", SL_SUBSTRATE_ELASTIC);
+  expect_bad("x [um],h [nm sr]\n" OK_ROWS, 1, "not one plain unit name", SL_SUBSTRATE_ELASTIC);
+  expect_bad("x [10 um],h [nm]\n" OK_ROWS, 1, "column 'x [10 um]'", SL_SUBSTRATE_ELASTIC);
+  /* the deck's number grammar: no hexadecimal, no underflow */
+  expect_bad("x [um],h [nm]\n-5,100\n0,0x78\n4,140\n", 3,
+             "column 'h': expected a decimal number, got '0x78' (hexadecimal)",
+             SL_SUBSTRATE_ELASTIC);
+  expect_bad("x [um],h [nm]\n-5,100\n0x0p0,120\n4,140\n", 3, "(hexadecimal)",
+             SL_SUBSTRATE_ELASTIC);
+  expect_bad("x [um],thickness [nm]\n-5,100\n0,1e-400\n4,140\n", 3, "underflows",
+             SL_SUBSTRATE_ELASTIC);
+}
+
+/* The same file with the units these refusals leave, read as before. */
+Test(initial, plain_units_and_decimal_numbers_still_read)
+{
+  sl_params p = base();
+  p.initial = SL_INITIAL_PROFILE;
+  const char *path = tmp_file("x [\xc2\xb5m],h [angstrom]\n-5,1000\n0,1.2e3\n4,14E2\n");
+  snprintf(p.initial_file, sizeof p.initial_file, "%s", path);
+  cr_expect_eq(sl_initial_check(&p), SL_OK, "%s", sl_error_message());
+  unlink(path);
+}
+
 /* A bad profile through the command line: exit 2 naming file:line, and the
  * output directory is not created (refused before it is touched). */
 Test(initial, bad_profile_exit_2_before_the_output)
@@ -810,6 +861,61 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   free(a.h);
   free(b.h);
   rm_dir(out);
+  unlink(path);
+  rmdir(dir);
+}
+
+/* ------------------------------------------------------------- parsed once */
+
+/* `check` (sl_initial_check, then the scene's runs) and `run` (the check
+ * before the output directory, then the driver's start) parse a profile
+ * once; a changed file is parsed again. */
+Test(initial, profile_parsed_once_per_process, .timeout = 120)
+{
+  char *dir = make_dir();
+  char path[256];
+  snprintf(path, sizeof path, "%s/scan.csv", dir);
+  FILE *f = fopen(path, "w");
+  cr_assert(f);
+  fputs("x [um],h [nm]\n", f);
+  for (int i = 0; i <= 400; i++) {
+    double x = -4.8 + 8.8 * i / 400.0;
+    fprintf(f, "%.6f,%.6f\n", x, 163.5 + 46.5 * tanh((x + 0.3) / 0.4));
+  }
+  fclose(f);
+  sl_params p = base();
+  p.initial = SL_INITIAL_PROFILE;
+  p.substrate = SL_SUBSTRATE_RIGID, p.mu = p.s0 = 0;
+  snprintf(p.initial_file, sizeof p.initial_file, "%s", path);
+  p.n_outputs = 2;
+  p.t_out[0] = 1.5, p.t_out[1] = 17.0;
+  p.cells = 128;
+  p.rtol = 1e-6;
+  sl_initial_finalize();
+  long n0 = sl_initial_profile_parses();
+  /* check */
+  cr_assert_eq(sl_initial_check(&p), SL_OK, "%s", sl_error_message());
+  static sl_scene_report sr;
+  cr_assert_eq(sl_scene_assess(&p, &sr), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(sl_initial_profile_parses() - n0, 1, "check parsed the profile %ld times",
+               sl_initial_profile_parses() - n0);
+  /* run: the check, then the driver */
+  sl_initial_finalize();
+  n0 = sl_initial_profile_parses();
+  cr_assert_eq(sl_initial_check(&p), SL_OK, "%s", sl_error_message());
+  sl_driver_opts o = {0};
+  cr_assert_eq(sl_driver_run(&p, &o, NULL), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(sl_initial_profile_parses() - n0, 1, "run parsed the profile %ld times",
+               sl_initial_profile_parses() - n0);
+  /* a changed file (another size) is read again, and its error reported */
+  f = fopen(path, "w");
+  fputs("x [um],h [nm]\n-5,100\n0,120\n-1,130\n4,140\n", f);
+  fclose(f);
+  cr_expect_eq(sl_initial_check(&p), SL_ERR_DECK);
+  cr_expect(strstr(sl_error_message(), "scan.csv:4: expected x strictly increasing"), "%s",
+            sl_error_message());
+  cr_expect_eq(sl_initial_profile_parses() - n0, 2);
+  sl_initial_finalize();
   unlink(path);
   rmdir(dir);
 }

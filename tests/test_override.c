@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "sl_deck.h"
@@ -228,6 +229,98 @@ Test(override, sl_deck_value_reads_one_value_like_a_deck_line)
   sl_deck_finalize();
 }
 
+/* A newline (any control character) in a value is refused, naming the
+ * --set: written into deck.ini it would start deck lines of its own. */
+Test(override, control_characters_are_refused)
+{
+  const char *sets[] = {"initial.shape=profile", "initial.file=scan.csv\n[grid]\ncells = 300"};
+  cr_assert_eq(load(write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK);
+  unlink(deck_path);
+  const char *m = sl_error_message();
+  cr_assert(strstr(m, "--set initial.file=scan.csv\n[grid]") == m, "%s", m);
+  cr_assert(strstr(m, "[initial] file: expected a value without control characters"), "%s", m);
+  const char *esc[] = {"film.h1=120\x1b[2J nm"};
+  cr_assert_eq(load(write_deck(base_deck), esc, 1, NULL, 0), SL_ERR_DECK);
+  unlink(deck_path);
+  cr_assert(strstr(sl_error_message(), "[film] h1: expected a value without control"), "%s",
+            sl_error_message());
+  sl_deck_finalize();
+}
+
+/* A key missing because of a --set is blamed on that --set, not on the
+ * deck file. */
+Test(override, missing_keys_name_the_set_that_asks_for_them)
+{
+  const char *rigid = "[film]\nh1 = 118.5 nm\nh2 = 93.25 nm\ngamma = 31.7 mN/m\n"
+                      "eta = 2.385e6 Pa s\n[substrate]\ntype = rigid\n[time]\noutputs = 1.5 s\n";
+  const char *el[] = {"substrate.type=elastic"};
+  cr_assert_eq(load(write_deck(rigid), el, 1, NULL, 0), SL_ERR_DECK);
+  unlink(deck_path);
+  const char *m = sl_error_message();
+  cr_assert(strstr(m, "--set substrate.type=elastic: [substrate] mu or E: expected") == m, "%s",
+            m);
+  const char *first[] = {"time.first=0.5 s"};
+  cr_assert_eq(load(write_deck(base_deck), first, 1, NULL, 0), SL_ERR_DECK);
+  unlink(deck_path);
+  m = sl_error_message();
+  cr_assert(strstr(m, "--set time.first=0.5 s: [time] last: expected first, last and count") == m,
+            "%s", m);
+  const char *series[] = {"time.series_first=2 s"};
+  cr_assert_eq(load(write_deck(base_deck), series, 1, NULL, 0), SL_ERR_DECK);
+  unlink(deck_path);
+  m = sl_error_message();
+  cr_assert(strstr(m, "--set time.series_first=2 s: [time] series_last: expected") == m, "%s", m);
+  sl_deck_finalize();
+}
+
+/* A 5000-character value is echoed shortened, so the reason is in the
+ * message (it was cut off after the echo). */
+Test(override, long_values_are_shortened_in_messages)
+{
+  static char set[5100], key[2600];
+  snprintf(set, sizeof set, "film.h1=");
+  memset(set + 8, '7', 5000);
+  strcpy(set + 5008, " nm");
+  snprintf(key, sizeof key, "film.h");
+  memset(key + 6, '1', 2500);
+  strcpy(key + 2506, "=1 nm");
+  const char *cases[][2] = {{set, "[film] h1: expected a value of at most 197 bytes, got 5003"},
+                            {key, "expected section.key=value with a section and a key of at "
+                                  "most 63 bytes"}};
+  for (int i = 0; i < 2; i++) {
+    const char *sets[] = {cases[i][0]};
+    cr_assert_eq(load(write_deck(base_deck), sets, 1, NULL, 0), SL_ERR_DECK);
+    unlink(deck_path);
+    const char *m = sl_error_message();
+    cr_assert(strstr(m, cases[i][1]), "case %d: no reason in '%s'", i, m);
+    cr_assert(strlen(m) < 600, "case %d: %zu bytes", i, strlen(m));
+    cr_assert(strstr(m, "bytes)"), "case %d: not marked as shortened: %s", i, m);
+  }
+  sl_deck_finalize();
+}
+
+/* rtol = auto is what [solver] accuracy allows: the set keeps the deck's
+ * accuracy (an rtol number still replaces it, with a note). */
+Test(override, rtol_auto_keeps_the_decks_accuracy)
+{
+  const char *acc = "[film]\nh1 = 118.5 nm\nh2 = 93.25 nm\ngamma = 31.7 mN/m\n"
+                    "eta = 2.385e6 Pa s\n[substrate]\nmu = 23.85 kPa\ns0 = 1.93 um\n"
+                    "[time]\noutputs = 1.5 s, 17 s\n[solver]\naccuracy = 3.7e-3\n";
+  char note[256] = "x";
+  const char *aut[] = {"solver.rtol=auto"};
+  cr_assert_eq(load(write_deck(acc), aut, 1, note, sizeof note), SL_OK, "%s", sl_error_message());
+  unlink(deck_path);
+  cr_expect_eq(p.accuracy, 3.7e-3, "accuracy %g", p.accuracy);
+  cr_expect(p.rtol_auto);
+  cr_expect_str_empty(note, "%s", note);
+  const char *num[] = {"solver.rtol=1e-6"};
+  cr_assert_eq(load(write_deck(acc), num, 1, note, sizeof note), SL_OK, "%s", sl_error_message());
+  unlink(deck_path);
+  cr_expect(isnan(p.accuracy));
+  cr_expect(strstr(note, "dropped the deck's [solver] accuracy (line 12)"), "%s", note);
+  sl_deck_finalize();
+}
+
 /* ------------------------------------------------------ the command line */
 
 static const char *bin_path(void)
@@ -288,4 +381,44 @@ Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   cr_assert_eq(system(cmd), 0);
   unlink(deck);
+}
+
+/* A result in a directory whose name holds '#', ';' and blanks: deck.ini
+ * loads again (check), the run resumes from its own deck (nothing to do),
+ * and a --set with a newline is refused before anything is written. */
+Test(override_cli, odd_directory_names_round_trip_through_deck_ini, .timeout = 90)
+{
+  char dir[] = "/tmp/sl_test_override_odd_XXXXXX";
+  cr_assert(mkdtemp(dir));
+  char proj[256], path[512], cmd[2048];
+  snprintf(proj, sizeof proj, "%s/proj#1; a  b", dir);
+  cr_assert_eq(mkdir(proj, 0755), 0);
+  snprintf(path, sizeof path, "%s/scan.csv", proj);
+  FILE *f = fopen(path, "w");
+  cr_assert(f);
+  fputs("x [um],h [nm]\n-21,140\n-1,141\n1,232\n21,234\n", f);
+  fclose(f);
+  snprintf(path, sizeof path, "%s/a.deck", proj);
+  f = fopen(path, "w");
+  cr_assert(f);
+  fputs("[film]\nh1 = 118.5 nm\nh2 = 93.25 nm\ngamma = 31.7 mN/m\neta = 2.385e6 Pa s\n"
+        "[substrate]\nmu = 23.85 kPa\ns0 = 1.93 um\n[initial]\nshape = profile\n"
+        "file = scan.csv\n[grid]\ncells = 256\n[time]\noutputs = 1.5 s\n", f);
+  fclose(f);
+  snprintf(cmd, sizeof cmd, "%s run '%s' -o '%s/out' -q 2>/dev/null", bin_path(), path, dir);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  snprintf(cmd, sizeof cmd, "%s check '%s/out/deck.ini' >/dev/null 2>&1", bin_path(), dir);
+  cr_expect_eq(system(cmd), 0, "deck.ini does not load: %s", cmd);
+  snprintf(cmd, sizeof cmd, "%s run '%s' -o '%s/out' --resume -q >/dev/null 2>&1", bin_path(), path, dir);
+  int st = system(cmd);
+  cr_expect(WIFEXITED(st) && WEXITSTATUS(st) == 0, "cannot resume: %s: status %d", cmd, st);
+  /* the newline: exit 2, no output directory */
+  snprintf(cmd, sizeof cmd, "%s run '%s' -o '%s/nl' -q --set \"$(printf 'initial.file=scan.csv"
+           "\\n[grid]\\ncells = 300')\" 2>/dev/null", bin_path(), path, dir);
+  st = system(cmd);
+  cr_expect(WIFEXITED(st) && WEXITSTATUS(st) == 2, "%s: status %d", cmd, st);
+  snprintf(path, sizeof path, "%s/nl", dir);
+  cr_expect(access(path, F_OK) != 0, "%s was created", path);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_assert_eq(system(cmd), 0);
 }
