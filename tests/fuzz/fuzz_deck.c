@@ -5,8 +5,9 @@
  * through its /proc/self/fd path, exactly as the command line loads a deck
  * from disk.  The only oracle is the sanitizers (ASan, UBSan) plus a few
  * contract checks: the status is one of the documented ones, a rejected deck
- * leaves a non-empty message, and an accepted deck has finite, ordered
- * parameters.  Build and run with `make fuzz` (clang, -fsanitize=fuzzer).
+ * leaves a non-empty message, an accepted deck has finite, ordered
+ * parameters, and its effective deck (sl_deck_write) loads again with the
+ * same paths, cells and outputs.  Build and run with `make fuzz` (clang, -fsanitize=fuzzer).
  */
 #define _GNU_SOURCE
 #include <math.h>
@@ -21,7 +22,7 @@
 #include "sl_error.h"
 #include "sl_params.h"
 
-static sl_params P; /* large: keep it off the stack */
+static sl_params P, Q; /* large: keep them off the stack */
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -51,10 +52,20 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         abort();
     if (P.substrate == SL_SUBSTRATE_ELASTIC && !(P.mu > 0 && P.s0 > 0 && isfinite(P.mu)))
       abort();
-    /* the echo must be writable too (sl_deck_write is run on every output dir) */
-    FILE *f = fopen("/dev/null", "w");
+    /* the echo must be writable too (sl_deck_write is run on every output dir),
+     * and load again to the same paths (deck.ini of a result is a deck) */
+    int fd2 = memfd_create("deck.ini", 0);
+    FILE *f = fd2 >= 0 ? fdopen(fd2, "w") : NULL;
     if (f) {
       if (sl_deck_write(f, &P) != SL_OK) abort();
+      fflush(f);
+      snprintf(path, sizeof path, "/proc/self/fd/%d", fd2);
+      int rc2 = sl_deck_load(path, &Q);
+      if (rc2 != SL_OK && rc2 != SL_ERR_NOMEM) abort();
+      if (rc2 == SL_OK && (strcmp(P.initial_file, Q.initial_file) ||
+                           strcmp(P.from_dir, Q.from_dir) || P.cells != Q.cells ||
+                           P.n_outputs != Q.n_outputs))
+        abort();
       fclose(f);
     }
   } else if (rc == SL_ERR_DECK) {
