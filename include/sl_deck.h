@@ -15,6 +15,14 @@
  * '=' continues the value of the key above it (long output lists).  A value
  * is a number (strtod) followed by a UDUNITS-2 unit: '120 nm', '2.5e6 Pa.s',
  * '10 min'; output lists repeat the unit: 'outputs = 1 s, 10 s, 1 h'.
+ * A path value ([initial] file, from) is the text as it is, or, when it
+ * starts with '"', one or more double-quoted pieces separated by blanks
+ * (continuation lines too) and joined, in which \xHH is the byte HH, \\ a
+ * backslash and \" a quote: 'file = "proj\x231/scan.csv"' is proj#1/scan.csv.
+ * No value may hold a control character (sl_text_find_control: a C0 control
+ * but the tab, DEL, C1, separators, bidirectional controls), from the file
+ * or from a --set.  Echoed values are shortened in messages (at most 80
+ * bytes of them, then "... (N bytes)").
  */
 #ifndef SL_DECK_H
 #define SL_DECK_H
@@ -118,7 +126,10 @@ void sl_deck_finalize(void);
 /* Write the effective deck, every value in SI with its unit, as INI text that
  * sl_deck_load accepts again and that reproduces *p exactly (each number is
  * the shortest of %.1g..%.17g that reads back to the same double; E is
- * written as mu, first/last/count as the explicit list).  Returns SL_OK or
+ * written as mu, first/last/count as the explicit list; a path as it is when
+ * it reads back so and fits on the line, else quoted with every byte that is
+ * not a plain character and each of # ; " \ = : [ ] as \xHH, in pieces of at
+ * most 120 bytes on continuation lines).  Returns SL_OK or
  * SL_ERR_IO (checked with ferror/fflush). */
 int sl_deck_write(FILE *f, const sl_params *p);
 
