@@ -386,6 +386,9 @@ static const struct {
     {"56-thickness-overflows.deck", 6, "[film] h1, h2, gamma, eta"},
     {"57-output-after-levelling.deck", 12, "[time] outputs"},
     {"58-film-thicker-than-domain.deck", 15, "[film] h1, h2"},
+    {"59-quoted-path-bad-escape.deck", 12, "[initial] file"},
+    {"60-quoted-path-unclosed.deck", 12, "[initial] file"},
+    {"61-control-character.deck", 3, "[film] h1"},
 };
 
 static void expect_refused(const char *tmp, const char *deck, int line, const char *needle)
