@@ -15,6 +15,14 @@
  * '=' continues the value of the key above it (long output lists).  A value
  * is a number (strtod) followed by a UDUNITS-2 unit: '120 nm', '2.5e6 Pa.s',
  * '10 min'; output lists repeat the unit: 'outputs = 1 s, 10 s, 1 h'.
+ * A path value ([initial] file, from) is the text as it is, or, when it
+ * starts with '"', one or more double-quoted pieces separated by blanks
+ * (continuation lines too) and joined, in which \xHH is the byte HH, \\ a
+ * backslash and \" a quote: 'file = "proj\x231/scan.csv"' is proj#1/scan.csv.
+ * No value may hold a control character (sl_text_find_control: a C0 control
+ * but the tab, DEL, C1, separators, bidirectional controls), from the file
+ * or from a --set.  Echoed values are shortened in messages (at most 80
+ * bytes of them, then "... (N bytes)").
  */
 #ifndef SL_DECK_H
 #define SL_DECK_H
@@ -44,7 +52,11 @@ int sl_deck_load(const char *path, sl_params *p);
 
 /* The factor of a UDUNITS-2 unit (text, e.g. "um") to the SI unit si (e.g.
  * "m"), by the deck's own rules (a pure multiple: no offset, timestamp or
- * logarithmic unit): a value x in unit is x * (*mul) / (*div) in si, the
+ * logarithmic unit), for a unit that stands alone (a CSV column's): it must
+ * be one plain unit name, ASCII letters with an optional micro or angstrom
+ * sign ("nm", "µm", "angstrom"), so "10 nm", "nm/rad" and "nm sr" are
+ * refused although UDUNITS-2 converts them.  A value x in unit is
+ * x * (*mul) / (*div) in si, the
  * division by an integer where that rounds once (120 nm -> 1.2e-7 m exactly
  * as a deck value).  Returns SL_OK; SL_ERR_INVALID with why (a phrase such as
  * "unknown unit 'furlongz'" or "'s' is not convertible to m") filled;
@@ -66,6 +78,15 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
  * SL_ERR_LIB (no unit database) or SL_ERR_NOMEM.  Uses the unit system that
  * sl_deck_load keeps (sl_deck_finalize frees it). */
 int sl_deck_parse_quantity(const char *where, const char *text, const char *si_unit, double *si);
+
+/* One number by the grammar of deck values: what strtod reads after blanks,
+ * but decimal only (no C99 hexadecimal "0x1p-3"), finite (no "inf", "nan",
+ * no overflow) and not an underflow ("1e-400").  On success returns 0 with
+ * *x set; -1 with *why a phrase ("not a number", "hexadecimal", "it
+ * underflows double precision", "not finite").  *end (may be NULL) points
+ * past the number either way (at text when there is none); why may be NULL.
+ * For the files the deck names (profile CSVs): one grammar for both. */
+int sl_deck_number(const char *text, double *x, const char **end, const char **why);
 
 /* sl_deck_load with overrides: sets[0..nsets) are "section.key=value"
  * strings (the command line's --set), each entered as the line "key = value"
@@ -105,7 +126,10 @@ void sl_deck_finalize(void);
 /* Write the effective deck, every value in SI with its unit, as INI text that
  * sl_deck_load accepts again and that reproduces *p exactly (each number is
  * the shortest of %.1g..%.17g that reads back to the same double; E is
- * written as mu, first/last/count as the explicit list).  Returns SL_OK or
+ * written as mu, first/last/count as the explicit list; a path as it is when
+ * it reads back so and fits on the line, else quoted with every byte that is
+ * not a plain character and each of # ; " \ = : [ ] as \xHH, in pieces of at
+ * most 120 bytes on continuation lines).  Returns SL_OK or
  * SL_ERR_IO (checked with ferror/fflush). */
 int sl_deck_write(FILE *f, const sl_params *p);
 
