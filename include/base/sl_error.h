@@ -42,9 +42,39 @@ const char *sl_error_origin(void);
 /* Forget the last error. */
 void sl_error_clear(void);
 
+/* Record: an expression worth code, for `rc = SL_SET(...)` and conditions. */
+#define SL_SET(code, ...) sl_error_set((code), __FILE__, __LINE__, __func__, __VA_ARGS__)
+
 /* Record and return. */
-#define SL_ERROR(code, ...)                                                    \
-  return sl_error_set((code), __FILE__, __LINE__, __func__, __VA_ARGS__)
+#define SL_ERROR(code, ...) return SL_SET((code), __VA_ARGS__)
+
+/* The goto forms, for functions that own resources and release them at one
+ * label (GSL's GSL_ERROR_VAL, PETSc's PetscCheck/PetscCall with a cleanup):
+ *   SL_FAIL(rc, label, code, fmt, ...)  record, rc = code, goto label;
+ *   SL_CHECK(rc, label, expr)           rc = expr (a status); on < 0 goto label
+ *                                       (the message is already recorded);
+ *   SL_LIBCALL(rc, label, expr, what)   a library call returning < 0 on failure
+ *                                       (SUNDIALS, KLU's status, ...): on failure
+ *                                       record SL_ERR_LIB "WHAT failed (flag F)"
+ *                                       and goto label. */
+#define SL_FAIL(rc, label, code, ...)                                          \
+  do {                                                                         \
+    (rc) = SL_SET((code), __VA_ARGS__);                                        \
+    goto label;                                                                \
+  } while (0)
+
+#define SL_CHECK(rc, label, expr)                                              \
+  do {                                                                         \
+    (rc) = (expr);                                                             \
+    if ((rc) < 0) goto label;                                                  \
+  } while (0)
+
+#define SL_LIBCALL(rc, label, expr, what)                                      \
+  do {                                                                         \
+    int sl_lib_flag_ = (expr);                                                 \
+    if (sl_lib_flag_ < 0)                                                      \
+      SL_FAIL(rc, label, SL_ERR_LIB, "%s failed (flag %d)", (what), sl_lib_flag_); \
+  } while (0)
 
 /* Propagate a negative status (the message is already recorded). */
 #define SL_TRY(expr)                                                           \
