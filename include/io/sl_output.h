@@ -73,7 +73,7 @@ typedef struct sl_run_info {
   const char *message;  /* a sentence for a person, or NULL when ok */
   double t_reached_s;   /* last time the solution reached */
   double scale_m;       /* m, the length the observables are normalised by
-                           (sl_scene.scale: h2, or a profile's height range);
+                           (sl_frame.scale: h2, or a profile's height range);
                            0 before the initial state is known */
   double t_start_s;     /* the first output block's time: 0, or a restart's start
                          * (sl_writer_finish sets it from what was written) */
