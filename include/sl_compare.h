@@ -36,14 +36,16 @@ typedef struct {
  * Returns 0 when every max difference is <= o->tol, 1 when one is not, and a
  * negative sl_status with an SL_ERROR message naming the file when the
  * comparison cannot be made:
- *   SL_ERR_IO: a file missing, unreadable, unparsable or truncated (its last
- *     line cut, a profile cut, fewer output times than summary.json's
- *     output_times_s when the status is ok, profiles.csv and series.csv
- *     disagreeing), a non-finite t_s, x_m, h_m or delta_m, or out not written;
- *   SL_ERR_INVALID: a status other than "ok" without o->allow_incomplete, the
- *     grids differ ("A has 2048 cells on [-2e-05, 2e-05] m, B has ..."), scale_m
- *     differs or is missing and o->scale_m is 0, no shared output time t > 0 (t = 0 is the
- *     initial condition and does not count), or a bad argument;
+ *   SL_ERR_USAGE: a directory is not a whole result (sl_result_open: a file
+ *     missing, unparsable or truncated, a NaN, profiles.csv, series.csv and
+ *     summary.json disagreeing, status "running", or a status other than "ok"
+ *     without o->allow_incomplete): the message plot, field and collect give
+ *     for the same fault;
+ *   SL_ERR_IO: a file that cannot be read, or out not written;
+ *   SL_ERR_INVALID: the grids differ ("A has 2048 cells on [-2e-05, 2e-05] m,
+ *     B has ..."), scale_m differs or is missing and o->scale_m is 0, no shared
+ *     output time t > 0 (t = 0 is the initial condition and does not count),
+ *     or a bad argument;
  *   SL_ERR_NOMEM.
  * A refusal prints nothing (a failed write may leave part of the output). */
 int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts *o,

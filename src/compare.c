@@ -16,547 +16,32 @@
  *
  * The comparison is refused (a negative status, never a verdict) unless it
  * means something:
- *   - each directory holds summary.json (status, scale_m, grid.cells,
- *     output_times_s), profiles.csv (t_s,x_m,h_m,delta_m,us_m,p_Pa; one row
- *     per cell per time, a time's rows contiguous, times increasing, two
- *     empty lines at every change of time and nowhere else - or none at all,
- *     as softlevel 0.1.0 wrote it) and
- *     series.csv (t_s first, one row per output time, and more between them
- *     with [time] series_count), all parseable, every line complete;
- *   - status "ok" (unless allow_incomplete), and then profiles.csv holds
- *     t_start_s (0, or where a restart began; 0 when absent) and every time of
- *     output_times_s after it; otherwise a leading part of that list;
- *     series.csv has a row at each of those times (the block times come
- *     from summary.json, not from series.csv): a file cut at a block boundary is found
- *     this way, one cut inside a block by the block structure and grid.cells;
- *   - t_s, x_m, h_m and delta_m are finite numbers;
+ *   - each directory is a whole result (sl_result_open: summary.json,
+ *     profiles.csv and series.csv complete and consistent; status "ok", or
+ *     with allow_incomplete "failed" or "interrupted"), the one rule set
+ *     plot, field and collect apply too;
  *   - the grids agree, scale_m agrees (or a scale is given), and at least one
  *     shared time is t > 0: t = 0 is the initial condition, identical by
  *     construction for two runs of one deck, so it proves nothing.
  */
 #include "sl_compare.h"
 
-#include <ctype.h>
 #include <errno.h>
-#include <float.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include <cJSON.h>
 
 #include "sl_deck.h"
 #include "sl_error.h"
 #include "sl_output.h"
+#include "sl_result.h"
 #include "sl_text.h"
 
-#define PROFILE_HEADER "t_s,x_m,h_m,delta_m,us_m,p_Pa"
-#define SERIES_HEADER_START "t_s,"
-
-/* What compare needs from one summary.json. */
-typedef struct {
-  char status[32]; /* "ok", "failed", "interrupted", ... (cut to fit) */
-  double scale;    /* m, scale_m; NaN when absent (results of older versions) */
-  double h2;       /* m, parameters.h2_m; NaN when absent */
-  long cells;
-  long series_count; /* parameters.series_count: rows between the blocks (0: none) */
-  long n_out;
-  double *t_out; /* s, n_out output times after t_start */
-  double t_start; /* s, the first block's time: 0, or where a restart began */
-} summary;
-
-typedef struct {
-  long nrows, cap;
-  double *t, *x, *h, *d; /* one per row */
-  long ncells, ntimes;   /* rows = ncells * ntimes */
-  long sep;              /* empty lines between two blocks: 2, or 0 (softlevel 0.1.0) */
-} profiles;
-
-static void profiles_free(profiles *p)
-{
-  free(p->t);
-  free(p->x);
-  free(p->h);
-  free(p->d);
-  memset(p, 0, sizeof *p);
-}
+typedef sl_result profiles;
 
 static int same_time(double a, double b)
 {
   return fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b));
-}
-
-static int join(char *buf, size_t n, const char *dir, const char *file)
-{
-  int k = snprintf(buf, n, "%s/%s", dir, file);
-  if (k < 0 || (size_t)k >= n) SL_ERROR(SL_ERR_IO, "path too long: %s/%s", dir, file);
-  return SL_OK;
-}
-
-static char *trim(char *s)
-{
-  while (isspace((unsigned char)*s)) s++;
-  char *e = s + strlen(s);
-  while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
-  return s;
-}
-
-/* The whole of path, NUL-terminated, into *text (the caller frees). */
-static int slurp(const char *path, char **text)
-{
-  *text = sl_text_read_file(path, SIZE_MAX, NULL);
-  if (*text) return SL_OK;
-  if (errno == ENOMEM) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", path);
-  if (errno == EIO) SL_ERROR(SL_ERR_IO, "cannot read %s", path);
-  SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
-}
-
-static void summary_free(summary *s)
-{
-  free(s->t_out);
-  memset(s, 0, sizeof *s);
-}
-
-/* The one place that reads summary.json (as written by sl_writer_finish):
- * status, scale_m (m, > 0, or absent), parameters.h2_m (optional, for the
- * unit's name), grid.cells (>= 1), output_times_s (increasing, > 0; kept:
- * those after t_start_s) and t_start_s (>= 0).  Anything missing or of the
- * wrong type is SL_ERR_IO
- * naming the file and the field. */
-static int read_summary(const char *dir, summary *s)
-{
-  char path[4096];
-  memset(s, 0, sizeof *s);
-  SL_TRY(join(path, sizeof path, dir, "summary.json"));
-  char *text = NULL;
-  SL_TRY(slurp(path, &text));
-  cJSON *root = cJSON_Parse(text);
-  free(text);
-  if (!root)
-    SL_ERROR(SL_ERR_IO, "%s: not valid JSON (truncated, or not written by softlevel)", path);
-  int rc = SL_OK;
-  const char *what = NULL;
-  const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");
-  const cJSON *h2 = cJSON_GetObjectItemCaseSensitive(
-      cJSON_GetObjectItemCaseSensitive(root, "parameters"), "h2_m");
-  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(root, "scale_m");
-  const cJSON *cells =
-      cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(root, "grid"), "cells");
-  const cJSON *times = cJSON_GetObjectItemCaseSensitive(root, "output_times_s");
-  /* absent before 0.1.0's restarts: 0 */
-  const cJSON *t0 = cJSON_GetObjectItemCaseSensitive(root, "t_start_s");
-  if (!cJSON_IsString(st) || !st->valuestring)
-    what = "\"status\" is missing or not a string";
-  else if (sc && (!cJSON_IsNumber(sc) || !isfinite(sc->valuedouble) ||
-                  !(sc->valuedouble > 0.0)))
-    what = "\"scale_m\" is not a positive number of metres";
-  else if (!cJSON_IsNumber(cells) || !(cells->valuedouble >= 1.0) ||
-           cells->valuedouble > 1e15 || cells->valuedouble != floor(cells->valuedouble))
-    what = "\"grid\": \"cells\" is missing or not a positive whole number";
-  else if (!cJSON_IsArray(times))
-    what = "\"output_times_s\" is missing or not an array";
-  else if (t0 && !(cJSON_IsNumber(t0) && isfinite(t0->valuedouble) && t0->valuedouble >= 0.0))
-    what = "\"t_start_s\" is not a time >= 0 s";
-  if (what) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s: %s", path, what);
-    goto done;
-  }
-  snprintf(s->status, sizeof s->status, "%s", st->valuestring);
-  s->scale = sc ? sc->valuedouble : NAN;
-  s->h2 = cJSON_IsNumber(h2) ? h2->valuedouble : NAN;
-  s->cells = (long)cells->valuedouble;
-  s->t_start = t0 ? t0->valuedouble : 0.0;
-  /* absent before issue 11: no dense series */
-  const cJSON *sc_n = cJSON_GetObjectItemCaseSensitive(
-      cJSON_GetObjectItemCaseSensitive(root, "parameters"), "series_count");
-  s->series_count = cJSON_IsNumber(sc_n) && sc_n->valuedouble > 0 ? (long)sc_n->valuedouble : 0;
-  s->n_out = cJSON_GetArraySize(times);
-  s->t_out = malloc((size_t)(s->n_out ? s->n_out : 1) * sizeof *s->t_out);
-  if (!s->t_out) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory reading %s",
-                      path);
-    goto done;
-  }
-  long k = 0, i = 0;
-  double prev = 0.0;
-  const cJSON *item;
-  cJSON_ArrayForEach(item, times)
-  {
-    double t = cJSON_IsNumber(item) ? item->valuedouble : NAN;
-    if (!isfinite(t) || !(t > prev)) {
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s: \"output_times_s\"[%ld] is not a number above the one before "
-                        "(and above 0 s)",
-                        path, i);
-      goto done;
-    }
-    prev = t;
-    i++;
-    /* a restart writes its start, then the output times after it */
-    if (t > s->t_start) s->t_out[k++] = t;
-  }
-  s->n_out = k;
-done:
-  cJSON_Delete(root);
-  if (rc < 0) summary_free(s);
-  return rc;
-}
-
-static int push(profiles *p, const double *v)
-{
-  if (p->nrows == p->cap) {
-    long cap = p->cap ? 2 * p->cap : 4096;
-    double **arr[4] = {&p->t, &p->x, &p->h, &p->d};
-    for (int i = 0; i < 4; i++) {
-      double *q = realloc(*arr[i], (size_t)cap * sizeof *q);
-      if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory reading profiles (%ld rows)", cap);
-      *arr[i] = q;
-    }
-    p->cap = cap;
-  }
-  p->t[p->nrows] = v[0];
-  p->x[p->nrows] = v[1];
-  p->h[p->nrows] = v[2];
-  p->d[p->nrows] = v[3];
-  p->nrows++;
-  return SL_OK;
-}
-
-/* strtod with the end pointer; an underflow (a subnormal or zero written as
- * such) is a number, an overflow is not. */
-static int number(const char *s, char **end, double *v)
-{
-  errno = 0;
-  *v = strtod(s, end);
-  if (*end == s) return -1;
-  if (errno == ERANGE && fabs(*v) > DBL_MIN) return -1;
-  return 0;
-}
-
-/* Six comma-separated numbers, nothing else.  Returns 0 or -(field number). */
-static int parse_row(char *s, double *v)
-{
-  for (int k = 0; k < 6; k++) {
-    char *end;
-    if (number(s, &end, &v[k]) < 0) return -1 - k;
-    while (*end == ' ' || *end == '\t') end++;
-    if (k < 5) {
-      if (*end != ',') return -1 - k;
-      s = end + 1;
-    } else if (*end && *end != '\n' && *end != '\r') {
-      return -6;
-    }
-  }
-  return 0;
-}
-
-static const char *const profile_column[] = {"t_s", "x_m", "h_m", "delta_m"};
-
-static int read_profiles(const char *dir, profiles *p)
-{
-  char path[4096];
-  memset(p, 0, sizeof *p);
-  SL_TRY(join(path, sizeof path, dir, "profiles.csv"));
-  FILE *f = fopen(path, "r");
-  if (!f) SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
-  char *line = NULL;
-  size_t cap = 0;
-  long ln = 0;
-  ssize_t got;
-  int rc = SL_OK;
-  if (getline(&line, &cap, f) == -1 || (ln = 1, strcmp(trim(line), PROFILE_HEADER) != 0)) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "%s:1: header is not \"%s\"", path, PROFILE_HEADER);
-    goto done;
-  }
-  /* The block separator (SL_PROFILES_BLOCK_SEP): `blank` empty lines just
-   * read; the first change of t_s fixes p->sep (2, or 0 for a file of 0.1.0),
-   * and every later one must have the same, so the block count stays exact. */
-  const long want_sep = (long)strlen(SL_PROFILES_BLOCK_SEP);
-  long blank = 0;
-  p->sep = -1;
-  while ((got = getline(&line, &cap, f)) != -1) {
-    ln++;
-    /* a last line without its newline is a file cut short, maybe inside a number */
-    if (line[got - 1] != '\n') {
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s:%ld: the last line is cut short (no end of line): the file is "
-                        "truncated",
-                        path, ln);
-      goto done;
-    }
-    if (*trim(line) == '\0') {
-      blank++;
-      continue;
-    }
-    double v[6];
-    int k = parse_row(line, v);
-    if (k) {
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s:%ld: field %d is not a number followed by %s", path, ln, -k,
-                        -k < 6 ? "a comma" : "the end of the line");
-      goto done;
-    }
-    for (int c = 0; c < 4; c++)
-      if (!isfinite(v[c])) {
-        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                          "%s:%ld: %s is %g, not a finite number: nothing can be compared "
-                          "with it",
-                          path, ln, profile_column[c], v[c]);
-        goto done;
-      }
-    int new_block = p->nrows > 0 && v[0] != p->t[p->nrows - 1];
-    if (blank && (p->nrows == 0 || !new_block || blank != want_sep)) {
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s:%ld: %ld empty line%s before this row; the file has exactly %ld "
-                        "between two output times and nowhere else",
-                        path, ln, blank, blank == 1 ? "" : "s", want_sep);
-      goto done;
-    }
-    if (new_block) {
-      if (p->sep < 0) p->sep = blank;
-      if (blank != p->sep) {
-        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                          "%s:%ld: %ld empty lines before this output time but %ld before "
-                          "the first one: the file has %ld at every change of time (or none, "
-                          "as softlevel 0.1.0 wrote it)",
-                          path, ln, blank, p->sep, want_sep);
-        goto done;
-      }
-    }
-    blank = 0;
-    if ((rc = push(p, v)) < 0) goto done;
-  }
-  if (ferror(f)) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
-    goto done;
-  }
-  if (blank && p->nrows > 0) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "%s:%ld: the file ends with an empty line: it was cut after a block "
-                      "separator (truncated)",
-                      path, ln);
-    goto done;
-  }
-  if (p->sep < 0) p->sep = want_sep; /* one block: no separator to see */
-  if (p->nrows == 0) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s: no data rows", path);
-    goto done;
-  }
-  /* the rows of one time are contiguous: the first block fixes the grid */
-  long n = 1;
-  while (n < p->nrows && p->t[n] == p->t[0]) n++;
-  if (p->nrows % n != 0) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "%s: %ld rows are not a whole number of %ld-cell profiles (truncated?)",
-                      path, p->nrows, n);
-    goto done;
-  }
-  p->ncells = n;
-  p->ntimes = p->nrows / n;
-  double dx = n > 1 ? (p->x[n - 1] - p->x[0]) / (n - 1) : 0.0;
-  for (long b = 0; b < p->ntimes; b++) {
-    for (long i = 0; i < n; i++) {
-      long r = b * n + i;
-      if (p->t[r] != p->t[b * n] || fabs(p->x[r] - p->x[i]) > 1e-9 * fabs(dx)) {
-        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                          "%s:%ld: row %ld breaks the %ld-cell profile of t = %g s", path,
-                          r + 2 + b * p->sep, r + 1, n, p->t[b * n]);
-        goto done;
-      }
-    }
-    if (b > 0 && !(p->t[b * n] > p->t[(b - 1) * n])) {
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s:%ld: output times are not increasing (%g s after %g s)", path,
-                        b * n + 2 + b * p->sep, p->t[b * n], p->t[(b - 1) * n]);
-      goto done;
-    }
-  }
-  for (long i = 1; i < n; i++)
-    if (!(p->x[i] > p->x[i - 1])) {
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s:%ld: x_m is not increasing within a profile", path, i + 2);
-      goto done;
-    }
-done:
-  free(line);
-  fclose(f);
-  if (rc < 0) profiles_free(p);
-  return rc;
-}
-
-/* The t_s column of dir/series.csv into *t (the caller frees), *n rows. */
-static int read_series_times(const char *dir, double **t, long *n)
-{
-  char path[4096];
-  *t = NULL;
-  *n = 0;
-  SL_TRY(join(path, sizeof path, dir, "series.csv"));
-  FILE *f = fopen(path, "r");
-  if (!f) SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
-  char *line = NULL;
-  size_t cap = 0;
-  long ln = 0, tcap = 0;
-  ssize_t got;
-  int rc = SL_OK;
-  if (getline(&line, &cap, f) == -1 ||
-      (ln = 1, strncmp(line, SERIES_HEADER_START, strlen(SERIES_HEADER_START)) != 0)) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "%s:1: header does not start with \"%s\"", path, SERIES_HEADER_START);
-    goto done;
-  }
-  while ((got = getline(&line, &cap, f)) != -1) {
-    ln++;
-    char *end;
-    double v;
-    if (line[got - 1] != '\n' || number(line, &end, &v) < 0 || *end != ',' || !isfinite(v)) {
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s:%ld: %s", path, ln,
-                        line[got - 1] != '\n' ? "the last line is cut short (truncated)"
-                                              : "t_s is not a finite number followed by a comma");
-      goto done;
-    }
-    if (*n == tcap) {
-      tcap = tcap ? 2 * tcap : 64;
-      double *q = realloc(*t, (size_t)tcap * sizeof *q);
-      if (!q) {
-        rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                          "out of memory reading %s", path);
-        goto done;
-      }
-      *t = q;
-    }
-    (*t)[(*n)++] = v;
-  }
-  if (ferror(f))
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
-done:
-  free(line);
-  fclose(f);
-  if (rc < 0) {
-    free(*t);
-    *t = NULL;
-    *n = 0;
-  }
-  return rc;
-}
-
-/* profiles.csv is the whole of what summary.json and series.csv say was
- * written: t = 0 then output_times_s in order (all of them when the status is
- * ok), each of those times in series.csv (which may hold more: a dense
- * series), and grid.cells cells per time. */
-static int check_whole(const char *dir, const summary *s, const profiles *p)
-{
-  if (p->ncells != s->cells)
-    SL_ERROR(SL_ERR_IO,
-             "%s/profiles.csv has %ld cells per output time but %s/summary.json says %ld "
-             "(truncated, or from another run)",
-             dir, p->ncells, dir, s->cells);
-  long n = p->ncells;
-  if (p->ntimes > s->n_out + 1)
-    SL_ERROR(SL_ERR_IO,
-             "%s/profiles.csv holds %ld output times, but %s/summary.json lists only %ld "
-             "(t = 0 and %ld outputs): the files are from different runs",
-             dir, p->ntimes, dir, s->n_out + 1, s->n_out);
-  for (long b = 0; b < p->ntimes; b++) {
-    double t = p->t[b * n], want = b == 0 ? s->t_start : s->t_out[b - 1];
-    if (!same_time(t, want))
-      SL_ERROR(SL_ERR_IO,
-               "%s/profiles.csv: output time %ld is t = %.17g s, but %s/summary.json lists "
-               "%.17g s there: the files are from different runs",
-               dir, b, t, dir, want);
-  }
-  if (!strcmp(s->status, "ok") && p->ntimes != s->n_out + 1)
-    SL_ERROR(SL_ERR_IO,
-             "%s/profiles.csv holds %ld complete output times, but %s/summary.json says the run "
-             "finished (status ok) with %ld (t = 0 and %ld outputs): the file is truncated",
-             dir, p->ntimes, dir, s->n_out + 1, s->n_out);
-  double *ts = NULL;
-  long nt = 0;
-  SL_TRY(read_series_times(dir, &ts, &nt));
-  int rc = SL_OK;
-  if (s->series_count == 0) { /* one row per block, the blocks' times */
-    if (nt != p->ntimes)
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s/profiles.csv holds %ld complete output times but %s/series.csv has "
-                        "%ld rows: one of them is truncated",
-                        dir, p->ntimes, dir, nt);
-    for (long b = 0; rc == SL_OK && b < nt; b++)
-      if (!same_time(ts[b], p->t[b * n]))
-        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                          "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
-                          "%s/profiles.csv is %.17g s (from another run?)",
-                          dir, b + 2, ts[b], b, dir, p->t[b * n]);
-    free(ts);
-    return rc;
-  }
-  /* series.csv has a row at every block's time, in order, and may have more
-   * between them ([time] series_count: rows without profiles); its times
-   * increase; a run cut short may end with rows after the last block */
-  long j = 0;
-  for (long i = 1; rc == SL_OK && i < nt; i++)
-    if (!(ts[i] > ts[i - 1]))
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s/series.csv:%ld: t = %.17g s does not increase (from another run?)",
-                        dir, i + 2, ts[i]);
-  for (long b = 0; rc == SL_OK && b < p->ntimes; b++) {
-    double tb = p->t[b * n];
-    while (j < nt && ts[j] < tb && !same_time(ts[j], tb)) j++;
-    if (j == nt)
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s/profiles.csv holds %ld complete output times but %s/series.csv "
-                        "(%ld rows) has no row at output time %ld, t = %.17g s: one of them is "
-                        "truncated",
-                        dir, p->ntimes, dir, nt, b, tb);
-    else if (!same_time(ts[j], tb))
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
-                        "%s/profiles.csv is %.17g s (from another run?)",
-                        dir, j + 2, ts[j], b, dir, tb);
-    else
-      j++;
-  }
-  /* a row after the last block at one of the output times: its block was lost */
-  for (long i = j; rc == SL_OK && i < nt; i++)
-    for (long b = p->ntimes; b <= s->n_out; b++)
-      if (same_time(ts[i], s->t_out[b - 1])) {
-        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                          "%s/profiles.csv holds %ld complete output times but %s/series.csv "
-                          "has a row at output time %ld, t = %.17g s: one of them is truncated",
-                          dir, p->ntimes, dir, b, ts[i]);
-        break;
-      }
-  if (rc == SL_OK && !strcmp(s->status, "ok") && j != nt)
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "%s/series.csv has %ld rows after the last output time %.17g s of a "
-                      "finished run: from another run",
-                      dir, nt - j, p->t[(p->ntimes - 1) * n]);
-  free(ts);
-  return rc;
-}
-
-/* One result directory, read and checked as a whole (see the top of the file). */
-static int read_result(const char *dir, int allow_incomplete, summary *s, profiles *p)
-{
-  SL_TRY(read_summary(dir, s));
-  int rc = SL_OK;
-  if (strcmp(s->status, "ok") != 0 && !allow_incomplete) {
-    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                      "%s/summary.json: status \"%s\", not \"ok\": the run did not finish "
-                      "(--allow-incomplete compares the output times it completed)",
-                      dir, s->status);
-    goto fail;
-  }
-  if ((rc = read_profiles(dir, p)) < 0) goto fail;
-  if ((rc = check_whole(dir, s, p)) < 0) {
-    profiles_free(p);
-    goto fail;
-  }
-  return SL_OK;
-fail:
-  summary_free(s);
-  return rc;
 }
 
 static void domain(const profiles *p, double *lo, double *hi)
@@ -623,7 +108,7 @@ static int restrict_finer(const profiles *a, profiles *b)
   b->h = h;
   b->d = d;
   b->ncells = n;
-  b->nrows = b->cap = n * nt;
+  b->nrows = n * nt;
   return SL_OK;
 }
 
@@ -686,17 +171,18 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
   if (!(o->scale_m >= 0.0) || !isfinite(o->scale_m))
     SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: scale must be 0 or a length > 0 (got %g m)",
              o->scale_m);
-  summary sa, sb;
-  profiles a, b;
-  SL_TRY(read_result(dir_a, o->allow_incomplete, &sa, &a));
-  int rc = read_result(dir_b, o->allow_incomplete, &sb, &b);
+  int flags = o->allow_incomplete ? SL_RESULT_ALLOW_INCOMPLETE : 0;
+  sl_result *ra = NULL, *rb = NULL;
+  SL_TRY(sl_result_open(&ra, dir_a, flags));
+  int rc = sl_result_open(&rb, dir_b, flags);
   if (rc < 0) {
-    summary_free(&sa);
-    profiles_free(&a);
+    sl_result_close(&ra);
     return rc;
   }
-  long fine_cells = b.ncells;
-  if ((rc = restrict_finer(&a, &b)) < 0 || (rc = same_grid(&a, &b)) < 0) goto done;
+  long fine_cells = rb->ncells;
+  if ((rc = restrict_finer(ra, rb)) < 0 || (rc = same_grid(ra, rb)) < 0) goto done;
+  /* read-only views from here on (the summaries' fields and the profiles) */
+  const sl_result a = *ra, b = *rb, sa = *ra, sb = *rb;
   /* the unit of the differences: the runs' scale only when it is one number
    * for both; named h2 when it is their h2 (a step-like start) */
   double L = o->scale_m;
@@ -828,9 +314,7 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
   }
   rc = over ? 1 : 0;
 done:
-  summary_free(&sa);
-  summary_free(&sb);
-  profiles_free(&a);
-  profiles_free(&b);
+  sl_result_close(&ra);
+  sl_result_close(&rb);
   return rc;
 }

@@ -279,29 +279,29 @@ Test(compare, missing_and_malformed_files)
     result r = compare(&a, &b, &strict);
     char want[160];
     snprintf(want, sizeof want, "cannot open %s", p);
-    expect_refused(&r, SL_ERR_IO, want, NULL);
+    expect_refused(&r, SL_ERR_USAGE, want, NULL);
     write_result(&b, &x);
   }
   result r;
   r = compare(&(tmpdir){"/nonexistent/sl_dir"}, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "/nonexistent/sl_dir/summary.json", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "/nonexistent/sl_dir/summary.json", NULL);
   /* a bad number on line 54, after the 53 lines of 3 blocks and 2 separators */
   FILE *f = open_w(&b, "profiles.csv", "a");
   fprintf(f, "2.385,1e-6,1.8e-7x,0,0,0\n");
   fclose(f);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:54: field 3", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv:54: field 3", NULL);
   /* a wrong header */
   f = open_w(&b, "profiles.csv", "w");
   fprintf(f, "t,x,h\n0,0,0\n");
   fclose(f);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:1: header", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv:1: header", NULL);
   write_result(&b, &x);
   /* summary.json: cut short, or without a scale */
   cut(&b, "summary.json", 5, 3);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "summary.json: not valid JSON", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "summary.json: not valid JSON", NULL);
   f = open_w(&b, "summary.json", "w");
   fprintf(f, "{\"status\": \"ok\", \"parameters\": {\"h2_m\": 1.2e-7}, \"grid\": {\"cells\": 16},"
              " \"output_times_s\": [0.5, 2.385]}\n");
@@ -315,14 +315,14 @@ Test(compare, missing_and_malformed_files)
              " \"output_times_s\": [0.5, 2.385]}\n");
   fclose(f);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "summary.json: \"scale_m\" is not a positive number", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "summary.json: \"scale_m\" is not a positive number", NULL);
   /* a series.csv row without its t_s */
   write_result(&b, &x);
   f = open_w(&b, "series.csv", "a");
   fprintf(f, ",1,2\n");
   fclose(f);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "series.csv:5: t_s is not a finite number", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "series.csv:5: t_s is not a finite number", NULL);
   remove_dir(&a);
   remove_dir(&b);
 }
@@ -341,7 +341,7 @@ Test(compare, nan_is_refused)
   result r = compare(&a, &b, &(sl_compare_opts){1e300, SL_COMPARE_TABLE, 0, 0.0});
   char want[160];
   snprintf(want, sizeof want, "%s/profiles.csv:46: h_m is nan", b.path);
-  expect_refused(&r, SL_ERR_IO, want, "not a finite number");
+  expect_refused(&r, SL_ERR_USAGE, want, "not a finite number");
   /* in A, and in delta_m, and an infinity */
   x = std_fixture();
   write_result(&b, &x);
@@ -368,7 +368,7 @@ Test(compare, nan_is_refused)
     free(text);
     r = compare(&a, &b, &strict);
     snprintf(want, sizeof want, "%s/profiles.csv:21: %s", a.path, i == 1 ? "h_m" : "delta_m");
-    expect_refused(&r, SL_ERR_IO, want, "not a finite number");
+    expect_refused(&r, SL_ERR_USAGE, want, "not a finite number");
   }
   remove_dir(&a);
   remove_dir(&b);
@@ -387,7 +387,7 @@ Test(compare, interrupted_at_t0_is_refused)
   x.written = 1;
   write_result(&b, &x);
   result r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_INVALID, "summary.json: status \"interrupted\", not \"ok\"",
+  expect_refused(&r, SL_ERR_USAGE, "summary.json: status \"interrupted\", not \"ok\"",
                  "--allow-incomplete");
   cr_expect(strstr(sl_error_message(), b.path), "%s", sl_error_message());
   sl_compare_opts o = strict;
@@ -402,7 +402,7 @@ Test(compare, interrupted_at_t0_is_refused)
   cr_expect_eq(r.rc, 0, "rc %d: %s", r.rc, sl_error_message());
   cr_expect(strstr(r.text, "# 1 shared output times t > 0 (and t = 0)"), "%s", r.text);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_INVALID, "status \"interrupted\"", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "status \"interrupted\"", NULL);
   remove_dir(&a);
   remove_dir(&b);
 }
@@ -449,12 +449,12 @@ Test(compare, truncated_at_block_boundary_is_refused)
   write_result(&b, &x);
   cut(&b, "profiles.csv", 1 + 2 * 16 + 2, 0);
   result r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv holds 2 complete output times",
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv holds 2 complete output times",
                  "summary.json says the run finished (status ok) with 3");
   /* series.csv cut the same way: summary.json still says 3 */
   cut(&b, "series.csv", 1 + 2, 0);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv holds 2 complete output times", "with 3");
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv holds 2 complete output times", "with 3");
   /* an incomplete run (status failed) whose files agree: compared when allowed */
   x.status = "failed";
   x.written = 2;
@@ -468,7 +468,7 @@ Test(compare, truncated_at_block_boundary_is_refused)
                                  .outs = {0.5, 2.385}, .status = "failed", .written = 3});
   cut(&b, "profiles.csv", 1 + 2 * 16 + 2, 0);
   r = compare(&a, &b, &o);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv holds 2 complete output times but",
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv holds 2 complete output times but",
                  "series.csv has 3 rows");
   /* or series.csv has a time profiles.csv does not */
   x = std_fixture();
@@ -477,17 +477,17 @@ Test(compare, truncated_at_block_boundary_is_refused)
   fprintf(f, "t_s,w_m\n0,1\n0.5,1\n2.3849,1\n");
   fclose(f);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "series.csv:4: t = 2.3849", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "series.csv:4: t = 2.3849", NULL);
   /* or profiles.csv has times summary.json does not list (another run) */
   x.nout = 1;
   write_summary(&b, &x);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv holds 3 output times", "lists only 2");
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv holds 3 output times", "lists only 2");
   x = std_fixture();
   x.outs[1] = 3.0;
   write_summary(&b, &x);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "output time 2 is t = 2.3849999999999998 s", "lists 3 s");
+  expect_refused(&r, SL_ERR_USAGE, "output time 2 is t = 2.3849999999999998 s", "lists 3 s");
   remove_dir(&a);
   remove_dir(&b);
 }
@@ -503,21 +503,21 @@ Test(compare, truncated_inside_a_block_is_refused)
   /* inside a number of the last line: it still parses, but has no newline */
   cut(&b, "profiles.csv", 1 + 3 * 16 + 2 * 2 - 1, 30);
   result r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:53: the last line is cut short", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv:53: the last line is cut short", NULL);
   /* after a whole line inside the last block */
   cut(&b, "profiles.csv", 1 + 2 * 16 + 2 * 2 + 5, 0);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "37 rows are not a whole number of 16-cell profiles", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "37 rows are not a whole number of 16-cell profiles", NULL);
   /* inside the first block: one short profile, which grid.cells exposes */
   cut(&b, "profiles.csv", 1 + 5, 0);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv has 5 cells per output time but",
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv has 5 cells per output time but",
                  "summary.json says 16");
   /* series.csv cut inside its last line */
   write_result(&b, &x);
   cut(&b, "series.csv", 3, 4);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "series.csv:4: the last line is cut short", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "series.csv:4: the last line is cut short", NULL);
   remove_dir(&a);
   remove_dir(&b);
 }
@@ -722,23 +722,23 @@ Test(compare, block_separator_is_exact)
   /* one of the two separators missing */
   write_separated(&b, &x, (int[]){2, 0}, 0);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:36: 0 empty lines before this output time but 2",
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv:36: 0 empty lines before this output time but 2",
                  NULL);
   write_separated(&b, &x, (int[]){0, 2}, 0);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:36: 2 empty lines before this output time but 0",
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv:36: 2 empty lines before this output time but 0",
                  NULL);
   /* one empty line, or three */
   write_separated(&b, &x, (int[]){2, 1}, 0);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:37: 1 empty line before this row", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv:37: 1 empty line before this row", NULL);
   write_separated(&b, &x, (int[]){3, 2}, 0);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:21: 3 empty lines before this row", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv:21: 3 empty lines before this row", NULL);
   /* cut after the separator of the last block */
   write_separated(&b, &x, (int[]){2, 2}, 2);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:55: the file ends with an empty line", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv:55: the file ends with an empty line", NULL);
   /* an empty line inside a block */
   write_result(&b, &x);
   char p[128];
@@ -748,7 +748,7 @@ Test(compare, block_separator_is_exact)
   fputs("\n\n0,1e-6,1.8e-7,0,0,0\n", f);
   fclose(f);
   r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_IO, "profiles.csv:8: 2 empty lines before this row", NULL);
+  expect_refused(&r, SL_ERR_USAGE, "profiles.csv:8: 2 empty lines before this row", NULL);
   remove_dir(&a);
   remove_dir(&b);
 }
@@ -790,6 +790,52 @@ Test(compare, finer_reference_is_interpolated)
   write_result(&b, &y);
   r = compare(&a, &b, &strict);
   expect_refused(&r, SL_ERR_INVALID, "must span the same domain", NULL);
+  remove_dir(&a);
+  remove_dir(&b);
+}
+
+/* The rules of sl_result (issue 21 items 8 and 11): a series.csv row with
+ * fewer fields than its header (cut inside the row, at a comma: t_s is
+ * still a number), a field that is not a number, and a "running" status,
+ * refused even with allow_incomplete (its files are incomplete by the output
+ * contract). */
+Test(compare, series_rows_complete_and_running_refused)
+{
+  tmpdir a, b;
+  make_dir(&a);
+  make_dir(&b);
+  fixture x = std_fixture();
+  write_result(&a, &x);
+  write_result(&b, &x);
+  /* the last row cut after its fourth field */
+  cut(&b, "series.csv", 3, 0);
+  FILE *f = open_w(&b, "series.csv", "a");
+  fprintf(f, "2.385,1.4e-07,-3.9e-06,1.19e-07\n");
+  fclose(f);
+  result r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_USAGE, "series.csv:4: 4 fields, but the header has 8", NULL);
+  write_result(&b, &x);
+  cut(&b, "series.csv", 3, 0);
+  f = open_w(&b, "series.csv", "a");
+  fprintf(f, "2.385,1.4e-07,-3.9e-06,1.19e-07,x,2.41e-07,4.6e-08,7.2e-12\n");
+  fclose(f);
+  r = compare(&a, &b, &strict);
+  expect_refused(&r, SL_ERR_USAGE, "series.csv:4: field 5 is neither a number nor empty", NULL);
+  /* an empty field (an undefined observable) is a value */
+  write_result(&b, &x);
+  cut(&b, "series.csv", 3, 0);
+  f = open_w(&b, "series.csv", "a");
+  fprintf(f, "2.385,,-3.9e-06,1.19e-07,3.9e-06,2.41e-07,4.6e-08,\n");
+  fclose(f);
+  r = compare(&a, &b, &strict);
+  cr_expect_eq(r.rc, 0, "rc %d: %s", r.rc, sl_error_message());
+  /* running */
+  x.status = "running";
+  write_result(&b, &x);
+  sl_compare_opts o = strict;
+  o.allow_incomplete = 1;
+  r = compare(&a, &b, &o);
+  expect_refused(&r, SL_ERR_USAGE, "status \"running\"", "incomplete");
   remove_dir(&a);
   remove_dir(&b);
 }

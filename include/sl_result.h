@@ -1,0 +1,76 @@
+/*
+ * sl_result.h - a result directory read back and checked as a whole: the one
+ * reader of what sl_output.h writes (summary.json, profiles.csv and
+ * series.csv), used by compare, plot, field and collect, so that one fault
+ * gets one message and one status whichever command meets it.
+ *
+ * A directory is a whole result when (the rules compare has always applied):
+ *   - summary.json parses and has status, grid.cells, output_times_s
+ *     (increasing, > 0), and t_start_s >= 0 and scale_m > 0 when present;
+ *   - its status is "ok", or (with SL_RESULT_ALLOW_INCOMPLETE) "failed" or
+ *     "interrupted", whose files hold the output times completed; "running"
+ *     (a run still writing, or killed) is refused always: by the output
+ *     contract its files are incomplete;
+ *   - profiles.csv has the header t_s,x_m,h_m,delta_m,us_m,p_Pa, whole
+ *     profiles of grid.cells rows at the same cell centres, times increasing,
+ *     SL_PROFILES_BLOCK_SEP between two profiles and nowhere else (or no empty
+ *     line at all, as softlevel 0.1.0 wrote it), every line complete, t_s,
+ *     x_m, h_m and delta_m finite (and p_Pa with SL_RESULT_PRESSURE);
+ *   - its times are t_start_s, then output_times_s after it: all of them when
+ *     the status is ok, a leading part otherwise;
+ *   - series.csv has a header starting "t_s,", every row complete (as many
+ *     fields as the header, each a number or empty, t_s finite), a row at each
+ *     block's time (one row per block, or more between them with [time]
+ *     series_count).
+ */
+#ifndef SL_RESULT_H
+#define SL_RESULT_H
+
+#include <cJSON.h>
+
+enum {
+  SL_RESULT_ALLOW_INCOMPLETE = 1, /* accept "failed" and "interrupted" */
+  SL_RESULT_PRESSURE = 2          /* keep (and check finite) the p_Pa column */
+};
+
+typedef struct sl_result {
+  char *dir;         /* as given (malloc'ed copy) */
+  cJSON *summary;    /* summary.json, parsed (read its other fields by name) */
+  char status[32];   /* "ok", "failed", "interrupted" (cut to fit) */
+  double scale;      /* m, scale_m; NaN when absent (results of older versions) */
+  double h2;         /* m, parameters.h2_m; NaN when absent */
+  long cells;        /* grid.cells */
+  long series_count; /* parameters.series_count: series rows between the blocks (0: none) */
+  long n_out;        /* output times after t_start */
+  double *t_out;     /* s, n_out of them */
+  double t_start;    /* s, the first block's time: 0, or where a restart began */
+  /* profiles.csv: ntimes blocks of ncells rows (nrows = ntimes * ncells) */
+  long nrows, ncells, ntimes;
+  long sep; /* empty lines between two blocks: 2, or 0 (softlevel 0.1.0) */
+  double *t, *x, *h, *d; /* one per row: t_s, x_m, h_m, delta_m */
+  double *p;             /* p_Pa per row with SL_RESULT_PRESSURE, else NULL */
+  long series_rows;      /* data rows of series.csv */
+} sl_result;
+
+/* Read and check the result in dir (the rules above; flags: SL_RESULT_*).
+ * On success *r is a new sl_result (sl_result_close frees it).  Fails with
+ * SL_ERR_USAGE when dir is not a whole result, with a message naming the file
+ * (and line) and what is wrong, the same text for every command; SL_ERR_IO
+ * when a file exists but cannot be read; SL_ERR_NOMEM.  *r is NULL then. */
+int sl_result_open(sl_result **r, const char *dir, int flags);
+
+/* sl_result_open and sl_result_close: only the verdict. */
+int sl_result_check(const char *dir, int flags);
+
+/* Frees r; accepts NULL and sets *r to NULL. */
+void sl_result_close(sl_result **r);
+
+/* parameters.KEY of summary.json as a number, NaN when absent or not a
+ * number. */
+double sl_result_parameter(const sl_result *r, const char *key);
+
+/* Top-level KEY of summary.json as a string, NULL when absent or not a
+ * string (borrowed from r). */
+const char *sl_result_string(const sl_result *r, const char *key);
+
+#endif
