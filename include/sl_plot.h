@@ -28,15 +28,17 @@
 #include <stdio.h>
 
 /* Draw the results dirs[0..ndirs-1] into png (NULL: dirs[0]/plot.png).
- * Every directory is first checked as a whole result (as sl_compare_dirs
- * checks one: summary.json, profiles.csv, series.csv complete and
- * consistent; a status other than ok is drawn with the times it completed).
- * The PNG is written by gnuplot under a unique temporary name (mkstemp) next
- * to png, checked (PNG signature) and renamed into place; the gnuplot script
- * and its data are temporary files there too, removed in every case.  log
- * (may be NULL) receives one line naming the file written.
- * Fails with SL_ERR_USAGE when a directory is not a result, or png does not
- * end in ".png", or a path holds a line break (gnuplot's strings cannot);
+ * png is checked first (not a directory, a name ending in ".png"), then
+ * every directory as a whole result (sl_result_open, the rules compare
+ * applies; a status "failed" or "interrupted" is drawn with the times it
+ * completed).  The drawing goes through the gnuplot module (sl_gnuplot.h):
+ * no name given here reaches gnuplot's grammar, so any directory or file
+ * name is drawn as it is; the PNG is put into place only when gnuplot
+ * exited 0 and wrote a PNG, and nothing else is left behind.  log (may be
+ * NULL) receives one line naming the file written (control characters
+ * escaped).
+ * Fails with SL_ERR_USAGE when png is a directory or does not end in
+ * ".png", or a directory is not a whole result (sl_result_open's message);
  * SL_ERR_IO when gnuplot is not on PATH, fails, or a file cannot be written;
  * SL_ERR_NOMEM. */
 int sl_plot_write(const char *const *dirs, int ndirs, const char *png, FILE *log);

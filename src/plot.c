@@ -8,32 +8,24 @@
  * handed over in a small data file, one gnuplot index per result.
  *
  * Units in the pictures: x in um, h and delta in nm, w in um, T in um^4, t
- * in s.  Files: the script, the data and the PNG are created with mkstemp
- * next to the PNG's final name; gnuplot writes the PNG under its temporary
- * name, which is renamed into place once gnuplot has exited 0 and the file
- * starts with the PNG signature.  The temporary files are removed on every
- * path.
+ * in s.  Files: the gnuplot module (sl_gnuplot.h) holds the script, the
+ * data and the PNG under fixed names in a private directory next to the
+ * PNG, each profiles.csv linked there, so no directory or file name given
+ * on the command line ever reaches gnuplot's grammar; the directory names
+ * appear only as legend titles, quoted by sl_gnuplot_quote.
  */
 #include "sl_plot.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
-#include <spawn.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cJSON.h>
-
-#include "sl_compare.h"
 #include "sl_error.h"
+#include "sl_gnuplot.h"
+#include "sl_result.h"
 #include "sl_text.h"
-
-extern char **environ;
 
 #define PATH_CAP 4096
 
@@ -51,6 +43,7 @@ typedef struct {
   double *tb; /* nblocks (read: up to ntb) */
   long ntb;
   int has_exponent_column;
+  char input[16]; /* profiles.csv's name in the script (sl_gnuplot_input) */
 } result;
 
 static void result_free(result *r)
@@ -67,12 +60,6 @@ static int join(char *out, size_t cap, const char *dir, const char *name)
   int k = snprintf(out, cap, "%s/%s", dir, name);
   if (k < 0 || (size_t)k >= cap) SL_ERROR(SL_ERR_USAGE, "path too long: %s/%s", dir, name);
   return SL_OK;
-}
-
-static double json_number(const cJSON *o, const char *key)
-{
-  const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
-  return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
 /* [initial] x_step = NUMBER m in deck.ini, or NAN when there is none. */
@@ -103,51 +90,30 @@ static double deck_x_step(const char *dir)
   return x;
 }
 
-/* summary.json: the parameters, status and x_step. */
-static int read_summary(const char *dir, result *r)
+/* The parameters, status, x_step and the blocks of profiles.csv, from the
+ * result as sl_result_open read and checked it. */
+static int take_summary(const sl_result *res, result *r)
 {
-  char path[PATH_CAP];
-  SL_TRY(join(path, sizeof path, dir, "summary.json"));
-  char *text = sl_text_read_file(path, SIZE_MAX, NULL);
-  if (!text)
-    SL_ERROR(SL_ERR_USAGE, "'%s' is not a result directory: cannot read %s: %s", dir, path,
-             strerror(errno));
-  cJSON *root = cJSON_Parse(text);
-  free(text);
-  const cJSON *par = root ? cJSON_GetObjectItemCaseSensitive(root, "parameters") : NULL;
-  const cJSON *st = root ? cJSON_GetObjectItemCaseSensitive(root, "status") : NULL;
-  if (!cJSON_IsObject(par) || !cJSON_IsString(st)) {
-    cJSON_Delete(root);
-    SL_ERROR(SL_ERR_USAGE, "%s: not a softlevel summary (no \"parameters\" or \"status\")", path);
-  }
-  snprintf(r->status, sizeof r->status, "%s", st->valuestring);
-  r->h1 = json_number(par, "h1_m");
-  r->h2 = json_number(par, "h2_m");
-  r->h0 = json_number(par, "h0_m");
+  const char *dir = r->dir;
+  snprintf(r->status, sizeof r->status, "%s", res->status);
+  r->h1 = sl_result_parameter(res, "h1_m");
+  r->h2 = sl_result_parameter(res, "h2_m");
+  r->h0 = sl_result_parameter(res, "h0_m");
   if (!isfinite(r->h0)) r->h0 = r->h1 + 0.5 * r->h2;
-  r->gamma = json_number(par, "gamma_N_per_m");
-  r->eta = json_number(par, "eta_Pa_s");
-  r->x_step = json_number(par, "x_step_m");
-  /* the blocks' times: the start, then the output times after it */
-  const cJSON *times = cJSON_GetObjectItemCaseSensitive(root, "output_times_s"), *item;
-  double t0 = json_number(root, "t_start_s");
-  if (!isfinite(t0)) t0 = 0.0;
-  r->tb = malloc((size_t)(cJSON_GetArraySize(times) + 1) * sizeof *r->tb);
-  if (!r->tb) {
-    cJSON_Delete(root);
-    SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", path);
-  }
-  r->tb[r->ntb++] = t0;
-  cJSON_ArrayForEach(item, times)
-  {
-    if (cJSON_IsNumber(item) && item->valuedouble > t0) r->tb[r->ntb++] = item->valuedouble;
-  }
-  cJSON_Delete(root);
+  r->gamma = sl_result_parameter(res, "gamma_N_per_m");
+  r->eta = sl_result_parameter(res, "eta_Pa_s");
+  r->x_step = sl_result_parameter(res, "x_step_m");
+  /* the blocks written: their times */
+  r->tb = malloc((size_t)res->ntimes * sizeof *r->tb);
+  if (!r->tb) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", dir);
+  for (long b = 0; b < res->ntimes; b++) r->tb[b] = res->t[b * res->ncells];
+  r->ntb = r->nblocks = res->ntimes;
   if (!isfinite(r->x_step)) r->x_step = deck_x_step(dir);
   if (!isfinite(r->x_step)) r->x_step = 0.0;
   const char *bad = !(r->h1 > 0) ? "h1_m" : !(r->h2 > 0) ? "h2_m" : !(r->h0 > 0) ? "h0_m"
                     : !(r->gamma > 0) ? "gamma_N_per_m" : !(r->eta > 0) ? "eta_Pa_s" : NULL;
-  if (bad) SL_ERROR(SL_ERR_USAGE, "%s: parameters.%s is not a positive number", path, bad);
+  if (bad)
+    SL_ERROR(SL_ERR_USAGE, "%s/summary.json: parameters.%s is not a positive number", dir, bad);
   return SL_OK;
 }
 
@@ -210,12 +176,6 @@ static int read_series(const char *dir, result *r)
   free(text);
   if (rc == SL_OK && r->ntimes == 0)
     rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "%s: no rows", path);
-  /* the blocks written: those of summary.json's times with a series row */
-  for (long i = 0; rc == SL_OK && r->nblocks < r->ntb; r->nblocks++) {
-    double tb = r->tb[r->nblocks];
-    while (i < r->ntimes && !(fabs(r->t[i] - tb) <= 1e-12 * fabs(tb))) i++;
-    if (i == r->ntimes) break;
-  }
   if (rc == SL_OK && !r->has_exponent_column) {
     /* d ln w / d ln t over the output times t > 0 where w is defined:
      * centred where both neighbours are, one-sided at the ends */
@@ -232,13 +192,7 @@ static int read_series(const char *dir, result *r)
 }
 
 
-static void gp_label(FILE *f, const char *name)
-{
-  char shown[SL_TEXT_CAP(512)];
-  char cut[512];
-  snprintf(cut, sizeof cut, "%s", name);
-  sl_text_gnuplot_quoted(f, sl_text_printable(shown, sizeof shown, cut));
-}
+static void gp_label(FILE *f, const char *name) { sl_gnuplot_quote(f, name); }
 
 /* Colours: one per output time (one result, dark to light along a
  * rainbow), or one per result (several: as far apart as possible). */
@@ -258,12 +212,10 @@ static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_k
   fputs("plot ", gp);
   int first = 1;
   for (int d = 0; d < nr; d++) {
-    char path[PATH_CAP];
-    snprintf(path, sizeof path, "%s/profiles.csv", r[d].dir);
     for (long k = 0; k < r[d].nblocks; k++) {
       if (!first) fputs(", \\\n     ", gp);
       first = 0;
-      sl_text_gnuplot_quoted(gp, path);
+      sl_text_gnuplot_quoted(gp, r[d].input);
       fprintf(gp, " skip 1 index %ld using ($2*1e6):($%d*1e9) with lines lw %s lc rgb '%s'", k,
               col, nr == 1 ? "1.6" : "1.2",
               nr == 1 ? colour[k % NCOLOUR] : dir_colour[d % NDIRCOLOUR]);
@@ -280,16 +232,11 @@ static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_k
   fputc('\n', gp);
 }
 
-/* The script into gp: data is the file of the width and exponent. */
-static void write_script(FILE *gp, const result *r, int nr, const char *png, const char *data)
+/* The script into gp (after sl_gnuplot_open's terminal and output): data
+ * is the name of the file of the width and exponent. */
+static void write_script(FILE *gp, const result *r, int nr, const char *data)
 {
-  fputs("if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-        "  set terminal pngcairo size 1500,1500 font ',11'\n"
-        "} else {\n  set terminal png size 1500,1500\n}\n",
-        gp);
-  fputs("set output ", gp);
-  sl_text_gnuplot_quoted(gp, png);
-  fputs("\nset datafile separator comma\nset grid lc rgb '#dddddd'\n"
+  fputs("set datafile separator comma\nset grid lc rgb '#dddddd'\n"
         "set key noenhanced\nset multiplot layout 3,2\n",
         gp);
 
@@ -354,7 +301,7 @@ static void write_script(FILE *gp, const result *r, int nr, const char *png, con
         gp);
   for (int d = 0; d < nr; d++) {
     if (d) fputs(", \\\n     ", gp);
-    sl_text_gnuplot_quoted(gp, data);
+    sl_text_gnuplot_quoted(gp, data); /* a fixed name (sl_gnuplot_data) */
     fprintf(gp, " index %d using 1:2 with linespoints pt 7 ps 1.1 lw 1.6 lc rgb '%s' title ", d,
             nr == 1 ? colour[0] : dir_colour[d % NDIRCOLOUR]);
     gp_label(gp, nr > 1 ? r[d].dir : "w");
@@ -374,7 +321,7 @@ static void write_script(FILE *gp, const result *r, int nr, const char *png, con
                                    : "centred finite difference of the output times");
   for (int d = 0; d < nr; d++) {
     if (d) fputs(", \\\n     ", gp);
-    sl_text_gnuplot_quoted(gp, data);
+    sl_text_gnuplot_quoted(gp, data); /* a fixed name (sl_gnuplot_data) */
     fprintf(gp, " index %d using 3:4 with linespoints pt 7 ps 1.1 lw 1.6 lc rgb '%s' title ", d,
             nr == 1 ? colour[0] : dir_colour[d % NDIRCOLOUR]);
     gp_label(gp, nr > 1 ? r[d].dir : "d ln w / d ln t");
@@ -406,68 +353,6 @@ static void write_data(FILE *f, const result *r, int nr)
   }
 }
 
-/* A temporary file "<png>.XXXXXX" (name into tmp, PATH_CAP + 8 bytes),
- * opened for writing, or NULL with the error recorded. */
-static FILE *temp_file(char *tmp, const char *png)
-{
-  snprintf(tmp, PATH_CAP + 8, "%s.XXXXXX", png);
-  int fd = mkstemp(tmp);
-  FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
-  if (!f) {
-    int err = errno;
-    if (fd >= 0) {
-      close(fd);
-      unlink(tmp);
-    }
-    tmp[0] = '\0';
-    sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot create a file next to '%s': %s",
-                 png, strerror(err));
-  }
-  return f;
-}
-
-/* Run `gnuplot script`; SL_OK when it exits 0. */
-static int run_gnuplot(const char *script, const char *png)
-{
-  char *argv[] = {"gnuplot", (char *)script, NULL};
-  pid_t pid;
-  int err = posix_spawnp(&pid, "gnuplot", NULL, NULL, argv, environ);
-  if (err == ENOENT)
-    SL_ERROR(SL_ERR_IO, "gnuplot is not on PATH: it draws '%s' (Debian: apt-get install "
-             "gnuplot-nox, or make deps)", png);
-  if (err) SL_ERROR(SL_ERR_IO, "cannot start gnuplot: %s", strerror(err));
-  int st;
-  while (waitpid(pid, &st, 0) < 0)
-    if (errno != EINTR) SL_ERROR(SL_ERR_IO, "waiting for gnuplot: %s", strerror(errno));
-  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) {
-    if (WIFEXITED(st) && WEXITSTATUS(st) == 127)
-      SL_ERROR(SL_ERR_IO, "gnuplot is not on PATH: it draws '%s' (Debian: apt-get install "
-               "gnuplot-nox, or make deps)", png);
-    SL_ERROR(SL_ERR_IO, "gnuplot failed (%s %d) drawing '%s'",
-             WIFEXITED(st) ? "exit status" : "signal",
-             WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), png);
-  }
-  return SL_OK;
-}
-
-/* The image gnuplot wrote: a PNG, made durable, with the mode of a file
- * created the ordinary way (0666 less the umask; mkstemp made it 0600). */
-static int check_png(const char *tmp, const char *png)
-{
-  mode_t um = umask(0);
-  umask(um);
-  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  int fd = open(tmp, O_RDONLY | O_NOFOLLOW);
-  if (fd >= 0) fchmod(fd, 0666 & ~um);
-  unsigned char head[8];
-  int ok = fd >= 0 && read(fd, head, 8) == 8 && !memcmp(head, sig, 8);
-  int synced = fd >= 0 && fsync(fd) == 0;
-  if (fd >= 0) close(fd);
-  if (!ok) SL_ERROR(SL_ERR_IO, "gnuplot wrote no PNG drawing '%s'", png);
-  if (!synced) SL_ERROR(SL_ERR_IO, "cannot write '%s': %s", png, strerror(errno));
-  return SL_OK;
-}
-
 int sl_plot_write(const char *const *dirs, int ndirs, const char *png, FILE *log)
 {
   if (!dirs || ndirs < 1) SL_ERROR(SL_ERR_INVALID, "sl_plot_write: no directory");
@@ -476,74 +361,45 @@ int sl_plot_write(const char *const *dirs, int ndirs, const char *png, FILE *log
     SL_TRY(join(def, sizeof def, dirs[0], "plot.png"));
     png = def;
   }
+  /* the target first: nothing is read or drawn for a name that cannot be it */
+  SL_TRY(sl_gnuplot_check_target(png, "-o"));
   size_t pl = strlen(png);
-  if (pl < 4 || strcmp(png + pl - 4, ".png") != 0)
-    SL_ERROR(SL_ERR_USAGE, "-o '%s': the picture's name must end in .png", png);
-  if (pl >= PATH_CAP - 64) SL_ERROR(SL_ERR_USAGE, "path too long: %s", png);
-  if (strpbrk(png, "\n\r")) SL_ERROR(SL_ERR_USAGE, "-o: a name with a line break cannot be drawn");
+  if (pl < 4 || strcmp(png + pl - 4, ".png") != 0) {
+    char sp[SL_TEXT_CAP(PATH_CAP)];
+    SL_ERROR(SL_ERR_USAGE, "-o '%s': the picture's name must end in .png",
+             sl_text_printable(sp, sizeof sp, png));
+  }
 
   result *r = calloc((size_t)ndirs, sizeof *r);
   if (!r) SL_ERROR(SL_ERR_NOMEM, "out of memory");
   int rc = SL_OK;
   for (int d = 0; d < ndirs && rc == SL_OK; d++) {
     r[d].dir = dirs[d];
-    if (strpbrk(dirs[d], "\n\r")) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "a directory name with a line break cannot be drawn by gnuplot");
-      break;
-    }
-    struct stat sb;
-    int there = stat(dirs[d], &sb) == 0;
-    if (!there || !S_ISDIR(sb.st_mode)) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "'%s' is not a result directory: %s", dirs[d],
-                        there ? "not a directory" : strerror(errno));
-      break;
-    }
-    /* the whole result, as compare checks it: a directory against itself */
-    sl_compare_opts co = {1e300, SL_COMPARE_CSV, 1, 0.0};
-    int c = sl_compare_dirs(dirs[d], dirs[d], &co, NULL);
-    if (c < 0) {
-      char why[2048];
-      snprintf(why, sizeof why, "%s", sl_error_message());
-      rc = sl_error_set(c == SL_ERR_NOMEM ? c : SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "'%s' is not a result that can be drawn: %s", dirs[d], why);
-      break;
-    }
-    if ((rc = read_summary(dirs[d], &r[d])) < 0) break;
-    rc = read_series(dirs[d], &r[d]);
+    /* the whole result, by the rules compare applies (a status other than
+     * ok is drawn with the output times it completed) */
+    sl_result *res = NULL;
+    if ((rc = sl_result_open(&res, dirs[d], SL_RESULT_ALLOW_INCOMPLETE)) < 0) break;
+    rc = take_summary(res, &r[d]);
+    sl_result_close(&res);
+    if (rc == SL_OK) rc = read_series(dirs[d], &r[d]);
   }
 
-  char script[PATH_CAP + 8] = "", data[PATH_CAP + 8] = "", img[PATH_CAP + 8] = "";
-  FILE *fs = NULL, *fd = NULL, *fi = NULL;
-  if (rc == SL_OK && !(fi = temp_file(img, png))) rc = SL_ERR_IO;
-  if (rc == SL_OK && !(fd = temp_file(data, png))) rc = SL_ERR_IO;
-  if (rc == SL_OK && !(fs = temp_file(script, png))) rc = SL_ERR_IO;
-  if (fi) fclose(fi); /* gnuplot writes it */
+  sl_gnuplot *g = NULL;
+  FILE *fd = NULL;
+  char data[16];
+  if (rc == SL_OK) rc = sl_gnuplot_open(&g, png, 1500, 1500);
+  for (int d = 0; d < ndirs && rc == SL_OK; d++) {
+    char path[PATH_CAP];
+    rc = join(path, sizeof path, dirs[d], "profiles.csv");
+    if (rc == SL_OK) rc = sl_gnuplot_input(g, path, r[d].input);
+  }
+  if (rc == SL_OK) rc = sl_gnuplot_data(g, &fd, data);
   if (rc == SL_OK) {
     write_data(fd, r, ndirs);
-    write_script(fs, r, ndirs, img, data);
-    int bad = ferror(fd) | ferror(fs);
-    bad |= fclose(fd) != 0;
-    bad |= fclose(fs) != 0;
-    fd = fs = NULL;
-    if (bad)
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "cannot write the gnuplot script next to '%s': %s", png,
-                        strerror(errno));
+    write_script(sl_gnuplot_script(g), r, ndirs, data);
+    rc = sl_gnuplot_draw(g);
   }
-  if (rc == SL_OK) rc = run_gnuplot(script, png);
-  if (rc == SL_OK) rc = check_png(img, png);
-  if (rc == SL_OK && rename(img, png) != 0)
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot rename '%s' to '%s': %s",
-                      img, png, strerror(errno));
-  else if (rc == SL_OK)
-    img[0] = '\0';
-  if (fd) fclose(fd);
-  if (fs) fclose(fs);
-  if (script[0]) unlink(script);
-  if (data[0]) unlink(data);
-  if (img[0]) unlink(img);
+  sl_gnuplot_destroy(&g);
   if (rc == SL_OK && log) {
     char shown[SL_TEXT_CAP(PATH_CAP)];
     fprintf(log, "wrote %s\n", sl_text_printable(shown, sizeof shown, png));

@@ -1,7 +1,8 @@
 /*
  * test_plot.c - `softlevel plot` end to end, on small real runs: valid PNGs
  * (signature, IHDR size, not trivially small) for one and several results,
- * directory names gnuplot must not read as syntax, the refusals (exit 2) of
+ * names gnuplot would read as commands, pipes, datablocks or line ends (each
+ * drawn, nothing run), the refusals (exit 2) of an -o that is a directory and of
  * what is not a whole result, and gnuplot missing (exit 1).
  */
 #include <criterion/criterion.h>
@@ -184,8 +185,8 @@ Test(plot, refuses_what_is_not_a_result, .timeout = 60)
                   " && %s plot %s/cut",
                   d, d, d, d, bin(), d),
                2);
-  cr_expect(strstr(out_text(d), "not a result that can be drawn") &&
-                strstr(out_text(d), "profiles.csv"),
+  cr_expect(strstr(out_text(d), "profiles.csv: 295 rows are not a whole number of 128-cell "
+                                "profiles"),
             "%s", out_text(d));
   cr_expect_eq(sh(d, "head -n %d %s/res/profiles.csv > %s/cut/profiles.csv && %s plot %s/cut",
                   1 + 3 * 128 + 2 * 2, d, d, bin(), d),
@@ -257,5 +258,91 @@ Test(plot, step_position_from_the_deck, .timeout = 60)
                 "x_step made no difference");
   cr_expect_eq(sh(d, "cmp -s %s/res/plot.png %s/bad/plot.png", d, d), 0,
                "a malformed x_step was used");
+  remove_tree(d);
+}
+
+/* No file X anywhere below d, no private directory of the gnuplot module
+ * left; the command that would have made X is named in the message. */
+static void expect_nothing_ran(const char *d, const char *what)
+{
+  cr_expect_eq(sh(d, "test -z \"$(find '%s' -name X)\"", d), 0, "%s ran a command: X exists",
+               what);
+  cr_expect_eq(sh(d, "test -z \"$(find '%s' -name '.softlevel-gnuplot-*')\"", d), 0,
+               "%s left its gnuplot directory", what);
+  cr_expect_neq(access("X", F_OK), 0, "%s made X in the test's directory", what);
+}
+
+/* Issue 21 item 1: names gnuplot would read as commands, pipes or
+ * datablocks, or whose line break would end its command.  None reaches
+ * gnuplot (fixed names in a private directory), so each is drawn, under its
+ * own name, and nothing is executed. */
+Test(plot, hostile_names_are_drawn_and_nothing_runs, .timeout = 120)
+{
+  char *d = make_runs();
+  char abs[4200], path[4400];
+  cr_assert(realpath(bin(), abs), "no %s", bin());
+  /* a directory named '<touch X;cat r', drawn to a.png */
+  cr_assert_eq(sh(d, "cd '%s' && cp -r res '<touch X;cat r' && %s plot '<touch X;cat r' -o a.png",
+                  d, abs),
+               0, "%s", out_text(d));
+  snprintf(path, sizeof path, "%s/a.png", d);
+  expect_png(path, 1500, 1500);
+  expect_nothing_ran(d, "plot '<touch X;cat r'");
+  /* a directory named '|touch X;cat >x': its default plot.png */
+  cr_assert_eq(sh(d, "cd '%s' && cp -r res '|touch X;cat >x' && %s plot '|touch X;cat >x'", d,
+                  abs),
+               0, "%s", out_text(d));
+  snprintf(path, sizeof path, "%s/|touch X;cat >x/plot.png", d);
+  expect_png(path, 1500, 1500);
+  expect_nothing_ran(d, "plot '|touch X;cat >x'");
+  /* outputs named as a pipe and as a command */
+  cr_assert_eq(sh(d, "cd '%s' && %s plot res -o '|touch X;cat >y.png'", d, abs), 0, "%s",
+               out_text(d));
+  snprintf(path, sizeof path, "%s/|touch X;cat >y.png", d);
+  expect_png(path, 1500, 1500);
+  expect_nothing_ran(d, "plot res -o '|touch X;cat >y.png'");
+  cr_assert_eq(sh(d, "cd '%s' && %s plot res -o '<touch X;true y.png'", d, abs), 0, "%s",
+               out_text(d));
+  snprintf(path, sizeof path, "%s/<touch X;true y.png", d);
+  expect_png(path, 1500, 1500);
+  expect_nothing_ran(d, "plot res -o '<touch X;true y.png'");
+  /* datablock names, a backslash and a quote, and a line break followed by
+   * a gnuplot command; several at once, so their names are legend titles */
+  cr_assert_eq(sh(d, "cd '%s' && cp -r res '$data' && cp -r res 'b\\a'\\''ck' && "
+                  "n=$(printf 'nl\\nsystem(\"touch X\")\\n') && cp -r res \"$n\" && "
+                  "%s plot '$data' 'b\\a'\\''ck' \"$n\" '<touch X;cat r' -o '$out.png' && "
+                  "%s plot \"$n\"",
+                  d, abs, abs),
+               0, "%s", out_text(d));
+  /* what plot printed names the line break escaped, on one line */
+  cr_expect(strstr(out_text(d), "wrote nl\\x0Asystem(\"touch X\")/plot.png\n"), "%s",
+            out_text(d));
+  snprintf(path, sizeof path, "%s/$out.png", d);
+  expect_png(path, 1500, 1500);
+  snprintf(path, sizeof path, "%s/nl\nsystem(\"touch X\")/plot.png", d);
+  expect_png(path, 1500, 1500);
+  expect_nothing_ran(d, "plot '$data' ... -o '$out.png'");
+  remove_tree(d);
+}
+
+/* Issue 21 item 21: -o naming an existing directory is refused before
+ * anything is read or drawn (exit 2), and nothing is written into it. */
+Test(plot, output_that_is_a_directory_is_refused_up_front, .timeout = 60)
+{
+  char *d = make_runs();
+  cr_assert_eq(sh(d, "mkdir '%s/pics.png'", d), 0);
+  cr_expect_eq(sh(d, "%s plot %s/res -o %s/pics.png", bin(), d, d), 2);
+  cr_expect(strstr(out_text(d), "pics.png' is a directory"), "%s", out_text(d));
+  cr_expect_eq(sh(d, "%s plot %s/res -o %s/res/", bin(), d, d), 2);
+  cr_expect(strstr(out_text(d), "is a directory"), "%s", out_text(d));
+  /* up front: even before the results are read (this one is not one) */
+  cr_expect_eq(sh(d, "%s plot %s/nonexistent -o %s/pics.png", bin(), d, d), 2);
+  cr_expect(strstr(out_text(d), "is a directory"), "%s", out_text(d));
+  char pics[4200], res[4200];
+  snprintf(pics, sizeof pics, "%s/pics.png", d);
+  snprintf(res, sizeof res, "%s/res", d);
+  cr_expect_str_eq(listing(pics), "");
+  cr_expect_eq(sh(d, "test -z \"$(ls -A '%s')\"", pics), 0, "something was written into it");
+  cr_expect_str_eq(listing(res), "deck.ini profiles.csv series.csv summary.json");
   remove_tree(d);
 }
