@@ -79,22 +79,38 @@ typedef struct sl_field_opts {
   int png;              /* 1: also the map FILE.png (FILE without .csv) via gnuplot */
 } sl_field_opts;
 
-/* Read the result in dir (deck.ini, profiles.csv), load the surface with
- * each output time's state (sl_field_set_state: the pressure p_Pa and, with
- * [model] wall_shear, the liquid's shear traction; the thickness excess is
- * h_m - delta_m - h0), write the field at every
+/* The size guard of sl_field_write: the CSV is refused before anything is
+ * computed when (output times) x (nz + 1) x (cells) rows of at most
+ * SL_FIELD_ROW_BYTES (five %.17g numbers of at most 24 bytes, their commas
+ * and the newline) would exceed SL_FIELD_MAX_BYTES (4 GB; the two depth
+ * arrays are then at most 4 GB x 16 / 125 = 512 MB). */
+#define SL_FIELD_ROW_BYTES 125
+#define SL_FIELD_MAX_BYTES 4e9
+
+/* Read the result in dir: deck.ini, and the whole result as sl_result_open
+ * checks it (the rules compare applies; "failed" and "interrupted" give the
+ * output times completed, "running" is refused); deck.ini must agree with
+ * summary.json (film, substrate, grid, the wall shear and liquid model,
+ * inner_tol: an edited deck.ini is refused naming both values).  Then load
+ * the surface with each output time's state (sl_field_set_state: the
+ * pressure p_Pa and, with [model] wall_shear, the liquid's shear traction;
+ * the thickness excess is h_m - delta_m - h0), write the field at every
  * output time (or at o->time_s) as CSV t_s,x_m,z_m,ux_m,uz_m (rows grouped by
  * time, then depth, then x; %.17g), and the PNG map (|u| in colour, arrows
- * (ux, uz)) of the time given, or of the last output time.  Each file is
- * written under a unique temporary name (mkstemp) next to it and renamed into
- * place when complete.  log (may be NULL) receives one line per file written.
- * Fails with SL_ERR_USAGE when dir is not a result (deck.ini or profiles.csv
- * missing or unreadable, profiles.csv not matching the deck's grid), the
- * substrate is rigid, or time_s is not an output time (the message lists
- * them); SL_ERR_DECK when deck.ini does not load; SL_ERR_SOLVER when the
- * implicit pressure of the nonlinear wall shear does not converge; SL_ERR_IO
- * when a file cannot be written or gnuplot fails (the CSV is then already in
- * place). */
+ * (ux, uz)) of the time given, or of the last output time, through the
+ * gnuplot module (sl_gnuplot.h: no name reaches gnuplot).  The CSV is written
+ * under a unique temporary name (mkstemp) next to it and renamed into place
+ * when complete; SIGXFSZ is ignored meanwhile, so a file size limit is a
+ * write error (EFBIG) and the temporary is removed.  log (may be NULL)
+ * receives one line per file written (control characters escaped).
+ * Fails with SL_ERR_USAGE before anything is written when -o (or the map
+ * next to it) is a directory, dir is not a whole result (sl_result_open's
+ * message), deck.ini disagrees with summary.json or profiles.csv with the
+ * deck's grid, the substrate is rigid, time_s is not an output time (the
+ * message lists them), or the CSV would exceed the size guard; SL_ERR_DECK
+ * when deck.ini does not load; SL_ERR_SOLVER when the implicit pressure of
+ * the nonlinear wall shear does not converge; SL_ERR_IO when a file cannot be
+ * written or gnuplot fails (the CSV is then already in place). */
 int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log);
 
 #endif

@@ -55,9 +55,11 @@
 #include "sl_deck.h"
 #include "sl_elastic.h"
 #include "sl_error.h"
-#include "sl_text.h"
+#include "sl_gnuplot.h"
 #include "sl_green.h"
 #include "sl_output.h"
+#include "sl_result.h"
+#include "sl_text.h"
 
 /* sinh t - t cosh t for 0 <= t < 1 by its series (the direct form loses
  * ~2/t^2 ulps to the cancellation). */
@@ -248,172 +250,16 @@ void sl_field_at_depth(sl_field *f, double z, double *ux, double *uz)
   sl_elastic_sin_series(f->E, f->cx, ux);
 }
 
-/* ------------------------------------------------- reading a result back */
-
-#define PROFILE_HEADER "t_s,x_m,h_m,delta_m,us_m,p_Pa"
-
-/* The surface state of every output time of a result. */
-typedef struct {
-  long n, ntimes, cap; /* cells; output times; capacity of t (times) */
-  double *t;           /* s, ntimes */
-  double *p;           /* Pa, ntimes * n, the rows of one time together */
-  double *Delta;       /* m, likewise: the thickness excess h_m - delta_m - h0 */
-} loads;
-
-static void loads_free(loads *l)
-{
-  free(l->t);
-  free(l->p);
-  free(l->Delta);
-  memset(l, 0, sizeof *l);
-}
+/* ------------------------------------------------- reading a result back
+ * sl_result_open reads and checks the whole result (the rules compare
+ * applies); what is left here is the deck's side: deck.ini agreeing with
+ * summary.json, profiles.csv on the deck's grid. */
 
 static int join(char *buf, size_t len, const char *dir, const char *name)
 {
   int k = snprintf(buf, len, "%s/%s", dir, name);
   if (k < 0 || (size_t)k >= len) SL_ERROR(SL_ERR_USAGE, "path too long: %s/%s", dir, name);
   return SL_OK;
-}
-
-/* Six comma-separated numbers and the end of the line; 0, or the 1-based
- * number of the first bad field. */
-static int parse_row(const char *s, double *v)
-{
-  for (int k = 0; k < 6; k++) {
-    char *end;
-    errno = 0;
-    v[k] = strtod(s, &end);
-    if (end == s || !isfinite(v[k])) return k + 1;
-    while (*end == ' ' || *end == '\t') end++;
-    if (k < 5 && *end != ',') return k + 1;
-    if (k == 5 && *end && *end != '\n' && *end != '\r') return 6;
-    s = end + 1;
-  }
-  return 0;
-}
-
-/* profiles.csv of dir, checked against grid g: whole profiles of g->n rows
- * at the cell centres, increasing times, the block separator
- * (SL_PROFILES_BLOCK_SEP, two empty lines) between two profiles and nowhere
- * else - or no empty line at all (softlevel 0.1.0). */
-static int read_loads(const char *dir, const sl_grid *g, double h0, loads *l)
-{
-  char path[4096];
-  SL_TRY(join(path, sizeof path, dir, "profiles.csv"));
-  memset(l, 0, sizeof *l);
-  FILE *f = fopen(path, "r");
-  if (!f)
-    SL_ERROR(SL_ERR_USAGE, "'%s' is not a result directory: cannot open %s: %s", dir, path,
-             strerror(errno));
-  long n = g->n, row = 0, ln = 1;
-  char *line = NULL;
-  size_t cap = 0;
-  ssize_t got = getline(&line, &cap, f);
-  int rc = SL_OK;
-  if (got < 0 || strncmp(line, PROFILE_HEADER, strlen(PROFILE_HEADER)) != 0 ||
-      strspn(line + strlen(PROFILE_HEADER), "\r\n") != strlen(line + strlen(PROFILE_HEADER))) {
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "%s:1: header is not \"%s\": not a softlevel result", path,
-                      PROFILE_HEADER);
-    goto done;
-  }
-  const long want_sep = (long)strlen(SL_PROFILES_BLOCK_SEP);
-  long blank = 0, sep = -1; /* sep: fixed at the first block boundary */
-  while ((got = getline(&line, &cap, f)) != -1) {
-    ln++;
-    if (line[got - 1] != '\n') {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "%s:%ld: the last line has no end of line: the file is truncated",
-                        path, ln);
-      goto done;
-    }
-    if (strspn(line, "\r\n") == (size_t)got) {
-      blank++;
-      continue;
-    }
-    if (row > 0 && row % n == 0 && sep < 0 && (blank == 0 || blank == want_sep)) sep = blank;
-    if (blank != (row > 0 && row % n == 0 ? sep : 0)) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "%s:%ld: %ld empty line%s before this row, but the file has %ld "
-                        "between two %ld-cell profiles and none elsewhere (cut, or not the "
-                        "deck's grid)",
-                        path, ln, blank, blank == 1 ? "" : "s", want_sep, n);
-      goto done;
-    }
-    blank = 0;
-    double v[6];
-    int bad = parse_row(line, v);
-    if (bad) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "%s:%ld: field %d is not a finite number followed by %s", path, ln,
-                        bad, bad < 6 ? "a comma" : "the end of the line");
-      goto done;
-    }
-    long i = row % n, b = row / n;
-    if (i == 0) {
-      if (b == l->cap) {
-        long c2 = l->cap ? 2 * l->cap : 8;
-        double *t2 = realloc(l->t, (size_t)c2 * sizeof *t2);
-        double *p2 = t2 ? realloc(l->p, (size_t)(c2 * n) * sizeof *p2) : NULL;
-        if (t2) l->t = t2;
-        if (p2) l->p = p2;
-        double *d2 = p2 ? realloc(l->Delta, (size_t)(c2 * n) * sizeof *d2) : NULL;
-        if (!d2) {
-          rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                            "out of memory reading %s (%ld output times)", path, c2);
-          goto done;
-        }
-        l->Delta = d2;
-        l->cap = c2;
-      }
-      if (b > 0 && !(v[0] > l->t[b - 1])) {
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                          "%s:%ld: output times are not increasing (%.17g s after %.17g s)",
-                          path, ln, v[0], l->t[b - 1]);
-        goto done;
-      }
-      l->t[b] = v[0];
-    } else if (v[0] != l->t[b]) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "%s:%ld: t_s = %.17g s inside the %ld-cell profile of t = %.17g s "
-                        "(the deck has %ld cells)",
-                        path, ln, v[0], n, l->t[b], n);
-      goto done;
-    }
-    if (fabs(v[1] - g->x[i]) > 1e-9 * g->dx) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "%s:%ld: x_m = %.17g m, but cell %ld of the deck's grid (deck.ini) is "
-                        "at %.17g m",
-                        path, ln, v[1], i, g->x[i]);
-      goto done;
-    }
-    l->p[b * n + i] = v[5];
-    l->Delta[b * n + i] = v[2] - v[3] - h0;
-    row++;
-  }
-  if (ferror(f)) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
-    goto done;
-  }
-  if (blank) {
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "%s:%ld: the file ends with an empty line: it was cut (truncated)", path,
-                      ln);
-    goto done;
-  }
-  if (row == 0 || row % n) {
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "%s: %ld data rows are not a whole number of %ld-cell profiles",
-                      path, row, n);
-    goto done;
-  }
-  l->n = n;
-  l->ntimes = row / n;
-done:
-  free(line);
-  fclose(f);
-  if (rc < 0) loads_free(l);
-  return rc;
 }
 
 /* ------------------------------------------------------- writing files */
@@ -472,12 +318,20 @@ static int sync_parent(const char *path)
  * any failure. */
 static int tmp_commit(atomic_file *o)
 {
-  int bad = ferror(o->f) || fflush(o->f) != 0 || fsync(fileno(o->f)) != 0;
+  /* a failed write leaves the stream in error and errno at its cause
+   * (ENOSPC, EFBIG: SIGXFSZ is ignored while the field is written), which
+   * the fflush of the rest repeats */
+  int bad = ferror(o->f);
+  bad |= fflush(o->f) != 0 || fsync(fileno(o->f)) != 0;
+  int err = errno;
   bad |= fclose(o->f) != 0;
   o->f = NULL;
   if (bad) {
     unlink(o->tmp);
-    SL_ERROR(SL_ERR_IO, "cannot write '%s' (disk full?); '%s' left as it was", o->tmp, o->fin);
+    char st[SL_TEXT_CAP(4200)], sf[SL_TEXT_CAP(4096)];
+    SL_ERROR(SL_ERR_IO, "cannot write '%s': %s; removed, '%s' left as it was",
+             sl_text_printable(st, sizeof st, o->tmp), err ? strerror(err) : "write error",
+             sl_text_printable(sf, sizeof sf, o->fin));
   }
   if (rename(o->tmp, o->fin) != 0) {
     int err = errno;
@@ -501,6 +355,8 @@ static void put_row(FILE *f, const double *v, int k)
 
 
 /* The map of one time: ux, uz (m) on nz + 1 depths x n cells, into png. */
+/* The map of one time: ux, uz (m) on nz + 1 depths x n cells, into png,
+ * through the gnuplot module (no name of ours reaches gnuplot). */
 static int write_png(const char *png, const sl_grid *g, double s0, double t, long nz,
                      const double *ux, const double *uz, const sl_params *p)
 {
@@ -526,98 +382,44 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
   double sx = umax > 0 ? wx / (25.0 * umax) : 0.0, sz = sx * wz / wx * aspect;
   long ix = (ib - ia) / 36 + 1, iz = nz / 8 + 1;
 
-  char datname[4200];
-  atomic_file dat, img;
-  memset(&dat, 0, sizeof dat);
-  memset(&img, 0, sizeof img);
-  SL_TRY(tmp_open(&img, png));
-  int k = snprintf(datname, sizeof datname, "%s.dat", img.tmp);
-  int rc = (k < 0 || (size_t)k >= sizeof datname)
-               ? sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "path too long: %s", png)
-               : tmp_open(&dat, datname);
+  sl_gnuplot *gp = NULL;
+  FILE *dat = NULL;
+  char data[16];
+  SL_TRY(sl_gnuplot_open(&gp, png, 1300, 520));
+  int rc = sl_gnuplot_data(gp, &dat, data);
   if (rc < 0) {
-    tmp_abandon(&img);
+    sl_gnuplot_destroy(&gp);
     return rc;
   }
   /* x (um), -z (um), |u| (nm), arrow dx, dy (um); one block per depth */
   for (long j = 0; j <= nz; j++) {
     for (long i = ia; i <= ib; i++) {
       double a = ux[j * n + i], b = uz[j * n + i];
-      fprintf(dat.f, "%.9g %.9g %.9g %.9g %.9g\n", g->x[i] * 1e6, -(double)j * s0 / nz * 1e6,
+      fprintf(dat, "%.9g %.9g %.9g %.9g %.9g\n", g->x[i] * 1e6, -(double)j * s0 / nz * 1e6,
               hypot(a, b) * 1e9, a * sx, b * sz);
     }
-    fputc('\n', dat.f);
+    fputc('\n', dat);
   }
-  int bad = ferror(dat.f) || fclose(dat.f) != 0;
-  dat.f = NULL;
-  fclose(img.f); /* gnuplot writes it */
-  img.f = NULL;
-  if (bad) {
-    unlink(dat.tmp);
-    unlink(img.tmp);
-    SL_ERROR(SL_ERR_IO, "cannot write the plot data '%s'", dat.tmp);
-  }
-  /* a gnuplot that is missing or dies closes the pipe: that must be a
-   * write error here, not a SIGPIPE that kills softlevel */
-  struct sigaction ign, old_pipe;
-  memset(&ign, 0, sizeof ign);
-  ign.sa_handler = SIG_IGN;
-  sigemptyset(&ign.sa_mask);
-  sigaction(SIGPIPE, &ign, &old_pipe);
-  FILE *gp = popen("gnuplot", "w");
-  if (!gp) {
-    sigaction(SIGPIPE, &old_pipe, NULL);
-    unlink(dat.tmp);
-    unlink(img.tmp);
-    SL_ERROR(SL_ERR_IO, "cannot start gnuplot: %s", strerror(errno));
-  }
-  fprintf(gp, "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-              "  set terminal pngcairo size 1300,520 font ',11'\n"
-              "} else {\n  set terminal png size 1300,520\n}\n");
-  fputs("set output ", gp);
-  sl_text_gnuplot_quoted(gp, img.tmp);
-  fprintf(gp, "\nset title \"displacement in the elastic layer at t = %g s "
-              "(mu = %g kPa, s0 = %g um): colour |u|, arrows (ux, uz) in true direction, "
-              "longest %.3g nm\" noenhanced\n",
+  FILE *f = sl_gnuplot_script(gp);
+  fprintf(f, "set title \"displacement in the elastic layer at t = %g s "
+             "(mu = %g kPa, s0 = %g um): colour |u|, arrows (ux, uz) in true direction, "
+             "longest %.3g nm\" noenhanced\n",
           t, p->mu * 1e-3, s0 * 1e6, umax * 1e9);
-  fprintf(gp, "set xlabel 'x (um)'\nset ylabel 'height above the wafer - s0 = -z (um)'\n"
-              "set cblabel '|u| (nm)'\nset xrange [%.9g:%.9g]\nset yrange [%.9g:0]\n"
-              "set palette rgb 33,13,10\nunset key\n",
+  fprintf(f, "set xlabel 'x (um)'\nset ylabel 'height above the wafer - s0 = -z (um)'\n"
+             "set cblabel '|u| (nm)'\nset xrange [%.9g:%.9g]\nset yrange [%.9g:0]\n"
+             "set palette rgb 33,13,10\nunset key\n",
           g->x[ia] * 1e6, g->x[ib] * 1e6, -wz);
-  fputs("plot ", gp);
-  sl_text_gnuplot_quoted(gp, dat.tmp);
-  fprintf(gp, " using 1:2:3 with image, '' every %ld:%ld using 1:2:4:5 with vectors "
-              "head filled size screen 0.006,20 lc rgb 'white' lw 1.2\n",
-          ix, iz);
-  fflush(gp);
-  int st = pclose(gp);
-  sigaction(SIGPIPE, &old_pipe, NULL);
-  unlink(dat.tmp);
-  struct stat sb;
-  if (st != 0 || stat(img.tmp, &sb) != 0 || sb.st_size == 0) {
-    unlink(img.tmp);
-    SL_ERROR(SL_ERR_IO, "gnuplot failed (status %d) drawing '%s'; is gnuplot installed?", st,
-             png);
-  }
-  /* make the image durable, then rename it into place */
-  int fd = open(img.tmp, O_RDONLY);
-  if (fd < 0 || fsync(fd) != 0) {
-    if (fd >= 0) close(fd);
-    unlink(img.tmp);
-    SL_ERROR(SL_ERR_IO, "cannot fsync '%s'", img.tmp);
-  }
-  close(fd);
-  if (rename(img.tmp, png) != 0) {
-    int err = errno;
-    unlink(img.tmp);
-    SL_ERROR(SL_ERR_IO, "cannot rename '%s' to '%s': %s", img.tmp, png, strerror(err));
-  }
-  return sync_parent(png);
+  fprintf(f, "plot '%s' using 1:2:3 with image, '' every %ld:%ld using 1:2:4:5 with vectors "
+             "head filled size screen 0.006,20 lc rgb 'white' lw 1.2\n",
+          data, ix, iz);
+  rc = sl_gnuplot_draw(gp);
+  sl_gnuplot_destroy(&gp);
+  return rc;
 }
 
 /* ------------------------------------------------------------ the command */
 
-/* *linear = 1 when dir/summary.json says the result was written by
+/* *linear = 1 when summary.json says the result was written by
  * `softlevel linear` ("command": "linear"), 0 for `run`.  Only a wall shear
  * asks: the linear solution loads the surface with x(lambda h0) P (linear.c,
  * docs/model.md §13), a run with x(sigma_m h0) P (sigma_m - lambda_m is
@@ -625,30 +427,90 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
  * ux(z = 0) by 3e-2 max|delta| at t = 100 s); and with wall_shear =
  * nonlinear the linear solution is the linearisation, tau = -h0 dp/dx,
  * while a run's surface carries tau = -(h0 + Delta) dp/dx. */
-static int made_by_linear(const char *dir, int *linear)
+static int made_by_linear(const sl_result *res, int *linear)
 {
-  char path[4096];
-  SL_TRY(join(path, sizeof path, dir, "summary.json"));
-  FILE *f = fopen(path, "rb");
-  if (!f)
-    SL_ERROR(SL_ERR_USAGE, "'%s' has a [model] wall_shear but no readable %s (%s): it is "
-             "needed to tell a run from a linear solution, which load the surface "
-             "differently", dir, path, strerror(errno));
-  static char text[1 << 16]; /* summary.json is a few kB */
-  size_t len = fread(text, 1, sizeof text - 1, f);
-  int bad = ferror(f) || len == sizeof text - 1;
-  fclose(f);
-  text[len] = '\0';
-  cJSON *root = bad ? NULL : cJSON_Parse(text);
-  const cJSON *cmd = root ? cJSON_GetObjectItemCaseSensitive(root, "command") : NULL;
-  int known = cJSON_IsString(cmd) && (!strcmp(cmd->valuestring, "run") ||
-                                      !strcmp(cmd->valuestring, "linear"));
-  if (known) *linear = !strcmp(cmd->valuestring, "linear");
-  cJSON_Delete(root);
+  const char *cmd = sl_result_string(res, "command");
+  int known = cmd && (!strcmp(cmd, "run") || !strcmp(cmd, "linear"));
   if (!known)
-    SL_ERROR(SL_ERR_USAGE, "%s: no \"command\": \"run\" or \"linear\" (not a softlevel "
-             "result, or cut): with a [model] wall_shear the field needs to know which "
-             "command wrote the result", path);
+    SL_ERROR(SL_ERR_USAGE, "%s/summary.json: no \"command\": \"run\" or \"linear\" (not a "
+             "softlevel result, or cut): with a [model] wall_shear the field needs to know "
+             "which command wrote the result", res->dir);
+  *linear = !strcmp(cmd, "linear");
+  return SL_OK;
+}
+
+/* deck.ini is the run's deck: every parameter the field uses as summary.json
+ * recorded it (an edited deck.ini would give another layer's field). */
+static int deck_matches_summary(const sl_result *res, const sl_params *p)
+{
+  const struct {
+    const char *key, *deck;
+    double v;
+  } num[] = {{"h1_m", "[film] h1", p->h1},
+             {"h2_m", "[film] h2", p->h2},
+             {"gamma_N_per_m", "[film] gamma", p->gamma},
+             {"eta_Pa_s", "[film] eta", p->eta},
+             {"mu_Pa", "[substrate] mu", p->mu},
+             {"s0_m", "[substrate] s0", p->s0},
+             {"inner_tol", "[solver] inner_tol", p->inner_tol}};
+  for (size_t k = 0; k < sizeof num / sizeof num[0]; k++) {
+    double s = sl_result_parameter(res, num[k].key);
+    if (!isfinite(s) || !isfinite(num[k].v)) continue; /* absent (older results), or rigid */
+    if (!(fabs(s - num[k].v) <= 1e-12 * fmax(fabs(s), fabs(num[k].v))))
+      SL_ERROR(SL_ERR_USAGE, "%s/deck.ini and %s/summary.json disagree: %s = %.17g in "
+               "deck.ini, parameters.%s = %.17g in summary.json (deck.ini edited after the "
+               "run?): the field would not be this result's",
+               res->dir, res->dir, num[k].deck, num[k].v, num[k].key, s);
+  }
+  const cJSON *grid = cJSON_GetObjectItemCaseSensitive(res->summary, "grid");
+  const struct {
+    const char *key, *deck;
+    double v;
+  } gr[] = {{"cells", "[grid] cells", (double)p->cells},
+            {"xmin_m", "[grid] xmin", p->xmin},
+            {"xmax_m", "[grid] xmax", p->xmax}};
+  for (size_t k = 0; k < sizeof gr / sizeof gr[0]; k++) {
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(grid, gr[k].key);
+    if (!cJSON_IsNumber(v)) continue;
+    double s = v->valuedouble;
+    if (!(fabs(s - gr[k].v) <= 1e-12 * fmax(fabs(s), fabs(gr[k].v))))
+      SL_ERROR(SL_ERR_USAGE, "%s/deck.ini and %s/summary.json disagree: %s = %.17g in "
+               "deck.ini, grid.%s = %.17g in summary.json (deck.ini edited after the run?): "
+               "the field would not be this result's",
+               res->dir, res->dir, gr[k].deck, gr[k].v, gr[k].key, s);
+  }
+  const struct {
+    const char *key, *section, *name;
+    int v;
+  } ch[] = {{"substrate", "substrate", "type", (int)p->substrate},
+            {"liquid", "model", "liquid", (int)p->liquid},
+            {"wall_shear", "model", "wall_shear", (int)p->wall_shear}};
+  const cJSON *par = cJSON_GetObjectItemCaseSensitive(res->summary, "parameters");
+  for (size_t k = 0; k < sizeof ch / sizeof ch[0]; k++) {
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(par, ch[k].key);
+    const char *deck = sl_deck_choice_name(ch[k].section, ch[k].name, ch[k].v);
+    if (!cJSON_IsString(v) || !deck) continue;
+    if (strcmp(v->valuestring, deck))
+      SL_ERROR(SL_ERR_USAGE, "%s/deck.ini and %s/summary.json disagree: [%s] %s = %s in "
+               "deck.ini, parameters.%s = \"%s\" in summary.json (deck.ini edited after the "
+               "run?): the field would not be this result's",
+               res->dir, res->dir, ch[k].section, ch[k].name, deck, ch[k].key, v->valuestring);
+  }
+  return SL_OK;
+}
+
+/* A file name for -o: not a directory (refused before anything is written). */
+static int check_file_target(const char *path)
+{
+  struct stat st;
+  size_t n = strlen(path);
+  if (n == 0 || path[n - 1] == '/' || (stat(path, &st) == 0 && S_ISDIR(st.st_mode))) {
+    char sp[SL_TEXT_CAP(512)], cut[512];
+    snprintf(cut, sizeof cut, "%s", path);
+    SL_ERROR(SL_ERR_USAGE, "-o '%s' is a directory: the field needs a file name (e.g. "
+             "'%s%sfield.csv')", sl_text_printable(sp, sizeof sp, cut), sp,
+             n && path[n - 1] == '/' ? "" : "/");
+  }
   return SL_OK;
 }
 
@@ -656,18 +518,11 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
 {
   if (!dir || !o || o->nz < 1) SL_ERROR(SL_ERR_USAGE, "field: needs DIR and --nz >= 1");
   char path[4096], csv[4096], png[4200];
+  char shown[SL_TEXT_CAP(4200)];
   struct stat sb;
   if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
-    SL_ERROR(SL_ERR_USAGE, "'%s' is not a result directory: no such directory", dir);
-  SL_TRY(join(path, sizeof path, dir, "deck.ini"));
-  if (access(path, R_OK) != 0)
-    SL_ERROR(SL_ERR_USAGE, "'%s' is not a result directory: no readable deck.ini (%s)", dir,
-             strerror(errno));
-  static sl_params p; /* large (the output list): not on the stack */
-  SL_TRY(sl_deck_load(path, &p));
-  if (p.substrate == SL_SUBSTRATE_RIGID)
-    SL_ERROR(SL_ERR_USAGE, "%s: the substrate is rigid: there is no displacement field to "
-             "compute", path);
+    SL_ERROR(SL_ERR_USAGE, "'%s' is not a result directory: no such directory",
+             sl_text_printable(shown, sizeof shown, dir));
   if (o->csv_path)
     snprintf(csv, sizeof csv, "%s", o->csv_path);
   else
@@ -677,15 +532,19 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
     snprintf(png, sizeof png, "%.*s.png", (int)(lc - 4), csv);
   else
     snprintf(png, sizeof png, "%s.png", csv);
+  /* the targets first: nothing is read or written for a name that cannot be one */
+  SL_TRY(check_file_target(csv));
+  if (o->png) SL_TRY(sl_gnuplot_check_target(png, "the map"));
 
-  /* the wall shear that loaded the surface: with liquid = stokes the key has
-   * no effect (the Stokes kernels hold the liquid's traction, which the
-   * field is not given: pressure only, docs/model.md §4); a linear solution
-   * loads it as linear.c does */
-  int modal = 0;
-  if (p.liquid == SL_LIQUID_STOKES) p.wall_shear = SL_WALL_SHEAR_OFF;
-  if (p.wall_shear != SL_WALL_SHEAR_OFF) SL_TRY(made_by_linear(dir, &modal));
-  if (modal) p.wall_shear = SL_WALL_SHEAR_LINEAR;
+  SL_TRY(join(path, sizeof path, dir, "deck.ini"));
+  if (access(path, R_OK) != 0)
+    SL_ERROR(SL_ERR_USAGE, "'%s' is not a result directory: no readable deck.ini (%s)",
+             sl_text_printable(shown, sizeof shown, dir), strerror(errno));
+  static sl_params p; /* large (the output list): not on the stack */
+  SL_TRY(sl_deck_load(path, &p));
+  if (p.substrate == SL_SUBSTRATE_RIGID)
+    SL_ERROR(SL_ERR_USAGE, "%s: the substrate is rigid: there is no displacement field to "
+             "compute", path);
 
   /* never replace the result itself (-o DIR/profiles.csv) */
   static const char *const own[] = {"profiles.csv", "series.csv", "summary.json", "deck.ini"};
@@ -698,70 +557,126 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
       SL_ERROR(SL_ERR_USAGE, "-o %s would replace the result's own %s", csv, path);
   }
 
+  /* the whole result, by the rules compare applies (a status "failed" or
+   * "interrupted" gives the field of the output times it completed) */
+  sl_result *res = NULL;
+  SL_TRY(sl_result_open(&res, dir, SL_RESULT_ALLOW_INCOMPLETE | SL_RESULT_PRESSURE));
   sl_grid *g = NULL;
   sl_field *F = NULL;
-  loads L = {0};
-  double *ux = NULL, *uz = NULL;
+  double *ux = NULL, *uz = NULL, *Delta = NULL;
   atomic_file out;
   memset(&out, 0, sizeof out);
-  int rc = sl_grid_create(&g, p.cells, p.xmin, p.xmax);
-  if (rc >= 0) rc = read_loads(dir, g, sl_params_h0(&p), &L);
+  struct sigaction ign, old_xfsz;
+  int xfsz_set = 0;
+  int rc = deck_matches_summary(res, &p);
   if (rc < 0) goto cleanup;
-  long first = 0, last = L.ntimes - 1;
+
+  /* the wall shear that loaded the surface: with liquid = stokes the key has
+   * no effect (the Stokes kernels hold the liquid's traction, which the
+   * field is not given: pressure only, docs/model.md §4); a linear solution
+   * loads it as linear.c does */
+  int modal = 0;
+  if (p.liquid == SL_LIQUID_STOKES) p.wall_shear = SL_WALL_SHEAR_OFF;
+  if (p.wall_shear != SL_WALL_SHEAR_OFF && (rc = made_by_linear(res, &modal)) < 0) goto cleanup;
+  if (modal) p.wall_shear = SL_WALL_SHEAR_LINEAR;
+
+  if ((rc = sl_grid_create(&g, p.cells, p.xmin, p.xmax)) < 0) goto cleanup;
+  long n = g->n;
+  /* profiles.csv on the deck's grid (summary.json's cells agree with the
+   * deck, and the file with summary.json) */
+  for (long i = 0; i < n; i++)
+    if (fabs(res->x[i] - g->x[i]) > 1e-9 * g->dx) {
+      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                        "%s/profiles.csv:%ld: x_m = %.17g m, but cell %ld of the deck's grid "
+                        "(deck.ini) is at %.17g m",
+                        dir, i + 2, res->x[i], i, g->x[i]);
+      goto cleanup;
+    }
+  long ntimes = res->ntimes;
+  long first = 0, last = ntimes - 1;
   if (o->has_time) {
     long k = 0;
-    while (k < L.ntimes && !(fabs(L.t[k] - o->time_s) <=
-                             1e-9 * fmax(fabs(L.t[k]), fabs(o->time_s))))
+    while (k < ntimes && !(fabs(res->t[k * n] - o->time_s) <=
+                           1e-9 * fmax(fabs(res->t[k * n]), fabs(o->time_s))))
       k++;
-    if (k == L.ntimes) {
+    if (k == ntimes) {
       char list[1024];
       int len = 0;
-      for (long j = 0; j < L.ntimes && len < 900; j++)
-        len += snprintf(list + len, sizeof list - (size_t)len, "%s%.9g", j ? ", " : "", L.t[j]);
+      for (long j = 0; j < ntimes && len < 900; j++)
+        len += snprintf(list + len, sizeof list - (size_t)len, "%s%.9g", j ? ", " : "",
+                        res->t[j * n]);
       rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                         "--time %.9g s is not an output time of '%s'; it has %s s%s",
-                        o->time_s, dir, list, len >= 900 ? ", ..." : "");
+                        o->time_s, sl_text_printable(shown, sizeof shown, dir), list,
+                        len >= 900 ? ", ..." : "");
       goto cleanup;
     }
     first = last = k;
   }
-  long n = g->n, nz = o->nz;
+  long nz = o->nz;
+  /* the size guard: every row at most SL_FIELD_ROW_BYTES */
+  double rows = (double)(last - first + 1) * (double)(nz + 1) * (double)n;
+  double bytes = rows * SL_FIELD_ROW_BYTES;
+  if (bytes > SL_FIELD_MAX_BYTES) {
+    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
+                      "the field would be about %.3g GB (%ld output time%s x %ld depths x %ld "
+                      "cells = %.4g rows of up to %d bytes), over the limit of %.3g GB: choose "
+                      "a smaller --nz or one --time",
+                      bytes * 1e-9, last - first + 1, last > first ? "s" : "", nz + 1, n, rows,
+                      SL_FIELD_ROW_BYTES, SL_FIELD_MAX_BYTES * 1e-9);
+    goto cleanup;
+  }
   ux = malloc((size_t)((nz + 1) * n) * sizeof *ux);
   uz = malloc((size_t)((nz + 1) * n) * sizeof *uz);
-  if (!ux || !uz) {
+  Delta = malloc((size_t)n * sizeof *Delta);
+  if (!ux || !uz || !Delta) {
     rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
                       "out of memory for the field (%ld depths x %ld cells)", nz + 1, n);
     goto cleanup;
   }
   if ((rc = sl_field_create(&F, &p, g)) < 0) goto cleanup;
   F->modal = modal;
+  /* a file over the size limit (ulimit -f) must be a write error, EFBIG,
+   * that removes the temporary file, not a SIGXFSZ that kills softlevel */
+  memset(&ign, 0, sizeof ign);
+  ign.sa_handler = SIG_IGN;
+  sigemptyset(&ign.sa_mask);
+  xfsz_set = sigaction(SIGXFSZ, &ign, &old_xfsz) == 0;
   if ((rc = tmp_open(&out, csv)) < 0) goto cleanup;
   fputs("t_s,x_m,z_m,ux_m,uz_m\n", out.f);
-  for (long b = first; b <= last; b++) {
-    if ((rc = sl_field_set_state(F, L.Delta + b * n, L.p + b * n)) < 0) goto cleanup;
-    for (long j = 0; j <= nz; j++) {
+  double h0 = sl_params_h0(&p);
+  for (long b = first; b <= last && !ferror(out.f); b++) {
+    /* the thickness excess h_m - delta_m - h0 */
+    for (long i = 0; i < n; i++) Delta[i] = res->h[b * n + i] - res->d[b * n + i] - h0;
+    if ((rc = sl_field_set_state(F, Delta, res->p + b * n)) < 0) goto cleanup;
+    for (long j = 0; j <= nz && !ferror(out.f); j++) {
       double z = j == nz ? p.s0 : (double)j * p.s0 / (double)nz;
       sl_field_at_depth(F, z, ux + j * n, uz + j * n);
       for (long i = 0; i < n; i++) {
-        double v[5] = {L.t[b], g->x[i], z, ux[j * n + i], uz[j * n + i]};
+        double v[5] = {res->t[b * n], g->x[i], z, ux[j * n + i], uz[j * n + i]};
         put_row(out.f, v, 5);
       }
     }
   }
   if ((rc = tmp_commit(&out)) < 0) goto cleanup;
-  if (log) fprintf(log, "wrote %s (%ld output times, %ld depths, %ld cells)\n", csv,
-                   last - first + 1, nz + 1, n);
+  if (log)
+    fprintf(log, "wrote %s (%ld output times, %ld depths, %ld cells)\n",
+            sl_text_printable(shown, sizeof shown, csv), last - first + 1, nz + 1, n);
   if (o->png) {
     /* ux, uz still hold the last time written */
-    rc = write_png(png, g, p.s0, L.t[last], nz, ux, uz, &p);
-    if (rc >= 0 && log) fprintf(log, "wrote %s (t = %g s)\n", png, L.t[last]);
+    rc = write_png(png, g, p.s0, res->t[last * n], nz, ux, uz, &p);
+    if (rc >= 0 && log)
+      fprintf(log, "wrote %s (t = %g s)\n", sl_text_printable(shown, sizeof shown, png),
+              res->t[last * n]);
   }
 cleanup:
   if (out.f) tmp_abandon(&out);
+  if (xfsz_set) sigaction(SIGXFSZ, &old_xfsz, NULL);
   free(ux);
   free(uz);
+  free(Delta);
   sl_field_destroy(&F);
-  loads_free(&L);
   sl_grid_destroy(&g);
+  sl_result_close(&res);
   return rc;
 }

@@ -152,10 +152,15 @@ static const struct {
      "             times to 1e-9 relative, the message lists them)\n"
      "  --nz N     N depth intervals, N + 1 depths (default 32)\n"
      "  -o FILE    the CSV path (default DIR/field.csv); the PNG is FILE with .png\n"
-     "  --no-png   no map (gnuplot not needed)\n",
+     "  --no-png   no map (gnuplot not needed)\n\n"
+     "DIR must be a whole result, as compare checks one (a failed or interrupted\n"
+     "run gives the output times it completed), with the deck.ini of its\n"
+     "summary.json. The CSV is refused up front when it would exceed 4 GB\n"
+     "(output times x (N + 1) x cells rows of up to 125 bytes).\n",
      "exit status: 0 done, 1 a file could not be written or gnuplot failed,\n"
-     "             2 bad command line, DIR not a result, a rigid substrate, or T\n"
-     "             not an output time, 3 the wall shear's implicit pressure did not\n"
+     "             2 bad command line, DIR not a whole result, a deck.ini edited\n"
+     "             since the run, -o a directory, a rigid substrate, T not an output\n"
+     "             time, or over 4 GB, 3 the wall shear's implicit pressure did not\n"
      "             converge\n"},
     {"plot", "softlevel plot DIR [DIR ...] [-o FILE.png]",
      "One PNG of six panels (README: Pictures): h and delta at the output times, the\n"
@@ -164,7 +169,8 @@ static const struct {
      "DIRs are overlaid, a colour each, their names in the legends. Drawn by gnuplot.\n\n"
      "  -o FILE.png  the picture (default: the first DIR's plot.png)\n",
      "exit status: 0 done, 1 gnuplot missing or failed, or the file could not be\n"
-     "             written, 2 bad command line or a DIR that is not a whole result\n"},
+     "             written, 2 bad command line, -o a directory, or a DIR that is not a\n"
+     "             whole result (as compare checks one)\n"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])

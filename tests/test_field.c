@@ -18,7 +18,12 @@
  *     shear (no files); a linear solution is loaded as linear.c loads it;
  *   - `softlevel field` refuses (exit 2) what is not a result, a --time that
  *     is not an output time, a rigid substrate and a wall-shear result
- *     without summary.json's command, and leaves no temporary file.
+ *     without summary.json's command, and leaves no temporary file;
+ *   - issue 21: names gnuplot would run or whose line breaks would end its
+ *     command are drawn with nothing run and printed escaped; a cut result
+ *     and a "running" one are refused with compare's very message; an edited
+ *     deck.ini, the size guard, a file size limit (EFBIG, not SIGXFSZ) and an
+ *     -o that is a directory are refused, nothing left behind.
  *
  * Run from the repository root after `make` (bin/softlevel, or $SOFTLEVEL_BIN).
  */
@@ -511,12 +516,13 @@ Test(field, refuses_what_it_cannot_compute)
                   d, res, d, bin(), d),
                2);
   msg = slurp_text(path);
-  cr_assert(strstr(msg, "profiles.csv"), "message: %s", msg);
+  cr_assert(strstr(msg, "not a result directory") && strstr(msg, "summary.json"), "message: %s",
+            msg);
   free(msg);
   /* a profiles.csv cut inside a profile */
-  cr_assert_eq(sh(d, "mkdir -p %s/cut && cp %s/deck.ini %s/cut/ && head -n 200 %s/profiles.csv "
-                  "> %s/cut/profiles.csv && %s field %s/cut",
-                  d, res, d, res, d, bin(), d),
+  cr_assert_eq(sh(d, "mkdir -p %s/cut && cp %s/deck.ini %s/summary.json %s/series.csv %s/cut/ && "
+                  "head -n 200 %s/profiles.csv > %s/cut/profiles.csv && %s field %s/cut",
+                  d, res, res, res, d, res, d, bin(), d),
                2);
   /* cut just after a block separator (1 header + 128 rows + 2 empty lines),
    * a separator of one empty line, and one inside a profile */
@@ -539,9 +545,9 @@ Test(field, refuses_what_it_cannot_compute)
   cr_assert(strstr(msg, "profiles.csv:52: 1 empty line before this row"), "message: %s", msg);
   free(msg);
   /* and a file of softlevel 0.1.0 (no empty lines) is read */
-  cr_assert_eq(sh(d, "cp %s/summary.json %s/series.csv %s/cut/ && grep -v '^$' %s/profiles.csv > "
+  cr_assert_eq(sh(d, "grep -v '^$' %s/profiles.csv > "
                   "%s/cut/profiles.csv && %s field %s/cut --no-png -o %s/old.csv",
-                  res, res, d, res, d, bin(), d, d),
+                  res, d, bin(), d, d),
                0);
 
   /* --time that is not an output time: the message lists them */
@@ -587,8 +593,9 @@ Test(field, refuses_what_it_cannot_compute)
   remove_tree(d);
 
   /* a run with the wall shear is computed (its tangential load fed: the
-   * surface_and_wafer tests), but needs summary.json to know which command
-   * wrote it; without one, or without its "command", it is refused */
+   * surface_and_wafer tests), but needs summary.json's "command" to know
+   * which command wrote it; without summary.json (not a result, like any
+   * other), or without its "command", it is refused */
   d = make_run("mu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = linear");
   snprintf(res, sizeof res, "%s/res", d);
   snprintf(path, sizeof path, "%s/out.txt", d);
@@ -598,12 +605,13 @@ Test(field, refuses_what_it_cannot_compute)
   free(msg);
   snprintf(csvp, sizeof csvp, "%s/field.csv", res);
   cr_assert_eq(unlink(csvp), 0);
-  cr_assert_eq(sh(d, "mkdir -p %s/nosum && cp %s/deck.ini %s/profiles.csv %s/nosum/ && "
-                  "%s field %s/nosum",
-                  d, res, res, d, bin(), d),
+  cr_assert_eq(sh(d, "mkdir -p %s/nosum && cp %s/deck.ini %s/profiles.csv %s/series.csv "
+                  "%s/nosum/ && %s field %s/nosum",
+                  d, res, res, res, d, bin(), d),
                2);
   msg = slurp_text(path);
-  cr_assert(strstr(msg, "summary.json") && strstr(msg, "wall_shear"), "message: %s", msg);
+  cr_assert(strstr(msg, "not a result directory") && strstr(msg, "summary.json"), "message: %s",
+            msg);
   free(msg);
   cr_assert_eq(sh(d, "grep -v '\"command\"' %s/summary.json > %s/nosum/summary.json && "
                   "%s field %s/nosum",
@@ -612,9 +620,9 @@ Test(field, refuses_what_it_cannot_compute)
   msg = slurp_text(path);
   cr_assert(strstr(msg, "no \"command\""), "message: %s", msg);
   free(msg);
-  const char *ok3[] = {"deck.ini", "profiles.csv", "summary.json"};
+  const char *ok3[] = {"deck.ini", "profiles.csv", "series.csv", "summary.json"};
   snprintf(path, sizeof path, "%s/nosum", d);
-  cr_assert_eq(strays(path, ok3, 3), 0, "a refusal left a file");
+  cr_assert_eq(strays(path, ok3, 4), 0, "a refusal left a file");
   cr_assert_eq(strays(res, ok, 4), 0, "a refusal left a file");
   remove_tree(d);
 }
@@ -790,4 +798,136 @@ Test(field, set_state_is_the_operator_surface)
   cr_assert_eq(sl_field_set_state(F, NULL, pr), SL_ERR_INVALID);
   sl_field_destroy(&F);
   sl_grid_destroy(&g);
+}
+
+/* ------------------------------------------------------ issue 21 */
+
+/* No file X anywhere below d and no private directory of the gnuplot
+ * module left. */
+static void expect_nothing_ran(const char *d, const char *what)
+{
+  cr_expect_eq(sh(d, "test -z \"$(find '%s' -name X)\"", d), 0, "%s ran a command: X exists",
+               what);
+  cr_expect_eq(sh(d, "test -z \"$(find '%s' -name '.softlevel-gnuplot-*')\"", d), 0,
+               "%s left its gnuplot directory", what);
+}
+
+/* Item 1: a result directory named as a gnuplot command ('<' runs it) and
+ * one whose name holds line breaks around a gnuplot command: the field and
+ * its map are drawn, nothing runs; item 17: what field prints shows the
+ * line breaks escaped. */
+Test(field, hostile_names_are_drawn_and_nothing_runs, .timeout = 120)
+{
+  char *d = make_run("type = elastic\nmu = 25 kPa\ns0 = 2 um");
+  char abs[4200], path[4400];
+  cr_assert(realpath(bin(), abs), "no %s", bin());
+  cr_assert_eq(sh(d, "cd %s && cp -r res '<touch X;true x' && %s field '<touch X;true x' --nz 4",
+                  d, abs),
+               0, "field '<touch X;true x' failed");
+  snprintf(path, sizeof path, "%s/<touch X;true x/field.png", d);
+  char *png = slurp_text(path);
+  cr_expect(!strncmp(png + 1, "PNG", 3), "no map %s", path);
+  free(png);
+  expect_nothing_ran(d, "field '<touch X;true x'");
+  cr_assert_eq(sh(d, "cd %s && n=$(printf 'a\\nsystem(\"touch X\")\\nb') && cp -r res \"$n\" && "
+                  "%s field \"$n\" --nz 4",
+                  d, abs),
+               0, "field on a name with line breaks failed");
+  snprintf(path, sizeof path, "%s/out.txt", d);
+  char *msg = slurp_text(path);
+  cr_expect(strstr(msg, "wrote a\\x0Asystem(\"touch X\")\\x0Ab/field.csv (") &&
+                strstr(msg, "wrote a\\x0Asystem(\"touch X\")\\x0Ab/field.png ("),
+            "stdout: %s", msg);
+  free(msg);
+  snprintf(path, sizeof path, "%s/a\nsystem(\"touch X\")\nb/field.png", d);
+  png = slurp_text(path);
+  cr_expect(!strncmp(png + 1, "PNG", 3), "no map %s", path);
+  free(png);
+  expect_nothing_ran(d, "field on a\\nsystem(\"touch X\")\\nb");
+  remove_tree(d);
+}
+
+/* The stderr of the last sh() (out.txt), its "softlevel: " line. */
+static char *message(const char *d)
+{
+  char path[4300];
+  snprintf(path, sizeof path, "%s/out.txt", d);
+  return slurp_text(path);
+}
+
+/* Item 11: what compare refuses, field refuses with the same message and
+ * exit status (a profiles.csv cut at a block boundary, status "running"); an
+ * edited deck.ini; the size guard; a file size limit (no SIGXFSZ death, no
+ * temporary left); -o a directory refused before anything is written. */
+Test(field, refuses_as_compare_does_and_before_writing, .timeout = 120)
+{
+  char *d = make_run("type = elastic\nmu = 25 kPa\ns0 = 2 um");
+  char res[4200], cut[4300];
+  snprintf(res, sizeof res, "%s/res", d);
+  snprintf(cut, sizeof cut, "%s/cut", d);
+  const char *ok[] = {"deck.ini", "profiles.csv", "series.csv", "summary.json"};
+  /* cut at a block boundary: 2 of the 3 profiles whole, the file ending
+   * with the second one's last row */
+  cr_assert_eq(sh(d, "cp -r %s %s && head -n %d %s/profiles.csv > %s/profiles.csv && true", res,
+                  cut, 1 + 2 * 128 + 2, res, cut),
+               0);
+  const char *faults[] = {"cut at a block boundary", "running"};
+  for (int k = 0; k < 2; k++) {
+    if (k == 1)
+      cr_assert_eq(sh(d, "cp %s/profiles.csv %s/ && sed -i 's/\"status\":\\t\"ok\"/\"status\":\\t"
+                      "\"running\"/' %s/summary.json && grep -q running %s/summary.json",
+                      res, cut, cut, cut),
+                   0);
+    cr_expect_eq(sh(d, "%s compare %s %s --allow-incomplete", bin(), res, cut), 2, "%s",
+                 faults[k]);
+    char *by_compare = message(d);
+    cr_expect_eq(sh(d, "%s field %s", bin(), cut), 2, "%s", faults[k]);
+    char *by_field = message(d);
+    cr_expect_str_eq(by_field, by_compare, "%s: field and compare differ", faults[k]);
+    cr_expect(strstr(by_field, k ? "status \"running\"" : "holds 2 complete output times"),
+              "%s", by_field);
+    free(by_compare);
+    free(by_field);
+    cr_expect_eq(strays(cut, ok, 4), 0, "a refusal left a file");
+  }
+  /* an edited mu */
+  cr_assert_eq(sh(d, "rm -rf %s && cp -r %s %s && sed -i 's/^mu *= 25000 Pa/mu = 30000 Pa/' "
+                  "%s/deck.ini && grep -q '^mu = 30000 Pa' %s/deck.ini",
+                  cut, res, cut, cut, cut),
+               0);
+  cr_expect_eq(sh(d, "%s field %s", bin(), cut), 2);
+  char *msg = message(d);
+  cr_expect(strstr(msg, "[substrate] mu = 30000 in deck.ini, parameters.mu_Pa = 25000 in "
+                        "summary.json"),
+            "%s", msg);
+  free(msg);
+  cr_expect_eq(strays(cut, ok, 4), 0, "a refusal left a file");
+  /* the size guard: 3 x 100001 x 128 rows, about 4.8 GB */
+  cr_expect_eq(sh(d, "%s field %s --nz 100000", bin(), res), 2);
+  msg = message(d);
+  cr_expect(strstr(msg, "would be about 4.8 GB") && strstr(msg, "over the limit of 4 GB"), "%s",
+            msg);
+  free(msg);
+  cr_expect_eq(strays(res, ok, 4), 0, "a refusal left a file");
+  /* a file size limit of 64 blocks (32 or 64 kB; the CSV is ~1.4 MB) */
+  cr_expect_eq(sh(d, "ulimit -f 64 && exec %s field %s --no-png", bin(), res), 1);
+  msg = message(d);
+  cr_expect(strstr(msg, "File too large") && strstr(msg, "removed"), "%s", msg);
+  free(msg);
+  cr_expect_eq(strays(res, ok, 4), 0, "the temporary CSV was left");
+  /* -o a directory, or a map name that is one: refused up front */
+  cr_assert_eq(sh(d, "mkdir %s/out %s/m.png", d, d), 0);
+  cr_expect_eq(sh(d, "%s field %s -o %s/out", bin(), res, d), 2);
+  msg = message(d);
+  cr_expect(strstr(msg, "out' is a directory"), "%s", msg);
+  free(msg);
+  cr_expect_eq(sh(d, "%s field %s -o %s/m.csv", bin(), res, d), 2);
+  msg = message(d);
+  cr_expect(strstr(msg, "m.png' is a directory"), "%s", msg);
+  free(msg);
+  cr_expect_eq(sh(d, "test -z \"$(ls -A %s/out)$(ls -A %s/m.png)\" && test ! -e %s/m.csv", d, d,
+                  d),
+               0, "something was written");
+  cr_expect_eq(sh(d, "test -z \"$(find %s -name '*.csv.*')\"", d), 0, "a temporary was left");
+  remove_tree(d);
 }
