@@ -70,9 +70,15 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out);
  * none when no run wrote one), one row per run and output time; a run without
  * series rows gets one row with empty series columns.  status is summary.json's ("ok", "failed", "interrupted") or
  * "missing" when there is no summary.json.  Lists every run not ok on out.
+ * Each run with a summary.json is checked whole first, by the rules compare
+ * applies (sl_result_check, failed and interrupted runs allowed); one that
+ * is not (a series.csv row cut short, ...) stops collect with that check's
+ * message and SL_ERR_USAGE, sweep.csv untouched; a "running" run (still
+ * going, or killed) is listed without its rows.
  * Returns SL_OK when all runs are ok, SL_ERR_SOLVER when the table was
- * written but some runs are not ok, SL_ERR_IO / SL_ERR_DECK (not a sweep
- * directory, series headers that differ) otherwise. */
+ * written but some runs are not ok, SL_ERR_USAGE (a damaged run),
+ * SL_ERR_IO / SL_ERR_DECK (not a sweep directory, series headers that
+ * differ) otherwise. */
 int sl_sweep_collect(const char *dir, FILE *out);
 
 #endif

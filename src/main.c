@@ -140,7 +140,8 @@ static const struct {
      "Join a sweep's runs into DIR/sweep.csv: a row per run and output time, the\n"
      "swept parameters (SI) and every series.csv column, status and wall time;\n"
      "failed or missing runs are listed, never dropped.\n",
-     "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep\n"},
+     "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep,\n"
+     "             or a run that is not a whole result (as compare checks one)\n"},
     {"field", "softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]",
      "The displacement field inside the elastic layer of a result (docs/model.md\n"
      "§4), from its surface loads (the pressure, and the wall shear's traction\n"

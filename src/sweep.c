@@ -37,6 +37,7 @@
 
 #include "sl_deck.h"
 #include "sl_error.h"
+#include "sl_result.h"
 #include "sl_text.h"
 #include "sl_output.h"
 #include "sl_params.h"
@@ -996,11 +997,20 @@ int sl_sweep_collect(const char *dir, FILE *out)
     const cJSON *w = root ? cJSON_GetObjectItemCaseSensitive(root, "wall_s") : NULL;
     if (cJSON_IsString(st)) snprintf(status, sizeof status, "%s", st->valuestring);
     if (cJSON_IsNumber(w)) snprintf(wall, sizeof wall, "%.17g", w->valuedouble);
+    int no_summary = !js;
     cJSON_Delete(root);
     free(js);
+    /* a result is whole by the rules compare applies (sl_result: a cut
+     * series.csv row is refused, not collected); "running" (still going,
+     * or killed) is listed without rows: its files are incomplete; no
+     * summary.json at all is "missing" */
+    char rundir[PATH_CAP + 64];
+    snprintf(rundir, sizeof rundir, "%s/%s", dir, rows[r].out);
+    int listed_only = no_summary || !strcmp(status, "running");
+    if (!listed_only && (rc = sl_result_check(rundir, SL_RESULT_ALLOW_INCOMPLETE)) < 0) goto done;
     /* a row per output time of series.csv (after its header) */
     snprintf(path, sizeof path, "%s/%s/series.csv", dir, rows[r].out);
-    char *series = sl_text_read_file(path, SIZE_MAX, NULL);
+    char *series = listed_only ? NULL : sl_text_read_file(path, SIZE_MAX, NULL);
     char *ssave = NULL, *sl = series ? strtok_r(series, "\n", &ssave) : NULL;
     long nrows = 0;
     while (sl && (sl = strtok_r(NULL, "\n", &ssave))) {
