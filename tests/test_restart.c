@@ -309,7 +309,7 @@ Test(restart, from_100s_reproduces_the_uninterrupted_run, .timeout = 60)
   sink = tmpfile();
   crc = sl_compare_dirs(a, b, &co, sink);
   fclose(sink);
-  cr_expect(crc == SL_ERR_IO && strstr(sl_error_message(), "different runs"), "%d %s", crc,
+  cr_expect(crc == SL_ERR_USAGE && strstr(sl_error_message(), "different runs"), "%d %s", crc,
             sl_error_message());
 
   free(A.h);

@@ -264,7 +264,7 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
   fclose(f);
   cr_assert_eq(truncate(path, keep), 0);
   out = tmpfile();
-  cr_expect_eq(sl_compare_dirs(dense, sparse, &co, out), SL_ERR_IO);
+  cr_expect_eq(sl_compare_dirs(dense, sparse, &co, out), SL_ERR_USAGE);
   cr_expect(strstr(sl_error_message(), "no row at output time"), "%s", sl_error_message());
   fclose(out);
   free(tb);
