@@ -346,3 +346,57 @@ Test(plot, output_that_is_a_directory_is_refused_up_front, .timeout = 60)
   cr_expect_str_eq(listing(res), "deck.ini profiles.csv series.csv summary.json");
   remove_tree(d);
 }
+
+/* The gnuplot module's failures, the same for plot and field: a gnuplot that
+ * exits 3, one that exits 0 but writes no PNG; the picture already there is
+ * left as it was, nothing is left behind.  A gnuplot that records its
+ * script shows that no name from the command line reaches it (hostile names
+ * drawn through fixed names only). */
+Test(plot, gnuplot_failures_are_one_message_for_plot_and_field, .timeout = 120)
+{
+  char *d = make_runs();
+  char abs[4200], res[4200];
+  cr_assert(realpath(bin(), abs), "no %s", bin());
+  snprintf(res, sizeof res, "%s/res", d);
+  cr_assert_eq(sh(d, "mkdir %s/fail %s/empty %s/spy && "
+                  "printf '#!/bin/sh\\nexit 3\\n' > %s/fail/gnuplot && "
+                  "printf '#!/bin/sh\\nexit 0\\n' > %s/empty/gnuplot && "
+                  "printf '#!/bin/sh\\ncp \"$1\" %s/script.gp; pwd > %s/cwd; exit 1\\n' > "
+                  "%s/spy/gnuplot && chmod +x %s/fail/gnuplot %s/empty/gnuplot %s/spy/gnuplot && "
+                  "echo old > %s/res/plot.png && echo old > %s/res/field.png && true",
+                  d, d, d, d, d, d, d, d, d, d, d, d, d),
+               0, "%s", out_text(d));
+  const char *cmd[2] = {"plot", "field"};
+  const char *png[2] = {"plot.png", "field.png"};
+  for (int k = 0; k < 2; k++) {
+    cr_expect_eq(sh(d, "PATH=%s/fail:$PATH %s %s %s", d, abs, cmd[k], res), 1);
+    char want[4400];
+    snprintf(want, sizeof want, "softlevel: gnuplot failed (exit status 3) drawing '%s/%s'\n",
+             res, png[k]);
+    cr_expect(strstr(out_text(d), want), "%s: %s", cmd[k], out_text(d));
+    cr_expect_eq(sh(d, "PATH=%s/empty:$PATH %s %s %s", d, abs, cmd[k], res), 1);
+    snprintf(want, sizeof want, "softlevel: gnuplot wrote no PNG drawing '%s/%s'\n", res,
+             png[k]);
+    cr_expect(strstr(out_text(d), want), "%s: %s", cmd[k], out_text(d));
+    cr_expect_eq(sh(d, "PATH=%s/nobin %s %s %s", d, abs, cmd[k], res), 1);
+    snprintf(want, sizeof want, "softlevel: gnuplot is not on PATH: it draws '%s/%s'", res,
+             png[k]);
+    cr_expect(strstr(out_text(d), want), "%s: %s", cmd[k], out_text(d));
+    cr_expect_eq(sh(d, "grep -qx old %s/%s", res, png[k]), 0, "%s replaced %s", cmd[k], png[k]);
+  }
+  cr_expect_eq(sh(d, "test -z \"$(find '%s' -name '.softlevel-gnuplot-*')\"", d), 0,
+               "a gnuplot directory was left");
+  /* what gnuplot is given: fixed names, run in the private directory */
+  cr_assert_eq(sh(d, "cd '%s' && cp -r res '<touch X;cat r' && PATH=%s/spy:$PATH %s plot "
+                  "'<touch X;cat r' -o '|touch X;cat >y.png' 2>/dev/null; test -s %s/script.gp",
+                  d, d, abs, d),
+               0, "%s", out_text(d));
+  cr_expect_eq(sh(d, "grep -q \"^set output 'out.png'$\" %s/script.gp && "
+                  "grep -q \"^plot 'in1' skip 1 index 0 \" %s/script.gp", d, d), 0,
+               "the script does not use the fixed names");
+  /* the directory's name is there only as the legend title of panels 5, 6 */
+  cr_expect_eq(sh(d, "test \"$(grep -c 'touch X' %s/script.gp)\" = 0", d), 0,
+               "a name reached the script");
+  cr_expect_eq(sh(d, "grep -q '/.softlevel-gnuplot-' %s/cwd", d), 0, "gnuplot's cwd");
+  remove_tree(d);
+}
