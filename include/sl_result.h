@@ -49,7 +49,11 @@ typedef struct sl_result {
   long sep; /* empty lines between two blocks: 2, or 0 (softlevel 0.1.0) */
   double *t, *x, *h, *d; /* one per row: t_s, x_m, h_m, delta_m */
   double *p;             /* p_Pa per row with SL_RESULT_PRESSURE, else NULL */
-  long series_rows;      /* data rows of series.csv */
+  /* series.csv: series_rows rows of series_cols columns, named as its header */
+  long series_rows;
+  int series_cols;
+  char **series_names;
+  double **series; /* [column][row]; NaN where a field is empty */
 } sl_result;
 
 /* Read and check the result in dir (the rules above; flags: SL_RESULT_*).
@@ -68,6 +72,11 @@ void sl_result_close(sl_result **r);
 /* parameters.KEY of summary.json as a number, NaN when absent or not a
  * number. */
 double sl_result_parameter(const sl_result *r, const char *key);
+
+/* The series.csv column named column (the last of that name; series_rows
+ * values, NaN where undefined; borrowed from r), or NULL when series.csv has
+ * no such column. */
+const double *sl_result_series(const sl_result *r, const char *column);
 
 /* Top-level KEY of summary.json as a string, NULL when absent or not a
  * string (borrowed from r). */

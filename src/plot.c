@@ -118,65 +118,28 @@ static int take_summary(const sl_result *res, result *r)
 }
 
 /* The columns of series.csv the pictures use, by name (a later version may
- * add columns anywhere); empty fields are NaN. */
-static int read_series(const char *dir, result *r)
+ * add columns anywhere), from the result as sl_result_open read it; empty
+ * fields are NaN. */
+static int take_series(const sl_result *res, result *r)
 {
-  char path[PATH_CAP];
-  SL_TRY(join(path, sizeof path, dir, "series.csv"));
-  char *text = sl_text_read_file(path, SIZE_MAX, NULL);
-  if (!text) SL_ERROR(SL_ERR_USAGE, "cannot read %s: %s", path, strerror(errno));
   static const char *const want[] = {"t_s", "w_m", "x_dip_m", "h_dip_m", "x_bump_m",
                                      "h_bump_m", "w_exponent"};
   enum { NW = sizeof want / sizeof want[0] };
-  int col[NW];
-  for (int k = 0; k < NW; k++) col[k] = -1;
-  char *save = NULL, *line = strtok_r(text, "\n", &save);
-  int ncol = 0;
-  for (char *c = line, *e; c; c = e ? e + 1 : NULL, ncol++) {
-    e = strchr(c, ',');
-    size_t len = e ? (size_t)(e - c) : strcspn(c, "\r");
-    for (int k = 0; k < NW; k++)
-      if (strlen(want[k]) == len && !strncmp(c, want[k], len)) col[k] = ncol;
-  }
-  int rc = SL_OK;
-  for (int k = 0; k < NW - 1 && rc == SL_OK; k++)
-    if (col[k] < 0)
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "%s:1: no column %s: not a softlevel series", path, want[k]);
-  r->has_exponent_column = col[NW - 1] >= 0;
-  long cap = 0;
   double **dst[NW] = {&r->t, &r->w, &r->xd, &r->hd, &r->xb, &r->hb, &r->n};
-  while (rc == SL_OK && (line = strtok_r(NULL, "\n", &save))) {
-    if (r->ntimes == cap) {
-      cap = cap ? 2 * cap : 64;
-      for (int k = 0; k < NW; k++) {
-        double *q = realloc(*dst[k], (size_t)cap * sizeof *q);
-        if (!q) {
-          rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                            "out of memory reading %s", path);
-          break;
-        }
-        *dst[k] = q;
-      }
-      if (rc) break;
-    }
-    for (int k = 0; k < NW; k++) (*dst[k])[r->ntimes] = NAN;
-    int c = 0;
-    for (char *f = line, *e; f; f = e ? e + 1 : NULL, c++) {
-      e = strchr(f, ',');
-      for (int k = 0; k < NW; k++)
-        if (col[k] == c) {
-          char *end;
-          double v = strtod(f, &end);
-          if (end != f) (*dst[k])[r->ntimes] = v;
-        }
-    }
-    r->ntimes++;
+  for (int k = 0; k < NW - 1; k++)
+    if (!sl_result_series(res, want[k]))
+      SL_ERROR(SL_ERR_USAGE, "%s/series.csv:1: no column %s: not a softlevel series", r->dir,
+               want[k]);
+  if (res->series_rows == 0) SL_ERROR(SL_ERR_USAGE, "%s/series.csv: no rows", r->dir);
+  r->ntimes = res->series_rows;
+  r->has_exponent_column = sl_result_series(res, want[NW - 1]) != NULL;
+  for (int k = 0; k < NW; k++) {
+    const double *c = sl_result_series(res, want[k]);
+    if (!(*dst[k] = malloc((size_t)r->ntimes * sizeof **dst[k])))
+      SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s/series.csv", r->dir);
+    for (long i = 0; i < r->ntimes; i++) (*dst[k])[i] = c ? c[i] : NAN;
   }
-  free(text);
-  if (rc == SL_OK && r->ntimes == 0)
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "%s: no rows", path);
-  if (rc == SL_OK && !r->has_exponent_column) {
+  if (!r->has_exponent_column) {
     /* d ln w / d ln t over the output times t > 0 where w is defined:
      * centred where both neighbours are, one-sided at the ends */
     for (long i = 0; i < r->ntimes; i++) {
@@ -188,7 +151,7 @@ static int read_series(const char *dir, result *r)
       if (a != b) r->n[i] = log(r->w[b] / r->w[a]) / log(r->t[b] / r->t[a]);
     }
   }
-  return rc;
+  return SL_OK;
 }
 
 
@@ -380,8 +343,8 @@ int sl_plot_write(const char *const *dirs, int ndirs, const char *png, FILE *log
     sl_result *res = NULL;
     if ((rc = sl_result_open(&res, dirs[d], SL_RESULT_ALLOW_INCOMPLETE)) < 0) break;
     rc = take_summary(res, &r[d]);
+    if (rc == SL_OK) rc = take_series(res, &r[d]);
     sl_result_close(&res);
-    if (rc == SL_OK) rc = read_series(dirs[d], &r[d]);
   }
 
   sl_gnuplot *g = NULL;

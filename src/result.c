@@ -9,8 +9,9 @@
  *   - profiles.csv: read whole (t, x, h, delta and, if asked, p per row), the
  *     block separator counted at every change of t_s, the first block fixing
  *     the grid;
- *   - series.csv: every row as many fields as the header, each a number or
- *     empty (an undefined observable), t_s finite;
+ *   - series.csv: read whole, column by column (sl_result_series), every row
+ *     as many fields as the header, each a number or empty (an undefined
+ *     observable, NaN), t_s finite;
  *   - check_whole: profiles.csv is what summary.json and series.csv say was
  *     written: a file cut at a block boundary is found by the block times
  *     of summary.json, one cut inside a block by the block structure.
@@ -333,40 +334,36 @@ static int count_fields(const char *s)
   return n;
 }
 
-/* Every field of line (ncol of them) a number or empty; 0, or the 1-based
- * number of the first that is neither. */
-static int bad_series_field(char *line)
+/* The ncol fields of line into v (an empty field, an undefined observable,
+ * is NaN); 0, or the 1-based number of the first that is neither a number
+ * nor empty. */
+static int series_fields(char *line, int ncol, double *v)
 {
   char *s = line;
-  for (int k = 1;; k++) {
+  for (int k = 0; k < ncol; k++) {
     char *end = s;
-    double v;
-    if (*s != ',' && *s != '\n' && *s != '\r' && *s) {
-      if (number(s, &end, &v) < 0) return k;
-    }
-    if (*end == ',') {
-      s = end + 1;
-      continue;
-    }
-    return *end == '\n' || *end == '\r' || !*end ? 0 : k;
+    v[k] = NAN;
+    if (*s != ',' && *s != '\n' && *s != '\r' && *s && number(s, &end, &v[k]) < 0) return k + 1;
+    if (k + 1 < ncol ? *end != ',' : (*end && *end != '\n' && *end != '\r')) return k + 1;
+    s = end + 1;
   }
+  return 0;
 }
 
-/* The t_s column of series.csv into *t (the caller frees), *n rows, every
+/* series.csv into r->series (column by column, r->series_rows rows), every
  * row checked whole. */
-static int read_series_times(const char *dir, double **t, long *n)
+static int read_series(sl_result *r)
 {
   char path[4096];
-  *t = NULL;
-  *n = 0;
-  SL_TRY(join(path, sizeof path, dir, "series.csv"));
+  SL_TRY(join(path, sizeof path, r->dir, "series.csv"));
   FILE *f = fopen(path, "r");
-  if (!f) return cannot_open(dir, path, errno);
+  if (!f) return cannot_open(r->dir, path, errno);
   char *line = NULL;
   size_t cap = 0;
-  long ln = 0, tcap = 0;
+  long ln = 0, rcap = 0;
   ssize_t got;
   int rc = SL_OK, ncol = 0;
+  double *v = NULL;
   if (getline(&line, &cap, f) == -1 ||
       (ln = 1, strncmp(line, SERIES_HEADER_START, strlen(SERIES_HEADER_START)) != 0)) {
     rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
@@ -374,18 +371,33 @@ static int read_series_times(const char *dir, double **t, long *n)
     goto done;
   }
   ncol = count_fields(line);
+  r->series_names = calloc((size_t)ncol, sizeof *r->series_names);
+  r->series = calloc((size_t)ncol, sizeof *r->series);
+  v = malloc((size_t)ncol * sizeof *v);
+  if (!r->series_names || !r->series || !v) {
+    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory reading %s",
+                      path);
+    goto done;
+  }
+  r->series_cols = ncol;
+  char *save = NULL, *name = strtok_r(line, ",\r\n", &save);
+  for (int k = 0; k < ncol && name; k++, name = strtok_r(NULL, ",\r\n", &save))
+    if (!(r->series_names[k] = strdup(name))) {
+      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+      goto done;
+    }
   while ((got = getline(&line, &cap, f)) != -1) {
     ln++;
     char *end;
-    double v;
-    if (line[got - 1] != '\n' || number(line, &end, &v) < 0 || *end != ',' || !isfinite(v)) {
+    double t;
+    if (line[got - 1] != '\n' || number(line, &end, &t) < 0 || *end != ',' || !isfinite(t)) {
       rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
                         "%s:%ld: %s", path, ln,
                         line[got - 1] != '\n' ? "the last line is cut short (truncated)"
                                               : "t_s is not a finite number followed by a comma");
       goto done;
     }
-    int nf = count_fields(line), bad = nf == ncol ? bad_series_field(line) : 0;
+    int nf = count_fields(line), bad = nf == ncol ? series_fields(line, ncol, v) : 0;
     if (nf != ncol) {
       rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
                         "%s:%ld: %d fields, but the header has %d: the row is incomplete "
@@ -398,28 +410,27 @@ static int read_series_times(const char *dir, double **t, long *n)
                         "%s:%ld: field %d is neither a number nor empty", path, ln, bad);
       goto done;
     }
-    if (*n == tcap) {
-      tcap = tcap ? 2 * tcap : 64;
-      double *q = realloc(*t, (size_t)tcap * sizeof *q);
-      if (!q) {
-        rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                          "out of memory reading %s", path);
-        goto done;
+    if (r->series_rows == rcap) {
+      rcap = rcap ? 2 * rcap : 64;
+      for (int k = 0; k < ncol; k++) {
+        double *q = realloc(r->series[k], (size_t)rcap * sizeof *q);
+        if (!q) {
+          rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
+                            "out of memory reading %s", path);
+          goto done;
+        }
+        r->series[k] = q;
       }
-      *t = q;
     }
-    (*t)[(*n)++] = v;
+    for (int k = 0; k < ncol; k++) r->series[k][r->series_rows] = v[k];
+    r->series_rows++;
   }
   if (ferror(f))
     rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
 done:
+  free(v);
   free(line);
   fclose(f);
-  if (rc < 0) {
-    free(*t);
-    *t = NULL;
-    *n = 0;
-  }
   return rc;
 }
 
@@ -455,10 +466,9 @@ static int check_whole(sl_result *r)
              "%s/profiles.csv holds %ld complete output times, but %s/summary.json says the run "
              "finished (status ok) with %ld (t = 0 and %ld outputs): the file is truncated",
              dir, p->ntimes, dir, s->n_out + 1, s->n_out);
-  double *ts = NULL;
-  long nt = 0;
-  SL_TRY(read_series_times(dir, &ts, &nt));
-  r->series_rows = nt;
+  SL_TRY(read_series(r));
+  const double *ts = r->series_rows ? r->series[0] : NULL;
+  long nt = r->series_rows;
   int rc = SL_OK;
   if (s->series_count == 0) { /* one row per block, the blocks' times */
     if (nt != p->ntimes)
@@ -472,7 +482,6 @@ static int check_whole(sl_result *r)
                           "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
                           "%s/profiles.csv is %.17g s (from another run?)",
                           dir, b + 2, ts[b], b, dir, p->t[b * n]);
-    free(ts);
     return rc;
   }
   /* series.csv has a row at every block's time, in order, and may have more
@@ -516,7 +525,6 @@ static int check_whole(sl_result *r)
                       "%s/series.csv has %ld rows after the last output time %.17g s of a "
                       "finished run: from another run",
                       dir, nt - j, p->t[(p->ntimes - 1) * n]);
-  free(ts);
   return rc;
 }
 
@@ -532,6 +540,12 @@ void sl_result_close(sl_result **r)
   free(q->h);
   free(q->d);
   free(q->p);
+  for (int k = 0; k < q->series_cols; k++) {
+    free(q->series_names ? q->series_names[k] : NULL);
+    free(q->series ? q->series[k] : NULL);
+  }
+  free(q->series_names);
+  free(q->series);
   free(q);
   *r = NULL;
 }
@@ -589,4 +603,11 @@ const char *sl_result_string(const sl_result *r, const char *key)
 {
   const cJSON *v = cJSON_GetObjectItemCaseSensitive(r->summary, key);
   return cJSON_IsString(v) ? v->valuestring : NULL;
+}
+
+const double *sl_result_series(const sl_result *r, const char *column)
+{
+  for (int k = r->series_cols - 1; k >= 0; k--) /* the last of a name, as plot always took */
+    if (r->series_names[k] && !strcmp(r->series_names[k], column)) return r->series[k];
+  return NULL;
 }
