@@ -140,7 +140,8 @@ static const struct {
      "Join a sweep's runs into DIR/sweep.csv: a row per run and output time, the\n"
      "swept parameters (SI) and every series.csv column, status and wall time;\n"
      "failed or missing runs are listed, never dropped.\n",
-     "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep\n"},
+     "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep,\n"
+     "             or a run that is not a whole result (as compare checks one)\n"},
     {"field", "softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]",
      "The displacement field inside the elastic layer of a result (docs/model.md\n"
      "§4), from its surface loads (the pressure, and the wall shear's traction\n"
@@ -152,10 +153,15 @@ static const struct {
      "             times to 1e-9 relative, the message lists them)\n"
      "  --nz N     N depth intervals, N + 1 depths (default 32)\n"
      "  -o FILE    the CSV path (default DIR/field.csv); the PNG is FILE with .png\n"
-     "  --no-png   no map (gnuplot not needed)\n",
+     "  --no-png   no map (gnuplot not needed)\n\n"
+     "DIR must be a whole result, as compare checks one (a failed or interrupted\n"
+     "run gives the output times it completed), with the deck.ini of its\n"
+     "summary.json. The CSV is refused up front when it would exceed 4 GB\n"
+     "(output times x (N + 1) x cells rows of up to 125 bytes).\n",
      "exit status: 0 done, 1 a file could not be written or gnuplot failed,\n"
-     "             2 bad command line, DIR not a result, a rigid substrate, or T\n"
-     "             not an output time, 3 the wall shear's implicit pressure did not\n"
+     "             2 bad command line, DIR not a whole result, a deck.ini edited\n"
+     "             since the run, -o a directory, a rigid substrate, T not an output\n"
+     "             time, or over 4 GB, 3 the wall shear's implicit pressure did not\n"
      "             converge\n"},
     {"plot", "softlevel plot DIR [DIR ...] [-o FILE.png]",
      "One PNG of six panels (README: Pictures): h and delta at the output times, the\n"
@@ -164,7 +170,8 @@ static const struct {
      "DIRs are overlaid, a colour each, their names in the legends. Drawn by gnuplot.\n\n"
      "  -o FILE.png  the picture (default: the first DIR's plot.png)\n",
      "exit status: 0 done, 1 gnuplot missing or failed, or the file could not be\n"
-     "             written, 2 bad command line or a DIR that is not a whole result\n"},
+     "             written, 2 bad command line, -o a directory, or a DIR that is not a\n"
+     "             whole result (as compare checks one)\n"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
