@@ -32,10 +32,15 @@
  * [substrate] type, mu, s0; [model] mobility, drag, liquid) as p: lengths and
  * moduli equal to 1e-12 relative, the rest exactly.  profiles.csv must hold
  * whole blocks of p->cells rows, on p's cell centres, with finite values and
- * a positive thickness.
+ * a positive thickness, and be, with series.csv, the whole of what
+ * summary.json says was written (compare's rules: its t_start_s and output
+ * times in order, all of them when the status is "ok"), read to its end
+ * whatever from_time_s is: a result cut at a block boundary is refused, not
+ * restarted from its last surviving block.
  *
  * Returns SL_OK, SL_ERR_DECK (exit 2: the directory is missing, incomplete,
- * unreadable or malformed, of another grid or physics, or lacks the time;
+ * unreadable, malformed or not whole, of another grid or physics, or lacks
+ * the time;
  * the message names the file, and for a mismatch the key with both values,
  * e.g. "[grid] cells: the result has 512, the deck has 256"), or
  * SL_ERR_NOMEM.  Delta and *t0_s are written only on success.  Reads only. */

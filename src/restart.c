@@ -183,9 +183,188 @@ static int parse_row(char *s, double v[6])
 
 static const char PROFILES_HEADER[] = "t_s,x_m,h_m,delta_m,us_m,p_Pa\n";
 
-/* Read dir/profiles.csv for the block at from (NaN: the last one). */
-static int read_block(const char *dir, double from, const sl_params *p, double *Delta,
-                      double *t0)
+/* ------------------------------------------------- a whole result
+ * compare's completeness rules (compare.c, check_whole), applied here to a
+ * restart source and a resumed directory until include/sl_result.h offers
+ * them to both: swap result_whole for it then. */
+
+/* The t_s column of dir/series.csv (malloc'ed into *t, *n rows): every row
+ * whole, its first field a finite number followed by a comma. */
+static int series_times(const char *dir, double **t, long *n)
+{
+  char path[PATH_CAP], sp[SL_TEXT_CAP(PATH_CAP)];
+  *t = NULL;
+  *n = 0;
+  SL_TRY(join(path, sizeof path, dir, "series.csv"));
+  sl_text_printable(sp, sizeof sp, path);
+  FILE *f = fopen(path, "r");
+  if (!f) SL_ERROR(SL_ERR_DECK, "cannot read %s: %s", sp, strerror(errno));
+  char *line = NULL;
+  size_t cap = 0;
+  long ln = 1, tcap = 0;
+  ssize_t got;
+  int rc = SL_OK;
+  if (getline(&line, &cap, f) < 0 || strncmp(line, "t_s,", 4)) {
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s:1: expected a header starting with t_s,", sp);
+    goto done;
+  }
+  while ((got = getline(&line, &cap, f)) >= 0) {
+    ln++;
+    char *end;
+    errno = 0;
+    double v = strtod(line, &end);
+    if (line[got - 1] != '\n' || end == line || *end != ',' || errno == ERANGE || !isfinite(v)) {
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s:%ld: %s", sp, ln,
+                        line[got - 1] != '\n' ? "the last line is cut short (truncated)"
+                                              : "t_s is not a finite number followed by a comma");
+      goto done;
+    }
+    if (*n == tcap) {
+      tcap = tcap ? 2 * tcap : 64;
+      double *q = realloc(*t, (size_t)tcap * sizeof *q);
+      if (!q) {
+        rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory reading %s",
+                          sp);
+        goto done;
+      }
+      *t = q;
+    }
+    (*t)[(*n)++] = v;
+  }
+  if (ferror(f))
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "cannot read %s", sp);
+done:
+  free(line);
+  fclose(f);
+  if (rc < 0) {
+    free(*t);
+    *t = NULL;
+    *n = 0;
+  }
+  return rc;
+}
+
+/* Are the nb blocks of dir/profiles.csv, at the times tb, the whole of what
+ * summary.json (root) says was written?  Block 0 at t_start_s (0 when
+ * absent), block b at the b-th output time after it, all of them when the
+ * status is "ok", a leading part otherwise; series.csv a row at each of
+ * those times (exactly those without [time] series_count; with it, more
+ * rows between them, increasing, none at a lost block's time).  SL_ERR_DECK
+ * naming both files otherwise. */
+static int result_whole(const char *dir, const cJSON *root, const double *tb, long nb)
+{
+  char dsp[SL_TEXT_CAP(PATH_CAP)];
+  sl_text_printable(dsp, sizeof dsp, dir);
+  const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");
+  const cJSON *times = cJSON_GetObjectItemCaseSensitive(root, "output_times_s");
+  const cJSON *t0 = cJSON_GetObjectItemCaseSensitive(root, "t_start_s");
+  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(
+      cJSON_GetObjectItemCaseSensitive(root, "parameters"), "series_count");
+  if (!cJSON_IsArray(times))
+    SL_ERROR(SL_ERR_DECK, "%s/summary.json: \"output_times_s\" is missing or not an array", dsp);
+  if (t0 && !(cJSON_IsNumber(t0) && isfinite(t0->valuedouble) && t0->valuedouble >= 0.0))
+    SL_ERROR(SL_ERR_DECK, "%s/summary.json: \"t_start_s\" is not a time >= 0 s", dsp);
+  double t_start = t0 ? t0->valuedouble : 0.0;
+  int ok = cJSON_IsString(st) && !strcmp(st->valuestring, "ok");
+  long series_count = cJSON_IsNumber(sc) && sc->valuedouble > 0 ? (long)sc->valuedouble : 0;
+  /* the output times after t_start, in order */
+  long n_out = 0, i = 0;
+  double prev = 0.0, *t_out = malloc(((size_t)cJSON_GetArraySize(times) + 1) * sizeof *t_out);
+  if (!t_out) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s/summary.json", dsp);
+  const cJSON *item;
+  cJSON_ArrayForEach(item, times)
+  {
+    double t = cJSON_IsNumber(item) ? item->valuedouble : NAN;
+    if (!isfinite(t) || !(t > prev)) {
+      free(t_out);
+      SL_ERROR(SL_ERR_DECK,
+               "%s/summary.json: \"output_times_s\"[%ld] is not a number above the one before "
+               "(and above 0 s)",
+               dsp, i);
+    }
+    prev = t;
+    i++;
+    if (t > t_start) t_out[n_out++] = t;
+  }
+  int rc = SL_OK;
+  if (nb > n_out + 1)
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s/profiles.csv holds %ld output times, but %s/summary.json lists only "
+                      "%ld (the start and %ld outputs): the files are from different runs",
+                      dsp, nb, dsp, n_out + 1, n_out);
+  for (long b = 0; rc == SL_OK && b < nb; b++) {
+    double want = b == 0 ? t_start : t_out[b - 1];
+    if (!same(tb[b], want))
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s/profiles.csv: output time %ld is t = %.17g s, but %s/summary.json "
+                        "lists %.17g s there: the files are from different runs",
+                        dsp, b, tb[b], dsp, want);
+  }
+  if (rc == SL_OK && ok && nb != n_out + 1)
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "%s/profiles.csv holds %ld complete output times, but %s/summary.json "
+                      "says the run finished (status ok) with %ld (the start and %ld outputs): "
+                      "the file is truncated; restart from a whole result",
+                      dsp, nb, dsp, n_out + 1, n_out);
+  double *ts = NULL;
+  long nt = 0;
+  if (rc == SL_OK) rc = series_times(dir, &ts, &nt);
+  if (rc == SL_OK && series_count == 0) {
+    if (nt != nb)
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s/profiles.csv holds %ld complete output times but %s/series.csv has "
+                        "%ld rows: one of them is truncated (summary.json lists %ld)",
+                        dsp, nb, dsp, nt, n_out + 1);
+    for (long b = 0; rc == SL_OK && b < nt; b++)
+      if (!same(ts[b], tb[b]))
+        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                          "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
+                          "%s/profiles.csv is %.17g s (from another run?)",
+                          dsp, b + 2, ts[b], b, dsp, tb[b]);
+  } else if (rc == SL_OK) {
+    long j = 0;
+    for (long k = 1; rc == SL_OK && k < nt; k++)
+      if (!(ts[k] > ts[k - 1]))
+        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                          "%s/series.csv:%ld: t = %.17g s does not increase (from another run?)",
+                          dsp, k + 2, ts[k]);
+    for (long b = 0; rc == SL_OK && b < nb; b++) {
+      while (j < nt && ts[j] < tb[b] && !same(ts[j], tb[b])) j++;
+      if (j == nt || !same(ts[j], tb[b]))
+        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                          "%s/profiles.csv holds %ld complete output times but %s/series.csv "
+                          "has no row at output time %ld, t = %.17g s: one of them is truncated "
+                          "(summary.json lists it)",
+                          dsp, nb, dsp, b, tb[b]);
+      else
+        j++;
+    }
+    for (long k = j; rc == SL_OK && k < nt; k++)
+      for (long b = nb; b <= n_out; b++)
+        if (same(ts[k], t_out[b - 1])) {
+          rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                            "%s/profiles.csv holds %ld complete output times but "
+                            "%s/series.csv has a row at output time %ld, t = %.17g s: one of "
+                            "them is truncated (summary.json lists it)",
+                            dsp, nb, dsp, b, ts[k]);
+          break;
+        }
+    if (rc == SL_OK && ok && j != nt)
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s/series.csv has %ld rows after the last output time %.17g s of a "
+                        "finished run (summary.json: ok): from another run",
+                        dsp, nt - j, tb[nb - 1]);
+  }
+  free(ts);
+  free(t_out);
+  return rc;
+}
+
+/* Read dir/profiles.csv whole, for the block at from (NaN: the last one),
+ * and check it is the result summary.json (root) describes (result_whole). */
+static int read_block(const char *dir, const cJSON *root, double from, const sl_params *p,
+                      double *Delta, double *t0)
 {
   char path[PATH_CAP], sp[SL_TEXT_CAP(PATH_CAP)];
   SL_TRY(join(path, sizeof path, dir, "profiles.csv"));
@@ -195,6 +374,8 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
   long n = p->cells;
   double h0 = sl_params_h0(p), dx = (p->xmax - p->xmin) / (double)n;
   double *cur = malloc((size_t)n * sizeof *cur), *best = malloc((size_t)n * sizeof *best);
+  double *tbl = NULL; /* the blocks' times */
+  long tcap = 0;
   char *line = NULL;
   size_t cap = 0;
   int rc = SL_OK;
@@ -212,7 +393,7 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
   long row = 0, blocks = 0;
   double tb = NAN, tprev = NAN, tfirst = NAN, tbest = NAN;
   int found = 0, blank = 0;
-  while (!found && getline(&line, &cap, f) >= 0) {
+  while (getline(&line, &cap, f) >= 0) {
     ln++;
     /* the block separator: two empty lines between output times, nowhere else
      * (none at all in a file of softlevel 0.1.0) */
@@ -273,10 +454,20 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
     if (++row < n) continue;
     /* a whole block */
     row = 0;
+    if (blocks == tcap) {
+      tcap = tcap ? 2 * tcap : 64;
+      double *q = realloc(tbl, (size_t)tcap * sizeof *q);
+      if (!q) {
+        rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory reading %s",
+                          sp);
+        goto done;
+      }
+      tbl = q;
+    }
+    tbl[blocks] = tb;
     if (blocks++ == 0) tfirst = tb;
     tprev = tb;
-    int match = isnan(from) ||
-                (from == 0.0 ? fabs(tb) <= 1e-300 : same(tb, from));
+    int match = !found && (isnan(from) || (from == 0.0 ? fabs(tb) <= 1e-300 : same(tb, from)));
     if (match) {
       double *sw = best;
       best = cur;
@@ -285,22 +476,23 @@ static int read_block(const char *dir, double from, const sl_params *p, double *
       found = !isnan(from);
     }
   }
-  if (!found && ferror(f)) {
+  if (ferror(f)) {
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "cannot read %s: %s", sp,
                       strerror(errno));
     goto done;
   }
-  if (!found && blank) {
+  if (blank) {
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
                       "%s:%ld: the file ends with an empty line (cut after a separator)", sp, ln);
     goto done;
   }
-  if (!found && row != 0) {
+  if (row != 0) {
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
                       "%s:%ld: the file ends inside the output time %g s (%ld of %ld rows)",
                       sp, ln, tb, row, n);
     goto done;
   }
+  if (blocks > 0 && (rc = result_whole(dir, root, tbl, blocks)) < 0) goto done;
   if (isnan(tbest)) {
     if (blocks == 0)
       rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s: no output time in it",
@@ -327,6 +519,7 @@ done:
   free(line);
   free(cur);
   free(best);
+  free(tbl);
   fclose(f);
   return rc;
 }
@@ -353,8 +546,8 @@ int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, do
                       "interrupted",
                       where, status);
   if (rc == SL_OK) rc = check_summary(root, p, where);
+  if (rc == SL_OK) rc = read_block(dir, root, from_time_s, p, Delta, t0_s);
   cJSON_Delete(root);
-  if (rc == SL_OK) rc = read_block(dir, from_time_s, p, Delta, t0_s);
   return rc;
 }
 

@@ -1534,3 +1534,362 @@ Test(cli, resume_refusals_exit_2_and_touch_nothing)
   free(out);
   free(tmp);
 }
+
+/* ------------------------------------------ issue 21: restart and resume */
+
+/* The four files of a result, concatenated (malloc'ed; NULL if one is missing). */
+static char *result_files(const char *dir)
+{
+  const char *names[] = {"profiles.csv", "series.csv", "summary.json", "deck.ini"};
+  size_t len = 0;
+  char *all = NULL;
+  for (int i = 0; i < 4; i++) {
+    char *p = join(dir, names[i]), *t = slurp(p);
+    free(p);
+    if (!t) {
+      free(all);
+      return NULL;
+    }
+    size_t k = strlen(t);
+    all = realloc(all, len + k + 1);
+    cr_assert(all);
+    memcpy(all + len, t, k + 1);
+    len += k;
+    free(t);
+  }
+  return all;
+}
+
+/* Make dir look like a run stopped after its first keep output times (t = 0
+ * included): profiles.csv and series.csv cut at that block boundary (no dense
+ * series), summary.json's status replaced by status. */
+static void cut_result(const char *dir, long cells, long keep, const char *status)
+{
+  char *pf = join(dir, "profiles.csv"), *sf = join(dir, "series.csv"),
+       *sj = join(dir, "summary.json");
+  char *p = slurp(pf), *s = slurp(sf), *j = slurp(sj);
+  cr_assert(p && s && j);
+  /* the header, then keep blocks of cells rows, two empty lines between */
+  char *q = strchr(p, '\n') + 1;
+  for (long b = 0; b < keep; b++) {
+    if (b) q += 2;
+    for (long i = 0; i < cells; i++) q = strchr(q, '\n') + 1;
+  }
+  *q = '\0';
+  write_file(pf, p);
+  q = s;
+  for (long b = 0; b <= keep; b++) q = strchr(q, '\n') + 1;
+  *q = '\0';
+  write_file(sf, s);
+  if (status) {
+    char *k = strstr(j, "\"status\":\t\"ok\"");
+    cr_assert(k, "%s: not ok", sj);
+    char *e = malloc(strlen(j) + 32);
+    sprintf(e, "%.*s\"status\":\t\"%s\"%s", (int)(k - j), j, status,
+            k + strlen("\"status\":\t\"ok\""));
+    write_file(sj, e);
+    free(e);
+  }
+  free(p);
+  free(s);
+  free(j);
+  free(pf);
+  free(sf);
+  free(sj);
+}
+
+/* small_deck plus an [initial] restart from from (a [time] and [solver] body first). */
+static void restart_deck(const char *path, const char *time_and_solver, const char *from,
+                         const char *from_time)
+{
+  char body[4096];
+  snprintf(body, sizeof body, "%s[initial]\nshape = restart\nfrom = %s\n%s%s%s", time_and_solver,
+           from, from_time ? "from_time = " : "", from_time ? from_time : "",
+           from_time ? "\n" : "");
+  small_deck(path, body);
+}
+
+#define T3 "[time]\noutputs = 1 s, 10 s, 100 s\n[solver]\nrtol = 1e-6\n"
+#define T4 "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s\n[solver]\nrtol = 1e-6\n"
+
+/* Issue 21.2: `run DECK -o self --force` with [initial] from = self used to
+ * clear self before reading it and then fail.  Refused with exit 2 before
+ * anything is touched: by the same name, through a symbolic link, and by
+ * another spelling; self stays byte for byte.  A restart into another
+ * directory still works. */
+Test(cli, restart_into_its_own_source_is_refused_and_the_source_kept, .timeout = 120)
+{
+  char *tmp = make_tmpdir();
+  char *base = join(tmp, "b.deck"), *self = join(tmp, "self"), *link = join(tmp, "link");
+  char *deck = join(tmp, "r.deck"), *other = join(tmp, "other");
+  small_deck(base, T3);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", base, "-o", self, "-q")), 0);
+  cr_assert_eq(symlink(self, link), 0);
+  char *before = result_files(self);
+  cr_assert(before);
+  char spelled[4200];
+  snprintf(spelled, sizeof spelled, "%s/./", self);
+  const char *froms[] = {self, link, spelled};
+  const char *outs[] = {self, self, link};
+  for (int i = 0; i < 3; i++) {
+    restart_deck(deck, T4, froms[i], NULL);
+    char *e = NULL;
+    int rc = run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", outs[i], "--force", "-q"));
+    cr_expect_eq(rc, 2, "from %s -o %s: exit %d (stderr: %s)", froms[i], outs[i], rc, e);
+    cr_expect(strstr(e, "output directory") && strstr(e, "[initial] from"), "stderr: %s", e);
+    free(e);
+    char *after = result_files(self);
+    cr_expect(after && !strcmp(after, before), "from %s -o %s: the source was changed",
+              froms[i], outs[i]);
+    free(after);
+    cr_expect_str_eq(status_of(self), "ok");
+  }
+  /* linear reads its start the same way */
+  restart_deck(deck, T4, self, NULL);
+  cr_expect_eq(run_bin(tmp, NULL, NULL, ARGS("linear", deck, "-o", self, "--force", "-q")), 2);
+  char *after = result_files(self);
+  cr_expect(after && !strcmp(after, before), "linear: the source was changed");
+  free(after);
+  char *e = NULL;
+  int rc = run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", other, "-q"));
+  cr_expect_eq(rc, 0, "a restart into another directory: exit %d (%s)", rc, e);
+  free(e);
+  cr_expect_str_eq(status_of(other), "ok");
+  cr_expect_eq(check_complete(other, 256), 2, "the 100 s start and 1000 s");
+  free(before);
+  rm_tree(tmp);
+  free(base);
+  free(self);
+  free(link);
+  free(deck);
+  free(other);
+  free(tmp);
+}
+
+/* Issue 21.7: a failed `linear` result is not continued by `run --resume`
+ * (it was, with the nonlinear solver, and labelled "ok"): exit 2, the
+ * command named, nothing touched. */
+Test(cli, resume_refuses_a_result_of_another_command)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "l.deck"), *out = join(tmp, "out");
+  /* the linear model's physics, so that only the command tells them apart */
+  small_deck(deck, T3 "[model]\nmobility = linear\ndrag = linear\n");
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("linear", deck, "-o", out, "-q")), 0);
+  cut_result(out, 256, 2, "failed");
+  char *before = result_files(out);
+  char *e = NULL;
+  int rc = run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "--resume", "-q"));
+  cr_expect_eq(rc, 2, "exit %d (stderr: %s)", rc, e);
+  cr_expect(strstr(e, "linear") && strstr(e, "run"), "stderr: %s", e);
+  free(e);
+  char *after = result_files(out);
+  cr_expect(after && !strcmp(after, before), "the linear result was changed");
+  cr_expect_str_eq(status_of(out), "failed");
+  expect_no_tmp(out);
+  free(after);
+  free(before);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
+/* Issue 21.6: an interrupted [solver] accuracy run resumes with its own deck
+ * (the comparison tripped over deck.ini's "# chosen for [solver] accuracy"
+ * comment: "cells differs: 930 ... 930"), and ends as the uninterrupted run. */
+Test(cli, resume_of_an_interrupted_accuracy_run, .timeout = 120)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "a.deck"), *ref = join(tmp, "ref"), *out = join(tmp, "out");
+  write_file(deck, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                   "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
+                   "[grid]\nxmin = -10 um\nxmax = 10 um\n"
+                   "[time]\noutputs = 10 s, 100 s, 1000 s\n[solver]\naccuracy = 1e-2\n");
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", ref, "-q")), 0);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", out, "-q")), 0);
+  char *sj = join(ref, "summary.json"), *s = slurp(sj);
+  const char *c = strstr(s, "\"cells\":\t");
+  cr_assert(c, "%s", s);
+  long cells = strtol(c + strlen("\"cells\":\t"), NULL, 10);
+  cut_result(out, cells, 2, "interrupted");
+  char *o = NULL, *e = NULL;
+  int rc = run_bin(tmp, &o, &e, ARGS("run", deck, "-o", out, "--resume"));
+  cr_expect_eq(rc, 0, "resume: exit %d (stderr: %s)", rc, e);
+  cr_expect(strstr(o, "resuming") && strstr(o, "from t = 10 s"), "stdout: %s", o);
+  free(o);
+  free(e);
+  cr_expect_str_eq(status_of(out), "ok");
+  cr_expect_eq(check_complete(out, cells), 4);
+  rc = compare_bin(tmp, &o, &e, ARGS("compare", ref, out, "--tol", "1e-6"));
+  cr_expect_eq(rc, 0, "resumed vs uninterrupted: exit %d\n%s%s", rc, o, e);
+  free(o);
+  free(e);
+  free(s);
+  free(sj);
+  rm_tree(tmp);
+  free(deck);
+  free(ref);
+  free(out);
+  free(tmp);
+}
+
+/* Issue 21.13: --resume after a solver failure takes the fix its message
+ * suggests (a larger max_steps, another rtol), says which keys changed and
+ * writes them to deck.ini; any other change is still refused; the message
+ * of the failure says so. */
+Test(cli, resume_after_a_failure_takes_max_steps_and_rtol, .timeout = 120)
+{
+  char *tmp = make_tmpdir();
+  char *deck = join(tmp, "f.deck"), *out = join(tmp, "out"), *ref = join(tmp, "ref");
+  small_deck(deck, "[time]\nfirst = 1e-3 s\nlast = 1e3 s\ncount = 7\n"
+                   "[solver]\nrtol = 1e-7\nmax_steps = 10\n");
+  char *e = NULL;
+  cr_assert_eq(run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "-q")), 3, "%s", e);
+  cr_expect(strstr(e, "--resume") && strstr(e, "max_steps"), "stderr: %s", e);
+  free(e);
+  char *before = result_files(out);
+  /* another key: refused as before, and the message names what may change */
+  int rc = run_bin(tmp, NULL, &e,
+                   ARGS("run", deck, "-o", out, "--resume", "-q", "--set", "solver.max_steps=1e5",
+                        "--set", "solver.epslin=0.05"));
+  cr_expect_eq(rc, 2, "exit %d (%s)", rc, e);
+  cr_expect(strstr(e, "[solver] epslin") && strstr(e, "max_steps") && strstr(e, "rtol"),
+            "stderr: %s", e);
+  free(e);
+  char *after = result_files(out);
+  cr_expect(after && !strcmp(after, before), "a refused resume changed the result");
+  free(after);
+  char *o = NULL;
+  rc = run_bin(tmp, &o, &e,
+               ARGS("run", deck, "-o", out, "--resume", "--set", "solver.max_steps=100000",
+                    "--set", "solver.rtol=1e-6"));
+  cr_expect_eq(rc, 0, "exit %d (%s)", rc, e);
+  cr_expect(strstr(e, "max_steps") && strstr(e, "rtol"), "the change is not said: %s", e);
+  free(o);
+  free(e);
+  cr_expect_str_eq(status_of(out), "ok");
+  cr_expect_eq(check_complete(out, 256), 8);
+  char *di = join(out, "deck.ini"), *d = slurp(di);
+  cr_expect(d && strstr(d, "max_steps = 100000") && strstr(d, "rtol      = 1e-06"), "%s", d);
+  free(d);
+  /* and the result is that deck's: resuming it again is nothing to do */
+  rc = run_bin(tmp, &o, &e,
+               ARGS("run", deck, "-o", out, "--resume", "--set", "solver.max_steps=100000",
+                    "--set", "solver.rtol=1e-6"));
+  cr_expect_eq(rc, 0, "exit %d (%s)", rc, e);
+  cr_expect(strstr(o, "nothing to resume"), "stdout: %s", o);
+  free(o);
+  free(e);
+  free(di);
+  free(before);
+  rm_tree(tmp);
+  free(deck);
+  free(out);
+  free(ref);
+  free(tmp);
+}
+
+/* Issue 21.13: a resumed run of a restart continues from its own files; its
+ * restart source may be gone. */
+Test(cli, resume_of_a_restart_needs_no_source, .timeout = 120)
+{
+  char *tmp = make_tmpdir();
+  char *base = join(tmp, "b.deck"), *src = join(tmp, "src"), *deck = join(tmp, "r.deck");
+  char *ref = join(tmp, "ref"), *out = join(tmp, "out");
+  small_deck(base, "[time]\noutputs = 1 s, 10 s\n[solver]\nrtol = 1e-6\n");
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", base, "-o", src, "-q")), 0);
+  restart_deck(deck, T4, src, NULL);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", ref, "-q")), 0);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", out, "-q")), 0);
+  cut_result(out, 256, 2, "interrupted"); /* 10 s and 100 s */
+  rm_tree(src);
+  char *o = NULL, *e = NULL;
+  int rc = run_bin(tmp, &o, &e, ARGS("run", deck, "-o", out, "--resume"));
+  cr_expect_eq(rc, 0, "exit %d (stderr: %s)", rc, e);
+  cr_expect(strstr(o, "from t = 100 s"), "stdout: %s", o);
+  free(o);
+  free(e);
+  cr_expect_str_eq(status_of(out), "ok");
+  char *a = result_files(ref), *b = result_files(out);
+  char *pa = join(ref, "profiles.csv"), *pb = join(out, "profiles.csv");
+  char *ta = slurp(pa), *tb = slurp(pb);
+  cr_expect(ta && tb && !strcmp(ta, tb), "the resumed profiles differ from the uninterrupted");
+  free(ta);
+  free(tb);
+  free(pa);
+  free(pb);
+  free(a);
+  free(b);
+  rm_tree(tmp);
+  free(base);
+  free(src);
+  free(deck);
+  free(ref);
+  free(out);
+  free(tmp);
+}
+
+/* Issue 21.11: a restart source that is not whole (profiles.csv and
+ * series.csv cut at a block boundary while summary.json says ok, up to
+ * 100 s) is refused by the rules of compare, not started at its last
+ * surviving block; so is a from_time it lacks. */
+Test(cli, restart_from_a_cut_result_is_refused, .timeout = 120)
+{
+  char *tmp = make_tmpdir();
+  char *base = join(tmp, "b.deck"), *src = join(tmp, "src"), *deck = join(tmp, "r.deck");
+  char *out = join(tmp, "out");
+  small_deck(base, T3);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", base, "-o", src, "-q")), 0);
+  cut_result(src, 256, 3, NULL); /* t = 0, 1 s, 10 s; summary.json: ok */
+  const char *times[] = {NULL, "100 s", "10 s"};
+  for (int i = 0; i < 3; i++) {
+    restart_deck(deck, T4, src, times[i]);
+    char *e = NULL;
+    int rc = run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "-q"));
+    cr_expect_eq(rc, 2, "from_time %s: exit %d (stderr: %s)", times[i] ? times[i] : "(last)", rc,
+                 e);
+    cr_expect(strstr(e, "summary.json") && strstr(e, "profiles.csv"), "stderr: %s", e);
+    free(e);
+    cr_expect(!path_exists(out), "a refused restart created %s", out);
+  }
+  rm_tree(tmp);
+  free(base);
+  free(src);
+  free(deck);
+  free(out);
+  free(tmp);
+}
+
+/* Issue 21.14: a restart at or after the deck's last output time computes
+ * nothing: refused (exit 2, said); --estimate with a restart is refused with
+ * the deck's own cell count (it named a pilot's) and no directory left. */
+Test(cli, restart_with_nothing_to_compute_or_estimate_is_refused, .timeout = 120)
+{
+  char *tmp = make_tmpdir();
+  char *base = join(tmp, "b.deck"), *src = join(tmp, "src"), *deck = join(tmp, "r.deck");
+  char *out = join(tmp, "new/out"), *parent = join(tmp, "new");
+  small_deck(base, T3);
+  cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", base, "-o", src, "-q")), 0);
+  char *e = NULL;
+  restart_deck(deck, T3, src, NULL);
+  int rc = run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "-q"));
+  cr_expect_eq(rc, 2, "exit %d (stderr: %s)", rc, e);
+  cr_expect(strstr(e, "nothing to compute") && strstr(e, "100 s"), "stderr: %s", e);
+  free(e);
+  cr_expect(!path_exists(parent), "a refused restart created %s", parent);
+  restart_deck(deck, T4, src, NULL);
+  rc = run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "--estimate", "-q"));
+  cr_expect_eq(rc, 2, "exit %d (stderr: %s)", rc, e);
+  cr_expect(strstr(e, "--estimate") && strstr(e, "restart") && !strstr(e, "32"), "stderr: %s",
+            e);
+  free(e);
+  cr_expect(!path_exists(parent), "a refused --estimate left %s", parent);
+  rm_tree(tmp);
+  free(base);
+  free(src);
+  free(deck);
+  free(out);
+  free(parent);
+  free(tmp);
+}

@@ -9,8 +9,8 @@
  *     is the 100 s state itself;
  *   - from_time matches to 1e-12 relative, NaN is the last time, 0 the step;
  *   - another grid or physics, an incomplete ("running") directory, a file
- *     cut inside a block, a missing time: exit-2 errors naming the key, both
- *     values or file:line;
+ *     cut inside a block (for any from_time: the whole file is checked), a
+ *     missing time: exit-2 errors naming the key, both values or file:line;
  *   - resumable: "ok" is done, "interrupted" is not, another deck (any key)
  *     is refused with its [section] key and both values.
  */
@@ -207,7 +207,7 @@ Test(restart, thickness_read_back_is_the_state_written_to_rounding)
   sl_writer *W = NULL;
   cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
   cr_assert_eq(sl_writer_open(&W, od, &p, "run"), SL_OK, "%s", sl_error_message());
-  const double times[2] = {0.0, 2.385};
+  const double times[2] = {0.0, 1.0}; /* t = 0 and the deck's first output time */
   for (int k = 0; k < 2; k++) {
     sl_film_fields(F, D, h, de, us, pr, th);
     sl_obs ob;
@@ -222,8 +222,8 @@ Test(restart, thickness_read_back_is_the_state_written_to_rounding)
   sl_outdir_close(&od);
 
   double t0 = -1;
-  cr_assert_eq(sl_restart_state(dir, 2.385, &p, R, &t0), SL_OK, "%s", sl_error_message());
-  cr_expect_eq(t0, 2.385);
+  cr_assert_eq(sl_restart_state(dir, 1.0, &p, R, &t0), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(t0, 1.0);
   /* bound: h - delta rounds once (ulp(h)/2), - h0 once more (ulp(H)/2) */
   double hmax = 0, err = 0;
   for (long i = 0; i < n; i++) {
@@ -451,9 +451,10 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   cr_assert_eq(system(cmd), 0);
   expect_refused(a, NAN, &p, "profiles.csv:2671", "ends inside the output time 10000 s",
                  "100 of 512");
-  /* an earlier time is still there */
-  double *D = malloc((size_t)p.cells * sizeof *D), t0;
-  cr_expect_eq(sl_restart_state(a, 1000.0, &p, D, &t0), SL_OK, "%s", sl_error_message());
+  /* an earlier time of a damaged result is not taken either (issue 21.11):
+   * the whole file is read and checked */
+  expect_refused(a, 1000.0, &p, "profiles.csv:2671", "ends inside the output time 10000 s",
+                 NULL);
   /* a row off the grid; a thickness <= 0 */
   snprintf(cmd, sizeof cmd, "cp '%s' '%s.keep'", pf, pf);
   cr_assert_eq(system(cmd), 0);
@@ -470,7 +471,6 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   /* status running: incomplete, whatever the files say */
   edit_file(sj, "\"status\":\t\"ok\"", "\"status\":\t\"running\"");
   expect_refused(a, 10.0, &p, "says \"running\"", "incomplete", NULL);
-  free(D);
   free(sj);
   free(pf);
   rm_dir(a);
