@@ -16,7 +16,10 @@ typedef struct sl_driver_opts {
   int table;          /* 1: short table (t, w, max |delta|) on stdout */
   /* Where the run starts.  Delta0 NULL: the deck's initial state at t = 0.
    * Otherwise the state Delta0 (p->cells values, m, borrowed) at t0_s >= 0
-   * (sl_restart_state), and only the output times after t0_s are computed.
+   * (sl_restart_state), and only the output times after t0_s are computed;
+   * no restart source is read then (the scene comes from sl_initial_scene),
+   * so a caller reads a restart before it opens the output directory.
+   * sl_driver_linear takes Delta0 and t0_s too (resume is run's only).
    * resume 0: a new result whose first block is the t0_s state; 1: the
    * result in outdir up to t0_s is kept and continued (sl_writer_resume),
    * the t0_s block not written again. */

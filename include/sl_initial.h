@@ -47,6 +47,12 @@ typedef struct sl_scene {
 int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double *t0_s,
                      sl_scene *scene);
 
+/* The scene of sl_initial_state alone: for the step-like shapes (step,
+ * smooth_step, restart) from the deck, reading nothing (a resumed run of a
+ * restart needs no restart source); for a profile from its file, as
+ * sl_initial_state.  Returns as sl_initial_state. */
+int sl_initial_scene(const sl_params *p, const sl_grid *g, sl_scene *scene);
+
 /* The checks of sl_initial_state without a caller's grid (it makes one):
  * `check`, and `run` and `linear` before they touch the output directory. */
 int sl_initial_check(const sl_params *p);

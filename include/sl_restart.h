@@ -47,6 +47,16 @@
 int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, double *Delta,
                      double *t0_s);
 
+/* The state a run of the restart deck p ([initial] shape = restart) into
+ * the output directory outdir starts from: sl_restart_state of p's from and
+ * from_time, read before outdir is touched (the caller hands it to the
+ * driver as sl_driver_opts.Delta0).  SL_ERR_DECK, nothing read, when from
+ * is outdir itself (the same device and inode: through a symbolic link or
+ * another spelling too; a run there would clear it first); SL_ERR_DECK when
+ * the deck has no output time after the start (nothing to compute); else as
+ * sl_restart_state. */
+int sl_restart_start(const sl_params *p, const char *outdir, double *Delta, double *t0_s);
+
 /* For `run DECK -o dir --resume`: is dir a run of the deck p that can be
  * continued?  Reads dir/summary.json and dir/deck.ini (the caller holds
  * dir's lock).  *done = 1 when the run is complete (status "ok": nothing to

@@ -325,6 +325,13 @@ fail:
 
 int sl_accuracy_can_estimate(const sl_params *p)
 {
+  /* its runs start from the deck's start on coarser grids, and a restart's
+   * start is a result on the deck's own grid */
+  if (p->initial == SL_INITIAL_RESTART)
+    SL_ERROR(SL_ERR_USAGE, "%s: --estimate runs the deck on cells/8, cells/4 and cells/2 from "
+             "its start, and [initial] shape = restart starts from a result on its own grid "
+             "(%ld cells): not with --estimate (estimate the run the restart continues)",
+             p->deck_path, p->cells);
   if (p->cells % 16 || p->cells < 128)
     SL_ERROR(SL_ERR_USAGE, "%s: --estimate needs [grid] cells divisible by 16 (runs on cells/8, "
              "cells/4 and cells/2, an even number of cells each) and at least 128, got %ld",

@@ -693,9 +693,12 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   }
   double *Delta = N_VGetArrayPointer(r->y), t_init = 0.0;
   /* The deck's starting state, and the scene the observables measure from;
-   * with --resume (o->Delta0) only the scene: the state is o's. */
-  if ((rc = sl_initial_state(p, r->g, o->Delta0 ? r->thick : Delta, &t_init, &r->scene)) < 0)
-    goto cleanup;
+   * with o->Delta0 (a restart read by the caller, --resume) only the scene,
+   * which for a restart reads nothing: its source is not read again (it
+   * may be gone, or be the output directory the writer just cleared). */
+  rc = o->Delta0 ? sl_initial_scene(p, r->g, &r->scene)
+                 : sl_initial_state(p, r->g, Delta, &t_init, &r->scene);
+  if (rc < 0) goto cleanup;
   info.scale_m = r->scene.scale;
   if (o->Delta0) memcpy(Delta, o->Delta0, (size_t)n * sizeof *Delta);
   else t0 = t_init;
@@ -800,7 +803,13 @@ static int linear_modal_start(run *r, sl_linear_modal **M, double *t0)
                       "out of memory for the %ld-cell initial state", n);
     goto done;
   }
-  if ((rc = sl_initial_state(p, r->g, Delta, t0, &r->scene)) < 0) goto done;
+  if (r->o->Delta0) { /* a restart the caller read (sl_driver_opts) */
+    if ((rc = sl_initial_scene(p, r->g, &r->scene)) < 0) goto done;
+    memcpy(Delta, r->o->Delta0, (size_t)n * sizeof *Delta);
+    *t0 = r->o->t0_s;
+  } else if ((rc = sl_initial_state(p, r->g, Delta, t0, &r->scene)) < 0) {
+    goto done;
+  }
   for (long i = 0; i < n; i++) {
     xs[2 * i] = i ? xs[2 * i - 1] : p->xmin;
     xs[2 * i + 1] = i + 1 == n ? p->xmax : p->xmin + (double)(i + 1) * r->g->dx;

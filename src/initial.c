@@ -465,6 +465,12 @@ static void profile_scene(const sl_grid *g, const double *h, sl_scene *s)
 
 /* ------------------------------------------------------------- public */
 
+/* The scene of a step-like start: the deck's far fields, centre and h2. */
+static sl_scene step_scene(const sl_params *p)
+{
+  return (sl_scene){1, p->x_step, p->h1, p->h2, p->h2};
+}
+
 int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double *t0_s,
                      sl_scene *scene)
 {
@@ -473,7 +479,7 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
   if (g->n != p->cells || g->xmin != p->xmin || g->xmax != p->xmax)
     SL_ERROR(SL_ERR_INVALID, "sl_initial_state: the grid is not the deck's");
   *t0_s = 0.0;
-  sl_scene s = {1, p->x_step, p->h1, p->h2, p->h2};
+  sl_scene s = step_scene(p);
   switch (p->initial) {
   case SL_INITIAL_STEP:
     if (p->order == 4)
@@ -503,6 +509,20 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
   }
   if (scene) *scene = s;
   return SL_OK;
+}
+
+int sl_initial_scene(const sl_params *p, const sl_grid *g, sl_scene *scene)
+{
+  if (!p || !g || !scene) SL_ERROR(SL_ERR_INVALID, "sl_initial_scene: NULL argument");
+  if (p->initial != SL_INITIAL_PROFILE) {
+    *scene = step_scene(p);
+    return SL_OK;
+  }
+  double *Delta = malloc((size_t)g->n * sizeof *Delta), t0;
+  int rc = Delta ? sl_initial_state(p, g, Delta, &t0, scene)
+                 : sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+  free(Delta);
+  return rc;
 }
 
 int sl_initial_check(const sl_params *p)

@@ -334,8 +334,10 @@ static int cmd_solve(int argc, char **argv, int linear)
                                "equation; the Stokes-elastic model is available as a linear "
                                "solution only (softlevel linear %s)",
                                deck, deck));
-  /* a bad profile is a bad deck: refused before the output directory is touched */
-  if ((rc = sl_initial_check(&p)) < 0) return report(rc);
+  /* a bad profile is a bad deck: refused before the output directory is
+   * touched; a restart is read below, once, and a resume needs none */
+  int restart = p.initial == SL_INITIAL_RESTART;
+  if (!restart && (rc = sl_initial_check(&p)) < 0) return report(rc);
   int accuracy = !linear && !isnan(p.accuracy);
   if (!accuracy) sl_deck_warn(stderr, &p); /* with accuracy: once the cells are chosen */
 
@@ -353,11 +355,26 @@ static int cmd_solve(int argc, char **argv, int linear)
   if (resume && (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
     return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                "--resume: nothing to resume: %s is not a directory", shown));
+  /* a restart's state, read before DIR is touched (DIR may not be its
+   * source); the driver does not read the source again.  --resume starts
+   * from DIR's own files instead (below). */
+  double *Delta0 = NULL, t0_s = 0.0;
+  if (restart && !resume) {
+    if (!(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
+      return report(sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory"));
+    if ((rc = sl_restart_start(&p, dir, Delta0, &t0_s)) < 0) {
+      free(Delta0);
+      return report(rc);
+    }
+  }
   sl_outdir *od = NULL;
-  if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) return report(rc);
+  if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) {
+    free(Delta0);
+    return report(rc);
+  }
 
   sl_driver_install_signals();
-  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0, NULL, NULL,
+  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, Delta0, t0_s, 0, NULL, NULL,
                       NULL, NULL};
   /* [solver] accuracy: the pilots choose the cells and rtol, and p becomes
    * the final run's deck (sl_accuracy.h); --estimate: the estimate's runs */
@@ -367,6 +384,7 @@ static int cmd_solve(int argc, char **argv, int linear)
       fprintf(stderr, "softlevel: [solver] accuracy = %.3g h2: pilot runs...\n", p.accuracy);
     rc = accuracy ? sl_accuracy_plan(&acc, &p, &p) : sl_accuracy_prepare(&acc, &p);
     if (rc < 0) {
+      free(Delta0);
       sl_outdir_close(&od);
       return report(rc);
     }
@@ -375,7 +393,6 @@ static int cmd_solve(int argc, char **argv, int linear)
     sl_accuracy_driver_opts(acc, &o);
   }
   /* --resume: checked and read under DIR's lock */
-  double *Delta0 = NULL;
   if (resume) {
     int done = 0;
     rc = sl_restart_resumable(dir, &p, &done);

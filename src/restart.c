@@ -551,6 +551,39 @@ int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, do
   return rc;
 }
 
+int sl_restart_start(const sl_params *p, const char *outdir, double *Delta, double *t0_s)
+{
+  if (!p || !outdir || !Delta || !t0_s) SL_ERROR(SL_ERR_INVALID, "sl_restart_start: NULL argument");
+  if (p->initial != SL_INITIAL_RESTART)
+    SL_ERROR(SL_ERR_INVALID, "sl_restart_start: the deck's shape is not restart");
+  char fsp[SL_TEXT_CAP(sizeof p->from_dir)], osp[SL_TEXT_CAP(PATH_CAP)],
+      dsp[SL_TEXT_CAP(sizeof p->deck_path)];
+  sl_text_printable(fsp, sizeof fsp, p->from_dir);
+  sl_text_printable(osp, sizeof osp, outdir);
+  sl_text_printable(dsp, sizeof dsp, p->deck_path);
+  /* the same directory however it is spelled or linked: its device and inode */
+  struct stat a, b;
+  if (stat(p->from_dir, &a) == 0 && stat(outdir, &b) == 0 && a.st_dev == b.st_dev &&
+      a.st_ino == b.st_ino)
+    SL_ERROR(SL_ERR_DECK,
+             "%s: [initial] from = %s is the output directory %s itself: a run there replaces "
+             "the result it would start from; write the restart into another -o DIR",
+             dsp, fsp, osp);
+  double t0;
+  SL_TRY(sl_restart_state(p->from_dir, p->from_time, p, Delta, &t0));
+  double last = p->n_outputs ? p->t_out[p->n_outputs - 1] : -INFINITY;
+  if (!(last > t0)) {
+    char na[32], nb[32];
+    SL_ERROR(SL_ERR_DECK,
+             "%s: the restart from %s starts at t = %s s, and the deck's last output time is "
+             "%s s: nothing to compute (give [time] outputs after %s s, or an earlier "
+             "[initial] from_time)",
+             dsp, fsp, num(na, t0), num(nb, last), na);
+  }
+  *t0_s = t0;
+  return SL_OK;
+}
+
 /* ---------------------------------------------------------------- resume */
 
 /* The effective deck p as sl_deck_write text (malloc'ed). */

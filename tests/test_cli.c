@@ -1602,7 +1602,7 @@ static void cut_result(const char *dir, long cells, long keep, const char *statu
 static void restart_deck(const char *path, const char *time_and_solver, const char *from,
                          const char *from_time)
 {
-  char body[4096];
+  char body[1536];
   snprintf(body, sizeof body, "%s[initial]\nshape = restart\nfrom = %s\n%s%s%s", time_and_solver,
            from, from_time ? "from_time = " : "", from_time ? from_time : "",
            from_time ? "\n" : "");
@@ -1811,16 +1811,11 @@ Test(cli, resume_of_a_restart_needs_no_source, .timeout = 120)
   free(o);
   free(e);
   cr_expect_str_eq(status_of(out), "ok");
-  char *a = result_files(ref), *b = result_files(out);
-  char *pa = join(ref, "profiles.csv"), *pb = join(out, "profiles.csv");
-  char *ta = slurp(pa), *tb = slurp(pb);
-  cr_expect(ta && tb && !strcmp(ta, tb), "the resumed profiles differ from the uninterrupted");
-  free(ta);
-  free(tb);
-  free(pa);
-  free(pb);
-  free(a);
-  free(b);
+  cr_expect_eq(check_complete(out, 256), 3, "10 s (the start), 100 s and 1000 s");
+  rc = compare_bin(tmp, &o, &e, ARGS("compare", ref, out, "--tol", "1e-5"));
+  cr_expect_eq(rc, 0, "resumed vs uninterrupted: exit %d\n%s%s", rc, o, e);
+  free(o);
+  free(e);
   rm_tree(tmp);
   free(base);
   free(src);
