@@ -101,15 +101,18 @@ typedef struct sl_outdir sl_outdir;
  * a path that exists and is not a directory (even with force).  SL_ERR_IO:
  * it cannot be created or read, its .lock is not a regular file, or it is
  * locked: "output directory 'DIR' is in use by process N", and then nothing
- * in it was touched.  *d is NULL on failure. */
+ * in it was touched.  *d is NULL on failure (and the directories it created
+ * are gone again). */
 int sl_outdir_open(sl_outdir **d, const char *path, int force);
 
 /* The path as given to sl_outdir_open (raw bytes; print it with
  * sl_text_printable). */
 const char *sl_outdir_path(const sl_outdir *d);
 
-/* Release the lock (its file is removed) and close.  Accepts NULL, sets *d
- * to NULL.  Close the writers first. */
+/* Release the lock (its file is removed) and close; the directories
+ * sl_outdir_open created are removed again if nothing was written into them
+ * (a run refused after the open leaves no empty directory).  Accepts NULL,
+ * sets *d to NULL.  Close the writers first. */
 void sl_outdir_close(sl_outdir **d);
 
 /* Write the whole file path (len bytes of text) the way the result files are

@@ -204,6 +204,8 @@ struct sl_outdir {
   char path[PATH_CAP]; /* as given */
   int dfd;             /* the directory, opened once */
   int lockfd;          /* DIR/.lock, locked while open */
+  size_t made_top;     /* path[0, made_top) is the first directory sl_outdir_open
+                          created (0: none): removed again if left empty */
 };
 
 static const char *shown(char *buf, size_t cap, const char *s)
@@ -211,9 +213,11 @@ static const char *shown(char *buf, size_t cap, const char *s)
   return sl_text_printable(buf, cap, s);
 }
 
-/* mkdir -p: create each missing component in turn. */
-static int make_dirs(const char *dir)
+/* mkdir -p: create each missing component in turn.  *top receives the
+ * length of the first component this call created (0: none). */
+static int make_dirs(const char *dir, size_t *top)
 {
+  *top = 0;
   char path[PATH_CAP];
   struct stat st;
   size_t len = strlen(dir);
@@ -229,6 +233,8 @@ static int make_dirs(const char *dir)
       if (err != EEXIST || stat(path, &st) != 0 || !S_ISDIR(st.st_mode))
         SL_ERROR(SL_ERR_IO, "cannot create directory '%s': %s", path,
                  err == EEXIST ? "exists and is not a directory" : strerror(err));
+    } else if (*top == 0) {
+      *top = i;
     }
     path[i] = saved;
   }
@@ -333,6 +339,24 @@ static int dir_is_empty(sl_outdir *d)
   return empty;
 }
 
+/* The directories sl_outdir_open created for d, removed from the deepest
+ * up while empty (rmdir refuses any other): a run refused after the open
+ * leaves nothing behind; one that wrote a file keeps them all. */
+static void remove_made(const sl_outdir *d)
+{
+  char path[PATH_CAP];
+  snprintf(path, sizeof path, "%s", d->path);
+  for (;;) {
+    if (rmdir(path) != 0) return;
+    size_t n = strlen(path);
+    while (n > 0 && path[n - 1] == '/') n--; /* "a/b/" */
+    while (n > 0 && path[n - 1] != '/') n--;
+    while (n > 0 && path[n - 1] == '/') n--;
+    if (n < d->made_top) return;
+    path[n] = '\0';
+  }
+}
+
 int sl_outdir_open(sl_outdir **out, const char *path, int force)
 {
   if (!out) SL_ERROR(SL_ERR_INVALID, "sl_outdir_open: NULL argument");
@@ -344,12 +368,13 @@ int sl_outdir_open(sl_outdir **out, const char *path, int force)
   if (len + 64 >= PATH_CAP)
     SL_ERROR(SL_ERR_INVALID, "output directory name too long (%zu characters)", len);
   struct stat st;
+  size_t made_top = 0;
   if (stat(path, &st) == 0) {
     if (!S_ISDIR(st.st_mode))
       SL_ERROR(SL_ERR_USAGE, "output path '%s' exists and is not a directory",
                shown(sp, sizeof sp, path));
   } else if (errno == ENOENT) {
-    SL_TRY(make_dirs(path));
+    SL_TRY(make_dirs(path, &made_top));
   } else {
     SL_ERROR(SL_ERR_IO, "cannot examine output directory '%s': %s", shown(sp, sizeof sp, path),
              strerror(errno));
@@ -358,6 +383,7 @@ int sl_outdir_open(sl_outdir **out, const char *path, int force)
   if (!d) SL_ERROR(SL_ERR_NOMEM, "out of memory for the output directory");
   memcpy(d->path, path, len + 1);
   d->lockfd = -1;
+  d->made_top = made_top;
   d->dfd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (d->dfd < 0) {
     int err = errno;
@@ -385,6 +411,7 @@ int sl_outdir_open(sl_outdir **out, const char *path, int force)
       close(d->lockfd);
     }
     close(d->dfd);
+    if (d->made_top) remove_made(d);
     free(d);
     return rc;
   }
@@ -405,6 +432,7 @@ void sl_outdir_close(sl_outdir **d)
     close(q->lockfd);
   }
   if (q->dfd >= 0) close(q->dfd);
+  if (q->made_top) remove_made(q); /* rmdir: only while empty */
   free(q);
   *d = NULL;
 }
