@@ -35,6 +35,10 @@ typedef struct sl_driver_opts {
    * info (sl_accuracy's estimate, info->extra_json); its error is the run's. */
   int (*finish_hook)(void *ud, const sl_params *p, sl_run_info *info);
   void *hook_ud;
+  /* With resume: 1 when p differs from outdir's deck.ini in keys a resume
+   * may change (sl_restart_resumable): deck.ini is rewritten from p when
+   * the run ends (sl_writer_resume). */
+  int resume_deck;
 } sl_driver_opts;
 
 /* Install SIGINT/SIGTERM/SIGHUP handlers that make a run stop at its next

@@ -141,11 +141,14 @@ int sl_writer_open(sl_writer **w, sl_outdir *d, const sl_params *p, const char *
  * "failed", its deck.ini, which stays) stands whole while the run goes on,
  * and a kill leaves it so, with stale temporary files the next writer
  * removes.  sl_writer_finish then writes summary.json "running", renames the
- * two files into place and writes the final summary.  SL_ERR_DECK when the
- * files are not what softlevel writes, SL_ERR_IO, SL_ERR_NOMEM; on failure
- * nothing in d has changed (but stale temporary files are gone). */
+ * two files into place and writes the final summary; with new_deck (p
+ * differs from d's deck.ini in keys a resume may change, sl_restart.h) it
+ * also rewrites deck.ini from p, after "running" and before the files.
+ * SL_ERR_DECK when the files are not what softlevel writes, SL_ERR_IO,
+ * SL_ERR_NOMEM; on failure nothing in d has changed (but stale temporary
+ * files are gone). */
 int sl_writer_resume(sl_writer **w, sl_outdir *d, const sl_params *p, const char *command,
-                     double t_keep_s);
+                     double t_keep_s, int new_deck);
 
 /* Append one output time to both files.  On a write error (disk full, file
  * too large) returns SL_ERR_IO; the output times before this one stay

@@ -18,6 +18,8 @@
 #ifndef SL_RESTART_H
 #define SL_RESTART_H
 
+#include <stddef.h>
+
 #include "sl_params.h"
 
 /* The state Delta (p->cells values, m, caller's array) of the result
@@ -57,17 +59,32 @@ int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, do
  * sl_restart_state. */
 int sl_restart_start(const sl_params *p, const char *outdir, double *Delta, double *t0_s);
 
+/* The deck keys a --resume may change, all of [solver]: the fixes the
+ * solver's failure messages suggest (driver.c: raise max_steps, loosen or
+ * tighten rtol and atol, a larger prec_band or maxl), none of which changes
+ * the equation or the grid; every other key must be the run's own.  The one
+ * list (an X-macro), for the check and for the texts that name it. */
+#define SL_RESUME_MAY_CHANGE(X) X(rtol) X(atol) X(max_steps) X(maxl) X(prec_band)
+#define SL_RESUME_KEY_TEXT_(k) " " #k
+/* "[solver] rtol atol max_steps maxl prec_band" */
+#define SL_RESUME_MAY_CHANGE_TEXT "[solver]" SL_RESUME_MAY_CHANGE(SL_RESUME_KEY_TEXT_)
+
 /* For `run DECK -o dir --resume`: is dir a run of the deck p that can be
  * continued?  Reads dir/summary.json and dir/deck.ini (the caller holds
  * dir's lock).  *done = 1 when the run is complete (status "ok": nothing to
- * do), else 0.  The deck must be the same in both cases: dir/deck.ini is loaded with
- * sl_deck_load and written back with sl_deck_write beside p, and the two
- * texts must agree line for line (comments, which name the deck's path,
- * aside), so every key counts and equal means the same doubles.  Returns
- * SL_OK, SL_ERR_DECK (no result there, status "running": a run killed or
- * still writing, or the first differing key with both values: "[grid]
- * cells: DIR/deck.ini has 512, the deck has 256"), SL_ERR_NOMEM or
- * SL_ERR_IO. */
-int sl_restart_resumable(const char *dir, const sl_params *p, int *done);
+ * do), else 0.  summary.json's command must be "run" (a `linear` result is
+ * not continued by the nonlinear solver), and the deck the same in both
+ * cases: dir/deck.ini is loaded with sl_deck_load and written back with
+ * sl_deck_write beside p, and the two texts must agree line for line, their
+ * comments aside (the deck's path, what [solver] accuracy chose), so every
+ * key counts and equal means the same doubles; the keys of
+ * SL_RESUME_MAY_CHANGE may differ, and changed (cap bytes, may be NULL)
+ * receives them as "[solver] max_steps 10 -> 100000; ..." ("" when none).
+ * Returns SL_OK, SL_ERR_DECK (no result there, another command's, status
+ * "running": a run killed or still writing, or the first differing key with
+ * both values: "[grid] cells: DIR/deck.ini has 512, the deck has 256"),
+ * SL_ERR_NOMEM or SL_ERR_IO. */
+int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *changed,
+                         size_t cap);
 
 #endif

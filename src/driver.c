@@ -64,6 +64,7 @@
 #include "sl_nvector.h"
 #include "sl_observables.h"
 #include "sl_precond.h"
+#include "sl_restart.h"
 #include "sl_stencil.h"
 
 static volatile sig_atomic_t interrupted = 0;
@@ -672,7 +673,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   if ((rc = sl_precond_create(&r->P, r->F, p->prec_band)) < 0) goto cleanup;
   if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
   double t0 = o->Delta0 ? o->t0_s : 0.0;
-  if (o->outdir && (rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0)
+  if (o->outdir && (rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0, o->resume_deck)
                                     : sl_writer_open(&r->W, o->outdir, p, "run")) < 0)
     goto cleanup;
 
@@ -746,8 +747,12 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
         explain(r, flag, Delta, why, sizeof why);
         snprintf(sentence, sizeof sentence,
                  "the solver failed at t = %.6g s on the way to the output time %.6g s "
-                 "(%s): %s. CVODE said: %s",
-                 t, tout, name ? name : "?", why, r->cv_msg);
+                 "(%s): %s. CVODE said: %s%s",
+                 t, tout, name ? name : "?", why, r->cv_msg,
+                 o->outdir ? " (softlevel run DECK -o DIR --resume continues from the last "
+                             "output time, and may take a changed " SL_RESUME_MAY_CHANGE_TEXT
+                             ")"
+                           : "");
         info.status = "failed";
         info.message = sentence;
         info.cvode_flag = flag;

@@ -64,11 +64,17 @@ static const struct {
      "           current directory)\n"
      "  --force  write into a non-empty DIR (its previous results are removed first)\n"
      "  --resume continue the interrupted or failed run in DIR from its last\n"
-     "           complete output time (same deck, --set included; a complete run\n"
-     "           is left as it is)\n"
+     "           complete output time, from DIR's own files (a restart's source\n"
+     "           is not needed); same deck, --set included, except that\n"
+     "           " SL_RESUME_MAY_CHANGE_TEXT " may change (the fixes\n"
+     "           a solver failure suggests; deck.ini then follows); a complete\n"
+     "           run is left as it is, another command's result is refused\n"
      "  --estimate  also run cells/8, cells/4 and cells/2 at rtol/10 and write an\n"
      "           a-posteriori error estimate per output time into summary.json\n"
-     "           (error_estimate; cells divisible by 16, >= 128)\n"
+     "           (error_estimate; cells divisible by 16, >= 128; not with a restart)\n"
+     "  [initial] shape = restart: the start is read before DIR is touched;\n"
+     "           from = DIR itself is refused, and so is a start at or after\n"
+     "           the last output time (nothing to compute)\n"
      "  -q       no progress line and no table\n"
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n\n"
@@ -205,7 +211,8 @@ static void help(void)
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (its previous results are removed first)\n"
-         "  --resume (run) continue the interrupted or failed run in DIR (same deck)\n"
+         "  --resume (run) continue the interrupted or failed run in DIR (same deck;\n"
+         "           " SL_RESUME_MAY_CHANGE_TEXT " may change)\n"
          "  -q       no progress line and no table\n"
          "  --set section.key=value\n"
          "           override one deck key (repeatable), checked like a deck line;\n"
@@ -375,7 +382,7 @@ static int cmd_solve(int argc, char **argv, int linear)
 
   sl_driver_install_signals();
   sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, Delta0, t0_s, 0, NULL, NULL,
-                      NULL, NULL};
+                      NULL, NULL, 0};
   /* [solver] accuracy: the pilots choose the cells and rtol, and p becomes
    * the final run's deck (sl_accuracy.h); --estimate: the estimate's runs */
   sl_accuracy *acc = NULL;
@@ -395,11 +402,13 @@ static int cmd_solve(int argc, char **argv, int linear)
   /* --resume: checked and read under DIR's lock */
   if (resume) {
     int done = 0;
-    rc = sl_restart_resumable(dir, &p, &done);
+    static char changed[2048];
+    rc = sl_restart_resumable(dir, &p, &done, changed, sizeof changed);
     if (rc == SL_OK && done) {
       sl_outdir_close(&od);
-      if (!quiet) printf("%s/ holds a complete run of this deck (status ok): nothing to resume\n",
-                         shown);
+      if (!quiet)
+        printf("%s/ holds a complete run of this deck (status ok%s): nothing to resume\n", shown,
+               changed[0] ? "; with other [solver] settings" : "");
       return EXIT_OK;
     }
     if (rc == SL_OK && !(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
@@ -414,6 +423,14 @@ static int cmd_solve(int argc, char **argv, int linear)
     o.Delta0 = Delta0;
     o.resume = 1;
     if (!quiet) printf("resuming %s/ from t = %.6g s\n", shown, o.t0_s);
+    if (changed[0]) {
+      /* the keys a resume may change (sl_restart.h): said, and deck.ini
+       * follows when the run ends */
+      static char cs[SL_TEXT_CAP(sizeof changed)];
+      fprintf(stderr, "softlevel: --resume with changed %s (deck.ini is rewritten)\n",
+              sl_text_printable(cs, sizeof cs, changed));
+      o.resume_deck = 1;
+    }
   }
   sl_run_info info;
   rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);

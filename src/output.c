@@ -854,6 +854,7 @@ struct sl_writer {
   char reason[2048];
   int finished;
   int resume;      /* sl_writer_resume: the previous result stays until finish */
+  int new_deck;    /* sl_writer_resume: deck.ini is rewritten at finish */
 };
 
 /* summary.json text for info (malloc'ed, cJSON_free), or NULL with the
@@ -1009,6 +1010,35 @@ static void summary_failed(sl_writer *w, const sl_params *p)
   sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s", saved);
 }
 
+/* d/deck.ini: p's effective deck (sl_deck_write), put into place whole. */
+static int put_deck(const sl_outdir *d, const sl_params *p)
+{
+  outfile deck;
+  char wb[WHERE_CAP];
+  int rc = outfile_create(&deck, d, "deck.ini");
+  if (rc != SL_OK) return rc;
+  int fd2 = dup(deck.fd);
+  FILE *f = fd2 >= 0 ? fdopen(fd2, "w") : NULL;
+  if (!f) {
+    if (fd2 >= 0) close(fd2);
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+                      where(wb, sizeof wb, &deck, 0), strerror(errno));
+  } else {
+    rc = sl_deck_write(f, p);
+    int cerr = fclose(f) != 0 ? errno : 0;
+    if (rc == SL_OK && cerr)
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+                        where(wb, sizeof wb, &deck, 0), strerror(cerr));
+  }
+  if (rc == SL_OK) {
+    struct stat st;
+    deck.good = fstat(deck.fd, &st) == 0 ? st.st_size : 0;
+    rc = outfile_commit(&deck);
+  }
+  outfile_discard(&deck);
+  return rc;
+}
+
 int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char *command)
 {
   if (!wp || !d || !p || !command) SL_ERROR(SL_ERR_INVALID, "sl_writer_open: NULL argument");
@@ -1041,32 +1071,7 @@ int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char 
   }
   rc = remove_previous(w);
   if (rc == SL_OK) rc = sync_dir(d);
-  if (rc == SL_OK) {
-    outfile deck;
-    char wb[WHERE_CAP];
-    rc = outfile_create(&deck, d, "deck.ini");
-    if (rc == SL_OK) {
-      int fd2 = dup(deck.fd);
-      FILE *f = fd2 >= 0 ? fdopen(fd2, "w") : NULL;
-      if (!f) {
-        if (fd2 >= 0) close(fd2);
-        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
-                          where(wb, sizeof wb, &deck, 0), strerror(errno));
-      } else {
-        rc = sl_deck_write(f, p);
-        int cerr = fclose(f) != 0 ? errno : 0;
-        if (rc == SL_OK && cerr)
-          rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
-                            where(wb, sizeof wb, &deck, 0), strerror(cerr));
-      }
-      if (rc == SL_OK) {
-        struct stat st;
-        deck.good = fstat(deck.fd, &st) == 0 ? st.st_size : 0;
-        rc = outfile_commit(&deck);
-      }
-      outfile_discard(&deck);
-    }
-  }
+  if (rc == SL_OK) rc = put_deck(d, p);
   if (rc == SL_OK) rc = outfile_create(&w->prof, d, "profiles.csv");
   if (rc == SL_OK) rc = outfile_write(&w->prof, PROFILES_HEADER, sizeof PROFILES_HEADER - 1);
   if (rc == SL_OK) rc = outfile_create(&w->series, d, "series.csv");
@@ -1180,7 +1185,7 @@ static int copy_rows(outfile *o, const sl_outdir *d, const char *name, const cha
 }
 
 int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const char *command,
-                     double t_keep_s)
+                     double t_keep_s, int new_deck)
 {
   if (!wp || !d || !p || !command) SL_ERROR(SL_ERR_INVALID, "sl_writer_resume: NULL argument");
   *wp = NULL;
@@ -1189,6 +1194,7 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
   w->d = d;
   w->command = command;
   w->resume = 1;
+  w->new_deck = new_deck;
   w->prof.fd = w->series.fd = w->reserve.fd = -1;
   w->prof.d = w->series.d = w->reserve.d = d;
   char sp[SL_TEXT_CAP(PATH_CAP)];
@@ -1364,6 +1370,12 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info)
     cJSON_free(text);
     if (rc == SL_OK) rc = sync_dir(w->d);
     if (rc != SL_OK) return rc; /* the previous result still stands */
+    if (w->new_deck && (rc = put_deck(w->d, p)) != SL_OK) {
+      outfile_discard(&w->prof);
+      outfile_discard(&w->series);
+      summary_failed(w, p);
+      return rc;
+    }
   }
   rc = outfile_commit(&w->prof);
   if (rc == SL_OK) rc = outfile_commit(&w->series);

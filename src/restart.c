@@ -630,9 +630,41 @@ static void value_of(const char *b, const char *e, char *out, size_t cap)
   snprintf(out, cap, "%.*s", (int)(e - v), v);
 }
 
-/* The first line where the two deck texts differ: its [section] key and both
- * values, as an error. */
-static int compare_decks(const char *old, const char *new, const char *dsp, const char *deck)
+/* [b, e) without its comment ('#' starts one anywhere on a deck line, so no
+ * value holds it: deck.c) and the blanks before it. */
+static void strip_comment(const char *b, const char **e)
+{
+  const char *hash = memchr(b, '#', (size_t)(*e - b));
+  if (hash) *e = hash;
+  while (*e > b && ((*e)[-1] == ' ' || (*e)[-1] == '\t')) (*e)--;
+}
+
+/* The key of a "key = value" line [b, e) into key; 0 for any other line. */
+static int key_of(const char *b, const char *e, char *key, size_t cap)
+{
+  const char *eq = memchr(b, '=', (size_t)(e - b));
+  if (!eq || *b == ' ' || *b == '[') return 0;
+  while (eq > b && eq[-1] == ' ') eq--;
+  snprintf(key, cap, "%.*s", (int)(eq - b), b);
+  return 1;
+}
+
+#define RESUME_KEY_NAME_(k) #k,
+static const char *const resume_may_change[] = {SL_RESUME_MAY_CHANGE(RESUME_KEY_NAME_)};
+
+static int may_change(const char *section, const char *key)
+{
+  if (strcmp(section, "[solver]")) return 0;
+  for (size_t i = 0; i < sizeof resume_may_change / sizeof *resume_may_change; i++)
+    if (!strcmp(key, resume_may_change[i])) return 1;
+  return 0;
+}
+
+/* The two deck texts line by line, comments aside: the first difference in
+ * a key that may not change, as an error naming its [section] key and both
+ * values; those that may change appended to changed. */
+static int compare_decks(const char *old, const char *new, const char *dsp, const char *deck,
+                         char *changed, size_t cap)
 {
   char section[64] = "", key[64] = "";
   const char *a = old, *b = new;
@@ -640,18 +672,24 @@ static int compare_decks(const char *old, const char *new, const char *dsp, cons
     const char *ab = NULL, *ae = NULL, *bb = NULL, *be = NULL;
     int ha = next_line(&a, &ab, &ae), hb = next_line(&b, &bb, &be);
     if (!ha && !hb) return SL_OK;
+    if (ha) strip_comment(ab, &ae);
+    if (hb) strip_comment(bb, &be);
     const char *lb = ha ? ab : bb, *le = ha ? ae : be;
-    if (*lb == '[') {
-      snprintf(section, sizeof section, "%.*s", (int)(le - lb), lb);
-    } else if (memchr(lb, '=', (size_t)(le - lb)) && *lb != ' ') {
-      const char *k = lb, *ke = memchr(lb, '=', (size_t)(le - lb));
-      while (ke > k && ke[-1] == ' ') ke--;
-      snprintf(key, sizeof key, "%.*s", (int)(ke - k), k);
-    }
+    if (*lb == '[') snprintf(section, sizeof section, "%.*s", (int)(le - lb), lb);
+    else key_of(lb, le, key, sizeof key);
     if (ha && hb && ae - ab == be - bb && !memcmp(ab, bb, (size_t)(ae - ab))) continue;
     char va[256] = "(nothing)", vb[256] = "(nothing)";
     if (ha) value_of(ab, ae, va, sizeof va);
     if (hb) value_of(bb, be, vb, sizeof vb);
+    char kb[64];
+    if (ha && hb && key_of(bb, be, kb, sizeof kb) && !strcmp(kb, key) &&
+        may_change(section, key)) {
+      size_t used = changed ? strlen(changed) : 0;
+      if (changed && used < cap)
+        snprintf(changed + used, cap - used, "%s%s %s %s -> %s", used ? "; " : "", section,
+                 key, va, vb);
+      continue;
+    }
     if (ha && hb && *ab == '[')
       SL_ERROR(SL_ERR_DECK,
                "--resume: %s is not the deck of %s: the sections differ (%.*s there, %.*s "
@@ -659,15 +697,18 @@ static int compare_decks(const char *old, const char *new, const char *dsp, cons
                deck, dsp, (int)(ae - ab), ab, (int)(be - bb), bb);
     SL_ERROR(SL_ERR_DECK,
              "--resume: %s is not the deck of %s: %s %s differs: %s/deck.ini has %s, the deck "
-             "has %s; resume needs the same deck (run it into another directory, or with "
-             "--force instead of --resume to start again)",
+             "has %s; resume needs the same deck, except " SL_RESUME_MAY_CHANGE_TEXT
+             " (run it into another directory, or with --force instead of --resume to start "
+             "again)",
              deck, dsp, section, key, dsp, va, vb);
   }
 }
 
-int sl_restart_resumable(const char *dir, const sl_params *p, int *done)
+int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *changed,
+                         size_t cap)
 {
   if (!dir || !p || !done) SL_ERROR(SL_ERR_INVALID, "sl_restart_resumable: NULL argument");
+  if (changed && cap) changed[0] = '\0';
   char dsp[SL_TEXT_CAP(PATH_CAP)], deck[SL_TEXT_CAP(sizeof p->deck_path)];
   sl_text_printable(dsp, sizeof dsp, dir);
   sl_text_printable(deck, sizeof deck, p->deck_path);
@@ -682,7 +723,17 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done)
   SL_TRY(load_summary(dir, &root, &status));
   int rc = SL_OK;
   *done = 0;
-  if (!strcmp(status, "ok")) {
+  const cJSON *cmd = cJSON_GetObjectItemCaseSensitive(root, "command");
+  if (!cJSON_IsString(cmd) || strcmp(cmd->valuestring, "run")) {
+    char csp[SL_TEXT_CAP(64)];
+    sl_text_printable(csp, sizeof csp, cJSON_IsString(cmd) ? cmd->valuestring : "(none)");
+    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                      "--resume: %s/summary.json says command \"%s\": that is not a result of "
+                      "`softlevel run`, and run --resume continues only its own (with the "
+                      "nonlinear solver); write the run into another directory, or replace "
+                      "this one with --force",
+                      dsp, csp);
+  } else if (!strcmp(status, "ok")) {
     *done = 1;
   } else if (!status_complete(status)) {
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
@@ -712,8 +763,11 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done)
       rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
                         "out of memory comparing the decks");
   }
-  if (rc == SL_OK) rc = compare_decks(ta, tb, dsp, deck);
-  if (rc != SL_OK) *done = 0;
+  if (rc == SL_OK) rc = compare_decks(ta, tb, dsp, deck, changed, cap);
+  if (rc != SL_OK) {
+    *done = 0;
+    if (changed && cap) changed[0] = '\0';
+  }
   free(ta);
   free(tb);
   free(q);

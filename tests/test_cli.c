@@ -523,7 +523,11 @@ Test(cli, help_per_command)
   char *o = join(tmp, "o");
   cr_expect_eq(run_bin(tmp, &out, NULL, ARGS("run", "inputs/paper_fig5.deck", "-o", o, "--help")),
                0);
-  cr_expect(strstr(out, "-o DIR") && !strstr(out, "steps"), "%s", out);
+  /* the help, not a run ("N steps, T s wall"); it names what a resume may
+   * change (issue 21.13) */
+  cr_expect(strstr(out, "-o DIR") && !strstr(out, " s wall"), "%s", out);
+  cr_expect(strstr(out, "--resume") && strstr(out, "max_steps") && strstr(out, "rtol"), "%s",
+            out);
   cr_expect(!path_exists(o), "run --help wrote an output directory");
   free(out);
   free(o);
@@ -1470,14 +1474,15 @@ Test(cli, resume_refusals_exit_2_and_touch_nothing)
   char *tmp = make_tmpdir();
   char *deck = join(tmp, "s.deck"), *other = join(tmp, "o.deck"), *out = join(tmp, "out");
   small_deck(deck, "[time]\noutputs = 1 s, 10 s\n[solver]\nrtol = 1e-6\n");
-  small_deck(other, "[time]\noutputs = 1 s, 10 s\n[solver]\nrtol = 1e-7\n");
+  /* epslin: a resume may change rtol and max_steps (issue 21.13), not it */
+  small_deck(other, "[time]\noutputs = 1 s, 10 s\n[solver]\nrtol = 1e-6\nepslin = 0.05\n");
   cr_assert_eq(run_bin(tmp, NULL, NULL, ARGS("run", deck, "-o", out, "-q")), 0);
   char *sj = join(out, "summary.json"), *pf = join(out, "profiles.csv");
   char *s0 = slurp(sj), *p0 = slurp(pf);
   char *e = NULL;
   /* a finished run of another deck is not "nothing to do" */
   cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", other, "-o", out, "--resume", "-q")), 2);
-  cr_expect(strstr(e, "[solver] rtol") && strstr(e, "1e-06") && strstr(e, "1e-07") &&
+  cr_expect(strstr(e, "[solver] epslin") && strstr(e, "0.01") && strstr(e, "0.05") &&
                 strstr(e, out),
             "stderr: %s", e);
   free(e);
@@ -1492,7 +1497,7 @@ Test(cli, resume_refusals_exit_2_and_touch_nothing)
   free(s0);
   s0 = slurp(sj);
   cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", other, "-o", out, "--resume", "-q")), 2);
-  cr_expect(strstr(e, "[solver] rtol"), "stderr: %s", e);
+  cr_expect(strstr(e, "[solver] epslin"), "stderr: %s", e);
   free(e);
   cr_expect_eq(run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "--resume", "--force")), 2);
   cr_expect(strstr(e, "choose one"), "stderr: %s", e);
@@ -1721,7 +1726,9 @@ Test(cli, resume_of_an_interrupted_accuracy_run, .timeout = 120)
   free(e);
   cr_expect_str_eq(status_of(out), "ok");
   cr_expect_eq(check_complete(out, cells), 4);
-  rc = compare_bin(tmp, &o, &e, ARGS("compare", ref, out, "--tol", "1e-6"));
+  /* a resume restarts CVODE at 10 s: they differ by the time error, within
+   * its share of the accuracy asked for (the plan's budget: 1.5e-3 of 1e-2 h2) */
+  rc = compare_bin(tmp, &o, &e, ARGS("compare", ref, out, "--tol", "1e-3"));
   cr_expect_eq(rc, 0, "resumed vs uninterrupted: exit %d\n%s%s", rc, o, e);
   free(o);
   free(e);
@@ -1751,7 +1758,7 @@ Test(cli, resume_after_a_failure_takes_max_steps_and_rtol, .timeout = 120)
   char *before = result_files(out);
   /* another key: refused as before, and the message names what may change */
   int rc = run_bin(tmp, NULL, &e,
-                   ARGS("run", deck, "-o", out, "--resume", "-q", "--set", "solver.max_steps=1e5",
+                   ARGS("run", deck, "-o", out, "--resume", "-q", "--set", "solver.max_steps=100000",
                         "--set", "solver.epslin=0.05"));
   cr_expect_eq(rc, 2, "exit %d (%s)", rc, e);
   cr_expect(strstr(e, "[solver] epslin") && strstr(e, "max_steps") && strstr(e, "rtol"),

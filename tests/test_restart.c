@@ -11,8 +11,9 @@
  *   - another grid or physics, an incomplete ("running") directory, a file
  *     cut inside a block (for any from_time: the whole file is checked), a
  *     missing time: exit-2 errors naming the key, both values or file:line;
- *   - resumable: "ok" is done, "interrupted" is not, another deck (any key)
- *     is refused with its [section] key and both values.
+ *   - resumable: "ok" is done, "interrupted" is not, another deck (any key
+ *     but the solver keys a resume may change, which are listed) is refused
+ *     with its [section] key and both values, so is another command's result.
  */
 #include <criterion/criterion.h>
 #include <criterion/logging.h>
@@ -485,35 +486,52 @@ Test(restart, resumable_needs_the_same_deck_and_an_unfinished_run)
   static sl_params p, q;
   char *a = result_dir(tmp, &p);
   int done = -1;
-  cr_expect_eq(sl_restart_resumable(a, &p, &done), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(sl_restart_resumable(a, &p, &done, NULL, 0), SL_OK, "%s", sl_error_message());
   cr_expect_eq(done, 1, "status ok: nothing to do");
   char *sj = join(a, "summary.json");
   edit_file(sj, "\"status\":\t\"ok\"", "\"status\":\t\"interrupted\"");
-  cr_expect_eq(sl_restart_resumable(a, &p, &done), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(sl_restart_resumable(a, &p, &done, NULL, 0), SL_OK, "%s", sl_error_message());
   cr_expect_eq(done, 0);
-  /* any key counts, the solver's too, and its values are named */
+  /* any key counts, the solver's too, and its values are named ... */
   char *sub = join(tmp, "b");
   cr_assert_eq(mkdir(sub, 0755), 0);
   load_deck(sub, "", &q);
-  q.rtol = 1e-7;
-  int rc = sl_restart_resumable(a, &q, &done);
+  q.epslin = 0.0385;
+  int rc = sl_restart_resumable(a, &q, &done, NULL, 0);
   cr_expect_eq(rc, SL_ERR_DECK);
   const char *m = sl_error_message();
-  cr_expect(strstr(m, "[solver] rtol") && strstr(m, "1e-06") && strstr(m, "1e-07"), "%s", m);
+  cr_expect(strstr(m, "[solver] epslin") && strstr(m, "0.01") && strstr(m, "0.0385") &&
+                strstr(m, SL_RESUME_MAY_CHANGE_TEXT),
+            "%s", m);
+  /* ... but those of SL_RESUME_MAY_CHANGE, which are listed (issue 21.13) */
+  load_deck(sub, "", &q);
+  q.rtol = 1e-7;
+  q.max_steps = 2385;
+  char changed[256] = "x";
+  cr_expect_eq(sl_restart_resumable(a, &q, &done, changed, sizeof changed), SL_OK, "%s",
+               sl_error_message());
+  cr_expect_str_eq(changed, "[solver] rtol 1e-06 -> 1e-07; [solver] max_steps 100000 -> 2385");
+  /* another command's result is not resumed (issue 21.7) */
+  edit_file(sj, "\"command\":\t\"run\"", "\"command\":\t\"linear\"");
+  rc = sl_restart_resumable(a, &p, &done, changed, sizeof changed);
+  cr_expect(rc == SL_ERR_DECK && strstr(sl_error_message(), "command \"linear\""), "%s",
+            sl_error_message());
+  cr_expect_str_eq(changed, "");
+  edit_file(sj, "\"command\":\t\"linear\"", "\"command\":\t\"run\"");
   q = p;
   q.t_out[4] = 2e4;
-  rc = sl_restart_resumable(a, &q, &done);
+  rc = sl_restart_resumable(a, &q, &done, NULL, 0);
   m = sl_error_message();
   cr_expect(rc == SL_ERR_DECK && strstr(m, "[time] outputs") && strstr(m, "20000 s"), "%s", m);
   /* the deck at another path is the same deck */
   load_deck(sub, "", &q);
-  cr_expect_eq(sl_restart_resumable(a, &q, &done), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(sl_restart_resumable(a, &q, &done, NULL, 0), SL_OK, "%s", sl_error_message());
   edit_file(sj, "\"status\":\t\"interrupted\"", "\"status\":\t\"running\"");
-  rc = sl_restart_resumable(a, &p, &done);
+  rc = sl_restart_resumable(a, &p, &done, NULL, 0);
   cr_expect(rc == SL_ERR_DECK && strstr(sl_error_message(), "--force"), "%s",
             sl_error_message());
   unlink(sj);
-  rc = sl_restart_resumable(a, &p, &done);
+  rc = sl_restart_resumable(a, &p, &done, NULL, 0);
   cr_expect(rc == SL_ERR_DECK && strstr(sl_error_message(), "nothing to resume"), "%s",
             sl_error_message());
   char *r = join(sub, "r.deck");
