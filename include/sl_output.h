@@ -109,11 +109,15 @@ int sl_outdir_open(sl_outdir **d, const char *path, int force);
  * sl_text_printable). */
 const char *sl_outdir_path(const sl_outdir *d);
 
-/* Release the lock (its file is removed) and close; the directories
- * sl_outdir_open created are removed again if nothing was written into them
- * (a run refused after the open leaves no empty directory).  Accepts NULL,
- * sets *d to NULL.  Close the writers first. */
+/* Release the lock (its file is removed) and close.  Accepts NULL, sets *d
+ * to NULL.  Close the writers first. */
 void sl_outdir_close(sl_outdir **d);
+
+/* sl_outdir_close, and then the directories sl_outdir_open created are
+ * removed again, from the deepest up, while nothing was written into them:
+ * for `run`, so that a run refused after the open (a pilot that fails, a
+ * plan that needs too many cells) leaves no empty directory behind. */
+void sl_outdir_close_unused(sl_outdir **d);
 
 /* Write the whole file path (len bytes of text) the way the result files are
  * written: under a unique temporary name created with O_EXCL|O_NOFOLLOW in

@@ -392,7 +392,7 @@ static int cmd_solve(int argc, char **argv, int linear)
     rc = accuracy ? sl_accuracy_plan(&acc, &p, &p) : sl_accuracy_prepare(&acc, &p);
     if (rc < 0) {
       free(Delta0);
-      sl_outdir_close(&od);
+      sl_outdir_close_unused(&od);
       return report(rc);
     }
     if (!quiet) printf("%s\n", sl_accuracy_line(acc));
@@ -405,7 +405,7 @@ static int cmd_solve(int argc, char **argv, int linear)
     static char changed[2048];
     rc = sl_restart_resumable(dir, &p, &done, changed, sizeof changed);
     if (rc == SL_OK && done) {
-      sl_outdir_close(&od);
+      sl_outdir_close_unused(&od);
       if (!quiet)
         printf("%s/ holds a complete run of this deck (status ok%s): nothing to resume\n", shown,
                changed[0] ? "; with other [solver] settings" : "");
@@ -417,7 +417,7 @@ static int cmd_solve(int argc, char **argv, int linear)
     if (rc < 0) {
       free(Delta0);
       sl_accuracy_destroy(&acc);
-      sl_outdir_close(&od);
+      sl_outdir_close_unused(&od);
       return report(rc);
     }
     o.Delta0 = Delta0;
@@ -435,7 +435,7 @@ static int cmd_solve(int argc, char **argv, int linear)
   sl_run_info info;
   rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
   free(Delta0);
-  sl_outdir_close(&od);
+  sl_outdir_close_unused(&od);
   if (rc >= 0 && !quiet && !linear)
     printf("%ld steps, %.3f s wall, Krylov/Newton %.2f; results in %s/\n", info.stats.steps,
            info.wall_s,

@@ -432,9 +432,16 @@ void sl_outdir_close(sl_outdir **d)
     close(q->lockfd);
   }
   if (q->dfd >= 0) close(q->dfd);
-  if (q->made_top) remove_made(q); /* rmdir: only while empty */
   free(q);
   *d = NULL;
+}
+
+void sl_outdir_close_unused(sl_outdir **d)
+{
+  if (!d || !*d) return;
+  sl_outdir q = **d; /* the path and what open made, for after the close */
+  sl_outdir_close(d);
+  if (q.made_top) remove_made(&q); /* rmdir: only while empty */
 }
 
 /* Make what was renamed into the directory durable. */

@@ -432,28 +432,11 @@ Test(output, outdir_accepts_missing_and_empty)
   open_close(base, 0);
   cr_expect(!exists(base, ".lock"), "the lock file stays after close");
   char *a = join(base, "a"), *ab = join(a, "b"), *abc = join(ab, "c");
-  /* created (a, a/b, a/c) and left empty: all three go again at close
-   * (issue 21.14: a refused run left an empty directory); the base stays */
   open_close(abc, 0);
   struct stat st;
-  cr_expect(stat(a, &st) != 0 && errno == ENOENT, "an empty created directory stays");
-  cr_expect(stat(base, &st) == 0 && S_ISDIR(st.st_mode));
+  cr_expect(stat(abc, &st) == 0 && S_ISDIR(st.st_mode));
   char *slash = join(base, "d/");
   open_close(slash, 0);
-  cr_expect(!exists(base, "d"), "an empty created d/ stays");
-  /* a directory that was there stays, created or not by an earlier open */
-  cr_assert_eq(mkdir(a, 0755), 0);
-  open_close(abc, 0);
-  cr_expect(stat(a, &st) == 0 && stat(ab, &st) != 0, "a/ was there, a/b was created");
-  /* one that got a file keeps it and its parents */
-  sl_outdir *d = NULL;
-  cr_assert_eq(sl_outdir_open(&d, abc, 0), SL_OK, "%s", sl_error_message());
-  put(abc, "kept.txt", "x\n");
-  sl_outdir_close(&d);
-  cr_expect(exists(abc, "kept.txt"));
-  char *kept = join(abc, "kept.txt");
-  unlink(kept);
-  free(kept);
   /* a lock file left by a process killed with -9 is not "content" */
   char *lk = join(abc, ".lock");
   put(abc, ".lock", "12345\n");
@@ -468,6 +451,45 @@ Test(output, outdir_accepts_missing_and_empty)
   free(ab);
   free(a);
   sl_outdir_close(NULL);
+  rm_dir(base);
+}
+
+/* Issue 21.14: sl_outdir_close_unused removes what open created (a, a/b,
+ * a/b/c) while it is empty; the base, a directory that was there, and one
+ * that got a file stay. */
+Test(output, outdir_close_unused_removes_only_empty_created_directories)
+{
+  char *base = make_tmpdir();
+  char *a = join(base, "a"), *ab = join(a, "b"), *abc = join(ab, "c"), *slash = join(base, "d/");
+  sl_outdir *d = NULL;
+  struct stat st;
+  cr_assert_eq(sl_outdir_open(&d, abc, 0), SL_OK, "%s", sl_error_message());
+  sl_outdir_close_unused(&d);
+  cr_expect_null(d);
+  cr_expect(stat(a, &st) != 0 && errno == ENOENT, "an empty created directory stays");
+  cr_expect(stat(base, &st) == 0 && S_ISDIR(st.st_mode));
+  cr_assert_eq(sl_outdir_open(&d, slash, 0), SL_OK, "%s", sl_error_message());
+  sl_outdir_close_unused(&d);
+  cr_expect(!exists(base, "d"), "an empty created d/ stays");
+  cr_assert_eq(mkdir(a, 0755), 0);
+  cr_assert_eq(sl_outdir_open(&d, abc, 0), SL_OK, "%s", sl_error_message());
+  sl_outdir_close_unused(&d);
+  cr_expect(stat(a, &st) == 0 && stat(ab, &st) != 0, "a/ was there, a/b was created");
+  cr_assert_eq(sl_outdir_open(&d, abc, 0), SL_OK, "%s", sl_error_message());
+  put(abc, "kept.txt", "x\n");
+  sl_outdir_close_unused(&d);
+  cr_expect(exists(abc, "kept.txt") && !exists(abc, ".lock"));
+  sl_outdir_close_unused(NULL);
+  char *kept = join(abc, "kept.txt");
+  unlink(kept);
+  rmdir(abc);
+  rmdir(ab);
+  rmdir(a);
+  free(kept);
+  free(slash);
+  free(abc);
+  free(ab);
+  free(a);
   rm_dir(base);
 }
 
