@@ -362,9 +362,9 @@ static int cmd_solve(int argc, char **argv, int linear)
   if (resume && (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
     return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                "--resume: nothing to resume: %s is not a directory", shown));
-  /* a restart's state, read before DIR is touched (DIR may not be its
-   * source); the driver does not read the source again.  --resume starts
-   * from DIR's own files instead (below). */
+  /* a restart's state, read before DIR is touched (and refused when DIR is
+   * its source); the driver does not read the source again.  --resume
+   * starts from DIR's own files instead (below). */
   double *Delta0 = NULL, t0_s = 0.0;
   if (restart && !resume) {
     if (!(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
@@ -405,6 +405,7 @@ static int cmd_solve(int argc, char **argv, int linear)
     static char changed[2048];
     rc = sl_restart_resumable(dir, &p, &done, changed, sizeof changed);
     if (rc == SL_OK && done) {
+      sl_accuracy_destroy(&acc);
       sl_outdir_close_unused(&od);
       if (!quiet)
         printf("%s/ holds a complete run of this deck (status ok%s): nothing to resume\n", shown,

@@ -11,11 +11,15 @@
  * rounding of the two subtractions (sl_restart.h).
  *
  * profiles.csv is read as a stream, one line at a time: only the block being
- * read and the best one so far are held (two arrays of cells doubles), so a
- * long run's file of gigabytes costs its reading time, not its size in
- * memory.  The grid and physics come from summary.json (%.17g numbers and
- * the choice names output.c writes); the deck of a resumed run from
- * deck.ini, through the deck module itself.
+ * read and the best one so far are held (two arrays of cells doubles, and
+ * the blocks' times), so a long run's file of gigabytes costs its reading
+ * time, not its size in memory.  It is read to its end whatever time is
+ * asked for, and it and series.csv must be the whole of what summary.json
+ * says was written (result_whole: compare's rules).  The grid and physics
+ * come from summary.json (%.17g numbers and the choice names output.c
+ * writes); the deck of a resumed run from deck.ini, through the deck module
+ * itself, compared with its comments aside and the SL_RESUME_MAY_CHANGE
+ * keys allowed to differ.
  */
 #include "sl_restart.h"
 
