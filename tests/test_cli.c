@@ -1883,8 +1883,9 @@ Test(cli, restart_with_nothing_to_compute_or_estimate_is_refused, .timeout = 120
   restart_deck(deck, T4, src, NULL);
   rc = run_bin(tmp, NULL, &e, ARGS("run", deck, "-o", out, "--estimate", "-q"));
   cr_expect_eq(rc, 2, "exit %d (stderr: %s)", rc, e);
-  cr_expect(strstr(e, "--estimate") && strstr(e, "restart") && !strstr(e, "32"), "stderr: %s",
-            e);
+  cr_expect(strstr(e, "--estimate") && strstr(e, "restart") && strstr(e, "(256 cells)") &&
+                !strstr(e, "has 32"),
+            "stderr: %s", e);
   free(e);
   cr_expect(!path_exists(parent), "a refused --estimate left %s", parent);
   rm_tree(tmp);
