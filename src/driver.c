@@ -673,8 +673,9 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   if ((rc = sl_precond_create(&r->P, r->F, p->prec_band)) < 0) goto cleanup;
   if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
   double t0 = o->Delta0 ? o->t0_s : 0.0;
-  if (o->outdir && (rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0, o->resume_deck)
-                                    : sl_writer_open(&r->W, o->outdir, p, "run")) < 0)
+  if (o->outdir &&
+      (rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0, o->resume_deck)
+                      : sl_writer_open(&r->W, o->outdir, p, "run")) < 0)
     goto cleanup;
 
   if (SUNContext_Create(NULL, &r->ctx) < 0) {
