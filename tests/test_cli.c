@@ -1758,8 +1758,8 @@ Test(cli, resume_after_a_failure_takes_max_steps_and_rtol, .timeout = 120)
   char *before = result_files(out);
   /* another key: refused as before, and the message names what may change */
   int rc = run_bin(tmp, NULL, &e,
-                   ARGS("run", deck, "-o", out, "--resume", "-q", "--set", "solver.max_steps=100000",
-                        "--set", "solver.epslin=0.05"));
+                   ARGS("run", deck, "-o", out, "--resume", "-q", "--set",
+                        "solver.max_steps=100000", "--set", "solver.epslin=0.05"));
   cr_expect_eq(rc, 2, "exit %d (%s)", rc, e);
   cr_expect(strstr(e, "[solver] epslin") && strstr(e, "max_steps") && strstr(e, "rtol"),
             "stderr: %s", e);
