@@ -19,7 +19,13 @@
  *     (exit 1); a file size limit keeps the completed output times and says
  *     "failed"; planted symbolic links are not followed; default directory
  *     names stay below output/; paths with control or non-UTF-8 bytes are
- *     printed escaped, and the deck.ini written for them loads again.
+ *     printed escaped, and the deck.ini written for them loads again;
+ *   - restart and resume (issue 21): a restart into its own source (by name,
+ *     link or spelling) is refused and the source kept byte for byte; a cut
+ *     source, a start with nothing after it and --estimate with a restart
+ *     are refused, no directory left; --resume refuses another command's
+ *     result, resumes an interrupted [solver] accuracy run and a restart
+ *     whose source is gone, and takes the solver keys a failure suggests.
  *
  * Run from the repository root after `make` (make test builds bin/softlevel;
  * $SOFTLEVEL_BIN names another binary, e.g. the sanitized one).
