@@ -454,6 +454,45 @@ Test(output, outdir_accepts_missing_and_empty)
   rm_dir(base);
 }
 
+/* Issue 21.14: sl_outdir_close_unused removes what open created (a, a/b,
+ * a/b/c) while it is empty; the base, a directory that was there, and one
+ * that got a file stay. */
+Test(output, outdir_close_unused_removes_only_empty_created_directories)
+{
+  char *base = make_tmpdir();
+  char *a = join(base, "a"), *ab = join(a, "b"), *abc = join(ab, "c"), *slash = join(base, "d/");
+  sl_outdir *d = NULL;
+  struct stat st;
+  cr_assert_eq(sl_outdir_open(&d, abc, 0), SL_OK, "%s", sl_error_message());
+  sl_outdir_close_unused(&d);
+  cr_expect_null(d);
+  cr_expect(stat(a, &st) != 0 && errno == ENOENT, "an empty created directory stays");
+  cr_expect(stat(base, &st) == 0 && S_ISDIR(st.st_mode));
+  cr_assert_eq(sl_outdir_open(&d, slash, 0), SL_OK, "%s", sl_error_message());
+  sl_outdir_close_unused(&d);
+  cr_expect(!exists(base, "d"), "an empty created d/ stays");
+  cr_assert_eq(mkdir(a, 0755), 0);
+  cr_assert_eq(sl_outdir_open(&d, abc, 0), SL_OK, "%s", sl_error_message());
+  sl_outdir_close_unused(&d);
+  cr_expect(stat(a, &st) == 0 && stat(ab, &st) != 0, "a/ was there, a/b was created");
+  cr_assert_eq(sl_outdir_open(&d, abc, 0), SL_OK, "%s", sl_error_message());
+  put(abc, "kept.txt", "x\n");
+  sl_outdir_close_unused(&d);
+  cr_expect(exists(abc, "kept.txt") && !exists(abc, ".lock"));
+  sl_outdir_close_unused(NULL);
+  char *kept = join(abc, "kept.txt");
+  unlink(kept);
+  rmdir(abc);
+  rmdir(ab);
+  rmdir(a);
+  free(kept);
+  free(slash);
+  free(abc);
+  free(ab);
+  free(a);
+  rm_dir(base);
+}
+
 Test(output, outdir_refuses_non_empty_without_force)
 {
   char *base = make_tmpdir();

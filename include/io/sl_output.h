@@ -101,7 +101,8 @@ typedef struct sl_outdir sl_outdir;
  * a path that exists and is not a directory (even with force).  SL_ERR_IO:
  * it cannot be created or read, its .lock is not a regular file, or it is
  * locked: "output directory 'DIR' is in use by process N", and then nothing
- * in it was touched.  *d is NULL on failure. */
+ * in it was touched.  *d is NULL on failure (and the directories it created
+ * are gone again). */
 int sl_outdir_open(sl_outdir **d, const char *path, int force);
 
 /* The path as given to sl_outdir_open (raw bytes; print it with
@@ -111,6 +112,12 @@ const char *sl_outdir_path(const sl_outdir *d);
 /* Release the lock (its file is removed) and close.  Accepts NULL, sets *d
  * to NULL.  Close the writers first. */
 void sl_outdir_close(sl_outdir **d);
+
+/* sl_outdir_close, and then the directories sl_outdir_open created are
+ * removed again, from the deepest up, while nothing was written into them:
+ * for `run`, so that a run refused after the open (a pilot that fails, a
+ * plan that needs too many cells) leaves no empty directory behind. */
+void sl_outdir_close_unused(sl_outdir **d);
 
 /* Write the whole file path (len bytes of text) the way the result files are
  * written: under a unique temporary name created with O_EXCL|O_NOFOLLOW in
@@ -138,11 +145,14 @@ int sl_writer_open(sl_writer **w, sl_outdir *d, const sl_params *p, const char *
  * "failed", its deck.ini, which stays) stands whole while the run goes on,
  * and a kill leaves it so, with stale temporary files the next writer
  * removes.  sl_writer_finish then writes summary.json "running", renames the
- * two files into place and writes the final summary.  SL_ERR_DECK when the
- * files are not what softlevel writes, SL_ERR_IO, SL_ERR_NOMEM; on failure
- * nothing in d has changed (but stale temporary files are gone). */
+ * two files into place and writes the final summary; with new_deck (p
+ * differs from d's deck.ini in keys a resume may change, sl_restart.h) it
+ * also rewrites deck.ini from p, after "running" and before the files.
+ * SL_ERR_DECK when the files are not what softlevel writes, SL_ERR_IO,
+ * SL_ERR_NOMEM; on failure nothing in d has changed (but stale temporary
+ * files are gone). */
 int sl_writer_resume(sl_writer **w, sl_outdir *d, const sl_params *p, const char *command,
-                     double t_keep_s);
+                     double t_keep_s, int new_deck);
 
 /* Append one output time to both files.  On a write error (disk full, file
  * too large) returns SL_ERR_IO; the output times before this one stay

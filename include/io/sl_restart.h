@@ -18,6 +18,8 @@
 #ifndef SL_RESTART_H
 #define SL_RESTART_H
 
+#include <stddef.h>
+
 #include "sl_params.h"
 
 /* The state Delta (p->cells values, m, caller's array) of the result
@@ -32,27 +34,57 @@
  * [substrate] type, mu, s0; [model] mobility, drag, liquid) as p: lengths and
  * moduli equal to 1e-12 relative, the rest exactly.  profiles.csv must hold
  * whole blocks of p->cells rows, on p's cell centres, with finite values and
- * a positive thickness.
+ * a positive thickness, and be, with series.csv, the whole of what
+ * summary.json says was written (compare's rules: its t_start_s and output
+ * times in order, all of them when the status is "ok"), read to its end
+ * whatever from_time_s is: a result cut at a block boundary is refused, not
+ * restarted from its last surviving block.
  *
  * Returns SL_OK, SL_ERR_DECK (exit 2: the directory is missing, incomplete,
- * unreadable or malformed, of another grid or physics, or lacks the time;
+ * unreadable, malformed or not whole, of another grid or physics, or lacks
+ * the time;
  * the message names the file, and for a mismatch the key with both values,
  * e.g. "[grid] cells: the result has 512, the deck has 256"), or
  * SL_ERR_NOMEM.  Delta and *t0_s are written only on success.  Reads only. */
 int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, double *Delta,
                      double *t0_s);
 
+/* The state a run of the restart deck p ([initial] shape = restart) into
+ * the output directory outdir starts from: sl_restart_state of p's from and
+ * from_time, read before outdir is touched (the caller hands it to the
+ * driver as sl_driver_opts.Delta0).  SL_ERR_DECK, nothing read, when from
+ * is outdir itself (the same device and inode: through a symbolic link or
+ * another spelling too; a run there would clear it first); SL_ERR_DECK when
+ * the deck has no output time after the start (nothing to compute); else as
+ * sl_restart_state. */
+int sl_restart_start(const sl_params *p, const char *outdir, double *Delta, double *t0_s);
+
+/* The deck keys a --resume may change, all of [solver]: the fixes the
+ * solver's failure messages suggest (driver.c: raise max_steps, loosen or
+ * tighten rtol and atol, a larger prec_band or maxl), none of which changes
+ * the equation or the grid; every other key must be the run's own.  The one
+ * list (an X-macro), for the check and for the texts that name it. */
+#define SL_RESUME_MAY_CHANGE(X) X(rtol) X(atol) X(max_steps) X(maxl) X(prec_band)
+#define SL_RESUME_KEY_TEXT_(k) " " #k
+/* "[solver] rtol atol max_steps maxl prec_band" */
+#define SL_RESUME_MAY_CHANGE_TEXT "[solver]" SL_RESUME_MAY_CHANGE(SL_RESUME_KEY_TEXT_)
+
 /* For `run DECK -o dir --resume`: is dir a run of the deck p that can be
  * continued?  Reads dir/summary.json and dir/deck.ini (the caller holds
  * dir's lock).  *done = 1 when the run is complete (status "ok": nothing to
- * do), else 0.  The deck must be the same in both cases: dir/deck.ini is loaded with
- * sl_deck_load and written back with sl_deck_write beside p, and the two
- * texts must agree line for line (comments, which name the deck's path,
- * aside), so every key counts and equal means the same doubles.  Returns
- * SL_OK, SL_ERR_DECK (no result there, status "running": a run killed or
- * still writing, or the first differing key with both values: "[grid]
- * cells: DIR/deck.ini has 512, the deck has 256"), SL_ERR_NOMEM or
- * SL_ERR_IO. */
-int sl_restart_resumable(const char *dir, const sl_params *p, int *done);
+ * do), else 0.  summary.json's command must be "run" (a `linear` result is
+ * not continued by the nonlinear solver), and the deck the same in both
+ * cases: dir/deck.ini is loaded with sl_deck_load and written back with
+ * sl_deck_write beside p, and the two texts must agree line for line, their
+ * comments aside (the deck's path, what [solver] accuracy chose), so every
+ * key counts and equal means the same doubles; the keys of
+ * SL_RESUME_MAY_CHANGE may differ, and changed (cap bytes, may be NULL)
+ * receives them as "[solver] max_steps 10 -> 100000; ..." ("" when none).
+ * Returns SL_OK, SL_ERR_DECK (no result there, another command's, status
+ * "running": a run killed or still writing, or the first differing key with
+ * both values: "[grid] cells: DIR/deck.ini has 512, the deck has 256"),
+ * SL_ERR_NOMEM or SL_ERR_IO. */
+int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *changed,
+                         size_t cap);
 
 #endif

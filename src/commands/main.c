@@ -64,11 +64,17 @@ static const struct {
      "           current directory)\n"
      "  --force  write into a non-empty DIR (its previous results are removed first)\n"
      "  --resume continue the interrupted or failed run in DIR from its last\n"
-     "           complete output time (same deck, --set included; a complete run\n"
-     "           is left as it is)\n"
+     "           complete output time, from DIR's own files (a restart's source\n"
+     "           is not needed); same deck, --set included, except that\n"
+     "           " SL_RESUME_MAY_CHANGE_TEXT " may change (the fixes\n"
+     "           a solver failure suggests; deck.ini then follows); a complete\n"
+     "           run is left as it is, another command's result is refused\n"
      "  --estimate  also run cells/8, cells/4 and cells/2 at rtol/10 and write an\n"
      "           a-posteriori error estimate per output time into summary.json\n"
-     "           (error_estimate; cells divisible by 16, >= 128)\n"
+     "           (error_estimate; cells divisible by 16, >= 128; not with a restart)\n"
+     "  [initial] shape = restart: the start is read before DIR is touched;\n"
+     "           from = DIR itself is refused, and so is a start at or after\n"
+     "           the last output time (nothing to compute)\n"
      "  -q       no progress line and no table\n"
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n\n"
@@ -212,7 +218,8 @@ static void help(void)
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (its previous results are removed first)\n"
-         "  --resume (run) continue the interrupted or failed run in DIR (same deck)\n"
+         "  --resume (run) continue the interrupted or failed run in DIR (same deck;\n"
+         "           " SL_RESUME_MAY_CHANGE_TEXT " may change)\n"
          "  -q       no progress line and no table\n"
          "  --set section.key=value\n"
          "           override one deck key (repeatable), checked like a deck line;\n"
@@ -341,8 +348,10 @@ static int cmd_solve(int argc, char **argv, int linear)
                                "equation; the Stokes-elastic model is available as a linear "
                                "solution only (softlevel linear %s)",
                                deck, deck));
-  /* a bad profile is a bad deck: refused before the output directory is touched */
-  if ((rc = sl_initial_check(&p)) < 0) return report(rc);
+  /* a bad profile is a bad deck: refused before the output directory is
+   * touched; a restart is read below, once, and a resume needs none */
+  int restart = p.initial == SL_INITIAL_RESTART;
+  if (!restart && (rc = sl_initial_check(&p)) < 0) return report(rc);
   int accuracy = !linear && !isnan(p.accuracy);
   if (!accuracy) sl_deck_warn(stderr, &p); /* with accuracy: once the cells are chosen */
 
@@ -360,12 +369,27 @@ static int cmd_solve(int argc, char **argv, int linear)
   if (resume && (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
     return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                "--resume: nothing to resume: %s is not a directory", shown));
+  /* a restart's state, read before DIR is touched (and refused when DIR is
+   * its source); the driver does not read the source again.  --resume
+   * starts from DIR's own files instead (below). */
+  double *Delta0 = NULL, t0_s = 0.0;
+  if (restart && !resume) {
+    if (!(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
+      return report(sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory"));
+    if ((rc = sl_restart_start(&p, dir, Delta0, &t0_s)) < 0) {
+      free(Delta0);
+      return report(rc);
+    }
+  }
   sl_outdir *od = NULL;
-  if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) return report(rc);
+  if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) {
+    free(Delta0);
+    return report(rc);
+  }
 
   sl_driver_install_signals();
-  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, NULL, 0.0, 0, NULL, NULL,
-                      NULL, NULL};
+  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, Delta0, t0_s, 0, NULL, NULL,
+                      NULL, NULL, 0};
   /* [solver] accuracy: the pilots choose the cells and rtol, and p becomes
    * the final run's deck (sl_accuracy.h); --estimate: the estimate's runs */
   sl_accuracy *acc = NULL;
@@ -374,7 +398,8 @@ static int cmd_solve(int argc, char **argv, int linear)
       fprintf(stderr, "softlevel: [solver] accuracy = %.3g h2: pilot runs...\n", p.accuracy);
     rc = accuracy ? sl_accuracy_plan(&acc, &p, &p) : sl_accuracy_prepare(&acc, &p);
     if (rc < 0) {
-      sl_outdir_close(&od);
+      free(Delta0);
+      sl_outdir_close_unused(&od);
       return report(rc);
     }
     if (!quiet) printf("%s\n", sl_accuracy_line(acc));
@@ -382,14 +407,16 @@ static int cmd_solve(int argc, char **argv, int linear)
     sl_accuracy_driver_opts(acc, &o);
   }
   /* --resume: checked and read under DIR's lock */
-  double *Delta0 = NULL;
   if (resume) {
     int done = 0;
-    rc = sl_restart_resumable(dir, &p, &done);
+    static char changed[2048];
+    rc = sl_restart_resumable(dir, &p, &done, changed, sizeof changed);
     if (rc == SL_OK && done) {
-      sl_outdir_close(&od);
-      if (!quiet) printf("%s/ holds a complete run of this deck (status ok): nothing to resume\n",
-                         shown);
+      sl_accuracy_destroy(&acc);
+      sl_outdir_close_unused(&od);
+      if (!quiet)
+        printf("%s/ holds a complete run of this deck (status ok%s): nothing to resume\n", shown,
+               changed[0] ? "; with other [solver] settings" : "");
       return EXIT_OK;
     }
     if (rc == SL_OK && !(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
@@ -398,17 +425,25 @@ static int cmd_solve(int argc, char **argv, int linear)
     if (rc < 0) {
       free(Delta0);
       sl_accuracy_destroy(&acc);
-      sl_outdir_close(&od);
+      sl_outdir_close_unused(&od);
       return report(rc);
     }
     o.Delta0 = Delta0;
     o.resume = 1;
     if (!quiet) printf("resuming %s/ from t = %.6g s\n", shown, o.t0_s);
+    if (changed[0]) {
+      /* the keys a resume may change (sl_restart.h): said, and deck.ini
+       * follows when the run ends */
+      static char cs[SL_TEXT_CAP(sizeof changed)];
+      fprintf(stderr, "softlevel: --resume with changed %s (deck.ini is rewritten)\n",
+              sl_text_printable(cs, sizeof cs, changed));
+      o.resume_deck = 1;
+    }
   }
   sl_run_info info;
   rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
   free(Delta0);
-  sl_outdir_close(&od);
+  sl_outdir_close_unused(&od);
   if (rc >= 0 && !quiet && !linear)
     printf("%ld steps, %.3f s wall, Krylov/Newton %.2f; results in %s/\n", info.stats.steps,
            info.wall_s,

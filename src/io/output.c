@@ -204,6 +204,8 @@ struct sl_outdir {
   char path[PATH_CAP]; /* as given */
   int dfd;             /* the directory, opened once */
   int lockfd;          /* DIR/.lock, locked while open */
+  size_t made_top;     /* path[0, made_top) is the first directory sl_outdir_open
+                          created (0: none): removed again if left empty */
 };
 
 static const char *shown(char *buf, size_t cap, const char *s)
@@ -211,9 +213,11 @@ static const char *shown(char *buf, size_t cap, const char *s)
   return sl_text_printable(buf, cap, s);
 }
 
-/* mkdir -p: create each missing component in turn. */
-static int make_dirs(const char *dir)
+/* mkdir -p: create each missing component in turn.  *top receives the
+ * length of the first component this call created (0: none). */
+static int make_dirs(const char *dir, size_t *top)
 {
+  *top = 0;
   char path[PATH_CAP];
   struct stat st;
   size_t len = strlen(dir);
@@ -229,6 +233,8 @@ static int make_dirs(const char *dir)
       if (err != EEXIST || stat(path, &st) != 0 || !S_ISDIR(st.st_mode))
         SL_ERROR(SL_ERR_IO, "cannot create directory '%s': %s", path,
                  err == EEXIST ? "exists and is not a directory" : strerror(err));
+    } else if (*top == 0) {
+      *top = i;
     }
     path[i] = saved;
   }
@@ -333,6 +339,24 @@ static int dir_is_empty(sl_outdir *d)
   return empty;
 }
 
+/* The directories sl_outdir_open created for d, removed from the deepest
+ * up while empty (rmdir refuses any other): a run refused after the open
+ * leaves nothing behind; one that wrote a file keeps them all. */
+static void remove_made(const sl_outdir *d)
+{
+  char path[PATH_CAP];
+  snprintf(path, sizeof path, "%s", d->path);
+  for (;;) {
+    if (rmdir(path) != 0) return;
+    size_t n = strlen(path);
+    while (n > 0 && path[n - 1] == '/') n--; /* "a/b/" */
+    while (n > 0 && path[n - 1] != '/') n--;
+    while (n > 0 && path[n - 1] == '/') n--;
+    if (n < d->made_top) return;
+    path[n] = '\0';
+  }
+}
+
 int sl_outdir_open(sl_outdir **out, const char *path, int force)
 {
   if (!out) SL_ERROR(SL_ERR_INVALID, "sl_outdir_open: NULL argument");
@@ -344,12 +368,13 @@ int sl_outdir_open(sl_outdir **out, const char *path, int force)
   if (len + 64 >= PATH_CAP)
     SL_ERROR(SL_ERR_INVALID, "output directory name too long (%zu characters)", len);
   struct stat st;
+  size_t made_top = 0;
   if (stat(path, &st) == 0) {
     if (!S_ISDIR(st.st_mode))
       SL_ERROR(SL_ERR_USAGE, "output path '%s' exists and is not a directory",
                shown(sp, sizeof sp, path));
   } else if (errno == ENOENT) {
-    SL_TRY(make_dirs(path));
+    SL_TRY(make_dirs(path, &made_top));
   } else {
     SL_ERROR(SL_ERR_IO, "cannot examine output directory '%s': %s", shown(sp, sizeof sp, path),
              strerror(errno));
@@ -358,6 +383,7 @@ int sl_outdir_open(sl_outdir **out, const char *path, int force)
   if (!d) SL_ERROR(SL_ERR_NOMEM, "out of memory for the output directory");
   memcpy(d->path, path, len + 1);
   d->lockfd = -1;
+  d->made_top = made_top;
   d->dfd = open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (d->dfd < 0) {
     int err = errno;
@@ -385,6 +411,7 @@ int sl_outdir_open(sl_outdir **out, const char *path, int force)
       close(d->lockfd);
     }
     close(d->dfd);
+    if (d->made_top) remove_made(d);
     free(d);
     return rc;
   }
@@ -407,6 +434,14 @@ void sl_outdir_close(sl_outdir **d)
   if (q->dfd >= 0) close(q->dfd);
   free(q);
   *d = NULL;
+}
+
+void sl_outdir_close_unused(sl_outdir **d)
+{
+  if (!d || !*d) return;
+  sl_outdir q = **d; /* the path and what open made, for after the close */
+  sl_outdir_close(d);
+  if (q.made_top) remove_made(&q); /* rmdir: only while empty */
 }
 
 /* Make what was renamed into the directory durable. */
@@ -826,6 +861,7 @@ struct sl_writer {
   char reason[2048];
   int finished;
   int resume;      /* sl_writer_resume: the previous result stays until finish */
+  int new_deck;    /* sl_writer_resume: deck.ini is rewritten at finish */
 };
 
 /* summary.json text for info (malloc'ed, cJSON_free), or NULL with the
@@ -981,6 +1017,35 @@ static void summary_failed(sl_writer *w, const sl_params *p)
   sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s", saved);
 }
 
+/* d/deck.ini: p's effective deck (sl_deck_write), put into place whole. */
+static int put_deck(const sl_outdir *d, const sl_params *p)
+{
+  outfile deck;
+  char wb[WHERE_CAP];
+  int rc = outfile_create(&deck, d, "deck.ini");
+  if (rc != SL_OK) return rc;
+  int fd2 = dup(deck.fd);
+  FILE *f = fd2 >= 0 ? fdopen(fd2, "w") : NULL;
+  if (!f) {
+    if (fd2 >= 0) close(fd2);
+    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+                      where(wb, sizeof wb, &deck, 0), strerror(errno));
+  } else {
+    rc = sl_deck_write(f, p);
+    int cerr = fclose(f) != 0 ? errno : 0;
+    if (rc == SL_OK && cerr)
+      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+                        where(wb, sizeof wb, &deck, 0), strerror(cerr));
+  }
+  if (rc == SL_OK) {
+    struct stat st;
+    deck.good = fstat(deck.fd, &st) == 0 ? st.st_size : 0;
+    rc = outfile_commit(&deck);
+  }
+  outfile_discard(&deck);
+  return rc;
+}
+
 int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char *command)
 {
   if (!wp || !d || !p || !command) SL_ERROR(SL_ERR_INVALID, "sl_writer_open: NULL argument");
@@ -1013,32 +1078,7 @@ int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char 
   }
   rc = remove_previous(w);
   if (rc == SL_OK) rc = sync_dir(d);
-  if (rc == SL_OK) {
-    outfile deck;
-    char wb[WHERE_CAP];
-    rc = outfile_create(&deck, d, "deck.ini");
-    if (rc == SL_OK) {
-      int fd2 = dup(deck.fd);
-      FILE *f = fd2 >= 0 ? fdopen(fd2, "w") : NULL;
-      if (!f) {
-        if (fd2 >= 0) close(fd2);
-        rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
-                          where(wb, sizeof wb, &deck, 0), strerror(errno));
-      } else {
-        rc = sl_deck_write(f, p);
-        int cerr = fclose(f) != 0 ? errno : 0;
-        if (rc == SL_OK && cerr)
-          rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
-                            where(wb, sizeof wb, &deck, 0), strerror(cerr));
-      }
-      if (rc == SL_OK) {
-        struct stat st;
-        deck.good = fstat(deck.fd, &st) == 0 ? st.st_size : 0;
-        rc = outfile_commit(&deck);
-      }
-      outfile_discard(&deck);
-    }
-  }
+  if (rc == SL_OK) rc = put_deck(d, p);
   if (rc == SL_OK) rc = outfile_create(&w->prof, d, "profiles.csv");
   if (rc == SL_OK) rc = outfile_write(&w->prof, PROFILES_HEADER, sizeof PROFILES_HEADER - 1);
   if (rc == SL_OK) rc = outfile_create(&w->series, d, "series.csv");
@@ -1152,7 +1192,7 @@ static int copy_rows(outfile *o, const sl_outdir *d, const char *name, const cha
 }
 
 int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const char *command,
-                     double t_keep_s)
+                     double t_keep_s, int new_deck)
 {
   if (!wp || !d || !p || !command) SL_ERROR(SL_ERR_INVALID, "sl_writer_resume: NULL argument");
   *wp = NULL;
@@ -1161,6 +1201,7 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
   w->d = d;
   w->command = command;
   w->resume = 1;
+  w->new_deck = new_deck;
   w->prof.fd = w->series.fd = w->reserve.fd = -1;
   w->prof.d = w->series.d = w->reserve.d = d;
   char sp[SL_TEXT_CAP(PATH_CAP)];
@@ -1336,6 +1377,12 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info)
     cJSON_free(text);
     if (rc == SL_OK) rc = sync_dir(w->d);
     if (rc != SL_OK) return rc; /* the previous result still stands */
+    if (w->new_deck && (rc = put_deck(w->d, p)) != SL_OK) {
+      outfile_discard(&w->prof);
+      outfile_discard(&w->series);
+      summary_failed(w, p);
+      return rc;
+    }
   }
   rc = outfile_commit(&w->prof);
   if (rc == SL_OK) rc = outfile_commit(&w->series);
