@@ -2,7 +2,8 @@
  * driver.c - the time loop: CVODE BDF with Newton-Krylov (SPGMR, left
  * preconditioning with sl_precond) on the semi-discrete film equation, one
  * CVode(..., tout, CV_NORMAL) call per output time, each snapshot handed to
- * the observables and the writers.  Also the loop of the linear solution.
+ * the observables and the writers (driver_output.c); the loop of the linear
+ * solution is driver_linear.c, the shared state driver_internal.h.
  * A run starts from the deck's step at t = 0 or from a given state at t0
  * (a restart: the t0 state is the first block; --resume: the result so far
  * is kept by sl_writer_resume and continued after t0); CVODE starts afresh
@@ -41,8 +42,7 @@
  * "interrupted".  SIGPIPE and SIGXFSZ are ignored: the write fails instead
  * (a table on a closed pipe stops being printed; main reports it).
  */
-#include "sl_driver.h"
-
+#include "driver_internal.h"
 #include "progress.h"
 
 #include <cvode/cvode.h>
@@ -67,12 +67,12 @@
 #include "sl_restart.h"
 #include "sl_stencil.h"
 
-static volatile sig_atomic_t interrupted = 0;
+volatile sig_atomic_t driver_interrupted = 0;
 
 static void on_signal(int sig)
 {
   (void)sig;
-  interrupted = 1;
+  driver_interrupted = 1;
 }
 
 void sl_driver_install_signals(void)
@@ -88,41 +88,13 @@ void sl_driver_install_signals(void)
   signal(SIGXFSZ, SIG_IGN);
 }
 
-static double now_s(clockid_t clk)
+double driver_now_s(clockid_t clk)
 {
   struct timespec ts;
   clock_gettime(clk, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static long peak_rss_kb(void)
-{
-  struct rusage ru;
-  return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : -1;
-}
-
-/* Everything one run owns. */
-typedef struct run {
-  const sl_params *p;
-  const sl_driver_opts *o;
-  sl_grid *g;
-  sl_film *F;
-  sl_precond *P;
-  sl_writer *W;
-  SUNContext ctx;
-  void *cv;
-  N_Vector y, ydot; /* ydot: CVodeGetDky's dDelta/dt */
-  SUNLinearSolver LS;
-  double *h, *delta, *us, *pr, *thick; /* output fields, n each */
-  double *hdot;                        /* n: dh/dt, m/s */
-  double xd_ref, t_ref;                /* m, s: h_d_fixed's dip position and time */
-  sl_frame scene;                      /* what the observables measure from */
-  long rhs_calls;
-  double t_last_progress, wall0;
-  double prog_lo, prog_wall_lo; /* s: lower end of the log-time progress, wall clock there */
-  char cv_msg[512]; /* CVODE's last error message */
-  int finished;     /* the writers' last step is done */
-} run;
 
 static void progress(run *r, double t, int final)
 {
@@ -134,7 +106,7 @@ static void progress(run *r, double t, int final)
   }
   /* progress in log t (progress.h) from lo (progress_start) to the last
    * output time; the time left from the wall time spent since lo */
-  double w = now_s(CLOCK_MONOTONIC);
+  double w = driver_now_s(CLOCK_MONOTONIC);
   const double *to = r->p->t_out;
   const size_t nout = r->p->n_outputs;
   if (w - r->t_last_progress < 0.2) return;
@@ -165,13 +137,13 @@ static void progress_start(run *r, double t)
   long steps = 0;
   if (!r->cv || CVodeGetNumSteps(r->cv, &steps) != CV_SUCCESS || steps < 1) return;
   r->prog_lo = fmin(t, r->p->t_out[0]);
-  r->prog_wall_lo = now_s(CLOCK_MONOTONIC);
+  r->prog_wall_lo = driver_now_s(CLOCK_MONOTONIC);
 }
 
 static int rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
 {
   run *r = ud;
-  if (interrupted) return -1;
+  if (driver_interrupted) return -1;
   if (r->o->progress && r->prog_wall_lo == 0.0) progress_start(r, t);
   if ((++r->rhs_calls & 63) == 0) progress(r, t, 0);
   return sl_film_rhs(r->F, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
@@ -343,7 +315,7 @@ static void stats(run *r, sl_solver_stats *s)
   CVodeGetActualInitStep(r->cv, &s->first_step_s);
 }
 
-static int alloc_fields(run *r, long n)
+int driver_alloc_fields(run *r, long n)
 {
   double **f[] = {&r->h, &r->delta, &r->us, &r->pr, &r->thick, &r->hdot};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
@@ -353,7 +325,7 @@ static int alloc_fields(run *r, long n)
   return SL_OK;
 }
 
-static void free_run(run *r)
+void driver_free_run(run *r)
 {
   if (r->cv) CVodeFree(&r->cv);
   if (r->LS) SUNLinSolFree(r->LS);
@@ -372,171 +344,10 @@ static void free_run(run *r)
   free(r->hdot);
 }
 
-static void table_header(const sl_driver_opts *o)
-{
-  if (o->table)
-    printf("%12s %12s %14s %12s %12s\n", "t [s]", "w [um]", "max|delta| [nm]", "h_dip [nm]",
-           "h_bump [nm]");
-}
-
-static void table_row(const sl_driver_opts *o, const sl_obs *ob)
-{
-  /* after a failed write (closed pipe, full disk) the table is lost but the
-   * run goes on: its results are on disk; main reports the error at the end */
-  if (!o->table || ferror(stdout)) return;
-  if (o->progress) { /* clear the progress line so the row starts clean */
-    fputs("\r\033[K", stderr);
-    fflush(stderr);
-  }
-  /* an undefined observable (NaN: w of a profile without the crossings) is
-   * "-", as it is an empty field in series.csv */
-  const double v[5] = {ob->t, ob->w * 1e6, ob->delta_max * 1e9, ob->h_dip * 1e9,
-                       ob->h_bump * 1e9};
-  const int width[5] = {12, 12, 14, 12, 12}, prec[5] = {4, 5, 5, 6, 6};
-  for (int k = 0; k < 5; k++) {
-    if (isfinite(v[k])) printf("%s%*.*g", k ? " " : "", width[k], prec[k], v[k]);
-    else printf("%s%*s", k ? " " : "", width[k], "-");
-  }
-  printf("\n");
-  fflush(stdout);
-}
-
-/* Observables of the fields in r->h, delta, thick at t, with the deck's
- * T_m4, tau and h_d_fixed (the rate: the caller, sl_observables_rate). */
-static int observe(run *r, double t, sl_obs *ob)
-{
-  const sl_params *p = r->p;
-  long n = r->g->n;
-  SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, ob));
-  double h0 = sl_params_h0(p);
-  ob->T_m4 = p->gamma * h0 * h0 * h0 * t / p->eta;
-  ob->tau = p->substrate == SL_SUBSTRATE_RIGID ? NAN : 3.0 * p->mu * t / p->eta;
-  if (t > 0.0 && isfinite(r->xd_ref)) {
-    double xc = r->scene.x_c;
-    ob->h_d_fixed = sl_observables_at(n, r->g->x, r->h,
-                                      xc + (r->xd_ref - xc) * pow(t / r->t_ref, 1.0 / 6.0));
-  }
-  return SL_OK;
-}
-
-/* ob to the writers: a snapshot with the fields and a table row (profile),
- * or a series.csv row only. */
-static int emit(run *r, const sl_obs *ob, int profile)
-{
-  /* no writer: a run without output directory (the scene report's runs) */
-  if (!profile) return r->W ? sl_writer_series(r->W, ob) : SL_OK;
-  sl_snapshot s = {ob->t, r->g->n, r->g->x, r->h, r->delta, r->us, r->pr};
-  if (r->W) SL_TRY(sl_writer_snapshot(r->W, &s, ob));
-  table_row(r->o, ob);
-  return SL_OK;
-}
-
-/* dh/dt into r->hdot from dDelta/dt: the map of h - h0 = F Delta applied
- * to the rate; NULL when that map is not linear (nonlinear wall shear). */
-static const double *surface_rate(run *r, const double *dDelta)
-{
-  long n = r->g->n;
-  if (sl_film_wall_shear(r->F) == SL_WALL_SHEAR_NONLINEAR) return NULL;
-  sl_elastic *E = sl_film_elastic(r->F);
-  if (E) sl_elastic_fields(E, dDelta, r->hdot, NULL, NULL, NULL);
-  else memcpy(r->hdot, dDelta, (size_t)n * sizeof *r->hdot);
-  sl_stencil_to_points(r->p->order, r->hdot, r->hdot, n); /* as h itself (sl_film_fields) */
-  return r->hdot;
-}
-
-/* The film's derived fields at state Delta (time t, rate dDelta or NULL),
- * then emit at the reported time t_rep. */
-static int snapshot(run *r, double t_rep, const double *Delta, const double *dDelta,
-                    int profile)
-{
-  sl_film_fields(r->F, Delta, r->h, r->delta, r->us, r->pr, r->thick);
-  sl_obs ob;
-  SL_TRY(observe(r, t_rep, &ob));
-  sl_observables_rate(r->g->x, r->h, dDelta ? surface_rate(r, dDelta) : NULL, &ob);
-  return emit(r, &ob, profile);
-}
-
-/* The reference dip position of h_d_fixed (see the top of the file):
- * r->xd_ref (NaN when there is none), r->t_ref. */
-static int dip_reference(run *r)
-{
-  const sl_params *p = r->p;
-  long n = r->g->n;
-  r->xd_ref = NAN;
-  r->t_ref = p->n_outputs ? p->t_out[p->n_outputs - 1] : NAN;
-  if (p->initial != SL_INITIAL_STEP || !(r->t_ref > 0.0)) return SL_OK;
-  sl_linear *L = NULL;
-  double *xq = malloc((size_t)n * sizeof *xq), *hl = malloc((size_t)n * sizeof *hl);
-  int rc = SL_OK;
-  if (!xq || !hl) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-    goto done;
-  }
-  for (long i = 0; i < n; i++) xq[i] = r->g->x[i] - p->x_step;
-  if ((rc = sl_linear_create(&L, p)) < 0) goto done;
-  if ((rc = sl_linear_eval(L, r->t_ref, n, xq, hl, NULL, NULL, NULL)) < 0) {
-    /* a domain too long for the quadrature: no reference, h_d_fixed empty */
-    if (rc != SL_ERR_NOMEM) rc = SL_OK;
-    goto done;
-  }
-  sl_obs ob;
-  if ((rc = sl_observables(n, r->g->x, r->g->dx, hl, hl, hl, &r->scene, r->t_ref, &ob)) < 0)
-    goto done;
-  r->xd_ref = ob.x_dip;
-done:
-  sl_linear_destroy(&L);
-  free(xq);
-  free(hl);
-  return rc;
-}
-
-/* The series.csv-only times strictly between lo and hi (hi excluded, and
- * any within 1e-12 of it, which the output at hi stands for): the first
- * index from *ks on; returns the time or NaN when there is none. */
-static double next_series_time(const sl_params *p, long *ks, double lo, double hi)
-{
-  for (; *ks < p->series_count; ++*ks) {
-    double ts = sl_params_series_time(p, *ks);
-    if (!(ts > lo)) continue;
-    if (ts < hi * (1.0 - 1e-12)) return ts;
-    if (ts <= hi * (1.0 + 1e-12)) ++*ks; /* the output time itself */
-    return NAN;
-  }
-  return NAN;
-}
-
-/* Start a run record; returns the CPU clock at the start. */
-static double begin(run *r, const sl_params *p, const sl_driver_opts *o, sl_run_info *info,
-                    const char *command)
-{
-  memset(r, 0, sizeof *r);
-  r->p = p;
-  r->o = o;
-  r->wall0 = now_s(CLOCK_MONOTONIC);
-  memset(info, 0, sizeof *info);
-  info->command = command;
-  info->status = "ok";
-  return now_s(CLOCK_PROCESS_CPUTIME_ID);
-}
-
-/* Times and memory into info, then the writers' last step (on success,
- * failure or interruption alike).  Returns rc, or the writers' error. */
-static int finish(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out)
-{
-  r->finished = 1;
-  info->wall_s = now_s(CLOCK_MONOTONIC) - r->wall0;
-  info->cpu_s = now_s(CLOCK_PROCESS_CPUTIME_ID) - cpu0;
-  info->peak_rss_kb = peak_rss_kb();
-  int frc = r->W ? sl_writer_finish(r->W, r->p, info) : SL_OK;
-  if (frc < 0 && rc == SL_OK) rc = frc;
-  if (info_out) *info_out = *info;
-  return rc;
-}
-
 /* A failure after the writers opened (a snapshot that could not be written,
  * a library set-up, the linear evaluation): the output times so far are
  * kept and summary.json says "failed" with the recorded error as reason. */
-static int finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out)
+int driver_finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out)
 {
   static char why[2048];
   snprintf(why, sizeof why, "%s", sl_error_message());
@@ -546,7 +357,7 @@ static int finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_
     info->has_stats = 1;
     stats(r, &info->stats);
   }
-  rc = finish(r, info, cpu0, rc, info_out);
+  rc = driver_finish(r, info, cpu0, rc, info_out);
   return rc;
 }
 
@@ -615,7 +426,7 @@ static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
   sl_params pf = *p;
   pf.cells = nf;
   sl_driver_opts of = *r->o; /* its progress line shows the fine grid's t and steps */
-  double w0 = now_s(CLOCK_MONOTONIC);
+  double w0 = driver_now_s(CLOCK_MONOTONIC);
   run F = {0};
   F.p = &pf;
   F.o = &of;
@@ -637,7 +448,7 @@ static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
   int flag = CVode(F.cv, t_end, F.y, &t, CV_NORMAL);
   if (flag < 0) {
     char *name = CVodeGetReturnFlagName(flag);
-    rc = sl_error_set(interrupted ? SL_ERR_INTERRUPTED : SL_ERR_SOLVER, __FILE__, __LINE__,
+    rc = sl_error_set(driver_interrupted ? SL_ERR_INTERRUPTED : SL_ERR_SOLVER, __FILE__, __LINE__,
                       __func__, "the solver failed in the initial layer (%ld cells, to t = %g s) "
                       "at t = %g s (%s): %s", nf, t_end, t, name ? name : "?", F.cv_msg);
     free(name);
@@ -651,7 +462,7 @@ static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
   stats(&F, &info->layer);
   info->layer_cells = nf;
   info->layer_t_s = t_end;
-  info->layer_wall_s = now_s(CLOCK_MONOTONIC) - w0;
+  info->layer_wall_s = driver_now_s(CLOCK_MONOTONIC) - w0;
   *t0 = t_end;
 done:
   if (F.cv) CVodeFree(&F.cv);
@@ -667,14 +478,14 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
 {
   run R, *r = &R;
   sl_run_info info;
-  double cpu0 = begin(r, p, o, &info, "run");
+  double cpu0 = driver_begin(r, p, o, &info, "run");
   int rc = SL_OK;
 
   long n = p->cells;
   if ((rc = sl_grid_create(&r->g, n, p->xmin, p->xmax)) < 0) goto cleanup;
   if ((rc = sl_film_create(&r->F, p, r->g)) < 0) goto cleanup;
   if ((rc = sl_precond_create(&r->P, r->F, p->prec_band)) < 0) goto cleanup;
-  if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
+  if ((rc = driver_alloc_fields(r, n)) < 0) goto cleanup;
   double t0 = o->Delta0 ? o->t0_s : 0.0;
   if (o->outdir &&
       (rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0, o->resume_deck)
@@ -708,14 +519,14 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   if (o->Delta0) memcpy(Delta, o->Delta0, (size_t)n * sizeof *Delta);
   else t0 = t_init;
 
-  if ((rc = dip_reference(r)) < 0) goto cleanup;
+  if ((rc = driver_dip_reference(r)) < 0) goto cleanup;
 
-  table_header(o);
+  driver_table_header(o);
   if (!o->resume) {
     /* the rate at the start: the right-hand side itself (t0 > 0: a restart) */
     double *dD = N_VGetArrayPointer(r->ydot);
     int frc = t0 > 0.0 ? sl_film_rhs(r->F, Delta, dD) : 1;
-    if ((rc = snapshot(r, t0, Delta, frc == 0 ? dD : NULL, 1)) < 0) goto cleanup;
+    if ((rc = driver_snapshot(r, t0, Delta, frc == 0 ? dD : NULL, 1)) < 0) goto cleanup;
   }
 
   if (!o->Delta0 && t0 == 0.0 && (rc = initial_layer(r, Delta, &t0, &info)) < 0) goto cleanup;
@@ -728,13 +539,13 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   for (size_t k = 0; k < p->n_outputs; k += (size_t)profile) {
     profile = 1;
     if (p->t_out[k] <= t0) continue; /* before the start */
-    double ts = next_series_time(p, &ks, fmax(t, t0), p->t_out[k]);
+    double ts = driver_next_series_time(p, &ks, fmax(t, t0), p->t_out[k]);
     profile = isnan(ts);
     double tout = profile ? p->t_out[k] : ts;
     int flag = CVode(r->cv, tout, r->y, &t, CV_NORMAL);
     if (flag < 0) {
       info.t_reached_s = t;
-      if (interrupted) {
+      if (driver_interrupted) {
         info.status = "interrupted";
         info.message = "interrupted by a signal; the output times completed before it are "
                        "on disk (softlevel run DECK -o DIR --resume continues the run)";
@@ -774,7 +585,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     int drc = CVodeGetDky(r->cv, t, 1, r->ydot);
     /* CVODE returns tout up to round-off (1e8 s came back as 100000000.00000018):
      * report the requested time. */
-    if ((rc = snapshot(r, tout, Delta, drc == CV_SUCCESS ? N_VGetArrayPointer(r->ydot) : NULL,
+    if ((rc = driver_snapshot(r, tout, Delta, drc == CV_SUCCESS ? N_VGetArrayPointer(r->ydot) : NULL,
                        profile)) < 0)
       goto cleanup;
     if (!profile) ks++; /* and the output time k is still ahead */
@@ -788,155 +599,11 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
 
   info.has_stats = 1;
   stats(r, &info.stats);
-  rc = finish(r, &info, cpu0, rc, info_out);
+  rc = driver_finish(r, &info, cpu0, rc, info_out);
 
 cleanup:
-  if (r->W && !r->finished) rc = finish_failed(r, &info, cpu0, rc, info_out);
-  free_run(r);
+  if (r->W && !r->finished) rc = driver_finish_failed(r, &info, cpu0, rc, info_out);
+  driver_free_run(r);
   return rc;
 }
 
-/* The linear solution's initial state for a start other than the step: the
- * cell averages of sl_initial_state as a staircase (piecewise constant, a
- * jump at every inner face: 2n samples), the very state `run` integrates,
- * for the exact finite-domain cosine-series solution (sl_linear_modal). */
-static int linear_modal_start(run *r, sl_linear_modal **M, double *t0)
-{
-  const sl_params *p = r->p;
-  long n = r->g->n;
-  double *Delta = malloc((size_t)n * sizeof *Delta), *xs = malloc((size_t)(2 * n) * sizeof *xs),
-         *ds = malloc((size_t)(2 * n) * sizeof *ds);
-  int rc = SL_OK;
-  if (!Delta || !xs || !ds) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                      "out of memory for the %ld-cell initial state", n);
-    goto done;
-  }
-  if (r->o->Delta0) { /* a restart the caller read (sl_driver_opts) */
-    if ((rc = sl_initial_frame(p, r->g, &r->scene)) < 0) goto done;
-    memcpy(Delta, r->o->Delta0, (size_t)n * sizeof *Delta);
-    *t0 = r->o->t0_s;
-  } else if ((rc = sl_initial_state(p, r->g, Delta, t0, &r->scene)) < 0) {
-    goto done;
-  }
-  for (long i = 0; i < n; i++) {
-    xs[2 * i] = i ? xs[2 * i - 1] : p->xmin;
-    xs[2 * i + 1] = i + 1 == n ? p->xmax : p->xmin + (double)(i + 1) * r->g->dx;
-    ds[2 * i] = ds[2 * i + 1] = Delta[i];
-  }
-  rc = sl_linear_modal_create(M, p, 2 * n, xs, ds);
-done:
-  free(Delta);
-  free(xs);
-  free(ds);
-  return rc;
-}
-
-/* Centred difference in t of the linear solution (L: infinite line at the
- * points xq; M: modes on the grid) at the cells of the width's crossings,
- * then ob->w_exponent (see the top of the file). */
-#define LINEAR_RATE_EPS 1e-3
-static int linear_rate(run *r, sl_linear *L, sl_linear_modal *M, double t, double t0,
-                       const double *xq, sl_obs *ob)
-{
-  if (!(t > 0.0) || ob->seg6 < 0 || ob->seg4 < 0 || !isfinite(ob->w)) return SL_OK;
-  long cell[4] = {ob->seg6, ob->seg6 + 1, ob->seg4, ob->seg4 + 1};
-  double xs[4], hp[4], hm[4], e = LINEAR_RATE_EPS;
-  for (int j = 0; j < 4; j++) xs[j] = L ? xq[cell[j]] : r->g->x[cell[j]];
-  double tp = t * (1.0 + e), tm = t * (1.0 - e);
-  if (L) {
-    SL_TRY(sl_linear_eval(L, tp, 4, xs, hp, NULL, NULL, NULL));
-    SL_TRY(sl_linear_eval(L, tm, 4, xs, hm, NULL, NULL, NULL));
-  } else {
-    if (!(tm > t0)) return SL_OK; /* the modal solution starts at t0 */
-    SL_TRY(sl_linear_modal_eval(M, tp - t0, 4, xs, hp, NULL, NULL, NULL));
-    SL_TRY(sl_linear_modal_eval(M, tm - t0, 4, xs, hm, NULL, NULL, NULL));
-  }
-  for (int j = 0; j < 4; j++) r->hdot[cell[j]] = (hp[j] - hm[j]) / (tp - tm);
-  sl_observables_rate(r->g->x, r->h, r->hdot, ob);
-  return SL_OK;
-}
-
-int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *info_out)
-{
-  run R, *r = &R;
-  sl_run_info info;
-  double cpu0 = begin(r, p, o, &info, "linear");
-  sl_linear *L = NULL;
-  sl_linear_modal *M = NULL;
-  double *xq = NULL, t0 = 0.0;
-  int rc = SL_OK;
-  long n = p->cells;
-  if ((rc = sl_grid_create(&r->g, n, p->xmin, p->xmax)) < 0) goto cleanup;
-  if ((rc = alloc_fields(r, n)) < 0) goto cleanup;
-  if (p->initial == SL_INITIAL_STEP) {
-    /* the step: the infinite-line solution by quadrature, the reference of
-     * the paper's figures, in the step's frame x - x_step (the cell
-     * averages are not used: only the scene) */
-    if ((rc = sl_initial_state(p, r->g, r->thick, &t0, &r->scene)) < 0) goto cleanup;
-    if ((rc = sl_linear_create(&L, p)) < 0) goto cleanup;
-    if (!(xq = malloc((size_t)n * sizeof *xq))) {
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-      goto cleanup;
-    }
-    for (long i = 0; i < n; i++) xq[i] = r->g->x[i] - p->x_step;
-  } else if ((rc = linear_modal_start(r, &M, &t0)) < 0) {
-    goto cleanup;
-  }
-  info.scale_m = r->scene.scale;
-  if ((rc = dip_reference(r)) < 0) goto cleanup;
-  if ((rc = sl_writer_open(&r->W, o->outdir, p, "linear")) < 0) goto cleanup;
-  table_header(o);
-  long ks = 0;     /* the next series.csv-only time */
-  int profile = 1; /* this time is output time k (else a series time) */
-  for (size_t k = 0; k <= p->n_outputs; k += (size_t)profile) {
-    profile = 1;
-    double t = k ? p->t_out[k - 1] : t0;
-    if (k && !(t > t0)) continue; /* a restart continues after its start */
-    if (k) {
-      double ts = next_series_time(p, &ks, info.t_reached_s > t0 ? info.t_reached_s : t0, t);
-      if (!isnan(ts)) {
-        profile = 0;
-        t = ts;
-      }
-    }
-    if (interrupted) {
-      info.status = "interrupted";
-      rc = sl_error_set(SL_ERR_INTERRUPTED, __FILE__, __LINE__, __func__, "interrupted");
-      break;
-    }
-    rc = L ? sl_linear_eval(L, t, n, xq, r->h, r->delta, r->us, r->pr)
-           : sl_linear_modal_eval(M, t - t0, n, r->g->x, r->h, r->delta, r->us, r->pr);
-    if (rc < 0) {
-      /* A deck that passed the checks (first output 1e-12 s): the solution
-       * at this time cannot be evaluated.  Like a CVODE failure, the times
-       * done stay on disk with a "failed" summary and exit 3; out of memory
-       * stays a library failure (exit 1), with the same record. */
-      static char sentence[1024];
-      snprintf(sentence, sizeof sentence,
-               "the linear solution failed at the output time %.6g s (the output times "
-               "before it, %zu with t = 0, are on disk): %s",
-               t, k, sl_error_message());
-      info.status = "failed";
-      info.message = sentence;
-      if (rc != SL_ERR_NOMEM) rc = SL_ERR_SOLVER;
-      sl_error_set(rc, __FILE__, __LINE__, __func__, "%s", sentence);
-      break;
-    }
-    for (long i = 0; i < n; i++) r->thick[i] = r->h[i] - r->delta[i];
-    sl_obs ob;
-    if ((rc = observe(r, t, &ob)) < 0) goto cleanup;
-    if ((rc = linear_rate(r, L, M, t, t0, xq, &ob)) < 0) goto cleanup;
-    if ((rc = emit(r, &ob, profile)) < 0) goto cleanup;
-    if (!profile) ks++;
-    info.t_reached_s = t;
-  }
-  rc = finish(r, &info, cpu0, rc, info_out);
-cleanup:
-  if (r->W && !r->finished) rc = finish_failed(r, &info, cpu0, rc, info_out);
-  sl_linear_destroy(&L);
-  sl_linear_modal_destroy(&M);
-  free(xq);
-  free_run(r);
-  return rc;
-}

@@ -1,0 +1,65 @@
+/*
+ * driver_internal.h - what the driver's three files share (internal: not part
+ * of the library's API): driver.c (signals, the progress line, CVODE and
+ * sl_driver_run), driver_output.c (the observables, the table, the writers'
+ * snapshots, the run's start and end records) and driver_linear.c
+ * (sl_driver_linear).  sl_driver.h documents the behaviour.
+ */
+#ifndef SL_DRIVER_INTERNAL_H
+#define SL_DRIVER_INTERNAL_H
+
+#include <nvector/nvector_serial.h>
+#include <signal.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <time.h>
+
+#include "sl_driver.h"
+#include "sl_film.h"
+#include "sl_grid.h"
+#include "sl_observables.h"
+#include "sl_precond.h"
+
+/* Everything one run owns. */
+typedef struct run {
+  const sl_params *p;
+  const sl_driver_opts *o;
+  sl_grid *g;
+  sl_film *F;
+  sl_precond *P;
+  sl_writer *W;
+  SUNContext ctx;
+  void *cv;
+  N_Vector y, ydot; /* ydot: CVodeGetDky's dDelta/dt */
+  SUNLinearSolver LS;
+  double *h, *delta, *us, *pr, *thick; /* output fields, n each */
+  double *hdot;                        /* n: dh/dt, m/s */
+  double xd_ref, t_ref;                /* m, s: h_d_fixed's dip position and time */
+  sl_frame scene;                      /* what the observables measure from */
+  long rhs_calls;
+  double t_last_progress, wall0;
+  double prog_lo, prog_wall_lo; /* s: lower end of the log-time progress, wall clock there */
+  char cv_msg[512]; /* CVODE's last error message */
+  int finished;     /* the writers' last step is done */
+} run;
+
+/* driver.c */
+extern volatile sig_atomic_t driver_interrupted; /* set by SIGINT, SIGTERM, SIGHUP */
+double driver_now_s(clockid_t clk);                /* s on clock clk */
+int driver_alloc_fields(run *r, long n);           /* the output fields, n each */
+void driver_free_run(run *r);                      /* everything r owns */
+int driver_finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out);
+
+/* driver_output.c */
+void driver_table_header(const sl_driver_opts *o);
+int driver_observe(run *r, double t, sl_obs *ob);
+int driver_emit(run *r, const sl_obs *ob, int profile);
+int driver_snapshot(run *r, double t_rep, const double *Delta, const double *dDelta,
+                    int profile);
+int driver_dip_reference(run *r);
+double driver_next_series_time(const sl_params *p, long *ks, double lo, double hi);
+double driver_begin(run *r, const sl_params *p, const sl_driver_opts *o, sl_run_info *info,
+                    const char *command);
+int driver_finish(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out);
+
+#endif
