@@ -35,7 +35,9 @@
  *   logs/ID.log   each run's stdout and stderr
  *   sweep.sbatch  the Slurm job array (--slurm)
  *   sweep.csv     written by collect
- *   sweep.lock    flock'd while a sweep works on DIR (one at a time)
+ *   sweep.lock    flock'd while a sweep works on DIR (one at a time), held
+ *                 by the sweep, its GNU parallel and every run until the
+ *                 last of them ends
  */
 #ifndef SL_SWEEP_H
 #define SL_SWEEP_H
@@ -59,10 +61,14 @@ typedef struct sl_sweep_opts {
  * SL_ERR_DECK for a bad sweep file or a combination that is no valid deck
  * ("FILE:LINE: ..." or "FILE: run ID (--set ...): ..."); SL_ERR_EXISTS when
  * dir holds something else, or a sweep without resume, or a sweep made from
- * a different sweep file; SL_ERR_IO when another sweep holds dir's lock;
- * SL_ERR_SOLVER when some runs failed (the message
- * counts them); SL_ERR_INTERRUPTED; SL_ERR_IO / SL_ERR_LIB (parallel not
- * found) otherwise. */
+ * a different sweep file; SL_ERR_IO when another sweep holds dir's lock
+ * (checked first, so of two sweeps started together the second always gets
+ * this); SL_ERR_SOLVER when some runs failed (the message counts them);
+ * SL_ERR_INTERRUPTED when SIGINT, SIGTERM or SIGHUP stopped the sweep (GNU
+ * parallel and the running runs are stopped with it; --resume continues);
+ * SL_ERR_IO / SL_ERR_LIB (parallel not found) otherwise.  A dry run makes
+ * the same checks of dir and writes nothing.  --jobs is capped at the runs
+ * to do and (locally) at 4 per CPU, which out is told. */
 int sl_sweep_run(const sl_sweep_opts *o, FILE *out);
 
 /* Write dir/sweep.csv (atomically): run,<manifest's swept columns>,status,

@@ -27,7 +27,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <fcntl.h>
+#include <dirent.h>
 #include <sys/file.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -45,6 +47,9 @@
 #define MAX_VALUES 10000
 #define MAX_RUNS 100000L
 #define PATH_CAP 4096
+#define JOBS_PER_CPU 4 /* --jobs is capped at this many runs per CPU */
+#define SL_STR_(x) #x
+#define SL_STR(x) SL_STR_(x)
 
 typedef struct {
   char section[64], key[64];
@@ -593,38 +598,89 @@ static void read_summaries(const char *dir, const plan *pl, char *done)
 
 /* ---------------------------------------------------------- running */
 
-static int run_parallel(const char *dir, const char *file, int jobs, FILE *out)
+/* The signal that asked the sweep to stop (SIGINT, SIGTERM, SIGHUP), and
+ * GNU parallel's pid while it runs: the handler passes one SIGINT on. */
+static volatile sig_atomic_t stop_signal = 0;
+static volatile pid_t parallel_pid = 0;
+
+static void on_stop(int sig)
 {
-  char jarg[32];
+  if (!stop_signal && parallel_pid > 0) kill(parallel_pid, SIGINT);
+  stop_signal = sig;
+}
+
+/* Run GNU parallel on DIR/jobs.txt and wait for it.  It holds DIR's lock
+ * (lock, inherited) and runs in a process group of its own, so a signal
+ * meant for the sweep reaches the sweep alone: SIGINT, SIGTERM or SIGHUP
+ * (also a Ctrl-C at the terminal) is passed to parallel as one SIGINT,
+ * which makes it stop starting jobs and end the running ones (their process
+ * groups get SIGTERM and, after --termseq's wait, SIGKILL; a run stopped by
+ * SIGTERM writes "interrupted" and exits 130).  SIGINT, not SIGTERM: parallel
+ * 20221122 ignores SIGTERM until it has started its first jobs.  If the
+ * sweep dies without a word (SIGKILL), the kernel sends parallel that SIGINT
+ * (PR_SET_PDEATHSIG).  Either way the joblog keeps only whole lines of
+ * finished jobs, which is what --resume-failed reads. */
+static int run_parallel(const char *dir, const char *file, int jobs, int lock, FILE *out)
+{
+  char jarg[32], sp[SL_TEXT_CAP(PATH_CAP)], sf[SL_TEXT_CAP(PATH_CAP)];
   snprintf(jarg, sizeof jarg, "%d", jobs);
   fflush(out);
   fflush(stderr);
-  /* Ctrl-C reaches parallel and the runs (one process group): parallel stops
-   * them, they write their status; we wait for it and report. */
-  struct sigaction ign = {.sa_handler = SIG_IGN}, old_int, old_term;
-  sigemptyset(&ign.sa_mask);
-  sigaction(SIGINT, &ign, &old_int);
-  sigaction(SIGTERM, &ign, &old_term);
-  pid_t pid = fork();
+  struct sigaction sa = {.sa_handler = on_stop}, old[3];
+  const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+  sigset_t block, saved;
+  sigemptyset(&sa.sa_mask);
+  sigemptyset(&block);
+  for (int i = 0; i < 3; i++) sigaddset(&block, sigs[i]), sigaddset(&sa.sa_mask, sigs[i]);
+  stop_signal = 0;
+  parallel_pid = 0;
+  for (int i = 0; i < 3; i++) sigaction(sigs[i], &sa, &old[i]);
+  /* blocked until parallel_pid is set: a signal in between is passed on too */
+  sigprocmask(SIG_BLOCK, &block, &saved);
+  pid_t me = getpid(), pid = fork();
   if (pid == 0) {
-    sigaction(SIGINT, &old_int, NULL);
-    sigaction(SIGTERM, &old_term, NULL);
-    if (chdir(dir) != 0) _exit(126);
+    struct sigaction dfl = {.sa_handler = SIG_DFL};
+    sigemptyset(&dfl.sa_mask);
+    for (int i = 0; i < 3; i++) sigaction(sigs[i], &dfl, NULL);
+    sigprocmask(SIG_SETMASK, &saved, NULL);
+    setpgid(0, 0);
+    if (prctl(PR_SET_PDEATHSIG, SIGINT) != 0 || getppid() != me) _exit(126);
+    int null = open("/dev/null", O_RDONLY);
+    if (null < 0 || dup2(null, STDIN_FILENO) < 0 || chdir(dir) != 0) _exit(126);
+    if (fcntl(lock, F_SETFD, 0) != 0) _exit(126); /* parallel and its jobs hold it */
     execlp("parallel", "parallel", "--will-cite", "--jobs", jarg, "--joblog", "joblog",
-           "--resume-failed", "--arg-file", "jobs.txt", (char *)NULL);
+           "--resume-failed", "--termseq", "TERM,2000,KILL,25", "--arg-file", "jobs.txt",
+           (char *)NULL);
     _exit(127);
   }
+  int fork_err = errno;
+  if (pid > 0) {
+    parallel_pid = pid;
+    if (stop_signal) kill(pid, SIGINT);
+  }
+  sigprocmask(SIG_SETMASK, &saved, NULL);
   int status = 0;
-  int waited = pid > 0 ? (int)waitpid(pid, &status, 0) : -1;
-  sigaction(SIGINT, &old_int, NULL);
-  sigaction(SIGTERM, &old_term, NULL);
+  pid_t waited = -1;
+  while (pid > 0 && (waited = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {}
+  int wait_err = errno;
+  parallel_pid = 0;
+  for (int i = 0; i < 3; i++) sigaction(sigs[i], &old[i], NULL);
   if (pid < 0 || waited < 0)
-    SL_ERROR(SL_ERR_IO, "cannot start GNU parallel: %s", strerror(errno));
+    SL_ERROR(SL_ERR_IO, "cannot %s GNU parallel: %s", pid < 0 ? "start" : "wait for",
+             strerror(pid < 0 ? fork_err : wait_err));
+  sl_text_printable(sp, sizeof sp, dir);
+  sl_text_printable(sf, sizeof sf, file);
+  if (stop_signal)
+    SL_ERROR(SL_ERR_INTERRUPTED, "the sweep %s was stopped by %s (GNU parallel and its runs "
+             "too); softlevel sweep %s --resume continues it", sp,
+             stop_signal == SIGINT ? "SIGINT" : stop_signal == SIGHUP ? "SIGHUP" : "SIGTERM", sf);
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
     SL_ERROR(SL_ERR_LIB, "GNU parallel not found: install Debian's 'parallel' (make deps)");
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 126)
+    SL_ERROR(SL_ERR_IO, "cannot start GNU parallel in %s", sp);
   if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) >= 255))
     SL_ERROR(SL_ERR_INTERRUPTED, "the sweep %s was interrupted; softlevel sweep %s "
-             "--resume continues it", dir, file);
+             "--resume continues it", sp, sf);
   return SL_OK; /* parallel's exit value counts failed jobs: the joblog says which */
 }
 
@@ -713,24 +769,84 @@ static int same_sweep(const char *dir, const plan *pl)
   return SL_OK;
 }
 
-/* Take DIR/sweep.lock (flock, released when the process ends or *fd is
- * closed), so that two sweeps never work on one directory at once.  SL_OK, or
- * SL_ERR_IO when another process holds it. */
-static int lock_dir(const char *dir, int *fd)
+/* DIR/sweep.lock, flock'ed (exclusive) while a sweep works on DIR: two
+ * sweeps never work on one directory at once.  It is taken before DIR is
+ * looked at, so that of two sweeps started together the second always fails
+ * here (exit 1), whatever the first has written by then.
+ *
+ * Why flock and not output.c's fcntl lock on DIR/.lock: the lock must live
+ * as long as GNU parallel and its jobs, also when the sweep itself is killed
+ * (kill -9), or a --resume would start a second parallel beside the orphaned
+ * one.  A flock belongs to the open file description, which parallel and
+ * every job inherit (run_parallel passes the descriptor on), so it is held
+ * until the last of them ends; a fcntl (POSIX record) lock belongs to the
+ * process and is not inherited across fork.  Linux's open-file-description
+ * fcntl locks (F_OFD_SETLK) would be inherited too, but F_OFD_GETLK reports
+ * no pid, and output.c names the pid holding a result directory.
+ *
+ * create: make the file if missing (*made = 1 then); else a missing file is
+ * no lock (*fd = -1: nobody works on DIR, and a dry run writes nothing).
+ * SL_OK, or SL_ERR_IO when another sweep holds it. */
+static int lock_dir(const char *dir, int create, int *fd, int *made)
 {
-  char path[PATH_CAP + 32];
+  char path[PATH_CAP + 32], sp[SL_TEXT_CAP(PATH_CAP)];
   snprintf(path, sizeof path, "%s/sweep.lock", dir);
-  *fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (*fd < 0) SL_ERROR(SL_ERR_IO, "cannot open %s: %s", path, strerror(errno));
+  *made = 0;
+  *fd = create ? open(path, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644) : -1;
+  if (*fd >= 0) *made = 1;
+  else if (!create || errno == EEXIST) *fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (*fd < 0) {
+    if (!create && errno == ENOENT) return SL_OK;
+    SL_ERROR(SL_ERR_IO, "cannot open %s: %s", sl_text_printable(sp, sizeof sp, path),
+             errno == ELOOP ? "it is a symbolic link" : strerror(errno));
+  }
   if (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
     int e = errno;
     close(*fd);
     *fd = -1;
     if (e == EWOULDBLOCK)
-      SL_ERROR(SL_ERR_IO, "%s is in use by another softlevel sweep (%s is locked); wait for "
-               "it to end", dir, path);
-    SL_ERROR(SL_ERR_IO, "cannot lock %s: %s", path, strerror(e));
+      SL_ERROR(SL_ERR_IO, "%s is in use by another softlevel sweep (%s is locked by it, its GNU "
+               "parallel or its runs); wait for it to end", sl_text_printable(sp, sizeof sp, dir),
+               "sweep.lock");
+    SL_ERROR(SL_ERR_IO, "cannot lock %s: %s", sl_text_printable(sp, sizeof sp, path),
+             strerror(e));
   }
+  return SL_OK;
+}
+
+/* What DIR holds, for a sweep: nothing (or no DIR), a sweep (manifest.csv:
+ * written last, so it marks a whole sweep directory), or something else.
+ * The lock files (sweep.lock, and an output directory's .lock) count as
+ * nothing. */
+enum { DIR_EMPTY, DIR_SWEEP, DIR_OTHER };
+
+static int dir_state(const char *dir, int *state)
+{
+  char sp[SL_TEXT_CAP(PATH_CAP)], path[PATH_CAP + 32];
+  struct stat st;
+  *state = DIR_EMPTY;
+  if (stat(dir, &st) != 0) {
+    if (errno == ENOENT) return SL_OK;
+    SL_ERROR(SL_ERR_IO, "cannot examine %s: %s", sl_text_printable(sp, sizeof sp, dir),
+             strerror(errno));
+  }
+  if (!S_ISDIR(st.st_mode))
+    SL_ERROR(SL_ERR_EXISTS, "%s exists and is not a directory; choose another -o DIR",
+             sl_text_printable(sp, sizeof sp, dir));
+  snprintf(path, sizeof path, "%s/manifest.csv", dir);
+  if (access(path, F_OK) == 0) return *state = DIR_SWEEP, SL_OK;
+  DIR *d = opendir(dir);
+  if (!d)
+    SL_ERROR(SL_ERR_IO, "cannot read %s: %s", sl_text_printable(sp, sizeof sp, dir),
+             strerror(errno));
+  struct dirent *e;
+  while ((e = readdir(d)))
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..") && strcmp(e->d_name, "sweep.lock") &&
+        strcmp(e->d_name, ".lock")) {
+      *state = DIR_OTHER;
+      break;
+    }
+  closedir(d);
   return SL_OK;
 }
 
@@ -744,15 +860,50 @@ static int make_empty_dir(const char *dir)
   return rc;
 }
 
-static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl, int *lock)
+/* The checks a sweep makes of DIR before it writes anything, the same for a
+ * dry run (which creates nothing and takes the lock only if sweep.lock
+ * exists): DIR is locked first (*lock, -1 when none), then it must be empty
+ * (*state DIR_EMPTY) or, with resume, hold a sweep (DIR_SWEEP).  A real
+ * sweep creates DIR if missing.  SL_OK, SL_ERR_IO (locked), SL_ERR_EXISTS. */
+static int claim_dir(const char *dir, int resume, int dry_run, int *lock, int *state)
+{
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  struct stat st;
+  int made = 0, rc;
+  *lock = -1;
+  if (!dry_run && stat(dir, &st) != 0 && errno == ENOENT) SL_TRY(make_empty_dir(dir));
+  SL_TRY(dir_state(dir, state));
+  /* a directory that is neither ours nor being made by a sweep (a sweep
+   * makes sweep.lock before anything else): refused without a lock file */
+  char path[PATH_CAP + 32];
+  snprintf(path, sizeof path, "%s/sweep.lock", dir);
+  if (*state == DIR_OTHER && access(path, F_OK) != 0) goto other;
+  if (*state != DIR_EMPTY || access(path, F_OK) == 0 || !dry_run)
+    SL_TRY(lock_dir(dir, !dry_run, lock, &made));
+  if ((rc = dir_state(dir, state)) < 0) goto fail;
+  if (*state == DIR_OTHER) goto other;
+  if (*state == DIR_SWEEP && !resume) {
+    rc = sl_error_set(SL_ERR_EXISTS, __FILE__, __LINE__, __func__,
+                      "%s holds a sweep already: --resume continues it (runs missing or "
+                      "failed), or choose another -o DIR", sl_text_printable(sp, sizeof sp, dir));
+    goto fail;
+  }
+  return SL_OK;
+other: /* no --force here: a sweep never writes into other files */
+  rc = sl_error_set(SL_ERR_EXISTS, __FILE__, __LINE__, __func__,
+                    "%s exists, is not empty and holds no sweep (no manifest.csv); choose "
+                    "another -o DIR", sl_text_printable(sp, sizeof sp, dir));
+fail:
+  if (made) unlink(path); /* leave DIR as it was found */
+  if (*lock >= 0) close(*lock);
+  *lock = -1;
+  return rc;
+}
+
+/* Fill the empty, locked sweep directory dir. */
+static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl)
 {
   char path[PATH_CAP + 64];
-  int rc = make_empty_dir(dir);
-  if (rc == SL_ERR_EXISTS) /* no --force here: a sweep never writes into other files */
-    SL_ERROR(SL_ERR_EXISTS, "%s exists, is not empty and holds no sweep (no manifest.csv); "
-             "choose another -o DIR", dir);
-  SL_TRY(rc);
-  SL_TRY(lock_dir(dir, lock));
   const char *sub[3] = {"decks", "runs", "logs"};
   for (int i = 0; i < 3; i++) {
     snprintf(path, sizeof path, "%s/%s", dir, sub[i]);
@@ -762,7 +913,7 @@ static int write_sweep_dir(const char *dir, const sweep *s, const plan *pl, int 
   char *src = sl_text_read_file(s->file, SIZE_MAX, &len);
   if (!src) SL_ERROR(SL_ERR_IO, "cannot read %s: %s", s->file, strerror(errno));
   snprintf(path, sizeof path, "%s/sweep.ini", dir);
-  rc = sl_output_put_file(path, src, len);
+  int rc = sl_output_put_file(path, src, len);
   free(src);
   SL_TRY(rc);
   for (long r = 0; r < pl->n; r++) {
@@ -796,36 +947,39 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
     snprintf(dbuf, sizeof dbuf, "output/%s", s.name);
     dir = dbuf;
   }
-  char path[PATH_CAP + 64];
-  snprintf(path, sizeof path, "%s/manifest.csv", dir);
-  int exists = access(path, F_OK) == 0;
-  int lock = -1;
+  char path[PATH_CAP + 64], sd[SL_TEXT_CAP(PATH_CAP)];
+  sl_text_printable(sd, sizeof sd, dir);
+  int lock = -1, state = DIR_EMPTY;
   char *done = calloc((size_t)pl.n, 1);
   if (!done) {
     rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
     goto cleanup;
   }
-  if (exists && !o->resume) {
-    rc = sl_error_set(SL_ERR_EXISTS, __FILE__, __LINE__, __func__,
-                      "%s holds a sweep already: --resume continues it (runs missing or "
-                      "failed), or choose another -o DIR", dir);
-    goto cleanup;
-  }
-  if (exists) {
-    if (!o->dry_run && (rc = lock_dir(dir, &lock)) < 0) goto cleanup;
+  /* the same checks for a dry run: locked, empty, or a sweep to resume */
+  if ((rc = claim_dir(dir, o->resume, o->dry_run, &lock, &state)) < 0) goto cleanup;
+  if (state == DIR_SWEEP) {
     if ((rc = same_sweep(dir, &pl)) < 0) goto cleanup;
     snprintf(path, sizeof path, "%s/joblog", dir);
     if (o->slurm) read_summaries(dir, &pl, done);
     else if ((rc = read_joblog(path, pl.n, done)) < 0) goto cleanup;
   } else if (!o->dry_run) {
-    /* a new or empty directory; anything else is not ours (SL_ERR_EXISTS) */
-    if ((rc = write_sweep_dir(dir, &s, &pl, &lock)) < 0) goto cleanup;
+    if ((rc = write_sweep_dir(dir, &s, &pl)) < 0) goto cleanup;
   }
   long todo = 0;
   for (long r = 0; r < pl.n; r++) todo += !done[r];
-  fprintf(out, "sweep %s: %ld runs (%s), %ld done, %ld to run%s\n", dir, pl.n,
+  fprintf(out, "sweep %s: %ld runs (%s), %ld done, %ld to run%s\n", sd, pl.n,
           s.zip ? "zip" : "product", pl.n - todo, todo,
           o->dry_run ? " (dry run: nothing written)" : "");
+  /* at most one process per run to do, and (locally) a few per CPU: more
+   * only compete for the CPUs and for file handles */
+  long cpus = sysconf(_SC_NPROCESSORS_ONLN), cap = todo;
+  if (!o->slurm && cpus > 0 && cap > JOBS_PER_CPU * cpus) cap = JOBS_PER_CPU * cpus;
+  int jobs = o->jobs;
+  if (todo > 0 && jobs > cap) {
+    jobs = (int)cap;
+    fprintf(out, "sweep %s: --jobs %d: %d at once (%s)\n", sd, o->jobs, jobs,
+            cap == todo ? "the runs to do" : "at most " SL_STR(JOBS_PER_CPU) " per CPU");
+  }
   if (o->dry_run) {
     /* the manifest's rows of the runs to do, then their commands */
     const char *line = pl.manifest;
@@ -834,7 +988,7 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
       if (r < 0 || !done[r]) fprintf(out, "  %.*s\n", (int)(nl - line), line);
       line = nl ? nl + 1 : NULL;
     }
-    fprintf(out, "commands (run in %s):\n", dir);
+    fprintf(out, "commands (run in %s):\n", sd);
     line = pl.jobs;
     for (long r = 0; r < pl.n && line; r++) {
       const char *nl = strchr(line, '\n');
@@ -845,38 +999,39 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   }
   if (o->slurm) {
     if (todo == 0) {
-      fprintf(out, "sweep %s: every run is done; no job array written\n", dir);
+      fprintf(out, "sweep %s: every run is done; no job array written\n", sd);
       goto cleanup;
     }
-    if ((rc = write_sbatch(dir, &s, &pl, done, o->jobs, o->bin)) < 0) goto cleanup;
+    if ((rc = write_sbatch(dir, &s, &pl, done, jobs, o->bin)) < 0) goto cleanup;
     fprintf(out, "wrote %s/sweep.sbatch (%ld tasks, at most %d at once); submit it with\n"
                  "  sbatch %s/sweep.sbatch\nthen softlevel collect %s\n",
-            dir, todo, o->jobs, dir, dir);
+            sd, todo, jobs, sd, sd);
     goto cleanup;
   }
   if (todo == 0) {
-    fprintf(out, "sweep %s: every run is done; nothing to run\n", dir);
+    fprintf(out, "sweep %s: every run is done; nothing to run\n", sd);
     goto cleanup;
   }
-  rc = run_parallel(dir, o->file, o->jobs, out);
+  rc = run_parallel(dir, o->file, jobs, lock, out);
   snprintf(path, sizeof path, "%s/joblog", dir);
   if (rc == SL_OK && access(path, F_OK) != 0) {
     rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
                       "%s: parallel wrote no joblog: is `parallel` GNU parallel (Debian's "
-                      "package 'parallel'; moreutils has another program of that name)?", dir);
+                      "package 'parallel'; moreutils has another program of that name)?", sd);
     goto cleanup;
   }
   int rj = read_joblog(path, pl.n, done);
   if (rc == SL_OK) rc = rj;
   if (rc < 0) goto cleanup;
   long bad = 0;
+  char sf[SL_TEXT_CAP(PATH_CAP)];
   for (long r = 0; r < pl.n; r++) bad += !done[r];
-  fprintf(out, "sweep %s: %ld of %ld runs done\n", dir, pl.n - bad, pl.n);
+  fprintf(out, "sweep %s: %ld of %ld runs done\n", sd, pl.n - bad, pl.n);
   if (bad)
     rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
                       "%s: %ld of %ld runs did not finish (their logs are in %s/logs/, exit "
                       "values in %s/joblog); softlevel sweep %s --resume reruns them",
-                      dir, bad, pl.n, dir, dir, o->file);
+                      sd, bad, pl.n, sd, sd, sl_text_printable(sf, sizeof sf, o->file));
 cleanup:
   if (lock >= 0) close(lock);
   free(done);

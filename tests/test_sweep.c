@@ -27,6 +27,21 @@ Test(sweep, end_to_end_with_an_interrupted_run_resumed)
   cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "tests/sweep/e2e.sh failed (status %d)", st);
 }
 
+/* tests/sweep/kill.sh: kill -9 of the sweep (alone, and with its GNU
+ * parallel) and SIGTERM, SIGINT, SIGHUP to it; the lock lives as long as
+ * the runs, a stopped sweep exits 130 and --resume completes it. */
+Test(sweep, killed_or_stopped_sweep_takes_its_runs_and_lock_along)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  char bin[PATH_MAX];
+  cr_assert(realpath(b && b[0] ? b : "bin/softlevel", bin),
+            "bin/softlevel not built (run `make test` from the repo root)");
+  char cmd[PATH_MAX + 64];
+  snprintf(cmd, sizeof cmd, "timeout 240 bash tests/sweep/kill.sh '%s'", bin);
+  int st = system(cmd);
+  cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "tests/sweep/kill.sh failed (status %d)", st);
+}
+
 /* make install puts the binary under $(DESTDIR)$(PREFIX)/bin, and a sweep
  * made by the installed binary has jobs calling that absolute path. */
 Test(sweep, make_install_and_jobs_call_the_installed_binary)
