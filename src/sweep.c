@@ -419,8 +419,15 @@ static int value_index(const sweep *s, int i, long r)
 
 /* ---------------------------------------------------------- files */
 
-/* Write text to path atomically (path.tmp, then rename). */
-
+/* The first control character (C0 or DEL) in t, or NULL: a newline would
+ * end a line of jobs.txt or of sweep.sbatch, and no #SBATCH directive can
+ * carry one. */
+static const char *control_char(const char *t)
+{
+  for (; *t; t++)
+    if ((unsigned char)*t < 0x20 || *t == 0x7f) return t;
+  return NULL;
+}
 
 /* 'text' for a shell, with ' as '\''. */
 static void shell_quote(FILE *f, const char *t)
@@ -464,6 +471,9 @@ static void run_id(const plan *pl, long r, char *buf, size_t n)
 static int make_plan(const sweep *s, const char *bin, plan *pl)
 {
   memset(pl, 0, sizeof *pl);
+  if (control_char(bin)) /* jobs.txt has one command a line */
+    SL_ERROR(SL_ERR_USAGE, "the softlevel binary's path holds a control character, which "
+             "jobs.txt cannot carry; install softlevel elsewhere");
   long n = run_count(s);
   if (n > MAX_RUNS)
     SL_ERROR(SL_ERR_DECK, "%s: expected at most %ld runs, got more (mode = product)", s->file,
@@ -684,26 +694,60 @@ static int run_parallel(const char *dir, const char *file, int jobs, int lock, F
   return SL_OK; /* parallel's exit value counts failed jobs: the joblog says which */
 }
 
+/* Refuse text (what names it: "the sweep directory") with a control
+ * character for the job script: SL_ERR_USAGE. */
+static int sbatch_safe(const char *what, const char *text)
+{
+  const char *c = control_char(text);
+  if (!c) return SL_OK;
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  SL_ERROR(SL_ERR_USAGE, "--slurm: %s '%s' holds the control character \\x%02X, which a job "
+           "script cannot carry; rename it", what, sl_text_printable(sp, sizeof sp, text),
+           (unsigned)(unsigned char)*c);
+}
+
+/* t as one #SBATCH directive value: in double quotes (sbatch splits on
+ * whitespace outside quotes), with \, ", ' and # (which starts a comment even
+ * inside quotes) escaped by a backslash, as sbatch's directive parser reads
+ * them.  t holds no control character (sbatch_safe). */
+static void sbatch_quote(FILE *f, const char *t)
+{
+  fputc('"', f);
+  for (; *t; t++) {
+    if (strchr("\\\"'#", *t)) fputc('\\', f);
+    fputc(*t, f);
+  }
+  fputc('"', f);
+}
+
 static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const char *done,
                         int jobs, const char *bin)
 {
   char absdir[PATH_CAP];
   if (!realpath(dir, absdir)) SL_ERROR(SL_ERR_IO, "%s: %s", dir, strerror(errno));
+  SL_TRY(sbatch_safe("the sweep directory", absdir));
+  SL_TRY(sbatch_safe("the sweep name (the job name)", s->name));
   char *text = NULL;
   size_t len = 0;
   FILE *f = open_memstream(&text, &len);
   if (!f) SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  /* the comments hold no control character, so nothing ends them early */
   fprintf(f, "#!/bin/bash\n"
              "# Slurm job array of the sweep %s, written by softlevel sweep --slurm:\n"
              "# one task per run not done yet, at most %d at once.  Submit with\n"
-             "#   sbatch %s/sweep.sbatch\n"
+             "#   sbatch ",
+          s->name, jobs);
+  shell_quote(f, absdir);
+  fprintf(f, "/sweep.sbatch\n"
              "# (sbatch options on the command line, e.g. --partition or --time,\n"
              "# override the ones below).  A task whose runs/ID/summary.json says\n"
              "# \"ok\" is done and exits at once; softlevel sweep FILE --slurm --resume\n"
-             "# writes the array again with only the runs that are not done.\n",
-          s->name, jobs, absdir);
-  fprintf(f, "#SBATCH --job-name=%s\n#SBATCH --chdir=%s\n", s->name, absdir);
-  fprintf(f, "#SBATCH --output=logs/slurm-%%A_%%a.out\n#SBATCH --ntasks=1\n"
+             "# writes the array again with only the runs that are not done.\n");
+  fprintf(f, "#SBATCH --job-name=");
+  sbatch_quote(f, s->name);
+  fprintf(f, "\n#SBATCH --chdir=");
+  sbatch_quote(f, absdir);
+  fprintf(f, "\n#SBATCH --output=logs/slurm-%%A_%%a.out\n#SBATCH --ntasks=1\n"
              "#SBATCH --cpus-per-task=1\n#SBATCH --array=");
   int first = 1;
   for (long r = 0; r < pl->n; r++) {
@@ -716,7 +760,9 @@ static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const c
     r = e;
   }
   fprintf(f, "%%%d\n", jobs);
-  fprintf(f, "set -u\nid=$(printf '%%0%dd' \"$SLURM_ARRAY_TASK_ID\")\n", pl->width);
+  fprintf(f, "set -u\ncase ${SLURM_ARRAY_TASK_ID:-} in\n"
+             "  '' | *[!0-9]*) echo \"expected SLURM_ARRAY_TASK_ID, a task number\" >&2; exit 2 ;;\n"
+             "esac\nid=$(printf '%%0%dd' \"$SLURM_ARRAY_TASK_ID\")\n", pl->width);
   fprintf(f, "if grep -q '\"status\":[[:space:]]*\"ok\"' \"runs/$id/summary.json\" "
              "2>/dev/null; then\n  echo \"run $id: done\"\n  exit 0\nfi\nexec ");
   shell_quote(f, bin);
@@ -954,6 +1000,14 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   if (!done) {
     rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
     goto cleanup;
+  }
+  if (o->slurm) { /* before DIR is made: what the job script will name */
+    char cwd[PATH_CAP] = "";
+    if ((rc = sbatch_safe("the sweep name (the job name)", s.name)) < 0 ||
+        (rc = sbatch_safe("the sweep directory", dir)) < 0 ||
+        (dir[0] != '/' && getcwd(cwd, sizeof cwd) &&
+         (rc = sbatch_safe("the working directory", cwd)) < 0))
+      goto cleanup;
   }
   /* the same checks for a dry run: locked, empty, or a sweep to resume */
   if ((rc = claim_dir(dir, o->resume, o->dry_run, &lock, &state)) < 0) goto cleanup;

@@ -1,9 +1,10 @@
 /*
  * test_sweep.c - `softlevel sweep` and `softlevel collect` end to end: runs
- * tests/sweep/e2e.sh (bad sweep files, a 2 x 2 sweep on two jobs through GNU
- * parallel with one run interrupted mid-way and resumed, sweep.csv against
- * the same runs made one by one, a missing run listed).  The script says
- * what failed on stderr.  Run from the repository root; $SOFTLEVEL_BIN names
+ * the scripts in tests/sweep/ (e2e.sh: bad sweep files, a 2 x 2 sweep on two
+ * jobs through GNU parallel with one run interrupted mid-way and resumed,
+ * sweep.csv against the same runs made one by one, a missing run listed;
+ * kill.sh: a sweep killed or stopped; sbatch.sh: the Slurm script under
+ * hostile names).  Each script says what failed on stderr.  Run from the repository root; $SOFTLEVEL_BIN names
  * another binary (made absolute here: a sweep's jobs call an absolute path).
  */
 #include <criterion/criterion.h>
@@ -12,19 +13,26 @@
 #include <stdlib.h>
 #include <sys/wait.h>
 
-/* No .timeout: Criterion 2.4 leaks a timer record (48 bytes, LeakSanitizer in
- * make sanitize) when two tests with timeouts overlap; timeout(1) bounds the
- * script instead. */
-Test(sweep, end_to_end_with_an_interrupted_run_resumed)
+/* Run tests/sweep/SCRIPT with the absolute path of the binary; 0 when it
+ * passed.  No .timeout: Criterion 2.4 leaks a timer record (48 bytes,
+ * LeakSanitizer in make sanitize) when two tests with timeouts overlap;
+ * timeout(1) bounds the script instead. */
+static int run_script(const char *script)
 {
   const char *b = getenv("SOFTLEVEL_BIN");
   char bin[PATH_MAX];
   cr_assert(realpath(b && b[0] ? b : "bin/softlevel", bin),
             "bin/softlevel not built (run `make test` from the repo root)");
-  char cmd[PATH_MAX + 64];
-  snprintf(cmd, sizeof cmd, "timeout 240 bash tests/sweep/e2e.sh '%s'", bin);
+  char cmd[PATH_MAX + 128];
+  snprintf(cmd, sizeof cmd, "timeout 240 bash tests/sweep/%s '%s'", script, bin);
   int st = system(cmd);
-  cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "tests/sweep/e2e.sh failed (status %d)", st);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+Test(sweep, end_to_end_with_an_interrupted_run_resumed)
+{
+  int st = run_script("e2e.sh");
+  cr_assert_eq(st, 0, "tests/sweep/e2e.sh failed (status %d)", st);
 }
 
 /* tests/sweep/kill.sh: kill -9 of the sweep (alone, and with its GNU
@@ -32,14 +40,17 @@ Test(sweep, end_to_end_with_an_interrupted_run_resumed)
  * the runs, a stopped sweep exits 130 and --resume completes it. */
 Test(sweep, killed_or_stopped_sweep_takes_its_runs_and_lock_along)
 {
-  const char *b = getenv("SOFTLEVEL_BIN");
-  char bin[PATH_MAX];
-  cr_assert(realpath(b && b[0] ? b : "bin/softlevel", bin),
-            "bin/softlevel not built (run `make test` from the repo root)");
-  char cmd[PATH_MAX + 64];
-  snprintf(cmd, sizeof cmd, "timeout 240 bash tests/sweep/kill.sh '%s'", bin);
-  int st = system(cmd);
-  cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "tests/sweep/kill.sh failed (status %d)", st);
+  int st = run_script("kill.sh");
+  cr_assert_eq(st, 0, "tests/sweep/kill.sh failed (status %d)", st);
+}
+
+/* tests/sweep/sbatch.sh: sweep.sbatch with hostile directory and file names
+ * (quoted for bash and for sbatch's directives, control characters
+ * refused), run as a Slurm task: nothing planted runs. */
+Test(sweep, sbatch_script_quotes_hostile_names)
+{
+  int st = run_script("sbatch.sh");
+  cr_assert_eq(st, 0, "tests/sweep/sbatch.sh failed (status %d)", st);
 }
 
 /* make install puts the binary under $(DESTDIR)$(PREFIX)/bin, and a sweep
