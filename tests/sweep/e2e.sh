@@ -2,7 +2,8 @@
 # tests/sweep/e2e.sh BIN - a small sweep end to end (run by test_sweep.c):
 #
 #   1. bad sweep files are refused (exit 2, file:line and key in the message);
-#   2. a 2 x 2 product sweep runs on 2 jobs through GNU parallel; one run is
+#   2. a 2 x 2 product sweep runs on 2 jobs through GNU parallel; a second
+#      sweep into the same directory is refused (exit 1); one run is
 #      interrupted mid-way (SIGTERM once it has written two output times):
 #      the sweep exits 1, the joblog has 130 for that run, collect lists it;
 #   3. --resume reruns that run only, and a second --resume runs nothing;
@@ -77,32 +78,55 @@ base = base.deck              # relative to this file
 substrate.mu = 8.5 kPa, 31 kPa
 film.h2 = lin(60 nm, 150 nm, 2)
 EOF
-"$BIN" sweep study.ini -o sw --jobs 2 > sweep1.out 2> sweep1.err &
+# The jobs run through a shell of ours (PARALLEL_SHELL): run 0003's writes
+# its pid into the FIFO started and waits for a line on the FIFO go before it
+# becomes the run (exec: same pid).  No timing is guessed: while it waits the
+# sweep surely runs; after go the run is let on in short slices between
+# SIGSTOPs and looked at only while stopped, so it cannot finish unseen.
+mkfifo started go
+cat > jobshell.sh <<'EOS'
+#!/bin/bash
+case $2 in
+  *" decks/0003.ini "*) echo $$ > "$E2E_DIR/started"; read -r _ < "$E2E_DIR/go" ;;
+esac
+eval "exec $2"
+EOS
+chmod +x jobshell.sh
+exec 3<> started
+E2E_DIR=$T PARALLEL_SHELL=$T/jobshell.sh "$BIN" sweep study.ini -o sw --jobs 2 \
+  > sweep1.out 2> sweep1.err &
 sweep_pid=$!
+read -r -t 200 victim <&3 || fail "run 0003 never started: $(cat sweep1.err)"
 
-# a second sweep on the directory in use is refused while the first runs
-for _ in $(seq 1 2000); do [ -f sw/manifest.csv ] && break; sleep 0.005; done
-"$BIN" sweep study.ini -o sw --jobs 2 --resume > busy.out 2>&1
-rc=$?
-[ $rc -eq 1 ] && grep -qF "sw is in use by another softlevel sweep" busy.out ||
-  fail "concurrent resume: exit $rc: $(cat busy.out)"
-
-# wait until run 0003 has written two output times, then stop it with SIGTERM
-# (the process: this binary on decks/0003.ini, its working directory our sw/)
-victim=
-for _ in $(seq 1 6000); do
-  # the run's series.csv under its unique temporary name (series.csv.XXXXXXXX.tmp)
-  tmpf=$(ls sw/runs/0003/series.csv.*.tmp 2>/dev/null | head -n 1)
-  if [ -n "$tmpf" ] && [ "$(wc -l < "$tmpf" 2>/dev/null || echo 0)" -ge 3 ]; then
-    for p in $(pgrep -f -x -- "$BIN run decks/0003.ini -o runs/0003 --force -q"); do
-      [ "$(readlink "/proc/$p/cwd")" = "$T/sw" ] && victim=$p
-    done
-    break
-  fi
-  sleep 0.005
+# a second sweep on the directory in use is refused while the first runs,
+# with --resume or without (exit 1 either way: the lock is checked first)
+for opt in --resume ''; do
+  "$BIN" sweep study.ini -o sw --jobs 2 $opt > busy.out 2>&1
+  rc=$?
+  [ $rc -eq 1 ] && grep -qF "sw is in use by another softlevel sweep" busy.out ||
+    fail "concurrent sweep ${opt:-without --resume}: exit $rc: $(cat busy.out)"
 done
-[ -n "$victim" ] || fail "never saw run 0003 mid-way"
+"$BIN" sweep study.ini -o sw --dry-run --resume > busy.out 2>&1
+rc=$?
+[ $rc -eq 1 ] && grep -qF "in use by another softlevel sweep" busy.out ||
+  fail "dry run beside the running sweep: exit $rc: $(cat busy.out)"
+
+# let run 0003 go until it has written two output times (its series.csv
+# under its temporary name series.csv.XXXXXXXX.tmp: header and two rows)
+stopped() { grep -q '^[^ ]* ([^)]*) T' "/proc/$1/stat" 2>/dev/null; }
+echo go > go
+mid=
+for _ in $(seq 1 20000); do
+  kill -STOP "$victim" 2>/dev/null || break
+  while ! stopped "$victim"; do [ -e "/proc/$victim" ] || break 2; done
+  tmpf=$(ls sw/runs/0003/series.csv.*.tmp 2>/dev/null | head -n 1)
+  if [ -n "$tmpf" ] && [ "$(wc -l < "$tmpf")" -ge 3 ]; then mid=1; break; fi
+  kill -CONT "$victim"
+  sleep 0.01
+done
+[ -n "$mid" ] || fail "never saw run 0003 mid-way (pid $victim)"
 kill -TERM "$victim"
+kill -CONT "$victim"
 wait $sweep_pid
 rc=$?
 [ $rc -eq 1 ] || fail "interrupted sweep: exit $rc, expected 1 ($(cat sweep1.err))"
