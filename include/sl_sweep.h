@@ -77,8 +77,10 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out);
  * series rows gets one row with empty series columns.  status is summary.json's ("ok", "failed", "interrupted") or
  * "missing" when there is no summary.json.  Lists every run not ok on out.
  * Returns SL_OK when all runs are ok, SL_ERR_SOLVER when the table was
- * written but some runs are not ok, SL_ERR_IO / SL_ERR_DECK (not a sweep
- * directory, series headers that differ) otherwise. */
+ * written but some runs are not ok, SL_ERR_USAGE when dir is not a sweep
+ * directory (no readable manifest.csv), SL_ERR_DECK (a bad manifest, series
+ * headers that differ) or SL_ERR_IO otherwise.  What it prints has every
+ * control character escaped (sl_text_printable). */
 int sl_sweep_collect(const char *dir, FILE *out);
 
 #endif

@@ -64,7 +64,7 @@ typedef struct {
   const char *file;
   int line; /* the reader's line */
   char base[PATH_CAP];
-  int base_line;
+  int base_line, mode_line, command_line, name_line; /* where each was set, 0: not */
   int zip, linear;
   char name[256];
   param par[MAX_PARAMS];
@@ -104,7 +104,10 @@ typedef struct {
   FILE *f;
 } reader_ctx;
 
-/* fgets that counts lines and strips '#' comments (no value contains '#'). */
+/* fgets that counts lines and strips '#' comments (no value contains '#').
+ * A ';' is refused: inih would read the rest of the line as a comment, and
+ * "10 kPa ; 20 kPa" lose its second value without a word.  A line starting
+ * with ';' is inih's comment line, as in a deck. */
 static char *line_reader(char *str, int num, void *stream)
 {
   reader_ctx *r = stream;
@@ -122,6 +125,10 @@ static char *line_reader(char *str, int num, void *stream)
     hash[0] = '\n';
     hash[1] = '\0';
   }
+  const char *lead = str + strspn(str, " \t"), *semi = strchr(str, ';');
+  if (semi && *lead != ';')
+    sfail(r->s, "%s:%d: expected values separated by ',' and comments starting with '#', got "
+          "a ';' (inih would drop the rest of the line)", r->s->file, r->s->line);
   return str;
 }
 
@@ -215,6 +222,12 @@ static int parse_range(sweep *s, param *p, const char *value, int geometric)
           s->file, p->line, p->section, p->key, value);
     return -1;
   }
+  if (isnan(va) || isnan(vb)) {
+    sfail(s, "%s:%d: %s.%s: expected %s(FIRST, LAST, COUNT) of two numbers, got 'auto' in "
+          "'%s' (list it with the numbers instead, e.g. 1e-6, 1e-7, auto)", s->file, p->line,
+          p->section, p->key, geometric ? "log" : "lin", value);
+    return -1;
+  }
   char *end;
   errno = 0;
   long n = strtol(nt, &end, 10);
@@ -274,7 +287,8 @@ static int parse_list(sweep *s, param *p, const char *value)
     int integer;
     if (check_value(s, p, item, &v, &unit, &integer)) return -1;
     char si[256];
-    if (unit) snprintf(si, sizeof si, "%.17g", v);
+    if (unit && isnan(v)) snprintf(si, sizeof si, "auto"); /* rtol = auto: chosen per run */
+    else if (unit) snprintf(si, sizeof si, "%.17g", v);
     else snprintf(si, sizeof si, "%s", item);
     if (p->n == 0) column_name(p->key, unit, p->col, sizeof p->col);
     if (add_value(s, p, item, si)) return -1;
@@ -294,15 +308,24 @@ static int handler(void *user, const char *section, const char *name, const char
   }
   const char *dot = strchr(name, '.');
   if (!dot) {
+    int *seen = !strcmp(name, "base")      ? &s->base_line
+                : !strcmp(name, "mode")    ? &s->mode_line
+                : !strcmp(name, "command") ? &s->command_line
+                : !strcmp(name, "name")    ? &s->name_line
+                                           : NULL;
+    if (seen && *seen) {
+      sfail(s, "%s:%d: %s: expected each key once, got it again (first on line %d)", s->file,
+            s->line, name, *seen);
+      return 1;
+    }
+    if (seen) *seen = s->line;
     if (!strcmp(name, "base")) {
-      if (s->base_line) goto twice;
       if (!value[0] || strlen(value) >= sizeof s->base) {
         sfail(s, "%s:%d: base: expected the path of the base deck, got '%s'", s->file, s->line,
               value);
         return 1;
       }
       snprintf(s->base, sizeof s->base, "%s", value);
-      s->base_line = s->line;
     } else if (!strcmp(name, "mode") || !strcmp(name, "command")) {
       int mode = !strcmp(name, "mode");
       const char *a = mode ? "product" : "run", *b = mode ? "zip" : "linear";
@@ -351,9 +374,6 @@ static int handler(void *user, const char *section, const char *name, const char
   else if (!strncmp(value, "lin(", 4)) parse_range(s, p, value, 0);
   else parse_list(s, p, value);
   return 1;
-twice:
-  sfail(s, "%s:%d: %s: expected each key once, got it again", s->file, s->line, name);
-  return 1;
 }
 
 /* Parse file into *s.  SL_OK or SL_ERR_DECK/NOMEM with the message set. */
@@ -361,6 +381,9 @@ static int read_sweep(const char *file, sweep *s)
 {
   memset(s, 0, sizeof *s);
   s->file = file;
+  struct stat st;
+  if (stat(file, &st) == 0 && S_ISDIR(st.st_mode))
+    SL_ERROR(SL_ERR_DECK, "%s: expected a sweep file, got a directory", file);
   FILE *f = fopen(file, "r");
   if (!f) SL_ERROR(SL_ERR_DECK, "%s: cannot open the sweep file: %s", file, strerror(errno));
   reader_ctx r = {s, f};
@@ -478,13 +501,16 @@ static int make_plan(const sweep *s, const char *bin, plan *pl)
   if (n > MAX_RUNS)
     SL_ERROR(SL_ERR_DECK, "%s: expected at most %ld runs, got more (mode = product)", s->file,
              MAX_RUNS);
-  char base[PATH_CAP * 2];
+  /* the base deck by its canonical path: the decks it makes (their paths,
+   * their provenance) are the same however the sweep file was reached */
+  char base[PATH_CAP * 2], canon[PATH_CAP];
   if (s->base[0] == '/') snprintf(base, sizeof base, "%s", s->base);
   else {
     char tmp[PATH_CAP];
     snprintf(tmp, sizeof tmp, "%s", s->file);
     snprintf(base, sizeof base, "%s/%s", dirname(tmp), s->base);
   }
+  if (realpath(base, canon)) snprintf(base, sizeof base, "%s", canon); /* else: its error below */
   pl->n = n;
   pl->width = 4;
   for (long m = n; m >= 10000; m /= 10) pl->width++;
@@ -527,6 +553,16 @@ static int make_plan(const sweep *s, const char *bin, plan *pl)
     if (note[0] && strcmp(note, last_note)) {
       fprintf(stderr, "softlevel sweep: run %s: %s", id, note);
       snprintf(last_note, sizeof last_note, "%s", note);
+    }
+    /* the initial state of every run, before any runs: a restart source of
+     * another grid or physics, a profile the run's layer cannot start on */
+    if (sl_initial_check(&p) < 0) {
+      char m[2048];
+      snprintf(m, sizeof m, "%s", sl_error_message());
+      size_t bl = strlen(base);
+      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s: run %s (%s): %s",
+                        s->file, id, strlen(prov) > bl ? prov + bl + 1 : "", m);
+      break;
     }
     if (!s->linear && p.liquid == SL_LIQUID_STOKES) {
       rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
@@ -783,8 +819,33 @@ static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const c
 
 /* ---------------------------------------------------------- sl_sweep_run */
 
-/* Does dir hold exactly the files of plan pl (a sweep made from the same
- * sweep file)?  SL_OK or SL_ERR_EXISTS. */
+/* Do the deck texts a and b (sl_deck_write's) say the same, their comment
+ * lines aside?  Those name where the base deck was found, not what it says;
+ * every value is on a line of its own, written exactly (the same doubles
+ * give the same text). */
+static const char *next_line(const char *t, const char *end)
+{
+  const char *nl = memchr(t, '\n', (size_t)(end - t));
+  return nl ? nl + 1 : end;
+}
+
+static int same_deck(const char *a, size_t na, const char *b, size_t nb)
+{
+  const char *ea = a + na, *eb = b + nb;
+  for (;;) {
+    while (a < ea && *a == '#') a = next_line(a, ea);
+    while (b < eb && *b == '#') b = next_line(b, eb);
+    if (a == ea || b == eb) return a == ea && b == eb;
+    const char *la = next_line(a, ea), *lb = next_line(b, eb);
+    if (la - a != lb - b || memcmp(a, b, (size_t)(la - a))) return 0;
+    a = la;
+    b = lb;
+  }
+}
+
+/* Does dir hold the files of plan pl (a sweep made from the same sweep
+ * file: the same manifest and commands byte for byte, decks that say the
+ * same)?  SL_OK or SL_ERR_EXISTS. */
 static int same_sweep(const char *dir, const plan *pl)
 {
   char path[PATH_CAP + 64];
@@ -805,7 +866,8 @@ static int same_sweep(const char *dir, const plan *pl)
     }
     size_t len = 0;
     char *have = sl_text_read_file(path, SIZE_MAX, &len);
-    int same = have && len == wlen && !memcmp(have, want, len);
+    int same = have && (r < 0 ? len == wlen && !memcmp(have, want, len)
+                              : same_deck(have, len, want, wlen));
     free(have);
     if (!same)
       SL_ERROR(SL_ERR_EXISTS, "%s: not the sweep this sweep file makes (%s differs: the sweep "
@@ -1031,8 +1093,9 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   int jobs = o->jobs;
   if (todo > 0 && jobs > cap) {
     jobs = (int)cap;
-    fprintf(out, "sweep %s: --jobs %d: %d at once (%s)\n", sd, o->jobs, jobs,
-            cap == todo ? "the runs to do" : "at most " SL_STR(JOBS_PER_CPU) " per CPU");
+    if (o->jobs > cpus) /* not the default, the CPUs */
+      fprintf(out, "sweep %s: --jobs %d: %d at once (%s)\n", sd, o->jobs, jobs,
+              cap == todo ? "the runs to do" : "at most " SL_STR(JOBS_PER_CPU) " per CPU");
   }
   if (o->dry_run) {
     /* the manifest's rows of the runs to do, then their commands */
@@ -1123,8 +1186,8 @@ int sl_sweep_collect(const char *dir, FILE *out)
   char path[PATH_CAP + 64];
   snprintf(path, sizeof path, "%s/manifest.csv", dir);
   char *man = sl_text_read_file(path, SIZE_MAX, NULL);
-  if (!man)
-    SL_ERROR(SL_ERR_IO, "%s: not a sweep directory (cannot read %s: %s)", dir, path,
+  if (!man) /* exit 2, as collect --help says */
+    SL_ERROR(SL_ERR_USAGE, "%s: not a sweep directory (cannot read %s: %s)", dir, path,
              strerror(errno));
   char *text = NULL, *series_header = NULL;
   size_t len = 0;
@@ -1224,8 +1287,10 @@ int sl_sweep_collect(const char *dir, FILE *out)
     }
     if (strcmp(status, "ok")) {
       nbad++;
-      fprintf(out, "run %s: %s (%ld output times; log %s/logs/%s.log)\n", id, status, nrows,
-              dir, id);
+      char si[SL_TEXT_CAP(64)], ss[SL_TEXT_CAP(32)], sd[SL_TEXT_CAP(PATH_CAP)];
+      fprintf(out, "run %s: %s (%ld output times; log %s/logs/%s.log)\n",
+              sl_text_printable(si, sizeof si, id), sl_text_printable(ss, sizeof ss, status),
+              nrows, sl_text_printable(sd, sizeof sd, dir), si);
     }
   }
 done:;
@@ -1237,8 +1302,9 @@ done:;
     rc = sl_output_put_file(path, text, len);
   }
   if (rc == SL_OK) {
-    fprintf(out, "wrote %s/sweep.csv: %ld runs, %ld ok, %ld not ok\n", dir, nrun, nrun - nbad,
-            nbad);
+    char sd[SL_TEXT_CAP(PATH_CAP)];
+    fprintf(out, "wrote %s/sweep.csv: %ld runs, %ld ok, %ld not ok\n",
+            sl_text_printable(sd, sizeof sd, dir), nrun, nrun - nbad, nbad);
     if (nbad)
       rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
                         "%s: %ld of %ld runs are not ok (listed above)", dir, nbad, nrun);

@@ -4,7 +4,7 @@
  * jobs through GNU parallel with one run interrupted mid-way and resumed,
  * sweep.csv against the same runs made one by one, a missing run listed;
  * kill.sh: a sweep killed or stopped; sbatch.sh: the Slurm script under
- * hostile names).  Each script says what failed on stderr.  Run from the repository root; $SOFTLEVEL_BIN names
+ * hostile names; input.sh: what a sweep refuses, records and prints).  Each script says what failed on stderr.  Run from the repository root; $SOFTLEVEL_BIN names
  * another binary (made absolute here: a sweep's jobs call an absolute path).
  */
 #include <criterion/criterion.h>
@@ -51,6 +51,16 @@ Test(sweep, sbatch_script_quotes_hostile_names)
 {
   int st = run_script("sbatch.sh");
   cr_assert_eq(st, 0, "tests/sweep/sbatch.sh failed (status %d)", st);
+}
+
+/* tests/sweep/input.sh: sweep file syntax (';', repeated keys, a
+ * directory), rtol = auto, every run's initial state checked first, --resume
+ * by any spelling of the sweep file's path, collect's exit status, dry runs
+ * checked like real ones, --jobs capped, control characters escaped. */
+Test(sweep, sweep_files_initial_states_paths_and_messages)
+{
+  int st = run_script("input.sh");
+  cr_assert_eq(st, 0, "tests/sweep/input.sh failed (status %d)", st);
 }
 
 /* make install puts the binary under $(DESTDIR)$(PREFIX)/bin, and a sweep
