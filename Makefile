@@ -124,7 +124,9 @@ bench: $(BIN)/softlevel $(BUILD)/sl_err
 #                   a few minutes, sequential; WALL_SHEAR=off|linear|nonlinear
 #                   runs them all with that [model] wall_shear; then the output
 #                   directory contract under real kills, pipes and (as root) a
-#                   full tmpfs (tests/stress/output.sh, `make stress-output`)
+#                   full tmpfs (tests/stress/output.sh, `make stress-output`);
+#                   then sweeps killed and stopped at random moments of real
+#                   runs (tests/stress/sweep_kill.sh)
 #   make fuzz       libFuzzer on sl_deck_load for FUZZ_SECONDS (default 600),
 #                   seeded with inputs/*.deck and tests/decks/bad/*; crashers
 #                   go to build-fuzz/artifacts/ (make them tests/decks/fuzz/ files)
@@ -138,6 +140,7 @@ WALL_SHEAR ?=
 stress: $(BIN)/softlevel
 	BIN=$(BIN) WALL_SHEAR=$(WALL_SHEAR) sh tests/stress/stress.sh
 	BIN=$(BIN) sh tests/stress/output.sh
+	BIN=$(BIN) bash tests/stress/sweep_kill.sh
 
 stress-output: $(BIN)/softlevel
 	BIN=$(BIN) sh tests/stress/output.sh

@@ -20,13 +20,20 @@
  * or lin(A, B, N) (arithmetic), A and B with their units.  Integer keys get
  * the nearest integers.  product: every combination, the first parameter
  * varying slowest; zip: the i-th values together (lists of one value are
- * repeated).  [time] outputs cannot be swept (its value is a list).  '#'
- * starts a comment; one line per key (at most 198 characters, no
- * continuation lines: use a range for long lists).
+ * repeated).  [time] outputs cannot be swept (its value is a list).  A word
+ * such as solver.rtol = auto is listed as it is (the manifest says "auto");
+ * a range needs two numbers.  '#' starts a comment; a ';' is refused (inih
+ * would drop the rest of the line) except at the start of a comment line;
+ * every key once, base, mode, command and name too; one line per key (at
+ * most 198 characters, no continuation lines: use a range for long lists).
+ * Every run's deck and initial state (a profile, a restart source) are
+ * checked before anything is written.
  *
  * The sweep directory DIR (default output/<name>/):
  *   sweep.ini     a copy of the sweep file
- *   decks/ID.ini  the effective deck of each run (base + the run's --set)
+ *   decks/ID.ini  the effective deck of each run (base, by its canonical
+ *                 path, + the run's --set); --resume compares what they say,
+ *                 their comment lines aside
  *   manifest.csv  run,<swept keys in SI, units in the names>,deck,output
  *                 (paths relative to DIR)
  *   jobs.txt      one shell command per run (absolute softlevel path), run in DIR

@@ -135,7 +135,9 @@ static const struct {
      "  --slurm     write an sbatch job-array script instead of running\n"
      "  --dry-run   list what would run; write nothing\n",
      "exit status: 0 every run ok, 1 some runs did not finish or are not ok (their\n"
-     "             own exit values are in DIR/joblog), 2 a bad sweep file or command line\n"},
+     "             own exit values are in DIR/joblog) or DIR is in use by another\n"
+     "             sweep, 2 a bad sweep file or command line, 130 stopped by SIGINT,\n"
+     "             SIGTERM or SIGHUP (with its runs; --resume continues)\n"},
     {"collect", "softlevel collect DIR",
      "Join a sweep's runs into DIR/sweep.csv: a row per run and output time, the\n"
      "swept parameters (SI) and every series.csv column, status and wall time;\n"
