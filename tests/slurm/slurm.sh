@@ -10,7 +10,10 @@
 #      array, collect; then the same sweep locally (GNU parallel, 2 jobs):
 #      the two sweep.csv agree in everything but wall_s;
 #   4. resume: one run's summary.json removed, --slurm --resume writes an
-#      array of that run only, which runs and brings the table back.
+#      array of that run only, which runs and brings the table back;
+#   5. a sweep directory and job name with a space, quotes, $(touch ...), '#'
+#      and a backslash: submitted, run in that directory under that name,
+#      nothing planted runs.
 #
 # The daemons it started are stopped by their pids on exit.
 set -u
@@ -127,5 +130,20 @@ sbatch --wait slurm_sw/sweep.sbatch > sb2.out 2>&1 || fail "sbatch (resume): $(c
 "$BIN" collect slurm_sw > c3.out || fail "collect after resume: $(cat c3.out)"
 cut -d, -f5 --complement slurm_sw/sweep.csv > a.csv
 diff a.csv b.csv > d.txt || fail "after resume, Slurm and local sweep.csv differ: $(head d.txt)"
-echo "slurm.sh: Slurm job array = local sweep (4 runs, $(($(wc -l < a.csv) - 1)) rows); resume reran 1"
+
+# ------------------------------------------------------------- hostile names
+# a sweep directory and a sweep file (the job name) with a space, quotes,
+# $(...), '#' and a backslash: sbatch reads --chdir and --job-name whole,
+# the task runs in that directory, and nothing planted runs
+hd=$'h d"q\'$(touch X1)#x\\y'
+hn=$'n a\'m"e$(touch X2)#z'
+printf '%s\n' '[sweep]' 'base = base.deck' 'substrate.mu = 6.3 kPa' > "$hn.ini"
+"$BIN" sweep "$hn.ini" -o "$hd" --slurm > s4.out 2>&1 || fail "hostile names: $(cat s4.out)"
+job=$(sbatch --parsable --wait "$hd/sweep.sbatch" 2> sb3.err) || fail "sbatch (hostile): $(cat sb3.err)"
+grep -q '"status":[[:space:]]*"ok"' "$hd/runs/0001/summary.json" || fail "hostile names: run 0001 not ok"
+ls "$hd"/logs/slurm-*_1.out >/dev/null 2>&1 || fail "hostile names: no Slurm log in the --chdir"
+scontrol show job "${job%%;*}" 2>/dev/null | grep -qF "JobName=$hn" ||
+  fail "hostile names: job name: $(scontrol show job "${job%%;*}" 2>&1 | grep -o 'JobName=.*')"
+[ -z "$(find "$T" -name 'X[0-9]')" ] || fail "hostile names: a planted command ran"
+echo "slurm.sh: Slurm job array = local sweep (4 runs, $(($(wc -l < a.csv) - 1)) rows); resume reran 1; hostile names held"
 exit 0
