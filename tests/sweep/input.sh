@@ -26,7 +26,7 @@ T=$(mktemp -d /tmp/sl_test_sweep_input_XXXXXX)
 trap 'rm -rf "$T"' EXIT
 fail() { echo "input.sh: $*" >&2; exit 1; }
 cd "$T" || exit 1
-sed -e 's/^cells *=.*/cells = 64/' -e 's/^outputs *=.*/outputs = 10 s, 100 s/' \
+sed -e 's/^cells *=.*/cells = 64/' -e 's/^outputs *=.*/outputs = 5e5 s, 2e6 s/' \
   "$REPO/inputs/paper_fig5.deck" > base.deck
 
 expect_bad() { # name, expected message part, sweep file text
