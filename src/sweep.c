@@ -48,8 +48,8 @@
 #define MAX_RUNS 100000L
 #define PATH_CAP 4096
 #define JOBS_PER_CPU 4 /* --jobs is capped at this many runs per CPU */
-#define SL_STR_(x) #x
-#define SL_STR(x) SL_STR_(x)
+#define STR_(x) #x
+#define STR(x) STR_(x)
 
 typedef struct {
   char section[64], key[64];
@@ -660,8 +660,8 @@ static void on_stop(int sig)
  * meant for the sweep reaches the sweep alone: SIGINT, SIGTERM or SIGHUP
  * (also a Ctrl-C at the terminal) is passed to parallel as one SIGINT,
  * which makes it stop starting jobs and end the running ones (their process
- * groups get SIGTERM and, after --termseq's wait, SIGKILL; a run stopped by
- * SIGTERM writes "interrupted" and exits 130).  SIGINT, not SIGTERM: parallel
+ * groups get SIGTERM and, 2 s later (--termseq), SIGKILL; a run stopped by
+ * SIGTERM writes "interrupted" and exits 130, which takes it well below 2 s).  SIGINT, not SIGTERM: parallel
  * 20221122 ignores SIGTERM until it has started its first jobs.  If the
  * sweep dies without a word (SIGKILL), the kernel sends parallel that SIGINT
  * (PR_SET_PDEATHSIG).  Either way the joblog keeps only whole lines of
@@ -743,9 +743,10 @@ static int sbatch_safe(const char *what, const char *text)
 }
 
 /* t as one #SBATCH directive value: in double quotes (sbatch splits on
- * whitespace outside quotes), with \, ", ' and # (which starts a comment even
- * inside quotes) escaped by a backslash, as sbatch's directive parser reads
- * them.  t holds no control character (sbatch_safe). */
+ * whitespace outside quotes), with \, ", ' and # escaped by a backslash, as
+ * sbatch's directive parser reads them (older Slurm versions end the value
+ * at a '#' even inside quotes, but not at an escaped one).  t holds no
+ * control character (sbatch_safe): no directive can carry a newline. */
 static void sbatch_quote(FILE *f, const char *t)
 {
   fputc('"', f);
@@ -819,16 +820,16 @@ static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const c
 
 /* ---------------------------------------------------------- sl_sweep_run */
 
-/* Do the deck texts a and b (sl_deck_write's) say the same, their comment
- * lines aside?  Those name where the base deck was found, not what it says;
- * every value is on a line of its own, written exactly (the same doubles
- * give the same text). */
 static const char *next_line(const char *t, const char *end)
 {
   const char *nl = memchr(t, '\n', (size_t)(end - t));
   return nl ? nl + 1 : end;
 }
 
+/* Do the deck texts a and b (sl_deck_write's) say the same, their comment
+ * lines aside?  Those name where the base deck was found, not what it says;
+ * every value is on a line of its own, written exactly (the same doubles
+ * give the same text). */
 static int same_deck(const char *a, size_t na, const char *b, size_t nb)
 {
   const char *ea = a + na, *eb = b + nb;
@@ -1095,7 +1096,7 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
     jobs = (int)cap;
     if (o->jobs > cpus) /* not the default, the CPUs */
       fprintf(out, "sweep %s: --jobs %d: %d at once (%s)\n", sd, o->jobs, jobs,
-              cap == todo ? "the runs to do" : "at most " SL_STR(JOBS_PER_CPU) " per CPU");
+              cap == todo ? "the runs to do" : "at most " STR(JOBS_PER_CPU) " per CPU");
   }
   if (o->dry_run) {
     /* the manifest's rows of the runs to do, then their commands */
