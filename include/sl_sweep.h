@@ -75,7 +75,7 @@ typedef struct sl_sweep_opts {
  * parallel and the running runs are stopped with it; --resume continues);
  * SL_ERR_IO / SL_ERR_LIB (parallel not found) otherwise.  A dry run makes
  * the same checks of dir and writes nothing.  --jobs is capped at the runs
- * to do and (locally) at 4 per CPU, which out is told. */
+ * to do and at 4 per CPU (not --slurm), which out is told. */
 int sl_sweep_run(const sl_sweep_opts *o, FILE *out);
 
 /* Write dir/sweep.csv (atomically): run,<manifest's swept columns>,status,

@@ -731,15 +731,23 @@ static int run_parallel(const char *dir, const char *file, int jobs, int lock, F
 }
 
 /* Refuse text (what names it: "the sweep directory") with a control
- * character for the job script: SL_ERR_USAGE. */
-static int sbatch_safe(const char *what, const char *text)
+ * character for the job script, and a directory (dir) with a '%' or a '\\':
+ * Slurm makes the task's log name (--output) from the working directory
+ * and reads '%' there as a pattern and '\\' as "no patterns" (and drops
+ * it), so the log would go elsewhere or nowhere.  SL_ERR_USAGE. */
+static int sbatch_safe(const char *what, const char *text, int dir)
 {
-  const char *c = control_char(text);
-  if (!c) return SL_OK;
   char sp[SL_TEXT_CAP(PATH_CAP)];
-  SL_ERROR(SL_ERR_USAGE, "--slurm: %s '%s' holds the control character \\x%02X, which a job "
-           "script cannot carry; rename it", what, sl_text_printable(sp, sizeof sp, text),
-           (unsigned)(unsigned char)*c);
+  const char *c = control_char(text);
+  if (c)
+    SL_ERROR(SL_ERR_USAGE, "--slurm: %s '%s' holds the control character \\x%02X, which a "
+             "job script cannot carry; rename it", what, sl_text_printable(sp, sizeof sp, text),
+             (unsigned)(unsigned char)*c);
+  if (dir && (c = strpbrk(text, "%\\")))
+    SL_ERROR(SL_ERR_USAGE, "--slurm: %s '%s' holds a '%c', which Slurm reads as a pattern in "
+             "the tasks' log names (logs/slurm-%%A_%%a.out below it); rename it", what,
+             sl_text_printable(sp, sizeof sp, text), *c);
+  return SL_OK;
 }
 
 /* t as one #SBATCH directive value: in double quotes (sbatch splits on
@@ -762,8 +770,8 @@ static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const c
 {
   char absdir[PATH_CAP];
   if (!realpath(dir, absdir)) SL_ERROR(SL_ERR_IO, "%s: %s", dir, strerror(errno));
-  SL_TRY(sbatch_safe("the sweep directory", absdir));
-  SL_TRY(sbatch_safe("the sweep name (the job name)", s->name));
+  SL_TRY(sbatch_safe("the sweep directory", absdir, 1));
+  SL_TRY(sbatch_safe("the sweep name (the job name)", s->name, 0));
   char *text = NULL;
   size_t len = 0;
   FILE *f = open_memstream(&text, &len);
@@ -1066,10 +1074,10 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   }
   if (o->slurm) { /* before DIR is made: what the job script will name */
     char cwd[PATH_CAP] = "";
-    if ((rc = sbatch_safe("the sweep name (the job name)", s.name)) < 0 ||
-        (rc = sbatch_safe("the sweep directory", dir)) < 0 ||
+    if ((rc = sbatch_safe("the sweep name (the job name)", s.name, 0)) < 0 ||
+        (rc = sbatch_safe("the sweep directory", dir, 1)) < 0 ||
         (dir[0] != '/' && getcwd(cwd, sizeof cwd) &&
-         (rc = sbatch_safe("the working directory", cwd)) < 0))
+         (rc = sbatch_safe("the working directory", cwd, 1)) < 0))
       goto cleanup;
   }
   /* the same checks for a dry run: locked, empty, or a sweep to resume */
@@ -1087,12 +1095,13 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   fprintf(out, "sweep %s: %ld runs (%s), %ld done, %ld to run%s\n", sd, pl.n,
           s.zip ? "zip" : "product", pl.n - todo, todo,
           o->dry_run ? " (dry run: nothing written)" : "");
-  /* at most one process per run to do, and (locally) a few per CPU: more
-   * only compete for the CPUs and for file handles */
+  /* locally at most one process per run to do, and a few per CPU: more
+   * only compete for the CPUs and for file handles (a Slurm array's %cap
+   * is the cluster's business) */
   long cpus = sysconf(_SC_NPROCESSORS_ONLN), cap = todo;
-  if (!o->slurm && cpus > 0 && cap > JOBS_PER_CPU * cpus) cap = JOBS_PER_CPU * cpus;
+  if (cpus > 0 && cap > JOBS_PER_CPU * cpus) cap = JOBS_PER_CPU * cpus;
   int jobs = o->jobs;
-  if (todo > 0 && jobs > cap) {
+  if (!o->slurm && todo > 0 && jobs > cap) {
     jobs = (int)cap;
     if (o->jobs > cpus) /* not the default, the CPUs */
       fprintf(out, "sweep %s: --jobs %d: %d at once (%s)\n", sd, o->jobs, jobs,

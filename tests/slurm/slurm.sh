@@ -11,8 +11,8 @@
 #      the two sweep.csv agree in everything but wall_s;
 #   4. resume: one run's summary.json removed, --slurm --resume writes an
 #      array of that run only, which runs and brings the table back;
-#   5. a sweep directory and job name with a space, quotes, $(touch ...), '#'
-#      and a backslash: submitted, run in that directory under that name,
+#   5. a sweep directory and job name with a space, quotes, $(touch ...) and
+#      '#': submitted, run in that directory under that name,
 #      nothing planted runs.
 #
 # The daemons it started are stopped by their pids on exit.
@@ -133,13 +133,15 @@ diff a.csv b.csv > d.txt || fail "after resume, Slurm and local sweep.csv differ
 
 # ------------------------------------------------------------- hostile names
 # a sweep directory and a sweep file (the job name) with a space, quotes,
-# $(...), '#' and a backslash: sbatch reads --chdir and --job-name whole,
+# $(...) and '#' (and a backslash in the name: the directory may have none,
+# see sbatch_safe in src/sweep.c): sbatch reads --chdir and --job-name whole,
 # the task runs in that directory, and nothing planted runs
-hd=$'h d"q\'$(touch X1)#x\\y'
-hn=$'n a\'m"e$(touch X2)#z'
+hd=$'h d"q\'$(touch X1)#x`touch X3`'
+hn=$'n a\'m"e$(touch X2)#z\\y'
 printf '%s\n' '[sweep]' 'base = base.deck' 'substrate.mu = 6.3 kPa' > "$hn.ini"
 "$BIN" sweep "$hn.ini" -o "$hd" --slurm > s4.out 2>&1 || fail "hostile names: $(cat s4.out)"
-job=$(sbatch --parsable --wait "$hd/sweep.sbatch" 2> sb3.err) || fail "sbatch (hostile): $(cat sb3.err)"
+job=$(sbatch --parsable --wait "$hd/sweep.sbatch" 2> sb3.err) ||
+  fail "sbatch (hostile): exit $?, job '$job': $(cat sb3.err) $(cat "$hd"/logs/* 2>&1)"
 grep -q '"status":[[:space:]]*"ok"' "$hd/runs/0001/summary.json" || fail "hostile names: run 0001 not ok"
 ls "$hd"/logs/slurm-*_1.out >/dev/null 2>&1 || fail "hostile names: no Slurm log in the --chdir"
 scontrol show job "${job%%;*}" 2>/dev/null | grep -qF "JobName=$hn" ||

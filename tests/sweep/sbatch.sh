@@ -2,15 +2,17 @@
 # tests/sweep/sbatch.sh BIN - sweep.sbatch under hostile names (run by
 # test_sweep.c; tests/slurm/slurm.sh submits one to a real Slurm):
 #
-#   1. a sweep directory and a sweep file named with a space, both quotes,
-#      $(touch ...), '#' and a backslash: the script passes bash -n, its
+#   1. a sweep directory named with a space, both quotes, $(touch ...), `...`
+#      and '#', and a sweep file named so and with a backslash: the script passes bash -n, its
 #      #SBATCH --chdir and --job-name read back (as sbatch's directive parser
 #      reads them: quotes, backslash escapes, '#' a comment) as the real
 #      directory and name, and run as Slurm would (in --chdir, with
 #      SLURM_ARRAY_TASK_ID=1) it does run 0001 and nothing else;
 #   2. a task id that is no number is refused (exit 2);
 #   3. a newline (or another control character) in the directory or the
-#      file's name is refused (exit 2) before anything is written.
+#      file's name, and a '%' or '\' in the directory (Slurm reads them as
+#      patterns in the tasks' log names, which start with it), are refused
+#      (exit 2) before anything is written.
 # Nothing planted (touch X*) may ever run.  BIN must be an absolute path.
 set -u
 BIN=$1
@@ -49,7 +51,7 @@ sbatch_value() {
 }
 
 # ------------------------------------------------------------ 1. quoted
-dir=$'sw d"q\'$(touch X1)#h\\b`touch X2`'
+dir=$'sw d"q\'$(touch X1)#h`touch X2`'
 name=$'n a\'m"e$(touch X3)#x\\y'
 printf '%s\n' '[sweep]' 'base = base.deck' 'substrate.mu = 5.7 kPa, 19 kPa' > "$name.ini"
 "$BIN" sweep "$name.ini" -o "$dir" --slurm --jobs 2 > s1.out 2>&1 || fail "--slurm: $(cat s1.out)"
@@ -77,11 +79,11 @@ rc=$?
 planted "a bad task id"
 
 # ------------------------------------------------------------ 3. control characters
-expect_refused() { # what, sweep file, -o DIR
+expect_refused() { # what, sweep file, -o DIR[, message]
   "$BIN" sweep "$2" -o "$3" --slurm > refused.out 2>&1
   local rc=$?
   [ $rc -eq 2 ] || fail "$1: exit $rc, expected 2: $(cat refused.out)"
-  grep -qF -- "holds the control character" refused.out || fail "$1: message: $(cat refused.out)"
+  grep -qF -- "${4:-holds the control character}" refused.out || fail "$1: message: $(cat refused.out)"
   [ ! -e "$3" ] || fail "$1: $3 was created"
   planted "$1"
 }
@@ -91,4 +93,7 @@ expect_refused "a tab in the directory" plain.ini $'tab\tdir'
 nl_name=$'s\ntouch X6\n'
 cp plain.ini "$nl_name.ini"
 expect_refused "a newline in the file's name" "$nl_name.ini" plain_out
+# Slurm reads these in the tasks' log names, which start with the directory
+expect_refused "a '%' in the directory" plain.ini 'pct%jdir' "holds a '%', which Slurm reads"
+expect_refused "a backslash in the directory" plain.ini 'bs\dir' "holds a '\', which Slurm reads"
 exit 0
