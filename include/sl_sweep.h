@@ -40,7 +40,10 @@
  *   joblog        GNU parallel's --joblog
  *   runs/ID/      each run's ordinary output directory
  *   logs/ID.log   each run's stdout and stderr
- *   sweep.sbatch  the Slurm job array (--slurm)
+ *   sweep.sbatch  the Slurm job array (--slurm): every value quoted for bash
+ *                 and for sbatch's directives; a control character in the
+ *                 directory or the sweep name, or a '%' or '\' in the
+ *                 directory, is refused (SL_ERR_USAGE) before DIR is made
  *   sweep.csv     written by collect
  *   sweep.lock    flock'd while a sweep works on DIR (one at a time), held
  *                 by the sweep, its GNU parallel and every run until the

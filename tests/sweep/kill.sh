@@ -23,8 +23,10 @@ SIGNALS=${*:-TERM INT HUP}
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 T=$(mktemp -d /tmp/sl_test_sweep_kill_XXXXXX)
 held=()
-cleanup() {
-  for p in "${held[@]}"; do kill -9 "$p" 2>/dev/null; done
+cleanup() { # what this test started and is still there: its held jobs, a parallel
+  for p in "${held[@]}"; do
+    grep -qaE "hold\.sh|parallel" "/proc/$p/cmdline" 2>/dev/null && kill -9 "$p" 2>/dev/null
+  done
   rm -rf "$T"
 }
 trap cleanup EXIT
