@@ -20,22 +20,34 @@
  * or lin(A, B, N) (arithmetic), A and B with their units.  Integer keys get
  * the nearest integers.  product: every combination, the first parameter
  * varying slowest; zip: the i-th values together (lists of one value are
- * repeated).  [time] outputs cannot be swept (its value is a list).  '#'
- * starts a comment; one line per key (at most 198 characters, no
- * continuation lines: use a range for long lists).
+ * repeated).  [time] outputs cannot be swept (its value is a list).  A word
+ * such as solver.rtol = auto is listed as it is (the manifest says "auto");
+ * a range needs two numbers.  '#' starts a comment; a ';' is refused (inih
+ * would drop the rest of the line) except at the start of a comment line;
+ * every key once, base, mode, command and name too; one line per key (at
+ * most 198 characters, no continuation lines: use a range for long lists).
+ * Every run's deck and initial state (a profile, a restart source) are
+ * checked before anything is written.
  *
  * The sweep directory DIR (default output/<name>/):
  *   sweep.ini     a copy of the sweep file
- *   decks/ID.ini  the effective deck of each run (base + the run's --set)
+ *   decks/ID.ini  the effective deck of each run (base, by its canonical
+ *                 path, + the run's --set); --resume compares what they say,
+ *                 their comment lines aside
  *   manifest.csv  run,<swept keys in SI, units in the names>,deck,output
  *                 (paths relative to DIR)
  *   jobs.txt      one shell command per run (absolute softlevel path), run in DIR
  *   joblog        GNU parallel's --joblog
  *   runs/ID/      each run's ordinary output directory
  *   logs/ID.log   each run's stdout and stderr
- *   sweep.sbatch  the Slurm job array (--slurm)
+ *   sweep.sbatch  the Slurm job array (--slurm): every value quoted for bash
+ *                 and for sbatch's directives; a control character in the
+ *                 directory or the sweep name, or a '%' or '\' in the
+ *                 directory, is refused (SL_ERR_USAGE) before DIR is made
  *   sweep.csv     written by collect
- *   sweep.lock    flock'd while a sweep works on DIR (one at a time)
+ *   sweep.lock    flock'd while a sweep works on DIR (one at a time), held
+ *                 by the sweep, its GNU parallel and every run until the
+ *                 last of them ends
  */
 #ifndef SL_SWEEP_H
 #define SL_SWEEP_H
@@ -59,10 +71,14 @@ typedef struct sl_sweep_opts {
  * SL_ERR_DECK for a bad sweep file or a combination that is no valid deck
  * ("FILE:LINE: ..." or "FILE: run ID (--set ...): ..."); SL_ERR_EXISTS when
  * dir holds something else, or a sweep without resume, or a sweep made from
- * a different sweep file; SL_ERR_IO when another sweep holds dir's lock;
- * SL_ERR_SOLVER when some runs failed (the message
- * counts them); SL_ERR_INTERRUPTED; SL_ERR_IO / SL_ERR_LIB (parallel not
- * found) otherwise. */
+ * a different sweep file; SL_ERR_IO when another sweep holds dir's lock
+ * (checked first, so of two sweeps started together the second always gets
+ * this); SL_ERR_SOLVER when some runs failed (the message counts them);
+ * SL_ERR_INTERRUPTED when SIGINT, SIGTERM or SIGHUP stopped the sweep (GNU
+ * parallel and the running runs are stopped with it; --resume continues);
+ * SL_ERR_IO / SL_ERR_LIB (parallel not found) otherwise.  A dry run makes
+ * the same checks of dir and writes nothing.  --jobs is capped at the runs
+ * to do and at 4 per CPU (not --slurm), which out is told. */
 int sl_sweep_run(const sl_sweep_opts *o, FILE *out);
 
 /* Write dir/sweep.csv (atomically): run,<manifest's swept columns>,status,
@@ -76,9 +92,10 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out);
  * message and SL_ERR_USAGE, sweep.csv untouched; a "running" run (still
  * going, or killed) is listed without its rows.
  * Returns SL_OK when all runs are ok, SL_ERR_SOLVER when the table was
- * written but some runs are not ok, SL_ERR_USAGE (a damaged run),
- * SL_ERR_IO / SL_ERR_DECK (not a sweep directory, series headers that
- * differ) otherwise. */
+ * written but some runs are not ok, SL_ERR_USAGE when dir is not a sweep
+ * directory (no readable manifest.csv) or a run is damaged, SL_ERR_DECK (a
+ * bad manifest, series headers that differ) or SL_ERR_IO otherwise.  What it
+ * prints has every control character escaped (sl_text_printable). */
 int sl_sweep_collect(const char *dir, FILE *out);
 
 #endif
