@@ -29,6 +29,7 @@
 #include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_error.h"
+#include "sl_grid_error.h"
 #include "sl_stencil.h"
 
 #define FILM "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
@@ -130,7 +131,7 @@ Test(accuracy, auto_rule_values)
    * is at most that and not far below */
   cr_expect(p.rtol <= 3.0 * 4.8e-4 && p.rtol >= 0.1 * 4.8e-4, "rtol %g", p.rtol);
   double q;
-  double e = sl_deck_grid_error(&p, &q);
+  double e = sl_grid_error(&p, &q);
   cr_expect(fabs(p.rtol - 3.0 * e) <= 1e-15 * p.rtol, "rtol %g, 3 E %g", p.rtol, 3.0 * e);
   /* it falls as the law's order: 2048 -> 8192 cells */
   static sl_params p4;
@@ -147,19 +148,76 @@ Test(accuracy, auto_rule_values)
   const char *s6[] = {"grid.cells=16"};
   cr_assert_eq(load(fig5, &p4, s6, 1, NULL), SL_OK);
   cr_expect_eq(p4.rtol, 1e-3);
-  /* recomputed for other cells: sl_deck_auto_rtol is the same rule */
+  /* recomputed for other cells: sl_grid_error_auto_rtol is the same rule */
   p4 = p;
   p4.cells = 8192;
   const char *s7[] = {"grid.cells=8192"};
   static sl_params p8;
   cr_assert_eq(load(fig5, &p8, s7, 1, NULL), SL_OK);
-  cr_expect_eq(sl_deck_auto_rtol(&p4), p8.rtol);
+  cr_expect_eq(sl_grid_error_auto_rtol(&p4), p8.rtol);
   /* order 4: its own law; the lead's measurement on the default deck, 1.4e-5
    * h2 at 2048 cells (commit "Default [grid] order = 4") */
   const char *s9[] = {"grid.order=4"};
   cr_assert_eq(load(fig5, &p8, s9, 1, NULL), SL_OK);
   cr_expect(p8.rtol <= 3.0 * 1.4e-5 && p8.rtol >= 0.1 * 1.4e-5, "order 4: rtol %g", p8.rtol);
   cr_expect(p8.rtol < p.rtol, "order 4's rtol %g not below order 2's %g", p8.rtol, p.rtol);
+}
+
+/* The deck's rtol = auto is the grid error module's rule (sl_grid_error.h),
+ * which is its law E = C (dx/w1)^q times the factor, held in its limits: on
+ * the shipped decks of both orders and where the limits hold it. */
+Test(accuracy, auto_rtol_is_the_grid_error_module)
+{
+  const char *decks[] = {"inputs/paper_fig5.deck", "inputs/hard/very_soft.deck",
+                         "inputs/hard/short_domain.deck", "inputs/hard/first_output_tiny.deck",
+                         "inputs/hard/fine_grid.deck"};
+  const char *sets[][2] = {{"grid.order=2", "solver.rtol=auto"},
+                           {"grid.order=4", "solver.rtol=auto"}};
+  int clamped = 0;
+  for (size_t d = 0; d < sizeof decks / sizeof decks[0]; d++)
+    for (int o = 0; o < 2; o++) {
+      sl_params p;
+      cr_assert_eq(sl_deck_load_set(decks[d], sets[o], 2, &p, NULL, 0), SL_OK, "%s: %s",
+                   decks[d], sl_error_message());
+      cr_expect(p.rtol_auto, "%s", decks[d]);
+      cr_expect_eq(p.rtol, sl_grid_error_auto_rtol(&p), "%s order %d: rtol %.17g, module %.17g",
+                   decks[d], p.order, p.rtol, sl_grid_error_auto_rtol(&p));
+      const sl_grid_error_law *law = sl_grid_error_law_of(p.order);
+      cr_expect_eq(law->order, p.order);
+      double q, e = sl_grid_error(&p, &q);
+      double dx = (p.xmax - p.xmin) / (double)p.cells, w1 = sl_params_levelling_width(&p, p.t_out[0]);
+      cr_expect_eq(q, law->q);
+      cr_expect(fabs(e - law->C * pow(dx / w1, law->q)) <= 1e-14 * e, "%s: E %g", decks[d], e);
+      double want = fmin(SL_RTOL_AUTO_MAX, fmax(SL_RTOL_AUTO_MIN, SL_RTOL_AUTO_FACTOR * e));
+      cr_expect(fabs(p.rtol - want) <= 1e-14 * want, "%s: rtol %g, rule %g", decks[d], p.rtol, want);
+      clamped += p.rtol == SL_RTOL_AUTO_MAX || p.rtol == SL_RTOL_AUTO_MIN;
+    }
+  cr_expect(clamped >= 1, "no deck reached a limit of the rule"); /* first_output_tiny: 1e-3 */
+  /* and the planner's law: order 4's error below order 2's on the same grid */
+  cr_expect(sl_grid_error_law_of(4)->C < sl_grid_error_law_of(2)->C);
+  cr_expect_eq(sl_grid_error_law_of(3), sl_grid_error_law_of(2));
+}
+
+/* The film's derived scales (sl_params.h), against the numbers of the default
+ * physics: h0 = 180 nm, gamma h0^3/eta = 0.03 (1.8e-7)^3/2.5e6 m^4/s, and the
+ * levelling width 48.5 nm at 1 s (docs/accuracy.md). */
+Test(accuracy, derived_scales_of_the_film)
+{
+  sl_params p;
+  sl_deck_defaults(&p);
+  p.h1 = p.h2 = 120e-9;
+  p.gamma = 30e-3;
+  p.eta = 2.5e6;
+  double rate = 0.03 * 1.8e-7 * 1.8e-7 * 1.8e-7 / 2.5e6;
+  cr_expect(fabs(sl_params_capillary_rate(&p) - rate) <= 1e-14 * rate, "rate %.17g",
+            sl_params_capillary_rate(&p));
+  double t = 2.385e3;
+  cr_expect(fabs(sl_params_levelling_T(&p, t) - rate * t) <= 1e-14 * rate * t);
+  cr_expect(fabs(sl_params_levelling_width(&p, 1.0) - 48.5e-9) <= 0.05e-9, "w(1 s) = %g m",
+            sl_params_levelling_width(&p, 1.0));
+  /* w ~ t^(1/4): 16x the time, twice the width */
+  cr_expect(fabs(sl_params_levelling_width(&p, 16.0 * t) / sl_params_levelling_width(&p, t) - 2.0)
+            <= 1e-14);
 }
 
 Test(accuracy, auto_rtol_in_check_and_deck_ini)

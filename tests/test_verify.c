@@ -228,10 +228,9 @@ Test(verify, rigid_run_against_similarity_solution)
   double *x = malloc(3 * n * sizeof *x), emax = 0.0;
   cr_assert(x);
   double *h = x + n, *d = h + n;
-  double h0 = sl_params_h0(&p);
   for (int k = 0; k < 2; k++) {
     cr_assert(read_profile(w.out, ts[k], n, x, h, d) == n);
-    double L = pow(p.gamma * h0 * h0 * h0 * ts[k] / (3.0 * p.eta), 0.25);
+    double L = pow(sl_params_levelling_T(&p, ts[k]) / 3.0, 0.25);
     for (long i = 0; i < n; i++) {
       double e = fabs(h[i] - (p.h1 + p.h2 * F_rigid(x[i] / L))) / p.h2;
       cr_assert(isfinite(e));

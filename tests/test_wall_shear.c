@@ -128,7 +128,7 @@ Test(wall_shear, linear_solution_kernels)
     double l = ls[i], k = sl_green_k(l, p.s0), ik = sl_green_iks(l, p.s0), t = sl_green_t(l, p.s0);
     double x = sl_green_shear_amplitude(l * h0);
     double ke = k + x * ik, ike = ik + x * t;
-    double w0 = p.gamma * pow(l, 4) * h0 * h0 * h0 / (3 * p.eta);
+    double w0 = sl_params_capillary_rate(&p) * pow(l, 4) / 3;
     double om = w0 / (1 + p.gamma * l * l / p.mu * (ke + l * h0 * ike));
     double f = 1 / (1 + p.gamma * l * l * ke / p.mu);
     cr_expect(fabs(sl_linear_omega(&p, l) - om) <= 1e-14 * om, "l %g: Omega", l);
@@ -162,7 +162,7 @@ static void soft_minus_rigid_gap(double h0_over_s0, double tau_um4, double *off,
   p.eta = 2.5e6;
   double h0 = h0_over_s0 * p.s0;
   p.h1 = p.h2 = h0 / 1.5;
-  double t = tau_um4 * 1e-24 * p.eta / (p.gamma * h0 * h0 * h0);
+  double t = tau_um4 * 1e-24 / sl_params_capillary_rate(&p);
   sl_params r = p;
   r.substrate = SL_SUBSTRATE_RIGID;
   r.mu = r.s0 = 0;

@@ -84,7 +84,7 @@ typedef struct sl_params {
 
   /* [solver] */
   double rtol;   /* relative tolerance: the deck's number, or with rtol_auto the
-                    grid's (sl_deck_auto_rtol) */
+                    grid's (sl_grid_error_auto_rtol) */
   int rtol_auto; /* 1: [solver] rtol = auto (the default) */
   double accuracy; /* in units of h2: [solver] accuracy, the error the run must meet
                       (sl_accuracy.h chooses cells and rtol); NaN: none */
@@ -104,6 +104,37 @@ typedef struct sl_params {
 
 /* Derived quantities. */
 static inline double sl_params_h0(const sl_params *p) { return p->h1 + 0.5 * p->h2; }
+
+/* The derived scales of the film, one owner each.  The products keep the order
+ * in which the sites that used to spell them out wrote them (floating point:
+ * a change of order changes the last bit, and with it rtol = auto and the
+ * series), so the levelling width is 0.53 (T)^(1/4), not built on the rate. */
+
+/* The capillary rate gamma h0^3/eta, m^4/s: the film's levelling speed. */
+static inline double sl_params_capillary_rate(const sl_params *p)
+{
+  double h0 = sl_params_h0(p);
+  return p->gamma * h0 * h0 * h0 / p->eta;
+}
+
+/* The levelling scale T = gamma h0^3 t/eta at time t (s), m^4: series.csv's
+ * T_m4, the variable the rigid-substrate step levels in (w ~ T^(1/4)). */
+static inline double sl_params_levelling_T(const sl_params *p, double t)
+{
+  double h0 = sl_params_h0(p);
+  return p->gamma * h0 * h0 * h0 * t / p->eta;
+}
+
+/* The levelling width at time t (s), w = 0.53 (gamma h0^3 t/eta)^(1/4), m:
+ * the self-similar width of a levelling step on a rigid substrate
+ * (docs/model.md §6).  On an elastic one the substrate slows the short waves,
+ * so the excess thickness Delta is no wider than this at early times.  The
+ * deck's warnings, rtol = auto (sl_grid_error.h) and the accuracy planner
+ * measure the cells by it. */
+static inline double sl_params_levelling_width(const sl_params *p, double t)
+{
+  return 0.53 * pow(sl_params_levelling_T(p, t), 0.25);
+}
 
 /* The order of the spatial discretisation, [grid] order: 2 or 4. */
 static inline int sl_params_order(const sl_params *p) { return p->order == 4 ? 4 : 2; }

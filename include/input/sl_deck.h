@@ -133,22 +133,6 @@ void sl_deck_finalize(void);
  * SL_ERR_IO (checked with ferror/fflush). */
 int sl_deck_write(FILE *f, const sl_params *p);
 
-/* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4): the
- * self-similar width of a levelling step on a rigid substrate (docs/model.md
- * §6), the length the warnings and rtol = auto measure the cells by. */
-double sl_deck_levelling_width(const sl_params *p, double t);
-
-/* The grid error the run is expected to have, in units of h2: the law
- * E = C (dx/w1)^q measured on the bench decks (deck_check.c has the
- * derivation and the constants; w1 the levelling width at the first output
- * time), its observed order q into *q (may be NULL).  NaN without outputs. */
-double sl_deck_grid_error(const sl_params *p, double *q);
-
-/* [solver] rtol = auto: 3 x sl_deck_grid_error(p), held in [1e-10, 1e-3]
- * (README: Accuracy).  deck loading applies it; whoever changes the cells of
- * a loaded deck with rtol_auto set calls it again.  NaN without outputs. */
-double sl_deck_auto_rtol(const sl_params *p);
-
 /* Print the key table (section, key, unit, default, range, help) for --help. */
 void sl_deck_print_help(FILE *f);
 

@@ -76,13 +76,6 @@ static void warn(sl_scene_report *r, const char *fmt, double a, double b, double
   snprintf(r->warn[r->nwarn++], sizeof r->warn[0], fmt, a, b, c);
 }
 
-/* The levelling width w(t) = 0.53 (gamma h0^3 t/eta)^(1/4) (sl_deck.h). */
-static double width_at(const sl_params *p, double t)
-{
-  double h0 = sl_params_h0(p);
-  return 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
-}
-
 /* ------------------------------------------------------------ linear */
 
 typedef struct {
@@ -236,7 +229,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
 
   /* assumptions: lubrication at the first output's scale, the layer's
    * deformation against the film, the slopes at the first output */
-  double h0 = sl_params_h0(p), w1 = width_at(p, p->t_out[0]);
+  double h0 = sl_params_h0(p), w1 = sl_params_levelling_width(p, p->t_out[0]);
   if (h0 / w1 > LUB_LIMIT)
     warn(r,
          "lubrication is not enough at the first output: h0/w(t1) = %.3g > %.1f (w(t1) = "

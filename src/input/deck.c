@@ -40,8 +40,12 @@
  *                  (sl_deck_unit_factor, sl_deck_parse_quantity)
  *   deck_check.c   steps 4 and 5, and applying the values to sl_params
  *   deck_report.c  the effective deck.ini, --help, `check`, warnings
- *   deck.c         (this file) the load context and errors, step 3, and the
- *                  entry points sl_deck_load, sl_deck_load_set, sl_deck_value
+ *   deck_ctx.c     the load context the steps share: the first error
+ *                  (deck_fail), value echoes, copies, freeing; below every
+ *                  step, it calls none of them
+ *   deck.c         (this file) step 3 and the entry points sl_deck_load,
+ *                  sl_deck_load_set, sl_deck_value: the top of the module,
+ *                  it calls the steps and no step calls back into it
  */
 #include "sl_deck.h"
 
@@ -50,7 +54,6 @@
 #include <float.h>
 #include <limits.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -62,59 +65,6 @@
 #include "deck_internal.h"
 #include "sl_error.h"
 #include "sl_text.h"
-
-/* Remember an error at line (DECK_NO_LINE for the whole file) unless one at an
- * earlier line is already known.  The message gets "FILE:LINE: " in front. */
-void deck_fail(ctx *c, int line, const char *fmt, ...)
-{
-  if (line >= c->err_line && c->err_line != 0) return;
-  char body[1536];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(body, sizeof body, fmt, ap);
-  va_end(ap);
-  if (line == DECK_NO_LINE)
-    snprintf(c->msg, sizeof c->msg, "%s: %s", c->path, body);
-  else if (c->nsets && line > c->nlines) {
-    char set[DECK_SHOWN + 48];
-    snprintf(c->msg, sizeof c->msg, "--set %s: %s",
-             deck_shown(c->sets[line - c->nlines - 1], set, sizeof set), body);
-  }
-  else
-    snprintf(c->msg, sizeof c->msg, "%s:%d: %s", c->path, line, body);
-  c->err_line = line;
-}
-
-const char *deck_shown(const char *s, char *buf, size_t n)
-{
-  return sl_text_shortened(buf, n, s, DECK_SHOWN);
-}
-
-char *deck_dup_str(ctx *c, const char *s)
-{
-  size_t n = strlen(s) + 1;
-  char *d = malloc(n);
-  if (!d) c->nomem = 1;
-  else memcpy(d, s, n);
-  return d;
-}
-
-static void ctx_free(ctx *c)
-{
-  for (int i = 0; i < c->nlines; i++) free(c->lines[i]);
-  free(c->lines);
-  free(c->cont);
-  for (int i = 0; i < c->nent; i++) {
-    free(c->ent[i].section);
-    free(c->ent[i].key);
-    free(c->ent[i].value);
-  }
-  free(c->ent);
-  for (int i = 0; i < c->nhdr; i++) free(c->hdr[i].name);
-  free(c->hdr);
-  for (size_t k = 0; k < deck_nkeys; k++) free(c->pathv[k]);
-  /* c->units is the process-wide system (deck_units_system()): not freed here */
-}
 
 /* ----------------------------------------------- step 3: value conversion */
 
@@ -473,7 +423,7 @@ cleanup:;
   memcpy(msg, c->msg, sizeof msg);
   free(text);
   free(q);
-  ctx_free(c);
+  deck_ctx_free(c);
   free(c);
   if (old_handler) ut_set_error_message_handler(old_handler);
   if (lib_status)

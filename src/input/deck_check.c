@@ -4,7 +4,8 @@
  * E, a rigid substrate's keys, the domain, the two forms of output times,
  * the keys of each [initial] shape), the values applied to sl_params, and the
  * physical scales (combinations of valid values that overflow the solvers'
- * doubles or leave the model).
+ * doubles or leave the model).  rtol = auto is applied here with the rule
+ * of sl_grid_error.h, which owns it.
  */
 #include <float.h>
 #include <math.h>
@@ -13,6 +14,7 @@
 
 #include "deck_internal.h"
 #include "sl_deck.h"
+#include "sl_grid_error.h"
 
 /* ----------------------------------------- step 4: checks over several keys */
 
@@ -276,12 +278,12 @@ void deck_cross_checks(ctx *c)
  * decayed to e^-40 = 4e-18 of h2: the film is flat to double precision. */
 static double relaxation_time(const sl_params *p)
 {
-  double h0 = sl_params_h0(p), l = 3.14159265358979323846 / (p->xmax - p->xmin);
+  double l = 3.14159265358979323846 / (p->xmax - p->xmin);
   double le = sl_params_elastic_range(p), l4 = l * l * l * l;
   double slow = 1.0;
   if (p->substrate == SL_SUBSTRATE_ELASTIC)
     slow += l4 * le * le * le * le + p->gamma * l / (2.0 * p->mu);
-  double lub = 3.0 * p->eta * slow / (p->gamma * h0 * h0 * h0 * l4);
+  double lub = 3.0 * slow / (sl_params_capillary_rate(p) * l4);
   return fmax(lub, 2.0 * p->eta / (p->gamma * l));
 }
 
@@ -295,7 +297,7 @@ void deck_physical_checks(ctx *c, const sl_params *p)
 {
   int l_film = later(later(c->seen[K("film", "h1")], c->seen[K("film", "h2")]),
                      later(c->seen[K("film", "gamma")], c->seen[K("film", "eta")]));
-  double h0 = sl_params_h0(p), cube = h0 * h0 * h0, rate = p->gamma * cube / p->eta;
+  double h0 = sl_params_h0(p), cube = h0 * h0 * h0, rate = sl_params_capillary_rate(p);
   if (!(isfinite(rate) && rate >= DBL_MIN && isfinite(cube) && cube >= DBL_MIN)) {
     deck_fail(c, l_film ? l_film : DECK_NO_LINE,
          "[film] h1, h2, gamma, eta: expected a film whose h0^3 and capillary rate "
@@ -369,69 +371,5 @@ void deck_apply(const ctx *c, sl_params *p)
   memcpy(p->t_out, c->times, c->ntimes * sizeof c->times[0]);
   /* rtol = auto, given or by default: from the grid, now that it is known */
   p->rtol_auto = isnan(p->rtol);
-  if (p->rtol_auto) p->rtol = sl_deck_auto_rtol(p);
-}
-
-/* ------------------------------------------------------ rtol = auto
- *
- * The rule.  On the bench decks the grid error of h (max over x and over the
- * output times, in units of h2, against a 16384-cell run at rtol 1e-10) is
- * largest at the first output time t1, where the levelling width
- * w1 = 0.53 (gamma h0^3 t1/eta)^(1/4) is smallest, and falls as
- *     E_grid = C (dx/w1)^q,   dx = (xmax - xmin)/cells,
- * with the observed order q = 2.25 of the second-order scheme (2.17, 2.25,
- * 2.25 from 512 to 4096 cells on inputs/paper_fig5.deck).  C at 4096 cells
- * (in the asymptotic range), with q = 2.25: paper_fig5 3.7e-3,
- * hard/short_domain 3.5e-3, hard/very_stiff 8.0e-3, hard/very_soft 5.1e-4;
- * the rule takes the smallest, so that on every one of them the rule's
- * rtol is at most 3 x its grid error.  Order 4 (same runs, point values
- * compared at the centres): from the sharp step it converges at about
- * order 2 on the hard decks from 1024 to 4096 cells (short_domain 1.99,
- * 1.85; very_soft 1.53, 2.10; very_stiff 2.13, 1.96; paper_fig5 4.16,
- * 3.25), so its law has q = 2, and C at 4096 cells: paper_fig5 3.7e-5,
- * short_domain 4.3e-5, very_soft 3.9e-5, very_stiff 8.9e-4; the smallest
- * again.  CVODE's error at the output times is 0.01 to 0.5 rtol on
- * paper_fig5, short_domain and very_soft and up to 1.8 rtol on very_stiff
- * (against rtol 1e-11 on the same grid, 2048 and 8192 cells, rtol 1e-3 to
- * 1e-8), so rtol = 3 E_grid keeps the time error at or below the grid
- * error on each (very_stiff: its C is 16 x the rule's, 3 x 1.8/16 = 0.34)
- * error (paper_fig5 at 2048 cells: rtol 2.0e-4, E_grid 4.8e-4; the issue's
- * 1e-3 there took 0.068 s against 0.140 s at 1e-6 for the same total
- * error).  The result is held in [RTOL_AUTO_MIN, RTOL_AUTO_MAX]: below
- * 1e-10 CVODE's own round-off dominates, and above 1e-3 (a first output the
- * grid does not resolve, dx > w1) the later, resolved outputs would carry a
- * time error of up to 5e-4 h2.  The measurements: tests/verify/grid_law.sh
- * (docs/accuracy.md has its tables). */
-#define RTOL_AUTO_FACTOR 3.0 /* rtol over the expected grid error */
-#define RTOL_AUTO_MIN 1e-10
-#define RTOL_AUTO_MAX 1e-3
-
-typedef struct {
-  int order;  /* [grid] order */
-  double q;   /* observed order of the grid error */
-  double C;   /* E_grid = C (dx/w1)^q, in h2 */
-} grid_error_law;
-
-static const grid_error_law grid_error_laws[] = {
-    {2, 2.25, 5.1e-4},
-    {4, 2.0, 3.7e-5},
-};
-
-double sl_deck_grid_error(const sl_params *p, double *q_out)
-{
-  const grid_error_law *g = &grid_error_laws[0];
-  for (size_t i = 0; i < sizeof grid_error_laws / sizeof grid_error_laws[0]; i++)
-    if (grid_error_laws[i].order == sl_params_order(p)) g = &grid_error_laws[i];
-  if (q_out) *q_out = g->q;
-  if (!(p->n_outputs > 0)) return NAN;
-  double dx = (p->xmax - p->xmin) / (double)p->cells;
-  double w1 = sl_deck_levelling_width(p, p->t_out[0]);
-  return g->C * pow(dx / w1, g->q);
-}
-
-double sl_deck_auto_rtol(const sl_params *p)
-{
-  double e = sl_deck_grid_error(p, NULL);
-  if (!isfinite(e)) return NAN;
-  return fmin(RTOL_AUTO_MAX, fmax(RTOL_AUTO_MIN, RTOL_AUTO_FACTOR * e));
+  if (p->rtol_auto) p->rtol = sl_grid_error_auto_rtol(p);
 }

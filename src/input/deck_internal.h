@@ -1,6 +1,6 @@
 /*
  * deck_internal.h - what the files of the deck module share.  Private: only
- * src/deck*.c include it; the module's API is include/input/sl_deck.h.  deck.c says
+ * src/input/deck*.c include it; the module's API is include/input/sl_deck.h.  deck.c says
  * which file does which job.
  */
 #ifndef SL_DECK_INTERNAL_H
@@ -168,7 +168,9 @@ const key_def *deck_key_of_unit(const char *si);
 /* The word number i of "a|b|c" into buf ("?" for none). */
 void deck_choice_word(const char *choices, int i, char *buf, size_t n);
 
-/* ---------------------------------------------------- deck.c: the context */
+/* ------------------------------------------------ deck_ctx.c: the context */
+/* Below every step: the step files and deck.c call these, and nothing here
+ * calls a step or deck.c. */
 
 /* Remember an error at line (DECK_NO_LINE for the whole file) unless one at an
  * earlier line is already known.  The message gets "FILE:LINE: " in front
@@ -181,6 +183,9 @@ void deck_fail(ctx *c, int line, const char *fmt, ...) __attribute__((format(pri
 const char *deck_shown(const char *s, char *buf, size_t n);
 /* A copy of s, or NULL with c->nomem set. */
 char *deck_dup_str(ctx *c, const char *s);
+/* Free what c holds (lines, entries, headers, resolved paths), not c itself
+ * nor c->units (the process-wide unit system). */
+void deck_ctx_free(ctx *c);
 
 /* ---------------------------------------------------- deck_units.c: units */
 

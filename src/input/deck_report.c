@@ -18,16 +18,6 @@
 
 /* ------------------------------------------------------ echo and help */
 
-/* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4): the
- * self-similar width of a levelling step on a rigid substrate (docs/model.md §6).
- * On an elastic one the substrate slows the short waves, so the excess
- * thickness Delta is no wider than this at early times. */
-double sl_deck_levelling_width(const sl_params *p, double t)
-{
-  double h0 = sl_params_h0(p);
-  return 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
-}
-
 /* The shortest "%.Ng" that reads back as exactly v (at most 17 digits). */
 static void fmt_num(char *buf, size_t n, double v)
 {
@@ -270,7 +260,7 @@ void sl_deck_print_check(FILE *f, const sl_params *p)
     write_section(f, p, deck_sections[s].name, "  ");
   }
   double h0 = sl_params_h0(p);
-  double cap = p->gamma * h0 * h0 * h0 / p->eta;
+  double cap = sl_params_capillary_rate(p);
   double half = half_length(p);
   fprintf(f, "derived\n");
   fprintf(f, "  h0 = h1 + h2/2                  = %.6g m\n", h0);
@@ -315,7 +305,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   }
   if (p->n_outputs > 0) {
     double t = p->t_out[p->n_outputs - 1];
-    double w = sl_deck_levelling_width(p, t);
+    double w = sl_params_levelling_width(p, t);
     if (half < 5.0 * w) {
       fprintf(f,
               "warning: %s: the domain half-length %s = %.3g m "
@@ -341,7 +331,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
     }
   }
   if (p->n_outputs > 0) {
-    double t = p->t_out[0], w = sl_deck_levelling_width(p, t);
+    double t = p->t_out[0], w = sl_params_levelling_width(p, t);
     if (dx > 0.5 * w) {
       fprintf(f,
               "warning: %s: the cell size dx = (xmax - xmin)/cells = %.3g m is %.3g levelling "

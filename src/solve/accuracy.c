@@ -42,7 +42,7 @@
  *           deck).  N0 is the larger of the cells that resolve the first
  *           output's levelling width (resolving_dx: dx = w1, w1/2 with order
  *           4) and an eighth of the cells the law of rtol = auto
- *           (sl_deck_grid_error) predicts for Xg.
+ *           (sl_grid_error) predicts for Xg.
  *   choice. At each output time the pilots' order q_k and the grid error
  *           e_k of 4 N0 (Richardson, as above) give N_k = 4 N0 (e_k/Xg)^(1/q_k);
  *           N = max N_k, and at least 8 times the cells with resolving_dx, so
@@ -73,6 +73,7 @@
 
 #include "sl_deck.h"
 #include "sl_error.h"
+#include "sl_grid_error.h"
 #include "sl_stencil.h"
 
 #define Q_MIN 1.0 /* observed orders held in [Q_MIN, order + 2] */
@@ -215,7 +216,7 @@ static double richardson(const grid_run *g1, const grid_run *g2, const grid_run 
  * 1.9x: the order still changes between the grids at dx = w1). */
 static double resolving_dx(const sl_params *p)
 {
-  return (sl_params_order(p) == 4 ? 0.5 : 1.0) * sl_deck_levelling_width(p, p->t_out[0]);
+  return (sl_params_order(p) == 4 ? 0.5 : 1.0) * sl_params_levelling_width(p, p->t_out[0]);
 }
 
 /* Does a grid of n cells resolve the first output's levelling width? */
@@ -239,7 +240,7 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   double q_law;
   sl_params t = *p;
   t.cells = 2048;
-  double e_law = sl_deck_grid_error(&t, &q_law); /* at 2048 cells */
+  double e_law = sl_grid_error(&t, &q_law); /* at 2048 cells */
   a->X = X;
   a->Xt = X * (COST_RTOL * q_law / COST_CELLS) / (1.0 + COST_RTOL * q_law / COST_CELLS);
   a->Xg = X - a->Xt;

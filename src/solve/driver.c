@@ -407,8 +407,7 @@ static int observe(run *r, double t, sl_obs *ob)
   const sl_params *p = r->p;
   long n = r->g->n;
   SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, ob));
-  double h0 = sl_params_h0(p);
-  ob->T_m4 = p->gamma * h0 * h0 * h0 * t / p->eta;
+  ob->T_m4 = sl_params_levelling_T(p, t);
   ob->tau = p->substrate == SL_SUBSTRATE_RIGID ? NAN : 3.0 * p->mu * t / p->eta;
   if (t > 0.0 && isfinite(r->xd_ref)) {
     double xc = r->scene.x_c;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # grid_law.sh - the measurements behind rtol = auto's grid error law
-# E = C (dx/w1)^q (src/input/deck_check.c, docs/accuracy.md); not run by any
+# E = C (dx/w1)^q (src/model/grid_error.c, docs/accuracy.md); not run by any
 # target (about 5 minutes per order here).
 #
 #   bash tests/verify/grid_law.sh [ORDER]     ORDER 2 (default) or 4
