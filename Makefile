@@ -97,10 +97,12 @@ run: $(BIN)/softlevel
 test: layers $(BUILD)/test_all $(BIN)/softlevel
 	./$(BUILD)/test_all --jobs=2
 
-# The include rule between the layers of src/README.md (tests/layers/check.sh).
+# The include rule between the layers of src/README.md (tests/layers/check.sh),
+# and sl_params used as the small struct it is (tests/layers/params.sh).
 .PHONY: layers
 layers:
 	@sh tests/layers/check.sh $(LAYERS)
+	@sh tests/layers/params.sh
 
 clean:
 	rm -rf $(BUILD) $(BIN)

@@ -59,7 +59,7 @@ static int load(const char *text, sl_params *p, const char *const *sets, int nse
 
 #define EXPECT_DECK_ERROR(text, what1, what2)                                               \
   do {                                                                                      \
-    static sl_params p_;                                                                    \
+    sl_params p_ = {0};                                                                     \
     int rc_ = load(text, &p_, NULL, 0, NULL);                                               \
     cr_expect_eq(rc_, SL_ERR_DECK, "accepted: %s", text);                                  \
     cr_expect(strstr(sl_error_message(), what1) && strstr(sl_error_message(), what2),       \
@@ -83,7 +83,7 @@ Test(accuracy, deck_errors)
                     "[solver] accuracy", "restart");
   EXPECT_DECK_ERROR(SHORT "[solver]\nrtol = Auto\n", "[solver] rtol", "'auto'");
   EXPECT_DECK_ERROR(SHORT "[solver]\nrtol = 0.5\n", "[solver] rtol", "0.1");
-  static sl_params p;
+  sl_params p = {0};
   cr_expect_eq(load(SHORT "[solver]\nrtol = auto\naccuracy = 1e-4\n", &p, NULL, 0, NULL), SL_OK,
                "%s", sl_error_message());
   cr_expect_eq(p.accuracy, 1e-4);
@@ -92,7 +92,7 @@ Test(accuracy, deck_errors)
 
 Test(accuracy, set_accuracy_drops_cells_and_rtol)
 {
-  static sl_params p;
+  sl_params p = {0};
   char note[1024];
   const char *sets[] = {"solver.accuracy=1e-4"};
   int rc = load(FILM SUB "[grid]\ncells = 512\n[time]\noutputs = 1 s\n[solver]\nrtol = 1e-7\n", &p,
@@ -112,7 +112,7 @@ Test(accuracy, set_accuracy_drops_cells_and_rtol)
 
 Test(accuracy, explicit_rtol_is_kept_exactly)
 {
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(load(SHORT "[solver]\nrtol = 3.7e-7\n", &p, NULL, 0, NULL), SL_OK);
   cr_expect_eq(p.rtol, 3.7e-7);
   cr_expect(!p.rtol_auto);
@@ -120,7 +120,7 @@ Test(accuracy, explicit_rtol_is_kept_exactly)
 
 Test(accuracy, auto_rule_values)
 {
-  static sl_params p;
+  sl_params p = {0};
   /* the default deck's physics (inputs/paper_fig5.deck without its rtol), order 2 */
   const char *fig5 = FILM SUB "[grid]\norder = 2\n"
                               "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s\n";
@@ -134,7 +134,7 @@ Test(accuracy, auto_rule_values)
   double e = sl_grid_error(&p, &q);
   cr_expect(fabs(p.rtol - 3.0 * e) <= 1e-15 * p.rtol, "rtol %g, 3 E %g", p.rtol, 3.0 * e);
   /* it falls as the law's order: 2048 -> 8192 cells */
-  static sl_params p4;
+  sl_params p4 = {0};
   const char *s4[] = {"grid.cells=8192"};
   cr_assert_eq(load(fig5, &p4, s4, 1, NULL), SL_OK);
   cr_expect(fabs(p.rtol / p4.rtol - pow(4.0, q)) < 1e-9 * pow(4.0, q), "ratio %g, 4^q %g",
@@ -152,7 +152,7 @@ Test(accuracy, auto_rule_values)
   p4 = p;
   p4.cells = 8192;
   const char *s7[] = {"grid.cells=8192"};
-  static sl_params p8;
+  sl_params p8 = {0};
   cr_assert_eq(load(fig5, &p8, s7, 1, NULL), SL_OK);
   cr_expect_eq(sl_grid_error_auto_rtol(&p4), p8.rtol);
   /* order 4: its own law; the lead's measurement on the default deck, 1.4e-5
@@ -222,7 +222,7 @@ Test(accuracy, derived_scales_of_the_film)
 
 Test(accuracy, auto_rtol_in_check_and_deck_ini)
 {
-  static sl_params p, q;
+  sl_params p = {0}, q = {0};
   cr_assert_eq(load(SHORT, &p, NULL, 0, NULL), SL_OK);
   char *buf = NULL;
   size_t len = 0;
@@ -265,7 +265,7 @@ static double true_error(const double *h, long n, const double *href, long r, si
  * point values, turned back by sl_stencil_to_averages). */
 static void estimate_check(int order)
 {
-  static sl_params p, q;
+  sl_params p = {0}, q = {0};
   const double X = 1e-4;
   char text[512];
   snprintf(text, sizeof text, SHORT "[grid]\norder = %d\n[solver]\naccuracy = %g\n", order, X);
@@ -293,7 +293,7 @@ static void estimate_check(int order)
   cr_assert_eq(cJSON_GetArraySize(outs), (int)q.n_outputs);
 
   /* the reference */
-  static sl_params r;
+  sl_params r = {0};
   r = q;
   const long R = 8;
   r.cells = q.cells * R;
@@ -400,7 +400,7 @@ Test(accuracy, cli_log_line_and_summary, .timeout = 120)
   char want[64];
   snprintf(want, sizeof want, "cells     = %.0f  # chosen for [solver] accuracy", cells);
   cr_expect(strstr(ini, want) && strstr(ini, "# accuracy  = 0.001"), "deck.ini: %s", ini);
-  static sl_params back;
+  sl_params back = {0};
   cr_expect_eq(sl_deck_load(path, &back), SL_OK, "%s", sl_error_message());
   cr_expect(isnan(back.accuracy) && back.cells == (long)cells && !back.rtol_auto);
   free(ini);

@@ -61,7 +61,7 @@ static void rel_eq(double got, double want, double tol, const char *what)
 static void expect_error(const char *text, size_t len, int line,
                          const char *needle1, const char *needle2)
 {
-  static sl_params p;
+  sl_params p = {0};
   const char *path = write_tmp_n(text, len);
   int rc = sl_deck_load(path, &p);
   const char *msg = sl_error_message();
@@ -91,7 +91,7 @@ static void load_ok(const char *text, sl_params *p)
 
 Test(deck, default_deck_in_si)
 {
-  static sl_params p;
+  sl_params p = {0};
   int rc = sl_deck_load("inputs/paper_fig5.deck", &p);
   cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
   cr_expect_str_eq(p.deck_path, "inputs/paper_fig5.deck");
@@ -124,7 +124,7 @@ Test(deck, default_deck_in_si)
 
 Test(deck, defaults_match_the_table)
 {
-  static sl_params p;
+  sl_params p = {0};
   sl_deck_defaults(&p);
   cr_expect(isnan(p.h1) && isnan(p.gamma) && isnan(p.eta));
   cr_expect_eq(p.xmin, -20e-6);
@@ -135,7 +135,7 @@ Test(deck, defaults_match_the_table)
 
 Test(deck, load_prints_nothing, .init = cr_redirect_stderr)
 {
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
   EXPECT_ERROR(FILM SUB TIME "[solver]\nrtol = 3 furlong\n", 13, "rtol", NULL);
   fflush(stderr);
@@ -144,7 +144,7 @@ Test(deck, load_prints_nothing, .init = cr_redirect_stderr)
 
 Test(deck, E_form_gives_mu_E_over_3)
 {
-  static sl_params p;
+  sl_params p = {0};
   load_ok(FILM "[substrate]\nE = 71.55 kPa\ns0 = 2.385 um\n" TIME, &p);
   rel_eq(p.mu, 71550.0 / 3.0, 1e-15, "mu");
   rel_eq(p.s0, 2.385e-6, 1e-15, "s0");
@@ -152,7 +152,7 @@ Test(deck, E_form_gives_mu_E_over_3)
 
 Test(deck, unit_spellings)
 {
-  static sl_params p;
+  sl_params p = {0};
   load_ok("[film]\n"
           "h1 = 0.2385 um\n"
           "h2 = 0.1135 micrometer\n"
@@ -188,7 +188,7 @@ Test(deck, unit_spellings)
 
 Test(deck, log_spaced_times)
 {
-  static sl_params p;
+  sl_params p = {0};
   load_ok(FILM SUB "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 6\n", &p);
   cr_assert_eq(p.n_outputs, 6);
   cr_expect_eq(p.t_out[0], 1.0);
@@ -207,7 +207,7 @@ Test(deck, log_spaced_times)
 
 Test(deck, comments_continuations_and_choices)
 {
-  static sl_params p;
+  sl_params p = {0};
   load_ok("# leading comment\n"
           "[film]   # section comment\n"
           "  h1 = 120 nm ; inih comment\n"
@@ -265,7 +265,7 @@ static void assert_same(const sl_params *a, const sl_params *b)
 
 static void round_trip(const char *text)
 {
-  static sl_params a, b;
+  sl_params a = {0}, b = {0};
   load_ok(text, &a);
   char path[64];
   snprintf(path, sizeof path, "/tmp/sl_deck_rt_XXXXXX");
@@ -293,7 +293,7 @@ Test(deck, write_load_round_trip)
              "epslin = 0.037\nprec_band = 13\nmax_steps = 54321\n"
              "inner_tol = 3.3e-13\n");
   round_trip(FILM "[substrate]\ntype = rigid\n" TIME);
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
   round_trip("[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\n"
              "eta = 2.5e6 Pa s\n" SUB "[time]\noutputs = 1 s, 10 s, 100 s, "
@@ -302,7 +302,7 @@ Test(deck, write_load_round_trip)
 
 Test(deck, written_deck_is_si_with_units)
 {
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
   char *buf = NULL;
   size_t len = 0;
@@ -351,7 +351,7 @@ Test(deck, help_lists_every_key)
 
 Test(deck, check_prints_derived_quantities)
 {
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
   char *c = capture(sl_deck_print_check, &p);
   /* l_e = (0.03 (2e-6)^3 / 75e3)^(1/4) = 1.33748e-6 m; gamma/(2 mu) = 6e-7 m */
@@ -367,7 +367,7 @@ Test(deck, check_prints_derived_quantities)
 
 Test(deck, warnings)
 {
-  static sl_params p;
+  sl_params p = {0};
   char *buf = NULL;
   size_t len = 0;
   /* the paper's deck: 20 um is 14.95 l_e, no warning */
@@ -410,7 +410,7 @@ Test(deck, warnings)
 /* The number of warnings for deck text, their text into *buf (caller frees). */
 static int warnings_of(const char *text, char **buf)
 {
-  static sl_params p;
+  sl_params p = {0};
   load_ok(text, &p);
   size_t len = 0;
   FILE *f = open_memstream(buf, &len);
@@ -487,7 +487,7 @@ Test(deck, error_physical_bounds)
   EXPECT_ERROR(FILM SUB "[grid]\nxmin = -50 nm\nxmax = 50 nm\n" TIME, 12, "[film] h1, h2",
                "liquid = stokes");
   /* ... but the Stokes model takes it (linear solution only) */
-  static sl_params p;
+  sl_params p = {0};
   load_ok("[film]\nh1 = 20 um\nh2 = 20 um\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB
           "[model]\nliquid = stokes\n" TIME, &p);
   /* s0^3 overflows */
@@ -542,7 +542,7 @@ Test(deck, error_unit_not_a_scale)
   EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 10 ln(re 1 s)\n", 11, "[time] outputs",
                "logarithmic unit");
   /* a zero offset is a scale: accepted, and exactly 120 nm */
-  static sl_params p;
+  sl_params p = {0};
   load_ok("[film]\nh1 = 120 nm @ 0\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME,
           &p);
   cr_expect_eq(p.h1, 1.2e-7);
@@ -643,7 +643,7 @@ Test(deck, error_step_outside_domain)
   EXPECT_ERROR(FILM SUB "[initial]\nx_step = 20 um\n" TIME, 11, "x_step", "'20 um'");
   EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth_step\nwidth = 1 um\nx_step = -21 um\n"
                "[grid]\nxmin = -20 um\n" TIME, 15, "x_step", "'-21 um'");
-  static sl_params p;
+  sl_params p = {0};
   load_ok(FILM SUB "[initial]\nx_step = 3.25 um\n[grid]\nxmin = 1 um\nxmax = 7 um\n" TIME, &p);
   rel_eq(p.x_step, 3.25e-6, 1e-15, "x_step");
   cr_expect_eq(p.initial, SL_INITIAL_STEP);
@@ -654,7 +654,7 @@ Test(deck, error_step_outside_domain)
  * section's key, and a [substrate] key named like an [initial] one is unknown). */
 Test(deck, initial_shapes_and_keys)
 {
-  static sl_params p;
+  sl_params p = {0};
   load_ok(FILM SUB TIME, &p);
   cr_expect_eq(p.initial, SL_INITIAL_STEP);
   cr_expect_eq(p.x_step, 0.0);
@@ -713,7 +713,7 @@ Test(deck, initial_write_round_trip)
       FILM SUB "[initial]\nshape = restart\nfrom = r1\nfrom_time = 1e2 s\n" TIME,
       FILM SUB "[initial]\nshape = restart\nfrom = r1\n" TIME};
   for (size_t i = 0; i < sizeof decks / sizeof decks[0]; i++) {
-    static sl_params p, q;
+    sl_params p = {0}, q = {0};
     load_ok(decks[i], &p);
     char path[] = "/tmp/sl_deck_rt_XXXXXX";
     int fd = mkstemp(path);
@@ -903,7 +903,7 @@ Test(deck, error_over_long_line)
   memset(ok + n, 'x', 195);
   ok[n + 195] = '\n';
   ok[n + 196] = '\0';
-  static sl_params p;
+  sl_params p = {0};
   load_ok(ok, &p);
   ok[n + 195] = 'x';
   ok[n + 196] = '\n';
@@ -931,7 +931,7 @@ Test(deck, error_hex_underflow_subnormal)
   /* 1e-300 fm is a normal double, but 1e-315 m is not */
   EXPECT_ERROR("[film]\nh1 = 1e-300 fm\n", 2, "[film] h1", "normal range");
   /* the smallest normal SI value is still accepted (then refused by range or not) */
-  static sl_params p;
+  sl_params p = {0};
   load_ok("[film]\nh1 = 3e-308 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME,
           &p);
   rel_eq(p.h1, 3e-308, 1e-15, "h1");
@@ -964,7 +964,7 @@ Test(deck, first_error_in_file_order)
 
 Test(deck, error_missing_file)
 {
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load("/tmp/no/such/deck.deck", &p), SL_ERR_DECK);
   cr_expect(strstr(sl_error_message(), "/tmp/no/such/deck.deck"));
 }
@@ -976,7 +976,7 @@ Test(deck, bad_corpus_is_rejected)
   cr_assert(d, "tests/decks/bad not found (run from the repository root)");
   struct dirent *e;
   int n = 0;
-  static sl_params p;
+  sl_params p = {0};
   while ((e = readdir(d))) {
     size_t l = strlen(e->d_name);
     if (l < 6 || strcmp(e->d_name + l - 5, ".deck")) continue;
@@ -992,9 +992,49 @@ Test(deck, bad_corpus_is_rejected)
   cr_expect(n >= 25, "only %d decks in tests/decks/bad", n);
 }
 
+/* sl_params is small (the output times and paths are pointers into the deck's
+ * storage): any number of loads are alive at once, each with its own times
+ * and paths, a copy shares them, and sl_deck_release frees one load's. */
+Test(deck, loads_live_side_by_side_and_copies_share_them)
+{
+  cr_expect(sizeof(sl_params) < 1024, "sl_params is %zu bytes", sizeof(sl_params));
+  sl_params a = {0}, b = {0};
+  cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &a), SL_OK, "%s", sl_error_message());
+  size_t na = a.n_outputs;
+  double first = a.t_out[0], last = a.t_out[na - 1];
+  cr_assert_eq(sl_deck_load("inputs/afm_example.deck", &b), SL_OK, "%s", sl_error_message());
+  cr_expect(a.t_out != b.t_out && a.deck_path != b.deck_path);
+  cr_expect(a.n_outputs == na && a.t_out[0] == first && a.t_out[na - 1] == last,
+            "the second load changed the first's times");
+  cr_expect_str_eq(a.deck_path, "inputs/paper_fig5.deck");
+  cr_expect_str_eq(b.deck_path, "inputs/afm_example.deck");
+  cr_expect_str_eq(a.initial_file, "");
+  cr_expect(strstr(b.initial_file, "/inputs/afm_example.csv") != NULL, "%s", b.initial_file);
+  /* the deck path is a copy: the caller's buffer may go */
+  char path[] = "inputs/paper_fig5.deck";
+  sl_params c = {0};
+  cr_assert_eq(sl_deck_load(path, &c), SL_OK);
+  memset(path, 'x', sizeof path - 1);
+  cr_expect_str_eq(c.deck_path, "inputs/paper_fig5.deck");
+  /* a copy shares the storage; releasing resets the pointers */
+  sl_params d = a;
+  cr_expect(d.t_out == a.t_out && d.deck_path == a.deck_path);
+  sl_deck_release(&c);
+  cr_expect(c.t_out == NULL && c.n_outputs == 0 && !c.deck_path[0] && !c.initial_file[0] &&
+            !c.from_dir[0]);
+  cr_expect(a.t_out[0] == first && b.t_out[0] > 0, "releasing one load freed another's");
+  sl_deck_release(&c); /* twice, or on a never-loaded sl_params: nothing to free */
+  sl_params e;
+  sl_deck_defaults(&e);
+  sl_deck_release(&e);
+  cr_expect(e.t_out == NULL && !e.deck_path[0]);
+  sl_deck_release(&b);
+  sl_deck_release(&a);
+}
+
 Test(deck, failed_load_leaves_params_alone)
 {
-  static sl_params p, q;
+  sl_params p = {0}, q = {0};
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK);
   memcpy(&q, &p, sizeof q);
   cr_assert_eq(sl_deck_load("tests/decks/bad/09-mu-and-E.deck", &p), SL_ERR_DECK);
@@ -1003,12 +1043,14 @@ Test(deck, failed_load_leaves_params_alone)
 
 Test(deck, written_header_survives_odd_paths)
 {
-  static sl_params a, b;
+  sl_params a = {0}, b = {0};
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &a), SL_OK);
   /* a path far longer than a deck line, with a newline in it */
-  memset(a.deck_path, 'p', 1000);
-  a.deck_path[500] = '\n';
-  a.deck_path[1000] = '\0';
+  char long_path[1001];
+  memset(long_path, 'p', 1000);
+  long_path[500] = '\n';
+  long_path[1000] = '\0';
+  a.deck_path = long_path;
   char path[64];
   snprintf(path, sizeof path, "/tmp/sl_deck_rt_XXXXXX");
   int fd = mkstemp(path);
@@ -1024,7 +1066,7 @@ Test(deck, written_header_survives_odd_paths)
 /* [grid] order: 2 or 4 only; the fourth-order scheme has no wall shear. */
 Test(deck, grid_order)
 {
-  static sl_params p;
+  sl_params p = {0};
   load_ok(FILM SUB TIME, &p);
   cr_expect_eq(p.order, 4, "default order %d", p.order);
   load_ok(FILM SUB TIME "[grid]\norder = 2\n", &p);
@@ -1074,7 +1116,7 @@ static char *write_and_load(const sl_params *p, sl_params *q)
  * deck line. */
 Test(deck, path_values_round_trip_through_deck_ini)
 {
-  static sl_params p, q;
+  sl_params p = {0}, q = {0};
   load_ok(FILM SUB "[initial]\nshape = profile\nfile = x.csv\n" TIME "[grid]\ncells = 256\n", &p);
   static char odd[10][4000];
   const char *tails[] = {"proj#1/scan.csv", "a ;b/scan.csv", "it's \"q\"/scan.csv",
@@ -1087,8 +1129,8 @@ Test(deck, path_values_round_trip_through_deck_ini)
   for (int i = 0; i < 600; i++) strcat(odd[n], i % 2 ? "\xc3\xa9#" : "=:[]");
   n++;
   for (size_t i = 0; i < n; i++) {
-    cr_assert(strlen(odd[i]) < sizeof p.initial_file);
-    strcpy(p.initial_file, odd[i]);
+    cr_assert(strlen(odd[i]) < SL_PATH_CAP);
+    p.initial_file = odd[i];
     char *text = write_and_load(&p, &q);
     cr_expect_str_eq(q.initial_file, p.initial_file, "path %zu:\n%s", i, text);
     cr_expect_eq(q.cells, 256, "path %zu: cells %ld", i, q.cells);
@@ -1100,7 +1142,7 @@ Test(deck, path_values_round_trip_through_deck_ini)
   }
   /* the restart's directory, the other path key */
   load_ok(FILM SUB "[initial]\nshape = restart\nfrom = r1\n" TIME, &p);
-  snprintf(p.from_dir, sizeof p.from_dir, "/tmp/proj#1; x/run 'a'");
+  p.from_dir = "/tmp/proj#1; x/run 'a'";
   free(write_and_load(&p, &q));
   cr_expect_str_eq(q.from_dir, p.from_dir);
 }
@@ -1108,7 +1150,7 @@ Test(deck, path_values_round_trip_through_deck_ini)
 /* The quoted form of a path value as a person writes it, and its errors. */
 Test(deck, quoted_path_values)
 {
-  static sl_params p;
+  sl_params p = {0};
   load_ok(FILM SUB "[initial]\nshape = profile\nfile = \"/tmp/proj\\x231/a\\\\b\\\"c.csv\"\n" TIME,
           &p);
   cr_expect_str_eq(p.initial_file, "/tmp/proj#1/a\\b\"c.csv");
@@ -1139,7 +1181,7 @@ Test(deck, control_characters_in_values)
   EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\nfile = a\rb.csv\n" TIME, 12,
                "[initial] file: expected a value without control", "0x0D");
   /* a tab is a blank */
-  static sl_params p;
+  sl_params p = {0};
   load_ok("[film]\nh1 =\t120\tnm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME, &p);
   cr_expect_eq(p.h1, 1.2e-7);
 }

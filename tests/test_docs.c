@@ -187,7 +187,7 @@ Test(docs, no_path_outside_the_repository)
 
 Test(docs, linearised_deck_is_the_default_deck_linearised)
 {
-  static sl_params a, b; /* large: not on the stack */
+  sl_params a = {0}, b = {0};
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &a), 0);
   cr_assert_eq(sl_deck_load("inputs/fig5_linearised.deck", &b), 0);
   cr_expect_eq(a.mobility, SL_MOBILITY_NONLINEAR);

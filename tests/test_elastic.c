@@ -10,19 +10,19 @@
 
 #define N 48
 
-static sl_params P;
+/* soft: the drag and filter terms are large */
+static const sl_params P = {.h1 = 131e-9,
+                            .h2 = 97e-9,
+                            .gamma = 0.0317,
+                            .eta = 1.3e6,
+                            .mu = 4.1e3,
+                            .s0 = 1.7e-6,
+                            .substrate = SL_SUBSTRATE_ELASTIC};
 static sl_grid *G;
 static sl_elastic *E;
 
 static void setup(void)
 {
-  P.h1 = 131e-9;
-  P.h2 = 97e-9;
-  P.gamma = 0.0317;
-  P.eta = 1.3e6;
-  P.mu = 4.1e3; /* soft: the drag and filter terms are large */
-  P.s0 = 1.7e-6;
-  P.substrate = SL_SUBSTRATE_ELASTIC;
   cr_assert_eq(sl_grid_create(&G, N, -3.1e-6, 2.3e-6), 0);
   cr_assert_eq(sl_elastic_create(&E, &P, G, NULL), 0);
 }

@@ -360,7 +360,7 @@ static void surface_and_wafer(const char *substrate, int shear)
   snprintf(path, sizeof path, "%s/profiles.csv", res);
   read_profiles(path, n, delta, us, pr);
   /* the pressure alone, through the operator */
-  static sl_params p;
+  sl_params p = {0};
   sl_grid *g = NULL;
   sl_field *F = NULL;
   snprintf(path, sizeof path, "%s/deck.ini", res);
@@ -455,7 +455,7 @@ static void csv_divergence_order(const char *substrate)
   char res[4200], deck[4300];
   snprintf(res, sizeof res, "%s/res", d);
   snprintf(deck, sizeof deck, "%s/deck.ini", res);
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load(deck, &p), 0);
   sl_grid *g = NULL;
   sl_elastic *E = NULL;
@@ -671,7 +671,7 @@ Test(field, a_linear_solution_is_loaded_as_linear_c_loads_it)
  * with a pressure too, the responses add. */
 Test(field, tangential_load_through_the_operator)
 {
-  static sl_params p;
+  sl_params p = {0};
   p.substrate = SL_SUBSTRATE_ELASTIC;
   p.mu = 4.1e3;
   p.s0 = 1.7e-6;
@@ -724,7 +724,7 @@ Test(field, tangential_load_through_the_operator)
  * and the pressure passed is ignored for nonlinear (re-solved from Delta). */
 Test(field, set_state_is_the_operator_surface)
 {
-  static sl_params p;
+  sl_params p = {0};
   p.substrate = SL_SUBSTRATE_ELASTIC;
   p.mu = 7.3e3;
   p.s0 = 1.3e-6;

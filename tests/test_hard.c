@@ -143,7 +143,7 @@ static void read_result(const char *dir, long ncells, result *r)
  * the files back and apply the checks every hard case must pass. */
 static void run_case(const char *deck, long cells, result *r, sl_params *p_out)
 {
-  static sl_params p;
+  sl_params p = {0};
   int rc = sl_deck_load(deck, &p);
   cr_assert_eq(rc, SL_OK, "%s: %s", deck, sl_error_message());
   if (cells > 0) p.cells = cells;
@@ -228,7 +228,7 @@ Test(hard, complete_levelling_ends_flat)
 
 Test(hard, short_domain_warns_and_runs)
 {
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load("inputs/hard/short_domain.deck", &p), SL_OK);
   char *buf = NULL;
   size_t len = 0;

@@ -169,7 +169,7 @@ static void run_deck(const char *dir, const char *text, int linear, result *r, s
   cr_assert(f);
   fputs(text, f);
   fclose(f);
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
   char out[4200];
   snprintf(out, sizeof out, "%s/out", dir);
@@ -328,7 +328,7 @@ Test(initial, profile_thickness_cell_averages_and_mass)
     ns++;
   }
   len += snprintf(csv + len, sizeof csv - len, "\n# end\n");
-  snprintf(p.initial_file, sizeof p.initial_file, "%s", tmp_file(csv));
+  p.initial_file = tmp_file(csv);
   sl_grid *g;
   cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), SL_OK);
   double D[37], t0;
@@ -381,10 +381,10 @@ Test(initial, profile_surface_height_inverts_the_filter)
     sl_grid *g;
     cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), SL_OK);
     double D[96], Dt[96], t0, h[96];
-    snprintf(p.initial_file, sizeof p.initial_file, "%s", tmp_file(csvt));
+    p.initial_file = tmp_file(csvt);
     cr_assert_eq(sl_initial_state(&p, g, Dt, &t0, NULL), SL_OK, "%s", sl_error_message());
     unlink(p.initial_file);
-    snprintf(p.initial_file, sizeof p.initial_file, "%s", tmp_file(csv));
+    p.initial_file = tmp_file(csv);
     cr_assert_eq(sl_initial_state(&p, g, D, &t0, NULL), SL_OK, "%s", sl_error_message());
     unlink(p.initial_file);
     /* Dt holds the cell averages of the same numbers read as a thickness */
@@ -416,7 +416,7 @@ static void expect_bad(const char *csv, int line, const char *needle, sl_substra
   p.initial = SL_INITIAL_PROFILE;
   if (sub == SL_SUBSTRATE_RIGID) p.substrate = sub, p.mu = p.s0 = 0;
   const char *path = csv ? tmp_file(csv) : "/tmp/sl_test_initial_no_such_file.csv";
-  snprintf(p.initial_file, sizeof p.initial_file, "%s", path);
+  p.initial_file = path;
   int rc = sl_initial_check(&p);
   const char *msg = sl_error_message();
   cr_expect_eq(rc, SL_ERR_DECK, "rc %d: %s", rc, msg);
@@ -524,7 +524,7 @@ Test(initial, plain_units_and_decimal_numbers_still_read)
   sl_params p = base();
   p.initial = SL_INITIAL_PROFILE;
   const char *path = tmp_file("x [\xc2\xb5m],h [angstrom]\n-5,1000\n0,1.2e3\n4,14E2\n");
-  snprintf(p.initial_file, sizeof p.initial_file, "%s", path);
+  p.initial_file = path;
   cr_expect_eq(sl_initial_check(&p), SL_OK, "%s", sl_error_message());
   unlink(path);
 }
@@ -798,7 +798,7 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
  * height range (h2 and the noise). */
 Test(initial, afm_example_deck)
 {
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load("inputs/afm_example.deck", &p), SL_OK, "%s", sl_error_message());
   cr_expect_eq(p.initial, SL_INITIAL_PROFILE);
   cr_assert_eq(sl_initial_check(&p), SL_OK, "%s", sl_error_message());
@@ -832,7 +832,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   cr_assert(f);
   fputs(common, f);
   fclose(f);
-  static sl_params p;
+  sl_params p = {0};
   cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
   snprintf(out, sizeof out, "%s/full", dir);
   sl_outdir *od = NULL;
@@ -886,9 +886,10 @@ Test(initial, profile_parsed_once_per_process, .timeout = 120)
   sl_params p = base();
   p.initial = SL_INITIAL_PROFILE;
   p.substrate = SL_SUBSTRATE_RIGID, p.mu = p.s0 = 0;
-  snprintf(p.initial_file, sizeof p.initial_file, "%s", path);
+  p.initial_file = path;
   p.n_outputs = 2;
-  p.t_out[0] = 1.5, p.t_out[1] = 17.0;
+  const double ts[] = {1.5, 17.0};
+  p.t_out = ts;
   p.cells = 128;
   p.rtol = 1e-6;
   sl_initial_finalize();

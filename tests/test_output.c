@@ -198,11 +198,14 @@ static const char *status_of(const char *dir)
   return st;
 }
 
+static const double test_times[] = {1.5, 15.0, 150.0};
+
 static sl_params test_params(void)
 {
   sl_params p;
   memset(&p, 0, sizeof p);
-  snprintf(p.deck_path, sizeof p.deck_path, "inputs/test.deck");
+  p.deck_path = "inputs/test.deck";
+  p.initial_file = p.from_dir = "";
   p.h1 = 1.385e-6;
   p.h2 = 2.215e-6;
   p.gamma = 0.0317;
@@ -214,9 +217,7 @@ static sl_params test_params(void)
   p.xmax = 3.5e-4;
   p.cells = 37;
   p.n_outputs = 3;
-  p.t_out[0] = 1.5;
-  p.t_out[1] = 15.0;
-  p.t_out[2] = 150.0;
+  p.t_out = test_times;
   p.rtol = 1e-7;
   p.atol = 1e-13;
   p.maxl = 30;
@@ -1081,7 +1082,7 @@ Test(output, summary_is_valid_utf8_for_any_path)
 {
   char *dir = make_tmpdir();
   sl_params p = test_params();
-  snprintf(p.deck_path, sizeof p.deck_path, "x\x1b[31m\n\xff\xc3(.deck");
+  p.deck_path = "x\x1b[31m\n\xff\xc3(.deck";
   sl_outdir *od = od_open(dir, 0);
   sl_writer *w = NULL;
   cr_assert_eq(sl_writer_open(&w, od, &p, "run"), SL_OK, "%s", sl_error_message());
@@ -1116,7 +1117,7 @@ Test(output, summary_is_valid_utf8_for_any_path)
  * inside one, which would make both lines invalid UTF-8). */
 Test(output, deck_ini_loads_again_for_any_path)
 {
-  static sl_params p, q;
+  sl_params p = {0}, q = {0};
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK, "%s", sl_error_message());
   char odd[3][1200];
   snprintf(odd[0], sizeof odd[0], "x\x1b[31m\nforged: ok\xff\xfe\x7f.deck");
@@ -1126,7 +1127,7 @@ Test(output, deck_ini_loads_again_for_any_path)
   odd[2][0] = '\0';
   for (int i = 0; i < 300; i++) strcat(odd[2], "\xc3\xa9\xff");
   for (int k = 0; k < 3; k++) {
-    snprintf(p.deck_path, sizeof p.deck_path, "%s", odd[k]);
+    p.deck_path = odd[k];
     char *dir = make_tmpdir();
     sl_outdir *od = od_open(dir, 0);
     sl_writer *w = NULL;

@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "params_same.h"
 #include "sl_deck.h"
 #include "sl_error.h"
 
@@ -56,24 +57,21 @@ static const char *deck_with(const char *from, const char *to)
   return write_deck(buf);
 }
 
-static sl_params p, q;
-
-static int load(const char *path, const char *const *sets, int n, char *note, size_t len)
+static int load(sl_params *p, const char *path, const char *const *sets, int n, char *note,
+                size_t len)
 {
-  return sl_deck_load_set(path, sets, n, &p, note, len);
+  return sl_deck_load_set(path, sets, n, p, note, len);
 }
 
 /* The parameters of two loads agree in every field but the deck path. */
 static void same_params(const sl_params *a, const sl_params *b)
 {
-  sl_params x = *a, y = *b;
-  memset(x.deck_path, 0, sizeof x.deck_path);
-  memset(y.deck_path, 0, sizeof y.deck_path);
-  cr_assert(!memcmp(&x, &y, sizeof x), "the parameters differ");
+  cr_assert(params_same(a, b, 0), "the parameters differ");
 }
 
 Test(override, set_equals_the_deck_line_it_replaces)
 {
+  sl_params p, q;
   const struct {
     const char *set, *from, *to;
   } cases[] = {
@@ -87,7 +85,7 @@ Test(override, set_equals_the_deck_line_it_replaces)
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     const char *sets[] = {cases[i].set};
     char note[256] = "x";
-    cr_assert_eq(load(write_deck(base_deck), sets, 1, note, sizeof note), SL_OK, "%s: %s",
+    cr_assert_eq(load(&p, write_deck(base_deck), sets, 1, note, sizeof note), SL_OK, "%s: %s",
                  cases[i].set, sl_error_message());
     unlink(deck_path);
     cr_assert_str_empty(note, "%s: nothing dropped, but note '%s'", cases[i].set, note);
@@ -101,6 +99,7 @@ Test(override, set_equals_the_deck_line_it_replaces)
 
 Test(override, bad_sets_name_set_and_the_key)
 {
+  sl_params p;
   const struct {
     const char *set, *want;
   } cases[] = {
@@ -120,7 +119,7 @@ Test(override, bad_sets_name_set_and_the_key)
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     const char *sets[] = {"film.h2=77 nm", cases[i].set};
-    cr_assert_eq(load(write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK, "%s accepted",
+    cr_assert_eq(load(&p, write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK, "%s accepted",
                  cases[i].set);
     unlink(deck_path);
     const char *m = sl_error_message();
@@ -135,8 +134,9 @@ Test(override, bad_sets_name_set_and_the_key)
 
 Test(override, a_key_set_twice_is_refused)
 {
+  sl_params p;
   const char *sets[] = {"film.h1=101 nm", "film.h1=102 nm"};
-  cr_assert_eq(load(write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK);
+  cr_assert_eq(load(&p, write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   cr_assert(strstr(sl_error_message(), "--set film.h1=102 nm: [film] h1: expected each key once"),
             "%s", sl_error_message());
@@ -145,8 +145,9 @@ Test(override, a_key_set_twice_is_refused)
 
 Test(override, the_deck_errors_come_first)
 {
+  sl_params p;
   const char *sets[] = {"substrate.mu=oops"};
-  cr_assert_eq(load(deck_with("h2 = 93.25 nm\n", "h2 = 93.25\n"), sets, 1, NULL, 0),
+  cr_assert_eq(load(&p, deck_with("h2 = 93.25 nm\n", "h2 = 93.25\n"), sets, 1, NULL, 0),
                SL_ERR_DECK);
   unlink(deck_path);
   char head[128];
@@ -157,9 +158,10 @@ Test(override, the_deck_errors_come_first)
 
 Test(override, rigid_drops_the_elastic_keys_with_a_note)
 {
+  sl_params p, q;
   const char *sets[] = {"substrate.type=rigid"};
   char note[256];
-  cr_assert_eq(load(write_deck(base_deck), sets, 1, note, sizeof note), SL_OK, "%s",
+  cr_assert_eq(load(&p, write_deck(base_deck), sets, 1, note, sizeof note), SL_OK, "%s",
                sl_error_message());
   unlink(deck_path);
   cr_assert_eq(p.substrate, SL_SUBSTRATE_RIGID);
@@ -174,14 +176,14 @@ Test(override, rigid_drops_the_elastic_keys_with_a_note)
 
   /* an elastic key given with the override is still not allowed */
   const char *both[] = {"substrate.type=rigid", "substrate.s0=2.2 um"};
-  cr_assert_eq(load(write_deck(base_deck), both, 2, note, sizeof note), SL_ERR_DECK);
+  cr_assert_eq(load(&p, write_deck(base_deck), both, 2, note, sizeof note), SL_ERR_DECK);
   unlink(deck_path);
   cr_assert_str_eq(sl_error_message(), "--set substrate.s0=2.2 um: [substrate] s0: not allowed "
                                         "with type = rigid (--set substrate.type=rigid), got "
                                         "'s0 = 2.2 um'");
   /* mu and E both given by --set: the message names the two sets */
   const char *me[] = {"substrate.mu=3 kPa", "substrate.E=9 kPa"};
-  cr_assert_eq(load(write_deck(base_deck), me, 2, NULL, 0), SL_ERR_DECK);
+  cr_assert_eq(load(&p, write_deck(base_deck), me, 2, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   cr_assert(strstr(sl_error_message(), "got both (--set substrate.mu=3 kPa and --set "
                                        "substrate.E=9 kPa)"), "%s", sl_error_message());
@@ -190,9 +192,10 @@ Test(override, rigid_drops_the_elastic_keys_with_a_note)
 
 Test(override, one_fact_one_key)
 {
+  sl_params p;
   char note[256];
   const char *e[] = {"substrate.E=61.5 kPa"};
-  cr_assert_eq(load(write_deck(base_deck), e, 1, note, sizeof note), SL_OK, "%s",
+  cr_assert_eq(load(&p, write_deck(base_deck), e, 1, note, sizeof note), SL_OK, "%s",
                sl_error_message());
   unlink(deck_path);
   cr_assert_float_eq(p.mu, 61.5e3 / 3.0, 1e-12 * 61.5e3);
@@ -200,7 +203,7 @@ Test(override, one_fact_one_key)
                          "mu (line 7)\n");
 
   const char *t[] = {"time.first=0.5 s", "time.last=500 s", "time.count=4"};
-  cr_assert_eq(load(write_deck(base_deck), t, 3, note, sizeof note), SL_OK, "%s",
+  cr_assert_eq(load(&p, write_deck(base_deck), t, 3, note, sizeof note), SL_OK, "%s",
                sl_error_message());
   unlink(deck_path);
   cr_assert_eq(p.n_outputs, 4);
@@ -233,14 +236,15 @@ Test(override, sl_deck_value_reads_one_value_like_a_deck_line)
  * --set: written into deck.ini it would start deck lines of its own. */
 Test(override, control_characters_are_refused)
 {
+  sl_params p;
   const char *sets[] = {"initial.shape=profile", "initial.file=scan.csv\n[grid]\ncells = 300"};
-  cr_assert_eq(load(write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK);
+  cr_assert_eq(load(&p, write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   const char *m = sl_error_message();
   cr_assert(strstr(m, "--set initial.file=scan.csv\n[grid]") == m, "%s", m);
   cr_assert(strstr(m, "[initial] file: expected a value without control characters"), "%s", m);
   const char *esc[] = {"film.h1=120\x1b[2J nm"};
-  cr_assert_eq(load(write_deck(base_deck), esc, 1, NULL, 0), SL_ERR_DECK);
+  cr_assert_eq(load(&p, write_deck(base_deck), esc, 1, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   cr_assert(strstr(sl_error_message(), "[film] h1: expected a value without control"), "%s",
             sl_error_message());
@@ -251,22 +255,23 @@ Test(override, control_characters_are_refused)
  * deck file. */
 Test(override, missing_keys_name_the_set_that_asks_for_them)
 {
+  sl_params p;
   const char *rigid = "[film]\nh1 = 118.5 nm\nh2 = 93.25 nm\ngamma = 31.7 mN/m\n"
                       "eta = 2.385e6 Pa s\n[substrate]\ntype = rigid\n[time]\noutputs = 1.5 s\n";
   const char *el[] = {"substrate.type=elastic"};
-  cr_assert_eq(load(write_deck(rigid), el, 1, NULL, 0), SL_ERR_DECK);
+  cr_assert_eq(load(&p, write_deck(rigid), el, 1, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   const char *m = sl_error_message();
   cr_assert(strstr(m, "--set substrate.type=elastic: [substrate] mu or E: expected") == m, "%s",
             m);
   const char *first[] = {"time.first=0.5 s"};
-  cr_assert_eq(load(write_deck(base_deck), first, 1, NULL, 0), SL_ERR_DECK);
+  cr_assert_eq(load(&p, write_deck(base_deck), first, 1, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   m = sl_error_message();
   cr_assert(strstr(m, "--set time.first=0.5 s: [time] last: expected first, last and count") == m,
             "%s", m);
   const char *series[] = {"time.series_first=2 s"};
-  cr_assert_eq(load(write_deck(base_deck), series, 1, NULL, 0), SL_ERR_DECK);
+  cr_assert_eq(load(&p, write_deck(base_deck), series, 1, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   m = sl_error_message();
   cr_assert(strstr(m, "--set time.series_first=2 s: [time] series_last: expected") == m, "%s", m);
@@ -277,6 +282,7 @@ Test(override, missing_keys_name_the_set_that_asks_for_them)
  * message (it was cut off after the echo). */
 Test(override, long_values_are_shortened_in_messages)
 {
+  sl_params p;
   static char set[5100], key[2600];
   snprintf(set, sizeof set, "film.h1=");
   memset(set + 8, '7', 5000);
@@ -289,7 +295,7 @@ Test(override, long_values_are_shortened_in_messages)
                                   "most 63 bytes"}};
   for (int i = 0; i < 2; i++) {
     const char *sets[] = {cases[i][0]};
-    cr_assert_eq(load(write_deck(base_deck), sets, 1, NULL, 0), SL_ERR_DECK);
+    cr_assert_eq(load(&p, write_deck(base_deck), sets, 1, NULL, 0), SL_ERR_DECK);
     unlink(deck_path);
     const char *m = sl_error_message();
     cr_assert(strstr(m, cases[i][1]), "case %d: no reason in '%s'", i, m);
@@ -303,18 +309,19 @@ Test(override, long_values_are_shortened_in_messages)
  * accuracy (an rtol number still replaces it, with a note). */
 Test(override, rtol_auto_keeps_the_decks_accuracy)
 {
+  sl_params p;
   const char *acc = "[film]\nh1 = 118.5 nm\nh2 = 93.25 nm\ngamma = 31.7 mN/m\n"
                     "eta = 2.385e6 Pa s\n[substrate]\nmu = 23.85 kPa\ns0 = 1.93 um\n"
                     "[time]\noutputs = 1.5 s, 17 s\n[solver]\naccuracy = 3.7e-3\n";
   char note[256] = "x";
   const char *aut[] = {"solver.rtol=auto"};
-  cr_assert_eq(load(write_deck(acc), aut, 1, note, sizeof note), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(load(&p, write_deck(acc), aut, 1, note, sizeof note), SL_OK, "%s", sl_error_message());
   unlink(deck_path);
   cr_expect_eq(p.accuracy, 3.7e-3, "accuracy %g", p.accuracy);
   cr_expect(p.rtol_auto);
   cr_expect_str_empty(note, "%s", note);
   const char *num[] = {"solver.rtol=1e-6"};
-  cr_assert_eq(load(write_deck(acc), num, 1, note, sizeof note), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(load(&p, write_deck(acc), num, 1, note, sizeof note), SL_OK, "%s", sl_error_message());
   unlink(deck_path);
   cr_expect(isnan(p.accuracy));
   cr_expect(strstr(note, "dropped the deck's [solver] accuracy (line 12)"), "%s", note);

@@ -186,7 +186,7 @@ static double max_diff(const profiles *A, long ka, const profiles *B, long kb, i
 Test(restart, thickness_read_back_is_the_state_written_to_rounding)
 {
   char *tmp = make_tmpdir(), *dir = join(tmp, "out");
-  static sl_params p;
+  sl_params p = {0};
   load_deck(tmp, "", &p);
   long n = p.cells;
   sl_grid *g = NULL;
@@ -253,7 +253,7 @@ Test(restart, thickness_read_back_is_the_state_written_to_rounding)
 Test(restart, from_100s_reproduces_the_uninterrupted_run, .timeout = 60)
 {
   char *tmp = make_tmpdir(), *a = join(tmp, "a"), *b = join(tmp, "b");
-  static sl_params p;
+  sl_params p = {0};
   load_deck(tmp, "", &p);
   run_into(&p, a, NULL, 0.0);
   double *D = malloc((size_t)p.cells * sizeof *D);
@@ -351,7 +351,7 @@ static void expect_refused(const char *dir, double from, const sl_params *p, con
 Test(restart, other_grid_or_physics_is_refused_naming_key_and_values)
 {
   char *tmp = make_tmpdir();
-  static sl_params p, q;
+  sl_params p = {0}, q = {0};
   char *a = result_dir(tmp, &p);
   q = p;
   q.cells = 256;
@@ -399,7 +399,7 @@ Test(restart, other_grid_or_physics_is_refused_naming_key_and_values)
 Test(restart, from_time_matches_to_1e12_relative_nan_is_the_last)
 {
   char *tmp = make_tmpdir();
-  static sl_params p;
+  sl_params p = {0};
   char *a = result_dir(tmp, &p);
   long n = p.cells;
   double *D = malloc((size_t)n * sizeof *D), t0 = -1;
@@ -437,7 +437,7 @@ Test(restart, from_time_matches_to_1e12_relative_nan_is_the_last)
 Test(restart, incomplete_or_damaged_results_are_refused)
 {
   char *tmp = make_tmpdir();
-  static sl_params p;
+  sl_params p = {0};
   char *a = result_dir(tmp, &p);
   char *sj = join(a, "summary.json"), *pf = join(a, "profiles.csv");
   expect_refused("/nonexistent/sl_restart", NAN, &p, "/nonexistent/sl_restart/summary.json",
@@ -482,7 +482,7 @@ Test(restart, incomplete_or_damaged_results_are_refused)
 Test(restart, resumable_needs_the_same_deck_and_an_unfinished_run)
 {
   char *tmp = make_tmpdir();
-  static sl_params p, q;
+  sl_params p = {0}, q = {0};
   char *a = result_dir(tmp, &p);
   int done = -1;
   cr_expect_eq(sl_restart_resumable(a, &p, &done), SL_OK, "%s", sl_error_message());
@@ -501,7 +501,10 @@ Test(restart, resumable_needs_the_same_deck_and_an_unfinished_run)
   const char *m = sl_error_message();
   cr_expect(strstr(m, "[solver] rtol") && strstr(m, "1e-06") && strstr(m, "1e-07"), "%s", m);
   q = p;
-  q.t_out[4] = 2e4;
+  double later[SL_MAX_OUTPUTS];
+  memcpy(later, p.t_out, p.n_outputs * sizeof later[0]);
+  later[4] = 2e4;
+  q.t_out = later;
   rc = sl_restart_resumable(a, &q, &done);
   m = sl_error_message();
   cr_expect(rc == SL_ERR_DECK && strstr(m, "[time] outputs") && strstr(m, "20000 s"), "%s", m);

@@ -25,7 +25,7 @@
 
 static sl_params load(const char *const *sets, int n)
 {
-  static sl_params p;
+  sl_params p = {0};
   int rc = sl_deck_load_set(DECK, sets, n, &p, NULL, 0);
   cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
   return p;
@@ -96,7 +96,7 @@ Test(scene, droppable_follows_the_tolerance, .timeout = 60)
   /* the default is 1e-3 h2; 0 and a unit are refused */
   cr_expect_float_eq(load(NULL, 0).check_tol, 1e-3, 1e-18);
   const char *zero[] = {"check.tolerance=0"}, *unit[] = {"check.tolerance=1 nm"};
-  static sl_params q;
+  sl_params q = {0};
   cr_expect_eq(sl_deck_load_set(DECK, zero, 1, &q, NULL, 0), SL_ERR_DECK);
   cr_expect(strstr(sl_error_message(), "[check] tolerance"), "%s", sl_error_message());
   cr_expect_eq(sl_deck_load_set(DECK, unit, 1, &q, NULL, 0), SL_ERR_DECK);

@@ -324,10 +324,9 @@ Test(series, thickness_dip_next_to_the_step_fig5, .timeout = 120)
   char dl[64], dr[64];
   sl_params p;
   cr_assert_eq(sl_deck_load("inputs/paper_fig5.deck", &p), SL_OK, "%s", sl_error_message());
+  const double ts[] = {1.0, 10.0, 100.0};
   p.n_outputs = 3;
-  p.t_out[0] = 1.0;
-  p.t_out[1] = 10.0;
-  p.t_out[2] = 100.0;
+  p.t_out = ts;
   char dl8[64];
   for (int lin = 2; lin >= 0; lin--) {
     char *dir = lin == 2 ? dl8 : lin ? dl : dr;

@@ -124,7 +124,7 @@ static double elastic_error(long cells, const double *ts, int nt)
   workdir w;
   work_make(&w);
   write_deck(&w, "elastic", "linear", 20.0, cells, "100 s, 1000 s", "1e-10");
-  static sl_params p;
+  sl_params p = {0};
   run_deck(&w, &p);
   sl_linear *L = NULL;
   cr_assert(sl_linear_create(&L, &p) == SL_OK, "%s", sl_error_message());
@@ -222,7 +222,7 @@ Test(verify, rigid_run_against_similarity_solution)
   work_make(&w);
   const long n = 1536;
   write_deck(&w, "rigid", "linear", 12.0, n, "1000 s, 1e4 s", "1e-10");
-  static sl_params p;
+  sl_params p = {0};
   run_deck(&w, &p);
   const double ts[] = {1000.0, 1e4};
   double *x = malloc(3 * n * sizeof *x), emax = 0.0;
@@ -252,7 +252,7 @@ Test(verify, nonlinear_mass_conservation)
   work_make(&w);
   write_deck(&w, "elastic", "nonlinear", 20.0, 512, "1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s",
              "1e-6");
-  static sl_params p;
+  sl_params p = {0};
   run_deck(&w, &p);
   char path[192];
   snprintf(path, sizeof path, "%s/series.csv", w.out);
@@ -298,7 +298,7 @@ static double *order4_run(long cells, long *rows)
              "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = %ld\norder = 4\n"
              "[time]\noutputs = 100 s, 1000 s\n[solver]\nrtol = 1e-10\n", cells);
   cr_assert(fclose(f) == 0);
-  static sl_params p;
+  sl_params p = {0};
   run_deck(&w, &p);
   double *v = malloc(2 * 2 * (size_t)cells * sizeof *v), *x = malloc((size_t)cells * sizeof *x);
   cr_assert(v && x);

@@ -128,7 +128,8 @@ Test(wall_shear, linear_solution_kernels)
     double l = ls[i], k = sl_green_k(l, p.s0), ik = sl_green_iks(l, p.s0), t = sl_green_t(l, p.s0);
     double x = sl_green_shear_amplitude(l * h0);
     double ke = k + x * ik, ike = ik + x * t;
-    double w0 = sl_params_capillary_rate(&p) * pow(l, 4) / 3;
+    /* in linear.c's order of operations: Omega off is compared exactly */
+    double w0 = p.gamma * pow(l, 4) * h0 * h0 * h0 / (3 * p.eta);
     double om = w0 / (1 + p.gamma * l * l / p.mu * (ke + l * h0 * ike));
     double f = 1 / (1 + p.gamma * l * l * ke / p.mu);
     cr_expect(fabs(sl_linear_omega(&p, l) - om) <= 1e-14 * om, "l %g: Omega", l);

@@ -4,6 +4,14 @@
  * Filled by the deck module (sl_deck_load) and read by every module below it;
  * nothing downstream modifies it.  All lengths in m, times in s, pressures and
  * moduli in Pa, surface tension in N/m, viscosity in Pa s.
+ *
+ * A few hundred bytes of scalars: the output times and the three paths are
+ * read-only pointers into storage someone else owns, so a copy (q = *p, the
+ * usual way to change a field for one run) shares them safely and nothing
+ * needs freeing.  sl_deck_load points them into storage the deck module keeps
+ * for the process (sl_deck.h: sl_deck_release); a caller filling an sl_params
+ * by hand points them at its own arrays or string literals, which must
+ * outlive every copy.
  */
 #ifndef SL_PARAMS_H
 #define SL_PARAMS_H
@@ -12,6 +20,9 @@
 #include <stddef.h>
 
 #define SL_MAX_OUTPUTS 1000
+/* The bytes of a path (deck_path, initial_file, from_dir), its NUL included:
+ * the deck refuses longer ones. */
+#define SL_PATH_CAP ((size_t)4096)
 #define SL_VERSION "0.1.0"
 
 typedef enum { SL_SUBSTRATE_ELASTIC = 0, SL_SUBSTRATE_RIGID = 1 } sl_substrate;
@@ -38,7 +49,7 @@ typedef enum {
 } sl_wall_shear;
 
 typedef struct sl_params {
-  char deck_path[4096]; /* the deck file as given on the command line */
+  const char *deck_path; /* the deck file as given on the command line ("" if none) */
 
   /* [film] */
   double h1;    /* m, liquid thickness on the thin side (x < x_step); with a profile
@@ -62,8 +73,9 @@ typedef struct sl_params {
   sl_initial_shape initial;
   double x_step;          /* m, step position (step, smooth_step, restart's observables) */
   double width;           /* m, smooth_step's tanh width; NaN otherwise */
-  char initial_file[4096];/* profile: the CSV, resolved against the deck's directory */
-  char from_dir[4096];    /* restart: the result directory, resolved likewise */
+  const char *initial_file; /* profile: the CSV, resolved against the deck's directory;
+                               "" otherwise */
+  const char *from_dir;     /* restart: the result directory, resolved likewise; "" otherwise */
   double from_time;       /* s, restart: the output time to continue from; NaN: the last
                              complete one */
 
@@ -74,8 +86,8 @@ typedef struct sl_params {
   int layer_refine;  /* order 4 from a step: the initial layer's refinement, 1 = none (driver.c) */
 
   /* [time] */
-  size_t n_outputs;
-  double t_out[SL_MAX_OUTPUTS]; /* s, strictly increasing, > 0 */
+  size_t n_outputs;      /* at most SL_MAX_OUTPUTS */
+  const double *t_out;   /* n_outputs times, s, strictly increasing, > 0 (NULL if none) */
   /* series.csv-only times (no profile): series_count log-spaced times from
    * series_first to series_last (s, both included; sl_params_series_time);
    * series_count = 0 (series_first, series_last NaN): none */

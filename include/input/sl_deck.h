@@ -47,8 +47,20 @@ void sl_deck_defaults(sl_params *p);
  * SL_ERR_DECK too.  SL_ERR_NOMEM or SL_ERR_LIB (UDUNITS-2 database not found)
  * otherwise.  *p is written only on success.  Loads the UDUNITS-2 unit system
  * for the call and frees it; reads the file only; writes nothing, not even to
- * stderr. */
+ * stderr.  p's output times and paths (deck_path a copy of path) point into
+ * storage the deck module keeps until the process ends, shared read-only by
+ * every copy of *p: nothing to free, and any number of loads may be alive at
+ * once (sl_deck_release frees one early). */
 int sl_deck_load(const char *path, sl_params *p);
+
+/* Free the storage of the output times and paths that sl_deck_load gave p
+ * (for a process that loads many decks, e.g. the fuzzer), and set p's
+ * pointers to none (t_out NULL, n_outputs 0, paths "").  Every copy of *p
+ * made before then points into freed memory: only the one who loaded,
+ * when no copy is left, calls it.  A p whose times were not loaded by
+ * sl_deck_load (sl_deck_defaults, set by hand) only gets its pointers reset.
+ * Thread-safe. */
+void sl_deck_release(sl_params *p);
 
 /* The factor of a UDUNITS-2 unit (text, e.g. "um") to the SI unit si (e.g.
  * "m"), by the deck's own rules (a pure multiple: no offset, timestamp or

@@ -663,7 +663,7 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
   if (access(path, R_OK) != 0)
     SL_ERROR(SL_ERR_USAGE, "'%s' is not a result directory: no readable deck.ini (%s)", dir,
              strerror(errno));
-  static sl_params p; /* large (the output list): not on the stack */
+  sl_params p;
   SL_TRY(sl_deck_load(path, &p));
   if (p.substrate == SL_SUBSTRATE_RIGID)
     SL_ERROR(SL_ERR_USAGE, "%s: the substrate is rigid: there is no displacement field to "

@@ -557,7 +557,7 @@ static cJSON *num_or_null(double v) { return isfinite(v) ? cJSON_CreateNumber(v)
 int sl_scene_print_json(FILE *f, const sl_params *p, const sl_scene_report *r)
 {
   cJSON *root = cJSON_CreateObject(), *eff = NULL, *w = NULL, *cc = NULL;
-  static char deck[SL_TEXT_CAP(sizeof p->deck_path)];
+  char deck[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_utf8(deck, sizeof deck, p->deck_path);
   int ok = root && cJSON_AddStringToObject(root, "deck", deck) &&
            cJSON_AddNumberToObject(root, "tolerance_h2", r->tol_h2) &&

@@ -325,7 +325,7 @@ static int cmd_solve(int argc, char **argv, int linear)
                                "--resume continues the run in DIR, --force replaces it: "
                                "choose one"));
 
-  static sl_params p; /* large (the output-time table): keep it off the stack */
+  sl_params p;
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   if (!linear && p.liquid == SL_LIQUID_STOKES)
@@ -437,7 +437,7 @@ static int cmd_check(int argc, char **argv)
   if (!deck)
     return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
                                "check takes exactly one DECK"));
-  static sl_params p;
+  sl_params p;
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   if ((rc = sl_initial_check(&p)) < 0) return report(rc);

@@ -477,7 +477,7 @@ static int make_plan(const sweep *s, const char *bin, plan *pl)
   pl->deck_len = calloc((size_t)n, sizeof *pl->deck_len);
   FILE *man = open_memstream(&pl->manifest, &pl->manifest_len);
   FILE *jobs = open_memstream(&pl->jobs, &pl->jobs_len);
-  static sl_params p;
+  sl_params p;
   int rc = SL_OK;
   char last_note[2048] = "";
   if (!pl->deck || !pl->deck_len || !man || !jobs) {
@@ -520,7 +520,7 @@ static int make_plan(const sweep *s, const char *bin, plan *pl)
       break;
     }
     /* the deck records where it came from: base and the run's --set */
-    snprintf(p.deck_path, sizeof p.deck_path, "%s", prov);
+    p.deck_path = prov;
     FILE *d = open_memstream(&pl->deck[r], &pl->deck_len[r]);
     if (!d) {
       rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");

@@ -40,6 +40,8 @@
  *                  (sl_deck_unit_factor, sl_deck_parse_quantity)
  *   deck_check.c   steps 4 and 5, and applying the values to sl_params
  *   deck_report.c  the effective deck.ini, --help, `check`, warnings
+ *   deck_store.c   the storage a loaded sl_params points into (its output
+ *                  times and paths), kept for the process (sl_deck_release)
  *   deck_ctx.c     the load context the steps share: the first error
  *                  (deck_fail), value echoes, copies, freeing; below every
  *                  step, it calls none of them
@@ -319,9 +321,9 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
 {
   if (note && note_len) note[0] = '\0';
   if (!path || !p) SL_ERROR(SL_ERR_INVALID, "sl_deck_load: NULL argument");
-  if (strlen(path) >= sizeof p->deck_path)
+  if (strlen(path) >= SL_PATH_CAP)
     SL_ERROR(SL_ERR_DECK, "%.64s...: expected a deck path of at most %zu bytes",
-             path, sizeof p->deck_path - 1);
+             path, SL_PATH_CAP - 1);
   ctx *c = calloc(1, sizeof *c);
   if (!c) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the deck", path);
   c->path = path;
@@ -337,7 +339,7 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
     goto cleanup;
   }
   sl_deck_defaults(q);
-  snprintf(q->deck_path, sizeof q->deck_path, "%s", path);
+  q->deck_path = path;
 
   if (deck_read_file(c, &text, &len)) goto cleanup;
   if (deck_check_text(c, text, len) || deck_split_lines(c, text, len)) goto cleanup;
@@ -415,6 +417,11 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
   deck_apply(c, q);
   deck_physical_checks(c, q);
   if (c->err_line) goto cleanup;
+  /* the times and paths still point into c and the caller's path */
+  if (deck_store_params(q)) {
+    c->nomem = 1;
+    goto cleanup;
+  }
   memcpy(p, q, sizeof *p);
 
 cleanup:;

@@ -352,7 +352,7 @@ void deck_apply(const ctx *c, sl_params *p)
     case ST_DOUBLE: *(double *)(void *)f = c->val[k]; break;
     case ST_INT: *(int *)(void *)f = (int)c->ival[k]; break;
     case ST_LONG: *(long *)(void *)f = c->ival[k]; break;
-    case ST_PATH: snprintf(f, DECK_PATH_CAP, "%s", c->pathv[k]); break;
+    case ST_PATH: *(const char **)(void *)f = c->pathv[k]; break;
     case ST_NONE: break;
     }
   }
@@ -368,7 +368,7 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
   p->n_outputs = c->ntimes;
-  memcpy(p->t_out, c->times, c->ntimes * sizeof c->times[0]);
+  p->t_out = c->times;
   /* rtol = auto, given or by default: from the grid, now that it is known */
   p->rtol_auto = isnan(p->rtol);
   if (p->rtol_auto) p->rtol = sl_grid_error_auto_rtol(p);

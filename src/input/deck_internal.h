@@ -107,8 +107,8 @@ typedef struct {
   int nsets;
 } ctx;
 
-/* the size of a K_PATH field of sl_params */
-#define DECK_PATH_CAP sizeof(((sl_params *)0)->initial_file)
+/* the bytes of a K_PATH value, its NUL included */
+#define DECK_PATH_CAP ((size_t)SL_PATH_CAP)
 
 /* The table index of [section] key: the section is part of the name, so a key
  * of one section never stands for a same-named key of another ([initial] shape,
@@ -231,10 +231,18 @@ void deck_add_sets(ctx *c, char *note, size_t note_len);
 
 /* The rules over several keys, on the converted values in c. */
 void deck_cross_checks(ctx *c);
-/* Copy every given value of c into p (which holds the defaults). */
+/* Copy every given value of c into p (which holds the defaults); p's output
+ * times and paths then point into c (deck_store_params moves them out). */
 void deck_apply(const ctx *c, sl_params *p);
 /* Combinations of valid values in p (applied from c) that leave the model or
  * double precision; errors at the lines of c. */
 void deck_physical_checks(ctx *c, const sl_params *p);
+
+/* ---------------------------------- deck_store.c: the storage of loaded decks */
+
+/* Copy p's output times and paths into a new block of the process's deck
+ * storage and point p at the copies (sl_deck_release frees a block).
+ * Returns 0, or -1 out of memory (p unchanged). */
+int deck_store_params(sl_params *p);
 
 #endif

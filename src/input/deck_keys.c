@@ -247,7 +247,7 @@ void sl_deck_defaults(sl_params *p)
     case ST_DOUBLE: *(double *)(void *)f = v; break;
     case ST_INT: *(int *)(void *)f = deck_keys[k].req == REQ_NO ? (int)v : 0; break;
     case ST_LONG: *(long *)(void *)f = deck_keys[k].req == REQ_NO ? (long)v : 0; break;
-    case ST_PATH: f[0] = '\0'; break;
+    case ST_PATH: *(const char **)(void *)f = ""; break;
     case ST_NONE: break;
     }
   }
@@ -257,6 +257,8 @@ void sl_deck_defaults(sl_params *p)
   p->liquid = SL_LIQUID_LUBRICATION;
   p->initial = SL_INITIAL_STEP;
   p->n_outputs = 0;
+  p->t_out = NULL;
+  p->deck_path = "";
   p->rtol_auto = 1; /* the table's default "auto", resolved by deck_apply */
 }
 

@@ -164,7 +164,7 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
       }
       if (p->n_outputs == 0) fprintf(f, "\n");
     } else if (d->store == ST_PATH) {
-      write_path(f, fld, indent, 12); /* "key       = " */
+      write_path(f, *(const char *const *)(const void *)fld, indent, 12); /* "key       = " */
     } else if (d->store == ST_INT) {
       fprintf(f, "%d\n", *(const int *)(const void *)fld);
     } else if (d->store == ST_LONG) {
@@ -189,7 +189,7 @@ int sl_deck_write(FILE *f, const sl_params *p)
    * character, which would end the comment), in pieces of at most 120 bytes
    * cut between characters, so that no line passes the deck's line limit
    * and the file loads again whatever bytes the path has */
-  static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
+  char shown[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_printable(shown, sizeof shown, p->deck_path);
   size_t n = strlen(shown);
   for (size_t i = 0; i < n || i == 0;) {
@@ -252,7 +252,7 @@ static double half_length(const sl_params *p)
 
 void sl_deck_print_check(FILE *f, const sl_params *p)
 {
-  static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
+  char shown[SL_TEXT_CAP(SL_PATH_CAP)];
   fprintf(f, "deck %s: effective parameters (SI units)\n",
           sl_text_printable(shown, sizeof shown, p->deck_path));
   for (size_t s = 0; s < deck_nsections; s++) {
@@ -285,7 +285,7 @@ void sl_deck_print_check(FILE *f, const sl_params *p)
 int sl_deck_warn(FILE *f, const sl_params *p)
 {
   int n = 0;
-  static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
+  char shown[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_printable(shown, sizeof shown, p->deck_path);
   double half = half_length(p);
   const char *half_name = p->initial == SL_INITIAL_PROFILE ? "(xmax - xmin)/2"

@@ -662,11 +662,11 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   bad |= add_str(root, "version", SL_VERSION);
   /* valid UTF-8 whatever the path's bytes: those that are not UTF-8 become
    * U+FFFD, and then deck_hex holds the exact bytes */
-  static char deck_utf8[SL_TEXT_CAP(sizeof p->deck_path)];
+  static char deck_utf8[SL_TEXT_CAP(SL_PATH_CAP)];
   if (sl_text_utf8(deck_utf8, sizeof deck_utf8, p->deck_path)) {
     bad |= add_str(root, "deck", p->deck_path);
   } else {
-    static char hex[2 * sizeof p->deck_path + 1];
+    static char hex[2 * SL_PATH_CAP + 1];
     size_t n = strlen(p->deck_path);
     for (size_t i = 0; i < n; i++)
       snprintf(hex + 2 * i, 3, "%02x", (unsigned)(unsigned char)p->deck_path[i]);

@@ -442,7 +442,7 @@ static int compare_decks(const char *old, const char *new, const char *dsp, cons
 int sl_restart_resumable(const char *dir, const sl_params *p, int *done)
 {
   if (!dir || !p || !done) SL_ERROR(SL_ERR_INVALID, "sl_restart_resumable: NULL argument");
-  char dsp[SL_TEXT_CAP(PATH_CAP)], deck[SL_TEXT_CAP(sizeof p->deck_path)];
+  char dsp[SL_TEXT_CAP(PATH_CAP)], deck[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_printable(dsp, sizeof dsp, dir);
   sl_text_printable(deck, sizeof deck, p->deck_path);
   char path[PATH_CAP];

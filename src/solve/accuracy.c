@@ -137,28 +137,22 @@ static int to_averages(const sl_params *p, grid_run *g)
  * cell averages. */
 static int run_grid(const sl_params *p, long n, double rtol, grid_run *g)
 {
-  sl_params *q = malloc(sizeof *q);
-  if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory for a pilot run");
-  *q = *p;
-  q->cells = n;
-  q->rtol = rtol;
-  q->rtol_auto = 0;
+  sl_params q = *p; /* shares p's times and paths (sl_params.h) */
+  q.cells = n;
+  q.rtol = rtol;
+  q.rtol_auto = 0;
   g->n = n;
   g->rtol = rtol;
   size_t m = p->n_outputs * (size_t)n;
   g->h = malloc(m * sizeof *g->h);
-  if (!g->h) {
-    free(q);
-    SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell pilot run", n);
-  }
+  if (!g->h) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell pilot run", n);
   for (size_t i = 0; i < m; i++) g->h[i] = NAN;
   sl_driver_opts o;
   memset(&o, 0, sizeof o);
   o.h_out = g->h;
   double c0 = cpu_now();
-  int rc = sl_driver_run(q, &o, NULL);
+  int rc = sl_driver_run(&q, &o, NULL);
   g->cpu_s = cpu_now() - c0;
-  free(q);
   if (rc == SL_ERR_SOLVER)
     return sl_error_set(rc, __FILE__, __LINE__, __func__,
                         "a pilot or error-estimate run (%ld cells, rtol %.3g) failed: %s", n,

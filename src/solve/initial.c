@@ -439,7 +439,7 @@ static long line_near(const profile *pr, double x)
  * change times as when it was read (a stat before and after the read,
  * which must agree, or nothing is kept). */
 static struct {
-  char path[sizeof(((sl_params *)0)->initial_file)];
+  char path[SL_PATH_CAP];
   struct stat st;
   profile pr;
   int valid;

@@ -22,10 +22,9 @@
 #include "sl_error.h"
 #include "sl_params.h"
 
-static sl_params P, Q; /* large: keep them off the stack */
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
+  sl_params P, Q;
   int fd = memfd_create("deck", 0);
   if (fd < 0) abort();
   size_t off = 0;
@@ -66,8 +65,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                            strcmp(P.from_dir, Q.from_dir) || P.cells != Q.cells ||
                            P.n_outputs != Q.n_outputs))
         abort();
+      if (rc2 == SL_OK) sl_deck_release(&Q);
       fclose(f);
     }
+    sl_deck_release(&P); /* millions of loads: the storage must not grow */
   } else if (rc == SL_ERR_DECK) {
     if (!sl_error_message()[0]) abort();
   } else if (rc != SL_ERR_NOMEM) {
