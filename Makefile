@@ -93,8 +93,10 @@ $(BUILD)/test_all: $(LIBOBJ) $(TESTOBJ)
 run: $(BIN)/softlevel
 	./$(BIN)/softlevel run inputs/paper_fig5.deck --force
 
-# The tests run decks through bin/softlevel too, so both are built.
+# The tests run decks through bin/softlevel too, so both are built.  Before
+# them: no file of the deck module calls back into deck.c (on the objects).
 test: layers $(BUILD)/test_all $(BIN)/softlevel
+	@sh tests/layers/deck_calls.sh $(BUILD)
 	./$(BUILD)/test_all --jobs=2
 
 # The include rule between the layers of src/README.md (tests/layers/check.sh),
