@@ -93,14 +93,18 @@ $(BUILD)/test_all: $(LIBOBJ) $(TESTOBJ)
 run: $(BIN)/softlevel
 	./$(BIN)/softlevel run inputs/paper_fig5.deck --force
 
-# The tests run decks through bin/softlevel too, so both are built.
+# The tests run decks through bin/softlevel too, so both are built.  Before
+# them: no file of the deck module calls back into deck.c (on the objects).
 test: layers $(BUILD)/test_all $(BIN)/softlevel
+	@sh tests/layers/deck_calls.sh $(BUILD)
 	./$(BUILD)/test_all --jobs=2
 
-# The include rule between the layers of src/README.md (tests/layers/check.sh).
+# The include rule between the layers of src/README.md (tests/layers/check.sh),
+# and sl_params used as the small struct it is (tests/layers/params.sh).
 .PHONY: layers
 layers:
 	@sh tests/layers/check.sh $(LAYERS)
+	@sh tests/layers/params.sh
 
 clean:
 	rm -rf $(BUILD) $(BIN)
@@ -186,7 +190,7 @@ FUZZ_CC      ?= clang
 FUZZ_DIR     := build-fuzz
 # The deck module's sources (src/input/deck.c says which file does what) and what
 # they call: the fuzzer links exactly these, so a new deck file goes here.
-DECK_SRC := $(wildcard src/input/deck*.c) src/base/text.c src/base/error.c
+DECK_SRC := $(wildcard src/input/deck*.c) src/model/grid_error.c src/base/text.c src/base/error.c
 $(FUZZ_DIR)/fuzz_deck: tests/fuzz/fuzz_deck.c $(DECK_SRC) $(HEADERS) | $(BUILD)/.deps
 	@mkdir -p $(FUZZ_DIR)
 	$(FUZZ_CC) -std=c11 -g -O1 -D_XOPEN_SOURCE=700 $(INCLUDES) \

@@ -187,7 +187,7 @@ static double max_diff(const profiles *A, long ka, const profiles *B, long kb, i
 Test(restart, thickness_read_back_is_the_state_written_to_rounding)
 {
   char *tmp = make_tmpdir(), *dir = join(tmp, "out");
-  static sl_params p;
+  sl_params p = {0};
   load_deck(tmp, "", &p);
   long n = p.cells;
   sl_grid *g = NULL;
@@ -254,7 +254,7 @@ Test(restart, thickness_read_back_is_the_state_written_to_rounding)
 Test(restart, from_100s_reproduces_the_uninterrupted_run, .timeout = 60)
 {
   char *tmp = make_tmpdir(), *a = join(tmp, "a"), *b = join(tmp, "b");
-  static sl_params p;
+  sl_params p = {0};
   load_deck(tmp, "", &p);
   run_into(&p, a, NULL, 0.0);
   double *D = malloc((size_t)p.cells * sizeof *D);
@@ -352,7 +352,7 @@ static void expect_refused(const char *dir, double from, const sl_params *p, con
 Test(restart, other_grid_or_physics_is_refused_naming_key_and_values)
 {
   char *tmp = make_tmpdir();
-  static sl_params p, q;
+  sl_params p = {0}, q = {0};
   char *a = result_dir(tmp, &p);
   q = p;
   q.cells = 256;
@@ -400,7 +400,7 @@ Test(restart, other_grid_or_physics_is_refused_naming_key_and_values)
 Test(restart, from_time_matches_to_1e12_relative_nan_is_the_last)
 {
   char *tmp = make_tmpdir();
-  static sl_params p;
+  sl_params p = {0};
   char *a = result_dir(tmp, &p);
   long n = p.cells;
   double *D = malloc((size_t)n * sizeof *D), t0 = -1;
@@ -438,7 +438,7 @@ Test(restart, from_time_matches_to_1e12_relative_nan_is_the_last)
 Test(restart, incomplete_or_damaged_results_are_refused)
 {
   char *tmp = make_tmpdir();
-  static sl_params p;
+  sl_params p = {0};
   char *a = result_dir(tmp, &p);
   char *sj = join(a, "summary.json"), *pf = join(a, "profiles.csv");
   expect_refused("/nonexistent/sl_restart", NAN, &p, "/nonexistent/sl_restart/summary.json",
@@ -483,7 +483,7 @@ Test(restart, incomplete_or_damaged_results_are_refused)
 Test(restart, resumable_needs_the_same_deck_and_an_unfinished_run)
 {
   char *tmp = make_tmpdir();
-  static sl_params p, q;
+  sl_params p = {0}, q = {0};
   char *a = result_dir(tmp, &p);
   int done = -1;
   cr_expect_eq(sl_restart_resumable(a, &p, &done, NULL, 0), SL_OK, "%s", sl_error_message());
@@ -519,7 +519,10 @@ Test(restart, resumable_needs_the_same_deck_and_an_unfinished_run)
   cr_expect_str_eq(changed, "");
   edit_file(sj, "\"command\":\t\"linear\"", "\"command\":\t\"run\"");
   q = p;
-  q.t_out[4] = 2e4;
+  double later[SL_MAX_OUTPUTS];
+  memcpy(later, p.t_out, p.n_outputs * sizeof later[0]);
+  later[4] = 2e4;
+  q.t_out = later;
   rc = sl_restart_resumable(a, &q, &done, NULL, 0);
   m = sl_error_message();
   cr_expect(rc == SL_ERR_DECK && strstr(m, "[time] outputs") && strstr(m, "20000 s"), "%s", m);

@@ -47,8 +47,20 @@ void sl_deck_defaults(sl_params *p);
  * SL_ERR_DECK too.  SL_ERR_NOMEM or SL_ERR_LIB (UDUNITS-2 database not found)
  * otherwise.  *p is written only on success.  Loads the UDUNITS-2 unit system
  * for the call and frees it; reads the file only; writes nothing, not even to
- * stderr. */
+ * stderr.  p's output times and paths (deck_path a copy of path) point into
+ * storage the deck module keeps until the process ends, shared read-only by
+ * every copy of *p: nothing to free, and any number of loads may be alive at
+ * once (sl_deck_release frees one early). */
 int sl_deck_load(const char *path, sl_params *p);
+
+/* Free the storage of the output times and paths that sl_deck_load gave p
+ * (for a process that loads many decks, e.g. the fuzzer), and set p's
+ * pointers to none (t_out NULL, n_outputs 0, paths "").  Every copy of *p
+ * made before then points into freed memory: only the one who loaded,
+ * when no copy is left, calls it.  A p whose times were not loaded by
+ * sl_deck_load (sl_deck_defaults, set by hand) only gets its pointers reset.
+ * Thread-safe. */
+void sl_deck_release(sl_params *p);
 
 /* The factor of a UDUNITS-2 unit (text, e.g. "um") to the SI unit si (e.g.
  * "m"), by the deck's own rules (a pure multiple: no offset, timestamp or
@@ -132,22 +144,6 @@ void sl_deck_finalize(void);
  * most 120 bytes on continuation lines).  Returns SL_OK or
  * SL_ERR_IO (checked with ferror/fflush). */
 int sl_deck_write(FILE *f, const sl_params *p);
-
-/* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4): the
- * self-similar width of a levelling step on a rigid substrate (docs/model.md
- * §6), the length the warnings and rtol = auto measure the cells by. */
-double sl_deck_levelling_width(const sl_params *p, double t);
-
-/* The grid error the run is expected to have, in units of h2: the law
- * E = C (dx/w1)^q measured on the bench decks (deck_check.c has the
- * derivation and the constants; w1 the levelling width at the first output
- * time), its observed order q into *q (may be NULL).  NaN without outputs. */
-double sl_deck_grid_error(const sl_params *p, double *q);
-
-/* [solver] rtol = auto: 3 x sl_deck_grid_error(p), held in [1e-10, 1e-3]
- * (README: Accuracy).  deck loading applies it; whoever changes the cells of
- * a loaded deck with rtol_auto set calls it again.  NaN without outputs. */
-double sl_deck_auto_rtol(const sl_params *p);
 
 /* Print the key table (section, key, unit, default, range, help) for --help. */
 void sl_deck_print_help(FILE *f);

@@ -1,6 +1,6 @@
 /*
  * deck_internal.h - what the files of the deck module share.  Private: only
- * src/deck*.c include it; the module's API is include/input/sl_deck.h.  deck.c says
+ * src/input/deck*.c include it; the module's API is include/input/sl_deck.h.  deck.c says
  * which file does which job.
  */
 #ifndef SL_DECK_INTERNAL_H
@@ -107,8 +107,8 @@ typedef struct {
   int nsets;
 } ctx;
 
-/* the size of a K_PATH field of sl_params */
-#define DECK_PATH_CAP sizeof(((sl_params *)0)->initial_file)
+/* the bytes of a K_PATH value, its NUL included */
+#define DECK_PATH_CAP ((size_t)SL_PATH_CAP)
 
 /* The table index of [section] key: the section is part of the name, so a key
  * of one section never stands for a same-named key of another ([initial] shape,
@@ -168,7 +168,9 @@ const key_def *deck_key_of_unit(const char *si);
 /* The word number i of "a|b|c" into buf ("?" for none). */
 void deck_choice_word(const char *choices, int i, char *buf, size_t n);
 
-/* ---------------------------------------------------- deck.c: the context */
+/* ------------------------------------------------ deck_ctx.c: the context */
+/* Below every step: the step files and deck.c call these, and nothing here
+ * calls a step or deck.c. */
 
 /* Remember an error at line (DECK_NO_LINE for the whole file) unless one at an
  * earlier line is already known.  The message gets "FILE:LINE: " in front
@@ -181,6 +183,9 @@ void deck_fail(ctx *c, int line, const char *fmt, ...) __attribute__((format(pri
 const char *deck_shown(const char *s, char *buf, size_t n);
 /* A copy of s, or NULL with c->nomem set. */
 char *deck_dup_str(ctx *c, const char *s);
+/* Free what c holds (lines, entries, headers, resolved paths), not c itself
+ * nor c->units (the process-wide unit system). */
+void deck_ctx_free(ctx *c);
 
 /* ---------------------------------------------------- deck_units.c: units */
 
@@ -226,10 +231,18 @@ void deck_add_sets(ctx *c, char *note, size_t note_len);
 
 /* The rules over several keys, on the converted values in c. */
 void deck_cross_checks(ctx *c);
-/* Copy every given value of c into p (which holds the defaults). */
+/* Copy every given value of c into p (which holds the defaults); p's output
+ * times and paths then point into c (deck_store_params moves them out). */
 void deck_apply(const ctx *c, sl_params *p);
 /* Combinations of valid values in p (applied from c) that leave the model or
  * double precision; errors at the lines of c. */
 void deck_physical_checks(ctx *c, const sl_params *p);
+
+/* ---------------------------------- deck_store.c: the storage of loaded decks */
+
+/* Copy p's output times and paths into a new block of the process's deck
+ * storage and point p at the copies (sl_deck_release frees a block).
+ * Returns 0, or -1 out of memory (p unchanged). */
+int deck_store_params(sl_params *p);
 
 #endif

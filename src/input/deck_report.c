@@ -18,16 +18,6 @@
 
 /* ------------------------------------------------------ echo and help */
 
-/* The levelling width at time t (m), w = 0.53 (gamma h0^3 t/eta)^(1/4): the
- * self-similar width of a levelling step on a rigid substrate (docs/model.md §6).
- * On an elastic one the substrate slows the short waves, so the excess
- * thickness Delta is no wider than this at early times. */
-double sl_deck_levelling_width(const sl_params *p, double t)
-{
-  double h0 = sl_params_h0(p);
-  return 0.53 * pow(p->gamma * h0 * h0 * h0 * t / p->eta, 0.25);
-}
-
 /* The shortest "%.Ng" that reads back as exactly v (at most 17 digits). */
 static void fmt_num(char *buf, size_t n, double v)
 {
@@ -174,7 +164,7 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
       }
       if (p->n_outputs == 0) fprintf(f, "\n");
     } else if (d->store == ST_PATH) {
-      write_path(f, fld, indent, 12); /* "key       = " */
+      write_path(f, *(const char *const *)(const void *)fld, indent, 12); /* "key       = " */
     } else if (d->store == ST_INT) {
       fprintf(f, "%d\n", *(const int *)(const void *)fld);
     } else if (d->store == ST_LONG) {
@@ -199,7 +189,7 @@ int sl_deck_write(FILE *f, const sl_params *p)
    * character, which would end the comment), in pieces of at most 120 bytes
    * cut between characters, so that no line passes the deck's line limit
    * and the file loads again whatever bytes the path has */
-  static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
+  char shown[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_printable(shown, sizeof shown, p->deck_path);
   size_t n = strlen(shown);
   for (size_t i = 0; i < n || i == 0;) {
@@ -262,7 +252,7 @@ static double half_length(const sl_params *p)
 
 void sl_deck_print_check(FILE *f, const sl_params *p)
 {
-  static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
+  char shown[SL_TEXT_CAP(SL_PATH_CAP)];
   fprintf(f, "deck %s: effective parameters (SI units)\n",
           sl_text_printable(shown, sizeof shown, p->deck_path));
   for (size_t s = 0; s < deck_nsections; s++) {
@@ -270,7 +260,7 @@ void sl_deck_print_check(FILE *f, const sl_params *p)
     write_section(f, p, deck_sections[s].name, "  ");
   }
   double h0 = sl_params_h0(p);
-  double cap = p->gamma * h0 * h0 * h0 / p->eta;
+  double cap = sl_params_capillary_rate(p);
   double half = half_length(p);
   fprintf(f, "derived\n");
   fprintf(f, "  h0 = h1 + h2/2                  = %.6g m\n", h0);
@@ -295,7 +285,7 @@ void sl_deck_print_check(FILE *f, const sl_params *p)
 int sl_deck_warn(FILE *f, const sl_params *p)
 {
   int n = 0;
-  static char shown[SL_TEXT_CAP(sizeof p->deck_path)];
+  char shown[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_printable(shown, sizeof shown, p->deck_path);
   double half = half_length(p);
   const char *half_name = p->initial == SL_INITIAL_PROFILE ? "(xmax - xmin)/2"
@@ -315,7 +305,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   }
   if (p->n_outputs > 0) {
     double t = p->t_out[p->n_outputs - 1];
-    double w = sl_deck_levelling_width(p, t);
+    double w = sl_params_levelling_width(p, t);
     if (half < 5.0 * w) {
       fprintf(f,
               "warning: %s: the domain half-length %s = %.3g m "
@@ -341,7 +331,7 @@ int sl_deck_warn(FILE *f, const sl_params *p)
     }
   }
   if (p->n_outputs > 0) {
-    double t = p->t_out[0], w = sl_deck_levelling_width(p, t);
+    double t = p->t_out[0], w = sl_params_levelling_width(p, t);
     if (dx > 0.5 * w) {
       fprintf(f,
               "warning: %s: the cell size dx = (xmax - xmin)/cells = %.3g m is %.3g levelling "

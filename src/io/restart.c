@@ -560,8 +560,8 @@ int sl_restart_start(const sl_params *p, const char *outdir, double *Delta, doub
   if (!p || !outdir || !Delta || !t0_s) SL_ERROR(SL_ERR_INVALID, "sl_restart_start: NULL argument");
   if (p->initial != SL_INITIAL_RESTART)
     SL_ERROR(SL_ERR_INVALID, "sl_restart_start: the deck's shape is not restart");
-  char fsp[SL_TEXT_CAP(sizeof p->from_dir)], osp[SL_TEXT_CAP(PATH_CAP)],
-      dsp[SL_TEXT_CAP(sizeof p->deck_path)];
+  char fsp[SL_TEXT_CAP(SL_PATH_CAP)], osp[SL_TEXT_CAP(PATH_CAP)],
+      dsp[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_printable(fsp, sizeof fsp, p->from_dir);
   sl_text_printable(osp, sizeof osp, outdir);
   sl_text_printable(dsp, sizeof dsp, p->deck_path);
@@ -713,7 +713,7 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *c
 {
   if (!dir || !p || !done) SL_ERROR(SL_ERR_INVALID, "sl_restart_resumable: NULL argument");
   if (changed && cap) changed[0] = '\0';
-  char dsp[SL_TEXT_CAP(PATH_CAP)], deck[SL_TEXT_CAP(sizeof p->deck_path)];
+  char dsp[SL_TEXT_CAP(PATH_CAP)], deck[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_printable(dsp, sizeof dsp, dir);
   sl_text_printable(deck, sizeof deck, p->deck_path);
   char path[PATH_CAP];
