@@ -35,15 +35,16 @@ CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_XOPEN_SOURCE=700 -MMD 
            $(INCLUDES) $(KLU_CFLAGS) $(PC_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
            -lsundials_sunlinsolspfgmr -lsundials_generic -lklu $(PC_LIBS) -ludunits2 \
-           -lm -lpthread
+           -lgsl -lgslcblas -lm -lpthread
 TESTLIBS = $(call pc_libs,criterion,-lcriterion) -lsundials_sunlinsolband -lsundials_sunmatrixband
 
 # What each package is for: the solver's libraries, the test framework,
 # gnuplot for `plot` and `field`, GNU parallel for `sweep`, procps (pgrep) for
-# the sweep test.  Debian's libsundials-dev depends on MPI and PETSc, so a
+# the sweep test, GSL for `fit` (gsl_multifit_nlinear).  Debian's
+# libsundials-dev depends on MPI and PETSc, so a
 # fresh machine pulls about 250 packages (0.8 GB) for it.
 DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
-       libcjson-dev libcriterion-dev pkg-config gnuplot-nox parallel procps
+       libcjson-dev libcriterion-dev libgsl-dev pkg-config gnuplot-nox parallel procps
 
 SRC      := $(wildcard src/*.c src/*/*.c)
 LIBSRC   := $(filter-out src/commands/main.c,$(SRC))

@@ -14,6 +14,8 @@
  *   softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]
  *                                                   displacement field inside the layer
  *   softlevel plot DIR [DIR ...] [-o FILE.png]      pictures of results (sl_plot.h)
+ *   softlevel fit FIT [-o DIR] [--force] [--jobs N] [--profile] [-q]
+ *                                                   deck parameters from scans (sl_fit.h)
  *   softlevel --help | --version | CMD --help   (CMD --help: that command alone)
  *   run, linear and check take --set section.key=value (repeatable).
  *
@@ -41,6 +43,7 @@
 #include "sl_initial.h"
 #include "sl_error.h"
 #include "sl_field.h"
+#include "sl_fit_cmd.h"
 #include "sl_plot.h"
 #include "sl_output.h"
 #include "sl_params.h"
@@ -165,6 +168,25 @@ static const struct {
      "  -o FILE.png  the picture (default: the first DIR's plot.png)\n",
      "exit status: 0 done, 1 gnuplot missing or failed, or the file could not be\n"
      "             written, 2 bad command line or a DIR that is not a whole result\n"},
+    {"fit", "softlevel fit FIT [-o DIR] [--force] [--jobs N] [--profile] [--no-png] [-q]",
+     "Fit deck keys to measured profiles (docs/fit.md): the fit file FIT (INI,\n"
+     "[fit] base = DECK, data = CSV (t, x, h with units), free = section.key, ...,\n"
+     "the bounds 'section.key = LO .. HI' of each, nuisance = x_offset, h_offset,\n"
+     "t_offset, noise = 0.5 nm, start = ...) by least squares (GSL, Levenberg-\n"
+     "Marquardt), every model evaluation a forward run of the deck.  Writes\n"
+     "DIR/fit.json (best values, standard errors, correlations, chi-square,\n"
+     "verdict), DIR/fit.csv, DIR/best/ (a result of the best fit) and DIR/fit.png.\n\n"
+     "  -o DIR     output directory (default output/<fit name>_fit/)\n"
+     "  --force    write into a non-empty DIR\n"
+     "  --jobs N   forward runs of the Jacobian at once (forked; default 1)\n"
+     "  --profile  also the chi-square profile along each free key (DIR/profile.csv)\n"
+     "  --no-png   no fit.png (gnuplot not needed)\n"
+     "  -q         no progress on stderr\n",
+     "exit status: 0 the fit converged (verdict converged, at a bound or not\n"
+     "             identifiable: fit.json says which), 1 I/O or gnuplot failure,\n"
+     "             2 bad fit file, deck, data or command line (file and line named;\n"
+     "             nothing written), 3 not converged (fit.json keeps the last iterate),\n"
+     "             130 interrupted\n"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
@@ -201,7 +223,8 @@ static void help(void)
          "           write a Slurm job array (README: Parameter studies)\n"
          "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n"
          "  field    the displacement field inside the elastic layer of a result (CSV, PNG)\n"
-         "  plot     profiles, dip and bump, width and local exponent of results (PNG)\n\n"
+         "  plot     profiles, dip and bump, width and local exponent of results (PNG)\n"
+         "  fit      deck keys (eta, mu, ...) with standard errors from measured scans\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (its previous results are removed first)\n"
@@ -712,6 +735,11 @@ static int dispatch(int argc, char **argv)
     return rc;
   }
   if (!strcmp(cmd, "plot")) return cmd_plot(argc - 2, argv + 2);
+  if (!strcmp(cmd, "fit")) {
+    rc = report(sl_fit_command(argc - 2, argv + 2));
+    sl_deck_finalize();
+    return rc;
+  }
   fprintf(stderr, "softlevel: unknown command '%s'\n", cmd);
   usage(stderr);
   return EXIT_USAGE;
