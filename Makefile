@@ -248,3 +248,15 @@ uninstall:
 .PHONY: test-slurm
 test-slurm: $(BIN)/softlevel
 	bash tests/slurm/slurm.sh '$(CURDIR)/$(BIN)/softlevel'
+
+# The fit's seeds study of issue 19 (not part of `make test`, which runs 3 seeds on 256 cells;
+# about a minute here): 20 noise seeds of synthetic scans, linear (the cosine-series solution of
+# the linearised deck) and nonlinear (a run on 4x the cells), fitted on 512 cells; fails unless
+# eta and mu are within 3 standard errors in 19 of 20 seeds and the reported standard error is
+# within a factor 1.5 of the spread over the seeds.  Writes output/verify/fit.md.
+.PHONY: verify-fit
+verify-fit: $(BUILD)/test_all $(BIN)/softlevel
+	@mkdir -p output/verify && rm -f output/verify/fit.md
+	SL_FIT_SEEDS=20 SL_FIT_CELLS=512 SL_FIT_REPORT=output/verify/fit.md \
+	  ./$(BUILD)/test_all --filter 'fit/*synthetic*' --jobs=2
+	@cat output/verify/fit.md

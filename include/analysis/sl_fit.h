@@ -25,6 +25,7 @@
  *                                         #   the geometric mean of the bounds)
  *   nuisance = x_offset, h_offset, t_offset   # any of them (optional)
  *   noise    = 0.5 nm                     # optional: the data's noise (else estimated)
+ *   maxiter  = 50                         # optional: iterations allowed
  */
 #ifndef SL_FIT_H
 #define SL_FIT_H
@@ -51,7 +52,7 @@ typedef struct sl_fit_opts {
   int quiet;    /* 1: no progress on stderr */
   int jobs;     /* forward runs at once for the Jacobian (fork), >= 1 */
   int profile;  /* 1: also the chi-square profile along each free key (profile.csv) */
-  int maxiter;  /* iterations allowed (0: 50) */
+  int maxiter;  /* iterations allowed (0: the fit file's maxiter, else 50) */
 } sl_fit_opts;
 
 /* What sl_fit_solve found (also in fit.json). */
@@ -84,6 +85,9 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
  * offsets); the parameter vector q in its physical form: ln of each free
  * value, then t_offset (s), x offsets (m), h offsets (m). */
 long sl_fit_points(const sl_fit *F);
+/* The forked difference runs of sl_fit_jacobian at once (1..256; sl_fit_solve
+ * sets it from its options). */
+void sl_fit_set_jobs(sl_fit *F, int jobs);
 int sl_fit_params(const sl_fit *F);
 /* The scans: their count, and their times (s) into t (may be NULL; at most
  * SL_FIT_MAX_SCANS values). */

@@ -26,10 +26,15 @@
  *
  * Jacobian.  dm/dz_j and dm/dT by forward differences of forward runs (step
  * FD_STEP in ln v; FD_STEP x t_0 in T; stepping back from an upper bound):
- * a forward run depends smoothly on its parameters at fixed tolerances (the
- * difference of a 1e-4 step and a 1e-3 step is their truncation error, 3e-4,
- * on the Fig. 5 deck), so the truncation error ~FD_STEP/2 is what is left
- * (tests/test_fit.c checks it against central differences).  The offsets'
+ * a forward run depends smoothly on its parameters at fixed tolerances (on
+ * the Fig. 5 deck the columns of steps 1e-4 and 1e-3 differ by their
+ * truncation error, 3e-4, not by noise), so the error left is the
+ * truncation, ~FD_STEP/2: 3e-6 of the central differences in
+ * tests/test_fit.c.  A larger step would spoil GSL's geodesic acceleration,
+ * whose difference fvv subtracts J v: near the minimum its error over the
+ * acceleration's own size grows like FD_STEP/(h_fvv |v|), and steps get
+ * refused (1e-4: 7 iterations and 41 runs on a case that 1e-5 does in 2 and
+ * 11).  The offsets'
  * columns are analytic: dm/dX_k = h'(x_i + X_k) (the derivative of the same
  * cubic), dm/dH_k = 1.  With jobs > 1 the difference runs are forked, each
  * child writing its column into shared memory.  Cost per iteration: one run
@@ -85,7 +90,7 @@
 #define MAX_DATA (256L << 20) /* bytes of one data file */
 #define MAX_COLS 64
 #define MAX_POINTS 2000000L
-#define FD_STEP 1e-4    /* forward-difference step in ln v (and x t_0 in T) */
+#define FD_STEP 1e-5    /* forward-difference step in ln v (and x t_0 in T) */
 #define RCOND_MIN 1e-10 /* of the unit-column Jacobian: below, J^T J is singular */
 #define CORR_MAX 0.99
 #define XS 1e-7 /* m per unit of u: x offsets */
@@ -106,7 +111,8 @@ typedef struct {
 
 struct sl_fit {
   char path[PATH_CAP], base[PATH_CAP];
-  int base_line, data_line, free_line, nuis_line, start_line, noise_line;
+  int base_line, data_line, free_line, nuis_line, start_line, noise_line, maxiter_line;
+  int maxiter; /* [fit] maxiter (0: the default) */
   char files[SL_FIT_MAX_SCANS][PATH_CAP];
   int nfiles;
   int nfree;
@@ -137,7 +143,9 @@ struct sl_fit {
   int jobs;
   int rc;          /* the error of a failed evaluation inside GSL's callbacks */
   int quiet;
-  double run_cpu_s;
+  double run_cpu_s;   /* the mean CPU time of one forward run (the serial ones) */
+  double run_cpu_sum;
+  long run_cpu_n;
 };
 
 /* ------------------------------------------------------------ small helpers */
@@ -269,6 +277,7 @@ static int handler(void *user, const char *section, const char *name, const char
               : !strcmp(name, "nuisance") ? &F->nuis_line
               : !strcmp(name, "start")    ? &F->start_line
               : !strcmp(name, "noise")    ? &F->noise_line
+              : !strcmp(name, "maxiter")  ? &F->maxiter_line
                                           : NULL;
   if (seen) {
     if (*seen) {
@@ -305,6 +314,14 @@ static int handler(void *user, const char *section, const char *name, const char
         else
           rfail(r, "%s", sl_error_message()[0] ? sl_error_message() : "bad noise");
       }
+    } else if (!strcmp(name, "maxiter")) {
+      char *end;
+      errno = 0;
+      long m = strtol(v, &end, 10);
+      if (end == v || *end || errno || m < 1 || m > 10000)
+        rfail(r, "%s:%d: maxiter: expected a whole number of iterations in [1, 10000], got '%s'",
+              F->path, r->line, v);
+      F->maxiter = (int)m;
     } else if (!strcmp(name, "nuisance")) {
       char *f[8];
       int n = split(v, f, 7);
@@ -350,7 +367,7 @@ static int handler(void *user, const char *section, const char *name, const char
     return 1;
   }
   if (!strchr(name, '.')) {
-    rfail(r, "%s:%d: expected base, data, free, nuisance, start, noise or the bounds of a free "
+    rfail(r, "%s:%d: expected base, data, free, nuisance, start, noise, maxiter or the bounds of a free "
           "key (section.key = LO .. HI), got '%s'", F->path, r->line, name);
     return 1;
   }
@@ -760,8 +777,16 @@ static void interp(const sl_fit *F, const double *hk, double x, double *v, doubl
 
 /* One forward run at q: the model m (and its slope, may be NULL) at every
  * point. */
+static double cpu_process(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int eval_into(sl_fit *F, const double *q, double *m, double *slope)
 {
+  double c0 = cpu_process();
   SL_TRY(deck_at(F, q, F->p));
   if (F->p->cells != F->cells || F->p->xmin != F->xmin || F->p->xmax != F->xmax)
     SL_ERROR(SL_ERR_DECK, "%s: a free key changed the grid (cells or domain): not fittable",
@@ -772,6 +797,8 @@ static int eval_into(sl_fit *F, const double *q, double *m, double *slope)
   F->runs++;
   int rc = sl_driver_run(F->p, &o, NULL);
   if (rc < 0) return rc;
+  F->run_cpu_sum += cpu_process() - c0;
+  F->run_cpu_n++;
   for (long i = 0; i < F->npt; i++) {
     int k = F->sk[i];
     double X = F->i_x >= 0 ? q[F->i_x + k] : 0.0, H = F->i_h >= 0 ? q[F->i_h + k] : 0.0;
@@ -1068,6 +1095,8 @@ void sl_fit_destroy(sl_fit **Fp)
 }
 
 long sl_fit_points(const sl_fit *F) { return F->npt; }
+
+void sl_fit_set_jobs(sl_fit *F, int jobs) { F->jobs = jobs < 1 ? 1 : jobs > 256 ? 256 : jobs; }
 int sl_fit_params(const sl_fit *F) { return F->np; }
 
 int sl_fit_scans(const sl_fit *F, double *t)
@@ -1174,6 +1203,31 @@ static void progress(const problem *P, long iter)
   fprintf(stderr, "  (%ld runs)\n", F->runs);
 }
 
+/* The decrease of the residuals' sum of squares a full Gauss-Newton step
+ * from w's point would bring, f^T J (J^T J)^-1 J^T f (the square of f's
+ * projection on J's columns, by Householder QR); NaN when out of memory. */
+static double gn_decrease(gsl_multifit_nlinear_workspace *w)
+{
+  const gsl_matrix *J = gsl_multifit_nlinear_jac(w);
+  const gsl_vector *f = gsl_multifit_nlinear_residual(w);
+  size_t n = J->size1, p = J->size2;
+  gsl_matrix *A = gsl_matrix_alloc(n, p);
+  gsl_vector *tau = gsl_vector_alloc(p), *g = gsl_vector_alloc(n);
+  double s = NAN;
+  if (A && tau && g) {
+    gsl_matrix_memcpy(A, J);
+    gsl_vector_memcpy(g, f);
+    if (gsl_linalg_QR_decomp(A, tau) == GSL_SUCCESS && gsl_linalg_QR_QTvec(A, tau, g) == 0) {
+      s = 0;
+      for (size_t k = 0; k < p; k++) s += gsl_vector_get(g, k) * gsl_vector_get(g, k);
+    }
+  }
+  if (A) gsl_matrix_free(A);
+  if (tau) gsl_vector_free(tau);
+  if (g) gsl_vector_free(g);
+  return s;
+}
+
 /* Minimise from q (np values, updated to the last iterate).  *iters the
  * iterations; *conv 1 when converged; *why a phrase. */
 static int minimise(problem *P, double *q, int maxiter, long *iters, int *conv, const char **why)
@@ -1230,15 +1284,22 @@ static int minimise(problem *P, double *q, int maxiter, long *iters, int *conv, 
     progress(P, *iters);
     int info = 0;
     int t = gsl_multifit_nlinear_test(1e-6, 1e-8, 0.0, &info, w);
-    double rss = rss_of(F);
-    /* a step that lowered chi-square by less than 1e-3 (in units of the
-     * residual variance rss/dof) moved the parameters by a few hundredths
-     * of their standard errors at most */
-    int flat = prev - rss >= 0 && prev - rss <= 1e-3 * rss / (double)(F->npt - F->np);
+    double rss = rss_of(F), s2 = rss / (double)(F->npt - F->np);
+    /* converged when a full Gauss-Newton step would lower chi-square by
+     * less than 0.01 (in units of the residual variance): the parameters
+     * are then within 0.1 standard errors of the minimum */
+    double gn = gn_decrease(w) * P->sig * P->sig / s2;
+    /* or a step that lowered it by less than 1e-3 */
+    int flat = prev - rss >= 0 && prev - rss <= 1e-3 * s2;
     prev = rss;
     if (t == GSL_SUCCESS) {
       *conv = 1;
       *why = info == 1 ? "small step" : "small gradient";
+      break;
+    }
+    if (gn < 0.01) {
+      *conv = 1;
+      *why = "a Gauss-Newton step would lower chi-square by less than 0.01";
       break;
     }
     if (flat) {
@@ -1438,7 +1499,7 @@ static int write_json(const sl_fit *F, const char *dir, const double *q, const o
   cJSON_AddItemToObject(root, "run_equivalents",
                         jnum(F->run_cpu_s > 0 ? R->cpu_s / F->run_cpu_s : NAN));
   cJSON_AddItemToObject(root, "jacobian",
-                        cJSON_CreateString("forward differences of forward runs (step 1e-4 in "
+                        cJSON_CreateString("forward differences of forward runs (step 1e-5 in "
                                            "ln value); offsets analytic"));
   cJSON_AddItemToObject(root, "version", cJSON_CreateString(SL_VERSION));
   char *text = cJSON_Print(root);
@@ -1492,6 +1553,7 @@ static int write_best(sl_fit *F, const char *dir, const double *q)
   sl_driver_opts o;
   memset(&o, 0, sizeof o);
   o.outdir = od;
+  F->runs++;
   int rc = sl_driver_run(F->p, &o, NULL);
   sl_outdir_close(&od);
   return rc;
@@ -1526,7 +1588,7 @@ static int write_profile(sl_fit *F, const char *dir, const double *qbest, const 
         long it;
         int conv;
         const char *why;
-        rc = minimise(&P, q, o->maxiter > 0 ? o->maxiter : 50, &it, &conv, &why);
+        rc = minimise(&P, q, o->maxiter > 0 ? o->maxiter : F->maxiter > 0 ? F->maxiter : 50, &it, &conv, &why);
       } else {
         rc = eval_cached(F, q);
       }
@@ -1642,11 +1704,11 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
   F->runs = 0;
   sl_fit_start(F, q);
   F->cvalid = F->jvalid = 0;
-  if ((rc = eval_cached(F, q)) < 0) goto done; /* the start: also the cost of one run */
-  F->run_cpu_s = cpu_self_children() - c0;
+  F->run_cpu_sum = 0;
+  F->run_cpu_n = 0;
   problem P = {F, isnan(F->noise) ? SIG_DEFAULT : F->noise, o, -1, 0.0, qs, dq, uf};
   int conv = 0;
-  rc = minimise(&P, q, o->maxiter > 0 ? o->maxiter : 50, &R.iterations, &conv, &R.stop);
+  rc = minimise(&P, q, o->maxiter > 0 ? o->maxiter : F->maxiter > 0 ? F->maxiter : 50, &R.iterations, &conv, &R.stop);
   if (rc == SL_ERR_INTERRUPTED || rc == SL_ERR_NOMEM) goto done;
   R.converged = rc == SL_OK && conv;
   char runerr[1024] = "";
@@ -1676,6 +1738,7 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
   if ((rc = eval_cached(F, q)) < 0 && R.converged) goto done;
   rc = SL_OK;
   R.cpu_s = cpu_self_children() - c0;
+  F->run_cpu_s = F->run_cpu_n ? F->run_cpu_sum / (double)F->run_cpu_n : NAN;
   R.wall_s = wall_now() - w0;
   if ((rc = write_csv(F, dir)) < 0 || (rc = write_json(F, dir, q, &R)) < 0) goto done;
   if (!o->quiet) {

@@ -1,0 +1,493 @@
+/*
+ * test_fit.c - `softlevel fit` (sl_fit.h): parameters recovered from
+ * synthetic scans made by another method than the fit's model, the
+ * Jacobian against central differences, the verdict on a parameter the data
+ * do not determine, and the refusals of bad input (exit 2, file and line,
+ * nothing written) and of a fit that does not converge (exit 3).
+ *
+ * The scans.  Linear: the finite-domain cosine-series solution of the
+ * linearised deck (sl_linear_modal, exact in time and space) at the data
+ * points, while the fit integrates the same deck with CVODE on its grid.
+ * Nonlinear: a run of the default physics on 4x the fit's cells.  Both with
+ * seeded Gaussian noise of 0.5 nm and an x offset per scan uniform in
+ * +-50 nm, at 4 times.  `make test` runs 3 seeds on 256 cells; `make
+ * verify-fit` runs the study of issue 19 (SL_FIT_SEEDS=20, SL_FIT_CELLS=512):
+ * at least 19 of 20 seeds within 3 standard errors for eta and mu, the mean
+ * reported standard error within a factor 1.5 of the spread over the seeds
+ * (written to SL_FIT_REPORT when set).
+ */
+#include <criterion/criterion.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "sl_deck.h"
+#include "sl_driver.h"
+#include "sl_error.h"
+#include "sl_fit.h"
+#include "sl_linear.h"
+#include "sl_params.h"
+
+#define ETA 2.5e6
+#define MU 25e3
+#define NT 4
+static const double times[NT] = {300, 1000, 3000, 10000};
+
+static const char *bin(void)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  return b && b[0] ? b : "bin/softlevel";
+}
+
+static int env_int(const char *name, int def)
+{
+  const char *v = getenv(name);
+  return v && atoi(v) > 0 ? atoi(v) : def;
+}
+
+static int sh(const char *dir, const char *fmt, ...)
+{
+  char cmd[8192], line[8000];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  snprintf(cmd, sizeof cmd, "%s >'%s/out.txt' 2>&1", line, dir);
+  int st = system(cmd);
+  cr_assert(WIFEXITED(st), "'%s' did not exit", line);
+  return WEXITSTATUS(st);
+}
+
+static char *slurp(const char *path)
+{
+  FILE *f = fopen(path, "r");
+  static char buf[1 << 16];
+  size_t n = f ? fread(buf, 1, sizeof buf - 1, f) : 0;
+  buf[n] = '\0';
+  if (f) fclose(f);
+  return buf;
+}
+
+static char *out_text(const char *dir)
+{
+  char p[4200];
+  snprintf(p, sizeof p, "%s/out.txt", dir);
+  return slurp(p);
+}
+
+static char *tmpdir(void)
+{
+  char tmpl[] = "/tmp/sl_test_fit_XXXXXX";
+  char *d = mkdtemp(tmpl);
+  cr_assert(d);
+  return strdup(d);
+}
+
+static void remove_tree(char *d)
+{
+  char cmd[4300];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
+  cr_expect_eq(system(cmd), 0);
+  free(d);
+}
+
+static void put(const char *dir, const char *name, const char *fmt, ...)
+{
+  char p[8400];
+  snprintf(p, sizeof p, "%s/%s", dir, name);
+  FILE *f = fopen(p, "w");
+  cr_assert(f, "%s", p);
+  va_list ap;
+  va_start(ap, fmt);
+  vfprintf(f, fmt, ap);
+  va_end(ap);
+  cr_assert_eq(fclose(f), 0);
+}
+
+static int exists(const char *dir, const char *name)
+{
+  char p[8400];
+  struct stat st;
+  snprintf(p, sizeof p, "%s/%s", dir, name);
+  return stat(p, &st) == 0;
+}
+
+/* xorshift64* and Box-Muller: the same noise on every machine */
+static uint64_t rng_s;
+static double uniform(void)
+{
+  rng_s ^= rng_s >> 12;
+  rng_s ^= rng_s << 25;
+  rng_s ^= rng_s >> 27;
+  return (double)((rng_s * 2685821657736338717ULL) >> 11) / 9007199254740992.0;
+}
+static double gauss(void)
+{
+  double u = uniform(), v = uniform();
+  return sqrt(-2 * log(u > 0 ? u : 1e-300)) * cos(2 * M_PI * v);
+}
+
+/* The model deck: the Fig. 5 film on +-12 um; linear: the linearised model;
+ * mu_Pa the layer. */
+static void write_deck(const char *dir, const char *name, int linear, long cells, double mu_Pa)
+{
+  put(dir, name,
+      "# test deck of test_fit.c\n[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\n"
+      "eta = 2.5e6 Pa s\n[substrate]\ntype = elastic\nmu = %.17g Pa\ns0 = 2 um\n"
+      "[model]\nmobility = %s\ndrag = %s\n[grid]\nxmin = -12 um\nxmax = 12 um\ncells = %ld\n"
+      "[time]\noutputs = 300 s, 1000 s, 3000 s, 10000 s\n",
+      mu_Pa, linear ? "linear" : "nonlinear", linear ? "linear" : "nonlinear", cells);
+}
+
+/* Synthetic scans into dir/scans.csv: truth h at x in [-6, 6] um every
+ * 100 nm, shifted by an x offset per scan (uniform +-50 nm) and noisy
+ * (0.5 nm), from the deck dir/truth.deck: the linear modal solution
+ * (linear = 1) or a run on its own cells (the fine reference). */
+static void synth(const char *dir, uint64_t seed, int linear)
+{
+  char deck[4200];
+  snprintf(deck, sizeof deck, "%s/truth.deck", dir);
+  static sl_params p;
+  cr_assert_eq(sl_deck_load(deck, &p), SL_OK, "%s", sl_error_message());
+  rng_s = 0x9E3779B97F4A7C15ULL ^ (seed * 0xD1B54A32D192ED03ULL);
+  for (int i = 0; i < 8; i++) uniform();
+  enum { NP = 121 };
+  double x[NP], h[NP];
+  char path[4200];
+  snprintf(path, sizeof path, "%s/scans.csv", dir);
+  FILE *f = fopen(path, "w");
+  cr_assert(f);
+  fprintf(f, "# synthetic scans (test_fit.c, seed %llu)\nt [s],x [um],h [nm]\n",
+          (unsigned long long)seed);
+  double *hf = NULL;
+  if (!linear) {
+    p.n_outputs = NT;
+    for (int k = 0; k < NT; k++) p.t_out[k] = times[k];
+    p.rtol = sl_deck_auto_rtol(&p);
+    hf = malloc((size_t)NT * (size_t)p.cells * sizeof *hf);
+    cr_assert(hf);
+    sl_driver_opts o;
+    memset(&o, 0, sizeof o);
+    o.h_out = hf;
+    cr_assert_eq(sl_driver_run(&p, &o, NULL), SL_OK, "%s", sl_error_message());
+  }
+  sl_linear_modal *M = NULL;
+  if (linear) {
+    double xs[4] = {p.xmin, 0, 0, p.xmax}, d0[4] = {-p.h2 / 2, -p.h2 / 2, p.h2 / 2, p.h2 / 2};
+    cr_assert_eq(sl_linear_modal_create(&M, &p, 4, xs, d0), SL_OK, "%s", sl_error_message());
+  }
+  double dxf = (p.xmax - p.xmin) / (double)p.cells;
+  for (int k = 0; k < NT; k++) {
+    double off = 100e-9 * (uniform() - 0.5); /* +-50 nm */
+    for (int i = 0; i < NP; i++) {
+      if (linear) {
+        x[i] = -6e-6 + 1e-7 * i; /* the truth's point; the data's x is x - off */
+      } else { /* a fine cell centre near the same place */
+        long j = lround((-6e-6 + 1e-7 * i - p.xmin) / dxf - 0.5);
+        x[i] = p.xmin + (j + 0.5) * dxf;
+        h[i] = hf[(size_t)k * (size_t)p.cells + (size_t)j];
+      }
+    }
+    if (linear)
+      cr_assert_eq(sl_linear_modal_eval(M, times[k], NP, x, h, NULL, NULL, NULL), SL_OK, "%s",
+                   sl_error_message());
+    for (int i = 0; i < NP; i++)
+      fprintf(f, "%.17g,%.17g,%.17g\n", times[k], (x[i] - off) * 1e6,
+              (h[i] + 0.5e-9 * gauss()) * 1e9);
+  }
+  sl_linear_modal_destroy(&M);
+  free(hf);
+  cr_assert_eq(fclose(f), 0);
+}
+
+static void write_fit(const char *dir, const char *extra)
+{
+  put(dir, "scans.fit",
+      "# the fit of test_fit.c\n[fit]\nbase = model.deck\ndata = scans.csv\n"
+      "free = film.eta, substrate.mu\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n"
+      "substrate.mu = 5 kPa .. 200 kPa\nnuisance = x_offset, h_offset\nnoise = 0.5 nm\n%s",
+      extra ? extra : "");
+}
+
+static int fit_api(const char *dir, sl_fit_summary *s)
+{
+  char path[4200], out[4200];
+  snprintf(path, sizeof path, "%s/scans.fit", dir);
+  snprintf(out, sizeof out, "%s/out", dir);
+  sl_fit *F = NULL;
+  cr_assert_eq(sl_fit_load(&F, path), SL_OK, "%s", sl_error_message());
+  sl_fit_opts o = {!getenv("SL_FIT_VERBOSE"), 1, 0, 0};
+  int rc = sl_fit_solve(F, out, 1, &o, s);
+  sl_fit_destroy(&F);
+  return rc;
+}
+
+/* The seeds study (see the banner): within 3 standard errors; and, with 10
+ * seeds or more, the spread against the reported error. */
+static void study(int linear)
+{
+  int seeds = env_int("SL_FIT_SEEDS", 3);
+  long cells = env_int("SL_FIT_CELLS", 256);
+  char *d = tmpdir();
+  write_deck(d, "model.deck", linear, cells, 12345.0); /* its mu, eta: overridden */
+  write_deck(d, "truth.deck", linear, linear ? cells : 4 * cells, MU);
+  write_fit(d, NULL);
+  double truth[2] = {ETA, MU};
+  int within[2] = {0, 0};
+  double sum[2] = {0}, sum2[2] = {0}, se_sum[2] = {0}, worst_eq = 0;
+  for (int s = 1; s <= seeds; s++) {
+    synth(d, (uint64_t)s, linear);
+    sl_fit_summary r;
+    cr_assert_eq(fit_api(d, &r), SL_OK, "seed %d: %s", s, sl_error_message());
+    cr_expect_str_eq(r.verdict, "converged", "seed %d", s);
+    for (int j = 0; j < 2; j++) {
+      double z = (log(r.value[j]) - log(truth[j])) / r.log_stderr[j];
+      within[j] += fabs(z) <= 3;
+      sum[j] += log(r.value[j]);
+      sum2[j] += log(r.value[j]) * log(r.value[j]);
+      se_sum[j] += r.log_stderr[j];
+    }
+    double eq = r.cpu_s / r.run_cpu_s;
+    if (eq > worst_eq) worst_eq = eq;
+    printf("fit %s seed %2d: eta %.6g +- %.3g, mu %.6g +- %.3g, chi2 %.1f/%ld, %ld it, %ld runs, "
+           "%.1f run equivalents\n",
+           linear ? "linear" : "nonlinear", s, r.value[0], r.stderr_[0], r.value[1], r.stderr_[1],
+           r.chi2, r.dof, r.iterations, r.runs, eq);
+  }
+  char line[1024];
+  int n = snprintf(line, sizeof line, "fit %s study, %d seeds, %ld cells:", linear ? "linear" :
+                   "nonlinear", seeds, cells);
+  for (int j = 0; j < 2; j++) {
+    double mean = sum[j] / seeds, spread = seeds > 1 ? sqrt(fmax(sum2[j] / seeds - mean * mean, 0)
+                                                           * seeds / (seeds - 1)) : NAN;
+    double se = se_sum[j] / seeds;
+    n += snprintf(line + n, sizeof line - (size_t)n,
+                  " %s within 3 se in %d/%d, mean se(ln) %.4g, spread(ln) %.4g (ratio %.3f), "
+                  "bias(ln) %.3g;", j ? "mu" : "eta", within[j], seeds, se, spread, se / spread,
+                  mean - log(truth[j]));
+    if (seeds >= 10) {
+      cr_expect_geq(within[j] * 20, 19 * seeds, "%s", line);
+      cr_expect(se / spread <= 1.5 && spread / se <= 1.5, "%s", line);
+    } else {
+      cr_expect_eq(within[j], seeds, "%s", line);
+    }
+  }
+  snprintf(line + n, sizeof line - (size_t)n, " worst %.1f run equivalents\n", worst_eq);
+  printf("%s", line);
+  const char *rep = getenv("SL_FIT_REPORT");
+  if (rep && rep[0]) {
+    FILE *f = fopen(rep, "a");
+    if (f) {
+      fputs(line, f);
+      fclose(f);
+    }
+  }
+  if (!linear) cr_expect_leq(worst_eq, 60.0, "%s", line);
+  remove_tree(d);
+}
+
+Test(fit, linear_synthetic_recovered, .timeout = 240) { study(1); }
+
+Test(fit, nonlinear_synthetic_recovered, .timeout = 240) { study(0); }
+
+/* The fit's Jacobian (forward differences, step 1e-5 in ln v) against
+ * central differences (step 1e-3: error ~1e-6), column by column; and the
+ * forked columns (jobs 2) equal the serial ones. */
+Test(fit, jacobian_central, .timeout = 120)
+{
+  char *d = tmpdir();
+  write_deck(d, "model.deck", 1, 256, 12345.0);
+  write_deck(d, "truth.deck", 1, 256, MU);
+  write_fit(d, NULL);
+  synth(d, 7, 1);
+  char path[4200];
+  snprintf(path, sizeof path, "%s/scans.fit", d);
+  sl_fit *F = NULL;
+  cr_assert_eq(sl_fit_load(&F, path), SL_OK, "%s", sl_error_message());
+  long n = sl_fit_points(F);
+  int np = sl_fit_params(F);
+  cr_assert_eq(np, 2 + 2 * NT);
+  double *q = calloc((size_t)np, sizeof *q), *Jf = malloc((size_t)(n * np) * sizeof *Jf),
+         *Jc = malloc((size_t)(n * np) * sizeof *Jc), *Jp = malloc((size_t)(n * np) * sizeof *Jp);
+  cr_assert(q && Jf && Jc && Jp);
+  q[0] = log(2.1e6); /* not the truth: the x offsets move the profile */
+  q[1] = log(31e3);
+  for (int k = 0; k < NT; k++) q[2 + k] = 17e-9 * (k - 1.4);
+  cr_assert_eq(sl_fit_jacobian(F, q, 0, 0, Jf), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_fit_jacobian(F, q, 1, 1e-3, Jc), SL_OK, "%s", sl_error_message());
+  sl_fit_set_jobs(F, 2);
+  cr_assert_eq(sl_fit_jacobian(F, q, 0, 0, Jp), SL_OK, "%s", sl_error_message());
+  for (int j = 0; j < np; j++) {
+    double dd = 0, cc = 0;
+    for (long i = 0; i < n; i++) {
+      dd += pow(Jf[i * np + j] - Jc[i * np + j], 2);
+      cc += pow(Jc[i * np + j], 2);
+      cr_assert_eq(Jf[i * np + j], Jp[i * np + j], "forked column %d row %ld", j, i);
+    }
+    cr_assert(cc > 0, "column %d is zero", j);
+    cr_expect_leq(sqrt(dd / cc), 1e-4, "column %d: forward vs central %.3g relative", j,
+                  sqrt(dd / cc));
+    if (j < 2) printf("fit jacobian column %d: forward vs central %.3g relative\n", j,
+                      sqrt(dd / cc));
+  }
+  /* the offsets' analytic columns against central differences of the model */
+  double *m1 = malloc((size_t)n * sizeof *m1), *m2 = malloc((size_t)n * sizeof *m2);
+  cr_assert(m1 && m2);
+  int jx = 2 + 1;
+  double hstep = 1e-9;
+  q[jx] += hstep;
+  cr_assert_eq(sl_fit_model(F, q, m1), SL_OK);
+  q[jx] -= 2 * hstep;
+  cr_assert_eq(sl_fit_model(F, q, m2), SL_OK);
+  q[jx] += hstep;
+  double dd = 0, cc = 0;
+  for (long i = 0; i < n; i++) {
+    double c = (m1[i] - m2[i]) / (2 * hstep);
+    dd += pow(Jf[i * np + jx] - c, 2);
+    cc += c * c;
+  }
+  cr_expect(cc > 0 && sqrt(dd / cc) <= 1e-4, "x offset column: %.3g relative", sqrt(dd / cc));
+  free(m1);
+  free(m2);
+  free(q);
+  free(Jf);
+  free(Jc);
+  free(Jp);
+  sl_fit_destroy(&F);
+  remove_tree(d);
+}
+
+/* A layer too stiff to matter (mu ~ 10 GPa): mu free is not identifiable,
+ * exit 0, eta still fitted; through the command line, with a directory
+ * name that gnuplot must not read (it never sees it: it runs inside DIR). */
+Test(fit, stiff_layer_not_identifiable, .timeout = 120)
+{
+  char *d = tmpdir();
+  write_deck(d, "model.deck", 1, 256, 12345.0);
+  write_deck(d, "truth.deck", 1, 256, 1e10);
+  put(d, "scans.fit",
+      "[fit]\nbase = model.deck\ndata = scans.csv\nfree = film.eta, substrate.mu\n"
+      "film.eta = 1e6 Pa s .. 1e7 Pa s\nsubstrate.mu = 1 GPa .. 100 GPa\n"
+      "nuisance = x_offset, h_offset\n");
+  synth(d, 3, 1);
+  const char *dir = "o'; system('touch PWNED') #\"";
+  char exe[4200], cwd[4096];
+  cr_assert(getcwd(cwd, sizeof cwd));
+  snprintf(exe, sizeof exe, "%s%s%s", bin()[0] == '/' ? "" : cwd, bin()[0] == '/' ? "" : "/", bin());
+  cr_assert_eq(sh(d, "cd '%s' && %s fit scans.fit -o \"o'; system('touch PWNED') #\\\"\" -q", d,
+                  exe),
+               0, "%s", out_text(d));
+  char p[4200];
+  snprintf(p, sizeof p, "%s/%s/fit.json", d, dir);
+  const char *js = slurp(p);
+  cr_assert(strstr(js, "\"verdict\":\t\"not identifiable\""), "%s", js);
+  cr_expect(strstr(js, "substrate.mu"), "%s", js);
+  char sub[4200];
+  snprintf(sub, sizeof sub, "%s/fit.png", dir);
+  cr_expect(exists(d, sub), "no fit.png");
+  snprintf(sub, sizeof sub, "%s/best/profiles.csv", dir);
+  cr_expect(exists(d, sub), "no best/");
+  snprintf(sub, sizeof sub, "%s/PWNED", dir);
+  cr_expect(!exists(d, "PWNED") && !exists(d, sub), "gnuplot ran a name as a command");
+  /* eta: the first parameter's value and stderr, within 3 of the truth */
+  const char *v = strstr(js, "\"value\":"), *e = strstr(js, "\"stderr\":");
+  cr_assert(v && e);
+  double val = strtod(v + 8, NULL), se = strtod(e + 9, NULL);
+  cr_expect(fabs(val - ETA) <= 3 * se && se < 0.1 * ETA, "eta %g +- %g", val, se);
+  remove_tree(d);
+}
+
+/* Bad input: exit 2, the file and line named, nothing written. */
+static void refused(const char *fit, const char *scans, const char *expect)
+{
+  char *d = tmpdir();
+  write_deck(d, "model.deck", 1, 128, 25e3);
+  put(d, "rigid.deck", "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                       "[substrate]\ntype = rigid\n[grid]\nxmin = -12 um\nxmax = 12 um\n"
+                       "cells = 128\n[time]\noutputs = 300 s\n");
+  put(d, "bad.fit", "%s", fit);
+  put(d, "scans.csv", "%s", scans);
+  int rc = sh(d, "%s fit %s/bad.fit -o %s/never -q", bin(), d, d);
+  const char *out = out_text(d);
+  cr_expect_eq(rc, 2, "exit %d: %s", rc, out);
+  cr_expect(strstr(out, expect), "expected '%s' in: %s", expect, out);
+  cr_expect(!exists(d, "never"), "something was written");
+  remove_tree(d);
+}
+
+#define FIT_HEAD "[fit]\nbase = model.deck\ndata = scans.csv\n"
+#define FIT_FREE "free = film.eta, substrate.mu\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n" \
+                 "substrate.mu = 5 kPa .. 200 kPa\n"
+#define SCANS_HEAD "t [s],x [um],h [nm]\n"
+#define SCAN_OK(t) #t ",-1,120\n" #t ",-0.5,125\n" #t ",0,180\n" #t ",0.5,235\n" #t ",1,240\n"
+
+Test(fit, bad_outside_domain) {
+  refused(FIT_HEAD FIT_FREE, SCANS_HEAD SCAN_OK(300) "1000,-1,120\n1000,15,240\n1000,0,180\n",
+          "scans.csv:8: expected x inside");
+}
+Test(fit, bad_one_scan_two_rates) {
+  refused(FIT_HEAD FIT_FREE, SCANS_HEAD SCAN_OK(300), "bad.fit:4: free: one scan only");
+}
+Test(fit, bad_key_not_numeric) {
+  refused(FIT_HEAD "free = model.drag\nmodel.drag = 1 .. 2\n", SCANS_HEAD SCAN_OK(300),
+          "bad.fit:4: free key model.drag: expected a numeric deck key");
+}
+Test(fit, bad_key_unknown) {
+  refused(FIT_HEAD "free = film.viscosity\nfilm.viscosity = 1 Pa s .. 2 Pa s\n",
+          SCANS_HEAD SCAN_OK(300), "unknown key 'film.viscosity'");
+}
+Test(fit, bad_key_not_in_deck) {
+  refused("[fit]\nbase = rigid.deck\ndata = scans.csv\nfree = substrate.mu\n"
+          "substrate.mu = 5 kPa .. 200 kPa\n",
+          SCANS_HEAD SCAN_OK(300), "bad.fit:4: the base deck (line 2) at the start values");
+}
+Test(fit, bad_bounds_no_unit) {
+  refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 .. 1e7\n", SCANS_HEAD SCAN_OK(300),
+          "bad.fit:5: film.eta lower bound");
+}
+Test(fit, bad_bounds_reversed) {
+  refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e7 Pa s .. 1e6 Pa s\n", SCANS_HEAD SCAN_OK(300),
+          "bad.fit:5: film.eta: expected bounds LO .. HI with LO < HI");
+}
+Test(fit, bad_times_not_increasing) {
+  refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n",
+          SCANS_HEAD SCAN_OK(1000) SCAN_OK(300), "scans.csv:7: expected the scans' times increasing");
+}
+Test(fit, bad_nan_row) {
+  refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n",
+          SCANS_HEAD SCAN_OK(300) "1000,0,nan\n", "scans.csv:7: column 'h': expected a finite");
+}
+Test(fit, bad_too_few_points) {
+  refused(FIT_HEAD FIT_FREE "nuisance = x_offset, h_offset\n",
+          SCANS_HEAD SCAN_OK(300) "1000,0,180\n1000,1,240\n", "scans.csv:7: the scan at t = 1000 s "
+          "has 2 points");
+}
+Test(fit, bad_data_unit) {
+  refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n",
+          "t [s],x [um],h [kg]\n" SCAN_OK(300), "scans.csv:1: column 'h [kg]': expected a length");
+}
+
+/* Not converged: exit 3, fit.json says so with the last iterate. */
+Test(fit, not_converged_exit_3, .timeout = 120)
+{
+  char *d = tmpdir();
+  write_deck(d, "model.deck", 1, 256, 12345.0);
+  write_deck(d, "truth.deck", 1, 256, MU);
+  write_fit(d, "maxiter = 1\n");
+  synth(d, 5, 1);
+  int rc = sh(d, "%s fit %s/scans.fit -o %s/out -q --no-png", bin(), d, d);
+  cr_expect_eq(rc, 3, "exit %d: %s", rc, out_text(d));
+  char p[4200];
+  snprintf(p, sizeof p, "%s/out/fit.json", d);
+  const char *js = slurp(p);
+  cr_expect(strstr(js, "\"verdict\":\t\"not converged\""), "%s", js);
+  cr_expect(strstr(js, "\"iterations\":\t1"), "%s", js);
+  remove_tree(d);
+}
