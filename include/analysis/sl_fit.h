@@ -63,8 +63,9 @@ typedef struct sl_fit_summary {
   double stderr_[SL_FIT_MAX_FREE];/* standard errors, SI (value x the error of ln value) */
   double log_stderr[SL_FIT_MAX_FREE]; /* standard errors of ln value */
   double chi2, rms_m;
-  long dof, iterations, runs;
-  double cpu_s, run_cpu_s; /* whole fit; one forward run at the start values */
+  long dof, iterations, runs; /* runs: forward runs of the fit (without best/, profile) */
+  double cpu_s, run_cpu_s; /* the fit (without best/ and the profile); the mean of one
+                            * forward run (run equivalents: cpu_s / run_cpu_s) */
 } sl_fit_summary;
 
 /* Fit F, then write into the directory dir (created if missing; must be empty

@@ -1,0 +1,117 @@
+/*
+ * fit_internal.h - what the three files of the fit share (src/analysis/fit.c
+ * says what is computed; fit_input.c reads the fit file and the data,
+ * fit_output.c writes fit.json, fit.csv, best/ and profile.csv and judges).
+ * Private to src/analysis/.
+ */
+#ifndef FIT_INTERNAL_H
+#define FIT_INTERNAL_H
+
+#include <gsl/gsl_vector.h>
+
+#include "sl_fit.h"
+#include "sl_params.h"
+
+#define PATH_CAP 4096
+#define FD_STEP 1e-5    /* forward-difference step in ln v (and x t_0 in T) */
+#define RCOND_MIN 1e-10 /* of the unit-column Jacobian: below, J^T J is singular */
+#define CORR_MAX 0.99
+#define XS 1e-7 /* m per unit of u: x offsets */
+#define HS 1e-9 /* m per unit of u: h offsets */
+
+typedef struct {
+  char section[32], key[64], unit[32]; /* unit: the key's SI unit ("" dimensionless) */
+  double lo, hi, start;                /* SI */
+  int line, bounds_line, has_start;
+} free_key;
+
+typedef struct {
+  double t;    /* s, the data's time */
+  long first, n; /* its points: first .. first + n - 1 */
+  int file;    /* index into files */
+} scan;
+
+struct sl_fit {
+  char path[PATH_CAP], base[PATH_CAP];
+  int base_line, data_line, free_line, nuis_line, start_line, noise_line, maxiter_line;
+  int maxiter; /* [fit] maxiter (0: the default) */
+  char files[SL_FIT_MAX_SCANS][PATH_CAP];
+  int nfiles;
+  int nfree;
+  free_key fk[SL_FIT_MAX_FREE];
+  int xoff, hoff, toff;
+  double noise; /* m; NaN: estimated */
+  int nscan;
+  scan sc[SL_FIT_MAX_SCANS];
+  long npt;
+  double *x, *h; /* m */
+  long *line;    /* file line of each point */
+  int *sk;       /* its scan */
+  /* the parameter layout */
+  int np, i_t, i_x, i_h; /* np parameters; first index of T, X_k, H_k (-1: none) */
+  /* deck state */
+  sl_params *p;    /* work deck (the last evaluation's) */
+  long cells;
+  double xmin, xmax, dx;
+  double *hout;    /* nscan x cells */
+  /* the cache of the last evaluation */
+  double *cq, *cm, *cs; /* q, model, slope dm/dx */
+  int cvalid;
+  double *jq;      /* n x np: dm/dq at jq_q */
+  double *jq_q;
+  int jvalid;
+  double *tmp;
+  long runs;
+  int jobs;
+  int rc;          /* the error of a failed evaluation inside GSL's callbacks */
+  int quiet;
+  double run_cpu_s;   /* the mean CPU time of one forward run (the serial ones) */
+  double run_cpu_sum;
+  long run_cpu_n;
+};
+
+#define SIG_DEFAULT 1e-9 /* m: the residuals' unit when no noise is given */
+
+typedef struct {
+  sl_fit *F;
+  double sig;            /* m: the residuals' unit */
+  const sl_fit_opts *o;
+  int fixed;             /* profile: the index of a free key held at fixed_q (-1: none) */
+  double fixed_q;
+  double *q, *dqdu, *ufull; /* np each */
+} problem;
+
+typedef struct {
+  double *cov, *corr; /* np x np */
+  double rcond;
+  int singular, zero_col;
+} errors;
+
+typedef struct {
+  const char *verdict, *reason, *stop;
+  int converged;
+  long iterations;
+  double rss, s2, chi2, noise, cpu_s, wall_s; /* cpu_s, wall_s: everything, best/ included */
+  long fit_runs;    /* the runs of the fit itself (minimisation and its last Jacobian) */
+  double fit_cpu_s; /* and their CPU time */
+  long dof;
+  errors E;
+  char reason_buf[1024];
+} outcome;
+
+/* fit.c */
+void fit_make_sets(const sl_fit *F, const double *q, char (*buf)[128], const char **sets);
+int fit_deck_at(const sl_fit *F, const double *q, sl_params *p);
+int fit_eval_cached(sl_fit *F, const double *q);
+double fit_rss(const sl_fit *F);
+int fit_minimise(problem *P, double *q, int maxiter, long *iters, int *conv, const char **why);
+
+/* fit_output.c */
+int fit_write_json(const sl_fit *F, const char *dir, const double *q, const outcome *R);
+int fit_write_csv(const sl_fit *F, const char *dir);
+int fit_write_best(sl_fit *F, const char *dir, const double *q);
+int fit_write_profile(sl_fit *F, const char *dir, const double *qbest, const outcome *R,
+                      const sl_fit_opts *o);
+void fit_judge(const sl_fit *F, const double *q, outcome *R);
+
+#endif
