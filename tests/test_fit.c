@@ -297,15 +297,19 @@ Test(fit, linear_synthetic_recovered, .timeout = 240) { study(1); }
 
 Test(fit, nonlinear_synthetic_recovered, .timeout = 240) { study(0); }
 
-/* The fit's Jacobian (forward differences, step 1e-5 in ln v) against
- * central differences (step 1e-3: error ~1e-6), column by column; and the
- * forked columns (jobs 2) equal the serial ones. */
+/* The fit's Jacobian (forward differences, step 1e-5 in ln v, 1e-5 t_0 in
+ * the time offset) against central differences (step 1e-3: error ~1e-6),
+ * column by column; the forked columns (jobs 2) equal the serial ones; an x
+ * offset's analytic column against central differences of the model. */
 Test(fit, jacobian_central, .timeout = 120)
 {
   char *d = tmpdir();
   write_deck(d, "model.deck", 1, 256, 12345.0);
   write_deck(d, "truth.deck", 1, 256, MU);
-  write_fit(d, NULL);
+  put(d, "scans.fit",
+      "[fit]\nbase = model.deck\ndata = scans.csv\nfree = film.eta, substrate.mu\n"
+      "film.eta = 1e6 Pa s .. 1e7 Pa s\nsubstrate.mu = 5 kPa .. 200 kPa\n"
+      "nuisance = x_offset, h_offset, t_offset\n");
   synth(d, 7, 1);
   char path[4200];
   snprintf(path, sizeof path, "%s/scans.fit", d);
@@ -313,13 +317,14 @@ Test(fit, jacobian_central, .timeout = 120)
   cr_assert_eq(sl_fit_load(&F, path), SL_OK, "%s", sl_error_message());
   long n = sl_fit_points(F);
   int np = sl_fit_params(F);
-  cr_assert_eq(np, 2 + 2 * NT);
+  cr_assert_eq(np, 3 + 2 * NT); /* eta, mu, T, the x offsets, the h offsets */
   double *q = calloc((size_t)np, sizeof *q), *Jf = malloc((size_t)(n * np) * sizeof *Jf),
          *Jc = malloc((size_t)(n * np) * sizeof *Jc), *Jp = malloc((size_t)(n * np) * sizeof *Jp);
   cr_assert(q && Jf && Jc && Jp);
   q[0] = log(2.1e6); /* not the truth: the x offsets move the profile */
   q[1] = log(31e3);
-  for (int k = 0; k < NT; k++) q[2 + k] = 17e-9 * (k - 1.4);
+  q[2] = 7.3; /* s */
+  for (int k = 0; k < NT; k++) q[3 + k] = 17e-9 * (k - 1.4);
   cr_assert_eq(sl_fit_jacobian(F, q, 0, 0, Jf), SL_OK, "%s", sl_error_message());
   cr_assert_eq(sl_fit_jacobian(F, q, 1, 1e-3, Jc), SL_OK, "%s", sl_error_message());
   sl_fit_set_jobs(F, 2);
@@ -334,13 +339,13 @@ Test(fit, jacobian_central, .timeout = 120)
     cr_assert(cc > 0, "column %d is zero", j);
     cr_expect_leq(sqrt(dd / cc), 1e-4, "column %d: forward vs central %.3g relative", j,
                   sqrt(dd / cc));
-    if (j < 2) printf("fit jacobian column %d: forward vs central %.3g relative\n", j,
+    if (j < 3) printf("fit jacobian column %d: forward vs central %.3g relative\n", j,
                       sqrt(dd / cc));
   }
   /* the offsets' analytic columns against central differences of the model */
   double *m1 = malloc((size_t)n * sizeof *m1), *m2 = malloc((size_t)n * sizeof *m2);
   cr_assert(m1 && m2);
-  int jx = 2 + 1;
+  int jx = 3 + 1;
   double hstep = 1e-9;
   q[jx] += hstep;
   cr_assert_eq(sl_fit_model(F, q, m1), SL_OK);
@@ -489,5 +494,81 @@ Test(fit, not_converged_exit_3, .timeout = 120)
   const char *js = slurp(p);
   cr_expect(strstr(js, "\"verdict\":\t\"not converged\""), "%s", js);
   cr_expect(strstr(js, "\"iterations\":\t1"), "%s", js);
+  remove_tree(d);
+}
+
+/* Bounds that exclude the truth (eta = 2.5e6 Pa s below 3e6 Pa s): the fit
+ * ends at the bound and says so (exit 0). */
+Test(fit, at_a_bound, .timeout = 120)
+{
+  char *d = tmpdir();
+  write_deck(d, "model.deck", 1, 256, 12345.0);
+  write_deck(d, "truth.deck", 1, 256, MU);
+  put(d, "scans.fit",
+      "[fit]\nbase = model.deck\ndata = scans.csv\nfree = film.eta, substrate.mu\n"
+      "film.eta = 3e6 Pa s .. 1e7 Pa s\nsubstrate.mu = 5 kPa .. 200 kPa\n"
+      "nuisance = x_offset, h_offset\nnoise = 0.5 nm\n");
+  synth(d, 11, 1);
+  sl_fit_summary r;
+  cr_assert_eq(fit_api(d, &r), SL_OK, "%s", sl_error_message());
+  cr_expect_str_eq(r.verdict, "at a bound");
+  cr_expect(fabs(r.value[0] / 3e6 - 1) < 1e-3, "eta %g", r.value[0]);
+  remove_tree(d);
+}
+
+/* The same scans as one file per time ("scan_k.csv @ T s", columns x and h
+ * only) make the same points and the same model. */
+Test(fit, per_file_data, .timeout = 120)
+{
+  char *d = tmpdir();
+  write_deck(d, "model.deck", 1, 256, 12345.0);
+  write_deck(d, "truth.deck", 1, 256, MU);
+  write_fit(d, NULL);
+  synth(d, 13, 1);
+  char path[4200], line[512];
+  snprintf(path, sizeof path, "%s/scans.csv", d);
+  FILE *in = fopen(path, "r"), *out[NT] = {NULL};
+  cr_assert(in);
+  for (int k = 0; k < NT; k++) {
+    snprintf(path, sizeof path, "%s/scan_%d.csv", d, k);
+    out[k] = fopen(path, "w");
+    cr_assert(out[k]);
+    fprintf(out[k], "# scan %d\nh [nm], x [um]\n", k);
+  }
+  while (fgets(line, sizeof line, in)) {
+    double t, x, h;
+    if (sscanf(line, "%lf,%lf,%lf", &t, &x, &h) != 3) continue;
+    for (int k = 0; k < NT; k++)
+      if (t == times[k]) fprintf(out[k], "%.17g,%.17g\n", h, x);
+  }
+  fclose(in);
+  for (int k = 0; k < NT; k++) cr_assert_eq(fclose(out[k]), 0);
+  put(d, "files.fit",
+      "[fit]\nbase = model.deck\ndata = scan_0.csv @ 300 s, scan_1.csv @ 1000 s, "
+      "scan_2.csv @ 50 min, scan_3.csv @ 10000 s\nfree = film.eta, substrate.mu\n"
+      "film.eta = 1e6 Pa s .. 1e7 Pa s\nsubstrate.mu = 5 kPa .. 200 kPa\n"
+      "nuisance = x_offset, h_offset\nnoise = 0.5 nm\n");
+  sl_fit *A = NULL, *B = NULL;
+  snprintf(path, sizeof path, "%s/scans.fit", d);
+  cr_assert_eq(sl_fit_load(&A, path), SL_OK, "%s", sl_error_message());
+  snprintf(path, sizeof path, "%s/files.fit", d);
+  cr_assert_eq(sl_fit_load(&B, path), SL_OK, "%s", sl_error_message());
+  long n = sl_fit_points(A);
+  cr_assert_eq(sl_fit_points(B), n);
+  cr_assert_eq(sl_fit_params(B), sl_fit_params(A));
+  double ta[NT], tb[NT];
+  cr_assert_eq(sl_fit_scans(A, ta), NT);
+  cr_assert_eq(sl_fit_scans(B, tb), NT);
+  for (int k = 0; k < NT; k++) cr_expect_eq(ta[k], tb[k]);
+  double q[2 + 2 * NT] = {log(2.2e6), log(21e3), 0};
+  double *ma = malloc((size_t)n * sizeof *ma), *mb = malloc((size_t)n * sizeof *mb);
+  cr_assert(ma && mb);
+  cr_assert_eq(sl_fit_model(A, q, ma), SL_OK);
+  cr_assert_eq(sl_fit_model(B, q, mb), SL_OK);
+  for (long i = 0; i < n; i++) cr_expect_eq(ma[i], mb[i], "point %ld", i);
+  free(ma);
+  free(mb);
+  sl_fit_destroy(&A);
+  sl_fit_destroy(&B);
   remove_tree(d);
 }
