@@ -224,7 +224,7 @@ static void help(void)
          "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n"
          "  field    the displacement field inside the elastic layer of a result (CSV, PNG)\n"
          "  plot     profiles, dip and bump, width and local exponent of results (PNG)\n"
-         "  fit      deck keys (eta, mu, ...) with standard errors from measured scans\n\n"
+         "  fit      deck values (eta, mu, ...) with standard errors from measured scans\n\n"
          "options:\n"
          "  -o DIR   output directory\n"
          "  --force  write into a non-empty DIR (its previous results are removed first)\n"
