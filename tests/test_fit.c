@@ -247,6 +247,7 @@ static void study(int linear)
     sl_fit_summary r;
     cr_assert_eq(fit_api(d, &r), SL_OK, "seed %d: %s", s, sl_error_message());
     cr_expect_str_eq(r.verdict, "converged", "seed %d", s);
+    cr_expect_eq(r.explains_data, 1, "seed %d: chi2 %g for %ld dof", s, r.chi2, r.dof);
     for (int j = 0; j < 2; j++) {
       double z = (log(r.value[j]) - log(truth[j])) / r.log_stderr[j];
       within[j] += fabs(z) <= 3;
@@ -512,6 +513,7 @@ Test(fit, at_a_bound, .timeout = 120)
   sl_fit_summary r;
   cr_assert_eq(fit_api(d, &r), SL_OK, "%s", sl_error_message());
   cr_expect_str_eq(r.verdict, "at a bound");
+
   cr_expect(fabs(r.value[0] / 3e6 - 1) < 1e-3, "eta %g", r.value[0]);
   remove_tree(d);
 }
@@ -570,5 +572,28 @@ Test(fit, per_file_data, .timeout = 120)
   free(mb);
   sl_fit_destroy(&A);
   sl_fit_destroy(&B);
+  remove_tree(d);
+}
+
+/* A model that cannot explain the data (a rigid substrate's model for a soft
+ * layer's scans, eta free): it converges, but chi-square says the model does
+ * not explain the data to their noise. */
+Test(fit, misfit_reported, .timeout = 120)
+{
+  char *d = tmpdir();
+  put(d, "model.deck", "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                       "[substrate]\ntype = rigid\n[model]\nmobility = linear\n"
+                       "[grid]\nxmin = -12 um\nxmax = 12 um\ncells = 256\n"
+                       "[time]\noutputs = 300 s\n");
+  write_deck(d, "truth.deck", 1, 256, MU);
+  put(d, "scans.fit",
+      "[fit]\nbase = model.deck\ndata = scans.csv\nfree = film.eta\n"
+      "film.eta = 1e5 Pa s .. 1e8 Pa s\nnuisance = x_offset, h_offset\nnoise = 0.5 nm\n");
+  synth(d, 17, 1);
+  sl_fit_summary r;
+  cr_assert_eq(fit_api(d, &r), SL_OK, "%s", sl_error_message());
+  cr_expect_str_eq(r.verdict, "converged");
+  cr_expect_eq(r.explains_data, 0, "chi2 %g for %ld dof", r.chi2, r.dof);
+  cr_expect_gt(r.chi2, 10.0 * (double)r.dof);
   remove_tree(d);
 }

@@ -58,6 +58,8 @@ typedef struct sl_fit_opts {
 /* What sl_fit_solve found (also in fit.json). */
 typedef struct sl_fit_summary {
   const char *verdict;   /* "converged", "at a bound", "not identifiable", "not converged" */
+  int explains_data;     /* chi-square consistent with the given noise: 1; not: 0; no noise
+                            given: -1 (docs/fit.md) */
   int nfree;
   double value[SL_FIT_MAX_FREE];  /* best values, SI */
   double stderr_[SL_FIT_MAX_FREE];/* standard errors, SI (value x the error of ln value) */

@@ -51,7 +51,9 @@
  * reciprocal condition number of the unit-column J below RCOND_MIN), a
  * correlation above 0.99 in magnitude, or a free key whose se(z) exceeds half
  * of ln(hi/lo) (the data cannot place it inside its bounds).  "at a bound": a
- * free key within 1e-3 (relative in z) of a bound.  Else "converged".
+ * free key within 1e-3 (relative in z) of a bound.  Else "converged".  Beside
+ * it (fit_output.c): with the noise given, whether chi-square is within
+ * dof + 5 sqrt(2 dof), i.e. whether the model explains the data at all.
  * Units: SI throughout.
  */
 #define _DEFAULT_SOURCE /* MAP_ANONYMOUS (shared memory of the forked Jacobian runs) */
@@ -682,6 +684,7 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
   if (s) {
     memset(s, 0, sizeof *s);
     s->verdict = R.verdict;
+    s->explains_data = R.explains;
     s->nfree = F->nfree;
     for (int j = 0; j < F->nfree; j++) {
       s->value[j] = exp(q[j]);

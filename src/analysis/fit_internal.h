@@ -96,7 +96,8 @@ typedef struct {
   double fit_cpu_s; /* and their CPU time */
   long dof;
   errors E;
-  char reason_buf[1024];
+  char reason_buf[1024], reason_full[1600];
+  int explains; /* chi-square within dof + 5 sqrt(2 dof): 1; above: 0; no noise given: -1 */
 } outcome;
 
 /* fit.c */

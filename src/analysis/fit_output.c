@@ -101,6 +101,8 @@ int fit_write_json(const sl_fit *F, const char *dir, const double *q, const outc
   cJSON_AddItemToObject(root, "chi2", jnum(R->chi2));
   cJSON_AddItemToObject(root, "dof", cJSON_CreateNumber((double)R->dof));
   cJSON_AddItemToObject(root, "reduced_chi2", jnum(R->chi2 / (double)R->dof));
+  cJSON_AddItemToObject(root, "model_explains_data",
+                        R->explains < 0 ? cJSON_CreateNull() : cJSON_CreateBool(R->explains));
   cJSON_AddItemToObject(root, "noise_m", jnum(R->noise));
   cJSON_AddItemToObject(root, "noise", cJSON_CreateString(isnan(F->noise) ? "estimated" : "given"));
   cJSON_AddItemToObject(root, "residual_variance_m2", jnum(R->s2));
@@ -243,7 +245,7 @@ int fit_write_profile(sl_fit *F, const char *dir, const double *qbest, const out
 }
 
 /* The verdict of a finished minimisation (see the banner). */
-void fit_judge(const sl_fit *F, const double *q, outcome *R)
+static void judge_core(const sl_fit *F, const double *q, outcome *R)
 {
   int np = F->np;
   char *b = R->reason_buf;
@@ -307,3 +309,26 @@ void fit_judge(const sl_fit *F, const double *q, outcome *R)
   R->reason = "converged; every free parameter determined by the data";
 }
 
+
+void fit_judge(const sl_fit *F, const double *q, outcome *R)
+{
+  judge_core(F, q, R);
+  /* whether the model explains the data at all: chi-square against its
+   * distribution for dof degrees of freedom (mean dof, deviation
+   * sqrt(2 dof)), when the noise is known */
+  double dof = (double)R->dof, lim = dof + 5 * sqrt(2 * dof);
+  R->explains = isnan(F->noise) ? -1 : R->chi2 <= lim;
+  char tail[512];
+  if (R->explains < 0)
+    snprintf(tail, sizeof tail, "the noise was estimated from the residuals (%.3g nm), so "
+             "chi-square cannot say whether the model explains the data", 1e9 * R->noise);
+  else if (R->explains)
+    snprintf(tail, sizeof tail, "chi-square %.6g for %ld degrees of freedom: the model explains "
+             "the data to their noise", R->chi2, R->dof);
+  else
+    snprintf(tail, sizeof tail, "chi-square %.6g for %ld degrees of freedom (reduced %.3g, "
+             "above %.6g): the model does NOT explain the data to the given noise of %.3g nm",
+             R->chi2, R->dof, R->chi2 / dof, lim, 1e9 * F->noise);
+  snprintf(R->reason_full, sizeof R->reason_full, "%s; %s", R->reason, tail);
+  R->reason = R->reason_full;
+}
