@@ -354,12 +354,10 @@ static int free_keys(sl_fit *F, reader *r)
 
 static int push_point(sl_fit *F, double x, double h, long line, int k)
 {
-  static long cap;
-  if (F->npt == 0) cap = 0;
   if (F->npt == MAX_POINTS)
     SL_ERROR(SL_ERR_DECK, "%s: expected at most %ld data points, got more", F->path, MAX_POINTS);
-  if (F->npt == cap) {
-    long c = cap ? 2 * cap : 1024;
+  if (F->npt == F->cap) {
+    long c = F->cap ? 2 * F->cap : 1024;
     double *x2 = realloc(F->x, (size_t)c * sizeof *x2);
     if (x2) F->x = x2;
     double *h2 = realloc(F->h, (size_t)c * sizeof *h2);
@@ -369,7 +367,7 @@ static int push_point(sl_fit *F, double x, double h, long line, int k)
     int *s2 = realloc(F->sk, (size_t)c * sizeof *s2);
     if (s2) F->sk = s2;
     if (!x2 || !h2 || !l2 || !s2) SL_ERROR(SL_ERR_NOMEM, "out of memory for the data");
-    cap = c;
+    F->cap = c;
   }
   F->x[F->npt] = x;
   F->h[F->npt] = h;

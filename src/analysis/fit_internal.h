@@ -43,7 +43,7 @@ struct sl_fit {
   double noise; /* m; NaN: estimated */
   int nscan;
   scan sc[SL_FIT_MAX_SCANS];
-  long npt;
+  long npt, cap; /* points, and room for them */
   double *x, *h; /* m */
   long *line;    /* file line of each point */
   int *sk;       /* its scan */
