@@ -71,7 +71,8 @@ typedef struct sl_fit_summary {
 } sl_fit_summary;
 
 /* Fit F, then write into the directory dir (created if missing; must be empty
- * unless force): fit.json, fit.csv (scan, t_s, x_m, h_data_m, h_model_m,
+ * unless force; then a previous fit.json, fit.csv, fit.png and profile.csv
+ * are removed first): fit.json, fit.csv (scan, t_s, x_m, h_data_m, h_model_m,
  * residual_m), best/ (a whole result of the best parameters at the scans'
  * times, written by the normal writer) and, with o->profile, profile.csv.
  * fit.png is drawn by the command (src/commands/fit_cmd.c).  s (may be NULL)

@@ -616,6 +616,17 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
   F->quiet = o->quiet;
   sl_outdir *od = NULL;
   SL_TRY(sl_outdir_open(&od, dir, force));
+  /* --force: a previous fit's files go first, so none of them outlives it */
+  static const char *const mine[] = {"fit.json", "fit.csv", "fit.png", "profile.csv"};
+  for (size_t i = 0; i < sizeof mine / sizeof mine[0]; i++) {
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, mine[i]);
+    if (unlink(path) != 0 && errno != ENOENT) {
+      sl_outdir_close(&od);
+      SL_ERROR(SL_ERR_IO, "cannot remove the previous %s in %s: %s", mine[i], dir,
+               strerror(errno));
+    }
+  }
   int np = F->np, rc = SL_OK;
   outcome R;
   memset(&R, 0, sizeof R);
