@@ -597,3 +597,26 @@ Test(fit, misfit_reported, .timeout = 120)
   cr_expect_gt(r.chi2, 10.0 * (double)r.dof);
   remove_tree(d);
 }
+
+/* The same with the nonlinear physics and a start 4x off in eta (the
+ * geometric mean of 1e6 .. 1e8 Pa s): the step along the unidentifiable mu
+ * must not run away (with More's scaling of the steps by J's column norms
+ * it did: 50 iterations, not converged, eta 3x off), and eta is fitted. */
+Test(fit, stiff_layer_nonlinear_eta_still_fitted, .timeout = 180)
+{
+  char *d = tmpdir();
+  write_deck(d, "model.deck", 0, 256, 12345.0);
+  write_deck(d, "truth.deck", 0, 1024, 1e10);
+  put(d, "scans.fit",
+      "[fit]\nbase = model.deck\ndata = scans.csv\nfree = film.eta, substrate.mu\n"
+      "film.eta = 1e6 Pa s .. 1e8 Pa s\nsubstrate.mu = 1 GPa .. 100 GPa\n"
+      "nuisance = x_offset, h_offset\nnoise = 0.5 nm\n");
+  synth(d, 19, 0);
+  sl_fit_summary r;
+  int rc = fit_api(d, &r);
+  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  cr_expect_str_eq(r.verdict, "not identifiable");
+  cr_expect(fabs(log(r.value[0] / ETA)) <= 3 * r.log_stderr[0] && r.log_stderr[0] < 0.05,
+            "eta %g +- %g", r.value[0], r.stderr_[0]);
+  remove_tree(d);
+}

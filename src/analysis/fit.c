@@ -16,8 +16,8 @@
  * that resolves the profile.
  *
  * Least squares.  min sum_i (m_i(q) - h_i)^2 by gsl_multifit_nlinear
- * (trust region, Levenberg-Marquardt with geodesic acceleration, More
- * scaling), in the unconstrained variables u:
+ * (trust region, Levenberg-Marquardt with geodesic acceleration,
+ * Levenberg's damping D = I), in the unconstrained variables u:
  *     z_j = a_j + (b_j - a_j)(1 + sin u_j)/2,  a_j = ln lo_j, b_j = ln hi_j
  * (the bounds as MINUIT does them), T = u TS, X_k = u XS, H_k = u HS with
  * fixed scales (TS 1 % of the first scan time, XS 100 nm, HS 1 nm).  The
@@ -468,7 +468,11 @@ int fit_minimise(problem *P, double *q, int maxiter, long *iters, int *conv, con
   size_t p = (size_t)F->np - (P->fixed >= 0), n = (size_t)F->npt;
   gsl_multifit_nlinear_parameters par = gsl_multifit_nlinear_default_parameters();
   par.trs = gsl_multifit_nlinear_trs_lmaccel;
-  par.scale = gsl_multifit_nlinear_scale_more;
+  /* Levenberg's damping (D = I): u is O(1) per free key by construction.
+   * More's (D from J's column norms) lets the step run away along a key
+   * the data hardly see (fit::stiff_layer_nonlinear_eta_still_fitted: 50
+   * iterations and eta 3x off with it). */
+  par.scale = gsl_multifit_nlinear_scale_levenberg;
   gsl_multifit_nlinear_fdf fdf;
   memset(&fdf, 0, sizeof fdf);
   fdf.f = gsl_f;
