@@ -620,3 +620,68 @@ Test(fit, stiff_layer_nonlinear_eta_still_fitted, .timeout = 180)
             "eta %g +- %g", r.value[0], r.stderr_[0]);
   remove_tree(d);
 }
+
+/* The model at a data point is the run's own point value at a cell centre
+ * there, and between centres the cubic through the four nearest: at a
+ * midpoint compare.c's (-1, 9, 9, -1)/16 (not the mean of two centres); the
+ * mirror ends included. */
+Test(fit, model_is_the_runs_cubic, .timeout = 60)
+{
+  char *d = tmpdir();
+  write_deck(d, "model.deck", 0, 128, 25e3);
+  char path[4200];
+  snprintf(path, sizeof path, "%s/model.deck", d);
+  static sl_params p;
+  cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
+  p.n_outputs = 2;
+  p.t_out[0] = 300;
+  p.t_out[1] = 3000;
+  p.rtol = sl_deck_auto_rtol(&p);
+  long n = p.cells;
+  double dx = (p.xmax - p.xmin) / (double)n, *h = malloc(2 * (size_t)n * sizeof *h);
+  cr_assert(h);
+  sl_driver_opts o;
+  memset(&o, 0, sizeof o);
+  o.h_out = h;
+  cr_assert_eq(sl_driver_run(&p, &o, NULL), SL_OK, "%s", sl_error_message());
+  /* data: at centres 0, 1, 60 and n - 1, at the midpoints 60 | 61 and 0 | 1, and
+   * at the left end (between the mirror image of centre 0 and centre 0) */
+  const long ic[] = {0, 1, 60, 127};
+  snprintf(path, sizeof path, "%s/scans.csv", d);
+  FILE *f = fopen(path, "w");
+  cr_assert(f);
+  fprintf(f, "t [s],x [m],h [m]\n");
+  for (int k = 0; k < 2; k++) {
+    for (int j = 0; j < 4; j++) fprintf(f, "%g,%.17g,1e-7\n", p.t_out[k], p.xmin + (ic[j] + 0.5) * dx);
+    fprintf(f, "%g,%.17g,1e-7\n%g,%.17g,1e-7\n%g,%.17g,1e-7\n", p.t_out[k], p.xmin + 61 * dx,
+            p.t_out[k], p.xmin + dx, p.t_out[k], p.xmin);
+  }
+  cr_assert_eq(fclose(f), 0);
+  put(d, "scans.fit", "[fit]\nbase = model.deck\ndata = scans.csv\nfree = film.eta\n"
+                      "film.eta = 2.5e6 Pa s .. 2.6e6 Pa s\nstart = 2.5e6 Pa s\n");
+  snprintf(path, sizeof path, "%s/scans.fit", d);
+  sl_fit *F = NULL;
+  cr_assert_eq(sl_fit_load(&F, path), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_fit_points(F), 14);
+  double q[1], m[14];
+  sl_fit_start(F, q);
+  cr_assert_eq(q[0], log(2.5e6));
+  cr_assert_eq(sl_fit_model(F, q, m), SL_OK, "%s", sl_error_message());
+  for (int k = 0; k < 2; k++) {
+    const double *hk = h + k * n, *mk = m + 7 * k;
+    double tol = 1e-12 * hk[0];
+    for (int j = 0; j < 4; j++)
+      cr_expect(fabs(mk[j] - hk[ic[j]]) <= tol, "t %g centre %ld: %.17g vs %.17g", p.t_out[k],
+                ic[j], mk[j], hk[ic[j]]);
+    double mid = (-hk[59] + 9 * (hk[60] + hk[61]) - hk[62]) / 16;
+    cr_expect(fabs(mk[4] - mid) <= tol, "midpoint 60|61: %.17g vs %.17g", mk[4], mid);
+    cr_expect(fabs(mk[4] - 0.5 * (hk[60] + hk[61])) > 1e3 * tol, "the mean, not the cubic");
+    double mid0 = (-hk[0] + 9 * (hk[0] + hk[1]) - hk[2]) / 16; /* mirror: centre -1 is 0 */
+    cr_expect(fabs(mk[5] - mid0) <= tol, "midpoint 0|1: %.17g vs %.17g", mk[5], mid0);
+    double end = (-hk[1] + 9 * (hk[0] + hk[0]) - hk[1]) / 16;
+    cr_expect(fabs(mk[6] - end) <= tol, "left end: %.17g vs %.17g", mk[6], end);
+  }
+  free(h);
+  sl_fit_destroy(&F);
+  remove_tree(d);
+}
