@@ -685,3 +685,64 @@ Test(fit, model_is_the_runs_cubic, .timeout = 60)
   sl_fit_destroy(&F);
   remove_tree(d);
 }
+
+/* initial = first_scan: the first scan (here dense, over the whole domain, at
+ * t = 1000 s) is the start, and the later ones are fitted from it; eta and
+ * mu come back.  Its time is the model's t = 0 (best/ starts there). */
+Test(fit, first_scan_as_start, .timeout = 120)
+{
+  char *d = tmpdir();
+  write_deck(d, "model.deck", 1, 512, 12345.0);
+  write_deck(d, "truth.deck", 1, 512, MU);
+  char path[4200];
+  snprintf(path, sizeof path, "%s/truth.deck", d);
+  static sl_params p;
+  cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
+  sl_linear_modal *M = NULL;
+  double xs[4] = {p.xmin, 0, 0, p.xmax}, d0[4] = {-p.h2 / 2, -p.h2 / 2, p.h2 / 2, p.h2 / 2};
+  cr_assert_eq(sl_linear_modal_create(&M, &p, 4, xs, d0), SL_OK, "%s", sl_error_message());
+  rng_s = 0x2545F4914F6CDD1DULL;
+  snprintf(path, sizeof path, "%s/scans.csv", d);
+  FILE *f = fopen(path, "w");
+  cr_assert(f);
+  fprintf(f, "t [s],x [um],h [nm]\n");
+  enum { N0 = 1201, N = 121 };
+  static double x[N0], h[N0];
+  for (int i = 0; i < N0; i++) x[i] = -12e-6 + 20e-9 * i;
+  cr_assert_eq(sl_linear_modal_eval(M, 1000, N0, x, h, NULL, NULL, NULL), SL_OK);
+  for (int i = 0; i < N0; i++)
+    fprintf(f, "1000,%.17g,%.17g\n", x[i] * 1e6, (h[i] + 0.5e-9 * gauss()) * 1e9);
+  const double tl[3] = {3000, 10000, 30000};
+  for (int k = 0; k < 3; k++) {
+    double off = 100e-9 * (uniform() - 0.5);
+    for (int i = 0; i < N; i++) x[i] = -6e-6 + 1e-7 * i;
+    cr_assert_eq(sl_linear_modal_eval(M, tl[k], N, x, h, NULL, NULL, NULL), SL_OK);
+    for (int i = 0; i < N; i++)
+      fprintf(f, "%g,%.17g,%.17g\n", tl[k], (x[i] - off) * 1e6, (h[i] + 0.5e-9 * gauss()) * 1e9);
+  }
+  cr_assert_eq(fclose(f), 0);
+  sl_linear_modal_destroy(&M);
+  write_fit(d, "initial = first_scan\n");
+  sl_fit_summary r;
+  cr_assert_eq(fit_api(d, &r), SL_OK, "%s", sl_error_message());
+  cr_expect_str_eq(r.verdict, "converged");
+  cr_expect_eq(r.dof, 3 * N - 2 - 2 * 3, "the first scan is the start, not data");
+  double truth[2] = {ETA, MU};
+  for (int j = 0; j < 2; j++)
+    cr_expect(fabs(log(r.value[j] / truth[j])) <= 3 * r.log_stderr[j], "%s %g +- %g",
+              j ? "mu" : "eta", r.value[j], r.stderr_[j]);
+  printf("fit first scan as start: eta %.6g +- %.3g, mu %.6g +- %.3g, chi2 %.1f/%ld\n",
+         r.value[0], r.stderr_[0], r.value[1], r.stderr_[1], r.chi2, r.dof);
+  snprintf(path, sizeof path, "%s/out/fit.json", d);
+  cr_expect(strstr(slurp(path), "\"from\":\t\"first scan\""), "%s", slurp(path));
+  /* the start stays with the result: best/deck.ini names DIR/first_scan.csv */
+  cr_expect(exists(d, "out/first_scan.csv"));
+  snprintf(path, sizeof path, "%s/out/best/deck.ini", d);
+  cr_expect(strstr(slurp(path), "out/first_scan.csv"), "%s", slurp(path));
+  remove_tree(d);
+}
+
+Test(fit, bad_first_scan_alone) {
+  refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\ninitial = first_scan\n",
+          SCANS_HEAD SCAN_OK(300), "bad.fit:6: initial = first_scan: expected at least two scans");
+}

@@ -26,6 +26,8 @@
  *   nuisance = x_offset, h_offset, t_offset   # any of them (optional)
  *   noise    = 0.5 nm                     # optional: the data's noise (else estimated)
  *   maxiter  = 50                         # optional: iterations allowed
+ *   initial  = first_scan                 # optional: the first scan is the start (its
+ *                                         #   time the model's t = 0), not data; default deck
  */
 #ifndef SL_FIT_H
 #define SL_FIT_H
@@ -72,7 +74,8 @@ typedef struct sl_fit_summary {
 
 /* Fit F, then write into the directory dir (created if missing; must be empty
  * unless force; then a previous fit.json, fit.csv, fit.png and profile.csv
- * are removed first): fit.json, fit.csv (scan, t_s, x_m, h_data_m, h_model_m,
+ * are removed first): with initial = first_scan first_scan.csv (the start the
+ * runs name), fit.json, fit.csv (scan, t_s, x_m, h_data_m, h_model_m,
  * residual_m), best/ (a whole result of the best parameters at the scans'
  * times, written by the normal writer) and, with o->profile, profile.csv.
  * fit.png is drawn by the command (src/commands/fit_cmd.c).  s (may be NULL)

@@ -60,6 +60,7 @@
 #include "sl_fit.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -80,6 +81,7 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_stencil.h"
+#include "sl_text.h"
 
 static double cpu_self_children(void)
 {
@@ -101,26 +103,32 @@ static double wall_now(void)
 /* ------------------------------------------------------------ the model */
 
 /* The sets of q's free values ("section.key=V UNIT"). */
-void fit_make_sets(const sl_fit *F, const double *q, char (*buf)[128], const char **sets)
+int fit_make_sets(const sl_fit *F, const double *q, char (*buf)[128], const char **sets)
 {
+  int n = 0;
   for (int j = 0; j < F->nfree; j++) {
     snprintf(buf[j], 128, "%s.%s=%.17g%s%s", F->fk[j].section, F->fk[j].key, exp(q[j]),
              F->fk[j].unit[0] ? " " : "", F->fk[j].unit);
-    sets[j] = buf[j];
+    sets[n++] = buf[j];
   }
+  if (F->first_scan && F->initial_tmp[0]) {
+    sets[n++] = "initial.shape=profile";
+    sets[n++] = F->initial_set;
+  }
+  return n;
 }
 
 /* Load the base deck at q's free values into *p with the scans' times
- * (+ T) as its outputs. */
+ * (+ T; less the first scan's with initial = first_scan) as its outputs. */
 int fit_deck_at(const sl_fit *F, const double *q, sl_params *p)
 {
   char buf[SL_FIT_MAX_FREE][128];
-  const char *sets[SL_FIT_MAX_FREE];
-  fit_make_sets(F, q, buf, sets);
-  SL_TRY(sl_deck_load_set(F->base, sets, F->nfree, p, NULL, 0));
+  const char *sets[SL_FIT_MAX_FREE + 2];
+  int ns = fit_make_sets(F, q, buf, sets);
+  SL_TRY(sl_deck_load_set(F->base, sets, ns, p, NULL, 0));
   double T = F->i_t >= 0 ? q[F->i_t] : 0.0;
   for (int k = 0; k < F->nscan; k++) {
-    p->t_out[k] = F->sc[k].t + T;
+    p->t_out[k] = F->sc[k].t - F->t_shift + T; /* first_scan: its time is the model's 0 */
     if (!(p->t_out[k] > (k ? p->t_out[k - 1] : 0.0)))
       SL_ERROR(SL_ERR_SOLVER, "the time offset %g s puts the scan at %g s before t = 0", T,
                F->sc[k].t);
@@ -611,6 +619,24 @@ static int covariance(const sl_fit *F, const double *J, double s2, errors *E)
   return SL_OK;
 }
 
+/* initial = first_scan: its profile CSV into dir/first_scan.csv, which the
+ * runs (best/'s deck.ini among them) then name by its absolute path. */
+static int keep_first_scan(sl_fit *F, const char *dir)
+{
+  size_t len = 0;
+  char *text = sl_text_read_file(F->initial_tmp, 1L << 30, &len);
+  if (!text) SL_ERROR(SL_ERR_IO, "cannot read the first scan's profile back: %s", strerror(errno));
+  char path[PATH_CAP + 32], abs[PATH_MAX];
+  snprintf(path, sizeof path, "%s/first_scan.csv", dir);
+  int rc = sl_output_put_file(path, text, len);
+  free(text);
+  if (rc < 0) return rc;
+  if (!realpath(path, abs) || strlen(abs) >= PATH_CAP)
+    SL_ERROR(SL_ERR_IO, "cannot resolve %s/first_scan.csv: %s", dir, strerror(errno));
+  snprintf(F->initial_set, sizeof F->initial_set, "initial.file=%s", abs);
+  return SL_OK;
+}
+
 int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
                  sl_fit_summary *s)
 {
@@ -621,7 +647,8 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
   sl_outdir *od = NULL;
   SL_TRY(sl_outdir_open(&od, dir, force));
   /* --force: a previous fit's files go first, so none of them outlives it */
-  static const char *const mine[] = {"fit.json", "fit.csv", "fit.png", "profile.csv"};
+  static const char *const mine[] = {"fit.json", "fit.csv", "fit.png", "profile.csv",
+                                     "first_scan.csv"};
   for (size_t i = 0; i < sizeof mine / sizeof mine[0]; i++) {
     char path[4200];
     snprintf(path, sizeof path, "%s/%s", dir, mine[i]);
@@ -632,6 +659,10 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
     }
   }
   int np = F->np, rc = SL_OK;
+  if (F->first_scan && (rc = keep_first_scan(F, dir)) < 0) {
+    sl_outdir_close(&od);
+    return rc;
+  }
   outcome R;
   memset(&R, 0, sizeof R);
   double *q = malloc((size_t)np * sizeof *q), *qs = malloc((size_t)np * sizeof *qs),

@@ -20,11 +20,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <ini.h>
 
 #include "fit_internal.h"
 #include "sl_deck.h"
+#include "sl_initial.h"
 #include "sl_error.h"
 #include "sl_text.h"
 
@@ -145,6 +147,7 @@ static int handler(void *user, const char *section, const char *name, const char
               : !strcmp(name, "start")    ? &F->start_line
               : !strcmp(name, "noise")    ? &F->noise_line
               : !strcmp(name, "maxiter")  ? &F->maxiter_line
+              : !strcmp(name, "initial")  ? &F->initial_line
                                           : NULL;
   if (seen) {
     if (*seen) {
@@ -181,6 +184,11 @@ static int handler(void *user, const char *section, const char *name, const char
         else
           rfail(r, "%s", sl_error_message()[0] ? sl_error_message() : "bad noise");
       }
+    } else if (!strcmp(name, "initial")) {
+      if (strcmp(v, "deck") && strcmp(v, "first_scan"))
+        rfail(r, "%s:%d: initial: expected deck (the deck's own start) or first_scan, got '%s'",
+              F->path, r->line, v);
+      F->first_scan = !strcmp(v, "first_scan");
     } else if (!strcmp(name, "maxiter")) {
       char *end;
       errno = 0;
@@ -234,7 +242,7 @@ static int handler(void *user, const char *section, const char *name, const char
     return 1;
   }
   if (!strchr(name, '.')) {
-    rfail(r, "%s:%d: expected base, data, free, nuisance, start, noise, maxiter or the bounds of a free "
+    rfail(r, "%s:%d: expected base, data, free, nuisance, start, noise, maxiter, initial or the bounds of a free "
           "key (section.key = LO .. HI), got '%s'", F->path, r->line, name);
     return 1;
   }
@@ -586,6 +594,75 @@ static int read_all_data(sl_fit *F, reader *r)
   return SL_OK;
 }
 
+/* ------------------------------------------------------------ initial = first_scan */
+
+/* The first scan as the run's start: its points (x strictly increasing)
+ * written as a profile CSV (sl_initial.h: x, h in m), its ends extended
+ * flat to the domain's; the scan leaves the data, and its time becomes the
+ * model's t = 0.  The deck is checked with it (sl_initial_check). */
+static int first_scan_start(sl_fit *F)
+{
+  if (F->nscan < 2)
+    SL_ERROR(SL_ERR_DECK, "%s:%d: initial = first_scan: expected at least two scans (the "
+             "first is the start), got %d", F->path, F->initial_line, F->nscan);
+  const scan *s0 = &F->sc[0];
+  for (long i = s0->first + 1; i < s0->first + s0->n; i++)
+    if (!(F->x[i] > F->x[i - 1]))
+      SL_ERROR(SL_ERR_DECK, "%s:%ld: initial = first_scan (%s line %d): expected x strictly "
+               "increasing in the first scan, got %.9g m after %.9g m", F->files[s0->file],
+               F->line[i], F->path, F->initial_line, F->x[i], F->x[i - 1]);
+  const char *dir = getenv("TMPDIR");
+  snprintf(F->initial_tmp, sizeof F->initial_tmp, "%s/softlevel_fit_start_XXXXXX",
+           dir && dir[0] == '/' && strlen(dir) < 3000 ? dir : "/tmp");
+  int fd = mkstemp(F->initial_tmp);
+  if (fd < 0) {
+    F->initial_tmp[0] = '\0';
+    SL_ERROR(SL_ERR_IO, "cannot make a temporary file for the first scan: %s", strerror(errno));
+  }
+  FILE *f = fdopen(fd, "w");
+  if (!f) {
+    close(fd);
+    SL_ERROR(SL_ERR_IO, "cannot write the first scan's profile: %s", strerror(errno));
+  }
+  fprintf(f, "# the first scan of a softlevel fit, its start\nx [m],h [m]\n");
+  long a = s0->first, b = s0->first + s0->n - 1;
+  if (F->x[a] > F->xmin) fprintf(f, "%.17g,%.17g\n", F->xmin, F->h[a]);
+  for (long i = a; i <= b; i++) fprintf(f, "%.17g,%.17g\n", F->x[i], F->h[i]);
+  if (F->x[b] < F->xmax) fprintf(f, "%.17g,%.17g\n", F->xmax, F->h[b]);
+  if (fclose(f) != 0)
+    SL_ERROR(SL_ERR_IO, "cannot write the first scan's profile: %s", strerror(errno));
+  snprintf(F->initial_set, sizeof F->initial_set, "initial.file=%s", F->initial_tmp);
+  /* the scan leaves the data */
+  long n0 = s0->n;
+  int file0 = s0->file;
+  F->t_shift = s0->t;
+  memmove(F->x, F->x + n0, (size_t)(F->npt - n0) * sizeof *F->x);
+  memmove(F->h, F->h + n0, (size_t)(F->npt - n0) * sizeof *F->h);
+  memmove(F->line, F->line + n0, (size_t)(F->npt - n0) * sizeof *F->line);
+  memmove(F->sk, F->sk + n0, (size_t)(F->npt - n0) * sizeof *F->sk);
+  F->npt -= n0;
+  for (long i = 0; i < F->npt; i++) F->sk[i]--;
+  memmove(F->sc, F->sc + 1, (size_t)(F->nscan - 1) * sizeof *F->sc);
+  F->nscan--;
+  for (int k = 0; k < F->nscan; k++) F->sc[k].first -= n0;
+  /* the deck with it, as a run would check it */
+  double q0[SL_FIT_MAX_FREE];
+  for (int j = 0; j < F->nfree; j++) q0[j] = log(F->fk[j].start);
+  char buf[SL_FIT_MAX_FREE][128];
+  const char *sets[SL_FIT_MAX_FREE + 2];
+  int ns = fit_make_sets(F, q0, buf, sets);
+  int rc = sl_deck_load_set(F->base, sets, ns, F->p, NULL, 0);
+  if (rc == SL_OK) rc = sl_initial_check(F->p);
+  if (rc < 0) {
+    char m[2048];
+    snprintf(m, sizeof m, "%s", sl_error_message());
+    return sl_error_set(rc == SL_ERR_NOMEM ? rc : SL_ERR_DECK, __FILE__, __LINE__, __func__,
+                        "%s:%d: initial = first_scan: the base deck cannot start from the first "
+                        "scan (%s): %s", F->path, F->initial_line, F->files[file0], m);
+  }
+  return SL_OK;
+}
+
 /* ------------------------------------------------------------ load */
 
 int sl_fit_load(sl_fit **Fp, const char *path)
@@ -633,9 +710,9 @@ int sl_fit_load(sl_fit **Fp, const char *path)
   for (int j = 0; j < F->nfree; j++) q0[j] = log(F->fk[j].start);
   {
     char buf[SL_FIT_MAX_FREE][128];
-    const char *sets[SL_FIT_MAX_FREE];
-    fit_make_sets(F, q0, buf, sets);
-    if ((rc = sl_deck_load_set(F->base, sets, F->nfree, F->p, NULL, 0)) < 0) {
+    const char *sets[SL_FIT_MAX_FREE + 2];
+    int ns = fit_make_sets(F, q0, buf, sets); /* the free keys only: no profile yet */
+    if ((rc = sl_deck_load_set(F->base, sets, ns, F->p, NULL, 0)) < 0) {
       char m[2048];
       snprintf(m, sizeof m, "%s", sl_error_message());
       rc = sl_error_set(rc, __FILE__, __LINE__, __func__,
@@ -649,6 +726,7 @@ int sl_fit_load(sl_fit **Fp, const char *path)
   F->xmax = F->p->xmax;
   F->dx = (F->xmax - F->xmin) / (double)F->cells;
   if ((rc = read_all_data(F, r)) < 0) goto fail;
+  if (F->first_scan && (rc = first_scan_start(F)) < 0) goto fail;
   /* layout */
   F->np = F->nfree;
   F->i_t = F->i_x = F->i_h = -1;
@@ -706,6 +784,7 @@ void sl_fit_destroy(sl_fit **Fp)
 {
   if (!Fp || !*Fp) return;
   sl_fit *F = *Fp;
+  if (F->initial_tmp[0]) unlink(F->initial_tmp);
   free(F->x);
   free(F->h);
   free(F->line);

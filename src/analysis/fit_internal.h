@@ -35,6 +35,10 @@ struct sl_fit {
   char path[PATH_CAP], base[PATH_CAP];
   int base_line, data_line, free_line, nuis_line, start_line, noise_line, maxiter_line;
   int maxiter; /* [fit] maxiter (0: the default) */
+  int first_scan, initial_line; /* [fit] initial = first_scan: the first scan is the start */
+  double t_shift;               /* s: its time (the model's t = 0), else 0 */
+  char initial_tmp[PATH_CAP];   /* the profile CSV made of it (removed by sl_fit_destroy) */
+  char initial_set[PATH_CAP + 32]; /* "initial.file=..." */
   char files[SL_FIT_MAX_SCANS][PATH_CAP];
   int nfiles;
   int nfree;
@@ -101,7 +105,9 @@ typedef struct {
 } outcome;
 
 /* fit.c */
-void fit_make_sets(const sl_fit *F, const double *q, char (*buf)[128], const char **sets);
+/* The --set strings of q's free keys into sets (buf: their text), and with
+ * initial = first_scan the two that start the run from it; their count. */
+int fit_make_sets(const sl_fit *F, const double *q, char (*buf)[128], const char **sets);
 int fit_deck_at(const sl_fit *F, const double *q, sl_params *p);
 int fit_eval_cached(sl_fit *F, const double *q);
 double fit_rss(const sl_fit *F);

@@ -49,6 +49,10 @@ int fit_write_json(const sl_fit *F, const char *dir, const double *q, const outc
   cJSON_AddItemToObject(root, "stopped", cJSON_CreateString(R->stop));
   cJSON_AddItemToObject(root, "fit_file", jstr(F->path));
   cJSON_AddItemToObject(root, "base_deck", jstr(F->base));
+  cJSON *ini = cJSON_CreateObject();
+  cJSON_AddItemToObject(ini, "from", cJSON_CreateString(F->first_scan ? "first scan" : "deck"));
+  cJSON_AddItemToObject(ini, "t_s", jnum(F->t_shift));
+  cJSON_AddItemToObject(root, "initial", ini);
   cJSON_AddItemToObject(root, "data", a = cJSON_CreateArray());
   for (int i = 0; i < F->nfiles; i++) cJSON_AddItemToArray(a, jstr(F->files[i]));
   cJSON_AddItemToObject(root, "parameters", a = cJSON_CreateArray());
