@@ -35,15 +35,16 @@ CFLAGS  += -std=c11 $(OPT) -g -Wall -Wextra -Wpedantic -D_XOPEN_SOURCE=700 -MMD 
            $(INCLUDES) $(KLU_CFLAGS) $(PC_CFLAGS) $(EXTRA_CFLAGS)
 LDLIBS  += -lsundials_cvode -lsundials_nvecserial -lsundials_sunlinsolspgmr \
            -lsundials_sunlinsolspfgmr -lsundials_generic -lklu $(PC_LIBS) -ludunits2 \
-           -lm -lpthread
+           -lgsl -lgslcblas -lm -lpthread
 TESTLIBS = $(call pc_libs,criterion,-lcriterion) -lsundials_sunlinsolband -lsundials_sunmatrixband
 
 # What each package is for: the solver's libraries, the test framework,
 # gnuplot for `plot` and `field`, GNU parallel for `sweep`, procps (pgrep) for
-# the sweep test.  Debian's libsundials-dev depends on MPI and PETSc, so a
+# the sweep test, GSL for `fit` (gsl_multifit_nlinear).  Debian's
+# libsundials-dev depends on MPI and PETSc, so a
 # fresh machine pulls about 250 packages (0.8 GB) for it.
 DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
-       libcjson-dev libcriterion-dev pkg-config gnuplot-nox parallel procps
+       libcjson-dev libcriterion-dev libgsl-dev pkg-config gnuplot-nox parallel procps
 
 SRC      := $(wildcard src/*.c src/*/*.c)
 LIBSRC   := $(filter-out src/commands/main.c,$(SRC))
@@ -254,3 +255,15 @@ uninstall:
 .PHONY: test-slurm
 test-slurm: $(BIN)/softlevel
 	bash tests/slurm/slurm.sh '$(CURDIR)/$(BIN)/softlevel'
+
+# The fit's seeds study of issue 19 (not part of `make test`, which runs 3 seeds on 256 cells;
+# about a minute here): 20 noise seeds of synthetic scans, linear (the cosine-series solution of
+# the linearised deck) and nonlinear (a run on 4x the cells), fitted on 512 cells; fails unless
+# eta and mu are within 3 standard errors in 19 of 20 seeds and the reported standard error is
+# within a factor 1.5 of the spread over the seeds.  Writes output/verify/fit.md.
+.PHONY: verify-fit
+verify-fit: $(BUILD)/test_all $(BIN)/softlevel
+	@mkdir -p output/verify && rm -f output/verify/fit.md
+	SL_FIT_SEEDS=20 SL_FIT_CELLS=512 SL_FIT_REPORT=output/verify/fit.md \
+	  ./$(BUILD)/test_all --filter 'fit/*synthetic*' --jobs=2
+	@cat output/verify/fit.md
