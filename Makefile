@@ -49,7 +49,7 @@ SRC      := $(wildcard src/*.c src/*/*.c)
 LIBSRC   := $(filter-out src/commands/main.c,$(SRC))
 LIBOBJ   := $(LIBSRC:src/%.c=$(BUILD)/%.o)
 TESTSRC  := $(wildcard tests/test_*.c)
-TESTOBJ  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%.o)
+TESTOBJ  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%.o) $(BUILD)/tests/support.o
 HEADERS  := $(wildcard include/*.h include/*/*.h src/*.h src/*/*.h)
 
 .PHONY: all deps run test clean

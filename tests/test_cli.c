@@ -40,55 +40,16 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "support.h"
+
 extern char **environ;
 
-/* The binary under test: $SOFTLEVEL_BIN (make sanitize points it at the
- * sanitized build) or bin/softlevel. */
-static const char *bin_path(void)
-{
-  const char *b = getenv("SOFTLEVEL_BIN");
-  return b && b[0] ? b : "bin/softlevel";
-}
-
 /* ------------------------------------------------------------- helpers */
-
-static char *make_tmpdir(void)
-{
-  char tmpl[] = "/tmp/sl_test_cli_XXXXXX";
-  char *d = mkdtemp(tmpl);
-  cr_assert(d, "mkdtemp: %s", strerror(errno));
-  return strdup(d);
-}
-
-static char *join(const char *dir, const char *name)
-{
-  size_t n = strlen(dir) + strlen(name) + 2;
-  char *s = malloc(n);
-  cr_assert(s);
-  snprintf(s, n, "%s/%s", dir, name);
-  return s;
-}
 
 static int path_exists(const char *p)
 {
   struct stat st;
   return stat(p, &st) == 0;
-}
-
-/* The whole file as a string (NULL if it cannot be read). */
-static char *slurp(const char *path)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  rewind(f);
-  char *s = malloc((size_t)n + 1);
-  cr_assert(s);
-  size_t got = fread(s, 1, (size_t)n, f);
-  s[got] = '\0';
-  fclose(f);
-  return s;
 }
 
 static long count_lines(const char *path)
@@ -109,25 +70,6 @@ static void write_file(const char *path, const char *text)
   cr_assert(f, "cannot write %s", path);
   fputs(text, f);
   cr_assert_eq(fclose(f), 0);
-}
-
-/* rm -rf of a directory tree made by these tests (files and subdirectories). */
-static void rm_tree(const char *dir)
-{
-  DIR *d = opendir(dir);
-  if (d) {
-    struct dirent *e;
-    while ((e = readdir(d))) {
-      if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-      char *p = join(dir, e->d_name);
-      struct stat st;
-      if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode)) rm_tree(p);
-      else unlink(p);
-      free(p);
-    }
-    closedir(d);
-  }
-  rmdir(dir);
 }
 
 /* Start bin/softlevel with args (NULL-terminated, without argv[0]), stdout

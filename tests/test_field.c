@@ -24,7 +24,6 @@
  */
 #include <criterion/criterion.h>
 #include <dirent.h>
-#include <stdarg.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -38,6 +37,7 @@
 #include "sl_field.h"
 #include "sl_green.h"
 #include "sl_grid.h"
+#include "support.h"
 
 static const double s0 = 2e-6;
 
@@ -185,35 +185,13 @@ Test(field, thin_layer_limit)
 
 /* ---------------------------------------------------- on a real result */
 
-static const char *bin(void)
-{
-  const char *b = getenv("SOFTLEVEL_BIN");
-  return b && b[0] ? b : "bin/softlevel";
-}
+static const char *bin(void) { return bin_path(); }
 
-/* Run a shell command line, its output into dir/out.txt; the exit status. */
-static int sh(const char *dir, const char *fmt, ...)
-{
-  char cmd[8192], line[8000];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  snprintf(cmd, sizeof cmd, "%s >%s/out.txt 2>&1", line, dir);
-  int st = system(cmd);
-  cr_assert(WIFEXITED(st), "'%s' did not exit", line);
-  return WEXITSTATUS(st);
-}
-
+/* The file's text; "" when it cannot be read. */
 static char *slurp_text(const char *path)
 {
-  FILE *f = fopen(path, "r");
-  if (!f) return strdup("");
-  static char buf[1 << 16];
-  size_t n = fread(buf, 1, sizeof buf - 1, f);
-  buf[n] = '\0';
-  fclose(f);
-  return strdup(buf);
+  char *s = slurp(path);
+  return s ? s : strdup("");
 }
 
 static const char deck_fmt[] = "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
@@ -224,10 +202,7 @@ static const char deck_fmt[] = "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/
  * parameters on 128 cells, in a fresh directory (its res/). */
 static char *make_result(const char *cmd, const char *substrate)
 {
-  char tmpl[] = "/tmp/sl_test_field_XXXXXX";
-  char *d = mkdtemp(tmpl);
-  cr_assert(d);
-  d = strdup(d);
+  char *d = make_tmpdir();
   char deck[512];
   snprintf(deck, sizeof deck, "%s/small.deck", d);
   FILE *f = fopen(deck, "w");
@@ -246,9 +221,7 @@ static char *make_run(const char *substrate) { return make_result("run", substra
 /* Remove a directory of make_run and free its name. */
 static void remove_tree(char *d)
 {
-  char cmd[4200];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
-  cr_assert_eq(system(cmd), 0);
+  rm_tree(d);
   free(d);
 }
 

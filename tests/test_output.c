@@ -32,25 +32,9 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_text.h"
+#include "support.h"
 
 /* ------------------------------------------------------------- helpers */
-
-static char *make_tmpdir(void)
-{
-  char tmpl[] = "/tmp/sl_test_output_XXXXXX";
-  char *d = mkdtemp(tmpl);
-  cr_assert(d, "mkdtemp: %s", strerror(errno));
-  return strdup(d);
-}
-
-static char *join(const char *dir, const char *name)
-{
-  size_t n = strlen(dir) + strlen(name) + 2;
-  char *s = malloc(n);
-  cr_assert(s);
-  snprintf(s, n, "%s/%s", dir, name);
-  return s;
-}
 
 static int exists(const char *dir, const char *name)
 {
@@ -61,22 +45,16 @@ static int exists(const char *dir, const char *name)
   return r;
 }
 
-static char *slurp(const char *dir, const char *name)
+/* This file's slurp(dir, name): the file name in dir, which must exist. */
+static char *slurp_in(const char *dir, const char *name)
 {
   char *p = join(dir, name);
-  FILE *f = fopen(p, "rb");
-  cr_assert(f, "cannot open %s", p);
+  char *s = slurp(p);
+  cr_assert(s, "cannot open %s", p);
   free(p);
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  rewind(f);
-  char *s = malloc((size_t)n + 1);
-  cr_assert(s);
-  cr_assert_eq(fread(s, 1, (size_t)n, f), (size_t)n);
-  s[n] = '\0';
-  fclose(f);
   return s;
 }
+#define slurp(dir, name) slurp_in(dir, name)
 
 static void put(const char *dir, const char *name, const char *text)
 {
@@ -88,35 +66,10 @@ static void put(const char *dir, const char *name, const char *text)
   free(p);
 }
 
-/* Remove dir and everything in it (files, links, one level of
- * subdirectories), then free the name. */
+/* Remove dir and everything in it, then free the name. */
 static void rm_dir(char *dir)
 {
-  DIR *d = opendir(dir);
-  if (d) {
-    struct dirent *e;
-    while ((e = readdir(d))) {
-      if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-      char *p = join(dir, e->d_name);
-      struct stat st;
-      if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode)) {
-        DIR *d2 = opendir(p);
-        struct dirent *e2;
-        while (d2 && (e2 = readdir(d2))) {
-          char *q = join(p, e2->d_name);
-          unlink(q);
-          free(q);
-        }
-        if (d2) closedir(d2);
-        rmdir(p);
-      } else {
-        unlink(p);
-      }
-      free(p);
-    }
-    closedir(d);
-  }
-  rmdir(dir);
+  rm_tree(dir);
   free(dir);
 }
 

@@ -6,7 +6,6 @@
  */
 #include <criterion/criterion.h>
 #include <dirent.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,25 +14,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-static const char *bin(void)
-{
-  const char *b = getenv("SOFTLEVEL_BIN");
-  return b && b[0] ? b : "bin/softlevel";
-}
+#include "support.h"
 
-/* A shell command line, its stdout and stderr into dir/out.txt; the exit status. */
-static int sh(const char *dir, const char *fmt, ...)
-{
-  char cmd[8192], line[8000];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  snprintf(cmd, sizeof cmd, "%s >'%s/out.txt' 2>&1", line, dir);
-  int st = system(cmd);
-  cr_assert(WIFEXITED(st), "'%s' did not exit", line);
-  return WEXITSTATUS(st);
-}
+static const char *bin(void) { return bin_path(); }
 
 static char *out_text(const char *dir)
 {
@@ -51,10 +34,7 @@ static char *out_text(const char *dir)
  * (elastic, nonlinear) and "it's rigid" (a quote and a space in its name). */
 static char *make_runs(void)
 {
-  char tmpl[] = "/tmp/sl_test_plot_XXXXXX";
-  char *d = mkdtemp(tmpl);
-  cr_assert(d);
-  d = strdup(d);
+  char *d = make_tmpdir();
   char deck[4200];
   snprintf(deck, sizeof deck, "%s/small.deck", d);
   FILE *f = fopen(deck, "w");
@@ -73,9 +53,7 @@ static char *make_runs(void)
 
 static void remove_tree(char *d)
 {
-  char cmd[4300];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
-  cr_expect_eq(system(cmd), 0);
+  rm_tree(d);
   free(d);
 }
 

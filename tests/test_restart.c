@@ -36,39 +36,9 @@
 #include "sl_observables.h"
 #include "sl_output.h"
 #include "sl_restart.h"
+#include "support.h"
 
-static char *make_tmpdir(void)
-{
-  char tmpl[] = "/tmp/sl_test_restart_XXXXXX";
-  char *d = mkdtemp(tmpl);
-  cr_assert(d, "mkdtemp: %s", strerror(errno));
-  return strdup(d);
-}
-
-static char *join(const char *dir, const char *name)
-{
-  size_t n = strlen(dir) + strlen(name) + 2;
-  char *s = malloc(n);
-  cr_assert(s);
-  snprintf(s, n, "%s/%s", dir, name);
-  return s;
-}
-
-static void rm_dir(const char *dir)
-{
-  DIR *d = opendir(dir);
-  if (d) {
-    struct dirent *e;
-    while ((e = readdir(d))) {
-      if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-      char *p = join(dir, e->d_name);
-      unlink(p);
-      free(p);
-    }
-    closedir(d);
-  }
-  rmdir(dir);
-}
+static void rm_dir(const char *dir) { rm_tree(dir); }
 
 static void write_file(const char *path, const char *text)
 {

@@ -1,0 +1,114 @@
+/* tests/support.c - the helpers the test files share (support.h). */
+#include "support.h"
+
+#include <criterion/criterion.h>
+#include <dirent.h>
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "sl_deck.h"
+
+char *slurp(const char *path)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  rewind(f);
+  cr_assert(n >= 0, "cannot size %s", path);
+  char *s = malloc((size_t)n + 1);
+  cr_assert(s);
+  size_t got = fread(s, 1, (size_t)n, f);
+  s[got] = '\0';
+  fclose(f);
+  return s;
+}
+
+char *join(const char *dir, const char *name)
+{
+  size_t n = strlen(dir) + strlen(name) + 2;
+  char *s = malloc(n);
+  cr_assert(s);
+  snprintf(s, n, "%s/%s", dir, name);
+  return s;
+}
+
+char *make_tmpdir(void)
+{
+  char tmpl[] = "/tmp/sl_test_XXXXXX";
+  char *d = mkdtemp(tmpl);
+  cr_assert(d, "mkdtemp: %s", strerror(errno));
+  d = strdup(d);
+  cr_assert(d);
+  return d;
+}
+
+void rm_tree(const char *dir)
+{
+  DIR *d = opendir(dir);
+  if (d) {
+    struct dirent *e;
+    while ((e = readdir(d))) {
+      if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+      char *p = join(dir, e->d_name);
+      struct stat st;
+      if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode)) rm_tree(p);
+      else unlink(p);
+      free(p);
+    }
+    closedir(d);
+  }
+  rmdir(dir);
+}
+
+const char *bin_path(void)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  return b && b[0] ? b : "bin/softlevel";
+}
+
+int sh(const char *dir, const char *fmt, ...)
+{
+  char cmd[8192], line[8000];
+  va_list ap;
+  va_start(ap, fmt);
+  int n = vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  cr_assert(n >= 0 && (size_t)n < sizeof line, "command line too long: %.200s", line);
+  n = snprintf(cmd, sizeof cmd, "%s >'%s/out.txt' 2>&1", line, dir);
+  cr_assert(n >= 0 && (size_t)n < sizeof cmd, "command line too long: %.200s", line);
+  int st = system(cmd);
+  cr_assert(WIFEXITED(st), "'%s' did not exit", line);
+  return WEXITSTATUS(st);
+}
+
+sl_params case_params(param_case c)
+{
+  sl_params p;
+  sl_deck_defaults(&p);
+  p.h1 = c.h1;
+  p.h2 = c.h2;
+  p.gamma = c.gamma;
+  p.eta = c.eta;
+  p.substrate = c.mu > 0 ? SL_SUBSTRATE_ELASTIC : SL_SUBSTRATE_RIGID;
+  p.mu = c.mu;
+  p.s0 = c.s0;
+  p.mobility = c.mobility;
+  p.drag = c.drag;
+  p.liquid = c.liquid;
+  p.wall_shear = c.wall_shear;
+  if (c.xmin != 0 || c.xmax != 0) {
+    p.xmin = c.xmin;
+    p.xmax = c.xmax;
+  }
+  if (c.cells) p.cells = c.cells;
+  if (c.order) p.order = c.order;
+  if (c.inner_tol > 0) p.inner_tol = c.inner_tol;
+  return p;
+}

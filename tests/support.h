@@ -1,0 +1,62 @@
+/*
+ * tests/support.h - what the test files share: reading a file whole, a
+ * temporary directory and paths in it, the binary under test and a shell to
+ * run it, and a parameter fixture that starts from the deck's defaults.
+ *
+ * Every function asserts (Criterion) where a test could not go on, so a
+ * caller needs no error path: an allocation or mkdtemp that fails ends the
+ * test.  The tests run from the repository root.
+ */
+#ifndef SL_TESTS_SUPPORT_H
+#define SL_TESTS_SUPPORT_H
+
+#include "sl_params.h"
+
+/* The whole file as a NUL-terminated string the caller frees; NULL if it
+ * cannot be opened. */
+char *slurp(const char *path);
+
+/* "dir/name", allocated; the caller frees. */
+char *join(const char *dir, const char *name);
+
+/* A new empty directory /tmp/sl_test_XXXXXX (mkdtemp), its name allocated;
+ * remove it with rm_tree and free the name. */
+char *make_tmpdir(void);
+
+/* rm -rf dir: its files, links and subdirectories (links are not followed),
+ * then dir itself.  A missing dir is no error. */
+void rm_tree(const char *dir);
+
+/* The binary under test: $SOFTLEVEL_BIN (make sanitize points it at the
+ * sanitized build) or bin/softlevel. */
+const char *bin_path(void);
+
+/* The shell command line printf(fmt, ...) run by system(), its stdout and
+ * stderr into dir/out.txt; returns its exit status (asserts it exited). */
+int sh(const char *dir, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* What a test sets of the parameters; every field left 0 keeps the deck's
+ * default (sl_deck_defaults: xmin, xmax, cells, [grid] order 4, the
+ * [model] and [solver] defaults).  mu = 0 (with s0 = 0) is a rigid substrate,
+ * as the deck makes it; otherwise elastic. */
+typedef struct {
+  double h1, h2, gamma, eta; /* [film]: m, m, N/m, Pa s (required, no default) */
+  double mu, s0;             /* [substrate]: Pa, m */
+  sl_mobility mobility;
+  sl_drag drag;
+  sl_liquid liquid;
+  sl_wall_shear wall_shear;
+  double xmin, xmax; /* [grid]: m */
+  long cells;
+  int order;        /* 2 or 4; 0: the default, 4 */
+  double inner_tol; /* [solver] inner_tol */
+} param_case;
+
+/* sl_deck_defaults with the values of c. */
+sl_params case_params(param_case c);
+
+#endif
