@@ -13,6 +13,9 @@
 #include <unistd.h>
 
 #include "sl_deck.h"
+#include "sl_driver.h"
+#include "sl_error.h"
+#include "sl_output.h"
 
 char *slurp(const char *path)
 {
@@ -86,6 +89,36 @@ int sh(const char *dir, const char *fmt, ...)
   int st = system(cmd);
   cr_assert(WIFEXITED(st), "'%s' did not exit", line);
   return WEXITSTATUS(st);
+}
+
+void write_text(const char *path, const char *text)
+{
+  FILE *f = fopen(path, "w");
+  cr_assert(f, "cannot write %s: %s", path, strerror(errno));
+  fputs(text, f);
+  cr_assert_eq(fclose(f), 0, "cannot write %s", path);
+}
+
+int load_text(const char *text, sl_params *p)
+{
+  char path[] = "/tmp/sl_test_deck_XXXXXX";
+  int fd = mkstemp(path);
+  cr_assert(fd >= 0, "mkstemp: %s", strerror(errno));
+  close(fd);
+  write_text(path, text);
+  int rc = sl_deck_load(path, p);
+  unlink(path);
+  return rc;
+}
+
+void run_params(const sl_params *p, const char *dir, int linear, sl_run_info *info)
+{
+  sl_outdir *od = NULL;
+  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
+  sl_driver_opts o = {.outdir = od};
+  int rc = linear ? sl_driver_linear(p, &o, info) : sl_driver_run(p, &o, info);
+  sl_outdir_close(&od);
+  cr_assert_eq(rc, SL_OK, "%s: %s", dir, sl_error_message());
 }
 
 sl_params case_params(param_case c)

@@ -10,6 +10,7 @@
 #ifndef SL_TESTS_SUPPORT_H
 #define SL_TESTS_SUPPORT_H
 
+#include "sl_output.h"
 #include "sl_params.h"
 
 /* The whole file as a NUL-terminated string the caller frees; NULL if it
@@ -38,6 +39,18 @@ int sh(const char *dir, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+
+/* Write text to path (created or truncated); asserts it was written. */
+void write_text(const char *path, const char *text);
+
+/* sl_deck_load of a deck given as text (in a temporary file, removed
+ * after); returns its status (the message in sl_error_message()). */
+int load_text(const char *text, sl_params *p);
+
+/* Run p (linear: the linear solution, sl_driver_linear) into the result
+ * directory dir (made, or emptied: force); asserts the run succeeded.  info
+ * (may be NULL) receives the run's sl_run_info. */
+void run_params(const sl_params *p, const char *dir, int linear, sl_run_info *info);
 
 /* What a test sets of the parameters; every field left 0 keeps the deck's
  * default (sl_deck_defaults: xmin, xmax, cells, [grid] order 4, the

@@ -5,26 +5,16 @@
 
 #include "sl_film.h"
 #include "sl_green.h"
+#include "support.h"
 
 #define N 64
 
+/* order 2: the rates below are of the second-order symbols */
 static sl_params base(void)
 {
-  sl_params p = {0};
-  p.h1 = 143e-9;
-  p.h2 = 111e-9;
-  p.gamma = 0.0291;
-  p.eta = 2.21e6;
-  p.substrate = SL_SUBSTRATE_ELASTIC;
-  p.mu = 17.3e3;
-  p.s0 = 1.93e-6;
-  p.mobility = SL_MOBILITY_NONLINEAR;
-  p.drag = SL_DRAG_NONLINEAR;
-  p.xmin = -4.7e-6;
-  p.xmax = 3.9e-6;
-  p.cells = N;
-  p.inner_tol = 1e-13;
-  return p;
+  return case_params((param_case){.h1 = 143e-9, .h2 = 111e-9, .gamma = 0.0291, .eta = 2.21e6,
+                                  .mu = 17.3e3, .s0 = 1.93e-6, .xmin = -4.7e-6, .xmax = 3.9e-6,
+                                  .cells = N, .order = 2, .inner_tol = 1e-13});
 }
 
 static void mode(const sl_grid *g, int m, double amp, double *v)

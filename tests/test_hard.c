@@ -12,8 +12,6 @@
  * repository root.
  */
 #include <criterion/criterion.h>
-#include <dirent.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,6 +23,7 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_params.h"
+#include "support.h"
 
 /* One run's results, read back from its files. */
 typedef struct {
@@ -42,22 +41,6 @@ static void result_free(result *r)
   free(r->delta);
   free(r->volume);
   memset(r, 0, sizeof *r);
-}
-
-static void rm_dir(const char *dir)
-{
-  DIR *d = opendir(dir);
-  if (d) {
-    struct dirent *e;
-    char p[4200];
-    while ((e = readdir(d))) {
-      if (e->d_name[0] == '.') continue;
-      snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-      unlink(p);
-    }
-    closedir(d);
-  }
-  rmdir(dir);
 }
 
 /* Count non-finite fields of one CSV line (skip_field: 1-based column that
@@ -147,19 +130,13 @@ static void run_case(const char *deck, long cells, result *r, sl_params *p_out)
   int rc = sl_deck_load(deck, &p);
   cr_assert_eq(rc, SL_OK, "%s: %s", deck, sl_error_message());
   if (cells > 0) p.cells = cells;
-  char tmpl[] = "/tmp/sl_test_hard_XXXXXX";
-  char *dir = mkdtemp(tmpl);
-  cr_assert(dir, "mkdtemp: %s", strerror(errno));
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
+  char *dir = make_tmpdir();
   sl_run_info info;
-  rc = sl_driver_run(&p, &o, &info);
-  sl_outdir_close(&od);
-  cr_assert_eq(rc, SL_OK, "%s (%ld cells): %s", deck, p.cells, sl_error_message());
+  run_params(&p, dir, 0, &info);
   cr_assert_str_eq(info.status, "ok");
   read_result(dir, p.cells, r);
-  rm_dir(dir);
+  rm_tree(dir);
+  free(dir);
   cr_expect_eq(r->ntimes, (long)p.n_outputs + 1, "%s: %ld times", deck, r->ntimes);
   cr_expect_eq(r->nonfinite, 0, "%s: %ld non-finite numbers", deck, r->nonfinite);
   double minth = INFINITY, mass = 0;

@@ -17,8 +17,6 @@
  */
 #include <criterion/criterion.h>
 #include <cvode/cvode.h>
-#include <dirent.h>
-#include <errno.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -36,24 +34,15 @@
 #include "sl_initial.h"
 #include "sl_output.h"
 #include "sl_scene.h"
+#include "support.h"
 
 /* ------------------------------------------------------------- helpers */
 
 static sl_params base(void)
 {
-  sl_params p;
-  sl_deck_defaults(&p);
-  p.h1 = 117e-9;
-  p.h2 = 93e-9;
-  p.gamma = 0.0291;
-  p.eta = 2.21e6;
-  p.substrate = SL_SUBSTRATE_ELASTIC;
-  p.mu = 17.3e3;
-  p.s0 = 1.93e-6;
-  p.xmin = -4.7e-6;
-  p.xmax = 3.9e-6;
-  p.cells = 96;
-  return p;
+  return case_params((param_case){.h1 = 117e-9, .h2 = 93e-9, .gamma = 0.0291, .eta = 2.21e6,
+                                  .mu = 17.3e3, .s0 = 1.93e-6, .xmin = -4.7e-6, .xmax = 3.9e-6,
+                                  .cells = 96});
 }
 
 /* 8-point Gauss-Legendre on [a, b], in pieces: the mean of f. */
@@ -87,22 +76,6 @@ static const char *tmp_file(const char *text)
   cr_assert_eq(write(fd, text, n), (ssize_t)n);
   close(fd);
   return path;
-}
-
-static void rm_dir(const char *dir)
-{
-  DIR *d = opendir(dir);
-  if (d) {
-    struct dirent *e;
-    char q[8500];
-    while ((e = readdir(d))) {
-      if (e->d_name[0] == '.') continue;
-      snprintf(q, sizeof q, "%s/%s", dir, e->d_name);
-      unlink(q);
-    }
-    closedir(d);
-  }
-  rmdir(dir);
 }
 
 /* One run's h (ntimes x cells) and volumes, read back from its files. */
@@ -159,40 +132,32 @@ static void read_result(const char *dir, long n, result *r)
   r->scale = s ? strtod(s + 10, NULL) : NAN;
 }
 
-/* Load the deck text (written next to the files it names: dir), run it
- * (linear: the linear solution) and read the result. */
-static void run_deck(const char *dir, const char *text, int linear, result *r, sl_params *pout)
+/* Load the deck text (written to dir/NAME.deck, next to the files it
+ * names), run it (linear: the linear solution) into dir/NAME and read the
+ * result; the run's parameters into *pout when not NULL. */
+static void run_named(const char *dir, const char *name, const char *text, int linear, result *r,
+                      sl_params *pout)
 {
-  char path[4200];
-  snprintf(path, sizeof path, "%s/case.deck", dir);
-  FILE *f = fopen(path, "w");
-  cr_assert(f);
-  fputs(text, f);
-  fclose(f);
+  char path[4200], out[4200];
+  snprintf(path, sizeof path, "%s/%s.deck", dir, name);
+  snprintf(out, sizeof out, "%s/%s", dir, name);
+  write_text(path, text);
   static sl_params p;
   cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
-  char out[4200];
-  snprintf(out, sizeof out, "%s/out", dir);
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
-  sl_run_info info;
-  int rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
-  sl_outdir_close(&od);
-  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  run_params(&p, out, linear, NULL);
   read_result(out, p.cells, r);
-  rm_dir(out);
-  unlink(path);
   if (pout) *pout = p;
 }
 
-static char *make_dir(void)
+/* run_named into dir/case, removed after. */
+static void run_deck(const char *dir, const char *text, int linear, result *r, sl_params *pout)
 {
-  static char tmpl[64];
-  snprintf(tmpl, sizeof tmpl, "/tmp/sl_test_initial_XXXXXX");
-  char *d = mkdtemp(tmpl);
-  cr_assert(d, "mkdtemp: %s", strerror(errno));
-  return d;
+  run_named(dir, "case", text, linear, r, pout);
+  char path[4200];
+  snprintf(path, sizeof path, "%s/case", dir);
+  rm_tree(path);
+  snprintf(path, sizeof path, "%s/case.deck", dir);
+  unlink(path);
 }
 
 static double max_diff(const result *a, const result *b, long k)
@@ -533,7 +498,7 @@ Test(initial, plain_units_and_decimal_numbers_still_read)
  * output directory is not created (refused before it is touched). */
 Test(initial, bad_profile_exit_2_before_the_output)
 {
-  char *dir = make_dir();
+  char *dir = make_tmpdir();
   char path[4200], buf[4096] = "";
   snprintf(path, sizeof path, "%s/scan.csv", dir);
   FILE *f = fopen(path, "w");
@@ -567,7 +532,8 @@ Test(initial, bad_profile_exit_2_before_the_output)
   unlink(path);
   snprintf(path, sizeof path, "%s/a.deck", dir);
   unlink(path);
-  rmdir(dir);
+  rm_tree(dir);
+  free(dir);
 }
 
 /* ------------------------------------------------------------- runs */
@@ -582,7 +548,7 @@ Test(initial, bad_profile_exit_2_before_the_output)
  * which is the exact integral of the samples' linear pieces. */
 Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
 {
-  char *dir = make_dir();
+  char *dir = make_tmpdir();
   char path[4200];
   snprintf(path, sizeof path, "%s/scan.csv", dir);
   FILE *f = fopen(path, "w");
@@ -627,7 +593,8 @@ Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
   free(a.h);
   free(b.h);
   unlink(path);
-  rmdir(dir);
+  rm_tree(dir);
+  free(dir);
 }
 
 /* The independent method-of-lines solution: the rigid-substrate lubrication
@@ -700,7 +667,7 @@ static void mol_solve(mol *m, const double *H0, const double *t, long nt, double
  * both and the smooth step no worse than 3x the step. */
 Test(initial, smooth_step_matches_independent_method_of_lines)
 {
-  char *dir = make_dir();
+  char *dir = make_tmpdir();
   const char *common = FILM_DECK "[substrate]\ntype = rigid\n"
       "[grid]\nxmin = -6 um\nxmax = 6 um\ncells = 256\norder = 2\n"
       "[time]\noutputs = 1 s, 10 s, 100 s\n[solver]\nrtol = 1e-10\n";
@@ -746,7 +713,8 @@ Test(initial, smooth_step_matches_independent_method_of_lines)
   cr_expect(worst[0] < 1e-6, "smooth step: %.3g h2", worst[0]);
   cr_expect(worst[1] < 1e-6, "step: %.3g h2", worst[1]);
   cr_expect(worst[0] <= 3.0 * worst[1], "smooth %.3g h2 vs step %.3g h2", worst[0], worst[1]);
-  rmdir(dir);
+  rm_tree(dir);
+  free(dir);
 }
 
 /* The cosine-space linear solution against the infinite-line quadrature, both
@@ -759,7 +727,7 @@ Test(initial, smooth_step_matches_independent_method_of_lines)
  * does not have. */
 Test(initial, linear_modal_matches_quadrature_for_the_step)
 {
-  char *dir = make_dir();
+  char *dir = make_tmpdir();
   const double half[2] = {200, 20};
   double worst[2] = {0, 0};
   for (int c = 0; c < 2; c++) {
@@ -791,7 +759,8 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
   }
   cr_expect(worst[0] < 1e-11, "+-200 um: %.3g h2", worst[0]);
   cr_expect(worst[1] > 1e-7 && worst[1] < 1e-4, "+-20 um: the floor is %.3g h2", worst[1]);
-  rmdir(dir);
+  rm_tree(dir);
+  free(dir);
 }
 
 /* The README's AFM example loads, its scan reads, and its scale is the scan's
@@ -822,27 +791,13 @@ Test(initial, afm_example_deck)
  * at 100 s and measures in h2. */
 Test(initial, restart_from_100_s_reproduces_the_run)
 {
-  char *dir = make_dir();
-  char path[4200], out[4200], deck[2048];
+  char *dir = make_tmpdir();
+  char deck[2048];
   const char *common = FILM_DECK ELASTIC_DECK "[grid]\ncells = 512\n"
       "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s\n[solver]\nrtol = 1e-6\n";
   /* the uninterrupted run, kept in dir/full */
-  snprintf(path, sizeof path, "%s/full.deck", dir);
-  FILE *f = fopen(path, "w");
-  cr_assert(f);
-  fputs(common, f);
-  fclose(f);
-  static sl_params p;
-  cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
-  snprintf(out, sizeof out, "%s/full", dir);
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
-  sl_run_info info;
-  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
-  sl_outdir_close(&od);
   result a, b;
-  read_result(out, p.cells, &a);
+  run_named(dir, "full", common, 0, &a, NULL);
   snprintf(deck, sizeof deck, "%s[initial]\nshape = restart\nfrom = full\nfrom_time = 100 s\n",
            common);
   run_deck(dir, deck, 0, &b, NULL);
@@ -860,9 +815,8 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   }
   free(a.h);
   free(b.h);
-  rm_dir(out);
-  unlink(path);
-  rmdir(dir);
+  rm_tree(dir);
+  free(dir);
 }
 
 /* ------------------------------------------------------------- parsed once */
@@ -872,7 +826,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
  * once; a changed file is parsed again. */
 Test(initial, profile_parsed_once_per_process, .timeout = 120)
 {
-  char *dir = make_dir();
+  char *dir = make_tmpdir();
   char path[256];
   snprintf(path, sizeof path, "%s/scan.csv", dir);
   FILE *f = fopen(path, "w");
@@ -917,5 +871,6 @@ Test(initial, profile_parsed_once_per_process, .timeout = 120)
   cr_expect_eq(sl_initial_profile_parses() - n0, 2);
   sl_initial_finalize();
   unlink(path);
-  rmdir(dir);
+  rm_tree(dir);
+  free(dir);
 }

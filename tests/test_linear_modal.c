@@ -18,25 +18,17 @@
 #include "sl_error.h"
 #include "sl_green.h"
 #include "sl_linear.h"
+#include "support.h"
 
 #define PI 3.14159265358979323846
 
 /* The Fig. 5 case (inputs/paper_fig5.deck) on [-X, X]. */
 static sl_params fig5(sl_liquid liquid, sl_substrate sub, double X)
 {
-  sl_params p;
-  memset(&p, 0, sizeof p);
-  p.h1 = 120e-9;
-  p.h2 = 120e-9;
-  p.gamma = 0.03;
-  p.eta = 2.5e6;
-  p.substrate = sub;
-  p.mu = sub == SL_SUBSTRATE_RIGID ? 0.0 : 25e3;
-  p.s0 = sub == SL_SUBSTRATE_RIGID ? 0.0 : 2e-6;
-  p.liquid = liquid;
-  p.xmin = -X;
-  p.xmax = X;
-  return p;
+  int rigid = sub == SL_SUBSTRATE_RIGID;
+  return case_params((param_case){.h1 = 120e-9, .h2 = 120e-9, .gamma = 0.03, .eta = 2.5e6,
+                                  .mu = rigid ? 0.0 : 25e3, .s0 = rigid ? 0.0 : 2e-6,
+                                  .liquid = liquid, .xmin = -X, .xmax = X});
 }
 
 /* The deck's step, Delta0 = (h2/2) sign(x), as four samples. */

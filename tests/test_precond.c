@@ -5,26 +5,17 @@
 
 #include "sl_film.h"
 #include "sl_precond.h"
+#include "support.h"
 
 #define N 40
 
+/* order 2 unless a test sets 4 */
 static sl_params base(void)
 {
-  sl_params p = {0};
-  p.h1 = 117e-9;
-  p.h2 = 133e-9;
-  p.gamma = 0.0307;
-  p.eta = 2.7e6;
-  p.substrate = SL_SUBSTRATE_ELASTIC;
-  p.mu = 3.3e3;
-  p.s0 = 2.21e-6;
-  p.mobility = SL_MOBILITY_LINEAR;
-  p.drag = SL_DRAG_LINEAR;
-  p.xmin = -3.3e-6;
-  p.xmax = 4.1e-6;
-  p.cells = N;
-  p.inner_tol = 1e-13;
-  return p;
+  return case_params((param_case){.h1 = 117e-9, .h2 = 133e-9, .gamma = 0.0307, .eta = 2.7e6,
+                                  .mu = 3.3e3, .s0 = 2.21e-6, .mobility = SL_MOBILITY_LINEAR,
+                                  .drag = SL_DRAG_LINEAR, .xmin = -3.3e-6, .xmax = 4.1e-6,
+                                  .cells = N, .order = 2, .inner_tol = 1e-13});
 }
 
 static double maxabs(const double *v)

@@ -31,6 +31,7 @@
 #include "sl_linear.h"
 #include "sl_output.h"
 #include "sl_plot.h"
+#include "support.h"
 
 #define MAXROWS 512
 #define MAXCOLS 24
@@ -71,25 +72,23 @@ static void read_table(const char *path, table *tb)
   fclose(f);
 }
 
+/* dir/series.csv, read into an allocated table (the caller frees it). */
+static table *series_of(const char *dir)
+{
+  table *tb = malloc(sizeof *tb);
+  cr_assert(tb);
+  char *path = join(dir, "series.csv");
+  read_table(path, tb);
+  free(path);
+  return tb;
+}
+
 static int col(const table *tb, const char *name)
 {
   for (int k = 0; k < tb->ncols; k++)
     if (!strcmp(tb->name[k], name)) return k;
   cr_assert_fail("no column %s", name);
   return -1;
-}
-
-static int load_text(const char *text, sl_params *p)
-{
-  char path[] = "/tmp/sl_test_series_XXXXXX";
-  int fd = mkstemp(path);
-  cr_assert(fd >= 0);
-  FILE *f = fdopen(fd, "w");
-  fputs(text, f);
-  fclose(f);
-  int rc = sl_deck_load(path, p);
-  unlink(path);
-  return rc;
 }
 
 static const char FIG5[] = "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
@@ -105,13 +104,7 @@ static void run_into(const char *text, int linear, char *dir, sl_params *p)
   cr_assert_eq(load_text(text, p), SL_OK, "%s", sl_error_message());
   strcpy(dir, "/tmp/sl_test_series_run_XXXXXX");
   cr_assert(mkdtemp(dir));
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
-  sl_run_info info;
-  int rc = linear ? sl_driver_linear(p, &o, &info) : sl_driver_run(p, &o, &info);
-  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
-  sl_outdir_close(&od);
+  run_params(p, dir, linear, NULL);
 }
 
 static long file_size(const char *dir, const char *name)
@@ -122,16 +115,7 @@ static long file_size(const char *dir, const char *name)
   return stat(path, &st) == 0 ? (long)st.st_size : -1;
 }
 
-static void remove_dir(const char *dir)
-{
-  const char *names[] = {"series.csv", "profiles.csv", "summary.json", "deck.ini", "plot.png"};
-  char path[512];
-  for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
-    snprintf(path, sizeof path, "%s/%s", dir, names[k]);
-    unlink(path);
-  }
-  rmdir(dir);
-}
+static void remove_dir(const char *dir) { rm_tree(dir); }
 
 /* profiles.csv blocks: the number of distinct t_s. */
 static long profile_blocks(const char *dir)
@@ -163,11 +147,7 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
            "series_count = 200");
   run_into(text, 0, dense, &p);
   cr_expect_eq(p.series_count, 200);
-  table *tb = malloc(sizeof *tb);
-  cr_assert(tb);
-  char path[512];
-  snprintf(path, sizeof path, "%s/series.csv", dense);
-  read_table(path, tb);
+  table *tb = series_of(dense);
   /* t = 0, the 200 series times (1 s and 1e5 s being output times too) and
    * the output time 100 s, which is not one of them */
   cr_expect_eq(tb->nrows, 202, "rows %d", tb->nrows);
@@ -195,10 +175,7 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
   char lin[64];
   sl_params pl;
   run_into(text, 1, lin, &pl);
-  table *tlin = malloc(sizeof *tlin);
-  cr_assert(tlin);
-  snprintf(path, sizeof path, "%s/series.csv", lin);
-  read_table(path, tlin);
+  table *tlin = series_of(lin);
   cr_expect_eq(tlin->nrows, 202);
   double lworst = 0.0, lsum = 0.0;
   for (int i = 2; i + 1 < tlin->nrows; i++) {
@@ -228,10 +205,7 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
   FILE *out = tmpfile();
   cr_expect_eq(sl_compare_dirs(dense, sparse, &co, out), 0, "%s", sl_error_message());
   fclose(out);
-  table *ts = malloc(sizeof *ts);
-  cr_assert(ts);
-  snprintf(path, sizeof path, "%s/series.csv", sparse);
-  read_table(path, ts);
+  table *ts = series_of(sparse);
   cr_assert_eq(ts->nrows, 4);
   for (int r = 0; r < 4; r++) {
     int i = r == 0 ? 0 : r == 1 ? 1 : r == 2 ? -1 : tb->nrows - 1;
@@ -252,6 +226,7 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
   cr_expect_gt(file_size(dense, "plot.png"), 1000);
 
   /* compare refuses a series that lost a block's row: cut the last row */
+  char path[512];
   snprintf(path, sizeof path, "%s/series.csv", dense);
   long keep = ssz - 1;
   FILE *f = fopen(path, "r+");
@@ -284,11 +259,7 @@ Test(series, T_and_tau_from_the_deck)
     snprintf(text, sizeof text, FIG5_ORDER2, subs[s], 256L,
              "outputs = 12.5 s, 2.385e3 s, 7.3e4 s");
     run_into(text, 0, dir, &p);
-    table *tb = malloc(sizeof *tb);
-    cr_assert(tb);
-    char path[512];
-    snprintf(path, sizeof path, "%s/series.csv", dir);
-    read_table(path, tb);
+    table *tb = series_of(dir);
     int ct = col(tb, "t_s"), cT = col(tb, "T_m4"), cu = col(tb, "tau"),
         cn = col(tb, "w_exponent");
     cr_assert_eq(tb->nrows, 4);
@@ -335,23 +306,9 @@ Test(series, thickness_dip_next_to_the_step_fig5, .timeout = 120)
     if (lin == 2) q.cells = 8192;
     strcpy(dir, "/tmp/sl_test_series_fig5_XXXXXX");
     cr_assert(mkdtemp(dir));
-    sl_outdir *od = NULL;
-    cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK);
-    sl_driver_opts o = {.outdir = od};
-    sl_run_info info;
-    cr_assert_eq(lin ? sl_driver_linear(&q, &o, &info) : sl_driver_run(&q, &o, &info), SL_OK,
-                 "%s", sl_error_message());
-    sl_outdir_close(&od);
+    run_params(&q, dir, lin, NULL);
   }
-  table *tl = malloc(sizeof *tl), *tr = malloc(sizeof *tr), *t8 = malloc(sizeof *t8);
-  cr_assert(tl && tr && t8);
-  char path[512];
-  snprintf(path, sizeof path, "%s/series.csv", dl8);
-  read_table(path, t8);
-  snprintf(path, sizeof path, "%s/series.csv", dl);
-  read_table(path, tl);
-  snprintf(path, sizeof path, "%s/series.csv", dr);
-  read_table(path, tr);
+  table *tl = series_of(dl), *tr = series_of(dr), *t8 = series_of(dl8);
   int cx = col(tl, "x_thin_dip_m"), cd = col(tl, "thickness_dip_m"), cxs = col(tl, "x_dip_m"),
       chs = col(tl, "h_dip_m"), cxb = col(tl, "x_thick_bump_m");
   /* the linear solution on a fine grid of its own: 1 nm from -1 um to 0 */
@@ -402,6 +359,7 @@ Test(series, thickness_dip_next_to_the_step_fig5, .timeout = 120)
    * h - delta within 1 um left of the step, and the parabola's vertex below
    * it by at most a quarter of the larger rise to a neighbour, (a-b)^2 /
    * (8 (a+b)) <= max(a, b)/4 */
+  char path[512];
   snprintf(path, sizeof path, "%s/profiles.csv", dr);
   FILE *f = fopen(path, "r");
   cr_assert(f);
@@ -515,11 +473,7 @@ Test(series, exponent_with_the_wall_shear, .timeout = 60)
              k ? "nonlinear" : "linear");
     snprintf(text, sizeof text, FIG5, sub, 256L, "outputs = 12.5 s, 2.385e3 s");
     run_into(text, 0, dir, &p);
-    table *tb = malloc(sizeof *tb);
-    cr_assert(tb);
-    char path[512];
-    snprintf(path, sizeof path, "%s/series.csv", dir);
-    read_table(path, tb);
+    table *tb = series_of(dir);
     int cn = col(tb, "w_exponent");
     for (int i = 1; i < tb->nrows; i++)
       cr_expect(k ? isnan(tb->v[i][cn]) : tb->v[i][cn] > 0.05 && tb->v[i][cn] < 0.3,
@@ -542,11 +496,8 @@ Test(series, resume_with_a_dense_series, .timeout = 120)
            "series_count = 40\n[solver]\nrtol = 1e-6"); /* not auto: the continuation agrees
                                                       to the tolerances */
   run_into(text, 0, dir, &p);
-  table *whole = malloc(sizeof *whole), *res = malloc(sizeof *res);
-  cr_assert(whole && res);
+  table *whole = series_of(dir);
   char path[512], cmd[1024];
-  snprintf(path, sizeof path, "%s/series.csv", dir);
-  read_table(path, whole);
   /* cut profiles.csv after its second block (t = 1 s), series.csv after 30 s */
   snprintf(path, sizeof path, "%s/profiles.csv", dir);
   FILE *f = fopen(path, "r");
@@ -590,13 +541,10 @@ Test(series, resume_with_a_dense_series, .timeout = 120)
   f = fdopen(fd, "w");
   fputs(text, f);
   fclose(f);
-  const char *b = getenv("SOFTLEVEL_BIN");
-  snprintf(cmd, sizeof cmd, "%s run %s -o %s --resume > /dev/null",
-           b && b[0] ? b : "bin/softlevel", deck, dir);
+  snprintf(cmd, sizeof cmd, "%s run %s -o %s --resume > /dev/null", bin_path(), deck, dir);
   cr_expect_eq(system(cmd), 0, "%s", cmd);
   unlink(deck);
-  snprintf(path, sizeof path, "%s/series.csv", dir);
-  read_table(path, res);
+  table *res = series_of(dir);
   cr_expect_eq(res->nrows, whole->nrows);
   int ct = col(res, "t_s"), cw = col(res, "w_m");
   for (int i = 0; i < res->nrows && i < whole->nrows; i++) {

@@ -7,6 +7,7 @@
 
 #include "sl_film.h"
 #include "sl_stencil.h"
+#include "support.h"
 
 /* The stencil applied to a cosine mode of cell data gives the symbol. */
 Test(stencil, laplacian_stencil_has_its_symbol)
@@ -96,20 +97,10 @@ Test(stencil, point_conversion_keeps_the_sum)
  * mobility and drag on an elastic layer. */
 static sl_params base(void)
 {
-  sl_params p = {0};
-  p.h1 = 100e-9;
-  p.h2 = 120e-9;
-  p.gamma = 0.03;
-  p.eta = 2.5e6;
-  p.substrate = SL_SUBSTRATE_RIGID;
-  p.mobility = SL_MOBILITY_LINEAR;
-  p.drag = SL_DRAG_OFF;
-  p.xmin = -2e-6;
-  p.xmax = 3e-6;
-  p.cells = 64;
-  p.order = 4;
-  p.inner_tol = 1e-13;
-  return p;
+  return case_params((param_case){.h1 = 100e-9, .h2 = 120e-9, .gamma = 0.03, .eta = 2.5e6,
+                                  .mobility = SL_MOBILITY_LINEAR, .drag = SL_DRAG_OFF,
+                                  .xmin = -2e-6, .xmax = 3e-6, .cells = 64, .order = 4,
+                                  .inner_tol = 1e-13});
 }
 
 Test(stencil, film_order_4_rigid_linear_is_cosine_diagonal)

@@ -26,29 +26,16 @@
 #include "sl_green.h"
 #include "sl_linear.h"
 #include "sl_output.h"
+#include "support.h"
 
 #define N 64
 
 /* A soft, thin layer under a thick film: every shear term is large. */
 static sl_params base(sl_wall_shear ws)
 {
-  sl_params p;
-  memset(&p, 0, sizeof p);
-  p.h1 = 310e-9;
-  p.h2 = 270e-9;
-  p.gamma = 0.0291;
-  p.eta = 2.21e6;
-  p.substrate = SL_SUBSTRATE_ELASTIC;
-  p.mu = 9.3e3;
-  p.s0 = 1.13e-6;
-  p.mobility = SL_MOBILITY_NONLINEAR;
-  p.drag = SL_DRAG_NONLINEAR;
-  p.wall_shear = ws;
-  p.xmin = -4.7e-6;
-  p.xmax = 3.9e-6;
-  p.cells = N;
-  p.inner_tol = 1e-13;
-  return p;
+  return case_params((param_case){.h1 = 310e-9, .h2 = 270e-9, .gamma = 0.0291, .eta = 2.21e6,
+                                  .mu = 9.3e3, .s0 = 1.13e-6, .wall_shear = ws, .xmin = -4.7e-6,
+                                  .xmax = 3.9e-6, .cells = N, .order = 2, .inner_tol = 1e-13});
 }
 
 static double maxabs(const double *v, long n)
@@ -463,19 +450,6 @@ static const char *deck_text(char *buf, size_t n, const char *model, long cells)
   return buf;
 }
 
-static int load_text(const char *text, sl_params *p)
-{
-  char path[] = "/tmp/sl_test_ws_XXXXXX";
-  int fd = mkstemp(path);
-  cr_assert(fd >= 0);
-  FILE *f = fdopen(fd, "w");
-  fputs(text, f);
-  fclose(f);
-  int rc = sl_deck_load(path, p);
-  unlink(path);
-  return rc;
-}
-
 Test(wall_shear, deck_key)
 {
   char buf[1024];
@@ -504,12 +478,8 @@ Test(wall_shear, nonlinear_run_conserves_volume, .timeout = 120)
   sl_params p;
   cr_assert_eq(load_text(deck_text(buf, sizeof buf, "wall_shear = nonlinear", 1024), &p), SL_OK);
   cr_assert(mkdtemp(dir));
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
-  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
-  sl_outdir_close(&od);
+  run_params(&p, dir, 0, &info);
   cr_expect_str_eq(info.status, "ok");
   char path[256], line[512];
   snprintf(path, sizeof path, "%s/series.csv", dir);
@@ -551,12 +521,8 @@ static double *run_h(long cells, int *ntimes)
   sl_params p;
   cr_assert_eq(load_text(buf, &p), SL_OK);
   cr_assert(mkdtemp(dir));
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
-  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
-  sl_outdir_close(&od);
+  run_params(&p, dir, 0, &info);
   snprintf(path, sizeof path, "%s/profiles.csv", dir);
   FILE *f = fopen(path, "r");
   cr_assert(f);
