@@ -84,7 +84,8 @@ int sh(const char *dir, const char *fmt, ...)
   int n = vsnprintf(line, sizeof line, fmt, ap);
   va_end(ap);
   cr_assert(n >= 0 && (size_t)n < sizeof line, "command line too long: %.200s", line);
-  n = snprintf(cmd, sizeof cmd, "%s >'%s/out.txt' 2>&1", line, dir);
+  /* braces: the redirection holds for every command of a list */
+  n = snprintf(cmd, sizeof cmd, "{ %s\n} >'%s/out.txt' 2>&1", line, dir);
   cr_assert(n >= 0 && (size_t)n < sizeof cmd, "command line too long: %.200s", line);
   int st = system(cmd);
   cr_assert(WIFEXITED(st), "'%s' did not exit", line);

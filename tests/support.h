@@ -32,8 +32,9 @@ void rm_tree(const char *dir);
  * sanitized build) or bin/softlevel. */
 const char *bin_path(void);
 
-/* The shell command line printf(fmt, ...) run by system(), its stdout and
- * stderr into dir/out.txt; returns its exit status (asserts it exited). */
+/* The shell command line printf(fmt, ...) (one command or a list) run by
+ * system(), the stdout and stderr of all of it into dir/out.txt; returns its
+ * exit status (asserts it exited). */
 int sh(const char *dir, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))

@@ -30,6 +30,7 @@
 #include "sl_driver.h"
 #include "sl_error.h"
 #include "sl_stencil.h"
+#include "support.h"
 
 #define FILM "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
 #define SUB "[substrate]\nmu = 25 kPa\ns0 = 2 um\n"
@@ -275,26 +276,6 @@ Test(accuracy, estimate_within_3x_of_the_true_error, .timeout = 240) { estimate_
 Test(accuracy, estimate_within_3x_of_the_true_error_order4, .timeout = 240)
 {
   estimate_check(4);
-}
-
-static const char *bin_path(void)
-{
-  const char *b = getenv("SOFTLEVEL_BIN");
-  return b && b[0] ? b : "bin/softlevel";
-}
-
-static char *slurp(const char *path)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  rewind(f);
-  char *s = malloc((size_t)n + 1);
-  size_t got = fread(s, 1, (size_t)n, f);
-  s[got] = '\0';
-  fclose(f);
-  return s;
 }
 
 /* `softlevel run` with accuracy: the log line, summary.json, deck.ini. */

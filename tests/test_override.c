@@ -15,6 +15,7 @@
 
 #include "sl_deck.h"
 #include "sl_error.h"
+#include "support.h"
 
 /* A deck with every section, mu given, explicit outputs; line numbers
  * matter below (mu on line 7, s0 on line 8, outputs on line 10). */
@@ -323,23 +324,6 @@ Test(override, rtol_auto_keeps_the_decks_accuracy)
 
 /* ------------------------------------------------------ the command line */
 
-static const char *bin_path(void)
-{
-  const char *b = getenv("SOFTLEVEL_BIN");
-  return b && b[0] ? b : "bin/softlevel";
-}
-
-static char *slurp(const char *path)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  static char buf[65536];
-  size_t n = fread(buf, 1, sizeof buf - 1, f);
-  buf[n] = '\0';
-  fclose(f);
-  return buf;
-}
-
 Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
 {
   const char *deck = write_deck(base_deck);
@@ -353,10 +337,10 @@ Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
   cr_assert_eq(system(cmd), 0, "%s", cmd);
   char path[256];
   snprintf(path, sizeof path, "%s/out/deck.ini", dir);
-  const char *ini = slurp(path);
+  char *ini = slurp(path);
   cr_assert(ini && strstr(ini, "\nmu        = 7310 Pa\n"), "%s", ini ? ini : "no deck.ini");
   snprintf(path, sizeof path, "%s/out/summary.json", dir);
-  const char *js = slurp(path);
+  char *js = slurp(path);
   cr_assert(js && strstr(js, "\"mu_Pa\":\t7310,"), "%s", js ? js : "no summary.json");
 
   /* bad override: exit 2, the message on stderr names --set and the key, no output */
@@ -365,7 +349,7 @@ Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
   int st = system(cmd);
   cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 2, "%s: status %d", cmd, st);
   snprintf(path, sizeof path, "%s/stderr", dir);
-  const char *err = slurp(path);
+  char *err = slurp(path);
   cr_assert(err && strstr(err, "--set substrate.mu=7.31: [substrate] mu: expected"), "%s", err);
   snprintf(path, sizeof path, "%s/bad", dir);
   cr_assert(access(path, F_OK) != 0, "%s was created", path);
@@ -375,9 +359,14 @@ Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
            bin_path(), deck, dir, dir);
   cr_assert_eq(system(cmd), 0, "%s", cmd);
   snprintf(path, sizeof path, "%s/stderr", dir);
+  free(err);
   err = slurp(path);
+  cr_assert(err);
   cr_assert_str_eq(err, "softlevel: note: --set substrate.type=rigid: dropped the deck's "
                         "[substrate] mu (line 7), s0 (line 8)\n");
+  free(err);
+  free(js);
+  free(ini);
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   cr_assert_eq(system(cmd), 0);
   unlink(deck);
@@ -394,17 +383,11 @@ Test(override_cli, odd_directory_names_round_trip_through_deck_ini, .timeout = 9
   snprintf(proj, sizeof proj, "%s/proj#1; a  b", dir);
   cr_assert_eq(mkdir(proj, 0755), 0);
   snprintf(path, sizeof path, "%s/scan.csv", proj);
-  FILE *f = fopen(path, "w");
-  cr_assert(f);
-  fputs("x [um],h [nm]\n-21,140\n-1,141\n1,232\n21,234\n", f);
-  fclose(f);
+  write_text(path, "x [um],h [nm]\n-21,140\n-1,141\n1,232\n21,234\n");
   snprintf(path, sizeof path, "%s/a.deck", proj);
-  f = fopen(path, "w");
-  cr_assert(f);
-  fputs("[film]\nh1 = 118.5 nm\nh2 = 93.25 nm\ngamma = 31.7 mN/m\neta = 2.385e6 Pa s\n"
-        "[substrate]\nmu = 23.85 kPa\ns0 = 1.93 um\n[initial]\nshape = profile\n"
-        "file = scan.csv\n[grid]\ncells = 256\n[time]\noutputs = 1.5 s\n", f);
-  fclose(f);
+  write_text(path, "[film]\nh1 = 118.5 nm\nh2 = 93.25 nm\ngamma = 31.7 mN/m\neta = 2.385e6 Pa s\n"
+                   "[substrate]\nmu = 23.85 kPa\ns0 = 1.93 um\n[initial]\nshape = profile\n"
+                   "file = scan.csv\n[grid]\ncells = 256\n[time]\noutputs = 1.5 s\n");
   snprintf(cmd, sizeof cmd, "%s run '%s' -o '%s/out' -q 2>/dev/null", bin_path(), path, dir);
   cr_assert_eq(system(cmd), 0, "%s", cmd);
   snprintf(cmd, sizeof cmd, "%s check '%s/out/deck.ini' >/dev/null 2>&1", bin_path(), dir);

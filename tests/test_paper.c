@@ -23,52 +23,46 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "support.h"
+
+/* The binary under test as an absolute path (gen.sh runs elsewhere). */
 static void binary(char *bin)
 {
-  const char *b = getenv("SOFTLEVEL_BIN");
-  cr_assert(realpath(b && b[0] ? b : "bin/softlevel", bin),
-            "bin/softlevel not built (run `make test` from the repo root)");
+  cr_assert(realpath(bin_path(), bin), "%s not built (run `make test` from the repo root)",
+            bin_path());
 }
 
-static void sh(const char *cmd)
+/* The file at path, which must exist (freed by the next call). */
+static const char *text_of(const char *path)
 {
-  int st = system(cmd);
-  cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "failed (status %d): %s", st, cmd);
-}
-
-static char *slurp(const char *path)
-{
-  FILE *f = fopen(path, "rb");
-  cr_assert(f, "cannot open %s", path);
-  static char buf[1 << 16];
-  size_t n = fread(buf, 1, sizeof buf - 1, f);
-  fclose(f);
-  buf[n] = '\0';
-  return buf;
+  static char *s;
+  free(s);
+  s = slurp(path);
+  cr_assert(s, "cannot open %s", path);
+  return s;
 }
 
 Test(paper, every_sweep_and_companion_loads)
 {
-  char bin[PATH_MAX], tmp[] = "/tmp/sl_test_paper_XXXXXX", cmd[2 * PATH_MAX + 128];
+  char bin[PATH_MAX], *tmp = make_tmpdir();
   binary(bin);
-  cr_assert(mkdtemp(tmp));
-  snprintf(cmd, sizeof cmd, "PAPER_DRY=1 PAPER_WORK=%s/w bash docs/paper/gen.sh '%s' 2>/dev/null", tmp, bin);
-  sh(cmd);
+  cr_assert_eq(sh(tmp, "PAPER_DRY=1 PAPER_WORK=%s/w bash docs/paper/gen.sh '%s'", tmp, bin), 0,
+               "gen.sh failed (%s/out.txt)", tmp);
   char p[PATH_MAX];
   snprintf(p, sizeof p, "%s/w/sweeps/fig6_h120_rig.sweep", tmp);
-  char *s = slurp(p);
+  const char *s = text_of(p);
   cr_expect(strstr(s, "substrate.type = rigid"), "%s: no rigid type", p);
   cr_expect(!strstr(s, "substrate.mu"), "%s: a rigid companion with a modulus", p);
   snprintf(p, sizeof p, "%s/w/sweeps/exp_h395_lin.sweep", tmp);
-  s = slurp(p);
+  s = text_of(p);
   cr_expect(strstr(s, "model.mobility = linear") && strstr(s, "model.drag = linear"), "%s: not linearised", p);
   cr_expect(strstr(s, "film.h1 = 395 nm") && strstr(s, "film.h2 = 395 nm"), "%s: not h1 = h2 = 395 nm", p);
   /* the dry run of the 1.5 um layers lists the three moduli */
   snprintf(p, sizeof p, "%s/w/exp_h200.dry", tmp);
-  s = slurp(p);
+  s = text_of(p);
   cr_expect(strstr(s, ",1700000,") && strstr(s, ",600000,") && strstr(s, ",50000,"), "%s: moduli missing:\n%s", p, s);
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
-  sh(cmd);
+  rm_tree(tmp);
+  free(tmp);
 }
 
 /* One block of a profiles.csv: the k-th time block (t = 0 is 0). */
@@ -91,16 +85,15 @@ static int profile(const char *path, int k, double *x, double *h, double *d, int
 
 Test(paper, rows_of_a_run_recomputed)
 {
-  char bin[PATH_MAX], tmp[] = "/tmp/sl_test_paper_XXXXXX", cmd[4 * PATH_MAX];
+  char bin[PATH_MAX], *tmp = make_tmpdir();
   binary(bin);
-  cr_assert(mkdtemp(tmp));
-  snprintf(cmd, sizeof cmd,
+  int st = sh(tmp,
            "set -e; S='%s'; D='%s'; O='--set grid.cells=1024 --set time.first=10s --set time.count=9 --set time.last=1e5s';"
            " $S run inputs/paper/fig5.deck $O -o $D/soft -q --force;"
            " $S run inputs/paper/fig5.deck $O --set substrate.type=rigid -o $D/rig -q --force 2>/dev/null;"
            " awk -v dir=$D/soft -v rig=$D/rig -v set=t -v variant=v -v run=1 -f docs/paper/rows.awk $D/soft/deck.ini > $D/rows.csv",
            bin, tmp);
-  sh(cmd);
+  cr_assert_eq(st, 0, "the runs or rows.awk failed (%s/out.txt)", tmp);
   char p[PATH_MAX];
   /* series.csv: t and w */
   double ts[16], ws[16], we[16];
@@ -177,6 +170,6 @@ Test(paper, rows_of_a_run_recomputed)
   }
   fclose(f);
   cr_expect_eq(rows, ns);
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
-  sh(cmd);
+  rm_tree(tmp);
+  free(tmp);
 }
