@@ -122,6 +122,14 @@ void run_params(const sl_params *p, const char *dir, int linear, sl_run_info *in
   cr_assert_eq(rc, SL_OK, "%s: %s", dir, sl_error_message());
 }
 
+sl_film *make_film(const sl_params *p, sl_grid **g)
+{
+  sl_film *F = NULL;
+  cr_assert_eq(sl_grid_create(g, p->cells, p->xmin, p->xmax), 0);
+  cr_assert_eq(sl_film_create(&F, p, *g), 0, "%s", sl_error_message());
+  return F;
+}
+
 sl_params case_params(param_case c)
 {
   sl_params p;

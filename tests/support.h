@@ -10,6 +10,8 @@
 #ifndef SL_TESTS_SUPPORT_H
 #define SL_TESTS_SUPPORT_H
 
+#include "sl_film.h"
+#include "sl_grid.h"
 #include "sl_output.h"
 #include "sl_params.h"
 
@@ -52,6 +54,10 @@ int load_text(const char *text, sl_params *p);
  * directory dir (made, or emptied: force); asserts the run succeeded.  info
  * (may be NULL) receives the run's sl_run_info. */
 void run_params(const sl_params *p, const char *dir, int linear, sl_run_info *info);
+
+/* A grid of p->cells cells on [p->xmin, p->xmax] into *g and the film of p
+ * on it (asserted; the film keeps p, which must outlive it).  Destroy both. */
+sl_film *make_film(const sl_params *p, sl_grid **g);
 
 /* What a test sets of the parameters; every field left 0 keeps the deck's
  * default (sl_deck_defaults: xmin, xmax, cells, [grid] order 4, the

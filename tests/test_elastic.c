@@ -7,6 +7,7 @@
 
 #include "sl_elastic.h"
 #include "sl_green.h"
+#include "support.h"
 
 #define N 48
 
@@ -14,17 +15,22 @@ static sl_params P;
 static sl_grid *G;
 static sl_elastic *E;
 
+/* A grid of n cells on [xmin, xmax] and the layer of P on it. */
+static sl_elastic *layer(sl_grid **g, long n, double xmin, double xmax)
+{
+  sl_elastic *e;
+  cr_assert_eq(sl_grid_create(g, n, xmin, xmax), 0);
+  cr_assert_eq(sl_elastic_create(&e, &P, *g, NULL), 0);
+  return e;
+}
+
+/* order 2: the symbols below are the second-order ones */
 static void setup(void)
 {
-  P.h1 = 131e-9;
-  P.h2 = 97e-9;
-  P.gamma = 0.0317;
-  P.eta = 1.3e6;
-  P.mu = 4.1e3; /* soft: the drag and filter terms are large */
-  P.s0 = 1.7e-6;
-  P.substrate = SL_SUBSTRATE_ELASTIC;
-  cr_assert_eq(sl_grid_create(&G, N, -3.1e-6, 2.3e-6), 0);
-  cr_assert_eq(sl_elastic_create(&E, &P, G, NULL), 0);
+  /* soft: the drag and filter terms are large */
+  P = case_params((param_case){.h1 = 131e-9, .h2 = 97e-9, .gamma = 0.0317, .eta = 1.3e6,
+                               .mu = 4.1e3, .s0 = 1.7e-6, .order = 2});
+  E = layer(&G, N, -3.1e-6, 2.3e-6);
 }
 
 static void teardown(void)
@@ -202,9 +208,7 @@ Test(elastic, odd_sizes_match_naive_series)
   for (int k = 0; k < 4; k++) {
     int n = sizes[k];
     sl_grid *g;
-    sl_elastic *e;
-    cr_assert_eq(sl_grid_create(&g, n, -1.3e-6, 2.9e-6), 0);
-    cr_assert_eq(sl_elastic_create(&e, &P, g, NULL), 0);
+    sl_elastic *e = layer(&g, n, -1.3e-6, 2.9e-6);
     double v[101], p[101], c[101], uf[102];
     for (int i = 0; i < n; i++) v[i] = 1e-8 * sin(0.61 * i * i + 0.3);
     sl_elastic_pressure(e, v, p);
@@ -260,9 +264,7 @@ Test(elastic, large_in_place_sizes)
   for (int k = 0; k < 2; k++) {
     long n = sizes[k];
     sl_grid *g;
-    sl_elastic *e;
-    cr_assert_eq(sl_grid_create(&g, n, -20e-6, 20e-6), 0);
-    cr_assert_eq(sl_elastic_create(&e, &P, g, NULL), 0);
+    sl_elastic *e = layer(&g, n, -20e-6, 20e-6);
     double *v = malloc(8 * n), *X = malloc(8 * n), *w = malloc(8 * n), *hm = malloc(8 * n),
            *p = malloc(8 * n), *y = malloc(8 * n), *uf = malloc(8 * (n + 1)),
            *dH = malloc(8 * (n + 1));

@@ -28,8 +28,7 @@ static void check_mode_rate(sl_params p)
 {
   sl_grid *g;
   sl_film *F;
-  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  F = make_film(&p, &g);
   double v[N], d[N];
   const int ms[] = {1, 5, 17, N - 1};
   for (int k = 0; k < 4; k++) {
@@ -55,28 +54,23 @@ static void check_mode_rate(sl_params p)
   sl_grid_destroy(&g);
 }
 
-Test(film, linear_modes_rigid)
+/* check_mode_rate of base() with linear mobility on substrate sub with drag. */
+static void linear_modes(sl_substrate sub, sl_drag drag)
 {
   sl_params p = base();
-  p.substrate = SL_SUBSTRATE_RIGID;
+  p.substrate = sub;
   p.mobility = SL_MOBILITY_LINEAR;
+  p.drag = drag;
   check_mode_rate(p);
 }
 
-Test(film, linear_modes_elastic_no_drag)
-{
-  sl_params p = base();
-  p.mobility = SL_MOBILITY_LINEAR;
-  p.drag = SL_DRAG_OFF;
-  check_mode_rate(p);
-}
+Test(film, linear_modes_rigid) { linear_modes(SL_SUBSTRATE_RIGID, SL_DRAG_NONLINEAR); }
+
+Test(film, linear_modes_elastic_no_drag) { linear_modes(SL_SUBSTRATE_ELASTIC, SL_DRAG_OFF); }
 
 Test(film, linear_modes_elastic_linear_drag)
 {
-  sl_params p = base();
-  p.mobility = SL_MOBILITY_LINEAR;
-  p.drag = SL_DRAG_LINEAR;
-  check_mode_rate(p);
+  linear_modes(SL_SUBSTRATE_ELASTIC, SL_DRAG_LINEAR);
 }
 
 /* sum dDelta/dt dx = 0 to round-off, for every model variant. */
@@ -89,8 +83,7 @@ Test(film, rhs_conserves_mass)
     if (var == 3) p.substrate = SL_SUBSTRATE_RIGID;
     sl_grid *g;
     sl_film *F;
-    cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-    cr_assert_eq(sl_film_create(&F, &p, g), 0);
+    F = make_film(&p, &g);
     double v[N], d[N], s = 0, sa = 0;
     for (int i = 0; i < N; i++) v[i] = 0.45 * p.h2 * tanh((g->x[i] - 0.3e-6) / 0.4e-6);
     cr_assert_eq(sl_film_rhs(F, v, d), 0);
@@ -110,8 +103,7 @@ Test(film, zero_or_negative_thickness_is_recoverable)
   sl_params p = base();
   sl_grid *g;
   sl_film *F;
-  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  F = make_film(&p, &g);
   double v[N], d[N];
   for (int i = 0; i < N; i++) v[i] = 0;
   v[N / 3] = -sl_params_h0(&p); /* exactly zero thickness */

@@ -147,12 +147,18 @@ Test(linear, stokes_matches_extended_precision)
 
 /* ------------------------------------------------------------ rigid */
 
+/* x = U (gamma h0^3 t / (3 eta))^(1/4): the rigid similarity variable's scale, m. */
+static double similarity_scale(const sl_params *p, double t)
+{
+  double h0 = sl_params_h0(p);
+  return pow(p->gamma * h0 * h0 * h0 * t / (3.0 * p->eta), 0.25);
+}
+
 Test(linear, rigid_similarity_function)
 {
   sl_params p = fig5(SL_LIQUID_LUBRICATION, SL_SUBSTRATE_RIGID);
   sl_linear *L = make(&p);
-  double t = 2385.0, h0 = sl_params_h0(&p);
-  double scale = pow(p.gamma * h0 * h0 * h0 * t / (3.0 * p.eta), 0.25);
+  double t = 2385.0, scale = similarity_scale(&p, t);
   const double U[] = {0.5, 1.0, 2.0, 3.0};
   const double F[] = {0.642246, 0.772851, 0.964511, 1.045427};
   for (int i = 0; i < 4; i++) {
@@ -183,8 +189,7 @@ Test(linear, rigid_stokes_is_self_similar_at_long_times)
    * t = 1e13 s the levelling width is ~700 h0, Omega_2/Omega - 1 ~ 1e-6 */
   sl_params p = fig5(SL_LIQUID_STOKES, SL_SUBSTRATE_RIGID);
   sl_linear *L = make(&p);
-  double t = 1e13, h0 = sl_params_h0(&p);
-  double scale = pow(p.gamma * h0 * h0 * h0 * t / (3.0 * p.eta), 0.25);
+  double t = 1e13, scale = similarity_scale(&p, t);
   double h;
   eval1(L, t, 1.0 * scale, &h, NULL, NULL, NULL);
   cr_expect(fabs((h - p.h1) / p.h2 - 0.772851) <= 1e-6, "F(1) = %.7f", (h - p.h1) / p.h2);

@@ -16,30 +16,40 @@ typedef struct {
   double dx, *x, *h, *delta, *thick;
 } prof;
 
+/* n cells on [xmin, xmax], h, delta and the thickness zero, in one block. */
 static prof prof_make(long n, double xmin, double xmax)
 {
-  prof p = {n, (xmax - xmin) / (double)n, NULL, NULL, NULL, NULL};
-  p.x = malloc((size_t)n * sizeof *p.x);
-  p.h = calloc((size_t)n, sizeof *p.h);
-  p.delta = calloc((size_t)n, sizeof *p.delta);
-  p.thick = calloc((size_t)n, sizeof *p.thick);
-  cr_assert(p.x && p.h && p.delta && p.thick);
+  prof p = {n, (xmax - xmin) / (double)n, calloc(4 * (size_t)n, sizeof(double)), NULL, NULL, NULL};
+  cr_assert(p.x);
+  p.h = p.x + n;
+  p.delta = p.h + n;
+  p.thick = p.delta + n;
   for (long i = 0; i < n; i++) p.x[i] = xmin + ((double)i + 0.5) * p.dx;
   return p;
 }
 
-static void prof_free(prof *p)
-{
-  free(p->x);
-  free(p->h);
-  free(p->delta);
-  free(p->thick);
-}
+static void prof_free(prof *p) { free(p->x); }
 
 static const double PI = 3.14159265358979323846;
 static const double H1 = 1.385e-6, H2 = 2.215e-6;
 /* the step's scene: centre 0, far fields H1 and H1 + H2 */
 static const sl_frame SC = {1, 0.0, 1.385e-6, 2.215e-6, 2.215e-6}; /* H1, H2 */
+
+/* The observables of p, its h the thickness too, in the frame SC at t = 0. */
+static sl_obs obs_of(const prof *p)
+{
+  sl_obs o;
+  cr_assert_eq(sl_observables(p->n, p->x, p->dx, p->h, p->delta, p->h, &SC, 0.0, &o), SL_OK);
+  return o;
+}
+
+/* The initial condition on 64 cells: h1 left of 0, h1 + h2 right; one jump segment. */
+static prof sharp_step(void)
+{
+  prof p = prof_make(64, -1.0e-4, 1.0e-4);
+  for (long i = 0; i < p.n; i++) p.h[i] = p.x[i] < 0 ? H1 : H1 + H2;
+  return p;
+}
 
 Test(observables, linear_ramp_width_is_exact)
 {
@@ -106,8 +116,7 @@ Test(observables, extreme_at_domain_end_keeps_cell_value)
 {
   prof p = prof_make(50, -1.0e-4, 1.0e-4);
   for (long i = 0; i < p.n; i++) p.h[i] = H1 + 1e-3 * (p.x[i] + 1e-4); /* increasing */
-  sl_obs o;
-  cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.h, &SC, 0.0, &o), SL_OK);
+  sl_obs o = obs_of(&p);
   cr_expect_eq(o.x_dip, p.x[0]);
   cr_expect_eq(o.h_dip, p.h[0]);
   cr_expect_eq(o.x_bump, p.x[p.n - 1]);
@@ -119,19 +128,15 @@ Test(observables, missing_crossing_gives_nan_width)
 {
   prof p = prof_make(64, -1.0e-4, 1.0e-4);
   for (long i = 0; i < p.n; i++) p.h[i] = H1 + 0.5 * H2 + 1e-9 * sin(3e4 * p.x[i]);
-  sl_obs o;
-  cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.h, &SC, 0.0, &o), SL_OK);
+  sl_obs o = obs_of(&p);
   cr_expect(isnan(o.w));
   prof_free(&p);
 }
 
 Test(observables, sharp_step_width)
 {
-  /* The initial condition: h1 left of 0, h1 + h2 right; one jump segment. */
-  prof p = prof_make(64, -1.0e-4, 1.0e-4);
-  for (long i = 0; i < p.n; i++) p.h[i] = p.x[i] < 0 ? H1 : H1 + H2;
-  sl_obs o;
-  cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.h, &SC, 0.0, &o), SL_OK);
+  prof p = sharp_step();
+  sl_obs o = obs_of(&p);
   cr_expect_float_eq(o.w, 0.2 * p.dx, 1e-12 * p.dx);
   prof_free(&p);
 }
@@ -210,10 +215,8 @@ Test(observables, scene_centre_and_sides)
  * profile's own extremes.  And the thickness has no dip or bump. */
 Test(observables, sharp_step_no_overshoot)
 {
-  prof p = prof_make(64, -1.0e-4, 1.0e-4);
-  for (long i = 0; i < p.n; i++) p.h[i] = p.x[i] < 0 ? H1 : H1 + H2;
-  sl_obs o;
-  cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.h, &SC, 0.0, &o), SL_OK);
+  prof p = sharp_step();
+  sl_obs o = obs_of(&p);
   cr_expect_eq(o.h_bump, H1 + H2, "h_bump %.17g, profile max %.17g", o.h_bump, H1 + H2);
   cr_expect_eq(o.h_dip, H1, "h_dip %.17g, profile min %.17g", o.h_dip, H1);
   cr_expect(isnan(o.thickness_dip) && isnan(o.x_thin_dip), "thickness dip %g", o.thickness_dip);

@@ -35,8 +35,7 @@ static double residual_at(sl_params p, int band, double g, double *sum_r, double
   sl_grid *G;
   sl_film *F;
   sl_precond *P;
-  cr_assert_eq(sl_grid_create(&G, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&F, &p, G), 0);
+  F = make_film(&p, &G);
   cr_assert_eq(sl_precond_create(&P, F, band), 0);
   double y[N] = {0}, r[N], z[N], fz[N];
   if (step == 1)
@@ -80,20 +79,27 @@ Test(precond, exact_on_rigid_linear)
   cr_assert(residual(p, 0, 37.0, &sr, &sz) < 1e-10);
 }
 
+/* The residual is round-off for each band and g from 1e-3 to 1e5, and with
+ * the drag off. */
+static void exact_for_bands(sl_params p, const int *bands, int nb)
+{
+  double sr, sz;
+  for (int b = 0; b < nb; b++)
+    for (double g = 1e-3; g < 1e5; g *= 31) {
+      double e = residual(p, bands[b], g, &sr, &sz);
+      cr_assert(e < 1e-9, "order %d, band %d, g = %g: residual %g", sl_params_order(&p), bands[b],
+                g, e);
+    }
+  p.drag = SL_DRAG_OFF;
+  cr_assert(residual(p, 5, 411.0, &sr, &sz) < 1e-9);
+}
+
 /* With constant mobility the cosine-space correction makes it exact for any
  * band, with and without the drag's M0. */
 Test(precond, exact_on_elastic_linear_for_any_band)
 {
   sl_params p = base();
-  double sr, sz;
-  const int bands[] = {0, 3, 8, N - 1};
-  for (int b = 0; b < 4; b++)
-    for (double g = 1e-3; g < 1e5; g *= 31) {
-      double e = residual(p, bands[b], g, &sr, &sz);
-      cr_assert(e < 1e-9, "band %d, g = %g: residual %g", bands[b], g, e);
-    }
-  p.drag = SL_DRAG_OFF;
-  cr_assert(residual(p, 5, 411.0, &sr, &sz) < 1e-9);
+  exact_for_bands(p, (const int[]){0, 3, 8, N - 1}, 4);
 }
 
 /* With [model] wall_shear the symbols are the linear-shear ones: still exact
@@ -137,16 +143,10 @@ Test(precond, exact_at_order_4_for_any_band)
 {
   sl_params p = base();
   p.order = 4;
+  exact_for_bands(p, (const int[]){0, 2, 4, 9, N - 1}, 5);
   double sr, sz;
-  const int bands[] = {0, 2, 4, 9, N - 1};
-  for (int b = 0; b < 5; b++)
-    for (double g = 1e-3; g < 1e5; g *= 31) {
-      double e = residual(p, bands[b], g, &sr, &sz);
-      cr_assert(e < 1e-9, "order 4, band %d, g = %g: residual %g", bands[b], g, e);
-    }
-  p.drag = SL_DRAG_OFF;
-  cr_assert(residual(p, 5, 411.0, &sr, &sz) < 1e-9);
   p.substrate = SL_SUBSTRATE_RIGID;
+  p.drag = SL_DRAG_OFF;
   cr_assert(residual(p, 0, 37.0, &sr, &sz) < 1e-10);
 }
 

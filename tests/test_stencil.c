@@ -108,8 +108,7 @@ Test(stencil, film_order_4_rigid_linear_is_cosine_diagonal)
   sl_params p = base();
   sl_grid *G;
   sl_film *Fm;
-  cr_assert_eq(sl_grid_create(&G, p.cells, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&Fm, &p, G), 0);
+  Fm = make_film(&p, &G);
   double v[64], f[64];
   double mob = pow(sl_params_h0(&p), 3) / (3.0 * p.eta);
   for (long m = 1; m < 64; m += 7) {
@@ -134,8 +133,7 @@ Test(stencil, film_order_4_conserves_mass)
   p.drag = SL_DRAG_NONLINEAR;
   sl_grid *G;
   sl_film *Fm;
-  cr_assert_eq(sl_grid_create(&G, p.cells, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&Fm, &p, G), 0);
+  Fm = make_film(&p, &G);
   double v[64], f[64], s = 0, fs = 0;
   for (long i = 0; i < 64; i++) v[i] = 0.5 * p.h2 * tanh(G->x[i] / 0.2e-6);
   cr_assert_eq(sl_film_rhs(Fm, v, f), 0);
