@@ -17,21 +17,29 @@
 #include "sl_error.h"
 #include "sl_output.h"
 
-char *slurp(const char *path)
+char *slurp_n(const char *path, size_t *len)
 {
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  rewind(f);
-  cr_assert(n >= 0, "cannot size %s", path);
-  char *s = malloc((size_t)n + 1);
+  size_t cap = 1 << 16, n = 0, got;
+  char *s = malloc(cap + 1);
   cr_assert(s);
-  size_t got = fread(s, 1, (size_t)n, f);
-  s[got] = '\0';
+  /* read to the end, not to a size taken first: a file may grow while read */
+  while ((got = fread(s + n, 1, cap - n, f)) > 0) {
+    n += got;
+    if (n == cap) {
+      cap *= 2;
+      s = realloc(s, cap + 1);
+      cr_assert(s);
+    }
+  }
   fclose(f);
+  s[n] = '\0';
+  if (len) *len = n;
   return s;
 }
+
+char *slurp(const char *path) { return slurp_n(path, NULL); }
 
 char *join(const char *dir, const char *name)
 {
@@ -40,6 +48,25 @@ char *join(const char *dir, const char *name)
   cr_assert(s);
   snprintf(s, n, "%s/%s", dir, name);
   return s;
+}
+
+FILE *open_in(const char *dir, const char *name, const char *mode)
+{
+  char *p = join(dir, name);
+  FILE *f = fopen(p, mode);
+  cr_assert(f, "cannot open %s: %s", p, strerror(errno));
+  free(p);
+  return f;
+}
+
+FILE *open_csv(const char *dir, const char *name)
+{
+  FILE *f = open_in(dir, name, "r");
+  int c;
+  while ((c = getc(f)) != EOF && c != '\n') {
+  }
+  cr_assert_eq(c, '\n', "%s/%s: no header line", dir, name);
+  return f;
 }
 
 char *make_tmpdir(void)
@@ -120,6 +147,18 @@ void run_params(const sl_params *p, const char *dir, int linear, sl_run_info *in
   int rc = linear ? sl_driver_linear(p, &o, info) : sl_driver_run(p, &o, info);
   sl_outdir_close(&od);
   cr_assert_eq(rc, SL_OK, "%s: %s", dir, sl_error_message());
+}
+
+char *printed(int (*fn)(FILE *, const sl_params *), const sl_params *p, int *ret)
+{
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  cr_assert(f, "open_memstream: %s", strerror(errno));
+  int rc = fn(f, p);
+  cr_assert_eq(fclose(f), 0);
+  if (ret) *ret = rc;
+  return buf;
 }
 
 sl_film *make_film(const sl_params *p, sl_grid **g)

@@ -10,17 +10,27 @@
 #ifndef SL_TESTS_SUPPORT_H
 #define SL_TESTS_SUPPORT_H
 
+#include <stdio.h>
+
 #include "sl_film.h"
 #include "sl_grid.h"
 #include "sl_output.h"
 #include "sl_params.h"
 
 /* The whole file as a NUL-terminated string the caller frees; NULL if it
- * cannot be opened. */
+ * cannot be opened.  slurp_n: its length into *len too (NUL bytes inside
+ * included). */
 char *slurp(const char *path);
+char *slurp_n(const char *path, size_t *len);
 
 /* "dir/name", allocated; the caller frees. */
 char *join(const char *dir, const char *name);
+
+/* fopen of dir/name with mode (asserted). */
+FILE *open_in(const char *dir, const char *name, const char *mode);
+
+/* dir/name opened for reading past its header line (asserted: it has one). */
+FILE *open_csv(const char *dir, const char *name);
 
 /* A new empty directory /tmp/sl_test_XXXXXX (mkdtemp), its name allocated;
  * remove it with rm_tree and free the name. */
@@ -54,6 +64,10 @@ int load_text(const char *text, sl_params *p);
  * directory dir (made, or emptied: force); asserts the run succeeded.  info
  * (may be NULL) receives the run's sl_run_info. */
 void run_params(const sl_params *p, const char *dir, int linear, sl_run_info *info);
+
+/* What fn(f, p) prints (sl_deck_write, sl_deck_warn), as a string the caller
+ * frees; fn's return value into *ret when ret is not NULL. */
+char *printed(int (*fn)(FILE *, const sl_params *), const sl_params *p, int *ret);
 
 /* A grid of p->cells cells on [p->xmin, p->xmax] into *g and the film of p
  * on it (asserted; the film keeps p, which must outlive it).  Destroy both. */

@@ -19,7 +19,6 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
-#include <ftw.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -31,29 +30,7 @@
 
 #include "sl_deck.h"
 #include "sl_params.h"
-
-/* The whole file (NULL if it cannot be read); *len its size. */
-static char *read_all(const char *path, size_t *len)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  size_t cap = 1 << 16, n = 0;
-  char *s = malloc(cap + 1);
-  cr_assert(s);
-  size_t got;
-  while ((got = fread(s + n, 1, cap - n, f)) > 0) {
-    n += got;
-    if (n == cap) {
-      cap *= 2;
-      s = realloc(s, cap + 1);
-      cr_assert(s);
-    }
-  }
-  fclose(f);
-  s[n] = '\0';
-  if (len) *len = n;
-  return s;
-}
+#include "support.h"
 
 /* ------------------------------------------------------ the files scanned */
 
@@ -109,7 +86,7 @@ static int line_of(const char *s, const char *at)
 /* The section numbers docs/model.md has: headings "## §N ...". */
 static int model_sections(int *have, int max)
 {
-  char *m = read_all("docs/model.md", NULL);
+  char *m = slurp("docs/model.md");
   cr_assert(m, "docs/model.md is missing");
   int count = 0;
   for (const char *c = m; (c = strstr(c, "\n## §")); c++) {
@@ -130,7 +107,7 @@ Test(docs, model_references_resolve)
   collect_all();
   int refs = 0;
   for (int i = 0; i < nfiles; i++) {
-    char *s = read_all(files[i], NULL);
+    char *s = slurp(files[i]);
     cr_assert(s, "cannot read %s", files[i]);
     if (!strcmp(files[i], "tests/test_docs.c")) { /* this file speaks of the sign itself */
       free(s);
@@ -167,7 +144,7 @@ Test(docs, no_path_outside_the_repository)
   collect_all();
   for (int i = 0; i < nfiles; i++) {
     size_t len;
-    char *s = read_all(files[i], &len);
+    char *s = slurp_n(files[i], &len);
     cr_assert(s, "cannot read %s", files[i]);
     if (strlen(s) < len) { /* a NUL inside: binary (a plot), not read by people */
       free(s);
@@ -208,14 +185,6 @@ Test(docs, linearised_deck_is_the_default_deck_linearised)
 
 /* ------------------------------------------------------ the README recipe */
 
-static int rm_entry(const char *p, const struct stat *st, int flag, struct FTW *ftw)
-{
-  (void)st;
-  (void)flag;
-  (void)ftw;
-  return remove(p);
-}
-
 /* Run argv (split from line at spaces) in dir with stdout into out; the
  * exit status, or -1 if it did not exit normally. */
 static int run_in(const char *dir, char *line, const char *bin, const char *out)
@@ -254,7 +223,7 @@ static double largest(const char *s)
 
 Test(docs, readme_recipe_runs_as_written, .timeout = 60)
 {
-  char *readme = read_all("README.md", NULL);
+  char *readme = slurp("README.md");
   cr_assert(readme);
   const char *sec = strstr(readme, "### Checking the solver");
   cr_assert(sec, "README: no section \"Checking the solver\"");
@@ -262,13 +231,10 @@ Test(docs, readme_recipe_runs_as_written, .timeout = 60)
   if (!end) end = sec + strlen(sec);
 
   /* A directory with only what the recipe may use: inputs/ and bin/softlevel. */
-  char tmpl[] = "/tmp/sl_test_docs_XXXXXX";
-  char *dir = mkdtemp(tmpl);
-  cr_assert(dir, "mkdtemp: %s", strerror(errno));
+  char *dir = make_tmpdir();
   char inputs[PATH_MAX], bindir[PATH_MAX], link[PATH_MAX], binabs[PATH_MAX], out[PATH_MAX];
-  const char *bin = getenv("SOFTLEVEL_BIN");
-  if (!bin || !bin[0]) bin = "bin/softlevel";
-  cr_assert(realpath(bin, binabs), "%s not built (run `make test` from the repo root)", bin);
+  cr_assert(realpath(bin_path(), binabs), "%s not built (run `make test` from the repo root)",
+            bin_path());
   cr_assert(realpath("inputs", inputs));
   snprintf(link, sizeof link, "%s/inputs", dir);
   cr_assert_eq(symlink(inputs, link), 0);
@@ -293,7 +259,7 @@ Test(docs, readme_recipe_runs_as_written, .timeout = 60)
     int rc = run_in(dir, line, link, out);
     cr_expect_eq(rc, 0, "README recipe: `%s` exits %d", shown, rc);
     free(last_out);
-    last_out = read_all(out, NULL);
+    last_out = slurp(out);
     ncmd++;
   }
   cr_assert_geq(ncmd, 3, "README recipe: %d commands found", ncmd);
@@ -305,5 +271,6 @@ Test(docs, readme_recipe_runs_as_written, .timeout = 60)
             "README quotes largest difference %g h2, compare printed %g h2", quoted, printed);
   free(last_out);
   free(readme);
-  nftw(dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+  rm_tree(dir);
+  free(dir);
 }

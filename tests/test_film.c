@@ -27,8 +27,7 @@ static void mode(const sl_grid *g, int m, double amp, double *v)
 static void check_mode_rate(sl_params p)
 {
   sl_grid *g;
-  sl_film *F;
-  F = make_film(&p, &g);
+  sl_film *F = make_film(&p, &g);
   double v[N], d[N];
   const int ms[] = {1, 5, 17, N - 1};
   for (int k = 0; k < 4; k++) {
@@ -82,8 +81,7 @@ Test(film, rhs_conserves_mass)
     if (var == 2) p.drag = SL_DRAG_OFF;
     if (var == 3) p.substrate = SL_SUBSTRATE_RIGID;
     sl_grid *g;
-    sl_film *F;
-    F = make_film(&p, &g);
+    sl_film *F = make_film(&p, &g);
     double v[N], d[N], s = 0, sa = 0;
     for (int i = 0; i < N; i++) v[i] = 0.45 * p.h2 * tanh((g->x[i] - 0.3e-6) / 0.4e-6);
     cr_assert_eq(sl_film_rhs(F, v, d), 0);
@@ -102,8 +100,7 @@ Test(film, zero_or_negative_thickness_is_recoverable)
 {
   sl_params p = base();
   sl_grid *g;
-  sl_film *F;
-  F = make_film(&p, &g);
+  sl_film *F = make_film(&p, &g);
   double v[N], d[N];
   for (int i = 0; i < N; i++) v[i] = 0;
   v[N / 3] = -sl_params_h0(&p); /* exactly zero thickness */

@@ -74,12 +74,8 @@ static void read_result(const char *dir, long ncells, result *r)
 {
   memset(r, 0, sizeof *r);
   r->ncells = ncells;
-  char path[4200];
   static char line[4096];
-  snprintf(path, sizeof path, "%s/series.csv", dir);
-  FILE *f = fopen(path, "r");
-  cr_assert(f, "no %s", path);
-  cr_assert(fgets(line, sizeof line, f));
+  FILE *f = open_csv(dir, "series.csv");
   long cap = 0;
   while (fgets(line, sizeof line, f)) {
     if (r->ntimes == cap) {
@@ -96,10 +92,7 @@ static void read_result(const char *dir, long ncells, result *r)
     r->ntimes++;
   }
   fclose(f);
-  snprintf(path, sizeof path, "%s/profiles.csv", dir);
-  f = fopen(path, "r");
-  cr_assert(f, "no %s", path);
-  cr_assert(fgets(line, sizeof line, f));
+  f = open_csv(dir, "profiles.csv");
   size_t n = (size_t)(r->ntimes * ncells);
   r->h = malloc(n * sizeof(double));
   r->delta = malloc(n * sizeof(double));
@@ -207,12 +200,8 @@ Test(hard, short_domain_warns_and_runs)
 {
   static sl_params p;
   cr_assert_eq(sl_deck_load("inputs/hard/short_domain.deck", &p), SL_OK);
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *f = open_memstream(&buf, &len);
-  cr_assert(f);
-  int n = sl_deck_warn(f, &p);
-  fclose(f);
+  int n;
+  char *buf = printed(sl_deck_warn, &p, &n);
   cr_expect_geq(n, 1);
   cr_expect(strstr(buf, "warning:") && strstr(buf, "elastic ranges"), "%s", buf);
   free(buf);

@@ -89,12 +89,8 @@ static void read_result(const char *dir, long n, result *r)
 {
   memset(r, 0, sizeof *r);
   r->n = n;
-  char path[8500];
   static char line[4096];
-  snprintf(path, sizeof path, "%s/series.csv", dir);
-  FILE *f = fopen(path, "r");
-  cr_assert(f);
-  cr_assert(fgets(line, sizeof line, f));
+  FILE *f = open_csv(dir, "series.csv");
   while (fgets(line, sizeof line, f)) {
     cr_assert(r->nt < 64);
     r->t[r->nt] = strtod(line, NULL);
@@ -106,10 +102,7 @@ static void read_result(const char *dir, long n, result *r)
   fclose(f);
   r->h = malloc((size_t)(n * r->nt) * sizeof *r->h);
   cr_assert(r->h);
-  snprintf(path, sizeof path, "%s/profiles.csv", dir);
-  f = fopen(path, "r");
-  cr_assert(f);
-  cr_assert(fgets(line, sizeof line, f));
+  f = open_csv(dir, "profiles.csv");
   long i = 0;
   double v[6];
   while (fgets(line, sizeof line, f)) {
@@ -121,15 +114,12 @@ static void read_result(const char *dir, long n, result *r)
   }
   fclose(f);
   cr_assert_eq(i, n * r->nt);
-  snprintf(path, sizeof path, "%s/summary.json", dir);
-  f = fopen(path, "r");
-  cr_assert(f);
-  static char js[1 << 16];
-  size_t got = fread(js, 1, sizeof js - 1, f);
-  js[got] = '\0';
-  fclose(f);
+  char *path = join(dir, "summary.json"), *js = slurp(path);
+  cr_assert(js, "cannot read %s", path);
   const char *s = strstr(js, "\"scale_m\":");
   r->scale = s ? strtod(s + 10, NULL) : NAN;
+  free(js);
+  free(path);
 }
 
 /* Load the deck text (written to dir/NAME.deck, next to the files it
@@ -158,6 +148,20 @@ static void run_deck(const char *dir, const char *text, int linear, result *r, s
   rm_tree(path);
   snprintf(path, sizeof path, "%s/case.deck", dir);
   unlink(path);
+}
+
+/* run_deck of deck (into *a) and of common with [initial] shape = profile
+ * from the CSV csv in dir (into *b), linear: the linear solution; both must
+ * have nt times. */
+static void run_against_profile(const char *dir, const char *deck, const char *common,
+                                const char *csv, int linear, long nt, result *a, result *b)
+{
+  char text[4096];
+  snprintf(text, sizeof text, "%s[initial]\nshape = profile\nfile = %s\n", common, csv);
+  run_deck(dir, deck, linear, a, NULL);
+  run_deck(dir, text, linear, b, NULL);
+  cr_assert_eq(a->nt, nt);
+  cr_assert_eq(b->nt, nt);
 }
 
 static double max_diff(const result *a, const result *b, long k)
@@ -549,10 +553,7 @@ Test(initial, bad_profile_exit_2_before_the_output)
 Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
 {
   char *dir = make_tmpdir();
-  char path[4200];
-  snprintf(path, sizeof path, "%s/scan.csv", dir);
-  FILE *f = fopen(path, "w");
-  cr_assert(f);
+  FILE *f = open_in(dir, "scan.csv", "w");
   fprintf(f, "# samples of 120 nm + 60 nm (1 + tanh((x + 0.8 um)/120 nm))\n"
              "x [um],thickness [nm],noise [nm]\n");
   long ns = 512 * 16;
@@ -574,11 +575,7 @@ Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
   result a, b;
   snprintf(deck, sizeof deck, "%s[initial]\nshape = smooth_step\nwidth = 120 nm\n"
                               "x_step = -0.8 um\n", common);
-  run_deck(dir, deck, 0, &a, NULL);
-  snprintf(deck, sizeof deck, "%s[initial]\nshape = profile\nfile = scan.csv\n", common);
-  run_deck(dir, deck, 0, &b, NULL);
-  cr_assert_eq(a.nt, 5);
-  cr_assert_eq(b.nt, 5);
+  run_against_profile(dir, deck, common, "scan.csv", 0, 5, &a, &b);
   for (long k = 0; k < a.nt; k++) {
     double d = max_diff(&a, &b, k) / 120e-9;
     cr_expect(d < 1e-4, "t = %g s: profile vs smooth_step %.3g h2", a.t[k], d);
@@ -592,7 +589,6 @@ Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
               b.t[k], b.vol[k], integral);
   free(a.h);
   free(b.h);
-  unlink(path);
   rm_tree(dir);
   free(dir);
 }
@@ -731,10 +727,8 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
   const double half[2] = {200, 20};
   double worst[2] = {0, 0};
   for (int c = 0; c < 2; c++) {
-    char path[4200], deck[2048], common[1024];
-    snprintf(path, sizeof path, "%s/sharp.csv", dir);
-    FILE *f = fopen(path, "w");
-    cr_assert(f);
+    char common[1024];
+    FILE *f = open_in(dir, "sharp.csv", "w");
     fprintf(f, "x [um],thickness [nm]\n-%g,120\n-1e-12,120\n1e-12,240\n%g,240\n", half[c],
             half[c]);
     fclose(f);
@@ -742,11 +736,7 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
              "[grid]\nxmin = -%g um\nxmax = %g um\ncells = 512\n"
              "[time]\noutputs = 1 s, 10 s, 100 s\n", half[c], half[c]);
     result a, b;
-    run_deck(dir, common, 1, &a, NULL);
-    snprintf(deck, sizeof deck, "%s[initial]\nshape = profile\nfile = sharp.csv\n", common);
-    run_deck(dir, deck, 1, &b, NULL);
-    cr_assert_eq(a.nt, 4);
-    cr_assert_eq(b.nt, 4);
+    run_against_profile(dir, common, common, "sharp.csv", 1, 4, &a, &b);
     for (long k = 1; k < a.nt; k++) {
       double d = max_diff(&a, &b, k) / 120e-9;
       worst[c] = fmax(worst[c], d);
@@ -755,7 +745,6 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
     }
     free(a.h);
     free(b.h);
-    unlink(path);
   }
   cr_expect(worst[0] < 1e-11, "+-200 um: %.3g h2", worst[0]);
   cr_expect(worst[1] > 1e-7 && worst[1] < 1e-4, "+-20 um: the floor is %.3g h2", worst[1]);

@@ -54,21 +54,15 @@ typedef struct {
   double *h, *d, *u, *p;
 } fields;
 
+/* h, delta, u_s and p of n points, zero, in one block. */
 static fields alloc_fields(long n)
 {
-  fields f = {calloc(n, sizeof(double)), calloc(n, sizeof(double)), calloc(n, sizeof(double)),
-              calloc(n, sizeof(double))};
-  cr_assert(f.h && f.d && f.u && f.p);
-  return f;
+  double *v = calloc(4 * (size_t)n, sizeof(double));
+  cr_assert(v);
+  return (fields){v, v + n, v + 2 * n, v + 3 * n};
 }
 
-static void free_fields(fields *f)
-{
-  free(f->h);
-  free(f->d);
-  free(f->u);
-  free(f->p);
-}
+static void free_fields(fields *f) { free(f->h); }
 
 /* Cell centres of n cells on [xmin, xmax] (the driver's points). */
 static double *centres(const sl_params *p, long n)

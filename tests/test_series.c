@@ -439,11 +439,9 @@ Test(series, deck_keys)
   cr_expect_eq(sl_params_series_time(&p, 6), 10.0);
   cr_expect(fabs(sl_params_series_time(&p, 3) - 1.0) < 1e-15);
   /* the effective deck keeps them (and loads again to the same values) */
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *m = open_memstream(&buf, &len);
-  cr_assert_eq(sl_deck_write(m, &p), SL_OK);
-  fclose(m);
+  int rc;
+  char *buf = printed(sl_deck_write, &p, &rc);
+  cr_assert_eq(rc, SL_OK);
   cr_expect(strstr(buf, "series_count = 7"), "%s", buf);
   sl_params q;
   cr_assert_eq(load_text(buf, &q), SL_OK, "%s", sl_error_message());
@@ -454,9 +452,8 @@ Test(series, deck_keys)
   snprintf(text, sizeof text, FIG5, "mu = 25 kPa\ns0 = 2 um", 256L, "outputs = 1 s");
   cr_assert_eq(load_text(text, &p), SL_OK);
   cr_expect_eq(p.series_count, 0);
-  m = open_memstream(&buf, &len);
-  cr_assert_eq(sl_deck_write(m, &p), SL_OK);
-  fclose(m);
+  buf = printed(sl_deck_write, &p, &rc);
+  cr_assert_eq(rc, SL_OK);
   cr_expect(!strstr(buf, "series_count") && !strstr(buf, "series_first"), "%s", buf);
   free(buf);
 }

@@ -107,8 +107,7 @@ Test(stencil, film_order_4_rigid_linear_is_cosine_diagonal)
 {
   sl_params p = base();
   sl_grid *G;
-  sl_film *Fm;
-  Fm = make_film(&p, &G);
+  sl_film *Fm = make_film(&p, &G);
   double v[64], f[64];
   double mob = pow(sl_params_h0(&p), 3) / (3.0 * p.eta);
   for (long m = 1; m < 64; m += 7) {
@@ -132,8 +131,7 @@ Test(stencil, film_order_4_conserves_mass)
   p.mobility = SL_MOBILITY_NONLINEAR;
   p.drag = SL_DRAG_NONLINEAR;
   sl_grid *G;
-  sl_film *Fm;
-  Fm = make_film(&p, &G);
+  sl_film *Fm = make_film(&p, &G);
   double v[64], f[64], s = 0, fs = 0;
   for (long i = 0; i < 64; i++) v[i] = 0.5 * p.h2 * tanh(G->x[i] / 0.2e-6);
   cr_assert_eq(sl_film_rhs(Fm, v, f), 0);

@@ -230,8 +230,7 @@ Test(wall_shear, mass_solve_is_the_drag_of_the_u_s_rate)
     sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
     p.drag = k ? SL_DRAG_LINEAR : SL_DRAG_NONLINEAR;
     sl_grid *g;
-    sl_film *F;
-    F = make_film(&p, &g);
+    sl_film *F = make_film(&p, &g);
     double D[N], y[N], f[N], Dp[N], up[N + 1], um[N + 1], dH[N + 1], pp[N], r[N];
     double h0 = sl_params_h0(&p), eps = 1e-3;
     profile(g, 0.4 * p.h2, D);
@@ -289,8 +288,7 @@ Test(wall_shear, implicit_pressure_is_minus_gamma_curvature)
 {
   sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
   sl_grid *g;
-  sl_film *F;
-  F = make_film(&p, &g);
+  sl_film *F = make_film(&p, &g);
   double D[N], h[N], pr[N], q[N];
   profile(g, 0.4 * p.h2, D);
   sl_film_fields(F, D, h, NULL, NULL, pr, NULL);
@@ -313,8 +311,7 @@ Test(wall_shear, jtimes_matches_central_difference)
       p.drag = drags[k];
       p.cells = 128;
       sl_grid *g;
-      sl_film *F;
-      F = make_film(&p, &g);
+      sl_film *F = make_film(&p, &g);
       long n = p.cells;
       double *D = malloc(n * 8), *Dp = malloc(n * 8), *y = malloc(n * 8), *yp = malloc(n * 8),
              *ym = malloc(n * 8), *v = malloc(n * 8), *Jv = malloc(n * 8);
@@ -356,8 +353,7 @@ Test(wall_shear, rhs_conserves_mass_and_differs_from_off)
       sl_params p = base((sl_wall_shear)w);
       p.drag = (sl_drag)k;
       sl_grid *g;
-      sl_film *F;
-      F = make_film(&p, &g);
+      sl_film *F = make_film(&p, &g);
       double D[N], d[N], s = 0, sa = 0;
       profile(g, 0.4 * p.h2, D);
       cr_assert_eq(sl_film_rhs(F, D, d), 0);
@@ -383,8 +379,7 @@ Test(wall_shear, nonlinear_fields_are_the_2x2_response)
 {
   sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
   sl_grid *g;
-  sl_film *F;
-  F = make_film(&p, &g);
+  sl_film *F = make_film(&p, &g);
   double D[N], h[N], de[N], us[N], pr[N], tau[N + 1], nd[N], nu[N];
   double h0 = sl_params_h0(&p), L = p.xmax - p.xmin;
   profile(g, 0.4 * p.h2, D);
