@@ -281,8 +281,7 @@ Test(accuracy, estimate_within_3x_of_the_true_error_order4, .timeout = 240)
 /* `softlevel run` with accuracy: the log line, summary.json, deck.ini. */
 Test(accuracy, cli_log_line_and_summary, .timeout = 120)
 {
-  char dir[] = "/tmp/sl_test_acc_cli_XXXXXX";
-  cr_assert(mkdtemp(dir));
+  char *dir = make_tmpdir();
   char *deck = deck_file(SHORT "[solver]\naccuracy = 1e-3\n");
   char cmd[512];
   snprintf(cmd, sizeof cmd, "%s run %s -o %s/r --force > %s/out 2> %s/err", bin_path(), deck,
@@ -331,14 +330,13 @@ Test(accuracy, cli_log_line_and_summary, .timeout = 120)
   cJSON_Delete(j);
   free(out);
   unlink(deck);
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  cr_expect_eq(system(cmd), 0);
+  rm_tree(dir);
+  free(dir);
 }
 
 Test(accuracy, cli_estimate_flag, .timeout = 120)
 {
-  char dir[] = "/tmp/sl_test_acc_est_XXXXXX";
-  cr_assert(mkdtemp(dir));
+  char *dir = make_tmpdir();
   char *deck = deck_file(SHORT "[grid]\ncells = 1000\n");
   char cmd[512];
   /* 1000 cells: not divisible by 16, refused before anything is written */
@@ -368,6 +366,6 @@ Test(accuracy, cli_estimate_flag, .timeout = 120)
   cJSON_Delete(j);
   free(js);
   unlink(deck);
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  cr_expect_eq(system(cmd), 0);
+  rm_tree(dir);
+  free(dir);
 }

@@ -514,7 +514,7 @@ Test(initial, bad_profile_exit_2_before_the_output)
         "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[initial]\nshape = profile\nfile = scan.csv\n"
         "[time]\noutputs = 1 s\n", f);
   fclose(f);
-  const char *bin = getenv("SOFTLEVEL_BIN") ? getenv("SOFTLEVEL_BIN") : "bin/softlevel";
+  const char *bin = bin_path();
   for (int c = 0; c < 2; c++) {
     char full[9200];
     if (c) snprintf(full, sizeof full, "%s check %s 2>&1; echo \"exit $?\"", bin, path);

@@ -327,8 +327,7 @@ Test(override, rtol_auto_keeps_the_decks_accuracy)
 Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
 {
   const char *deck = write_deck(base_deck);
-  char dir[] = "/tmp/sl_test_override_run_XXXXXX";
-  cr_assert(mkdtemp(dir));
+  char *dir = make_tmpdir();
   char cmd[1024];
   snprintf(cmd, sizeof cmd,
            "%s run %s --set 'substrate.mu=7.31 kPa' --set substrate.type=elastic -o %s/out -q "
@@ -367,8 +366,8 @@ Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
   free(err);
   free(js);
   free(ini);
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  cr_assert_eq(system(cmd), 0);
+  rm_tree(dir);
+  free(dir);
   unlink(deck);
 }
 
@@ -377,8 +376,7 @@ Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
  * and a --set with a newline is refused before anything is written. */
 Test(override_cli, odd_directory_names_round_trip_through_deck_ini, .timeout = 90)
 {
-  char dir[] = "/tmp/sl_test_override_odd_XXXXXX";
-  cr_assert(mkdtemp(dir));
+  char *dir = make_tmpdir();
   char proj[256], path[512], cmd[2048];
   snprintf(proj, sizeof proj, "%s/proj#1; a  b", dir);
   cr_assert_eq(mkdir(proj, 0755), 0);
@@ -402,6 +400,6 @@ Test(override_cli, odd_directory_names_round_trip_through_deck_ini, .timeout = 9
   cr_expect(WIFEXITED(st) && WEXITSTATUS(st) == 2, "%s: status %d", cmd, st);
   snprintf(path, sizeof path, "%s/nl", dir);
   cr_expect(access(path, F_OK) != 0, "%s was created", path);
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  cr_assert_eq(system(cmd), 0);
+  rm_tree(dir);
+  free(dir);
 }

@@ -20,6 +20,7 @@
 #include "sl_driver.h"
 #include "sl_error.h"
 #include "sl_scene.h"
+#include "support.h"
 
 #define DECK "inputs/paper_fig5.deck"
 
@@ -150,21 +151,16 @@ Test(scene, warns_where_the_model_assumptions_fail, .timeout = 60)
  * UTF-8: one valid JSON object with every effect and key. */
 Test(scene, check_json_is_valid_and_complete, .timeout = 60)
 {
-  const char *bin = getenv("SOFTLEVEL_BIN") ? getenv("SOFTLEVEL_BIN") : "bin/softlevel";
-  char dir[] = "/tmp/sl_test_scene_XXXXXX";
-  cr_assert(mkdtemp(dir));
+  const char *bin = bin_path();
+  char *dir = make_tmpdir();
   char deck[512], cmd[2048], out[600];
   snprintf(deck, sizeof deck, "%s/odd \xff\"name.deck", dir);
   snprintf(out, sizeof out, "%s/out.json", dir);
   snprintf(cmd, sizeof cmd, "cp " DECK " '%s' && '%s' check '%s' --json > '%s'", deck, bin, deck,
            out);
   cr_assert_eq(system(cmd), 0, "%s", cmd);
-  FILE *f = fopen(out, "rb");
-  cr_assert(f);
-  static char text[1 << 16];
-  size_t n = fread(text, 1, sizeof text - 1, f);
-  fclose(f);
-  text[n] = '\0';
+  char *text = slurp(out);
+  cr_assert(text, "no %s", out);
   cJSON *root = cJSON_Parse(text);
   cr_assert(root, "not JSON: %s", text);
   const cJSON *eff = cJSON_GetObjectItemCaseSensitive(root, "effects");
@@ -186,6 +182,7 @@ Test(scene, check_json_is_valid_and_complete, .timeout = 60)
   cr_expect(cJSON_IsString(d) && strstr(d->valuestring, "\xef\xbf\xbd\"name.deck"),
             "deck: %s", cJSON_IsString(d) ? d->valuestring : "?");
   cJSON_Delete(root);
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  cr_expect_eq(system(cmd), 0);
+  free(text);
+  rm_tree(dir);
+  free(dir);
 }

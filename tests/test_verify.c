@@ -27,6 +27,7 @@
 #include "sl_error.h"
 #include "sl_linear.h"
 #include "sl_output.h"
+#include "support.h"
 
 #define PI 3.14159265358979323846
 
@@ -38,24 +39,15 @@ typedef struct {
 
 static void work_make(workdir *w)
 {
-  strcpy(w->dir, "/tmp/sl_verify_XXXXXX");
-  cr_assert(mkdtemp(w->dir) != NULL, "mkdtemp: %s", strerror(errno));
+  char *d = make_tmpdir();
+  cr_assert(strlen(d) < sizeof w->dir);
+  strcpy(w->dir, d);
+  free(d);
   snprintf(w->deck, sizeof w->deck, "%s/case.deck", w->dir);
   snprintf(w->out, sizeof w->out, "%s/out", w->dir);
 }
 
-static void work_remove(workdir *w)
-{
-  static const char *files[] = {"profiles.csv", "series.csv", "summary.json", "deck.ini"};
-  char p[192];
-  for (size_t i = 0; i < sizeof files / sizeof *files; i++) {
-    snprintf(p, sizeof p, "%s/%s", w->out, files[i]);
-    remove(p);
-  }
-  rmdir(w->out);
-  remove(w->deck);
-  rmdir(w->dir);
-}
+static void work_remove(workdir *w) { rm_tree(w->dir); }
 
 /* The Fig. 5 film; substrate is "elastic" or "rigid"; model = linear or nonlinear. */
 static void write_deck(const workdir *w, const char *substrate, const char *model,
@@ -78,14 +70,7 @@ static void run_deck(const workdir *w, sl_params *p)
 {
   int rc = sl_deck_load(w->deck, p);
   cr_assert(rc == SL_OK, "sl_deck_load: %s", sl_error_message());
-  sl_outdir *od = NULL;
-  rc = sl_outdir_open(&od, w->out, 0);
-  cr_assert(rc == SL_OK, "sl_outdir_open: %s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
-  sl_run_info info;
-  rc = sl_driver_run(p, &o, &info);
-  sl_outdir_close(&od);
-  cr_assert(rc == SL_OK, "sl_driver_run: %s", sl_error_message());
+  run_params(p, w->out, 0, NULL);
 }
 
 /* The profile at time t (to 1e-12 relative) from dir/profiles.csv into x, h,
