@@ -97,6 +97,12 @@ void rm_tree(const char *dir)
   rmdir(dir);
 }
 
+void rm_tmpdir(char *dir)
+{
+  rm_tree(dir);
+  free(dir);
+}
+
 const char *bin_path(void)
 {
   const char *b = getenv("SOFTLEVEL_BIN");
@@ -167,6 +173,12 @@ sl_film *make_film(const sl_params *p, sl_grid **g)
   cr_assert_eq(sl_grid_create(g, p->cells, p->xmin, p->xmax), 0);
   cr_assert_eq(sl_film_create(&F, p, *g), 0, "%s", sl_error_message());
   return F;
+}
+
+void destroy_film(sl_film **F, sl_grid **g)
+{
+  sl_film_destroy(F);
+  sl_grid_destroy(g);
 }
 
 sl_params case_params(param_case c)

@@ -40,6 +40,9 @@ char *make_tmpdir(void);
  * then dir itself.  A missing dir is no error. */
 void rm_tree(const char *dir);
 
+/* rm_tree(dir), then free the name (of make_tmpdir). */
+void rm_tmpdir(char *dir);
+
 /* The binary under test: $SOFTLEVEL_BIN (make sanitize points it at the
  * sanitized build) or bin/softlevel. */
 const char *bin_path(void);
@@ -72,6 +75,9 @@ char *printed(int (*fn)(FILE *, const sl_params *), const sl_params *p, int *ret
 /* A grid of p->cells cells on [p->xmin, p->xmax] into *g and the film of p
  * on it (asserted; the film keeps p, which must outlive it).  Destroy both. */
 sl_film *make_film(const sl_params *p, sl_grid **g);
+
+/* sl_film_destroy and sl_grid_destroy of make_film's pair. */
+void destroy_film(sl_film **F, sl_grid **g);
 
 /* What a test sets of the parameters; every field left 0 keeps the deck's
  * default (sl_deck_defaults: xmin, xmax, cells, [grid] order 4, the

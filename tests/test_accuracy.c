@@ -330,8 +330,7 @@ Test(accuracy, cli_log_line_and_summary, .timeout = 120)
   cJSON_Delete(j);
   free(out);
   unlink(deck);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }
 
 Test(accuracy, cli_estimate_flag, .timeout = 120)
@@ -366,6 +365,5 @@ Test(accuracy, cli_estimate_flag, .timeout = 120)
   cJSON_Delete(j);
   free(js);
   unlink(deck);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }

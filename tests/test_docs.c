@@ -271,6 +271,5 @@ Test(docs, readme_recipe_runs_as_written, .timeout = 60)
             "README quotes largest difference %g h2, compare printed %g h2", quoted, printed);
   free(last_out);
   free(readme);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }

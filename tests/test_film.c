@@ -49,8 +49,7 @@ static void check_mode_rate(sl_params p)
     for (int i = 0; i < N; i++)
       cr_assert(fabs(d[i] + om * v[i]) < tol, "mode %d cell %d: %g vs %g", m, i, d[i], -om * v[i]);
   }
-  sl_film_destroy(&F);
-  sl_grid_destroy(&g);
+  destroy_film(&F, &g);
 }
 
 /* check_mode_rate of base() with linear mobility on substrate sub with drag. */
@@ -91,8 +90,7 @@ Test(film, rhs_conserves_mass)
     }
     cr_assert(sa > 0);
     cr_assert(fabs(s) < 1e-13 * sa, "variant %d: sum %g of %g", var, s, sa);
-    sl_film_destroy(&F);
-    sl_grid_destroy(&g);
+    destroy_film(&F, &g);
   }
 }
 
@@ -108,6 +106,5 @@ Test(film, zero_or_negative_thickness_is_recoverable)
   v[N / 3] = NAN;
   cr_assert_eq(sl_film_rhs(F, v, d), 1);
   cr_assert_eq(sl_film_get_counters(F).recoverable, 2);
-  sl_film_destroy(&F);
-  sl_grid_destroy(&g);
+  destroy_film(&F, &g);
 }

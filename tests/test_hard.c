@@ -128,8 +128,7 @@ static void run_case(const char *deck, long cells, result *r, sl_params *p_out)
   run_params(&p, dir, 0, &info);
   cr_assert_str_eq(info.status, "ok");
   read_result(dir, p.cells, r);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
   cr_expect_eq(r->ntimes, (long)p.n_outputs + 1, "%s: %ld times", deck, r->ntimes);
   cr_expect_eq(r->nonfinite, 0, "%s: %ld non-finite numbers", deck, r->nonfinite);
   double minth = INFINITY, mass = 0;

@@ -372,8 +372,7 @@ Test(initial, profile_surface_height_inverts_the_filter)
     if (rigid) cr_expect(change < 1e-15 * p.h2, "rigid: h is the thickness");
     else cr_expect(change > 1e-3 * p.h2, "elastic: the solid's response is undone (%.3g h2)",
                    change / p.h2);
-    sl_film_destroy(&F);
-    sl_grid_destroy(&g);
+    destroy_film(&F, &g);
   }
 }
 
@@ -401,51 +400,60 @@ static void expect_bad(const char *csv, int line, const char *needle, sl_substra
 
 Test(initial, bad_profiles)
 {
-  expect_bad("x [um],thickness [nm]\n-5,100\n0,120\n-1,130\n4,140\n", 4,
-             "expected x strictly increasing", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],thickness [nm]\n-5,100\n0,120\n0,130\n4,140\n", 4, "strictly increasing",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x,thickness [nm]\n" OK_ROWS, 1, "column 'x': expected its unit in brackets",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h []\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [s],h [nm]\n" OK_ROWS, 1, "column 'x [s]': expected a length unit",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [Pa]\n" OK_ROWS, 1, "not convertible to m", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [furlongz]\n" OK_ROWS, 1, "unknown unit 'furlongz'",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-4,100\n0,120\n4,140\n", 2, "covering the domain",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,120\n3.8,140\n", 4, "covering the domain",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,nan\n4,140\n", 3, "column 'h': expected a finite number",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\ninf,120\n4,140\n", 3, "column 'x': expected a finite",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,1e309\n4,140\n", 3, "finite number, got '1e309'", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,12o\n4,140\n", 3, "expected a number, got '12o'",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],thickness [nm]\n-5,100\n0,-0.5\n4,140\n", 3,
-             "expected a thickness >= 0, got '-0.5'", SL_SUBSTRATE_ELASTIC);
-  /* a thickness of zero over a whole cell, and a surface below the solid */
-  expect_bad("x [um],thickness [nm]\n-5,0\n4,0\n", 2, "thicker than zero", SL_SUBSTRATE_RIGID);
-  expect_bad("x [um],h [nm]\n-5,100\n-1,-400\n4,140\n", 2, "thicker than zero",
-             SL_SUBSTRATE_RIGID);
-  expect_bad("thickness [nm],y [nm]\n" OK_ROWS, 1, "got no column 'x'", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],y [nm]\n" OK_ROWS, 1, "'h [unit]' (surface height) or 'thickness",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm],x [nm]\n-5,1,2\n", 1, "one column 'x', got two (columns 1 and 3)",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm],thickness [nm]\n-5,1,2\n", 1,
-             "one column 'h' or 'thickness', got 'h' (column 2) and 'thickness' (column 3)",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("", 0, "got an empty file", SL_SUBSTRATE_ELASTIC);
-  expect_bad("# only a comment\n\n", 0, "got an empty file", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n", 2, "at least 2 data rows", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,120,7\n4,140\n", 3, "expected 2 comma-separated fields",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n4,100\n", 0, "flat one", SL_SUBSTRATE_RIGID);
-  expect_bad(NULL, 0, "cannot open the profile", SL_SUBSTRATE_ELASTIC);
+  static const struct {
+    const char *csv; /* NULL: a file that does not exist */
+    int line;        /* the line the message names; 0: none */
+    const char *needle;
+    sl_substrate sub;
+  } cases[] = {
+      {"x [um],thickness [nm]\n-5,100\n0,120\n-1,130\n4,140\n", 4,
+       "expected x strictly increasing", SL_SUBSTRATE_ELASTIC},
+      {"x [um],thickness [nm]\n-5,100\n0,120\n0,130\n4,140\n", 4, "strictly increasing",
+       SL_SUBSTRATE_ELASTIC},
+      {"x,thickness [nm]\n" OK_ROWS, 1, "column 'x': expected its unit in brackets",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h []\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC},
+      {"x [s],h [nm]\n" OK_ROWS, 1, "column 'x [s]': expected a length unit",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [Pa]\n" OK_ROWS, 1, "not convertible to m", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [furlongz]\n" OK_ROWS, 1, "unknown unit 'furlongz'",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-4,100\n0,120\n4,140\n", 2, "covering the domain",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,120\n3.8,140\n", 4, "covering the domain",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,nan\n4,140\n", 3, "column 'h': expected a finite number",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\ninf,120\n4,140\n", 3, "column 'x': expected a finite",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,1e309\n4,140\n", 3, "finite number, got '1e309'", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,12o\n4,140\n", 3, "expected a number, got '12o'",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],thickness [nm]\n-5,100\n0,-0.5\n4,140\n", 3,
+       "expected a thickness >= 0, got '-0.5'", SL_SUBSTRATE_ELASTIC},
+      /* a thickness of zero over a whole cell, and a surface below the solid */
+      {"x [um],thickness [nm]\n-5,0\n4,0\n", 2, "thicker than zero", SL_SUBSTRATE_RIGID},
+      {"x [um],h [nm]\n-5,100\n-1,-400\n4,140\n", 2, "thicker than zero",
+       SL_SUBSTRATE_RIGID},
+      {"thickness [nm],y [nm]\n" OK_ROWS, 1, "got no column 'x'", SL_SUBSTRATE_ELASTIC},
+      {"x [um],y [nm]\n" OK_ROWS, 1, "'h [unit]' (surface height) or 'thickness",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm],x [nm]\n-5,1,2\n", 1, "one column 'x', got two (columns 1 and 3)",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm],thickness [nm]\n-5,1,2\n", 1,
+       "one column 'h' or 'thickness', got 'h' (column 2) and 'thickness' (column 3)",
+       SL_SUBSTRATE_ELASTIC},
+      {"", 0, "got an empty file", SL_SUBSTRATE_ELASTIC},
+      {"# only a comment\n\n", 0, "got an empty file", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n", 2, "at least 2 data rows", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,120,7\n4,140\n", 3, "expected 2 comma-separated fields",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n4,100\n", 0, "flat one", SL_SUBSTRATE_RIGID},
+      {NULL, 0, "cannot open the profile", SL_SUBSTRATE_ELASTIC},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
+    expect_bad(cases[k].csv, cases[k].line, cases[k].needle, cases[k].sub);
 }
 
 /* Issue 21: files that passed the checks, or failed them with an unclear
@@ -536,8 +544,7 @@ Test(initial, bad_profile_exit_2_before_the_output)
   unlink(path);
   snprintf(path, sizeof path, "%s/a.deck", dir);
   unlink(path);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }
 
 /* ------------------------------------------------------------- runs */
@@ -589,8 +596,7 @@ Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
               b.t[k], b.vol[k], integral);
   free(a.h);
   free(b.h);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }
 
 /* The independent method-of-lines solution: the rigid-substrate lubrication
@@ -709,8 +715,7 @@ Test(initial, smooth_step_matches_independent_method_of_lines)
   cr_expect(worst[0] < 1e-6, "smooth step: %.3g h2", worst[0]);
   cr_expect(worst[1] < 1e-6, "step: %.3g h2", worst[1]);
   cr_expect(worst[0] <= 3.0 * worst[1], "smooth %.3g h2 vs step %.3g h2", worst[0], worst[1]);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }
 
 /* The cosine-space linear solution against the infinite-line quadrature, both
@@ -748,8 +753,7 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
   }
   cr_expect(worst[0] < 1e-11, "+-200 um: %.3g h2", worst[0]);
   cr_expect(worst[1] > 1e-7 && worst[1] < 1e-4, "+-20 um: the floor is %.3g h2", worst[1]);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }
 
 /* The README's AFM example loads, its scan reads, and its scale is the scan's
@@ -804,8 +808,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   }
   free(a.h);
   free(b.h);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }
 
 /* ------------------------------------------------------------- parsed once */
@@ -860,6 +863,5 @@ Test(initial, profile_parsed_once_per_process, .timeout = 120)
   cr_expect_eq(sl_initial_profile_parses() - n0, 2);
   sl_initial_finalize();
   unlink(path);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }

@@ -366,8 +366,7 @@ Test(override_cli, effective_value_in_deck_ini_and_summary_json, .timeout = 60)
   free(err);
   free(js);
   free(ini);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
   unlink(deck);
 }
 
@@ -400,6 +399,5 @@ Test(override_cli, odd_directory_names_round_trip_through_deck_ini, .timeout = 9
   cr_expect(WIFEXITED(st) && WEXITSTATUS(st) == 2, "%s: status %d", cmd, st);
   snprintf(path, sizeof path, "%s/nl", dir);
   cr_expect(access(path, F_OK) != 0, "%s was created", path);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }

@@ -61,8 +61,7 @@ Test(paper, every_sweep_and_companion_loads)
   snprintf(p, sizeof p, "%s/w/exp_h200.dry", tmp);
   s = text_of(p);
   cr_expect(strstr(s, ",1700000,") && strstr(s, ",600000,") && strstr(s, ",50000,"), "%s: moduli missing:\n%s", p, s);
-  rm_tree(tmp);
-  free(tmp);
+  rm_tmpdir(tmp);
 }
 
 /* One block of a profiles.csv: the k-th time block (t = 0 is 0). */
@@ -170,6 +169,5 @@ Test(paper, rows_of_a_run_recomputed)
   }
   fclose(f);
   cr_expect_eq(rows, ns);
-  rm_tree(tmp);
-  free(tmp);
+  rm_tmpdir(tmp);
 }

@@ -61,8 +61,7 @@ static double residual_at(sl_params p, int band, double g, double *sum_r, double
     *sum_z += z[i];
   }
   sl_precond_destroy(&P);
-  sl_film_destroy(&F);
-  sl_grid_destroy(&G);
+  destroy_film(&F, &G);
   return maxabs(res) / maxabs(r);
 }
 

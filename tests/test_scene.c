@@ -183,6 +183,5 @@ Test(scene, check_json_is_valid_and_complete, .timeout = 60)
             "deck: %s", cJSON_IsString(d) ? d->valuestring : "?");
   cJSON_Delete(root);
   free(text);
-  rm_tree(dir);
-  free(dir);
+  rm_tmpdir(dir);
 }

@@ -118,8 +118,7 @@ Test(stencil, film_order_4_rigid_linear_is_cosine_diagonal)
       cr_assert(fabs(f[i] + mob * p.gamma * s * s * v[i]) < 1e-9 * mob * p.gamma * s * s * 1e-9,
                 "mode %ld cell %ld", m, i);
   }
-  sl_film_destroy(&Fm);
-  sl_grid_destroy(&G);
+  destroy_film(&Fm, &G);
 }
 
 Test(stencil, film_order_4_conserves_mass)
@@ -140,6 +139,5 @@ Test(stencil, film_order_4_conserves_mass)
     s = fmax(s, fabs(f[i]));
   }
   cr_assert(fabs(fs) < 1e-13 * s * 64, "sum of dDelta/dt %g (max %g)", fs, s);
-  sl_film_destroy(&Fm);
-  sl_grid_destroy(&G);
+  destroy_film(&Fm, &G);
 }

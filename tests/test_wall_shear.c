@@ -255,8 +255,7 @@ Test(wall_shear, mass_solve_is_the_drag_of_the_u_s_rate)
       fn += f[i] * f[i];
     }
     cr_expect(sqrt(rn / fn) < 1e-6, "drag %d: |M y - f|/|f| = %.3g", k, sqrt(rn / fn));
-    sl_film_destroy(&F);
-    sl_grid_destroy(&g);
+    destroy_film(&F, &g);
   }
 }
 
@@ -295,8 +294,7 @@ Test(wall_shear, implicit_pressure_is_minus_gamma_curvature)
   sl_film_pressure_stencil(F, h, q);
   cr_expect(maxdiff(pr, q, N) < 1e-10 * maxabs(pr, N), "p vs -gamma D2 h: %.3g",
             maxdiff(pr, q, N) / maxabs(pr, N));
-  sl_film_destroy(&F);
-  sl_grid_destroy(&g);
+  destroy_film(&F, &g);
 }
 
 /* J v against a central difference of the right-hand side, for every drag
@@ -340,8 +338,7 @@ Test(wall_shear, jtimes_matches_central_difference)
       cr_expect(sqrt(num / den) < tol, "shear %d drag %d: |Jv - dq| = %.3g relative", w, k,
                 sqrt(num / den));
       free(D), free(Dp), free(y), free(yp), free(ym), free(v), free(Jv);
-      sl_film_destroy(&F);
-      sl_grid_destroy(&g);
+      destroy_film(&F, &g);
     }
 }
 
@@ -365,8 +362,7 @@ Test(wall_shear, rhs_conserves_mass_and_differs_from_off)
       if (w == 0 && k == 0) memcpy(ref, d, sizeof ref);
       if (w > 0 && k == 0)
         cr_expect(maxdiff(ref, d, N) > 1e-3 * maxabs(ref, N), "shear %d changes the RHS", w);
-      sl_film_destroy(&F);
-      sl_grid_destroy(&g);
+      destroy_film(&F, &g);
     }
 }
 
@@ -424,8 +420,7 @@ Test(wall_shear, nonlinear_fields_are_the_2x2_response)
       nd0[i] += 2 * (-sl_green_k(lam, p.s0) * P / p.mu) * cos(M_PI * m * (i + 0.5) / N);
   }
   cr_expect(maxdiff(nd0, nd, N) > 1e-2 * maxabs(nd, N), "the shear matters in this test");
-  sl_film_destroy(&F);
-  sl_grid_destroy(&g);
+  destroy_film(&F, &g);
 }
 
 /* ------------------------------------------------------ deck and a run */
