@@ -12,12 +12,11 @@
 
 #include "sl_compare.h"
 #include "sl_error.h"
+#include "support.h"
 
 typedef struct {
   char path[64];
 } tmpdir;
-
-static const char *const files[] = {"profiles.csv", "series.csv", "summary.json", "deck.ini"};
 
 static void make_dir(tmpdir *d)
 {
@@ -30,15 +29,7 @@ static void file_path(char *p, size_t n, const tmpdir *d, const char *name)
   snprintf(p, n, "%s/%s", d->path, name);
 }
 
-static void remove_dir(tmpdir *d)
-{
-  char p[128];
-  for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
-    file_path(p, sizeof p, d, files[i]);
-    remove(p);
-  }
-  rmdir(d->path);
-}
+static void remove_dir(tmpdir *d) { rm_tree(d->path); }
 
 static FILE *open_w(const tmpdir *d, const char *name, const char *mode)
 {

@@ -219,11 +219,7 @@ static char *make_result(const char *cmd, const char *substrate)
 static char *make_run(const char *substrate) { return make_result("run", substrate); }
 
 /* Remove a directory of make_run and free its name. */
-static void remove_tree(char *d)
-{
-  rm_tree(d);
-  free(d);
-}
+static void remove_tree(char *d) { rm_tmpdir(d); }
 
 /* Names in dir that are not among the expected ones (a temporary left
  * behind); 0 when none. */

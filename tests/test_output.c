@@ -67,11 +67,7 @@ static void put(const char *dir, const char *name, const char *text)
 }
 
 /* Remove dir and everything in it, then free the name. */
-static void rm_dir(char *dir)
-{
-  rm_tree(dir);
-  free(dir);
-}
+static void rm_dir(char *dir) { rm_tmpdir(dir); }
 
 /* The names in dir, sorted, one string "a b c" (no "." and ".."). */
 static char *listing(const char *dir)

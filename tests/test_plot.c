@@ -51,11 +51,7 @@ static char *make_runs(void)
   return d;
 }
 
-static void remove_tree(char *d)
-{
-  rm_tree(d);
-  free(d);
-}
+static void remove_tree(char *d) { rm_tmpdir(d); }
 
 /* The PNG at path: signature, IHDR first with width x height; returns its
  * size in bytes. */
