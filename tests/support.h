@@ -79,10 +79,12 @@ sl_film *make_film(const sl_params *p, sl_grid **g);
 /* sl_film_destroy and sl_grid_destroy of make_film's pair. */
 void destroy_film(sl_film **F, sl_grid **g);
 
-/* What a test sets of the parameters; every field left 0 keeps the deck's
- * default (sl_deck_defaults: xmin, xmax, cells, [grid] order 4, the
- * [model] and [solver] defaults).  mu = 0 (with s0 = 0) is a rigid substrate,
- * as the deck makes it; otherwise elastic. */
+/* What a test sets of the parameters.  The [film] and [substrate] values and
+ * the [model] choices are always taken (a choice's 0 is the deck's default);
+ * mu = 0 (with s0 = 0) is a rigid substrate, as the deck makes it, otherwise
+ * elastic.  The [grid] fields and inner_tol left 0 keep the deck's defaults
+ * (sl_deck_defaults: -20 um to 20 um, 2048 cells, order 4, 1e-12), as do
+ * all the fields not named here. */
 typedef struct {
   double h1, h2, gamma, eta; /* [film]: m, m, N/m, Pa s (required, no default) */
   double mu, s0;             /* [substrate]: Pa, m */
