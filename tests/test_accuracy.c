@@ -31,6 +31,7 @@
 #include "sl_error.h"
 #include "sl_grid_error.h"
 #include "sl_stencil.h"
+#include "support.h"
 
 #define FILM "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
 #define SUB "[substrate]\nmu = 25 kPa\ns0 = 2 um\n"
@@ -335,31 +336,10 @@ Test(accuracy, estimate_within_3x_of_the_true_error_order4, .timeout = 240)
   estimate_check(4);
 }
 
-static const char *bin_path(void)
-{
-  const char *b = getenv("SOFTLEVEL_BIN");
-  return b && b[0] ? b : "bin/softlevel";
-}
-
-static char *slurp(const char *path)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  rewind(f);
-  char *s = malloc((size_t)n + 1);
-  size_t got = fread(s, 1, (size_t)n, f);
-  s[got] = '\0';
-  fclose(f);
-  return s;
-}
-
 /* `softlevel run` with accuracy: the log line, summary.json, deck.ini. */
 Test(accuracy, cli_log_line_and_summary, .timeout = 120)
 {
-  char dir[] = "/tmp/sl_test_acc_cli_XXXXXX";
-  cr_assert(mkdtemp(dir));
+  char *dir = make_tmpdir();
   char *deck = deck_file(SHORT "[solver]\naccuracy = 1e-3\n");
   char cmd[512];
   snprintf(cmd, sizeof cmd, "%s run %s -o %s/r --force > %s/out 2> %s/err", bin_path(), deck,
@@ -408,14 +388,12 @@ Test(accuracy, cli_log_line_and_summary, .timeout = 120)
   cJSON_Delete(j);
   free(out);
   unlink(deck);
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  cr_expect_eq(system(cmd), 0);
+  rm_tmpdir(dir);
 }
 
 Test(accuracy, cli_estimate_flag, .timeout = 120)
 {
-  char dir[] = "/tmp/sl_test_acc_est_XXXXXX";
-  cr_assert(mkdtemp(dir));
+  char *dir = make_tmpdir();
   char *deck = deck_file(SHORT "[grid]\ncells = 1000\n");
   char cmd[512];
   /* 1000 cells: not divisible by 16, refused before anything is written */
@@ -445,6 +423,5 @@ Test(accuracy, cli_estimate_flag, .timeout = 120)
   cJSON_Delete(j);
   free(js);
   unlink(deck);
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  cr_expect_eq(system(cmd), 0);
+  rm_tmpdir(dir);
 }

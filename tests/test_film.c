@@ -5,26 +5,16 @@
 
 #include "sl_film.h"
 #include "sl_green.h"
+#include "support.h"
 
 #define N 64
 
+/* order 2: the rates below are of the second-order symbols */
 static sl_params base(void)
 {
-  sl_params p = {0};
-  p.h1 = 143e-9;
-  p.h2 = 111e-9;
-  p.gamma = 0.0291;
-  p.eta = 2.21e6;
-  p.substrate = SL_SUBSTRATE_ELASTIC;
-  p.mu = 17.3e3;
-  p.s0 = 1.93e-6;
-  p.mobility = SL_MOBILITY_NONLINEAR;
-  p.drag = SL_DRAG_NONLINEAR;
-  p.xmin = -4.7e-6;
-  p.xmax = 3.9e-6;
-  p.cells = N;
-  p.inner_tol = 1e-13;
-  return p;
+  return case_params((param_case){.h1 = 143e-9, .h2 = 111e-9, .gamma = 0.0291, .eta = 2.21e6,
+                                  .mu = 17.3e3, .s0 = 1.93e-6, .xmin = -4.7e-6, .xmax = 3.9e-6,
+                                  .cells = N, .order = 2, .inner_tol = 1e-13});
 }
 
 static void mode(const sl_grid *g, int m, double amp, double *v)
@@ -37,9 +27,7 @@ static void mode(const sl_grid *g, int m, double amp, double *v)
 static void check_mode_rate(sl_params p)
 {
   sl_grid *g;
-  sl_film *F;
-  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  sl_film *F = make_film(&p, &g);
   double v[N], d[N];
   const int ms[] = {1, 5, 17, N - 1};
   for (int k = 0; k < 4; k++) {
@@ -61,32 +49,26 @@ static void check_mode_rate(sl_params p)
     for (int i = 0; i < N; i++)
       cr_assert(fabs(d[i] + om * v[i]) < tol, "mode %d cell %d: %g vs %g", m, i, d[i], -om * v[i]);
   }
-  sl_film_destroy(&F);
-  sl_grid_destroy(&g);
+  destroy_film(&F, &g);
 }
 
-Test(film, linear_modes_rigid)
+/* check_mode_rate of base() with linear mobility on substrate sub with drag. */
+static void linear_modes(sl_substrate sub, sl_drag drag)
 {
   sl_params p = base();
-  p.substrate = SL_SUBSTRATE_RIGID;
+  p.substrate = sub;
   p.mobility = SL_MOBILITY_LINEAR;
+  p.drag = drag;
   check_mode_rate(p);
 }
 
-Test(film, linear_modes_elastic_no_drag)
-{
-  sl_params p = base();
-  p.mobility = SL_MOBILITY_LINEAR;
-  p.drag = SL_DRAG_OFF;
-  check_mode_rate(p);
-}
+Test(film, linear_modes_rigid) { linear_modes(SL_SUBSTRATE_RIGID, SL_DRAG_NONLINEAR); }
+
+Test(film, linear_modes_elastic_no_drag) { linear_modes(SL_SUBSTRATE_ELASTIC, SL_DRAG_OFF); }
 
 Test(film, linear_modes_elastic_linear_drag)
 {
-  sl_params p = base();
-  p.mobility = SL_MOBILITY_LINEAR;
-  p.drag = SL_DRAG_LINEAR;
-  check_mode_rate(p);
+  linear_modes(SL_SUBSTRATE_ELASTIC, SL_DRAG_LINEAR);
 }
 
 /* sum dDelta/dt dx = 0 to round-off, for every model variant. */
@@ -98,9 +80,7 @@ Test(film, rhs_conserves_mass)
     if (var == 2) p.drag = SL_DRAG_OFF;
     if (var == 3) p.substrate = SL_SUBSTRATE_RIGID;
     sl_grid *g;
-    sl_film *F;
-    cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-    cr_assert_eq(sl_film_create(&F, &p, g), 0);
+    sl_film *F = make_film(&p, &g);
     double v[N], d[N], s = 0, sa = 0;
     for (int i = 0; i < N; i++) v[i] = 0.45 * p.h2 * tanh((g->x[i] - 0.3e-6) / 0.4e-6);
     cr_assert_eq(sl_film_rhs(F, v, d), 0);
@@ -110,8 +90,7 @@ Test(film, rhs_conserves_mass)
     }
     cr_assert(sa > 0);
     cr_assert(fabs(s) < 1e-13 * sa, "variant %d: sum %g of %g", var, s, sa);
-    sl_film_destroy(&F);
-    sl_grid_destroy(&g);
+    destroy_film(&F, &g);
   }
 }
 
@@ -119,9 +98,7 @@ Test(film, zero_or_negative_thickness_is_recoverable)
 {
   sl_params p = base();
   sl_grid *g;
-  sl_film *F;
-  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  sl_film *F = make_film(&p, &g);
   double v[N], d[N];
   for (int i = 0; i < N; i++) v[i] = 0;
   v[N / 3] = -sl_params_h0(&p); /* exactly zero thickness */
@@ -129,6 +106,5 @@ Test(film, zero_or_negative_thickness_is_recoverable)
   v[N / 3] = NAN;
   cr_assert_eq(sl_film_rhs(F, v, d), 1);
   cr_assert_eq(sl_film_get_counters(F).recoverable, 2);
-  sl_film_destroy(&F);
-  sl_grid_destroy(&g);
+  destroy_film(&F, &g);
 }

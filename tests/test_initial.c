@@ -17,8 +17,6 @@
  */
 #include <criterion/criterion.h>
 #include <cvode/cvode.h>
-#include <dirent.h>
-#include <errno.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
@@ -36,24 +34,15 @@
 #include "sl_initial.h"
 #include "sl_output.h"
 #include "sl_scene.h"
+#include "support.h"
 
 /* ------------------------------------------------------------- helpers */
 
 static sl_params base(void)
 {
-  sl_params p;
-  sl_deck_defaults(&p);
-  p.h1 = 117e-9;
-  p.h2 = 93e-9;
-  p.gamma = 0.0291;
-  p.eta = 2.21e6;
-  p.substrate = SL_SUBSTRATE_ELASTIC;
-  p.mu = 17.3e3;
-  p.s0 = 1.93e-6;
-  p.xmin = -4.7e-6;
-  p.xmax = 3.9e-6;
-  p.cells = 96;
-  return p;
+  return case_params((param_case){.h1 = 117e-9, .h2 = 93e-9, .gamma = 0.0291, .eta = 2.21e6,
+                                  .mu = 17.3e3, .s0 = 1.93e-6, .xmin = -4.7e-6, .xmax = 3.9e-6,
+                                  .cells = 96});
 }
 
 /* 8-point Gauss-Legendre on [a, b], in pieces: the mean of f. */
@@ -89,22 +78,6 @@ static const char *tmp_file(const char *text)
   return path;
 }
 
-static void rm_dir(const char *dir)
-{
-  DIR *d = opendir(dir);
-  if (d) {
-    struct dirent *e;
-    char q[8500];
-    while ((e = readdir(d))) {
-      if (e->d_name[0] == '.') continue;
-      snprintf(q, sizeof q, "%s/%s", dir, e->d_name);
-      unlink(q);
-    }
-    closedir(d);
-  }
-  rmdir(dir);
-}
-
 /* One run's h (ntimes x cells) and volumes, read back from its files. */
 typedef struct {
   long n, nt;
@@ -116,12 +89,8 @@ static void read_result(const char *dir, long n, result *r)
 {
   memset(r, 0, sizeof *r);
   r->n = n;
-  char path[8500];
   static char line[4096];
-  snprintf(path, sizeof path, "%s/series.csv", dir);
-  FILE *f = fopen(path, "r");
-  cr_assert(f);
-  cr_assert(fgets(line, sizeof line, f));
+  FILE *f = open_csv(dir, "series.csv");
   while (fgets(line, sizeof line, f)) {
     cr_assert(r->nt < 64);
     r->t[r->nt] = strtod(line, NULL);
@@ -133,10 +102,7 @@ static void read_result(const char *dir, long n, result *r)
   fclose(f);
   r->h = malloc((size_t)(n * r->nt) * sizeof *r->h);
   cr_assert(r->h);
-  snprintf(path, sizeof path, "%s/profiles.csv", dir);
-  f = fopen(path, "r");
-  cr_assert(f);
-  cr_assert(fgets(line, sizeof line, f));
+  f = open_csv(dir, "profiles.csv");
   long i = 0;
   double v[6];
   while (fgets(line, sizeof line, f)) {
@@ -148,51 +114,54 @@ static void read_result(const char *dir, long n, result *r)
   }
   fclose(f);
   cr_assert_eq(i, n * r->nt);
-  snprintf(path, sizeof path, "%s/summary.json", dir);
-  f = fopen(path, "r");
-  cr_assert(f);
-  static char js[1 << 16];
-  size_t got = fread(js, 1, sizeof js - 1, f);
-  js[got] = '\0';
-  fclose(f);
+  char *path = join(dir, "summary.json"), *js = slurp(path);
+  cr_assert(js, "cannot read %s", path);
   const char *s = strstr(js, "\"scale_m\":");
   r->scale = s ? strtod(s + 10, NULL) : NAN;
+  free(js);
+  free(path);
 }
 
-/* Load the deck text (written next to the files it names: dir), run it
- * (linear: the linear solution) and read the result. */
-static void run_deck(const char *dir, const char *text, int linear, result *r, sl_params *pout)
+/* Load the deck text (written to dir/NAME.deck, next to the files it
+ * names), run it (linear: the linear solution) into dir/NAME and read the
+ * result; the run's parameters into *pout when not NULL. */
+static void run_named(const char *dir, const char *name, const char *text, int linear, result *r,
+                      sl_params *pout)
 {
-  char path[4200];
-  snprintf(path, sizeof path, "%s/case.deck", dir);
-  FILE *f = fopen(path, "w");
-  cr_assert(f);
-  fputs(text, f);
-  fclose(f);
-  sl_params p = {0};
+  char path[4200], out[4200];
+  snprintf(path, sizeof path, "%s/%s.deck", dir, name);
+  snprintf(out, sizeof out, "%s/%s", dir, name);
+  write_text(path, text);
+  sl_params p;
   cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
-  char out[4200];
-  snprintf(out, sizeof out, "%s/out", dir);
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
-  sl_run_info info;
-  int rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
-  sl_outdir_close(&od);
-  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  run_params(&p, out, linear, NULL);
   read_result(out, p.cells, r);
-  rm_dir(out);
-  unlink(path);
   if (pout) *pout = p;
 }
 
-static char *make_dir(void)
+/* run_named into dir/case, removed after. */
+static void run_deck(const char *dir, const char *text, int linear, result *r, sl_params *pout)
 {
-  static char tmpl[64];
-  snprintf(tmpl, sizeof tmpl, "/tmp/sl_test_initial_XXXXXX");
-  char *d = mkdtemp(tmpl);
-  cr_assert(d, "mkdtemp: %s", strerror(errno));
-  return d;
+  run_named(dir, "case", text, linear, r, pout);
+  char path[4200];
+  snprintf(path, sizeof path, "%s/case", dir);
+  rm_tree(path);
+  snprintf(path, sizeof path, "%s/case.deck", dir);
+  unlink(path);
+}
+
+/* run_deck of deck (into *a) and of common with [initial] shape = profile
+ * from the CSV csv in dir (into *b), linear: the linear solution; both must
+ * have nt times. */
+static void run_against_profile(const char *dir, const char *deck, const char *common,
+                                const char *csv, int linear, long nt, result *a, result *b)
+{
+  char text[4096];
+  snprintf(text, sizeof text, "%s[initial]\nshape = profile\nfile = %s\n", common, csv);
+  run_deck(dir, deck, linear, a, NULL);
+  run_deck(dir, text, linear, b, NULL);
+  cr_assert_eq(a->nt, nt);
+  cr_assert_eq(b->nt, nt);
 }
 
 static double max_diff(const result *a, const result *b, long k)
@@ -403,8 +372,7 @@ Test(initial, profile_surface_height_inverts_the_filter)
     if (rigid) cr_expect(change < 1e-15 * p.h2, "rigid: h is the thickness");
     else cr_expect(change > 1e-3 * p.h2, "elastic: the solid's response is undone (%.3g h2)",
                    change / p.h2);
-    sl_film_destroy(&F);
-    sl_grid_destroy(&g);
+    destroy_film(&F, &g);
   }
 }
 
@@ -432,51 +400,60 @@ static void expect_bad(const char *csv, int line, const char *needle, sl_substra
 
 Test(initial, bad_profiles)
 {
-  expect_bad("x [um],thickness [nm]\n-5,100\n0,120\n-1,130\n4,140\n", 4,
-             "expected x strictly increasing", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],thickness [nm]\n-5,100\n0,120\n0,130\n4,140\n", 4, "strictly increasing",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x,thickness [nm]\n" OK_ROWS, 1, "column 'x': expected its unit in brackets",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h []\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [s],h [nm]\n" OK_ROWS, 1, "column 'x [s]': expected a length unit",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [Pa]\n" OK_ROWS, 1, "not convertible to m", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [furlongz]\n" OK_ROWS, 1, "unknown unit 'furlongz'",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-4,100\n0,120\n4,140\n", 2, "covering the domain",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,120\n3.8,140\n", 4, "covering the domain",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,nan\n4,140\n", 3, "column 'h': expected a finite number",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\ninf,120\n4,140\n", 3, "column 'x': expected a finite",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,1e309\n4,140\n", 3, "finite number, got '1e309'", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,12o\n4,140\n", 3, "expected a number, got '12o'",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],thickness [nm]\n-5,100\n0,-0.5\n4,140\n", 3,
-             "expected a thickness >= 0, got '-0.5'", SL_SUBSTRATE_ELASTIC);
-  /* a thickness of zero over a whole cell, and a surface below the solid */
-  expect_bad("x [um],thickness [nm]\n-5,0\n4,0\n", 2, "thicker than zero", SL_SUBSTRATE_RIGID);
-  expect_bad("x [um],h [nm]\n-5,100\n-1,-400\n4,140\n", 2, "thicker than zero",
-             SL_SUBSTRATE_RIGID);
-  expect_bad("thickness [nm],y [nm]\n" OK_ROWS, 1, "got no column 'x'", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],y [nm]\n" OK_ROWS, 1, "'h [unit]' (surface height) or 'thickness",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm],x [nm]\n-5,1,2\n", 1, "one column 'x', got two (columns 1 and 3)",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm],thickness [nm]\n-5,1,2\n", 1,
-             "one column 'h' or 'thickness', got 'h' (column 2) and 'thickness' (column 3)",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("", 0, "got an empty file", SL_SUBSTRATE_ELASTIC);
-  expect_bad("# only a comment\n\n", 0, "got an empty file", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n", 2, "at least 2 data rows", SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0,120,7\n4,140\n", 3, "expected 2 comma-separated fields",
-             SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n4,100\n", 0, "flat one", SL_SUBSTRATE_RIGID);
-  expect_bad(NULL, 0, "cannot open the profile", SL_SUBSTRATE_ELASTIC);
+  static const struct {
+    const char *csv; /* NULL: a file that does not exist */
+    int line;        /* the line the message names; 0: none */
+    const char *needle;
+    sl_substrate sub;
+  } cases[] = {
+      {"x [um],thickness [nm]\n-5,100\n0,120\n-1,130\n4,140\n", 4,
+       "expected x strictly increasing", SL_SUBSTRATE_ELASTIC},
+      {"x [um],thickness [nm]\n-5,100\n0,120\n0,130\n4,140\n", 4, "strictly increasing",
+       SL_SUBSTRATE_ELASTIC},
+      {"x,thickness [nm]\n" OK_ROWS, 1, "column 'x': expected its unit in brackets",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h []\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC},
+      {"x [s],h [nm]\n" OK_ROWS, 1, "column 'x [s]': expected a length unit",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [Pa]\n" OK_ROWS, 1, "not convertible to m", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [furlongz]\n" OK_ROWS, 1, "unknown unit 'furlongz'",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-4,100\n0,120\n4,140\n", 2, "covering the domain",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,120\n3.8,140\n", 4, "covering the domain",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,nan\n4,140\n", 3, "column 'h': expected a finite number",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\ninf,120\n4,140\n", 3, "column 'x': expected a finite",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,1e309\n4,140\n", 3, "finite number, got '1e309'", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,12o\n4,140\n", 3, "expected a number, got '12o'",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],thickness [nm]\n-5,100\n0,-0.5\n4,140\n", 3,
+       "expected a thickness >= 0, got '-0.5'", SL_SUBSTRATE_ELASTIC},
+      /* a thickness of zero over a whole cell, and a surface below the solid */
+      {"x [um],thickness [nm]\n-5,0\n4,0\n", 2, "thicker than zero", SL_SUBSTRATE_RIGID},
+      {"x [um],h [nm]\n-5,100\n-1,-400\n4,140\n", 2, "thicker than zero",
+       SL_SUBSTRATE_RIGID},
+      {"thickness [nm],y [nm]\n" OK_ROWS, 1, "got no column 'x'", SL_SUBSTRATE_ELASTIC},
+      {"x [um],y [nm]\n" OK_ROWS, 1, "'h [unit]' (surface height) or 'thickness",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm],x [nm]\n-5,1,2\n", 1, "one column 'x', got two (columns 1 and 3)",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm],thickness [nm]\n-5,1,2\n", 1,
+       "one column 'h' or 'thickness', got 'h' (column 2) and 'thickness' (column 3)",
+       SL_SUBSTRATE_ELASTIC},
+      {"", 0, "got an empty file", SL_SUBSTRATE_ELASTIC},
+      {"# only a comment\n\n", 0, "got an empty file", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n", 2, "at least 2 data rows", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,120,7\n4,140\n", 3, "expected 2 comma-separated fields",
+       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n4,100\n", 0, "flat one", SL_SUBSTRATE_RIGID},
+      {NULL, 0, "cannot open the profile", SL_SUBSTRATE_ELASTIC},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
+    expect_bad(cases[k].csv, cases[k].line, cases[k].needle, cases[k].sub);
 }
 
 /* Issue 21: files that passed the checks, or failed them with an unclear
@@ -533,7 +510,7 @@ Test(initial, plain_units_and_decimal_numbers_still_read)
  * output directory is not created (refused before it is touched). */
 Test(initial, bad_profile_exit_2_before_the_output)
 {
-  char *dir = make_dir();
+  char *dir = make_tmpdir();
   char path[4200], buf[4096] = "";
   snprintf(path, sizeof path, "%s/scan.csv", dir);
   FILE *f = fopen(path, "w");
@@ -545,7 +522,7 @@ Test(initial, bad_profile_exit_2_before_the_output)
         "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[initial]\nshape = profile\nfile = scan.csv\n"
         "[time]\noutputs = 1 s\n", f);
   fclose(f);
-  const char *bin = getenv("SOFTLEVEL_BIN") ? getenv("SOFTLEVEL_BIN") : "bin/softlevel";
+  const char *bin = bin_path();
   for (int c = 0; c < 2; c++) {
     char full[9200];
     if (c) snprintf(full, sizeof full, "%s check %s 2>&1; echo \"exit $?\"", bin, path);
@@ -567,7 +544,7 @@ Test(initial, bad_profile_exit_2_before_the_output)
   unlink(path);
   snprintf(path, sizeof path, "%s/a.deck", dir);
   unlink(path);
-  rmdir(dir);
+  rm_tmpdir(dir);
 }
 
 /* ------------------------------------------------------------- runs */
@@ -582,11 +559,8 @@ Test(initial, bad_profile_exit_2_before_the_output)
  * which is the exact integral of the samples' linear pieces. */
 Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
 {
-  char *dir = make_dir();
-  char path[4200];
-  snprintf(path, sizeof path, "%s/scan.csv", dir);
-  FILE *f = fopen(path, "w");
-  cr_assert(f);
+  char *dir = make_tmpdir();
+  FILE *f = open_in(dir, "scan.csv", "w");
   fprintf(f, "# samples of 120 nm + 60 nm (1 + tanh((x + 0.8 um)/120 nm))\n"
              "x [um],thickness [nm],noise [nm]\n");
   long ns = 512 * 16;
@@ -608,11 +582,7 @@ Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
   result a, b;
   snprintf(deck, sizeof deck, "%s[initial]\nshape = smooth_step\nwidth = 120 nm\n"
                               "x_step = -0.8 um\n", common);
-  run_deck(dir, deck, 0, &a, NULL);
-  snprintf(deck, sizeof deck, "%s[initial]\nshape = profile\nfile = scan.csv\n", common);
-  run_deck(dir, deck, 0, &b, NULL);
-  cr_assert_eq(a.nt, 5);
-  cr_assert_eq(b.nt, 5);
+  run_against_profile(dir, deck, common, "scan.csv", 0, 5, &a, &b);
   for (long k = 0; k < a.nt; k++) {
     double d = max_diff(&a, &b, k) / 120e-9;
     cr_expect(d < 1e-4, "t = %g s: profile vs smooth_step %.3g h2", a.t[k], d);
@@ -626,8 +596,7 @@ Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
               b.t[k], b.vol[k], integral);
   free(a.h);
   free(b.h);
-  unlink(path);
-  rmdir(dir);
+  rm_tmpdir(dir);
 }
 
 /* The independent method-of-lines solution: the rigid-substrate lubrication
@@ -700,7 +669,7 @@ static void mol_solve(mol *m, const double *H0, const double *t, long nt, double
  * both and the smooth step no worse than 3x the step. */
 Test(initial, smooth_step_matches_independent_method_of_lines)
 {
-  char *dir = make_dir();
+  char *dir = make_tmpdir();
   const char *common = FILM_DECK "[substrate]\ntype = rigid\n"
       "[grid]\nxmin = -6 um\nxmax = 6 um\ncells = 256\norder = 2\n"
       "[time]\noutputs = 1 s, 10 s, 100 s\n[solver]\nrtol = 1e-10\n";
@@ -746,7 +715,7 @@ Test(initial, smooth_step_matches_independent_method_of_lines)
   cr_expect(worst[0] < 1e-6, "smooth step: %.3g h2", worst[0]);
   cr_expect(worst[1] < 1e-6, "step: %.3g h2", worst[1]);
   cr_expect(worst[0] <= 3.0 * worst[1], "smooth %.3g h2 vs step %.3g h2", worst[0], worst[1]);
-  rmdir(dir);
+  rm_tmpdir(dir);
 }
 
 /* The cosine-space linear solution against the infinite-line quadrature, both
@@ -759,14 +728,12 @@ Test(initial, smooth_step_matches_independent_method_of_lines)
  * does not have. */
 Test(initial, linear_modal_matches_quadrature_for_the_step)
 {
-  char *dir = make_dir();
+  char *dir = make_tmpdir();
   const double half[2] = {200, 20};
   double worst[2] = {0, 0};
   for (int c = 0; c < 2; c++) {
-    char path[4200], deck[2048], common[1024];
-    snprintf(path, sizeof path, "%s/sharp.csv", dir);
-    FILE *f = fopen(path, "w");
-    cr_assert(f);
+    char common[1024];
+    FILE *f = open_in(dir, "sharp.csv", "w");
     fprintf(f, "x [um],thickness [nm]\n-%g,120\n-1e-12,120\n1e-12,240\n%g,240\n", half[c],
             half[c]);
     fclose(f);
@@ -774,11 +741,7 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
              "[grid]\nxmin = -%g um\nxmax = %g um\ncells = 512\n"
              "[time]\noutputs = 1 s, 10 s, 100 s\n", half[c], half[c]);
     result a, b;
-    run_deck(dir, common, 1, &a, NULL);
-    snprintf(deck, sizeof deck, "%s[initial]\nshape = profile\nfile = sharp.csv\n", common);
-    run_deck(dir, deck, 1, &b, NULL);
-    cr_assert_eq(a.nt, 4);
-    cr_assert_eq(b.nt, 4);
+    run_against_profile(dir, common, common, "sharp.csv", 1, 4, &a, &b);
     for (long k = 1; k < a.nt; k++) {
       double d = max_diff(&a, &b, k) / 120e-9;
       worst[c] = fmax(worst[c], d);
@@ -787,11 +750,10 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
     }
     free(a.h);
     free(b.h);
-    unlink(path);
   }
   cr_expect(worst[0] < 1e-11, "+-200 um: %.3g h2", worst[0]);
   cr_expect(worst[1] > 1e-7 && worst[1] < 1e-4, "+-20 um: the floor is %.3g h2", worst[1]);
-  rmdir(dir);
+  rm_tmpdir(dir);
 }
 
 /* The README's AFM example loads, its scan reads, and its scale is the scan's
@@ -822,27 +784,13 @@ Test(initial, afm_example_deck)
  * at 100 s and measures in h2. */
 Test(initial, restart_from_100_s_reproduces_the_run)
 {
-  char *dir = make_dir();
-  char path[4200], out[4200], deck[2048];
+  char *dir = make_tmpdir();
+  char deck[2048];
   const char *common = FILM_DECK ELASTIC_DECK "[grid]\ncells = 512\n"
       "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s\n[solver]\nrtol = 1e-6\n";
   /* the uninterrupted run, kept in dir/full */
-  snprintf(path, sizeof path, "%s/full.deck", dir);
-  FILE *f = fopen(path, "w");
-  cr_assert(f);
-  fputs(common, f);
-  fclose(f);
-  sl_params p = {0};
-  cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
-  snprintf(out, sizeof out, "%s/full", dir);
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, out, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
-  sl_run_info info;
-  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
-  sl_outdir_close(&od);
   result a, b;
-  read_result(out, p.cells, &a);
+  run_named(dir, "full", common, 0, &a, NULL);
   snprintf(deck, sizeof deck, "%s[initial]\nshape = restart\nfrom = full\nfrom_time = 100 s\n",
            common);
   run_deck(dir, deck, 0, &b, NULL);
@@ -860,9 +808,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
   }
   free(a.h);
   free(b.h);
-  rm_dir(out);
-  unlink(path);
-  rmdir(dir);
+  rm_tmpdir(dir);
 }
 
 /* ------------------------------------------------------------- parsed once */
@@ -872,7 +818,7 @@ Test(initial, restart_from_100_s_reproduces_the_run)
  * once; a changed file is parsed again. */
 Test(initial, profile_parsed_once_per_process, .timeout = 120)
 {
-  char *dir = make_dir();
+  char *dir = make_tmpdir();
   char path[256];
   snprintf(path, sizeof path, "%s/scan.csv", dir);
   FILE *f = fopen(path, "w");
@@ -918,5 +864,5 @@ Test(initial, profile_parsed_once_per_process, .timeout = 120)
   cr_expect_eq(sl_initial_profile_parses() - n0, 2);
   sl_initial_finalize();
   unlink(path);
-  rmdir(dir);
+  rm_tmpdir(dir);
 }

@@ -18,22 +18,16 @@
 #include "sl_error.h"
 #include "sl_green.h"
 #include "sl_linear.h"
+#include "support.h"
 
 #define PI 3.14159265358979323846
 
 static sl_params fig5(sl_liquid liquid, sl_substrate sub)
 {
-  sl_params p;
-  memset(&p, 0, sizeof p);
-  p.h1 = 120e-9;
-  p.h2 = 120e-9;
-  p.gamma = 0.03;
-  p.eta = 2.5e6;
-  p.substrate = sub;
-  p.mu = sub == SL_SUBSTRATE_RIGID ? 0.0 : 25e3;
-  p.s0 = sub == SL_SUBSTRATE_RIGID ? 0.0 : 2e-6;
-  p.liquid = liquid;
-  return p;
+  int rigid = sub == SL_SUBSTRATE_RIGID;
+  return case_params((param_case){.h1 = 120e-9, .h2 = 120e-9, .gamma = 0.03, .eta = 2.5e6,
+                                  .mu = rigid ? 0.0 : 25e3, .s0 = rigid ? 0.0 : 2e-6,
+                                  .liquid = liquid});
 }
 
 static sl_linear *make(const sl_params *p)
@@ -153,12 +147,17 @@ Test(linear, stokes_matches_extended_precision)
 
 /* ------------------------------------------------------------ rigid */
 
+/* x = U (gamma h0^3 t / (3 eta))^(1/4): the rigid similarity variable's scale, m. */
+static double similarity_scale(const sl_params *p, double t)
+{
+  return pow(sl_params_levelling_T(p, t) / 3.0, 0.25);
+}
+
 Test(linear, rigid_similarity_function)
 {
   sl_params p = fig5(SL_LIQUID_LUBRICATION, SL_SUBSTRATE_RIGID);
   sl_linear *L = make(&p);
-  double t = 2385.0;
-  double scale = pow(sl_params_levelling_T(&p, t) / 3.0, 0.25);
+  double t = 2385.0, scale = similarity_scale(&p, t);
   const double U[] = {0.5, 1.0, 2.0, 3.0};
   const double F[] = {0.642246, 0.772851, 0.964511, 1.045427};
   for (int i = 0; i < 4; i++) {
@@ -189,8 +188,7 @@ Test(linear, rigid_stokes_is_self_similar_at_long_times)
    * t = 1e13 s the levelling width is ~700 h0, Omega_2/Omega - 1 ~ 1e-6 */
   sl_params p = fig5(SL_LIQUID_STOKES, SL_SUBSTRATE_RIGID);
   sl_linear *L = make(&p);
-  double t = 1e13;
-  double scale = pow(sl_params_levelling_T(&p, t) / 3.0, 0.25);
+  double t = 1e13, scale = similarity_scale(&p, t);
   double h;
   eval1(L, t, 1.0 * scale, &h, NULL, NULL, NULL);
   cr_expect(fabs((h - p.h1) / p.h2 - 0.772851) <= 1e-6, "F(1) = %.7f", (h - p.h1) / p.h2);

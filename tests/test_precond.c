@@ -5,26 +5,17 @@
 
 #include "sl_film.h"
 #include "sl_precond.h"
+#include "support.h"
 
 #define N 40
 
+/* order 2 unless a test sets 4 */
 static sl_params base(void)
 {
-  sl_params p = {0};
-  p.h1 = 117e-9;
-  p.h2 = 133e-9;
-  p.gamma = 0.0307;
-  p.eta = 2.7e6;
-  p.substrate = SL_SUBSTRATE_ELASTIC;
-  p.mu = 3.3e3;
-  p.s0 = 2.21e-6;
-  p.mobility = SL_MOBILITY_LINEAR;
-  p.drag = SL_DRAG_LINEAR;
-  p.xmin = -3.3e-6;
-  p.xmax = 4.1e-6;
-  p.cells = N;
-  p.inner_tol = 1e-13;
-  return p;
+  return case_params((param_case){.h1 = 117e-9, .h2 = 133e-9, .gamma = 0.0307, .eta = 2.7e6,
+                                  .mu = 3.3e3, .s0 = 2.21e-6, .mobility = SL_MOBILITY_LINEAR,
+                                  .drag = SL_DRAG_LINEAR, .xmin = -3.3e-6, .xmax = 4.1e-6,
+                                  .cells = N, .order = 2, .inner_tol = 1e-13});
 }
 
 static double maxabs(const double *v)
@@ -44,8 +35,7 @@ static double residual_at(sl_params p, int band, double g, double *sum_r, double
   sl_grid *G;
   sl_film *F;
   sl_precond *P;
-  cr_assert_eq(sl_grid_create(&G, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&F, &p, G), 0);
+  F = make_film(&p, &G);
   cr_assert_eq(sl_precond_create(&P, F, band), 0);
   double y[N] = {0}, r[N], z[N], fz[N];
   if (step == 1)
@@ -71,8 +61,7 @@ static double residual_at(sl_params p, int band, double g, double *sum_r, double
     *sum_z += z[i];
   }
   sl_precond_destroy(&P);
-  sl_film_destroy(&F);
-  sl_grid_destroy(&G);
+  destroy_film(&F, &G);
   return maxabs(res) / maxabs(r);
 }
 
@@ -89,20 +78,27 @@ Test(precond, exact_on_rigid_linear)
   cr_assert(residual(p, 0, 37.0, &sr, &sz) < 1e-10);
 }
 
+/* The residual is round-off for each band and g from 1e-3 to 1e5, and with
+ * the drag off. */
+static void exact_for_bands(sl_params p, const int *bands, int nb)
+{
+  double sr, sz;
+  for (int b = 0; b < nb; b++)
+    for (double g = 1e-3; g < 1e5; g *= 31) {
+      double e = residual(p, bands[b], g, &sr, &sz);
+      cr_assert(e < 1e-9, "order %d, band %d, g = %g: residual %g", sl_params_order(&p), bands[b],
+                g, e);
+    }
+  p.drag = SL_DRAG_OFF;
+  cr_assert(residual(p, 5, 411.0, &sr, &sz) < 1e-9);
+}
+
 /* With constant mobility the cosine-space correction makes it exact for any
  * band, with and without the drag's M0. */
 Test(precond, exact_on_elastic_linear_for_any_band)
 {
   sl_params p = base();
-  double sr, sz;
-  const int bands[] = {0, 3, 8, N - 1};
-  for (int b = 0; b < 4; b++)
-    for (double g = 1e-3; g < 1e5; g *= 31) {
-      double e = residual(p, bands[b], g, &sr, &sz);
-      cr_assert(e < 1e-9, "band %d, g = %g: residual %g", bands[b], g, e);
-    }
-  p.drag = SL_DRAG_OFF;
-  cr_assert(residual(p, 5, 411.0, &sr, &sz) < 1e-9);
+  exact_for_bands(p, (const int[]){0, 3, 8, N - 1}, 4);
 }
 
 /* With [model] wall_shear the symbols are the linear-shear ones: still exact
@@ -146,16 +142,10 @@ Test(precond, exact_at_order_4_for_any_band)
 {
   sl_params p = base();
   p.order = 4;
+  exact_for_bands(p, (const int[]){0, 2, 4, 9, N - 1}, 5);
   double sr, sz;
-  const int bands[] = {0, 2, 4, 9, N - 1};
-  for (int b = 0; b < 5; b++)
-    for (double g = 1e-3; g < 1e5; g *= 31) {
-      double e = residual(p, bands[b], g, &sr, &sz);
-      cr_assert(e < 1e-9, "order 4, band %d, g = %g: residual %g", bands[b], g, e);
-    }
-  p.drag = SL_DRAG_OFF;
-  cr_assert(residual(p, 5, 411.0, &sr, &sz) < 1e-9);
   p.substrate = SL_SUBSTRATE_RIGID;
+  p.drag = SL_DRAG_OFF;
   cr_assert(residual(p, 0, 37.0, &sr, &sz) < 1e-10);
 }
 

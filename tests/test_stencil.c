@@ -7,6 +7,7 @@
 
 #include "sl_film.h"
 #include "sl_stencil.h"
+#include "support.h"
 
 /* The stencil applied to a cosine mode of cell data gives the symbol. */
 Test(stencil, laplacian_stencil_has_its_symbol)
@@ -96,29 +97,17 @@ Test(stencil, point_conversion_keeps_the_sum)
  * mobility and drag on an elastic layer. */
 static sl_params base(void)
 {
-  sl_params p = {0};
-  p.h1 = 100e-9;
-  p.h2 = 120e-9;
-  p.gamma = 0.03;
-  p.eta = 2.5e6;
-  p.substrate = SL_SUBSTRATE_RIGID;
-  p.mobility = SL_MOBILITY_LINEAR;
-  p.drag = SL_DRAG_OFF;
-  p.xmin = -2e-6;
-  p.xmax = 3e-6;
-  p.cells = 64;
-  p.order = 4;
-  p.inner_tol = 1e-13;
-  return p;
+  return case_params((param_case){.h1 = 100e-9, .h2 = 120e-9, .gamma = 0.03, .eta = 2.5e6,
+                                  .mobility = SL_MOBILITY_LINEAR, .drag = SL_DRAG_OFF,
+                                  .xmin = -2e-6, .xmax = 3e-6, .cells = 64, .order = 4,
+                                  .inner_tol = 1e-13});
 }
 
 Test(stencil, film_order_4_rigid_linear_is_cosine_diagonal)
 {
   sl_params p = base();
   sl_grid *G;
-  sl_film *Fm;
-  cr_assert_eq(sl_grid_create(&G, p.cells, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&Fm, &p, G), 0);
+  sl_film *Fm = make_film(&p, &G);
   double v[64], f[64];
   double mob = pow(sl_params_h0(&p), 3) / (3.0 * p.eta);
   for (long m = 1; m < 64; m += 7) {
@@ -129,8 +118,7 @@ Test(stencil, film_order_4_rigid_linear_is_cosine_diagonal)
       cr_assert(fabs(f[i] + mob * p.gamma * s * s * v[i]) < 1e-9 * mob * p.gamma * s * s * 1e-9,
                 "mode %ld cell %ld", m, i);
   }
-  sl_film_destroy(&Fm);
-  sl_grid_destroy(&G);
+  destroy_film(&Fm, &G);
 }
 
 Test(stencil, film_order_4_conserves_mass)
@@ -142,9 +130,7 @@ Test(stencil, film_order_4_conserves_mass)
   p.mobility = SL_MOBILITY_NONLINEAR;
   p.drag = SL_DRAG_NONLINEAR;
   sl_grid *G;
-  sl_film *Fm;
-  cr_assert_eq(sl_grid_create(&G, p.cells, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&Fm, &p, G), 0);
+  sl_film *Fm = make_film(&p, &G);
   double v[64], f[64], s = 0, fs = 0;
   for (long i = 0; i < 64; i++) v[i] = 0.5 * p.h2 * tanh(G->x[i] / 0.2e-6);
   cr_assert_eq(sl_film_rhs(Fm, v, f), 0);
@@ -153,6 +139,5 @@ Test(stencil, film_order_4_conserves_mass)
     s = fmax(s, fabs(f[i]));
   }
   cr_assert(fabs(fs) < 1e-13 * s * 64, "sum of dDelta/dt %g (max %g)", fs, s);
-  sl_film_destroy(&Fm);
-  sl_grid_destroy(&G);
+  destroy_film(&Fm, &G);
 }

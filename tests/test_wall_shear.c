@@ -26,29 +26,16 @@
 #include "sl_green.h"
 #include "sl_linear.h"
 #include "sl_output.h"
+#include "support.h"
 
 #define N 64
 
 /* A soft, thin layer under a thick film: every shear term is large. */
 static sl_params base(sl_wall_shear ws)
 {
-  sl_params p;
-  memset(&p, 0, sizeof p);
-  p.h1 = 310e-9;
-  p.h2 = 270e-9;
-  p.gamma = 0.0291;
-  p.eta = 2.21e6;
-  p.substrate = SL_SUBSTRATE_ELASTIC;
-  p.mu = 9.3e3;
-  p.s0 = 1.13e-6;
-  p.mobility = SL_MOBILITY_NONLINEAR;
-  p.drag = SL_DRAG_NONLINEAR;
-  p.wall_shear = ws;
-  p.xmin = -4.7e-6;
-  p.xmax = 3.9e-6;
-  p.cells = N;
-  p.inner_tol = 1e-13;
-  return p;
+  return case_params((param_case){.h1 = 310e-9, .h2 = 270e-9, .gamma = 0.0291, .eta = 2.21e6,
+                                  .mu = 9.3e3, .s0 = 1.13e-6, .wall_shear = ws, .xmin = -4.7e-6,
+                                  .xmax = 3.9e-6, .cells = N, .order = 2, .inner_tol = 1e-13});
 }
 
 static double maxabs(const double *v, long n)
@@ -244,9 +231,7 @@ Test(wall_shear, mass_solve_is_the_drag_of_the_u_s_rate)
     sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
     p.drag = k ? SL_DRAG_LINEAR : SL_DRAG_NONLINEAR;
     sl_grid *g;
-    sl_film *F;
-    cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-    cr_assert_eq(sl_film_create(&F, &p, g), 0);
+    sl_film *F = make_film(&p, &g);
     double D[N], y[N], f[N], Dp[N], up[N + 1], um[N + 1], dH[N + 1], pp[N], r[N];
     double h0 = sl_params_h0(&p), eps = 1e-3;
     profile(g, 0.4 * p.h2, D);
@@ -271,8 +256,7 @@ Test(wall_shear, mass_solve_is_the_drag_of_the_u_s_rate)
       fn += f[i] * f[i];
     }
     cr_expect(sqrt(rn / fn) < 1e-6, "drag %d: |M y - f|/|f| = %.3g", k, sqrt(rn / fn));
-    sl_film_destroy(&F);
-    sl_grid_destroy(&g);
+    destroy_film(&F, &g);
   }
 }
 
@@ -304,17 +288,14 @@ Test(wall_shear, implicit_pressure_is_minus_gamma_curvature)
 {
   sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
   sl_grid *g;
-  sl_film *F;
-  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  sl_film *F = make_film(&p, &g);
   double D[N], h[N], pr[N], q[N];
   profile(g, 0.4 * p.h2, D);
   sl_film_fields(F, D, h, NULL, NULL, pr, NULL);
   sl_film_pressure_stencil(F, h, q);
   cr_expect(maxdiff(pr, q, N) < 1e-10 * maxabs(pr, N), "p vs -gamma D2 h: %.3g",
             maxdiff(pr, q, N) / maxabs(pr, N));
-  sl_film_destroy(&F);
-  sl_grid_destroy(&g);
+  destroy_film(&F, &g);
 }
 
 /* J v against a central difference of the right-hand side, for every drag
@@ -329,9 +310,7 @@ Test(wall_shear, jtimes_matches_central_difference)
       p.drag = drags[k];
       p.cells = 128;
       sl_grid *g;
-      sl_film *F;
-      cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), 0);
-      cr_assert_eq(sl_film_create(&F, &p, g), 0);
+      sl_film *F = make_film(&p, &g);
       long n = p.cells;
       double *D = malloc(n * 8), *Dp = malloc(n * 8), *y = malloc(n * 8), *yp = malloc(n * 8),
              *ym = malloc(n * 8), *v = malloc(n * 8), *Jv = malloc(n * 8);
@@ -360,8 +339,7 @@ Test(wall_shear, jtimes_matches_central_difference)
       cr_expect(sqrt(num / den) < tol, "shear %d drag %d: |Jv - dq| = %.3g relative", w, k,
                 sqrt(num / den));
       free(D), free(Dp), free(y), free(yp), free(ym), free(v), free(Jv);
-      sl_film_destroy(&F);
-      sl_grid_destroy(&g);
+      destroy_film(&F, &g);
     }
 }
 
@@ -373,9 +351,7 @@ Test(wall_shear, rhs_conserves_mass_and_differs_from_off)
       sl_params p = base((sl_wall_shear)w);
       p.drag = (sl_drag)k;
       sl_grid *g;
-      sl_film *F;
-      cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-      cr_assert_eq(sl_film_create(&F, &p, g), 0);
+      sl_film *F = make_film(&p, &g);
       double D[N], d[N], s = 0, sa = 0;
       profile(g, 0.4 * p.h2, D);
       cr_assert_eq(sl_film_rhs(F, D, d), 0);
@@ -387,8 +363,7 @@ Test(wall_shear, rhs_conserves_mass_and_differs_from_off)
       if (w == 0 && k == 0) memcpy(ref, d, sizeof ref);
       if (w > 0 && k == 0)
         cr_expect(maxdiff(ref, d, N) > 1e-3 * maxabs(ref, N), "shear %d changes the RHS", w);
-      sl_film_destroy(&F);
-      sl_grid_destroy(&g);
+      destroy_film(&F, &g);
     }
 }
 
@@ -401,9 +376,7 @@ Test(wall_shear, nonlinear_fields_are_the_2x2_response)
 {
   sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
   sl_grid *g;
-  sl_film *F;
-  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
-  cr_assert_eq(sl_film_create(&F, &p, g), 0);
+  sl_film *F = make_film(&p, &g);
   double D[N], h[N], de[N], us[N], pr[N], tau[N + 1], nd[N], nu[N];
   double h0 = sl_params_h0(&p), L = p.xmax - p.xmin;
   profile(g, 0.4 * p.h2, D);
@@ -448,8 +421,7 @@ Test(wall_shear, nonlinear_fields_are_the_2x2_response)
       nd0[i] += 2 * (-sl_green_k(lam, p.s0) * P / p.mu) * cos(M_PI * m * (i + 0.5) / N);
   }
   cr_expect(maxdiff(nd0, nd, N) > 1e-2 * maxabs(nd, N), "the shear matters in this test");
-  sl_film_destroy(&F);
-  sl_grid_destroy(&g);
+  destroy_film(&F, &g);
 }
 
 /* ------------------------------------------------------ deck and a run */
@@ -462,19 +434,6 @@ static const char *deck_text(char *buf, size_t n, const char *model, long cells)
            "[time]\noutputs = 1 s, 100 s, 1e4 s\n",
            model, cells);
   return buf;
-}
-
-static int load_text(const char *text, sl_params *p)
-{
-  char path[] = "/tmp/sl_test_ws_XXXXXX";
-  int fd = mkstemp(path);
-  cr_assert(fd >= 0);
-  FILE *f = fdopen(fd, "w");
-  fputs(text, f);
-  fclose(f);
-  int rc = sl_deck_load(path, p);
-  unlink(path);
-  return rc;
 }
 
 Test(wall_shear, deck_key)
@@ -505,12 +464,8 @@ Test(wall_shear, nonlinear_run_conserves_volume, .timeout = 120)
   sl_params p;
   cr_assert_eq(load_text(deck_text(buf, sizeof buf, "wall_shear = nonlinear", 1024), &p), SL_OK);
   cr_assert(mkdtemp(dir));
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
-  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
-  sl_outdir_close(&od);
+  run_params(&p, dir, 0, &info);
   cr_expect_str_eq(info.status, "ok");
   char path[256], line[512];
   snprintf(path, sizeof path, "%s/series.csv", dir);
@@ -552,12 +507,8 @@ static double *run_h(long cells, int *ntimes)
   sl_params p;
   cr_assert_eq(load_text(buf, &p), SL_OK);
   cr_assert(mkdtemp(dir));
-  sl_outdir *od = NULL;
-  cr_assert_eq(sl_outdir_open(&od, dir, 1), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {.outdir = od};
   sl_run_info info;
-  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
-  sl_outdir_close(&od);
+  run_params(&p, dir, 0, &info);
   snprintf(path, sizeof path, "%s/profiles.csv", dir);
   FILE *f = fopen(path, "r");
   cr_assert(f);
