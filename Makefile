@@ -46,7 +46,8 @@ DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-d
        libcjson-dev libcriterion-dev pkg-config gnuplot-nox parallel procps
 
 SRC      := $(wildcard src/*.c src/*/*.c)
-LIBSRC   := $(filter-out src/commands/main.c,$(SRC))
+CLISRC   := $(filter src/commands/main.c src/commands/cmd_%.c,$(SRC))
+LIBSRC   := $(filter-out $(CLISRC),$(SRC))
 LIBOBJ   := $(LIBSRC:src/%.c=$(BUILD)/%.o)
 TESTSRC  := $(wildcard tests/test_*.c)
 TESTOBJ  := $(TESTSRC:tests/%.c=$(BUILD)/tests/%.o)
@@ -83,7 +84,7 @@ $(BUILD)/tests/%.o: tests/%.c | $(BUILD)/.deps
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(BIN)/softlevel: $(LIBOBJ) $(BUILD)/commands/main.o
+$(BIN)/softlevel: $(LIBOBJ) $(CLISRC:src/%.c=$(BUILD)/%.o)
 	@mkdir -p $(BIN)
 	$(CC) $(CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
 
@@ -106,7 +107,7 @@ clean:
 	rm -rf $(BUILD) $(BIN)
 
 # The header dependencies the compiler wrote (-MMD -MP).
--include $(LIBOBJ:.o=.d) $(BUILD)/commands/main.d $(TESTOBJ:.o=.d)
+-include $(LIBOBJ:.o=.d) $(CLISRC:src/%.c=$(BUILD)/%.d) $(TESTOBJ:.o=.d)
 
 # Verification against the paper's linear Fourier solutions (not part of
 # `make test`; about half a minute here): grid convergence of the linearised

@@ -1,5 +1,10 @@
 /*
- * main.c - the command line of softlevel (nothing else lives here).
+ * main.c - the command line of softlevel (nothing else lives here): the
+ * dispatch to the commands, the general --help, --version and CMD --help,
+ * the exit status of an error, and the --set option that run, linear and
+ * check share.  Each command parses its own options in cmd_run.c (run,
+ * linear, check), cmd_results.c (compare, field, plot, collect) or
+ * cmd_sweep.c (sweep), sharing cli_internal.h with this file.
  *
  *   softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [--estimate] [-q]
  *                                                   integrate the nonlinear equation
@@ -26,30 +31,15 @@
  * Every message that names a path prints it through sl_text_printable.
  */
 #include <errno.h>
-#include <libgen.h>
-#include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include "sl_accuracy.h"
-#include "sl_compare.h"
+#include "cli_internal.h"
 #include "sl_deck.h"
-#include "sl_driver.h"
-#include "sl_initial.h"
 #include "sl_error.h"
-#include "sl_field.h"
-#include "sl_plot.h"
-#include "sl_output.h"
 #include "sl_params.h"
 #include "sl_restart.h"
-#include "sl_scene.h"
 #include "sl_text.h"
-#include "sl_sweep.h"
-
-enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2, EXIT_SOLVER = 3, EXIT_INTERRUPTED = 130 };
 
 /* One row per command: its synopsis (usage, --help) and its own help
  * (softlevel CMD --help). */
@@ -257,7 +247,7 @@ static int exit_code(int rc)
   }
 }
 
-static int report(int rc)
+int report(int rc)
 {
   if (rc < 0) {
     /* the message names paths and quotes deck text: no control character
@@ -271,17 +261,10 @@ static int report(int rc)
 }
 
 /* ---------------------------------------------------------- --set overrides
- * `--set section.key=value` (repeatable) for run, linear and check: the
- * strings go to sl_deck_load_set, which checks them like deck lines. */
-#define MAX_SETS 256
-
-typedef struct {
-  const char *v[MAX_SETS];
-  int n;
-} set_list;
+ * (set_list: cli_internal.h) */
 
 /* argv[*i] is "--set": take its argument.  SL_OK or SL_ERR_USAGE. */
-static int take_set(int argc, char **argv, int *i, set_list *s)
+int take_set(int argc, char **argv, int *i, set_list *s)
 {
   if (++*i >= argc)
     return sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
@@ -294,416 +277,12 @@ static int take_set(int argc, char **argv, int *i, set_list *s)
 }
 
 /* Load deck with the overrides; their notes (keys dropped) go to stderr. */
-static int load_deck(const char *deck, const set_list *s, sl_params *p)
+int load_deck(const char *deck, const set_list *s, sl_params *p)
 {
   char note[2048];
   int rc = sl_deck_load_set(deck, s->v, s->n, p, note, sizeof note);
   if (rc == SL_OK && note[0]) fprintf(stderr, "softlevel: %s", note);
   return rc;
-}
-
-static int cmd_solve(int argc, char **argv, int linear)
-{
-  const char *deck = NULL, *dir = NULL;
-  int force = 0, quiet = 0, resume = 0, estimate = 0;
-  set_list sets = {.n = 0};
-  for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "--set")) {
-      int rc = take_set(argc, argv, &i, &sets);
-      if (rc < 0) return report(rc);
-    } else if (!strcmp(argv[i], "-o")) {
-      if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                                  "-o needs a directory"));
-      dir = argv[i];
-    } else if (!strcmp(argv[i], "--force")) {
-      force = 1;
-    } else if (!strcmp(argv[i], "-q")) {
-      quiet = 1;
-    } else if (!strcmp(argv[i], "--resume") && !linear) {
-      resume = 1;
-    } else if (!strcmp(argv[i], "--estimate") && !linear) {
-      estimate = 1;
-    } else if (argv[i][0] == '-' && argv[i][1]) {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "unknown option '%s' (see softlevel --help)", argv[i]));
-    } else if (!deck) {
-      deck = argv[i];
-    } else {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "one deck only; unexpected '%s'", argv[i]));
-    }
-  }
-  if (!deck)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
-  if (resume && force)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "--resume continues the run in DIR, --force replaces it: "
-                               "choose one"));
-
-  static sl_params p; /* large (the output-time table): keep it off the stack */
-  int rc = load_deck(deck, &sets, &p);
-  if (rc < 0) return report(rc);
-  if (!linear && p.liquid == SL_LIQUID_STOKES)
-    return report(sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                               "%s: [model] liquid = stokes: `run` integrates the lubrication "
-                               "equation; the Stokes-elastic model is available as a linear "
-                               "solution only (softlevel linear %s)",
-                               deck, deck));
-  /* a bad profile is a bad deck: refused before the output directory is
-   * touched; a restart is read below, once, and a resume needs none */
-  int restart = p.initial == SL_INITIAL_RESTART;
-  if (!restart && (rc = sl_initial_check(&p)) < 0) return report(rc);
-  int accuracy = !linear && !isnan(p.accuracy);
-  if (!accuracy) sl_deck_warn(stderr, &p); /* with accuracy: once the cells are chosen */
-
-  if (estimate && !accuracy && (rc = sl_accuracy_can_estimate(&p)) < 0) return report(rc);
-
-  char dbuf[4096];
-  if (!dir) {
-    if ((rc = sl_output_default_dir(dbuf, sizeof dbuf, deck, linear ? "_linear" : "")) < 0)
-      return report(rc);
-    dir = dbuf;
-  }
-  static char shown[SL_TEXT_CAP(sizeof dbuf)];
-  sl_text_printable(shown, sizeof shown, dir);
-  struct stat st;
-  if (resume && (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "--resume: nothing to resume: %s is not a directory", shown));
-  /* a restart's state, read before DIR is touched (and refused when DIR is
-   * its source); the driver does not read the source again.  --resume
-   * starts from DIR's own files instead (below). */
-  double *Delta0 = NULL, t0_s = 0.0;
-  if (restart && !resume) {
-    if (!(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
-      return report(sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory"));
-    if ((rc = sl_restart_start(&p, dir, Delta0, &t0_s)) < 0) {
-      free(Delta0);
-      return report(rc);
-    }
-  }
-  sl_outdir *od = NULL;
-  if ((rc = sl_outdir_open(&od, dir, force || resume)) < 0) {
-    free(Delta0);
-    return report(rc);
-  }
-
-  sl_driver_install_signals();
-  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, Delta0, t0_s, 0, NULL, NULL,
-                      NULL, NULL, 0};
-  /* [solver] accuracy: the pilots choose the cells and rtol, and p becomes
-   * the final run's deck (sl_accuracy.h); --estimate: the estimate's runs */
-  sl_accuracy *acc = NULL;
-  if (accuracy || estimate) {
-    if (!quiet && accuracy)
-      fprintf(stderr, "softlevel: [solver] accuracy = %.3g h2: pilot runs...\n", p.accuracy);
-    rc = accuracy ? sl_accuracy_plan(&acc, &p, &p) : sl_accuracy_prepare(&acc, &p);
-    if (rc < 0) {
-      free(Delta0);
-      sl_outdir_close_unused(&od);
-      return report(rc);
-    }
-    if (!quiet) printf("%s\n", sl_accuracy_line(acc));
-    if (accuracy) sl_deck_warn(stderr, &p);
-    sl_accuracy_driver_opts(acc, &o);
-  }
-  /* --resume: checked and read under DIR's lock */
-  if (resume) {
-    int done = 0;
-    static char changed[2048];
-    rc = sl_restart_resumable(dir, &p, &done, changed, sizeof changed);
-    if (rc == SL_OK && done) {
-      sl_accuracy_destroy(&acc);
-      sl_outdir_close_unused(&od);
-      if (!quiet)
-        printf("%s/ holds a complete run of this deck (status ok%s): nothing to resume\n", shown,
-               changed[0] ? "; with other [solver] settings" : "");
-      return EXIT_OK;
-    }
-    if (rc == SL_OK && !(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-    if (rc == SL_OK) rc = sl_restart_state(dir, NAN, &p, Delta0, &o.t0_s);
-    if (rc < 0) {
-      free(Delta0);
-      sl_accuracy_destroy(&acc);
-      sl_outdir_close_unused(&od);
-      return report(rc);
-    }
-    o.Delta0 = Delta0;
-    o.resume = 1;
-    if (!quiet) printf("resuming %s/ from t = %.6g s\n", shown, o.t0_s);
-    if (changed[0]) {
-      /* the keys a resume may change (sl_restart.h): said, and deck.ini
-       * follows when the run ends */
-      static char cs[SL_TEXT_CAP(sizeof changed)];
-      fprintf(stderr, "softlevel: --resume with changed %s (deck.ini is rewritten)\n",
-              sl_text_printable(cs, sizeof cs, changed));
-      o.resume_deck = 1;
-    }
-  }
-  sl_run_info info;
-  rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
-  free(Delta0);
-  sl_outdir_close_unused(&od);
-  if (rc >= 0 && !quiet && !linear)
-    printf("%ld steps, %.3f s wall, Krylov/Newton %.2f; results in %s/\n", info.stats.steps,
-           info.wall_s,
-           info.stats.newton_iters ? (double)info.stats.krylov_iters / (double)info.stats.newton_iters
-                                   : 0.0,
-           shown);
-  if (rc >= 0 && !quiet && acc && isfinite(sl_accuracy_max_estimate(acc)))
-    printf("estimated error: %.3g h2 = %.3g m at most (summary.json error_estimate)\n",
-           sl_accuracy_max_estimate(acc), sl_accuracy_max_estimate(acc) * p.h2);
-  sl_accuracy_destroy(&acc);
-  return report(rc);
-}
-
-static int cmd_check(int argc, char **argv)
-{
-  const char *deck = NULL;
-  set_list sets = {.n = 0};
-  int json = 0;
-  for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "--set")) {
-      int rc = take_set(argc, argv, &i, &sets);
-      if (rc < 0) return report(rc);
-    } else if (!strcmp(argv[i], "--json")) {
-      json = 1;
-    } else if (deck || (argv[i][0] == '-' && argv[i][1])) {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "check takes exactly one DECK, --json and --set options; "
-                                 "unexpected '%s'", argv[i]));
-    } else {
-      deck = argv[i];
-    }
-  }
-  if (!deck)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "check takes exactly one DECK"));
-  static sl_params p;
-  int rc = load_deck(deck, &sets, &p);
-  if (rc < 0) return report(rc);
-  if ((rc = sl_initial_check(&p)) < 0) return report(rc);
-  if (!json) {
-    sl_deck_print_check(stdout, &p);
-    sl_deck_warn(stdout, &p);
-    fflush(stdout);
-  }
-  /* what the scene needs (sl_scene.h): after the deck's own report */
-  static sl_scene_report sr;
-  sl_driver_install_signals();
-  if ((rc = sl_scene_assess(&p, &sr)) < 0) return report(rc);
-  if (json) {
-    if ((rc = sl_scene_print_json(stdout, &p, &sr)) < 0) return report(rc);
-  } else {
-    sl_scene_print(stdout, &p, &sr);
-  }
-  return EXIT_OK;
-}
-
-/* compare has its own exit codes: 0 within tolerance, 1 over, 2 when the
- * comparison cannot be made (any error, the command line included). */
-static int cmd_compare(int argc, char **argv)
-{
-  const char *a = NULL, *b = NULL;
-  sl_compare_opts o = {1e-4, SL_COMPARE_TABLE, 0, 0.0};
-  int rc = SL_OK;
-  for (int i = 0; i < argc && rc == SL_OK; i++) {
-    if (!strcmp(argv[i], "--csv")) {
-      o.format = SL_COMPARE_CSV;
-    } else if (!strcmp(argv[i], "--allow-incomplete")) {
-      o.allow_incomplete = 1;
-    } else if (!strcmp(argv[i], "--scale")) {
-      if (++i >= argc)
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                          "--scale needs a length with its unit, e.g. --scale 120nm");
-      else
-        rc = sl_compare_parse_length(argv[i], &o.scale_m);
-    } else if (!strcmp(argv[i], "--tol")) {
-      char *end = NULL;
-      if (++i >= argc) {
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                          "--tol needs a number (in units of h2, or of --scale)");
-        break;
-      }
-      errno = 0;
-      o.tol = strtod(argv[i], &end);
-      if (end == argv[i] || *end || errno || !(o.tol >= 0) || !isfinite(o.tol))
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                          "--tol: expected a non-negative number (units of h2, or of "
-                          "--scale), got '%s'",
-                          argv[i]);
-    } else if (argv[i][0] == '-' && argv[i][1]) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "unknown option '%s' (see softlevel --help)", argv[i]);
-    } else if (!a) {
-      a = argv[i];
-    } else if (!b) {
-      b = argv[i];
-    } else {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "compare takes two directories; unexpected '%s'", argv[i]);
-    }
-  }
-  if (rc == SL_OK && (!a || !b))
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "compare needs DIR_A and DIR_B");
-  if (rc == SL_OK) rc = sl_compare_dirs(a, b, &o, stdout);
-  if (rc < 0) {
-    report(rc);
-    return EXIT_USAGE;
-  }
-  return rc; /* 0 within tolerance, 1 not */
-}
-
-/* ---------------------------------------------------------- sweep, collect */
-
-/* The absolute path of this binary, which a sweep's jobs call. */
-static int self_path(char *buf, size_t len)
-{
-  ssize_t n = readlink("/proc/self/exe", buf, len - 1);
-  if (n <= 0 || (size_t)n >= len - 1)
-    return sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "cannot find the absolute path of softlevel (/proc/self/exe)");
-  buf[n] = '\0';
-  return SL_OK;
-}
-
-static int cmd_sweep(int argc, char **argv)
-{
-  static char bin[4096];
-  long cpus = sysconf(_SC_NPROCESSORS_ONLN);
-  sl_sweep_opts o = {.jobs = cpus > 0 ? (int)cpus : 1, .bin = bin};
-  for (int i = 0; i < argc; i++) {
-    if (!strcmp(argv[i], "-o")) {
-      if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                                  "-o needs a directory"));
-      o.dir = argv[i];
-    } else if (!strcmp(argv[i], "--jobs") || !strcmp(argv[i], "-j")) {
-      char *end = NULL;
-      errno = 0;
-      long j = ++i < argc ? strtol(argv[i], &end, 10) : 0;
-      if (i >= argc || end == argv[i] || *end || errno || j < 1 || j > 100000)
-        return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                   "--jobs: expected a number of runs at once in [1, 100000], "
-                                   "got '%s'", i < argc ? argv[i] : ""));
-      o.jobs = (int)j;
-    } else if (!strcmp(argv[i], "--resume")) {
-      o.resume = 1;
-    } else if (!strcmp(argv[i], "--slurm")) {
-      o.slurm = 1;
-    } else if (!strcmp(argv[i], "--dry-run")) {
-      o.dry_run = 1;
-    } else if (argv[i][0] == '-' && argv[i][1]) {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "unknown option '%s' (see softlevel --help)", argv[i]));
-    } else if (!o.file) {
-      o.file = argv[i];
-    } else {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "one sweep file only; unexpected '%s'", argv[i]));
-    }
-  }
-  if (!o.file)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "sweep needs a FILE (see softlevel --help)"));
-  int rc = self_path(bin, sizeof bin);
-  if (rc == SL_OK) rc = sl_sweep_run(&o, stdout);
-  sl_deck_finalize();
-  /* some runs failed: exit 1 (their own exit values are in DIR/joblog) */
-  return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
-}
-
-static int cmd_collect(int argc, char **argv)
-{
-  if (argc != 1)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "collect takes exactly one sweep DIR"));
-  int rc = sl_sweep_collect(argv[0], stdout);
-  return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
-}
-
-/* softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png] */
-static int cmd_field(int argc, char **argv)
-{
-  sl_field_opts o = {0, 0.0, 32, NULL, 1};
-  const char *dir = NULL;
-  int rc = SL_OK;
-  for (int i = 0; i < argc && rc == SL_OK; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--no-png")) {
-      o.png = 0;
-    } else if (!strcmp(a, "--time") || !strcmp(a, "--nz") || !strcmp(a, "-o")) {
-      if (++i >= argc) {
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "%s needs a value", a);
-        break;
-      }
-      char *end = NULL;
-      errno = 0;
-      if (!strcmp(a, "-o")) {
-        o.csv_path = argv[i];
-      } else if (!strcmp(a, "--time")) {
-        o.has_time = 1;
-        o.time_s = strtod(argv[i], &end);
-        if (end && !strcmp(end, "s")) end++; /* "100s" */
-        if (end == argv[i] || *end || errno || !(o.time_s >= 0) || !isfinite(o.time_s))
-          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                            "--time: expected a time >= 0 in seconds, got '%s'", argv[i]);
-      } else {
-        long v = strtol(argv[i], &end, 10);
-        if (end == argv[i] || *end || errno || v < 1 || v > 100000)
-          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                            "--nz: expected a whole number of depth intervals from 1 to "
-                            "100000, got '%s'",
-                            argv[i]);
-        o.nz = v;
-      }
-    } else if (a[0] == '-' && a[1]) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "unknown option '%s' (see softlevel field --help)", a);
-    } else if (!dir) {
-      dir = a;
-    } else {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "field takes one result directory; unexpected '%s'", a);
-    }
-  }
-  if (rc == SL_OK && !dir)
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "field needs a result DIR (see softlevel field --help)");
-  if (rc == SL_OK) rc = sl_field_write(dir, &o, stdout);
-  return report(rc);
-}
-
-
-/* softlevel plot DIR [DIR ...] [-o FILE.png] */
-static int cmd_plot(int argc, char **argv)
-{
-  const char *out = NULL;
-  int nd = 0, rc = SL_OK;
-  const char **dirs = calloc((size_t)argc + 1, sizeof *dirs);
-  if (!dirs) return report(sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory"));
-  for (int i = 0; i < argc && rc == SL_OK; i++) {
-    if (!strcmp(argv[i], "-o")) {
-      if (++i >= argc || out)
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                          out ? "-o given twice" : "-o needs a FILE.png");
-      else
-        out = argv[i];
-    } else if (argv[i][0] == '-' && argv[i][1]) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "unknown option '%s' (see softlevel plot --help)", argv[i]);
-    } else {
-      dirs[nd++] = argv[i];
-    }
-  }
-  if (rc == SL_OK && nd == 0)
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "plot needs at least one result DIR (see softlevel plot --help)");
-  if (rc == SL_OK) rc = sl_plot_write(dirs, nd, out, stdout);
-  free(dirs);
-  return report(rc);
 }
 
 /* The exit status after a command whose output went to stdout: a write
