@@ -12,7 +12,7 @@
 #include <stddef.h>
 
 #define SL_MAX_OUTPUTS 1000
-#define SL_VERSION "0.1.0"
+#define SL_VERSION "0.2.0"
 
 typedef enum { SL_SUBSTRATE_ELASTIC = 0, SL_SUBSTRATE_RIGID = 1 } sl_substrate;
 typedef enum { SL_MOBILITY_NONLINEAR = 0, SL_MOBILITY_LINEAR = 1 } sl_mobility;
