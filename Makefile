@@ -247,3 +247,10 @@ uninstall:
 .PHONY: test-slurm
 test-slurm: $(BIN)/softlevel
 	bash tests/slurm/slurm.sh '$(CURDIR)/$(BIN)/softlevel'
+
+# docs/reference/deck.md from the key table of `softlevel --help` (docs/reference/gen.sh);
+# tests/test_docs.c fails when the committed page differs from what the script writes.
+.PHONY: docs
+docs: $(BIN)/softlevel
+	sh docs/reference/gen.sh $(BIN)/softlevel > docs/reference/deck.md.tmp
+	mv docs/reference/deck.md.tmp docs/reference/deck.md
