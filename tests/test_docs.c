@@ -14,6 +14,8 @@
  *     bin/softlevel, and prints what the page shows: numbers to 1e-3 relative
  *     (or 1e-10 absolute), timings not at all (numbers on a line that says
  *     `wall` or `CPU`, and percentages);
+ *   - docs/reference/cli.md shows each command's --help as it is (the same
+ *     way);
  *   - the tutorial's verification recipe prints "within" and the largest
  *     difference the page quotes;
  *   - the README is one screen (at most 150 lines), its minimal deck is the
@@ -418,6 +420,11 @@ Test(docs, readme_commands_print_what_it_shows, .timeout = 60)
 Test(docs, tutorial_commands_print_what_it_shows, .timeout = 120)
 {
   cr_expect_geq(run_page("docs/tutorial.md"), 20, "docs/tutorial.md: too few commands run");
+}
+
+Test(docs, cli_reference_shows_each_commands_help, .timeout = 60)
+{
+  cr_expect_geq(run_page("docs/reference/cli.md"), 8, "docs/reference/cli.md: a --help missing");
 }
 
 /* The number after "largest difference " in s (NaN if absent). */
