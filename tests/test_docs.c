@@ -21,6 +21,7 @@
  *   - the README is one screen (at most 150 lines), its minimal deck is the
  *     default deck, its test command is the CI's, and the pages it and the
  *     manual link to exist;
+ *   - README.md, CITATION.cff and CHANGELOG.md state SL_VERSION;
  *   - docs/reference/deck.md is what docs/reference/gen.sh writes from
  *     `softlevel --help`.
  *
@@ -501,6 +502,24 @@ Test(docs, readme_minimal_deck_is_the_default_deck)
                 a.max_steps == m.max_steps,
             "[solver]");
   free(readme);
+}
+
+/* The version is SL_VERSION's everywhere it is stated for people. */
+Test(docs, version_is_stated_as_the_program_has_it)
+{
+  char want[64];
+  char *readme = read_all("README.md", NULL), *cff = read_all("CITATION.cff", NULL),
+       *log = read_all("CHANGELOG.md", NULL);
+  cr_assert(readme && cff && log, "README.md, CITATION.cff or CHANGELOG.md missing");
+  snprintf(want, sizeof want, "softlevel %s", SL_VERSION);
+  cr_expect(strstr(readme, want), "README does not cite `%s`", want);
+  snprintf(want, sizeof want, "\nversion: %s\n", SL_VERSION);
+  cr_expect(strstr(cff, want), "CITATION.cff's version is not %s", SL_VERSION);
+  snprintf(want, sizeof want, "\n## %s ", SL_VERSION);
+  cr_expect(strstr(log, want), "CHANGELOG.md has no entry for %s", SL_VERSION);
+  free(readme);
+  free(cff);
+  free(log);
 }
 
 /* Every relative link of the README and of the manual's pages names a file
