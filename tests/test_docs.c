@@ -21,7 +21,8 @@
  *   - the README is one screen (at most 150 lines), its minimal deck is the
  *     default deck, its test command is the CI's, and the pages it and the
  *     manual link to exist;
- *   - README.md, CITATION.cff and CHANGELOG.md state SL_VERSION;
+ *   - README.md, CITATION.cff and CHANGELOG.md state SL_VERSION; docs/input.md
+ *     shows the default deck as it is;
  *   - docs/reference/deck.md is what docs/reference/gen.sh writes from
  *     `softlevel --help`.
  *
@@ -502,6 +503,25 @@ Test(docs, readme_minimal_deck_is_the_default_deck)
                 a.max_steps == m.max_steps,
             "[solver]");
   free(readme);
+}
+
+/* docs/input.md shows the default deck as it is (all but its first comment
+ * line, indented by four blanks). */
+Test(docs, input_page_shows_the_default_deck)
+{
+  char *deck = read_all("inputs/paper_fig5.deck", NULL), *page = read_all("docs/input.md", NULL);
+  cr_assert(deck && page);
+  char *want = malloc(2 * strlen(deck) + 8), *w = want;
+  cr_assert(want);
+  for (const char *c = strchr(deck, '\n') + 1; *c;) {
+    size_t n = strcspn(c, "\n");
+    w += sprintf(w, "    %.*s\n", (int)n, c);
+    c += n + (c[n] == '\n');
+  }
+  cr_expect(strstr(page, want), "docs/input.md does not show inputs/paper_fig5.deck as it is");
+  free(want);
+  free(deck);
+  free(page);
 }
 
 /* The version is SL_VERSION's everywhere it is stated for people. */
