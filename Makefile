@@ -268,3 +268,10 @@ verify-fit: $(BUILD)/test_all $(BIN)/softlevel
 	SL_FIT_SEEDS=20 SL_FIT_CELLS=512 SL_FIT_REPORT=output/verify/fit.md \
 	  ./$(BUILD)/test_all --filter 'fit/*synthetic*' --jobs=2
 	@cat output/verify/fit.md
+
+# docs/reference/deck.md from the key table of `softlevel --help` (docs/reference/gen.sh);
+# tests/test_docs.c fails when the committed page differs from what the script writes.
+.PHONY: docs
+docs: $(BIN)/softlevel
+	sh docs/reference/gen.sh $(BIN)/softlevel > docs/reference/deck.md.tmp
+	mv docs/reference/deck.md.tmp docs/reference/deck.md
