@@ -304,7 +304,7 @@ static void check_fmt(double v)
 {
   char a[64], b[64];
   int na = snprintf(a, sizeof a, "%.17g", v);
-  int nb = sl_output_format_g17(b, v);
+  int nb = sl_format_g17(b, v);
   cr_assert(na == nb && strcmp(a, b) == 0, "%%.17g of %a: snprintf '%s', ours '%s'", v, a, b);
 }
 
@@ -341,7 +341,7 @@ Test(output, g17_matches_snprintf_on_random_doubles)
    * random signed values over 10^-30..10^30, and values in the ranges the
    * solver writes (m, Pa, s). */
   fprintf(stderr, "output: %%.17g fast path %s\n",
-          sl_output_g17_fast() ? "active" : "OFF (everything via snprintf)");
+          sl_format_g17_fast() ? "active" : "OFF (everything via snprintf)");
   for (long i = 0; i < 4000000; i++) {
     uint64_t r = next();
     double v;

@@ -35,14 +35,24 @@
 #ifndef SL_OUTPUT_H
 #define SL_OUTPUT_H
 
+#include "sl_format.h"
+#include "sl_fsio.h"
 #include "sl_observables.h"
 #include "sl_params.h"
+#include "sl_summary.h"
 
 /* What profiles.csv holds between two time blocks: two empty lines.  The
  * file never ends with it (the last block ends with its row's newline), so
  * a file ending in an empty line was cut; readers (compare, field, restart)
  * check the pair at every change of t_s.  softlevel 0.1.0 wrote none. */
 #define SL_PROFILES_BLOCK_SEP "\n\n"
+
+/* The first lines of profiles.csv and series.csv (without their '\n'): the
+ * one definition, for the writer and for the reader (sl_result.h). */
+#define SL_PROFILES_HEADER "t_s,x_m,h_m,delta_m,us_m,p_Pa"
+#define SL_SERIES_HEADER                                                                 \
+  "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2,T_m4,tau,w_exponent,"  \
+  "x_thin_dip_m,thickness_dip_m,x_thick_bump_m,thickness_bump_m,h_d_fixed_m"
 
 /* One output time: n cell values, all in SI (borrowed, not copied beyond the
  * call). */
@@ -56,76 +66,7 @@ typedef struct sl_snapshot {
   const double *p;     /* Pa, liquid pressure */
 } sl_snapshot;
 
-/* CVODE's counters and a few of ours, for summary.json. */
-typedef struct sl_solver_stats {
-  long steps, rhs_evals, newton_iters, krylov_iters, prec_setups, prec_solves,
-      err_test_fails, newton_conv_fails, krylov_conv_fails, jtimes_evals,
-      rhs_evals_jtimes, jac_evals;
-  long inner_iters;  /* fixed-point iterations of the drag mass operator */
-  long rhs_recoverable; /* RHS calls refused as recoverable (thickness <= 0, NaN) */
-  int last_order;
-  double last_step_s, first_step_s;
-} sl_solver_stats;
-
-typedef struct sl_run_info {
-  const char *command;  /* "run" or "linear" */
-  const char *status;   /* "ok", "failed" or "interrupted" */
-  const char *message;  /* a sentence for a person, or NULL when ok */
-  double t_reached_s;   /* last time the solution reached */
-  double scale_m;       /* m, the length the observables are normalised by
-                           (sl_frame.scale: h2, or a profile's height range);
-                           0 before the initial state is known */
-  double t_start_s;     /* the first output block's time: 0, or a restart's start
-                         * (sl_writer_finish sets it from what was written) */
-  int cvode_flag;       /* 0 when none */
-  const char *cvode_flag_name; /* CVodeGetReturnFlagName, or NULL */
-  double wall_s, cpu_s; /* whole run */
-  long peak_rss_kb;     /* getrusage ru_maxrss */
-  const char *extra_json; /* a JSON object whose members are added to summary.json
-                             (sl_accuracy: "accuracy", "error_estimate"), or NULL */
-  int has_stats;        /* 1 when stats below are meaningful (run) */
-  sl_solver_stats stats;
-  long layer_cells;     /* the initial layer's fine grid (driver.c), 0: none */
-  double layer_t_s;     /* s, its end */
-  double layer_wall_s;  /* s, its wall time */
-  sl_solver_stats layer;/* its solver's counters */
-} sl_run_info;
-
 typedef struct sl_writer sl_writer;
-typedef struct sl_outdir sl_outdir;
-
-/* Open the output directory path for one run: create it (and its parents)
- * if missing, open it once (every file below is made relative to that
- * descriptor), take its lock, and refuse with SL_ERR_EXISTS if it holds
- * anything but its lock file, unless force.  SL_ERR_USAGE: an empty name, or
- * a path that exists and is not a directory (even with force).  SL_ERR_IO:
- * it cannot be created or read, its .lock is not a regular file, or it is
- * locked: "output directory 'DIR' is in use by process N", and then nothing
- * in it was touched.  *d is NULL on failure (and the directories it created
- * are gone again). */
-int sl_outdir_open(sl_outdir **d, const char *path, int force);
-
-/* The path as given to sl_outdir_open (raw bytes; print it with
- * sl_text_printable). */
-const char *sl_outdir_path(const sl_outdir *d);
-
-/* Release the lock (its file is removed) and close.  Accepts NULL, sets *d
- * to NULL.  Close the writers first. */
-void sl_outdir_close(sl_outdir **d);
-
-/* sl_outdir_close, and then the directories sl_outdir_open created are
- * removed again, from the deepest up, while nothing was written into them:
- * for `run`, so that a run refused after the open (a pilot that fails, a
- * plan that needs too many cells) leaves no empty directory behind. */
-void sl_outdir_close_unused(sl_outdir **d);
-
-/* Write the whole file path (len bytes of text) the way the result files are
- * written: under a unique temporary name created with O_EXCL|O_NOFOLLOW in
- * the file's directory, renamed into place when complete (never through a
- * symbolic link; a failure leaves no temporary file and the old file, if
- * any, as it was).  No lock is taken: the caller owns the directory.
- * SL_OK, SL_ERR_IO or SL_ERR_INVALID. */
-int sl_output_put_file(const char *path, const char *text, size_t len);
 
 /* Start writing into d (borrowed: it must outlive the writer): summary.json
  * "running" (for command, with p's parameters), the previous outputs
@@ -175,25 +116,5 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info);
  * and sets *w to NULL. */
 void sl_writer_destroy(sl_writer **w);
 
-/* The default output directory of a run of deck: "output/STEM" + suffix,
- * with STEM the deck's file name without its extension, made safe: a leading
- * '.' becomes '_' (so "..deck", "...deck" and ".deck" give "output/_",
- * "output/__" and "output/_deck", never output/ itself or its parent),
- * control characters, bytes that are not UTF-8 and anything that is not a
- * printable character become '_', an empty stem is "deck", and the name is cut
- * to 200 bytes.  Always one new component below output/.  Returns SL_OK or
- * SL_ERR_INVALID when cap is too small. */
-int sl_output_default_dir(char *out, size_t cap, const char *deck, const char *suffix);
-
-/* Write v into buf (at least 32 bytes) exactly as snprintf(buf, 32, "%.17g", v)
- * would, NUL-terminated, and return the length.  A faster path for finite
- * normal doubles (x87 long double arithmetic, round-to-nearest mode assumed),
- * falling back to snprintf wherever it could not be sure of the last digit. */
-int sl_output_format_g17(char *buf, double v);
-
-/* 1 when the fast path of sl_output_format_g17 is in use here (x87 long double
- * with 64 bits at run time; 0 e.g. under valgrind, where every number goes
- * through snprintf). */
-int sl_output_g17_fast(void);
 
 #endif

@@ -264,81 +264,21 @@ static int join(char *buf, size_t len, const char *dir, const char *name)
 
 /* ------------------------------------------------------- writing files */
 
-/* A file written under a unique temporary name next to its final name. */
-typedef struct {
-  char tmp[4200], fin[4096];
-  FILE *f;
-} atomic_file;
-
-static int tmp_open(atomic_file *o, const char *fin)
+/* The CSV csv through fsio's atomic file (sl_fsio.h): its directory opened
+ * once, unlocked (the caller's -o), the file under a unique temporary name
+ * beside csv, a stdio stream over it. */
+static int out_open(sl_outdir **od, sl_fsio_file *o, FILE **f, const char *csv)
 {
-  int k = snprintf(o->fin, sizeof o->fin, "%s", fin);
-  int k2 = snprintf(o->tmp, sizeof o->tmp, "%s.XXXXXX", fin);
-  if (k < 0 || (size_t)k >= sizeof o->fin || k2 < 0 || (size_t)k2 >= sizeof o->tmp)
-    SL_ERROR(SL_ERR_USAGE, "path too long: %s", fin);
-  int fd = mkstemp(o->tmp);
-  if (fd < 0) SL_ERROR(SL_ERR_IO, "cannot create a file next to '%s': %s", fin, strerror(errno));
-  mode_t um = umask(0);
-  umask(um);
-  if (fchmod(fd, 0666 & ~um) != 0 || !(o->f = fdopen(fd, "w"))) {
-    int err = errno;
-    close(fd);
-    unlink(o->tmp);
-    SL_ERROR(SL_ERR_IO, "cannot open '%s': %s", o->tmp, strerror(err));
-  }
+  char dir[4096];
+  const char *slash = strrchr(csv, '/');
+  if (!slash) snprintf(dir, sizeof dir, ".");
+  else if (slash == csv) snprintf(dir, sizeof dir, "/");
+  else if ((size_t)(slash - csv) < sizeof dir) snprintf(dir, sizeof dir, "%.*s", (int)(slash - csv), csv);
+  else SL_ERROR(SL_ERR_USAGE, "path too long: %s", csv);
+  SL_TRY(sl_outdir_open_unlocked(od, dir));
+  SL_TRY(sl_fsio_create(o, *od, slash ? slash + 1 : csv));
+  if (!(*f = sl_fsio_stream(o))) return SL_ERR_IO;
   return SL_OK;
-}
-
-/* Remove the temporary file (after a failure). */
-static void tmp_abandon(atomic_file *o)
-{
-  if (o->f) fclose(o->f);
-  o->f = NULL;
-  unlink(o->tmp);
-}
-
-static int sync_parent(const char *path)
-{
-  char d[4096];
-  snprintf(d, sizeof d, "%s", path);
-  char *slash = strrchr(d, '/');
-  if (slash)
-    slash[slash == d ? 1 : 0] = '\0';
-  else
-    strcpy(d, ".");
-  int fd = open(d, O_RDONLY);
-  if (fd < 0) SL_ERROR(SL_ERR_IO, "cannot open directory '%s': %s", d, strerror(errno));
-  int bad = fsync(fd) != 0 && errno != EINVAL;
-  close(fd);
-  if (bad) SL_ERROR(SL_ERR_IO, "cannot fsync directory '%s'", d);
-  return SL_OK;
-}
-
-/* Flush, fsync, close and rename into place; the temporary is removed on
- * any failure. */
-static int tmp_commit(atomic_file *o)
-{
-  /* a failed write leaves the stream in error and errno at its cause
-   * (ENOSPC, EFBIG: SIGXFSZ is ignored while the field is written), which
-   * the fflush of the rest repeats */
-  int bad = ferror(o->f);
-  bad |= fflush(o->f) != 0 || fsync(fileno(o->f)) != 0;
-  int err = errno;
-  bad |= fclose(o->f) != 0;
-  o->f = NULL;
-  if (bad) {
-    unlink(o->tmp);
-    char st[SL_TEXT_CAP(4200)], sf[SL_TEXT_CAP(4096)];
-    SL_ERROR(SL_ERR_IO, "cannot write '%s': %s; removed, '%s' left as it was",
-             sl_text_printable(st, sizeof st, o->tmp), err ? strerror(err) : "write error",
-             sl_text_printable(sf, sizeof sf, o->fin));
-  }
-  if (rename(o->tmp, o->fin) != 0) {
-    int err = errno;
-    unlink(o->tmp);
-    SL_ERROR(SL_ERR_IO, "cannot rename '%s' to '%s': %s", o->tmp, o->fin, strerror(err));
-  }
-  return sync_parent(o->fin);
 }
 
 static void put_row(FILE *f, const double *v, int k)
@@ -347,7 +287,7 @@ static void put_row(FILE *f, const double *v, int k)
   int len = 0;
   for (int c = 0; c < k; c++) {
     if (c) buf[len++] = ',';
-    len += sl_output_format_g17(buf + len, v[c]);
+    len += sl_format_g17(buf + len, v[c]);
   }
   buf[len++] = '\n';
   fwrite(buf, 1, (size_t)len, f);
@@ -564,8 +504,11 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
   sl_grid *g = NULL;
   sl_field *F = NULL;
   double *ux = NULL, *uz = NULL, *Delta = NULL;
-  atomic_file out;
+  sl_outdir *od = NULL;
+  sl_fsio_file out;
   memset(&out, 0, sizeof out);
+  out.fd = -1;
+  FILE *of = NULL;
   struct sigaction ign, old_xfsz;
   int xfsz_set = 0;
   int rc = deck_matches_summary(res, &p);
@@ -642,23 +585,23 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
   ign.sa_handler = SIG_IGN;
   sigemptyset(&ign.sa_mask);
   xfsz_set = sigaction(SIGXFSZ, &ign, &old_xfsz) == 0;
-  if ((rc = tmp_open(&out, csv)) < 0) goto cleanup;
-  fputs("t_s,x_m,z_m,ux_m,uz_m\n", out.f);
+  if ((rc = out_open(&od, &out, &of, csv)) < 0) goto cleanup;
+  fputs("t_s,x_m,z_m,ux_m,uz_m\n", of);
   double h0 = sl_params_h0(&p);
-  for (long b = first; b <= last && !ferror(out.f); b++) {
+  for (long b = first; b <= last && !ferror(of); b++) {
     /* the thickness excess h_m - delta_m - h0 */
     for (long i = 0; i < n; i++) Delta[i] = res->h[b * n + i] - res->d[b * n + i] - h0;
     if ((rc = sl_field_set_state(F, Delta, res->p + b * n)) < 0) goto cleanup;
-    for (long j = 0; j <= nz && !ferror(out.f); j++) {
+    for (long j = 0; j <= nz && !ferror(of); j++) {
       double z = j == nz ? p.s0 : (double)j * p.s0 / (double)nz;
       sl_field_at_depth(F, z, ux + j * n, uz + j * n);
       for (long i = 0; i < n; i++) {
         double v[5] = {res->t[b * n], g->x[i], z, ux[j * n + i], uz[j * n + i]};
-        put_row(out.f, v, 5);
+        put_row(of, v, 5);
       }
     }
   }
-  if ((rc = tmp_commit(&out)) < 0) goto cleanup;
+  if ((rc = sl_fsio_commit(&out)) < 0) goto cleanup;
   if (log)
     fprintf(log, "wrote %s (%ld output times, %ld depths, %ld cells)\n",
             sl_text_printable(shown, sizeof shown, csv), last - first + 1, nz + 1, n);
@@ -670,7 +613,8 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
               res->t[last * n]);
   }
 cleanup:
-  if (out.f) tmp_abandon(&out);
+  sl_fsio_discard(&out);
+  sl_outdir_close(&od);
   if (xfsz_set) sigaction(SIGXFSZ, &old_xfsz, NULL);
   free(ux);
   free(uz);

@@ -6,12 +6,13 @@
  * file in it is created relative to that descriptor with
  * O_CREAT|O_EXCL|O_NOFOLLOW under a fixed name, and gnuplot is started with
  * it as its working directory (posix_spawn_file_actions_addfchdir_np, glibc
- * 2.29, musl 1.1.24, FreeBSD 13.1, macOS 10.15).  output.c's atomic file
- * (sl_output_put_file, NAME.XXXXXXXX.tmp beside NAME, written by us) cannot
- * serve here: its temporary names are made from the final name, which is
- * exactly what gnuplot must not be given, and the PNG is written by another
+ * 2.29, musl 1.1.24, FreeBSD 13.1, macOS 10.15).  fsio's atomic file
+ * (sl_fsio_file, NAME.XXXXXXXX.tmp beside NAME, written by us) cannot serve
+ * here: its temporary names are made from the final name, which is exactly
+ * what gnuplot must not be given, and the PNG is written by another
  * process.  What is kept from it: a directory opened once, O_EXCL and
- * O_NOFOLLOW, fsync of the file and of the directory after the rename.
+ * O_NOFOLLOW, the fsync of the file, and its rename into place
+ * (sl_fsio_rename: renameat, then the fsync of the directory).
  *
  * Removal: only the names this module created are unlinked, then the
  * directory is removed; a file that something else put there (which nothing
@@ -32,6 +33,7 @@
 #include <unistd.h>
 
 #include "sl_error.h"
+#include "sl_fsio.h"
 #include "sl_text.h"
 
 extern char **environ;
@@ -255,12 +257,12 @@ int sl_gnuplot_draw(sl_gnuplot *g)
   if (fd >= 0) close(fd);
   if (!ok) SL_ERROR(SL_ERR_IO, "gnuplot wrote no PNG drawing '%s'", g->shown);
   if (!synced) SL_ERROR(SL_ERR_IO, "cannot write '%s': %s", g->shown, strerror(err));
-  if (renameat(g->pfd, OUT, g->dfd, g->base) != 0)
-    SL_ERROR(SL_ERR_IO, "cannot put the picture into place as '%s': %s", g->shown,
-             strerror(errno));
+  char q[sizeof g->shown + 2];
+  snprintf(q, sizeof q, "'%s'", g->shown);
+  /* on a failure destroy unlinks out.png in the private directory: gone
+   * already if only the directory's fsync failed */
+  SL_TRY(sl_fsio_rename(g->pfd, OUT, g->dfd, g->base, q));
   g->nmade--; /* out.png is the picture now */
-  if (fsync(g->dfd) != 0 && errno != EINVAL)
-    SL_ERROR(SL_ERR_IO, "cannot fsync the directory of '%s': %s", g->shown, strerror(errno));
   return SL_OK;
 }
 

@@ -372,7 +372,7 @@ static cJSON *num(double v)
 {
   if (!isfinite(v)) return cJSON_CreateNull();
   char t[40];
-  sl_output_format_g17(t, v);
+  sl_format_g17(t, v);
   return cJSON_CreateRaw(t);
 }
 
