@@ -335,18 +335,33 @@ static char *result_dir(char *tmp, sl_params *p)
   return a;
 }
 
-static void expect_refused(const char *dir, double from, const sl_params *p, const char *n1,
-                           const char *n2, const char *n3)
+static void expect_refused_as(int want, const char *dir, double from, const sl_params *p,
+                              const char *n1, const char *n2, const char *n3)
 {
   double *D = malloc((size_t)p->cells * sizeof *D);
   double t0 = -7.0;
   int rc = sl_restart_state(dir, from, p, D, &t0);
   const char *m = sl_error_message();
-  cr_expect_eq(rc, SL_ERR_DECK, "rc %d: %s", rc, m);
+  cr_expect_eq(rc, want, "rc %d: %s", rc, m);
   cr_expect_eq(t0, -7.0, "t0 written on failure");
   cr_expect(strstr(m, n1) && (!n2 || strstr(m, n2)) && (!n3 || strstr(m, n3)),
             "message lacks '%s' '%s' '%s': %s", n1, n2 ? n2 : "", n3 ? n3 : "", m);
   free(D);
+}
+
+/* A deck the result does not fit (SL_ERR_DECK). */
+static void expect_refused(const char *dir, double from, const sl_params *p, const char *n1,
+                           const char *n2, const char *n3)
+{
+  expect_refused_as(SL_ERR_DECK, dir, from, p, n1, n2, n3);
+}
+
+/* Not a whole result: sl_result's refusal, the same as compare's
+ * (SL_ERR_USAGE). */
+static void expect_not_result(const char *dir, double from, const sl_params *p, const char *n1,
+                              const char *n2)
+{
+  expect_refused_as(SL_ERR_USAGE, dir, from, p, n1, n2, NULL);
 }
 
 Test(restart, other_grid_or_physics_is_refused_naming_key_and_values)
@@ -441,8 +456,8 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   static sl_params p;
   char *a = result_dir(tmp, &p);
   char *sj = join(a, "summary.json"), *pf = join(a, "profiles.csv");
-  expect_refused("/nonexistent/sl_restart", NAN, &p, "/nonexistent/sl_restart/summary.json",
-                 NULL, NULL);
+  expect_not_result("/nonexistent/sl_restart", NAN, &p, "/nonexistent/sl_restart/summary.json",
+                    "not a result directory");
   /* cut profiles.csv in the middle of the last block: the header, 5 blocks of
    * 512 rows with their separators (2 empty lines before every block but the
    * first), then 100 rows */
@@ -450,20 +465,28 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   snprintf(cmd, sizeof cmd, "head -n %d '%s' > '%s.cut' && mv '%s.cut' '%s'",
            1 + 5 * 512 + 2 * 5 + 100, pf, pf, pf, pf);
   cr_assert_eq(system(cmd), 0);
-  expect_refused(a, NAN, &p, "profiles.csv:2671", "ends inside the output time 10000 s",
-                 "100 of 512");
+  expect_not_result(a, NAN, &p, "profiles.csv: 2660 rows are not a whole number of 512-cell",
+                    "truncated");
   /* an earlier time of a damaged result is not taken either (issue 21.11):
    * the whole file is read and checked */
-  expect_refused(a, 1000.0, &p, "profiles.csv:2671", "ends inside the output time 10000 s",
-                 NULL);
+  expect_not_result(a, 1000.0, &p, "profiles.csv: 2660 rows are not a whole number", NULL);
   /* a row off the grid; a thickness <= 0 */
   snprintf(cmd, sizeof cmd, "cp '%s' '%s.keep'", pf, pf);
   cr_assert_eq(system(cmd), 0);
+  /* one row of t = 1000 s off the grid of the others: not a whole result */
   snprintf(cmd, sizeof cmd, "sed '0,/^1000,/s/^1000,[^,]*,/1000,-1e-5,/' '%s.keep' > '%s'", pf,
            pf);
   cr_assert_eq(system(cmd), 0);
   /* the first row of t = 1000 s: after 4 blocks and 4 separators */
-  expect_refused(a, 1000.0, &p, "profiles.csv:2058:", "x = -1e-05", "cell centre");
+  expect_not_result(a, 1000.0, &p, "profiles.csv:2058:", "breaks the 512-cell profile");
+  /* the first cell of every time moved alike: a whole result, not on the
+   * deck's grid (line 2: the first row of t = 0) */
+  snprintf(cmd, sizeof cmd,
+           "awk -F, -v OFS=, 'NR == 2 { x = $2 } NF && $2 == x { $2 = sprintf(\"%%.17g\", "
+           "x * (1 + 1e-6)) } 1' '%s.keep' > '%s'",
+           pf, pf);
+  cr_assert_eq(system(cmd), 0);
+  expect_refused(a, 1000.0, &p, "profiles.csv:2:", "is not the deck's cell centre", NULL);
   snprintf(cmd, sizeof cmd,
            "sed '0,/^1000,/s/^1000,\\([^,]*\\),[^,]*,/1000,\\1,-1e-9,/' '%s.keep' > '%s'", pf,
            pf);
@@ -471,7 +494,7 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   expect_refused(a, 1000.0, &p, "profiles.csv:2058:", "thickness", "not positive");
   /* status running: incomplete, whatever the files say */
   edit_file(sj, "\"status\":\t\"ok\"", "\"status\":\t\"running\"");
-  expect_refused(a, 10.0, &p, "says \"running\"", "incomplete", NULL);
+  expect_not_result(a, 10.0, &p, "status \"running\"", "incomplete");
   free(sj);
   free(pf);
   rm_dir(a);

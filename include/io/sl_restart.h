@@ -35,17 +35,19 @@
  * moduli equal to 1e-12 relative, the rest exactly.  profiles.csv must hold
  * whole blocks of p->cells rows, on p's cell centres, with finite values and
  * a positive thickness, and be, with series.csv, the whole of what
- * summary.json says was written (compare's rules: its t_start_s and output
+ * summary.json says was written (sl_result.h's rules: its t_start_s and output
  * times in order, all of them when the status is "ok"), read to its end
  * whatever from_time_s is: a result cut at a block boundary is refused, not
  * restarted from its last surviving block.
  *
- * Returns SL_OK, SL_ERR_DECK (exit 2: the directory is missing, incomplete,
- * unreadable, malformed or not whole, of another grid or physics, or lacks
- * the time;
- * the message names the file, and for a mismatch the key with both values,
- * e.g. "[grid] cells: the result has 512, the deck has 256"), or
- * SL_ERR_NOMEM.  Delta and *t0_s are written only on success.  Reads only. */
+ * Returns SL_OK; SL_ERR_USAGE (exit 2) when the directory is not a whole
+ * result: missing, incomplete, malformed, cut, status "running" (sl_result's
+ * rules and messages, the same text compare, field and plot give);
+ * SL_ERR_DECK (exit 2) when the result does not fit the deck: another grid
+ * or physics, off the deck's cell centres, a thickness <= 0, or the time is
+ * not in it (the message names the file, and for a mismatch the key with
+ * both values, e.g. "[grid] cells: the result has 512, the deck has 256");
+ * SL_ERR_IO when a file cannot be read; SL_ERR_NOMEM.  Delta and *t0_s are written only on success.  Reads only. */
 int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, double *Delta,
                      double *t0_s);
 
@@ -80,8 +82,9 @@ int sl_restart_start(const sl_params *p, const char *outdir, double *Delta, doub
  * key counts and equal means the same doubles; the keys of
  * SL_RESUME_MAY_CHANGE may differ, and changed (cap bytes, may be NULL)
  * receives them as "[solver] max_steps 10 -> 100000; ..." ("" when none).
- * Returns SL_OK, SL_ERR_DECK (no result there, another command's, status
- * "running": a run killed or still writing, or the first differing key with
+ * Returns SL_OK, SL_ERR_USAGE (summary.json unreadable or malformed:
+ * sl_result's message), SL_ERR_DECK (no result there, another command's,
+ * status "running": a run killed or still writing, or the first differing key with
  * both values: "[grid] cells: DIR/deck.ini has 512, the deck has 256"),
  * SL_ERR_NOMEM or SL_ERR_IO. */
 int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *changed,

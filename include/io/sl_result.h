@@ -30,11 +30,25 @@
 
 enum {
   SL_RESULT_ALLOW_INCOMPLETE = 1, /* accept "failed" and "interrupted" */
-  SL_RESULT_PRESSURE = 2          /* keep (and check finite) the p_Pa column */
+  SL_RESULT_PRESSURE = 2,         /* keep (and check finite) the p_Pa column */
+  SL_RESULT_STREAM = 4,           /* profiles.csv block by block (sl_result_next) */
+  SL_RESULT_SUMMARY = 8           /* summary.json only, any status (its fields by name) */
 };
+
+/* One output time of profiles.csv (sl_result_next): n rows, the arrays
+ * borrowed from the result until the next call. */
+typedef struct sl_result_block {
+  double t;                      /* s */
+  long n;                        /* cells */
+  const double *x, *h, *d, *p;   /* m, m, m, Pa (p NULL without SL_RESULT_PRESSURE) */
+  long line;                     /* the line of profiles.csv of its first row */
+} sl_result_block;
+
+typedef struct sl_result_stream sl_result_stream;
 
 typedef struct sl_result {
   char *dir;         /* as given (malloc'ed copy) */
+  int flags;         /* SL_RESULT_* as opened */
   cJSON *summary;    /* summary.json, parsed (read its other fields by name) */
   char status[32];   /* "ok", "failed", "interrupted" (cut to fit) */
   double scale;      /* m, scale_m; NaN when absent (results of older versions) */
@@ -44,8 +58,10 @@ typedef struct sl_result {
   long n_out;        /* output times after t_start */
   double *t_out;     /* s, n_out of them */
   double t_start;    /* s, the first block's time: 0, or where a restart began */
-  /* profiles.csv: ntimes blocks of ncells rows (nrows = ntimes * ncells) */
+  /* profiles.csv: ntimes blocks of ncells rows (nrows = ntimes * ncells);
+   * with SL_RESULT_STREAM, the blocks read so far (and no t, x, h, d, p) */
   long nrows, ncells, ntimes;
+  double *block_t; /* s, the ntimes blocks' times */
   long sep; /* empty lines between two blocks: 2, or 0 (softlevel 0.1.0) */
   double *t, *x, *h, *d; /* one per row: t_s, x_m, h_m, delta_m */
   double *p;             /* p_Pa per row with SL_RESULT_PRESSURE, else NULL */
@@ -54,6 +70,7 @@ typedef struct sl_result {
   int series_cols;
   char **series_names;
   double **series; /* [column][row]; NaN where a field is empty */
+  sl_result_stream *stream; /* SL_RESULT_STREAM: profiles.csv being read */
 } sl_result;
 
 /* Read and check the result in dir (the rules above; flags: SL_RESULT_*).
@@ -62,6 +79,17 @@ typedef struct sl_result {
  * (and line) and what is wrong, the same text for every command; SL_ERR_IO
  * when a file exists but cannot be read; SL_ERR_NOMEM.  *r is NULL then. */
 int sl_result_open(sl_result **r, const char *dir, int flags);
+
+/* With SL_RESULT_STREAM (open reads summary.json, checks its status and
+ * profiles.csv's header): the next block of profiles.csv into *b, in
+ * constant memory (the block being read and the first one's x), each block
+ * checked as it is read.  Returns 1 with a block, 0 at the end once the
+ * whole file and series.csv have passed the rules above (after a 0, r's
+ * series columns and block_t are filled), or the error of sl_result_open
+ * (the same text for the same fault).  With SL_RESULT_SUMMARY open reads
+ * summary.json alone (any status; r->status says which): for a caller that
+ * needs only its fields. */
+int sl_result_next(sl_result *r, sl_result_block *b);
 
 /* sl_result_open and sl_result_close: only the verdict. */
 int sl_result_check(const char *dir, int flags);

@@ -10,16 +10,19 @@
  * reads back to the double that was printed, so the only error is the
  * rounding of the two subtractions (sl_restart.h).
  *
- * profiles.csv is read as a stream, one line at a time: only the block being
- * read and the best one so far are held (two arrays of cells doubles, and
- * the blocks' times), so a long run's file of gigabytes costs its reading
- * time, not its size in memory.  It is read to its end whatever time is
- * asked for, and it and series.csv must be the whole of what summary.json
- * says was written (result_whole: compare's rules).  The grid and physics
- * come from summary.json (%.17g numbers and the choice names output.c
- * writes); the deck of a resumed run from deck.ini, through the deck module
- * itself, compared with its comments aside and the SL_RESUME_MAY_CHANGE
- * keys allowed to differ.
+ * profiles.csv is read through sl_result's stream (SL_RESULT_STREAM), one
+ * block at a time: only the block being read and the best one so far are
+ * held, so a long run's file of gigabytes costs its reading time, not its
+ * size in memory.  It is read to its end whatever time is asked for, and it
+ * and series.csv must be the whole of what summary.json says was written:
+ * sl_result's rules, with its messages and status (SL_ERR_USAGE, the same
+ * as compare, field and plot give).  What is restart's own (SL_ERR_DECK): the
+ * deck against the result: the grid and physics of summary.json (%.17g
+ * numbers and the choice names output.c writes), every block on the deck's
+ * cell centres with a positive liquid thickness, the time asked for; the
+ * deck of a resumed run from deck.ini, through the deck module itself,
+ * compared with its comments aside and the SL_RESUME_MAY_CHANGE keys
+ * allowed to differ.
  */
 #include "sl_restart.h"
 
@@ -36,6 +39,7 @@
 #include "sl_stencil.h"
 #include "sl_error.h"
 #include "sl_output.h"
+#include "sl_result.h"
 #include "sl_text.h"
 
 #define PATH_CAP 4200
@@ -50,31 +54,6 @@ static int join(char *buf, size_t cap, const char *dir, const char *name)
   return SL_OK;
 }
 
-
-/* dir/summary.json parsed, its status checked.  *status points into the
- * returned tree. */
-static int load_summary(const char *dir, cJSON **root, const char **status)
-{
-  char path[PATH_CAP], sp[SL_TEXT_CAP(PATH_CAP)];
-  SL_TRY(join(path, sizeof path, dir, "summary.json"));
-  sl_text_printable(sp, sizeof sp, path);
-  char *text = sl_text_read_file(path, ((size_t)1 << 26), NULL);
-  if (!text) {
-    if (errno == ENOMEM) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", sp);
-    SL_ERROR(SL_ERR_DECK, "cannot read %s: %s (is it a softlevel result directory?)", sp,
-             strerror(errno));
-  }
-  cJSON *r = cJSON_Parse(text);
-  free(text);
-  cJSON *st = r ? cJSON_GetObjectItemCaseSensitive(r, "status") : NULL;
-  if (!cJSON_IsString(st)) {
-    cJSON_Delete(r);
-    SL_ERROR(SL_ERR_DECK, "%s: not a softlevel summary (no \"status\" string)", sp);
-  }
-  *root = r;
-  *status = st->valuestring;
-  return SL_OK;
-}
 
 static int status_complete(const char *s)
 {
@@ -171,360 +150,66 @@ static int check_summary(const cJSON *root, const sl_params *p, const char *wher
   return SL_OK;
 }
 
-/* Fields of one profiles.csv row: t, x, h, delta (us and p checked, unused). */
-static int parse_row(char *s, double v[6])
+/* The block of dir's profiles.csv at from (NaN: the last one), read as a
+ * stream through sl_result (r opened with SL_RESULT_STREAM): every block on
+ * the deck's grid with a positive liquid thickness, the file and series.csv
+ * the whole of what summary.json says was written (sl_result's rules and
+ * messages), then the state of the block asked for. */
+static int read_block(sl_result *r, double from, const sl_params *p, double *Delta, double *t0)
 {
-  for (int k = 0; k < 6; k++) {
-    char *end;
-    errno = 0;
-    v[k] = strtod(s, &end);
-    if (end == s || errno == ERANGE || !isfinite(v[k])) return -1;
-    if (*end != (k < 5 ? ',' : '\n') && !(k == 5 && *end == '\0')) return -1;
-    s = end + 1;
-  }
-  return 0;
-}
-
-static const char PROFILES_HEADER[] = "t_s,x_m,h_m,delta_m,us_m,p_Pa\n";
-
-/* ------------------------------------------------- a whole result
- * compare's completeness rules (compare.c, check_whole), applied here to a
- * restart source and a resumed directory until include/sl_result.h offers
- * them to both: swap result_whole for it then. */
-
-/* The t_s column of dir/series.csv (malloc'ed into *t, *n rows): every row
- * whole, its first field a finite number followed by a comma. */
-static int series_times(const char *dir, double **t, long *n)
-{
-  char path[PATH_CAP], sp[SL_TEXT_CAP(PATH_CAP)];
-  *t = NULL;
-  *n = 0;
-  SL_TRY(join(path, sizeof path, dir, "series.csv"));
+  char sp[SL_TEXT_CAP(PATH_CAP)], path[PATH_CAP];
+  SL_TRY(join(path, sizeof path, r->dir, "profiles.csv"));
   sl_text_printable(sp, sizeof sp, path);
-  FILE *f = fopen(path, "r");
-  if (!f) SL_ERROR(SL_ERR_DECK, "cannot read %s: %s", sp, strerror(errno));
-  char *line = NULL;
-  size_t cap = 0;
-  long ln = 1, tcap = 0;
-  ssize_t got;
-  int rc = SL_OK;
-  if (getline(&line, &cap, f) < 0 || strncmp(line, "t_s,", 4)) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s:1: expected a header starting with t_s,", sp);
-    goto done;
-  }
-  while ((got = getline(&line, &cap, f)) >= 0) {
-    ln++;
-    char *end;
-    errno = 0;
-    double v = strtod(line, &end);
-    if (line[got - 1] != '\n' || end == line || *end != ',' || errno == ERANGE || !isfinite(v)) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s:%ld: %s", sp, ln,
-                        line[got - 1] != '\n' ? "the last line is cut short (truncated)"
-                                              : "t_s is not a finite number followed by a comma");
-      goto done;
-    }
-    if (*n == tcap) {
-      tcap = tcap ? 2 * tcap : 64;
-      double *q = realloc(*t, (size_t)tcap * sizeof *q);
-      if (!q) {
-        rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory reading %s",
-                          sp);
-        goto done;
-      }
-      *t = q;
-    }
-    (*t)[(*n)++] = v;
-  }
-  if (ferror(f))
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "cannot read %s", sp);
-done:
-  free(line);
-  fclose(f);
-  if (rc < 0) {
-    free(*t);
-    *t = NULL;
-    *n = 0;
-  }
-  return rc;
-}
-
-/* Are the nb blocks of dir/profiles.csv, at the times tb, the whole of what
- * summary.json (root) says was written?  Block 0 at t_start_s (0 when
- * absent), block b at the b-th output time after it, all of them when the
- * status is "ok", a leading part otherwise; series.csv a row at each of
- * those times (exactly those without [time] series_count; with it, more
- * rows between them, increasing, none at a lost block's time).  SL_ERR_DECK
- * naming both files otherwise. */
-static int result_whole(const char *dir, const cJSON *root, const double *tb, long nb)
-{
-  char dsp[SL_TEXT_CAP(PATH_CAP)];
-  sl_text_printable(dsp, sizeof dsp, dir);
-  const cJSON *st = cJSON_GetObjectItemCaseSensitive(root, "status");
-  const cJSON *times = cJSON_GetObjectItemCaseSensitive(root, "output_times_s");
-  const cJSON *t0 = cJSON_GetObjectItemCaseSensitive(root, "t_start_s");
-  const cJSON *sc = cJSON_GetObjectItemCaseSensitive(
-      cJSON_GetObjectItemCaseSensitive(root, "parameters"), "series_count");
-  if (!cJSON_IsArray(times))
-    SL_ERROR(SL_ERR_DECK, "%s/summary.json: \"output_times_s\" is missing or not an array", dsp);
-  if (t0 && !(cJSON_IsNumber(t0) && isfinite(t0->valuedouble) && t0->valuedouble >= 0.0))
-    SL_ERROR(SL_ERR_DECK, "%s/summary.json: \"t_start_s\" is not a time >= 0 s", dsp);
-  double t_start = t0 ? t0->valuedouble : 0.0;
-  int ok = cJSON_IsString(st) && !strcmp(st->valuestring, "ok");
-  long series_count = cJSON_IsNumber(sc) && sc->valuedouble > 0 ? (long)sc->valuedouble : 0;
-  /* the output times after t_start, in order */
-  long n_out = 0, i = 0;
-  double prev = 0.0, *t_out = malloc(((size_t)cJSON_GetArraySize(times) + 1) * sizeof *t_out);
-  if (!t_out) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s/summary.json", dsp);
-  const cJSON *item;
-  cJSON_ArrayForEach(item, times)
-  {
-    double t = cJSON_IsNumber(item) ? item->valuedouble : NAN;
-    if (!isfinite(t) || !(t > prev)) {
-      free(t_out);
-      SL_ERROR(SL_ERR_DECK,
-               "%s/summary.json: \"output_times_s\"[%ld] is not a number above the one before "
-               "(and above 0 s)",
-               dsp, i);
-    }
-    prev = t;
-    i++;
-    if (t > t_start) t_out[n_out++] = t;
-  }
-  int rc = SL_OK;
-  if (nb > n_out + 1)
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s/profiles.csv holds %ld output times, but %s/summary.json lists only "
-                      "%ld (the start and %ld outputs): the files are from different runs",
-                      dsp, nb, dsp, n_out + 1, n_out);
-  for (long b = 0; rc == SL_OK && b < nb; b++) {
-    double want = b == 0 ? t_start : t_out[b - 1];
-    if (!same(tb[b], want))
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s/profiles.csv: output time %ld is t = %.17g s, but %s/summary.json "
-                        "lists %.17g s there: the files are from different runs",
-                        dsp, b, tb[b], dsp, want);
-  }
-  if (rc == SL_OK && ok && nb != n_out + 1)
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s/profiles.csv holds %ld complete output times, but %s/summary.json "
-                      "says the run finished (status ok) with %ld (the start and %ld outputs): "
-                      "the file is truncated; restart from a whole result",
-                      dsp, nb, dsp, n_out + 1, n_out);
-  double *ts = NULL;
-  long nt = 0;
-  if (rc == SL_OK) rc = series_times(dir, &ts, &nt);
-  if (rc == SL_OK && series_count == 0) {
-    if (nt != nb)
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s/profiles.csv holds %ld complete output times but %s/series.csv has "
-                        "%ld rows: one of them is truncated (summary.json lists %ld)",
-                        dsp, nb, dsp, nt, n_out + 1);
-    for (long b = 0; rc == SL_OK && b < nt; b++)
-      if (!same(ts[b], tb[b]))
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
-                          "%s/profiles.csv is %.17g s (from another run?)",
-                          dsp, b + 2, ts[b], b, dsp, tb[b]);
-  } else if (rc == SL_OK) {
-    long j = 0;
-    for (long k = 1; rc == SL_OK && k < nt; k++)
-      if (!(ts[k] > ts[k - 1]))
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s/series.csv:%ld: t = %.17g s does not increase (from another run?)",
-                          dsp, k + 2, ts[k]);
-    for (long b = 0; rc == SL_OK && b < nb; b++) {
-      while (j < nt && ts[j] < tb[b] && !same(ts[j], tb[b])) j++;
-      if (j == nt || !same(ts[j], tb[b]))
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s/profiles.csv holds %ld complete output times but %s/series.csv "
-                          "has no row at output time %ld, t = %.17g s: one of them is truncated "
-                          "(summary.json lists it)",
-                          dsp, nb, dsp, b, tb[b]);
-      else
-        j++;
-    }
-    for (long k = j; rc == SL_OK && k < nt; k++)
-      for (long b = nb; b <= n_out; b++)
-        if (same(ts[k], t_out[b - 1])) {
-          rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                            "%s/profiles.csv holds %ld complete output times but "
-                            "%s/series.csv has a row at output time %ld, t = %.17g s: one of "
-                            "them is truncated (summary.json lists it)",
-                            dsp, nb, dsp, b, ts[k]);
-          break;
-        }
-    if (rc == SL_OK && ok && j != nt)
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s/series.csv has %ld rows after the last output time %.17g s of a "
-                        "finished run (summary.json: ok): from another run",
-                        dsp, nt - j, tb[nb - 1]);
-  }
-  free(ts);
-  free(t_out);
-  return rc;
-}
-
-/* Read dir/profiles.csv whole, for the block at from (NaN: the last one),
- * and check it is the result summary.json (root) describes (result_whole). */
-static int read_block(const char *dir, const cJSON *root, double from, const sl_params *p,
-                      double *Delta, double *t0)
-{
-  char path[PATH_CAP], sp[SL_TEXT_CAP(PATH_CAP)];
-  SL_TRY(join(path, sizeof path, dir, "profiles.csv"));
-  sl_text_printable(sp, sizeof sp, path);
-  FILE *f = fopen(path, "r");
-  if (!f) SL_ERROR(SL_ERR_DECK, "cannot read %s: %s", sp, strerror(errno));
   long n = p->cells;
   double h0 = sl_params_h0(p), dx = (p->xmax - p->xmin) / (double)n;
-  double *cur = malloc((size_t)n * sizeof *cur), *best = malloc((size_t)n * sizeof *best);
-  double *tbl = NULL; /* the blocks' times */
-  long tcap = 0;
-  char *line = NULL;
-  size_t cap = 0;
-  int rc = SL_OK;
-  if (!cur || !best) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                      "out of memory for a %ld-cell state", n);
-    goto done;
-  }
-  long ln = 1;
-  if (getline(&line, &cap, f) < 0 || strcmp(line, PROFILES_HEADER)) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s:1: expected the header t_s,x_m,h_m,delta_m,us_m,p_Pa", sp);
-    goto done;
-  }
-  long row = 0, blocks = 0;
-  double tb = NAN, tprev = NAN, tfirst = NAN, tbest = NAN;
-  int found = 0, blank = 0;
-  while (getline(&line, &cap, f) >= 0) {
-    ln++;
-    /* the block separator: two empty lines between output times, nowhere else
-     * (none at all in a file of softlevel 0.1.0) */
-    if (!strcmp(line, "\n")) {
-      if (row != 0 || blocks == 0) {
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s:%ld: an empty line inside an output time", sp, ln);
-        goto done;
+  double *best = malloc((size_t)n * sizeof *best);
+  if (!best) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell state", n);
+  double tfirst = NAN, tlast = NAN, tbest = NAN;
+  long blocks = 0;
+  int found = 0, rc;
+  sl_result_block b;
+  while ((rc = sl_result_next(r, &b)) == 1) {
+    /* a block of other cells than the deck's (and so than summary.json's,
+     * check_summary): sl_result refuses it at the end */
+    if (b.n != n) continue;
+    for (long i = 0; i < n; i++) {
+      double xc = p->xmin + ((double)i + 0.5) * dx;
+      if (!(fabs(b.x[i] - xc) <= 1e-9 * dx)) {
+        char na[32], nb[32];
+        free(best);
+        SL_ERROR(SL_ERR_DECK, "%s:%ld: x = %s m is not the deck's cell centre %s m", sp,
+                 b.line + i, num(na, b.x[i]), num(nb, xc));
       }
-      blank++;
-      continue;
-    }
-    if (row == 0 && blocks > 0 && blank != 0 && blank != 2) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: %d empty lines before this output time (two separate output "
-                        "times)", sp, ln, blank);
-      goto done;
-    }
-    blank = 0;
-    double v[6];
-    if (parse_row(line, v) != 0) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: expected six finite numbers t_s,x_m,h_m,delta_m,us_m,p_Pa", sp,
-                        ln);
-      goto done;
-    }
-    if (row == 0) {
-      tb = v[0];
-      if (blocks > 0 && !(tb > tprev)) {
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s:%ld: t = %.17g s does not follow the previous time %.17g s", sp,
-                          ln, tb, tprev);
-        goto done;
+      if (!(b.h[i] - b.d[i] > 0.0)) {
+        free(best);
+        SL_ERROR(SL_ERR_DECK,
+                 "%s:%ld: the liquid thickness h_m - delta_m = %.17g m is not positive", sp,
+                 b.line + i, b.h[i] - b.d[i]);
       }
-    } else if (v[0] != tb) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: the output time %.17g s has %ld rows, expected %ld (one per "
-                        "cell)",
-                        sp, ln, tb, row, n);
-      goto done;
     }
-    double xc = p->xmin + ((double)row + 0.5) * dx;
-    if (!(fabs(v[1] - xc) <= 1e-9 * dx)) {
-      char na[32], nb[32];
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: x = %s m is not the deck's cell centre %s m", sp, ln,
-                        num(na, v[1]), num(nb, xc));
-      goto done;
-    }
-    double H = v[2] - v[3];
-    if (!(H > 0.0)) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: the liquid thickness h_m - delta_m = %.17g m is not positive",
-                        sp, ln, H);
-      goto done;
-    }
-    cur[row] = H - h0;
-    if (++row < n) continue;
-    /* a whole block */
-    row = 0;
-    if (blocks == tcap) {
-      tcap = tcap ? 2 * tcap : 64;
-      double *q = realloc(tbl, (size_t)tcap * sizeof *q);
-      if (!q) {
-        rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory reading %s",
-                          sp);
-        goto done;
-      }
-      tbl = q;
-    }
-    tbl[blocks] = tb;
-    if (blocks++ == 0) tfirst = tb;
-    tprev = tb;
-    int match = !found && (isnan(from) || (from == 0.0 ? fabs(tb) <= 1e-300 : same(tb, from)));
+    if (blocks++ == 0) tfirst = b.t;
+    tlast = b.t;
+    int match = !found && (isnan(from) || (from == 0.0 ? fabs(b.t) <= 1e-300 : same(b.t, from)));
     if (match) {
-      double *sw = best;
-      best = cur;
-      cur = sw;
-      tbest = tb;
+      for (long i = 0; i < n; i++) best[i] = (b.h[i] - b.d[i]) - h0;
+      tbest = b.t;
       found = !isnan(from);
     }
   }
-  if (ferror(f)) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "cannot read %s: %s", sp,
-                      strerror(errno));
-    goto done;
-  }
-  if (blank) {
+  if (rc == SL_OK && isnan(tbest)) {
+    char a[32], c1[32], c2[32];
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s:%ld: the file ends with an empty line (cut after a separator)", sp, ln);
-    goto done;
-  }
-  if (row != 0) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s:%ld: the file ends inside the output time %g s (%ld of %ld rows)",
-                      sp, ln, tb, row, n);
-    goto done;
-  }
-  if (blocks > 0 && (rc = result_whole(dir, root, tbl, blocks)) < 0) goto done;
-  if (isnan(tbest)) {
-    if (blocks == 0)
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s: no output time in it",
-                        sp);
-    else
-    {
-      char a[32], b[32], c[32];
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s has no output time %s s (it has %ld, from %s s to %s s)", sp,
-                        num(a, from), blocks, num(b, tfirst), num(c, tprev));
-    }
-    goto done;
+                      "%s has no output time %s s (it has %ld, from %s s to %s s)", sp,
+                      num(a, from), blocks, num(c1, tfirst), num(c2, tlast));
   }
   /* profiles.csv holds values at the centres; the state is cell averages
    * (sl_stencil.h: at order 4 they differ by O(dx^2 h''), at order 2 they
    * are the same numbers).  The conversion keeps the sum: the mass. */
-  if (sl_stencil_to_averages(p->order, best, Delta, n) < 0) {
+  if (rc == SL_OK && sl_stencil_to_averages(p->order, best, Delta, n) < 0)
     rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
                       "out of memory for the %ld-cell restart state", n);
-    goto done;
-  }
-  *t0 = tbest;
-done:
-  free(line);
-  free(cur);
+  if (rc == SL_OK) *t0 = tbest;
   free(best);
-  free(tbl);
-  fclose(f);
   return rc;
 }
 
@@ -539,19 +224,11 @@ int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, do
   sl_text_printable(sp, sizeof sp, dir);
   char where[sizeof sp + 64];
   snprintf(where, sizeof where, "restart from %s", sp);
-  cJSON *root = NULL;
-  const char *status = NULL;
-  SL_TRY(load_summary(dir, &root, &status));
-  int rc = SL_OK;
-  if (!status_complete(status))
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s: its summary.json says \"%s\": the files are incomplete (a run still "
-                      "writing, or killed); restart from a result with status ok, failed or "
-                      "interrupted",
-                      where, status);
-  if (rc == SL_OK) rc = check_summary(root, p, where);
-  if (rc == SL_OK) rc = read_block(dir, root, from_time_s, p, Delta, t0_s);
-  cJSON_Delete(root);
+  sl_result *r = NULL;
+  SL_TRY(sl_result_open(&r, dir, SL_RESULT_STREAM | SL_RESULT_ALLOW_INCOMPLETE));
+  int rc = check_summary(r->summary, p, where);
+  if (rc == SL_OK) rc = read_block(r, from_time_s, p, Delta, t0_s);
+  sl_result_close(&r);
   return rc;
 }
 
@@ -722,15 +399,15 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *c
   if (stat(path, &st) != 0)
     SL_ERROR(SL_ERR_DECK, "--resume: nothing to resume in %s: it has no summary.json (%s)",
              dsp, strerror(errno));
-  cJSON *root = NULL;
-  const char *status = NULL;
-  SL_TRY(load_summary(dir, &root, &status));
+  sl_result *r = NULL;
+  SL_TRY(sl_result_open(&r, dir, SL_RESULT_SUMMARY));
+  const char *status = r->status;
   int rc = SL_OK;
   *done = 0;
-  const cJSON *cmd = cJSON_GetObjectItemCaseSensitive(root, "command");
-  if (!cJSON_IsString(cmd) || strcmp(cmd->valuestring, "run")) {
+  const char *cmd = sl_result_string(r, "command");
+  if (!cmd || strcmp(cmd, "run")) {
     char csp[SL_TEXT_CAP(64)];
-    sl_text_printable(csp, sizeof csp, cJSON_IsString(cmd) ? cmd->valuestring : "(none)");
+    sl_text_printable(csp, sizeof csp, cmd ? cmd : "(none)");
     rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
                       "--resume: %s/summary.json says command \"%s\": that is not a result of "
                       "`softlevel run`, and run --resume continues only its own (with the "
@@ -746,7 +423,7 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *c
                       "from; run it again with --force",
                       dsp, status, dsp);
   }
-  cJSON_Delete(root);
+  sl_result_close(&r);
   if (rc != SL_OK) return rc;
 
   SL_TRY(join(path, sizeof path, dir, "deck.ini"));

@@ -35,7 +35,6 @@
 #include "sl_output.h"
 #include "sl_text.h"
 
-#define PROFILE_HEADER "t_s,x_m,h_m,delta_m,us_m,p_Pa"
 #define SERIES_HEADER_START "t_s,"
 #define NOT_RESULT SL_ERR_USAGE
 
@@ -135,28 +134,6 @@ static int read_summary(sl_result *s)
   return SL_OK;
 }
 
-static int push(sl_result *p, long *cap, const double *v)
-{
-  if (p->nrows == *cap) {
-    long c2 = *cap ? 2 * *cap : 4096;
-    double **arr[5] = {&p->t, &p->x, &p->h, &p->d, &p->p};
-    for (int i = 0; i < 5; i++) {
-      if (i == 4 && !p->p) break;
-      double *q = realloc(*arr[i], (size_t)c2 * sizeof *q);
-      if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory reading profiles (%ld rows)", c2);
-      *arr[i] = q;
-    }
-    *cap = c2;
-  }
-  p->t[p->nrows] = v[0];
-  p->x[p->nrows] = v[1];
-  p->h[p->nrows] = v[2];
-  p->d[p->nrows] = v[3];
-  if (p->p) p->p[p->nrows] = v[5];
-  p->nrows++;
-  return SL_OK;
-}
-
 /* strtod with the end pointer; an underflow (a subnormal or zero written as
  * such) is a number, an overflow is not. */
 static int number(const char *s, char **end, double *v)
@@ -187,142 +164,241 @@ static int parse_row(char *s, double *v)
 
 static const char *const profile_column[] = {"t_s", "x_m", "h_m", "delta_m", "us_m", "p_Pa"};
 
-static int read_profiles(sl_result *p, int flags)
-{
+/* profiles.csv read as a stream, one block (output time) at a time. */
+struct sl_result_stream {
+  FILE *f;
   char path[4096];
-  SL_TRY(join(path, sizeof path, p->dir, "profiles.csv"));
-  FILE *f = fopen(path, "r");
-  if (!f) return cannot_open(p->dir, path, errno);
-  if (flags & SL_RESULT_PRESSURE) {
-    p->p = malloc(sizeof *p->p); /* grown with the others by push */
-    if (!p->p) {
-      fclose(f);
-      SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", path);
-    }
+  char *line;
+  size_t cap;
+  long ln;        /* lines read */
+  long rows;      /* data rows read */
+  long blank;     /* empty lines just read */
+  double pend[6]; /* the first row of the next block, read already */
+  long pend_ln;
+  int has_pend, eof, done;
+  long n;                  /* cells per block: 0 until the first block is whole */
+  long bcap;               /* capacity of the block arrays */
+  double *t, *x, *h, *d, *p; /* the block being read, and x of the first block */
+  double *x0;
+  long tcap;               /* capacity of r->block_t */
+};
+
+static int grow_block(sl_result_stream *s, int pressure)
+{
+  long c2 = s->bcap ? 2 * s->bcap : 1024;
+  double **arr[5] = {&s->t, &s->x, &s->h, &s->d, &s->p};
+  for (int i = 0; i < 5; i++) {
+    if (i == 4 && !pressure) break;
+    double *q = realloc(*arr[i], (size_t)c2 * sizeof *q);
+    if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s (%ld rows)", s->path, c2);
+    *arr[i] = q;
   }
-  char *line = NULL;
-  size_t cap = 0;
-  long ln = 0, rcap = 0;
-  ssize_t got;
-  int rc = SL_OK;
-  if (getline(&line, &cap, f) == -1 || (ln = 1, strcmp(trim(line), PROFILE_HEADER) != 0)) {
-    rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                      "%s:1: header is not \"%s\"", path, PROFILE_HEADER);
-    goto done;
+  s->bcap = c2;
+  return SL_OK;
+}
+
+static void stream_free(sl_result_stream **sp)
+{
+  sl_result_stream *s = *sp;
+  if (!s) return;
+  if (s->f) fclose(s->f);
+  free(s->line);
+  free(s->t);
+  free(s->x);
+  free(s->h);
+  free(s->d);
+  free(s->p);
+  free(s->x0);
+  free(s);
+  *sp = NULL;
+}
+
+static int stream_open(sl_result *r)
+{
+  sl_result_stream *s = calloc(1, sizeof *s);
+  if (!s) SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  r->stream = s;
+  SL_TRY(join(s->path, sizeof s->path, r->dir, "profiles.csv"));
+  if (!(s->f = fopen(s->path, "r"))) return cannot_open(r->dir, s->path, errno);
+  r->sep = -1;
+  if (getline(&s->line, &s->cap, s->f) == -1 ||
+      (s->ln = 1, strcmp(trim(s->line), SL_PROFILES_HEADER) != 0))
+    SL_ERROR(NOT_RESULT, "%s:1: header is not \"%s\"", s->path, SL_PROFILES_HEADER);
+  return SL_OK;
+}
+
+/* Row v (read at line ln) into the block as its row k. */
+static int put_block_row(sl_result *r, long k, const double *v, long ln)
+{
+  sl_result_stream *s = r->stream;
+  int pressure = (r->flags & SL_RESULT_PRESSURE) != 0;
+  if (k == s->bcap) SL_TRY(grow_block(s, pressure));
+  if (s->n == 0) {
+    if (k > 0 && !(v[1] > s->x[k - 1]))
+      SL_ERROR(NOT_RESULT, "%s:%ld: x_m is not increasing within a profile", s->path, ln);
+  } else {
+    double dx = s->n > 1 ? (s->x0[s->n - 1] - s->x0[0]) / (double)(s->n - 1) : 0.0;
+    if (k >= s->n || fabs(v[1] - s->x0[k]) > 1e-9 * fabs(dx))
+      SL_ERROR(NOT_RESULT, "%s:%ld: row %ld breaks the %ld-cell profile of t = %g s", s->path,
+               ln, s->rows, s->n, v[0]);
   }
-  /* The block separator (SL_PROFILES_BLOCK_SEP): `blank` empty lines just
-   * read; the first change of t_s fixes p->sep (2, or 0 for a file of 0.1.0),
-   * and every later one must have the same, so the block count stays exact. */
+  s->t[k] = v[0];
+  s->x[k] = v[1];
+  s->h[k] = v[2];
+  s->d[k] = v[3];
+  if (pressure) s->p[k] = v[5];
+  return SL_OK;
+}
+
+/* The block just read (k rows, first row at line ln0) is whole: its time
+ * recorded, the first one fixes the grid; into b. */
+static int end_block(sl_result *r, long k, long ln0, sl_result_block *b)
+{
+  sl_result_stream *s = r->stream;
+  if (s->n == 0) {
+    s->n = k;
+    if (!(s->x0 = malloc((size_t)k * sizeof *s->x0)))
+      SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", s->path);
+    memcpy(s->x0, s->x, (size_t)k * sizeof *s->x0);
+    r->ncells = k;
+  } else if (k != s->n) {
+    SL_ERROR(NOT_RESULT, "%s: %ld rows are not a whole number of %ld-cell profiles (truncated?)",
+             s->path, s->rows, s->n);
+  }
+  if (r->ntimes > 0 && !(s->t[0] > r->block_t[r->ntimes - 1]))
+    SL_ERROR(NOT_RESULT, "%s:%ld: output times are not increasing (%g s after %g s)", s->path,
+             ln0, s->t[0], r->block_t[r->ntimes - 1]);
+  if (r->ntimes == s->tcap) {
+    long c2 = s->tcap ? 2 * s->tcap : 64;
+    double *q = realloc(r->block_t, (size_t)c2 * sizeof *q);
+    if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", s->path);
+    r->block_t = q;
+    s->tcap = c2;
+  }
+  r->block_t[r->ntimes++] = s->t[0];
+  b->t = s->t[0];
+  b->n = k;
+  b->x = s->x;
+  b->h = s->h;
+  b->d = s->d;
+  b->p = s->p;
+  b->line = ln0;
+  return 1;
+}
+
+static int check_whole(sl_result *r);
+
+int sl_result_next(sl_result *r, sl_result_block *b)
+{
+  if (!r || !b || !r->stream) SL_ERROR(SL_ERR_INVALID, "sl_result_next: no stream open");
+  sl_result_stream *s = r->stream;
+  if (s->done) return 0;
   const long want_sep = (long)strlen(SL_PROFILES_BLOCK_SEP);
-  const int nfinite = flags & SL_RESULT_PRESSURE ? 6 : 4;
-  long blank = 0;
-  p->sep = -1;
-  while ((got = getline(&line, &cap, f)) != -1) {
-    ln++;
+  const int nfinite = r->flags & SL_RESULT_PRESSURE ? 6 : 4;
+  long k = 0, ln0 = 0;
+  if (s->has_pend) {
+    SL_TRY(put_block_row(r, 0, s->pend, s->pend_ln));
+    ln0 = s->pend_ln;
+    k = 1;
+    s->has_pend = 0;
+  }
+  ssize_t got;
+  while (!s->eof && (got = getline(&s->line, &s->cap, s->f)) != -1) {
+    s->ln++;
+    char *line = s->line;
     /* a last line without its newline is a file cut short, maybe inside a number */
-    if (line[got - 1] != '\n') {
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s:%ld: the last line is cut short (no end of line): the file is "
-                        "truncated",
-                        path, ln);
-      goto done;
-    }
+    if (line[got - 1] != '\n')
+      SL_ERROR(NOT_RESULT,
+               "%s:%ld: the last line is cut short (no end of line): the file is truncated",
+               s->path, s->ln);
     if (*trim(line) == '\0') {
-      blank++;
+      s->blank++;
       continue;
     }
     double v[6];
-    int k = parse_row(line, v);
-    if (k) {
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s:%ld: field %d is not a number followed by %s", path, ln, -k,
-                        -k < 6 ? "a comma" : "the end of the line");
-      goto done;
-    }
+    int e = parse_row(line, v);
+    if (e)
+      SL_ERROR(NOT_RESULT, "%s:%ld: field %d is not a number followed by %s", s->path, s->ln, -e,
+               -e < 6 ? "a comma" : "the end of the line");
     for (int c = 0; c < nfinite; c++)
-      if (!isfinite(v[c]) && (c < 4 || c == 5)) {
-        rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                          "%s:%ld: %s is %g, not a finite number: nothing can be compared "
-                          "with it",
-                          path, ln, profile_column[c], v[c]);
-        goto done;
-      }
-    int new_block = p->nrows > 0 && v[0] != p->t[p->nrows - 1];
-    if (blank && (p->nrows == 0 || !new_block || blank != want_sep)) {
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s:%ld: %ld empty line%s before this row; the file has exactly %ld "
-                        "between two output times and nowhere else",
-                        path, ln, blank, blank == 1 ? "" : "s", want_sep);
-      goto done;
-    }
+      if (!isfinite(v[c]) && (c < 4 || c == 5))
+        SL_ERROR(NOT_RESULT,
+                 "%s:%ld: %s is %g, not a finite number: nothing can be compared with it",
+                 s->path, s->ln, profile_column[c], v[c]);
+    /* The block separator (SL_PROFILES_BLOCK_SEP): the first change of t_s
+     * fixes r->sep (2, or 0 for a file of 0.1.0), and every later one must
+     * have the same, so the block count stays exact. */
+    int new_block = k > 0 && v[0] != s->t[0];
+    if (s->blank && (k == 0 || !new_block || s->blank != want_sep))
+      SL_ERROR(NOT_RESULT,
+               "%s:%ld: %ld empty line%s before this row; the file has exactly %ld between two "
+               "output times and nowhere else",
+               s->path, s->ln, s->blank, s->blank == 1 ? "" : "s", want_sep);
     if (new_block) {
-      if (p->sep < 0) p->sep = blank;
-      if (blank != p->sep) {
-        rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                          "%s:%ld: %ld empty lines before this output time but %ld before "
-                          "the first one: the file has %ld at every change of time (or none, "
-                          "as softlevel 0.1.0 wrote it)",
-                          path, ln, blank, p->sep, want_sep);
-        goto done;
+      if (r->sep < 0) r->sep = s->blank;
+      if (s->blank != r->sep)
+        SL_ERROR(NOT_RESULT,
+                 "%s:%ld: %ld empty lines before this output time but %ld before the first "
+                 "one: the file has %ld at every change of time (or none, as softlevel 0.1.0 "
+                 "wrote it)",
+                 s->path, s->ln, s->blank, r->sep, want_sep);
+      s->blank = 0;
+      memcpy(s->pend, v, sizeof v);
+      s->pend_ln = s->ln;
+      s->has_pend = 1;
+      s->rows++;
+      return end_block(r, k, ln0, b);
+    }
+    s->blank = 0;
+    s->rows++;
+    if (k == 0) ln0 = s->ln;
+    SL_TRY(put_block_row(r, k++, v, s->ln));
+  }
+  s->eof = 1;
+  if (ferror(s->f)) SL_ERROR(SL_ERR_IO, "cannot read %s", s->path);
+  if (s->blank && s->rows > 0)
+    SL_ERROR(NOT_RESULT,
+             "%s:%ld: the file ends with an empty line: it was cut after a block separator "
+             "(truncated)",
+             s->path, s->ln);
+  if (s->rows == 0) SL_ERROR(NOT_RESULT, "%s: no data rows", s->path);
+  if (k > 0) return end_block(r, k, ln0, b);
+  /* the end: the file is what summary.json and series.csv say was written */
+  if (r->sep < 0) r->sep = want_sep; /* one block: no separator to see */
+  r->nrows = s->rows;
+  SL_TRY(check_whole(r));
+  s->done = 1;
+  return 0;
+}
+
+/* profiles.csv whole into r's arrays, through the stream. */
+static int read_profiles(sl_result *r)
+{
+  SL_TRY(stream_open(r));
+  long cap = 0, at = 0;
+  int pressure = (r->flags & SL_RESULT_PRESSURE) != 0;
+  sl_result_block b;
+  int rc;
+  while ((rc = sl_result_next(r, &b)) == 1) {
+    if (at + b.n > cap) {
+      long c2 = cap ? 2 * cap : 4096;
+      while (c2 < at + b.n) c2 *= 2;
+      double **arr[5] = {&r->t, &r->x, &r->h, &r->d, &r->p};
+      for (int i = 0; i < 5; i++) {
+        if (i == 4 && !pressure) break;
+        double *q = realloc(*arr[i], (size_t)c2 * sizeof *q);
+        if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory reading profiles (%ld rows)", c2);
+        *arr[i] = q;
       }
+      cap = c2;
     }
-    blank = 0;
-    if ((rc = push(p, &rcap, v)) < 0) goto done;
+    for (long i = 0; i < b.n; i++) r->t[at + i] = b.t;
+    memcpy(r->x + at, b.x, (size_t)b.n * sizeof *b.x);
+    memcpy(r->h + at, b.h, (size_t)b.n * sizeof *b.h);
+    memcpy(r->d + at, b.d, (size_t)b.n * sizeof *b.d);
+    if (pressure) memcpy(r->p + at, b.p, (size_t)b.n * sizeof *b.p);
+    at += b.n;
   }
-  if (ferror(f)) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
-    goto done;
-  }
-  if (blank && p->nrows > 0) {
-    rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                      "%s:%ld: the file ends with an empty line: it was cut after a block "
-                      "separator (truncated)",
-                      path, ln);
-    goto done;
-  }
-  if (p->sep < 0) p->sep = want_sep; /* one block: no separator to see */
-  if (p->nrows == 0) {
-    rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__, "%s: no data rows", path);
-    goto done;
-  }
-  /* the rows of one time are contiguous: the first block fixes the grid */
-  long n = 1;
-  while (n < p->nrows && p->t[n] == p->t[0]) n++;
-  if (p->nrows % n != 0) {
-    rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                      "%s: %ld rows are not a whole number of %ld-cell profiles (truncated?)",
-                      path, p->nrows, n);
-    goto done;
-  }
-  p->ncells = n;
-  p->ntimes = p->nrows / n;
-  double dx = n > 1 ? (p->x[n - 1] - p->x[0]) / (n - 1) : 0.0;
-  for (long b = 0; b < p->ntimes; b++) {
-    for (long i = 0; i < n; i++) {
-      long r = b * n + i;
-      if (p->t[r] != p->t[b * n] || fabs(p->x[r] - p->x[i]) > 1e-9 * fabs(dx)) {
-        rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                          "%s:%ld: row %ld breaks the %ld-cell profile of t = %g s", path,
-                          r + 2 + b * p->sep, r + 1, n, p->t[b * n]);
-        goto done;
-      }
-    }
-    if (b > 0 && !(p->t[b * n] > p->t[(b - 1) * n])) {
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s:%ld: output times are not increasing (%g s after %g s)", path,
-                        b * n + 2 + b * p->sep, p->t[b * n], p->t[(b - 1) * n]);
-      goto done;
-    }
-  }
-  for (long i = 1; i < n; i++)
-    if (!(p->x[i] > p->x[i - 1])) {
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s:%ld: x_m is not increasing within a profile", path, i + 2);
-      goto done;
-    }
-done:
-  free(line);
-  fclose(f);
   return rc;
 }
 
@@ -447,14 +523,13 @@ static int check_whole(sl_result *r)
              "%s/profiles.csv has %ld cells per output time but %s/summary.json says %ld "
              "(truncated, or from another run)",
              dir, p->ncells, dir, s->cells);
-  long n = p->ncells;
   if (p->ntimes > s->n_out + 1)
     SL_ERROR(NOT_RESULT,
              "%s/profiles.csv holds %ld output times, but %s/summary.json lists only %ld "
              "(t = 0 and %ld outputs): the files are from different runs",
              dir, p->ntimes, dir, s->n_out + 1, s->n_out);
   for (long b = 0; b < p->ntimes; b++) {
-    double t = p->t[b * n], want = b == 0 ? s->t_start : s->t_out[b - 1];
+    double t = r->block_t[b], want = b == 0 ? s->t_start : s->t_out[b - 1];
     if (!same_time(t, want))
       SL_ERROR(NOT_RESULT,
                "%s/profiles.csv: output time %ld is t = %.17g s, but %s/summary.json lists "
@@ -477,11 +552,11 @@ static int check_whole(sl_result *r)
                         "%ld rows: one of them is truncated",
                         dir, p->ntimes, dir, nt);
     for (long b = 0; rc == SL_OK && b < nt; b++)
-      if (!same_time(ts[b], p->t[b * n]))
+      if (!same_time(ts[b], r->block_t[b]))
         rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
                           "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
                           "%s/profiles.csv is %.17g s (from another run?)",
-                          dir, b + 2, ts[b], b, dir, p->t[b * n]);
+                          dir, b + 2, ts[b], b, dir, r->block_t[b]);
     return rc;
   }
   /* series.csv has a row at every block's time, in order, and may have more
@@ -494,7 +569,7 @@ static int check_whole(sl_result *r)
                         "%s/series.csv:%ld: t = %.17g s does not increase (from another run?)",
                         dir, i + 2, ts[i]);
   for (long b = 0; rc == SL_OK && b < p->ntimes; b++) {
-    double tb = p->t[b * n];
+    double tb = r->block_t[b];
     while (j < nt && ts[j] < tb && !same_time(ts[j], tb)) j++;
     if (j == nt)
       rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
@@ -524,7 +599,7 @@ static int check_whole(sl_result *r)
     rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
                       "%s/series.csv has %ld rows after the last output time %.17g s of a "
                       "finished run: from another run",
-                      dir, nt - j, p->t[(p->ntimes - 1) * n]);
+                      dir, nt - j, r->block_t[p->ntimes - 1]);
   return rc;
 }
 
@@ -532,6 +607,8 @@ void sl_result_close(sl_result **r)
 {
   if (!r || !*r) return;
   sl_result *q = *r;
+  stream_free(&q->stream);
+  free(q->block_t);
   free(q->dir);
   cJSON_Delete(q->summary);
   free(q->t_out);
@@ -559,8 +636,9 @@ int sl_result_open(sl_result **out, const char *dir, int flags)
     free(r);
     SL_ERROR(SL_ERR_NOMEM, "out of memory");
   }
+  r->flags = flags;
   int rc = read_summary(r);
-  if (rc == SL_OK && strcmp(r->status, "ok") != 0) {
+  if (rc == SL_OK && !(flags & SL_RESULT_SUMMARY) && strcmp(r->status, "ok") != 0) {
     /* "running": a run still writing or killed, its files incomplete by the
      * output contract (sl_output.h) */
     if (!strcmp(r->status, "running"))
@@ -574,8 +652,8 @@ int sl_result_open(sl_result **out, const char *dir, int flags)
                         "(--allow-incomplete compares the output times it completed)",
                         dir, r->status);
   }
-  if (rc == SL_OK) rc = read_profiles(r, flags);
-  if (rc == SL_OK) rc = check_whole(r);
+  if (rc == SL_OK && (flags & SL_RESULT_STREAM)) rc = stream_open(r);
+  else if (rc == SL_OK && !(flags & SL_RESULT_SUMMARY)) rc = read_profiles(r);
   if (rc < 0) {
     sl_result_close(&r);
     return rc;
