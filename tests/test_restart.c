@@ -25,6 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "sl_compare.h"
@@ -566,5 +567,95 @@ Test(restart, resumable_needs_the_same_deck_and_an_unfinished_run)
   rm_dir(a);
   rm_dir(tmp);
   free(a);
+  free(tmp);
+}
+
+/* ------------------------------------------- one fault, one message (issue 17)
+ * A result that is not whole is refused by every command that reads one with
+ * the same text and the same exit code: compare, run with [initial] shape =
+ * restart, field and plot all go through sl_result.  Each fault is made in a
+ * copy of a small result of the CLI, each command's stderr is taken without
+ * the deck's warnings, and all four must equal compare's. */
+
+static const char *cli_bin(void)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  return b && *b ? b : "bin/softlevel";
+}
+
+#define FAULT_DECK "inputs/paper_fig5.deck -q --set grid.cells=256"
+
+/* Run cmd (a shell line), its stderr less the "warning:" lines into out
+ * (malloc'ed); returns its exit status. */
+static int fault_run(const char *tmp, const char *cmd, char **out)
+{
+  char line[8192], err[4096];
+  snprintf(err, sizeof err, "%s/stderr", tmp);
+  snprintf(line, sizeof line, "%s >/dev/null 2>'%s'", cmd, err);
+  int st = system(line);
+  int rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  FILE *f = fopen(err, "r");
+  size_t cap = 0, len = 0;
+  char *text = calloc(1, 1), *l = NULL;
+  ssize_t got;
+  while (f && (got = getline(&l, &cap, f)) >= 0) {
+    if (!strncmp(l, "warning:", 8)) continue;
+    char *q = realloc(text, len + (size_t)got + 1);
+    if (!q) break;
+    text = q;
+    memcpy(text + len, l, (size_t)got + 1);
+    len += (size_t)got;
+  }
+  free(l);
+  if (f) fclose(f);
+  *out = text;
+  return rc;
+}
+
+Test(restart, every_command_gives_one_message_per_fault, .timeout = 120)
+{
+  char *tmp = make_tmpdir();
+  char cmd[8192];
+  snprintf(cmd, sizeof cmd, "%s run " FAULT_DECK " -o '%s/good' >/dev/null 2>&1", cli_bin(),
+           tmp);
+  cr_assert_eq(system(cmd), 0, "the small run failed");
+  static const struct {
+    const char *what, *spoil; /* a shell line that spoils the copy bad */
+  } fault[] = {
+      {"a missing profiles.csv", "rm bad/profiles.csv"},
+      {"a profiles.csv cut inside its last line", "truncate -s -7 bad/profiles.csv"},
+      {"a cut profiles.csv (whole rows)", "sed -i '$d' bad/profiles.csv"},
+      {"a bad header", "sed -i '1s/.*/t_s,x_m,h_m/' bad/profiles.csv"},
+      {"a result still running",
+       "sed -i 's/\"status\":\t\"ok\"/\"status\":\t\"running\"/' bad/summary.json"},
+  };
+  for (size_t k = 0; k < sizeof fault / sizeof *fault; k++) {
+    snprintf(cmd, sizeof cmd, "cd '%s' && rm -rf bad out x.csv x.png && cp -r good bad && %s",
+             tmp, fault[k].spoil);
+    cr_assert_eq(system(cmd), 0, "%s: could not make the fault", fault[k].what);
+    char c[4][4096];
+    snprintf(c[0], sizeof c[0], "%s compare '%s/bad' '%s/good'", cli_bin(), tmp, tmp);
+    snprintf(c[1], sizeof c[1],
+             "%s run " FAULT_DECK " --set initial.shape=restart --set 'initial.from=%s/bad' "
+             "-o '%s/out'",
+             cli_bin(), tmp, tmp);
+    snprintf(c[2], sizeof c[2], "%s field '%s/bad' --no-png -o '%s/x.csv'", cli_bin(), tmp, tmp);
+    snprintf(c[3], sizeof c[3], "%s plot '%s/bad' -o '%s/x.png'", cli_bin(), tmp, tmp);
+    static const char *const name[] = {"compare", "run (restart)", "field", "plot"};
+    char *msg[4];
+    int rc[4];
+    for (int i = 0; i < 4; i++) rc[i] = fault_run(tmp, c[i], &msg[i]);
+    cr_expect_eq(rc[0], 2, "%s: compare exits %d: %s", fault[k].what, rc[0], msg[0]);
+    cr_expect(strstr(msg[0], "/bad"), "%s: compare's message names no file: %s", fault[k].what,
+              msg[0]);
+    for (int i = 1; i < 4; i++) {
+      cr_expect_eq(rc[i], rc[0], "%s: %s exits %d, compare %d", fault[k].what, name[i], rc[i],
+                   rc[0]);
+      cr_expect_str_eq(msg[i], msg[0], "%s: %s says\n%s, compare\n%s", fault[k].what, name[i],
+                       msg[i], msg[0]);
+    }
+    for (int i = 0; i < 4; i++) free(msg[i]);
+  }
+  rm_dir(tmp);
   free(tmp);
 }
