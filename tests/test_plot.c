@@ -240,16 +240,18 @@ Test(plot, exponent_column_is_used_when_present, .timeout = 60)
   remove_tree(d);
 }
 
-/* The step position: [initial] x_step of deck.ini when summary.json has no
- * parameters.x_step_m (the close-ups are drawn around it); a malformed one
- * is ignored (the step at 0, the picture unchanged). */
+/* The step position: [initial] x_step of deck.ini (read by the deck module)
+ * when summary.json has no parameters.x_step_m (the close-ups are drawn
+ * around it); a deck.ini the deck module refuses is ignored (the step at 0,
+ * the picture unchanged). */
 Test(plot, step_position_from_the_deck, .timeout = 60)
 {
   char *d = make_runs();
   cr_assert_eq(sh(d, "cp -r %s/res %s/moved && cp -r %s/res %s/bad && "
-                  "printf '[initial]\\nx_step = 2.385e-06 m\\n' >> %s/moved/deck.ini && "
-                  "printf '[initial]\\nx_step = 2.385e-06 furlong\\n' >> %s/bad/deck.ini && true",
-                  d, d, d, d, d, d),
+                  "sed -i 's/^x_step *= .*/x_step = 2.385e-06 m/' %s/moved/deck.ini && "
+                  "sed -i 's/^x_step *= .*/x_step = 2.385e-06 furlong/' %s/bad/deck.ini && "
+                  "grep -q '^x_step = 2.385e-06 m' %s/moved/deck.ini",
+                  d, d, d, d, d, d, d),
                0, "%s", out_text(d));
   cr_assert_eq(sh(d, "%s plot %s/res && %s plot %s/moved && %s plot %s/bad", bin(), d, bin(), d,
                   bin(), d),

@@ -22,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sl_deck.h"
 #include "sl_error.h"
 #include "sl_gnuplot.h"
 #include "sl_result.h"
@@ -62,31 +63,16 @@ static int join(char *out, size_t cap, const char *dir, const char *name)
   return SL_OK;
 }
 
-/* [initial] x_step = NUMBER m in deck.ini, or NAN when there is none. */
+/* [initial] x_step of dir's deck.ini, read by the deck module (for a result
+ * whose summary.json predates parameters.x_step_m), or NAN when it has none
+ * that the deck module reads. */
 static double deck_x_step(const char *dir)
 {
   char path[PATH_CAP];
   if (join(path, sizeof path, dir, "deck.ini") < 0) return NAN;
-  FILE *f = fopen(path, "r");
-  if (!f) return NAN;
-  char line[512];
-  int in_initial = 0;
-  double x = NAN;
-  while (fgets(line, sizeof line, f)) {
-    char *s = line + strspn(line, " \t");
-    if (*s == '[') {
-      in_initial = !strncmp(s, "[initial]", 9);
-      continue;
-    }
-    if (!in_initial || strncmp(s, "x_step", 6)) continue;
-    s += 6 + strspn(s + 6, " \t");
-    if (*s != '=') continue;
-    char *end;
-    double v = strtod(s + 1, &end);
-    end += strspn(end, " \t");
-    if (end != s + 1 && *end == 'm' && isfinite(v)) x = v;
-  }
-  fclose(f);
+  sl_params *q = malloc(sizeof *q);
+  double x = q && sl_deck_load(path, q) == SL_OK ? q->x_step : NAN;
+  free(q);
   return x;
 }
 
