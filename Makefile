@@ -146,8 +146,9 @@ paper: $(BIN)/softlevel
 BENCH_REPS  ?=
 BENCH_QUICK ?= 0
 .PHONY: bench
-$(BUILD)/sl_err: bench/sl_err.c | $(BUILD)/.deps
-	$(CC) -std=c11 $(OPT) -Wall -Wextra -Wpedantic $< -o $@ -lm
+# sl_err links the library: its error is compare's (sl_compare_finer)
+$(BUILD)/sl_err: bench/sl_err.c $(LIBOBJ) | $(BUILD)/.deps
+	$(CC) $(CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
 
 bench: $(BIN)/softlevel $(BUILD)/sl_err
 	BIN='$(CURDIR)/$(BIN)/softlevel' ERR='$(CURDIR)/$(BUILD)/sl_err' BENCH_REPS='$(BENCH_REPS)' \

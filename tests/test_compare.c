@@ -60,11 +60,19 @@ typedef struct {
   int written; /* output times on disk (t = 0 included), <= 1 + nout */
   double bump; /* m, added to h on the thick side at the last written time */
   double scale; /* m, summary.json's scale_m; 0: h2 (a step-like start) */
+  int averages; /* 1: h is each cell's exact average of the tanh, not its centre value */
 } fixture;
+
+/* log cosh y without overflow. */
+static double log_cosh(double y)
+{
+  double a = fabs(y);
+  return a + log1p(exp(-2.0 * a)) - log(2.0);
+}
 
 static fixture std_fixture(void)
 {
-  fixture x = {1.2e-7, 16, 2e-5, 2, {0.5, 2.385}, "ok", 3, 0.0, 0.0};
+  fixture x = {1.2e-7, 16, 2e-5, 2, {0.5, 2.385}, "ok", 3, 0.0, 0.0, 0};
   return x;
 }
 
@@ -98,7 +106,12 @@ static void write_profiles(const tmpdir *d, const fixture *x)
     for (long i = 0; i < x->cells; i++) {
       if (k > 0 && i == 0) fputs("\n\n", f); /* the block separator */
       double xc = -x->L + (i + 0.5) * 2.0 * x->L / x->cells;
-      double h = 1.2e-7 + 0.5 * x->h2 * (1.0 + tanh(xc / (1e-7 * (k + 1))));
+      double w = 1e-7 * (k + 1), dx = 2.0 * x->L / x->cells;
+      double h = 1.2e-7 + 0.5 * x->h2 * (1.0 + tanh(xc / w));
+      if (x->averages) /* the mean of tanh over the cell: w (log cosh) / dx */
+        h = 1.2e-7 + 0.5 * x->h2 *
+                         (1.0 + w * (log_cosh((xc + 0.5 * dx) / w) - log_cosh((xc - 0.5 * dx) / w)) /
+                                    dx);
       if (k == x->written - 1 && xc > 0.0) h += x->bump;
       fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.6e,%.6e\n", fx_time(x, k), xc, h,
               -1e-9 * xc / x->L, 0.0, 10.0 * xc / x->L);
@@ -754,33 +767,44 @@ Test(compare, block_separator_is_exact)
 }
 
 /* A finer B on the same domain (cells a multiple of A's) is brought to A's
- * centres: the tanh profiles of the fixture (widths 100-300 nm) at 1024
- * cells against 4096 and 3072 (even and odd ratios) differ by the
- * interpolation error only (the same function sampled: the 4-point rule's
- * O(dx^4), measured 2.7e-7 h2, and round-off (3.5e-15) for the odd ratio,
- * where the centres coincide); a different domain
- * or a count that is not a multiple is refused. */
-Test(compare, finer_reference_is_interpolated)
+ * cells by the one rule for the error against a finer run (sl_compare_finer,
+ * bench's sl_err): the mean of the r fine cell averages is the coarse cell's
+ * average.  The tanh profiles of the fixture (widths 100-300 nm) written as
+ * exact cell averages at 1024 cells against 4096 and 3072 (even and odd
+ * ratios) then agree to round-off (measured 1e-13 h2); the same profiles
+ * written as centre values differ by dx^2 h''/24 (5.7e-4 h2 at t = 0.5 s):
+ * the restriction does not pretend a point value is an average.  A
+ * different domain or a count that is not a multiple is refused. */
+Test(compare, finer_reference_is_restricted_by_cell_averages)
 {
   tmpdir a, b;
   make_dir(&a);
   make_dir(&b);
   fixture x = std_fixture(), y = std_fixture();
   x.cells = 1024;
+  x.averages = y.averages = 1;
   write_result(&a, &x);
   const long fine[] = {4096, 3072};
   for (int c = 0; c < 2; c++) {
     y.cells = fine[c];
     write_result(&b, &y);
     result r = compare(&a, &b, &strict);
-    cr_assert(strstr(r.text, "cells brought to A's 1024 centres"), "%s", r.text);
-    double big = c == 0 ? 1e-6 : 1e-12;
-    sl_compare_opts o = {big, SL_COMPARE_TABLE, 0, 0.0};
+    cr_assert(strstr(r.text, "cells brought to A's 1024 cells (cell averages"), "%s", r.text);
+    sl_compare_opts o = {1e-12, SL_COMPARE_TABLE, 0, 0.0};
     r = compare(&a, &b, &o);
     const char *l = strstr(r.text, "largest difference");
     cr_log_info("ratio %ld: %.40s", fine[c] / 1024, l ? l : "?");
     cr_expect_eq(r.rc, 0, "ratio %ld: %s", fine[c] / 1024, r.text);
   }
+  /* centre values taken for averages: their dx^2 h''/24 shows */
+  x.averages = y.averages = 0;
+  y.cells = 4096;
+  write_result(&a, &x);
+  write_result(&b, &y);
+  sl_compare_opts o = {1e-4, SL_COMPARE_TABLE, 0, 0.0};
+  result rc = compare(&a, &b, &o);
+  cr_expect_eq(rc.rc, 1, "centre values within 1e-4 h2 of their averages: %s", rc.text);
+  write_result(&a, &x);
   y.cells = 1536; /* not a multiple of 1024 */
   write_result(&b, &y);
   result r = compare(&a, &b, &strict);

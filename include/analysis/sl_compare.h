@@ -51,6 +51,27 @@ typedef struct {
 int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
                     FILE *out);
 
+/* The error of a run against a finer run of itself, by compare's one rule
+ * (compare.c, restrict_finer): both results' h as cell averages (an order-4
+ * result's point values turned back, by its summary.json grid.order), the
+ * reference's r fine cells averaged on each of A's cells (r >= 1 whole, the
+ * same domain, the grids nested).  Over every output time of A (t > 0, and
+ * t = 0 too with with_t0), each of which the reference must hold: the max
+ * and rms of |hA - href| in units of scale_m, where and when the max is. */
+typedef struct {
+  double max, rms;   /* in units of scale_m */
+  double t_at_max_s, x_at_max_m;
+  long ntimes;       /* output times compared */
+  long ratio;        /* r: the reference's cells per cell of A */
+} sl_compare_error;
+
+/* SL_OK and *e; the errors of sl_compare_dirs (SL_ERR_USAGE: not a whole
+ * result, sl_result's message), SL_ERR_INVALID (grids that do not nest, an
+ * output time missing from the reference, a NaN, no output time), or
+ * SL_ERR_NOMEM. */
+int sl_compare_finer(const char *dir_a, const char *dir_ref, double scale_m, int with_t0,
+                     sl_compare_error *e);
+
 /* A length for --scale, read as a deck length is (sl_deck_parse_quantity: a
  * number and any UDUNITS-2 length unit that is a pure multiple of m, e.g.
  * "120nm", "0.12 micrometer", "1200 angstrom"), and > 0.  SL_OK and *m in

@@ -35,6 +35,7 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_result.h"
+#include "sl_stencil.h"
 #include "sl_text.h"
 
 typedef sl_result profiles;
@@ -52,61 +53,80 @@ static void domain(const profiles *p, double *lo, double *hi)
   *hi = p->x[n - 1] + 0.5 * dx;
 }
 
-/* B on a grid r >= 2 times finer than A's on the same domain (B's cells a
- * multiple of A's, the same ends to 1e-9 of A's spacing): B's values are
- * replaced by their values at A's centres.  A centre is a fine face when r
- * is even, interpolated from the four fine centres around it by
- * (-f[-2] + 9 f[-1] + 9 f[1] - f[2])/16 (fourth order for point values,
- * mirror ends), and a fine centre when r is odd.  So a run compares with
- * a finer run of itself: the difference is the coarse run's error, up to
- * the fine one's and O(dx^4) of the fine grid. */
-static int restrict_finer(const profiles *a, profiles *b)
+/* [grid] order of a result (summary.json grid.order; 2 when absent, as
+ * results before the fourth-order scheme). */
+static int grid_order(const profiles *p)
+{
+  const cJSON *o = cJSON_GetObjectItemCaseSensitive(
+      cJSON_GetObjectItemCaseSensitive(p->summary, "grid"), "order");
+  return cJSON_IsNumber(o) && o->valuedouble == 4.0 ? 4 : 2;
+}
+
+/* h and delta of every block of p as cell averages: an order-4 result wrote
+ * point values at the centres (sl_film_fields), turned back by the exact
+ * inverse (sl_stencil_to_averages); order 2 wrote its averages. */
+static int to_averages(profiles *p)
+{
+  int order = grid_order(p);
+  if (order != 4) return SL_OK;
+  long n = p->ncells;
+  for (long k = 0; k < p->ntimes; k++)
+    if (sl_stencil_to_averages(order, p->h + k * n, p->h + k * n, n) < 0 ||
+        sl_stencil_to_averages(order, p->d + k * n, p->d + k * n, n) < 0)
+      SL_ERROR(SL_ERR_NOMEM, "out of memory for the %ld-cell averages", n);
+  return SL_OK;
+}
+
+/* The one rule for "the error of a run against a finer run of itself"
+ * (compare, and bench's sl_err through sl_compare_finer): B, on a grid r >= 1
+ * times finer than A's on the same domain (B's cells a multiple of A's, the
+ * same ends to 1e-9 of A's spacing), is restricted to A's grid by averaging
+ * the r fine cells of each coarse cell, both taken as cell averages first
+ * (to_averages).  The state is the cell average of the thickness (finite
+ * volumes, for both orders), so the mean of the r fine averages is the
+ * average over the coarse cell itself: the restriction adds no error of its
+ * own, at any order.  Interpolating point values to the coarse centres
+ * instead (compare's rule before issue 17) compares a coarse order-2 run's
+ * averages with point values: a difference dx^2 h''/24, of the order of the
+ * error measured.  With r = 1 (and !force) nothing is done: two runs on one
+ * grid are compared as written. */
+static int restrict_finer(profiles *a, profiles *b, int force)
 {
   double alo, ahi, blo, bhi;
   domain(a, &alo, &ahi);
   domain(b, &blo, &bhi);
   long n = a->ncells, nf = b->ncells;
-  if (nf <= n || nf % n) return SL_OK; /* not finer: same_grid says why */
+  if (nf < n || nf % n || (nf == n && !force)) return SL_OK; /* same_grid says why */
   double dx = (ahi - alo) / (double)n;
   if (!(fabs(alo - blo) <= 1e-9 * dx && fabs(ahi - bhi) <= 1e-9 * dx))
     SL_ERROR(SL_ERR_INVALID,
              "the grids differ: A has %ld cells on [%g, %g] m, B has %ld cells on [%g, %g] m "
              "(a finer B must span the same domain)", n, alo, ahi, nf, blo, bhi);
+  SL_TRY(to_averages(a));
+  SL_TRY(to_averages(b));
   long r = nf / n, nt = b->ntimes;
-  double *t = malloc((size_t)(n * nt) * sizeof *t), *x = malloc((size_t)(n * nt) * sizeof *x),
-         *h = malloc((size_t)(n * nt) * sizeof *h), *d = malloc((size_t)(n * nt) * sizeof *d);
-  if (!t || !x || !h || !d) {
-    free(t);
-    free(x);
-    free(h);
-    free(d);
-    SL_ERROR(SL_ERR_NOMEM, "out of memory for the %ld-cell restriction", n);
-  }
   for (long k = 0; k < nt; k++) {
-    const double *fh = b->h + k * nf, *fd = b->d + k * nf;
+    const double *fh = b->h + k * nf, *fd = b->d + k * nf, *fx = b->x + k * nf;
     for (long i = 0; i < n; i++) {
-      long row = k * n + i;
-      t[row] = b->t[k * nf];
-      x[row] = a->x[i];
-      if (r % 2) {
-        h[row] = fh[i * r + r / 2];
-        d[row] = fd[i * r + r / 2];
-        continue;
+      double hs = 0.0, ds = 0.0, xs = 0.0;
+      for (long j = 0; j < r; j++) {
+        hs += fh[i * r + j];
+        ds += fd[i * r + j];
+        xs += fx[i * r + j];
       }
-      long j = i * r + r / 2; /* fine cells j-1, j meet at the coarse centre */
-      long m2 = j - 2 < 0 ? -1 - (j - 2) : j - 2, p1 = j + 1 >= nf ? 2 * nf - 1 - (j + 1) : j + 1;
-      h[row] = (-fh[m2] + 9.0 * (fh[j - 1] + fh[j]) - fh[p1]) / 16.0;
-      d[row] = (-fd[m2] + 9.0 * (fd[j - 1] + fd[j]) - fd[p1]) / 16.0;
+      xs /= (double)r;
+      if (fabs(xs - a->x[i]) > 1e-6 * dx)
+        SL_ERROR(SL_ERR_INVALID,
+                 "the grids do not nest: the mean of B's cells %ld..%ld is at %g m, A's cell "
+                 "%ld at %g m", i * r, i * r + r - 1, xs, i, a->x[i]);
+      /* in place: row k * n + i is never read again (k * n + i <= k * nf + i * r) */
+      long row = k * n + i;
+      b->t[row] = b->t[k * nf];
+      b->x[row] = a->x[i];
+      b->h[row] = hs / (double)r;
+      b->d[row] = ds / (double)r;
     }
   }
-  free(b->t);
-  free(b->x);
-  free(b->h);
-  free(b->d);
-  b->t = t;
-  b->x = x;
-  b->h = h;
-  b->d = d;
   b->ncells = n;
   b->nrows = n * nt;
   return SL_OK;
@@ -180,7 +200,7 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
     return rc;
   }
   long fine_cells = rb->ncells;
-  if ((rc = restrict_finer(ra, rb)) < 0 || (rc = same_grid(ra, rb)) < 0) goto done;
+  if ((rc = restrict_finer(ra, rb, 0)) < 0 || (rc = same_grid(ra, rb)) < 0) goto done;
   /* read-only views from here on (the summaries' fields and the profiles) */
   const sl_result a = *ra, b = *rb, sa = *ra, sb = *rb;
   /* the unit of the differences: the runs' scale only when it is one number
@@ -258,8 +278,9 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
       fprintf(out, "# A = %s, B = %s, %s = %g m (scale_m), %ld cells, tolerance %g %s\n", ea, eb,
               lab, L, n, tol, lab);
     if (fine_cells != n)
-      fprintf(out, "# B's %ld cells brought to A's %ld centres (4-point interpolation)\n",
-              fine_cells, n);
+      fprintf(out, "# B's %ld cells brought to A's %ld cells (cell averages, each the mean of "
+                   "%ld fine ones)\n",
+              fine_cells, n, fine_cells / n);
     free(ea);
     free(eb);
     char c[4][24];
@@ -314,6 +335,61 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
   }
   rc = over ? 1 : 0;
 done:
+  sl_result_close(&ra);
+  sl_result_close(&rb);
+  return rc;
+}
+
+int sl_compare_finer(const char *dir_a, const char *dir_ref, double scale_m, int with_t0,
+                     sl_compare_error *e)
+{
+  if (!dir_a || !dir_ref || !e || !(scale_m > 0.0))
+    SL_ERROR(SL_ERR_INVALID, "sl_compare_finer: bad argument");
+  memset(e, 0, sizeof *e);
+  sl_result *ra = NULL, *rb = NULL;
+  SL_TRY(sl_result_open(&ra, dir_a, 0));
+  int rc = sl_result_open(&rb, dir_ref, 0);
+  long n = ra->ncells, nf = rb ? rb->ncells : 0;
+  if (rc == SL_OK && (nf < n || nf % n))
+    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
+                      "the reference's %ld cells are not a multiple of A's %ld", nf, n);
+  if (rc == SL_OK) rc = restrict_finer(ra, rb, 1);
+  double emax = -1.0, ssq = 0.0;
+  long cnt = 0;
+  for (long k = 0; rc == SL_OK && k < ra->ntimes; k++) {
+    double t = ra->block_t[k];
+    if (t == 0.0 && !with_t0) continue;
+    long kb = 0;
+    while (kb < rb->ntimes && !same_time(rb->block_t[kb], t)) kb++;
+    if (kb == rb->ntimes) {
+      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
+                        "%s lacks the output time t = %.17g s of %s", dir_ref, t, dir_a);
+      break;
+    }
+    for (long i = 0; i < n; i++) {
+      double d = fabs(ra->h[k * n + i] - rb->h[kb * n + i]) / scale_m;
+      if (isnan(d)) {
+        rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__, "NaN in the data");
+        break;
+      }
+      if (d > emax) {
+        emax = d;
+        e->t_at_max_s = t;
+        e->x_at_max_m = ra->x[i];
+      }
+      ssq += d * d;
+      cnt++;
+    }
+    e->ntimes++;
+  }
+  if (rc == SL_OK && e->ntimes == 0)
+    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
+                      "no output times to compare");
+  if (rc == SL_OK) {
+    e->max = emax;
+    e->rms = sqrt(ssq / (double)cnt);
+    e->ratio = nf / n;
+  }
   sl_result_close(&ra);
   sl_result_close(&rb);
   return rc;
