@@ -1,8 +1,10 @@
 /*
  * sl_result.h - a result directory read back and checked as a whole: the one
  * reader of what sl_output.h writes (summary.json, profiles.csv and
- * series.csv), used by compare, plot, field and collect, so that one fault
- * gets one message and one status whichever command meets it.
+ * series.csv), used by compare, plot, field, restart and collect, so that
+ * one fault gets one message and one status whichever command meets it.
+ * profiles.csv is read whole, or block by block in constant memory
+ * (SL_RESULT_STREAM, for restart); summary.json's fields by name.
  *
  * A directory is a whole result when (the rules compare has always applied):
  *   - summary.json parses and has status, grid.cells, output_times_s
@@ -105,6 +107,10 @@ double sl_result_parameter(const sl_result *r, const char *key);
  * values, NaN where undefined; borrowed from r), or NULL when series.csv has
  * no such column. */
 const double *sl_result_series(const sl_result *r, const char *column);
+
+/* Top-level KEY of summary.json as a number (e.g. "wall_s", "t_reached_s"),
+ * NaN when absent or not a number. */
+double sl_result_number(const sl_result *r, const char *key);
 
 /* Top-level KEY of summary.json as a string, NULL when absent or not a
  * string (borrowed from r). */

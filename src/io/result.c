@@ -677,6 +677,12 @@ double sl_result_parameter(const sl_result *r, const char *key)
   return cJSON_IsNumber(v) ? v->valuedouble : NAN;
 }
 
+double sl_result_number(const sl_result *r, const char *key)
+{
+  const cJSON *v = cJSON_GetObjectItemCaseSensitive(r->summary, key);
+  return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
 const char *sl_result_string(const sl_result *r, const char *key)
 {
   const cJSON *v = cJSON_GetObjectItemCaseSensitive(r->summary, key);
