@@ -30,6 +30,8 @@
 
 #include <cJSON.h>
 
+#include "sl_fsio.h"
+
 enum {
   SL_RESULT_ALLOW_INCOMPLETE = 1, /* accept "failed" and "interrupted" */
   SL_RESULT_PRESSURE = 2,         /* keep (and check finite) the p_Pa column */
@@ -115,5 +117,16 @@ double sl_result_number(const sl_result *r, const char *key);
 /* Top-level KEY of summary.json as a string, NULL when absent or not a
  * string (borrowed from r). */
 const char *sl_result_string(const sl_result *r, const char *key);
+ 
+/* For run --resume (sl_writer_resume): copy into o, after the header it
+ * holds, the rows of d's file name (profiles.csv or series.csv, opened
+ * relative to d, never through a symbolic link) whose t_s is at most t_keep,
+ * the block separators before a copied block with it, byte for byte; o->good
+ * counts them.  *rows receives their number, *t_first and *t_last the first
+ * and last t_s copied.  SL_ERR_DECK ("--resume: DIR/NAME:LINE: ...") when
+ * the header is not header or a row is incomplete, SL_ERR_IO, SL_ERR_NOMEM. */
+int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
+                        const char *header, double t_keep, long *rows, double *t_first,
+                        double *t_last);
 
 #endif

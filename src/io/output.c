@@ -36,6 +36,7 @@
 #include "sl_deck.h"
 #include "sl_error.h"
 #include "sl_format.h"
+#include "sl_result.h"
 #include "sl_text.h"
 
 #define PATH_CAP 4200
@@ -290,96 +291,6 @@ int sl_writer_open(sl_writer **wp, sl_outdir *d, const sl_params *p, const char 
   return SL_OK;
 }
 
-/* Copy into o (after its header) the rows of DIR/name whose t_s, the first
- * field, is at most t_keep; *rows receives their number, *t_last the last
- * t_s copied.  The file is one softlevel wrote and renamed into place, so
- * every row in it is whole; a row without its '\n' is refused all the
- * same. */
-static int copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name, const char *header,
-                     double t_keep, long *rows, double *t_first, double *t_last)
-{
-  char sp[SL_TEXT_CAP(PATH_CAP)];
-  int fd = openat(sl_outdir_fd(d), name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-  FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
-  if (!f) {
-    int err = errno;
-    if (fd >= 0) close(fd);
-    SL_ERROR(SL_ERR_DECK, "--resume: cannot read %s/%s: %s", shown(sp, sizeof sp, sl_outdir_path(d)), name,
-             strerror(err));
-  }
-  char *line = NULL, *buf = NULL;
-  size_t cap = 0, used = 0;
-  const size_t bufcap = (size_t)1 << 20; /* one write per MiB */
-  int rc = SL_OK;
-  long ln = 1;
-  *rows = 0;
-  *t_first = *t_last = NAN;
-  buf = malloc(bufcap);
-  if (!buf) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-  if (rc == SL_OK && (getline(&line, &cap, f) < 0 || strcmp(line, header)))
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "--resume: %s/%s:1: not the header softlevel writes",
-                      shown(sp, sizeof sp, sl_outdir_path(d)), name);
-  ssize_t len;
-  int blank = 0; /* empty lines (the block separator) not yet copied */
-  while (rc == SL_OK && (len = getline(&line, &cap, f)) >= 0) {
-    ln++;
-    if (!strcmp(line, "\n")) { /* copied only with the block that follows it */
-      blank++;
-      continue;
-    }
-    char *end;
-    double t = strtod(line, &end);
-    if (end == line || *end != ',' || line[len - 1] != '\n') {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "--resume: %s/%s:%ld: not a complete row", shown(sp, sizeof sp, sl_outdir_path(d)),
-                        name, ln);
-      break;
-    }
-    if (t > t_keep) break;
-    if (blank) {
-      if (*rows == 0 || blank != 2) {
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "--resume: %s/%s:%ld: %d empty lines before this row (two separate "
-                          "output times, nothing else does)",
-                          shown(sp, sizeof sp, sl_outdir_path(d)), name, ln, blank);
-        break;
-      }
-      if (used + 2 > bufcap) {
-        rc = sl_fsio_write(o, buf, used);
-        used = 0;
-        if (rc != SL_OK) break;
-      }
-      memcpy(buf + used, "\n\n", 2);
-      used += 2;
-      o->good += 2;
-      blank = 0;
-    }
-    if (used + (size_t)len > bufcap) {
-      rc = sl_fsio_write(o, buf, used);
-      used = 0;
-    }
-    if (rc != SL_OK) break;
-    if ((size_t)len > bufcap) {
-      rc = sl_fsio_write(o, line, (size_t)len);
-    } else {
-      memcpy(buf + used, line, (size_t)len);
-      used += (size_t)len;
-    }
-    o->good += (off_t)len;
-    if (++*rows == 1) *t_first = t;
-    *t_last = t;
-  }
-  if (rc == SL_OK && ferror(f))
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s/%s: %s",
-                      shown(sp, sizeof sp, sl_outdir_path(d)), name, strerror(errno));
-  if (rc == SL_OK && used) rc = sl_fsio_write(o, buf, used);
-  free(buf);
-  free(line);
-  fclose(f);
-  return rc;
-}
-
 int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const char *command,
                      double t_keep_s, int new_deck)
 {
@@ -400,11 +311,11 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
   if (rc == SL_OK) rc = sl_fsio_create(&w->prof, d, "profiles.csv");
   if (rc == SL_OK) rc = sl_fsio_write(&w->prof, PROFILES_HEADER, sizeof PROFILES_HEADER - 1);
   w->prof.good = sizeof PROFILES_HEADER - 1;
-  if (rc == SL_OK) rc = copy_rows(&w->prof, d, "profiles.csv", PROFILES_HEADER, t_keep_s, &prow, &t_first, &pt);
+  if (rc == SL_OK) rc = sl_result_copy_rows(&w->prof, d, "profiles.csv", PROFILES_HEADER, t_keep_s, &prow, &t_first, &pt);
   if (rc == SL_OK) rc = sl_fsio_create(&w->series, d, "series.csv");
   if (rc == SL_OK) rc = sl_fsio_write(&w->series, SERIES_HEADER, sizeof SERIES_HEADER - 1);
   w->series.good = sizeof SERIES_HEADER - 1;
-  if (rc == SL_OK) rc = copy_rows(&w->series, d, "series.csv", SERIES_HEADER, t_keep_s, &srow, &st0, &st);
+  if (rc == SL_OK) rc = sl_result_copy_rows(&w->series, d, "series.csv", SERIES_HEADER, t_keep_s, &srow, &st0, &st);
   /* both files end at t_keep, with one block of cells rows per series row
    * (with a dense series, [time] series_count, at least as many series rows
    * as blocks) */

@@ -34,6 +34,7 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_text.h"
+#include "result_csv.h"
 
 #define SERIES_HEADER_START "t_s,"
 #define NOT_RESULT SL_ERR_USAGE
@@ -132,34 +133,6 @@ static int read_summary(sl_result *s)
   }
   s->n_out = k;
   return SL_OK;
-}
-
-/* strtod with the end pointer; an underflow (a subnormal or zero written as
- * such) is a number, an overflow is not. */
-static int number(const char *s, char **end, double *v)
-{
-  errno = 0;
-  *v = strtod(s, end);
-  if (*end == s) return -1;
-  if (errno == ERANGE && fabs(*v) > DBL_MIN) return -1;
-  return 0;
-}
-
-/* Six comma-separated numbers, nothing else.  Returns 0 or -(field number). */
-static int parse_row(char *s, double *v)
-{
-  for (int k = 0; k < 6; k++) {
-    char *end;
-    if (number(s, &end, &v[k]) < 0) return -1 - k;
-    while (*end == ' ' || *end == '\t') end++;
-    if (k < 5) {
-      if (*end != ',') return -1 - k;
-      s = end + 1;
-    } else if (*end && *end != '\n' && *end != '\r') {
-      return -6;
-    }
-  }
-  return 0;
 }
 
 static const char *const profile_column[] = {"t_s", "x_m", "h_m", "delta_m", "us_m", "p_Pa"};
@@ -316,7 +289,7 @@ int sl_result_next(sl_result *r, sl_result_block *b)
       continue;
     }
     double v[6];
-    int e = parse_row(line, v);
+    int e = result_parse_row(line, v);
     if (e)
       SL_ERROR(NOT_RESULT, "%s:%ld: field %d is not a number followed by %s", s->path, s->ln, -e,
                -e < 6 ? "a comma" : "the end of the line");
@@ -402,30 +375,6 @@ static int read_profiles(sl_result *r)
   return rc;
 }
 
-/* The number of fields of a CSV line (without its end of line). */
-static int count_fields(const char *s)
-{
-  int n = 1;
-  for (; *s && *s != '\n' && *s != '\r'; s++) n += *s == ',';
-  return n;
-}
-
-/* The ncol fields of line into v (an empty field, an undefined observable,
- * is NaN); 0, or the 1-based number of the first that is neither a number
- * nor empty. */
-static int series_fields(char *line, int ncol, double *v)
-{
-  char *s = line;
-  for (int k = 0; k < ncol; k++) {
-    char *end = s;
-    v[k] = NAN;
-    if (*s != ',' && *s != '\n' && *s != '\r' && *s && number(s, &end, &v[k]) < 0) return k + 1;
-    if (k + 1 < ncol ? *end != ',' : (*end && *end != '\n' && *end != '\r')) return k + 1;
-    s = end + 1;
-  }
-  return 0;
-}
-
 /* series.csv into r->series (column by column, r->series_rows rows), every
  * row checked whole. */
 static int read_series(sl_result *r)
@@ -446,7 +395,7 @@ static int read_series(sl_result *r)
                       "%s:1: header does not start with \"%s\"", path, SERIES_HEADER_START);
     goto done;
   }
-  ncol = count_fields(line);
+  ncol = result_count_fields(line);
   r->series_names = calloc((size_t)ncol, sizeof *r->series_names);
   r->series = calloc((size_t)ncol, sizeof *r->series);
   v = malloc((size_t)ncol * sizeof *v);
@@ -466,14 +415,14 @@ static int read_series(sl_result *r)
     ln++;
     char *end;
     double t;
-    if (line[got - 1] != '\n' || number(line, &end, &t) < 0 || *end != ',' || !isfinite(t)) {
+    if (line[got - 1] != '\n' || result_number(line, &end, &t) < 0 || *end != ',' || !isfinite(t)) {
       rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
                         "%s:%ld: %s", path, ln,
                         line[got - 1] != '\n' ? "the last line is cut short (truncated)"
                                               : "t_s is not a finite number followed by a comma");
       goto done;
     }
-    int nf = count_fields(line), bad = nf == ncol ? series_fields(line, ncol, v) : 0;
+    int nf = result_count_fields(line), bad = nf == ncol ? result_series_fields(line, ncol, v) : 0;
     if (nf != ncol) {
       rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
                         "%s:%ld: %d fields, but the header has %d: the row is incomplete "
