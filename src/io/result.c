@@ -1,20 +1,21 @@
 /*
  * result.c - a result directory read back and checked as a whole (the rules
- * are in sl_result.h; the files are those sl_output.h writes).
+ * are in sl_result.h; the files are those sl_output.h writes): summary.json
+ * (the one C file that parses it), series.csv and the check of the whole;
+ * profiles.csv is result_profiles.c's.
  *
  * Moved here from compare.c, which enforced them first, so that compare,
- * plot, field and collect refuse the same faults with the same messages:
+ * plot, field, restart and collect refuse the same faults with the same
+ * messages:
  *   - summary.json: status, scale_m, parameters.h2_m, grid.cells,
  *     output_times_s (those after t_start_s kept), parameters.series_count;
- *   - profiles.csv: read whole (t, x, h, delta and, if asked, p per row), the
- *     block separator counted at every change of t_s, the first block fixing
- *     the grid;
+ *     its other fields by name (sl_result_parameter, _number, _string);
  *   - series.csv: read whole, column by column (sl_result_series), every row
  *     as many fields as the header, each a number or empty (an undefined
  *     observable, NaN), t_s finite;
- *   - check_whole: profiles.csv is what summary.json and series.csv say was
- *     written: a file cut at a block boundary is found by the block times
- *     of summary.json, one cut inside a block by the block structure.
+ *   - result_check_whole: profiles.csv is what summary.json and series.csv
+ *     say was written: a file cut at a block boundary is found by the block
+ *     times of summary.json, one cut inside a block by the block structure.
  * Every refusal is SL_ERR_USAGE (the directory named on the command line is
  * not a whole result): exit 2 for each command.  A file that exists but
  * cannot be read is SL_ERR_IO.
@@ -34,24 +35,23 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_text.h"
-#include "result_csv.h"
+#include "result_internal.h"
 
 #define SERIES_HEADER_START "t_s,"
-#define NOT_RESULT SL_ERR_USAGE
 
 static int same_time(double a, double b)
 {
   return fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b));
 }
 
-static int join(char *buf, size_t n, const char *dir, const char *file)
+int result_join(char *buf, size_t n, const char *dir, const char *file)
 {
   int k = snprintf(buf, n, "%s/%s", dir, file);
   if (k < 0 || (size_t)k >= n) SL_ERROR(NOT_RESULT, "path too long: %s/%s", dir, file);
   return SL_OK;
 }
 
-static char *trim(char *s)
+char *result_trim(char *s)
 {
   while (isspace((unsigned char)*s)) s++;
   char *e = s + strlen(s);
@@ -60,7 +60,7 @@ static char *trim(char *s)
 }
 
 /* "cannot open PATH: why" for a file of dir that is missing. */
-static int cannot_open(const char *dir, const char *path, int err)
+int result_cannot_open(const char *dir, const char *path, int err)
 {
   if (err == ENOMEM) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", path);
   if (err == EIO) SL_ERROR(SL_ERR_IO, "cannot read %s", path);
@@ -73,9 +73,9 @@ static int cannot_open(const char *dir, const char *path, int err)
 static int read_summary(sl_result *s)
 {
   char path[4096];
-  SL_TRY(join(path, sizeof path, s->dir, "summary.json"));
+  SL_TRY(result_join(path, sizeof path, s->dir, "summary.json"));
   char *text = sl_text_read_file(path, SIZE_MAX, NULL);
-  if (!text) return cannot_open(s->dir, path, errno);
+  if (!text) return result_cannot_open(s->dir, path, errno);
   cJSON *root = cJSON_Parse(text);
   free(text);
   if (!root)
@@ -135,244 +135,39 @@ static int read_summary(sl_result *s)
   return SL_OK;
 }
 
-static const char *const profile_column[] = {"t_s", "x_m", "h_m", "delta_m", "us_m", "p_Pa"};
-
-/* profiles.csv read as a stream, one block (output time) at a time. */
-struct sl_result_stream {
-  FILE *f;
-  char path[4096];
-  char *line;
-  size_t cap;
-  long ln;        /* lines read */
-  long rows;      /* data rows read */
-  long blank;     /* empty lines just read */
-  double pend[6]; /* the first row of the next block, read already */
-  long pend_ln;
-  int has_pend, eof, done;
-  long n;                  /* cells per block: 0 until the first block is whole */
-  long bcap;               /* capacity of the block arrays */
-  double *t, *x, *h, *d, *p; /* the block being read, and x of the first block */
-  double *x0;
-  long tcap;               /* capacity of r->block_t */
-};
-
-static int grow_block(sl_result_stream *s, int pressure)
+/* strtod with the end pointer; an underflow (a subnormal or zero written as
+ * such) is a number, an overflow is not. */
+int result_number(const char *s, char **end, double *v)
 {
-  long c2 = s->bcap ? 2 * s->bcap : 1024;
-  double **arr[5] = {&s->t, &s->x, &s->h, &s->d, &s->p};
-  for (int i = 0; i < 5; i++) {
-    if (i == 4 && !pressure) break;
-    double *q = realloc(*arr[i], (size_t)c2 * sizeof *q);
-    if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s (%ld rows)", s->path, c2);
-    *arr[i] = q;
-  }
-  s->bcap = c2;
-  return SL_OK;
-}
-
-static void stream_free(sl_result_stream **sp)
-{
-  sl_result_stream *s = *sp;
-  if (!s) return;
-  if (s->f) fclose(s->f);
-  free(s->line);
-  free(s->t);
-  free(s->x);
-  free(s->h);
-  free(s->d);
-  free(s->p);
-  free(s->x0);
-  free(s);
-  *sp = NULL;
-}
-
-static int stream_open(sl_result *r)
-{
-  sl_result_stream *s = calloc(1, sizeof *s);
-  if (!s) SL_ERROR(SL_ERR_NOMEM, "out of memory");
-  r->stream = s;
-  SL_TRY(join(s->path, sizeof s->path, r->dir, "profiles.csv"));
-  if (!(s->f = fopen(s->path, "r"))) return cannot_open(r->dir, s->path, errno);
-  r->sep = -1;
-  if (getline(&s->line, &s->cap, s->f) == -1 ||
-      (s->ln = 1, strcmp(trim(s->line), SL_PROFILES_HEADER) != 0))
-    SL_ERROR(NOT_RESULT, "%s:1: header is not \"%s\"", s->path, SL_PROFILES_HEADER);
-  return SL_OK;
-}
-
-/* Row v (read at line ln) into the block as its row k. */
-static int put_block_row(sl_result *r, long k, const double *v, long ln)
-{
-  sl_result_stream *s = r->stream;
-  int pressure = (r->flags & SL_RESULT_PRESSURE) != 0;
-  if (k == s->bcap) SL_TRY(grow_block(s, pressure));
-  if (s->n == 0) {
-    if (k > 0 && !(v[1] > s->x[k - 1]))
-      SL_ERROR(NOT_RESULT, "%s:%ld: x_m is not increasing within a profile", s->path, ln);
-  } else {
-    double dx = s->n > 1 ? (s->x0[s->n - 1] - s->x0[0]) / (double)(s->n - 1) : 0.0;
-    if (k >= s->n || fabs(v[1] - s->x0[k]) > 1e-9 * fabs(dx))
-      SL_ERROR(NOT_RESULT, "%s:%ld: row %ld breaks the %ld-cell profile of t = %g s", s->path,
-               ln, s->rows, s->n, v[0]);
-  }
-  s->t[k] = v[0];
-  s->x[k] = v[1];
-  s->h[k] = v[2];
-  s->d[k] = v[3];
-  if (pressure) s->p[k] = v[5];
-  return SL_OK;
-}
-
-/* The block just read (k rows, first row at line ln0) is whole: its time
- * recorded, the first one fixes the grid; into b. */
-static int end_block(sl_result *r, long k, long ln0, sl_result_block *b)
-{
-  sl_result_stream *s = r->stream;
-  if (s->n == 0) {
-    s->n = k;
-    if (!(s->x0 = malloc((size_t)k * sizeof *s->x0)))
-      SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", s->path);
-    memcpy(s->x0, s->x, (size_t)k * sizeof *s->x0);
-    r->ncells = k;
-  } else if (k != s->n) {
-    SL_ERROR(NOT_RESULT, "%s: %ld rows are not a whole number of %ld-cell profiles (truncated?)",
-             s->path, s->rows, s->n);
-  }
-  if (r->ntimes > 0 && !(s->t[0] > r->block_t[r->ntimes - 1]))
-    SL_ERROR(NOT_RESULT, "%s:%ld: output times are not increasing (%g s after %g s)", s->path,
-             ln0, s->t[0], r->block_t[r->ntimes - 1]);
-  if (r->ntimes == s->tcap) {
-    long c2 = s->tcap ? 2 * s->tcap : 64;
-    double *q = realloc(r->block_t, (size_t)c2 * sizeof *q);
-    if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", s->path);
-    r->block_t = q;
-    s->tcap = c2;
-  }
-  r->block_t[r->ntimes++] = s->t[0];
-  b->t = s->t[0];
-  b->n = k;
-  b->x = s->x;
-  b->h = s->h;
-  b->d = s->d;
-  b->p = s->p;
-  b->line = ln0;
-  return 1;
-}
-
-static int check_whole(sl_result *r);
-
-int sl_result_next(sl_result *r, sl_result_block *b)
-{
-  if (!r || !b || !r->stream) SL_ERROR(SL_ERR_INVALID, "sl_result_next: no stream open");
-  sl_result_stream *s = r->stream;
-  if (s->done) return 0;
-  const long want_sep = (long)strlen(SL_PROFILES_BLOCK_SEP);
-  const int nfinite = r->flags & SL_RESULT_PRESSURE ? 6 : 4;
-  long k = 0, ln0 = 0;
-  if (s->has_pend) {
-    SL_TRY(put_block_row(r, 0, s->pend, s->pend_ln));
-    ln0 = s->pend_ln;
-    k = 1;
-    s->has_pend = 0;
-  }
-  ssize_t got;
-  while (!s->eof && (got = getline(&s->line, &s->cap, s->f)) != -1) {
-    s->ln++;
-    char *line = s->line;
-    /* a last line without its newline is a file cut short, maybe inside a number */
-    if (line[got - 1] != '\n')
-      SL_ERROR(NOT_RESULT,
-               "%s:%ld: the last line is cut short (no end of line): the file is truncated",
-               s->path, s->ln);
-    if (*trim(line) == '\0') {
-      s->blank++;
-      continue;
-    }
-    double v[6];
-    int e = result_parse_row(line, v);
-    if (e)
-      SL_ERROR(NOT_RESULT, "%s:%ld: field %d is not a number followed by %s", s->path, s->ln, -e,
-               -e < 6 ? "a comma" : "the end of the line");
-    for (int c = 0; c < nfinite; c++)
-      if (!isfinite(v[c]) && (c < 4 || c == 5))
-        SL_ERROR(NOT_RESULT,
-                 "%s:%ld: %s is %g, not a finite number: nothing can be compared with it",
-                 s->path, s->ln, profile_column[c], v[c]);
-    /* The block separator (SL_PROFILES_BLOCK_SEP): the first change of t_s
-     * fixes r->sep (2, or 0 for a file of 0.1.0), and every later one must
-     * have the same, so the block count stays exact. */
-    int new_block = k > 0 && v[0] != s->t[0];
-    if (s->blank && (k == 0 || !new_block || s->blank != want_sep))
-      SL_ERROR(NOT_RESULT,
-               "%s:%ld: %ld empty line%s before this row; the file has exactly %ld between two "
-               "output times and nowhere else",
-               s->path, s->ln, s->blank, s->blank == 1 ? "" : "s", want_sep);
-    if (new_block) {
-      if (r->sep < 0) r->sep = s->blank;
-      if (s->blank != r->sep)
-        SL_ERROR(NOT_RESULT,
-                 "%s:%ld: %ld empty lines before this output time but %ld before the first "
-                 "one: the file has %ld at every change of time (or none, as softlevel 0.1.0 "
-                 "wrote it)",
-                 s->path, s->ln, s->blank, r->sep, want_sep);
-      s->blank = 0;
-      memcpy(s->pend, v, sizeof v);
-      s->pend_ln = s->ln;
-      s->has_pend = 1;
-      s->rows++;
-      return end_block(r, k, ln0, b);
-    }
-    s->blank = 0;
-    s->rows++;
-    if (k == 0) ln0 = s->ln;
-    SL_TRY(put_block_row(r, k++, v, s->ln));
-  }
-  s->eof = 1;
-  if (ferror(s->f)) SL_ERROR(SL_ERR_IO, "cannot read %s", s->path);
-  if (s->blank && s->rows > 0)
-    SL_ERROR(NOT_RESULT,
-             "%s:%ld: the file ends with an empty line: it was cut after a block separator "
-             "(truncated)",
-             s->path, s->ln);
-  if (s->rows == 0) SL_ERROR(NOT_RESULT, "%s: no data rows", s->path);
-  if (k > 0) return end_block(r, k, ln0, b);
-  /* the end: the file is what summary.json and series.csv say was written */
-  if (r->sep < 0) r->sep = want_sep; /* one block: no separator to see */
-  r->nrows = s->rows;
-  SL_TRY(check_whole(r));
-  s->done = 1;
+  errno = 0;
+  *v = strtod(s, end);
+  if (*end == s) return -1;
+  if (errno == ERANGE && fabs(*v) > DBL_MIN) return -1;
   return 0;
 }
 
-/* profiles.csv whole into r's arrays, through the stream. */
-static int read_profiles(sl_result *r)
+/* The number of fields of a CSV line (without its end of line). */
+static int result_count_fields(const char *s)
 {
-  SL_TRY(stream_open(r));
-  long cap = 0, at = 0;
-  int pressure = (r->flags & SL_RESULT_PRESSURE) != 0;
-  sl_result_block b;
-  int rc;
-  while ((rc = sl_result_next(r, &b)) == 1) {
-    if (at + b.n > cap) {
-      long c2 = cap ? 2 * cap : 4096;
-      while (c2 < at + b.n) c2 *= 2;
-      double **arr[5] = {&r->t, &r->x, &r->h, &r->d, &r->p};
-      for (int i = 0; i < 5; i++) {
-        if (i == 4 && !pressure) break;
-        double *q = realloc(*arr[i], (size_t)c2 * sizeof *q);
-        if (!q) SL_ERROR(SL_ERR_NOMEM, "out of memory reading profiles (%ld rows)", c2);
-        *arr[i] = q;
-      }
-      cap = c2;
-    }
-    for (long i = 0; i < b.n; i++) r->t[at + i] = b.t;
-    memcpy(r->x + at, b.x, (size_t)b.n * sizeof *b.x);
-    memcpy(r->h + at, b.h, (size_t)b.n * sizeof *b.h);
-    memcpy(r->d + at, b.d, (size_t)b.n * sizeof *b.d);
-    if (pressure) memcpy(r->p + at, b.p, (size_t)b.n * sizeof *b.p);
-    at += b.n;
+  int n = 1;
+  for (; *s && *s != '\n' && *s != '\r'; s++) n += *s == ',';
+  return n;
+}
+
+/* The ncol fields of line into v (an empty field, an undefined observable,
+ * is NaN); 0, or the 1-based number of the first that is neither a number
+ * nor empty. */
+static int result_series_fields(char *line, int ncol, double *v)
+{
+  char *s = line;
+  for (int k = 0; k < ncol; k++) {
+    char *end = s;
+    v[k] = NAN;
+    if (*s != ',' && *s != '\n' && *s != '\r' && *s && result_number(s, &end, &v[k]) < 0) return k + 1;
+    if (k + 1 < ncol ? *end != ',' : (*end && *end != '\n' && *end != '\r')) return k + 1;
+    s = end + 1;
   }
-  return rc;
+  return 0;
 }
 
 /* series.csv into r->series (column by column, r->series_rows rows), every
@@ -380,9 +175,9 @@ static int read_profiles(sl_result *r)
 static int read_series(sl_result *r)
 {
   char path[4096];
-  SL_TRY(join(path, sizeof path, r->dir, "series.csv"));
+  SL_TRY(result_join(path, sizeof path, r->dir, "series.csv"));
   FILE *f = fopen(path, "r");
-  if (!f) return cannot_open(r->dir, path, errno);
+  if (!f) return result_cannot_open(r->dir, path, errno);
   char *line = NULL;
   size_t cap = 0;
   long ln = 0, rcap = 0;
@@ -463,7 +258,7 @@ done:
  * written: t_start then output_times_s in order (all of them when the status
  * is ok), each of those times in series.csv (which may hold more: a dense
  * series), and grid.cells cells per time. */
-static int check_whole(sl_result *r)
+int result_check_whole(sl_result *r)
 {
   const sl_result *s = r, *p = r;
   const char *dir = r->dir;
@@ -556,7 +351,7 @@ void sl_result_close(sl_result **r)
 {
   if (!r || !*r) return;
   sl_result *q = *r;
-  stream_free(&q->stream);
+  result_stream_free(&q->stream);
   free(q->block_t);
   free(q->dir);
   cJSON_Delete(q->summary);
@@ -601,8 +396,8 @@ int sl_result_open(sl_result **out, const char *dir, int flags)
                         "(--allow-incomplete compares the output times it completed)",
                         dir, r->status);
   }
-  if (rc == SL_OK && (flags & SL_RESULT_STREAM)) rc = stream_open(r);
-  else if (rc == SL_OK && !(flags & SL_RESULT_SUMMARY)) rc = read_profiles(r);
+  if (rc == SL_OK && (flags & SL_RESULT_STREAM)) rc = result_stream_open(r);
+  else if (rc == SL_OK && !(flags & SL_RESULT_SUMMARY)) rc = result_read_profiles(r);
   if (rc < 0) {
     sl_result_close(&r);
     return rc;
