@@ -38,6 +38,7 @@
 #include "sl_observables.h"
 #include "sl_output.h"
 #include "sl_restart.h"
+#include "sl_result.h"
 
 static char *make_tmpdir(void)
 {
@@ -657,5 +658,54 @@ Test(restart, every_command_gives_one_message_per_fault, .timeout = 120)
     for (int i = 0; i < 4; i++) free(msg[i]);
   }
   rm_dir(tmp);
+  free(tmp);
+}
+
+/* sl_result's stream (SL_RESULT_STREAM, what restart reads through): the
+ * same blocks as the whole read, one at a time, nothing accumulated but the
+ * blocks' times, and the end only once the whole result has passed. */
+Test(restart, result_stream_gives_the_blocks_of_the_whole_read)
+{
+  char *tmp = make_tmpdir();
+  static sl_params p;
+  char *a = result_dir(tmp, &p);
+  sl_result *w = NULL, *s = NULL;
+  cr_assert_eq(sl_result_open(&w, a, 0), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_result_open(&s, a, SL_RESULT_STREAM), SL_OK, "%s", sl_error_message());
+  long n = w->ncells, k = 0;
+  sl_result_block b;
+  int rc;
+  while ((rc = sl_result_next(s, &b)) == 1) {
+    cr_assert_lt(k, w->ntimes);
+    cr_expect_eq(b.n, n);
+    cr_expect_eq(b.t, w->t[k * n], "block %ld", k);
+    cr_expect_eq(b.line, 2 + k * (n + 2), "block %ld starts at line %ld", k, b.line);
+    int same = 1;
+    for (long i = 0; i < n; i++)
+      same &= b.x[i] == w->x[k * n + i] && b.h[i] == w->h[k * n + i] && b.d[i] == w->d[k * n + i];
+    cr_expect(same, "block %ld differs from the whole read", k);
+    cr_expect(s->t == NULL && s->h == NULL, "the stream keeps the rows");
+    k++;
+  }
+  cr_expect_eq(rc, 0, "%s", sl_error_message());
+  cr_expect_eq(k, w->ntimes);
+  cr_expect_eq(s->ntimes, w->ntimes);
+  cr_expect_eq(sl_result_next(s, &b), 0, "the end is the end");
+  sl_result_close(&w);
+  sl_result_close(&s);
+  /* a series.csv that disagrees is found at the end of the stream */
+  char *sc = join(a, "series.csv");
+  char cmd[4096];
+  snprintf(cmd, sizeof cmd, "sed -i '$d' '%s'", sc);
+  cr_assert_eq(system(cmd), 0);
+  cr_assert_eq(sl_result_open(&s, a, SL_RESULT_STREAM), SL_OK, "%s", sl_error_message());
+  while ((rc = sl_result_next(s, &b)) == 1) continue;
+  cr_expect_eq(rc, SL_ERR_USAGE, "rc %d", rc);
+  cr_expect(strstr(sl_error_message(), "series.csv"), "%s", sl_error_message());
+  sl_result_close(&s);
+  free(sc);
+  rm_dir(a);
+  rm_dir(tmp);
+  free(a);
   free(tmp);
 }
