@@ -25,6 +25,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "sl_compare.h"
@@ -37,6 +38,7 @@
 #include "sl_observables.h"
 #include "sl_output.h"
 #include "sl_restart.h"
+#include "sl_result.h"
 #include "support.h"
 
 static void rm_dir(const char *dir) { rm_tree(dir); }
@@ -305,18 +307,33 @@ static char *result_dir(char *tmp, sl_params *p)
   return a;
 }
 
-static void expect_refused(const char *dir, double from, const sl_params *p, const char *n1,
-                           const char *n2, const char *n3)
+static void expect_refused_as(int want, const char *dir, double from, const sl_params *p,
+                              const char *n1, const char *n2, const char *n3)
 {
   double *D = malloc((size_t)p->cells * sizeof *D);
   double t0 = -7.0;
   int rc = sl_restart_state(dir, from, p, D, &t0);
   const char *m = sl_error_message();
-  cr_expect_eq(rc, SL_ERR_DECK, "rc %d: %s", rc, m);
+  cr_expect_eq(rc, want, "rc %d: %s", rc, m);
   cr_expect_eq(t0, -7.0, "t0 written on failure");
   cr_expect(strstr(m, n1) && (!n2 || strstr(m, n2)) && (!n3 || strstr(m, n3)),
             "message lacks '%s' '%s' '%s': %s", n1, n2 ? n2 : "", n3 ? n3 : "", m);
   free(D);
+}
+
+/* A deck the result does not fit (SL_ERR_DECK). */
+static void expect_refused(const char *dir, double from, const sl_params *p, const char *n1,
+                           const char *n2, const char *n3)
+{
+  expect_refused_as(SL_ERR_DECK, dir, from, p, n1, n2, n3);
+}
+
+/* Not a whole result: sl_result's refusal, the same as compare's
+ * (SL_ERR_USAGE). */
+static void expect_not_result(const char *dir, double from, const sl_params *p, const char *n1,
+                              const char *n2)
+{
+  expect_refused_as(SL_ERR_USAGE, dir, from, p, n1, n2, NULL);
 }
 
 Test(restart, other_grid_or_physics_is_refused_naming_key_and_values)
@@ -411,8 +428,8 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   sl_params p = {0};
   char *a = result_dir(tmp, &p);
   char *sj = join(a, "summary.json"), *pf = join(a, "profiles.csv");
-  expect_refused("/nonexistent/sl_restart", NAN, &p, "/nonexistent/sl_restart/summary.json",
-                 NULL, NULL);
+  expect_not_result("/nonexistent/sl_restart", NAN, &p, "/nonexistent/sl_restart/summary.json",
+                    "not a result directory");
   /* cut profiles.csv in the middle of the last block: the header, 5 blocks of
    * 512 rows with their separators (2 empty lines before every block but the
    * first), then 100 rows */
@@ -420,20 +437,28 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   snprintf(cmd, sizeof cmd, "head -n %d '%s' > '%s.cut' && mv '%s.cut' '%s'",
            1 + 5 * 512 + 2 * 5 + 100, pf, pf, pf, pf);
   cr_assert_eq(system(cmd), 0);
-  expect_refused(a, NAN, &p, "profiles.csv:2671", "ends inside the output time 10000 s",
-                 "100 of 512");
+  expect_not_result(a, NAN, &p, "profiles.csv: 2660 rows are not a whole number of 512-cell",
+                    "truncated");
   /* an earlier time of a damaged result is not taken either (issue 21.11):
    * the whole file is read and checked */
-  expect_refused(a, 1000.0, &p, "profiles.csv:2671", "ends inside the output time 10000 s",
-                 NULL);
+  expect_not_result(a, 1000.0, &p, "profiles.csv: 2660 rows are not a whole number", NULL);
   /* a row off the grid; a thickness <= 0 */
   snprintf(cmd, sizeof cmd, "cp '%s' '%s.keep'", pf, pf);
   cr_assert_eq(system(cmd), 0);
+  /* one row of t = 1000 s off the grid of the others: not a whole result */
   snprintf(cmd, sizeof cmd, "sed '0,/^1000,/s/^1000,[^,]*,/1000,-1e-5,/' '%s.keep' > '%s'", pf,
            pf);
   cr_assert_eq(system(cmd), 0);
   /* the first row of t = 1000 s: after 4 blocks and 4 separators */
-  expect_refused(a, 1000.0, &p, "profiles.csv:2058:", "x = -1e-05", "cell centre");
+  expect_not_result(a, 1000.0, &p, "profiles.csv:2058:", "breaks the 512-cell profile");
+  /* the first cell of every time moved alike: a whole result, not on the
+   * deck's grid (line 2: the first row of t = 0) */
+  snprintf(cmd, sizeof cmd,
+           "awk -F, -v OFS=, 'NR == 2 { x = $2 } NF && $2 == x { $2 = sprintf(\"%%.17g\", "
+           "x * (1 + 1e-6)) } 1' '%s.keep' > '%s'",
+           pf, pf);
+  cr_assert_eq(system(cmd), 0);
+  expect_refused(a, 1000.0, &p, "profiles.csv:2:", "is not the deck's cell centre", NULL);
   snprintf(cmd, sizeof cmd,
            "sed '0,/^1000,/s/^1000,\\([^,]*\\),[^,]*,/1000,\\1,-1e-9,/' '%s.keep' > '%s'", pf,
            pf);
@@ -441,7 +466,7 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   expect_refused(a, 1000.0, &p, "profiles.csv:2058:", "thickness", "not positive");
   /* status running: incomplete, whatever the files say */
   edit_file(sj, "\"status\":\t\"ok\"", "\"status\":\t\"running\"");
-  expect_refused(a, 10.0, &p, "says \"running\"", "incomplete", NULL);
+  expect_not_result(a, 10.0, &p, "status \"running\"", "incomplete");
   free(sj);
   free(pf);
   rm_dir(a);
@@ -513,6 +538,145 @@ Test(restart, resumable_needs_the_same_deck_and_an_unfinished_run)
   rmdir(sub);
   free(sub);
   free(sj);
+  rm_dir(a);
+  rm_dir(tmp);
+  free(a);
+  free(tmp);
+}
+
+/* ------------------------------------------- one fault, one message (issue 17)
+ * A result that is not whole is refused by every command that reads one with
+ * the same text and the same exit code: compare, run with [initial] shape =
+ * restart, field and plot all go through sl_result.  Each fault is made in a
+ * copy of a small result of the CLI, each command's stderr is taken without
+ * the deck's warnings, and all four must equal compare's. */
+
+static const char *cli_bin(void)
+{
+  const char *b = getenv("SOFTLEVEL_BIN");
+  return b && *b ? b : "bin/softlevel";
+}
+
+#define FAULT_DECK "inputs/paper_fig5.deck -q --set grid.cells=256"
+
+/* Run cmd (a shell line), its stderr less the "warning:" lines into out
+ * (malloc'ed); returns its exit status. */
+static int fault_run(const char *tmp, const char *cmd, char **out)
+{
+  char line[8192], err[4096];
+  snprintf(err, sizeof err, "%s/stderr", tmp);
+  snprintf(line, sizeof line, "%s >/dev/null 2>'%s'", cmd, err);
+  int st = system(line);
+  int rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  FILE *f = fopen(err, "r");
+  size_t cap = 0, len = 0;
+  char *text = calloc(1, 1), *l = NULL;
+  ssize_t got;
+  while (f && (got = getline(&l, &cap, f)) >= 0) {
+    if (!strncmp(l, "warning:", 8)) continue;
+    char *q = realloc(text, len + (size_t)got + 1);
+    if (!q) break;
+    text = q;
+    memcpy(text + len, l, (size_t)got + 1);
+    len += (size_t)got;
+  }
+  free(l);
+  if (f) fclose(f);
+  *out = text;
+  return rc;
+}
+
+Test(restart, every_command_gives_one_message_per_fault, .timeout = 120)
+{
+  char *tmp = make_tmpdir();
+  char cmd[8192];
+  snprintf(cmd, sizeof cmd, "%s run " FAULT_DECK " -o '%s/good' >/dev/null 2>&1", cli_bin(),
+           tmp);
+  cr_assert_eq(system(cmd), 0, "the small run failed");
+  static const struct {
+    const char *what, *spoil; /* a shell line that spoils the copy bad */
+  } fault[] = {
+      {"a missing profiles.csv", "rm bad/profiles.csv"},
+      {"a profiles.csv cut inside its last line", "truncate -s -7 bad/profiles.csv"},
+      {"a cut profiles.csv (whole rows)", "sed -i '$d' bad/profiles.csv"},
+      {"a bad header", "sed -i '1s/.*/t_s,x_m,h_m/' bad/profiles.csv"},
+      {"a result still running",
+       "sed -i 's/\"status\":\t\"ok\"/\"status\":\t\"running\"/' bad/summary.json"},
+  };
+  for (size_t k = 0; k < sizeof fault / sizeof *fault; k++) {
+    snprintf(cmd, sizeof cmd, "cd '%s' && rm -rf bad out x.csv x.png && cp -r good bad && %s",
+             tmp, fault[k].spoil);
+    cr_assert_eq(system(cmd), 0, "%s: could not make the fault", fault[k].what);
+    char c[4][4096];
+    snprintf(c[0], sizeof c[0], "%s compare '%s/bad' '%s/good'", cli_bin(), tmp, tmp);
+    snprintf(c[1], sizeof c[1],
+             "%s run " FAULT_DECK " --set initial.shape=restart --set 'initial.from=%s/bad' "
+             "-o '%s/out'",
+             cli_bin(), tmp, tmp);
+    snprintf(c[2], sizeof c[2], "%s field '%s/bad' --no-png -o '%s/x.csv'", cli_bin(), tmp, tmp);
+    snprintf(c[3], sizeof c[3], "%s plot '%s/bad' -o '%s/x.png'", cli_bin(), tmp, tmp);
+    static const char *const name[] = {"compare", "run (restart)", "field", "plot"};
+    char *msg[4];
+    int rc[4];
+    for (int i = 0; i < 4; i++) rc[i] = fault_run(tmp, c[i], &msg[i]);
+    cr_expect_eq(rc[0], 2, "%s: compare exits %d: %s", fault[k].what, rc[0], msg[0]);
+    cr_expect(strstr(msg[0], "/bad"), "%s: compare's message names no file: %s", fault[k].what,
+              msg[0]);
+    for (int i = 1; i < 4; i++) {
+      cr_expect_eq(rc[i], rc[0], "%s: %s exits %d, compare %d", fault[k].what, name[i], rc[i],
+                   rc[0]);
+      cr_expect_str_eq(msg[i], msg[0], "%s: %s says\n%s, compare\n%s", fault[k].what, name[i],
+                       msg[i], msg[0]);
+    }
+    for (int i = 0; i < 4; i++) free(msg[i]);
+  }
+  rm_dir(tmp);
+  free(tmp);
+}
+
+/* sl_result's stream (SL_RESULT_STREAM, what restart reads through): the
+ * same blocks as the whole read, one at a time, nothing accumulated but the
+ * blocks' times, and the end only once the whole result has passed. */
+Test(restart, result_stream_gives_the_blocks_of_the_whole_read)
+{
+  char *tmp = make_tmpdir();
+  sl_params p;
+  char *a = result_dir(tmp, &p);
+  sl_result *w = NULL, *s = NULL;
+  cr_assert_eq(sl_result_open(&w, a, 0), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_result_open(&s, a, SL_RESULT_STREAM), SL_OK, "%s", sl_error_message());
+  long n = w->ncells, k = 0;
+  sl_result_block b;
+  int rc;
+  while ((rc = sl_result_next(s, &b)) == 1) {
+    cr_assert_lt(k, w->ntimes);
+    cr_expect_eq(b.n, n);
+    cr_expect_eq(b.t, w->t[k * n], "block %ld", k);
+    cr_expect_eq(b.line, 2 + k * (n + 2), "block %ld starts at line %ld", k, b.line);
+    int same = 1;
+    for (long i = 0; i < n; i++)
+      same &= b.x[i] == w->x[k * n + i] && b.h[i] == w->h[k * n + i] && b.d[i] == w->d[k * n + i];
+    cr_expect(same, "block %ld differs from the whole read", k);
+    cr_expect(s->t == NULL && s->h == NULL, "the stream keeps the rows");
+    k++;
+  }
+  cr_expect_eq(rc, 0, "%s", sl_error_message());
+  cr_expect_eq(k, w->ntimes);
+  cr_expect_eq(s->ntimes, w->ntimes);
+  cr_expect_eq(sl_result_next(s, &b), 0, "the end is the end");
+  sl_result_close(&w);
+  sl_result_close(&s);
+  /* a series.csv that disagrees is found at the end of the stream */
+  char *sc = join(a, "series.csv");
+  char cmd[4096];
+  snprintf(cmd, sizeof cmd, "sed -i '$d' '%s'", sc);
+  cr_assert_eq(system(cmd), 0);
+  cr_assert_eq(sl_result_open(&s, a, SL_RESULT_STREAM), SL_OK, "%s", sl_error_message());
+  while ((rc = sl_result_next(s, &b)) == 1) continue;
+  cr_expect_eq(rc, SL_ERR_USAGE, "rc %d", rc);
+  cr_expect(strstr(sl_error_message(), "series.csv"), "%s", sl_error_message());
+  sl_result_close(&s);
+  free(sc);
   rm_dir(a);
   rm_dir(tmp);
   free(a);
