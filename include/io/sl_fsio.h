@@ -11,7 +11,10 @@
  *     its complete records, fsync'ed, closed and renamed into place
  *     (sl_fsio_rename), or removed; a failure leaves the old NAME as it was;
  *   - sl_fsio_rename: the one rename into place: renameat, then an fsync of
- *     the directory, so what was renamed is durable.
+ *     the directory, so what was renamed is durable;
+ *   - sl_fsio_flock: the same lock in the kind child processes inherit, for a
+ *     directory that other programs work on after the locker is gone (a
+ *     sweep's GNU parallel and its runs).
  * Every message names the file in printable form (sl_text_printable).
  */
 #ifndef SL_FSIO_H
@@ -63,6 +66,19 @@ int sl_output_put_file(const char *path, const char *text, size_t len);
  * made relative to it.  SL_ERR_IO when it cannot be opened; *d NULL then.
  * sl_outdir_close closes it (and removes no lock). */
 int sl_outdir_open_unlocked(sl_outdir **d, const char *path);
+
+/* An exclusive flock(2) on dir/name, the lock of a directory whose work goes
+ * on in child processes: a flock belongs to the open file description, which
+ * children inherit (clear FD_CLOEXEC on *fd before exec), so it is held until
+ * the last of them ends, also when the locker is killed.  sl_outdir's lock is
+ * a fcntl lock instead: it is not inherited across fork, but F_GETLK names
+ * the holder's pid, which "in use by process N" reports; Linux's inheritable
+ * open-file-description locks (F_OFD_SETLK) report no pid.
+ * create: make the file if missing (*made = 1 then); else a missing file is
+ * no lock (*fd = -1, SL_OK).  Returns SL_OK with *fd locked (O_CLOEXEC),
+ * 1 when another holder has it (nothing recorded: the caller says who), or
+ * SL_ERR_IO (the message names the file; a symbolic link is refused). */
+int sl_fsio_flock(const char *dir, const char *name, int create, int *fd, int *made);
 
 /* fsync d's directory: what was renamed into it is durable.  SL_ERR_IO. */
 int sl_outdir_sync(const sl_outdir *d);

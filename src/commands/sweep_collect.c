@@ -10,11 +10,11 @@
 #include "sweep_internal.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-
-#include <cJSON.h>
+#include <unistd.h>
 
 #include "sl_error.h"
 #include "sl_output.h"
@@ -45,7 +45,7 @@ typedef struct {
 
 int sl_sweep_collect(const char *dir, FILE *out)
 {
-  char path[PATH_CAP + 64];
+  char path[PATH_CAP + 128];
   snprintf(path, sizeof path, "%s/manifest.csv", dir);
   char *man = sl_text_read_file(path, SIZE_MAX, NULL);
   if (!man) /* exit 2, as collect --help says */
@@ -121,24 +121,24 @@ int sl_sweep_collect(const char *dir, FILE *out)
     const char *params = rows[r].params;
     char id[64];
     snprintf(id, sizeof id, "%.*s", (int)strcspn(params, ","), params);
-    /* status and wall time from summary.json */
+    /* status and wall time from summary.json (sl_result, its one reader) */
     char status[32] = "missing", wall[64] = "";
-    snprintf(path, sizeof path, "%s/%s/summary.json", dir, rows[r].out);
-    char *js = sl_text_read_file(path, SIZE_MAX, NULL);
-    cJSON *root = js ? cJSON_Parse(js) : NULL;
-    const cJSON *st = root ? cJSON_GetObjectItemCaseSensitive(root, "status") : NULL;
-    const cJSON *w = root ? cJSON_GetObjectItemCaseSensitive(root, "wall_s") : NULL;
-    if (cJSON_IsString(st)) snprintf(status, sizeof status, "%s", st->valuestring);
-    if (cJSON_IsNumber(w)) snprintf(wall, sizeof wall, "%.17g", w->valuedouble);
-    int no_summary = !js;
-    cJSON_Delete(root);
-    free(js);
+    char rundir[PATH_CAP + 64];
+    snprintf(rundir, sizeof rundir, "%s/%s", dir, rows[r].out);
+    snprintf(path, sizeof path, "%s/summary.json", rundir);
+    int no_summary = access(path, F_OK) != 0;
+    if (!no_summary) {
+      sl_result *s = NULL;
+      if ((rc = sl_result_open(&s, rundir, SL_RESULT_SUMMARY)) < 0) goto done;
+      snprintf(status, sizeof status, "%s", s->status);
+      double w = sl_result_number(s, "wall_s");
+      if (!isnan(w)) snprintf(wall, sizeof wall, "%.17g", w);
+      sl_result_close(&s);
+    }
     /* a result is whole by the rules compare applies (sl_result: a cut
      * series.csv row is refused, not collected); "running" (still going,
      * or killed) is listed without rows: its files are incomplete; no
      * summary.json at all is "missing" */
-    char rundir[PATH_CAP + 64];
-    snprintf(rundir, sizeof rundir, "%s/%s", dir, rows[r].out);
     int listed_only = no_summary || !strcmp(status, "running");
     if (!listed_only && (rc = sl_result_check(rundir, SL_RESULT_ALLOW_INCOMPLETE)) < 0) goto done;
     /* a row per output time of series.csv (after its header) */

@@ -17,17 +17,16 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cJSON.h>
-
 #include "sl_deck.h"
 #include "sl_error.h"
+#include "sl_fsio.h"
 #include "sl_initial.h"
 #include "sl_output.h"
 #include "sl_params.h"
+#include "sl_result.h"
 #include "sl_text.h"
 
 /* ---------------------------------------------------------- the plan */
@@ -189,13 +188,11 @@ void sweep_read_summaries(const char *dir, const plan *pl, char *done)
   for (long r = 0; r < pl->n; r++) {
     char id[32], path[PATH_CAP + 64];
     sweep_run_id(pl, r, id, sizeof id);
-    snprintf(path, sizeof path, "%s/runs/%s/summary.json", dir, id);
-    char *js = sl_text_read_file(path, SIZE_MAX, NULL);
-    cJSON *root = js ? cJSON_Parse(js) : NULL;
-    const cJSON *st = root ? cJSON_GetObjectItemCaseSensitive(root, "status") : NULL;
-    done[r] = cJSON_IsString(st) && !strcmp(st->valuestring, "ok");
-    cJSON_Delete(root);
-    free(js);
+    snprintf(path, sizeof path, "%s/runs/%s", dir, id);
+    sl_result *s = NULL; /* a missing or unreadable summary.json: not done */
+    done[r] = sl_result_open(&s, path, SL_RESULT_SUMMARY) == SL_OK && !strcmp(s->status, "ok");
+    sl_result_close(&s);
+    sl_error_clear();
   }
 }
 
@@ -262,46 +259,23 @@ int sweep_same(const char *dir, const plan *pl)
 /* DIR/sweep.lock, flock'ed (exclusive) while a sweep works on DIR: two
  * sweeps never work on one directory at once.  It is taken before DIR is
  * looked at, so that of two sweeps started together the second always fails
- * here (exit 1), whatever the first has written by then.
- *
- * Why flock and not output.c's fcntl lock on DIR/.lock: the lock must live
- * as long as GNU parallel and its jobs, also when the sweep itself is killed
- * (kill -9), or a --resume would start a second parallel beside the orphaned
- * one.  A flock belongs to the open file description, which parallel and
- * every job inherit (run_parallel passes the descriptor on), so it is held
- * until the last of them ends; a fcntl (POSIX record) lock belongs to the
- * process and is not inherited across fork.  Linux's open-file-description
- * fcntl locks (F_OFD_SETLK) would be inherited too, but F_OFD_GETLK reports
- * no pid, and output.c names the pid holding a result directory.
- *
+ * here (exit 1), whatever the first has written by then.  It is fsio's
+ * inheritable lock (sl_fsio_flock says why a run's directory lock is not):
+ * it must live as long as GNU parallel and its jobs, also when the sweep
+ * itself is killed (kill -9), or a --resume would start a second parallel
+ * beside the orphaned one; run_parallel passes the descriptor on.
  * create: make the file if missing (*made = 1 then); else a missing file is
  * no lock (*fd = -1: nobody works on DIR, and a dry run writes nothing).
  * SL_OK, or SL_ERR_IO when another sweep holds it. */
 static int lock_dir(const char *dir, int create, int *fd, int *made)
 {
-  char path[PATH_CAP + 32], sp[SL_TEXT_CAP(PATH_CAP)];
-  snprintf(path, sizeof path, "%s/sweep.lock", dir);
-  *made = 0;
-  *fd = create ? open(path, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644) : -1;
-  if (*fd >= 0) *made = 1;
-  else if (!create || errno == EEXIST) *fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-  if (*fd < 0) {
-    if (!create && errno == ENOENT) return SL_OK;
-    SL_ERROR(SL_ERR_IO, "cannot open %s: %s", sl_text_printable(sp, sizeof sp, path),
-             errno == ELOOP ? "it is a symbolic link" : strerror(errno));
-  }
-  if (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
-    int e = errno;
-    close(*fd);
-    *fd = -1;
-    if (e == EWOULDBLOCK)
-      SL_ERROR(SL_ERR_IO, "%s is in use by another softlevel sweep (%s is locked by it, its GNU "
-               "parallel or its runs); wait for it to end", sl_text_printable(sp, sizeof sp, dir),
-               "sweep.lock");
-    SL_ERROR(SL_ERR_IO, "cannot lock %s: %s", sl_text_printable(sp, sizeof sp, path),
-             strerror(e));
-  }
-  return SL_OK;
+  char sp[SL_TEXT_CAP(PATH_CAP)];
+  int rc = sl_fsio_flock(dir, "sweep.lock", create, fd, made);
+  if (rc == 1)
+    SL_ERROR(SL_ERR_IO, "%s is in use by another softlevel sweep (%s is locked by it, its GNU "
+             "parallel or its runs); wait for it to end", sl_text_printable(sp, sizeof sp, dir),
+             "sweep.lock");
+  return rc;
 }
 
 /* What DIR holds (DIR_EMPTY, DIR_SWEEP, DIR_OTHER: sweep_internal.h). */

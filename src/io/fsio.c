@@ -21,6 +21,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/random.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -512,4 +513,28 @@ int sl_output_put_file(const char *path, const char *text, size_t len)
   int rc = sl_fsio_put(&d, base, text ? text : "", len);
   close(d.dfd);
   return rc;
+}
+
+int sl_fsio_flock(const char *dir, const char *name, int create, int *fd, int *made)
+{
+  char path[PATH_CAP + 64], sp[SL_TEXT_CAP(PATH_CAP + 64)];
+  if ((size_t)snprintf(path, sizeof path, "%s/%s", dir, name) >= sizeof path)
+    SL_ERROR(SL_ERR_IO, "lock file name too long: %s/%s", dir, name);
+  *made = 0;
+  *fd = create ? open(path, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644) : -1;
+  if (*fd >= 0) *made = 1;
+  else if (!create || errno == EEXIST) *fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (*fd < 0) {
+    if (!create && errno == ENOENT) return SL_OK;
+    SL_ERROR(SL_ERR_IO, "cannot open %s: %s", sl_text_printable(sp, sizeof sp, path),
+             errno == ELOOP ? "it is a symbolic link" : strerror(errno));
+  }
+  if (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
+    int e = errno;
+    close(*fd);
+    *fd = -1;
+    if (e == EWOULDBLOCK) return 1;
+    SL_ERROR(SL_ERR_IO, "cannot lock %s: %s", sl_text_printable(sp, sizeof sp, path), strerror(e));
+  }
+  return SL_OK;
 }
