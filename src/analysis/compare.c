@@ -210,16 +210,14 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
   if (L == 0.0) {
     const char *absent = isnan(sa.scale) ? dir_a : isnan(sb.scale) ? dir_b : NULL;
     if (absent) {
-      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                        "%s/summary.json has no \"scale_m\" (the normalising scale of the "
+      rc = SL_SET(SL_ERR_INVALID, "%s/summary.json has no \"scale_m\" (the normalising scale of the "
                         "run, written since the [initial] section: an older result?); give "
                         "the length the differences are measured in, e.g. --scale 120nm",
                         absent);
       goto done;
     }
     if (!(fabs(sa.scale - sb.scale) <= 1e-12 * fmax(sa.scale, sb.scale))) {
-      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                        "the normalising scales differ: %s/summary.json has scale_m = %g m, "
+      rc = SL_SET(SL_ERR_INVALID, "the normalising scales differ: %s/summary.json has scale_m = %g m, "
                         "%s/summary.json scale_m = %g m (h2 = %g m and %g m), so \"units of "
                         "the scale\" means nothing; give the length the differences are "
                         "measured in, e.g. --scale %gnm",
@@ -233,8 +231,7 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
   long n = a.ncells, shared = 0, shared_pos = 0;
   long *pair = malloc((size_t)(2 * a.ntimes) * sizeof *pair); /* (index in A, index in B) */
   if (!pair) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-    goto done;
+    SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory");
   }
   for (long ta = 0, tb = 0; ta < a.ntimes; ta++) {
     double t = a.t[ta * n];
@@ -248,12 +245,10 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
   }
   if (shared_pos == 0) {
     free(pair);
-    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                      "%s and %s have no output time t > 0 in common (%ld and %ld output times, "
+    SL_FAIL(rc, done, SL_ERR_INVALID, "%s and %s have no output time t > 0 in common (%ld and %ld output times, "
                       "%ld shared%s): nothing to compare",
                       dir_a, dir_b, a.ntimes, b.ntimes, shared,
                       shared ? ", t = 0 only, the initial condition" : "");
-    goto done;
   }
   double worst = 0.0;
   int over = 0;
@@ -265,8 +260,7 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
     if (!ea || !eb) {
       free(ea);
       free(eb);
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-      goto done;
+      SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory");
     }
     sl_text_printable(ea, SL_TEXT_CAP(strlen(dir_a)), dir_a);
     sl_text_printable(eb, SL_TEXT_CAP(strlen(dir_b)), dir_b);
@@ -329,9 +323,7 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
             shared_pos, shared > shared_pos ? " (and t = 0)" : "", worst, lab,
             over ? "OVER" : "within", tol, lab);
   if (out && (fflush(out) != 0 || ferror(out))) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "cannot write the comparison: %s", strerror(errno));
-    goto done;
+    SL_FAIL(rc, done, SL_ERR_IO, "cannot write the comparison: %s", strerror(errno));
   }
   rc = over ? 1 : 0;
 done:
@@ -351,8 +343,7 @@ int sl_compare_finer(const char *dir_a, const char *dir_ref, double scale_m, int
   int rc = sl_result_open(&rb, dir_ref, 0);
   long n = ra->ncells, nf = rb ? rb->ncells : 0;
   if (rc == SL_OK && (nf < n || nf % n))
-    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                      "the reference's %ld cells are not a multiple of A's %ld", nf, n);
+    rc = SL_SET(SL_ERR_INVALID, "the reference's %ld cells are not a multiple of A's %ld", nf, n);
   if (rc == SL_OK) rc = restrict_finer(ra, rb, 1);
   double emax = -1.0, ssq = 0.0;
   long cnt = 0;
@@ -362,14 +353,13 @@ int sl_compare_finer(const char *dir_a, const char *dir_ref, double scale_m, int
     long kb = 0;
     while (kb < rb->ntimes && !same_time(rb->block_t[kb], t)) kb++;
     if (kb == rb->ntimes) {
-      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                        "%s lacks the output time t = %.17g s of %s", dir_ref, t, dir_a);
+      rc = SL_SET(SL_ERR_INVALID, "%s lacks the output time t = %.17g s of %s", dir_ref, t, dir_a);
       break;
     }
     for (long i = 0; i < n; i++) {
       double d = fabs(ra->h[k * n + i] - rb->h[kb * n + i]) / scale_m;
       if (isnan(d)) {
-        rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__, "NaN in the data");
+        rc = SL_SET(SL_ERR_INVALID, "NaN in the data");
         break;
       }
       if (d > emax) {
@@ -383,8 +373,7 @@ int sl_compare_finer(const char *dir_a, const char *dir_ref, double scale_m, int
     e->ntimes++;
   }
   if (rc == SL_OK && e->ntimes == 0)
-    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                      "no output times to compare");
+    rc = SL_SET(SL_ERR_INVALID, "no output times to compare");
   if (rc == SL_OK) {
     e->max = emax;
     e->rms = sqrt(ssq / (double)cnt);

@@ -529,11 +529,9 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
    * deck, and the file with summary.json) */
   for (long i = 0; i < n; i++)
     if (fabs(res->x[i] - g->x[i]) > 1e-9 * g->dx) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "%s/profiles.csv:%ld: x_m = %.17g m, but cell %ld of the deck's grid "
+      SL_FAIL(rc, cleanup, SL_ERR_USAGE, "%s/profiles.csv:%ld: x_m = %.17g m, but cell %ld of the deck's grid "
                         "(deck.ini) is at %.17g m",
                         dir, i + 2, res->x[i], i, g->x[i]);
-      goto cleanup;
     }
   long ntimes = res->ntimes;
   long first = 0, last = ntimes - 1;
@@ -548,8 +546,7 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
       for (long j = 0; j < ntimes && len < 900; j++)
         len += snprintf(list + len, sizeof list - (size_t)len, "%s%.9g", j ? ", " : "",
                         res->t[j * n]);
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "--time %.9g s is not an output time of '%s'; it has %s s%s",
+      rc = SL_SET(SL_ERR_USAGE, "--time %.9g s is not an output time of '%s'; it has %s s%s",
                         o->time_s, sl_text_printable(shown, sizeof shown, dir), list,
                         len >= 900 ? ", ..." : "");
       goto cleanup;
@@ -561,21 +558,17 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
   double rows = (double)(last - first + 1) * (double)(nz + 1) * (double)n;
   double bytes = rows * SL_FIELD_ROW_BYTES;
   if (bytes > SL_FIELD_MAX_BYTES) {
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "the field would be about %.3g GB (%ld output time%s x %ld depths x %ld "
+    SL_FAIL(rc, cleanup, SL_ERR_USAGE, "the field would be about %.3g GB (%ld output time%s x %ld depths x %ld "
                       "cells = %.4g rows of up to %d bytes), over the limit of %.3g GB: choose "
                       "a smaller --nz or one --time",
                       bytes * 1e-9, last - first + 1, last > first ? "s" : "", nz + 1, n, rows,
                       SL_FIELD_ROW_BYTES, SL_FIELD_MAX_BYTES * 1e-9);
-    goto cleanup;
   }
   ux = malloc((size_t)((nz + 1) * n) * sizeof *ux);
   uz = malloc((size_t)((nz + 1) * n) * sizeof *uz);
   Delta = malloc((size_t)n * sizeof *Delta);
   if (!ux || !uz || !Delta) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                      "out of memory for the field (%ld depths x %ld cells)", nz + 1, n);
-    goto cleanup;
+    SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "out of memory for the field (%ld depths x %ld cells)", nz + 1, n);
   }
   if ((rc = sl_field_create(&F, &p, g)) < 0) goto cleanup;
   F->modal = modal;

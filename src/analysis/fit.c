@@ -233,7 +233,7 @@ static int fd_columns(sl_fit *F, const double *q, const double *base, int centra
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the Jacobian");
   }
   double *qq = malloc((size_t)np * sizeof *qq);
-  int rc = qq ? SL_OK : sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+  int rc = qq ? SL_OK : SL_SET(SL_ERR_NOMEM, "out of memory");
   fflush(NULL);
   for (int e0 = 0; rc == SL_OK && e0 < nev; e0 += shared ? F->jobs : 1) {
     int e1 = shared ? (e0 + F->jobs < nev ? e0 + F->jobs : nev) : e0 + 1;
@@ -250,7 +250,7 @@ static int fd_columns(sl_fit *F, const double *q, const double *base, int centra
       }
       pid_t pid = fork();
       if (pid < 0) {
-        rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__, "fork: %s", strerror(errno));
+        rc = SL_SET(SL_ERR_LIB, "fork: %s", strerror(errno));
         break;
       }
       if (pid == 0) _exit(eval_into(F, qq, out + (size_t)e * (size_t)n, NULL) < 0 ? 1 : 0);
@@ -261,8 +261,7 @@ static int fd_columns(sl_fit *F, const double *q, const double *base, int centra
       int status;
       while (waitpid(pids[k], &status, 0) < 0 && errno == EINTR) {}
       if (rc == SL_OK && !(WIFEXITED(status) && WEXITSTATUS(status) == 0))
-        rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                          "a forward run of the Jacobian failed (forked; run with --jobs 1 for "
+        rc = SL_SET(SL_ERR_SOLVER, "a forward run of the Jacobian failed (forked; run with --jobs 1 for "
                           "its message)");
     }
   }
@@ -556,8 +555,7 @@ int fit_minimise(problem *P, double *q, int maxiter, long *iters, int *conv, con
   }
   if (rc == SL_OK && st != GSL_SUCCESS) {
     if (F->rc < 0) rc = F->rc;
-    else rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                           "the least-squares solver stopped: %s", gsl_strerror(st));
+    else rc = SL_SET(SL_ERR_SOLVER, "the least-squares solver stopped: %s", gsl_strerror(st));
   }
   full_u(P, gsl_multifit_nlinear_position(w), u);
   u_to_q(F, u, q, NULL);
@@ -672,8 +670,7 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
   R.E.cov = malloc((size_t)np * (size_t)np * sizeof(double));
   R.E.corr = malloc((size_t)np * (size_t)np * sizeof(double));
   if (!q || !qs || !dq || !uf || !R.E.cov || !R.E.corr) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-    goto done;
+    SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory");
   }
   for (int i = 0; i < np * np; i++) R.E.cov[i] = R.E.corr[i] = NAN;
   double c0 = cpu_self_children(), w0 = wall_now();
@@ -748,8 +745,7 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
     s->run_cpu_s = F->run_cpu_s;
   }
   if (!R.converged)
-    rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                      "the fit did not converge (%s); %s/fit.json holds the last iterate", R.stop,
+    rc = SL_SET(SL_ERR_SOLVER, "the fit did not converge (%s); %s/fit.json holds the last iterate", R.stop,
                       dir);
 done:
   sl_outdir_close(&od);

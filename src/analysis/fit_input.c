@@ -430,9 +430,7 @@ static int read_data(sl_fit *F, int file, double t_fixed)
   }
   int rc = SL_OK;
   if (memchr(text, '\0', len)) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s: expected a CSV text file, got a binary file (NUL byte)", path);
-    goto done;
+    SL_FAIL(rc, done, SL_ERR_DECK, "%s: expected a CSV text file, got a binary file (NUL byte)", path);
   }
   char *fields[MAX_COLS + 1];
   long line = 0, header = 0, last_line = 0;
@@ -450,10 +448,8 @@ static int read_data(sl_fit *F, int file, double t_fixed)
     if (!header) {
       header = line;
       if (nf > MAX_COLS) {
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s:%ld: expected a header of at most %d columns, got more", path,
+        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a header of at most %d columns, got more", path,
                           line, MAX_COLS);
-        goto done;
       }
       ncol = nf;
       char *units[MAX_COLS];
@@ -472,19 +468,15 @@ static int read_data(sl_fit *F, int file, double t_fixed)
         int *slot = !strcmp(name, "t") ? &it : !strcmp(name, "x") ? &ix : !strcmp(name, "h") ? &ih
                                                                                              : NULL;
         if (slot && *slot >= 0) {
-          rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                            "%s:%ld: expected one column '%s', got two", path, line, name);
-          goto done;
+          SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected one column '%s', got two", path, line, name);
         }
         if (slot) *slot = c;
       }
       if ((long_format && it < 0) || ix < 0 || ih < 0) {
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s:%ld: expected a header naming the columns %s'x [unit]' and "
+        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a header naming the columns %s'x [unit]' and "
                           "'h [unit]' (e.g. %s), got '%s'",
                           path, line, long_format ? "'t [unit]', " : "",
                           long_format ? "'t [s],x [um],h [nm]'" : "'x [um],h [nm]'", l);
-        goto done;
       }
       if ((long_format && (rc = column_unit(path, line, "t", units[it], "s", &tm, &td)) < 0) ||
           (rc = column_unit(path, line, "x", units[ix], "m", &xm, &xd)) < 0 ||
@@ -493,10 +485,8 @@ static int read_data(sl_fit *F, int file, double t_fixed)
       continue;
     }
     if (nf != ncol) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: expected %d comma-separated fields as in the header (line %ld), "
+      SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected %d comma-separated fields as in the header (line %ld), "
                         "got %d", path, line, ncol, header, nf > MAX_COLS ? MAX_COLS + 1 : nf);
-      goto done;
     }
     double t = t_fixed, x, h;
     if ((long_format && (rc = number(path, line, "t", fields[it], tm, td, &t)) < 0) ||
@@ -504,30 +494,22 @@ static int read_data(sl_fit *F, int file, double t_fixed)
         (rc = number(path, line, "h", fields[ih], hm, hd, &h)) < 0)
       goto done;
     if (!(x >= F->xmin && x <= F->xmax)) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: expected x inside the base deck's domain [xmin, xmax] = [%.9g, "
+      SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected x inside the base deck's domain [xmin, xmax] = [%.9g, "
                         "%.9g] m, got %.9g m", path, line, F->xmin, F->xmax, x);
-      goto done;
     }
     scan *cur = F->nscan ? &F->sc[F->nscan - 1] : NULL;
     if (!cur || cur->file != file || t != cur->t) {
       if (cur && !(t > cur->t)) {
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s:%ld: expected the scans' times increasing (the rows of one time "
+        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected the scans' times increasing (the rows of one time "
                           "together), got t = %.9g s after %.9g s (line %ld)",
                           path, line, t, cur->t, last_line);
-        goto done;
       }
       if (!(t > 0)) {
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s:%ld: expected a scan time > 0, got t = %.9g s", path, line, t);
-        goto done;
+        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a scan time > 0, got t = %.9g s", path, line, t);
       }
       if (F->nscan == SL_FIT_MAX_SCANS) {
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s:%ld: expected at most %d scans (times), got more", path, line,
+        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected at most %d scans (times), got more", path, line,
                           SL_FIT_MAX_SCANS);
-        goto done;
       }
       cur = &F->sc[F->nscan++];
       cur->t = t;
@@ -540,12 +522,10 @@ static int read_data(sl_fit *F, int file, double t_fixed)
     last_line = line;
   }
   if (!header)
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s: expected CSV data with a header such as '%s', got an empty file", path,
+    rc = SL_SET(SL_ERR_DECK, "%s: expected CSV data with a header such as '%s', got an empty file", path,
                       long_format ? "t [s],x [um],h [nm]" : "x [um],h [nm]");
   else if (!F->nscan || F->sc[F->nscan - 1].file != file)
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s:%ld: expected data rows after the header, got none", path, header);
+    rc = SL_SET(SL_ERR_DECK, "%s:%ld: expected data rows after the header, got none", path, header);
 done:
   free(text);
   return rc;
@@ -656,8 +636,7 @@ static int first_scan_start(sl_fit *F)
   if (rc < 0) {
     char m[2048];
     snprintf(m, sizeof m, "%s", sl_error_message());
-    return sl_error_set(rc == SL_ERR_NOMEM ? rc : SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%d: initial = first_scan: the base deck cannot start from the first "
+    return SL_SET(rc == SL_ERR_NOMEM ? rc : SL_ERR_DECK, "%s:%d: initial = first_scan: the base deck cannot start from the first "
                         "scan (%s): %s", F->path, F->initial_line, F->files[file0], m);
   }
   return SL_OK;
@@ -681,15 +660,12 @@ int sl_fit_load(sl_fit **Fp, const char *path)
   F->noise = NAN;
   F->jobs = 1;
   if (snprintf(F->path, sizeof F->path, "%s", path) >= (int)sizeof F->path) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "fit file path too long");
-    goto fail;
+    SL_FAIL(rc, fail, SL_ERR_DECK, "fit file path too long");
   }
   r->F = F;
   r->f = fopen(path, "r");
   if (!r->f) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s: cannot open the fit file: %s", path, strerror(errno));
-    goto fail;
+    SL_FAIL(rc, fail, SL_ERR_DECK, "%s: cannot open the fit file: %s", path, strerror(errno));
   }
   sl_error_clear();
   int syntax = ini_parse_stream(line_reader, r, handler, r);
@@ -701,8 +677,7 @@ int sl_fit_load(sl_fit **Fp, const char *path)
   if (!r->err && !F->free_line)
     rfail(r, "%s: free: expected the deck keys to fit (e.g. free = film.eta), got none", path);
   if (r->err) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s", r->msg);
-    goto fail;
+    SL_FAIL(rc, fail, SL_ERR_DECK, "%s", r->msg);
   }
   if ((rc = free_keys(F, r)) < 0) goto fail;
   /* the base deck at the start values: its grid bounds the data */
@@ -715,10 +690,8 @@ int sl_fit_load(sl_fit **Fp, const char *path)
     if ((rc = sl_deck_load_set(F->base, sets, ns, F->p, NULL, 0)) < 0) {
       char m[2048];
       snprintf(m, sizeof m, "%s", sl_error_message());
-      rc = sl_error_set(rc, __FILE__, __LINE__, __func__,
-                        "%s:%d: the base deck (line %d) at the start values of free: %s", path,
+      SL_FAIL(rc, fail, rc, "%s:%d: the base deck (line %d) at the start values of free: %s", path,
                         F->free_line, F->base_line, m);
-      goto fail;
     }
   }
   F->cells = F->p->cells;
@@ -737,8 +710,7 @@ int sl_fit_load(sl_fit **Fp, const char *path)
   for (int k = 0; k < F->nscan; k++) {
     const scan *s = &F->sc[k];
     if (s->n <= F->nfree + per_scan)
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: the scan at t = %g s has %ld points: expected more than its %d "
+      rc = SL_SET(SL_ERR_DECK, "%s:%ld: the scan at t = %g s has %ld points: expected more than its %d "
                         "parameters (free keys and per-scan offsets)",
                         F->files[s->file], F->line[s->first], s->t, s->n, F->nfree + per_scan);
     if (rc < 0) goto fail;
@@ -746,18 +718,14 @@ int sl_fit_load(sl_fit **Fp, const char *path)
   int nrate = F->toff;
   for (int j = 0; j < F->nfree; j++) nrate += is_rate(&F->fk[j]);
   if (F->nscan == 1 && nrate >= 2) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s:%d: free: one scan only (%s, t = %g s) cannot tell two rate parameters "
+    SL_FAIL(rc, fail, SL_ERR_DECK, "%s:%d: free: one scan only (%s, t = %g s) cannot tell two rate parameters "
                       "(film.eta, film.gamma, substrate.mu or E, t_offset) apart: give scans at "
                       "two times at least, or fix one of them",
                       path, F->free_line, F->files[0], F->sc[0].t);
-    goto fail;
   }
   if (F->npt <= F->np) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s: %ld data points for %d parameters: expected more points", path,
+    SL_FAIL(rc, fail, SL_ERR_DECK, "%s: %ld data points for %d parameters: expected more points", path,
                       F->npt, F->np);
-    goto fail;
   }
   size_t nq = (size_t)F->np, n = (size_t)F->npt;
   F->hout = malloc((size_t)F->nscan * (size_t)F->cells * sizeof *F->hout);
@@ -769,8 +737,7 @@ int sl_fit_load(sl_fit **Fp, const char *path)
   F->jq_q = malloc(nq * sizeof *F->jq_q);
   F->tmp = malloc(n * sizeof *F->tmp);
   if (!F->hout || !F->t_out || !F->cq || !F->cm || !F->cs || !F->jq || !F->jq_q || !F->tmp) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-    goto fail;
+    SL_FAIL(rc, fail, SL_ERR_NOMEM, "out of memory");
   }
   free(r);
   *Fp = F;

@@ -206,8 +206,7 @@ int fit_write_profile(sl_fit *F, const char *dir, const double *qbest, const out
   int np = F->np, rc = SL_OK;
   double *q = malloc((size_t)np * sizeof *q), *qs = malloc((size_t)np * sizeof *qs),
          *dq = malloc((size_t)np * sizeof *dq), *uf = malloc((size_t)np * sizeof *uf);
-  if (!q || !qs || !dq || !uf) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                                                  "out of memory");
+  if (!q || !qs || !dq || !uf) rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   for (int j = 0; rc == SL_OK && j < F->nfree; j++) {
     double se = sqrt(R->E.cov[j * np + j]), a = log(F->fk[j].lo), b = log(F->fk[j].hi);
     if (!isfinite(se) || se <= 0) se = (b - a) / 8;
@@ -238,7 +237,7 @@ int fit_write_profile(sl_fit *F, const char *dir, const double *qbest, const out
   free(dq);
   free(uf);
   if (fclose(f) != 0 && rc == SL_OK)
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (rc == SL_OK) {
     char path[PATH_CAP + 16];
     snprintf(path, sizeof path, "%s/profile.csv", dir);

@@ -171,9 +171,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
   pt.xs = malloc((size_t)pt.n * sizeof *pt.xs);
   int rc = SL_OK;
   if (!hd || !ha || !hb || !dd || !pt.x || !pt.xs) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                      "out of memory for the scene's linear solutions");
-    goto done;
+    SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory for the scene's linear solutions");
   }
   double dx = (p->xmax - p->xmin) / (double)p->cells;
   for (long i = 0; i < pt.n; i++) {

@@ -31,39 +31,33 @@ int cmd_compare(int argc, char **argv)
       o.allow_incomplete = 1;
     } else if (!strcmp(argv[i], "--scale")) {
       if (++i >= argc)
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                          "--scale needs a length with its unit, e.g. --scale 120nm");
+        rc = SL_SET(SL_ERR_USAGE, "--scale needs a length with its unit, e.g. --scale 120nm");
       else
         rc = sl_compare_parse_length(argv[i], &o.scale_m);
     } else if (!strcmp(argv[i], "--tol")) {
       char *end = NULL;
       if (++i >= argc) {
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                          "--tol needs a number (in units of h2, or of --scale)");
+        rc = SL_SET(SL_ERR_USAGE, "--tol needs a number (in units of h2, or of --scale)");
         break;
       }
       errno = 0;
       o.tol = strtod(argv[i], &end);
       if (end == argv[i] || *end || errno || !(o.tol >= 0) || !isfinite(o.tol))
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                          "--tol: expected a non-negative number (units of h2, or of "
+        rc = SL_SET(SL_ERR_USAGE, "--tol: expected a non-negative number (units of h2, or of "
                           "--scale), got '%s'",
                           argv[i]);
     } else if (argv[i][0] == '-' && argv[i][1]) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "unknown option '%s' (see softlevel --help)", argv[i]);
+      rc = SL_SET(SL_ERR_USAGE, "unknown option '%s' (see softlevel --help)", argv[i]);
     } else if (!a) {
       a = argv[i];
     } else if (!b) {
       b = argv[i];
     } else {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "compare takes two directories; unexpected '%s'", argv[i]);
+      rc = SL_SET(SL_ERR_USAGE, "compare takes two directories; unexpected '%s'", argv[i]);
     }
   }
   if (rc == SL_OK && (!a || !b))
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "compare needs DIR_A and DIR_B");
+    rc = SL_SET(SL_ERR_USAGE, "compare needs DIR_A and DIR_B");
   if (rc == SL_OK) rc = sl_compare_dirs(a, b, &o, stdout);
   if (rc < 0) {
     report(rc);
@@ -84,7 +78,7 @@ int cmd_field(int argc, char **argv)
       o.png = 0;
     } else if (!strcmp(a, "--time") || !strcmp(a, "--nz") || !strcmp(a, "-o")) {
       if (++i >= argc) {
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__, "%s needs a value", a);
+        rc = SL_SET(SL_ERR_USAGE, "%s needs a value", a);
         break;
       }
       char *end = NULL;
@@ -96,30 +90,25 @@ int cmd_field(int argc, char **argv)
         o.time_s = strtod(argv[i], &end);
         if (end && !strcmp(end, "s")) end++; /* "100s" */
         if (end == argv[i] || *end || errno || !(o.time_s >= 0) || !isfinite(o.time_s))
-          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                            "--time: expected a time >= 0 in seconds, got '%s'", argv[i]);
+          rc = SL_SET(SL_ERR_USAGE, "--time: expected a time >= 0 in seconds, got '%s'", argv[i]);
       } else {
         long v = strtol(argv[i], &end, 10);
         if (end == argv[i] || *end || errno || v < 1 || v > 100000)
-          rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                            "--nz: expected a whole number of depth intervals from 1 to "
+          rc = SL_SET(SL_ERR_USAGE, "--nz: expected a whole number of depth intervals from 1 to "
                             "100000, got '%s'",
                             argv[i]);
         o.nz = v;
       }
     } else if (a[0] == '-' && a[1]) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "unknown option '%s' (see softlevel field --help)", a);
+      rc = SL_SET(SL_ERR_USAGE, "unknown option '%s' (see softlevel field --help)", a);
     } else if (!dir) {
       dir = a;
     } else {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "field takes one result directory; unexpected '%s'", a);
+      rc = SL_SET(SL_ERR_USAGE, "field takes one result directory; unexpected '%s'", a);
     }
   }
   if (rc == SL_OK && !dir)
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "field needs a result DIR (see softlevel field --help)");
+    rc = SL_SET(SL_ERR_USAGE, "field needs a result DIR (see softlevel field --help)");
   if (rc == SL_OK) rc = sl_field_write(dir, &o, stdout);
   return report(rc);
 }
@@ -130,24 +119,21 @@ int cmd_plot(int argc, char **argv)
   const char *out = NULL;
   int nd = 0, rc = SL_OK;
   const char **dirs = calloc((size_t)argc + 1, sizeof *dirs);
-  if (!dirs) return report(sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory"));
+  if (!dirs) return report(SL_SET(SL_ERR_NOMEM, "out of memory"));
   for (int i = 0; i < argc && rc == SL_OK; i++) {
     if (!strcmp(argv[i], "-o")) {
       if (++i >= argc || out)
-        rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                          out ? "-o given twice" : "-o needs a FILE.png");
+        rc = SL_SET(SL_ERR_USAGE, out ? "-o given twice" : "-o needs a FILE.png");
       else
         out = argv[i];
     } else if (argv[i][0] == '-' && argv[i][1]) {
-      rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "unknown option '%s' (see softlevel plot --help)", argv[i]);
+      rc = SL_SET(SL_ERR_USAGE, "unknown option '%s' (see softlevel plot --help)", argv[i]);
     } else {
       dirs[nd++] = argv[i];
     }
   }
   if (rc == SL_OK && nd == 0)
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "plot needs at least one result DIR (see softlevel plot --help)");
+    rc = SL_SET(SL_ERR_USAGE, "plot needs at least one result DIR (see softlevel plot --help)");
   if (rc == SL_OK) rc = sl_plot_write(dirs, nd, out, stdout);
   free(dirs);
   return report(rc);
@@ -156,8 +142,7 @@ int cmd_plot(int argc, char **argv)
 int cmd_collect(int argc, char **argv)
 {
   if (argc != 1)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "collect takes exactly one sweep DIR"));
+    return report(SL_SET(SL_ERR_USAGE, "collect takes exactly one sweep DIR"));
   int rc = sl_sweep_collect(argv[0], stdout);
   return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
 }

@@ -33,8 +33,7 @@ int cmd_solve(int argc, char **argv, int linear)
       int rc = take_set(argc, argv, &i, &sets);
       if (rc < 0) return report(rc);
     } else if (!strcmp(argv[i], "-o")) {
-      if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                                  "-o needs a directory"));
+      if (++i >= argc) return report(SL_SET(SL_ERR_USAGE, "-o needs a directory"));
       dir = argv[i];
     } else if (!strcmp(argv[i], "--force")) {
       force = 1;
@@ -45,29 +44,24 @@ int cmd_solve(int argc, char **argv, int linear)
     } else if (!strcmp(argv[i], "--estimate") && !linear) {
       estimate = 1;
     } else if (argv[i][0] == '-' && argv[i][1]) {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "unknown option '%s' (see softlevel --help)", argv[i]));
+      return report(SL_SET(SL_ERR_USAGE, "unknown option '%s' (see softlevel --help)", argv[i]));
     } else if (!deck) {
       deck = argv[i];
     } else {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "one deck only; unexpected '%s'", argv[i]));
+      return report(SL_SET(SL_ERR_USAGE, "one deck only; unexpected '%s'", argv[i]));
     }
   }
   if (!deck)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
+    return report(SL_SET(SL_ERR_USAGE, "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
   if (resume && force)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "--resume continues the run in DIR, --force replaces it: "
+    return report(SL_SET(SL_ERR_USAGE, "--resume continues the run in DIR, --force replaces it: "
                                "choose one"));
 
   sl_params p;
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   if (!linear && p.liquid == SL_LIQUID_STOKES)
-    return report(sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                               "%s: [model] liquid = stokes: `run` integrates the lubrication "
+    return report(SL_SET(SL_ERR_DECK, "%s: [model] liquid = stokes: `run` integrates the lubrication "
                                "equation; the Stokes-elastic model is available as a linear "
                                "solution only (softlevel linear %s)",
                                deck, deck));
@@ -90,15 +84,14 @@ int cmd_solve(int argc, char **argv, int linear)
   sl_text_printable(shown, sizeof shown, dir);
   struct stat st;
   if (resume && (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "--resume: nothing to resume: %s is not a directory", shown));
+    return report(SL_SET(SL_ERR_USAGE, "--resume: nothing to resume: %s is not a directory", shown));
   /* a restart's state, read before DIR is touched (and refused when DIR is
    * its source); the driver does not read the source again.  --resume
    * starts from DIR's own files instead (below). */
   double *Delta0 = NULL, t0_s = 0.0;
   if (restart && !resume) {
     if (!(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
-      return report(sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory"));
+      return report(SL_SET(SL_ERR_NOMEM, "out of memory"));
     if ((rc = sl_restart_start(&p, dir, Delta0, &t0_s)) < 0) {
       free(Delta0);
       return report(rc);
@@ -143,7 +136,7 @@ int cmd_solve(int argc, char **argv, int linear)
       return EXIT_OK;
     }
     if (rc == SL_OK && !(Delta0 = malloc((size_t)p.cells * sizeof *Delta0)))
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+      rc = SL_SET(SL_ERR_NOMEM, "out of memory");
     if (rc == SL_OK) rc = sl_restart_state(dir, NAN, &p, Delta0, &o.t0_s);
     if (rc < 0) {
       free(Delta0);
@@ -192,16 +185,14 @@ int cmd_check(int argc, char **argv)
     } else if (!strcmp(argv[i], "--json")) {
       json = 1;
     } else if (deck || (argv[i][0] == '-' && argv[i][1])) {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "check takes exactly one DECK, --json and --set options; "
+      return report(SL_SET(SL_ERR_USAGE, "check takes exactly one DECK, --json and --set options; "
                                  "unexpected '%s'", argv[i]));
     } else {
       deck = argv[i];
     }
   }
   if (!deck)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "check takes exactly one DECK"));
+    return report(SL_SET(SL_ERR_USAGE, "check takes exactly one DECK"));
   sl_params p;
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);

@@ -18,8 +18,7 @@ static int self_path(char *buf, size_t len)
 {
   ssize_t n = readlink("/proc/self/exe", buf, len - 1);
   if (n <= 0 || (size_t)n >= len - 1)
-    return sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                        "cannot find the absolute path of softlevel (/proc/self/exe)");
+    return SL_SET(SL_ERR_IO, "cannot find the absolute path of softlevel (/proc/self/exe)");
   buf[n] = '\0';
   return SL_OK;
 }
@@ -31,16 +30,14 @@ int cmd_sweep(int argc, char **argv)
   sl_sweep_opts o = {.jobs = cpus > 0 ? (int)cpus : 1, .bin = bin};
   for (int i = 0; i < argc; i++) {
     if (!strcmp(argv[i], "-o")) {
-      if (++i >= argc) return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                                  "-o needs a directory"));
+      if (++i >= argc) return report(SL_SET(SL_ERR_USAGE, "-o needs a directory"));
       o.dir = argv[i];
     } else if (!strcmp(argv[i], "--jobs") || !strcmp(argv[i], "-j")) {
       char *end = NULL;
       errno = 0;
       long j = ++i < argc ? strtol(argv[i], &end, 10) : 0;
       if (i >= argc || end == argv[i] || *end || errno || j < 1 || j > 100000)
-        return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                   "--jobs: expected a number of runs at once in [1, 100000], "
+        return report(SL_SET(SL_ERR_USAGE, "--jobs: expected a number of runs at once in [1, 100000], "
                                    "got '%s'", i < argc ? argv[i] : ""));
       o.jobs = (int)j;
     } else if (!strcmp(argv[i], "--resume")) {
@@ -50,18 +47,15 @@ int cmd_sweep(int argc, char **argv)
     } else if (!strcmp(argv[i], "--dry-run")) {
       o.dry_run = 1;
     } else if (argv[i][0] == '-' && argv[i][1]) {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "unknown option '%s' (see softlevel --help)", argv[i]));
+      return report(SL_SET(SL_ERR_USAGE, "unknown option '%s' (see softlevel --help)", argv[i]));
     } else if (!o.file) {
       o.file = argv[i];
     } else {
-      return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                                 "one sweep file only; unexpected '%s'", argv[i]));
+      return report(SL_SET(SL_ERR_USAGE, "one sweep file only; unexpected '%s'", argv[i]));
     }
   }
   if (!o.file)
-    return report(sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                               "sweep needs a FILE (see softlevel --help)"));
+    return report(SL_SET(SL_ERR_USAGE, "sweep needs a FILE (see softlevel --help)"));
   int rc = self_path(bin, sizeof bin);
   if (rc == SL_OK) rc = sl_sweep_run(&o, stdout);
   sl_deck_finalize();

@@ -104,10 +104,9 @@ static int draw(const char *dir, const double *t, int nscan)
     int fd = open(tmp, O_RDONLY | O_NOFOLLOW);
     int ok = fd >= 0 && read(fd, head, 8) == 8 && !memcmp(head, sig, 8);
     if (fd >= 0) close(fd);
-    if (!ok) rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                               "gnuplot wrote no PNG drawing fit.png");
+    if (!ok) rc = SL_SET(SL_ERR_IO, "gnuplot wrote no PNG drawing fit.png");
     else if (rename(tmp, png) != 0)
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot rename fit.png.tmp: %s",
+      rc = SL_SET(SL_ERR_IO, "cannot rename fit.png.tmp: %s",
                         strerror(errno));
   }
   if (rc < 0) unlink(tmp);
@@ -168,7 +167,7 @@ int sl_fit_command(int argc, char **argv)
     snprintf(keep, sizeof keep, "%s", sl_error_message());
     int prc = draw(dir, t, nscan);
     if (rc == SL_OK) rc = prc;
-    else sl_error_set(rc, __FILE__, __LINE__, __func__, "%s", keep);
+    else SL_SET(rc, "%s", keep);
   }
   if (rc == SL_OK && !o.quiet) {
     char shown[SL_TEXT_CAP(PATH_CAP)];

@@ -293,11 +293,9 @@ int report(int rc)
 int take_set(int argc, char **argv, int *i, set_list *s)
 {
   if (++*i >= argc)
-    return sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "--set needs section.key=value (e.g. --set substrate.mu=10kPa)");
+    return SL_SET(SL_ERR_USAGE, "--set needs section.key=value (e.g. --set substrate.mu=10kPa)");
   if (s->n == MAX_SETS)
-    return sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                        "--set: expected at most %d overrides, got more", MAX_SETS);
+    return SL_SET(SL_ERR_USAGE, "--set: expected at most %d overrides, got more", MAX_SETS);
   s->v[s->n++] = argv[*i];
   return SL_OK;
 }

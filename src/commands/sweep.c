@@ -266,8 +266,7 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   int lock = -1, state = DIR_EMPTY;
   char *done = calloc((size_t)pl.n, 1);
   if (!done) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-    goto cleanup;
+    SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "out of memory");
   }
   if (o->slurm) { /* before DIR is made: what the job script will name */
     char cwd[PATH_CAP] = "";
@@ -339,8 +338,7 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   rc = run_parallel(dir, o->file, jobs, lock, out);
   snprintf(path, sizeof path, "%s/joblog", dir);
   if (rc == SL_OK && access(path, F_OK) != 0) {
-    rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
-                      "%s: parallel wrote no joblog: is `parallel` GNU parallel (Debian's "
+    rc = SL_SET(SL_ERR_LIB, "%s: parallel wrote no joblog: is `parallel` GNU parallel (Debian's "
                       "package 'parallel'; moreutils has another program of that name)?", sd);
     goto cleanup;
   }
@@ -352,8 +350,7 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   for (long r = 0; r < pl.n; r++) bad += !done[r];
   fprintf(out, "sweep %s: %ld of %ld runs done\n", sd, pl.n - bad, pl.n);
   if (bad)
-    rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                      "%s: %ld of %ld runs did not finish (their logs are in %s/logs/, exit "
+    rc = SL_SET(SL_ERR_SOLVER, "%s: %ld of %ld runs did not finish (their logs are in %s/logs/, exit "
                       "values in %s/joblog); softlevel sweep %s --resume reruns them",
                       sd, bad, pl.n, sd, sd, sl_text_printable(sf, sizeof sf, o->file));
 cleanup:

@@ -66,25 +66,20 @@ int sl_sweep_collect(const char *dir, FILE *out)
   char *save = NULL, *line = strtok_r(man, "\n", &save);
   char *hdr_end = line ? strstr(line, ",deck,output") : NULL;
   if (!line || strncmp(line, "run,", 4) || !hdr_end || hdr_end[12]) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s: expected a header 'run,...,deck,output', got '%.80s'", path,
+    SL_FAIL(rc, done, SL_ERR_DECK, "%s: expected a header 'run,...,deck,output', got '%.80s'", path,
                       line ? line : "");
-    goto done;
   }
   *hdr_end = '\0';
   const char *params_header = line;
   while ((line = strtok_r(NULL, "\n", &save))) {
     char *o = strrchr(line, ','), *d = o ? (*o = '\0', strrchr(line, ',')) : NULL;
     if (!d) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s: expected rows 'run,...,deck,output', got '%.80s'", path, line);
-      goto done;
+      SL_FAIL(rc, done, SL_ERR_DECK, "%s: expected rows 'run,...,deck,output', got '%.80s'", path, line);
     }
     *d = '\0';
     manifest_row *r2 = realloc(rows, (size_t)(nrun + 1) * sizeof *r2);
     if (!r2) {
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-      goto done;
+      SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory");
     }
     rows = r2;
     rows[nrun].params = line;
@@ -102,8 +97,7 @@ int sl_sweep_collect(const char *dir, FILE *out)
     } else {
       int same = !strcmp(h, series_header);
       if (!same)
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "%s: expected the columns '%s' of the other runs, got '%s'", path,
+        rc = SL_SET(SL_ERR_DECK, "%s: expected the columns '%s' of the other runs, got '%s'", path,
                           series_header, h);
       free(h);
       if (!same) goto done;
@@ -167,7 +161,7 @@ int sl_sweep_collect(const char *dir, FILE *out)
 done:;
   int bad = ferror(f);
   if ((fclose(f) || bad) && rc == SL_OK)
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (rc == SL_OK) {
     snprintf(path, sizeof path, "%s/sweep.csv", dir);
     rc = sl_output_put_file(path, text, len);
@@ -177,8 +171,7 @@ done:;
     fprintf(out, "wrote %s/sweep.csv: %ld runs, %ld ok, %ld not ok\n",
             sl_text_printable(sd, sizeof sd, dir), nrun, nrun - nbad, nbad);
     if (nbad)
-      rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__,
-                        "%s: %ld of %ld runs are not ok (listed above)", dir, nbad, nrun);
+      rc = SL_SET(SL_ERR_SOLVER, "%s: %ld of %ld runs are not ok (listed above)", dir, nbad, nrun);
   }
   free(rows);
   free(text);

@@ -78,8 +78,7 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
   int rc = SL_OK;
   char last_note[2048] = "";
   if (!pl->deck || !pl->deck_len || !man || !jobs) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-    goto done;
+    SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory");
   }
   fprintf(man, "run");
   for (int i = 0; i < s->npar; i++) fprintf(man, ",%s", s->par[i].col);
@@ -102,7 +101,7 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
     if (sl_deck_load_set(base, sets, s->npar, &p, note, sizeof note) < 0) {
       char m[2048];
       snprintf(m, sizeof m, "%s", sl_error_message());
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s: run %s: %s", s->file,
+      rc = SL_SET(SL_ERR_DECK, "%s: run %s: %s", s->file,
                         id, m);
       break;
     }
@@ -116,13 +115,12 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
       char m[2048];
       snprintf(m, sizeof m, "%s", sl_error_message());
       size_t bl = strlen(base);
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__, "%s: run %s (%s): %s",
+      rc = SL_SET(SL_ERR_DECK, "%s: run %s (%s): %s",
                         s->file, id, strlen(prov) > bl ? prov + bl + 1 : "", m);
       break;
     }
     if (!s->linear && p.liquid == SL_LIQUID_STOKES) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s: run %s: [model] liquid = stokes needs command = linear", s->file,
+      rc = SL_SET(SL_ERR_DECK, "%s: run %s: [model] liquid = stokes needs command = linear", s->file,
                         id);
       break;
     }
@@ -130,12 +128,12 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
     p.deck_path = prov;
     FILE *d = open_memstream(&pl->deck[r], &pl->deck_len[r]);
     if (!d) {
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+      rc = SL_SET(SL_ERR_NOMEM, "out of memory");
       break;
     }
     rc = sl_deck_write(d, &p);
     if (fclose(d) && rc == SL_OK)
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+      rc = SL_SET(SL_ERR_NOMEM, "out of memory");
     fprintf(man, "%s", id);
     for (int i = 0; i < s->npar; i++) fprintf(man, ",%s", s->par[i].si[sweep_value_index(s, i, r)]);
     fprintf(man, ",decks/%s.ini,runs/%s\n", id, id);
@@ -145,9 +143,9 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
   }
 done:
   if (man && fclose(man) && rc == SL_OK)
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (jobs && fclose(jobs) && rc == SL_OK)
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+    rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (rc < 0) sweep_plan_free(pl);
   return rc;
 }
@@ -342,15 +340,12 @@ int sweep_claim_dir(const char *dir, int resume, int dry_run, int *lock, int *st
   if ((rc = dir_state(dir, state)) < 0) goto fail;
   if (*state == DIR_OTHER) goto other;
   if (*state == DIR_SWEEP && !resume) {
-    rc = sl_error_set(SL_ERR_EXISTS, __FILE__, __LINE__, __func__,
-                      "%s holds a sweep already: --resume continues it (runs missing or "
+    SL_FAIL(rc, fail, SL_ERR_EXISTS, "%s holds a sweep already: --resume continues it (runs missing or "
                       "failed), or choose another -o DIR", sl_text_printable(sp, sizeof sp, dir));
-    goto fail;
   }
   return SL_OK;
 other: /* no --force here: a sweep never writes into other files */
-  rc = sl_error_set(SL_ERR_EXISTS, __FILE__, __LINE__, __func__,
-                    "%s exists, is not empty and holds no sweep (no manifest.csv); choose "
+  rc = SL_SET(SL_ERR_EXISTS, "%s exists, is not empty and holds no sweep (no manifest.csv); choose "
                     "another -o DIR", sl_text_printable(sp, sizeof sp, dir));
 fail:
   if (made) unlink(path); /* leave DIR as it was found */

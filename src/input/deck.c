@@ -463,15 +463,12 @@ int sl_deck_value(const char *where, const char *section, const char *key,
   c->units = deck_units_system();
   int rc = SL_OK;
   if (!c->units) {
-    rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
-                      "%s: cannot load the UDUNITS-2 unit database", where);
+    rc = SL_SET(SL_ERR_LIB, "%s: cannot load the UDUNITS-2 unit database", where);
   } else {
     entry e = {(char *)section, (char *)key, (char *)text, DECK_NO_LINE};
     convert_entry(c, k, &e);
-    if (c->nomem) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                                    "%s: out of memory", where);
-    else if (c->err_line) rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                                            "%s", c->msg);
+    if (c->nomem) rc = SL_SET(SL_ERR_NOMEM, "%s: out of memory", where);
+    else if (c->err_line) rc = SL_SET(SL_ERR_DECK, "%s", c->msg);
   }
   ut_set_error_message_handler(old);
   if (rc == SL_OK) {

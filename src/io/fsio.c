@@ -235,8 +235,7 @@ int sl_outdir_open(sl_outdir **out, const char *path, int force)
     int empty = dir_is_empty(d);
     if (empty < 0) rc = empty;
     else if (!empty && !force)
-      rc = sl_error_set(SL_ERR_EXISTS, __FILE__, __LINE__, __func__,
-                        "output directory '%s' exists and is not empty; use --force to "
+      rc = SL_SET(SL_ERR_EXISTS, "output directory '%s' exists and is not empty; use --force to "
                         "write into it (its previous results are removed first)",
                         shown(sp, sizeof sp, path));
   }
@@ -412,7 +411,7 @@ FILE *sl_fsio_stream(sl_fsio_file *o)
 {
   char wb[SL_FSIO_WHERE_CAP];
   if (!o->f && !(o->f = fdopen(o->fd, "w"))) {
-    sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+    SL_SET(SL_ERR_IO, "cannot write %s: %s",
                  sl_fsio_where(wb, sizeof wb, o, 0), strerror(errno));
     return NULL;
   }

@@ -111,9 +111,7 @@ int sl_gnuplot_open(sl_gnuplot **out, const char *png, int width, int height)
   char dir[PATH_CAP], tmpl[PATH_CAP + sizeof PRIVATE + 1];
   int rc = SL_OK;
   if (strlen(base) > NAME_MAX) {
-    rc = sl_error_set(SL_ERR_USAGE, __FILE__, __LINE__, __func__,
-                      "'%s': the file name is longer than %d bytes", g->shown, NAME_MAX);
-    goto fail;
+    SL_FAIL(rc, fail, SL_ERR_USAGE, "'%s': the file name is longer than %d bytes", g->shown, NAME_MAX);
   }
   snprintf(g->base, sizeof g->base, "%s", base);
   if (!slash) snprintf(dir, sizeof dir, ".");
@@ -122,17 +120,14 @@ int sl_gnuplot_open(sl_gnuplot **out, const char *png, int width, int height)
   g->dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   snprintf(tmpl, sizeof tmpl, "%s/%s", dir, PRIVATE);
   if (g->dfd < 0 || !mkdtemp(tmpl)) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__,
-                      "cannot create a directory next to '%s' for gnuplot: %s", g->shown,
+    SL_FAIL(rc, fail, SL_ERR_IO, "cannot create a directory next to '%s' for gnuplot: %s", g->shown,
                       strerror(errno));
-    goto fail;
   }
   snprintf(g->priv, sizeof g->priv, "%s", strrchr(tmpl, '/') + 1);
   g->pfd = openat(g->dfd, g->priv, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
   if (g->pfd < 0) {
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot open '%s/%s': %s", dir,
+    SL_FAIL(rc, fail, SL_ERR_IO, "cannot open '%s/%s': %s", dir,
                       g->priv, strerror(errno));
-    goto fail;
   }
   if ((rc = create(g, SCRIPT, &g->script)) < 0) goto fail;
   fprintf(g->script,

@@ -174,13 +174,13 @@ static int write_summary(sl_writer *w, const sl_params *p, const sl_run_info *in
     ssize_t k = pwrite(o->fd, text + done, len - done, (off_t)done);
     if (k < 0 && errno == EINTR) continue;
     if (k <= 0)
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+      rc = SL_SET(SL_ERR_IO, "cannot write %s: %s",
                         sl_fsio_where(wb, sizeof wb, o, 0), k < 0 ? strerror(errno) : "nothing written");
     else
       done += (size_t)k;
   }
   if (rc == SL_OK && pwrite(o->fd, "\n", 1, (off_t)len) != 1)
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+    rc = SL_SET(SL_ERR_IO, "cannot write %s: %s",
                       sl_fsio_where(wb, sizeof wb, o, 0), strerror(errno));
   cJSON_free(text);
   if (rc == SL_OK) {
@@ -204,7 +204,7 @@ static void summary_failed(sl_writer *w, const sl_params *p)
   in.message = saved;
   (void)write_summary(w, p, &in);
   (void)sl_outdir_sync(w->d);
-  sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "%s", saved);
+  SL_SET(SL_ERR_IO, "%s", saved);
 }
 
 /* d/deck.ini: p's effective deck (sl_deck_write), put into place whole. */
@@ -218,13 +218,13 @@ static int put_deck(const sl_outdir *d, const sl_params *p)
   FILE *f = fd2 >= 0 ? fdopen(fd2, "w") : NULL;
   if (!f) {
     if (fd2 >= 0) close(fd2);
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+    rc = SL_SET(SL_ERR_IO, "cannot write %s: %s",
                       sl_fsio_where(wb, sizeof wb, &deck, 0), strerror(errno));
   } else {
     rc = sl_deck_write(f, p);
     int cerr = fclose(f) != 0 ? errno : 0;
     if (rc == SL_OK && cerr)
-      rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot write %s: %s",
+      rc = SL_SET(SL_ERR_IO, "cannot write %s: %s",
                         sl_fsio_where(wb, sizeof wb, &deck, 0), strerror(cerr));
   }
   if (rc == SL_OK) {
@@ -323,8 +323,7 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
   if (rc == SL_OK &&
       (pt != t_keep_s || st != t_keep_s || st0 != t_first || prow != blocks * p->cells ||
        (p->series_count > 0 ? srow < blocks : srow != blocks)))
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "--resume: %s/profiles.csv (%ld rows up to t = %.17g s) and series.csv "
+    rc = SL_SET(SL_ERR_DECK, "--resume: %s/profiles.csv (%ld rows up to t = %.17g s) and series.csv "
                       "(%ld rows up to t = %.17g s) do not hold the same output times of %ld "
                       "cells each, up to %.17g s",
                       shown(sp, sizeof sp, sl_outdir_path(d)), prow, pt, srow, st, p->cells, t_keep_s);
@@ -391,7 +390,7 @@ int sl_writer_series(sl_writer *w, const sl_obs *o)
     snprintf(w->reason, sizeof w->reason,
              "%s; the %ld output times before t = %.6g s are kept", sl_error_message(),
              w->snapshots, o->t);
-    return sl_error_set(rc, __FILE__, __LINE__, __func__, "%s", w->reason);
+    return SL_SET(rc, "%s", w->reason);
   }
   w->series.good += (off_t)slen;
   return SL_OK;
@@ -452,7 +451,7 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
     snprintf(w->reason, sizeof w->reason,
              "%s; the %ld output times before t = %.6g s are kept", sl_error_message(),
              w->snapshots, s->t);
-    return sl_error_set(rc, __FILE__, __LINE__, __func__, "%s", w->reason);
+    return SL_SET(rc, "%s", w->reason);
   }
   w->prof.good += (off_t)plen;
   w->series.good += (off_t)slen;

@@ -198,16 +198,14 @@ static int read_block(sl_result *r, double from, const sl_params *p, double *Del
   }
   if (rc == SL_OK && isnan(tbest)) {
     char a[32], c1[32], c2[32];
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s has no output time %s s (it has %ld, from %s s to %s s)", sp,
+    rc = SL_SET(SL_ERR_DECK, "%s has no output time %s s (it has %ld, from %s s to %s s)", sp,
                       num(a, from), blocks, num(c1, tfirst), num(c2, tlast));
   }
   /* profiles.csv holds values at the centres; the state is cell averages
    * (sl_stencil.h: at order 4 they differ by O(dx^2 h''), at order 2 they
    * are the same numbers).  The conversion keeps the sum: the mass. */
   if (rc == SL_OK && sl_stencil_to_averages(p->order, best, Delta, n) < 0)
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                      "out of memory for the %ld-cell restart state", n);
+    rc = SL_SET(SL_ERR_NOMEM, "out of memory for the %ld-cell restart state", n);
   if (rc == SL_OK) *t0 = tbest;
   free(best);
   return rc;
@@ -408,8 +406,7 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *c
   if (!cmd || strcmp(cmd, "run")) {
     char csp[SL_TEXT_CAP(64)];
     sl_text_printable(csp, sizeof csp, cmd ? cmd : "(none)");
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "--resume: %s/summary.json says command \"%s\": that is not a result of "
+    rc = SL_SET(SL_ERR_DECK, "--resume: %s/summary.json says command \"%s\": that is not a result of "
                       "`softlevel run`, and run --resume continues only its own (with the "
                       "nonlinear solver); write the run into another directory, or replace "
                       "this one with --force",
@@ -417,8 +414,7 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *c
   } else if (!strcmp(status, "ok")) {
     *done = 1;
   } else if (!status_complete(status)) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "--resume: %s/summary.json says \"%s\": that run was killed before it "
+    rc = SL_SET(SL_ERR_DECK, "--resume: %s/summary.json says \"%s\": that run was killed before it "
                       "could close its files, so nothing in %s is complete enough to resume "
                       "from; run it again with --force",
                       dsp, status, dsp);
@@ -433,16 +429,14 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *c
   if (rc == SL_ERR_DECK) {
     static char why[2048];
     snprintf(why, sizeof why, "%s", sl_error_message());
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "--resume: the deck of %s cannot be read back: %s", dsp, why);
+    rc = SL_SET(SL_ERR_DECK, "--resume: the deck of %s cannot be read back: %s", dsp, why);
   }
   char *ta = NULL, *tb = NULL;
   if (rc == SL_OK) {
     ta = deck_text(q);
     tb = deck_text(p);
     if (!ta || !tb)
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                        "out of memory comparing the decks");
+      rc = SL_SET(SL_ERR_NOMEM, "out of memory comparing the decks");
   }
   if (rc == SL_OK) rc = compare_decks(ta, tb, dsp, deck, changed, cap);
   if (rc != SL_OK) {

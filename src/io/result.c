@@ -186,58 +186,46 @@ static int read_series(sl_result *r)
   double *v = NULL;
   if (getline(&line, &cap, f) == -1 ||
       (ln = 1, strncmp(line, SERIES_HEADER_START, strlen(SERIES_HEADER_START)) != 0)) {
-    rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                      "%s:1: header does not start with \"%s\"", path, SERIES_HEADER_START);
-    goto done;
+    SL_FAIL(rc, done, NOT_RESULT, "%s:1: header does not start with \"%s\"", path, SERIES_HEADER_START);
   }
   ncol = result_count_fields(line);
   r->series_names = calloc((size_t)ncol, sizeof *r->series_names);
   r->series = calloc((size_t)ncol, sizeof *r->series);
   v = malloc((size_t)ncol * sizeof *v);
   if (!r->series_names || !r->series || !v) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory reading %s",
+    SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory reading %s",
                       path);
-    goto done;
   }
   r->series_cols = ncol;
   char *save = NULL, *name = strtok_r(line, ",\r\n", &save);
   for (int k = 0; k < ncol && name; k++, name = strtok_r(NULL, ",\r\n", &save))
     if (!(r->series_names[k] = strdup(name))) {
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-      goto done;
+      SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory");
     }
   while ((got = getline(&line, &cap, f)) != -1) {
     ln++;
     char *end;
     double t;
     if (line[got - 1] != '\n' || result_number(line, &end, &t) < 0 || *end != ',' || !isfinite(t)) {
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s:%ld: %s", path, ln,
+      SL_FAIL(rc, done, NOT_RESULT, "%s:%ld: %s", path, ln,
                         line[got - 1] != '\n' ? "the last line is cut short (truncated)"
                                               : "t_s is not a finite number followed by a comma");
-      goto done;
     }
     int nf = result_count_fields(line), bad = nf == ncol ? result_series_fields(line, ncol, v) : 0;
     if (nf != ncol) {
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s:%ld: %d fields, but the header has %d: the row is incomplete "
+      SL_FAIL(rc, done, NOT_RESULT, "%s:%ld: %d fields, but the header has %d: the row is incomplete "
                         "(truncated, or from another version)",
                         path, ln, nf, ncol);
-      goto done;
     }
     if (bad) {
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s:%ld: field %d is neither a number nor empty", path, ln, bad);
-      goto done;
+      SL_FAIL(rc, done, NOT_RESULT, "%s:%ld: field %d is neither a number nor empty", path, ln, bad);
     }
     if (r->series_rows == rcap) {
       rcap = rcap ? 2 * rcap : 64;
       for (int k = 0; k < ncol; k++) {
         double *q = realloc(r->series[k], (size_t)rcap * sizeof *q);
         if (!q) {
-          rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                            "out of memory reading %s", path);
-          goto done;
+          SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory reading %s", path);
         }
         r->series[k] = q;
       }
@@ -246,7 +234,7 @@ static int read_series(sl_result *r)
     r->series_rows++;
   }
   if (ferror(f))
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s", path);
+    rc = SL_SET(SL_ERR_IO, "cannot read %s", path);
 done:
   free(v);
   free(line);
@@ -291,14 +279,12 @@ int result_check_whole(sl_result *r)
   int rc = SL_OK;
   if (s->series_count == 0) { /* one row per block, the blocks' times */
     if (nt != p->ntimes)
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s/profiles.csv holds %ld complete output times but %s/series.csv has "
+      rc = SL_SET(NOT_RESULT, "%s/profiles.csv holds %ld complete output times but %s/series.csv has "
                         "%ld rows: one of them is truncated",
                         dir, p->ntimes, dir, nt);
     for (long b = 0; rc == SL_OK && b < nt; b++)
       if (!same_time(ts[b], r->block_t[b]))
-        rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                          "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
+        rc = SL_SET(NOT_RESULT, "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
                           "%s/profiles.csv is %.17g s (from another run?)",
                           dir, b + 2, ts[b], b, dir, r->block_t[b]);
     return rc;
@@ -309,21 +295,18 @@ int result_check_whole(sl_result *r)
   long j = 0;
   for (long i = 1; rc == SL_OK && i < nt; i++)
     if (!(ts[i] > ts[i - 1]))
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s/series.csv:%ld: t = %.17g s does not increase (from another run?)",
+      rc = SL_SET(NOT_RESULT, "%s/series.csv:%ld: t = %.17g s does not increase (from another run?)",
                         dir, i + 2, ts[i]);
   for (long b = 0; rc == SL_OK && b < p->ntimes; b++) {
     double tb = r->block_t[b];
     while (j < nt && ts[j] < tb && !same_time(ts[j], tb)) j++;
     if (j == nt)
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s/profiles.csv holds %ld complete output times but %s/series.csv "
+      rc = SL_SET(NOT_RESULT, "%s/profiles.csv holds %ld complete output times but %s/series.csv "
                         "(%ld rows) has no row at output time %ld, t = %.17g s: one of them is "
                         "truncated",
                         dir, p->ntimes, dir, nt, b, tb);
     else if (!same_time(ts[j], tb))
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
+      rc = SL_SET(NOT_RESULT, "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
                         "%s/profiles.csv is %.17g s (from another run?)",
                         dir, j + 2, ts[j], b, dir, tb);
     else
@@ -333,15 +316,13 @@ int result_check_whole(sl_result *r)
   for (long i = j; rc == SL_OK && i < nt; i++)
     for (long b = p->ntimes; b <= s->n_out; b++)
       if (same_time(ts[i], s->t_out[b - 1])) {
-        rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                          "%s/profiles.csv holds %ld complete output times but %s/series.csv "
+        rc = SL_SET(NOT_RESULT, "%s/profiles.csv holds %ld complete output times but %s/series.csv "
                           "has a row at output time %ld, t = %.17g s: one of them is truncated",
                           dir, p->ntimes, dir, b, ts[i]);
         break;
       }
   if (rc == SL_OK && !strcmp(s->status, "ok") && j != nt)
-    rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                      "%s/series.csv has %ld rows after the last output time %.17g s of a "
+    rc = SL_SET(NOT_RESULT, "%s/series.csv has %ld rows after the last output time %.17g s of a "
                       "finished run: from another run",
                       dir, nt - j, r->block_t[p->ntimes - 1]);
   return rc;
@@ -386,13 +367,11 @@ int sl_result_open(sl_result **out, const char *dir, int flags)
     /* "running": a run still writing or killed, its files incomplete by the
      * output contract (sl_output.h) */
     if (!strcmp(r->status, "running"))
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s/summary.json: status \"running\": the run is still going, or was "
+      rc = SL_SET(NOT_RESULT, "%s/summary.json: status \"running\": the run is still going, or was "
                         "killed before it could say so; its files are incomplete",
                         dir);
     else if (!(flags & SL_RESULT_ALLOW_INCOMPLETE))
-      rc = sl_error_set(NOT_RESULT, __FILE__, __LINE__, __func__,
-                        "%s/summary.json: status \"%s\", not \"ok\": the run did not finish "
+      rc = SL_SET(NOT_RESULT, "%s/summary.json: status \"%s\", not \"ok\": the run did not finish "
                         "(--allow-incomplete compares the output times it completed)",
                         dir, r->status);
   }

@@ -308,10 +308,9 @@ int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
   *rows = 0;
   *t_first = *t_last = NAN;
   buf = malloc(bufcap);
-  if (!buf) rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+  if (!buf) rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (rc == SL_OK && (getline(&line, &cap, f) < 0 || strcmp(line, header)))
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "--resume: %s/%s:1: not the header softlevel writes",
+    rc = SL_SET(SL_ERR_DECK, "--resume: %s/%s:1: not the header softlevel writes",
                       sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name);
   ssize_t len;
   int blank = 0; /* empty lines (the block separator) not yet copied */
@@ -324,16 +323,14 @@ int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
     char *end;
     double t = strtod(line, &end);
     if (end == line || *end != ',' || line[len - 1] != '\n') {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "--resume: %s/%s:%ld: not a complete row", sl_text_printable(sp, sizeof sp, sl_outdir_path(d)),
+      rc = SL_SET(SL_ERR_DECK, "--resume: %s/%s:%ld: not a complete row", sl_text_printable(sp, sizeof sp, sl_outdir_path(d)),
                         name, ln);
       break;
     }
     if (t > t_keep) break;
     if (blank) {
       if (*rows == 0 || blank != 2) {
-        rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                          "--resume: %s/%s:%ld: %d empty lines before this row (two separate "
+        rc = SL_SET(SL_ERR_DECK, "--resume: %s/%s:%ld: %d empty lines before this row (two separate "
                           "output times, nothing else does)",
                           sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name, ln, blank);
         break;
@@ -364,7 +361,7 @@ int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
     *t_last = t;
   }
   if (rc == SL_OK && ferror(f))
-    rc = sl_error_set(SL_ERR_IO, __FILE__, __LINE__, __func__, "cannot read %s/%s: %s",
+    rc = SL_SET(SL_ERR_IO, "cannot read %s/%s: %s",
                       sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name, strerror(errno));
   if (rc == SL_OK && used) rc = sl_fsio_write(o, buf, used);
   free(buf);

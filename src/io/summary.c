@@ -242,14 +242,12 @@ char *sl_summary_text(const sl_params *p, const sl_run_info *info)
 {
   cJSON *root = summary_build(p, info);
   if (!root) {
-    sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
-                 "cJSON could not build summary.json (out of memory)");
+    SL_SET(SL_ERR_LIB, "cJSON could not build summary.json (out of memory)");
     return NULL;
   }
   char *text = cJSON_Print(root);
   cJSON_Delete(root);
   if (!text)
-    sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,
-                 "cJSON could not print summary.json (out of memory)");
+    SL_SET(SL_ERR_LIB, "cJSON could not print summary.json (out of memory)");
   return text;
 }

@@ -262,41 +262,29 @@ int sl_linear_modal_create(sl_linear_modal **M, const sl_params *p, long n, cons
   sl_linear_modal *m = *M;
   int rc = SL_OK;
   if (n < 2 || !x || !delta0) {
-    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                      "initial profile: at least 2 samples needed (got %ld)", n);
-    goto fail;
+    SL_FAIL(rc, fail, SL_ERR_INVALID, "initial profile: at least 2 samples needed (got %ld)", n);
   }
   for (long k = 0; k < n; k++) {
     if (!isfinite(x[k]) || !isfinite(delta0[k])) {
-      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                        "initial profile: sample %ld is not finite (x = %g m, Delta = %g m)",
+      SL_FAIL(rc, fail, SL_ERR_INVALID, "initial profile: sample %ld is not finite (x = %g m, Delta = %g m)",
                         k, x[k], delta0[k]);
-      goto fail;
     }
     if (k > 0 && x[k] < x[k - 1]) {
-      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                        "initial profile: x decreases at sample %ld (%g m after %g m)", k,
+      SL_FAIL(rc, fail, SL_ERR_INVALID, "initial profile: x decreases at sample %ld (%g m after %g m)", k,
                         x[k], x[k - 1]);
-      goto fail;
     }
     if (k > 1 && x[k] == x[k - 2]) {
-      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                        "initial profile: three samples at x = %g m (a jump takes two)", x[k]);
-      goto fail;
+      SL_FAIL(rc, fail, SL_ERR_INVALID, "initial profile: three samples at x = %g m (a jump takes two)", x[k]);
     }
   }
   if (x[0] > p->xmin || x[n - 1] < p->xmax) {
-    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                      "initial profile: samples span [%g, %g] m, not the domain [%g, %g] m",
+    SL_FAIL(rc, fail, SL_ERR_INVALID, "initial profile: samples span [%g, %g] m, not the domain [%g, %g] m",
                       x[0], x[n - 1], p->xmin, p->xmax);
-    goto fail;
   }
   m->xs = malloc((size_t)n * sizeof *m->xs);
   m->ds = malloc((size_t)n * sizeof *m->ds);
   if (!m->xs || !m->ds) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                      "out of memory for %ld profile samples", n);
-    goto fail;
+    SL_FAIL(rc, fail, SL_ERR_NOMEM, "out of memory for %ld profile samples", n);
   }
   memcpy(m->xs, x, (size_t)n * sizeof *x);
   memcpy(m->ds, delta0, (size_t)n * sizeof *delta0);
@@ -314,21 +302,15 @@ int sl_linear_modal_create_modes(sl_linear_modal **M, const sl_params *p, long n
   sl_linear_modal *m = *M;
   int rc = SL_OK;
   if (n < 1 || n > MAX_MODES || !a) {
-    rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                      "cosine coefficients: between 1 and %ld needed (got %ld)", MAX_MODES, n);
-    goto fail;
+    SL_FAIL(rc, fail, SL_ERR_INVALID, "cosine coefficients: between 1 and %ld needed (got %ld)", MAX_MODES, n);
   }
   for (long k = 0; k < n; k++)
     if (!isfinite(a[k])) {
-      rc = sl_error_set(SL_ERR_INVALID, __FILE__, __LINE__, __func__,
-                        "cosine coefficient %ld is not finite", k);
-      goto fail;
+      SL_FAIL(rc, fail, SL_ERR_INVALID, "cosine coefficient %ld is not finite", k);
     }
   m->a = malloc((size_t)n * sizeof *m->a);
   if (!m->a) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                      "out of memory for %ld cosine coefficients", n);
-    goto fail;
+    SL_FAIL(rc, fail, SL_ERR_NOMEM, "out of memory for %ld cosine coefficients", n);
   }
   memcpy(m->a, a, (size_t)n * sizeof *a);
   m->na = m->acap = n;

@@ -154,8 +154,7 @@ static int run_grid(const sl_params *p, long n, double rtol, grid_run *g)
   int rc = sl_driver_run(&q, &o, NULL);
   g->cpu_s = cpu_now() - c0;
   if (rc == SL_ERR_SOLVER)
-    return sl_error_set(rc, __FILE__, __LINE__, __func__,
-                        "a pilot or error-estimate run (%ld cells, rtol %.3g) failed: %s", n,
+    return SL_SET(rc, "a pilot or error-estimate run (%ld cells, rtol %.3g) failed: %s", n,
                         rtol, sl_error_message());
   if (rc == SL_OK) rc = to_averages(p, g);
   return rc;
@@ -270,13 +269,11 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   double rtol = fmin(3.0 * a->rtol0, fmax(a->rtol0 / 30.0, a->Xt / a->c_time));
   rtol = fmax(1e-12, fmin(0.1, rtol));
   if (N > (double)MAX_CELLS) {
-    rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                      "%s: [solver] accuracy = %.3g h2 needs about %.0f cells (pilots on %ld, "
+    SL_FAIL(rc, fail, SL_ERR_DECK, "%s: [solver] accuracy = %.3g h2 needs about %.0f cells (pilots on %ld, "
                       "%ld, %ld cells: observed order %.2f at t = %.6g s), more than the "
                       "[grid] cells limit of %d: ask for a larger accuracy",
                       p->deck_path, X, N, nn[0], nn[1], nn[2], a->pilot_q, a->pilot_t,
                       MAX_CELLS);
-    goto fail;
   }
   N = fmax(N, 8.0 * fmax(16.0, floor_cells)); /* the estimate's N/8 resolves w1 */
   int reuse = N <= 8.0 * (double)N0 && 8.0 * (double)N0 <= REUSE_COST * N && rtol >= a->rtol0;

@@ -361,16 +361,6 @@ int driver_finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_
   return rc;
 }
 
-#define CV_CHECK(call, what)                                                   \
-  do {                                                                         \
-    int cv_rc_ = (call);                                                       \
-    if (cv_rc_ < 0) {                                                          \
-      rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__,              \
-                        "CVODE set-up failed in %s (flag %d)", what, cv_rc_);  \
-      goto cleanup;                                                            \
-    }                                                                          \
-  } while (0)
-
 /* CVODE (BDF, SPGMR with our preconditioner and J v) on r->y from t0. */
 static int solver_create(run *r, double t0)
 {
@@ -378,17 +368,17 @@ static int solver_create(run *r, double t0)
   int rc = SL_OK;
   r->cv = CVodeCreate(CV_BDF, r->ctx);
   if (!r->cv) SL_ERROR(SL_ERR_LIB, "CVodeCreate failed");
-  CV_CHECK(CVodeSetErrHandlerFn(r->cv, cv_err, r), "CVodeSetErrHandlerFn");
-  CV_CHECK(CVodeInit(r->cv, rhs, t0, r->y), "CVodeInit");
-  CV_CHECK(CVodeSStolerances(r->cv, p->rtol, p->atol), "CVodeSStolerances");
-  CV_CHECK(CVodeSetUserData(r->cv, r), "CVodeSetUserData");
-  CV_CHECK(CVodeSetMaxNumSteps(r->cv, p->max_steps), "CVodeSetMaxNumSteps");
+  SL_LIBCALL(rc, cleanup, CVodeSetErrHandlerFn(r->cv, cv_err, r), "CVODE set-up: CVodeSetErrHandlerFn");
+  SL_LIBCALL(rc, cleanup, CVodeInit(r->cv, rhs, t0, r->y), "CVODE set-up: CVodeInit");
+  SL_LIBCALL(rc, cleanup, CVodeSStolerances(r->cv, p->rtol, p->atol), "CVODE set-up: CVodeSStolerances");
+  SL_LIBCALL(rc, cleanup, CVodeSetUserData(r->cv, r), "CVODE set-up: CVodeSetUserData");
+  SL_LIBCALL(rc, cleanup, CVodeSetMaxNumSteps(r->cv, p->max_steps), "CVODE set-up: CVodeSetMaxNumSteps");
   r->LS = SUNLinSol_SPGMR(r->y, SUN_PREC_LEFT, p->maxl, r->ctx);
   if (!r->LS) SL_ERROR(SL_ERR_LIB, "SUNLinSol_SPGMR failed");
-  CV_CHECK(CVodeSetLinearSolver(r->cv, r->LS, NULL), "CVodeSetLinearSolver");
-  CV_CHECK(CVodeSetPreconditioner(r->cv, psetup, psolve), "CVodeSetPreconditioner");
-  CV_CHECK(CVodeSetEpsLin(r->cv, p->epslin), "CVodeSetEpsLin");
-  if (!p->jtimes_dq) CV_CHECK(CVodeSetJacTimes(r->cv, jtsetup, jtimes), "CVodeSetJacTimes");
+  SL_LIBCALL(rc, cleanup, CVodeSetLinearSolver(r->cv, r->LS, NULL), "CVODE set-up: CVodeSetLinearSolver");
+  SL_LIBCALL(rc, cleanup, CVodeSetPreconditioner(r->cv, psetup, psolve), "CVODE set-up: CVodeSetPreconditioner");
+  SL_LIBCALL(rc, cleanup, CVodeSetEpsLin(r->cv, p->epslin), "CVODE set-up: CVodeSetEpsLin");
+  if (!p->jtimes_dq) SL_LIBCALL(rc, cleanup, CVodeSetJacTimes(r->cv, jtsetup, jtimes), "CVODE set-up: CVodeSetJacTimes");
 cleanup:
   return rc;
 }
@@ -439,8 +429,7 @@ static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
   if ((rc = sl_precond_create(&F.P, F.F, pf.prec_band)) < 0) goto done;
   F.y = N_VNew_Serial(nf, r->ctx);
   if (!F.y) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "N_VNew_Serial failed");
-    goto done;
+    SL_FAIL(rc, done, SL_ERR_NOMEM, "N_VNew_Serial failed");
   }
   double *Df = N_VGetArrayPointer(F.y), tdummy;
   if ((rc = sl_initial_state(&pf, F.g, Df, &tdummy, NULL)) < 0) goto done;
@@ -448,8 +437,7 @@ static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
   int flag = CVode(F.cv, t_end, F.y, &t, CV_NORMAL);
   if (flag < 0) {
     char *name = CVodeGetReturnFlagName(flag);
-    rc = sl_error_set(driver_interrupted ? SL_ERR_INTERRUPTED : SL_ERR_SOLVER, __FILE__, __LINE__,
-                      __func__, "the solver failed in the initial layer (%ld cells, to t = %g s) "
+    rc = SL_SET(driver_interrupted ? SL_ERR_INTERRUPTED : SL_ERR_SOLVER, "the solver failed in the initial layer (%ld cells, to t = %g s) "
                       "at t = %g s (%s): %s", nf, t_end, t, name ? name : "?", F.cv_msg);
     free(name);
     goto done;
@@ -482,10 +470,10 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   int rc = SL_OK;
 
   long n = p->cells;
-  if ((rc = sl_grid_create(&r->g, n, p->xmin, p->xmax)) < 0) goto cleanup;
-  if ((rc = sl_film_create(&r->F, p, r->g)) < 0) goto cleanup;
-  if ((rc = sl_precond_create(&r->P, r->F, p->prec_band)) < 0) goto cleanup;
-  if ((rc = driver_alloc_fields(r, n)) < 0) goto cleanup;
+  SL_CHECK(rc, cleanup, sl_grid_create(&r->g, n, p->xmin, p->xmax));
+  SL_CHECK(rc, cleanup, sl_film_create(&r->F, p, r->g));
+  SL_CHECK(rc, cleanup, sl_precond_create(&r->P, r->F, p->prec_band));
+  SL_CHECK(rc, cleanup, driver_alloc_fields(r, n));
   double t0 = o->Delta0 ? o->t0_s : 0.0;
   if (o->outdir &&
       (rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0, o->resume_deck)
@@ -493,19 +481,16 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     goto cleanup;
 
   if (SUNContext_Create(NULL, &r->ctx) < 0) {
-    rc = sl_error_set(SL_ERR_LIB, __FILE__, __LINE__, __func__, "SUNContext_Create failed");
-    goto cleanup;
+    SL_FAIL(rc, cleanup, SL_ERR_LIB, "SUNContext_Create failed");
   }
   r->y = N_VNew_Serial(n, r->ctx);
   if (!r->y) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "N_VNew_Serial failed");
-    goto cleanup;
+    SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "N_VNew_Serial failed");
   }
   sl_nvector_optimize(r->y); /* before CVODE clones it */
   r->ydot = N_VClone(r->y);
   if (!r->ydot) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "N_VClone failed");
-    goto cleanup;
+    SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "N_VClone failed");
   }
   double *Delta = N_VGetArrayPointer(r->y), t_init = 0.0;
   /* The deck's starting state, and the scene the observables measure from;
@@ -519,18 +504,18 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   if (o->Delta0) memcpy(Delta, o->Delta0, (size_t)n * sizeof *Delta);
   else t0 = t_init;
 
-  if ((rc = driver_dip_reference(r)) < 0) goto cleanup;
+  SL_CHECK(rc, cleanup, driver_dip_reference(r));
 
   driver_table_header(o);
   if (!o->resume) {
     /* the rate at the start: the right-hand side itself (t0 > 0: a restart) */
     double *dD = N_VGetArrayPointer(r->ydot);
     int frc = t0 > 0.0 ? sl_film_rhs(r->F, Delta, dD) : 1;
-    if ((rc = driver_snapshot(r, t0, Delta, frc == 0 ? dD : NULL, 1)) < 0) goto cleanup;
+    SL_CHECK(rc, cleanup, driver_snapshot(r, t0, Delta, frc == 0 ? dD : NULL, 1));
   }
 
   if (!o->Delta0 && t0 == 0.0 && (rc = initial_layer(r, Delta, &t0, &info)) < 0) goto cleanup;
-  if ((rc = solver_create(r, t0)) < 0) goto cleanup;
+  SL_CHECK(rc, cleanup, solver_create(r, t0));
 
   double t = t0;
   info.t_reached_s = t0;
@@ -550,8 +535,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
         info.message = "interrupted by a signal; the output times completed before it are "
                        "on disk (softlevel run DECK -o DIR --resume continues the run)";
         rc = SL_ERR_INTERRUPTED;
-        sl_error_set(rc, __FILE__, __LINE__, __func__,
-                     "interrupted at t = %g s (--resume continues from the last output time)",
+        SL_SET(rc, "interrupted at t = %g s (--resume continues from the last output time)",
                      t);
       } else {
         char *name = CVodeGetReturnFlagName(flag);
@@ -575,7 +559,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
         snprintf(flagname, sizeof flagname, "%s", name ? name : "?");
         info.cvode_flag_name = flagname;
         free(name);
-        rc = sl_error_set(SL_ERR_SOLVER, __FILE__, __LINE__, __func__, "%s", sentence);
+        rc = SL_SET(SL_ERR_SOLVER, "%s", sentence);
       }
       break;
     }

@@ -25,9 +25,7 @@ static int linear_modal_start(run *r, sl_linear_modal **M, double *t0)
          *ds = malloc((size_t)(2 * n) * sizeof *ds);
   int rc = SL_OK;
   if (!Delta || !xs || !ds) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__,
-                      "out of memory for the %ld-cell initial state", n);
-    goto done;
+    SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory for the %ld-cell initial state", n);
   }
   if (r->o->Delta0) { /* a restart the caller read (sl_driver_opts) */
     if ((rc = sl_initial_frame(p, r->g, &r->scene)) < 0) goto done;
@@ -93,8 +91,7 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
     if ((rc = sl_initial_state(p, r->g, r->thick, &t0, &r->scene)) < 0) goto cleanup;
     if ((rc = sl_linear_create(&L, p)) < 0) goto cleanup;
     if (!(xq = malloc((size_t)n * sizeof *xq))) {
-      rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-      goto cleanup;
+      SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "out of memory");
     }
     for (long i = 0; i < n; i++) xq[i] = r->g->x[i] - p->x_step;
   } else if ((rc = linear_modal_start(r, &M, &t0)) < 0) {
@@ -119,7 +116,7 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
     }
     if (driver_interrupted) {
       info.status = "interrupted";
-      rc = sl_error_set(SL_ERR_INTERRUPTED, __FILE__, __LINE__, __func__, "interrupted");
+      rc = SL_SET(SL_ERR_INTERRUPTED, "interrupted");
       break;
     }
     rc = L ? sl_linear_eval(L, t, n, xq, r->h, r->delta, r->us, r->pr)
@@ -137,7 +134,7 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
       info.status = "failed";
       info.message = sentence;
       if (rc != SL_ERR_NOMEM) rc = SL_ERR_SOLVER;
-      sl_error_set(rc, __FILE__, __LINE__, __func__, "%s", sentence);
+      SL_SET(rc, "%s", sentence);
       break;
     }
     for (long i = 0; i < n; i++) r->thick[i] = r->h[i] - r->delta[i];

@@ -119,8 +119,7 @@ int driver_dip_reference(run *r)
   double *xq = malloc((size_t)n * sizeof *xq), *hl = malloc((size_t)n * sizeof *hl);
   int rc = SL_OK;
   if (!xq || !hl) {
-    rc = sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
-    goto done;
+    SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory");
   }
   for (long i = 0; i < n; i++) xq[i] = r->g->x[i] - p->x_step;
   if ((rc = sl_linear_create(&L, p)) < 0) goto done;

@@ -518,8 +518,7 @@ static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, dou
   if (!pr.is_h)
     for (long i = 0; i < n; i++)
       if (!(Delta[i] > THICKNESS_FLOOR * h0))
-        return sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                            "%s:%ld: expected a film thicker than zero everywhere, got a "
+        return SL_SET(SL_ERR_DECK, "%s:%ld: expected a film thicker than zero everywhere, got a "
                             "thickness of %.6g m in the cell at x = %.6g m", pr.path,
                             line_near(&pr, g->x[i]),
                             Delta[i], g->x[i]);
@@ -537,15 +536,13 @@ static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, dou
   sl_film_set_mean(Delta, n, mean);
   for (long i = 0; i < n; i++)
     if (!(h0 + Delta[i] > THICKNESS_FLOOR * h0)) {
-      rc = sl_error_set(SL_ERR_DECK, __FILE__, __LINE__, __func__,
-                        "%s:%ld: expected a film thicker than zero everywhere, got a thickness "
+      SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a film thicker than zero everywhere, got a thickness "
                         "of %.6g m in the cell at x = %.6g m%s", pr.path,
                         line_near(&pr, g->x[i]), h0 + Delta[i], g->x[i],
                         pr.is_h ? " (derived from the surface height h: on a soft substrate "
                                   "the liquid under a short bump of h is much thicker or "
                                   "thinner than the bump)"
                                 : "");
-      goto done;
     }
   if (hsurf)
     for (long i = 0; i < n; i++) hsurf[i] += h0;
@@ -634,7 +631,7 @@ int sl_initial_frame(const sl_params *p, const sl_grid *g, sl_frame *scene)
   }
   double *Delta = malloc((size_t)g->n * sizeof *Delta), t0;
   int rc = Delta ? sl_initial_state(p, g, Delta, &t0, scene)
-                 : sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+                 : SL_SET(SL_ERR_NOMEM, "out of memory");
   free(Delta);
   return rc;
 }
@@ -647,7 +644,7 @@ int sl_initial_check(const sl_params *p)
   SL_TRY(sl_grid_create(&g, p->cells, p->xmin, p->xmax));
   double *Delta = malloc((size_t)p->cells * sizeof *Delta), t0;
   int rc = Delta ? sl_initial_state(p, g, Delta, &t0, NULL)
-                 : sl_error_set(SL_ERR_NOMEM, __FILE__, __LINE__, __func__, "out of memory");
+                 : SL_SET(SL_ERR_NOMEM, "out of memory");
   free(Delta);
   sl_grid_destroy(&g);
   return rc;
