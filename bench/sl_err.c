@@ -66,10 +66,14 @@ int main(int argc, char **argv)
   if (argc < 4) die(usage, NULL);
   int with_t0 = 0, a_points = 0, ref_points = 0;
   for (int i = 4; i < argc; i++) {
-    if (!strcmp(argv[i], "--with-t0")) with_t0 = 1;
-    else if (!strcmp(argv[i], "--a-points")) a_points = 1;
-    else if (!strcmp(argv[i], "--ref-points")) ref_points = 1;
-    else die(usage, argv[i]);
+    if (!strcmp(argv[i], "--with-t0"))
+      with_t0 = 1;
+    else if (!strcmp(argv[i], "--a-points"))
+      a_points = 1;
+    else if (!strcmp(argv[i], "--ref-points"))
+      ref_points = 1;
+    else
+      die(usage, argv[i]);
   }
   char *e;
   double h2 = strtod(argv[3], &e);

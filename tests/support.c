@@ -88,8 +88,10 @@ void rm_tree(const char *dir)
       if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
       char *p = join(dir, e->d_name);
       struct stat st;
-      if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode)) rm_tree(p);
-      else unlink(p);
+      if (lstat(p, &st) == 0 && S_ISDIR(st.st_mode))
+        rm_tree(p);
+      else
+        unlink(p);
       free(p);
     }
     closedir(d);

@@ -58,13 +58,13 @@ static int load(const char *text, sl_params *p, const char *const *sets, int nse
   return rc;
 }
 
-#define EXPECT_DECK_ERROR(text, what1, what2)                                               \
-  do {                                                                                      \
-    sl_params p_ = {0};                                                                     \
-    int rc_ = load(text, &p_, NULL, 0, NULL);                                               \
-    cr_expect_eq(rc_, SL_ERR_DECK, "accepted: %s", text);                                  \
-    cr_expect(strstr(sl_error_message(), what1) && strstr(sl_error_message(), what2),       \
-              "message '%s' lacks '%s' or '%s'", sl_error_message(), what1, what2);         \
+#define EXPECT_DECK_ERROR(text, what1, what2)                                                      \
+  do {                                                                                             \
+    sl_params p_ = {0};                                                                            \
+    int rc_ = load(text, &p_, NULL, 0, NULL);                                                      \
+    cr_expect_eq(rc_, SL_ERR_DECK, "accepted: %s", text);                                          \
+    cr_expect(strstr(sl_error_message(), what1) && strstr(sl_error_message(), what2),              \
+              "message '%s' lacks '%s' or '%s'", sl_error_message(), what1, what2);                \
   } while (0)
 
 Test(accuracy, deck_errors)
@@ -76,11 +76,13 @@ Test(accuracy, deck_errors)
   EXPECT_DECK_ERROR(SHORT "[solver]\naccuracy = high\n", "[solver] accuracy", "high");
   EXPECT_DECK_ERROR(SHORT "[solver]\naccuracy = auto\n", "[solver] accuracy", "auto");
   /* the deck states the resolution twice: the later line is named */
-  EXPECT_DECK_ERROR(FILM SUB "[grid]\ncells = 512\n[time]\noutputs = 1 s\n[solver]\naccuracy = 1e-4\n",
+  EXPECT_DECK_ERROR(FILM SUB
+                    "[grid]\ncells = 512\n[time]\noutputs = 1 s\n[solver]\naccuracy = 1e-4\n",
                     ":14: [solver] accuracy and [grid] cells", "got both");
   EXPECT_DECK_ERROR(SHORT "[solver]\nrtol = 1e-6\naccuracy = 1e-4\n", "[solver] accuracy and rtol",
                     "rtol = auto");
-  EXPECT_DECK_ERROR(SHORT "[initial]\nshape = restart\nfrom = somewhere\n[solver]\naccuracy = 1e-4\n",
+  EXPECT_DECK_ERROR(SHORT
+                    "[initial]\nshape = restart\nfrom = somewhere\n[solver]\naccuracy = 1e-4\n",
                     "[solver] accuracy", "restart");
   EXPECT_DECK_ERROR(SHORT "[solver]\nrtol = Auto\n", "[solver] rtol", "'auto'");
   EXPECT_DECK_ERROR(SHORT "[solver]\nrtol = 0.5\n", "[solver] rtol", "0.1");
@@ -178,19 +180,21 @@ Test(accuracy, auto_rtol_is_the_grid_error_module)
   for (size_t d = 0; d < sizeof decks / sizeof decks[0]; d++)
     for (int o = 0; o < 2; o++) {
       sl_params p;
-      cr_assert_eq(sl_deck_load_set(decks[d], sets[o], 2, &p, NULL, 0), SL_OK, "%s: %s",
-                   decks[d], sl_error_message());
+      cr_assert_eq(sl_deck_load_set(decks[d], sets[o], 2, &p, NULL, 0), SL_OK, "%s: %s", decks[d],
+                   sl_error_message());
       cr_expect(p.rtol_auto, "%s", decks[d]);
       cr_expect_eq(p.rtol, sl_grid_error_auto_rtol(&p), "%s order %d: rtol %.17g, module %.17g",
                    decks[d], p.order, p.rtol, sl_grid_error_auto_rtol(&p));
       const sl_grid_error_law *law = sl_grid_error_law_of(p.order);
       cr_expect_eq(law->order, p.order);
       double q, e = sl_grid_error(&p, &q);
-      double dx = (p.xmax - p.xmin) / (double)p.cells, w1 = sl_params_levelling_width(&p, p.t_out[0]);
+      double dx = (p.xmax - p.xmin) / (double)p.cells,
+             w1 = sl_params_levelling_width(&p, p.t_out[0]);
       cr_expect_eq(q, law->q);
       cr_expect(fabs(e - law->C * pow(dx / w1, law->q)) <= 1e-14 * e, "%s: E %g", decks[d], e);
       double want = fmin(SL_RTOL_AUTO_MAX, fmax(SL_RTOL_AUTO_MIN, SL_RTOL_AUTO_FACTOR * e));
-      cr_expect(fabs(p.rtol - want) <= 1e-14 * want, "%s: rtol %g, rule %g", decks[d], p.rtol, want);
+      cr_expect(fabs(p.rtol - want) <= 1e-14 * want, "%s: rtol %g, rule %g", decks[d], p.rtol,
+                want);
       clamped += p.rtol == SL_RTOL_AUTO_MAX || p.rtol == SL_RTOL_AUTO_MIN;
     }
   cr_expect(clamped >= 1, "no deck reached a limit of the rule"); /* first_output_tiny: 1e-3 */
@@ -217,8 +221,8 @@ Test(accuracy, derived_scales_of_the_film)
   cr_expect(fabs(sl_params_levelling_width(&p, 1.0) - 48.5e-9) <= 0.05e-9, "w(1 s) = %g m",
             sl_params_levelling_width(&p, 1.0));
   /* w ~ t^(1/4): 16x the time, twice the width */
-  cr_expect(fabs(sl_params_levelling_width(&p, 16.0 * t) / sl_params_levelling_width(&p, t) - 2.0)
-            <= 1e-14);
+  cr_expect(fabs(sl_params_levelling_width(&p, 16.0 * t) / sl_params_levelling_width(&p, t) -
+                 2.0) <= 1e-14);
 }
 
 Test(accuracy, auto_rtol_in_check_and_deck_ini)
@@ -273,8 +277,7 @@ static void estimate_check(int order)
   cr_assert_eq(load(text, &p, NULL, 0, NULL), SL_OK, "%s", sl_error_message());
   sl_accuracy *a = NULL;
   cr_assert_eq(sl_accuracy_plan(&a, &p, &q), SL_OK, "%s", sl_error_message());
-  cr_expect(q.planned && !q.rtol_auto && q.cells % 16 == 0 && q.cells >= 128, "cells %ld",
-            q.cells);
+  cr_expect(q.planned && !q.rtol_auto && q.cells % 16 == 0 && q.cells >= 128, "cells %ld", q.cells);
   cr_expect(q.rtol > 0 && q.rtol <= X, "rtol %g", q.rtol);
   cr_expect(strstr(sl_accuracy_line(a), "cells and rtol"), "%s", sl_accuracy_line(a));
   sl_driver_opts o;
@@ -286,7 +289,8 @@ static void estimate_check(int order)
   cr_assert(info.extra_json);
   cJSON *j = cJSON_Parse(info.extra_json);
   cr_assert(j);
-  const cJSON *acc = cJSON_GetObjectItem(j, "accuracy"), *es = cJSON_GetObjectItem(j, "error_estimate");
+  const cJSON *acc = cJSON_GetObjectItem(j, "accuracy"),
+              *es = cJSON_GetObjectItem(j, "error_estimate");
   cr_assert(acc && es);
   cr_expect_eq(cJSON_GetObjectItem(acc, "cells")->valuedouble, (double)q.cells);
   cr_expect_eq(cJSON_GetObjectItem(acc, "requested_h2")->valuedouble, X);
@@ -307,7 +311,8 @@ static void estimate_check(int order)
   cr_assert_eq(sl_driver_run(&r, &ro, NULL), SL_OK, "%s", sl_error_message());
   for (size_t k = 0; k < q.n_outputs; k++) {
     cr_assert_eq(sl_stencil_to_averages(r.order, href + k * (size_t)r.cells,
-                                        href + k * (size_t)r.cells, r.cells), 0);
+                                        href + k * (size_t)r.cells, r.cells),
+                 0);
     const cJSON *o1 = cJSON_GetArrayItem(outs, (int)k);
     double est = cJSON_GetObjectItem(o1, "error_h2")->valuedouble;
     double em = cJSON_GetObjectItem(o1, "error_m")->valuedouble;
@@ -321,8 +326,7 @@ static void estimate_check(int order)
                 q.t_out[k]);
     cr_expect(tru <= X, "t = %g s: true error %g h2 over the requested %g", q.t_out[k], tru, X);
     cr_expect(est >= tru / 3.0 && est <= 3.0 * tru,
-              "t = %g s: estimate %g h2, true %g h2 (ratio %.2f)", q.t_out[k], est, tru,
-              est / tru);
+              "t = %g s: estimate %g h2, true %g h2 (ratio %.2f)", q.t_out[k], est, tru, est / tru);
   }
   cJSON_Delete(j);
   free(href);
@@ -331,10 +335,7 @@ static void estimate_check(int order)
 
 Test(accuracy, estimate_within_3x_of_the_true_error, .timeout = 240) { estimate_check(2); }
 
-Test(accuracy, estimate_within_3x_of_the_true_error_order4, .timeout = 240)
-{
-  estimate_check(4);
-}
+Test(accuracy, estimate_within_3x_of_the_true_error_order4, .timeout = 240) { estimate_check(4); }
 
 /* `softlevel run` with accuracy: the log line, summary.json, deck.ini. */
 Test(accuracy, cli_log_line_and_summary, .timeout = 120)
@@ -342,8 +343,8 @@ Test(accuracy, cli_log_line_and_summary, .timeout = 120)
   char *dir = make_tmpdir();
   char *deck = deck_file(SHORT "[solver]\naccuracy = 1e-3\n");
   char cmd[512];
-  snprintf(cmd, sizeof cmd, "%s run %s -o %s/r --force > %s/out 2> %s/err", bin_path(), deck,
-           dir, dir, dir);
+  snprintf(cmd, sizeof cmd, "%s run %s -o %s/r --force > %s/out 2> %s/err", bin_path(), deck, dir,
+           dir, dir);
   cr_assert_eq(system(cmd), 0, "%s", cmd);
   char path[256];
   snprintf(path, sizeof path, "%s/out", dir);
@@ -356,7 +357,8 @@ Test(accuracy, cli_log_line_and_summary, .timeout = 120)
   char *js = slurp(path);
   cJSON *j = js ? cJSON_Parse(js) : NULL;
   cr_assert(j, "summary.json");
-  const cJSON *acc = cJSON_GetObjectItem(j, "accuracy"), *es = cJSON_GetObjectItem(j, "error_estimate");
+  const cJSON *acc = cJSON_GetObjectItem(j, "accuracy"),
+              *es = cJSON_GetObjectItem(j, "error_estimate");
   cr_assert(acc && es, "no accuracy/error_estimate in %s", js);
   double cells = cJSON_GetObjectItem(cJSON_GetObjectItem(j, "grid"), "cells")->valuedouble;
   cr_expect_eq(cJSON_GetObjectItem(acc, "cells")->valuedouble, cells);
@@ -408,8 +410,9 @@ Test(accuracy, cli_estimate_flag, .timeout = 120)
   free(err);
   snprintf(path, sizeof path, "%s/r", dir);
   cr_expect(access(path, F_OK) != 0, "the output directory was made");
-  snprintf(cmd, sizeof cmd, "%s run %s --set grid.cells=1024 -o %s/r -q --force --estimate 2>/dev/null",
-           bin_path(), deck, dir);
+  snprintf(cmd, sizeof cmd,
+           "%s run %s --set grid.cells=1024 -o %s/r -q --force --estimate 2>/dev/null", bin_path(),
+           deck, dir);
   cr_assert_eq(system(cmd), 0, "%s", cmd);
   snprintf(path, sizeof path, "%s/r/summary.json", dir);
   char *js = slurp(path);

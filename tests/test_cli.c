@@ -106,8 +106,7 @@ static pid_t spawn_bin(const char *out, const char *err, const char *const *args
 static int wait_bin(pid_t pid)
 {
   int st;
-  while (waitpid(pid, &st, 0) < 0)
-    cr_assert_eq(errno, EINTR, "waitpid: %s", strerror(errno));
+  while (waitpid(pid, &st, 0) < 0) cr_assert_eq(errno, EINTR, "waitpid: %s", strerror(errno));
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
@@ -147,8 +146,7 @@ static void expect_no_tmp(const char *dir)
   struct dirent *e;
   while ((e = readdir(d))) {
     size_t n = strlen(e->d_name);
-    cr_expect(!(n > 4 && !strcmp(e->d_name + n - 4, ".tmp")), "%s/%s left behind", dir,
-              e->d_name);
+    cr_expect(!(n > 4 && !strcmp(e->d_name + n - 4, ".tmp")), "%s/%s left behind", dir, e->d_name);
   }
   closedir(d);
 }
@@ -174,8 +172,8 @@ static long check_complete(const char *dir, long ncells)
       cr_assert(fgets(pl, sizeof pl, p) && !strcmp(pl, "\n"),
                 "profiles.csv: empty line %d before time %g is '%s'", e + 1, t, pl);
     for (long i = 0; i < ncells; i++) {
-      cr_assert(fgets(pl, sizeof pl, p), "profiles.csv: time %g has only %ld of %ld rows", t,
-                i, ncells);
+      cr_assert(fgets(pl, sizeof pl, p), "profiles.csv: time %g has only %ld of %ld rows", t, i,
+                ncells);
       cr_assert(strchr(pl, '\n'), "profiles.csv: a truncated row");
       cr_assert_eq(strtod(pl, NULL), t, "profiles.csv: row %ld of time %g has t = %g", i, t,
                    strtod(pl, NULL));
@@ -347,10 +345,12 @@ static void expect_refused(const char *tmp, const char *deck, int line, const ch
   cr_assert(err);
   cr_expect_eq(rc, 2, "%s: exit %d, want 2 (stderr: %s)", deck, rc, err);
   char head[4200];
-  if (line > 0) snprintf(head, sizeof head, "softlevel: %s:%d: ", deck, line);
-  else snprintf(head, sizeof head, "softlevel: %s", deck);
-  cr_expect(!strncmp(err, head, strlen(head)), "%s: stderr '%s' does not start with '%s'",
-            deck, err, head);
+  if (line > 0)
+    snprintf(head, sizeof head, "softlevel: %s:%d: ", deck, line);
+  else
+    snprintf(head, sizeof head, "softlevel: %s", deck);
+  cr_expect(!strncmp(err, head, strlen(head)), "%s: stderr '%s' does not start with '%s'", deck,
+            err, head);
   if (needle) cr_expect(strstr(err, needle), "%s: stderr '%s' lacks '%s'", deck, err, needle);
   cr_expect(!path_exists(out), "%s: the output directory was created", deck);
   rm_tree(out);
@@ -462,8 +462,7 @@ Test(cli, help_per_command)
   const char *cmds[] = {"run", "linear", "check", "compare"};
   for (int i = 0; i < 4; i++) {
     const char *flag = i % 2 ? "-h" : "--help";
-    cr_expect_eq(run_bin(tmp, &out, &err, ARGS(cmds[i], flag)), 0, "%s %s: %s", cmds[i], flag,
-                 err);
+    cr_expect_eq(run_bin(tmp, &out, &err, ARGS(cmds[i], flag)), 0, "%s %s: %s", cmds[i], flag, err);
     char head[64];
     snprintf(head, sizeof head, "usage: softlevel %s ", cmds[i]);
     cr_expect(!strncmp(out, head, strlen(head)) && strstr(out, "exit status"), "%s", out);
@@ -477,8 +476,7 @@ Test(cli, help_per_command)
   /* the help, not a run ("N steps, T s wall"); it names what a resume may
    * change (issue 21.13) */
   cr_expect(strstr(out, "-o DIR") && !strstr(out, " s wall"), "%s", out);
-  cr_expect(strstr(out, "--resume") && strstr(out, "max_steps") && strstr(out, "rtol"), "%s",
-            out);
+  cr_expect(strstr(out, "--resume") && strstr(out, "max_steps") && strstr(out, "rtol"), "%s", out);
   cr_expect(!path_exists(o), "run --help wrote an output directory");
   free(out);
   free(o);
@@ -493,8 +491,7 @@ Test(cli, run_with_stokes_liquid_exits_2_and_says_why)
   small_deck(deck, "[model]\nliquid = stokes\n[time]\noutputs = 1 s\n");
   char *err = NULL;
   cr_expect_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out)), 2);
-  cr_expect(strstr(err, deck) && strstr(err, "stokes") && strstr(err, "linear"),
-            "stderr: %s", err);
+  cr_expect(strstr(err, deck) && strstr(err, "stokes") && strstr(err, "linear"), "stderr: %s", err);
   cr_expect(!path_exists(out), "an output directory was created");
   free(err);
   /* the linear Stokes solution is the way offered: it runs */
@@ -567,8 +564,7 @@ Test(cli, solver_failure_exits_3_and_keeps_completed_outputs)
   small_deck(deck, "[time]\nfirst = 1e-3 s\nlast = 1e5 s\ncount = 9\n"
                    "[solver]\nrtol = 1e-12\nmax_steps = 10\n");
   char *err = NULL;
-  cr_assert_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out, "-q")), 3, "stderr: %s",
-               err);
+  cr_assert_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out, "-q")), 3, "stderr: %s", err);
   cr_expect(strstr(err, "max_steps"), "stderr: %s", err);
   free(err);
   char *sj = join(out, "summary.json");
@@ -588,8 +584,8 @@ Test(cli, solver_failure_exits_3_and_keeps_completed_outputs)
   long want = 1;
   for (double t = 1e-3; t <= t_fail * (1 + 1e-12); t *= 10) want++;
   cr_expect(times >= 2, "only %ld times on disk", times);
-  cr_expect_eq(times, want, "%ld times on disk, %ld outputs reached before t = %g s", times,
-               want, t_fail);
+  cr_expect_eq(times, want, "%ld times on disk, %ld outputs reached before t = %g s", times, want,
+               t_fail);
   expect_no_tmp(out);
   free(s);
   free(sj);
@@ -651,8 +647,7 @@ Test(cli, loose_atol_failure_is_not_called_a_rupture)
   char *deck = join(tmp, "atol.deck"), *out = join(tmp, "out");
   small_deck(deck, "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s\n[solver]\natol = 1 m\n");
   char *err = NULL;
-  cr_assert_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out, "-q")), 3, "stderr: %s",
-               err);
+  cr_assert_eq(run_bin(tmp, NULL, &err, ARGS("run", deck, "-o", out, "-q")), 3, "stderr: %s", err);
   cr_expect(strstr(err, "warning:") && strstr(err, "[solver] atol = 1 m"), "no warning: %s", err);
   cr_expect(strstr(err, "right-hand side refused CVODE's trial states repeatedly"), "%s", err);
   cr_expect(strstr(err, "not a rupture") && strstr(err, "lower it"), "%s", err);
@@ -787,10 +782,7 @@ static void interrupt_test(int sig)
   free(tmp);
 }
 
-Test(cli, sigint_exits_130_and_keeps_completed_outputs, .timeout = 240)
-{
-  interrupt_test(SIGINT);
-}
+Test(cli, sigint_exits_130_and_keeps_completed_outputs, .timeout = 240) { interrupt_test(SIGINT); }
 
 Test(cli, sigterm_exits_130_and_keeps_completed_outputs, .timeout = 240)
 {
@@ -821,10 +813,14 @@ static int compare_bin(const char *tmp, char **out, char **err, const char *cons
   char *o = NULL, *e = NULL;
   int rc = run_bin(tmp, &o, &e, args);
   cr_assert(o && e);
-  if (out) *out = o;
-  else free(o);
-  if (err) *err = e;
-  else free(e);
+  if (out)
+    *out = o;
+  else
+    free(o);
+  if (err)
+    *err = e;
+  else
+    free(e);
   return rc;
 }
 
@@ -888,9 +884,8 @@ Test(cli, compare_exit_codes_and_refusals, .timeout = 120)
   cr_expect_eq(compare_bin(tmp, &out, NULL, ARGS("compare", A, H, "--scale", "120nm")), 1);
   cr_expect(strstr(out, "largest difference 5.0") && strstr(out, "scale: OVER"), "%s", out);
   free(out);
-  cr_expect_eq(compare_bin(tmp, NULL, NULL, ARGS("compare", H, A, "--scale", "0.12 um", "--tol",
-                                                 "0.6")),
-               0);
+  cr_expect_eq(
+      compare_bin(tmp, NULL, NULL, ARGS("compare", H, A, "--scale", "0.12 um", "--tol", "0.6")), 0);
 
   /* profiles.csv cut at a block boundary (t = 0 and 1 s of three times) */
   copy_result(A, T);
@@ -932,8 +927,7 @@ Test(cli, compare_exit_codes_and_refusals, .timeout = 120)
   expect_cannot_compare(tmp, "unknown option '--tolerance'", NULL,
                         ARGS("compare", A, A, "--tolerance", "1"));
   expect_cannot_compare(tmp, "needs DIR_A and DIR_B", NULL, ARGS("compare", A));
-  expect_cannot_compare(tmp, "no/such/dir/summary.json", NULL,
-                        ARGS("compare", A, "no/such/dir"));
+  expect_cannot_compare(tmp, "no/such/dir/summary.json", NULL, ARGS("compare", A, "no/such/dir"));
 
   /* --help says all of it */
   cr_expect_eq(compare_bin(tmp, &out, NULL, ARGS("--help")), 0);
@@ -965,10 +959,7 @@ Test(cli, compare_exit_codes_and_refusals, .timeout = 120)
   free(tmp);
 }
 /* SIGHUP (the terminal went away) is an interruption like SIGTERM. */
-Test(cli, sighup_exits_130_and_keeps_completed_outputs, .timeout = 240)
-{
-  interrupt_test(SIGHUP);
-}
+Test(cli, sighup_exits_130_and_keeps_completed_outputs, .timeout = 240) { interrupt_test(SIGHUP); }
 
 /* Reproduction 2 of issue 8: kill -9 during a --force rerun over a complete
  * older result.  Whatever the moment, the directory must not hold the new
@@ -1267,12 +1258,9 @@ Test(cli, full_stdout_is_an_error)
     int want;
     const char *const *args;
   } c[] = {
-      {1, ARGS("check", deck)},
-      {1, ARGS("run", deck, "-o", b)},
-      {2, ARGS("compare", a, b)},
-      {1, ARGS("--help")},
-      {1, ARGS("--version")},
-      {0, ARGS("run", deck, "-o", b, "--force", "-q")},
+      {1, ARGS("check", deck)},   {1, ARGS("run", deck, "-o", b)},
+      {2, ARGS("compare", a, b)}, {1, ARGS("--help")},
+      {1, ARGS("--version")},     {0, ARGS("run", deck, "-o", b, "--force", "-q")},
   };
   for (size_t i = 0; i < sizeof c / sizeof *c; i++) {
     int rc = wait_bin(spawn_ex(NULL, -1, "/dev/full", se, 0, c[i].args));
@@ -1595,8 +1583,8 @@ Test(cli, restart_into_its_own_source_is_refused_and_the_source_kept, .timeout =
     cr_expect(strstr(e, "output directory") && strstr(e, "[initial] from"), "stderr: %s", e);
     free(e);
     char *after = result_files(self);
-    cr_expect(after && !strcmp(after, before), "from %s -o %s: the source was changed",
-              froms[i], outs[i]);
+    cr_expect(after && !strcmp(after, before), "from %s -o %s: the source was changed", froms[i],
+              outs[i]);
     free(after);
     cr_expect_str_eq(status_of(self), "ok");
   }
@@ -1720,8 +1708,8 @@ Test(cli, resume_after_a_failure_takes_max_steps_and_rtol, .timeout = 120)
   free(after);
   char *o = NULL;
   rc = run_bin(tmp, &o, &e,
-               ARGS("run", deck, "-o", out, "--resume", "--set", "solver.max_steps=100000",
-                    "--set", "solver.rtol=1e-6"));
+               ARGS("run", deck, "-o", out, "--resume", "--set", "solver.max_steps=100000", "--set",
+                    "solver.rtol=1e-6"));
   cr_expect_eq(rc, 0, "exit %d (%s)", rc, e);
   cr_expect(strstr(e, "max_steps") && strstr(e, "rtol"), "the change is not said: %s", e);
   free(o);
@@ -1733,8 +1721,8 @@ Test(cli, resume_after_a_failure_takes_max_steps_and_rtol, .timeout = 120)
   free(d);
   /* and the result is that deck's: resuming it again is nothing to do */
   rc = run_bin(tmp, &o, &e,
-               ARGS("run", deck, "-o", out, "--resume", "--set", "solver.max_steps=100000",
-                    "--set", "solver.rtol=1e-6"));
+               ARGS("run", deck, "-o", out, "--resume", "--set", "solver.max_steps=100000", "--set",
+                    "solver.rtol=1e-6"));
   cr_expect_eq(rc, 0, "exit %d (%s)", rc, e);
   cr_expect(strstr(o, "nothing to resume"), "stdout: %s", o);
   free(o);

@@ -60,7 +60,8 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
              "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
              "[time]\noutputs = 100 s, 1000 s\n");
   fclose(f);
-  cr_assert_eq(sh(d, "mkdir -p %s/sw/runs && %s run %s -o %s/sw/runs/0001 -q && "
+  cr_assert_eq(sh(d,
+                  "mkdir -p %s/sw/runs && %s run %s -o %s/sw/runs/0001 -q && "
                   "%s run %s -o %s/sw/runs/0002 -q --set substrate.mu=2.385kPa",
                   d, bin(), deck, d, bin(), deck, d),
                0, "%s", slurp(d, "out.txt"));
@@ -78,7 +79,8 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
   cr_assert(strstr(whole, "0002,2385,ok,"), "%s", whole);
 
   /* the last series.csv row of run 0002 cut to its first 13 fields */
-  cr_assert_eq(sh(d, "cd %s/sw/runs/0002 && head -n 3 series.csv > s && tail -n 1 series.csv | "
+  cr_assert_eq(sh(d,
+                  "cd %s/sw/runs/0002 && head -n 3 series.csv > s && tail -n 1 series.csv | "
                   "cut -d, -f1-13 >> s && mv s series.csv && true",
                   d),
                0);
@@ -95,7 +97,8 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
   free(after);
 
   /* "running": listed (exit 1), without series rows */
-  cr_assert_eq(sh(d, "cp %s/sw/runs/0001/series.csv %s/sw/runs/0002/ && sed -i "
+  cr_assert_eq(sh(d,
+                  "cp %s/sw/runs/0001/series.csv %s/sw/runs/0002/ && sed -i "
                   "'s/\"status\":\\t\"ok\"/\"status\":\\t\"running\"/' %s/sw/runs/0002/summary.json"
                   " && grep -q running %s/sw/runs/0002/summary.json",
                   d, d, d, d),
@@ -105,8 +108,8 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
   cr_expect(strstr(msg, "run 0002: running (0 output times"), "%s", msg);
   free(msg);
   after = slurp(sw, "sweep.csv");
-  cr_expect(strstr(after, "\n0002,2385,running,") && !strstr(after, "0002,2385,running,,0,"),
-            "%s", after);
+  cr_expect(strstr(after, "\n0002,2385,running,") && !strstr(after, "0002,2385,running,,0,"), "%s",
+            after);
   free(after);
   free(whole);
   char cmd[4300];

@@ -48,8 +48,8 @@ typedef struct {
   int nout;
   double outs[4];
   const char *status;
-  int written; /* output times on disk (t = 0 included), <= 1 + nout */
-  double bump; /* m, added to h on the thick side at the last written time */
+  int written;  /* output times on disk (t = 0 included), <= 1 + nout */
+  double bump;  /* m, added to h on the thick side at the last written time */
   double scale; /* m, summary.json's scale_m; 0: h2 (a step-like start) */
   int averages; /* 1: h is each cell's exact average of the tanh, not its centre value */
 } fixture;
@@ -71,14 +71,14 @@ static fixture std_fixture(void)
 static void write_summary(const tmpdir *d, const fixture *x)
 {
   FILE *f = open_w(d, "summary.json", "w");
-  fprintf(f, "{\n\t\"status\":\t\"%s\",\n\t\"message\":\tnull,\n\t\"t_reached_s\":\t%.17g,\n"
-             "\t\"parameters\":\t{\n\t\t\"h1_m\":\t1.2e-07,\n\t\t\"h2_m\":\t%.17g\n\t},\n"
-             "\t\"scale_m\":\t%.17g,\n"
-             "\t\"grid\":\t{\n\t\t\"cells\":\t%ld,\n\t\t\"xmin_m\":\t%.17g,\n"
-             "\t\t\"xmax_m\":\t%.17g\n\t},\n\t\"output_times_s\":\t[",
+  fprintf(f,
+          "{\n\t\"status\":\t\"%s\",\n\t\"message\":\tnull,\n\t\"t_reached_s\":\t%.17g,\n"
+          "\t\"parameters\":\t{\n\t\t\"h1_m\":\t1.2e-07,\n\t\t\"h2_m\":\t%.17g\n\t},\n"
+          "\t\"scale_m\":\t%.17g,\n"
+          "\t\"grid\":\t{\n\t\t\"cells\":\t%ld,\n\t\t\"xmin_m\":\t%.17g,\n"
+          "\t\t\"xmax_m\":\t%.17g\n\t},\n\t\"output_times_s\":\t[",
           x->status, x->written > 1 ? x->outs[x->written - 2] : 0.0, x->h2,
-          x->scale > 0.0 ? x->scale : x->h2, x->cells, -x->L,
-          x->L);
+          x->scale > 0.0 ? x->scale : x->h2, x->cells, -x->L, x->L);
   for (int k = 0; k < x->nout; k++) fprintf(f, "%s%.17g", k ? ", " : "", x->outs[k]);
   fprintf(f, "]\n}\n");
   fclose(f);
@@ -100,19 +100,18 @@ static void write_profiles(const tmpdir *d, const fixture *x)
       double w = 1e-7 * (k + 1), dx = 2.0 * x->L / x->cells;
       double h = 1.2e-7 + 0.5 * x->h2 * (1.0 + tanh(xc / w));
       if (x->averages) /* the mean of tanh over the cell: w (log cosh) / dx */
-        h = 1.2e-7 + 0.5 * x->h2 *
-                         (1.0 + w * (log_cosh((xc + 0.5 * dx) / w) - log_cosh((xc - 0.5 * dx) / w)) /
-                                    dx);
+        h = 1.2e-7 +
+            0.5 * x->h2 *
+                (1.0 + w * (log_cosh((xc + 0.5 * dx) / w) - log_cosh((xc - 0.5 * dx) / w)) / dx);
       if (k == x->written - 1 && xc > 0.0) h += x->bump;
-      fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.6e,%.6e\n", fx_time(x, k), xc, h,
-              -1e-9 * xc / x->L, 0.0, 10.0 * xc / x->L);
+      fprintf(f, "%.17g,%.17g,%.17g,%.17g,%.6e,%.6e\n", fx_time(x, k), xc, h, -1e-9 * xc / x->L,
+              0.0, 10.0 * xc / x->L);
     }
   fclose(f);
   f = open_w(d, "series.csv", "w");
   fprintf(f, "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2\n");
   for (int k = 0; k < x->written; k++)
-    fprintf(f, "%.17g,1.4e-07,-3.9e-06,1.19e-07,3.9e-06,2.41e-07,4.6e-08,7.2e-12\n",
-            fx_time(x, k));
+    fprintf(f, "%.17g,1.4e-07,-3.9e-06,1.19e-07,3.9e-06,2.41e-07,4.6e-08,7.2e-12\n", fx_time(x, k));
   fclose(f);
 }
 
@@ -148,8 +147,7 @@ static void expect_refused(const result *r, int code, const char *n1, const char
   cr_expect_eq(r->rc, code, "rc %d, want %d (%s)", r->rc, code, sl_error_message());
   cr_expect(strstr(sl_error_message(), n1), "message '%s' lacks '%s'", sl_error_message(), n1);
   if (n2)
-    cr_expect(strstr(sl_error_message(), n2), "message '%s' lacks '%s'", sl_error_message(),
-              n2);
+    cr_expect(strstr(sl_error_message(), n2), "message '%s' lacks '%s'", sl_error_message(), n2);
   cr_expect_str_eq(r->text, "", "a refusal printed:\n%s", r->text);
 }
 
@@ -227,13 +225,12 @@ Test(compare, csv_format)
   cr_assert_str_eq(lines[0], "t_s,max_dh_h2,rms_dh_h2,max_ddelta_h2,rms_ddelta_h2");
   double v[5];
   cr_assert(sscanf(lines[1], "%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4) == 5);
-  cr_assert(v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0 && v[3] == 0.0 && v[4] == 0.0,
-            "t = 0: %s", lines[1]);
+  cr_assert(v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0 && v[3] == 0.0 && v[4] == 0.0, "t = 0: %s",
+            lines[1]);
   cr_assert(sscanf(lines[3], "%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4) == 5);
   cr_assert(v[0] == 2.385, "%s", lines[3]);
   /* half the cells off by e: max e, rms e/sqrt(2); delta untouched */
-  cr_assert(fabs(v[1] - 1e-3) < 1e-9 && fabs(v[2] - 1e-3 / sqrt(2.0)) < 1e-9, "h: %s",
-            lines[3]);
+  cr_assert(fabs(v[1] - 1e-3) < 1e-9 && fabs(v[2] - 1e-3 / sqrt(2.0)) < 1e-9, "h: %s", lines[3]);
   cr_assert(v[3] == 0.0 && v[4] == 0.0, "delta: %s", lines[3]);
   /* the verdict is the return value only */
   o.tol = 5e-4;
@@ -362,8 +359,10 @@ Test(compare, nan_is_refused)
     FILE *mem = open_memstream(&text, &len);
     char line[512];
     for (int ln = 1; fgets(line, sizeof line, in); ln++)
-      if (ln == 21) fprintf(mem, "%s\n", bad[i]);
-      else fputs(line, mem);
+      if (ln == 21)
+        fprintf(mem, "%s\n", bad[i]);
+      else
+        fputs(line, mem);
     fclose(in);
     fclose(mem);
     FILE *f = fopen(p, "w");
@@ -422,8 +421,9 @@ Test(compare, no_shared_time_above_zero_is_refused)
   y.outs[1] = 3.0;
   write_result(&b, &y);
   result r = compare(&a, &b, &strict);
-  expect_refused(&r, SL_ERR_INVALID, "no output time t > 0 in common (3 and 3 output times, 1 "
-                                     "shared, t = 0 only",
+  expect_refused(&r, SL_ERR_INVALID,
+                 "no output time t > 0 in common (3 and 3 output times, 1 "
+                 "shared, t = 0 only",
                  NULL);
   /* CSV too: not even the t = 0 row is printed */
   sl_compare_opts o = strict;
@@ -468,8 +468,13 @@ Test(compare, truncated_at_block_boundary_is_refused)
   r = compare(&a, &b, &o);
   cr_expect_eq(r.rc, 0, "rc %d: %s", r.rc, sl_error_message());
   /* ... but not when profiles.csv lost a block that series.csv has */
-  write_profiles(&b, &(fixture){.h2 = 1.2e-7, .cells = 16, .L = 2e-5, .nout = 2,
-                                 .outs = {0.5, 2.385}, .status = "failed", .written = 3});
+  write_profiles(&b, &(fixture){.h2 = 1.2e-7,
+                                .cells = 16,
+                                .L = 2e-5,
+                                .nout = 2,
+                                .outs = {0.5, 2.385},
+                                .status = "failed",
+                                .written = 3});
   cut(&b, "profiles.csv", 1 + 2 * 16 + 2, 0);
   r = compare(&a, &b, &o);
   expect_refused(&r, SL_ERR_USAGE, "profiles.csv holds 2 complete output times but",
@@ -559,9 +564,9 @@ Test(compare, different_h2_needs_a_scale)
   cr_expect(strstr(r.text, "largest difference 5.0000e-01 scale: OVER"), "%s", r.text);
   o.format = SL_COMPARE_CSV;
   r = compare(&a, &b, &o);
-  cr_expect(!strncmp(r.text, "t_s,max_dh_scale,rms_dh_scale,max_ddelta_scale,rms_ddelta_scale\n",
-                     64),
-            "%s", r.text);
+  cr_expect(
+      !strncmp(r.text, "t_s,max_dh_scale,rms_dh_scale,max_ddelta_scale,rms_ddelta_scale\n", 64),
+      "%s", r.text);
   /* h2 differing beyond round-off is refused without a scale */
   y = x;
   y.h2 = 1.2e-7 * (1 + 1e-9);
@@ -591,22 +596,30 @@ Test(compare, parse_length)
   const struct {
     const char *text;
     double m;
-  } good[] = {{"120nm", 1.2e-7}, {"120 nm", 1.2e-7}, {"0.12um", 1.2e-7}, {"0.12 \xc2\xb5m", 1.2e-7},
-              {"2.385e-3 mm", 2.385e-6}, {"1 m", 1.0}, {"7pm", 7e-12},
-              {"0.12 micrometer", 1.2e-7}, {"1200 angstrom", 1.2e-7}, {"1.2e-4 mm", 1.2e-7}};
+  } good[] = {{"120nm", 1.2e-7},
+              {"120 nm", 1.2e-7},
+              {"0.12um", 1.2e-7},
+              {"0.12 \xc2\xb5m", 1.2e-7},
+              {"2.385e-3 mm", 2.385e-6},
+              {"1 m", 1.0},
+              {"7pm", 7e-12},
+              {"0.12 micrometer", 1.2e-7},
+              {"1200 angstrom", 1.2e-7},
+              {"1.2e-4 mm", 1.2e-7}};
   for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
     double m = 0.0;
     cr_expect_eq(sl_compare_parse_length(good[i].text, &m), SL_OK, "'%s': %s", good[i].text,
                  sl_error_message());
     cr_expect(fabs(m - good[i].m) <= 1e-15 * good[i].m, "'%s' -> %g m", good[i].text, m);
   }
-  const char *bad[] = {"120", "nm", "-1nm", "0 nm", "1 furlongz", "1e400nm", "120 nmx", "",
-                       "nan nm", "1 s", "1e-320 m", " nm", "120 s", "120 nm @ 5", "0x10 nm"};
+  const char *bad[] = {"120",      "nm",      "-1nm",  "0 nm",       "1 furlongz",
+                       "1e400nm",  "120 nmx", "",      "nan nm",     "1 s",
+                       "1e-320 m", " nm",     "120 s", "120 nm @ 5", "0x10 nm"};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     double m = 2.385;
     cr_expect_eq(sl_compare_parse_length(bad[i], &m), SL_ERR_USAGE, "'%s' accepted", bad[i]);
-    cr_expect(strstr(sl_error_message(), "--scale") && strstr(sl_error_message(), bad[i]),
-              "%s", sl_error_message());
+    cr_expect(strstr(sl_error_message(), "--scale") && strstr(sl_error_message(), bad[i]), "%s",
+              sl_error_message());
     cr_expect_eq(m, 2.385, "'%s' wrote *m", bad[i]);
   }
 }
@@ -646,8 +659,7 @@ Test(compare, failed_write_is_an_error)
   int rc = sl_compare_dirs(a.path, a.path, &strict, full);
   fclose(full);
   cr_expect_eq(rc, SL_ERR_IO, "rc %d", rc);
-  cr_expect(strstr(sl_error_message(), "cannot write the comparison"), "%s",
-            sl_error_message());
+  cr_expect(strstr(sl_error_message(), "cannot write the comparison"), "%s", sl_error_message());
   remove_dir(&a);
 }
 
@@ -666,8 +678,9 @@ Test(compare, unit_is_summary_scale)
   sl_compare_opts o = {1e-3, SL_COMPARE_CSV, 0, 0.0};
   result r = compare(&a, &b, &o);
   cr_assert_eq(r.rc, 0, "rc %d: %s", r.rc, sl_error_message());
-  cr_expect(!strncmp(r.text, "t_s,max_dh_scale,rms_dh_scale,max_ddelta_scale,rms_ddelta_scale\n",
-                     64), "%s", r.text);
+  cr_expect(
+      !strncmp(r.text, "t_s,max_dh_scale,rms_dh_scale,max_ddelta_scale,rms_ddelta_scale\n", 64),
+      "%s", r.text);
   o.format = SL_COMPARE_TABLE;
   r = compare(&a, &b, &o);
   cr_expect(strstr(r.text, "scale = 4.77e-07 m (scale_m)"), "%s", r.text);

@@ -17,19 +17,19 @@
 #include "sl_deck.h"
 #include "sl_error.h"
 
-#define FILM                                                                   \
-  "[film]\n"                                                                   \
-  "h1    = 120 nm   # thin side\n"                                             \
-  "h2    = 120 nm\n"                                                           \
-  "gamma = 30 mN/m\n"                                                          \
+#define FILM                                                                                       \
+  "[film]\n"                                                                                       \
+  "h1    = 120 nm   # thin side\n"                                                                 \
+  "h2    = 120 nm\n"                                                                               \
+  "gamma = 30 mN/m\n"                                                                              \
   "eta   = 2.5e6 Pa s\n"
-#define SUB                                                                    \
-  "[substrate]\n"                                                              \
-  "type  = elastic\n"                                                          \
-  "mu    = 25 kPa\n"                                                           \
+#define SUB                                                                                        \
+  "[substrate]\n"                                                                                  \
+  "type  = elastic\n"                                                                              \
+  "mu    = 25 kPa\n"                                                                               \
   "s0    = 2 um\n"
-#define TIME                                                                   \
-  "[time]\n"                                                                   \
+#define TIME                                                                                       \
+  "[time]\n"                                                                                       \
   "outputs = 1 s, 10 s, 100 s\n"
 /* FILM is lines 1-5, SUB 6-9, TIME 10-11: errors after them are on line 12+ */
 
@@ -52,14 +52,13 @@ static const char *write_tmp(const char *text) { return write_tmp_n(text, strlen
 
 static void rel_eq(double got, double want, double tol, const char *what)
 {
-  cr_assert(fabs(got - want) <= tol * fabs(want), "%s: got %.17g, want %.17g",
-            what, got, want);
+  cr_assert(fabs(got - want) <= tol * fabs(want), "%s: got %.17g, want %.17g", what, got, want);
 }
 
 /* Load text and expect SL_ERR_DECK naming the file, ":line:" (line > 0; 0:
  * a whole-file message without a line; < 0: any) and every needle. */
-static void expect_error(const char *text, size_t len, int line,
-                         const char *needle1, const char *needle2)
+static void expect_error(const char *text, size_t len, int line, const char *needle1,
+                         const char *needle2)
 {
   sl_params p = {0};
   const char *path = write_tmp_n(text, len);
@@ -67,11 +66,13 @@ static void expect_error(const char *text, size_t len, int line,
   const char *msg = sl_error_message();
   cr_expect_eq(rc, SL_ERR_DECK, "rc %d, message '%s'", rc, msg);
   char head[128];
-  if (line > 0) snprintf(head, sizeof head, "%s:%d: ", path, line);
-  else if (line < 0) snprintf(head, sizeof head, "%s:", path); /* any line */
-  else snprintf(head, sizeof head, "%s: ", path);
-  cr_expect(strncmp(msg, head, strlen(head)) == 0, "'%s' does not start with '%s'",
-            msg, head);
+  if (line > 0)
+    snprintf(head, sizeof head, "%s:%d: ", path, line);
+  else if (line < 0)
+    snprintf(head, sizeof head, "%s:", path); /* any line */
+  else
+    snprintf(head, sizeof head, "%s: ", path);
+  cr_expect(strncmp(msg, head, strlen(head)) == 0, "'%s' does not start with '%s'", msg, head);
   if (needle1) cr_expect(strstr(msg, needle1), "'%s' lacks '%s'", msg, needle1);
   if (needle2) cr_expect(strstr(msg, needle2), "'%s' lacks '%s'", msg, needle2);
   unlink(path);
@@ -200,8 +201,7 @@ Test(deck, log_spaced_times)
   cr_expect_eq(p.t_out[6], 7200.0);
   for (int i = 1; i < 7; i++) {
     cr_expect(p.t_out[i] > p.t_out[i - 1]);
-    rel_eq(p.t_out[i] / p.t_out[i - 1], pow(7200.0 / 2.385, 1.0 / 6.0), 1e-13,
-           "ratio");
+    rel_eq(p.t_out[i] / p.t_out[i - 1], pow(7200.0 / 2.385, 1.0 / 6.0), 1e-13, "ratio");
   }
 }
 
@@ -252,8 +252,7 @@ static void assert_same(const sl_params *a, const sl_params *b)
   cr_expect_eq(a->xmax, b->xmax);
   cr_expect_eq(a->cells, b->cells);
   cr_assert_eq(a->n_outputs, b->n_outputs);
-  for (size_t i = 0; i < a->n_outputs; i++)
-    cr_expect_eq(a->t_out[i], b->t_out[i], "t_out[%zu]", i);
+  for (size_t i = 0; i < a->n_outputs; i++) cr_expect_eq(a->t_out[i], b->t_out[i], "t_out[%zu]", i);
   cr_expect_eq(a->rtol, b->rtol);
   cr_expect_eq(a->atol, b->atol);
   cr_expect_eq(a->maxl, b->maxl);
@@ -275,8 +274,7 @@ static void round_trip(const char *text)
   cr_assert_eq(sl_deck_write(f, &a), SL_OK);
   cr_assert_eq(fclose(f), 0);
   int rc = sl_deck_load(path, &b);
-  cr_assert_eq(rc, SL_OK, "reload of the written deck failed: %s",
-               sl_error_message());
+  cr_assert_eq(rc, SL_OK, "reload of the written deck failed: %s", sl_error_message());
   assert_same(&a, &b);
   unlink(path);
 }
@@ -339,11 +337,10 @@ static void help_adapter(FILE *f, const sl_params *p)
 Test(deck, help_lists_every_key)
 {
   char *h = capture(help_adapter, NULL);
-  const char *k[] = {"h1", "h2", "gamma", "eta", "type", "mu", "s0", "mobility",
-                     "drag", "liquid", "xmin", "xmax", "cells", "outputs",
-                     "first", "last", "count", "rtol", "atol", "maxl", "epslin",
-                     "prec_band", "max_steps", "inner_tol", "Pa s", "N/m",
-                     "-20 um", "required"};
+  const char *k[] = {"h1",        "h2",        "gamma",     "eta",  "type", "mu",     "s0",
+                     "mobility",  "drag",      "liquid",    "xmin", "xmax", "cells",  "outputs",
+                     "first",     "last",      "count",     "rtol", "atol", "maxl",   "epslin",
+                     "prec_band", "max_steps", "inner_tol", "Pa s", "N/m",  "-20 um", "required"};
   for (size_t i = 0; i < sizeof k / sizeof k[0]; i++)
     cr_expect(strstr(h, k[i]), "help lacks '%s'", k[i]);
   free(h);
@@ -357,11 +354,11 @@ Test(deck, check_prints_derived_quantities)
   /* l_e = (0.03 (2e-6)^3 / 75e3)^(1/4) = 1.33748e-6 m; gamma/(2 mu) = 6e-7 m */
   cr_expect(strstr(c, "1.33748e-06 m"), "%s", c);
   cr_expect(strstr(c, "6e-07 m"), "%s", c);
-  cr_expect(strstr(c, "1.8e-07 m"), "%s", c);       /* h0 */
+  cr_expect(strstr(c, "1.8e-07 m"), "%s", c);        /* h0 */
   cr_expect(strstr(c, "6.9984e-29 m^4/s"), "%s", c); /* gamma h0^3/eta */
   cr_expect(strstr(c, "6.9984e-05 um^4/s"), "%s", c);
-  cr_expect(strstr(c, "1.95313e-08 m"), "%s", c);   /* dx = 1.953125e-8 */
-  cr_expect(strstr(c, "14.9535"), "%s", c);         /* half-length / l_e */
+  cr_expect(strstr(c, "1.95313e-08 m"), "%s", c); /* dx = 1.953125e-8 */
+  cr_expect(strstr(c, "14.9535"), "%s", c);       /* half-length / l_e */
   free(c);
 }
 
@@ -389,8 +386,7 @@ Test(deck, warnings)
   f = open_memstream(&buf, &len);
   cr_expect_eq(sl_deck_warn(f, &p), 1);
   fclose(f);
-  cr_expect(strstr(buf, "warning:") == buf && strstr(buf, "levelling width"),
-            "%s", buf);
+  cr_expect(strstr(buf, "warning:") == buf && strstr(buf, "levelling width"), "%s", buf);
   free(buf);
   /* both */
   load_ok(FILM SUB "[grid]\nxmin = -13 um\nxmax = 13 um\n[time]\noutputs = 1e9 s\n", &p);
@@ -426,8 +422,8 @@ static int warnings_of(const char *text, char **buf)
 Test(deck, warnings_under_resolution)
 {
   char *buf = NULL;
-  cr_expect_eq(warnings_of(FILM SUB "[grid]\nxmin = -1 km\nxmax = 1 km\ncells = 16\n" TIME,
-                           &buf), 2, "%s", buf);
+  cr_expect_eq(warnings_of(FILM SUB "[grid]\nxmin = -1 km\nxmax = 1 km\ncells = 16\n" TIME, &buf),
+               2, "%s", buf);
   cr_expect(strstr(buf, "dx = (xmax - xmin)/cells = 125 m") && strstr(buf, "elastic ranges") &&
                 strstr(buf, "levelling widths") && strstr(buf, "first output t = 1 s"),
             "%s", buf);
@@ -437,8 +433,7 @@ Test(deck, warnings_under_resolution)
   cr_expect(strstr(buf, "4.85e-11 m at the first output t = 1e-12 s"), "%s", buf);
   free(buf);
   /* s0 = 10 nm: l_e = 25.1 nm (gamma s0^3/(3 mu) = 4e-31 m^4): dx = 19.5 nm is 0.78 l_e */
-  cr_expect_eq(warnings_of(FILM "[substrate]\nmu = 25 kPa\ns0 = 10 nm\n" TIME, &buf), 1,
-               "%s", buf);
+  cr_expect_eq(warnings_of(FILM "[substrate]\nmu = 25 kPa\ns0 = 10 nm\n" TIME, &buf), 1, "%s", buf);
   cr_expect(strstr(buf, "fewer than 2 cells per l_e"), "%s", buf);
   free(buf);
   /* 1792 cells on +-20 um: dx = 22.3 nm, w(1 s)/2 = 24.3 nm: none; 1536: 26 nm, warned */
@@ -447,8 +442,8 @@ Test(deck, warnings_under_resolution)
   cr_expect_eq(warnings_of(FILM SUB "[grid]\ncells = 1536\n" TIME, &buf), 1, "%s", buf);
   free(buf);
   /* rigid: no elastic range, the width only */
-  cr_expect_eq(warnings_of(FILM "[substrate]\ntype = rigid\n[grid]\ncells = 16\n" TIME, &buf),
-               1, "%s", buf);
+  cr_expect_eq(warnings_of(FILM "[substrate]\ntype = rigid\n[grid]\ncells = 16\n" TIME, &buf), 1,
+               "%s", buf);
   cr_expect(strstr(buf, "levelling widths") && !strstr(buf, "elastic"), "%s", buf);
   free(buf);
 }
@@ -473,23 +468,24 @@ Test(deck, warnings_loose_atol)
 Test(deck, error_physical_bounds)
 {
   /* h0^3 overflows: 1e300 m */
-  EXPECT_ERROR("[film]\nh1 = 1e300 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB
-               TIME, 5, "[film] h1, h2, gamma, eta", "h0^3 = inf m^3");
+  EXPECT_ERROR("[film]\nh1 = 1e300 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME, 5,
+               "[film] h1, h2, gamma, eta", "h0^3 = inf m^3");
   /* gamma h0^3/eta overflows though h0^3 does not */
-  EXPECT_ERROR("[film]\nh1 = 1e100 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 1e-300 Pa s\n"
-               SUB TIME, 5, "[film] h1, h2, gamma, eta", "gamma h0^3/eta = inf");
+  EXPECT_ERROR("[film]\nh1 = 1e100 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 1e-300 Pa s\n" SUB TIME,
+               5, "[film] h1, h2, gamma, eta", "gamma h0^3/eta = inf");
   /* h0^3 underflows: 1e-110 m */
-  EXPECT_ERROR("[film]\nh1 = 1e-110 m\nh2 = 1e-110 m\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
-               SUB TIME, 5, "[film] h1, h2, gamma, eta", "normal size");
+  EXPECT_ERROR("[film]\nh1 = 1e-110 m\nh2 = 1e-110 m\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME,
+               5, "[film] h1, h2, gamma, eta", "normal size");
   /* a film 30 um thick on a 40 um domain is no lubrication film */
-  EXPECT_ERROR("[film]\nh1 = 20 um\nh2 = 20 um\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB
-               TIME, 3, "[film] h1, h2", "h1 + h2 = 4e-05 m on xmax - xmin = 4e-05 m");
+  EXPECT_ERROR("[film]\nh1 = 20 um\nh2 = 20 um\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME, 3,
+               "[film] h1, h2", "h1 + h2 = 4e-05 m on xmax - xmin = 4e-05 m");
   EXPECT_ERROR(FILM SUB "[grid]\nxmin = -50 nm\nxmax = 50 nm\n" TIME, 12, "[film] h1, h2",
                "liquid = stokes");
   /* ... but the Stokes model takes it (linear solution only) */
   sl_params p = {0};
   load_ok("[film]\nh1 = 20 um\nh2 = 20 um\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB
-          "[model]\nliquid = stokes\n" TIME, &p);
+          "[model]\nliquid = stokes\n" TIME,
+          &p);
   /* s0^3 overflows */
   EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\ns0 = 1e200 m\n" TIME, 8, "[substrate] mu, s0",
                "l_e = inf m");
@@ -501,8 +497,6 @@ Test(deck, error_physical_bounds)
   load_ok(FILM SUB "[time]\noutputs = 1 s, 1e15 s\n", &p);
 }
 
-
-
 Test(deck, error_missing_unit)
 {
   EXPECT_ERROR("[film]\nh1 = 120\n", 2, "[film] h1", "no unit");
@@ -513,11 +507,10 @@ Test(deck, error_wrong_dimension)
 {
   EXPECT_ERROR("[film]\nh1 = 120 s\n", 2, "[film] h1", "120 s");
   EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 10 m\n", 11, "outputs", "10 m");
-  EXPECT_ERROR(FILM "[substrate]\nmu = 25 mN/m\ns0 = 2 um\n" TIME, 7, "mu",
-               "25 mN/m");
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 mN/m\ns0 = 2 um\n" TIME, 7, "mu", "25 mN/m");
   EXPECT_ERROR(FILM SUB TIME "[solver]\nrtol = 1e-6 m\n", 13, "rtol", "unit");
-  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[grid]\ncells = 100 m\n" TIME,
-               10, "cells", "100 m");
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[grid]\ncells = 100 m\n" TIME, 10,
+               "cells", "100 m");
 }
 
 Test(deck, error_unknown_unit)
@@ -543,8 +536,7 @@ Test(deck, error_unit_not_a_scale)
                "logarithmic unit");
   /* a zero offset is a scale: accepted, and exactly 120 nm */
   sl_params p = {0};
-  load_ok("[film]\nh1 = 120 nm @ 0\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME,
-          &p);
+  load_ok("[film]\nh1 = 120 nm @ 0\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME, &p);
   cr_expect_eq(p.h1, 1.2e-7);
 }
 
@@ -590,19 +582,15 @@ Test(deck, error_duplicated_key)
 
 Test(deck, error_mu_and_E)
 {
-  EXPECT_ERROR(FILM "[substrate]\nE = 75 kPa\ns0 = 2 um\nmu = 25 kPa\n" TIME, 9,
-               "mu", "E");
+  EXPECT_ERROR(FILM "[substrate]\nE = 75 kPa\ns0 = 2 um\nmu = 25 kPa\n" TIME, 9, "mu", "E");
 }
 
 Test(deck, error_elastic_key_with_rigid)
 {
   /* mu before type: checked after parsing */
-  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\ntype = rigid\n" TIME, 7,
-               "[substrate] mu", "rigid");
-  EXPECT_ERROR(FILM "[substrate]\ntype = rigid\ns0 = 2 um\n" TIME, 8,
-               "[substrate] s0", "rigid");
-  EXPECT_ERROR(FILM "[substrate]\ntype = rigid\nE = 2 kPa\n" TIME, 8,
-               "[substrate] E", "rigid");
+  EXPECT_ERROR(FILM "[substrate]\nmu = 25 kPa\ntype = rigid\n" TIME, 7, "[substrate] mu", "rigid");
+  EXPECT_ERROR(FILM "[substrate]\ntype = rigid\ns0 = 2 um\n" TIME, 8, "[substrate] s0", "rigid");
+  EXPECT_ERROR(FILM "[substrate]\ntype = rigid\nE = 2 kPa\n" TIME, 8, "[substrate] E", "rigid");
 }
 
 Test(deck, error_elastic_keys_missing)
@@ -625,10 +613,8 @@ Test(deck, error_cells_out_of_range)
 
 Test(deck, error_xmin_not_below_xmax)
 {
-  EXPECT_ERROR(FILM SUB "[grid]\nxmin = 5 um\nxmax = 5 um\n" TIME, 12, "xmin",
-               "xmax");
-  EXPECT_ERROR(FILM SUB "[grid]\nxmin = -30 um\nxmax = -35 um\n" TIME, 12,
-               "xmin < xmax", NULL);
+  EXPECT_ERROR(FILM SUB "[grid]\nxmin = 5 um\nxmax = 5 um\n" TIME, 12, "xmin", "xmax");
+  EXPECT_ERROR(FILM SUB "[grid]\nxmin = -30 um\nxmax = -35 um\n" TIME, 12, "xmin < xmax", NULL);
 }
 
 /* The rule "the domain contains x = 0" became "x_step inside the domain" for
@@ -642,7 +628,8 @@ Test(deck, error_step_outside_domain)
   EXPECT_ERROR(FILM SUB "[grid]\nxmax = 0 um\n" TIME, 11, "x_step", "'0 um'");
   EXPECT_ERROR(FILM SUB "[initial]\nx_step = 20 um\n" TIME, 11, "x_step", "'20 um'");
   EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth_step\nwidth = 1 um\nx_step = -21 um\n"
-               "[grid]\nxmin = -20 um\n" TIME, 15, "x_step", "'-21 um'");
+                        "[grid]\nxmin = -20 um\n" TIME,
+               15, "x_step", "'-21 um'");
   sl_params p = {0};
   load_ok(FILM SUB "[initial]\nx_step = 3.25 um\n[grid]\nxmin = 1 um\nxmax = 7 um\n" TIME, &p);
   rel_eq(p.x_step, 3.25e-6, 1e-15, "x_step");
@@ -659,8 +646,7 @@ Test(deck, initial_shapes_and_keys)
   cr_expect_eq(p.initial, SL_INITIAL_STEP);
   cr_expect_eq(p.x_step, 0.0);
   cr_expect(isnan(p.width) && !p.initial_file[0] && !p.from_dir[0] && isnan(p.from_time));
-  load_ok(FILM SUB "[initial]\nshape = smooth_step\nwidth = 52.5 nm\nx_step = -1.5 um\n" TIME,
-          &p);
+  load_ok(FILM SUB "[initial]\nshape = smooth_step\nwidth = 52.5 nm\nx_step = -1.5 um\n" TIME, &p);
   cr_expect_eq(p.initial, SL_INITIAL_SMOOTH_STEP);
   rel_eq(p.width, 52.5e-9, 1e-15, "width");
   rel_eq(p.x_step, -1.5e-6, 1e-15, "x_step");
@@ -668,8 +654,7 @@ Test(deck, initial_shapes_and_keys)
   cr_expect_eq(p.initial, SL_INITIAL_PROFILE);
   /* relative to the deck's directory (/tmp), made absolute */
   cr_expect_str_eq(p.initial_file, "/tmp/scans/a b.csv");
-  load_ok(FILM SUB "[initial]\nshape = restart\nfrom = /data/run1\nfrom_time = 100 s\n" TIME,
-          &p);
+  load_ok(FILM SUB "[initial]\nshape = restart\nfrom = /data/run1\nfrom_time = 100 s\n" TIME, &p);
   cr_expect_eq(p.initial, SL_INITIAL_RESTART);
   cr_expect_str_eq(p.from_dir, "/data/run1");
   cr_expect_eq(p.from_time, 100.0);
@@ -680,8 +665,7 @@ Test(deck, initial_shapes_and_keys)
                "with shape = smooth_step, got none");
   EXPECT_ERROR(FILM SUB "[initial]\nwidth = 50 nm\n" TIME, 11, "[initial] width",
                "only with shape = smooth_step, got it with shape = step (the default)");
-  EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth_step\nwidth = 0 nm\n" TIME, 12, "width",
-               "> 0");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth_step\nwidth = 0 nm\n" TIME, 12, "width", "> 0");
   EXPECT_ERROR(FILM SUB "[initial]\nshape = smooth_step\nwidth = 5 s\n" TIME, 12, "width",
                "a length");
   EXPECT_ERROR(FILM SUB "[initial]\nshape = profile\n" TIME, 11, "[initial] file", "none");
@@ -696,10 +680,8 @@ Test(deck, initial_shapes_and_keys)
                "from_time", "a time");
   EXPECT_ERROR(FILM SUB "[initial]\nshape = restart\nfrom = r\nfrom_time = -1 s\n" TIME, 13,
                "from_time", "'-1 s'");
-  EXPECT_ERROR(FILM SUB "[initial]\ntype = rigid\n" TIME, 11, "[initial] type",
-               "unknown key");
-  EXPECT_ERROR(FILM SUB "[initial]\nshape = restart\nfrom =\n" TIME, 12, "[initial] from",
-               "empty");
+  EXPECT_ERROR(FILM SUB "[initial]\ntype = rigid\n" TIME, 11, "[initial] type", "unknown key");
+  EXPECT_ERROR(FILM SUB "[initial]\nshape = restart\nfrom =\n" TIME, 12, "[initial] from", "empty");
   EXPECT_ERROR(FILM "[substrate]\ntype = rigid\nshape = step\n" TIME, 8, "[substrate] shape",
                "unknown key");
 }
@@ -707,11 +689,11 @@ Test(deck, initial_shapes_and_keys)
 /* The effective deck of every shape loads again to the same parameters. */
 Test(deck, initial_write_round_trip)
 {
-  const char *decks[] = {
-      FILM SUB "[initial]\nshape = smooth_step\nwidth = 52.5 nm\nx_step = -1.5 um\n" TIME,
-      FILM SUB "[initial]\nshape = profile\nfile = x.csv\n" TIME,
-      FILM SUB "[initial]\nshape = restart\nfrom = r1\nfrom_time = 1e2 s\n" TIME,
-      FILM SUB "[initial]\nshape = restart\nfrom = r1\n" TIME};
+  const char *decks[] = {FILM SUB
+                         "[initial]\nshape = smooth_step\nwidth = 52.5 nm\nx_step = -1.5 um\n" TIME,
+                         FILM SUB "[initial]\nshape = profile\nfile = x.csv\n" TIME,
+                         FILM SUB "[initial]\nshape = restart\nfrom = r1\nfrom_time = 1e2 s\n" TIME,
+                         FILM SUB "[initial]\nshape = restart\nfrom = r1\n" TIME};
   for (size_t i = 0; i < sizeof decks / sizeof decks[0]; i++) {
     sl_params p = {0}, q = {0};
     load_ok(decks[i], &p);
@@ -761,7 +743,7 @@ Test(deck, parse_quantity)
     const char *section, *key; /* a deck key of that unit: the same text there */
   } good[] = {{"0.12 micrometer", "m", "film", "h1"}, {"1200 angstrom", "m", "film", "h2"},
               {"2.385 kPa", "Pa", "substrate", "mu"}, {"10 min", "s", "initial", "from_time"},
-              {"2.5e6 Pa.s", "Pa s", "film", "eta"}, {"30 mN/m", "N/m", "film", "gamma"},
+              {"2.5e6 Pa.s", "Pa s", "film", "eta"},  {"30 mN/m", "N/m", "film", "gamma"},
               {"0.0123", "", "solver", "epslin"}};
   for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
     double v = 0.0, w = 0.0;
@@ -769,8 +751,9 @@ Test(deck, parse_quantity)
     int integer;
     cr_assert_eq(sl_deck_parse_quantity("here", good[i].text, good[i].si, &v), SL_OK, "'%s': %s",
                  good[i].text, sl_error_message());
-    cr_assert_eq(sl_deck_value("here", good[i].section, good[i].key, good[i].text, &w, &unit,
-                               &integer), SL_OK, "%s", sl_error_message());
+    cr_assert_eq(
+        sl_deck_value("here", good[i].section, good[i].key, good[i].text, &w, &unit, &integer),
+        SL_OK, "%s", sl_error_message());
     cr_expect(v == w, "'%s': %.17g, as a deck value %.17g", good[i].text, v, w);
   }
   double v = 0.0;
@@ -780,11 +763,18 @@ Test(deck, parse_quantity)
   cr_expect(fabs(v - 1.2e-7) <= 1e-22, "%.17g", v);
   const struct {
     const char *text, *why;
-  } bad[] = {{"120 s", "convertible to m"}, {"120 nm @ 5", "offset"},
-             {"120 nm since 2000", "offset"}, {"0x10 nm", "hexadecimal"},
-             {"1e-320 m", "underflows"}, {"1e-300 fm", "normal range"}, {"nan nm", "finite"},
-             {"1e400 nm", "finite"}, {"120", "no unit"}, {"nm", "a number and a unit"},
-             {"120 furlongz", "unknown unit"}, {"", "a number"}};
+  } bad[] = {{"120 s", "convertible to m"},
+             {"120 nm @ 5", "offset"},
+             {"120 nm since 2000", "offset"},
+             {"0x10 nm", "hexadecimal"},
+             {"1e-320 m", "underflows"},
+             {"1e-300 fm", "normal range"},
+             {"nan nm", "finite"},
+             {"1e400 nm", "finite"},
+             {"120", "no unit"},
+             {"nm", "a number and a unit"},
+             {"120 furlongz", "unknown unit"},
+             {"", "a number"}};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     double m = 2.385;
     cr_expect_eq(sl_deck_parse_quantity("--x", bad[i].text, "m", &m), SL_ERR_DECK, "'%s' accepted",
@@ -806,8 +796,7 @@ Test(deck, parse_quantity)
 
 Test(deck, error_outputs_not_increasing)
 {
-  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 10 min, 100 s\n", 11,
-               "[time] outputs", "'100 s'");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 10 min, 100 s\n", 11, "[time] outputs", "'100 s'");
   EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 1 s\n", 11, "outputs", "increasing");
 }
 
@@ -821,8 +810,7 @@ Test(deck, error_output_list_syntax)
 {
   EXPECT_ERROR(FILM SUB "[time]\noutputs = 1, 10 s\n", 11, "outputs", "'1'");
   EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, , 10 s\n", 11, "outputs", "empty");
-  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s 10 s\n", 11, "outputs",
-               "1 s 10 s");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s 10 s\n", 11, "outputs", "1 s 10 s");
 }
 
 Test(deck, error_too_many_outputs)
@@ -856,20 +844,17 @@ Test(deck, error_missing_section)
 
 Test(deck, error_missing_key)
 {
-  EXPECT_ERROR("[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\n" SUB TIME, 0,
-               "[film] eta", "none");
+  EXPECT_ERROR("[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\n" SUB TIME, 0, "[film] eta",
+               "none");
   EXPECT_ERROR(FILM SUB "[time]\n", 0, "[time] outputs", "first");
   EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 s\ncount = 5\n", 0, "[time] last", NULL);
 }
 
 Test(deck, error_log_form)
 {
-  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 h\nlast = 10 min\ncount = 5\n", 12,
-               "first", "last");
-  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 s\nlast = 1 h\ncount = 1\n", 13,
-               "count", NULL);
-  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 s\nlast = 1 h\ncount = 3 s\n", 13,
-               "count", "integer");
+  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 h\nlast = 10 min\ncount = 5\n", 12, "first", "last");
+  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 s\nlast = 1 h\ncount = 1\n", 13, "count", NULL);
+  EXPECT_ERROR(FILM SUB "[time]\nfirst = 1 s\nlast = 1 h\ncount = 3 s\n", 13, "count", "integer");
 }
 
 Test(deck, error_empty_file)
@@ -925,22 +910,19 @@ Test(deck, error_hex_underflow_subnormal)
 {
   EXPECT_ERROR("[film]\nh1 = 0x10 nm\n", 2, "[film] h1", "hexadecimal");
   EXPECT_ERROR("[film]\nh1 = -0X1.8p3 nm\n", 2, "[film] h1", "hexadecimal");
-  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 1e-400 s\n", 11, "[time] outputs",
-               "underflows");
+  EXPECT_ERROR(FILM SUB "[time]\noutputs = 1 s, 1e-400 s\n", 11, "[time] outputs", "underflows");
   EXPECT_ERROR(FILM SUB "[time]\noutputs = 1e-320 s\n", 11, "[time] outputs", "underflows");
   /* 1e-300 fm is a normal double, but 1e-315 m is not */
   EXPECT_ERROR("[film]\nh1 = 1e-300 fm\n", 2, "[film] h1", "normal range");
   /* the smallest normal SI value is still accepted (then refused by range or not) */
   sl_params p = {0};
-  load_ok("[film]\nh1 = 3e-308 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME,
-          &p);
+  load_ok("[film]\nh1 = 3e-308 m\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n" SUB TIME, &p);
   rel_eq(p.h1, 3e-308, 1e-15, "h1");
 }
 
 Test(deck, error_both_time_forms)
 {
-  EXPECT_ERROR(FILM SUB TIME "first = 1 s\nlast = 1e5 s\ncount = 6\n", 12,
-               "outputs", "first");
+  EXPECT_ERROR(FILM SUB TIME "first = 1 s\nlast = 1e5 s\ncount = 6\n", 12, "outputs", "first");
 }
 
 Test(deck, error_not_key_value)
@@ -984,8 +966,8 @@ Test(deck, bad_corpus_is_rejected)
     snprintf(path, sizeof path, "tests/decks/bad/%s", e->d_name);
     int rc = sl_deck_load(path, &p);
     cr_expect_eq(rc, SL_ERR_DECK, "%s accepted", path);
-    cr_expect(strncmp(sl_error_message(), path, strlen(path)) == 0,
-              "%s: message '%s'", path, sl_error_message());
+    cr_expect(strncmp(sl_error_message(), path, strlen(path)) == 0, "%s: message '%s'", path,
+              sl_error_message());
     n++;
   }
   closedir(d);
@@ -1075,15 +1057,16 @@ Test(deck, grid_order)
   cr_expect_eq(p.order, 2);
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 3\n", 13, "[grid] order", "2 or 4");
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 6\n", 13, "[grid] order", NULL);
-  EXPECT_ERROR(FILM SUB TIME "[model]\nwall_shear = linear\n[grid]\norder = 4\n", 15,
-               "wall_shear", "order = 2");
+  EXPECT_ERROR(FILM SUB TIME "[model]\nwall_shear = linear\n[grid]\norder = 4\n", 15, "wall_shear",
+               "order = 2");
   /* the initial layer: order 4 from a step only */
   load_ok(FILM SUB TIME "[grid]\norder = 4\ninitial_layer = 4\n", &p);
   cr_expect_eq(p.layer_refine, 4);
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 2\ninitial_layer = 4\n", 14, "initial_layer",
                "order = 4");
   EXPECT_ERROR(FILM SUB TIME "[initial]\nshape = smooth_step\nwidth = 1 um\n"
-               "[grid]\norder = 4\ninitial_layer = 2\n", 17, "initial_layer", "shape = step");
+                             "[grid]\norder = 4\ninitial_layer = 2\n",
+               17, "initial_layer", "shape = step");
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 4\ninitial_layer = 0\n", 14, "initial_layer", NULL);
 }
 
@@ -1103,8 +1086,8 @@ static char *write_and_load(const sl_params *p, sl_params *q)
   cr_assert(text && fread(text, 1, (size_t)n, f) == (size_t)n);
   cr_assert_eq(fclose(f), 0);
   int rc = sl_deck_load(path, q);
-  cr_expect_eq(rc, SL_OK, "deck.ini of path '%s' does not load: %s\n%s",
-               p->initial_file, sl_error_message(), text);
+  cr_expect_eq(rc, SL_OK, "deck.ini of path '%s' does not load: %s\n%s", p->initial_file,
+               sl_error_message(), text);
   unlink(path);
   return text;
 }
@@ -1119,9 +1102,14 @@ Test(deck, path_values_round_trip_through_deck_ini)
   sl_params p = {0}, q = {0};
   load_ok(FILM SUB "[initial]\nshape = profile\nfile = x.csv\n" TIME "[grid]\ncells = 256\n", &p);
   static char odd[10][4000];
-  const char *tails[] = {"proj#1/scan.csv", "a ;b/scan.csv", "it's \"q\"/scan.csv",
-                         "  two  blanks  ", "x.csv\n[grid]\ncells = 300",
-                         "tab\there\\back\\x41", "\xff\xfe not utf8 \xc3(", "\"starts with a quote"};
+  const char *tails[] = {"proj#1/scan.csv",
+                         "a ;b/scan.csv",
+                         "it's \"q\"/scan.csv",
+                         "  two  blanks  ",
+                         "x.csv\n[grid]\ncells = 300",
+                         "tab\there\\back\\x41",
+                         "\xff\xfe not utf8 \xc3(",
+                         "\"starts with a quote"};
   size_t n = sizeof tails / sizeof tails[0];
   for (size_t i = 0; i < n; i++) snprintf(odd[i], sizeof odd[i], "/tmp/d/%s", tails[i]);
   /* long: 2100 bytes of '#', '=', ':', brackets and two-byte characters */
@@ -1154,7 +1142,8 @@ Test(deck, quoted_path_values)
   load_ok(FILM SUB "[initial]\nshape = profile\nfile = \"/tmp/proj\\x231/a\\\\b\\\"c.csv\"\n" TIME,
           &p);
   cr_expect_str_eq(p.initial_file, "/tmp/proj#1/a\\b\"c.csv");
-  load_ok(FILM SUB "[initial]\nshape = profile\nfile = \"/tmp/long \"\n   \"part\\x3Btwo\"  \n" TIME,
+  load_ok(FILM SUB
+          "[initial]\nshape = profile\nfile = \"/tmp/long \"\n   \"part\\x3Btwo\"  \n" TIME,
           &p);
   cr_expect_str_eq(p.initial_file, "/tmp/long part;two");
   /* a plain path keeps its backslashes: only a leading quote starts the quoted form */
@@ -1201,8 +1190,8 @@ Test(deck, unit_factor_plain_names_only)
   }
   const char *good[] = {"nm", "\xc2\xb5m", "\xce\xbcm", "\xc3\x85", "angstrom", "micrometer"};
   for (size_t i = 0; i < sizeof good / sizeof good[0]; i++)
-    cr_expect_eq(sl_deck_unit_factor(good[i], "m", &mul, &div, why, sizeof why), SL_OK,
-                 "'%s': %s", good[i], why);
+    cr_expect_eq(sl_deck_unit_factor(good[i], "m", &mul, &div, why, sizeof why), SL_OK, "'%s': %s",
+                 good[i], why);
 }
 
 /* The deck's number grammar, public for the CSVs. */
@@ -1216,7 +1205,7 @@ Test(deck, number_grammar)
   const struct {
     const char *text, *why;
   } bad[] = {{"0x1p7", "hexadecimal"}, {"-0X10", "hexadecimal"}, {"1e-400", "underflows"},
-             {"nan", "not finite"},    {"inf", "not finite"},   {"1e400", "not finite"},
+             {"nan", "not finite"},    {"inf", "not finite"},    {"1e400", "not finite"},
              {"abc", "not a number"},  {"", "not a number"}};
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     cr_expect_eq(sl_deck_number(bad[i].text, &x, &end, &why), -1, "'%s'", bad[i].text);

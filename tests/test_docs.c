@@ -48,7 +48,6 @@
 #include "sl_params.h"
 #include "support.h"
 
-
 /* ------------------------------------------------------ the files scanned */
 
 #define MAX_FILES 2048
@@ -133,8 +132,10 @@ Test(docs, model_references_resolve)
     int in_docs = !strncmp(files[i], "docs/", 5);
     for (const char *c = s; (c = strstr(c, "model.md")); c++) {
       int qualified = c - s >= 5 && !strncmp(c - 5, "docs/", 5);
-      cr_expect(qualified || in_docs, "%s:%d: `model.md` without `docs/`: not a file of this "
-                "repository", files[i], line_of(s, c));
+      cr_expect(qualified || in_docs,
+                "%s:%d: `model.md` without `docs/`: not a file of this "
+                "repository",
+                files[i], line_of(s, c));
     }
     for (const char *c = s; (c = strstr(c, "§")); c++) {
       const char *d = c + strlen("§");
@@ -343,8 +344,10 @@ static int run_page(const char *page)
       c = wend;
       if (!strcmp(cmd, "make test")) {
         char *ci = slurp_n(".ci/run", NULL), *recipe = make_recipe("test");
-        cr_expect(ci && strstr(ci, "\nmake test\n"), "%s:%d: the CI's test command is not `make "
-                  "test`", page, at);
+        cr_expect(ci && strstr(ci, "\nmake test\n"),
+                  "%s:%d: the CI's test command is not `make "
+                  "test`",
+                  page, at);
         cr_expect(recipe != NULL, "Makefile: no test target");
         free(ci);
         free(recipe);
@@ -430,8 +433,10 @@ Test(docs, tutorial_recipe_is_within_its_tolerance)
   const char *tol = strstr(cmp, "--tol ");
   cr_assert(tol && tol < end);
   double quoted = largest(sec), limit = strtod(tol + strlen("--tol "), NULL);
-  cr_expect(isfinite(quoted) && quoted <= limit, "the page's largest difference %g against "
-            "its tolerance %g", quoted, limit);
+  cr_expect(isfinite(quoted) && quoted <= limit,
+            "the page's largest difference %g against "
+            "its tolerance %g",
+            quoted, limit);
   const char *within = strstr(sec, ": within (tolerance");
   cr_expect(within && within < end, "the page's compare does not say `within`");
   free(page);
@@ -525,9 +530,16 @@ Test(docs, version_is_stated_as_the_program_has_it)
  * of the repository (docs/fit.md, issue 19's page, is the lead's to add). */
 Test(docs, links_resolve)
 {
-  const char *pages[] = {"README.md", "docs/tutorial.md", "docs/reference/cli.md",
-                         "docs/reference/deck.md", "docs/reference/outputs.md", "docs/checks.md",
-                         "docs/hpc.md", "docs/development.md", "docs/input.md", "docs/method.md",
+  const char *pages[] = {"README.md",
+                         "docs/tutorial.md",
+                         "docs/reference/cli.md",
+                         "docs/reference/deck.md",
+                         "docs/reference/outputs.md",
+                         "docs/checks.md",
+                         "docs/hpc.md",
+                         "docs/development.md",
+                         "docs/input.md",
+                         "docs/method.md",
                          "CHANGELOG.md"};
   int links = 0;
   for (size_t i = 0; i < sizeof pages / sizeof pages[0]; i++) {
@@ -536,8 +548,10 @@ Test(docs, links_resolve)
     char base[PATH_MAX];
     snprintf(base, sizeof base, "%s", pages[i]);
     char *slash = strrchr(base, '/');
-    if (slash) slash[1] = '\0';
-    else base[0] = '\0';
+    if (slash)
+      slash[1] = '\0';
+    else
+      base[0] = '\0';
     for (const char *c = s; (c = strstr(c, "](")); c++) {
       const char *t = c + 2;
       size_t n = strcspn(t, ")#");

@@ -32,10 +32,7 @@ static sl_elastic *layer(sl_grid **g, long n, double xmin, double xmax)
 }
 
 /* order 2: the symbols below are the second-order ones */
-static void setup(void)
-{
-  E = layer(&G, N, -3.1e-6, 2.3e-6);
-}
+static void setup(void) { E = layer(&G, N, -3.1e-6, 2.3e-6); }
 
 static void teardown(void)
 {
@@ -200,7 +197,8 @@ Test(elastic, band_kernel_is_toeplitz_plus_hankel)
       int k = (i + j + 1) % (2 * N);
       if (k > N) k = 2 * N - k;
       double b = beta[abs(i - j)] + beta[k];
-      cr_assert(fabs(e[i] - (i == j) - b) < 1e-12, "B[%d][%d] = %g vs %g", i, j, e[i] - (i == j), b);
+      cr_assert(fabs(e[i] - (i == j) - b) < 1e-12, "B[%d][%d] = %g vs %g", i, j, e[i] - (i == j),
+                b);
     }
   }
 }
@@ -273,7 +271,8 @@ Test(elastic, large_in_place_sizes)
            *p = malloc(8 * n), *y = malloc(8 * n), *uf = malloc(8 * (n + 1)),
            *dH = malloc(8 * (n + 1));
     cr_assert(v && X && w && hm && p && y && uf && dH);
-    for (long i = 0; i < n; i++) v[i] = 1e-8 * (tanh((g->x[i] - 1e-6) / 3e-7) + 0.1 * sin(0.37 * i));
+    for (long i = 0; i < n; i++)
+      v[i] = 1e-8 * (tanh((g->x[i] - 1e-6) / 3e-7) + 0.1 * sin(0.37 * i));
     double vm = maxabs(v, (int)n);
     sl_elastic_cos_coefficients(e, v, X);
     const long modes[] = {0, 1, 2, 777, n / 2, n - 2, n - 1};
@@ -284,7 +283,8 @@ Test(elastic, large_in_place_sizes)
       cr_assert(fabs(X[m] - (double)(s / n)) < 1e-13 * vm, "n = %ld, X_%ld", n, m);
     }
     sl_elastic_cos_series(e, X, w);
-    for (long i = 0; i < n; i++) cr_assert(fabs(w[i] - v[i]) < 1e-13 * vm, "n = %ld, cell %ld", n, i);
+    for (long i = 0; i < n; i++)
+      cr_assert(fabs(w[i] - v[i]) < 1e-13 * vm, "n = %ld, cell %ld", n, i);
     sl_elastic_fields(e, v, hm, NULL, NULL, NULL);
     sl_elastic_pressure(e, v, p);
     /* the stencil amplifies the round-off of h - h0 by 4 |c| */
@@ -318,7 +318,8 @@ Test(elastic, warm_mass_solve)
   profile(f);
   for (int j = 0; j <= N; j++) dH[j] = 0.4 * P.h2 * sin(0.7 * j + 0.2);
   int cold = sl_elastic_mass_solve(E, f, dH, y, 1e-13, 100);
-  cr_assert_eq(sl_elastic_mass_solve_warm(E, f, dH, yw, 1e-13, 100), cold, "first call: no history");
+  cr_assert_eq(sl_elastic_mass_solve_warm(E, f, dH, yw, 1e-13, 100), cold,
+               "first call: no history");
   for (int i = 0; i < N; i++) f[i] *= 1.0 + 1e-6 * cos(0.3 * i); /* a nearby rate */
   for (int j = 0; j <= N; j++) dH[j] *= 1.0 + 1e-6;
   cold = sl_elastic_mass_solve(E, f, dH, y, 1e-13, 100);

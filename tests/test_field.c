@@ -162,8 +162,8 @@ Test(field, half_space_limit)
       sl_field_tf k = sl_field_transfer(l, q / l, z);
       double v[4] = {k.kzp, k.kxp, k.kzs, k.kxs}, err = 0;
       for (int c = 0; c < 4; c++) err = fmax(err, fabs(v[c] - hs[c]) * 2 * l);
-      cr_assert(err < prev || err < 1e-15, "u = %g: error %g after %g at q = %g", u[j], err,
-                prev, q);
+      cr_assert(err < prev || err < 1e-15, "u = %g: error %g after %g at q = %g", u[j], err, prev,
+                q);
       prev = err;
     }
     cr_assert(prev < 1e-14, "u = %g: half-space limit missed by %g", u[j], prev);
@@ -183,8 +183,8 @@ Test(field, thin_layer_limit)
       double q = r ? 1e-3 : 1e-2, l = q / s0;
       errs[r] = fabs(sl_field_transfer(l, s0, zf * s0).kxp / l - expect) / (s0 * s0);
     }
-    cr_assert(errs[1] < 1e-6 && (errs[1] < 1e-14 || errs[0] / errs[1] > 90),
-              "z = %g s0: %g, %g", zf, errs[0], errs[1]);
+    cr_assert(errs[1] < 1e-6 && (errs[1] < 1e-14 || errs[0] / errs[1] > 90), "z = %g s0: %g, %g",
+              zf, errs[0], errs[1]);
   }
 }
 
@@ -199,9 +199,10 @@ static char *slurp_text(const char *path)
   return s ? s : strdup("");
 }
 
-static const char deck_fmt[] = "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
-                               "[substrate]\n%s\n[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
-                               "[time]\noutputs = 100 s, 1000 s\n";
+static const char deck_fmt[] =
+    "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+    "[substrate]\n%s\n[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
+    "[time]\noutputs = 100 s, 1000 s\n";
 
 /* A small result of `softlevel cmd` (run or linear) of the Fig. 5
  * parameters on 128 cells, in a fresh directory (its res/). */
@@ -258,8 +259,8 @@ static void read_field(const char *path, fieldcsv *c)
   FILE *f = fopen(path, "r");
   cr_assert(f, "no %s", path);
   char head[64];
-  cr_assert(fgets(head, sizeof head, f) && !strcmp(head, "t_s,x_m,z_m,ux_m,uz_m\n"),
-            "header of %s", path);
+  cr_assert(fgets(head, sizeof head, f) && !strcmp(head, "t_s,x_m,z_m,ux_m,uz_m\n"), "header of %s",
+            path);
   long cap = 1 << 16;
   memset(c, 0, sizeof *c);
   double **a[5] = {&c->t, &c->x, &c->z, &c->ux, &c->uz};
@@ -317,8 +318,8 @@ static void surface_and_wafer(const char *substrate, int shear)
   char *d = make_run(substrate);
   const long n = 128, nz = 16;
   cr_assert_eq(sh(d, "%s field %s/res --nz %ld", bin(), d, nz), 0, "field failed");
-  const char *ok[] = {"deck.ini", "profiles.csv", "series.csv", "summary.json", "field.csv",
-                      "field.png"};
+  const char *ok[] = {"deck.ini",     "profiles.csv", "series.csv",
+                      "summary.json", "field.csv",    "field.png"};
   char res[4200], path[4300];
   snprintf(res, sizeof res, "%s/res", d);
   cr_assert_eq(strays(res, ok, 6), 0);
@@ -356,8 +357,8 @@ static void surface_and_wafer(const char *substrate, int shear)
     for (long i = 0; i < n; i++)
       e_p = fmax(e_p, fmax(fabs(uz0[i] - delta[b * n + i]), fabs(ux0[i] - us[b * n + i])));
     cr_log_info("%s, time %d: max|delta| %.3g m, surface |uz - delta| %.3g, |ux - us| %.3g, "
-                "pressure alone %.3g (units of max|delta|)", substrate, b, md, e_uz / md,
-                e_ux / md, e_p / md);
+                "pressure alone %.3g (units of max|delta|)",
+                substrate, b, md, e_uz / md, e_ux / md, e_p / md);
     cr_assert(md > 1e-9, "no deformation to test at time %d", b);
     cr_assert(e_uz <= 1e-12 * md, "uz(z=0) - delta_m = %g max|delta|", e_uz / md);
     cr_assert(e_ux <= 1e-12 * md, "ux(z=0) - us_m = %g max|delta|", e_ux / md);
@@ -391,8 +392,7 @@ Test(field, surface_and_wafer_with_the_linear_wall_shear)
  * its last pressure; 2e-15 with inner_tol = 1e-14). */
 Test(field, surface_and_wafer_with_the_nonlinear_wall_shear)
 {
-  surface_and_wafer("type = elastic\nmu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = nonlinear",
-                    1);
+  surface_and_wafer("type = elastic\nmu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = nonlinear", 1);
 }
 
 /* The divergence of the CSV field at z = s0/2: ux from d uz/dz (central
@@ -438,9 +438,9 @@ static void csv_divergence_order(const char *substrate)
   double e[4];
   for (int k = 0; k < 4; k++) {
     long nz = 8L << k;
-    cr_assert_eq(sh(d, "%s field %s --time 1000 --nz %ld -o %s/f%ld.csv --no-png", bin(), res,
-                    nz, res, nz),
-                 0);
+    cr_assert_eq(
+        sh(d, "%s field %s --time 1000 --nz %ld -o %s/f%ld.csv --no-png", bin(), res, nz, res, nz),
+        0);
     e[k] = csv_divergence(res, nz, E, g);
     cr_log_info("%s, nz = %ld: divergence residual %.3e max|ux|", substrate, nz, e[k]);
   }
@@ -489,21 +489,22 @@ Test(field, refuses_what_it_cannot_compute)
             msg);
   free(msg);
   /* a profiles.csv cut inside a profile */
-  cr_assert_eq(sh(d, "mkdir -p %s/cut && cp %s/deck.ini %s/summary.json %s/series.csv %s/cut/ && "
+  cr_assert_eq(sh(d,
+                  "mkdir -p %s/cut && cp %s/deck.ini %s/summary.json %s/series.csv %s/cut/ && "
                   "head -n 200 %s/profiles.csv > %s/cut/profiles.csv && %s field %s/cut",
                   d, res, res, res, d, res, d, bin(), d),
                2);
   /* cut just after a block separator (1 header + 128 rows + 2 empty lines),
    * a separator of one empty line, and one inside a profile */
-  cr_assert_eq(sh(d, "head -n 131 %s/profiles.csv > %s/cut/profiles.csv && %s field %s/cut", res,
-                  d, bin(), d),
+  cr_assert_eq(sh(d, "head -n 131 %s/profiles.csv > %s/cut/profiles.csv && %s field %s/cut", res, d,
+                  bin(), d),
                2);
   msg = slurp_text(path);
   cr_assert(strstr(msg, "profiles.csv:131: the file ends with an empty line"), "message: %s", msg);
   free(msg);
-  cr_assert_eq(sh(d, "sed 130d %s/profiles.csv > %s/cut/profiles.csv && %s field %s/cut", res, d,
-                  bin(), d),
-               2);
+  cr_assert_eq(
+      sh(d, "sed 130d %s/profiles.csv > %s/cut/profiles.csv && %s field %s/cut", res, d, bin(), d),
+      2);
   msg = slurp_text(path);
   cr_assert(strstr(msg, "profiles.csv:131: 1 empty line before this row"), "message: %s", msg);
   free(msg);
@@ -514,7 +515,8 @@ Test(field, refuses_what_it_cannot_compute)
   cr_assert(strstr(msg, "profiles.csv:52: 1 empty line before this row"), "message: %s", msg);
   free(msg);
   /* and a file of softlevel 0.1.0 (no empty lines) is read */
-  cr_assert_eq(sh(d, "grep -v '^$' %s/profiles.csv > "
+  cr_assert_eq(sh(d,
+                  "grep -v '^$' %s/profiles.csv > "
                   "%s/cut/profiles.csv && %s field %s/cut --no-png -o %s/old.csv",
                   res, d, bin(), d, d),
                0);
@@ -574,7 +576,8 @@ Test(field, refuses_what_it_cannot_compute)
   free(msg);
   snprintf(csvp, sizeof csvp, "%s/field.csv", res);
   cr_assert_eq(unlink(csvp), 0);
-  cr_assert_eq(sh(d, "mkdir -p %s/nosum && cp %s/deck.ini %s/profiles.csv %s/series.csv "
+  cr_assert_eq(sh(d,
+                  "mkdir -p %s/nosum && cp %s/deck.ini %s/profiles.csv %s/series.csv "
                   "%s/nosum/ && %s field %s/nosum",
                   d, res, res, res, d, bin(), d),
                2);
@@ -582,7 +585,8 @@ Test(field, refuses_what_it_cannot_compute)
   cr_assert(strstr(msg, "not a result directory") && strstr(msg, "summary.json"), "message: %s",
             msg);
   free(msg);
-  cr_assert_eq(sh(d, "grep -v '\"command\"' %s/summary.json > %s/nosum/summary.json && "
+  cr_assert_eq(sh(d,
+                  "grep -v '\"command\"' %s/summary.json > %s/nosum/summary.json && "
                   "%s field %s/nosum",
                   res, d, bin(), d),
                2);
@@ -630,13 +634,15 @@ Test(field, a_linear_solution_is_loaded_as_linear_c_loads_it)
   char res[4200];
   snprintf(res, sizeof res, "%s/res", d);
   double as_linear = surface_gap(d, res);
-  cr_assert_eq(sh(d, "sed -i 's/\"command\":\\t\"linear\"/\"command\":\\t\"run\"/' %s/summary.json && "
+  cr_assert_eq(sh(d,
+                  "sed -i 's/\"command\":\\t\"linear\"/\"command\":\\t\"run\"/' %s/summary.json && "
                   "grep -q '\"command\":.\"run\"' %s/summary.json",
                   res, res),
                0, "could not edit summary.json");
   double as_run = surface_gap(d, res);
   cr_log_info("linear solution, wall_shear = nonlinear: surface gap %.3g max|delta| loaded as "
-              "linear.c does, %.3g as a run", as_linear, as_run);
+              "linear.c does, %.3g as a run",
+              as_linear, as_run);
   cr_assert(as_linear < 1e-3, "surface gap %g max|delta|", as_linear);
   cr_assert(as_run > 1e-2, "the load of a run would do as well (%g)", as_run);
   remove_tree(d);
@@ -775,8 +781,7 @@ Test(field, set_state_is_the_operator_surface)
  * module left. */
 static void expect_nothing_ran(const char *d, const char *what)
 {
-  cr_expect_eq(sh(d, "test -z \"$(find '%s' -name X)\"", d), 0, "%s ran a command: X exists",
-               what);
+  cr_expect_eq(sh(d, "test -z \"$(find '%s' -name X)\"", d), 0, "%s ran a command: X exists", what);
   cr_expect_eq(sh(d, "test -z \"$(find '%s' -name '.softlevel-gnuplot-*')\"", d), 0,
                "%s left its gnuplot directory", what);
 }
@@ -790,15 +795,16 @@ Test(field, hostile_names_are_drawn_and_nothing_runs, .timeout = 120)
   char *d = make_run("type = elastic\nmu = 25 kPa\ns0 = 2 um");
   char abs[4200], path[4400];
   cr_assert(realpath(bin(), abs), "no %s", bin());
-  cr_assert_eq(sh(d, "cd %s && cp -r res '<touch X;true x' && %s field '<touch X;true x' --nz 4",
-                  d, abs),
-               0, "field '<touch X;true x' failed");
+  cr_assert_eq(
+      sh(d, "cd %s && cp -r res '<touch X;true x' && %s field '<touch X;true x' --nz 4", d, abs), 0,
+      "field '<touch X;true x' failed");
   snprintf(path, sizeof path, "%s/<touch X;true x/field.png", d);
   char *png = slurp_text(path);
   cr_expect(!strncmp(png + 1, "PNG", 3), "no map %s", path);
   free(png);
   expect_nothing_ran(d, "field '<touch X;true x'");
-  cr_assert_eq(sh(d, "cd %s && n=$(printf 'a\\nsystem(\"touch X\")\\nb') && cp -r res \"$n\" && "
+  cr_assert_eq(sh(d,
+                  "cd %s && n=$(printf 'a\\nsystem(\"touch X\")\\nb') && cp -r res \"$n\" && "
                   "%s field \"$n\" --nz 4",
                   d, abs),
                0, "field on a name with line breaks failed");
@@ -843,24 +849,25 @@ Test(field, refuses_as_compare_does_and_before_writing, .timeout = 120)
   const char *faults[] = {"cut at a block boundary", "running"};
   for (int k = 0; k < 2; k++) {
     if (k == 1)
-      cr_assert_eq(sh(d, "cp %s/profiles.csv %s/ && sed -i 's/\"status\":\\t\"ok\"/\"status\":\\t"
+      cr_assert_eq(sh(d,
+                      "cp %s/profiles.csv %s/ && sed -i 's/\"status\":\\t\"ok\"/\"status\":\\t"
                       "\"running\"/' %s/summary.json && grep -q running %s/summary.json",
                       res, cut, cut, cut),
                    0);
-    cr_expect_eq(sh(d, "%s compare %s %s --allow-incomplete", bin(), res, cut), 2, "%s",
-                 faults[k]);
+    cr_expect_eq(sh(d, "%s compare %s %s --allow-incomplete", bin(), res, cut), 2, "%s", faults[k]);
     char *by_compare = message(d);
     cr_expect_eq(sh(d, "%s field %s", bin(), cut), 2, "%s", faults[k]);
     char *by_field = message(d);
     cr_expect_str_eq(by_field, by_compare, "%s: field and compare differ", faults[k]);
-    cr_expect(strstr(by_field, k ? "status \"running\"" : "holds 2 complete output times"),
-              "%s", by_field);
+    cr_expect(strstr(by_field, k ? "status \"running\"" : "holds 2 complete output times"), "%s",
+              by_field);
     free(by_compare);
     free(by_field);
     cr_expect_eq(strays(cut, ok, 4), 0, "a refusal left a file");
   }
   /* an edited mu */
-  cr_assert_eq(sh(d, "rm -rf %s && cp -r %s %s && sed -i 's/^mu *= 25000 Pa/mu = 30000 Pa/' "
+  cr_assert_eq(sh(d,
+                  "rm -rf %s && cp -r %s %s && sed -i 's/^mu *= 25000 Pa/mu = 30000 Pa/' "
                   "%s/deck.ini && grep -q '^mu = 30000 Pa' %s/deck.ini",
                   cut, res, cut, cut, cut),
                0);
@@ -894,8 +901,7 @@ Test(field, refuses_as_compare_does_and_before_writing, .timeout = 120)
   msg = message(d);
   cr_expect(strstr(msg, "m.png' is a directory"), "%s", msg);
   free(msg);
-  cr_expect_eq(sh(d, "test -z \"$(ls -A %s/out)$(ls -A %s/m.png)\" && test ! -e %s/m.csv", d, d,
-                  d),
+  cr_expect_eq(sh(d, "test -z \"$(ls -A %s/out)$(ls -A %s/m.png)\" && test ! -e %s/m.csv", d, d, d),
                0, "something was written");
   cr_expect_eq(sh(d, "test -z \"$(find %s -name '*.csv.*')\"", d), 0, "a temporary was left");
   remove_tree(d);

@@ -12,9 +12,17 @@
 /* order 2: the rates below are of the second-order symbols */
 static sl_params base(void)
 {
-  return case_params((param_case){.h1 = 143e-9, .h2 = 111e-9, .gamma = 0.0291, .eta = 2.21e6,
-                                  .mu = 17.3e3, .s0 = 1.93e-6, .xmin = -4.7e-6, .xmax = 3.9e-6,
-                                  .cells = N, .order = 2, .inner_tol = 1e-13});
+  return case_params((param_case){.h1 = 143e-9,
+                                  .h2 = 111e-9,
+                                  .gamma = 0.0291,
+                                  .eta = 2.21e6,
+                                  .mu = 17.3e3,
+                                  .s0 = 1.93e-6,
+                                  .xmin = -4.7e-6,
+                                  .xmax = 3.9e-6,
+                                  .cells = N,
+                                  .order = 2,
+                                  .inner_tol = 1e-13});
 }
 
 static void mode(const sl_grid *g, int m, double amp, double *v)
@@ -66,10 +74,7 @@ Test(film, linear_modes_rigid) { linear_modes(SL_SUBSTRATE_RIGID, SL_DRAG_NONLIN
 
 Test(film, linear_modes_elastic_no_drag) { linear_modes(SL_SUBSTRATE_ELASTIC, SL_DRAG_OFF); }
 
-Test(film, linear_modes_elastic_linear_drag)
-{
-  linear_modes(SL_SUBSTRATE_ELASTIC, SL_DRAG_LINEAR);
-}
+Test(film, linear_modes_elastic_linear_drag) { linear_modes(SL_SUBSTRATE_ELASTIC, SL_DRAG_LINEAR); }
 
 /* sum dDelta/dt dx = 0 to round-off, for every model variant. */
 Test(film, rhs_conserves_mass)

@@ -190,7 +190,7 @@ static void synth(const char *dir, uint64_t seed, int linear)
     for (int i = 0; i < NP; i++) {
       if (linear) {
         x[i] = -6e-6 + 1e-7 * i; /* the truth's point; the data's x is x - off */
-      } else { /* a fine cell centre near the same place */
+      } else {                   /* a fine cell centre near the same place */
         long j = lround((-6e-6 + 1e-7 * i - p.xmin) / dxf - 0.5);
         x[i] = p.xmin + (j + 0.5) * dxf;
         h[i] = hf[(size_t)k * (size_t)p.cells + (size_t)j];
@@ -264,16 +264,19 @@ static void study(int linear)
            r.chi2, r.dof, r.iterations, r.runs, eq);
   }
   char line[1024];
-  int n = snprintf(line, sizeof line, "fit %s study, %d seeds, %ld cells:", linear ? "linear" :
-                   "nonlinear", seeds, cells);
+  int n =
+      snprintf(line, sizeof line,
+               "fit %s study, %d seeds, %ld cells:", linear ? "linear" : "nonlinear", seeds, cells);
   for (int j = 0; j < 2; j++) {
-    double mean = sum[j] / seeds, spread = seeds > 1 ? sqrt(fmax(sum2[j] / seeds - mean * mean, 0)
-                                                           * seeds / (seeds - 1)) : NAN;
+    double mean = sum[j] / seeds,
+           spread =
+               seeds > 1 ? sqrt(fmax(sum2[j] / seeds - mean * mean, 0) * seeds / (seeds - 1)) : NAN;
     double se = se_sum[j] / seeds;
-    n += snprintf(line + n, sizeof line - (size_t)n,
-                  " %s within 3 se in %d/%d, mean se(ln) %.4g, spread(ln) %.4g (ratio %.3f), "
-                  "bias(ln) %.3g;", j ? "mu" : "eta", within[j], seeds, se, spread, se / spread,
-                  mean - log(truth[j]));
+    n +=
+        snprintf(line + n, sizeof line - (size_t)n,
+                 " %s within 3 se in %d/%d, mean se(ln) %.4g, spread(ln) %.4g (ratio %.3f), "
+                 "bias(ln) %.3g;",
+                 j ? "mu" : "eta", within[j], seeds, se, spread, se / spread, mean - log(truth[j]));
     if (seeds >= 10) {
       cr_expect_geq(within[j] * 20, 19 * seeds, "%s", line);
       cr_expect(se / spread <= 1.5 && spread / se <= 1.5, "%s", line);
@@ -341,8 +344,8 @@ Test(fit, jacobian_central, .timeout = 120)
     cr_assert(cc > 0, "column %d is zero", j);
     cr_expect_leq(sqrt(dd / cc), 1e-4, "column %d: forward vs central %.3g relative", j,
                   sqrt(dd / cc));
-    if (j < 3) printf("fit jacobian column %d: forward vs central %.3g relative\n", j,
-                      sqrt(dd / cc));
+    if (j < 3)
+      printf("fit jacobian column %d: forward vs central %.3g relative\n", j, sqrt(dd / cc));
   }
   /* the offsets' analytic columns against central differences of the model */
   double *m1 = malloc((size_t)n * sizeof *m1), *m2 = malloc((size_t)n * sizeof *m2);
@@ -387,10 +390,11 @@ Test(fit, stiff_layer_not_identifiable, .timeout = 120)
   const char *dir = "o'; system('touch PWNED') #\"";
   char exe[4200], cwd[4096];
   cr_assert(getcwd(cwd, sizeof cwd));
-  snprintf(exe, sizeof exe, "%s%s%s", bin()[0] == '/' ? "" : cwd, bin()[0] == '/' ? "" : "/", bin());
-  cr_assert_eq(sh(d, "cd '%s' && %s fit scans.fit -o \"o'; system('touch PWNED') #\\\"\" -q", d,
-                  exe),
-               0, "%s", out_text(d));
+  snprintf(exe, sizeof exe, "%s%s%s", bin()[0] == '/' ? "" : cwd, bin()[0] == '/' ? "" : "/",
+           bin());
+  cr_assert_eq(
+      sh(d, "cd '%s' && %s fit scans.fit -o \"o'; system('touch PWNED') #\\\"\" -q", d, exe), 0,
+      "%s", out_text(d));
   char p[4200];
   snprintf(p, sizeof p, "%s/%s/fit.json", d, dir);
   const char *js = slurp(p);
@@ -416,9 +420,10 @@ static void refused(const char *fit, const char *scans, const char *expect)
 {
   char *d = tmpdir();
   write_deck(d, "model.deck", 1, 128, 25e3);
-  put(d, "rigid.deck", "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
-                       "[substrate]\ntype = rigid\n[grid]\nxmin = -12 um\nxmax = 12 um\n"
-                       "cells = 128\n[time]\noutputs = 300 s\n");
+  put(d, "rigid.deck",
+      "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+      "[substrate]\ntype = rigid\n[grid]\nxmin = -12 um\nxmax = 12 um\n"
+      "cells = 128\n[time]\noutputs = 300 s\n");
   put(d, "bad.fit", "%s", fit);
   put(d, "scans.csv", "%s", scans);
   int rc = sh(d, "%s fit %s/bad.fit -o %s/never -q", bin(), d, d);
@@ -430,53 +435,67 @@ static void refused(const char *fit, const char *scans, const char *expect)
 }
 
 #define FIT_HEAD "[fit]\nbase = model.deck\ndata = scans.csv\n"
-#define FIT_FREE "free = film.eta, substrate.mu\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n" \
-                 "substrate.mu = 5 kPa .. 200 kPa\n"
+#define FIT_FREE                                                                                   \
+  "free = film.eta, substrate.mu\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n"                               \
+  "substrate.mu = 5 kPa .. 200 kPa\n"
 #define SCANS_HEAD "t [s],x [um],h [nm]\n"
 #define SCAN_OK(t) #t ",-1,120\n" #t ",-0.5,125\n" #t ",0,180\n" #t ",0.5,235\n" #t ",1,240\n"
 
-Test(fit, bad_outside_domain) {
+Test(fit, bad_outside_domain)
+{
   refused(FIT_HEAD FIT_FREE, SCANS_HEAD SCAN_OK(300) "1000,-1,120\n1000,15,240\n1000,0,180\n",
           "scans.csv:8: expected x inside");
 }
-Test(fit, bad_one_scan_two_rates) {
+Test(fit, bad_one_scan_two_rates)
+{
   refused(FIT_HEAD FIT_FREE, SCANS_HEAD SCAN_OK(300), "bad.fit:4: free: one scan only");
 }
-Test(fit, bad_key_not_numeric) {
+Test(fit, bad_key_not_numeric)
+{
   refused(FIT_HEAD "free = model.drag\nmodel.drag = 1 .. 2\n", SCANS_HEAD SCAN_OK(300),
           "bad.fit:4: free key model.drag: expected a numeric deck key");
 }
-Test(fit, bad_key_unknown) {
+Test(fit, bad_key_unknown)
+{
   refused(FIT_HEAD "free = film.viscosity\nfilm.viscosity = 1 Pa s .. 2 Pa s\n",
           SCANS_HEAD SCAN_OK(300), "unknown key 'film.viscosity'");
 }
-Test(fit, bad_key_not_in_deck) {
+Test(fit, bad_key_not_in_deck)
+{
   refused("[fit]\nbase = rigid.deck\ndata = scans.csv\nfree = substrate.mu\n"
           "substrate.mu = 5 kPa .. 200 kPa\n",
           SCANS_HEAD SCAN_OK(300), "bad.fit:4: the base deck (line 2) at the start values");
 }
-Test(fit, bad_bounds_no_unit) {
+Test(fit, bad_bounds_no_unit)
+{
   refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 .. 1e7\n", SCANS_HEAD SCAN_OK(300),
           "bad.fit:5: film.eta lower bound");
 }
-Test(fit, bad_bounds_reversed) {
+Test(fit, bad_bounds_reversed)
+{
   refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e7 Pa s .. 1e6 Pa s\n", SCANS_HEAD SCAN_OK(300),
           "bad.fit:5: film.eta: expected bounds LO .. HI with LO < HI");
 }
-Test(fit, bad_times_not_increasing) {
+Test(fit, bad_times_not_increasing)
+{
   refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n",
-          SCANS_HEAD SCAN_OK(1000) SCAN_OK(300), "scans.csv:7: expected the scans' times increasing");
+          SCANS_HEAD SCAN_OK(1000) SCAN_OK(300),
+          "scans.csv:7: expected the scans' times increasing");
 }
-Test(fit, bad_nan_row) {
+Test(fit, bad_nan_row)
+{
   refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n",
           SCANS_HEAD SCAN_OK(300) "1000,0,nan\n", "scans.csv:7: column 'h': expected a finite");
 }
-Test(fit, bad_too_few_points) {
+Test(fit, bad_too_few_points)
+{
   refused(FIT_HEAD FIT_FREE "nuisance = x_offset, h_offset\n",
-          SCANS_HEAD SCAN_OK(300) "1000,0,180\n1000,1,240\n", "scans.csv:7: the scan at t = 1000 s "
+          SCANS_HEAD SCAN_OK(300) "1000,0,180\n1000,1,240\n",
+          "scans.csv:7: the scan at t = 1000 s "
           "has 2 points");
 }
-Test(fit, bad_data_unit) {
+Test(fit, bad_data_unit)
+{
   refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n",
           "t [s],x [um],h [kg]\n" SCAN_OK(300), "scans.csv:1: column 'h [kg]': expected a length");
 }
@@ -582,10 +601,11 @@ Test(fit, per_file_data, .timeout = 120)
 Test(fit, misfit_reported, .timeout = 120)
 {
   char *d = tmpdir();
-  put(d, "model.deck", "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
-                       "[substrate]\ntype = rigid\n[model]\nmobility = linear\n"
-                       "[grid]\nxmin = -12 um\nxmax = 12 um\ncells = 256\n"
-                       "[time]\noutputs = 300 s\n");
+  put(d, "model.deck",
+      "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+      "[substrate]\ntype = rigid\n[model]\nmobility = linear\n"
+      "[grid]\nxmin = -12 um\nxmax = 12 um\ncells = 256\n"
+      "[time]\noutputs = 300 s\n");
   write_deck(d, "truth.deck", 1, 256, MU);
   put(d, "scans.fit",
       "[fit]\nbase = model.deck\ndata = scans.csv\nfree = film.eta\n"
@@ -653,13 +673,15 @@ Test(fit, model_is_the_runs_cubic, .timeout = 60)
   cr_assert(f);
   fprintf(f, "t [s],x [m],h [m]\n");
   for (int k = 0; k < 2; k++) {
-    for (int j = 0; j < 4; j++) fprintf(f, "%g,%.17g,1e-7\n", p.t_out[k], p.xmin + (ic[j] + 0.5) * dx);
+    for (int j = 0; j < 4; j++)
+      fprintf(f, "%g,%.17g,1e-7\n", p.t_out[k], p.xmin + (ic[j] + 0.5) * dx);
     fprintf(f, "%g,%.17g,1e-7\n%g,%.17g,1e-7\n%g,%.17g,1e-7\n", p.t_out[k], p.xmin + 61 * dx,
             p.t_out[k], p.xmin + dx, p.t_out[k], p.xmin);
   }
   cr_assert_eq(fclose(f), 0);
-  put(d, "scans.fit", "[fit]\nbase = model.deck\ndata = scans.csv\nfree = film.eta\n"
-                      "film.eta = 2.5e6 Pa s .. 2.6e6 Pa s\nstart = 2.5e6 Pa s\n");
+  put(d, "scans.fit",
+      "[fit]\nbase = model.deck\ndata = scans.csv\nfree = film.eta\n"
+      "film.eta = 2.5e6 Pa s .. 2.6e6 Pa s\nstart = 2.5e6 Pa s\n");
   snprintf(path, sizeof path, "%s/scans.fit", d);
   sl_fit *F = NULL;
   cr_assert_eq(sl_fit_load(&F, path), SL_OK, "%s", sl_error_message());
@@ -732,8 +754,8 @@ Test(fit, first_scan_as_start, .timeout = 120)
   for (int j = 0; j < 2; j++)
     cr_expect(fabs(log(r.value[j] / truth[j])) <= 3 * r.log_stderr[j], "%s %g +- %g",
               j ? "mu" : "eta", r.value[j], r.stderr_[j]);
-  printf("fit first scan as start: eta %.6g +- %.3g, mu %.6g +- %.3g, chi2 %.1f/%ld\n",
-         r.value[0], r.stderr_[0], r.value[1], r.stderr_[1], r.chi2, r.dof);
+  printf("fit first scan as start: eta %.6g +- %.3g, mu %.6g +- %.3g, chi2 %.1f/%ld\n", r.value[0],
+         r.stderr_[0], r.value[1], r.stderr_[1], r.chi2, r.dof);
   snprintf(path, sizeof path, "%s/out/fit.json", d);
   cr_expect(strstr(slurp(path), "\"from\":\t\"first scan\""), "%s", slurp(path));
   /* the start stays with the result: best/deck.ini names DIR/first_scan.csv */
@@ -743,7 +765,8 @@ Test(fit, first_scan_as_start, .timeout = 120)
   remove_tree(d);
 }
 
-Test(fit, bad_first_scan_alone) {
+Test(fit, bad_first_scan_alone)
+{
   refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\ninitial = first_scan\n",
           SCANS_HEAD SCAN_OK(300), "bad.fit:6: initial = first_scan: expected at least two scans");
 }

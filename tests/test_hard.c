@@ -102,8 +102,7 @@ static void read_result(const char *dir, long ncells, result *r)
     if (!strcmp(line, "\n")) continue; /* the block separator (checked in test_cli) */
     cr_assert(i < n, "profiles.csv has more than %zu rows", n);
     double v[6];
-    cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4],
-                        &v[5]),
+    cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]),
                  6);
     cr_assert_eq(v[0], r->t[i / (size_t)ncells], "row %zu: t = %g", i, v[0]);
     r->h[i] = v[2];
@@ -231,8 +230,7 @@ Test(hard, refinement_converges)
   long n0 = 256;
   for (int k = 0; k < 3; k++) run_case("inputs/hard/short_domain.deck", n0 << k, &r[k], &p);
   double e1 = restriction_error(&r[0], &r[1], p.h2), e2 = restriction_error(&r[1], &r[2], p.h2);
-  cr_expect(e2 < e1 / 2.5, "refinement: e(256 vs 512) = %.3g h2, e(512 vs 1024) = %.3g h2", e1,
-            e2);
+  cr_expect(e2 < e1 / 2.5, "refinement: e(256 vs 512) = %.3g h2, e(512 vs 1024) = %.3g h2", e1, e2);
   cr_expect(e2 > 0);
   for (int k = 0; k < 3; k++) result_free(&r[k]);
 }

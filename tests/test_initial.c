@@ -40,8 +40,14 @@
 
 static sl_params base(void)
 {
-  return case_params((param_case){.h1 = 117e-9, .h2 = 93e-9, .gamma = 0.0291, .eta = 2.21e6,
-                                  .mu = 17.3e3, .s0 = 1.93e-6, .xmin = -4.7e-6, .xmax = 3.9e-6,
+  return case_params((param_case){.h1 = 117e-9,
+                                  .h2 = 93e-9,
+                                  .gamma = 0.0291,
+                                  .eta = 2.21e6,
+                                  .mu = 17.3e3,
+                                  .s0 = 1.93e-6,
+                                  .xmin = -4.7e-6,
+                                  .xmax = 3.9e-6,
                                   .cells = 96});
 }
 
@@ -108,8 +114,8 @@ static void read_result(const char *dir, long n, result *r)
   while (fgets(line, sizeof line, f)) {
     if (!strcmp(line, "\n")) continue; /* the block separator */
     cr_assert(i < n * r->nt);
-    cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4],
-                        &v[5]), 6);
+    cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]),
+                 6);
     r->h[i++] = v[2];
   }
   fclose(f);
@@ -286,8 +292,9 @@ Test(initial, profile_thickness_cell_averages_and_mass)
   p.cells = 37;
   /* samples: x in um, thickness in nm, irregular spacing, beyond the domain */
   static char csv[1 << 16];
-  int len = snprintf(csv, sizeof csv, "\xEF\xBB\xBF# a synthetic scan\nquality [1], x [um] , "
-                                      "thickness [nm]\n");
+  int len = snprintf(csv, sizeof csv,
+                     "\xEF\xBB\xBF# a synthetic scan\nquality [1], x [um] , "
+                     "thickness [nm]\n");
   double xs[200], vs[200];
   int ns = 0;
   for (double x = -5.0; x < 4.3; x += 0.0731 + 0.05 * sin(3.0 * ns)) {
@@ -369,9 +376,11 @@ Test(initial, profile_surface_height_inverts_the_filter)
     }
     cr_expect(worst < 1e-12 * p.h2, "rigid %d: h back to %.3g h2", rigid, worst / p.h2);
     cr_expect(fabs(sd - st) < 1e-13 * p.h2 * p.cells, "rigid %d: mean", rigid);
-    if (rigid) cr_expect(change < 1e-15 * p.h2, "rigid: h is the thickness");
-    else cr_expect(change > 1e-3 * p.h2, "elastic: the solid's response is undone (%.3g h2)",
-                   change / p.h2);
+    if (rigid)
+      cr_expect(change < 1e-15 * p.h2, "rigid: h is the thickness");
+    else
+      cr_expect(change > 1e-3 * p.h2, "elastic: the solid's response is undone (%.3g h2)",
+                change / p.h2);
     destroy_film(&F, &g);
   }
 }
@@ -389,8 +398,10 @@ static void expect_bad(const char *csv, int line, const char *needle, sl_substra
   const char *msg = sl_error_message();
   cr_expect_eq(rc, SL_ERR_DECK, "rc %d: %s", rc, msg);
   char head[128];
-  if (line > 0) snprintf(head, sizeof head, "%s:%d: ", path, line);
-  else snprintf(head, sizeof head, "%s: ", path);
+  if (line > 0)
+    snprintf(head, sizeof head, "%s:%d: ", path, line);
+  else
+    snprintf(head, sizeof head, "%s: ", path);
   cr_expect(!strncmp(msg, head, strlen(head)), "'%s' does not start with '%s'", msg, head);
   cr_expect(strstr(msg, needle), "'%s' lacks '%s'", msg, needle);
   if (csv) unlink(path);
@@ -406,36 +417,32 @@ Test(initial, bad_profiles)
     const char *needle;
     sl_substrate sub;
   } cases[] = {
-      {"x [um],thickness [nm]\n-5,100\n0,120\n-1,130\n4,140\n", 4,
-       "expected x strictly increasing", SL_SUBSTRATE_ELASTIC},
+      {"x [um],thickness [nm]\n-5,100\n0,120\n-1,130\n4,140\n", 4, "expected x strictly increasing",
+       SL_SUBSTRATE_ELASTIC},
       {"x [um],thickness [nm]\n-5,100\n0,120\n0,130\n4,140\n", 4, "strictly increasing",
        SL_SUBSTRATE_ELASTIC},
       {"x,thickness [nm]\n" OK_ROWS, 1, "column 'x': expected its unit in brackets",
        SL_SUBSTRATE_ELASTIC},
       {"x [um],h\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC},
       {"x [um],h []\n" OK_ROWS, 1, "column 'h': expected its unit", SL_SUBSTRATE_ELASTIC},
-      {"x [s],h [nm]\n" OK_ROWS, 1, "column 'x [s]': expected a length unit",
-       SL_SUBSTRATE_ELASTIC},
+      {"x [s],h [nm]\n" OK_ROWS, 1, "column 'x [s]': expected a length unit", SL_SUBSTRATE_ELASTIC},
       {"x [um],h [Pa]\n" OK_ROWS, 1, "not convertible to m", SL_SUBSTRATE_ELASTIC},
-      {"x [um],h [furlongz]\n" OK_ROWS, 1, "unknown unit 'furlongz'",
-       SL_SUBSTRATE_ELASTIC},
-      {"x [um],h [nm]\n-4,100\n0,120\n4,140\n", 2, "covering the domain",
-       SL_SUBSTRATE_ELASTIC},
-      {"x [um],h [nm]\n-5,100\n0,120\n3.8,140\n", 4, "covering the domain",
-       SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [furlongz]\n" OK_ROWS, 1, "unknown unit 'furlongz'", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-4,100\n0,120\n4,140\n", 2, "covering the domain", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,120\n3.8,140\n", 4, "covering the domain", SL_SUBSTRATE_ELASTIC},
       {"x [um],h [nm]\n-5,100\n0,nan\n4,140\n", 3, "column 'h': expected a finite number",
        SL_SUBSTRATE_ELASTIC},
       {"x [um],h [nm]\n-5,100\ninf,120\n4,140\n", 3, "column 'x': expected a finite",
        SL_SUBSTRATE_ELASTIC},
-      {"x [um],h [nm]\n-5,100\n0,1e309\n4,140\n", 3, "finite number, got '1e309'", SL_SUBSTRATE_ELASTIC},
+      {"x [um],h [nm]\n-5,100\n0,1e309\n4,140\n", 3, "finite number, got '1e309'",
+       SL_SUBSTRATE_ELASTIC},
       {"x [um],h [nm]\n-5,100\n0,12o\n4,140\n", 3, "expected a number, got '12o'",
        SL_SUBSTRATE_ELASTIC},
-      {"x [um],thickness [nm]\n-5,100\n0,-0.5\n4,140\n", 3,
-       "expected a thickness >= 0, got '-0.5'", SL_SUBSTRATE_ELASTIC},
+      {"x [um],thickness [nm]\n-5,100\n0,-0.5\n4,140\n", 3, "expected a thickness >= 0, got '-0.5'",
+       SL_SUBSTRATE_ELASTIC},
       /* a thickness of zero over a whole cell, and a surface below the solid */
       {"x [um],thickness [nm]\n-5,0\n4,0\n", 2, "thicker than zero", SL_SUBSTRATE_RIGID},
-      {"x [um],h [nm]\n-5,100\n-1,-400\n4,140\n", 2, "thicker than zero",
-       SL_SUBSTRATE_RIGID},
+      {"x [um],h [nm]\n-5,100\n-1,-400\n4,140\n", 2, "thicker than zero", SL_SUBSTRATE_RIGID},
       {"thickness [nm],y [nm]\n" OK_ROWS, 1, "got no column 'x'", SL_SUBSTRATE_ELASTIC},
       {"x [um],y [nm]\n" OK_ROWS, 1, "'h [unit]' (surface height) or 'thickness",
        SL_SUBSTRATE_ELASTIC},
@@ -467,13 +474,17 @@ Test(initial, bad_profiles_issue_21)
   expect_bad("x [um],thickness [nm]\n-5,150\n-2,150\n-1.9,0\n1,0\n1.1,150\n4,150\n", 4,
              "expected a film thicker than zero", SL_SUBSTRATE_ELASTIC);
   /* CR-only line endings, more than 64 fields, tab-separated columns */
-  expect_bad("x [um],h [nm]\r-5,100\r0,120\r4,140\r", 1, "a carriage return (CR) inside the "
-             "line: a file with CR-only line endings?", SL_SUBSTRATE_ELASTIC);
+  expect_bad("x [um],h [nm]\r-5,100\r0,120\r4,140\r", 1,
+             "a carriage return (CR) inside the "
+             "line: a file with CR-only line endings?",
+             SL_SUBSTRATE_ELASTIC);
   char wide[400] = "x [um],h [nm]\n-5,100\n0,120";
   for (int i = 0; i < 70; i++) strcat(wide, ",1");
   strcat(wide, "\n4,140\n");
-  expect_bad(wide, 3, "expected 2 comma-separated fields as in the header (line 1), got more "
-             "than 64", SL_SUBSTRATE_ELASTIC);
+  expect_bad(wide, 3,
+             "expected 2 comma-separated fields as in the header (line 1), got more "
+             "than 64",
+             SL_SUBSTRATE_ELASTIC);
   expect_bad("x [um]\th [nm]\n-5\t100\n0\t120\n4\t140\n", 1,
              "expected comma-separated columns, got a tab inside column 1 of the header",
              SL_SUBSTRATE_ELASTIC);
@@ -489,8 +500,7 @@ Test(initial, bad_profiles_issue_21)
   expect_bad("x [um],h [nm]\n-5,100\n0,0x78\n4,140\n", 3,
              "column 'h': expected a decimal number, got '0x78' (hexadecimal)",
              SL_SUBSTRATE_ELASTIC);
-  expect_bad("x [um],h [nm]\n-5,100\n0x0p0,120\n4,140\n", 3, "(hexadecimal)",
-             SL_SUBSTRATE_ELASTIC);
+  expect_bad("x [um],h [nm]\n-5,100\n0x0p0,120\n4,140\n", 3, "(hexadecimal)", SL_SUBSTRATE_ELASTIC);
   expect_bad("x [um],thickness [nm]\n-5,100\n0,1e-400\n4,140\n", 3, "underflows",
              SL_SUBSTRATE_ELASTIC);
 }
@@ -520,14 +530,16 @@ Test(initial, bad_profile_exit_2_before_the_output)
   f = fopen(path, "w");
   fputs("[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
         "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[initial]\nshape = profile\nfile = scan.csv\n"
-        "[time]\noutputs = 1 s\n", f);
+        "[time]\noutputs = 1 s\n",
+        f);
   fclose(f);
   const char *bin = bin_path();
   for (int c = 0; c < 2; c++) {
     char full[9200];
-    if (c) snprintf(full, sizeof full, "%s check %s 2>&1; echo \"exit $?\"", bin, path);
-    else snprintf(full, sizeof full, "%s run %s -q -o %s/out 2>&1; echo \"exit $?\"", bin, path,
-                  dir);
+    if (c)
+      snprintf(full, sizeof full, "%s check %s 2>&1; echo \"exit $?\"", bin, path);
+    else
+      snprintf(full, sizeof full, "%s run %s -q -o %s/out 2>&1; echo \"exit $?\"", bin, path, dir);
     FILE *pp = popen(full, "r");
     cr_assert(pp);
     size_t got = fread(buf, 1, sizeof buf - 1, pp);
@@ -549,8 +561,7 @@ Test(initial, bad_profile_exit_2_before_the_output)
 
 /* ------------------------------------------------------------- runs */
 
-#define FILM_DECK                                                                              \
-  "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+#define FILM_DECK "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
 #define ELASTIC_DECK "[substrate]\nmu = 25 kPa\ns0 = 2 um\n"
 
 /* A profile CSV that samples the smooth step finely (thickness in nm at 16
@@ -575,13 +586,14 @@ Test(initial, profile_reproduces_smooth_step_and_conserves_mass)
     prev_v = v;
   }
   fclose(f);
-  const char *common = FILM_DECK ELASTIC_DECK
-      "[grid]\nxmin = -10 um\nxmax = 10 um\ncells = 512\n"
-      "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s\n";
+  const char *common = FILM_DECK ELASTIC_DECK "[grid]\nxmin = -10 um\nxmax = 10 um\ncells = 512\n"
+                                              "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s\n";
   char deck[2048];
   result a, b;
-  snprintf(deck, sizeof deck, "%s[initial]\nshape = smooth_step\nwidth = 120 nm\n"
-                              "x_step = -0.8 um\n", common);
+  snprintf(deck, sizeof deck,
+           "%s[initial]\nshape = smooth_step\nwidth = 120 nm\n"
+           "x_step = -0.8 um\n",
+           common);
   run_against_profile(dir, deck, common, "scan.csv", 0, 5, &a, &b);
   for (long k = 0; k < a.nt; k++) {
     double d = max_diff(&a, &b, k) / 120e-9;
@@ -671,8 +683,8 @@ Test(initial, smooth_step_matches_independent_method_of_lines)
 {
   char *dir = make_tmpdir();
   const char *common = FILM_DECK "[substrate]\ntype = rigid\n"
-      "[grid]\nxmin = -6 um\nxmax = 6 um\ncells = 256\norder = 2\n"
-      "[time]\noutputs = 1 s, 10 s, 100 s\n[solver]\nrtol = 1e-10\n";
+                                 "[grid]\nxmin = -6 um\nxmax = 6 um\ncells = 256\norder = 2\n"
+                                 "[time]\noutputs = 1 s, 10 s, 100 s\n[solver]\nrtol = 1e-10\n";
   const char *shapes[2] = {"[initial]\nshape = smooth_step\nwidth = 150 nm\nx_step = 0.37 um\n",
                            "[initial]\nshape = step\nx_step = 0.37 um\n"};
   double worst[2] = {0, 0};
@@ -734,19 +746,19 @@ Test(initial, linear_modal_matches_quadrature_for_the_step)
   for (int c = 0; c < 2; c++) {
     char common[1024];
     FILE *f = open_in(dir, "sharp.csv", "w");
-    fprintf(f, "x [um],thickness [nm]\n-%g,120\n-1e-12,120\n1e-12,240\n%g,240\n", half[c],
-            half[c]);
+    fprintf(f, "x [um],thickness [nm]\n-%g,120\n-1e-12,120\n1e-12,240\n%g,240\n", half[c], half[c]);
     fclose(f);
-    snprintf(common, sizeof common, FILM_DECK ELASTIC_DECK
-             "[grid]\nxmin = -%g um\nxmax = %g um\ncells = 512\n"
-             "[time]\noutputs = 1 s, 10 s, 100 s\n", half[c], half[c]);
+    snprintf(common, sizeof common,
+             FILM_DECK ELASTIC_DECK "[grid]\nxmin = -%g um\nxmax = %g um\ncells = 512\n"
+                                    "[time]\noutputs = 1 s, 10 s, 100 s\n",
+             half[c], half[c]);
     result a, b;
     run_against_profile(dir, common, common, "sharp.csv", 1, 4, &a, &b);
     for (long k = 1; k < a.nt; k++) {
       double d = max_diff(&a, &b, k) / 120e-9;
       worst[c] = fmax(worst[c], d);
-      fprintf(stderr, "initial: linear modal vs quadrature, +-%g um, t = %g s: %.3g h2\n",
-              half[c], a.t[k], d);
+      fprintf(stderr, "initial: linear modal vs quadrature, +-%g um, t = %g s: %.3g h2\n", half[c],
+              a.t[k], d);
     }
     free(a.h);
     free(b.h);
@@ -786,7 +798,8 @@ Test(initial, restart_from_100_s_reproduces_the_run)
 {
   char *dir = make_tmpdir();
   char deck[2048];
-  const char *common = FILM_DECK ELASTIC_DECK "[grid]\ncells = 512\n"
+  const char *common = FILM_DECK ELASTIC_DECK
+      "[grid]\ncells = 512\n"
       "[time]\noutputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s\n[solver]\nrtol = 1e-6\n";
   /* the uninterrupted run, kept in dir/full */
   result a, b;
@@ -802,8 +815,8 @@ Test(initial, restart_from_100_s_reproduces_the_run)
     cr_expect_eq(b.t[k], a.t[k + 3]);
     double m = 0;
     for (long i = 0; i < a.n; i++) m = fmax(m, fabs(a.h[(k + 3) * a.n + i] - b.h[k * b.n + i]));
-    fprintf(stderr, "initial: restart from 100 s vs the full run at t = %g s: %.3g h2\n",
-            b.t[k], m / 120e-9);
+    fprintf(stderr, "initial: restart from 100 s vs the full run at t = %g s: %.3g h2\n", b.t[k],
+            m / 120e-9);
     cr_expect(m < (k ? 1e-5 : 1e-14) * 120e-9, "t = %g s: %.3g h2", b.t[k], m / 120e-9);
   }
   free(a.h);

@@ -25,8 +25,12 @@
 static sl_params fig5(sl_liquid liquid, sl_substrate sub)
 {
   int rigid = sub == SL_SUBSTRATE_RIGID;
-  return case_params((param_case){.h1 = 120e-9, .h2 = 120e-9, .gamma = 0.03, .eta = 2.5e6,
-                                  .mu = rigid ? 0.0 : 25e3, .s0 = rigid ? 0.0 : 2e-6,
+  return case_params((param_case){.h1 = 120e-9,
+                                  .h2 = 120e-9,
+                                  .gamma = 0.03,
+                                  .eta = 2.5e6,
+                                  .mu = rigid ? 0.0 : 25e3,
+                                  .s0 = rigid ? 0.0 : 2e-6,
                                   .liquid = liquid});
 }
 
@@ -38,8 +42,7 @@ static sl_linear *make(const sl_params *p)
   return L;
 }
 
-static void eval1(sl_linear *L, double t, double x, double *h, double *d, double *u,
-                  double *pp)
+static void eval1(sl_linear *L, double t, double x, double *h, double *d, double *u, double *pp)
 {
   int rc = sl_linear_eval(L, t, 1, &x, h, d, u, pp);
   cr_assert(rc == SL_OK, "sl_linear_eval: %s", sl_error_message());
@@ -90,10 +93,10 @@ Test(linear, lubrication_matches_reference)
   for (int i = 0; i < n; i++) {
     double h, d;
     eval1(L, r[i].t, r[i].x, &h, &d, NULL, NULL);
-    cr_expect(fabs(h - r[i].h) <= 1e-9 * p.h2, "h at t=%g x=%g: %.15e vs %.15e", r[i].t,
-              r[i].x, h, r[i].h);
-    cr_expect(fabs(d - r[i].d) <= 1e-9 * p.h2, "delta at t=%g x=%g: %.15e vs %.15e",
-              r[i].t, r[i].x, d, r[i].d);
+    cr_expect(fabs(h - r[i].h) <= 1e-9 * p.h2, "h at t=%g x=%g: %.15e vs %.15e", r[i].t, r[i].x, h,
+              r[i].h);
+    cr_expect(fabs(d - r[i].d) <= 1e-9 * p.h2, "delta at t=%g x=%g: %.15e vs %.15e", r[i].t, r[i].x,
+              d, r[i].d);
   }
   sl_linear_destroy(&L);
   cr_assert(L == NULL);
@@ -115,10 +118,10 @@ Test(linear, stokes_matches_reference)
     double h, d;
     eval1(L, r[i].t, r[i].x, &h, &d, NULL, NULL);
     double tol = r[i].t < 10.0 ? 3e-9 : 1e-9;
-    cr_expect(fabs(h - r[i].hs) <= tol * p.h2, "h at t=%g x=%g: %.15e vs %.15e", r[i].t,
-              r[i].x, h, r[i].hs);
-    cr_expect(fabs(d - r[i].ds) <= tol * p.h2, "delta at t=%g x=%g: %.15e vs %.15e",
-              r[i].t, r[i].x, d, r[i].ds);
+    cr_expect(fabs(h - r[i].hs) <= tol * p.h2, "h at t=%g x=%g: %.15e vs %.15e", r[i].t, r[i].x, h,
+              r[i].hs);
+    cr_expect(fabs(d - r[i].ds) <= tol * p.h2, "delta at t=%g x=%g: %.15e vs %.15e", r[i].t, r[i].x,
+              d, r[i].ds);
     double big = (h - h0 - d) - (r[i].hs - h0 - r[i].ds);
     cr_expect(fabs(big) <= 1e-9 * p.h2, "Delta at t=%g x=%g off by %.3e h2", r[i].t, r[i].x,
               big / p.h2);
@@ -129,9 +132,8 @@ Test(linear, stokes_matches_reference)
 Test(linear, stokes_matches_extended_precision)
 {
   const double xs[] = {5e-8, 1e-7, 3e-7, 1e-6, 2e-6, 4e-6};
-  const double ds[] = {-3.7559900690533942e-8, -4.5722726134789449e-8,
-                       -3.0001093652904635e-8, -1.2169865661007867e-8,
-                       -2.7173958930814555e-9, 8.4535572962822461e-10};
+  const double ds[] = {-3.7559900690533942e-8, -4.5722726134789449e-8, -3.0001093652904635e-8,
+                       -1.2169865661007867e-8, -2.7173958930814555e-9, 8.4535572962822461e-10};
   sl_params p = fig5(SL_LIQUID_STOKES, SL_SUBSTRATE_ELASTIC);
   sl_linear *L = make(&p);
   for (int i = 0; i < 6; i++) {
@@ -205,8 +207,7 @@ Test(linear, stokes_equals_lubrication_long_wave_rigid)
   for (int i = 0; i < 6; i++) {
     double l = X[i] / h0;
     double w1 = sl_linear_omega(&p, l), w2 = sl_linear_omega2(&p, l);
-    cr_expect(fabs(w2 / w1 - 1.0) <= 1e-6, "X = %g: Omega2/Omega - 1 = %.3e", X[i],
-              w2 / w1 - 1.0);
+    cr_expect(fabs(w2 / w1 - 1.0) <= 1e-6, "X = %g: Omega2/Omega - 1 = %.3e", X[i], w2 / w1 - 1.0);
   }
   /* and the first correction is -(9/5) X^2 */
   for (double x = 1e-3; x <= 1.1e-2; x *= 10.0) {
@@ -270,15 +271,13 @@ Test(linear, kernels_finite_everywhere)
         sl_params p = fig5(liq, SL_SUBSTRATE_ELASTIC);
         p.s0 = s0s[a];
         p.h1 = p.h2 = h1s[b];
-        double h0 = sl_params_h0(&p), lmin = 1e-8 / fmax(h0, p.s0),
-               lmax = 1e6 / fmin(h0, p.s0);
+        double h0 = sl_params_h0(&p), lmin = 1e-8 / fmax(h0, p.s0), lmax = 1e6 / fmin(h0, p.s0);
         for (double l = lmin; l <= lmax; l *= 1.37) {
           double v[6] = {sl_linear_omega(&p, l), sl_linear_omega2(&p, l), sl_linear_k2(&p, l),
-                         sl_linear_iks2(&p, l), sl_linear_filter(&p, l),
-                         sl_linear_filter(&p, -l)};
+                         sl_linear_iks2(&p, l),  sl_linear_filter(&p, l), sl_linear_filter(&p, -l)};
           for (int k = 0; k < 6; k++)
-            cr_assert(isfinite(v[k]) && v[k] >= 0.0,
-                      "kernel %d = %g at l = %g (s0 = %g, h0 = %g)", k, v[k], l, p.s0, h0);
+            cr_assert(isfinite(v[k]) && v[k] >= 0.0, "kernel %d = %g at l = %g (s0 = %g, h0 = %g)",
+                      k, v[k], l, p.s0, h0);
           cr_assert(v[4] > 0.0 && v[4] <= 1.0, "filter %g", v[4]);
         }
       }
@@ -298,8 +297,8 @@ Test(linear, initial_state_is_the_step)
     cr_assert(sl_linear_eval(L, 0.0, 7, xs, h, d, NULL, NULL) == SL_OK);
     for (int i = 0; i < 7; i++) {
       double step = xs[i] > 0.0 ? 0.5 * p.h2 : (xs[i] < 0.0 ? -0.5 * p.h2 : 0.0);
-      cr_expect(fabs(h[i] - h0 - d[i] - step) <= 1e-14 * p.h2,
-                "model %d x=%g: Delta(x,0) = %.16e", m, xs[i], h[i] - h0 - d[i]);
+      cr_expect(fabs(h[i] - h0 - d[i] - step) <= 1e-14 * p.h2, "model %d x=%g: Delta(x,0) = %.16e",
+                m, xs[i], h[i] - h0 - d[i]);
     }
     /* t = 0 is the limit t -> 0+ (the elastic filter's sine-integral tail);
      * h(x, t) - h(x, 0) is O(t): about 1e-11 h2 at t = 1e-8 s (lubrication),
@@ -309,8 +308,8 @@ Test(linear, initial_state_is_the_step)
     cr_assert(sl_linear_eval(L, te, 7, xs, h2, NULL, NULL, NULL) == SL_OK);
     for (int i = 0; i < 7; i++)
       if (fabs(xs[i]) > 1e-8)
-        cr_expect(fabs(h2[i] - h[i]) <= 5e-11 * p.h2, "model %d x=%g: h(0+) - h(0) = %.3e h2",
-                  m, xs[i], (h2[i] - h[i]) / p.h2);
+        cr_expect(fabs(h2[i] - h[i]) <= 5e-11 * p.h2, "model %d x=%g: h(0+) - h(0) = %.3e h2", m,
+                  xs[i], (h2[i] - h[i]) / p.h2);
     sl_linear_destroy(&L);
   }
 }
@@ -433,8 +432,8 @@ static void check_by_cosine_series(sl_liquid liq, double t)
     de = fmax(de, fabs(d - ds));
   }
   cr_expect(umax > 1e-10, "u_s is zero?");
-  cr_expect(ue <= 1e-10 * umax, "liquid %d t=%g: u_s off by %.3e of max %.3e m", liq, t,
-            ue / umax, umax);
+  cr_expect(ue <= 1e-10 * umax, "liquid %d t=%g: u_s off by %.3e of max %.3e m", liq, t, ue / umax,
+            umax);
   cr_expect(de <= 1e-10 * dmax, "liquid %d t=%g: delta off by %.3e of max %.3e m", liq, t,
             de / dmax, dmax);
   free(pm);
@@ -447,10 +446,7 @@ Test(linear, displacements_from_pressure_lubrication)
   check_by_cosine_series(SL_LIQUID_LUBRICATION, 1e4);
 }
 
-Test(linear, displacements_from_pressure_stokes)
-{
-  check_by_cosine_series(SL_LIQUID_STOKES, 1e4);
-}
+Test(linear, displacements_from_pressure_stokes) { check_by_cosine_series(SL_LIQUID_STOKES, 1e4); }
 
 /* The Fig. 5 grid at six times, on the fast (evenly spaced) path: every
  * field finite and h - h0, delta odd in x, so their means over the symmetric
@@ -478,8 +474,7 @@ Test(linear, fig5_grid_six_times)
     }
     cr_expect(fabs(sh / n) <= 1e-12 * p.h2, "t = %g s: mean h - h0 = %.3g h2", ts[k],
               sh / n / p.h2);
-    cr_expect(fabs(sd / n) <= 1e-12 * p.h2, "t = %g s: mean delta = %.3g h2", ts[k],
-              sd / n / p.h2);
+    cr_expect(fabs(sd / n) <= 1e-12 * p.h2, "t = %g s: mean delta = %.3g h2", ts[k], sd / n / p.h2);
     /* the far field is still h1 and h1 + h2 at the ends until ~1e4 s */
     if (ts[k] <= 100.0)
       cr_expect(fabs(h[0] - p.h1) <= 1e-3 * p.h2 && fabs(h[n - 1] - p.h1 - p.h2) <= 1e-3 * p.h2,

@@ -26,9 +26,15 @@
 static sl_params fig5(sl_liquid liquid, sl_substrate sub, double X)
 {
   int rigid = sub == SL_SUBSTRATE_RIGID;
-  return case_params((param_case){.h1 = 120e-9, .h2 = 120e-9, .gamma = 0.03, .eta = 2.5e6,
-                                  .mu = rigid ? 0.0 : 25e3, .s0 = rigid ? 0.0 : 2e-6,
-                                  .liquid = liquid, .xmin = -X, .xmax = X});
+  return case_params((param_case){.h1 = 120e-9,
+                                  .h2 = 120e-9,
+                                  .gamma = 0.03,
+                                  .eta = 2.5e6,
+                                  .mu = rigid ? 0.0 : 25e3,
+                                  .s0 = rigid ? 0.0 : 2e-6,
+                                  .liquid = liquid,
+                                  .xmin = -X,
+                                  .xmax = X});
 }
 
 /* The deck's step, Delta0 = (h2/2) sign(x), as four samples. */
@@ -95,8 +101,8 @@ static double maxabs(long n, const double *a)
 /* Modal against quadrature for the step at times t[]: the max differences of
  * h and delta (in h2) and of u_s and p (relative to their max) must stay
  * below tol_h and tol_up. */
-static void step_agrees(sl_liquid liq, sl_substrate sub, double X, long n, const double *t,
-                        int nt, double tol_h, double tol_up)
+static void step_agrees(sl_liquid liq, sl_substrate sub, double X, long n, const double *t, int nt,
+                        double tol_h, double tol_up)
 {
   sl_params p = fig5(liq, sub, X);
   sl_linear_modal *M = make_step(&p);
@@ -187,8 +193,8 @@ Test(linear_modal, step_domain_end_floor_20um)
     cr_expect(ecen < 1e-6 * p.h2, "t = %g s: |x| < 10 um: %.3g h2", t[k], ecen / p.h2);
     /* the step's excess volume is 0; the midpoint rule integrates every mode
      * below 2 n exactly */
-    cr_expect(fabs(vol) < 1e-13 * p.h2 * (p.xmax - p.xmin), "t = %g s: modal volume %.3g m2",
-              t[k], vol);
+    cr_expect(fabs(vol) < 1e-13 * p.h2 * (p.xmax - p.xmin), "t = %g s: modal volume %.3g m2", t[k],
+              vol);
     /* no-flux ends: dh/dx = 0 (a one-sided difference over 0.2 nm) */
     for (int s = 0; s < 2; s++) {
       double xx[2] = {ends[s] + (s ? -2e-10 : 0.0), ends[s] + (s ? 0.0 : 2e-10)};
@@ -238,8 +244,8 @@ Test(linear_modal, step_at_t0)
     if (ax > 0.0) {
       /* + 1e-9 Pa: at 100 um both are round-off (~1e-12 Pa) */
       double tol_p = ax >= 1e-6 ? 3e-4 : 2e-2;
-      cr_expect(fabs(a.p[i] - b.p[i]) < tol_p * fabs(b.p[i]) + 1e-9, "x = %g m: p %.6g, quadrature %.6g",
-                x[i], a.p[i], b.p[i]);
+      cr_expect(fabs(a.p[i] - b.p[i]) < tol_p * fabs(b.p[i]) + 1e-9,
+                "x = %g m: p %.6g, quadrature %.6g", x[i], a.p[i], b.p[i]);
     }
   }
   free_fields(&a);
@@ -323,14 +329,14 @@ static void volume_exact(const sl_params *p, long ns, const double *xs, const do
   double L = p->xmax - p->xmin, dx = L / n, h0 = sl_params_h0(p);
   fields a = alloc_fields(n);
   cr_assert(sl_linear_modal_modes(M, 0.0, 1, &a0) == SL_OK);
-  cr_expect(fabs(a0 * L - vol0) < 1e-14 * p->h2 * L, "mean mode %.17g m, samples %.17g m",
-            a0 * L, vol0);
+  cr_expect(fabs(a0 * L - vol0) < 1e-14 * p->h2 * L, "mean mode %.17g m, samples %.17g m", a0 * L,
+            vol0);
   for (int k = 0; k < 2; k++) {
     eval_modal(M, t[k], n, x, &a);
     double v = 0.0;
     for (long i = 0; i < n; i++) v += (a.h[i] - a.d[i] - h0) * dx;
-    cr_expect(fabs(v - vol0) < 1e-13 * p->h2 * L, "t = %g s: volume %.17g, expected %.17g m2",
-              t[k], v, vol0);
+    cr_expect(fabs(v - vol0) < 1e-13 * p->h2 * L, "t = %g s: volume %.17g, expected %.17g m2", t[k],
+              v, vol0);
   }
   free_fields(&a);
   free(x);
@@ -385,8 +391,8 @@ static void single_mode(sl_liquid liq, sl_substrate sub)
       double ph = p.gamma * l * l * A * F * c;
       cr_expect(fabs(f.h[i] - (h0 + a[0] + A * F * c)) < 1e-15 * h0, "t %g x %g: h", t[k], x[i]);
       cr_expect(fabs(f.d[i] - A * (F - 1.0) * c) < 1e-13 * a[3], "t %g x %g: delta", t[k], x[i]);
-      cr_expect(fabs(f.p[i] - ph) < 1e-13 * p.gamma * l * l * a[3], "t %g x %g: p %g vs %g",
-                t[k], x[i], f.p[i], ph);
+      cr_expect(fabs(f.p[i] - ph) < 1e-13 * p.gamma * l * l * a[3], "t %g x %g: p %g vs %g", t[k],
+                x[i], f.p[i], ph);
       double ku = sub == SL_SUBSTRATE_ELASTIC ? ik / p.mu * p.gamma * l * l : 0.0;
       double us = ku * A * F * s;
       cr_expect(fabs(f.u[i] - us) <= 1e-13 * fabs(ku * a[3]),
@@ -441,8 +447,8 @@ Test(linear_modal, restart_from_modes_is_the_same_evolution)
 static void expect_fail(int rc, const char *what)
 {
   cr_expect(rc == SL_ERR_INVALID, "expected SL_ERR_INVALID, got %d", rc);
-  cr_expect(strstr(sl_error_message(), what) != NULL, "message '%s' lacks '%s'",
-            sl_error_message(), what);
+  cr_expect(strstr(sl_error_message(), what) != NULL, "message '%s' lacks '%s'", sl_error_message(),
+            what);
 }
 
 Test(linear_modal, errors_are_reported)

@@ -36,8 +36,7 @@ static void setup(void)
   fill(yb, 1.91);
   fill(wa, 2.63);
   fill(wb, 2.63);
-  cr_assert(xa->ops->nvlinearsum != xb->ops->nvlinearsum,
-            "clones must inherit the replaced table");
+  cr_assert(xa->ops->nvlinearsum != xb->ops->nvlinearsum, "clones must inherit the replaced table");
 }
 
 static void teardown(void)

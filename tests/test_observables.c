@@ -148,8 +148,7 @@ Test(observables, volume_of_periodic_profile)
   for (long i = 0; i < p.n; i++)
     p.thick[i] = h0 + 0.7e-6 * sin(2.0 * PI * 3.0 * (p.x[i] - xmin) / (xmax - xmin));
   sl_obs o;
-  cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.thick, p.delta, p.thick, &SC, 0.0, &o),
-               SL_OK);
+  cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.thick, p.delta, p.thick, &SC, 0.0, &o), SL_OK);
   double v = h0 * (xmax - xmin);
   cr_expect_float_eq(o.volume, v, 4e-15 * v, "volume %.17g vs %.17g", o.volume, v);
   prof_free(&p);
@@ -163,7 +162,9 @@ Test(observables, volume_is_compensated)
   for (long i = 0; i < n; i++) p.thick[i] = i == 0 ? 1.0 : ldexp(1.0, -60);
   for (long i = 0; i < n; i++) p.h[i] = 1.0;
   sl_obs o;
-  cr_assert_eq(sl_observables(n, p.x, p.dx, p.h, p.delta, p.thick, &(sl_frame){1, 0.0, 0.0, 1.0, 1.0}, 0.0, &o), SL_OK);
+  cr_assert_eq(sl_observables(n, p.x, p.dx, p.h, p.delta, p.thick,
+                              &(sl_frame){1, 0.0, 0.0, 1.0, 1.0}, 0.0, &o),
+               SL_OK);
   cr_expect_eq(o.volume, 1.0 + (double)(n - 1) * ldexp(1.0, -60), "volume %.17g", o.volume);
   prof_free(&p);
 }
@@ -245,13 +246,12 @@ Test(observables, thickness_extrema_nearest_the_step)
   sl_obs o;
   cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.thick, &SC, 1.0, &o), SL_OK);
   /* the vertex of a sampled parabola is exact */
-  cr_expect(fabs(o.x_thin_dip - xn) < 1e-6 * p.dx, "x_thin_dip %.9g, expected %.9g",
-            o.x_thin_dip, xn);
+  cr_expect(fabs(o.x_thin_dip - xn) < 1e-6 * p.dx, "x_thin_dip %.9g, expected %.9g", o.x_thin_dip,
+            xn);
   cr_expect(fabs(o.thickness_dip - (H1 - dn)) < 1e-12 * H1, "dip %.17g, expected %.17g",
             o.thickness_dip, H1 - dn);
   cr_expect(fabs(o.x_thick_bump - xb) < 1e-6 * p.dx, "x_thick_bump %.9g", o.x_thick_bump);
-  cr_expect(fabs(o.thickness_bump - (H1 + H2 + db)) < 1e-12 * H1, "bump %.17g",
-            o.thickness_bump);
+  cr_expect(fabs(o.thickness_bump - (H1 + H2 + db)) < 1e-12 * H1, "bump %.17g", o.thickness_bump);
   /* the surface (a plain tanh) has no interior extremum: its dip is the
    * thin side's lowest cell, not the thickness's */
   cr_expect(o.x_dip < -7e-6 || o.x_dip > -0.1e-6, "surface dip at %g", o.x_dip);
@@ -271,8 +271,10 @@ Test(observables, thickness_dip_threshold)
     }
     sl_obs o;
     cr_assert_eq(sl_observables(p.n, p.x, p.dx, p.h, p.delta, p.thick, &SC, 1.0, &o), SL_OK);
-    if (k) cr_expect(o.thickness_dip < H1, "a 1e-13 m dip not found");
-    else cr_expect(isnan(o.thickness_dip), "round-off taken for a dip: %.17g", o.thickness_dip);
+    if (k)
+      cr_expect(o.thickness_dip < H1, "a 1e-13 m dip not found");
+    else
+      cr_expect(isnan(o.thickness_dip), "round-off taken for a dip: %.17g", o.thickness_dip);
   }
   prof_free(&p);
 }

@@ -116,8 +116,7 @@ static void expect_no_tmp(const char *dir)
   struct dirent *e;
   while ((e = readdir(d))) {
     size_t n = strlen(e->d_name);
-    cr_expect(!(n > 4 && !strcmp(e->d_name + n - 4, ".tmp")), "%s/%s left behind", dir,
-              e->d_name);
+    cr_expect(!(n > 4 && !strcmp(e->d_name + n - 4, ".tmp")), "%s/%s left behind", dir, e->d_name);
   }
   closedir(d);
 }
@@ -233,9 +232,9 @@ static void cols_free(cols *cc)
 
 static sl_obs obs_for(double t)
 {
-  sl_obs o = {t, 1.234e-5, -2.5e-5, 1.2e-6, 2.7e-5, 3.7e-6, 4.4e-8, 2.1e-9,
-              -1.17e-7, 1.1613e-7, NAN, 2.4417e-7, 0, 0, 0.0, 0.0,
-              0.1837, 6.9984e-29 * t, 0.03 * t, 1.1931e-7};
+  sl_obs o = {t,        1.234e-5,       -2.5e-5,  1.2e-6,    2.7e-5, 3.7e-6, 4.4e-8, 2.1e-9,
+              -1.17e-7, 1.1613e-7,      NAN,      2.4417e-7, 0,      0,      0.0,    0.0,
+              0.1837,   6.9984e-29 * t, 0.03 * t, 1.1931e-7};
   return o;
 }
 
@@ -260,11 +259,34 @@ static void check_fmt(double v)
 
 Test(output, g17_special_values)
 {
-  double sp[] = {0.0,     -0.0,     1.0,      -1.0,    0.1,      0.5,     1e16,
-                 1e16 + 2, 1e17,    1e-4,     9.9999999999999991e-5, 1e-5,
-                 DBL_MAX, -DBL_MAX, DBL_MIN,  DBL_TRUE_MIN, 4.9e-324, 2.2250738585072009e-308,
-                 INFINITY, -INFINITY, NAN,    123456789012345678.0, 0.30000000000000004,
-                 99999999999999999.0, 9.9999999999999995e22, 1e23, 5e-324, 1e308};
+  double sp[] = {0.0,
+                 -0.0,
+                 1.0,
+                 -1.0,
+                 0.1,
+                 0.5,
+                 1e16,
+                 1e16 + 2,
+                 1e17,
+                 1e-4,
+                 9.9999999999999991e-5,
+                 1e-5,
+                 DBL_MAX,
+                 -DBL_MAX,
+                 DBL_MIN,
+                 DBL_TRUE_MIN,
+                 4.9e-324,
+                 2.2250738585072009e-308,
+                 INFINITY,
+                 -INFINITY,
+                 NAN,
+                 123456789012345678.0,
+                 0.30000000000000004,
+                 99999999999999999.0,
+                 9.9999999999999995e22,
+                 1e23,
+                 5e-324,
+                 1e308};
   for (size_t i = 0; i < sizeof sp / sizeof *sp; i++) check_fmt(sp[i]);
   /* Every power of ten and its two neighbours, over the whole range. */
   for (int e = -323; e <= 308; e++) {
@@ -296,13 +318,19 @@ Test(output, g17_matches_snprintf_on_random_doubles)
     uint64_t r = next();
     double v;
     switch (i % 4) {
-    case 0: memcpy(&v, &r, sizeof v); break;
+    case 0:
+      memcpy(&v, &r, sizeof v);
+      break;
     case 1:
       v = ldexp((double)(r >> 11), -53) * pow(10.0, (double)(int)(next() % 61) - 30);
       if (r & 1) v = -v;
       break;
-    case 2: v = ldexp((double)(r >> 11), -53) * 1e-6 * ((r & 1) ? -1.0 : 1.0); break;
-    default: v = ldexp((double)(r >> 11), -53 + (int)(next() % 30)); break;
+    case 2:
+      v = ldexp((double)(r >> 11), -53) * 1e-6 * ((r & 1) ? -1.0 : 1.0);
+      break;
+    default:
+      v = ldexp((double)(r >> 11), -53 + (int)(next() % 30));
+      break;
     }
     check_fmt(v);
   }
@@ -352,12 +380,15 @@ Test(output, snapshot_cost_16384)
     cr_assert_eq(sl_writer_finish(w, &p, &in), SL_OK, "%s", sl_error_message());
     double t2 = now_s();
     if (mode == 0)
-      fprintf(stderr, "output: back to back, 6 x 16384-cell snapshots + finish: %.1f ms "
+      fprintf(stderr,
+              "output: back to back, 6 x 16384-cell snapshots + finish: %.1f ms "
               "(%.2f ms per snapshot, finish incl. fsync %.1f ms)\n",
               (t2 - t0) * 1e3, (t2 - t0 - (t2 - t1)) / 6 * 1e3, (t2 - t1) * 1e3);
     else
-      fprintf(stderr, "output: with solver work between, caller waits %.2f ms in 6 "
-              "snapshot calls + %.1f ms in finish\n", in_calls * 1e3, (t2 - t1) * 1e3);
+      fprintf(stderr,
+              "output: with solver work between, caller waits %.2f ms in 6 "
+              "snapshot calls + %.1f ms in finish\n",
+              in_calls * 1e3, (t2 - t1) * 1e3);
     sl_writer_destroy(&w);
     sl_outdir_close(&od);
     rm_dir(dir);
@@ -565,8 +596,8 @@ static void check_bits(const char *field, double expect, long row, int col)
   char *end;
   double v = strtod(field, &end);
   cr_assert(end != field, "row %ld col %d: '%s' does not parse", row, col, field);
-  cr_assert(memcmp(&v, &expect, sizeof v) == 0, "row %ld col %d: read %.17g, wrote %.17g",
-            row, col, v, expect);
+  cr_assert(memcmp(&v, &expect, sizeof v) == 0, "row %ld col %d: read %.17g, wrote %.17g", row, col,
+            v, expect);
 }
 
 Test(output, full_cycle_round_trips)
@@ -643,10 +674,10 @@ Test(output, full_cycle_round_trips)
   row = 0;
   while ((line = strtok_r(NULL, "\n", &save)) != NULL) {
     sl_obs o = obs_for(p.t_out[row]);
-    double e[16] = {o.t,         o.w,          o.x_dip,         o.h_dip,
-                    o.x_bump,    o.h_bump,     o.delta_max,     o.volume,
-                    o.T_m4,      o.tau,        o.w_exponent,    o.x_thin_dip,
-                    o.thickness_dip, o.x_thick_bump, o.thickness_bump, o.h_d_fixed};
+    double e[16] = {o.t,          o.w,          o.x_dip,         o.h_dip,        o.x_bump,
+                    o.h_bump,     o.delta_max,  o.volume,        o.T_m4,         o.tau,
+                    o.w_exponent, o.x_thin_dip, o.thickness_dip, o.x_thick_bump, o.thickness_bump,
+                    o.h_d_fixed};
     /* fields split by hand: strtok_r would skip the empty one */
     char *f = line;
     int col = 0;
@@ -1022,7 +1053,9 @@ Test(output, default_dir_is_a_safe_subdirectory)
       {"e\x1b[2J\n.deck", "", "output/e_[2J_"},
       {"bad\xff\xfe.deck", "", "output/bad__"},
       {"caf\xc3\xa9.deck", "", "output/caf\xc3\xa9"},
-      {"\xe2\x80\xae" "evil.deck", "", "output/_evil"},
+      {"\xe2\x80\xae"
+       "evil.deck",
+       "", "output/_evil"},
       {"dir/.deck", "", "output/_deck"},
   };
   for (size_t i = 0; i < sizeof c / sizeof *c; i++) {
@@ -1050,8 +1083,9 @@ Test(output, printable_escapes_controls_and_bad_bytes)
                    "a\\x1B[31mb\\x0Ac\\x09d\\x7F");
   /* C1 (U+009B, the one-byte CSI), a bidi override, a lone continuation
    * byte, a truncated sequence, an overlong '/' and a surrogate */
-  cr_expect_str_eq(sl_text_printable(out, sizeof out, "\xc2\x9b|\xe2\x80\xae|\x80|\xe2\x80|"
-                                                      "\xc0\xaf|\xed\xa0\x80"),
+  cr_expect_str_eq(sl_text_printable(out, sizeof out,
+                                     "\xc2\x9b|\xe2\x80\xae|\x80|\xe2\x80|"
+                                     "\xc0\xaf|\xed\xa0\x80"),
                    "\\u009B|\\u202E|\\x80|\\xE2\\x80|\\xC0\\xAF|\\xED\\xA0\\x80");
   /* never cut inside an escape or a character */
   char small[6];

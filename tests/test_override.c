@@ -20,19 +20,18 @@
 
 /* A deck with every section, mu given, explicit outputs; line numbers
  * matter below (mu on line 7, s0 on line 8, outputs on line 10). */
-static const char *base_deck =
-    "[film]\n"                                  /* 1 */
-    "h1 = 118.5 nm\n"                           /* 2 */
-    "h2 = 93.25 nm\n"                           /* 3 */
-    "gamma = 31.7 mN/m\n"                       /* 4 */
-    "eta = 2.385e6 Pa s\n"                      /* 5 */
-    "[substrate]\n"                             /* 6 */
-    "mu = 23.85 kPa\n"                          /* 7 */
-    "s0 = 1.93 um\n"                            /* 8 */
-    "[time]\n"                                  /* 9 */
-    "outputs = 1.5 s, 17 s, 230 s\n"            /* 10 */
-    "[grid]\n"                                  /* 11 */
-    "cells = 256\n";                            /* 12 */
+static const char *base_deck = "[film]\n"                       /* 1 */
+                               "h1 = 118.5 nm\n"                /* 2 */
+                               "h2 = 93.25 nm\n"                /* 3 */
+                               "gamma = 31.7 mN/m\n"            /* 4 */
+                               "eta = 2.385e6 Pa s\n"           /* 5 */
+                               "[substrate]\n"                  /* 6 */
+                               "mu = 23.85 kPa\n"               /* 7 */
+                               "s0 = 1.93 um\n"                 /* 8 */
+                               "[time]\n"                       /* 9 */
+                               "outputs = 1.5 s, 17 s, 230 s\n" /* 10 */
+                               "[grid]\n"                       /* 11 */
+                               "cells = 256\n";                 /* 12 */
 
 static char deck_path[64];
 
@@ -127,8 +126,8 @@ Test(override, bad_sets_name_set_and_the_key)
     char head[256];
     snprintf(head, sizeof head, "--set %s: ", cases[i].set);
     cr_assert(strstr(m, head) == m, "%s: expected '%s...', got '%s'", cases[i].set, head, m);
-    cr_assert(strstr(m, cases[i].want), "%s: expected '%s' in '%s'", cases[i].set,
-              cases[i].want, m);
+    cr_assert(strstr(m, cases[i].want), "%s: expected '%s' in '%s'", cases[i].set, cases[i].want,
+              m);
   }
   sl_deck_finalize();
 }
@@ -180,14 +179,15 @@ Test(override, rigid_drops_the_elastic_keys_with_a_note)
   cr_assert_eq(load(&p, write_deck(base_deck), both, 2, note, sizeof note), SL_ERR_DECK);
   unlink(deck_path);
   cr_assert_str_eq(sl_error_message(), "--set substrate.s0=2.2 um: [substrate] s0: not allowed "
-                                        "with type = rigid (--set substrate.type=rigid), got "
-                                        "'s0 = 2.2 um'");
+                                       "with type = rigid (--set substrate.type=rigid), got "
+                                       "'s0 = 2.2 um'");
   /* mu and E both given by --set: the message names the two sets */
   const char *me[] = {"substrate.mu=3 kPa", "substrate.E=9 kPa"};
   cr_assert_eq(load(&p, write_deck(base_deck), me, 2, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   cr_assert(strstr(sl_error_message(), "got both (--set substrate.mu=3 kPa and --set "
-                                       "substrate.E=9 kPa)"), "%s", sl_error_message());
+                                       "substrate.E=9 kPa)"),
+            "%s", sl_error_message());
   sl_deck_finalize();
 }
 
@@ -226,7 +226,8 @@ Test(override, sl_deck_value_reads_one_value_like_a_deck_line)
   cr_assert(isnan(v) && u == NULL);
   cr_assert_eq(sl_deck_value("s.ini:5", "substrate", "mu", "4 s", &v, &u, &integer), SL_ERR_DECK);
   cr_assert(strstr(sl_error_message(), "s.ini:5: [substrate] mu: expected a modulus") ==
-                sl_error_message(), "%s", sl_error_message());
+                sl_error_message(),
+            "%s", sl_error_message());
   cr_assert_eq(sl_deck_value("s.ini:6", "time", "outputs", "1 s", &v, &u, &integer), SL_ERR_DECK);
   cr_assert_eq(sl_deck_value("s.ini:7", "film", "hh", "1 nm", &v, &u, &integer), SL_ERR_DECK);
   cr_assert(strstr(sl_error_message(), "unknown key 'film.hh'"), "%s", sl_error_message());
@@ -263,8 +264,7 @@ Test(override, missing_keys_name_the_set_that_asks_for_them)
   cr_assert_eq(load(&p, write_deck(rigid), el, 1, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   const char *m = sl_error_message();
-  cr_assert(strstr(m, "--set substrate.type=elastic: [substrate] mu or E: expected") == m, "%s",
-            m);
+  cr_assert(strstr(m, "--set substrate.type=elastic: [substrate] mu or E: expected") == m, "%s", m);
   const char *first[] = {"time.first=0.5 s"};
   cr_assert_eq(load(&p, write_deck(base_deck), first, 1, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
@@ -316,13 +316,15 @@ Test(override, rtol_auto_keeps_the_decks_accuracy)
                     "[time]\noutputs = 1.5 s, 17 s\n[solver]\naccuracy = 3.7e-3\n";
   char note[256] = "x";
   const char *aut[] = {"solver.rtol=auto"};
-  cr_assert_eq(load(&p, write_deck(acc), aut, 1, note, sizeof note), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(load(&p, write_deck(acc), aut, 1, note, sizeof note), SL_OK, "%s",
+               sl_error_message());
   unlink(deck_path);
   cr_expect_eq(p.accuracy, 3.7e-3, "accuracy %g", p.accuracy);
   cr_expect(p.rtol_auto);
   cr_expect_str_empty(note, "%s", note);
   const char *num[] = {"solver.rtol=1e-6"};
-  cr_assert_eq(load(&p, write_deck(acc), num, 1, note, sizeof note), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(load(&p, write_deck(acc), num, 1, note, sizeof note), SL_OK, "%s",
+               sl_error_message());
   unlink(deck_path);
   cr_expect(isnan(p.accuracy));
   cr_expect(strstr(note, "dropped the deck's [solver] accuracy (line 12)"), "%s", note);
@@ -396,12 +398,15 @@ Test(override_cli, odd_directory_names_round_trip_through_deck_ini, .timeout = 9
   cr_assert_eq(system(cmd), 0, "%s", cmd);
   snprintf(cmd, sizeof cmd, "%s check '%s/out/deck.ini' >/dev/null 2>&1", bin_path(), dir);
   cr_expect_eq(system(cmd), 0, "deck.ini does not load: %s", cmd);
-  snprintf(cmd, sizeof cmd, "%s run '%s' -o '%s/out' --resume -q >/dev/null 2>&1", bin_path(), path, dir);
+  snprintf(cmd, sizeof cmd, "%s run '%s' -o '%s/out' --resume -q >/dev/null 2>&1", bin_path(), path,
+           dir);
   int st = system(cmd);
   cr_expect(WIFEXITED(st) && WEXITSTATUS(st) == 0, "cannot resume: %s: status %d", cmd, st);
   /* the newline: exit 2, no output directory */
-  snprintf(cmd, sizeof cmd, "%s run '%s' -o '%s/nl' -q --set \"$(printf 'initial.file=scan.csv"
-           "\\n[grid]\\ncells = 300')\" 2>/dev/null", bin_path(), path, dir);
+  snprintf(cmd, sizeof cmd,
+           "%s run '%s' -o '%s/nl' -q --set \"$(printf 'initial.file=scan.csv"
+           "\\n[grid]\\ncells = 300')\" 2>/dev/null",
+           bin_path(), path, dir);
   st = system(cmd);
   cr_expect(WIFEXITED(st) && WEXITSTATUS(st) == 2, "%s: status %d", cmd, st);
   snprintf(path, sizeof path, "%s/nl", dir);

@@ -55,12 +55,15 @@ Test(paper, every_sweep_and_companion_loads)
   cr_expect(!strstr(s, "substrate.mu"), "%s: a rigid companion with a modulus", p);
   snprintf(p, sizeof p, "%s/w/sweeps/exp_h395_lin.sweep", tmp);
   s = text_of(p);
-  cr_expect(strstr(s, "model.mobility = linear") && strstr(s, "model.drag = linear"), "%s: not linearised", p);
-  cr_expect(strstr(s, "film.h1 = 395 nm") && strstr(s, "film.h2 = 395 nm"), "%s: not h1 = h2 = 395 nm", p);
+  cr_expect(strstr(s, "model.mobility = linear") && strstr(s, "model.drag = linear"),
+            "%s: not linearised", p);
+  cr_expect(strstr(s, "film.h1 = 395 nm") && strstr(s, "film.h2 = 395 nm"),
+            "%s: not h1 = h2 = 395 nm", p);
   /* the dry run of the 1.5 um layers lists the three moduli */
   snprintf(p, sizeof p, "%s/w/exp_h200.dry", tmp);
   s = text_of(p);
-  cr_expect(strstr(s, ",1700000,") && strstr(s, ",600000,") && strstr(s, ",50000,"), "%s: moduli missing:\n%s", p, s);
+  cr_expect(strstr(s, ",1700000,") && strstr(s, ",600000,") && strstr(s, ",50000,"),
+            "%s: moduli missing:\n%s", p, s);
   rm_tmpdir(tmp);
 }
 
@@ -75,8 +78,16 @@ static int profile(const char *path, int k, double *x, double *h, double *d, int
   while (fgets(line, sizeof line, f)) {
     double t, xx, hh, dd;
     if (sscanf(line, "%lf,%lf,%lf,%lf", &t, &xx, &hh, &dd) != 4) continue;
-    if (!(t == tprev)) { b++; tprev = t; }
-    if (b == k && n < max) { x[n] = xx; h[n] = hh; d[n] = dd; n++; }
+    if (!(t == tprev)) {
+      b++;
+      tprev = t;
+    }
+    if (b == k && n < max) {
+      x[n] = xx;
+      h[n] = hh;
+      d[n] = dd;
+      n++;
+    }
   }
   fclose(f);
   return n;
@@ -87,11 +98,14 @@ Test(paper, rows_of_a_run_recomputed)
   char bin[PATH_MAX], *tmp = make_tmpdir();
   binary(bin);
   int st = sh(tmp,
-           "set -e; S='%s'; D='%s'; O='--set grid.cells=1024 --set time.first=10s --set time.count=9 --set time.last=1e5s';"
-           " $S run inputs/paper/fig5.deck $O -o $D/soft -q --force;"
-           " $S run inputs/paper/fig5.deck $O --set substrate.type=rigid -o $D/rig -q --force 2>/dev/null;"
-           " awk -v dir=$D/soft -v rig=$D/rig -v set=t -v variant=v -v run=1 -f docs/paper/rows.awk $D/soft/deck.ini > $D/rows.csv",
-           bin, tmp);
+              "set -e; S='%s'; D='%s'; O='--set grid.cells=1024 --set time.first=10s --set "
+              "time.count=9 --set time.last=1e5s';"
+              " $S run inputs/paper/fig5.deck $O -o $D/soft -q --force;"
+              " $S run inputs/paper/fig5.deck $O --set substrate.type=rigid -o $D/rig -q --force "
+              "2>/dev/null;"
+              " awk -v dir=$D/soft -v rig=$D/rig -v set=t -v variant=v -v run=1 -f "
+              "docs/paper/rows.awk $D/soft/deck.ini > $D/rows.csv",
+              bin, tmp);
   cr_assert_eq(st, 0, "the runs or rows.awk failed (%s/out.txt)", tmp);
   char p[PATH_MAX];
   /* series.csv: t and w */
@@ -101,11 +115,15 @@ Test(paper, rows_of_a_run_recomputed)
   FILE *f = fopen(p, "r");
   cr_assert(f);
   char line[4096];
-  while (fgets(line, sizeof line, f)) {   /* t_s, w_m, 8 more, then w_exponent (11th) */
+  while (fgets(line, sizeof line, f)) { /* t_s, w_m, 8 more, then w_exponent (11th) */
     double v[11];
-    if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
-               &v[7], &v[8], &v[9], &v[10]) == 11 && v[0] > 0 && ns < 15) {
-      ts[ns] = v[0]; ws[ns] = v[1]; we[ns] = v[10]; ns++;
+    if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3],
+               &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10]) == 11 &&
+        v[0] > 0 && ns < 15) {
+      ts[ns] = v[0];
+      ws[ns] = v[1];
+      we[ns] = v[10];
+      ns++;
     }
   }
   fclose(f);
@@ -131,16 +149,21 @@ Test(paper, rows_of_a_run_recomputed)
     cr_assert(nf >= 32, "row %d: %d fields", rows + 1, nf);
     int k = atoi(fld[14]);
     double t = atof(fld[15]);
-    cr_assert(k >= 1 && k <= ns && fabs(t - ts[k - 1]) <= 1e-9 * t, "row %d: k = %d, t = %g", rows + 1, k, t);
-    cr_expect(fabs(atof(fld[16]) - gamma * pow(h0, 3) * t / eta * 1e24) <= 1e-5 * atof(fld[16]), "T at t = %g", t);
+    cr_assert(k >= 1 && k <= ns && fabs(t - ts[k - 1]) <= 1e-9 * t, "row %d: k = %d, t = %g",
+              rows + 1, k, t);
+    cr_expect(fabs(atof(fld[16]) - gamma * pow(h0, 3) * t / eta * 1e24) <= 1e-5 * atof(fld[16]),
+              "T at t = %g", t);
     cr_expect(fabs(atof(fld[17]) - 3 * mu * t / eta) <= 1e-5 * atof(fld[17]), "tau at t = %g", t);
     /* the exponent is series.csv's exact w_exponent: within the spread of the centred
      * differences over the neighbouring outputs, half a decade apart here (inside: the
      * one-sided ones at the ends are first order) */
     int a = k > 1 ? k - 2 : k - 1, c = k < ns ? k : k - 1;
     double ex = (log(ws[c]) - log(ws[a])) / (log(ts[c]) - log(ts[a]));
-    if (k > 1 && k < ns) cr_expect(fabs(atof(fld[19]) - ex) < 0.01, "exponent at t = %g: %s, centred difference %g", t, fld[19], ex);
-    cr_expect(fabs(atof(fld[19]) - we[k - 1]) <= 1e-6 * fabs(we[k - 1]), "exponent at t = %g: %s, series.csv %g", t, fld[19], we[k - 1]);
+    if (k > 1 && k < ns)
+      cr_expect(fabs(atof(fld[19]) - ex) < 0.01, "exponent at t = %g: %s, centred difference %g", t,
+                fld[19], ex);
+    cr_expect(fabs(atof(fld[19]) - we[k - 1]) <= 1e-6 * fabs(we[k - 1]),
+              "exponent at t = %g: %s, series.csv %g", t, fld[19], we[k - 1]);
     /* the thickness dip: below h1, at most the smallest cell's thickness f0 and, for the
      * parabola through it and its neighbours fm, fp (curvature fm - 2 f0 + fp >= |fm - fp|),
      * at least f0 - |fm - fp|/8 */
@@ -151,20 +174,27 @@ Test(paper, rows_of_a_run_recomputed)
     double xd = atof(fld[24]), thd = atof(fld[25]), lo = INFINITY;
     int im = -1;
     for (int i = 1; i + 1 < n; i++)
-      if (fabs(x[i] - xd) < 2.5 * (x[1] - x[0]) && h[i] - d[i] < lo) { lo = h[i] - d[i]; im = i; }
+      if (fabs(x[i] - xd) < 2.5 * (x[1] - x[0]) && h[i] - d[i] < lo) {
+        lo = h[i] - d[i];
+        im = i;
+      }
     cr_assert(im > 0, "no cell near the dip at t = %g", t);
     double span = fabs((h[im - 1] - d[im - 1]) - (h[im + 1] - d[im + 1])) / 8;
-    cr_expect(thd < h1 && thd <= lo + 1e-18 && thd >= lo - span - 1e-18, "thickness dip %.12g at t = %g, cell %.12g, bound %g", thd, t, lo, span);
-    for (int i = 1; xd < 0 && i < n && x[i] < 0; i++)   /* nothing thinner between it and the step */
-      if (x[i] > xd + (x[1] - x[0])) cr_expect(h[i] - d[i] >= lo, "a thinner cell at %g, t = %g", x[i], t);
+    cr_expect(thd < h1 && thd <= lo + 1e-18 && thd >= lo - span - 1e-18,
+              "thickness dip %.12g at t = %g, cell %.12g, bound %g", thd, t, lo, span);
+    for (int i = 1; xd < 0 && i < n && x[i] < 0; i++) /* nothing thinner between it and the step */
+      if (x[i] > xd + (x[1] - x[0]))
+        cr_expect(h[i] - d[i] >= lo, "a thinner cell at %g, t = %g", x[i], t);
     /* the rigid h at the fixed position */
     snprintf(p, sizeof p, "%s/rig/profiles.csv", tmp);
     cr_assert_eq(profile(p, k, xr, hr, dr, 1024), 1024);
     double xf = atof(fld[29]), want = NAN;
     for (int i = 0; i + 1 < 1024; i++)
-      if (xr[i] <= xf && xf <= xr[i + 1]) want = hr[i] + (hr[i + 1] - hr[i]) * (xf - xr[i]) / (xr[i + 1] - xr[i]);
+      if (xr[i] <= xf && xf <= xr[i + 1])
+        want = hr[i] + (hr[i + 1] - hr[i]) * (xf - xr[i]) / (xr[i + 1] - xr[i]);
     /* rows.awk prints x_d to 10 digits: a slope of 0.01 times 1e-16 m */
-    cr_expect(fabs(atof(fld[31]) - want) < 1e-16, "rigid h at x_d = %g, t = %g: %s, expected %.12g", xf, t, fld[31], want);
+    cr_expect(fabs(atof(fld[31]) - want) < 1e-16, "rigid h at x_d = %g, t = %g: %s, expected %.12g",
+              xf, t, fld[31], want);
     rows++;
   }
   fclose(f);

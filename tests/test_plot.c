@@ -46,9 +46,9 @@ static char *make_runs(void)
              "[time]\noutputs = 100 s, 1000 s, 1e4 s\n");
   fclose(f);
   cr_assert_eq(sh(d, "%s run %s -o %s/res -q", bin(), deck, d), 0, "%s", out_text(d));
-  cr_assert_eq(sh(d, "%s run %s -o \"%s/it's rigid\" -q --set substrate.type=rigid", bin(), deck,
-                  d),
-               0, "%s", out_text(d));
+  cr_assert_eq(
+      sh(d, "%s run %s -o \"%s/it's rigid\" -q --set substrate.type=rigid", bin(), deck, d), 0,
+      "%s", out_text(d));
   return d;
 }
 
@@ -132,8 +132,8 @@ Test(plot, several_results_overlaid, .timeout = 60)
   long one = expect_png(png, 1500, 1500);
   cr_expect_neq(one, both);
   /* a second plot replaces the first */
-  cr_assert_eq(sh(d, "%s plot \"%s/it's rigid\" '%s/res' -o '%s/pics/both.png'", bin(), d, d, d),
-               0, "%s", out_text(d));
+  cr_assert_eq(sh(d, "%s plot \"%s/it's rigid\" '%s/res' -o '%s/pics/both.png'", bin(), d, d, d), 0,
+               "%s", out_text(d));
   cr_expect_str_eq(listing(pics), "both.png one.png");
   remove_tree(d);
 }
@@ -148,14 +148,16 @@ Test(plot, refuses_what_is_not_a_result, .timeout = 60)
   cr_expect(strstr(out_text(d), "not a result directory"), "%s", out_text(d));
   cr_expect_eq(sh(d, "mkdir %s/empty && %s plot %s/empty", d, bin(), d), 2);
   cr_expect(strstr(out_text(d), "summary.json"), "%s", out_text(d));
-  cr_expect_eq(sh(d, "mkdir %s/noprof && cp %s/res/summary.json %s/res/series.csv %s/noprof/ && "
+  cr_expect_eq(sh(d,
+                  "mkdir %s/noprof && cp %s/res/summary.json %s/res/series.csv %s/noprof/ && "
                   "%s plot %s/noprof",
                   d, d, d, d, bin(), d),
                2);
   cr_expect(strstr(out_text(d), "profiles.csv"), "%s", out_text(d));
   /* profiles.csv cut inside a block, and at a block boundary (before the
    * separator of the last time: a whole number of profiles) */
-  cr_expect_eq(sh(d, "cp -r %s/res %s/cut && head -n 300 %s/res/profiles.csv > %s/cut/profiles.csv"
+  cr_expect_eq(sh(d,
+                  "cp -r %s/res %s/cut && head -n 300 %s/res/profiles.csv > %s/cut/profiles.csv"
                   " && %s plot %s/cut",
                   d, d, d, d, bin(), d),
                2);
@@ -199,14 +201,15 @@ Test(plot, gnuplot_missing_is_exit_1, .timeout = 60)
 Test(plot, exponent_column_is_used_when_present, .timeout = 60)
 {
   char *d = make_runs();
-  cr_assert_eq(sh(d, "cp -r %s/res %s/col && cp -r %s/res %s/same && "
+  cr_assert_eq(sh(d,
+                  "cp -r %s/res %s/col && cp -r %s/res %s/same && "
                   "awk 'NR == 1 { print $0 \",w_exponent\"; next } { print $0 \",0.2385\" }' "
                   "%s/res/series.csv > %s/col/series.csv && true",
                   d, d, d, d, d, d),
                0, "%s", out_text(d));
-  cr_assert_eq(sh(d, "%s plot %s/res && %s plot %s/col && %s plot %s/same", bin(), d, bin(), d,
-                  bin(), d),
-               0, "%s", out_text(d));
+  cr_assert_eq(
+      sh(d, "%s plot %s/res && %s plot %s/col && %s plot %s/same", bin(), d, bin(), d, bin(), d), 0,
+      "%s", out_text(d));
   cr_expect_neq(sh(d, "cmp -s %s/res/plot.png %s/col/plot.png", d, d), 0,
                 "the w_exponent column made no difference");
   cr_expect_eq(sh(d, "cmp -s %s/res/plot.png %s/same/plot.png", d, d), 0,
@@ -221,15 +224,16 @@ Test(plot, exponent_column_is_used_when_present, .timeout = 60)
 Test(plot, step_position_from_the_deck, .timeout = 60)
 {
   char *d = make_runs();
-  cr_assert_eq(sh(d, "cp -r %s/res %s/moved && cp -r %s/res %s/bad && "
+  cr_assert_eq(sh(d,
+                  "cp -r %s/res %s/moved && cp -r %s/res %s/bad && "
                   "sed -i 's/^x_step *= .*/x_step = 2.385e-06 m/' %s/moved/deck.ini && "
                   "sed -i 's/^x_step *= .*/x_step = 2.385e-06 furlong/' %s/bad/deck.ini && "
                   "grep -q '^x_step = 2.385e-06 m' %s/moved/deck.ini",
                   d, d, d, d, d, d, d),
                0, "%s", out_text(d));
-  cr_assert_eq(sh(d, "%s plot %s/res && %s plot %s/moved && %s plot %s/bad", bin(), d, bin(), d,
-                  bin(), d),
-               0, "%s", out_text(d));
+  cr_assert_eq(
+      sh(d, "%s plot %s/res && %s plot %s/moved && %s plot %s/bad", bin(), d, bin(), d, bin(), d),
+      0, "%s", out_text(d));
   cr_expect_neq(sh(d, "cmp -s %s/res/plot.png %s/moved/plot.png", d, d), 0,
                 "x_step made no difference");
   cr_expect_eq(sh(d, "cmp -s %s/res/plot.png %s/bad/plot.png", d, d), 0,
@@ -241,8 +245,7 @@ Test(plot, step_position_from_the_deck, .timeout = 60)
  * left; the command that would have made X is named in the message. */
 static void expect_nothing_ran(const char *d, const char *what)
 {
-  cr_expect_eq(sh(d, "test -z \"$(find '%s' -name X)\"", d), 0, "%s ran a command: X exists",
-               what);
+  cr_expect_eq(sh(d, "test -z \"$(find '%s' -name X)\"", d), 0, "%s ran a command: X exists", what);
   cr_expect_eq(sh(d, "test -z \"$(find '%s' -name '.softlevel-gnuplot-*')\"", d), 0,
                "%s left its gnuplot directory", what);
   cr_expect_neq(access("X", F_OK), 0, "%s made X in the test's directory", what);
@@ -258,15 +261,14 @@ Test(plot, hostile_names_are_drawn_and_nothing_runs, .timeout = 120)
   char abs[4200], path[4400];
   cr_assert(realpath(bin(), abs), "no %s", bin());
   /* a directory named '<touch X;cat r', drawn to a.png */
-  cr_assert_eq(sh(d, "cd '%s' && cp -r res '<touch X;cat r' && %s plot '<touch X;cat r' -o a.png",
-                  d, abs),
-               0, "%s", out_text(d));
+  cr_assert_eq(
+      sh(d, "cd '%s' && cp -r res '<touch X;cat r' && %s plot '<touch X;cat r' -o a.png", d, abs),
+      0, "%s", out_text(d));
   snprintf(path, sizeof path, "%s/a.png", d);
   expect_png(path, 1500, 1500);
   expect_nothing_ran(d, "plot '<touch X;cat r'");
   /* a directory named '|touch X;cat >x': its default plot.png */
-  cr_assert_eq(sh(d, "cd '%s' && cp -r res '|touch X;cat >x' && %s plot '|touch X;cat >x'", d,
-                  abs),
+  cr_assert_eq(sh(d, "cd '%s' && cp -r res '|touch X;cat >x' && %s plot '|touch X;cat >x'", d, abs),
                0, "%s", out_text(d));
   snprintf(path, sizeof path, "%s/|touch X;cat >x/plot.png", d);
   expect_png(path, 1500, 1500);
@@ -284,15 +286,15 @@ Test(plot, hostile_names_are_drawn_and_nothing_runs, .timeout = 120)
   expect_nothing_ran(d, "plot res -o '<touch X;true y.png'");
   /* datablock names, a backslash and a quote, and a line break followed by
    * a gnuplot command; several at once, so their names are legend titles */
-  cr_assert_eq(sh(d, "cd '%s' && cp -r res '$data' && cp -r res 'b\\a'\\''ck' && "
+  cr_assert_eq(sh(d,
+                  "cd '%s' && cp -r res '$data' && cp -r res 'b\\a'\\''ck' && "
                   "n=$(printf 'nl\\nsystem(\"touch X\")\\n') && cp -r res \"$n\" && "
                   "%s plot '$data' 'b\\a'\\''ck' \"$n\" '<touch X;cat r' -o '$out.png' && "
                   "%s plot \"$n\"",
                   d, abs, abs),
                0, "%s", out_text(d));
   /* what plot printed names the line break escaped, on one line */
-  cr_expect(strstr(out_text(d), "wrote nl\\x0Asystem(\"touch X\")/plot.png\n"), "%s",
-            out_text(d));
+  cr_expect(strstr(out_text(d), "wrote nl\\x0Asystem(\"touch X\")/plot.png\n"), "%s", out_text(d));
   snprintf(path, sizeof path, "%s/$out.png", d);
   expect_png(path, 1500, 1500);
   snprintf(path, sizeof path, "%s/nl\nsystem(\"touch X\")/plot.png", d);
@@ -334,7 +336,8 @@ Test(plot, gnuplot_failures_are_one_message_for_plot_and_field, .timeout = 120)
   char abs[4200], res[4200];
   cr_assert(realpath(bin(), abs), "no %s", bin());
   snprintf(res, sizeof res, "%s/res", d);
-  cr_assert_eq(sh(d, "mkdir %s/fail %s/empty %s/spy && "
+  cr_assert_eq(sh(d,
+                  "mkdir %s/fail %s/empty %s/spy && "
                   "printf '#!/bin/sh\\nexit 3\\n' > %s/fail/gnuplot && "
                   "printf '#!/bin/sh\\nexit 0\\n' > %s/empty/gnuplot && "
                   "printf '#!/bin/sh\\ncp \"$1\" %s/script.gp; pwd > %s/cwd; exit 1\\n' > "
@@ -347,29 +350,30 @@ Test(plot, gnuplot_failures_are_one_message_for_plot_and_field, .timeout = 120)
   for (int k = 0; k < 2; k++) {
     cr_expect_eq(sh(d, "PATH=%s/fail:$PATH %s %s %s", d, abs, cmd[k], res), 1);
     char want[4400];
-    snprintf(want, sizeof want, "softlevel: gnuplot failed (exit status 3) drawing '%s/%s'\n",
-             res, png[k]);
+    snprintf(want, sizeof want, "softlevel: gnuplot failed (exit status 3) drawing '%s/%s'\n", res,
+             png[k]);
     cr_expect(strstr(out_text(d), want), "%s: %s", cmd[k], out_text(d));
     cr_expect_eq(sh(d, "PATH=%s/empty:$PATH %s %s %s", d, abs, cmd[k], res), 1);
-    snprintf(want, sizeof want, "softlevel: gnuplot wrote no PNG drawing '%s/%s'\n", res,
-             png[k]);
+    snprintf(want, sizeof want, "softlevel: gnuplot wrote no PNG drawing '%s/%s'\n", res, png[k]);
     cr_expect(strstr(out_text(d), want), "%s: %s", cmd[k], out_text(d));
     cr_expect_eq(sh(d, "PATH=%s/nobin %s %s %s", d, abs, cmd[k], res), 1);
-    snprintf(want, sizeof want, "softlevel: gnuplot is not on PATH: it draws '%s/%s'", res,
-             png[k]);
+    snprintf(want, sizeof want, "softlevel: gnuplot is not on PATH: it draws '%s/%s'", res, png[k]);
     cr_expect(strstr(out_text(d), want), "%s: %s", cmd[k], out_text(d));
     cr_expect_eq(sh(d, "grep -qx old %s/%s", res, png[k]), 0, "%s replaced %s", cmd[k], png[k]);
   }
   cr_expect_eq(sh(d, "test -z \"$(find '%s' -name '.softlevel-gnuplot-*')\"", d), 0,
                "a gnuplot directory was left");
   /* what gnuplot is given: fixed names, run in the private directory */
-  cr_assert_eq(sh(d, "cd '%s' && cp -r res '<touch X;cat r' && PATH=%s/spy:$PATH %s plot "
+  cr_assert_eq(sh(d,
+                  "cd '%s' && cp -r res '<touch X;cat r' && PATH=%s/spy:$PATH %s plot "
                   "'<touch X;cat r' -o '|touch X;cat >y.png' 2>/dev/null; test -s %s/script.gp",
                   d, d, abs, d),
                0, "%s", out_text(d));
-  cr_expect_eq(sh(d, "grep -q \"^set output 'out.png'$\" %s/script.gp && "
-                  "grep -q \"^plot 'in1' skip 1 index 0 \" %s/script.gp", d, d), 0,
-               "the script does not use the fixed names");
+  cr_expect_eq(sh(d,
+                  "grep -q \"^set output 'out.png'$\" %s/script.gp && "
+                  "grep -q \"^plot 'in1' skip 1 index 0 \" %s/script.gp",
+                  d, d),
+               0, "the script does not use the fixed names");
   /* the directory's name is there only as the legend title of panels 5, 6 */
   cr_expect_eq(sh(d, "test \"$(grep -c 'touch X' %s/script.gp)\" = 0", d), 0,
                "a name reached the script");

@@ -12,10 +12,19 @@
 /* order 2 unless a test sets 4 */
 static sl_params base(void)
 {
-  return case_params((param_case){.h1 = 117e-9, .h2 = 133e-9, .gamma = 0.0307, .eta = 2.7e6,
-                                  .mu = 3.3e3, .s0 = 2.21e-6, .mobility = SL_MOBILITY_LINEAR,
-                                  .drag = SL_DRAG_LINEAR, .xmin = -3.3e-6, .xmax = 4.1e-6,
-                                  .cells = N, .order = 2, .inner_tol = 1e-13});
+  return case_params((param_case){.h1 = 117e-9,
+                                  .h2 = 133e-9,
+                                  .gamma = 0.0307,
+                                  .eta = 2.7e6,
+                                  .mu = 3.3e3,
+                                  .s0 = 2.21e-6,
+                                  .mobility = SL_MOBILITY_LINEAR,
+                                  .drag = SL_DRAG_LINEAR,
+                                  .xmin = -3.3e-6,
+                                  .xmax = 4.1e-6,
+                                  .cells = N,
+                                  .order = 2,
+                                  .inner_tol = 1e-13});
 }
 
 static double maxabs(const double *v)
@@ -29,8 +38,7 @@ static double maxabs(const double *v)
  * (linear model, Delta = 0) J z = rhs(z); with step = 1 the state is a
  * smoothed step and J z comes from sl_film_jtimes; step = 2: Delta = 0 and
  * J z from sl_film_jtimes (a model whose rhs is not linear in Delta). */
-static double residual_at(sl_params p, int band, double g, double *sum_r, double *sum_z,
-                          int step)
+static double residual_at(sl_params p, int band, double g, double *sum_r, double *sum_z, int step)
 {
   sl_grid *G;
   sl_film *F;

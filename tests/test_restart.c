@@ -123,8 +123,7 @@ static void read_profiles(const char *dir, long n, profiles *r)
   while (fgets(line, sizeof line, f)) {
     if (!strcmp(line, "\n")) continue; /* the block separator */
     double v[6];
-    cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4, v + 5),
-                 6);
+    cr_assert_eq(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4, v + 5), 6);
     if (i % n == 0) {
       cr_assert(r->ntimes < 16);
       r->t[r->ntimes++] = v[0];
@@ -248,10 +247,10 @@ Test(restart, from_100s_reproduces_the_uninterrupted_run, .timeout = 60)
     long ka = block_of(&A, B.t[k]);
     cr_assert(ka >= 0, "t = %g not in the uninterrupted run", B.t[k]);
     double dh = max_diff(&A, ka, &B, k, 0), dd = max_diff(&A, ka, &B, k, 1);
-    cr_log_info("restart at 100 s: t = %g s: max |dh| = %.3g h2, max |ddelta| = %.3g h2",
-                B.t[k], dh / p.h2, dd / p.h2);
-    cr_expect(dh <= 1e-5 * p.h2 && dd <= 1e-5 * p.h2, "t = %g: dh %.3g h2, ddelta %.3g h2",
-              B.t[k], dh / p.h2, dd / p.h2);
+    cr_log_info("restart at 100 s: t = %g s: max |dh| = %.3g h2, max |ddelta| = %.3g h2", B.t[k],
+                dh / p.h2, dd / p.h2);
+    cr_expect(dh <= 1e-5 * p.h2 && dd <= 1e-5 * p.h2, "t = %g: dh %.3g h2, ddelta %.3g h2", B.t[k],
+              dh / p.h2, dd / p.h2);
   }
   /* and it is not the same run by accident: the state changed since 100 s */
   cr_expect(max_diff(&A, block_of(&A, 100.0), &B, 2, 0) > 1e-3 * p.h2);
@@ -410,8 +409,7 @@ Test(restart, from_time_matches_to_1e12_relative_nan_is_the_last)
   double *S = malloc((size_t)n * sizeof *S), err = 0, t_init;
   cr_assert_eq(sl_initial_state(&p, g, S, &t_init, NULL), SL_OK, "%s", sl_error_message());
   for (long i = 0; i < n; i++) err = fmax(err, fabs(S[i] - D[i]));
-  cr_expect(err <= 4 * DBL_EPSILON * (p.h1 + p.h2), "t = 0 read back: %.3g m from the step",
-            err);
+  cr_expect(err <= 4 * DBL_EPSILON * (p.h1 + p.h2), "t = 0 read back: %.3g m from the step", err);
   sl_film_destroy(&F);
   sl_grid_destroy(&g);
   free(S);
@@ -446,8 +444,7 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   snprintf(cmd, sizeof cmd, "cp '%s' '%s.keep'", pf, pf);
   cr_assert_eq(system(cmd), 0);
   /* one row of t = 1000 s off the grid of the others: not a whole result */
-  snprintf(cmd, sizeof cmd, "sed '0,/^1000,/s/^1000,[^,]*,/1000,-1e-5,/' '%s.keep' > '%s'", pf,
-           pf);
+  snprintf(cmd, sizeof cmd, "sed '0,/^1000,/s/^1000,[^,]*,/1000,-1e-5,/' '%s.keep' > '%s'", pf, pf);
   cr_assert_eq(system(cmd), 0);
   /* the first row of t = 1000 s: after 4 blocks and 4 separators */
   expect_not_result(a, 1000.0, &p, "profiles.csv:2058:", "breaks the 512-cell profile");
@@ -460,8 +457,7 @@ Test(restart, incomplete_or_damaged_results_are_refused)
   cr_assert_eq(system(cmd), 0);
   expect_refused(a, 1000.0, &p, "profiles.csv:2:", "is not the deck's cell centre", NULL);
   snprintf(cmd, sizeof cmd,
-           "sed '0,/^1000,/s/^1000,\\([^,]*\\),[^,]*,/1000,\\1,-1e-9,/' '%s.keep' > '%s'", pf,
-           pf);
+           "sed '0,/^1000,/s/^1000,\\([^,]*\\),[^,]*,/1000,\\1,-1e-9,/' '%s.keep' > '%s'", pf, pf);
   cr_assert_eq(system(cmd), 0);
   expect_refused(a, 1000.0, &p, "profiles.csv:2058:", "thickness", "not positive");
   /* status running: incomplete, whatever the files say */
@@ -526,8 +522,7 @@ Test(restart, resumable_needs_the_same_deck_and_an_unfinished_run)
   cr_expect_eq(sl_restart_resumable(a, &q, &done, NULL, 0), SL_OK, "%s", sl_error_message());
   edit_file(sj, "\"status\":\t\"interrupted\"", "\"status\":\t\"running\"");
   rc = sl_restart_resumable(a, &p, &done, NULL, 0);
-  cr_expect(rc == SL_ERR_DECK && strstr(sl_error_message(), "--force"), "%s",
-            sl_error_message());
+  cr_expect(rc == SL_ERR_DECK && strstr(sl_error_message(), "--force"), "%s", sl_error_message());
   unlink(sj);
   rc = sl_restart_resumable(a, &p, &done, NULL, 0);
   cr_expect(rc == SL_ERR_DECK && strstr(sl_error_message(), "nothing to resume"), "%s",
@@ -590,8 +585,7 @@ Test(restart, every_command_gives_one_message_per_fault, .timeout = 120)
 {
   char *tmp = make_tmpdir();
   char cmd[8192];
-  snprintf(cmd, sizeof cmd, "%s run " FAULT_DECK " -o '%s/good' >/dev/null 2>&1", cli_bin(),
-           tmp);
+  snprintf(cmd, sizeof cmd, "%s run " FAULT_DECK " -o '%s/good' >/dev/null 2>&1", cli_bin(), tmp);
   cr_assert_eq(system(cmd), 0, "the small run failed");
   static const struct {
     const char *what, *spoil; /* a shell line that spoils the copy bad */
@@ -604,8 +598,8 @@ Test(restart, every_command_gives_one_message_per_fault, .timeout = 120)
        "sed -i 's/\"status\":\t\"ok\"/\"status\":\t\"running\"/' bad/summary.json"},
   };
   for (size_t k = 0; k < sizeof fault / sizeof *fault; k++) {
-    snprintf(cmd, sizeof cmd, "cd '%s' && rm -rf bad out x.csv x.png && cp -r good bad && %s",
-             tmp, fault[k].spoil);
+    snprintf(cmd, sizeof cmd, "cd '%s' && rm -rf bad out x.csv x.png && cp -r good bad && %s", tmp,
+             fault[k].spoil);
     cr_assert_eq(system(cmd), 0, "%s: could not make the fault", fault[k].what);
     char c[4][4096];
     snprintf(c[0], sizeof c[0], "%s compare '%s/bad' '%s/good'", cli_bin(), tmp, tmp);

@@ -66,8 +66,10 @@ Test(scene, estimates_within_a_factor_2_of_full_runs, .timeout = 120)
   double *hr = full_run(&q);
   double mob = max_h2(&p, h, hm), ela = max_h2(&p, h, hr);
   double em = r.e[SL_EFFECT_MOBILITY_NONLINEAR].max_h2, ee = r.e[SL_EFFECT_ELASTICITY].max_h2;
-  fprintf(stderr, "scene: mobility_nonlinear %.3g h2 estimated, %.3g measured; elasticity "
-                  "%.3g, %.3g\n", em, mob, ee, ela);
+  fprintf(stderr,
+          "scene: mobility_nonlinear %.3g h2 estimated, %.3g measured; elasticity "
+          "%.3g, %.3g\n",
+          em, mob, ee, ela);
   cr_expect(em > 0.5 * mob && em < 2 * mob, "mobility: %g estimated, %g measured", em, mob);
   cr_expect(ee > 0.5 * ela && ee < 2 * ela, "elasticity: %g estimated, %g measured", ee, ela);
   free(h);
@@ -164,8 +166,8 @@ Test(scene, check_json_is_valid_and_complete, .timeout = 60)
   cJSON *root = cJSON_Parse(text);
   cr_assert(root, "not JSON: %s", text);
   const cJSON *eff = cJSON_GetObjectItemCaseSensitive(root, "effects");
-  const char *keys[] = {"elasticity", "drag",       "drag_nonlinear", "mobility_nonlinear",
-                        "wall_shear", "stokes",     "domain",         "grid"};
+  const char *keys[] = {"elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear",
+                        "wall_shear", "stokes", "domain",         "grid"};
   for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
     const cJSON *e = cJSON_GetObjectItemCaseSensitive(eff, keys[k]);
     cr_assert(e, "no effect %s", keys[k]);
@@ -179,8 +181,8 @@ Test(scene, check_json_is_valid_and_complete, .timeout = 60)
   }
   cr_expect(cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(root, "warnings")));
   const cJSON *d = cJSON_GetObjectItemCaseSensitive(root, "deck");
-  cr_expect(cJSON_IsString(d) && strstr(d->valuestring, "\xef\xbf\xbd\"name.deck"),
-            "deck: %s", cJSON_IsString(d) ? d->valuestring : "?");
+  cr_expect(cJSON_IsString(d) && strstr(d->valuestring, "\xef\xbf\xbd\"name.deck"), "deck: %s",
+            cJSON_IsString(d) ? d->valuestring : "?");
   cJSON_Delete(root);
   free(text);
   rm_tmpdir(dir);

@@ -179,14 +179,14 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
   cr_expect_eq(tlin->nrows, 202);
   double lworst = 0.0, lsum = 0.0;
   for (int i = 2; i + 1 < tlin->nrows; i++) {
-    double fd = log(tlin->v[i + 1][cw] / tlin->v[i - 1][cw]) /
-                log(tlin->v[i + 1][ct] / tlin->v[i - 1][ct]);
+    double fd =
+        log(tlin->v[i + 1][cw] / tlin->v[i - 1][cw]) / log(tlin->v[i + 1][ct] / tlin->v[i - 1][ct]);
     double d = fabs(fd - tlin->v[i][cn]);
     lworst = fmax(lworst, d);
     lsum += d;
   }
-  fprintf(stderr, "series: linear w_exponent vs centred difference: max %.3g, mean %.3g\n",
-          lworst, lsum / m);
+  fprintf(stderr, "series: linear w_exponent vs centred difference: max %.3g, mean %.3g\n", lworst,
+          lsum / m);
   cr_expect_lt(lworst, 4e-3);
   cr_expect_lt(lsum / m, 2e-4);
   free(tlin);
@@ -198,8 +198,7 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
 
   /* the same run without the series: the same profiles, bit for bit, and its
    * three rows equal to the dense run's at those times */
-  snprintf(text, sizeof text, FIG5, "mu = 25 kPa\ns0 = 2 um", 2048L,
-           "outputs = 1 s, 100 s, 1e5 s");
+  snprintf(text, sizeof text, FIG5, "mu = 25 kPa\ns0 = 2 um", 2048L, "outputs = 1 s, 100 s, 1e5 s");
   run_into(text, 0, sparse, &q);
   sl_compare_opts co = {.tol = 0.0};
   FILE *out = tmpfile();
@@ -256,12 +255,10 @@ Test(series, T_and_tau_from_the_deck)
     sl_params p;
     /* order 2: the t = 0 row of the sharp step's cell means (order 4 starts
      * from its cut cosine series, whose ringing has extrema of its own) */
-    snprintf(text, sizeof text, FIG5_ORDER2, subs[s], 256L,
-             "outputs = 12.5 s, 2.385e3 s, 7.3e4 s");
+    snprintf(text, sizeof text, FIG5_ORDER2, subs[s], 256L, "outputs = 12.5 s, 2.385e3 s, 7.3e4 s");
     run_into(text, 0, dir, &p);
     table *tb = series_of(dir);
-    int ct = col(tb, "t_s"), cT = col(tb, "T_m4"), cu = col(tb, "tau"),
-        cn = col(tb, "w_exponent");
+    int ct = col(tb, "t_s"), cT = col(tb, "T_m4"), cu = col(tb, "tau"), cn = col(tb, "w_exponent");
     cr_assert_eq(tb->nrows, 4);
     for (int i = 0; i < tb->nrows; i++) {
       /* the deck's numbers: 180 nm = h1 + h2/2, E = 75 kPa = 3 mu */
@@ -269,8 +266,7 @@ Test(series, T_and_tau_from_the_deck)
       double T = 30e-3 * h0 * h0 * h0 * t / 2.5e6, tau = 75e3 * t / 2.5e6;
       cr_expect(fabs(tb->v[i][cT] - T) <= 1e-15 * T, "T_m4 %.17g vs %.17g", tb->v[i][cT], T);
       if (s == 0)
-        cr_expect(fabs(tb->v[i][cu] - tau) <= 1e-15 * tau, "tau %.17g vs %.17g", tb->v[i][cu],
-                  tau);
+        cr_expect(fabs(tb->v[i][cu] - tau) <= 1e-15 * tau, "tau %.17g vs %.17g", tb->v[i][cu], tau);
       else
         cr_expect(isnan(tb->v[i][cu]), "tau on a rigid substrate: %g", tb->v[i][cu]);
       cr_expect(i == 0 ? isnan(tb->v[i][cn]) : tb->v[i][cn] > 0.05 && tb->v[i][cn] < 0.3,
@@ -278,8 +274,8 @@ Test(series, T_and_tau_from_the_deck)
     }
     if (s == 1) { /* the sharp step at t = 0: no refined overshoot */
       /* (a parabola through the jump put it h2/8 = 15 nm above) */
-      cr_expect(fabs(tb->v[0][col(tb, "h_bump_m")] - 240e-9) < 1e-15 * 240e-9,
-                "h_bump(0) %.17g", tb->v[0][col(tb, "h_bump_m")]);
+      cr_expect(fabs(tb->v[0][col(tb, "h_bump_m")] - 240e-9) < 1e-15 * 240e-9, "h_bump(0) %.17g",
+                tb->v[0][col(tb, "h_bump_m")]);
       cr_expect(fabs(tb->v[0][col(tb, "h_dip_m")] - 120e-9) < 1e-15 * 120e-9, "h_dip(0) %.17g",
                 tb->v[0][col(tb, "h_dip_m")]);
       cr_expect(isnan(tb->v[0][col(tb, "thickness_dip_m")]));
@@ -341,8 +337,8 @@ Test(series, thickness_dip_next_to_the_step_fig5, .timeout = 120)
               tl->v[k][cd], Hm);
     cr_expect(fabs(tl->v[k][cx] - xf[im]) < 3e-9, "t = %g s: x %.9g vs %.9g", t, tl->v[k][cx],
               xf[im]);
-    cr_expect(fabs(t8->v[k][cd] - Hm) < 1e-4 * 120e-9, "8192 cells, t = %g s: dip %.9g vs %.9g",
-              t, t8->v[k][cd], Hm);
+    cr_expect(fabs(t8->v[k][cd] - Hm) < 1e-4 * 120e-9, "8192 cells, t = %g s: dip %.9g vs %.9g", t,
+              t8->v[k][cd], Hm);
     cr_expect(fabs(t8->v[k][cx] - xf[im]) < 1e-9, "8192 cells, t = %g s: x %.9g vs %.9g", t,
               t8->v[k][cx], xf[im]);
     /* the run: a dip next to the step, deeper than 1 % of h2, on the thin side */
@@ -473,8 +469,7 @@ Test(series, exponent_with_the_wall_shear, .timeout = 60)
     int cn = col(tb, "w_exponent");
     for (int i = 1; i < tb->nrows; i++)
       cr_expect(k ? isnan(tb->v[i][cn]) : tb->v[i][cn] > 0.05 && tb->v[i][cn] < 0.3,
-                "wall_shear %s, row %d: exponent %g", k ? "nonlinear" : "linear", i,
-                tb->v[i][cn]);
+                "wall_shear %s, row %d: exponent %g", k ? "nonlinear" : "linear", i, tb->v[i][cn]);
     free(tb);
     remove_dir(dir);
   }
@@ -546,8 +541,8 @@ Test(series, resume_with_a_dense_series, .timeout = 120)
   for (int i = 0; i < res->nrows && i < whole->nrows; i++) {
     cr_expect_eq(res->v[i][ct], whole->v[i][ct], "row %d", i);
     /* CVODE starts afresh at 1 s: the tolerances, not the bits */
-    cr_expect(fabs(res->v[i][cw] - whole->v[i][cw]) < 1e-4 * whole->v[i][cw], "row %d: w %g %g",
-              i, res->v[i][cw], whole->v[i][cw]);
+    cr_expect(fabs(res->v[i][cw] - whole->v[i][cw]) < 1e-4 * whole->v[i][cw], "row %d: w %g %g", i,
+              res->v[i][cw], whole->v[i][cw]);
   }
   cr_expect_eq(profile_blocks(dir), 4);
   free(whole);

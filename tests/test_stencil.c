@@ -97,9 +97,16 @@ Test(stencil, point_conversion_keeps_the_sum)
  * mobility and drag on an elastic layer. */
 static sl_params base(void)
 {
-  return case_params((param_case){.h1 = 100e-9, .h2 = 120e-9, .gamma = 0.03, .eta = 2.5e6,
-                                  .mobility = SL_MOBILITY_LINEAR, .drag = SL_DRAG_OFF,
-                                  .xmin = -2e-6, .xmax = 3e-6, .cells = 64, .order = 4,
+  return case_params((param_case){.h1 = 100e-9,
+                                  .h2 = 120e-9,
+                                  .gamma = 0.03,
+                                  .eta = 2.5e6,
+                                  .mobility = SL_MOBILITY_LINEAR,
+                                  .drag = SL_DRAG_OFF,
+                                  .xmin = -2e-6,
+                                  .xmax = 3e-6,
+                                  .cells = 64,
+                                  .order = 4,
                                   .inner_tol = 1e-13});
 }
 

@@ -50,8 +50,8 @@ static void work_make(workdir *w)
 static void work_remove(workdir *w) { rm_tree(w->dir); }
 
 /* The Fig. 5 film; substrate is "elastic" or "rigid"; model = linear or nonlinear. */
-static void write_deck(const workdir *w, const char *substrate, const char *model,
-                       double half_um, long cells, const char *outputs, const char *rtol)
+static void write_deck(const workdir *w, const char *substrate, const char *model, double half_um,
+                       long cells, const char *outputs, const char *rtol)
 {
   FILE *f = fopen(w->deck, "w");
   cr_assert(f, "cannot write %s", w->deck);
@@ -88,8 +88,7 @@ static long read_profile(const char *dir, double t, long n, double *x, double *h
   while (fgets(line, sizeof line, f)) {
     if (!strcmp(line, "\n")) continue; /* the block separator (checked in test_cli) */
     double v[6];
-    cr_assert(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4, v + 5) ==
-                  6,
+    cr_assert(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4, v + 5) == 6,
               "bad row: %s", line);
     if (fabs(v[0] - t) > 1e-12 * t) continue;
     cr_assert(k < n, "more than %ld rows at t = %g s", n, t);
@@ -142,8 +141,8 @@ Test(verify, elastic_linearised_second_order)
   double order = log2(e1 / e2);
   cr_log_info("elastic: %.4e h2 (512), %.4e h2 (1024), order %.3f", e1, e2, order);
   cr_expect(e2 < 1e-3, "error on 1024 cells %.4e h2", e2);
-  cr_assert(order >= 1.7 && order <= 2.3, "observed order %.3f (errors %.4e, %.4e h2)", order,
-            e1, e2);
+  cr_assert(order >= 1.7 && order <= 2.3, "observed order %.3f (errors %.4e, %.4e h2)", order, e1,
+            e2);
 }
 
 /* F(U) = 1/2 + (1/pi) int_0^inf sin(qU) exp(-q^4)/q dq (docs/model.md §6):
@@ -251,8 +250,8 @@ Test(verify, nonlinear_mass_conservation)
   int rows = 0;
   while (fgets(line, sizeof line, f)) {
     double c[8];
-    cr_assert(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", c, c + 1, c + 2, c + 3, c + 4,
-                     c + 5, c + 6, c + 7) == 8,
+    cr_assert(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", c, c + 1, c + 2, c + 3, c + 4, c + 5,
+                     c + 6, c + 7) == 8,
               "bad row: %s", line);
     vmax = fmax(vmax, fabs(c[7] - v0) / v0);
     rows++;
@@ -278,10 +277,12 @@ static double *order4_run(long cells, long *rows)
   work_make(&w);
   FILE *f = fopen(w.deck, "w");
   cr_assert(f);
-  fprintf(f, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
-             "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[model]\nmobility = linear\ndrag = linear\n"
-             "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = %ld\norder = 4\n"
-             "[time]\noutputs = 100 s, 1000 s\n[solver]\nrtol = 1e-10\n", cells);
+  fprintf(f,
+          "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+          "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[model]\nmobility = linear\ndrag = linear\n"
+          "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = %ld\norder = 4\n"
+          "[time]\noutputs = 100 s, 1000 s\n[solver]\nrtol = 1e-10\n",
+          cells);
   cr_assert(fclose(f) == 0);
   sl_params p = {0};
   run_deck(&w, &p);
@@ -320,8 +321,8 @@ Test(verify, order_4_linearised_fourth_order)
   double d1 = order4_difference(a, n1, b, n2), d2 = order4_difference(b, n2, c, n3);
   double order = log2(d1 / d2);
   cr_log_info("order 4: differences %.4e, %.4e h2, order %.3f", d1, d2, order);
-  cr_assert(order >= 3.6 && order <= 4.4, "observed order %.3f (differences %.4e, %.4e h2)",
-            order, d1, d2);
+  cr_assert(order >= 3.6 && order <= 4.4, "observed order %.3f (differences %.4e, %.4e h2)", order,
+            d1, d2);
   free(a);
   free(b);
   free(c);

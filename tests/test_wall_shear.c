@@ -33,9 +33,18 @@
 /* A soft, thin layer under a thick film: every shear term is large. */
 static sl_params base(sl_wall_shear ws)
 {
-  return case_params((param_case){.h1 = 310e-9, .h2 = 270e-9, .gamma = 0.0291, .eta = 2.21e6,
-                                  .mu = 9.3e3, .s0 = 1.13e-6, .wall_shear = ws, .xmin = -4.7e-6,
-                                  .xmax = 3.9e-6, .cells = N, .order = 2, .inner_tol = 1e-13});
+  return case_params((param_case){.h1 = 310e-9,
+                                  .h2 = 270e-9,
+                                  .gamma = 0.0291,
+                                  .eta = 2.21e6,
+                                  .mu = 9.3e3,
+                                  .s0 = 1.13e-6,
+                                  .wall_shear = ws,
+                                  .xmin = -4.7e-6,
+                                  .xmax = 3.9e-6,
+                                  .cells = N,
+                                  .order = 2,
+                                  .inner_tol = 1e-13});
 }
 
 static double maxabs(const double *v, long n)
@@ -247,7 +256,8 @@ Test(wall_shear, mass_solve_is_the_drag_of_the_u_s_rate)
     }
     double qprev = 0, rn = 0, fn = 0;
     for (int j = 1; j <= N; j++) {
-      double Hf = j < N ? h0 + (k ? 0 : dH[j]) : 0, q = j < N ? Hf * (up[j] - um[j]) / (2 * eps) : 0;
+      double Hf = j < N ? h0 + (k ? 0 : dH[j]) : 0,
+             q = j < N ? Hf * (up[j] - um[j]) / (2 * eps) : 0;
       r[j - 1] = y[j - 1] + (q - qprev) / g->dx - f[j - 1];
       qprev = q;
     }
@@ -392,11 +402,13 @@ Test(wall_shear, nonlinear_fields_are_the_2x2_response)
     ps[i] = Pm[0];
     for (int m = 1; m < N; m++) {
       double sg = 2.0 / g->dx * sin(M_PI * m / (2.0 * N));
-      ps[i] += 2 * sl_green_shear_amplitude(sg * h0) / (sg * h0) * Pm[m] * cos(M_PI * m * (i + 0.5) / N);
+      ps[i] +=
+          2 * sl_green_shear_amplitude(sg * h0) / (sg * h0) * Pm[m] * cos(M_PI * m * (i + 0.5) / N);
     }
   }
   tau[0] = tau[N] = 0;
-  for (int j = 1; j < N; j++) tau[j] = -(h0 + 0.5 * (D[j - 1] + D[j])) * (ps[j] - ps[j - 1]) / g->dx;
+  for (int j = 1; j < N; j++)
+    tau[j] = -(h0 + 0.5 * (D[j - 1] + D[j])) * (ps[j] - ps[j - 1]) / g->dx;
   for (int i = 0; i < N; i++) nd[i] = nu[i] = 0;
   for (int m = 1; m < N; m++) {
     double P = Pm[m], S = 0, lam = M_PI * m / L;
@@ -540,7 +552,8 @@ static double refine_gap(const double *hc, const double *hf, long nc, int nt)
   double e = 0;
   for (int k = 0; k < nt; k++)
     for (long i = 0; i < nc; i++)
-      e = fmax(e, fabs(hc[k * nc + i] - 0.5 * (hf[k * 2 * nc + 2 * i] + hf[k * 2 * nc + 2 * i + 1])));
+      e = fmax(e,
+               fabs(hc[k * nc + i] - 0.5 * (hf[k * 2 * nc + 2 * i] + hf[k * 2 * nc + 2 * i + 1])));
   return e;
 }
 

@@ -48,8 +48,7 @@ typedef struct {
  *     or a bad argument;
  *   SL_ERR_NOMEM.
  * A refusal prints nothing (a failed write may leave part of the output). */
-int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
-                    FILE *out);
+int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts *o, FILE *out);
 
 /* The error of a run against a finer run of itself, by compare's one rule
  * (compare.c, restrict_finer): both results' h as cell averages (an order-4
@@ -59,10 +58,10 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
  * t = 0 too with with_t0), each of which the reference must hold: the max
  * and rms of |hA - href| in units of scale_m, where and when the max is. */
 typedef struct {
-  double max, rms;   /* in units of scale_m */
+  double max, rms; /* in units of scale_m */
   double t_at_max_s, x_at_max_m;
-  long ntimes;       /* output times compared */
-  long ratio;        /* r: the reference's cells per cell of A */
+  long ntimes; /* output times compared */
+  long ratio;  /* r: the reference's cells per cell of A */
 } sl_compare_error;
 
 /* SL_OK and *e; the errors of sl_compare_dirs (SL_ERR_USAGE: not a whole

@@ -51,24 +51,24 @@ int sl_fit_load(sl_fit **F, const char *path);
 void sl_fit_destroy(sl_fit **F);
 
 typedef struct sl_fit_opts {
-  int quiet;    /* 1: no progress on stderr */
-  int jobs;     /* forward runs at once for the Jacobian (fork), >= 1 */
-  int profile;  /* 1: also the chi-square profile along each free key (profile.csv) */
-  int maxiter;  /* iterations allowed (0: the fit file's maxiter, else 50) */
+  int quiet;   /* 1: no progress on stderr */
+  int jobs;    /* forward runs at once for the Jacobian (fork), >= 1 */
+  int profile; /* 1: also the chi-square profile along each free key (profile.csv) */
+  int maxiter; /* iterations allowed (0: the fit file's maxiter, else 50) */
 } sl_fit_opts;
 
 /* What sl_fit_solve found (also in fit.json). */
 typedef struct sl_fit_summary {
-  const char *verdict;   /* "converged", "at a bound", "not identifiable", "not converged" */
-  int explains_data;     /* chi-square consistent with the given noise: 1; not: 0; no noise
+  const char *verdict; /* "converged", "at a bound", "not identifiable", "not converged" */
+  int explains_data;   /* chi-square consistent with the given noise: 1; not: 0; no noise
                             given: -1 (docs/fit.md) */
   int nfree;
-  double value[SL_FIT_MAX_FREE];  /* best values, SI */
-  double stderr_[SL_FIT_MAX_FREE];/* standard errors, SI (value x the error of ln value) */
+  double value[SL_FIT_MAX_FREE];      /* best values, SI */
+  double stderr_[SL_FIT_MAX_FREE];    /* standard errors, SI (value x the error of ln value) */
   double log_stderr[SL_FIT_MAX_FREE]; /* standard errors of ln value */
   double chi2, rms_m;
   long dof, iterations, runs; /* runs: forward runs of the fit (without best/, profile) */
-  double cpu_s, run_cpu_s; /* the fit (without best/ and the profile); the mean of one
+  double cpu_s, run_cpu_s;    /* the fit (without best/ and the profile); the mean of one
                             * forward run (run equivalents: cpu_s / run_cpu_s) */
 } sl_fit_summary;
 
@@ -84,8 +84,7 @@ typedef struct sl_fit_summary {
  * did not converge or a forward run failed (fit.json says so and keeps the
  * last iterate), SL_ERR_EXISTS / SL_ERR_USAGE / SL_ERR_IO for the directory
  * (then nothing is written), SL_ERR_INTERRUPTED, SL_ERR_NOMEM. */
-int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
-                 sl_fit_summary *s);
+int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o, sl_fit_summary *s);
 
 /* For tests and docs.  The number of model values (data points) and of
  * fitted parameters (free keys first, then t_offset, the x offsets, the h

@@ -28,8 +28,7 @@ typedef enum {
 const char *sl_strerror(int status);
 
 /* Record an error; printf-style.  Returns code so that it can be returned. */
-int sl_error_set(int code, const char *file, int line, const char *func,
-                 const char *fmt, ...)
+int sl_error_set(int code, const char *file, int line, const char *func, const char *fmt, ...)
     __attribute__((format(printf, 5, 6)));
 
 /* The last recorded message (a person's sentence, without file/line of the C
@@ -57,30 +56,30 @@ void sl_error_clear(void);
  *                                       (SUNDIALS, KLU's status, ...): on failure
  *                                       record SL_ERR_LIB "WHAT failed (flag F)"
  *                                       and goto label. */
-#define SL_FAIL(rc, label, code, ...)                                          \
-  do {                                                                         \
-    (rc) = SL_SET((code), __VA_ARGS__);                                        \
-    goto label;                                                                \
+#define SL_FAIL(rc, label, code, ...)                                                              \
+  do {                                                                                             \
+    (rc) = SL_SET((code), __VA_ARGS__);                                                            \
+    goto label;                                                                                    \
   } while (0)
 
-#define SL_CHECK(rc, label, expr)                                              \
-  do {                                                                         \
-    (rc) = (expr);                                                             \
-    if ((rc) < 0) goto label;                                                  \
+#define SL_CHECK(rc, label, expr)                                                                  \
+  do {                                                                                             \
+    (rc) = (expr);                                                                                 \
+    if ((rc) < 0) goto label;                                                                      \
   } while (0)
 
-#define SL_LIBCALL(rc, label, expr, what)                                      \
-  do {                                                                         \
-    int sl_lib_flag_ = (expr);                                                 \
-    if (sl_lib_flag_ < 0)                                                      \
-      SL_FAIL(rc, label, SL_ERR_LIB, "%s failed (flag %d)", (what), sl_lib_flag_); \
+#define SL_LIBCALL(rc, label, expr, what)                                                          \
+  do {                                                                                             \
+    int sl_lib_flag_ = (expr);                                                                     \
+    if (sl_lib_flag_ < 0)                                                                          \
+      SL_FAIL(rc, label, SL_ERR_LIB, "%s failed (flag %d)", (what), sl_lib_flag_);                 \
   } while (0)
 
 /* Propagate a negative status (the message is already recorded). */
-#define SL_TRY(expr)                                                           \
-  do {                                                                         \
-    int sl_try_rc_ = (expr);                                                   \
-    if (sl_try_rc_ < 0) return sl_try_rc_;                                     \
+#define SL_TRY(expr)                                                                               \
+  do {                                                                                             \
+    int sl_try_rc_ = (expr);                                                                       \
+    if (sl_try_rc_ < 0) return sl_try_rc_;                                                         \
   } while (0)
 
 #endif

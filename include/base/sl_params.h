@@ -71,23 +71,23 @@ typedef struct sl_params {
 
   /* [initial] (sl_initial.h) */
   sl_initial_shape initial;
-  double x_step;          /* m, step position (step, smooth_step, restart's observables) */
-  double width;           /* m, smooth_step's tanh width; NaN otherwise */
+  double x_step;            /* m, step position (step, smooth_step, restart's observables) */
+  double width;             /* m, smooth_step's tanh width; NaN otherwise */
   const char *initial_file; /* profile: the CSV, resolved against the deck's directory;
                                "" otherwise */
   const char *from_dir;     /* restart: the result directory, resolved likewise; "" otherwise */
-  double from_time;       /* s, restart: the output time to continue from; NaN: the last
+  double from_time;         /* s, restart: the output time to continue from; NaN: the last
                              complete one */
 
   /* [grid] */
   double xmin, xmax; /* m */
   long cells;
-  int order;         /* 2 or 4: the finite-volume scheme (sl_stencil.h) */
-  int layer_refine;  /* order 4 from a step: the initial layer's refinement, 1 = none (driver.c) */
+  int order;        /* 2 or 4: the finite-volume scheme (sl_stencil.h) */
+  int layer_refine; /* order 4 from a step: the initial layer's refinement, 1 = none (driver.c) */
 
   /* [time] */
-  size_t n_outputs;      /* at most SL_MAX_OUTPUTS */
-  const double *t_out;   /* n_outputs times, s, strictly increasing, > 0 (NULL if none) */
+  size_t n_outputs;    /* at most SL_MAX_OUTPUTS */
+  const double *t_out; /* n_outputs times, s, strictly increasing, > 0 (NULL if none) */
   /* series.csv-only times (no profile): series_count log-spaced times from
    * series_first to series_last (s, both included; sl_params_series_time);
    * series_count = 0 (series_first, series_last NaN): none */
@@ -95,18 +95,18 @@ typedef struct sl_params {
   long series_count;
 
   /* [solver] */
-  double rtol;   /* relative tolerance: the deck's number, or with rtol_auto the
+  double rtol;      /* relative tolerance: the deck's number, or with rtol_auto the
                     grid's (sl_grid_error_auto_rtol) */
-  int rtol_auto; /* 1: [solver] rtol = auto (the default) */
-  double accuracy; /* in units of h2: [solver] accuracy, the error the run must meet
+  int rtol_auto;    /* 1: [solver] rtol = auto (the default) */
+  double accuracy;  /* in units of h2: [solver] accuracy, the error the run must meet
                       (sl_accuracy.h chooses cells and rtol); NaN: none */
-  int planned;     /* 1: cells and rtol were chosen for accuracy (sl_accuracy_plan);
+  int planned;      /* 1: cells and rtol were chosen for accuracy (sl_accuracy_plan);
                       the effective deck then lists them, and accuracy as a comment */
-  double atol;   /* m, absolute tolerance on Delta */
-  int maxl;      /* Krylov subspace size */
-  double epslin; /* CVodeSetEpsLin: Krylov tolerance factor */
-  int prec_band; /* half bandwidth of the elastic part of the preconditioner */
-  long max_steps;/* CVODE steps allowed between two outputs */
+  double atol;      /* m, absolute tolerance on Delta */
+  int maxl;         /* Krylov subspace size */
+  double epslin;    /* CVodeSetEpsLin: Krylov tolerance factor */
+  int prec_band;    /* half bandwidth of the elastic part of the preconditioner */
+  long max_steps;   /* CVODE steps allowed between two outputs */
   double inner_tol; /* relative tolerance of the drag mass-operator solve */
   int jtimes_dq;    /* 1: CVODE's difference-quotient J v; 0: sl_film_jtimes */
 

@@ -112,8 +112,8 @@ int sl_deck_number(const char *text, double *x, const char **end, const char **w
  * other than its own, one line "note: --set ...: dropped the deck's [section]
  * key (line N), ..." is appended to note (note_len bytes, NUL-terminated;
  * note may be NULL); nothing is printed.  Otherwise as sl_deck_load. */
-int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
-                     sl_params *p, char *note, size_t note_len);
+int sl_deck_load_set(const char *path, const char *const *sets, int nsets, sl_params *p, char *note,
+                     size_t note_len);
 
 /* The word of choice index of the choice key [section] key, from the key
  * table (e.g. ("model", "drag", SL_DRAG_OFF) is "off"): the one owner of the
@@ -128,8 +128,8 @@ const char *sl_deck_choice_name(const char *section, const char *key, int index)
  * choice key) and *integer 1 for an integer key.  SL_ERR_DECK, with the
  * message "WHERE: [section] key: expected ..., got '...'", for a bad value,
  * an unknown key, or the list [time] outputs. */
-int sl_deck_value(const char *where, const char *section, const char *key,
-                  const char *text, double *si, const char **unit, int *integer);
+int sl_deck_value(const char *where, const char *section, const char *key, const char *text,
+                  double *si, const char **unit, int *integer);
 
 /* Free the UDUNITS-2 unit system that sl_deck_load reads once per process
  * and keeps; sl_deck_load reads it again if called afterwards. */

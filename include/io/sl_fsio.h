@@ -96,7 +96,6 @@ int sl_outdir_fd(const sl_outdir *d);
  * SL_ERR_INVALID when cap is too small. */
 int sl_output_default_dir(char *out, size_t cap, const char *deck, const char *suffix);
 
-
 /* A file being written atomically into a directory.  The fields are the
  * writer's to read (fd for pwrite and posix_fallocate, good to count its
  * complete records); create, write, commit and discard manage them. */

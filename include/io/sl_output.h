@@ -50,8 +50,8 @@
 /* The first lines of profiles.csv and series.csv (without their '\n'): the
  * one definition, for the writer and for the reader (sl_result.h). */
 #define SL_PROFILES_HEADER "t_s,x_m,h_m,delta_m,us_m,p_Pa"
-#define SL_SERIES_HEADER                                                                 \
-  "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2,T_m4,tau,w_exponent,"  \
+#define SL_SERIES_HEADER                                                                           \
+  "t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2,T_m4,tau,w_exponent,"           \
   "x_thin_dip_m,thickness_dip_m,x_thick_bump_m,thickness_bump_m,h_d_fixed_m"
 
 /* One output time: n cell values, all in SI (borrowed, not copied beyond the
@@ -115,6 +115,5 @@ int sl_writer_finish(sl_writer *w, const sl_params *p, const sl_run_info *info);
  * sl_writer_finish leaves summary.json "running": incomplete.  Accepts NULL
  * and sets *w to NULL. */
 void sl_writer_destroy(sl_writer **w);
-
 
 #endif

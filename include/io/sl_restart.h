@@ -87,7 +87,6 @@ int sl_restart_start(const sl_params *p, const char *outdir, double *Delta, doub
  * status "running": a run killed or still writing, or the first differing key with
  * both values: "[grid] cells: DIR/deck.ini has 512, the deck has 256"),
  * SL_ERR_NOMEM or SL_ERR_IO. */
-int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *changed,
-                         size_t cap);
+int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *changed, size_t cap);
 
 #endif

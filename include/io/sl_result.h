@@ -42,10 +42,10 @@ enum {
 /* One output time of profiles.csv (sl_result_next): n rows, the arrays
  * borrowed from the result until the next call. */
 typedef struct sl_result_block {
-  double t;                      /* s */
-  long n;                        /* cells */
-  const double *x, *h, *d, *p;   /* m, m, m, Pa (p NULL without SL_RESULT_PRESSURE) */
-  long line;                     /* the line of profiles.csv of its first row */
+  double t;                    /* s */
+  long n;                      /* cells */
+  const double *x, *h, *d, *p; /* m, m, m, Pa (p NULL without SL_RESULT_PRESSURE) */
+  long line;                   /* the line of profiles.csv of its first row */
 } sl_result_block;
 
 typedef struct sl_result_stream sl_result_stream;
@@ -65,15 +65,15 @@ typedef struct sl_result {
   /* profiles.csv: ntimes blocks of ncells rows (nrows = ntimes * ncells);
    * with SL_RESULT_STREAM, the blocks read so far (and no t, x, h, d, p) */
   long nrows, ncells, ntimes;
-  double *block_t; /* s, the ntimes blocks' times */
-  long sep; /* empty lines between two blocks: 2, or 0 (softlevel 0.1.0) */
+  double *block_t;       /* s, the ntimes blocks' times */
+  long sep;              /* empty lines between two blocks: 2, or 0 (softlevel 0.1.0) */
   double *t, *x, *h, *d; /* one per row: t_s, x_m, h_m, delta_m */
   double *p;             /* p_Pa per row with SL_RESULT_PRESSURE, else NULL */
   /* series.csv: series_rows rows of series_cols columns, named as its header */
   long series_rows;
   int series_cols;
   char **series_names;
-  double **series; /* [column][row]; NaN where a field is empty */
+  double **series;          /* [column][row]; NaN where a field is empty */
   sl_result_stream *stream; /* SL_RESULT_STREAM: profiles.csv being read */
 } sl_result;
 
@@ -117,7 +117,7 @@ double sl_result_number(const sl_result *r, const char *key);
 /* Top-level KEY of summary.json as a string, NULL when absent or not a
  * string (borrowed from r). */
 const char *sl_result_string(const sl_result *r, const char *key);
- 
+
 /* For run --resume (sl_writer_resume): copy into o, after the header it
  * holds, the rows of d's file name (profiles.csv or series.csv, opened
  * relative to d, never through a symbolic link) whose t_s is at most t_keep,
@@ -125,8 +125,7 @@ const char *sl_result_string(const sl_result *r, const char *key);
  * counts them.  *rows receives their number, *t_first and *t_last the first
  * and last t_s copied.  SL_ERR_DECK ("--resume: DIR/NAME:LINE: ...") when
  * the header is not header or a row is incomplete, SL_ERR_IO, SL_ERR_NOMEM. */
-int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
-                        const char *header, double t_keep, long *rows, double *t_first,
-                        double *t_last);
+int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name, const char *header,
+                        double t_keep, long *rows, double *t_first, double *t_last);
 
 #endif

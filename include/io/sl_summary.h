@@ -11,37 +11,36 @@
 
 /* CVODE's counters and a few of ours, for summary.json. */
 typedef struct sl_solver_stats {
-  long steps, rhs_evals, newton_iters, krylov_iters, prec_setups, prec_solves,
-      err_test_fails, newton_conv_fails, krylov_conv_fails, jtimes_evals,
-      rhs_evals_jtimes, jac_evals;
-  long inner_iters;  /* fixed-point iterations of the drag mass operator */
+  long steps, rhs_evals, newton_iters, krylov_iters, prec_setups, prec_solves, err_test_fails,
+      newton_conv_fails, krylov_conv_fails, jtimes_evals, rhs_evals_jtimes, jac_evals;
+  long inner_iters;     /* fixed-point iterations of the drag mass operator */
   long rhs_recoverable; /* RHS calls refused as recoverable (thickness <= 0, NaN) */
   int last_order;
   double last_step_s, first_step_s;
 } sl_solver_stats;
 
 typedef struct sl_run_info {
-  const char *command;  /* "run" or "linear" */
-  const char *status;   /* "ok", "failed" or "interrupted" */
-  const char *message;  /* a sentence for a person, or NULL when ok */
-  double t_reached_s;   /* last time the solution reached */
-  double scale_m;       /* m, the length the observables are normalised by
+  const char *command;         /* "run" or "linear" */
+  const char *status;          /* "ok", "failed" or "interrupted" */
+  const char *message;         /* a sentence for a person, or NULL when ok */
+  double t_reached_s;          /* last time the solution reached */
+  double scale_m;              /* m, the length the observables are normalised by
                            (sl_frame.scale: h2, or a profile's height range);
                            0 before the initial state is known */
-  double t_start_s;     /* the first output block's time: 0, or a restart's start
+  double t_start_s;            /* the first output block's time: 0, or a restart's start
                          * (sl_writer_finish sets it from what was written) */
-  int cvode_flag;       /* 0 when none */
+  int cvode_flag;              /* 0 when none */
   const char *cvode_flag_name; /* CVodeGetReturnFlagName, or NULL */
-  double wall_s, cpu_s; /* whole run */
-  long peak_rss_kb;     /* getrusage ru_maxrss */
-  const char *extra_json; /* a JSON object whose members are added to summary.json
+  double wall_s, cpu_s;        /* whole run */
+  long peak_rss_kb;            /* getrusage ru_maxrss */
+  const char *extra_json;      /* a JSON object whose members are added to summary.json
                              (sl_accuracy: "accuracy", "error_estimate"), or NULL */
-  int has_stats;        /* 1 when stats below are meaningful (run) */
+  int has_stats;               /* 1 when stats below are meaningful (run) */
   sl_solver_stats stats;
-  long layer_cells;     /* the initial layer's fine grid (driver.c), 0: none */
-  double layer_t_s;     /* s, its end */
-  double layer_wall_s;  /* s, its wall time */
-  sl_solver_stats layer;/* its solver's counters */
+  long layer_cells;      /* the initial layer's fine grid (driver.c), 0: none */
+  double layer_t_s;      /* s, its end */
+  double layer_wall_s;   /* s, its wall time */
+  sl_solver_stats layer; /* its solver's counters */
 } sl_run_info;
 
 /* summary.json's text for p and info (malloc'ed; free it with cJSON_free),

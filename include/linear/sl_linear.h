@@ -36,8 +36,8 @@ void sl_linear_destroy(sl_linear **L);
  * negative or non-finite t or x, or when more than 4e6 nodes would be needed
  * (t below ~1e-9 s on a 40 um domain; the message says what to change),
  * SL_ERR_NOMEM on allocation failure. */
-int sl_linear_eval(sl_linear *L, double t, long n, const double *x, double *h,
-                   double *delta, double *us, double *p_Pa);
+int sl_linear_eval(sl_linear *L, double t, long n, const double *x, double *h, double *delta,
+                   double *us, double *p_Pa);
 
 /* Growth rates, exposed for tests: Omega (lubrication-elastic, paper) and
  * Omega_2 (Stokes-elastic), 1/s, for wavenumber lambda (1/m). */
@@ -56,7 +56,6 @@ double sl_linear_filter(const sl_params *p, double lambda);
  * 0 on a rigid substrate.  sl_linear_omega and sl_linear_filter use the
  * matching pair. */
 double sl_linear_iks(const sl_params *p, double lambda);
-
 
 /* ------------------------------------------------ finite domain, any start
  * The linearised equation (same models as above) solved exactly on the
@@ -81,8 +80,7 @@ int sl_linear_modal_create(sl_linear_modal **M, const sl_params *p, long n, cons
 /* The same from the n cosine coefficients a[m] (m), Delta0 = a[0] +
  * sum_{m>=1} a[m] cos(pi m (x - xmin)/(xmax - xmin)) (e.g. from
  * sl_linear_modal_modes, to continue from a later time); exact at every t. */
-int sl_linear_modal_create_modes(sl_linear_modal **M, const sl_params *p, long n,
-                                 const double *a);
+int sl_linear_modal_create_modes(sl_linear_modal **M, const sl_params *p, long n, const double *a);
 void sl_linear_modal_destroy(sl_linear_modal **M);
 
 /* Evaluate at time t (s, t >= 0) at the n points x (m, inside [xmin, xmax]),

@@ -50,8 +50,8 @@ void sl_elastic_pressure(sl_elastic *E, const double *Delta, double *p);
 
 /* All fields at cell centres for output: h - h0, delta, u_s (m) and p (Pa);
  * any output may be NULL. */
-void sl_elastic_fields(sl_elastic *E, const double *Delta, double *hmh0,
-                       double *delta, double *us, double *p);
+void sl_elastic_fields(sl_elastic *E, const double *Delta, double *hmh0, double *delta, double *us,
+                       double *p);
 
 /* u_s at the N+1 faces (m), the end faces being 0. */
 void sl_elastic_us_faces(sl_elastic *E, const double *Delta, double *us_f);
@@ -63,8 +63,8 @@ void sl_elastic_us_faces(sl_elastic *E, const double *Delta, double *us_f);
  * until the relative L2 change is below tol, at most maxit times.  f and ydot
  * may alias.  Returns the number of iterations (>= 1), or -1 if it did not
  * converge. */
-int sl_elastic_mass_solve(sl_elastic *E, const double *f, const double *dH,
-                          double *ydot, double tol, int maxit);
+int sl_elastic_mass_solve(sl_elastic *E, const double *f, const double *dH, double *ydot,
+                          double tol, int maxit);
 
 /* As sl_elastic_mass_solve, but the iteration starts from the drag
  * correction (M0^-1 D diag(dH) S y in cosine space) of the previous
@@ -72,8 +72,8 @@ int sl_elastic_mass_solve(sl_elastic *E, const double *f, const double *dH,
  * side's solves follow each other closely in state and rate.  Same
  * stopping test, so the same accuracy; the result depends on the previous
  * call only within the tolerance. */
-int sl_elastic_mass_solve_warm(sl_elastic *E, const double *f, const double *dH,
-                               double *ydot, double tol, int maxit);
+int sl_elastic_mass_solve_warm(sl_elastic *E, const double *f, const double *dH, double *ydot,
+                               double tol, int maxit);
 
 /* In-place multiplication by M0 and by (I + A) (A: the filter part, a_m). */
 void sl_elastic_apply_m0(sl_elastic *E, double *v);
@@ -88,8 +88,8 @@ void sl_elastic_apply_m0_one_plus_a(sl_elastic *E, double *v);
  * with C the normalised cosine transform and c (N values) the correction.
  * r and z may alias.  4 transforms (3 without M0).  Returns what solve
  * returned (0 = ok). */
-int sl_elastic_prec_apply(sl_elastic *E, const double *r, double *z, int with_m0,
-                          const double *c, int (*solve)(void *ctx, double *y), void *ctx);
+int sl_elastic_prec_apply(sl_elastic *E, const double *r, double *z, int with_m0, const double *c,
+                          int (*solve)(void *ctx, double *y), void *ctx);
 
 /* beta[k], k = 0..N: the real-space kernel of the cosine-diagonal operator
  * with symbol b_m = m0_m (1 + a_m) - 1 (m0 = 1 when with_m0 is 0), so that
@@ -127,8 +127,8 @@ void sl_elastic_sin_series(sl_elastic *E, const double *S, double *x);
  * solution for sl_elastic_shear_fields; gps (N+1 face values, or NULL)
  * receives G p_s.  Returns the iterations (>= 1) or -1 if not converged
  * (p then holds the last iterate). */
-int sl_elastic_shear_pressure(sl_elastic *E, const double *x, const double *dH,
-                              const double *src, double *p, double *gps, double tol, int maxit);
+int sl_elastic_shear_pressure(sl_elastic *E, const double *x, const double *dH, const double *src,
+                              double *p, double *gps, double tol, int maxit);
 
 /* The fields of the last sl_elastic_shear_pressure (with x = Delta):
  * h - h0, delta, u_s at cell centres and u_s at the N+1 faces (m); any may
@@ -147,17 +147,17 @@ void sl_elastic_shear_fields(sl_elastic *E, const double *Delta, double *hmh0, d
  * extra known term of the tau1 rate, -(y_f gp + dH G pdot + xsrc), as the
  * linearisation of J v needs.  Returns iterations or -1.
  * Clobbers the kept solution of sl_elastic_shear_pressure. */
-int sl_elastic_shear_mass_solve(sl_elastic *E, const double *f, const double *dHd,
-                                const double *dH, const double *gp, const double *xsrc,
-                                double *ydot, double tol, int maxit);
+int sl_elastic_shear_mass_solve(sl_elastic *E, const double *f, const double *dHd, const double *dH,
+                                const double *gp, const double *xsrc, double *ydot, double tol,
+                                int maxit);
 
 /* The face u_s rate (N+1 values, m/s) implied by the rate ydot of Delta at
  * the state (dH, gp as above): the pressure rate solves the linearised
  * implicit pressure (sl_elastic_shear_pressure with x = ydot, src =
  * ydot_f gp), by the same fixed point to tol; gpd (N+1): the gradient of
  * the screened pressure rate at the faces.  Returns iterations or -1. */
-int sl_elastic_shear_us_rate(sl_elastic *E, const double *ydot, const double *dH,
-                             const double *gp, double *us_f, double *gpd, double tol, int maxit);
+int sl_elastic_shear_us_rate(sl_elastic *E, const double *ydot, const double *dH, const double *gp,
+                             double *us_f, double *gpd, double tol, int maxit);
 
 /* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
 const double *sl_elastic_symbol_a(const sl_elastic *E);

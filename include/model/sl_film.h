@@ -101,7 +101,7 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv);
 
 /* Output fields at cell centres: absolute surface height h, delta, u_s (m),
  * pressure p (Pa), and the thickness h0 + Delta (m).  Any may be NULL. */
-void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,
-                    double *us, double *p, double *thick);
+void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta, double *us,
+                    double *p, double *thick);
 
 #endif

@@ -9,9 +9,9 @@
 #define SL_GRID_H
 
 typedef struct sl_grid {
-  long n;          /* cells */
+  long n;                /* cells */
   double xmin, xmax, dx; /* m */
-  double *x;       /* m, cell centres, n values (owned) */
+  double *x;             /* m, cell centres, n values (owned) */
 } sl_grid;
 
 /* Allocates *g.  Fails (SL_ERR_INVALID) unless n >= 2 and xmin < xmax. */

@@ -34,20 +34,20 @@
  * their mean nearest the domain's centre as the centre, and its height range
  * (max h - min h at t = 0) as the scale. */
 typedef struct sl_frame {
-  int step_like;  /* 1: from the deck's h1, h2, x_step; 0: from a profile */
-  double x_c;     /* m, the centre: sides, crossings and runs are found from it */
-  double h_left;  /* m, far-field surface height on the left */
-  double dh;      /* m, right far field minus left (h2 for a step; any sign) */
-  double scale;   /* m, > 0: the length differences are normalised by */
+  int step_like; /* 1: from the deck's h1, h2, x_step; 0: from a profile */
+  double x_c;    /* m, the centre: sides, crossings and runs are found from it */
+  double h_left; /* m, far-field surface height on the left */
+  double dh;     /* m, right far field minus left (h2 for a step; any sign) */
+  double scale;  /* m, > 0: the length differences are normalised by */
 } sl_frame;
 
 typedef struct sl_obs {
-  double t;         /* s */
-  double w;         /* m; NaN when a crossing is not found (series.csv: empty) */
-  double x_dip, h_dip;   /* m */
-  double x_bump, h_bump; /* m */
-  double delta_max; /* m */
-  double volume;    /* m^2 */
+  double t;                            /* s */
+  double w;                            /* m; NaN when a crossing is not found (series.csv: empty) */
+  double x_dip, h_dip;                 /* m */
+  double x_bump, h_bump;               /* m */
+  double delta_max;                    /* m */
+  double volume;                       /* m^2 */
   double x_thin_dip, thickness_dip;    /* m; NaN when there is none */
   double x_thick_bump, thickness_bump; /* m; NaN when there is none */
   /* The crossings of the width: the first cell i of the segment [i, i+1]
@@ -67,9 +67,8 @@ typedef struct sl_obs {
 /* n cells with centres x (uniform spacing dx), surface height h (absolute, m),
  * substrate displacement delta (m) and liquid thickness thick = h0 + Delta (m).
  * Returns SL_OK or SL_ERR_INVALID (n < 3, NULL arrays or scene). */
-int sl_observables(long n, const double *x, double dx, const double *h,
-                   const double *delta, const double *thick, const sl_frame *frame,
-                   double t, sl_obs *o);
+int sl_observables(long n, const double *x, double dx, const double *h, const double *delta,
+                   const double *thick, const sl_frame *frame, double t, sl_obs *o);
 
 /* The local exponent of the width, o->w_exponent = (t / w) dw/dt, from the
  * time derivative hdot (m/s) of h at the cells of the crossings o->seg6 and

@@ -49,12 +49,14 @@ static inline long sl_stencil_mirror(long i, long n)
 static inline double sl_stencil_face_value4(const double *v, long j, long n)
 {
   return (-v[sl_stencil_mirror(j - 2, n)] + 7.0 * (v[j - 1] + v[j]) -
-          v[sl_stencil_mirror(j + 1, n)]) / 12.0;
+          v[sl_stencil_mirror(j + 1, n)]) /
+         12.0;
 }
 static inline double sl_stencil_face_grad4(const double *v, long j, long n, double dx)
 {
   return (v[sl_stencil_mirror(j - 2, n)] - v[sl_stencil_mirror(j + 1, n)] +
-          15.0 * (v[j] - v[j - 1])) / (12.0 * dx);
+          15.0 * (v[j] - v[j - 1])) /
+         (12.0 * dx);
 }
 
 /* The symbol of -Laplacian for mode m of n cells of width dx (1/m^2). */

@@ -10,10 +10,10 @@
 #include "sl_params.h"
 
 typedef struct sl_driver_opts {
-  sl_outdir *outdir;  /* opened and locked by the caller (sl_outdir_open); NULL for
+  sl_outdir *outdir; /* opened and locked by the caller (sl_outdir_open); NULL for
                          sl_driver_run: no files (with h_out, an in-process run) */
-  int progress;       /* 1: progress line on stderr */
-  int table;          /* 1: short table (t, w, max |delta|) on stdout */
+  int progress;      /* 1: progress line on stderr */
+  int table;         /* 1: short table (t, w, max |delta|) on stdout */
   /* Where the run starts.  Delta0 NULL: the deck's initial state at t = 0.
    * Otherwise the state Delta0 (p->cells values, m, borrowed) at t0_s >= 0
    * (sl_restart_state), and only the output times after t0_s are computed;

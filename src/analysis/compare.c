@@ -40,10 +40,7 @@
 
 typedef sl_result profiles;
 
-static int same_time(double a, double b)
-{
-  return fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b));
-}
+static int same_time(double a, double b) { return fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b)); }
 
 static void domain(const profiles *p, double *lo, double *hi)
 {
@@ -101,7 +98,8 @@ static int restrict_finer(profiles *a, profiles *b, int force)
   if (!(fabs(alo - blo) <= 1e-9 * dx && fabs(ahi - bhi) <= 1e-9 * dx))
     SL_ERROR(SL_ERR_INVALID,
              "the grids differ: A has %ld cells on [%g, %g] m, B has %ld cells on [%g, %g] m "
-             "(a finer B must span the same domain)", n, alo, ahi, nf, blo, bhi);
+             "(a finer B must span the same domain)",
+             n, alo, ahi, nf, blo, bhi);
   SL_TRY(to_averages(a));
   SL_TRY(to_averages(b));
   long r = nf / n, nt = b->ntimes;
@@ -118,7 +116,8 @@ static int restrict_finer(profiles *a, profiles *b, int force)
       if (fabs(xs - a->x[i]) > 1e-6 * dx)
         SL_ERROR(SL_ERR_INVALID,
                  "the grids do not nest: the mean of B's cells %ld..%ld is at %g m, A's cell "
-                 "%ld at %g m", i * r, i * r + r - 1, xs, i, a->x[i]);
+                 "%ld at %g m",
+                 i * r, i * r + r - 1, xs, i, a->x[i]);
       /* in place: row k * n + i is never read again (k * n + i <= k * nf + i * r) */
       long row = k * n + i;
       b->t[row] = b->t[k * nf];
@@ -177,8 +176,7 @@ int sl_compare_parse_length(const char *text, double *m)
   return SL_OK;
 }
 
-int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts *o,
-                    FILE *out)
+int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts *o, FILE *out)
 {
   if (!o) SL_ERROR(SL_ERR_INVALID, "sl_compare_dirs: NULL options");
   sl_compare_format fmt = o->format;
@@ -210,18 +208,20 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
   if (L == 0.0) {
     const char *absent = isnan(sa.scale) ? dir_a : isnan(sb.scale) ? dir_b : NULL;
     if (absent) {
-      rc = SL_SET(SL_ERR_INVALID, "%s/summary.json has no \"scale_m\" (the normalising scale of the "
-                        "run, written since the [initial] section: an older result?); give "
-                        "the length the differences are measured in, e.g. --scale 120nm",
-                        absent);
+      rc = SL_SET(SL_ERR_INVALID,
+                  "%s/summary.json has no \"scale_m\" (the normalising scale of the "
+                  "run, written since the [initial] section: an older result?); give "
+                  "the length the differences are measured in, e.g. --scale 120nm",
+                  absent);
       goto done;
     }
     if (!(fabs(sa.scale - sb.scale) <= 1e-12 * fmax(sa.scale, sb.scale))) {
-      rc = SL_SET(SL_ERR_INVALID, "the normalising scales differ: %s/summary.json has scale_m = %g m, "
-                        "%s/summary.json scale_m = %g m (h2 = %g m and %g m), so \"units of "
-                        "the scale\" means nothing; give the length the differences are "
-                        "measured in, e.g. --scale %gnm",
-                        dir_a, sa.scale, dir_b, sb.scale, sa.h2, sb.h2, sa.scale * 1e9);
+      rc = SL_SET(SL_ERR_INVALID,
+                  "the normalising scales differ: %s/summary.json has scale_m = %g m, "
+                  "%s/summary.json scale_m = %g m (h2 = %g m and %g m), so \"units of "
+                  "the scale\" means nothing; give the length the differences are "
+                  "measured in, e.g. --scale %gnm",
+                  dir_a, sa.scale, dir_b, sb.scale, sa.h2, sb.h2, sa.scale * 1e9);
       goto done;
     }
     L = sa.scale;
@@ -245,10 +245,11 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
   }
   if (shared_pos == 0) {
     free(pair);
-    SL_FAIL(rc, done, SL_ERR_INVALID, "%s and %s have no output time t > 0 in common (%ld and %ld output times, "
-                      "%ld shared%s): nothing to compare",
-                      dir_a, dir_b, a.ntimes, b.ntimes, shared,
-                      shared ? ", t = 0 only, the initial condition" : "");
+    SL_FAIL(rc, done, SL_ERR_INVALID,
+            "%s and %s have no output time t > 0 in common (%ld and %ld output times, "
+            "%ld shared%s): nothing to compare",
+            dir_a, dir_b, a.ntimes, b.ntimes, shared,
+            shared ? ", t = 0 only, the initial condition" : "");
   }
   double worst = 0.0;
   int over = 0;
@@ -265,15 +266,17 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
     sl_text_printable(ea, SL_TEXT_CAP(strlen(dir_a)), dir_a);
     sl_text_printable(eb, SL_TEXT_CAP(strlen(dir_b)), dir_b);
     if (o->scale_m > 0.0)
-      fprintf(out, "# A = %s, B = %s, scale = %g m (--scale; scale_m = %g m in A, %g m in B), "
-                   "%ld cells, tolerance %g scale\n",
+      fprintf(out,
+              "# A = %s, B = %s, scale = %g m (--scale; scale_m = %g m in A, %g m in B), "
+              "%ld cells, tolerance %g scale\n",
               ea, eb, L, sa.scale, sb.scale, n, tol);
     else
       fprintf(out, "# A = %s, B = %s, %s = %g m (scale_m), %ld cells, tolerance %g %s\n", ea, eb,
               lab, L, n, tol, lab);
     if (fine_cells != n)
-      fprintf(out, "# B's %ld cells brought to A's %ld cells (cell averages, each the mean of "
-                   "%ld fine ones)\n",
+      fprintf(out,
+              "# B's %ld cells brought to A's %ld cells (cell averages, each the mean of "
+              "%ld fine ones)\n",
               fine_cells, n, fine_cells / n);
     free(ea);
     free(eb);
@@ -312,8 +315,8 @@ int sl_compare_dirs(const char *dir_a, const char *dir_b, const sl_compare_opts 
     if (out && fmt == SL_COMPARE_CSV)
       fprintf(out, "%.17g,%.9e,%.9e,%.9e,%.9e\n", t, mh / L, sh / L, md / L, sd / L);
     else if (out)
-      fprintf(out, "  %-12.6g %13.4e %13.4e %13.4e %13.4e %13.4e %13.4e %13.4e %13.4e\n", t,
-              mh / L, sh / L, mh, sh, md / L, sd / L, md, sd);
+      fprintf(out, "  %-12.6g %13.4e %13.4e %13.4e %13.4e %13.4e %13.4e %13.4e %13.4e\n", t, mh / L,
+              sh / L, mh, sh, md / L, sd / L, md, sd);
   }
   free(pair);
   if (out && fmt == SL_COMPARE_TABLE)
@@ -372,8 +375,7 @@ int sl_compare_finer(const char *dir_a, const char *dir_ref, double scale_m, int
     }
     e->ntimes++;
   }
-  if (rc == SL_OK && e->ntimes == 0)
-    rc = SL_SET(SL_ERR_INVALID, "no output times to compare");
+  if (rc == SL_OK && e->ntimes == 0) rc = SL_SET(SL_ERR_INVALID, "no output times to compare");
   if (rc == SL_OK) {
     e->max = emax;
     e->rms = sqrt(ssq / (double)cnt);

@@ -99,12 +99,14 @@ sl_field_tf sl_field_transfer(double lambda, double s0, double z)
   } else {
     double eu = exp(-u), e2t = exp(-2.0 * t), qt2 = 2.0 * q * t;
     double E2 = E * e2t;
-    r.kzp = eu * ((1 + u) + (qt2 - 2 * q + u + 1) * E + (u - 1) * E2 +
-                  (-qt2 - 2 * q + u - 1) * e2t) / den;
+    r.kzp = eu *
+            ((1 + u) + (qt2 - 2 * q + u + 1) * E + (u - 1) * E2 + (-qt2 - 2 * q + u - 1) * e2t) /
+            den;
     r.kxp = eu * (u + (qt2 + u) * E - u * E2 + (qt2 - u) * e2t) / den;
     r.kzs = eu * (-u + (qt2 - u) * E + u * E2 + (qt2 + u) * e2t) / den;
-    r.kxs = eu * ((1 - u) + (qt2 + 2 * q - u + 1) * E + (-u - 1) * E2 +
-                  (-qt2 + 2 * q - u - 1) * e2t) / den;
+    r.kxs = eu *
+            ((1 - u) + (qt2 + 2 * q - u + 1) * E + (-u - 1) * E2 + (-qt2 + 2 * q - u - 1) * e2t) /
+            den;
   }
   return r;
 }
@@ -114,12 +116,12 @@ sl_field_tf sl_field_transfer(double lambda, double s0, double z)
 struct sl_field {
   long n;
   double mu, s0, L, dx, h0, tol; /* tol: [solver] inner_tol */
-  sl_wall_shear shear; /* how the result's liquid loaded the surface tangentially */
-  int modal;           /* 1: a result of `softlevel linear`: x(lambda_m h0), not x(sigma_m h0) */
-  sl_elastic *E;       /* the solver's operator: transforms, sigma_m, the implicit pressure */
-  const double *sig;   /* sigma_m of E */
-  double *P, *S;       /* load coefficients, n each */
-  double *cz, *cx;     /* coefficient scratch, n each */
+  sl_wall_shear shear;           /* how the result's liquid loaded the surface tangentially */
+  int modal;             /* 1: a result of `softlevel linear`: x(lambda_m h0), not x(sigma_m h0) */
+  sl_elastic *E;         /* the solver's operator: transforms, sigma_m, the implicit pressure */
+  const double *sig;     /* sigma_m of E */
+  double *P, *S;         /* load coefficients, n each */
+  double *cz, *cx;       /* coefficient scratch, n each */
   double *pr, *dH, *gps; /* wall_shear = nonlinear: pressure (n), face excess, G p_s (n + 1) */
 };
 
@@ -208,14 +210,16 @@ int sl_field_set_state(sl_field *f, const double *Delta, const double *p)
 {
   long n = f->n;
   if (f->shear == SL_WALL_SHEAR_NONLINEAR) {
-    if (!Delta) SL_ERROR(SL_ERR_INVALID, "sl_field_set_state: the nonlinear wall shear needs Delta");
+    if (!Delta)
+      SL_ERROR(SL_ERR_INVALID, "sl_field_set_state: the nonlinear wall shear needs Delta");
     f->dH[0] = f->dH[n] = 0.0;
     for (long j = 1; j < n; j++) f->dH[j] = 0.5 * (Delta[j - 1] + Delta[j]);
-    int it = sl_elastic_shear_pressure(f->E, Delta, f->dH, NULL, f->pr, f->gps,
-                                       f->tol, 200);
+    int it = sl_elastic_shear_pressure(f->E, Delta, f->dH, NULL, f->pr, f->gps, f->tol, 200);
     if (it < 0)
-      SL_ERROR(SL_ERR_SOLVER, "the implicit pressure of the nonlinear wall shear did not "
-               "converge to inner_tol = %g in 200 iterations (docs/model.md §13)", f->tol);
+      SL_ERROR(SL_ERR_SOLVER,
+               "the implicit pressure of the nonlinear wall shear did not "
+               "converge to inner_tol = %g in 200 iterations (docs/model.md §13)",
+               f->tol);
     p = f->pr;
   }
   if (!p) SL_ERROR(SL_ERR_INVALID, "sl_field_set_state: NULL pressure");
@@ -271,10 +275,14 @@ static int out_open(sl_outdir **od, sl_fsio_file *o, FILE **f, const char *csv)
 {
   char dir[4096];
   const char *slash = strrchr(csv, '/');
-  if (!slash) snprintf(dir, sizeof dir, ".");
-  else if (slash == csv) snprintf(dir, sizeof dir, "/");
-  else if ((size_t)(slash - csv) < sizeof dir) snprintf(dir, sizeof dir, "%.*s", (int)(slash - csv), csv);
-  else SL_ERROR(SL_ERR_USAGE, "path too long: %s", csv);
+  if (!slash)
+    snprintf(dir, sizeof dir, ".");
+  else if (slash == csv)
+    snprintf(dir, sizeof dir, "/");
+  else if ((size_t)(slash - csv) < sizeof dir)
+    snprintf(dir, sizeof dir, "%.*s", (int)(slash - csv), csv);
+  else
+    SL_ERROR(SL_ERR_USAGE, "path too long: %s", csv);
   SL_TRY(sl_outdir_open_unlocked(od, dir));
   SL_TRY(sl_fsio_create(o, *od, slash ? slash + 1 : csv));
   if (!(*f = sl_fsio_stream(o))) return SL_ERR_IO;
@@ -292,7 +300,6 @@ static void put_row(FILE *f, const double *v, int k)
   buf[len++] = '\n';
   fwrite(buf, 1, (size_t)len, f);
 }
-
 
 /* The map of one time: ux, uz (m) on nz + 1 depths x n cells, into png. */
 /* The map of one time: ux, uz (m) on nz + 1 depths x n cells, into png,
@@ -341,16 +348,19 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
     fputc('\n', dat);
   }
   FILE *f = sl_gnuplot_script(gp);
-  fprintf(f, "set title \"displacement in the elastic layer at t = %g s "
-             "(mu = %g kPa, s0 = %g um): colour |u|, arrows (ux, uz) in true direction, "
-             "longest %.3g nm\" noenhanced\n",
+  fprintf(f,
+          "set title \"displacement in the elastic layer at t = %g s "
+          "(mu = %g kPa, s0 = %g um): colour |u|, arrows (ux, uz) in true direction, "
+          "longest %.3g nm\" noenhanced\n",
           t, p->mu * 1e-3, s0 * 1e6, umax * 1e9);
-  fprintf(f, "set xlabel 'x (um)'\nset ylabel 'height above the wafer - s0 = -z (um)'\n"
-             "set cblabel '|u| (nm)'\nset xrange [%.9g:%.9g]\nset yrange [%.9g:0]\n"
-             "set palette rgb 33,13,10\nunset key\n",
+  fprintf(f,
+          "set xlabel 'x (um)'\nset ylabel 'height above the wafer - s0 = -z (um)'\n"
+          "set cblabel '|u| (nm)'\nset xrange [%.9g:%.9g]\nset yrange [%.9g:0]\n"
+          "set palette rgb 33,13,10\nunset key\n",
           g->x[ia] * 1e6, g->x[ib] * 1e6, -wz);
-  fprintf(f, "plot '%s' using 1:2:3 with image, '' every %ld:%ld using 1:2:4:5 with vectors "
-             "head filled size screen 0.006,20 lc rgb 'white' lw 1.2\n",
+  fprintf(f,
+          "plot '%s' using 1:2:3 with image, '' every %ld:%ld using 1:2:4:5 with vectors "
+          "head filled size screen 0.006,20 lc rgb 'white' lw 1.2\n",
           data, ix, iz);
   rc = sl_gnuplot_draw(gp);
   sl_gnuplot_destroy(&gp);
@@ -372,9 +382,11 @@ static int made_by_linear(const sl_result *res, int *linear)
   const char *cmd = sl_result_string(res, "command");
   int known = cmd && (!strcmp(cmd, "run") || !strcmp(cmd, "linear"));
   if (!known)
-    SL_ERROR(SL_ERR_USAGE, "%s/summary.json: no \"command\": \"run\" or \"linear\" (not a "
+    SL_ERROR(SL_ERR_USAGE,
+             "%s/summary.json: no \"command\": \"run\" or \"linear\" (not a "
              "softlevel result, or cut): with a [model] wall_shear the field needs to know "
-             "which command wrote the result", res->dir);
+             "which command wrote the result",
+             res->dir);
   *linear = !strcmp(cmd, "linear");
   return SL_OK;
 }
@@ -397,7 +409,8 @@ static int deck_matches_summary(const sl_result *res, const sl_params *p)
     double s = sl_result_parameter(res, num[k].key);
     if (!isfinite(s) || !isfinite(num[k].v)) continue; /* absent (older results), or rigid */
     if (!(fabs(s - num[k].v) <= 1e-12 * fmax(fabs(s), fabs(num[k].v))))
-      SL_ERROR(SL_ERR_USAGE, "%s/deck.ini and %s/summary.json disagree: %s = %.17g in "
+      SL_ERROR(SL_ERR_USAGE,
+               "%s/deck.ini and %s/summary.json disagree: %s = %.17g in "
                "deck.ini, parameters.%s = %.17g in summary.json (deck.ini edited after the "
                "run?): the field would not be this result's",
                res->dir, res->dir, num[k].deck, num[k].v, num[k].key, s);
@@ -414,7 +427,8 @@ static int deck_matches_summary(const sl_result *res, const sl_params *p)
     if (!cJSON_IsNumber(v)) continue;
     double s = v->valuedouble;
     if (!(fabs(s - gr[k].v) <= 1e-12 * fmax(fabs(s), fabs(gr[k].v))))
-      SL_ERROR(SL_ERR_USAGE, "%s/deck.ini and %s/summary.json disagree: %s = %.17g in "
+      SL_ERROR(SL_ERR_USAGE,
+               "%s/deck.ini and %s/summary.json disagree: %s = %.17g in "
                "deck.ini, grid.%s = %.17g in summary.json (deck.ini edited after the run?): "
                "the field would not be this result's",
                res->dir, res->dir, gr[k].deck, gr[k].v, gr[k].key, s);
@@ -431,7 +445,8 @@ static int deck_matches_summary(const sl_result *res, const sl_params *p)
     const char *deck = sl_deck_choice_name(ch[k].section, ch[k].name, ch[k].v);
     if (!cJSON_IsString(v) || !deck) continue;
     if (strcmp(v->valuestring, deck))
-      SL_ERROR(SL_ERR_USAGE, "%s/deck.ini and %s/summary.json disagree: [%s] %s = %s in "
+      SL_ERROR(SL_ERR_USAGE,
+               "%s/deck.ini and %s/summary.json disagree: [%s] %s = %s in "
                "deck.ini, parameters.%s = \"%s\" in summary.json (deck.ini edited after the "
                "run?): the field would not be this result's",
                res->dir, res->dir, ch[k].section, ch[k].name, deck, ch[k].key, v->valuestring);
@@ -447,9 +462,10 @@ static int check_file_target(const char *path)
   if (n == 0 || path[n - 1] == '/' || (stat(path, &st) == 0 && S_ISDIR(st.st_mode))) {
     char sp[SL_TEXT_CAP(512)], cut[512];
     snprintf(cut, sizeof cut, "%s", path);
-    SL_ERROR(SL_ERR_USAGE, "-o '%s' is a directory: the field needs a file name (e.g. "
-             "'%s%sfield.csv')", sl_text_printable(sp, sizeof sp, cut), sp,
-             n && path[n - 1] == '/' ? "" : "/");
+    SL_ERROR(SL_ERR_USAGE,
+             "-o '%s' is a directory: the field needs a file name (e.g. "
+             "'%s%sfield.csv')",
+             sl_text_printable(sp, sizeof sp, cut), sp, n && path[n - 1] == '/' ? "" : "/");
   }
   return SL_OK;
 }
@@ -483,8 +499,10 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
   sl_params p;
   SL_TRY(sl_deck_load(path, &p));
   if (p.substrate == SL_SUBSTRATE_RIGID)
-    SL_ERROR(SL_ERR_USAGE, "%s: the substrate is rigid: there is no displacement field to "
-             "compute", path);
+    SL_ERROR(SL_ERR_USAGE,
+             "%s: the substrate is rigid: there is no displacement field to "
+             "compute",
+             path);
 
   /* never replace the result itself (-o DIR/profiles.csv) */
   static const char *const own[] = {"profiles.csv", "series.csv", "summary.json", "deck.ini"};
@@ -529,26 +547,27 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
    * deck, and the file with summary.json) */
   for (long i = 0; i < n; i++)
     if (fabs(res->x[i] - g->x[i]) > 1e-9 * g->dx) {
-      SL_FAIL(rc, cleanup, SL_ERR_USAGE, "%s/profiles.csv:%ld: x_m = %.17g m, but cell %ld of the deck's grid "
-                        "(deck.ini) is at %.17g m",
-                        dir, i + 2, res->x[i], i, g->x[i]);
+      SL_FAIL(rc, cleanup, SL_ERR_USAGE,
+              "%s/profiles.csv:%ld: x_m = %.17g m, but cell %ld of the deck's grid "
+              "(deck.ini) is at %.17g m",
+              dir, i + 2, res->x[i], i, g->x[i]);
     }
   long ntimes = res->ntimes;
   long first = 0, last = ntimes - 1;
   if (o->has_time) {
     long k = 0;
-    while (k < ntimes && !(fabs(res->t[k * n] - o->time_s) <=
-                           1e-9 * fmax(fabs(res->t[k * n]), fabs(o->time_s))))
+    while (k < ntimes &&
+           !(fabs(res->t[k * n] - o->time_s) <= 1e-9 * fmax(fabs(res->t[k * n]), fabs(o->time_s))))
       k++;
     if (k == ntimes) {
       char list[1024];
       int len = 0;
       for (long j = 0; j < ntimes && len < 900; j++)
-        len += snprintf(list + len, sizeof list - (size_t)len, "%s%.9g", j ? ", " : "",
-                        res->t[j * n]);
+        len +=
+            snprintf(list + len, sizeof list - (size_t)len, "%s%.9g", j ? ", " : "", res->t[j * n]);
       rc = SL_SET(SL_ERR_USAGE, "--time %.9g s is not an output time of '%s'; it has %s s%s",
-                        o->time_s, sl_text_printable(shown, sizeof shown, dir), list,
-                        len >= 900 ? ", ..." : "");
+                  o->time_s, sl_text_printable(shown, sizeof shown, dir), list,
+                  len >= 900 ? ", ..." : "");
       goto cleanup;
     }
     first = last = k;
@@ -558,17 +577,19 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
   double rows = (double)(last - first + 1) * (double)(nz + 1) * (double)n;
   double bytes = rows * SL_FIELD_ROW_BYTES;
   if (bytes > SL_FIELD_MAX_BYTES) {
-    SL_FAIL(rc, cleanup, SL_ERR_USAGE, "the field would be about %.3g GB (%ld output time%s x %ld depths x %ld "
-                      "cells = %.4g rows of up to %d bytes), over the limit of %.3g GB: choose "
-                      "a smaller --nz or one --time",
-                      bytes * 1e-9, last - first + 1, last > first ? "s" : "", nz + 1, n, rows,
-                      SL_FIELD_ROW_BYTES, SL_FIELD_MAX_BYTES * 1e-9);
+    SL_FAIL(rc, cleanup, SL_ERR_USAGE,
+            "the field would be about %.3g GB (%ld output time%s x %ld depths x %ld "
+            "cells = %.4g rows of up to %d bytes), over the limit of %.3g GB: choose "
+            "a smaller --nz or one --time",
+            bytes * 1e-9, last - first + 1, last > first ? "s" : "", nz + 1, n, rows,
+            SL_FIELD_ROW_BYTES, SL_FIELD_MAX_BYTES * 1e-9);
   }
   ux = malloc((size_t)((nz + 1) * n) * sizeof *ux);
   uz = malloc((size_t)((nz + 1) * n) * sizeof *uz);
   Delta = malloc((size_t)n * sizeof *Delta);
   if (!ux || !uz || !Delta) {
-    SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "out of memory for the field (%ld depths x %ld cells)", nz + 1, n);
+    SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "out of memory for the field (%ld depths x %ld cells)",
+            nz + 1, n);
   }
   if ((rc = sl_field_create(&F, &p, g)) < 0) goto cleanup;
   F->modal = modal;

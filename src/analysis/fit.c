@@ -259,21 +259,25 @@ static int fd_columns(sl_fit *F, const double *q, const double *base, int centra
     }
     for (int k = 0; k < npid; k++) {
       int status;
-      while (waitpid(pids[k], &status, 0) < 0 && errno == EINTR) {}
+      while (waitpid(pids[k], &status, 0) < 0 && errno == EINTR) {
+      }
       if (rc == SL_OK && !(WIFEXITED(status) && WEXITSTATUS(status) == 0))
-        rc = SL_SET(SL_ERR_SOLVER, "a forward run of the Jacobian failed (forked; run with --jobs 1 for "
-                          "its message)");
+        rc = SL_SET(SL_ERR_SOLVER,
+                    "a forward run of the Jacobian failed (forked; run with --jobs 1 for "
+                    "its message)");
     }
   }
   for (int c = 0; rc == SL_OK && c < nc; c++)
     for (long i = 0; i < n; i++) {
-      double d = central ? (out[(size_t)(2 * c) * n + i] - out[(size_t)(2 * c + 1) * n + i]) /
-                               (2 * st[c])
-                         : (out[(size_t)c * n + i] - base[i]) / st[c];
+      double d =
+          central ? (out[(size_t)(2 * c) * n + i] - out[(size_t)(2 * c + 1) * n + i]) / (2 * st[c])
+                  : (out[(size_t)c * n + i] - base[i]) / st[c];
       J[i * np + idx[c]] = d;
     }
-  if (shared) munmap(out, bytes);
-  else free(out);
+  if (shared)
+    munmap(out, bytes);
+  else
+    free(out);
   free(qq);
   return rc;
 }
@@ -490,8 +494,8 @@ int fit_minimise(problem *P, double *q, int maxiter, long *iters, int *conv, con
   fdf.n = n;
   fdf.p = p;
   fdf.params = P;
-  gsl_multifit_nlinear_workspace *w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust,
-                                                                 &par, n, p);
+  gsl_multifit_nlinear_workspace *w =
+      gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &par, n, p);
   gsl_vector *x = gsl_vector_alloc(p);
   if (!w || !x) {
     if (w) gsl_multifit_nlinear_free(w);
@@ -554,8 +558,10 @@ int fit_minimise(problem *P, double *q, int maxiter, long *iters, int *conv, con
     }
   }
   if (rc == SL_OK && st != GSL_SUCCESS) {
-    if (F->rc < 0) rc = F->rc;
-    else rc = SL_SET(SL_ERR_SOLVER, "the least-squares solver stopped: %s", gsl_strerror(st));
+    if (F->rc < 0)
+      rc = F->rc;
+    else
+      rc = SL_SET(SL_ERR_SOLVER, "the least-squares solver stopped: %s", gsl_strerror(st));
   }
   full_u(P, gsl_multifit_nlinear_position(w), u);
   u_to_q(F, u, q, NULL);
@@ -572,8 +578,8 @@ static int covariance(const sl_fit *F, const double *J, double s2, errors *E)
 {
   int np = F->np;
   long n = F->npt;
-  gsl_matrix *A = gsl_matrix_alloc((size_t)n, (size_t)np), *V = gsl_matrix_alloc((size_t)np,
-                                                                                   (size_t)np);
+  gsl_matrix *A = gsl_matrix_alloc((size_t)n, (size_t)np),
+             *V = gsl_matrix_alloc((size_t)np, (size_t)np);
   gsl_vector *S = gsl_vector_alloc((size_t)np), *wk = gsl_vector_alloc((size_t)np);
   double *c = malloc((size_t)np * sizeof *c);
   if (!A || !V || !S || !wk || !c) {
@@ -637,8 +643,7 @@ static int keep_first_scan(sl_fit *F, const char *dir)
   return SL_OK;
 }
 
-int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
-                 sl_fit_summary *s)
+int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o, sl_fit_summary *s)
 {
   if (!F || !dir || !o) SL_ERROR(SL_ERR_INVALID, "sl_fit_solve: NULL argument");
   gsl_set_error_handler_off();
@@ -654,8 +659,7 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
     snprintf(path, sizeof path, "%s/%s", dir, mine[i]);
     if (unlink(path) != 0 && errno != ENOENT) {
       sl_outdir_close(&od);
-      SL_ERROR(SL_ERR_IO, "cannot remove the previous %s in %s: %s", mine[i], dir,
-               strerror(errno));
+      SL_ERROR(SL_ERR_IO, "cannot remove the previous %s in %s: %s", mine[i], dir, strerror(errno));
     }
   }
   int np = F->np, rc = SL_OK;
@@ -681,7 +685,11 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
   F->run_cpu_n = 0;
   problem P = {F, isnan(F->noise) ? SIG_DEFAULT : F->noise, o, -1, 0.0, qs, dq, uf};
   int conv = 0;
-  rc = fit_minimise(&P, q, o->maxiter > 0 ? o->maxiter : F->maxiter > 0 ? F->maxiter : 50, &R.iterations, &conv, &R.stop);
+  rc = fit_minimise(&P, q,
+                    o->maxiter > 0   ? o->maxiter
+                    : F->maxiter > 0 ? F->maxiter
+                                     : 50,
+                    &R.iterations, &conv, &R.stop);
   if (rc == SL_ERR_INTERRUPTED || rc == SL_ERR_NOMEM) goto done;
   R.converged = rc == SL_OK && conv;
   char runerr[1024] = "";
@@ -719,12 +727,13 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
   if (!o->quiet) {
     fprintf(stderr, "fit: %s: %s\n", R.verdict, R.reason);
     for (int j = 0; j < F->nfree; j++)
-      fprintf(stderr, "fit: %s.%s = %.6g +- %.3g %s\n", F->fk[j].section, F->fk[j].key,
-              exp(q[j]), exp(q[j]) * sqrt(R.E.cov[j * np + j]), F->fk[j].unit);
-    fprintf(stderr, "fit: chi2 %.6g for %ld degrees of freedom (noise %.3g nm, %s); %ld "
-            "iterations, %ld runs, %.3g s CPU = %.3g runs' CPU\n", R.chi2, R.dof, 1e9 * R.noise,
-            isnan(F->noise) ? "estimated" : "given", R.iterations, R.fit_runs, R.fit_cpu_s,
-            R.fit_cpu_s / F->run_cpu_s);
+      fprintf(stderr, "fit: %s.%s = %.6g +- %.3g %s\n", F->fk[j].section, F->fk[j].key, exp(q[j]),
+              exp(q[j]) * sqrt(R.E.cov[j * np + j]), F->fk[j].unit);
+    fprintf(stderr,
+            "fit: chi2 %.6g for %ld degrees of freedom (noise %.3g nm, %s); %ld "
+            "iterations, %ld runs, %.3g s CPU = %.3g runs' CPU\n",
+            R.chi2, R.dof, 1e9 * R.noise, isnan(F->noise) ? "estimated" : "given", R.iterations,
+            R.fit_runs, R.fit_cpu_s, R.fit_cpu_s / F->run_cpu_s);
   }
   if (s) {
     memset(s, 0, sizeof *s);
@@ -745,8 +754,8 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o,
     s->run_cpu_s = F->run_cpu_s;
   }
   if (!R.converged)
-    rc = SL_SET(SL_ERR_SOLVER, "the fit did not converge (%s); %s/fit.json holds the last iterate", R.stop,
-                      dir);
+    rc = SL_SET(SL_ERR_SOLVER, "the fit did not converge (%s); %s/fit.json holds the last iterate",
+                R.stop, dir);
 done:
   sl_outdir_close(&od);
   free(q);

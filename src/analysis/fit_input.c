@@ -120,7 +120,8 @@ static char *line_reader(char *str, int num, void *stream)
   if (n + 1 == (size_t)num && str[n - 1] != '\n') {
     rfail(r, "%s:%d: expected a line of at most %d characters", r->F->path, r->line, num - 2);
     int c;
-    while ((c = fgetc(r->f)) != EOF && c != '\n') {}
+    while ((c = fgetc(r->f)) != EOF && c != '\n') {
+    }
   }
   char *hash = strchr(str, '#');
   if (hash) {
@@ -179,8 +180,8 @@ static int handler(void *user, const char *section, const char *name, const char
       snprintf(where, sizeof where, "%s:%d: noise", F->path, r->line);
       if (sl_deck_parse_quantity(where, v, "m", &F->noise) < 0 || !(F->noise > 0)) {
         if (!(F->noise > 0) && !sl_error_message()[0])
-          rfail(r, "%s:%d: noise: expected a length > 0 (e.g. 0.5 nm), got '%s'", F->path,
-                r->line, v);
+          rfail(r, "%s:%d: noise: expected a length > 0 (e.g. 0.5 nm), got '%s'", F->path, r->line,
+                v);
         else
           rfail(r, "%s", sl_error_message()[0] ? sl_error_message() : "bad noise");
       }
@@ -201,9 +202,12 @@ static int handler(void *user, const char *section, const char *name, const char
       char *f[8];
       int n = split(v, f, 7);
       for (int i = 0; i < n && i < 7; i++) {
-        if (!strcmp(f[i], "x_offset")) F->xoff = 1;
-        else if (!strcmp(f[i], "h_offset")) F->hoff = 1;
-        else if (!strcmp(f[i], "t_offset")) F->toff = 1;
+        if (!strcmp(f[i], "x_offset"))
+          F->xoff = 1;
+        else if (!strcmp(f[i], "h_offset"))
+          F->hoff = 1;
+        else if (!strcmp(f[i], "t_offset"))
+          F->toff = 1;
         else {
           rfail(r, "%s:%d: nuisance: expected x_offset, h_offset or t_offset, got '%s'", F->path,
                 r->line, f[i]);
@@ -242,8 +246,11 @@ static int handler(void *user, const char *section, const char *name, const char
     return 1;
   }
   if (!strchr(name, '.')) {
-    rfail(r, "%s:%d: expected base, data, free, nuisance, start, noise, maxiter, initial or the bounds of a free "
-          "key (section.key = LO .. HI), got '%s'", F->path, r->line, name);
+    rfail(r,
+          "%s:%d: expected base, data, free, nuisance, start, noise, maxiter, initial or the "
+          "bounds of a free "
+          "key (section.key = LO .. HI), got '%s'",
+          F->path, r->line, name);
     return 1;
   }
   if (r->nbounds == (int)(sizeof r->bounds / sizeof r->bounds[0])) {
@@ -273,11 +280,15 @@ static int key_value(const sl_fit *F, const free_key *k, int line, const char *w
   int integer = 0;
   SL_TRY(sl_deck_value(where, k->section, k->key, text, v, unit, &integer));
   if (!*unit)
-    SL_ERROR(SL_ERR_DECK, "%s:%d: free key %s.%s: expected a numeric deck key, got a choice "
-             "key (its words cannot be fitted)", F->path, line, k->section, k->key);
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%d: free key %s.%s: expected a numeric deck key, got a choice "
+             "key (its words cannot be fitted)",
+             F->path, line, k->section, k->key);
   if (integer)
-    SL_ERROR(SL_ERR_DECK, "%s:%d: free key %s.%s: expected a continuous numeric key, got an "
-             "integer key", F->path, line, k->section, k->key);
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%d: free key %s.%s: expected a continuous numeric key, got an "
+             "integer key",
+             F->path, line, k->section, k->key);
   return SL_OK;
 }
 
@@ -287,8 +298,10 @@ static int free_keys(sl_fit *F, reader *r)
   for (int i = 0; i < F->nfree; i++) {
     free_key *k = &F->fk[i];
     if (strcmp(sl_deck_choice_name(k->section, k->key, 0), "?"))
-      SL_ERROR(SL_ERR_DECK, "%s:%d: free key %s.%s: expected a numeric deck key, got a choice "
-               "key (its words cannot be fitted)", F->path, k->line, k->section, k->key);
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%d: free key %s.%s: expected a numeric deck key, got a choice "
+               "key (its words cannot be fitted)",
+               F->path, k->line, k->section, k->key);
     char name[128];
     snprintf(name, sizeof name, "%s.%s", k->section, k->key);
     int b = -1;
@@ -304,8 +317,10 @@ static int free_keys(sl_fit *F, reader *r)
       if (sl_deck_value(where, k->section, k->key, "1", &v, &u, &integer) < 0 &&
           strstr(sl_error_message(), "unknown key"))
         return SL_ERR_DECK;
-      SL_ERROR(SL_ERR_DECK, "%s:%d: free key %s: expected its bounds on a line of their own, "
-               "e.g. '%s = 1e6 Pa s .. 1e8 Pa s', got none", F->path, k->line, name, name);
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%d: free key %s: expected its bounds on a line of their own, "
+               "e.g. '%s = 1e6 Pa s .. 1e8 Pa s', got none",
+               F->path, k->line, name, name);
     }
     k->bounds_line = r->bounds[b].line;
     char text[512];
@@ -320,11 +335,15 @@ static int free_keys(sl_fit *F, reader *r)
     SL_TRY(key_value(F, k, k->bounds_line, "upper bound", trim(dots + 2), &k->hi, &u2));
     snprintf(k->unit, sizeof k->unit, "%s", u1);
     if (!(k->lo > 0))
-      SL_ERROR(SL_ERR_DECK, "%s:%d: %s: expected a lower bound > 0 (the key is fitted in log "
-               "space), got %g %s", F->path, k->bounds_line, name, k->lo, k->unit);
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%d: %s: expected a lower bound > 0 (the key is fitted in log "
+               "space), got %g %s",
+               F->path, k->bounds_line, name, k->lo, k->unit);
     if (!(k->hi > k->lo))
-      SL_ERROR(SL_ERR_DECK, "%s:%d: %s: expected bounds LO .. HI with LO < HI, got %g %s .. "
-               "%g %s", F->path, k->bounds_line, name, k->lo, k->unit, k->hi, k->unit);
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%d: %s: expected bounds LO .. HI with LO < HI, got %g %s .. "
+               "%g %s",
+               F->path, k->bounds_line, name, k->lo, k->unit, k->hi, k->unit);
     k->start = sqrt(k->lo) * sqrt(k->hi);
   }
   for (int j = 0; j < r->nbounds; j++) {
@@ -342,16 +361,20 @@ static int free_keys(sl_fit *F, reader *r)
     char *f[SL_FIT_MAX_FREE + 1];
     int n = split(r->start, f, SL_FIT_MAX_FREE);
     if (n != F->nfree)
-      SL_ERROR(SL_ERR_DECK, "%s:%d: start: expected %d values in the order of free (line %d), "
-               "got %d", F->path, F->start_line, F->nfree, F->free_line, n);
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%d: start: expected %d values in the order of free (line %d), "
+               "got %d",
+               F->path, F->start_line, F->nfree, F->free_line, n);
     for (int i = 0; i < n; i++) {
       free_key *k = &F->fk[i];
       const char *u;
       SL_TRY(key_value(F, k, F->start_line, "start", f[i], &k->start, &u));
       if (!(k->start >= k->lo && k->start <= k->hi))
-        SL_ERROR(SL_ERR_DECK, "%s:%d: start: expected %s.%s inside its bounds [%g, %g] %s "
-                 "(line %d), got %g %s", F->path, F->start_line, k->section, k->key, k->lo,
-                 k->hi, k->unit, k->bounds_line, k->start, k->unit);
+        SL_ERROR(SL_ERR_DECK,
+                 "%s:%d: start: expected %s.%s inside its bounds [%g, %g] %s "
+                 "(line %d), got %g %s",
+                 F->path, F->start_line, k->section, k->key, k->lo, k->hi, k->unit, k->bounds_line,
+                 k->start, k->unit);
       k->has_start = 1;
     }
   }
@@ -406,8 +429,13 @@ static int column_unit(const char *file, long line, const char *col, const char 
                        const char *si, double *mul, double *div)
 {
   if (!unit || !unit[0])
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected its unit in brackets, e.g. '%s [%s]', "
-             "got none", file, line, col, col, !strcmp(si, "s") ? "s" : col[0] == 'x' ? "um" : "nm");
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%ld: column '%s': expected its unit in brackets, e.g. '%s [%s]', "
+             "got none",
+             file, line, col, col,
+             !strcmp(si, "s") ? "s"
+             : col[0] == 'x'  ? "um"
+                              : "nm");
   char why[300];
   int rc = sl_deck_unit_factor(unit, si, mul, div, why, sizeof why);
   if (rc == SL_ERR_INVALID)
@@ -430,7 +458,8 @@ static int read_data(sl_fit *F, int file, double t_fixed)
   }
   int rc = SL_OK;
   if (memchr(text, '\0', len)) {
-    SL_FAIL(rc, done, SL_ERR_DECK, "%s: expected a CSV text file, got a binary file (NUL byte)", path);
+    SL_FAIL(rc, done, SL_ERR_DECK, "%s: expected a CSV text file, got a binary file (NUL byte)",
+            path);
   }
   char *fields[MAX_COLS + 1];
   long line = 0, header = 0, last_line = 0;
@@ -448,8 +477,8 @@ static int read_data(sl_fit *F, int file, double t_fixed)
     if (!header) {
       header = line;
       if (nf > MAX_COLS) {
-        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a header of at most %d columns, got more", path,
-                          line, MAX_COLS);
+        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a header of at most %d columns, got more",
+                path, line, MAX_COLS);
       }
       ncol = nf;
       char *units[MAX_COLS];
@@ -465,18 +494,22 @@ static int read_data(sl_fit *F, int file, double t_fixed)
           }
         }
         name = trim(fields[c]);
-        int *slot = !strcmp(name, "t") ? &it : !strcmp(name, "x") ? &ix : !strcmp(name, "h") ? &ih
-                                                                                             : NULL;
+        int *slot = !strcmp(name, "t")   ? &it
+                    : !strcmp(name, "x") ? &ix
+                    : !strcmp(name, "h") ? &ih
+                                         : NULL;
         if (slot && *slot >= 0) {
-          SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected one column '%s', got two", path, line, name);
+          SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected one column '%s', got two", path, line,
+                  name);
         }
         if (slot) *slot = c;
       }
       if ((long_format && it < 0) || ix < 0 || ih < 0) {
-        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a header naming the columns %s'x [unit]' and "
-                          "'h [unit]' (e.g. %s), got '%s'",
-                          path, line, long_format ? "'t [unit]', " : "",
-                          long_format ? "'t [s],x [um],h [nm]'" : "'x [um],h [nm]'", l);
+        SL_FAIL(rc, done, SL_ERR_DECK,
+                "%s:%ld: expected a header naming the columns %s'x [unit]' and "
+                "'h [unit]' (e.g. %s), got '%s'",
+                path, line, long_format ? "'t [unit]', " : "",
+                long_format ? "'t [s],x [um],h [nm]'" : "'x [um],h [nm]'", l);
       }
       if ((long_format && (rc = column_unit(path, line, "t", units[it], "s", &tm, &td)) < 0) ||
           (rc = column_unit(path, line, "x", units[ix], "m", &xm, &xd)) < 0 ||
@@ -485,8 +518,10 @@ static int read_data(sl_fit *F, int file, double t_fixed)
       continue;
     }
     if (nf != ncol) {
-      SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected %d comma-separated fields as in the header (line %ld), "
-                        "got %d", path, line, ncol, header, nf > MAX_COLS ? MAX_COLS + 1 : nf);
+      SL_FAIL(rc, done, SL_ERR_DECK,
+              "%s:%ld: expected %d comma-separated fields as in the header (line %ld), "
+              "got %d",
+              path, line, ncol, header, nf > MAX_COLS ? MAX_COLS + 1 : nf);
     }
     double t = t_fixed, x, h;
     if ((long_format && (rc = number(path, line, "t", fields[it], tm, td, &t)) < 0) ||
@@ -494,22 +529,26 @@ static int read_data(sl_fit *F, int file, double t_fixed)
         (rc = number(path, line, "h", fields[ih], hm, hd, &h)) < 0)
       goto done;
     if (!(x >= F->xmin && x <= F->xmax)) {
-      SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected x inside the base deck's domain [xmin, xmax] = [%.9g, "
-                        "%.9g] m, got %.9g m", path, line, F->xmin, F->xmax, x);
+      SL_FAIL(rc, done, SL_ERR_DECK,
+              "%s:%ld: expected x inside the base deck's domain [xmin, xmax] = [%.9g, "
+              "%.9g] m, got %.9g m",
+              path, line, F->xmin, F->xmax, x);
     }
     scan *cur = F->nscan ? &F->sc[F->nscan - 1] : NULL;
     if (!cur || cur->file != file || t != cur->t) {
       if (cur && !(t > cur->t)) {
-        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected the scans' times increasing (the rows of one time "
-                          "together), got t = %.9g s after %.9g s (line %ld)",
-                          path, line, t, cur->t, last_line);
+        SL_FAIL(rc, done, SL_ERR_DECK,
+                "%s:%ld: expected the scans' times increasing (the rows of one time "
+                "together), got t = %.9g s after %.9g s (line %ld)",
+                path, line, t, cur->t, last_line);
       }
       if (!(t > 0)) {
-        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a scan time > 0, got t = %.9g s", path, line, t);
+        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a scan time > 0, got t = %.9g s", path,
+                line, t);
       }
       if (F->nscan == SL_FIT_MAX_SCANS) {
-        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected at most %d scans (times), got more", path, line,
-                          SL_FIT_MAX_SCANS);
+        SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected at most %d scans (times), got more", path,
+                line, SL_FIT_MAX_SCANS);
       }
       cur = &F->sc[F->nscan++];
       cur->t = t;
@@ -522,8 +561,8 @@ static int read_data(sl_fit *F, int file, double t_fixed)
     last_line = line;
   }
   if (!header)
-    rc = SL_SET(SL_ERR_DECK, "%s: expected CSV data with a header such as '%s', got an empty file", path,
-                      long_format ? "t [s],x [um],h [nm]" : "x [um],h [nm]");
+    rc = SL_SET(SL_ERR_DECK, "%s: expected CSV data with a header such as '%s', got an empty file",
+                path, long_format ? "t [s],x [um],h [nm]" : "x [um],h [nm]");
   else if (!F->nscan || F->sc[F->nscan - 1].file != file)
     rc = SL_SET(SL_ERR_DECK, "%s:%ld: expected data rows after the header, got none", path, header);
 done:
@@ -536,15 +575,18 @@ static int read_all_data(sl_fit *F, reader *r)
   char *items[SL_FIT_MAX_SCANS + 1];
   int n = split(r->data, items, SL_FIT_MAX_SCANS);
   if (n > SL_FIT_MAX_SCANS)
-    SL_ERROR(SL_ERR_DECK, "%s:%d: data: expected at most %d files, got more", F->path,
-             F->data_line, SL_FIT_MAX_SCANS);
+    SL_ERROR(SL_ERR_DECK, "%s:%d: data: expected at most %d files, got more", F->path, F->data_line,
+             SL_FIT_MAX_SCANS);
   int at = 0;
   for (int i = 0; i < n; i++) at += strchr(items[i], '@') != NULL;
   if (at && at != n)
-    SL_ERROR(SL_ERR_DECK, "%s:%d: data: expected either one long-format file (t, x, h) or every "
-             "file with its time ('scan.csv @ 600 s'), got a mix", F->path, F->data_line);
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%d: data: expected either one long-format file (t, x, h) or every "
+             "file with its time ('scan.csv @ 600 s'), got a mix",
+             F->path, F->data_line);
   if (!at && n != 1)
-    SL_ERROR(SL_ERR_DECK, "%s:%d: data: expected one long-format file, or each file with its "
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%d: data: expected one long-format file, or each file with its "
              "time ('scan_600.csv @ 600 s, scan_3600.csv @ 3600 s'), got %d files without times",
              F->path, F->data_line, n);
   double tprev = 0;
@@ -558,8 +600,10 @@ static int read_all_data(sl_fit *F, reader *r)
                trim(items[i]));
       SL_TRY(sl_deck_parse_quantity(where, trim(a + 1), "s", &t));
       if (!(t > tprev))
-        SL_ERROR(SL_ERR_DECK, "%s:%d: data: expected the files' times increasing and > 0, got "
-                 "%g s after %g s", F->path, F->data_line, t, tprev);
+        SL_ERROR(SL_ERR_DECK,
+                 "%s:%d: data: expected the files' times increasing and > 0, got "
+                 "%g s after %g s",
+                 F->path, F->data_line, t, tprev);
       tprev = t;
     }
     char *file = trim(items[i]);
@@ -583,14 +627,17 @@ static int read_all_data(sl_fit *F, reader *r)
 static int first_scan_start(sl_fit *F)
 {
   if (F->nscan < 2)
-    SL_ERROR(SL_ERR_DECK, "%s:%d: initial = first_scan: expected at least two scans (the "
-             "first is the start), got %d", F->path, F->initial_line, F->nscan);
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%d: initial = first_scan: expected at least two scans (the "
+             "first is the start), got %d",
+             F->path, F->initial_line, F->nscan);
   const scan *s0 = &F->sc[0];
   for (long i = s0->first + 1; i < s0->first + s0->n; i++)
     if (!(F->x[i] > F->x[i - 1]))
-      SL_ERROR(SL_ERR_DECK, "%s:%ld: initial = first_scan (%s line %d): expected x strictly "
-               "increasing in the first scan, got %.9g m after %.9g m", F->files[s0->file],
-               F->line[i], F->path, F->initial_line, F->x[i], F->x[i - 1]);
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%ld: initial = first_scan (%s line %d): expected x strictly "
+               "increasing in the first scan, got %.9g m after %.9g m",
+               F->files[s0->file], F->line[i], F->path, F->initial_line, F->x[i], F->x[i - 1]);
   const char *dir = getenv("TMPDIR");
   snprintf(F->initial_tmp, sizeof F->initial_tmp, "%s/softlevel_fit_start_XXXXXX",
            dir && dir[0] == '/' && strlen(dir) < 3000 ? dir : "/tmp");
@@ -636,8 +683,10 @@ static int first_scan_start(sl_fit *F)
   if (rc < 0) {
     char m[2048];
     snprintf(m, sizeof m, "%s", sl_error_message());
-    return SL_SET(rc == SL_ERR_NOMEM ? rc : SL_ERR_DECK, "%s:%d: initial = first_scan: the base deck cannot start from the first "
-                        "scan (%s): %s", F->path, F->initial_line, F->files[file0], m);
+    return SL_SET(rc == SL_ERR_NOMEM ? rc : SL_ERR_DECK,
+                  "%s:%d: initial = first_scan: the base deck cannot start from the first "
+                  "scan (%s): %s",
+                  F->path, F->initial_line, F->files[file0], m);
   }
   return SL_OK;
 }
@@ -691,7 +740,7 @@ int sl_fit_load(sl_fit **Fp, const char *path)
       char m[2048];
       snprintf(m, sizeof m, "%s", sl_error_message());
       SL_FAIL(rc, fail, rc, "%s:%d: the base deck (line %d) at the start values of free: %s", path,
-                        F->free_line, F->base_line, m);
+              F->free_line, F->base_line, m);
     }
   }
   F->cells = F->p->cells;
@@ -710,22 +759,24 @@ int sl_fit_load(sl_fit **Fp, const char *path)
   for (int k = 0; k < F->nscan; k++) {
     const scan *s = &F->sc[k];
     if (s->n <= F->nfree + per_scan)
-      rc = SL_SET(SL_ERR_DECK, "%s:%ld: the scan at t = %g s has %ld points: expected more than its %d "
-                        "parameters (free keys and per-scan offsets)",
-                        F->files[s->file], F->line[s->first], s->t, s->n, F->nfree + per_scan);
+      rc = SL_SET(SL_ERR_DECK,
+                  "%s:%ld: the scan at t = %g s has %ld points: expected more than its %d "
+                  "parameters (free keys and per-scan offsets)",
+                  F->files[s->file], F->line[s->first], s->t, s->n, F->nfree + per_scan);
     if (rc < 0) goto fail;
   }
   int nrate = F->toff;
   for (int j = 0; j < F->nfree; j++) nrate += is_rate(&F->fk[j]);
   if (F->nscan == 1 && nrate >= 2) {
-    SL_FAIL(rc, fail, SL_ERR_DECK, "%s:%d: free: one scan only (%s, t = %g s) cannot tell two rate parameters "
-                      "(film.eta, film.gamma, substrate.mu or E, t_offset) apart: give scans at "
-                      "two times at least, or fix one of them",
-                      path, F->free_line, F->files[0], F->sc[0].t);
+    SL_FAIL(rc, fail, SL_ERR_DECK,
+            "%s:%d: free: one scan only (%s, t = %g s) cannot tell two rate parameters "
+            "(film.eta, film.gamma, substrate.mu or E, t_offset) apart: give scans at "
+            "two times at least, or fix one of them",
+            path, F->free_line, F->files[0], F->sc[0].t);
   }
   if (F->npt <= F->np) {
-    SL_FAIL(rc, fail, SL_ERR_DECK, "%s: %ld data points for %d parameters: expected more points", path,
-                      F->npt, F->np);
+    SL_FAIL(rc, fail, SL_ERR_DECK, "%s: %ld data points for %d parameters: expected more points",
+            path, F->npt, F->np);
   }
   size_t nq = (size_t)F->np, n = (size_t)F->npt;
   F->hout = malloc((size_t)F->nscan * (size_t)F->cells * sizeof *F->hout);
@@ -769,4 +820,3 @@ void sl_fit_destroy(sl_fit **Fp)
   free(F);
   *Fp = NULL;
 }
-

@@ -26,18 +26,18 @@ typedef struct {
 } free_key;
 
 typedef struct {
-  double t;    /* s, the data's time */
+  double t;      /* s, the data's time */
   long first, n; /* its points: first .. first + n - 1 */
-  int file;    /* index into files */
+  int file;      /* index into files */
 } scan;
 
 struct sl_fit {
   char path[PATH_CAP], base[PATH_CAP];
   int base_line, data_line, free_line, nuis_line, start_line, noise_line, maxiter_line;
-  int maxiter; /* [fit] maxiter (0: the default) */
-  int first_scan, initial_line; /* [fit] initial = first_scan: the first scan is the start */
-  double t_shift;               /* s: its time (the model's t = 0), else 0 */
-  char initial_tmp[PATH_CAP];   /* the profile CSV made of it (removed by sl_fit_destroy) */
+  int maxiter;                     /* [fit] maxiter (0: the default) */
+  int first_scan, initial_line;    /* [fit] initial = first_scan: the first scan is the start */
+  double t_shift;                  /* s: its time (the model's t = 0), else 0 */
+  char initial_tmp[PATH_CAP];      /* the profile CSV made of it (removed by sl_fit_destroy) */
   char initial_set[PATH_CAP + 32]; /* "initial.file=..." */
   char files[SL_FIT_MAX_SCANS][PATH_CAP];
   int nfiles;
@@ -54,23 +54,23 @@ struct sl_fit {
   /* the parameter layout */
   int np, i_t, i_x, i_h; /* np parameters; first index of T, X_k, H_k (-1: none) */
   /* deck state */
-  sl_params *p;    /* work deck (the last evaluation's) */
+  sl_params *p; /* work deck (the last evaluation's) */
   long cells;
   double xmin, xmax, dx;
-  double *hout;    /* nscan x cells */
-  double *t_out;   /* nscan: the work deck's output times (p->t_out points here) */
+  double *hout;  /* nscan x cells */
+  double *t_out; /* nscan: the work deck's output times (p->t_out points here) */
   /* the cache of the last evaluation */
   double *cq, *cm, *cs; /* q, model, slope dm/dx */
   int cvalid;
-  double *jq;      /* n x np: dm/dq at jq_q */
+  double *jq; /* n x np: dm/dq at jq_q */
   double *jq_q;
   int jvalid;
   double *tmp;
   long runs;
   int jobs;
-  int rc;          /* the error of a failed evaluation inside GSL's callbacks */
+  int rc; /* the error of a failed evaluation inside GSL's callbacks */
   int quiet;
-  double run_cpu_s;   /* the mean CPU time of one forward run (the serial ones) */
+  double run_cpu_s; /* the mean CPU time of one forward run (the serial ones) */
   double run_cpu_sum;
   long run_cpu_n;
 };
@@ -79,9 +79,9 @@ struct sl_fit {
 
 typedef struct {
   sl_fit *F;
-  double sig;            /* m: the residuals' unit */
+  double sig; /* m: the residuals' unit */
   const sl_fit_opts *o;
-  int fixed;             /* profile: the index of a free key held at fixed_q (-1: none) */
+  int fixed; /* profile: the index of a free key held at fixed_q (-1: none) */
   double fixed_q;
   double *q, *dqdu, *ufull; /* np each */
 } problem;

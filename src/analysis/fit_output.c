@@ -20,11 +20,14 @@
 /* The name of parameter j ("film.eta", "x_offset[2]", ...). */
 static void param_name(const sl_fit *F, int j, char *buf, size_t cap)
 {
-  if (j < F->nfree) snprintf(buf, cap, "%s.%s", F->fk[j].section, F->fk[j].key);
-  else if (j == F->i_t) snprintf(buf, cap, "t_offset");
+  if (j < F->nfree)
+    snprintf(buf, cap, "%s.%s", F->fk[j].section, F->fk[j].key);
+  else if (j == F->i_t)
+    snprintf(buf, cap, "t_offset");
   else if (F->i_x >= 0 && j >= F->i_x && j < F->i_x + F->nscan)
     snprintf(buf, cap, "x_offset[%d]", j - F->i_x);
-  else snprintf(buf, cap, "h_offset[%d]", j - F->i_h);
+  else
+    snprintf(buf, cap, "h_offset[%d]", j - F->i_h);
 }
 
 /* ------------------------------------------------------------ outputs */
@@ -163,8 +166,8 @@ int fit_write_csv(const sl_fit *F, const char *dir)
   if (!f) SL_ERROR(SL_ERR_NOMEM, "out of memory for fit.csv");
   fprintf(f, "scan,t_s,x_m,h_data_m,h_model_m,residual_m\n");
   for (long i = 0; i < F->npt; i++)
-    fprintf(f, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", F->sk[i], F->sc[F->sk[i]].t, F->x[i],
-            F->h[i], F->cm[i], F->cm[i] - F->h[i]);
+    fprintf(f, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", F->sk[i], F->sc[F->sk[i]].t, F->x[i], F->h[i],
+            F->cm[i], F->cm[i] - F->h[i]);
   if (fclose(f) != 0) {
     free(buf);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for fit.csv");
@@ -196,7 +199,7 @@ int fit_write_best(sl_fit *F, const char *dir, const double *q)
 /* The chi-square profile along each free key: the others re-fitted at 9
  * values over +-4 standard errors (inside the bounds); profile.csv. */
 int fit_write_profile(sl_fit *F, const char *dir, const double *qbest, const outcome *R,
-                         const sl_fit_opts *o)
+                      const sl_fit_opts *o)
 {
   char *buf = NULL;
   size_t len = 0;
@@ -221,23 +224,27 @@ int fit_write_profile(sl_fit *F, const char *dir, const double *qbest, const out
         long it;
         int conv;
         const char *why;
-        rc = fit_minimise(&P, q, o->maxiter > 0 ? o->maxiter : F->maxiter > 0 ? F->maxiter : 50, &it, &conv, &why);
+        rc = fit_minimise(&P, q,
+                          o->maxiter > 0   ? o->maxiter
+                          : F->maxiter > 0 ? F->maxiter
+                                           : 50,
+                          &it, &conv, &why);
       } else {
         rc = fit_eval_cached(F, q);
       }
       if (rc < 0) break;
       double rss = fit_rss(F);
       fprintf(f, "%s,%.17g,%.17g,%.17g,%.17g\n", name, exp(z), z, rss, (rss - R->rss) / R->s2);
-      if (!o->quiet) fprintf(stderr, "fit: profile %s = %.6g: delta chi2 %.4g\n", name, exp(z),
-                             (rss - R->rss) / R->s2);
+      if (!o->quiet)
+        fprintf(stderr, "fit: profile %s = %.6g: delta chi2 %.4g\n", name, exp(z),
+                (rss - R->rss) / R->s2);
     }
   }
   free(q);
   free(qs);
   free(dq);
   free(uf);
-  if (fclose(f) != 0 && rc == SL_OK)
-    rc = SL_SET(SL_ERR_NOMEM, "out of memory");
+  if (fclose(f) != 0 && rc == SL_OK) rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (rc == SL_OK) {
     char path[PATH_CAP + 16];
     snprintf(path, sizeof path, "%s/profile.csv", dir);
@@ -266,9 +273,11 @@ static void judge_core(const sl_fit *F, const double *q, outcome *R)
       param_name(F, R->E.zero_col, na, sizeof na);
       snprintf(b, cap, "J^T J is singular: the data do not depend on %s at all", na);
     } else {
-      snprintf(b, cap, "J^T J is singular (reciprocal condition number %.3g of the scaled "
+      snprintf(b, cap,
+               "J^T J is singular (reciprocal condition number %.3g of the scaled "
                "Jacobian's normal matrix): some combination of the parameters leaves the model "
-               "unchanged", R->E.rcond * R->E.rcond);
+               "unchanged",
+               R->E.rcond * R->E.rcond);
     }
     R->reason = b;
     return;
@@ -279,8 +288,10 @@ static void judge_core(const sl_fit *F, const double *q, outcome *R)
         param_name(F, i, na, sizeof na);
         param_name(F, j, nb, sizeof nb);
         R->verdict = "not identifiable";
-        snprintf(b, cap, "%s and %s are correlated by %.4f (above %.2f): the data fix a "
-                 "combination of them, not each", na, nb, R->E.corr[i * np + j], CORR_MAX);
+        snprintf(b, cap,
+                 "%s and %s are correlated by %.4f (above %.2f): the data fix a "
+                 "combination of them, not each",
+                 na, nb, R->E.corr[i * np + j], CORR_MAX);
         R->reason = b;
         return;
       }
@@ -289,7 +300,8 @@ static void judge_core(const sl_fit *F, const double *q, outcome *R)
     if (!(se <= w / 2)) {
       param_name(F, j, na, sizeof na);
       R->verdict = "not identifiable";
-      snprintf(b, cap, "%s is not determined by the data: its standard error in ln %s, %.3g, "
+      snprintf(b, cap,
+               "%s is not determined by the data: its standard error in ln %s, %.3g, "
                "exceeds half the width of its bounds (%.3g); the model hardly depends on it",
                na, na, se, w / 2);
       R->reason = b;
@@ -301,9 +313,10 @@ static void judge_core(const sl_fit *F, const double *q, outcome *R)
     if (fmin(q[j] - a, bb - q[j]) <= 1e-3 * (bb - a)) {
       param_name(F, j, na, sizeof na);
       R->verdict = "at a bound";
-      snprintf(b, cap, "%s ended at its %s bound %g %s: the best value may lie beyond it (the "
-               "standard errors assume an interior minimum)", na,
-               q[j] - a < bb - q[j] ? "lower" : "upper", exp(q[j]), F->fk[j].unit);
+      snprintf(b, cap,
+               "%s ended at its %s bound %g %s: the best value may lie beyond it (the "
+               "standard errors assume an interior minimum)",
+               na, q[j] - a < bb - q[j] ? "lower" : "upper", exp(q[j]), F->fk[j].unit);
       R->reason = b;
       return;
     }
@@ -311,7 +324,6 @@ static void judge_core(const sl_fit *F, const double *q, outcome *R)
   R->verdict = "converged";
   R->reason = "converged; every free parameter determined by the data";
 }
-
 
 void fit_judge(const sl_fit *F, const double *q, outcome *R)
 {
@@ -323,13 +335,18 @@ void fit_judge(const sl_fit *F, const double *q, outcome *R)
   R->explains = isnan(F->noise) ? -1 : R->chi2 <= lim;
   char tail[512];
   if (R->explains < 0)
-    snprintf(tail, sizeof tail, "the noise was estimated from the residuals (%.3g nm), so "
-             "chi-square cannot say whether the model explains the data", 1e9 * R->noise);
+    snprintf(tail, sizeof tail,
+             "the noise was estimated from the residuals (%.3g nm), so "
+             "chi-square cannot say whether the model explains the data",
+             1e9 * R->noise);
   else if (R->explains)
-    snprintf(tail, sizeof tail, "chi-square %.6g for %ld degrees of freedom: the model explains "
-             "the data to their noise", R->chi2, R->dof);
+    snprintf(tail, sizeof tail,
+             "chi-square %.6g for %ld degrees of freedom: the model explains "
+             "the data to their noise",
+             R->chi2, R->dof);
   else
-    snprintf(tail, sizeof tail, "chi-square %.6g for %ld degrees of freedom (reduced %.3g, "
+    snprintf(tail, sizeof tail,
+             "chi-square %.6g for %ld degrees of freedom (reduced %.3g, "
              "above %.6g): the model does NOT explain the data to the given noise of %.3g nm",
              R->chi2, R->dof, R->chi2 / dof, lim, 1e9 * F->noise);
   snprintf(R->reason_full, sizeof R->reason_full, "%s; %s", R->reason, tail);

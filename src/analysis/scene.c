@@ -56,8 +56,8 @@
 #define SLOPE_LIMIT 0.3 /* max|dh/dx| at t1 */
 
 static const char *const names[SL_EFFECT_COUNT] = {
-    "elasticity", "drag", "drag_nonlinear", "mobility_nonlinear",
-    "wall_shear", "stokes", "domain",        "grid"};
+    "elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear",
+    "wall_shear", "stokes", "domain",         "grid"};
 
 static double clock_s(clockid_t clk);
 static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
@@ -157,8 +157,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
   sl_effect *e = r->e;
   if (p->initial != SL_INITIAL_STEP) {
     const char *why = "the linear estimates need [initial] shape = step";
-    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES,
-                 SL_EFFECT_DOMAIN};
+    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES, SL_EFFECT_DOMAIN};
     for (size_t k = 0; k < sizeof lin / sizeof lin[0]; k++) not_estimated(&e[lin[k]], why);
     return SL_OK;
   }
@@ -185,8 +184,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     if (rc == SL_ERR_NOMEM) goto done;
     char why[160];
     snprintf(why, sizeof why, "%s", sl_error_message());
-    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES,
-                 SL_EFFECT_DOMAIN};
+    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES, SL_EFFECT_DOMAIN};
     for (size_t k = 0; k < sizeof lin / sizeof lin[0]; k++) not_estimated(&e[lin[k]], why);
     rc = SL_OK;
     goto done;
@@ -277,7 +275,7 @@ typedef struct {
   long n;
   double *h;     /* n_outputs x n */
   double *delta; /* n_outputs x n */
-  double cpu_s; /* CPU time of the run (this thread: not slowed by other processes) */
+  double cpu_s;  /* CPU time of the run (this thread: not slowed by other processes) */
   int ok;
   char why[160];
 } coarse;
@@ -299,8 +297,7 @@ static int coarse_run(const sl_params *p, long cells, sl_mobility mob, sl_drag d
   size_t nt = p->n_outputs * (size_t)cells;
   c->h = calloc(nt, sizeof *c->h);
   c->delta = calloc(nt, sizeof *c->delta);
-  if (!c->h || !c->delta)
-    SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell coarse run", cells);
+  if (!c->h || !c->delta) SL_ERROR(SL_ERR_NOMEM, "out of memory for a %ld-cell coarse run", cells);
   sl_driver_opts o = {0};
   o.h_out = c->h;
   o.delta_out = c->delta;
@@ -363,8 +360,8 @@ static void grid_effect(sl_effect *e, const sl_params *p, const coarse *g1, cons
     }
   }
   snprintf(e->how, sizeof e->how,
-           "Richardson from %ld, %ld, %ld cells (observed order, clamped to [1, 4])", g1->n,
-           g2->n, g3->n);
+           "Richardson from %ld, %ld, %ld cells (observed order, clamped to [1, 4])", g1->n, g2->n,
+           g3->n);
 }
 
 static int assess_runs(const sl_params *p, sl_scene_report *r)
@@ -391,9 +388,9 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   sl_mobility mob_flip =
       p->mobility == SL_MOBILITY_NONLINEAR ? SL_MOBILITY_LINEAR : SL_MOBILITY_NONLINEAR;
   const sl_substrate S = p->substrate;
-#define RUN(i, cells, mob, drag, sub)                                                        \
-  do {                                                                                       \
-    if ((rc = coarse_run(p, cells, mob, drag, sub, &c[i])) < 0) goto done;                   \
+#define RUN(i, cells, mob, drag, sub)                                                              \
+  do {                                                                                             \
+    if ((rc = coarse_run(p, cells, mob, drag, sub, &c[i])) < 0) goto done;                         \
   } while (0)
   RUN(BASE, gp, p->mobility, p->drag, S);
   /* the grid's runs, the base run where it is one of them */
@@ -444,8 +441,8 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   if (gr[1]->ok && gr[2]->ok && gr[2]->cpu_s > 0) {
     e[SL_EFFECT_GRID].saves = 1.0 - gr[1]->cpu_s / gr[2]->cpu_s;
     snprintf(e[SL_EFFECT_GRID].saves_how, sizeof e->saves_how,
-             "half the cells: CPU %.3g s (%ld cells), %.3g s (%ld)", gr[2]->cpu_s, g3,
-             gr[1]->cpu_s, g2);
+             "half the cells: CPU %.3g s (%ld cells), %.3g s (%ld)", gr[2]->cpu_s, g3, gr[1]->cpu_s,
+             g2);
   }
   /* the layer's deformation in the full model (the linear check misses the
    * nonlinear growth of delta under a thin film) */
@@ -500,20 +497,24 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
   const sl_effect *ws = &r->e[SL_EFFECT_WALL_SHEAR], *st = &r->e[SL_EFFECT_STOKES],
                   *dom = &r->e[SL_EFFECT_DOMAIN], *gr = &r->e[SL_EFFECT_GRID];
   if (!ws->in_deck && ws->max_h2 > r->tol_h2)
-    warn(r, "the scene needs the wall shear: it moves h by %.3g h2 (> tolerance %.3g h2, at "
-            "t = %.3g s); set [model] wall_shear = linear",
+    warn(r,
+         "the scene needs the wall shear: it moves h by %.3g h2 (> tolerance %.3g h2, at "
+         "t = %.3g s); set [model] wall_shear = linear",
          ws->max_h2, r->tol_h2, ws->t_s);
   if (!st->in_deck && st->max_h2 > r->tol_h2)
-    warn(r, "lubrication is not enough at tolerance %.3g h2: the Stokes solution differs by "
-            "%.3g h2 (at t = %.3g s)",
+    warn(r,
+         "lubrication is not enough at tolerance %.3g h2: the Stokes solution differs by "
+         "%.3g h2 (at t = %.3g s)",
          r->tol_h2, st->max_h2, st->t_s);
   if (dom->max_h2 > r->tol_h2)
-    warn(r, "the domain's ends move h by %.3g h2 (> tolerance %.3g h2, at t = %.3g s): widen "
-            "[grid] xmin, xmax",
+    warn(r,
+         "the domain's ends move h by %.3g h2 (> tolerance %.3g h2, at t = %.3g s): widen "
+         "[grid] xmin, xmax",
          dom->max_h2, r->tol_h2, dom->t_s);
   if (gr->max_h2 > r->tol_h2)
-    warn(r, "the grid error is about %.3g h2 (> tolerance %.3g h2, at t = %.3g s): raise "
-            "[grid] cells",
+    warn(r,
+         "the grid error is about %.3g h2 (> tolerance %.3g h2, at t = %.3g s): raise "
+         "[grid] cells",
          gr->max_h2, r->tol_h2, gr->t_s);
   r->wall_s = now_s() - w0;
   r->cpu_s = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
@@ -522,14 +523,17 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
 
 static void fmt_num(char *buf, size_t n, const char *f, double v)
 {
-  if (isfinite(v)) snprintf(buf, n, f, v);
-  else snprintf(buf, n, "-");
+  if (isfinite(v))
+    snprintf(buf, n, f, v);
+  else
+    snprintf(buf, n, "-");
 }
 
 void sl_scene_print(FILE *f, const sl_params *p, const sl_scene_report *r)
 {
-  fprintf(f, "scene: the size of each effect over the output times t > 0 (tolerance %.3g h2 "
-             "= %.3g nm; %.2f s wall, %.2f s CPU)\n",
+  fprintf(f,
+          "scene: the size of each effect over the output times t > 0 (tolerance %.3g h2 "
+          "= %.3g nm; %.2f s wall, %.2f s CPU)\n",
           r->tol_h2, r->tol_h2 * p->h2 * 1e9, r->wall_s, r->cpu_s);
   fprintf(f, "  %-19s %-7s %11s %11s %10s %-9s %7s  %s\n", "effect", "in deck", "max|dh| [h2]",
           "[nm]", "at t [s]", "drop?", "saves", "estimated from");
@@ -540,17 +544,20 @@ void sl_scene_print(FILE *f, const sl_params *p, const sl_scene_report *r)
     fmt_num(b, sizeof b, "%.3g", e->max_h2 * p->h2 * 1e9);
     fmt_num(c, sizeof c, "%.3g", e->t_s);
     fmt_num(s, sizeof s, "%.0f %%", 100.0 * e->saves);
-    const char *drop = !isfinite(e->max_h2) ? "?"
+    const char *drop = !isfinite(e->max_h2)    ? "?"
                        : k >= SL_EFFECT_DOMAIN ? (e->droppable ? "ok" : "too big")
                        : e->droppable          ? (e->in_deck ? "drop" : "off ok")
                                                : (e->in_deck ? "keep" : "NEEDED");
-    fprintf(f, "  %-19s %-7s %11s %11s %10s %-9s %7s  %s\n", e->name, e->in_deck ? "yes" : "no",
-            a, b, c, drop, s, e->how);
+    fprintf(f, "  %-19s %-7s %11s %11s %10s %-9s %7s  %s\n", e->name, e->in_deck ? "yes" : "no", a,
+            b, c, drop, s, e->how);
   }
   for (int k = 0; k < r->nwarn; k++) fprintf(f, "warning: %s\n", r->warn[k]);
 }
 
-static cJSON *num_or_null(double v) { return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull(); }
+static cJSON *num_or_null(double v)
+{
+  return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull();
+}
 
 int sl_scene_print_json(FILE *f, const sl_params *p, const sl_scene_report *r)
 {
@@ -567,8 +574,9 @@ int sl_scene_print_json(FILE *f, const sl_params *p, const sl_scene_report *r)
            (eff = cJSON_AddObjectToObject(root, "effects")) &&
            (w = cJSON_AddArrayToObject(root, "warnings"));
   for (int k = 0; ok && k < 3; k++)
-    ok = r->coarse_cells[k] ? cJSON_AddItemToArray(cc, cJSON_CreateNumber((double)r->coarse_cells[k]))
-                            : 1;
+    ok = r->coarse_cells[k]
+             ? cJSON_AddItemToArray(cc, cJSON_CreateNumber((double)r->coarse_cells[k]))
+             : 1;
   for (int k = 0; ok && k < SL_EFFECT_COUNT; k++) {
     const sl_effect *e = &r->e[k];
     cJSON *o = cJSON_AddObjectToObject(eff, e->name);

@@ -15,10 +15,14 @@ int sl_text_utf8_len(const unsigned char *s, size_t n)
   int len;
   uint32_t cp;
   if (b < 0x80) return 1;
-  if (b >= 0xC2 && b <= 0xDF) len = 2, cp = b & 0x1F;
-  else if (b >= 0xE0 && b <= 0xEF) len = 3, cp = b & 0x0F;
-  else if (b >= 0xF0 && b <= 0xF4) len = 4, cp = b & 0x07;
-  else return 0;
+  if (b >= 0xC2 && b <= 0xDF)
+    len = 2, cp = b & 0x1F;
+  else if (b >= 0xE0 && b <= 0xEF)
+    len = 3, cp = b & 0x0F;
+  else if (b >= 0xF0 && b <= 0xF4)
+    len = 4, cp = b & 0x07;
+  else
+    return 0;
   if ((size_t)len > n) return 0;
   for (int i = 1; i < len; i++) {
     if ((s[i] & 0xC0) != 0x80) return 0;

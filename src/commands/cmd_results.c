@@ -43,9 +43,10 @@ int cmd_compare(int argc, char **argv)
       errno = 0;
       o.tol = strtod(argv[i], &end);
       if (end == argv[i] || *end || errno || !(o.tol >= 0) || !isfinite(o.tol))
-        rc = SL_SET(SL_ERR_USAGE, "--tol: expected a non-negative number (units of h2, or of "
-                          "--scale), got '%s'",
-                          argv[i]);
+        rc = SL_SET(SL_ERR_USAGE,
+                    "--tol: expected a non-negative number (units of h2, or of "
+                    "--scale), got '%s'",
+                    argv[i]);
     } else if (argv[i][0] == '-' && argv[i][1]) {
       rc = SL_SET(SL_ERR_USAGE, "unknown option '%s' (see softlevel --help)", argv[i]);
     } else if (!a) {
@@ -56,8 +57,7 @@ int cmd_compare(int argc, char **argv)
       rc = SL_SET(SL_ERR_USAGE, "compare takes two directories; unexpected '%s'", argv[i]);
     }
   }
-  if (rc == SL_OK && (!a || !b))
-    rc = SL_SET(SL_ERR_USAGE, "compare needs DIR_A and DIR_B");
+  if (rc == SL_OK && (!a || !b)) rc = SL_SET(SL_ERR_USAGE, "compare needs DIR_A and DIR_B");
   if (rc == SL_OK) rc = sl_compare_dirs(a, b, &o, stdout);
   if (rc < 0) {
     report(rc);
@@ -94,9 +94,10 @@ int cmd_field(int argc, char **argv)
       } else {
         long v = strtol(argv[i], &end, 10);
         if (end == argv[i] || *end || errno || v < 1 || v > 100000)
-          rc = SL_SET(SL_ERR_USAGE, "--nz: expected a whole number of depth intervals from 1 to "
-                            "100000, got '%s'",
-                            argv[i]);
+          rc = SL_SET(SL_ERR_USAGE,
+                      "--nz: expected a whole number of depth intervals from 1 to "
+                      "100000, got '%s'",
+                      argv[i]);
         o.nz = v;
       }
     } else if (a[0] == '-' && a[1]) {
@@ -141,8 +142,7 @@ int cmd_plot(int argc, char **argv)
 
 int cmd_collect(int argc, char **argv)
 {
-  if (argc != 1)
-    return report(SL_SET(SL_ERR_USAGE, "collect takes exactly one sweep DIR"));
+  if (argc != 1) return report(SL_SET(SL_ERR_USAGE, "collect takes exactly one sweep DIR"));
   int rc = sl_sweep_collect(argv[0], stdout);
   return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
 }

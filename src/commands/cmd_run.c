@@ -52,19 +52,21 @@ int cmd_solve(int argc, char **argv, int linear)
     }
   }
   if (!deck)
-    return report(SL_SET(SL_ERR_USAGE, "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
+    return report(
+        SL_SET(SL_ERR_USAGE, "%s needs a DECK (see softlevel --help)", linear ? "linear" : "run"));
   if (resume && force)
     return report(SL_SET(SL_ERR_USAGE, "--resume continues the run in DIR, --force replaces it: "
-                               "choose one"));
+                                       "choose one"));
 
   sl_params p;
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
   if (!linear && p.liquid == SL_LIQUID_STOKES)
-    return report(SL_SET(SL_ERR_DECK, "%s: [model] liquid = stokes: `run` integrates the lubrication "
-                               "equation; the Stokes-elastic model is available as a linear "
-                               "solution only (softlevel linear %s)",
-                               deck, deck));
+    return report(SL_SET(SL_ERR_DECK,
+                         "%s: [model] liquid = stokes: `run` integrates the lubrication "
+                         "equation; the Stokes-elastic model is available as a linear "
+                         "solution only (softlevel linear %s)",
+                         deck, deck));
   /* a bad profile is a bad deck: refused before the output directory is
    * touched; a restart is read below, once, and a resume needs none */
   int restart = p.initial == SL_INITIAL_RESTART;
@@ -84,7 +86,8 @@ int cmd_solve(int argc, char **argv, int linear)
   sl_text_printable(shown, sizeof shown, dir);
   struct stat st;
   if (resume && (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)))
-    return report(SL_SET(SL_ERR_USAGE, "--resume: nothing to resume: %s is not a directory", shown));
+    return report(
+        SL_SET(SL_ERR_USAGE, "--resume: nothing to resume: %s is not a directory", shown));
   /* a restart's state, read before DIR is touched (and refused when DIR is
    * its source); the driver does not read the source again.  --resume
    * starts from DIR's own files instead (below). */
@@ -104,8 +107,8 @@ int cmd_solve(int argc, char **argv, int linear)
   }
 
   sl_driver_install_signals();
-  sl_driver_opts o = {od, !quiet && isatty(STDERR_FILENO), !quiet, Delta0, t0_s, 0, NULL, NULL,
-                      NULL, NULL, 0};
+  sl_driver_opts o = {
+      od, !quiet && isatty(STDERR_FILENO), !quiet, Delta0, t0_s, 0, NULL, NULL, NULL, NULL, 0};
   /* [solver] accuracy: the pilots choose the cells and rtol, and p becomes
    * the final run's deck (sl_accuracy.h); --estimate: the estimate's runs */
   sl_accuracy *acc = NULL;
@@ -163,8 +166,9 @@ int cmd_solve(int argc, char **argv, int linear)
   if (rc >= 0 && !quiet && !linear)
     printf("%ld steps, %.3f s wall, Krylov/Newton %.2f; results in %s/\n", info.stats.steps,
            info.wall_s,
-           info.stats.newton_iters ? (double)info.stats.krylov_iters / (double)info.stats.newton_iters
-                                   : 0.0,
+           info.stats.newton_iters
+               ? (double)info.stats.krylov_iters / (double)info.stats.newton_iters
+               : 0.0,
            shown);
   if (rc >= 0 && !quiet && acc && isfinite(sl_accuracy_max_estimate(acc)))
     printf("estimated error: %.3g h2 = %.3g m at most (summary.json error_estimate)\n",
@@ -185,14 +189,15 @@ int cmd_check(int argc, char **argv)
     } else if (!strcmp(argv[i], "--json")) {
       json = 1;
     } else if (deck || (argv[i][0] == '-' && argv[i][1])) {
-      return report(SL_SET(SL_ERR_USAGE, "check takes exactly one DECK, --json and --set options; "
-                                 "unexpected '%s'", argv[i]));
+      return report(SL_SET(SL_ERR_USAGE,
+                           "check takes exactly one DECK, --json and --set options; "
+                           "unexpected '%s'",
+                           argv[i]));
     } else {
       deck = argv[i];
     }
   }
-  if (!deck)
-    return report(SL_SET(SL_ERR_USAGE, "check takes exactly one DECK"));
+  if (!deck) return report(SL_SET(SL_ERR_USAGE, "check takes exactly one DECK"));
   sl_params p;
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);

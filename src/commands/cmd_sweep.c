@@ -37,8 +37,10 @@ int cmd_sweep(int argc, char **argv)
       errno = 0;
       long j = ++i < argc ? strtol(argv[i], &end, 10) : 0;
       if (i >= argc || end == argv[i] || *end || errno || j < 1 || j > 100000)
-        return report(SL_SET(SL_ERR_USAGE, "--jobs: expected a number of runs at once in [1, 100000], "
-                                   "got '%s'", i < argc ? argv[i] : ""));
+        return report(SL_SET(SL_ERR_USAGE,
+                             "--jobs: expected a number of runs at once in [1, 100000], "
+                             "got '%s'",
+                             i < argc ? argv[i] : ""));
       o.jobs = (int)j;
     } else if (!strcmp(argv[i], "--resume")) {
       o.resume = 1;
@@ -54,12 +56,10 @@ int cmd_sweep(int argc, char **argv)
       return report(SL_SET(SL_ERR_USAGE, "one sweep file only; unexpected '%s'", argv[i]));
     }
   }
-  if (!o.file)
-    return report(SL_SET(SL_ERR_USAGE, "sweep needs a FILE (see softlevel --help)"));
+  if (!o.file) return report(SL_SET(SL_ERR_USAGE, "sweep needs a FILE (see softlevel --help)"));
   int rc = self_path(bin, sizeof bin);
   if (rc == SL_OK) rc = sl_sweep_run(&o, stdout);
   sl_deck_finalize();
   /* some runs failed: exit 1 (their own exit values are in DIR/joblog) */
   return rc == SL_ERR_SOLVER ? (report(rc), EXIT_FAIL) : report(rc);
 }
-

@@ -45,7 +45,7 @@ static int draw_with_gnuplot(const char *dir)
     if (errno != EINTR) SL_ERROR(SL_ERR_IO, "waiting for gnuplot: %s", strerror(errno));
   if (WIFEXITED(st) && WEXITSTATUS(st) == 127)
     SL_ERROR(SL_ERR_IO, "gnuplot is not on PATH: it draws fit.png (Debian: apt-get install "
-             "gnuplot-nox, or make deps)");
+                        "gnuplot-nox, or make deps)");
   if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
     SL_ERROR(SL_ERR_IO, "gnuplot failed (%s %d) drawing fit.png",
              WIFEXITED(st) ? "exit status" : "signal",
@@ -64,31 +64,33 @@ static int draw(const char *dir, const double *t, int nscan)
   size_t len = 0;
   FILE *f = open_memstream(&buf, &len);
   if (!f) SL_ERROR(SL_ERR_NOMEM, "out of memory for the gnuplot script");
-  fprintf(f,
-          "# drawn by softlevel fit from fit.csv (scan,t_s,x_m,h_data_m,h_model_m,residual_m)\n"
-          "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-          "  set terminal pngcairo size 1000,800 font ',10'\n"
-          "} else {\n"
-          "  set terminal png size 1000,800\n"
-          "}\n"
-          "set output 'fit.png.tmp'\n"
-          "set datafile separator ','\n"
-          "set autoscale xfix\n"
-          "set multiplot layout 2,1\n"
-          "set size 1,0.62\nset origin 0,0.38\n"
-          "set ylabel 'h (nm)'\nset xlabel ''\nset key left top\nset grid\n"
-          "set title 'softlevel fit: data (points) and model (lines)'\n");
+  fprintf(f, "# drawn by softlevel fit from fit.csv (scan,t_s,x_m,h_data_m,h_model_m,residual_m)\n"
+             "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
+             "  set terminal pngcairo size 1000,800 font ',10'\n"
+             "} else {\n"
+             "  set terminal png size 1000,800\n"
+             "}\n"
+             "set output 'fit.png.tmp'\n"
+             "set datafile separator ','\n"
+             "set autoscale xfix\n"
+             "set multiplot layout 2,1\n"
+             "set size 1,0.62\nset origin 0,0.38\n"
+             "set ylabel 'h (nm)'\nset xlabel ''\nset key left top\nset grid\n"
+             "set title 'softlevel fit: data (points) and model (lines)'\n");
   fprintf(f, "plot ");
   for (int k = 0; k < nscan; k++)
-    fprintf(f, "%s'fit.csv' every ::1 using ($3*1e6):($1==%d?$4*1e9:1/0) with points pt 7 ps 0.4 "
+    fprintf(f,
+            "%s'fit.csv' every ::1 using ($3*1e6):($1==%d?$4*1e9:1/0) with points pt 7 ps 0.4 "
             "lc %d title 't = %g s', "
             "'fit.csv' every ::1 using ($3*1e6):($1==%d?$5*1e9:1/0) with lines lw 2 lc %d notitle",
             k ? ", " : "", k, k + 1, t[k], k, k + 1);
   fprintf(f, "\nset size 1,0.38\nset origin 0,0\nset title ''\n"
-          "set ylabel 'residual (nm)'\nset xlabel 'x (um)'\nunset key\nplot ");
+             "set ylabel 'residual (nm)'\nset xlabel 'x (um)'\nunset key\nplot ");
   for (int k = 0; k < nscan; k++)
-    fprintf(f, "%s'fit.csv' every ::1 using ($3*1e6):($1==%d?$6*1e9:1/0) with points pt 7 "
-            "ps 0.3 lc %d", k ? ", " : "", k, k + 1);
+    fprintf(f,
+            "%s'fit.csv' every ::1 using ($3*1e6):($1==%d?$6*1e9:1/0) with points pt 7 "
+            "ps 0.3 lc %d",
+            k ? ", " : "", k, k + 1);
   fprintf(f, ", 0 with lines lc 'black' notitle\nunset multiplot\nset output\n");
   if (fclose(f) != 0) {
     free(buf);
@@ -104,10 +106,10 @@ static int draw(const char *dir, const double *t, int nscan)
     int fd = open(tmp, O_RDONLY | O_NOFOLLOW);
     int ok = fd >= 0 && read(fd, head, 8) == 8 && !memcmp(head, sig, 8);
     if (fd >= 0) close(fd);
-    if (!ok) rc = SL_SET(SL_ERR_IO, "gnuplot wrote no PNG drawing fit.png");
+    if (!ok)
+      rc = SL_SET(SL_ERR_IO, "gnuplot wrote no PNG drawing fit.png");
     else if (rename(tmp, png) != 0)
-      rc = SL_SET(SL_ERR_IO, "cannot rename fit.png.tmp: %s",
-                        strerror(errno));
+      rc = SL_SET(SL_ERR_IO, "cannot rename fit.png.tmp: %s", strerror(errno));
   }
   if (rc < 0) unlink(tmp);
   return rc;
@@ -128,8 +130,10 @@ int sl_fit_command(int argc, char **argv)
       errno = 0;
       long j = ++i < argc ? strtol(argv[i], &end, 10) : 0;
       if (i >= argc || end == argv[i] || *end || errno || j < 1 || j > 256)
-        SL_ERROR(SL_ERR_USAGE, "--jobs: expected a number of forward runs at once in [1, 256], "
-                 "got '%s'", i < argc ? argv[i] : "");
+        SL_ERROR(SL_ERR_USAGE,
+                 "--jobs: expected a number of forward runs at once in [1, 256], "
+                 "got '%s'",
+                 i < argc ? argv[i] : "");
       o.jobs = (int)j;
     } else if (!strcmp(a, "--force")) {
       force = 1;
@@ -166,8 +170,10 @@ int sl_fit_command(int argc, char **argv)
     char keep[2048];
     snprintf(keep, sizeof keep, "%s", sl_error_message());
     int prc = draw(dir, t, nscan);
-    if (rc == SL_OK) rc = prc;
-    else SL_SET(rc, "%s", keep);
+    if (rc == SL_OK)
+      rc = prc;
+    else
+      SL_SET(rc, "%s", keep);
   }
   if (rc == SL_OK && !o.quiet) {
     char shown[SL_TEXT_CAP(PATH_CAP)];

@@ -203,7 +203,6 @@ static const char exit_text[] =
     "exit status: 0 done, 1 I/O or library failure, 2 bad deck or command line,\n"
     "             3 the solver failed (outputs so far kept), 130 interrupted\n";
 
-
 static void usage(FILE *f)
 {
   for (size_t i = 0; i < NCOMMANDS; i++)
@@ -263,13 +262,18 @@ static int command_help(const char *cmd)
 static int exit_code(int rc)
 {
   switch (rc) {
-  case SL_OK: return EXIT_OK;
+  case SL_OK:
+    return EXIT_OK;
   case SL_ERR_DECK:
   case SL_ERR_USAGE:
-  case SL_ERR_EXISTS: return EXIT_USAGE;
-  case SL_ERR_SOLVER: return EXIT_SOLVER;
-  case SL_ERR_INTERRUPTED: return EXIT_INTERRUPTED;
-  default: return EXIT_FAIL;
+  case SL_ERR_EXISTS:
+    return EXIT_USAGE;
+  case SL_ERR_SOLVER:
+    return EXIT_SOLVER;
+  case SL_ERR_INTERRUPTED:
+    return EXIT_INTERRUPTED;
+  default:
+    return EXIT_FAIL;
   }
 }
 
@@ -339,8 +343,7 @@ static int dispatch(int argc, char **argv)
     return EXIT_OK;
   }
   for (int i = 2; i < argc; i++)
-    if ((!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) && command_help(cmd))
-      return EXIT_OK;
+    if ((!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) && command_help(cmd)) return EXIT_OK;
   int rc;
   if (!strcmp(cmd, "run") || !strcmp(cmd, "linear") || !strcmp(cmd, "check")) {
     if (!strcmp(cmd, "check"))

@@ -96,8 +96,12 @@ static int take_summary(const sl_result *res, result *r)
   r->ntb = r->nblocks = res->ntimes;
   if (!isfinite(r->x_step)) r->x_step = deck_x_step(dir);
   if (!isfinite(r->x_step)) r->x_step = 0.0;
-  const char *bad = !(r->h1 > 0) ? "h1_m" : !(r->h2 > 0) ? "h2_m" : !(r->h0 > 0) ? "h0_m"
-                    : !(r->gamma > 0) ? "gamma_N_per_m" : !(r->eta > 0) ? "eta_Pa_s" : NULL;
+  const char *bad = !(r->h1 > 0)      ? "h1_m"
+                    : !(r->h2 > 0)    ? "h2_m"
+                    : !(r->h0 > 0)    ? "h0_m"
+                    : !(r->gamma > 0) ? "gamma_N_per_m"
+                    : !(r->eta > 0)   ? "eta_Pa_s"
+                                      : NULL;
   if (bad)
     SL_ERROR(SL_ERR_USAGE, "%s/summary.json: parameters.%s is not a positive number", dir, bad);
   return SL_OK;
@@ -108,8 +112,8 @@ static int take_summary(const sl_result *res, result *r)
  * fields are NaN. */
 static int take_series(const sl_result *res, result *r)
 {
-  static const char *const want[] = {"t_s", "w_m", "x_dip_m", "h_dip_m", "x_bump_m",
-                                     "h_bump_m", "w_exponent"};
+  static const char *const want[] = {"t_s",      "w_m",      "x_dip_m",   "h_dip_m",
+                                     "x_bump_m", "h_bump_m", "w_exponent"};
   enum { NW = sizeof want / sizeof want[0] };
   double **dst[NW] = {&r->t, &r->w, &r->xd, &r->hd, &r->xb, &r->hb, &r->n};
   for (int k = 0; k < NW - 1; k++)
@@ -140,18 +144,16 @@ static int take_series(const sl_result *res, result *r)
   return SL_OK;
 }
 
-
 static void gp_label(FILE *f, const char *name) { sl_gnuplot_quote(f, name); }
 
 /* Colours: one per output time (one result, dark to light along a
  * rainbow), or one per result (several: as far apart as possible). */
-static const char *const colour[] = {"#1b2a8c", "#1f78b4", "#33a02c", "#b2a300", "#ff7f00",
-                                     "#e31a1c", "#6a3d9a", "#8c564b", "#e377c2", "#17becf",
-                                     "#7f7f7f", "#000000"};
+static const char *const colour[] = {"#1b2a8c", "#1f78b4", "#33a02c", "#b2a300",
+                                     "#ff7f00", "#e31a1c", "#6a3d9a", "#8c564b",
+                                     "#e377c2", "#17becf", "#7f7f7f", "#000000"};
 #define NCOLOUR ((long)(sizeof colour / sizeof colour[0]))
-static const char *const dir_colour[] = {"#1f4e9c", "#d62728", "#2ca02c", "#ff7f00",
-                                         "#9467bd", "#8c564b", "#e377c2", "#17becf",
-                                         "#7f7f7f", "#bcbd22"};
+static const char *const dir_colour[] = {"#1f4e9c", "#d62728", "#2ca02c", "#ff7f00", "#9467bd",
+                                         "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
 #define NDIRCOLOUR ((int)(sizeof dir_colour / sizeof dir_colour[0]))
 
 /* One plot clause per result and time: profiles.csv column col (3 h, 4
@@ -165,11 +167,12 @@ static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_k
       if (!first) fputs(", \\\n     ", gp);
       first = 0;
       sl_text_gnuplot_quoted(gp, r[d].input);
-      fprintf(gp, " skip 1 index %ld using ($2*1e6):($%d*1e9) with lines lw %s lc rgb '%s'", k,
-              col, nr == 1 ? "1.6" : "1.2",
-              nr == 1 ? colour[k % NCOLOUR] : dir_colour[d % NDIRCOLOUR]);
-      if (!with_key) fputs(" notitle", gp);
-      else if (nr == 1) fprintf(gp, " title 't = %g s'", r[d].tb[k]);
+      fprintf(gp, " skip 1 index %ld using ($2*1e6):($%d*1e9) with lines lw %s lc rgb '%s'", k, col,
+              nr == 1 ? "1.6" : "1.2", nr == 1 ? colour[k % NCOLOUR] : dir_colour[d % NDIRCOLOUR]);
+      if (!with_key)
+        fputs(" notitle", gp);
+      else if (nr == 1)
+        fprintf(gp, " title 't = %g s'", r[d].tb[k]);
       else if (k == 0) {
         fputs(" title ", gp);
         gp_label(gp, r[d].dir);
@@ -190,8 +193,8 @@ static void write_script(FILE *gp, const result *r, int nr, const char *data)
         gp);
 
   /* ranges of the close-ups, over every result and output time t > 0 */
-  double xs = r[0].x_step, dmin = INFINITY, dfar = -INFINITY, bmax = -INFINITY,
-         bfar = INFINITY, xdl = INFINITY, xbr = -INFINITY;
+  double xs = r[0].x_step, dmin = INFINITY, dfar = -INFINITY, bmax = -INFINITY, bfar = INFINITY,
+         xdl = INFINITY, xbr = -INFINITY;
   for (int d = 0; d < nr; d++) {
     dfar = fmax(dfar, r[d].h1 * 1e9);
     bfar = fmin(bfar, (r[d].h1 + r[d].h2) * 1e9);
@@ -206,8 +209,9 @@ static void write_script(FILE *gp, const result *r, int nr, const char *data)
   double xsu = xs * 1e6;
 
   /* 1, 2: the profiles */
-  fprintf(gp, "set title 'surface height h at the output times%s'\n"
-              "set xlabel 'x (um)'\nset ylabel 'h (nm)'\nset key left top\n",
+  fprintf(gp,
+          "set title 'surface height h at the output times%s'\n"
+          "set xlabel 'x (um)'\nset ylabel 'h (nm)'\nset key left top\n",
           nr > 1 ? " (a colour per result)" : "");
   plot_profiles(gp, r, nr, 3, 1);
   fputs("set title 'vertical displacement of the solid surface delta'\n"
@@ -218,11 +222,12 @@ static void write_script(FILE *gp, const result *r, int nr, const char *data)
   /* 3, 4: close-ups; the window from the dips and bumps of series.csv */
   if (isfinite(dmin) && isfinite(xdl) && xdl < xsu) {
     double depth = fmax(dfar - dmin, 1e-3);
-    fprintf(gp, "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n", xsu - 1.4 * (xsu - xdl),
-            xsu, dmin - 0.6 * depth, dfar + 1.2 * depth);
+    fprintf(gp, "set xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n", xsu - 1.4 * (xsu - xdl), xsu,
+            dmin - 0.6 * depth, dfar + 1.2 * depth);
   }
-  fprintf(gp, "set title 'close-up: the dip on the thin side (step at x = %g um)'\n"
-              "set ylabel 'h (nm)'\nset key left bottom\n",
+  fprintf(gp,
+          "set title 'close-up: the dip on the thin side (step at x = %g um)'\n"
+          "set ylabel 'h (nm)'\nset key left bottom\n",
           xsu);
   plot_profiles(gp, r, nr, 3, 0);
   fputs("set autoscale x\nset autoscale y\n", gp);
@@ -256,16 +261,18 @@ static void write_script(FILE *gp, const result *r, int nr, const char *data)
     gp_label(gp, nr > 1 ? r[d].dir : "w");
   }
   if (isfinite(Ta))
-    fprintf(gp, ", \\\n     %.9g*(x/%.9g)**0.25 with lines dt 2 lw 1.4 lc rgb '#444444' "
-                "title 'slope 1/4', \\\n     %.9g*(x/%.9g)**(1./6) with lines dt 4 lw 1.4 "
-                "lc rgb '#999999' title 'slope 1/6'",
+    fprintf(gp,
+            ", \\\n     %.9g*(x/%.9g)**0.25 with lines dt 2 lw 1.4 lc rgb '#444444' "
+            "title 'slope 1/4', \\\n     %.9g*(x/%.9g)**(1./6) with lines dt 4 lw 1.4 "
+            "lc rgb '#999999' title 'slope 1/6'",
             wa, Ta, wa, Ta);
   fputc('\n', gp);
 
   /* 6: the local exponent */
-  fprintf(gp, "unset logscale y\nset format y '%%g'\nset logscale x\nset yrange [0:0.3<*]\n"
-              "set title 'local exponent d ln w / d ln t (%s)' noenhanced\n"
-              "set xlabel 't (s)'\nset ylabel 'd ln w / d ln t'\nset key right top\nplot ",
+  fprintf(gp,
+          "unset logscale y\nset format y '%%g'\nset logscale x\nset yrange [0:0.3<*]\n"
+          "set title 'local exponent d ln w / d ln t (%s)' noenhanced\n"
+          "set xlabel 't (s)'\nset ylabel 'd ln w / d ln t'\nset key right top\nplot ",
           r[0].has_exponent_column ? "series.csv w_exponent"
                                    : "centred finite difference of the output times");
   for (int d = 0; d < nr; d++) {

@@ -52,8 +52,10 @@ void sweep_shell_quote(FILE *f, const char *t)
 {
   fputc('\'', f);
   for (; *t; t++)
-    if (*t == '\'') fputs("'\\''", f);
-    else fputc(*t, f);
+    if (*t == '\'')
+      fputs("'\\''", f);
+    else
+      fputc(*t, f);
   fputc('\'', f);
 }
 
@@ -122,7 +124,8 @@ static int run_parallel(const char *dir, const char *file, int jobs, int lock, F
   sigprocmask(SIG_SETMASK, &saved, NULL);
   int status = 0;
   pid_t waited = -1;
-  while (pid > 0 && (waited = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {}
+  while (pid > 0 && (waited = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
+  }
   int wait_err = errno;
   parallel_pid = 0;
   for (int i = 0; i < 3; i++) sigaction(sigs[i], &old[i], NULL);
@@ -132,16 +135,23 @@ static int run_parallel(const char *dir, const char *file, int jobs, int lock, F
   sl_text_printable(sp, sizeof sp, dir);
   sl_text_printable(sf, sizeof sf, file);
   if (stop_signal)
-    SL_ERROR(SL_ERR_INTERRUPTED, "the sweep %s was stopped by %s (GNU parallel and its runs "
-             "too); softlevel sweep %s --resume continues it", sp,
-             stop_signal == SIGINT ? "SIGINT" : stop_signal == SIGHUP ? "SIGHUP" : "SIGTERM", sf);
+    SL_ERROR(SL_ERR_INTERRUPTED,
+             "the sweep %s was stopped by %s (GNU parallel and its runs "
+             "too); softlevel sweep %s --resume continues it",
+             sp,
+             stop_signal == SIGINT   ? "SIGINT"
+             : stop_signal == SIGHUP ? "SIGHUP"
+                                     : "SIGTERM",
+             sf);
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
     SL_ERROR(SL_ERR_LIB, "GNU parallel not found: install Debian's 'parallel' (make deps)");
   if (WIFEXITED(status) && WEXITSTATUS(status) == 126)
     SL_ERROR(SL_ERR_IO, "cannot start GNU parallel in %s", sp);
   if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) >= 255))
-    SL_ERROR(SL_ERR_INTERRUPTED, "the sweep %s was interrupted; softlevel sweep %s "
-             "--resume continues it", sp, sf);
+    SL_ERROR(SL_ERR_INTERRUPTED,
+             "the sweep %s was interrupted; softlevel sweep %s "
+             "--resume continues it",
+             sp, sf);
   return SL_OK; /* parallel's exit value counts failed jobs: the joblog says which */
 }
 
@@ -155,13 +165,15 @@ static int sbatch_safe(const char *what, const char *text, int dir)
   char sp[SL_TEXT_CAP(PATH_CAP)];
   const char *c = sweep_control_char(text);
   if (c)
-    SL_ERROR(SL_ERR_USAGE, "--slurm: %s '%s' holds the control character \\x%02X, which a "
-             "job script cannot carry; rename it", what, sl_text_printable(sp, sizeof sp, text),
-             (unsigned)(unsigned char)*c);
+    SL_ERROR(SL_ERR_USAGE,
+             "--slurm: %s '%s' holds the control character \\x%02X, which a "
+             "job script cannot carry; rename it",
+             what, sl_text_printable(sp, sizeof sp, text), (unsigned)(unsigned char)*c);
   if (dir && (c = strpbrk(text, "%\\")))
-    SL_ERROR(SL_ERR_USAGE, "--slurm: %s '%s' holds a '%c', which Slurm reads as a pattern in "
-             "the tasks' log names (logs/slurm-%%A_%%a.out below it); rename it", what,
-             sl_text_printable(sp, sizeof sp, text), *c);
+    SL_ERROR(SL_ERR_USAGE,
+             "--slurm: %s '%s' holds a '%c', which Slurm reads as a pattern in "
+             "the tasks' log names (logs/slurm-%%A_%%a.out below it); rename it",
+             what, sl_text_printable(sp, sizeof sp, text), *c);
   return SL_OK;
 }
 
@@ -180,8 +192,8 @@ static void sbatch_quote(FILE *f, const char *t)
   fputc('"', f);
 }
 
-static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const char *done,
-                        int jobs, const char *bin)
+static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const char *done, int jobs,
+                        const char *bin)
 {
   char absdir[PATH_CAP];
   if (!realpath(dir, absdir)) SL_ERROR(SL_ERR_IO, "%s: %s", dir, strerror(errno));
@@ -192,10 +204,11 @@ static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const c
   FILE *f = open_memstream(&text, &len);
   if (!f) SL_ERROR(SL_ERR_NOMEM, "out of memory");
   /* the comments hold no control character, so nothing ends them early */
-  fprintf(f, "#!/bin/bash\n"
-             "# Slurm job array of the sweep %s, written by softlevel sweep --slurm:\n"
-             "# one task per run not done yet, at most %d at once.  Submit with\n"
-             "#   sbatch ",
+  fprintf(f,
+          "#!/bin/bash\n"
+          "# Slurm job array of the sweep %s, written by softlevel sweep --slurm:\n"
+          "# one task per run not done yet, at most %d at once.  Submit with\n"
+          "#   sbatch ",
           s->name, jobs);
   sweep_shell_quote(f, absdir);
   fprintf(f, "/sweep.sbatch\n"
@@ -214,15 +227,19 @@ static int write_sbatch(const char *dir, const sweep *s, const plan *pl, const c
     if (done[r]) continue;
     long e = r;
     while (e + 1 < pl->n && !done[e + 1]) e++;
-    if (e > r) fprintf(f, "%s%ld-%ld", first ? "" : ",", r + 1, e + 1);
-    else fprintf(f, "%s%ld", first ? "" : ",", r + 1);
+    if (e > r)
+      fprintf(f, "%s%ld-%ld", first ? "" : ",", r + 1, e + 1);
+    else
+      fprintf(f, "%s%ld", first ? "" : ",", r + 1);
     first = 0;
     r = e;
   }
   fprintf(f, "%%%d\n", jobs);
-  fprintf(f, "set -u\ncase ${SLURM_ARRAY_TASK_ID:-} in\n"
-             "  '' | *[!0-9]*) echo \"expected SLURM_ARRAY_TASK_ID, a task number\" >&2; exit 2 ;;\n"
-             "esac\nid=$(printf '%%0%dd' \"$SLURM_ARRAY_TASK_ID\")\n", pl->width);
+  fprintf(f,
+          "set -u\ncase ${SLURM_ARRAY_TASK_ID:-} in\n"
+          "  '' | *[!0-9]*) echo \"expected SLURM_ARRAY_TASK_ID, a task number\" >&2; exit 2 ;;\n"
+          "esac\nid=$(printf '%%0%dd' \"$SLURM_ARRAY_TASK_ID\")\n",
+          pl->width);
   fprintf(f, "if grep -q '\"status\":[[:space:]]*\"ok\"' \"runs/$id/summary.json\" "
              "2>/dev/null; then\n  echo \"run $id: done\"\n  exit 0\nfi\nexec ");
   sweep_shell_quote(f, bin);
@@ -281,8 +298,10 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   if (state == DIR_SWEEP) {
     if ((rc = sweep_same(dir, &pl)) < 0) goto cleanup;
     snprintf(path, sizeof path, "%s/joblog", dir);
-    if (o->slurm) sweep_read_summaries(dir, &pl, done);
-    else if ((rc = sweep_read_joblog(path, pl.n, done)) < 0) goto cleanup;
+    if (o->slurm)
+      sweep_read_summaries(dir, &pl, done);
+    else if ((rc = sweep_read_joblog(path, pl.n, done)) < 0)
+      goto cleanup;
   } else if (!o->dry_run) {
     if ((rc = sweep_write_dir(dir, &s, &pl)) < 0) goto cleanup;
   }
@@ -326,8 +345,9 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
       goto cleanup;
     }
     if ((rc = write_sbatch(dir, &s, &pl, done, jobs, o->bin)) < 0) goto cleanup;
-    fprintf(out, "wrote %s/sweep.sbatch (%ld tasks, at most %d at once); submit it with\n"
-                 "  sbatch %s/sweep.sbatch\nthen softlevel collect %s\n",
+    fprintf(out,
+            "wrote %s/sweep.sbatch (%ld tasks, at most %d at once); submit it with\n"
+            "  sbatch %s/sweep.sbatch\nthen softlevel collect %s\n",
             sd, todo, jobs, sd, sd);
     goto cleanup;
   }
@@ -338,8 +358,10 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   rc = run_parallel(dir, o->file, jobs, lock, out);
   snprintf(path, sizeof path, "%s/joblog", dir);
   if (rc == SL_OK && access(path, F_OK) != 0) {
-    rc = SL_SET(SL_ERR_LIB, "%s: parallel wrote no joblog: is `parallel` GNU parallel (Debian's "
-                      "package 'parallel'; moreutils has another program of that name)?", sd);
+    rc = SL_SET(SL_ERR_LIB,
+                "%s: parallel wrote no joblog: is `parallel` GNU parallel (Debian's "
+                "package 'parallel'; moreutils has another program of that name)?",
+                sd);
     goto cleanup;
   }
   int rj = sweep_read_joblog(path, pl.n, done);
@@ -350,9 +372,10 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   for (long r = 0; r < pl.n; r++) bad += !done[r];
   fprintf(out, "sweep %s: %ld of %ld runs done\n", sd, pl.n - bad, pl.n);
   if (bad)
-    rc = SL_SET(SL_ERR_SOLVER, "%s: %ld of %ld runs did not finish (their logs are in %s/logs/, exit "
-                      "values in %s/joblog); softlevel sweep %s --resume reruns them",
-                      sd, bad, pl.n, sd, sd, sl_text_printable(sf, sizeof sf, o->file));
+    rc = SL_SET(SL_ERR_SOLVER,
+                "%s: %ld of %ld runs did not finish (their logs are in %s/logs/, exit "
+                "values in %s/joblog); softlevel sweep %s --resume reruns them",
+                sd, bad, pl.n, sd, sd, sl_text_printable(sf, sizeof sf, o->file));
 cleanup:
   if (lock >= 0) close(lock);
   free(done);

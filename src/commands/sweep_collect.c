@@ -67,14 +67,15 @@ int sl_sweep_collect(const char *dir, FILE *out)
   char *hdr_end = line ? strstr(line, ",deck,output") : NULL;
   if (!line || strncmp(line, "run,", 4) || !hdr_end || hdr_end[12]) {
     SL_FAIL(rc, done, SL_ERR_DECK, "%s: expected a header 'run,...,deck,output', got '%.80s'", path,
-                      line ? line : "");
+            line ? line : "");
   }
   *hdr_end = '\0';
   const char *params_header = line;
   while ((line = strtok_r(NULL, "\n", &save))) {
     char *o = strrchr(line, ','), *d = o ? (*o = '\0', strrchr(line, ',')) : NULL;
     if (!d) {
-      SL_FAIL(rc, done, SL_ERR_DECK, "%s: expected rows 'run,...,deck,output', got '%.80s'", path, line);
+      SL_FAIL(rc, done, SL_ERR_DECK, "%s: expected rows 'run,...,deck,output', got '%.80s'", path,
+              line);
     }
     *d = '\0';
     manifest_row *r2 = realloc(rows, (size_t)(nrun + 1) * sizeof *r2);
@@ -98,7 +99,7 @@ int sl_sweep_collect(const char *dir, FILE *out)
       int same = !strcmp(h, series_header);
       if (!same)
         rc = SL_SET(SL_ERR_DECK, "%s: expected the columns '%s' of the other runs, got '%s'", path,
-                          series_header, h);
+                    series_header, h);
       free(h);
       if (!same) goto done;
     }
@@ -108,8 +109,7 @@ int sl_sweep_collect(const char *dir, FILE *out)
     ncol = 1;
     for (const char *c = series_header; *c; c++) ncol += *c == ',';
   }
-  fprintf(f, "%s,status,wall_s%s%s\n", params_header, ncol ? "," : "",
-          ncol ? series_header : "");
+  fprintf(f, "%s,status,wall_s%s%s\n", params_header, ncol ? "," : "", ncol ? series_header : "");
 
   for (long r = 0; r < nrun; r++) {
     const char *params = rows[r].params;
@@ -154,14 +154,13 @@ int sl_sweep_collect(const char *dir, FILE *out)
       nbad++;
       char si[SL_TEXT_CAP(64)], ss[SL_TEXT_CAP(32)], sd[SL_TEXT_CAP(PATH_CAP)];
       fprintf(out, "run %s: %s (%ld output times; log %s/logs/%s.log)\n",
-              sl_text_printable(si, sizeof si, id), sl_text_printable(ss, sizeof ss, status),
-              nrows, sl_text_printable(sd, sizeof sd, dir), si);
+              sl_text_printable(si, sizeof si, id), sl_text_printable(ss, sizeof ss, status), nrows,
+              sl_text_printable(sd, sizeof sd, dir), si);
     }
   }
 done:;
   int bad = ferror(f);
-  if ((fclose(f) || bad) && rc == SL_OK)
-    rc = SL_SET(SL_ERR_NOMEM, "out of memory");
+  if ((fclose(f) || bad) && rc == SL_OK) rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (rc == SL_OK) {
     snprintf(path, sizeof path, "%s/sweep.csv", dir);
     rc = sl_output_put_file(path, text, len);

@@ -70,10 +70,10 @@ static char *line_reader(char *str, int num, void *stream)
   r->s->line++;
   size_t n = strlen(str);
   if (n + 1 == (size_t)num && str[n - 1] != '\n') {
-    sfail(r->s, "%s:%d: expected a line of at most %d characters", r->s->file, r->s->line,
-          num - 2);
+    sfail(r->s, "%s:%d: expected a line of at most %d characters", r->s->file, r->s->line, num - 2);
     int c;
-    while ((c = fgetc(r->f)) != EOF && c != '\n') {}
+    while ((c = fgetc(r->f)) != EOF && c != '\n') {
+    }
   }
   char *hash = strchr(str, '#');
   if (hash) {
@@ -82,8 +82,10 @@ static char *line_reader(char *str, int num, void *stream)
   }
   const char *lead = str + strspn(str, " \t"), *semi = strchr(str, ';');
   if (semi && *lead != ';')
-    sfail(r->s, "%s:%d: expected values separated by ',' and comments starting with '#', got "
-          "a ';' (inih would drop the rest of the line)", r->s->file, r->s->line);
+    sfail(r->s,
+          "%s:%d: expected values separated by ',' and comments starting with '#', got "
+          "a ';' (inih would drop the rest of the line)",
+          r->s->file, r->s->line);
   return str;
 }
 
@@ -112,8 +114,10 @@ static void column_name(const char *key, const char *unit, char *buf, size_t n)
   if (!unit || !unit[0]) return;
   strncat(buf, "_", n - strlen(buf) - 1);
   for (const char *u = unit; *u; u++) {
-    if (*u == ' ') strncat(buf, "_", n - strlen(buf) - 1);
-    else if (*u == '/') strncat(buf, "_per_", n - strlen(buf) - 1);
+    if (*u == ' ')
+      strncat(buf, "_", n - strlen(buf) - 1);
+    else if (*u == '/')
+      strncat(buf, "_per_", n - strlen(buf) - 1);
     else {
       char c[2] = {*u, 0};
       strncat(buf, c, n - strlen(buf) - 1);
@@ -124,8 +128,8 @@ static void column_name(const char *key, const char *unit, char *buf, size_t n)
 static int add_value(sweep *s, param *p, const char *text, const char *si)
 {
   if (p->n == MAX_VALUES) {
-    sfail(s, "%s:%d: %s.%s: expected at most %d values, got more", s->file, p->line,
-          p->section, p->key, MAX_VALUES);
+    sfail(s, "%s:%d: %s.%s: expected at most %d values, got more", s->file, p->line, p->section,
+          p->key, MAX_VALUES);
     return -1;
   }
   char **t2 = realloc(p->text, (size_t)(p->n + 1) * sizeof *t2);
@@ -162,8 +166,10 @@ static int parse_range(sweep *s, param *p, const char *value, int geometric)
       trim_into(open + 1, (size_t)(c1 - open - 1), a, sizeof a) ||
       trim_into(c1 + 1, (size_t)(c2 - c1 - 1), b, sizeof b) ||
       trim_into(c2 + 1, (size_t)(close - c2 - 1), nt, sizeof nt)) {
-    sfail(s, "%s:%d: %s.%s: expected %s(FIRST, LAST, COUNT) (e.g. %s(1 kPa, 100 kPa, 5)), "
-          "got '%s'", s->file, p->line, p->section, p->key, geometric ? "log" : "lin",
+    sfail(s,
+          "%s:%d: %s.%s: expected %s(FIRST, LAST, COUNT) (e.g. %s(1 kPa, 100 kPa, 5)), "
+          "got '%s'",
+          s->file, p->line, p->section, p->key, geometric ? "log" : "lin",
           geometric ? "log" : "lin", value);
     return -1;
   }
@@ -173,22 +179,23 @@ static int parse_range(sweep *s, param *p, const char *value, int geometric)
   if (check_value(s, p, a, &va, &unit, &integer) || check_value(s, p, b, &vb, &unit, &integer))
     return -1;
   if (!unit) {
-    sfail(s, "%s:%d: %s.%s: expected a list of words for a choice key, got the range '%s'",
-          s->file, p->line, p->section, p->key, value);
+    sfail(s, "%s:%d: %s.%s: expected a list of words for a choice key, got the range '%s'", s->file,
+          p->line, p->section, p->key, value);
     return -1;
   }
   if (isnan(va) || isnan(vb)) {
-    sfail(s, "%s:%d: %s.%s: expected %s(FIRST, LAST, COUNT) of two numbers, got 'auto' in "
-          "'%s' (list it with the numbers instead, e.g. 1e-6, 1e-7, auto)", s->file, p->line,
-          p->section, p->key, geometric ? "log" : "lin", value);
+    sfail(s,
+          "%s:%d: %s.%s: expected %s(FIRST, LAST, COUNT) of two numbers, got 'auto' in "
+          "'%s' (list it with the numbers instead, e.g. 1e-6, 1e-7, auto)",
+          s->file, p->line, p->section, p->key, geometric ? "log" : "lin", value);
     return -1;
   }
   char *end;
   errno = 0;
   long n = strtol(nt, &end, 10);
   if (end == nt || *end || errno || n < 2 || n > MAX_VALUES) {
-    sfail(s, "%s:%d: %s.%s: expected a COUNT of values in [2, %d], got '%s'", s->file,
-          p->line, p->section, p->key, MAX_VALUES, nt);
+    sfail(s, "%s:%d: %s.%s: expected a COUNT of values in [2, %d], got '%s'", s->file, p->line,
+          p->section, p->key, MAX_VALUES, nt);
     return -1;
   }
   if (geometric && !(va > 0 && vb > 0)) {
@@ -197,8 +204,8 @@ static int parse_range(sweep *s, param *p, const char *value, int geometric)
     return -1;
   }
   if (!(va != vb)) {
-    sfail(s, "%s:%d: %s.%s: expected FIRST != LAST, got '%s'", s->file, p->line, p->section,
-          p->key, value);
+    sfail(s, "%s:%d: %s.%s: expected FIRST != LAST, got '%s'", s->file, p->line, p->section, p->key,
+          value);
     return -1;
   }
   column_name(p->key, unit, p->col, sizeof p->col);
@@ -210,8 +217,10 @@ static int parse_range(sweep *s, param *p, const char *value, int geometric)
     if (i == n - 1) x = vb;
     if (integer) x = nearbyint(x);
     if (x == prev) {
-      sfail(s, "%s:%d: %s.%s: expected %ld distinct values, got %.17g twice (an integer key: "
-            "fewer values)", s->file, p->line, p->section, p->key, n, x);
+      sfail(s,
+            "%s:%d: %s.%s: expected %ld distinct values, got %.17g twice (an integer key: "
+            "fewer values)",
+            s->file, p->line, p->section, p->key, n, x);
       return -1;
     }
     prev = x;
@@ -232,9 +241,11 @@ static int parse_list(sweep *s, param *p, const char *value)
     size_t n = comma ? (size_t)(comma - q) : strlen(q);
     char item[256];
     if (trim_into(q, n, item, sizeof item) || !item[0]) {
-      sfail(s, "%s:%d: %s.%s: expected a comma-separated list of values (e.g. 1 kPa, 10 kPa), "
-            "got %s in '%s'", s->file, p->line, p->section, p->key,
-            item[0] ? "a value too long" : "an empty item", value);
+      sfail(s,
+            "%s:%d: %s.%s: expected a comma-separated list of values (e.g. 1 kPa, 10 kPa), "
+            "got %s in '%s'",
+            s->file, p->line, p->section, p->key, item[0] ? "a value too long" : "an empty item",
+            value);
       return -1;
     }
     double v;
@@ -242,9 +253,12 @@ static int parse_list(sweep *s, param *p, const char *value)
     int integer;
     if (check_value(s, p, item, &v, &unit, &integer)) return -1;
     char si[256];
-    if (unit && isnan(v)) snprintf(si, sizeof si, "auto"); /* rtol = auto: chosen per run */
-    else if (unit) snprintf(si, sizeof si, "%.17g", v);
-    else snprintf(si, sizeof si, "%s", item);
+    if (unit && isnan(v))
+      snprintf(si, sizeof si, "auto"); /* rtol = auto: chosen per run */
+    else if (unit)
+      snprintf(si, sizeof si, "%.17g", v);
+    else
+      snprintf(si, sizeof si, "%s", item);
     if (p->n == 0) column_name(p->key, unit, p->col, sizeof p->col);
     if (add_value(s, p, item, si)) return -1;
     if (!comma) return 0;
@@ -257,8 +271,8 @@ static int handler(void *user, const char *section, const char *name, const char
   sweep *s = user;
   if (s->err || s->nomem) return 1;
   if (strcmp(section, "sweep")) {
-    sfail(s, "%s:%d: expected keys in the section [sweep], got [%s] %s", s->file, s->line,
-          section, name);
+    sfail(s, "%s:%d: expected keys in the section [sweep], got [%s] %s", s->file, s->line, section,
+          name);
     return 1;
   }
   const char *dot = strchr(name, '.');
@@ -288,19 +302,25 @@ static int handler(void *user, const char *section, const char *name, const char
         sfail(s, "%s:%d: %s: expected %s or %s, got '%s'", s->file, s->line, name, a, b, value);
         return 1;
       }
-      if (mode) s->zip = !strcmp(value, b);
-      else s->linear = !strcmp(value, b);
+      if (mode)
+        s->zip = !strcmp(value, b);
+      else
+        s->linear = !strcmp(value, b);
     } else if (!strcmp(name, "name")) {
       size_t n = strlen(value);
       if (!n || n >= sizeof s->name || strchr(value, '/') || value[0] == '.') {
-        sfail(s, "%s:%d: name: expected a file name without '/' (the sweep directory is "
-              "output/NAME), got '%s'", s->file, s->line, value);
+        sfail(s,
+              "%s:%d: name: expected a file name without '/' (the sweep directory is "
+              "output/NAME), got '%s'",
+              s->file, s->line, value);
         return 1;
       }
       snprintf(s->name, sizeof s->name, "%s", value);
     } else {
-      sfail(s, "%s:%d: expected base, mode, command, name or a deck key section.key "
-            "(e.g. substrate.mu), got '%s'", s->file, s->line, name);
+      sfail(s,
+            "%s:%d: expected base, mode, command, name or a deck key section.key "
+            "(e.g. substrate.mu), got '%s'",
+            s->file, s->line, name);
     }
     return 1;
   }
@@ -325,9 +345,12 @@ static int handler(void *user, const char *section, const char *name, const char
   }
   p->line = s->line;
   s->npar++;
-  if (!strncmp(value, "log(", 4)) parse_range(s, p, value, 1);
-  else if (!strncmp(value, "lin(", 4)) parse_range(s, p, value, 0);
-  else parse_list(s, p, value);
+  if (!strncmp(value, "log(", 4))
+    parse_range(s, p, value, 1);
+  else if (!strncmp(value, "lin(", 4))
+    parse_range(s, p, value, 0);
+  else
+    parse_list(s, p, value);
   return 1;
 }
 
@@ -349,15 +372,17 @@ int sweep_read(const char *file, sweep *s)
     sfail(s, "%s:%d: expected 'key = value', '[sweep]' or a comment", file, syntax);
   if (!s->err && !s->base_line) sfail(s, "%s: base: expected the base deck, got none", file);
   if (!s->err && !s->npar)
-    sfail(s, "%s: expected at least one swept deck key (e.g. substrate.mu = 1 kPa, 10 kPa), "
-          "got none", file);
+    sfail(s,
+          "%s: expected at least one swept deck key (e.g. substrate.mu = 1 kPa, 10 kPa), "
+          "got none",
+          file);
   if (!s->err && s->zip) {
     int n = 0;
     for (int i = 0; i < s->npar; i++)
       if (s->par[i].n > 1) {
         if (n && s->par[i].n != n)
-          sfail(s, "%s:%d: %s.%s: mode = zip: expected %d values like the keys above, got %d",
-                file, s->par[i].line, s->par[i].section, s->par[i].key, n, s->par[i].n);
+          sfail(s, "%s:%d: %s.%s: mode = zip: expected %d values like the keys above, got %d", file,
+                s->par[i].line, s->par[i].section, s->par[i].key, n, s->par[i].n);
         n = s->par[i].n;
       }
   }
@@ -379,8 +404,10 @@ long sweep_run_count(const sweep *s)
 {
   long n = 1;
   for (int i = 0; i < s->npar; i++) {
-    if (s->zip) n = s->par[i].n > n ? s->par[i].n : n;
-    else if ((n *= s->par[i].n) > MAX_RUNS) return MAX_RUNS + 1;
+    if (s->zip)
+      n = s->par[i].n > n ? s->par[i].n : n;
+    else if ((n *= s->par[i].n) > MAX_RUNS)
+      return MAX_RUNS + 1;
   }
   return n;
 }

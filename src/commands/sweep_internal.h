@@ -55,9 +55,9 @@ typedef struct {
   int width;
   char *manifest; /* manifest.csv */
   size_t manifest_len;
-  char **deck;    /* decks/ID.ini text */
+  char **deck; /* decks/ID.ini text */
   size_t *deck_len;
-  char *jobs;     /* jobs.txt */
+  char *jobs; /* jobs.txt */
   size_t jobs_len;
 } plan;
 

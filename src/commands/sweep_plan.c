@@ -52,7 +52,7 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
   memset(pl, 0, sizeof *pl);
   if (sweep_control_char(bin)) /* jobs.txt has one command a line */
     SL_ERROR(SL_ERR_USAGE, "the softlevel binary's path holds a control character, which "
-             "jobs.txt cannot carry; install softlevel elsewhere");
+                           "jobs.txt cannot carry; install softlevel elsewhere");
   long n = sweep_run_count(s);
   if (n > MAX_RUNS)
     SL_ERROR(SL_ERR_DECK, "%s: expected at most %ld runs, got more (mode = product)", s->file,
@@ -60,7 +60,8 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
   /* the base deck by its canonical path: the decks it makes (their paths,
    * their provenance) are the same however the sweep file was reached */
   char base[PATH_CAP * 2], canon[PATH_CAP];
-  if (s->base[0] == '/') snprintf(base, sizeof base, "%s", s->base);
+  if (s->base[0] == '/')
+    snprintf(base, sizeof base, "%s", s->base);
   else {
     char tmp[PATH_CAP];
     snprintf(tmp, sizeof tmp, "%s", s->file);
@@ -101,8 +102,7 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
     if (sl_deck_load_set(base, sets, s->npar, &p, note, sizeof note) < 0) {
       char m[2048];
       snprintf(m, sizeof m, "%s", sl_error_message());
-      rc = SL_SET(SL_ERR_DECK, "%s: run %s: %s", s->file,
-                        id, m);
+      rc = SL_SET(SL_ERR_DECK, "%s: run %s: %s", s->file, id, m);
       break;
     }
     if (note[0] && strcmp(note, last_note)) {
@@ -115,13 +115,13 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
       char m[2048];
       snprintf(m, sizeof m, "%s", sl_error_message());
       size_t bl = strlen(base);
-      rc = SL_SET(SL_ERR_DECK, "%s: run %s (%s): %s",
-                        s->file, id, strlen(prov) > bl ? prov + bl + 1 : "", m);
+      rc = SL_SET(SL_ERR_DECK, "%s: run %s (%s): %s", s->file, id,
+                  strlen(prov) > bl ? prov + bl + 1 : "", m);
       break;
     }
     if (!s->linear && p.liquid == SL_LIQUID_STOKES) {
-      rc = SL_SET(SL_ERR_DECK, "%s: run %s: [model] liquid = stokes needs command = linear", s->file,
-                        id);
+      rc = SL_SET(SL_ERR_DECK, "%s: run %s: [model] liquid = stokes needs command = linear",
+                  s->file, id);
       break;
     }
     /* the deck records where it came from: base and the run's --set */
@@ -132,8 +132,7 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
       break;
     }
     rc = sl_deck_write(d, &p);
-    if (fclose(d) && rc == SL_OK)
-      rc = SL_SET(SL_ERR_NOMEM, "out of memory");
+    if (fclose(d) && rc == SL_OK) rc = SL_SET(SL_ERR_NOMEM, "out of memory");
     fprintf(man, "%s", id);
     for (int i = 0; i < s->npar; i++) fprintf(man, ",%s", s->par[i].si[sweep_value_index(s, i, r)]);
     fprintf(man, ",decks/%s.ini,runs/%s\n", id, id);
@@ -142,10 +141,8 @@ int sweep_plan_make(const sweep *s, const char *bin, plan *pl)
             s->linear ? "linear" : "run", id, id, id);
   }
 done:
-  if (man && fclose(man) && rc == SL_OK)
-    rc = SL_SET(SL_ERR_NOMEM, "out of memory");
-  if (jobs && fclose(jobs) && rc == SL_OK)
-    rc = SL_SET(SL_ERR_NOMEM, "out of memory");
+  if (man && fclose(man) && rc == SL_OK) rc = SL_SET(SL_ERR_NOMEM, "out of memory");
+  if (jobs && fclose(jobs) && rc == SL_OK) rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (rc < 0) sweep_plan_free(pl);
   return rc;
 }
@@ -243,13 +240,15 @@ int sweep_same(const char *dir, const plan *pl)
     }
     size_t len = 0;
     char *have = sl_text_read_file(path, SIZE_MAX, &len);
-    int same = have && (r < 0 ? len == wlen && !memcmp(have, want, len)
-                              : same_deck(have, len, want, wlen));
+    int same = have &&
+               (r < 0 ? len == wlen && !memcmp(have, want, len) : same_deck(have, len, want, wlen));
     free(have);
     if (!same)
-      SL_ERROR(SL_ERR_EXISTS, "%s: not the sweep this sweep file makes (%s differs: the sweep "
+      SL_ERROR(SL_ERR_EXISTS,
+               "%s: not the sweep this sweep file makes (%s differs: the sweep "
                "file, the base deck or the softlevel binary changed); start a new one with "
-               "-o DIR", dir, path + strlen(dir) + 1);
+               "-o DIR",
+               dir, path + strlen(dir) + 1);
   }
   return SL_OK;
 }
@@ -270,9 +269,10 @@ static int lock_dir(const char *dir, int create, int *fd, int *made)
   char sp[SL_TEXT_CAP(PATH_CAP)];
   int rc = sl_fsio_flock(dir, "sweep.lock", create, fd, made);
   if (rc == 1)
-    SL_ERROR(SL_ERR_IO, "%s is in use by another softlevel sweep (%s is locked by it, its GNU "
-             "parallel or its runs); wait for it to end", sl_text_printable(sp, sizeof sp, dir),
-             "sweep.lock");
+    SL_ERROR(SL_ERR_IO,
+             "%s is in use by another softlevel sweep (%s is locked by it, its GNU "
+             "parallel or its runs); wait for it to end",
+             sl_text_printable(sp, sizeof sp, dir), "sweep.lock");
   return rc;
 }
 
@@ -340,13 +340,17 @@ int sweep_claim_dir(const char *dir, int resume, int dry_run, int *lock, int *st
   if ((rc = dir_state(dir, state)) < 0) goto fail;
   if (*state == DIR_OTHER) goto other;
   if (*state == DIR_SWEEP && !resume) {
-    SL_FAIL(rc, fail, SL_ERR_EXISTS, "%s holds a sweep already: --resume continues it (runs missing or "
-                      "failed), or choose another -o DIR", sl_text_printable(sp, sizeof sp, dir));
+    SL_FAIL(rc, fail, SL_ERR_EXISTS,
+            "%s holds a sweep already: --resume continues it (runs missing or "
+            "failed), or choose another -o DIR",
+            sl_text_printable(sp, sizeof sp, dir));
   }
   return SL_OK;
 other: /* no --force here: a sweep never writes into other files */
-  rc = SL_SET(SL_ERR_EXISTS, "%s exists, is not empty and holds no sweep (no manifest.csv); choose "
-                    "another -o DIR", sl_text_printable(sp, sizeof sp, dir));
+  rc = SL_SET(SL_ERR_EXISTS,
+              "%s exists, is not empty and holds no sweep (no manifest.csv); choose "
+              "another -o DIR",
+              sl_text_printable(sp, sizeof sp, dir));
 fail:
   if (made) unlink(path); /* leave DIR as it was found */
   if (*lock >= 0) close(*lock);

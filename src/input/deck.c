@@ -72,26 +72,26 @@
 
 /* Read "<number> <unit>" of d's kind into SI (deck_quantity).  Returns 0 or
  * fails with a message about item (the text shown as "got '...'"). */
-static int parse_quantity(ctx *c, const key_def *d, const char *item, int line,
-                          double *out)
+static int parse_quantity(ctx *c, const key_def *d, const char *item, int line, double *out)
 {
   char subject[160], msg[1536];
   snprintf(subject, sizeof subject, "[%s] %s", d->section, d->key);
   int rc = deck_quantity(c->units, subject, deck_kind_noun(d->kind), deck_kind_example(d->kind),
                          d->unit, item, out, msg, sizeof msg);
-  if (rc == -2) c->nomem = 1;
-  else if (rc) deck_fail(c, line, "%s", msg);
+  if (rc == -2)
+    c->nomem = 1;
+  else if (rc)
+    deck_fail(c, line, "%s", msg);
   return rc ? -1 : 0;
 }
 
-static int check_range(ctx *c, const key_def *d, double v, const char *item,
-                       int line)
+static int check_range(ctx *c, const key_def *d, double v, const char *item, int line)
 {
   if (deck_in_range(d, v)) return 0;
   char r[64];
   deck_range_text(d, r, sizeof r);
   deck_fail(c, line, "[%s] %s: expected %s %s, got '%s'", d->section, d->key,
-       deck_kind_noun(d->kind), r, item);
+            deck_kind_noun(d->kind), r, item);
   return -1;
 }
 
@@ -131,7 +131,8 @@ static int unquote_path(ctx *c, const key_def *d, const char *v, int line, char 
       }
       if (b == '\\') {
         int h1, h2;
-        if (p[1] == '\\' || p[1] == '"') b = (unsigned char)*++p;
+        if (p[1] == '\\' || p[1] == '"')
+          b = (unsigned char)*++p;
         else if (p[1] == 'x' && (h1 = hex_digit(p[2])) >= 0 && (h2 = hex_digit(p[3])) >= 0)
           b = 16 * h1 + h2, p += 3;
         else {
@@ -150,16 +151,17 @@ static int unquote_path(ctx *c, const key_def *d, const char *v, int line, char 
     p++;
   }
   if (why) {
-    deck_fail(c, line, "[%s] %s: expected %s, plain or in double quotes with \\xHH escapes "
-              "(e.g. \"proj\\x231/scan.csv\"), got '%s' (%s)", d->section, d->key,
-              deck_kind_noun(d->kind), deck_shown(v, shown, sizeof shown), why);
+    deck_fail(c, line,
+              "[%s] %s: expected %s, plain or in double quotes with \\xHH escapes "
+              "(e.g. \"proj\\x231/scan.csv\"), got '%s' (%s)",
+              d->section, d->key, deck_kind_noun(d->kind), deck_shown(v, shown, sizeof shown), why);
     return -1;
   }
   out[n] = '\0';
   return 0;
 too_long:
-  deck_fail(c, line, "[%s] %s: expected a path of at most %zu bytes, got '%s'", d->section,
-            d->key, DECK_PATH_CAP - 1, deck_shown(v, shown, sizeof shown));
+  deck_fail(c, line, "[%s] %s: expected a path of at most %zu bytes, got '%s'", d->section, d->key,
+            DECK_PATH_CAP - 1, deck_shown(v, shown, sizeof shown));
   return -1;
 }
 
@@ -174,7 +176,7 @@ static int resolve_path(ctx *c, const key_def *d, const char *given, int line, c
   if (unquote_path(c, d, given, line, v)) return -1;
   if (!v[0]) {
     deck_fail(c, line, "[%s] %s: expected %s (e.g. 'scan.csv'), got an empty value", d->section,
-         d->key, deck_kind_noun(d->kind));
+              d->key, deck_kind_noun(d->kind));
     return -1;
   }
   char cwd[DECK_PATH_CAP] = "";
@@ -182,23 +184,29 @@ static int resolve_path(ctx *c, const key_def *d, const char *given, int line, c
   const char *slash = strrchr(c->path, '/');
   if (slash) dl = (size_t)(slash - c->path);
   if (v[0] != '/' && c->path[0] != '/' && !getcwd(cwd, sizeof cwd)) {
-    deck_fail(c, line, "[%s] %s: expected a path the working directory can resolve, got '%s' "
-         "(getcwd: %s)", d->section, d->key, deck_shown(given, shown, sizeof shown),
-         strerror(errno));
+    deck_fail(c, line,
+              "[%s] %s: expected a path the working directory can resolve, got '%s' "
+              "(getcwd: %s)",
+              d->section, d->key, deck_shown(given, shown, sizeof shown), strerror(errno));
     return -1;
   }
   char *r = malloc(DECK_PATH_CAP);
   if (!r) return c->nomem = 1, -1;
   int n;
-  if (v[0] == '/') n = snprintf(r, DECK_PATH_CAP, "%s", v);
-  else if (c->path[0] == '/') n = snprintf(r, DECK_PATH_CAP, "%.*s/%s", (int)dl, c->path, v);
-  else if (slash) n = snprintf(r, DECK_PATH_CAP, "%s/%.*s/%s", cwd, (int)dl, c->path, v);
-  else n = snprintf(r, DECK_PATH_CAP, "%s/%s", cwd, v);
+  if (v[0] == '/')
+    n = snprintf(r, DECK_PATH_CAP, "%s", v);
+  else if (c->path[0] == '/')
+    n = snprintf(r, DECK_PATH_CAP, "%.*s/%s", (int)dl, c->path, v);
+  else if (slash)
+    n = snprintf(r, DECK_PATH_CAP, "%s/%.*s/%s", cwd, (int)dl, c->path, v);
+  else
+    n = snprintf(r, DECK_PATH_CAP, "%s/%s", cwd, v);
   if (n < 0 || (size_t)n >= DECK_PATH_CAP) {
     free(r);
-    deck_fail(c, line, "[%s] %s: expected a path of at most %zu bytes once resolved against the "
-         "deck's directory, got '%s'", d->section, d->key, DECK_PATH_CAP - 1,
-         deck_shown(given, shown, sizeof shown));
+    deck_fail(c, line,
+              "[%s] %s: expected a path of at most %zu bytes once resolved against the "
+              "deck's directory, got '%s'",
+              d->section, d->key, DECK_PATH_CAP - 1, deck_shown(given, shown, sizeof shown));
     return -1;
   }
   *out = r;
@@ -230,8 +238,8 @@ static void convert_entry(ctx *c, int k, const entry *e)
       if (!bar) break;
       p = bar + 1;
     }
-    deck_fail(c, e->line, "[%s] %s: expected one of %s, got '%s'", d->section,
-         d->key, d->choices, v);
+    deck_fail(c, e->line, "[%s] %s: expected one of %s, got '%s'", d->section, d->key, d->choices,
+              v);
     return;
   }
   case K_INT: {
@@ -240,8 +248,7 @@ static void convert_entry(ctx *c, int k, const entry *e)
     errno = 0;
     long x = strtol(s, &end, 10);
     if (end == s || *deck_skip_blank(end) || errno == ERANGE) {
-      deck_fail(c, e->line, "[%s] %s: expected an integer, got '%s'", d->section,
-           d->key, v);
+      deck_fail(c, e->line, "[%s] %s: expected an integer, got '%s'", d->section, d->key, v);
       return;
     }
     if (check_range(c, d, (double)x, v, e->line)) return;
@@ -257,32 +264,34 @@ static void convert_entry(ctx *c, int k, const entry *e)
       size_t n = comma ? (size_t)(comma - p) : strlen(p);
       char item[4 * DECK_MAX_LINE];
       if (n >= sizeof item) {
-        deck_fail(c, e->line, "[%s] %s: expected times of a few characters, got "
-             "an item of %zu characters", d->section, d->key, n);
+        deck_fail(c, e->line,
+                  "[%s] %s: expected times of a few characters, got "
+                  "an item of %zu characters",
+                  d->section, d->key, n);
         return;
       }
       snprintf(item, sizeof item, "%.*s", (int)n, p);
       ut_trim(item, UT_UTF8);
       if (!item[0]) {
         deck_fail(c, e->line,
-             "[%s] %s: expected a comma-separated list of times, each with "
-             "its unit (e.g. '%s'), got an empty item in '%s'",
-             d->section, d->key, deck_kind_example(d->kind), v);
+                  "[%s] %s: expected a comma-separated list of times, each with "
+                  "its unit (e.g. '%s'), got an empty item in '%s'",
+                  d->section, d->key, deck_kind_example(d->kind), v);
         return;
       }
       double t;
       if (parse_quantity(c, d, item, e->line, &t)) return;
       if (check_range(c, d, t, item, e->line)) return;
       if (c->ntimes == SL_MAX_OUTPUTS) {
-        deck_fail(c, e->line, "[%s] %s: expected at most %d output times, got more",
-             d->section, d->key, SL_MAX_OUTPUTS);
+        deck_fail(c, e->line, "[%s] %s: expected at most %d output times, got more", d->section,
+                  d->key, SL_MAX_OUTPUTS);
         return;
       }
       if (c->ntimes > 0 && !(t > c->times[c->ntimes - 1])) {
         deck_fail(c, e->line,
-             "[%s] %s: expected strictly increasing times, got '%s' after "
-             "%.12g s",
-             d->section, d->key, item, c->times[c->ntimes - 1]);
+                  "[%s] %s: expected strictly increasing times, got '%s' after "
+                  "%.12g s",
+                  d->section, d->key, item, c->times[c->ntimes - 1]);
         return;
       }
       c->times[c->ntimes++] = t;
@@ -316,14 +325,14 @@ int sl_deck_load(const char *path, sl_params *p)
   return sl_deck_load_set(path, NULL, 0, p, NULL, 0);
 }
 
-int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
-                     sl_params *p, char *note, size_t note_len)
+int sl_deck_load_set(const char *path, const char *const *sets, int nsets, sl_params *p, char *note,
+                     size_t note_len)
 {
   if (note && note_len) note[0] = '\0';
   if (!path || !p) SL_ERROR(SL_ERR_INVALID, "sl_deck_load: NULL argument");
   if (strlen(path) >= SL_PATH_CAP)
-    SL_ERROR(SL_ERR_DECK, "%.64s...: expected a deck path of at most %zu bytes",
-             path, SL_PATH_CAP - 1);
+    SL_ERROR(SL_ERR_DECK, "%.64s...: expected a deck path of at most %zu bytes", path,
+             SL_PATH_CAP - 1);
   ctx *c = calloc(1, sizeof *c);
   if (!c) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the deck", path);
   c->path = path;
@@ -364,8 +373,10 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
     if (c->err_line) break;
     const entry *e = &c->ent[i];
     if (!e->section[0]) {
-      deck_fail(c, e->line, "%s: expected a [section] header before the first key, "
-           "got '%s = %s'", e->key, e->key, e->value);
+      deck_fail(c, e->line,
+                "%s: expected a [section] header before the first key, "
+                "got '%s = %s'",
+                e->key, e->key, e->value);
       continue;
     }
     if (deck_section_index(e->section) < 0) continue; /* reported at its header */
@@ -373,10 +384,11 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
     if (ctl) {
       /* a newline of a --set would become deck lines of deck.ini */
       char shown[DECK_SHOWN + 48];
-      deck_fail(c, e->line, "[%s] %s: expected a value without control characters, got '%s' "
-                "(byte 0x%02X at byte %zu)", e->section, e->key,
-                deck_shown(e->value, shown, sizeof shown), (unsigned)(unsigned char)*ctl,
-                (size_t)(ctl - e->value) + 1);
+      deck_fail(c, e->line,
+                "[%s] %s: expected a value without control characters, got '%s' "
+                "(byte 0x%02X at byte %zu)",
+                e->section, e->key, deck_shown(e->value, shown, sizeof shown),
+                (unsigned)(unsigned char)*ctl, (size_t)(ctl - e->value) + 1);
       continue;
     }
     int k = deck_key_index(e->section, e->key);
@@ -387,13 +399,17 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
           strncat(known, known[0] ? ", " : "", sizeof known - strlen(known) - 1);
           strncat(known, deck_keys[j].key, sizeof known - strlen(known) - 1);
         }
-      deck_fail(c, e->line, "[%s] %s: expected a key of [%s] (%s), got unknown key "
-           "'%s'", e->section, e->key, e->section, known, e->key);
+      deck_fail(c, e->line,
+                "[%s] %s: expected a key of [%s] (%s), got unknown key "
+                "'%s'",
+                e->section, e->key, e->section, known, e->key);
       continue;
     }
     if (c->seen[k]) {
-      deck_fail(c, e->line, "[%s] %s: expected each key once, got it again "
-           "(first on line %d)", e->section, e->key, c->seen[k]);
+      deck_fail(c, e->line,
+                "[%s] %s: expected each key once, got it again "
+                "(first on line %d)",
+                e->section, e->key, c->seen[k]);
       continue;
     }
     c->given[k] = e->value;
@@ -405,8 +421,9 @@ int sl_deck_load_set(const char *path, const char *const *sets, int nsets,
     if (deck_section_index(c->hdr[i].name) < 0) {
       char known[128];
       deck_sections_text(known, sizeof known);
-      deck_fail(c, c->hdr[i].line, "[%s]: expected one of the sections %s, got unknown section '[%s]'",
-                c->hdr[i].name, known, c->hdr[i].name);
+      deck_fail(c, c->hdr[i].line,
+                "[%s]: expected one of the sections %s, got unknown section '[%s]'", c->hdr[i].name,
+                known, c->hdr[i].name);
     }
   if (c->err_line) goto cleanup;
   for (size_t k = 0; k < deck_nkeys; k++)
@@ -434,28 +451,36 @@ cleanup:;
   free(c);
   if (old_handler) ut_set_error_message_handler(old_handler);
   if (lib_status)
-    SL_ERROR(SL_ERR_LIB, "%s: cannot load the UDUNITS-2 unit database "
-             "(ut_read_xml status %d)", path, lib_status);
+    SL_ERROR(SL_ERR_LIB,
+             "%s: cannot load the UDUNITS-2 unit database "
+             "(ut_read_xml status %d)",
+             path, lib_status);
   if (nomem) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the deck", path);
   if (err) SL_ERROR(SL_ERR_DECK, "%s", msg);
   return SL_OK;
 }
 
-int sl_deck_value(const char *where, const char *section, const char *key,
-                  const char *text, double *si, const char **unit, int *integer)
+int sl_deck_value(const char *where, const char *section, const char *key, const char *text,
+                  double *si, const char **unit, int *integer)
 {
   if (!where || !section || !key || !text || !si || !unit || !integer)
     SL_ERROR(SL_ERR_INVALID, "sl_deck_value: NULL argument");
   int k = deck_section_index(section) < 0 ? -1 : deck_key_index(section, key);
   if (k < 0)
-    SL_ERROR(SL_ERR_DECK, "%s: expected a deck key as section.key (softlevel --help "
-             "lists them), got unknown key '%s.%s'", where, section, key);
+    SL_ERROR(SL_ERR_DECK,
+             "%s: expected a deck key as section.key (softlevel --help "
+             "lists them), got unknown key '%s.%s'",
+             where, section, key);
   if (deck_keys[k].kind == K_TIMES)
-    SL_ERROR(SL_ERR_DECK, "%s: [%s] %s: expected a key with one value, got the list "
-             "of output times (sweep time.last or time.count instead)", where, section, key);
+    SL_ERROR(SL_ERR_DECK,
+             "%s: [%s] %s: expected a key with one value, got the list "
+             "of output times (sweep time.last or time.count instead)",
+             where, section, key);
   if (deck_keys[k].kind == K_PATH) /* a path has no SI value; --set takes it */
-    SL_ERROR(SL_ERR_DECK, "%s: [%s] %s: expected a key with a number or a word, got a path "
-             "(give it in the base deck or with --set)", where, section, key);
+    SL_ERROR(SL_ERR_DECK,
+             "%s: [%s] %s: expected a key with a number or a word, got a path "
+             "(give it in the base deck or with --set)",
+             where, section, key);
   ctx *c = calloc(1, sizeof *c);
   if (!c) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory", where);
   c->path = where;
@@ -467,8 +492,10 @@ int sl_deck_value(const char *where, const char *section, const char *key,
   } else {
     entry e = {(char *)section, (char *)key, (char *)text, DECK_NO_LINE};
     convert_entry(c, k, &e);
-    if (c->nomem) rc = SL_SET(SL_ERR_NOMEM, "%s: out of memory", where);
-    else if (c->err_line) rc = SL_SET(SL_ERR_DECK, "%s", c->msg);
+    if (c->nomem)
+      rc = SL_SET(SL_ERR_NOMEM, "%s: out of memory", where);
+    else if (c->err_line)
+      rc = SL_SET(SL_ERR_DECK, "%s", c->msg);
   }
   ut_set_error_message_handler(old);
   if (rc == SL_OK) {
@@ -476,7 +503,7 @@ int sl_deck_value(const char *where, const char *section, const char *key,
     *unit = deck_keys[k].kind == K_CHOICE ? NULL : deck_keys[k].unit;
     *si = deck_keys[k].kind == K_CHOICE ? NAN
           : deck_keys[k].kind == K_INT  ? (double)c->ival[k]
-                                   : c->val[k];
+                                        : c->val[k];
   }
   free(c);
   return rc;

@@ -31,8 +31,8 @@ static long effective_order(const ctx *c)
 
 /* [initial]: keys for the shape, and a step inside the domain [xmin, xmax]
  * (given as texts txmin, txmax for messages; gl: their line). */
-static void initial_checks(ctx *c, double xmin, double xmax, const char *txmin,
-                           const char *txmax, int gl)
+static void initial_checks(ctx *c, double xmin, double xmax, const char *txmin, const char *txmax,
+                           int gl)
 {
   int ks = K("initial", "shape");
   int shape = c->seen[ks] ? c->choice[ks] : SL_INITIAL_STEP;
@@ -50,12 +50,14 @@ static void initial_checks(ctx *c, double xmin, double xmax, const char *txmin,
           strncat(with, with[0] ? " or " : "", sizeof with - strlen(with) - 1);
           strncat(with, w, sizeof with - strlen(with) - 1);
         }
-      deck_fail(c, c->seen[k], "[initial] %s: expected only with shape = %s, got it with shape = "
-           "%s%s", deck_keys[k].key, with, sname, c->seen[ks] ? "" : " (the default)");
+      deck_fail(c, c->seen[k],
+                "[initial] %s: expected only with shape = %s, got it with shape = "
+                "%s%s",
+                deck_keys[k].key, with, sname, c->seen[ks] ? "" : " (the default)");
     } else if (!c->seen[k] && ok && deck_shape_keys[i].required) {
       deck_fail(c, c->seen[ks] ? c->seen[ks] : DECK_NO_LINE,
-           "[initial] %s: expected %s with shape = %s, got none", deck_keys[k].key,
-           deck_kind_noun(deck_keys[k].kind), sname);
+                "[initial] %s: expected %s with shape = %s, got none", deck_keys[k].key,
+                deck_kind_noun(deck_keys[k].kind), sname);
     }
   }
   int kx = K("initial", "x_step");
@@ -64,9 +66,9 @@ static void initial_checks(ctx *c, double xmin, double xmax, const char *txmin,
     if (!(xmin < xs && xs < xmax)) {
       int l = later(gl == DECK_NO_LINE ? 0 : gl, c->seen[kx]);
       deck_fail(c, l ? l : DECK_NO_LINE,
-           "[initial] x_step: expected a step inside the domain (xmin < x_step < xmax), "
-           "got x_step = '%s', xmin = '%s', xmax = '%s'",
-           c->seen[kx] ? c->given[kx] : deck_keys[kx].def_text, txmin, txmax);
+                "[initial] x_step: expected a step inside the domain (xmin < x_step < xmax), "
+                "got x_step = '%s', xmin = '%s', xmax = '%s'",
+                c->seen[kx] ? c->given[kx] : deck_keys[kx].def_text, txmin, txmax);
     }
   }
 }
@@ -77,7 +79,8 @@ static const char *where(const ctx *c, int line, char *buf, size_t n)
   char shown[DECK_SHOWN + 48];
   if (c->nsets && line > c->nlines)
     snprintf(buf, n, "--set %s", deck_shown(c->sets[line - c->nlines - 1], shown, sizeof shown));
-  else snprintf(buf, n, "line %d", line);
+  else
+    snprintf(buf, n, "line %d", line);
   return buf;
 }
 
@@ -91,7 +94,8 @@ static int set_or_file(const ctx *c, int line)
 
 void deck_cross_checks(ctx *c)
 {
-  int ktype = K("substrate", "type"), kmu = K("substrate", "mu"), kE = K("substrate", "E"), ks0 = K("substrate", "s0");
+  int ktype = K("substrate", "type"), kmu = K("substrate", "mu"), kE = K("substrate", "E"),
+      ks0 = K("substrate", "s0");
   int rigid = c->seen[ktype] && c->choice[ktype] == SL_SUBSTRATE_RIGID;
   int has_sub = 0, has_sec[DECK_MAX_SECTIONS] = {0};
   for (int i = 0; i < c->nhdr; i++) {
@@ -102,15 +106,15 @@ void deck_cross_checks(ctx *c)
 
   for (size_t s = 0; s < deck_nsections; s++)
     if (deck_sections[s].required && !has_sec[s])
-      deck_fail(c, DECK_NO_LINE, "[%s]: expected a [%s] section, got none",
-           deck_sections[s].name, deck_sections[s].name);
+      deck_fail(c, DECK_NO_LINE, "[%s]: expected a [%s] section, got none", deck_sections[s].name,
+                deck_sections[s].name);
 
   /* [film]: required keys */
   for (size_t k = 0; k < deck_nkeys; k++)
     if (deck_keys[k].req == REQ_YES && !c->seen[k] &&
         has_sec[deck_section_index(deck_keys[k].section)])
-      deck_fail(c, DECK_NO_LINE, "[%s] %s: expected a value (%s), got none",
-           deck_keys[k].section, deck_keys[k].key, deck_kind_noun(deck_keys[k].kind));
+      deck_fail(c, DECK_NO_LINE, "[%s] %s: expected a value (%s), got none", deck_keys[k].section,
+                deck_keys[k].key, deck_kind_noun(deck_keys[k].kind));
 
   /* [substrate] */
   char w1[256], w2[256];
@@ -118,23 +122,24 @@ void deck_cross_checks(ctx *c)
     for (size_t k = 0; k < deck_nkeys; k++)
       if (!strcmp(deck_keys[k].section, "substrate") && (int)k != ktype && c->seen[k])
         deck_fail(c, c->seen[k],
-             "[substrate] %s: not allowed with type = rigid (%s), got "
-             "'%s = %s'",
-             deck_keys[k].key, where(c, c->seen[ktype], w1, sizeof w1), deck_keys[k].key, c->given[k]);
+                  "[substrate] %s: not allowed with type = rigid (%s), got "
+                  "'%s = %s'",
+                  deck_keys[k].key, where(c, c->seen[ktype], w1, sizeof w1), deck_keys[k].key,
+                  c->given[k]);
   } else if (has_sub) {
     if (c->seen[kmu] && c->seen[kE])
       deck_fail(c, later(c->seen[kmu], c->seen[kE]),
-           "[substrate] mu and E: expected one of the two (mu = E/3), got both "
-           "(%s and %s)",
-           where(c, c->seen[kmu], w1, sizeof w1), where(c, c->seen[kE], w2, sizeof w2));
+                "[substrate] mu and E: expected one of the two (mu = E/3), got both "
+                "(%s and %s)",
+                where(c, c->seen[kmu], w1, sizeof w1), where(c, c->seen[kE], w2, sizeof w2));
     if (!c->seen[kmu] && !c->seen[kE])
       deck_fail(c, set_or_file(c, c->seen[ktype]),
-           "[substrate] mu or E: expected the shear modulus mu or Young's "
-           "modulus E for an elastic substrate, got neither");
+                "[substrate] mu or E: expected the shear modulus mu or Young's "
+                "modulus E for an elastic substrate, got neither");
     if (!c->seen[ks0])
       deck_fail(c, set_or_file(c, c->seen[ktype]),
-           "[substrate] s0: expected the elastic layer thickness for an "
-           "elastic substrate, got none");
+                "[substrate] s0: expected the elastic layer thickness for an "
+                "elastic substrate, got none");
   }
 
   /* [grid] */
@@ -146,8 +151,10 @@ void deck_cross_checks(ctx *c)
   int gl = later(c->seen[kxmin], c->seen[kxmax]);
   if (!gl) gl = DECK_NO_LINE;
   if (!(xmin < xmax))
-    deck_fail(c, gl, "[grid] xmin, xmax: expected xmin < xmax, got xmin = '%s', "
-         "xmax = '%s'", txmin, txmax);
+    deck_fail(c, gl,
+              "[grid] xmin, xmax: expected xmin < xmax, got xmin = '%s', "
+              "xmax = '%s'",
+              txmin, txmax);
   else
     initial_checks(c, xmin, xmax, txmin, txmax, gl);
   /* [grid] order and the fourth-order scheme's limits */
@@ -160,41 +167,41 @@ void deck_cross_checks(ctx *c)
     deck_fail(c, c->seen[kord], "[grid] order: expected 2 or 4, got '%s'", c->given[kord]);
   else if (ord == 4 && shear)
     deck_fail(c, later(c->seen[kws], c->seen[kord]),
-         "[model] wall_shear = %s: expected [grid] order = 2 with the wall shear (the "
-         "fourth-order scheme has no wall shear yet), got order = 4%s", c->given[kws], dflt);
+              "[model] wall_shear = %s: expected [grid] order = 2 with the wall shear (the "
+              "fourth-order scheme has no wall shear yet), got order = 4%s",
+              c->given[kws], dflt);
   if (c->seen[kly] && c->ival[kly] > 1 &&
       (ord != 4 || (c->seen[ksh] && c->choice[ksh] != SL_INITIAL_STEP)))
     deck_fail(c, c->seen[kly],
-         "[grid] initial_layer = %s: expected only with order = 4 and shape = step (it is the "
-         "fourth-order start of the sharp step), got order = %ld%s, shape = %s", c->given[kly],
-         ord, dflt, c->seen[ksh] ? c->given[ksh] : "step");
+              "[grid] initial_layer = %s: expected only with order = 4 and shape = step (it is the "
+              "fourth-order start of the sharp step), got order = %ld%s, shape = %s",
+              c->given[kly], ord, dflt, c->seen[ksh] ? c->given[ksh] : "step");
 
   /* [time] */
   int kout = K("time", "outputs"), kfirst = K("time", "first"), klast = K("time", "last"),
       kcount = K("time", "count");
   int any_log = c->seen[kfirst] || c->seen[klast] || c->seen[kcount];
   if (c->seen[kout] && any_log) {
-    int l = c->seen[kfirst] ? c->seen[kfirst]
-                            : c->seen[klast] ? c->seen[klast] : c->seen[kcount];
+    int l = c->seen[kfirst] ? c->seen[kfirst] : c->seen[klast] ? c->seen[klast] : c->seen[kcount];
     deck_fail(c, later(c->seen[kout], l),
-         "[time] outputs and first/last/count: expected one of the two forms, "
-         "got both (%s and %s)",
-         where(c, c->seen[kout], w1, sizeof w1), where(c, l, w2, sizeof w2));
+              "[time] outputs and first/last/count: expected one of the two forms, "
+              "got both (%s and %s)",
+              where(c, c->seen[kout], w1, sizeof w1), where(c, l, w2, sizeof w2));
   } else if (any_log) {
     int ks[3] = {kfirst, klast, kcount};
     int cause = set_or_file(c, later(later(c->seen[kfirst], c->seen[klast]), c->seen[kcount]));
     for (int i = 0; i < 3; i++)
       if (!c->seen[ks[i]])
-        deck_fail(c, cause,
-             "[time] %s: expected first, last and count together, got no %s",
-             deck_keys[ks[i]].key, deck_keys[ks[i]].key);
+        deck_fail(c, cause, "[time] %s: expected first, last and count together, got no %s",
+                  deck_keys[ks[i]].key, deck_keys[ks[i]].key);
     if (c->seen[kfirst] && c->seen[klast] && c->seen[kcount]) {
       double a = c->val[kfirst], b = c->val[klast];
       long n = c->ival[kcount];
       if (!(a < b)) {
         deck_fail(c, later(c->seen[kfirst], c->seen[klast]),
-             "[time] first, last: expected first < last, got first = '%s', "
-             "last = '%s'", c->given[kfirst], c->given[klast]);
+                  "[time] first, last: expected first < last, got first = '%s', "
+                  "last = '%s'",
+                  c->given[kfirst], c->given[klast]);
       } else {
         double la = log(a), lb = log(b);
         c->ntimes = (size_t)n;
@@ -205,17 +212,17 @@ void deck_cross_checks(ctx *c)
         for (long i = 1; i < n; i++)
           if (!(c->times[i] > c->times[i - 1])) {
             deck_fail(c, c->seen[kcount],
-                 "[time] count: expected distinct log-spaced times, got %ld "
-                 "times between %.17g s and %.17g s that coincide",
-                 n, a, b);
+                      "[time] count: expected distinct log-spaced times, got %ld "
+                      "times between %.17g s and %.17g s that coincide",
+                      n, a, b);
             break;
           }
       }
     }
   } else if (!c->seen[kout] && has_sec[deck_section_index("time")]) {
     deck_fail(c, DECK_NO_LINE,
-         "[time] outputs: expected 'outputs = <times>' or first, last and "
-         "count, got none");
+              "[time] outputs: expected 'outputs = <times>' or first, last and "
+              "count, got none");
   }
 
   /* [solver] accuracy chooses the cells and rtol itself (sl_accuracy.h): a
@@ -300,10 +307,10 @@ void deck_physical_checks(ctx *c, const sl_params *p)
   double h0 = sl_params_h0(p), cube = h0 * h0 * h0, rate = sl_params_capillary_rate(p);
   if (!(isfinite(rate) && rate >= DBL_MIN && isfinite(cube) && cube >= DBL_MIN)) {
     deck_fail(c, l_film ? l_film : DECK_NO_LINE,
-         "[film] h1, h2, gamma, eta: expected a film whose h0^3 and capillary rate "
-         "gamma h0^3/eta (h0 = h1 + h2/2) are finite doubles of normal size, got "
-         "h0 = %.3g m, h0^3 = %.3g m^3, gamma h0^3/eta = %.3g m^4/s",
-         h0, cube, rate);
+              "[film] h1, h2, gamma, eta: expected a film whose h0^3 and capillary rate "
+              "gamma h0^3/eta (h0 = h1 + h2/2) are finite doubles of normal size, got "
+              "h0 = %.3g m, h0^3 = %.3g m^3, gamma h0^3/eta = %.3g m^4/s",
+              h0, cube, rate);
     return;
   }
   double L = p->xmax - p->xmin;
@@ -311,35 +318,39 @@ void deck_physical_checks(ctx *c, const sl_params *p)
   if (p->liquid == SL_LIQUID_LUBRICATION && !(p->h1 + p->h2 < L)) {
     int l = later(later(c->seen[K("film", "h1")], c->seen[K("film", "h2")]), l_grid);
     deck_fail(c, l ? l : DECK_NO_LINE,
-         "[film] h1, h2: expected a film thinner than the domain is long (the lubrication "
-         "equation assumes a film much thinner than its lateral scales), got the thick "
-         "side h1 + h2 = %.3g m on xmax - xmin = %.3g m (for a thick liquid: [model] "
-         "liquid = stokes with `softlevel linear`)",
-         p->h1 + p->h2, L);
+              "[film] h1, h2: expected a film thinner than the domain is long (the lubrication "
+              "equation assumes a film much thinner than its lateral scales), got the thick "
+              "side h1 + h2 = %.3g m on xmax - xmin = %.3g m (for a thick liquid: [model] "
+              "liquid = stokes with `softlevel linear`)",
+              p->h1 + p->h2, L);
     return;
   }
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = sl_params_elastic_range(p), b = p->gamma / (2.0 * p->mu);
-    int ks = later(later(c->seen[K("substrate", "mu")], c->seen[K("substrate", "E")]), c->seen[K("substrate", "s0")]);
+    int ks = later(later(c->seen[K("substrate", "mu")], c->seen[K("substrate", "E")]),
+                   c->seen[K("substrate", "s0")]);
     if (!(isfinite(le) && le >= DBL_MIN && isfinite(b) && b >= DBL_MIN)) {
-      deck_fail(c, later(ks, c->seen[K("film", "gamma")]) ? later(ks, c->seen[K("film", "gamma")]) : DECK_NO_LINE,
-           "[substrate] mu, s0: expected an elastic range l_e = (gamma s0^3/(3 mu))^(1/4) "
-           "and a length gamma/(2 mu) that are finite doubles of normal size, got "
-           "l_e = %.3g m, gamma/(2 mu) = %.3g m",
-           le, b);
+      deck_fail(c,
+                later(ks, c->seen[K("film", "gamma")]) ? later(ks, c->seen[K("film", "gamma")])
+                                                       : DECK_NO_LINE,
+                "[substrate] mu, s0: expected an elastic range l_e = (gamma s0^3/(3 mu))^(1/4) "
+                "and a length gamma/(2 mu) that are finite doubles of normal size, got "
+                "l_e = %.3g m, gamma/(2 mu) = %.3g m",
+                le, b);
       return;
     }
   }
   if (p->n_outputs > 0) {
     double tau = relaxation_time(p), t = p->t_out[p->n_outputs - 1];
-    int lt = c->seen[K("time", "outputs")] ? c->seen[K("time", "outputs")] : c->seen[K("time", "last")];
+    int lt =
+        c->seen[K("time", "outputs")] ? c->seen[K("time", "outputs")] : c->seen[K("time", "last")];
     if (!(t <= MAX_RELAXATIONS * tau))
       deck_fail(c, lt ? lt : DECK_NO_LINE,
-           "[time] %s: expected output times up to %.0g relaxation times of the domain's "
-           "longest mode, tau_L ~ 3 eta (L/pi)^4/(gamma h0^3) = %.3g s (after 40 tau_L = "
-           "%.3g s the film is flat to double precision), got %.6g s = %.3g tau_L",
-           c->seen[K("time", "outputs")] ? "outputs" : "last", MAX_RELAXATIONS, tau, 40.0 * tau, t,
-           t / tau);
+                "[time] %s: expected output times up to %.0g relaxation times of the domain's "
+                "longest mode, tau_L ~ 3 eta (L/pi)^4/(gamma h0^3) = %.3g s (after 40 tau_L = "
+                "%.3g s the film is flat to double precision), got %.6g s = %.3g tau_L",
+                c->seen[K("time", "outputs")] ? "outputs" : "last", MAX_RELAXATIONS, tau,
+                40.0 * tau, t, t / tau);
   }
 }
 
@@ -349,11 +360,20 @@ void deck_apply(const ctx *c, sl_params *p)
     if (!c->seen[k] || deck_keys[k].store == ST_NONE) continue;
     char *f = (char *)p + deck_keys[k].off;
     switch (deck_keys[k].store) {
-    case ST_DOUBLE: *(double *)(void *)f = c->val[k]; break;
-    case ST_INT: *(int *)(void *)f = (int)c->ival[k]; break;
-    case ST_LONG: *(long *)(void *)f = c->ival[k]; break;
-    case ST_PATH: *(const char **)(void *)f = c->pathv[k]; break;
-    case ST_NONE: break;
+    case ST_DOUBLE:
+      *(double *)(void *)f = c->val[k];
+      break;
+    case ST_INT:
+      *(int *)(void *)f = (int)c->ival[k];
+      break;
+    case ST_LONG:
+      *(long *)(void *)f = c->ival[k];
+      break;
+    case ST_PATH:
+      *(const char **)(void *)f = c->pathv[k];
+      break;
+    case ST_NONE:
+      break;
     }
   }
   int k;

@@ -32,8 +32,7 @@ void deck_fail(ctx *c, int line, const char *fmt, ...)
     char set[DECK_SHOWN + 48];
     snprintf(c->msg, sizeof c->msg, "--set %s: %s",
              deck_shown(c->sets[line - c->nlines - 1], set, sizeof set), body);
-  }
-  else
+  } else
     snprintf(c->msg, sizeof c->msg, "%s:%d: %s", c->path, line, body);
   c->err_line = line;
 }
@@ -47,8 +46,10 @@ char *deck_dup_str(ctx *c, const char *s)
 {
   size_t n = strlen(s) + 1;
   char *d = malloc(n);
-  if (!d) c->nomem = 1;
-  else memcpy(d, s, n);
+  if (!d)
+    c->nomem = 1;
+  else
+    memcpy(d, s, n);
   return d;
 }
 

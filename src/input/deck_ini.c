@@ -28,8 +28,7 @@ static char *reader(char *str, int num, void *stream)
 }
 
 /* Append (section, key, value, line) to the entries; 1, or 0 out of memory. */
-static int add_entry(ctx *c, const char *section, const char *name,
-                     const char *value, int line)
+static int add_entry(ctx *c, const char *section, const char *name, const char *value, int line)
 {
   if (c->nent == c->cap) {
     int cap = c->cap ? 2 * c->cap : 32;
@@ -47,8 +46,7 @@ static int add_entry(ctx *c, const char *section, const char *name,
   return c->nomem ? 0 : 1;
 }
 
-static int handler(void *user, const char *section, const char *name,
-                   const char *value)
+static int handler(void *user, const char *section, const char *name, const char *value)
 {
   ctx *c = user;
   int line = c->next; /* the line inih is working on */
@@ -109,10 +107,12 @@ static char *shorter(char *d, const char *sec)
   size_t lt = strlen(tag);
   for (const char *q = d; (q = strchr(q, '[')); q++)
     if (strncmp(q, tag, lt)) return d; /* another section: keep every tag */
-  char *w = d + lt; /* keep the first tag */
+  char *w = d + lt;                    /* keep the first tag */
   for (const char *r = d + lt; *r;) {
-    if (!strncmp(r, tag, lt)) r += lt;
-    else *w++ = *r++;
+    if (!strncmp(r, tag, lt))
+      r += lt;
+    else
+      *w++ = *r++;
   }
   *w = '\0';
   return d;
@@ -146,8 +146,10 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
     char sec[64], key[64], val[DECK_MAX_LINE + 1], shown[DECK_SHOWN + 48];
     if (dot && (trimmed(s, (size_t)(dot - s), sec, sizeof sec) ||
                 trimmed(dot + 1, (size_t)(eq - dot - 1), key, sizeof key))) {
-      deck_fail(c, line, "expected section.key=value with a section and a key of at most %zu "
-                "bytes each, got '%s'", sizeof sec - 1, deck_shown(s, shown, sizeof shown));
+      deck_fail(c, line,
+                "expected section.key=value with a section and a key of at most %zu "
+                "bytes each, got '%s'",
+                sizeof sec - 1, deck_shown(s, shown, sizeof shown));
       return;
     }
     if (!dot || !sec[0] || !key[0]) {
@@ -157,21 +159,21 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
     }
     if (trimmed(eq + 1, strlen(eq + 1), val, sizeof val)) {
       deck_fail(c, line, "[%s] %s: expected a value of at most %d bytes, got %zu", sec, key,
-           DECK_MAX_LINE, strlen(eq + 1));
+                DECK_MAX_LINE, strlen(eq + 1));
       return;
     }
     if (deck_section_index(sec) < 0) {
       char known[128];
       deck_sections_text(known, sizeof known);
-      deck_fail(c, line, "[%s]: expected one of the sections %s, got unknown section '[%s]'",
-           sec, known, sec);
+      deck_fail(c, line, "[%s]: expected one of the sections %s, got unknown section '[%s]'", sec,
+                known, sec);
       return;
     }
     for (int j = 0; j < c->nent; j++)
       if (c->ent[j].line > c->nlines && !strcmp(c->ent[j].section, sec) &&
           !strcmp(c->ent[j].key, key)) {
         deck_fail(c, line, "[%s] %s: expected each key once, got it again (--set %s)", sec, key,
-             deck_shown(c->sets[c->ent[j].line - c->nlines - 1], shown, sizeof shown));
+                  deck_shown(c->sets[c->ent[j].line - c->nlines - 1], shown, sizeof shown));
         return;
       }
     int rigid = !strcmp(sec, "substrate") && !strcmp(key, "type") && !strcmp(val, "rigid");
@@ -179,15 +181,15 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
     for (int j = 0; j < c->nent;) {
       entry *e = &c->ent[j];
       int same_sec = !strcmp(e->section, sec);
-      if (e->line > c->nlines ||
-          !(set_drops(sec, key, val, e->section, e->key) || (same_sec && rigid && strcmp(e->key, "type")))) {
+      if (e->line > c->nlines || !(set_drops(sec, key, val, e->section, e->key) ||
+                                   (same_sec && rigid && strcmp(e->key, "type")))) {
         j++;
         continue;
       }
       /* every item names its section: "[grid] cells (line 17)" */
       if (!same_sec || strcmp(e->key, key))
-        snprintf(dropped + strlen(dropped), sizeof dropped - strlen(dropped),
-                 "%s[%s] %s (line %d)", dropped[0] ? ", " : "", e->section, e->key, e->line);
+        snprintf(dropped + strlen(dropped), sizeof dropped - strlen(dropped), "%s[%s] %s (line %d)",
+                 dropped[0] ? ", " : "", e->section, e->key, e->line);
       free(e->section);
       free(e->key);
       free(e->value);

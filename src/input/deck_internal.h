@@ -52,7 +52,7 @@ typedef enum { ST_NONE, ST_DOUBLE, ST_INT, ST_LONG, ST_PATH } store;
 typedef struct {
   const char *section, *key;
   kind kind;
-  const char *unit;     /* SI unit written by sl_deck_write, "" if none */
+  const char *unit; /* SI unit written by sl_deck_write, "" if none */
   req req;
   double def;           /* SI default (or choice index) when req == REQ_NO */
   const char *def_text; /* default as a person writes it */
@@ -60,7 +60,7 @@ typedef struct {
   int lo_open, hi_open; /* 1: bound excluded */
   const char *choices;  /* K_CHOICE: "a|b|c", first is index 0 */
   store store;
-  size_t off;           /* offsetof(sl_params, field) when store != ST_NONE */
+  size_t off; /* offsetof(sl_params, field) when store != ST_NONE */
   const char *help;
 } key_def;
 

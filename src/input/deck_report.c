@@ -46,8 +46,8 @@ static int choice_of(const sl_params *p, const key_def *d)
  * the explicit list, and a rigid substrate has no elastic keys. */
 static int echoed(const sl_params *p, const key_def *d)
 {
-  if (!strcmp(d->key, "E") || !strcmp(d->key, "first") ||
-      !strcmp(d->key, "last") || !strcmp(d->key, "count"))
+  if (!strcmp(d->key, "E") || !strcmp(d->key, "first") || !strcmp(d->key, "last") ||
+      !strcmp(d->key, "count"))
     return 0;
   if (!strncmp(d->key, "series_", 7) && p->series_count == 0) return 0;
   if (p->substrate == SL_SUBSTRATE_RIGID && !strcmp(d->section, "substrate") &&
@@ -56,7 +56,8 @@ static int echoed(const sl_params *p, const key_def *d)
   if (!strcmp(d->section, "initial")) { /* the shape and the keys of that shape */
     if (!strcmp(d->key, "from_time") && isnan(p->from_time)) return 0;
     for (size_t i = 0; i < deck_nshape_keys; i++)
-      if (!strcmp(d->key, deck_shape_keys[i].key)) return (deck_shape_keys[i].shapes >> p->initial) & 1u;
+      if (!strcmp(d->key, deck_shape_keys[i].key))
+        return (deck_shape_keys[i].shapes >> p->initial) & 1u;
   }
   return 1;
 }
@@ -116,8 +117,7 @@ static void write_path(FILE *f, const char *path, const char *indent, size_t pre
 }
 
 /* "key = value unit" lines of every echoed key of one section. */
-static void write_section(FILE *f, const sl_params *p, const char *section,
-                          const char *indent)
+static void write_section(FILE *f, const sl_params *p, const char *section, const char *indent)
 {
   char num[40];
   for (size_t k = 0; k < deck_nkeys; k++) {
@@ -145,8 +145,10 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
     }
     if (d == &deck_keys[K("solver", "rtol")] && p->rtol_auto) {
       snprintf(num, sizeof num, "%.3g", p->rtol);
-      fprintf(f, "%s%-9s = auto  # %s for %ld cells: 3 x the expected grid error (README: "
-              "Accuracy)\n", indent, d->key, num, p->cells);
+      fprintf(f,
+              "%s%-9s = auto  # %s for %ld cells: 3 x the expected grid error (README: "
+              "Accuracy)\n",
+              indent, d->key, num, p->cells);
       continue;
     }
     fprintf(f, "%s%-9s = ", indent, d->key);
@@ -158,9 +160,12 @@ static void write_section(FILE *f, const sl_params *p, const char *section,
       for (size_t i = 0; i < p->n_outputs; i++) {
         fmt_num(num, sizeof num, p->t_out[i]);
         /* four per line keeps every line far below inih's limit */
-        if (i + 1 == p->n_outputs) fprintf(f, "%s s\n", num);
-        else if (i % 4 == 3) fprintf(f, "%s s,\n%s            ", num, indent);
-        else fprintf(f, "%s s, ", num);
+        if (i + 1 == p->n_outputs)
+          fprintf(f, "%s s\n", num);
+        else if (i % 4 == 3)
+          fprintf(f, "%s s,\n%s            ", num, indent);
+        else
+          fprintf(f, "%s s, ", num);
       }
       if (p->n_outputs == 0) fprintf(f, "\n");
     } else if (d->store == ST_PATH) {
@@ -199,8 +204,10 @@ int sl_deck_write(FILE *f, const sl_params *p)
     if (j == i) break;
     i = j;
   }
-  fprintf(f, "# written by softlevel %s: every value in SI units, output times "
-          "listed.\n", SL_VERSION);
+  fprintf(f,
+          "# written by softlevel %s: every value in SI units, output times "
+          "listed.\n",
+          SL_VERSION);
   for (size_t s = 0; s < deck_nsections; s++) {
     fprintf(f, "[%s]\n", deck_sections[s].name);
     write_section(f, p, deck_sections[s].name, "");
@@ -233,8 +240,7 @@ void sl_deck_print_help(FILE *f)
       else
         snprintf(what, sizeof what, "%s", deck_kind_word(d->kind));
       char def[64];
-      snprintf(def, sizeof def, "%s%s", d->req == REQ_NO ? "default " : "",
-               d->def_text);
+      snprintf(def, sizeof def, "%s%s", d->req == REQ_NO ? "default " : "", d->def_text);
       fprintf(f, "  %-10s %-18s %-36s %s\n", d->key, what, def, r);
       fprintf(f, "  %-10s %s\n", "", d->help);
     }
@@ -264,18 +270,17 @@ void sl_deck_print_check(FILE *f, const sl_params *p)
   double half = half_length(p);
   fprintf(f, "derived\n");
   fprintf(f, "  h0 = h1 + h2/2                  = %.6g m\n", h0);
-  fprintf(f, "  gamma h0^3/eta                  = %.6g m^4/s = %.6g um^4/s\n",
-          cap, cap * 1e24);
+  fprintf(f, "  gamma h0^3/eta                  = %.6g m^4/s = %.6g um^4/s\n", cap, cap * 1e24);
   fprintf(f, "  dx = (xmax - xmin)/cells        = %.6g m\n",
           (p->xmax - p->xmin) / (double)p->cells);
   fprintf(f, "  %s = %.6g m\n",
           p->initial == SL_INITIAL_PROFILE ? "half-length (xmax - xmin)/2    "
-                                           : "min(x_step - xmin, xmax - x_step)", half);
+                                           : "min(x_step - xmin, xmax - x_step)",
+          half);
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = sl_params_elastic_range(p);
     fprintf(f, "  l_e = (gamma s0^3/(3 mu))^(1/4) = %.6g m\n", le);
-    fprintf(f, "  gamma/(2 mu)                    = %.6g m\n",
-            p->gamma / (2.0 * p->mu));
+    fprintf(f, "  gamma/(2 mu)                    = %.6g m\n", p->gamma / (2.0 * p->mu));
     fprintf(f, "  half-length / l_e               = %.6g\n", half / le);
   } else {
     fprintf(f, "  rigid substrate: no elastic range\n");
@@ -288,8 +293,8 @@ int sl_deck_warn(FILE *f, const sl_params *p)
   char shown[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_printable(shown, sizeof shown, p->deck_path);
   double half = half_length(p);
-  const char *half_name = p->initial == SL_INITIAL_PROFILE ? "(xmax - xmin)/2"
-                                                          : "min(x_step - xmin, xmax - x_step)";
+  const char *half_name =
+      p->initial == SL_INITIAL_PROFILE ? "(xmax - xmin)/2" : "min(x_step - xmin, xmax - x_step)";
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     double le = sl_params_elastic_range(p);
     /* docs/model.md §4: at t = 0+ a half-domain of 7.5 l_e leaves 8e-4 h2 of

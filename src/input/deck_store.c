@@ -59,8 +59,10 @@ void sl_deck_release(sl_params *p)
   pthread_mutex_lock(&lock);
   for (block *b = blocks; b && p->t_out; b = b->next)
     if (b->t_out == p->t_out) {
-      if (b->prev) b->prev->next = b->next;
-      else blocks = b->next;
+      if (b->prev)
+        b->prev->next = b->next;
+      else
+        blocks = b->next;
       if (b->next) b->next->prev = b->prev;
       found = b;
       break;

@@ -24,8 +24,7 @@
 /* The section and key a raw line is about, for messages ("[time] outputs: "),
  * or "" when the line has no '=' before any comment (an over-long comment
  * line has no key: "# a = b" or "; a = b" must not name one). */
-static void line_topic(const char *raw, size_t len, const char *section,
-                       char *buf, size_t n)
+static void line_topic(const char *raw, size_t len, const char *section, char *buf, size_t n)
 {
   const char *hash = memchr(raw, '#', len);
   if (hash) len = (size_t)(hash - raw);
@@ -44,12 +43,14 @@ int deck_read_file(ctx *c, char **text, size_t *len)
 {
   *text = sl_text_read_file(c->path, MAX_FILE, len);
   if (*text) return 0;
-  if (errno == ENOMEM) c->nomem = 1;
+  if (errno == ENOMEM)
+    c->nomem = 1;
   else if (errno == EFBIG)
-    deck_fail(c, DECK_NO_LINE, "expected a deck of at most %ld bytes, got a larger file",
-              MAX_FILE);
-  else if (errno == EIO) deck_fail(c, DECK_NO_LINE, "cannot read the deck");
-  else deck_fail(c, DECK_NO_LINE, "cannot open the deck: %s", strerror(errno));
+    deck_fail(c, DECK_NO_LINE, "expected a deck of at most %ld bytes, got a larger file", MAX_FILE);
+  else if (errno == EIO)
+    deck_fail(c, DECK_NO_LINE, "cannot read the deck");
+  else
+    deck_fail(c, DECK_NO_LINE, "cannot open the deck: %s", strerror(errno));
   return -1;
 }
 
@@ -61,17 +62,15 @@ int deck_check_text(ctx *c, const char *text, size_t len)
   int lineno = 1, col = 1;
   for (size_t i = 0; i < len;) {
     if (text[i] == '\0') {
-      deck_fail(c, lineno,
-           "expected a text deck, got a binary file (NUL byte in column %d)",
-           col);
+      deck_fail(c, lineno, "expected a text deck, got a binary file (NUL byte in column %d)", col);
       return -1;
     }
     int l = sl_text_utf8_len((const unsigned char *)text + i, len - i);
     if (!l) {
       deck_fail(c, lineno,
-           "expected a UTF-8 text deck, got a binary file (invalid byte 0x%02X "
-           "in column %d)",
-           (unsigned)(unsigned char)text[i], col);
+                "expected a UTF-8 text deck, got a binary file (invalid byte 0x%02X "
+                "in column %d)",
+                (unsigned)(unsigned char)text[i], col);
       return -1;
     }
     if (text[i] == '\n') lineno++, col = 0;
@@ -120,9 +119,9 @@ int deck_split_lines(ctx *c, const char *text, size_t len)
       char topic[96];
       line_topic(raw, clen, section, topic, sizeof topic);
       deck_fail(c, lineno,
-           "%sexpected a line of at most %d bytes, got %zu bytes "
-           "(split a long value over indented continuation lines)",
-           topic, DECK_MAX_LINE, clen);
+                "%sexpected a line of at most %d bytes, got %zu bytes "
+                "(split a long value over indented continuation lines)",
+                topic, DECK_MAX_LINE, clen);
       continue; /* parse the rest; the first error in file order wins */
     }
     memcpy(line, raw, clen);
@@ -151,8 +150,7 @@ int deck_split_lines(ctx *c, const char *text, size_t len)
         c->hdr[c->nhdr].line = lineno;
         c->nhdr++;
         if (c->nomem) return -1;
-        if (!close)
-          deck_fail(c, lineno, "expected a section header '[name]', got '%s'", line);
+        if (!close) deck_fail(c, lineno, "expected a section header '[name]', got '%s'", line);
       }
     } else if (s > 0) {
       c->cont[c->nlines - 1] = 1;
@@ -160,8 +158,8 @@ int deck_split_lines(ctx *c, const char *text, size_t len)
   }
   if (!content) {
     deck_fail(c, DECK_NO_LINE,
-         "expected a deck with [film], [substrate] and [time] sections, got "
-         "an empty file (only blanks and comments)");
+              "expected a deck with [film], [substrate] and [time] sections, got "
+              "an empty file (only blanks and comments)");
     return -1;
   }
   return 0;

@@ -44,21 +44,23 @@ static ut_status why_basic(const ut_unit *u, void *a)
   return UT_SUCCESS;
 }
 
-static ut_status why_product(const ut_unit *u, int count, const ut_unit *const *b,
-                             const int *pw, void *a)
+static ut_status why_product(const ut_unit *u, int count, const ut_unit *const *b, const int *pw,
+                             void *a)
 {
   (void)u, (void)count, (void)b, (void)pw, (void)a;
   return UT_SUCCESS;
 }
 
-static ut_status why_galilean(const ut_unit *u, double scale, const ut_unit *under,
-                              double offset, void *a)
+static ut_status why_galilean(const ut_unit *u, double scale, const ut_unit *under, double offset,
+                              void *a)
 {
   (void)u, (void)under;
   scale_why *w = a;
   if (offset != 0.0)
-    snprintf(w->why, w->n, "an offset unit: its zero is shifted by %.6g of the underlying "
-             "unit", offset);
+    snprintf(w->why, w->n,
+             "an offset unit: its zero is shifted by %.6g of the underlying "
+             "unit",
+             offset);
   else if (!(scale > 0.0))
     snprintf(w->why, w->n, "a unit with a negative scale (%.6g)", scale);
   return UT_SUCCESS;
@@ -76,8 +78,7 @@ static ut_status why_log(const ut_unit *u, double base, const ut_unit *ref, void
 {
   (void)u, (void)ref;
   scale_why *w = a;
-  snprintf(w->why, w->n, "a logarithmic unit (base %.6g): the number would be an exponent",
-           base);
+  snprintf(w->why, w->n, "a logarithmic unit (base %.6g): the number would be an exponent", base);
   return UT_SUCCESS;
 }
 
@@ -101,8 +102,8 @@ static void not_a_scale(const ut_unit *given, cv_converter *cv, char *why, size_
     return;
   unit_kind_why(given, why, n);
   if (!why[0])
-    snprintf(why, n, "its conversion is not a multiple: 0 -> %.6g, 1 -> %.6g, 2 -> %.6g",
-             c0, c1, c2);
+    snprintf(why, n, "its conversion is not a multiple: 0 -> %.6g, 1 -> %.6g, 2 -> %.6g", c0, c1,
+             c2);
 }
 
 typedef enum { U_OK, U_UNKNOWN, U_DIMENSION, U_NOT_SCALE, U_NOMEM } unit_status;
@@ -203,19 +204,22 @@ int deck_quantity(ut_system *sys, const char *subject, const char *noun, const c
     return -1;
   case NUM_NONE:
     if (dimensional)
-      snprintf(msg, nmsg, "%s: expected %s: a number and a unit (e.g. '%s'), got '%s'",
-               subject, noun, example, got);
+      snprintf(msg, nmsg, "%s: expected %s: a number and a unit (e.g. '%s'), got '%s'", subject,
+               noun, example, got);
     else
       snprintf(msg, nmsg, "%s: expected %s, got '%s'", subject, noun, got);
     return -1;
   case NUM_UNDERFLOW:
-    snprintf(msg, nmsg, "%s: expected a number of at least %.3g in magnitude, "
-             "got '%s' (it underflows double precision)", subject, DBL_MIN, got);
+    snprintf(msg, nmsg,
+             "%s: expected a number of at least %.3g in magnitude, "
+             "got '%s' (it underflows double precision)",
+             subject, DBL_MIN, got);
     return -1;
   case NUM_NOT_FINITE:
     snprintf(msg, nmsg, "%s: expected a finite number, got '%s'", subject, got);
     return -1;
-  case NUM_OK: break;
+  case NUM_OK:
+    break;
   }
   const char *u = deck_skip_blank(end);
   if (!dimensional) {
@@ -227,15 +231,13 @@ int deck_quantity(ut_system *sys, const char *subject, const char *noun, const c
     return 0;
   }
   if (!*u) {
-    snprintf(msg, nmsg,
-             "%s: expected %s with a unit (e.g. '%s'), got '%s' (no unit)",
-             subject, noun, example, got);
+    snprintf(msg, nmsg, "%s: expected %s with a unit (e.g. '%s'), got '%s' (no unit)", subject,
+             noun, example, got);
     return -1;
   }
   char ubuf[4 * DECK_MAX_LINE];
   if (strlen(u) >= sizeof ubuf) {
-    snprintf(msg, nmsg, "%s: expected a unit of a few characters, got %zu",
-             subject, strlen(u));
+    snprintf(msg, nmsg, "%s: expected a unit of a few characters, got %zu", subject, strlen(u));
     return -1;
   }
   snprintf(ubuf, sizeof ubuf, "%s", u);
@@ -246,23 +248,27 @@ int deck_quantity(ut_system *sys, const char *subject, const char *noun, const c
   case U_NOMEM:
     return -2; /* si always parses */
   case U_UNKNOWN:
-    snprintf(msg, nmsg, "%s: expected %s with a unit (e.g. '%s'), got '%s' "
+    snprintf(msg, nmsg,
+             "%s: expected %s with a unit (e.g. '%s'), got '%s' "
              "(unknown unit '%s')",
              subject, noun, example, got, deck_shown(ubuf, ushown, sizeof ushown));
     return -1;
   case U_DIMENSION: {
     char note[sizeof ubuf + 200] = "";
-    if (why[0]) snprintf(note, sizeof note, " ('%s' is %s)", deck_shown(ubuf, ushown, sizeof ushown), why);
-    snprintf(msg, nmsg, "%s: expected %s (a unit convertible to %s), got '%s'%s",
-             subject, noun, si, got, note);
+    if (why[0])
+      snprintf(note, sizeof note, " ('%s' is %s)", deck_shown(ubuf, ushown, sizeof ushown), why);
+    snprintf(msg, nmsg, "%s: expected %s (a unit convertible to %s), got '%s'%s", subject, noun, si,
+             got, note);
     return -1;
   }
   case U_NOT_SCALE:
-    snprintf(msg, nmsg, "%s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
+    snprintf(msg, nmsg,
+             "%s: expected %s in a unit that is a multiple of %s (e.g. '%s'), "
              "got '%s' ('%s' is %s)",
              subject, noun, si, example, got, deck_shown(ubuf, ushown, sizeof ushown), why);
     return -1;
-  case U_OK: break;
+  case U_OK:
+    break;
   }
   *out = x * mul / div;
   if (!isfinite(*out)) {
@@ -271,7 +277,8 @@ int deck_quantity(ut_system *sys, const char *subject, const char *noun, const c
   }
   if (*out != 0.0 && fabs(*out) < DBL_MIN) {
     /* '1e-300 fm' is 1e-315 m, subnormal: > 0 but zero for the solver */
-    snprintf(msg, nmsg, "%s: expected a value of at least %.3g %s in magnitude, "
+    snprintf(msg, nmsg,
+             "%s: expected a value of at least %.3g %s in magnitude, "
              "got '%s' (%.3g %s, below double precision's normal range)",
              subject, DBL_MIN, si, got, *out, si);
     return -1;
@@ -340,12 +347,20 @@ int sl_deck_unit_factor(const char *unit, const char *si, double *mul, double *d
     why[0] = '\0';
     if (!plain_unit_name(ubuf)) { /* after UDUNITS' own reasons (offset, dimension) */
       rc = SL_ERR_INVALID;
-      snprintf(why, nwhy, "'%s', which is not one plain unit name such as nm, um or angstrom "
-               "(a number, blank or operator in it)", ubuf);
+      snprintf(why, nwhy,
+               "'%s', which is not one plain unit name such as nm, um or angstrom "
+               "(a number, blank or operator in it)",
+               ubuf);
     }
     break;
-  case U_NOMEM: rc = SL_ERR_NOMEM; snprintf(why, nwhy, "out of memory"); break;
-  case U_UNKNOWN: rc = SL_ERR_INVALID; snprintf(why, nwhy, "unknown unit '%s'", ubuf); break;
+  case U_NOMEM:
+    rc = SL_ERR_NOMEM;
+    snprintf(why, nwhy, "out of memory");
+    break;
+  case U_UNKNOWN:
+    rc = SL_ERR_INVALID;
+    snprintf(why, nwhy, "unknown unit '%s'", ubuf);
+    break;
   case U_DIMENSION:
     rc = SL_ERR_INVALID;
     snprintf(why, nwhy, "'%s' is not convertible to %s%s%s", ubuf, si, w[0] ? ": " : "", w);
@@ -371,8 +386,10 @@ int sl_deck_parse_quantity(const char *where, const char *text, const char *si_u
     SL_ERROR(SL_ERR_INVALID, "sl_deck_parse_quantity: NULL argument");
   const key_def *d = deck_key_of_unit(si_unit);
   if (!d)
-    SL_ERROR(SL_ERR_INVALID, "sl_deck_parse_quantity: '%s' is not the SI unit of a deck "
-             "quantity", si_unit);
+    SL_ERROR(SL_ERR_INVALID,
+             "sl_deck_parse_quantity: '%s' is not the SI unit of a deck "
+             "quantity",
+             si_unit);
   ut_error_message_handler old = ut_set_error_message_handler(ut_ignore);
   ut_system *sys = deck_units_system();
   if (!sys) {

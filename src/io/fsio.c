@@ -98,7 +98,8 @@ static int take_lock(sl_outdir *d, int *made)
     struct stat a, b;
     if (fstat(fd, &a) != 0 || !S_ISREG(a.st_mode)) {
       close(fd);
-      SL_ERROR(SL_ERR_IO, "'%s/" LOCK_NAME "' is not a regular file", shown(sp, sizeof sp, d->path));
+      SL_ERROR(SL_ERR_IO, "'%s/" LOCK_NAME "' is not a regular file",
+               shown(sp, sizeof sp, d->path));
     }
     struct flock fl;
     memset(&fl, 0, sizeof fl);
@@ -233,11 +234,13 @@ int sl_outdir_open(sl_outdir **out, const char *path, int force)
   int rc = take_lock(d, &made);
   if (rc == SL_OK) {
     int empty = dir_is_empty(d);
-    if (empty < 0) rc = empty;
+    if (empty < 0)
+      rc = empty;
     else if (!empty && !force)
-      rc = SL_SET(SL_ERR_EXISTS, "output directory '%s' exists and is not empty; use --force to "
-                        "write into it (its previous results are removed first)",
-                        shown(sp, sizeof sp, path));
+      rc = SL_SET(SL_ERR_EXISTS,
+                  "output directory '%s' exists and is not empty; use --force to "
+                  "write into it (its previous results are removed first)",
+                  shown(sp, sizeof sp, path));
   }
   if (rc != SL_OK) {
     if (d->lockfd >= 0) {
@@ -387,7 +390,8 @@ int sl_fsio_create(sl_fsio_file *o, const sl_outdir *d, const char *name)
     }
     if (errno != EEXIST) break;
   }
-  SL_ERROR(SL_ERR_IO, "cannot create '%s': %s", sl_fsio_where(wb, sizeof wb, o, 1), strerror(errno));
+  SL_ERROR(SL_ERR_IO, "cannot create '%s': %s", sl_fsio_where(wb, sizeof wb, o, 1),
+           strerror(errno));
 }
 
 /* All of text at the end of the file; the error names the final file. */
@@ -411,8 +415,7 @@ FILE *sl_fsio_stream(sl_fsio_file *o)
 {
   char wb[SL_FSIO_WHERE_CAP];
   if (!o->f && !(o->f = fdopen(o->fd, "w"))) {
-    SL_SET(SL_ERR_IO, "cannot write %s: %s",
-                 sl_fsio_where(wb, sizeof wb, o, 0), strerror(errno));
+    SL_SET(SL_ERR_IO, "cannot write %s: %s", sl_fsio_where(wb, sizeof wb, o, 0), strerror(errno));
     return NULL;
   }
   o->good = -1;
@@ -447,18 +450,15 @@ int sl_fsio_commit(sl_fsio_file *o)
     SL_ERROR(SL_ERR_IO, "cannot truncate %s: %s", sl_fsio_where(wb, sizeof wb, o, 1),
              strerror(errno));
   if (fsync(o->fd) != 0)
-    SL_ERROR(SL_ERR_IO, "cannot write %s: %s", sl_fsio_where(wb, sizeof wb, o, 0),
-             strerror(errno));
+    SL_ERROR(SL_ERR_IO, "cannot write %s: %s", sl_fsio_where(wb, sizeof wb, o, 0), strerror(errno));
   int fd = o->fd, bad;
   FILE *f = o->f;
   o->fd = -1;
   o->f = NULL;
   bad = f ? fclose(f) != 0 : close(fd) != 0;
   if (bad)
-    SL_ERROR(SL_ERR_IO, "cannot write %s: %s", sl_fsio_where(wb, sizeof wb, o, 0),
-             strerror(errno));
-  SL_TRY(sl_fsio_rename(o->d->dfd, o->tmp, o->d->dfd, o->name,
-                        sl_fsio_where(wb, sizeof wb, o, 0)));
+    SL_ERROR(SL_ERR_IO, "cannot write %s: %s", sl_fsio_where(wb, sizeof wb, o, 0), strerror(errno));
+  SL_TRY(sl_fsio_rename(o->d->dfd, o->tmp, o->d->dfd, o->name, sl_fsio_where(wb, sizeof wb, o, 0)));
   o->renamed = 1;
   return SL_OK;
 }
@@ -467,8 +467,10 @@ int sl_fsio_commit(sl_fsio_file *o)
 void sl_fsio_discard(sl_fsio_file *o)
 {
   if (!o->d) return;
-  if (o->f) fclose(o->f);
-  else if (o->fd >= 0) close(o->fd);
+  if (o->f)
+    fclose(o->f);
+  else if (o->fd >= 0)
+    close(o->fd);
   o->f = NULL;
   o->fd = -1;
   if (o->created && !o->renamed) unlinkat(o->d->dfd, o->tmp, 0);
@@ -491,7 +493,8 @@ int sl_fsio_put(const sl_outdir *d, const char *name, const char *text, size_t l
 
 int sl_output_put_file(const char *path, const char *text, size_t len)
 {
-  if (!path || !*path || (!text && len)) SL_ERROR(SL_ERR_INVALID, "sl_output_put_file: bad argument");
+  if (!path || !*path || (!text && len))
+    SL_ERROR(SL_ERR_INVALID, "sl_output_put_file: bad argument");
   char sp[SL_TEXT_CAP(PATH_CAP)];
   size_t n = strlen(path);
   if (n + 64 >= PATH_CAP)
@@ -499,12 +502,16 @@ int sl_output_put_file(const char *path, const char *text, size_t len)
              shown(sp, sizeof sp, path));
   const char *slash = strrchr(path, '/');
   const char *base = slash ? slash + 1 : path;
-  if (!*base) SL_ERROR(SL_ERR_INVALID, "'%s' names a directory, not a file", shown(sp, sizeof sp, path));
+  if (!*base)
+    SL_ERROR(SL_ERR_INVALID, "'%s' names a directory, not a file", shown(sp, sizeof sp, path));
   /* a directory handle without a lock: the caller owns the directory */
   sl_outdir d = {.dfd = -1, .lockfd = -1};
-  if (!slash) snprintf(d.path, sizeof d.path, ".");
-  else if (slash == path) snprintf(d.path, sizeof d.path, "/");
-  else snprintf(d.path, sizeof d.path, "%.*s", (int)(slash - path), path);
+  if (!slash)
+    snprintf(d.path, sizeof d.path, ".");
+  else if (slash == path)
+    snprintf(d.path, sizeof d.path, "/");
+  else
+    snprintf(d.path, sizeof d.path, "%.*s", (int)(slash - path), path);
   d.dfd = open(d.path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (d.dfd < 0)
     SL_ERROR(SL_ERR_IO, "cannot open directory '%s': %s", shown(sp, sizeof sp, d.path),
@@ -521,8 +528,10 @@ int sl_fsio_flock(const char *dir, const char *name, int create, int *fd, int *m
     SL_ERROR(SL_ERR_IO, "lock file name too long: %s/%s", dir, name);
   *made = 0;
   *fd = create ? open(path, O_RDWR | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644) : -1;
-  if (*fd >= 0) *made = 1;
-  else if (!create || errno == EEXIST) *fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (*fd >= 0)
+    *made = 1;
+  else if (!create || errno == EEXIST)
+    *fd = open(path, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
   if (*fd < 0) {
     if (!create && errno == ENOENT) return SL_OK;
     SL_ERROR(SL_ERR_IO, "cannot open %s: %s", sl_text_printable(sp, sizeof sp, path),

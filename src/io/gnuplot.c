@@ -45,15 +45,15 @@ extern char **environ;
 #define PRIVATE ".softlevel-gnuplot-XXXXXX"
 
 struct sl_gnuplot {
-  char png[PATH_CAP];                 /* as given */
-  char shown[SL_TEXT_CAP(PATH_CAP)];  /* png for messages */
-  char base[NAME_MAX + 1];            /* its last component */
-  char priv[sizeof PRIVATE];          /* the private directory's name in dfd */
-  int dfd, pfd;                       /* png's directory, the private one */
+  char png[PATH_CAP];                /* as given */
+  char shown[SL_TEXT_CAP(PATH_CAP)]; /* png for messages */
+  char base[NAME_MAX + 1];           /* its last component */
+  char priv[sizeof PRIVATE];         /* the private directory's name in dfd */
+  int dfd, pfd;                      /* png's directory, the private one */
   FILE *script;
   FILE *data[MAX_FILES];
   int ndata, ninput;
-  char made[2 * MAX_FILES + 2][16];   /* names created in pfd */
+  char made[2 * MAX_FILES + 2][16]; /* names created in pfd */
   int nmade;
 };
 
@@ -66,8 +66,10 @@ int sl_gnuplot_check_target(const char *png, const char *what)
   struct stat st;
   size_t n = strlen(png);
   if (png[n - 1] == '/' || (stat(png, &st) == 0 && S_ISDIR(st.st_mode)))
-    SL_ERROR(SL_ERR_USAGE, "%s '%s' is a directory: the picture needs a file name (e.g. "
-             "'%s%splot.png')", what, sp, sp, png[n - 1] == '/' ? "" : "/");
+    SL_ERROR(SL_ERR_USAGE,
+             "%s '%s' is a directory: the picture needs a file name (e.g. "
+             "'%s%splot.png')",
+             what, sp, sp, png[n - 1] == '/' ? "" : "/");
   if (n >= PATH_CAP - 64) SL_ERROR(SL_ERR_USAGE, "%s: path too long (%zu bytes)", what, n);
   return SL_OK;
 }
@@ -111,23 +113,26 @@ int sl_gnuplot_open(sl_gnuplot **out, const char *png, int width, int height)
   char dir[PATH_CAP], tmpl[PATH_CAP + sizeof PRIVATE + 1];
   int rc = SL_OK;
   if (strlen(base) > NAME_MAX) {
-    SL_FAIL(rc, fail, SL_ERR_USAGE, "'%s': the file name is longer than %d bytes", g->shown, NAME_MAX);
+    SL_FAIL(rc, fail, SL_ERR_USAGE, "'%s': the file name is longer than %d bytes", g->shown,
+            NAME_MAX);
   }
   snprintf(g->base, sizeof g->base, "%s", base);
-  if (!slash) snprintf(dir, sizeof dir, ".");
-  else if (slash == png) snprintf(dir, sizeof dir, "/");
-  else snprintf(dir, sizeof dir, "%.*s", (int)(slash - png), png);
+  if (!slash)
+    snprintf(dir, sizeof dir, ".");
+  else if (slash == png)
+    snprintf(dir, sizeof dir, "/");
+  else
+    snprintf(dir, sizeof dir, "%.*s", (int)(slash - png), png);
   g->dfd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   snprintf(tmpl, sizeof tmpl, "%s/%s", dir, PRIVATE);
   if (g->dfd < 0 || !mkdtemp(tmpl)) {
     SL_FAIL(rc, fail, SL_ERR_IO, "cannot create a directory next to '%s' for gnuplot: %s", g->shown,
-                      strerror(errno));
+            strerror(errno));
   }
   snprintf(g->priv, sizeof g->priv, "%s", strrchr(tmpl, '/') + 1);
   g->pfd = openat(g->dfd, g->priv, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
   if (g->pfd < 0) {
-    SL_FAIL(rc, fail, SL_ERR_IO, "cannot open '%s/%s': %s", dir,
-                      g->priv, strerror(errno));
+    SL_FAIL(rc, fail, SL_ERR_IO, "cannot open '%s/%s': %s", dir, g->priv, strerror(errno));
   }
   if ((rc = create(g, SCRIPT, &g->script)) < 0) goto fail;
   fprintf(g->script,
@@ -190,8 +195,10 @@ static int close_checked(FILE **f)
 
 static int not_on_path(const sl_gnuplot *g)
 {
-  SL_ERROR(SL_ERR_IO, "gnuplot is not on PATH: it draws '%s' (Debian: apt-get install "
-           "gnuplot-nox, or make deps)", g->shown);
+  SL_ERROR(SL_ERR_IO,
+           "gnuplot is not on PATH: it draws '%s' (Debian: apt-get install "
+           "gnuplot-nox, or make deps)",
+           g->shown);
 }
 
 /* `gnuplot script.gp` in the private directory; SL_OK when it exits 0. */
@@ -227,8 +234,8 @@ static int run(sl_gnuplot *g)
   if (WIFEXITED(st) && WEXITSTATUS(st) == 0) return SL_OK;
   if (WIFEXITED(st) && WEXITSTATUS(st) == 127) return not_on_path(g);
   SL_ERROR(SL_ERR_IO, "gnuplot failed (%s %d) drawing '%s'",
-           WIFEXITED(st) ? "exit status" : "signal",
-           WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st), g->shown);
+           WIFEXITED(st) ? "exit status" : "signal", WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st),
+           g->shown);
 }
 
 int sl_gnuplot_draw(sl_gnuplot *g)

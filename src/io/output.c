@@ -60,16 +60,16 @@ struct sl_writer {
   const char *command;
   sl_fsio_file prof, series;
   sl_fsio_file reserve; /* the space of the final summary.json, taken at open */
-  char *buf;       /* one formatted snapshot */
+  char *buf;            /* one formatted snapshot */
   size_t cap;
-  long snapshots;  /* complete output times in the files */
-  double t_first;  /* s, the first of them (t_start_s in summary.json) */
-  double t_last;   /* s, the last of them */
-  int broken;      /* a snapshot could not be written */
+  long snapshots; /* complete output times in the files */
+  double t_first; /* s, the first of them (t_start_s in summary.json) */
+  double t_last;  /* s, the last of them */
+  int broken;     /* a snapshot could not be written */
   char reason[2048];
   int finished;
-  int resume;      /* sl_writer_resume: the previous result stays until finish */
-  int new_deck;    /* sl_writer_resume: deck.ini is rewritten at finish */
+  int resume;   /* sl_writer_resume: the previous result stays until finish */
+  int new_deck; /* sl_writer_resume: deck.ini is rewritten at finish */
 };
 
 /* summary.json for a run that is still writing. */
@@ -101,12 +101,11 @@ static int remove_stale(sl_writer *w)
   DIR *dp = fd >= 0 ? fdopendir(fd) : NULL;
   if (!dp) {
     if (fd >= 0) close(fd);
-    SL_ERROR(SL_ERR_IO, "cannot read output directory '%s': %s", shown(sp, sizeof sp, sl_outdir_path(w->d)),
-             strerror(errno));
+    SL_ERROR(SL_ERR_IO, "cannot read output directory '%s': %s",
+             shown(sp, sizeof sp, sl_outdir_path(w->d)), strerror(errno));
   }
   rewinddir(dp);
-  static const char *const ours[] = {"profiles.csv.", "series.csv.", "deck.ini.",
-                                     "summary.json."};
+  static const char *const ours[] = {"profiles.csv.", "series.csv.", "deck.ini.", "summary.json."};
   struct dirent *e;
   while ((e = readdir(dp)) != NULL) {
     size_t n = strlen(e->d_name);
@@ -174,14 +173,14 @@ static int write_summary(sl_writer *w, const sl_params *p, const sl_run_info *in
     ssize_t k = pwrite(o->fd, text + done, len - done, (off_t)done);
     if (k < 0 && errno == EINTR) continue;
     if (k <= 0)
-      rc = SL_SET(SL_ERR_IO, "cannot write %s: %s",
-                        sl_fsio_where(wb, sizeof wb, o, 0), k < 0 ? strerror(errno) : "nothing written");
+      rc = SL_SET(SL_ERR_IO, "cannot write %s: %s", sl_fsio_where(wb, sizeof wb, o, 0),
+                  k < 0 ? strerror(errno) : "nothing written");
     else
       done += (size_t)k;
   }
   if (rc == SL_OK && pwrite(o->fd, "\n", 1, (off_t)len) != 1)
-    rc = SL_SET(SL_ERR_IO, "cannot write %s: %s",
-                      sl_fsio_where(wb, sizeof wb, o, 0), strerror(errno));
+    rc = SL_SET(SL_ERR_IO, "cannot write %s: %s", sl_fsio_where(wb, sizeof wb, o, 0),
+                strerror(errno));
   cJSON_free(text);
   if (rc == SL_OK) {
     o->good = (off_t)len + 1;
@@ -218,14 +217,14 @@ static int put_deck(const sl_outdir *d, const sl_params *p)
   FILE *f = fd2 >= 0 ? fdopen(fd2, "w") : NULL;
   if (!f) {
     if (fd2 >= 0) close(fd2);
-    rc = SL_SET(SL_ERR_IO, "cannot write %s: %s",
-                      sl_fsio_where(wb, sizeof wb, &deck, 0), strerror(errno));
+    rc = SL_SET(SL_ERR_IO, "cannot write %s: %s", sl_fsio_where(wb, sizeof wb, &deck, 0),
+                strerror(errno));
   } else {
     rc = sl_deck_write(f, p);
     int cerr = fclose(f) != 0 ? errno : 0;
     if (rc == SL_OK && cerr)
-      rc = SL_SET(SL_ERR_IO, "cannot write %s: %s",
-                        sl_fsio_where(wb, sizeof wb, &deck, 0), strerror(cerr));
+      rc = SL_SET(SL_ERR_IO, "cannot write %s: %s", sl_fsio_where(wb, sizeof wb, &deck, 0),
+                  strerror(cerr));
   }
   if (rc == SL_OK) {
     struct stat st;
@@ -311,11 +310,15 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
   if (rc == SL_OK) rc = sl_fsio_create(&w->prof, d, "profiles.csv");
   if (rc == SL_OK) rc = sl_fsio_write(&w->prof, PROFILES_HEADER, sizeof PROFILES_HEADER - 1);
   w->prof.good = sizeof PROFILES_HEADER - 1;
-  if (rc == SL_OK) rc = sl_result_copy_rows(&w->prof, d, "profiles.csv", PROFILES_HEADER, t_keep_s, &prow, &t_first, &pt);
+  if (rc == SL_OK)
+    rc = sl_result_copy_rows(&w->prof, d, "profiles.csv", PROFILES_HEADER, t_keep_s, &prow,
+                             &t_first, &pt);
   if (rc == SL_OK) rc = sl_fsio_create(&w->series, d, "series.csv");
   if (rc == SL_OK) rc = sl_fsio_write(&w->series, SERIES_HEADER, sizeof SERIES_HEADER - 1);
   w->series.good = sizeof SERIES_HEADER - 1;
-  if (rc == SL_OK) rc = sl_result_copy_rows(&w->series, d, "series.csv", SERIES_HEADER, t_keep_s, &srow, &st0, &st);
+  if (rc == SL_OK)
+    rc =
+        sl_result_copy_rows(&w->series, d, "series.csv", SERIES_HEADER, t_keep_s, &srow, &st0, &st);
   /* both files end at t_keep, with one block of cells rows per series row
    * (with a dense series, [time] series_count, at least as many series rows
    * as blocks) */
@@ -323,10 +326,11 @@ int sl_writer_resume(sl_writer **wp, sl_outdir *d, const sl_params *p, const cha
   if (rc == SL_OK &&
       (pt != t_keep_s || st != t_keep_s || st0 != t_first || prow != blocks * p->cells ||
        (p->series_count > 0 ? srow < blocks : srow != blocks)))
-    rc = SL_SET(SL_ERR_DECK, "--resume: %s/profiles.csv (%ld rows up to t = %.17g s) and series.csv "
-                      "(%ld rows up to t = %.17g s) do not hold the same output times of %ld "
-                      "cells each, up to %.17g s",
-                      shown(sp, sizeof sp, sl_outdir_path(d)), prow, pt, srow, st, p->cells, t_keep_s);
+    rc = SL_SET(SL_ERR_DECK,
+                "--resume: %s/profiles.csv (%ld rows up to t = %.17g s) and series.csv "
+                "(%ld rows up to t = %.17g s) do not hold the same output times of %ld "
+                "cells each, up to %.17g s",
+                shown(sp, sizeof sp, sl_outdir_path(d)), prow, pt, srow, st, p->cells, t_keep_s);
   char *text = NULL;
   if (rc == SL_OK) rc = summary_running(w, p, &text);
   if (rc == SL_OK) rc = reserve_summary(w, 2 * strlen(text) + 16384);
@@ -367,10 +371,11 @@ static char *put_series_row(char *q, const double *v, int k, int ld64)
 /* The series.csv row of o, in SERIES_HEADER's order; returns its end. */
 static char *series_line(char *line, const sl_obs *o, int ld64)
 {
-  double r[SERIES_COLS] = {o->t,          o->w,          o->x_dip,          o->h_dip,
-                           o->x_bump,     o->h_bump,     o->delta_max,      o->volume,
-                           o->T_m4,       o->tau,        o->w_exponent,     o->x_thin_dip,
-                           o->thickness_dip, o->x_thick_bump, o->thickness_bump, o->h_d_fixed};
+  double r[SERIES_COLS] = {
+      o->t,          o->w,          o->x_dip,         o->h_dip,        o->x_bump,
+      o->h_bump,     o->delta_max,  o->volume,        o->T_m4,         o->tau,
+      o->w_exponent, o->x_thin_dip, o->thickness_dip, o->x_thick_bump, o->thickness_bump,
+      o->h_d_fixed};
   return put_series_row(line, r, SERIES_COLS, ld64);
 }
 
@@ -387,9 +392,8 @@ int sl_writer_series(sl_writer *w, const sl_obs *o)
   int rc = sl_fsio_write(&w->series, line, slen);
   if (rc != SL_OK) {
     w->broken = 1;
-    snprintf(w->reason, sizeof w->reason,
-             "%s; the %ld output times before t = %.6g s are kept", sl_error_message(),
-             w->snapshots, o->t);
+    snprintf(w->reason, sizeof w->reason, "%s; the %ld output times before t = %.6g s are kept",
+             sl_error_message(), w->snapshots, o->t);
     return SL_SET(rc, "%s", w->reason);
   }
   w->series.good += (off_t)slen;
@@ -448,9 +452,8 @@ int sl_writer_snapshot(sl_writer *w, const sl_snapshot *s, const sl_obs *o)
   if (rc != SL_OK) {
     /* the files end at the last complete output time (finish cuts them) */
     w->broken = 1;
-    snprintf(w->reason, sizeof w->reason,
-             "%s; the %ld output times before t = %.6g s are kept", sl_error_message(),
-             w->snapshots, s->t);
+    snprintf(w->reason, sizeof w->reason, "%s; the %ld output times before t = %.6g s are kept",
+             sl_error_message(), w->snapshots, s->t);
     return SL_SET(rc, "%s", w->reason);
   }
   w->prof.good += (off_t)plen;

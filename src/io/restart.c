@@ -54,7 +54,6 @@ static int join(char *buf, size_t cap, const char *dir, const char *name)
   return SL_OK;
 }
 
-
 static int status_complete(const char *s)
 {
   return !strcmp(s, "ok") || !strcmp(s, "failed") || !strcmp(s, "interrupted");
@@ -88,8 +87,7 @@ static int check_num(const cJSON *obj, const char *name, const char *key, double
                      const char *unit, const char *where)
 {
   const cJSON *it = obj ? cJSON_GetObjectItemCaseSensitive(obj, name) : NULL;
-  if (!cJSON_IsNumber(it))
-    SL_ERROR(SL_ERR_DECK, "%s: no number %s in summary.json", where, name);
+  if (!cJSON_IsNumber(it)) SL_ERROR(SL_ERR_DECK, "%s: no number %s in summary.json", where, name);
   char na[32], nb[32];
   if (!same(it->valuedouble, v))
     SL_ERROR(SL_ERR_DECK,
@@ -103,8 +101,7 @@ static int check_str(const cJSON *obj, const char *name, const char *key, const 
                      const char *where)
 {
   const cJSON *it = obj ? cJSON_GetObjectItemCaseSensitive(obj, name) : NULL;
-  if (!cJSON_IsString(it))
-    SL_ERROR(SL_ERR_DECK, "%s: no string %s in summary.json", where, name);
+  if (!cJSON_IsString(it)) SL_ERROR(SL_ERR_DECK, "%s: no string %s in summary.json", where, name);
   if (strcmp(it->valuestring, v))
     SL_ERROR(SL_ERR_DECK,
              "%s: %s differs: the result has %s, the deck has %s (a restart needs the same "
@@ -114,8 +111,8 @@ static int check_str(const cJSON *obj, const char *name, const char *key, const 
 }
 
 /* check_str for the choice key [section] key, named as the deck names it. */
-static int check_choice(const cJSON *obj, const char *name, const char *section,
-                        const char *key, int choice, const char *where)
+static int check_choice(const cJSON *obj, const char *name, const char *section, const char *key,
+                        int choice, const char *where)
 {
   char label[64];
   snprintf(label, sizeof label, "[%s] %s", section, key);
@@ -177,8 +174,8 @@ static int read_block(sl_result *r, double from, const sl_params *p, double *Del
       if (!(fabs(b.x[i] - xc) <= 1e-9 * dx)) {
         char na[32], nb[32];
         free(best);
-        SL_ERROR(SL_ERR_DECK, "%s:%ld: x = %s m is not the deck's cell centre %s m", sp,
-                 b.line + i, num(na, b.x[i]), num(nb, xc));
+        SL_ERROR(SL_ERR_DECK, "%s:%ld: x = %s m is not the deck's cell centre %s m", sp, b.line + i,
+                 num(na, b.x[i]), num(nb, xc));
       }
       if (!(b.h[i] - b.d[i] > 0.0)) {
         free(best);
@@ -199,7 +196,7 @@ static int read_block(sl_result *r, double from, const sl_params *p, double *Del
   if (rc == SL_OK && isnan(tbest)) {
     char a[32], c1[32], c2[32];
     rc = SL_SET(SL_ERR_DECK, "%s has no output time %s s (it has %ld, from %s s to %s s)", sp,
-                      num(a, from), blocks, num(c1, tfirst), num(c2, tlast));
+                num(a, from), blocks, num(c1, tfirst), num(c2, tlast));
   }
   /* profiles.csv holds values at the centres; the state is cell averages
    * (sl_stencil.h: at order 4 they differ by O(dx^2 h''), at order 2 they
@@ -216,8 +213,7 @@ int sl_restart_state(const char *dir, double from_time_s, const sl_params *p, do
 {
   if (!dir || !p || !Delta || !t0_s) SL_ERROR(SL_ERR_INVALID, "sl_restart_state: NULL argument");
   if (!isnan(from_time_s) && !(from_time_s >= 0.0 && isfinite(from_time_s)))
-    SL_ERROR(SL_ERR_DECK, "restart: from_time = %g s is not an output time (t >= 0)",
-             from_time_s);
+    SL_ERROR(SL_ERR_DECK, "restart: from_time = %g s is not an output time (t >= 0)", from_time_s);
   char sp[SL_TEXT_CAP(PATH_CAP)];
   sl_text_printable(sp, sizeof sp, dir);
   char where[sizeof sp + 64];
@@ -235,8 +231,7 @@ int sl_restart_start(const sl_params *p, const char *outdir, double *Delta, doub
   if (!p || !outdir || !Delta || !t0_s) SL_ERROR(SL_ERR_INVALID, "sl_restart_start: NULL argument");
   if (p->initial != SL_INITIAL_RESTART)
     SL_ERROR(SL_ERR_INVALID, "sl_restart_start: the deck's shape is not restart");
-  char fsp[SL_TEXT_CAP(SL_PATH_CAP)], osp[SL_TEXT_CAP(PATH_CAP)],
-      dsp[SL_TEXT_CAP(SL_PATH_CAP)];
+  char fsp[SL_TEXT_CAP(SL_PATH_CAP)], osp[SL_TEXT_CAP(PATH_CAP)], dsp[SL_TEXT_CAP(SL_PATH_CAP)];
   sl_text_printable(fsp, sizeof fsp, p->from_dir);
   sl_text_printable(osp, sizeof osp, outdir);
   sl_text_printable(dsp, sizeof dsp, p->deck_path);
@@ -354,19 +349,20 @@ static int compare_decks(const char *old, const char *new, const char *dsp, cons
     if (ha) strip_comment(ab, &ae);
     if (hb) strip_comment(bb, &be);
     const char *lb = ha ? ab : bb, *le = ha ? ae : be;
-    if (*lb == '[') snprintf(section, sizeof section, "%.*s", (int)(le - lb), lb);
-    else key_of(lb, le, key, sizeof key);
+    if (*lb == '[')
+      snprintf(section, sizeof section, "%.*s", (int)(le - lb), lb);
+    else
+      key_of(lb, le, key, sizeof key);
     if (ha && hb && ae - ab == be - bb && !memcmp(ab, bb, (size_t)(ae - ab))) continue;
     char va[256] = "(nothing)", vb[256] = "(nothing)";
     if (ha) value_of(ab, ae, va, sizeof va);
     if (hb) value_of(bb, be, vb, sizeof vb);
     char kb[64];
-    if (ha && hb && key_of(bb, be, kb, sizeof kb) && !strcmp(kb, key) &&
-        may_change(section, key)) {
+    if (ha && hb && key_of(bb, be, kb, sizeof kb) && !strcmp(kb, key) && may_change(section, key)) {
       size_t used = changed ? strlen(changed) : 0;
       if (changed && used < cap)
-        snprintf(changed + used, cap - used, "%s%s %s %s -> %s", used ? "; " : "", section,
-                 key, va, vb);
+        snprintf(changed + used, cap - used, "%s%s %s %s -> %s", used ? "; " : "", section, key, va,
+                 vb);
       continue;
     }
     if (ha && hb && *ab == '[')
@@ -383,8 +379,7 @@ static int compare_decks(const char *old, const char *new, const char *dsp, cons
   }
 }
 
-int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *changed,
-                         size_t cap)
+int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *changed, size_t cap)
 {
   if (!dir || !p || !done) SL_ERROR(SL_ERR_INVALID, "sl_restart_resumable: NULL argument");
   if (changed && cap) changed[0] = '\0';
@@ -395,8 +390,8 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *c
   SL_TRY(join(path, sizeof path, dir, "summary.json"));
   struct stat st;
   if (stat(path, &st) != 0)
-    SL_ERROR(SL_ERR_DECK, "--resume: nothing to resume in %s: it has no summary.json (%s)",
-             dsp, strerror(errno));
+    SL_ERROR(SL_ERR_DECK, "--resume: nothing to resume in %s: it has no summary.json (%s)", dsp,
+             strerror(errno));
   sl_result *r = NULL;
   SL_TRY(sl_result_open(&r, dir, SL_RESULT_SUMMARY));
   const char *status = r->status;
@@ -406,18 +401,20 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *c
   if (!cmd || strcmp(cmd, "run")) {
     char csp[SL_TEXT_CAP(64)];
     sl_text_printable(csp, sizeof csp, cmd ? cmd : "(none)");
-    rc = SL_SET(SL_ERR_DECK, "--resume: %s/summary.json says command \"%s\": that is not a result of "
-                      "`softlevel run`, and run --resume continues only its own (with the "
-                      "nonlinear solver); write the run into another directory, or replace "
-                      "this one with --force",
-                      dsp, csp);
+    rc = SL_SET(SL_ERR_DECK,
+                "--resume: %s/summary.json says command \"%s\": that is not a result of "
+                "`softlevel run`, and run --resume continues only its own (with the "
+                "nonlinear solver); write the run into another directory, or replace "
+                "this one with --force",
+                dsp, csp);
   } else if (!strcmp(status, "ok")) {
     *done = 1;
   } else if (!status_complete(status)) {
-    rc = SL_SET(SL_ERR_DECK, "--resume: %s/summary.json says \"%s\": that run was killed before it "
-                      "could close its files, so nothing in %s is complete enough to resume "
-                      "from; run it again with --force",
-                      dsp, status, dsp);
+    rc = SL_SET(SL_ERR_DECK,
+                "--resume: %s/summary.json says \"%s\": that run was killed before it "
+                "could close its files, so nothing in %s is complete enough to resume "
+                "from; run it again with --force",
+                dsp, status, dsp);
   }
   sl_result_close(&r);
   if (rc != SL_OK) return rc;
@@ -435,8 +432,7 @@ int sl_restart_resumable(const char *dir, const sl_params *p, int *done, char *c
   if (rc == SL_OK) {
     ta = deck_text(q);
     tb = deck_text(p);
-    if (!ta || !tb)
-      rc = SL_SET(SL_ERR_NOMEM, "out of memory comparing the decks");
+    if (!ta || !tb) rc = SL_SET(SL_ERR_NOMEM, "out of memory comparing the decks");
   }
   if (rc == SL_OK) rc = compare_decks(ta, tb, dsp, deck, changed, cap);
   if (rc != SL_OK) {

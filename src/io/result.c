@@ -39,10 +39,7 @@
 
 #define SERIES_HEADER_START "t_s,"
 
-static int same_time(double a, double b)
-{
-  return fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b));
-}
+static int same_time(double a, double b) { return fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b)); }
 
 int result_join(char *buf, size_t n, const char *dir, const char *file)
 {
@@ -93,11 +90,10 @@ static int read_summary(sl_result *s)
   const cJSON *t0 = cJSON_GetObjectItemCaseSensitive(root, "t_start_s");
   if (!cJSON_IsString(st) || !st->valuestring)
     what = "\"status\" is missing or not a string";
-  else if (sc && (!cJSON_IsNumber(sc) || !isfinite(sc->valuedouble) ||
-                  !(sc->valuedouble > 0.0)))
+  else if (sc && (!cJSON_IsNumber(sc) || !isfinite(sc->valuedouble) || !(sc->valuedouble > 0.0)))
     what = "\"scale_m\" is not a positive number of metres";
-  else if (!cJSON_IsNumber(cells) || !(cells->valuedouble >= 1.0) ||
-           cells->valuedouble > 1e15 || cells->valuedouble != floor(cells->valuedouble))
+  else if (!cJSON_IsNumber(cells) || !(cells->valuedouble >= 1.0) || cells->valuedouble > 1e15 ||
+           cells->valuedouble != floor(cells->valuedouble))
     what = "\"grid\": \"cells\" is missing or not a positive whole number";
   else if (!cJSON_IsArray(times))
     what = "\"output_times_s\" is missing or not an array";
@@ -163,7 +159,8 @@ static int result_series_fields(char *line, int ncol, double *v)
   for (int k = 0; k < ncol; k++) {
     char *end = s;
     v[k] = NAN;
-    if (*s != ',' && *s != '\n' && *s != '\r' && *s && result_number(s, &end, &v[k]) < 0) return k + 1;
+    if (*s != ',' && *s != '\n' && *s != '\r' && *s && result_number(s, &end, &v[k]) < 0)
+      return k + 1;
     if (k + 1 < ncol ? *end != ',' : (*end && *end != '\n' && *end != '\r')) return k + 1;
     s = end + 1;
   }
@@ -186,15 +183,15 @@ static int read_series(sl_result *r)
   double *v = NULL;
   if (getline(&line, &cap, f) == -1 ||
       (ln = 1, strncmp(line, SERIES_HEADER_START, strlen(SERIES_HEADER_START)) != 0)) {
-    SL_FAIL(rc, done, NOT_RESULT, "%s:1: header does not start with \"%s\"", path, SERIES_HEADER_START);
+    SL_FAIL(rc, done, NOT_RESULT, "%s:1: header does not start with \"%s\"", path,
+            SERIES_HEADER_START);
   }
   ncol = result_count_fields(line);
   r->series_names = calloc((size_t)ncol, sizeof *r->series_names);
   r->series = calloc((size_t)ncol, sizeof *r->series);
   v = malloc((size_t)ncol * sizeof *v);
   if (!r->series_names || !r->series || !v) {
-    SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory reading %s",
-                      path);
+    SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory reading %s", path);
   }
   r->series_cols = ncol;
   char *save = NULL, *name = strtok_r(line, ",\r\n", &save);
@@ -208,17 +205,19 @@ static int read_series(sl_result *r)
     double t;
     if (line[got - 1] != '\n' || result_number(line, &end, &t) < 0 || *end != ',' || !isfinite(t)) {
       SL_FAIL(rc, done, NOT_RESULT, "%s:%ld: %s", path, ln,
-                        line[got - 1] != '\n' ? "the last line is cut short (truncated)"
-                                              : "t_s is not a finite number followed by a comma");
+              line[got - 1] != '\n' ? "the last line is cut short (truncated)"
+                                    : "t_s is not a finite number followed by a comma");
     }
     int nf = result_count_fields(line), bad = nf == ncol ? result_series_fields(line, ncol, v) : 0;
     if (nf != ncol) {
-      SL_FAIL(rc, done, NOT_RESULT, "%s:%ld: %d fields, but the header has %d: the row is incomplete "
-                        "(truncated, or from another version)",
-                        path, ln, nf, ncol);
+      SL_FAIL(rc, done, NOT_RESULT,
+              "%s:%ld: %d fields, but the header has %d: the row is incomplete "
+              "(truncated, or from another version)",
+              path, ln, nf, ncol);
     }
     if (bad) {
-      SL_FAIL(rc, done, NOT_RESULT, "%s:%ld: field %d is neither a number nor empty", path, ln, bad);
+      SL_FAIL(rc, done, NOT_RESULT, "%s:%ld: field %d is neither a number nor empty", path, ln,
+              bad);
     }
     if (r->series_rows == rcap) {
       rcap = rcap ? 2 * rcap : 64;
@@ -233,8 +232,7 @@ static int read_series(sl_result *r)
     for (int k = 0; k < ncol; k++) r->series[k][r->series_rows] = v[k];
     r->series_rows++;
   }
-  if (ferror(f))
-    rc = SL_SET(SL_ERR_IO, "cannot read %s", path);
+  if (ferror(f)) rc = SL_SET(SL_ERR_IO, "cannot read %s", path);
 done:
   free(v);
   free(line);
@@ -279,14 +277,16 @@ int result_check_whole(sl_result *r)
   int rc = SL_OK;
   if (s->series_count == 0) { /* one row per block, the blocks' times */
     if (nt != p->ntimes)
-      rc = SL_SET(NOT_RESULT, "%s/profiles.csv holds %ld complete output times but %s/series.csv has "
-                        "%ld rows: one of them is truncated",
-                        dir, p->ntimes, dir, nt);
+      rc = SL_SET(NOT_RESULT,
+                  "%s/profiles.csv holds %ld complete output times but %s/series.csv has "
+                  "%ld rows: one of them is truncated",
+                  dir, p->ntimes, dir, nt);
     for (long b = 0; rc == SL_OK && b < nt; b++)
       if (!same_time(ts[b], r->block_t[b]))
-        rc = SL_SET(NOT_RESULT, "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
-                          "%s/profiles.csv is %.17g s (from another run?)",
-                          dir, b + 2, ts[b], b, dir, r->block_t[b]);
+        rc = SL_SET(NOT_RESULT,
+                    "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
+                    "%s/profiles.csv is %.17g s (from another run?)",
+                    dir, b + 2, ts[b], b, dir, r->block_t[b]);
     return rc;
   }
   /* series.csv has a row at every block's time, in order, and may have more
@@ -295,20 +295,23 @@ int result_check_whole(sl_result *r)
   long j = 0;
   for (long i = 1; rc == SL_OK && i < nt; i++)
     if (!(ts[i] > ts[i - 1]))
-      rc = SL_SET(NOT_RESULT, "%s/series.csv:%ld: t = %.17g s does not increase (from another run?)",
-                        dir, i + 2, ts[i]);
+      rc =
+          SL_SET(NOT_RESULT, "%s/series.csv:%ld: t = %.17g s does not increase (from another run?)",
+                 dir, i + 2, ts[i]);
   for (long b = 0; rc == SL_OK && b < p->ntimes; b++) {
     double tb = r->block_t[b];
     while (j < nt && ts[j] < tb && !same_time(ts[j], tb)) j++;
     if (j == nt)
-      rc = SL_SET(NOT_RESULT, "%s/profiles.csv holds %ld complete output times but %s/series.csv "
-                        "(%ld rows) has no row at output time %ld, t = %.17g s: one of them is "
-                        "truncated",
-                        dir, p->ntimes, dir, nt, b, tb);
+      rc = SL_SET(NOT_RESULT,
+                  "%s/profiles.csv holds %ld complete output times but %s/series.csv "
+                  "(%ld rows) has no row at output time %ld, t = %.17g s: one of them is "
+                  "truncated",
+                  dir, p->ntimes, dir, nt, b, tb);
     else if (!same_time(ts[j], tb))
-      rc = SL_SET(NOT_RESULT, "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
-                        "%s/profiles.csv is %.17g s (from another run?)",
-                        dir, j + 2, ts[j], b, dir, tb);
+      rc = SL_SET(NOT_RESULT,
+                  "%s/series.csv:%ld: t = %.17g s, but output time %ld of "
+                  "%s/profiles.csv is %.17g s (from another run?)",
+                  dir, j + 2, ts[j], b, dir, tb);
     else
       j++;
   }
@@ -316,15 +319,17 @@ int result_check_whole(sl_result *r)
   for (long i = j; rc == SL_OK && i < nt; i++)
     for (long b = p->ntimes; b <= s->n_out; b++)
       if (same_time(ts[i], s->t_out[b - 1])) {
-        rc = SL_SET(NOT_RESULT, "%s/profiles.csv holds %ld complete output times but %s/series.csv "
-                          "has a row at output time %ld, t = %.17g s: one of them is truncated",
-                          dir, p->ntimes, dir, b, ts[i]);
+        rc = SL_SET(NOT_RESULT,
+                    "%s/profiles.csv holds %ld complete output times but %s/series.csv "
+                    "has a row at output time %ld, t = %.17g s: one of them is truncated",
+                    dir, p->ntimes, dir, b, ts[i]);
         break;
       }
   if (rc == SL_OK && !strcmp(s->status, "ok") && j != nt)
-    rc = SL_SET(NOT_RESULT, "%s/series.csv has %ld rows after the last output time %.17g s of a "
-                      "finished run: from another run",
-                      dir, nt - j, r->block_t[p->ntimes - 1]);
+    rc = SL_SET(NOT_RESULT,
+                "%s/series.csv has %ld rows after the last output time %.17g s of a "
+                "finished run: from another run",
+                dir, nt - j, r->block_t[p->ntimes - 1]);
   return rc;
 }
 
@@ -367,16 +372,20 @@ int sl_result_open(sl_result **out, const char *dir, int flags)
     /* "running": a run still writing or killed, its files incomplete by the
      * output contract (sl_output.h) */
     if (!strcmp(r->status, "running"))
-      rc = SL_SET(NOT_RESULT, "%s/summary.json: status \"running\": the run is still going, or was "
-                        "killed before it could say so; its files are incomplete",
-                        dir);
+      rc = SL_SET(NOT_RESULT,
+                  "%s/summary.json: status \"running\": the run is still going, or was "
+                  "killed before it could say so; its files are incomplete",
+                  dir);
     else if (!(flags & SL_RESULT_ALLOW_INCOMPLETE))
-      rc = SL_SET(NOT_RESULT, "%s/summary.json: status \"%s\", not \"ok\": the run did not finish "
-                        "(--allow-incomplete compares the output times it completed)",
-                        dir, r->status);
+      rc = SL_SET(NOT_RESULT,
+                  "%s/summary.json: status \"%s\", not \"ok\": the run did not finish "
+                  "(--allow-incomplete compares the output times it completed)",
+                  dir, r->status);
   }
-  if (rc == SL_OK && (flags & SL_RESULT_STREAM)) rc = result_stream_open(r);
-  else if (rc == SL_OK && !(flags & SL_RESULT_SUMMARY)) rc = result_read_profiles(r);
+  if (rc == SL_OK && (flags & SL_RESULT_STREAM))
+    rc = result_stream_open(r);
+  else if (rc == SL_OK && !(flags & SL_RESULT_SUMMARY))
+    rc = result_read_profiles(r);
   if (rc < 0) {
     sl_result_close(&r);
     return rc;

@@ -56,11 +56,11 @@ struct sl_result_stream {
   double pend[6]; /* the first row of the next block, read already */
   long pend_ln;
   int has_pend, eof, done;
-  long n;                  /* cells per block: 0 until the first block is whole */
-  long bcap;               /* capacity of the block arrays */
+  long n;                    /* cells per block: 0 until the first block is whole */
+  long bcap;                 /* capacity of the block arrays */
   double *t, *x, *h, *d, *p; /* the block being read, and x of the first block */
   double *x0;
-  long tcap;               /* capacity of r->block_t */
+  long tcap; /* capacity of r->block_t */
 };
 
 static int grow_block(sl_result_stream *s, int pressure)
@@ -119,8 +119,8 @@ static int put_block_row(sl_result *r, long k, const double *v, long ln)
   } else {
     double dx = s->n > 1 ? (s->x0[s->n - 1] - s->x0[0]) / (double)(s->n - 1) : 0.0;
     if (k >= s->n || fabs(v[1] - s->x0[k]) > 1e-9 * fabs(dx))
-      SL_ERROR(NOT_RESULT, "%s:%ld: row %ld breaks the %ld-cell profile of t = %g s", s->path,
-               ln, s->rows, s->n, v[0]);
+      SL_ERROR(NOT_RESULT, "%s:%ld: row %ld breaks the %ld-cell profile of t = %g s", s->path, ln,
+               s->rows, s->n, v[0]);
   }
   s->t[k] = v[0];
   s->x[k] = v[1];
@@ -146,8 +146,8 @@ static int end_block(sl_result *r, long k, long ln0, sl_result_block *b)
              s->path, s->rows, s->n);
   }
   if (r->ntimes > 0 && !(s->t[0] > r->block_t[r->ntimes - 1]))
-    SL_ERROR(NOT_RESULT, "%s:%ld: output times are not increasing (%g s after %g s)", s->path,
-             ln0, s->t[0], r->block_t[r->ntimes - 1]);
+    SL_ERROR(NOT_RESULT, "%s:%ld: output times are not increasing (%g s after %g s)", s->path, ln0,
+             s->t[0], r->block_t[r->ntimes - 1]);
   if (r->ntimes == s->tcap) {
     long c2 = s->tcap ? 2 * s->tcap : 64;
     double *q = realloc(r->block_t, (size_t)c2 * sizeof *q);
@@ -201,8 +201,8 @@ int sl_result_next(sl_result *r, sl_result_block *b)
     for (int c = 0; c < nfinite; c++)
       if (!isfinite(v[c]) && (c < 4 || c == 5))
         SL_ERROR(NOT_RESULT,
-                 "%s:%ld: %s is %g, not a finite number: nothing can be compared with it",
-                 s->path, s->ln, profile_column[c], v[c]);
+                 "%s:%ld: %s is %g, not a finite number: nothing can be compared with it", s->path,
+                 s->ln, profile_column[c], v[c]);
     /* The block separator (SL_PROFILES_BLOCK_SEP): the first change of t_s
      * fixes r->sep (2, or 0 for a file of 0.1.0), and every later one must
      * have the same, so the block count stays exact. */
@@ -287,9 +287,8 @@ int result_read_profiles(sl_result *r)
  * t_s copied.  The file is one softlevel wrote and renamed into place, so
  * every row in it is whole; a row without its '\n' is refused all the
  * same. */
-int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
-                        const char *header, double t_keep, long *rows, double *t_first,
-                        double *t_last)
+int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name, const char *header,
+                        double t_keep, long *rows, double *t_first, double *t_last)
 {
   char sp[SL_TEXT_CAP(4200)];
   int fd = openat(sl_outdir_fd(d), name, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
@@ -297,8 +296,8 @@ int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
   if (!f) {
     int err = errno;
     if (fd >= 0) close(fd);
-    SL_ERROR(SL_ERR_DECK, "--resume: cannot read %s/%s: %s", sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name,
-             strerror(err));
+    SL_ERROR(SL_ERR_DECK, "--resume: cannot read %s/%s: %s",
+             sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name, strerror(err));
   }
   char *line = NULL, *buf = NULL;
   size_t cap = 0, used = 0;
@@ -311,7 +310,7 @@ int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
   if (!buf) rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (rc == SL_OK && (getline(&line, &cap, f) < 0 || strcmp(line, header)))
     rc = SL_SET(SL_ERR_DECK, "--resume: %s/%s:1: not the header softlevel writes",
-                      sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name);
+                sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name);
   ssize_t len;
   int blank = 0; /* empty lines (the block separator) not yet copied */
   while (rc == SL_OK && (len = getline(&line, &cap, f)) >= 0) {
@@ -323,16 +322,17 @@ int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
     char *end;
     double t = strtod(line, &end);
     if (end == line || *end != ',' || line[len - 1] != '\n') {
-      rc = SL_SET(SL_ERR_DECK, "--resume: %s/%s:%ld: not a complete row", sl_text_printable(sp, sizeof sp, sl_outdir_path(d)),
-                        name, ln);
+      rc = SL_SET(SL_ERR_DECK, "--resume: %s/%s:%ld: not a complete row",
+                  sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name, ln);
       break;
     }
     if (t > t_keep) break;
     if (blank) {
       if (*rows == 0 || blank != 2) {
-        rc = SL_SET(SL_ERR_DECK, "--resume: %s/%s:%ld: %d empty lines before this row (two separate "
-                          "output times, nothing else does)",
-                          sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name, ln, blank);
+        rc = SL_SET(SL_ERR_DECK,
+                    "--resume: %s/%s:%ld: %d empty lines before this row (two separate "
+                    "output times, nothing else does)",
+                    sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name, ln, blank);
         break;
       }
       if (used + 2 > bufcap) {
@@ -362,7 +362,7 @@ int sl_result_copy_rows(sl_fsio_file *o, const sl_outdir *d, const char *name,
   }
   if (rc == SL_OK && ferror(f))
     rc = SL_SET(SL_ERR_IO, "cannot read %s/%s: %s",
-                      sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name, strerror(errno));
+                sl_text_printable(sp, sizeof sp, sl_outdir_path(d)), name, strerror(errno));
   if (rc == SL_OK && used) rc = sl_fsio_write(o, buf, used);
   free(buf);
   free(line);

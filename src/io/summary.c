@@ -114,7 +114,8 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   bad |= add_num(root, "peak_rss_kB", (double)info->peak_rss_kb);
 
   cJSON *par = cJSON_AddObjectToObject(root, "parameters");
-  if (!par) bad = 1;
+  if (!par)
+    bad = 1;
   else {
     bad |= add_num(par, "h1_m", p->h1);
     bad |= add_num(par, "h2_m", p->h2);
@@ -129,10 +130,11 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     int lin = info->command && !strcmp(info->command, "linear");
     bad |= add_str(par, "mobility",
                    lin ? "linear" : sl_deck_choice_name("model", "mobility", (int)p->mobility));
-    bad |= add_str(par, "drag",
-                   lin ? "linear" : sl_deck_choice_name("model", "drag", (int)p->drag));
+    bad |=
+        add_str(par, "drag", lin ? "linear" : sl_deck_choice_name("model", "drag", (int)p->drag));
     bad |= add_str(par, "liquid", sl_deck_choice_name("model", "liquid", (int)p->liquid));
-    bad |= add_str(par, "wall_shear", sl_deck_choice_name("model", "wall_shear", (int)p->wall_shear));
+    bad |=
+        add_str(par, "wall_shear", sl_deck_choice_name("model", "wall_shear", (int)p->wall_shear));
     bad |= add_num(par, "rtol", p->rtol);
     bad |= add_num(par, "atol_m", p->atol);
     bad |= add_num(par, "maxl", p->maxl);
@@ -151,7 +153,8 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   if (info->scale_m > 0.0) bad |= add_num(root, "scale_m", info->scale_m);
 
   cJSON *grid = cJSON_AddObjectToObject(root, "grid");
-  if (!grid) bad = 1;
+  if (!grid)
+    bad = 1;
   else {
     bad |= add_num(grid, "cells", (double)p->cells);
     bad |= add_num(grid, "order", (double)(p->order == 4 ? 4 : 2));
@@ -174,7 +177,8 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   if (info->has_stats) {
     const sl_solver_stats *s = &info->stats;
     cJSON *sol = cJSON_AddObjectToObject(root, "solver");
-    if (!sol) bad = 1;
+    if (!sol)
+      bad = 1;
     else {
       bad |= add_num(sol, "steps", (double)s->steps);
       bad |= add_num(sol, "rhs_evals", (double)s->rhs_evals);
@@ -194,14 +198,14 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
       bad |= add_num(sol, "first_step_s", s->first_step_s);
       bad |= add_num(sol, "last_step_s", s->last_step_s);
       bad |= add_num(sol, "krylov_per_newton",
-                     s->newton_iters > 0 ? (double)s->krylov_iters / (double)s->newton_iters
-                                         : NAN);
+                     s->newton_iters > 0 ? (double)s->krylov_iters / (double)s->newton_iters : NAN);
     }
   }
   if (info->layer_cells > 0) { /* the initial layer of the fourth-order scheme (driver.c) */
     const sl_solver_stats *s = &info->layer;
     cJSON *ly = cJSON_AddObjectToObject(root, "initial_layer");
-    if (!ly) bad = 1;
+    if (!ly)
+      bad = 1;
     else {
       bad |= add_num(ly, "cells", (double)info->layer_cells);
       bad |= add_num(ly, "t_end_s", info->layer_t_s);
@@ -247,7 +251,6 @@ char *sl_summary_text(const sl_params *p, const sl_run_info *info)
   }
   char *text = cJSON_Print(root);
   cJSON_Delete(root);
-  if (!text)
-    SL_SET(SL_ERR_LIB, "cJSON could not print summary.json (out of memory)");
+  if (!text) SL_SET(SL_ERR_LIB, "cJSON could not print summary.json (out of memory)");
   return text;
 }

@@ -68,11 +68,11 @@
 #include "sl_green.h"
 
 #define SL_PI 3.14159265358979323846
-#define NGL 16          /* Gauss-Legendre nodes per panel */
-#define CUT_WT 60.0     /* truncate where W t exceeds this */
-#define PANEL_DWT 15.0  /* at most this much W t (and c l) across a panel */
+#define NGL 16             /* Gauss-Legendre nodes per panel */
+#define CUT_WT 60.0        /* truncate where W t exceeds this */
+#define PANEL_DWT 15.0     /* at most this much W t (and c l) across a panel */
 #define MAX_NODES 4000000L /* 160 MB of node arrays; t >~ 1e-9 s on a 40 um grid */
-#define BLK 64          /* points per block of the x loop */
+#define BLK 64             /* points per block of the x loop */
 
 struct sl_linear {
   sl_params p;
@@ -234,8 +234,10 @@ static double solve_rate(const sl_linear *L, double t, double target)
   while (rate(L, lo) * t >= target && lo > 1e-300) lo *= 0.5;
   for (int i = 0; i < 60; i++) {
     double mid = sqrt(lo * hi);
-    if (rate(L, mid) * t < target) lo = mid;
-    else hi = mid;
+    if (rate(L, mid) * t < target)
+      lo = mid;
+    else
+      hi = mid;
   }
   return hi;
 }
@@ -335,8 +337,8 @@ int sl_linear_create(sl_linear **L, const sl_params *p)
   if (!L || !p) SL_ERROR(SL_ERR_INVALID, "sl_linear_create: NULL argument");
   *L = NULL;
   double h0 = sl_params_h0(p);
-  if (!(p->h1 >= 0.0) || !(h0 > 0.0) || !isfinite(p->h2) || !(p->gamma > 0.0) ||
-      !(p->eta > 0.0) || !isfinite(h0) || !isfinite(p->gamma) || !isfinite(p->eta))
+  if (!(p->h1 >= 0.0) || !(h0 > 0.0) || !isfinite(p->h2) || !(p->gamma > 0.0) || !(p->eta > 0.0) ||
+      !isfinite(h0) || !isfinite(p->gamma) || !isfinite(p->eta))
     SL_ERROR(SL_ERR_INVALID,
              "linear solution needs h1 >= 0, h0 = h1 + h2/2 > 0, gamma > 0, eta > 0 "
              "(got h1 = %g m, h2 = %g m, gamma = %g N/m, eta = %g Pa s)",
@@ -344,8 +346,7 @@ int sl_linear_create(sl_linear **L, const sl_params *p)
   if (p->substrate == SL_SUBSTRATE_ELASTIC &&
       !(p->mu > 0.0 && p->s0 > 0.0 && isfinite(p->mu) && isfinite(p->s0)))
     SL_ERROR(SL_ERR_INVALID,
-             "elastic substrate needs mu > 0 and s0 > 0 (got mu = %g Pa, s0 = %g m)",
-             p->mu, p->s0);
+             "elastic substrate needs mu > 0 and s0 > 0 (got mu = %g Pa, s0 = %g m)", p->mu, p->s0);
   sl_linear *l = calloc(1, sizeof *l);
   if (!l) SL_ERROR(SL_ERR_NOMEM, "out of memory for the linear solution");
   l->p = *p;
@@ -376,7 +377,8 @@ static int grow(sl_linear *L, long need)
   if (need > MAX_NODES)
     SL_ERROR(SL_ERR_INVALID,
              "linear solution: more than %ld quadrature nodes needed (t too small "
-             "or |x| too large)", MAX_NODES);
+             "or |x| too large)",
+             MAX_NODES);
   long cap = L->cap ? L->cap : 4096;
   while (cap < need) cap *= 2;
   double **arr[5] = {&L->lam, &L->gh, &L->gd, &L->gp, &L->gu};
@@ -392,11 +394,11 @@ static int grow(sl_linear *L, long need)
 /* ---------------------------------------------------------------- nodes */
 
 typedef struct {
-  double lend;  /* end of the quadrature range */
-  double c;     /* Stokes subtraction exp(-c l) when sub; else unused */
-  int sub;      /* Stokes: subtract exp(-c l), add its exact integrals */
-  int tail0;    /* lubrication-elastic t = 0: closed-form tails beyond lend */
-  int none;     /* rigid lubrication at t = 0: the sharp step, no integrals */
+  double lend; /* end of the quadrature range */
+  double c;    /* Stokes subtraction exp(-c l) when sub; else unused */
+  int sub;     /* Stokes: subtract exp(-c l), add its exact integrals */
+  int tail0;   /* lubrication-elastic t = 0: closed-form tails beyond lend */
+  int none;    /* rigid lubrication at t = 0: the sharp step, no integrals */
 } plan;
 
 static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
@@ -440,8 +442,7 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
     if (a + w > pl->lend) w = pl->lend - a;
     if (t > 0.0) {
       double gb;
-      while ((gb = rate(L, a + w) * t) - ga > PANEL_DWT ||
-             (pl->sub && pl->c * w > PANEL_DWT))
+      while ((gb = rate(L, a + w) * t) - ga > PANEL_DWT || (pl->sub && pl->c * w > PANEL_DWT))
         w *= 0.5;
       ga = gb;
     }
@@ -479,8 +480,8 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
  * point to point by a rotation through l dx, restarted at every block, which
  * keeps the phase error below ~1e-14 and costs a few flops instead of two
  * library calls; otherwise they are called directly. */
-static void block_sums(const sl_linear *L, const double *x, long len, int want_u,
-                       double *ah, double *ad, double *ap, double *au)
+static void block_sums(const sl_linear *L, const double *x, long len, int want_u, double *ah,
+                       double *ad, double *ap, double *au)
 {
   const long m = L->m;
   const double *lam = L->lam, *gh = L->gh, *gd = L->gd, *gp = L->gp, *gu = L->gu;
@@ -541,8 +542,8 @@ static void block_sums(const sl_linear *L, const double *x, long len, int want_u
 
 /* ---------------------------------------------------------------- eval */
 
-int sl_linear_eval(sl_linear *L, double t, long n, const double *x, double *h,
-                   double *delta, double *us, double *p_Pa)
+int sl_linear_eval(sl_linear *L, double t, long n, const double *x, double *h, double *delta,
+                   double *us, double *p_Pa)
 {
   if (!L) SL_ERROR(SL_ERR_INVALID, "sl_linear_eval: NULL solution");
   if (!(t >= 0.0) || !isfinite(t))

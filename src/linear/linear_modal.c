@@ -93,12 +93,12 @@ struct sl_linear_modal {
   sl_params p;
   double h0, xmin, len;
   int rigid, stokes;
-  long ns;          /* samples of Delta0 (0: made from coefficients) */
-  double *xs, *ds;  /* the samples */
-  long na, acap;    /* coefficients a_m known for m < na */
+  long ns;         /* samples of Delta0 (0: made from coefficients) */
+  double *xs, *ds; /* the samples */
+  long na, acap;   /* coefficients a_m known for m < na */
   double *a;
-  int fixed;        /* made from coefficients: a_m = 0 for m >= na */
-  long gcap;        /* per-call mode arrays */
+  int fixed; /* made from coefficients: a_m = 0 for m >= na */
+  long gcap; /* per-call mode arrays */
   double *gh, *gd, *gp, *gu;
 };
 
@@ -129,8 +129,10 @@ static long modes_for(const sl_linear_modal *M, double t)
   long lo = hi / 2; /* W(l_lo) t < CUT (lo = 0: W = 0), W(l_hi) t >= CUT */
   while (hi - lo > 1) {
     long mid = lo + (hi - lo) / 2;
-    if (rate(M, dl * (double)mid) * t < CUT_WT) lo = mid;
-    else hi = mid;
+    if (rate(M, dl * (double)mid) * t < CUT_WT)
+      lo = mid;
+    else
+      hi = mid;
   }
   return hi;
 }
@@ -142,14 +144,14 @@ static long modes_for(const sl_linear_modal *M, double t)
 static double g_small(double z)
 {
   double z2 = z * z;
-  return z * (1.0 / 3.0 - z2 * (1.0 / 30.0 - z2 * (1.0 / 840.0 - z2 * (1.0 / 45360.0 -
-                                                                      z2 / 3991680.0))));
+  return z * (1.0 / 3.0 -
+              z2 * (1.0 / 30.0 - z2 * (1.0 / 840.0 - z2 * (1.0 / 45360.0 - z2 / 3991680.0))));
 }
 
 /* Add the contribution of the segment [u, v] (xi, u < v) with end values
  * du, dv to a_m for m0 <= m < m1 (unscaled: the integral over the segment). */
-static void add_segment(const sl_linear_modal *M, double u, double v, double du, double dv,
-                        long m0, long m1, double *a)
+static void add_segment(const sl_linear_modal *M, double u, double v, double du, double dv, long m0,
+                        long m1, double *a)
 {
   const double c = 0.5 * (u + v), w = 0.5 * (v - u), d = 0.5 * (du + dv);
   const double s = (dv - du) / (v - u), dl = SL_PI / M->len;
@@ -220,8 +222,10 @@ static double delta0_at(const sl_linear_modal *M, double x)
   long lo = 0, hi = n; /* first index with xs >= x */
   while (lo < hi) {
     long mid = lo + (hi - lo) / 2;
-    if (xs[mid] < x) lo = mid + 1;
-    else hi = mid;
+    if (xs[mid] < x)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   if (xs[lo] == x) return lo + 1 < n && xs[lo + 1] == x ? 0.5 * (ds[lo] + ds[lo + 1]) : ds[lo];
   double f = (x - xs[lo - 1]) / (xs[lo] - xs[lo - 1]);
@@ -241,8 +245,8 @@ static int make(sl_linear_modal **M, const sl_params *p)
   sl_linear_destroy(&L);
   if (!(isfinite(p->xmin) && isfinite(p->xmax) && p->xmax > p->xmin))
     SL_ERROR(SL_ERR_INVALID,
-             "modal linear solution needs a finite domain xmin < xmax (got %g m, %g m)",
-             p->xmin, p->xmax);
+             "modal linear solution needs a finite domain xmin < xmax (got %g m, %g m)", p->xmin,
+             p->xmax);
   sl_linear_modal *m = calloc(1, sizeof *m);
   if (!m) SL_ERROR(SL_ERR_NOMEM, "out of memory for the modal linear solution");
   m->p = *p;
@@ -266,20 +270,23 @@ int sl_linear_modal_create(sl_linear_modal **M, const sl_params *p, long n, cons
   }
   for (long k = 0; k < n; k++) {
     if (!isfinite(x[k]) || !isfinite(delta0[k])) {
-      SL_FAIL(rc, fail, SL_ERR_INVALID, "initial profile: sample %ld is not finite (x = %g m, Delta = %g m)",
-                        k, x[k], delta0[k]);
+      SL_FAIL(rc, fail, SL_ERR_INVALID,
+              "initial profile: sample %ld is not finite (x = %g m, Delta = %g m)", k, x[k],
+              delta0[k]);
     }
     if (k > 0 && x[k] < x[k - 1]) {
-      SL_FAIL(rc, fail, SL_ERR_INVALID, "initial profile: x decreases at sample %ld (%g m after %g m)", k,
-                        x[k], x[k - 1]);
+      SL_FAIL(rc, fail, SL_ERR_INVALID,
+              "initial profile: x decreases at sample %ld (%g m after %g m)", k, x[k], x[k - 1]);
     }
     if (k > 1 && x[k] == x[k - 2]) {
-      SL_FAIL(rc, fail, SL_ERR_INVALID, "initial profile: three samples at x = %g m (a jump takes two)", x[k]);
+      SL_FAIL(rc, fail, SL_ERR_INVALID,
+              "initial profile: three samples at x = %g m (a jump takes two)", x[k]);
     }
   }
   if (x[0] > p->xmin || x[n - 1] < p->xmax) {
-    SL_FAIL(rc, fail, SL_ERR_INVALID, "initial profile: samples span [%g, %g] m, not the domain [%g, %g] m",
-                      x[0], x[n - 1], p->xmin, p->xmax);
+    SL_FAIL(rc, fail, SL_ERR_INVALID,
+            "initial profile: samples span [%g, %g] m, not the domain [%g, %g] m", x[0], x[n - 1],
+            p->xmin, p->xmax);
   }
   m->xs = malloc((size_t)n * sizeof *m->xs);
   m->ds = malloc((size_t)n * sizeof *m->ds);
@@ -295,14 +302,14 @@ fail:
   return rc;
 }
 
-int sl_linear_modal_create_modes(sl_linear_modal **M, const sl_params *p, long n,
-                                 const double *a)
+int sl_linear_modal_create_modes(sl_linear_modal **M, const sl_params *p, long n, const double *a)
 {
   SL_TRY(make(M, p));
   sl_linear_modal *m = *M;
   int rc = SL_OK;
   if (n < 1 || n > MAX_MODES || !a) {
-    SL_FAIL(rc, fail, SL_ERR_INVALID, "cosine coefficients: between 1 and %ld needed (got %ld)", MAX_MODES, n);
+    SL_FAIL(rc, fail, SL_ERR_INVALID, "cosine coefficients: between 1 and %ld needed (got %ld)",
+            MAX_MODES, n);
   }
   for (long k = 0; k < n; k++)
     if (!isfinite(a[k])) {
@@ -346,7 +353,8 @@ static int modes_needed(const sl_linear_modal *M, double t, long *nm)
   if (k > MAX_MODES)
     SL_ERROR(SL_ERR_INVALID,
              "modal linear solution: more than %ld modes needed at t = %g s (t too small "
-             "for a %g m domain)", MAX_MODES, t, M->len);
+             "for a %g m domain)",
+             MAX_MODES, t, M->len);
   *nm = k;
   return SL_OK;
 }
@@ -356,8 +364,7 @@ int sl_linear_modal_modes(sl_linear_modal *M, double t, long n, double *a)
   if (!M || (n > 0 && !a) || n < 0 || n > MAX_MODES)
     SL_ERROR(SL_ERR_INVALID, "sl_linear_modal_modes: bad arguments (n = %ld)", n);
   if (!(t >= 0.0) || !isfinite(t))
-    SL_ERROR(SL_ERR_INVALID, "sl_linear_modal_modes: time must be finite and >= 0 (got %g s)",
-             t);
+    SL_ERROR(SL_ERR_INVALID, "sl_linear_modal_modes: time must be finite and >= 0 (got %g s)", t);
   SL_TRY(coefficients(M, n));
   const double dl = SL_PI / M->len;
   for (long m = 0; m < n; m++) {
@@ -385,8 +392,7 @@ static int grow(sl_linear_modal *M, long need)
 /* The four sums (h, delta, p: cosines; u_s: sines) over the modes m < nm at
  * four angles th at once: four independent rotation chains hide the latency
  * of the recurrence, restarted from the library every RESTART modes. */
-static void mode_sums(const sl_linear_modal *M, long nm, const double th[4],
-                      double sums[4][4])
+static void mode_sums(const sl_linear_modal *M, long nm, const double th[4], double sums[4][4])
 {
   const double *gh = M->gh, *gd = M->gd, *gp = M->gp, *gu = M->gu;
   double rc[4], rs[4], c[4], s[4], a[4][4] = {{0.0}};
@@ -420,8 +426,7 @@ int sl_linear_modal_eval(sl_linear_modal *M, double t, long n, const double *x, 
 {
   if (!M) SL_ERROR(SL_ERR_INVALID, "sl_linear_modal_eval: NULL solution");
   if (!(t >= 0.0) || !isfinite(t))
-    SL_ERROR(SL_ERR_INVALID, "sl_linear_modal_eval: time must be finite and >= 0 (got %g s)",
-             t);
+    SL_ERROR(SL_ERR_INVALID, "sl_linear_modal_eval: time must be finite and >= 0 (got %g s)", t);
   if (n < 0 || (n > 0 && !x)) SL_ERROR(SL_ERR_INVALID, "sl_linear_modal_eval: bad points");
   const double tol = 1e-12 * M->len, xmax = M->xmin + M->len;
   for (long i = 0; i < n; i++)

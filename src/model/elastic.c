@@ -126,53 +126,52 @@ static void store(sl_elastic *e, double *y)
  * dct2 would give), BODY sets Y, the coefficient the following DCT-III
  * takes; fV then holds that DCT-III's spectrum.  BODY runs for M = 0, then
  * for the pairs (k, N - k) in turn, then for M = N/2 if N is even. */
-#define MODE_PASS(e, M, X, Y, BODY)                                                  \
-  do {                                                                               \
-    long n_ = (e)->n;                                                                \
-    double *restrict V_ = (double *)(e)->fV;                                         \
-    const double *restrict tc_ = (e)->tc, *restrict ts_ = (e)->ts;                   \
-    {                                                                                \
-      const long M = 0;                                                              \
-      const double X = tc_[0] * V_[0] + ts_[0] * V_[1];                              \
-      double Y;                                                                      \
-      BODY;                                                                          \
-      V_[0] = 0.5 * Y * tc_[0];                                                      \
-      V_[1] = 0.5 * Y * ts_[0];                                                      \
-    }                                                                                \
-    for (long k_ = 1; 2 * k_ < n_; k_++) {                                           \
-      long q_ = n_ - k_;                                                             \
-      double re_ = V_[2 * k_], im_ = V_[2 * k_ + 1], ya_, yb_;                       \
-      {                                                                              \
-        const long M = k_;                                                           \
-        const double X = tc_[k_] * re_ + ts_[k_] * im_;                              \
-        double Y;                                                                    \
-        BODY;                                                                        \
-        ya_ = Y;                                                                     \
-      }                                                                              \
-      {                                                                              \
-        const long M = q_;                                                           \
-        const double X = tc_[q_] * re_ - ts_[q_] * im_;                              \
-        double Y;                                                                    \
-        BODY;                                                                        \
-        yb_ = Y;                                                                     \
-      }                                                                              \
-      V_[2 * k_] = 0.5 * (ya_ * tc_[k_] + yb_ * ts_[k_]);                            \
-      V_[2 * k_ + 1] = 0.5 * (ya_ * ts_[k_] - yb_ * tc_[k_]);                        \
-    }                                                                                \
-    if (n_ % 2 == 0) {                                                               \
-      const long M = n_ / 2;                                                         \
-      const double X = tc_[M] * V_[2 * M] + ts_[M] * V_[2 * M + 1];                  \
-      double Y;                                                                      \
-      BODY;                                                                          \
-      V_[2 * M] = 0.5 * (Y * tc_[M] + Y * ts_[M]);                                   \
-      V_[2 * M + 1] = 0.5 * (Y * ts_[M] - Y * tc_[M]);                               \
-    }                                                                                \
+#define MODE_PASS(e, M, X, Y, BODY)                                                                \
+  do {                                                                                             \
+    long n_ = (e)->n;                                                                              \
+    double *restrict V_ = (double *)(e)->fV;                                                       \
+    const double *restrict tc_ = (e)->tc, *restrict ts_ = (e)->ts;                                 \
+    {                                                                                              \
+      const long M = 0;                                                                            \
+      const double X = tc_[0] * V_[0] + ts_[0] * V_[1];                                            \
+      double Y;                                                                                    \
+      BODY;                                                                                        \
+      V_[0] = 0.5 * Y * tc_[0];                                                                    \
+      V_[1] = 0.5 * Y * ts_[0];                                                                    \
+    }                                                                                              \
+    for (long k_ = 1; 2 * k_ < n_; k_++) {                                                         \
+      long q_ = n_ - k_;                                                                           \
+      double re_ = V_[2 * k_], im_ = V_[2 * k_ + 1], ya_, yb_;                                     \
+      {                                                                                            \
+        const long M = k_;                                                                         \
+        const double X = tc_[k_] * re_ + ts_[k_] * im_;                                            \
+        double Y;                                                                                  \
+        BODY;                                                                                      \
+        ya_ = Y;                                                                                   \
+      }                                                                                            \
+      {                                                                                            \
+        const long M = q_;                                                                         \
+        const double X = tc_[q_] * re_ - ts_[q_] * im_;                                            \
+        double Y;                                                                                  \
+        BODY;                                                                                      \
+        yb_ = Y;                                                                                   \
+      }                                                                                            \
+      V_[2 * k_] = 0.5 * (ya_ * tc_[k_] + yb_ * ts_[k_]);                                          \
+      V_[2 * k_ + 1] = 0.5 * (ya_ * ts_[k_] - yb_ * tc_[k_]);                                      \
+    }                                                                                              \
+    if (n_ % 2 == 0) {                                                                             \
+      const long M = n_ / 2;                                                                       \
+      const double X = tc_[M] * V_[2 * M] + ts_[M] * V_[2 * M + 1];                                \
+      double Y;                                                                                    \
+      BODY;                                                                                        \
+      V_[2 * M] = 0.5 * (Y * tc_[M] + Y * ts_[M]);                                                 \
+      V_[2 * M + 1] = 0.5 * (Y * ts_[M] - Y * tc_[M]);                                             \
+    }                                                                                              \
   } while (0)
 
 static double *fftw_array(long n) { return fftw_malloc((size_t)n * sizeof(double)); }
 
-int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
-                      const sl_kernel *kernel)
+int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, const sl_kernel *kernel)
 {
   if (!E || !p || !g || g->n < 4 || !(p->mu > 0) || !(p->s0 > 0))
     SL_ERROR(SL_ERR_INVALID, "elastic operator needs an elastic substrate and >= 4 cells");
@@ -190,10 +189,10 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g,
     free(e);
     SL_ERROR(SL_ERR_INVALID, "the fourth-order scheme has no wall shear ([grid] order = 2)");
   }
-  double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
-                     &e->yhat, &e->w0, &e->w1,   &e->w2,   &e->tc,  &e->ts,    &e->warm,
-                     &e->sigf, &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,    &e->p0,  &e->xr,
-                     &e->xq,   &e->kf, &e->ikf,  &e->phi};
+  double **arrs[] = {&e->a,    &e->m0,   &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
+                     &e->yhat, &e->w0,   &e->w1,   &e->w2,   &e->tc,    &e->ts,  &e->warm,
+                     &e->sigf, &e->iks0, &e->tt,   &e->rr,   &e->pc,    &e->cc,  &e->p0,
+                     &e->xr,   &e->xq,   &e->kf,   &e->ikf,  &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
   for (size_t k = 0; k < narr; k++) {
@@ -284,10 +283,9 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
-  double *arrs[] = {e->a,  e->m0, e->to_p, e->to_h, e->to_us, e->sig,  e->chat, e->yhat,
-                    e->w0, e->w1, e->w2,   e->tc,   e->ts,    e->warm, e->iks0, e->tt,
-                    e->rr, e->pc, e->cc,   e->p0,   e->xr,    e->xq,   e->kf,   e->ikf,  e->phi,
-                    e->sigf};
+  double *arrs[] = {e->a,  e->m0, e->to_p, e->to_h, e->to_us, e->sig,  e->chat, e->yhat, e->w0,
+                    e->w1, e->w2, e->tc,   e->ts,   e->warm,  e->iks0, e->tt,   e->rr,   e->pc,
+                    e->cc, e->p0, e->xr,   e->xq,   e->kf,    e->ikf,  e->phi,  e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);
@@ -361,8 +359,8 @@ void sl_elastic_pressure(sl_elastic *e, const double *Delta, double *p)
   store(e, p);
 }
 
-void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0,
-                       double *delta, double *us, double *p)
+void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0, double *delta, double *us,
+                       double *p)
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
@@ -498,8 +496,8 @@ void sl_elastic_apply_m0_one_plus_a(sl_elastic *e, double *v)
   sl_elastic_backward(e, v);
 }
 
-int sl_elastic_prec_apply(sl_elastic *e, const double *r, double *z, int with_m0,
-                          const double *c, int (*solve)(void *ctx, double *y), void *ctx)
+int sl_elastic_prec_apply(sl_elastic *e, const double *r, double *z, int with_m0, const double *c,
+                          int (*solve)(void *ctx, double *y), void *ctx)
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
@@ -569,4 +567,3 @@ void sl_elastic_sin_series(sl_elastic *e, const double *S, double *x)
   fftw_execute(e->dst_cell);
   memcpy(x, e->w2, (size_t)n * sizeof(double));
 }
-

@@ -57,8 +57,8 @@ static void screened(sl_elastic *e, const double *P, double *out)
  * leaving P in e->pc and its traction divergence in e->cc (scratch e->p0,
  * e->xq).  Returns the iterations (>= 1) or -1 if not converged (e->pc then
  * holds the last iterate).  Shared by the state's pressure and the rate's. */
-static int shear_fixed_point(sl_elastic *e, const double *x, const double *dH,
-                             const double *src, double tol, int maxit)
+static int shear_fixed_point(sl_elastic *e, const double *x, const double *dH, const double *src,
+                             double tol, int maxit)
 {
   long n = e->n;
   double *P = e->pc, *c = e->cc, *P0 = e->p0, *ps = e->xq;
@@ -91,8 +91,8 @@ static void screened_gradient(sl_elastic *e, const double *P, double *g)
   for (long j = 1; j < n; j++) g[j] = (ps[j] - ps[j - 1]) / e->dx;
 }
 
-int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH,
-                              const double *src, double *p, double *gps, double tol, int maxit)
+int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH, const double *src,
+                              double *p, double *gps, double tol, int maxit)
 {
   int it = shear_fixed_point(e, x, dH, src, tol, maxit);
   sl_elastic_dct3(e, e->pc, p);
@@ -108,14 +108,16 @@ void sl_elastic_shear_fields(sl_elastic *e, const double *Delta, double *hmh0, d
   double imu = 1.0 / e->mu;
   if (delta || hmh0) {
     e->w1[0] = 0.0;
-    for (long m = 1; m < n; m++) e->w1[m] = -(e->kf[m] * P[m] + e->iks0[m] * imu * c[m] / e->sig[m]);
+    for (long m = 1; m < n; m++)
+      e->w1[m] = -(e->kf[m] * P[m] + e->iks0[m] * imu * c[m] / e->sig[m]);
     double *d = delta ? delta : hmh0;
     sl_elastic_backward(e, d);
     if (hmh0)
       for (long i = 0; i < n; i++) hmh0[i] = Delta[i] + d[i];
   }
   if (us) {
-    for (long m = 1; m < n; m++) e->w1[m - 1] = e->ikf[m] * P[m] + e->tt[m] * imu * c[m] / e->sig[m];
+    for (long m = 1; m < n; m++)
+      e->w1[m - 1] = e->ikf[m] * P[m] + e->tt[m] * imu * c[m] / e->sig[m];
     e->w1[n - 1] = 0.0;
     fftw_execute(e->dst_cell);
     memcpy(us, e->w2, (size_t)n * sizeof(double));
@@ -157,7 +159,8 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
   shear_div(e, pd, S->dH, src, cd);
   if (S->dHd) {
     e->w1[0] = 0.0;
-    for (long m = 1; m < n; m++) e->w1[m] = (e->m0[m] - 1.0) * q[m] / e->h0 + e->tt[m] * imu * cd[m];
+    for (long m = 1; m < n; m++)
+      e->w1[m] = (e->m0[m] - 1.0) * q[m] / e->h0 + e->tt[m] * imu * cd[m];
     sl_elastic_faces_from_w1(e, u);
     double *r = e->w2;
     for (long i = 0; i < n; i++) r[i] = (S->dHd[i + 1] * u[i + 1] - S->dHd[i] * u[i]) * idx;
@@ -263,9 +266,9 @@ static int shear_gmres(sl_elastic *e, const shear_mass *S, double bnorm, double 
   return prev <= fmax(tol, SHEAR_FLOOR) * bnorm ? it : -1;
 }
 
-int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dHd,
-                                const double *dH, const double *gp, const double *xsrc,
-                                double *ydot, double tol, int maxit)
+int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dHd, const double *dH,
+                                const double *gp, const double *xsrc, double *ydot, double tol,
+                                int maxit)
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
@@ -288,8 +291,8 @@ int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dH
   return it > 0 ? it : 1;
 }
 
-int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH,
-                             const double *gp, double *us_f, double *gpd, double tol, int maxit)
+int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH, const double *gp,
+                             double *us_f, double *gpd, double tol, int maxit)
 {
   long n = e->n;
   double imu = 1.0 / e->mu;

@@ -46,8 +46,8 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->f = malloc((size_t)f->n * sizeof(double));
   f->dH = calloc((size_t)f->n + 1, sizeof(double));
   f->pv = calloc((size_t)f->n, sizeof(double));
-  double **faces[] = {&f->mob, &f->dml, &f->dmr, &f->gp, &f->usdot, &f->dHj, &f->gpr,
-                      &f->gpdj, &f->yfj, &f->xs, &f->gps, &f->gpv};
+  double **faces[] = {&f->mob, &f->dml,  &f->dmr, &f->gp, &f->usdot, &f->dHj,
+                      &f->gpr, &f->gpdj, &f->yfj, &f->xs, &f->gps,   &f->gpv};
   f->guard = calloc((size_t)f->n + 1, 1);
   int ok = f->pc && f->f && f->dH && f->pv && f->guard;
   for (size_t k = 0; k < sizeof faces / sizeof faces[0]; k++)
@@ -142,8 +142,7 @@ static void face_excess(const sl_film *F, const double *Delta, double *dH)
  * neighbour, a bound a resolved profile never reaches (there H_f is within
  * O(dx^2 H'') of the neighbours' mean).  *g: 0, or 1 (2) when the bound
  * of the left (right) cell is used. */
-static inline double face_thickness4(const sl_film *F, const double *Delta, long j,
-                                     signed char *g)
+static inline double face_thickness4(const sl_film *F, const double *Delta, long j, signed char *g)
 {
   double Hl = F->h0 + Delta[j - 1], Hr = F->h0 + Delta[j];
   double H = F->h0 + sl_stencil_face_value4(Delta, j, F->n);
@@ -184,8 +183,8 @@ void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv
   double dx = F->dx, qprev = 0.0;
   if (F->order == 4) { /* dml: dmob/dH_f; H_f's weights, or the guard's 1/2 */
     for (long j = 1; j < n; j++) {
-      double dHf = F->guard[j] ? 0.5 * v[F->guard[j] == 1 ? j - 1 : j]
-                               : sl_stencil_face_value4(v, j, n);
+      double dHf =
+          F->guard[j] ? 0.5 * v[F->guard[j] == 1 ? j - 1 : j] : sl_stencil_face_value4(v, j, n);
       double q = F->mob[j] * sl_stencil_face_grad4(pv, j, n, dx) + F->dml[j] * dHf * F->gp[j];
       if (usdot) q -= sl_stencil_face_value4(v, j, n) * usdot[j];
       out[j - 1] = (q - qprev) / dx;
@@ -195,8 +194,8 @@ void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv
     return;
   }
   for (long j = 1; j < n; j++) {
-    double q = F->mob[j] * (pv[j] - pv[j - 1]) / dx +
-               (F->dml[j] * v[j - 1] + F->dmr[j] * v[j]) * F->gp[j];
+    double q =
+        F->mob[j] * (pv[j] - pv[j - 1]) / dx + (F->dml[j] * v[j - 1] + F->dmr[j] * v[j]) * F->gp[j];
     if (usdot) q -= 0.5 * (v[j - 1] + v[j]) * usdot[j];
     out[j - 1] = (q - qprev) / dx;
     qprev = q;
@@ -333,7 +332,7 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
 {
   long n = F->n;
   int nl_drag = F->drag == SL_DRAG_NONLINEAR, shear = F->shear == SL_WALL_SHEAR_NONLINEAR;
-  if (shear) { /* the linearised implicit pressure: src = v_f (G p_s)_state */
+  if (shear) {           /* the linearised implicit pressure: src = v_f (G p_s)_state */
     double *src = F->dH; /* free here: the RHS refills it */
     for (long j = 1; j < n; j++) src[j] = 0.5 * (v[j - 1] + v[j]) * F->gps[j];
     int it = sl_elastic_shear_pressure(F->E, v, F->dHj, src, F->pv, F->gpv, 1e-6, 200);
@@ -352,8 +351,8 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
       for (long j = 1; j < n; j++)
         xs[j] = F->yfj[j] * F->gpv[j] + 0.5 * (v[j - 1] + v[j]) * F->gpdj[j];
     }
-    int it = shear ? sl_elastic_shear_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, F->dHj,
-                                                 F->gps, xs, Jv, 1e-6, 200)
+    int it = shear ? sl_elastic_shear_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, F->dHj, F->gps,
+                                                 xs, Jv, 1e-6, 200)
                    : sl_elastic_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, Jv, 1e-2, 200);
     if (it < 0) {
       F->inner_fails++;
@@ -365,8 +364,8 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
   return 0;
 }
 
-void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta,
-                    double *us, double *p, double *thick)
+void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta, double *us,
+                    double *p, double *thick)
 {
   long n = F->n;
   double h0 = F->h0;

@@ -14,14 +14,14 @@ struct sl_film {
   sl_elastic *E;      /* owned; NULL on a rigid substrate */
   long n;
   double h0, dx;
-  double mob0;        /* h0^3/(3 eta), m^3/(Pa s) */
+  double mob0; /* h0^3/(3 eta), m^3/(Pa s) */
   int nonlinear_mob;
-  int order;          /* 2 or 4 ([grid] order, sl_stencil.h) */
-  sl_drag drag;       /* SL_DRAG_OFF on a rigid substrate */
-  sl_wall_shear shear;/* SL_WALL_SHEAR_OFF on a rigid substrate */
-  double *pc;         /* n: pressure, Pa (last RHS) */
-  double *f;          /* n: f(Delta) */
-  double *dH;         /* n+1: face thickness excess over h0 (nonlinear drag) */
+  int order;           /* 2 or 4 ([grid] order, sl_stencil.h) */
+  sl_drag drag;        /* SL_DRAG_OFF on a rigid substrate */
+  sl_wall_shear shear; /* SL_WALL_SHEAR_OFF on a rigid substrate */
+  double *pc;          /* n: pressure, Pa (last RHS) */
+  double *f;           /* n: f(Delta) */
+  double *dH;          /* n+1: face thickness excess over h0 (nonlinear drag) */
   /* Face coefficients at the state of the last sl_film_faces() call
    * (n+1 each, faces 1..n-1 used): mobility, its derivatives with respect to
    * the left and right thickness, the pressure gradient, and (nonlinear drag)

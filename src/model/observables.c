@@ -44,8 +44,8 @@
  * NaN when there is none.  *seg, *frac: the segment's first cell and the
  * fraction of the way to the next (-1, NaN when none; a crossing on the last
  * cell hi is the end of segment hi - 1). */
-static double crossing(const double *x, const double *h, long lo, long hi,
-                       double level, double xc0, long *seg, double *frac)
+static double crossing(const double *x, const double *h, long lo, long hi, double level, double xc0,
+                       long *seg, double *frac)
 {
   double best = NAN;
   *seg = -1;
@@ -55,8 +55,7 @@ static double crossing(const double *x, const double *h, long lo, long hi,
     if (a == 0.0) {
       xc = x[i];
       f = 0.0;
-    } else if (i < hi && ((a < 0.0 && h[i + 1] > level) ||
-                          (a > 0.0 && h[i + 1] < level))) {
+    } else if (i < hi && ((a < 0.0 && h[i + 1] > level) || (a > 0.0 && h[i + 1] < level))) {
       f = (level - h[i]) / (h[i + 1] - h[i]);
       xc = x[i] + (x[i + 1] - x[i]) * (level - h[i]) / (h[i + 1] - h[i]);
     } else {
@@ -77,8 +76,8 @@ static double crossing(const double *x, const double *h, long lo, long hi,
 
 /* Parabolic refinement of the extreme cell i; sense = -1 for a minimum,
  * +1 for a maximum. */
-static void refine(long n, const double *x, double dx, const double *h,
-                   long i, int sense, double *xe, double *he)
+static void refine(long n, const double *x, double dx, const double *h, long i, int sense,
+                   double *xe, double *he)
 {
   *xe = x[i];
   *he = h[i];
@@ -91,9 +90,8 @@ static void refine(long n, const double *x, double dx, const double *h,
   *he = f0 - (fm - fp) * (fm - fp) / (8.0 * curv);
 }
 
-int sl_observables(long n, const double *x, double dx, const double *h,
-                   const double *delta, const double *thick, const sl_frame *scene,
-                   double t, sl_obs *o)
+int sl_observables(long n, const double *x, double dx, const double *h, const double *delta,
+                   const double *thick, const sl_frame *scene, double t, sl_obs *o)
 {
   if (n < 3 || !x || !h || !delta || !thick || !scene || !o)
     SL_ERROR(SL_ERR_INVALID, "observables need at least 3 cells and non-NULL arrays");
@@ -137,7 +135,7 @@ int sl_observables(long n, const double *x, double dx, const double *h,
   if (low != 0) {
     double tol = 1e-9 * fabs(h2), far_lo = fmin(h1, h1 + h2), far_hi = fmax(h1, h1 + h2);
     for (int sense = -1; sense <= 1; sense += 2) { /* -1: the dip on the low side */
-      int dir = sense < 0 ? low : -low;             /* walking direction in i */
+      int dir = sense < 0 ? low : -low;            /* walking direction in i */
       double far = sense < 0 ? far_lo : far_hi;
       long i = c;
       /* the first cell strictly on that side */
@@ -146,8 +144,10 @@ int sl_observables(long n, const double *x, double dx, const double *h,
         double f0 = thick[i];
         if (sense * (f0 - thick[i - 1]) > 0.0 && sense * (f0 - thick[i + 1]) > 0.0 &&
             sense * (f0 - far) > tol) {
-          if (sense < 0) refine(n, x, dx, thick, i, -1, &o->x_thin_dip, &o->thickness_dip);
-          else refine(n, x, dx, thick, i, +1, &o->x_thick_bump, &o->thickness_bump);
+          if (sense < 0)
+            refine(n, x, dx, thick, i, -1, &o->x_thin_dip, &o->thickness_dip);
+          else
+            refine(n, x, dx, thick, i, +1, &o->x_thick_bump, &o->thickness_bump);
           break;
         }
       }
@@ -177,8 +177,7 @@ int sl_observables(long n, const double *x, double dx, const double *h,
 void sl_observables_rate(const double *x, const double *h, const double *hdot, sl_obs *o)
 {
   o->w_exponent = NAN;
-  if (!x || !h || !hdot || !(o->t > 0.0) || !isfinite(o->w) || o->seg6 < 0 || o->seg4 < 0)
-    return;
+  if (!x || !h || !hdot || !(o->t > 0.0) || !isfinite(o->w) || o->seg6 < 0 || o->seg4 < 0) return;
   long seg[2] = {o->seg6, o->seg4};
   double frac[2] = {o->s6, o->s4}, rate[2];
   for (int k = 0; k < 2; k++) {
@@ -198,8 +197,10 @@ double sl_observables_at(long n, const double *x, const double *f, double xq)
   long a = 0, b = n - 1;
   while (b - a > 1) {
     long m = a + (b - a) / 2;
-    if (x[m] <= xq) a = m;
-    else b = m;
+    if (x[m] <= xq)
+      a = m;
+    else
+      b = m;
   }
   double s = (xq - x[a]) / (x[b] - x[a]);
   return (1.0 - s) * f[a] + s * f[b];

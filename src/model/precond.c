@@ -27,15 +27,15 @@
 struct sl_precond {
   sl_film *F;
   long n;
-  int band, hb;      /* elastic half bandwidth, matrix half bandwidth */
-  int lw;            /* half bandwidth of J_loc (sl_stencil_half_width) */
-  double *Bt;        /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
-  double *Jl;        /* (2 lw + 1) x n band of J_loc */
-  double *v, *w, *out; /* n work vectors */
+  int band, hb;          /* elastic half bandwidth, matrix half bandwidth */
+  int lw;                /* half bandwidth of J_loc (sl_stencil_half_width) */
+  double *Bt;            /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
+  double *Jl;            /* (2 lw + 1) x n band of J_loc */
+  double *v, *w, *out;   /* n work vectors */
   double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
-  const double *m0;  /* M0 symbol, or NULL without drag */
-  double *corr;      /* n: the cosine-space correction of the last setup */
-  double mob_ref;    /* mean face mobility at the last Jacobian evaluation */
+  const double *m0;      /* M0 symbol, or NULL without drag */
+  double *corr;          /* n: the cosine-space correction of the last setup */
+  double mob_ref;        /* mean face mobility at the last Jacobian evaluation */
   SuiteSparse_long *Ap, *Ai;
   double *Ax;
   klu_l_common common;
@@ -77,8 +77,7 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   P->Ap = malloc((size_t)(n + 1) * sizeof(SuiteSparse_long));
   P->Ai = malloc((size_t)(bw * n) * sizeof(SuiteSparse_long));
   P->Ax = malloc((size_t)(bw * n) * sizeof(double));
-  if (!P->Bt || !P->Jl || !P->v || !P->w || !P->out ||
-      !P->Ap || !P->Ai || !P->Ax) {
+  if (!P->Bt || !P->Jl || !P->v || !P->w || !P->out || !P->Ap || !P->Ai || !P->Ax) {
     sl_precond_destroy(&P);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
   }
@@ -117,7 +116,8 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
       P->s4[m] = F->order == 4 ? F->p->gamma * s2 * s2 : F->p->gamma * s * s * s * s;
       P->bs[m] = (P->m0 ? m0[m] : 1.0) * (1.0 + a[m]) - 1.0;
       double bt = beta[0];
-      for (int k = 1; k <= P->band; k++) bt += 2.0 * beta[k] * cos(M_PI * (double)m * k / (double)n);
+      for (int k = 1; k <= P->band; k++)
+        bt += 2.0 * beta[k] * cos(M_PI * (double)m * k / (double)n);
       P->bts[m] = bt;
     }
     /* The cut kernel's symbol can dip below 0 (b >= 0 exactly), most on thin
@@ -146,8 +146,8 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   if (!P->sym) {
     int status = P->common.status;
     sl_precond_destroy(&P);
-    SL_ERROR(SL_ERR_LIB, "KLU could not analyse the %ld x %ld preconditioner (status %d)", n,
-             n, status);
+    SL_ERROR(SL_ERR_LIB, "KLU could not analyse the %ld x %ld preconditioner (status %d)", n, n,
+             status);
   }
   *PP = P;
   return SL_OK;

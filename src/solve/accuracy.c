@@ -77,9 +77,10 @@
 #include "sl_stencil.h"
 
 #define Q_MIN 1.0 /* observed orders held in [Q_MIN, order + 2] */
-#define REUSE_COST 2.1 /* a run of N plus its estimate runs (N/8..N/2 at rtol/TIGHT), in runs of N */
-#define COST_CELLS 1.1 /* CPU ~ N^COST_CELLS */
-#define COST_RTOL 0.1  /* CPU ~ rtol^-COST_RTOL */
+#define REUSE_COST                                                                                 \
+  2.1 /* a run of N plus its estimate runs (N/8..N/2 at rtol/TIGHT), in runs of N */
+#define COST_CELLS 1.1    /* CPU ~ N^COST_CELLS */
+#define COST_RTOL 0.1     /* CPU ~ rtol^-COST_RTOL */
 #define TIME_PER_RTOL 0.5 /* the pilots' first guess of CVODE's error per rtol */
 #define TIGHT 10.0        /* the time error's reference run is at rtol/TIGHT */
 #define MAX_CELLS 1048576 /* [grid] cells' upper end (deck_keys.c) */
@@ -99,13 +100,13 @@ struct sl_accuracy {
   double rtol0;
   long pilot_cells[3];
   double pilot_q, pilot_t, pilot_e; /* order, time, error of 4N0 where N was set */
-  double c_time;                     /* measured time error per rtol */
-  grid_run est[3];                   /* N/8, N/4, N/2 at rtol/TIGHT */
+  double c_time;                    /* measured time error per rtol */
+  grid_run est[3];                  /* N/8, N/4, N/2 at rtol/TIGHT */
   int est_from_pilots;
-  int resolved; /* the estimate's N/8 grid resolves w1 (resolves()) */
-  double *h_final;  /* n_outputs x N */
-  double max_est;   /* h2 */
-  double cpu_s;     /* the pilots and the estimate runs */
+  int resolved;    /* the estimate's N/8 grid resolves w1 (resolves()) */
+  double *h_final; /* n_outputs x N */
+  double max_est;  /* h2 */
+  double cpu_s;    /* the pilots and the estimate runs */
   char line[768];
   char *json;
 };
@@ -127,8 +128,8 @@ static void run_free(grid_run *g)
 static int to_averages(const sl_params *p, grid_run *g)
 {
   for (size_t k = 0; k < p->n_outputs; k++)
-    if (sl_stencil_to_averages(p->order, g->h + k * (size_t)g->n, g->h + k * (size_t)g->n,
-                               g->n) < 0)
+    if (sl_stencil_to_averages(p->order, g->h + k * (size_t)g->n, g->h + k * (size_t)g->n, g->n) <
+        0)
       SL_ERROR(SL_ERR_NOMEM, "out of memory");
   return SL_OK;
 }
@@ -154,8 +155,8 @@ static int run_grid(const sl_params *p, long n, double rtol, grid_run *g)
   int rc = sl_driver_run(&q, &o, NULL);
   g->cpu_s = cpu_now() - c0;
   if (rc == SL_ERR_SOLVER)
-    return SL_SET(rc, "a pilot or error-estimate run (%ld cells, rtol %.3g) failed: %s", n,
-                        rtol, sl_error_message());
+    return SL_SET(rc, "a pilot or error-estimate run (%ld cells, rtol %.3g) failed: %s", n, rtol,
+                  sl_error_message());
   if (rc == SL_OK) rc = to_averages(p, g);
   return rc;
 }
@@ -223,8 +224,7 @@ static double qmax_of(const sl_params *p) { return (double)sl_params_order(p) + 
 int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
 {
   *out = NULL;
-  if (!(p->accuracy > 0))
-    SL_ERROR(SL_ERR_INVALID, "sl_accuracy_plan: no [solver] accuracy");
+  if (!(p->accuracy > 0)) SL_ERROR(SL_ERR_INVALID, "sl_accuracy_plan: no [solver] accuracy");
   sl_accuracy *a = calloc(1, sizeof *a);
   if (!a) SL_ERROR(SL_ERR_NOMEM, "out of memory");
   int rc = SL_OK;
@@ -269,11 +269,11 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   double rtol = fmin(3.0 * a->rtol0, fmax(a->rtol0 / 30.0, a->Xt / a->c_time));
   rtol = fmax(1e-12, fmin(0.1, rtol));
   if (N > (double)MAX_CELLS) {
-    SL_FAIL(rc, fail, SL_ERR_DECK, "%s: [solver] accuracy = %.3g h2 needs about %.0f cells (pilots on %ld, "
-                      "%ld, %ld cells: observed order %.2f at t = %.6g s), more than the "
-                      "[grid] cells limit of %d: ask for a larger accuracy",
-                      p->deck_path, X, N, nn[0], nn[1], nn[2], a->pilot_q, a->pilot_t,
-                      MAX_CELLS);
+    SL_FAIL(rc, fail, SL_ERR_DECK,
+            "%s: [solver] accuracy = %.3g h2 needs about %.0f cells (pilots on %ld, "
+            "%ld, %ld cells: observed order %.2f at t = %.6g s), more than the "
+            "[grid] cells limit of %d: ask for a larger accuracy",
+            p->deck_path, X, N, nn[0], nn[1], nn[2], a->pilot_q, a->pilot_t, MAX_CELLS);
   }
   N = fmax(N, 8.0 * fmax(16.0, floor_cells)); /* the estimate's N/8 resolves w1 */
   int reuse = N <= 8.0 * (double)N0 && 8.0 * (double)N0 <= REUSE_COST * N && rtol >= a->rtol0;
@@ -305,8 +305,8 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
            "accuracy %.3g h2: %ld cells and rtol %.3g (pilots on %ld, %ld, %ld cells: "
            "observed order %.2f and grid error %.3g h2 on %ld cells at t = %.6g s; time error "
            "%.2f rtol; budget %.3g h2 grid + %.3g h2 time; pilots and estimate runs %.2f s CPU)",
-           X, Nf, rtol, nn[0], nn[1], nn[2], a->pilot_q, a->pilot_e, nn[2], a->pilot_t,
-           a->c_time, a->Xg, a->Xt, a->cpu_s);
+           X, Nf, rtol, nn[0], nn[1], nn[2], a->pilot_q, a->pilot_e, nn[2], a->pilot_t, a->c_time,
+           a->Xg, a->Xt, a->cpu_s);
   *q = a->q;
   *out = a;
   return SL_OK;
@@ -320,12 +320,14 @@ int sl_accuracy_can_estimate(const sl_params *p)
   /* its runs start from the deck's start on coarser grids, and a restart's
    * start is a result on the deck's own grid */
   if (p->initial == SL_INITIAL_RESTART)
-    SL_ERROR(SL_ERR_USAGE, "%s: --estimate runs the deck on cells/8, cells/4 and cells/2 from "
+    SL_ERROR(SL_ERR_USAGE,
+             "%s: --estimate runs the deck on cells/8, cells/4 and cells/2 from "
              "its start, and [initial] shape = restart starts from a result on its own grid "
              "(%ld cells): not with --estimate (estimate the run the restart continues)",
              p->deck_path, p->cells);
   if (p->cells % 16 || p->cells < 128)
-    SL_ERROR(SL_ERR_USAGE, "%s: --estimate needs [grid] cells divisible by 16 (runs on cells/8, "
+    SL_ERROR(SL_ERR_USAGE,
+             "%s: --estimate needs [grid] cells divisible by 16 (runs on cells/8, "
              "cells/4 and cells/2, an even number of cells each) and at least 128, got %ld",
              p->deck_path, p->cells);
   return SL_OK;
@@ -349,8 +351,8 @@ int sl_accuracy_prepare(sl_accuracy **out, const sl_params *p)
   a->resolved = resolves(p, a->est[0].n);
   a->cpu_s = cpu_now() - c0;
   snprintf(a->line, sizeof a->line,
-           "error estimate: runs on %ld, %ld and %ld cells at rtol %.3g (%.2f s CPU)",
-           p->cells / 8, p->cells / 4, p->cells / 2, p->rtol / TIGHT, a->cpu_s);
+           "error estimate: runs on %ld, %ld and %ld cells at rtol %.3g (%.2f s CPU)", p->cells / 8,
+           p->cells / 4, p->cells / 2, p->rtol / TIGHT, a->cpu_s);
   *out = a;
   return SL_OK;
 }
@@ -407,8 +409,7 @@ static void diff_field(const grid_run *fine, const grid_run *coarse, size_t k, d
 
 /* The estimate at output k (the top of the file) of the run fin, from a's
  * runs on N/8, N/4, N/2. */
-static void estimate_at(const sl_accuracy *a, const grid_run *fin, size_t k, double qmax,
-                        est_at *r)
+static void estimate_at(const sl_accuracy *a, const grid_run *fin, size_t k, double qmax, est_at *r)
 {
   const grid_run *g1 = &a->est[0], *g2 = &a->est[1], *g3 = &a->est[2];
   r->total = r->grid = r->time = r->q_raw = NAN;

@@ -95,7 +95,6 @@ double driver_now_s(clockid_t clk)
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-
 static void progress(run *r, double t, int final)
 {
   if (!r->o->progress) return;
@@ -117,9 +116,8 @@ static void progress(run *r, double t, int final)
   double hi = to[nout - 1];
   char left[32];
   sl_progress_duration(left, sizeof left,
-                       r->prog_wall_lo > 0.0
-                           ? sl_progress_left(t, lo, hi, w - r->prog_wall_lo)
-                           : NAN);
+                       r->prog_wall_lo > 0.0 ? sl_progress_left(t, lo, hi, w - r->prog_wall_lo)
+                                             : NAN);
   fprintf(stderr, "\r\033[K  t = %-11.4g s  steps %-7ld %5.1f %% of log t  left %-9s wall %.2f s",
           t, steps, 100.0 * sl_progress_fraction(t, lo, hi), left, w - r->wall0);
   fflush(stderr);
@@ -149,8 +147,8 @@ static int rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
   return sl_film_rhs(r->F, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
 }
 
-static int psetup(realtype t, N_Vector y, N_Vector fy, booleantype jok,
-                  booleantype *jcur, realtype gamma, void *ud)
+static int psetup(realtype t, N_Vector y, N_Vector fy, booleantype jok, booleantype *jcur,
+                  realtype gamma, void *ud)
 {
   (void)t;
   (void)fy;
@@ -161,8 +159,8 @@ static int psetup(realtype t, N_Vector y, N_Vector fy, booleantype jok,
   return rc;
 }
 
-static int psolve(realtype t, N_Vector y, N_Vector fy, N_Vector rv, N_Vector zv,
-                  realtype gamma, realtype delta, int lr, void *ud)
+static int psolve(realtype t, N_Vector y, N_Vector fy, N_Vector rv, N_Vector zv, realtype gamma,
+                  realtype delta, int lr, void *ud)
 {
   (void)t;
   (void)y;
@@ -256,12 +254,12 @@ static void explain(const run *r, int flag, const double *Delta, char *buf, size
              p->max_steps);
     return;
   case CV_TOO_MUCH_ACC:
-    snprintf(buf, n, "the requested accuracy is below what double precision can give; raise "
+    snprintf(buf, n,
+             "the requested accuracy is below what double precision can give; raise "
              "rtol or atol");
     return;
   case CV_ERR_FAILURE:
-    snprintf(buf, n, "the local error test failed repeatedly at the smallest step size; %s",
-             state);
+    snprintf(buf, n, "the local error test failed repeatedly at the smallest step size; %s", state);
     return;
   case CV_CONV_FAILURE:
   case CV_LSETUP_FAIL:
@@ -368,17 +366,24 @@ static int solver_create(run *r, double t0)
   int rc = SL_OK;
   r->cv = CVodeCreate(CV_BDF, r->ctx);
   if (!r->cv) SL_ERROR(SL_ERR_LIB, "CVodeCreate failed");
-  SL_LIBCALL(rc, cleanup, CVodeSetErrHandlerFn(r->cv, cv_err, r), "CVODE set-up: CVodeSetErrHandlerFn");
+  SL_LIBCALL(rc, cleanup, CVodeSetErrHandlerFn(r->cv, cv_err, r),
+             "CVODE set-up: CVodeSetErrHandlerFn");
   SL_LIBCALL(rc, cleanup, CVodeInit(r->cv, rhs, t0, r->y), "CVODE set-up: CVodeInit");
-  SL_LIBCALL(rc, cleanup, CVodeSStolerances(r->cv, p->rtol, p->atol), "CVODE set-up: CVodeSStolerances");
+  SL_LIBCALL(rc, cleanup, CVodeSStolerances(r->cv, p->rtol, p->atol),
+             "CVODE set-up: CVodeSStolerances");
   SL_LIBCALL(rc, cleanup, CVodeSetUserData(r->cv, r), "CVODE set-up: CVodeSetUserData");
-  SL_LIBCALL(rc, cleanup, CVodeSetMaxNumSteps(r->cv, p->max_steps), "CVODE set-up: CVodeSetMaxNumSteps");
+  SL_LIBCALL(rc, cleanup, CVodeSetMaxNumSteps(r->cv, p->max_steps),
+             "CVODE set-up: CVodeSetMaxNumSteps");
   r->LS = SUNLinSol_SPGMR(r->y, SUN_PREC_LEFT, p->maxl, r->ctx);
   if (!r->LS) SL_ERROR(SL_ERR_LIB, "SUNLinSol_SPGMR failed");
-  SL_LIBCALL(rc, cleanup, CVodeSetLinearSolver(r->cv, r->LS, NULL), "CVODE set-up: CVodeSetLinearSolver");
-  SL_LIBCALL(rc, cleanup, CVodeSetPreconditioner(r->cv, psetup, psolve), "CVODE set-up: CVodeSetPreconditioner");
+  SL_LIBCALL(rc, cleanup, CVodeSetLinearSolver(r->cv, r->LS, NULL),
+             "CVODE set-up: CVodeSetLinearSolver");
+  SL_LIBCALL(rc, cleanup, CVodeSetPreconditioner(r->cv, psetup, psolve),
+             "CVODE set-up: CVodeSetPreconditioner");
   SL_LIBCALL(rc, cleanup, CVodeSetEpsLin(r->cv, p->epslin), "CVODE set-up: CVodeSetEpsLin");
-  if (!p->jtimes_dq) SL_LIBCALL(rc, cleanup, CVodeSetJacTimes(r->cv, jtsetup, jtimes), "CVODE set-up: CVodeSetJacTimes");
+  if (!p->jtimes_dq)
+    SL_LIBCALL(rc, cleanup, CVodeSetJacTimes(r->cv, jtsetup, jtimes),
+               "CVODE set-up: CVodeSetJacTimes");
 cleanup:
   return rc;
 }
@@ -437,8 +442,10 @@ static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
   int flag = CVode(F.cv, t_end, F.y, &t, CV_NORMAL);
   if (flag < 0) {
     char *name = CVodeGetReturnFlagName(flag);
-    rc = SL_SET(driver_interrupted ? SL_ERR_INTERRUPTED : SL_ERR_SOLVER, "the solver failed in the initial layer (%ld cells, to t = %g s) "
-                      "at t = %g s (%s): %s", nf, t_end, t, name ? name : "?", F.cv_msg);
+    rc = SL_SET(driver_interrupted ? SL_ERR_INTERRUPTED : SL_ERR_SOLVER,
+                "the solver failed in the initial layer (%ld cells, to t = %g s) "
+                "at t = %g s (%s): %s",
+                nf, t_end, t, name ? name : "?", F.cv_msg);
     free(name);
     goto done;
   }
@@ -501,8 +508,10 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
                  : sl_initial_state(p, r->g, Delta, &t_init, &r->scene);
   if (rc < 0) goto cleanup;
   info.scale_m = r->scene.scale;
-  if (o->Delta0) memcpy(Delta, o->Delta0, (size_t)n * sizeof *Delta);
-  else t0 = t_init;
+  if (o->Delta0)
+    memcpy(Delta, o->Delta0, (size_t)n * sizeof *Delta);
+  else
+    t0 = t_init;
 
   SL_CHECK(rc, cleanup, driver_dip_reference(r));
 
@@ -535,8 +544,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
         info.message = "interrupted by a signal; the output times completed before it are "
                        "on disk (softlevel run DECK -o DIR --resume continues the run)";
         rc = SL_ERR_INTERRUPTED;
-        SL_SET(rc, "interrupted at t = %g s (--resume continues from the last output time)",
-                     t);
+        SL_SET(rc, "interrupted at t = %g s (--resume continues from the last output time)", t);
       } else {
         char *name = CVodeGetReturnFlagName(flag);
         static char sentence[1536];
@@ -549,8 +557,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
                  "(%s): %s. CVODE said: %s%s",
                  t, tout, name ? name : "?", why, r->cv_msg,
                  o->outdir ? " (softlevel run DECK -o DIR --resume continues from the last "
-                             "output time, and may take a changed " SL_RESUME_MAY_CHANGE_TEXT
-                             ")"
+                             "output time, and may take a changed " SL_RESUME_MAY_CHANGE_TEXT ")"
                            : "");
         info.status = "failed";
         info.message = sentence;
@@ -569,8 +576,8 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     int drc = CVodeGetDky(r->cv, t, 1, r->ydot);
     /* CVODE returns tout up to round-off (1e8 s came back as 100000000.00000018):
      * report the requested time. */
-    if ((rc = driver_snapshot(r, tout, Delta, drc == CV_SUCCESS ? N_VGetArrayPointer(r->ydot) : NULL,
-                       profile)) < 0)
+    if ((rc = driver_snapshot(r, tout, Delta,
+                              drc == CV_SUCCESS ? N_VGetArrayPointer(r->ydot) : NULL, profile)) < 0)
       goto cleanup;
     if (!profile) ks++; /* and the output time k is still ahead */
     if (profile && o->h_out) memcpy(o->h_out + k * (size_t)n, r->h, (size_t)n * sizeof *r->h);
@@ -590,4 +597,3 @@ cleanup:
   driver_free_run(r);
   return rc;
 }
-

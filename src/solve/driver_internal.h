@@ -39,23 +39,22 @@ typedef struct run {
   long rhs_calls;
   double t_last_progress, wall0;
   double prog_lo, prog_wall_lo; /* s: lower end of the log-time progress, wall clock there */
-  char cv_msg[512]; /* CVODE's last error message */
-  int finished;     /* the writers' last step is done */
+  char cv_msg[512];             /* CVODE's last error message */
+  int finished;                 /* the writers' last step is done */
 } run;
 
 /* driver.c */
 extern volatile sig_atomic_t driver_interrupted; /* set by SIGINT, SIGTERM, SIGHUP */
-double driver_now_s(clockid_t clk);                /* s on clock clk */
-int driver_alloc_fields(run *r, long n);           /* the output fields, n each */
-void driver_free_run(run *r);                      /* everything r owns */
+double driver_now_s(clockid_t clk);              /* s on clock clk */
+int driver_alloc_fields(run *r, long n);         /* the output fields, n each */
+void driver_free_run(run *r);                    /* everything r owns */
 int driver_finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out);
 
 /* driver_output.c */
 void driver_table_header(const sl_driver_opts *o);
 int driver_observe(run *r, double t, sl_obs *ob);
 int driver_emit(run *r, const sl_obs *ob, int profile);
-int driver_snapshot(run *r, double t_rep, const double *Delta, const double *dDelta,
-                    int profile);
+int driver_snapshot(run *r, double t_rep, const double *Delta, const double *dDelta, int profile);
 int driver_dip_reference(run *r);
 double driver_next_series_time(const sl_params *p, long *ks, double lo, double hi);
 double driver_begin(run *r, const sl_params *p, const sl_driver_opts *o, sl_run_info *info,

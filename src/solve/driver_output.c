@@ -41,12 +41,13 @@ static void table_row(const sl_driver_opts *o, const sl_obs *ob)
   }
   /* an undefined observable (NaN: w of a profile without the crossings) is
    * "-", as it is an empty field in series.csv */
-  const double v[5] = {ob->t, ob->w * 1e6, ob->delta_max * 1e9, ob->h_dip * 1e9,
-                       ob->h_bump * 1e9};
+  const double v[5] = {ob->t, ob->w * 1e6, ob->delta_max * 1e9, ob->h_dip * 1e9, ob->h_bump * 1e9};
   const int width[5] = {12, 12, 14, 12, 12}, prec[5] = {4, 5, 5, 6, 6};
   for (int k = 0; k < 5; k++) {
-    if (isfinite(v[k])) printf("%s%*.*g", k ? " " : "", width[k], prec[k], v[k]);
-    else printf("%s%*s", k ? " " : "", width[k], "-");
+    if (isfinite(v[k]))
+      printf("%s%*.*g", k ? " " : "", width[k], prec[k], v[k]);
+    else
+      printf("%s%*s", k ? " " : "", width[k], "-");
   }
   printf("\n");
   fflush(stdout);
@@ -63,8 +64,8 @@ int driver_observe(run *r, double t, sl_obs *ob)
   ob->tau = p->substrate == SL_SUBSTRATE_RIGID ? NAN : 3.0 * p->mu * t / p->eta;
   if (t > 0.0 && isfinite(r->xd_ref)) {
     double xc = r->scene.x_c;
-    ob->h_d_fixed = sl_observables_at(n, r->g->x, r->h,
-                                      xc + (r->xd_ref - xc) * pow(t / r->t_ref, 1.0 / 6.0));
+    ob->h_d_fixed =
+        sl_observables_at(n, r->g->x, r->h, xc + (r->xd_ref - xc) * pow(t / r->t_ref, 1.0 / 6.0));
   }
   return SL_OK;
 }
@@ -88,16 +89,17 @@ static const double *surface_rate(run *r, const double *dDelta)
   long n = r->g->n;
   if (sl_film_wall_shear(r->F) == SL_WALL_SHEAR_NONLINEAR) return NULL;
   sl_elastic *E = sl_film_elastic(r->F);
-  if (E) sl_elastic_fields(E, dDelta, r->hdot, NULL, NULL, NULL);
-  else memcpy(r->hdot, dDelta, (size_t)n * sizeof *r->hdot);
+  if (E)
+    sl_elastic_fields(E, dDelta, r->hdot, NULL, NULL, NULL);
+  else
+    memcpy(r->hdot, dDelta, (size_t)n * sizeof *r->hdot);
   sl_stencil_to_points(r->p->order, r->hdot, r->hdot, n); /* as h itself (sl_film_fields) */
   return r->hdot;
 }
 
 /* The film's derived fields at state Delta (time t, rate dDelta or NULL),
  * then emit at the reported time t_rep. */
-int driver_snapshot(run *r, double t_rep, const double *Delta, const double *dDelta,
-                    int profile)
+int driver_snapshot(run *r, double t_rep, const double *Delta, const double *dDelta, int profile)
 {
   sl_film_fields(r->F, Delta, r->h, r->delta, r->us, r->pr, r->thick);
   sl_obs ob;

@@ -116,10 +116,11 @@ static int step_modes(const sl_params *p, const sl_grid *g, double *Delta)
   fftw_free(c);
   for (long i = 0; i < n; i++)
     if (!(p->h1 + 0.5 * p->h2 + Delta[i] > 0.0))
-      SL_ERROR(SL_ERR_DECK, "%s: the fourth-order start of the step (its cosine series cut at "
+      SL_ERROR(SL_ERR_DECK,
+               "%s: the fourth-order start of the step (its cosine series cut at "
                "%ld modes) rings below zero thickness in cell %ld next to the step: h1 = %g m is "
-               "too thin beside h2 = %g m for it; use [grid] order = 2", p->deck_path, n, i,
-               p->h1, p->h2);
+               "too thin beside h2 = %g m for it; use [grid] order = 2",
+               p->deck_path, n, i, p->h1, p->h2);
   return SL_OK;
 }
 
@@ -236,23 +237,27 @@ static int number(const profile *pr, long line, const char *col, const char *fie
   const char *tab = strchr(field, '\t') ? " (a tab: the columns are separated by commas)" : "";
   int bad = sl_deck_number(field, &v, &end, &why);
   if (end == field || (!bad && *end))
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a number, got '%s'%s", pr->path, line,
-             col, shown, tab);
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a number, got '%s'%s", pr->path, line, col,
+             shown, tab);
   if (bad && !strcmp(why, "hexadecimal"))
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a decimal number, got '%s' "
-             "(hexadecimal)", pr->path, line, col, shown);
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%ld: column '%s': expected a decimal number, got '%s' "
+             "(hexadecimal)",
+             pr->path, line, col, shown);
   if (bad && !strcmp(why, "it underflows double precision"))
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a number of at least %.3g in "
-             "magnitude, got '%s' (it underflows double precision)", pr->path, line, col,
-             DBL_MIN, shown);
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%ld: column '%s': expected a number of at least %.3g in "
+             "magnitude, got '%s' (it underflows double precision)",
+             pr->path, line, col, DBL_MIN, shown);
   double si = v * mul / div;
   if (bad || !isfinite(si))
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a finite number, got '%s'", pr->path,
-             line, col, shown);
+    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a finite number, got '%s'", pr->path, line,
+             col, shown);
   if (si != 0.0 && fabs(si) < DBL_MIN)
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a value of at least %.3g m in "
-             "magnitude, got '%s' (%.3g m, below double precision's normal range)", pr->path,
-             line, col, DBL_MIN, shown, si);
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%ld: column '%s': expected a value of at least %.3g m in "
+             "magnitude, got '%s' (%.3g m, below double precision's normal range)",
+             pr->path, line, col, DBL_MIN, shown, si);
   *out = si;
   return SL_OK;
 }
@@ -279,17 +284,21 @@ static int push(profile *pr, double x, double v, long line)
 
 /* The unit factor of column col ("x" or the value column) of the header at
  * line 'line'. */
-static int column_unit(const profile *pr, long line, const char *col, const char *unit,
-                       double *mul, double *div)
+static int column_unit(const profile *pr, long line, const char *col, const char *unit, double *mul,
+                       double *div)
 {
   if (!unit || !unit[0])
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected its unit in brackets, e.g. '%s [%s]', "
-             "got none", pr->path, line, col, col, strcmp(col, "x") ? "nm" : "um");
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%ld: column '%s': expected its unit in brackets, e.g. '%s [%s]', "
+             "got none",
+             pr->path, line, col, col, strcmp(col, "x") ? "nm" : "um");
   char why[300];
   int rc = sl_deck_unit_factor(unit, "m", mul, div, why, sizeof why);
   if (rc == SL_ERR_INVALID)
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s [%s]': expected a length unit (e.g. nm, um), got "
-             "%s", pr->path, line, col, unit, why);
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%ld: column '%s [%s]': expected a length unit (e.g. nm, um), got "
+             "%s",
+             pr->path, line, col, unit, why);
   return rc;
 }
 
@@ -309,34 +318,39 @@ static int parse_profile(profile *pr, char *text)
     if (nl) *nl = '\0';
     line++;
     if (line == 1 && !strncmp(l, "\xEF\xBB\xBF", 3)) l += 3; /* a byte order mark */
-    l = trim(l); /* also the CR of a CR LF ending */
+    l = trim(l);                                             /* also the CR of a CR LF ending */
     if (strchr(l, '\r'))
-      SL_ERROR(SL_ERR_DECK, "%s:%ld: expected lines that end in LF or CR LF, got a carriage "
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%ld: expected lines that end in LF or CR LF, got a carriage "
                "return (CR) inside the line: a file with CR-only line endings? (convert it, "
-               "e.g. tr '\\r' '\\n')", pr->path, line);
+               "e.g. tr '\\r' '\\n')",
+               pr->path, line);
     if (!l[0] || l[0] == '#') continue;
     if (!header_line) {
       header_line = line;
       ncol = split(l, fields);
       if (ncol > MAX_COLS)
-        SL_ERROR(SL_ERR_DECK, "%s:%ld: expected a header of at most %d columns, got more",
-                 pr->path, line, MAX_COLS);
+        SL_ERROR(SL_ERR_DECK, "%s:%ld: expected a header of at most %d columns, got more", pr->path,
+                 line, MAX_COLS);
       char *units[MAX_COLS];
       for (int c = 0; c < ncol; c++) {
         char *name;
         if (strchr(fields[c], '\t'))
-          SL_ERROR(SL_ERR_DECK, "%s:%ld: expected comma-separated columns, got a tab inside "
+          SL_ERROR(SL_ERR_DECK,
+                   "%s:%ld: expected comma-separated columns, got a tab inside "
                    "column %d of the header: a tab-separated file? (the columns are separated "
-                   "by commas)", pr->path, line, c + 1);
+                   "by commas)",
+                   pr->path, line, c + 1);
         name_unit(fields[c], &name, &units[c]);
         int isx = !strcmp(name, "x"), ish = !strcmp(name, "h"), ist = !strcmp(name, "thickness");
         if (isx && ix >= 0)
           SL_ERROR(SL_ERR_DECK, "%s:%ld: expected one column 'x', got two (columns %d and %d)",
                    pr->path, line, ix + 1, c + 1);
         if ((ish || ist) && iv >= 0)
-          SL_ERROR(SL_ERR_DECK, "%s:%ld: expected one column 'h' or 'thickness', got '%s' "
-                   "(column %d) and '%s' (column %d)", pr->path, line, vname, iv + 1, name,
-                   c + 1);
+          SL_ERROR(SL_ERR_DECK,
+                   "%s:%ld: expected one column 'h' or 'thickness', got '%s' "
+                   "(column %d) and '%s' (column %d)",
+                   pr->path, line, vname, iv + 1, name, c + 1);
         if (isx) ix = c;
         if (ish || ist) {
           iv = c;
@@ -345,37 +359,49 @@ static int parse_profile(profile *pr, char *text)
         }
       }
       if (ix < 0)
-        SL_ERROR(SL_ERR_DECK, "%s:%ld: expected a header naming the columns 'x [unit]' and "
-                 "'h [unit]' (or 'thickness [unit]'), got no column 'x'", pr->path, line);
+        SL_ERROR(SL_ERR_DECK,
+                 "%s:%ld: expected a header naming the columns 'x [unit]' and "
+                 "'h [unit]' (or 'thickness [unit]'), got no column 'x'",
+                 pr->path, line);
       if (iv < 0)
-        SL_ERROR(SL_ERR_DECK, "%s:%ld: expected a column 'h [unit]' (surface height) or "
-                 "'thickness [unit]', got neither", pr->path, line);
+        SL_ERROR(SL_ERR_DECK,
+                 "%s:%ld: expected a column 'h [unit]' (surface height) or "
+                 "'thickness [unit]', got neither",
+                 pr->path, line);
       SL_TRY(column_unit(pr, line, "x", units[ix], &xmul, &xdiv));
       SL_TRY(column_unit(pr, line, vname, units[iv], &vmul, &vdiv));
       continue;
     }
     int nf = split(l, fields);
     if (nf > MAX_COLS)
-      SL_ERROR(SL_ERR_DECK, "%s:%ld: expected %d comma-separated fields as in the header "
-               "(line %ld), got more than %d", pr->path, line, ncol, header_line, MAX_COLS);
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%ld: expected %d comma-separated fields as in the header "
+               "(line %ld), got more than %d",
+               pr->path, line, ncol, header_line, MAX_COLS);
     if (nf != ncol)
-      SL_ERROR(SL_ERR_DECK, "%s:%ld: expected %d comma-separated fields as in the header "
-               "(line %ld), got %d%s", pr->path, line, ncol, header_line, nf,
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%ld: expected %d comma-separated fields as in the header "
+               "(line %ld), got %d%s",
+               pr->path, line, ncol, header_line, nf,
                nf == 1 && strchr(l, '\t') ? " (tabs: the columns are separated by commas)" : "");
     double x, v;
     SL_TRY(number(pr, line, "x", fields[ix], xmul, xdiv, &x));
     SL_TRY(number(pr, line, vname, fields[iv], vmul, vdiv, &v));
     if (pr->n > 0 && !(x > pr->x[pr->n - 1]))
-      SL_ERROR(SL_ERR_DECK, "%s:%ld: expected x strictly increasing, got x = %.9g m after "
-               "%.9g m (line %ld)", pr->path, line, x, pr->x[pr->n - 1], pr->line[pr->n - 1]);
+      SL_ERROR(SL_ERR_DECK,
+               "%s:%ld: expected x strictly increasing, got x = %.9g m after "
+               "%.9g m (line %ld)",
+               pr->path, line, x, pr->x[pr->n - 1], pr->line[pr->n - 1]);
     if (!pr->is_h && v < 0.0)
       SL_ERROR(SL_ERR_DECK, "%s:%ld: column 'thickness': expected a thickness >= 0, got '%s'",
                pr->path, line, fields[iv]);
     SL_TRY(push(pr, x, v, line));
   }
   if (!header_line)
-    SL_ERROR(SL_ERR_DECK, "%s: expected a CSV profile with a header such as 'x [um],h [nm]', "
-             "got an empty file", pr->path);
+    SL_ERROR(SL_ERR_DECK,
+             "%s: expected a CSV profile with a header such as 'x [um],h [nm]', "
+             "got an empty file",
+             pr->path);
   if (pr->n < 2)
     SL_ERROR(SL_ERR_DECK, "%s:%ld: expected at least 2 data rows after the header, got %ld",
              pr->path, pr->n ? pr->line[0] : header_line, pr->n);
@@ -386,9 +412,10 @@ static int parse_profile(profile *pr, char *text)
 static int covers(const profile *pr, const sl_params *p)
 {
   if (pr->x[0] > p->xmin || pr->x[pr->n - 1] < p->xmax)
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: expected samples covering the domain [xmin, xmax] = "
-             "[%.9g, %.9g] m, got x from %.9g m (line %ld) to %.9g m (line %ld)", pr->path,
-             pr->x[0] > p->xmin ? pr->line[0] : pr->line[pr->n - 1], p->xmin, p->xmax,
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%ld: expected samples covering the domain [xmin, xmax] = "
+             "[%.9g, %.9g] m, got x from %.9g m (line %ld) to %.9g m (line %ld)",
+             pr->path, pr->x[0] > p->xmin ? pr->line[0] : pr->line[pr->n - 1], p->xmin, p->xmax,
              pr->x[0], pr->line[0], pr->x[pr->n - 1], pr->line[pr->n - 1]);
   return SL_OK;
 }
@@ -518,10 +545,10 @@ static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, dou
   if (!pr.is_h)
     for (long i = 0; i < n; i++)
       if (!(Delta[i] > THICKNESS_FLOOR * h0))
-        return SL_SET(SL_ERR_DECK, "%s:%ld: expected a film thicker than zero everywhere, got a "
-                            "thickness of %.6g m in the cell at x = %.6g m", pr.path,
-                            line_near(&pr, g->x[i]),
-                            Delta[i], g->x[i]);
+        return SL_SET(SL_ERR_DECK,
+                      "%s:%ld: expected a film thicker than zero everywhere, got a "
+                      "thickness of %.6g m in the cell at x = %.6g m",
+                      pr.path, line_near(&pr, g->x[i]), Delta[i], g->x[i]);
   double mean = total / (p->xmax - p->xmin) - h0;
   for (long i = 0; i < n; i++) Delta[i] -= h0;
   if (p->substrate == SL_SUBSTRATE_ELASTIC && (rc = sl_elastic_create(&E, p, g, NULL)) < 0)
@@ -530,19 +557,22 @@ static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, dou
     if (hsurf) memcpy(hsurf, Delta, (size_t)n * sizeof *hsurf); /* h - h0 */
     if (E) sl_elastic_apply_one_plus_a(E, Delta);
   } else if (hsurf) {
-    if (E) sl_elastic_fields(E, Delta, hsurf, NULL, NULL, NULL);
-    else memcpy(hsurf, Delta, (size_t)n * sizeof *hsurf);
+    if (E)
+      sl_elastic_fields(E, Delta, hsurf, NULL, NULL, NULL);
+    else
+      memcpy(hsurf, Delta, (size_t)n * sizeof *hsurf);
   }
   sl_film_set_mean(Delta, n, mean);
   for (long i = 0; i < n; i++)
     if (!(h0 + Delta[i] > THICKNESS_FLOOR * h0)) {
-      SL_FAIL(rc, done, SL_ERR_DECK, "%s:%ld: expected a film thicker than zero everywhere, got a thickness "
-                        "of %.6g m in the cell at x = %.6g m%s", pr.path,
-                        line_near(&pr, g->x[i]), h0 + Delta[i], g->x[i],
-                        pr.is_h ? " (derived from the surface height h: on a soft substrate "
-                                  "the liquid under a short bump of h is much thicker or "
-                                  "thinner than the bump)"
-                                : "");
+      SL_FAIL(rc, done, SL_ERR_DECK,
+              "%s:%ld: expected a film thicker than zero everywhere, got a thickness "
+              "of %.6g m in the cell at x = %.6g m%s",
+              pr.path, line_near(&pr, g->x[i]), h0 + Delta[i], g->x[i],
+              pr.is_h ? " (derived from the surface height h: on a soft substrate "
+                        "the liquid under a short bump of h is much thicker or "
+                        "thinner than the bump)"
+                      : "");
     }
   if (hsurf)
     for (long i = 0; i < n; i++) hsurf[i] += h0;
@@ -585,8 +615,7 @@ static sl_frame step_frame(const sl_params *p)
 int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double *t0_s,
                      sl_frame *scene)
 {
-  if (!p || !g || !Delta || !t0_s)
-    SL_ERROR(SL_ERR_INVALID, "sl_initial_state: NULL argument");
+  if (!p || !g || !Delta || !t0_s) SL_ERROR(SL_ERR_INVALID, "sl_initial_state: NULL argument");
   if (g->n != p->cells || g->xmin != p->xmin || g->xmax != p->xmax)
     SL_ERROR(SL_ERR_INVALID, "sl_initial_state: the grid is not the deck's");
   *t0_s = 0.0;
@@ -598,7 +627,9 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
     else
       step(p, g, Delta);
     break;
-  case SL_INITIAL_SMOOTH_STEP: smooth_step(p, g, Delta); break;
+  case SL_INITIAL_SMOOTH_STEP:
+    smooth_step(p, g, Delta);
+    break;
   case SL_INITIAL_PROFILE: {
     double *h = malloc((size_t)g->n * sizeof *h);
     if (!h) SL_ERROR(SL_ERR_NOMEM, "out of memory for the initial profile");
@@ -608,7 +639,8 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
     if (rc < 0) return rc;
     /* flat to round-off: the cell averages of a constant differ in their last bits */
     if (!(s.scale > 1e-12 * (fabs(s.h_left) + fabs(s.h_left + s.dh))))
-      SL_ERROR(SL_ERR_DECK, "%s: expected a profile whose surface height varies over the "
+      SL_ERROR(SL_ERR_DECK,
+               "%s: expected a profile whose surface height varies over the "
                "domain, got a flat one (height range 0 m): nothing would level",
                p->initial_file);
     break;
@@ -616,7 +648,8 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
   case SL_INITIAL_RESTART:
     SL_TRY(sl_restart_state(p->from_dir, p->from_time, p, Delta, t0_s));
     break;
-  default: SL_ERROR(SL_ERR_INVALID, "sl_initial_state: unknown shape %d", (int)p->initial);
+  default:
+    SL_ERROR(SL_ERR_INVALID, "sl_initial_state: unknown shape %d", (int)p->initial);
   }
   if (scene) *scene = s;
   return SL_OK;
@@ -630,8 +663,8 @@ int sl_initial_frame(const sl_params *p, const sl_grid *g, sl_frame *scene)
     return SL_OK;
   }
   double *Delta = malloc((size_t)g->n * sizeof *Delta), t0;
-  int rc = Delta ? sl_initial_state(p, g, Delta, &t0, scene)
-                 : SL_SET(SL_ERR_NOMEM, "out of memory");
+  int rc =
+      Delta ? sl_initial_state(p, g, Delta, &t0, scene) : SL_SET(SL_ERR_NOMEM, "out of memory");
   free(Delta);
   return rc;
 }
@@ -643,8 +676,7 @@ int sl_initial_check(const sl_params *p)
   sl_grid *g = NULL;
   SL_TRY(sl_grid_create(&g, p->cells, p->xmin, p->xmax));
   double *Delta = malloc((size_t)p->cells * sizeof *Delta), t0;
-  int rc = Delta ? sl_initial_state(p, g, Delta, &t0, NULL)
-                 : SL_SET(SL_ERR_NOMEM, "out of memory");
+  int rc = Delta ? sl_initial_state(p, g, Delta, &t0, NULL) : SL_SET(SL_ERR_NOMEM, "out of memory");
   free(Delta);
   sl_grid_destroy(&g);
   return rc;

@@ -35,8 +35,10 @@ static inline double sl_progress_fraction(double t, double lo, double hi)
 {
   if (!(hi > 0.0) || !(t > 0.0)) return 0.0;
   double f;
-  if (lo > 0.0 && hi > lo) f = t <= lo ? 0.0 : log(t / lo) / log(hi / lo);
-  else f = t / hi;
+  if (lo > 0.0 && hi > lo)
+    f = t <= lo ? 0.0 : log(t / lo) / log(hi / lo);
+  else
+    f = t / hi;
   return f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
 }
 
@@ -56,11 +58,16 @@ static inline double sl_progress_left(double t, double lo, double hi, double wal
  * cap bytes. */
 static inline void sl_progress_duration(char *buf, size_t cap, double s)
 {
-  if (!isfinite(s) || s < 0.0) snprintf(buf, cap, "-");
-  else if (s < 9.95) snprintf(buf, cap, "%.1f s", s);
-  else if (s < 99.5) snprintf(buf, cap, "%.0f s", s);
-  else if (s < 5940.0) snprintf(buf, cap, "%.1f min", s / 60.0);
-  else snprintf(buf, cap, "%.1f h", s / 3600.0);
+  if (!isfinite(s) || s < 0.0)
+    snprintf(buf, cap, "-");
+  else if (s < 9.95)
+    snprintf(buf, cap, "%.1f s", s);
+  else if (s < 99.5)
+    snprintf(buf, cap, "%.0f s", s);
+  else if (s < 5940.0)
+    snprintf(buf, cap, "%.1f min", s / 60.0);
+  else
+    snprintf(buf, cap, "%.1f h", s / 3600.0);
 }
 
 #endif

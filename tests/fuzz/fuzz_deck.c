@@ -49,8 +49,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (size_t k = 0; k < P.n_outputs; k++)
       if (!isfinite(P.t_out[k]) || !(P.t_out[k] > 0) || (k && !(P.t_out[k] > P.t_out[k - 1])))
         abort();
-    if (P.substrate == SL_SUBSTRATE_ELASTIC && !(P.mu > 0 && P.s0 > 0 && isfinite(P.mu)))
-      abort();
+    if (P.substrate == SL_SUBSTRATE_ELASTIC && !(P.mu > 0 && P.s0 > 0 && isfinite(P.mu))) abort();
     /* the echo must be writable too (sl_deck_write is run on every output dir),
      * and load again to the same paths (deck.ini of a result is a deck) */
     int fd2 = memfd_create("deck.ini", 0);
@@ -61,9 +60,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
       snprintf(path, sizeof path, "/proc/self/fd/%d", fd2);
       int rc2 = sl_deck_load(path, &Q);
       if (rc2 != SL_OK && rc2 != SL_ERR_NOMEM) abort();
-      if (rc2 == SL_OK && (strcmp(P.initial_file, Q.initial_file) ||
-                           strcmp(P.from_dir, Q.from_dir) || P.cells != Q.cells ||
-                           P.n_outputs != Q.n_outputs))
+      if (rc2 == SL_OK &&
+          (strcmp(P.initial_file, Q.initial_file) || strcmp(P.from_dir, Q.from_dir) ||
+           P.cells != Q.cells || P.n_outputs != Q.n_outputs))
         abort();
       if (rc2 == SL_OK) sl_deck_release(&Q);
       fclose(f);
