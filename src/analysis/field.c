@@ -60,6 +60,7 @@
 #include "sl_output.h"
 #include "sl_result.h"
 #include "sl_text.h"
+#include "sl_mem.h"
 
 /* sinh t - t cosh t for 0 <= t < 1 by its series (the direct form loses
  * ~2/t^2 ulps to the cancellation). */
@@ -161,14 +162,7 @@ void sl_field_destroy(sl_field **F)
   if (!F || !*F) return;
   sl_field *f = *F;
   sl_elastic_destroy(&f->E);
-  free(f->P);
-  free(f->S);
-  free(f->cz);
-  free(f->cx);
-  free(f->pr);
-  free(f->dH);
-  free(f->gps);
-  free(f);
+  SL_FREE_ALL(f->P, f->S, f->cz, f->cx, f->pr, f->dH, f->gps, f);
   *F = NULL;
 }
 

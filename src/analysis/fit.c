@@ -83,6 +83,7 @@
 #include "sl_output.h"
 #include "sl_stencil.h"
 #include "sl_text.h"
+#include "sl_mem.h"
 
 static double cpu_self_children(void)
 {
@@ -758,11 +759,6 @@ int sl_fit_solve(sl_fit *F, const char *dir, int force, const sl_fit_opts *o, sl
                 R.stop, dir);
 done:
   sl_outdir_close(&od);
-  free(q);
-  free(qs);
-  free(dq);
-  free(uf);
-  free(R.E.cov);
-  free(R.E.corr);
+  SL_FREE_ALL(q, qs, dq, uf, R.E.cov, R.E.corr);
   return rc;
 }

@@ -29,6 +29,7 @@
 #include "sl_initial.h"
 #include "sl_error.h"
 #include "sl_text.h"
+#include "sl_mem.h"
 
 #define MAX_DATA (256L << 20) /* bytes of one data file */
 #define MAX_COLS 64
@@ -804,19 +805,7 @@ void sl_fit_destroy(sl_fit **Fp)
   if (!Fp || !*Fp) return;
   sl_fit *F = *Fp;
   if (F->initial_tmp[0]) unlink(F->initial_tmp);
-  free(F->x);
-  free(F->h);
-  free(F->line);
-  free(F->sk);
-  free(F->p);
-  free(F->hout);
-  free(F->t_out);
-  free(F->cq);
-  free(F->cm);
-  free(F->cs);
-  free(F->jq);
-  free(F->jq_q);
-  free(F->tmp);
-  free(F);
+  SL_FREE_ALL(F->x, F->h, F->line, F->sk, F->p, F->hout, F->t_out, F->cq, F->cm, F->cs, F->jq,
+              F->jq_q, F->tmp, F);
   *Fp = NULL;
 }

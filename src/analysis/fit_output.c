@@ -16,6 +16,7 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_text.h"
+#include "sl_mem.h"
 
 /* The name of parameter j ("film.eta", "x_offset[2]", ...). */
 static void param_name(const sl_fit *F, int j, char *buf, size_t cap)
@@ -240,10 +241,7 @@ int fit_write_profile(sl_fit *F, const char *dir, const double *qbest, const out
                 (rss - R->rss) / R->s2);
     }
   }
-  free(q);
-  free(qs);
-  free(dq);
-  free(uf);
+  SL_FREE_ALL(q, qs, dq, uf);
   if (fclose(f) != 0 && rc == SL_OK) rc = SL_SET(SL_ERR_NOMEM, "out of memory");
   if (rc == SL_OK) {
     char path[PATH_CAP + 16];

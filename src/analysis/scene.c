@@ -45,6 +45,7 @@
 #include "sl_error.h"
 #include "sl_linear.h"
 #include "sl_text.h"
+#include "sl_mem.h"
 
 #define MAX_POINTS 2048
 #define COARSE_RTOL 1e-6
@@ -260,12 +261,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     sl_linear_destroy(&L);
   }
 done:
-  free(hd);
-  free(ha);
-  free(hb);
-  free(dd);
-  free(pt.x);
-  free(pt.xs);
+  SL_FREE_ALL(hd, ha, hb, dd, pt.x, pt.xs);
   return rc;
 }
 

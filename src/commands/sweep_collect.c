@@ -20,6 +20,7 @@
 #include "sl_output.h"
 #include "sl_result.h"
 #include "sl_text.h"
+#include "sl_mem.h"
 
 /* The first line of path without its newline, malloc'd; NULL if none. */
 static char *first_line(const char *path)
@@ -172,9 +173,6 @@ done:;
     if (nbad)
       rc = SL_SET(SL_ERR_SOLVER, "%s: %ld of %ld runs are not ok (listed above)", dir, nbad, nrun);
   }
-  free(rows);
-  free(text);
-  free(series_header);
-  free(man);
+  SL_FREE_ALL(rows, text, series_header, man);
   return rc;
 }

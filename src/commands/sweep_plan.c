@@ -28,16 +28,14 @@
 #include "sl_params.h"
 #include "sl_result.h"
 #include "sl_text.h"
+#include "sl_mem.h"
 
 /* ---------------------------------------------------------- the plan */
 
 void sweep_plan_free(plan *pl)
 {
   for (long i = 0; pl->deck && i < pl->n; i++) free(pl->deck[i]);
-  free(pl->deck);
-  free(pl->deck_len);
-  free(pl->manifest);
-  free(pl->jobs);
+  SL_FREE_ALL(pl->deck, pl->deck_len, pl->manifest, pl->jobs);
   memset(pl, 0, sizeof *pl);
 }
 

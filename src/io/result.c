@@ -36,6 +36,7 @@
 #include "sl_output.h"
 #include "sl_text.h"
 #include "result_internal.h"
+#include "sl_mem.h"
 
 #define SERIES_HEADER_START "t_s,"
 
@@ -341,12 +342,7 @@ void sl_result_close(sl_result **r)
   free(q->block_t);
   free(q->dir);
   cJSON_Delete(q->summary);
-  free(q->t_out);
-  free(q->t);
-  free(q->x);
-  free(q->h);
-  free(q->d);
-  free(q->p);
+  SL_FREE_ALL(q->t_out, q->t, q->x, q->h, q->d, q->p);
   for (int k = 0; k < q->series_cols; k++) {
     free(q->series_names ? q->series_names[k] : NULL);
     free(q->series ? q->series[k] : NULL);

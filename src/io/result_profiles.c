@@ -24,6 +24,7 @@
 #include "sl_error.h"
 #include "sl_output.h"
 #include "sl_text.h"
+#include "sl_mem.h"
 
 /* Six comma-separated numbers, nothing else.  Returns 0 or -(field number). */
 static int parse_row(char *s, double *v)
@@ -82,14 +83,7 @@ void result_stream_free(sl_result_stream **sp)
   sl_result_stream *s = *sp;
   if (!s) return;
   if (s->f) fclose(s->f);
-  free(s->line);
-  free(s->t);
-  free(s->x);
-  free(s->h);
-  free(s->d);
-  free(s->p);
-  free(s->x0);
-  free(s);
+  SL_FREE_ALL(s->line, s->t, s->x, s->h, s->d, s->p, s->x0, s);
   *sp = NULL;
 }
 

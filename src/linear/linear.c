@@ -66,6 +66,7 @@
 
 #include "sl_error.h"
 #include "sl_green.h"
+#include "sl_mem.h"
 
 #define SL_PI 3.14159265358979323846
 #define NGL 16             /* Gauss-Legendre nodes per panel */
@@ -362,12 +363,7 @@ void sl_linear_destroy(sl_linear **L)
 {
   if (!L || !*L) return;
   sl_linear *l = *L;
-  free(l->lam);
-  free(l->gh);
-  free(l->gd);
-  free(l->gp);
-  free(l->gu);
-  free(l);
+  SL_FREE_ALL(l->lam, l->gh, l->gd, l->gp, l->gu, l);
   *L = NULL;
 }
 

@@ -81,6 +81,7 @@
 
 #include "sl_error.h"
 #include "sl_green.h"
+#include "sl_mem.h"
 
 #define SL_PI 3.14159265358979323846
 #define CUT_WT 60.0          /* truncate where W t exceeds this */
@@ -332,14 +333,7 @@ void sl_linear_modal_destroy(sl_linear_modal **M)
 {
   if (!M || !*M) return;
   sl_linear_modal *m = *M;
-  free(m->xs);
-  free(m->ds);
-  free(m->a);
-  free(m->gh);
-  free(m->gd);
-  free(m->gp);
-  free(m->gu);
-  free(m);
+  SL_FREE_ALL(m->xs, m->ds, m->a, m->gh, m->gd, m->gp, m->gu, m);
   *M = NULL;
 }
 

@@ -27,6 +27,7 @@
 
 #include "sl_error.h"
 #include "sl_stencil.h"
+#include "sl_mem.h"
 
 int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
 {
@@ -80,24 +81,9 @@ void sl_film_destroy(sl_film **F)
 {
   if (!F || !*F) return;
   sl_elastic_destroy(&(*F)->E);
-  free((*F)->pc);
-  free((*F)->f);
-  free((*F)->dH);
-  free((*F)->pv);
-  free((*F)->mob);
-  free((*F)->dml);
-  free((*F)->dmr);
-  free((*F)->gp);
-  free((*F)->usdot);
-  free((*F)->dHj);
-  free((*F)->gpr);
-  free((*F)->gpdj);
-  free((*F)->yfj);
-  free((*F)->xs);
-  free((*F)->gps);
-  free((*F)->gpv);
-  free((*F)->guard);
-  free(*F);
+  SL_FREE_ALL((*F)->pc, (*F)->f, (*F)->dH, (*F)->pv, (*F)->mob, (*F)->dml, (*F)->dmr, (*F)->gp,
+              (*F)->usdot, (*F)->dHj, (*F)->gpr, (*F)->gpdj, (*F)->yfj, (*F)->xs, (*F)->gps,
+              (*F)->gpv, (*F)->guard, *F);
   *F = NULL;
 }
 

@@ -23,6 +23,7 @@
 
 #include "sl_error.h"
 #include "sl_stencil.h"
+#include "sl_mem.h"
 
 struct sl_precond {
   sl_film *F;
@@ -159,19 +160,8 @@ void sl_precond_destroy(sl_precond **PP)
   sl_precond *P = *PP;
   if (P->num) klu_l_free_numeric(&P->num, &P->common);
   if (P->sym) klu_l_free_symbolic(&P->sym, &P->common);
-  free(P->Bt);
-  free(P->Jl);
-  free(P->v);
-  free(P->w);
-  free(P->out);
-  free(P->bs);
-  free(P->bts);
-  free(P->s4);
-  free(P->corr);
-  free(P->Ap);
-  free(P->Ai);
-  free(P->Ax);
-  free(P);
+  SL_FREE_ALL(P->Bt, P->Jl, P->v, P->w, P->out, P->bs, P->bts, P->s4, P->corr, P->Ap, P->Ai, P->Ax,
+              P);
   *PP = NULL;
 }
 

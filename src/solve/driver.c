@@ -66,6 +66,7 @@
 #include "sl_precond.h"
 #include "sl_restart.h"
 #include "sl_stencil.h"
+#include "sl_mem.h"
 
 volatile sig_atomic_t driver_interrupted = 0;
 
@@ -334,12 +335,7 @@ void driver_free_run(run *r)
   sl_precond_destroy(&r->P);
   sl_film_destroy(&r->F);
   sl_grid_destroy(&r->g);
-  free(r->h);
-  free(r->delta);
-  free(r->us);
-  free(r->pr);
-  free(r->thick);
-  free(r->hdot);
+  SL_FREE_ALL(r->h, r->delta, r->us, r->pr, r->thick, r->hdot);
 }
 
 /* A failure after the writers opened (a snapshot that could not be written,
