@@ -207,3 +207,19 @@ sl_params case_params(param_case c)
   if (c.inner_tol > 0) p.inner_tol = c.inner_tol;
   return p;
 }
+
+sl_params film_case(double h1, double h2, double gamma, double eta, double mu, double s0,
+                    double xmin, double xmax, long cells, int order, double inner_tol)
+{
+  return case_params((param_case){.h1 = h1,
+                                  .h2 = h2,
+                                  .gamma = gamma,
+                                  .eta = eta,
+                                  .mu = mu,
+                                  .s0 = s0,
+                                  .xmin = xmin,
+                                  .xmax = xmax,
+                                  .cells = cells,
+                                  .order = order,
+                                  .inner_tol = inner_tol});
+}

@@ -101,4 +101,11 @@ typedef struct {
 /* sl_deck_defaults with the values of c. */
 sl_params case_params(param_case c);
 
+/* case_params of a film h1, h2 (m), gamma (N/m), eta (Pa s) on a layer mu
+ * (Pa), s0 (m), on cells cells of [xmin, xmax] (m), with order (0: the
+ * default) and inner_tol (0: the default): the fixtures' common part, in
+ * one line each. */
+sl_params film_case(double h1, double h2, double gamma, double eta, double mu, double s0,
+                    double xmin, double xmax, long cells, int order, double inner_tol);
+
 #endif

@@ -13,27 +13,9 @@
 #include <string.h>
 #include <sys/wait.h>
 
-static const char *bin(void)
-{
-  const char *b = getenv("SOFTLEVEL_BIN");
-  return b && b[0] ? b : "bin/softlevel";
-}
+#include "support.h"
 
-/* A shell command line, its stdout and stderr into dir/out.txt; the exit status. */
-static int sh(const char *dir, const char *fmt, ...)
-{
-  char cmd[8192], line[8000];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  snprintf(cmd, sizeof cmd, "%s >'%s/out.txt' 2>&1", line, dir);
-  int st = system(cmd);
-  cr_assert(WIFEXITED(st), "'%s' did not exit", line);
-  return WEXITSTATUS(st);
-}
-
-static char *slurp(const char *dir, const char *name)
+static char *text_of(const char *dir, const char *name)
 {
   char path[8400];
   snprintf(path, sizeof path, "%s/%s", dir, name);
@@ -63,8 +45,8 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
   cr_assert_eq(sh(d,
                   "mkdir -p %s/sw/runs && %s run %s -o %s/sw/runs/0001 -q && "
                   "%s run %s -o %s/sw/runs/0002 -q --set substrate.mu=2.385kPa",
-                  d, bin(), deck, d, bin(), deck, d),
-               0, "%s", slurp(d, "out.txt"));
+                  d, bin_path(), deck, d, bin_path(), deck, d),
+               0, "%s", text_of(d, "out.txt"));
   char man[4300];
   snprintf(man, sizeof man, "%s/sw/manifest.csv", d);
   f = fopen(man, "w");
@@ -72,10 +54,10 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
   fprintf(f, "run,substrate.mu_Pa,deck,output\n0001,25000,decks/0001.ini,runs/0001\n"
              "0002,2385,decks/0002.ini,runs/0002\n");
   fclose(f);
-  cr_assert_eq(sh(d, "%s collect %s/sw", bin(), d), 0, "%s", slurp(d, "out.txt"));
+  cr_assert_eq(sh(d, "%s collect %s/sw", bin_path(), d), 0, "%s", text_of(d, "out.txt"));
   char sw[4300];
   snprintf(sw, sizeof sw, "%s/sw", d);
-  char *whole = slurp(sw, "sweep.csv");
+  char *whole = text_of(sw, "sweep.csv");
   cr_assert(strstr(whole, "0002,2385,ok,"), "%s", whole);
 
   /* the last series.csv row of run 0002 cut to its first 13 fields */
@@ -84,13 +66,14 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
                   "cut -d, -f1-13 >> s && mv s series.csv && true",
                   d),
                0);
-  cr_expect_eq(sh(d, "%s compare %s/sw/runs/0001 %s/sw/runs/0002 --scale 1nm", bin(), d, d), 2);
-  char *by_compare = slurp(d, "out.txt");
+  cr_expect_eq(sh(d, "%s compare %s/sw/runs/0001 %s/sw/runs/0002 --scale 1nm", bin_path(), d, d),
+               2);
+  char *by_compare = text_of(d, "out.txt");
   cr_expect(strstr(by_compare, "series.csv:4: 13 fields, but the header has"), "%s", by_compare);
-  cr_expect_eq(sh(d, "%s collect %s/sw", bin(), d), 2);
-  char *by_collect = slurp(d, "out.txt");
+  cr_expect_eq(sh(d, "%s collect %s/sw", bin_path(), d), 2);
+  char *by_collect = text_of(d, "out.txt");
   cr_expect_str_eq(by_collect, by_compare, "collect and compare differ");
-  char *after = slurp(sw, "sweep.csv");
+  char *after = text_of(sw, "sweep.csv");
   cr_expect_str_eq(after, whole, "sweep.csv changed");
   free(by_compare);
   free(by_collect);
@@ -103,11 +86,11 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
                   " && grep -q running %s/sw/runs/0002/summary.json",
                   d, d, d, d),
                0);
-  cr_expect_eq(sh(d, "%s collect %s/sw", bin(), d), 1);
-  char *msg = slurp(d, "out.txt");
+  cr_expect_eq(sh(d, "%s collect %s/sw", bin_path(), d), 1);
+  char *msg = text_of(d, "out.txt");
   cr_expect(strstr(msg, "run 0002: running (0 output times"), "%s", msg);
   free(msg);
-  after = slurp(sw, "sweep.csv");
+  after = text_of(sw, "sweep.csv");
   cr_expect(strstr(after, "\n0002,2385,running,") && !strstr(after, "0002,2385,running,,0,"), "%s",
             after);
   free(after);

@@ -12,17 +12,7 @@
 /* order 2: the rates below are of the second-order symbols */
 static sl_params base(void)
 {
-  return case_params((param_case){.h1 = 143e-9,
-                                  .h2 = 111e-9,
-                                  .gamma = 0.0291,
-                                  .eta = 2.21e6,
-                                  .mu = 17.3e3,
-                                  .s0 = 1.93e-6,
-                                  .xmin = -4.7e-6,
-                                  .xmax = 3.9e-6,
-                                  .cells = N,
-                                  .order = 2,
-                                  .inner_tol = 1e-13});
+  return film_case(143e-9, 111e-9, 0.0291, 2.21e6, 17.3e3, 1.93e-6, -4.7e-6, 3.9e-6, N, 2, 1e-13);
 }
 
 static void mode(const sl_grid *g, int m, double amp, double *v)

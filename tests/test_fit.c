@@ -36,16 +36,12 @@
 #include "sl_linear.h"
 #include "sl_params.h"
 
+#include "support.h"
+
 #define ETA 2.5e6
 #define MU 25e3
 #define NT 4
 static const double times[NT] = {300, 1000, 3000, 10000};
-
-static const char *bin(void)
-{
-  const char *b = getenv("SOFTLEVEL_BIN");
-  return b && b[0] ? b : "bin/softlevel";
-}
 
 static int env_int(const char *name, int def)
 {
@@ -53,20 +49,7 @@ static int env_int(const char *name, int def)
   return v && atoi(v) > 0 ? atoi(v) : def;
 }
 
-static int sh(const char *dir, const char *fmt, ...)
-{
-  char cmd[8192], line[8000];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  snprintf(cmd, sizeof cmd, "%s >'%s/out.txt' 2>&1", line, dir);
-  int st = system(cmd);
-  cr_assert(WIFEXITED(st), "'%s' did not exit", line);
-  return WEXITSTATUS(st);
-}
-
-static char *slurp(const char *path)
+static char *text_of(const char *path)
 {
   FILE *f = fopen(path, "r");
   static char buf[1 << 16];
@@ -80,23 +63,7 @@ static char *out_text(const char *dir)
 {
   char p[4200];
   snprintf(p, sizeof p, "%s/out.txt", dir);
-  return slurp(p);
-}
-
-static char *tmpdir(void)
-{
-  char tmpl[] = "/tmp/sl_test_fit_XXXXXX";
-  char *d = mkdtemp(tmpl);
-  cr_assert(d);
-  return strdup(d);
-}
-
-static void remove_tree(char *d)
-{
-  char cmd[4300];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", d);
-  cr_expect_eq(system(cmd), 0);
-  free(d);
+  return text_of(p);
 }
 
 static void put(const char *dir, const char *name, const char *fmt, ...)
@@ -236,7 +203,7 @@ static void study(int linear)
 {
   int seeds = env_int("SL_FIT_SEEDS", 3);
   long cells = env_int("SL_FIT_CELLS", 256);
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", linear, cells, 12345.0); /* its mu, eta: overridden */
   write_deck(d, "truth.deck", linear, linear ? cells : 4 * cells, MU);
   write_fit(d, NULL);
@@ -295,7 +262,7 @@ static void study(int linear)
     }
   }
   if (!linear) cr_expect_leq(worst_eq, 60.0, "%s", line);
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 Test(fit, linear_synthetic_recovered, .timeout = 240) { study(1); }
@@ -308,7 +275,7 @@ Test(fit, nonlinear_synthetic_recovered, .timeout = 240) { study(0); }
  * offset's analytic column against central differences of the model. */
 Test(fit, jacobian_central, .timeout = 120)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", 1, 256, 12345.0);
   write_deck(d, "truth.deck", 1, 256, MU);
   put(d, "scans.fit",
@@ -371,7 +338,7 @@ Test(fit, jacobian_central, .timeout = 120)
   free(Jc);
   free(Jp);
   sl_fit_destroy(&F);
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 /* A layer too stiff to matter (mu ~ 10 GPa): mu free is not identifiable,
@@ -379,7 +346,7 @@ Test(fit, jacobian_central, .timeout = 120)
  * name that gnuplot must not read (it never sees it: it runs inside DIR). */
 Test(fit, stiff_layer_not_identifiable, .timeout = 120)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", 1, 256, 12345.0);
   write_deck(d, "truth.deck", 1, 256, 1e10);
   put(d, "scans.fit",
@@ -390,14 +357,14 @@ Test(fit, stiff_layer_not_identifiable, .timeout = 120)
   const char *dir = "o'; system('touch PWNED') #\"";
   char exe[4200], cwd[4096];
   cr_assert(getcwd(cwd, sizeof cwd));
-  snprintf(exe, sizeof exe, "%s%s%s", bin()[0] == '/' ? "" : cwd, bin()[0] == '/' ? "" : "/",
-           bin());
+  snprintf(exe, sizeof exe, "%s%s%s", bin_path()[0] == '/' ? "" : cwd,
+           bin_path()[0] == '/' ? "" : "/", bin_path());
   cr_assert_eq(
       sh(d, "cd '%s' && %s fit scans.fit -o \"o'; system('touch PWNED') #\\\"\" -q", d, exe), 0,
       "%s", out_text(d));
   char p[4200];
   snprintf(p, sizeof p, "%s/%s/fit.json", d, dir);
-  const char *js = slurp(p);
+  const char *js = text_of(p);
   cr_assert(strstr(js, "\"verdict\":\t\"not identifiable\""), "%s", js);
   cr_expect(strstr(js, "substrate.mu"), "%s", js);
   char sub[4200];
@@ -412,13 +379,13 @@ Test(fit, stiff_layer_not_identifiable, .timeout = 120)
   cr_assert(v && e);
   double val = strtod(v + 8, NULL), se = strtod(e + 9, NULL);
   cr_expect(fabs(val - ETA) <= 3 * se && se < 0.1 * ETA, "eta %g +- %g", val, se);
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 /* Bad input: exit 2, the file and line named, nothing written. */
 static void refused(const char *fit, const char *scans, const char *expect)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", 1, 128, 25e3);
   put(d, "rigid.deck",
       "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
@@ -426,12 +393,12 @@ static void refused(const char *fit, const char *scans, const char *expect)
       "cells = 128\n[time]\noutputs = 300 s\n");
   put(d, "bad.fit", "%s", fit);
   put(d, "scans.csv", "%s", scans);
-  int rc = sh(d, "%s fit %s/bad.fit -o %s/never -q", bin(), d, d);
+  int rc = sh(d, "%s fit %s/bad.fit -o %s/never -q", bin_path(), d, d);
   const char *out = out_text(d);
   cr_expect_eq(rc, 2, "exit %d: %s", rc, out);
   cr_expect(strstr(out, expect), "expected '%s' in: %s", expect, out);
   cr_expect(!exists(d, "never"), "something was written");
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 #define FIT_HEAD "[fit]\nbase = model.deck\ndata = scans.csv\n"
@@ -503,26 +470,26 @@ Test(fit, bad_data_unit)
 /* Not converged: exit 3, fit.json says so with the last iterate. */
 Test(fit, not_converged_exit_3, .timeout = 120)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", 1, 256, 12345.0);
   write_deck(d, "truth.deck", 1, 256, MU);
   write_fit(d, "maxiter = 1\n");
   synth(d, 5, 1);
-  int rc = sh(d, "%s fit %s/scans.fit -o %s/out -q --no-png", bin(), d, d);
+  int rc = sh(d, "%s fit %s/scans.fit -o %s/out -q --no-png", bin_path(), d, d);
   cr_expect_eq(rc, 3, "exit %d: %s", rc, out_text(d));
   char p[4200];
   snprintf(p, sizeof p, "%s/out/fit.json", d);
-  const char *js = slurp(p);
+  const char *js = text_of(p);
   cr_expect(strstr(js, "\"verdict\":\t\"not converged\""), "%s", js);
   cr_expect(strstr(js, "\"iterations\":\t1"), "%s", js);
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 /* Bounds that exclude the truth (eta = 2.5e6 Pa s below 3e6 Pa s): the fit
  * ends at the bound and says so (exit 0). */
 Test(fit, at_a_bound, .timeout = 120)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", 1, 256, 12345.0);
   write_deck(d, "truth.deck", 1, 256, MU);
   put(d, "scans.fit",
@@ -535,14 +502,14 @@ Test(fit, at_a_bound, .timeout = 120)
   cr_expect_str_eq(r.verdict, "at a bound");
 
   cr_expect(fabs(r.value[0] / 3e6 - 1) < 1e-3, "eta %g", r.value[0]);
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 /* The same scans as one file per time ("scan_k.csv @ T s", columns x and h
  * only) make the same points and the same model. */
 Test(fit, per_file_data, .timeout = 120)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", 1, 256, 12345.0);
   write_deck(d, "truth.deck", 1, 256, MU);
   write_fit(d, NULL);
@@ -592,7 +559,7 @@ Test(fit, per_file_data, .timeout = 120)
   free(mb);
   sl_fit_destroy(&A);
   sl_fit_destroy(&B);
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 /* A model that cannot explain the data (a rigid substrate's model for a soft
@@ -600,7 +567,7 @@ Test(fit, per_file_data, .timeout = 120)
  * not explain the data to their noise. */
 Test(fit, misfit_reported, .timeout = 120)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   put(d, "model.deck",
       "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
       "[substrate]\ntype = rigid\n[model]\nmobility = linear\n"
@@ -616,7 +583,7 @@ Test(fit, misfit_reported, .timeout = 120)
   cr_expect_str_eq(r.verdict, "converged");
   cr_expect_eq(r.explains_data, 0, "chi2 %g for %ld dof", r.chi2, r.dof);
   cr_expect_gt(r.chi2, 10.0 * (double)r.dof);
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 /* The same with the nonlinear physics and a start 4x off in eta (the
@@ -625,7 +592,7 @@ Test(fit, misfit_reported, .timeout = 120)
  * it did: 50 iterations, not converged, eta 3x off), and eta is fitted. */
 Test(fit, stiff_layer_nonlinear_eta_still_fitted, .timeout = 180)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", 0, 256, 12345.0);
   write_deck(d, "truth.deck", 0, 1024, 1e10);
   put(d, "scans.fit",
@@ -639,7 +606,7 @@ Test(fit, stiff_layer_nonlinear_eta_still_fitted, .timeout = 180)
   cr_expect_str_eq(r.verdict, "not identifiable");
   cr_expect(fabs(log(r.value[0] / ETA)) <= 3 * r.log_stderr[0] && r.log_stderr[0] < 0.05,
             "eta %g +- %g", r.value[0], r.stderr_[0]);
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 /* The model at a data point is the run's own point value at a cell centre
@@ -648,7 +615,7 @@ Test(fit, stiff_layer_nonlinear_eta_still_fitted, .timeout = 180)
  * mirror ends included. */
 Test(fit, model_is_the_runs_cubic, .timeout = 60)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", 0, 128, 25e3);
   char path[4200];
   snprintf(path, sizeof path, "%s/model.deck", d);
@@ -706,7 +673,7 @@ Test(fit, model_is_the_runs_cubic, .timeout = 60)
   }
   free(h);
   sl_fit_destroy(&F);
-  remove_tree(d);
+  rm_tmpdir(d);
 }
 
 /* initial = first_scan: the first scan (here dense, over the whole domain, at
@@ -714,7 +681,7 @@ Test(fit, model_is_the_runs_cubic, .timeout = 60)
  * mu come back.  Its time is the model's t = 0 (best/ starts there). */
 Test(fit, first_scan_as_start, .timeout = 120)
 {
-  char *d = tmpdir();
+  char *d = make_tmpdir();
   write_deck(d, "model.deck", 1, 512, 12345.0);
   write_deck(d, "truth.deck", 1, 512, MU);
   char path[4200];
@@ -757,12 +724,12 @@ Test(fit, first_scan_as_start, .timeout = 120)
   printf("fit first scan as start: eta %.6g +- %.3g, mu %.6g +- %.3g, chi2 %.1f/%ld\n", r.value[0],
          r.stderr_[0], r.value[1], r.stderr_[1], r.chi2, r.dof);
   snprintf(path, sizeof path, "%s/out/fit.json", d);
-  cr_expect(strstr(slurp(path), "\"from\":\t\"first scan\""), "%s", slurp(path));
+  cr_expect(strstr(text_of(path), "\"from\":\t\"first scan\""), "%s", text_of(path));
   /* the start stays with the result: best/deck.ini names DIR/first_scan.csv */
   cr_expect(exists(d, "out/first_scan.csv"));
   snprintf(path, sizeof path, "%s/out/best/deck.ini", d);
-  cr_expect(strstr(slurp(path), "out/first_scan.csv"), "%s", slurp(path));
-  remove_tree(d);
+  cr_expect(strstr(text_of(path), "out/first_scan.csv"), "%s", text_of(path));
+  rm_tmpdir(d);
 }
 
 Test(fit, bad_first_scan_alone)

@@ -40,15 +40,7 @@
 
 static sl_params base(void)
 {
-  return case_params((param_case){.h1 = 117e-9,
-                                  .h2 = 93e-9,
-                                  .gamma = 0.0291,
-                                  .eta = 2.21e6,
-                                  .mu = 17.3e3,
-                                  .s0 = 1.93e-6,
-                                  .xmin = -4.7e-6,
-                                  .xmax = 3.9e-6,
-                                  .cells = 96});
+  return film_case(117e-9, 93e-9, 0.0291, 2.21e6, 17.3e3, 1.93e-6, -4.7e-6, 3.9e-6, 96, 0, 0);
 }
 
 /* 8-point Gauss-Legendre on [a, b], in pieces: the mean of f. */

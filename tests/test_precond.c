@@ -12,19 +12,11 @@
 /* order 2 unless a test sets 4 */
 static sl_params base(void)
 {
-  return case_params((param_case){.h1 = 117e-9,
-                                  .h2 = 133e-9,
-                                  .gamma = 0.0307,
-                                  .eta = 2.7e6,
-                                  .mu = 3.3e3,
-                                  .s0 = 2.21e-6,
-                                  .mobility = SL_MOBILITY_LINEAR,
-                                  .drag = SL_DRAG_LINEAR,
-                                  .xmin = -3.3e-6,
-                                  .xmax = 4.1e-6,
-                                  .cells = N,
-                                  .order = 2,
-                                  .inner_tol = 1e-13});
+  sl_params p =
+      film_case(117e-9, 133e-9, 0.0307, 2.7e6, 3.3e3, 2.21e-6, -3.3e-6, 4.1e-6, N, 2, 1e-13);
+  p.mobility = SL_MOBILITY_LINEAR;
+  p.drag = SL_DRAG_LINEAR;
+  return p;
 }
 
 static double maxabs(const double *v)

@@ -33,18 +33,10 @@
 /* A soft, thin layer under a thick film: every shear term is large. */
 static sl_params base(sl_wall_shear ws)
 {
-  return case_params((param_case){.h1 = 310e-9,
-                                  .h2 = 270e-9,
-                                  .gamma = 0.0291,
-                                  .eta = 2.21e6,
-                                  .mu = 9.3e3,
-                                  .s0 = 1.13e-6,
-                                  .wall_shear = ws,
-                                  .xmin = -4.7e-6,
-                                  .xmax = 3.9e-6,
-                                  .cells = N,
-                                  .order = 2,
-                                  .inner_tol = 1e-13});
+  sl_params p =
+      film_case(310e-9, 270e-9, 0.0291, 2.21e6, 9.3e3, 1.13e-6, -4.7e-6, 3.9e-6, N, 2, 1e-13);
+  p.wall_shear = ws;
+  return p;
 }
 
 static double maxabs(const double *v, long n)
