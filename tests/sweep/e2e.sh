@@ -13,13 +13,8 @@
 #   5. a run deleted afterwards is listed by collect as missing.
 #
 # BIN must be an absolute path.  Prints what failed and exits 1.
-set -u
-BIN=$1
-REPO=$(cd "$(dirname "$0")/../.." && pwd)
-T=$(mktemp -d /tmp/sl_test_sweep_XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "e2e.sh: $*" >&2; exit 1; }
-cd "$T" || exit 1
+SETUP_NAME=e2e.sh
+. "$(dirname "$0")/setup.sh"
 
 # 8192 cells: about 0.9 s a run on an idle machine, long enough to be caught mid-way
 # (4096 cells, 0.4 s, was missed once under heavy load)

@@ -19,13 +19,8 @@
 #      that is no sweep); --jobs is capped at the runs to do, and says so;
 #   7. control characters in the directory's name reach stdout escaped.
 # BIN must be an absolute path.  Prints what failed and exits 1.
-set -u
-BIN=$1
-REPO=$(cd "$(dirname "$0")/../.." && pwd)
-T=$(mktemp -d /tmp/sl_test_sweep_input_XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "input.sh: $*" >&2; exit 1; }
-cd "$T" || exit 1
+SETUP_NAME=input.sh
+. "$(dirname "$0")/setup.sh"
 sed -e 's/^cells *=.*/cells = 64/' -e 's/^outputs *=.*/outputs = 5e5 s, 2e6 s/' \
   "$REPO/inputs/paper_fig5.deck" > base.deck
 

@@ -14,13 +14,8 @@
 #      patterns in the tasks' log names, which start with it), are refused
 #      (exit 2) before anything is written.
 # Nothing planted (touch X*) may ever run.  BIN must be an absolute path.
-set -u
-BIN=$1
-REPO=$(cd "$(dirname "$0")/../.." && pwd)
-T=$(mktemp -d /tmp/sl_test_sbatch_XXXXXX)
-trap 'rm -rf "$T"' EXIT
-fail() { echo "sbatch.sh: $*" >&2; exit 1; }
-cd "$T" || exit 1
+SETUP_NAME=sbatch.sh
+. "$(dirname "$0")/setup.sh"
 sed 's/^cells *=.*/cells = 64/' "$REPO/inputs/paper_fig5.deck" > base.deck
 
 planted() { # fails when a planted touch ran, anywhere under $T
