@@ -64,4 +64,14 @@ char *sl_text_read_file(const char *path, size_t max, size_t *len);
 /* s as a gnuplot single-quoted string ('' stands for '), written to f. */
 void sl_text_gnuplot_quoted(FILE *f, const char *s);
 
+/* s[0..n) without its surrounding blanks (isspace) into buf (len bytes,
+ * NUL-terminated): 0, or -1 when it does not fit. */
+int sl_text_trim_into(const char *s, size_t n, char *buf, size_t len);
+
+/* A line reader for inih's ini_parse_stream (its fgets): the next line of f
+ * into str (num bytes), *cut = 1 when it was longer than num - 2 characters
+ * (its rest is skipped), and everything from a '#' on dropped (a comment).
+ * NULL at the end of f. */
+char *sl_text_ini_line(char *str, int num, FILE *f, int *cut);
+
 #endif

@@ -115,20 +115,11 @@ static void rfail(reader *r, const char *fmt, ...)
 static char *line_reader(char *str, int num, void *stream)
 {
   reader *r = stream;
-  if (!fgets(str, num, r->f)) return NULL;
+  int cut;
+  if (!sl_text_ini_line(str, num, r->f, &cut)) return NULL;
   r->line++;
-  size_t n = strlen(str);
-  if (n + 1 == (size_t)num && str[n - 1] != '\n') {
+  if (cut)
     rfail(r, "%s:%d: expected a line of at most %d characters", r->F->path, r->line, num - 2);
-    int c;
-    while ((c = fgetc(r->f)) != EOF && c != '\n') {
-    }
-  }
-  char *hash = strchr(str, '#');
-  if (hash) {
-    hash[0] = '\n';
-    hash[1] = '\0';
-  }
   return str;
 }
 

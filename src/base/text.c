@@ -5,6 +5,7 @@
 
 #include <errno.h>
 #include <stdint.h>
+#include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -199,4 +200,33 @@ void sl_text_gnuplot_quoted(FILE *f, const char *s)
     fputc(*s, f);
   }
   fputc('\'', f);
+}
+
+int sl_text_trim_into(const char *s, size_t n, char *buf, size_t len)
+{
+  while (n && isspace((unsigned char)*s)) s++, n--;
+  while (n && isspace((unsigned char)s[n - 1])) n--;
+  if (n >= len) return -1;
+  memcpy(buf, s, n);
+  buf[n] = '\0';
+  return 0;
+}
+
+char *sl_text_ini_line(char *str, int num, FILE *f, int *cut)
+{
+  *cut = 0;
+  if (!fgets(str, num, f)) return NULL;
+  size_t n = strlen(str);
+  if (n + 1 == (size_t)num && str[n - 1] != '\n') {
+    *cut = 1;
+    int c;
+    while ((c = fgetc(f)) != EOF && c != '\n') {
+    }
+  }
+  char *hash = strchr(str, '#');
+  if (hash) {
+    hash[0] = '\n';
+    hash[1] = '\0';
+  }
+  return str;
 }

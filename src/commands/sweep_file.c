@@ -28,6 +28,7 @@
 
 #include "sl_deck.h"
 #include "sl_error.h"
+#include "sl_text.h"
 
 void sweep_free(sweep *s)
 {
@@ -66,20 +67,11 @@ typedef struct {
 static char *line_reader(char *str, int num, void *stream)
 {
   reader_ctx *r = stream;
-  if (!fgets(str, num, r->f)) return NULL;
+  int cut;
+  if (!sl_text_ini_line(str, num, r->f, &cut)) return NULL;
   r->s->line++;
-  size_t n = strlen(str);
-  if (n + 1 == (size_t)num && str[n - 1] != '\n') {
+  if (cut)
     sfail(r->s, "%s:%d: expected a line of at most %d characters", r->s->file, r->s->line, num - 2);
-    int c;
-    while ((c = fgetc(r->f)) != EOF && c != '\n') {
-    }
-  }
-  char *hash = strchr(str, '#');
-  if (hash) {
-    hash[0] = '\n';
-    hash[1] = '\0';
-  }
   const char *lead = str + strspn(str, " \t"), *semi = strchr(str, ';');
   if (semi && *lead != ';')
     sfail(r->s,
@@ -94,17 +86,6 @@ static char *dup_s(sweep *s, const char *t)
   char *d = strdup(t);
   if (!d) s->nomem = 1;
   return d;
-}
-
-/* t[0..n) trimmed into buf (len bytes); 0 or -1 when it does not fit. */
-static int trim_into(const char *t, size_t n, char *buf, size_t len)
-{
-  while (n && isspace((unsigned char)*t)) t++, n--;
-  while (n && isspace((unsigned char)t[n - 1])) n--;
-  if (n >= len) return -1;
-  memcpy(buf, t, n);
-  buf[n] = '\0';
-  return 0;
 }
 
 /* "mu" + "Pa" -> "mu_Pa"; "Pa s" -> "Pa_s", "N/m" -> "N_per_m" (summary.json's names). */
@@ -163,9 +144,9 @@ static int parse_range(sweep *s, param *p, const char *value, int geometric)
   char a[256], b[256], nt[64];
   const char *c1 = open ? strchr(open, ',') : NULL, *c2 = c1 ? strchr(c1 + 1, ',') : NULL;
   if (!close || close[1] || !c2 || c2 > close || strchr(c2 + 1, ',') ||
-      trim_into(open + 1, (size_t)(c1 - open - 1), a, sizeof a) ||
-      trim_into(c1 + 1, (size_t)(c2 - c1 - 1), b, sizeof b) ||
-      trim_into(c2 + 1, (size_t)(close - c2 - 1), nt, sizeof nt)) {
+      sl_text_trim_into(open + 1, (size_t)(c1 - open - 1), a, sizeof a) ||
+      sl_text_trim_into(c1 + 1, (size_t)(c2 - c1 - 1), b, sizeof b) ||
+      sl_text_trim_into(c2 + 1, (size_t)(close - c2 - 1), nt, sizeof nt)) {
     sfail(s,
           "%s:%d: %s.%s: expected %s(FIRST, LAST, COUNT) (e.g. %s(1 kPa, 100 kPa, 5)), "
           "got '%s'",
@@ -240,7 +221,7 @@ static int parse_list(sweep *s, param *p, const char *value)
     const char *comma = strchr(q, ',');
     size_t n = comma ? (size_t)(comma - q) : strlen(q);
     char item[256];
-    if (trim_into(q, n, item, sizeof item) || !item[0]) {
+    if (sl_text_trim_into(q, n, item, sizeof item) || !item[0]) {
       sfail(s,
             "%s:%d: %s.%s: expected a comma-separated list of values (e.g. 1 kPa, 10 kPa), "
             "got %s in '%s'",
@@ -338,8 +319,8 @@ static int handler(void *user, const char *section, const char *name, const char
   }
   param *p = &s->par[s->npar];
   memset(p, 0, sizeof *p);
-  if (trim_into(name, (size_t)(dot - name), p->section, sizeof p->section) ||
-      trim_into(dot + 1, strlen(dot + 1), p->key, sizeof p->key)) {
+  if (sl_text_trim_into(name, (size_t)(dot - name), p->section, sizeof p->section) ||
+      sl_text_trim_into(dot + 1, strlen(dot + 1), p->key, sizeof p->key)) {
     sfail(s, "%s:%d: expected a deck key section.key, got '%s'", s->file, s->line, name);
     return 1;
   }

@@ -14,6 +14,7 @@
 #include <ini.h>
 
 #include "deck_internal.h"
+#include "sl_text.h"
 
 /* --------------------------------------------------- step 2: inih pass */
 
@@ -118,17 +119,6 @@ static char *shorter(char *d, const char *sec)
   return d;
 }
 
-/* s[0..n) without surrounding blanks into buf; 0, or -1 if it does not fit. */
-static int trimmed(const char *s, size_t n, char *buf, size_t len)
-{
-  while (n && isspace((unsigned char)*s)) s++, n--;
-  while (n && isspace((unsigned char)s[n - 1])) n--;
-  if (n >= len) return -1;
-  memcpy(buf, s, n);
-  buf[n] = '\0';
-  return 0;
-}
-
 /* Enter each "section.key=value" of c->sets as the deck line "key = value" of
  * [section] would be entered (then converted and checked like it), at the
  * pseudo line nlines + 1 + i.  A set replaces the deck's line of its key and
@@ -144,8 +134,8 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
     const char *eq = strchr(s, '=');
     const char *dot = eq ? memchr(s, '.', (size_t)(eq - s)) : NULL;
     char sec[64], key[64], val[DECK_MAX_LINE + 1], shown[DECK_SHOWN + 48];
-    if (dot && (trimmed(s, (size_t)(dot - s), sec, sizeof sec) ||
-                trimmed(dot + 1, (size_t)(eq - dot - 1), key, sizeof key))) {
+    if (dot && (sl_text_trim_into(s, (size_t)(dot - s), sec, sizeof sec) ||
+                sl_text_trim_into(dot + 1, (size_t)(eq - dot - 1), key, sizeof key))) {
       deck_fail(c, line,
                 "expected section.key=value with a section and a key of at most %zu "
                 "bytes each, got '%s'",
@@ -157,7 +147,7 @@ void deck_add_sets(ctx *c, char *note, size_t note_len)
                 deck_shown(s, shown, sizeof shown));
       return;
     }
-    if (trimmed(eq + 1, strlen(eq + 1), val, sizeof val)) {
+    if (sl_text_trim_into(eq + 1, strlen(eq + 1), val, sizeof val)) {
       deck_fail(c, line, "[%s] %s: expected a value of at most %d bytes, got %zu", sec, key,
                 DECK_MAX_LINE, strlen(eq + 1));
       return;
