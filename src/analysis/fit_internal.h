@@ -122,4 +122,28 @@ int fit_write_profile(sl_fit *F, const char *dir, const double *qbest, const out
                       const sl_fit_opts *o);
 void fit_judge(const sl_fit *F, const double *q, outcome *R);
 
+/* fit_input.c and fit_data.c: the fit file's reader (raw texts kept until
+ * the free list decides what they mean) and the helpers both use. */
+typedef struct {
+  sl_fit *F;
+  FILE *f;
+  int line;
+  int err;
+  char msg[2048];
+  /* raw texts kept until the end (the free list decides what they mean) */
+  char data[8192];
+  char start[2048];
+  struct {
+    char name[96], text[512];
+    int line;
+  } bounds[SL_FIT_MAX_FREE * 2];
+  int nbounds;
+} reader;
+
+void fit_rfail(reader *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+char *fit_trim(char *s);                   /* blanks off both ends, in place */
+int fit_split(char *s, char **f, int max); /* at commas, trimmed; max + 1: more */
+int fit_resolve(char *out, size_t cap, const char *ref, const char *path); /* against ref's dir */
+int fit_read_all_data(sl_fit *F, reader *r); /* fit_data.c: every scan */
+
 #endif
