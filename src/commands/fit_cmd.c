@@ -24,94 +24,50 @@
 #include "sl_driver.h"
 #include "sl_error.h"
 #include "sl_fit.h"
+#include "sl_gnuplot.h"
 #include "sl_output.h"
 #include "sl_text.h"
 
 #define PATH_CAP 4096
 
-/* Run `gnuplot fit.gp` in dir; SL_OK when it exits 0. */
-static int draw_with_gnuplot(const char *dir)
-{
-  fflush(NULL);
-  pid_t pid = fork();
-  if (pid < 0) SL_ERROR(SL_ERR_IO, "cannot start gnuplot: %s", strerror(errno));
-  if (pid == 0) {
-    if (chdir(dir) != 0) _exit(126);
-    execlp("gnuplot", "gnuplot", "fit.gp", (char *)NULL);
-    _exit(127);
-  }
-  int st;
-  while (waitpid(pid, &st, 0) < 0)
-    if (errno != EINTR) SL_ERROR(SL_ERR_IO, "waiting for gnuplot: %s", strerror(errno));
-  if (WIFEXITED(st) && WEXITSTATUS(st) == 127)
-    SL_ERROR(SL_ERR_IO, "gnuplot is not on PATH: it draws fit.png (Debian: apt-get install "
-                        "gnuplot-nox, or make deps)");
-  if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
-    SL_ERROR(SL_ERR_IO, "gnuplot failed (%s %d) drawing fit.png",
-             WIFEXITED(st) ? "exit status" : "signal",
-             WIFEXITED(st) ? WEXITSTATUS(st) : WTERMSIG(st));
-  return SL_OK;
-}
-
-/* DIR/fit.png from DIR/fit.csv (written by sl_fit_solve). */
+/* DIR/fit.png from DIR/fit.csv (written by sl_fit_solve), through the one
+ * gnuplot driver (sl_gnuplot.h: fixed names in a private directory). */
 static int draw(const char *dir, const double *t, int nscan)
 {
-  char path[PATH_CAP + 32], png[PATH_CAP + 32], tmp[PATH_CAP + 32];
-  snprintf(path, sizeof path, "%s/fit.gp", dir);
+  char csv[PATH_CAP + 32], png[PATH_CAP + 32], in[16];
+  snprintf(csv, sizeof csv, "%s/fit.csv", dir);
   snprintf(png, sizeof png, "%s/fit.png", dir);
-  snprintf(tmp, sizeof tmp, "%s/fit.png.tmp", dir);
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *f = open_memstream(&buf, &len);
-  if (!f) SL_ERROR(SL_ERR_NOMEM, "out of memory for the gnuplot script");
-  fprintf(f, "# drawn by softlevel fit from fit.csv (scan,t_s,x_m,h_data_m,h_model_m,residual_m)\n"
-             "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-             "  set terminal pngcairo size 1000,800 font ',10'\n"
-             "} else {\n"
-             "  set terminal png size 1000,800\n"
-             "}\n"
-             "set output 'fit.png.tmp'\n"
-             "set datafile separator ','\n"
-             "set autoscale xfix\n"
-             "set multiplot layout 2,1\n"
-             "set size 1,0.62\nset origin 0,0.38\n"
-             "set ylabel 'h (nm)'\nset xlabel ''\nset key left top\nset grid\n"
-             "set title 'softlevel fit: data (points) and model (lines)'\n");
-  fprintf(f, "plot ");
-  for (int k = 0; k < nscan; k++)
-    fprintf(f,
-            "%s'fit.csv' every ::1 using ($3*1e6):($1==%d?$4*1e9:1/0) with points pt 7 ps 0.4 "
-            "lc %d title 't = %g s', "
-            "'fit.csv' every ::1 using ($3*1e6):($1==%d?$5*1e9:1/0) with lines lw 2 lc %d notitle",
-            k ? ", " : "", k, k + 1, t[k], k, k + 1);
-  fprintf(f, "\nset size 1,0.38\nset origin 0,0\nset title ''\n"
-             "set ylabel 'residual (nm)'\nset xlabel 'x (um)'\nunset key\nplot ");
-  for (int k = 0; k < nscan; k++)
-    fprintf(f,
-            "%s'fit.csv' every ::1 using ($3*1e6):($1==%d?$6*1e9:1/0) with points pt 7 "
-            "ps 0.3 lc %d",
-            k ? ", " : "", k, k + 1);
-  fprintf(f, ", 0 with lines lc 'black' notitle\nunset multiplot\nset output\n");
-  if (fclose(f) != 0) {
-    free(buf);
-    SL_ERROR(SL_ERR_NOMEM, "out of memory for the gnuplot script");
-  }
-  int rc = sl_output_put_file(path, buf, len);
-  free(buf);
-  if (rc == SL_OK) rc = draw_with_gnuplot(dir);
-  unlink(path);
+  sl_gnuplot *g = NULL;
+  SL_TRY(sl_gnuplot_open(&g, png, 1000, 800));
+  int rc = sl_gnuplot_input(g, csv, in);
   if (rc == SL_OK) {
-    static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    unsigned char head[8];
-    int fd = open(tmp, O_RDONLY | O_NOFOLLOW);
-    int ok = fd >= 0 && read(fd, head, 8) == 8 && !memcmp(head, sig, 8);
-    if (fd >= 0) close(fd);
-    if (!ok)
-      rc = SL_SET(SL_ERR_IO, "gnuplot wrote no PNG drawing fit.png");
-    else if (rename(tmp, png) != 0)
-      rc = SL_SET(SL_ERR_IO, "cannot rename fit.png.tmp: %s", strerror(errno));
+    FILE *f = sl_gnuplot_script(g);
+    fprintf(f,
+            "# drawn by softlevel fit from fit.csv (scan,t_s,x_m,h_data_m,h_model_m,residual_m)\n"
+            "set datafile separator ','\n"
+            "set autoscale xfix\n"
+            "set multiplot layout 2,1\n"
+            "set size 1,0.62\nset origin 0,0.38\n"
+            "set ylabel 'h (nm)'\nset xlabel ''\nset key left top\nset grid\n"
+            "set title 'softlevel fit: data (points) and model (lines)'\n");
+    fprintf(f, "plot ");
+    for (int k = 0; k < nscan; k++)
+      fprintf(f,
+              "%s'%s' every ::1 using ($3*1e6):($1==%d?$4*1e9:1/0) with points pt 7 ps 0.4 "
+              "lc %d title 't = %g s', "
+              "'%s' every ::1 using ($3*1e6):($1==%d?$5*1e9:1/0) with lines lw 2 lc %d notitle",
+              k ? ", " : "", in, k, k + 1, t[k], in, k, k + 1);
+    fprintf(f, "\nset size 1,0.38\nset origin 0,0\nset title ''\n"
+               "set ylabel 'residual (nm)'\nset xlabel 'x (um)'\nunset key\nplot ");
+    for (int k = 0; k < nscan; k++)
+      fprintf(f,
+              "%s'%s' every ::1 using ($3*1e6):($1==%d?$6*1e9:1/0) with points pt 7 "
+              "ps 0.3 lc %d",
+              k ? ", " : "", in, k, k + 1);
+    fprintf(f, ", 0 with lines lc 'black' notitle\nunset multiplot\n");
+    rc = sl_gnuplot_draw(g);
   }
-  if (rc < 0) unlink(tmp);
+  sl_gnuplot_destroy(&g);
   return rc;
 }
 
