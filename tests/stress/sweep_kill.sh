@@ -7,7 +7,7 @@
 #   1. tests/sweep/kill.sh ROUNDS times (kill -9 of the sweep, of the sweep
 #      and its parallel, SIGTERM, SIGINT, SIGHUP; jobs held at a known point);
 #   2. ROUNDS times for each of TERM, INT, HUP and KILL: a 4-run sweep of
-#      8192-cell runs on 2 jobs gets the signal at a random moment 0..2 s
+#      16384-cell runs on 2 jobs gets the signal at a random moment 0..2 s
 #      after both jobs started: the sweep exits 130 (137 for KILL), no
 #      parallel nor run outlives it by more than parallel's --termseq, a
 #      --resume started at once is either refused (exit 1: the lock is held
@@ -33,7 +33,9 @@ for i in $(seq "$ROUNDS"); do
 done
 
 cd "$T" || exit 1
-sed 's/^cells *=.*/cells = 8192/' "$REPO/inputs/paper_fig5.deck" > base.deck
+# 16384 cells: about 2 s a run on a quiet machine, so a 4-run sweep on 2 jobs outlasts the
+# random 0..2 s delay (8192 cells finished first on a quiet machine)
+sed 's/^cells *=.*/cells = 16384/' "$REPO/inputs/paper_fig5.deck" > base.deck
 printf '%s\n' '[sweep]' 'base = base.deck' 'substrate.mu = 9.1 kPa, 27 kPa' \
   'film.h2 = 70 nm, 110 nm' > k.ini
 mkfifo started
@@ -45,7 +47,7 @@ eval "exec $2"
 EOF
 chmod +x announce.sh
 exec 3<> started
-alive() { [ -e "/proc/$1" ] && ! grep -q '^[^ ]* ([^)]*) Z' "/proc/$1/stat" 2>/dev/null; }
+alive() { [ -n "$1" ] && [ -e "/proc/$1" ] && ! grep -q '^[^ ]* ([^)]*) Z' "/proc/$1/stat" 2>/dev/null; }
 
 n=0
 for sig in TERM INT HUP KILL; do
@@ -56,7 +58,9 @@ for sig in TERM INT HUP KILL; do
       > $d.out 2> $d.err &
     sp=$!
     read -r -t 300 a <&3 && read -r -t 300 b <&3 || { check 1 "$d: jobs never started"; continue; }
-    par=$(ps -o ppid= -p "$a" | tr -d ' ')
+    # parallel: the sweep's child (a job that already ended has no parent to ask)
+    par=$(pgrep -P "$sp" | head -n 1)
+    [ -n "$par" ] || par=$(ps -o ppid= -p "$a" | tr -d ' ')
     sleep "$(awk -v s="$RANDOM" 'BEGIN { printf "%.3f", 2 * s / 32767 }')"
     kill -"$sig" "$sp"
     wait "$sp"
