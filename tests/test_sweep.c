@@ -70,7 +70,8 @@ Test(sweep, make_install_and_jobs_call_the_installed_binary)
   char tmpl[] = "/tmp/sl_test_install_XXXXXX";
   cr_assert(mkdtemp(tmpl));
   char cmd[1024];
-  snprintf(cmd, sizeof cmd, "make -s install DESTDIR=%s PREFIX=/opt/sl-test >/dev/null", tmpl);
+  snprintf(cmd, sizeof cmd,
+           "MAKEFLAGS= MFLAGS= make -s install DESTDIR=%s PREFIX=/opt/sl-test >/dev/null", tmpl);
   cr_assert_eq(system(cmd), 0, "%s", cmd);
   snprintf(cmd, sizeof cmd,
            "set -e; cd %s; b=$PWD/opt/sl-test/bin/softlevel; test -x $b;"
