@@ -235,7 +235,8 @@ Test(override, sl_deck_value_reads_one_value_like_a_deck_line)
 }
 
 /* A newline (any control character) in a value is refused, naming the
- * --set: written into deck.ini it would start deck lines of its own. */
+ * --set: written into deck.ini it would start deck lines of its own; the
+ * message shows it as \x0A (no message carries a raw control byte). */
 Test(override, control_characters_are_refused)
 {
   sl_params p;
@@ -243,13 +244,15 @@ Test(override, control_characters_are_refused)
   cr_assert_eq(load(&p, write_deck(base_deck), sets, 2, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   const char *m = sl_error_message();
-  cr_assert(strstr(m, "--set initial.file=scan.csv\n[grid]") == m, "%s", m);
+  cr_assert(strstr(m, "--set initial.file=scan.csv\\x0A[grid]") == m, "%s", m);
+  cr_assert(!strchr(m, '\n'), "%s", m);
   cr_assert(strstr(m, "[initial] file: expected a value without control characters"), "%s", m);
   const char *esc[] = {"film.h1=120\x1b[2J nm"};
   cr_assert_eq(load(&p, write_deck(base_deck), esc, 1, NULL, 0), SL_ERR_DECK);
   unlink(deck_path);
   cr_assert(strstr(sl_error_message(), "[film] h1: expected a value without control"), "%s",
             sl_error_message());
+  cr_assert(!strchr(sl_error_message(), '\x1b'), "%s", sl_error_message());
   sl_deck_finalize();
 }
 
