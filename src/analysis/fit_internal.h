@@ -146,4 +146,9 @@ int fit_split(char *s, char **f, int max); /* at commas, trimmed; max + 1: more 
 int fit_resolve(char *out, size_t cap, const char *ref, const char *path); /* against ref's dir */
 int fit_read_all_data(sl_fit *F, reader *r); /* fit_data.c: every scan */
 
+/* fit_model.c: the Jacobian dm/dq at q (n points x np, row-major) by
+ * forward (central: central) differences of relative step step, its columns
+ * forked F->jobs at a time; SL_OK or the error of a run. */
+int fit_jacobian_q(sl_fit *F, const double *q, int central, double step, double *J);
+
 #endif
