@@ -356,26 +356,8 @@ void deck_physical_checks(ctx *c, const sl_params *p)
 
 void deck_apply(const ctx *c, sl_params *p)
 {
-  for (size_t k = 0; k < deck_nkeys; k++) {
-    if (!c->seen[k] || deck_keys[k].store == ST_NONE) continue;
-    char *f = (char *)p + deck_keys[k].off;
-    switch (deck_keys[k].store) {
-    case ST_DOUBLE:
-      *(double *)(void *)f = c->val[k];
-      break;
-    case ST_INT:
-      *(int *)(void *)f = (int)c->ival[k];
-      break;
-    case ST_LONG:
-      *(long *)(void *)f = c->ival[k];
-      break;
-    case ST_PATH:
-      *(const char **)(void *)f = c->pathv[k];
-      break;
-    case ST_NONE:
-      break;
-    }
-  }
+  for (size_t k = 0; k < deck_nkeys; k++)
+    if (c->seen[k]) deck_store(p, k, c->val[k], c->ival[k], c->pathv[k]);
   int k;
   if (c->seen[k = K("initial", "shape")]) p->initial = (sl_initial_shape)c->choice[k];
   if (c->seen[k = K("substrate", "type")]) p->substrate = (sl_substrate)c->choice[k];

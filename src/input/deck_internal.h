@@ -234,6 +234,11 @@ void deck_cross_checks(ctx *c);
 /* Copy every given value of c into p (which holds the defaults); p's output
  * times and paths then point into c (deck_store_params moves them out). */
 void deck_apply(const ctx *c, sl_params *p);
+
+/* Key k's field of p set from the value of its kind: d (ST_DOUBLE), i
+ * (ST_INT, ST_LONG), path (ST_PATH); nothing for ST_NONE.  The one place a
+ * key's value reaches sl_params (deck_keys.c), for the defaults and the deck. */
+void deck_store(sl_params *p, size_t k, double d, long i, const char *path);
 /* Combinations of valid values in p (applied from c) that leave the model or
  * double precision; errors at the lines of c. */
 void deck_physical_checks(ctx *c, const sl_params *p);

@@ -244,28 +244,34 @@ const deck_shape_key deck_shape_keys[] = {
 };
 const size_t deck_nshape_keys = sizeof deck_shape_keys / sizeof deck_shape_keys[0];
 
+void deck_store(sl_params *p, size_t k, double d, long i, const char *path)
+{
+  char *f = (char *)p + deck_keys[k].off;
+  switch (deck_keys[k].store) {
+  case ST_DOUBLE:
+    *(double *)(void *)f = d;
+    break;
+  case ST_INT:
+    *(int *)(void *)f = (int)i;
+    break;
+  case ST_LONG:
+    *(long *)(void *)f = i;
+    break;
+  case ST_PATH:
+    *(const char **)(void *)f = path;
+    break;
+  case ST_NONE:
+    break;
+  }
+}
+
 void sl_deck_defaults(sl_params *p)
 {
   memset(p, 0, sizeof *p);
   for (size_t k = 0; k < deck_nkeys; k++) {
-    char *f = (char *)p + deck_keys[k].off;
-    double v = deck_keys[k].req == REQ_NO ? deck_keys[k].def : NAN;
-    switch (deck_keys[k].store) {
-    case ST_DOUBLE:
-      *(double *)(void *)f = v;
-      break;
-    case ST_INT:
-      *(int *)(void *)f = deck_keys[k].req == REQ_NO ? (int)v : 0;
-      break;
-    case ST_LONG:
-      *(long *)(void *)f = deck_keys[k].req == REQ_NO ? (long)v : 0;
-      break;
-    case ST_PATH:
-      *(const char **)(void *)f = "";
-      break;
-    case ST_NONE:
-      break;
-    }
+    int given = deck_keys[k].req == REQ_NO;
+    double v = given ? deck_keys[k].def : NAN;
+    deck_store(p, k, v, given ? (long)v : 0, "");
   }
   p->substrate = SL_SUBSTRATE_ELASTIC;
   p->mobility = SL_MOBILITY_NONLINEAR;
