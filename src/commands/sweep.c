@@ -305,22 +305,22 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
   } else if (!o->dry_run) {
     if ((rc = sweep_write_dir(dir, &s, &pl)) < 0) goto cleanup;
   }
-  long todo = 0;
-  for (long r = 0; r < pl.n; r++) todo += !done[r];
+  long pending = 0;
+  for (long r = 0; r < pl.n; r++) pending += !done[r];
   fprintf(out, "sweep %s: %ld runs (%s), %ld done, %ld to run%s\n", sd, pl.n,
-          s.zip ? "zip" : "product", pl.n - todo, todo,
+          s.zip ? "zip" : "product", pl.n - pending, pending,
           o->dry_run ? " (dry run: nothing written)" : "");
   /* locally at most one process per run to do, and a few per CPU: more
    * only compete for the CPUs and for file handles (a Slurm array's %cap
    * is the cluster's business) */
-  long cpus = sysconf(_SC_NPROCESSORS_ONLN), cap = todo;
+  long cpus = sysconf(_SC_NPROCESSORS_ONLN), cap = pending;
   if (cpus > 0 && cap > JOBS_PER_CPU * cpus) cap = JOBS_PER_CPU * cpus;
   int jobs = o->jobs;
-  if (!o->slurm && todo > 0 && jobs > cap) {
+  if (!o->slurm && pending > 0 && jobs > cap) {
     jobs = (int)cap;
     if (o->jobs > cpus) /* not the default, the CPUs */
       fprintf(out, "sweep %s: --jobs %d: %d at once (%s)\n", sd, o->jobs, jobs,
-              cap == todo ? "the runs to do" : "at most " STR(JOBS_PER_CPU) " per CPU");
+              cap == pending ? "the runs to do" : "at most " STR(JOBS_PER_CPU) " per CPU");
   }
   if (o->dry_run) {
     /* the manifest's rows of the runs to do, then their commands */
@@ -340,7 +340,7 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
     goto cleanup;
   }
   if (o->slurm) {
-    if (todo == 0) {
+    if (pending == 0) {
       fprintf(out, "sweep %s: every run is done; no job array written\n", sd);
       goto cleanup;
     }
@@ -348,10 +348,10 @@ int sl_sweep_run(const sl_sweep_opts *o, FILE *out)
     fprintf(out,
             "wrote %s/sweep.sbatch (%ld tasks, at most %d at once); submit it with\n"
             "  sbatch %s/sweep.sbatch\nthen softlevel collect %s\n",
-            sd, todo, jobs, sd, sd);
+            sd, pending, jobs, sd, sd);
     goto cleanup;
   }
-  if (todo == 0) {
+  if (pending == 0) {
     fprintf(out, "sweep %s: every run is done; nothing to run\n", sd);
     goto cleanup;
   }
