@@ -223,3 +223,17 @@ sl_params film_case(double h1, double h2, double gamma, double eta, double mu, d
                                   .order = order,
                                   .inner_tol = inner_tol});
 }
+
+sl_params fig5_case(sl_liquid liquid, sl_substrate sub, double X)
+{
+  int rigid = sub == SL_SUBSTRATE_RIGID;
+  return case_params((param_case){.h1 = 120e-9,
+                                  .h2 = 120e-9,
+                                  .gamma = 0.03,
+                                  .eta = 2.5e6,
+                                  .mu = rigid ? 0.0 : 25e3,
+                                  .s0 = rigid ? 0.0 : 2e-6,
+                                  .liquid = liquid,
+                                  .xmin = -X,
+                                  .xmax = X});
+}

@@ -108,4 +108,9 @@ sl_params case_params(param_case c);
 sl_params film_case(double h1, double h2, double gamma, double eta, double mu, double s0,
                     double xmin, double xmax, long cells, int order, double inner_tol);
 
+/* The Fig. 5 case (inputs/paper_fig5.deck's film and layer) with liquid,
+ * on a rigid substrate when sub says so, on [-X, X] (X = 0: the deck's
+ * default domain). */
+sl_params fig5_case(sl_liquid liquid, sl_substrate sub, double X);
+
 #endif

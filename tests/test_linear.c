@@ -22,17 +22,7 @@
 
 #define PI 3.14159265358979323846
 
-static sl_params fig5(sl_liquid liquid, sl_substrate sub)
-{
-  int rigid = sub == SL_SUBSTRATE_RIGID;
-  return case_params((param_case){.h1 = 120e-9,
-                                  .h2 = 120e-9,
-                                  .gamma = 0.03,
-                                  .eta = 2.5e6,
-                                  .mu = rigid ? 0.0 : 25e3,
-                                  .s0 = rigid ? 0.0 : 2e-6,
-                                  .liquid = liquid});
-}
+static sl_params fig5(sl_liquid liquid, sl_substrate sub) { return fig5_case(liquid, sub, 0.0); }
 
 static sl_linear *make(const sl_params *p)
 {

@@ -25,16 +25,7 @@
 /* The Fig. 5 case (inputs/paper_fig5.deck) on [-X, X]. */
 static sl_params fig5(sl_liquid liquid, sl_substrate sub, double X)
 {
-  int rigid = sub == SL_SUBSTRATE_RIGID;
-  return case_params((param_case){.h1 = 120e-9,
-                                  .h2 = 120e-9,
-                                  .gamma = 0.03,
-                                  .eta = 2.5e6,
-                                  .mu = rigid ? 0.0 : 25e3,
-                                  .s0 = rigid ? 0.0 : 2e-6,
-                                  .liquid = liquid,
-                                  .xmin = -X,
-                                  .xmax = X});
+  return fig5_case(liquid, sub, X);
 }
 
 /* The deck's step, Delta0 = (h2/2) sign(x), as four samples. */
