@@ -271,7 +271,9 @@ void sl_deck_defaults(sl_params *p)
   for (size_t k = 0; k < deck_nkeys; k++) {
     int given = deck_keys[k].req == REQ_NO;
     double v = given ? deck_keys[k].def : NAN;
-    deck_store(p, k, v, given ? (long)v : 0, "");
+    /* the integer only for the integer kinds: a double key's default may be NaN */
+    int integer = deck_keys[k].store == ST_INT || deck_keys[k].store == ST_LONG;
+    deck_store(p, k, v, given && integer ? (long)v : 0, "");
   }
   p->substrate = SL_SUBSTRATE_ELASTIC;
   p->mobility = SL_MOBILITY_NONLINEAR;
