@@ -336,6 +336,86 @@ Test(output, g17_matches_snprintf_on_random_doubles)
   }
 }
 
+/* The significant digits of a %g text (sign, point and exponent left out). */
+static int sig_digits(const char *t)
+{
+  int n = 0, lead = 1;
+  for (const char *c = t; *c && *c != 'e'; c++) {
+    if (*c < '0' || *c > '9') continue;
+    if (lead && *c == '0') continue;
+    lead = 0;
+    n++;
+  }
+  return n;
+}
+
+/* The text reads back as v (the sign of zero too), has at most 17 digits,
+ * and no precision below it (down to 15) would have read back. */
+static void check_shortest(double v)
+{
+  char t[SL_FORMAT_SHORT_CAP];
+  int n = sl_format_shortest(t, v);
+  cr_assert(n > 0 && (size_t)n == strlen(t), "length %d of '%s'", n, t);
+  double back = strtod(t, NULL);
+  cr_assert(back == v && signbit(back) == signbit(v), "'%s' reads back as %a, not %a", t, back,
+            v);
+  int d = sig_digits(t);
+  cr_assert(d <= 17, "'%s': %d digits", t, d);
+  for (int prec = 15; prec < d; prec++) {
+    char s[40];
+    snprintf(s, sizeof s, "%.*g", prec, v);
+    cr_assert(strtod(s, NULL) != v, "'%s' (%d digits) also reads back as %a, ours is '%s'", s,
+              prec, v, t);
+  }
+}
+
+Test(output, shortest_round_trips_hostile_values)
+{
+  static const struct {
+    double v;
+    const char *want;
+  } c[] = {
+      {6e-08, "6e-08"},   /* the manifest's 5.9999999999999995e-08 */
+      {0.1 + 0.2, "0.30000000000000004"},
+      {1e300, "1e+300"},
+      {-0.0, "-0"},
+      {0.0, "0"},
+      {2500000.0, "2500000"},
+      {1.2e-07, "1.2e-07"},
+      {1e-6 / 1e9, "9.999999999999999e-16"}, /* atol = 1e-6 nm: a double below 1e-15 */
+      {DBL_MAX, "1.7976931348623157e+308"},
+      {INFINITY, "inf"},
+      {-INFINITY, "-inf"},
+  };
+  for (size_t i = 0; i < sizeof c / sizeof *c; i++) {
+    char t[SL_FORMAT_SHORT_CAP];
+    sl_format_shortest(t, c[i].v);
+    cr_expect_str_eq(t, c[i].want, "%a", c[i].v);
+    if (isfinite(c[i].v)) check_shortest(c[i].v);
+  }
+  char t[SL_FORMAT_SHORT_CAP];
+  sl_format_shortest(t, NAN);
+  cr_expect(strstr(t, "nan") != NULL, "NaN as '%s'", t);
+  /* denormals, the smallest normal and their neighbours */
+  double sub[] = {DBL_TRUE_MIN, 2 * DBL_TRUE_MIN, DBL_MIN, nextafter(DBL_MIN, 0.0),
+                  2.2250738585072009e-308, 1e-310, -3.7e-320};
+  for (size_t i = 0; i < sizeof sub / sizeof *sub; i++) check_shortest(sub[i]);
+  for (int e = -323; e <= 308; e++) {
+    char s[16];
+    snprintf(s, sizeof s, "1e%d", e);
+    double v = strtod(s, NULL);
+    check_shortest(v);
+    check_shortest(nextafter(v, 0.0));
+    check_shortest(-nextafter(v, INFINITY));
+  }
+  for (long i = 0; i < 200000; i++) {
+    uint64_t r = next();
+    double v;
+    memcpy(&v, &r, sizeof v);
+    if (isfinite(v)) check_shortest(v);
+  }
+}
+
 static double now_s(void)
 {
   struct timespec t;
@@ -1072,6 +1152,71 @@ Test(output, default_dir_is_a_safe_subdirectory)
   cr_expect_eq(strlen(out), strlen("output/") + 200 + strlen("_linear"), "%zu", strlen(out));
   char tiny[8];
   cr_expect_eq(sl_output_default_dir(tiny, sizeof tiny, "abcdef.deck", ""), SL_ERR_INVALID);
+}
+
+/* A run with --set has a directory of its own: ".key=value" per override,
+ * every character outside [A-Za-z0-9._=-] one '_' (blanks dropped), never a
+ * '/' or a control byte; a long name cut to SL_OUTPUT_NAME_MAX with a hash. */
+Test(output, default_dir_with_sets_is_one_safe_name)
+{
+  static const struct {
+    const char *suffix, *set[3], *want;
+  } c[] = {
+      {"", {"substrate.mu=10kPa", "film.h2=60 nm"}, "output/paper_fig5.mu=10kPa.h2=60nm"},
+      {"_linear", {"substrate.mu=10kPa"}, "output/paper_fig5_linear.mu=10kPa"},
+      {"", {"initial.file=../../etc/passwd"}, "output/paper_fig5.file=.._.._etc_passwd"},
+      {"", {"film.h2=60 \xc2\xb5m"}, "output/paper_fig5.h2=60_m"},
+      {"", {"x.y=\x1b[2J\n"}, "output/paper_fig5.y=__2J_"},
+      {"", {"a.b=$(rm -rf ~)", "c.d=`id`;x"}, "output/paper_fig5.b=__rm-rf__.d=_id__x"},
+      {"", {"s.k=\xff\xfe", "nodot"}, "output/paper_fig5.k=__.nodot"},
+      {"", {"solver.rtol=1.5e-3", " grid.cells = 384 "}, "output/paper_fig5.rtol=1.5e-3.cells=384"},
+  };
+  for (size_t i = 0; i < sizeof c / sizeof *c; i++) {
+    int n = 0;
+    while (n < 3 && c[i].set[n]) n++;
+    char out[512];
+    cr_expect_eq(sl_output_default_dir_set(out, sizeof out, "inputs/paper_fig5.deck", c[i].suffix,
+                                           c[i].set, n),
+                 SL_OK);
+    cr_expect_str_eq(out, c[i].want, "case %zu", i);
+  }
+  /* no overrides: the deck's own name */
+  char out[512];
+  cr_expect_eq(sl_output_default_dir_set(out, sizeof out, "a/x.deck", "", NULL, 0), SL_OK);
+  cr_expect_str_eq(out, "output/x");
+
+  /* 60 overrides: cut to SL_OUTPUT_NAME_MAX, a hash at the end, the
+   * same name for the same overrides and another for one changed late */
+  static char vals[60][40];
+  const char *sets[60];
+  for (int i = 0; i < 60; i++) {
+    snprintf(vals[i], sizeof vals[i], "film.h2=%d.25 nm", 100 + i);
+    sets[i] = vals[i];
+  }
+  char a[512], b[512], d[512];
+  cr_assert_eq(sl_output_default_dir_set(a, sizeof a, "p.deck", "", sets, 60), SL_OK);
+  cr_assert_eq(sl_output_default_dir_set(b, sizeof b, "p.deck", "", sets, 60), SL_OK);
+  cr_expect_str_eq(a, b);
+  cr_expect_eq(strlen(a), strlen("output/") + SL_OUTPUT_NAME_MAX, "%zu: %s", strlen(a), a);
+  const char *h = a + strlen(a) - 17;
+  cr_expect(h[0] == '-' && strspn(h + 1, "0123456789abcdef") == 16, "%s", a);
+  cr_expect(!strncmp(a, "output/p.h2=100.25nm.h2=101.25nm", 32), "%s", a);
+  snprintf(vals[59], sizeof vals[59], "film.h2=7 nm");
+  cr_assert_eq(sl_output_default_dir_set(d, sizeof d, "p.deck", "", sets, 60), SL_OK);
+  cr_expect_str_neq(a, d, "a change past the cut must change the hash");
+  for (const char *q = a + strlen("output/"); *q; q++)
+    cr_expect(strchr("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._=-", *q),
+              "'%c' in %s", *q, a);
+  /* a long UTF-8 stem: cut between characters */
+  char longname[600] = "";
+  for (int i = 0; i < 150; i++) strcat(longname, "\xc3\xa9");
+  strcat(longname, ".deck");
+  const char *one[1] = {"substrate.mu=10kPa"};
+  cr_assert_eq(sl_output_default_dir_set(d, sizeof d, longname, "", one, 1), SL_OK);
+  cr_expect_leq(strlen(d), strlen("output/") + SL_OUTPUT_NAME_MAX, "%zu", strlen(d));
+  size_t cut = strlen(d) - 17;
+  cr_expect(((unsigned char)d[cut - 1] & 0xC0) == 0x80 && ((unsigned char)d[cut - 2] == 0xC3),
+            "cut inside a character: %s", d);
 }
 
 Test(output, printable_escapes_controls_and_bad_bytes)

@@ -416,3 +416,47 @@ Test(override_cli, odd_directory_names_round_trip_through_deck_ini, .timeout = 9
   cr_expect(access(path, F_OK) != 0, "%s was created", path);
   rm_tmpdir(dir);
 }
+
+/* The README's override after `make run`: a run with --set and no -o goes to
+ * a directory of its own beside the deck's result (no --force needed, the
+ * base result untouched), a second such run is refused (exit 2, never an
+ * overwrite), and a hostile value makes no path outside output/. */
+Test(override_cli, a_set_run_has_its_own_default_directory, .timeout = 90)
+{
+  char *dir = make_tmpdir();
+  char path[512], exe[4096];
+  cr_assert(realpath(bin_path(), exe), "%s not built", bin_path());
+  snprintf(path, sizeof path, "%s/base.deck", dir);
+  write_text(path, base_deck);
+  cr_assert_eq(sh(dir, "cd '%s' && %s run base.deck -q", dir, exe), 0);
+  cr_assert_eq(sh(dir, "cd '%s' && cp output/base/profiles.csv keep.csv", dir), 0);
+  cr_assert_eq(sh(dir, "cd '%s' && %s run base.deck -q --set 'substrate.mu=10 kPa' --set film.h2=60nm",
+                  dir, exe),
+               0);
+  snprintf(path, sizeof path, "%s/output/base.mu=10kPa.h2=60nm/summary.json", dir);
+  char *js = slurp(path);
+  cr_assert(js && strstr(js, "\"mu_Pa\":\t10000,") && strstr(js, "\"h2_m\":\t6e-08,"), "%s",
+            js ? js : "no summary.json");
+  free(js);
+  cr_expect_eq(sh(dir, "cd '%s' && cmp keep.csv output/base/profiles.csv", dir), 0,
+               "the base result changed");
+  int st = sh(dir, "cd '%s' && %s run base.deck -q --set 'substrate.mu=10 kPa' --set film.h2=60nm",
+              dir, exe);
+  cr_expect_eq(st, 2, "a second run into the same directory: status %d", st);
+  /* linear with --set: its own name too */
+  cr_expect_eq(sh(dir, "cd '%s' && %s linear base.deck -q --set substrate.mu=10kPa", dir, exe),
+               0);
+  snprintf(path, sizeof path, "%s/output/base_linear.mu=10kPa/profiles.csv", dir);
+  cr_expect(access(path, F_OK) == 0, "no %s", path);
+  /* a restart from a path: slashes and dots become one name below output/ */
+  cr_expect_eq(sh(dir,
+                  "cd '%s' && %s run base.deck -q --set initial.shape=restart "
+                  "--set 'initial.from=%s/output/base' --set initial.from_time=17s",
+                  dir, exe, dir),
+               0);
+  cr_expect_eq(sh(dir, "cd '%s' && ls output | grep -c . | grep -qx 4 && "
+                       "ls -d output/base.shape=restart.from=_tmp_sl_test_*_output_base.from_time=17s",
+                  dir),
+               0, "the directories of output/ are not the four expected");
+  rm_tmpdir(dir);
+}

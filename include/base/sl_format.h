@@ -27,4 +27,16 @@ int sl_format_g17_fast(void);
  * caller for many numbers (fast: its result; 0 always takes snprintf). */
 int sl_format_g17_with(char *buf, double v, int fast);
 
+/* The longest shortest text (sl_format_shortest) and its NUL. */
+#define SL_FORMAT_SHORT_CAP 32
+
+/* Write v into buf (at least SL_FORMAT_SHORT_CAP bytes) as the shortest of
+ * "%.15g", "%.16g", "%.17g" that strtod reads back as exactly v (the sign of
+ * -0 kept; "nan", "inf", "-inf" as printf writes them), NUL-terminated, and
+ * return the length.  For the numbers a person reads or a deck re-reads
+ * (deck.ini, check, manifest.csv, summary.json): 6e-08, not the
+ * 5.9999999999999995e-08 of %.17g.  profiles.csv and series.csv keep
+ * sl_format_g17. */
+int sl_format_shortest(char *buf, double v);
+
 #endif

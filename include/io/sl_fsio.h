@@ -96,6 +96,23 @@ int sl_outdir_fd(const sl_outdir *d);
  * SL_ERR_INVALID when cap is too small. */
 int sl_output_default_dir(char *out, size_t cap, const char *deck, const char *suffix);
 
+/* The longest name below output/ that sl_output_default_dir_set makes with
+ * overrides (bytes). */
+#define SL_OUTPUT_NAME_MAX 200
+
+/* sl_output_default_dir for a run with the nsets overrides sets[]
+ * ("section.key=value", as --set gives them): "output/STEM" + suffix, then
+ * ".key=value" for each, in order, with blanks dropped and every other
+ * character outside [A-Za-z0-9._=-] (a whole UTF-8 sequence, or one byte)
+ * made '_' (so --set substrate.mu=10kPa --set film.h2='60 nm' gives
+ * output/paper_fig5.mu=10kPa.h2=60nm).  A name over SL_OUTPUT_NAME_MAX bytes
+ * is cut (not inside a character) to SL_OUTPUT_NAME_MAX - 17 bytes and ends
+ * in '-' and 16 hex digits of a hash (FNV-1a) of the whole name and the
+ * overrides as given.  nsets = 0 is sl_output_default_dir.  Returns SL_OK or
+ * SL_ERR_INVALID when cap is too small. */
+int sl_output_default_dir_set(char *out, size_t cap, const char *deck, const char *suffix,
+                              const char *const *sets, int nsets);
+
 /* A file being written atomically into a directory.  The fields are the
  * writer's to read (fd for pwrite and posix_fallocate, good to count its
  * complete records); create, write, commit and discard manage them. */

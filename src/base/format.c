@@ -8,14 +8,16 @@
  * value is zero, subnormal, huge, tiny, NaN or Inf, or long double turns
  * out not to have 64 bits at run time, as under valgrind) it hands over to
  * snprintf, so every digit it prints is the correctly rounded one.
+ * sl_format_shortest: the shortest %.15g / %.16g / %.17g that reads back.
  */
 #include "sl_format.h"
 
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
-#include <string.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 /* 10^0 .. 10^27 are exact in a 64-bit significand (5^27 < 2^64). */
 static const long double pow10_ld[28] = {1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1e6L,
@@ -145,3 +147,14 @@ int sl_format_g17_with(char *buf, double v, int ld64)
 }
 
 int sl_format_g17(char *buf, double v) { return sl_format_g17_with(buf, v, sl_format_g17_fast()); }
+
+int sl_format_shortest(char *buf, double v)
+{
+  int len = 0;
+  for (int prec = 15; prec <= 17; prec++) {
+    len = snprintf(buf, SL_FORMAT_SHORT_CAP, "%.*g", prec, v);
+    /* NaN never compares equal: its text is the same at every precision */
+    if (!isfinite(v) || strtod(buf, NULL) == v) break;
+  }
+  return len;
+}

@@ -78,7 +78,9 @@ int cmd_solve(int argc, char **argv, int linear)
 
   char dbuf[4096];
   if (!dir) {
-    if ((rc = sl_output_default_dir(dbuf, sizeof dbuf, deck, linear ? "_linear" : "")) < 0)
+    /* with --set: a directory of its own, beside the deck's result */
+    if ((rc = sl_output_default_dir_set(dbuf, sizeof dbuf, deck, linear ? "_linear" : "", sets.v,
+                                        sets.n)) < 0)
       return report(rc);
     dir = dbuf;
   }

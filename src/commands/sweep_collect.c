@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "sl_error.h"
+#include "sl_format.h"
 #include "sl_output.h"
 #include "sl_result.h"
 #include "sl_text.h"
@@ -127,7 +128,7 @@ int sl_sweep_collect(const char *dir, FILE *out)
       if ((rc = sl_result_open(&s, rundir, SL_RESULT_SUMMARY)) < 0) goto done;
       snprintf(status, sizeof status, "%s", s->status);
       double w = sl_result_number(s, "wall_s");
-      if (!isnan(w)) snprintf(wall, sizeof wall, "%.17g", w);
+      if (!isnan(w)) sl_format_shortest(wall, w);
       sl_result_close(&s);
     }
     /* a result is whole by the rules compare applies (sl_result: a cut

@@ -9,8 +9,8 @@
  * log(1 kPa, 100 kPa, 3) has 10000 Pa in the middle, where exp/log would give
  * 10000.000000000009), with x_0 = A and x_{N-1} = B set exactly;
  * lin(A, B, N): x_i = A + (B - A) i/(N-1), ends exact too.  Values are
- * handed to the deck as "%.17g <SI unit>", which reads back to the same
- * double.
+ * handed to the deck as "<shortest text> <SI unit>" (sl_format_shortest),
+ * which reads back to the same double.
  */
 #define _GNU_SOURCE
 #include "sweep_internal.h"
@@ -28,6 +28,7 @@
 
 #include "sl_deck.h"
 #include "sl_error.h"
+#include "sl_format.h"
 #include "sl_text.h"
 
 void sweep_free(sweep *s)
@@ -206,7 +207,7 @@ static int parse_range(sweep *s, param *p, const char *value, int geometric)
     }
     prev = x;
     char t[96], si[64];
-    snprintf(si, sizeof si, "%.17g", x);
+    sl_format_shortest(si, x);
     snprintf(t, sizeof t, "%s%s%s", si, unit[0] ? " " : "", unit);
     double chk;
     if (check_value(s, p, t, &chk, &unit, &integer) || add_value(s, p, t, si)) return -1;
@@ -237,7 +238,7 @@ static int parse_list(sweep *s, param *p, const char *value)
     if (unit && isnan(v))
       snprintf(si, sizeof si, "auto"); /* rtol = auto: chosen per run */
     else if (unit)
-      snprintf(si, sizeof si, "%.17g", v);
+      sl_format_shortest(si, v);
     else
       snprintf(si, sizeof si, "%s", item);
     if (p->n == 0) column_name(p->key, unit, p->col, sizeof p->col);

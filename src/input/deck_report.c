@@ -14,21 +14,17 @@
 
 #include "deck_internal.h"
 #include "sl_error.h"
+#include "sl_format.h"
 #include "sl_text.h"
 
 /* ------------------------------------------------------ echo and help */
 
-/* The shortest "%.Ng" that reads back as exactly v (at most 17 digits). */
+/* A value as deck text: the shortest that reads back (sl_format.h). */
 static void fmt_num(char *buf, size_t n, double v)
 {
-  if (v == nearbyint(v) && fabs(v) < 1e15) {
-    snprintf(buf, n, "%.0f", v); /* 2500000, not 2.5e+06 */
-    return;
-  }
-  for (int prec = 1; prec <= 17; prec++) {
-    snprintf(buf, n, "%.*g", prec, v);
-    if (strtod(buf, NULL) == v) return;
-  }
+  char t[SL_FORMAT_SHORT_CAP];
+  sl_format_shortest(t, v);
+  snprintf(buf, n, "%s", t);
 }
 
 static int choice_of(const sl_params *p, const key_def *d)

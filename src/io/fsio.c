@@ -317,7 +317,48 @@ int sl_outdir_sync(const sl_outdir *d)
 
 int sl_output_default_dir(char *out, size_t cap, const char *deck, const char *suffix)
 {
-  if (!out || !deck || !suffix) SL_ERROR(SL_ERR_INVALID, "sl_output_default_dir: NULL argument");
+  return sl_output_default_dir_set(out, cap, deck, suffix, NULL, 0);
+}
+
+/* One override "section.key=value" as "key=value" in [A-Za-z0-9._=-]:
+ * blanks dropped, any other character (a whole UTF-8 sequence, or one
+ * byte) one '_'.  Appended to t (at most cap - 1 bytes in all). */
+static void set_tag(char *t, size_t cap, const char *set)
+{
+  const char *eq = strchr(set, '=');
+  const char *key = set;
+  for (const char *c = set; *c && (!eq || c < eq); c++)
+    if (*c == '.') key = c + 1;
+  size_t at = strlen(t), n = strlen(key);
+  for (size_t i = 0; i < n && at + 1 < cap;) {
+    unsigned char c = (unsigned char)key[i];
+    int step = 1;
+    if ((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
+        c == '_' || c == '=' || c == '-') {
+      t[at++] = (char)c;
+    } else if (c != ' ' && c != '\t') {
+      int l = sl_text_utf8_len((const unsigned char *)key + i, n - i);
+      step = l > 0 ? l : 1;
+      t[at++] = '_';
+    }
+    i += (size_t)step;
+  }
+  t[at] = '\0';
+}
+
+/* FNV-1a, 64 bits, of n bytes, continuing from h. */
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
+{
+  const unsigned char *b = p;
+  for (size_t i = 0; i < n; i++) h = (h ^ b[i]) * 1099511628211ULL;
+  return h;
+}
+
+int sl_output_default_dir_set(char *out, size_t cap, const char *deck, const char *suffix,
+                              const char *const *sets, int nsets)
+{
+  if (!out || !deck || !suffix || (nsets > 0 && !sets))
+    SL_ERROR(SL_ERR_INVALID, "sl_output_default_dir: NULL argument");
   /* the file name: after the last '/' (a trailing '/' cannot name a deck) */
   const char *b = strrchr(deck, '/');
   b = b ? b + 1 : deck;
@@ -344,7 +385,28 @@ int sl_output_default_dir(char *out, size_t cap, const char *deck, const char *s
   /* "." and ".." are not new directories, and a hidden one would surprise */
   for (size_t i = 0; i < at && stem[i] == '.'; i++) stem[i] = '_';
   if (at == 0) snprintf(stem, sizeof stem, "deck");
-  int k = snprintf(out, cap, "output/%s%s", stem, suffix);
+  char name[SL_OUTPUT_NAME_MAX + 512];
+  snprintf(name, sizeof name, "%s%s", stem, suffix);
+  if (nsets > 0) {
+    for (int i = 0; i < nsets; i++) {
+      size_t l = strlen(name);
+      if (l + 2 >= sizeof name) break;
+      name[l] = '.';
+      name[l + 1] = '\0';
+      set_tag(name, sizeof name, sets[i]);
+    }
+    /* too long: cut (not inside a character) and told apart by a hash of
+     * the whole name and the overrides as given */
+    size_t l = strlen(name);
+    if (l > SL_OUTPUT_NAME_MAX) {
+      uint64_t h = fnv1a(14695981039346656037ULL, name, l);
+      for (int i = 0; i < nsets; i++) h = fnv1a(h, sets[i], strlen(sets[i]) + 1);
+      size_t keep = SL_OUTPUT_NAME_MAX - 17;
+      while (keep > 0 && ((unsigned char)name[keep] & 0xC0) == 0x80) keep--;
+      snprintf(name + keep, sizeof name - keep, "-%016" PRIx64, h);
+    }
+  }
+  int k = snprintf(out, cap, "output/%s", name);
   if (k < 0 || (size_t)k >= cap)
     SL_ERROR(SL_ERR_INVALID, "sl_output_default_dir: %zu bytes are not enough", cap);
   return SL_OK;

@@ -1,7 +1,8 @@
 /*
  * summary.c - summary.json from the parameters and a run's account
- * (sl_summary.h).  Every number is our own %.17g (sl_format) put in as raw
- * JSON text, so that a reader's strtod gets back the very double: cJSON's
+ * (sl_summary.h).  Every number is our own shortest round-trip text
+ * (sl_format_shortest) put in as raw JSON text, so that a reader's strtod
+ * gets back the very double: cJSON's
  * printer falls back from %1.15g to %1.17g only when a tolerant comparison
  * fails, which does not round-trip every double.
  */
@@ -21,14 +22,14 @@
 #include "sl_text.h"
 
 /* A number as JSON text.  JSON has no NaN or Inf: those become null.  The
- * text is our own %.17g, put in as a raw item, because cJSON's printer only
+ * text is our own (sl_format_shortest), put in as a raw item, because cJSON's printer only
  * falls back from %1.15g to %1.17g when a tolerant comparison fails, which
  * does not round-trip every double. */
 static cJSON *json_num(double v)
 {
   if (!isfinite(v)) return cJSON_CreateNull();
-  char text[SL_FORMAT_G17_CAP];
-  sl_format_g17(text, v);
+  char text[SL_FORMAT_SHORT_CAP];
+  sl_format_shortest(text, v);
   return cJSON_CreateRaw(text);
 }
 
@@ -52,7 +53,7 @@ static int add_str(cJSON *obj, const char *name, const char *s)
   return 0;
 }
 
-/* Every number below item as our own %.17g raw text (json_num): cJSON's
+/* Every number below item as our own raw text (json_num): cJSON's
  * parser reads them exactly, its printer would not write them back so.
  * Returns -1 when out of memory. */
 static int numbers_raw(cJSON *item)

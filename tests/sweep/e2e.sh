@@ -61,9 +61,9 @@ printf '%s\n' '[sweep]' 'base = base.deck' 'mode = zip' 'substrate.mu = log(1 kP
 [ ! -e zsw ] || fail "a dry run wrote zsw"
 printf '%s\n' 'sweep zsw: 3 runs (zip), 0 done, 3 to run (dry run: nothing written)' \
   '  run,mu_Pa,h2_m,drag,cells,deck,output' \
-  '  0001,1000,7.4999999999999997e-08,nonlinear,256,decks/0001.ini,runs/0001' \
-  '  0002,10000,7.4999999999999997e-08,linear,640,decks/0002.ini,runs/0002' \
-  '  0003,100000,7.4999999999999997e-08,off,1024,decks/0003.ini,runs/0003' > zip.want
+  '  0001,1000,7.5e-08,nonlinear,256,decks/0001.ini,runs/0001' \
+  '  0002,10000,7.5e-08,linear,640,decks/0002.ini,runs/0002' \
+  '  0003,100000,7.5e-08,off,1024,decks/0003.ini,runs/0003' > zip.want
 head -5 zip.out | diff zip.want - > zip.diff || fail "zip dry run: $(cat zip.diff)"
 
 # ------------------------------------------------------------ 2. the sweep
@@ -156,9 +156,9 @@ sed -i 's/32 kPa/31 kPa/' study.ini
 # ------------------------------------------------------------ 4. one by one
 # manifest: run,mu_Pa,h2_m,deck,output
 [ "$(head -1 sw/manifest.csv)" = "run,mu_Pa,h2_m,deck,output" ] || fail "manifest header"
-[ "$(sed -n 2p sw/manifest.csv)" = "0001,8500,5.9999999999999995e-08,decks/0001.ini,runs/0001" ] ||
+[ "$(sed -n 2p sw/manifest.csv)" = "0001,8500,6e-08,decks/0001.ini,runs/0001" ] ||
   fail "manifest row 1: $(sed -n 2p sw/manifest.csv)"
-[ "$(sed -n 5p sw/manifest.csv | cut -d, -f1-3)" = "0004,31000,1.4999999999999999e-07" ] ||
+[ "$(sed -n 5p sw/manifest.csv | cut -d, -f1-3)" = "0004,31000,1.5e-07" ] ||
   fail "manifest row 4: $(sed -n 5p sw/manifest.csv)"
 : > expected.csv
 i=0
