@@ -313,11 +313,36 @@ static void read_profiles(const char *path, long n, double *delta, double *us, d
  * output time, 0 at z = s0.  With a wall shear, also that the tangential
  * load matters here: the pressure alone misses delta_m or us_m by more than
  * 1e-3 max|delta| (so a field that dropped S could not pass). */
+/* The default is the last output time only (the default deck's 7 times
+ * made 43 MB); --all writes every one; --all with --time is refused. */
+Test(field, the_last_time_by_default_every_time_with_all, .timeout = 60)
+{
+  char *d = make_run("mu = 25 kPa\ns0 = 2 um");
+  const long n = 128;
+  char path[4300];
+  snprintf(path, sizeof path, "%s/f.csv", d);
+  cr_assert_eq(sh(d, "%s field %s/res --nz 2 --no-png -o %s", bin(), d, path), 0);
+  fieldcsv c;
+  read_field(path, &c);
+  cr_assert_eq(c.rows, 3 * n, "rows: %ld", c.rows);
+  double tlast = c.t[0];
+  for (long r = 0; r < c.rows; r++) cr_assert_eq(c.t[r], tlast);
+  free_field(&c);
+  cr_assert_eq(sh(d, "%s field %s/res --nz 2 --no-png --all -o %s", bin(), d, path), 0);
+  read_field(path, &c);
+  cr_assert_eq(c.rows, 3 * 3 * n, "rows: %ld", c.rows);
+  cr_expect(c.t[0] < c.t[3 * n] && c.t[3 * n] < c.t[6 * n], "times not increasing");
+  cr_expect_eq(c.t[c.rows - 1], tlast, "the default is not the last time");
+  free_field(&c);
+  cr_expect_eq(sh(d, "%s field %s/res --all --time 1000 --no-png -o %s/g.csv", bin(), d, d), 2);
+  remove_tree(d);
+}
+
 static void surface_and_wafer(const char *substrate, int shear)
 {
   char *d = make_run(substrate);
   const long n = 128, nz = 16;
-  cr_assert_eq(sh(d, "%s field %s/res --nz %ld", bin(), d, nz), 0, "field failed");
+  cr_assert_eq(sh(d, "%s field %s/res --all --nz %ld", bin(), d, nz), 0, "field failed");
   const char *ok[] = {"deck.ini",     "profiles.csv", "series.csv",
                       "summary.json", "field.csv",    "field.png"};
   char res[4200], path[4300];
@@ -879,7 +904,7 @@ Test(field, refuses_as_compare_does_and_before_writing, .timeout = 120)
   free(msg);
   cr_expect_eq(strays(cut, ok, 4), 0, "a refusal left a file");
   /* the size guard: 3 x 100001 x 128 rows, about 4.8 GB */
-  cr_expect_eq(sh(d, "%s field %s --nz 100000", bin(), res), 2);
+  cr_expect_eq(sh(d, "%s field %s --all --nz 100000", bin(), res), 2);
   msg = message(d);
   cr_expect(strstr(msg, "would be about 4.8 GB") && strstr(msg, "over the limit of 4 GB"), "%s",
             msg);

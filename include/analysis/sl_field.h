@@ -77,6 +77,7 @@ typedef struct sl_field_opts {
   long nz;              /* depth intervals: nz + 1 depths z_j = j s0/nz, >= 1 */
   const char *csv_path; /* NULL: DIR/field.csv */
   int png;              /* 1: also the map FILE.png (FILE without .csv) via gnuplot */
+  int all;              /* 1: every output time; 0: the last (or time_s) only */
 } sl_field_opts;
 
 /* The size guard of sl_field_write: the CSV is refused before anything is

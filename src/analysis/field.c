@@ -547,7 +547,7 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
               dir, i + 2, res->x[i], i, g->x[i]);
     }
   long ntimes = res->ntimes;
-  long first = 0, last = ntimes - 1;
+  long first = o->all ? 0 : ntimes - 1, last = ntimes - 1;
   if (o->has_time) {
     long k = 0;
     while (k < ntimes &&
@@ -574,7 +574,7 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
     SL_FAIL(rc, cleanup, SL_ERR_USAGE,
             "the field would be about %.3g GB (%ld output time%s x %ld depths x %ld "
             "cells = %.4g rows of up to %d bytes), over the limit of %.3g GB: choose "
-            "a smaller --nz or one --time",
+            "a smaller --nz or one --time instead of --all",
             bytes * 1e-9, last - first + 1, last > first ? "s" : "", nz + 1, n, rows,
             SL_FIELD_ROW_BYTES, SL_FIELD_MAX_BYTES * 1e-9);
   }

@@ -66,16 +66,18 @@ int cmd_compare(int argc, char **argv)
   return rc; /* 0 within tolerance, 1 not */
 }
 
-/* softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png] */
+/* softlevel field DIR [--time T | --all] [--nz N] [-o FILE] [--no-png] */
 int cmd_field(int argc, char **argv)
 {
-  sl_field_opts o = {0, 0.0, 32, NULL, 1};
+  sl_field_opts o = {0, 0.0, 32, NULL, 1, 0};
   const char *dir = NULL;
   int rc = SL_OK;
   for (int i = 0; i < argc && rc == SL_OK; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--no-png")) {
       o.png = 0;
+    } else if (!strcmp(a, "--all")) {
+      o.all = 1;
     } else if (!strcmp(a, "--time") || !strcmp(a, "--nz") || !strcmp(a, "-o")) {
       if (++i >= argc) {
         rc = SL_SET(SL_ERR_USAGE, "%s needs a value", a);
@@ -110,6 +112,8 @@ int cmd_field(int argc, char **argv)
   }
   if (rc == SL_OK && !dir)
     rc = SL_SET(SL_ERR_USAGE, "field needs a result DIR (see softlevel field --help)");
+  if (rc == SL_OK && o.all && o.has_time)
+    rc = SL_SET(SL_ERR_USAGE, "field: --time T is one output time, --all every one: choose one");
   if (rc == SL_OK) rc = sl_field_write(dir, &o, stdout);
   return report(rc);
 }

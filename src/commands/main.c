@@ -16,7 +16,7 @@
  *   softlevel sweep FILE [-o DIR] [--jobs N] [--resume] [--slurm] [--dry-run]
  *                                                   a parameter study (sl_sweep.h)
  *   softlevel collect DIR                           its table DIR/sweep.csv
- *   softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]
+ *   softlevel field DIR [--time T | --all] [--nz N] [-o FILE] [--no-png]
  *                                                   displacement field inside the layer
  *   softlevel plot DIR [DIR ...] [-o FILE.png]      pictures of results (sl_plot.h)
  *   softlevel fit FIT [-o DIR] [--force] [--jobs N] [--profile] [-q]
@@ -145,15 +145,17 @@ static const struct {
      "failed or missing runs are listed, never dropped.\n",
      "exit status: 0 every run ok, 1 some runs failed or are missing, 2 not a sweep,\n"
      "             or a run that is not a whole result (as compare checks one)\n"},
-    {"field", "softlevel field DIR [--time T] [--nz N] [-o FILE] [--no-png]",
+    {"field", "softlevel field DIR [--time T | --all] [--nz N] [-o FILE] [--no-png]",
      "The displacement field inside the elastic layer of a result (docs/model.md\n"
      "§4), from its surface loads (the pressure, and the wall shear's traction\n"
-     "when [model] wall_shear is set) at every output time: DIR/field.csv with\n"
-     "t_s,x_m,z_m,ux_m,uz_m (z the depth: 0 at the surface, s0 at the wafer; ux\n"
-     "along +x, uz positive up like delta_m) and the map DIR/field.png (|u| and\n"
-     "arrows) of the last output time, or of --time.\n\n"
-     "  --time T   only the output time T (seconds; must be one of DIR's output\n"
-     "             times to 1e-9 relative, the message lists them)\n"
+     "when [model] wall_shear is set) at the last output time (--time: another,\n"
+     "--all: every one): DIR/field.csv with t_s,x_m,z_m,ux_m,uz_m (z the depth:\n"
+     "0 at the surface, s0 at the wafer; ux along +x, uz positive up like\n"
+     "delta_m) and the map DIR/field.png (|u| and arrows) of that time (with\n"
+     "--all: the last).\n\n"
+     "  --time T   the output time T instead of the last (seconds; must be one of\n"
+     "             DIR's output times to 1e-9 relative, the message lists them)\n"
+     "  --all      every output time in the CSV (the default deck: 7 times, 43 MB)\n"
      "  --nz N     N depth intervals, N + 1 depths (default 32)\n"
      "  -o FILE    the CSV path (default DIR/field.csv); the PNG is FILE with .png\n"
      "  --no-png   no map (gnuplot not needed)\n\n"
