@@ -411,6 +411,39 @@ Test(docs, cli_reference_shows_each_commands_help, .timeout = 60)
   cr_expect_geq(run_page("docs/reference/cli.md"), 8, "docs/reference/cli.md: a --help missing");
 }
 
+/* The help texts (softlevel --help, each CMD --help) and a run's deck.ini
+ * send the reader to pages that exist: no "README: Section" of the old
+ * README, and every docs/....md they name is a file of the repository. */
+Test(docs, help_points_at_pages_that_exist, .timeout = 60)
+{
+  char tmpl[] = "/tmp/sl_docs_help_XXXXXX";
+  char *dir = scratch(tmpl);
+  char out[PATH_MAX + 16];
+  snprintf(out, sizeof out, "%s/help.txt", dir);
+  cr_assert_eq(sh_in(dir,
+                     "{ bin/softlevel --help; for c in run linear check compare sweep collect "
+                     "field plot fit; do bin/softlevel $c --help; done; "
+                     "bin/softlevel check inputs/paper_fig5.deck; }",
+                     out),
+               0);
+  char *t = slurp_n(out, NULL);
+  cr_assert(t && strlen(t) > 10000, "no help text");
+  cr_expect(!strstr(t, "README"), "the help names the README: ...%.80s", strstr(t, "README"));
+  int pages = 0;
+  for (const char *c = strstr(t, "docs/"); c; c = strstr(c + 1, "docs/")) {
+    size_t n = strspn(c, "abcdefghijklmnopqrstuvwxyz_/.");
+    while (n > 0 && c[n - 1] == '.') n--; /* a full stop after the name */
+    if (n < 8 || strncmp(c + n - 3, ".md", 3)) continue;
+    char page[256];
+    snprintf(page, sizeof page, "%.*s", (int)n, c);
+    cr_expect_eq(access(page, R_OK), 0, "the help names %s, which does not exist", page);
+    pages++;
+  }
+  cr_expect_geq(pages, 4, "the help names %d docs/ pages", pages);
+  free(t);
+  nftw(dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+}
+
 /* The number after "largest difference " in s (NaN if absent). */
 static double largest(const char *s)
 {

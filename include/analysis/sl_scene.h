@@ -2,7 +2,7 @@
  * sl_scene.h - what a scene needs: the size of each effect the model can
  * switch (or leaves out) at the deck's output times, which switches the deck
  * can drop at [check] tolerance, what each saves, and where the model's
- * assumptions fail (`softlevel check`, src/analysis/scene.c; the README's "check").
+ * assumptions fail (`softlevel check`, src/analysis/scene.c; docs/checks.md).
  *
  * Each effect is the largest change of the surface height h over the output
  * times t > 0, in units of h2, between the scene with and without the term:

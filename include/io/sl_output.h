@@ -6,7 +6,7 @@
  *                 (SL_PROFILES_BLOCK_SEP), so gnuplot's `index k` is block k
  *   series.csv    t_s,w_m,x_dip_m,h_dip_m,x_bump_m,h_bump_m,delta_max_m,volume_m2,
  *                 T_m4,tau,w_exponent,x_thin_dip_m,thickness_dip_m,x_thick_bump_m,
- *                 thickness_bump_m,h_d_fixed_m (sl_obs; README "Outputs"): one row per
+ *                 thickness_bump_m,h_d_fixed_m (sl_obs; docs/reference/outputs.md): one row per
  *                 output time, and one per [time] series time (sl_writer_series);
  *                 the profiles' times are summary.json's output_times_s
  *   summary.json  status, parameters (SI), grid, wall time, version, solver stats

@@ -38,7 +38,7 @@ const sl_grid_error_law *sl_grid_error_law_of(int order);
 double sl_grid_error(const sl_params *p, double *q);
 
 /* [solver] rtol = auto: SL_RTOL_AUTO_FACTOR x sl_grid_error(p), held in
- * [SL_RTOL_AUTO_MIN, SL_RTOL_AUTO_MAX] (README: Accuracy).  Deck loading
+ * [SL_RTOL_AUTO_MIN, SL_RTOL_AUTO_MAX] (docs/accuracy.md).  Deck loading
  * applies it; whoever changes the cells of a loaded deck with rtol_auto set
  * calls it again.  NaN without outputs. */
 double sl_grid_error_auto_rtol(const sl_params *p);

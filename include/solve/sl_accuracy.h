@@ -1,6 +1,6 @@
 /*
  * sl_accuracy.h - runs that meet a requested accuracy, and the a-posteriori
- * error estimate of a run (README: Accuracy; docs/accuracy.md).
+ * error estimate of a run (docs/accuracy.md).
  *
  * [solver] accuracy = X (units of h2): sl_accuracy_plan runs pilots of the
  * deck's physics on three coarse grids in-process, measures the observed

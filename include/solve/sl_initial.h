@@ -2,7 +2,7 @@
  * sl_initial.h - the state at the start of a run: every [initial] shape of
  * the deck (step, smooth_step, profile, restart), as the excess liquid
  * thickness Delta = H - h0 in cell averages, and the frame the observables
- * measure from (src/solve/initial.c; the README's [initial] section).
+ * measure from (src/solve/initial.c; docs/input.md, [initial]).
  *
  * The driver asks this module for Delta; nothing below it (film, observables,
  * output) knows which shape the run started from.

@@ -51,7 +51,7 @@
 #define COARSE_RTOL 1e-6
 #define PAIR_CELLS 512 /* the grid of the nonlinear terms' run pairs */
 #define GRID_MAX 2048  /* the finest of the grid's three runs */
-/* assumption thresholds (the README's "check") */
+/* assumption thresholds (docs/checks.md) */
 #define LUB_LIMIT 0.3   /* h0 / w(t1) */
 #define DELTA_LIMIT 0.3 /* max|delta| / h1 */
 #define SLOPE_LIMIT 0.3 /* max|dh/dx| at t1 */

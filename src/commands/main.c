@@ -71,7 +71,7 @@ static const struct {
      "  -q       no progress line and no table\n"
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n\n"
-     "Accuracy (README: Accuracy):\n"
+     "Accuracy (docs/accuracy.md):\n"
      "  [solver] rtol = auto (the default) is 3 x the grid error expected from the\n"
      "           law E = C (dx/w1)^q measured on the bench decks (w1 the levelling\n"
      "           width at the first output), held in [1e-10, 1e-3]; check prints it.\n"
@@ -169,10 +169,11 @@ static const struct {
      "             time, or over 4 GB, 3 the wall shear's implicit pressure did not\n"
      "             converge\n"},
     {"plot", "softlevel plot DIR [DIR ...] [-o FILE.png]",
-     "One PNG of six panels (README: Pictures): h and delta at the output times, the\n"
-     "close-ups of the dip and the bump, the width against gamma h0^3 t/eta (log-log,\n"
-     "slopes 1/4 and 1/6) and the local exponent d ln w/d ln t against t. Several\n"
-     "DIRs are overlaid, a colour each, their names in the legends. Drawn by gnuplot.\n\n"
+     "One PNG of six panels (docs/reference/cli.md, plot): h and delta at the\n"
+     "output times, the close-ups of the dip and the bump, the width against\n"
+     "gamma h0^3 t/eta (log-log, slopes 1/4 and 1/6) and the local exponent\n"
+     "d ln w/d ln t against t. Several DIRs are overlaid, a colour each, their\n"
+     "names in the legends. Drawn by gnuplot.\n\n"
      "  -o FILE.png  the picture (default: the first DIR's plot.png)\n",
      "exit status: 0 done, 1 gnuplot missing or failed, or the file could not be\n"
      "             written, 2 bad command line, -o a directory, or a DIR that is not a\n"
@@ -229,7 +230,7 @@ static void help(void)
          "           directories at their common output times t > 0, in units of h2\n"
          "  sweep    expand a sweep file into decks/, manifest.csv and the runs in DIR\n"
          "           (default output/<sweep name>/) and run them with GNU parallel, or\n"
-         "           write a Slurm job array (README: Parameter studies)\n"
+         "           write a Slurm job array (docs/hpc.md)\n"
          "  collect  one table DIR/sweep.csv of a sweep: a row per run and output time\n"
          "  field    the displacement field inside the elastic layer of a result (CSV, PNG)\n"
          "  plot     profiles, dip and bump, width and local exponent of results (PNG)\n"

@@ -56,7 +56,7 @@ const key_def deck_keys[] = {
      ST_DOUBLE, OFF(width), "smooth_step: thickness h1 + (h2/2)(1 + tanh((x - x_step)/width))"},
     {"initial", "file", K_PATH, "", REQ_SHAPE, 0, "required if profile", NAN, NAN, 0, 0, NULL,
      ST_PATH, OFF(initial_file),
-     "profile: CSV 'x [unit],h [unit]' or 'x [unit],thickness [unit]' (README)"},
+     "profile: CSV 'x [unit],h [unit]' or 'x [unit],thickness [unit]' (docs/input.md)"},
     {"initial", "from", K_PATH, "", REQ_SHAPE, 0, "required if restart", NAN, NAN, 0, 0, NULL,
      ST_PATH, OFF(from_dir), "restart: a result directory of `softlevel run`"},
     {"initial", "from_time", K_TIME, "s", REQ_SHAPE, 0, "restart: its last complete time", 0, INF,
@@ -73,7 +73,7 @@ const key_def deck_keys[] = {
      OFF(order), "order of the finite-volume scheme: 2 or 4 (sl_stencil.h)"},
     {"grid", "initial_layer", K_INT, "", REQ_NO, 1, "1 (none)", 1, 16, 0, 0, NULL, ST_INT,
      OFF(layer_refine),
-     "order 4 from a step: run the first instants on a grid this many times finer (README)"},
+     "order 4 from a step: run the first instants on a grid this many times finer (docs/input.md)"},
 
     {"time", "outputs", K_TIMES, "s", REQ_TIME, 0, "required (or first/last/count)", 0, INF, 1, 1,
      NULL, ST_NONE, 0, "output times, comma-separated, each with its unit, > 0, increasing"},
@@ -92,7 +92,7 @@ const key_def deck_keys[] = {
      "log-spaced times, both ends included, of series.csv rows without profiles"},
 
     {"solver", "rtol", K_REAL_AUTO, "", REQ_NO, NAN, "auto", 1e-12, 1e-1, 0, 0, NULL, ST_DOUBLE,
-     OFF(rtol), "CVODE relative tolerance; auto: balanced to the grid's error (README: Accuracy)"},
+     OFF(rtol), "CVODE relative tolerance; auto: balanced to the grid's error (docs/accuracy.md)"},
     {"solver", "accuracy", K_REAL, "", REQ_NO, NAN, "none", 1e-9, 0.1, 0, 0, NULL, ST_DOUBLE,
      OFF(accuracy),
      "error to meet, in h2: picks cells and rtol by pilot runs (not with [grid] cells, rtol)"},

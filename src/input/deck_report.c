@@ -142,8 +142,8 @@ static void write_section(FILE *f, const sl_params *p, const char *section, cons
     if (d == &deck_keys[K("solver", "rtol")] && p->rtol_auto) {
       snprintf(num, sizeof num, "%.3g", p->rtol);
       fprintf(f,
-              "%s%-9s = auto  # %s for %ld cells: 3 x the expected grid error (README: "
-              "Accuracy)\n",
+              "%s%-9s = auto  # %s for %ld cells: 3 x the expected grid error "
+              "(docs/accuracy.md)\n",
               indent, d->key, num, p->cells);
       continue;
     }

@@ -1,6 +1,6 @@
 /*
  * accuracy.c - runs that meet a requested accuracy and the a-posteriori
- * error estimate (sl_accuracy.h; README: Accuracy; docs/accuracy.md).
+ * error estimate (sl_accuracy.h; docs/accuracy.md).
  *
  * Errors are max over x of |h - h_exact| at each output time, in units of
  * h2.  h is compared as cell averages, whose restriction R to a grid of half

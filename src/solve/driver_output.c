@@ -26,8 +26,11 @@ static long peak_rss_kb(void)
 void driver_table_header(const sl_driver_opts *o)
 {
   if (o->table)
-    printf("%12s %12s %14s %12s %12s\n", "t [s]", "w [um]", "max|delta| [nm]", "h_dip [nm]",
-           "h_bump [nm]");
+    /* what each column is, with its unit: the width w, the solid's largest
+     * displacement, the lowest surface on the thin side and the highest on
+     * the thick side (series.csv's w_m, delta_max_m, h_dip_m, h_bump_m) */
+    printf("%12s %12s %15s %15s %16s\n", "t [s]", "width w [um]", "max|delta| [nm]",
+           "dip: min h [nm]", "bump: max h [nm]");
 }
 
 static void table_row(const sl_driver_opts *o, const sl_obs *ob)
@@ -42,7 +45,7 @@ static void table_row(const sl_driver_opts *o, const sl_obs *ob)
   /* an undefined observable (NaN: w of a profile without the crossings) is
    * "-", as it is an empty field in series.csv */
   const double v[5] = {ob->t, ob->w * 1e6, ob->delta_max * 1e9, ob->h_dip * 1e9, ob->h_bump * 1e9};
-  const int width[5] = {12, 12, 14, 12, 12}, prec[5] = {4, 5, 5, 6, 6};
+  const int width[5] = {12, 12, 15, 15, 16}, prec[5] = {4, 5, 5, 6, 6};
   for (int k = 0; k < 5; k++) {
     if (isfinite(v[k]))
       printf("%s%*.*g", k ? " " : "", width[k], prec[k], v[k]);
