@@ -3,7 +3,8 @@
 #   make run      build and run the default deck (inputs/paper_fig5.deck)
 #   make test     build and run the Criterion test suite
 #   make deps     install the Debian packages the build needs (apt-get, as root)
-#   make install  copy bin/softlevel to $(DESTDIR)$(PREFIX)/bin (PREFIX=/usr/local)
+#   make install  bin/softlevel, the example decks and the man page under
+#                 $(DESTDIR)$(PREFIX) (PREFIX=/usr/local; see "install" below)
 #
 # Every build target depends on `deps`, so a fresh Debian 12 machine needs
 # nothing but `make`.  Where the libraries are installed already and there is
@@ -40,11 +41,13 @@ TESTLIBS = $(call pc_libs,criterion,-lcriterion) -lsundials_sunlinsolband -lsund
 
 # What each package is for: the solver's libraries, the test framework,
 # gnuplot for `plot` and `field`, GNU parallel for `sweep`, procps (pgrep) for
-# the sweep test, GSL for `fit` (gsl_multifit_nlinear).  Debian's
+# the sweep test, GSL for `fit` (gsl_multifit_nlinear), man-db for the
+# install test's `man -l` of the man page.  Debian's
 # libsundials-dev depends on MPI and PETSc, so a
 # fresh machine pulls about 250 packages (0.8 GB) for it.
 DEBS = libsundials-dev libsuitesparse-dev libfftw3-dev libinih-dev libudunits2-dev \
-       libcjson-dev libcriterion-dev libgsl-dev pkg-config gnuplot-nox parallel procps
+       libcjson-dev libcriterion-dev libgsl-dev pkg-config gnuplot-nox parallel procps \
+       man-db
 
 SRC      := $(wildcard src/*.c src/*/*.c)
 CLISRC   := $(filter src/commands/main.c src/commands/cmd_%.c,$(SRC))
@@ -235,19 +238,38 @@ valgrind: $(BIN)/softlevel
 
 # ---------------------------------------------------------------- install
 #
-#   make install [PREFIX=/usr/local] [DESTDIR=]    bin/softlevel -> $(DESTDIR)$(PREFIX)/bin/
-#   make uninstall                                 removes that file
+#   make install [PREFIX=/usr/local] [DESTDIR=]
+#       bin/softlevel            -> $(DESTDIR)$(PREFIX)/bin/softlevel
+#       inputs/ (the example decks and the data they name, same layout, so
+#       their relative paths still resolve)
+#                                -> $(DESTDIR)$(PREFIX)/share/softlevel/inputs/
+#       the man page softlevel(1) from the help (docs/reference/man.sh)
+#                                -> $(DESTDIR)$(PREFIX)/share/man/man1/softlevel.1
+#   make uninstall               removes them
+#   make man                     only the man page, build/softlevel.1
+# `softlevel run NAME` finds NAME.deck among the installed examples (the
+# executable's ../share/softlevel/inputs/) when it is not a file here.
 # A sweep's jobs call the absolute path of the softlevel that made the sweep,
 # so install first and sweep with the installed one.
 PREFIX  ?= /usr/local
 DESTDIR ?=
-.PHONY: install uninstall
-install: $(BIN)/softlevel
-	install -d '$(DESTDIR)$(PREFIX)/bin'
+SHAREDIR = $(PREFIX)/share/softlevel
+MANDIR   = $(PREFIX)/share/man/man1
+.PHONY: install uninstall man
+man: $(BUILD)/softlevel.1
+$(BUILD)/softlevel.1: $(BIN)/softlevel docs/reference/man.sh
+	sh docs/reference/man.sh $(BIN)/softlevel > $@.tmp && mv $@.tmp $@
+
+install: $(BIN)/softlevel $(BUILD)/softlevel.1
+	install -d '$(DESTDIR)$(PREFIX)/bin' '$(DESTDIR)$(MANDIR)' '$(DESTDIR)$(SHAREDIR)/inputs'
 	install -m 0755 $(BIN)/softlevel '$(DESTDIR)$(PREFIX)/bin/softlevel'
+	install -m 0644 $(BUILD)/softlevel.1 '$(DESTDIR)$(MANDIR)/softlevel.1'
+	cd inputs && find . -type d -exec install -d '$(DESTDIR)$(SHAREDIR)/inputs/{}' ';' && \
+	  find . -type f -exec install -m 0644 '{}' '$(DESTDIR)$(SHAREDIR)/inputs/{}' ';'
 
 uninstall:
-	rm -f '$(DESTDIR)$(PREFIX)/bin/softlevel'
+	rm -f '$(DESTDIR)$(PREFIX)/bin/softlevel' '$(DESTDIR)$(MANDIR)/softlevel.1'
+	rm -rf '$(DESTDIR)$(SHAREDIR)'
 
 # A real one-node Slurm (Debian's slurm-wlm and munge, installed if missing;
 # root) on this host with a generated slurm.conf, every file in a temporary

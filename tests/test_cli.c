@@ -1835,3 +1835,13 @@ Test(cli, restart_with_nothing_to_compute_or_estimate_is_refused, .timeout = 120
   free(parent);
   free(tmp);
 }
+
+/* make install: the binary, the examples with their data, the man page;
+ * `softlevel run NAME` from another directory; `man -l` renders the page
+ * (tests/install/install.sh). */
+Test(cli, make_install_ships_examples_and_a_man_page, .timeout = 180)
+{
+  int st = system("sh tests/install/install.sh");
+  cr_assert(WIFEXITED(st) && WEXITSTATUS(st) == 0, "tests/install/install.sh failed (status %d)",
+            st);
+}

@@ -3,6 +3,7 @@
  * equation; --resume, --estimate, [solver] accuracy), linear (the paper's
  * linear solution) and check (the deck in SI and what the scene needs).
  * Their --help text and exit status are in main.c's table of commands.
+ * DECK may be the name of a shipped example (find_deck).
  */
 #include <math.h>
 #include <stdio.h>
@@ -22,6 +23,44 @@
 #include "sl_restart.h"
 #include "sl_scene.h"
 #include "sl_text.h"
+
+/* The deck a command line names: DECK itself when it is a file; else, for a
+ * bare name (no '/'), NAME.deck here, then NAME or NAME.deck among the
+ * examples shipped beside the executable: EXE/../share/softlevel/inputs/
+ * (make install) and EXE/../inputs/ (a build in the repository).  The path
+ * goes to buf (cap bytes) and is returned, with a note on stderr when it
+ * is a shipped one; NULL with the error set when there is none. */
+static const char *find_deck(const char *deck, char *buf, size_t cap)
+{
+  struct stat st;
+  if (stat(deck, &st) == 0 || strchr(deck, '/') || !deck[0]) return deck; /* load says why */
+  snprintf(buf, cap, "%s.deck", deck);
+  if (stat(buf, &st) == 0 && S_ISREG(st.st_mode)) return buf;
+  static char exe[4096];
+  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  char *slash = n > 0 ? (exe[n] = '\0', strrchr(exe, '/')) : NULL;
+  static const char *const where[] = {"/../share/softlevel/inputs", "/../inputs"};
+  static const char *const ext[] = {"", ".deck"};
+  if (slash) {
+    *slash = '\0';
+    for (int w = 0; w < 2; w++)
+      for (int e = 0; e < 2; e++) {
+        int k = snprintf(buf, cap, "%s%s/%s%s", exe, where[w], deck, ext[e]);
+        if (k > 0 && (size_t)k < cap && stat(buf, &st) == 0 && S_ISREG(st.st_mode)) {
+          static char shown[SL_TEXT_CAP(4200)];
+          fprintf(stderr, "softlevel: %s: the shipped example %s\n", deck,
+                  sl_text_printable(shown, sizeof shown, buf));
+          return buf;
+        }
+      }
+  }
+  SL_SET(SL_ERR_USAGE,
+         "no deck '%s': not a file here, nor %s.deck, nor a shipped example in "
+         "%s/../share/softlevel/inputs/ or %s/../inputs/",
+         deck, deck, slash ? exe : "(the executable's directory)",
+         slash ? exe : "(the executable's directory)");
+  return NULL;
+}
 
 int cmd_solve(int argc, char **argv, int linear)
 {
@@ -58,6 +97,8 @@ int cmd_solve(int argc, char **argv, int linear)
     return report(SL_SET(SL_ERR_USAGE, "--resume continues the run in DIR, --force replaces it: "
                                        "choose one"));
 
+  static char found[4200];
+  if (!(deck = find_deck(deck, found, sizeof found))) return report(SL_ERR_USAGE);
   sl_params p;
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
@@ -200,6 +241,8 @@ int cmd_check(int argc, char **argv)
     }
   }
   if (!deck) return report(SL_SET(SL_ERR_USAGE, "check takes exactly one DECK"));
+  static char found[4200];
+  if (!(deck = find_deck(deck, found, sizeof found))) return report(SL_ERR_USAGE);
   sl_params p;
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
