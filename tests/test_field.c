@@ -931,3 +931,63 @@ Test(field, refuses_as_compare_does_and_before_writing, .timeout = 120)
   cr_expect_eq(sh(d, "test -z \"$(find %s -name '*.csv.*')\"", d), 0, "a temporary was left");
   remove_tree(d);
 }
+
+/* The map (field.png) as gnuplot is given it (a spy gnuplot on PATH keeps
+ * the script and the data): the height above the wafer s0 - z from 0 to s0
+ * in µm, at least 129 computed depths whatever --nz (the CSV's 9 here: no
+ * bands), the frame beyond the layer on every side so that no arrow is
+ * clipped, and the CSV still at --nz. */
+Test(field, the_map_has_no_bands_and_room_for_its_arrows, .timeout = 60)
+{
+  char *d = make_run("mu = 25 kPa\ns0 = 2 um");
+  cr_assert_eq(sh(d,
+                  "mkdir %s/spy && printf '#!/bin/sh\\ncp \"$1\" %s/script.gp; cp data1 %s/data; "
+                  "exit 1\\n' > %s/spy/gnuplot && chmod +x %s/spy/gnuplot",
+                  d, d, d, d, d),
+               0);
+  cr_expect_eq(sh(d, "PATH=%s/spy:$PATH %s field %s/res --nz 8", d, bin(), d), 1);
+  char path[4300];
+  snprintf(path, sizeof path, "%s/script.gp", d);
+  char *s = slurp_text(path);
+  cr_expect(strstr(s, "set ylabel 'height above the wafer, s0 - z (µm)'") &&
+                strstr(s, "set xlabel 'x (µm)'") && !strstr(s, "(um"),
+            "%s", s);
+  double x0, x1, y0, y1;
+  const char *xr = strstr(s, "set xrange ["), *yr = strstr(s, "set yrange [");
+  cr_assert(xr && yr && sscanf(xr, "set xrange [%lf:%lf]", &x0, &x1) == 2 &&
+                sscanf(yr, "set yrange [%lf:%lf]", &y0, &y1) == 2,
+            "%s", s);
+  /* the data: blocks of one depth each, y = s0 - z */
+  snprintf(path, sizeof path, "%s/data", d);
+  FILE *f = fopen(path, "r");
+  cr_assert(f, "no data");
+  char line[256];
+  long blocks = 0, rows = 0;
+  double ymin = INFINITY, ymax = -INFINITY, xmin = INFINITY, xmax = -INFINITY, reach = 0;
+  int inblock = 0;
+  while (fgets(line, sizeof line, f)) {
+    double v[5];
+    if (sscanf(line, "%lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4]) != 5) {
+      inblock = 0;
+      continue;
+    }
+    if (!inblock) blocks++;
+    inblock = 1;
+    rows++;
+    ymin = fmin(ymin, v[1]), ymax = fmax(ymax, v[1]);
+    xmin = fmin(xmin, v[0]), xmax = fmax(xmax, v[0]);
+    /* every arrow's tip inside the frame */
+    cr_expect(v[0] + v[3] > x0 && v[0] + v[3] < x1 && v[1] + v[4] > y0 && v[1] + v[4] < y1,
+              "an arrow leaves the frame at (%g, %g)", v[0], v[1]);
+    reach = fmax(reach, fabs(v[4]));
+  }
+  fclose(f);
+  cr_expect_geq(blocks, 129, "%ld depths in the map", blocks);
+  cr_expect(fabs(ymin) < 1e-9 && fabs(ymax - 2.0) < 1e-9, "heights %g .. %g um", ymin, ymax);
+  cr_expect(x0 < xmin && x1 > xmax && y0 < 0 && y1 > 2.0, "the frame is the layer's edge");
+  cr_expect_gt(reach, 0.0, "no arrow");
+  free(s);
+  /* the CSV keeps its 9 depths */
+  cr_assert_eq(sh(d, "test $(wc -l < %s/res/field.csv) = %d", d, 1 + 9 * 128), 0);
+  remove_tree(d);
+}

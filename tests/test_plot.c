@@ -380,3 +380,71 @@ Test(plot, gnuplot_failures_are_one_message_for_plot_and_field, .timeout = 120)
   cr_expect_eq(sh(d, "grep -q '/.softlevel-gnuplot-' %s/cwd", d), 0, "gnuplot's cwd");
   remove_tree(d);
 }
+
+/* The picture says what it shows: a title line per result with its deck's
+ * name and key parameters (a hostile deck name only inside a quoted label,
+ * its line break escaped: nothing runs), the times' legend in panel 1 only,
+ * a dash type per time, µm, and the keys of panels 5 and 6 below the axes
+ * (not over the data or the 1/4 guide).  The script is taken from a spy
+ * gnuplot on PATH. */
+Test(plot, the_figure_names_its_decks_and_keeps_keys_off_the_data, .timeout = 120)
+{
+  char *d = make_runs();
+  char abs[4200];
+  cr_assert(realpath(bin(), abs), "no %s", bin());
+  cr_assert_eq(sh(d,
+                  "cd '%s' && n=$(printf \"ev'il\\nset output '|touch X'\") && "
+                  "cp small.deck \"$n.deck\" && %s run \"$n.deck\" -o hostile -q && "
+                  "mkdir spy && printf '#!/bin/sh\\ncp \"$1\" %s/script.gp; exit 1\\n' > "
+                  "spy/gnuplot && chmod +x spy/gnuplot",
+                  d, abs, d),
+               0, "%s", out_text(d));
+  /* one result */
+  cr_expect_eq(sh(d, "cd '%s' && PATH=%s/spy:$PATH %s plot res -o one.png", d, d, abs), 1);
+  char path[4300];
+  snprintf(path, sizeof path, "%s/script.gp", d);
+  char *s = slurp(path);
+  cr_assert(s, "no script");
+  cr_expect(strstr(s, "set label 1 'small.deck (softlevel run " SL_VERSION
+                      "): h1 = 120 nm, h2 = 120 nm, γ = 30 mN/m, η = 2.5e+06 Pa s, "
+                      "µ = 25 kPa, s0 = 2 µm' at screen"),
+            "no title line naming the deck:\n%s", s);
+  int times = 0, dashes = 0;
+  for (const char *c = strstr(s, "title 't = "); c; c = strstr(c + 1, "title 't = ")) times++;
+  cr_expect_eq(times, 4, "%d time legends: not panel 1's 4 alone", times);
+  for (int k = 1; k <= 4; k++) {
+    char dt[16];
+    snprintf(dt, sizeof dt, " dt %d", k);
+    dashes += strstr(s, dt) != NULL;
+  }
+  cr_expect_eq(dashes, 4, "not a dash type per time");
+  cr_expect(!strstr(s, "(um") && !strstr(s, "um)") && strstr(s, "x (µm)"), "um for µm");
+  int below = 0;
+  for (const char *c = strstr(s, "set key below"); c; c = strstr(c + 1, "set key below")) below++;
+  cr_expect_eq(below, 2, "keys of panels 5 and 6 not below");
+  free(s);
+  /* three results, one of them rigid and one with the hostile deck name */
+  cr_expect_eq(sh(d, "cd '%s' && PATH=%s/spy:$PATH %s plot res \"it's rigid\" hostile -o all.png",
+                  d, d, abs),
+               1);
+  s = slurp(path);
+  cr_assert(s, "no script");
+  cr_expect(strstr(s, "set label 2 'small.deck (softlevel run " SL_VERSION
+                      "): h1 = 120 nm, h2 = 120 nm, γ = 30 mN/m, η = 2.5e+06 Pa s, "
+                      "rigid substrate' at screen"),
+            "no title line of the rigid run:\n%s", s);
+  cr_expect(strstr(s, "set label 3 'ev''il\\x0Aset output ''|touch X''.deck (softlevel run"),
+            "the hostile deck name is not one quoted label:\n%s", s);
+  int outputs = 0;
+  for (const char *c = strstr(s, "set output"); c; c = strstr(c + 1, "set output")) outputs++;
+  cr_expect_eq(outputs, 2, "set output: %d (the fixed one and the quoted name)", outputs);
+  cr_expect(strstr(s, "\nset output 'out.png'\n"), "%s", s);
+  free(s);
+  /* drawn for real: a PNG, nothing run */
+  cr_expect_eq(sh(d, "cd '%s' && %s plot res \"it's rigid\" hostile -o all.png", d, abs), 0, "%s",
+               out_text(d));
+  snprintf(path, sizeof path, "%s/all.png", d);
+  expect_png(path, 1500, 1500);
+  expect_nothing_ran(d, "plot of a hostile deck name");
+  remove_tree(d);
+}

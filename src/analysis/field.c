@@ -296,11 +296,15 @@ static void put_row(FILE *f, const double *v, int k)
 }
 
 /* The map of one time: ux, uz (m) on nz + 1 depths x n cells, into png. */
+/* The fewest depth intervals of the map (field.png). */
+#define PNG_NZ 128
+
 /* The map of one time: ux, uz (m) on nz + 1 depths x n cells, into png,
  * through the gnuplot module (no name of ours reaches gnuplot). */
 static int write_png(const char *png, const sl_grid *g, double s0, double t, long nz,
                      const double *ux, const double *uz, const sl_params *p)
 {
+  /* nz: the picture's depth intervals (PNG_NZ or more: no banding) */
   long n = g->n;
   /* window: where |u| (largest over depth) exceeds 3% of its maximum, widened */
   double umax = 0.0;
@@ -332,26 +336,35 @@ static int write_png(const char *png, const sl_grid *g, double s0, double t, lon
     sl_gnuplot_destroy(&gp);
     return rc;
   }
-  /* x (um), -z (um), |u| (nm), arrow dx, dy (um); one block per depth */
+  /* x (um), height above the wafer s0 - z (um), |u| (nm), arrow dx, dy
+   * (um); one block per depth */
   for (long j = 0; j <= nz; j++) {
     for (long i = ia; i <= ib; i++) {
       double a = ux[j * n + i], b = uz[j * n + i];
-      fprintf(dat, "%.9g %.9g %.9g %.9g %.9g\n", g->x[i] * 1e6, -(double)j * s0 / nz * 1e6,
+      fprintf(dat, "%.9g %.9g %.9g %.9g %.9g\n", g->x[i] * 1e6, (1.0 - (double)j / nz) * s0 * 1e6,
               hypot(a, b) * 1e9, a * sx, b * sz);
     }
     fputc('\n', dat);
   }
   FILE *f = sl_gnuplot_script(gp);
   fprintf(f,
-          "set title \"displacement in the elastic layer at t = %g s "
-          "(mu = %g kPa, s0 = %g um): colour |u|, arrows (ux, uz) in true direction, "
+          "set encoding utf8\nset title \"displacement in the elastic layer at t = %g s "
+          "(µ = %g kPa, s0 = %g µm): colour |u|, arrows (ux, uz) in true direction, "
           "longest %.3g nm\" noenhanced\n",
           t, p->mu * 1e-3, s0 * 1e6, umax * 1e9);
+  /* the frame a little beyond the layer (the longest arrow, 1/25 of the
+   * width, fits in the margin: none is clipped), grey outside the layer
+   * (the white arrows stay visible there), its surface and wafer drawn */
+  double mx = wx / 20.0, mz = 0.12 * wz;
   fprintf(f,
-          "set xlabel 'x (um)'\nset ylabel 'height above the wafer - s0 = -z (um)'\n"
-          "set cblabel '|u| (nm)'\nset xrange [%.9g:%.9g]\nset yrange [%.9g:0]\n"
+          "set xlabel 'x (µm)'\nset ylabel 'height above the wafer, s0 - z (µm)'\n"
+          "set cblabel '|u| (nm)'\nset xrange [%.9g:%.9g]\nset yrange [%.9g:%.9g]\n"
+          "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead lc rgb '#555555'\n"
+          "set arrow 2 from graph 0, first %.9g to graph 1, first %.9g nohead lc rgb '#555555'\n"
+          "set object 1 rectangle from graph 0, graph 0 to graph 1, graph 1 behind "
+          "fc rgb '#9a9a9a' fs solid noborder\n"
           "set palette rgb 33,13,10\nunset key\n",
-          g->x[ia] * 1e6, g->x[ib] * 1e6, -wz);
+          g->x[ia] * 1e6 - mx, g->x[ib] * 1e6 + mx, -mz, wz + mz, wz, wz);
   fprintf(f,
           "plot '%s' using 1:2:3 with image, '' every %ld:%ld using 1:2:4:5 with vectors "
           "head filled size screen 0.006,20 lc rgb 'white' lw 1.2\n",
@@ -614,8 +627,23 @@ int sl_field_write(const char *dir, const sl_field_opts *o, FILE *log)
     fprintf(log, "wrote %s (%ld output times, %ld depths, %ld cells)\n",
             sl_text_printable(shown, sizeof shown, csv), last - first + 1, nz + 1, n);
   if (o->png) {
-    /* ux, uz still hold the last time written */
-    rc = write_png(png, g, p.s0, res->t[last * n], nz, ux, uz, &p);
+    /* the loads of the last time written are still set: the map on at
+     * least PNG_NZ depth intervals, computed (not interpolated), so that
+     * the 33 depths of the default CSV show no bands */
+    long nzp = nz >= PNG_NZ ? nz : PNG_NZ;
+    double *px = nzp == nz ? ux : malloc((size_t)((nzp + 1) * n) * sizeof *px);
+    double *pz = nzp == nz ? uz : malloc((size_t)((nzp + 1) * n) * sizeof *pz);
+    if (!px || !pz) {
+      if (px != ux) free(px);
+      if (pz != uz) free(pz);
+      SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "out of memory for the map (%ld depths)", nzp + 1);
+    }
+    for (long j = 0; j <= nzp && nzp != nz; j++)
+      sl_field_at_depth(F, j == nzp ? p.s0 : (double)j * p.s0 / (double)nzp, px + j * n,
+                        pz + j * n);
+    rc = write_png(png, g, p.s0, res->t[last * n], nzp, px, pz, &p);
+    if (px != ux) free(px);
+    if (pz != uz) free(pz);
     if (rc >= 0 && log)
       fprintf(log, "wrote %s (t = %g s)\n", sl_text_printable(shown, sizeof shown, png),
               res->t[last * n]);

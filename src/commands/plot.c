@@ -7,12 +7,14 @@
  * arithmetic (T = gamma h0^3 t/eta, the local exponent) is computed here and
  * handed over in a small data file, one gnuplot index per result.
  *
- * Units in the pictures: x in um, h and delta in nm, w in um, T in um^4, t
- * in s.  Files: the gnuplot module (sl_gnuplot.h) holds the script, the
+ * Units in the pictures: x in µm, h and delta in nm, w in µm, T in µm^4, t
+ * in s (UTF-8 text, set encoding utf8).  Above the panels, a line per result
+ * names its deck and key parameters (title_line), in the result's colour.  Files: the gnuplot module (sl_gnuplot.h) holds the script, the
  * data and the PNG under fixed names in a private directory next to the
  * PNG, each profiles.csv linked there, so no directory or file name given
  * on the command line ever reaches gnuplot's grammar; the directory names
- * appear only as legend titles, quoted by sl_gnuplot_quote.
+ * appear only as legend titles and the deck names only in the title lines,
+ * each quoted by sl_gnuplot_quote.
  */
 #include "sl_plot.h"
 
@@ -34,8 +36,12 @@
 typedef struct {
   const char *dir;
   double h0, h1, h2, gamma, eta, x_step; /* SI */
+  double mu, s0;                         /* SI; NaN on a rigid substrate */
   char status[32];
-  long ntimes; /* series rows (a dense series has more than profiles.csv blocks) */
+  char deck[256];   /* summary.json's deck: its file name, for the title */
+  char command[16]; /* run or linear */
+  char version[32]; /* of the softlevel that wrote it */
+  long ntimes;      /* series rows (a dense series has more than profiles.csv blocks) */
   double *t, *w, *xd, *hd, *xb, *hb, *n; /* ntimes each; NaN where undefined */
   /* profiles.csv's blocks: summary.json's t_start_s and output_times_s after
    * it, as far as series.csv has their rows (a block and its row are
@@ -89,6 +95,14 @@ static int take_summary(const sl_result *res, result *r)
   r->gamma = sl_result_parameter(res, "gamma_N_per_m");
   r->eta = sl_result_parameter(res, "eta_Pa_s");
   r->x_step = sl_result_parameter(res, "x_step_m");
+  r->mu = sl_result_parameter(res, "mu_Pa");
+  r->s0 = sl_result_parameter(res, "s0_m");
+  const char *deck = sl_result_string(res, "deck"), *cmd = sl_result_string(res, "command"),
+             *ver = sl_result_string(res, "version");
+  const char *base = deck ? strrchr(deck, '/') : NULL;
+  snprintf(r->deck, sizeof r->deck, "%s", base ? base + 1 : deck ? deck : "?");
+  snprintf(r->command, sizeof r->command, "%s", cmd ? cmd : "?");
+  snprintf(r->version, sizeof r->version, "%s", ver ? ver : "?");
   /* the blocks written: their times */
   r->tb = malloc((size_t)res->ntimes * sizeof *r->tb);
   if (!r->tb) SL_ERROR(SL_ERR_NOMEM, "out of memory reading %s", dir);
@@ -157,7 +171,9 @@ static const char *const dir_colour[] = {"#1f4e9c", "#d62728", "#2ca02c", "#ff7f
 #define NDIRCOLOUR ((int)(sizeof dir_colour / sizeof dir_colour[0]))
 
 /* One plot clause per result and time: profiles.csv column col (3 h, 4
- * delta) in nm against x in um. */
+ * delta) in nm against x in µm.  One result: a colour and a dash type per
+ * time (the early profiles lie almost on each other; the dashes tell them
+ * apart where the colours merge); several: a colour per result, solid. */
 static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_key)
 {
   fputs("plot ", gp);
@@ -167,8 +183,9 @@ static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_k
       if (!first) fputs(", \\\n     ", gp);
       first = 0;
       sl_text_gnuplot_quoted(gp, r[d].input);
-      fprintf(gp, " skip 1 index %ld using ($2*1e6):($%d*1e9) with lines lw %s lc rgb '%s'", k, col,
-              nr == 1 ? "1.6" : "1.2", nr == 1 ? colour[k % NCOLOUR] : dir_colour[d % NDIRCOLOUR]);
+      fprintf(gp, " skip 1 index %ld using ($2*1e6):($%d*1e9) with lines lw %s lc rgb '%s' dt %ld",
+              k, col, nr == 1 ? "1.8" : "1.2",
+              nr == 1 ? colour[k % NCOLOUR] : dir_colour[d % NDIRCOLOUR], nr == 1 ? k % 5 + 1 : 1);
       if (!with_key)
         fputs(" notitle", gp);
       else if (nr == 1)
@@ -184,13 +201,51 @@ static void plot_profiles(FILE *gp, const result *r, int nr, int col, int with_k
   fputc('\n', gp);
 }
 
+/* What a title line says of result r: its deck's file name, the command
+ * and version that wrote it, its status when not ok, and the key
+ * parameters (the film, the layer or "rigid"). */
+static void title_line(char *buf, size_t cap, const result *r)
+{
+  char layer[96];
+  if (isfinite(r->mu) && isfinite(r->s0) && r->mu > 0)
+    snprintf(layer, sizeof layer, "µ = %g kPa, s0 = %g µm", r->mu * 1e-3, r->s0 * 1e6);
+  else
+    snprintf(layer, sizeof layer, "rigid substrate");
+  snprintf(buf, cap,
+           "%s (softlevel %s %s%s%s): h1 = %g nm, h2 = %g nm, γ = %g mN/m, η = %g Pa s, %s",
+           r->deck, r->command, r->version, strcmp(r->status, "ok") ? ", status " : "",
+           strcmp(r->status, "ok") ? r->status : "", r->h1 * 1e9, r->h2 * 1e9, r->gamma * 1e3,
+           r->eta, layer);
+}
+
+/* At most this many title lines; more results: a last line says how many. */
+#define MAX_TITLE_LINES 4
+
 /* The script into gp (after sl_gnuplot_open's terminal and output): data
  * is the name of the file of the width and exponent. */
 static void write_script(FILE *gp, const result *r, int nr, const char *data)
 {
-  fputs("set datafile separator comma\nset grid lc rgb '#dddddd'\n"
-        "set key noenhanced\nset multiplot layout 3,2\n",
-        gp);
+  /* the title lines above the panels (screen labels, drawn with panel 1
+   * and unset after it), in each result's colour when there are several */
+  int lines = nr <= MAX_TITLE_LINES ? nr : MAX_TITLE_LINES + 1;
+  double top = 1.0 - 0.017 * lines - 0.045; /* room for the lines and panel 1's title */
+  fprintf(gp,
+          "set encoding utf8\nset datafile separator comma\nset grid lc rgb '#dddddd'\n"
+          "set key noenhanced\nset multiplot layout 3,2 margins 0.07,0.98,0.075,%.4f "
+          "spacing 0.09,0.085\n",
+          top);
+  for (int k = 0; k < lines; k++) {
+    char line[512];
+    if (k < MAX_TITLE_LINES)
+      title_line(line, sizeof line, &r[k]);
+    else
+      snprintf(line, sizeof line, "... and %d more results (their directories in the legends)",
+               nr - MAX_TITLE_LINES);
+    fprintf(gp, "set label %d ", k + 1);
+    gp_label(gp, line);
+    fprintf(gp, " at screen 0.5,%.4f center noenhanced tc rgb '%s'\n", 1.0 - 0.017 * (k + 1),
+            nr == 1 || k >= MAX_TITLE_LINES ? "#000000" : dir_colour[k % NDIRCOLOUR]);
+  }
 
   /* ranges of the close-ups, over every result and output time t > 0 */
   double xs = r[0].x_step, dmin = INFINITY, dfar = -INFINITY, bmax = -INFINITY, bfar = INFINITY,
@@ -211,11 +266,11 @@ static void write_script(FILE *gp, const result *r, int nr, const char *data)
   /* 1, 2: the profiles */
   fprintf(gp,
           "set title 'surface height h at the output times%s'\n"
-          "set xlabel 'x (um)'\nset ylabel 'h (nm)'\nset key left top\n",
+          "set xlabel 'x (µm)'\nset ylabel 'h (nm)'\nset key left top\n",
           nr > 1 ? " (a colour per result)" : "");
   plot_profiles(gp, r, nr, 3, 1);
-  fputs("set title 'vertical displacement of the solid surface delta'\n"
-        "set ylabel 'delta (nm)'\nset key right top\n",
+  fputs("unset label\nset title 'vertical displacement of the solid surface δ'\n"
+        "set ylabel 'δ (nm)'\n",
         gp);
   plot_profiles(gp, r, nr, 4, 0);
 
@@ -226,7 +281,7 @@ static void write_script(FILE *gp, const result *r, int nr, const char *data)
             dmin - 0.6 * depth, dfar + 1.2 * depth);
   }
   fprintf(gp,
-          "set title 'close-up: the dip on the thin side (step at x = %g um)'\n"
+          "set title 'close-up: the dip on the thin side (step at x = %g µm)'\n"
           "set ylabel 'h (nm)'\nset key left bottom\n",
           xsu);
   plot_profiles(gp, r, nr, 3, 0);
@@ -250,7 +305,8 @@ static void write_script(FILE *gp, const result *r, int nr, const char *data)
     }
   fputs("set logscale xy\nset format x '10^{%T}'\nset format y '%g'\n"
         "set title 'levelling width w = x(h1 + 0.6 h2) - x(h1 + 0.4 h2)'\n"
-        "set xlabel 'T = gamma h0^3 t / eta (um^4)'\nset ylabel 'w (um)'\nset key left top\n"
+        "set xlabel 'T = γ h_0^3 t / η (µm^4)'\nset ylabel 'w (µm)'\n"
+        "set key below horizontal\n"
         "plot ",
         gp);
   for (int d = 0; d < nr; d++) {
@@ -272,7 +328,7 @@ static void write_script(FILE *gp, const result *r, int nr, const char *data)
   fprintf(gp,
           "unset logscale y\nset format y '%%g'\nset logscale x\nset yrange [0:0.3<*]\n"
           "set title 'local exponent d ln w / d ln t (%s)' noenhanced\n"
-          "set xlabel 't (s)'\nset ylabel 'd ln w / d ln t'\nset key right top\nplot ",
+          "set xlabel 't (s)'\nset ylabel 'd ln w / d ln t'\nset key below horizontal\nplot ",
           r[0].has_exponent_column ? "series.csv w_exponent"
                                    : "centred finite difference of the output times");
   for (int d = 0; d < nr; d++) {
