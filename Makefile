@@ -292,6 +292,14 @@ verify-fit: $(BUILD)/test_all $(BIN)/softlevel
 	  ./$(BUILD)/test_all --filter 'fit/*synthetic*' --jobs=2
 	@cat output/verify/fit.md
 
+# The committed pictures of the manual, from runs in $(BUILD)/figures/ (not part of
+# `make test` or `make docs`; a few seconds): docs/plot_fig5.png, `softlevel plot` of the
+# default deck, shown in docs/reference/cli.md.  Recipes in the pages write into output/.
+.PHONY: figures
+figures: $(BIN)/softlevel
+	./$(BIN)/softlevel run inputs/paper_fig5.deck -o $(BUILD)/figures/paper_fig5 --force -q
+	./$(BIN)/softlevel plot $(BUILD)/figures/paper_fig5 -o docs/plot_fig5.png
+
 # docs/reference/deck.md from the key table of `softlevel --help` (docs/reference/gen.sh);
 # tests/test_docs.c fails when the committed page differs from what the script writes.
 .PHONY: docs
