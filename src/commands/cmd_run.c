@@ -24,8 +24,8 @@
 #include "sl_scene.h"
 #include "sl_text.h"
 
-/* The deck a command line names: DECK itself when it is a file; else, for a
- * bare name (no '/'), NAME.deck here, then NAME or NAME.deck among the
+/* The deck a command line names: DECK itself when it is a file or a path;
+ * else, for a bare name (no '/'), NAME.deck here, then NAME or NAME.deck among the
  * examples shipped beside the executable: EXE/../share/softlevel/inputs/
  * (make install) and EXE/../inputs/ (a build in the repository).  The path
  * goes to buf (cap bytes) and is returned, with a note on stderr when it
@@ -33,7 +33,9 @@
 static const char *find_deck(const char *deck, char *buf, size_t cap)
 {
   struct stat st;
-  if (stat(deck, &st) == 0 || strchr(deck, '/') || !deck[0]) return deck; /* load says why */
+  /* a file, or a path: the deck module opens it (and says why not); a
+   * directory of that name here (a result's) does not hide an example */
+  if ((stat(deck, &st) == 0 && !S_ISDIR(st.st_mode)) || strchr(deck, '/') || !deck[0]) return deck;
   snprintf(buf, cap, "%s.deck", deck);
   if (stat(buf, &st) == 0 && S_ISREG(st.st_mode)) return buf;
   static char exe[4096];
@@ -54,10 +56,13 @@ static const char *find_deck(const char *deck, char *buf, size_t cap)
         }
       }
   }
+  size_t len = strlen(deck);
+  int has_ext = len > 5 && !strcmp(deck + len - 5, ".deck");
   SL_SET(SL_ERR_USAGE,
-         "no deck '%s': not a file here, nor %s.deck, nor a shipped example in "
+         "no deck '%s': not a file here%s%s%s, nor a shipped example in "
          "%s/../share/softlevel/inputs/ or %s/../inputs/",
-         deck, deck, slash ? exe : "(the executable's directory)",
+         deck, has_ext ? "" : ", nor ", has_ext ? "" : deck, has_ext ? "" : ".deck",
+         slash ? exe : "(the executable's directory)",
          slash ? exe : "(the executable's directory)");
   return NULL;
 }

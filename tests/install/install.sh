@@ -26,6 +26,9 @@ cd "$d/elsewhere"
 grep -q "paper_fig5: the shipped example $pre/bin/../share/softlevel/inputs/paper_fig5.deck" err.txt ||
   fail "no note of the shipped deck: $(cat err.txt)"
 [ -f output/paper_fig5.cells=256.outputs=1s_10s/summary.json ] || fail "no result: $(ls -R output)"
+# a directory of that name here (output/'s, say) does not hide the example
+mkdir -p sub/paper_fig5 && (cd sub && "$b" check paper_fig5 >/dev/null 2>&1) ||
+  fail "a directory paper_fig5 hid the shipped deck"
 # the AFM deck's 'file = afm_example.csv' is relative to the installed deck
 "$b" check afm_example >check.txt 2>&1 || { cat check.txt >&2; fail "check afm_example failed"; }
 # a local file of that name wins over the shipped one
