@@ -3,7 +3,7 @@
 # program's own help: `softlevel --help` and each `softlevel CMD --help`, shown as they
 # print (help2man reflows the synopsis and the key table into one paragraph, so the page
 # keeps the text's own lines instead).  `make man` writes build/softlevel.1, `make install`
-# installs it; tests/test_install.sh checks that `man -l` renders it.
+# installs it; tests/install/install.sh checks that `man -l` renders it.
 set -eu
 bin=${1:-bin/softlevel}
 version=$("$bin" --version)
