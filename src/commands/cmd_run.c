@@ -49,6 +49,9 @@ static const char *find_deck(const char *deck, char *buf, size_t cap)
       for (int e = 0; e < 2; e++) {
         int k = snprintf(buf, cap, "%s%s/%s%s", exe, where[w], deck, ext[e]);
         if (k > 0 && (size_t)k < cap && stat(buf, &st) == 0 && S_ISREG(st.st_mode)) {
+          char *real = realpath(buf, NULL); /* without the bin/.. */
+          if (real && strlen(real) < cap) snprintf(buf, cap, "%s", real);
+          free(real);
           static char shown[SL_TEXT_CAP(4200)];
           fprintf(stderr, "softlevel: %s: the shipped example %s\n", deck,
                   sl_text_printable(shown, sizeof shown, buf));

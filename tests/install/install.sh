@@ -23,7 +23,7 @@ cd "$d/elsewhere"
 # by name, from a directory with no deck: the shipped one, said on stderr
 "$b" run paper_fig5 --set grid.cells=256 --set 'time.outputs=1 s, 10 s' -q 2>err.txt ||
   { cat err.txt >&2; fail "run paper_fig5 by name failed"; }
-grep -q "paper_fig5: the shipped example $pre/bin/../share/softlevel/inputs/paper_fig5.deck" err.txt ||
+grep -q "paper_fig5: the shipped example $(cd "$pre" && pwd -P)/share/softlevel/inputs/paper_fig5.deck" err.txt ||
   fail "no note of the shipped deck: $(cat err.txt)"
 [ -f output/paper_fig5.cells=256.outputs=1s_10s/summary.json ] || fail "no result: $(ls -R output)"
 # a directory of that name here (output/'s, say) does not hide the example
