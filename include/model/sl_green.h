@@ -20,6 +20,23 @@ double sl_green_k(double lambda, double s0);
 double sl_green_iks(double lambda, double s0);
 double sl_green_t(double lambda, double s0);
 
+/* The compressible layer (docs/model.md §4, "A compressible layer"): the same
+ * three responses of a layer of Poisson's ratio nu in [0, 1/2], plane strain,
+ * bonded to the rigid wafer, normalised by mu as above.  With
+ * kappa = 3 - 4 nu, q = lambda s0 and D = 2 kappa cosh 2q + 1 + kappa^2 + 4 q^2:
+ *   lambda k~     = (kappa + 1)(kappa sinh 2q - 2q)/(2 D)    (even, > 0)
+ *   lambda i k_s~ = (2 q^2 - kappa (kappa - 1) sinh^2 q)/D   (odd; < 0 at large q for nu < 1/2)
+ *   lambda T~     = (kappa + 1)(kappa sinh 2q + 2q)/(2 D)    (even, > 0)
+ * sl_green_layer evaluates these forms for every nu (nu = 1/2 included), in
+ * the overflow-safe way of green.c; the *_nu functions are the ones the code
+ * uses: at nu == 0.5 exactly they return sl_green_k, _iks, _t (the paper's,
+ * to the bit), otherwise sl_green_layer's.  Any finite lambda, s0 > 0; nu
+ * outside [0, 1/2] is the caller's error (the deck refuses it). */
+void sl_green_layer(double lambda, double s0, double nu, double *k, double *iks, double *t);
+double sl_green_k_nu(double lambda, double s0, double nu);
+double sl_green_iks_nu(double lambda, double s0, double nu);
+double sl_green_t_nu(double lambda, double s0, double nu);
+
 /* The screened amplitude of the linear wall shear, S = x P for a pressure
  * mode P (docs/model.md §13): x(X) = X/(1 + X^4), X = lambda h0 (odd).  The
  * lubrication wall shear is S = X P; it holds for X << 1 (x = X to O(X^5))
