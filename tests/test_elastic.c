@@ -18,6 +18,7 @@ static const sl_params P = {.h1 = 131e-9,
                             .eta = 1.3e6,
                             .mu = 4.1e3,
                             .s0 = 1.7e-6,
+                            .poisson = 0.5,
                             .substrate = SL_SUBSTRATE_ELASTIC};
 static sl_grid *G;
 static sl_elastic *E;

@@ -656,6 +656,7 @@ Test(field, tangential_load_through_the_operator)
 {
   sl_params p = {0};
   p.substrate = SL_SUBSTRATE_ELASTIC;
+  p.poisson = 0.5;
   p.mu = 4.1e3;
   p.s0 = 1.7e-6;
   p.gamma = 0.03;
@@ -709,6 +710,7 @@ Test(field, set_state_is_the_operator_surface)
 {
   sl_params p = {0};
   p.substrate = SL_SUBSTRATE_ELASTIC;
+  p.poisson = 0.5;
   p.mu = 7.3e3;
   p.s0 = 1.3e-6;
   p.gamma = 0.031;

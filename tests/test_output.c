@@ -161,6 +161,7 @@ static sl_params test_params(void)
   p.substrate = SL_SUBSTRATE_ELASTIC;
   p.mu = 3.3e5;
   p.s0 = 2.2e-6;
+  p.poisson = 0.5;
   p.xmin = -2.5e-4;
   p.xmax = 3.5e-4;
   p.cells = 37;

@@ -60,8 +60,10 @@ typedef struct sl_params {
 
   /* [substrate] */
   sl_substrate substrate;
-  double mu; /* Pa, shear modulus (E/3 when E was given); 0 when rigid */
-  double s0; /* m, elastic layer thickness; 0 when rigid */
+  double mu;      /* Pa, shear modulus (E/3 when E was given); 0 when rigid */
+  double s0;      /* m, elastic layer thickness; 0 when rigid */
+  double poisson; /* Poisson's ratio nu of the layer, [0, 1/2]; 1/2 (the default):
+                     incompressible, the paper (docs/model.md §4) */
 
   /* [model] */
   sl_mobility mobility;
@@ -159,6 +161,11 @@ static inline double sl_params_series_time(const sl_params *p, long k)
   double la = log(p->series_first), lb = log(p->series_last);
   return exp(la + (lb - la) * (double)k / (double)(p->series_count - 1));
 }
+
+/* The shear modulus mu = E/(2 (1 + nu)) of a layer of Young's modulus E (Pa)
+ * and Poisson's ratio nu: E/3 for the incompressible layer (2 (1 + 0.5) = 3
+ * exactly, so the value is E/3's to the bit). */
+static inline double sl_params_shear_modulus(double E, double nu) { return E / (2.0 * (1.0 + nu)); }
 
 /* The elastic range l_e = (gamma s0^3 / (3 mu))^(1/4), m: the length over
  * which the layer spreads a point load (docs/model.md §4); 0 on a rigid substrate. */

@@ -24,16 +24,18 @@
 #include "sl_params.h"
 
 /* A kernel pair: vertical (k~) and horizontal (i k_s~) response to a pressure
- * mode, both in m, functions of lambda (1/m) and s0 (m).  Swappable, e.g. for
- * another layer.  With p->wall_shear != off the operator adds the linear
+ * mode, both in m, functions of lambda (1/m), s0 (m) and Poisson's ratio nu
+ * (p->poisson).  Swappable, e.g. for another layer.  With p->wall_shear != off the operator adds the linear
  * wall shear to it (sl_green_shear_pair with the screened amplitude
  * x = x(sigma_m h0) and T~, docs/model.md §13). */
 typedef struct sl_kernel {
-  double (*k)(double lambda, double s0);
-  double (*iks)(double lambda, double s0);
+  double (*k)(double lambda, double s0, double nu);
+  double (*iks)(double lambda, double s0, double nu);
 } sl_kernel;
 
-/* The paper's pair: sl_green_k, sl_green_iks. */
+/* The bonded layer's pair: sl_green_k_nu, sl_green_iks_nu (the paper's
+ * sl_green_k, sl_green_iks at nu = 1/2); the wall shear's T~ is
+ * sl_green_t_nu at the same nu. */
 extern const sl_kernel sl_kernel_paper;
 
 typedef struct sl_elastic sl_elastic;

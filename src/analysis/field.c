@@ -131,6 +131,12 @@ int sl_field_create(sl_field **F, const sl_params *p, const sl_grid *g)
   if (!F || !p || !g) SL_ERROR(SL_ERR_INVALID, "sl_field_create: NULL argument");
   if (p->substrate == SL_SUBSTRATE_RIGID || !(p->mu > 0) || !(p->s0 > 0))
     SL_ERROR(SL_ERR_USAGE, "the substrate is rigid: there is no displacement field to compute");
+  if (p->poisson != 0.5)
+    SL_ERROR(SL_ERR_USAGE,
+             "[substrate] poisson = %g: the field inside the layer is computed for the "
+             "incompressible layer only (poisson = 0.5); the compressible layer's surface "
+             "values are the run's delta and u_s (docs/model.md §4)",
+             p->poisson);
   sl_field *f = calloc(1, sizeof *f);
   if (!f) SL_ERROR(SL_ERR_NOMEM, "out of memory for the field operator");
   f->n = g->n;
@@ -398,6 +404,7 @@ static int deck_matches_summary(const sl_result *res, const sl_params *p)
              {"eta_Pa_s", "[film] eta", p->eta},
              {"mu_Pa", "[substrate] mu", p->mu},
              {"s0_m", "[substrate] s0", p->s0},
+             {"poisson", "[substrate] poisson", p->poisson},
              {"inner_tol", "[solver] inner_tol", p->inner_tol}};
   for (size_t k = 0; k < sizeof num / sizeof num[0]; k++) {
     double s = sl_result_parameter(res, num[k].key);

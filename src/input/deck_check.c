@@ -128,10 +128,11 @@ void deck_cross_checks(ctx *c)
                   c->given[k]);
   } else if (has_sub) {
     if (c->seen[kmu] && c->seen[kE])
-      deck_fail(c, later(c->seen[kmu], c->seen[kE]),
-                "[substrate] mu and E: expected one of the two (mu = E/3), got both "
-                "(%s and %s)",
-                where(c, c->seen[kmu], w1, sizeof w1), where(c, c->seen[kE], w2, sizeof w2));
+      deck_fail(
+          c, later(c->seen[kmu], c->seen[kE]),
+          "[substrate] mu and E: expected one of the two (mu = E/(2 (1 + poisson))), got both "
+          "(%s and %s)",
+          where(c, c->seen[kmu], w1, sizeof w1), where(c, c->seen[kE], w2, sizeof w2));
     if (!c->seen[kmu] && !c->seen[kE])
       deck_fail(c, set_or_file(c, c->seen[ktype]),
                 "[substrate] mu or E: expected the shear modulus mu or Young's "
@@ -141,6 +142,21 @@ void deck_cross_checks(ctx *c)
                 "[substrate] s0: expected the elastic layer thickness for an "
                 "elastic substrate, got none");
   }
+
+  /* [substrate] poisson < 0.5: the lubrication drag is ill-posed on a
+   * compressible layer (docs/model.md §4, "A compressible layer") */
+  int kpo = K("substrate", "poisson"), kdr = K("model", "drag"), kliq = K("model", "liquid");
+  if (!rigid && c->seen[kpo] && c->val[kpo] < 0.5 &&
+      !(c->seen[kliq] && c->choice[kliq] == SL_LIQUID_STOKES) &&
+      !(c->seen[kdr] && c->choice[kdr] == SL_DRAG_OFF))
+    deck_fail(c, later(c->seen[kpo], c->seen[kdr]),
+              "[substrate] poisson = %s: expected [model] drag = off with a compressible layer "
+              "and the lubrication liquid, got drag = %s%s (the surface of a compressible layer "
+              "moves toward a load, i k_s~ < 0, and the drag h0 du_s/dt then makes the modes "
+              "with lambda h0 beyond about 2 (1 - nu)/(1 - 2 nu) grow, where lubrication does "
+              "not hold: docs/model.md §4); or [model] liquid = stokes with `softlevel linear`",
+              c->given[kpo], c->seen[kdr] ? c->given[kdr] : "nonlinear",
+              c->seen[kdr] ? "" : " (the default)");
 
   /* [grid] */
   int kxmin = K("grid", "xmin"), kxmax = K("grid", "xmax");
@@ -367,7 +383,7 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("model", "wall_shear")]) p->wall_shear = (sl_wall_shear)c->choice[k];
   p->order = (int)effective_order(c);
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
-  if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;
+  if (c->seen[k = K("substrate", "E")]) p->mu = sl_params_shear_modulus(c->val[k], p->poisson);
   if (p->substrate == SL_SUBSTRATE_RIGID) p->mu = p->s0 = 0.0;
   p->n_outputs = c->ntimes;
   p->t_out = c->times;

@@ -34,9 +34,11 @@ const key_def deck_keys[] = {
     {"substrate", "mu", K_PRESSURE, "Pa", REQ_ELASTIC, 0, "required if elastic (or E)", 0, INF, 1,
      1, NULL, ST_DOUBLE, OFF(mu), "shear modulus of the layer; give mu or E, never both"},
     {"substrate", "E", K_PRESSURE, "Pa", REQ_ELASTIC, 0, "required if elastic (or mu)", 0, INF, 1,
-     1, NULL, ST_NONE, 0, "Young's modulus of the incompressible layer, mu = E/3"},
+     1, NULL, ST_NONE, 0, "Young's modulus of the layer, mu = E/(2 (1 + poisson))"},
     {"substrate", "s0", K_LENGTH, "m", REQ_ELASTIC, 0, "required if elastic", 0, INF, 1, 1, NULL,
      ST_DOUBLE, OFF(s0), "elastic layer thickness"},
+    {"substrate", "poisson", K_REAL, "", REQ_NO, 0.5, "0.5", 0, 0.5, 0, 0, NULL, ST_DOUBLE,
+     OFF(poisson), "Poisson's ratio of the layer, 0 to 0.5 (0.5: incompressible, the paper)"},
 
     {"model", "mobility", K_CHOICE, "", REQ_NO, 0, "nonlinear", NAN, NAN, 0, 0, "nonlinear|linear",
      ST_NONE, 0, "nonlinear: (h0+Delta)^3 | linear: h0^3"},

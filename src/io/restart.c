@@ -140,6 +140,14 @@ static int check_summary(const cJSON *root, const sl_params *p, const char *wher
   SL_TRY(check_choice(par, "substrate", "substrate", "type", (int)p->substrate, where));
   SL_TRY(check_num(par, "mu_Pa", "[substrate] mu", p->mu, "Pa", where));
   SL_TRY(check_num(par, "s0_m", "[substrate] s0", p->s0, "m", where));
+  /* poisson: results older than the key have none, and were incompressible */
+  if (par && cJSON_GetObjectItemCaseSensitive(par, "poisson"))
+    SL_TRY(check_num(par, "poisson", "[substrate] poisson", p->poisson, "", where));
+  else if (p->poisson != 0.5)
+    SL_ERROR(SL_ERR_DECK,
+             "%s: [substrate] poisson differs: the result has none (an incompressible layer, "
+             "0.5), the deck has %g (a restart needs the same grid and physics)",
+             where, p->poisson);
   SL_TRY(check_choice(par, "mobility", "model", "mobility", (int)p->mobility, where));
   SL_TRY(check_choice(par, "drag", "model", "drag", (int)p->drag, where));
   SL_TRY(check_choice(par, "liquid", "model", "liquid", (int)p->liquid, where));

@@ -125,6 +125,7 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_str(par, "substrate", sl_deck_choice_name("substrate", "type", (int)p->substrate));
     bad |= add_num(par, "mu_Pa", p->mu);
     bad |= add_num(par, "s0_m", p->s0);
+    bad |= add_num(par, "poisson", p->poisson);
     /* `linear` solves the linearised equation whatever the deck says: the
      * mobility h0^3/(3 eta) and the drag h0 du_s/dt (docs/model.md §5) */
     int lin = info->command && !strcmp(info->command, "linear");

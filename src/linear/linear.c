@@ -40,15 +40,21 @@
  *    S = exp(-c l), c = gamma t/(2 eta), whose integrals are exact:
  *    int sin(l x) S/l = atan(x/c), int l sin(l x) S = 2 c x/(c^2 + x^2)^2.
  *    At t = 0 (c = 0) this makes Delta the exact step.
- *  - lubrication-elastic at t = 0: beyond l s0 = 25, k~ = 1/(2l) to 1e-19
- *    (with the wall shear too: l h0 i ks~ < 1e-18 k~ there) so
- *    F = 1/(1 + beta l), beta = gamma/(2 mu), and the tails are sine and
+ *  - lubrication-elastic at t = 0: beyond l s0 = 25, k~ = (1 - nu)/l to 1e-19
+ *    (with the wall shear too: l h0 i ks~ < 1e-18 k~ there when nu = 1/2;
+ *    for nu < 1/2 the range starts at l h0 = 200 too, where the screened
+ *    shear's x i ks~ < 1e-7 k~) so
+ *    F = 1/(1 + beta l), beta = gamma (1 - nu)/mu, and the tails are sine and
  *    cosine integrals (b = 1/beta, U = L + b, x > 0, odd in x):
  *    int_L^inf sin(l x)/(l(1 + beta l)) = pi/2 - Si(L x)
  *                 - cos(b x)(pi/2 - Si(U x)) - sin(b x) Ci(U x),
  *    int_L^inf l sin(l x)/(1 + beta l)  = (1/beta)[cos(L x)/x
  *                 - b (cos(b x)(pi/2 - Si(U x)) + sin(b x) Ci(U x))].
- *    Delta(x, 0) is the step; delta = h - h0 - Delta.
+ *    Delta(x, 0) is the step; delta = h - h0 - Delta.  For nu < 1/2,
+ *    l i ks~ -> -(1 - 2 nu)/2 there, and u_s gains
+ *    int_L^inf cos(l x)/(1 + beta l) = (1/beta)[sin(b x)(pi/2 - Si(U x))
+ *                 - cos(b x) Ci(U x)] times it (log-singular at x = 0).
+ * [model] drag = off drops the drag term l h0 i ks~ from W, as in `run`.
  * The kernels are evaluated once per node per time and reused for all x; on
  * evenly spaced points sin(l x) and cos(l x) are advanced by a rotation
  * through l dx (restarted every BLK points), so the cost is a few flops per
@@ -121,8 +127,8 @@ static stokes_k stokes_kernels(const sl_params *p, double h0, double lambda)
     s.aob = (0.25 * (1.0 - e * e) - X * e) / den;
   }
   if (p->substrate == SL_SUBSTRATE_ELASTIC && l > 0.0) {
-    double k = sl_green_k(l, p->s0), iks = sl_green_iks(l, p->s0);
-    double tt = sl_green_t(l, p->s0);
+    double k = sl_green_k_nu(l, p->s0, p->poisson), iks = sl_green_iks_nu(l, p->s0, p->poisson);
+    double tt = sl_green_t_nu(l, p->s0, p->poisson);
     s.k2 = r1 * iks + r2 * k;
     s.iks2 = r1 * tt + r2 * iks;
     s.cob = r2 * s.k2 + r1 * s.iks2;
@@ -137,11 +143,11 @@ static stokes_k stokes_kernels(const sl_params *p, double h0, double lambda)
  * x(l h0) of §13. */
 static void lub_pair(const sl_params *p, double l, double *k, double *iks)
 {
-  *k = sl_green_k(l, p->s0);
-  *iks = sl_green_iks(l, p->s0);
+  *k = sl_green_k_nu(l, p->s0, p->poisson);
+  *iks = sl_green_iks_nu(l, p->s0, p->poisson);
   if (p->wall_shear != SL_WALL_SHEAR_OFF)
     sl_green_shear_pair(sl_green_shear_amplitude(l * sl_params_h0(p)), *k, *iks,
-                        sl_green_t(l, p->s0), k, iks);
+                        sl_green_t_nu(l, p->s0, p->poisson), k, iks);
 }
 
 double sl_linear_omega(const sl_params *p, double lambda)
@@ -152,6 +158,7 @@ double sl_linear_omega(const sl_params *p, double lambda)
   if (p->substrate == SL_SUBSTRATE_RIGID || l == 0.0) return w;
   double k, iks;
   lub_pair(p, l, &k, &iks);
+  if (p->drag == SL_DRAG_OFF) return w / (1.0 + (p->gamma * l2 / p->mu) * k);
   return w / (1.0 + (p->gamma * l2 / p->mu) * (k + l * h0 * iks));
 }
 
@@ -310,6 +317,16 @@ static void tails_t0(double lc, double beta, double x, double *th, double *tp)
   *tp = (cos(lc * x) / x - b * j) / beta;
 }
 
+/* The t = 0 tail int_L^inf cos(l x)/(1 + beta l) dl for x > 0 (b = 1/beta,
+ * U = L + b): (1/beta)[sin(b x)(pi/2 - Si(U x)) - cos(b x) Ci(U x)].  The u_s
+ * of a compressible layer carries it: l i ks~ tends to a constant. */
+static double tail_cos_t0(double lc, double beta, double x)
+{
+  double b = 1.0 / beta, ciu, scu;
+  cisi((lc + b) * x, &ciu, &scu);
+  return (sin(b * x) * scu - cos(b * x) * ciu) / beta;
+}
+
 /* ------------------------------------------------------------- lifecycle */
 
 static void gauss_legendre(int n, double *x, double *w)
@@ -428,6 +445,8 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
   } else {
     pl->tail0 = 1;
     pl->lend = 25.0 / p->s0;
+    if (p->poisson < 0.5 && p->wall_shear != SL_WALL_SHEAR_OFF)
+      pl->lend = fmax(pl->lend, 200.0 / L->h0);
   }
   if (!isfinite(sig)) sig = pl->lend;
   sig *= 0.5;
@@ -555,7 +574,10 @@ int sl_linear_eval(sl_linear *L, double t, long n, const double *x, double *h, d
   SL_TRY(build_nodes(L, t, xmax, &pl));
   const double k_h = p->h2 / SL_PI, k_p = p->gamma * p->h2 / SL_PI;
   const double k_u = L->rigid ? 0.0 : -p->gamma * p->h2 / (SL_PI * p->mu);
-  const double beta = L->rigid ? 0.0 : p->gamma / (2.0 * p->mu);
+  /* k~ -> (1 - nu)/l beyond l s0 = 25 (1/(2 l) at nu = 1/2: the same bits) */
+  const double beta = L->rigid ? 0.0 : p->gamma * (1.0 - p->poisson) / p->mu;
+  /* l i ks~ -> -(1 - 2 nu)/2 there (0 when incompressible): its u_s tail */
+  const double ius = L->rigid ? 0.0 : -0.5 * (1.0 - 2.0 * p->poisson);
   const int want_p = p_Pa != NULL, want_u = us != NULL && !L->rigid;
   double ah[BLK], ad[BLK], ap[BLK], au[BLK];
   for (long b = 0; b < n; b += BLK) {
@@ -585,6 +607,7 @@ int sl_linear_eval(sl_linear *L, double t, long n, const double *x, double *h, d
           tails_t0(pl.lend, beta, fabs(xi), &th, &tp);
           sh += sgn * th;
           sp += sgn * tp;
+          if (ius != 0.0) su += ius * tail_cos_t0(pl.lend, beta, fabs(xi));
         }
         hh = k_h * sh;
         dd = hh - step;

@@ -55,7 +55,7 @@
 #include "sl_green.h"
 #include "sl_stencil.h"
 
-const sl_kernel sl_kernel_paper = {sl_green_k, sl_green_iks};
+const sl_kernel sl_kernel_paper = {sl_green_k_nu, sl_green_iks_nu};
 
 #define FFT_INPLACE_MIN 131072
 
@@ -229,7 +229,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     SL_ERROR(SL_ERR_LIB, "FFTW could not make a plan for %ld points", n);
   }
 
-  double L = g->xmax - g->xmin, gam = p->gamma, mu = p->mu, s0 = p->s0;
+  double L = g->xmax - g->xmin, gam = p->gamma, mu = p->mu, s0 = p->s0, nu = p->poisson;
   double inv2n = 1.0 / (2.0 * (double)n);
   for (long m = 0; m < n; m++) {
     double lam = M_PI * (double)m / L;
@@ -242,11 +242,11 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
      * lambda exactly). */
     double s2 = sl_stencil_laplacian_symbol(e->order, m, n, g->dx);
     double sf = e->order == 4 ? lam : s;
-    double k = m ? kernel->k(lam, s0) : 0.0;
-    double iks = m ? kernel->iks(lam, s0) : 0.0;
+    double k = m ? kernel->k(lam, s0, nu) : 0.0;
+    double iks = m ? kernel->iks(lam, s0, nu) : 0.0;
     double t = 0.0, iks0 = iks;
     if (e->shear != SL_WALL_SHEAR_OFF && m) { /* tau = -h0 G p: S = sigma h0 P */
-      t = sl_green_t(lam, s0);
+      t = sl_green_t_nu(lam, s0, nu);
       double x = sl_green_shear_amplitude(e->h0 * s); /* screened sigma h0, §13 */
       sl_green_shear_pair(x, k, iks0, t, &k, &iks);
       if (e->shear == SL_WALL_SHEAR_NONLINEAR) e->phi[m] = x / (e->h0 * s);
