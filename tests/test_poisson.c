@@ -1,0 +1,214 @@
+/*
+ * [substrate] poisson end to end (docs/model.md §4, "A compressible layer"):
+ * the deck key (range, units, the lines named, mu from E, the drag rule),
+ * its echo in deck.ini and summary.json, `field`'s refusal, and the
+ * linearised order-4 run against the exact finite-domain linear solution
+ * (sl_linear_modal) on a compressible layer: fourth order.
+ */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sl_deck.h"
+#include "sl_error.h"
+#include "sl_linear.h"
+#include "support.h"
+
+/* The Fig. 5 film on +-20 um; sub: the [substrate] lines; model: [model]'s. */
+static void deck_text(char *buf, size_t n, const char *sub, const char *model, long cells)
+{
+  snprintf(buf, n,
+           "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+           "[substrate]\n%s\n[model]\n%s\n[grid]\nxmin = -20 um\nxmax = 20 um\ncells = %ld\n"
+           "[time]\noutputs = 100 s, 1000 s\n[solver]\nrtol = 1e-10\n",
+           sub, model, cells);
+}
+
+Test(poisson, deck_key_range_units_and_lines)
+{
+  char d[2048];
+  sl_params p = {0};
+  deck_text(d, sizeof d, "mu = 25 kPa\ns0 = 2 um", "", 256);
+  cr_assert_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(p.poisson, 0.5, "the default is the incompressible layer");
+  /* E: mu = E/(2 (1 + nu)); E/3 to the bit at the default */
+  deck_text(d, sizeof d, "E = 75.3 kPa\ns0 = 2 um", "", 256);
+  cr_assert_eq(load_text(d, &p), SL_OK);
+  cr_expect_eq(p.mu, 75.3e3 / 3.0);
+  deck_text(d, sizeof d, "E = 75.3 kPa\ns0 = 2 um\npoisson = 0.385", "drag = off", 256);
+  cr_assert_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(p.poisson, 0.385);
+  cr_expect(fabs(p.mu - 75.3e3 / 2.77) <= 1e-12 * p.mu, "mu = %.17g", p.mu);
+  /* the ends are allowed */
+  deck_text(d, sizeof d, "mu = 25 kPa\ns0 = 2 um\npoisson = 0", "drag = off", 256);
+  cr_expect_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
+  /* bad values name line 9 (the poisson line) */
+  const char *bad[] = {"-0.01", "0.5000001", "0.3 Pa", "0.3 m", "lots", "nan"};
+  const char *want[] = {
+      "[0, 0.5]", "[0, 0.5]", "without a unit", "without a unit", "dimensionless number",
+      "poisson"};
+  for (int i = 0; i < 6; i++) {
+    char sub[128];
+    snprintf(sub, sizeof sub, "mu = 25 kPa\ns0 = 2 um\npoisson = %s", bad[i]);
+    deck_text(d, sizeof d, sub, "drag = off", 256);
+    cr_expect_neq(load_text(d, &p), SL_OK, "poisson = %s accepted", bad[i]);
+    const char *m = sl_error_message();
+    cr_expect(strstr(m, ":9: [substrate] poisson") && strstr(m, want[i]), "%s: %s", bad[i], m);
+  }
+  /* with a rigid substrate the key is refused, like every [substrate] key */
+  snprintf(d, sizeof d,
+           "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+           "[substrate]\ntype = rigid\npoisson = 0.3\n[time]\noutputs = 1 s\n");
+  cr_expect_neq(load_text(d, &p), SL_OK);
+  cr_expect(strstr(sl_error_message(), "poisson"), "%s", sl_error_message());
+}
+
+/* The lubrication drag is ill-posed on a compressible layer: drag = off is
+ * required (naming the poisson line), liquid = stokes needs nothing. */
+Test(poisson, drag_rule)
+{
+  char d[2048];
+  sl_params p = {0};
+  const char *drags[] = {"", "drag = linear", "drag = nonlinear"};
+  for (int i = 0; i < 3; i++) {
+    deck_text(d, sizeof d, "mu = 25 kPa\ns0 = 2 um\npoisson = 0.3", drags[i], 256);
+    cr_expect_neq(load_text(d, &p), SL_OK, "'%s' accepted", drags[i]);
+    cr_expect(strstr(sl_error_message(), "poisson = 0.3: expected [model] drag = off"), "%s",
+              sl_error_message());
+  }
+  deck_text(d, sizeof d, "mu = 25 kPa\ns0 = 2 um\npoisson = 0.3", "liquid = stokes", 256);
+  cr_expect_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
+  deck_text(d, sizeof d, "mu = 25 kPa\ns0 = 2 um\npoisson = 0.5", "", 256);
+  cr_expect_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
+}
+
+static char *slurp_in(const char *dir, const char *name)
+{
+  char *path = join(dir, name), *s = slurp(path);
+  cr_assert(s, "cannot read %s", path);
+  free(path);
+  return s;
+}
+
+/* deck.ini and summary.json carry poisson; deck.ini loads back to the same
+ * parameters; `field` refuses a compressible layer with a message. */
+Test(poisson, echoed_and_field_refuses)
+{
+  char d[2048];
+  sl_params p = {0}, q = {0};
+  deck_text(d, sizeof d, "E = 61 kPa\ns0 = 2 um\npoisson = 0.31", "drag = off", 64);
+  cr_assert_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
+  p.n_outputs = 1;
+  char *dir = make_tmpdir(), *res = join(dir, "res");
+  run_params(&p, res, 0, NULL);
+  char *ini = slurp_in(res, "deck.ini"), *sum = slurp_in(res, "summary.json");
+  cr_expect(strstr(ini, "\npoisson   = 0.31\n"), "deck.ini:\n%s", ini);
+  cr_expect(strstr(sum, "\"poisson\":\t0.31") || strstr(sum, "\"poisson\": 0.31"), "%s", sum);
+  char *ipath = join(res, "deck.ini");
+  cr_assert_eq(sl_deck_load(ipath, &q), SL_OK, "%s", sl_error_message());
+  cr_expect_eq(q.poisson, p.poisson);
+  cr_expect_eq(q.mu, p.mu);
+  cr_expect_eq(sh(dir, "%s field %s", bin_path(), res), 2);
+  char *out = slurp_in(dir, "out.txt");
+  cr_expect(strstr(out, "poisson = 0.31") && strstr(out, "incompressible"), "%s", out);
+  free(out);
+  free(ipath);
+  free(ini);
+  free(sum);
+  free(res);
+  rm_tmpdir(dir);
+}
+
+/* h and delta of the linearised order-4 run (mobility linear, drag off,
+ * poisson 0.3, E given) on cells cells at 100 s and 1000 s, against the exact
+ * cosine-mode solution of the same linear equation on the same domain from
+ * the same sharp step: max error in units of h2. */
+static double modal_error(long cells)
+{
+  char d[2048];
+  sl_params p = {0};
+  deck_text(d, sizeof d, "E = 65 kPa\ns0 = 2 um\npoisson = 0.3", "mobility = linear\ndrag = off",
+            cells);
+  cr_assert_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
+  char *dir = make_tmpdir(), *res = join(dir, "res");
+  run_params(&p, res, 0, NULL);
+  sl_linear_modal *M = NULL;
+  double xs[4] = {p.xmin, 0.0, 0.0, p.xmax}, d0[4] = {-p.h2 / 2, -p.h2 / 2, p.h2 / 2, p.h2 / 2};
+  cr_assert_eq(sl_linear_modal_create(&M, &p, 4, xs, d0), SL_OK, "%s", sl_error_message());
+  char *path = join(res, "profiles.csv");
+  FILE *f = fopen(path, "r");
+  cr_assert(f);
+  char line[512];
+  cr_assert(fgets(line, sizeof line, f));
+  double e = 0.0;
+  long rows = 0;
+  while (fgets(line, sizeof line, f)) {
+    double v[4];
+    if (sscanf(line, "%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3) != 4 || v[0] == 0.0) continue;
+    double h, dl;
+    cr_assert_eq(sl_linear_modal_eval(M, v[0], 1, &v[1], &h, &dl, NULL, NULL), SL_OK);
+    e = fmax(e, fmax(fabs(v[2] - h), fabs(v[3] - dl)) / p.h2);
+    rows++;
+  }
+  fclose(f);
+  cr_assert_eq(rows, 2 * cells);
+  sl_linear_modal_destroy(&M);
+  free(path);
+  free(res);
+  rm_tmpdir(dir);
+  return e;
+}
+
+Test(poisson, linearised_run_against_linear_fourth_order)
+{
+  double e0 = modal_error(256), e1 = modal_error(512), e2 = modal_error(1024);
+  double order = log2(e1 / e2);
+  cr_log_info("(256 cells: %.3e h2)", e0);
+  cr_log_info("poisson = 0.3, order 4, run vs sl_linear_modal: %.3e, %.3e h2 on 512, 1024 cells: "
+              "order %.2f",
+              e1, e2, order);
+  cr_expect(order >= 3.6 && order <= 4.6, "order %.2f (%.3e, %.3e)", order, e1, e2);
+}
+
+/* `linear`'s two solutions of the compressible layer's linear equation
+ * (quadrature on the infinite line, cosine modes on +-200 um, 100 elastic
+ * ranges: the ends do not matter) agree for t > 0.  At t = 0 the quadrature
+ * carries the closed-form tails of k~ -> (1 - nu)/l and of
+ * l i ks~ -> -(1 - 2 nu)/2 (docs/model.md §4, §5); it is checked against
+ * the modes at t = 1 ms (the modes' own t = 0 u_s, from 2^17 modes of a
+ * non-decaying integrand, is 3.5e-3 of max off), the change over 1 ms being
+ * ~1e-7 of max. */
+Test(poisson, linear_quadrature_against_modes)
+{
+  sl_params p = fig5_case(SL_LIQUID_LUBRICATION, SL_SUBSTRATE_ELASTIC, 200e-6);
+  p.poisson = 0.3;
+  p.drag = SL_DRAG_OFF;
+  sl_linear *L = NULL;
+  sl_linear_modal *M = NULL;
+  double xs[4] = {p.xmin, 0.0, 0.0, p.xmax}, d0[4] = {-p.h2 / 2, -p.h2 / 2, p.h2 / 2, p.h2 / 2};
+  cr_assert_eq(sl_linear_create(&L, &p), SL_OK);
+  cr_assert_eq(sl_linear_modal_create(&M, &p, 4, xs, d0), SL_OK);
+  const double x[] = {-1e-5, -3e-6, -1e-6, 1e-6, 2.2e-6, 5e-6, 1.3e-5, 4e-5};
+  const long n = sizeof x / sizeof x[0];
+  const double ts[] = {0.0, 1e-3, 1.0, 10.0, 100.0};
+  for (int k = 0; k < 5; k++) {
+    double h[8], d[8], u[8], pr[8], hm[8], dm[8], um[8], pm[8];
+    double tm = ts[k] > 0 ? ts[k] : 1e-3;
+    cr_assert_eq(sl_linear_eval(L, ts[k], n, x, h, d, u, pr), SL_OK, "%s", sl_error_message());
+    cr_assert_eq(sl_linear_modal_eval(M, tm, n, x, hm, dm, um, pm), SL_OK);
+    double eh = 0, eu = 0, umax = 0;
+    for (long i = 0; i < n; i++) {
+      eh = fmax(eh, fmax(fabs(h[i] - hm[i]), fabs(d[i] - dm[i])) / p.h2);
+      eu = fmax(eu, fabs(u[i] - um[i]));
+      umax = fmax(umax, fabs(um[i]));
+    }
+    cr_log_info("t = %g s: |h, delta| %.2e h2, |u_s| %.2e of max", ts[k], eh, eu / umax);
+    cr_expect(eh < (ts[k] > 0 ? 1e-11 : 1e-6), "t = %g s: h, delta differ by %.3g h2", ts[k], eh);
+    cr_expect(eu < (ts[k] > 0 ? 1e-10 : 1e-6) * umax, "t = %g s: u_s differs by %.3g of max", ts[k],
+              eu / umax);
+  }
+  sl_linear_destroy(&L);
+  sl_linear_modal_destroy(&M);
+}
