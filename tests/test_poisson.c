@@ -12,8 +12,10 @@
 #include <string.h>
 
 #include "sl_deck.h"
+#include "sl_driver.h"
 #include "sl_error.h"
 #include "sl_linear.h"
+#include "sl_scene.h"
 #include "support.h"
 
 /* The Fig. 5 film on +-20 um; sub: the [substrate] lines; model: [model]'s. */
@@ -80,6 +82,14 @@ Test(poisson, drag_rule)
   }
   deck_text(d, sizeof d, "mu = 25 kPa\ns0 = 2 um\npoisson = 0.3", "liquid = stokes", 256);
   cr_expect_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
+  /* the linear solutions refuse it too when given parameters directly */
+  sl_linear *L = NULL;
+  p.liquid = SL_LIQUID_LUBRICATION;
+  cr_expect_eq(sl_linear_create(&L, &p), SL_ERR_INVALID);
+  cr_expect(strstr(sl_error_message(), "ill-posed"), "%s", sl_error_message());
+  p.drag = SL_DRAG_OFF;
+  cr_expect_eq(sl_linear_create(&L, &p), SL_OK, "%s", sl_error_message());
+  sl_linear_destroy(&L);
   deck_text(d, sizeof d, "mu = 25 kPa\ns0 = 2 um\npoisson = 0.5", "", 256);
   cr_expect_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
 }
@@ -211,4 +221,52 @@ Test(poisson, linear_quadrature_against_modes)
   }
   sl_linear_destroy(&L);
   sl_linear_modal_destroy(&M);
+}
+
+/* `check`'s compressibility effect (sl_scene.h): reported only for
+ * poisson < 0.5, and within a factor of 2 of full runs of the deck's model
+ * (the nonlinear mobility included) with poisson against 0.5 at the same mu,
+ * on two scenes. */
+static double *full_h(const sl_params *q)
+{
+  double *h = calloc(q->n_outputs * (size_t)q->cells, sizeof *h);
+  cr_assert(h);
+  sl_driver_opts o;
+  memset(&o, 0, sizeof o);
+  o.h_out = h;
+  cr_assert_eq(sl_driver_run(q, &o, NULL), SL_OK, "%s", sl_error_message());
+  return h;
+}
+
+Test(poisson, check_compressibility_within_a_factor_2, .timeout = 240)
+{
+  const char *subs[] = {"E = 65 kPa\ns0 = 2 um\npoisson = 0.3",
+                        "mu = 40 kPa\ns0 = 1.2 um\npoisson = 0.45"};
+  static sl_scene_report r;
+  for (int c = 0; c < 2; c++) {
+    char d[2048];
+    sl_params p = {0};
+    deck_text(d, sizeof d, subs[c], "drag = off", 256);
+    cr_assert_eq(load_text(d, &p), SL_OK, "%s", sl_error_message());
+    p.rtol = 1e-8;
+    cr_assert(sl_scene_effect_shown(&p, SL_EFFECT_COMPRESSIBILITY));
+    cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+    double est = r.e[SL_EFFECT_COMPRESSIBILITY].max_h2;
+    sl_params q = p;
+    q.poisson = 0.5;
+    double *a = full_h(&p), *b = full_h(&q), m = 0;
+    for (size_t i = 0; i < p.n_outputs * (size_t)p.cells; i++) m = fmax(m, fabs(a[i] - b[i]));
+    m /= p.h2;
+    cr_log_info("compressibility, scene %d: %.3g h2 estimated, %.3g measured", c, est, m);
+    cr_expect(est > 0.5 * m && est < 2 * m, "scene %d: %g estimated, %g measured", c, est, m);
+    cr_expect(r.e[SL_EFFECT_COMPRESSIBILITY].in_deck);
+    free(a);
+    free(b);
+  }
+  /* not reported for the incompressible layer */
+  char d[2048];
+  sl_params p = {0};
+  deck_text(d, sizeof d, "mu = 25 kPa\ns0 = 2 um", "", 64);
+  cr_assert_eq(load_text(d, &p), SL_OK);
+  cr_expect(!sl_scene_effect_shown(&p, SL_EFFECT_COMPRESSIBILITY));
 }

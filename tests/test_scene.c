@@ -87,6 +87,7 @@ Test(scene, droppable_follows_the_tolerance, .timeout = 60)
   p = load(tight, 1);
   cr_assert_eq(sl_scene_assess(&p, &b), SL_OK, "%s", sl_error_message());
   for (int k = 0; k < SL_EFFECT_COUNT; k++) {
+    if (!sl_scene_effect_shown(&p, k)) continue;
     const sl_effect *e = &a.e[k];
     cr_expect(isfinite(e->max_h2) && e->max_h2 >= 0, "%s: %g", e->name, e->max_h2);
     cr_expect_eq(e->droppable, e->max_h2 <= 0.1, "%s", e->name);

@@ -32,6 +32,9 @@ typedef enum {
   SL_EFFECT_STOKES,
   SL_EFFECT_DOMAIN,
   SL_EFFECT_GRID,
+  /* the compressible layer against an incompressible one of the same mu;
+   * reported only when [substrate] poisson < 0.5 (sl_scene_effect_shown) */
+  SL_EFFECT_COMPRESSIBILITY,
   SL_EFFECT_COUNT
 } sl_effect_id;
 
@@ -59,6 +62,10 @@ typedef struct sl_scene_report {
   int nwarn;
   char warn[SL_SCENE_MAX_WARN][480]; /* each a sentence, without "warning: " */
 } sl_scene_report;
+
+/* 1 if effect k belongs in p's report (the printers skip the others):
+ * every effect, except compressibility when p->poisson is 0.5. */
+int sl_scene_effect_shown(const sl_params *p, int k);
 
 /* Assess the scene of the deck p (loaded and checked, sl_initial_check).
  * Runs the linear solutions (a sharp-step start only: other starts get NaN

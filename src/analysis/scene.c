@@ -57,8 +57,8 @@
 #define SLOPE_LIMIT 0.3 /* max|dh/dx| at t1 */
 
 static const char *const names[SL_EFFECT_COUNT] = {
-    "elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear",
-    "wall_shear", "stokes", "domain",         "grid"};
+    "elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear", "wall_shear",
+    "stokes",     "domain", "grid",           "compressibility"};
 
 static double clock_s(clockid_t clk);
 static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
@@ -181,6 +181,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
   /* the deck's model, linear (the lubrication liquid unless the deck says stokes) */
   sl_params d = *p;
   if (d.wall_shear == SL_WALL_SHEAR_NONLINEAR) d.wall_shear = SL_WALL_SHEAR_LINEAR;
+  if (d.poisson < 0.5) d.drag = SL_DRAG_OFF; /* its lubrication solutions: docs/model.md §4 */
   if ((rc = linear_h(&d, &pt, 0, hd, dd)) < 0) {
     if (rc == SL_ERR_NOMEM) goto done;
     char why[160];
@@ -223,6 +224,15 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
   if ((rc = linear_effect(&e[SL_EFFECT_DOMAIN], p, &pt, &d, 1, NULL, hd, ha, NULL,
                           "linear: finite domain (modal) vs infinite line")) < 0)
     goto done;
+  if (sl_scene_effect_shown(p, SL_EFFECT_COMPRESSIBILITY)) {
+    /* against an incompressible layer of the same mu (the deck's drag = off
+     * included: docs/model.md §4) */
+    sl_params q = d;
+    q.poisson = 0.5;
+    if ((rc = linear_effect(&e[SL_EFFECT_COMPRESSIBILITY], p, &pt, &q, 0, NULL, hd, ha, NULL,
+                            "linear: poisson vs 0.5, same mu")) < 0)
+      goto done;
+  }
 
   /* assumptions: lubrication at the first output's scale, the layer's
    * deformation against the film, the slopes at the first output */
@@ -283,6 +293,7 @@ static int coarse_run(const sl_params *p, long cells, sl_mobility mob, sl_drag d
   q.cells = cells;
   q.mobility = mob;
   q.drag = drag;
+  if (q.poisson < 0.5) q.drag = SL_DRAG_OFF; /* (liquid = stokes decks) the only well-posed one */
   if (sub == SL_SUBSTRATE_RIGID) {
     q.substrate = SL_SUBSTRATE_RIGID;
     q.wall_shear = SL_WALL_SHEAR_OFF;
@@ -403,7 +414,7 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   RUN(MOB_FLIP, gp, mob_flip, p->drag, S);
   if (elastic) {
     RUN(RIGID, gp, p->mobility, p->drag, SL_SUBSTRATE_RIGID);
-    for (int k = DRAG_NL; k <= DRAG_OFF; k++) {
+    for (int k = DRAG_NL; k <= DRAG_OFF && p->poisson == 0.5; k++) {
       sl_drag dr = k == DRAG_NL ? SL_DRAG_NONLINEAR : k == DRAG_LIN ? SL_DRAG_LINEAR : SL_DRAG_OFF;
       if (dr == p->drag) continue; /* the base run */
       RUN(k, gp, p->mobility, dr, S);
@@ -413,11 +424,20 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   const coarse *drag_run[3] = {p->drag == SL_DRAG_NONLINEAR ? &c[BASE] : &c[DRAG_NL],
                                p->drag == SL_DRAG_LINEAR ? &c[BASE] : &c[DRAG_LIN],
                                p->drag == SL_DRAG_OFF ? &c[BASE] : &c[DRAG_OFF]};
+  if (elastic && p->poisson < 0.5) {
+    /* no drag run: the lubrication drag is ill-posed on a compressible
+     * layer (docs/model.md §4), the deck has drag = off */
+    not_estimated(&e[SL_EFFECT_DRAG],
+                  "the drag is ill-posed on a compressible layer (poisson < 0.5)");
+    not_estimated(&e[SL_EFFECT_DRAG_NONLINEAR], "the drag is ill-posed on a compressible layer");
+  }
   if (elastic) {
-    coarse_effect(&e[SL_EFFECT_DRAG], p, drag_run[1], drag_run[2],
-                  "coarse runs: drag = linear vs off");
-    coarse_effect(&e[SL_EFFECT_DRAG_NONLINEAR], p, drag_run[0], drag_run[1],
-                  "coarse runs: drag = nonlinear vs linear");
+    if (p->poisson == 0.5)
+      coarse_effect(&e[SL_EFFECT_DRAG], p, drag_run[1], drag_run[2],
+                    "coarse runs: drag = linear vs off");
+    if (p->poisson == 0.5)
+      coarse_effect(&e[SL_EFFECT_DRAG_NONLINEAR], p, drag_run[0], drag_run[1],
+                    "coarse runs: drag = nonlinear vs linear");
     if (c[BASE].ok && c[RIGID].ok && c[BASE].cpu_s > 0) {
       e[SL_EFFECT_ELASTICITY].saves = 1.0 - c[RIGID].cpu_s / c[BASE].cpu_s;
       snprintf(e[SL_EFFECT_ELASTICITY].saves_how, sizeof e->saves_how,
@@ -461,6 +481,13 @@ done:
 
 /* ------------------------------------------------------------ report */
 
+int sl_scene_effect_shown(const sl_params *p, int k)
+{
+  if (k == SL_EFFECT_COMPRESSIBILITY)
+    return p->substrate == SL_SUBSTRATE_ELASTIC && p->poisson < 0.5;
+  return 1;
+}
+
 int sl_scene_assess(const sl_params *p, sl_scene_report *r)
 {
   double w0 = now_s(), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
@@ -478,6 +505,9 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
   r->e[SL_EFFECT_WALL_SHEAR].in_deck = elastic && p->wall_shear != SL_WALL_SHEAR_OFF;
   r->e[SL_EFFECT_STOKES].in_deck = p->liquid == SL_LIQUID_STOKES;
   r->e[SL_EFFECT_DOMAIN].in_deck = r->e[SL_EFFECT_GRID].in_deck = 1;
+  r->e[SL_EFFECT_COMPRESSIBILITY].in_deck = sl_scene_effect_shown(p, SL_EFFECT_COMPRESSIBILITY);
+  snprintf(r->e[SL_EFFECT_COMPRESSIBILITY].saves_how, sizeof r->e->saves_how,
+           "none: the compressible kernels cost what the incompressible ones do");
   snprintf(r->e[SL_EFFECT_WALL_SHEAR].saves_how, sizeof r->e->saves_how,
            "none: wall_shear = linear costs what off does (same kernels)");
   snprintf(r->e[SL_EFFECT_STOKES].saves_how, sizeof r->e->saves_how,
@@ -534,16 +564,18 @@ void sl_scene_print(FILE *f, const sl_params *p, const sl_scene_report *r)
   fprintf(f, "  %-19s %-7s %11s %11s %10s %-9s %7s  %s\n", "effect", "in deck", "max|dh| [h2]",
           "[nm]", "at t [s]", "drop?", "saves", "estimated from");
   for (int k = 0; k < SL_EFFECT_COUNT; k++) {
+    if (!sl_scene_effect_shown(p, k)) continue;
     const sl_effect *e = &r->e[k];
     char a[32], b[32], c[32], s[32];
     fmt_num(a, sizeof a, "%.3g", e->max_h2);
     fmt_num(b, sizeof b, "%.3g", e->max_h2 * p->h2 * 1e9);
     fmt_num(c, sizeof c, "%.3g", e->t_s);
     fmt_num(s, sizeof s, "%.0f %%", 100.0 * e->saves);
-    const char *drop = !isfinite(e->max_h2)    ? "?"
-                       : k >= SL_EFFECT_DOMAIN ? (e->droppable ? "ok" : "too big")
-                       : e->droppable          ? (e->in_deck ? "drop" : "off ok")
-                                               : (e->in_deck ? "keep" : "NEEDED");
+    const char *drop = !isfinite(e->max_h2) ? "?"
+                       : k == SL_EFFECT_DOMAIN || k == SL_EFFECT_GRID
+                           ? (e->droppable ? "ok" : "too big")
+                       : e->droppable ? (e->in_deck ? "drop" : "off ok")
+                                      : (e->in_deck ? "keep" : "NEEDED");
     fprintf(f, "  %-19s %-7s %11s %11s %10s %-9s %7s  %s\n", e->name, e->in_deck ? "yes" : "no", a,
             b, c, drop, s, e->how);
   }
@@ -574,6 +606,7 @@ int sl_scene_print_json(FILE *f, const sl_params *p, const sl_scene_report *r)
              ? cJSON_AddItemToArray(cc, cJSON_CreateNumber((double)r->coarse_cells[k]))
              : 1;
   for (int k = 0; ok && k < SL_EFFECT_COUNT; k++) {
+    if (!sl_scene_effect_shown(p, k)) continue;
     const sl_effect *e = &r->e[k];
     cJSON *o = cJSON_AddObjectToObject(eff, e->name);
     ok = o && cJSON_AddItemToObject(o, "max_h2", num_or_null(e->max_h2)) &&

@@ -365,6 +365,13 @@ int sl_linear_create(sl_linear **L, const sl_params *p)
       !(p->mu > 0.0 && p->s0 > 0.0 && isfinite(p->mu) && isfinite(p->s0)))
     SL_ERROR(SL_ERR_INVALID,
              "elastic substrate needs mu > 0 and s0 > 0 (got mu = %g Pa, s0 = %g m)", p->mu, p->s0);
+  if (p->substrate == SL_SUBSTRATE_ELASTIC && p->liquid == SL_LIQUID_LUBRICATION &&
+      p->poisson < 0.5 && p->drag != SL_DRAG_OFF)
+    SL_ERROR(SL_ERR_INVALID,
+             "the lubrication drag is ill-posed on a compressible layer (poisson = %g < 0.5: "
+             "the modes with lambda h0 beyond about 2 (1 - nu)/(1 - 2 nu) grow, docs/model.md "
+             "§4): drag = off, or liquid = stokes",
+             p->poisson);
   sl_linear *l = calloc(1, sizeof *l);
   if (!l) SL_ERROR(SL_ERR_NOMEM, "out of memory for the linear solution");
   l->p = *p;
