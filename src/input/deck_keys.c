@@ -38,7 +38,8 @@ const key_def deck_keys[] = {
     {"substrate", "s0", K_LENGTH, "m", REQ_ELASTIC, 0, "required if elastic", 0, INF, 1, 1, NULL,
      ST_DOUBLE, OFF(s0), "elastic layer thickness"},
     {"substrate", "poisson", K_REAL, "", REQ_NO, 0.5, "0.5", 0, 0.5, 0, 0, NULL, ST_DOUBLE,
-     OFF(poisson), "Poisson's ratio of the layer, 0 to 0.5 (0.5: incompressible, the paper)"},
+     OFF(poisson),
+     "Poisson's ratio of the layer, 0 to 0.5 (0.5: incompressible; < 0.5: drag = off)"},
 
     {"model", "mobility", K_CHOICE, "", REQ_NO, 0, "nonlinear", NAN, NAN, 0, 0, "nonlinear|linear",
      ST_NONE, 0, "nonlinear: (h0+Delta)^3 | linear: h0^3"},

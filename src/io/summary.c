@@ -127,12 +127,15 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_num(par, "s0_m", p->s0);
     bad |= add_num(par, "poisson", p->poisson);
     /* `linear` solves the linearised equation whatever the deck says: the
-     * mobility h0^3/(3 eta) and the drag h0 du_s/dt (docs/model.md §5) */
+     * mobility h0^3/(3 eta) and the drag h0 du_s/dt, or none with drag = off
+     * (docs/model.md §5) */
     int lin = info->command && !strcmp(info->command, "linear");
     bad |= add_str(par, "mobility",
                    lin ? "linear" : sl_deck_choice_name("model", "mobility", (int)p->mobility));
-    bad |=
-        add_str(par, "drag", lin ? "linear" : sl_deck_choice_name("model", "drag", (int)p->drag));
+    bad |= add_str(par, "drag",
+                   lin && p->drag != SL_DRAG_OFF
+                       ? "linear"
+                       : sl_deck_choice_name("model", "drag", (int)p->drag)); /* off: honoured */
     bad |= add_str(par, "liquid", sl_deck_choice_name("model", "liquid", (int)p->liquid));
     bad |=
         add_str(par, "wall_shear", sl_deck_choice_name("model", "wall_shear", (int)p->wall_shear));
