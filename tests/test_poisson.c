@@ -14,6 +14,7 @@
 #include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_error.h"
+#include "sl_green.h"
 #include "sl_linear.h"
 #include "sl_scene.h"
 #include "support.h"
@@ -269,4 +270,29 @@ Test(poisson, check_compressibility_within_a_factor_2, .timeout = 240)
   deck_text(d, sizeof d, "mu = 25 kPa\ns0 = 2 um", "", 64);
   cr_assert_eq(load_text(d, &p), SL_OK);
   cr_expect(!sl_scene_effect_shown(&p, SL_EFFECT_COMPRESSIBILITY));
+}
+
+/* Stokes-elastic on a compressible layer (docs/model.md §4): the layer enters
+ * through its 2x2 compliance, k2~ = r1 i ks~ + r2 k~, i ks2~ = r1 T~ + r2 i ks~
+ * with the compressible kernels (checked here against sl_green_*_nu, with r1,
+ * r2 written out), and the rate stays positive for every wavenumber (the
+ * compliance is positive definite), any drag. */
+Test(poisson, stokes_elastic_compressible)
+{
+  sl_params p = fig5_case(SL_LIQUID_STOKES, SL_SUBSTRATE_ELASTIC, 20e-6);
+  double h0 = sl_params_h0(&p);
+  const double nus[] = {0.0, 0.3, 0.45};
+  for (int n = 0; n < 3; n++) {
+    p.poisson = nus[n];
+    for (double X = 1e-3; X < 30; X *= 1.7) {
+      double l = X / h0, ch = cosh(X), sh = sinh(X), bh = ch * ch + X * X;
+      double r1 = X * ch / bh, r2 = (ch + X * sh) / bh;
+      double k = sl_green_k_nu(l, p.s0, p.poisson), ik = sl_green_iks_nu(l, p.s0, p.poisson);
+      double t = sl_green_t_nu(l, p.s0, p.poisson);
+      double k2 = r1 * ik + r2 * k, ik2 = r1 * t + r2 * ik;
+      cr_expect(fabs(sl_linear_k2(&p, l) - k2) <= 1e-12 * fabs(k2), "nu %g X %g", nus[n], X);
+      cr_expect(fabs(sl_linear_iks2(&p, l) - ik2) <= 1e-12 * sqrt(k * t), "nu %g X %g", nus[n], X);
+      cr_expect(sl_linear_omega2(&p, l) > 0, "nu %g X %g", nus[n], X);
+    }
+  }
 }
