@@ -13,6 +13,9 @@
 
 #include "sl_deck.h"
 #include "sl_driver.h"
+#include "sl_elastic.h"
+#include "sl_grid.h"
+#include "sl_stencil.h"
 #include "sl_error.h"
 #include "sl_green.h"
 #include "sl_linear.h"
@@ -295,4 +298,30 @@ Test(poisson, stokes_elastic_compressible)
       cr_expect(sl_linear_omega2(&p, l) > 0, "nu %g X %g", nus[n], X);
     }
   }
+}
+
+/* The run's operator takes the compressible kernel: its filter symbol is
+ * a_m = gamma s2_m k~(lambda_m; nu)/mu, and the m = 0 mode is left alone. */
+Test(poisson, operator_symbols_are_the_compressible_kernel)
+{
+  sl_params p = fig5_case(SL_LIQUID_LUBRICATION, SL_SUBSTRATE_ELASTIC, 20e-6);
+  p.cells = 64;
+  p.poisson = 0.27;
+  p.drag = SL_DRAG_OFF;
+  sl_grid *g = NULL;
+  sl_elastic *E = NULL;
+  cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+  const double *a = sl_elastic_symbol_a(E);
+  cr_expect_eq(a[0], 0.0);
+  for (long m = 1; m < p.cells; m++) {
+    double lam = M_PI * (double)m / (p.xmax - p.xmin);
+    double s2 = sl_stencil_laplacian_symbol(sl_params_order(&p), m, p.cells, g->dx);
+    double want = p.gamma * s2 * sl_green_k_nu(lam, p.s0, p.poisson) / p.mu;
+    cr_expect(fabs(a[m] - want) <= 1e-14 * want, "m = %ld: %g vs %g", m, a[m], want);
+    cr_expect(fabs(a[m] / (p.gamma * s2 * sl_green_k(lam, p.s0) / p.mu) - 1) > 1e-3,
+              "m = %ld: not the incompressible symbol", m);
+  }
+  sl_elastic_destroy(&E);
+  sl_grid_destroy(&g);
 }

@@ -165,3 +165,23 @@ Test(precond, order_4_nonlinear_mobility_rigid_is_exact_and_keeps_mass)
   cr_assert(e < 1e-9, "residual %g", e);
   cr_assert(fabs(sr - sz) < 1e-12 * fabs(sr) + 1e-24, "mean kept: %g vs %g", sr, sz);
 }
+
+/* A compressible layer ([substrate] poisson, docs/model.md §4; drag = off, as
+ * the deck requires): the symbols are the compressible ones, and the
+ * preconditioner stays exact for the linear equation, orders 2 and 4. */
+Test(precond, exact_on_a_compressible_layer)
+{
+  sl_params p = base();
+  p.poisson = 0.3;
+  p.drag = SL_DRAG_OFF;
+  double sr, sz;
+  for (int o = 2; o <= 4; o += 2) {
+    p.order = o;
+    const int bands[] = {0, 5, N - 1};
+    for (int b = 0; b < 3; b++)
+      for (double g = 1e-3; g < 1e5; g *= 31) {
+        double e = residual(p, bands[b], g, &sr, &sz);
+        cr_assert(e < 1e-9, "order %d, band %d, g = %g: residual %g", o, bands[b], g, e);
+      }
+  }
+}
