@@ -19,6 +19,7 @@
 #include "sl_error.h"
 #include "sl_green.h"
 #include "sl_linear.h"
+#include "sl_restart.h"
 #include "sl_scene.h"
 #include "support.h"
 
@@ -124,6 +125,13 @@ Test(poisson, echoed_and_field_refuses)
   cr_assert_eq(sl_deck_load(ipath, &q), SL_OK, "%s", sl_error_message());
   cr_expect_eq(q.poisson, p.poisson);
   cr_expect_eq(q.mu, p.mu);
+  /* a restart needs the same layer */
+  double D[64], t0;
+  cr_expect_eq(sl_restart_state(res, NAN, &p, D, &t0), SL_OK, "%s", sl_error_message());
+  sl_params r = p;
+  r.poisson = 0.5;
+  cr_expect_eq(sl_restart_state(res, NAN, &r, D, &t0), SL_ERR_DECK);
+  cr_expect(strstr(sl_error_message(), "[substrate] poisson differs"), "%s", sl_error_message());
   cr_expect_eq(sh(dir, "%s field %s", bin_path(), res), 2);
   char *out = slurp_in(dir, "out.txt");
   cr_expect(strstr(out, "poisson = 0.31") && strstr(out, "incompressible"), "%s", out);
