@@ -25,6 +25,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include <math.h>
 
+#include "sl_field.h"
 #include "sl_green.h"
 
 static const double s0 = 2.385e-6;
@@ -186,4 +187,65 @@ Test(green_layer, parity_and_continuity)
               "lambda = 0 is regular");
     cr_expect_eq(sl_green_iks_nu(0.0, s0, nu), 0.0);
   }
+}
+
+/* The field inside the compressible layer (sl_field_transfer_nu,
+ * docs/model.md §4) against the same shooting, continued from the wafer to
+ * the height t = lambda (s0 - z) with the combination the surface loads fix:
+ * every depth, q from 1e-3 to 30, nu in {0, 0.3, 0.45, 0.49}; measured against
+ * the mode's surface scale sqrt(k~ T~).  At the surface sl_green_layer's
+ * values, at the wafer 0; lambda = 0 the Winkler column. */
+static void shoot_field(double q, double nu, double tz, double out[4])
+{
+  double ya[4] = {0, 0, 1, 0}, yb[4] = {0, 0, 0, 1}, za[4] = {0, 0, 1, 0}, zb[4] = {0, 0, 0, 1};
+  double *ys[4] = {ya, yb, za, zb};
+  double ends[4] = {q, q, tz, tz};
+  for (int j = 0; j < 4; j++) {
+    if (ends[j] <= 0) continue;
+    gsl_odeiv2_system sys = {navier, NULL, 4, &nu};
+    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_standard_new(
+        &sys, gsl_odeiv2_step_rk8pd, ends[j] * 1e-3, 0.0, 1e-14, 1.0, 1.0);
+    double t = 0.0;
+    cr_assert_eq(gsl_odeiv2_driver_apply(d, &t, ends[j], ys[j]), GSL_SUCCESS);
+    gsl_odeiv2_driver_free(d);
+  }
+  double det = ya[2] * yb[3] - yb[2] * ya[3];
+  double cp[2] = {yb[2] / det, -ya[2] / det}, cs[2] = {yb[3] / det, -ya[3] / det};
+  out[0] = -(za[1] * cp[0] + zb[1] * cp[1]); /* lambda kzp */
+  out[1] = za[0] * cp[0] + zb[0] * cp[1];    /* lambda kxp */
+  out[2] = -(za[1] * cs[0] + zb[1] * cs[1]); /* lambda kzs */
+  out[3] = za[0] * cs[0] + zb[0] * cs[1];    /* lambda kxs */
+}
+
+Test(green_layer, field_inside_against_shooting)
+{
+  double worst = 0;
+  for (int n = 0; n < 4; n++) {
+    double nu = nus[n];
+    for (double q = 1e-3; q <= 30.0 * (1 + 1e-9); q *= pow(10.0, 0.25)) {
+      double l = q / s0, k, iks, t;
+      sl_green_layer(l, s0, nu, &k, &iks, &t);
+      double scale = l * sqrt(k * t);
+      for (int j = 0; j <= 8; j++) {
+        double z = s0 * j / 8.0, ref[4];
+        shoot_field(q, nu, q * (1.0 - j / 8.0), ref);
+        sl_field_tf f = sl_field_transfer_nu(l, s0, nu, z);
+        double got[4] = {l * f.kzp, l * f.kxp, l * f.kzs, l * f.kxs};
+        for (int c = 0; c < 4; c++) {
+          double e = fabs(got[c] - ref[c]) / scale;
+          worst = fmax(worst, e);
+          cr_expect(e <= 1e-10, "nu %g q %g z/s0 %g component %d: %.3g", nu, q, z / s0, c, e);
+        }
+        if (j == 0) {
+          cr_expect(fabs(f.kzp - k) <= 1e-13 * k && fabs(f.kxs - t) <= 1e-13 * t);
+          cr_expect(fabs(f.kxp - iks) <= 1e-13 * scale / l &&
+                    fabs(f.kzs - iks) <= 1e-13 * scale / l);
+        }
+        if (j == 8) cr_expect(f.kzp == 0 && f.kxp == 0 && f.kzs == 0 && f.kxs == 0);
+      }
+    }
+    sl_field_tf w = sl_field_transfer_nu(0.0, s0, nu, 0.25 * s0);
+    cr_expect(fabs(w.kzp - 0.75 * s0 * (1 - 2 * nu) / (2 * (1 - nu))) <= 1e-15 * s0);
+  }
+  cr_log_info("field inside the compressible layer vs shooting: %.2e of sqrt(k T)", worst);
 }

@@ -17,6 +17,7 @@
 #include "sl_grid.h"
 #include "sl_stencil.h"
 #include "sl_error.h"
+#include "sl_field.h"
 #include "sl_green.h"
 #include "sl_linear.h"
 #include "sl_restart.h"
@@ -108,8 +109,8 @@ static char *slurp_in(const char *dir, const char *name)
 }
 
 /* deck.ini and summary.json carry poisson; deck.ini loads back to the same
- * parameters; `field` refuses a compressible layer with a message. */
-Test(poisson, echoed_and_field_refuses)
+ * parameters; a restart needs the same poisson; `field` writes its field. */
+Test(poisson, echoed_restart_and_field)
 {
   char d[2048];
   sl_params p = {0}, q = {0};
@@ -132,10 +133,10 @@ Test(poisson, echoed_and_field_refuses)
   r.poisson = 0.5;
   cr_expect_eq(sl_restart_state(res, NAN, &r, D, &t0), SL_ERR_DECK);
   cr_expect(strstr(sl_error_message(), "[substrate] poisson differs"), "%s", sl_error_message());
-  cr_expect_eq(sh(dir, "%s field %s", bin_path(), res), 2);
-  char *out = slurp_in(dir, "out.txt");
-  cr_expect(strstr(out, "poisson = 0.31") && strstr(out, "incompressible"), "%s", out);
-  free(out);
+  /* field: the compressible interior, its surface the run's delta and u_s */
+  cr_expect_eq(sh(dir, "%s field %s", bin_path(), res), 0);
+  char *fc = slurp_in(res, "field.csv");
+  free(fc);
   free(ipath);
   free(ini);
   free(sum);
@@ -330,6 +331,42 @@ Test(poisson, operator_symbols_are_the_compressible_kernel)
     cr_expect(fabs(a[m] / (p.gamma * s2 * sl_green_k(lam, p.s0) / p.mu) - 1) > 1e-3,
               "m = %ld: not the incompressible symbol", m);
   }
+  sl_elastic_destroy(&E);
+  sl_grid_destroy(&g);
+}
+
+/* The field operator's surface is the solver's delta and u_s on a
+ * compressible layer (the interior itself: test_green_layer.c), and the
+ * wafer does not move. */
+Test(poisson, field_surface_is_the_operator_surface)
+{
+  sl_params p = fig5_case(SL_LIQUID_LUBRICATION, SL_SUBSTRATE_ELASTIC, 20e-6);
+  enum { NC = 128 };
+  p.cells = NC;
+  p.poisson = 0.36;
+  p.drag = SL_DRAG_OFF;
+  sl_grid *g = NULL;
+  sl_elastic *E = NULL;
+  sl_field *F = NULL;
+  cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+  cr_assert_eq(sl_field_create(&F, &p, g), 0, "%s", sl_error_message());
+  double D[NC], hm[NC], de[NC], us[NC], pr[NC], ux[NC], uz[NC];
+  for (int i = 0; i < NC; i++) D[i] = 0.5 * p.h2 * tanh(g->x[i] / 0.7e-6);
+  sl_elastic_fields(E, D, hm, de, us, pr);
+  sl_field_set_load(F, pr, NULL);
+  sl_field_at_depth(F, 0.0, ux, uz);
+  double md = 0, eu = 0, ez = 0;
+  for (int i = 0; i < NC; i++) {
+    md = fmax(md, fabs(de[i]));
+    ez = fmax(ez, fabs(uz[i] - de[i]));
+    eu = fmax(eu, fabs(ux[i] - us[i]));
+  }
+  cr_expect(ez <= 1e-13 * md && eu <= 1e-13 * md, "surface: %.3g, %.3g of max|delta|", ez / md,
+            eu / md);
+  sl_field_at_depth(F, p.s0, ux, uz);
+  for (int i = 0; i < NC; i++) cr_expect(ux[i] == 0 && uz[i] == 0);
+  sl_field_destroy(&F);
   sl_elastic_destroy(&E);
   sl_grid_destroy(&g);
 }

@@ -38,6 +38,14 @@ typedef struct sl_field_tf {
  * sin(0 x) carries no traction). */
 sl_field_tf sl_field_transfer(double lambda, double s0, double z);
 
+/* The same for a layer of Poisson's ratio nu in [0, 1/2] (docs/model.md §4,
+ * "A compressible layer"): sl_field_transfer itself at nu == 0.5; for
+ * nu < 1/2 the compressible solution, whose surface values are
+ * sl_green_layer's and whose lambda = 0 mode is the Winkler column
+ * kzp = (s0 - z)(1 - 2 nu)/(2 (1 - nu)) (a uniform pressure compresses it).
+ * Not divergence-free for nu < 1/2: div u = (1 - 2 nu)(sigma_xx + sigma_zz)/(2 mu). */
+sl_field_tf sl_field_transfer_nu(double lambda, double s0, double nu, double z);
+
 typedef struct sl_field sl_field;
 
 /* The field operator on grid g for the elastic substrate of p (mu, s0).

@@ -112,11 +112,63 @@ sl_field_tf sl_field_transfer(double lambda, double s0, double z)
   return r;
 }
 
+/* The compressible layer (docs/model.md §4, "A compressible layer"; the
+ * solution U, W of Navier's equations written there).  With the wafer's no
+ * slip built in, U = P' (kappa sh + t ch) + M' t sh and
+ * W = M' (kappa sh - t ch) - P' t sh (sh, ch of t = lambda (s0 - z)); the
+ * surface tractions X = S, Z = -P give (P', M') through the matrix
+ *   a11 = (kappa+1) C + 2q Sh,  a12 = -(kappa-1) Sh + 2q C,
+ *   a21 = -(kappa-1) Sh - 2q C, a22 = (kappa+1) C - 2q Sh   (C, Sh of q)
+ * of determinant D_nu (sl_green.h), so
+ *   kxp = (a12 g1 - a11 g2)/(lambda D_nu),  kzp = (a11 g3 + a12 g2)/(lambda D_nu),
+ *   kxs = (a22 g1 - a21 g2)/(lambda D_nu),  kzs = (a21 g3 + a22 g2)/(lambda D_nu),
+ * g1 = kappa sh + t ch, g2 = t sh, g3 = (kappa - 1) sh + (sh - t ch).  The
+ * q-functions are scaled by exp(-q), the t-functions by exp(-t), D_nu by
+ * exp(-2q), the result by exp(-u), u = lambda z: nothing overflows.  This is
+ * form A of the incompressible case (kappa = 1) for every depth: it loses
+ * ~q t ulps to the cancellation of q-sized products near the surface of a
+ * thick layer (measured in tests/test_green_layer.c against shooting).
+ * lambda = 0: the Winkler column, kzp = (s0 - z)(1 - 2 nu)/(2 (1 - nu)). */
+static sl_field_tf transfer_compressible(double lambda, double s0, double nu, double z)
+{
+  sl_field_tf r = {0.0, 0.0, 0.0, 0.0};
+  double kap = 3.0 - 4.0 * nu;
+  if (!(s0 > 0.0)) return r;
+  if (z < 0.0) z = 0.0;
+  if (z > s0) z = s0;
+  if (!(lambda > 0.0)) {
+    r.kzp = (s0 - z) * (kap - 1.0) / (kap + 1.0);
+    return r;
+  }
+  double q = lambda * s0, u = lambda * z, t = q - u;
+  if (t < 0.0) t = 0.0;
+  double E = exp(-2.0 * q), cq = 0.5 * (1.0 + E), sq = 0.5 * (1.0 - E);
+  double det = kap * (1.0 + E * E) + (1.0 + kap * kap + 4.0 * q * q) * E;
+  double a11 = (kap + 1.0) * cq + 2.0 * q * sq, a12 = -(kap - 1.0) * sq + 2.0 * q * cq;
+  double a21 = -(kap - 1.0) * sq - 2.0 * q * cq, a22 = (kap + 1.0) * cq - 2.0 * q * sq;
+  double et = exp(-t), e2t = et * et, cht = 0.5 * (1.0 + e2t), sht = 0.5 * (1.0 - e2t);
+  double f1 = t < 1.0 ? f1_series(t) * et : sht - t * cht; /* (sinh t - t cosh t) e^-t */
+  double g1 = kap * sht + t * cht, g2 = t * sht, g3 = (kap - 1.0) * sht + f1;
+  double sc = exp(-u) / (lambda * det);
+  r.kxp = (a12 * g1 - a11 * g2) * sc;
+  r.kzp = (a11 * g3 + a12 * g2) * sc;
+  r.kxs = (a22 * g1 - a21 * g2) * sc;
+  r.kzs = (a21 * g3 + a22 * g2) * sc;
+  return r;
+}
+
+sl_field_tf sl_field_transfer_nu(double lambda, double s0, double nu, double z)
+{
+  if (nu == 0.5) return sl_field_transfer(lambda, s0, z);
+  return transfer_compressible(lambda, s0, nu, z);
+}
+
 /* ------------------------------------------------------------ the operator */
 
 struct sl_field {
   long n;
   double mu, s0, L, dx, h0, tol; /* tol: [solver] inner_tol */
+  double nu;                     /* [substrate] poisson */
   sl_wall_shear shear;           /* how the result's liquid loaded the surface tangentially */
   int modal;             /* 1: a result of `softlevel linear`: x(lambda_m h0), not x(sigma_m h0) */
   sl_elastic *E;         /* the solver's operator: transforms, sigma_m, the implicit pressure */
@@ -131,17 +183,12 @@ int sl_field_create(sl_field **F, const sl_params *p, const sl_grid *g)
   if (!F || !p || !g) SL_ERROR(SL_ERR_INVALID, "sl_field_create: NULL argument");
   if (p->substrate == SL_SUBSTRATE_RIGID || !(p->mu > 0) || !(p->s0 > 0))
     SL_ERROR(SL_ERR_USAGE, "the substrate is rigid: there is no displacement field to compute");
-  if (p->poisson != 0.5)
-    SL_ERROR(SL_ERR_USAGE,
-             "[substrate] poisson = %g: the field inside the layer is computed for the "
-             "incompressible layer only (poisson = 0.5); the compressible layer's surface "
-             "values are the run's delta and u_s (docs/model.md §4)",
-             p->poisson);
   sl_field *f = calloc(1, sizeof *f);
   if (!f) SL_ERROR(SL_ERR_NOMEM, "out of memory for the field operator");
   f->n = g->n;
   f->mu = p->mu;
   f->s0 = p->s0;
+  f->nu = p->poisson;
   f->L = g->xmax - g->xmin;
   f->dx = g->dx;
   f->h0 = sl_params_h0(p);
@@ -246,7 +293,7 @@ int sl_field_set_state(sl_field *f, const double *Delta, const double *p)
 void sl_field_at_depth(sl_field *f, double z, double *ux, double *uz)
 {
   for (long m = 0; m < f->n; m++) {
-    sl_field_tf k = sl_field_transfer(M_PI * (double)m / f->L, f->s0, z);
+    sl_field_tf k = sl_field_transfer_nu(M_PI * (double)m / f->L, f->s0, f->nu, z);
     f->cz[m] = -(k.kzp * f->P[m] + k.kzs * f->S[m]) / f->mu;
     f->cx[m] = (k.kxp * f->P[m] + k.kxs * f->S[m]) / f->mu;
   }
