@@ -244,6 +244,18 @@ Test(green_layer, field_inside_against_shooting)
         if (j == 8) cr_expect(f.kzp == 0 && f.kxp == 0 && f.kzs == 0 && f.kxs == 0);
       }
     }
+    /* thick layers: finite, and the surface still sl_green_layer's */
+    const double qb[] = {300.0, 710.5, 1e4, 1e6};
+    for (int i = 0; i < 4; i++) {
+      double l = qb[i] / s0, k, iks, t;
+      sl_green_layer(l, s0, nu, &k, &iks, &t);
+      sl_field_tf a = sl_field_transfer_nu(l, s0, nu, 0.0),
+                  b = sl_field_transfer_nu(l, s0, nu, 1e-3 * s0);
+      cr_expect(isfinite(a.kzp + a.kxp + a.kzs + a.kxs + b.kzp + b.kxp + b.kzs + b.kxs), "q %g",
+                qb[i]);
+      cr_expect(fabs(a.kzp / k - 1) < 1e-15 * qb[i] * qb[i] + 1e-14, "q %g: %g", qb[i],
+                a.kzp / k - 1);
+    }
     sl_field_tf w = sl_field_transfer_nu(0.0, s0, nu, 0.25 * s0);
     cr_expect(fabs(w.kzp - 0.75 * s0 * (1 - 2 * nu) / (2 * (1 - nu))) <= 1e-15 * s0);
   }

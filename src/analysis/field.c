@@ -1,6 +1,8 @@
 /*
  * field.c - the displacement field inside the incompressible elastic layer
- * (docs/model.md §4, "The field inside the layer"; signs in sl_field.h).
+ * (docs/model.md §4, "The field inside the layer"; signs in sl_field.h), and
+ * inside a compressible one (transfer_compressible below, "A compressible
+ * layer").
  *
  * Derivation (one mode; Z = -z is the upward coordinate, zeta = s0 - z the
  * height above the wafer).  Incompressibility lets the displacement derive
