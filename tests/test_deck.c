@@ -1045,7 +1045,7 @@ Test(deck, written_header_survives_odd_paths)
   unlink(path);
 }
 
-/* [grid] order: 2 or 4 only; the fourth-order scheme has no wall shear. */
+/* [grid] order: 2 or 4 only, the default 4 with the wall shear too. */
 Test(deck, grid_order)
 {
   sl_params p = {0};
@@ -1053,12 +1053,14 @@ Test(deck, grid_order)
   cr_expect_eq(p.order, 4, "default order %d", p.order);
   load_ok(FILM SUB TIME "[grid]\norder = 2\n", &p);
   cr_expect_eq(p.order, 2);
-  load_ok(FILM SUB TIME "[model]\nwall_shear = linear\n", &p); /* the default is then 2 */
+  load_ok(FILM SUB TIME "[model]\nwall_shear = linear\n", &p);
+  cr_expect_eq(p.order, 4, "the wall shear keeps the default order: %d", p.order);
+  load_ok(FILM SUB TIME "[model]\nwall_shear = nonlinear\n[grid]\norder = 2\n", &p);
   cr_expect_eq(p.order, 2);
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 3\n", 13, "[grid] order", "2 or 4");
   EXPECT_ERROR(FILM SUB TIME "[grid]\norder = 6\n", 13, "[grid] order", NULL);
-  EXPECT_ERROR(FILM SUB TIME "[model]\nwall_shear = linear\n[grid]\norder = 4\n", 15, "wall_shear",
-               "order = 2");
+  load_ok(FILM SUB TIME "[model]\nwall_shear = nonlinear\n[grid]\norder = 4\n", &p);
+  cr_expect_eq(p.order, 4);
   /* the initial layer: order 4 from a step only */
   load_ok(FILM SUB TIME "[grid]\norder = 4\ninitial_layer = 4\n", &p);
   cr_expect_eq(p.layer_refine, 4);

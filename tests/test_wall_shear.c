@@ -17,6 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "sl_compare.h"
 #include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_elastic.h"
@@ -26,6 +27,7 @@
 #include "sl_green.h"
 #include "sl_linear.h"
 #include "sl_output.h"
+#include "sl_stencil.h"
 #include "support.h"
 
 #define N 64
@@ -563,4 +565,125 @@ Test(wall_shear, nonlinear_converges_under_refinement, .timeout = 240)
   free(a);
   free(b);
   free(c);
+}
+
+/* ------------------------------------------------ the fourth-order scheme */
+
+/* A run at [grid] order = 4 of the soft, thin layer of base() (h0/s0 = 0.39,
+ * mu = 9.3 kPa: the shear changes h by 4e-2 h2 here) with the wall shear
+ * ws, nonlinear mobility and drag, from a smooth step that every grid
+ * resolves (from the sharp step the unresolved first instants leave a
+ * second-order error in the long waves, docs/model.md §9), +-8 um, outputs
+ * 10 s and 100 s, rtol 1e-10; into a new directory (returned). */
+static char *order4_run(const char *ws, long cells)
+{
+  char buf[1024];
+  snprintf(buf, sizeof buf,
+           "[film]\nh1 = 310 nm\nh2 = 270 nm\ngamma = 29.1 mN/m\neta = 2.21e6 Pa s\n"
+           "[substrate]\nmu = 9.3 kPa\ns0 = 1.13 um\n[model]\nwall_shear = %s\n"
+           "[initial]\nshape = smooth_step\nwidth = 1 um\n"
+           "[grid]\nxmin = -8 um\nxmax = 8 um\ncells = %ld\norder = 4\n"
+           "[time]\noutputs = 10 s, 100 s\n[solver]\nrtol = 1e-10\n",
+           ws, cells);
+  sl_params p;
+  cr_assert_eq(load_text(buf, &p), SL_OK, "%s", sl_error_message());
+  char *dir = make_tmpdir();
+  run_params(&p, dir, 0, NULL);
+  return dir;
+}
+
+/* The wall shear at order 4 converges at fourth order: the differences
+ * of 128 against 256 and of 256 against 512 cells (sl_compare_finer: cell
+ * averages, the finer run's averaged onto the coarser cells) fall by 2^4
+ * (measured 9.5e-7 and 6.2e-8 h2 linear, 9.3e-7 and 6.0e-8 nonlinear:
+ * order 3.95; with wall_shear = off 3.97).  The shear's terms evaluated
+ * at second order fail it: the traction's sine coefficient c/sigma instead
+ * of c/lambda gave orders 2.8, 2.1 on the nonlinear shear, the rate's face
+ * value (y_{j-1} + y_j)/2 instead of the 4-point one 3.6, 2.8. */
+Test(wall_shear, order_4_converges_at_fourth_order, .timeout = 120)
+{
+  const char *ws[] = {"linear", "nonlinear"};
+  for (int k = 0; k < 2; k++) {
+    char *d[3];
+    for (int i = 0; i < 3; i++) d[i] = order4_run(ws[k], 128L << i);
+    sl_compare_error e1, e2;
+    cr_assert_eq(sl_compare_finer(d[0], d[1], 270e-9, 0, &e1), SL_OK, "%s", sl_error_message());
+    cr_assert_eq(sl_compare_finer(d[1], d[2], 270e-9, 0, &e2), SL_OK, "%s", sl_error_message());
+    double q = log2(e1.max / e2.max);
+    cr_log_info("wall_shear = %s, order 4: differences %.3e, %.3e h2, observed order %.2f", ws[k],
+                e1.max, e2.max, q);
+    cr_expect(q >= 3.6 && q <= 4.4, "wall_shear = %s: observed order %.2f (%.3e, %.3e h2)", ws[k],
+              q, e1.max, e2.max);
+    cr_expect(e2.max < 1e-5, "wall_shear = %s: difference %.3e h2 at 256 cells", ws[k], e2.max);
+    for (int i = 0; i < 3; i++) rm_tmpdir(d[i]);
+  }
+}
+
+/* At order 4 the nonlinear operator keeps its identities: the implicit
+ * pressure is -gamma times the scheme's 5-point Laplacian of h, and dH = 0
+ * gives the linear shear. */
+Test(wall_shear, order_4_pressure_is_minus_gamma_curvature)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+  p.order = 4;
+  sl_grid *g;
+  sl_film *F = make_film(&p, &g);
+  double D[N], h[N], pr[N], q[N], pa[N];
+  profile(g, 0.4 * p.h2, D);
+  sl_film_fields(F, D, h, NULL, NULL, pr, NULL); /* point values */
+  sl_stencil_to_averages(4, h, h, N);
+  sl_stencil_to_averages(4, pr, pr, N);
+  sl_film_pressure_stencil(F, h, q);
+  cr_expect(maxdiff(pr, q, N) < 1e-10 * maxabs(pr, N), "p vs -gamma D2 h: %.3g",
+            maxdiff(pr, q, N) / maxabs(pr, N));
+  sl_params l = base(SL_WALL_SHEAR_LINEAR);
+  l.order = 4;
+  sl_elastic *Q;
+  cr_assert_eq(sl_elastic_create(&Q, &l, g, NULL), 0);
+  double dH[N + 1] = {0};
+  cr_assert_eq(sl_elastic_shear_pressure(F->E, D, dH, NULL, pa, NULL, 1e-15, 200), 1);
+  sl_elastic_pressure(Q, D, q);
+  cr_expect(maxdiff(pa, q, N) <= 1e-14 * maxabs(q, N));
+  sl_elastic_destroy(&Q);
+  destroy_film(&F, &g);
+}
+
+/* J v at order 4 against a central difference of the right-hand side, as
+ * jtimes_matches_central_difference does at order 2 (nonlinear shear). */
+Test(wall_shear, order_4_jtimes_matches_central_difference)
+{
+  const sl_drag drags[] = {SL_DRAG_NONLINEAR, SL_DRAG_LINEAR, SL_DRAG_OFF};
+  for (int k = 0; k < 3; k++) {
+    sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+    p.drag = drags[k];
+    p.cells = 128;
+    p.order = 4;
+    sl_grid *g;
+    sl_film *F = make_film(&p, &g);
+    long n = p.cells;
+    double *D = malloc(n * 8), *Dp = malloc(n * 8), *y = malloc(n * 8), *yp = malloc(n * 8),
+           *ym = malloc(n * 8), *v = malloc(n * 8), *Jv = malloc(n * 8);
+    profile(g, 0.4 * p.h2, D);
+    for (long i = 0; i < n; i++) {
+      double x = g->xmin + (i + 0.5) * g->dx;
+      v[i] = 1e-9 * exp(-pow((x + 0.2e-6) / 0.5e-6, 2));
+    }
+    sl_film_set_mean(v, n, 0.0);
+    cr_assert_eq(sl_film_rhs(F, D, y), 0);
+    sl_film_jtsetup(F, D, y);
+    cr_assert_eq(sl_film_jtimes(F, v, Jv), 0);
+    double eps = 1e-3, num = 0, den = 0;
+    for (long i = 0; i < n; i++) Dp[i] = D[i] + eps * v[i];
+    cr_assert_eq(sl_film_rhs(F, Dp, yp), 0);
+    for (long i = 0; i < n; i++) Dp[i] = D[i] - eps * v[i];
+    cr_assert_eq(sl_film_rhs(F, Dp, ym), 0);
+    for (long i = 0; i < n; i++) {
+      double fd = (yp[i] - ym[i]) / (2 * eps);
+      num += (fd - Jv[i]) * (fd - Jv[i]);
+      den += fd * fd;
+    }
+    cr_expect(sqrt(num / den) < 1e-5, "drag %d: |Jv - dq| = %.3g relative", k, sqrt(num / den));
+    free(D), free(Dp), free(y), free(yp), free(ym), free(v), free(Jv);
+    destroy_film(&F, &g);
+  }
 }

@@ -59,6 +59,7 @@
 #include "sl_green.h"
 #include "sl_output.h"
 #include "sl_result.h"
+#include "sl_stencil.h"
 #include "sl_text.h"
 #include "sl_mem.h"
 
@@ -119,6 +120,7 @@ struct sl_field {
   double mu, s0, L, dx, h0, tol; /* tol: [solver] inner_tol */
   sl_wall_shear shear;           /* how the result's liquid loaded the surface tangentially */
   int modal;             /* 1: a result of `softlevel linear`: x(lambda_m h0), not x(sigma_m h0) */
+  int order;             /* [grid] order: 4 has x(lambda_m h0), S1 = c/lambda_m, 4-point dH */
   sl_elastic *E;         /* the solver's operator: transforms, sigma_m, the implicit pressure */
   const double *sig;     /* sigma_m of E */
   double *P, *S;         /* load coefficients, n each */
@@ -141,6 +143,7 @@ int sl_field_create(sl_field **F, const sl_params *p, const sl_grid *g)
   f->h0 = sl_params_h0(p);
   f->tol = p->inner_tol;
   f->shear = p->wall_shear;
+  f->order = p->order == 4 ? 4 : 2;
   int rc = sl_elastic_create(&f->E, p, g, NULL);
   if (rc < 0) {
     free(f);
@@ -189,8 +192,9 @@ void sl_field_set_load(sl_field *f, const double *p, const double *S)
  *   pressure of the implicit solve, plus tau1 = -dH G p_s, whose G p_s the
  *   solve returns (screened by elastic.c, not here): S1_m = c_m/sigma_m, the
  *   c/sigma that sl_elastic_shear_fields loads the surface with.
- * dH is the face thickness excess of §9, (Delta_{j-1} + Delta_j)/2, as
- * film.c forms it for the solve.  The solve is re-run from Delta exactly as
+ * dH is the face thickness excess of §9, (Delta_{j-1} + Delta_j)/2 (order
+ * 2) or the 4-point face value (order 4), as film.c forms it for the solve;
+ * at order 4 X = lambda_m h0 and S1_m = c_m/lambda_m (docs/model.md §13).  The solve is re-run from Delta exactly as
  * the run's sl_film_fields ran it (same start, same inner_tol, same limit of
  * 200 iterations), so it repeats the run's iterates and converges wherever
  * the run's did.  A tighter tolerance here would not bring the field closer
@@ -206,8 +210,15 @@ int sl_field_set_state(sl_field *f, const double *Delta, const double *p)
   if (f->shear == SL_WALL_SHEAR_NONLINEAR) {
     if (!Delta)
       SL_ERROR(SL_ERR_INVALID, "sl_field_set_state: the nonlinear wall shear needs Delta");
+    if (f->order == 4) { /* the run's state: cell averages (its file has point values) */
+      if (sl_stencil_to_averages(4, Delta, f->cx, n) < 0)
+        SL_ERROR(SL_ERR_NOMEM, "out of memory for the field of %ld cells", n);
+      Delta = f->cx;
+    }
     f->dH[0] = f->dH[n] = 0.0;
-    for (long j = 1; j < n; j++) f->dH[j] = 0.5 * (Delta[j - 1] + Delta[j]);
+    for (long j = 1; j < n; j++)
+      f->dH[j] =
+          f->order == 4 ? sl_stencil_face_value4(Delta, j, n) : 0.5 * (Delta[j - 1] + Delta[j]);
     int it = sl_elastic_shear_pressure(f->E, Delta, f->dH, NULL, f->pr, f->gps, f->tol, 200);
     if (it < 0)
       SL_ERROR(SL_ERR_SOLVER,
@@ -231,9 +242,17 @@ int sl_field_set_state(sl_field *f, const double *Delta, const double *p)
     sl_elastic_cos_coefficients(f->E, r, c);
   }
   for (long m = 1; m < n; m++) {
-    double X = f->h0 * (f->modal ? M_PI * (double)m / f->L : f->sig[m]);
-    f->S[m] = sl_green_shear_amplitude(X) * f->P[m] + c[m] / f->sig[m];
+    double lam = M_PI * (double)m / f->L, sf = f->order == 4 ? lam : f->sig[m];
+    double X = f->h0 * (f->modal ? lam : sf);
+    f->S[m] = sl_green_shear_amplitude(X) * f->P[m] + c[m] / sf;
   }
+  if (f->shear == SL_WALL_SHEAR_NONLINEAR && f->order == 4)
+    for (long m = 0; m < n; m++) { /* the load of the averages -> point values, as the file's */
+      double sn = sin(M_PI * (double)m / (2.0 * (double)n));
+      double t = 1.0 + sn * sn / 6.0; /* sl_stencil_to_points' symbol (both parities) */
+      f->P[m] *= t;
+      f->S[m] *= t;
+    }
   return SL_OK;
 }
 

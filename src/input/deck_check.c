@@ -20,13 +20,12 @@
 
 static int later(int a, int b) { return a > b ? a : b; }
 
-/* The run's [grid] order: the deck's, or the default, 4, but 2 with the wall
- * shear, which only order 2 has (the checks of step 4 and deck_apply). */
+/* The run's [grid] order: the deck's, or the default, 4 (the checks of step
+ * 4 and deck_apply). */
 static long effective_order(const ctx *c)
 {
-  int kord = K("grid", "order"), kws = K("model", "wall_shear");
-  if (c->seen[kord]) return c->ival[kord];
-  return c->seen[kws] && c->choice[kws] != SL_WALL_SHEAR_OFF ? 2 : (long)deck_keys[kord].def;
+  int kord = K("grid", "order");
+  return c->seen[kord] ? c->ival[kord] : (long)deck_keys[kord].def;
 }
 
 /* [initial]: keys for the shape, and a step inside the domain [xmin, xmax]
@@ -158,18 +157,12 @@ void deck_cross_checks(ctx *c)
   else
     initial_checks(c, xmin, xmax, txmin, txmax, gl);
   /* [grid] order and the fourth-order scheme's limits */
-  int kord = K("grid", "order"), kws = K("model", "wall_shear");
+  int kord = K("grid", "order");
   int kly = K("grid", "initial_layer"), ksh = K("initial", "shape");
-  int shear = c->seen[kws] && c->choice[kws] != SL_WALL_SHEAR_OFF;
   long ord = effective_order(c);
   const char *dflt = c->seen[kord] ? "" : " (the default)";
   if (ord != 2 && ord != 4)
     deck_fail(c, c->seen[kord], "[grid] order: expected 2 or 4, got '%s'", c->given[kord]);
-  else if (ord == 4 && shear)
-    deck_fail(c, later(c->seen[kws], c->seen[kord]),
-              "[model] wall_shear = %s: expected [grid] order = 2 with the wall shear (the "
-              "fourth-order scheme has no wall shear yet), got order = 4%s",
-              c->given[kws], dflt);
   if (c->seen[kly] && c->ival[kly] > 1 &&
       (ord != 4 || (c->seen[ksh] && c->choice[ksh] != SL_INITIAL_STEP)))
     deck_fail(c, c->seen[kly],

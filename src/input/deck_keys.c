@@ -69,7 +69,7 @@ const key_def deck_keys[] = {
      OFF(xmax), "right end of the domain (> x_step)"},
     {"grid", "cells", K_INT, "", REQ_NO, 2048, "2048", 16, 1048576, 0, 0, NULL, ST_LONG, OFF(cells),
      "number of finite-volume cells"},
-    {"grid", "order", K_INT, "", REQ_NO, 4, "4 (2 with wall_shear)", 2, 4, 0, 0, NULL, ST_INT,
+    {"grid", "order", K_INT, "", REQ_NO, 4, "4", 2, 4, 0, 0, NULL, ST_INT,
      OFF(order), "order of the finite-volume scheme: 2 or 4 (sl_stencil.h)"},
     {"grid", "initial_layer", K_INT, "", REQ_NO, 1, "1 (none)", 1, 16, 0, 0, NULL, ST_INT,
      OFF(layer_refine),

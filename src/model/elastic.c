@@ -185,10 +185,6 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   e->mu = p->mu;
   e->shear = p->wall_shear;
   e->order = p->order == 4 ? 4 : 2;
-  if (e->order == 4 && e->shear != SL_WALL_SHEAR_OFF) {
-    free(e);
-    SL_ERROR(SL_ERR_INVALID, "the fourth-order scheme has no wall shear ([grid] order = 2)");
-  }
   double **arrs[] = {&e->a,    &e->m0,   &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
                      &e->yhat, &e->w0,   &e->w1,   &e->w2,   &e->tc,    &e->ts,  &e->warm,
                      &e->sigf, &e->iks0, &e->tt,   &e->rr,   &e->pc,    &e->cc,  &e->p0,
@@ -242,14 +238,23 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
      * lambda exactly). */
     double s2 = sl_stencil_laplacian_symbol(e->order, m, n, g->dx);
     double sf = e->order == 4 ? lam : s;
+    /* The linear wall shear tau = -h0 p' of a pressure mode P has the
+     * amplitude S = X P (docs/model.md §13): X = sigma h0 at order 2, so
+     * that the discrete tau = -h0 G p holds; lambda h0 at order 4, the
+     * exact derivative of the mode (the linear part is applied per mode,
+     * no face stencil enters it).  sd: the factor s2/sf from the cosine
+     * coefficient c of D tau1 (cell averages of tau1') to the pressure it
+     * moves, tau1's sine coefficient being c/sf. */
+    double sx = e->order == 4 ? lam : s;
+    double sd = e->order == 4 && m ? s2 / sf : s;
     double k = m ? kernel->k(lam, s0) : 0.0;
     double iks = m ? kernel->iks(lam, s0) : 0.0;
     double t = 0.0, iks0 = iks;
     if (e->shear != SL_WALL_SHEAR_OFF && m) { /* tau = -h0 G p: S = sigma h0 P */
       t = sl_green_t(lam, s0);
-      double x = sl_green_shear_amplitude(e->h0 * s); /* screened sigma h0, §13 */
+      double x = sl_green_shear_amplitude(e->h0 * sx); /* screened X, §13 */
       sl_green_shear_pair(x, k, iks0, t, &k, &iks);
-      if (e->shear == SL_WALL_SHEAR_NONLINEAR) e->phi[m] = x / (e->h0 * s);
+      if (e->shear == SL_WALL_SHEAR_NONLINEAR) e->phi[m] = x / (e->h0 * sx);
     } else if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
       e->phi[m] = 1.0; /* m = 0 */
     }
@@ -267,7 +272,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
       e->iks0[m] = iks0;
       e->tt[m] = t;
-      e->rr[m] = gam * s * iks0 / (mu * (1.0 + a));
+      e->rr[m] = gam * sd * iks0 / (mu * (1.0 + a));
       e->kf[m] = k / mu;
       e->ikf[m] = iks / mu;
     }

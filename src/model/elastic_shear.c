@@ -11,6 +11,18 @@
 #include "elastic_internal.h"
 #include "sl_error.h"
 #include "sl_nvector.h"
+#include "sl_stencil.h"
+
+/* The face gradient G v and the face value of cell data v at face j
+ * (1..N-1), for the scheme's order (sl_stencil.h): the film's own. */
+static inline double face_grad(const sl_elastic *e, const double *v, long j)
+{
+  return e->order == 4 ? sl_stencil_face_grad4(v, j, e->n, e->dx) : (v[j] - v[j - 1]) / e->dx;
+}
+static inline double face_value(const sl_elastic *e, const double *v, long j)
+{
+  return e->order == 4 ? sl_stencil_face_value4(v, j, e->n) : 0.5 * (v[j - 1] + v[j]);
+}
 
 /* ------------------------------------------------ nonlinear wall shear
  * docs/model.md §13.  With the linear-shear symbols above (a_m, to_p from
@@ -23,6 +35,9 @@
  *   P       = to_p C(x) - rr c
  *   delta^  = -(k_eff P + i k_s~ c/sigma)/mu
  *   sigma U = (sigma i k_s,eff P + T~ c)/mu     (U: sine coefficients of u_s)
+ * At order 4 sigma is lambda here (e->sigf: c holds cell averages of tau1',
+ * c/lambda is tau1's sine coefficient as cell averages), and G p and the
+ * face values are the 4-point ones (face_grad, face_value above).
  */
 
 /* c (normalised, c[0] = 0): the cosine coefficients of D tau1,
@@ -35,7 +50,9 @@ static void shear_div(sl_elastic *e, const double *p, const double *dH, const do
   double idx = 1.0 / e->dx, inv2n = 1.0 / (2.0 * (double)n), tprev = 0.0;
   double *r = e->w2;
   for (long j = 1; j < n; j++) {
-    double t = -(dH[j] * (p[j] - p[j - 1]) * idx + (src ? src[j] : 0.0));
+    double t = -(
+        dH[j] * (e->order == 4 ? sl_stencil_face_grad4(p, j, n, e->dx) : (p[j] - p[j - 1]) * idx) +
+        (src ? src[j] : 0.0));
     r[j - 1] = (t - tprev) * idx;
     tprev = t;
   }
@@ -88,7 +105,7 @@ static void screened_gradient(sl_elastic *e, const double *P, double *g)
   double *ps = e->xq;
   screened(e, P, ps);
   g[0] = g[n] = 0.0;
-  for (long j = 1; j < n; j++) g[j] = (ps[j] - ps[j - 1]) / e->dx;
+  for (long j = 1; j < n; j++) g[j] = face_grad(e, ps, j);
 }
 
 int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH, const double *src,
@@ -109,7 +126,7 @@ void sl_elastic_shear_fields(sl_elastic *e, const double *Delta, double *hmh0, d
   if (delta || hmh0) {
     e->w1[0] = 0.0;
     for (long m = 1; m < n; m++)
-      e->w1[m] = -(e->kf[m] * P[m] + e->iks0[m] * imu * c[m] / e->sig[m]);
+      e->w1[m] = -(e->kf[m] * P[m] + e->iks0[m] * imu * c[m] / e->sigf[m]);
     double *d = delta ? delta : hmh0;
     sl_elastic_backward(e, d);
     if (hmh0)
@@ -117,14 +134,14 @@ void sl_elastic_shear_fields(sl_elastic *e, const double *Delta, double *hmh0, d
   }
   if (us) {
     for (long m = 1; m < n; m++)
-      e->w1[m - 1] = e->ikf[m] * P[m] + e->tt[m] * imu * c[m] / e->sig[m];
+      e->w1[m - 1] = e->ikf[m] * P[m] + e->tt[m] * imu * c[m] / e->sigf[m];
     e->w1[n - 1] = 0.0;
     fftw_execute(e->dst_cell);
     memcpy(us, e->w2, (size_t)n * sizeof(double));
   }
   if (us_f) {
     e->w1[0] = 0.0;
-    for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->ikf[m] * P[m] + e->tt[m] * imu * c[m];
+    for (long m = 1; m < n; m++) e->w1[m] = e->sigf[m] * e->ikf[m] * P[m] + e->tt[m] * imu * c[m];
     sl_elastic_faces_from_w1(e, us_f);
   }
 }
@@ -155,7 +172,7 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
   sl_elastic_dct3(e, Y, y);
   screened(e, Pd, pd);
   for (long j = 1; j < n; j++)
-    src[j] = 0.5 * (y[j - 1] + y[j]) * S->gp[j] + (S->xsrc ? S->xsrc[j] : 0.0);
+    src[j] = face_value(e, y, j) * S->gp[j] + (S->xsrc ? S->xsrc[j] : 0.0);
   shear_div(e, pd, S->dH, src, cd);
   if (S->dHd) {
     e->w1[0] = 0.0;
@@ -171,7 +188,7 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
   out[n] = q[0];
   for (long m = 1; m < n; m++) {
     out[m] = Y[m] + (e->m0[m] - 1.0) * q[m] + e->h0 * e->tt[m] * imu * cd[m] + e->w1[m] * inv2n;
-    out[n + m] = q[m] - Y[m] + e->iks0[m] * imu / e->sig[m] * cd[m];
+    out[n + m] = q[m] - Y[m] + e->iks0[m] * imu / e->sigf[m] * cd[m];
   }
 }
 
@@ -297,12 +314,12 @@ int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH
   long n = e->n;
   double imu = 1.0 / e->mu;
   double *Pd = e->pc, *cd = e->cc, *src = e->xr;
-  for (long j = 1; j < n; j++) src[j] = 0.5 * (ydot[j - 1] + ydot[j]) * gp[j];
+  for (long j = 1; j < n; j++) src[j] = face_value(e, ydot, j) * gp[j];
   /* Pd = to_p C(ydot) - rr cd: the pressure's fixed point */
   int it = shear_fixed_point(e, ydot, dH, src, tol, maxit);
   screened_gradient(e, Pd, gpd);
   e->w1[0] = 0.0;
-  for (long m = 1; m < n; m++) e->w1[m] = e->sig[m] * e->ikf[m] * Pd[m] + e->tt[m] * imu * cd[m];
+  for (long m = 1; m < n; m++) e->w1[m] = e->sigf[m] * e->ikf[m] * Pd[m] + e->tt[m] * imu * cd[m];
   sl_elastic_faces_from_w1(e, us_f);
   return it;
 }

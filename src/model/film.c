@@ -18,7 +18,8 @@
  * §9, sl_stencil.h) has the 4-point face gradient of p, the mobility
  * H_f^3/(3 eta) and drag thickness of the 4-point face value H_f, and the
  * 5-point Laplacian; the state stays cell averages, the outputs of
- * sl_film_fields are centre values.  Units: SI.
+ * sl_film_fields are centre values; the wall shear's face values of Delta
+ * and of the rates are 4-point too (docs/model.md §13).  Units: SI.
  */
 #include "film_internal.h"
 
@@ -320,7 +321,7 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
   int nl_drag = F->drag == SL_DRAG_NONLINEAR, shear = F->shear == SL_WALL_SHEAR_NONLINEAR;
   if (shear) {           /* the linearised implicit pressure: src = v_f (G p_s)_state */
     double *src = F->dH; /* free here: the RHS refills it */
-    for (long j = 1; j < n; j++) src[j] = 0.5 * (v[j - 1] + v[j]) * F->gps[j];
+    for (long j = 1; j < n; j++) src[j] = face_value(F, v, j) * F->gps[j];
     int it = sl_elastic_shear_pressure(F->E, v, F->dHj, src, F->pv, F->gpv, 1e-6, 200);
     if (it < 0) {
       F->inner_fails++;
@@ -334,8 +335,7 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
     double *xs = NULL;
     if (shear) { /* the tau1 rate's own derivative: y_f G pv_s + v_f G pdot_s */
       xs = F->xs;
-      for (long j = 1; j < n; j++)
-        xs[j] = F->yfj[j] * F->gpv[j] + 0.5 * (v[j - 1] + v[j]) * F->gpdj[j];
+      for (long j = 1; j < n; j++) xs[j] = F->yfj[j] * F->gpv[j] + face_value(F, v, j) * F->gpdj[j];
     }
     int it = shear ? sl_elastic_shear_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, F->dHj, F->gps,
                                                  xs, Jv, 1e-6, 200)
