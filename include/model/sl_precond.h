@@ -31,7 +31,7 @@
  * waves and the correction is positive there; where the cut symbol dips
  * below 0 (thin layers) B~ is shifted by a multiple of I to keep b~ >= 0,
  * which keeps K~ away from singular and stays exactly cosine-diagonal.  K~ is factored by KLU
- * (klu_l_*): analysed once in natural order (a band needs no other),
+ * (klu_*, 4-byte indices): analysed once in natural order (a band needs no other),
  * refactored at every setup.  On a rigid substrate A = 0, M0 = I, no
  * correction, and the solve is one KLU solve.  With [model] wall_shear the
  * elastic symbols (a, m0) are the linear-shear ones, so P stays exact for the

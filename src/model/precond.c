@@ -30,18 +30,19 @@ struct sl_precond {
   long n;
   int band, hb;          /* elastic half bandwidth, matrix half bandwidth */
   int lw;                /* half bandwidth of J_loc (sl_stencil_half_width) */
-  double *Bt;            /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
+  double *beta;          /* band + 1: the cut kernel of B~ (NULL on a rigid substrate) */
+  double shift;          /* B~'s diagonal shift (see create) */
   double *Jl;            /* (2 lw + 1) x n band of J_loc */
   double *v, *w, *out;   /* n work vectors */
   double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
   const double *m0;      /* M0 symbol, or NULL without drag */
   double *corr;          /* n: the cosine-space correction of the last setup */
   double mob_ref;        /* mean face mobility at the last Jacobian evaluation */
-  SuiteSparse_long *Ap, *Ai;
+  int *Ap, *Ai;          /* KLU's int version: the pattern and its factors take 4-byte indices */
   double *Ax;
-  klu_l_common common;
-  klu_l_symbolic *sym;
-  klu_l_numeric *num;
+  klu_common common;
+  klu_symbolic *sym;
+  klu_numeric *num;
   long nfact;
 };
 
@@ -70,36 +71,37 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   if (P->lw > n - 1) P->lw = (int)(n - 1);
   P->hb = P->band > P->lw ? P->band : P->lw;
   long bw = 2 * P->hb + 1;
-  P->Bt = calloc((size_t)(bw * n), sizeof(double));
   P->Jl = calloc((size_t)((2 * P->lw + 1) * n), sizeof(double));
   P->v = calloc((size_t)n, sizeof(double));
   P->w = calloc((size_t)n, sizeof(double));
   P->out = calloc((size_t)n, sizeof(double));
-  P->Ap = malloc((size_t)(n + 1) * sizeof(SuiteSparse_long));
-  P->Ai = malloc((size_t)(bw * n) * sizeof(SuiteSparse_long));
+  P->Ap = malloc((size_t)(n + 1) * sizeof(int));
+  P->Ai = malloc((size_t)(bw * n) * sizeof(int));
   P->Ax = malloc((size_t)(bw * n) * sizeof(double));
-  if (!P->Bt || !P->Jl || !P->v || !P->w || !P->out || !P->Ap || !P->Ai || !P->Ax) {
+  if (!P->Jl || !P->v || !P->w || !P->out || !P->Ap || !P->Ai || !P->Ax) {
     sl_precond_destroy(&P);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
   }
 
   /* The fixed band pattern, in compressed columns. */
-  SuiteSparse_long nz = 0;
+  int nz = 0; /* bw n <= 129 x 1048576 cells (deck_keys.c's limits) fits an int */
   for (long j = 0; j < n; j++) {
     P->Ap[j] = nz;
-    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) P->Ai[nz++] = i;
+    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) P->Ai[nz++] = (int)i;
   }
   P->Ap[n] = nz;
 
-  /* B~ (stored in Bt): the kernel of M0 (I + A) - I cut at the band; its
-   * symbol b~ (bts) and the exact one b (bs), for the correction. */
+  /* B~: the kernel of M0 (I + A) - I cut at the band (kept as its band + 1
+   * values, bt_entry); its symbol b~ (bts) and the exact one b (bs), for
+   * the correction. */
   if (F->E) {
     P->bs = malloc((size_t)n * sizeof(double));
     P->bts = malloc((size_t)n * sizeof(double));
     P->s4 = malloc((size_t)n * sizeof(double));
     P->corr = malloc((size_t)n * sizeof(double));
+    P->beta = malloc((size_t)(P->band + 1) * sizeof(double));
     double *beta = malloc((size_t)(n + 1) * sizeof(double));
-    int rc = P->bs && P->bts && P->s4 && P->corr && beta ? SL_OK : SL_ERR_NOMEM;
+    int rc = P->bs && P->bts && P->s4 && P->corr && P->beta && beta ? SL_OK : SL_ERR_NOMEM;
     if (rc == SL_OK) rc = sl_elastic_band_kernel(F->E, F->drag != SL_DRAG_OFF, beta);
     if (rc < 0) {
       free(beta);
@@ -129,21 +131,16 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
     double shift = 0.0;
     for (long m = 0; m < n; m++) shift = fmax(shift, -P->bts[m]);
     for (long m = 0; m < n; m++) P->bts[m] += shift;
-    for (long j = 0; j < n; j++)
-      for (long i = lmax(0, j - P->band); i <= lmin(n - 1, j + P->band); i++) {
-        long k = (i + j + 1) % (2 * n);
-        if (k > n) k = 2 * n - k;
-        double b = beta[labs(i - j)] + (k <= P->band ? beta[k] : 0.0) + (i == j ? shift : 0.0);
-        P->Bt[j * bw + (i - j + P->hb)] = b;
-      }
+    P->shift = shift;
+    memcpy(P->beta, beta, (size_t)(P->band + 1) * sizeof(double));
     free(beta);
   }
 
-  klu_l_defaults(&P->common);
+  klu_defaults(&P->common);
   /* A band matrix is its own best ordering: natural order keeps L and U in
    * the band, and it is irreducible, so the BTF search is wasted. */
   P->common.btf = 0;
-  P->sym = klu_l_analyze_given(n, P->Ap, P->Ai, NULL, NULL, &P->common);
+  P->sym = klu_analyze_given((int)n, P->Ap, P->Ai, NULL, NULL, &P->common);
   if (!P->sym) {
     int status = P->common.status;
     sl_precond_destroy(&P);
@@ -158,10 +155,10 @@ void sl_precond_destroy(sl_precond **PP)
 {
   if (!PP || !*PP) return;
   sl_precond *P = *PP;
-  if (P->num) klu_l_free_numeric(&P->num, &P->common);
-  if (P->sym) klu_l_free_symbolic(&P->sym, &P->common);
-  SL_FREE_ALL(P->Bt, P->Jl, P->v, P->w, P->out, P->bs, P->bts, P->s4, P->corr, P->Ap, P->Ai, P->Ax,
-              P);
+  if (P->num) klu_free_numeric(&P->num, &P->common);
+  if (P->sym) klu_free_symbolic(&P->sym, &P->common);
+  SL_FREE_ALL(P->beta, P->Jl, P->v, P->w, P->out, P->bs, P->bts, P->s4, P->corr, P->Ap, P->Ai,
+              P->Ax, P);
   *PP = NULL;
 }
 
@@ -184,9 +181,20 @@ static void build_local(sl_precond *P, const double *Delta)
   }
 }
 
+/* Entry (i, j) of B~: the cut kernel at |i - j| plus its mirror image at
+ * the ends (i + j + 1, folded into 0..n), and the shift on the diagonal; 0
+ * outside the band (and on a rigid substrate). */
+static inline double bt_entry(const sl_precond *P, long i, long j)
+{
+  if (!P->beta || labs(i - j) > P->band) return 0.0;
+  long n = P->n, k = (i + j + 1) % (2 * n);
+  if (k > n) k = 2 * n - k;
+  return P->beta[labs(i - j)] + (k <= P->band ? P->beta[k] : 0.0) + (i == j ? P->shift : 0.0);
+}
+
 int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int *jcur)
 {
-  long n = P->n, bw = 2 * P->hb + 1;
+  long n = P->n;
   if (!jok) {
     build_local(P, Delta);
     double s = 0.0;
@@ -199,22 +207,22 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
       double gs = g * P->mob_ref * P->s4[m];
       P->corr[m] = 1.0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
     }
-  SuiteSparse_long nz = 0;
+  long nz = 0;
   for (long j = 0; j < n; j++)
     for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) {
-      double a = (i == j ? 1.0 : 0.0) + P->Bt[j * bw + (i - j + P->hb)];
+      double a = (i == j ? 1.0 : 0.0) + bt_entry(P, i, j);
       if (labs(i - j) <= P->lw) a += g * P->Jl[j * (2 * P->lw + 1) + (i - j + P->lw)];
       P->Ax[nz++] = a;
     }
   if (P->num) {
-    if (klu_l_refactor(P->Ap, P->Ai, P->Ax, P->sym, P->num, &P->common) &&
+    if (klu_refactor(P->Ap, P->Ai, P->Ax, P->sym, P->num, &P->common) &&
         P->common.status == KLU_OK) {
       P->nfact++;
       return 0;
     }
-    klu_l_free_numeric(&P->num, &P->common);
+    klu_free_numeric(&P->num, &P->common);
   }
-  P->num = klu_l_factor(P->Ap, P->Ai, P->Ax, P->sym, &P->common);
+  P->num = klu_factor(P->Ap, P->Ai, P->Ax, P->sym, &P->common);
   P->nfact++;
   if (!P->num) return 1; /* singular: let CVODE retry with a smaller step */
   return 0;
@@ -223,7 +231,7 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
 static int klu_solve_cb(void *ctx, double *y)
 {
   sl_precond *P = ctx;
-  return klu_l_solve(P->sym, P->num, P->n, 1, y, &P->common) ? 0 : 1;
+  return klu_solve(P->sym, P->num, (int)P->n, 1, y, &P->common) ? 0 : 1;
 }
 
 int sl_precond_solve(sl_precond *P, const double *r, double *z)

@@ -14,7 +14,12 @@
 #      linear` (order in [1.7, 2.3]), and the soft-minus-rigid width change
 #      against Stokes (within 1 %; docs/model.md §13);
 #   6. `softlevel check`'s effect estimates against full runs (scene.sh:
-#      each within a factor of 2, on four scenes).
+#      each within a factor of 2, on four scenes);
+#   7. the fourth-order scheme: linearised against `softlevel linear`, the
+#      nonlinear default deck against a finer run of itself;
+#   8. the wall shear at order 4: the default deck with wall_shear = linear,
+#      nonlinear against the same deck on 8x the cells at rtol 1e-10 (max |dh|
+#      <= WS4_TOL over the outputs t > 0; docs/model.md §13).
 #
 # Writes output/verify/: verify.md (tables, orders, slopes, commands), the
 # filled decks (decks/), the compare --csv tables (csv/), gnuplot data and
@@ -453,6 +458,34 @@ leave in the long waves converges at second order, and takes over from about 409
 
 EOM
 order_table nl4-plain "order 4, nonlinear" 40 1e300
+
+# ---------------------------------------------------------------- 8. wall shear, order 4
+WS4_TOL=2e-5 WS4_REF=${WS4_REF:-16384}
+echo "verify: 8 wall shear at order 4: the default deck against $WS4_REF cells" >&2
+cat >> "$MD" <<EOM
+
+## 8. The wall shear at order 4 (docs/model.md §13)
+
+\`inputs/paper_fig5.deck\` as it is (order 4, rtol auto, 2048 cells) with \`[model] wall_shear\`
+set, against the same deck on $WS4_REF cells at rtol 1e-10, whose cell averages \`softlevel
+compare\` averages onto the 2048 cells; max |dh| over the outputs t > 0 must be <= $WS4_TOL h2.
+
+| wall_shear | max \|dh\| [h2] | at t [s] | check |
+|---|---:|---:|---|
+EOM
+for ws in linear nonlinear; do
+  d=$OUT/decks/ws4-$ws.deck
+  sed "/^drag[ =]/a wall_shear = $ws" "$ROOT/inputs/paper_fig5.deck" > "$d"
+  sed -e "s/^cells[ =].*/cells = $WS4_REF/" -e "s/^rtol[ =].*/rtol  = 1e-10/" "$d" > "$OUT/decks/ws4-$ws-ref.deck"
+  solve run "$d" "$WORK/ws4-$ws"
+  solve run "$OUT/decks/ws4-$ws-ref.deck" "$WORK/ws4-$ws-ref"
+  echo "$HEAD_CSV" > "$OUT/csv/ws4-$ws.csv"
+  compare_csv "$WORK/ws4-$ws" "$WORK/ws4-$ws-ref" "" | sed 's/^,//' >> "$OUT/csv/ws4-$ws.csv"
+  row=$(awk -F, -v tol="$WS4_TOL" 'NR > 1 && $1 > 0 { if ($2 + 0 > m) { m = $2 + 0; t = $1 } }
+    END { printf "%.3e | %s | %s", m, t, (m <= tol) ? "pass" : "FAIL" }' "$OUT/csv/ws4-$ws.csv")
+  echo "| $ws | $row |" >> "$MD"
+  case $row in *FAIL*) status=1; echo "verify: FAIL wall_shear = $ws at order 4: $row" >&2 ;; esac
+done
 
 cat >> "$MD" <<EOM
 
