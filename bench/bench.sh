@@ -177,7 +177,7 @@ fi
 # of today may use keys or values 0.1.0 does not know, such as rtol = auto).
 src_deck() { # CASE SCHEME -> path of the deck file
   local f=$TEMPLATE
-  case $1 in fig5 | linearised | rigid | verysoft | dragoff) ;; *) f=$HARD/$1.deck ;; esac
+  case $1 in fig5 | linearised | rigid | verysoft | dragoff | wsl | wsn) ;; *) f=$HARD/$1.deck ;; esac
   if [ "${2:-}" = v010 ] && [ -f "$V010_DIR/${f#"$ROOT"/}" ]; then f=$V010_DIR/${f#"$ROOT"/}; fi
   echo "$f"
 }
@@ -191,6 +191,8 @@ base_deck() {
   rigid) sedargs=(-e 's/^type[ =].*/type  = rigid/' -e '/^mu[ =]/d' -e '/^E[ =]/d' -e '/^s0[ =]/d') ;;
   verysoft) sedargs=(-e 's/^mu[ =].*/mu    = 1 kPa/') ;;
   dragoff) sedargs=(-e 's/^drag[ =].*/drag     = off/') ;;
+  wsl) sedargs=(-e '/^drag[ =]/a wall_shear = linear') ;;
+  wsn) sedargs=(-e '/^drag[ =]/a wall_shear = nonlinear') ;;
   *)
     [ -f "$src" ] || { echo "bench: unknown case $c (no $HARD/$c.deck)" >&2; exit 1; }
     cat "$src"
@@ -504,6 +506,32 @@ for d in $WP_DECKS; do
     done
   done
 done
+
+# ---------------------------------------------------------------- wall shear at order 4
+# fig5 with [model] wall_shear = linear (case wsl) and nonlinear (wsn), the deck otherwise as
+# it is (order 4, rtol auto): the error against a converged run of the same physics (REFS at
+# SHEAR_REF_CELLS = 8x the deck's cells, CREF_RTOL), and the wall against the deck with
+# wall_shear = off (case fig5off: inputs/paper_fig5.deck itself), the three timed in turn.
+SHEAR_REF_CELLS=16384
+[ -n "$QUICK" ] && SHEAR_REF_CELLS=8192
+mach shear_ref_cells "$SHEAR_REF_CELLS"
+declare -A SHREF
+for c in wsl wsn; do
+  reset_p
+  P_NOWARM=1
+  point "$c" "$REFS" ref run "$SHEAR_REF_CELLS" "$CREF_RTOL" 1
+  SHREF[$c]=$PDIR
+  base_deck "$c" >"$WORK/decks/${c}_src.deck"
+done
+reset_p
+P_DECK=$TEMPLATE P_EREF=${CREF[fig5]:-}
+pt_prep 0 fig5off def shear run 0 0 "$REPS"
+P_DECK=$WORK/decks/wsl_src.deck P_EREF=${SHREF[wsl]}
+pt_prep 1 wsl def shear run 0 0 "$REPS"
+P_DECK=$WORK/decks/wsn_src.deck P_EREF=${SHREF[wsn]}
+pt_prep 2 wsn def shear run 0 0 "$REPS"
+points_prepared 3
+reset_p
 
 # ---------------------------------------------------------------- cost against N
 # fig5 with two output times: cost per step, memory and Krylov/Newton up to 262144 cells.

@@ -20,7 +20,7 @@ VARS=(-v quick="$(m quick)" -v reps="$(m reps)" -v refn="$(m ref_cells)" -v refr
   -v wp_decks="$(m wp_decks)" -v wp_cells="$(m wp_cells)" -v wp_rtols="$(m wp_rtols)"
   -v wp_cells_hard="$(m wp_cells_hard)" -v wp_rtols_hard="$(m wp_rtols_hard)"
   -v cost_outputs="$(m cost_outputs)" -v tiny_cells="$(m tiny_cells)" -v cref_rtol="$(m cref_rtol)"
-  -v order4="$(m order4)" -v refs="$(m ref_scheme)" -v v010="$(m v010)")
+  -v shear_ref_cells="$(m shear_ref_cells)" -v order4="$(m order4)" -v refs="$(m ref_scheme)" -v v010="$(m v010)")
 
 # ---------------------------------------------------------------------- part 1: issue 13
 awk -F, "${VARS[@]}" '
@@ -38,6 +38,7 @@ NR == 1 { for (i = 1; i <= NF; i++) { C[$i] = i; H[i] = $i } next }
   row[k] = 1; R[++nrow] = k
   for (i = 1; i <= NF; i++) val[k, H[i]] = $i
   if ($C["sweep"] == "default") dflt[$C["case"], $C["scheme"]] = k
+  if ($C["sweep"] == "shear") shr[$C["case"]] = k
   if ($C["sweep"] == "tiny") tiny[$C["scheme"]] = k
   if ($C["sweep"] == "cost") { costk[$C["scheme"], $C["cells"]] = k; costn[$C["cells"] + 0] = 1 }
 }
@@ -156,6 +157,19 @@ END {
   }
   sub(/; $/, "", m_)
   print "| peak RSS (getrusage) at " nmax " cells per cell, 1 kB = 1000 B | " m_ " | <= 0.6 kB per cell | " ((nmax != 262144) ? "n/a (largest grid " nmax ")" : yn(allok)) " |"
+  # the wall shear at order 4: sweep shear (bench.sh), the three decks timed in turn
+  allok = 1; m_ = ""; k0 = shr["fig5off"]; w0 = (k0 != "") ? g(k0, "wall_median_s") : ""
+  split("wsl wsn", WS, " ")
+  for (j = 1; j <= 2; j++) {
+    k = shr[WS[j]]
+    if (k == "" || w0 == "") { allok = 0; m_ = m_ WS[j] " n/a; "; continue }
+    e = g(k, "err_max_h2"); w = g(k, "wall_median_s")
+    if (e == "" || e > 2e-5 || w > 1.3 * w0 || !ok(k) || g(k, "grid_order") != 4) allok = 0
+    m_ = m_ sprintf("%s: error %s (order %s, %s cells, rtol %s), wall %.3f s = %.2fx off (CPU %.2fx); ", (WS[j] == "wsl") ? "linear" : "nonlinear", fmt(e, "%.2e h2"), g(k, "grid_order"), g(k, "cells"), g(k, "rtol"), w, w / w0, (g(k0, "cpu_median_s") > 0) ? g(k, "cpu_median_s") / g(k0, "cpu_median_s") : 0)
+  }
+  sub(/; $/, "", m_)
+  m_ = m_ ((k0 != "") ? sprintf("; off %.3f s", w0) : "")
+  print "| wall shear (inputs/paper_fig5.deck with `[model] wall_shear = linear`, `nonlinear`): error against the same physics on " shear_ref_cells " cells at rtol " cref_rtol ", wall against `off` (the three timed in turn) | " m_ " | <= 2e-5 h2 at order 4, wall <= 1.3x off | " yn(allok) " |"
   allok = 1; m_ = ""
   for (i = 1; i <= ns; i++) {
     s = S[i]; wk = ""; kf = 0; cnt = 0

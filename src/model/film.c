@@ -280,7 +280,7 @@ void sl_film_faces(sl_film *F, const double *Delta)
         F->mob[j] = F->mob0;
         F->dml[j] = 0.0;
       }
-      F->dmr[j] = 0.0;
+      /* dmr: order 2 only (never written here, so its pages stay untouched) */
       F->gp[j] = sl_stencil_face_grad4(p, j, n, dx);
     }
     return;

@@ -32,7 +32,7 @@ struct sl_precond {
   int lw;                /* half bandwidth of J_loc (sl_stencil_half_width) */
   double *beta;          /* band + 1: the cut kernel of B~ (NULL on a rigid substrate) */
   double shift;          /* B~'s diagonal shift (see create) */
-  double *Jl;            /* (2 lw + 1) x n band of J_loc */
+  double *y0;            /* n: the state of the last Jacobian (J_loc is probed again from it) */
   double *v, *w, *out;   /* n work vectors */
   double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
   const double *m0;      /* M0 symbol, or NULL without drag */
@@ -71,14 +71,14 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   if (P->lw > n - 1) P->lw = (int)(n - 1);
   P->hb = P->band > P->lw ? P->band : P->lw;
   long bw = 2 * P->hb + 1;
-  P->Jl = calloc((size_t)((2 * P->lw + 1) * n), sizeof(double));
+  P->y0 = calloc((size_t)n, sizeof(double));
   P->v = calloc((size_t)n, sizeof(double));
   P->w = calloc((size_t)n, sizeof(double));
   P->out = calloc((size_t)n, sizeof(double));
   P->Ap = malloc((size_t)(n + 1) * sizeof(int));
   P->Ai = malloc((size_t)(bw * n) * sizeof(int));
   P->Ax = malloc((size_t)(bw * n) * sizeof(double));
-  if (!P->Jl || !P->v || !P->w || !P->out || !P->Ap || !P->Ai || !P->Ax) {
+  if (!P->y0 || !P->v || !P->w || !P->out || !P->Ap || !P->Ai || !P->Ax) {
     sl_precond_destroy(&P);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
   }
@@ -157,28 +157,9 @@ void sl_precond_destroy(sl_precond **PP)
   sl_precond *P = *PP;
   if (P->num) klu_free_numeric(&P->num, &P->common);
   if (P->sym) klu_free_symbolic(&P->sym, &P->common);
-  SL_FREE_ALL(P->beta, P->Jl, P->v, P->w, P->out, P->bs, P->bts, P->s4, P->corr, P->Ap, P->Ai,
+  SL_FREE_ALL(P->beta, P->y0, P->v, P->w, P->out, P->bs, P->bts, P->s4, P->corr, P->Ap, P->Ai,
               P->Ax, P);
   *PP = NULL;
-}
-
-/* The probed local Jacobian at state Delta (face coefficients from the film). */
-static void build_local(sl_precond *P, const double *Delta)
-{
-  sl_film *F = P->F;
-  long n = P->n;
-  sl_film_faces(F, Delta);
-  /* Probe with combs e_c + e_{c+nb} + ...: columns nb = 2 lw + 1 apart do
-   * not overlap in a matrix of half bandwidth lw. */
-  int lw = P->lw, nb = 2 * lw + 1;
-  for (int c = 0; c < nb; c++) {
-    memset(P->v, 0, (size_t)n * sizeof(double));
-    for (long j = c; j < n; j += nb) P->v[j] = 1.0;
-    local_jac_apply(P, P->v, P->out, P->w);
-    for (long j = c; j < n; j += nb)
-      for (long i = lmax(0, j - lw); i <= lmin(n - 1, j + lw); i++)
-        P->Jl[j * nb + (i - j + lw)] = -P->out[i];
-  }
 }
 
 /* Entry (i, j) of B~: the cut kernel at |i - j| plus its mirror image at
@@ -192,11 +173,41 @@ static inline double bt_entry(const sl_precond *P, long i, long j)
   return P->beta[labs(i - j)] + (k <= P->band ? P->beta[k] : 0.0) + (i == j ? P->shift : 0.0);
 }
 
+/* Ax <- I + B~ + g J_loc in the band pattern, J_loc probed at state Delta
+ * (face coefficients from the film: sl_film_faces, which the Jacobian-times-
+ * vector setup that CVODE calls before the next product redoes at its own
+ * state).  J_loc is not kept: a setup that reuses the Jacobian (jok) probes
+ * it again from the same state, which gives the same entries, so only the
+ * state is stored (n doubles instead of the (2 lw + 1) n of the band). */
+static void assemble(sl_precond *P, const double *Delta, double g)
+{
+  sl_film *F = P->F;
+  long n = P->n, nz = 0;
+  for (long j = 0; j < n; j++)
+    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++)
+      P->Ax[nz++] = (i == j ? 1.0 : 0.0) + bt_entry(P, i, j);
+  sl_film_faces(F, Delta);
+  /* Probe with combs e_c + e_{c+nb} + ...: columns nb = 2 lw + 1 apart do
+   * not overlap in a matrix of half bandwidth lw. */
+  int lw = P->lw, nb = 2 * lw + 1;
+  for (int c = 0; c < nb; c++) {
+    memset(P->v, 0, (size_t)n * sizeof(double));
+    for (long j = c; j < n; j += nb) P->v[j] = 1.0;
+    local_jac_apply(P, P->v, P->out, P->w);
+    for (long j = c; j < n; j += nb) {
+      long i0 = lmax(0, j - P->hb);
+      for (long i = lmax(0, j - lw); i <= lmin(n - 1, j + lw); i++)
+        P->Ax[P->Ap[j] + (i - i0)] += g * -P->out[i]; /* J_loc = -J_f,loc */
+    }
+  }
+}
+
 int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int *jcur)
 {
   long n = P->n;
+  if (!jok) memcpy(P->y0, Delta, (size_t)n * sizeof(double));
+  assemble(P, P->y0, g);
   if (!jok) {
-    build_local(P, Delta);
     double s = 0.0;
     for (long j = 1; j < n; j++) s += P->F->mob[j];
     P->mob_ref = s / (double)(n - 1);
@@ -206,13 +217,6 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
     for (long m = 0; m < n; m++) {
       double gs = g * P->mob_ref * P->s4[m];
       P->corr[m] = 1.0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
-    }
-  long nz = 0;
-  for (long j = 0; j < n; j++)
-    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) {
-      double a = (i == j ? 1.0 : 0.0) + bt_entry(P, i, j);
-      if (labs(i - j) <= P->lw) a += g * P->Jl[j * (2 * P->lw + 1) + (i - j + P->lw)];
-      P->Ax[nz++] = a;
     }
   if (P->num) {
     if (klu_refactor(P->Ap, P->Ai, P->Ax, P->sym, P->num, &P->common) &&
