@@ -28,17 +28,17 @@
 struct sl_precond {
   sl_film *F;
   long n;
-  int band, hb;          /* elastic half bandwidth, matrix half bandwidth */
-  int lw;                /* half bandwidth of J_loc (sl_stencil_half_width) */
-  double *beta;          /* band + 1: the cut kernel of B~ (NULL on a rigid substrate) */
-  double shift;          /* B~'s diagonal shift (see create) */
-  double *y0;            /* n: the state of the last Jacobian (J_loc is probed again from it) */
-  double *v, *w, *out;   /* n work vectors */
-  double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
-  const double *m0;      /* M0 symbol, or NULL without drag */
-  double *corr;          /* n: the cosine-space correction of the last setup */
-  double mob_ref;        /* mean face mobility at the last Jacobian evaluation */
-  int *Ap, *Ai;          /* KLU's int version: the pattern and its factors take 4-byte indices */
+  int band, hb;        /* elastic half bandwidth, matrix half bandwidth */
+  int lw;              /* half bandwidth of J_loc (sl_stencil_half_width) */
+  double *beta;        /* band + 1: the cut kernel of B~ (NULL on a rigid substrate) */
+  double shift;        /* B~'s diagonal shift (see create) */
+  double *y0;          /* n: the state of the last Jacobian (J_loc is probed again from it) */
+  double *v, *w, *out; /* n work vectors */
+  const double *a;     /* the elastic symbol a (NULL on a rigid substrate) */
+  const double *m0;    /* M0 symbol, or NULL without drag */
+  double *corr;        /* n: the cosine-space correction of the last setup */
+  double mob_ref;      /* mean face mobility at the last Jacobian evaluation */
+  int *Ap, *Ai;        /* KLU's int version: the pattern and its factors take 4-byte indices */
   double *Ax;
   klu_common common;
   klu_symbolic *sym;
@@ -55,6 +55,15 @@ static void local_jac_apply(const sl_precond *P, const double *v, double *out, d
 {
   sl_film_pressure_stencil(P->F, v, w);
   sl_film_flux_divergence(P->F, v, w, NULL, out);
+}
+
+/* The symbol of the cut kernel beta[0..band] at mode m (without the shift). */
+static double cut_symbol(const sl_precond *P, long m)
+{
+  double bt = P->beta[0];
+  for (int k = 1; k <= P->band; k++)
+    bt += 2.0 * P->beta[k] * cos(M_PI * (double)m * k / (double)P->n);
+  return bt;
 }
 
 int sl_precond_create(sl_precond **PP, sl_film *F, int band)
@@ -92,16 +101,13 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   P->Ap[n] = nz;
 
   /* B~: the kernel of M0 (I + A) - I cut at the band (kept as its band + 1
-   * values, bt_entry); its symbol b~ (bts) and the exact one b (bs), for
-   * the correction. */
+   * values, bt_entry); its symbol b~ (cut_symbol) and the exact one b, for
+   * the correction, are formed at each setup. */
   if (F->E) {
-    P->bs = malloc((size_t)n * sizeof(double));
-    P->bts = malloc((size_t)n * sizeof(double));
-    P->s4 = malloc((size_t)n * sizeof(double));
     P->corr = malloc((size_t)n * sizeof(double));
     P->beta = malloc((size_t)(P->band + 1) * sizeof(double));
     double *beta = malloc((size_t)(n + 1) * sizeof(double));
-    int rc = P->bs && P->bts && P->s4 && P->corr && P->beta && beta ? SL_OK : SL_ERR_NOMEM;
+    int rc = P->corr && P->beta && beta ? SL_OK : SL_ERR_NOMEM;
     if (rc == SL_OK) rc = sl_elastic_band_kernel(F->E, F->drag != SL_DRAG_OFF, beta);
     if (rc < 0) {
       free(beta);
@@ -109,31 +115,18 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
       if (rc == SL_ERR_NOMEM) SL_ERROR(rc, "out of memory for the preconditioner symbols");
       return rc;
     }
-    const double *a = sl_elastic_symbol_a(F->E), *m0 = sl_elastic_symbol_m0(F->E);
-    P->m0 = F->drag != SL_DRAG_OFF ? m0 : NULL;
-    for (long m = 0; m < n; m++) {
-      double s2 = sl_stencil_laplacian_symbol(F->order, m, n, F->dx);
-      /* J_loc = gamma D mob G Lap at a frozen mobility: gamma s2^2 per mode
-       * (order 2 as s s s s: the same round-off as before order 4 existed). */
-      double s = sqrt(s2);
-      P->s4[m] = F->order == 4 ? F->p->gamma * s2 * s2 : F->p->gamma * s * s * s * s;
-      P->bs[m] = (P->m0 ? m0[m] : 1.0) * (1.0 + a[m]) - 1.0;
-      double bt = beta[0];
-      for (int k = 1; k <= P->band; k++)
-        bt += 2.0 * beta[k] * cos(M_PI * (double)m * k / (double)n);
-      P->bts[m] = bt;
-    }
+    P->a = sl_elastic_symbol_a(F->E);
+    P->m0 = F->drag != SL_DRAG_OFF ? sl_elastic_symbol_m0(F->E) : NULL;
+    memcpy(P->beta, beta, (size_t)(P->band + 1) * sizeof(double));
+    free(beta);
     /* The cut kernel's symbol can dip below 0 (b >= 0 exactly), most on thin
      * layers, whose kernel oscillates; 1 + b~ + g s then nearly vanishes for
      * some g and K~ is close to singular (seen: band 2 or 4 on a 20 nm layer
      * stalled CVODE).  A diagonal shift keeps b~ >= 0 and stays exactly
      * cosine-diagonal, so the correction still accounts for it. */
     double shift = 0.0;
-    for (long m = 0; m < n; m++) shift = fmax(shift, -P->bts[m]);
-    for (long m = 0; m < n; m++) P->bts[m] += shift;
+    for (long m = 0; m < n; m++) shift = fmax(shift, -cut_symbol(P, m));
     P->shift = shift;
-    memcpy(P->beta, beta, (size_t)(P->band + 1) * sizeof(double));
-    free(beta);
   }
 
   klu_defaults(&P->common);
@@ -157,8 +150,7 @@ void sl_precond_destroy(sl_precond **PP)
   sl_precond *P = *PP;
   if (P->num) klu_free_numeric(&P->num, &P->common);
   if (P->sym) klu_free_symbolic(&P->sym, &P->common);
-  SL_FREE_ALL(P->beta, P->y0, P->v, P->w, P->out, P->bs, P->bts, P->s4, P->corr, P->Ap, P->Ai,
-              P->Ax, P);
+  SL_FREE_ALL(P->beta, P->y0, P->v, P->w, P->out, P->corr, P->Ap, P->Ai, P->Ax, P);
   *PP = NULL;
 }
 
@@ -213,11 +205,21 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
     P->mob_ref = s / (double)(n - 1);
   }
   if (jcur) *jcur = !jok;
-  if (P->corr)
+  if (P->corr) {
+    const sl_film *F = P->F;
     for (long m = 0; m < n; m++) {
-      double gs = g * P->mob_ref * P->s4[m];
-      P->corr[m] = 1.0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
+      /* the symbols per mode, formed here rather than kept (n doubles each):
+       * s4 = gamma s2^2 of J_loc at a frozen mobility (order 2 as s s s s:
+       * the same round-off as before order 4 existed), b = m0 (1 + a) - 1
+       * and the shifted cut symbol b~ */
+      double s2 = sl_stencil_laplacian_symbol(F->order, m, n, F->dx), s = sqrt(s2);
+      double s4 = F->order == 4 ? F->p->gamma * s2 * s2 : F->p->gamma * s * s * s * s;
+      double bs = (P->m0 ? P->m0[m] : 1.0) * (1.0 + P->a[m]) - 1.0;
+      double bts = cut_symbol(P, m) + P->shift;
+      double gs = g * P->mob_ref * s4;
+      P->corr[m] = 1.0 / (1.0 + bs + gs) - 1.0 / (1.0 + bts + gs);
     }
+  }
   if (P->num) {
     if (klu_refactor(P->Ap, P->Ai, P->Ax, P->sym, P->num, &P->common) &&
         P->common.status == KLU_OK) {
