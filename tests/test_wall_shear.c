@@ -501,14 +501,15 @@ Test(wall_shear, nonlinear_run_conserves_volume, .timeout = 120)
 
 /* h (m) at the output times t > 0 of a run of the Fig. 5 film with
  * wall_shear = nonlinear and the drag, on `cells` cells (+-20 um, outputs
- * 1, 10, 100 s); h[k * cells + i]. */
+ * 1, 10, 100 s), [grid] order = 2 (its cell averages are what refine_gap
+ * averages; order 4 has order_4_converges_at_fourth_order); h[k * cells + i]. */
 static double *run_h(long cells, int *ntimes)
 {
   char buf[1024], dir[] = "/tmp/sl_test_ws_ref_XXXXXX", path[256];
   snprintf(buf, sizeof buf,
            "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
            "[substrate]\nmu = 25 kPa\ns0 = 2 um\n[model]\nwall_shear = nonlinear\n"
-           "[grid]\ncells = %ld\n[time]\noutputs = 1 s, 10 s, 100 s\n",
+           "[grid]\ncells = %ld\norder = 2\n[time]\noutputs = 1 s, 10 s, 100 s\n",
            cells);
   sl_params p;
   cr_assert_eq(load_text(buf, &p), SL_OK);
