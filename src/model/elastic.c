@@ -185,10 +185,10 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   e->mu = p->mu;
   e->shear = p->wall_shear;
   e->order = p->order == 4 ? 4 : 2;
-  double **arrs[] = {&e->a,    &e->m0,   &e->to_p, &e->to_h, &e->to_us, &e->sig, &e->chat,
-                     &e->yhat, &e->w0,   &e->w1,   &e->w2,   &e->tc,    &e->ts,  &e->warm,
-                     &e->sigf, &e->iks0, &e->tt,   &e->rr,   &e->pc,    &e->cc,  &e->p0,
-                     &e->xr,   &e->xq,   &e->kf,   &e->ikf,  &e->phi};
+  double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_us, &e->sig, &e->chat, &e->yhat,
+                     &e->w0,   &e->w1, &e->w2,   &e->tc,    &e->ts,  &e->warm, &e->sigf,
+                     &e->iks0, &e->tt, &e->rr,   &e->pc,    &e->cc,  &e->p0,   &e->xr,
+                     &e->xq,   &e->kf, &e->ikf,  &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
   for (size_t k = 0; k < narr; k++) {
@@ -265,8 +265,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     e->tc[m] = 2.0 * cos(M_PI * (double)m / (2.0 * (double)n));
     e->ts[m] = 2.0 * sin(M_PI * (double)m / (2.0 * (double)n));
     e->a[m] = a;
-    e->to_h[m] = inv2n / (1.0 + a);
-    e->to_p[m] = gam * s2 * e->to_h[m];
+    e->to_p[m] = gam * s2 * (inv2n / (1.0 + a)); /* gamma s2 times to_h */
     e->to_us[m] = us;
     e->m0[m] = 1.0 + e->h0 * sf * us;
     if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
@@ -288,9 +287,9 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
-  double *arrs[] = {e->a,  e->m0, e->to_p, e->to_h, e->to_us, e->sig,  e->chat, e->yhat, e->w0,
-                    e->w1, e->w2, e->tc,   e->ts,   e->warm,  e->iks0, e->tt,   e->rr,   e->pc,
-                    e->cc, e->p0, e->xr,   e->xq,   e->kf,    e->ikf,  e->phi,  e->sigf};
+  double *arrs[] = {e->a,  e->m0, e->to_p, e->to_us, e->sig,  e->chat, e->yhat, e->w0, e->w1,
+                    e->w2, e->tc, e->ts,   e->warm,  e->iks0, e->tt,   e->rr,   e->pc, e->cc,
+                    e->p0, e->xr, e->xq,   e->kf,    e->ikf,  e->phi,  e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);
@@ -364,6 +363,13 @@ void sl_elastic_pressure(sl_elastic *e, const double *Delta, double *p)
   store(e, p);
 }
 
+/* Delta coefficient (raw) -> (h - h0) coefficient, with 1/(2N): formed
+ * per mode (the same expression as in create), not kept. */
+static inline double to_h(const sl_elastic *e, long m)
+{
+  return (1.0 / (2.0 * (double)e->n)) / (1.0 + e->a[m]);
+}
+
 void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0, double *delta, double *us,
                        double *p)
 {
@@ -372,12 +378,12 @@ void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0, double 
   sl_elastic_forward(e, Delta);
   memcpy(e->chat, e->w1, (size_t)n * sizeof(double));
   if (hmh0) {
-    for (long m = 0; m < n; m++) e->w1[m] = e->chat[m] * e->to_h[m];
+    for (long m = 0; m < n; m++) e->w1[m] = e->chat[m] * to_h(e, m);
     sl_elastic_backward(e, hmh0);
   }
   if (delta) {
     /* delta^ = (h - h0)^ - Delta^ = -a/(1+a) Delta^: no cancellation. */
-    for (long m = 0; m < n; m++) e->w1[m] = -e->chat[m] * e->a[m] * e->to_h[m];
+    for (long m = 0; m < n; m++) e->w1[m] = -e->chat[m] * e->a[m] * to_h(e, m);
     sl_elastic_backward(e, delta);
   }
   if (p) {

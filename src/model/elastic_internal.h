@@ -21,7 +21,6 @@ struct sl_elastic {
   double *a;           /* a_m */
   double *m0;          /* M0 symbol */
   double *to_p;        /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
-  double *to_h;        /* Delta coefficient (raw) -> (h - h0) coefficient, with 1/(2N) */
   double *to_us;       /* Delta coefficient (normalised) -> u_s sine coefficient */
   int order;           /* [grid] order (sl_stencil.h) */
   double *sig;         /* sigma_m */
