@@ -28,20 +28,21 @@
 struct sl_precond {
   sl_film *F;
   long n;
-  int band, hb;          /* elastic half bandwidth, matrix half bandwidth */
-  int lw;                /* half bandwidth of J_loc (sl_stencil_half_width) */
-  double *Bt;            /* (2hb+1) x n band of B~, column-major: Bt[j*(2hb+1) + (i-j+hb)] */
-  double *Jl;            /* (2 lw + 1) x n band of J_loc */
-  double *v, *w, *out;   /* n work vectors */
-  double *bs, *bts, *s4; /* symbols b = m0 (1 + a) - 1, b~ and gamma sigma^4 (elastic) */
-  const double *m0;      /* M0 symbol, or NULL without drag */
-  double *corr;          /* n: the cosine-space correction of the last setup */
-  double mob_ref;        /* mean face mobility at the last Jacobian evaluation */
-  SuiteSparse_long *Ap, *Ai;
+  int band, hb;        /* elastic half bandwidth, matrix half bandwidth */
+  int lw;              /* half bandwidth of J_loc (sl_stencil_half_width) */
+  double *beta;        /* band + 1: the cut kernel of B~ (NULL on a rigid substrate) */
+  double shift;        /* B~'s diagonal shift (see create) */
+  double *y0;          /* n: the state of the last Jacobian (J_loc is probed again from it) */
+  double *v, *w, *out; /* n work vectors */
+  const double *a;     /* the elastic symbol a (NULL on a rigid substrate) */
+  const double *m0;    /* M0 symbol, or NULL without drag */
+  double *corr;        /* n: the cosine-space correction of the last setup */
+  double mob_ref;      /* mean face mobility at the last Jacobian evaluation */
+  int *Ap, *Ai;        /* KLU's int version: the pattern and its factors take 4-byte indices */
   double *Ax;
-  klu_l_common common;
-  klu_l_symbolic *sym;
-  klu_l_numeric *num;
+  klu_common common;
+  klu_symbolic *sym;
+  klu_numeric *num;
   long nfact;
 };
 
@@ -54,6 +55,15 @@ static void local_jac_apply(const sl_precond *P, const double *v, double *out, d
 {
   sl_film_pressure_stencil(P->F, v, w);
   sl_film_flux_divergence(P->F, v, w, NULL, out);
+}
+
+/* The symbol of the cut kernel beta[0..band] at mode m (without the shift). */
+static double cut_symbol(const sl_precond *P, long m)
+{
+  double bt = P->beta[0];
+  for (int k = 1; k <= P->band; k++)
+    bt += 2.0 * P->beta[k] * cos(M_PI * (double)m * k / (double)P->n);
+  return bt;
 }
 
 int sl_precond_create(sl_precond **PP, sl_film *F, int band)
@@ -70,36 +80,34 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
   if (P->lw > n - 1) P->lw = (int)(n - 1);
   P->hb = P->band > P->lw ? P->band : P->lw;
   long bw = 2 * P->hb + 1;
-  P->Bt = calloc((size_t)(bw * n), sizeof(double));
-  P->Jl = calloc((size_t)((2 * P->lw + 1) * n), sizeof(double));
+  P->y0 = calloc((size_t)n, sizeof(double));
   P->v = calloc((size_t)n, sizeof(double));
   P->w = calloc((size_t)n, sizeof(double));
   P->out = calloc((size_t)n, sizeof(double));
-  P->Ap = malloc((size_t)(n + 1) * sizeof(SuiteSparse_long));
-  P->Ai = malloc((size_t)(bw * n) * sizeof(SuiteSparse_long));
+  P->Ap = malloc((size_t)(n + 1) * sizeof(int));
+  P->Ai = malloc((size_t)(bw * n) * sizeof(int));
   P->Ax = malloc((size_t)(bw * n) * sizeof(double));
-  if (!P->Bt || !P->Jl || !P->v || !P->w || !P->out || !P->Ap || !P->Ai || !P->Ax) {
+  if (!P->y0 || !P->v || !P->w || !P->out || !P->Ap || !P->Ai || !P->Ax) {
     sl_precond_destroy(&P);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
   }
 
   /* The fixed band pattern, in compressed columns. */
-  SuiteSparse_long nz = 0;
+  int nz = 0; /* bw n <= 129 x 1048576 cells (deck_keys.c's limits) fits an int */
   for (long j = 0; j < n; j++) {
     P->Ap[j] = nz;
-    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) P->Ai[nz++] = i;
+    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) P->Ai[nz++] = (int)i;
   }
   P->Ap[n] = nz;
 
-  /* B~ (stored in Bt): the kernel of M0 (I + A) - I cut at the band; its
-   * symbol b~ (bts) and the exact one b (bs), for the correction. */
+  /* B~: the kernel of M0 (I + A) - I cut at the band (kept as its band + 1
+   * values, bt_entry); its symbol b~ (cut_symbol) and the exact one b, for
+   * the correction, are formed at each setup. */
   if (F->E) {
-    P->bs = malloc((size_t)n * sizeof(double));
-    P->bts = malloc((size_t)n * sizeof(double));
-    P->s4 = malloc((size_t)n * sizeof(double));
     P->corr = malloc((size_t)n * sizeof(double));
+    P->beta = malloc((size_t)(P->band + 1) * sizeof(double));
     double *beta = malloc((size_t)(n + 1) * sizeof(double));
-    int rc = P->bs && P->bts && P->s4 && P->corr && beta ? SL_OK : SL_ERR_NOMEM;
+    int rc = P->corr && P->beta && beta ? SL_OK : SL_ERR_NOMEM;
     if (rc == SL_OK) rc = sl_elastic_band_kernel(F->E, F->drag != SL_DRAG_OFF, beta);
     if (rc < 0) {
       free(beta);
@@ -107,43 +115,25 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band)
       if (rc == SL_ERR_NOMEM) SL_ERROR(rc, "out of memory for the preconditioner symbols");
       return rc;
     }
-    const double *a = sl_elastic_symbol_a(F->E), *m0 = sl_elastic_symbol_m0(F->E);
-    P->m0 = F->drag != SL_DRAG_OFF ? m0 : NULL;
-    for (long m = 0; m < n; m++) {
-      double s2 = sl_stencil_laplacian_symbol(F->order, m, n, F->dx);
-      /* J_loc = gamma D mob G Lap at a frozen mobility: gamma s2^2 per mode
-       * (order 2 as s s s s: the same round-off as before order 4 existed). */
-      double s = sqrt(s2);
-      P->s4[m] = F->order == 4 ? F->p->gamma * s2 * s2 : F->p->gamma * s * s * s * s;
-      P->bs[m] = (P->m0 ? m0[m] : 1.0) * (1.0 + a[m]) - 1.0;
-      double bt = beta[0];
-      for (int k = 1; k <= P->band; k++)
-        bt += 2.0 * beta[k] * cos(M_PI * (double)m * k / (double)n);
-      P->bts[m] = bt;
-    }
+    P->a = sl_elastic_symbol_a(F->E);
+    P->m0 = F->drag != SL_DRAG_OFF ? sl_elastic_symbol_m0(F->E) : NULL;
+    memcpy(P->beta, beta, (size_t)(P->band + 1) * sizeof(double));
+    free(beta);
     /* The cut kernel's symbol can dip below 0 (b >= 0 exactly), most on thin
      * layers, whose kernel oscillates; 1 + b~ + g s then nearly vanishes for
      * some g and K~ is close to singular (seen: band 2 or 4 on a 20 nm layer
      * stalled CVODE).  A diagonal shift keeps b~ >= 0 and stays exactly
      * cosine-diagonal, so the correction still accounts for it. */
     double shift = 0.0;
-    for (long m = 0; m < n; m++) shift = fmax(shift, -P->bts[m]);
-    for (long m = 0; m < n; m++) P->bts[m] += shift;
-    for (long j = 0; j < n; j++)
-      for (long i = lmax(0, j - P->band); i <= lmin(n - 1, j + P->band); i++) {
-        long k = (i + j + 1) % (2 * n);
-        if (k > n) k = 2 * n - k;
-        double b = beta[labs(i - j)] + (k <= P->band ? beta[k] : 0.0) + (i == j ? shift : 0.0);
-        P->Bt[j * bw + (i - j + P->hb)] = b;
-      }
-    free(beta);
+    for (long m = 0; m < n; m++) shift = fmax(shift, -cut_symbol(P, m));
+    P->shift = shift;
   }
 
-  klu_l_defaults(&P->common);
+  klu_defaults(&P->common);
   /* A band matrix is its own best ordering: natural order keeps L and U in
    * the band, and it is irreducible, so the BTF search is wasted. */
   P->common.btf = 0;
-  P->sym = klu_l_analyze_given(n, P->Ap, P->Ai, NULL, NULL, &P->common);
+  P->sym = klu_analyze_given((int)n, P->Ap, P->Ai, NULL, NULL, &P->common);
   if (!P->sym) {
     int status = P->common.status;
     sl_precond_destroy(&P);
@@ -158,18 +148,36 @@ void sl_precond_destroy(sl_precond **PP)
 {
   if (!PP || !*PP) return;
   sl_precond *P = *PP;
-  if (P->num) klu_l_free_numeric(&P->num, &P->common);
-  if (P->sym) klu_l_free_symbolic(&P->sym, &P->common);
-  SL_FREE_ALL(P->Bt, P->Jl, P->v, P->w, P->out, P->bs, P->bts, P->s4, P->corr, P->Ap, P->Ai, P->Ax,
-              P);
+  if (P->num) klu_free_numeric(&P->num, &P->common);
+  if (P->sym) klu_free_symbolic(&P->sym, &P->common);
+  SL_FREE_ALL(P->beta, P->y0, P->v, P->w, P->out, P->corr, P->Ap, P->Ai, P->Ax, P);
   *PP = NULL;
 }
 
-/* The probed local Jacobian at state Delta (face coefficients from the film). */
-static void build_local(sl_precond *P, const double *Delta)
+/* Entry (i, j) of B~: the cut kernel at |i - j| plus its mirror image at
+ * the ends (i + j + 1, folded into 0..n), and the shift on the diagonal; 0
+ * outside the band (and on a rigid substrate). */
+static inline double bt_entry(const sl_precond *P, long i, long j)
+{
+  if (!P->beta || labs(i - j) > P->band) return 0.0;
+  long n = P->n, k = (i + j + 1) % (2 * n);
+  if (k > n) k = 2 * n - k;
+  return P->beta[labs(i - j)] + (k <= P->band ? P->beta[k] : 0.0) + (i == j ? P->shift : 0.0);
+}
+
+/* Ax <- I + B~ + g J_loc in the band pattern, J_loc probed at state Delta
+ * (face coefficients from the film: sl_film_faces, which the Jacobian-times-
+ * vector setup that CVODE calls before the next product redoes at its own
+ * state).  J_loc is not kept: a setup that reuses the Jacobian (jok) probes
+ * it again from the same state, which gives the same entries, so only the
+ * state is stored (n doubles instead of the (2 lw + 1) n of the band). */
+static void assemble(sl_precond *P, const double *Delta, double g)
 {
   sl_film *F = P->F;
-  long n = P->n;
+  long n = P->n, nz = 0;
+  for (long j = 0; j < n; j++)
+    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++)
+      P->Ax[nz++] = (i == j ? 1.0 : 0.0) + bt_entry(P, i, j);
   sl_film_faces(F, Delta);
   /* Probe with combs e_c + e_{c+nb} + ...: columns nb = 2 lw + 1 apart do
    * not overlap in a matrix of half bandwidth lw. */
@@ -178,43 +186,49 @@ static void build_local(sl_precond *P, const double *Delta)
     memset(P->v, 0, (size_t)n * sizeof(double));
     for (long j = c; j < n; j += nb) P->v[j] = 1.0;
     local_jac_apply(P, P->v, P->out, P->w);
-    for (long j = c; j < n; j += nb)
+    for (long j = c; j < n; j += nb) {
+      long i0 = lmax(0, j - P->hb);
       for (long i = lmax(0, j - lw); i <= lmin(n - 1, j + lw); i++)
-        P->Jl[j * nb + (i - j + lw)] = -P->out[i];
+        P->Ax[P->Ap[j] + (i - i0)] += g * -P->out[i]; /* J_loc = -J_f,loc */
+    }
   }
 }
 
 int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int *jcur)
 {
-  long n = P->n, bw = 2 * P->hb + 1;
+  long n = P->n;
+  if (!jok) memcpy(P->y0, Delta, (size_t)n * sizeof(double));
+  assemble(P, P->y0, g);
   if (!jok) {
-    build_local(P, Delta);
     double s = 0.0;
     for (long j = 1; j < n; j++) s += P->F->mob[j];
     P->mob_ref = s / (double)(n - 1);
   }
   if (jcur) *jcur = !jok;
-  if (P->corr)
+  if (P->corr) {
+    const sl_film *F = P->F;
     for (long m = 0; m < n; m++) {
-      double gs = g * P->mob_ref * P->s4[m];
-      P->corr[m] = 1.0 / (1.0 + P->bs[m] + gs) - 1.0 / (1.0 + P->bts[m] + gs);
+      /* the symbols per mode, formed here rather than kept (n doubles each):
+       * s4 = gamma s2^2 of J_loc at a frozen mobility (order 2 as s s s s:
+       * the same round-off as before order 4 existed), b = m0 (1 + a) - 1
+       * and the shifted cut symbol b~ */
+      double s2 = sl_stencil_laplacian_symbol(F->order, m, n, F->dx), s = sqrt(s2);
+      double s4 = F->order == 4 ? F->p->gamma * s2 * s2 : F->p->gamma * s * s * s * s;
+      double bs = (P->m0 ? P->m0[m] : 1.0) * (1.0 + P->a[m]) - 1.0;
+      double bts = cut_symbol(P, m) + P->shift;
+      double gs = g * P->mob_ref * s4;
+      P->corr[m] = 1.0 / (1.0 + bs + gs) - 1.0 / (1.0 + bts + gs);
     }
-  SuiteSparse_long nz = 0;
-  for (long j = 0; j < n; j++)
-    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) {
-      double a = (i == j ? 1.0 : 0.0) + P->Bt[j * bw + (i - j + P->hb)];
-      if (labs(i - j) <= P->lw) a += g * P->Jl[j * (2 * P->lw + 1) + (i - j + P->lw)];
-      P->Ax[nz++] = a;
-    }
+  }
   if (P->num) {
-    if (klu_l_refactor(P->Ap, P->Ai, P->Ax, P->sym, P->num, &P->common) &&
+    if (klu_refactor(P->Ap, P->Ai, P->Ax, P->sym, P->num, &P->common) &&
         P->common.status == KLU_OK) {
       P->nfact++;
       return 0;
     }
-    klu_l_free_numeric(&P->num, &P->common);
+    klu_free_numeric(&P->num, &P->common);
   }
-  P->num = klu_l_factor(P->Ap, P->Ai, P->Ax, P->sym, &P->common);
+  P->num = klu_factor(P->Ap, P->Ai, P->Ax, P->sym, &P->common);
   P->nfact++;
   if (!P->num) return 1; /* singular: let CVODE retry with a smaller step */
   return 0;
@@ -223,7 +237,7 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
 static int klu_solve_cb(void *ctx, double *y)
 {
   sl_precond *P = ctx;
-  return klu_l_solve(P->sym, P->num, P->n, 1, y, &P->common) ? 0 : 1;
+  return klu_solve(P->sym, P->num, (int)P->n, 1, y, &P->common) ? 0 : 1;
 }
 
 int sl_precond_solve(sl_precond *P, const double *r, double *z)
