@@ -48,6 +48,17 @@ typedef enum {
   SL_WALL_SHEAR_NONLINEAR = 2 /* tau = -(h0 + Delta) dp/dx */
 } sl_wall_shear;
 
+/* The layer's response time (docs/model.md §14): [substrate] response and
+ * [initial] layer, in the deck's order of choices. */
+typedef enum {
+  SL_RESPONSE_INSTANTANEOUS = 0, /* the paper: the layer follows the pressure at once */
+  SL_RESPONSE_VISCOUS = 1        /* the liquid's viscous stresses on the moving solid kept */
+} sl_response;
+typedef enum {
+  SL_LAYER_RELAXED = 0,   /* at t = 0 in equilibrium with the initial pressure */
+  SL_LAYER_UNDEFORMED = 1 /* delta = u_s = 0 at t = 0 (response = viscous only) */
+} sl_layer_start;
+
 typedef struct sl_params {
   const char *deck_path; /* the deck file as given on the command line ("" if none) */
 
@@ -112,6 +123,10 @@ typedef struct sl_params {
 
   /* [check] */
   double check_tol; /* in units of h2: `check` calls an effect below it droppable */
+
+  /* the layer's response time (docs/model.md §14; linear Stokes only) */
+  sl_response response; /* [substrate] response */
+  sl_layer_start layer; /* [initial] layer: the deck's default is undeformed with viscous */
 } sl_params;
 
 /* Derived quantities. */

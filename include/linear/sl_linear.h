@@ -100,4 +100,39 @@ int sl_linear_modal_eval(sl_linear_modal *M, double t, long n, const double *x, 
  * (n <= 2^20), exact (no truncation). */
 int sl_linear_modal_modes(sl_linear_modal *M, double t, long n, double *a);
 
+/* ------------------------------------------------- the layer's response time
+ * [substrate] response = viscous (docs/model.md §14): per wavenumber the
+ * Stokes-elastic system with the layer's viscous loading kept,
+ *   M dZ/dt = b H - Z,   dH/dt = -w H + e . dZ/dt,   Z = (D, U),
+ * for the real amplitudes h - h0 = H cos(l x), delta = D cos(l x),
+ * u_s = U sin(l x) (src/linear/linear_viscous.c). */
+typedef struct {
+  double w;       /* 1/s: the rigid Stokes rate (gamma l/(2 eta)) A/B */
+  double e[2];    /* (r2, -r1): the surface's motion per unit wall velocity */
+  double b[2];    /* (gamma l^2/mu) (-k2~, i ks2~): the relaxed Z per unit H */
+  double m[2][2]; /* s: (2 eta l/mu) G C, the layer's response times */
+  double det;     /* s^2: det m, from det G det C */
+} sl_linear_viscous_sys;
+
+/* The system at wavenumber lambda (1/m, > 0) for p (liquid = stokes, elastic
+ * substrate; p->response is not read), with the factor eps on m (1: the
+ * model; eps -> 0: the instantaneous limit, for tests). */
+void sl_linear_viscous_system(const sl_params *p, double lambda, double eps,
+                              sl_linear_viscous_sys *s);
+
+/* The three decay rates of the system (1/s, rate[0] the slow one, which tends
+ * to Omega_2 as m -> 0, then rate[1] <= rate[2]; INFINITY when m = 0). */
+void sl_linear_viscous_rates(const sl_linear_viscous_sys *s, double rate[3]);
+
+/* The state y = (H, D, U) at time t (s, >= 0) from y0 at t = 0, exactly (the
+ * eigen-decomposition; m = 0: the instantaneous limit, where Z jumps to b H at
+ * t = 0+ and H with it by e . (Z(0+) - Z(0))).  t = 0 returns y0.  rate from
+ * sl_linear_viscous_rates. */
+void sl_linear_viscous_evolve(const sl_linear_viscous_sys *s, const double rate[3], double t,
+                              const double y0[3], double y[3]);
+
+/* The initial state of one mode of the excess thickness Delta0~ = 1 for the
+ * start layer: relaxed, Z = b H with H - D = 1; undeformed, (1, 0, 0). */
+void sl_linear_viscous_start(const sl_linear_viscous_sys *s, sl_layer_start layer, double y0[3]);
+
 #endif

@@ -64,6 +64,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "linear_internal.h"
 #include "sl_error.h"
 #include "sl_green.h"
 #include "sl_mem.h"
@@ -99,13 +100,9 @@ static double a_num_small(double X)
   return 0.5 * sum;
 }
 
-typedef struct {
-  double k2, iks2, aob, cob; /* k2~, i ks2~ (m), A/B, C/B (m) */
-} stokes_k;
-
-static stokes_k stokes_kernels(const sl_params *p, double h0, double lambda)
+stokes_k sl_linear_stokes_kernels(const sl_params *p, double h0, double lambda)
 {
-  stokes_k s = {0.0, 0.0, 0.0, 0.0};
+  stokes_k s = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   double l = fabs(lambda), X = l * h0;
   double r1, r2;
   if (X < 1.0) {
@@ -113,13 +110,19 @@ static stokes_k stokes_kernels(const sl_params *p, double h0, double lambda)
     r1 = X * ch / bh;
     r2 = (ch + X * sh) / bh;
     s.aob = (X < 0.5 ? a_num_small(X) : sh * ch - X) / bh;
+    s.c2 = X * X / bh;
+    s.c3 = (sh * ch + X) / bh;
   } else {
     double e = exp(-2.0 * X), ex = exp(-X);
     double den = 0.25 * (1.0 + e) * (1.0 + e) + X * X * e;
     r1 = ex * X * 0.5 * (1.0 + e) / den;
     r2 = ex * 0.5 * ((1.0 + e) + X * (1.0 - e)) / den;
     s.aob = (0.25 * (1.0 - e * e) - X * e) / den;
+    s.c2 = X * X * e / den;
+    s.c3 = (0.25 * (1.0 - e * e) + X * e) / den;
   }
+  s.r1 = r1;
+  s.r2 = r2;
   if (p->substrate == SL_SUBSTRATE_ELASTIC && l > 0.0) {
     double k = sl_green_k(l, p->s0), iks = sl_green_iks(l, p->s0);
     double tt = sl_green_t(l, p->s0);
@@ -158,7 +161,7 @@ double sl_linear_omega(const sl_params *p, double lambda)
 double sl_linear_omega2(const sl_params *p, double lambda)
 {
   double l = fabs(lambda), h0 = sl_params_h0(p);
-  stokes_k s = stokes_kernels(p, h0, l);
+  stokes_k s = sl_linear_stokes_kernels(p, h0, l);
   double w = p->gamma * l / (2.0 * p->eta) * s.aob;
   if (p->substrate == SL_SUBSTRATE_RIGID) return w;
   return w / (1.0 + p->gamma * l * l * s.cob / p->mu);
@@ -166,12 +169,12 @@ double sl_linear_omega2(const sl_params *p, double lambda)
 
 double sl_linear_k2(const sl_params *p, double lambda)
 {
-  return stokes_kernels(p, sl_params_h0(p), lambda).k2;
+  return sl_linear_stokes_kernels(p, sl_params_h0(p), lambda).k2;
 }
 
 double sl_linear_iks2(const sl_params *p, double lambda)
 {
-  return stokes_kernels(p, sl_params_h0(p), lambda).iks2;
+  return sl_linear_stokes_kernels(p, sl_params_h0(p), lambda).iks2;
 }
 
 double sl_linear_filter(const sl_params *p, double lambda)
@@ -204,7 +207,7 @@ static void node_kernels(const sl_linear *L, double l, double *w, double *f, dou
       *f = 1.0;
       *iks = 0.0;
     } else {
-      stokes_k s = stokes_kernels(p, L->h0, l);
+      stokes_k s = sl_linear_stokes_kernels(p, L->h0, l);
       *f = 1.0 / (1.0 + p->gamma * l * l * s.k2 / p->mu);
       *iks = s.iks2;
     }
@@ -252,7 +255,7 @@ static double stokes_deep(const sl_linear *L)
   if (L->rigid) return l;
   double sc = 1.0 + p->gamma / (p->mu * L->h0);
   for (int i = 0; i < 400; i++, l *= 1.05) {
-    stokes_k s = stokes_kernels(p, L->h0, l);
+    stokes_k s = sl_linear_stokes_kernels(p, L->h0, l);
     double a = p->gamma * l * l * s.k2 / p->mu;
     double u = sc * l * fabs(s.iks2);
     double d = 1.0 - s.aob;

@@ -1,0 +1,222 @@
+/*
+ * test_linear_viscous.c - the layer's finite response time (docs/model.md
+ * §14, src/linear/linear_viscous.c).
+ *
+ * Independent reference, written here: the per-mode quasi-static Stokes
+ * problem in the liquid and the Navier problem in the layer, each the
+ * biharmonic equation y'''' = 2 y'' - y in zeta = lambda z, solved by
+ * multiple shooting (exact transfer matrices exp(A dzeta) by their Taylor
+ * series over pieces of at most 1/2 in zeta, continuity between pieces and
+ * the boundary conditions in one long-double elimination: conditioned like the problem, not
+ * like e^X), from which the liquid's and the layer's responses, hence every
+ * coefficient of the ODE system, follow.  In time: the exponential of the
+ * 3x3 system matrix by scaling and squaring in long double.
+ */
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sl_error.h"
+#include "sl_linear.h"
+#include "support.h"
+
+#define PI 3.14159265358979323846
+
+/* ------------------------------------------------ multiple shooting in z */
+
+/* exp(A d) for the companion matrix of W'''' = 2 W'' - W (state W, W', W'', W'''),
+ * in long double: at small lambda h0 the traction is a small difference of
+ * the solution's derivatives (it loses ~1/X^2 of the precision). */
+typedef long double ld;
+static void transfer(ld d, ld E[4][4])
+{
+  const ld A[4][4] = {{0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}, {-1, 0, 2, 0}};
+  ld T[4][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}, N[4][4];
+  memcpy(E, T, sizeof T);
+  for (int k = 1; k < 40; k++) {
+    for (int i = 0; i < 4; i++)
+      for (int j = 0; j < 4; j++) {
+        ld s = 0.0L;
+        for (int r = 0; r < 4; r++) s += T[i][r] * A[r][j];
+        N[i][j] = s * d / k;
+      }
+    memcpy(T, N, sizeof T);
+    for (int i = 0; i < 4; i++)
+      for (int j = 0; j < 4; j++) E[i][j] += T[i][j];
+  }
+}
+
+/* Gaussian elimination with partial pivoting, in place (a: n x n, row major). */
+static void solve_ld(int n, ld *a, ld *x)
+{
+  for (int c = 0; c < n; c++) {
+    int piv = c;
+    for (int r = c + 1; r < n; r++)
+      if (fabsl(a[r * n + c]) > fabsl(a[piv * n + c])) piv = r;
+    if (piv != c) {
+      for (int j = 0; j < n; j++) {
+        ld t = a[c * n + j];
+        a[c * n + j] = a[piv * n + j];
+        a[piv * n + j] = t;
+      }
+      ld t = x[c];
+      x[c] = x[piv];
+      x[piv] = t;
+    }
+    for (int r = c + 1; r < n; r++) {
+      ld f = a[r * n + c] / a[c * n + c];
+      if (f == 0.0L) continue;
+      for (int j = c; j < n; j++) a[r * n + j] -= f * a[c * n + j];
+      x[r] -= f * x[c];
+    }
+  }
+  for (int c = n - 1; c >= 0; c--) {
+    ld s = x[c];
+    for (int j = c + 1; j < n; j++) s -= a[c * n + j] * x[j];
+    x[c] = s / a[c * n + c];
+  }
+}
+
+/* Solve the biharmonic ODE on [0, len] (in zeta) with two conditions
+ * bc0[r] . y(0) = g0[r] and two bcl[r] . y(len) = gl[r]; y(0) and y(len) out. */
+static void shoot(double len, double bc0[2][4], const double g0[2], double bcl[2][4],
+                  const double gl[2], double y0[4], double yl[4])
+{
+  int K = (int)ceil(len / 0.5);
+  if (K < 1) K = 1;
+  ld E[4][4];
+  transfer((ld)len / K, E);
+  int n = 4 * (K + 1);
+  ld *A = calloc((size_t)n * (size_t)n, sizeof *A), *x = calloc((size_t)n, sizeof *x);
+  cr_assert(A && x);
+  int row = 0;
+  for (int r = 0; r < 2; r++, row++) {
+    for (int j = 0; j < 4; j++) A[row * n + j] = bc0[r][j];
+    x[row] = g0[r];
+  }
+  for (int k = 0; k < K; k++)
+    for (int i = 0; i < 4; i++, row++) {
+      A[row * n + 4 * (k + 1) + i] = 1.0L;
+      for (int j = 0; j < 4; j++) A[row * n + 4 * k + j] = -E[i][j];
+    }
+  for (int r = 0; r < 2; r++, row++) {
+    for (int j = 0; j < 4; j++) A[row * n + 4 * K + j] = bcl[r][j];
+    x[row] = gl[r];
+  }
+  solve_ld(n, A, x);
+  for (int j = 0; j < 4; j++) {
+    y0[j] = (double)x[j];
+    yl[j] = (double)x[4 * K + j];
+  }
+  free(A);
+  free(x);
+}
+
+/* The liquid layer 0 < zeta < X under v_z = W cos, v_x = V sin, V = -W_zeta
+ * (zeta-derivatives), pressure eta lambda (W''' - W') cos: wall velocities
+ * (dd, du) at the bottom, no shear (W'' + W = 0) and normal stress
+ * eta lambda (W''' - 3 W') = P at the top.  Out, per unit eta lambda = 1:
+ * dH/dt = W(X) and the bottom traction (N, S) = (-(W''' - 3 W'), -(W'' + W))(0). */
+static void liquid(double X, double P, double dd, double du, double *hdot, double *N, double *S)
+{
+  double bc0[2][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}}, g0[2] = {dd, -du};
+  double bcl[2][4] = {{1, 0, 1, 0}, {0, -3, 0, 1}}, gl[2] = {0.0, P};
+  double y0[4], yl[4];
+  shoot(X, bc0, g0, bcl, gl, y0, yl);
+  *hdot = yl[0];
+  *N = -(y0[3] - 3.0 * y0[1]);
+  *S = -(y0[2] + y0[0]);
+}
+
+/* The layer -q < zeta < 0, displacement u_z = W cos, u_x = -W_zeta sin,
+ * bonded (W = W' = 0 at -q), surface displacement (D, U): per unit mu lambda
+ * the surface traction (N, S) as above. Shot from zeta' = zeta + q. */
+static void layer(double q, double D, double U, double *N, double *S)
+{
+  double bc0[2][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}}, g0[2] = {0.0, 0.0};
+  double bcl[2][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}}, gl[2] = {D, -U};
+  double y0[4], yl[4];
+  shoot(q, bc0, g0, bcl, gl, y0, yl);
+  *N = -(yl[3] - 3.0 * yl[1]);
+  *S = -(yl[2] + yl[0]);
+}
+
+/* The whole system at (p, lambda) from the shooting solutions. */
+static void reference_system(const sl_params *p, double lambda, sl_linear_viscous_sys *s)
+{
+  double X = lambda * sl_params_h0(p), q = lambda * p->s0;
+  double el = p->eta * lambda;
+  double hp, np, sp, hd, nd, sd, hu, nu, su;
+  liquid(X, 1.0, 0.0, 0.0, &hp, &np, &sp); /* P = eta lambda */
+  liquid(X, 0.0, 1.0, 0.0, &hd, &nd, &sd);
+  liquid(X, 0.0, 0.0, 1.0, &hu, &nu, &su);
+  /* dH/dt = (hp/el) P + hd dD/dt + hu dU/dt; (N, S) = (np, sp) P + el [[nd, nu], [sd, su]] dZ/dt */
+  double k[2][2];
+  layer(q, 1.0, 0.0, &k[0][0], &k[1][0]);
+  layer(q, 0.0, 1.0, &k[0][1], &k[1][1]);
+  /* mu Z = G (N, S), G = (1/lambda) k^-1 */
+  double dk = k[0][0] * k[1][1] - k[0][1] * k[1][0];
+  double G[2][2] = {{k[1][1] / (dk * lambda), -k[0][1] / (dk * lambda)},
+                    {-k[1][0] / (dk * lambda), k[0][0] / (dk * lambda)}};
+  double g = p->gamma * lambda * lambda;
+  s->w = -hp / el * g;
+  s->e[0] = hd;
+  s->e[1] = hu;
+  for (int i = 0; i < 2; i++) s->b[i] = g / p->mu * (G[i][0] * np + G[i][1] * sp);
+  /* mu Z = G (N, S) = G ((np, sp) P + el C dZ/dt): M dZ/dt = b H - Z with M = -(el/mu) G C */
+  double C[2][2] = {{nd, nu}, {sd, su}};
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) s->m[i][j] = -el / p->mu * (G[i][0] * C[0][j] + G[i][1] * C[1][j]);
+  /* det M from det G and det C: the entries of M cancel in their determinant */
+  s->det = el * el / (p->mu * p->mu) / (dk * lambda * lambda) * (nd * su - nu * sd);
+}
+
+/* A case with lambda h0 = X and lambda s0 = q at lambda = 1/um. */
+static sl_params xq_case(double X, double q)
+{
+  sl_params p = fig5_case(SL_LIQUID_STOKES, SL_SUBSTRATE_ELASTIC, 20e-6);
+  double lambda = 1e6, h0 = X / lambda;
+  p.h1 = 0.8 * h0;
+  p.h2 = 0.4 * h0;
+  p.s0 = q / lambda;
+  return p;
+}
+
+static double rel(double a, double b, double scale) { return fabs(a - b) / scale; }
+
+Test(linear_viscous, coefficients_against_shooting)
+{
+  const double v[] = {1e-3, 1e-2, 0.1, 0.7, 2.3, 8.0, 30.0};
+  const int nv = sizeof v / sizeof v[0];
+  double worst = 0.0;
+  for (int i = 0; i < nv; i++)
+    for (int j = 0; j < nv; j++) {
+      sl_params p = xq_case(v[i], v[j]);
+      sl_linear_viscous_sys a, r;
+      sl_linear_viscous_system(&p, 1e6, 1.0, &a);
+      reference_system(&p, 1e6, &r);
+      double err[8];
+      err[0] = rel(a.w, r.w, fabs(r.w));
+      double es = fmax(fabs(r.e[0]), fabs(r.e[1]));
+      err[1] = rel(a.e[0], r.e[0], es);
+      err[2] = rel(a.e[1], r.e[1], es);
+      double bs = fmax(fabs(r.b[0]), fabs(r.b[1]));
+      err[3] = rel(a.b[0], r.b[0], bs);
+      err[4] = rel(a.b[1], r.b[1], bs);
+      double ms = 0.0;
+      for (int k = 0; k < 4; k++) ms = fmax(ms, fabs(r.m[k / 2][k % 2]));
+      err[5] = 0.0;
+      for (int k = 0; k < 4; k++)
+        err[5] = fmax(err[5], rel(a.m[k / 2][k % 2], r.m[k / 2][k % 2], ms));
+      err[6] = rel(a.det, r.det, fabs(r.det));
+      err[7] = rel(a.e[0], r.e[0], fabs(r.e[0])); /* r2 alone, relative */
+      for (int k = 0; k < 8; k++) {
+        cr_expect(err[k] <= 1e-10, "X = %g, q = %g: coefficient %d off by %.3g relative", v[i],
+                  v[j], k, err[k]);
+        worst = fmax(worst, err[k]);
+      }
+    }
+  cr_log_info("linear_viscous: worst relative coefficient error %.3g", worst);
+}
