@@ -220,3 +220,165 @@ Test(linear_viscous, coefficients_against_shooting)
     }
   cr_log_info("linear_viscous: worst relative coefficient error %.3g", worst);
 }
+
+/* ------------------------------------------------------- per mode in time */
+
+/* exp(A t) y0 for the 3x3 system built from s (M dZ/dt = b H - Z,
+ * dH/dt = -w H + e . dZ/dt) by scaling and squaring in quadruple precision:
+ * at long waves the fast rates exceed the slow one by up to ~1e20, and
+ * scaling and squaring resolves the slow mode only to eps times that ratio. */
+__extension__ typedef __float128 qd;
+static qd qabs(qd x) { return x < 0 ? -x : x; }
+static void expm_apply(const sl_linear_viscous_sys *s, double t, const double y0[3], double y[3])
+{
+  qd m[2][2] = {{s->m[0][0], s->m[0][1]}, {s->m[1][0], s->m[1][1]}};
+  qd dm = m[0][0] * m[1][1] - m[0][1] * m[1][0];
+  qd mi[2][2] = {{m[1][1] / dm, -m[0][1] / dm}, {-m[1][0] / dm, m[0][0] / dm}};
+  qd A[3][3];
+  for (int i = 0; i < 2; i++) {
+    A[1 + i][0] = mi[i][0] * s->b[0] + mi[i][1] * s->b[1];
+    A[1 + i][1] = -mi[i][0];
+    A[1 + i][2] = -mi[i][1];
+  }
+  A[0][0] = -s->w + s->e[0] * A[1][0] + s->e[1] * A[2][0];
+  A[0][1] = s->e[0] * A[1][1] + s->e[1] * A[2][1];
+  A[0][2] = s->e[0] * A[1][2] + s->e[1] * A[2][2];
+  qd norm = 0;
+  for (int j = 0; j < 3; j++) {
+    qd c = 0;
+    for (int i = 0; i < 3; i++) c += qabs(A[i][j]) * t;
+    if (c > norm) norm = c;
+  }
+  int sq = 0;
+  qd scale = t;
+  while (norm > 0.125) {
+    norm /= 2;
+    scale /= 2;
+    sq++;
+  }
+  qd E[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, T[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
+     N[3][3];
+  for (int k = 1; k < 40; k++) {
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        qd a = 0;
+        for (int r = 0; r < 3; r++) a += T[i][r] * A[r][j];
+        N[i][j] = a * scale / k;
+      }
+    memcpy(T, N, sizeof T);
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) E[i][j] += T[i][j];
+  }
+  for (int q = 0; q < sq; q++) {
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        qd a = 0;
+        for (int r = 0; r < 3; r++) a += E[i][r] * E[r][j];
+        N[i][j] = a;
+      }
+    memcpy(E, N, sizeof E);
+  }
+  for (int i = 0; i < 3; i++) y[i] = (double)(E[i][0] * y0[0] + E[i][1] * y0[1] + E[i][2] * y0[2]);
+}
+
+/* The state from the closed forms (the code under test). */
+static void code_mode(const sl_params *p, double l, double eps, sl_layer_start layer, double t,
+                      double y[3])
+{
+  sl_linear_viscous_sys s;
+  double rate[3], y0[3];
+  sl_linear_viscous_system(p, l, eps, &s);
+  sl_linear_viscous_rates(&s, rate);
+  sl_linear_viscous_start(&s, layer, y0);
+  sl_linear_viscous_evolve(&s, rate, t, y0, y);
+}
+
+/* Fig. 5's parameters (T = eta/mu = 100 s). */
+static sl_params fig5v(void)
+{
+  sl_params p = fig5_case(SL_LIQUID_STOKES, SL_SUBSTRATE_ELASTIC, 20e-6);
+  p.response = SL_RESPONSE_VISCOUS;
+  return p;
+}
+
+Test(linear_viscous, mode_against_matrix_exponential)
+{
+  sl_params p = fig5v();
+  const double ls[] = {3e4, 2e5, 1e6, 3.1e6, 7e6, 2e7, 8e7};
+  const double ts[] = {0.01, 1.0, 10.0, 100.0, 1e3, 1e4};
+  double worst = 0.0;
+  for (size_t i = 0; i < sizeof ls / sizeof ls[0]; i++) {
+    sl_linear_viscous_sys r, s;
+    reference_system(&p, ls[i], &r);
+    sl_linear_viscous_system(&p, ls[i], 1.0, &s);
+    for (int layer = 0; layer < 2; layer++) {
+      double y0[3];
+      sl_linear_viscous_start(&r, (sl_layer_start)layer, y0);
+      for (size_t k = 0; k < sizeof ts / sizeof ts[0]; k++) {
+        double yr[3], yc[3];
+        expm_apply(&r, ts[k], y0, yr);
+        code_mode(&p, ls[i], 1.0, (sl_layer_start)layer, ts[k], yc);
+        for (int c = 0; c < 3; c++) {
+          double err = fabs(yc[c] - yr[c]); /* per unit Delta0~ */
+          worst = fmax(worst, err);
+          cr_expect(err < 1e-9,
+                    "lambda = %g /m, layer %d, t = %g s: y[%d] = %.15g, reference %.15g", ls[i],
+                    layer, ts[k], c, yc[c], yr[c]);
+        }
+      }
+    }
+  }
+  cr_log_info("linear_viscous: worst per-mode error %.3g (per unit Delta0)", worst);
+}
+
+Test(linear_viscous, limits_of_the_response_time)
+{
+  sl_params p = fig5v();
+  const double ls[] = {1e6, 3.1e6, 2e7};
+  for (size_t i = 0; i < sizeof ls / sizeof ls[0]; i++) {
+    double l = ls[i], t = 30.0;
+    double f = sl_linear_filter(&p, l), om = sl_linear_omega2(&p, l);
+    /* eps = 0 is the paper's instantaneous layer */
+    double y0[3], yr[3];
+    code_mode(&p, l, 0.0, SL_LAYER_RELAXED, t, y0);
+    cr_expect(fabs(y0[0] - f * exp(-om * t)) < 1e-13,
+              "lambda = %g: eps = 0 gives H = %.15g, not "
+              "F exp(-Omega2 t) = %.15g",
+              l, y0[0], f * exp(-om * t));
+    /* relaxed start: the error is linear in eps */
+    double d[3];
+    for (int k = 0; k < 3; k++) {
+      double eps = 0.01 * pow(10.0, -k), y[3];
+      code_mode(&p, l, eps, SL_LAYER_RELAXED, t, y);
+      d[k] = (y[0] - y0[0]) / eps;
+    }
+    cr_expect(fabs(d[2]) * 1e-4 > 1e-10, "lambda = %g: no first-order effect (%g)", l, d[2]);
+    cr_expect(fabs(d[1] - d[2]) < 0.02 * fabs(d[2]) && fabs(d[0] - d[1]) < 0.2 * fabs(d[1]),
+              "lambda = %g: (H(eps) - H(0))/eps = %g, %g, %g at eps = 0.01, 1e-3, 1e-4: not linear",
+              l, d[0], d[1], d[2]);
+    /* undeformed start: as eps -> 0 the layer's jump carries H to
+     * 1/(1 - e . b), not to the filter F */
+    sl_linear_viscous_sys s;
+    sl_linear_viscous_system(&p, l, 1.0, &s);
+    double hp = 1.0 / (1.0 - s.e[0] * s.b[0] - s.e[1] * s.b[1]);
+    code_mode(&p, l, 1e-6, SL_LAYER_UNDEFORMED, t, yr);
+    cr_expect(fabs(yr[0] - hp * exp(-om * t)) < 1e-4 * fabs(hp * exp(-om * t)),
+              "lambda = %g: undeformed, eps -> 0: H = %.10g, expected %.10g", l, yr[0],
+              hp * exp(-om * t));
+    cr_expect(fabs(hp - f) > 1e-4 * f, "lambda = %g: the jump %g equals the filter %g", l, hp, f);
+  }
+  /* rigid limit: a stiff layer leaves the rigid Stokes mode */
+  sl_params q = p;
+  q.mu = 25e3 * 1e9;
+  for (size_t i = 0; i < sizeof ls / sizeof ls[0]; i++)
+    for (int layer = 0; layer < 2; layer++) {
+      double y[3], t = 30.0;
+      sl_params r = q;
+      r.substrate = SL_SUBSTRATE_RIGID;
+      double w = sl_linear_omega2(&r, ls[i]);
+      code_mode(&q, ls[i], 1.0, (sl_layer_start)layer, t, y);
+      cr_expect(fabs(y[0] - exp(-w * t)) < 1e-8 && fabs(y[1]) < 1e-8,
+                "lambda = %g, layer %d, mu = 2.5e13 Pa: H = %.12g, D = %g, rigid %.12g", ls[i],
+                layer, y[0], y[1], exp(-w * t));
+    }
+}

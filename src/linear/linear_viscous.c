@@ -23,12 +23,18 @@
  * 0; the fast two from the deflated quadratic (the smaller as the product over
  * the larger, no cancellation).
  *
- * Solution.  With adj_j = adj(s_j M + I) and d_j = det(s_j M + I), the right
- * eigenvector of root j is v_j = (d_j, adj_j b) and the left one
- * u_j = (d_j, -adj_j^T e) (scaled so that neither divides by d_j, which is
- * near 0 for the fast roots); y(t) = sum_j exp(s_j t) (u_j . y0)/(u_j . v_j) v_j.
+ * Solution, robust to the layer's two rates coinciding (a deep liquid on a
+ * thick layer: M -> T I) and to stiffness (long waves: fast/slow ~ 1e20).
+ * The pivot is the root whose P = s M + I is best conditioned: the mode that
+ * moves H (the others are near roots of det P, the layer's own), polished by
+ * Newton on the cubic.  Its right and left eigenvectors are v = (1, P^-1 b),
+ * u = (1, -P^-T e); the rest of the state lies in the plane u . y = 0, where
+ * H = (P^-T e) . Z and dZ/dt = F Z with a 2x2 F, whose exponential is
+ * Putzer's formula with the two eigenvalues of F each free of cancellation
+ * (the larger in magnitude from mu - nu, the other as det F over it) and the
+ * divided difference by expm1, exact when they coincide.
  * det M = (2 eta l/mu)^2 det G det C, each determinant a difference of two
- * positive products that at most halves (det C ~ X^4/3 against c1 c3 ~ 4X^4/3).
+ * positive products that at most quarters (det C ~ X^4/3 against c1 c3 ~ 4X^4/3).
  * Units: SI (1/s, s, m).
  */
 #include "sl_linear.h"
@@ -120,18 +126,60 @@ void sl_linear_viscous_evolve(const sl_linear_viscous_sys *s, const double rate[
     y[2] = b[1] * h;
     return;
   }
+  /* the pivot: the root whose P = s M + I is best conditioned (the mode that
+   * moves H; the others are the layer's, near roots of det P), polished */
   double tr = m[0][0] + m[1][1], det = s->det;
-  y[0] = y[1] = y[2] = 0.0;
+  double a2 =
+      tr - (e[0] * (m[1][1] * b[0] - m[0][1] * b[1]) + e[1] * (m[0][0] * b[1] - m[1][0] * b[0])) +
+      s->w * det;
+  double a1 = 1.0 - e[0] * b[0] - e[1] * b[1] + s->w * tr, a0 = s->w;
+  int jp = 0;
+  double best = -1.0;
   for (int j = 0; j < 3; j++) {
-    double sj = -rate[j], ex = exp(sj * t);
-    if (ex == 0.0) continue;
-    double a00 = 1.0 + sj * m[1][1], a01 = -sj * m[0][1];
-    double a10 = -sj * m[1][0], a11 = 1.0 + sj * m[0][0];
-    double d = 1.0 + sj * (tr + sj * det);
-    double v[3] = {d, a00 * b[0] + a01 * b[1], a10 * b[0] + a11 * b[1]};
-    double u[3] = {d, -(a00 * e[0] + a10 * e[1]), -(a01 * e[0] + a11 * e[1])};
-    double uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-    double c = ex * (u[0] * y0[0] + u[1] * y0[1] + u[2] * y0[2]) / uv;
-    for (int i = 0; i < 3; i++) y[i] += c * v[i];
+    double sj = -rate[j];
+    double r0 = 1.0 + fabs(sj) * (fabs(m[0][0]) + fabs(m[0][1]));
+    double r1 = 1.0 + fabs(sj) * (fabs(m[1][0]) + fabs(m[1][1]));
+    double q = fabs(1.0 + sj * (tr + sj * det)) / (r0 * r1);
+    if (q > best) {
+      best = q;
+      jp = j;
+    }
   }
+  double r = rate[jp];
+  for (int it = 0; it < 8; it++) {
+    double q = a0 - r * (a1 - r * (a2 - r * det));
+    double dq = -a1 + r * (2.0 * a2 - 3.0 * r * det);
+    if (q == 0.0 || dq == 0.0) break;
+    double step = -q / dq;
+    r += step;
+    if (!(fabs(step) > 1e-16 * r)) break;
+  }
+  double s0 = -r;
+  double p00 = 1.0 + s0 * m[0][0], p01 = s0 * m[0][1], p10 = s0 * m[1][0], p11 = 1.0 + s0 * m[1][1];
+  double dp = p00 * p11 - p01 * p10;
+  double v[3] = {1.0, (p11 * b[0] - p01 * b[1]) / dp, (p00 * b[1] - p10 * b[0]) / dp};
+  double lz[2] = {(p11 * e[0] - p10 * e[1]) / dp, (p00 * e[1] - p01 * e[0]) / dp}; /* P^-T e */
+  double u[3] = {1.0, -lz[0], -lz[1]};
+  double c =
+      (u[0] * y0[0] + u[1] * y0[1] + u[2] * y0[2]) / (u[0] * v[0] + u[1] * v[1] + u[2] * v[2]);
+  /* the rest lies in the plane u . y = 0, i.e. H = lz . Z, where
+   * dZ/dt = F Z, F = M^-1 (b lz^T - I), det F = (1 - lz . b)/det M: its
+   * exponential by Putzer's formula, exp(F t) = e^(g1 t) I + phi (F - g1 I),
+   * phi = (e^(g1 t) - e^(g2 t))/(g1 - g2), with the eigenvalues g2 <= g1 <= 0
+   * of F each without cancellation (g2 = mu - nu, g1 = det F/g2) */
+  double zf[2] = {y0[1] - c * v[1], y0[2] - c * v[2]};
+  double q00 = b[0] * lz[0] - 1.0, q01 = b[0] * lz[1], q10 = b[1] * lz[0], q11 = b[1] * lz[1] - 1.0;
+  double f00 = (m[1][1] * q00 - m[0][1] * q10) / det, f01 = (m[1][1] * q01 - m[0][1] * q11) / det;
+  double f10 = (m[0][0] * q10 - m[1][0] * q00) / det, f11 = (m[0][0] * q11 - m[1][0] * q01) / det;
+  double mu = 0.5 * (f00 + f11), nu2 = 0.25 * (f00 - f11) * (f00 - f11) + f01 * f10;
+  double g2 = mu - sqrt(nu2 > 0.0 ? nu2 : 0.0); /* real roots: a negative nu2 is rounding */
+  double g1 = (1.0 - lz[0] * b[0] - lz[1] * b[1]) / det / g2;
+  double e1 = exp(g1 * t), x = (g1 - g2) * t;
+  double phi = x > 1e-8 ? -e1 * expm1(-x) / (g1 - g2) : e1 * t;
+  double z0 = e1 * zf[0] + phi * ((f00 - g1) * zf[0] + f01 * zf[1]);
+  double z1 = e1 * zf[1] + phi * (f10 * zf[0] + (f11 - g1) * zf[1]);
+  double es = exp(s0 * t) * c;
+  y[0] = es * v[0] + lz[0] * z0 + lz[1] * z1;
+  y[1] = es * v[1] + z0;
+  y[2] = es * v[2] + z1;
 }
