@@ -177,6 +177,22 @@ void deck_cross_checks(ctx *c)
               "fourth-order start of the sharp step), got order = %ld%s, shape = %s",
               c->given[kly], ord, dflt, c->seen[ksh] ? c->given[ksh] : "step");
 
+  /* the layer's response time (docs/model.md §14) */
+  int kresp = K("substrate", "response"), kliq = K("model", "liquid"), klay = K("initial", "layer");
+  int viscous = c->seen[kresp] && c->choice[kresp] == SL_RESPONSE_VISCOUS;
+  if (viscous && !(c->seen[kliq] && c->choice[kliq] == SL_LIQUID_STOKES))
+    deck_fail(c, c->seen[kresp],
+              "[substrate] response = viscous: expected [model] liquid = stokes (with "
+              "`softlevel linear`), got liquid = %s%s: the layer's viscous loading, of relative "
+              "order (lambda h0)^5, is beyond the lubrication model's own order",
+              c->seen[kliq] ? c->given[kliq] : "lubrication", c->seen[kliq] ? "" : " (the default)");
+  if (c->seen[klay] && c->choice[klay] == SL_LAYER_UNDEFORMED && !viscous)
+    deck_fail(c, c->seen[klay],
+              "[initial] layer = undeformed: expected [substrate] response = viscous (an "
+              "instantaneous layer is in equilibrium with the pressure from t = 0+), got "
+              "response = %s",
+              c->seen[kresp] ? c->given[kresp] : "instantaneous (the default)");
+
   /* [time] */
   int kout = K("time", "outputs"), kfirst = K("time", "first"), klast = K("time", "last"),
       kcount = K("time", "count");
@@ -365,6 +381,10 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("model", "drag")]) p->drag = (sl_drag)c->choice[k];
   if (c->seen[k = K("model", "liquid")]) p->liquid = (sl_liquid)c->choice[k];
   if (c->seen[k = K("model", "wall_shear")]) p->wall_shear = (sl_wall_shear)c->choice[k];
+  /* the layer's response time: undeformed by default with viscous */
+  if (c->seen[k = K("substrate", "response")]) p->response = (sl_response)c->choice[k];
+  p->layer = p->response == SL_RESPONSE_VISCOUS ? SL_LAYER_UNDEFORMED : SL_LAYER_RELAXED;
+  if (c->seen[k = K("initial", "layer")]) p->layer = (sl_layer_start)c->choice[k];
   p->order = (int)effective_order(c);
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;

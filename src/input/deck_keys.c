@@ -37,6 +37,10 @@ const key_def deck_keys[] = {
      1, NULL, ST_NONE, 0, "Young's modulus of the incompressible layer, mu = E/3"},
     {"substrate", "s0", K_LENGTH, "m", REQ_ELASTIC, 0, "required if elastic", 0, INF, 1, 1, NULL,
      ST_DOUBLE, OFF(s0), "elastic layer thickness"},
+    /* the layer's response time (docs/model.md §14) */
+    {"substrate", "response", K_CHOICE, "", REQ_NO, 0, "instantaneous", NAN, NAN, 0, 0,
+     "instantaneous|viscous", ST_NONE, 0,
+     "the layer follows the pressure at once (the paper) | viscous: T = eta/mu kept (stokes)"},
 
     {"model", "mobility", K_CHOICE, "", REQ_NO, 0, "nonlinear", NAN, NAN, 0, 0, "nonlinear|linear",
      ST_NONE, 0, "nonlinear: (h0+Delta)^3 | linear: h0^3"},
@@ -62,6 +66,10 @@ const key_def deck_keys[] = {
     {"initial", "from_time", K_TIME, "s", REQ_SHAPE, 0, "restart: its last complete time", 0, INF,
      0, 1, NULL, ST_DOUBLE, OFF(from_time),
      "restart: one of the result's output times to continue from"},
+    /* the layer's response time (docs/model.md §14) */
+    {"initial", "layer", K_CHOICE, "", REQ_NO, 0, "relaxed (undeformed with viscous)", NAN, NAN, 0,
+     0, "relaxed|undeformed", ST_NONE, 0,
+     "the layer at t = 0: in equilibrium with the pressure | undeformed (response = viscous)"},
 
     {"grid", "xmin", K_LENGTH, "m", REQ_NO, -20e-6, "-20 um", NAN, NAN, 0, 0, NULL, ST_DOUBLE,
      OFF(xmin), "left end of the domain, < xmax (and < x_step)"},

@@ -39,6 +39,9 @@ static int choice_of(const sl_params *p, const key_def *d)
   if (d == &deck_keys[K("solver", "jtimes")]) return p->jtimes_dq;
   if (d == &deck_keys[K("initial", "shape")]) return (int)p->initial;
   if (d == &deck_keys[K("model", "wall_shear")]) return (int)p->wall_shear;
+  /* the layer's response time */
+  if (d == &deck_keys[K("substrate", "response")]) return (int)p->response;
+  if (d == &deck_keys[K("initial", "layer")]) return (int)p->layer;
   return (int)p->liquid;
 }
 

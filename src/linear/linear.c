@@ -80,6 +80,7 @@ struct sl_linear {
   sl_params p;
   double h0;
   int rigid, stokes;
+  int viscous; /* [substrate] response = viscous (Stokes, elastic): per-mode system */
   double glx[NGL], glw[NGL]; /* nodes and weights on [-1, 1] */
   /* per-time node arrays (grown, never shrunk) */
   long cap, m;
@@ -264,6 +265,41 @@ static double stokes_deep(const sl_linear *L)
   return l;
 }
 
+/* The viscous layer's mode (H, D, U) at l and t per unit Delta0~
+ * (docs/model.md §14). */
+static void viscous_mode(const sl_linear *L, double l, double t, double y[3])
+{
+  sl_linear_viscous_sys s;
+  double r[3], y0[3];
+  sl_linear_viscous_system(&L->p, l, 1.0, &s);
+  sl_linear_viscous_rates(&s, r);
+  sl_linear_viscous_start(&s, L->p.layer, y0);
+  sl_linear_viscous_evolve(&s, r, t, y0, y);
+}
+
+/* The panel [a, a + w] shortened until none of the viscous system's three
+ * rates times t, clamped at CUT_WT + PANEL_DWT (beyond, the mode has
+ * decayed), changes by more than PANEL_DWT across it; va: the clamped rates
+ * times t at a (updated to those at the panel's end; at l = 0 the layer's
+ * two are infinite: the clamp). */
+static double viscous_panel(const sl_linear *L, double t, double a, double w, double va[3])
+{
+  for (;;) {
+    sl_linear_viscous_sys s;
+    double r[3];
+    sl_linear_viscous_system(&L->p, a + w, 1.0, &s);
+    sl_linear_viscous_rates(&s, r);
+    int ok = 1;
+    for (int k = 0; k < 3; k++)
+      if (fabs(fmin(r[k] * t, CUT_WT + PANEL_DWT) - va[k]) > PANEL_DWT) ok = 0;
+    if (ok || w < 1e-9 * (a + w)) {
+      for (int k = 0; k < 3; k++) va[k] = fmin(r[k] * t, CUT_WT + PANEL_DWT);
+      return w;
+    }
+    w *= 0.5;
+  }
+}
+
 /* ------------------------------------------------------ sine/cosine integrals */
 
 /* Ci(z) and pi/2 - Si(z) for z > 0 (series for z <= 2, else the continued
@@ -357,6 +393,7 @@ int sl_linear_create(sl_linear **L, const sl_params *p)
   l->h0 = h0;
   l->rigid = p->substrate == SL_SUBSTRATE_RIGID;
   l->stokes = p->liquid == SL_LIQUID_STOKES;
+  l->viscous = l->stokes && !l->rigid && p->response == SL_RESPONSE_VISCOUS;
   gauss_legendre(NGL, l->glx, l->glw);
   *L = l;
   return SL_OK;
@@ -415,7 +452,7 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
   if (L->stokes) {
     double ld = stokes_deep(L);
     sig = fmin(sig, 1.0 / L->h0);
-    if (lcut > ld) {
+    if (lcut > ld || L->viscous) { /* viscous: the layer's modes outlive W t = 60 */
       pl->sub = 1;
       pl->c = p->gamma * t / (2.0 * p->eta);
       pl->lend = ld;
@@ -435,7 +472,7 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
   if (!isfinite(sig)) sig = pl->lend;
   sig *= 0.5;
   double wosc = xmax > 0.0 ? 4.0 * SL_PI / xmax : INFINITY;
-  double a = 0.0, ga = 0.0;
+  double a = 0.0, ga = 0.0, va[3] = {0.0, CUT_WT + PANEL_DWT, CUT_WT + PANEL_DWT};
   while (a < pl->lend) {
     double w = fmin(wosc, fmax(sig, 0.25 * a));
     if (a + w > pl->lend) w = pl->lend - a;
@@ -444,6 +481,7 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
       while ((gb = rate(L, a + w) * t) - ga > PANEL_DWT || (pl->sub && pl->c * w > PANEL_DWT))
         w *= 0.5;
       ga = gb;
+      if (L->viscous) w = viscous_panel(L, t, a, w, va);
     }
     int grc = grow(L, L->m + NGL);
     if (grc == SL_ERR_INVALID)
@@ -456,12 +494,21 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
     double mid = a + 0.5 * w, half = 0.5 * w;
     for (int i = 0; i < NGL; i++) {
       double l = mid + half * L->glx[i], wt = half * L->glw[i];
-      double om, f, iks;
-      node_kernels(L, l, &om, &f, &iks);
-      double e = t > 0.0 ? exp(-om * t) : 1.0;
       double s = pl->sub ? exp(-pl->c * l) : 0.0;
       long j = L->m + i;
       L->lam[j] = l;
+      if (L->viscous) {
+        double y[3];
+        viscous_mode(L, l, t, y);
+        L->gh[j] = wt * (y[0] - s) / l;
+        L->gd[j] = wt * y[1] / l;
+        L->gp[j] = wt * l * (y[0] - s);
+        L->gu[j] = wt * y[2] * p->mu / (p->gamma * l); /* u_s = -(h2/pi) int U/l cos */
+        continue;
+      }
+      double om, f, iks;
+      node_kernels(L, l, &om, &f, &iks);
+      double e = t > 0.0 ? exp(-om * t) : 1.0;
       L->gh[j] = wt * (e * f - s) / l;
       L->gd[j] = wt * e * (f - 1.0) / l;
       L->gp[j] = wt * l * (e * f - s);
