@@ -382,3 +382,111 @@ Test(linear_viscous, limits_of_the_response_time)
                 layer, y[0], y[1], exp(-w * t));
     }
 }
+
+/* ----------------------------------------------------- the whole solution */
+
+/* The cosine series of a few modes on +-20 um (Fig. 5, viscous, each start)
+ * against the same modes evolved here: the shooting coefficients and the
+ * quadruple-precision exponential.  h, delta, u_s at seven points and seven
+ * times, in h2 (docs/model.md §14; the done-when of issue 18: <= 1e-8 h2). */
+Test(linear_viscous, modal_against_independent_modes)
+{
+  sl_params p = fig5v();
+  p.xmin = -13.7e-6; /* not symmetric: the phase origin is xmin */
+  enum { NM = 300 };
+  static double a[NM];
+  const int ms[] = {1, 3, 10, 37, 120, 299};
+  const double amp[] = {13e-9, -7.1e-9, 21e-9, 9.3e-9, -17e-9, 4.4e-9};
+  for (int k = 0; k < 6; k++) a[ms[k]] = amp[k];
+  a[0] = 3.1e-9;
+  const double x[] = {-13.7e-6, -2.1e-6, -0.3e-6, 0.0, 0.45e-6, 5.5e-6, 20e-6};
+  const double ts[] = {0.5, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5};
+  const double L = p.xmax - p.xmin, h0 = sl_params_h0(&p);
+  double worst = 0.0;
+  for (int layer = 0; layer < 2; layer++) {
+    p.layer = (sl_layer_start)layer;
+    sl_linear_modal *M = NULL;
+    cr_assert(sl_linear_modal_create_modes(&M, &p, NM, a) == SL_OK, "%s", sl_error_message());
+    /* the reference modes: (H, D, U) per mode at every time */
+    static double ref[6][7][3];
+    for (int k = 0; k < 6; k++) {
+      double l = PI * ms[k] / L, y0[3];
+      sl_linear_viscous_sys r;
+      reference_system(&p, l, &r);
+      sl_linear_viscous_start(&r, (sl_layer_start)layer, y0);
+      for (int j = 0; j < 7; j++) expm_apply(&r, ts[j], y0, ref[k][j]);
+    }
+    for (int j = 0; j < 7; j++) {
+      double h[7], d[7], u[7];
+      cr_assert(sl_linear_modal_eval(M, ts[j], 7, x, h, d, u, NULL) == SL_OK, "%s",
+                sl_error_message());
+      for (int i = 0; i < 7; i++) {
+        double hr = h0 + a[0], dr = 0.0, ur = 0.0, th = (x[i] - p.xmin) / L * PI;
+        for (int k = 0; k < 6; k++) {
+          double c = cos(ms[k] * th), s = sin(ms[k] * th);
+          hr += amp[k] * ref[k][j][0] * c;
+          dr += amp[k] * ref[k][j][1] * c;
+          ur += amp[k] * ref[k][j][2] * s;
+        }
+        double e = fmax(fabs(h[i] - hr), fmax(fabs(d[i] - dr), fabs(u[i] - ur))) / p.h2;
+        worst = fmax(worst, e);
+        cr_expect(e <= 1e-8,
+                  "layer %d, t = %g s, x = %g m: h %.15g vs %.15g, delta %.6g vs %.6g, "
+                  "u_s %.6g vs %.6g",
+                  layer, ts[j], x[i], h[i], hr, d[i], dr, u[i], ur);
+      }
+    }
+    sl_linear_modal_destroy(&M);
+  }
+  cr_log_info("linear_viscous: modal against independent modes, worst %.3g h2", worst);
+}
+
+/* The step's quadrature on the infinite line against the cosine series of
+ * the same step on +-200 um: two methods for the same function, both
+ * starts, t = 0 included (undeformed: the sharp step, delta = 0).  (On
+ * +-100 um the ends still shift u_s by 4.6e-10 h2 at 10 s, undeformed; on
+ * +-200 um by 5e-14.) */
+Test(linear_viscous, step_quadrature_against_modal)
+{
+  sl_params p = fig5v();
+  p.xmin = -200e-6;
+  p.xmax = 200e-6;
+  enum { N = 97 };
+  double x[N];
+  for (int i = 0; i < N; i++) x[i] = -3e-6 + 6e-6 * i / (N - 1.0) + 1.3e-9;
+  const double ts[] = {0.0, 10.0, 100.0, 1e3};
+  double worst = 0.0;
+  for (int layer = 0; layer < 2; layer++) {
+    p.layer = (sl_layer_start)layer;
+    sl_linear *L = NULL;
+    sl_linear_modal *M = NULL;
+    double xs[4] = {p.xmin, 0.0, 0.0, p.xmax};
+    double ds[4] = {-0.5 * p.h2, -0.5 * p.h2, 0.5 * p.h2, 0.5 * p.h2};
+    cr_assert(sl_linear_create(&L, &p) == SL_OK, "%s", sl_error_message());
+    cr_assert(sl_linear_modal_create(&M, &p, 4, xs, ds) == SL_OK, "%s", sl_error_message());
+    for (int j = 0; j < 4; j++) {
+      double hq[N], dq[N], uq[N], hm[N], dm[N], um[N];
+      cr_assert(sl_linear_eval(L, ts[j], N, x, hq, dq, uq, NULL) == SL_OK, "%s",
+                sl_error_message());
+      cr_assert(sl_linear_modal_eval(M, ts[j], N, x, hm, dm, um, NULL) == SL_OK, "%s",
+                sl_error_message());
+      /* at t = 0 the series of a jump converges like 1/modes (test_linear_modal) */
+      double tol = ts[j] == 0.0 ? 1e-6 : 1e-10;
+      for (int i = 0; i < N; i++) {
+        double e = fmax(fabs(hq[i] - hm[i]), fmax(fabs(dq[i] - dm[i]), fabs(uq[i] - um[i])));
+        if (ts[j] > 0.0) worst = fmax(worst, e / p.h2);
+        cr_expect(e <= tol * p.h2,
+                  "layer %d, t = %g s, x = %g m: h %.12g vs %.12g, delta %.6g vs "
+                  "%.6g, u_s %.6g vs %.6g",
+                  layer, ts[j], x[i], hq[i], hm[i], dq[i], dm[i], uq[i], um[i]);
+        if (ts[j] == 0.0 && layer == SL_LAYER_UNDEFORMED)
+          cr_expect(dq[i] == 0.0 && hq[i] == sl_params_h0(&p) + 0.5 * p.h2 * (x[i] > 0 ? 1 : -1),
+                    "undeformed t = 0: the sharp step (x = %g: h %.17g, delta %g)", x[i], hq[i],
+                    dq[i]);
+      }
+    }
+    sl_linear_destroy(&L);
+    sl_linear_modal_destroy(&M);
+  }
+  cr_log_info("linear_viscous: step quadrature against modal, worst %.3g h2 (t > 0)", worst);
+}

@@ -185,7 +185,8 @@ void deck_cross_checks(ctx *c)
               "[substrate] response = viscous: expected [model] liquid = stokes (with "
               "`softlevel linear`), got liquid = %s%s: the layer's viscous loading, of relative "
               "order (lambda h0)^5, is beyond the lubrication model's own order",
-              c->seen[kliq] ? c->given[kliq] : "lubrication", c->seen[kliq] ? "" : " (the default)");
+              c->seen[kliq] ? c->given[kliq] : "lubrication",
+              c->seen[kliq] ? "" : " (the default)");
   if (c->seen[klay] && c->choice[klay] == SL_LAYER_UNDEFORMED && !viscous)
     deck_fail(c, c->seen[klay],
               "[initial] layer = undeformed: expected [substrate] response = viscous (an "

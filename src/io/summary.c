@@ -136,8 +136,7 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |=
         add_str(par, "wall_shear", sl_deck_choice_name("model", "wall_shear", (int)p->wall_shear));
     /* the layer's response time */
-    bad |= add_str(par, "response",
-                   sl_deck_choice_name("substrate", "response", (int)p->response));
+    bad |= add_str(par, "response", sl_deck_choice_name("substrate", "response", (int)p->response));
     bad |= add_str(par, "layer", sl_deck_choice_name("initial", "layer", (int)p->layer));
     bad |= add_num(par, "rtol", p->rtol);
     bad |= add_num(par, "atol_m", p->atol);

@@ -80,7 +80,7 @@ struct sl_linear {
   sl_params p;
   double h0;
   int rigid, stokes;
-  int viscous; /* [substrate] response = viscous (Stokes, elastic): per-mode system */
+  int viscous;               /* [substrate] response = viscous (Stokes, elastic): per-mode system */
   double glx[NGL], glw[NGL]; /* nodes and weights on [-1, 1] */
   /* per-time node arrays (grown, never shrunk) */
   long cap, m;

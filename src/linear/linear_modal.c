@@ -94,6 +94,7 @@ struct sl_linear_modal {
   sl_params p;
   double h0, xmin, len;
   int rigid, stokes;
+  int viscous;     /* [substrate] response = viscous (Stokes, elastic): docs/model.md §14 */
   long ns;         /* samples of Delta0 (0: made from coefficients) */
   double *xs, *ds; /* the samples */
   long na, acap;   /* coefficients a_m known for m < na */
@@ -117,20 +118,47 @@ static double iks(const sl_linear_modal *M, double l)
   return sl_linear_iks(&M->p, l);
 }
 
-/* The number of modes with W t < CUT_WT (W increases with l), or MAX_MODES + 1
- * when that is more than MAX_MODES. */
+/* The viscous layer's mode (H, D, U) at l and t per unit Delta0~
+ * (docs/model.md §14); *alive: 1 while the layer's part, |b| exp(-rate t)
+ * with the slowest rate, is above LAYER_CUT. */
+#define LAYER_CUT 1e-13
+static void viscous_mode(const sl_linear_modal *M, double l, double t, double y[3], int *alive)
+{
+  sl_linear_viscous_sys s;
+  double r[3], y0[3];
+  sl_linear_viscous_system(&M->p, l, 1.0, &s);
+  sl_linear_viscous_rates(&s, r);
+  if (alive) *alive = (fabs(s.b[0]) + fabs(s.b[1])) * exp(-r[0] * t) > LAYER_CUT;
+  if (!y) return;
+  sl_linear_viscous_start(&s, M->p.layer, y0);
+  sl_linear_viscous_evolve(&s, r, t, y0, y);
+}
+
+/* Is mode l still needed at t: W t < CUT_WT, or (viscous) the layer's part
+ * alive (its rates tend to a constant of order mu/eta, so it outlives W t = 60
+ * where the layer's response b is not yet negligible: lambda h0 < ~40). */
+static int needed(const sl_linear_modal *M, double l, double t)
+{
+  if (rate(M, l) * t < CUT_WT) return 1;
+  int alive = 0;
+  if (M->viscous) viscous_mode(M, l, t, NULL, &alive);
+  return alive;
+}
+
+/* The number of modes needed at t (W increases with l, the layer's b
+ * decreases), or MAX_MODES + 1 when that is more than MAX_MODES. */
 static long modes_for(const sl_linear_modal *M, double t)
 {
   const double dl = SL_PI / M->len;
   long hi = 1;
-  while (rate(M, dl * (double)hi) * t < CUT_WT) {
+  while (needed(M, dl * (double)hi, t)) {
     if (hi > MAX_MODES) return MAX_MODES + 1;
     hi *= 2;
   }
-  long lo = hi / 2; /* W(l_lo) t < CUT (lo = 0: W = 0), W(l_hi) t >= CUT */
+  long lo = hi / 2; /* needed at l_lo (lo = 0: always), not at l_hi */
   while (hi - lo > 1) {
     long mid = lo + (hi - lo) / 2;
-    if (rate(M, dl * (double)mid) * t < CUT_WT)
+    if (needed(M, dl * (double)mid, t))
       lo = mid;
     else
       hi = mid;
@@ -256,6 +284,7 @@ static int make(sl_linear_modal **M, const sl_params *p)
   m->len = p->xmax - p->xmin;
   m->rigid = p->substrate == SL_SUBSTRATE_RIGID;
   m->stokes = p->liquid == SL_LIQUID_STOKES;
+  m->viscous = m->stokes && !m->rigid && p->response == SL_RESPONSE_VISCOUS;
   *M = m;
   return SL_OK;
 }
@@ -363,6 +392,12 @@ int sl_linear_modal_modes(sl_linear_modal *M, double t, long n, double *a)
   const double dl = SL_PI / M->len;
   for (long m = 0; m < n; m++) {
     double am = m < M->na ? M->a[m] : 0.0;
+    if (M->viscous && m > 0 && t > 0.0) { /* Delta = H - D */
+      double y[3];
+      viscous_mode(M, dl * (double)m, t, y, NULL);
+      a[m] = am * (y[0] - y[1]);
+      continue;
+    }
     a[m] = m == 0 || t == 0.0 ? am : am * exp(-rate(M, dl * (double)m) * t);
   }
   return SL_OK;
@@ -441,6 +476,17 @@ int sl_linear_modal_eval(sl_linear_modal *M, double t, long n, const double *x, 
       M->gd[0] = M->gp[0] = M->gu[0] = 0.0;
       continue;
     }
+    if (M->viscous) {
+      double y[3];
+      viscous_mode(M, l, t, y, NULL);
+      double pv = p->gamma * l * l * am * y[0];
+      if (t == 0.0 && !M->fixed) pv *= exp(-(double)m * m * T0_SIGMA); /* see banner */
+      M->gh[m] = am * y[0];
+      M->gd[m] = am * y[1];
+      M->gp[m] = pv;
+      M->gu[m] = am * y[2];
+      continue;
+    }
     double f = sl_linear_filter(p, l);
     double e = t > 0.0 ? exp(-rate(M, l) * t) : 1.0;
     double ah = am * e * f, pp = p->gamma * l * l * ah;
@@ -464,6 +510,9 @@ int sl_linear_modal_eval(sl_linear_modal *M, double t, long n, const double *x, 
         if (M->rigid) {
           hh = M->h0 + d0;
           dd = sp = su = 0.0;
+        } else if (M->viscous && p->layer == SL_LAYER_UNDEFORMED) {
+          hh = M->h0 + d0;
+          dd = su = 0.0;
         } else if (M->stokes) {
           hh = M->h0 + d0 + dd;
         } else {
