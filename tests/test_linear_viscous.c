@@ -18,8 +18,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cJSON.h>
+
+#include "sl_deck.h"
 #include "sl_error.h"
 #include "sl_linear.h"
+#include "sl_scene.h"
 #include "support.h"
 
 #define PI 3.14159265358979323846
@@ -489,4 +493,202 @@ Test(linear_viscous, step_quadrature_against_modal)
     sl_linear_modal_destroy(&M);
   }
   cr_log_info("linear_viscous: step quadrature against modal, worst %.3g h2 (t > 0)", worst);
+}
+
+/* ------------------------------------------------------ deck and report */
+
+#define VDECK_HEAD                                                                                 \
+  "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"                          \
+  "[substrate]\nmu = 25 kPa\ns0 = 2 um\n"
+/* VDECK_HEAD is lines 1-8 */
+
+static int load_deck(const char *text, sl_params *p, char **dir, char **path)
+{
+  *dir = make_tmpdir();
+  *path = join(*dir, "v.deck");
+  write_text(*path, text);
+  memset(p, 0, sizeof *p);
+  return sl_deck_load(*path, p);
+}
+
+Test(linear_viscous, deck_keys_and_errors)
+{
+  char *dir, *path;
+  sl_params p;
+  /* viscous with the default liquid: an error on the response line, saying why */
+  int rc = load_deck(VDECK_HEAD "response = viscous\n[time]\noutputs = 1 s\n", &p, &dir, &path);
+  cr_expect_eq(rc, SL_ERR_DECK);
+  const char *m = sl_error_message();
+  char head[4200];
+  snprintf(head, sizeof head, "%s:9: ", path);
+  cr_expect(strncmp(m, head, strlen(head)) == 0, "'%s' does not name line 9", m);
+  cr_expect(strstr(m, "[substrate] response = viscous") && strstr(m, "liquid = stokes") &&
+                strstr(m, "beyond the lubrication model's own order") &&
+                strstr(m, "lubrication (the default)"),
+            "%s", m);
+  rm_tmpdir(dir);
+  free(path);
+  /* ... and with liquid = lubrication given */
+  rc = load_deck(VDECK_HEAD "response = viscous\n[model]\nliquid = lubrication\n[time]\n"
+                            "outputs = 1 s\n",
+                 &p, &dir, &path);
+  cr_expect_eq(rc, SL_ERR_DECK);
+  cr_expect(strstr(sl_error_message(), ":9: ") &&
+                strstr(sl_error_message(), "got liquid = lubrication:"),
+            "%s", sl_error_message());
+  rm_tmpdir(dir);
+  free(path);
+  /* an undeformed layer needs the viscous response */
+  rc = load_deck(VDECK_HEAD "[initial]\nlayer = undeformed\n[time]\noutputs = 1 s\n", &p, &dir,
+                 &path);
+  cr_expect_eq(rc, SL_ERR_DECK);
+  cr_expect(strstr(sl_error_message(), ":10: ") &&
+                strstr(sl_error_message(), "[initial] layer = undeformed") &&
+                strstr(sl_error_message(), "response = viscous"),
+            "%s", sl_error_message());
+  rm_tmpdir(dir);
+  free(path);
+  /* defaults: instantaneous and relaxed; viscous starts undeformed unless told */
+  rc = load_deck(VDECK_HEAD "[time]\noutputs = 1 s\n", &p, &dir, &path);
+  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  cr_expect(p.response == SL_RESPONSE_INSTANTANEOUS && p.layer == SL_LAYER_RELAXED);
+  rm_tmpdir(dir);
+  free(path);
+  rc = load_deck(VDECK_HEAD "response = viscous\n[model]\nliquid = stokes\n[time]\noutputs = 1 s\n",
+                 &p, &dir, &path);
+  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  cr_expect(p.response == SL_RESPONSE_VISCOUS && p.layer == SL_LAYER_UNDEFORMED);
+  rm_tmpdir(dir);
+  free(path);
+  rc = load_deck(VDECK_HEAD "response = viscous\n[model]\nliquid = stokes\n[initial]\n"
+                            "layer = relaxed\n[time]\noutputs = 1 s\n",
+                 &p, &dir, &path);
+  cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
+  cr_expect(p.response == SL_RESPONSE_VISCOUS && p.layer == SL_LAYER_RELAXED);
+  rm_tmpdir(dir);
+  free(path);
+}
+
+/* `softlevel linear` end to end, viscous, from a smooth step: deck.ini and
+ * summary.json carry both keys, deck.ini loads back to the same model, the
+ * volume of the liquid is exact, and delta starts at 0 (undeformed). */
+Test(linear_viscous, linear_command_smooth_step, .timeout = 120)
+{
+  char *dir = make_tmpdir(), *deck = join(dir, "v.deck"), *out = join(dir, "out");
+  write_text(deck, VDECK_HEAD "response = viscous\n[model]\nliquid = stokes\n"
+                              "[initial]\nshape = smooth_step\nwidth = 0.3 um\n"
+                              "[grid]\ncells = 256\n[time]\noutputs = 10 s, 1000 s\n");
+  cr_assert_eq(sh(dir, "'%s' linear '%s' -o '%s' -q", bin_path(), deck, out), 0, "%s",
+               slurp(join(dir, "out.txt")));
+  char *ini = join(out, "deck.ini"), *sum = join(out, "summary.json"),
+       *prof = join(out, "profiles.csv");
+  char *t_ini = slurp(ini), *t_sum = slurp(sum), *t_prof = slurp(prof);
+  cr_assert(t_ini && t_sum && t_prof);
+  cr_expect(strstr(t_ini, "response  = viscous") || strstr(t_ini, "response = viscous"), "%s",
+            t_ini);
+  cr_expect(strstr(t_ini, "undeformed"), "%s", t_ini);
+  cJSON *js = cJSON_Parse(t_sum), *par = cJSON_GetObjectItemCaseSensitive(js, "parameters");
+  const char *resp = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(par, "response"));
+  const char *lay = cJSON_GetStringValue(cJSON_GetObjectItemCaseSensitive(par, "layer"));
+  cr_expect(resp && !strcmp(resp, "viscous"), "summary.json response: %s", resp ? resp : "none");
+  cr_expect(lay && !strcmp(lay, "undeformed"), "summary.json layer: %s", lay ? lay : "none");
+  cJSON_Delete(js);
+  sl_params a, b;
+  memset(&a, 0, sizeof a);
+  memset(&b, 0, sizeof b);
+  cr_assert_eq(sl_deck_load(deck, &a), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_deck_load(ini, &b), SL_OK, "%s", sl_error_message());
+  cr_expect(b.response == a.response && b.layer == a.layer);
+  /* the volume: sum over cells of h - delta - h0 at each time, and delta(0) = 0 */
+  double vol[3] = {0, 0, 0}, dmax0 = 0.0;
+  int nt[3] = {0, 0, 0};
+  const double ts[3] = {0.0, 10.0, 1000.0};
+  char *line = strtok(t_prof, "\n");
+  while (line) {
+    double t, x, h, d;
+    if (sscanf(line, "%lf,%lf,%lf,%lf", &t, &x, &h, &d) == 4)
+      for (int k = 0; k < 3; k++)
+        if (t == ts[k]) {
+          vol[k] += h - d - sl_params_h0(&a);
+          nt[k]++;
+          if (k == 0) dmax0 = fmax(dmax0, fabs(d));
+        }
+    line = strtok(NULL, "\n");
+  }
+  cr_expect(nt[0] == 256 && nt[1] == 256 && nt[2] == 256, "rows %d %d %d", nt[0], nt[1], nt[2]);
+  cr_expect(dmax0 == 0.0, "undeformed start: max|delta(0)| = %g m", dmax0);
+  for (int k = 1; k < 3; k++)
+    cr_expect(fabs(vol[k] - vol[0]) < 1e-12 * 256 * a.h2, "t = %g s: volume moved by %g cells x h2",
+              ts[k], (vol[k] - vol[0]) / a.h2);
+  free(t_ini);
+  free(t_sum);
+  free(t_prof);
+  free(ini);
+  free(sum);
+  free(prof);
+  free(deck);
+  free(out);
+  rm_tmpdir(dir);
+}
+
+/* `check`'s response_time: the viscous against the instantaneous Stokes
+ * solution at the deck's cells (computed here with sl_linear), on two decks
+ * (Fig. 5 from the default undeformed start; a stiffer, thicker film on a
+ * thinner layer whose deck asks for viscous from a relaxed start). */
+static double direct_effect(const sl_params *p, sl_layer_start layer)
+{
+  sl_params a = *p, b = *p;
+  a.liquid = b.liquid = SL_LIQUID_STOKES;
+  a.response = SL_RESPONSE_VISCOUS;
+  a.layer = layer;
+  b.response = SL_RESPONSE_INSTANTANEOUS;
+  b.layer = SL_LAYER_RELAXED;
+  sl_linear *A = NULL, *B = NULL;
+  cr_assert(sl_linear_create(&A, &a) == SL_OK && sl_linear_create(&B, &b) == SL_OK);
+  long n = p->cells;
+  double *x = malloc(n * sizeof *x), *ha = malloc(n * sizeof *ha), *hb = malloc(n * sizeof *hb);
+  cr_assert(x && ha && hb);
+  double dx = (p->xmax - p->xmin) / n, m = 0.0;
+  for (long i = 0; i < n; i++) x[i] = p->xmin + (i + 0.5) * dx - p->x_step;
+  for (size_t k = 0; k < p->n_outputs; k++) {
+    cr_assert(sl_linear_eval(A, p->t_out[k], n, x, ha, NULL, NULL, NULL) == SL_OK);
+    cr_assert(sl_linear_eval(B, p->t_out[k], n, x, hb, NULL, NULL, NULL) == SL_OK);
+    for (long i = 0; i < n; i++) m = fmax(m, fabs(ha[i] - hb[i]) / p->h2);
+  }
+  free(x);
+  free(ha);
+  free(hb);
+  sl_linear_destroy(&A);
+  sl_linear_destroy(&B);
+  return m;
+}
+
+Test(linear_viscous, check_reports_the_response_time, .timeout = 240)
+{
+  const char *decks[2] = {
+      VDECK_HEAD "[grid]\ncells = 256\n[time]\noutputs = 1 s, 100 s, 1e4 s\n",
+      "[film]\nh1 = 395 nm\nh2 = 395 nm\ngamma = 30 mN/m\neta = 1.3e5 Pa s\n"
+      "[substrate]\nE = 600 kPa\ns0 = 1.5 um\nresponse = viscous\n[model]\nliquid = stokes\n"
+      "[initial]\nlayer = relaxed\n[grid]\nxmin = -30 um\nxmax = 30 um\ncells = 256\n"
+      "[time]\noutputs = 0.3 s, 30 s\n"};
+  for (int d = 0; d < 2; d++) {
+    char *dir, *path;
+    sl_params p;
+    cr_assert_eq(load_deck(decks[d], &p, &dir, &path), SL_OK, "%s", sl_error_message());
+    static sl_scene_report r;
+    cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+    const sl_effect *e = &r.e[SL_EFFECT_RESPONSE_TIME];
+    double want = direct_effect(&p, d == 0 ? SL_LAYER_UNDEFORMED : SL_LAYER_RELAXED);
+    cr_log_info("response_time deck %d: %.4g h2 reported, %.4g direct (%s)", d, e->max_h2, want,
+                e->how);
+    cr_expect(!strcmp(e->name, "response_time"));
+    cr_expect(e->max_h2 > 0.5 * want && e->max_h2 < 2.0 * want, "deck %d: %g reported, %g direct",
+              d, e->max_h2, want);
+    cr_expect(fabs(e->max_h2 - want) <= 1e-9 * want, "deck %d: %.15g reported, %.15g direct", d,
+              e->max_h2, want);
+    cr_expect_eq(e->in_deck, d == 1);
+    cr_expect(strstr(e->how, d == 0 ? "(undeformed)" : "(relaxed)"), "%s", e->how);
+    rm_tmpdir(dir);
+    free(path);
+  }
 }

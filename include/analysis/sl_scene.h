@@ -15,6 +15,8 @@
  *   domain              the finite-domain (modal) linear solution vs the
  *                       infinite line (the domain's ends)
  *   grid                the deck's grid error, Richardson from three runs
+ *   response_time       linear Stokes, [substrate] response = viscous (the deck's
+ *                       start, else undeformed) vs instantaneous (docs/model.md §14)
  */
 #ifndef SL_SCENE_H
 #define SL_SCENE_H
@@ -32,6 +34,7 @@ typedef enum {
   SL_EFFECT_STOKES,
   SL_EFFECT_DOMAIN,
   SL_EFFECT_GRID,
+  SL_EFFECT_RESPONSE_TIME, /* the layer's response time */
   SL_EFFECT_COUNT
 } sl_effect_id;
 

@@ -57,8 +57,8 @@
 #define SLOPE_LIMIT 0.3 /* max|dh/dx| at t1 */
 
 static const char *const names[SL_EFFECT_COUNT] = {
-    "elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear",
-    "wall_shear", "stokes", "domain",         "grid"};
+    "elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear", "wall_shear",
+    "stokes",     "domain", "grid",           "response_time"};
 
 static double clock_s(clockid_t clk);
 static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
@@ -158,7 +158,8 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
   sl_effect *e = r->e;
   if (p->initial != SL_INITIAL_STEP) {
     const char *why = "the linear estimates need [initial] shape = step";
-    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES, SL_EFFECT_DOMAIN};
+    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES, SL_EFFECT_DOMAIN,
+                 SL_EFFECT_RESPONSE_TIME};
     for (size_t k = 0; k < sizeof lin / sizeof lin[0]; k++) not_estimated(&e[lin[k]], why);
     return SL_OK;
   }
@@ -185,7 +186,8 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     if (rc == SL_ERR_NOMEM) goto done;
     char why[160];
     snprintf(why, sizeof why, "%s", sl_error_message());
-    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES, SL_EFFECT_DOMAIN};
+    int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES, SL_EFFECT_DOMAIN,
+                 SL_EFFECT_RESPONSE_TIME};
     for (size_t k = 0; k < sizeof lin / sizeof lin[0]; k++) not_estimated(&e[lin[k]], why);
     rc = SL_OK;
     goto done;
@@ -215,6 +217,8 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     sl_params a = d, b = d;
     a.liquid = SL_LIQUID_STOKES;
     b.liquid = SL_LIQUID_LUBRICATION;
+    a.response = b.response = SL_RESPONSE_INSTANTANEOUS; /* response_time is its own effect */
+    a.layer = b.layer = SL_LAYER_RELAXED;
     if ((rc = linear_effect(&e[SL_EFFECT_STOKES], p, &pt, &a, 0, &b,
                             d.liquid == SL_LIQUID_LUBRICATION ? hd : NULL, ha, hb,
                             "linear: liquid = stokes vs lubrication")) < 0)
@@ -223,6 +227,26 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
   if ((rc = linear_effect(&e[SL_EFFECT_DOMAIN], p, &pt, &d, 1, NULL, hd, ha, NULL,
                           "linear: finite domain (modal) vs infinite line")) < 0)
     goto done;
+  /* the layer's response time (docs/model.md §14): the Stokes solution with
+   * the viscous loading of the layer, from the deck's start (undeformed, the
+   * natural one, when the deck has none), against the instantaneous layer */
+  if (elastic) {
+    sl_params a = d, b = d;
+    a.liquid = b.liquid = SL_LIQUID_STOKES;
+    a.response = SL_RESPONSE_VISCOUS;
+    a.layer = p->response == SL_RESPONSE_VISCOUS ? p->layer : SL_LAYER_UNDEFORMED;
+    b.response = SL_RESPONSE_INSTANTANEOUS;
+    b.layer = SL_LAYER_RELAXED;
+    if ((rc = linear_effect(&e[SL_EFFECT_RESPONSE_TIME], p, &pt, &a, 0, &b, NULL, ha, hb,
+                            a.layer == SL_LAYER_UNDEFORMED
+                                ? "linear Stokes: response = viscous (undeformed) vs instantaneous"
+                                : "linear Stokes: response = viscous (relaxed) vs instantaneous")) <
+        0)
+      goto done;
+  } else {
+    e[SL_EFFECT_RESPONSE_TIME].max_h2 = 0.0;
+    snprintf(e[SL_EFFECT_RESPONSE_TIME].how, sizeof e->how, "rigid substrate: no layer");
+  }
 
   /* assumptions: lubrication at the first output's scale, the layer's
    * deformation against the film, the slopes at the first output */
@@ -478,6 +502,9 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
   r->e[SL_EFFECT_WALL_SHEAR].in_deck = elastic && p->wall_shear != SL_WALL_SHEAR_OFF;
   r->e[SL_EFFECT_STOKES].in_deck = p->liquid == SL_LIQUID_STOKES;
   r->e[SL_EFFECT_DOMAIN].in_deck = r->e[SL_EFFECT_GRID].in_deck = 1;
+  r->e[SL_EFFECT_RESPONSE_TIME].in_deck = elastic && p->response == SL_RESPONSE_VISCOUS;
+  snprintf(r->e[SL_EFFECT_RESPONSE_TIME].saves_how, sizeof r->e->saves_how,
+           "none measured: response = viscous is `softlevel linear` with liquid = stokes only");
   snprintf(r->e[SL_EFFECT_WALL_SHEAR].saves_how, sizeof r->e->saves_how,
            "none: wall_shear = linear costs what off does (same kernels)");
   snprintf(r->e[SL_EFFECT_STOKES].saves_how, sizeof r->e->saves_how,
@@ -502,6 +529,13 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
          "lubrication is not enough at tolerance %.3g h2: the Stokes solution differs by "
          "%.3g h2 (at t = %.3g s)",
          r->tol_h2, st->max_h2, st->t_s);
+  const sl_effect *rt = &r->e[SL_EFFECT_RESPONSE_TIME];
+  if (!rt->in_deck && rt->max_h2 > r->tol_h2)
+    warn(r,
+         "the layer's response time (eta/mu) is not negligible at tolerance %.3g h2: from an "
+         "undeformed layer h differs by %.3g h2 (at t = %.3g s; `softlevel linear` with [model] "
+         "liquid = stokes, [substrate] response = viscous)",
+         r->tol_h2, rt->max_h2, rt->t_s);
   if (dom->max_h2 > r->tol_h2)
     warn(r,
          "the domain's ends move h by %.3g h2 (> tolerance %.3g h2, at t = %.3g s): widen "
@@ -540,10 +574,11 @@ void sl_scene_print(FILE *f, const sl_params *p, const sl_scene_report *r)
     fmt_num(b, sizeof b, "%.3g", e->max_h2 * p->h2 * 1e9);
     fmt_num(c, sizeof c, "%.3g", e->t_s);
     fmt_num(s, sizeof s, "%.0f %%", 100.0 * e->saves);
-    const char *drop = !isfinite(e->max_h2)    ? "?"
-                       : k >= SL_EFFECT_DOMAIN ? (e->droppable ? "ok" : "too big")
-                       : e->droppable          ? (e->in_deck ? "drop" : "off ok")
-                                               : (e->in_deck ? "keep" : "NEEDED");
+    const char *drop = !isfinite(e->max_h2) ? "?"
+                       : k == SL_EFFECT_DOMAIN || k == SL_EFFECT_GRID
+                           ? (e->droppable ? "ok" : "too big")
+                       : e->droppable ? (e->in_deck ? "drop" : "off ok")
+                                      : (e->in_deck ? "keep" : "NEEDED");
     fprintf(f, "  %-19s %-7s %11s %11s %10s %-9s %7s  %s\n", e->name, e->in_deck ? "yes" : "no", a,
             b, c, drop, s, e->how);
   }
