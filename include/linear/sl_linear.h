@@ -4,7 +4,8 @@
  * Lubrication-elastic (Omega, k~, k_s~; with [model] wall_shear the
  * wall-shear pair k_eff, i k_s,eff), Stokes-elastic (Omega_2, k2~, ks2~)
  * and rigid (mu -> infinity, where h = h1 + h2 F(U) exactly), chosen by
- * p->substrate and p->liquid.  The real-space integrals over lambda are done
+ * p->substrate and p->liquid; with liquid = stokes, p->response = viscous
+ * keeps the layer's response time (docs/model.md §14) from p->layer.  The real-space integrals over lambda are done
  * panel by panel with Gauss-Legendre quadrature, truncated where Omega t > ~60
  * (closed-form tails where the integrand does not decay: deep-liquid Stokes,
  * t = 0), accurate to better than 1e-12 of h2 for every x and t >= 0 (measured).

@@ -28,6 +28,9 @@
  * exp(-2X) for X >= 1 (green.c does the same in q = l s0), so nothing
  * overflows; ch sh - X uses its series for X < 1/2.  W2 -> gamma l/(2 eta).
  * Rigid: mu -> infinity, F = 1, delta = u_s = 0.
+ * [substrate] response = viscous (Stokes, elastic; docs/model.md §14): E F,
+ * E (F - 1) and the u_s factor are the per-mode solution (H, D, U) of
+ * linear_viscous.c from the deck's [initial] layer, evaluated at every node.
  *
  * Quadrature.  For each time the lambda axis [0, L_end] is cut into panels,
  * each integrated by 16-point Gauss-Legendre.  A panel spans at most two
@@ -36,6 +39,7 @@
  * 1/h0, the l where W t = 1).  L_end is where W t = 60 (the tail is below
  * e^-60), except where a closed form carries the tail:
  *  - Stokes, when W t is not yet large at the l where the liquid is deep
+ *    (always with response = viscous: the layer's own rates stay ~ mu/eta)
  *    (X ~ 25-40, filter and W2 within 1e-15 of their deep limits): subtract
  *    S = exp(-c l), c = gamma t/(2 eta), whose integrals are exact:
  *    int sin(l x) S/l = atan(x/c), int l sin(l x) S = 2 c x/(c^2 + x^2)^2.

@@ -12,6 +12,13 @@
  * Stokes-elastic or rigid).  A pressure cos(l x) moves the solid surface
  * sideways by +(i ks~/mu) sin(l x) (docs/model.md §4; i ks2~ for Stokes).
  *
+ * response = viscous (docs/model.md §14): E_m F_m, E_m (F_m - 1) and the
+ * u_s factor are the per-mode solution (H, D, U) of linear_viscous.c from the
+ * deck's [initial] layer; a mode is kept while W t < 60 or the layer's part
+ * |b| exp(-rate t) is above LAYER_CUT; sl_linear_modal_modes gives the
+ * coefficients of Delta = H - D (a solution made from them starts the layer
+ * as the deck's [initial] layer says, not where it was).
+ *
  * Finite domain.  With xi = x - xmin, L = xmax - xmin and l_m = pi m / L, the
  * functions cos(l_m xi) satisfy every no-flux condition of the solver
  * (dh/dx = d3h/dx3 = 0 and no liquid flux at both ends) and are the modes of
