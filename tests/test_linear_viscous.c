@@ -548,6 +548,17 @@ Test(linear_viscous, deck_keys_and_errors)
             "%s", sl_error_message());
   rm_tmpdir(dir);
   free(path);
+  /* a rigid substrate has no layer to respond */
+  rc = load_deck("[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                 "[substrate]\ntype = rigid\nresponse = viscous\n[model]\nliquid = stokes\n"
+                 "[time]\noutputs = 1 s\n",
+                 &p, &dir, &path);
+  cr_expect_eq(rc, SL_ERR_DECK);
+  cr_expect(strstr(sl_error_message(), ":8: ") && strstr(sl_error_message(), "response") &&
+                strstr(sl_error_message(), "rigid"),
+            "%s", sl_error_message());
+  rm_tmpdir(dir);
+  free(path);
   /* defaults: instantaneous and relaxed; viscous starts undeformed unless told */
   rc = load_deck(VDECK_HEAD "[time]\noutputs = 1 s\n", &p, &dir, &path);
   cr_assert_eq(rc, SL_OK, "%s", sl_error_message());
