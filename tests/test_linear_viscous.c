@@ -458,7 +458,7 @@ Test(linear_viscous, step_quadrature_against_modal)
   enum { N = 97 };
   double x[N];
   for (int i = 0; i < N; i++) x[i] = -3e-6 + 6e-6 * i / (N - 1.0) + 1.3e-9;
-  const double ts[] = {0.0, 10.0, 100.0, 1e3};
+  const double ts[] = {0.0, 10.0, 100.0, 1e3, 1e5};
   double worst = 0.0;
   for (int layer = 0; layer < 2; layer++) {
     p.layer = (sl_layer_start)layer;
@@ -468,7 +468,7 @@ Test(linear_viscous, step_quadrature_against_modal)
     double ds[4] = {-0.5 * p.h2, -0.5 * p.h2, 0.5 * p.h2, 0.5 * p.h2};
     cr_assert(sl_linear_create(&L, &p) == SL_OK, "%s", sl_error_message());
     cr_assert(sl_linear_modal_create(&M, &p, 4, xs, ds) == SL_OK, "%s", sl_error_message());
-    for (int j = 0; j < 4; j++) {
+    for (size_t j = 0; j < sizeof ts / sizeof ts[0]; j++) {
       double hq[N], dq[N], uq[N], hm[N], dm[N], um[N];
       cr_assert(sl_linear_eval(L, ts[j], N, x, hq, dq, uq, NULL) == SL_OK, "%s",
                 sl_error_message());

@@ -39,7 +39,9 @@
  * 1/h0, the l where W t = 1).  L_end is where W t = 60 (the tail is below
  * e^-60), except where a closed form carries the tail:
  *  - Stokes, when W t is not yet large at the l where the liquid is deep
- *    (always with response = viscous: the layer's own rates stay ~ mu/eta)
+ *    (with response = viscous also while the layer's modes are alive at
+ *    the l where W t = 60: their rates stay ~ mu/eta; else the end is the
+ *    first l from there where H, D and U are all below e^-60)
  *    (X ~ 25-40, filter and W2 within 1e-15 of their deep limits): subtract
  *    S = exp(-c l), c = gamma t/(2 eta), whose integrals are exact:
  *    int sin(l x) S/l = atan(x/c), int l sin(l x) S = 2 c x/(c^2 + x^2)^2.
@@ -281,6 +283,22 @@ static void viscous_mode(const sl_linear *L, double l, double t, double y[3])
   sl_linear_viscous_evolve(&s, r, t, y0, y);
 }
 
+/* The first l from l0 on (by factors of 1.1) where the viscous mode has
+ * decayed below e^-CUT_WT in H, D and U (each per unit Delta0~, as the
+ * integrands weigh them), or INFINITY when that is beyond ld.  (From lcut
+ * on, H has decayed; the layer's part ~ b exp(-rate t) decreases with l
+ * there: b falls like X^2 e^-X and the rates stay ~ mu/eta or grow.) */
+static double viscous_end(const sl_linear *L, double t, double l0, double ld)
+{
+  const double dead = exp(-CUT_WT);
+  for (double l = l0; l <= ld; l *= 1.1) {
+    double y[3];
+    viscous_mode(L, l, t, y);
+    if (fabs(y[0]) < dead && fabs(y[1]) < dead && fabs(y[2]) < dead) return l;
+  }
+  return INFINITY;
+}
+
 /* The panel [a, a + w] shortened until none of the viscous system's three
  * rates times t, clamped at CUT_WT + PANEL_DWT (beyond, the mode has
  * decayed), changes by more than PANEL_DWT across it; va: the clamped rates
@@ -456,13 +474,15 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
   if (L->stokes) {
     double ld = stokes_deep(L);
     sig = fmin(sig, 1.0 / L->h0);
-    if (lcut > ld || L->viscous) { /* viscous: the layer's modes outlive W t = 60 */
+    /* viscous: the layer's modes outlive W t = 60 (their rates tend to ~mu/eta) */
+    double lv = L->viscous && t > 0.0 && lcut <= ld ? viscous_end(L, t, lcut, ld) : lcut;
+    if (lv > ld) {
       pl->sub = 1;
       pl->c = p->gamma * t / (2.0 * p->eta);
       pl->lend = ld;
       if (pl->c > 0.0) sig = fmin(sig, 1.0 / pl->c);
     } else {
-      pl->lend = lcut;
+      pl->lend = lv;
     }
   } else if (t > 0.0) {
     pl->lend = lcut;
