@@ -28,6 +28,9 @@
  * exp(-2X) for X >= 1 (green.c does the same in q = l s0), so nothing
  * overflows; ch sh - X uses its series for X < 1/2.  W2 -> gamma l/(2 eta).
  * Rigid: mu -> infinity, F = 1, delta = u_s = 0.
+ * [substrate] response = viscous (Stokes, elastic; docs/model.md §14): E F,
+ * E (F - 1) and the u_s factor are the per-mode solution (H, D, U) of
+ * linear_viscous.c from the deck's [initial] layer, evaluated at every node.
  *
  * Quadrature.  For each time the lambda axis [0, L_end] is cut into panels,
  * each integrated by 16-point Gauss-Legendre.  A panel spans at most two
@@ -36,6 +39,9 @@
  * 1/h0, the l where W t = 1).  L_end is where W t = 60 (the tail is below
  * e^-60), except where a closed form carries the tail:
  *  - Stokes, when W t is not yet large at the l where the liquid is deep
+ *    (with response = viscous also while the layer's modes are alive at
+ *    the l where W t = 60: their rates stay ~ mu/eta; else the end is the
+ *    first l from there where H, D and U are all below e^-60)
  *    (X ~ 25-40, filter and W2 within 1e-15 of their deep limits): subtract
  *    S = exp(-c l), c = gamma t/(2 eta), whose integrals are exact:
  *    int sin(l x) S/l = atan(x/c), int l sin(l x) S = 2 c x/(c^2 + x^2)^2.
@@ -70,6 +76,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "linear_internal.h"
 #include "sl_error.h"
 #include "sl_green.h"
 #include "sl_mem.h"
@@ -85,6 +92,7 @@ struct sl_linear {
   sl_params p;
   double h0;
   int rigid, stokes;
+  int viscous;               /* [substrate] response = viscous (Stokes, elastic): per-mode system */
   double glx[NGL], glw[NGL]; /* nodes and weights on [-1, 1] */
   /* per-time node arrays (grown, never shrunk) */
   long cap, m;
@@ -105,13 +113,9 @@ static double a_num_small(double X)
   return 0.5 * sum;
 }
 
-typedef struct {
-  double k2, iks2, aob, cob; /* k2~, i ks2~ (m), A/B, C/B (m) */
-} stokes_k;
-
-static stokes_k stokes_kernels(const sl_params *p, double h0, double lambda)
+stokes_k sl_linear_stokes_kernels(const sl_params *p, double h0, double lambda)
 {
-  stokes_k s = {0.0, 0.0, 0.0, 0.0};
+  stokes_k s = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   double l = fabs(lambda), X = l * h0;
   double r1, r2;
   if (X < 1.0) {
@@ -119,13 +123,19 @@ static stokes_k stokes_kernels(const sl_params *p, double h0, double lambda)
     r1 = X * ch / bh;
     r2 = (ch + X * sh) / bh;
     s.aob = (X < 0.5 ? a_num_small(X) : sh * ch - X) / bh;
+    s.c2 = X * X / bh;
+    s.c3 = (sh * ch + X) / bh;
   } else {
     double e = exp(-2.0 * X), ex = exp(-X);
     double den = 0.25 * (1.0 + e) * (1.0 + e) + X * X * e;
     r1 = ex * X * 0.5 * (1.0 + e) / den;
     r2 = ex * 0.5 * ((1.0 + e) + X * (1.0 - e)) / den;
     s.aob = (0.25 * (1.0 - e * e) - X * e) / den;
+    s.c2 = X * X * e / den;
+    s.c3 = (0.25 * (1.0 - e * e) + X * e) / den;
   }
+  s.r1 = r1;
+  s.r2 = r2;
   if (p->substrate == SL_SUBSTRATE_ELASTIC && l > 0.0) {
     double k = sl_green_k_nu(l, p->s0, p->poisson), iks = sl_green_iks_nu(l, p->s0, p->poisson);
     double tt = sl_green_t_nu(l, p->s0, p->poisson);
@@ -165,7 +175,7 @@ double sl_linear_omega(const sl_params *p, double lambda)
 double sl_linear_omega2(const sl_params *p, double lambda)
 {
   double l = fabs(lambda), h0 = sl_params_h0(p);
-  stokes_k s = stokes_kernels(p, h0, l);
+  stokes_k s = sl_linear_stokes_kernels(p, h0, l);
   double w = p->gamma * l / (2.0 * p->eta) * s.aob;
   if (p->substrate == SL_SUBSTRATE_RIGID) return w;
   return w / (1.0 + p->gamma * l * l * s.cob / p->mu);
@@ -173,12 +183,12 @@ double sl_linear_omega2(const sl_params *p, double lambda)
 
 double sl_linear_k2(const sl_params *p, double lambda)
 {
-  return stokes_kernels(p, sl_params_h0(p), lambda).k2;
+  return sl_linear_stokes_kernels(p, sl_params_h0(p), lambda).k2;
 }
 
 double sl_linear_iks2(const sl_params *p, double lambda)
 {
-  return stokes_kernels(p, sl_params_h0(p), lambda).iks2;
+  return sl_linear_stokes_kernels(p, sl_params_h0(p), lambda).iks2;
 }
 
 double sl_linear_filter(const sl_params *p, double lambda)
@@ -211,7 +221,7 @@ static void node_kernels(const sl_linear *L, double l, double *w, double *f, dou
       *f = 1.0;
       *iks = 0.0;
     } else {
-      stokes_k s = stokes_kernels(p, L->h0, l);
+      stokes_k s = sl_linear_stokes_kernels(p, L->h0, l);
       *f = 1.0 / (1.0 + p->gamma * l * l * s.k2 / p->mu);
       *iks = s.iks2;
     }
@@ -259,13 +269,64 @@ static double stokes_deep(const sl_linear *L)
   if (L->rigid) return l;
   double sc = 1.0 + p->gamma / (p->mu * L->h0);
   for (int i = 0; i < 400; i++, l *= 1.05) {
-    stokes_k s = stokes_kernels(p, L->h0, l);
+    stokes_k s = sl_linear_stokes_kernels(p, L->h0, l);
     double a = p->gamma * l * l * s.k2 / p->mu;
     double u = sc * l * fabs(s.iks2);
     double d = 1.0 - s.aob;
     if (a < 1e-16 && u < 1e-16 && d < 1e-17) break;
   }
   return l;
+}
+
+/* The viscous layer's mode (H, D, U) at l and t per unit Delta0~
+ * (docs/model.md §14). */
+static void viscous_mode(const sl_linear *L, double l, double t, double y[3])
+{
+  sl_linear_viscous_sys s;
+  double r[3], y0[3];
+  sl_linear_viscous_system(&L->p, l, 1.0, &s);
+  sl_linear_viscous_rates(&s, r);
+  sl_linear_viscous_start(&s, L->p.layer, y0);
+  sl_linear_viscous_evolve(&s, r, t, y0, y);
+}
+
+/* The first l from l0 on (by factors of 1.1) where the viscous mode has
+ * decayed below e^-CUT_WT in H, D and U (each per unit Delta0~, as the
+ * integrands weigh them), or INFINITY when that is beyond ld.  (From lcut
+ * on, H has decayed; the layer's part ~ b exp(-rate t) decreases with l
+ * there: b falls like X^2 e^-X and the rates stay ~ mu/eta or grow.) */
+static double viscous_end(const sl_linear *L, double t, double l0, double ld)
+{
+  const double dead = exp(-CUT_WT);
+  for (double l = l0; l <= ld; l *= 1.1) {
+    double y[3];
+    viscous_mode(L, l, t, y);
+    if (fabs(y[0]) < dead && fabs(y[1]) < dead && fabs(y[2]) < dead) return l;
+  }
+  return INFINITY;
+}
+
+/* The panel [a, a + w] shortened until none of the viscous system's three
+ * rates times t, clamped at CUT_WT + PANEL_DWT (beyond, the mode has
+ * decayed), changes by more than PANEL_DWT across it; va: the clamped rates
+ * times t at a (updated to those at the panel's end; at l = 0 the layer's
+ * two are infinite: the clamp). */
+static double viscous_panel(const sl_linear *L, double t, double a, double w, double va[3])
+{
+  for (;;) {
+    sl_linear_viscous_sys s;
+    double r[3];
+    sl_linear_viscous_system(&L->p, a + w, 1.0, &s);
+    sl_linear_viscous_rates(&s, r);
+    int ok = 1;
+    for (int k = 0; k < 3; k++)
+      if (fabs(fmin(r[k] * t, CUT_WT + PANEL_DWT) - va[k]) > PANEL_DWT) ok = 0;
+    if (ok || w < 1e-9 * (a + w)) {
+      for (int k = 0; k < 3; k++) va[k] = fmin(r[k] * t, CUT_WT + PANEL_DWT);
+      return w;
+    }
+    w *= 0.5;
+  }
 }
 
 /* ------------------------------------------------------ sine/cosine integrals */
@@ -378,6 +439,7 @@ int sl_linear_create(sl_linear **L, const sl_params *p)
   l->h0 = h0;
   l->rigid = p->substrate == SL_SUBSTRATE_RIGID;
   l->stokes = p->liquid == SL_LIQUID_STOKES;
+  l->viscous = l->stokes && !l->rigid && p->response == SL_RESPONSE_VISCOUS;
   gauss_legendre(NGL, l->glx, l->glw);
   *L = l;
   return SL_OK;
@@ -436,13 +498,15 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
   if (L->stokes) {
     double ld = stokes_deep(L);
     sig = fmin(sig, 1.0 / L->h0);
-    if (lcut > ld) {
+    /* viscous: the layer's modes outlive W t = 60 (their rates tend to ~mu/eta) */
+    double lv = L->viscous && t > 0.0 && lcut <= ld ? viscous_end(L, t, lcut, ld) : lcut;
+    if (lv > ld) {
       pl->sub = 1;
       pl->c = p->gamma * t / (2.0 * p->eta);
       pl->lend = ld;
       if (pl->c > 0.0) sig = fmin(sig, 1.0 / pl->c);
     } else {
-      pl->lend = lcut;
+      pl->lend = lv;
     }
   } else if (t > 0.0) {
     pl->lend = lcut;
@@ -458,7 +522,7 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
   if (!isfinite(sig)) sig = pl->lend;
   sig *= 0.5;
   double wosc = xmax > 0.0 ? 4.0 * SL_PI / xmax : INFINITY;
-  double a = 0.0, ga = 0.0;
+  double a = 0.0, ga = 0.0, va[3] = {0.0, CUT_WT + PANEL_DWT, CUT_WT + PANEL_DWT};
   while (a < pl->lend) {
     double w = fmin(wosc, fmax(sig, 0.25 * a));
     if (a + w > pl->lend) w = pl->lend - a;
@@ -467,6 +531,7 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
       while ((gb = rate(L, a + w) * t) - ga > PANEL_DWT || (pl->sub && pl->c * w > PANEL_DWT))
         w *= 0.5;
       ga = gb;
+      if (L->viscous) w = viscous_panel(L, t, a, w, va);
     }
     int grc = grow(L, L->m + NGL);
     if (grc == SL_ERR_INVALID)
@@ -479,12 +544,21 @@ static int build_nodes(sl_linear *L, double t, double xmax, plan *pl)
     double mid = a + 0.5 * w, half = 0.5 * w;
     for (int i = 0; i < NGL; i++) {
       double l = mid + half * L->glx[i], wt = half * L->glw[i];
-      double om, f, iks;
-      node_kernels(L, l, &om, &f, &iks);
-      double e = t > 0.0 ? exp(-om * t) : 1.0;
       double s = pl->sub ? exp(-pl->c * l) : 0.0;
       long j = L->m + i;
       L->lam[j] = l;
+      if (L->viscous) {
+        double y[3];
+        viscous_mode(L, l, t, y);
+        L->gh[j] = wt * (y[0] - s) / l;
+        L->gd[j] = wt * y[1] / l;
+        L->gp[j] = wt * l * (y[0] - s);
+        L->gu[j] = wt * y[2] * p->mu / (p->gamma * l); /* u_s = -(h2/pi) int U/l cos */
+        continue;
+      }
+      double om, f, iks;
+      node_kernels(L, l, &om, &f, &iks);
+      double e = t > 0.0 ? exp(-om * t) : 1.0;
       L->gh[j] = wt * (e * f - s) / l;
       L->gd[j] = wt * e * (f - 1.0) / l;
       L->gp[j] = wt * l * (e * f - s);
