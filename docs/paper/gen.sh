@@ -21,10 +21,12 @@ DOC=docs/paper
 WORK=${PAPER_WORK:-build/paper}
 T0=$(date +%s.%N)
 # PAPER_REUSE=1: keep $WORK's runs and rows, redo the figures and the document only.
+# PAPER_REUSE=runs: keep the sweeps already run and collected, run the missing ones, redo the rows.
 if [ "${PAPER_REUSE:-}" = 1 ] && [ -s "$WORK/all.csv" ]; then
   T1=$T0 T0=$(awk -v t="$T0" '{ print t - $1 }' "$WORK/runs_s") nruns=$(awk -F, 'NR > 1 { r[$3 FS $2] = 1 } END { print length(r) }' "$WORK/all.csv")
 else
-rm -rf "$WORK"
+[ "${PAPER_REUSE:-}" = runs ] || rm -rf "$WORK"
+rm -rf "$WORK/sweeps" "$WORK/sweeps.list" "$WORK/rows"
 mkdir -p "$WORK/sweeps"
 
 # mk NAME TEMPLATE STRIP_ERE [LINE ...]: $WORK/sweeps/NAME.sweep from inputs/paper/TEMPLATE
@@ -80,6 +82,32 @@ for r in 0.1 0.25 0.5 0.666667 1 1.5; do
   mk "nl_r${r}_rig" nonlinear.sweep "^substrate\.|^model\.drag" "${H[@]}" "substrate.type = rigid"
 done
 
+# The step's width (sec. 2 of docs/paper.md): Fig. 5 from a tanh step, h1 + (h2/2)(1 + tanh(x/width)),
+# with its rigid companions; outputs 16 a decade (the 25 nm time without the sampling's error)
+DENSE="time.count = 81"
+SMOOTH=("initial.shape = smooth_step" "initial.width = 50 nm, 100 nm, 200 nm, 500 nm")
+mk step fig5.sweep "" "${SMOOTH[@]}" "$DENSE"
+mk step_rig fig5.sweep "$RIG" "substrate.type = rigid" "${SMOOTH[@]}" "$DENSE"
+# Convergence (sec. 3): Fig. 5 with outputs 16 a decade on its grid (2048 cells) and on 4096 and
+# 8192 (the sharp step's member of the step study is the first, its rigid companion the second
+# line); the Fig. 6 family at h0 = 180 nm, eta = 2.5e6 Pa s on 8192 cells; the experiments' sets
+# with outputs 8 a decade on their grid (4096 cells) and on 8192.
+mk conv_f5c2048 fig5.sweep "" "$DENSE"
+mk conv_f5c2048_rig fig5.sweep "$RIG" "substrate.type = rigid" "$DENSE"
+mk conv_f5c4096 fig5.sweep "" "$DENSE" "grid.cells = 4096"
+mk conv_f5c8192 fig5.sweep "" "$DENSE" "grid.cells = 8192"
+read -r first last < <(awk 'BEGIN { h0 = 180e-9; s = 2.5e6 / (0.03 * h0 ^ 3) * 1e-24; printf "%.6g %.6g\n", 1e-3 * s, 100 * s }')
+H=("film.h1 = 120 nm" "film.h2 = 120 nm" "time.first = $first s" "time.last = $last s" "film.eta = 2.5e6 Pa s" "grid.cells = 8192")
+mk conv6_c8192 fig6.sweep "^film\.eta" "${H[@]}"
+mk conv6_c8192_rig fig6.sweep "$RIG|^film\.eta" "${H[@]}" "substrate.type = rigid"
+for h in 200 395; do
+  read -r first last < <(awk -v h="$h" 'BEGIN { h0 = 1.5 * h * 1e-9; s = 2.5e6 / (0.03 * h0 ^ 3) * 1e-24
+    printf "%.6g %.6g\n", 0.01 * s, 1e4 * s }')
+  H=("film.h1 = $h nm" "film.h2 = $h nm" "time.first = $first s" "time.last = $last s" "time.count = 49")
+  mk "convx_h${h}_c4096" exp.sweep "" "${H[@]}"
+  mk "convx_h${h}_c8192" exp.sweep "" "${H[@]}" "grid.cells = 8192"
+done
+
 # PAPER_DRY=1: check every sweep (softlevel sweep --dry-run: each combination loaded as a deck
 # would be) and stop; what the test suite does (tests/test_paper.c).
 if [ "${PAPER_DRY:-}" = 1 ]; then
@@ -92,10 +120,13 @@ if [ "${PAPER_DRY:-}" = 1 ]; then
 fi
 # Run every sweep on both cores; collect fails (exit 1) when a run is not ok.
 while read -r s; do
+  [ "${PAPER_REUSE:-}" = runs ] && [ -e "$WORK/$s.ok" ] && continue
+  rm -rf "${WORK:?}/$s"
   "$SL" sweep "$WORK/sweeps/$s.sweep" -o "$WORK/$s" --jobs 2 > "$WORK/$s.log" 2>&1 ||
     { echo "paper: sweep $s failed, see $WORK/$s.log" >&2; cat "$WORK/$s.log" >&2; exit 1; }
   "$SL" collect "$WORK/$s" >> "$WORK/$s.log" 2>&1 ||
     { echo "paper: collect $s: some run is not ok, see $WORK/$s.log" >&2; exit 1; }
+  touch "$WORK/$s.ok"
 done < "$WORK/sweeps.list"
 # The profile panels: Fig. 5 at the paper's output times, nonlinear, linearised, rigid.
 OUTS='time.outputs=1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s'
@@ -108,7 +139,7 @@ awk -v a="$T0" -v b="$T1" 'BEGIN { printf "%.3f\n", b - a }' > "$WORK/runs_s"   
 
 # Rows: every run, with its rigid companion (same film, mobility, liquid, grid and times; the
 # grid's scheme may differ: a wall-shear run is order 2, its rigid companion order 4).
-sig() { awk '/^\[/ { s = $0 } (s ~ /film|grid|time/ || /^(mobility|liquid) /) && !/^(order|initial_layer) / { print s, $0 }' "$1" | md5sum | cut -c1-32; }
+sig() { awk '/^\[/ { s = $0 } (s ~ /film|grid|time|initial/ || /^(mobility|liquid) /) && !/^(order|initial_layer) / { print s, $0 }' "$1" | md5sum | cut -c1-32; }
 declare -A RIGID
 while read -r s; do
   for d in "$WORK/$s"/runs/*/; do

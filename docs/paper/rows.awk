@@ -17,7 +17,10 @@
 #   x_d_m, h_d_m  the paper's fixed dip position (Sec. IV, Fig. 4): x_d = x_min (T/T_last)^(1/6),
 #             x_min = series.csv x_dip_m at the last output (the refined minimum of h on the thin side)
 #             time; h_d = h there (linear interpolation); h_d_rig_m the rigid companion's h at the
-#             same x and time; dx_m the cell size.
+#             same x and time; dx_m the cell size;
+#   h_dx_m, h_dx_rig_m  the same at x_d held fixed in x (x_min itself, the paper's words "the
+#             (time-independent) position"); init_w_m the tanh width of a smooth_step start
+#             (0 for the sharp step).
 # The step is at x = 0 in every deck of inputs/paper.
 
 function interp(xx, pre, m,    i) {   # h of the current block of pre ("s" or "r", m cells) at xx
@@ -56,7 +59,7 @@ function th(i) { return H[i] - D[i] }
 BEGIN {
   FS = "="
   if (header) {
-    print "set,variant,run,h1_m,h2_m,h0_m,mu_Pa,eta_Pa_s,s0_m,type,mobility,drag,liquid,wall_shear,k,t_s,T_um4,tau,w_m,expo,x_dip_m,h_dip_m,x_bump_m,h_bump_m,x_thd_m,th_dip_m,x_thb_m,th_bump_m,delta_max_m,x_d_m,h_d_m,h_d_rig_m,dx_m"
+    print "set,variant,run,h1_m,h2_m,h0_m,mu_Pa,eta_Pa_s,s0_m,type,mobility,drag,liquid,wall_shear,k,t_s,T_um4,tau,w_m,expo,x_dip_m,h_dip_m,x_bump_m,h_bump_m,x_thd_m,th_dip_m,x_thb_m,th_bump_m,delta_max_m,x_d_m,h_d_m,h_d_rig_m,dx_m,h_dx_m,h_dx_rig_m,init_w_m"
     exit
   }
 }
@@ -108,10 +111,12 @@ END {
     if ("thickness_dip_m" in C) { sxd = qxd[k]; sd = qd[k]; sxb = qxb[k]; sb = qb[k] }   # series.csv's own
     xfix = xlast * (T / Tl) ^ (1 / 6)
     hfix = interp(xfix, "s", nc); hrig = (rig != "") ? interp(xfix, "r", nr) : ""
-    printf "%s,%s,%s,%.6g,%.6g,%.6g,%s,%.6g,%s,%s,%s,%s,%s,%s,%d,%.10g,%.6g,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%.10g,%s,%s,%.6g\n",
+    hx = interp(xlast, "s", nc); hxr = (rig != "") ? interp(xlast, "r", nr) : ""
+    printf "%s,%s,%s,%.6g,%.6g,%.6g,%s,%.6g,%s,%s,%s,%s,%s,%s,%d,%.10g,%.6g,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%.10g,%s,%s,%.6g,%s,%s,%s\n",
       set, variant, run, h1, h2, h0, (type == "rigid") ? "" : sprintf("%.6g", mu), eta, (type == "rigid") ? "" : s0,
       type, P["model.mobility"], P["model.drag"], P["model.liquid"], P["model.wall_shear"], k, t[k], T * 1e24, tau,
       w[k], ex, xd[k], hd[k], xb[k], hb[k], sxd, sd, sxb, sb, dm[k], xfix, (hfix == "") ? "" : sprintf("%.12g", hfix),
-      (hrig == "") ? "" : sprintf("%.12g", hrig), (P["grid.xmax"] - P["grid.xmin"]) / P["grid.cells"]
+      (hrig == "") ? "" : sprintf("%.12g", hrig), (P["grid.xmax"] - P["grid.xmin"]) / P["grid.cells"],
+      (hx == "") ? "" : sprintf("%.12g", hx), (hxr == "") ? "" : sprintf("%.12g", hxr), (P["initial.shape"] == "smooth_step") ? P["initial.width"] : 0
   }
 }
