@@ -10,7 +10,9 @@
  *     from the deck, the local exponent as series.csv's w_exponent (and near
  *     the centred difference of its widths in ln t), the thickness dip as the minimum of h - delta
  *     next to the step, and the rigid h at the fixed dip position as the linear
- *     interpolation of the rigid profile - each recomputed here from the files.
+ *     interpolation of the rigid profile, and both at the dip position fixed in
+ *     x - each recomputed here from the files;
+ *   - docs/paper/valid.awk's grades on inputs either side of each bound.
  *
  * Run from the repository root ($SOFTLEVEL_BIN names another binary).
  */
@@ -109,7 +111,7 @@ Test(paper, rows_of_a_run_recomputed)
   cr_assert_eq(st, 0, "the runs or rows.awk failed (%s/out.txt)", tmp);
   char p[PATH_MAX];
   /* series.csv: t and w */
-  double ts[16], ws[16], we[16];
+  double ts[16], ws[16], we[16], xlast = NAN;
   int ns = 0;
   snprintf(p, sizeof p, "%s/soft/series.csv", tmp);
   FILE *f = fopen(p, "r");
@@ -123,6 +125,7 @@ Test(paper, rows_of_a_run_recomputed)
       ts[ns] = v[0];
       ws[ns] = v[1];
       we[ns] = v[10];
+      xlast = v[2]; /* x_dip_m: the last output's is the paper's x_d fixed in x */
       ns++;
     }
   }
@@ -195,9 +198,69 @@ Test(paper, rows_of_a_run_recomputed)
     /* rows.awk prints x_d to 10 digits: a slope of 0.01 times 1e-16 m */
     cr_expect(fabs(atof(fld[31]) - want) < 1e-16, "rigid h at x_d = %g, t = %g: %s, expected %.12g",
               xf, t, fld[31], want);
+    /* h and the rigid h at x_d fixed in x (the last output's x_dip_m), and the sharp step's
+     * tanh width 0 */
+    cr_assert(nf >= 36, "row %d: %d fields, no h_dx_m, h_dx_rig_m, init_w_m", rows + 1, nf);
+    double hs = NAN, hx = NAN;
+    for (int i = 0; i + 1 < 1024; i++)
+      if (x[i] <= xlast && xlast <= x[i + 1]) {
+        hs = h[i] + (h[i + 1] - h[i]) * (xlast - x[i]) / (x[i + 1] - x[i]);
+        hx = hr[i] + (hr[i + 1] - hr[i]) * (xlast - xr[i]) / (xr[i + 1] - xr[i]);
+      }
+    cr_expect(fabs(atof(fld[33]) - hs) < 1e-16, "h at fixed x_d = %g, t = %g: %s, expected %.12g",
+              xlast, t, fld[33], hs);
+    cr_expect(fabs(atof(fld[34]) - hx) < 1e-16, "rigid h at fixed x_d, t = %g: %s, expected %.12g",
+              t, fld[34], hx);
+    cr_expect(atof(fld[35]) == 0, "init_w_m of a sharp step: %s", fld[35]);
     rows++;
   }
   fclose(f);
   cr_expect_eq(rows, ns);
+  rm_tmpdir(tmp);
+}
+
+/* valid.awk's grades against the bounds it states: tau 1 and 10, w/h0 1 and 3, w/dx 4 and 8
+ * (Stokes rows skip the lubrication condition), on inputs either side of each bound. */
+Test(paper, validity_grades)
+{
+  char *tmp = make_tmpdir();
+  /* tau, w, h0, dx, stokes */
+  static const double in[][5] = {
+      {0.5, 1e-6, 1e-7, 1e-8, 0},  {5, 1e-6, 1e-7, 1e-8, 0},  {50, 1e-6, 1e-7, 1e-8, 0},
+      {50, 0.5e-7, 1e-7, 1e-9, 0}, {50, 2e-7, 1e-7, 1e-9, 0}, {50, 0.5e-7, 1e-7, 1e-9, 1},
+      {50, 3e-8, 1e-9, 1e-8, 0},   {50, 6e-8, 1e-9, 1e-8, 0}, {-1, 1e-6, 1e-7, 1e-8, 0}};
+  enum { N = sizeof in / sizeof in[0] };
+  char p[PATH_MAX];
+  snprintf(p, sizeof p, "%s/in.txt", tmp);
+  FILE *f = fopen(p, "w");
+  cr_assert(f);
+  for (int i = 0; i < N; i++) /* tau -1: a rigid row (no tau) */
+    if (in[i][0] < 0)
+      fprintf(f, ",%.9g,%.9g,%.9g,%d\n", in[i][1], in[i][2], in[i][3], (int)in[i][4]);
+    else
+      fprintf(f, "%.9g,%.9g,%.9g,%.9g,%d\n", in[i][0], in[i][1], in[i][2], in[i][3], (int)in[i][4]);
+  fclose(f);
+  cr_assert_eq(sh(tmp,
+                  "awk -F, \"$(cat docs/paper/valid.awk)\"'{ g = vstat($1, $2, $3, $4, $5); print "
+                  "g, VT, VL, VG }' "
+                  "%s/in.txt > %s/grades.txt",
+                  tmp, tmp),
+               0, "awk failed (%s/out.txt)", tmp);
+  snprintf(p, sizeof p, "%s/grades.txt", tmp);
+  f = fopen(p, "r");
+  cr_assert(f);
+  for (int i = 0; i < N; i++) {
+    int g, vt, vl, vg;
+    cr_assert_eq(fscanf(f, "%d %d %d %d", &g, &vt, &vl, &vg), 4, "line %d", i + 1);
+    double tau = in[i][0], wh = in[i][1] / in[i][2], wd = in[i][1] / in[i][3];
+    int et = tau < 0 ? 0 : tau < 1 ? 2 : tau < 10 ? 1 : 0;
+    int el = in[i][4] ? 0 : wh < 1 ? 2 : wh < 3 ? 1 : 0, eg = wd < 4 ? 2 : wd < 8 ? 1 : 0;
+    int eg_ = et > el ? et : el;
+    eg_ = eg_ > eg ? eg_ : eg;
+    cr_expect(vt == et && vl == el && vg == eg && g == eg_,
+              "case %d: grades %d (%d %d %d), expected %d (%d %d %d)", i + 1, g, vt, vl, vg, eg_,
+              et, el, eg);
+  }
+  fclose(f);
   rm_tmpdir(tmp);
 }

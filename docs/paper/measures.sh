@@ -252,3 +252,36 @@ EOF
 step_t25() { q '($1 == "step" || $2 == "conv_f5c2048") && $10 != "rigid" && sprintf("%g", $36 * 1e9) == "'"$1"'" { n++; t[n] = $16; d[n] = $29 }
   END { for (i = 1; i < n; i++) if (d[i] >= 25e-9 && d[i + 1] < 25e-9) { a = log(25e-9 / d[i]) / log(d[i + 1] / d[i]); c = exp(log(t[i]) + a * log(t[i + 1] / t[i])) }
     if (c == "") printf "no time (max|delta| stays under 25 nm)"; else printf "%.0f s", c }'; }
+
+# ------------------------------------------------------------------ how the figures were checked
+sec_figcheck() {
+  cat <<'EOT'
+
+## 12. How the figures were checked
+
+Each PNG of `docs/paper/` was opened at full size in an image viewer after `make paper` and read
+against this list (issue 23, sec. 8); `docs/paper/plots.sh` keeps the rules in code, so a rerun keeps
+them:
+
+- **legends name physics, never a path or a run id**: every curve's title is built from the run's
+  deck values (modulus, film, model, time); no `build/paper/...`, `runs/0001` or case codes.
+- **series distinguishable**: colour is the modulus (blue 2.5 kPa / 50 kPa, green 25 / 600 kPa,
+  red 250 kPa / 1.7 MPa, black rigid), the time (profiles) or the step's width; the line style is the
+  other parameter (h0 or the film, linearised, wall shear, rigid) and is named in the panel's title
+  or legend; no panel has more than 8 curves (the Fig. 6 family, the Stokes comparison, Fig. 4 and
+  the nonlinear study are small multiples).
+- **time labels**: every profile panel labels each curve with its time (t, gamma h0^3 t/eta, tau).
+- **one time axis per family**: gamma h0^3 t/eta (um^4) for every width, exponent and validity
+  panel; Fig. 4 uses tau = E t/eta, as the paper's Fig. 4 does.
+- **units**: µm, µm^4, kPa / MPa, Pa s printed as such (E = 1.7 MPa, not 1.7e+03 kPa).
+- **guides off the data**: the slope guides are drawn at half the rigid width, over 1–100 or
+  5–5000 um^4; the 1/4 and 1/6 lines of the exponent panels are drawn first, in grey, under the
+  curves; the legends sit where there are no curves (checked panel by panel: Fig. 5 (a) and the
+  395 nm panel (a) bottom right, Fig. 6 (a) bottom right, Fig. 4 (a) and (c) under the −1 % line,
+  (b) and (d) inside the tau < 1 shading).
+- **unresolved points not drawn as data**: an output whose width is under 4 cells is a gap, not a
+  point (the Stokes widths at 1e-3 um^4, the rigid width of the sharp step at 1 s); an output outside
+  the model's validity (valid.awk grade 2: tau < 1 or w < h0) is drawn thin and dotted; tau < 1 is
+  shaded grey on the Fig. 4 panels; the validity map (sec. 2) shows every output's grade.
+EOT
+}

@@ -133,7 +133,7 @@ F4TAU=$(q '$1 == "exp" && $10 != "rigid" && $32 != "" && (m == "" || $18 < m) { 
 # 1/6 spans and exponents at 5 and 500 um^4: experiments
 SPANS=$(q "$F$FIT"'
   $1 == "exp" && $10 != "rigid" { key = $2 SUBSEP $3; if (!(key in n)) o[++m] = key; n[key]++; TT[key, n[key]] = $17; EE[key, n[key]] = $20; WW[key, n[key]] = $19
-    name[key] = sprintf("E = %.3g MPa, %g nm%s%s", 3 * $7 / 1e6, $5 * 1e9, ($11 == "linear") ? ", linearised" : "", ($14 == "linear") ? ", wall shear" : "") }
+    name[key] = sprintf("E = %s, %g nm%s%s", (3 * $7 >= 1e6) ? sprintf("%.3g MPa", 3 * $7 / 1e6) : sprintf("%.3g kPa", 3 * $7 / 1e3), $5 * 1e9, ($11 == "linear") ? ", linearised" : "", ($14 == "linear") ? ", wall shear" : "") }
   END { for (i = 1; i <= m; i++) { key = o[i]; for (j = 1; j <= n[key]; j++) { TT[j] = TT[key, j]; EE[j] = EE[key, j]; WW[j] = WW[key, j] }
       span(n[key], '"$BAND_LO, $BAND_HI"'); fit(n[key], '"$FITLO, $FITHI"')
       printf "| %s | %.4f ± %.4f (%d) | %s | %s | %s | %s |\n", name[key], FIT, FITSE, FITN, f(at(n[key], 5), "%.3f"), f(at(n[key], 500), "%.3f"), spantxt(), (SPAN_A != "") ? sprintf("%.3g to %.3g", SPAN_A, SPAN_B) : "-" } }')
@@ -226,17 +226,18 @@ cat <<EOF
 (h0 = 180, 360 nm), s0 = 2 um, each with its linearised and rigid runs. With the time rescaled,
 the viscosity drops out of the model (the layer responds at once, so t enters only as t/eta): the
 widths of the two viscosities at the same gamma h0^3 t/eta differ by at most $ETACHK, the
-solver's tolerance. So the family's curves are set by the modulus and h0 only. w/w_rigid:
+solver's tolerance. So the family's curves are set by the modulus and h0 only. w/w_rigid (marks:
+sec. 2; grid uncertainty: sec. 3):
 
 | mu (kPa) | h0 (nm) | eta (Pa s) | model | at 1e-2 um^4 | 0.1 | 1 | 10 | 100 | exponent at 1e-2 / 1 / 100 um^4 |
 |---:|---:|---:|---|---:|---:|---:|---:|---:|---|
 EOF
 q2 "$F$RW"'
   $1 == "fig6" && $10 != "rigid" { key = $7 SUBSEP $6 SUBSEP $8 SUBSEP $11; if (!(key in s)) { s[key] = 1; o[++n] = key }
-    T = sprintf("%.4g", $17); r[key, T] = (rigw() != "") ? $19 / rigw() : ""; e[key, T] = $20 }
+    T = sprintf("%.4g", $17); r[key, T] = (rigw() != "") ? sprintf("%.4f%s", $19 / rigw(), vmark(vrow())) : ""; e[key, T] = $20 }
   END { split("0.01 0.1 1 10 100", L, " ")
     for (i = 1; i <= n; i++) { split(o[i], p, SUBSEP); printf "| %g | %g | %g | %s |", p[1] / 1e3, p[2] * 1e9, p[3], p[4] == "linear" ? "linearised" : "nonlinear"
-      for (j = 1; j <= 5; j++) printf " %s |", ((o[i], L[j]) in r) ? f(r[o[i], L[j]], "%.4f") : "-"
+      for (j = 1; j <= 5; j++) printf " %s |", ((o[i], L[j]) in r && r[o[i], L[j]] != "") ? r[o[i], L[j]] : "-"
       printf " %s / %s / %s |\n", f(e[o[i], "0.01"], "%.3f"), f(e[o[i], "1"], "%.3f"), f(e[o[i], "100"], "%.3f") } }'
 
 # ---------------------------------------------------------------- sec. 7 Stokes
@@ -278,8 +279,8 @@ cat <<EOF
 
 ![experiments: 395 nm on 10:1 PDMS and rigid](paper/exp395_profiles.png)
 
-\`softlevel plot\` of h1 = h2 = 395 nm on 10:1 PDMS (E = 1.7 MPa; the paper's Fig. 1c) and on a
-rigid substrate, every output time from 0.01 to 1e4 um^4.
+h1 = h2 = 395 nm on 10:1 PDMS (E = 1.7 MPa; the paper's Fig. 1c) and on a rigid substrate, a
+decade apart from 0.01 to 1e4 um^4.
 
 \`inputs/paper/exp.sweep\`: PS films h1 = h2 = 200 and 395 nm on s0 = 1.5 um of PDMS 10:1, 20:1,
 40:1 (E = 1.7 MPa, 600 kPa, 50 kPa), gamma = 30 mN/m, eta = 2.5e6 Pa s, with the linearised,
@@ -288,7 +289,8 @@ rigid and wall-shear (\`wall_shear = linear\`) companions (the sets are reconstr
 **The primary measure, the experiments' own**: a power law fitted to w over their 3 decades,
 $FITLO to $FITHI um^4 (least squares of ln w on ln(gamma h0^3 t/eta) over the outputs in that
 window; ± its standard error from the residuals, the number of outputs in brackets; the grid's and
-sampling's uncertainty in sec. 3). The experiments found 1/6; the model gives 1/4 on every set.
+sampling's uncertainty in sec. 3). The experiments found 1/6; the model gives $FITRANGE on the six
+sets (nonlinear model, no wall shear).
 Secondary: the local exponent at 5 and 500 um^4 and the longest stretch of it within 1/6 ± 0.02
 (decades of gamma h0^3 t/eta; "*": the stretch reaches the first or last output):
 
@@ -313,8 +315,9 @@ $FIG4
 The experiments' tau range is not printed in the paper (Fig. 4's inset is its only record); on the
 reconstructed sets, the 1/6 window of the experiments (column 7) lies at tau from
 $(printf '%s\n' "$FIG4" | awk -F'|' '{ split($8, a, " to "); if (NR == 1 || a[1] + 0 < lo) lo = a[1] + 0; if (a[2] + 0 > hi) hi = a[2] + 0 } END { printf "%.2g to %.2g", lo, hi }'): the
-model's Fig. 4 quantity is there below the AFM's 1 % on every set, where the paper found up to 20 %.
-The figure's panel (c) shows the four definitions on the softest set; none reaches 1 %.
+model's Fig. 4 quantity is there at most $(printf '%s\n' "$FIG4" | awk -F'|' '{ x = $5 + 0; if (x > m) m = x } END { printf "%.3g", m }') % of h0 on any set (rescaled x_d; $(printf '%s\n' "$FIG4" | awk -F'|' '{ x = $6 + 0; if (x > m) m = x } END { printf "%.3g", m }') % of h1),
+where the paper found up to 20 % at small tau. Panel (c) of the figure shows the four definitions
+on the softest 200 nm set.
 EOF
 
 # ---------------------------------------------------------------- sec. 9 the nonlinear study
@@ -430,6 +433,9 @@ cat <<EOF
 - Left for the experiments, as the paper concludes: surface properties of the PDMS other than the
   bulk modulus, viscoelasticity of the layer or of the PS, or a different substrate law; none is in
   the model.
+EOF
+sec_figcheck
+cat <<EOF
 
 ## Reproduce
 
@@ -438,5 +444,7 @@ cat <<EOF
 The decks and sweep files are in \`inputs/paper/\`; \`docs/paper/gen.sh\` makes the runs' sweep files
 from them (the family's thickness and times, and the companions, appended as single-valued keys)
 and runs them; \`PAPER_REUSE=1 make paper\` redraws and rewrites from the runs already in
-\`build/paper/\`.
+\`build/paper/\`, \`PAPER_REUSE=runs make paper\` keeps the sweeps already run and redoes the rest.
+The runs take most of the time (a few of them on 8192 cells for sec. 3), then the rows (reading
+every profile).
 EOF
