@@ -564,3 +564,87 @@ Test(wall_shear, nonlinear_converges_under_refinement, .timeout = 240)
   free(b);
   free(c);
 }
+
+/* ---------------------------------------------------------------- the screening's form */
+
+/* [model] shear_screening's three forms against their formulas (docs/model.md §13): odd,
+ * x = X at long waves, screened at short ones. */
+Test(wall_shear, screening_forms)
+{
+  const double xs[] = {1e-3, 0.1, 0.5, 1.0, 3.0, 30.0};
+  for (int i = 0; i < 6; i++) {
+    double X = xs[i];
+    double q4 = X / (1 + X * X * X * X), q2 = X / (1 + X * X);
+    double r1 = X * cosh(X) / (cosh(X) * cosh(X) + X * X);
+    double a4 = sl_green_shear_screened(X, SL_SHEAR_SCREEN_QUARTIC);
+    double a2 = sl_green_shear_screened(X, SL_SHEAR_SCREEN_QUADRATIC);
+    double as = sl_green_shear_screened(X, SL_SHEAR_SCREEN_STOKES);
+    cr_expect(fabs(a4 - q4) <= 1e-15 * q4, "quartic at X %g: %.17g, expected %.17g", X, a4, q4);
+    cr_expect(fabs(a2 - q2) <= 1e-15 * q2, "quadratic at X %g: %.17g, expected %.17g", X, a2, q2);
+    cr_expect(fabs(as - r1) <= 1e-14 * r1, "stokes at X %g: %.17g, expected %.17g", X, as, r1);
+    cr_expect_eq(a4, sl_green_shear_amplitude(X), "quartic is the default amplitude");
+    cr_expect_eq(sl_green_shear_screened(-X, SL_SHEAR_SCREEN_QUADRATIC), -a2);
+    cr_expect_eq(sl_green_shear_screened(-X, SL_SHEAR_SCREEN_STOKES), -as);
+  }
+  /* long waves: X to O(X^3) for quadratic and Stokes (r1 = X - 3 X^3/2 + ...) */
+  double X = 1e-3;
+  cr_expect(fabs(sl_green_shear_screened(X, SL_SHEAR_SCREEN_QUADRATIC) / X - 1 + X * X) < 1e-11);
+  cr_expect(fabs(sl_green_shear_screened(X, SL_SHEAR_SCREEN_STOKES) / X - 1 + 1.5 * X * X) < 1e-11);
+  /* beyond cosh's range the Stokes factor is 0, not NaN */
+  cr_expect_eq(sl_green_shear_screened(800.0, SL_SHEAR_SCREEN_STOKES), 0.0);
+}
+
+/* The key reaches both solvers: deck.ini echoes it (with the wall shear only), summary.json
+ * has it, and a form other than the default changes `softlevel linear`'s and `softlevel run`'s
+ * widths, while naming the default changes nothing. */
+Test(wall_shear, screening_key_reaches_the_solvers)
+{
+  char *tmp = make_tmpdir(), p[4096];
+  const char *deck = "[film]\nh1 = 395 nm\nh2 = 395 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                     "[substrate]\ntype = elastic\nE = 50 kPa\ns0 = 1.5 um\n"
+                     "[model]\nwall_shear = linear\n[grid]\nxmin = -20 um\nxmax = 20 um\n"
+                     "cells = 256\norder = 2\n[time]\noutputs = 20 s, 200 s\n";
+  snprintf(p, sizeof p, "%s/d.deck", tmp);
+  write_text(p, deck);
+  const char *form[] = {"", "quartic", "quadratic", "stokes"};
+  for (int c = 0; c < 2; c++)
+    for (int i = 0; i < 4; i++) {
+      char set[64] = "";
+      if (i) snprintf(set, sizeof set, "--set model.shear_screening=%s", form[i]);
+      cr_assert_eq(sh(tmp, "'%s' %s %s/d.deck %s -o %s/%s%d --force -q", bin_path(),
+                      c ? "run" : "linear", tmp, set, tmp, c ? "r" : "l", i),
+                   0, "%s %s failed (%s/out.txt)", c ? "run" : "linear", form[i], tmp);
+    }
+  for (int c = 0; c < 2; c++) {
+    const char *k = c ? "r" : "l";
+    char a[4096], b[4096];
+    for (int i = 1; i < 4; i++) {
+      snprintf(a, sizeof a, "%s/%s%d/deck.ini", tmp, k, i);
+      char want[64];
+      snprintf(want, sizeof want, "shear_screening = %s", form[i]);
+      cr_expect(strstr(slurp(a), want), "%s: no '%s'", a, want);
+      snprintf(a, sizeof a, "%s/%s%d/summary.json", tmp, k, i);
+      snprintf(want, sizeof want, "\"%s\"", form[i]);
+      const char *js = slurp(a), *at = strstr(js, "\"shear_screening\"");
+      cr_expect(at && strstr(at, want), "%s: shear_screening is not %s", a, want);
+    }
+    snprintf(a, sizeof a, "%s/%s0/series.csv", tmp, k);
+    snprintf(b, sizeof b, "%s/%s1/series.csv", tmp, k);
+    char *s0 = strdup(slurp(a)), *s1 = strdup(slurp(b));
+    cr_expect_str_eq(s0, s1, "%s: naming the default changed the series", k);
+    for (int i = 2; i < 4; i++) {
+      snprintf(b, sizeof b, "%s/%s%d/series.csv", tmp, k, i);
+      cr_expect(strcmp(s0, slurp(b)), "%s: shear_screening = %s left the series unchanged", k,
+                form[i]);
+    }
+    free(s0);
+    free(s1);
+  }
+  /* without the wall shear, deck.ini has no screening line */
+  cr_assert_eq(sh(tmp, "'%s' linear %s/d.deck --set model.wall_shear=off -o %s/off --force -q",
+                  bin_path(), tmp, tmp),
+               0);
+  snprintf(p, sizeof p, "%s/off/deck.ini", tmp);
+  cr_expect(!strstr(slurp(p), "shear_screening"), "%s echoes the screening without the shear", p);
+  rm_tmpdir(tmp);
+}

@@ -48,6 +48,14 @@ typedef enum {
   SL_WALL_SHEAR_NONLINEAR = 2 /* tau = -(h0 + Delta) dp/dx */
 } sl_wall_shear;
 
+/* The screening x(X), X = sigma h0, of the linear wall shear's amplitude (docs/model.md §13,
+ * sl_green_shear_screened): the default, and two forms to compare it with. */
+typedef enum {
+  SL_SHEAR_SCREEN_QUARTIC = 0,   /* X/(1 + X^4) */
+  SL_SHEAR_SCREEN_QUADRATIC = 1, /* X/(1 + X^2) */
+  SL_SHEAR_SCREEN_STOKES = 2     /* r1 = X cosh X/(cosh^2 X + X^2), the Stokes factor */
+} sl_shear_screening;
+
 typedef struct sl_params {
   const char *deck_path; /* the deck file as given on the command line ("" if none) */
 
@@ -68,6 +76,7 @@ typedef struct sl_params {
   sl_drag drag;
   sl_liquid liquid;
   sl_wall_shear wall_shear;
+  sl_shear_screening shear_screening; /* the wall shear's screening (with wall_shear only) */
 
   /* [initial] (sl_initial.h) */
   sl_initial_shape initial;

@@ -28,6 +28,11 @@ double sl_green_t(double lambda, double s0);
  * Unscreened, the t = 0 step's u_s diverges like h0 h2/dx. */
 double sl_green_shear_amplitude(double X);
 
+/* The same amplitude with the screening form ([model] shear_screening, sl_params.h):
+ * SL_SHEAR_SCREEN_QUARTIC is sl_green_shear_amplitude; QUADRATIC X/(1 + X^2) (x = X to
+ * O(X^3)); STOKES the Stokes solution's r1(X) = X cosh X/(cosh^2 X + X^2) (X to O(X^3)). */
+double sl_green_shear_screened(double X, int form);
+
 /* The pair a pressure mode sees when the liquid's linear wall shear
  * S = x P loads the surface too (docs/model.md §11, §13): with the shear
  * amplitude x (signed; lambda h0 in the lubrication limit, screened as

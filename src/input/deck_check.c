@@ -365,6 +365,8 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("model", "drag")]) p->drag = (sl_drag)c->choice[k];
   if (c->seen[k = K("model", "liquid")]) p->liquid = (sl_liquid)c->choice[k];
   if (c->seen[k = K("model", "wall_shear")]) p->wall_shear = (sl_wall_shear)c->choice[k];
+  if (c->seen[k = K("model", "shear_screening")])
+    p->shear_screening = (sl_shear_screening)c->choice[k];
   p->order = (int)effective_order(c);
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;

@@ -46,6 +46,9 @@ const key_def deck_keys[] = {
      "lubrication|stokes", ST_NONE, 0, "liquid model"},
     {"model", "wall_shear", K_CHOICE, "", REQ_NO, 0, "off", NAN, NAN, 0, 0, "off|linear|nonlinear",
      ST_NONE, 0, "liquid's shear on the solid: none | -h0 dp/dx | -(h0+Delta) dp/dx"},
+    {"model", "shear_screening", K_CHOICE, "", REQ_NO, 0, "quartic", NAN, NAN, 0, 0,
+     "quartic|quadratic|stokes", ST_NONE, 0,
+     "wall shear's screening, X = sigma h0: X/(1+X^4) | X/(1+X^2) | X cosh X/(cosh^2 X + X^2)"},
 
     {"initial", "shape", K_CHOICE, "", REQ_NO, 0, "step", NAN, NAN, 0, 0,
      "step|smooth_step|profile|restart", ST_NONE, 0,

@@ -39,6 +39,7 @@ static int choice_of(const sl_params *p, const key_def *d)
   if (d == &deck_keys[K("solver", "jtimes")]) return p->jtimes_dq;
   if (d == &deck_keys[K("initial", "shape")]) return (int)p->initial;
   if (d == &deck_keys[K("model", "wall_shear")]) return (int)p->wall_shear;
+  if (d == &deck_keys[K("model", "shear_screening")]) return (int)p->shear_screening;
   return (int)p->liquid;
 }
 
@@ -50,6 +51,7 @@ static int echoed(const sl_params *p, const key_def *d)
       !strcmp(d->key, "count"))
     return 0;
   if (!strncmp(d->key, "series_", 7) && p->series_count == 0) return 0;
+  if (!strcmp(d->key, "shear_screening") && p->wall_shear == SL_WALL_SHEAR_OFF) return 0;
   if (p->substrate == SL_SUBSTRATE_RIGID && !strcmp(d->section, "substrate") &&
       strcmp(d->key, "type"))
     return 0;

@@ -140,8 +140,8 @@ static void lub_pair(const sl_params *p, double l, double *k, double *iks)
   *k = sl_green_k(l, p->s0);
   *iks = sl_green_iks(l, p->s0);
   if (p->wall_shear != SL_WALL_SHEAR_OFF)
-    sl_green_shear_pair(sl_green_shear_amplitude(l * sl_params_h0(p)), *k, *iks,
-                        sl_green_t(l, p->s0), k, iks);
+    sl_green_shear_pair(sl_green_shear_screened(l * sl_params_h0(p), (int)p->shear_screening), *k,
+                        *iks, sl_green_t(l, p->s0), k, iks);
 }
 
 double sl_linear_omega(const sl_params *p, double lambda)

@@ -184,6 +184,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   e->h0 = sl_params_h0(p);
   e->mu = p->mu;
   e->shear = p->wall_shear;
+  e->screen = p->shear_screening;
   e->order = p->order == 4 ? 4 : 2;
   if (e->order == 4 && e->shear != SL_WALL_SHEAR_OFF) {
     free(e);
@@ -247,7 +248,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     double t = 0.0, iks0 = iks;
     if (e->shear != SL_WALL_SHEAR_OFF && m) { /* tau = -h0 G p: S = sigma h0 P */
       t = sl_green_t(lam, s0);
-      double x = sl_green_shear_amplitude(e->h0 * s); /* screened sigma h0, §13 */
+      double x = sl_green_shear_screened(e->h0 * s, e->screen); /* screened sigma h0, §13 */
       sl_green_shear_pair(x, k, iks0, t, &k, &iks);
       if (e->shear == SL_WALL_SHEAR_NONLINEAR) e->phi[m] = x / (e->h0 * s);
     } else if (e->shear == SL_WALL_SHEAR_NONLINEAR) {

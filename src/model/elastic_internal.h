@@ -18,6 +18,7 @@ struct sl_elastic {
   long n;
   double dx, h0, mu;
   int shear;           /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
+  int screen;          /* p->shear_screening: the form of x(sigma h0) */
   double *a;           /* a_m */
   double *m0;          /* M0 symbol */
   double *to_p;        /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */

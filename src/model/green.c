@@ -8,6 +8,7 @@
  * is used there (error ~ q^6 ~ 1e-12 at the switch).
  */
 #include "sl_green.h"
+#include "sl_params.h"
 
 #include <math.h>
 
@@ -62,3 +63,13 @@ double sl_green_t(double lambda, double s0)
 }
 
 double sl_green_shear_amplitude(double X) { return X / (1.0 + X * X * X * X); }
+
+double sl_green_shear_screened(double X, int form)
+{
+  if (form == SL_SHEAR_SCREEN_QUADRATIC) return X / (1.0 + X * X);
+  if (form == SL_SHEAR_SCREEN_STOKES) { /* X / (cosh X + X^2/cosh X): 0 once cosh X overflows */
+    double c = cosh(X);
+    return X / (c + X * X / c);
+  }
+  return sl_green_shear_amplitude(X);
+}
