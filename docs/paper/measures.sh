@@ -170,7 +170,7 @@ sec_step() {
 
 ![the step's width](paper/step.png)
 
-The sharp step is an idealisation (a real film's edge is rounded over some 100 nm). Fig. 5's case
+The sharp step is an idealisation (a real film's edge is rounded, and no grid resolves a jump). Fig. 5's case
 from \`[initial] shape = smooth_step\`, h = h1 + (h2/2)(1 + tanh(x/width)) (docs/input.md), for
 the widths below, each with its rigid companion from the same step, outputs 16 a decade
 (\`step*\`; the sharp step's runs are \`conv_f5c2048*\`). Validity marks as in sec. 2:
@@ -242,7 +242,7 @@ Evaluated here from the supplement's formulas at lambda s0 = 1e-3, on the h0/s0 
 |---:|---:|---:|---:|---:|
 $K
 
-At the experiments' 395 nm film (h0/s0 = 0.395) the Stokes-elastic layer responds at long waves
+At the experiments' thicker film (h0/s0 = $(printf '%s\n' "$K" | awk -F'|' '{ x = $2 + 0; if (x > m) m = x } END { printf "%.3g", m }')) the Stokes-elastic layer responds at long waves
 by these factors more than the lubrication-elastic one: the missing wall shear
 (docs/wall_shear.md), not a small correction.
 EOF

@@ -129,7 +129,7 @@ set terminal pngcairo size 1500,560 font ",11"
 set output "$DOC/exp395_profiles.png"
 set multiplot layout 1,3 title "h_1 = h_2 = 395 nm on s_0 = 1.5 µm of 10:1 PDMS (E = 1.7 MPa; the paper's Fig. 1c), γ = 30 mN/m: colour = time; solid: PDMS, dotted: rigid substrate"
 array C[7] = ["#440154", "#443983", "#31688e", "#21918c", "#35b779", "#90d743", "#c8a000"]
-set grid; set xlabel "x (µm)"; set key bottom right font ",9"
+set grid; set xlabel "x (µm)"; set key top left font ",9"
 set ylabel "surface height h (nm)"; set title "(a) surface h(x, t)"; set xrange [-40:40]
 plot for [i=0:$ne-1] "$D/p_exp_h395.dat" index i using 1:2 with lines lw 2 lc rgb C[i+1] title columnheader(1), \
      for [i=0:$ne-1] "$D/p_exp_h395_rig.dat" index i using 1:2 with lines lw 1.5 dt 3 lc rgb C[i+1] notitle
