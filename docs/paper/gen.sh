@@ -169,7 +169,9 @@ fi
 bash "$DOC/plots.sh" "$SL" "$WORK"
 T3=$(date +%s.%N)
 WALL=$(awk -v a="$T0" -v b="$T3" 'BEGIN { printf "%.0f", b - a }')
+# the whole target's time of the full run, for PAPER_REUSE=1's page
+if [ "${PAPER_REUSE:-}" = 1 ] && [ -s "$WORK/wall_s" ]; then WALL=$(cat "$WORK/wall_s"); else echo "$WALL" > "$WORK/wall_s"; fi
 RUNS_S=$(awk -v a="$T0" -v b="$T1" 'BEGIN { printf "%.0f", b - a }')
-WALL=$WALL RUNS_S=$RUNS_S NRUNS=$nruns bash "$DOC/write.sh" "$WORK" > docs/paper.md.tmp
+REDRAWN=$([ "${PAPER_REUSE:-}" = 1 ] && echo 1 || true) WALL=$WALL RUNS_S=$RUNS_S NRUNS=$nruns bash "$DOC/write.sh" "$WORK" > docs/paper.md.tmp
 mv docs/paper.md.tmp docs/paper.md
 echo "paper: wrote docs/paper.md and $DOC/*.png in $WALL s" >&2
