@@ -23,7 +23,7 @@ T0=$(date +%s.%N)
 # PAPER_REUSE=1: keep $WORK's runs and rows, redo the figures and the document only.
 # PAPER_REUSE=runs: keep the sweeps already run and collected, run the missing ones, redo the rows.
 if [ "${PAPER_REUSE:-}" = 1 ] && [ -s "$WORK/all.csv" ]; then
-  T1=$T0 T0=$(awk -v t="$T0" '{ print t - $1 }' "$WORK/runs_s") nruns=$(awk -F, 'NR > 1 { r[$3 FS $2] = 1 } END { print length(r) }' "$WORK/all.csv")
+  T1=$T0 T0=$(awk -v t="$T0" '{ printf "%.3f\n", t - $1 }' "$WORK/runs_s") nruns=$(awk -F, 'NR > 1 { r[$3 FS $2] = 1 } END { print length(r) }' "$WORK/all.csv")
 else
 [ "${PAPER_REUSE:-}" = runs ] || rm -rf "$WORK"
 rm -rf "$WORK/sweeps" "$WORK/sweeps.list" "$WORK/rows"
