@@ -383,6 +383,30 @@ Test(restart, other_grid_or_physics_is_refused_naming_key_and_values)
   free(tmp);
 }
 
+/* The wall shear's screening form is physics: a result of one form does not
+ * restart a deck of another (nor one without the wall shear). */
+Test(restart, other_shear_screening_is_refused, .timeout = 60)
+{
+  char *tmp = make_tmpdir();
+  sl_params p = {0}, q;
+  load_deck(tmp, "[model]\nwall_shear = linear\n", &p);
+  char *a = join(tmp, "a");
+  run_into(&p, a, NULL, 0.0);
+  q = p;
+  q.shear_screening = SL_SHEAR_SCREEN_STOKES;
+  expect_refused(a, NAN, &q, "[model] shear_screening", "quartic", "stokes");
+  q = p;
+  q.wall_shear = SL_WALL_SHEAR_OFF;
+  expect_refused(a, NAN, &q, "[model] wall_shear", "linear", "off");
+  double *D = malloc((size_t)p.cells * sizeof *D), t0;
+  cr_expect_eq(sl_restart_state(a, NAN, &p, D, &t0), SL_OK, "%s", sl_error_message());
+  free(D);
+  rm_dir(a);
+  rm_dir(tmp);
+  free(a);
+  free(tmp);
+}
+
 Test(restart, from_time_matches_to_1e12_relative_nan_is_the_last)
 {
   char *tmp = make_tmpdir();

@@ -173,6 +173,7 @@ struct sl_field {
   double mu, s0, L, dx, h0, tol; /* tol: [solver] inner_tol */
   double nu;                     /* [substrate] poisson */
   sl_wall_shear shear;           /* how the result's liquid loaded the surface tangentially */
+  int screen;                    /* its screening form (sl_shear_screening) */
   int modal;             /* 1: a result of `softlevel linear`: x(lambda_m h0), not x(sigma_m h0) */
   int order;             /* [grid] order: 4 has x(lambda_m h0), S1 = c/lambda_m, 4-point dH */
   sl_elastic *E;         /* the solver's operator: transforms, sigma_m, the implicit pressure */
@@ -198,6 +199,7 @@ int sl_field_create(sl_field **F, const sl_params *p, const sl_grid *g)
   f->h0 = sl_params_h0(p);
   f->tol = p->inner_tol;
   f->shear = p->wall_shear;
+  f->screen = (int)p->shear_screening;
   f->order = p->order == 4 ? 4 : 2;
   int rc = sl_elastic_create(&f->E, p, g, NULL);
   if (rc < 0) {
@@ -241,7 +243,7 @@ void sl_field_set_load(sl_field *f, const double *p, const double *S)
  * faces).
  * - linear, tau = -h0 G p_s: a pressure mode P_m has G p with sine
  *   coefficient -sigma_m P_m, and the screening turns sigma_m h0 into
- *   x(sigma_m h0) (sl_green_shear_amplitude), so S_m = x(sigma_m h0) P_m:
+ *   x(sigma_m h0) (sl_green_shear_screened, the deck's screening), so S_m = x(sigma_m h0) P_m:
  *   the k_eff, i k_s,eff of the solver's symbols;
  * - nonlinear, tau = -(h0 + dH) G p_s: the linear part as above with the
  *   pressure of the implicit solve, plus tau1 = -dH G p_s, whose G p_s the
@@ -299,7 +301,7 @@ int sl_field_set_state(sl_field *f, const double *Delta, const double *p)
   for (long m = 1; m < n; m++) {
     double lam = M_PI * (double)m / f->L, sf = f->order == 4 ? lam : f->sig[m];
     double X = f->h0 * (f->modal ? lam : sf);
-    f->S[m] = sl_green_shear_amplitude(X) * f->P[m] + c[m] / sf;
+    f->S[m] = sl_green_shear_screened(X, f->screen) * f->P[m] + c[m] / sf;
   }
   if (f->shear == SL_WALL_SHEAR_NONLINEAR && f->order == 4)
     for (long m = 0; m < n; m++) { /* the load of the averages -> point values, as the file's */

@@ -395,6 +395,8 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("substrate", "response")]) p->response = (sl_response)c->choice[k];
   p->layer = p->response == SL_RESPONSE_VISCOUS ? SL_LAYER_UNDEFORMED : SL_LAYER_RELAXED;
   if (c->seen[k = K("initial", "layer")]) p->layer = (sl_layer_start)c->choice[k];
+  if (c->seen[k = K("model", "shear_screening")])
+    p->shear_screening = (sl_shear_screening)c->choice[k];
   p->order = (int)effective_order(c);
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("substrate", "E")]) p->mu = sl_params_shear_modulus(c->val[k], p->poisson);

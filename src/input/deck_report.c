@@ -38,6 +38,7 @@ static int choice_of(const sl_params *p, const key_def *d)
   /* the layer's response time */
   if (d == &deck_keys[K("substrate", "response")]) return (int)p->response;
   if (d == &deck_keys[K("initial", "layer")]) return (int)p->layer;
+  if (d == &deck_keys[K("model", "shear_screening")]) return (int)p->shear_screening;
   return (int)p->liquid;
 }
 
@@ -49,6 +50,7 @@ static int echoed(const sl_params *p, const key_def *d)
       !strcmp(d->key, "count"))
     return 0;
   if (!strncmp(d->key, "series_", 7) && p->series_count == 0) return 0;
+  if (!strcmp(d->key, "shear_screening") && p->wall_shear == SL_WALL_SHEAR_OFF) return 0;
   if (p->substrate == SL_SUBSTRATE_RIGID && !strcmp(d->section, "substrate") &&
       strcmp(d->key, "type"))
     return 0;

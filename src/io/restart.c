@@ -152,6 +152,18 @@ static int check_summary(const cJSON *root, const sl_params *p, const char *wher
   SL_TRY(check_choice(par, "drag", "model", "drag", (int)p->drag, where));
   SL_TRY(check_choice(par, "liquid", "model", "liquid", (int)p->liquid, where));
   SL_TRY(check_choice(par, "wall_shear", "model", "wall_shear", (int)p->wall_shear, where));
+  /* the shear's screening form: only with the wall shear; results older than
+   * the key have none, and were screened by the default (quartic) form */
+  if (p->wall_shear != SL_WALL_SHEAR_OFF) {
+    if (par && cJSON_GetObjectItemCaseSensitive(par, "shear_screening"))
+      SL_TRY(check_choice(par, "shear_screening", "model", "shear_screening",
+                          (int)p->shear_screening, where));
+    else if (p->shear_screening != SL_SHEAR_SCREEN_QUARTIC)
+      SL_ERROR(SL_ERR_DECK,
+               "%s: [model] shear_screening differs: the result has none (quartic), the deck "
+               "has %s (a restart needs the same grid and physics)",
+               where, sl_deck_choice_name("model", "shear_screening", (int)p->shear_screening));
+  }
   return SL_OK;
 }
 

@@ -143,6 +143,8 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     /* the layer's response time */
     bad |= add_str(par, "response", sl_deck_choice_name("substrate", "response", (int)p->response));
     bad |= add_str(par, "layer", sl_deck_choice_name("initial", "layer", (int)p->layer));
+    bad |= add_str(par, "shear_screening",
+                   sl_deck_choice_name("model", "shear_screening", (int)p->shear_screening));
     bad |= add_num(par, "rtol", p->rtol);
     bad |= add_num(par, "atol_m", p->atol);
     bad |= add_num(par, "maxl", p->maxl);

@@ -156,8 +156,8 @@ static void lub_pair(const sl_params *p, double l, double *k, double *iks)
   *k = sl_green_k_nu(l, p->s0, p->poisson);
   *iks = sl_green_iks_nu(l, p->s0, p->poisson);
   if (p->wall_shear != SL_WALL_SHEAR_OFF)
-    sl_green_shear_pair(sl_green_shear_amplitude(l * sl_params_h0(p)), *k, *iks,
-                        sl_green_t_nu(l, p->s0, p->poisson), k, iks);
+    sl_green_shear_pair(sl_green_shear_screened(l * sl_params_h0(p), (int)p->shear_screening), *k,
+                        *iks, sl_green_t_nu(l, p->s0, p->poisson), k, iks);
 }
 
 double sl_linear_omega(const sl_params *p, double lambda)

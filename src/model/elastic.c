@@ -184,6 +184,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   e->h0 = sl_params_h0(p);
   e->mu = p->mu;
   e->shear = p->wall_shear;
+  e->screen = p->shear_screening;
   e->order = p->order == 4 ? 4 : 2;
   double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_us, &e->sig, &e->chat, &e->yhat,
                      &e->w0,   &e->w1, &e->w2,   &e->tc,    &e->ts,  &e->warm, &e->sigf,
@@ -252,7 +253,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     double t = 0.0, iks0 = iks;
     if (e->shear != SL_WALL_SHEAR_OFF && m) { /* tau = -h0 G p: S = sigma h0 P */
       t = sl_green_t_nu(lam, s0, nu);
-      double x = sl_green_shear_amplitude(e->h0 * sx); /* screened X, §13 */
+      double x = sl_green_shear_screened(e->h0 * sx, e->screen); /* screened X, §13 */
       sl_green_shear_pair(x, k, iks0, t, &k, &iks);
       if (e->shear == SL_WALL_SHEAR_NONLINEAR) e->phi[m] = x / (e->h0 * sx);
     } else if (e->shear == SL_WALL_SHEAR_NONLINEAR) {

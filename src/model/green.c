@@ -8,6 +8,7 @@
  * is used there (error ~ q^6 ~ 1e-12 at the switch).
  */
 #include "sl_green.h"
+#include "sl_params.h"
 
 #include <math.h>
 
@@ -127,4 +128,14 @@ double sl_green_t_nu(double lambda, double s0, double nu)
   double k, iks, t;
   sl_green_layer(lambda, s0, nu, &k, &iks, &t);
   return t;
+}
+
+double sl_green_shear_screened(double X, int form)
+{
+  if (form == SL_SHEAR_SCREEN_QUADRATIC) return X / (1.0 + X * X);
+  if (form == SL_SHEAR_SCREEN_STOKES) { /* X / (cosh X + X^2/cosh X): 0 once cosh X overflows */
+    double c = cosh(X);
+    return X / (c + X * X / c);
+  }
+  return sl_green_shear_amplitude(X);
 }
