@@ -373,7 +373,12 @@ Test(accuracy, cli_log_line_and_summary, .timeout = 120)
     double g = cJSON_GetObjectItem(o, "grid_h2")->valuedouble;
     double q = cJSON_GetObjectItem(o, "order")->valuedouble;
     cr_expect(e > 0 && e < 1e-2 && isfinite(g) && g >= 0, "output %d: %g, grid %g", k, e, g);
-    cr_expect(q > 0 && q < 10, "order %g", q);
+    /* the raw observed order; outside [1, order + 2] (noise where the time
+     * error dominates) the output is flagged as not asymptotic */
+    cr_expect(isfinite(q), "order %g", q);
+    if (!(q >= 1.0 && q <= 6.0))
+      cr_expect(!cJSON_IsTrue(cJSON_GetObjectItem(o, "asymptotic")), "order %g flagged asymptotic",
+                q);
   }
   /* deck.ini: the chosen cells and rtol, accuracy as a comment */
   snprintf(path, sizeof path, "%s/r/deck.ini", dir);

@@ -22,13 +22,18 @@
  *   e_{N/2} = -D_hi/(2^q - 1),   u = h_{N/2} + P D_hi/(2^q - 1)
  * the extrapolated solution on the N/2 grid (P: linear interpolation of
  * D_hi's cell values to the cells of N/2, second order, D_hi being smooth).
- * The run's error, grid and time together and with their signs, is then
- *   E = R h_N - u                         error_h2 = max|E|/h2,
- * of which the grid's share is e_N = 2^-q e_{N/2} (grid_h2 = max|e_N|/h2)
- * and the rest the time's (time_h2 = max|E - R e_N|/h2).  Measured, not
- * assumed: CVODE's error at an output time varies by more than 3x from one
- * grid to another (hard/very_stiff, rtol 1e-4: 6.7e-5 h2 at 2048 cells,
- * 1.8e-4 at 8192), so only the run itself shows its own.
+ * The run's grid share is e_N = 2^-q e_{N/2} (grid_h2 = max|e_N|/h2).  Its
+ * time share is what R h_N - u has beyond it that u's own uncertainty does
+ * not explain:
+ *   time_h2 = max(0, max|R h_N - u - R e_N| - max|e_{N/2}|)/h2,
+ *   error_h2 = grid_h2 + time_h2.
+ * Measured on the run, not assumed: CVODE's error at an output time varies
+ * by more than 3x from one grid to another (hard/very_stiff, rtol 1e-4:
+ * 6.7e-5 h2 at 2048 cells, 1.8e-4 at 8192), so only the run itself shows
+ * its own; but where the observed order changes between the grids (the
+ * default deck at t = 1 s from dx = w1: 2.5, 3.7, 2.3 from 826 to 6608
+ * cells) u is off by up to its correction, and that part of the remainder
+ * is not the run's (estimate_at).
  *
  * Planning [solver] accuracy = X:
  *   budget. CPU cost ~ N^1.1 (N log N over 2048 to 262144 cells) and ~
@@ -40,9 +45,9 @@
  *   pilots. N0, 2 N0, 4 N0 cells at rtol0/TIGHT and N0 at rtol0 = Xt/0.5
  *           (0.5: the upper end of CVODE's error per rtol on the default
  *           deck).  N0 is the larger of the cells that resolve the first
- *           output's levelling width (resolving_dx: dx = w1, w1/2 with order
- *           4) and an eighth of the cells the law of rtol = auto
- *           (sl_grid_error) predicts for Xg.
+ *           output's levelling width (resolving_dx: dx = w1) and an eighth
+ *           of the cells the law of rtol = auto (sl_grid_error) predicts
+ *           for Xg.
  *   choice. At each output time the pilots' order q_k and the grid error
  *           e_k of 4 N0 (Richardson, as above) give N_k = 4 N0 (e_k/Xg)^(1/q_k);
  *           N = max N_k, and at least 8 times the cells with resolving_dx, so
@@ -52,7 +57,10 @@
  *           3 rtol0]).  When 8 N0 meets X and costs no more than N and its
  *           estimate runs (N <= 8 N0 <= 2.1 N) and rtol >= rtol0, the run is 8 N0
  *           at rtol0 and the pilots are its estimate runs; otherwise N is
- *           rounded up to a multiple of 16 and the estimate runs are made.
+ *           rounded up to 16 times a number with no prime factor above 7
+ *           (smooth(): FFTW is 2x slower on 6608 = 16 x 7 x 59 cells than
+ *           on 6720) and the estimate runs are made; N0 is even and smooth
+ *           too, so every grid of a plan is.
  *   parity. The grids nest, but where the step falls in a cell of the
  *           coarsest changes its projection error: on the default deck (the
  *           step at the domain's middle) N = 5780 made N/4 = 1445 odd, the
@@ -101,7 +109,8 @@ struct sl_accuracy {
   long pilot_cells[3];
   double pilot_q, pilot_t, pilot_e; /* order, time, error of 4N0 where N was set */
   double c_time;                    /* measured time error per rtol */
-  grid_run est[3];                  /* N/8, N/4, N/2 at rtol/TIGHT */
+  double *t_rtol;  /* per output: the pilots' time error per rtol, h2 (NULL: no pilots) */
+  grid_run est[3]; /* N/8, N/4, N/2 at rtol/TIGHT */
   int est_from_pilots;
   int resolved;    /* the estimate's N/8 grid resolves w1 (resolves()) */
   double *h_final; /* n_outputs x N */
@@ -202,16 +211,16 @@ static double richardson(const grid_run *g1, const grid_run *g2, const grid_run 
 }
 
 /* The cell size, in levelling widths w1 of the first output, from which on
- * the estimate's coarsest grid (and the pilots) are in the asymptotic range:
- * order 2, dx = w1 (256 cells on the default deck, dx = 3.2 w1, show order
- * 1.3; the estimate from 826 cells, dx = w1, is within 2.6x of the true
- * error); order 4, dx = w1/2 (from dx = w1 the estimate at t1 was 8-9x the
- * true error on paper_fig5 and hard/short_domain, from dx = w1/2 within
- * 1.9x: the order still changes between the grids at dx = w1). */
-static double resolving_dx(const sl_params *p)
-{
-  return (sl_params_order(p) == 4 ? 0.5 : 1.0) * sl_params_levelling_width(p, p->t_out[0]);
-}
+ * the estimate's coarsest grid (and the pilots) count as resolved: dx = w1
+ * (256 cells on the default deck, dx = 3.2 w1, show order 1.3; the estimate
+ * from 826 cells, dx = w1, is within 2.6x of the true error).  Order 4 used
+ * dx = w1/2 here while its estimate took the run against the extrapolated
+ * solution (from dx = w1 that was 8-9x the true error at t1, the observed
+ * order changing between the grids); the estimate now adds the grid share
+ * and the pilots' measured time error instead (estimate_at), within 2x from
+ * dx = w1 on the default deck, and w1/2 made every plan's run 8 x 2 L/w1
+ * cells (13216 on the default deck, the issue's 9x). */
+static double resolving_dx(const sl_params *p) { return sl_params_levelling_width(p, p->t_out[0]); }
 
 /* Does a grid of n cells resolve the first output's levelling width? */
 static int resolves(const sl_params *p, long n)
@@ -220,6 +229,22 @@ static int resolves(const sl_params *p, long n)
 }
 
 static double qmax_of(const sl_params *p) { return (double)sl_params_order(p) + 2.0; }
+
+/* The smallest m >= n whose only prime factors are 2, 3, 5 and 7: FFTW's
+ * transforms of the elastic layer are fast on those lengths and several
+ * times slower on a large prime factor (the default deck at 6608 = 16 x 7
+ * x 59 cells: 1.23 s CPU at rtol 2e-6, at 6720 = 2^6 x 3 x 5 x 7: 0.61 s;
+ * docs/accuracy.md).  Every grid of a plan is this times a power of 2. */
+static long smooth(long n)
+{
+  static const long f[] = {2, 3, 5, 7};
+  for (long m = n > 1 ? n : 1;; m++) {
+    long k = m;
+    for (int i = 0; i < 4; i++)
+      while (k % f[i] == 0) k /= f[i];
+    if (k == 1) return m;
+  }
+}
 
 int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
 {
@@ -241,10 +266,10 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   double L = p->xmax - p->xmin;
 
   double n_law = 2048.0 * pow(e_law / a->Xg, 1.0 / q_law);
-  double floor_cells = ceil(L / resolving_dx(p)); /* dx = w1 (order 4: w1/2) */
+  double floor_cells = ceil(L / resolving_dx(p)); /* dx = w1 */
   double n0 = fmax(32.0, fmax(floor_cells, ceil(n_law / 8.0)));
   if (8.0 * n0 > MAX_CELLS) n0 = MAX_CELLS / 8;
-  long N0 = (long)n0 + (long)n0 % 2; /* even: see "parity" above */
+  long N0 = 2 * smooth((long)ceil(n0 / 2.0)); /* even ("parity" above), FFT-friendly */
   long nn[4] = {N0, 2 * N0, 4 * N0, N0};
   memcpy(a->pilot_cells, nn, sizeof a->pilot_cells);
   for (int i = 0; i < 4 && rc == SL_OK; i++)
@@ -252,6 +277,8 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   if (rc < 0) goto fail;
 
   /* the cells and the time error per rtol */
+  a->t_rtol = calloc(p->n_outputs, sizeof *a->t_rtol);
+  if (!a->t_rtol) SL_FAIL(rc, fail, SL_ERR_NOMEM, "out of memory");
   double N = 0.0, tmax = 0.0;
   for (size_t k = 0; k < p->n_outputs; k++) {
     double qr, qu;
@@ -263,7 +290,9 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
       a->pilot_t = p->t_out[k];
       a->pilot_e = e;
     }
-    tmax = fmax(tmax, same_diff(&a->pil[0], &a->pil[3], k) / h2);
+    double tk = same_diff(&a->pil[0], &a->pil[3], k) / h2; /* rtol0 against rtol0/TIGHT */
+    tmax = fmax(tmax, tk);
+    a->t_rtol[k] = tk * TIGHT / (TIGHT - 1.0) / a->rtol0;
   }
   a->c_time = fmax(tmax / a->rtol0, 1e-3);
   double rtol = fmin(3.0 * a->rtol0, fmax(a->rtol0 / 30.0, a->Xt / a->c_time));
@@ -277,7 +306,7 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   }
   N = fmax(N, 8.0 * fmax(16.0, floor_cells)); /* the estimate's N/8 resolves w1 */
   int reuse = N <= 8.0 * (double)N0 && 8.0 * (double)N0 <= REUSE_COST * N && rtol >= a->rtol0;
-  long Nf = reuse ? 8 * N0 : (long)ceil(N / 16.0) * 16;
+  long Nf = reuse ? 8 * N0 : 16 * smooth((long)ceil(N / 16.0));
   if (reuse) rtol = a->rtol0;
   a->q = *p;
   a->q.cells = Nf;
@@ -422,7 +451,7 @@ static void estimate_at(const sl_accuracy *a, const grid_run *fin, size_t k, dou
   diff_field(g3, g2, k, D); /* D_hi on the N/4 grid */
   const double *h3 = g3->h + k * (size_t)g3->n, *hN = fin->h + k * (size_t)fin->n;
   double f = 1.0 / (pow(2.0, qu) - 1.0), s = pow(2.0, -qu);
-  double tot = 0.0, grid = 0.0, tim = 0.0;
+  double tot = 0.0, grid = 0.0, tim = 0.0, half = 0.0;
   long nc = g2->n;
   for (long j = 0; j < g3->n; j++) {
     /* P D_hi: linear between the coarse centres; fine cell j lies a quarter
@@ -439,9 +468,25 @@ static void estimate_at(const sl_accuracy *a, const grid_run *fin, size_t k, dou
     tot = fmax(tot, fabs(E));
     grid = fmax(grid, fabs(eN));
     tim = fmax(tim, fabs(E - eN));
+    half = fmax(half, fabs(f * Dp));
   }
   free(D);
   if (isnan(tot) || isnan(grid)) return;
+  /* The time share.  The remainder R h_N - u - R e_N is the run's time
+   * error plus u's own error, which can be as large as u's correction
+   * |e_{N/2}| where the observed order changes between the grids (the
+   * default deck on 6720 cells at t = 1 s: a remainder of 3.6e-6 h2 against
+   * a true total of 6.8e-7).  So the part beyond |e_{N/2}| is the run's;
+   * below it, a plan takes the time error its pilots measured on one grid
+   * (N0 at rtol0 against rtol0/TIGHT, per output, scaled to the run's
+   * rtol), at most the remainder; --estimate has no such pair and takes the
+   * part beyond alone (docs/accuracy.md has the measurements). */
+  double beyond = fmax(0.0, tim - half);
+  if (a->t_rtol)
+    tim = fmax(beyond, fmin(tim, a->t_rtol[k] * fin->rtol * a->q.h2));
+  else
+    tim = beyond;
+  tot = grid + tim;
   r->total = tot;
   r->grid = grid;
   r->time = tim;
@@ -541,6 +586,7 @@ void sl_accuracy_destroy(sl_accuracy **a)
   for (int i = 0; i < 4; i++) run_free(&(*a)->pil[i]);
   for (int i = 0; i < 3; i++) run_free(&(*a)->est[i]);
   free((*a)->h_final);
+  free((*a)->t_rtol);
   free((*a)->json);
   free(*a);
   *a = NULL;
