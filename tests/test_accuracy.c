@@ -279,6 +279,11 @@ static void estimate_check(int order)
   cr_assert_eq(sl_accuracy_plan(&a, &p, &q), SL_OK, "%s", sl_error_message());
   cr_expect(q.planned && !q.rtol_auto && q.cells % 16 == 0 && q.cells >= 128, "cells %ld", q.cells);
   cr_expect(q.rtol > 0 && q.rtol <= X, "rtol %g", q.rtol);
+  /* FFT-friendly: cells/16 has no prime factor above 7 */
+  long m = q.cells / 16;
+  for (long f = 2; f <= 7; f++)
+    while (m % f == 0) m /= f;
+  cr_expect_eq(m, 1, "cells %ld = 16 x a number with a prime factor above 7", q.cells);
   cr_expect(strstr(sl_accuracy_line(a), "cells and rtol"), "%s", sl_accuracy_line(a));
   sl_driver_opts o;
   memset(&o, 0, sizeof o);
@@ -431,5 +436,73 @@ Test(accuracy, cli_estimate_flag, .timeout = 120)
   cJSON_Delete(j);
   free(js);
   unlink(deck);
+  rm_tmpdir(dir);
+}
+
+/* h of p at its output times, in-process (n_outputs x cells, m; malloc'ed). */
+static double *run_h(const sl_params *p)
+{
+  double *h = malloc(p->n_outputs * (size_t)p->cells * sizeof *h);
+  cr_assert(h);
+  sl_driver_opts o;
+  memset(&o, 0, sizeof o);
+  o.h_out = h;
+  cr_assert_eq(sl_driver_run(p, &o, NULL), SL_OK, "%s", sl_error_message());
+  return h;
+}
+
+/* rtol = auto says in summary.json which law set rtol, and CVODE's own
+ * estimate of its time error at each output time; against the time error
+ * measured by the same grid at rtol 1e-11, the last step's local error is
+ * below it and local x steps (no decay) above it. */
+Test(accuracy, time_error_in_summary_brackets_the_measured_one, .timeout = 120)
+{
+  sl_params p = {0};
+  cr_assert_eq(load(SHORT "[grid]\ncells = 256\n", &p, NULL, 0, NULL), SL_OK, "%s",
+               sl_error_message());
+  cr_assert(p.rtol_auto);
+  char *dir = make_tmpdir();
+  char *res = join(dir, "r");
+  run_params(&p, res, 0, NULL);
+  char *path = join(res, "summary.json");
+  char *js = slurp(path);
+  cJSON *j = js ? cJSON_Parse(js) : NULL;
+  cr_assert(j, "summary.json");
+  const cJSON *te = cJSON_GetObjectItem(j, "time_error");
+  cr_assert(te, "no time_error in %s", js);
+  cr_expect_str_eq(cJSON_GetStringValue(cJSON_GetObjectItem(te, "rtol_rule")), "auto");
+  cr_expect_eq(cJSON_GetObjectItem(te, "rtol")->valuedouble, p.rtol);
+  cr_expect(fabs(cJSON_GetObjectItem(te, "law_grid_error_h2")->valuedouble -
+                 sl_grid_error(&p, NULL)) <= 1e-12 * sl_grid_error(&p, NULL));
+  const cJSON *outs = cJSON_GetObjectItem(te, "outputs");
+  cr_assert_eq(cJSON_GetArraySize(outs), (int)p.n_outputs);
+
+  double *h = run_h(&p);
+  sl_params t = p;
+  t.rtol = 1e-11;
+  t.rtol_auto = 0;
+  double *ht = run_h(&t);
+  for (size_t k = 0; k < p.n_outputs; k++) {
+    double m = 0.0;
+    for (long i = 0; i < p.cells; i++)
+      m = fmax(m, fabs(h[k * (size_t)p.cells + (size_t)i] - ht[k * (size_t)p.cells + (size_t)i]));
+    double tru = m / p.h2;
+    const cJSON *o = cJSON_GetArrayItem(outs, (int)k);
+    double loc = cJSON_GetObjectItem(o, "local_error_h2")->valuedouble;
+    double bound = cJSON_GetObjectItem(o, "local_x_steps_h2")->valuedouble;
+    double steps = cJSON_GetObjectItem(o, "steps")->valuedouble;
+    double wrms = cJSON_GetObjectItem(o, "wrms")->valuedouble;
+    cr_expect(steps >= 1 && wrms > 0 && wrms <= 1.0, "t = %g s: steps %g, wrms %g", p.t_out[k],
+              steps, wrms);
+    cr_expect(loc > 0 && loc <= tru && tru <= bound,
+              "t = %g s: local %g h2, measured time error %g h2, local x steps %g h2", p.t_out[k],
+              loc, tru, bound);
+  }
+  free(h);
+  free(ht);
+  cJSON_Delete(j);
+  free(js);
+  free(path);
+  free(res);
   rm_tmpdir(dir);
 }

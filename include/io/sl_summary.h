@@ -41,6 +41,14 @@ typedef struct sl_run_info {
   double layer_t_s;      /* s, its end */
   double layer_wall_s;   /* s, its wall time */
   sl_solver_stats layer; /* its solver's counters */
+  /* CVODE's own time error at the output times (driver.c), n_time_error of
+   * them (the deck's outputs), or 0 when not measured: the estimated local
+   * error of its last step before output k (CVodeGetEstLocalErrors) mapped
+   * to h, max over x in m (NaN: not reached), its weighted RMS norm in units
+   * of the tolerance (CVodeGetErrWeights) and the steps since the previous
+   * output (NaN: not measured). */
+  size_t n_time_error;
+  const double *local_error_m, *local_error_wrms, *steps_between;
 } sl_run_info;
 
 /* summary.json's text for p and info (malloc'ed; free it with cJSON_free),

@@ -18,6 +18,7 @@
 #include "sl_deck.h"
 #include "sl_error.h"
 #include "sl_format.h"
+#include "sl_grid_error.h"
 #include "sl_text.h"
 
 /* A number as JSON text.  JSON has no NaN or Inf: those become null.  The
@@ -78,6 +79,53 @@ static int numbers_raw(cJSON *item)
 }
 
 /* Build the summary; NULL when cJSON runs out of memory. */
+/* "time_error": what set rtol (the deck's number, rtol = auto's law, or
+ * [solver] accuracy) and CVODE's own estimate of its time error at each
+ * output time (sl_run_info: the local error of its last step there, mapped
+ * to h).  docs/accuracy.md: "rtol = auto and the run's own time error". */
+static int add_time_error(cJSON *root, const sl_params *p, const sl_run_info *info)
+{
+  cJSON *te = cJSON_AddObjectToObject(root, "time_error");
+  if (!te) return 1;
+  int bad = 0;
+  const char *rule = p->planned ? "accuracy" : p->rtol_auto ? "auto" : "deck";
+  bad |= add_str(te, "rtol_rule", rule);
+  bad |= add_num(te, "rtol", p->rtol);
+  double eg = sl_grid_error(p, NULL);
+  if (p->rtol_auto && !p->planned) {
+    bad |= add_str(te, "law",
+                   "rtol = 3 x the grid error law E = C (dx/w1)^q (src/model/grid_error.c, "
+                   "constants fitted on the bench decks), held in [1e-10, 1e-3]");
+    bad |= add_num(te, "law_grid_error_h2", eg);
+  }
+  bad |= add_str(te, "method",
+                 "CVODE's estimated local error of its last step before each output time "
+                 "(CVodeGetEstLocalErrors), mapped to h, max over x; wrms: its weighted RMS "
+                 "norm with CVODE's weights (CVodeGetErrWeights; at most about 1 for an "
+                 "accepted step); steps: since the previous output. A one-step error, not the "
+                 "accumulated one; local_x_steps_h2, the steps' errors summed as if each were "
+                 "the last's and none decayed, is a rough upper bound of it (docs/accuracy.md)");
+  cJSON *arr = cJSON_AddArrayToObject(te, "outputs");
+  if (!arr) return 1;
+  double mx = NAN;
+  for (size_t k = 0; k < info->n_time_error && k < p->n_outputs; k++) {
+    double e = info->local_error_m[k] / p->h2;
+    if (isfinite(e) && !(e <= mx)) mx = e;
+    cJSON *o = cJSON_CreateObject();
+    if (!o || !cJSON_AddItemToArray(arr, o)) {
+      cJSON_Delete(o);
+      return 1;
+    }
+    bad |= add_num(o, "t_s", p->t_out[k]);
+    bad |= add_num(o, "local_error_h2", e);
+    bad |= add_num(o, "wrms", info->local_error_wrms[k]);
+    bad |= add_num(o, "steps", info->steps_between[k]);
+    bad |= add_num(o, "local_x_steps_h2", e * info->steps_between[k]);
+  }
+  bad |= add_num(te, "max_local_error_h2", mx);
+  return bad;
+}
+
 static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
 {
   cJSON *root = cJSON_CreateObject();
@@ -219,6 +267,7 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
       bad |= add_num(ly, "wall_s", info->layer_wall_s);
     }
   }
+  if (info->n_time_error && info->local_error_m) bad |= add_time_error(root, p, info);
   if (info->extra_json) {
     /* members made by another module (sl_accuracy), moved over whole */
     cJSON *x = cJSON_Parse(info->extra_json);

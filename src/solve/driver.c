@@ -330,6 +330,9 @@ void driver_free_run(run *r)
   if (r->LS) SUNLinSolFree(r->LS);
   if (r->y) N_VDestroy(r->y);
   if (r->ydot) N_VDestroy(r->ydot);
+  if (r->ele) N_VDestroy(r->ele);
+  if (r->ewt) N_VDestroy(r->ewt);
+  SL_FREE_ALL(r->loc_m, r->loc_wrms, r->loc_steps);
   if (r->ctx) SUNContext_Free(&r->ctx);
   sl_writer_destroy(&r->W);
   sl_precond_destroy(&r->P);
@@ -353,6 +356,53 @@ int driver_finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_
   }
   rc = driver_finish(r, info, cpu0, rc, info_out);
   return rc;
+}
+
+/* CVODE's own estimate of its time error at output k, just returned from
+ * CVode: the local error estimate of its last step (CVodeGetEstLocalErrors,
+ * in Delta) mapped to h as the rate is (surface_rate's map, linear; not
+ * with the nonlinear wall shear), max over x; its WRMS norm with CVODE's
+ * weights (CVodeGetErrWeights: 1 is the tolerance); the steps since the
+ * previous output.  A local error, not the global one: summary.json says
+ * so ("time_error"), and docs/accuracy.md compares it with the measured
+ * time error.  Uses r->hdot as scratch (after the snapshot). */
+static void time_error_at(run *r, size_t k)
+{
+  long n = r->g->n, steps = 0;
+  if (!r->ele || CVodeGetEstLocalErrors(r->cv, r->ele) != CV_SUCCESS ||
+      CVodeGetErrWeights(r->cv, r->ewt) != CV_SUCCESS)
+    return;
+  CVodeGetNumSteps(r->cv, &steps);
+  const double *e = N_VGetArrayPointer(r->ele), *w = N_VGetArrayPointer(r->ewt);
+  double s2 = 0.0;
+  for (long i = 0; i < n; i++) s2 += (e[i] * w[i]) * (e[i] * w[i]);
+  r->loc_wrms[k] = sqrt(s2 / (double)n);
+  r->loc_steps[k] = (double)(steps - r->steps_prev);
+  r->steps_prev = steps;
+  const double *dh = driver_surface_map(r, e);
+  if (!dh) return;
+  double m = 0.0;
+  for (long i = 0; i < n; i++) m = fmax(m, fabs(dh[i]));
+  r->loc_m[k] = m;
+}
+
+/* The vectors and per-output arrays of time_error_at, info pointed at them. */
+static int time_error_alloc(run *r, sl_run_info *info)
+{
+  size_t m = r->p->n_outputs;
+  r->ele = N_VClone(r->y);
+  r->ewt = N_VClone(r->y);
+  r->loc_m = malloc(m * sizeof *r->loc_m);
+  r->loc_wrms = malloc(m * sizeof *r->loc_wrms);
+  r->loc_steps = malloc(m * sizeof *r->loc_steps);
+  if (!r->ele || !r->ewt || !r->loc_m || !r->loc_wrms || !r->loc_steps)
+    SL_ERROR(SL_ERR_NOMEM, "out of memory");
+  for (size_t k = 0; k < m; k++) r->loc_m[k] = r->loc_wrms[k] = r->loc_steps[k] = NAN;
+  info->n_time_error = m;
+  info->local_error_m = r->loc_m;
+  info->local_error_wrms = r->loc_wrms;
+  info->steps_between = r->loc_steps;
+  return SL_OK;
 }
 
 /* CVODE (BDF, SPGMR with our preconditioner and J v) on r->y from t0. */
@@ -521,6 +571,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
 
   if (!o->Delta0 && t0 == 0.0 && (rc = initial_layer(r, Delta, &t0, &info)) < 0) goto cleanup;
   SL_CHECK(rc, cleanup, solver_create(r, t0));
+  SL_CHECK(rc, cleanup, time_error_alloc(r, &info));
 
   double t = t0;
   info.t_reached_s = t0;
@@ -576,6 +627,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
                               drc == CV_SUCCESS ? N_VGetArrayPointer(r->ydot) : NULL, profile)) < 0)
       goto cleanup;
     if (!profile) ks++; /* and the output time k is still ahead */
+    if (profile) time_error_at(r, k);
     if (profile && o->h_out) memcpy(o->h_out + k * (size_t)n, r->h, (size_t)n * sizeof *r->h);
     if (profile && o->delta_out)
       memcpy(o->delta_out + k * (size_t)n, r->delta, (size_t)n * sizeof *r->delta);

@@ -41,6 +41,10 @@ typedef struct run {
   double prog_lo, prog_wall_lo; /* s: lower end of the log-time progress, wall clock there */
   char cv_msg[512];             /* CVODE's last error message */
   int finished;                 /* the writers' last step is done */
+  /* CVODE's local error at the output times (time_error_at in driver.c) */
+  N_Vector ele, ewt;
+  double *loc_m, *loc_wrms, *loc_steps; /* n_outputs each */
+  long steps_prev;
 } run;
 
 /* driver.c */
@@ -51,6 +55,9 @@ void driver_free_run(run *r);                    /* everything r owns */
 int driver_finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out);
 
 /* driver_output.c */
+/* The map of h - h0 = F Delta applied to a change dDelta of the state, into
+ * r->hdot (n values, m); NULL when it is not linear (nonlinear wall shear). */
+const double *driver_surface_map(run *r, const double *dDelta);
 void driver_table_header(const sl_driver_opts *o);
 int driver_observe(run *r, double t, sl_obs *ob);
 int driver_emit(run *r, const sl_obs *ob, int profile);

@@ -83,7 +83,9 @@ int driver_emit(run *r, const sl_obs *ob, int profile)
 }
 
 /* dh/dt into r->hdot from dDelta/dt: the map of h - h0 = F Delta applied
- * to the rate; NULL when that map is not linear (nonlinear wall shear). */
+ * to the rate; NULL when that map is not linear (nonlinear wall shear).
+ * driver_surface_map (driver_internal.h) is the same map, for any change
+ * of Delta (the driver's local error estimate). */
 static const double *surface_rate(run *r, const double *dDelta)
 {
   long n = r->g->n;
@@ -96,6 +98,8 @@ static const double *surface_rate(run *r, const double *dDelta)
   sl_stencil_to_points(r->p->order, r->hdot, r->hdot, n); /* as h itself (sl_film_fields) */
   return r->hdot;
 }
+
+const double *driver_surface_map(run *r, const double *dDelta) { return surface_rate(r, dDelta); }
 
 /* The film's derived fields at state Delta (time t, rate dDelta or NULL),
  * then emit at the reported time t_rep. */
