@@ -156,8 +156,15 @@ BENCH_QUICK ?= 0
 $(BUILD)/sl_err: bench/sl_err.c $(LIBOBJ) | $(BUILD)/.deps
 	$(CC) $(CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS)
 
-bench: $(BIN)/softlevel $(BUILD)/sl_err
-	BIN='$(CURDIR)/$(BIN)/softlevel' ERR='$(CURDIR)/$(BUILD)/sl_err' BENCH_REPS='$(BENCH_REPS)' \
+# the pseudo-spectral peer (bench/spectral.c): the library reads its deck and
+# gives the Green's functions; SUNDIALS' band and dense solvers do its Newton
+$(BUILD)/spectral: bench/spectral.c $(LIBOBJ) | $(BUILD)/.deps
+	$(CC) $(CFLAGS) $(LDFLAGS) $^ -o $@ -lsundials_sunlinsolband -lsundials_sunmatrixband \
+	  -lsundials_sunlinsoldense -lsundials_sunmatrixdense $(LDLIBS)
+
+bench: $(BIN)/softlevel $(BUILD)/sl_err $(BUILD)/spectral
+	BIN='$(CURDIR)/$(BIN)/softlevel' ERR='$(CURDIR)/$(BUILD)/sl_err' \
+	  SPECTRAL='$(CURDIR)/$(BUILD)/spectral' BENCH_REPS='$(BENCH_REPS)' \
 	  BENCH_QUICK='$(BENCH_QUICK)' BENCH_WORK='$(CURDIR)/$(BUILD)/bench' bash bench/bench.sh
 
 # ---------------------------------------------------------------- hard cases, fuzzing, tools

@@ -41,6 +41,7 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 cd "$ROOT"
 BIN=${BIN:-$ROOT/bin/softlevel}
 ERR=${ERR:-$ROOT/build/sl_err}
+SPECTRAL=${SPECTRAL:-$ROOT/build/spectral}
 QUICK=${BENCH_QUICK:-0}
 [ "$QUICK" = 0 ] && QUICK=""
 DRY4=${BENCH_DRY_ORDER4:-0}
@@ -505,6 +506,17 @@ for d in $WP_DECKS; do
   done
 done
 
+# ---------------------------------------------------------------- the pseudo-spectral peer
+# The same equations by a cosine-series method of lines (bench/spectral.c, CVODE BDF with
+# a dense modal Jacobian), against the same converged references: bench/spectral.csv.
+spec_args=()
+for d in $WP_DECKS; do spec_args+=("$d=${CREF[$d]}"); done
+echo "bench: the pseudo-spectral peer" | tee -a "$LOG"
+SPECTRAL_MODES=${SPECTRAL_MODES:-$([ -n "$QUICK" ] && echo "256 512" || echo "256 512 1024")} \
+  SPECTRAL_RTOLS=${SPECTRAL_RTOLS:-$([ -n "$QUICK" ] && echo "1e-6" || echo "1e-4 1e-6")} \
+  SPECTRAL=$SPECTRAL ROOT=$ROOT bash "$OUT/spectral.sh" "$WORK/spectral.csv" "${spec_args[@]}" |
+  tee -a "$LOG"
+
 # ---------------------------------------------------------------- cost against N
 # fig5 with two output times: cost per step, memory and Krylov/Newton up to 262144 cells.
 reset_p
@@ -563,6 +575,7 @@ done
 reset_p
 point fig5 def io linear "${CELLS##* }" "$CELL_SWEEP_RTOL" "$REPS"
 cp "$CSV" "$OUT/results.csv"
+cp "$WORK/spectral.csv" "$OUT/spectral.csv"
 
 # ---------------------------------------------------------------- plots
 col() { head -1 "$CSV" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
@@ -581,6 +594,9 @@ for d in $WP_DECKS; do
     awk -F, -v d="$d" -v s="$sch" -v W="$CW" -v E="$CE" -v N="$CN" -v R="$CR" \
       '$1 == d && $2 == s && $3 == "default" && $E != "" { print $W, $E, $N, $R }' "$CSV" >"$WORK/plot/def_${d}_$sch.dat"
   done
+  # the pseudo-spectral peer: wall, error, modes, rtol
+  awk -F, -v d="$d" 'NR > 1 && $1 == d && $6 == "ok" { print $7, $12, $2, $3 }' "$OUT/spectral.csv" |
+    sort -g >"$WORK/plot/spec_${d}.dat"
 done
 for sch in o2 o4; do
   awk -F, -v s="$sch" -v N="$CN" -v T="$CT" -v K="$CK" -v M="$CM" \
@@ -622,6 +638,11 @@ EOF
         sep=", "
       fi
     done
+    f=$WORK/plot/spec_${d}.dat
+    if [ -s "$f" ]; then
+      plot+="$sep'$f' using 1:2 with linespoints lw 2 dt 4 pt 13 ps 1.2 lc rgb 'dark-orange' title 'pseudo-spectral peer (dense modal Jacobian)'"
+      sep=", "
+    fi
     for sch in def v010; do
       f=$WORK/plot/def_${d}_$sch.dat
       case $sch in def) lab="default run, this softlevel" lc=4 pt=9 ;; v010) lab="default run, 0.1.0" lc=3 pt=5 ;; esac
@@ -693,7 +714,8 @@ T_END=$EPOCHREALTIME
 echo "bench_elapsed_s=$(awk -v a="$T_START" -v b="$T_END" 'BEGIN { printf "%.0f", b - a }')" >>"$WORK/machine.txt"
 cp "$WORK/machine.txt" "$OUT/machine.txt"
 mkdir -p "$ROOT/docs"
-"$OUT/mkdoc.sh" "$OUT/results.csv" "$OUT/profile.csv" "$OUT/machine.txt" >"$WORK/performance.md"
+"$OUT/mkdoc.sh" "$OUT/results.csv" "$OUT/profile.csv" "$OUT/machine.txt" "$OUT/spectral.csv" \
+  >"$WORK/performance.md"
 mv "$WORK/performance.md" "$ROOT/docs/performance.md"
 echo "bench: wrote bench/results.csv, bench/work_precision.png, bench/cost_vs_cells.png," \
   "bench/profile.csv, docs/performance.md in $(grep bench_elapsed_s "$OUT/machine.txt" | cut -d= -f2) s" | tee -a "$LOG"

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# bench/mkdoc.sh RESULTS.csv PROFILE.csv MACHINE.txt > docs/performance.md
+# bench/mkdoc.sh RESULTS.csv PROFILE.csv MACHINE.txt [SPECTRAL.csv] > docs/performance.md
 #
 # Every number in the page comes from these three files (written by bench/bench.sh and
 # bench/profile.sh in the same run); nothing is typed in by hand.
 set -euo pipefail
 export LC_ALL=C
-RES=$1 PROF=$2 MACH=$3
+RES=$1 PROF=$2 MACH=$3 SPEC=${4:-}
 
 m() { awk -F= -v k="$1" '$1 == k { sub(/^[^=]*=/, ""); print; exit }' "$MACH"; }
 
@@ -493,3 +493,41 @@ END {
   print "- Output files of the runs are written under build/bench on the same file system as the"
   print "  project output directory."
 }' "$RES"
+
+# ---------------------------------------------------------------------- the pseudo-spectral peer
+# bench/spectral.csv (bench/spectral.sh) next to softlevel's order-4 points of the same decks
+# and references: for each peer point the cheapest softlevel point at least as accurate.
+[ -n "$SPEC" ] && [ -s "$SPEC" ] && awk -F, '
+FNR == 1 { file++; for (i = 1; i <= NF; i++) c[file, $i] = i; next }
+file == 1 { if ($c[1, "scheme"] == "o4" && $c[1, "sweep"] == "wp" && $c[1, "status"] == "ok" && $c[1, "err_max_h2"] != "") {
+    n++; sc[n] = $c[1, "case"]; se[n] = $c[1, "err_max_h2"]; sw[n] = $c[1, "wall_median_s"]; su[n] = $c[1, "cpu_median_s"]
+    sn[n] = $c[1, "cells"]; sr[n] = $c[1, "rtol"] }
+  next }
+{ m++; pc[m] = $c[2, "case"]; pn[m] = $c[2, "modes"]; pr[m] = $c[2, "rtol"]; pj[m] = $c[2, "jac"]; ps[m] = $c[2, "status"]
+  pw[m] = $c[2, "wall_s"]; pu[m] = $c[2, "cpu_s"]; pe[m] = $c[2, "err_max_h2"]; pt[m] = $c[2, "err_t_at_max_s"]
+  pst[m] = $c[2, "steps"]; pje[m] = $c[2, "jac_evals"]; pl[m] = $c[2, "load_1min"] }
+END {
+  print ""
+  print "## A peer: the same equations by a pseudo-spectral method of lines - bench/spectral.csv"
+  print ""
+  print "bench/spectral.c: the cosine coefficients of Delta on the domain (zero flux at the ends),"
+  print "the filter, pressure and u_s mode by mode from the layer\047s Green\047s functions (the"
+  print "library\047s), the products H^3 dp/dx and H du_s/dt at 3/2 as many midpoints as modes (FFTW"
+  print "DCT/DST, the 2/3 rule), the drag\047s implicit rate by a fixed point; CVODE BDF with a dense"
+  print "difference-quotient Jacobian in modal space. Same decks, same converged references and the"
+  print "same error (max over x at every output time, point values at the reference\047s centres);"
+  print "wall and CPU of its set-up and solve (without reading the reference), the machine\047s load"
+  print "when it ran. Right: the cheapest order-4 softlevel point (bench/results.csv, sweep `wp`,"
+  print "end-to-end wall) with an error at most the peer\047s."
+  print ""
+  print "| deck | modes | rtol | Jacobian | wall [s] | CPU [s] | steps | Jacobians | error [h2] | at t [s] | load | softlevel: cells, rtol | wall [s] | error [h2] |"
+  print "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  for (k = 1; k <= m; k++) {
+    if (ps[k] != "ok") { print "| " pc[k] " | " pn[k] " | " pr[k] " | " pj[k] " | failed | | | | | | " pl[k] " | | | |"; continue }
+    b = 0
+    for (i = 1; i <= n; i++) if (sc[i] == pc[k] && se[i] + 0 <= pe[k] + 0 && (b == 0 || sw[i] + 0 < sw[b] + 0)) b = i
+    sl = b ? sn[b] ", " sr[b] " | " sprintf("%.3f", sw[b]) " | " sprintf("%.2e", se[b]) : "none as accurate | | "
+    print "| " pc[k] " | " pn[k] " | " pr[k] " | " pj[k] " | " sprintf("%.3f", pw[k]) " | " sprintf("%.3f", pu[k]) " | " pst[k] " | " pje[k] " | " sprintf("%.2e", pe[k]) " | " pt[k] " | " pl[k] " | " sl " |"
+  }
+}' "$RES" "$SPEC"
+exit 0
