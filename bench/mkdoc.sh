@@ -517,16 +517,17 @@ END {
   print "difference-quotient Jacobian in modal space. Same decks, same converged references and the"
   print "same error (max over x at every output time, point values at the reference\047s centres);"
   print "wall and CPU of its set-up and solve (without reading the reference), the machine\047s load"
-  print "when it ran. Right: the cheapest order-4 softlevel point (bench/results.csv, sweep `wp`,"
-  print "end-to-end wall) with an error at most the peer\047s."
+  print "when it ran (CPU is the fairer column when the load was high). Right: the cheapest"
+  print "order-4 softlevel point (bench/results.csv, sweep `wp`, end-to-end wall and CPU) with an"
+  print "error at most the peer\047s."
   print ""
-  print "| deck | modes | rtol | Jacobian | wall [s] | CPU [s] | steps | Jacobians | error [h2] | at t [s] | load | softlevel: cells, rtol | wall [s] | error [h2] |"
-  print "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  print "| deck | modes | rtol | Jacobian | wall [s] | CPU [s] | steps | Jacobians | error [h2] | at t [s] | load | softlevel: cells, rtol | wall [s] | CPU [s] | error [h2] |"
+  print "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for (k = 1; k <= m; k++) {
-    if (ps[k] != "ok") { print "| " pc[k] " | " pn[k] " | " pr[k] " | " pj[k] " | failed | | | | | | " pl[k] " | | | |"; continue }
+    if (ps[k] != "ok") { print "| " pc[k] " | " pn[k] " | " pr[k] " | " pj[k] " | failed | | | | | | " pl[k] " | | | | |"; continue }
     b = 0
     for (i = 1; i <= n; i++) if (sc[i] == pc[k] && se[i] + 0 <= pe[k] + 0 && (b == 0 || sw[i] + 0 < sw[b] + 0)) b = i
-    sl = b ? sn[b] ", " sr[b] " | " sprintf("%.3f", sw[b]) " | " sprintf("%.2e", se[b]) : "none as accurate | | "
+    sl = b ? sn[b] ", " sr[b] " | " sprintf("%.3f", sw[b]) " | " sprintf("%.3f", su[b]) " | " sprintf("%.2e", se[b]) : "none as accurate | | | "
     print "| " pc[k] " | " pn[k] " | " pr[k] " | " pj[k] " | " sprintf("%.3f", pw[k]) " | " sprintf("%.3f", pu[k]) " | " pst[k] " | " pje[k] " | " sprintf("%.2e", pe[k]) " | " pt[k] " | " pl[k] " | " sl " |"
   }
 }' "$RES" "$SPEC"
