@@ -509,7 +509,10 @@ done
 # ---------------------------------------------------------------- the pseudo-spectral peer
 # The same equations by a cosine-series method of lines (bench/spectral.c, CVODE BDF with
 # a dense modal Jacobian), against the same converged references: bench/spectral.csv.
-spec_args=()
+# Its check: the linearised deck against the linear Fourier solution (softlevel linear).
+"$BIN" linear "$ROOT/inputs/fig5_linearised.deck" --set grid.cells=8192 -o "$WORK/spec_linref" \
+  -q --force
+spec_args=("linearised=$WORK/spec_linref")
 for d in $WP_DECKS; do spec_args+=("$d=${CREF[$d]}"); done
 echo "bench: the pseudo-spectral peer" | tee -a "$LOG"
 SPECTRAL_MODES=${SPECTRAL_MODES:-$([ -n "$QUICK" ] && echo "256 512" || echo "256 512 1024")} \

@@ -519,15 +519,16 @@ END {
   print "wall and CPU of its set-up and solve (without reading the reference), the machine\047s load"
   print "when it ran (CPU is the fairer column when the load was high). Right: the cheapest"
   print "order-4 softlevel point (bench/results.csv, sweep `wp`, end-to-end wall and CPU) with an"
-  print "error at most the peer\047s."
+  print "error at most the peer\047s. The rows `linearised` check the peer itself: inputs/fig5_linearised.deck"
+  print "against the exact linear solution (`softlevel linear`, 8192 points; no softlevel column)."
   print ""
   print "| deck | modes | rtol | Jacobian | wall [s] | CPU [s] | steps | Jacobians | error [h2] | at t [s] | load | softlevel: cells, rtol | wall [s] | CPU [s] | error [h2] |"
   print "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   for (k = 1; k <= m; k++) {
     if (ps[k] != "ok") { print "| " pc[k] " | " pn[k] " | " pr[k] " | " pj[k] " | failed | | | | | | " pl[k] " | | | | |"; continue }
     b = 0
-    for (i = 1; i <= n; i++) if (sc[i] == pc[k] && se[i] + 0 <= pe[k] + 0 && (b == 0 || sw[i] + 0 < sw[b] + 0)) b = i
-    sl = b ? sn[b] ", " sr[b] " | " sprintf("%.3f", sw[b]) " | " sprintf("%.3f", su[b]) " | " sprintf("%.2e", se[b]) : "none as accurate | | | "
+    if (pc[k] != "linearised") for (i = 1; i <= n; i++) if (sc[i] == pc[k] && se[i] + 0 <= pe[k] + 0 && (b == 0 || sw[i] + 0 < sw[b] + 0)) b = i
+    sl = b ? sn[b] ", " sr[b] " | " sprintf("%.3f", sw[b]) " | " sprintf("%.3f", su[b]) " | " sprintf("%.2e", se[b]) : (pc[k] == "linearised" ? "(exact linear solution) | | | " : "none as accurate | | | ")
     print "| " pc[k] " | " pn[k] " | " pr[k] " | " pj[k] " | " sprintf("%.3f", pw[k]) " | " sprintf("%.3f", pu[k]) " | " pst[k] " | " pje[k] " | " sprintf("%.2e", pe[k]) " | " pt[k] " | " pl[k] " | " sl " |"
   }
 }' "$RES" "$SPEC"

@@ -4,7 +4,8 @@
 #
 #   SPECTRAL=build/spectral ROOT=. bash bench/spectral.sh OUT.csv DECK=REFDIR...
 #
-# DECK is a bench case (fig5 -> inputs/paper_fig5.deck, else inputs/hard/DECK.deck), REFDIR
+# DECK is a bench case (fig5 -> inputs/paper_fig5.deck, linearised -> inputs/fig5_linearised.deck,
+# the peer's check against the exact linear solution, else inputs/hard/DECK.deck), REFDIR
 # a softlevel result of it (its profiles.csv: point values, order 4, as bench.sh's
 # converged reference).  For every MODES in SPECTRAL_MODES and RTOL in SPECTRAL_RTOLS
 # (defaults "256 512 1024" and "1e-4 1e-6"), with SPECTRAL_JAC (dense, or band with
@@ -29,6 +30,7 @@ for arg in "$@"; do
   d=${arg%%=*} ref=${arg#*=}
   deck=$ROOT/inputs/hard/$d.deck
   [ "$d" = fig5 ] && deck=$ROOT/inputs/paper_fig5.deck
+  [ "$d" = linearised ] && deck=$ROOT/inputs/fig5_linearised.deck # REF: `softlevel linear`
   for n in $MODES; do
     for rt in $RTOLS; do
       load=$(cut -d' ' -f1 /proc/loadavg)
