@@ -594,7 +594,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
         SL_SET(rc, "interrupted at t = %g s (--resume continues from the last output time)", t);
       } else {
         char *name = CVodeGetReturnFlagName(flag);
-        static char sentence[1536];
+        static char sentence[2560];
         /* time and flag first, then the advice as its own sentence, so that
          * "... or loosen rtol" is not read as "rtol at t = ..." */
         char why[768];
