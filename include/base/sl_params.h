@@ -48,6 +48,12 @@ typedef enum {
   SL_WALL_SHEAR_NONLINEAR = 2 /* tau = -(h0 + Delta) dp/dx */
 } sl_wall_shear;
 
+/* The capillary pressure's curvature (docs/model.md §14). */
+typedef enum {
+  SL_CURVATURE_SMALL_SLOPE = 0, /* the paper: p = -gamma h'' */
+  SL_CURVATURE_FULL = 1         /* p = -gamma (h'/sqrt(1 + h'^2))' */
+} sl_curvature;
+
 typedef struct sl_params {
   const char *deck_path; /* the deck file as given on the command line ("" if none) */
 
@@ -68,6 +74,7 @@ typedef struct sl_params {
   sl_drag drag;
   sl_liquid liquid;
   sl_wall_shear wall_shear;
+  sl_curvature curvature; /* [model] curvature */
 
   /* [initial] (sl_initial.h) */
   sl_initial_shape initial;

@@ -167,4 +167,40 @@ const double *sl_elastic_symbol_m0(const sl_elastic *E);
  * load with it, as this operator does (docs/model.md §13). */
 const double *sl_elastic_symbol_sigma(const sl_elastic *E);
 
+
+/* ---- the full curvature (docs/model.md §14, [model] curvature = full).
+ * Only for an operator made with p->curvature = SL_CURVATURE_FULL; F, F'
+ * and F'' are sl_curvature.h's, K the normal compliance (k_eff/mu), S the
+ * map from a pressure to u_s at the faces, T = I + K F'(w).
+ *
+ * The surface w = h - h0 (cell averages, m) of the thickness excess Delta:
+ * w + K F(w) = Delta by Newton's method from the small-slope surface, each
+ * step by GMRES (SPGMR) preconditioned by (I + A)^-1, until the relative L2
+ * step is below tol (at most maxit steps).  Also gives the face slopes
+ * G w (N+1 values) and p = F(w) (Pa) at the solution.  Returns the GMRES
+ * iterations (>= 1) or -1 if not converged. */
+int sl_elastic_curv_surface(sl_elastic *E, const double *Delta, double *w, double *slope,
+                            double *p, double tol, int maxit);
+
+/* x <- T^-1 v at the surface of the face slopes slope (GMRES to the
+ * relative preconditioned residual tol); v and x may alias.  Returns the
+ * iterations (>= 1) or -1. */
+int sl_elastic_curv_tangent(sl_elastic *E, const double *slope, const double *v, double *x,
+                            double tol, int maxit);
+
+/* The rate with the drag: z <- B^-1 (f - (K + D diag(h0 + dH) S) g),
+ * B = I + (K + D diag(h0 + dH) S) F'(w), and y <- z + K (F'(w) z + g); g
+ * (N values) may be NULL (0), dH (N+1 face values) NULL for the linear drag,
+ * z NULL when not wanted.  f and y may alias.  Returns the GMRES iterations
+ * (>= 1) or -1. */
+int sl_elastic_curv_rate(sl_elastic *E, const double *slope, const double *dH, const double *f,
+                         const double *g, double *y, double *z, double tol, int maxit);
+
+/* u_s of the cell pressure field p: at the cell centres (us) and the N+1
+ * faces (us_f), either NULL. */
+void sl_elastic_curv_us(sl_elastic *E, const double *p, double *us, double *us_f);
+
+/* Delta <- w + K F(w), the thickness excess of the surface w (explicit). */
+void sl_elastic_curv_thickness(sl_elastic *E, const double *w, double *Delta);
+
 #endif

@@ -170,6 +170,15 @@ void deck_cross_checks(ctx *c)
               "[model] wall_shear = %s: expected [grid] order = 2 with the wall shear (the "
               "fourth-order scheme has no wall shear yet), got order = 4%s",
               c->given[kws], dflt);
+  { /* [model] curvature = full: not with the nonlinear wall shear (docs/model.md §14) */
+    int kcv = K("model", "curvature");
+    if (c->seen[kcv] && c->choice[kcv] == SL_CURVATURE_FULL && c->seen[kws] &&
+        c->choice[kws] == SL_WALL_SHEAR_NONLINEAR)
+      deck_fail(c, later(c->seen[kws], c->seen[kcv]),
+                "[model] curvature = full: expected wall_shear = off or linear with the full "
+                "curvature (the nonlinear wall shear's implicit pressure has the linear "
+                "curvature only), got wall_shear = nonlinear");
+  }
   if (c->seen[kly] && c->ival[kly] > 1 &&
       (ord != 4 || (c->seen[ksh] && c->choice[ksh] != SL_INITIAL_STEP)))
     deck_fail(c, c->seen[kly],
@@ -365,6 +374,7 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("model", "drag")]) p->drag = (sl_drag)c->choice[k];
   if (c->seen[k = K("model", "liquid")]) p->liquid = (sl_liquid)c->choice[k];
   if (c->seen[k = K("model", "wall_shear")]) p->wall_shear = (sl_wall_shear)c->choice[k];
+  if (c->seen[k = K("model", "curvature")]) p->curvature = (sl_curvature)c->choice[k];
   p->order = (int)effective_order(c);
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("substrate", "E")]) p->mu = c->val[k] / 3.0;

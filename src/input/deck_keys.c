@@ -46,6 +46,9 @@ const key_def deck_keys[] = {
      "lubrication|stokes", ST_NONE, 0, "liquid model"},
     {"model", "wall_shear", K_CHOICE, "", REQ_NO, 0, "off", NAN, NAN, 0, 0, "off|linear|nonlinear",
      ST_NONE, 0, "liquid's shear on the solid: none | -h0 dp/dx | -(h0+Delta) dp/dx"},
+    {"model", "curvature", K_CHOICE, "", REQ_NO, 0, "small_slope", NAN, NAN, 0, 0,
+     "small_slope|full", ST_NONE, 0,
+     "capillary pressure: -gamma h'' | -gamma (h'/sqrt(1 + h'^2))' (docs/model.md §14)"},
 
     {"initial", "shape", K_CHOICE, "", REQ_NO, 0, "step", NAN, NAN, 0, 0,
      "step|smooth_step|profile|restart", ST_NONE, 0,

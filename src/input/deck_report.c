@@ -39,6 +39,7 @@ static int choice_of(const sl_params *p, const key_def *d)
   if (d == &deck_keys[K("solver", "jtimes")]) return p->jtimes_dq;
   if (d == &deck_keys[K("initial", "shape")]) return (int)p->initial;
   if (d == &deck_keys[K("model", "wall_shear")]) return (int)p->wall_shear;
+  if (d == &deck_keys[K("model", "curvature")]) return (int)p->curvature;
   return (int)p->liquid;
 }
 

@@ -177,6 +177,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     SL_ERROR(SL_ERR_INVALID, "elastic operator needs an elastic substrate and >= 4 cells");
   if (!kernel) kernel = &sl_kernel_paper;
   long n = g->n;
+  int rc;
   sl_elastic *e = calloc(1, sizeof *e);
   if (!e) SL_ERROR(SL_ERR_NOMEM, "out of memory for the elastic operator");
   e->n = n;
@@ -214,6 +215,10 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   if (!e->fv || !e->fV || (e->shear == SL_WALL_SHEAR_NONLINEAR && !(e->kb && e->kz))) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the FFT buffer (%ld points)", n);
+  }
+  if (p->curvature == SL_CURVATURE_FULL && (rc = sl_elastic_curv_create(e, p->gamma)) != SL_OK) {
+    sl_elastic_destroy(&e);
+    SL_ERROR(rc, "no memory or SPGMR for the full curvature's solves (%ld modes)", n);
   }
   if (e->shear == SL_WALL_SHEAR_NONLINEAR && sl_elastic_shear_krylov_create(e) != SL_OK) {
     sl_elastic_destroy(&e);
@@ -264,6 +269,10 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     e->to_p[m] = gam * s2 * e->to_h[m];
     e->to_us[m] = us;
     e->m0[m] = 1.0 + e->h0 * sf * us;
+    if (e->kmu) { /* the full curvature's compliances (elastic_curv.c) */
+      e->kmu[m] = k / mu;
+      e->ikmu[m] = iks / mu;
+    }
     if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
       e->iks0[m] = iks0;
       e->tt[m] = t;
@@ -289,6 +298,7 @@ void sl_elastic_destroy(sl_elastic **E)
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);
+  sl_elastic_curv_free(e);
   if (e->ls) SUNLinSolFree(e->ls);
   if (e->vb) N_VDestroy(e->vb);
   if (e->vz) N_VDestroy(e->vz);

@@ -47,6 +47,16 @@ struct sl_elastic {
   SUNLinearSolver ls;
   N_Vector vb, vz;
   const struct shear_mass *sm;
+  /* [model] curvature = full only (NULL otherwise; elastic_curv.c,
+   * docs/model.md §14): the compliances kmu = k_eff/mu and ikmu =
+   * i k_s,eff/mu per mode (n + 1 each), work arrays, SPGMR of size N over
+   * cb (right-hand side) and cz (solution), and the operator of the current
+   * solve, which SPGMR's callbacks read. */
+  double gamma;
+  double *kmu, *ikmu, *cq, *cQ, *cr, *cu, *cdw, *cb, *cz;
+  SUNLinearSolver cls;
+  N_Vector cvb, cvz;
+  const struct curv_op *cop;
 };
 
 /* The nonlinear wall shear's GMRES: Krylov dimension, and the relative
@@ -65,5 +75,15 @@ void sl_elastic_faces_from_w1(sl_elastic *e, double *u);
 /* SPGMR and its vectors for the nonlinear wall shear (elastic_shear.c):
  * SL_OK or SL_ERR_LIB; sl_elastic_destroy frees what it made. */
 int sl_elastic_shear_krylov_create(sl_elastic *e);
+/* Restarted GMRES by cycles of the solver ls (one restart cycle per
+ * SUNLinSolSolve; ls left preconditioned, its operator set) for A z = b on
+ * vz (initial guess in z, nz values) and vb, bnorm = |P^-1 b|, with the
+ * stagnation rule of elastic_shear.c.  Returns the iterations or -1. */
+int sl_elastic_gmres_cycles(SUNLinearSolver ls, N_Vector vz, N_Vector vb, double *z, size_t nz,
+                            double bnorm, double tol, int maxit);
+/* The full curvature's symbols, arrays and SPGMR (elastic_curv.c): SL_OK,
+ * SL_ERR_NOMEM or SL_ERR_LIB; sl_elastic_destroy frees what it made. */
+int sl_elastic_curv_create(sl_elastic *e, double gamma);
+void sl_elastic_curv_free(sl_elastic *e);
 
 #endif

@@ -232,24 +232,31 @@ int sl_elastic_shear_krylov_create(sl_elastic *e)
   return SL_OK;
 }
 
-/* Restarted GMRES(SHEAR_KRYLOV) for A kz = kb (SUNDIALS' SPGMR, left
- * preconditioned by P), kz holding the initial guess, bnorm = |P^-1 kb|;
- * stops when |P^-1 (kb - A kz)| <= tol bnorm.  SPGMR's own restarts would run to
- * the last one when the residual stagnates, so each cycle is one call and
- * the stagnation rule is applied between them.  Returns the iterations, or
- * -1. */
+/* Restarted GMRES(SHEAR_KRYLOV) for A kz = kb with the operator S. */
 static int shear_gmres(sl_elastic *e, const shear_mass *S, double bnorm, double tol, int maxit)
 {
+  e->sm = S;
+  return sl_elastic_gmres_cycles(e->ls, e->vz, e->vb, e->kz, 2 * (size_t)e->n, bnorm, tol, maxit);
+}
+
+/* Restarted GMRES for A z = b (SUNDIALS' SPGMR, left preconditioned by P),
+ * z holding the initial guess, bnorm = |P^-1 b|; stops when
+ * |P^-1 (b - A z)| <= tol bnorm.  SPGMR's own restarts would run to the last
+ * one when the residual stagnates, so each cycle is one call and the
+ * stagnation rule is applied between them.  Returns the iterations, or -1. */
+
+int sl_elastic_gmres_cycles(SUNLinearSolver ls, N_Vector vz, N_Vector vb, double *z, size_t nz,
+                            double bnorm, double tol, int maxit)
+{
   if (bnorm == 0.0) {
-    memset(e->kz, 0, 2 * (size_t)e->n * sizeof(double));
+    memset(z, 0, nz * sizeof(double));
     return 0;
   }
-  e->sm = S;
   int it = 0;
   double prev = INFINITY;
   while (it < maxit) {
-    int flag = SUNLinSolSolve(e->ls, NULL, e->vz, e->vb, tol * bnorm);
-    it += SUNLinSolNumIters(e->ls);
+    int flag = SUNLinSolSolve(ls, NULL, vz, vb, tol * bnorm);
+    it += SUNLinSolNumIters(ls);
     if (flag == SUNLS_SUCCESS) return it;
     if (flag != SUNLS_RES_REDUCED && flag != SUNLS_CONV_FAIL) return -1;
     /* Stagnant at round-off: on the unresolved step of t = 0 the term
@@ -259,7 +266,7 @@ static int shear_gmres(sl_elastic *e, const shear_mass *S, double bnorm, double 
      * cells; below 1e-12 once the profile is resolved, e.g. a tanh of width
      * 100 nm on 16384 cells).  A cycle that does not halve the residual
      * below SHEAR_FLOOR is accepted. */
-    double res = SUNLinSolResNorm(e->ls);
+    double res = SUNLinSolResNorm(ls);
     if (res <= SHEAR_FLOOR * bnorm && res > 0.5 * prev) return it;
     prev = res;
   }

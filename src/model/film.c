@@ -24,7 +24,9 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "sl_curvature.h"
 #include "sl_error.h"
 #include "sl_stencil.h"
 #include "sl_mem.h"
@@ -64,6 +66,15 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
       return rc;
     }
   }
+  f->curv = p->curvature == SL_CURVATURE_FULL;
+  if (f->curv) {
+    double **cf[] = {&f->cs, &f->csj, &f->cw, &f->czj, &f->cg, &f->cwv};
+    for (size_t k = 0; k < sizeof cf / sizeof cf[0]; k++)
+      if (!(*cf[k] = calloc((size_t)f->n + 1, sizeof(double)))) {
+        sl_film_destroy(&f);
+        SL_ERROR(SL_ERR_NOMEM, "out of memory for the full curvature (%ld cells)", g->n);
+      }
+  }
   *F = f;
   return SL_OK;
 }
@@ -83,7 +94,8 @@ void sl_film_destroy(sl_film **F)
   sl_elastic_destroy(&(*F)->E);
   SL_FREE_ALL((*F)->pc, (*F)->f, (*F)->dH, (*F)->pv, (*F)->mob, (*F)->dml, (*F)->dmr, (*F)->gp,
               (*F)->usdot, (*F)->dHj, (*F)->gpr, (*F)->gpdj, (*F)->yfj, (*F)->xs, (*F)->gps,
-              (*F)->gpv, (*F)->guard, *F);
+              (*F)->gpv, (*F)->guard, (*F)->cs, (*F)->csj, (*F)->cw, (*F)->czj, (*F)->cg,
+              (*F)->cwv, *F);
   *F = NULL;
 }
 
@@ -109,6 +121,10 @@ void sl_film_pressure_stencil(const sl_film *F, const double *v, double *p)
 
 /* The face value of cell data v at face j (1..N-1) for the film's order
  * (sl_stencil.h). */
+/* The full curvature's J v inner solves: relative tolerance (a looser one
+ * makes J v nonlinear in v, as with the wall shear, docs/model.md §13). */
+#define CURV_JV_TOL 1e-8
+
 static inline double face_value(const sl_film *F, const double *v, long j)
 {
   return F->order == 4 ? sl_stencil_face_value4(v, j, F->n) : 0.5 * (v[j - 1] + v[j]);
@@ -152,9 +168,27 @@ static int shear_pressure(sl_film *F, const double *Delta, double *p, double *gp
   return it;
 }
 
+/* The full curvature's pressure p of the state Delta (docs/model.md §14),
+ * its face slopes into slope and, on a soft layer, the surface into F->cw;
+ * returns the inner iterations (>= 1; 1 when rigid) or -1 if the surface's
+ * Newton solve failed. */
+static int curv_pressure(sl_film *F, const double *Delta, double *p, double *slope)
+{
+  if (!F->E) {
+    sl_curvature_slopes(F->order, Delta, F->n, F->dx, slope);
+    sl_curvature_pressure(slope, F->n, F->dx, F->p->gamma, p);
+    return 1;
+  }
+  int it = sl_elastic_curv_surface(F->E, Delta, F->cw, slope, p, F->p->inner_tol, 50);
+  if (it > 0) F->inner_iters += it;
+  return it;
+}
+
 void sl_film_pressure(sl_film *F, const double *Delta, double *p)
 {
-  if (F->shear == SL_WALL_SHEAR_NONLINEAR) /* a failed solve leaves its last iterate */
+  if (F->curv) /* a failed solve leaves its last iterate */
+    curv_pressure(F, Delta, p, F->cs);
+  else if (F->shear == SL_WALL_SHEAR_NONLINEAR) /* a failed solve leaves its last iterate */
     shear_pressure(F, Delta, p, F->gps);
   else if (F->E)
     sl_elastic_pressure(F->E, Delta, p);
@@ -208,6 +242,12 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
       F->recoverable++;
       return 1;
     }
+  } else if (F->curv) {
+    if (curv_pressure(F, Delta, p, F->cs) < 0) {
+      F->inner_fails++;
+      F->recoverable++;
+      return 1;
+    }
   } else
     sl_film_pressure(F, Delta, p);
   /* order 2: q_j = mob_j (p_j - p_{j-1}); f_i = (q_{i+1} - q_i)/dx^2. */
@@ -243,9 +283,11 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
       face_excess(F, Delta, F->dH);
       dH = F->dH;
     }
-    int it = shear ? sl_elastic_shear_mass_solve(F->E, f, dH, F->dH, F->gpr, NULL, dDelta,
-                                                 F->p->inner_tol, 200)
-                   : sl_elastic_mass_solve_warm(F->E, f, dH, dDelta, F->p->inner_tol, 200);
+    int it = shear    ? sl_elastic_shear_mass_solve(F->E, f, dH, F->dH, F->gpr, NULL, dDelta,
+                                                    F->p->inner_tol, 200)
+             : F->curv ? sl_elastic_curv_rate(F->E, F->cs, dH, f, NULL, dDelta, NULL,
+                                              F->p->inner_tol, 200)
+                       : sl_elastic_mass_solve_warm(F->E, f, dH, dDelta, F->p->inner_tol, 200);
     if (it < 0) {
       F->inner_fails++;
       F->recoverable++;
@@ -298,9 +340,62 @@ void sl_film_faces(sl_film *F, const double *Delta)
   }
 }
 
+/* The full curvature's jtsetup (docs/model.md §14): the state's slopes and,
+ * with a drag, its surface rate z = T^-1 dDelta, pdot = F'(w) z and (nonlinear
+ * drag) the u_s rate S pdot at the faces. */
+static void curv_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
+{
+  long n = F->n;
+  memcpy(F->csj, F->cs, ((size_t)n + 1) * sizeof(double)); /* sl_film_faces' pressure */
+  if (!F->E || F->drag == SL_DRAG_OFF) return;
+  int it = sl_elastic_curv_tangent(F->E, F->csj, dDelta, F->czj, CURV_JV_TOL, 200);
+  if (it > 0) F->inner_iters += it; /* a failure only makes J v less exact */
+  if (F->drag == SL_DRAG_NONLINEAR) {
+    face_excess(F, Delta, F->dHj);
+    sl_curvature_dpressure(F->order, F->csj, F->czj, n, F->dx, F->p->gamma, F->cg);
+    sl_elastic_curv_us(F->E, F->cg, NULL, F->usdot);
+  }
+}
+
+/* J v with the full curvature: the exact directional derivative (docs/model.md
+ * §14), its inner solves to CURV_JV_TOL. */
+static int curv_jtimes(sl_film *F, const double *v, double *Jv)
+{
+  long n = F->n;
+  int nl_drag = F->drag == SL_DRAG_NONLINEAR;
+  const double *wv = v;
+  if (F->E) { /* w_v = T^-1 v */
+    int it = sl_elastic_curv_tangent(F->E, F->csj, v, F->cwv, CURV_JV_TOL, 200);
+    if (it < 0) {
+      F->inner_fails++;
+      return 1;
+    }
+    F->inner_iters += it;
+    wv = F->cwv;
+  }
+  sl_curvature_dpressure(F->order, F->csj, wv, n, F->dx, F->p->gamma, F->pv);
+  sl_film_flux_divergence(F, v, F->pv, nl_drag && F->E ? F->usdot : NULL, Jv);
+  if (F->E && F->drag != SL_DRAG_OFF) {
+    sl_curvature_d2pressure(F->order, F->csj, wv, F->czj, n, F->dx, F->p->gamma, F->cg);
+    int it = sl_elastic_curv_rate(F->E, F->csj, nl_drag ? F->dHj : NULL, Jv, F->cg, Jv, NULL,
+                                  CURV_JV_TOL, 200);
+    if (it < 0) {
+      F->inner_fails++;
+      return 1;
+    }
+    F->inner_iters += it;
+  }
+  sl_film_set_mean(Jv, n, 0.0);
+  return 0;
+}
+
 void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
 {
   sl_film_faces(F, Delta);
+  if (F->curv) {
+    curv_jtsetup(F, Delta, dDelta);
+    return;
+  }
   if (F->drag == SL_DRAG_NONLINEAR || F->shear == SL_WALL_SHEAR_NONLINEAR)
     face_excess(F, Delta, F->dHj);
   if (F->drag != SL_DRAG_OFF && F->shear == SL_WALL_SHEAR_NONLINEAR) {
@@ -316,6 +411,7 @@ void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
 
 int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
 {
+  if (F->curv) return curv_jtimes(F, v, Jv);
   long n = F->n;
   int nl_drag = F->drag == SL_DRAG_NONLINEAR, shear = F->shear == SL_WALL_SHEAR_NONLINEAR;
   if (shear) {           /* the linearised implicit pressure: src = v_f (G p_s)_state */
@@ -355,7 +451,19 @@ void sl_film_fields(sl_film *F, const double *Delta, double *h, double *delta, d
 {
   long n = F->n;
   double h0 = F->h0;
-  if (F->shear == SL_WALL_SHEAR_NONLINEAR) {
+  if (F->curv) { /* converged by the RHS at this state */
+    double *pp = p ? p : F->pv;
+    curv_pressure(F, Delta, pp, F->cs);
+    for (long i = 0; i < n; i++) {
+      double w = F->E ? F->cw[i] : Delta[i];
+      if (h) h[i] = h0 + w;
+      if (delta) delta[i] = w - Delta[i];
+    }
+    if (us && F->E)
+      sl_elastic_curv_us(F->E, pp, us, NULL);
+    else if (us)
+      for (long i = 0; i < n; i++) us[i] = 0.0;
+  } else if (F->shear == SL_WALL_SHEAR_NONLINEAR) {
     double *pp = p ? p : F->pv;
     shear_pressure(F, Delta, pp, NULL); /* converged by the RHS at this state */
     sl_elastic_shear_fields(F->E, Delta, h, delta, us, NULL);

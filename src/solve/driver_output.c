@@ -89,6 +89,7 @@ static const double *surface_rate(run *r, const double *dDelta)
   long n = r->g->n;
   if (sl_film_wall_shear(r->F) == SL_WALL_SHEAR_NONLINEAR) return NULL;
   sl_elastic *E = sl_film_elastic(r->F);
+  if (E && r->p->curvature == SL_CURVATURE_FULL) return NULL; /* w(Delta) is not linear */
   if (E)
     sl_elastic_fields(E, dDelta, r->hdot, NULL, NULL, NULL);
   else
