@@ -32,7 +32,7 @@ void sl_curvature_slopes(int order, const double *w, long n, double dx, double *
       (out)[j - 1] = c_ * (q_ - qprev_);                                                           \
       qprev_ = q_;                                                                                 \
     }                                                                                              \
-    (out)[(n) - 1] = -c_ * qprev_;                                                                 \
+    (out)[(n)-1] = -c_ * qprev_;                                                                   \
   } while (0)
 
 void sl_curvature_pressure(const double *slope, long n, double dx, double gamma, double *p)
@@ -43,8 +43,8 @@ void sl_curvature_pressure(const double *slope, long n, double dx, double gamma,
 void sl_curvature_dpressure(int order, const double *slope, const double *v, long n, double dx,
                             double gamma, double *pv)
 {
-  FACE_DIVERGENCE(pv, n, dx, gamma, face_grad(order, v, j, n, dx) *
-                                        pow(1.0 + slope[j] * slope[j], -1.5));
+  FACE_DIVERGENCE(pv, n, dx, gamma,
+                  face_grad(order, v, j, n, dx) * pow(1.0 + slope[j] * slope[j], -1.5));
 }
 
 void sl_curvature_d2pressure(int order, const double *slope, const double *a, const double *b,

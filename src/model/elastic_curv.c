@@ -147,8 +147,8 @@ static int curv_solve(sl_elastic *e, const curv_op *op, const double *b, double 
   return it > 0 ? it : 1;
 }
 
-int sl_elastic_curv_surface(sl_elastic *e, const double *Delta, double *w, double *slope,
-                            double *p, double tol, int maxit)
+int sl_elastic_curv_surface(sl_elastic *e, const double *Delta, double *w, double *slope, double *p,
+                            double tol, int maxit)
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n), *r = e->cr, *dw = e->cdw;

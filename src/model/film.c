@@ -94,8 +94,8 @@ void sl_film_destroy(sl_film **F)
   sl_elastic_destroy(&(*F)->E);
   SL_FREE_ALL((*F)->pc, (*F)->f, (*F)->dH, (*F)->pv, (*F)->mob, (*F)->dml, (*F)->dmr, (*F)->gp,
               (*F)->usdot, (*F)->dHj, (*F)->gpr, (*F)->gpdj, (*F)->yfj, (*F)->xs, (*F)->gps,
-              (*F)->gpv, (*F)->guard, (*F)->cs, (*F)->csj, (*F)->cw, (*F)->czj, (*F)->cg,
-              (*F)->cwv, *F);
+              (*F)->gpv, (*F)->guard, (*F)->cs, (*F)->csj, (*F)->cw, (*F)->czj, (*F)->cg, (*F)->cwv,
+              *F);
   *F = NULL;
 }
 
@@ -123,7 +123,7 @@ void sl_film_pressure_stencil(const sl_film *F, const double *v, double *p)
  * (sl_stencil.h). */
 /* The full curvature's J v inner solves: relative tolerance (a looser one
  * makes J v nonlinear in v, as with the wall shear, docs/model.md §13). */
-#define CURV_JV_TOL 1e-8
+#define CURV_JV_TOL 1e-10
 
 static inline double face_value(const sl_film *F, const double *v, long j)
 {
@@ -283,8 +283,8 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
       face_excess(F, Delta, F->dH);
       dH = F->dH;
     }
-    int it = shear    ? sl_elastic_shear_mass_solve(F->E, f, dH, F->dH, F->gpr, NULL, dDelta,
-                                                    F->p->inner_tol, 200)
+    int it = shear     ? sl_elastic_shear_mass_solve(F->E, f, dH, F->dH, F->gpr, NULL, dDelta,
+                                                     F->p->inner_tol, 200)
              : F->curv ? sl_elastic_curv_rate(F->E, F->cs, dH, f, NULL, dDelta, NULL,
                                               F->p->inner_tol, 200)
                        : sl_elastic_mass_solve_warm(F->E, f, dH, dDelta, F->p->inner_tol, 200);
