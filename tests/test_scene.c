@@ -77,6 +77,40 @@ Test(scene, estimates_within_a_factor_2_of_full_runs, .timeout = 120)
   free(hr);
 }
 
+/* [model] curvature (docs/model.md §14): check's estimate against full runs
+ * of the deck's grid, curvature = full vs small_slope, on four scenes: Fig. 5,
+ * its rigid film, a thick film on a stiffer layer, and the full curvature in
+ * the deck (the estimate is then the same pair the other way round). */
+Test(scene, curvature_within_a_factor_2_of_full_runs, .timeout = 240)
+{
+  const char *const scenes[4][6] = {
+      {"grid.cells=512"},
+      {"grid.cells=512", "substrate.type=rigid"},
+      {"grid.cells=512", "film.h1=200 nm", "film.h2=395 nm", "substrate.mu=200 kPa",
+       "time.outputs=0.1 s, 1 s, 10 s, 100 s"},
+      {"grid.cells=512", "model.curvature=full"},
+  };
+  const int nsets[4] = {1, 2, 5, 2};
+  for (int k = 0; k < 4; k++) {
+    sl_params p = load(scenes[k], nsets[k]);
+    static sl_scene_report r;
+    cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+    sl_params a = p, b = p;
+    a.curvature = SL_CURVATURE_FULL;
+    b.curvature = SL_CURVATURE_SMALL_SLOPE;
+    double *ha = full_run(&a), *hb = full_run(&b);
+    double meas = max_h2(&p, ha, hb), est = r.e[SL_EFFECT_CURVATURE].max_h2;
+    fprintf(stderr, "scene %d: curvature %.3g h2 estimated, %.3g measured; stokes %.3g\n", k, est,
+            meas, r.e[SL_EFFECT_STOKES].max_h2);
+    cr_expect(meas > 1e-5, "scene %d: a curvature effect to measure (%g h2)", k, meas);
+    cr_expect(est > 0.5 * meas && est < 2 * meas, "scene %d: %g estimated, %g measured", k, est,
+              meas);
+    cr_expect_eq(r.e[SL_EFFECT_CURVATURE].in_deck, k == 3);
+    free(ha);
+    free(hb);
+  }
+}
+
 Test(scene, droppable_follows_the_tolerance, .timeout = 60)
 {
   const char *loose[] = {"check.tolerance=0.1"}, *tight[] = {"check.tolerance=1e-6"};
@@ -167,7 +201,8 @@ Test(scene, check_json_is_valid_and_complete, .timeout = 60)
   cr_assert(root, "not JSON: %s", text);
   const cJSON *eff = cJSON_GetObjectItemCaseSensitive(root, "effects");
   const char *keys[] = {"elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear",
-                        "wall_shear", "stokes", "domain",         "grid"};
+                        "wall_shear", "stokes", "domain",         "grid",
+                        "curvature"};
   for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
     const cJSON *e = cJSON_GetObjectItemCaseSensitive(eff, keys[k]);
     cr_assert(e, "no effect %s", keys[k]);

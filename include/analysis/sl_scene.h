@@ -12,6 +12,7 @@
  *   mobility_nonlinear  coarse runs, mobility = nonlinear vs linear
  *   wall_shear          linear, wall_shear = linear vs off
  *   stokes              linear, liquid = stokes vs lubrication (deck's wall shear)
+ *   curvature           coarse runs, curvature = full vs small_slope (docs/model.md §14)
  *   domain              the finite-domain (modal) linear solution vs the
  *                       infinite line (the domain's ends)
  *   grid                the deck's grid error, Richardson from three runs
@@ -30,6 +31,7 @@ typedef enum {
   SL_EFFECT_MOBILITY_NONLINEAR,
   SL_EFFECT_WALL_SHEAR,
   SL_EFFECT_STOKES,
+  SL_EFFECT_CURVATURE, /* [model] curvature */
   SL_EFFECT_DOMAIN,
   SL_EFFECT_GRID,
   SL_EFFECT_COUNT

@@ -57,8 +57,9 @@
 #define SLOPE_LIMIT 0.3 /* max|dh/dx| at t1 */
 
 static const char *const names[SL_EFFECT_COUNT] = {
-    "elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear",
-    "wall_shear", "stokes", "domain",         "grid"};
+    "elasticity",         "drag",       "drag_nonlinear",
+    "mobility_nonlinear", "wall_shear", "stokes",
+    "curvature",          "domain",     "grid"};
 
 static double clock_s(clockid_t clk);
 static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
@@ -367,13 +368,15 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   long g3 = p->cells < GRID_MAX ? p->cells : GRID_MAX;
   g3 -= g3 % 4;
   long g2 = g3 / 2, g1 = g3 / 4, gp = g2 < PAIR_CELLS ? g2 : PAIR_CELLS;
-  enum { BASE, G1, G2, G3, DRAG_NL, DRAG_LIN, DRAG_OFF, MOB_FLIP, RIGID, NRUNS };
+  enum { BASE, G1, G2, G3, DRAG_NL, DRAG_LIN, DRAG_OFF, MOB_FLIP, RIGID, CURV_FLIP, NRUNS };
   coarse c[NRUNS];
   memset(c, 0, sizeof c);
   int rc = SL_OK;
   if (g1 < 16) {
     for (int k = SL_EFFECT_DRAG; k <= SL_EFFECT_MOBILITY_NONLINEAR; k++)
       not_estimated(&e[k], "the deck's grid is too coarse for coarse runs (< 64 cells)");
+    not_estimated(&e[SL_EFFECT_CURVATURE],
+                  "the deck's grid is too coarse for coarse runs (< 64 cells)");
     not_estimated(&e[SL_EFFECT_GRID], "the deck's grid has < 64 cells");
     return SL_OK;
   }
@@ -401,6 +404,13 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
     }
   }
   RUN(MOB_FLIP, gp, mob_flip, p->drag, S);
+  { /* [model] curvature: the pair's other curvature */
+    sl_params q = *p;
+    q.curvature = p->curvature == SL_CURVATURE_FULL ? SL_CURVATURE_SMALL_SLOPE : SL_CURVATURE_FULL;
+    if (q.curvature == SL_CURVATURE_FULL && q.wall_shear == SL_WALL_SHEAR_NONLINEAR)
+      q.wall_shear = SL_WALL_SHEAR_LINEAR; /* the full curvature's (a deck error otherwise) */
+    if ((rc = coarse_run(&q, gp, p->mobility, p->drag, S, &c[CURV_FLIP])) < 0) goto done;
+  }
   if (elastic) {
     RUN(RIGID, gp, p->mobility, p->drag, SL_SUBSTRATE_RIGID);
     for (int k = DRAG_NL; k <= DRAG_OFF; k++) {
@@ -433,6 +443,11 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   const coarse *mob_lin = p->mobility == SL_MOBILITY_NONLINEAR ? &c[MOB_FLIP] : &c[BASE];
   coarse_effect(&e[SL_EFFECT_MOBILITY_NONLINEAR], p, mob_nl, mob_lin,
                 "coarse runs: mobility = nonlinear vs linear");
+  { /* [model] curvature = full vs small_slope, next to the linear Stokes one */
+    int full = p->curvature == SL_CURVATURE_FULL;
+    coarse_effect(&e[SL_EFFECT_CURVATURE], p, full ? &c[BASE] : &c[CURV_FLIP],
+                  full ? &c[CURV_FLIP] : &c[BASE], "coarse runs: curvature = full vs small_slope");
+  }
   grid_effect(&e[SL_EFFECT_GRID], p, gr[0], gr[1], gr[2]);
   if (gr[1]->ok && gr[2]->ok && gr[2]->cpu_s > 0) {
     e[SL_EFFECT_GRID].saves = 1.0 - gr[1]->cpu_s / gr[2]->cpu_s;
@@ -477,6 +492,7 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
   r->e[SL_EFFECT_MOBILITY_NONLINEAR].in_deck = p->mobility == SL_MOBILITY_NONLINEAR;
   r->e[SL_EFFECT_WALL_SHEAR].in_deck = elastic && p->wall_shear != SL_WALL_SHEAR_OFF;
   r->e[SL_EFFECT_STOKES].in_deck = p->liquid == SL_LIQUID_STOKES;
+  r->e[SL_EFFECT_CURVATURE].in_deck = p->curvature == SL_CURVATURE_FULL;
   r->e[SL_EFFECT_DOMAIN].in_deck = r->e[SL_EFFECT_GRID].in_deck = 1;
   snprintf(r->e[SL_EFFECT_WALL_SHEAR].saves_how, sizeof r->e->saves_how,
            "none: wall_shear = linear costs what off does (same kernels)");
@@ -502,6 +518,13 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
          "lubrication is not enough at tolerance %.3g h2: the Stokes solution differs by "
          "%.3g h2 (at t = %.3g s)",
          r->tol_h2, st->max_h2, st->t_s);
+  const sl_effect *cv = &r->e[SL_EFFECT_CURVATURE];
+  if (!cv->in_deck && cv->max_h2 > r->tol_h2 && r->nwarn < SL_SCENE_MAX_WARN)
+    snprintf(r->warn[r->nwarn++], sizeof r->warn[0],
+             "small slopes are not enough at tolerance %.3g h2: the full curvature moves h by "
+             "%.3g h2 (at t = %.3g s), against %.3g h2 for the Stokes correction, lubrication's "
+             "own error of the same order (docs/model.md §14); set [model] curvature = full",
+             r->tol_h2, cv->max_h2, cv->t_s, st->max_h2);
   if (dom->max_h2 > r->tol_h2)
     warn(r,
          "the domain's ends move h by %.3g h2 (> tolerance %.3g h2, at t = %.3g s): widen "
