@@ -180,8 +180,9 @@ bench: $(BIN)/softlevel $(BUILD)/sl_err
 .PHONY: stress stress-output fuzz sanitize valgrind
 
 WALL_SHEAR ?=
+CURVATURE ?=
 stress: $(BIN)/softlevel
-	BIN=$(BIN) WALL_SHEAR=$(WALL_SHEAR) sh tests/stress/stress.sh
+	BIN=$(BIN) WALL_SHEAR=$(WALL_SHEAR) CURVATURE=$(CURVATURE) sh tests/stress/stress.sh
 	BIN=$(BIN) sh tests/stress/output.sh
 	BIN=$(BIN) bash tests/stress/sweep_kill.sh
 

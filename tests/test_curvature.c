@@ -71,6 +71,8 @@ Test(curvature, rigid_pressure_is_the_exact_curvature_at_order_4)
   double A = 0.6e-6, L = 0.35e-6, pm, e[3];
   long ns[3] = {200, 400, 800};
   for (int k = 0; k < 3; k++) e[k] = rigid_pressure_error(ns[k], 4, A, L, &pm);
+  fprintf(stderr, "curvature: rigid pressure errors %.3g, %.3g, %.3g of max|p| (200, 400, 800)\n",
+          e[0] / pm, e[1] / pm, e[2] / pm);
   for (int k = 0; k < 2; k++) {
     double q = log2(e[k] / e[k + 1]);
     cr_expect(q > 3.8 && q < 4.3, "order 4: observed %.3f (%g, %g)", q, e[k], e[k + 1]);
@@ -296,6 +298,8 @@ static void run_order(int soft)
   }
   double d1 = restricted(h[1], h[0], ns[0], 2), d2 = restricted(h[2], h[1], ns[1], 2);
   double q = log2(d1 / d2), h2 = steep_run_case(ns[0], soft).h2;
+  fprintf(stderr, "curvature: %s run, |R h_2N - h_N| = %.3g, %.3g h2 (N = %ld, %ld): order %.2f\n",
+          soft ? "soft" : "rigid", d1 / h2, d2 / h2, ns[0], ns[1], q);
   cr_expect(q > 3.5 && q < 4.6, "%s: observed order %.3f (%g, %g h2)", soft ? "soft" : "rigid", q,
             d1 / h2, d2 / h2);
   /* the run is not the small-slope one: the curvature changes h by far more
@@ -305,6 +309,8 @@ static void run_order(int soft)
   double *hs = calloc(2 * ns[1], sizeof(double)), dmax = 0;
   steep_run(&s, hs);
   for (long i = 0; i < 2 * ns[1]; i++) dmax = fmax(dmax, fabs(hs[i] - h[1][i]));
+  fprintf(stderr, "curvature: %s run, full vs small_slope %.3g h2\n", soft ? "soft" : "rigid",
+          dmax / h2);
   cr_expect(dmax > 1e3 * d2, "full vs small_slope %g h2, grid %g h2", dmax / h2, d2 / h2);
   for (int k = 0; k < 3; k++) free(h[k]);
   free(hs);
@@ -335,4 +341,53 @@ Test(curvature, run_conserves_mass, .timeout = 120)
   cr_expect(rows == 3, "rows %d", rows);
   cr_expect(e < 1e-14 * v0, "volume drift %g of %g", e, v0);
   rm_tmpdir(dir);
+}
+
+/* The soft small-slope limit: to leading order the full curvature adds
+ * N(w) = (gamma/2) D((G w)^3) to the small-slope pressure, and the layer
+ * filters it, p_full - p_small = (I + A)^-1 N(w_small) + O(slope^4) (A: the
+ * filter, symbol a_m = gamma sigma_m^2 k~(lambda_m)/mu at order 2; written
+ * here from the paper's kernel).  The remainder is O(slope^2) relative. */
+Test(curvature, soft_small_slope_limit_and_its_coefficient)
+{
+  long n = 256;
+  double amps[2] = {0.02e-6, 0.04e-6}, rem[2];
+  for (int k = 0; k < 2; k++) {
+    sl_params pf = soft_case(n, 2, SL_DRAG_OFF), ps = pf;
+    ps.curvature = SL_CURVATURE_SMALL_SLOPE;
+    sl_grid *g, *g2;
+    sl_film *Ff = make_film(&pf, &g), *Fs = make_film(&ps, &g2);
+    double *D = vec(n), *pfv = vec(n), *psv = vec(n), *hs = vec(n), *N3 = vec(n), *C = vec(n);
+    for (long i = 0; i < n; i++) D[i] = amps[k] * tanh((g->x[i] - X0) / 0.3e-6);
+    sl_film_set_mean(D, n, 0.0);
+    sl_film_fields(Ff, D, NULL, NULL, NULL, pfv, NULL);
+    sl_film_fields(Fs, D, hs, NULL, NULL, psv, NULL);
+    double qprev = 0;
+    for (long j = 1; j <= n; j++) { /* N3 = (gamma/2) D (G w)^3, three-point */
+      double s = j < n ? (hs[j] - hs[j - 1]) / g->dx : 0, q = 0.5 * pf.gamma * s * s * s;
+      N3[j - 1] = (q - qprev) / g->dx;
+      qprev = q;
+    }
+    sl_elastic *E = sl_film_elastic(Ff);
+    sl_elastic_cos_coefficients(E, N3, C);
+    for (long m = 1; m < n; m++) {
+      double sg = 2 / g->dx * sin(M_PI * m / (2.0 * n)), lam = M_PI * m / (pf.xmax - pf.xmin);
+      C[m] /= 1 + pf.gamma * sg * sg * sl_green_k(lam, pf.s0) / pf.mu;
+    }
+    sl_elastic_cos_series(E, C, N3);
+    double e = 0, m = 0;
+    for (long i = 0; i < n; i++) {
+      e = fmax(e, fabs(pfv[i] - psv[i] - N3[i]));
+      m = fmax(m, fabs(N3[i]));
+    }
+    rem[k] = e / m;
+    cr_expect(rem[k] < 0.02, "amplitude %g: remainder %g of the leading term", amps[k], rem[k]);
+    free(D), free(pfv), free(psv), free(hs), free(N3), free(C);
+    destroy_film(&Ff, &g);
+    destroy_film(&Fs, &g2);
+  }
+  double q = log2(rem[1] / rem[0]);
+  fprintf(stderr, "curvature: soft small-slope remainder %.3g, %.3g: exponent %.2f\n", rem[0],
+          rem[1], q);
+  cr_expect(fabs(q - 2) < 0.1, "the remainder is O(slope^2): exponent %.3f", q);
 }

@@ -22,6 +22,9 @@
 #   WALL_SHEAR=off|linear|nonlinear tests/stress/stress.sh   (make stress WALL_SHEAR=...)
 # runs every case with that [model] wall_shear (docs/model.md §13) put into
 # its deck (any wall_shear line of the deck replaced).
+#   CURVATURE=small_slope|full tests/stress/stress.sh   (make stress CURVATURE=...)
+# likewise with that [model] curvature (docs/model.md §14); results in
+# build/stress-curvature-$CURVATURE unless STRESS_DIR says.
 set -u
 BIN=${BIN:-bin}/softlevel
 WALL_SHEAR=${WALL_SHEAR:-}
@@ -29,7 +32,12 @@ case $WALL_SHEAR in
 ''|off|linear|nonlinear) ;;
 *) echo "stress: WALL_SHEAR must be off, linear or nonlinear (got '$WALL_SHEAR')" >&2; exit 2 ;;
 esac
-OUT=${STRESS_DIR:-build/stress${WALL_SHEAR:+-$WALL_SHEAR}}
+CURVATURE=${CURVATURE:-}
+case $CURVATURE in
+''|small_slope|full) ;;
+*) echo "stress: CURVATURE must be small_slope or full (got '$CURVATURE')" >&2; exit 2 ;;
+esac
+OUT=${STRESS_DIR:-build/stress${WALL_SHEAR:+-$WALL_SHEAR}${CURVATURE:+-curvature-$CURVATURE}}
 HERE=$(dirname "$0")
 AWK="awk -f $HERE/check.awk"
 [ -x "$BIN" ] || { echo "stress: $BIN not built" >&2; exit 2; }
@@ -53,6 +61,19 @@ with_shear() {
   fi
 }
 
+# the deck on stdin to stdout, with [model] curvature = $CURVATURE when that is set
+with_curvature() {
+  if [ -z "$CURVATURE" ]; then cat
+  else
+    t=$(cat)
+    if printf '%s\n' "$t" | grep -q '^\[model\]'; then
+      printf '%s\n' "$t" | sed -e '/^curvature *=/d' -e "/^\[model\]/a curvature = $CURVATURE"
+    else
+      printf '%s\n[model]\ncurvature = %s\n' "$t" "$CURVATURE"
+    fi
+  fi
+}
+
 fail_all=0
 printf '%-20s %6s %8s %6s %10s %11s %10s %10s %6s  %s\n' case cells wall_s steps mass_err \
   min_thick_m e_N e_2N ratio verdict
@@ -67,7 +88,7 @@ for c in $cases; do
   errs=""
   for m in $levels; do
     d=$OUT/$c.$m
-    with_shear "$deck" | sed "s/^cells *=.*/cells = $m/" > "$OUT/$c.$m.deck"
+    with_shear "$deck" | with_curvature | sed "s/^cells *=.*/cells = $m/" > "$OUT/$c.$m.deck"
     rm -rf "$d"
     "$BIN" run "$OUT/$c.$m.deck" -o "$d" -q > "$d.stdout" 2> "$d.stderr"
     rc=$?
@@ -104,7 +125,8 @@ for c in $cases; do
     # t = 0 is left out: the sharp step has grid-scale pressure gamma h2/dx^2,
     # so even mu = 1 GPa deforms it by ~gamma/(mu dx) (4e-4 h2 at 2048 cells,
     # growing under refinement); the rigid limit is not uniform at t = 0.
-    "$BIN" run inputs/hard/reference/very_stiff_rigid.deck -o "$r" -q > /dev/null 2>&1
+    with_curvature < inputs/hard/reference/very_stiff_rigid.deck > "$r.deck"
+    "$BIN" run "$r.deck" -o "$r" -q > /dev/null 2>&1
     "$BIN" compare "$OUT/$c.$n" "$r" --tol 1e-4 > "$OUT/$c.compare" 2>&1
     awk '!/^#/ && $1 > 0 { n++; if ($2 > 1e-4 || $6 > 1e-4) bad++ } END { exit !(n > 0 && !bad) }' \
       "$OUT/$c.compare" || why="$why rigid-limit"
