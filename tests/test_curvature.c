@@ -13,6 +13,7 @@
 #include "sl_error.h"
 #include "sl_film.h"
 #include "sl_green.h"
+#include "sl_initial.h"
 #include "sl_stencil.h"
 #include "support.h"
 
@@ -390,4 +391,71 @@ Test(curvature, soft_small_slope_limit_and_its_coefficient)
   fprintf(stderr, "curvature: soft small-slope remainder %.3g, %.3g: exponent %.2f\n", rem[0],
           rem[1], q);
   cr_expect(fabs(q - 2) < 0.1, "the remainder is O(slope^2): exponent %.3f", q);
+}
+
+/* A start from a surface height column on a soft layer: the thickness is
+ * w + K F(w), so the surface of the run's first state is the column's (its
+ * cell averages, which a rigid substrate's start takes as they are). */
+Test(curvature, profile_start_keeps_the_surface)
+{
+  long n = 256;
+  char *dir = make_tmpdir(), *csv = join(dir, "h.csv");
+  FILE *f = fopen(csv, "w");
+  cr_assert(f);
+  fprintf(f, "x [um],h [um]\n");
+  for (int i = 0; i <= 2800; i++) {
+    double x = -7.0 + 0.005 * i;
+    fprintf(f, "%.17g,%.17g\n", x, 1.565 + 0.435 * tanh((x - 0.137) / 0.3));
+  }
+  fclose(f);
+  sl_params ps = soft_case(n, 2, SL_DRAG_OFF), pr = ps;
+  ps.initial = pr.initial = SL_INITIAL_PROFILE;
+  ps.initial_file = pr.initial_file = csv;
+  pr.substrate = SL_SUBSTRATE_RIGID;
+  pr.mu = pr.s0 = 0;
+  sl_grid *g;
+  cr_assert_eq(sl_grid_create(&g, n, ps.xmin, ps.xmax), 0);
+  double *Ds = vec(n), *Dr = vec(n), *h = vec(n), t0;
+  cr_assert_eq(sl_initial_state(&ps, g, Ds, &t0, NULL), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_initial_state(&pr, g, Dr, &t0, NULL), SL_OK, "%s", sl_error_message());
+  sl_grid *g2;
+  sl_film *F = make_film(&ps, &g2);
+  sl_film_fields(F, Ds, h, NULL, NULL, NULL, NULL);
+  double e = 0, d = 0, h0 = sl_params_h0(&ps);
+  for (long i = 0; i < n; i++) {
+    e = fmax(e, fabs(h[i] - h0 - Dr[i]));
+    d = fmax(d, fabs(Ds[i] - Dr[i]));
+  }
+  cr_expect(d > 1e-3 * ps.h2, "the layer deforms: thickness and surface differ by %g", d);
+  cr_expect(e < 1e-9 * ps.h2, "surface of the start against the column: %g", e);
+  free(Ds), free(Dr), free(h);
+  destroy_film(&F, &g2);
+  sl_grid_destroy(&g);
+  free(csv);
+  rm_tmpdir(dir);
+}
+
+/* A restart needs the same curvature; a result from before the key is
+ * small_slope's. */
+Test(curvature, restart_needs_the_same_curvature, .timeout = 60)
+{
+  char *dir = make_tmpdir();
+  sl_params p = steep_run_case(64, 0);
+  char *res = join(dir, "a");
+  run_params(&p, res, 0, NULL);
+  char *deck = join(dir, "r.deck");
+  char text[2048];
+  snprintf(text, sizeof text,
+           "[film]\nh1 = 1.13 um\nh2 = 0.87 um\ngamma = 29.1 mN/m\neta = 2.3e4 Pa s\n"
+           "[substrate]\ntype = rigid\n[model]\ncurvature = small_slope\n"
+           "[initial]\nshape = restart\nfrom = %s\n[grid]\nxmin = -8 um\nxmax = 8 um\n"
+           "cells = 64\n[time]\noutputs = 1 s\n",
+           res);
+  write_text(deck, text);
+  int rc = sh(dir, "%s run %s -o %s/b -q", bin_path(), deck, dir);
+  char *out = join(dir, "out.txt"), *msg = slurp(out);
+  cr_expect_neq(rc, 0);
+  cr_expect(msg && strstr(msg, "[model] curvature differs: the result has full"), "%s", msg);
+  free(out), free(msg), free(deck), free(res);
+  rm_tmpdir(dir);
 }

@@ -144,6 +144,11 @@ static int check_summary(const cJSON *root, const sl_params *p, const char *wher
   SL_TRY(check_choice(par, "drag", "model", "drag", (int)p->drag, where));
   SL_TRY(check_choice(par, "liquid", "model", "liquid", (int)p->liquid, where));
   SL_TRY(check_choice(par, "wall_shear", "model", "wall_shear", (int)p->wall_shear, where));
+  { /* [model] curvature: a result from before the key is small_slope's */
+    const cJSON *cv = par ? cJSON_GetObjectItemCaseSensitive(par, "curvature") : NULL;
+    if (cv || p->curvature != SL_CURVATURE_SMALL_SLOPE)
+      SL_TRY(check_choice(par, "curvature", "model", "curvature", (int)p->curvature, where));
+  }
   return SL_OK;
 }
 

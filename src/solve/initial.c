@@ -531,6 +531,35 @@ static int load_profile(const char *path, const profile **out)
  * into a tiny positive one that the solver then fails on. */
 #define THICKNESS_FLOOR 1e-12
 
+/* The full curvature (docs/model.md §14): the thickness excess of a surface
+ * w (in place, Delta <- w + K F(w)), and the surface of a thickness excess
+ * (the Newton solve of sl_elastic_curv_surface, to 1e-12). */
+static int full_curvature_thickness(sl_elastic *E, double *w, long n)
+{
+  double *t = malloc((size_t)n * sizeof *t);
+  if (!t) SL_ERROR(SL_ERR_NOMEM, "out of memory for the start's surface (%ld cells)", n);
+  memcpy(t, w, (size_t)n * sizeof *t);
+  sl_elastic_curv_thickness(E, t, w);
+  free(t);
+  return SL_OK;
+}
+
+static int full_curvature_surface(sl_elastic *E, const sl_params *p, const double *Delta,
+                                  double *hsurf, long n)
+{
+  double *s = malloc(((size_t)n + 1) * sizeof *s), *pr = malloc((size_t)n * sizeof *pr);
+  int rc = SL_OK;
+  if (!s || !pr)
+    rc = SL_SET(SL_ERR_NOMEM, "out of memory for the start's surface (%ld cells)", n);
+  else if (sl_elastic_curv_surface(E, Delta, hsurf, s, pr, p->inner_tol, 50) < 0)
+    rc = SL_SET(SL_ERR_SOLVER,
+                "the full curvature's surface of the starting profile did not converge "
+                "(docs/model.md §14)");
+  free(s);
+  free(pr);
+  return rc;
+}
+
 static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, double *hsurf)
 {
   const profile *prp = NULL;
@@ -553,11 +582,17 @@ static int from_profile(const sl_params *p, const sl_grid *g, double *Delta, dou
   for (long i = 0; i < n; i++) Delta[i] -= h0;
   if (p->substrate == SL_SUBSTRATE_ELASTIC && (rc = sl_elastic_create(&E, p, g, NULL)) < 0)
     goto done;
+  int curv = E && p->curvature == SL_CURVATURE_FULL; /* docs/model.md §14 */
   if (pr.is_h) {
     if (hsurf) memcpy(hsurf, Delta, (size_t)n * sizeof *hsurf); /* h - h0 */
-    if (E) sl_elastic_apply_one_plus_a(E, Delta);
+    if (curv)
+      SL_CHECK(rc, done, full_curvature_thickness(E, Delta, n));
+    else if (E)
+      sl_elastic_apply_one_plus_a(E, Delta);
   } else if (hsurf) {
-    if (E)
+    if (curv)
+      SL_CHECK(rc, done, full_curvature_surface(E, p, Delta, hsurf, n));
+    else if (E)
       sl_elastic_fields(E, Delta, hsurf, NULL, NULL, NULL);
     else
       memcpy(hsurf, Delta, (size_t)n * sizeof *hsurf);
