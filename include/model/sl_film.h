@@ -95,6 +95,9 @@ void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta);
  * With the nonlinear wall shear (docs/model.md §13) it is the exact
  * directional derivative instead: the linearised implicit pressure and the
  * GMRES mass solve, both to 1e-6 (looser makes J v nonlinear in v).
+ * With the full curvature (docs/model.md §14) likewise exact: the tangent
+ * of the implicit surface and the drag's rate system, both by GMRES to
+ * 1e-10.
  * Returns 0, or 1 if an inner solve did not converge.  Needs
  * sl_film_jtsetup first. */
 int sl_film_jtimes(sl_film *F, const double *v, double *Jv);

@@ -18,7 +18,11 @@
  * §9, sl_stencil.h) has the 4-point face gradient of p, the mobility
  * H_f^3/(3 eta) and drag thickness of the 4-point face value H_f, and the
  * 5-point Laplacian; the state stays cell averages, the outputs of
- * sl_film_fields are centre values.  Units: SI.
+ * sl_film_fields are centre values.  With [model] curvature = full the
+ * pressure is -gamma D phi(G w) of the surface w = h - h0 (sl_curvature.h),
+ * implicit on a soft layer (sl_elastic_curv_surface), the drag's rate a
+ * GMRES solve (sl_elastic_curv_rate) and J v the exact directional
+ * derivative (docs/model.md §14).  Units: SI.
  */
 #include "film_internal.h"
 
