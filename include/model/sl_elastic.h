@@ -167,7 +167,6 @@ const double *sl_elastic_symbol_m0(const sl_elastic *E);
  * load with it, as this operator does (docs/model.md §13). */
 const double *sl_elastic_symbol_sigma(const sl_elastic *E);
 
-
 /* ---- the full curvature (docs/model.md §14, [model] curvature = full).
  * Only for an operator made with p->curvature = SL_CURVATURE_FULL; F, F'
  * and F'' are sl_curvature.h's, K the normal compliance (k_eff/mu), S the
@@ -177,10 +176,14 @@ const double *sl_elastic_symbol_sigma(const sl_elastic *E);
  * w + K F(w) = Delta by Newton's method from the small-slope surface, each
  * step by GMRES (SPGMR) preconditioned by (I + A)^-1, until the relative L2
  * step is below tol (at most maxit steps).  Also gives the face slopes
- * G w (N+1 values) and p = F(w) (Pa) at the solution.  Returns the GMRES
+ * G w (N+1 values) and p = F(w) (Pa) at the solution.  warm = 1: start
+ * instead from the small-slope surface plus the nonlinear correction
+ * w - (I + A)^-1 Delta of the previous converged warm call (the right-hand
+ * side's states follow each other closely); same stopping test, so the
+ * result depends on the previous call only within tol.  Returns the GMRES
  * iterations (>= 1) or -1 if not converged. */
-int sl_elastic_curv_surface(sl_elastic *E, const double *Delta, double *w, double *slope,
-                            double *p, double tol, int maxit);
+int sl_elastic_curv_surface(sl_elastic *E, const double *Delta, double *w, double *slope, double *p,
+                            double tol, int maxit, int warm);
 
 /* x <- T^-1 v at the surface of the face slopes slope (GMRES to the
  * relative preconditioned residual tol); v and x may alias.  Returns the

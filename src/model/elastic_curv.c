@@ -102,7 +102,8 @@ int sl_elastic_curv_create(sl_elastic *e, double gamma)
 {
   long n = e->n;
   e->gamma = gamma;
-  double **arrs[] = {&e->kmu, &e->ikmu, &e->cq, &e->cQ, &e->cr, &e->cu, &e->cdw, &e->cb, &e->cz};
+  double **arrs[] = {&e->kmu, &e->ikmu, &e->cq, &e->cQ,  &e->cr,   &e->cu,
+                     &e->cdw, &e->cb,   &e->cz, &e->cwl, &e->cwarm};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++)
     if (!(*arrs[k] = calloc((size_t)n + 1, sizeof(double)))) return SL_ERR_NOMEM;
   if (!e->sunctx && SUNContext_Create(NULL, &e->sunctx) < 0) return SL_ERR_LIB;
@@ -126,7 +127,8 @@ void sl_elastic_curv_free(sl_elastic *e)
   if (e->cls) SUNLinSolFree(e->cls);
   if (e->cvb) N_VDestroy(e->cvb);
   if (e->cvz) N_VDestroy(e->cvz);
-  double *arrs[] = {e->kmu, e->ikmu, e->cq, e->cQ, e->cr, e->cu, e->cdw, e->cb, e->cz};
+  double *arrs[] = {e->kmu, e->ikmu, e->cq, e->cQ,  e->cr,   e->cu,
+                    e->cdw, e->cb,   e->cz, e->cwl, e->cwarm};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) free(arrs[k]);
 }
 
@@ -148,13 +150,16 @@ static int curv_solve(sl_elastic *e, const curv_op *op, const double *b, double 
 }
 
 int sl_elastic_curv_surface(sl_elastic *e, const double *Delta, double *w, double *slope, double *p,
-                            double tol, int maxit)
+                            double tol, int maxit, int warm)
 {
   long n = e->n;
-  double inv2n = 1.0 / (2.0 * (double)n), *r = e->cr, *dw = e->cdw;
+  double inv2n = 1.0 / (2.0 * (double)n), *r = e->cr, *dw = e->cdw, *wl = e->cwl;
   sl_elastic_forward(e, Delta); /* the small-slope surface (I + A)^-1 Delta */
   for (long m = 0; m < n; m++) e->w1[m] *= inv2n / (1.0 + e->a[m]);
-  sl_elastic_backward(e, w);
+  sl_elastic_backward(e, wl);
+  int from_warm = warm && e->cwarm_ok;
+  for (long i = 0; i < n; i++) w[i] = wl[i] + (from_warm ? e->cwarm[i] : 0.0);
+  if (warm) e->cwarm_ok = 0;
   curv_op op = {0, slope, NULL};
   int total = 0;
   double step = 1.0; /* the last Newton step's relative size */
@@ -164,7 +169,13 @@ int sl_elastic_curv_surface(sl_elastic *e, const double *Delta, double *w, doubl
     k_ds_apply(e, p, 0, NULL, r);
     for (long i = 0; i < n; i++) r[i] = Delta[i] - w[i] - r[i];
     double wn = norm2(w, n);
-    if (norm2(r, n) == 0.0 || (k > 0 && step <= tol)) return total > 0 ? total : 1;
+    if (norm2(r, n) == 0.0 || (k > 0 && step <= tol)) {
+      if (warm) { /* the nonlinear correction, the next warm start's */
+        for (long i = 0; i < n; i++) e->cwarm[i] = w[i] - wl[i];
+        e->cwarm_ok = 1;
+      }
+      return total > 0 ? total : 1;
+    }
     /* the inexact Newton step: GMRES to a tolerance that shrinks with the steps */
     int it = curv_solve(e, &op, r, dw, fmax(0.1 * tol, fmin(1e-2, step * step)), 200);
     if (it < 0) return -1;

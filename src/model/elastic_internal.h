@@ -53,7 +53,9 @@ struct sl_elastic {
    * cb (right-hand side) and cz (solution), and the operator of the current
    * solve, which SPGMR's callbacks read. */
   double gamma;
-  double *kmu, *ikmu, *cq, *cQ, *cr, *cu, *cdw, *cb, *cz;
+  double *kmu, *ikmu, *cq, *cQ, *cr, *cu, *cdw, *cb, *cz, *cwl;
+  double *cwarm; /* n: w - (I + A)^-1 Delta of the last converged warm solve */
+  int cwarm_ok;  /* cwarm holds one */
   SUNLinearSolver cls;
   N_Vector cvb, cvz;
   const struct curv_op *cop;

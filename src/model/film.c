@@ -183,7 +183,7 @@ static int curv_pressure(sl_film *F, const double *Delta, double *p, double *slo
     sl_curvature_pressure(slope, F->n, F->dx, F->p->gamma, p);
     return 1;
   }
-  int it = sl_elastic_curv_surface(F->E, Delta, F->cw, slope, p, F->p->inner_tol, 50);
+  int it = sl_elastic_curv_surface(F->E, Delta, F->cw, slope, p, F->p->inner_tol, 50, 1);
   if (it > 0) F->inner_iters += it;
   return it;
 }

@@ -551,7 +551,7 @@ static int full_curvature_surface(sl_elastic *E, const sl_params *p, const doubl
   int rc = SL_OK;
   if (!s || !pr)
     rc = SL_SET(SL_ERR_NOMEM, "out of memory for the start's surface (%ld cells)", n);
-  else if (sl_elastic_curv_surface(E, Delta, hsurf, s, pr, p->inner_tol, 50) < 0)
+  else if (sl_elastic_curv_surface(E, Delta, hsurf, s, pr, p->inner_tol, 50, 0) < 0)
     rc = SL_SET(SL_ERR_SOLVER,
                 "the full curvature's surface of the starting profile did not converge "
                 "(docs/model.md §14)");
