@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_elastic.h"
 #include "sl_error.h"
@@ -458,4 +459,30 @@ Test(curvature, restart_needs_the_same_curvature, .timeout = 60)
   cr_expect(msg && strstr(msg, "[model] curvature differs: the result has full"), "%s", msg);
   free(out), free(msg), free(deck), free(res);
   rm_tmpdir(dir);
+}
+
+/* The deck's warning for a sharp step on a layer with the full curvature
+ * (docs/model.md §14), and none from a smooth step or the small slope. */
+Test(curvature, sharp_step_on_a_layer_warns)
+{
+  sl_params p = soft_case(256, 4, SL_DRAG_NONLINEAR);
+  static const double t[1] = {1.0};
+  p.t_out = t;
+  p.n_outputs = 1;
+  p.deck_path = "x.deck";
+  const char *what = "curvature = full from a sharp step";
+  char *s = printed(sl_deck_warn, &p, NULL);
+  cr_expect(strstr(s, what), "%s", s);
+  free(s);
+  sl_params q = p;
+  q.initial = SL_INITIAL_SMOOTH_STEP;
+  q.width = 0.3e-6;
+  s = printed(sl_deck_warn, &q, NULL);
+  cr_expect(!strstr(s, what), "%s", s);
+  free(s);
+  q = p;
+  q.curvature = SL_CURVATURE_SMALL_SLOPE;
+  s = printed(sl_deck_warn, &q, NULL);
+  cr_expect(!strstr(s, what), "%s", s);
+  free(s);
 }

@@ -348,6 +348,21 @@ int sl_deck_warn(FILE *f, const sl_params *p)
       n++;
     }
   }
+  /* [model] curvature = full from a sharp step on a layer (docs/model.md
+   * §14): the corner loads of a cliff cancel as it sharpens, so in the
+   * continuum the layer does not take the jump and the t = 0+ surface is a
+   * cliff; on a grid the layer takes a share that depends on dx (max slope
+   * 2.1, 5.3, 16 at 2048, 4096, 8192 cells on inputs/hard/thin_residual). */
+  if (p->curvature == SL_CURVATURE_FULL && p->initial == SL_INITIAL_STEP &&
+      p->substrate == SL_SUBSTRATE_ELASTIC) {
+    fprintf(f,
+            "warning: %s: [model] curvature = full from a sharp step: the layer cannot take "
+            "the step's jump with the full curvature, so the first instants depend on the grid "
+            "(docs/model.md §14); for converged early outputs start from [initial] shape = "
+            "smooth_step\n",
+            shown);
+    n++;
+  }
   /* Delta varies by h2; an absolute tolerance near it lets CVODE take steps
    * that make the film negative (the run then fails, not by rupture). */
   if (p->atol > 1e-3 * p->h2) {
