@@ -404,11 +404,9 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
     }
   }
   RUN(MOB_FLIP, gp, mob_flip, p->drag, S);
-  { /* [model] curvature: the pair's other curvature */
+  if (p->wall_shear != SL_WALL_SHEAR_NONLINEAR) { /* [model] curvature: the other one */
     sl_params q = *p;
     q.curvature = p->curvature == SL_CURVATURE_FULL ? SL_CURVATURE_SMALL_SLOPE : SL_CURVATURE_FULL;
-    if (q.curvature == SL_CURVATURE_FULL && q.wall_shear == SL_WALL_SHEAR_NONLINEAR)
-      q.wall_shear = SL_WALL_SHEAR_LINEAR; /* the full curvature's (a deck error otherwise) */
     if ((rc = coarse_run(&q, gp, p->mobility, p->drag, S, &c[CURV_FLIP])) < 0) goto done;
   }
   if (elastic) {
@@ -443,7 +441,10 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   const coarse *mob_lin = p->mobility == SL_MOBILITY_NONLINEAR ? &c[MOB_FLIP] : &c[BASE];
   coarse_effect(&e[SL_EFFECT_MOBILITY_NONLINEAR], p, mob_nl, mob_lin,
                 "coarse runs: mobility = nonlinear vs linear");
-  { /* [model] curvature = full vs small_slope, next to the linear Stokes one */
+  if (p->wall_shear == SL_WALL_SHEAR_NONLINEAR) {
+    not_estimated(&e[SL_EFFECT_CURVATURE],
+                  "the full curvature does not combine with wall_shear = nonlinear");
+  } else { /* [model] curvature = full vs small_slope, next to the linear Stokes one */
     int full = p->curvature == SL_CURVATURE_FULL;
     coarse_effect(&e[SL_EFFECT_CURVATURE], p, full ? &c[BASE] : &c[CURV_FLIP],
                   full ? &c[CURV_FLIP] : &c[BASE], "coarse runs: curvature = full vs small_slope");
