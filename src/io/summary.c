@@ -135,9 +135,9 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_str(par, "liquid", sl_deck_choice_name("model", "liquid", (int)p->liquid));
     bad |=
         add_str(par, "wall_shear", sl_deck_choice_name("model", "wall_shear", (int)p->wall_shear));
-    bad |= add_str(par, "curvature",
-                   lin ? "small_slope"
-                       : sl_deck_choice_name("model", "curvature", (int)p->curvature));
+    bad |=
+        add_str(par, "curvature",
+                lin ? "small_slope" : sl_deck_choice_name("model", "curvature", (int)p->curvature));
     bad |= add_num(par, "rtol", p->rtol);
     bad |= add_num(par, "atol_m", p->atol);
     bad |= add_num(par, "maxl", p->maxl);

@@ -45,9 +45,9 @@ struct sl_film {
    * scratch, n each. */
   int curv;
   double *cs, *csj, *cw, *czj, *cg, *cwv;
-  long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
-  long inner_fails;   /* drag solves that did not converge */
-  long recoverable;   /* RHS calls refused (thickness <= 0, NaN) */
+  long inner_iters; /* accumulated fixed-point iterations of the drag solve */
+  long inner_fails; /* drag solves that did not converge */
+  long recoverable; /* RHS calls refused (thickness <= 0, NaN) */
 };
 
 #endif
