@@ -39,15 +39,15 @@ struct sl_film {
   double *gps, *gpv;  /* n+1: screened pressure gradient of the faces state, and of
                        * jtimes' linearised pressure (nonlinear shear) */
   double *pv;         /* n: scratch for jtimes */
+  long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
+  long inner_fails;   /* drag solves that did not converge */
+  long recoverable;   /* RHS calls refused (thickness <= 0, NaN) */
   /* [model] curvature = full (docs/model.md §14; NULL otherwise): face
    * slopes G w of the last pressure (cs) and of the jtsetup state (csj),
    * n + 1 each; the surface w, the jtsetup state's surface rate z and
    * scratch, n each. */
   int curv;
   double *cs, *csj, *cw, *czj, *cg, *cwv;
-  long inner_iters; /* accumulated fixed-point iterations of the drag solve */
-  long inner_fails; /* drag solves that did not converge */
-  long recoverable; /* RHS calls refused (thickness <= 0, NaN) */
 };
 
 #endif
