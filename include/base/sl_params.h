@@ -65,6 +65,11 @@ typedef enum {
   SL_SHEAR_SCREEN_QUADRATIC = 1, /* X/(1 + X^2) */
   SL_SHEAR_SCREEN_STOKES = 2     /* r1 = X cosh X/(cosh^2 X + X^2), the Stokes factor */
 } sl_shear_screening;
+/* The capillary pressure's curvature (docs/model.md §15). */
+typedef enum {
+  SL_CURVATURE_SMALL_SLOPE = 0, /* the paper: p = -gamma h'' */
+  SL_CURVATURE_FULL = 1         /* p = -gamma (h'/sqrt(1 + h'^2))' */
+} sl_curvature;
 
 typedef struct sl_params {
   const char *deck_path; /* the deck file as given on the command line ("" if none) */
@@ -89,6 +94,7 @@ typedef struct sl_params {
   sl_liquid liquid;
   sl_wall_shear wall_shear;
   sl_shear_screening shear_screening; /* the wall shear's screening (with wall_shear only) */
+  sl_curvature curvature; /* [model] curvature */
 
   /* [initial] (sl_initial.h) */
   sl_initial_shape initial;

@@ -179,6 +179,15 @@ void deck_cross_checks(ctx *c)
   const char *dflt = c->seen[kord] ? "" : " (the default)";
   if (ord != 2 && ord != 4)
     deck_fail(c, c->seen[kord], "[grid] order: expected 2 or 4, got '%s'", c->given[kord]);
+  { /* [model] curvature = full: not with the nonlinear wall shear (docs/model.md §15) */
+    int kcv = K("model", "curvature"), kws = K("model", "wall_shear");
+    if (c->seen[kcv] && c->choice[kcv] == SL_CURVATURE_FULL && c->seen[kws] &&
+        c->choice[kws] == SL_WALL_SHEAR_NONLINEAR)
+      deck_fail(c, later(c->seen[kws], c->seen[kcv]),
+                "[model] curvature = full: expected wall_shear = off or linear with the full "
+                "curvature (the nonlinear wall shear's implicit pressure has the linear "
+                "curvature only), got wall_shear = nonlinear");
+  }
   if (c->seen[kly] && c->ival[kly] > 1 &&
       (ord != 4 || (c->seen[ksh] && c->choice[ksh] != SL_INITIAL_STEP)))
     deck_fail(c, c->seen[kly],
@@ -397,6 +406,7 @@ void deck_apply(const ctx *c, sl_params *p)
   if (c->seen[k = K("initial", "layer")]) p->layer = (sl_layer_start)c->choice[k];
   if (c->seen[k = K("model", "shear_screening")])
     p->shear_screening = (sl_shear_screening)c->choice[k];
+  if (c->seen[k = K("model", "curvature")]) p->curvature = (sl_curvature)c->choice[k];
   p->order = (int)effective_order(c);
   if (c->seen[k = K("solver", "jtimes")]) p->jtimes_dq = c->choice[k];
   if (c->seen[k = K("substrate", "E")]) p->mu = sl_params_shear_modulus(c->val[k], p->poisson);

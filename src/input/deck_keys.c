@@ -56,6 +56,9 @@ const key_def deck_keys[] = {
     {"model", "shear_screening", K_CHOICE, "", REQ_NO, 0, "quartic", NAN, NAN, 0, 0,
      "quartic|quadratic|stokes", ST_NONE, 0,
      "wall shear's screening, X = sigma h0: X/(1+X^4) | X/(1+X^2) | X cosh X/(cosh^2 X + X^2)"},
+    {"model", "curvature", K_CHOICE, "", REQ_NO, 0, "small_slope", NAN, NAN, 0, 0,
+     "small_slope|full", ST_NONE, 0,
+     "capillary pressure: -gamma h'' | -gamma (h'/sqrt(1 + h'^2))' (docs/model.md §15)"},
 
     {"initial", "shape", K_CHOICE, "", REQ_NO, 0, "step", NAN, NAN, 0, 0,
      "step|smooth_step|profile|restart", ST_NONE, 0,

@@ -164,6 +164,11 @@ static int check_summary(const cJSON *root, const sl_params *p, const char *wher
                "has %s (a restart needs the same grid and physics)",
                where, sl_deck_choice_name("model", "shear_screening", (int)p->shear_screening));
   }
+  { /* [model] curvature: a result from before the key is small_slope's */
+    const cJSON *cv = par ? cJSON_GetObjectItemCaseSensitive(par, "curvature") : NULL;
+    if (cv || p->curvature != SL_CURVATURE_SMALL_SLOPE)
+      SL_TRY(check_choice(par, "curvature", "model", "curvature", (int)p->curvature, where));
+  }
   return SL_OK;
 }
 

@@ -193,6 +193,9 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_str(par, "layer", sl_deck_choice_name("initial", "layer", (int)p->layer));
     bad |= add_str(par, "shear_screening",
                    sl_deck_choice_name("model", "shear_screening", (int)p->shear_screening));
+    bad |=
+        add_str(par, "curvature",
+                lin ? "small_slope" : sl_deck_choice_name("model", "curvature", (int)p->curvature));
     bad |= add_num(par, "rtol", p->rtol);
     bad |= add_num(par, "atol_m", p->atol);
     bad |= add_num(par, "maxl", p->maxl);
