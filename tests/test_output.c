@@ -232,9 +232,22 @@ static void cols_free(cols *cc)
 
 static sl_obs obs_for(double t)
 {
-  sl_obs o = {t,        1.234e-5,       -2.5e-5,  1.2e-6,    2.7e-5, 3.7e-6, 4.4e-8, 2.1e-9,
-              -1.17e-7, 1.1613e-7,      NAN,      2.4417e-7, 0,      0,      0.0,    0.0,
-              0.1837,   6.9984e-29 * t, 0.03 * t, 1.1931e-7};
+  sl_obs o = {.t = t,
+              .w = 1.234e-5,
+              .x_dip = -2.5e-5,
+              .h_dip = 1.2e-6,
+              .x_bump = 2.7e-5,
+              .h_bump = 3.7e-6,
+              .delta_max = 4.4e-8,
+              .volume = 2.1e-9,
+              .x_thin_dip = -1.17e-7,
+              .thickness_dip = 1.1613e-7,
+              .x_thick_bump = NAN,
+              .thickness_bump = 2.4417e-7,
+              .w_exponent = 0.1837,
+              .T_m4 = 6.9984e-29 * t,
+              .tau = 0.03 * t,
+              .h_d_fixed = 1.1931e-7};
   return o;
 }
 

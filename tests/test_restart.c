@@ -184,7 +184,7 @@ Test(restart, thickness_read_back_is_the_state_written_to_rounding)
     sl_film_fields(F, D, h, de, us, pr, th);
     sl_obs ob;
     const sl_frame sc = {1, p.x_step, p.h1, p.h2, p.h2};
-    cr_assert_eq(sl_observables(n, g->x, g->dx, h, de, th, &sc, times[k], &ob), SL_OK);
+    cr_assert_eq(sl_observables(p.order, n, g->x, g->dx, h, de, th, &sc, times[k], &ob), SL_OK);
     sl_snapshot s = {times[k], n, g->x, h, de, us, pr};
     cr_assert_eq(sl_writer_snapshot(W, &s, &ob), SL_OK);
   }

@@ -13,7 +13,10 @@
  *   - h_d_fixed at the reference time is h at the linear solution's dip;
  *   - the rigid start has no refined overshoot;
  *   - compare and plot take the profile times from summary.json;
- *   - linear's summary.json says mobility and drag "linear".
+ *   - linear's summary.json says mobility and drag "linear";
+ *   - w and w_exponent at order 4 against the exact crossings of the linear
+ *     solution (issue 20: w within 1e-4 relative at 1 s, the exponent within
+ *     3e-4 at every output, on 2048 cells).
  */
 #include <cJSON.h>
 #include <criterion/criterion.h>
@@ -165,9 +168,10 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
   fprintf(stderr, "series: w_exponent vs centred difference of 200 rows: max %.3g, mean %.3g\n",
           worst, sum / m);
   /* the difference quotient spans 2 rows (0.116 in ln t); the discrete w has a
-   * kink each time a crossing passes a cell centre, which the quotient smears */
-  cr_expect_lt(worst, 2e-3);
-  cr_expect_lt(sum / m, 2e-4);
+   * kink each time a crossing passes a cell centre, which the quotient smears
+   * (up to 2e-3 with the line of order 2, 2e-4 with the cubic of order 4) */
+  cr_expect_lt(worst, 1e-3);
+  cr_expect_lt(sum / m, 1e-4);
   cr_expect(isnan(tb->v[0][cn]), "an exponent at t = 0");
   /* the linear solution's exponent (a centred difference of the solution at
    * the crossings' cells): its w is odd about the step, both crossings pass
@@ -187,8 +191,8 @@ Test(series, exponent_matches_difference_of_dense_rows, .timeout = 120)
   }
   fprintf(stderr, "series: linear w_exponent vs centred difference: max %.3g, mean %.3g\n", lworst,
           lsum / m);
-  cr_expect_lt(lworst, 4e-3);
-  cr_expect_lt(lsum / m, 2e-4);
+  cr_expect_lt(lworst, 1e-3);
+  cr_expect_lt(lsum / m, 1e-4);
   free(tlin);
   remove_dir(lin);
 
@@ -329,11 +333,13 @@ Test(series, thickness_dip_next_to_the_step_fig5, .timeout = 120)
             100 * (120e-9 - Hm) / 120e-9, xf[im] * 1e6, 100 * (120e-9 - tr->v[k][cd]) / 120e-9,
             tr->v[k][cx] * 1e6, 100 * (120e-9 - tr->v[k][chs]) / 120e-9, tr->v[k][cxs] * 1e6);
     /* the dip is ~100 nm wide at 1 s: on the deck's 2048 cells of 19.5 nm
-     * the refined dip is within 1e-3 h2 and 3 nm, on 8192 cells (4.9 nm)
-     * within 1e-4 h2 and 1 nm (the fine grid's own spacing) */
+     * the quartic through five centres (order 4) puts it within 1e-4 h2
+     * (the parabola through three of order 2 was 6e-4 off) and 3 nm, on
+     * 8192 cells (4.9 nm) within 1e-4 h2 and 1 nm (the fine grid's own
+     * spacing) */
     fprintf(stderr, "series:   linear on 8192 cells %.4f %% at %.4f um\n",
             100 * (120e-9 - t8->v[k][cd]) / 120e-9, t8->v[k][cx] * 1e6);
-    cr_expect(fabs(tl->v[k][cd] - Hm) < 1e-3 * 120e-9, "t = %g s: dip %.9g vs %.9g", t,
+    cr_expect(fabs(tl->v[k][cd] - Hm) < 1e-4 * 120e-9, "t = %g s: dip %.9g vs %.9g", t,
               tl->v[k][cd], Hm);
     cr_expect(fabs(tl->v[k][cx] - xf[im]) < 3e-9, "t = %g s: x %.9g vs %.9g", t, tl->v[k][cx],
               xf[im]);
@@ -548,4 +554,100 @@ Test(series, resume_with_a_dense_series, .timeout = 120)
   free(whole);
   free(res);
   remove_dir(dir);
+}
+
+/* ------------------------------------------- the width at fourth order (issue 20)
+ * The exact w of the linearised Fig. 5 deck (h1 = h2 = 120 nm, 25 kPa, 2 um,
+ * mobility and drag linear, the default domain and grid: 2048 cells, order
+ * 4): the 0.4 and 0.6 crossings of the exact surface, found here by
+ * bisection on the solution itself (the infinite line for `linear`, whose
+ * profile is that solution at the centres; the cosine modes of the domain
+ * for `run`, which solves on it), and the exact local exponent by a centred
+ * difference of ln w in ln t (step 1e-3: error ~1e-7). */
+typedef struct {
+  sl_linear *L;
+  sl_linear_modal *M;
+} exact_sol;
+
+static double exact_h(exact_sol *e, double t, double x)
+{
+  double h;
+  if (e->L)
+    cr_assert_eq(sl_linear_eval(e->L, t, 1, &x, &h, NULL, NULL, NULL), SL_OK);
+  else
+    cr_assert_eq(sl_linear_modal_eval(e->M, t, 1, &x, &h, NULL, NULL, NULL), SL_OK);
+  return h;
+}
+
+/* The crossing of h = level nearest x = 0 (the step), h rising through it:
+ * walk out from 0 in steps of 1 nm for a bracket, then bisect to 1e-18 m. */
+static double exact_crossing(exact_sol *e, double t, double level)
+{
+  double a = 0.0, fa = exact_h(e, t, a) - level, dir = fa > 0.0 ? -1.0 : 1.0, b = a, fb = fa;
+  for (int k = 0; k < 100000 && (fb > 0.0) == (fa > 0.0); k++) {
+    a = b;
+    fa = fb;
+    b += dir * 1e-9;
+    fb = exact_h(e, t, b) - level;
+  }
+  cr_assert((fb > 0.0) != (fa > 0.0), "no crossing of %g at t = %g", level, t);
+  while (fabs(b - a) > 1e-18) {
+    double m = 0.5 * (a + b), fm = exact_h(e, t, m) - level;
+    if ((fm > 0.0) == (fa > 0.0)) {
+      a = m;
+      fa = fm;
+    } else {
+      b = m;
+    }
+  }
+  return 0.5 * (a + b);
+}
+
+static double exact_w(exact_sol *e, const sl_params *p, double t)
+{
+  return exact_crossing(e, t, p->h1 + 0.6 * p->h2) - exact_crossing(e, t, p->h1 + 0.4 * p->h2);
+}
+
+Test(series, width_at_fourth_order_against_the_linear_solution, .timeout = 120)
+{
+  char text[1024], dir[2][64];
+  sl_params p;
+  snprintf(text, sizeof text, FIG5,
+           "mu = 25 kPa\ns0 = 2 um\n[model]\nmobility = linear\ndrag = linear", 2048L,
+           "outputs = 1 s, 10 s, 100 s, 1000 s, 1e4 s, 1e5 s");
+  exact_sol ex[2] = {{NULL, NULL}, {NULL, NULL}}; /* 0: the domain's modes, 1: the line */
+  run_into(text, 0, dir[0], &p);
+  run_into(text, 1, dir[1], &p);
+  cr_assert_eq(p.order, 4);
+  const double xs[4] = {p.xmin, 0.0, 0.0, p.xmax};
+  const double ds[4] = {-0.5 * p.h2, -0.5 * p.h2, 0.5 * p.h2, 0.5 * p.h2};
+  cr_assert_eq(sl_linear_modal_create(&ex[0].M, &p, 4, xs, ds), SL_OK, "%s", sl_error_message());
+  cr_assert_eq(sl_linear_create(&ex[1].L, &p), SL_OK, "%s", sl_error_message());
+  const char *name[2] = {"run", "linear"};
+  for (int r = 0; r < 2; r++) {
+    table *tb = series_of(dir[r]);
+    int ct = col(tb, "t_s"), cw = col(tb, "w_m"), cn = col(tb, "w_exponent");
+    cr_assert_eq(tb->nrows, 7);
+    double werr_max = 0.0, nerr_max = 0.0;
+    for (int i = 1; i < tb->nrows; i++) {
+      double t = tb->v[i][ct], e = 1e-3, w = exact_w(&ex[r], &p, t);
+      double expo = log(exact_w(&ex[r], &p, t * (1 + e)) / exact_w(&ex[r], &p, t * (1 - e))) /
+                    log((1 + e) / (1 - e));
+      double werr = fabs(tb->v[i][cw] - w) / w, nerr = fabs(tb->v[i][cn] - expo);
+      fprintf(stderr,
+              "series: %s t = %g s: w %.9g um (exact %.9g), rel. error %.2e; exponent %.6f "
+              "(exact %.6f), error %.2e\n",
+              name[r], t, tb->v[i][cw] * 1e6, w * 1e6, werr, tb->v[i][cn], expo, nerr);
+      if (t == 1.0) cr_expect_lt(werr, 1e-4, "%s: w at 1 s off by %.3g relative", name[r], werr);
+      cr_expect_lt(nerr, 3e-4, "%s: w_exponent at %g s off by %.3g", name[r], t, nerr);
+      werr_max = fmax(werr_max, werr);
+      nerr_max = fmax(nerr_max, nerr);
+    }
+    fprintf(stderr, "series: %s: largest w error %.2e relative, w_exponent %.2e\n", name[r],
+            werr_max, nerr_max);
+    free(tb);
+    remove_dir(dir[r]);
+  }
+  sl_linear_modal_destroy(&ex[0].M);
+  sl_linear_destroy(&ex[1].L);
 }

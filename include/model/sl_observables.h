@@ -6,15 +6,18 @@
  * Width w = x(h = h_left + 0.6 dh) - x(h = h_left + 0.4 dh) (positive for a
  * monotone rise or fall, the levels being fractions of the way from the left
  * far field; NaN for dh = 0), the crossings taken on the
- * central (monotone) part of the profile, nearest to x_c, located by linear
- * interpolation between cell centres.  Dip: minimum of h on the low side (x < x_c
- * when dh > 0, x > x_c when dh < 0); bump: maximum of h on the high side; with
- * dh = 0 (no sides) the minimum and maximum over the domain.  Both refined by a
- * parabola through the extreme cell and its neighbours, only when that cell is a
- * strict interior extremum (both neighbours strictly above for a minimum, below
- * for a maximum): a tie (the sharp step at t = 0) keeps the cell value, so the
- * refined value never lies beyond the profile's (no overshoot).  These are the
- * surface's dip and bump, what an AFM sees.
+ * central (monotone) part of the profile, nearest to x_c, located between
+ * the cell centres by the reconstruction of the scheme's order: the line
+ * through the two centre values (order 2) or the cubic through the four
+ * nearest (order 4; fourth order, as the solution).  Dip: minimum of h on the
+ * low side (x < x_c when dh > 0, x > x_c when dh < 0); bump: maximum of h on
+ * the high side; with dh = 0 (no sides) the minimum and maximum over the
+ * domain.  Both refined by the stationary point of the parabola through the
+ * extreme cell and its neighbours (order 2) or of the quartic through it and
+ * two neighbours on each side (order 4), only when that cell is a strict
+ * interior extremum (both neighbours strictly above for a minimum, below for a
+ * maximum): a tie (the sharp step at t = 0) keeps the cell value.  These are
+ * the surface's dip and bump, what an AFM sees.
  * Thickness dip / bump: the local extrema of the liquid thickness H = h0 + Delta
  * nearest x_c on the low side (a strict local minimum below the low far field
  * by more than 1e-9 |dh|) and on the high side (a strict local maximum above
@@ -62,27 +65,38 @@ typedef struct sl_obs {
    * (dimensionless; NaN on a rigid substrate), h_d_fixed = h at the fixed
    * rescaled dip position (m, sl_observables_at). */
   double T_m4, tau, h_d_fixed;
+  /* The reconstruction's order (2 or 4) and the npts cells (2: i, i+1; 4:
+   * i-1 .. i+2, mirrored at the ends) that each crossing's position depends
+   * on (valid when seg6, seg4 >= 0). */
+  int order, npts;
+  long cells6[4], cells4[4];
 } sl_obs;
 
 /* n cells with centres x (uniform spacing dx), surface height h (absolute, m),
- * substrate displacement delta (m) and liquid thickness thick = h0 + Delta (m).
- * Returns SL_OK or SL_ERR_INVALID (n < 3, NULL arrays or scene). */
-int sl_observables(long n, const double *x, double dx, const double *h, const double *delta,
-                   const double *thick, const sl_frame *frame, double t, sl_obs *o);
+ * substrate displacement delta (m) and liquid thickness thick = h0 + Delta (m),
+ * all centre values (at order 4 the point values, sl_stencil_to_points), with
+ * the reconstruction of order 2 or 4 ([grid] order).  Returns SL_OK or
+ * SL_ERR_INVALID (n < 3, NULL arrays or scene, another order). */
+int sl_observables(int order, long n, const double *x, double dx, const double *h,
+                   const double *delta, const double *thick, const sl_frame *frame, double t,
+                   sl_obs *o);
 
 /* The local exponent of the width, o->w_exponent = (t / w) dw/dt, from the
- * time derivative hdot (m/s) of h at the cells of the crossings o->seg6 and
- * o->seg4 found by sl_observables (and their right neighbours; the other
- * values of hdot are not read).  The width being the difference of two linear
- * interpolations, x = x_i + dx s with s = (L - h_i)/(h_i+1 - h_i), its exact
- * time derivative is
- *   dx/dt = -dx ((1 - s) hdot_i + s hdot_i+1) / (h_i+1 - h_i),
- * so the exponent is that of the discrete w itself, however sparse the
- * output times.  NaN when t <= 0, w is undefined or hdot is NULL. */
+ * time derivative hdot (m/s) of h at the cells o->cells6, o->cells4 of the
+ * crossings found by sl_observables (the other values of hdot are not read).
+ * Each crossing x = x_i + dx s solves p(s; h) = L for the reconstruction p
+ * (line or cubic) of the order, so its exact time derivative is
+ *   dx/dt = -dx p(s; hdot) / p'(s; h),
+ * (order 2: -dx ((1 - s) hdot_i + s hdot_i+1) / (h_i+1 - h_i)), and the
+ * exponent is that of the discrete w itself, however sparse the output
+ * times.  NaN when t <= 0, w is undefined or hdot is NULL. */
 void sl_observables_rate(const double *x, const double *h, const double *hdot, sl_obs *o);
 
-/* f at xq by linear interpolation between the n cell centres x (increasing);
- * NaN outside [x[0], x[n-1]] or when xq is not finite. */
-double sl_observables_at(long n, const double *x, const double *f, double xq);
+/* f at xq by the reconstruction of the order between the n cell centres x
+ * (increasing): the line through the two neighbours (order 2, any spacing)
+ * or the cubic through the four nearest (order 4, uniform spacing, mirror
+ * ends; n >= 4, else the line); NaN outside [x[0], x[n-1]] or when xq is
+ * not finite. */
+double sl_observables_at(int order, long n, const double *x, const double *f, double xq);
 
 #endif

@@ -55,19 +55,22 @@ static int linear_rate(run *r, sl_linear *L, sl_linear_modal *M, double t, doubl
                        const double *xq, sl_obs *ob)
 {
   if (!(t > 0.0) || ob->seg6 < 0 || ob->seg4 < 0 || !isfinite(ob->w)) return SL_OK;
-  long cell[4] = {ob->seg6, ob->seg6 + 1, ob->seg4, ob->seg4 + 1};
-  double xs[4], hp[4], hm[4], e = LINEAR_RATE_EPS;
-  for (int j = 0; j < 4; j++) xs[j] = L ? xq[cell[j]] : r->g->x[cell[j]];
+  long cell[8];
+  int m = 0;
+  for (int j = 0; j < ob->npts; j++) cell[m++] = ob->cells6[j];
+  for (int j = 0; j < ob->npts; j++) cell[m++] = ob->cells4[j];
+  double xs[8], hp[8], hm[8], e = LINEAR_RATE_EPS;
+  for (int j = 0; j < m; j++) xs[j] = L ? xq[cell[j]] : r->g->x[cell[j]];
   double tp = t * (1.0 + e), tm = t * (1.0 - e);
   if (L) {
-    SL_TRY(sl_linear_eval(L, tp, 4, xs, hp, NULL, NULL, NULL));
-    SL_TRY(sl_linear_eval(L, tm, 4, xs, hm, NULL, NULL, NULL));
+    SL_TRY(sl_linear_eval(L, tp, m, xs, hp, NULL, NULL, NULL));
+    SL_TRY(sl_linear_eval(L, tm, m, xs, hm, NULL, NULL, NULL));
   } else {
     if (!(tm > t0)) return SL_OK; /* the modal solution starts at t0 */
-    SL_TRY(sl_linear_modal_eval(M, tp - t0, 4, xs, hp, NULL, NULL, NULL));
-    SL_TRY(sl_linear_modal_eval(M, tm - t0, 4, xs, hm, NULL, NULL, NULL));
+    SL_TRY(sl_linear_modal_eval(M, tp - t0, m, xs, hp, NULL, NULL, NULL));
+    SL_TRY(sl_linear_modal_eval(M, tm - t0, m, xs, hm, NULL, NULL, NULL));
   }
-  for (int j = 0; j < 4; j++) r->hdot[cell[j]] = (hp[j] - hm[j]) / (tp - tm);
+  for (int j = 0; j < m; j++) r->hdot[cell[j]] = (hp[j] - hm[j]) / (tp - tm);
   sl_observables_rate(r->g->x, r->h, r->hdot, ob);
   return SL_OK;
 }

@@ -59,13 +59,14 @@ int driver_observe(run *r, double t, sl_obs *ob)
 {
   const sl_params *p = r->p;
   long n = r->g->n;
-  SL_TRY(sl_observables(n, r->g->x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, ob));
+  SL_TRY(
+      sl_observables(p->order, n, r->g->x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, ob));
   ob->T_m4 = sl_params_levelling_T(p, t);
   ob->tau = p->substrate == SL_SUBSTRATE_RIGID ? NAN : 3.0 * p->mu * t / p->eta;
   if (t > 0.0 && isfinite(r->xd_ref)) {
     double xc = r->scene.x_c;
-    ob->h_d_fixed =
-        sl_observables_at(n, r->g->x, r->h, xc + (r->xd_ref - xc) * pow(t / r->t_ref, 1.0 / 6.0));
+    ob->h_d_fixed = sl_observables_at(p->order, n, r->g->x, r->h,
+                                      xc + (r->xd_ref - xc) * pow(t / r->t_ref, 1.0 / 6.0));
   }
   return SL_OK;
 }
@@ -131,7 +132,8 @@ int driver_dip_reference(run *r)
     goto done;
   }
   sl_obs ob;
-  if ((rc = sl_observables(n, r->g->x, r->g->dx, hl, hl, hl, &r->scene, r->t_ref, &ob)) < 0)
+  if ((rc = sl_observables(p->order, n, r->g->x, r->g->dx, hl, hl, hl, &r->scene, r->t_ref, &ob)) <
+      0)
     goto done;
   r->xd_ref = ob.x_dip;
 done:
