@@ -448,6 +448,34 @@ Test(cli, help_version_check_exit_0)
   free(tmp);
 }
 
+/* check --no-effects: the parameters and the deck's warnings, no scene
+ * report (no solution run: a few ms against the report's ~2 runs); the
+ * same parameter lines as the full check; with --json a usage error. */
+Test(cli, check_no_effects)
+{
+  char *tmp = make_tmpdir();
+  char *out = NULL, *full = NULL, *err = NULL;
+  cr_expect_eq(run_bin(tmp, &out, NULL, ARGS("check", "inputs/paper_fig5.deck", "--no-effects")),
+               0);
+  cr_expect(strstr(out, "l_e"), "%s", out);
+  cr_expect(!strstr(out, "scene:"), "an effects report with --no-effects: %s", out);
+  cr_expect_eq(run_bin(tmp, &full, NULL, ARGS("check", "inputs/paper_fig5.deck")), 0);
+  char *scene = strstr(full, "scene:");
+  cr_assert(scene, "no effects report by default: %s", full);
+  cr_expect(!strncmp(full, out, (size_t)(scene - full)) && strlen(out) == (size_t)(scene - full),
+            "the parameter check differs from the full check's first part:\n%s\n---\n%s", out,
+            full);
+  cr_expect_eq(
+      run_bin(tmp, NULL, &err, ARGS("check", "inputs/paper_fig5.deck", "--no-effects", "--json")),
+      2);
+  cr_expect(strstr(err, "--no-effects"), "%s", err);
+  free(out);
+  free(full);
+  free(err);
+  rm_tree(tmp);
+  free(tmp);
+}
+
 /* --help shows the deck-key heading once; CMD --help is that command's help
  * (exit 0, nothing run or written, even after a deck argument). */
 Test(cli, help_per_command)

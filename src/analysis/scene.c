@@ -47,10 +47,10 @@
 #include "sl_text.h"
 #include "sl_mem.h"
 
-#define MAX_POINTS 2048
-#define COARSE_RTOL 1e-6
-#define PAIR_CELLS 512 /* the grid of the nonlinear terms' run pairs */
-#define GRID_MAX 2048  /* the finest of the grid's three runs */
+#define MAX_POINTS 1024
+#define COARSE_RTOL 1e-2 /* in check tolerances: the coarse runs' rtol */
+#define PAIR_CELLS 512   /* the grid of the nonlinear terms' run pairs */
+#define GRID_MAX 2048    /* the finest of the grid's three runs */
 /* assumption thresholds (the README's "check") */
 #define LUB_LIMIT 0.3   /* h0 / w(t1) */
 #define DELTA_LIMIT 0.3 /* max|delta| / h1 */
@@ -162,6 +162,11 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     for (size_t k = 0; k < sizeof lin / sizeof lin[0]; k++) not_estimated(&e[lin[k]], why);
     return SL_OK;
   }
+  /* every stride-th cell centre, at most MAX_POINTS of them (on the four
+   * scenes of tests/verify/scene.sh, 2048 cells, every linear estimate from
+   * every second cell is that from every cell to 3 digits; from every fourth
+   * the Stokes one is 9 % low) */
+  double dx = (p->xmax - p->xmin) / (double)p->cells;
   long stride = (p->cells + MAX_POINTS - 1) / MAX_POINTS;
   points pt = {(p->cells + stride - 1) / stride, NULL, NULL};
   size_t nt = p->n_outputs * (size_t)pt.n;
@@ -173,7 +178,6 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
   if (!hd || !ha || !hb || !dd || !pt.x || !pt.xs) {
     SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory for the scene's linear solutions");
   }
-  double dx = (p->xmax - p->xmin) / (double)p->cells;
   for (long i = 0; i < pt.n; i++) {
     pt.x[i] = p->xmin + ((double)(i * stride) + 0.5) * dx;
     pt.xs[i] = pt.x[i] - p->x_step;
@@ -203,7 +207,11 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     a.liquid = b.liquid = SL_LIQUID_LUBRICATION;
     a.wall_shear = SL_WALL_SHEAR_LINEAR;
     b.wall_shear = SL_WALL_SHEAR_OFF;
-    if ((rc = linear_effect(&e[SL_EFFECT_WALL_SHEAR], p, &pt, &a, 0, &b, NULL, ha, hb,
+    /* without the wall shear, b is the deck's own linear model when the deck
+     * has none (a lubrication liquid): its h is hd, not solved again */
+    const double *hb_given =
+        d.liquid == SL_LIQUID_LUBRICATION && d.wall_shear == SL_WALL_SHEAR_OFF ? hd : NULL;
+    if ((rc = linear_effect(&e[SL_EFFECT_WALL_SHEAR], p, &pt, &a, 0, &b, hb_given, ha, hb,
                             "linear: wall_shear = linear vs off")) < 0)
       goto done;
   } else {
@@ -287,7 +295,9 @@ static int coarse_run(const sl_params *p, long cells, sl_mobility mob, sl_drag d
     q.substrate = SL_SUBSTRATE_RIGID;
     q.wall_shear = SL_WALL_SHEAR_OFF;
   }
-  q.rtol = fmin(p->rtol, COARSE_RTOL);
+  /* CVODE's error at the outputs is at most ~2 rtol (sl_grid_error.h), so
+   * each run's time error is a few % of the tolerance the effects are held to */
+  q.rtol = fmin(p->rtol, COARSE_RTOL * p->check_tol);
   memset(c, 0, sizeof *c);
   c->n = cells;
   size_t nt = p->n_outputs * (size_t)cells;

@@ -181,23 +181,28 @@ int cmd_check(int argc, char **argv)
 {
   const char *deck = NULL;
   set_list sets = {.n = 0};
-  int json = 0;
+  int json = 0, effects = 1;
   for (int i = 0; i < argc; i++) {
     if (!strcmp(argv[i], "--set")) {
       int rc = take_set(argc, argv, &i, &sets);
       if (rc < 0) return report(rc);
     } else if (!strcmp(argv[i], "--json")) {
       json = 1;
+    } else if (!strcmp(argv[i], "--no-effects")) {
+      effects = 0;
     } else if (deck || (argv[i][0] == '-' && argv[i][1])) {
       return report(SL_SET(SL_ERR_USAGE,
-                           "check takes exactly one DECK, --json and --set options; "
-                           "unexpected '%s'",
+                           "check takes exactly one DECK, --json, --no-effects and --set "
+                           "options; unexpected '%s'",
                            argv[i]));
     } else {
       deck = argv[i];
     }
   }
   if (!deck) return report(SL_SET(SL_ERR_USAGE, "check takes exactly one DECK"));
+  if (json && !effects)
+    return report(SL_SET(SL_ERR_USAGE, "check --json prints the effects report: not with "
+                                       "--no-effects"));
   sl_params p;
   int rc = load_deck(deck, &sets, &p);
   if (rc < 0) return report(rc);
@@ -207,6 +212,7 @@ int cmd_check(int argc, char **argv)
     sl_deck_warn(stdout, &p);
     fflush(stdout);
   }
+  if (!effects) return EXIT_OK; /* the parameter check alone */
   /* what the scene needs (sl_scene.h): after the deck's own report */
   static sl_scene_report sr;
   sl_driver_install_signals();

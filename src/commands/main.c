@@ -9,7 +9,7 @@
  *   softlevel run DECK [--set S.K=V]... [-o DIR] [--force | --resume] [--estimate] [-q]
  *                                                   integrate the nonlinear equation
  *   softlevel linear DECK [-o DIR] [--force] [-q]   the paper's linear Fourier solution
- *   softlevel check DECK [--json]                   validate, print parameters in SI,
+ *   softlevel check DECK [--json | --no-effects]    validate, print parameters in SI,
  *                                                   what the scene needs (sl_scene.h)
  *   softlevel compare DIR_A DIR_B [--tol X] [--csv] [--scale L] [--allow-incomplete]
  *                                                   differences of two result directories
@@ -92,7 +92,7 @@ static const struct {
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
      NULL},
-    {"check", "softlevel check DECK [--json] [--set S.K=V]...",
+    {"check", "softlevel check DECK [--json | --no-effects] [--set S.K=V]...",
      "Validate a deck and print its parameters in SI with derived quantities\n"
      "(h0, l_e, dx, ...) and any warnings, then what the scene needs: the size\n"
      "of each effect (elasticity, drag, nonlinear drag and mobility, wall shear,\n"
@@ -100,6 +100,7 @@ static const struct {
      "dropped at [check] tolerance (default 1e-3 h2) and what each saves; writes\n"
      "nothing.  The deck keys are listed by softlevel --help.\n\n"
      "  --json       print the scene report only, as one JSON object\n"
+     "  --no-effects the parameters and the deck's warnings only (no solutions are run)\n"
      "  --set S.K=V  override deck key K of section S (repeatable), checked like\n"
      "           a deck line; substrate.type=rigid drops the deck's elastic keys\n",
 
