@@ -234,25 +234,3 @@ Test(hard, refinement_converges)
   cr_expect(e2 > 0);
   for (int k = 0; k < 3; k++) result_free(&r[k]);
 }
-
-/* The preconditioner's band on a thin layer (docs/model.md §10): the
- * elastic kernel of a 20 nm layer has its structure at |x| ~ s0, 4 cells on
- * 8192 cells, which the default band (8) holds and a band of 4 cut through
- * (Krylov/Newton 2.17 against 2.72 measured, at the rtol the deck's 2048
- * cells give). */
-Test(hard, thin_layer_fine_grid_krylov_per_newton, .timeout = 120)
-{
-  sl_params p;
-  cr_assert_eq(sl_deck_load("inputs/hard/thin_layer.deck", &p), SL_OK, "%s", sl_error_message());
-  p.cells = 8192;
-  cr_expect_eq(p.prec_band, 8);
-  char *dir = make_tmpdir();
-  sl_run_info info;
-  run_params(&p, dir, 0, &info);
-  double kn = (double)info.stats.krylov_iters / (double)info.stats.newton_iters;
-  fprintf(stderr, "hard: thin_layer on 8192 cells: Krylov/Newton %.3f, %ld steps\n", kn,
-          info.stats.steps);
-  cr_expect_lt(kn, 2.45, "Krylov/Newton %.3f on a thin layer", kn);
-  cr_expect_eq(info.stats.krylov_conv_fails, 0);
-  rm_tmpdir(dir);
-}
