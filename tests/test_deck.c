@@ -118,7 +118,7 @@ Test(deck, default_deck_in_si)
   rel_eq(p.atol, 1e-15, 1e-15, "atol");
   cr_expect_eq(p.maxl, 10);
   cr_expect_eq(p.epslin, 0.01);
-  cr_expect_eq(p.prec_band, 8);
+  cr_expect_eq(p.prec_band, 4);
   cr_expect_eq(p.max_steps, 100000);
   cr_expect_eq(p.inner_tol, 1e-12);
 }

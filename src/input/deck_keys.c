@@ -102,7 +102,7 @@ const key_def deck_keys[] = {
      "Krylov subspace size"},
     {"solver", "epslin", K_REAL, "", REQ_NO, 0.01, "0.01", 0, 1, 1, 0, NULL, ST_DOUBLE, OFF(epslin),
      "Krylov tolerance factor (CVodeSetEpsLin)"},
-    {"solver", "prec_band", K_INT, "", REQ_NO, 8, "8", 0, 64, 0, 0, NULL, ST_INT, OFF(prec_band),
+    {"solver", "prec_band", K_INT, "", REQ_NO, 4, "4", 0, 64, 0, 0, NULL, ST_INT, OFF(prec_band),
      "half bandwidth of the elastic part of the preconditioner"},
     {"solver", "max_steps", K_INT, "", REQ_NO, 100000, "100000", 1, INF, 0, 1, NULL, ST_LONG,
      OFF(max_steps), "CVODE steps allowed between two outputs"},
