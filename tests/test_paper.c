@@ -164,9 +164,12 @@ Test(paper, rows_of_a_run_recomputed)
                 fld[19], ex);
     cr_expect(fabs(atof(fld[19]) - we[k - 1]) <= 1e-6 * fabs(we[k - 1]),
               "exponent at t = %g: %s, series.csv %g", t, fld[19], we[k - 1]);
-    /* the thickness dip: below h1, at most the smallest cell's thickness f0 and, for the
-     * parabola through it and its neighbours fm, fp (curvature fm - 2 f0 + fp >= |fm - fp|),
-     * at least f0 - |fm - fp|/8 */
+    /* the thickness dip: below h1, at most the smallest cell's thickness f0 and at least
+     * f0 - |fm - fp|/4 (fm, fp its neighbours): the parabola through the three (order 2)
+     * puts its vertex at most |fm - fp|/8 below f0 (curvature fm - 2 f0 + fp >= |fm - fp|);
+     * the quartic through five (order 4, the paper's runs) may reach further on a dip a few
+     * cells wide (1.96 |fm - fp|/8 at t = 10 s on these 1024 cells), not beyond the slope's
+     * reach over the half cell, |fm - fp|/4 */
     snprintf(p, sizeof p, "%s/soft/profiles.csv", tmp);
     int n = profile(p, k, x, h, d, 1024);
     cr_assert_eq(n, 1024);
@@ -179,7 +182,7 @@ Test(paper, rows_of_a_run_recomputed)
         im = i;
       }
     cr_assert(im > 0, "no cell near the dip at t = %g", t);
-    double span = fabs((h[im - 1] - d[im - 1]) - (h[im + 1] - d[im + 1])) / 8;
+    double span = fabs((h[im - 1] - d[im - 1]) - (h[im + 1] - d[im + 1])) / 4;
     cr_expect(thd < h1 && thd <= lo + 1e-18 && thd >= lo - span - 1e-18,
               "thickness dip %.12g at t = %g, cell %.12g, bound %g", thd, t, lo, span);
     for (int i = 1; xd < 0 && i < n && x[i] < 0; i++) /* nothing thinner between it and the step */
