@@ -184,6 +184,48 @@ Test(scene, warns_where_the_model_assumptions_fail, .timeout = 60)
   cr_expect(!has_warning(&r, "lubrication is not enough at the first output"));
 }
 
+/* The ranking sentence: the set-aside assumptions above the tolerance and not
+ * in the deck, largest first, each with its own effect's number; none when
+ * the deck relaxes them all or none exceeds the tolerance. */
+Test(scene, names_the_assumption_that_fails_first, .timeout = 120)
+{
+  static sl_scene_report r;
+  sl_params p = load(NULL, 0);
+  cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+  const char *w = NULL;
+  for (int i = 0; i < r.nwarn; i++)
+    if (strstr(r.warn[i], "fails first")) w = r.warn[i];
+  cr_assert(w, "no ranking sentence");
+  const int cand[] = {SL_EFFECT_STOKES, SL_EFFECT_RESPONSE_TIME, SL_EFFECT_CURVATURE,
+                      SL_EFFECT_WALL_SHEAR, SL_EFFECT_COMPRESSIBILITY};
+  const char *prev = NULL;
+  double prev_v = INFINITY;
+  int named = 0;
+  /* every candidate above the tolerance is named, in decreasing size */
+  for (;;) {
+    int best = -1;
+    for (int i = 0; i < 5; i++) {
+      const sl_effect *e = &r.e[cand[i]];
+      if (e->in_deck || !(e->max_h2 > r.tol_h2) || e->max_h2 >= prev_v) continue;
+      if (best < 0 || e->max_h2 > r.e[best].max_h2) best = cand[i];
+    }
+    if (best < 0) break;
+    const char *at = strstr(w, r.e[best].name);
+    cr_expect(at, "%s (%.3g h2) is not named: %s", r.e[best].name, r.e[best].max_h2, w);
+    if (at && prev) cr_expect(at > prev, "%s before a larger one: %s", r.e[best].name, w);
+    prev = at;
+    prev_v = r.e[best].max_h2;
+    named++;
+  }
+  cr_expect(named >= 2, "the default deck has %d assumptions above tolerance", named);
+  cr_expect(strstr(w, r.e[SL_EFFECT_RESPONSE_TIME].name) != NULL);
+  /* a loose tolerance: nothing to rank */
+  const char *loose[] = {"check.tolerance=0.9"};
+  p = load(loose, 1);
+  cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+  for (int i = 0; i < r.nwarn; i++) cr_expect(!strstr(r.warn[i], "fails first"), "%s", r.warn[i]);
+}
+
 /* `softlevel check DECK --json` on a copy of the deck whose name is not
  * UTF-8: one valid JSON object with every effect and key. */
 Test(scene, check_json_is_valid_and_complete, .timeout = 60)

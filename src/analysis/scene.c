@@ -57,9 +57,8 @@
 #define SLOPE_LIMIT 0.3 /* max|dh/dx| at t1 */
 
 static const char *const names[SL_EFFECT_COUNT] = {
-    "elasticity",         "drag",       "drag_nonlinear",  "mobility_nonlinear",
-    "wall_shear",         "stokes",     "curvature",       "domain",
-    "grid",               "compressibility", "response_time"};
+    "elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear", "wall_shear",   "stokes",
+    "curvature",  "domain", "grid",           "compressibility",    "response_time"};
 
 static double clock_s(clockid_t clk);
 static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
@@ -538,6 +537,38 @@ int sl_scene_effect_shown(const sl_params *p, int k)
   return 1;
 }
 
+/* Which of the paper's set-aside assumptions fails first: those the deck
+ * does not relax (not in the deck) whose effect exceeds the tolerance, the
+ * largest first, in one sentence (after each one's own warning). */
+static void rank_assumptions(sl_scene_report *r)
+{
+  const int cand[] = {SL_EFFECT_STOKES, SL_EFFECT_RESPONSE_TIME, SL_EFFECT_CURVATURE,
+                      SL_EFFECT_WALL_SHEAR, SL_EFFECT_COMPRESSIBILITY};
+  int k[5], n = 0;
+  for (int i = 0; i < 5; i++) {
+    const sl_effect *e = &r->e[cand[i]];
+    if (!e->in_deck && isfinite(e->max_h2) && e->max_h2 > r->tol_h2) k[n++] = cand[i];
+  }
+  if (n == 0 || r->nwarn >= SL_SCENE_MAX_WARN) return;
+  for (int i = 1; i < n; i++) /* by size, largest first (n <= 5) */
+    for (int j = i; j > 0 && r->e[k[j]].max_h2 > r->e[k[j - 1]].max_h2; j--) {
+      int t = k[j];
+      k[j] = k[j - 1];
+      k[j - 1] = t;
+    }
+  char *w = r->warn[r->nwarn++];
+  size_t cap = sizeof r->warn[0];
+  int at =
+      snprintf(w, cap, "the paper's assumption that fails first here: %s (%.3g h2 at t = %.3g s)",
+               r->e[k[0]].name, r->e[k[0]].max_h2, r->e[k[0]].t_s);
+  for (int i = 1; i < n && at > 0 && (size_t)at < cap; i++)
+    at += snprintf(w + at, cap - (size_t)at, "%s%s (%.3g h2)", i == 1 ? "; then " : ", ",
+                   r->e[k[i]].name, r->e[k[i]].max_h2);
+  if (at > 0 && (size_t)at < cap)
+    snprintf(w + at, cap - (size_t)at, "; each above the tolerance %.3g h2 (docs/checks.md)",
+             r->tol_h2);
+}
+
 int sl_scene_assess(const sl_params *p, sl_scene_report *r)
 {
   double w0 = now_s(), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
@@ -610,6 +641,7 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
          "the grid error is about %.3g h2 (> tolerance %.3g h2, at t = %.3g s): raise "
          "[grid] cells",
          gr->max_h2, r->tol_h2, gr->t_s);
+  rank_assumptions(r);
   r->wall_s = now_s() - w0;
   r->cpu_s = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
   return SL_OK;

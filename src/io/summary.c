@@ -79,7 +79,6 @@ static int numbers_raw(cJSON *item)
   return 0;
 }
 
-/* Build the summary; NULL when cJSON runs out of memory. */
 /* "time_error": what set rtol (the deck's number, rtol = auto's law, or
  * [solver] accuracy) and CVODE's own estimate of its time error at each
  * output time (sl_run_info: the local error of its last step there, mapped
@@ -127,6 +126,7 @@ static int add_time_error(cJSON *root, const sl_params *p, const sl_run_info *in
   return bad;
 }
 
+/* Build the summary; NULL when cJSON runs out of memory. */
 static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
 {
   cJSON *root = cJSON_CreateObject();
