@@ -871,3 +871,82 @@ Test(initial, profile_parsed_once_per_process, .timeout = 120)
   unlink(path);
   rm_tmpdir(dir);
 }
+
+/* A scan noisy at the scale of the grid (issue 22 §3): sl_initial_noise counts
+ * its local extrema on the grid, sl_initial_warn names the file, and `run`
+ * and `check` print that warning; the same step without noise has at most
+ * the step's own few and no warning; the AFM example (2 nm of noise on 20 nm
+ * samples) is noisy on its 2048 cells, and its result's centre_m is its own
+ * step position (0.5 um), which plot's close-up takes. */
+Test(initial, noisy_profile_is_warned_smooth_one_is_not, .timeout = 60)
+{
+  char *dir = make_tmpdir();
+  for (int noisy = 0; noisy < 2; noisy++) {
+    FILE *f = open_in(dir, noisy ? "noisy.csv" : "smooth.csv", "w");
+    fprintf(f, "x [um],h [nm]\n");
+    unsigned s = 12345;
+    for (long k = 0; k <= 2000; k++) {
+      double x = -10.0 + 0.01 * (double)k, e = 0.0;
+      if (noisy) { /* a fixed pseudo-random sequence, +-2 nm */
+        s = s * 1103515245u + 12345u;
+        e = 4.0 * ((double)((s >> 16) & 0x7fff) / 32767.0 - 0.5);
+      }
+      fprintf(f, "%.17g,%.17g\n", x, 180.0 + 60.0 * tanh((x - 0.3) / 0.2) + e);
+    }
+    fclose(f);
+  }
+  long ext[2];
+  for (int noisy = 0; noisy < 2; noisy++) {
+    char deck[1024], path[4096];
+    snprintf(deck, sizeof deck,
+             FILM_DECK ELASTIC_DECK "[initial]\nshape = profile\nfile = %s.csv\n"
+                                    "[grid]\nxmin = -10 um\nxmax = 10 um\ncells = 512\n"
+                                    "[time]\noutputs = 1 s\n",
+             noisy ? "noisy" : "smooth");
+    snprintf(path, sizeof path, "%s/%s.deck", dir, noisy ? "noisy" : "smooth");
+    FILE *f = fopen(path, "w");
+    cr_assert(f);
+    fputs(deck, f);
+    fclose(f);
+    sl_params p = {0};
+    cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
+    double jump;
+    cr_assert_eq(sl_initial_noise(&p, &ext[noisy], &jump), SL_OK, "%s", sl_error_message());
+    char *w = NULL;
+    size_t wn = 0;
+    FILE *m = open_memstream(&w, &wn);
+    int lines = sl_initial_warn(m, &p);
+    fclose(m);
+    cr_expect_eq(lines, noisy, "%s: %d warning lines: %s", path, lines, w);
+    if (noisy) cr_expect(strstr(w, "noisy.csv") && strstr(w, "local extrema"), "%s", w);
+    free(w);
+    /* run and check print it */
+    cr_assert_eq(sh(dir, "%s run %s -o %s/r%d -q --force 2> %s/run%d.err", bin_path(), path, dir,
+                    noisy, dir, noisy),
+                 0);
+    cr_expect_eq(sh(dir, "grep -q 'local extrema' %s/run%d.err", dir, noisy), noisy ? 0 : 1,
+                 "run's warning (noisy %d)", noisy);
+    cr_expect_eq(sh(dir, "%s check %s --no-effects | grep -q 'local extrema'", bin_path(), path),
+                 noisy ? 0 : 1, "check's warning (noisy %d)", noisy);
+  }
+  cr_expect(ext[0] <= 4, "the smooth step has %ld extrema on the grid (its dip and bump)", ext[0]);
+  cr_expect(ext[1] > SL_INITIAL_NOISY_EXTREMA, "the noisy one %ld", ext[1]);
+  /* the AFM example, and its result's own centre */
+  sl_params a = {0};
+  cr_assert_eq(sl_deck_load("inputs/afm_example.deck", &a), SL_OK, "%s", sl_error_message());
+  long e;
+  double j;
+  cr_assert_eq(sl_initial_noise(&a, &e, &j), SL_OK, "%s", sl_error_message());
+  cr_expect(e > SL_INITIAL_NOISY_EXTREMA, "the AFM example: %ld extrema", e);
+  cr_assert_eq(sh(dir, "%s run inputs/afm_example.deck --set grid.cells=256 --set time.outputs=1s "
+                       "-o %s/afm -q --force 2>/dev/null",
+                  bin_path(), dir),
+               0);
+  char sp[4096];
+  snprintf(sp, sizeof sp, "%s/afm/summary.json", dir);
+  const char *js = slurp(sp), *c = js ? strstr(js, "\"centre_m\":") : NULL;
+  cr_assert(c, "no centre_m in %s", sp);
+  double xc = strtod(c + strlen("\"centre_m\":"), NULL);
+  cr_expect(fabs(xc - 0.5e-6) < 0.02e-6, "centre_m %g", xc);
+  rm_tmpdir(dir);
+}

@@ -221,21 +221,30 @@ Test(plot, exponent_column_is_used_when_present, .timeout = 60)
  * when summary.json has no parameters.x_step_m (the close-ups are drawn
  * around it); a deck.ini the deck module refuses is ignored (the step at 0,
  * the picture unchanged). */
-Test(plot, step_position_from_the_deck, .timeout = 60)
+/* The close-up's centre is the run's own frame (summary.json centre_m: a
+ * profile's crossing, or x_step); a result without it (older) takes the
+ * deck's x_step, and a malformed one is not used. */
+Test(plot, step_position_from_the_scene_or_the_deck, .timeout = 60)
 {
   char *d = make_runs();
   cr_assert_eq(sh(d,
-                  "cp -r %s/res %s/moved && cp -r %s/res %s/bad && "
-                  "sed -i 's/^x_step *= .*/x_step = 2.385e-06 m/' %s/moved/deck.ini && "
+                  "grep -q '\"centre_m\"' %s/res/summary.json && "
+                  "cp -r %s/res %s/moved && cp -r %s/res %s/old && cp -r %s/res %s/bad && "
+                  "sed -i 's/\"centre_m\":[^,]*/\"centre_m\": 2.385e-06/' %s/moved/summary.json && "
+                  "grep -q '\"centre_m\": 2.385e-06' %s/moved/summary.json && "
+                  "sed -i '/\"centre_m\"/d' %s/old/summary.json %s/bad/summary.json && "
+                  "sed -i 's/^x_step *= .*/x_step = 2.385e-06 m/' %s/old/deck.ini && "
                   "sed -i 's/^x_step *= .*/x_step = 2.385e-06 furlong/' %s/bad/deck.ini && "
-                  "grep -q '^x_step = 2.385e-06 m' %s/moved/deck.ini",
-                  d, d, d, d, d, d, d),
+                  "grep -q '^x_step = 2.385e-06 m' %s/old/deck.ini",
+                  d, d, d, d, d, d, d, d, d, d, d, d, d, d),
                0, "%s", out_text(d));
-  cr_assert_eq(
-      sh(d, "%s plot %s/res && %s plot %s/moved && %s plot %s/bad", bin(), d, bin(), d, bin(), d),
-      0, "%s", out_text(d));
+  cr_assert_eq(sh(d, "%s plot %s/res && %s plot %s/moved && %s plot %s/old && %s plot %s/bad",
+                  bin(), d, bin(), d, bin(), d, bin(), d),
+               0, "%s", out_text(d));
   cr_expect_neq(sh(d, "cmp -s %s/res/plot.png %s/moved/plot.png", d, d), 0,
-                "x_step made no difference");
+                "centre_m made no difference");
+  cr_expect_eq(sh(d, "cmp -s %s/moved/plot.png %s/old/plot.png", d, d), 0,
+               "without centre_m the deck's x_step was not used");
   cr_expect_eq(sh(d, "cmp -s %s/res/plot.png %s/bad/plot.png", d, d), 0,
                "a malformed x_step was used");
   remove_tree(d);

@@ -27,6 +27,8 @@ typedef struct sl_run_info {
   double scale_m;              /* m, the length the observables are normalised by
                            (sl_frame.scale: h2, or a profile's height range);
                            0 before the initial state is known */
+  double centre_m;             /* m, sl_frame.x_c: where the observables measure from
+                           (x_step, or a profile's crossing); with scale_m */
   double t_start_s;            /* the first output block's time: 0, or a restart's start
                          * (sl_writer_finish sets it from what was written) */
   int cvode_flag;              /* 0 when none */

@@ -10,6 +10,8 @@
 #ifndef SL_INITIAL_H
 #define SL_INITIAL_H
 
+#include <stdio.h>
+
 #include "sl_grid.h"
 #include "sl_observables.h"
 #include "sl_params.h"
@@ -39,6 +41,17 @@ int sl_initial_state(const sl_params *p, const sl_grid *g, double *Delta, double
  * restart needs no restart source); for a profile from its file, as
  * sl_initial_state.  Returns as sl_initial_state. */
 int sl_initial_frame(const sl_params *p, const sl_grid *g, sl_frame *scene);
+
+/* A measured profile noisy at the scale of the grid (src/solve/initial_warn.c):
+ * sl_initial_noise counts the local extrema of the start's thickness on p's
+ * grid (*extrema) and its typical (median) cell-to-cell roughness
+ * |D_i - (D_i-1 + D_i+1)/2| (*jump_m, m); both 0 for the step-like shapes.  Returns as
+ * sl_initial_state.  sl_initial_warn prints one warning line to f when a
+ * profile has more than SL_INITIAL_NOISY_EXTREMA extrema, and returns how
+ * many lines it printed (errors are left to sl_initial_check). */
+#define SL_INITIAL_NOISY_EXTREMA 16
+int sl_initial_noise(const sl_params *p, long *extrema, double *jump_m);
+int sl_initial_warn(FILE *f, const sl_params *p);
 
 /* The checks of sl_initial_state without a caller's grid (it makes one):
  * `check`, and `run` and `linear` before they touch the output directory. */

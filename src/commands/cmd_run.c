@@ -121,7 +121,10 @@ int cmd_solve(int argc, char **argv, int linear)
   int restart = p.initial == SL_INITIAL_RESTART;
   if (!restart && (rc = sl_initial_check(&p)) < 0) return report(rc);
   int accuracy = !linear && !isnan(p.accuracy);
-  if (!accuracy) sl_deck_warn(stderr, &p); /* with accuracy: once the cells are chosen */
+  if (!accuracy) { /* with accuracy: once the cells are chosen */
+    sl_deck_warn(stderr, &p);
+    sl_initial_warn(stderr, &p);
+  }
 
   if (estimate && !accuracy && (rc = sl_accuracy_can_estimate(&p)) < 0) return report(rc);
 
@@ -173,7 +176,10 @@ int cmd_solve(int argc, char **argv, int linear)
       return report(rc);
     }
     if (!quiet) printf("%s\n", sl_accuracy_line(acc));
-    if (accuracy) sl_deck_warn(stderr, &p);
+    if (accuracy) {
+      sl_deck_warn(stderr, &p);
+      sl_initial_warn(stderr, &p);
+    }
     sl_accuracy_driver_opts(acc, &o);
   }
   /* --resume: checked and read under DIR's lock */
@@ -263,6 +269,7 @@ int cmd_check(int argc, char **argv)
   if (!json) {
     sl_deck_print_check(stdout, &p);
     sl_deck_warn(stdout, &p);
+    sl_initial_warn(stdout, &p);
     fflush(stdout);
   }
   if (!effects) return EXIT_OK; /* the parameter check alone */

@@ -94,7 +94,10 @@ static int take_summary(const sl_result *res, result *r)
   if (!isfinite(r->h0)) r->h0 = r->h1 + 0.5 * r->h2;
   r->gamma = sl_result_parameter(res, "gamma_N_per_m");
   r->eta = sl_result_parameter(res, "eta_Pa_s");
-  r->x_step = sl_result_parameter(res, "x_step_m");
+  /* the centre of the run's own frame (a profile's crossing, or x_step);
+   * older results have none: the deck's x_step */
+  r->x_step = sl_result_number(res, "centre_m");
+  if (!isfinite(r->x_step)) r->x_step = sl_result_parameter(res, "x_step_m");
   r->mu = sl_result_parameter(res, "mu_Pa");
   r->s0 = sl_result_parameter(res, "s0_m");
   const char *deck = sl_result_string(res, "deck"), *cmd = sl_result_string(res, "command"),

@@ -212,6 +212,8 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
   /* the scale of the start (h2, or a profile's height range): what compare
    * measures differences in; absent while it is not known */
   if (info->scale_m > 0.0) bad |= add_num(root, "scale_m", info->scale_m);
+  /* and the centre the observables (and plot's close-up) measure from */
+  if (info->scale_m > 0.0) bad |= add_num(root, "centre_m", info->centre_m);
 
   cJSON *grid = cJSON_AddObjectToObject(root, "grid");
   if (!grid)

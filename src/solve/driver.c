@@ -554,6 +554,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
                  : sl_initial_state(p, r->g, Delta, &t_init, &r->scene);
   if (rc < 0) goto cleanup;
   info.scale_m = r->scene.scale;
+  info.centre_m = r->scene.x_c;
   if (o->Delta0)
     memcpy(Delta, o->Delta0, (size_t)n * sizeof *Delta);
   else

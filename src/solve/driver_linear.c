@@ -101,6 +101,7 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
     goto cleanup;
   }
   info.scale_m = r->scene.scale;
+  info.centre_m = r->scene.x_c;
   if ((rc = driver_dip_reference(r)) < 0) goto cleanup;
   if ((rc = sl_writer_open(&r->W, o->outdir, p, "linear")) < 0) goto cleanup;
   driver_table_header(o);
