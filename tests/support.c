@@ -157,6 +157,17 @@ void run_params(const sl_params *p, const char *dir, int linear, sl_run_info *in
   cr_assert_eq(rc, SL_OK, "%s: %s", dir, sl_error_message());
 }
 
+double *run_h(const sl_params *p)
+{
+  double *h = calloc(p->n_outputs * (size_t)p->cells, sizeof *h);
+  cr_assert(h, "out of memory");
+  sl_driver_opts o;
+  memset(&o, 0, sizeof o);
+  o.h_out = h;
+  cr_assert_eq(sl_driver_run(p, &o, NULL), SL_OK, "%s", sl_error_message());
+  return h;
+}
+
 char *printed(int (*fn)(FILE *, const sl_params *), const sl_params *p, int *ret)
 {
   char *buf = NULL;

@@ -68,6 +68,10 @@ int load_text(const char *text, sl_params *p);
  * (may be NULL) receives the run's sl_run_info. */
 void run_params(const sl_params *p, const char *dir, int linear, sl_run_info *info);
 
+/* Run p in-process, no files: h (m) at every output time, n_outputs x cells
+ * (h[k cells + i]), malloc'ed for the caller; asserts the run succeeded. */
+double *run_h(const sl_params *p);
+
 /* What fn(f, p) prints (sl_deck_write, sl_deck_warn), as a string the caller
  * frees; fn's return value into *ret when ret is not NULL. */
 char *printed(int (*fn)(FILE *, const sl_params *), const sl_params *p, int *ret);

@@ -439,18 +439,6 @@ Test(accuracy, cli_estimate_flag, .timeout = 120)
   rm_tmpdir(dir);
 }
 
-/* h of p at its output times, in-process (n_outputs x cells, m; malloc'ed). */
-static double *run_h(const sl_params *p)
-{
-  double *h = malloc(p->n_outputs * (size_t)p->cells * sizeof *h);
-  cr_assert(h);
-  sl_driver_opts o;
-  memset(&o, 0, sizeof o);
-  o.h_out = h;
-  cr_assert_eq(sl_driver_run(p, &o, NULL), SL_OK, "%s", sl_error_message());
-  return h;
-}
-
 /* rtol = auto says in summary.json which law set rtol, and CVODE's own
  * estimate of its time error at each output time; against the time error
  * measured by the same grid at rtol 1e-11, the last step's local error is

@@ -240,17 +240,6 @@ Test(poisson, linear_quadrature_against_modes)
  * poisson < 0.5, and within a factor of 2 of full runs of the deck's model
  * (the nonlinear mobility included) with poisson against 0.5 at the same mu,
  * on two scenes. */
-static double *full_h(const sl_params *q)
-{
-  double *h = calloc(q->n_outputs * (size_t)q->cells, sizeof *h);
-  cr_assert(h);
-  sl_driver_opts o;
-  memset(&o, 0, sizeof o);
-  o.h_out = h;
-  cr_assert_eq(sl_driver_run(q, &o, NULL), SL_OK, "%s", sl_error_message());
-  return h;
-}
-
 Test(poisson, check_compressibility_within_a_factor_2, .timeout = 240)
 {
   const char *subs[] = {"E = 65 kPa\ns0 = 2 um\npoisson = 0.3",
@@ -267,7 +256,7 @@ Test(poisson, check_compressibility_within_a_factor_2, .timeout = 240)
     double est = r.e[SL_EFFECT_COMPRESSIBILITY].max_h2;
     sl_params q = p;
     q.poisson = 0.5;
-    double *a = full_h(&p), *b = full_h(&q), m = 0;
+    double *a = run_h(&p), *b = run_h(&q), m = 0;
     for (size_t i = 0; i < p.n_outputs * (size_t)p.cells; i++) m = fmax(m, fabs(a[i] - b[i]));
     m /= p.h2;
     cr_log_info("compressibility, scene %d: %.3g h2 estimated, %.3g measured", c, est, m);

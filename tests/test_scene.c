@@ -32,18 +32,6 @@ static sl_params load(const char *const *sets, int n)
   return p;
 }
 
-/* The full run of q on its own grid, in-process; h at every output time. */
-static double *full_run(const sl_params *q)
-{
-  double *h = calloc(q->n_outputs * (size_t)q->cells, sizeof *h);
-  cr_assert(h);
-  sl_driver_opts o;
-  memset(&o, 0, sizeof o);
-  o.h_out = h;
-  cr_assert_eq(sl_driver_run(q, &o, NULL), SL_OK, "%s", sl_error_message());
-  return h;
-}
-
 static double max_h2(const sl_params *p, const double *a, const double *b)
 {
   double m = 0;
@@ -57,13 +45,13 @@ Test(scene, estimates_within_a_factor_2_of_full_runs, .timeout = 120)
   sl_params p = load(NULL, 0);
   static sl_scene_report r;
   cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
-  double *h = full_run(&p);
+  double *h = run_h(&p);
   sl_params q = p;
   q.mobility = SL_MOBILITY_LINEAR;
-  double *hm = full_run(&q);
+  double *hm = run_h(&q);
   q = p;
   q.substrate = SL_SUBSTRATE_RIGID;
-  double *hr = full_run(&q);
+  double *hr = run_h(&q);
   double mob = max_h2(&p, h, hm), ela = max_h2(&p, h, hr);
   double em = r.e[SL_EFFECT_MOBILITY_NONLINEAR].max_h2, ee = r.e[SL_EFFECT_ELASTICITY].max_h2;
   fprintf(stderr,
@@ -98,7 +86,7 @@ Test(scene, curvature_within_a_factor_2_of_full_runs, .timeout = 240)
     sl_params a = p, b = p;
     a.curvature = SL_CURVATURE_FULL;
     b.curvature = SL_CURVATURE_SMALL_SLOPE;
-    double *ha = full_run(&a), *hb = full_run(&b);
+    double *ha = run_h(&a), *hb = run_h(&b);
     double meas = max_h2(&p, ha, hb), est = r.e[SL_EFFECT_CURVATURE].max_h2;
     fprintf(stderr, "scene %d: curvature %.3g h2 estimated, %.3g measured; stokes %.3g\n", k, est,
             meas, r.e[SL_EFFECT_STOKES].max_h2);

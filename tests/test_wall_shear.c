@@ -503,7 +503,7 @@ Test(wall_shear, nonlinear_run_conserves_volume, .timeout = 120)
  * wall_shear = nonlinear and the drag, on `cells` cells (+-20 um, outputs
  * 1, 10, 100 s), [grid] order = 2 (its cell averages are what refine_gap
  * averages; order 4 has order_4_converges_at_fourth_order); h[k * cells + i]. */
-static double *run_h(long cells, int *ntimes)
+static double *run_cells_h(long cells, int *ntimes)
 {
   char buf[1024], dir[] = "/tmp/sl_test_ws_ref_XXXXXX", path[256];
   snprintf(buf, sizeof buf,
@@ -559,7 +559,7 @@ static double refine_gap(const double *hc, const double *hf, long nc, int nt)
 Test(wall_shear, nonlinear_converges_under_refinement, .timeout = 240)
 {
   int nt;
-  double *a = run_h(512, &nt), *b = run_h(1024, &nt), *c = run_h(2048, &nt);
+  double *a = run_cells_h(512, &nt), *b = run_cells_h(1024, &nt), *c = run_cells_h(2048, &nt);
   double e1 = refine_gap(a, b, 512, nt), e2 = refine_gap(b, c, 1024, nt);
   cr_expect(e2 < e1 / 3, "grid-to-grid differences %.3g, %.3g h2: not converging", e1 / 120e-9,
             e2 / 120e-9);
