@@ -12,7 +12,10 @@
  *     next to the step, and the rigid h at the fixed dip position as the linear
  *     interpolation of the rigid profile, and both at the dip position fixed in
  *     x - each recomputed here from the files;
- *   - docs/paper/valid.awk's grades on inputs either side of each bound.
+ *   - docs/paper/valid.awk's grades on inputs either side of each bound;
+ *   - docs/paper/pair.awk (sec. 12's effect of one assumption): the width's and
+ *     the dip's change between two runs, and its gaps where a width is under 4
+ *     cells, recomputed here from the two runs' series.csv.
  *
  * Run from the repository root ($SOFTLEVEL_BIN names another binary).
  */
@@ -265,5 +268,110 @@ Test(paper, validity_grades)
               et, el, eg);
   }
   fclose(f);
+  rm_tmpdir(tmp);
+}
+
+/* Split a CSV line in place into at most max fields (empty fields kept); returns the count. */
+static int csv_fields(char *line, char **fld, int max)
+{
+  int nf = 0;
+  for (char *c = line, *s = line;; c++)
+    if (*c == ',' || *c == '\n' || *c == '\0') {
+      int end = *c != ',';
+      *c = '\0';
+      if (nf < max) fld[nf++] = s;
+      s = c + 1;
+      if (end) break;
+    }
+  return nf;
+}
+
+/* series.csv's t, w and thickness dip (NAN where empty), t > 0 only; returns the count. */
+static int series_w_dip(const char *path, double *t, double *w, double *th, int max)
+{
+  FILE *f = fopen(path, "r");
+  cr_assert(f, "cannot open %s", path);
+  char line[4096], *fld[40];
+  int n = 0, cw = -1, cd = -1;
+  while (fgets(line, sizeof line, f)) {
+    int nf = csv_fields(line, fld, 40);
+    if (cw < 0) { /* the header: columns by name */
+      for (int j = 0; j < nf; j++) {
+        if (!strcmp(fld[j], "w_m")) cw = j;
+        if (!strcmp(fld[j], "thickness_dip_m")) cd = j;
+      }
+      cr_assert(cw >= 0 && cd >= 0, "%s: no w_m or thickness_dip_m column", path);
+      continue;
+    }
+    if (atof(fld[0]) <= 0 || n >= max) continue;
+    t[n] = atof(fld[0]);
+    w[n] = fld[cw][0] ? atof(fld[cw]) : NAN;
+    th[n] = fld[cd][0] ? atof(fld[cd]) : NAN;
+    n++;
+  }
+  fclose(f);
+  return n;
+}
+
+/* pair.awk on the wall shear's pair of Fig. 5 (1024 cells, 1 s to 1e4 s: the width at 1 s is
+ * under 4 cells, a gap): dw = w_A/w_B - 1 and ddip = (th_B - th_A)/h2 at each output, against
+ * the two series.csv read here. */
+Test(paper, pair_effects_recomputed)
+{
+  char bin[PATH_MAX], *tmp = make_tmpdir();
+  binary(bin);
+  int st = sh(tmp,
+              "set -e; S='%s'; D='%s'; O='--set grid.cells=1024 --set time.first=1s --set "
+              "time.count=5 --set time.last=1e4s';"
+              " $S run inputs/paper/fig5.deck $O -o $D/b -q --force 2>/dev/null;"
+              " $S run inputs/paper/fig5.deck $O --set model.wall_shear=linear -o $D/a -q --force "
+              "2>/dev/null;"
+              " for r in a b; do awk -v dir=$D/$r -v rig=- -v set=t -v variant=$r -v run=1 -f "
+              "docs/paper/rows.awk $D/$r/deck.ini > $D/$r.csv; done;"
+              " awk -F, -v name=c -v what=wall -f docs/paper/valid.awk -f docs/paper/pair.awk "
+              "$D/a.csv $D/b.csv > $D/pairs.csv",
+              bin, tmp);
+  cr_assert_eq(st, 0, "the runs, rows.awk or pair.awk failed (%s/out.txt)", tmp);
+  enum { MAX = 16 };
+  double ta[MAX], wa[MAX], tha[MAX], tb[MAX], wb[MAX], thb[MAX];
+  char p[PATH_MAX];
+  snprintf(p, sizeof p, "%s/a/series.csv", tmp);
+  int na = series_w_dip(p, ta, wa, tha, MAX);
+  snprintf(p, sizeof p, "%s/b/series.csv", tmp);
+  int nb = series_w_dip(p, tb, wb, thb, MAX);
+  cr_assert(na == 5 && nb == 5, "outputs: %d and %d, expected 5", na, nb);
+  const double h2 = 120e-9, dx = 40e-6 / 1024;
+  snprintf(p, sizeof p, "%s/pairs.csv", tmp);
+  FILE *f = fopen(p, "r");
+  cr_assert(f);
+  char line[1024], *fld[16];
+  int rows = 0, gaps = 0, dips = 0;
+  while (fgets(line, sizeof line, f)) {
+    cr_assert_eq(csv_fields(line, fld, 16), 7, "pairs.csv line %d", rows + 1);
+    int k = atoi(fld[2]);
+    cr_assert(k == rows + 1 && !strcmp(fld[0], "c") && !strcmp(fld[1], "wall"), "line %d: %s %s %s",
+              rows + 1, fld[0], fld[1], fld[2]);
+    int i = k - 1, ok = wa[i] >= 4 * dx && wb[i] >= 4 * dx; /* valid.awk: w/dx < 4 fails */
+    if (!ok) {
+      cr_expect(!fld[5][0] && !fld[6][0], "t = %g: widths %g and %g m, under 4 cells, not a gap",
+                tb[i], wa[i], wb[i]);
+      gaps++;
+    } else {
+      double dw = wa[i] / wb[i] - 1;
+      cr_expect(fld[5][0] && fabs(atof(fld[5]) - dw) <= 1e-5 * fabs(dw) + 1e-12,
+                "t = %g: dw %s, expected %.9g", tb[i], fld[5], dw);
+      if (!isnan(tha[i]) && !isnan(thb[i])) {
+        double dd = (thb[i] - tha[i]) / h2;
+        cr_expect(fld[6][0] && fabs(atof(fld[6]) - dd) <= 1e-5 * fabs(dd) + 1e-12,
+                  "t = %g: ddip %s, expected %.9g", tb[i], fld[6], dd);
+        dips++;
+      }
+    }
+    rows++;
+  }
+  fclose(f);
+  cr_expect_eq(rows, 5);
+  /* the case is chosen to have both: the gap at 1 s and dips to compare after it */
+  cr_expect(gaps == 1 && dips >= 3, "%d gaps, %d dips compared", gaps, dips);
   rm_tmpdir(tmp);
 }

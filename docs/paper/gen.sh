@@ -167,6 +167,8 @@ echo "paper: $nruns runs in $(awk -v a="$T0" -v b="$T1" 'BEGIN { printf "%.0f", 
 fi
 
 bash "$DOC/plots.sh" "$SL" "$WORK"
+# sec. 12, the paper's other assumptions: its own runs (WORK/assume), rows and two figures
+bash "$DOC/assumptions.sh" run "$SL" "$WORK"
 T3=$(date +%s.%N)
 WALL=$(awk -v a="$T0" -v b="$T3" 'BEGIN { printf "%.0f", b - a }')
 # the whole target's time of the full run, for PAPER_REUSE=1's page

@@ -257,7 +257,7 @@ step_t25() { q '($1 == "step" || $2 == "conv_f5c2048") && $10 != "rigid" && spri
 sec_figcheck() {
   cat <<'EOT'
 
-## 12. How the figures were checked
+## 13. How the figures were checked
 
 Each PNG of `docs/paper/` was opened at full size in an image viewer after `make paper` and read
 against this list (issue 23, sec. 8); `docs/paper/plots.sh` keeps the rules in code, so a rerun keeps

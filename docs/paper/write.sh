@@ -435,6 +435,8 @@ cat <<EOF
   bulk modulus, viscoelasticity of the layer or of the PS, or a different substrate law; none is in
   the model.
 EOF
+# ---------------------------------------------------------------- sec. 12 (assumptions.sh)
+bash docs/paper/assumptions.sh write "$WORK"
 sec_figcheck
 cat <<EOF
 
