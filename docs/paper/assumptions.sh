@@ -272,7 +272,15 @@ RANK=$(printf '%s\n' "$LBL" | awk -F'\t' "$TITLE"'
     if (x > m[c]) { m[c] = x; ma[c] = f[2] }; if (f[4] >= 1 && x > m1[c]) { m1[c] = x; m1a[c] = f[2] }
     if (f[2] != "stokes" && x > n[c]) { n[c] = x; na[c] = f[2] } }
   END { for (i = 1; i <= nc; i++) { c = order[i]
-      printf "%s%s: %s (%.2g %%; then %s, %.2g %%), from 1 um^4 on %s (%.2g %%)", (i > 1) ? "; " : "", title(c), L[ma[c]], 100 * m[c], L[na[c]], 100 * n[c], L[m1a[c]], 100 * m1[c] } }' "$M" - "$P")
+      printf "- %s: %s (%.2g %%); then %s (%.2g %%); from 1 um^4 on, %s (%.2g %%)\n", title(c), L[ma[c]], 100 * m[c], L[na[c]], 100 * n[c], L[m1a[c]], 100 * m1[c] } }' "$M" - "$P")
+# how often the Stokes correction is the largest (all outputs; from 1 um^4 on), and where the
+# response time comes next
+read -r NST NST1 < <(printf '%s\n' "$RANK" | awk -v s="$(label stokes)" '{ i = index($0, ": " s " ("); if (i > 0 && i < index($0, "then")) a++; if (index($0, "on, " s " (")) b++ } END { printf "%d %d\n", a, b }')
+RESP2=$(printf '%s\n' "$RANK" | awk -v r="$(label response)" 'index($0, "then " r " (") { t = $0; sub(/^- /, "", t); sub(/:.*/, "", t); o = o (o == "" ? "" : "; ") t } END { print (o == "" ? "none" : o) }')
+# the compressibility's effect on the 200 and the 395 nm films of the same modulus (same T outputs)
+SAMEH=$(awk -F, '$2 == "compress" && $1 ~ /^exp_h/ { split($1, p, "_"); k = p[3] SUBSEP $3; if (p[2] == "h200") a[k] = $6; else b[k] = $6 }
+  END { for (k in a) if ((k in b) && a[k] != "" && b[k] != "") { x = a[k] - b[k]; x = x < 0 ? -x : x; if (x > m) m = x; n++ }
+    printf "%.2g %% of w over %d outputs", 100 * m, n }' "$P")
 # the run pairs' grid check: the family's grid against 1024 cells, at the outputs resolved on both
 GRID=$(awk -F, '{ k = $1 SUBSEP $2 SUBSEP $3 }
   $2 == "curvature" || $2 == "wall" { w[k] = $6; d[k] = $7 }
@@ -340,7 +348,8 @@ output by output and leaves a gap where either run's width is under 4 cells (the
 earliest outputs are a few nm: the deep-liquid step relaxes more slowly than lubrication's) or a run
 has no thickness dip. The figure plots the magnitudes; the table gives the largest (over the resolved
 outputs; at gamma h0^3 t/eta in um^4) and the signed value at the last output (positive: the relaxed
-model's width or dip is larger). $NJOBS runs (with Fig. 4's below) in $RUNS_S s on both cores.
+model's width or dip is larger). $NJOBS runs (with Fig. 4's below), and their rows, in $RUNS_S s on
+both cores.
 
 **Accuracy.** The linear pairs are the linear Fourier solutions (exact at each point of the deck's
 grid; only the width's interpolation between cells depends on it, and the gap rule keeps that to 4
@@ -354,7 +363,15 @@ the first instants, docs/model.md §15, so its earliest outputs are the least ce
 $TABLE
 
 Largest effect on the width, per case (over all resolved outputs; then the largest but the Stokes
-correction; then the largest from gamma h0^3 t/eta = 1 um^4 on): $RANK.
+correction; then the largest from gamma h0^3 t/eta = 1 um^4 on):
+
+$RANK
+
+The Stokes correction is the largest on $NST of the $(wc -l < "$M") cases over all outputs, and on
+$NST1 from 1 um^4 on: it is lubrication's own error while w is of order h0 (on a rigid film too, sec. 7). Of the
+others, the response time comes next on $RESP2. The compressibility's effect is the layer's alone:
+with \`drag = off\` the linear lubrication solution depends on h0 only through gamma h0^3 t/eta,
+and the 200 and 395 nm films of one modulus differ by $SAMEH.
 
 ### Fig. 4 from the Stokes–elastic solution, with and without the response time
 
