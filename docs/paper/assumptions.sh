@@ -18,7 +18,7 @@
 #   full curvature   softlevel run: curvature = full against small_slope
 #   Stokes           softlevel linear: liquid = stokes against lubrication (both instantaneous)
 #   wall shear       softlevel run: wall_shear = linear against off
-# the two run pairs on the family's grid and again on 1024 cells (their grid check); and, for the
+# the two run pairs on the family's grid and again on twice its cells (their grid check); and, for the
 # experiments, softlevel linear with liquid = stokes, instantaneous, viscous and rigid, from F4_EARLY
 # times earlier (gamma h0^3 t/eta = 1e-6 um^4) to the family's last output, 6 a decade (Fig. 4's
 # quantity; the softest set again on 4 times the cells). rows.awk turns each run into rows
@@ -99,9 +99,10 @@ runs() {
       job r_b run
       job r_c run --set model.curvature=full
       job r_w run --set model.wall_shear=linear
-      job c1024_b run --set grid.cells=1024
-      job c1024_c run --set grid.cells=1024 --set model.curvature=full
-      job c1024_w run --set grid.cells=1024 --set model.wall_shear=linear
+      cells2=$(awk '$1 == "cells" { print 2 * $3 }' "$W/$c.check")   # the run pairs' grid check
+      job c2x_b run --set "grid.cells=$cells2"
+      job c2x_c run --set "grid.cells=$cells2" --set model.curvature=full
+      job c2x_w run --set "grid.cells=$cells2" --set model.wall_shear=linear
       base=("$deck" "${SR[@]}" "${TF[@]}")   # mu in place of the case's E (the deck's is dropped)
       job ll_d45 linear --set model.drag=off --set "substrate.mu=$mu Pa" --set substrate.poisson=0.45
       if [ "${c%%_*}" = exp ]; then
@@ -137,7 +138,7 @@ runs() {
   {
     while IFS=$'\t' read -r c _; do
       for p in "response ls_v ls_i" "compress ll_d45 ll_d5" "curvature r_c r_b" "stokes ls_i ll_i" "wall r_w r_b" \
-        "curvature_1024 c1024_c c1024_b" "wall_1024 c1024_w c1024_b"; do
+        "curvature_2x c2x_c c2x_b" "wall_2x c2x_w c2x_b"; do
         read -r what a b <<< "$p"
         awk -F, -v name="$c" -v what="$what" -f "$DOC/valid.awk" -f "$DOC/pair.awk" "$R/$c.$a.csv" "$R/$c.$b.csv"
       done
@@ -256,7 +257,7 @@ LBL=$(for a in "${ASSUME[@]}"; do printf '%s\t%s\n' "$a" "$(label "$a")"; done)
 # and both at the last output
 TABLE=$(printf '%s\n' "$LBL" | awk -F'\t' "$TITLE"'
   FILENAME == "-" { L[$1] = $2; next }
-  { split($0, f, ","); c = f[1]; a = f[2]; if (a ~ /_1024/) next; k = c SUBSEP a
+  { split($0, f, ","); c = f[1]; a = f[2]; if (a ~ /_2x/) next; k = c SUBSEP a
     if (f[6] != "") { x = f[6] < 0 ? -f[6] : f[6]; if (x > mw[k]) { mw[k] = x; tw[k] = f[4] } }
     if (f[7] != "") { x = f[7] < 0 ? -f[7] : f[7]; if (x > md[k]) { md[k] = x; td[k] = f[4] } }
     lw[k] = f[6]; ld[k] = f[7]; lt[k] = f[4] }
@@ -268,7 +269,7 @@ TABLE=$(printf '%s\n' "$LBL" | awk -F'\t' "$TITLE"'
 # and the largest at T >= 1 um^4
 RANK=$(printf '%s\n' "$LBL" | awk -F'\t' "$TITLE"'
   FILENAME == "-" { L[$1] = $2; next }
-  { split($0, f, ","); if (f[2] ~ /_1024/ || f[6] == "") next; c = f[1]; x = f[6] < 0 ? -f[6] : f[6]
+  { split($0, f, ","); if (f[2] ~ /_2x/ || f[6] == "") next; c = f[1]; x = f[6] < 0 ? -f[6] : f[6]
     if (x > m[c]) { m[c] = x; ma[c] = f[2] }; if (f[4] >= 1 && x > m1[c]) { m1[c] = x; m1a[c] = f[2] }
     if (f[2] != "stokes" && x > n[c]) { n[c] = x; na[c] = f[2] } }
   END { for (i = 1; i <= nc; i++) { c = order[i]
@@ -281,13 +282,15 @@ RESP2=$(printf '%s\n' "$RANK" | awk -v r="$(label response)" 'index($0, "then " 
 SAMEH=$(awk -F, '$2 == "compress" && $1 ~ /^exp_h/ { split($1, p, "_"); k = p[3] SUBSEP $3; if (p[2] == "h200") a[k] = $6; else b[k] = $6 }
   END { for (k in a) if ((k in b) && a[k] != "" && b[k] != "") { x = a[k] - b[k]; x = x < 0 ? -x : x; if (x > m) m = x; n++ }
     printf "%.2g %% of w over %d outputs", 100 * m, n }' "$P")
-# the run pairs' grid check: the family's grid against 1024 cells, at the outputs resolved on both
+# the run pairs' grid check: the family's grid against twice its cells, at the outputs resolved on both
 GRID=$(awk -F, '{ k = $1 SUBSEP $2 SUBSEP $3 }
   $2 == "curvature" || $2 == "wall" { w[k] = $6; d[k] = $7 }
-  $2 ~ /_1024$/ { a = $2; sub(/_1024/, "", a); j = $1 SUBSEP a SUBSEP $3
+  $2 ~ /_2x$/ { a = $2; sub(/_2x/, "", a); j = $1 SUBSEP a SUBSEP $3
     if ($6 != "" && w[j] != "") { x = $6 - w[j]; x = x < 0 ? -x : x; if (x > ew[a]) ew[a] = x }
     if ($7 != "" && d[j] != "") { x = $7 - d[j]; x = x < 0 ? -x : x; if (x > ed[a]) ed[a] = x } }
   END { printf "%.2g %% of w and %.2g %% of h2 (full curvature), %.2g %% of w and %.2g %% of h2 (wall shear)", 100 * ew["curvature"], 100 * ed["curvature"], 100 * ew["wall"], 100 * ed["wall"] }' "$P")
+# from which gamma h0^3 t/eta the family's grid resolves the width of the run pairs: Fig. 5, the experiments
+read -r G5 GX < <(awk -F, '($2 == "curvature" || $2 == "wall") && $6 != "" { f = ($1 == "fig5") ? 1 : 2; if (!(f in m) || $4 < m[f]) m[f] = $4 } END { printf "%.2g %.2g\n", m[1], m[2] }' "$P")
 # Fig. 4 from the Stokes-elastic solution: per set and model, the largest |h_d - h_d,rig|/h0
 # (rescaled x_d; and fixed in x), its tau, the signed range, the tau of the outputs
 F4=$(awk -F'\t' "$TITLE"'END { for (i = 1; i <= nc; i++) if (fam[order[i]] == "exp") print order[i] "\t" title(order[i]) }' "$M" |
@@ -354,9 +357,10 @@ both cores.
 **Accuracy.** The linear pairs are the linear Fourier solutions (exact at each point of the deck's
 grid; only the width's interpolation between cells depends on it, and the gap rule keeps that to 4
 cells and more). The two \`run\` pairs are on the decks' grids (2048 cells on Fig. 5, 4096 on the
-experiments) and again on 1024 cells: the effects differ between the two grids by at most
-$GRID, at the outputs resolved on both (the full curvature from a sharp step depends on the grid in
-the first instants, docs/model.md §15, so its earliest outputs are the least certain).
+experiments) and again on twice the cells: the effects differ between the two grids by at most
+$GRID, over the outputs (the decks' grids resolve the width from $G5 um^4 on Fig. 5 and from
+$GX um^4 on the experiments, their first outputs). The full curvature from a sharp step depends on
+the grid in the first instants (docs/model.md §15): its earliest outputs are the least certain.
 
 | case | assumption | largest \|dw\| (%) at T | largest \|d dip\|/h2 (%) at T | dw (%), last output | d dip/h2 (%), last output |
 |---|---|---:|---:|---:|---:|

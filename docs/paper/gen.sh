@@ -11,7 +11,8 @@
 #               the linear mobility: the rigid companion of a linearised run is linearised)
 # and runs each with `softlevel sweep --jobs 2`, then `softlevel collect` (which fails when a run
 # is not ok). docs/paper/rows.awk turns each run into rows of $WORK/all.csv, docs/paper/plots.sh
-# draws the figures, docs/paper/write.sh writes docs/paper.md. Runs and tables stay in $WORK
+# draws the figures, docs/paper/assumptions.sh runs sec. 12's own pairs (each assumption relaxed
+# alone; WORK/assume) and draws its two figures, docs/paper/write.sh writes docs/paper.md. Runs and tables stay in $WORK
 # (build/paper, about 1 GB of profiles); only docs/paper.md and docs/paper/*.png are kept.
 # PAPER_WORK=DIR puts the runs elsewhere; PAPER_REUSE=1 and PAPER_DRY=1: see below.
 set -euo pipefail
