@@ -204,7 +204,8 @@ FUZZ_CC      ?= clang
 FUZZ_DIR     := build-fuzz
 # The deck module's sources (src/input/deck.c says which file does what) and what
 # they call: the fuzzer links exactly these, so a new deck file goes here.
-DECK_SRC := $(wildcard src/input/deck*.c) src/model/grid_error.c src/base/text.c src/base/error.c
+DECK_SRC := $(wildcard src/input/deck*.c) src/model/grid_error.c src/base/text.c src/base/error.c \
+            src/base/format.c
 $(FUZZ_DIR)/fuzz_deck: tests/fuzz/fuzz_deck.c $(DECK_SRC) $(HEADERS) | $(BUILD)/.deps
 	@mkdir -p $(FUZZ_DIR)
 	$(FUZZ_CC) -std=c11 -g -O1 -D_XOPEN_SOURCE=700 $(INCLUDES) \
