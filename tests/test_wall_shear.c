@@ -22,6 +22,7 @@
 #include "sl_driver.h"
 #include "sl_elastic.h"
 #include "sl_error.h"
+#include "sl_field.h"
 #include "../src/model/film_internal.h" /* F->f, F->E: the film's last divergence and its layer */
 #include "sl_film.h"
 #include "sl_green.h"
@@ -771,4 +772,43 @@ Test(wall_shear, screening_key_reaches_the_solvers)
   snprintf(p, sizeof p, "%s/off/deck.ini", tmp);
   cr_expect(!strstr(slurp(p), "shear_screening"), "%s echoes the screening without the shear", p);
   rm_tmpdir(tmp);
+}
+
+/* `softlevel field` loads the layer with the deck's screening form: its
+ * surface is the run's delta and u_s for each form (it was the quartic form
+ * whatever the deck said), and the forms differ there. */
+Test(wall_shear, field_surface_follows_the_screening_form)
+{
+  enum { NC = 128 };
+  double us0[NC];
+  for (int f = 0; f < 3; f++) {
+    sl_params p = base(SL_WALL_SHEAR_LINEAR);
+    p.cells = NC;
+    p.shear_screening = (sl_shear_screening)f;
+    sl_grid *g = NULL;
+    sl_elastic *E = NULL;
+    sl_field *F = NULL;
+    cr_assert_eq(sl_grid_create(&g, p.cells, p.xmin, p.xmax), 0);
+    cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0, "%s", sl_error_message());
+    cr_assert_eq(sl_field_create(&F, &p, g), 0, "%s", sl_error_message());
+    double D[NC], hm[NC], de[NC], us[NC], pr[NC], ux[NC], uz[NC];
+    for (int i = 0; i < NC; i++) D[i] = 0.5 * p.h2 * tanh(g->x[i] / 0.7e-6);
+    sl_elastic_fields(E, D, hm, de, us, pr);
+    cr_assert_eq(sl_field_set_state(F, D, pr), 0, "%s", sl_error_message());
+    sl_field_at_depth(F, 0.0, ux, uz);
+    double md = 0, eu = 0, ez = 0, dus = 0;
+    for (int i = 0; i < NC; i++) {
+      md = fmax(md, fabs(de[i]));
+      ez = fmax(ez, fabs(uz[i] - de[i]));
+      eu = fmax(eu, fabs(ux[i] - us[i]));
+      if (f == 0) us0[i] = us[i];
+      dus = fmax(dus, fabs(us[i] - us0[i]));
+    }
+    cr_expect(ez <= 1e-12 * md && eu <= 1e-12 * md, "form %d: surface %.3g, %.3g of max|delta|", f,
+              ez / md, eu / md);
+    if (f) cr_expect(dus > 1e-6 * md, "form %d: u_s as the quartic's (%.3g)", f, dus / md);
+    sl_field_destroy(&F);
+    sl_elastic_destroy(&E);
+    sl_grid_destroy(&g);
+  }
 }
