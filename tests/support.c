@@ -4,6 +4,7 @@
 #include <criterion/criterion.h>
 #include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -192,6 +193,30 @@ void destroy_film(sl_film **F, sl_grid **g)
 {
   sl_film_destroy(F);
   sl_grid_destroy(g);
+}
+
+double jtimes_vs_central_difference(sl_film *F, const double *D, const double *v, long n,
+                                    double eps)
+{
+  double *y = malloc((size_t)n * sizeof *y), *yp = malloc((size_t)n * sizeof *yp),
+         *ym = malloc((size_t)n * sizeof *ym), *Dp = malloc((size_t)n * sizeof *Dp),
+         *Jv = malloc((size_t)n * sizeof *Jv);
+  cr_assert(y && yp && ym && Dp && Jv, "out of memory");
+  cr_assert_eq(sl_film_rhs(F, D, y), 0);
+  sl_film_jtsetup(F, D, y);
+  cr_assert_eq(sl_film_jtimes(F, v, Jv), 0);
+  for (long i = 0; i < n; i++) Dp[i] = D[i] + eps * v[i];
+  cr_assert_eq(sl_film_rhs(F, Dp, yp), 0);
+  for (long i = 0; i < n; i++) Dp[i] = D[i] - eps * v[i];
+  cr_assert_eq(sl_film_rhs(F, Dp, ym), 0);
+  double num = 0, den = 0;
+  for (long i = 0; i < n; i++) {
+    double fd = (yp[i] - ym[i]) / (2 * eps);
+    num += (fd - Jv[i]) * (fd - Jv[i]);
+    den += fd * fd;
+  }
+  free(y), free(yp), free(ym), free(Dp), free(Jv);
+  return sqrt(num / den);
 }
 
 sl_params case_params(param_case c)

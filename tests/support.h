@@ -83,6 +83,12 @@ sl_film *make_film(const sl_params *p, sl_grid **g);
 /* sl_film_destroy and sl_grid_destroy of make_film's pair. */
 void destroy_film(sl_film **F, sl_grid **g);
 
+/* J v of film F at state D (n cells, sl_film_jtsetup at D) against the
+ * central difference (f(D + eps v) - f(D - eps v))/(2 eps) of its right-hand
+ * side: the relative 2-norm |J v - dq|/|dq| (the calls asserted). */
+double jtimes_vs_central_difference(sl_film *F, const double *D, const double *v, long n,
+                                    double eps);
+
 /* What a test sets of the parameters.  The [film] and [substrate] values and
  * the [model] choices are always taken (a choice's 0 is the deck's default);
  * mu = 0 (with s0 = 0) is a rigid substrate, as the deck makes it, otherwise

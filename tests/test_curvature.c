@@ -217,30 +217,16 @@ Test(curvature, jtimes_matches_central_difference)
       }
       sl_grid *g;
       sl_film *F = make_film(&p, &g);
-      double *D = vec(n), *Dp = vec(n), *y = vec(n), *yp = vec(n), *ym = vec(n), *v = vec(n),
-             *Jv = vec(n);
+      double *D = vec(n), *v = vec(n);
       for (long i = 0; i < n; i++) {
         D[i] = 0.45e-6 * tanh((g->x[i] - X0) / 0.4e-6);
         v[i] = 1e-8 * exp(-pow((g->x[i] + 0.2e-6) / 0.5e-6, 2));
       }
       sl_film_set_mean(D, n, 0.0);
       sl_film_set_mean(v, n, 0.0);
-      cr_assert_eq(sl_film_rhs(F, D, y), 0);
-      sl_film_jtsetup(F, D, y);
-      cr_assert_eq(sl_film_jtimes(F, v, Jv), 0);
-      double eps = 1e-3, num = 0, den = 0;
-      for (long i = 0; i < n; i++) Dp[i] = D[i] + eps * v[i];
-      cr_assert_eq(sl_film_rhs(F, Dp, yp), 0);
-      for (long i = 0; i < n; i++) Dp[i] = D[i] - eps * v[i];
-      cr_assert_eq(sl_film_rhs(F, Dp, ym), 0);
-      for (long i = 0; i < n; i++) {
-        double fd = (yp[i] - ym[i]) / (2 * eps);
-        num += (fd - Jv[i]) * (fd - Jv[i]);
-        den += fd * fd;
-      }
-      cr_expect(sqrt(num / den) < 1e-6, "order %d case %d: |Jv - dq| = %.3g relative", ord, k,
-                sqrt(num / den));
-      free(D), free(Dp), free(y), free(yp), free(ym), free(v), free(Jv);
+      double e = jtimes_vs_central_difference(F, D, v, n, 1e-3);
+      cr_expect(e < 1e-6, "order %d case %d: |Jv - dq| = %.3g relative", ord, k, e);
+      free(D), free(v);
       destroy_film(&F, &g);
     }
 }

@@ -317,33 +317,19 @@ Test(wall_shear, jtimes_matches_central_difference)
       sl_grid *g;
       sl_film *F = make_film(&p, &g);
       long n = p.cells;
-      double *D = malloc(n * 8), *Dp = malloc(n * 8), *y = malloc(n * 8), *yp = malloc(n * 8),
-             *ym = malloc(n * 8), *v = malloc(n * 8), *Jv = malloc(n * 8);
+      double *D = malloc(n * 8), *v = malloc(n * 8);
       profile(g, 0.4 * p.h2, D);
       for (long i = 0; i < n; i++) {
         double x = g->xmin + (i + 0.5) * g->dx;
         v[i] = 1e-9 * exp(-pow((x + 0.2e-6) / 0.5e-6, 2));
       }
       sl_film_set_mean(v, n, 0.0);
-      cr_assert_eq(sl_film_rhs(F, D, y), 0);
-      sl_film_jtsetup(F, D, y);
-      cr_assert_eq(sl_film_jtimes(F, v, Jv), 0);
-      double eps = 1e-3, num = 0, den = 0;
-      for (long i = 0; i < n; i++) Dp[i] = D[i] + eps * v[i];
-      cr_assert_eq(sl_film_rhs(F, Dp, yp), 0);
-      for (long i = 0; i < n; i++) Dp[i] = D[i] - eps * v[i];
-      cr_assert_eq(sl_film_rhs(F, Dp, ym), 0);
-      for (long i = 0; i < n; i++) {
-        double fd = (yp[i] - ym[i]) / (2 * eps);
-        num += (fd - Jv[i]) * (fd - Jv[i]);
-        den += fd * fd;
-      }
+      double e = jtimes_vs_central_difference(F, D, v, n, 1e-3);
       /* the linear shear with nonlinear drag keeps the drag's approximate
        * product (mass solve to 1e-2, docs/model.md §9) */
       double tol = w == 1 && k == 0 ? 2e-2 : 1e-5;
-      cr_expect(sqrt(num / den) < tol, "shear %d drag %d: |Jv - dq| = %.3g relative", w, k,
-                sqrt(num / den));
-      free(D), free(Dp), free(y), free(yp), free(ym), free(v), free(Jv);
+      cr_expect(e < tol, "shear %d drag %d: |Jv - dq| = %.3g relative", w, k, e);
+      free(D), free(v);
       destroy_film(&F, &g);
     }
 }
@@ -663,29 +649,16 @@ Test(wall_shear, order_4_jtimes_matches_central_difference)
     sl_grid *g;
     sl_film *F = make_film(&p, &g);
     long n = p.cells;
-    double *D = malloc(n * 8), *Dp = malloc(n * 8), *y = malloc(n * 8), *yp = malloc(n * 8),
-           *ym = malloc(n * 8), *v = malloc(n * 8), *Jv = malloc(n * 8);
+    double *D = malloc(n * 8), *v = malloc(n * 8);
     profile(g, 0.4 * p.h2, D);
     for (long i = 0; i < n; i++) {
       double x = g->xmin + (i + 0.5) * g->dx;
       v[i] = 1e-9 * exp(-pow((x + 0.2e-6) / 0.5e-6, 2));
     }
     sl_film_set_mean(v, n, 0.0);
-    cr_assert_eq(sl_film_rhs(F, D, y), 0);
-    sl_film_jtsetup(F, D, y);
-    cr_assert_eq(sl_film_jtimes(F, v, Jv), 0);
-    double eps = 1e-3, num = 0, den = 0;
-    for (long i = 0; i < n; i++) Dp[i] = D[i] + eps * v[i];
-    cr_assert_eq(sl_film_rhs(F, Dp, yp), 0);
-    for (long i = 0; i < n; i++) Dp[i] = D[i] - eps * v[i];
-    cr_assert_eq(sl_film_rhs(F, Dp, ym), 0);
-    for (long i = 0; i < n; i++) {
-      double fd = (yp[i] - ym[i]) / (2 * eps);
-      num += (fd - Jv[i]) * (fd - Jv[i]);
-      den += fd * fd;
-    }
-    cr_expect(sqrt(num / den) < 1e-5, "drag %d: |Jv - dq| = %.3g relative", k, sqrt(num / den));
-    free(D), free(Dp), free(y), free(yp), free(ym), free(v), free(Jv);
+    double e = jtimes_vs_central_difference(F, D, v, n, 1e-3);
+    cr_expect(e < 1e-5, "drag %d: |Jv - dq| = %.3g relative", k, e);
+    free(D), free(v);
     destroy_film(&F, &g);
   }
 }
