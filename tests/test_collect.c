@@ -35,13 +35,10 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
   cr_assert(d);
   char deck[4200];
   snprintf(deck, sizeof deck, "%s/small.deck", d);
-  FILE *f = fopen(deck, "w");
-  cr_assert(f);
-  fprintf(f, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
-             "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
-             "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
-             "[time]\noutputs = 100 s, 1000 s\n");
-  fclose(f);
+  write_text(deck, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                   "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
+                   "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
+                   "[time]\noutputs = 100 s, 1000 s\n");
   cr_assert_eq(sh(d,
                   "mkdir -p %s/sw/runs && %s run %s -o %s/sw/runs/0001 -q && "
                   "%s run %s -o %s/sw/runs/0002 -q --set substrate.mu=2.385kPa",
@@ -49,11 +46,8 @@ Test(collect, uses_the_completeness_rules_of_compare, .timeout = 120)
                0, "%s", text_of(d, "out.txt"));
   char man[4300];
   snprintf(man, sizeof man, "%s/sw/manifest.csv", d);
-  f = fopen(man, "w");
-  cr_assert(f);
-  fprintf(f, "run,substrate.mu_Pa,deck,output\n0001,25000,decks/0001.ini,runs/0001\n"
-             "0002,2385,decks/0002.ini,runs/0002\n");
-  fclose(f);
+  write_text(man, "run,substrate.mu_Pa,deck,output\n0001,25000,decks/0001.ini,runs/0001\n"
+                  "0002,2385,decks/0002.ini,runs/0002\n");
   cr_assert_eq(sh(d, "%s collect %s/sw", bin_path(), d), 0, "%s", text_of(d, "out.txt"));
   char sw[4300];
   snprintf(sw, sizeof sw, "%s/sw", d);

@@ -904,10 +904,7 @@ Test(initial, noisy_profile_is_warned_smooth_one_is_not, .timeout = 60)
                                     "[time]\noutputs = 1 s\n",
              noisy ? "noisy" : "smooth");
     snprintf(path, sizeof path, "%s/%s.deck", dir, noisy ? "noisy" : "smooth");
-    FILE *f = fopen(path, "w");
-    cr_assert(f);
-    fputs(deck, f);
-    fclose(f);
+    write_text(path, deck);
     sl_params p = {0};
     cr_assert_eq(sl_deck_load(path, &p), SL_OK, "%s", sl_error_message());
     double jump;
@@ -938,8 +935,9 @@ Test(initial, noisy_profile_is_warned_smooth_one_is_not, .timeout = 60)
   double j;
   cr_assert_eq(sl_initial_noise(&a, &e, &j), SL_OK, "%s", sl_error_message());
   cr_expect(e > SL_INITIAL_NOISY_EXTREMA, "the AFM example: %ld extrema", e);
-  cr_assert_eq(sh(dir, "%s run inputs/afm_example.deck --set grid.cells=256 --set time.outputs=1s "
-                       "-o %s/afm -q --force 2>/dev/null",
+  cr_assert_eq(sh(dir,
+                  "%s run inputs/afm_example.deck --set grid.cells=256 --set time.outputs=1s "
+                  "-o %s/afm -q --force 2>/dev/null",
                   bin_path(), dir),
                0);
   char sp[4096];

@@ -38,13 +38,10 @@ static char *make_runs(void)
   char *d = make_tmpdir();
   char deck[4200];
   snprintf(deck, sizeof deck, "%s/small.deck", d);
-  FILE *f = fopen(deck, "w");
-  cr_assert(f);
-  fprintf(f, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
-             "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
-             "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
-             "[time]\noutputs = 100 s, 1000 s, 1e4 s\n");
-  fclose(f);
+  write_text(deck, "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                   "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
+                   "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 128\n"
+                   "[time]\noutputs = 100 s, 1000 s, 1e4 s\n");
   cr_assert_eq(sh(d, "%s run %s -o %s/res -q", bin(), deck, d), 0, "%s", out_text(d));
   cr_assert_eq(
       sh(d, "%s run %s -o \"%s/it's rigid\" -q --set substrate.type=rigid", bin(), deck, d), 0,
