@@ -465,20 +465,19 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   const coarse *drag_run[3] = {p->drag == SL_DRAG_NONLINEAR ? &c[BASE] : &c[DRAG_NL],
                                p->drag == SL_DRAG_LINEAR ? &c[BASE] : &c[DRAG_LIN],
                                p->drag == SL_DRAG_OFF ? &c[BASE] : &c[DRAG_OFF]};
-  if (elastic && p->poisson < 0.5) {
-    /* no drag run: the lubrication drag is ill-posed on a compressible
-     * layer (docs/model.md §4), the deck has drag = off */
-    not_estimated(&e[SL_EFFECT_DRAG],
-                  "the drag is ill-posed on a compressible layer (poisson < 0.5)");
-    not_estimated(&e[SL_EFFECT_DRAG_NONLINEAR], "the drag is ill-posed on a compressible layer");
-  }
   if (elastic) {
-    if (p->poisson == 0.5)
+    if (p->poisson == 0.5) {
       coarse_effect(&e[SL_EFFECT_DRAG], p, drag_run[1], drag_run[2],
                     "coarse runs: drag = linear vs off");
-    if (p->poisson == 0.5)
       coarse_effect(&e[SL_EFFECT_DRAG_NONLINEAR], p, drag_run[0], drag_run[1],
                     "coarse runs: drag = nonlinear vs linear");
+    } else {
+      /* no drag run: the lubrication drag is ill-posed on a compressible
+       * layer (docs/model.md §4), the deck has drag = off */
+      not_estimated(&e[SL_EFFECT_DRAG],
+                    "the drag is ill-posed on a compressible layer (poisson < 0.5)");
+      not_estimated(&e[SL_EFFECT_DRAG_NONLINEAR], "the drag is ill-posed on a compressible layer");
+    }
     if (c[BASE].ok && c[RIGID].ok && c[BASE].cpu_s > 0) {
       e[SL_EFFECT_ELASTICITY].saves = 1.0 - c[RIGID].cpu_s / c[BASE].cpu_s;
       snprintf(e[SL_EFFECT_ELASTICITY].saves_how, sizeof e->saves_how,

@@ -70,8 +70,8 @@ static int join(char *out, size_t cap, const char *dir, const char *name)
 }
 
 /* [initial] x_step of dir's deck.ini, read by the deck module (for a result
- * whose summary.json predates parameters.x_step_m), or NAN when it has none
- * that the deck module reads. */
+ * whose summary.json predates centre_m), or NAN when it has none that the
+ * deck module reads. */
 static double deck_x_step(const char *dir)
 {
   char path[PATH_CAP];
@@ -97,7 +97,6 @@ static int take_summary(const sl_result *res, result *r)
   /* the centre of the run's own frame (a profile's crossing, or x_step);
    * older results have none: the deck's x_step */
   r->x_step = sl_result_number(res, "centre_m");
-  if (!isfinite(r->x_step)) r->x_step = sl_result_parameter(res, "x_step_m");
   r->mu = sl_result_parameter(res, "mu_Pa");
   r->s0 = sl_result_parameter(res, "s0_m");
   const char *deck = sl_result_string(res, "deck"), *cmd = sl_result_string(res, "command"),
