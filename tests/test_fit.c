@@ -467,6 +467,22 @@ Test(fit, bad_data_unit)
           "t [s],x [um],h [kg]\n" SCAN_OK(300), "scans.csv:1: column 'h [kg]': expected a length");
 }
 
+/* The scans are read by the start profile's reader (sl_csv.h): the same
+ * grammar, so what a profile refuses a scan refuses (strtod alone took
+ * "0x78" as 120 and a CR-only file as one long line). */
+Test(fit, data_in_the_profile_grammar)
+{
+  refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n",
+          SCANS_HEAD SCAN_OK(300) "1000,0,0x78\n",
+          "scans.csv:7: column 'h': expected a decimal number, got '0x78' (hexadecimal)");
+  refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n",
+          "t [s],x [um],h [nm]\r300,-1,120\r300,0,180\r",
+          "scans.csv:1: expected lines that end in LF or CR LF");
+  refused(FIT_HEAD "free = film.eta\nfilm.eta = 1e6 Pa s .. 1e7 Pa s\n",
+          "t [s]\tx [um]\th [nm]\n300\t-1\t120\n",
+          "scans.csv:1: expected comma-separated columns, got a tab");
+}
+
 /* Not converged: exit 3, fit.json says so with the last iterate. */
 Test(fit, not_converged_exit_3, .timeout = 120)
 {

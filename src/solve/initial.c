@@ -17,13 +17,11 @@
  * difference and is left out.  Where both ends are on the same side far from
  * s (|u| > 20), |u_{i+1}| - |u_i| = dx/w and the average is +-h2/2 (1 - O(e^-40)).
  *
- * Profile.  A CSV file: '#' lines and blank lines are skipped; the first
- * other line is the header, naming each column "name [unit]"; the columns
- * x and one of h (the liquid-air surface height above the undeformed solid,
- * as profiles.csv's h_m) or thickness are read, in any UDUNITS-2 length unit
- * (sl_deck_unit_factor: the deck's own conversion), the others ignored.
- * Every row has the header's number of fields; x strictly increases, and the
- * samples cover [xmin, xmax].  Between samples the profile is linear; the
+ * Profile.  A CSV file in the grammar of sl_csv.h (a header naming each
+ * column "name [unit]"); the columns x and one of h (the liquid-air surface
+ * height above the undeformed solid, as profiles.csv's h_m) or thickness
+ * are read, in any UDUNITS-2 length unit, the others ignored.  x strictly
+ * increases, and the samples cover [xmin, xmax].  Between samples the profile is linear; the
  * cell averages are exact integrals of that interpolant, segment piece by
  * segment piece (so the pieces of all cells add up to the integral over the
  * domain: mass exact to round-off).  A surface height h becomes the
@@ -41,8 +39,6 @@
  */
 #include "sl_initial.h"
 
-#include <errno.h>
-#include <float.h>
 #include <fftw3.h>
 #include <math.h>
 #include <stdio.h>
@@ -50,15 +46,12 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "sl_csv.h"
 #include "sl_deck.h"
 #include "sl_elastic.h"
 #include "sl_error.h"
 #include "sl_film.h"
 #include "sl_restart.h"
-#include "sl_text.h"
-
-#define MAX_CSV (256L << 20) /* bytes: a profile of millions of rows */
-#define MAX_COLS 64
 
 /* ------------------------------------------------------------- analytic */
 
@@ -162,106 +155,6 @@ static void profile_free(profile *pr)
   memset(pr, 0, sizeof *pr);
 }
 
-static char *trim(char *s)
-{
-  while (*s == ' ' || *s == '\t') s++;
-  size_t n = strlen(s);
-  while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r')) s[--n] = '\0';
-  return s;
-}
-
-/* Split line at commas in place into at most MAX_COLS fields; returns the count
- * (MAX_COLS + 1 when there are more). */
-static int split(char *line, char **f)
-{
-  int n = 0;
-  for (char *p = line;;) {
-    char *c = strchr(p, ',');
-    if (c) *c = '\0';
-    if (n == MAX_COLS) return MAX_COLS + 1;
-    f[n++] = trim(p);
-    if (!c) return n;
-    p = c + 1;
-  }
-}
-
-/* "name [unit]" into name and unit (both trimmed, in place); unit NULL when
- * there are no brackets. */
-static void name_unit(char *field, char **name, char **unit)
-{
-  char *open = strchr(field, '[');
-  *unit = NULL;
-  if (open) {
-    char *close = strrchr(open, ']');
-    *open = '\0';
-    if (close) {
-      *close = '\0';
-      *unit = trim(open + 1);
-    }
-  }
-  *name = trim(field);
-}
-
-static int read_all(const char *path, char **text, size_t *len)
-{
-  size_t n = 0;
-  char *buf = sl_text_read_file(path, (size_t)MAX_CSV - 1, &n);
-  if (!buf) {
-    if (errno == ENOMEM) SL_ERROR(SL_ERR_NOMEM, "%s: out of memory reading the profile", path);
-    if (errno == EFBIG)
-      SL_ERROR(SL_ERR_DECK, "%s: expected a profile of less than %ld bytes, got a larger file",
-               path, MAX_CSV);
-    if (errno == EIO) SL_ERROR(SL_ERR_DECK, "%s: cannot read the profile", path);
-    SL_ERROR(SL_ERR_DECK, "%s: cannot open the profile: %s", path, strerror(errno));
-  }
-  if (memchr(buf, '\0', n)) {
-    free(buf);
-    SL_ERROR(SL_ERR_DECK, "%s: expected a CSV text file, got a binary file (NUL byte)", path);
-  }
-  *text = buf;
-  *len = n;
-  return SL_OK;
-}
-
-/* One number of a data field, in m: the deck's number grammar
- * (sl_deck_number: decimal, finite, no underflow) with an end check, then
- * the unit factor, and like a deck value a result that is finite and zero or
- * of normal size. */
-static int number(const profile *pr, long line, const char *col, const char *field, double mul,
-                  double div, double *out)
-{
-  const char *end, *why;
-  double v = 0.0;
-  char shown[160];
-  sl_text_shortened(shown, sizeof shown, field, 80);
-  const char *tab = strchr(field, '\t') ? " (a tab: the columns are separated by commas)" : "";
-  int bad = sl_deck_number(field, &v, &end, &why);
-  if (end == field || (!bad && *end))
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a number, got '%s'%s", pr->path, line, col,
-             shown, tab);
-  if (bad && !strcmp(why, "hexadecimal"))
-    SL_ERROR(SL_ERR_DECK,
-             "%s:%ld: column '%s': expected a decimal number, got '%s' "
-             "(hexadecimal)",
-             pr->path, line, col, shown);
-  if (bad && !strcmp(why, "it underflows double precision"))
-    SL_ERROR(SL_ERR_DECK,
-             "%s:%ld: column '%s': expected a number of at least %.3g in "
-             "magnitude, got '%s' (it underflows double precision)",
-             pr->path, line, col, DBL_MIN, shown);
-  double si = v * mul / div;
-  if (bad || !isfinite(si))
-    SL_ERROR(SL_ERR_DECK, "%s:%ld: column '%s': expected a finite number, got '%s'", pr->path, line,
-             col, shown);
-  if (si != 0.0 && fabs(si) < DBL_MIN)
-    SL_ERROR(SL_ERR_DECK,
-             "%s:%ld: column '%s': expected a value of at least %.3g m in "
-             "magnitude, got '%s' (%.3g m, below double precision's normal range)",
-             pr->path, line, col, DBL_MIN, shown, si);
-  *out = si;
-  return SL_OK;
-}
-
 static int push(profile *pr, double x, double v, long line)
 {
   if (pr->n == pr->cap) {
@@ -282,129 +175,53 @@ static int push(profile *pr, double x, double v, long line)
   return SL_OK;
 }
 
-/* The unit factor of column col ("x" or the value column) of the header at
- * line 'line'. */
-static int column_unit(const profile *pr, long line, const char *col, const char *unit, double *mul,
-                       double *div)
+/* The columns of the profile in c's header (x, and h or thickness) and
+ * their unit factors, then its rows into pr (x increasing, values in m):
+ * nothing of the deck is used, so the result holds for every deck naming
+ * the file. */
+static int parse_profile(profile *pr, sl_csv *c)
 {
-  if (!unit || !unit[0])
+  int ix = sl_csv_column(c, "x"), ih = sl_csv_column(c, "h"), it = sl_csv_column(c, "thickness");
+  if (ih >= 0 && it >= 0)
     SL_ERROR(SL_ERR_DECK,
-             "%s:%ld: column '%s': expected its unit in brackets, e.g. '%s [%s]', "
-             "got none",
-             pr->path, line, col, col, strcmp(col, "x") ? "nm" : "um");
-  char why[300];
-  int rc = sl_deck_unit_factor(unit, "m", mul, div, why, sizeof why);
-  if (rc == SL_ERR_INVALID)
+             "%s:%ld: expected one column 'h' or 'thickness', got '%s' "
+             "(column %d) and '%s' (column %d)",
+             pr->path, c->header_line, c->name[ih < it ? ih : it], (ih < it ? ih : it) + 1,
+             c->name[ih < it ? it : ih], (ih < it ? it : ih) + 1);
+  if (ix < 0)
     SL_ERROR(SL_ERR_DECK,
-             "%s:%ld: column '%s [%s]': expected a length unit (e.g. nm, um), got "
-             "%s",
-             pr->path, line, col, unit, why);
-  return rc;
-}
-
-/* Parse the CSV text into pr (x increasing, values in m): nothing of the
- * deck is used, so the result holds for every deck naming the file. */
-static int parse_profile(profile *pr, char *text)
-{
-  char *fields[MAX_COLS + 1];
-  long line = 0, header_line = 0;
-  int ncol = 0, ix = -1, iv = -1;
+             "%s:%ld: expected a header naming the columns 'x [unit]' and "
+             "'h [unit]' (or 'thickness [unit]'), got no column 'x'",
+             pr->path, c->header_line);
+  int iv = ih >= 0 ? ih : it;
+  if (iv < 0)
+    SL_ERROR(SL_ERR_DECK,
+             "%s:%ld: expected a column 'h [unit]' (surface height) or "
+             "'thickness [unit]', got neither",
+             pr->path, c->header_line);
+  pr->is_h = ih >= 0;
   double xmul = 1, xdiv = 1, vmul = 1, vdiv = 1;
-  const char *vname = "h";
-  char *save = text;
-  while (save) {
-    char *l = save, *nl = strchr(l, '\n');
-    save = nl ? nl + 1 : NULL;
-    if (nl) *nl = '\0';
-    line++;
-    if (line == 1 && !strncmp(l, "\xEF\xBB\xBF", 3)) l += 3; /* a byte order mark */
-    l = trim(l);                                             /* also the CR of a CR LF ending */
-    if (strchr(l, '\r'))
-      SL_ERROR(SL_ERR_DECK,
-               "%s:%ld: expected lines that end in LF or CR LF, got a carriage "
-               "return (CR) inside the line: a file with CR-only line endings? (convert it, "
-               "e.g. tr '\\r' '\\n')",
-               pr->path, line);
-    if (!l[0] || l[0] == '#') continue;
-    if (!header_line) {
-      header_line = line;
-      ncol = split(l, fields);
-      if (ncol > MAX_COLS)
-        SL_ERROR(SL_ERR_DECK, "%s:%ld: expected a header of at most %d columns, got more", pr->path,
-                 line, MAX_COLS);
-      char *units[MAX_COLS];
-      for (int c = 0; c < ncol; c++) {
-        char *name;
-        if (strchr(fields[c], '\t'))
-          SL_ERROR(SL_ERR_DECK,
-                   "%s:%ld: expected comma-separated columns, got a tab inside "
-                   "column %d of the header: a tab-separated file? (the columns are separated "
-                   "by commas)",
-                   pr->path, line, c + 1);
-        name_unit(fields[c], &name, &units[c]);
-        int isx = !strcmp(name, "x"), ish = !strcmp(name, "h"), ist = !strcmp(name, "thickness");
-        if (isx && ix >= 0)
-          SL_ERROR(SL_ERR_DECK, "%s:%ld: expected one column 'x', got two (columns %d and %d)",
-                   pr->path, line, ix + 1, c + 1);
-        if ((ish || ist) && iv >= 0)
-          SL_ERROR(SL_ERR_DECK,
-                   "%s:%ld: expected one column 'h' or 'thickness', got '%s' "
-                   "(column %d) and '%s' (column %d)",
-                   pr->path, line, vname, iv + 1, name, c + 1);
-        if (isx) ix = c;
-        if (ish || ist) {
-          iv = c;
-          vname = ish ? "h" : "thickness";
-          pr->is_h = ish;
-        }
-      }
-      if (ix < 0)
-        SL_ERROR(SL_ERR_DECK,
-                 "%s:%ld: expected a header naming the columns 'x [unit]' and "
-                 "'h [unit]' (or 'thickness [unit]'), got no column 'x'",
-                 pr->path, line);
-      if (iv < 0)
-        SL_ERROR(SL_ERR_DECK,
-                 "%s:%ld: expected a column 'h [unit]' (surface height) or "
-                 "'thickness [unit]', got neither",
-                 pr->path, line);
-      SL_TRY(column_unit(pr, line, "x", units[ix], &xmul, &xdiv));
-      SL_TRY(column_unit(pr, line, vname, units[iv], &vmul, &vdiv));
-      continue;
-    }
-    int nf = split(l, fields);
-    if (nf > MAX_COLS)
-      SL_ERROR(SL_ERR_DECK,
-               "%s:%ld: expected %d comma-separated fields as in the header "
-               "(line %ld), got more than %d",
-               pr->path, line, ncol, header_line, MAX_COLS);
-    if (nf != ncol)
-      SL_ERROR(SL_ERR_DECK,
-               "%s:%ld: expected %d comma-separated fields as in the header "
-               "(line %ld), got %d%s",
-               pr->path, line, ncol, header_line, nf,
-               nf == 1 && strchr(l, '\t') ? " (tabs: the columns are separated by commas)" : "");
+  SL_TRY(sl_csv_unit(c, ix, "m", "um", &xmul, &xdiv));
+  SL_TRY(sl_csv_unit(c, iv, "m", "nm", &vmul, &vdiv));
+  int more;
+  while ((more = sl_csv_row(c)) > 0) {
     double x, v;
-    SL_TRY(number(pr, line, "x", fields[ix], xmul, xdiv, &x));
-    SL_TRY(number(pr, line, vname, fields[iv], vmul, vdiv, &v));
+    SL_TRY(sl_csv_number(c, ix, xmul, xdiv, &x));
+    SL_TRY(sl_csv_number(c, iv, vmul, vdiv, &v));
     if (pr->n > 0 && !(x > pr->x[pr->n - 1]))
       SL_ERROR(SL_ERR_DECK,
                "%s:%ld: expected x strictly increasing, got x = %.9g m after "
                "%.9g m (line %ld)",
-               pr->path, line, x, pr->x[pr->n - 1], pr->line[pr->n - 1]);
+               pr->path, c->line, x, pr->x[pr->n - 1], pr->line[pr->n - 1]);
     if (!pr->is_h && v < 0.0)
       SL_ERROR(SL_ERR_DECK, "%s:%ld: column 'thickness': expected a thickness >= 0, got '%s'",
-               pr->path, line, fields[iv]);
-    SL_TRY(push(pr, x, v, line));
+               pr->path, c->line, c->field[iv]);
+    SL_TRY(push(pr, x, v, c->line));
   }
-  if (!header_line)
-    SL_ERROR(SL_ERR_DECK,
-             "%s: expected a CSV profile with a header such as 'x [um],h [nm]', "
-             "got an empty file",
-             pr->path);
+  if (more < 0) return more;
   if (pr->n < 2)
     SL_ERROR(SL_ERR_DECK, "%s:%ld: expected at least 2 data rows after the header, got %ld",
-             pr->path, pr->n ? pr->line[0] : header_line, pr->n);
+             pr->path, pr->n ? pr->line[0] : c->header_line, pr->n);
   return SL_OK;
 }
 
@@ -500,15 +317,14 @@ static int load_profile(const char *path, const profile **out)
     *out = &cache.pr;
     return SL_OK;
   }
-  char *text = NULL;
-  size_t len = 0;
-  SL_TRY(read_all(path, &text, &len));
+  sl_csv c;
+  SL_TRY(sl_csv_open(&c, path, "profile", "x [um],h [nm]"));
   known = known && stat(path, &after) == 0 && same_file(&before, &after);
   profile pr = {0};
   pr.path = path;
   parses++;
-  int rc = parse_profile(&pr, text);
-  free(text);
+  int rc = parse_profile(&pr, &c);
+  sl_csv_close(&c);
   if (rc < 0) {
     profile_free(&pr);
     return rc;
