@@ -334,6 +334,55 @@ Test(wall_shear, jtimes_matches_central_difference)
     }
 }
 
+/* The right-hand side's warm starts (docs/model.md §13, *Cost*): the
+ * pressure and the mass solve started from the last state's corrections give
+ * the cold solves' answers within the tolerance, in fewer iterations at a
+ * nearby state, and the u_s rate taken from the mass solve's pressure rate
+ * is the one the rate's own fixed point finds. */
+Test(wall_shear, warm_solves_agree_with_cold)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+  sl_grid *g;
+  sl_elastic *E;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+  double D[N], dH[N + 1] = {0}, f[N], pc[N], pw[N], gps[N + 1], gpw[N + 1], y[N], yw[N];
+  double uc[N + 1], uw[N + 1], gdc[N + 1], gdw[N + 1];
+  profile(g, 0.4 * p.h2, D);
+  for (long i = 0; i < N; i++) f[i] = 1e-12 * cos(2.7 * M_PI * (i + 0.5) / N);
+  sl_film_set_mean(f, N, 0.0);
+  for (int step = 0; step < 2; step++) {
+    if (step) /* a nearby state and rate, as CVODE's successive calls */
+      for (long i = 0; i < N; i++) {
+        D[i] *= 1.0 + 1e-6 * sin(0.37 * i);
+        f[i] *= 1.0 + 1e-6 * cos(0.41 * i);
+      }
+    for (long j = 1; j < N; j++) dH[j] = 0.5 * (D[j - 1] + D[j]);
+    int cp = sl_elastic_shear_pressure(E, D, dH, NULL, pc, gps, 1e-13, 200);
+    int wp = sl_elastic_shear_pressure_warm(E, D, dH, pw, gpw, 1e-13, 200);
+    cr_assert(cp > 1 && wp >= 1, "pressure: cold %d, warm %d iterations", cp, wp);
+    if (step == 0) cr_expect_eq(wp, cp, "no history: the cold start");
+    if (step == 1) cr_expect(wp < cp, "pressure: warm %d, cold %d iterations", wp, cp);
+    cr_expect(maxdiff(pw, pc, N) < 1e-12 * maxabs(pc, N), "pressure %d: %.3g", step,
+              maxdiff(pw, pc, N) / maxabs(pc, N));
+    int cm = sl_elastic_shear_mass_solve(E, f, dH, dH, gps, NULL, y, 1e-13, 200);
+    int wm = sl_elastic_shear_mass_solve_warm(E, f, dH, dH, gps, yw, 1e-13, 200);
+    cr_assert(cm > 1 && wm >= 1, "mass: cold %d, warm %d iterations", cm, wm);
+    if (step == 0) cr_expect_eq(wm, cm, "no history: the cold start");
+    if (step == 1) cr_expect(wm < cm, "mass: warm %d, cold %d iterations", wm, cm);
+    cr_expect(maxdiff(yw, y, N) < 1e-11 * maxabs(y, N), "mass %d: %.3g", step,
+              maxdiff(yw, y, N) / maxabs(y, N));
+    sl_elastic_shear_us_rate_from_mass(E, yw, dH, gps, uw, gdw);
+    cr_assert(sl_elastic_shear_us_rate(E, yw, dH, gps, uc, gdc, 1e-14, 200) > 0);
+    cr_expect(maxdiff(uw, uc, N + 1) < 1e-11 * maxabs(uc, N + 1), "u_s rate %d: %.3g", step,
+              maxdiff(uw, uc, N + 1) / maxabs(uc, N + 1));
+    cr_expect(maxdiff(gdw, gdc, N + 1) < 1e-11 * maxabs(gdc, N + 1), "pressure rate %d: %.3g", step,
+              maxdiff(gdw, gdc, N + 1) / maxabs(gdc, N + 1));
+  }
+  sl_elastic_destroy(&E);
+  sl_grid_destroy(&g);
+}
+
 Test(wall_shear, rhs_conserves_mass_and_differs_from_off)
 {
   double ref[N];

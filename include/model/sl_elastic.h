@@ -132,6 +132,14 @@ void sl_elastic_sin_series(sl_elastic *E, const double *S, double *x);
 int sl_elastic_shear_pressure(sl_elastic *E, const double *x, const double *dH, const double *src,
                               double *p, double *gps, double tol, int maxit);
 
+/* sl_elastic_shear_pressure for the state (x = Delta, src = NULL), started
+ * from the last converged call's correction P - to_p C(Delta) instead of
+ * from P = to_p C(Delta): the right-hand side's states are close, so the
+ * correction changes little between calls.  The result differs from a cold
+ * solve's within tol.  Same returns. */
+int sl_elastic_shear_pressure_warm(sl_elastic *E, const double *Delta, const double *dH, double *p,
+                                   double *gps, double tol, int maxit);
+
 /* The fields of the last sl_elastic_shear_pressure (with x = Delta):
  * h - h0, delta, u_s at cell centres and u_s at the N+1 faces (m); any may
  * be NULL.  Overwrites nothing the solve keeps. */
@@ -153,6 +161,14 @@ int sl_elastic_shear_mass_solve(sl_elastic *E, const double *f, const double *dH
                                 const double *gp, const double *xsrc, double *ydot, double tol,
                                 int maxit);
 
+/* sl_elastic_shear_mass_solve with xsrc = NULL, started from the linear-shear
+ * guess plus the last converged warm call's correction to it (as
+ * sl_elastic_mass_solve_warm); keeps the solution's pressure rate for
+ * sl_elastic_shear_us_rate_from_mass.  Same returns. */
+int sl_elastic_shear_mass_solve_warm(sl_elastic *E, const double *f, const double *dHd,
+                                     const double *dH, const double *gp, double *ydot, double tol,
+                                     int maxit);
+
 /* The face u_s rate (N+1 values, m/s) implied by the rate ydot of Delta at
  * the state (dH, gp as above): the pressure rate solves the linearised
  * implicit pressure (sl_elastic_shear_pressure with x = ydot, src =
@@ -160,6 +176,13 @@ int sl_elastic_shear_mass_solve(sl_elastic *E, const double *f, const double *dH
  * the screened pressure rate at the faces.  Returns iterations or -1. */
 int sl_elastic_shear_us_rate(sl_elastic *E, const double *ydot, const double *dH, const double *gp,
                              double *us_f, double *gpd, double tol, int maxit);
+
+/* sl_elastic_shear_us_rate's outputs from the pressure rate of the last
+ * converged sl_elastic_shear_mass_solve_warm, whose solution ydot (and
+ * state dH, gp) must be the ones passed: that solve found the pressure rate
+ * jointly with ydot, to its tolerance, so no fixed point is run. */
+void sl_elastic_shear_us_rate_from_mass(sl_elastic *E, const double *ydot, const double *dH,
+                                        const double *gp, double *us_f, double *gpd);
 
 /* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
 const double *sl_elastic_symbol_a(const sl_elastic *E);

@@ -208,8 +208,12 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     size_t n2 = 2 * (size_t)n;
     e->kb = malloc(n2 * sizeof(double));
     e->kz = malloc(n2 * sizeof(double));
+    e->kwarm = malloc(n2 * sizeof(double));
+    e->pwarm = malloc((size_t)n * sizeof(double));
+    e->kq = malloc((size_t)n * sizeof(double));
   }
-  if (!e->fv || !e->fV || (e->shear == SL_WALL_SHEAR_NONLINEAR && !(e->kb && e->kz))) {
+  if (!e->fv || !e->fV ||
+      (e->shear == SL_WALL_SHEAR_NONLINEAR && !(e->kb && e->kz && e->kwarm && e->pwarm && e->kq))) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the FFT buffer (%ld points)", n);
   }
@@ -310,6 +314,9 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->sunctx) SUNContext_Free(&e->sunctx);
   free(e->kb);
   free(e->kz);
+  free(e->kwarm);
+  free(e->pwarm);
+  free(e->kq);
   free(e);
   *E = NULL;
 }

@@ -43,6 +43,13 @@ struct sl_elastic {
    * right-hand side) and kz (the solution), 2N each; sm is the operator of
    * the current solve, which SPGMR's callbacks read. */
   double *kb, *kz;
+  /* Warm starts of the state's solves in the right-hand side
+   * (sl_elastic_shear_pressure_warm, sl_elastic_shear_mass_solve_warm):
+   * pwarm (n) the last converged P - to_p C(Delta), kwarm (2N) the last
+   * converged (Y, q) minus its linear-shear guess; kq (n) that solve's q,
+   * from which sl_elastic_shear_us_rate_from_mass forms the u_s rate. */
+  double *pwarm, *kwarm, *kq;
+  int pwarm_ok, kwarm_ok;
   SUNContext sunctx;
   SUNLinearSolver ls;
   N_Vector vb, vz;

@@ -75,12 +75,15 @@ static void screened(sl_elastic *e, const double *P, double *out)
  * e->xq).  Returns the iterations (>= 1) or -1 if not converged (e->pc then
  * holds the last iterate).  Shared by the state's pressure and the rate's. */
 static int shear_fixed_point(sl_elastic *e, const double *x, const double *dH, const double *src,
-                             double tol, int maxit)
+                             double tol, int maxit, const double *warm)
 {
   long n = e->n;
   double *P = e->pc, *c = e->cc, *P0 = e->p0, *ps = e->xq;
   sl_elastic_forward(e, x);
-  for (long m = 0; m < n; m++) P[m] = P0[m] = e->w1[m] * e->to_p[m];
+  for (long m = 0; m < n; m++) {
+    P0[m] = e->w1[m] * e->to_p[m];
+    P[m] = warm ? P0[m] + warm[m] : P0[m];
+  }
   int it, converged = 0;
   for (it = 1; it <= maxit && !converged; it++) {
     screened(e, P, ps);
@@ -111,7 +114,19 @@ static void screened_gradient(sl_elastic *e, const double *P, double *g)
 int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH, const double *src,
                               double *p, double *gps, double tol, int maxit)
 {
-  int it = shear_fixed_point(e, x, dH, src, tol, maxit);
+  int it = shear_fixed_point(e, x, dH, src, tol, maxit, NULL);
+  sl_elastic_dct3(e, e->pc, p);
+  if (gps) screened_gradient(e, e->pc, gps);
+  return it;
+}
+
+int sl_elastic_shear_pressure_warm(sl_elastic *e, const double *Delta, const double *dH, double *p,
+                                   double *gps, double tol, int maxit)
+{
+  int it = shear_fixed_point(e, Delta, dH, NULL, tol, maxit, e->pwarm_ok ? e->pwarm : NULL);
+  e->pwarm_ok = it >= 0;
+  if (e->pwarm_ok)
+    for (long m = 0; m < e->n; m++) e->pwarm[m] = e->pc[m] - e->p0[m];
   sl_elastic_dct3(e, e->pc, p);
   if (gps) screened_gradient(e, e->pc, gps);
   return it;
@@ -159,6 +174,7 @@ typedef struct shear_mass {
   sl_elastic *e;
   const double *dHd, *dH, *gp;
   const double *xsrc; /* an extra face term in tau1rate = -(... + xsrc), or NULL */
+  int zero;           /* the operand is 0: only xsrc acts (no transforms of it) */
 } shear_mass;
 
 static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
@@ -168,9 +184,14 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
   double inv2n = 1.0 / (2.0 * (double)n), idx = 1.0 / e->dx, imu = 1.0 / e->mu;
   const double *Y = z, *q = z + n;
   double *y = e->xr, *pd = e->xq, *src = e->p0, *cd = e->cc, *Pd = e->pc, *u = e->w0;
-  for (long m = 0; m < n; m++) Pd[m] = 2.0 * (double)n * e->to_p[m] * q[m];
-  sl_elastic_dct3(e, Y, y);
-  screened(e, Pd, pd);
+  if (S->zero) {
+    memset(y, 0, (size_t)n * sizeof(double));
+    memset(pd, 0, (size_t)n * sizeof(double));
+  } else {
+    for (long m = 0; m < n; m++) Pd[m] = 2.0 * (double)n * e->to_p[m] * q[m];
+    sl_elastic_dct3(e, Y, y);
+    screened(e, Pd, pd);
+  }
   for (long j = 1; j < n; j++)
     src[j] = face_value(e, y, j) * S->gp[j] + (S->xsrc ? S->xsrc[j] : 0.0);
   shear_div(e, pd, S->dH, src, cd);
@@ -227,6 +248,32 @@ static int shear_psolve(void *data, N_Vector r, N_Vector z, realtype tol, int lr
   return 0;
 }
 
+/* The inner SPGMR's dot product, summed in four interleaved partial sums:
+ * a single running sum is bound by the latency of one addition per element,
+ * and the Gram-Schmidt of these solves was the largest item of a profile of
+ * the nonlinear wall shear.  Only these vectors (and SPGMR's clones of vz)
+ * use it; CVODE's vectors keep sl_nvector's order of summation. */
+static realtype dot4(N_Vector x, N_Vector y)
+{
+  const realtype *a = N_VGetArrayPointer(x), *b = N_VGetArrayPointer(y);
+  sunindextype n = N_VGetLength(x), i = 0;
+  realtype s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  for (; i + 3 < n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; i++) s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+static int dot4_multi(int nv, N_Vector x, N_Vector *Y, realtype *d)
+{
+  for (int k = 0; k < nv; k++) d[k] = dot4(x, Y[k]);
+  return 0;
+}
+
 /* SPGMR(SHEAR_KRYLOV), left preconditioned, modified Gram-Schmidt, one
  * restart cycle per SUNLinSolSolve call (shear_gmres runs the cycles, so
  * that it can stop at stagnation), on vectors over kb and kz. */
@@ -239,6 +286,10 @@ int sl_elastic_shear_krylov_create(sl_elastic *e)
   if (!e->vb || !e->vz) return SL_ERR_LIB;
   sl_nvector_optimize(e->vb);
   sl_nvector_optimize(e->vz);
+  for (N_Vector *v = (N_Vector[]){e->vb, e->vz, NULL}; *v; v++) {
+    (*v)->ops->nvdotprod = (*v)->ops->nvdotprodlocal = dot4;
+    (*v)->ops->nvdotprodmulti = dot4_multi;
+  }
   e->ls = SUNLinSol_SPGMR(e->vz, SUN_PREC_LEFT, SHEAR_KRYLOV, e->sunctx);
   if (!e->ls || SUNLinSol_SPGMRSetGSType(e->ls, SUN_MODIFIED_GS) != 0 ||
       SUNLinSol_SPGMRSetMaxRestarts(e->ls, 0) != 0 ||
@@ -290,16 +341,16 @@ int sl_elastic_gmres_cycles(SUNLinearSolver ls, N_Vector vz, N_Vector vb, double
   return prev <= fmax(tol, SHEAR_FLOOR) * bnorm ? it : -1;
 }
 
-int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dHd, const double *dH,
-                                const double *gp, const double *xsrc, double *ydot, double tol,
-                                int maxit)
+static int shear_mass_solve(sl_elastic *e, const double *f, const double *dHd, const double *dH,
+                            const double *gp, const double *xsrc, double *ydot, double tol,
+                            int maxit, int warm)
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
   double *b = e->kb, *z = e->kz;
   if (xsrc) { /* b = -A(0) with the extra term alone (z is scratch here) */
     memset(z, 0, 2 * (size_t)n * sizeof(double));
-    shear_mass S0 = {e, dHd, dH, gp, xsrc};
+    shear_mass S0 = {e, dHd, dH, gp, xsrc, 1};
     shear_mass_apply(&S0, z, b);
     for (long m = 0; m < 2 * n; m++) b[m] = -b[m];
   } else
@@ -307,12 +358,42 @@ int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dH
   sl_elastic_forward(e, f);
   for (long m = 0; m < n; m++) b[m] += e->w1[m] * inv2n;
   shear_mass_prec(e, b, z); /* the linear-shear solution as the first guess */
-  shear_mass S = {e, dHd, dH, gp, NULL};
-  int it = shear_gmres(e, &S, sqrt(dot(z, z, 2 * n)), tol, maxit);
+  double bnorm = sqrt(dot(z, z, 2 * n));
+  int from_warm = warm && e->kwarm_ok;
+  if (from_warm) /* plus the last state's correction to it */
+    for (long m = 0; m < 2 * n; m++) {
+      double g = z[m];
+      z[m] += e->kwarm[m];
+      e->kwarm[m] = g;
+    }
+  shear_mass S = {e, dHd, dH, gp, NULL, 0};
+  int it = shear_gmres(e, &S, bnorm, tol, maxit);
+  if (warm) {
+    e->kwarm_ok = it >= 0;
+    if (it >= 0) {
+      if (!from_warm) shear_mass_prec(e, b, e->kwarm);
+      for (long m = 0; m < 2 * n; m++) e->kwarm[m] = z[m] - e->kwarm[m];
+      memcpy(e->kq, z + n, (size_t)n * sizeof(double));
+    }
+  }
   if (it < 0) return -1;
   memcpy(e->w1, z, (size_t)n * sizeof(double));
   sl_elastic_backward(e, ydot);
   return it > 0 ? it : 1;
+}
+
+int sl_elastic_shear_mass_solve(sl_elastic *e, const double *f, const double *dHd, const double *dH,
+                                const double *gp, const double *xsrc, double *ydot, double tol,
+                                int maxit)
+{
+  return shear_mass_solve(e, f, dHd, dH, gp, xsrc, ydot, tol, maxit, 0);
+}
+
+int sl_elastic_shear_mass_solve_warm(sl_elastic *e, const double *f, const double *dHd,
+                                     const double *dH, const double *gp, double *ydot, double tol,
+                                     int maxit)
+{
+  return shear_mass_solve(e, f, dHd, dH, gp, NULL, ydot, tol, maxit, 1);
 }
 
 int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH, const double *gp,
@@ -323,10 +404,25 @@ int sl_elastic_shear_us_rate(sl_elastic *e, const double *ydot, const double *dH
   double *Pd = e->pc, *cd = e->cc, *src = e->xr;
   for (long j = 1; j < n; j++) src[j] = face_value(e, ydot, j) * gp[j];
   /* Pd = to_p C(ydot) - rr cd: the pressure's fixed point */
-  int it = shear_fixed_point(e, ydot, dH, src, tol, maxit);
+  int it = shear_fixed_point(e, ydot, dH, src, tol, maxit, NULL);
   screened_gradient(e, Pd, gpd);
   e->w1[0] = 0.0;
   for (long m = 1; m < n; m++) e->w1[m] = e->sigf[m] * e->ikf[m] * Pd[m] + e->tt[m] * imu * cd[m];
   sl_elastic_faces_from_w1(e, us_f);
   return it;
+}
+
+void sl_elastic_shear_us_rate_from_mass(sl_elastic *e, const double *ydot, const double *dH,
+                                        const double *gp, double *us_f, double *gpd)
+{
+  long n = e->n;
+  double imu = 1.0 / e->mu, *Pd = e->pc, *cd = e->cc, *src = e->xr, *pd = e->xq;
+  for (long m = 0; m < n; m++) Pd[m] = 2.0 * (double)n * e->to_p[m] * e->kq[m];
+  for (long j = 1; j < n; j++) src[j] = face_value(e, ydot, j) * gp[j];
+  screened(e, Pd, pd);
+  shear_div(e, pd, dH, src, cd);
+  screened_gradient(e, Pd, gpd);
+  e->w1[0] = 0.0;
+  for (long m = 1; m < n; m++) e->w1[m] = e->sigf[m] * e->ikf[m] * Pd[m] + e->tt[m] * imu * cd[m];
+  sl_elastic_faces_from_w1(e, us_f);
 }

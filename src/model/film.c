@@ -65,6 +65,14 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
     sl_film_destroy(&f);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the film model (%ld cells)", g->n);
   }
+  if (f->shear == SL_WALL_SHEAR_NONLINEAR && f->drag != SL_DRAG_OFF) {
+    f->shD = malloc((size_t)f->n * sizeof(double));
+    f->shY = malloc((size_t)f->n * sizeof(double));
+    if (!f->shD || !f->shY) {
+      sl_film_destroy(&f);
+      SL_ERROR(SL_ERR_NOMEM, "out of memory for the film model (%ld cells)", g->n);
+    }
+  }
   if (p->substrate == SL_SUBSTRATE_ELASTIC) {
     int rc = sl_elastic_create(&f->E, p, g, NULL);
     if (rc < 0) {
@@ -101,7 +109,7 @@ void sl_film_destroy(sl_film **F)
   SL_FREE_ALL((*F)->pc, (*F)->f, (*F)->dH, (*F)->pv, (*F)->mob, (*F)->dml, (*F)->dmr, (*F)->gp,
               (*F)->usdot, (*F)->dHj, (*F)->gpr, (*F)->gpdj, (*F)->yfj, (*F)->xs, (*F)->gps,
               (*F)->gpv, (*F)->guard, (*F)->cs, (*F)->csj, (*F)->cw, (*F)->czj, (*F)->cg, (*F)->cwv,
-              *F);
+              (*F)->shD, (*F)->shY, *F);
   *F = NULL;
 }
 
@@ -174,6 +182,16 @@ static int shear_pressure(sl_film *F, const double *Delta, double *p, double *gp
   return it;
 }
 
+/* shear_pressure started from the last RHS's solution (sl_elastic_shear_pressure_warm):
+ * for the RHS and the face coefficients, whose states are close. */
+static int shear_pressure_warm(sl_film *F, const double *Delta, double *p, double *gps)
+{
+  face_excess(F, Delta, F->dH);
+  int it = sl_elastic_shear_pressure_warm(F->E, Delta, F->dH, p, gps, F->p->inner_tol, 200);
+  if (it > 0) F->inner_iters += it;
+  return it;
+}
+
 /* The full curvature's pressure p of the state Delta (docs/model.md §15),
  * its face slopes into slope and, on a soft layer, the surface into F->cw;
  * returns the inner iterations (>= 1; 1 when rigid) or -1 if the surface's
@@ -242,8 +260,9 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
   }
   double *p = F->pc;
   int shear = F->shear == SL_WALL_SHEAR_NONLINEAR;
+  F->shear_ok = 0;
   if (shear) {
-    if (shear_pressure(F, Delta, p, F->gpr) < 0) {
+    if (shear_pressure_warm(F, Delta, p, F->gpr) < 0) {
       F->inner_fails++;
       F->recoverable++;
       return 1;
@@ -289,8 +308,8 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
       face_excess(F, Delta, F->dH);
       dH = F->dH;
     }
-    int it = shear     ? sl_elastic_shear_mass_solve(F->E, f, dH, F->dH, F->gpr, NULL, dDelta,
-                                                     F->p->inner_tol, 200)
+    int it = shear     ? sl_elastic_shear_mass_solve_warm(F->E, f, dH, F->dH, F->gpr, dDelta,
+                                                          F->p->inner_tol, 200)
              : F->curv ? sl_elastic_curv_rate(F->E, F->cs, dH, f, NULL, dDelta, NULL,
                                               F->p->inner_tol, 200)
                        : sl_elastic_mass_solve_warm(F->E, f, dH, dDelta, F->p->inner_tol, 200);
@@ -307,6 +326,11 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
       return 1;
     }
   sl_film_set_mean(dDelta, n, 0.0); /* mass: see sl_film_set_mean */
+  if (F->shD) {
+    memcpy(F->shD, Delta, (size_t)n * sizeof(double));
+    memcpy(F->shY, dDelta, (size_t)n * sizeof(double));
+    F->shear_ok = 1;
+  }
   return 0;
 }
 
@@ -315,7 +339,10 @@ void sl_film_faces(sl_film *F, const double *Delta)
   long n = F->n;
   double h0 = F->h0, eta = F->p->eta, dx = F->dx;
   double *p = F->pc;
-  sl_film_pressure(F, Delta, p);
+  if (F->shear == SL_WALL_SHEAR_NONLINEAR && !F->curv)
+    shear_pressure_warm(F, Delta, p, F->gps); /* a failed solve leaves its last iterate */
+  else
+    sl_film_pressure(F, Delta, p);
   if (F->order == 4) {
     for (long j = 1; j < n; j++) {
       F->guard[j] = 0;
@@ -408,8 +435,14 @@ void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
     /* The rates at the state that J v needs: u_s and the pressure's (its
      * screened gradient), and dDelta/dt at the faces.  F->gps: the state's
      * screened pressure gradient, from sl_film_faces. */
-    int it = sl_elastic_shear_us_rate(F->E, dDelta, F->dHj, F->gps, F->usdot, F->gpdj, 1e-8, 200);
-    if (it > 0) F->inner_iters += it; /* a failure only makes J v less exact */
+    size_t sz = (size_t)F->n * sizeof(double);
+    if (F->shear_ok && !memcmp(Delta, F->shD, sz) && !memcmp(dDelta, F->shY, sz))
+      /* the RHS at this state: its mass solve found the pressure rate */
+      sl_elastic_shear_us_rate_from_mass(F->E, dDelta, F->dHj, F->gps, F->usdot, F->gpdj);
+    else {
+      int it = sl_elastic_shear_us_rate(F->E, dDelta, F->dHj, F->gps, F->usdot, F->gpdj, 1e-8, 200);
+      if (it > 0) F->inner_iters += it; /* a failure only makes J v less exact */
+    }
     face_excess(F, dDelta, F->yfj);
   } else if (F->drag == SL_DRAG_NONLINEAR)
     sl_elastic_us_faces(F->E, dDelta, F->usdot);

@@ -42,6 +42,11 @@ struct sl_film {
   long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
   long inner_fails;   /* drag solves that did not converge */
   long recoverable;   /* RHS calls refused (thickness <= 0, NaN) */
+  /* Nonlinear shear with a drag (NULL otherwise): the state and the result
+   * of the last successful RHS, n each (shear_ok: they are set), so that
+   * jtsetup at that state takes the u_s rate from its mass solve. */
+  double *shD, *shY;
+  int shear_ok;
   /* [model] curvature = full (docs/model.md §15; NULL otherwise): face
    * slopes G w of the last pressure (cs) and of the jtsetup state (csj),
    * n + 1 each; the surface w, the jtsetup state's surface rate z and
