@@ -211,9 +211,11 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     e->kwarm = malloc(n2 * sizeof(double));
     e->pwarm = malloc((size_t)n * sizeof(double));
     e->kq = malloc((size_t)n * sizeof(double));
+    e->ikc = calloc((size_t)n, sizeof(double));
   }
   if (!e->fv || !e->fV ||
-      (e->shear == SL_WALL_SHEAR_NONLINEAR && !(e->kb && e->kz && e->kwarm && e->pwarm && e->kq))) {
+      (e->shear == SL_WALL_SHEAR_NONLINEAR &&
+       !(e->kb && e->kz && e->kwarm && e->pwarm && e->kq && e->ikc))) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the FFT buffer (%ld points)", n);
   }
@@ -288,6 +290,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
       e->rr[m] = gam * sd * iks0 / (mu * (1.0 + a));
       e->kf[m] = k / mu;
       e->ikf[m] = iks / mu;
+      if (m) e->ikc[m] = iks0 / (mu * sf);
     }
   }
   *E = e;
@@ -317,6 +320,7 @@ void sl_elastic_destroy(sl_elastic **E)
   free(e->kwarm);
   free(e->pwarm);
   free(e->kq);
+  free(e->ikc);
   free(e);
   *E = NULL;
 }

@@ -49,6 +49,7 @@ struct sl_elastic {
    * converged (Y, q) minus its linear-shear guess; kq (n) that solve's q,
    * from which sl_elastic_shear_us_rate_from_mass forms the u_s rate. */
   double *pwarm, *kwarm, *kq;
+  double *ikc; /* n: i k_s~/(mu sigf), the mass operator's c -> q coupling (0 at m = 0) */
   int pwarm_ok, kwarm_ok;
   SUNContext sunctx;
   SUNLinearSolver ls;

@@ -24,6 +24,20 @@ static inline double face_value(const sl_elastic *e, const double *v, long j)
   return e->order == 4 ? sl_stencil_face_value4(v, j, e->n) : 0.5 * (v[j - 1] + v[j]);
 }
 
+/* v_f[1..N-1] <- face_value of v at every inner face (the ends mirrored,
+ * the interior without branches); v_f[0], v_f[N] untouched. */
+static void face_values(const sl_elastic *e, const double *restrict v, double *restrict vf)
+{
+  long n = e->n;
+  if (e->order != 4 || n < 4) {
+    for (long j = 1; j < n; j++) vf[j] = face_value(e, v, j);
+    return;
+  }
+  vf[1] = sl_stencil_face_value4(v, 1, n);
+  for (long j = 2; j < n - 1; j++) vf[j] = (-v[j - 2] + 7.0 * (v[j - 1] + v[j]) - v[j + 1]) / 12.0;
+  vf[n - 1] = sl_stencil_face_value4(v, n - 1, n);
+}
+
 /* ------------------------------------------------ nonlinear wall shear
  * docs/model.md §13.  With the linear-shear symbols above (a_m, to_p from
  * k_eff; to_us, m0 from i k_s,eff) the part of the traction beyond
@@ -47,16 +61,20 @@ static void shear_div(sl_elastic *e, const double *p, const double *dH, const do
                       double *c)
 {
   long n = e->n;
-  double idx = 1.0 / e->dx, inv2n = 1.0 / (2.0 * (double)n), tprev = 0.0;
-  double *r = e->w2;
-  for (long j = 1; j < n; j++) {
-    double t = -(
-        dH[j] * (e->order == 4 ? sl_stencil_face_grad4(p, j, n, e->dx) : (p[j] - p[j - 1]) * idx) +
-        (src ? src[j] : 0.0));
-    r[j - 1] = (t - tprev) * idx;
-    tprev = t;
-  }
-  r[n - 1] = -tprev * idx;
+  double idx = 1.0 / e->dx, inv2n = 1.0 / (2.0 * (double)n);
+  double *restrict r = e->w2, *restrict t = e->w0; /* t: tau1 at faces 0..N */
+  t[0] = t[n] = 0.0;
+  if (e->order == 4 && n >= 4) { /* the mirrored ends apart, the interior without branches */
+    double i12 = 1.0 / (12.0 * e->dx);
+    t[1] = -dH[1] * sl_stencil_face_grad4(p, 1, n, e->dx);
+    for (long j = 2; j < n - 1; j++)
+      t[j] = -dH[j] * ((p[j - 2] - p[j + 1] + 15.0 * (p[j] - p[j - 1])) * i12);
+    t[n - 1] = -dH[n - 1] * sl_stencil_face_grad4(p, n - 1, n, e->dx);
+  } else
+    for (long j = 1; j < n; j++) t[j] = -dH[j] * face_grad(e, p, j);
+  if (src)
+    for (long j = 1; j < n; j++) t[j] -= src[j];
+  for (long i = 0; i < n; i++) r[i] = (t[i + 1] - t[i]) * idx;
   sl_elastic_forward(e, r);
   c[0] = 0.0;
   for (long m = 1; m < n; m++) c[m] = e->w1[m] * inv2n;
@@ -192,8 +210,10 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
     sl_elastic_dct3(e, Y, y);
     screened(e, Pd, pd);
   }
-  for (long j = 1; j < n; j++)
-    src[j] = face_value(e, y, j) * S->gp[j] + (S->xsrc ? S->xsrc[j] : 0.0);
+  face_values(e, y, src);
+  for (long j = 1; j < n; j++) src[j] *= S->gp[j];
+  if (S->xsrc)
+    for (long j = 1; j < n; j++) src[j] += S->xsrc[j];
   shear_div(e, pd, S->dH, src, cd);
   if (S->dHd) {
     e->w1[0] = 0.0;
@@ -207,9 +227,12 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
     for (long m = 0; m < n; m++) e->w1[m] = 0.0;
   out[0] = Y[0] + e->w1[0] * inv2n; /* the mean: m0 = 1, no pressure */
   out[n] = q[0];
+  const double *restrict m0 = e->m0, *restrict tt = e->tt, *restrict ikc = e->ikc,
+                         *restrict w1 = e->w1;
+  double h0mu = e->h0 * imu;
   for (long m = 1; m < n; m++) {
-    out[m] = Y[m] + (e->m0[m] - 1.0) * q[m] + e->h0 * e->tt[m] * imu * cd[m] + e->w1[m] * inv2n;
-    out[n + m] = q[m] - Y[m] + e->iks0[m] * imu / e->sigf[m] * cd[m];
+    out[m] = Y[m] + (m0[m] - 1.0) * q[m] + h0mu * tt[m] * cd[m] + w1[m] * inv2n;
+    out[n + m] = q[m] - Y[m] + ikc[m] * cd[m];
   }
 }
 
