@@ -1,7 +1,8 @@
 /*
  * elastic_shear.c - the nonlinear wall shear of the elastic layer
  * (sl_elastic.h, docs/model.md §13): the implicit pressure by a fixed point,
- * the mass operator by GMRES (SUNDIALS' SPGMR), the fields and the u_s rate.
+ * the mass operator by GMRES (SUNDIALS' SPGMR), both warm-started from the
+ * last state in the right-hand side, the fields and the u_s rate.
  * The transforms and the symbols are elastic.c's (elastic_internal.h).
  */
 #include <math.h>
