@@ -234,3 +234,29 @@ Test(hard, refinement_converges)
   cr_expect(e2 > 0);
   for (int k = 0; k < 3; k++) result_free(&r[k]);
 }
+
+/* The preconditioner on a mobility varying by 1e4 (inputs/hard/thin_residual.deck's
+ * physics on +-5 um, 256 cells): its local Jacobian is probed again at the
+ * current state once the thickness has moved by more than SL_PRECOND_REFRESH
+ * in some cell (docs/model.md §10).  Reusing the Jacobian of up to 50 steps
+ * back took 3.48 Krylov iterations per Newton iteration here, with 13 Krylov
+ * convergence failures; the refreshed one 1.84 and none.  The counts are
+ * deterministic. */
+Test(hard, thin_residual_krylov_per_newton)
+{
+  sl_params p = {0};
+  cr_assert_eq(load_text("[film]\nh1 = 20 nm\nh2 = 400 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                         "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
+                         "[grid]\nxmin = -5 um\nxmax = 5 um\ncells = 256\n"
+                         "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 3\n",
+                         &p),
+               SL_OK, "%s", sl_error_message());
+  sl_driver_opts o = {0};
+  sl_run_info info;
+  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
+  cr_assert(info.has_stats);
+  const sl_solver_stats *s = &info.stats;
+  double kn = (double)s->krylov_iters / (double)s->newton_iters;
+  cr_expect(kn <= 2.5, "Krylov/Newton %.3f (%ld / %ld)", kn, s->krylov_iters, s->newton_iters);
+  cr_expect_eq(s->krylov_conv_fails, 0, "%ld Krylov convergence failures", s->krylov_conv_fails);
+}

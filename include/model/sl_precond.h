@@ -48,9 +48,15 @@ typedef struct sl_precond sl_precond;
 int sl_precond_create(sl_precond **P, sl_film *F, int band);
 void sl_precond_destroy(sl_precond **P);
 
+/* A setup offered the old Jacobian (jok) probes it at the current state
+ * instead when the film thickness has changed by more than this factor in
+ * some cell since the old one's state (docs/model.md §10). */
+#define SL_PRECOND_REFRESH 1.5
+
 /* Build and factor K~ at state Delta for CVODE's gamma g.  jok != 0 reuses
- * the saved local Jacobian (only g changed); *jcur tells whether it was
- * recomputed.  Returns 0, 1 (recoverable: singular factorisation) or < 0. */
+ * the saved local Jacobian (only g changed) unless the state has moved by
+ * more than SL_PRECOND_REFRESH; *jcur tells whether it was recomputed.
+ * Returns 0, 1 (recoverable: singular factorisation) or < 0. */
 int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int *jcur);
 
 /* z = (I + A) [K~^-1 + diag_cos(1/k - 1/k~)] M0 r, its mean reset to that

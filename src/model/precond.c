@@ -194,9 +194,26 @@ static void assemble(sl_precond *P, const double *Delta, double g)
   }
 }
 
+/* Whether the film thickness h0 + Delta differs from that of the last
+ * Jacobian's state y0 by more than a factor SL_PRECOND_REFRESH in some cell
+ * (the mobility, ~ H^3, by more than its cube there). */
+static int state_moved(const sl_precond *P, const double *Delta)
+{
+  double h0 = P->F->h0, r = SL_PRECOND_REFRESH;
+  for (long i = 0; i < P->n; i++) {
+    double a = h0 + Delta[i], b = h0 + P->y0[i];
+    if (a > r * b || b > r * a) return 1;
+  }
+  return 0;
+}
+
 int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int *jcur)
 {
   long n = P->n;
+  /* CVODE offers to reuse the Jacobian (jok) for up to 50 steps; when the
+   * thickness has moved too far since, J_loc is probed at the current state
+   * instead (docs/model.md §10: a mobility varying by orders of magnitude). */
+  if (jok && state_moved(P, Delta)) jok = 0;
   if (!jok) memcpy(P->y0, Delta, (size_t)n * sizeof(double));
   assemble(P, P->y0, g);
   if (!jok) {
