@@ -277,13 +277,15 @@ static void estimate_check(int order)
   cr_assert_eq(load(text, &p, NULL, 0, NULL), SL_OK, "%s", sl_error_message());
   sl_accuracy *a = NULL;
   cr_assert_eq(sl_accuracy_plan(&a, &p, &q), SL_OK, "%s", sl_error_message());
-  cr_expect(q.planned && !q.rtol_auto && q.cells % 16 == 0 && q.cells >= 128, "cells %ld", q.cells);
+  /* every grid of the plan even: cells/8 (the run on 4 N0 cells, N0 even)
+   * or cells/16 (8 N0, or 16 x smooth) a whole number */
+  cr_expect(q.planned && !q.rtol_auto && q.cells % 8 == 0 && q.cells >= 128, "cells %ld", q.cells);
   cr_expect(q.rtol > 0 && q.rtol <= X, "rtol %g", q.rtol);
-  /* FFT-friendly: cells/16 has no prime factor above 7 */
-  long m = q.cells / 16;
+  /* FFT-friendly: cells has no prime factor above 7 */
+  long m = q.cells;
   for (long f = 2; f <= 7; f++)
     while (m % f == 0) m /= f;
-  cr_expect_eq(m, 1, "cells %ld = 16 x a number with a prime factor above 7", q.cells);
+  cr_expect_eq(m, 1, "cells %ld has a prime factor above 7", q.cells);
   cr_expect(strstr(sl_accuracy_line(a), "cells and rtol"), "%s", sl_accuracy_line(a));
   sl_driver_opts o;
   memset(&o, 0, sizeof o);
@@ -301,6 +303,22 @@ static void estimate_check(int order)
   cr_expect_eq(cJSON_GetObjectItem(acc, "requested_h2")->valuedouble, X);
   const cJSON *outs = cJSON_GetObjectItem(es, "outputs");
   cr_assert_eq(cJSON_GetArraySize(outs), (int)q.n_outputs);
+  /* the estimate's grids nest: cells/8, /4, /2 or, on the finest pilot's
+   * grid, cells/4, /2 and cells itself */
+  const cJSON *ec = cJSON_GetObjectItem(es, "cells");
+  cr_assert_eq(cJSON_GetArraySize(ec), 4);
+  double c2 = cJSON_GetArrayItem(ec, 2)->valuedouble, c3 = cJSON_GetArrayItem(ec, 3)->valuedouble;
+  int same = c2 == c3;
+  cr_expect_eq(c3, (double)q.cells);
+  cr_expect(c2 == q.cells / (same ? 1 : 2) && cJSON_GetArrayItem(ec, 1)->valuedouble == c2 / 2 &&
+                cJSON_GetArrayItem(ec, 0)->valuedouble == c2 / 4,
+            "estimate cells %g %g %g %g", cJSON_GetArrayItem(ec, 0)->valuedouble,
+            cJSON_GetArrayItem(ec, 1)->valuedouble, c2, c3);
+  cr_expect(!same || strstr(sl_accuracy_line(a), "finest pilot's grid"), "%s", sl_accuracy_line(a));
+  /* this deck covers both plans: order 4's pilots meet X on their finest
+   * grid, order 2's ask for more cells */
+  cr_expect_eq(same, order == 4, "order %d: the run %s the finest pilot's grid", order,
+               same ? "on" : "not on");
 
   /* the reference */
   sl_params r = {0};

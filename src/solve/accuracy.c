@@ -42,12 +42,22 @@
  *           with N ~ Xg^-1/q.  Minimising Xg^-(1.1/q) Xt^-B with Xg + Xt = X
  *           gives Xt/Xg = B q/1.1: about 0.2 of the budget for time at
  *           q = 2.25.
- *   pilots. N0, 2 N0, 4 N0 cells at rtol0/TIGHT and N0 at rtol0 = Xt/0.5
+ *   pilots. N0, 2 N0, 4 N0 cells at rtol0/TIGHT and (unless "same grid"
+ *           below) N0 at rtol0 = Xt/0.5
  *           (0.5: the upper end of CVODE's error per rtol on the default
  *           deck).  N0 is the larger of the cells that resolve the first
  *           output's levelling width (resolving_dx: dx = w1) and an eighth
  *           of the cells the law of rtol = auto (sl_grid_error) predicts
  *           for Xg.
+ *   same grid. The three pilots at rtol0/TIGHT run first.  When their
+ *           Richardson grid error of 4 N0 is within Xg at every output time
+ *           (N_k <= 4 N0 below), the run is on 4 N0 cells at rtol0: the
+ *           pilots are its estimate's runs on cells/4, cells/2 and cells,
+ *           the grid share is that Richardson error of 4 N0 (e_{N/2} above
+ *           with N/2 the run's own grid) and the time share the run against
+ *           the 4 N0 pilot, on the same grid (its time error a tenth of the
+ *           run's or less).  No fourth pilot, no floor of 8 resolving grids:
+ *           the estimate's coarsest grid is N0, which resolves w1.
  *   choice. At each output time the pilots' order q_k and the grid error
  *           e_k of 4 N0 (Richardson, as above) give N_k = 4 N0 (e_k/Xg)^(1/q_k);
  *           N = max N_k, and at least 8 times the cells with resolving_dx, so
@@ -112,6 +122,7 @@ struct sl_accuracy {
   double *t_rtol;  /* per output: the pilots' time error per rtol, h2 (NULL: no pilots) */
   grid_run est[3]; /* N/8, N/4, N/2 at rtol/TIGHT */
   int est_from_pilots;
+  int same_grid;   /* the run is on the finest pilot's grid (est[2]: its cells, rtol/TIGHT) */
   int resolved;    /* the estimate's N/8 grid resolves w1 (resolves()) */
   double *h_final; /* n_outputs x N */
   double max_est;  /* h2 */
@@ -272,13 +283,10 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
   long N0 = 2 * smooth((long)ceil(n0 / 2.0)); /* even ("parity" above), FFT-friendly */
   long nn[4] = {N0, 2 * N0, 4 * N0, N0};
   memcpy(a->pilot_cells, nn, sizeof a->pilot_cells);
-  for (int i = 0; i < 4 && rc == SL_OK; i++)
-    rc = run_grid(p, nn[i], i == 3 ? a->rtol0 : a->rtol0 / TIGHT, &a->pil[i]);
+  for (int i = 0; i < 3 && rc == SL_OK; i++) rc = run_grid(p, nn[i], a->rtol0 / TIGHT, &a->pil[i]);
   if (rc < 0) goto fail;
 
-  /* the cells and the time error per rtol */
-  a->t_rtol = calloc(p->n_outputs, sizeof *a->t_rtol);
-  if (!a->t_rtol) SL_FAIL(rc, fail, SL_ERR_NOMEM, "out of memory");
+  /* the cells */
   double N = 0.0, tmax = 0.0;
   for (size_t k = 0; k < p->n_outputs; k++) {
     double qr, qu;
@@ -290,6 +298,42 @@ int sl_accuracy_plan(sl_accuracy **out, const sl_params *p, sl_params *q)
       a->pilot_t = p->t_out[k];
       a->pilot_e = e;
     }
+  }
+  if (N <= 4.0 * (double)N0) { /* "same grid" above */
+    a->same_grid = 1;
+    a->c_time = NAN;
+    double rtol = a->rtol0;
+    a->q = *p;
+    a->q.cells = 4 * N0;
+    a->q.rtol = rtol;
+    a->q.rtol_auto = 0;
+    a->q.planned = 1;
+    a->planned = 1;
+    for (int i = 0; i < 3; i++) {
+      a->est[i] = a->pil[i];
+      memset(&a->pil[i], 0, sizeof a->pil[i]);
+    }
+    a->est_from_pilots = 1;
+    a->resolved = resolves(p, a->est[0].n);
+    a->cpu_s = cpu_now() - c0;
+    snprintf(a->line, sizeof a->line,
+             "accuracy %.3g h2: %ld cells and rtol %.3g (pilots on %ld, %ld, %ld cells: "
+             "observed order %.2f and grid error %.3g h2 on %ld cells at t = %.6g s, within the "
+             "grid budget: the run is on the finest pilot's grid, its time error measured "
+             "against that pilot; budget %.3g h2 grid + %.3g h2 time; pilots %.2f s CPU)",
+             X, a->q.cells, rtol, nn[0], nn[1], nn[2], a->pilot_q, a->pilot_e, nn[2], a->pilot_t,
+             a->Xg, a->Xt, a->cpu_s);
+    *q = a->q;
+    *out = a;
+    return SL_OK;
+  }
+
+  /* the time error per rtol */
+  rc = run_grid(p, nn[3], a->rtol0, &a->pil[3]);
+  if (rc < 0) goto fail;
+  a->t_rtol = calloc(p->n_outputs, sizeof *a->t_rtol);
+  if (!a->t_rtol) SL_FAIL(rc, fail, SL_ERR_NOMEM, "out of memory");
+  for (size_t k = 0; k < p->n_outputs; k++) {
     double tk = same_diff(&a->pil[0], &a->pil[3], k) / h2; /* rtol0 against rtol0/TIGHT */
     tmax = fmax(tmax, tk);
     a->t_rtol[k] = tk * TIGHT / (TIGHT - 1.0) / a->rtol0;
@@ -441,6 +485,7 @@ static void diff_field(const grid_run *fine, const grid_run *coarse, size_t k, d
 static void estimate_at(const sl_accuracy *a, const grid_run *fin, size_t k, double qmax, est_at *r)
 {
   const grid_run *g1 = &a->est[0], *g2 = &a->est[1], *g3 = &a->est[2];
+  const int same = fin->n == g3->n; /* the run on g3's grid ("same grid" above) */
   r->total = r->grid = r->time = r->q_raw = NAN;
   r->asymptotic = 0;
   double *D = malloc((size_t)g2->n * sizeof *D);
@@ -463,8 +508,8 @@ static void estimate_at(const sl_accuracy *a, const grid_run *fin, size_t k, dou
     double w = (nb > i) == (j % 2 == 1) ? 0.25 : -0.25;
     double Dp = D[i] + w * (D[nb] - D[i]);
     double u = h3[j] + f * Dp;
-    double E = 0.5 * (hN[2 * j] + hN[2 * j + 1]) - u;
-    double eN = -s * f * Dp;
+    double E = (same ? hN[j] : 0.5 * (hN[2 * j] + hN[2 * j + 1])) - u;
+    double eN = same ? -f * Dp : -s * f * Dp;
     tot = fmax(tot, fabs(E));
     grid = fmax(grid, fabs(eN));
     tim = fmax(tim, fabs(E - eN));
@@ -482,7 +527,10 @@ static void estimate_at(const sl_accuracy *a, const grid_run *fin, size_t k, dou
    * rtol), at most the remainder; --estimate has no such pair and takes the
    * part beyond alone (docs/accuracy.md has the measurements). */
   double beyond = fmax(0.0, tim - half);
-  if (a->t_rtol)
+  if (same) {
+    /* tim is the run against g3 on the same grid: time error alone (g3's a
+     * tenth of it or less) */
+  } else if (a->t_rtol)
     tim = fmax(beyond, fmin(tim, a->t_rtol[k] * fin->rtol * a->q.h2));
   else
     tim = beyond;
@@ -530,9 +578,13 @@ static int finish_hook(void *ud, const sl_params *p, sl_run_info *info)
     bad |= put(es, "estimate_rtol", a->est[2].rtol);
     bad |= !cJSON_AddStringToObject(
         es, "method",
-        "the run against the Richardson extrapolation of runs on cells/8, cells/4 and cells/2 "
-        "at estimate_rtol (observed order held in [1, order + 2]): grid and time error with "
-        "their signs");
+        a->same_grid
+            ? "the Richardson extrapolation of runs on cells/4, cells/2 and cells at "
+              "estimate_rtol (observed order held in [1, order + 2]) for the grid error, the run "
+              "against the one on its own cells at estimate_rtol for the time error"
+            : "the run against the Richardson extrapolation of runs on cells/8, cells/4 and "
+              "cells/2 at estimate_rtol (observed order held in [1, order + 2]): grid and time "
+              "error with their signs");
     cJSON *arr = cJSON_AddArrayToObject(es, "outputs");
     bad |= !arr;
     for (size_t k = 0; arr && k < p->n_outputs; k++) {
