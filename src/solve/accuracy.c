@@ -120,10 +120,10 @@ struct sl_accuracy {
   double pilot_q, pilot_t, pilot_e; /* order, time, error of 4N0 where N was set */
   double c_time;                    /* measured time error per rtol */
   double *t_rtol;  /* per output: the pilots' time error per rtol, h2 (NULL: no pilots) */
-  grid_run est[3]; /* N/8, N/4, N/2 at rtol/TIGHT */
+  grid_run est[3]; /* N/8, N/4, N/2 (same_grid: N/4, N/2, N) at rtol/TIGHT */
   int est_from_pilots;
   int same_grid;   /* the run is on the finest pilot's grid (est[2]: its cells, rtol/TIGHT) */
-  int resolved;    /* the estimate's N/8 grid resolves w1 (resolves()) */
+  int resolved;    /* the estimate's coarsest grid resolves w1 (resolves()) */
   double *h_final; /* n_outputs x N */
   double max_est;  /* h2 */
   double cpu_s;    /* the pilots and the estimate runs */
@@ -481,7 +481,7 @@ static void diff_field(const grid_run *fine, const grid_run *coarse, size_t k, d
 }
 
 /* The estimate at output k (the top of the file) of the run fin, from a's
- * runs on N/8, N/4, N/2. */
+ * runs on N/8, N/4, N/2 (or N/4, N/2 and N: "same grid" above). */
 static void estimate_at(const sl_accuracy *a, const grid_run *fin, size_t k, double qmax, est_at *r)
 {
   const grid_run *g1 = &a->est[0], *g2 = &a->est[1], *g3 = &a->est[2];
