@@ -15,7 +15,10 @@
  * they come from pairs of short runs of the full model on a coarse grid
  * of PAIR_CELLS (sl_driver_run in-process, no files), the term switched.  The
  * difference of two runs of one grid carries that grid's error only at second
- * order in the term, so a coarse grid suffices.
+ * order in the term, so a coarse grid suffices (on the scenes of
+ * tests/verify/scene.sh the drag and mobility estimates of 256-cell pairs are
+ * those of 512-cell ones to 5 %; Fig. 5's curvature one is 0.86 of the full
+ * runs' on 256 cells, 0.99 on 512, 0.65 on 128).
  *
  * Grid.  Runs of the deck's model on G1 = G3/4, G2 = G3/2 and G3 = the
  * deck's cells (at most GRID_MAX: the early outputs of a sharp step are far
@@ -49,7 +52,7 @@
 
 #define MAX_POINTS 1024
 #define COARSE_RTOL 1e-2 /* in check tolerances: the coarse runs' rtol */
-#define PAIR_CELLS 512   /* the grid of the nonlinear terms' run pairs */
+#define PAIR_CELLS 256   /* the grid of the nonlinear terms' run pairs */
 #define GRID_MAX 2048    /* the finest of the grid's three runs */
 /* assumption thresholds (docs/checks.md) */
 #define LUB_LIMIT 0.3   /* h0 / w(t1) */
@@ -172,11 +175,12 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
   points pt = {(p->cells + stride - 1) / stride, NULL, NULL};
   size_t nt = p->n_outputs * (size_t)pt.n;
   double *hd = malloc(nt * sizeof *hd), *ha = malloc(nt * sizeof *ha),
-         *hb = malloc(nt * sizeof *hb), *dd = malloc(nt * sizeof *dd);
+         *hb = malloc(nt * sizeof *hb), *dd = malloc(nt * sizeof *dd),
+         *hs = malloc(nt * sizeof *hs);
   pt.x = malloc((size_t)pt.n * sizeof *pt.x);
   pt.xs = malloc((size_t)pt.n * sizeof *pt.xs);
   int rc = SL_OK;
-  if (!hd || !ha || !hb || !dd || !pt.x || !pt.xs) {
+  if (!hd || !ha || !hb || !dd || !hs || !pt.x || !pt.xs) {
     SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory for the scene's linear solutions");
   }
   for (long i = 0; i < pt.n; i++) {
@@ -222,6 +226,9 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     snprintf(e[SL_EFFECT_ELASTICITY].how, sizeof e->how, "rigid substrate: no layer");
     snprintf(e[SL_EFFECT_WALL_SHEAR].how, sizeof e->how, "rigid substrate: no layer");
   }
+  /* hs: the instantaneous layer's Stokes solution, the stokes row's and (the
+   * same parameters) the response_time row's reference, solved once */
+  int have_hs = 0;
   {
     sl_params a = d, b = d;
     a.liquid = SL_LIQUID_STOKES;
@@ -229,9 +236,10 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     a.response = b.response = SL_RESPONSE_INSTANTANEOUS; /* response_time is its own effect */
     a.layer = b.layer = SL_LAYER_RELAXED;
     if ((rc = linear_effect(&e[SL_EFFECT_STOKES], p, &pt, &a, 0, &b,
-                            d.liquid == SL_LIQUID_LUBRICATION ? hd : NULL, ha, hb,
+                            d.liquid == SL_LIQUID_LUBRICATION ? hd : NULL, hs, hb,
                             "linear: liquid = stokes vs lubrication")) < 0)
       goto done;
+    have_hs = isfinite(e[SL_EFFECT_STOKES].max_h2);
   }
   if ((rc = linear_effect(&e[SL_EFFECT_DOMAIN], p, &pt, &d, 1, NULL, hd, ha, NULL,
                           "linear: finite domain (modal) vs infinite line")) < 0)
@@ -255,11 +263,11 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     a.layer = p->response == SL_RESPONSE_VISCOUS ? p->layer : SL_LAYER_UNDEFORMED;
     b.response = SL_RESPONSE_INSTANTANEOUS;
     b.layer = SL_LAYER_RELAXED;
-    if ((rc = linear_effect(&e[SL_EFFECT_RESPONSE_TIME], p, &pt, &a, 0, &b, NULL, ha, hb,
-                            a.layer == SL_LAYER_UNDEFORMED
-                                ? "linear Stokes: response = viscous (undeformed) vs instantaneous"
-                                : "linear Stokes: response = viscous (relaxed) vs instantaneous")) <
-        0)
+    if ((rc = linear_effect(
+             &e[SL_EFFECT_RESPONSE_TIME], p, &pt, &a, 0, &b, have_hs ? hs : NULL, ha, hb,
+             a.layer == SL_LAYER_UNDEFORMED
+                 ? "linear Stokes: response = viscous (undeformed) vs instantaneous"
+                 : "linear Stokes: response = viscous (relaxed) vs instantaneous")) < 0)
       goto done;
   } else {
     e[SL_EFFECT_RESPONSE_TIME].max_h2 = 0.0;
@@ -303,7 +311,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     sl_linear_destroy(&L);
   }
 done:
-  SL_FREE_ALL(hd, ha, hb, dd, pt.x, pt.xs);
+  SL_FREE_ALL(hd, ha, hb, dd, hs, pt.x, pt.xs);
   return rc;
 }
 
