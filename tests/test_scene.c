@@ -19,6 +19,7 @@
 #include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_error.h"
+#include "sl_linear.h"
 #include "sl_scene.h"
 #include "support.h"
 
@@ -96,6 +97,70 @@ Test(scene, curvature_within_a_factor_2_of_full_runs, .timeout = 240)
     cr_expect_eq(r.e[SL_EFFECT_CURVATURE].in_deck, k == 3);
     free(ha);
     free(hb);
+  }
+}
+
+/* max over the output times and every cell of |h_a - h_b| / h2, the two
+ * infinite-line linear solutions evaluated on the whole domain (the scene
+ * evaluates its Stokes solutions near the step only). */
+static double linear_max_h2(const sl_params *p, const sl_params *a, const sl_params *b)
+{
+  sl_linear *A = NULL, *B = NULL;
+  cr_assert(sl_linear_create(&A, a) == SL_OK && sl_linear_create(&B, b) == SL_OK, "%s",
+            sl_error_message());
+  long n = p->cells;
+  double *x = malloc(n * sizeof *x), *ha = malloc(n * sizeof *ha), *hb = malloc(n * sizeof *hb);
+  cr_assert(x && ha && hb);
+  double dx = (p->xmax - p->xmin) / (double)n, m = 0.0;
+  for (long i = 0; i < n; i++) x[i] = p->xmin + ((double)i + 0.5) * dx - p->x_step;
+  for (size_t k = 0; k < p->n_outputs; k++) {
+    cr_assert(sl_linear_eval(A, p->t_out[k], n, x, ha, NULL, NULL, NULL) == SL_OK);
+    cr_assert(sl_linear_eval(B, p->t_out[k], n, x, hb, NULL, NULL, NULL) == SL_OK);
+    for (long i = 0; i < n; i++) m = fmax(m, fabs(ha[i] - hb[i]) / p->h2);
+  }
+  free(x);
+  free(ha);
+  free(hb);
+  sl_linear_destroy(&A);
+  sl_linear_destroy(&B);
+  return m;
+}
+
+/* The stokes and response_time rows (Stokes solutions evaluated on a window
+ * around the step, widened until the differences at its edges are small)
+ * are the maxima of the differences over the whole domain, on Fig. 5 at
+ * 1e5 s (the stokes maximum 4.6 um from the step, past the first window of
+ * 2.7 um: fails without the widening), a thick film on a thin stiff layer and
+ * a rigid film. */
+Test(scene, stokes_rows_are_the_whole_domain_maxima, .timeout = 120)
+{
+  const char *const scenes[3][5] = {
+      {"grid.cells=1024", "time.outputs=1e5 s"},
+      {"grid.cells=1024", "film.h1=395 nm", "film.h2=395 nm", "substrate.s0=1.5 um",
+       "substrate.E=600 kPa"},
+      {"grid.cells=1024", "substrate.type=rigid"},
+  };
+  const int nsets[3] = {2, 5, 2};
+  for (int k = 0; k < 3; k++) {
+    sl_params p = load(scenes[k], nsets[k]);
+    static sl_scene_report r;
+    cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+    sl_params s = p, l = p, v = p;
+    s.liquid = SL_LIQUID_STOKES;
+    v.liquid = SL_LIQUID_STOKES;
+    v.response = SL_RESPONSE_VISCOUS;
+    v.layer = SL_LAYER_UNDEFORMED;
+    double st = linear_max_h2(&p, &s, &l), est = r.e[SL_EFFECT_STOKES].max_h2;
+    cr_log_info("scene %d: stokes %.12g reported, %.12g whole domain", k, est, st);
+    cr_expect(fabs(est - st) <= 1e-9 * st, "scene %d: stokes %.15g reported, %.15g", k, est, st);
+    if (p.substrate == SL_SUBSTRATE_RIGID) {
+      cr_expect_eq(r.e[SL_EFFECT_RESPONSE_TIME].max_h2, 0.0);
+      continue;
+    }
+    double rt = linear_max_h2(&p, &v, &s), ert = r.e[SL_EFFECT_RESPONSE_TIME].max_h2;
+    cr_log_info("scene %d: response_time %.12g reported, %.12g whole domain", k, ert, rt);
+    cr_expect(fabs(ert - rt) <= 1e-9 * rt, "scene %d: response_time %.15g reported, %.15g", k, ert,
+              rt);
   }
 }
 

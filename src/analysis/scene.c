@@ -7,7 +7,8 @@
  * the paper's Fourier solutions (sl_linear.h) give them: the infinite-line
  * quadrature at the deck's cell centres (at most MAX_POINTS of them, evenly
  * strided) for the deck's model with and without the term, and the
- * finite-domain cosine series of the same step for the ends.
+ * finite-domain cosine series of the same step for the ends.  The Stokes
+ * solutions, the dearest, only near the step (stokes_windowed).
  *
  * Nonlinear terms (drag, its nonlinear factor, the nonlinear mobility) have
  * no linear counterpart (the drag's is h0 du_s/dt, which the linear solution
@@ -155,6 +156,84 @@ static int linear_effect(sl_effect *e, const sl_params *p, const points *pt, con
   return SL_OK;
 }
 
+/* The Stokes rows.  A Stokes solution's quadrature has nodes in proportion
+ * to max|x - x_step| (sl_linear.c: its panels resolve cos(l x) there), and
+ * its differences from lubrication and from the instantaneous layer live
+ * near the step (on Fig. 5, 2 um from it they are below 0.2 of their
+ * maximum at t <= 1e3 s, and fall on beyond), so each output time's
+ * solutions are evaluated on |x - x_step| <= X only, X = WIN_SPAN max(w(t),
+ * h0, l_e), doubled until each difference over the window's outer quarter is
+ * at most WIN_EDGE of its maximum (or the window holds every point).  Outside
+ * it the effects are taken as 0: hs, hv are copies of hl, hs there.
+ * hl: the lubrication solution (all points); hs: the instantaneous Stokes
+ * solution, hv: the viscous layer's (vq NULL: none, on a rigid substrate). */
+#define WIN_SPAN 2.0
+#define WIN_EDGE 0.1
+static int stokes_windowed(const sl_params *p, const points *pt, const sl_params *sq,
+                           const sl_params *vq, const double *hl, double *hs, double *hv,
+                           sl_effect *es, sl_effect *ev)
+{
+  sl_linear *S = NULL, *V = NULL;
+  int rc = sl_linear_create(&S, sq);
+  if (rc == SL_OK && vq) rc = sl_linear_create(&V, vq);
+  double xr = 0.0, span0 = fmax(sl_params_h0(p), sl_params_elastic_range(p));
+  for (long i = 0; i < pt->n; i++) xr = fmax(xr, fabs(pt->xs[i]));
+  es->max_h2 = ev->max_h2 = 0.0;
+  es->t_s = ev->t_s = p->t_out[0];
+  for (size_t k = 0; rc == SL_OK && k < p->n_outputs; k++) {
+    size_t o = k * (size_t)pt->n;
+    double t = p->t_out[k], X = WIN_SPAN * fmax(sl_params_levelling_width(p, t), span0);
+    double ms = 0.0, mv = 0.0;
+    for (;;) {
+      if (X >= xr) X = INFINITY;
+      long i0 = 0, i1 = pt->n;
+      while (i0 < i1 && pt->xs[i0] < -X) i0++;
+      while (i1 > i0 && pt->xs[i1 - 1] > X) i1--;
+      if ((rc = sl_linear_eval(S, t, i1 - i0, pt->xs + i0, hs + o + i0, NULL, NULL, NULL)) < 0)
+        break;
+      if (V && (rc = sl_linear_eval(V, t, i1 - i0, pt->xs + i0, hv + o + i0, NULL, NULL, NULL)) < 0)
+        break;
+      double es_in = 0.0, es_out = 0.0, ev_in = 0.0, ev_out = 0.0;
+      for (long i = i0; i < i1; i++) {
+        double ds = fabs(hs[o + i] - hl[o + i]) / p->h2;
+        double dv = V ? fabs(hv[o + i] - hs[o + i]) / p->h2 : 0.0;
+        if (!isfinite(ds)) ds = INFINITY;
+        if (!isfinite(dv)) dv = INFINITY;
+        es_in = fmax(es_in, ds);
+        ev_in = fmax(ev_in, dv);
+        if (fabs(pt->xs[i]) >= 0.75 * X) {
+          es_out = fmax(es_out, ds);
+          ev_out = fmax(ev_out, dv);
+        }
+      }
+      ms = es_in;
+      mv = ev_in;
+      if (isinf(X) || (es_out <= WIN_EDGE * es_in && ev_out <= WIN_EDGE * ev_in)) {
+        for (long i = 0; i < pt->n; i++)
+          if (i < i0 || i >= i1) {
+            hs[o + i] = hl[o + i];
+            if (V) hv[o + i] = hs[o + i];
+          }
+        break;
+      }
+      X *= 2.0;
+    }
+    if (ms > es->max_h2) {
+      es->max_h2 = ms;
+      es->t_s = t;
+    }
+    if (mv > ev->max_h2) {
+      ev->max_h2 = mv;
+      ev->t_s = t;
+    }
+  }
+  sl_linear_destroy(&S);
+  sl_linear_destroy(&V);
+  if (isinf(es->max_h2)) es->max_h2 = NAN;
+  if (isinf(ev->max_h2)) ev->max_h2 = NAN;
+  return rc;
+}
+
 /* The linear effects and the assumption checks that read linear solutions. */
 static int assess_linear(const sl_params *p, sl_scene_report *r)
 {
@@ -176,11 +255,11 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
   size_t nt = p->n_outputs * (size_t)pt.n;
   double *hd = malloc(nt * sizeof *hd), *ha = malloc(nt * sizeof *ha),
          *hb = malloc(nt * sizeof *hb), *dd = malloc(nt * sizeof *dd),
-         *hs = malloc(nt * sizeof *hs);
+         *hv = malloc(nt * sizeof *hv);
   pt.x = malloc((size_t)pt.n * sizeof *pt.x);
   pt.xs = malloc((size_t)pt.n * sizeof *pt.xs);
   int rc = SL_OK;
-  if (!hd || !ha || !hb || !dd || !hs || !pt.x || !pt.xs) {
+  if (!hd || !ha || !hb || !dd || !hv || !pt.x || !pt.xs) {
     SL_FAIL(rc, done, SL_ERR_NOMEM, "out of memory for the scene's linear solutions");
   }
   for (long i = 0; i < pt.n; i++) {
@@ -226,21 +305,6 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     snprintf(e[SL_EFFECT_ELASTICITY].how, sizeof e->how, "rigid substrate: no layer");
     snprintf(e[SL_EFFECT_WALL_SHEAR].how, sizeof e->how, "rigid substrate: no layer");
   }
-  /* hs: the instantaneous layer's Stokes solution, the stokes row's and (the
-   * same parameters) the response_time row's reference, solved once */
-  int have_hs = 0;
-  {
-    sl_params a = d, b = d;
-    a.liquid = SL_LIQUID_STOKES;
-    b.liquid = SL_LIQUID_LUBRICATION;
-    a.response = b.response = SL_RESPONSE_INSTANTANEOUS; /* response_time is its own effect */
-    a.layer = b.layer = SL_LAYER_RELAXED;
-    if ((rc = linear_effect(&e[SL_EFFECT_STOKES], p, &pt, &a, 0, &b,
-                            d.liquid == SL_LIQUID_LUBRICATION ? hd : NULL, hs, hb,
-                            "linear: liquid = stokes vs lubrication")) < 0)
-      goto done;
-    have_hs = isfinite(e[SL_EFFECT_STOKES].max_h2);
-  }
   if ((rc = linear_effect(&e[SL_EFFECT_DOMAIN], p, &pt, &d, 1, NULL, hd, ha, NULL,
                           "linear: finite domain (modal) vs infinite line")) < 0)
     goto done;
@@ -253,25 +317,47 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
                             "linear: poisson vs 0.5, same mu")) < 0)
       goto done;
   }
-  /* the layer's response time (docs/model.md §14): the Stokes solution with
+  /* stokes: the Stokes solution of the instantaneous layer against
+   * lubrication; response_time (docs/model.md §14): the Stokes solution with
    * the viscous loading of the layer, from the deck's start (undeformed, the
-   * natural one, when the deck has none), against the instantaneous layer */
-  if (elastic) {
-    sl_params a = d, b = d;
-    a.liquid = b.liquid = SL_LIQUID_STOKES;
-    a.response = SL_RESPONSE_VISCOUS;
-    a.layer = p->response == SL_RESPONSE_VISCOUS ? p->layer : SL_LAYER_UNDEFORMED;
-    b.response = SL_RESPONSE_INSTANTANEOUS;
-    b.layer = SL_LAYER_RELAXED;
-    if ((rc = linear_effect(
-             &e[SL_EFFECT_RESPONSE_TIME], p, &pt, &a, 0, &b, have_hs ? hs : NULL, ha, hb,
-             a.layer == SL_LAYER_UNDEFORMED
-                 ? "linear Stokes: response = viscous (undeformed) vs instantaneous"
-                 : "linear Stokes: response = viscous (relaxed) vs instantaneous")) < 0)
-      goto done;
-  } else {
-    e[SL_EFFECT_RESPONSE_TIME].max_h2 = 0.0;
-    snprintf(e[SL_EFFECT_RESPONSE_TIME].how, sizeof e->how, "rigid substrate: no layer");
+   * natural one, when the deck has none), against the instantaneous one */
+  {
+    sl_params sq = d, lq = d, vq = d;
+    sq.liquid = SL_LIQUID_STOKES;
+    sq.response = SL_RESPONSE_INSTANTANEOUS;
+    sq.layer = SL_LAYER_RELAXED;
+    lq.liquid = SL_LIQUID_LUBRICATION;
+    lq.response = SL_RESPONSE_INSTANTANEOUS;
+    lq.layer = SL_LAYER_RELAXED;
+    vq.liquid = SL_LIQUID_STOKES;
+    vq.response = SL_RESPONSE_VISCOUS;
+    vq.layer = p->response == SL_RESPONSE_VISCOUS ? p->layer : SL_LAYER_UNDEFORMED;
+    const double *hl = hd;
+    if (d.liquid != SL_LIQUID_LUBRICATION) { /* a Stokes deck: its lubrication solution */
+      rc = linear_h(&lq, &pt, 0, hb, NULL);
+      hl = hb;
+    }
+    sl_effect *es = &e[SL_EFFECT_STOKES], *ev = &e[SL_EFFECT_RESPONSE_TIME];
+    if (rc == SL_OK) rc = stokes_windowed(p, &pt, &sq, elastic ? &vq : NULL, hl, ha, hv, es, ev);
+    if (rc < 0) {
+      if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) goto done;
+      char why[sizeof e->how - 16];
+      snprintf(why, sizeof why, "%s", sl_error_message());
+      not_estimated(es, why);
+      not_estimated(ev, why);
+      rc = SL_OK;
+    } else {
+      snprintf(es->how, sizeof e->how, "linear: liquid = stokes vs lubrication");
+      snprintf(ev->how, sizeof e->how, "%s",
+               vq.layer == SL_LAYER_UNDEFORMED
+                   ? "linear Stokes: response = viscous (undeformed) vs instantaneous"
+                   : "linear Stokes: response = viscous (relaxed) vs instantaneous");
+    }
+    if (!elastic) {
+      ev->max_h2 = 0.0;
+      ev->t_s = NAN;
+      snprintf(ev->how, sizeof e->how, "rigid substrate: no layer");
+    }
   }
 
   /* assumptions: lubrication at the first output's scale, the layer's
@@ -311,7 +397,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     sl_linear_destroy(&L);
   }
 done:
-  SL_FREE_ALL(hd, ha, hb, dd, hs, pt.x, pt.xs);
+  SL_FREE_ALL(hd, ha, hb, dd, hv, pt.x, pt.xs);
   return rc;
 }
 
