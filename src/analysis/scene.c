@@ -542,10 +542,16 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
     }
   }
   RUN(MOB_FLIP, gp, mob_flip, p->drag, S);
-  if (p->wall_shear != SL_WALL_SHEAR_NONLINEAR) { /* [model] curvature: the other one */
+  /* [model] curvature: the other one, without the drag on a layer (the pair
+   * against the drag = off run): the full curvature's inner solves are then
+   * for the surface alone, and the drag changes the curvature's effect at
+   * second order only (on the scenes of test_scene's curvature test the
+   * estimates are those of pairs with the deck's drag to 0.5 %) */
+  const sl_drag curv_drag = elastic ? SL_DRAG_OFF : p->drag;
+  if (p->wall_shear != SL_WALL_SHEAR_NONLINEAR) {
     sl_params q = *p;
     q.curvature = p->curvature == SL_CURVATURE_FULL ? SL_CURVATURE_SMALL_SLOPE : SL_CURVATURE_FULL;
-    if ((rc = coarse_run(&q, gp, p->mobility, p->drag, S, &c[CURV_FLIP])) < 0) goto done;
+    if ((rc = coarse_run(&q, gp, p->mobility, curv_drag, S, &c[CURV_FLIP])) < 0) goto done;
   }
   if (elastic) {
     RUN(RIGID, gp, p->mobility, p->drag, SL_SUBSTRATE_RIGID);
@@ -592,8 +598,11 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
                   "the full curvature does not combine with wall_shear = nonlinear");
   } else { /* [model] curvature = full vs small_slope, next to the linear Stokes one */
     int full = p->curvature == SL_CURVATURE_FULL;
-    coarse_effect(&e[SL_EFFECT_CURVATURE], p, full ? &c[BASE] : &c[CURV_FLIP],
-                  full ? &c[CURV_FLIP] : &c[BASE], "coarse runs: curvature = full vs small_slope");
+    /* the deck's model with curv_drag: the base run, or its drag = off run */
+    const coarse *cb = elastic && p->poisson == 0.5 ? drag_run[2] : &c[BASE];
+    coarse_effect(&e[SL_EFFECT_CURVATURE], p, full ? cb : &c[CURV_FLIP], full ? &c[CURV_FLIP] : cb,
+                  elastic ? "coarse runs: curvature = full vs small_slope, drag = off"
+                          : "coarse runs: curvature = full vs small_slope");
   }
   grid_effect(&e[SL_EFFECT_GRID], p, gr[0], gr[1], gr[2]);
   if (gr[1]->ok && gr[2]->ok && gr[2]->cpu_s > 0) {
