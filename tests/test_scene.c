@@ -126,22 +126,24 @@ static double linear_max_h2(const sl_params *p, const sl_params *a, const sl_par
   return m;
 }
 
-/* The stokes and response_time rows (Stokes solutions evaluated on a window
- * around the step, widened until the differences at its edges are small)
- * are the maxima of the differences over the whole domain, on Fig. 5 at
- * 1e5 s (the stokes maximum 4.6 um from the step, past the first window of
- * 2.7 um: fails without the widening), a thick film on a thin stiff layer and
- * a rigid film. */
-Test(scene, stokes_rows_are_the_whole_domain_maxima, .timeout = 120)
+/* The elasticity, wall_shear, stokes and response_time rows (linear
+ * solutions evaluated on a window around the step, widened until the
+ * differences at its edges are small) are the maxima of the differences over
+ * the whole domain, on Fig. 5 at 1e5 s (the stokes maximum 4.6 um from the
+ * step, past the first window of 2.7 um: fails without the widening), Fig. 5
+ * with the wall shear in the deck, a thick film on a thin stiff layer and a
+ * rigid film. */
+Test(scene, linear_rows_are_the_whole_domain_maxima, .timeout = 120)
 {
-  const char *const scenes[3][5] = {
+  const char *const scenes[4][5] = {
       {"grid.cells=1024", "time.outputs=1e5 s"},
+      {"grid.cells=1024", "model.wall_shear=linear", "time.outputs=1 s, 1e3 s"},
       {"grid.cells=1024", "film.h1=395 nm", "film.h2=395 nm", "substrate.s0=1.5 um",
        "substrate.E=600 kPa"},
       {"grid.cells=1024", "substrate.type=rigid"},
   };
-  const int nsets[3] = {2, 5, 2};
-  for (int k = 0; k < 3; k++) {
+  const int nsets[4] = {2, 3, 5, 2};
+  for (int k = 0; k < 4; k++) {
     sl_params p = load(scenes[k], nsets[k]);
     static sl_scene_report r;
     cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
@@ -156,6 +158,19 @@ Test(scene, stokes_rows_are_the_whole_domain_maxima, .timeout = 120)
     if (p.substrate == SL_SUBSTRATE_RIGID) {
       cr_expect_eq(r.e[SL_EFFECT_RESPONSE_TIME].max_h2, 0.0);
       continue;
+    }
+    sl_params rg = p, on = p, off = p;
+    rg.substrate = SL_SUBSTRATE_RIGID;
+    rg.wall_shear = off.wall_shear = SL_WALL_SHEAR_OFF;
+    on.wall_shear = SL_WALL_SHEAR_LINEAR;
+    const int row[2] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR};
+    const double want[2] = {linear_max_h2(&p, &p, &rg), linear_max_h2(&p, &on, &off)};
+    for (int j = 0; j < 2; j++) {
+      double got = r.e[row[j]].max_h2;
+      cr_log_info("scene %d: %s %.12g reported, %.12g whole domain", k, r.e[row[j]].name, got,
+                  want[j]);
+      cr_expect(fabs(got - want[j]) <= 1e-9 * want[j], "scene %d: %s %.15g reported, %.15g", k,
+                r.e[row[j]].name, got, want[j]);
     }
     double rt = linear_max_h2(&p, &v, &s), ert = r.e[SL_EFFECT_RESPONSE_TIME].max_h2;
     cr_log_info("scene %d: response_time %.12g reported, %.12g whole domain", k, ert, rt);

@@ -7,8 +7,8 @@
  * the paper's Fourier solutions (sl_linear.h) give them: the infinite-line
  * quadrature at the deck's cell centres (at most MAX_POINTS of them, evenly
  * strided) for the deck's model with and without the term, and the
- * finite-domain cosine series of the same step for the ends.  The Stokes
- * solutions, the dearest, only near the step (stokes_windowed).
+ * finite-domain cosine series of the same step for the ends; those compared
+ * with the deck's own are evaluated near the step only (near_step).
  *
  * Nonlinear terms (drag, its nonlinear factor, the nonlinear mobility) have
  * no linear counterpart (the drag's is h0 du_s/dt, which the linear solution
@@ -156,24 +156,26 @@ static int linear_effect(sl_effect *e, const sl_params *p, const points *pt, con
   return SL_OK;
 }
 
-/* The Stokes rows.  A Stokes solution's quadrature has nodes in proportion
- * to max|x - x_step| (sl_linear.c: its panels resolve cos(l x) there), and
- * its differences from lubrication and from the instantaneous layer live
- * near the step (on Fig. 5, 2 um from it they are below 0.2 of their
- * maximum at t <= 1e3 s, and fall on beyond), so each output time's
+/* Linear effects near the step.  A linear solution's quadrature has nodes
+ * in proportion to max|x - x_step| (sl_linear.c: its panels resolve cos(l x)
+ * there), and the differences of two solutions live near the step (on
+ * Fig. 5, 2 um from it the Stokes ones are below 0.2 of their maximum at
+ * t <= 1e3 s, and fall on beyond), so each output time's
  * solutions are evaluated on |x - x_step| <= X only, X = WIN_SPAN max(w(t),
  * h0, l_e), doubled until each difference over the window's outer quarter is
  * at most WIN_EDGE of its maximum (or the window holds every point).  Outside
  * it the effects are taken as 0: hs, hv are copies of hl, hs there.
- * hl: the lubrication solution (all points); hs: the instantaneous Stokes
- * solution, hv: the viscous layer's (vq NULL: none, on a rigid substrate). */
+ * Effects es = |h(sq) - hl| and, unless vq is NULL (then ev may be NULL),
+ * ev = |h(vq) - h(sq)|; hl: a solution at every point (the Stokes rows: the
+ * lubrication one, sq the instantaneous Stokes, vq the viscous layer's). */
 #define WIN_SPAN 2.0
 #define WIN_EDGE 0.1
-static int stokes_windowed(const sl_params *p, const points *pt, const sl_params *sq,
-                           const sl_params *vq, const double *hl, double *hs, double *hv,
-                           sl_effect *es, sl_effect *ev)
+static int near_step(const sl_params *p, const points *pt, const sl_params *sq, const sl_params *vq,
+                     const double *hl, double *hs, double *hv, sl_effect *es, sl_effect *ev)
 {
   sl_linear *S = NULL, *V = NULL;
+  sl_effect unused;
+  if (!ev) ev = &unused;
   int rc = sl_linear_create(&S, sq);
   if (rc == SL_OK && vq) rc = sl_linear_create(&V, vq);
   double xr = 0.0, span0 = fmax(sl_params_h0(p), sl_params_elastic_range(p));
@@ -234,6 +236,22 @@ static int stokes_windowed(const sl_params *p, const points *pt, const sl_params
   return rc;
 }
 
+/* Effect = max|h(q) - hl| with q's solution near the step only (near_step). */
+static int near_step_effect(const sl_params *p, const points *pt, const sl_params *q,
+                            const double *hl, double *h, sl_effect *e, const char *how)
+{
+  int rc = near_step(p, pt, q, NULL, hl, h, NULL, e, NULL);
+  if (rc < 0) {
+    if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) return rc;
+    char why[sizeof e->how - 16];
+    snprintf(why, sizeof why, "%s", sl_error_message());
+    not_estimated(e, why);
+    return SL_OK;
+  }
+  snprintf(e->how, sizeof e->how, "%s", how);
+  return SL_OK;
+}
+
 /* The linear effects and the assumption checks that read linear solutions. */
 static int assess_linear(const sl_params *p, sl_scene_report *r)
 {
@@ -286,8 +304,8 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     sl_params q = d;
     q.substrate = SL_SUBSTRATE_RIGID;
     q.wall_shear = SL_WALL_SHEAR_OFF;
-    if ((rc = linear_effect(&e[SL_EFFECT_ELASTICITY], p, &pt, &q, 0, NULL, hd, ha, NULL,
-                            "linear: elastic vs rigid")) < 0)
+    if ((rc = near_step_effect(p, &pt, &q, hd, ha, &e[SL_EFFECT_ELASTICITY],
+                               "linear: elastic vs rigid")) < 0)
       goto done;
     sl_params a = d, b = d;
     a.liquid = b.liquid = SL_LIQUID_LUBRICATION;
@@ -297,9 +315,15 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
      * has none (a lubrication liquid): its h is hd, not solved again */
     const double *hb_given =
         d.liquid == SL_LIQUID_LUBRICATION && d.wall_shear == SL_WALL_SHEAR_OFF ? hd : NULL;
-    if ((rc = linear_effect(&e[SL_EFFECT_WALL_SHEAR], p, &pt, &a, 0, &b, hb_given, ha, hb,
-                            "linear: wall_shear = linear vs off")) < 0)
-      goto done;
+    /* with the wall shear, a is the deck's own model when the deck has it */
+    const int a_is_deck = d.liquid == SL_LIQUID_LUBRICATION && d.wall_shear == SL_WALL_SHEAR_LINEAR;
+    if (hb_given || a_is_deck)
+      rc = near_step_effect(p, &pt, hb_given ? &a : &b, hd, ha, &e[SL_EFFECT_WALL_SHEAR],
+                            "linear: wall_shear = linear vs off");
+    else
+      rc = linear_effect(&e[SL_EFFECT_WALL_SHEAR], p, &pt, &a, 0, &b, NULL, ha, hb,
+                         "linear: wall_shear = linear vs off");
+    if (rc < 0) goto done;
   } else {
     e[SL_EFFECT_ELASTICITY].max_h2 = e[SL_EFFECT_WALL_SHEAR].max_h2 = 0.0;
     snprintf(e[SL_EFFECT_ELASTICITY].how, sizeof e->how, "rigid substrate: no layer");
@@ -338,7 +362,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
       hl = hb;
     }
     sl_effect *es = &e[SL_EFFECT_STOKES], *ev = &e[SL_EFFECT_RESPONSE_TIME];
-    if (rc == SL_OK) rc = stokes_windowed(p, &pt, &sq, elastic ? &vq : NULL, hl, ha, hv, es, ev);
+    if (rc == SL_OK) rc = near_step(p, &pt, &sq, elastic ? &vq : NULL, hl, ha, hv, es, ev);
     if (rc < 0) {
       if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) goto done;
       char why[sizeof e->how - 16];
