@@ -160,11 +160,11 @@ static int linear_effect(sl_effect *e, const sl_params *p, const points *pt, con
  * in proportion to max|x - x_step| (sl_linear.c: its panels resolve cos(l x)
  * there), and the differences of two solutions live near the step (on
  * Fig. 5, 2 um from it the Stokes ones are below 0.2 of their maximum at
- * t <= 1e3 s, and fall on beyond), so each output time's
- * solutions are evaluated on |x - x_step| <= X only, X = WIN_SPAN max(w(t),
- * h0, l_e), doubled until each difference over the window's outer quarter is
- * at most WIN_EDGE of its maximum (or the window holds every point).  Outside
- * it the effects are taken as 0: hs, hv are copies of hl, hs there.
+ * t <= 1e3 s, and fall on beyond), so each output time's solutions are
+ * evaluated on |x - x_step| <= X only, X = WIN_SPAN max(w(t), h0, l_e),
+ * doubled until each difference over the window's outer quarter is at most
+ * WIN_EDGE of its maximum (or the window holds every point).  Outside it the
+ * effects are taken as 0: hs, hv are copies of hl, hs there.
  * Effects es = |h(sq) - hl| and, unless vq is NULL (then ev may be NULL),
  * ev = |h(vq) - h(sq)|; hl: a solution at every point (the Stokes rows: the
  * lubrication one, sq the instantaneous Stokes, vq the viscous layer's). */
