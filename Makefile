@@ -152,7 +152,9 @@ paper: $(BIN)/softlevel
 # 262144 cells, the targets of issue 13.  About 25 min on 2 cores.
 #   make bench                  BENCH_REPS timed runs per point (default 5, 3, 2: see bench.sh)
 #   make bench BENCH_QUICK=1    smoke version (fewer points, 2 runs, coarse references)
+#   make bench BENCH_ONLY=physics   only the set-aside physics (bench/physics.sh), all in build/bench
 BENCH_REPS  ?=
+BENCH_ONLY  ?=
 BENCH_QUICK ?= 0
 .PHONY: bench
 # sl_err links the library: its error is compare's (sl_compare_finer)
@@ -168,7 +170,7 @@ $(BUILD)/spectral: bench/spectral.c $(LIBOBJ) | $(BUILD)/.deps
 bench: $(BIN)/softlevel $(BUILD)/sl_err $(BUILD)/spectral
 	BIN='$(CURDIR)/$(BIN)/softlevel' ERR='$(CURDIR)/$(BUILD)/sl_err' \
 	  SPECTRAL='$(CURDIR)/$(BUILD)/spectral' BENCH_REPS='$(BENCH_REPS)' \
-	  BENCH_QUICK='$(BENCH_QUICK)' BENCH_WORK='$(CURDIR)/$(BUILD)/bench' bash bench/bench.sh
+	  BENCH_QUICK='$(BENCH_QUICK)' BENCH_ONLY='$(BENCH_ONLY)' BENCH_WORK='$(CURDIR)/$(BUILD)/bench' bash bench/bench.sh
 
 # ---------------------------------------------------------------- hard cases, fuzzing, tools
 #

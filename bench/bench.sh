@@ -3,11 +3,15 @@
 #
 #   make bench                      full benchmark (about 25 min on 2 cores)
 #   make bench BENCH_QUICK=1        smoke version: fewer points, 2 reps, coarse references
+#   make bench BENCH_ONLY=physics   only the set-aside physics (bench/physics.sh), into
+#                                   BENCH_WORK; bench/ and docs/ are left as they are
 #
 # Environment: BIN (softlevel binary), ERR (the sl_err helper), BENCH_REPS (timed runs per
 # point; default 5 for the small sweeps, 3 for the work-precision and cost sweeps, 2 at
 # >= 131072 cells), BENCH_QUICK, BENCH_WORK (scratch directory, wiped at the start; default
-# build/bench), BENCH_DRY_ORDER4=1 (only while `[grid] order` does not exist: run the
+# build/bench), BENCH_ONLY (empty: everything; physics: only the rows of bench/physics.sh,
+# its chart and a docs page merged with the committed bench/results.csv, all written into
+# BENCH_WORK), BENCH_DRY_ORDER4=1 (only while `[grid] order` does not exist: run the
 # order-4 series with the second-order scheme, labelled as a dry run everywhere, to test
 # the tooling).
 #
@@ -30,8 +34,11 @@
 #            that holds almost no data
 #   oref, rtol, cells, linref, io   the earlier sweeps of five variants of the paper's
 #            deck (scheme def), kept as they were
+#   phys, physref, physdef, physchk   the set-aside physics of issue 18 (compressible
+#            layer, full curvature, the layer's response time): bench/physics.sh
 #
-# Writes bench/results.csv, bench/work_precision.png, bench/cost_vs_cells.png, bench/rtol_sweep.png,
+# Writes bench/results.csv, bench/work_precision.png, bench/work_precision_physics.png,
+# bench/cost_vs_cells.png, bench/rtol_sweep.png,
 # bench/machine.txt, then runs bench/profile.sh (bench/profile.csv) and
 # bench/mkdoc.sh (docs/performance.md).  Everything is regenerated from scratch.
 set -euo pipefail
@@ -44,6 +51,8 @@ ERR=${ERR:-$ROOT/build/sl_err}
 SPECTRAL=${SPECTRAL:-$ROOT/build/spectral}
 QUICK=${BENCH_QUICK:-0}
 [ "$QUICK" = 0 ] && QUICK=""
+ONLY=${BENCH_ONLY:-}
+case $ONLY in "" | physics) ;; *) echo "bench: BENCH_ONLY must be empty or physics, got '$ONLY'" >&2; exit 1 ;; esac
 DRY4=${BENCH_DRY_ORDER4:-0}
 [ "$DRY4" = 0 ] && DRY4=""
 WORK=${BENCH_WORK:-$ROOT/build/bench}
@@ -148,7 +157,9 @@ mach() { echo "$1=$2" >>"$WORK/machine.txt"; }
 # Built once from the repository's own history into build/v0.1.0-src (kept between
 # bench runs; rebuilt when the stamp does not name the commit).  No history: skipped.
 BIN010=""
-if full=$(git -C "$ROOT" rev-parse --verify --quiet "$V010_COMMIT^{commit}" 2>/dev/null); then
+if [ -n "$ONLY" ]; then
+  mach v010 "not run (BENCH_ONLY=$ONLY)"
+elif full=$(git -C "$ROOT" rev-parse --verify --quiet "$V010_COMMIT^{commit}" 2>/dev/null); then
   if [ ! -x "$V010_DIR/bin/softlevel" ] || [ "$(cat "$V010_DIR/.bench_commit" 2>/dev/null)" != "$full" ]; then
     echo "bench: building softlevel 0.1.0 ($V010_COMMIT) in $V010_DIR" | tee -a "$LOG"
     rm -rf "$V010_DIR" "$V010_DIR.tmp"
@@ -178,7 +189,9 @@ fi
 # of today may use keys or values 0.1.0 does not know, such as rtol = auto).
 src_deck() { # CASE SCHEME -> path of the deck file
   local f=$TEMPLATE
-  case $1 in fig5 | linearised | rigid | verysoft | dragoff | wsl | wsn) ;; *) f=$HARD/$1.deck ;; esac
+  case $1 in fig5 | linearised | rigid | verysoft | dragoff | wsl | wsn | nu03 | nu03lin | curvs | curvrs | viscq | viscm | viscs) ;;
+  *) f=$HARD/$1.deck ;;
+  esac
   if [ "${2:-}" = v010 ] && [ -f "$V010_DIR/${f#"$ROOT"/}" ]; then f=$V010_DIR/${f#"$ROOT"/}; fi
   echo "$f"
 }
@@ -194,6 +207,7 @@ base_deck() {
   dragoff) sedargs=(-e 's/^drag[ =].*/drag     = off/') ;;
   wsl) sedargs=(-e '/^drag[ =]/a wall_shear = linear') ;;
   wsn) sedargs=(-e '/^drag[ =]/a wall_shear = nonlinear') ;;
+  nu03 | nu03lin | curvs | curvrs | viscq | viscm | viscs) phys_sedargs "$c" ;; # bench/physics.sh
   *)
     [ -f "$src" ] || { echo "bench: unknown case $c (no $HARD/$c.deck)" >&2; exit 1; }
     cat "$src"
@@ -335,7 +349,8 @@ pt_prep() { # SLOT CASE SCHEME SWEEP CMD CELLS RTOL NREPS -> PT[i,state] = run|d
   else
     id="${c}_${sch}_${cmd}_n${n}_rtol${rt}_${otag}"
     deck=$WORK/decks/$id.deck
-    [ -f "$deck" ] || base_deck "$c" "$sch" | edit_deck "$n" "$rt" "$ord" "${P_OUTS:-}" >"$deck"
+    # rtol "-": the deck's own (softlevel linear has none)
+    [ -f "$deck" ] || base_deck "$c" "$sch" | edit_deck "$n" "${rt#-}" "$ord" "${P_OUTS:-}" >"$deck"
   fi
   dir=$WORK/runs/$id
   key="$id|${P_EREF:-}|${P_SREF:-}"
@@ -466,6 +481,12 @@ points_prepared() { # NSLOTS: slots 0 .. NSLOTS-1 prepared by pt_prep (each with
 reset_p() { P_OUTS="" P_DECK="" P_EREF="" P_SREF="" P_NOWARM=""; }
 reset_p
 
+# The set-aside physics of issue 18: its decks (phys_sedargs), rows (run_physics) and
+# chart (plot_physics).
+# shellcheck source=bench/physics.sh
+. "$OUT/physics.sh"
+
+if [ -z "$ONLY" ]; then
 # ---------------------------------------------------------------- converged references
 # Per work-precision deck: the best scheme at CREF cells and CREF_RTOL is the reference
 # of every error of that deck.  Its checks: the same scheme at 1/2 and 1/4 of the cells
@@ -548,6 +569,11 @@ SPECTRAL_MODES=${SPECTRAL_MODES:-$([ -n "$QUICK" ] && echo "256 512" || echo "25
   SPECTRAL=$SPECTRAL ROOT=$ROOT bash "$OUT/spectral.sh" "$WORK/spectral.csv" "${spec_args[@]}" |
   tee -a "$LOG"
 
+fi # [ -z "$ONLY" ]
+
+run_physics
+
+if [ -z "$ONLY" ]; then
 # ---------------------------------------------------------------- cost against N
 # fig5 with two output times: cost per step, memory and Krylov/Newton up to 262144 cells.
 reset_p
@@ -607,7 +633,13 @@ reset_p
 point fig5 def io linear "${CELLS##* }" "$CELL_SWEEP_RTOL" "$REPS"
 cp "$CSV" "$OUT/results.csv"
 cp "$WORK/spectral.csv" "$OUT/spectral.csv"
+fi # [ -z "$ONLY" ]
 
+tag=""
+[ -n "$QUICK" ] && tag=" (quick smoke run)"
+[ "$ORDER4" = dry ] && tag="$tag (DRY: order-4 series run with the second-order scheme)"
+plot_physics
+if [ -z "$ONLY" ]; then
 # ---------------------------------------------------------------- plots
 col() { head -1 "$CSV" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
 CW=$(col wall_median_s) CE=$(col err_max_h2) CN=$(col cells) CR=$(col rtol) CS=$(col err_samegrid_max_h2)
@@ -740,9 +772,20 @@ gnuplot "$WORK/plot/plots.gp"
 
 # ---------------------------------------------------------------- profile, doc
 BIN=$BIN WORK=$WORK "$OUT/profile.sh" | tee -a "$LOG"
+fi # [ -z "$ONLY" ]
 machine end
 T_END=$EPOCHREALTIME
 echo "bench_elapsed_s=$(awk -v a="$T_START" -v b="$T_END" 'BEGIN { printf "%.0f", b - a }')" >>"$WORK/machine.txt"
+if [ -n "$ONLY" ]; then
+  # the committed results with this run's rows added, the page written into WORK only
+  { cat "$OUT/results.csv"; tail -n +2 "$CSV"; } >"$WORK/results_merged.csv"
+  "$OUT/mkdoc.sh" "$WORK/results_merged.csv" "$OUT/profile.csv" "$WORK/machine.txt" "$OUT/spectral.csv" \
+    >"$WORK/performance.md"
+  echo "bench: BENCH_ONLY=$ONLY: wrote $CSV, $WORK/work_precision_physics.png and" \
+    "$WORK/performance.md (bench/ and docs/ untouched) in $(grep bench_elapsed_s "$WORK/machine.txt" | cut -d= -f2) s" |
+    tee -a "$LOG"
+  exit 0
+fi
 cp "$WORK/machine.txt" "$OUT/machine.txt"
 mkdir -p "$ROOT/docs"
 "$OUT/mkdoc.sh" "$OUT/results.csv" "$OUT/profile.csv" "$OUT/machine.txt" "$OUT/spectral.csv" \

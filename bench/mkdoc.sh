@@ -175,7 +175,7 @@ END {
     s = S[i]; wk = ""; kf = 0; cnt = 0
     for (r = 1; r <= nrow; r++) {
       k = R[r]
-      if (g(k, "scheme") != s || g(k, "command") != "run" || g(k, "cells") + 0 > 262144 || g(k, "krylov_per_newton") == "") continue
+      if (g(k, "scheme") != s || g(k, "command") != "run" || g(k, "sweep") ~ /^phys/ || g(k, "cells") + 0 > 262144 || g(k, "krylov_per_newton") == "") continue
       cnt++; kf += g(k, "krylov_conv_fails")
       if (wk == "" || g(k, "krylov_per_newton") + 0 > g(wk, "krylov_per_newton") + 0) wk = k
     }
@@ -546,4 +546,159 @@ END {
     print "| " pc[k] " | " pn[k] " | " pr[k] " | " pj[k] " | " sprintf("%.3f", pw[k]) " | " sprintf("%.3f", pu[k]) " | " pst[k] " | " pje[k] " | " sprintf("%.2e", pe[k]) " | " pt[k] " | " pl[k] " | " sl " |"
   }
 }' "$RES" "$SPEC"
+# ---------------------------------------------------------------------- the set-aside physics
+# Sweeps phys, physref, physdef, physchk of bench/results.csv (bench/physics.sh): error
+# against CPU time for the physics of issue 18, bench/work_precision_physics.png.
+grep -q ',physref,' "$RES" && awk -F, -v refs="$(m ref_scheme)" -v cref_rtol="$(m cref_rtol)" \
+  -v pcells="$(m phys_cells)" -v prtols="$(m phys_rtols)" -v pref="$(m phys_ref_cells)" \
+  -v pwidth="$(m phys_width)" -v vcells="$(m phys_visc_cells)" -v vscells="$(m phys_viscs_cells)" \
+  -v vref="$(m phys_visc_ref_cells)" -v vouts="$(m phys_visc_outputs)" -v pel="$(m phys_elapsed_s)" \
+  -v elapsed="$(m bench_elapsed_s)" '
+function g(k, col) { return val[k, col] }
+function fmt(x, f) { return (x == "") ? "n/a" : sprintf(f, x) }
+function ok(k) { return g(k, "status") == "ok" }
+function sname(s) { return (s == "o2") ? "order 2" : (s == "o4") ? "order 4" : (s == "def") ? "deck as generated" : s }
+NR == 1 { for (i = 1; i <= NF; i++) H[i] = $i; next }
+$3 ~ /^phys/ { k = ++nrow; for (i = 1; i <= NF; i++) val[k, H[i]] = $i }
+END {
+  ncs = split("nu03 curvs curvrs", CS, " ")
+  desc["nu03"] = "compressible layer: `[substrate] poisson = 0.3`, `[model] drag = off` (the lubrication drag needs an incompressible layer: deck_check)"
+  desc["curvs"] = "full curvature: `[model] curvature = full`, soft layer, from `[initial] shape = smooth_step`, `width = " pwidth "`"
+  desc["curvrs"] = "full curvature on a rigid substrate, the same start"
+  print ""
+  print "## The physics the paper set aside, at order 4 - bench/work_precision_physics.png"
+  print ""
+  print "![work-precision of the set-aside physics](../bench/work_precision_physics.png)"
+  print ""
+  print "The relaxed assumptions of issue 18 measured as the work-precision decks are (bench/physics.sh):"
+  print "decks generated from inputs/paper_fig5.deck; for `softlevel run` every (cells, rtol) of cells {" pcells "}"
+  print "x rtol {" prtols "} at order 2 and 4, the error against a converged reference of the same physics"
+  print "by the same code (" sname(refs) ", " pref " cells, rtol " cref_rtol "), cell averages compared as above. Work is"
+  print "the **median CPU time** (user + system of the process, end to end), which a loaded machine"
+  print "inflates less than the wall time (both are in bench/results.csv). This section took " fmt(pel, "%d s") " of the"
+  print "bench" (elapsed != "" ? " (" elapsed " s in all)" : "") "."
+  print ""
+  for (i = 1; i <= ncs; i++) print "- **" CS[i] "**: " desc[CS[i]] "."
+  print "- **viscq**, **viscm**: `[model] liquid = stokes`, `[substrate] response = viscous` (undeformed start),"
+  print "  `softlevel linear` from the sharp step on +-100 um, outputs " vouts ": by the step\047s quadrature"
+  print "  (infinite line; viscq) and by the exact finite-domain cosine series from the same step given as"
+  print "  a profile (viscm), each the other\047s reference point by point on the same grid."
+  print "- **viscs**: the same physics by the cosine series from the smooth step (width " pwidth "), +-20 um,"
+  print "  the deck\047s six outputs, against itself on " vref " cells: its error is the sampling of the initial"
+  print "  profile on the grid (the series is exact for the sampled state)."
+  print ""
+  print "The full curvature is measured from a smooth step: from the sharp step its first instants depend"
+  print "on the grid (docs/model.md §15; `run` warns), so no grid converges there. `response = viscous`"
+  print "exists in `softlevel linear` only (Stokes), which solves each mode exactly: it has no tolerance and"
+  print "no time step, and its cost is the number of points times the quadrature nodes or modes."
+  print ""
+  # references
+  print "### Converged references and their checks"
+  print ""
+  print "| case | run | cells | rtol | CPU [s] | steps | diff to the reference [h2] | at t [s] |"
+  print "|---|---|---|---|---|---|---|---|"
+  for (k = 1; k <= nrow; k++) if (g(k, "sweep") == "physref") {
+    lab = (g(k, "err_reference") == "") ? "**reference**, " : ""
+    lab = lab (g(k, "command") == "linear" ? "linear, cosine series" : sname(g(k, "scheme")))
+    print "| " g(k, "case") " | " lab " | " g(k, "cells") " | " g(k, "rtol") " | " fmt(g(k, "cpu_median_s"), "%.2f") " | " g(k, "steps") " | " fmt(g(k, "err_max_h2"), "%.2e") " | " g(k, "err_t_at_max_s") " |"
+  }
+  print ""
+  for (i = 1; i <= ncs; i++) {
+    d = CS[i]; k1 = ""; d2 = ""; d4 = ""; do2 = ""
+    for (k = 1; k <= nrow; k++) if (g(k, "case") == d && g(k, "sweep") == "physref" && g(k, "scheme") == refs && g(k, "err_reference") == "") k1 = k
+    if (k1 == "") continue
+    n1 = g(k1, "cells")
+    for (k = 1; k <= nrow; k++) {
+      if (g(k, "case") != d || g(k, "sweep") != "physref" || g(k, "err_max_h2") == "") continue
+      if (g(k, "scheme") == refs && g(k, "cells") == n1 / 2) d2 = g(k, "err_max_h2")
+      if (g(k, "scheme") == refs && g(k, "cells") == n1 / 4) d4 = g(k, "err_max_h2")
+      if (g(k, "scheme") != refs) { do2 = g(k, "err_max_h2"); so = g(k, "scheme") }
+    }
+    line = "- **" d "**: "
+    if (d2 != "" && d4 != "" && d2 > 0 && d4 / d2 > 1) {
+      p = log(d4 / d2 - 1) / log(2)
+      line = line sprintf("diff(N/2) = %.2e, diff(N/4) = %.2e h2: observed order p = %.2f, estimated error of the reference %.1e h2", d2, d4, p, (p > 0) ? d2 / (2 ^ p - 1) : d2)
+      if (p <= 0) line = line " (p <= 0: not in the asymptotic regime, taken as diff(N/2))"
+    } else line = line "observed order not computable (diff(N/2) = " fmt(d2, "%.2e") ", diff(N/4) = " fmt(d4, "%.2e") " h2: the coarser grid does not differ more, so these are not grid errors in the asymptotic regime)"
+    if (do2 != "") line = line sprintf("; %s at the finest count differs by %.2e h2", sname(so), do2)
+    print line "."
+  }
+  print ""
+  print "Independent checks (sweep `physchk`): **nu03lin**, the compressible deck with `mobility = linear`"
+  print "from the same step given as a profile, its " sname(refs) " run (rtol " cref_rtol ") against `softlevel linear` on the"
+  print "same grid, which from a profile is the exact finite-domain cosine series with the compressible"
+  print "layer\047s kernels in closed form; viscq against viscm below. The full curvature has no independent"
+  print "solution here (its tests check J v, mass and order 4 on smooth steps, tests/test_curvature.c)."
+  print ""
+  print "| case | run | cells | rtol | CPU [s] | against | diff [h2] | at t [s] |"
+  print "|---|---|---|---|---|---|---|---|"
+  for (k = 1; k <= nrow; k++) if (g(k, "sweep") == "physchk" && g(k, "command") == "run")
+    print "| " g(k, "case") " | " sname(g(k, "scheme")) " | " g(k, "cells") " | " g(k, "rtol") " | " fmt(g(k, "cpu_median_s"), "%.2f") " | linear, cosine series, same grid | " fmt(g(k, "err_max_h2"), "%.2e") " | " g(k, "err_t_at_max_s") " |"
+  print ""
+  # fronts
+  print "### Work-precision fronts (softlevel run)"
+  print ""
+  print "Per case and order the front (points that no cheaper point of the series beats, by CPU time),"
+  print "and the deck as generated (order 4, 2048 cells, `rtol = auto`). All points: sweep `phys`."
+  print ""
+  print "| case | series | cells | rtol | CPU [s] | wall [s] | error [h2] | at t [s] | steps | Krylov/Newton |"
+  print "|---|---|---|---|---|---|---|---|---|---|"
+  for (i = 1; i <= ncs; i++) {
+    d = CS[i]
+    for (k = 1; k <= nrow; k++) if (g(k, "case") == d && g(k, "sweep") == "physdef")
+      print "| " d " | deck as generated (order " g(k, "grid_order") ") | " g(k, "cells") " | " g(k, "rtol") " | " fmt(g(k, "cpu_median_s"), "%.3f") " | " fmt(g(k, "wall_median_s"), "%.3f") " | " fmt(g(k, "err_max_h2"), "%.2e") " | " g(k, "err_t_at_max_s") " | " g(k, "steps") " | " fmt(g(k, "krylov_per_newton"), "%.2f") " |"
+    split("o2 o4", WS, " ")
+    for (j = 1; j <= 2; j++) {
+      s = WS[j]; np = 0; delete pk_
+      for (k = 1; k <= nrow; k++) if (g(k, "case") == d && g(k, "scheme") == s && g(k, "sweep") == "phys" && ok(k) && g(k, "err_max_h2") != "") pk_[++np] = k
+      for (a = 2; a <= np; a++) { x = pk_[a]; b = a - 1; while (b > 0 && g(pk_[b], "cpu_median_s") + 0 > g(x, "cpu_median_s") + 0) { pk_[b + 1] = pk_[b]; b-- } pk_[b + 1] = x }
+      be = ""
+      for (a = 1; a <= np; a++) {
+        k = pk_[a]
+        if (be != "" && g(k, "err_max_h2") + 0 >= be + 0) continue
+        be = g(k, "err_max_h2")
+        print "| " d " | " sname(s) " | " g(k, "cells") " | " g(k, "rtol") " | " fmt(g(k, "cpu_median_s"), "%.3f") " | " fmt(g(k, "wall_median_s"), "%.3f") " | " fmt(g(k, "err_max_h2"), "%.2e") " | " g(k, "err_t_at_max_s") " | " g(k, "steps") " | " fmt(g(k, "krylov_per_newton"), "%.2f") " |"
+      }
+      for (k = 1; k <= nrow; k++) if (g(k, "case") == d && g(k, "scheme") == s && g(k, "sweep") == "phys" && !ok(k))
+        print "| " d " | " sname(s) " | " g(k, "cells") " | " g(k, "rtol") " | failed: " g(k, "status") " | | | | | |"
+    }
+  }
+  print ""
+  print "Cheapest point reaching an error, order 2 against order 4 (CPU time):"
+  print ""
+  print "| case | error <= [h2] | order 2: CPU [s] (cells, rtol) | order 4: CPU [s] (cells, rtol) | order 2 / order 4 |"
+  print "|---|---|---|---|---|"
+  nt = split("1e-3 1e-4 1e-5 1e-6", TH, " ")
+  for (i = 1; i <= ncs; i++) for (t = 1; t <= nt; t++) {
+    d = CS[i]; delete bk
+    for (j = 1; j <= 2; j++) {
+      s = WS[j]; bk[s] = ""
+      for (k = 1; k <= nrow; k++) if (g(k, "case") == d && g(k, "scheme") == s && g(k, "sweep") == "phys" && ok(k) && g(k, "err_max_h2") != "" && g(k, "err_max_h2") + 0 <= TH[t] + 0 && (bk[s] == "" || g(k, "cpu_median_s") + 0 < g(bk[s], "cpu_median_s") + 0)) bk[s] = k
+    }
+    c2 = (bk["o2"] == "") ? "none measured" : sprintf("%.3f (%d, %s)", g(bk["o2"], "cpu_median_s"), g(bk["o2"], "cells"), g(bk["o2"], "rtol"))
+    c4 = (bk["o4"] == "") ? "none measured" : sprintf("%.3f (%d, %s)", g(bk["o4"], "cpu_median_s"), g(bk["o4"], "cells"), g(bk["o4"], "rtol"))
+    q = (bk["o2"] != "" && bk["o4"] != "" && g(bk["o4"], "cpu_median_s") > 0) ? sprintf("%.1f", g(bk["o2"], "cpu_median_s") / g(bk["o4"], "cpu_median_s")) : "n/a"
+    print "| " d " | " TH[t] " | " c2 " | " c4 " | " q " |"
+  }
+  print ""
+  # the response time in linear
+  print "### The layer\047s response time (`softlevel linear`, Stokes)"
+  print ""
+  print "| case | method | cells | outputs | CPU [s] | wall [s] | against | error [h2] | at t [s] |"
+  print "|---|---|---|---|---|---|---|---|---|"
+  for (k = 1; k <= nrow; k++) {
+    c = g(k, "case"); if (c !~ /^visc/ || g(k, "sweep") != "phys") continue
+    me = (c == "viscq") ? "step, quadrature, +-100 um" : (c == "viscm") ? "step, cosine series, +-100 um" : "smooth step, cosine series, +-20 um"
+    ag = (c == "viscq") ? "viscm, same grid" : (c == "viscm") ? "viscq, same grid" : "viscs on " vref " cells"
+    ou = (g(k, "outputs") == "few") ? vouts : "the deck\047s six"
+    print "| " c " | " me " | " g(k, "cells") " | " ou " | " fmt(g(k, "cpu_median_s"), "%.3f") " | " fmt(g(k, "wall_median_s"), "%.3f") " | " ag " | " fmt(g(k, "err_max_h2"), "%.2e") " | " g(k, "err_t_at_max_s") " |"
+  }
+  print ""
+  print "The quadrature and the cosine series are two exact evaluations of the same solution: their"
+  print "difference is round-off and the domain\047s ends (the series is the finite domain\047s, the quadrature"
+  print "the infinite line\047s; on +-20 um the ends differ visibly, so these rows use +-100 um, and start"
+  print "at 100 s, where the Stokes step\047s edge, of width gamma t/(2 eta) (6 nm at 1 s on Fig. 5), is"
+  print "resolved by every grid). From a sampled profile (viscs) the error is that of the sampling,"
+  print "of the cell size\047s order seen in the table: the series is exact for the staircase of cell averages it is given."
+}' "$RES"
 exit 0
