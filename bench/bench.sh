@@ -777,8 +777,9 @@ machine end
 T_END=$EPOCHREALTIME
 echo "bench_elapsed_s=$(awk -v a="$T_START" -v b="$T_END" 'BEGIN { printf "%.0f", b - a }')" >>"$WORK/machine.txt"
 if [ -n "$ONLY" ]; then
-  # the committed results with this run's rows added, the page written into WORK only
-  { cat "$OUT/results.csv"; tail -n +2 "$CSV"; } >"$WORK/results_merged.csv"
+  # the committed results (less any physics rows of theirs) with this run's rows, the page
+  # written into WORK only
+  { awk -F, 'NR == 1 || $3 !~ /^phys/' "$OUT/results.csv"; tail -n +2 "$CSV"; } >"$WORK/results_merged.csv"
   "$OUT/mkdoc.sh" "$WORK/results_merged.csv" "$OUT/profile.csv" "$WORK/machine.txt" "$OUT/spectral.csv" \
     >"$WORK/performance.md"
   echo "bench: BENCH_ONLY=$ONLY: wrote $CSV, $WORK/work_precision_physics.png and" \
