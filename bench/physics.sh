@@ -27,6 +27,7 @@
 # PHYS_CELLS x PHYS_RTOLS; the linear cases at their cells), physdef (the generated deck as
 # it is: 2048 cells, rtol auto, order 4), physchk (nu03lin and its linear solution).
 # The linear rows have rtol "-" (none).
+# shellcheck shell=bash disable=SC2034,SC2154 # sets and reads bench.sh's globals (P_*, sedargs, tag)
 
 PHYS_WIDTH="0.5 um"
 PHYS_VISC_OUTPUTS="100 s, 1000 s, 1e4 s, 1e5 s"
@@ -136,7 +137,7 @@ run_physics() {
 # error against CPU time, one panel per physics, all points small, each series' front
 # (no cheaper point is more accurate) as a line, the generated deck's own run large.
 plot_physics() {
-  local dest=$OUT gp=$WORK/plot/physics.gp c sch f fr plot sep i
+  local dest=$OUT gp=$WORK/plot/physics.gp c sch f fr plot sep
   [ -n "$ONLY" ] && dest=$WORK
   local hcol
   hcol=$(head -1 "$CSV" | tr ',' '\n')
