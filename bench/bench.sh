@@ -189,7 +189,7 @@ fi
 # of today may use keys or values 0.1.0 does not know, such as rtol = auto).
 src_deck() { # CASE SCHEME -> path of the deck file
   local f=$TEMPLATE
-  case $1 in fig5 | linearised | rigid | verysoft | dragoff | wsl | wsn | nu03 | nu03lin | curvs | curvrs | viscq | viscm | viscs) ;;
+  case $1 in fig5 | linearised | rigid | verysoft | dragoff | wsl | wsn | nu03 | nu03lin | nu03linm | curvs | curvrs | viscq | viscm | viscs) ;;
   *) f=$HARD/$1.deck ;;
   esac
   if [ "${2:-}" = v010 ] && [ -f "$V010_DIR/${f#"$ROOT"/}" ]; then f=$V010_DIR/${f#"$ROOT"/}; fi
@@ -207,7 +207,7 @@ base_deck() {
   dragoff) sedargs=(-e 's/^drag[ =].*/drag     = off/') ;;
   wsl) sedargs=(-e '/^drag[ =]/a wall_shear = linear') ;;
   wsn) sedargs=(-e '/^drag[ =]/a wall_shear = nonlinear') ;;
-  nu03 | nu03lin | curvs | curvrs | viscq | viscm | viscs) phys_sedargs "$c" ;; # bench/physics.sh
+  nu03 | nu03lin | nu03linm | curvs | curvrs | viscq | viscm | viscs) phys_sedargs "$c" ;; # bench/physics.sh
   *)
     [ -f "$src" ] || { echo "bench: unknown case $c (no $HARD/$c.deck)" >&2; exit 1; }
     cat "$src"

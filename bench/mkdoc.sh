@@ -624,9 +624,9 @@ END {
     print line "."
   }
   print ""
-  print "Independent checks (sweep `physchk`): **nu03lin**, the compressible deck with `mobility = linear`"
-  print "from the same step given as a profile, its " sname(refs) " run (rtol " cref_rtol ") against `softlevel linear` on the"
-  print "same grid, which from a profile is the exact finite-domain cosine series with the compressible"
+  print "Independent checks (sweep `physchk`): **nu03lin**, the compressible deck with `mobility = linear`,"
+  print "its " sname(refs) " run (rtol " cref_rtol ") against `softlevel linear` on the same grid from the same step given as a"
+  print "profile (nu03linm), which is then the exact finite-domain cosine series with the compressible"
   print "layer\047s kernels in closed form; viscq against viscm below. The full curvature has no independent"
   print "solution here (its tests check J v, mass and order 4 on smooth steps, tests/test_curvature.c)."
   print ""

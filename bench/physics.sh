@@ -5,10 +5,12 @@
 # Cases (decks generated from inputs/paper_fig5.deck by phys_sedargs):
 #   nu03     a compressible layer: [substrate] poisson = 0.3, [model] drag = off (deck_check:
 #            the lubrication drag needs an incompressible layer)
-#   nu03lin  the same with mobility = linear, from the same step given as a profile: its
-#            order-4 runs at PHYS_REF_CELLS/8 and /4 against `softlevel linear` on the same grid,
-#            which from a profile is the exact finite-domain cosine series (the compressible
-#            kernels in closed form, no domain-end difference as the step's quadrature has)
+#   nu03lin  the same with mobility = linear: its order-4 runs at PHYS_REF_CELLS/8 and /4
+#            against nu03linm on the same grid
+#   nu03linm nu03lin's `softlevel linear` from the same step given as a profile: the exact
+#            finite-domain cosine series (the compressible kernels in closed form, no domain-end
+#            difference as the step's quadrature has; the jump on a cell face, so the sampled
+#            state is the step's)
 #   curvs    [model] curvature = full from [initial] shape = smooth_step, width = PHYS_WIDTH
 #            (from the sharp step the full curvature's first instants depend on the grid:
 #            docs/model.md §15, and `run` warns)
@@ -51,6 +53,8 @@ phys_sedargs() {
   case $1 in
   nu03) sedargs=(-e '/^s0[ =]/a poisson = 0.3' -e 's/^drag[ =].*/drag     = off/') ;;
   nu03lin) sedargs=(-e '/^s0[ =]/a poisson = 0.3' -e 's/^drag[ =].*/drag     = off/'
+    -e 's/^mobility[ =].*/mobility = linear/') ;;
+  nu03linm) sedargs=(-e '/^s0[ =]/a poisson = 0.3' -e 's/^drag[ =].*/drag     = off/'
     -e 's/^mobility[ =].*/mobility = linear/'
     -e "/^\\[grid\\]/i [initial]\\nshape = profile\\nfile = $WORK/decks/step_20um.csv") ;;
   curvs) sedargs=(-e '/^drag[ =]/a curvature = full' -e "$smooth") ;;
@@ -105,7 +109,7 @@ run_physics() {
   for n in $((nref / 8)) $((nref / 4)); do
     reset_p
     P_NOWARM=1
-    point nu03lin def physchk linear "$n" - 1
+    point nu03linm def physchk linear "$n" - 1
     P_EREF=$PDIR
     point nu03lin "$REFS" physchk run "$n" "$CREF_RTOL" 1
   done
