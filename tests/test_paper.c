@@ -375,3 +375,86 @@ Test(paper, pair_effects_recomputed)
   cr_expect(gaps == 1 && dips >= 3, "%d gaps, %d dips compared", gaps, dips);
   rm_tmpdir(tmp);
 }
+
+/* measures.sh's uncertainty of secs. 7 and 9, on made-up files: nl_u (the largest |page -
+ * companion| of a column over the page rows a condition selects, matched by case, effect and
+ * time; the companion's extra outputs ignored) and STOKES_U's u() (|page - 8192 cells| + |page -
+ * doubled quadrature|, none where a companion is unresolved), each against the value computed
+ * here. */
+Test(paper, uncertainty_bounds_recomputed)
+{
+  char *tmp = make_tmpdir(), p[PATH_MAX];
+  const char *hdr = "r,mu_Pa,k,t_s,T_um4,tau,var,dw_rel,ddip_h2,dbump_h2,asym,asym_lin,"
+                    "ddmax_rel,dexpo,expo,expo_lin\n";
+  /* page: 2 cases x 3 outputs x 2 effects; companion: the same times (shifted values) and one
+   * time in between each (wild values, which nl_u must not see) */
+  static const char *cases[] = {"0.6667,25000", "0.1,rigid"}, *vars[] = {"NL", "LN"};
+  char page[4096] = "", comp[8192] = "", line[256];
+  double want = 0.0; /* the largest |d dw| (%) over the rows with k == 2 */
+  int sel = 0;
+  for (int c = 0; c < 2; c++)
+    for (int k = 1; k <= 3; k++)
+      for (int v = 0; v < 2; v++) {
+        double t = pow(10.0, k - 1), dw = 0.01 * (c + 1) * k * (v ? -1 : 1);
+        double d = 1e-4 * (1 + c + 3 * k + 7 * v) * ((c + v) % 2 ? -1 : 1);
+        snprintf(line, sizeof line, "%s,%d,%.6g,1,1,%s,%.9g,0,0,0,0,0,0,0.2,0.2\n", cases[c], k, t,
+                 vars[v], dw);
+        strcat(page, line);
+        snprintf(line, sizeof line, "%s,%d,%.6g,1,1,%s,%.9g,0,0,0,0,0,0,0.2,0.2\n", cases[c],
+                 4 * k - 3, t, vars[v], dw + d);
+        strcat(comp, line);
+        snprintf(line, sizeof line, "%s,%d,%.6g,1,1,%s,5,0,0,0,0,0,0,0.2,0.2\n", cases[c],
+                 4 * k - 1, t * 1.7, vars[v]);
+        strcat(comp, line);
+        if (k == 2) {
+          sel++;
+          if (100 * fabs(d) > want) want = 100 * fabs(d);
+        }
+      }
+  char *a = malloc(strlen(hdr) + strlen(page) + 1), *b = malloc(strlen(hdr) + strlen(comp) + 1);
+  cr_assert(a && b);
+  strcat(strcpy(a, hdr), page);
+  strcat(strcpy(b, hdr), comp);
+  snprintf(p, sizeof p, "%s/nl.csv", tmp);
+  write_text(p, a);
+  snprintf(p, sizeof p, "%s/nl_conv.csv", tmp);
+  write_text(p, b);
+  free(a);
+  free(b);
+  /* Stokes: one case, two times; at T = 1 all three resolved, at T = 10 the quadrature's
+   * companion unresolved (no U) */
+  snprintf(p, sizeof p, "%s/s.dat", tmp);
+  write_text(p, "\"c\"\n1 2.5 0.5 1 1 -3.25 1 1\n10 1.5 0.1 1 1 0.75 1 1\n");
+  snprintf(p, sizeof p, "%s/s_c8192.dat", tmp);
+  write_text(p, "\"c\"\n1 2.4 0.5 1 1 -3.0 1 1\n10 1.45 0.1 1 1 0.7 1 1\n");
+  snprintf(p, sizeof p, "%s/s_q2.dat", tmp);
+  write_text(p, "\"c\"\n1 2.5001 0.5 1 1 -3.5 1 1\n10 NaN 0.1 1 1 NaN 1 1\n");
+  /* measures.sh is bash (system() runs sh): a script of its own */
+  char script[1024];
+  snprintf(
+      script, sizeof script,
+      "set -e; WORK=%s; . docs/paper/measures.sh\n"
+      "nl_u '$3 == 2' '8:100:dw (%%)' > $WORK/nlu.txt\n"
+      "cd $WORK; awk \"$STOKES_U\"'END { print u(\"c\", \"s\", \"1\"), u(\"c\", \"e\", \"1\"), "
+      "\"[\" u(\"c\", \"s\", \"10\") \"]\" }' s.dat s_c8192.dat s_q2.dat > su.txt\n",
+      tmp);
+  snprintf(p, sizeof p, "%s/t.sh", tmp);
+  write_text(p, script);
+  cr_assert_eq(sh(tmp, "bash %s/t.sh", tmp), 0, "measures.sh failed (%s/out.txt)", tmp);
+  snprintf(p, sizeof p, "%s/nlu.txt", tmp);
+  double got = NAN;
+  int n = -1;
+  cr_assert_eq(sscanf(text_of(p), "dw (%%) %lf (%d page entries)", &got, &n), 2, "nl_u: '%s'",
+               text_of(p));
+  cr_expect_eq(n, sel, "nl_u compared %d entries, want %d", n, sel);
+  cr_expect(fabs(got - want) <= 0.01 * want, "nl_u: %g, want %g", got, want);
+  snprintf(p, sizeof p, "%s/su.txt", tmp);
+  double us, ue;
+  char rest[64] = "";
+  cr_assert_eq(sscanf(text_of(p), "%lf %lf %63s", &us, &ue, rest), 3, "u(): '%s'", text_of(p));
+  cr_expect(fabs(us - (0.1 + 1e-4)) <= 1e-9, "u(w, 1) = %.9g, want %.9g", us, 0.1 + 1e-4);
+  cr_expect(fabs(ue - (0.25 + 0.25)) <= 1e-9, "u(w/w_rigid, 1) = %.9g, want 0.5", ue);
+  cr_expect(!strcmp(rest, "[]"), "u(w, 10) with the quadrature's unresolved: '%s', want none",
+            rest);
+  rm_tmpdir(tmp);
+}

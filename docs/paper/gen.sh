@@ -108,6 +108,29 @@ for h in 200 395; do
   mk "convx_h${h}_c4096" exp.sweep "" "${H[@]}"
   mk "convx_h${h}_c8192" exp.sweep "" "${H[@]}" "grid.cells = 8192"
 done
+# The uncertainty of secs. 7 and 9: the Stokes comparison on 8192 cells (the solution's points
+# twice as dense: the width's crossings) and on +-80 um with 8192 cells (the same points, twice the
+# quadrature nodes where their spacing is set by the domain, sl_linear.h); the nonlinear study on
+# 4096 cells with outputs 16 a decade (every page output among them)
+for h in 120 240; do
+  read -r first last < <(awk -v h="$h" 'BEGIN { h0 = 1.5 * h * 1e-9; s = 2.5e6 / (0.03 * h0 ^ 3) * 1e-24
+    printf "%.6g %.6g\n", 1e-3 * s, 100 * s }')
+  H=("film.h1 = $h nm" "film.h2 = $h nm" "time.first = $first s" "time.last = $last s")
+  for g in c8192 q2; do
+    G=("grid.cells = 8192")
+    [ "$g" = q2 ] && G+=("grid.xmin = -80 um" "grid.xmax = 80 um")
+    mk "convs_h${h}_$g" stokes.sweep "" "${H[@]}" "${G[@]}"
+    mk "convs_h${h}_${g}_ws" stokes.sweep "^model\.liquid" "${H[@]}" "${G[@]}" "model.liquid = lubrication" "model.wall_shear = linear"
+    mk "convs_h${h}_${g}_rig" stokes.sweep "$RIG" "${H[@]}" "${G[@]}" "substrate.type = rigid"
+  done
+done
+for r in 0.1 0.25 0.5 0.666667 1 1.5; do
+  read -r h1 h2 < <(awk -v r="$r" 'BEGIN { h0 = 180; if (r == 0.666667) { print 120, 120; exit }
+    printf "%.6g %.6g\n", h0 * (1 - r / 2), h0 * r }')
+  H=("film.h1 = $h1 nm" "film.h2 = $h2 nm" "grid.cells = 4096" "$DENSE")
+  mk "convnl_r$r" nonlinear.sweep "" "${H[@]}"
+  mk "convnl_r${r}_rig" nonlinear.sweep "^substrate\.|^model\.drag" "${H[@]}" "substrate.type = rigid"
+done
 
 # PAPER_DRY=1: check every sweep (softlevel sweep --dry-run: each combination loaded as a deck
 # would be) and stop; what the test suite does (tests/test_paper.c).

@@ -32,6 +32,73 @@ conv_f5() { q "$F$F5C"; }
 # value against the finest run, plus the finest run's own change from the grid before it)
 unc() { awk -v a="$1" -v b="$2" -v c="$3" -v p="$4" 'function abs(x) { return x < 0 ? -x : x }
   BEGIN { if (a == "" || c == "") { print "-"; exit } printf p " ± " p "\n", a, abs(a - c) + abs(b - c) }'; }
+# nl_u COND SPEC: sec. 9's grid and sampling uncertainty of a table: over the rows of nl.csv
+# (nl.awk) that the awk condition COND selects, the largest |page - companion| of each column of
+# SPEC ("col:scale:label;..."), the companion the same case, effect and time in nl_conv.csv
+# (gen.sh's convnl_*: 4096 cells, 16 outputs a decade). Prints "label U, label U, ... (N entries)"
+nl_u() {
+  awk -F, -v spec="$2" 'function abs(x) { return x < 0 ? -x : x }
+    BEGIN { ns = split(spec, S, ";"); for (j = 1; j <= ns; j++) { split(S[j], y, ":"); c[j] = y[1]; sc[j] = y[2]; lab[j] = y[3] } }
+    NR == FNR { if (FNR > 1) C[$1, $2, sprintf("%.6g", $4), $7] = $0; next }
+    FNR == 1 { next }
+    '"$1"' { key = $1 SUBSEP $2 SUBSEP sprintf("%.6g", $4) SUBSEP $7; if (!(key in C)) { miss++; next }
+      split(C[key], z, ","); nm++
+      for (j = 1; j <= ns; j++) if ($c[j] != "" && z[c[j]] != "") { d = abs($c[j] - z[c[j]]) * sc[j]; if (d > m[j]) m[j] = d } }
+    END { for (j = 1; j <= ns; j++) printf "%s%s %.2g", (j > 1) ? ", " : "", lab[j], m[j]
+      printf " (%d page entries%s)", nm, miss ? sprintf("; %d without a companion", miss) : "" }' "$WORK/nl_conv.csv" "$WORK/nl.csv"
+}
+# nl_slope_u: the same for sec. 9's slopes d ln|effect|/d ln(h2/h0) between h2/h0 = 0.1 and 0.25
+# at t = 100 s (dw, d max|delta|, asym): the largest |page slope - companion slope|
+nl_slope_u() {
+  awk -F, 'function abs(x) { return x < 0 ? -x : x }
+    function sl(x, y) { return (x == "" || y == "" || x == 0 || y == 0) ? "" : log(abs(y) / abs(x)) / log(2.5) }
+    FNR == 1 { f++; next }
+    abs($4 - 100) < 1e-6 && ($1 == "0.1" || $1 == "0.25") { for (c = 8; c <= 13; c++) v[f, $2, $7, $1, c] = $c; k[$2 SUBSEP $7] = 1 }
+    END { for (key in k) for (c = 8; c <= 13; c++) { if (c != 8 && c != 11 && c != 13) continue
+        a = sl(v[1, key, "0.1", c], v[1, key, "0.25", c]); b = sl(v[2, key, "0.1", c], v[2, key, "0.25", c])
+        if (a != "" && b != "" && abs(a - b) > m) m = abs(a - b) }
+      printf "%.2g", m }' "$WORK/nl.csv" "$WORK/nl_conv.csv"
+}
+# nl_spans SET: sec. 9's table of the longest stretch of the local exponent within 1/6 +- 0.02,
+# per case of the set (nl: the page's runs; convnl: their companions)
+nl_spans() {
+  q "$F"'
+  $1 == "'"$1"'" { key = $2 SUBSEP $3; if (!(key in n)) o[++m] = key; n[key]++; TT[key, n[key]] = $17; EE[key, n[key]] = $20
+    sub_[key] = ($10 == "rigid") ? "rigid" : $7; r_[key] = sprintf("%.3g", $5 / $6); v_[key] = (($11 == "nonlinear") ? "N" : "L") (($10 == "rigid") ? "L" : (($12 == "nonlinear") ? "N" : "L")) }
+  END { for (i = 1; i <= m; i++) { key = o[i]; for (j = 1; j <= n[key]; j++) { TT[j] = TT[key, j]; EE[j] = EE[key, j] }
+      span(n[key], '"$BAND_LO, $BAND_HI"'); c = sub_[key] SUBSEP r_[key]; if (!(c in cs)) { cs[c] = 1; co[++nc] = c }
+      val[c, v_[key]] = spantxt() }
+    for (i = 1; i <= nc; i++) { split(co[i], p, SUBSEP)
+      printf "| %s | %s | %s | %s | %s | %s |\n", (p[1] == "rigid") ? "rigid" : sprintf("%g kPa", p[1] / 1e3), p[2],
+        ((co[i], "LL") in val) ? val[co[i], "LL"] : "-", ((co[i], "NL") in val) ? val[co[i], "NL"] : "-",
+        ((co[i], "LN") in val) ? val[co[i], "LN"] : "-", ((co[i], "NN") in val) ? val[co[i], "NN"] : "-" } }' | sort -t'|' -k2,2 -k3,3g
+}
+# nl_spans_u: the page's table (nl_spans nl) against its companion's (nl_spans convnl), entry by
+# entry: "U N K" the largest difference in decades over the N entries that are a stretch in both,
+# K entries that are "never" in one and a stretch in the other
+nl_spans_u() {
+  awk -F'|' 'function abs(x) { return x < 0 ? -x : x } function num(x) { gsub(/[* ]/, "", x); return x }
+    NR == FNR { for (j = 4; j <= 7; j++) C[$2, $3, j] = num($j); next }
+    { for (j = 4; j <= 7; j++) { a = num($j); b = C[$2, $3, j]; if (a == "-" || b == "-" || a == "" || b == "") continue
+        if (a == "never" && b == "never") continue
+        if (a == "never" || b == "never") { k++; continue }
+        n++; if (abs(a - b) > m) m = abs(a - b) } }
+    END { printf "%.2g %d %d\n", m, n, k }' <(nl_spans convnl) <(nl_spans nl)
+}
+
+# The Stokes table's uncertainty (sec. 7): stokes.dat (p) against its companions on 8192 cells (c)
+# and on +-80 um with 8192 cells (q); u(name, k, T) = |p - c| + |p - q| of quantity k (s: the
+# Stokes change of w, e: of w/w_rigid, w: the wall shear's) at T, "" when a companion has no
+# resolved value; UC, UQ its two parts
+STOKES_U='BEGIN { RS = ""; FS = "\n" }
+  function abs(x) { return x < 0 ? -x : x }
+  { name = $1; gsub(/"/, "", name); src = (FILENAME ~ /_c8192/) ? "c" : (FILENAME ~ /_q2/) ? "q" : "p"
+    for (i = 2; i <= NF; i++) { split($i, v, " "); T = sprintf("%.4g", v[1]); V[src, name, "s", T] = v[2]; V[src, name, "w", T] = v[3]
+      V[src, name, "e", T] = v[6]; if (src == "p") { tq[name, T] = v[8]; TS[name, T] = 1 } }
+    if (src == "p") o[++n] = name }
+  function u(name, k, T,    a, b, c) { a = V["p", name, k, T]; b = V["c", name, k, T]; c = V["q", name, k, T]
+    if (b == "" || c == "" || b == "NaN" || c == "NaN") return ""; UC = abs(a - b); UQ = abs(a - c); return UC + UQ }'
+
 # conv_exp: per experiments' set, on the page's run (4096 cells, 4 outputs a decade), with 8
 # outputs a decade (convx_*_c4096) and on 8192 cells: the fitted slope over 5 to 5000 um^4, the
 # band span, the exponent at 5 um^4. Lines: name|fit page|fit dense|fit 8192|span page|dense|
@@ -159,6 +226,11 @@ EOF
 
 The Fig. 6 family (4096 against 8192 cells, h0 = 180 nm, eta = 2.5e6 Pa s): the width differs by
 at most $L; the tables of sec. 6 carry that as their uncertainty.
+
+The Stokes comparison (sec. 7) on 8192 cells and on ±80 um with 8192 cells (the quadrature's
+nodes doubled; \`convs_*\`): each entry of its table carries its U. The nonlinear study (sec. 9)
+on 4096 cells with 16 outputs a decade (\`convnl_*\`): a line under each of its tables states the
+largest difference from the page's value.
 EOF
 }
 

@@ -1,14 +1,15 @@
 # nl.awk - the nonlinear study's effects from all.csv (make paper; see gen.sh, rows.awk).
 #
-#   awk -F, -f nl.awk all.csv > nl.csv
+#   awk -F, [-v set=SET] -f nl.awk all.csv > nl.csv
 #
+# SET: the rows' set, nl (the page's runs) unless given (convnl: their companions, gen.sh).
 # For every h2/h0 (r), substrate (mu; "rigid") and output time k, compares each variant with the
 # linearised run (mobility = linear, drag = linear) of the same case. Variants: NL = nonlinear
 # mobility alone, LN = nonlinear drag alone, NN = both (rigid: NL only). dip = h1 - min thickness,
 # bump = max thickness - h1 - h2 (the liquid thickness's extrema nearest the step), asym =
 # (bump - dip)/h2 (0 for the linear equation on a rigid substrate, whose profile is odd).
 # Columns: r,mu_Pa,k,t_s,T_um4,tau,var,dw_rel,ddip_h2,dbump_h2,asym,asym_lin,ddmax_rel,dexpo,expo,expo_lin
-$1 == "nl" {
+$1 == ((set == "") ? "nl" : set) {
   r = sprintf("%.4g", $5 / $6); mu = ($10 == "rigid") ? "rigid" : $7
   v = (($11 == "nonlinear") ? "N" : "L") (($10 == "rigid") ? "L" : (($12 == "nonlinear") ? "N" : "L"))
   key = r SUBSEP mu SUBSEP $15

@@ -18,6 +18,8 @@ mkdir -p "$D"
 A=$WORK/all.csv
 V=$(cat "$DOC/valid.awk")
 awk -F, -f "$DOC/nl.awk" "$A" > "$WORK/nl.csv"
+# its companion on 4096 cells, 16 outputs a decade (gen.sh's convnl_*: sec. 9's uncertainty)
+awk -F, -v set=convnl -f "$DOC/nl.awk" "$A" > "$WORK/nl_conv.csv"
 
 # Labels: the modulus as the paper prints it (mu for the Fig. 6 family and Fig. 5, E for the
 # experiments), kPa below 1 MPa.
@@ -179,10 +181,12 @@ unset multiplot
 EOG
 
 # ------------------------------------------------------------------ Stokes
-# per case: T, Stokes change of w (%), wall-shear change of w (%), w lub, w Stokes (um), Stokes
-# change of the elastic part w/w_rigid (%), and whether the Stokes widths (the case's and its
-# rigid one's) are resolved (4 cells or more) and tau >= 1
-awk -F, "$V"'NR == 1 { next } $1 == "stokes" { m = ($13 == "stokes") ? "S" : ($14 == "linear") ? "W" : "L"
+# stokes_dat SEL_AWK: per case of the rows SEL selects: T, Stokes change of w (%), wall-shear
+# change of w (%), w lub, w Stokes (um), Stokes change of the elastic part w/w_rigid (%), and
+# whether the Stokes widths (the case's and its rigid one's) are resolved (4 cells or more) and
+# tau >= 1. The page's (stokes.dat) and its companions' for sec. 7's uncertainty (gen.sh's
+# convs_*: on 8192 cells, stokes_c8192.dat; on +-80 um with 8192 cells, stokes_q2.dat)
+stokes_dat() { awk -F, "$V"'NR == 1 { next } '"$1"' { m = ($13 == "stokes") ? "S" : ($14 == "linear") ? "W" : "L"
     w[$6, $7, m, $15] = $19; T[$6, $7, $15] = $17; dx = $33; g = vrow(); ok[$6, $7, m, $15] = (VG < 2); tq[$6, $7, $15] = (VT < 2)
     if (!(($6, $7) in s)) { s[$6, $7] = 1; o[++n] = $6 SUBSEP $7 } }
   END { for (i = 1; i <= n; i++) { split(o[i], q, SUBSEP); if (i > 1) printf "\n\n"
@@ -194,7 +198,10 @@ awk -F, "$V"'NR == 1 { next } $1 == "stokes" { m = ($13 == "stokes") ? "S" : ($1
         printf "%s %s %s %s %s %s %d %d\n", T[o[i], k], (ok[o[i], "S", k] && ok[o[i], "L", k]) ? sprintf("%.6g", 100 * (w[o[i], "S", k] / w[o[i], "L", k] - 1)) : "NaN",
           ((o[i], "W", k) in w) ? sprintf("%.6g", 100 * (w[o[i], "W", k] / w[o[i], "L", k] - 1)) : "NaN", w[o[i], "L", k] * 1e6,
           ok[o[i], "S", k] ? w[o[i], "S", k] * 1e6 : "NaN", el, res, tq[o[i], k] } } }' \
-  "$A" > "$D/stokes.dat"
+  "$A"; }
+stokes_dat '$1 == "stokes"' > "$D/stokes.dat"
+stokes_dat '$1 == "convs" && $2 ~ /_c8192/' > "$D/stokes_c8192.dat"
+stokes_dat '$1 == "convs" && $2 ~ /_q2/' > "$D/stokes_q2.dat"
 # the same split per h0 for the plot
 for h in 180 360; do
   awk -v h="$h" 'BEGIN { RS = ""; FS = "\n" } $1 ~ ("h0 " h " nm") { sub("h0 " h " nm", "", $1); sub(/, "/, "\"", $1); sub(/, "$/, "\"", $1)

@@ -156,6 +156,15 @@ read -r SMAX SMAXT SEL WSMAX SLAST RIG1 RIG2 < <(awk 'BEGIN { RS = ""; FS = "\n"
       if (i == NF && v[2] != "NaN" && a(v[2]) > sl) sl = a(v[2])
       if (rig && $1 ~ /180/ && v[1] > 0.0099 && v[1] < 0.0101) r1 = v[2]; if (rig && $1 ~ /180/ && v[1] > 0.99 && v[1] < 1.01) r2 = v[2] } }
   END { printf "%.3g %.3g %.3g %.3g %.3g %.3g %.3g\n", s, st, el, ws, sl, r1, r2 }' "$WORK/plot/stokes.dat")
+# the largest U over the resolved entries the table prints, where, and the largest of each part
+read -r SU SUAT SUC SUQ < <(awk "$STOKES_U"'
+  END { split("s e w", K, " "); split("0.001 0.01 0.1 1 10 100", L, " ")
+    for (i = 1; i <= n; i++) for (j = 1; j <= 3; j++) for (l = 1; l <= 6; l++) { T = L[l]; a = V["p", o[i], K[j], T]
+      if (a == "" || a == "NaN") continue; U = u(o[i], K[j], T); if (U == "") continue
+      if (U > m) { m = U; at = sprintf("%s, %s, %s um^4", o[i], (K[j] == "s") ? "w" : (K[j] == "e") ? "w/w_rigid" : "wall shear", T) }
+      if (UC > mc) mc = UC; if (UQ > mq) mq = UQ }
+    gsub(/ /, "_", at); printf "%.3g %s %.3g %.2g\n", m, at, mc, mq }' "$WORK/plot/stokes.dat" "$WORK/plot/stokes_c8192.dat" "$WORK/plot/stokes_q2.dat")
+SUAT=${SUAT//_/ }
 # the longest 1/6 stretch: nonlinear study, Fig. 6 family
 longest() { q "$F"'
   $1 == "'"$1"'" { key = $2 SUBSEP $3; n[key]++; TT[key, n[key]] = $17; EE[key, n[key]] = $20
@@ -165,9 +174,17 @@ longest() { q "$F"'
     printf "%.2f %s%s\n", best, bn, cut ? " (at an end of the outputs)" : "" }'; }
 read -r NLSPAN NLSPANRUN < <(longest nl)
 read -r F6SPAN F6SPANRUN < <(longest fig6)
-read -r NLMW NLDW < <(awk -F, 'NR > 1 && $1 == "0.6667" && $2 == 25000 { x = ($8 < 0 ? -$8 : $8); if ($7 == "NL" && x > m) m = x; if ($7 == "LN" && x > d) d = x }
-  END { printf "%.3g %.2g\n", 100 * m, 100 * d }' "$N")
+# the largest |dw| of the mobility and of the drag alone at h1 = h2, 25 kPa, over the outputs of
+# FILE (nl.csv or its companion nl_conv.csv: 4096 cells, 16 outputs a decade)
+nlmax() { awk -F, 'NR > 1 && $1 == "0.6667" && $2 == 25000 { x = ($8 < 0 ? -$8 : $8); if ($7 == "NL" && x > m) m = x; if ($7 == "LN" && x > d) d = x }
+  END { printf "%.6g %.6g\n", 100 * m, 100 * d }' "$1"; }
+read -r NLMW NLDW < <(nlmax "$N")
+read -r NLMWC NLDWC < <(nlmax "$WORK/nl_conv.csv")
+NLMW=$(unc "$NLMW" "$NLMWC" "$NLMWC" %.3g) NLDW=$(unc "$NLDW" "$NLDWC" "$NLDWC" %.2g)
 YESNO=$(awk -v a="$NLSPAN" -v b="$EXPSPANMAX" -v c="$F6SPAN" 'BEGIN { print (a >= 3 || b >= 3 || c >= 3) ? "yes" : "no" }')
+# the nonlinear study's longest stretch ± its companion's difference (4096 cells, 16 a decade)
+read -r NLSPANC _ < <(longest convnl)
+NLSPANU=$(unc "$NLSPAN" "$NLSPANC" "$NLSPANC" %.2f)
 
 cat <<EOF
 
@@ -180,8 +197,8 @@ cat <<EOF
 | at long times all datasets collapse on one master curve of slope 1/4 | yes: at the last output every case of the family is within $LMAX % of the rigid width (largest at $LTT um^4), exponents $LEMIN to $LEMAX; within 1 % of the rigid width (h0 = 180 nm) for $COLL (sec. 6) |
 | Fig. 4 (experiments): (h_d - h_d,rigid)/h0 falls with tau = E t/eta: above 20 % at small tau, below 1 % (the AFM's resolution) at large tau | on the experiments' six sets, the model's \|h_d - h_d,rigid\|/h0 is at most **$F4MAX %** ($F4WHERE), from tau = $F4TAU on (the earliest output); $F4WS % with the wall shear; nowhere near 20 % (on the Fig. 6 family, down to mu = 2.5 kPa on 2 um: up to $F4F6 % at tau = $F4F6TAU ✗, outside the quasi-static layer; at most $F4F6V % where tau ≥ 1) (sec. 8) |
 | experiments: w ~ t^(1/6) above gamma h0^3 t/eta of about 5 um^4, over 3 to 4 decades, on all three PDMS | measured as the experiments did, a power-law fit of w over $FITLO to $FITHI um^4: **$FITRANGE** on the six sets (nonlinear model; ± U over the sets: $FITU); at 5 um^4 the local exponent is $E5RANGE, then 1/4; secondary measure: the longest stretch within 1/6 ± 0.02 is $EXPSPANMAX decades (sec. 8) |
-| supplement: the Stokes–elastic model does not change the results notably and also tends to 1/4 | \`softlevel linear\`, Stokes against lubrication: the width differs by up to $SMAX % at gamma h0^3 t/eta ≥ 1e-2 um^4 (largest at $SMAXT um^4), and the rigid films differ too ($RIG1 % at 1e-2, $RIG2 % at 1 um^4, h0 = 180 nm): that is the lubrication approximation at w ~ h0; from 1 um^4 on the elastic part w/w_rigid changes by at most $SEL % (earlier, on the softest layer, the two models' profiles differ in kind: table in sec. 7); at the last output the width by $SLAST %; both tend to 1/4 (sec. 7) |
-| the linearisation (h2 << h0) is not the origin of the missing 1/6 regime | right: at h1 = h2 on 25 kPa the nonlinear drag changes the width by at most $NLDW % and the nonlinear mobility by at most $NLMW % over 1 s to 1e5 s (sec. 9); the longest stretch of the local exponent within 1/6 ± 0.02 is $NLSPAN decades in the nonlinear study ($NLSPANRUN) and $F6SPAN in the Fig. 6 family ($F6SPANRUN); an extended t^(1/6) regime (3 decades or more) like the experiments': **$YESNO** |
+| supplement: the Stokes–elastic model does not change the results notably and also tends to 1/4 | \`softlevel linear\`, Stokes against lubrication: the width differs by up to $SMAX % at gamma h0^3 t/eta ≥ 1e-2 um^4 (largest at $SMAXT um^4), and the rigid films differ too ($RIG1 % at 1e-2, $RIG2 % at 1 um^4, h0 = 180 nm): that is the lubrication approximation at w ~ h0; from 1 um^4 on the elastic part w/w_rigid changes by at most $SEL % (earlier, on the softest layer, the two models' profiles differ in kind: table in sec. 7); at the last output the width by $SLAST %; both tend to 1/4; each entry of the table ± at most $SU (grid and quadrature, sec. 7) |
+| the linearisation (h2 << h0) is not the origin of the missing 1/6 regime | right: at h1 = h2 on 25 kPa the nonlinear drag changes the width by at most $NLDW % and the nonlinear mobility by at most $NLMW % over 1 s to 1e5 s (sec. 9); the longest stretch of the local exponent within 1/6 ± 0.02 is $NLSPANU decades in the nonlinear study ($NLSPANRUN) and $F6SPAN in the Fig. 6 family ($F6SPANRUN); an extended t^(1/6) regime (3 decades or more) like the experiments': **$YESNO** |
 EOF
 
 # ---------------------------------------------------------------- secs. 2-4 (measures.sh)
@@ -261,15 +278,28 @@ and the early soft Stokes profile is not monotone, so the 0.4/0.6 crossings jump
 | case | change (%) of | 1e-3 um^4 | 1e-2 | 0.1 | 1 | 10 | 100 |
 |---|---|---:|---:|---:|---:|---:|---:|
 EOF
-awk 'BEGIN { RS = ""; FS = "\n" } { name = $1; gsub(/"/, "", name); delete s; delete w; delete e
-    for (i = 2; i <= NF; i++) { split($i, v, " "); T = sprintf("%.4g", v[1]); s[T] = v[2]; w[T] = v[3]; e[T] = v[6]; tq[T] = v[8] }
-    split("0.001 0.01 0.1 1 10 100", L, " ")
-    printf "| %s | Stokes: w |", name; for (j = 1; j <= 6; j++) printf " %s |", c(s, L[j]); printf "\n"
-    if (name ~ /rigid/) next
-    printf "| %s | Stokes: w/w_rigid |", name; for (j = 1; j <= 6; j++) printf " %s |", c(e, L[j]); printf "\n"
-    printf "| %s | lubrication + wall shear: w |", name; for (j = 1; j <= 6; j++) printf " %s |", c(w, L[j]); printf "\n" }
-  function c(A, t) { return !(t in A) ? "-" : (A[t] == "NaN") ? "unresolved" : sprintf("%+.3f%s", A[t], tq[t] ? "" : " ✗") }' \
-  "$WORK/plot/stokes.dat"
+# each resolved entry ± U (STOKES_U's u()): the page's value against the same solution on points
+# twice as dense and with twice the quadrature's nodes (plots.sh's stokes_c8192.dat, stokes_q2.dat)
+awk "$STOKES_U"'
+  function c(name, k, T,    a, U) { a = V["p", name, k, T]; if (a == "") return "-"; if (a == "NaN") return "unresolved"
+    U = u(name, k, T); return sprintf("%+.3f %s%s", a, (U == "") ? "(no finer value)" : (U < 5e-4) ? "± <0.001" : sprintf("± %.3f", U), tq[name, T] ? "" : " ✗") }
+  END { split("0.001 0.01 0.1 1 10 100", L, " ")
+    for (i = 1; i <= n; i++) { name = o[i]
+      printf "| %s | Stokes: w |", name; for (j = 1; j <= 6; j++) printf " %s |", c(name, "s", L[j]); printf "\n"
+      if (name ~ /rigid/) continue
+      printf "| %s | Stokes: w/w_rigid |", name; for (j = 1; j <= 6; j++) printf " %s |", c(name, "e", L[j]); printf "\n"
+      printf "| %s | lubrication + wall shear: w |", name; for (j = 1; j <= 6; j++) printf " %s |", c(name, "w", L[j]); printf "\n" } }' \
+  "$WORK/plot/stokes.dat" "$WORK/plot/stokes_c8192.dat" "$WORK/plot/stokes_q2.dat"
+cat <<EOF
+
+"± U" (sec. 3's convention, for a solution exact per mode): U = |page - 8192 cells| + |page - ±80 um
+on 8192 cells|. The first companion evaluates the same solution at points twice as dense (the
+width's 0.4/0.6 crossings are interpolated between points: the width definition on the grid); the
+second at the page's points on a domain twice as wide, which doubles the quadrature's nodes where
+the domain sets their spacing (\`sl_linear.h\`). Over the table's resolved entries U is at most
+$SU percentage points ($SUAT); the points' part at most $SUC, the quadrature's at most $SUQ. An
+entry "unresolved" on the page stays so.
+EOF
 
 # ---------------------------------------------------------------- sec. 8 experiments
 cat <<EOF
@@ -343,6 +373,12 @@ EOF
 awk -F, '$1 == "0.6667" && $2 == 25000 && ($3 - 1) % 4 == 0 {
   printf "| %g | %.3g | %s | %+.3f | %+.4f | %+.4f | %+.4f (%+.4f) | %+.2f | %.3f (%.3f) |\n", $4, $5, ($7 == "NL") ? "mobility" : ($7 == "LN") ? "drag" : "both",
     100 * $8, $9, $10, $11, $12, 100 * $13, $15, $16 }' "$N"
+cat <<EOF
+
+Grid and sampling uncertainty (this table's entries against the same runs on 4096 cells, outputs
+16 a decade, \`convnl_*\`; the largest difference): $(nl_u '$1 == "0.6667" && $2 == 25000 && ($3 - 1) % 4 == 0' \
+  '8:100:dw (%);9:1:d dip (h2);10:1:d bump (h2);11:1:asym;12:1:asym LL;13:100:d max|δ| (%);15:1:exponent;16:1:exponent LL').
+EOF
 
 cat <<EOF
 
@@ -363,6 +399,11 @@ awk -F, 'NR > 1 && $3 == 9 { key = $2 SUBSEP $7; if (!(key in s)) { s[key] = 1; 
     for (i = 1; i <= n; i++) { split(o[i], p, SUBSEP)
       printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", (p[1] == "rigid") ? "rigid" : sprintf("%g kPa", p[1] / 1e3), (p[2] == "NL") ? "mobility" : (p[2] == "LN") ? "drag" : "both",
         row(w, o[i], 100, "%+.3g"), sl(w, o[i]), (p[1] == "rigid") ? "-" : row(d, o[i], 100, "%+.3g"), (p[1] == "rigid") ? "-" : sl(d, o[i]), row(a, o[i], 1, "%+.3g"), sl(a, o[i]) } }' "$N"
+cat <<EOF
+
+Grid uncertainty (4096 cells against the page's 2048, the largest difference): $(nl_u '$3 == 9' '8:100:dw (%);13:100:d max|δ| (%);11:1:asym');
+slopes $(nl_slope_u).
+EOF
 
 cat <<EOF
 
@@ -380,6 +421,11 @@ awk -F, 'NR > 1 && $1 == "0.6667" && ($3 == 1 || $3 == 9 || $3 == 17 || $3 == 21
       printf "| %g | %s | %s | %s | %s | %s | %s |\n", t[o[i]], (p[2] == "NL") ? "mobility" : (p[2] == "LN") ? "drag" : "both",
         row(o[i], 8, 100, "%+.3g", 1), row(o[i], 9, 1, "%+.3g", 1), row(o[i], 10, 1, "%+.3g", 1), row(o[i], 13, 100, "%+.3g", 0), row(o[i], 14, 1, "%+.3g", 1) } }' "$N" |
   sort -t'|' -k2,2g -s
+cat <<EOF
+
+Grid uncertainty (4096 cells against the page's 2048, the largest difference): $(nl_u '$1 == "0.6667" && ($3 == 1 || $3 == 9 || $3 == 17 || $3 == 21)' \
+  '8:100:dw (%);9:1:d dip (h2);10:1:d bump (h2);13:100:d max|δ| (%);14:1:d exponent').
+EOF
 
 # the study's answer on t^(1/6), per run kind: the longest stretch within the band
 cat <<EOF
@@ -394,23 +440,26 @@ all along on 2.5 kPa, above it from the start on 250 kPa and rigid):
 | substrate | h2/h0 | LL | NL (mobility) | LN (drag) | NN (both) |
 |---|---:|---:|---:|---:|---:|
 EOF
-q "$F"'
-  $1 == "nl" { key = $2 SUBSEP $3; if (!(key in n)) o[++m] = key; n[key]++; TT[key, n[key]] = $17; EE[key, n[key]] = $20
-    sub_[key] = ($10 == "rigid") ? "rigid" : $7; r_[key] = sprintf("%.3g", $5 / $6); v_[key] = (($11 == "nonlinear") ? "N" : "L") (($10 == "rigid") ? "L" : (($12 == "nonlinear") ? "N" : "L")) }
-  END { for (i = 1; i <= m; i++) { key = o[i]; for (j = 1; j <= n[key]; j++) { TT[j] = TT[key, j]; EE[j] = EE[key, j] }
-      span(n[key], '"$BAND_LO, $BAND_HI"'); c = sub_[key] SUBSEP r_[key]; if (!(c in cs)) { cs[c] = 1; co[++nc] = c }
-      val[c, v_[key]] = spantxt() }
-    for (i = 1; i <= nc; i++) { split(co[i], p, SUBSEP)
-      printf "| %s | %s | %s | %s | %s | %s |\n", (p[1] == "rigid") ? "rigid" : sprintf("%g kPa", p[1] / 1e3), p[2],
-        ((co[i], "LL") in val) ? val[co[i], "LL"] : "-", ((co[i], "NL") in val) ? val[co[i], "NL"] : "-",
-        ((co[i], "LN") in val) ? val[co[i], "LN"] : "-", ((co[i], "NN") in val) ? val[co[i], "NN"] : "-" } }' | sort -t'|' -k2,2 -k3,3g
+nl_spans nl
+read -r SPU SPN SPK < <(nl_spans_u)
+cat <<EOF
+
+Grid and sampling uncertainty: the same table from the runs on 4096 cells with outputs 16 a
+decade (\`convnl_*\`; the stretch's ends are interpolated between outputs) differs by at most
+$SPU decades over the $SPN entries that are a stretch in both; $SPK entries are "never" in one and
+a stretch in the other (an exponent grazing the band's edge).
+EOF
 
 # ---------------------------------------------------------------- sec. 10 (measures.sh)
 sec_sources
 
 # ---------------------------------------------------------------- sec. 11 what the model explains
-read -r NLW NLD < <(awk -F, 'NR > 1 && $1 == "0.6667" && $2 == 25000 && $7 == "NN" { x = ($8 < 0 ? -$8 : $8); if (x > w) w = x; y = ($13 < 0 ? -$13 : $13); if (y > d) d = y }
-  END { printf "%.3g %.3g\n", 100 * w, 100 * d }' "$N")
+# the same for both nonlinearities together: |dw| and |d max|delta||, with the companion's
+nnmax() { awk -F, 'NR > 1 && $1 == "0.6667" && $2 == 25000 && $7 == "NN" { x = ($8 < 0 ? -$8 : $8); if (x > w) w = x; y = ($13 < 0 ? -$13 : $13); if (y > d) d = y }
+  END { printf "%.6g %.6g\n", 100 * w, 100 * d }' "$1"; }
+read -r NLW NLD < <(nnmax "$N")
+read -r NLWC NLDC < <(nnmax "$WORK/nl_conv.csv")
+NLW=$(unc "$NLW" "$NLWC" "$NLWC" %.3g) NLD=$(unc "$NLD" "$NLDC" "$NLDC" %.3g)
 cat <<EOF
 
 ## 11. What the model can and cannot explain
@@ -423,7 +472,7 @@ cat <<EOF
   most $EXPSPANMAX decades, against the 3 to 4 decades measured (sec. 8). The nonlinear terms the paper
   set aside do not change that: on h1 = h2 with mu = 25 kPa they change the width by at most
   $NLW % and max|delta| by at most $NLD % over 1 s to 1e5 s, and the longest 1/6 stretch in the
-  whole nonlinear study is $NLSPAN decades (sec. 9).
+  whole nonlinear study is $NLSPANU decades (sec. 9).
 - **The Stokes correction**: the Stokes width differs from the lubrication one by up to $SMAX %
   at gamma h0^3 t/eta ≥ 1e-2 um^4, and rigid films differ too ($RIG1 % at 1e-2 um^4, h0 = 180 nm):
   lubrication is not accurate while the width is of order h0. From 1 um^4 on the elastic part, w/w_rigid,
