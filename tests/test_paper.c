@@ -390,7 +390,7 @@ Test(paper, uncertainty_bounds_recomputed)
    * time in between each (wild values, which nl_u must not see) */
   static const char *cases[] = {"0.6667,25000", "0.1,rigid"}, *vars[] = {"NL", "LN"};
   char page[4096] = "", comp[8192] = "", line[256];
-  double want = 0.0; /* the largest |d dw| (%) over the rows with k == 2 */
+  double want = 0.0, at = NAN; /* the largest |d dw| (%) over the rows with k == 2, and where */
   int sel = 0;
   for (int c = 0; c < 2; c++)
     for (int k = 1; k <= 3; k++)
@@ -408,7 +408,10 @@ Test(paper, uncertainty_bounds_recomputed)
         strcat(comp, line);
         if (k == 2) {
           sel++;
-          if (100 * fabs(d) > want) want = 100 * fabs(d);
+          if (100 * fabs(d) > want) {
+            want = 100 * fabs(d);
+            at = 100 * dw;
+          }
         }
       }
   char *a = malloc(strlen(hdr) + strlen(page) + 1), *b = malloc(strlen(hdr) + strlen(comp) + 1);
@@ -442,12 +445,13 @@ Test(paper, uncertainty_bounds_recomputed)
   write_text(p, script);
   cr_assert_eq(sh(tmp, "bash %s/t.sh", tmp), 0, "measures.sh failed (%s/out.txt)", tmp);
   snprintf(p, sizeof p, "%s/nlu.txt", tmp);
-  double got = NAN;
+  double got = NAN, gat = NAN;
   int n = -1;
-  cr_assert_eq(sscanf(text_of(p), "dw (%%) %lf (%d page entries)", &got, &n), 2, "nl_u: '%s'",
-               text_of(p));
+  cr_assert_eq(sscanf(text_of(p), "dw (%%) %lf (at %lf) (%d page entries)", &got, &gat, &n), 3,
+               "nl_u: '%s'", text_of(p));
   cr_expect_eq(n, sel, "nl_u compared %d entries, want %d", n, sel);
   cr_expect(fabs(got - want) <= 0.01 * want, "nl_u: %g, want %g", got, want);
+  cr_expect(fabs(gat - at) <= 0.01 * fabs(at), "nl_u: at %g, want at %g", gat, at);
   snprintf(p, sizeof p, "%s/su.txt", tmp);
   double us, ue;
   char rest[64] = "";
@@ -457,4 +461,54 @@ Test(paper, uncertainty_bounds_recomputed)
   cr_expect(!strcmp(rest, "[]"), "u(w, 10) with the quadrature's unresolved: '%s', want none",
             rest);
   rm_tmpdir(tmp);
+}
+
+/* docs/paper.md as make paper wrote it: every resolved entry of sec. 7's Stokes table carries
+ * its "± U", and each of sec. 9's four tables is followed by its uncertainty line (fails when a
+ * table loses its uncertainty). */
+Test(paper, stokes_and_nonlinear_tables_carry_their_uncertainty)
+{
+  char *doc = slurp("docs/paper.md");
+  cr_assert(doc, "no docs/paper.md");
+  char *s7 = strstr(doc, "\n## 7."), *s8 = strstr(doc, "\n## 8."), *s9 = strstr(doc, "\n## 9."),
+       *s10 = strstr(doc, "\n## 10.");
+  cr_assert(s7 && s8 && s9 && s10 && s7 < s8 && s9 < s10, "sections 7 to 10 not found");
+  /* sec. 7: the rows of the table with "| case |" as header */
+  char *t = strstr(s7, "\n| case |");
+  cr_assert(t && t < s8, "sec. 7: no Stokes table");
+  int rows = 0, entries = 0;
+  for (char *l = strchr(t + 1, '\n') + 1; l < s8 && *l == '|'; l = strchr(l, '\n') + 1) {
+    if (!strncmp(l, "|---", 4)) continue;
+    char row[1024];
+    size_t len = (size_t)(strchr(l, '\n') - l);
+    cr_assert(len < sizeof row);
+    memcpy(row, l, len);
+    row[len] = '\0';
+    int cell = 0;
+    for (char *c = strtok(row, "|"); c; c = strtok(NULL, "|"), cell++) {
+      if (cell < 2) continue; /* the case and the quantity */
+      while (*c == ' ') c++;
+      if (!strncmp(c, "unresolved", 10) || (c[0] == '-' && (c[1] == ' ' || !c[1]))) continue;
+      cr_expect(strstr(c, "±"), "sec. 7, row %d: entry '%s' without its uncertainty", rows + 1, c);
+      entries++;
+    }
+    rows++;
+  }
+  cr_expect(rows >= 10 && entries >= 50, "sec. 7: %d rows, %d entries with ±", rows, entries);
+  char *b = strstr(t, "U is at most");
+  cr_expect(b && b < s8, "sec. 7: no bound line");
+  /* sec. 9: each table (a |---| line) followed, before the next heading, by its line */
+  int tables = 0;
+  for (char *l = strstr(s9, "\n|---"); l && l < s10; l = strstr(l + 1, "\n|---")) {
+    tables++;
+    char *end = l + 1;
+    while (end < s10 && *end == '|') end = strchr(end, '\n') + 1;
+    char *next = strstr(end, "\n#");
+    if (!next || next > s10) next = s10;
+    char *u = strstr(end, "uncertainty");
+    cr_expect(u && u < next, "sec. 9: table %d has no uncertainty line before the next heading",
+              tables);
+  }
+  cr_expect_eq(tables, 4, "sec. 9: %d tables, want 4", tables);
+  free(doc);
 }

@@ -35,7 +35,8 @@ unc() { awk -v a="$1" -v b="$2" -v c="$3" -v p="$4" 'function abs(x) { return x 
 # nl_u COND SPEC: sec. 9's grid and sampling uncertainty of a table: over the rows of nl.csv
 # (nl.awk) that the awk condition COND selects, the largest |page - companion| of each column of
 # SPEC ("col:scale:label;..."), the companion the same case, effect and time in nl_conv.csv
-# (gen.sh's convnl_*: 4096 cells, 16 outputs a decade). Prints "label U, label U, ... (N entries)"
+# (gen.sh's convnl_*: 4096 cells, 16 outputs a decade). Prints "label U (at the page's value
+# there), ... (N page entries)"
 nl_u() {
   awk -F, -v spec="$2" 'function abs(x) { return x < 0 ? -x : x }
     BEGIN { ns = split(spec, S, ";"); for (j = 1; j <= ns; j++) { split(S[j], y, ":"); c[j] = y[1]; sc[j] = y[2]; lab[j] = y[3] } }
@@ -43,21 +44,9 @@ nl_u() {
     FNR == 1 { next }
     '"$1"' { key = $1 SUBSEP $2 SUBSEP sprintf("%.6g", $4) SUBSEP $7; if (!(key in C)) { miss++; next }
       split(C[key], z, ","); nm++
-      for (j = 1; j <= ns; j++) if ($c[j] != "" && z[c[j]] != "") { d = abs($c[j] - z[c[j]]) * sc[j]; if (d > m[j]) m[j] = d } }
-    END { for (j = 1; j <= ns; j++) printf "%s%s %.2g", (j > 1) ? ", " : "", lab[j], m[j]
+      for (j = 1; j <= ns; j++) if ($c[j] != "" && z[c[j]] != "") { d = abs($c[j] - z[c[j]]) * sc[j]; if (d > m[j]) { m[j] = d; at[j] = $c[j] * sc[j] } } }
+    END { for (j = 1; j <= ns; j++) printf "%s%s %.2g%s", (j > 1) ? ", " : "", lab[j], m[j], (m[j] > 0) ? sprintf(" (at %+.3g)", at[j]) : ""
       printf " (%d page entries%s)", nm, miss ? sprintf("; %d without a companion", miss) : "" }' "$WORK/nl_conv.csv" "$WORK/nl.csv"
-}
-# nl_slope_u: the same for sec. 9's slopes d ln|effect|/d ln(h2/h0) between h2/h0 = 0.1 and 0.25
-# at t = 100 s (dw, d max|delta|, asym): the largest |page slope - companion slope|
-nl_slope_u() {
-  awk -F, 'function abs(x) { return x < 0 ? -x : x }
-    function sl(x, y) { return (x == "" || y == "" || x == 0 || y == 0) ? "" : log(abs(y) / abs(x)) / log(2.5) }
-    FNR == 1 { f++; next }
-    abs($4 - 100) < 1e-6 && ($1 == "0.1" || $1 == "0.25") { for (c = 8; c <= 13; c++) v[f, $2, $7, $1, c] = $c; k[$2 SUBSEP $7] = 1 }
-    END { for (key in k) for (c = 8; c <= 13; c++) { if (c != 8 && c != 11 && c != 13) continue
-        a = sl(v[1, key, "0.1", c], v[1, key, "0.25", c]); b = sl(v[2, key, "0.1", c], v[2, key, "0.25", c])
-        if (a != "" && b != "" && abs(a - b) > m) m = abs(a - b) }
-      printf "%.2g", m }' "$WORK/nl.csv" "$WORK/nl_conv.csv"
 }
 # nl_spans SET: sec. 9's table of the longest stretch of the local exponent within 1/6 +- 0.02,
 # per case of the set (nl: the page's runs; convnl: their companions)
@@ -99,6 +88,19 @@ STOKES_U='BEGIN { RS = ""; FS = "\n" }
   function u(name, k, T,    a, b, c) { a = V["p", name, k, T]; b = V["c", name, k, T]; c = V["q", name, k, T]
     if (b == "" || c == "" || b == "NaN" || c == "NaN") return ""; UC = abs(a - b); UQ = abs(a - c); return UC + UQ }'
 
+# stokes_quad_dh: the largest |h(page) - h(quadrature doubled)|/h2 over every output and common
+# point of the h0 = 180 nm Stokes comparison (stokes_h120 against convs_h120_q2, run by run: the
+# same sweep, so the same case; the points coincide, dx being the same)
+stokes_quad_dh() {
+  local r m=0 x
+  for r in "$WORK"/stokes_h120/runs/*/; do
+    x=$(awk -F, 'NR == FNR { if ($1 + 0 > 0) a[$1, sprintf("%.3f", $2 * 1e9)] = $3; next }
+      $1 + 0 > 0 && (($1, sprintf("%.3f", $2 * 1e9)) in a) { d = $3 - a[$1, sprintf("%.3f", $2 * 1e9)]; d = d < 0 ? -d : d; if (d > m) m = d }
+      END { printf "%.3g\n", m / 120e-9 }' "$r/profiles.csv" "$WORK/convs_h120_q2/runs/$(basename "$r")/profiles.csv")
+    m=$(awk -v a="$m" -v b="$x" 'BEGIN { print (b > a) ? b : a }')
+  done
+  echo "$m"
+}
 # conv_exp: per experiments' set, on the page's run (4096 cells, 4 outputs a decade), with 8
 # outputs a decade (convx_*_c4096) and on 8192 cells: the fitted slope over 5 to 5000 um^4, the
 # band span, the exponent at 5 um^4. Lines: name|fit page|fit dense|fit 8192|span page|dense|

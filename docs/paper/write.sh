@@ -297,8 +297,10 @@ on 8192 cells|. The first companion evaluates the same solution at points twice 
 width's 0.4/0.6 crossings are interpolated between points: the width definition on the grid); the
 second at the page's points on a domain twice as wide, which doubles the quadrature's nodes where
 the domain sets their spacing (\`sl_linear.h\`). Over the table's resolved entries U is at most
-$SU percentage points ($SUAT); the points' part at most $SUC, the quadrature's at most $SUQ. An
-entry "unresolved" on the page stays so.
+$SU percentage points ($SUAT); the points' part at most $SUC, the quadrature's $(if [ "$SUQ" = 0 ]; then
+  echo "zero (the widths agree to the six digits kept)"; else echo "at most $SUQ"; fi): the profiles of the two
+quadratures differ by at most $(stokes_quad_dh) h2 (h0 = 180 nm, every output). An entry
+"unresolved" on the page stays so.
 EOF
 
 # ---------------------------------------------------------------- sec. 8 experiments
@@ -376,7 +378,7 @@ awk -F, '$1 == "0.6667" && $2 == 25000 && ($3 - 1) % 4 == 0 {
 cat <<EOF
 
 Grid and sampling uncertainty (this table's entries against the same runs on 4096 cells, outputs
-16 a decade, \`convnl_*\`; the largest difference): $(nl_u '$1 == "0.6667" && $2 == 25000 && ($3 - 1) % 4 == 0' \
+16 a decade, \`convnl_*\`; the largest difference, at the page's value given in brackets): $(nl_u '$1 == "0.6667" && $2 == 25000 && ($3 - 1) % 4 == 0' \
   '8:100:dw (%);9:1:d dip (h2);10:1:d bump (h2);11:1:asym;12:1:asym LL;13:100:d max|δ| (%);15:1:exponent;16:1:exponent LL').
 EOF
 
@@ -390,19 +392,25 @@ h2/h0, as a first correction to the linearised model must be):
 | substrate | effect | dw (%) at h2/h0 = 0.1 / 0.25 / 0.5 / 0.667 / 1 / 1.5 | slope | d max\|delta\| (%) at the same | slope | asym at the same | slope |
 |---|---|---|---:|---|---:|---|---:|
 EOF
-awk -F, 'NR > 1 && $3 == 9 { key = $2 SUBSEP $7; if (!(key in s)) { s[key] = 1; o[++n] = key }
+# each slope ± |page - companion| (nl_conv.csv: 4096 cells; the same t = 100 s)
+awk -F, 'FNR == 1 { f++; next }
+  f == 1 && ($4 - 100) ^ 2 < 1e-12 { key = $2 SUBSEP $7; r = $1 + 0; cw[key, r] = $8; cd[key, r] = $13; ca[key, r] = $11; next }
+  f == 2 && $3 == 9 { key = $2 SUBSEP $7; if (!(key in s)) { s[key] = 1; o[++n] = key }
     r = $1 + 0; w[key, r] = $8; d[key, r] = $13; a[key, r] = $11 }
-  function sl(A, key,    x, y) { x = A[key, 0.1]; y = A[key, 0.25]; if (x == "" || y == "" || x == 0 || y == 0) return "-"
-    return sprintf("%.2f", log((y < 0 ? -y : y) / (x < 0 ? -x : x)) / log(2.5)) }
+  function s1(A, key,    x, y) { x = A[key, 0.1]; y = A[key, 0.25]; if (x == "" || y == "" || x == 0 || y == 0) return ""
+    return log((y < 0 ? -y : y) / (x < 0 ? -x : x)) / log(2.5) }
+  function sl(A, C, key,    a, b) { a = s1(A, key); if (a == "") return "-"; b = s1(C, key)
+    return (b == "") ? sprintf("%.2f", a) : sprintf("%.2f ± %.2f", a, (a > b) ? a - b : b - a) }
   function row(A, key, sc, p,    j, r, s) { s = ""; for (j = 1; j <= 6; j++) { r = R[j]; s = s ((j > 1) ? " / " : "") (((key, r) in A && A[key, r] != "") ? sprintf(p, sc * A[key, r]) : "-") }; return s }
   END { split("0.1 0.25 0.5 0.6667 1 1.5", R, " "); for (j = 1; j <= 6; j++) R[j] += 0
     for (i = 1; i <= n; i++) { split(o[i], p, SUBSEP)
       printf "| %s | %s | %s | %s | %s | %s | %s | %s |\n", (p[1] == "rigid") ? "rigid" : sprintf("%g kPa", p[1] / 1e3), (p[2] == "NL") ? "mobility" : (p[2] == "LN") ? "drag" : "both",
-        row(w, o[i], 100, "%+.3g"), sl(w, o[i]), (p[1] == "rigid") ? "-" : row(d, o[i], 100, "%+.3g"), (p[1] == "rigid") ? "-" : sl(d, o[i]), row(a, o[i], 1, "%+.3g"), sl(a, o[i]) } }' "$N"
+        row(w, o[i], 100, "%+.3g"), sl(w, cw, o[i]), (p[1] == "rigid") ? "-" : row(d, o[i], 100, "%+.3g"), (p[1] == "rigid") ? "-" : sl(d, cd, o[i]), row(a, o[i], 1, "%+.3g"), sl(a, ca, o[i]) } }' "$WORK/nl_conv.csv" "$N"
 cat <<EOF
 
-Grid uncertainty (4096 cells against the page's 2048, the largest difference): $(nl_u '$3 == 9' '8:100:dw (%);13:100:d max|δ| (%);11:1:asym');
-slopes $(nl_slope_u).
+Grid uncertainty (4096 cells against the page's 2048, the largest difference, at the page's value
+given in brackets): $(nl_u '$3 == 9' '8:100:dw (%);13:100:d max|δ| (%);11:1:asym'); each slope
+carries its own (the same slope from the 4096-cell runs).
 EOF
 
 cat <<EOF
@@ -423,7 +431,8 @@ awk -F, 'NR > 1 && $1 == "0.6667" && ($3 == 1 || $3 == 9 || $3 == 17 || $3 == 21
   sort -t'|' -k2,2g -s
 cat <<EOF
 
-Grid uncertainty (4096 cells against the page's 2048, the largest difference): $(nl_u '$1 == "0.6667" && ($3 == 1 || $3 == 9 || $3 == 17 || $3 == 21)' \
+Grid uncertainty (4096 cells against the page's 2048, the largest difference, at the page's value
+given in brackets): $(nl_u '$1 == "0.6667" && ($3 == 1 || $3 == 9 || $3 == 17 || $3 == 21)' \
   '8:100:dw (%);9:1:d dip (h2);10:1:d bump (h2);13:100:d max|δ| (%);14:1:d exponent').
 EOF
 
