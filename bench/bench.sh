@@ -555,6 +555,35 @@ pt_prep 2 wsn def shear run 0 0 "$REPS"
 points_prepared 3
 reset_p
 
+# ---------------------------------------------------------------- accuracy = X, check
+# [solver] accuracy = X on the default physics (fig5 without its cells and rtol lines:
+# accuracy picks them), pilots included, against the fig5 reference (sweep acc, case
+# accN for X = 1e-N); mkdoc compares each with the cheapest wp point that meets X.
+for x in 4 5 6; do
+  sed -e '/^cells[ =]/d' -e '/^rtol[ =]/d' -e "s/^\[solver\]/[solver]\naccuracy = 1e-$x/" \
+    "$TEMPLATE" >"$WORK/decks/acc${x}_src.deck"
+  reset_p
+  P_DECK=$WORK/decks/acc${x}_src.deck P_EREF=${CREF[fig5]:-}
+  point "acc$x" def acc run 0 0 "$REPS"
+done
+reset_p
+# `softlevel check` (the effects report) and `check --no-effects` against one default run,
+# CPU time (user + sys of the process), the three timed in turn REPS times.
+echo "bench: check against one run" | tee -a "$LOG"
+CK_RUN="" CK_PAR="" CK_ALL=""
+for r in $(seq 0 "$REPS"); do # run 0 is the warm-up
+  ckt() { { time "$BIN" "$@" >>"$LOG" 2>&1; } 2>"$WORK/time.ck" || { echo "bench: $* failed" >&2; exit 1; }
+    tail -n 1 "$WORK/time.ck" | awk '{ printf "%.3f", $1 + $2 }'; }
+  a=$(ckt run "$TEMPLATE" -o "$WORK/runs/check_run" --force -q)
+  b=$(ckt check "$TEMPLATE" --no-effects)
+  c=$(ckt check "$TEMPLATE")
+  [ "$r" -gt 0 ] && CK_RUN="$CK_RUN $a" CK_PAR="$CK_PAR $b" CK_ALL="$CK_ALL $c"
+done
+rm -f "$WORK/time.ck"
+mach check_run_cpu "$(echo "$CK_RUN" | stats)"
+mach check_params_cpu "$(echo "$CK_PAR" | stats)"
+mach check_effects_cpu "$(echo "$CK_ALL" | stats)"
+
 # ---------------------------------------------------------------- the pseudo-spectral peer
 # The same equations by a cosine-series method of lines (bench/spectral.c, CVODE BDF with
 # a dense modal Jacobian), against the same converged references: bench/spectral.csv.
