@@ -164,9 +164,11 @@ int sl_elastic_shear_us_rate(sl_elastic *E, const double *ydot, const double *dH
 /* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
 const double *sl_elastic_symbol_a(const sl_elastic *E);
 const double *sl_elastic_symbol_m0(const sl_elastic *E);
-/* sigma_m (1/m, m = 0..N-1), the discrete wavenumber of the header: the
- * field inside the layer (sl_field.h) forms the wall shear's tangential
- * load with it, as this operator does (docs/model.md §13). */
+/* At order 2 sigma_m (1/m, m = 0..N-1), the discrete wavenumber of the
+ * header: the field inside the layer (sl_field.h) forms the wall shear's
+ * tangential load with it, as this operator does (docs/model.md §13).  At
+ * order 4 the same array holds lambda_m, the factor the operator uses there
+ * (one array for both: the face factor of the face u_s). */
 const double *sl_elastic_symbol_sigma(const sl_elastic *E);
 
 /* ---- the full curvature (docs/model.md §15, [model] curvature = full).

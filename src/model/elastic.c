@@ -187,10 +187,9 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   e->shear = p->wall_shear;
   e->screen = p->shear_screening;
   e->order = p->order == 4 ? 4 : 2;
-  double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_us, &e->sig, &e->chat, &e->yhat,
-                     &e->w0,   &e->w1, &e->w2,   &e->tc,    &e->ts,  &e->warm, &e->sigf,
-                     &e->iks0, &e->tt, &e->rr,   &e->pc,    &e->cc,  &e->p0,   &e->xr,
-                     &e->xq,   &e->kf, &e->ikf,  &e->phi};
+  double **arrs[] = {&e->a,  &e->m0,   &e->to_p, &e->to_us, &e->w0,  &e->w1, &e->w2, &e->tc,
+                     &e->ts, &e->warm, &e->sigf, &e->iks0,  &e->tt,  &e->rr, &e->pc, &e->cc,
+                     &e->p0, &e->xr,   &e->xq,   &e->kf,    &e->ikf, &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
   for (size_t k = 0; k < narr; k++) {
@@ -266,7 +265,6 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     }
     double a = gam * s2 * k / mu;
     double us = (iks / mu) * gam * s2 / (1.0 + a);
-    e->sig[m] = s;
     e->sigf[m] = sf;
     e->tc[m] = 2.0 * cos(M_PI * (double)m / (2.0 * (double)n));
     e->ts[m] = 2.0 * sin(M_PI * (double)m / (2.0 * (double)n));
@@ -297,9 +295,9 @@ void sl_elastic_destroy(sl_elastic **E)
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
   if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
-  double *arrs[] = {e->a,  e->m0, e->to_p, e->to_us, e->sig,  e->chat, e->yhat, e->w0, e->w1,
-                    e->w2, e->tc, e->ts,   e->warm,  e->iks0, e->tt,   e->rr,   e->pc, e->cc,
-                    e->p0, e->xr, e->xq,   e->kf,    e->ikf,  e->phi,  e->sigf};
+  double *arrs[] = {e->a,  e->m0,   e->to_p, e->to_us, e->w0,  e->w1,  e->w2, e->tc,
+                    e->ts, e->warm, e->iks0, e->tt,    e->rr,  e->pc,  e->cc, e->p0,
+                    e->xr, e->xq,   e->kf,   e->ikf,   e->phi, e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);
@@ -381,29 +379,40 @@ static inline double to_h(const sl_elastic *e, long m)
   return (1.0 / (2.0 * (double)e->n)) / (1.0 + e->a[m]);
 }
 
+/* Each field by its own fused pass (load, MODE_PASS, store: the same bits
+ * as dct2, the symbol product and dct3 in turn, see the banner) from the
+ * transform of Delta, rather than from one stored coefficient array: an
+ * array of n fewer, three more r2c at an output time. */
 void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0, double *delta, double *us,
                        double *p)
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
-  sl_elastic_forward(e, Delta);
-  memcpy(e->chat, e->w1, (size_t)n * sizeof(double));
+  const double *restrict a = e->a, *restrict to_p = e->to_p, *restrict to_us = e->to_us;
   if (hmh0) {
-    for (long m = 0; m < n; m++) e->w1[m] = e->chat[m] * to_h(e, m);
-    sl_elastic_backward(e, hmh0);
+    load(e, Delta);
+    MODE_PASS(e, m, x, y, y = x * to_h(e, m));
+    store(e, hmh0);
   }
   if (delta) {
     /* delta^ = (h - h0)^ - Delta^ = -a/(1+a) Delta^: no cancellation. */
-    for (long m = 0; m < n; m++) e->w1[m] = -e->chat[m] * e->a[m] * to_h(e, m);
-    sl_elastic_backward(e, delta);
+    load(e, Delta);
+    MODE_PASS(e, m, x, y, y = -x * a[m] * to_h(e, m));
+    store(e, delta);
   }
   if (p) {
-    for (long m = 0; m < n; m++) e->w1[m] = e->chat[m] * e->to_p[m];
-    sl_elastic_backward(e, p);
+    load(e, Delta);
+    MODE_PASS(e, m, x, y, y = x * to_p[m]);
+    store(e, p);
   }
   if (us) {
-    for (long m = 1; m < n; m++) e->w1[m - 1] = e->to_us[m] * e->chat[m] * inv2n;
-    e->w1[n - 1] = 0.0; /* no m = N mode in a DCT-II of size N */
+    double *restrict w1 = e->w1;
+    load(e, Delta);
+    MODE_PASS(e, m, x, y, {
+      if (m) w1[m - 1] = to_us[m] * x * inv2n;
+      y = 0.0; /* the spectrum is not transformed back */
+    });
+    w1[n - 1] = 0.0; /* no m = N mode in a DCT-II of size N */
     fftw_execute(e->dst_cell);
     memcpy(us, e->w2, (size_t)n * sizeof(double));
   }
@@ -413,7 +422,7 @@ void sl_elastic_us_faces(sl_elastic *e, const double *Delta, double *us_f)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
   const double *restrict sigf = e->sigf, *restrict to_us = e->to_us;
-  load(e, Delta); /* the face series of chat = C Delta / 2N */
+  load(e, Delta); /* the face series of C Delta / 2N */
   MODE_PASS(e, m, x, y, y = m ? sigf[m] * to_us[m] * (x * inv2n) : 0.0);
   faces_from_spectrum(e, us_f);
 }
@@ -448,7 +457,8 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
                       int maxit, int warm)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
-  double *restrict fh = e->chat, *restrict yh = e->yhat, *restrict wc = e->warm;
+  /* fh, yh: the coefficient scratch w1, w2 (nothing here calls what else uses them) */
+  double *restrict fh = e->w1, *restrict yh = e->w2, *restrict wc = e->warm;
   const double *restrict m0 = e->m0, *restrict sigf = e->sigf, *restrict to_us = e->to_us;
   load(e, f);
   if (!dH) { /* M = M0: exact in one pass */
@@ -523,7 +533,7 @@ int sl_elastic_prec_apply(sl_elastic *e, const double *r, double *z, int with_m0
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
-  double *restrict y0 = e->yhat; /* normalised coefficients of y = M0 r */
+  double *restrict y0 = e->w1; /* normalised coefficients of y = M0 r (solve: KLU only) */
   const double *restrict m0 = e->m0, *restrict a = e->a;
   load(e, r);
   if (with_m0) {
@@ -566,7 +576,9 @@ const double *sl_elastic_symbol_a(const sl_elastic *e) { return e->a; }
 
 const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }
 
-const double *sl_elastic_symbol_sigma(const sl_elastic *e) { return e->sig; }
+/* sigma_m is sigf at order 2 (at order 4 sigf is lambda_m; the caller asks
+ * for sigma_m only at order 2, sl_elastic.h). */
+const double *sl_elastic_symbol_sigma(const sl_elastic *e) { return e->sigf; }
 
 void sl_elastic_cos_coefficients(sl_elastic *e, const double *x, double *X)
 {

@@ -17,19 +17,18 @@
 struct sl_elastic {
   long n;
   double dx, h0, mu;
-  int shear;           /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
-  int screen;          /* p->shear_screening: the form of x(sigma h0) */
-  double *a;           /* a_m */
-  double *m0;          /* M0 symbol */
-  double *to_p;        /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
-  double *to_us;       /* Delta coefficient (normalised) -> u_s sine coefficient */
-  int order;           /* [grid] order (sl_stencil.h) */
-  double *sig;         /* sigma_m */
-  double *sigf;        /* sigma_m (order 2) or lambda_m (order 4): D of the face u_s (see create) */
-  double *chat, *yhat; /* coefficient scratch, n each */
-  double *warm;        /* n: the drag correction fh - yh of the last warm mass solve */
-  int warm_ok;         /* warm holds one */
-  double *w0, *w1, *w2; /* work, n + 1 each */
+  int shear;     /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
+  int screen;    /* p->shear_screening: the form of x(sigma h0) */
+  double *a;     /* a_m */
+  double *m0;    /* M0 symbol */
+  double *to_p;  /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
+  double *to_us; /* Delta coefficient (normalised) -> u_s sine coefficient */
+  int order;     /* [grid] order (sl_stencil.h) */
+  double *sigf;  /* sigma_m (order 2) or lambda_m (order 4): D of the face u_s (see create) */
+  double *warm;  /* n: the drag correction fh - yh of the last warm mass solve */
+  int warm_ok;   /* warm holds one */
+  double *w0, *w1,
+      *w2; /* work, n + 1 each (w1, w2: also the mass and preconditioner solves' coefficients) */
   double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
   fftw_complex *fV;     /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
   fftw_plan r2c, c2r, dst_cell;
