@@ -51,14 +51,14 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->order = p->order == 4 ? 4 : 2;
   f->drag = p->substrate == SL_SUBSTRATE_RIGID ? SL_DRAG_OFF : p->drag;
   f->shear = p->substrate == SL_SUBSTRATE_RIGID ? SL_WALL_SHEAR_OFF : p->wall_shear;
-  f->pc = malloc((size_t)f->n * sizeof(double));
+  f->pc = calloc((size_t)f->n, sizeof(double));
   f->f = malloc((size_t)f->n * sizeof(double));
   f->dH = calloc((size_t)f->n + 1, sizeof(double));
-  f->pv = calloc((size_t)f->n, sizeof(double));
+  f->pv = f->pc; /* one array: the RHS and J v never overlap (film_internal.h) */
   double **faces[] = {&f->mob, &f->dml,  &f->dmr, &f->gp, &f->usdot, &f->dHj,
                       &f->gpr, &f->gpdj, &f->yfj, &f->xs, &f->gps,   &f->gpv};
   f->guard = calloc((size_t)f->n + 1, 1);
-  int ok = f->pc && f->f && f->dH && f->pv && f->guard;
+  int ok = f->pc && f->f && f->dH && f->guard;
   for (size_t k = 0; k < sizeof faces / sizeof faces[0]; k++)
     ok = ok && (*faces[k] = calloc((size_t)f->n + 1, sizeof(double)));
   if (!ok) {
@@ -98,10 +98,9 @@ void sl_film_destroy(sl_film **F)
 {
   if (!F || !*F) return;
   sl_elastic_destroy(&(*F)->E);
-  SL_FREE_ALL((*F)->pc, (*F)->f, (*F)->dH, (*F)->pv, (*F)->mob, (*F)->dml, (*F)->dmr, (*F)->gp,
-              (*F)->usdot, (*F)->dHj, (*F)->gpr, (*F)->gpdj, (*F)->yfj, (*F)->xs, (*F)->gps,
-              (*F)->gpv, (*F)->guard, (*F)->cs, (*F)->csj, (*F)->cw, (*F)->czj, (*F)->cg, (*F)->cwv,
-              *F);
+  SL_FREE_ALL((*F)->pc, (*F)->f, (*F)->dH, (*F)->mob, (*F)->dml, (*F)->dmr, (*F)->gp, (*F)->usdot,
+              (*F)->dHj, (*F)->gpr, (*F)->gpdj, (*F)->yfj, (*F)->xs, (*F)->gps, (*F)->gpv,
+              (*F)->guard, (*F)->cs, (*F)->csj, (*F)->cw, (*F)->czj, (*F)->cg, (*F)->cwv, *F);
   *F = NULL;
 }
 
@@ -256,8 +255,11 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
     }
   } else
     sl_film_pressure(F, Delta, p);
-  /* order 2: q_j = mob_j (p_j - p_{j-1}); f_i = (q_{i+1} - q_i)/dx^2. */
-  double *f = F->drag == SL_DRAG_OFF ? dDelta : F->f;
+  /* order 2: q_j = mob_j (p_j - p_{j-1}); f_i = (q_{i+1} - q_i)/dx^2.  f
+   * is dDelta itself where the drag is off or its plain mass solve takes f
+   * in place (it reads f once, before it writes dDelta); the wall shear's
+   * and the full curvature's solves read f again, so they keep F->f. */
+  double *f = F->drag == SL_DRAG_OFF || (!shear && !F->curv) ? dDelta : F->f;
   double qprev = 0.0;
   if (F->order == 4) { /* q_j = mob_j G4 p, as a flux (dx folded in below) */
     double idx = 1.0 / F->dx;

@@ -19,8 +19,8 @@ struct sl_film {
   int order;           /* 2 or 4 ([grid] order, sl_stencil.h) */
   sl_drag drag;        /* SL_DRAG_OFF on a rigid substrate */
   sl_wall_shear shear; /* SL_WALL_SHEAR_OFF on a rigid substrate */
-  double *pc;          /* n: pressure, Pa (last RHS) */
-  double *f;           /* n: f(Delta) */
+  double *pc;          /* n: pressure, Pa (last RHS or sl_film_faces) */
+  double *f;           /* n: f(Delta) of the last RHS (wall shear, full curvature only) */
   double *dH;          /* n+1: face thickness excess over h0 (nonlinear drag) */
   /* Face coefficients at the state of the last sl_film_faces() call
    * (n+1 each, faces 1..n-1 used): mobility, its derivatives with respect to
@@ -38,7 +38,9 @@ struct sl_film {
   double *xs;         /* n+1: scratch for jtimes */
   double *gps, *gpv;  /* n+1: screened pressure gradient of the faces state, and of
                        * jtimes' linearised pressure (nonlinear shear) */
-  double *pv;         /* n: scratch for jtimes */
+  double *pv;         /* n: scratch for jtimes; the same array as pc (no caller reads
+                       * pc after the RHS or faces call that wrote it, other than
+                       * that call itself) */
   long inner_iters;   /* accumulated fixed-point iterations of the drag solve */
   long inner_fails;   /* drag solves that did not converge */
   long recoverable;   /* RHS calls refused (thickness <= 0, NaN) */
