@@ -36,7 +36,7 @@ static double residual_at(sl_params p, int band, double g, double *sum_r, double
   sl_film *F;
   sl_precond *P;
   F = make_film(&p, &G);
-  cr_assert_eq(sl_precond_create(&P, F, band), 0);
+  cr_assert_eq(sl_precond_create(&P, F, band, NULL), 0);
   double y[N] = {0}, r[N], z[N], fz[N];
   if (step == 1)
     for (int i = 0; i < N; i++) y[i] = 0.5 * p.h2 * tanh(G->x[i] / 0.3e-6);

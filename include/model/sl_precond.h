@@ -32,7 +32,8 @@
  * below 0 (thin layers) B~ is shifted by a multiple of I to keep b~ >= 0,
  * which keeps K~ away from singular and stays exactly cosine-diagonal.  K~ is factored by KLU
  * (klu_*, 4-byte indices): analysed once in natural order (a band needs no other),
- * refactored at every setup.  On a rigid substrate A = 0, M0 = I, no
+ * refactored at every setup, assembled each time into scratch that is only read during
+ * the factorisation (sl_precond_create's work).  On a rigid substrate A = 0, M0 = I, no
  * correction, and the solve is one KLU solve.  With [model] wall_shear the
  * elastic symbols (a, m0) are the linear-shear ones, so P stays exact for the
  * linearised equation (docs/model.md §13).
@@ -44,8 +45,17 @@
 
 typedef struct sl_precond sl_precond;
 
-/* band: half bandwidth of B~ (0: only its diagonal). */
-int sl_precond_create(sl_precond **P, sl_film *F, int band);
+/* Doubles of scratch the preconditioner of film F with this band uses
+ * inside sl_precond_create and sl_precond_setup only (K~'s values and
+ * pattern for KLU, the probe vectors of J_loc). */
+size_t sl_precond_work_size(const sl_film *F, int band);
+
+/* band: half bandwidth of B~ (0: only its diagonal).  work: NULL (the
+ * preconditioner allocates its own), or at least sl_precond_work_size(F,
+ * band) doubles, borrowed: create and every setup overwrite it and need
+ * nothing of it afterwards, so its owner may use it in between (the driver
+ * keeps its output fields there). */
+int sl_precond_create(sl_precond **P, sl_film *F, int band, double *work);
 void sl_precond_destroy(sl_precond **P);
 
 /* Build and factor K~ at state Delta for CVODE's gamma g.  jok != 0 reuses

@@ -28,17 +28,23 @@
 struct sl_precond {
   sl_film *F;
   long n;
-  int band, hb;        /* elastic half bandwidth, matrix half bandwidth */
-  int lw;              /* half bandwidth of J_loc (sl_stencil_half_width) */
-  double *beta;        /* band + 1: the cut kernel of B~ (NULL on a rigid substrate) */
-  double shift;        /* B~'s diagonal shift (see create) */
-  double *y0;          /* n: the state of the last Jacobian (J_loc is probed again from it) */
-  double *v, *w, *out; /* n work vectors */
-  const double *a;     /* the elastic symbol a (NULL on a rigid substrate) */
-  const double *m0;    /* M0 symbol, or NULL without drag */
-  double *corr;        /* n: the cosine-space correction of the last setup */
-  double mob_ref;      /* mean face mobility at the last Jacobian evaluation */
-  int *Ap, *Ai;        /* KLU's int version: the pattern and its factors take 4-byte indices */
+  int band, hb; /* elastic half bandwidth, matrix half bandwidth */
+  int lw;       /* half bandwidth of J_loc (sl_stencil_half_width) */
+  double *beta; /* band + 1: the cut kernel of B~ (NULL on a rigid substrate) */
+  double shift; /* B~'s diagonal shift (see create) */
+  double *y0;   /* n: the state of the last Jacobian (J_loc is probed again from it) */
+  /* The setup's scratch, slices of work (see sl_precond_work_size): K~'s
+   * values Ax and pattern Ap, Ai (KLU's int version: 4-byte indices), read
+   * by KLU only inside klu_factor / klu_refactor, and three probe vectors;
+   * the pattern is written again at each setup, so the owner of work may
+   * use it between setups. */
+  double *work, *own_work; /* own_work: allocated here when the caller gave none */
+  double *v, *w, *out;
+  const double *a;  /* the elastic symbol a (NULL on a rigid substrate) */
+  const double *m0; /* M0 symbol, or NULL without drag */
+  double *corr;     /* n: the cosine-space correction of the last setup */
+  double mob_ref;   /* mean face mobility at the last Jacobian evaluation */
+  int *Ap, *Ai;
   double *Ax;
   klu_common common;
   klu_symbolic *sym;
@@ -48,6 +54,40 @@ struct sl_precond {
 
 static long lmin(long a, long b) { return a < b ? a : b; }
 static long lmax(long a, long b) { return a > b ? a : b; }
+
+/* The matrix half bandwidth for a film and a band (as create clamps them). */
+static int half_bandwidth(const sl_film *F, int band, int *band_out, int *lw_out)
+{
+  long n = F->n;
+  if (band < 0) band = 0;
+  if (band > n - 1) band = (int)(n - 1);
+  band = F->E ? band : 0;
+  int lw = sl_stencil_half_width(F->order);
+  if (lw > n - 1) lw = (int)(n - 1);
+  if (band_out) *band_out = band;
+  if (lw_out) *lw_out = lw;
+  return band > lw ? band : lw;
+}
+
+/* work's layout: Ax (bw n), v, w, out (n each), then Ai (bw n) and Ap (n + 1) as ints. */
+size_t sl_precond_work_size(const sl_film *F, int band)
+{
+  size_t n = (size_t)F->n, bw = 2 * (size_t)half_bandwidth(F, band, NULL, NULL) + 1;
+  size_t ints = bw * n + n + 1;
+  return bw * n + 3 * n + (ints * sizeof(int) + sizeof(double) - 1) / sizeof(double);
+}
+
+/* The fixed band pattern, in compressed columns, into Ap, Ai. */
+static void fill_pattern(sl_precond *P)
+{
+  long n = P->n;
+  int nz = 0; /* bw n <= 129 x 1048576 cells (deck_keys.c's limits) fits an int */
+  for (long j = 0; j < n; j++) {
+    P->Ap[j] = nz;
+    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) P->Ai[nz++] = (int)i;
+  }
+  P->Ap[n] = nz;
+}
 
 /* out = J_f,loc v (see the banner): the film's own linearised flux with the
  * local (rigid-stencil) pressure; w is scratch. */
@@ -66,39 +106,29 @@ static double cut_symbol(const sl_precond *P, long m)
   return bt;
 }
 
-int sl_precond_create(sl_precond **PP, sl_film *F, int band)
+int sl_precond_create(sl_precond **PP, sl_film *F, int band, double *work)
 {
   long n = F->n;
-  if (band < 0) band = 0;
-  if (band > n - 1) band = (int)(n - 1);
   sl_precond *P = calloc(1, sizeof *P);
   if (!P) SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner");
   P->F = F;
   P->n = n;
-  P->band = F->E ? band : 0;
-  P->lw = sl_stencil_half_width(F->order);
-  if (P->lw > n - 1) P->lw = (int)(n - 1);
-  P->hb = P->band > P->lw ? P->band : P->lw;
+  P->hb = half_bandwidth(F, band, &P->band, &P->lw);
   long bw = 2 * P->hb + 1;
   P->y0 = calloc((size_t)n, sizeof(double));
-  P->v = calloc((size_t)n, sizeof(double));
-  P->w = calloc((size_t)n, sizeof(double));
-  P->out = calloc((size_t)n, sizeof(double));
-  P->Ap = malloc((size_t)(n + 1) * sizeof(int));
-  P->Ai = malloc((size_t)(bw * n) * sizeof(int));
-  P->Ax = malloc((size_t)(bw * n) * sizeof(double));
-  if (!P->y0 || !P->v || !P->w || !P->out || !P->Ap || !P->Ai || !P->Ax) {
+  if (!work) work = P->own_work = malloc(sl_precond_work_size(F, band) * sizeof(double));
+  if (!P->y0 || !work) {
     sl_precond_destroy(&P);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the preconditioner (%ld cells)", n);
   }
-
-  /* The fixed band pattern, in compressed columns. */
-  int nz = 0; /* bw n <= 129 x 1048576 cells (deck_keys.c's limits) fits an int */
-  for (long j = 0; j < n; j++) {
-    P->Ap[j] = nz;
-    for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++) P->Ai[nz++] = (int)i;
-  }
-  P->Ap[n] = nz;
+  P->work = work;
+  P->Ax = work;
+  P->v = P->Ax + bw * n;
+  P->w = P->v + n;
+  P->out = P->w + n;
+  P->Ai = (int *)(P->out + n);
+  P->Ap = P->Ai + bw * n;
+  fill_pattern(P);
 
   /* B~: the kernel of M0 (I + A) - I cut at the band (kept as its band + 1
    * values, bt_entry); its symbol b~ (cut_symbol) and the exact one b, for
@@ -150,7 +180,7 @@ void sl_precond_destroy(sl_precond **PP)
   sl_precond *P = *PP;
   if (P->num) klu_free_numeric(&P->num, &P->common);
   if (P->sym) klu_free_symbolic(&P->sym, &P->common);
-  SL_FREE_ALL(P->beta, P->y0, P->v, P->w, P->out, P->corr, P->Ap, P->Ai, P->Ax, P);
+  SL_FREE_ALL(P->beta, P->y0, P->own_work, P->corr, P);
   *PP = NULL;
 }
 
@@ -198,6 +228,7 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
 {
   long n = P->n;
   if (!jok) memcpy(P->y0, Delta, (size_t)n * sizeof(double));
+  fill_pattern(P); /* the owner of work may have used it since the last setup */
   assemble(P, P->y0, g);
   if (!jok) {
     double s = 0.0;

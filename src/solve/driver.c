@@ -314,14 +314,26 @@ static void stats(run *r, sl_solver_stats *s)
   CVodeGetActualInitStep(r->cv, &s->first_step_s);
 }
 
-int driver_alloc_fields(run *r, long n)
+/* The slice of r->work that holds ydot's, ele's and ewt's data (k = 0, 1, 2). */
+static double *vector_slice(run *r, int k) { return r->work + (6 + k) * (size_t)r->g->n; }
+
+int driver_alloc_fields(run *r, long n, size_t work)
 {
+  size_t len = 9 * (size_t)n; /* six fields, then ydot, ele, ewt (vector_slice) */
+  if (work > len) len = work;
+  if (!(r->work = malloc(len * sizeof(double))))
+    SL_ERROR(SL_ERR_NOMEM, "out of memory for %ld-cell output fields", n);
   double **f[] = {&r->h, &r->delta, &r->us, &r->pr, &r->thick, &r->hdot};
-  for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) {
-    *f[k] = malloc((size_t)n * sizeof(double));
-    if (!*f[k]) SL_ERROR(SL_ERR_NOMEM, "out of memory for %ld-cell output fields", n);
-  }
+  for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) *f[k] = r->work + k * (size_t)n;
   return SL_OK;
+}
+
+/* An N_Vector like r->y (its operations) on slice k of r->work. */
+static N_Vector work_vector(run *r, int k)
+{
+  N_Vector v = N_VCloneEmpty(r->y);
+  if (v) N_VSetArrayPointer(vector_slice(r, k), v);
+  return v;
 }
 
 void driver_free_run(run *r)
@@ -338,7 +350,7 @@ void driver_free_run(run *r)
   sl_precond_destroy(&r->P);
   sl_film_destroy(&r->F);
   sl_grid_destroy(&r->g);
-  SL_FREE_ALL(r->h, r->delta, r->us, r->pr, r->thick, r->hdot);
+  free(r->work); /* the fields' and ydot's, ele's, ewt's data */
 }
 
 /* A failure after the writers opened (a snapshot that could not be written,
@@ -390,8 +402,8 @@ static void time_error_at(run *r, size_t k)
 static int time_error_alloc(run *r, sl_run_info *info)
 {
   size_t m = r->p->n_outputs;
-  r->ele = N_VClone(r->y);
-  r->ewt = N_VClone(r->y);
+  r->ele = work_vector(r, 1);
+  r->ewt = work_vector(r, 2);
   r->loc_m = malloc(m * sizeof *r->loc_m);
   r->loc_wrms = malloc(m * sizeof *r->loc_wrms);
   r->loc_steps = malloc(m * sizeof *r->loc_steps);
@@ -477,7 +489,7 @@ static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
   int rc;
   if ((rc = sl_grid_create(&F.g, nf, p->xmin, p->xmax)) < 0) goto done;
   if ((rc = sl_film_create(&F.F, &pf, F.g)) < 0) goto done;
-  if ((rc = sl_precond_create(&F.P, F.F, pf.prec_band)) < 0) goto done;
+  if ((rc = sl_precond_create(&F.P, F.F, pf.prec_band, NULL)) < 0) goto done;
   F.y = N_VNew_Serial(nf, r->ctx);
   if (!F.y) {
     SL_FAIL(rc, done, SL_ERR_NOMEM, "N_VNew_Serial failed");
@@ -525,8 +537,8 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   long n = p->cells;
   SL_CHECK(rc, cleanup, sl_grid_create(&r->g, n, p->xmin, p->xmax));
   SL_CHECK(rc, cleanup, sl_film_create(&r->F, p, r->g));
-  SL_CHECK(rc, cleanup, sl_precond_create(&r->P, r->F, p->prec_band));
-  SL_CHECK(rc, cleanup, driver_alloc_fields(r, n));
+  SL_CHECK(rc, cleanup, driver_alloc_fields(r, n, sl_precond_work_size(r->F, p->prec_band)));
+  SL_CHECK(rc, cleanup, sl_precond_create(&r->P, r->F, p->prec_band, r->work));
   double t0 = o->Delta0 ? o->t0_s : 0.0;
   if (o->outdir &&
       (rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0, o->resume_deck)
@@ -541,9 +553,9 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "N_VNew_Serial failed");
   }
   sl_nvector_optimize(r->y); /* before CVODE clones it */
-  r->ydot = N_VClone(r->y);
+  r->ydot = work_vector(r, 0);
   if (!r->ydot) {
-    SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "N_VClone failed");
+    SL_FAIL(rc, cleanup, SL_ERR_NOMEM, "N_VCloneEmpty failed");
   }
   double *Delta = N_VGetArrayPointer(r->y), t_init = 0.0;
   /* The deck's starting state, and the scene the observables measure from;

@@ -32,6 +32,11 @@ typedef struct run {
   void *cv;
   N_Vector y, ydot; /* ydot: CVodeGetDky's dDelta/dt */
   SUNLinearSolver LS;
+  /* The output fields, n each, and the data of ydot, ele, ewt: slices of
+   * one block, work, that the preconditioner borrows for its setups
+   * (sl_precond_create): they hold a snapshot from the end of one CVode
+   * call until the next, nothing longer. */
+  double *work;
   double *h, *delta, *us, *pr, *thick; /* output fields, n each */
   double *hdot;                        /* n: dh/dt, m/s */
   double xd_ref, t_ref;                /* m, s: h_d_fixed's dip position and time */
@@ -50,8 +55,10 @@ typedef struct run {
 /* driver.c */
 extern volatile sig_atomic_t driver_interrupted; /* set by SIGINT, SIGTERM, SIGHUP */
 double driver_now_s(clockid_t clk);              /* s on clock clk */
-int driver_alloc_fields(run *r, long n);         /* the output fields, n each */
-void driver_free_run(run *r);                    /* everything r owns */
+/* The output fields, n each, and the data of ydot, ele, ewt, in one block
+ * of at least `work` doubles (r->work). */
+int driver_alloc_fields(run *r, long n, size_t work);
+void driver_free_run(run *r); /* everything r owns */
 int driver_finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out);
 
 /* driver_output.c */

@@ -86,7 +86,7 @@ int sl_driver_linear(const sl_params *p, const sl_driver_opts *o, sl_run_info *i
   int rc = SL_OK;
   long n = p->cells;
   if ((rc = sl_grid_create(&r->g, n, p->xmin, p->xmax)) < 0) goto cleanup;
-  if ((rc = driver_alloc_fields(r, n)) < 0) goto cleanup;
+  if ((rc = driver_alloc_fields(r, n, 0)) < 0) goto cleanup;
   if (p->initial == SL_INITIAL_STEP) {
     /* the step: the infinite-line solution by quadrature, the reference of
      * the paper's figures, in the step's frame x - x_step (the cell
