@@ -257,6 +257,36 @@ Test(elastic, exposed_transforms_match_naive_sums)
   }
 }
 
+/* The sine series at the cell centres (u_s's) on odd and even sizes, in and
+ * out of place (sl_elastic_dst3's reversal has a middle element for odd N;
+ * 131075 runs the FFTs in place): against naive sums at a few cells. */
+Test(elastic, sine_series_odd_and_even_sizes)
+{
+  const long sizes[] = {5, 12, 1023, 131075};
+  for (int k = 0; k < 4; k++) {
+    long n = sizes[k];
+    sl_grid *g;
+    sl_elastic *e = layer(&g, n, -20e-6, 20e-6);
+    double *S = malloc(8 * n), *x = malloc(8 * n);
+    cr_assert(S && x);
+    for (long m = 0; m < n; m++) S[m] = 1e-8 * cos(0.37 * m + 0.2) / (1.0 + 0.01 * m);
+    sl_elastic_sin_series(e, S, x);
+    double sm = 0;
+    for (long m = 1; m < n; m++) sm += fabs(S[m]);
+    const long cells[] = {0, 1, n / 2, n - 2, n - 1};
+    for (int q = 0; q < 5; q++) {
+      long i = cells[q];
+      long double sum = 0, xi = (i + 0.5L) / n;
+      for (long m = 1; m < n; m++) sum += 2 * S[m] * sinl(M_PI * (long double)m * xi);
+      cr_assert(fabs(x[i] - (double)sum) < 1e-14 * sm, "n = %ld, cell %ld: %g vs %g", n, i, x[i],
+                (double)sum);
+    }
+    free(S), free(x);
+    sl_elastic_destroy(&e);
+    sl_grid_destroy(&g);
+  }
+}
+
 /* Large sizes, even and odd, where elastic.c runs its FFTs in place
  * (FFT_INPLACE_MIN): a few cosine coefficients against naive sums, the
  * round trip, p = -gamma D2 (h - h0), and the nonlinear mass solve's

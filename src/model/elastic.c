@@ -6,7 +6,8 @@
  * A cosine mode 2 X_m cos(lambda_m (x - xmin)) of the pressure gives the sine
  * mode 2 X_m (i k_s~/mu) sin(lambda_m (x - xmin)) of u_s.  At the faces
  * (x - xmin = j dx, j = 1..N-1) that is RODFT00 of size N-1 (input index m-1);
- * at the cell centres it is RODFT01 of size N with the m = N input set to 0.
+ * at the cell centres it is RODFT01 of size N with the m = N input set to 0
+ * (through the DCT-III: sl_elastic_dst3).
  * The face-to-cell difference of a face sine series with coefficients c_m is
  * the cosine series with coefficients sigma_m c_m, which makes M0 diagonal;
  * conversely the face values are dx times the running sum of that cosine
@@ -92,6 +93,23 @@ void sl_elastic_dct3(sl_elastic *e, const double *in, double *out)
   const double *restrict v = e->fv;
   for (long j = 0; 2 * j < n; j++) out[2 * j] = v[j];
   for (long j = 0; 2 * j + 1 < n; j++) out[2 * j + 1] = v[n - 1 - j];
+}
+
+/* out = RODFT01(in) = (-1)^k in_{N-1} + 2 sum_{j<N-1} in_j sin(pi (j+1)(2k+1)/(2N)),
+ * by RODFT01(x)_k = (-1)^k REDFT01(x reversed)_k (j -> N-1-j turns each sine
+ * into (-1)^k times a cosine): one more use of dct3's real FFT, rather than
+ * a plan of its own, with its own twiddles and execution buffers.
+ * in (n values) is reversed in place. */
+void sl_elastic_dst3(sl_elastic *e, double *in, double *out)
+{
+  long n = e->n;
+  for (long j = 0; j < n - 1 - j; j++) {
+    double t = in[j];
+    in[j] = in[n - 1 - j];
+    in[n - 1 - j] = t;
+  }
+  sl_elastic_dct3(e, in, out);
+  for (long k = 1; k < n; k += 2) out[k] = -out[k];
 }
 
 /* fV <- the r2c of the reordered x: dct2's first half. */
@@ -224,8 +242,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   int nn = (int)n;
   e->r2c = fftw_plan_dft_r2c_1d(nn, e->fv, e->fV, FFTW_ESTIMATE);
   e->c2r = fftw_plan_dft_c2r_1d(nn, e->fV, e->fv, FFTW_ESTIMATE);
-  e->dst_cell = fftw_plan_r2r_1d(nn, e->w1, e->w2, FFTW_RODFT01, FFTW_ESTIMATE);
-  if (!e->r2c || !e->c2r || !e->dst_cell) {
+  if (!e->r2c || !e->c2r) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_LIB, "FFTW could not make a plan for %ld points", n);
   }
@@ -294,7 +311,6 @@ void sl_elastic_destroy(sl_elastic **E)
   sl_elastic *e = *E;
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
-  if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
   double *arrs[] = {e->a,  e->m0,   e->to_p, e->to_us, e->w0,  e->w1,  e->w2, e->tc,
                     e->ts, e->warm, e->iks0, e->tt,    e->rr,  e->pc,  e->cc, e->p0,
                     e->xr, e->xq,   e->kf,   e->ikf,   e->phi, e->sigf};
@@ -413,8 +429,7 @@ void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0, double 
       y = 0.0; /* the spectrum is not transformed back */
     });
     w1[n - 1] = 0.0; /* no m = N mode in a DCT-II of size N */
-    fftw_execute(e->dst_cell);
-    memcpy(us, e->w2, (size_t)n * sizeof(double));
+    sl_elastic_dst3(e, w1, us);
   }
 }
 
@@ -598,6 +613,5 @@ void sl_elastic_sin_series(sl_elastic *e, const double *S, double *x)
   long n = e->n;
   for (long m = 1; m < n; m++) e->w1[m - 1] = S[m];
   e->w1[n - 1] = 0.0; /* as in sl_elastic_fields: no m = N mode */
-  fftw_execute(e->dst_cell);
-  memcpy(x, e->w2, (size_t)n * sizeof(double));
+  sl_elastic_dst3(e, e->w1, x);
 }

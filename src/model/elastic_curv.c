@@ -226,8 +226,7 @@ void sl_elastic_curv_us(sl_elastic *e, const double *p, double *us, double *us_f
   if (us) {
     for (long m = 1; m < n; m++) e->w1[m - 1] = e->ikmu[m] * Q[m];
     e->w1[n - 1] = 0.0; /* no m = N mode in a DCT-II of size N */
-    fftw_execute(e->dst_cell);
-    memcpy(us, e->w2, (size_t)n * sizeof(double));
+    sl_elastic_dst3(e, e->w1, us);
   }
   if (us_f) {
     e->w1[0] = 0.0;

@@ -31,7 +31,7 @@ struct sl_elastic {
       *w2; /* work, n + 1 each (w1, w2: also the mass and preconditioner solves' coefficients) */
   double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
   fftw_complex *fV;     /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
-  fftw_plan r2c, c2r, dst_cell;
+  fftw_plan r2c, c2r;
   /* Nonlinear wall shear only (NULL otherwise), n + 1 each: the shear-free
    * i k_s~ and T~ at lambda_m, rr_m = gamma sigma_m i k_s~/(mu (1 + a_m)),
    * the last solve's pressure coefficients P and traction divergence c, and
@@ -67,6 +67,8 @@ struct sl_elastic {
 
 /* out = REDFT01(in) (elastic.c has the conventions); in may equal out. */
 void sl_elastic_dct3(sl_elastic *e, const double *in, double *out);
+/* out = RODFT01(in) through the DCT-III (elastic.c); in is reversed in place. */
+void sl_elastic_dst3(sl_elastic *e, double *in, double *out);
 /* w1 <- the cosine coefficients of cell data x; y <- the cell data of w1. */
 void sl_elastic_forward(sl_elastic *e, const double *x);
 void sl_elastic_backward(sl_elastic *e, double *y);

@@ -136,8 +136,7 @@ void sl_elastic_shear_fields(sl_elastic *e, const double *Delta, double *hmh0, d
     for (long m = 1; m < n; m++)
       e->w1[m - 1] = e->ikf[m] * P[m] + e->tt[m] * imu * c[m] / e->sigf[m];
     e->w1[n - 1] = 0.0;
-    fftw_execute(e->dst_cell);
-    memcpy(us, e->w2, (size_t)n * sizeof(double));
+    sl_elastic_dst3(e, e->w1, us);
   }
   if (us_f) {
     e->w1[0] = 0.0;
