@@ -19,9 +19,11 @@ struct sl_film {
   int order;           /* 2 or 4 ([grid] order, sl_stencil.h) */
   sl_drag drag;        /* SL_DRAG_OFF on a rigid substrate */
   sl_wall_shear shear; /* SL_WALL_SHEAR_OFF on a rigid substrate */
-  double *pc;          /* n: pressure, Pa (last RHS or sl_film_faces) */
+  double *pc;          /* n: pressure, Pa (last RHS or sl_film_faces); scratch after them
+                        * (jtimes, the preconditioner's probe) */
   double *f;           /* n: f(Delta) of the last RHS (wall shear, full curvature only) */
-  double *dH;          /* n+1: face thickness excess over h0 (nonlinear drag) */
+  double *dH;          /* n+1: face thickness excess over h0 (nonlinear drag) of the RHS
+                        * state; scratch after it (the preconditioner's probe) */
   /* Face coefficients at the state of the last sl_film_faces() call
    * (n+1 each, faces 1..n-1 used): mobility, its derivatives with respect to
    * the left and right thickness, the pressure gradient, and (nonlinear drag)

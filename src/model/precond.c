@@ -35,11 +35,13 @@ struct sl_precond {
   double *y0;   /* n: the state of the last Jacobian (J_loc is probed again from it) */
   /* The setup's scratch, slices of work (see sl_precond_work_size): K~'s
    * values Ax and pattern Ap, Ai (KLU's int version: 4-byte indices), read
-   * by KLU only inside klu_factor / klu_refactor, and three probe vectors;
-   * the pattern is written again at each setup, so the owner of work may
-   * use it between setups. */
+   * by KLU only inside klu_factor / klu_refactor, and the probe's result
+   * out; the pattern is written again at each setup, so the owner of work
+   * may use it between setups.  The probe vector and its pressure are the
+   * film's RHS scratch pc and dH (assemble), which nothing reads across a
+   * setup. */
   double *work, *own_work; /* own_work: allocated here when the caller gave none */
-  double *v, *w, *out;
+  double *out;
   const double *a;  /* the elastic symbol a (NULL on a rigid substrate) */
   const double *m0; /* M0 symbol, or NULL without drag */
   double *corr;     /* n: the cosine-space correction of the last setup */
@@ -69,12 +71,12 @@ static int half_bandwidth(const sl_film *F, int band, int *band_out, int *lw_out
   return band > lw ? band : lw;
 }
 
-/* work's layout: Ax (bw n), v, w, out (n each), then Ai (bw n) and Ap (n + 1) as ints. */
+/* work's layout: Ax (bw n), out (n), then Ai (bw n) and Ap (n + 1) as ints. */
 size_t sl_precond_work_size(const sl_film *F, int band)
 {
   size_t n = (size_t)F->n, bw = 2 * (size_t)half_bandwidth(F, band, NULL, NULL) + 1;
   size_t ints = bw * n + n + 1;
-  return bw * n + 3 * n + (ints * sizeof(int) + sizeof(double) - 1) / sizeof(double);
+  return bw * n + n + (ints * sizeof(int) + sizeof(double) - 1) / sizeof(double);
 }
 
 /* The fixed band pattern, in compressed columns, into Ap, Ai. */
@@ -123,9 +125,7 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band, double *work)
   }
   P->work = work;
   P->Ax = work;
-  P->v = P->Ax + bw * n;
-  P->w = P->v + n;
-  P->out = P->w + n;
+  P->out = P->Ax + bw * n;
   P->Ai = (int *)(P->out + n);
   P->Ap = P->Ai + bw * n;
   fill_pattern(P);
@@ -212,10 +212,11 @@ static void assemble(sl_precond *P, const double *Delta, double g)
   /* Probe with combs e_c + e_{c+nb} + ...: columns nb = 2 lw + 1 apart do
    * not overlap in a matrix of half bandwidth lw. */
   int lw = P->lw, nb = 2 * lw + 1;
+  double *v = F->pc, *w = F->dH; /* film scratch: free once sl_film_faces has used pc */
   for (int c = 0; c < nb; c++) {
-    memset(P->v, 0, (size_t)n * sizeof(double));
-    for (long j = c; j < n; j += nb) P->v[j] = 1.0;
-    local_jac_apply(P, P->v, P->out, P->w);
+    memset(v, 0, (size_t)n * sizeof(double));
+    for (long j = c; j < n; j += nb) v[j] = 1.0;
+    local_jac_apply(P, v, P->out, w);
     for (long j = c; j < n; j += nb) {
       long i0 = lmax(0, j - P->hb);
       for (long i = lmax(0, j - lw); i <= lmin(n - 1, j + lw); i++)
