@@ -163,6 +163,9 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band, double *work)
   /* A band matrix is its own best ordering: natural order keeps L and U in
    * the band, and it is irreducible, so the BTF search is wasted. */
   P->common.btf = 0;
+  /* K~ = I + B~ + g J_loc: rows of one scale (the identity's), so KLU's row
+   * scaling buys nothing and would keep n more doubles (Rs). */
+  P->common.scale = 0;
   P->sym = klu_analyze_given((int)n, P->Ap, P->Ai, NULL, NULL, &P->common);
   if (!P->sym) {
     int status = P->common.status;
