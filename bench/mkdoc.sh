@@ -20,7 +20,8 @@ VARS=(-v quick="$(m quick)" -v reps="$(m reps)" -v refn="$(m ref_cells)" -v refr
   -v wp_decks="$(m wp_decks)" -v wp_cells="$(m wp_cells)" -v wp_rtols="$(m wp_rtols)"
   -v wp_cells_hard="$(m wp_cells_hard)" -v wp_rtols_hard="$(m wp_rtols_hard)"
   -v cost_outputs="$(m cost_outputs)" -v tiny_cells="$(m tiny_cells)" -v cref_rtol="$(m cref_rtol)"
-  -v shear_ref_cells="$(m shear_ref_cells)" -v order4="$(m order4)" -v refs="$(m ref_scheme)" -v v010="$(m v010)")
+  -v shear_ref_cells="$(m shear_ref_cells)" -v order4="$(m order4)" -v refs="$(m ref_scheme)" -v v010="$(m v010)"
+  -v MEMPARTS="$(dirname "$0")/memory_parts.md")
 
 # ---------------------------------------------------------------------- part 1: issue 13
 awk -F, "${VARS[@]}" '
@@ -294,6 +295,10 @@ END {
       print "| " sname(s) " | " n " | " g(k, "reps") " | " fmt(g(k, "wall_median_s"), "%.3f") " | " g(k, "steps") " | " fmt(g(k, "time_per_step_ms"), "%.3f") " | " fmt(q, "%.2f") " | " fmt(qn, "%.2f") " | " fmt(qc, "%.2f") " | " fmt(g(k, "krylov_per_newton"), "%.2f") " | " fmt(g(k, "peak_rss_kB") * 1.024e-3, "%.1f") " | " fmt(g(k, "peak_rss_kB") * 1.024 / n, "%.3f") " | " fmt(dk, "%.3f") " |" (ok(k) ? "" : " failed: " g(k, "status"))
     }
   }
+  print ""
+  # the peak memory by part: measured by hand (bench/memory_parts.md says how), copied as it is
+  while ((getline line < MEMPARTS) > 0) print line
+  close(MEMPARTS)
   print ""
 
   # ------------------------------------------------------------------ per-step overheads

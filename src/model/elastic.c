@@ -28,7 +28,8 @@
  *
  * Fused spectral passes.  The half-complex spectrum V of the reordered data
  * holds the DCT-II coefficients in pairs: V_k gives X_k = tc_k Re V_k +
- * ts_k Im V_k and X_{N-k} = tc_{N-k} Re V_k - ts_{N-k} Im V_k, and the DCT-III
+ * ts_k Im V_k and X_{N-k} = tc_{N-k} Re V_k - ts_{N-k} Im V_k (ts_k = tc_{N-k}:
+ * one array holds both), and the DCT-III
  * of coefficients Y needs exactly V'_k = (Y_k tc_k + Y_{N-k} ts_k,
  * Y_k ts_k - Y_{N-k} tc_k)/2 (with Y_N = 0 for k = 0; for even N, k = N/2
  * pairs with itself).  So an operation that is diagonal in cosine space
@@ -66,13 +67,13 @@ static void dct2(sl_elastic *e, const double *in, double *out)
 {
   long n = e->n, h = n / 2;
   double *restrict v = e->fv;
-  const double *restrict tc = e->tc, *restrict ts = e->ts;
+  const double *restrict tc = e->tc;                /* 2 sin(pi k/(2N)) = tc[N - k] */
   const double *restrict V = (const double *)e->fV; /* re, im interleaved */
   for (long j = 0; 2 * j < n; j++) v[j] = in[2 * j];
   for (long j = 0; 2 * j + 1 < n; j++) v[n - 1 - j] = in[2 * j + 1];
   fftw_execute(e->r2c);
-  for (long k = 0; k <= h; k++) out[k] = tc[k] * V[2 * k] + ts[k] * V[2 * k + 1];
-  for (long k = h + 1; k < n; k++) out[k] = tc[k] * V[2 * (n - k)] - ts[k] * V[2 * (n - k) + 1];
+  for (long k = 0; k <= h; k++) out[k] = tc[k] * V[2 * k] + tc[n - k] * V[2 * k + 1];
+  for (long k = h + 1; k < n; k++) out[k] = tc[k] * V[2 * (n - k)] - tc[n - k] * V[2 * (n - k) + 1];
 }
 
 /* out = REDFT01(in) = in_0 + 2 sum_{m>=1} in_m cos(pi m (2k+1)/(2N)). */
@@ -80,14 +81,14 @@ void sl_elastic_dct3(sl_elastic *e, const double *in, double *out)
 {
   long n = e->n, h = n / 2;
   double *restrict V = (double *)e->fV;
-  const double *restrict tc = e->tc, *restrict ts = e->ts;
-  /* tc, ts hold 2 cos, 2 sin (the DCT-II's factor 2): halve them here. */
+  const double *restrict tc = e->tc; /* 2 sin(pi k/(2N)) = tc[N - k] */
+  /* tc holds 2 cos (the DCT-II's factor 2): halve it here. */
   V[0] = 0.5 * in[0] * tc[0];
-  V[1] = 0.5 * in[0] * ts[0];
+  V[1] = 0.5 * in[0] * tc[n];
   for (long k = 1; k <= h; k++) {
     double a = in[k], b = in[n - k];
-    V[2 * k] = 0.5 * (a * tc[k] + b * ts[k]);
-    V[2 * k + 1] = 0.5 * (a * ts[k] - b * tc[k]);
+    V[2 * k] = 0.5 * (a * tc[k] + b * tc[n - k]);
+    V[2 * k + 1] = 0.5 * (a * tc[n - k] - b * tc[k]);
   }
   fftw_execute(e->c2r);
   const double *restrict v = e->fv;
@@ -148,42 +149,42 @@ static void store(sl_elastic *e, double *y)
   do {                                                                                             \
     long n_ = (e)->n;                                                                              \
     double *restrict V_ = (double *)(e)->fV;                                                       \
-    const double *restrict tc_ = (e)->tc, *restrict ts_ = (e)->ts;                                 \
+    const double *restrict tc_ = (e)->tc; /* 2 sin(pi k/(2N)) = tc_[N - k] */                      \
     {                                                                                              \
       const long M = 0;                                                                            \
-      const double X = tc_[0] * V_[0] + ts_[0] * V_[1];                                            \
+      const double X = tc_[0] * V_[0] + tc_[n_] * V_[1];                                           \
       double Y;                                                                                    \
       BODY;                                                                                        \
       V_[0] = 0.5 * Y * tc_[0];                                                                    \
-      V_[1] = 0.5 * Y * ts_[0];                                                                    \
+      V_[1] = 0.5 * Y * tc_[n_];                                                                   \
     }                                                                                              \
     for (long k_ = 1; 2 * k_ < n_; k_++) {                                                         \
       long q_ = n_ - k_;                                                                           \
       double re_ = V_[2 * k_], im_ = V_[2 * k_ + 1], ya_, yb_;                                     \
       {                                                                                            \
         const long M = k_;                                                                         \
-        const double X = tc_[k_] * re_ + ts_[k_] * im_;                                            \
+        const double X = tc_[k_] * re_ + tc_[q_] * im_;                                            \
         double Y;                                                                                  \
         BODY;                                                                                      \
         ya_ = Y;                                                                                   \
       }                                                                                            \
       {                                                                                            \
         const long M = q_;                                                                         \
-        const double X = tc_[q_] * re_ - ts_[q_] * im_;                                            \
+        const double X = tc_[q_] * re_ - tc_[k_] * im_;                                            \
         double Y;                                                                                  \
         BODY;                                                                                      \
         yb_ = Y;                                                                                   \
       }                                                                                            \
-      V_[2 * k_] = 0.5 * (ya_ * tc_[k_] + yb_ * ts_[k_]);                                          \
-      V_[2 * k_ + 1] = 0.5 * (ya_ * ts_[k_] - yb_ * tc_[k_]);                                      \
+      V_[2 * k_] = 0.5 * (ya_ * tc_[k_] + yb_ * tc_[q_]);                                          \
+      V_[2 * k_ + 1] = 0.5 * (ya_ * tc_[q_] - yb_ * tc_[k_]);                                      \
     }                                                                                              \
     if (n_ % 2 == 0) {                                                                             \
       const long M = n_ / 2;                                                                       \
-      const double X = tc_[M] * V_[2 * M] + ts_[M] * V_[2 * M + 1];                                \
+      const double X = tc_[M] * V_[2 * M] + tc_[n_ - M] * V_[2 * M + 1];                           \
       double Y;                                                                                    \
       BODY;                                                                                        \
-      V_[2 * M] = 0.5 * (Y * tc_[M] + Y * ts_[M]);                                                 \
-      V_[2 * M + 1] = 0.5 * (Y * ts_[M] - Y * tc_[M]);                                             \
+      V_[2 * M] = 0.5 * (Y * tc_[M] + Y * tc_[n_ - M]);                                            \
+      V_[2 * M + 1] = 0.5 * (Y * tc_[n_ - M] - Y * tc_[M]);                                        \
     }                                                                                              \
   } while (0)
 
@@ -205,9 +206,9 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   e->shear = p->wall_shear;
   e->screen = p->shear_screening;
   e->order = p->order == 4 ? 4 : 2;
-  double **arrs[] = {&e->a,  &e->m0,   &e->to_p, &e->to_us, &e->w0,  &e->w1, &e->w2, &e->tc,
-                     &e->ts, &e->warm, &e->sigf, &e->iks0,  &e->tt,  &e->rr, &e->pc, &e->cc,
-                     &e->p0, &e->xr,   &e->xq,   &e->kf,    &e->ikf, &e->phi};
+  double **arrs[] = {&e->a,  &e->m0,   &e->to_p, &e->to_us, &e->w0, &e->w1,  &e->w2,
+                     &e->tc, &e->warm, &e->sigf, &e->iks0,  &e->tt, &e->rr,  &e->pc,
+                     &e->cc, &e->p0,   &e->xr,   &e->xq,    &e->kf, &e->ikf, &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
   for (size_t k = 0; k < narr; k++) {
@@ -284,7 +285,6 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     double us = (iks / mu) * gam * s2 / (1.0 + a);
     e->sigf[m] = sf;
     e->tc[m] = 2.0 * cos(M_PI * (double)m / (2.0 * (double)n));
-    e->ts[m] = 2.0 * sin(M_PI * (double)m / (2.0 * (double)n));
     e->a[m] = a;
     e->to_p[m] = gam * s2 * (inv2n / (1.0 + a)); /* gamma s2 times to_h */
     e->to_us[m] = us;
@@ -301,6 +301,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
       e->ikf[m] = iks / mu;
     }
   }
+  e->tc[n] = 0.0; /* 2 cos(pi/2), exactly: tc[N - 0] stands for 2 sin 0 */
   *E = e;
   return SL_OK;
 }
@@ -311,9 +312,9 @@ void sl_elastic_destroy(sl_elastic **E)
   sl_elastic *e = *E;
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
-  double *arrs[] = {e->a,  e->m0,   e->to_p, e->to_us, e->w0,  e->w1,  e->w2, e->tc,
-                    e->ts, e->warm, e->iks0, e->tt,    e->rr,  e->pc,  e->cc, e->p0,
-                    e->xr, e->xq,   e->kf,   e->ikf,   e->phi, e->sigf};
+  double *arrs[] = {e->a,  e->m0,   e->to_p, e->to_us, e->w0,  e->w1,  e->w2,
+                    e->tc, e->warm, e->iks0, e->tt,    e->rr,  e->pc,  e->cc,
+                    e->p0, e->xr,   e->xq,   e->kf,    e->ikf, e->phi, e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);

@@ -29,8 +29,9 @@ struct sl_elastic {
   int warm_ok;   /* warm holds one */
   double *w0, *w1,
       *w2; /* work, n + 1 each (w1, w2: also the mass and preconditioner solves' coefficients) */
-  double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
-  fftw_complex *fV;     /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
+  double *fv, *tc;  /* Makhoul: reordered real data, twiddles tc_k = 2 cos(pi k/(2N)), k = 0..N
+                    * (2 sin(pi k/(2N)) = tc_{N-k}) */
+  fftw_complex *fV; /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
   fftw_plan r2c, c2r;
   /* Nonlinear wall shear only (NULL otherwise), n + 1 each: the shear-free
    * i k_s~ and T~ at lambda_m, rr_m = gamma sigma_m i k_s~/(mu (1 + a_m)),
