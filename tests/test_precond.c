@@ -2,6 +2,8 @@
  * full band.  And it conserves mass with a truncated band. */
 #include <criterion/criterion.h>
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "sl_film.h"
 #include "sl_precond.h"
@@ -184,4 +186,55 @@ Test(precond, exact_on_a_compressible_layer)
         cr_assert(e < 1e-9, "order %d, band %d, g = %g: residual %g", o, bands[b], g, e);
       }
   }
+}
+
+/* The scratch a caller lends (sl_precond_create's work, which the driver
+ * also keeps its output fields in) may be overwritten between setups: with
+ * it filled with NaN after every setup, the solves are bit for bit those of
+ * a preconditioner with its own scratch, through a fresh setup, one that
+ * reuses the Jacobian (jok) and one at a new state; and the film's RHS,
+ * whose scratch the probe uses, is that of a film never set up. */
+Test(precond, borrowed_work_may_be_overwritten_between_setups)
+{
+  sl_params p = base();
+  p.order = 4;
+  p.mobility = SL_MOBILITY_NONLINEAR;
+  p.drag = SL_DRAG_NONLINEAR;
+  sl_grid *G1, *G2, *G3;
+  sl_film *F1 = make_film(&p, &G1), *F2 = make_film(&p, &G2), *F3 = make_film(&p, &G3);
+  sl_precond *P1, *P2;
+  size_t nw = sl_precond_work_size(F2, 4);
+  double *work = malloc(nw * sizeof *work);
+  cr_assert(work);
+  cr_assert_eq(sl_precond_create(&P1, F1, 4, NULL), 0);
+  cr_assert_eq(sl_precond_create(&P2, F2, 4, work), 0);
+  double y[N], r[N], z1[N], z2[N], f2[N], f3[N];
+  const double g[3] = {37.0, 11.3, 52.9};
+  const int jok[3] = {0, 1, 0};
+  for (int s = 0; s < 3; s++) {
+    for (int i = 0; i < N; i++)
+      y[i] = (0.5 - 0.1 * s) * p.h2 * tanh((G1->x[i] - 0.2e-6 * s) / 0.3e-6);
+    int c1, c2;
+    cr_assert_eq(sl_precond_setup(P1, y, g[s], jok[s], &c1), 0);
+    cr_assert_eq(sl_precond_setup(P2, y, g[s], jok[s], &c2), 0);
+    cr_assert_eq(c1, c2);
+    for (size_t k = 0; k < nw; k++) work[k] = NAN;
+    for (int i = 0; i < N; i++) r[i] = 1e-9 * sin(1.7 * i + 0.4 + s) * (1 + 0.1 * i);
+    cr_assert_eq(sl_precond_solve(P1, r, z1), 0);
+    cr_assert_eq(sl_precond_solve(P2, r, z2), 0);
+    for (int i = 0; i < N; i++) {
+      cr_assert(isfinite(z2[i]), "setup %d, cell %d", s, i);
+      cr_assert(memcmp(&z1[i], &z2[i], sizeof z1[i]) == 0, "setup %d, cell %d: %.17g vs %.17g", s,
+                i, z1[i], z2[i]);
+    }
+    cr_assert_eq(sl_film_rhs(F2, y, f2), 0);
+    cr_assert_eq(sl_film_rhs(F3, y, f3), 0);
+    cr_assert(memcmp(f2, f3, sizeof f2) == 0, "setup %d: the RHS after a setup", s);
+  }
+  sl_precond_destroy(&P1);
+  sl_precond_destroy(&P2);
+  free(work);
+  destroy_film(&F1, &G1);
+  destroy_film(&F2, &G2);
+  destroy_film(&F3, &G3);
 }
