@@ -6,7 +6,8 @@
  * A cosine mode 2 X_m cos(lambda_m (x - xmin)) of the pressure gives the sine
  * mode 2 X_m (i k_s~/mu) sin(lambda_m (x - xmin)) of u_s.  At the faces
  * (x - xmin = j dx, j = 1..N-1) that is RODFT00 of size N-1 (input index m-1);
- * at the cell centres it is RODFT01 of size N with the m = N input set to 0.
+ * at the cell centres it is RODFT01 of size N with the m = N input set to 0
+ * (through the DCT-III: sl_elastic_dst3).
  * The face-to-cell difference of a face sine series with coefficients c_m is
  * the cosine series with coefficients sigma_m c_m, which makes M0 diagonal;
  * conversely the face values are dx times the running sum of that cosine
@@ -27,7 +28,8 @@
  *
  * Fused spectral passes.  The half-complex spectrum V of the reordered data
  * holds the DCT-II coefficients in pairs: V_k gives X_k = tc_k Re V_k +
- * ts_k Im V_k and X_{N-k} = tc_{N-k} Re V_k - ts_{N-k} Im V_k, and the DCT-III
+ * ts_k Im V_k and X_{N-k} = tc_{N-k} Re V_k - ts_{N-k} Im V_k (ts_k = tc_{N-k}:
+ * one array holds both), and the DCT-III
  * of coefficients Y needs exactly V'_k = (Y_k tc_k + Y_{N-k} ts_k,
  * Y_k ts_k - Y_{N-k} tc_k)/2 (with Y_N = 0 for k = 0; for even N, k = N/2
  * pairs with itself).  So an operation that is diagonal in cosine space
@@ -65,13 +67,13 @@ static void dct2(sl_elastic *e, const double *in, double *out)
 {
   long n = e->n, h = n / 2;
   double *restrict v = e->fv;
-  const double *restrict tc = e->tc, *restrict ts = e->ts;
+  const double *restrict tc = e->tc;                /* 2 sin(pi k/(2N)) = tc[N - k] */
   const double *restrict V = (const double *)e->fV; /* re, im interleaved */
   for (long j = 0; 2 * j < n; j++) v[j] = in[2 * j];
   for (long j = 0; 2 * j + 1 < n; j++) v[n - 1 - j] = in[2 * j + 1];
   fftw_execute(e->r2c);
-  for (long k = 0; k <= h; k++) out[k] = tc[k] * V[2 * k] + ts[k] * V[2 * k + 1];
-  for (long k = h + 1; k < n; k++) out[k] = tc[k] * V[2 * (n - k)] - ts[k] * V[2 * (n - k) + 1];
+  for (long k = 0; k <= h; k++) out[k] = tc[k] * V[2 * k] + tc[n - k] * V[2 * k + 1];
+  for (long k = h + 1; k < n; k++) out[k] = tc[k] * V[2 * (n - k)] - tc[n - k] * V[2 * (n - k) + 1];
 }
 
 /* out = REDFT01(in) = in_0 + 2 sum_{m>=1} in_m cos(pi m (2k+1)/(2N)). */
@@ -79,19 +81,36 @@ void sl_elastic_dct3(sl_elastic *e, const double *in, double *out)
 {
   long n = e->n, h = n / 2;
   double *restrict V = (double *)e->fV;
-  const double *restrict tc = e->tc, *restrict ts = e->ts;
-  /* tc, ts hold 2 cos, 2 sin (the DCT-II's factor 2): halve them here. */
+  const double *restrict tc = e->tc; /* 2 sin(pi k/(2N)) = tc[N - k] */
+  /* tc holds 2 cos (the DCT-II's factor 2): halve it here. */
   V[0] = 0.5 * in[0] * tc[0];
-  V[1] = 0.5 * in[0] * ts[0];
+  V[1] = 0.5 * in[0] * tc[n];
   for (long k = 1; k <= h; k++) {
     double a = in[k], b = in[n - k];
-    V[2 * k] = 0.5 * (a * tc[k] + b * ts[k]);
-    V[2 * k + 1] = 0.5 * (a * ts[k] - b * tc[k]);
+    V[2 * k] = 0.5 * (a * tc[k] + b * tc[n - k]);
+    V[2 * k + 1] = 0.5 * (a * tc[n - k] - b * tc[k]);
   }
   fftw_execute(e->c2r);
   const double *restrict v = e->fv;
   for (long j = 0; 2 * j < n; j++) out[2 * j] = v[j];
   for (long j = 0; 2 * j + 1 < n; j++) out[2 * j + 1] = v[n - 1 - j];
+}
+
+/* out = RODFT01(in) = (-1)^k in_{N-1} + 2 sum_{j<N-1} in_j sin(pi (j+1)(2k+1)/(2N)),
+ * by RODFT01(x)_k = (-1)^k REDFT01(x reversed)_k (j -> N-1-j turns each sine
+ * into (-1)^k times a cosine): one more use of dct3's real FFT, rather than
+ * a plan of its own, with its own twiddles and execution buffers.
+ * in (n values) is reversed in place. */
+void sl_elastic_dst3(sl_elastic *e, double *in, double *out)
+{
+  long n = e->n;
+  for (long j = 0; j < n - 1 - j; j++) {
+    double t = in[j];
+    in[j] = in[n - 1 - j];
+    in[n - 1 - j] = t;
+  }
+  sl_elastic_dct3(e, in, out);
+  for (long k = 1; k < n; k += 2) out[k] = -out[k];
 }
 
 /* fV <- the r2c of the reordered x: dct2's first half. */
@@ -130,42 +149,42 @@ static void store(sl_elastic *e, double *y)
   do {                                                                                             \
     long n_ = (e)->n;                                                                              \
     double *restrict V_ = (double *)(e)->fV;                                                       \
-    const double *restrict tc_ = (e)->tc, *restrict ts_ = (e)->ts;                                 \
+    const double *restrict tc_ = (e)->tc; /* 2 sin(pi k/(2N)) = tc_[N - k] */                      \
     {                                                                                              \
       const long M = 0;                                                                            \
-      const double X = tc_[0] * V_[0] + ts_[0] * V_[1];                                            \
+      const double X = tc_[0] * V_[0] + tc_[n_] * V_[1];                                           \
       double Y;                                                                                    \
       BODY;                                                                                        \
       V_[0] = 0.5 * Y * tc_[0];                                                                    \
-      V_[1] = 0.5 * Y * ts_[0];                                                                    \
+      V_[1] = 0.5 * Y * tc_[n_];                                                                   \
     }                                                                                              \
     for (long k_ = 1; 2 * k_ < n_; k_++) {                                                         \
       long q_ = n_ - k_;                                                                           \
       double re_ = V_[2 * k_], im_ = V_[2 * k_ + 1], ya_, yb_;                                     \
       {                                                                                            \
         const long M = k_;                                                                         \
-        const double X = tc_[k_] * re_ + ts_[k_] * im_;                                            \
+        const double X = tc_[k_] * re_ + tc_[q_] * im_;                                            \
         double Y;                                                                                  \
         BODY;                                                                                      \
         ya_ = Y;                                                                                   \
       }                                                                                            \
       {                                                                                            \
         const long M = q_;                                                                         \
-        const double X = tc_[q_] * re_ - ts_[q_] * im_;                                            \
+        const double X = tc_[q_] * re_ - tc_[k_] * im_;                                            \
         double Y;                                                                                  \
         BODY;                                                                                      \
         yb_ = Y;                                                                                   \
       }                                                                                            \
-      V_[2 * k_] = 0.5 * (ya_ * tc_[k_] + yb_ * ts_[k_]);                                          \
-      V_[2 * k_ + 1] = 0.5 * (ya_ * ts_[k_] - yb_ * tc_[k_]);                                      \
+      V_[2 * k_] = 0.5 * (ya_ * tc_[k_] + yb_ * tc_[q_]);                                          \
+      V_[2 * k_ + 1] = 0.5 * (ya_ * tc_[q_] - yb_ * tc_[k_]);                                      \
     }                                                                                              \
     if (n_ % 2 == 0) {                                                                             \
       const long M = n_ / 2;                                                                       \
-      const double X = tc_[M] * V_[2 * M] + ts_[M] * V_[2 * M + 1];                                \
+      const double X = tc_[M] * V_[2 * M] + tc_[n_ - M] * V_[2 * M + 1];                           \
       double Y;                                                                                    \
       BODY;                                                                                        \
-      V_[2 * M] = 0.5 * (Y * tc_[M] + Y * ts_[M]);                                                 \
-      V_[2 * M + 1] = 0.5 * (Y * ts_[M] - Y * tc_[M]);                                             \
+      V_[2 * M] = 0.5 * (Y * tc_[M] + Y * tc_[n_ - M]);                                            \
+      V_[2 * M + 1] = 0.5 * (Y * tc_[n_ - M] - Y * tc_[M]);                                        \
     }                                                                                              \
   } while (0)
 
@@ -187,10 +206,9 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   e->shear = p->wall_shear;
   e->screen = p->shear_screening;
   e->order = p->order == 4 ? 4 : 2;
-  double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->to_us, &e->sig, &e->chat, &e->yhat,
-                     &e->w0,   &e->w1, &e->w2,   &e->tc,    &e->ts,  &e->warm, &e->sigf,
-                     &e->iks0, &e->tt, &e->rr,   &e->pc,    &e->cc,  &e->p0,   &e->xr,
-                     &e->xq,   &e->kf, &e->ikf,  &e->phi};
+  double **arrs[] = {&e->a,  &e->m0,   &e->to_p, &e->to_us, &e->w0, &e->w1,  &e->w2,
+                     &e->tc, &e->warm, &e->sigf, &e->iks0,  &e->tt, &e->rr,  &e->pc,
+                     &e->cc, &e->p0,   &e->xr,   &e->xq,    &e->kf, &e->ikf, &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
   for (size_t k = 0; k < narr; k++) {
@@ -231,8 +249,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   int nn = (int)n;
   e->r2c = fftw_plan_dft_r2c_1d(nn, e->fv, e->fV, FFTW_ESTIMATE);
   e->c2r = fftw_plan_dft_c2r_1d(nn, e->fV, e->fv, FFTW_ESTIMATE);
-  e->dst_cell = fftw_plan_r2r_1d(nn, e->w1, e->w2, FFTW_RODFT01, FFTW_ESTIMATE);
-  if (!e->r2c || !e->c2r || !e->dst_cell) {
+  if (!e->r2c || !e->c2r) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_LIB, "FFTW could not make a plan for %ld points", n);
   }
@@ -272,10 +289,8 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     }
     double a = gam * s2 * k / mu;
     double us = (iks / mu) * gam * s2 / (1.0 + a);
-    e->sig[m] = s;
     e->sigf[m] = sf;
     e->tc[m] = 2.0 * cos(M_PI * (double)m / (2.0 * (double)n));
-    e->ts[m] = 2.0 * sin(M_PI * (double)m / (2.0 * (double)n));
     e->a[m] = a;
     e->to_p[m] = gam * s2 * (inv2n / (1.0 + a)); /* gamma s2 times to_h */
     e->to_us[m] = us;
@@ -293,6 +308,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
       if (m) e->ikc[m] = iks0 / (mu * sf);
     }
   }
+  e->tc[n] = 0.0; /* 2 cos(pi/2), exactly: tc[N - 0] stands for 2 sin 0 */
   *E = e;
   return SL_OK;
 }
@@ -303,10 +319,9 @@ void sl_elastic_destroy(sl_elastic **E)
   sl_elastic *e = *E;
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
-  if (e->dst_cell) fftw_destroy_plan(e->dst_cell);
-  double *arrs[] = {e->a,  e->m0, e->to_p, e->to_us, e->sig,  e->chat, e->yhat, e->w0, e->w1,
-                    e->w2, e->tc, e->ts,   e->warm,  e->iks0, e->tt,   e->rr,   e->pc, e->cc,
-                    e->p0, e->xr, e->xq,   e->kf,    e->ikf,  e->phi,  e->sigf};
+  double *arrs[] = {e->a,  e->m0,   e->to_p, e->to_us, e->w0,  e->w1,  e->w2,
+                    e->tc, e->warm, e->iks0, e->tt,    e->rr,  e->pc,  e->cc,
+                    e->p0, e->xr,   e->xq,   e->kf,    e->ikf, e->phi, e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);
@@ -392,31 +407,41 @@ static inline double to_h(const sl_elastic *e, long m)
   return (1.0 / (2.0 * (double)e->n)) / (1.0 + e->a[m]);
 }
 
+/* Each field by its own fused pass (load, MODE_PASS, store: the same bits
+ * as dct2, the symbol product and dct3 in turn, see the banner) from the
+ * transform of Delta, rather than from one stored coefficient array: an
+ * array of n fewer, three more r2c at an output time. */
 void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0, double *delta, double *us,
                        double *p)
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
-  sl_elastic_forward(e, Delta);
-  memcpy(e->chat, e->w1, (size_t)n * sizeof(double));
+  const double *restrict a = e->a, *restrict to_p = e->to_p, *restrict to_us = e->to_us;
   if (hmh0) {
-    for (long m = 0; m < n; m++) e->w1[m] = e->chat[m] * to_h(e, m);
-    sl_elastic_backward(e, hmh0);
+    load(e, Delta);
+    MODE_PASS(e, m, x, y, y = x * to_h(e, m));
+    store(e, hmh0);
   }
   if (delta) {
     /* delta^ = (h - h0)^ - Delta^ = -a/(1+a) Delta^: no cancellation. */
-    for (long m = 0; m < n; m++) e->w1[m] = -e->chat[m] * e->a[m] * to_h(e, m);
-    sl_elastic_backward(e, delta);
+    load(e, Delta);
+    MODE_PASS(e, m, x, y, y = -x * a[m] * to_h(e, m));
+    store(e, delta);
   }
   if (p) {
-    for (long m = 0; m < n; m++) e->w1[m] = e->chat[m] * e->to_p[m];
-    sl_elastic_backward(e, p);
+    load(e, Delta);
+    MODE_PASS(e, m, x, y, y = x * to_p[m]);
+    store(e, p);
   }
   if (us) {
-    for (long m = 1; m < n; m++) e->w1[m - 1] = e->to_us[m] * e->chat[m] * inv2n;
-    e->w1[n - 1] = 0.0; /* no m = N mode in a DCT-II of size N */
-    fftw_execute(e->dst_cell);
-    memcpy(us, e->w2, (size_t)n * sizeof(double));
+    double *restrict w1 = e->w1;
+    load(e, Delta);
+    MODE_PASS(e, m, x, y, {
+      if (m) w1[m - 1] = to_us[m] * x * inv2n;
+      y = 0.0; /* the spectrum is not transformed back */
+    });
+    w1[n - 1] = 0.0; /* no m = N mode in a DCT-II of size N */
+    sl_elastic_dst3(e, w1, us);
   }
 }
 
@@ -424,7 +449,7 @@ void sl_elastic_us_faces(sl_elastic *e, const double *Delta, double *us_f)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
   const double *restrict sigf = e->sigf, *restrict to_us = e->to_us;
-  load(e, Delta); /* the face series of chat = C Delta / 2N */
+  load(e, Delta); /* the face series of C Delta / 2N */
   MODE_PASS(e, m, x, y, y = m ? sigf[m] * to_us[m] * (x * inv2n) : 0.0);
   faces_from_spectrum(e, us_f);
 }
@@ -459,7 +484,8 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
                       int maxit, int warm)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
-  double *restrict fh = e->chat, *restrict yh = e->yhat, *restrict wc = e->warm;
+  /* fh, yh: the coefficient scratch w1, w2 (nothing here calls what else uses them) */
+  double *restrict fh = e->w1, *restrict yh = e->w2, *restrict wc = e->warm;
   const double *restrict m0 = e->m0, *restrict sigf = e->sigf, *restrict to_us = e->to_us;
   load(e, f);
   if (!dH) { /* M = M0: exact in one pass */
@@ -534,7 +560,7 @@ int sl_elastic_prec_apply(sl_elastic *e, const double *r, double *z, int with_m0
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
-  double *restrict y0 = e->yhat; /* normalised coefficients of y = M0 r */
+  double *restrict y0 = e->w1; /* normalised coefficients of y = M0 r (solve: KLU only) */
   const double *restrict m0 = e->m0, *restrict a = e->a;
   load(e, r);
   if (with_m0) {
@@ -577,7 +603,9 @@ const double *sl_elastic_symbol_a(const sl_elastic *e) { return e->a; }
 
 const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }
 
-const double *sl_elastic_symbol_sigma(const sl_elastic *e) { return e->sig; }
+/* sigma_m is sigf at order 2 (at order 4 sigf is lambda_m; the caller asks
+ * for sigma_m only at order 2, sl_elastic.h). */
+const double *sl_elastic_symbol_sigma(const sl_elastic *e) { return e->sigf; }
 
 void sl_elastic_cos_coefficients(sl_elastic *e, const double *x, double *X)
 {
@@ -597,6 +625,5 @@ void sl_elastic_sin_series(sl_elastic *e, const double *S, double *x)
   long n = e->n;
   for (long m = 1; m < n; m++) e->w1[m - 1] = S[m];
   e->w1[n - 1] = 0.0; /* as in sl_elastic_fields: no m = N mode */
-  fftw_execute(e->dst_cell);
-  memcpy(x, e->w2, (size_t)n * sizeof(double));
+  sl_elastic_dst3(e, e->w1, x);
 }

@@ -17,22 +17,22 @@
 struct sl_elastic {
   long n;
   double dx, h0, mu;
-  int shear;           /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
-  int screen;          /* p->shear_screening: the form of x(sigma h0) */
-  double *a;           /* a_m */
-  double *m0;          /* M0 symbol */
-  double *to_p;        /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
-  double *to_us;       /* Delta coefficient (normalised) -> u_s sine coefficient */
-  int order;           /* [grid] order (sl_stencil.h) */
-  double *sig;         /* sigma_m */
-  double *sigf;        /* sigma_m (order 2) or lambda_m (order 4): D of the face u_s (see create) */
-  double *chat, *yhat; /* coefficient scratch, n each */
-  double *warm;        /* n: the drag correction fh - yh of the last warm mass solve */
-  int warm_ok;         /* warm holds one */
-  double *w0, *w1, *w2; /* work, n + 1 each */
-  double *fv, *tc, *ts; /* Makhoul: reordered real data, twiddles 2 cos/sin(pi k/(2N)) */
-  fftw_complex *fV;     /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
-  fftw_plan r2c, c2r, dst_cell;
+  int shear;     /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
+  int screen;    /* p->shear_screening: the form of x(sigma h0) */
+  double *a;     /* a_m */
+  double *m0;    /* M0 symbol */
+  double *to_p;  /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
+  double *to_us; /* Delta coefficient (normalised) -> u_s sine coefficient */
+  int order;     /* [grid] order (sl_stencil.h) */
+  double *sigf;  /* sigma_m (order 2) or lambda_m (order 4): D of the face u_s (see create) */
+  double *warm;  /* n: the drag correction fh - yh of the last warm mass solve */
+  int warm_ok;   /* warm holds one */
+  double *w0, *w1,
+      *w2; /* work, n + 1 each (w1, w2: also the mass and preconditioner solves' coefficients) */
+  double *fv, *tc;  /* Makhoul: reordered real data, twiddles tc_k = 2 cos(pi k/(2N)), k = 0..N
+                    * (2 sin(pi k/(2N)) = tc_{N-k}) */
+  fftw_complex *fV; /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
+  fftw_plan r2c, c2r;
   /* Nonlinear wall shear only (NULL otherwise), n + 1 each: the shear-free
    * i k_s~ and T~ at lambda_m, rr_m = gamma sigma_m i k_s~/(mu (1 + a_m)),
    * the last solve's pressure coefficients P and traction divergence c, and
@@ -76,6 +76,8 @@ struct sl_elastic {
 
 /* out = REDFT01(in) (elastic.c has the conventions); in may equal out. */
 void sl_elastic_dct3(sl_elastic *e, const double *in, double *out);
+/* out = RODFT01(in) through the DCT-III (elastic.c); in is reversed in place. */
+void sl_elastic_dst3(sl_elastic *e, double *in, double *out);
 /* w1 <- the cosine coefficients of cell data x; y <- the cell data of w1. */
 void sl_elastic_forward(sl_elastic *e, const double *x);
 void sl_elastic_backward(sl_elastic *e, double *y);
