@@ -472,3 +472,61 @@ Test(curvature, sharp_step_on_a_layer_warns)
   cr_expect(!strstr(s, what), "%s", s);
   free(s);
 }
+
+/* The sharp step's surface on a fine grid (docs/model.md §15, the sharp
+ * step): thin_residual's film and layer (h1 = 20 nm, h2 = 400 nm, mu =
+ * 25 kPa, s0 = 2 um, gamma = 30 mN/m) with dx = 1.2 nm, where the cliff's
+ * face slopes reach ~100 and a whole Newton step overshoots (the solve
+ * failed there before its steps were halved).  The surface against its
+ * equations written here, as in soft_surface_solves_its_equations; and the
+ * continuum limit's direction: the layer's share of the jump, int |delta|,
+ * falls as the grid is refined (the continuum start has delta = 0). */
+static double sharp_step_surface(long n, double *smax)
+{
+  sl_params p = film_case(20e-9, 400e-9, 0.030, 2.5e6, 2.5e4, 2e-6, -2.5e-6, 2.5e-6, n, 2, 1e-12);
+  p.curvature = SL_CURVATURE_FULL;
+  p.drag = SL_DRAG_OFF;
+  sl_grid *g;
+  sl_film *F = make_film(&p, &g);
+  sl_elastic *E = sl_film_elastic(F);
+  double *D = vec(n), *w = vec(n), *s = vec(n + 1), *pr = vec(n), *P = vec(n), *kd = vec(n);
+  double dx = g->dx;
+  for (long i = 0; i < n; i++) { /* exact cell averages of a step at X0 */
+    double a = g->xmin + i * dx, b = a + dx;
+    D[i] = b <= X0 ? -0.2e-6 : a >= X0 ? 0.2e-6 : 0.2e-6 * (a + b - 2 * X0) / dx;
+  }
+  int it = sl_elastic_curv_surface(E, D, w, s, pr, p.inner_tol, 50, 0);
+  cr_assert(it > 0, "the surface solve converged on %ld cells", n);
+  /* p = -gamma D phi(G w) and w = Delta - K p, K the paper's kernel */
+  double ep = 0, pm = 0, er = 0, l1 = 0;
+  *smax = 0;
+  for (long i = 0; i < n; i++) {
+    double sl = i > 0 ? (w[i] - w[i - 1]) / dx : 0, sr = i < n - 1 ? (w[i + 1] - w[i]) / dx : 0;
+    double ex = -p.gamma * (sr / sqrt(1 + sr * sr) - sl / sqrt(1 + sl * sl)) / dx;
+    ep = fmax(ep, fabs(pr[i] - ex));
+    pm = fmax(pm, fabs(ex));
+    *smax = fmax(*smax, fabs(sr));
+  }
+  sl_elastic_cos_coefficients(E, pr, P);
+  P[0] = 0;
+  for (long m = 1; m < n; m++) P[m] *= -sl_green_k(M_PI * m / (p.xmax - p.xmin), p.s0) / p.mu;
+  sl_elastic_cos_series(E, P, kd); /* delta = -K p */
+  for (long i = 0; i < n; i++) {
+    er = fmax(er, fabs(w[i] - D[i] - kd[i]));
+    l1 += fabs(kd[i]) * dx;
+  }
+  cr_expect(ep < 1e-9 * pm, "%ld cells: p = -gamma (phi(h'))': %g against %g", n, ep, pm);
+  cr_expect(er < 1e-9 * p.h2, "%ld cells: w = Delta - K p to %g m", n, er);
+  free(D), free(w), free(s), free(pr), free(P), free(kd);
+  destroy_film(&F, &g);
+  return l1;
+}
+
+Test(curvature, sharp_step_surface_on_a_fine_grid)
+{
+  double s1, s2, l1 = sharp_step_surface(2048, &s1), l2 = sharp_step_surface(4096, &s2);
+  fprintf(stderr, "curvature: sharp step, max slope %.3g, %.3g; int|delta| %.4g, %.4g nm um\n", s1,
+          s2, l1 * 1e15, l2 * 1e15);
+  cr_expect(s2 > 50, "a grid-scale cliff: max slope %g", s2);
+  cr_expect(l2 < l1, "the layer's share falls under refinement: %g, %g", l1, l2);
+}

@@ -24,6 +24,8 @@
 #include "sl_nvector.h"
 
 #define CURV_KRYLOV 30
+/* at most this many halvings of Newton steps per surface solve */
+#define CURV_HALVINGS 40
 
 /* The operator of the current GMRES solve: T (mass = 0) or B (mass = 1)
  * at the surface of the face slopes slope; dH: B's thickness excess at the
@@ -161,26 +163,42 @@ int sl_elastic_curv_surface(sl_elastic *e, const double *Delta, double *w, doubl
   for (long i = 0; i < n; i++) w[i] = wl[i] + (from_warm ? e->cwarm[i] : 0.0);
   if (warm) e->cwarm_ok = 0;
   curv_op op = {0, slope, NULL};
-  int total = 0;
-  double step = 1.0; /* the last Newton step's relative size */
+  int total = 0, halvings = 0;
+  double step = 1.0;       /* the last Newton step's relative size */
+  double rlast = INFINITY; /* the residual norm where that step started */
+  double lam = 1.0;        /* the share of that step taken */
   for (int k = 0; k < maxit; k++) {
     sl_curvature_slopes(e->order, w, n, e->dx, slope);
     sl_curvature_pressure(slope, n, e->dx, e->gamma, p);
     k_ds_apply(e, p, 0, NULL, r);
     for (long i = 0; i < n; i++) r[i] = Delta[i] - w[i] - r[i];
-    double wn = norm2(w, n);
-    if (norm2(r, n) == 0.0 || (k > 0 && step <= tol)) {
+    double wn = norm2(w, n), rn = norm2(r, n);
+    if (rn == 0.0 || (k > 0 && step <= tol)) {
       if (warm) { /* the nonlinear correction, the next warm start's */
         for (long i = 0; i < n; i++) e->cwarm[i] = w[i] - wl[i];
         e->cwarm_ok = 1;
       }
       return total > 0 ? total : 1;
     }
+    /* A step that made the residual larger went too far: on a grid-scale
+     * cliff phi'(s) ~ s^-3 is tiny and the linearisation holds only for a
+     * fraction of the step (docs/model.md §15, the sharp step).  Take half of
+     * it, from the same start, until the residual decreases; steps that
+     * decrease it, the rule everywhere else, are taken whole. */
+    if (!(rn < rlast) && halvings < CURV_HALVINGS) {
+      lam *= 0.5;
+      for (long i = 0; i < n; i++) w[i] -= lam * dw[i];
+      step *= 0.5;
+      halvings++;
+      continue;
+    }
     /* the inexact Newton step: GMRES to a tolerance that shrinks with the steps */
     int it = curv_solve(e, &op, r, dw, fmax(0.1 * tol, fmin(1e-2, step * step)), 200);
     if (it < 0) return -1;
     total += it;
     for (long i = 0; i < n; i++) w[i] += dw[i];
+    rlast = rn;
+    lam = 1.0;
     step = wn > 0.0 ? norm2(dw, n) / wn : 0.0;
     if (!isfinite(step)) return -1;
   }
