@@ -137,6 +137,13 @@ for c in $cases; do
     grep -q '^warning:.*elastic ranges' "$OUT/$c.$n.stderr" || why="$why no-warning" ;;
   esac
   verdict=${why:-ok}
+  # With the full curvature every deck here starts from a sharp step, whose
+  # start converges to the continuum one (an undeformed layer) only as
+  # 1/ln(1/dx) (docs/model.md §15, measured on thin_residual); a refinement
+  # failure then says so, and still fails.
+  case "$CURVATURE:$why" in
+  full:*refinement*) verdict="$verdict (sharp step, full curvature: docs/model.md §15)" ;;
+  esac
   [ -z "$why" ] || fail_all=1
   printf '%-20s %6s %8.2f %6s %10s %11s %10s %10s %6s  %s\n' "$c" "$row_cells" "$row_wall" \
     "$row_steps" "$row_mass" "$row_min" "$e1" "$e2" "$ratio" "$verdict"
