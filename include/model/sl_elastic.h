@@ -175,9 +175,10 @@ const double *sl_elastic_symbol_sigma(const sl_elastic *E);
  * map from a pressure to u_s at the faces, T = I + K F'(w).
  *
  * The surface w = h - h0 (cell averages, m) of the thickness excess Delta:
- * w + K F(w) = Delta by Newton's method from the small-slope surface, each
- * step by GMRES (SPGMR) preconditioned by (I + A)^-1, until the relative L2
- * step is below tol (at most maxit steps).  Also gives the face slopes
+ * w + K F(w) = Delta by Newton's method from the small-slope surface (a
+ * step that does not lower the residual's norm is halved), each step by
+ * GMRES (SPGMR) preconditioned by (I + A)^-1, until the relative L2 step is
+ * below tol (at most maxit steps and halvings).  Also gives the face slopes
  * G w (N+1 values) and p = F(w) (Pa) at the solution.  warm = 1: start
  * instead from the small-slope surface plus the nonlinear correction
  * w - (I + A)^-1 Delta of the previous converged warm call (the right-hand

@@ -5,7 +5,8 @@
  *
  *   R(w) = w + K F(w) - Delta = 0,     F(w) = -gamma D phi(G w)  (sl_curvature.h)
  *
- * with K the normal compliance (symbol kmu = k_eff/mu), by Newton's method;
+ * with K the normal compliance (symbol kmu = k_eff/mu), by Newton's method
+ * (halving a step that does not lower the residual's norm);
  * each step's linear system T dw = -R, T = I + K F'(w), by restarted GMRES
  * (SUNDIALS' SPGMR through sl_elastic_gmres_cycles) left-preconditioned by
  * the small-slope T, (I + A)^-1, which is diagonal in cosine space.  The drag's
