@@ -16,6 +16,7 @@
 #include "sl_deck.h"
 #include "sl_driver.h"
 #include "sl_error.h"
+#include "sl_linear.h"
 #include "sl_output.h"
 
 char *slurp_n(const char *path, size_t *len)
@@ -272,4 +273,27 @@ sl_params fig5_case(sl_liquid liquid, sl_substrate sub, double X)
                                   .liquid = liquid,
                                   .xmin = -X,
                                   .xmax = X});
+}
+
+double linear_max_diff_h2(const sl_params *p, const sl_params *a, const sl_params *b)
+{
+  sl_linear *A = NULL, *B = NULL;
+  cr_assert(sl_linear_create(&A, a) == SL_OK && sl_linear_create(&B, b) == SL_OK, "%s",
+            sl_error_message());
+  long n = p->cells;
+  double *x = malloc(n * sizeof *x), *ha = malloc(n * sizeof *ha), *hb = malloc(n * sizeof *hb);
+  cr_assert(x && ha && hb);
+  double dx = (p->xmax - p->xmin) / (double)n, m = 0.0;
+  for (long i = 0; i < n; i++) x[i] = p->xmin + ((double)i + 0.5) * dx - p->x_step;
+  for (size_t k = 0; k < p->n_outputs; k++) {
+    cr_assert(sl_linear_eval(A, p->t_out[k], n, x, ha, NULL, NULL, NULL) == SL_OK);
+    cr_assert(sl_linear_eval(B, p->t_out[k], n, x, hb, NULL, NULL, NULL) == SL_OK);
+    for (long i = 0; i < n; i++) m = fmax(m, fabs(ha[i] - hb[i]) / p->h2);
+  }
+  free(x);
+  free(ha);
+  free(hb);
+  sl_linear_destroy(&A);
+  sl_linear_destroy(&B);
+  return m;
 }

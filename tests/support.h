@@ -123,4 +123,9 @@ sl_params film_case(double h1, double h2, double gamma, double eta, double mu, d
  * default domain). */
 sl_params fig5_case(sl_liquid liquid, sl_substrate sub, double X);
 
+/* max over p's output times and cells of |h_a - h_b| / h2, the infinite-line
+ * linear solutions of a and b (sl_linear) evaluated at every cell centre of
+ * p's grid (relative to p's x_step). */
+double linear_max_diff_h2(const sl_params *p, const sl_params *a, const sl_params *b);
+
 #endif

@@ -654,24 +654,7 @@ static double direct_effect(const sl_params *p, sl_layer_start layer)
   a.layer = layer;
   b.response = SL_RESPONSE_INSTANTANEOUS;
   b.layer = SL_LAYER_RELAXED;
-  sl_linear *A = NULL, *B = NULL;
-  cr_assert(sl_linear_create(&A, &a) == SL_OK && sl_linear_create(&B, &b) == SL_OK);
-  long n = p->cells;
-  double *x = malloc(n * sizeof *x), *ha = malloc(n * sizeof *ha), *hb = malloc(n * sizeof *hb);
-  cr_assert(x && ha && hb);
-  double dx = (p->xmax - p->xmin) / n, m = 0.0;
-  for (long i = 0; i < n; i++) x[i] = p->xmin + (i + 0.5) * dx - p->x_step;
-  for (size_t k = 0; k < p->n_outputs; k++) {
-    cr_assert(sl_linear_eval(A, p->t_out[k], n, x, ha, NULL, NULL, NULL) == SL_OK);
-    cr_assert(sl_linear_eval(B, p->t_out[k], n, x, hb, NULL, NULL, NULL) == SL_OK);
-    for (long i = 0; i < n; i++) m = fmax(m, fabs(ha[i] - hb[i]) / p->h2);
-  }
-  free(x);
-  free(ha);
-  free(hb);
-  sl_linear_destroy(&A);
-  sl_linear_destroy(&B);
-  return m;
+  return linear_max_diff_h2(p, &a, &b);
 }
 
 Test(linear_viscous, check_reports_the_response_time, .timeout = 240)

@@ -100,32 +100,6 @@ Test(scene, curvature_within_a_factor_2_of_full_runs, .timeout = 240)
   }
 }
 
-/* max over the output times and every cell of |h_a - h_b| / h2, the two
- * infinite-line linear solutions evaluated on the whole domain (the scene
- * evaluates its Stokes solutions near the step only). */
-static double linear_max_h2(const sl_params *p, const sl_params *a, const sl_params *b)
-{
-  sl_linear *A = NULL, *B = NULL;
-  cr_assert(sl_linear_create(&A, a) == SL_OK && sl_linear_create(&B, b) == SL_OK, "%s",
-            sl_error_message());
-  long n = p->cells;
-  double *x = malloc(n * sizeof *x), *ha = malloc(n * sizeof *ha), *hb = malloc(n * sizeof *hb);
-  cr_assert(x && ha && hb);
-  double dx = (p->xmax - p->xmin) / (double)n, m = 0.0;
-  for (long i = 0; i < n; i++) x[i] = p->xmin + ((double)i + 0.5) * dx - p->x_step;
-  for (size_t k = 0; k < p->n_outputs; k++) {
-    cr_assert(sl_linear_eval(A, p->t_out[k], n, x, ha, NULL, NULL, NULL) == SL_OK);
-    cr_assert(sl_linear_eval(B, p->t_out[k], n, x, hb, NULL, NULL, NULL) == SL_OK);
-    for (long i = 0; i < n; i++) m = fmax(m, fabs(ha[i] - hb[i]) / p->h2);
-  }
-  free(x);
-  free(ha);
-  free(hb);
-  sl_linear_destroy(&A);
-  sl_linear_destroy(&B);
-  return m;
-}
-
 /* The elasticity, wall_shear, stokes and response_time rows (linear
  * solutions evaluated on a window around the step, widened until the
  * differences at its edges are small) are the maxima of the differences over
@@ -152,7 +126,7 @@ Test(scene, linear_rows_are_the_whole_domain_maxima, .timeout = 120)
     v.liquid = SL_LIQUID_STOKES;
     v.response = SL_RESPONSE_VISCOUS;
     v.layer = SL_LAYER_UNDEFORMED;
-    double st = linear_max_h2(&p, &s, &l), est = r.e[SL_EFFECT_STOKES].max_h2;
+    double st = linear_max_diff_h2(&p, &s, &l), est = r.e[SL_EFFECT_STOKES].max_h2;
     cr_log_info("scene %d: stokes %.12g reported, %.12g whole domain", k, est, st);
     cr_expect(fabs(est - st) <= 1e-9 * st, "scene %d: stokes %.15g reported, %.15g", k, est, st);
     if (p.substrate == SL_SUBSTRATE_RIGID) {
@@ -164,7 +138,7 @@ Test(scene, linear_rows_are_the_whole_domain_maxima, .timeout = 120)
     rg.wall_shear = off.wall_shear = SL_WALL_SHEAR_OFF;
     on.wall_shear = SL_WALL_SHEAR_LINEAR;
     const int row[2] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR};
-    const double want[2] = {linear_max_h2(&p, &p, &rg), linear_max_h2(&p, &on, &off)};
+    const double want[2] = {linear_max_diff_h2(&p, &p, &rg), linear_max_diff_h2(&p, &on, &off)};
     for (int j = 0; j < 2; j++) {
       double got = r.e[row[j]].max_h2;
       cr_log_info("scene %d: %s %.12g reported, %.12g whole domain", k, r.e[row[j]].name, got,
@@ -172,7 +146,7 @@ Test(scene, linear_rows_are_the_whole_domain_maxima, .timeout = 120)
       cr_expect(fabs(got - want[j]) <= 1e-9 * want[j], "scene %d: %s %.15g reported, %.15g", k,
                 r.e[row[j]].name, got, want[j]);
     }
-    double rt = linear_max_h2(&p, &v, &s), ert = r.e[SL_EFFECT_RESPONSE_TIME].max_h2;
+    double rt = linear_max_diff_h2(&p, &v, &s), ert = r.e[SL_EFFECT_RESPONSE_TIME].max_h2;
     cr_log_info("scene %d: response_time %.12g reported, %.12g whole domain", k, ert, rt);
     cr_expect(fabs(ert - rt) <= 1e-9 * rt, "scene %d: response_time %.15g reported, %.15g", k, ert,
               rt);

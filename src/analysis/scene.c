@@ -136,6 +136,19 @@ static void not_estimated(sl_effect *e, const char *why)
   snprintf(e->how, sizeof e->how, "not estimated: %.140s", why);
 }
 
+/* A row's solution failed with rc < 0: out of memory and an interrupt end
+ * the report (rc); any other failure marks e (and e2 unless NULL) not
+ * estimated, with its message, and the report goes on (SL_OK). */
+static int row_failed(sl_effect *e, sl_effect *e2, int rc)
+{
+  if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) return rc;
+  char why[sizeof e->how - 16];
+  snprintf(why, sizeof why, "%s", sl_error_message());
+  not_estimated(e, why);
+  if (e2) not_estimated(e2, why);
+  return SL_OK;
+}
+
 /* Effect = max|h(a) - h(b)| of two linear solutions; hb may be given
  * (already computed, then b is not used). */
 static int linear_effect(sl_effect *e, const sl_params *p, const points *pt, const sl_params *a,
@@ -144,13 +157,7 @@ static int linear_effect(sl_effect *e, const sl_params *p, const points *pt, con
 {
   int rc = linear_h(a, pt, modal_a, ha, NULL);
   if (rc == SL_OK && !hb_given) rc = linear_h(b, pt, 0, hb, NULL);
-  if (rc < 0) {
-    if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) return rc;
-    char why[sizeof e->how - 16];
-    snprintf(why, sizeof why, "%s", sl_error_message());
-    not_estimated(e, why);
-    return SL_OK;
-  }
+  if (rc < 0) return row_failed(e, NULL, rc);
   e->max_h2 = max_diff(p, pt->n, ha, hb_given ? hb_given : hb, &e->t_s);
   snprintf(e->how, sizeof e->how, "%s", how);
   return SL_OK;
@@ -241,13 +248,7 @@ static int near_step_effect(const sl_params *p, const points *pt, const sl_param
                             const double *hl, double *h, sl_effect *e, const char *how)
 {
   int rc = near_step(p, pt, q, NULL, hl, h, NULL, e, NULL);
-  if (rc < 0) {
-    if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) return rc;
-    char why[sizeof e->how - 16];
-    snprintf(why, sizeof why, "%s", sl_error_message());
-    not_estimated(e, why);
-    return SL_OK;
-  }
+  if (rc < 0) return row_failed(e, NULL, rc);
   snprintf(e->how, sizeof e->how, "%s", how);
   return SL_OK;
 }
@@ -364,12 +365,7 @@ static int assess_linear(const sl_params *p, sl_scene_report *r)
     sl_effect *es = &e[SL_EFFECT_STOKES], *ev = &e[SL_EFFECT_RESPONSE_TIME];
     if (rc == SL_OK) rc = near_step(p, &pt, &sq, elastic ? &vq : NULL, hl, ha, hv, es, ev);
     if (rc < 0) {
-      if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) goto done;
-      char why[sizeof e->how - 16];
-      snprintf(why, sizeof why, "%s", sl_error_message());
-      not_estimated(es, why);
-      not_estimated(ev, why);
-      rc = SL_OK;
+      if ((rc = row_failed(es, ev, rc)) < 0) goto done;
     } else {
       snprintf(es->how, sizeof e->how, "linear: liquid = stokes vs lubrication");
       snprintf(ev->how, sizeof e->how, "%s",
