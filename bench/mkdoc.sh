@@ -24,8 +24,22 @@ VARS=(-v quick="$(m quick)" -v reps="$(m reps)" -v refn="$(m ref_cells)" -v refr
   -v shear_ref_cells="$(m shear_ref_cells)" -v order4="$(m order4)" -v refs="$(m ref_scheme)" -v v010="$(m v010)"
   -v MEMPARTS="$(dirname "$0")/memory_parts.md")
 
+# One reference's check line (both reference lists below): d2, d4 its differences from the
+# same scheme on 1/2 and 1/4 of its cells, do2 from the other scheme so at its count.
+REFLINE='
+function ref_line(d, d2, d4, do2, so,   line, p) {
+  line = "- **" d "**: "
+  if (d2 != "" && d4 != "" && d2 > 0 && d4 / d2 > 1) {
+    p = log(d4 / d2 - 1) / log(2)
+    line = line sprintf("diff(N/2) = %.2e, diff(N/4) = %.2e h2: observed order p = %.2f, estimated error of the reference %.1e h2", d2, d4, p, (p > 0) ? d2 / (2 ^ p - 1) : d2)
+    if (p <= 0) line = line " (p <= 0: not in the asymptotic regime, taken as diff(N/2))"
+  } else line = line "observed order not computable (diff(N/2) = " fmt(d2, "%.2e") ", diff(N/4) = " fmt(d4, "%.2e") " h2: the coarser grid does not differ more, so these are not grid errors in the asymptotic regime)"
+  if (do2 != "") line = line sprintf("; %s at the finest count differs by %.2e h2", sname(so), do2)
+  return line "."
+}'
+
 # ---------------------------------------------------------------------- part 1: issue 13
-awk -F, "${VARS[@]}" '
+awk -F, "${VARS[@]}" "$REFLINE"'
 function u(c, sch, sw, cmd, n, rt, col,   k) { k = c SUBSEP sch SUBSEP sw SUBSEP cmd SUBSEP n SUBSEP rt; return (k in row) ? val[k, col] : "" }
 function g(k, col) { return val[k, col] }
 function yn(ok) { return ok ? "**met**" : "**not met**" }
@@ -268,14 +282,7 @@ END {
       if (g(k, "scheme") == refs && g(k, "cells") == n1 / 4) d4 = g(k, "err_max_h2")
       if (g(k, "scheme") != refs) { do2 = g(k, "err_max_h2"); so = g(k, "scheme") }
     }
-    line = "- **" d "**: "
-    if (d2 != "" && d4 != "" && d2 > 0 && d4 / d2 > 1) {
-      p = log(d4 / d2 - 1) / log(2)
-      line = line sprintf("diff(N/2) = %.2e, diff(N/4) = %.2e h2: observed order p = %.2f, estimated error of the reference %.1e h2", d2, d4, p, (p > 0) ? d2 / (2 ^ p - 1) : d2)
-      if (p <= 0) line = line " (p <= 0: not in the asymptotic regime, taken as diff(N/2))"
-    } else line = line "observed order not computable (diff(N/2) = " fmt(d2, "%.2e") ", diff(N/4) = " fmt(d4, "%.2e") ")"
-    if (do2 != "") line = line sprintf("; %s at the finest count differs by %.2e h2", sname(so), do2)
-    print line "."
+    print ref_line(d, d2, d4, do2, so)
   }
   print ""
 
@@ -604,7 +611,7 @@ grep -q ',physref,' "$RES" && awk -F, -v refs="$(m ref_scheme)" -v cref_rtol="$(
   -v pcells="$(m phys_cells)" -v prtols="$(m phys_rtols)" -v pref="$(m phys_ref_cells)" \
   -v pwidth="$(m phys_width)" -v vcells="$(m phys_visc_cells)" -v vscells="$(m phys_viscs_cells)" \
   -v vref="$(m phys_visc_ref_cells)" -v vouts="$(m phys_visc_outputs)" -v pel="$(m phys_elapsed_s)" \
-  -v elapsed="$(m bench_elapsed_s)" '
+  -v elapsed="$(m bench_elapsed_s)" "$REFLINE"'
 function g(k, col) { return val[k, col] }
 function fmt(x, f) { return (x == "") ? "n/a" : sprintf(f, x) }
 function ok(k) { return g(k, "status") == "ok" }
@@ -665,14 +672,7 @@ END {
       if (g(k, "scheme") == refs && g(k, "cells") == n1 / 4) d4 = g(k, "err_max_h2")
       if (g(k, "scheme") != refs) { do2 = g(k, "err_max_h2"); so = g(k, "scheme") }
     }
-    line = "- **" d "**: "
-    if (d2 != "" && d4 != "" && d2 > 0 && d4 / d2 > 1) {
-      p = log(d4 / d2 - 1) / log(2)
-      line = line sprintf("diff(N/2) = %.2e, diff(N/4) = %.2e h2: observed order p = %.2f, estimated error of the reference %.1e h2", d2, d4, p, (p > 0) ? d2 / (2 ^ p - 1) : d2)
-      if (p <= 0) line = line " (p <= 0: not in the asymptotic regime, taken as diff(N/2))"
-    } else line = line "observed order not computable (diff(N/2) = " fmt(d2, "%.2e") ", diff(N/4) = " fmt(d4, "%.2e") " h2: the coarser grid does not differ more, so these are not grid errors in the asymptotic regime)"
-    if (do2 != "") line = line sprintf("; %s at the finest count differs by %.2e h2", sname(so), do2)
-    print line "."
+    print ref_line(d, d2, d4, do2, so)
   }
   print ""
   print "Independent checks (sweep `physchk`): **nu03lin**, the compressible deck with `mobility = linear`,"
