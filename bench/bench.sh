@@ -189,7 +189,7 @@ fi
 # of today may use keys or values 0.1.0 does not know, such as rtol = auto).
 src_deck() { # CASE SCHEME -> path of the deck file
   local f=$TEMPLATE
-  case $1 in fig5 | linearised | rigid | verysoft | dragoff | wsl | wsn | nu03 | nu03lin | nu03linm | curvs | curvrs | viscq | viscm | viscs) ;;
+  case $1 in fig5 | accref | linearised | rigid | verysoft | dragoff | wsl | wsn | nu03 | nu03lin | nu03linm | curvs | curvrs | viscq | viscm | viscs) ;;
   *) f=$HARD/$1.deck ;;
   esac
   if [ "${2:-}" = v010 ] && [ -f "$V010_DIR/${f#"$ROOT"/}" ]; then f=$V010_DIR/${f#"$ROOT"/}; fi
@@ -200,7 +200,7 @@ base_deck() {
   local sedargs=(-e '')
   src=$(src_deck "$c" "${2:-}")
   case $c in
-  fig5) ;;
+  fig5 | accref) ;;
   linearised) sedargs=(-e 's/^mobility[ =].*/mobility = linear/' -e 's/^drag[ =].*/drag     = linear/') ;;
   rigid) sedargs=(-e 's/^type[ =].*/type  = rigid/' -e '/^mu[ =]/d' -e '/^E[ =]/d' -e '/^s0[ =]/d') ;;
   verysoft) sedargs=(-e 's/^mu[ =].*/mu    = 1 kPa/') ;;
@@ -557,13 +557,22 @@ reset_p
 
 # ---------------------------------------------------------------- accuracy = X, check
 # [solver] accuracy = X on the default physics (fig5 without its cells and rtol lines:
-# accuracy picks them), pilots included, against the fig5 reference (sweep acc, case
-# accN for X = 1e-N); mkdoc compares each with the cheapest wp point that meets X.
+# accuracy picks them), pilots included (sweep acc, case accN for X = 1e-N); mkdoc compares
+# each with the cheapest wp point that meets X.  Their error is against a reference of the
+# same physics on ACC_REF_CELLS (case accref): sl_err averages the reference onto the run's
+# grid, which must divide it, and the plans' grids are 2^k x 7-smooth (3360 and 7680 cells
+# on the default deck: 53760 = 16 x 3360 = 7 x 7680); a plan on another grid gets no error.
+ACC_REF_CELLS=53760
+mach acc_ref_cells "$ACC_REF_CELLS"
+reset_p
+P_NOWARM=1
+point accref "$REFS" accref run "$ACC_REF_CELLS" "$CREF_RTOL" 1
+ACCREF=$PDIR
 for x in 4 5 6; do
   sed -e '/^cells[ =]/d' -e '/^rtol[ =]/d' -e "s/^\[solver\]/[solver]\naccuracy = 1e-$x/" \
     "$TEMPLATE" >"$WORK/decks/acc${x}_src.deck"
   reset_p
-  P_DECK=$WORK/decks/acc${x}_src.deck P_EREF=${CREF[fig5]:-}
+  P_DECK=$WORK/decks/acc${x}_src.deck P_EREF=$ACCREF
   point "acc$x" def acc run 0 0 "$REPS"
 done
 reset_p
