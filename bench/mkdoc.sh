@@ -187,6 +187,23 @@ END {
   sub(/; $/, "", m_)
   m_ = m_ ((k0 != "") ? sprintf("; off %.3f s", w0) : "")
   print "| wall shear (inputs/paper_fig5.deck with `[model] wall_shear = linear`, `nonlinear`): error against the same physics on " shear_ref_cells " cells at rtol " cref_rtol ", wall against `off` (the three timed in turn) | " m_ " | <= 2e-5 h2 at order 4, wall <= 1.3x off | " yn(allok) " |"
+  # accuracy = X (sweep acc) against the cheapest wp point of fig5 meeting X
+  for (x = 6; x >= 4; x--) {
+    k = accr["acc" x]; X = 10 ^ -x
+    if (k == "") { print "| `[solver] accuracy = 1e-" x "` on the default physics, pilots included | n/a | <= 1.5x the cheapest run meeting it, error in [X/30, X] | n/a |"; continue }
+    bk = ""
+    for (r = 1; r <= nrow; r++) { q = R[r]; s = g(q, "scheme"); if (g(q, "case") == "fig5" && (s == "o4" || s == "o2") && g(q, "sweep") == "wp" && ok(q) && g(q, "err_max_h2") != "" && g(q, "err_max_h2") <= X && (bk == "" || g(q, "cpu_median_s") < g(bk, "cpu_median_s"))) bk = q }
+    e = g(k, "err_max_h2"); c = g(k, "cpu_median_s")
+    m_ = sprintf("%s cells, rtol %s: error %s, CPU %.3f s", g(k, "cells"), g(k, "rtol"), (e == "") ? "n/a (no reference whose grid the run\047s divides)" : sprintf("%.2e h2 (X/%.1f)", e, (e > 0) ? X / e : 0), c)
+    m_ = m_ ((bk == "") ? "; no wp point meets X" : sprintf("; cheapest wp point meeting X: %s, %d cells, rtol %s, CPU %.3f s: **%.1fx**", sname(g(bk, "scheme")), g(bk, "cells"), g(bk, "rtol"), g(bk, "cpu_median_s"), c / g(bk, "cpu_median_s")))
+    print "| `[solver] accuracy = 1e-" x "` on the default physics (the deck less its cells and rtol), pilots included; CPU against the cheapest wp point (power-of-2 grids: docs/accuracy.md scans the 7-smooth grids) | " m_ " | <= 1.5x the cheapest run meeting it, error in [X/30, X] | " ((bk == "" || e == "") ? "n/a" : yn(c <= 1.5 * g(bk, "cpu_median_s") && e <= X && e >= X / 30 && ok(k))) " |"
+  }
+  # check (machine.txt: "median min max" CPU over the timed runs)
+  split(ck_run, CR, " "); split(ck_par, CP, " "); split(ck_all, CA, " ")
+  if (CR[1] > 0) {
+    m_ = sprintf("one run %.3f s; `check --no-effects` %.3f s (%.0f ms); `check` %.3f s = **%.1fx** one run", CR[1], CP[1], 1000 * CP[1], CA[1], CA[1] / CR[1])
+    print "| `softlevel check` on the default deck, CPU (user + sys, medians of " reps " timed in turn) | " m_ " | parameters alone <= 50 ms; effects <= 2x one run | " yn(CP[1] <= 0.05 && CA[1] <= 2 * CR[1]) " |"
+  } else print "| `softlevel check` on the default deck | n/a | parameters alone <= 50 ms; effects <= 2x one run | n/a |"
   allok = 1; m_ = ""
   for (i = 1; i <= ns; i++) {
     s = S[i]; wk = ""; kf = 0; cnt = 0
@@ -201,23 +218,6 @@ END {
     m_ = m_ sprintf("%s: worst %.2f (%s, %d cells, rtol %s) of %d runs, Krylov conv. failures %d; ", sname(s), g(wk, "krylov_per_newton"), g(wk, "case"), g(wk, "cells"), g(wk, "rtol"), cnt, kf)
   }
   sub(/; $/, "", m_)
-  # accuracy = X (sweep acc) against the cheapest wp point of fig5 meeting X
-  for (x = 6; x >= 4; x--) {
-    k = accr["acc" x]; X = 10 ^ -x
-    if (k == "") { print "| `[solver] accuracy = 1e-" x "` on the default physics, pilots included | n/a | <= 1.5x the cheapest run meeting it, error in [X/30, X] | n/a |"; continue }
-    bk = ""
-    for (r = 1; r <= nrow; r++) { q = R[r]; s = g(q, "scheme"); if (g(q, "case") == "fig5" && (s == "o4" || s == "o2") && g(q, "sweep") == "wp" && ok(q) && g(q, "err_max_h2") != "" && g(q, "err_max_h2") <= X && (bk == "" || g(q, "cpu_median_s") < g(bk, "cpu_median_s"))) bk = q }
-    e = g(k, "err_max_h2"); c = g(k, "cpu_median_s")
-    m_ = sprintf("%s cells, rtol %s: error %s (X/%.1f), CPU %.3f s", g(k, "cells"), g(k, "rtol"), fmt(e, "%.2e h2"), (e > 0) ? X / e : 0, c)
-    m_ = m_ ((bk == "") ? "; no wp point meets X" : sprintf("; cheapest wp point meeting X: %s, %d cells, rtol %s, CPU %.3f s: **%.1fx**", sname(g(bk, "scheme")), g(bk, "cells"), g(bk, "rtol"), g(bk, "cpu_median_s"), c / g(bk, "cpu_median_s")))
-    print "| `[solver] accuracy = 1e-" x "` on the default physics (the deck less its cells and rtol), pilots included; CPU against the cheapest wp point (power-of-2 grids: docs/accuracy.md scans the 7-smooth grids) | " m_ " | <= 1.5x the cheapest run meeting it, error in [X/30, X] | " ((bk == "" || e == "") ? "n/a" : yn(c <= 1.5 * g(bk, "cpu_median_s") && e <= X && e >= X / 30 && ok(k))) " |"
-  }
-  # check (machine.txt: "median min max" CPU over the timed runs)
-  split(ck_run, CR, " "); split(ck_par, CP, " "); split(ck_all, CA, " ")
-  if (CR[1] > 0) {
-    m_ = sprintf("one run %.3f s; `check --no-effects` %.3f s (%.0f ms); `check` %.3f s = **%.1fx** one run", CR[1], CP[1], 1000 * CP[1], CA[1], CA[1] / CR[1])
-    print "| `softlevel check` on the default deck, CPU (user + sys, medians of " reps " timed in turn) | " m_ " | parameters alone <= 50 ms; effects <= 2x one run | " yn(CP[1] <= 0.05 && CA[1] <= 2 * CR[1]) " |"
-  } else print "| `softlevel check` on the default deck | n/a | parameters alone <= 50 ms; effects <= 2x one run | n/a |"
   print "| Krylov/Newton at every cell count up to " nmax " (every run of the scheme: all decks, sweeps wp, ref, cost, tiny) | " m_ " | <= 3 | " ((nmax != 262144) ? "n/a (largest grid " nmax ")" : yn(allok)) " |"
   print ""
 
