@@ -171,6 +171,18 @@ static inline double face_thickness4(const sl_film *F, const double *Delta, long
   return H;
 }
 
+/* Counts an inner solve that took it iterations (it < 0: it failed); 1 when
+ * it failed, so that the caller returns CVODE's recoverable failure. */
+static int inner_failed(sl_film *F, int it)
+{
+  if (it < 0) {
+    F->inner_fails++;
+    return 1;
+  }
+  F->inner_iters += it;
+  return 0;
+}
+
 /* The state's pressure with the nonlinear wall shear (F->dH set from
  * Delta) and, if gps is not NULL, its screened gradient at the faces;
  * returns the solve's iterations or -1. */
@@ -316,12 +328,10 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
              : F->curv ? sl_elastic_curv_rate(F->E, F->cs, dH, f, NULL, dDelta, NULL,
                                               F->p->inner_tol, 200)
                        : sl_elastic_mass_solve_warm(F->E, f, dH, dDelta, F->p->inner_tol, 200);
-    if (it < 0) {
-      F->inner_fails++;
+    if (inner_failed(F, it)) {
       F->recoverable++;
       return 1;
     }
-    F->inner_iters += it;
   }
   for (long i = 0; i < n; i++)
     if (!isfinite(dDelta[i])) {
@@ -402,11 +412,7 @@ static int curv_jtimes(sl_film *F, const double *v, double *Jv)
   const double *wv = v;
   if (F->E) { /* w_v = T^-1 v */
     int it = sl_elastic_curv_tangent(F->E, F->csj, v, F->cwv, CURV_JV_TOL, 200);
-    if (it < 0) {
-      F->inner_fails++;
-      return 1;
-    }
-    F->inner_iters += it;
+    if (inner_failed(F, it)) return 1;
     wv = F->cwv;
   }
   sl_curvature_dpressure(F->order, F->csj, wv, n, F->dx, F->p->gamma, F->pv);
@@ -415,11 +421,7 @@ static int curv_jtimes(sl_film *F, const double *v, double *Jv)
     sl_curvature_d2pressure(F->order, F->csj, wv, F->czj, n, F->dx, F->p->gamma, F->cg);
     int it = sl_elastic_curv_rate(F->E, F->csj, nl_drag ? F->dHj : NULL, Jv, F->cg, Jv, NULL,
                                   CURV_JV_TOL, 200);
-    if (it < 0) {
-      F->inner_fails++;
-      return 1;
-    }
-    F->inner_iters += it;
+    if (inner_failed(F, it)) return 1;
   }
   sl_film_set_mean(Jv, n, 0.0);
   return 0;
@@ -460,11 +462,7 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
     double *src = F->dH; /* free here: the RHS refills it */
     for (long j = 1; j < n; j++) src[j] = face_value(F, v, j) * F->gps[j];
     int it = sl_elastic_shear_pressure(F->E, v, F->dHj, src, F->pv, F->gpv, 1e-6, 200);
-    if (it < 0) {
-      F->inner_fails++;
-      return 1;
-    }
-    F->inner_iters += it;
+    if (inner_failed(F, it)) return 1;
   } else
     sl_film_pressure(F, v, F->pv);
   sl_film_flux_divergence(F, v, F->pv, nl_drag ? F->usdot : NULL, Jv);
@@ -477,11 +475,7 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
     int it = shear ? sl_elastic_shear_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, F->dHj, F->gps,
                                                  xs, Jv, 1e-6, 200)
                    : sl_elastic_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, Jv, 1e-2, 200);
-    if (it < 0) {
-      F->inner_fails++;
-      return 1;
-    }
-    F->inner_iters += it;
+    if (inner_failed(F, it)) return 1;
   }
   sl_film_set_mean(Jv, n, 0.0);
   return 0;
