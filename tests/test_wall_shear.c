@@ -303,6 +303,27 @@ Test(wall_shear, implicit_pressure_is_minus_gamma_curvature)
   destroy_film(&F, &g);
 }
 
+/* |J v - central difference of the RHS| relative, on p's film (128 cells)
+ * at a 0.4 h2 profile, v a Gaussian bump of zero mean. */
+static double jtimes_error(sl_params p)
+{
+  p.cells = 128;
+  sl_grid *g;
+  sl_film *F = make_film(&p, &g);
+  long n = p.cells;
+  double *D = malloc(n * 8), *v = malloc(n * 8);
+  profile(g, 0.4 * p.h2, D);
+  for (long i = 0; i < n; i++) {
+    double x = g->xmin + (i + 0.5) * g->dx;
+    v[i] = 1e-9 * exp(-pow((x + 0.2e-6) / 0.5e-6, 2));
+  }
+  sl_film_set_mean(v, n, 0.0);
+  double e = jtimes_vs_central_difference(F, D, v, n, 1e-3);
+  free(D), free(v);
+  destroy_film(&F, &g);
+  return e;
+}
+
 /* J v against a central difference of the right-hand side, for every drag
  * with the nonlinear shear (and the linear shear): exact up to the inner
  * solves (1e-6) and the difference's own error. */
@@ -313,24 +334,11 @@ Test(wall_shear, jtimes_matches_central_difference)
     for (int k = 0; k < 3; k++) {
       sl_params p = base((sl_wall_shear)w);
       p.drag = drags[k];
-      p.cells = 128;
-      sl_grid *g;
-      sl_film *F = make_film(&p, &g);
-      long n = p.cells;
-      double *D = malloc(n * 8), *v = malloc(n * 8);
-      profile(g, 0.4 * p.h2, D);
-      for (long i = 0; i < n; i++) {
-        double x = g->xmin + (i + 0.5) * g->dx;
-        v[i] = 1e-9 * exp(-pow((x + 0.2e-6) / 0.5e-6, 2));
-      }
-      sl_film_set_mean(v, n, 0.0);
-      double e = jtimes_vs_central_difference(F, D, v, n, 1e-3);
+      double e = jtimes_error(p);
       /* the linear shear with nonlinear drag keeps the drag's approximate
        * product (mass solve to 1e-2, docs/model.md §9) */
       double tol = w == 1 && k == 0 ? 2e-2 : 1e-5;
       cr_expect(e < tol, "shear %d drag %d: |Jv - dq| = %.3g relative", w, k, e);
-      free(D), free(v);
-      destroy_film(&F, &g);
     }
 }
 
@@ -693,22 +701,9 @@ Test(wall_shear, order_4_jtimes_matches_central_difference)
   for (int k = 0; k < 3; k++) {
     sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
     p.drag = drags[k];
-    p.cells = 128;
     p.order = 4;
-    sl_grid *g;
-    sl_film *F = make_film(&p, &g);
-    long n = p.cells;
-    double *D = malloc(n * 8), *v = malloc(n * 8);
-    profile(g, 0.4 * p.h2, D);
-    for (long i = 0; i < n; i++) {
-      double x = g->xmin + (i + 0.5) * g->dx;
-      v[i] = 1e-9 * exp(-pow((x + 0.2e-6) / 0.5e-6, 2));
-    }
-    sl_film_set_mean(v, n, 0.0);
-    double e = jtimes_vs_central_difference(F, D, v, n, 1e-3);
+    double e = jtimes_error(p);
     cr_expect(e < 1e-5, "drag %d: |Jv - dq| = %.3g relative", k, e);
-    free(D), free(v);
-    destroy_film(&F, &g);
   }
 }
 
