@@ -479,6 +479,22 @@ points_prepared() { # NSLOTS: slots 0 .. NSLOTS-1 prepared by pt_prep (each with
   for ((i = 0; i < np; i++)); do pt_emit "$i"; done
 }
 reset_p() { P_OUTS="" P_DECK="" P_EREF="" P_SREF="" P_NOWARM=""; }
+
+# ref_points CASE SWEEP NREF: the converged reference of CASE (REFS on NREF cells at
+# CREF_RTOL, no warm-up) into REFDIR, then its checks against it: the same scheme on NREF/2
+# and NREF/4 cells and the other order on NREF (mkdoc's ref_line reads the four).
+ref_points() {
+  local c=$1 sw=$2 nref=$3
+  echo "bench: converged reference of $c ($REFS, $nref cells, rtol $CREF_RTOL)" | tee -a "$LOG"
+  reset_p
+  P_NOWARM=1
+  point "$c" "$REFS" "$sw" run "$nref" "$CREF_RTOL" 1
+  REFDIR=$PDIR
+  P_EREF=$REFDIR
+  point "$c" "$REFS" "$sw" run $((nref / 2)) "$CREF_RTOL" 1
+  point "$c" "$REFS" "$sw" run $((nref / 4)) "$CREF_RTOL" 1
+  if [ "$REFS" != o2 ]; then point "$c" o2 "$sw" run "$nref" "$CREF_RTOL" 1; fi
+}
 reset_p
 
 # The set-aside physics of issue 18: its decks (phys_sedargs), rows (run_physics) and
@@ -496,15 +512,8 @@ declare -A CREF
 for d in $WP_DECKS; do
   nref=$CREF_CELLS_HARD
   [ "$d" = fig5 ] && nref=$CREF_CELLS_FIG5
-  echo "bench: converged reference of $d ($REFS, $nref cells, rtol $CREF_RTOL)" | tee -a "$LOG"
-  reset_p
-  P_NOWARM=1
-  point "$d" "$REFS" ref run "$nref" "$CREF_RTOL" 1
-  CREF[$d]=$PDIR
-  P_EREF=${CREF[$d]}
-  point "$d" "$REFS" ref run $((nref / 2)) "$CREF_RTOL" 1
-  point "$d" "$REFS" ref run $((nref / 4)) "$CREF_RTOL" 1
-  [ "$REFS" != o2 ] && point "$d" o2 ref run "$nref" "$CREF_RTOL" 1
+  ref_points "$d" ref "$nref"
+  CREF[$d]=$REFDIR
 done
 mach cref_cells_fig5 "$CREF_CELLS_FIG5"
 mach cref_cells_hard "$CREF_CELLS_HARD"

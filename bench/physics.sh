@@ -84,15 +84,8 @@ run_physics() {
   declare -gA PHREF
   nref=$PHYS_REF_CELLS
   for c in $PHYS_RUN_CASES; do
-    echo "bench: converged reference of $c ($REFS, $nref cells, rtol $CREF_RTOL)" | tee -a "$LOG"
-    reset_p
-    P_NOWARM=1
-    point "$c" "$REFS" physref run "$nref" "$CREF_RTOL" 1
-    PHREF[$c]=$PDIR
-    P_EREF=${PHREF[$c]}
-    point "$c" "$REFS" physref run $((nref / 2)) "$CREF_RTOL" 1
-    point "$c" "$REFS" physref run $((nref / 4)) "$CREF_RTOL" 1
-    [ "$REFS" != o2 ] && point "$c" o2 physref run "$nref" "$CREF_RTOL" 1
+    ref_points "$c" physref "$nref"
+    PHREF[$c]=$REFDIR
     # the deck as generated (order 4, 2048 cells, rtol auto)
     reset_p
     base_deck "$c" >"$WORK/decks/${c}_gen.deck"
