@@ -78,6 +78,10 @@ int sl_field_set_state(sl_field *F, const double *Delta, const double *p);
 /* ux, uz (m) at the N cell centres at depth z (m), for the loads last set. */
 void sl_field_at_depth(sl_field *F, double z, double *ux, double *uz);
 
+/* modal = 1: the loads are those of a result of `softlevel linear` (the
+ * wall shear's factor in lambda_m h0 rather than sigma_m h0). */
+void sl_field_set_modal(sl_field *F, int modal);
+
 /* What `softlevel field` does. */
 typedef struct sl_field_opts {
   int has_time;         /* 1: only the output time time_s */
