@@ -1,7 +1,7 @@
 /*
  * linear_internal.h - what the files of src/linear/ share and nobody else
- * needs: the Stokes layer's hyperbolic ratios (linear.c owns them), which
- * linear_viscous.c also uses.
+ * needs: the Stokes layer's hyperbolic ratios (linear_kernels.c owns them), which
+ * linear.c and linear_viscous.c use, and the lubrication kernel pair.
  */
 #ifndef LINEAR_INTERNAL_H
 #define LINEAR_INTERNAL_H
@@ -18,5 +18,9 @@ typedef struct {
 } stokes_k;
 
 stokes_k sl_linear_stokes_kernels(const sl_params *p, double h0, double lambda);
+
+/* The lubrication model's kernel pair k~, i ks~ (m) at l >= 0 (1/m), or with
+ * the wall shear k_eff, i k_s,eff (docs/model.md §11, §13). */
+void sl_linear_lub_pair(const sl_params *p, double l, double *k, double *iks);
 
 #endif
