@@ -7,7 +7,7 @@
  * and rigid likewise) is translation invariant and linear, so every Fourier
  * mode evolves alone: Delta~ decays as E = exp(-W(l) t) and the solid and the
  * surface follow at once, h~ = F Delta~, delta~ = (F - 1) Delta~,
- * p~ = gamma l^2 h~, with the rate W and the filter F = 1/(1 + a) of linear.c
+ * p~ = gamma l^2 h~, with the rate W and the filter F = 1/(1 + a) of linear_kernels.c
  * (sl_linear_omega, sl_linear_omega2, sl_linear_filter: lubrication-elastic,
  * Stokes-elastic or rigid).  A pressure cos(l x) moves the solid surface
  * sideways by +(i ks~/mu) sin(l x) (docs/model.md §4; i ks2~ for Stokes).
