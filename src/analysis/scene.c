@@ -52,9 +52,10 @@
 #include "sl_mem.h"
 #include "scene_internal.h"
 
-#define COARSE_RTOL 1e-2 /* in check tolerances: the coarse runs' rtol */
+#define COARSE_RTOL 2e-2 /* in check tolerances: the coarse runs' rtol at most */
 #define PAIR_CELLS 256   /* the grid of the nonlinear terms' run pairs */
 #define GRID_MAX 2048    /* the finest of the grid's three runs */
+#define COARSE_INNER 1e-3 /* in coarse rtols: the coarse runs' inner_tol */
 
 static const char *const names[SL_EFFECT_COUNT] = {
     "elasticity", "drag",   "drag_nonlinear", "mobility_nonlinear", "wall_shear",   "stokes",
@@ -126,6 +127,11 @@ static int coarse_run(const sl_params *p, long cells, sl_mobility mob, sl_drag d
   /* CVODE's error at the outputs is at most ~2 rtol (sl_grid_error.h), so
    * each run's time error is a few % of the tolerance the effects are held to */
   q.rtol = fmin(p->rtol, COARSE_RTOL * p->check_tol);
+  /* the inner solves (the drag's rate, the full curvature's surface, the
+   * nonlinear wall shear) to COARSE_INNER times that rtol: the error they
+   * leave in the right-hand side is then far below CVODE's own (the deck's
+   * inner_tol, 1e-12 by default, serves runs of any rtol) */
+  q.inner_tol = fmax(p->inner_tol, COARSE_INNER * q.rtol);
   memset(c, 0, sizeof *c);
   c->n = cells;
   size_t nt = p->n_outputs * (size_t)cells;
