@@ -307,3 +307,56 @@ Test(scene, check_json_is_valid_and_complete, .timeout = 60)
   free(text);
   rm_tmpdir(dir);
 }
+
+/* The grid runs and the run pairs on the cut of the domain around the step
+ * (scene.c's banner, "Grid"): the grid row and the mobility row of Fig. 5 on
+ * 1024 cells (cut: their `how` says so) against the same estimates from
+ * runs of the whole domain, made here: Richardson from 256, 512 and 1024
+ * cells, the restricted differences and the clamped observed order written
+ * out again, and the 256-cell mobility pair.  rtol 1e-5 in the deck, which
+ * the coarse runs keep (below their 2e-2 tolerance cap).  Measured: both
+ * within 0.2 % of the whole domain's; a cut whose ends moved h by much more
+ * than the tolerance would not be (on Fig. 5 a cut at 5 um moves h by 0.03
+ * h2). */
+Test(scene, grid_and_pairs_on_the_cut_match_the_whole_domain, .timeout = 120)
+{
+  const char *sets[] = {"grid.cells=1024", "solver.rtol=1e-5"};
+  sl_params p = load(sets, 2);
+  static sl_scene_report r;
+  cr_assert_eq(sl_scene_assess(&p, &r), SL_OK, "%s", sl_error_message());
+  const sl_effect *g = &r.e[SL_EFFECT_GRID], *m = &r.e[SL_EFFECT_MOBILITY_NONLINEAR];
+  cr_assert(strstr(g->how, "on |x - x_step| <="), "no cut: %s", g->how);
+  cr_assert(strstr(m->how, "on |x - x_step| <="), "no cut: %s", m->how);
+  double *h[3];
+  const long n[3] = {256, 512, 1024};
+  for (int k = 0; k < 3; k++) {
+    sl_params q = p;
+    q.cells = n[k];
+    h[k] = run_h(&q);
+  }
+  double want = 0.0;
+  for (size_t k = 0; k < p.n_outputs; k++) {
+    double d[2] = {0.0, 0.0}; /* |R h(2n) - h(n)|, n = 256 and 512 */
+    for (int j = 0; j < 2; j++)
+      for (long i = 0; i < n[j]; i++) {
+        const double *f = h[j + 1] + k * (size_t)n[j + 1], *c = h[j] + k * (size_t)n[j];
+        d[j] = fmax(d[j], fabs(0.5 * (f[2 * i] + f[2 * i + 1]) - c[i]));
+      }
+    double q = fmin(4.0, fmax(1.0, log2(d[0] / d[1])));
+    want = fmax(want, d[1] / (pow(2.0, q) - 1.0) / p.h2);
+  }
+  sl_params a = p, b = p;
+  a.cells = b.cells = 256;
+  b.mobility = SL_MOBILITY_LINEAR;
+  double *ha = run_h(&a), *hb = run_h(&b);
+  double mob = max_h2(&a, ha, hb);
+  cr_log_info("cut: grid %.6g h2, whole domain %.6g; mobility %.6g, %.6g", g->max_h2, want,
+              m->max_h2, mob);
+  cr_expect(fabs(g->max_h2 - want) <= 0.01 * want, "grid: %.6g on the cut, %.6g whole", g->max_h2,
+            want);
+  cr_expect(fabs(m->max_h2 - mob) <= 0.01 * mob, "mobility: %.6g on the cut, %.6g whole", m->max_h2,
+            mob);
+  for (int k = 0; k < 3; k++) free(h[k]);
+  free(ha);
+  free(hb);
+}

@@ -31,6 +31,19 @@
  * step makes the early times first order), the error of G3 is
  * d23/(2^q - 1) and that of the deck's N cells (G3/N)^q times it.
  *
+ * The cut.  A sharp step's h varies only near the step (beyond a few
+ * elastic ranges and levelling widths it is the flat film's), so the grid's
+ * runs and the run pairs need only the cells there: from a sharp step they
+ * run on the deck's domain cut to |x - x_step| <= X (whole cells of G1 and of
+ * the pairs' grid, so that every cell is one of the uncut grid's), for the
+ * smallest X = L/2, L/4, ... (L the longer side) whose cut ends move h by at
+ * most the tolerance: the finite-domain linear solution of the cut against
+ * the infinite line's, the domain row's measure (scene_linear.c).  The cut
+ * changes each run by that much, but their differences, which the rows are,
+ * only at second order: on Fig. 5 and inputs/hard every row is that of the
+ * whole domain to 0.4 % (test_scene's cut test compares the grid and
+ * mobility rows with whole-domain runs).
+ *
  * Costs: the CPU time of each coarse run is measured (the thread's clock,
  * which other processes on a shared machine do not inflate as they do the
  * wall clock); a switch saves 1 - t(without)/t(with).
@@ -52,9 +65,9 @@
 #include "sl_mem.h"
 #include "scene_internal.h"
 
-#define COARSE_RTOL 2e-2 /* in check tolerances: the coarse runs' rtol at most */
-#define PAIR_CELLS 256   /* the grid of the nonlinear terms' run pairs */
-#define GRID_MAX 2048    /* the finest of the grid's three runs */
+#define COARSE_RTOL 2e-2  /* in check tolerances: the coarse runs' rtol at most */
+#define PAIR_CELLS 256    /* the grid of the nonlinear terms' run pairs */
+#define GRID_MAX 2048     /* the finest of the grid's three runs */
 #define COARSE_INNER 1e-3 /* in coarse rtols: the coarse runs' inner_tol */
 
 static const char *const names[SL_EFFECT_COUNT] = {
@@ -157,15 +170,16 @@ static void coarse_free(coarse *c)
   c->h = c->delta = NULL;
 }
 
+/* where: the grid of the pair, as a phrase */
 static void coarse_effect(sl_effect *e, const sl_params *p, const coarse *with,
-                          const coarse *without, const char *how)
+                          const coarse *without, const char *how, const char *where)
 {
   if (!with->ok || !without->ok) {
     scene_not_estimated(e, with->ok ? without->why : with->why);
     return;
   }
   e->max_h2 = scene_max_diff(p, with->n, with->h, without->h, &e->t_s);
-  snprintf(e->how, sizeof e->how, "%s (%ld cells)", how, with->n);
+  snprintf(e->how, sizeof e->how, "%s (%s)", how, where);
   e->saves = with->cpu_s > 0 ? 1.0 - without->cpu_s / with->cpu_s : NAN;
   snprintf(e->saves_how, sizeof e->saves_how, "CPU of the runs: %.3g s with, %.3g s without",
            with->cpu_s, without->cpu_s);
@@ -180,8 +194,8 @@ static double restricted_diff(const coarse *fine, const coarse *c, size_t k)
   return m;
 }
 
-static void grid_effect(sl_effect *e, const sl_params *p, const coarse *g1, const coarse *g2,
-                        const coarse *g3)
+static void grid_effect(sl_effect *e, const sl_params *p, long n3, const coarse *g1,
+                        const coarse *g2, const coarse *g3)
 {
   if (!g1->ok || !g2->ok || !g3->ok) {
     scene_not_estimated(e, !g1->ok ? g1->why : !g2->ok ? g2->why : g3->why);
@@ -193,23 +207,29 @@ static void grid_effect(sl_effect *e, const sl_params *p, const coarse *g1, cons
     double d12 = restricted_diff(g2, g1, k), d23 = restricted_diff(g3, g2, k);
     double q = d23 > 0 && d12 > 0 ? log2(d12 / d23) : 2.0;
     q = fmin(4.0, fmax(1.0, q));
-    double err = d23 / (pow(2.0, q) - 1.0) * pow((double)g3->n / (double)p->cells, q) / p->h2;
+    double err = d23 / (pow(2.0, q) - 1.0) * pow((double)n3 / (double)p->cells, q) / p->h2;
     if (err > e->max_h2 || !isfinite(err)) {
       e->max_h2 = err;
       e->t_s = p->t_out[k];
     }
   }
   snprintf(e->how, sizeof e->how,
-           "Richardson from %ld, %ld, %ld cells (observed order, clamped to [1, 4])", g1->n, g2->n,
-           g3->n);
+           "Richardson from %ld, %ld, %ld cells (observed order, clamped to [1, 4])", n3 / 4,
+           n3 / 2, n3);
 }
 
-static int assess_runs(const sl_params *p, sl_scene_report *r)
+/* The cells of the grid's finest run over the deck's domain. */
+static long grid_finest(const sl_params *p)
+{
+  long g3 = p->cells < GRID_MAX ? p->cells : GRID_MAX;
+  return g3 - g3 % 4;
+}
+
+static int assess_runs(const sl_params *p, const scene_cut *cut, sl_scene_report *r)
 {
   sl_effect *e = r->e;
   int elastic = p->substrate == SL_SUBSTRATE_ELASTIC;
-  long g3 = p->cells < GRID_MAX ? p->cells : GRID_MAX;
-  g3 -= g3 % 4;
+  long g3 = grid_finest(p);
   long g2 = g3 / 2, g1 = g3 / 4, gp = g2 < PAIR_CELLS ? g2 : PAIR_CELLS;
   enum { BASE, G1, G2, G3, DRAG_NL, DRAG_LIN, DRAG_OFF, MOB_FLIP, RIGID, CURV_FLIP, NRUNS };
   coarse c[NRUNS];
@@ -230,23 +250,41 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   sl_mobility mob_flip =
       p->mobility == SL_MOBILITY_NONLINEAR ? SL_MOBILITY_LINEAR : SL_MOBILITY_NONLINEAR;
   const sl_substrate S = p->substrate;
+  /* the grid's runs on the cut (the whole domain when there is none), and
+   * the pairs on it too, in whole cells of their grid */
+  const long kept = g1 - cut->lo - cut->hi; /* cells of the coarsest run */
+  const long gn[3] = {kept, 2 * kept, 4 * kept};
+  const double L = p->xmax - p->xmin;
+  sl_params pc = *p, pp = *p;
+  pc.xmin = p->xmin + (double)cut->lo * L / (double)g1;
+  pc.xmax = p->xmax - (double)cut->hi * L / (double)g1;
+  const long plo = (long)floor((pc.xmin - p->xmin) / (L / (double)gp) + 1e-9);
+  const long phi = (long)floor((p->xmax - pc.xmax) / (L / (double)gp) + 1e-9);
+  const long gpk = gp - plo - phi;
+  pp.xmin = p->xmin + (double)plo * L / (double)gp;
+  pp.xmax = p->xmax - (double)phi * L / (double)gp;
+  char where[64];
+  if (gpk < gp)
+    snprintf(where, sizeof where, "%ld cells, on |x - x_step| <= %.3g m", gp,
+             fmax(p->x_step - pp.xmin, pp.xmax - p->x_step));
+  else
+    snprintf(where, sizeof where, "%ld cells", gp);
 #define RUN(i, cells, mob, drag, sub)                                                              \
   do {                                                                                             \
-    if ((rc = coarse_run(p, cells, mob, drag, sub, &c[i])) < 0) goto done;                         \
+    if ((rc = coarse_run(&pp, cells, mob, drag, sub, &c[i])) < 0) goto done;                       \
   } while (0)
-  RUN(BASE, gp, p->mobility, p->drag, S);
-  /* the grid's runs, the base run where it is one of them */
+  RUN(BASE, gpk, p->mobility, p->drag, S);
+  /* the base run where it is one of the grid's */
   const coarse *gr[3];
-  const long gn[3] = {g1, g2, g3};
   for (int k = 0; k < 3; k++) {
-    if (gn[k] == gp) {
+    if (gn[k] == gpk && pp.xmin == pc.xmin && pp.xmax == pc.xmax) {
       gr[k] = &c[BASE];
     } else {
-      RUN(G1 + k, gn[k], p->mobility, p->drag, S);
+      if ((rc = coarse_run(&pc, gn[k], p->mobility, p->drag, S, &c[G1 + k])) < 0) goto done;
       gr[k] = &c[G1 + k];
     }
   }
-  RUN(MOB_FLIP, gp, mob_flip, p->drag, S);
+  RUN(MOB_FLIP, gpk, mob_flip, p->drag, S);
   /* [model] curvature: the other one, without the drag on a layer (the pair
    * against the drag = off run): the full curvature's inner solves are then
    * for the surface alone, and the drag changes the curvature's effect at
@@ -254,16 +292,16 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
    * estimates are those of pairs with the deck's drag to 0.5 %) */
   const sl_drag curv_drag = elastic ? SL_DRAG_OFF : p->drag;
   if (p->wall_shear != SL_WALL_SHEAR_NONLINEAR) {
-    sl_params q = *p;
+    sl_params q = pp;
     q.curvature = p->curvature == SL_CURVATURE_FULL ? SL_CURVATURE_SMALL_SLOPE : SL_CURVATURE_FULL;
-    if ((rc = coarse_run(&q, gp, p->mobility, curv_drag, S, &c[CURV_FLIP])) < 0) goto done;
+    if ((rc = coarse_run(&q, gpk, p->mobility, curv_drag, S, &c[CURV_FLIP])) < 0) goto done;
   }
   if (elastic) {
-    RUN(RIGID, gp, p->mobility, p->drag, SL_SUBSTRATE_RIGID);
+    RUN(RIGID, gpk, p->mobility, p->drag, SL_SUBSTRATE_RIGID);
     for (int k = DRAG_NL; k <= DRAG_OFF && p->poisson == 0.5; k++) {
       sl_drag dr = k == DRAG_NL ? SL_DRAG_NONLINEAR : k == DRAG_LIN ? SL_DRAG_LINEAR : SL_DRAG_OFF;
       if (dr == p->drag) continue; /* the base run */
-      RUN(k, gp, p->mobility, dr, S);
+      RUN(k, gpk, p->mobility, dr, S);
     }
   }
 #undef RUN
@@ -273,9 +311,9 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   if (elastic) {
     if (p->poisson == 0.5) {
       coarse_effect(&e[SL_EFFECT_DRAG], p, drag_run[1], drag_run[2],
-                    "coarse runs: drag = linear vs off");
+                    "coarse runs: drag = linear vs off", where);
       coarse_effect(&e[SL_EFFECT_DRAG_NONLINEAR], p, drag_run[0], drag_run[1],
-                    "coarse runs: drag = nonlinear vs linear");
+                    "coarse runs: drag = nonlinear vs linear", where);
     } else {
       /* no drag run: the lubrication drag is ill-posed on a compressible
        * layer (docs/model.md §4), the deck has drag = off */
@@ -298,7 +336,7 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
   const coarse *mob_nl = p->mobility == SL_MOBILITY_NONLINEAR ? &c[BASE] : &c[MOB_FLIP];
   const coarse *mob_lin = p->mobility == SL_MOBILITY_NONLINEAR ? &c[MOB_FLIP] : &c[BASE];
   coarse_effect(&e[SL_EFFECT_MOBILITY_NONLINEAR], p, mob_nl, mob_lin,
-                "coarse runs: mobility = nonlinear vs linear");
+                "coarse runs: mobility = nonlinear vs linear", where);
   if (p->wall_shear == SL_WALL_SHEAR_NONLINEAR) {
     scene_not_estimated(&e[SL_EFFECT_CURVATURE],
                         "the full curvature does not combine with wall_shear = nonlinear");
@@ -308,20 +346,28 @@ static int assess_runs(const sl_params *p, sl_scene_report *r)
     const coarse *cb = elastic && p->poisson == 0.5 ? drag_run[2] : &c[BASE];
     coarse_effect(&e[SL_EFFECT_CURVATURE], p, full ? cb : &c[CURV_FLIP], full ? &c[CURV_FLIP] : cb,
                   elastic ? "coarse runs: curvature = full vs small_slope, drag = off"
-                          : "coarse runs: curvature = full vs small_slope");
+                          : "coarse runs: curvature = full vs small_slope",
+                  where);
   }
-  grid_effect(&e[SL_EFFECT_GRID], p, gr[0], gr[1], gr[2]);
+  grid_effect(&e[SL_EFFECT_GRID], p, g3, gr[0], gr[1], gr[2]);
+  if (kept < g1 && isfinite(e[SL_EFFECT_GRID].max_h2)) {
+    size_t at = strlen(e[SL_EFFECT_GRID].how);
+    snprintf(e[SL_EFFECT_GRID].how + at, sizeof e->how - at,
+             " on |x - x_step| <= %.3g m (the cut moves h by %.2g h2)",
+             fmax(p->x_step - pc.xmin, pc.xmax - p->x_step), cut->moved_h2);
+  }
   if (gr[1]->ok && gr[2]->ok && gr[2]->cpu_s > 0) {
     e[SL_EFFECT_GRID].saves = 1.0 - gr[1]->cpu_s / gr[2]->cpu_s;
     snprintf(e[SL_EFFECT_GRID].saves_how, sizeof e->saves_how,
-             "half the cells: CPU %.3g s (%ld cells), %.3g s (%ld)", gr[2]->cpu_s, g3, gr[1]->cpu_s,
-             g2);
+             "half the cells: CPU %.3g s (%ld cells), %.3g s (%ld)", gr[2]->cpu_s, gr[2]->n,
+             gr[1]->cpu_s, gr[1]->n);
   }
   /* the layer's deformation in the full model (the linear check misses the
    * nonlinear growth of delta under a thin film) */
   if (elastic && gr[2]->ok) {
     double dmax = 0.0;
-    for (size_t i = 0; i < p->n_outputs * (size_t)g3; i++) dmax = fmax(dmax, fabs(gr[2]->delta[i]));
+    for (size_t i = 0; i < p->n_outputs * (size_t)gr[2]->n; i++)
+      dmax = fmax(dmax, fabs(gr[2]->delta[i]));
     int already = 0;
     for (int k = 0; k < r->nwarn; k++) already |= strstr(r->warn[k], "max|delta|") != NULL;
     if (!already && dmax > DELTA_LIMIT * p->h1)
@@ -408,8 +454,9 @@ int sl_scene_assess(const sl_params *p, sl_scene_report *r)
            "none measured: `run` is lubrication only (stokes: `softlevel linear`)");
   snprintf(r->e[SL_EFFECT_DOMAIN].saves_how, sizeof r->e->saves_how,
            "not a switch: a shorter domain at the same dx saves in proportion");
-  int rc = scene_assess_linear(p, r);
-  if (rc == SL_OK) rc = assess_runs(p, r);
+  scene_cut cut = {grid_finest(p) / 4, 0, 0, NAN};
+  int rc = scene_assess_linear(p, r, &cut);
+  if (rc == SL_OK) rc = assess_runs(p, &cut, r);
   if (rc < 0) return rc;
   for (int k = 0; k < SL_EFFECT_COUNT; k++)
     r->e[k].droppable = isfinite(r->e[k].max_h2) && r->e[k].max_h2 <= r->tol_h2;

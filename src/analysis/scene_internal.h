@@ -23,9 +23,19 @@ void scene_not_estimated(sl_effect *e, const char *why);
  * n values per output time), and in *t its time. */
 double scene_max_diff(const sl_params *p, long n, const double *a, const double *b, double *t);
 
+/* The grid row's runs on a cut of the deck's domain around the step
+ * (scene.c's banner: "Grid"): in: quanta, the cells of the coarsest grid run
+ * over the deck's domain (0: no cut asked); out: lo and hi of those cells
+ * off the left and right ends (0 and 0: no cut), moved_h2 how much the cut
+ * moves h (the linear solutions; NaN without a cut). */
+typedef struct {
+  long quanta, lo, hi;
+  double moved_h2;
+} scene_cut;
+
 /* The rows that linear solutions size (elasticity, wall shear, Stokes, the
- * response time, the domain's ends) and the warnings of the deck's own
- * linear solution (scene_linear.c). */
-int scene_assess_linear(const sl_params *p, sl_scene_report *r);
+ * response time, the domain's ends), the warnings of the deck's own linear
+ * solution and the grid runs' cut (scene_linear.c). */
+int scene_assess_linear(const sl_params *p, sl_scene_report *r, scene_cut *cut);
 
 #endif

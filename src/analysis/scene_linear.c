@@ -164,10 +164,57 @@ static int near_step_effect(const sl_params *p, const points *pt, const sl_param
   return SL_OK;
 }
 
+/* The grid runs' cut (scene.c's banner: "Grid"): the deck's domain cut to
+ * |x - x_step| <= X in whole cells of the coarsest grid run, for X = L/2,
+ * L/4, ... (L the longer side of the step) while the cut's ends move h, the
+ * finite-domain linear solution of the cut against the infinite line's hd at
+ * the points pt inside it, by at most the tolerance (the domain row's
+ * measure of the deck's own ends); the last such cut, or none. */
+#define CUT_MIN 16 /* cells of the coarsest grid run a cut keeps at least */
+static int grid_cut(const sl_params *p, const sl_params *d, const points *pt, const double *hd,
+                    double *hc, scene_cut *cut)
+{
+  cut->lo = cut->hi = 0;
+  cut->moved_h2 = NAN;
+  if (cut->quanta < 2 * CUT_MIN) return SL_OK;
+  double q = (p->xmax - p->xmin) / (double)cut->quanta; /* a coarsest cell */
+  double X = 0.5 * fmax(p->x_step - p->xmin, p->xmax - p->x_step);
+  for (; X > 0.0; X *= 0.5) {
+    long lo = (long)floor((p->x_step - X - p->xmin) / q),
+         hi = (long)floor((p->xmax - p->x_step - X) / q);
+    if (lo < 0) lo = 0;
+    if (hi < 0) hi = 0;
+    if (cut->quanta - lo - hi < CUT_MIN) break;
+    sl_params c = *d;
+    c.xmin = p->xmin + (double)lo * q;
+    c.xmax = p->xmax - (double)hi * q;
+    long i0 = 0, i1 = pt->n;
+    while (i0 < i1 && pt->x[i0] < c.xmin) i0++;
+    while (i1 > i0 && pt->x[i1 - 1] > c.xmax) i1--;
+    points in = {i1 - i0, pt->x + i0, pt->xs + i0};
+    int rc = linear_h(&c, &in, 1, hc, NULL);
+    if (rc == SL_ERR_NOMEM || rc == SL_ERR_INTERRUPTED) return rc;
+    if (rc < 0) break; /* not measured: no (further) cut */
+    double m = 0.0;
+    for (size_t k = 0; k < p->n_outputs; k++)
+      for (long i = 0; i < in.n; i++) {
+        double dh = fabs(hc[k * (size_t)in.n + i] - hd[k * (size_t)pt->n + i0 + i]) / p->h2;
+        m = isfinite(dh) ? fmax(m, dh) : INFINITY;
+      }
+    if (!(m <= p->check_tol)) break;
+    cut->lo = lo;
+    cut->hi = hi;
+    cut->moved_h2 = m;
+  }
+  return SL_OK;
+}
+
 /* The linear effects and the assumption checks that read linear solutions. */
-int scene_assess_linear(const sl_params *p, sl_scene_report *r)
+int scene_assess_linear(const sl_params *p, sl_scene_report *r, scene_cut *cut)
 {
   sl_effect *e = r->e;
+  cut->lo = cut->hi = 0;
+  cut->moved_h2 = NAN;
   if (p->initial != SL_INITIAL_STEP) {
     const char *why = "the linear estimates need [initial] shape = step";
     int lin[] = {SL_EFFECT_ELASTICITY, SL_EFFECT_WALL_SHEAR, SL_EFFECT_STOKES, SL_EFFECT_DOMAIN,
@@ -244,6 +291,7 @@ int scene_assess_linear(const sl_params *p, sl_scene_report *r)
   if ((rc = linear_effect(&e[SL_EFFECT_DOMAIN], p, &pt, &d, 1, NULL, hd, ha, NULL,
                           "linear: finite domain (modal) vs infinite line")) < 0)
     goto done;
+  if ((rc = grid_cut(p, &d, &pt, hd, ha, cut)) < 0) goto done;
   if (sl_scene_effect_shown(p, SL_EFFECT_COMPRESSIBILITY)) {
     /* against an incompressible layer of the same mu (the deck's drag = off
      * included: docs/model.md §4) */
