@@ -314,10 +314,10 @@ Test(scene, check_json_is_valid_and_complete, .timeout = 60)
  * runs of the whole domain, made here: Richardson from 256, 512 and 1024
  * cells, the restricted differences and the clamped observed order written
  * out again, and the 256-cell mobility pair.  rtol 1e-5 in the deck, which
- * the coarse runs keep (below their 2e-2 tolerance cap).  Measured: both
- * within 0.2 % of the whole domain's; a cut whose ends moved h by much more
- * than the tolerance would not be (on Fig. 5 a cut at 5 um moves h by 0.03
- * h2). */
+ * the coarse runs keep (below their 2e-2 tolerance cap).  Measured: grid
+ * 0.4 %, mobility 0.02 % from the whole domain's; a cut allowed to move h
+ * by 40 times the tolerance (to 5 um) gives a mobility row 1.5 times too
+ * large. */
 Test(scene, grid_and_pairs_on_the_cut_match_the_whole_domain, .timeout = 120)
 {
   const char *sets[] = {"grid.cells=1024", "solver.rtol=1e-5"};
