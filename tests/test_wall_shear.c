@@ -391,6 +391,55 @@ Test(wall_shear, warm_solves_agree_with_cold)
   sl_grid_destroy(&g);
 }
 
+/* The warm starts' extrapolation in time (sl_elastic_shear_set_time,
+ * docs/model.md §13, *Cost*).  At a fixed face excess dH the pressure is
+ * linear in Delta and, at a fixed state, the mass solve linear in f; with
+ * Delta and f quadratic in t the corrections are quadratic in t, so their
+ * extrapolation from t = 1, 2, 3 to t = 4 is exact up to the earlier solves'
+ * tolerance: the solve at t = 4 needs at most 2 iterations, and more without
+ * the times (the last correction's start).  Both agree with the cold solves. */
+Test(wall_shear, warm_starts_extrapolate_in_time)
+{
+  sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
+  sl_grid *g;
+  cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
+  double D0[N], D[N], dH[N + 1] = {0}, gps[N + 1], gpw[N + 1], f[N], pc[N], pw[N], y[N], yw[N];
+  profile(g, 0.4 * p.h2, D0);
+  for (long j = 1; j < N; j++) dH[j] = 0.5 * (D0[j - 1] + D0[j]);
+  int wp[2], wm[2];
+  for (int timed = 0; timed < 2; timed++) {
+    sl_elastic *E;
+    cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
+    cr_assert(sl_elastic_shear_pressure(E, D0, dH, NULL, pc, gps, 1e-13, 200) > 1);
+    for (int t = 1; t <= 4; t++) {
+      for (long i = 0; i < N; i++) {
+        double x = (i + 0.5) / N;
+        D[i] = D0[i] * (1.0 + 0.05 * t * x + 0.01 * t * t * x * x);
+        f[i] = 1e-12 * (cos(2.7 * M_PI * x) + 0.3 * t * cos(5.1 * M_PI * x) +
+                        0.05 * t * t * cos(9.3 * M_PI * x));
+      }
+      sl_film_set_mean(f, N, 0.0);
+      if (timed) sl_elastic_shear_set_time(E, (double)t);
+      int ip = sl_elastic_shear_pressure_warm(E, D, dH, pw, gpw, 1e-13, 200);
+      int im = sl_elastic_shear_mass_solve_warm(E, f, dH, dH, gps, yw, 1e-13, 200);
+      cr_assert(ip >= 1 && im >= 1, "t = %d: pressure %d, mass %d iterations", t, ip, im);
+      if (t < 4) continue;
+      wp[timed] = ip;
+      wm[timed] = im;
+      cr_assert(sl_elastic_shear_pressure(E, D, dH, NULL, pc, NULL, 1e-13, 200) > 1);
+      cr_expect(maxdiff(pw, pc, N) < 1e-12 * maxabs(pc, N), "pressure: %.3g",
+                maxdiff(pw, pc, N) / maxabs(pc, N));
+      cr_assert(sl_elastic_shear_mass_solve(E, f, dH, dH, gps, NULL, y, 1e-13, 200) > 1);
+      cr_expect(maxdiff(yw, y, N) < 1e-11 * maxabs(y, N), "mass: %.3g",
+                maxdiff(yw, y, N) / maxabs(y, N));
+    }
+    sl_elastic_destroy(&E);
+  }
+  cr_expect(wp[1] <= 2 && wp[1] < wp[0], "pressure at t = 4: %d timed, %d untimed", wp[1], wp[0]);
+  cr_expect(wm[1] <= 2 && wm[1] < wm[0], "mass at t = 4: %d timed, %d untimed", wm[1], wm[0]);
+  sl_grid_destroy(&g);
+}
+
 Test(wall_shear, rhs_conserves_mass_and_differs_from_off)
 {
   double ref[N];

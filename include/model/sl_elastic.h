@@ -133,12 +133,20 @@ int sl_elastic_shear_pressure(sl_elastic *E, const double *x, const double *dH, 
                               double *p, double *gps, double tol, int maxit);
 
 /* sl_elastic_shear_pressure for the state (x = Delta, src = NULL), started
- * from the last converged call's correction P - to_p C(Delta) instead of
- * from P = to_p C(Delta): the right-hand side's states are close, so the
+ * from the last converged calls' correction P - to_p C(Delta) (or its
+ * extrapolation in time, sl_elastic_shear_set_time) instead of from
+ * P = to_p C(Delta): the right-hand side's states are close, so the
  * correction changes little between calls.  The result differs from a cold
  * solve's within tol.  Same returns. */
 int sl_elastic_shear_pressure_warm(sl_elastic *E, const double *Delta, const double *dH, double *p,
                                    double *gps, double tol, int maxit);
+
+/* The time (s) of the state of the following warm solves
+ * (sl_elastic_shear_pressure_warm, sl_elastic_shear_mass_solve_warm), or
+ * NAN (the default) if not known.  Known, a solve at a new time starts from
+ * the extrapolation in t of the corrections of the last three times
+ * (elastic_shear.c); not known, from the last converged call's. */
+void sl_elastic_shear_set_time(sl_elastic *E, double t);
 
 /* The fields of the last sl_elastic_shear_pressure (with x = Delta):
  * h - h0, delta, u_s at cell centres and u_s at the N+1 faces (m); any may
@@ -163,7 +171,8 @@ int sl_elastic_shear_mass_solve(sl_elastic *E, const double *f, const double *dH
 
 /* sl_elastic_shear_mass_solve with xsrc = NULL, started from the linear-shear
  * guess plus the last converged warm call's correction to it (as
- * sl_elastic_mass_solve_warm); keeps the solution's pressure rate for
+ * sl_elastic_mass_solve_warm; or its extrapolation in time,
+ * sl_elastic_shear_set_time); keeps the solution's pressure rate for
  * sl_elastic_shear_us_rate_from_mass.  Same returns. */
 int sl_elastic_shear_mass_solve_warm(sl_elastic *E, const double *f, const double *dHd,
                                      const double *dH, const double *gp, double *ydot, double tol,

@@ -62,6 +62,12 @@ static inline double sl_film_mean(const double *v, long n)
  * cuts its step. */
 int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta);
 
+/* The time (s) of the states of the following sl_film_rhs and sl_film_faces
+ * calls, or NAN if not known (the default).  Only the nonlinear wall
+ * shear's warm starts use it (sl_elastic_shear_set_time); every result
+ * stays converged to its tolerance. */
+void sl_film_set_time(sl_film *F, double t);
+
 /* Pressure at cell centres (Pa). */
 void sl_film_pressure(sl_film *F, const double *Delta, double *p);
 

@@ -230,10 +230,18 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     e->pwarm = malloc((size_t)n * sizeof(double));
     e->kq = malloc((size_t)n * sizeof(double));
     e->ikc = calloc((size_t)n, sizeof(double));
+    e->ph.len = (int)n;
+    e->kh.len = (int)n2;
+    for (int k = 0; k < SHEAR_HIST; k++) {
+      e->ph.c[k] = malloc((size_t)n * sizeof(double));
+      e->kh.c[k] = malloc(n2 * sizeof(double));
+    }
   }
+  e->t_now = NAN;
   if (!e->fv || !e->fV ||
       (e->shear == SL_WALL_SHEAR_NONLINEAR &&
-       !(e->kb && e->kz && e->kwarm && e->pwarm && e->kq && e->ikc))) {
+       !(e->kb && e->kz && e->kwarm && e->pwarm && e->kq && e->ikc && e->ph.c[0] && e->ph.c[1] &&
+         e->ph.c[2] && e->kh.c[0] && e->kh.c[1] && e->kh.c[2]))) {
     sl_elastic_destroy(&e);
     SL_ERROR(SL_ERR_NOMEM, "out of memory for the FFT buffer (%ld points)", n);
   }
@@ -336,6 +344,10 @@ void sl_elastic_destroy(sl_elastic **E)
   free(e->pwarm);
   free(e->kq);
   free(e->ikc);
+  for (int k = 0; k < SHEAR_HIST; k++) {
+    free(e->ph.c[k]);
+    free(e->kh.c[k]);
+  }
   free(e);
   *E = NULL;
 }

@@ -14,6 +14,11 @@
 
 #include "sl_elastic.h"
 
+/* The nonlinear wall shear's warm starts: the history's depth (entries at
+ * distinct times; the extrapolation is a polynomial of degree
+ * SHEAR_HIST - 1 in t, elastic_shear.c). */
+#define SHEAR_HIST 3
+
 struct sl_elastic {
   long n;
   double dx, h0, mu;
@@ -45,12 +50,22 @@ struct sl_elastic {
   double *kb, *kz;
   /* Warm starts of the state's solves in the right-hand side
    * (sl_elastic_shear_pressure_warm, sl_elastic_shear_mass_solve_warm):
-   * pwarm (n) the last converged P - to_p C(Delta), kwarm (2N) the last
-   * converged (Y, q) minus its linear-shear guess; kq (n) that solve's q,
-   * from which sl_elastic_shear_us_rate_from_mass forms the u_s rate. */
+   * pwarm (n) the start's correction to P = to_p C(Delta), then the
+   * converged one; kwarm (2N) the linear-shear guess of (Y, q), then the
+   * converged correction to it (both copied into the history below); kq
+   * (n) that solve's q, from which sl_elastic_shear_us_rate_from_mass forms
+   * the u_s rate. */
   double *pwarm, *kwarm, *kq;
   double *ikc; /* n: i k_s~/(mu sigf), the mass operator's c -> q coupling (0 at m = 0) */
-  int pwarm_ok, kwarm_ok;
+  /* The warm starts' history (sl_elastic_shear_set_time): the last
+   * converged corrections of the pressure (ph) and of the mass solve (kh)
+   * at up to SHEAR_HIST distinct times, newest first; a call at a new time
+   * starts from their extrapolation to it (shear_hist_guess). */
+  struct shear_hist {
+    int len, cnt; /* values per entry; entries held */
+    double t[SHEAR_HIST], *c[SHEAR_HIST];
+  } ph, kh;
+  double t_now; /* the time of the next warm solves' state; NAN: not known */
   SUNContext sunctx;
   SUNLinearSolver ls;
   N_Vector vb, vz;

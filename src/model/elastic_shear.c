@@ -58,8 +58,8 @@ static void face_values(const sl_elastic *e, const double *restrict v, double *r
 /* c (normalised, c[0] = 0): the cosine coefficients of D tau1,
  * tau1_j = -(dH_j (G p)_j + src_j), for the (screened) cell field p; src
  * may be NULL.  One transform. */
-static void shear_div(sl_elastic *e, const double *p, const double *dH, const double *src,
-                      double *c)
+static void shear_div(sl_elastic *e, const double *restrict p, const double *restrict dH,
+                      const double *restrict src, double *restrict c)
 {
   long n = e->n;
   double idx = 1.0 / e->dx, inv2n = 1.0 / (2.0 * (double)n);
@@ -68,25 +68,92 @@ static void shear_div(sl_elastic *e, const double *p, const double *dH, const do
   if (e->order == 4 && n >= 4) { /* the mirrored ends apart, the interior without branches */
     double i12 = 1.0 / (12.0 * e->dx);
     t[1] = -dH[1] * sl_stencil_face_grad4(p, 1, n, e->dx);
-    for (long j = 2; j < n - 1; j++)
-      t[j] = -dH[j] * ((p[j - 2] - p[j + 1] + 15.0 * (p[j] - p[j - 1])) * i12);
+    if (src) { /* the source in the same pass (each t_j's operations as without it, then - src_j) */
+      t[1] -= src[1];
+      for (long j = 2; j < n - 1; j++)
+        t[j] = -dH[j] * ((p[j - 2] - p[j + 1] + 15.0 * (p[j] - p[j - 1])) * i12) - src[j];
+    } else
+      for (long j = 2; j < n - 1; j++)
+        t[j] = -dH[j] * ((p[j - 2] - p[j + 1] + 15.0 * (p[j] - p[j - 1])) * i12);
     t[n - 1] = -dH[n - 1] * sl_stencil_face_grad4(p, n - 1, n, e->dx);
-  } else
+    if (src) t[n - 1] -= src[n - 1];
+  } else {
     for (long j = 1; j < n; j++) t[j] = -dH[j] * face_grad(e, p, j);
-  if (src)
-    for (long j = 1; j < n; j++) t[j] -= src[j];
+    if (src)
+      for (long j = 1; j < n; j++) t[j] -= src[j];
+  }
   for (long i = 0; i < n; i++) r[i] = (t[i + 1] - t[i]) * idx;
   sl_elastic_forward(e, r);
+  const double *restrict w1 = e->w1;
   c[0] = 0.0;
-  for (long m = 1; m < n; m++) c[m] = e->w1[m] * inv2n;
+  for (long m = 1; m < n; m++) c[m] = w1[m] * inv2n;
 }
 
 /* out <- the screened cell field C^-1 diag(phi) P of normalised pressure
  * coefficients P (w0 is the scratch). */
-static void screened(sl_elastic *e, const double *P, double *out)
+static void screened(sl_elastic *e, const double *restrict P, double *out)
 {
-  for (long m = 0; m < e->n; m++) e->w0[m] = e->phi[m] * P[m];
-  sl_elastic_dct3(e, e->w0, out);
+  double *restrict w0 = e->w0;
+  const double *restrict phi = e->phi;
+  for (long m = 0; m < e->n; m++) w0[m] = phi[m] * P[m];
+  sl_elastic_dct3(e, w0, out);
+}
+
+/* ------------------------------------------------ the warm starts' history
+ * The state's solves in the right-hand side start from the last converged
+ * correction to their linear-shear guess.  CVODE's first right-hand side of
+ * a step is at the predicted state, a step's length after the last one, and
+ * the correction moves over a step by about a fifth of itself (measured on
+ * the default deck: warm-start residual 1.5e-2 against 7e-2 cold, relative
+ * to the guess).  With the states' times known (sl_elastic_shear_set_time)
+ * the correction is extrapolated in t instead, through the last SHEAR_HIST
+ * times (Lagrange); calls at the last time (CVODE's Newton iterates, the
+ * set-ups at the same state) start from and replace the newest entry.  The
+ * start only sets where the iteration begins: the result is converged to
+ * the same tolerance. */
+
+void sl_elastic_shear_set_time(sl_elastic *e, double t) { e->t_now = t; }
+
+/* g[0..len) += the history's extrapolation to t (the newest entry when t
+ * is not known, is the newest entry's time or the history has one entry). */
+static void shear_hist_guess(const struct shear_hist *h, double t, double *g)
+{
+  int k = h->cnt;
+  if (k == 0) return;
+  if (isnan(t) || t == h->t[0]) k = 1;
+  for (int a = 0; a < k; a++) /* distinct times only (a retried step can revisit one) */
+    for (int b = 0; b < a; b++)
+      if (h->t[a] == h->t[b]) k = a;
+  double w[SHEAR_HIST];
+  for (int a = 0; a < k; a++) {
+    w[a] = 1.0;
+    for (int b = 0; b < k; b++)
+      if (b != a) w[a] *= (t - h->t[b]) / (h->t[a] - h->t[b]);
+  }
+  for (long m = 0; m < h->len; m++) {
+    double s = 0.0;
+    for (int a = 0; a < k; a++) s += w[a] * h->c[a][m];
+    g[m] += s;
+  }
+}
+
+/* Records the converged correction c at time t (NAN: unknown, replaces the
+ * newest entry as a call at its time does). */
+static void shear_hist_push(struct shear_hist *h, double t, const double *c)
+{
+  if (h->cnt == 0 || (!isnan(t) && t != h->t[0])) { /* a new time: the oldest entry's buffer */
+    double *last = h->c[SHEAR_HIST - 1];
+    for (int a = SHEAR_HIST - 1; a > 0; a--) {
+      h->c[a] = h->c[a - 1];
+      h->t[a] = h->t[a - 1];
+    }
+    h->c[0] = last;
+    h->t[0] = t;
+    if (h->cnt < SHEAR_HIST) h->cnt++;
+  }
+  if (isnan(t)) h->cnt = 1; /* times unknown from here: no extrapolation through older ones */
+  h->t[0] = t;
+  memcpy(h->c[0], c, (size_t)h->len * sizeof(double));
 }
 
 /* The fixed point of sl_elastic_shear_pressure, P <- to_p C(x) - rr C(D tau1(P)),
@@ -142,10 +209,17 @@ int sl_elastic_shear_pressure(sl_elastic *e, const double *x, const double *dH, 
 int sl_elastic_shear_pressure_warm(sl_elastic *e, const double *Delta, const double *dH, double *p,
                                    double *gps, double tol, int maxit)
 {
-  int it = shear_fixed_point(e, Delta, dH, NULL, tol, maxit, e->pwarm_ok ? e->pwarm : NULL);
-  e->pwarm_ok = it >= 0;
-  if (e->pwarm_ok)
+  int from_warm = e->ph.cnt > 0;
+  if (from_warm) {
+    memset(e->pwarm, 0, (size_t)e->n * sizeof(double));
+    shear_hist_guess(&e->ph, e->t_now, e->pwarm);
+  }
+  int it = shear_fixed_point(e, Delta, dH, NULL, tol, maxit, from_warm ? e->pwarm : NULL);
+  if (it >= 0) {
     for (long m = 0; m < e->n; m++) e->pwarm[m] = e->pc[m] - e->p0[m];
+    shear_hist_push(&e->ph, e->t_now, e->pwarm);
+  } else
+    e->ph.cnt = 0;
   sl_elastic_dct3(e, e->pc, p);
   if (gps) screened_gradient(e, e->pc, gps);
   return it;
@@ -200,49 +274,55 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
   sl_elastic *e = S->e;
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n), idx = 1.0 / e->dx, imu = 1.0 / e->mu;
-  const double *Y = z, *q = z + n;
-  double *y = e->xr, *pd = e->xq, *src = e->p0, *cd = e->cc, *Pd = e->pc, *u = e->w0;
+  const double *restrict Y = z, *restrict q = z + n;
+  double *restrict y = e->xr, *restrict pd = e->xq, *restrict src = e->p0, *restrict cd = e->cc,
+                   *restrict Pd = e->pc;
+  double *u = e->w0, *w1 = e->w1; /* also the callees' scratch (not restrict) */
   if (S->zero) {
     memset(y, 0, (size_t)n * sizeof(double));
     memset(pd, 0, (size_t)n * sizeof(double));
   } else {
-    for (long m = 0; m < n; m++) Pd[m] = 2.0 * (double)n * e->to_p[m] * q[m];
+    const double *restrict to_p = e->to_p;
+    for (long m = 0; m < n; m++) Pd[m] = 2.0 * (double)n * to_p[m] * q[m];
     sl_elastic_dct3(e, Y, y);
     screened(e, Pd, pd);
   }
   face_values(e, y, src);
-  for (long j = 1; j < n; j++) src[j] *= S->gp[j];
-  if (S->xsrc)
-    for (long j = 1; j < n; j++) src[j] += S->xsrc[j];
+  const double *restrict gp = S->gp, *restrict xsrc = S->xsrc;
+  if (xsrc)
+    for (long j = 1; j < n; j++) src[j] = src[j] * gp[j] + xsrc[j];
+  else
+    for (long j = 1; j < n; j++) src[j] *= gp[j];
   shear_div(e, pd, S->dH, src, cd);
   if (S->dHd) {
-    e->w1[0] = 0.0;
-    for (long m = 1; m < n; m++)
-      e->w1[m] = (e->m0[m] - 1.0) * q[m] / e->h0 + e->tt[m] * imu * cd[m];
+    const double *restrict m0 = e->m0, *restrict tt = e->tt, *restrict dHd = S->dHd;
+    double h0 = e->h0;
+    w1[0] = 0.0;
+    for (long m = 1; m < n; m++) w1[m] = (m0[m] - 1.0) * q[m] / h0 + tt[m] * imu * cd[m];
     sl_elastic_faces_from_w1(e, u);
-    double *r = e->w2;
-    for (long i = 0; i < n; i++) r[i] = (S->dHd[i + 1] * u[i + 1] - S->dHd[i] * u[i]) * idx;
+    double *restrict r = e->w2;
+    for (long i = 0; i < n; i++) r[i] = (dHd[i + 1] * u[i + 1] - dHd[i] * u[i]) * idx;
     sl_elastic_forward(e, r);
   } else
-    for (long m = 0; m < n; m++) e->w1[m] = 0.0;
-  out[0] = Y[0] + e->w1[0] * inv2n; /* the mean: m0 = 1, no pressure */
-  out[n] = q[0];
-  const double *restrict m0 = e->m0, *restrict tt = e->tt, *restrict ikc = e->ikc,
-                         *restrict w1 = e->w1;
+    for (long m = 0; m < n; m++) w1[m] = 0.0;
+  double *restrict o1 = out, *restrict o2 = out + n;
+  o1[0] = Y[0] + w1[0] * inv2n; /* the mean: m0 = 1, no pressure */
+  o2[0] = q[0];
+  const double *restrict m0 = e->m0, *restrict tt = e->tt, *restrict ikc = e->ikc;
   double h0mu = e->h0 * imu;
-  for (long m = 1; m < n; m++) {
-    out[m] = Y[m] + (m0[m] - 1.0) * q[m] + h0mu * tt[m] * cd[m] + w1[m] * inv2n;
-    out[n + m] = q[m] - Y[m] + ikc[m] * cd[m];
-  }
+  for (long m = 1; m < n; m++)
+    o1[m] = Y[m] + (m0[m] - 1.0) * q[m] + h0mu * tt[m] * cd[m] + w1[m] * inv2n;
+  for (long m = 1; m < n; m++) o2[m] = q[m] - Y[m] + ikc[m] * cd[m];
 }
 
 /* z <- P^-1 r (the cd = 0, dHd = 0 part; in place allowed). */
 static void shear_mass_prec(const sl_elastic *e, const double *r, double *z)
 {
   long n = e->n;
-  for (long m = 0; m < n; m++) {
+  const double *restrict m0 = e->m0;
+  for (long m = 0; m < n; m++) { /* r and z may be one array: each m reads before it writes */
     double r1 = r[n + m], r2 = r[m];
-    double Y = (r2 - (e->m0[m] - 1.0) * r1) / e->m0[m];
+    double Y = (r2 - (m0[m] - 1.0) * r1) / m0[m];
     z[m] = Y;
     z[n + m] = r1 + Y;
   }
@@ -382,22 +462,19 @@ static int shear_mass_solve(sl_elastic *e, const double *f, const double *dHd, c
   for (long m = 0; m < n; m++) b[m] += e->w1[m] * inv2n;
   shear_mass_prec(e, b, z); /* the linear-shear solution as the first guess */
   double bnorm = sqrt(dot(z, z, 2 * n));
-  int from_warm = warm && e->kwarm_ok;
-  if (from_warm) /* plus the last state's correction to it */
-    for (long m = 0; m < 2 * n; m++) {
-      double g = z[m];
-      z[m] += e->kwarm[m];
-      e->kwarm[m] = g;
-    }
+  if (warm) { /* plus the history's correction to it; kwarm keeps the guess */
+    memcpy(e->kwarm, z, 2 * (size_t)n * sizeof(double));
+    shear_hist_guess(&e->kh, e->t_now, z);
+  }
   shear_mass S = {e, dHd, dH, gp, NULL, 0};
   int it = shear_gmres(e, &S, bnorm, tol, maxit);
   if (warm) {
-    e->kwarm_ok = it >= 0;
     if (it >= 0) {
-      if (!from_warm) shear_mass_prec(e, b, e->kwarm);
       for (long m = 0; m < 2 * n; m++) e->kwarm[m] = z[m] - e->kwarm[m];
+      shear_hist_push(&e->kh, e->t_now, e->kwarm);
       memcpy(e->kq, z + n, (size_t)n * sizeof(double));
-    }
+    } else
+      e->kh.cnt = 0;
   }
   if (it < 0) return -1;
   memcpy(e->w1, z, (size_t)n * sizeof(double));

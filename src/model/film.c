@@ -102,6 +102,11 @@ sl_elastic *sl_film_elastic(const sl_film *F) { return F->E; }
 
 sl_wall_shear sl_film_wall_shear(const sl_film *F) { return F->shear; }
 
+void sl_film_set_time(sl_film *F, double t)
+{
+  if (F->shear == SL_WALL_SHEAR_NONLINEAR && F->E) sl_elastic_shear_set_time(F->E, t);
+}
+
 void sl_film_destroy(sl_film **F)
 {
   if (!F || !*F) return;

@@ -145,16 +145,17 @@ static int rhs(realtype t, N_Vector y, N_Vector ydot, void *ud)
   if (driver_interrupted) return -1;
   if (r->o->progress && r->prog_wall_lo == 0.0) progress_start(r, t);
   if ((++r->rhs_calls & 63) == 0) progress(r, t, 0);
+  sl_film_set_time(r->F, t);
   return sl_film_rhs(r->F, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
 }
 
 static int psetup(realtype t, N_Vector y, N_Vector fy, booleantype jok, booleantype *jcur,
                   realtype gamma, void *ud)
 {
-  (void)t;
   (void)fy;
   run *r = ud;
   int cur = 0;
+  sl_film_set_time(r->F, t);
   int rc = sl_precond_setup(r->P, N_VGetArrayPointer(y), gamma, jok, &cur);
   *jcur = cur ? SUNTRUE : SUNFALSE;
   return rc;
@@ -175,8 +176,8 @@ static int psolve(realtype t, N_Vector y, N_Vector fy, N_Vector rv, N_Vector zv,
 
 static int jtsetup(realtype t, N_Vector y, N_Vector fy, void *ud)
 {
-  (void)t;
   run *r = ud;
+  sl_film_set_time(r->F, t);
   sl_film_jtsetup(r->F, N_VGetArrayPointer(y), N_VGetArrayPointer(fy));
   return 0;
 }
@@ -578,6 +579,7 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   if (!o->resume) {
     /* the rate at the start: the right-hand side itself (t0 > 0: a restart) */
     double *dD = N_VGetArrayPointer(r->ydot);
+    sl_film_set_time(r->F, t0);
     int frc = t0 > 0.0 ? sl_film_rhs(r->F, Delta, dD) : 1;
     SL_CHECK(rc, cleanup, driver_snapshot(r, t0, Delta, frc == 0 ? dD : NULL, 1));
   }
