@@ -397,7 +397,8 @@ Test(wall_shear, warm_solves_agree_with_cold)
  * Delta and f quadratic in t the corrections are quadratic in t, so their
  * extrapolation from t = 1, 2, 3 to t = 4 is exact up to the earlier solves'
  * tolerance: the solve at t = 4 needs at most 2 iterations, and more without
- * the times (the last correction's start).  Both agree with the cold solves. */
+ * the times (the last correction's start).  Both agree with the cold solves.
+ * A first call of unknown time leaves nothing to extrapolate through. */
 Test(wall_shear, warm_starts_extrapolate_in_time)
 {
   sl_params p = base(SL_WALL_SHEAR_NONLINEAR);
@@ -411,7 +412,7 @@ Test(wall_shear, warm_starts_extrapolate_in_time)
     sl_elastic *E;
     cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
     cr_assert(sl_elastic_shear_pressure(E, D0, dH, NULL, pc, gps, 1e-13, 200) > 1);
-    for (int t = 1; t <= 4; t++) {
+    for (int t = 0; t <= 4; t++) { /* t = 0: a call of unknown time first */
       for (long i = 0; i < N; i++) {
         double x = (i + 0.5) / N;
         D[i] = D0[i] * (1.0 + 0.05 * t * x + 0.01 * t * t * x * x);
@@ -419,7 +420,7 @@ Test(wall_shear, warm_starts_extrapolate_in_time)
                         0.05 * t * t * cos(9.3 * M_PI * x));
       }
       sl_film_set_mean(f, N, 0.0);
-      if (timed) sl_elastic_shear_set_time(E, (double)t);
+      if (timed && t > 0) sl_elastic_shear_set_time(E, (double)t);
       int ip = sl_elastic_shear_pressure_warm(E, D, dH, pw, gpw, 1e-13, 200);
       int im = sl_elastic_shear_mass_solve_warm(E, f, dH, dH, gps, yw, 1e-13, 200);
       cr_assert(ip >= 1 && im >= 1, "t = %d: pressure %d, mass %d iterations", t, ip, im);

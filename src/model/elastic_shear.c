@@ -141,6 +141,7 @@ static void shear_hist_guess(const struct shear_hist *h, double t, double *g)
  * newest entry as a call at its time does). */
 static void shear_hist_push(struct shear_hist *h, double t, const double *c)
 {
+  if (h->cnt > 0 && isnan(h->t[0]) && !isnan(t)) h->cnt = 0; /* no time to extrapolate from */
   if (h->cnt == 0 || (!isnan(t) && t != h->t[0])) { /* a new time: the oldest entry's buffer */
     double *last = h->c[SHEAR_HIST - 1];
     for (int a = SHEAR_HIST - 1; a > 0; a--) {
