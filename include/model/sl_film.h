@@ -76,7 +76,10 @@ void sl_film_pressure_stencil(const sl_film *F, const double *v, double *p);
 void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv,
                              const double *usdot, double *out);
 
-/* Fill F->mob, dml, dmr, gp (faces) at state Delta: one pressure evaluation. */
+/* The face coefficients at state Delta: the pressure gradient at the faces
+ * (one pressure evaluation); the mobility and its derivatives are formed from
+ * Delta itself where they are used, so Delta is borrowed: it must stay as it
+ * is until the last sl_film_flux_divergence or sl_film_jtimes at this state. */
 void sl_film_faces(sl_film *F, const double *Delta);
 
 /* Set up the approximate Jacobian-vector product at (Delta, dDelta = rhs):
@@ -84,6 +87,7 @@ void sl_film_faces(sl_film *F, const double *Delta);
  * with the nonlinear wall shear and a drag, the pressure-rate gradient and
  * dDelta/dt at the faces). */
 void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta);
+/* (Delta borrowed as by sl_film_faces: unchanged until the last J v at it.) */
 
 /* Jv = M^-1 [ J_f v - D (v_f dot(u_s)_f) ], the Jacobian of M^-1 f at the
  * jtsetup state: the local part exactly, the mass operator M solved to a

@@ -48,6 +48,9 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->dx = g->dx;
   f->mob0 = f->h0 * f->h0 * f->h0 / (3.0 * p->eta);
   f->nonlinear_mob = p->mobility == SL_MOBILITY_NONLINEAR;
+  f->ieta = 1.0 / p->eta;
+  f->i2eta = 1.0 / (2.0 * p->eta);
+  f->i3eta = 1.0 / (3.0 * p->eta);
   f->order = p->order == 4 ? 4 : 2;
   f->drag = p->substrate == SL_SUBSTRATE_RIGID ? SL_DRAG_OFF : p->drag;
   f->shear = p->substrate == SL_SUBSTRATE_RIGID ? SL_WALL_SHEAR_OFF : p->wall_shear;
@@ -55,11 +58,13 @@ int sl_film_create(sl_film **F, const sl_params *p, const sl_grid *g)
   f->f = malloc((size_t)f->n * sizeof(double));
   f->dH = calloc((size_t)f->n + 1, sizeof(double));
   f->pv = f->pc; /* one array: the RHS and J v never overlap (film_internal.h) */
-  double **faces[] = {&f->mob, &f->dml,  &f->dmr, &f->gp, &f->usdot, &f->dHj,
-                      &f->gpr, &f->gpdj, &f->yfj, &f->xs, &f->gps,   &f->gpv};
-  f->guard = calloc((size_t)f->n + 1, 1);
-  int ok = f->pc && f->f && f->dH && f->guard;
-  for (size_t k = 0; k < sizeof faces / sizeof faces[0]; k++)
+  double **faces[] = {&f->gp, &f->usdot, &f->gpr, &f->gpdj, &f->yfj,
+                      &f->xs, &f->gps,   &f->gpv, &f->dHj};
+  size_t nfaces = sizeof faces / sizeof faces[0];
+  /* dHj last: only the wall shear's and the full curvature's J v keep it */
+  if (f->shear != SL_WALL_SHEAR_NONLINEAR && p->curvature != SL_CURVATURE_FULL) nfaces--;
+  int ok = f->pc && f->f && f->dH;
+  for (size_t k = 0; k < nfaces; k++)
     ok = ok && (*faces[k] = calloc((size_t)f->n + 1, sizeof(double)));
   if (!ok) {
     sl_film_destroy(&f);
@@ -106,10 +111,9 @@ void sl_film_destroy(sl_film **F)
 {
   if (!F || !*F) return;
   sl_elastic_destroy(&(*F)->E);
-  SL_FREE_ALL((*F)->pc, (*F)->f, (*F)->dH, (*F)->mob, (*F)->dml, (*F)->dmr, (*F)->gp, (*F)->usdot,
-              (*F)->dHj, (*F)->gpr, (*F)->gpdj, (*F)->yfj, (*F)->xs, (*F)->gps, (*F)->gpv,
-              (*F)->guard, (*F)->cs, (*F)->csj, (*F)->cw, (*F)->czj, (*F)->cg, (*F)->cwv, (*F)->shD,
-              (*F)->shY, *F);
+  SL_FREE_ALL((*F)->pc, (*F)->f, (*F)->dH, (*F)->gp, (*F)->usdot, (*F)->dHj, (*F)->gpr, (*F)->gpdj,
+              (*F)->yfj, (*F)->xs, (*F)->gps, (*F)->gpv, (*F)->cs, (*F)->csj, (*F)->cw, (*F)->czj,
+              (*F)->cg, (*F)->cwv, (*F)->shD, (*F)->shY, *F);
   *F = NULL;
 }
 
@@ -232,17 +236,91 @@ void sl_film_pressure(sl_film *F, const double *Delta, double *p)
     sl_film_pressure_stencil(F, Delta, p);
 }
 
-void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv,
-                             const double *usdot, double *out)
+/* sl_film_face_mob (film_internal.h), inlined into the flux divergence: by
+ * the reciprocals of 3 eta and eta (2 eta at order 2), no divisions, so
+ * that forming the coefficients in every J v costs little more than reading
+ * them (the same values to 1 ulp). */
+static inline double face_mob(const sl_film *F, long j, double *dml, double *dmr,
+                              signed char *guard)
+{
+  *guard = 0;
+  *dmr = 0.0;
+  if (!F->nonlinear_mob) {
+    *dml = 0.0;
+    return F->mob0;
+  }
+  if (F->order == 4) {
+    double H = face_thickness4(F, F->fs, j, guard);
+    *dml = H * H * F->ieta;
+    return H * H * H * F->i3eta;
+  }
+  double Hl = F->h0 + F->fs[j - 1], Hr = F->h0 + F->fs[j];
+  *dml = Hl * Hl * F->i2eta;
+  *dmr = Hr * Hr * F->i2eta;
+  return sl_film_mob(Hl, Hr, F->p->eta);
+}
+
+double sl_film_face_mob(const sl_film *F, long j, double *dml, double *dmr, signed char *guard)
+{
+  return face_mob(F, j, dml, dmr, guard);
+}
+
+/* The 4-point face value and gradient at face j, mirrored at the ends (mir)
+ * or, inside, without the mirror's index tests: the same arithmetic. */
+static inline double fv4(const double *v, long j, long n, int mir)
+{
+  return mir ? sl_stencil_face_value4(v, j, n)
+             : (-v[j - 2] + 7.0 * (v[j - 1] + v[j]) - v[j + 1]) / 12.0;
+}
+
+static inline double fg4(const double *v, long j, long n, double dx, int mir)
+{
+  return mir ? sl_stencil_face_grad4(v, j, n, dx)
+             : (v[j - 2] - v[j + 1] + 15.0 * (v[j] - v[j - 1])) / (12.0 * dx);
+}
+
+/* The order-4 flux of J v at face j (sl_film_flux_divergence), the
+ * mobility, its derivative and the guard formed from F->fs as face_mob does;
+ * dHo (or NULL) receives the state's face excess, as face_excess would. */
+static inline double flux4(const sl_film *F, const double *v, const double *pv, const double *usdot,
+                           long j, int mir, double *dHo)
 {
   long n = F->n;
-  double dx = F->dx, qprev = 0.0;
-  if (F->order == 4) { /* dml: dmob/dH_f; H_f's weights, or the guard's 1/2 */
+  double mob = F->mob0, dml = 0.0;
+  signed char g = 0;
+  if (F->nonlinear_mob || dHo) {
+    const double *D = F->fs;
+    double fs = fv4(D, j, n, mir);
+    if (dHo) dHo[j] = fs;
+    if (F->nonlinear_mob) { /* face_thickness4 */
+      double Hl = F->h0 + D[j - 1], Hr = F->h0 + D[j], H = F->h0 + fs, lo = 0.5 * fmin(Hl, Hr);
+      if (H < lo) {
+        H = lo;
+        g = Hl <= Hr ? 1 : 2;
+      }
+      dml = H * H * F->ieta;
+      mob = H * H * H * F->i3eta;
+    }
+  }
+  double fvv = fv4(v, j, n, mir);
+  double dHf = g ? 0.5 * v[g == 1 ? j - 1 : j] : fvv; /* H_f's weights, or the guard's 1/2 */
+  double q = mob * fg4(pv, j, n, F->dx, mir) + dml * dHf * F->gp[j];
+  if (usdot) q -= fvv * usdot[j];
+  return q;
+}
+
+/* sl_film_flux_divergence, and at order 4 (dHo not NULL) the state's face
+ * excess into dHo on the way. */
+static void flux_divergence(const sl_film *F, const double *v, const double *pv,
+                            const double *usdot, double *out, double *dHo)
+{
+  long n = F->n;
+  double dx = F->dx, qprev = 0.0, dml, dmr;
+  signed char g;
+  if (F->order == 4) {
     for (long j = 1; j < n; j++) {
-      double dHf =
-          F->guard[j] ? 0.5 * v[F->guard[j] == 1 ? j - 1 : j] : sl_stencil_face_value4(v, j, n);
-      double q = F->mob[j] * sl_stencil_face_grad4(pv, j, n, dx) + F->dml[j] * dHf * F->gp[j];
-      if (usdot) q -= sl_stencil_face_value4(v, j, n) * usdot[j];
+      double q = j < 2 || j > n - 2 ? flux4(F, v, pv, usdot, j, 1, dHo)
+                                    : flux4(F, v, pv, usdot, j, 0, dHo);
       out[j - 1] = (q - qprev) / dx;
       qprev = q;
     }
@@ -250,13 +328,20 @@ void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv
     return;
   }
   for (long j = 1; j < n; j++) {
-    double q =
-        F->mob[j] * (pv[j] - pv[j - 1]) / dx + (F->dml[j] * v[j - 1] + F->dmr[j] * v[j]) * F->gp[j];
+    double mob = face_mob(F, j, &dml, &dmr, &g);
+    double q = mob * (pv[j] - pv[j - 1]) / dx + (dml * v[j - 1] + dmr * v[j]) * F->gp[j];
     if (usdot) q -= 0.5 * (v[j - 1] + v[j]) * usdot[j];
     out[j - 1] = (q - qprev) / dx;
     qprev = q;
   }
   out[n - 1] = -qprev / dx;
+  if (dHo) face_excess(F, F->fs, dHo);
+}
+
+void sl_film_flux_divergence(const sl_film *F, const double *v, const double *pv,
+                             const double *usdot, double *out)
+{
+  flux_divergence(F, v, pv, usdot, out, NULL);
 }
 
 int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
@@ -350,40 +435,18 @@ int sl_film_rhs(sl_film *F, const double *Delta, double *dDelta)
 void sl_film_faces(sl_film *F, const double *Delta)
 {
   long n = F->n;
-  double h0 = F->h0, eta = F->p->eta, dx = F->dx;
+  double dx = F->dx;
   double *p = F->pc;
   if (F->shear == SL_WALL_SHEAR_NONLINEAR && !F->curv)
     shear_pressure_warm(F, Delta, p, F->gps); /* a failed solve leaves its last iterate */
   else
     sl_film_pressure(F, Delta, p);
+  F->fs = Delta; /* the mobility and its derivatives: sl_film_face_mob */
   if (F->order == 4) {
-    for (long j = 1; j < n; j++) {
-      F->guard[j] = 0;
-      if (F->nonlinear_mob) {
-        double H = face_thickness4(F, Delta, j, &F->guard[j]);
-        F->mob[j] = H * H * H / (3.0 * eta);
-        F->dml[j] = H * H / eta;
-      } else {
-        F->mob[j] = F->mob0;
-        F->dml[j] = 0.0;
-      }
-      /* dmr: order 2 only (never written here, so its pages stay untouched) */
-      F->gp[j] = sl_stencil_face_grad4(p, j, n, dx);
-    }
+    for (long j = 1; j < n; j++) F->gp[j] = sl_stencil_face_grad4(p, j, n, dx);
     return;
   }
-  for (long j = 1; j < n; j++) {
-    double Hl = h0 + Delta[j - 1], Hr = h0 + Delta[j];
-    if (F->nonlinear_mob) {
-      F->mob[j] = sl_film_mob(Hl, Hr, eta);
-      F->dml[j] = Hl * Hl / (2.0 * eta);
-      F->dmr[j] = Hr * Hr / (2.0 * eta);
-    } else {
-      F->mob[j] = F->mob0;
-      F->dml[j] = F->dmr[j] = 0.0;
-    }
-    F->gp[j] = (p[j] - p[j - 1]) / dx;
-  }
+  for (long j = 1; j < n; j++) F->gp[j] = (p[j] - p[j - 1]) / dx;
 }
 
 /* The full curvature's jtsetup (docs/model.md §15): the state's slopes and,
@@ -434,8 +497,8 @@ void sl_film_jtsetup(sl_film *F, const double *Delta, const double *dDelta)
     curv_jtsetup(F, Delta, dDelta);
     return;
   }
-  if (F->drag == SL_DRAG_NONLINEAR || F->shear == SL_WALL_SHEAR_NONLINEAR)
-    face_excess(F, Delta, F->dHj);
+  if (F->shear == SL_WALL_SHEAR_NONLINEAR) face_excess(F, Delta, F->dHj);
+  /* without the wall shear J v forms the face excess from F->fs itself */
   if (F->drag != SL_DRAG_OFF && F->shear == SL_WALL_SHEAR_NONLINEAR) {
     /* The rates at the state that J v needs: u_s and the pressure's (its
      * screened gradient), and dDelta/dt at the faces.  F->gps: the state's
@@ -465,7 +528,11 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
     if (inner_failed(F, it)) return 1;
   } else
     sl_film_pressure(F, v, F->pv);
-  sl_film_flux_divergence(F, v, F->pv, nl_drag ? F->usdot : NULL, Jv);
+  /* the jtsetup state's face excess: the wall shear's kept copy, else F->dH
+   * (free in this J v: the RHS refills it) formed from that state by the
+   * flux divergence on its way */
+  const double *dHj = shear || !nl_drag ? F->dHj : F->dH;
+  flux_divergence(F, v, F->pv, nl_drag ? F->usdot : NULL, Jv, shear || !nl_drag ? NULL : F->dH);
   if (F->drag != SL_DRAG_OFF) {
     double *xs = NULL;
     if (shear) { /* the tau1 rate's own derivative: y_f G pv_s + v_f G pdot_s */
@@ -474,7 +541,7 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
     }
     int it = shear ? sl_elastic_shear_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, F->dHj, F->gps,
                                                  xs, Jv, 1e-6, 200)
-                   : sl_elastic_mass_solve(F->E, Jv, nl_drag ? F->dHj : NULL, Jv, 1e-2, 200);
+                   : sl_elastic_mass_solve(F->E, Jv, nl_drag ? dHj : NULL, Jv, 1e-2, 200);
     if (inner_failed(F, it)) return 1;
   }
   sl_film_set_mean(Jv, n, 0.0);

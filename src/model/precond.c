@@ -253,7 +253,11 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
   assemble(P, P->y0, g);
   if (!jok) {
     double s = 0.0;
-    for (long j = 1; j < n; j++) s += P->F->mob[j];
+    for (long j = 1; j < n; j++) {
+      double dml, dmr;
+      signed char g;
+      s += sl_film_face_mob(P->F, j, &dml, &dmr, &g); /* at y0: assemble's sl_film_faces */
+    }
     P->mob_ref = s / (double)(n - 1);
   }
   if (jcur) *jcur = !jok;
