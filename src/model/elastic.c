@@ -599,6 +599,9 @@ int sl_elastic_band_kernel(const sl_elastic *e, int with_m0, double *beta)
   return SL_OK;
 }
 
+/* w2: scratch inside mass_solve, faces_from_w1 and the wall shear's solves only. */
+double *sl_elastic_scratch(sl_elastic *e) { return e->w2; }
+
 const double *sl_elastic_symbol_a(const sl_elastic *e) { return e->a; }
 
 const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }

@@ -39,7 +39,9 @@ struct sl_precond {
    * out; the pattern is written again at each setup, so the owner of work
    * may use it between setups.  The probe vector and its pressure are the
    * film's RHS scratch pc and dH (assemble), which nothing reads across a
-   * setup. */
+   * setup; on an elastic layer the probe's result out is the layer's
+   * scratch (sl_elastic_scratch: assemble calls nothing of the layer once
+   * sl_film_faces is done), on a rigid one a slice of work. */
   double *work, *own_work; /* own_work: allocated here when the caller gave none */
   double *out;
   const double *a;  /* the elastic symbol a (NULL on a rigid substrate) */
@@ -71,12 +73,15 @@ static int half_bandwidth(const sl_film *F, int band, int *band_out, int *lw_out
   return band > lw ? band : lw;
 }
 
-/* work's layout: Ax (bw n), out (n), then Ai (bw n) and Ap (n + 1) as ints. */
+/* work's layout: Ax (bw n), out (n, rigid substrate only), then Ai (bw n)
+ * and Ap (n + 1) as ints. */
+static size_t out_slice(const sl_film *F) { return F->E ? 0 : (size_t)F->n; }
+
 size_t sl_precond_work_size(const sl_film *F, int band)
 {
   size_t n = (size_t)F->n, bw = 2 * (size_t)half_bandwidth(F, band, NULL, NULL) + 1;
   size_t ints = bw * n + n + 1;
-  return bw * n + n + (ints * sizeof(int) + sizeof(double) - 1) / sizeof(double);
+  return bw * n + out_slice(F) + (ints * sizeof(int) + sizeof(double) - 1) / sizeof(double);
 }
 
 /* The fixed band pattern, in compressed columns, into Ap, Ai. */
@@ -125,8 +130,8 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band, double *work)
   }
   P->work = work;
   P->Ax = work;
-  P->out = P->Ax + bw * n;
-  P->Ai = (int *)(P->out + n);
+  P->out = F->E ? sl_elastic_scratch(F->E) : P->Ax + bw * n;
+  P->Ai = (int *)(P->Ax + bw * n + out_slice(F));
   P->Ap = P->Ai + bw * n;
   fill_pattern(P);
 
