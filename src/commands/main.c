@@ -35,6 +35,9 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cli_internal.h"
 #include "sl_deck.h"
@@ -387,6 +390,14 @@ static int dispatch(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+#ifdef __GLIBC__
+  /* Every block of 128 KiB or more its own mapping, returned to the system
+   * when freed: glibc's default raises that threshold to the size of each
+   * such block freed (a run's transient start-up arrays), after which the
+   * run's large arrays come from the heap, where the freed ones stay
+   * resident (docs/performance.md, peak memory by part). */
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+#endif
   int rc = dispatch(argc, argv);
   return stdout_checked(rc, argc >= 2 && !strcmp(argv[1], "compare") ? EXIT_USAGE : EXIT_FAIL);
 }
