@@ -395,7 +395,7 @@ int main(int argc, char **argv)
    * when freed: glibc's default raises that threshold to the size of each
    * such block freed (a run's transient start-up arrays), after which the
    * run's large arrays come from the heap, where the freed ones stay
-   * resident (docs/performance.md, peak memory by part). */
+   * resident (bench/memory_parts.md). */
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
 #endif
   int rc = dispatch(argc, argv);
