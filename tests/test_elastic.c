@@ -7,6 +7,7 @@
 
 #include "sl_elastic.h"
 #include "sl_green.h"
+#include "sl_stencil.h"
 #include "support.h"
 
 #define N 48
@@ -357,4 +358,52 @@ Test(elastic, warm_mass_solve)
   int warm = sl_elastic_mass_solve_warm(E, f, dH, yw, 1e-13, 100);
   cr_assert(warm >= 1 && warm < cold, "warm %d, cold %d iterations", warm, cold);
   for (int i = 0; i < N; i++) cr_assert(fabs(yw[i] - y[i]) < 1e-12 * maxabs(y, N), "cell %d", i);
+}
+
+/* Order 4, where the operator keeps neither lambda_m nor u_s's symbol (it
+ * forms them per mode): u_s at the cell centres (sl_elastic_fields) and at
+ * the faces (sl_elastic_us_faces) against the naive sine series of the
+ * header, sum_m w (i k_s~/mu) p^_m sin(lambda_m (x - xmin)) with p^_m =
+ * gamma s2_m C_m/(1 + a_m) and s2_m the fourth-order Laplacian's symbol
+ * (at the faces, point values: divided by sinc(theta_m/2)); and M0 v = v + h0 D u_s(v) at the faces, as at order 2. */
+Test(elastic, order_4_us_from_formed_symbols)
+{
+  sl_params q = P;
+  q.order = 4;
+  sl_elastic *e;
+  cr_assert_eq(sl_elastic_create(&e, &q, G, NULL), 0);
+  cr_assert_null(sl_elastic_symbol_sigma(e), "order 4 keeps no sigma/lambda array here");
+  double D[N], us[N], uf[N + 1], w[N], c[N], un[N], ufn[N + 1];
+  profile(D);
+  sl_elastic_fields(e, D, NULL, NULL, us, NULL);
+  sl_elastic_us_faces(e, D, uf);
+  naive_coeffs(D, c);
+  for (int i = 0; i <= N; i++) {
+    double xc = G->x[i < N ? i : 0] - G->xmin, xf = i * G->dx;
+    double su = 0, sf = 0;
+    for (int m = 1; m < N; m++) {
+      double k = sl_green_k(lam(m), P.s0), iks = sl_green_iks(lam(m), P.s0);
+      double s2 = sl_stencil_laplacian_symbol(4, m, N, G->dx);
+      double pp = P.gamma * s2 * c[m] / (1 + P.gamma * s2 * k / P.mu);
+      su += 2.0 * (iks / P.mu) * pp * sin(lam(m) * xc);
+      /* the faces carry point values: the series of the cell averages'
+       * sine coefficient over sinc(theta/2) = sigma/lambda */
+      sf += 2.0 * (iks / P.mu) * pp * (lam(m) / sqrt(sig2(m))) * sin(lam(m) * xf);
+    }
+    if (i < N) un[i] = su;
+    ufn[i] = sf;
+  }
+  for (int i = 0; i < N; i++)
+    cr_expect(fabs(us[i] - un[i]) < 1e-12 * maxabs(un, N), "u_s at %d: %g vs %g", i, us[i], un[i]);
+  for (int i = 0; i <= N; i++)
+    cr_expect(fabs(uf[i] - ufn[i]) < 1e-12 * maxabs(ufn, N + 1), "face %d: %g vs %g", i, uf[i],
+              ufn[i]);
+  for (int i = 0; i < N; i++) w[i] = D[i];
+  sl_elastic_apply_m0(e, w);
+  double h0 = sl_params_h0(&q);
+  for (int i = 0; i < N; i++) {
+    double ref = D[i] + h0 * (uf[i + 1] - uf[i]) / G->dx;
+    cr_expect(fabs(w[i] - ref) < 1e-12 * maxabs(D, N), "M0 at cell %d", i);
+  }
+  sl_elastic_destroy(&e);
 }

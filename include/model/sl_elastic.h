@@ -196,7 +196,8 @@ const double *sl_elastic_symbol_m0(const sl_elastic *E);
  * header: the field inside the layer (sl_field.h) forms the wall shear's
  * tangential load with it, as this operator does (docs/model.md §13).  At
  * order 4 the same array holds lambda_m, the factor the operator uses there
- * (one array for both: the face factor of the face u_s). */
+ * (one array for both: the face factor of the face u_s), kept only with the
+ * nonlinear wall shear or the full curvature: NULL otherwise. */
 const double *sl_elastic_symbol_sigma(const sl_elastic *E);
 
 /* ---- the full curvature (docs/model.md §15, [model] curvature = full).

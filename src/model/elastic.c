@@ -188,6 +188,48 @@ static void store(sl_elastic *e, double *y)
     }                                                                                              \
   } while (0)
 
+/* The symbols of mode m (the header's; create keeps some of them, the
+ * fields form u_s's from here again rather than keep it). */
+typedef struct {
+  double s2, sf, sd, k, iks, iks0, t, phi, a, us;
+} mode_symbols;
+
+static void symbols_at(const sl_elastic *e, long m, mode_symbols *ms)
+{
+  long n = e->n;
+  double gam = e->gam, mu = e->mu, s0 = e->s0, nu = e->nu;
+  double lam = M_PI * (double)m / e->L;
+  double s = (2.0 / e->dx) * sin(M_PI * (double)m / (2.0 * (double)n));
+  /* s2: the scheme's -Laplacian (sl_stencil.h); sf: the factor from
+   * u_s's Delta coefficient to the cosine coefficient of D u_s at the
+   * faces, the face difference of the face point values (order 2: sigma;
+   * order 4: the faces carry point values, the sine coefficient of the
+   * cell averages divided by sinc(theta/2), and sigma/sinc(theta/2) =
+   * lambda exactly). */
+  double s2 = sl_stencil_laplacian_symbol(e->order, m, n, e->dx);
+  double sf = e->order == 4 ? lam : s;
+  /* The linear wall shear tau = -h0 p' of a pressure mode P has the
+   * amplitude S = X P (docs/model.md §13): X = sigma h0 at order 2, so
+   * that the discrete tau = -h0 G p holds; lambda h0 at order 4, the
+   * exact derivative of the mode (the linear part is applied per mode,
+   * no face stencil enters it).  sd: the factor s2/sf from the cosine
+   * coefficient c of D tau1 (cell averages of tau1') to the pressure it
+   * moves, tau1's sine coefficient being c/sf. */
+  double sx = e->order == 4 ? lam : s;
+  double sd = e->order == 4 && m ? s2 / sf : s;
+  double k = m ? e->kernel.k(lam, s0, nu) : 0.0;
+  double iks = m ? e->kernel.iks(lam, s0, nu) : 0.0;
+  double t = 0.0, iks0 = iks, phi = 1.0;    /* phi = 1 at m = 0 */
+  if (e->shear != SL_WALL_SHEAR_OFF && m) { /* tau = -h0 G p: S = sigma h0 P */
+    t = sl_green_t_nu(lam, s0, nu);
+    double x = sl_green_shear_screened(e->h0 * sx, e->screen); /* screened X, §13 */
+    sl_green_shear_pair(x, k, iks0, t, &k, &iks);
+    phi = x / (e->h0 * sx);
+  }
+  double a = gam * s2 * k / mu;
+  *ms = (mode_symbols){s2, sf, sd, k, iks, iks0, t, phi, a, (iks / mu) * gam * s2 / (1.0 + a)};
+}
+
 static double *fftw_array(long n) { return fftw_malloc((size_t)n * sizeof(double)); }
 
 int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, const sl_kernel *kernel)
@@ -206,12 +248,25 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   e->shear = p->wall_shear;
   e->screen = p->shear_screening;
   e->order = p->order == 4 ? 4 : 2;
-  double **arrs[] = {&e->a,  &e->m0,   &e->to_p, &e->to_us, &e->w0, &e->w1,  &e->w2,
-                     &e->tc, &e->warm, &e->sigf, &e->iks0,  &e->tt, &e->rr,  &e->pc,
-                     &e->cc, &e->p0,   &e->xr,   &e->xq,    &e->kf, &e->ikf, &e->phi};
+  e->L = g->xmax - g->xmin;
+  e->gam = p->gamma;
+  e->s0 = p->s0;
+  e->nu = p->poisson;
+  e->kernel = *kernel;
+  /* sigf: kept where it is not lambda_m (order 2) and where the wall shear's
+   * and the full curvature's solves read it */
+  int keep_sigf =
+      e->order != 4 || e->shear == SL_WALL_SHEAR_NONLINEAR || p->curvature == SL_CURVATURE_FULL;
+  double *no_sigf = NULL;
+  double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->fus,  &e->w0,
+                     &e->w1,   &e->w2, &e->tc,   &e->warm, keep_sigf ? &e->sigf : &no_sigf,
+                     &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,
+                     &e->p0,   &e->xr, &e->xq,   &e->kf,   &e->ikf,
+                     &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
   for (size_t k = 0; k < narr; k++) {
+    if (arrs[k] == &no_sigf) continue;
     *arrs[k] = fftw_array(n + 1);
     if (!*arrs[k]) {
       sl_elastic_destroy(&e);
@@ -254,58 +309,28 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     SL_ERROR(SL_ERR_LIB, "FFTW could not make a plan for %ld points", n);
   }
 
-  double L = g->xmax - g->xmin, gam = p->gamma, mu = p->mu, s0 = p->s0, nu = p->poisson;
-  double inv2n = 1.0 / (2.0 * (double)n);
+  double inv2n = 1.0 / (2.0 * (double)n), gam = p->gamma;
   for (long m = 0; m < n; m++) {
-    double lam = M_PI * (double)m / L;
-    double s = (2.0 / g->dx) * sin(M_PI * (double)m / (2.0 * (double)n));
-    /* s2: the scheme's -Laplacian (sl_stencil.h); sf: the factor from
-     * u_s's Delta coefficient to the cosine coefficient of D u_s at the
-     * faces, the face difference of the face point values (order 2: sigma;
-     * order 4: the faces carry point values, the sine coefficient of the
-     * cell averages divided by sinc(theta/2), and sigma/sinc(theta/2) =
-     * lambda exactly). */
-    double s2 = sl_stencil_laplacian_symbol(e->order, m, n, g->dx);
-    double sf = e->order == 4 ? lam : s;
-    /* The linear wall shear tau = -h0 p' of a pressure mode P has the
-     * amplitude S = X P (docs/model.md §13): X = sigma h0 at order 2, so
-     * that the discrete tau = -h0 G p holds; lambda h0 at order 4, the
-     * exact derivative of the mode (the linear part is applied per mode,
-     * no face stencil enters it).  sd: the factor s2/sf from the cosine
-     * coefficient c of D tau1 (cell averages of tau1') to the pressure it
-     * moves, tau1's sine coefficient being c/sf. */
-    double sx = e->order == 4 ? lam : s;
-    double sd = e->order == 4 && m ? s2 / sf : s;
-    double k = m ? kernel->k(lam, s0, nu) : 0.0;
-    double iks = m ? kernel->iks(lam, s0, nu) : 0.0;
-    double t = 0.0, iks0 = iks;
-    if (e->shear != SL_WALL_SHEAR_OFF && m) { /* tau = -h0 G p: S = sigma h0 P */
-      t = sl_green_t_nu(lam, s0, nu);
-      double x = sl_green_shear_screened(e->h0 * sx, e->screen); /* screened X, §13 */
-      sl_green_shear_pair(x, k, iks0, t, &k, &iks);
-      if (e->shear == SL_WALL_SHEAR_NONLINEAR) e->phi[m] = x / (e->h0 * sx);
-    } else if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
-      e->phi[m] = 1.0; /* m = 0 */
-    }
-    double a = gam * s2 * k / mu;
-    double us = (iks / mu) * gam * s2 / (1.0 + a);
-    e->sigf[m] = sf;
+    mode_symbols ms;
+    symbols_at(e, m, &ms);
+    if (e->sigf) e->sigf[m] = ms.sf;
     e->tc[m] = 2.0 * cos(M_PI * (double)m / (2.0 * (double)n));
-    e->a[m] = a;
-    e->to_p[m] = gam * s2 * (inv2n / (1.0 + a)); /* gamma s2 times to_h */
-    e->to_us[m] = us;
-    e->m0[m] = 1.0 + e->h0 * sf * us;
+    e->a[m] = ms.a;
+    e->to_p[m] = gam * ms.s2 * (inv2n / (1.0 + ms.a)); /* gamma s2 times to_h */
+    e->fus[m] = ms.sf * ms.us;
+    e->m0[m] = 1.0 + e->h0 * ms.sf * ms.us;
     if (e->kmu) { /* the full curvature's compliances (elastic_curv.c) */
-      e->kmu[m] = k / mu;
-      e->ikmu[m] = iks / mu;
+      e->kmu[m] = ms.k / e->mu;
+      e->ikmu[m] = ms.iks / e->mu;
     }
     if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
-      e->iks0[m] = iks0;
-      e->tt[m] = t;
-      e->rr[m] = gam * sd * iks0 / (mu * (1.0 + a));
-      e->kf[m] = k / mu;
-      e->ikf[m] = iks / mu;
-      if (m) e->ikc[m] = iks0 / (mu * sf);
+      e->phi[m] = ms.phi;
+      e->iks0[m] = ms.iks0;
+      e->tt[m] = ms.t;
+      e->rr[m] = gam * ms.sd * ms.iks0 / (e->mu * (1.0 + ms.a));
+      e->kf[m] = ms.k / e->mu;
+      e->ikf[m] = ms.iks / e->mu;
+      if (m) e->ikc[m] = ms.iks0 / (e->mu * ms.sf);
     }
   }
   e->tc[n] = 0.0; /* 2 cos(pi/2), exactly: tc[N - 0] stands for 2 sin 0 */
@@ -319,9 +344,9 @@ void sl_elastic_destroy(sl_elastic **E)
   sl_elastic *e = *E;
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
-  double *arrs[] = {e->a,  e->m0,   e->to_p, e->to_us, e->w0,  e->w1,  e->w2,
-                    e->tc, e->warm, e->iks0, e->tt,    e->rr,  e->pc,  e->cc,
-                    e->p0, e->xr,   e->xq,   e->kf,    e->ikf, e->phi, e->sigf};
+  double *arrs[] = {e->a,  e->m0,   e->to_p, e->fus, e->w0,  e->w1,  e->w2,
+                    e->tc, e->warm, e->iks0, e->tt,  e->rr,  e->pc,  e->cc,
+                    e->p0, e->xr,   e->xq,   e->kf,  e->ikf, e->phi, e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);
@@ -416,7 +441,7 @@ void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0, double 
 {
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
-  const double *restrict a = e->a, *restrict to_p = e->to_p, *restrict to_us = e->to_us;
+  const double *restrict a = e->a, *restrict to_p = e->to_p;
   if (hmh0) {
     load(e, Delta);
     MODE_PASS(e, m, x, y, y = x * to_h(e, m));
@@ -437,7 +462,11 @@ void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0, double 
     double *restrict w1 = e->w1;
     load(e, Delta);
     MODE_PASS(e, m, x, y, {
-      if (m) w1[m - 1] = to_us[m] * x * inv2n;
+      if (m) { /* u_s's symbol formed again (an output time), not kept */
+        mode_symbols ms;
+        symbols_at(e, m, &ms);
+        w1[m - 1] = ms.us * x * inv2n;
+      }
       y = 0.0; /* the spectrum is not transformed back */
     });
     w1[n - 1] = 0.0; /* no m = N mode in a DCT-II of size N */
@@ -448,9 +477,9 @@ void sl_elastic_fields(sl_elastic *e, const double *Delta, double *hmh0, double 
 void sl_elastic_us_faces(sl_elastic *e, const double *Delta, double *us_f)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
-  const double *restrict sigf = e->sigf, *restrict to_us = e->to_us;
+  const double *restrict fus = e->fus;
   load(e, Delta); /* the face series of C Delta / 2N */
-  MODE_PASS(e, m, x, y, y = m ? sigf[m] * to_us[m] * (x * inv2n) : 0.0);
+  MODE_PASS(e, m, x, y, y = m ? fus[m] * (x * inv2n) : 0.0);
   faces_from_spectrum(e, us_f);
 }
 
@@ -478,7 +507,7 @@ static void drag_faces_pass(sl_elastic *e, const double *dH)
 
 /* The fixed-point iteration below, per pass (see the banner):
  *   r2c -> MODE_PASS [y = fh - C(r)/(2N m0), the convergence sums, the next
- *   series sigf to_us y] -> c2r -> drag_faces_pass -> r2c ...
+ *   series fus y] -> c2r -> drag_faces_pass -> r2c ...
  * i.e. two FFTW calls and two passes over memory per iteration. */
 static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *ydot, double tol,
                       int maxit, int warm)
@@ -486,7 +515,7 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
   double inv2n = 1.0 / (2.0 * (double)e->n);
   /* fh, yh: the coefficient scratch w1, w2 (nothing here calls what else uses them) */
   double *restrict fh = e->w1, *restrict yh = e->w2, *restrict wc = e->warm;
-  const double *restrict m0 = e->m0, *restrict sigf = e->sigf, *restrict to_us = e->to_us;
+  const double *restrict m0 = e->m0, *restrict fus = e->fus;
   load(e, f);
   if (!dH) { /* M = M0: exact in one pass */
     MODE_PASS(e, m, x, y, y = x * inv2n / m0[m]);
@@ -497,7 +526,7 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
   MODE_PASS(e, m, x, y, {
     fh[m] = x * inv2n / m0[m];
     yh[m] = from_warm ? fh[m] - wc[m] : fh[m];
-    y = m ? sigf[m] * to_us[m] * yh[m] : 0.0; /* the face series of yh */
+    y = m ? fus[m] * yh[m] : 0.0; /* the face series of yh */
   });
   int it, converged = 0;
   for (it = 1; it <= maxit && !converged; it++) {
@@ -511,7 +540,7 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
       num += d * d;
       den += yn * yn;
       yh[m] = yn;
-      y = m ? sigf[m] * to_us[m] * yn : 0.0;
+      y = m ? fus[m] * yn : 0.0;
     });
     converged = num <= tol * tol * den;
   }
@@ -606,8 +635,9 @@ const double *sl_elastic_symbol_a(const sl_elastic *e) { return e->a; }
 
 const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }
 
-/* sigma_m is sigf at order 2 (at order 4 sigf is lambda_m; the caller asks
- * for sigma_m only at order 2, sl_elastic.h). */
+/* sigma_m is sigf at order 2 (at order 4 sigf is lambda_m, kept only for
+ * the wall shear's and the full curvature's solves; the caller asks for
+ * sigma_m only at order 2, sl_elastic.h). */
 const double *sl_elastic_symbol_sigma(const sl_elastic *e) { return e->sigf; }
 
 void sl_elastic_cos_coefficients(sl_elastic *e, const double *x, double *X)

@@ -17,16 +17,21 @@
 struct sl_elastic {
   long n;
   double dx, h0, mu;
-  int shear;     /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
-  int screen;    /* p->shear_screening: the form of x(sigma h0) */
-  double *a;     /* a_m */
-  double *m0;    /* M0 symbol */
-  double *to_p;  /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
-  double *to_us; /* Delta coefficient (normalised) -> u_s sine coefficient */
-  int order;     /* [grid] order (sl_stencil.h) */
-  double *sigf;  /* sigma_m (order 2) or lambda_m (order 4): D of the face u_s (see create) */
-  double *warm;  /* n: the drag correction fh - yh of the last warm mass solve */
-  int warm_ok;   /* warm holds one */
+  int shear;    /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
+  int screen;   /* p->shear_screening: the form of x(sigma h0) */
+  double *a;    /* a_m */
+  double *m0;   /* M0 symbol */
+  double *to_p; /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
+  double *fus;  /* sigf_m times u_s's sine coefficient per normalised Delta coefficient (the
+                  * header's i k_s~/mu ... factor, formed per mode by the fields, not kept):
+                  * Delta -> the cosine coefficient of D u_s at the faces */
+  int order;    /* [grid] order (sl_stencil.h) */
+  double *sigf; /* sigma_m (order 2) or lambda_m (order 4): D of the face u_s (see create);
+                  * NULL at order 4 without the nonlinear wall shear or the full curvature */
+  double L, gam, s0, nu; /* xmax - xmin, gamma, the layer's thickness and Poisson ratio */
+  sl_kernel kernel;      /* create's pair: the fields form u_s's symbol from it */
+  double *warm;          /* n: the drag correction fh - yh of the last warm mass solve */
+  int warm_ok;           /* warm holds one */
   double *w0, *w1,
       *w2; /* work, n + 1 each (w1, w2: also the mass and preconditioner solves' coefficients) */
   double *fv, *tc;  /* Makhoul: reordered real data, twiddles tc_k = 2 cos(pi k/(2N)), k = 0..N

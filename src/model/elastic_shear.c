@@ -41,7 +41,7 @@ static void face_values(const sl_elastic *e, const double *restrict v, double *r
 
 /* ------------------------------------------------ nonlinear wall shear
  * docs/model.md §13.  With the linear-shear symbols above (a_m, to_p from
- * k_eff; to_us, m0 from i k_s,eff) the part of the traction beyond
+ * k_eff; fus, m0 from i k_s,eff) the part of the traction beyond
  * -h0 G p, tau1 = -(dH G p + src) at the faces, enters through the
  * cosine coefficients c_m of its face-to-cell difference D tau1 (c_m =
  * sigma_m times its sine coefficient; c_0 = 0 because tau1 vanishes at
