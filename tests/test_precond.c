@@ -221,8 +221,10 @@ Test(precond, borrowed_work_may_be_overwritten_between_setups)
     cr_assert_eq(sl_precond_setup(P2, y, g[s], jok[s], &c2), 0);
     cr_assert_eq(c1, c2);
     for (size_t k = 0; k < nw; k++) work[k] = NAN;
-    double *es = sl_elastic_scratch(sl_film_elastic(F2)); /* the probe's result */
-    for (int i = 0; i <= N; i++) es[i] = NAN;
+    for (int k = 0; k < 2; k++) { /* the probe's result, K~'s column pointers */
+      double *es = sl_elastic_scratch(sl_film_elastic(F2), k);
+      for (int i = 0; i <= N; i++) es[i] = NAN;
+    }
     for (int i = 0; i < N; i++) r[i] = 1e-9 * sin(1.7 * i + 0.4 + s) * (1 + 0.1 * i);
     cr_assert_eq(sl_precond_solve(P1, r, z1), 0);
     cr_assert_eq(sl_precond_solve(P2, r, z2), 0);

@@ -184,10 +184,11 @@ int sl_elastic_shear_us_rate(sl_elastic *E, const double *ydot, const double *dH
 void sl_elastic_shear_us_rate_from_mass(sl_elastic *E, const double *ydot, const double *dH,
                                         const double *gp, double *us_f, double *gpd);
 
-/* N + 1 doubles of the operator's scratch that no function here keeps
- * anything in from one call to the next: a caller may use them between
- * calls (the preconditioner's probe result during a setup). */
-double *sl_elastic_scratch(sl_elastic *E);
+/* Two arrays (k = 0, 1) of N + 1 doubles each of the operator's scratch
+ * that no function here keeps anything in from one call to the next: a
+ * caller may use them between calls (the preconditioner, during a setup,
+ * for its probe's result and K~'s column pointers). */
+double *sl_elastic_scratch(sl_elastic *E, int k);
 
 /* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
 const double *sl_elastic_symbol_a(const sl_elastic *E);

@@ -628,8 +628,10 @@ int sl_elastic_band_kernel(const sl_elastic *e, int with_m0, double *beta)
   return SL_OK;
 }
 
-/* w2: scratch inside mass_solve, faces_from_w1 and the wall shear's solves only. */
-double *sl_elastic_scratch(sl_elastic *e) { return e->w2; }
+/* w2, w1: scratch inside the calls only (mass_solve, faces_from_w1, the
+ * transforms' coefficients, the preconditioner's apply, the wall shear's
+ * and the full curvature's solves). */
+double *sl_elastic_scratch(sl_elastic *e, int k) { return k ? e->w1 : e->w2; }
 
 const double *sl_elastic_symbol_a(const sl_elastic *e) { return e->a; }
 

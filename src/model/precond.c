@@ -39,9 +39,10 @@ struct sl_precond {
    * out; the pattern is written again at each setup, so the owner of work
    * may use it between setups.  The probe vector and its pressure are the
    * film's RHS scratch pc and dH (assemble), which nothing reads across a
-   * setup; on an elastic layer the probe's result out is the layer's
-   * scratch (sl_elastic_scratch: assemble calls nothing of the layer once
-   * sl_film_faces is done), on a rigid one a slice of work. */
+   * setup; on an elastic layer the probe's result out and Ap are the
+   * layer's scratch (sl_elastic_scratch: assemble calls nothing of the
+   * layer once sl_film_faces is done, nor KLU, and the layer's functions
+   * keep nothing there), on a rigid one slices of work. */
   double *work, *own_work; /* own_work: allocated here when the caller gave none */
   double *out;
   const double *a;  /* the elastic symbol a (NULL on a rigid substrate) */
@@ -74,13 +75,13 @@ static int half_bandwidth(const sl_film *F, int band, int *band_out, int *lw_out
 }
 
 /* work's layout: Ax (bw n), out (n, rigid substrate only), then Ai (bw n)
- * and Ap (n + 1) as ints. */
+ * and Ap (n + 1, rigid substrate only) as ints. */
 static size_t out_slice(const sl_film *F) { return F->E ? 0 : (size_t)F->n; }
 
 size_t sl_precond_work_size(const sl_film *F, int band)
 {
   size_t n = (size_t)F->n, bw = 2 * (size_t)half_bandwidth(F, band, NULL, NULL) + 1;
-  size_t ints = bw * n + n + 1;
+  size_t ints = bw * n + (F->E ? 0 : n + 1);
   return bw * n + out_slice(F) + (ints * sizeof(int) + sizeof(double) - 1) / sizeof(double);
 }
 
@@ -130,9 +131,9 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band, double *work)
   }
   P->work = work;
   P->Ax = work;
-  P->out = F->E ? sl_elastic_scratch(F->E) : P->Ax + bw * n;
+  P->out = F->E ? sl_elastic_scratch(F->E, 0) : P->Ax + bw * n;
   P->Ai = (int *)(P->Ax + bw * n + out_slice(F));
-  P->Ap = P->Ai + bw * n;
+  P->Ap = F->E ? (int *)sl_elastic_scratch(F->E, 1) : P->Ai + bw * n;
   fill_pattern(P);
 
   /* B~: the kernel of M0 (I + A) - I cut at the band (kept as its band + 1
@@ -213,10 +214,14 @@ static void assemble(sl_precond *P, const double *Delta, double g)
 {
   sl_film *F = P->F;
   long n = P->n, nz = 0;
+  sl_film_faces(F, Delta);
+  /* the pattern after sl_film_faces, whose layer solves may use the layer's
+   * scratch (Ap's on an elastic layer); the owner of work may have used it
+   * since the last setup */
+  fill_pattern(P);
   for (long j = 0; j < n; j++)
     for (long i = lmax(0, j - P->hb); i <= lmin(n - 1, j + P->hb); i++)
       P->Ax[nz++] = (i == j ? 1.0 : 0.0) + bt_entry(P, i, j);
-  sl_film_faces(F, Delta);
   /* Probe with combs e_c + e_{c+nb} + ...: columns nb = 2 lw + 1 apart do
    * not overlap in a matrix of half bandwidth lw. */
   int lw = P->lw, nb = 2 * lw + 1;
@@ -254,7 +259,6 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
    * instead (docs/model.md §10: a mobility varying by orders of magnitude). */
   if (jok && state_moved(P, Delta)) jok = 0;
   if (!jok) memcpy(P->y0, Delta, (size_t)n * sizeof(double));
-  fill_pattern(P); /* the owner of work may have used it since the last setup */
   assemble(P, P->y0, g);
   if (!jok) {
     double s = 0.0;
