@@ -196,3 +196,22 @@ Test(film, jtimes_matches_central_difference)
         destroy_film(&F, &g);
       }
 }
+
+/* The run drops the grid's centres while CVODE runs and forms them again at
+ * the outputs (driver_centres): sl_grid_centres gives the values g->x held,
+ * xmin + (i + 1/2) dx, to the bit. */
+Test(film, grid_centres_after_drop)
+{
+  sl_grid *g;
+  cr_assert_eq(sl_grid_create(&g, 37, -3.3e-6, 4.1e-6), 0);
+  double kept[37], x[37];
+  for (int i = 0; i < 37; i++) kept[i] = g->x[i];
+  sl_grid_drop_centres(g);
+  cr_assert_null(g->x);
+  sl_grid_centres(g, x);
+  for (int i = 0; i < 37; i++) {
+    cr_expect(x[i] == kept[i], "cell %d", i);
+    cr_expect(fabs(x[i] - (-3.3e-6 + (i + 0.5) * (7.4e-6 / 37))) < 1e-20, "cell %d", i);
+  }
+  sl_grid_destroy(&g);
+}

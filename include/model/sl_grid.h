@@ -16,6 +16,11 @@ typedef struct sl_grid {
 
 /* Allocates *g.  Fails (SL_ERR_INVALID) unless n >= 2 and xmin < xmax. */
 int sl_grid_create(sl_grid **g, long n, double xmin, double xmax);
+/* x[i] <- the centre of cell i (n values): the values g->x holds. */
+void sl_grid_centres(const sl_grid *g, double *x);
+/* Frees g->x (then NULL) for an owner that forms the centres with
+ * sl_grid_centres where it needs them (a run, between its output times). */
+void sl_grid_drop_centres(sl_grid *g);
 void sl_grid_destroy(sl_grid **g);
 
 #endif

@@ -22,9 +22,20 @@ int sl_grid_create(sl_grid **g, long n, double xmin, double xmax)
   q->xmin = xmin;
   q->xmax = xmax;
   q->dx = (xmax - xmin) / (double)n;
-  for (long i = 0; i < n; i++) q->x[i] = xmin + ((double)i + 0.5) * q->dx;
+  sl_grid_centres(q, q->x);
   *g = q;
   return SL_OK;
+}
+
+void sl_grid_centres(const sl_grid *g, double *x)
+{
+  for (long i = 0; i < g->n; i++) x[i] = g->xmin + ((double)i + 0.5) * g->dx;
+}
+
+void sl_grid_drop_centres(sl_grid *g)
+{
+  free(g->x);
+  g->x = NULL;
 }
 
 void sl_grid_destroy(sl_grid **g)

@@ -319,13 +319,21 @@ static double *vector_slice(run *r, int k) { return r->work + (6 + k) * (size_t)
 
 int driver_alloc_fields(run *r, long n, size_t work)
 {
-  size_t len = 9 * (size_t)n; /* six fields, then ydot, ele, ewt (vector_slice) */
+  size_t len = 10 * (size_t)n; /* six fields, ydot, ele, ewt (vector_slice), the centres */
   if (work > len) len = work;
   if (!(r->work = malloc(len * sizeof(double))))
     SL_ERROR(SL_ERR_NOMEM, "out of memory for %ld-cell output fields", n);
   double **f[] = {&r->h, &r->delta, &r->us, &r->pr, &r->thick, &r->hdot};
   for (size_t k = 0; k < sizeof f / sizeof f[0]; k++) *f[k] = r->work + k * (size_t)n;
   return SL_OK;
+}
+
+const double *driver_centres(run *r)
+{
+  if (r->g->x) return r->g->x;
+  double *x = r->work + 9 * (size_t)r->g->n;
+  sl_grid_centres(r->g, x);
+  return x;
 }
 
 /* An N_Vector like r->y (its operations) on slice k of r->work. */
@@ -582,6 +590,9 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
     SL_CHECK(rc, cleanup, driver_snapshot(r, t0, Delta, frc == 0 ? dD : NULL, 1));
   }
 
+  /* the centres only at the output times from here on, in the work block
+   * (driver_centres): n doubles fewer while CVODE runs */
+  sl_grid_drop_centres(r->g);
   if (!o->Delta0 && t0 == 0.0 && (rc = initial_layer(r, Delta, &t0, &info)) < 0) goto cleanup;
   SL_CHECK(rc, cleanup, solver_create(r, t0));
   SL_CHECK(rc, cleanup, time_error_alloc(r, &info));

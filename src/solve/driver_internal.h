@@ -32,10 +32,11 @@ typedef struct run {
   void *cv;
   N_Vector y, ydot; /* ydot: CVodeGetDky's dDelta/dt */
   SUNLinearSolver LS;
-  /* The output fields, n each, and the data of ydot, ele, ewt: slices of
-   * one block, work, that the preconditioner borrows for its setups
-   * (sl_precond_create): they hold a snapshot from the end of one CVode
-   * call until the next, nothing longer. */
+  /* The output fields, n each, the data of ydot, ele, ewt and the cell
+   * centres at an output (driver_centres): slices of one block, work, that
+   * the preconditioner borrows for its setups (sl_precond_create): they
+   * hold a snapshot from the end of one CVode call until the next, nothing
+   * longer. */
   double *work;
   double *h, *delta, *us, *pr, *thick; /* output fields, n each */
   double *hdot;                        /* n: dh/dt, m/s */
@@ -58,6 +59,10 @@ double driver_now_s(clockid_t clk);              /* s on clock clk */
 /* The output fields, n each, and the data of ydot, ele, ewt, in one block
  * of at least `work` doubles (r->work). */
 int driver_alloc_fields(run *r, long n, size_t work);
+/* The cell centres: r->g->x, or once the run has dropped them
+ * (sl_grid_drop_centres) a slice of r->work filled with them, valid until
+ * the next CVode call (driver.c). */
+const double *driver_centres(run *r);
 void driver_free_run(run *r); /* everything r owns */
 int driver_finish_failed(run *r, sl_run_info *info, double cpu0, int rc, sl_run_info *info_out);
 

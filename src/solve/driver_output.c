@@ -62,13 +62,13 @@ int driver_observe(run *r, double t, sl_obs *ob)
 {
   const sl_params *p = r->p;
   long n = r->g->n;
-  SL_TRY(
-      sl_observables(p->order, n, r->g->x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, ob));
+  const double *x = driver_centres(r);
+  SL_TRY(sl_observables(p->order, n, x, r->g->dx, r->h, r->delta, r->thick, &r->scene, t, ob));
   ob->T_m4 = sl_params_levelling_T(p, t);
   ob->tau = p->substrate == SL_SUBSTRATE_RIGID ? NAN : 3.0 * p->mu * t / p->eta;
   if (t > 0.0 && isfinite(r->xd_ref)) {
     double xc = r->scene.x_c;
-    ob->h_d_fixed = sl_observables_at(p->order, n, r->g->x, r->h,
+    ob->h_d_fixed = sl_observables_at(p->order, n, x, r->h,
                                       xc + (r->xd_ref - xc) * pow(t / r->t_ref, 1.0 / 6.0));
   }
   return SL_OK;
@@ -80,7 +80,7 @@ int driver_emit(run *r, const sl_obs *ob, int profile)
 {
   /* no writer: a run without output directory (the scene report's runs) */
   if (!profile) return r->W ? sl_writer_series(r->W, ob) : SL_OK;
-  sl_snapshot s = {ob->t, r->g->n, r->g->x, r->h, r->delta, r->us, r->pr};
+  sl_snapshot s = {ob->t, r->g->n, driver_centres(r), r->h, r->delta, r->us, r->pr};
   if (r->W) SL_TRY(sl_writer_snapshot(r->W, &s, ob));
   table_row(r->o, ob);
   return SL_OK;
@@ -113,7 +113,7 @@ int driver_snapshot(run *r, double t_rep, const double *Delta, const double *dDe
   sl_film_fields(r->F, Delta, r->h, r->delta, r->us, r->pr, r->thick);
   sl_obs ob;
   SL_TRY(driver_observe(r, t_rep, &ob));
-  sl_observables_rate(r->g->x, r->h, dDelta ? surface_rate(r, dDelta) : NULL, &ob);
+  sl_observables_rate(driver_centres(r), r->h, dDelta ? surface_rate(r, dDelta) : NULL, &ob);
   return driver_emit(r, &ob, profile);
 }
 
