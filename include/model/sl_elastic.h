@@ -193,6 +193,12 @@ int sl_elastic_shear_us_rate(sl_elastic *E, const double *ydot, const double *dH
 void sl_elastic_shear_us_rate_from_mass(sl_elastic *E, const double *ydot, const double *dH,
                                         const double *gp, double *us_f, double *gpd);
 
+/* Two arrays (k = 0, 1) of N + 1 doubles each of the operator's scratch
+ * that no function here keeps anything in from one call to the next: a
+ * caller may use them between calls (the preconditioner, during a setup,
+ * for its probe's result and K~'s column pointers). */
+double *sl_elastic_scratch(sl_elastic *E, int k);
+
 /* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
 const double *sl_elastic_symbol_a(const sl_elastic *E);
 const double *sl_elastic_symbol_m0(const sl_elastic *E);
@@ -200,7 +206,8 @@ const double *sl_elastic_symbol_m0(const sl_elastic *E);
  * header: the field inside the layer (sl_field.h) forms the wall shear's
  * tangential load with it, as this operator does (docs/model.md §13).  At
  * order 4 the same array holds lambda_m, the factor the operator uses there
- * (one array for both: the face factor of the face u_s). */
+ * (one array for both: the face factor of the face u_s), kept only with the
+ * nonlinear wall shear or the full curvature: NULL otherwise. */
 const double *sl_elastic_symbol_sigma(const sl_elastic *E);
 
 /* ---- the full curvature (docs/model.md §15, [model] curvature = full).
