@@ -22,7 +22,7 @@ VARS=(-v quick="$(m quick)" -v reps="$(m reps)" -v refn="$(m ref_cells)" -v refr
   -v cost_outputs="$(m cost_outputs)" -v tiny_cells="$(m tiny_cells)" -v cref_rtol="$(m cref_rtol)"
   -v ck_run="$(m check_run_cpu)" -v ck_par="$(m check_params_cpu)" -v ck_all="$(m check_effects_cpu)"
   -v shear_ref_cells="$(m shear_ref_cells)" -v order4="$(m order4)" -v refs="$(m ref_scheme)" -v v010="$(m v010)"
-  -v MEMPARTS="$(dirname "$0")/memory_parts.md")
+  -v MEMPARTS="$(dirname "$0")/memory_parts.md" -v SHORTROWS="$(dirname "$0")/short_rows.md")
 
 # One reference's check line (both reference lists below): d2, d4 its differences from the
 # same scheme on 1/2 and 1/4 of its cells, do2 from the other scheme so at its count.
@@ -255,6 +255,10 @@ END {
   print "2048 cells (the time error alone): delta at t = 1 s 1.5e-5 -> 4.2e-5 h2, h 6.7e-7 -> 1.8e-6 h2"
   print "(192 steps instead of 199): the fresher Jacobian lets the step control take larger steps at"
   print "the same rtol, so the default deck would be less accurate in time, not only different."
+  print ""
+  # the rows not met, and why: measured by hand (bench/short_rows.md), copied as it is
+  while ((getline line < SHORTROWS) > 0) print line
+  close(SHORTROWS)
   print ""
   # ------------------------------------------------------------------ references
   print "## Converged references and their check"
