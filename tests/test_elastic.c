@@ -258,6 +258,34 @@ Test(elastic, exposed_transforms_match_naive_sums)
   }
 }
 
+/* Makhoul's twiddles from the two small tables, at every k <= N/2 on odd,
+ * even and large sizes: within 4 ulps of 2 cos and 2 sin evaluated here
+ * directly (in long double, then rounded); k = 0 exactly 2 and 0. */
+Test(elastic, twiddles_match_cos_sin)
+{
+  const long sizes[] = {4, 5, 12, 1023, 2048, 131075, 262144};
+  for (int q = 0; q < 7; q++) {
+    long n = sizes[q];
+    sl_grid *g;
+    sl_elastic *e = layer(&g, n, -20e-6, 20e-6);
+    for (long k = 0; k <= n / 2; k++) {
+      double c, s;
+      sl_elastic_twiddle(e, k, &c, &s);
+      long double th = (long double)M_PI * (long double)k / (2.0L * (long double)n);
+      double rc = (double)(2.0L * cosl(th)), rs = (double)(2.0L * sinl(th));
+      if (k == 0) {
+        cr_assert(c == 2.0 && s == 0.0, "n = %ld: k = 0 gives %.17g, %.17g", n, c, s);
+        continue;
+      }
+      double uc = nextafter(rc, INFINITY) - rc, us = nextafter(rs, INFINITY) - rs;
+      cr_assert(fabs(c - rc) <= 4 * uc, "n = %ld, k = %ld: cos %.17g vs %.17g", n, k, c, rc);
+      cr_assert(fabs(s - rs) <= 4 * us, "n = %ld, k = %ld: sin %.17g vs %.17g", n, k, s, rs);
+    }
+    sl_elastic_destroy(&e);
+    sl_grid_destroy(&g);
+  }
+}
+
 /* The sine series at the cell centres (u_s's) on odd and even sizes, in and
  * out of place (sl_elastic_dst3's reversal has a middle element for odd N;
  * 131075 runs the FFTs in place): against naive sums at a few cells. */

@@ -111,6 +111,12 @@ void sl_elastic_cos_coefficients(sl_elastic *E, const double *x, double *X);
 void sl_elastic_cos_series(sl_elastic *E, const double *X, double *x);
 void sl_elastic_sin_series(sl_elastic *E, const double *S, double *x);
 
+/* Makhoul's twiddles c = 2 cos(k theta), s = 2 sin(k theta), theta = pi/(2N),
+ * for 0 <= k <= N/2, as the transforms form them (by angle addition from two
+ * tables of about sqrt(N/2) entries; the transforms' loops form the same
+ * products inline). */
+void sl_elastic_twiddle(const sl_elastic *E, long k, double *c, double *s);
+
 /* ---- the nonlinear wall shear tau = -(h0 + dH) G p (docs/model.md §13).
  * Only for an operator made with p->wall_shear = SL_WALL_SHEAR_NONLINEAR;
  * every symbol above is then the linear-shear one (k_eff, i k_s,eff).

@@ -28,8 +28,9 @@
  *
  * Fused spectral passes.  The half-complex spectrum V of the reordered data
  * holds the DCT-II coefficients in pairs: V_k gives X_k = tc_k Re V_k +
- * ts_k Im V_k and X_{N-k} = tc_{N-k} Re V_k - ts_{N-k} Im V_k (ts_k = tc_{N-k}:
- * one array holds both), and the DCT-III
+ * ts_k Im V_k and X_{N-k} = tc_{N-k} Re V_k - ts_{N-k} Im V_k (tc_k = 2 cos(k theta),
+ * ts_k = 2 sin(k theta) = tc_{N-k}, theta = pi/(2N), both formed per k by angle
+ * addition from tables of about 2 sqrt(N/2) entries, TW_LOOP), and the DCT-III
  * of coefficients Y needs exactly V'_k = (Y_k tc_k + Y_{N-k} ts_k,
  * Y_k ts_k - Y_{N-k} tc_k)/2 (with Y_N = 0 for k = 0; for even N, k = N/2
  * pairs with itself).  So an operation that is diagonal in cosine space
@@ -61,19 +62,51 @@ const sl_kernel sl_kernel_paper = {sl_green_k_nu, sl_green_iks_nu};
 
 #define FFT_INPLACE_MIN 131072
 
+/* For K = K0..K1 (0 <= K0, K1 <= N/2), BODY with C = 2 cos(K theta) and
+ * S = 2 sin(K theta), theta = pi/(2N), by angle addition from tw (see
+ * elastic_internal.h): the coarse angle a twb theta held per block of twb
+ * modes, the fine one b theta read in turn.  BODY has no top-level comma. */
+#define TW_LOOP(e, K, C, S, K0, K1, BODY)                                                          \
+  do {                                                                                             \
+    const long tb_ = (e)->twb, k0_ = (K0), k1_ = (K1);                                             \
+    const double *restrict ca_ = (e)->tw, *restrict sa_ = ca_ + tb_;                               \
+    const double *restrict cb_ = sa_ + tb_, *restrict sb_ = cb_ + tb_;                             \
+    for (long a_ = k0_ / tb_; a_ * tb_ <= k1_; a_++) {                                             \
+      const double c1_ = ca_[a_], s1_ = sa_[a_];                                                   \
+      const long o_ = a_ * tb_;                                                                    \
+      const long lo_ = k0_ > o_ ? k0_ : o_, hi_ = o_ + tb_ - 1 < k1_ ? o_ + tb_ - 1 : k1_;         \
+      for (long K = lo_; K <= hi_; K++) {                                                          \
+        const double C = c1_ * cb_[K - o_] - s1_ * sb_[K - o_];                                    \
+        const double S = s1_ * cb_[K - o_] + c1_ * sb_[K - o_];                                    \
+        BODY;                                                                                      \
+      }                                                                                            \
+    }                                                                                              \
+  } while (0)
+
+void sl_elastic_twiddle(const sl_elastic *e, long k, double *c, double *s)
+{
+  long tb = e->twb, a = k / tb, b = k - a * tb;
+  const double *ca = e->tw, *sa = ca + tb, *cb = sa + tb, *sb = cb + tb;
+  *c = ca[a] * cb[b] - sa[a] * sb[b];
+  *s = sa[a] * cb[b] + ca[a] * sb[b];
+}
+
 /* out = REDFT10(in) = 2 sum_j in_j cos(pi (2j+1) k/(2N)).  in may equal out.
  * Local restrict pointers let the compiler keep everything in registers. */
 static void dct2(sl_elastic *e, const double *in, double *out)
 {
   long n = e->n, h = n / 2;
   double *restrict v = e->fv;
-  const double *restrict tc = e->tc;                /* 2 sin(pi k/(2N)) = tc[N - k] */
   const double *restrict V = (const double *)e->fV; /* re, im interleaved */
   for (long j = 0; 2 * j < n; j++) v[j] = in[2 * j];
   for (long j = 0; 2 * j + 1 < n; j++) v[n - 1 - j] = in[2 * j + 1];
   fftw_execute(e->r2c);
-  for (long k = 0; k <= h; k++) out[k] = tc[k] * V[2 * k] + tc[n - k] * V[2 * k + 1];
-  for (long k = h + 1; k < n; k++) out[k] = tc[k] * V[2 * (n - k)] - tc[n - k] * V[2 * (n - k) + 1];
+  /* out_k for k <= N/2 and out_{N-q} for 1 <= q < N - N/2, with
+   * 2 cos((N - q) theta) = 2 sin(q theta) */
+  TW_LOOP(e, k, c, s, 0, h, {
+    out[k] = c * V[2 * k] + s * V[2 * k + 1];
+    if (k >= 1 && k < n - h) out[n - k] = s * V[2 * k] - c * V[2 * k + 1];
+  });
 }
 
 /* out = REDFT01(in) = in_0 + 2 sum_{m>=1} in_m cos(pi m (2k+1)/(2N)). */
@@ -81,15 +114,15 @@ void sl_elastic_dct3(sl_elastic *e, const double *in, double *out)
 {
   long n = e->n, h = n / 2;
   double *restrict V = (double *)e->fV;
-  const double *restrict tc = e->tc; /* 2 sin(pi k/(2N)) = tc[N - k] */
-  /* tc holds 2 cos (the DCT-II's factor 2): halve it here. */
-  V[0] = 0.5 * in[0] * tc[0];
-  V[1] = 0.5 * in[0] * tc[n];
-  for (long k = 1; k <= h; k++) {
-    double a = in[k], b = in[n - k];
-    V[2 * k] = 0.5 * (a * tc[k] + b * tc[n - k]);
-    V[2 * k + 1] = 0.5 * (a * tc[n - k] - b * tc[k]);
-  }
+  /* the twiddles are 2 cos, 2 sin (the DCT-II's factor 2): halve them here */
+  V[0] = 0.5 * in[0] * 2.0;
+  V[1] = 0.5 * in[0] * 0.0;
+  TW_LOOP(e, k, c, s, 1, h, {
+    double a = in[k];
+    double b = in[n - k];
+    V[2 * k] = 0.5 * (a * c + b * s);
+    V[2 * k + 1] = 0.5 * (a * s - b * c);
+  });
   fftw_execute(e->c2r);
   const double *restrict v = e->fv;
   for (long j = 0; 2 * j < n; j++) out[2 * j] = v[j];
@@ -149,42 +182,53 @@ static void store(sl_elastic *e, double *y)
   do {                                                                                             \
     long n_ = (e)->n;                                                                              \
     double *restrict V_ = (double *)(e)->fV;                                                       \
-    const double *restrict tc_ = (e)->tc; /* 2 sin(pi k/(2N)) = tc_[N - k] */                      \
+    const long tb_ = (e)->twb, k1_ = (n_ - 1) / 2; /* the pairs: 1 <= k < N/2 */                   \
+    const double *restrict ca_ = (e)->tw, *restrict sa_ = ca_ + tb_;                               \
+    const double *restrict cb_ = sa_ + tb_, *restrict sb_ = cb_ + tb_;                             \
     {                                                                                              \
       const long M = 0;                                                                            \
-      const double X = tc_[0] * V_[0] + tc_[n_] * V_[1];                                           \
+      const double X = 2.0 * V_[0] + 0.0 * V_[1];                                                  \
       double Y;                                                                                    \
       BODY;                                                                                        \
-      V_[0] = 0.5 * Y * tc_[0];                                                                    \
-      V_[1] = 0.5 * Y * tc_[n_];                                                                   \
+      V_[0] = 0.5 * Y * 2.0;                                                                       \
+      V_[1] = 0.5 * Y * 0.0;                                                                       \
     }                                                                                              \
-    for (long k_ = 1; 2 * k_ < n_; k_++) {                                                         \
-      long q_ = n_ - k_;                                                                           \
-      double re_ = V_[2 * k_], im_ = V_[2 * k_ + 1], ya_, yb_;                                     \
-      {                                                                                            \
-        const long M = k_;                                                                         \
-        const double X = tc_[k_] * re_ + tc_[q_] * im_;                                            \
-        double Y;                                                                                  \
-        BODY;                                                                                      \
-        ya_ = Y;                                                                                   \
+    for (long a_ = 0; a_ * tb_ <= k1_; a_++) {                                                     \
+      const double c1_ = ca_[a_], s1_ = sa_[a_];                                                   \
+      const long o_ = a_ * tb_;                                                                    \
+      const long lo_ = o_ > 1 ? o_ : 1, hi_ = o_ + tb_ - 1 < k1_ ? o_ + tb_ - 1 : k1_;             \
+      for (long k_ = lo_; k_ <= hi_; k_++) {                                                       \
+        long q_ = n_ - k_;                                                                         \
+        const double tk_ = c1_ * cb_[k_ - o_] - s1_ * sb_[k_ - o_]; /* 2 cos(k theta) */           \
+        const double tq_ = s1_ * cb_[k_ - o_] + c1_ * sb_[k_ - o_]; /* 2 sin = 2 cos(q theta) */   \
+        double re_ = V_[2 * k_], im_ = V_[2 * k_ + 1], ya_, yb_;                                   \
+        {                                                                                          \
+          const long M = k_;                                                                       \
+          const double X = tk_ * re_ + tq_ * im_;                                                  \
+          double Y;                                                                                \
+          BODY;                                                                                    \
+          ya_ = Y;                                                                                 \
+        }                                                                                          \
+        {                                                                                          \
+          const long M = q_;                                                                       \
+          const double X = tq_ * re_ - tk_ * im_;                                                  \
+          double Y;                                                                                \
+          BODY;                                                                                    \
+          yb_ = Y;                                                                                 \
+        }                                                                                          \
+        V_[2 * k_] = 0.5 * (ya_ * tk_ + yb_ * tq_);                                                \
+        V_[2 * k_ + 1] = 0.5 * (ya_ * tq_ - yb_ * tk_);                                            \
       }                                                                                            \
-      {                                                                                            \
-        const long M = q_;                                                                         \
-        const double X = tc_[q_] * re_ - tc_[k_] * im_;                                            \
-        double Y;                                                                                  \
-        BODY;                                                                                      \
-        yb_ = Y;                                                                                   \
-      }                                                                                            \
-      V_[2 * k_] = 0.5 * (ya_ * tc_[k_] + yb_ * tc_[q_]);                                          \
-      V_[2 * k_ + 1] = 0.5 * (ya_ * tc_[q_] - yb_ * tc_[k_]);                                      \
     }                                                                                              \
     if (n_ % 2 == 0) {                                                                             \
       const long M = n_ / 2;                                                                       \
-      const double X = tc_[M] * V_[2 * M] + tc_[n_ - M] * V_[2 * M + 1];                           \
+      double tk_, tq_;                                                                             \
+      sl_elastic_twiddle(e, M, &tk_, &tq_);                                                        \
+      const double X = tk_ * V_[2 * M] + tq_ * V_[2 * M + 1];                                      \
       double Y;                                                                                    \
       BODY;                                                                                        \
-      V_[2 * M] = 0.5 * (Y * tc_[M] + Y * tc_[n_ - M]);                                            \
-      V_[2 * M + 1] = 0.5 * (Y * tc_[n_ - M] - Y * tc_[M]);                                        \
+      V_[2 * M] = 0.5 * (Y * tk_ + Y * tq_);                                                       \
+      V_[2 * M + 1] = 0.5 * (Y * tq_ - Y * tk_);                                                   \
     }                                                                                              \
   } while (0)
 
@@ -258,11 +302,13 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   int keep_sigf =
       e->order != 4 || e->shear == SL_WALL_SHEAR_NONLINEAR || p->curvature == SL_CURVATURE_FULL;
   double *no_sigf = NULL;
-  double **arrs[] = {&e->a,    &e->m0, &e->to_p, &e->fus,  &e->w0,
-                     &e->w1,   &e->w2, &e->tc,   &e->warm, keep_sigf ? &e->sigf : &no_sigf,
-                     &e->iks0, &e->tt, &e->rr,   &e->pc,   &e->cc,
-                     &e->p0,   &e->xr, &e->xq,   &e->kf,   &e->ikf,
-                     &e->phi};
+  double **arrs[] = {&e->a,    &e->m0,   &e->to_p,
+                     &e->fus,  &e->w0,   &e->w1,
+                     &e->w2,   &e->warm, keep_sigf ? &e->sigf : &no_sigf,
+                     &e->iks0, &e->tt,   &e->rr,
+                     &e->pc,   &e->cc,   &e->p0,
+                     &e->xr,   &e->xq,   &e->kf,
+                     &e->ikf,  &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
   for (size_t k = 0; k < narr; k++) {
@@ -276,6 +322,20 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   /* fv: n reals, or the n/2 + 1 complex values over it when in place */
   int inplace = n >= FFT_INPLACE_MIN;
   e->fv = fftw_array(2 * (n / 2 + 1));
+  /* the twiddles' tables: twb^2 > N/2, so k = a twb + b has a < twb */
+  long twb = 1;
+  while (twb * twb <= n / 2) twb++;
+  e->twb = twb;
+  e->tw = malloc(4 * (size_t)twb * sizeof(double));
+  if (e->tw)
+    for (long b = 0; b < twb; b++) {
+      double ta = M_PI * (double)(b * twb) / (2.0 * (double)n);
+      double tf = M_PI * (double)b / (2.0 * (double)n);
+      e->tw[b] = 2.0 * cos(ta);
+      e->tw[twb + b] = 2.0 * sin(ta);
+      e->tw[2 * twb + b] = cos(tf);
+      e->tw[3 * twb + b] = sin(tf);
+    }
   e->fV = inplace ? (fftw_complex *)e->fv : fftw_malloc((size_t)(n / 2 + 1) * sizeof(fftw_complex));
   if (e->shear == SL_WALL_SHEAR_NONLINEAR) {
     size_t n2 = 2 * (size_t)n;
@@ -293,7 +353,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     }
   }
   e->t_now = NAN;
-  if (!e->fv || !e->fV ||
+  if (!e->fv || !e->fV || !e->tw ||
       (e->shear == SL_WALL_SHEAR_NONLINEAR &&
        !(e->kb && e->kz && e->kwarm && e->pwarm && e->kq && e->ikc && e->ph.c[0] && e->ph.c[1] &&
          e->ph.c[2] && e->kh.c[0] && e->kh.c[1] && e->kh.c[2]))) {
@@ -322,7 +382,6 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     mode_symbols ms;
     symbols_at(e, m, &ms);
     if (e->sigf) e->sigf[m] = ms.sf;
-    e->tc[m] = 2.0 * cos(M_PI * (double)m / (2.0 * (double)n));
     e->a[m] = ms.a;
     e->to_p[m] = gam * ms.s2 * (inv2n / (1.0 + ms.a)); /* gamma s2 times to_h */
     e->fus[m] = ms.sf * ms.us;
@@ -341,7 +400,6 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
       if (m) e->ikc[m] = ms.iks0 / (e->mu * ms.sf);
     }
   }
-  e->tc[n] = 0.0; /* 2 cos(pi/2), exactly: tc[N - 0] stands for 2 sin 0 */
   *E = e;
   return SL_OK;
 }
@@ -352,10 +410,10 @@ void sl_elastic_destroy(sl_elastic **E)
   sl_elastic *e = *E;
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
-  double *arrs[] = {e->a,  e->m0,   e->to_p, e->fus, e->w0,  e->w1,  e->w2,
-                    e->tc, e->warm, e->iks0, e->tt,  e->rr,  e->pc,  e->cc,
-                    e->p0, e->xr,   e->xq,   e->kf,  e->ikf, e->phi, e->sigf};
+  double *arrs[] = {e->a,  e->m0, e->to_p, e->fus, e->w0, e->w1, e->w2, e->warm, e->iks0, e->tt,
+                    e->rr, e->pc, e->cc,   e->p0,  e->xr, e->xq, e->kf, e->ikf,  e->phi,  e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
+  free(e->tw);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
   fftw_free(e->fv);
   sl_elastic_curv_free(e);

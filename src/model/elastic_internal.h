@@ -38,9 +38,12 @@ struct sl_elastic {
   double *warm;          /* n: the drag correction fh - yh of the last warm mass solve */
   int warm_ok;           /* warm holds one */
   double *w0, *w1,
-      *w2; /* work, n + 1 each (w1, w2: also the mass and preconditioner solves' coefficients) */
-  double *fv, *tc;  /* Makhoul: reordered real data, twiddles tc_k = 2 cos(pi k/(2N)), k = 0..N
-                    * (2 sin(pi k/(2N)) = tc_{N-k}) */
+      *w2;    /* work, n + 1 each (w1, w2: also the mass and preconditioner solves' coefficients) */
+  double *fv; /* Makhoul: reordered real data */
+  double *tw; /* Makhoul's twiddles 2 cos and 2 sin of k theta, theta = pi/(2N), k = 0..N/2,
+                     * from 4 twb values: 2 cos, 2 sin of a twb theta, then cos, sin of b theta
+                     * (k = a twb + b, b < twb; angle addition: sl_elastic_twiddle) */
+  long twb;
   fftw_complex *fV; /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
   fftw_plan r2c, c2r;
   /* Nonlinear wall shear only (NULL otherwise), n + 1 each: the shear-free
