@@ -62,6 +62,15 @@ const sl_kernel sl_kernel_paper = {sl_green_k_nu, sl_green_iks_nu};
 
 #define FFT_INPLACE_MIN 131072
 
+/* The twiddles of one block of modes k = a twb + b, b < NB, into TK, TQ
+ * (2 cos, 2 sin), from the coarse angle's C1, S1 and the fine tables CB, SB:
+ * a loop of its own, which the compiler vectorises. */
+#define TW_BLOCK(C1, S1, CB, SB, TK, TQ, NB)                                                       \
+  for (long b_ = 0; b_ < (NB); b_++) {                                                             \
+    (TK)[b_] = (C1) * (CB)[b_] - (S1) * (SB)[b_];                                                  \
+    (TQ)[b_] = (S1) * (CB)[b_] + (C1) * (SB)[b_];                                                  \
+  }
+
 /* For K = K0..K1 (0 <= K0, K1 <= N/2), BODY with C = 2 cos(K theta) and
  * S = 2 sin(K theta), theta = pi/(2N), by angle addition from tw (see
  * elastic_internal.h): the coarse angle a twb theta held per block of twb
@@ -71,13 +80,15 @@ const sl_kernel sl_kernel_paper = {sl_green_k_nu, sl_green_iks_nu};
     const long tb_ = (e)->twb, k0_ = (K0), k1_ = (K1);                                             \
     const double *restrict ca_ = (e)->tw, *restrict sa_ = ca_ + tb_;                               \
     const double *restrict cb_ = sa_ + tb_, *restrict sb_ = cb_ + tb_;                             \
+    double *restrict tk_ = (e)->tw + 4 * tb_, *restrict tq_ = tk_ + tb_;                           \
     for (long a_ = k0_ / tb_; a_ * tb_ <= k1_; a_++) {                                             \
       const double c1_ = ca_[a_], s1_ = sa_[a_];                                                   \
       const long o_ = a_ * tb_;                                                                    \
       const long lo_ = k0_ > o_ ? k0_ : o_, hi_ = o_ + tb_ - 1 < k1_ ? o_ + tb_ - 1 : k1_;         \
+      TW_BLOCK(c1_, s1_, cb_, sb_, tk_, tq_, hi_ - o_ + 1);                                        \
       for (long K = lo_; K <= hi_; K++) {                                                          \
-        const double C = c1_ * cb_[K - o_] - s1_ * sb_[K - o_];                                    \
-        const double S = s1_ * cb_[K - o_] + c1_ * sb_[K - o_];                                    \
+        const double C = tk_[K - o_];                                                              \
+        const double S = tq_[K - o_];                                                              \
         BODY;                                                                                      \
       }                                                                                            \
     }                                                                                              \
@@ -185,6 +196,7 @@ static void store(sl_elastic *e, double *y)
     const long tb_ = (e)->twb, k1_ = (n_ - 1) / 2; /* the pairs: 1 <= k < N/2 */                   \
     const double *restrict ca_ = (e)->tw, *restrict sa_ = ca_ + tb_;                               \
     const double *restrict cb_ = sa_ + tb_, *restrict sb_ = cb_ + tb_;                             \
+    double *restrict tkb_ = (e)->tw + 4 * tb_, *restrict tqb_ = tkb_ + tb_;                        \
     {                                                                                              \
       const long M = 0;                                                                            \
       const double X = 2.0 * V_[0] + 0.0 * V_[1];                                                  \
@@ -197,10 +209,11 @@ static void store(sl_elastic *e, double *y)
       const double c1_ = ca_[a_], s1_ = sa_[a_];                                                   \
       const long o_ = a_ * tb_;                                                                    \
       const long lo_ = o_ > 1 ? o_ : 1, hi_ = o_ + tb_ - 1 < k1_ ? o_ + tb_ - 1 : k1_;             \
+      TW_BLOCK(c1_, s1_, cb_, sb_, tkb_, tqb_, hi_ - o_ + 1);                                      \
       for (long k_ = lo_; k_ <= hi_; k_++) {                                                       \
         long q_ = n_ - k_;                                                                         \
-        const double tk_ = c1_ * cb_[k_ - o_] - s1_ * sb_[k_ - o_]; /* 2 cos(k theta) */           \
-        const double tq_ = s1_ * cb_[k_ - o_] + c1_ * sb_[k_ - o_]; /* 2 sin = 2 cos(q theta) */   \
+        const double tk_ = tkb_[k_ - o_]; /* 2 cos(k theta) */                                     \
+        const double tq_ = tqb_[k_ - o_]; /* 2 sin = 2 cos(q theta) */                             \
         double re_ = V_[2 * k_], im_ = V_[2 * k_ + 1], ya_, yb_;                                   \
         {                                                                                          \
           const long M = k_;                                                                       \
@@ -326,7 +339,7 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   long twb = 1;
   while (twb * twb <= n / 2) twb++;
   e->twb = twb;
-  e->tw = malloc(4 * (size_t)twb * sizeof(double));
+  e->tw = malloc(6 * (size_t)twb * sizeof(double)); /* tables, then one block's */
   if (e->tw)
     for (long b = 0; b < twb; b++) {
       double ta = M_PI * (double)(b * twb) / (2.0 * (double)n);

@@ -41,8 +41,9 @@ struct sl_elastic {
       *w2;    /* work, n + 1 each (w1, w2: also the mass and preconditioner solves' coefficients) */
   double *fv; /* Makhoul: reordered real data */
   double *tw; /* Makhoul's twiddles 2 cos and 2 sin of k theta, theta = pi/(2N), k = 0..N/2,
-                     * from 4 twb values: 2 cos, 2 sin of a twb theta, then cos, sin of b theta
-                     * (k = a twb + b, b < twb; angle addition: sl_elastic_twiddle) */
+                     * from 6 twb values: 2 cos, 2 sin of a twb theta, then cos, sin of b theta
+                     * (k = a twb + b, b < twb; angle addition: sl_elastic_twiddle), then
+                     * one block's 2 cos, 2 sin (the transforms' scratch) */
   long twb;
   fftw_complex *fV; /* n/2 + 1; overlays fv (n + 2 reals) from FFT_INPLACE_MIN points */
   fftw_plan r2c, c2r;
