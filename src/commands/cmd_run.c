@@ -5,6 +5,7 @@
  * Their --help text and exit status are in main.c's table of commands.
  * DECK may be the name of a shipped example (find_deck).
  */
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -216,6 +217,10 @@ int cmd_solve(int argc, char **argv, int linear)
       o.resume_deck = 1;
     }
   }
+  /* the deck is read: the UDUNITS-2 database's heap (read again on demand)
+   * goes back to the system before the run's arrays are made */
+  sl_deck_finalize();
+  malloc_trim(0);
   sl_run_info info;
   rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
   free(Delta0);
