@@ -23,7 +23,7 @@
 /* The bytes of a path (deck_path, initial_file, from_dir), its NUL included:
  * the deck refuses longer ones. */
 #define SL_PATH_CAP ((size_t)4096)
-#define SL_VERSION "0.3.1"
+#define SL_VERSION "0.3.2"
 
 typedef enum { SL_SUBSTRATE_ELASTIC = 0, SL_SUBSTRATE_RIGID = 1 } sl_substrate;
 typedef enum { SL_MOBILITY_NONLINEAR = 0, SL_MOBILITY_LINEAR = 1 } sl_mobility;
