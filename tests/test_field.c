@@ -546,6 +546,26 @@ Test(field, refuses_what_it_cannot_compute)
                   res, d, bin(), d, d),
                0);
 
+  /* a deck.ini edited after the run: a parameter, then the grid */
+  cr_assert_eq(sh(d,
+                  "rm -rf %s/ed && cp -r %s %s/ed && sed -i 's/^mu .*/mu = 26 kPa/' "
+                  "%s/ed/deck.ini && %s field %s/ed --no-png",
+                  d, res, d, d, bin(), d),
+               2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "disagree: [substrate] mu = 26000 in deck.ini, parameters.mu_Pa = 25000"),
+            "message: %s", msg);
+  free(msg);
+  cr_assert_eq(sh(d,
+                  "cp %s/deck.ini %s/ed/ && sed -i 's/^cells .*/cells = 64/' %s/ed/deck.ini && "
+                  "%s field %s/ed --no-png",
+                  res, d, d, bin(), d),
+               2);
+  msg = slurp_text(path);
+  cr_assert(strstr(msg, "disagree: [grid] cells = 64 in deck.ini, grid.cells = 128"), "message: %s",
+            msg);
+  free(msg);
+
   /* --time that is not an output time: the message lists them */
   cr_assert_eq(sh(d, "%s field %s --time 500", bin(), res), 2);
   msg = slurp_text(path);

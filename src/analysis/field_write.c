@@ -173,6 +173,19 @@ static int made_by_linear(const sl_result *res, int *linear)
   return SL_OK;
 }
 
+/* SL_OK, or SL_ERR_USAGE (set) when deck.ini's value v of deck ("[grid] cells")
+ * and summary.json's s at object.key differ beyond round-off. */
+static int disagree(const sl_result *res, const char *deck, double v, const char *object,
+                    const char *key, double s)
+{
+  if (fabs(s - v) <= 1e-12 * fmax(fabs(s), fabs(v))) return SL_OK;
+  SL_ERROR(SL_ERR_USAGE,
+           "%s/deck.ini and %s/summary.json disagree: %s = %.17g in deck.ini, %s.%s = %.17g "
+           "in summary.json (deck.ini edited after the run?): the field would not be this "
+           "result's",
+           res->dir, res->dir, deck, v, object, key, s);
+}
+
 /* deck.ini is the run's deck: every parameter the field uses as summary.json
  * recorded it (an edited deck.ini would give another layer's field). */
 static int deck_matches_summary(const sl_result *res, const sl_params *p)
@@ -191,12 +204,8 @@ static int deck_matches_summary(const sl_result *res, const sl_params *p)
   for (size_t k = 0; k < sizeof num / sizeof num[0]; k++) {
     double s = sl_result_parameter(res, num[k].key);
     if (!isfinite(s) || !isfinite(num[k].v)) continue; /* absent (older results), or rigid */
-    if (!(fabs(s - num[k].v) <= 1e-12 * fmax(fabs(s), fabs(num[k].v))))
-      SL_ERROR(SL_ERR_USAGE,
-               "%s/deck.ini and %s/summary.json disagree: %s = %.17g in "
-               "deck.ini, parameters.%s = %.17g in summary.json (deck.ini edited after the "
-               "run?): the field would not be this result's",
-               res->dir, res->dir, num[k].deck, num[k].v, num[k].key, s);
+    int rc = disagree(res, num[k].deck, num[k].v, "parameters", num[k].key, s);
+    if (rc < 0) return rc;
   }
   const cJSON *grid = cJSON_GetObjectItemCaseSensitive(res->summary, "grid");
   const struct {
@@ -209,12 +218,8 @@ static int deck_matches_summary(const sl_result *res, const sl_params *p)
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(grid, gr[k].key);
     if (!cJSON_IsNumber(v)) continue;
     double s = v->valuedouble;
-    if (!(fabs(s - gr[k].v) <= 1e-12 * fmax(fabs(s), fabs(gr[k].v))))
-      SL_ERROR(SL_ERR_USAGE,
-               "%s/deck.ini and %s/summary.json disagree: %s = %.17g in "
-               "deck.ini, grid.%s = %.17g in summary.json (deck.ini edited after the run?): "
-               "the field would not be this result's",
-               res->dir, res->dir, gr[k].deck, gr[k].v, gr[k].key, s);
+    int rc = disagree(res, gr[k].deck, gr[k].v, "grid", gr[k].key, s);
+    if (rc < 0) return rc;
   }
   const struct {
     const char *key, *section, *name;
