@@ -5,7 +5,9 @@
  * Their --help text and exit status are in main.c's table of commands.
  * DECK may be the name of a shipped example (find_deck).
  */
+#ifdef __GLIBC__
 #include <malloc.h>
+#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -220,7 +222,9 @@ int cmd_solve(int argc, char **argv, int linear)
   /* the deck is read: the UDUNITS-2 database's heap (read again on demand)
    * goes back to the system before the run's arrays are made */
   sl_deck_finalize();
+#ifdef __GLIBC__
   malloc_trim(0);
+#endif
   sl_run_info info;
   rc = linear ? sl_driver_linear(&p, &o, &info) : sl_driver_run(&p, &o, &info);
   free(Delta0);
