@@ -5,12 +5,12 @@
  * Their --help text and exit status are in main.c's table of commands.
  * DECK may be the name of a shipped example (find_deck).
  */
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#ifdef __GLIBC__ /* defined by the headers above */
+#include <malloc.h>
+#endif
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
