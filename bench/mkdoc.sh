@@ -96,6 +96,8 @@ END {
     print "> **The machine was not quiet** (1-min load average " load_start " at the start, " load_end " at the end,"
     print "> at most " load_max " when a point started, on " nproc " cores): wall times are inflated and noisy by"
     print "> an unknown amount; ratios measured in this one run are more reliable than absolute times."
+    print "> (The load average counts the bench\047s own runs: about 1 while a point runs, and it lags by"
+    print "> about a minute, so a load up to about 1.5 when a point starts need not be another process.)"
     print ""
   }
   print "## Machine and build"
