@@ -36,6 +36,22 @@ function ref_line(d, d2, d4, do2, so,   line, p) {
   } else line = line "observed order not computable (diff(N/2) = " fmt(d2, "%.2e") ", diff(N/4) = " fmt(d4, "%.2e") " h2: the coarser grid does not differ more, so these are not grid errors in the asymptotic regime)"
   if (do2 != "") line = line sprintf("; %s at the finest count differs by %.2e h2", sname(so), do2)
   return line "."
+}
+# The check line of the reference of case d in sweep sw ("" when it has none), from the rows
+# idx[1..n]: its differences from the same scheme on 1/2 and 1/4 of its cells, and from the
+# other scheme (one whose name matches sre) at its count.
+function ref_check(d, sw, sre, idx, n,   r, k, k1, n1, d2, d4, do2, so) {
+  k1 = ""; d2 = ""; d4 = ""; do2 = ""
+  for (r = 1; r <= n; r++) { k = idx[r]; if (g(k, "case") == d && g(k, "sweep") == sw && g(k, "scheme") == refs && g(k, "err_reference") == "") k1 = k }
+  if (k1 == "") return ""
+  n1 = g(k1, "cells")
+  for (r = 1; r <= n; r++) {
+    k = idx[r]; if (g(k, "case") != d || g(k, "sweep") != sw || g(k, "scheme") !~ sre || g(k, "err_max_h2") == "") continue
+    if (g(k, "scheme") == refs && g(k, "cells") == n1 / 2) d2 = g(k, "err_max_h2")
+    if (g(k, "scheme") == refs && g(k, "cells") == n1 / 4) d4 = g(k, "err_max_h2")
+    if (g(k, "scheme") != refs) { do2 = g(k, "err_max_h2"); so = g(k, "scheme") }
+  }
+  return ref_line(d, d2, d4, do2, so)
 }'
 
 # ---------------------------------------------------------------------- part 1: issue 13
@@ -289,17 +305,8 @@ END {
   }
   print ""
   for (i = 1; i <= nd; i++) {
-    d = D[i]; k1 = ""; d2 = ""; d4 = ""; do2 = ""
-    for (r = 1; r <= nrow; r++) { k = R[r]; if (g(k, "case") == d && g(k, "sweep") == "ref" && g(k, "scheme") == refs && g(k, "err_reference") == "") k1 = k }
-    if (k1 == "") continue
-    n1 = g(k1, "cells")
-    for (r = 1; r <= nrow; r++) {
-      k = R[r]; if (g(k, "case") != d || g(k, "sweep") != "ref" || g(k, "scheme") !~ /^o[24]$/ || g(k, "err_max_h2") == "") continue
-      if (g(k, "scheme") == refs && g(k, "cells") == n1 / 2) d2 = g(k, "err_max_h2")
-      if (g(k, "scheme") == refs && g(k, "cells") == n1 / 4) d4 = g(k, "err_max_h2")
-      if (g(k, "scheme") != refs) { do2 = g(k, "err_max_h2"); so = g(k, "scheme") }
-    }
-    print ref_line(d, d2, d4, do2, so)
+    line = ref_check(D[i], "ref", "^o[24]$", R, nrow)
+    if (line != "") print line
   }
   print ""
 
@@ -678,18 +685,10 @@ END {
     print "| " g(k, "case") " | " lab " | " g(k, "cells") " | " g(k, "rtol") " | " fmt(g(k, "cpu_median_s"), "%.2f") " | " g(k, "steps") " | " fmt(g(k, "err_max_h2"), "%.2e") " | " g(k, "err_t_at_max_s") " |"
   }
   print ""
+  for (k = 1; k <= nrow; k++) ID[k] = k
   for (i = 1; i <= ncs; i++) {
-    d = CS[i]; k1 = ""; d2 = ""; d4 = ""; do2 = ""
-    for (k = 1; k <= nrow; k++) if (g(k, "case") == d && g(k, "sweep") == "physref" && g(k, "scheme") == refs && g(k, "err_reference") == "") k1 = k
-    if (k1 == "") continue
-    n1 = g(k1, "cells")
-    for (k = 1; k <= nrow; k++) {
-      if (g(k, "case") != d || g(k, "sweep") != "physref" || g(k, "err_max_h2") == "") continue
-      if (g(k, "scheme") == refs && g(k, "cells") == n1 / 2) d2 = g(k, "err_max_h2")
-      if (g(k, "scheme") == refs && g(k, "cells") == n1 / 4) d4 = g(k, "err_max_h2")
-      if (g(k, "scheme") != refs) { do2 = g(k, "err_max_h2"); so = g(k, "scheme") }
-    }
-    print ref_line(d, d2, d4, do2, so)
+    line = ref_check(CS[i], "physref", "", ID, nrow)
+    if (line != "") print line
   }
   print ""
   print "Independent checks (sweep `physchk`): **nu03lin**, the compressible deck with `mobility = linear`,"
