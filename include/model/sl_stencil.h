@@ -59,6 +59,18 @@ static inline double sl_stencil_face_grad4(const double *v, long j, long n, doub
          (12.0 * dx);
 }
 
+/* The same arithmetic inside, 2 <= j <= n - 2 (no mirror, no index tests:
+ * for loops over the interior faces): the face value, and the face
+ * derivative's numerator, 12 dx times sl_stencil_face_grad4. */
+static inline double sl_stencil_face_value4_in(const double *v, long j)
+{
+  return (-v[j - 2] + 7.0 * (v[j - 1] + v[j]) - v[j + 1]) / 12.0;
+}
+static inline double sl_stencil_face_diff4_in(const double *v, long j)
+{
+  return v[j - 2] - v[j + 1] + 15.0 * (v[j] - v[j - 1]);
+}
+
 /* The symbol of -Laplacian for mode m of n cells of width dx (1/m^2). */
 double sl_stencil_laplacian_symbol(int order, long m, long n, double dx);
 

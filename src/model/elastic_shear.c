@@ -35,7 +35,7 @@ static void face_values(const sl_elastic *e, const double *restrict v, double *r
     return;
   }
   vf[1] = sl_stencil_face_value4(v, 1, n);
-  for (long j = 2; j < n - 1; j++) vf[j] = (-v[j - 2] + 7.0 * (v[j - 1] + v[j]) - v[j + 1]) / 12.0;
+  for (long j = 2; j < n - 1; j++) vf[j] = sl_stencil_face_value4_in(v, j);
   vf[n - 1] = sl_stencil_face_value4(v, n - 1, n);
 }
 
@@ -71,10 +71,9 @@ static void shear_div(sl_elastic *e, const double *restrict p, const double *res
     if (src) { /* the source in the same pass (each t_j's operations as without it, then - src_j) */
       t[1] -= src[1];
       for (long j = 2; j < n - 1; j++)
-        t[j] = -dH[j] * ((p[j - 2] - p[j + 1] + 15.0 * (p[j] - p[j - 1])) * i12) - src[j];
+        t[j] = -dH[j] * (sl_stencil_face_diff4_in(p, j) * i12) - src[j];
     } else
-      for (long j = 2; j < n - 1; j++)
-        t[j] = -dH[j] * ((p[j - 2] - p[j + 1] + 15.0 * (p[j] - p[j - 1])) * i12);
+      for (long j = 2; j < n - 1; j++) t[j] = -dH[j] * (sl_stencil_face_diff4_in(p, j) * i12);
     t[n - 1] = -dH[n - 1] * sl_stencil_face_grad4(p, n - 1, n, e->dx);
     if (src) t[n - 1] -= src[n - 1];
   } else {

@@ -274,14 +274,12 @@ double sl_film_face_mob(const sl_film *F, long j, double *dml, double *dmr, sign
  * or, inside, without the mirror's index tests: the same arithmetic. */
 static inline double fv4(const double *v, long j, long n, int mir)
 {
-  return mir ? sl_stencil_face_value4(v, j, n)
-             : (-v[j - 2] + 7.0 * (v[j - 1] + v[j]) - v[j + 1]) / 12.0;
+  return mir ? sl_stencil_face_value4(v, j, n) : sl_stencil_face_value4_in(v, j);
 }
 
 static inline double fg4(const double *v, long j, long n, double dx, int mir)
 {
-  return mir ? sl_stencil_face_grad4(v, j, n, dx)
-             : (v[j - 2] - v[j + 1] + 15.0 * (v[j] - v[j - 1])) / (12.0 * dx);
+  return mir ? sl_stencil_face_grad4(v, j, n, dx) : sl_stencil_face_diff4_in(v, j) / (12.0 * dx);
 }
 
 /* The order-4 flux of J v at face j (sl_film_flux_divergence), the
