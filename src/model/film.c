@@ -165,12 +165,13 @@ static void face_excess(const sl_film *F, const double *Delta, double *dH)
  * thinner than 1/7 of its neighbours' mean) it could reach 0 or below and
  * the mobility would change sign; it is kept >= half the thinner
  * neighbour, a bound a resolved profile never reaches (there H_f is within
- * O(dx^2 H'') of the neighbours' mean).  *g: 0, or 1 (2) when the bound
- * of the left (right) cell is used. */
-static inline double face_thickness4(const sl_film *F, const double *Delta, long j, signed char *g)
+ * O(dx^2 H'') of the neighbours' mean).  fv: Delta's face value at face j;
+ * *g: 0, or 1 (2) when the bound of the left (right) cell is used. */
+static inline double guarded_thickness4(const sl_film *F, const double *Delta, long j, double fv,
+                                        signed char *g)
 {
   double Hl = F->h0 + Delta[j - 1], Hr = F->h0 + Delta[j];
-  double H = F->h0 + sl_stencil_face_value4(Delta, j, F->n);
+  double H = F->h0 + fv;
   double lo = 0.5 * fmin(Hl, Hr);
   *g = 0;
   if (H < lo) {
@@ -178,6 +179,12 @@ static inline double face_thickness4(const sl_film *F, const double *Delta, long
     *g = Hl <= Hr ? 1 : 2;
   }
   return H;
+}
+
+/* guarded_thickness4 with the face value formed here (flux4 has its own). */
+static inline double face_thickness4(const sl_film *F, const double *Delta, long j, signed char *g)
+{
+  return guarded_thickness4(F, Delta, j, sl_stencil_face_value4(Delta, j, F->n), g);
 }
 
 /* Counts an inner solve that took it iterations (it < 0: it failed); 1 when
@@ -295,12 +302,8 @@ static inline double flux4(const sl_film *F, const double *v, const double *pv, 
     const double *D = F->fs;
     double fs = fv4(D, j, n, mir);
     if (dHo) dHo[j] = fs;
-    if (F->nonlinear_mob) { /* face_thickness4 */
-      double Hl = F->h0 + D[j - 1], Hr = F->h0 + D[j], H = F->h0 + fs, lo = 0.5 * fmin(Hl, Hr);
-      if (H < lo) {
-        H = lo;
-        g = Hl <= Hr ? 1 : 2;
-      }
+    if (F->nonlinear_mob) {
+      double H = guarded_thickness4(F, D, j, fs, &g);
       dml = H * H * F->ieta;
       mob = H * H * H * F->i3eta;
     }
