@@ -289,6 +289,19 @@ stats() { # list of numbers -> "median min max"
     printf "%.6f %.6f %.6f\n", med, v[1], v[n] }'
 }
 
+wp_axes() { # XLABEL -> the log-log axes of a work-precision chart, as gnuplot lines
+  cat <<EOF
+set datafile missing '?'
+set logscale xy
+set format x '10^{%L}'
+set format y '10^{%L}'
+set grid
+set key bottom left font ',9' spacing 1.1
+set xlabel '$1'
+set ylabel 'max |h - h_{ref}| over x and the output times [h_2]'
+EOF
+}
+
 load_sample() { # keeps the largest 1-min load average seen at a point
   local l
   l=$(cut -d' ' -f1 /proc/loadavg)
@@ -724,14 +737,7 @@ ndeck=$(echo "$WP_DECKS" | wc -w)
   cat <<EOF
 set terminal pngcairo size $((560 * ndeck)),620 enhanced font 'Sans,10'
 set output '$OUT/work_precision.png'
-set datafile missing '?'
-set logscale xy
-set format x '10^{%L}'
-set format y '10^{%L}'
-set grid
-set key bottom left font ',9' spacing 1.1
-set xlabel 'median wall time, end to end [s]'
-set ylabel 'max |h - h_{ref}| over x and the output times [h_2]'
+$(wp_axes 'median wall time, end to end [s]')
 set multiplot layout 1,$ndeck title "Work-precision: fig5 cells {${WP_CELLS// /, }} x rtol {${WP_RTOLS// /, }}; hard decks cells {${WP_CELLS_HARD// /, }} x rtol {${WP_RTOLS_HARD// /, }}${tag}\\nsmall points: every (cells, rtol); lines: the front of each series (no cheaper point is more accurate); large: each deck's default run\\ndotted vertical: 1 s; reference: ${REFS/o/order-} scheme, rtol $CREF_RTOL, finest grid (cell averages compared)"
 EOF
   for d in $WP_DECKS; do

@@ -185,14 +185,7 @@ plot_physics() {
     cat <<EOF
 set terminal pngcairo size 1680,640 enhanced font 'Sans,10'
 set output '$dest/work_precision_physics.png'
-set datafile missing '?'
-set logscale xy
-set format x '10^{%L}'
-set format y '10^{%L}'
-set grid
-set key bottom left font ',9' spacing 1.1
-set xlabel 'median CPU time (user + system), end to end [s]'
-set ylabel 'max |h - h_{ref}| over x and the output times [h_2]'
+$(wp_axes 'median CPU time (user + system), end to end [s]')
 set multiplot layout 1,3 title "Work-precision of the physics the paper set aside (issue 18)${tag}; docs/performance.md says what each series is\\nrun: cells {${PHYS_CELLS// /, }} x rtol {${PHYS_RTOLS// /, }}, small points every (cells, rtol), lines the front of each series; reference: ${REFS/o/order-} scheme, ${PHYS_REF_CELLS} cells, rtol $CREF_RTOL\\nlinear: exact per mode (no rtol), every point on its line"
 EOF
     panel "nu03: compressible layer (poisson = 0.3, drag = off)" nu03_o2 "order 2" "lc 1" front nu03_o4 "order 4" "lc 2" front
