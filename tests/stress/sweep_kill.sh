@@ -54,6 +54,7 @@ for sig in TERM INT HUP KILL; do
   for i in $(seq "$ROUNDS"); do
     n=$((n + 1))
     d=sw$n
+    while read -r -t 0.05 _ <&3; do :; done # no pid of an earlier round's jobs
     STRESS_DIR=$T PARALLEL_SHELL=$T/announce.sh "$BIN" sweep k.ini -o $d --jobs 2 \
       > $d.out 2> $d.err &
     sp=$!
@@ -74,12 +75,18 @@ for sig in TERM INT HUP KILL; do
     if [ $rc -eq 1 ]; then grep -qF "in use by another softlevel sweep" $d.early && early_ok=0
     elif [ $rc -eq 0 ]; then early_ok=0; fi
     check $early_ok "$d: SIG$sig: --resume at once: exit $rc (refused while held, or done)"
+    # every run: the two that started first and any parallel started after them (their pids
+    # arrive on the fifo as they start)
+    runs="$a $b"
     gone=1
     for _ in $(seq 200); do
-      alive "$par" || alive "$a" || alive "$b" || { gone=0; break; }
+      while read -r -t 0.01 p <&3; do runs="$runs $p"; done
+      left=0
+      for p in $par $runs; do alive "$p" && left=1; done
+      [ $left = 0 ] && { gone=0; break; }
       sleep 0.05
     done
-    check $gone "$d: SIG$sig: parallel and the runs gone within 10 s"
+    check $gone "$d: SIG$sig: parallel and the runs ($(echo $runs | wc -w)) gone within 10 s"
     "$BIN" sweep k.ini -o $d --jobs 2 --resume > $d.late 2>&1
     rc=$?
     grep -qF "4 of 4 runs done" $d.late || grep -qF "nothing to run" $d.late
