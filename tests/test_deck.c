@@ -118,7 +118,7 @@ Test(deck, default_deck_in_si)
   rel_eq(p.atol, 1e-15, 1e-15, "atol");
   cr_expect_eq(p.maxl, 10);
   cr_expect_eq(p.epslin, 0.01);
-  cr_expect_eq(p.prec_band, 4);
+  cr_expect_eq(p.prec_band, SL_INT_AUTO); /* auto: sl_precond_band */
   cr_expect_eq(p.max_steps, 100000);
   cr_expect_eq(p.inner_tol, 1e-12);
 }
@@ -833,6 +833,31 @@ Test(deck, error_rtol_out_of_range)
   EXPECT_ERROR(FILM SUB TIME "[solver]\nprec_band = -1\n", 13, "prec_band", NULL);
   EXPECT_ERROR(FILM SUB TIME "[solver]\nmax_steps = 0\n", 13, "max_steps", NULL);
   EXPECT_ERROR(FILM SUB TIME "[solver]\ninner_tol = 1e-2\n", 13, "inner_tol", NULL);
+}
+
+/* [solver] prec_band: an integer in [0, 64] or the word auto (SL_INT_AUTO,
+ * which no number gives: -1 is out of range), auto also as one value of a
+ * sweep (NaN, like rtol's), and auto survives the effective deck. */
+Test(deck, prec_band_takes_an_integer_or_auto)
+{
+  sl_params p = {0};
+  load_ok(FILM SUB TIME "[solver]\nprec_band = auto\n", &p);
+  cr_expect_eq(p.prec_band, SL_INT_AUTO);
+  load_ok(FILM SUB TIME "[solver]\nprec_band =  8 \n", &p);
+  cr_expect_eq(p.prec_band, 8);
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nprec_band = wide\n", 13, "prec_band",
+               "an integer or 'auto'");
+  EXPECT_ERROR(FILM SUB TIME "[solver]\nprec_band = 65\n", 13, "prec_band", NULL);
+  double v = 0.0;
+  const char *unit;
+  int integer = 0;
+  cr_assert_eq(sl_deck_value("here", "solver", "prec_band", "auto", &v, &unit, &integer), SL_OK,
+               "%s", sl_error_message());
+  cr_expect(isnan(v) && integer, "%g %d", v, integer);
+  cr_assert_eq(sl_deck_value("here", "solver", "prec_band", "12", &v, &unit, &integer), SL_OK);
+  cr_expect(v == 12.0 && integer);
+  round_trip(FILM SUB TIME "[solver]\nprec_band = auto\n");
+  round_trip(FILM SUB TIME "[solver]\nprec_band = 0\n");
 }
 
 Test(deck, error_missing_section)

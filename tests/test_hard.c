@@ -260,3 +260,38 @@ Test(hard, thin_residual_krylov_per_newton)
   cr_expect(kn <= 2.5, "Krylov/Newton %.3f (%ld / %ld)", kn, s->krylov_iters, s->newton_iters);
   cr_expect_eq(s->krylov_conv_fails, 0, "%ld Krylov convergence failures", s->krylov_conv_fails);
 }
+
+/* inputs/hard/thin_layer.deck (s0 = 20 nm) at 8192 cells, where s0 spans 4.1
+ * cells: the band of 4 cuts through the kernel's structure at |x| ~ s0 and
+ * took 2.67 Krylov iterations per Newton iteration; prec_band = auto's 8
+ * (docs/model.md §10) 1.99, in fewer steps.  The counts are deterministic. */
+static double thin_layer_krylov_per_newton(const char *band, long *steps)
+{
+  sl_params p = {0};
+  char text[512];
+  snprintf(text, sizeof text,
+           "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+           "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 20 nm\n"
+           "[grid]\nxmin = -20 um\nxmax = 20 um\ncells = 8192\n"
+           "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 6\n"
+           "[solver]\nrtol = 1e-10\nprec_band = %s\n",
+           band);
+  cr_assert_eq(load_text(text, &p), SL_OK, "%s", sl_error_message());
+  sl_driver_opts o = {0};
+  sl_run_info info;
+  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
+  cr_assert(info.has_stats);
+  *steps = info.stats.steps;
+  return (double)info.stats.krylov_iters / (double)info.stats.newton_iters;
+}
+
+Test(hard, thin_layer_auto_band_covers_the_layer, .timeout = 120)
+{
+  long s4, sa;
+  double k4 = thin_layer_krylov_per_newton("4", &s4);
+  double ka = thin_layer_krylov_per_newton("auto", &sa);
+  cr_expect(ka <= 2.3, "auto: Krylov/Newton %.3f (%ld steps)", ka, sa);
+  cr_expect(k4 >= 2.5, "band 4: Krylov/Newton %.3f (%ld steps): no longer the case auto mends", k4,
+            s4);
+  cr_expect(sa < s4, "auto %ld steps, band 4 %ld", sa, s4);
+}

@@ -72,6 +72,46 @@ static double residual(sl_params p, int band, double g, double *sum_r, double *s
   return residual_at(p, band, g, sum_r, sum_z, 0);
 }
 
+/* prec_band = auto (docs/model.md §10): 4, but on a layer thinner than the
+ * film the power of two nearest 2 s0/dx if it is in [4, 32] (4 beyond); a
+ * number given in the deck is used as it is. */
+Test(precond, auto_band_covers_a_thin_layer_only)
+{
+  /* inputs/hard/thin_layer.deck: 20 nm under a film of h0 = 180 nm, 40 um */
+  sl_params p = film_case(120e-9, 120e-9, 0.03, 2.5e6, 25e3, 20e-9, -20e-6, 20e-6, 2048, 4, 0);
+  p.prec_band = SL_INT_AUTO;
+  const long cells[] = {2048, 4096, 8192, 16384, 32768, 65536, 262144};
+  const int want[] = {4, 4, 8, 16, 32, 4, 4}; /* 2 s0/dx = 2.05, 4.1 ... 32.8, 65.5, 262 */
+  for (int i = 0; i < 7; i++) {
+    p.cells = cells[i];
+    cr_expect_eq(sl_precond_band(&p), want[i], "%ld cells: %d", cells[i], sl_precond_band(&p));
+  }
+  /* the default physics (s0 = 2 um > h0): 4 on every grid */
+  sl_params q = film_case(120e-9, 120e-9, 0.03, 2.5e6, 25e3, 2e-6, -20e-6, 20e-6, 2048, 4, 0);
+  q.prec_band = SL_INT_AUTO;
+  for (int i = 0; i < 7; i++) {
+    q.cells = cells[i];
+    cr_expect_eq(sl_precond_band(&q), 4, "%ld cells", cells[i]);
+  }
+  /* s0 just below and above h0 */
+  p.cells = 8192; /* dx = 4.88 nm */
+  p.s0 = 0.99 * sl_params_h0(&p); /* 2 s0/dx = 73: beyond 32 */
+  cr_expect_eq(sl_precond_band(&p), 4);
+  p.s0 = 34e-9; /* 2 s0/dx = 13.9: 16 (nearer than 8 in ratio, 11.3 the boundary) */
+  cr_expect_eq(sl_precond_band(&p), 16);
+  p.s0 = 27e-9; /* 2 s0/dx = 11.06: 8 */
+  cr_expect_eq(sl_precond_band(&p), 8);
+  p.s0 = 1.01 * sl_params_h0(&p);
+  cr_expect_eq(sl_precond_band(&p), 4);
+  p.substrate = SL_SUBSTRATE_RIGID;
+  p.s0 = 20e-9;
+  cr_expect_eq(sl_precond_band(&p), 4);
+  p.prec_band = 13;
+  cr_expect_eq(sl_precond_band(&p), 13);
+  p.prec_band = 0;
+  cr_expect_eq(sl_precond_band(&p), 0);
+}
+
 Test(precond, exact_on_rigid_linear)
 {
   sl_params p = base();

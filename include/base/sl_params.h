@@ -23,7 +23,9 @@
 /* The bytes of a path (deck_path, initial_file, from_dir), its NUL included:
  * the deck refuses longer ones. */
 #define SL_PATH_CAP ((size_t)4096)
-#define SL_VERSION "0.3.2"
+/* An integer deck key given as "auto" ([solver] prec_band). */
+#define SL_INT_AUTO (-1)
+#define SL_VERSION "0.3.3"
 
 typedef enum { SL_SUBSTRATE_ELASTIC = 0, SL_SUBSTRATE_RIGID = 1 } sl_substrate;
 typedef enum { SL_MOBILITY_NONLINEAR = 0, SL_MOBILITY_LINEAR = 1 } sl_mobility;
@@ -132,7 +134,8 @@ typedef struct sl_params {
   double atol;      /* m, absolute tolerance on Delta */
   int maxl;         /* Krylov subspace size */
   double epslin;    /* CVodeSetEpsLin: Krylov tolerance factor */
-  int prec_band;    /* half bandwidth of the elastic part of the preconditioner */
+  int prec_band;    /* half bandwidth of the elastic part of the preconditioner, or
+                      SL_INT_AUTO: chosen for the grid (sl_precond_band) */
   long max_steps;   /* CVODE steps allowed between two outputs */
   double inner_tol; /* relative tolerance of the drag mass-operator solve */
   int jtimes_dq;    /* 1: CVODE's difference-quotient J v; 0: sl_film_jtimes */

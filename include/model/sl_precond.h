@@ -45,6 +45,17 @@
 
 typedef struct sl_precond sl_precond;
 
+/* The band a run of p uses: [solver] prec_band, or for prec_band = auto
+ * (SL_INT_AUTO) the rule of docs/model.md §10: 4, but on a layer thinner
+ * than the film (s0 < h0) the power of two nearest 2 s0/dx (the cells of
+ * the kernel's structure, |x| <= 2 s0, which a band of 4 cuts through), if
+ * that is at least 4 and at most SL_PRECOND_AUTO_MAX.  Wider, the band's
+ * KLU solves cost more than the Krylov iterations they save (measured: 64
+ * on 65536 cells took 3.3x the CPU of 4), so it stays 4.  On the thicker
+ * layers of the shipped decks the band of 4 does as well as a wider one. */
+#define SL_PRECOND_AUTO_MAX 32
+int sl_precond_band(const sl_params *p);
+
 /* Doubles of scratch the preconditioner of film F with this band uses
  * inside sl_precond_create and sl_precond_setup only (K~'s values and
  * pattern for KLU, the probe vectors of J_loc). */

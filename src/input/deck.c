@@ -242,13 +242,20 @@ static void convert_entry(ctx *c, int k, const entry *e)
               v);
     return;
   }
-  case K_INT: {
+  case K_INT:
+  case K_INT_AUTO: {
     const char *s = deck_skip_blank(v);
+    if (d->kind == K_INT_AUTO && !strcmp(s, "auto")) {
+      c->ival[k] = SL_INT_AUTO;
+      c->seen[k] = e->line;
+      return;
+    }
     char *end;
     errno = 0;
     long x = strtol(s, &end, 10);
     if (end == s || *deck_skip_blank(end) || errno == ERANGE) {
-      deck_fail(c, e->line, "[%s] %s: expected an integer, got '%s'", d->section, d->key, v);
+      deck_fail(c, e->line, "[%s] %s: expected %s, got '%s'", d->section, d->key,
+                deck_kind_noun(d->kind), v);
       return;
     }
     if (check_range(c, d, (double)x, v, e->line)) return;
@@ -499,11 +506,14 @@ int sl_deck_value(const char *where, const char *section, const char *key, const
   }
   ut_set_error_message_handler(old);
   if (rc == SL_OK) {
-    *integer = deck_keys[k].kind == K_INT;
-    *unit = deck_keys[k].kind == K_CHOICE ? NULL : deck_keys[k].unit;
-    *si = deck_keys[k].kind == K_CHOICE ? NAN
-          : deck_keys[k].kind == K_INT  ? (double)c->ival[k]
-                                        : c->val[k];
+    kind kd = deck_keys[k].kind;
+    *integer = kd == K_INT || kd == K_INT_AUTO;
+    *unit = kd == K_CHOICE ? NULL : deck_keys[k].unit;
+    /* "auto" of either kind is NaN, as the sweep file expects */
+    *si = kd == K_CHOICE                                  ? NAN
+          : kd == K_INT_AUTO && c->ival[k] == SL_INT_AUTO ? NAN
+          : *integer                                      ? (double)c->ival[k]
+                                                          : c->val[k];
   }
   free(c);
   return rc;

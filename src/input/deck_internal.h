@@ -35,6 +35,7 @@ typedef enum {
   K_REAL,      /* dimensionless real */
   K_REAL_AUTO, /* dimensionless real, or the word "auto" (stored as NaN) */
   K_INT,       /* integer, no unit */
+  K_INT_AUTO,  /* integer, or the word "auto" (stored as SL_INT_AUTO) */
   K_CHOICE,    /* one word of a list */
   K_PATH       /* a file or directory, relative to the deck's directory or absolute */
 } kind;

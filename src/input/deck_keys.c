@@ -119,8 +119,9 @@ const key_def deck_keys[] = {
      "Krylov subspace size"},
     {"solver", "epslin", K_REAL, "", REQ_NO, 0.01, "0.01", 0, 1, 1, 0, NULL, ST_DOUBLE, OFF(epslin),
      "Krylov tolerance factor (CVodeSetEpsLin)"},
-    {"solver", "prec_band", K_INT, "", REQ_NO, 4, "4", 0, 64, 0, 0, NULL, ST_INT, OFF(prec_band),
-     "half bandwidth of the elastic part of the preconditioner"},
+    {"solver", "prec_band", K_INT_AUTO, "", REQ_NO, SL_INT_AUTO, "auto", 0, 64, 0, 0, NULL, ST_INT,
+     OFF(prec_band),
+     "half bandwidth of the elastic part of the preconditioner; auto: from 2 s0/dx (docs/model.md §10)"},
     {"solver", "max_steps", K_INT, "", REQ_NO, 100000, "100000", 1, INF, 0, 1, NULL, ST_LONG,
      OFF(max_steps), "CVODE steps allowed between two outputs"},
     {"solver", "inner_tol", K_REAL, "", REQ_NO, 1e-12, "1e-12", 1e-15, 1e-3, 0, 0, NULL, ST_DOUBLE,
@@ -188,6 +189,8 @@ const char *deck_kind_noun(kind k)
     return "a dimensionless number or 'auto'";
   case K_INT:
     return "an integer";
+  case K_INT_AUTO:
+    return "an integer or 'auto'";
   case K_CHOICE:
     return "one of";
   case K_PATH:
@@ -243,7 +246,7 @@ const key_def *deck_key_of_unit(const char *si)
 {
   for (size_t i = 0; i < deck_nkeys; i++) {
     kind k = deck_keys[i].kind;
-    if (k != K_TIMES && k != K_INT && k != K_CHOICE && k != K_PATH &&
+    if (k != K_TIMES && k != K_INT && k != K_INT_AUTO && k != K_CHOICE && k != K_PATH &&
         !strcmp(deck_keys[i].unit, si))
       return &deck_keys[i];
   }
@@ -351,6 +354,8 @@ const char *deck_kind_word(kind k)
     return "real|auto";
   case K_INT:
     return "integer";
+  case K_INT_AUTO:
+    return "integer|auto";
   case K_CHOICE:
     return "choice";
   case K_PATH:

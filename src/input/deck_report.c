@@ -15,6 +15,7 @@
 #include "deck_internal.h"
 #include "sl_error.h"
 #include "sl_format.h"
+#include "sl_precond.h"
 #include "sl_text.h"
 
 /* ------------------------------------------------------ echo and help */
@@ -151,6 +152,15 @@ static void write_section(FILE *f, const sl_params *p, const char *section, cons
               "%s%-9s = auto  # %s for %ld cells: 3 x the expected grid error "
               "(docs/accuracy.md)\n",
               indent, d->key, num, p->cells);
+      continue;
+    }
+    if (d == &deck_keys[K("solver", "prec_band")] && p->prec_band == SL_INT_AUTO) {
+      /* the cells are known here but for [solver] accuracy (chosen at the start) */
+      if (acc && !p->planned)
+        fprintf(f, "%s%-9s = auto  # for the cells [solver] accuracy chooses\n", indent, d->key);
+      else
+        fprintf(f, "%s%-9s = auto  # %d for %ld cells (docs/model.md §10)\n", indent, d->key,
+                sl_precond_band(p), p->cells);
       continue;
     }
     fprintf(f, "%s%-9s = ", indent, d->key);

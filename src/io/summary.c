@@ -20,6 +20,7 @@
 #include "sl_error.h"
 #include "sl_format.h"
 #include "sl_grid_error.h"
+#include "sl_precond.h"
 #include "sl_text.h"
 
 /* A number as JSON text.  JSON has no NaN or Inf: those become null.  The
@@ -200,7 +201,9 @@ static cJSON *summary_build(const sl_params *p, const sl_run_info *info)
     bad |= add_num(par, "atol_m", p->atol);
     bad |= add_num(par, "maxl", p->maxl);
     bad |= add_num(par, "epslin", p->epslin);
-    bad |= add_num(par, "prec_band", p->prec_band);
+    /* the band the run used; prec_band_rule: the deck's number or auto's rule */
+    bad |= add_num(par, "prec_band", sl_precond_band(p));
+    bad |= add_str(par, "prec_band_rule", p->prec_band == SL_INT_AUTO ? "auto" : "deck");
     bad |= add_num(par, "max_steps", (double)p->max_steps);
     bad |= add_num(par, "inner_tol", p->inner_tol);
     /* [time] series: series.csv rows between the profiles (compare, plot) */

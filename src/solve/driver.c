@@ -498,7 +498,7 @@ static int initial_layer(run *r, double *Delta, double *t0, sl_run_info *info)
   int rc;
   if ((rc = sl_grid_create(&F.g, nf, p->xmin, p->xmax)) < 0) goto done;
   if ((rc = sl_film_create(&F.F, &pf, F.g)) < 0) goto done;
-  if ((rc = sl_precond_create(&F.P, F.F, pf.prec_band, NULL)) < 0) goto done;
+  if ((rc = sl_precond_create(&F.P, F.F, sl_precond_band(&pf), NULL)) < 0) goto done;
   F.y = N_VNew_Serial(nf, r->ctx);
   if (!F.y) {
     SL_FAIL(rc, done, SL_ERR_NOMEM, "N_VNew_Serial failed");
@@ -546,8 +546,9 @@ int sl_driver_run(const sl_params *p, const sl_driver_opts *o, sl_run_info *info
   long n = p->cells;
   SL_CHECK(rc, cleanup, sl_grid_create(&r->g, n, p->xmin, p->xmax));
   SL_CHECK(rc, cleanup, sl_film_create(&r->F, p, r->g));
-  SL_CHECK(rc, cleanup, driver_alloc_fields(r, n, sl_precond_work_size(r->F, p->prec_band)));
-  SL_CHECK(rc, cleanup, sl_precond_create(&r->P, r->F, p->prec_band, r->work));
+  int band = sl_precond_band(p);
+  SL_CHECK(rc, cleanup, driver_alloc_fields(r, n, sl_precond_work_size(r->F, band)));
+  SL_CHECK(rc, cleanup, sl_precond_create(&r->P, r->F, band, r->work));
   double t0 = o->Delta0 ? o->t0_s : 0.0;
   if (o->outdir &&
       (rc = o->resume ? sl_writer_resume(&r->W, o->outdir, p, "run", t0, o->resume_deck)
