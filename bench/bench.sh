@@ -111,6 +111,21 @@ T_START=$EPOCHREALTIME
 LOAD_MAX=0
 
 # ---------------------------------------------------------------- machine
+# Whether the machine was quiet is judged on the CPU that other processes
+# took while the bench ran: the machine's busy time (/proc/stat: user, nice,
+# system, irq, softirq, steal) less the bench's own (the shell's and its
+# waited-for children's, from `times`, run in this shell: a subshell's are
+# zero).  The load average cannot tell: it counts the bench's own running
+# point, about 1, and lags by a minute.
+busy_s() { # the machine's busy CPU time since boot, s
+  awk -v hz="$(getconf CLK_TCK)" '$1 == "cpu" { printf "%.2f", ($2 + $3 + $4 + $7 + $8 + $9) / hz; exit }' /proc/stat
+}
+own_cpu_s() { # OWN_CPU = this shell's CPU and its reaped children's, s (not in $(...))
+  times >"$WORK/times.$$"
+  OWN_CPU=$(awk '{ for (i = 1; i <= NF; i++) { split($i, a, /[ms]/); t += 60 * a[1] + a[2] } }
+       END { printf "%.2f", t }' "$WORK/times.$$")
+  rm -f "$WORK/times.$$"
+}
 machine() { # $1 = start|end
   if [ "$1" = start ]; then
     {
@@ -120,6 +135,8 @@ machine() { # $1 = start|end
       echo "mem_total=$(awk '/^MemTotal/ {printf "%.1f GiB", $2 / 1048576}' /proc/meminfo)"
       echo "kernel=$(uname -sr)"
       echo "load_start=$(cut -d' ' -f1-3 /proc/loadavg)"
+      own_cpu_s
+      BUSY0=$(busy_s) OWN0=$OWN_CPU WALL0=$EPOCHREALTIME
       echo "git_commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
       echo "git_dirty=$(git status --porcelain --untracked-files=no 2>/dev/null | grep -q . && echo yes || echo no)"
       echo "git_branch=$(git rev-parse --abbrev-ref HEAD 2>/dev/null || echo unknown)"
@@ -146,6 +163,16 @@ machine() { # $1 = start|end
     {
       echo "load_end=$(cut -d' ' -f1-3 /proc/loadavg)"
       echo "load_max=$LOAD_MAX"
+      local busy own
+      own_cpu_s
+      busy=$(busy_s) own=$OWN_CPU
+      # others' CPU over the bench's wall time: the mean number of cores they kept busy
+      echo "others_cpu_s=$(awk -v b0="$BUSY0" -v b1="$busy" -v o0="$OWN0" -v o1="$own" \
+        'BEGIN { d = (b1 - b0) - (o1 - o0); printf "%.1f", d > 0 ? d : 0 }')"
+      echo "others_load=$(awk -v b0="$BUSY0" -v b1="$busy" -v o0="$OWN0" -v o1="$own" \
+        -v w0="$WALL0" -v w1="$EPOCHREALTIME" \
+        'BEGIN { d = (b1 - b0) - (o1 - o0); printf "%.3f", (d > 0 ? d : 0) / (w1 - w0) }')"
+      echo "bench_cpu_s=$(awk -v o0="$OWN0" -v o1="$own" 'BEGIN { printf "%.1f", o1 - o0 }')"
       echo "date_end=$(date -u '+%Y-%m-%d %H:%M:%S UTC')"
     } >>"$WORK/machine.txt"
   fi

@@ -12,7 +12,8 @@ m() { awk -F= -v k="$1" '$1 == k { sub(/^[^=]*=/, ""); print; exit }' "$MACH"; }
 VARS=(-v quick="$(m quick)" -v reps="$(m reps)" -v refn="$(m ref_cells)" -v refrt="$(m ref_rtol)"
   -v date_start="$(m date_start)" -v date_end="$(m date_end)" -v nproc="$(m nproc)"
   -v cpu="$(m cpu_model)" -v mem="$(m mem_total)" -v kern="$(m kernel)"
-  -v load_start="$(m load_start)" -v load_end="$(m load_end)" -v load_max="$(m load_max)" -v commit="$(m git_commit)"
+  -v load_start="$(m load_start)" -v load_end="$(m load_end)" -v load_max="$(m load_max)"
+  -v others_load="$(m others_load)" -v others_cpu="$(m others_cpu_s)" -v bench_cpu="$(m bench_cpu_s)" -v commit="$(m git_commit)"
   -v dirty="$(m git_dirty)" -v branch="$(m git_branch)" -v ver="$(m softlevel_version)"
   -v cc="$(m cc)" -v opt="$(awk '/^OPT[ \t]*[?]?=/ {print $NF; exit}' "$(dirname "$0")/../Makefile")"
   -v elapsed="$(m bench_elapsed_s)" -v PROF="$PROF"
@@ -108,7 +109,15 @@ END {
     print "> the comparisons with it are n/a."
     print ""
   }
-  if (load_start + 0 > 0.5 || load_end + 0 > 0.5 || load_max + 0 > 0.5) {
+  # quiet: other processes kept at most 0.1 core busy on average (bench.sh: the
+  # busy CPU of the machine less that of the bench); a machine.txt without it is
+  # judged on the load average, which counts the running point of the bench
+  if (others_load != "" && others_load + 0 > 0.1) {
+    print "> **The machine was not quiet**: other processes took " others_cpu " s of CPU while the bench ran,"
+    print "> " others_load " of its " nproc " cores on average: wall times are inflated and noisy by"
+    print "> an unknown amount; ratios measured in this one run are more reliable than absolute times."
+    print ""
+  } else if (others_load == "" && (load_start + 0 > 0.5 || load_end + 0 > 0.5 || load_max + 0 > 0.5)) {
     print "> **The machine was not quiet** (1-min load average " load_start " at the start, " load_end " at the end,"
     print "> at most " load_max " when a point started, on " nproc " cores): wall times are inflated and noisy by"
     print "> an unknown amount; ratios measured in this one run are more reliable than absolute times."
@@ -126,7 +135,9 @@ END {
   print "| kernel | " kern " |"
   print "| load average 1/5/15 min, start | " load_start " |"
   print "| load average 1/5/15 min, end | " load_end " |"
-  print "| largest 1-min load average when a point started | " load_max " |"
+  print "| largest 1-min load average when a point started | " load_max " (it counts the bench\047s own running point) |"
+  if (others_load != "")
+    print "| CPU of other processes while the bench ran | " others_cpu " s, " others_load " cores on average (the machine\047s busy time less the bench\047s own " bench_cpu " s; quiet: at most 0.1) |"
   print "| git | " branch " @ " commit (dirty == "yes" ? " (with uncommitted changes to tracked files)" : "") " |"
   print "| softlevel | " ver ", " cc ", Makefile optimisation " opt " |"
   print "| fourth-order scheme (`[grid] order = 4`) | " (order4 == "yes" ? "available" : order4 == "dry" ? "not available: DRY run with order 2" : "not available: skipped") " |"
