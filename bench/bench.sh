@@ -168,7 +168,7 @@ machine() { # $1 = start|end
       busy=$(busy_s) own=$OWN_CPU
       # others' CPU over the bench's wall time: the mean number of cores they kept busy
       echo "others_cpu_s=$(awk -v b0="$BUSY0" -v b1="$busy" -v o0="$OWN0" -v o1="$own" \
-        'BEGIN { d = (b1 - b0) - (o1 - o0); printf "%.1f", d > 0 ? d : 0 }')"
+        'BEGIN { d = (b1 - b0) - (o1 - o0); printf "%.1f", (d > 0 ? d : 0) }')"
       echo "others_load=$(awk -v b0="$BUSY0" -v b1="$busy" -v o0="$OWN0" -v o1="$own" \
         -v w0="$WALL0" -v w1="$EPOCHREALTIME" \
         'BEGIN { d = (b1 - b0) - (o1 - o0); printf "%.3f", (d > 0 ? d : 0) / (w1 - w0) }')"
