@@ -87,7 +87,7 @@ Test(wall_shear, linear_symbols_are_the_shear_pair)
   sl_elastic *E;
   cr_assert_eq(sl_grid_create(&g, N, p.xmin, p.xmax), 0);
   cr_assert_eq(sl_elastic_create(&E, &p, g, NULL), 0);
-  const double *a = sl_elastic_symbol_a(E), *m0 = sl_elastic_symbol_m0(E);
+  const double *a = sl_elastic_symbol_a(E);
   double h0 = sl_params_h0(&p);
   for (int m = 1; m < N; m++) {
     double lam = M_PI * m / (p.xmax - p.xmin), s = 2.0 / g->dx * sin(M_PI * m / (2.0 * N));
@@ -97,12 +97,13 @@ Test(wall_shear, linear_symbols_are_the_shear_pair)
     double ae = p.gamma * s * s * ke / p.mu;
     double m0e = 1 + h0 * s * (ike / p.mu) * p.gamma * s * s / (1 + ae);
     cr_expect(fabs(a[m] - ae) <= 1e-13 * ae, "m %d: a %.15g vs %.15g", m, a[m], ae);
-    cr_expect(fabs(m0[m] - m0e) <= 1e-13 * m0e, "m %d: m0 %.15g vs %.15g", m, m0[m], m0e);
+    double m0 = sl_elastic_m0(E, m);
+    cr_expect(fabs(m0 - m0e) <= 1e-13 * m0e, "m %d: m0 %.15g vs %.15g", m, m0, m0e);
     /* and it is not the shear-free pair (i k_s~ decays like exp(-2 q): a
      * differs at long waves, m0 at every scale through T~) */
     if (m < 8) cr_expect(a[m] > p.gamma * s * s * k / p.mu * (1 + 1e-2), "m %d: a has no shear", m);
     double m0f = 1 + h0 * s * (ik / p.mu) * p.gamma * s * s / (1 + p.gamma * s * s * k / p.mu);
-    cr_expect(m0[m] - 1 > (m0f - 1) * (1 + 1e-2), "m %d: m0 has no shear", m);
+    cr_expect(m0 - 1 > (m0f - 1) * (1 + 1e-2), "m %d: m0 has no shear", m);
   }
   sl_elastic_destroy(&E);
   sl_grid_destroy(&g);

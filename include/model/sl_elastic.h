@@ -205,9 +205,10 @@ void sl_elastic_shear_us_rate_from_mass(sl_elastic *E, const double *ydot, const
  * for its probe's result and K~'s column pointers). */
 double *sl_elastic_scratch(sl_elastic *E, int k);
 
-/* Symbols, for tests: a_m, m0_m (m = 0..N-1). */
+/* Symbols: a_m (m = 0..N-1), for tests and the preconditioner; m0_m, formed
+ * per mode (not stored: 1 + h0 times the face series' factor). */
 const double *sl_elastic_symbol_a(const sl_elastic *E);
-const double *sl_elastic_symbol_m0(const sl_elastic *E);
+double sl_elastic_m0(const sl_elastic *E, long m);
 /* At order 2 sigma_m (1/m, m = 0..N-1), the discrete wavenumber of the
  * header: the field inside the layer (sl_field.h) forms the wall shear's
  * tangential load with it, as this operator does (docs/model.md §13).  At

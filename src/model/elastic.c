@@ -315,9 +315,9 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   int keep_sigf =
       e->order != 4 || e->shear == SL_WALL_SHEAR_NONLINEAR || p->curvature == SL_CURVATURE_FULL;
   double *no_sigf = NULL;
-  double **arrs[] = {&e->a,    &e->m0,   &e->to_p,
-                     &e->fus,  &e->w0,   &e->w1,
-                     &e->w2,   &e->warm, keep_sigf ? &e->sigf : &no_sigf,
+  double **arrs[] = {&e->a,    &e->to_p, &e->fus,
+                     &e->w0,   &e->w1,   &e->w2,
+                     &e->warm, keep_sigf ? &e->sigf : &no_sigf,
                      &e->iks0, &e->tt,   &e->rr,
                      &e->pc,   &e->cc,   &e->p0,
                      &e->xr,   &e->xq,   &e->kf,
@@ -398,7 +398,6 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
     e->a[m] = ms.a;
     e->to_p[m] = gam * ms.s2 * (inv2n / (1.0 + ms.a)); /* gamma s2 times to_h */
     e->fus[m] = ms.sf * ms.us;
-    e->m0[m] = 1.0 + e->h0 * ms.sf * ms.us;
     if (e->kmu) { /* the full curvature's compliances (elastic_curv.c) */
       e->kmu[m] = ms.k / e->mu;
       e->ikmu[m] = ms.iks / e->mu;
@@ -423,8 +422,8 @@ void sl_elastic_destroy(sl_elastic **E)
   sl_elastic *e = *E;
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
-  double *arrs[] = {e->a,  e->m0, e->to_p, e->fus, e->w0, e->w1, e->w2, e->warm, e->iks0, e->tt,
-                    e->rr, e->pc, e->cc,   e->p0,  e->xr, e->xq, e->kf, e->ikf,  e->phi,  e->sigf};
+  double *arrs[] = {e->a,  e->to_p, e->fus, e->w0, e->w1, e->w2, e->warm, e->iks0, e->tt,
+                    e->rr, e->pc,   e->cc,  e->p0, e->xr, e->xq, e->kf,   e->ikf,  e->phi, e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   free(e->tw);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);
@@ -484,20 +483,6 @@ static void faces_from_spectrum(sl_elastic *e, double *u)
     }
   }
   u[n] = 0.0; /* exactly; the running sum reaches it up to round-off */
-}
-
-/* v <- C^-1 diag(sym) C v, with sym the plain symbol (normalisation added). */
-static void apply_symbol(sl_elastic *e, double *v, const double *s1, const double *s2)
-{
-  double inv2n = 1.0 / (2.0 * (double)e->n);
-  load(e, v);
-  MODE_PASS(e, m, x, y, {
-    double f = inv2n;
-    if (s1) f *= s1[m];
-    if (s2) f *= s2[m];
-    y = x * f;
-  });
-  store(e, v);
 }
 
 void sl_elastic_pressure(sl_elastic *e, const double *Delta, double *p)
@@ -598,16 +583,17 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
   double inv2n = 1.0 / (2.0 * (double)e->n);
   /* fh, yh: the coefficient scratch w1, w2 (nothing here calls what else uses them) */
   double *restrict fh = e->w1, *restrict yh = e->w2, *restrict wc = e->warm;
-  const double *restrict m0 = e->m0, *restrict fus = e->fus;
+  const double *restrict fus = e->fus;
+  double h0 = e->h0;
   load(e, f);
   if (!dH) { /* M = M0: exact in one pass */
-    MODE_PASS(e, m, x, y, y = x * inv2n / m0[m]);
+    MODE_PASS(e, m, x, y, y = x * inv2n / (1.0 + h0 * fus[m]));
     store(e, ydot);
     return 1;
   }
   int from_warm = warm && e->warm_ok;
   MODE_PASS(e, m, x, y, {
-    fh[m] = x * inv2n / m0[m];
+    fh[m] = x * inv2n / (1.0 + h0 * fus[m]);
     yh[m] = from_warm ? fh[m] - wc[m] : fh[m];
     y = m ? fus[m] * yh[m] : 0.0; /* the face series of yh */
   });
@@ -618,7 +604,7 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
     fftw_execute(e->r2c);
     double num = 0.0, den = 0.0;
     MODE_PASS(e, m, x, y, {
-      double yn = fh[m] - x * inv2n / m0[m];
+      double yn = fh[m] - x * inv2n / (1.0 + h0 * fus[m]);
       double d = yn - yh[m];
       num += d * d;
       den += yn * yn;
@@ -648,7 +634,14 @@ int sl_elastic_mass_solve_warm(sl_elastic *e, const double *f, const double *dH,
   return mass_solve(e, f, dH, ydot, tol, maxit, 1);
 }
 
-void sl_elastic_apply_m0(sl_elastic *e, double *v) { apply_symbol(e, v, e->m0, NULL); }
+/* v <- C^-1 diag(m0) C v. */
+void sl_elastic_apply_m0(sl_elastic *e, double *v)
+{
+  double inv2n = 1.0 / (2.0 * (double)e->n);
+  load(e, v);
+  MODE_PASS(e, m, x, y, y = x * (inv2n * elastic_m0(e, m)));
+  store(e, v);
+}
 
 void sl_elastic_apply_one_plus_a(sl_elastic *e, double *v)
 {
@@ -663,7 +656,7 @@ void sl_elastic_apply_m0_one_plus_a(sl_elastic *e, double *v)
 {
   double inv2n = 1.0 / (2.0 * (double)e->n);
   sl_elastic_forward(e, v);
-  for (long m = 0; m < e->n; m++) e->w1[m] *= e->m0[m] * (1.0 + e->a[m]) * inv2n;
+  for (long m = 0; m < e->n; m++) e->w1[m] *= elastic_m0(e, m) * (1.0 + e->a[m]) * inv2n;
   sl_elastic_backward(e, v);
 }
 
@@ -673,10 +666,11 @@ int sl_elastic_prec_apply(sl_elastic *e, const double *r, double *z, int with_m0
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
   double *restrict y0 = e->w1; /* normalised coefficients of y = M0 r (solve: KLU only) */
-  const double *restrict m0 = e->m0, *restrict a = e->a;
+  const double *restrict fus = e->fus, *restrict a = e->a;
+  double h0 = e->h0;
   load(e, r);
   if (with_m0) {
-    MODE_PASS(e, m, x, y, y = y0[m] = x * inv2n * m0[m]);
+    MODE_PASS(e, m, x, y, y = y0[m] = x * inv2n * (1.0 + h0 * fus[m]));
     store(e, z);
   } else {
     MODE_PASS(e, m, x, y, y = y0[m] = x * inv2n * 1.0); /* fV is not used after this */
@@ -701,7 +695,7 @@ int sl_elastic_band_kernel(const sl_elastic *e, int with_m0, double *beta)
     fftw_free(out);
     SL_ERROR(SL_ERR_LIB, "could not plan the %ld-point DCT-I of the band kernel", n + 1);
   }
-  for (long m = 0; m < n; m++) in[m] = (with_m0 ? e->m0[m] : 1.0) * (1.0 + e->a[m]) - 1.0;
+  for (long m = 0; m < n; m++) in[m] = (with_m0 ? elastic_m0(e, m) : 1.0) * (1.0 + e->a[m]) - 1.0;
   in[n] = 0.0;
   fftw_execute(plan);
   for (long k = 0; k <= n; k++) beta[k] = out[k] / (2.0 * (double)n);
@@ -718,7 +712,7 @@ double *sl_elastic_scratch(sl_elastic *e, int k) { return k ? e->w1 : e->w2; }
 
 const double *sl_elastic_symbol_a(const sl_elastic *e) { return e->a; }
 
-const double *sl_elastic_symbol_m0(const sl_elastic *e) { return e->m0; }
+double sl_elastic_m0(const sl_elastic *e, long m) { return elastic_m0(e, m); }
 
 /* sigma_m is sigf at order 2 (at order 4 sigf is lambda_m, kept only for
  * the wall shear's and the full curvature's solves; the caller asks for

@@ -25,7 +25,6 @@ struct sl_elastic {
   int shear;    /* p->wall_shear (the symbols below use the linear-shear pair unless off) */
   int screen;   /* p->shear_screening: the form of x(sigma h0) */
   double *a;    /* a_m */
-  double *m0;   /* M0 symbol */
   double *to_p; /* Delta coefficient (raw REDFT10) -> p coefficient, with 1/(2N) */
   double *fus;  /* sigf_m times u_s's sine coefficient per normalised Delta coefficient (the
                   * header's i k_s~/mu ... factor, formed per mode by the fields, not kept):
@@ -92,6 +91,10 @@ struct sl_elastic {
   N_Vector cvb, cvz;
   const struct curv_op *cop;
 };
+
+/* The M0 symbol m0_m = 1 + h0 fus_m, formed per mode (8 B/cell less than a
+ * stored array; fus_0 = 0, so m0_0 = 1). */
+static inline double elastic_m0(const sl_elastic *e, long m) { return 1.0 + e->h0 * e->fus[m]; }
 
 /* The nonlinear wall shear's GMRES: Krylov dimension, and the relative
  * residual below which stagnation is accepted (elastic_shear.c). */

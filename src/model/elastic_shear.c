@@ -295,10 +295,10 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
     for (long j = 1; j < n; j++) src[j] *= gp[j];
   shear_div(e, pd, S->dH, src, cd);
   if (S->dHd) {
-    const double *restrict m0 = e->m0, *restrict tt = e->tt, *restrict dHd = S->dHd;
+    const double *restrict tt = e->tt, *restrict dHd = S->dHd;
     double h0 = e->h0;
     w1[0] = 0.0;
-    for (long m = 1; m < n; m++) w1[m] = (m0[m] - 1.0) * q[m] / h0 + tt[m] * imu * cd[m];
+    for (long m = 1; m < n; m++) w1[m] = (elastic_m0(e, m) - 1.0) * q[m] / h0 + tt[m] * imu * cd[m];
     sl_elastic_faces_from_w1(e, u);
     double *restrict r = e->w2;
     for (long i = 0; i < n; i++) r[i] = (dHd[i + 1] * u[i + 1] - dHd[i] * u[i]) * idx;
@@ -308,10 +308,10 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
   double *restrict o1 = out, *restrict o2 = out + n;
   o1[0] = Y[0] + w1[0] * inv2n; /* the mean: m0 = 1, no pressure */
   o2[0] = q[0];
-  const double *restrict m0 = e->m0, *restrict tt = e->tt, *restrict ikc = e->ikc;
+  const double *restrict tt = e->tt, *restrict ikc = e->ikc;
   double h0mu = e->h0 * imu;
   for (long m = 1; m < n; m++)
-    o1[m] = Y[m] + (m0[m] - 1.0) * q[m] + h0mu * tt[m] * cd[m] + w1[m] * inv2n;
+    o1[m] = Y[m] + (elastic_m0(e, m) - 1.0) * q[m] + h0mu * tt[m] * cd[m] + w1[m] * inv2n;
   for (long m = 1; m < n; m++) o2[m] = q[m] - Y[m] + ikc[m] * cd[m];
 }
 
@@ -319,10 +319,10 @@ static void shear_mass_apply(const shear_mass *S, const double *z, double *out)
 static void shear_mass_prec(const sl_elastic *e, const double *r, double *z)
 {
   long n = e->n;
-  const double *restrict m0 = e->m0;
   for (long m = 0; m < n; m++) { /* r and z may be one array: each m reads before it writes */
     double r1 = r[n + m], r2 = r[m];
-    double Y = (r2 - (m0[m] - 1.0) * r1) / m0[m];
+    double m0 = elastic_m0(e, m);
+    double Y = (r2 - (m0 - 1.0) * r1) / m0;
     z[m] = Y;
     z[n + m] = r1 + Y;
   }

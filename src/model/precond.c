@@ -46,7 +46,7 @@ struct sl_precond {
   double *work, *own_work; /* own_work: allocated here when the caller gave none */
   double *out;
   const double *a;  /* the elastic symbol a (NULL on a rigid substrate) */
-  const double *m0; /* M0 symbol, or NULL without drag */
+  int with_m0;      /* the drag's M0 (sl_elastic_m0), or none without drag */
   double *corr;     /* n: the cosine-space correction of the last setup */
   double mob_ref;   /* mean face mobility at the last Jacobian evaluation */
   int *Ap, *Ai;
@@ -166,7 +166,7 @@ int sl_precond_create(sl_precond **PP, sl_film *F, int band, double *work)
       return rc;
     }
     P->a = sl_elastic_symbol_a(F->E);
-    P->m0 = F->drag != SL_DRAG_OFF ? sl_elastic_symbol_m0(F->E) : NULL;
+    P->with_m0 = F->drag != SL_DRAG_OFF;
     memcpy(P->beta, beta, (size_t)(P->band + 1) * sizeof(double));
     free(beta);
     /* The cut kernel's symbol can dip below 0 (b >= 0 exactly), most on thin
@@ -293,7 +293,7 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
        * and the shifted cut symbol b~ */
       double s2 = sl_stencil_laplacian_symbol(F->order, m, n, F->dx), s = sqrt(s2);
       double s4 = F->order == 4 ? F->p->gamma * s2 * s2 : F->p->gamma * s * s * s * s;
-      double bs = (P->m0 ? P->m0[m] : 1.0) * (1.0 + P->a[m]) - 1.0;
+      double bs = (P->with_m0 ? sl_elastic_m0(F->E, m) : 1.0) * (1.0 + P->a[m]) - 1.0;
       double bts = cut_symbol(P, m) + P->shift;
       double gs = g * P->mob_ref * s4;
       P->corr[m] = 1.0 / (1.0 + bs + gs) - 1.0 / (1.0 + bts + gs);
@@ -327,7 +327,7 @@ int sl_precond_solve(sl_precond *P, const double *r, double *z)
   double rmean = sl_film_mean(r, n); /* P keeps the mean exactly: enforce it */
   int rc;
   if (F->E) {
-    rc = sl_elastic_prec_apply(F->E, r, z, P->m0 != NULL, P->corr, klu_solve_cb, P);
+    rc = sl_elastic_prec_apply(F->E, r, z, P->with_m0, P->corr, klu_solve_cb, P);
   } else {
     if (z != r) memcpy(z, r, (size_t)n * sizeof(double));
     rc = klu_solve_cb(P, z);
