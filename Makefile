@@ -167,9 +167,9 @@ $(BUILD)/spectral: bench/spectral.c $(LIBOBJ) | $(BUILD)/.deps
 	$(CC) $(CFLAGS) $(LDFLAGS) $^ -o $@ -lsundials_sunlinsolband -lsundials_sunmatrixband \
 	  -lsundials_sunlinsoldense -lsundials_sunmatrixdense $(LDLIBS)
 
-bench: $(BIN)/softlevel $(BUILD)/sl_err $(BUILD)/spectral
+bench: $(BIN)/softlevel $(BUILD)/sl_err $(BUILD)/spectral $(BUILD)/test_all
 	BIN='$(CURDIR)/$(BIN)/softlevel' ERR='$(CURDIR)/$(BUILD)/sl_err' \
-	  SPECTRAL='$(CURDIR)/$(BUILD)/spectral' BENCH_REPS='$(BENCH_REPS)' \
+	  SPECTRAL='$(CURDIR)/$(BUILD)/spectral' TESTS='$(CURDIR)/$(BUILD)/test_all' BENCH_REPS='$(BENCH_REPS)' \
 	  BENCH_QUICK='$(BENCH_QUICK)' BENCH_ONLY='$(BENCH_ONLY)' BENCH_WORK='$(CURDIR)/$(BUILD)/bench' bash bench/bench.sh
 
 # ---------------------------------------------------------------- hard cases, fuzzing, tools

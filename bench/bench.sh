@@ -49,6 +49,7 @@ cd "$ROOT"
 BIN=${BIN:-$ROOT/bin/softlevel}
 ERR=${ERR:-$ROOT/build/sl_err}
 SPECTRAL=${SPECTRAL:-$ROOT/build/spectral}
+TESTS=${TESTS:-$ROOT/build/test_all}
 QUICK=${BENCH_QUICK:-0}
 [ "$QUICK" = 0 ] && QUICK=""
 ONLY=${BENCH_ONLY:-}
@@ -641,6 +642,25 @@ rm -f "$WORK/time.ck"
 mach check_run_cpu "$(echo "$CK_RUN" | stats)"
 mach check_params_cpu "$(echo "$CK_PAR" | stats)"
 mach check_effects_cpu "$(echo "$CK_ALL" | stats)"
+# series.csv's w and w_exponent from the order-4 reconstruction against the exact linear
+# solution: tests/test_series.c (width_at_fourth_order_against_the_linear_solution) runs the
+# linearised deck on 2048 cells, computes the exact values itself and prints each output's
+# errors; the bench keeps those of `softlevel run` (the "run" lines) and the test's verdict.
+echo "bench: w against the exact linear solution (tests/test_series.c)" | tee -a "$LOG"
+W_RC=0
+"$TESTS" --filter 'series/width_at_fourth_order_against_the_linear_solution' -j1 \
+  >"$WORK/wrow.log" 2>&1 || W_RC=$?
+cat "$WORK/wrow.log" >>"$LOG"
+read -r W_N W_1 W_MAX W_EXP < <(awk '/^series: run t = / {
+    s = $0; sub(/.*rel\. error /, "", s); we = s + 0
+    s = $0; sub(/.*\), error /, "", s); ne = s + 0
+    n++; if ($5 + 0 == 1) w1 = we; if (we > wm) wm = we; if (ne > nm) nm = ne }
+  END { printf "%d %s %s %s\n", n, (w1 == "" ? "nan" : w1), wm + 0, nm + 0 }' "$WORK/wrow.log")
+mach w_outputs "$W_N"
+mach w_err_1s "$W_1"
+mach w_err_max "$W_MAX"
+mach w_exponent_err_max "$W_EXP"
+mach w_test "$([ "$W_RC" = 0 ] && echo passed || echo "failed ($W_RC)")"
 
 # ---------------------------------------------------------------- the pseudo-spectral peer
 # The same equations by a cosine-series method of lines (bench/spectral.c, CVODE BDF with

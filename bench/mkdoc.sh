@@ -13,6 +13,7 @@ VARS=(-v quick="$(m quick)" -v reps="$(m reps)" -v refn="$(m ref_cells)" -v refr
   -v date_start="$(m date_start)" -v date_end="$(m date_end)" -v nproc="$(m nproc)"
   -v cpu="$(m cpu_model)" -v mem="$(m mem_total)" -v kern="$(m kernel)"
   -v load_start="$(m load_start)" -v load_end="$(m load_end)" -v load_max="$(m load_max)"
+  -v w_n="$(m w_outputs)" -v w_1="$(m w_err_1s)" -v w_max="$(m w_err_max)" -v w_exp="$(m w_exponent_err_max)" -v w_test="$(m w_test)"
   -v others_load="$(m others_load)" -v others_cpu="$(m others_cpu_s)" -v bench_cpu="$(m bench_cpu_s)" -v commit="$(m git_commit)"
   -v dirty="$(m git_dirty)" -v branch="$(m git_branch)" -v ver="$(m softlevel_version)"
   -v cc="$(m cc)" -v opt="$(awk '/^OPT[ \t]*[?]?=/ {print $NF; exit}' "$(dirname "$0")/../Makefile")"
@@ -233,6 +234,11 @@ END {
     m_ = sprintf("one run %.3f s; `check --no-effects` %.3f s (%.0f ms); `check` %.3f s = **%.1fx** one run", CR[1], CP[1], 1000 * CP[1], CA[1], CA[1] / CR[1])
     print "| `softlevel check` on the default deck, CPU (user + sys, medians of " reps " timed in turn) | " m_ " | parameters alone <= 50 ms; effects <= 2x one run | " yn(CP[1] <= 0.05 && CA[1] <= 2 * CR[1]) " |"
   } else print "| `softlevel check` on the default deck | n/a | parameters alone <= 50 ms; effects <= 2x one run | n/a |"
+  wgoal = "w <= 1e-4 relative at t = 1 s, w_exponent <= 3e-4 at every output"
+  if (w_n + 0 > 0) {
+    m_ = sprintf("w at 1 s off by %.2e relative (at most %.2e over the %d outputs); w_exponent off by at most %.2e; the test %s", w_1, w_max, w_n, w_exp, w_test)
+    print "| `w` and `w_exponent` in series.csv from the order-4 reconstruction, 2048 cells, the linearised deck (`mobility = drag = linear`), against the exact linear solution (tests/test_series.c computes it) | " m_ " | " wgoal " | " yn(w_1 + 0 <= 1e-4 && w_exp + 0 <= 3e-4 && w_test == "passed") " |"
+  } else print "| `w` and `w_exponent` against the exact linear solution | n/a | " wgoal " | n/a |"
   allok = 1; m_ = ""
   for (i = 1; i <= ns; i++) {
     s = S[i]; wk = ""; kf = 0; cnt = 0
