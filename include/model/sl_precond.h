@@ -54,7 +54,20 @@ typedef struct sl_precond sl_precond;
  * on 65536 cells took 3.3x the CPU of 4), so it stays 4.  On the thicker
  * layers of the shipped decks the band of 4 does as well as a wider one. */
 #define SL_PRECOND_AUTO_MAX 32
-int sl_precond_band(const sl_params *p);
+/* (inline: the deck's echo uses it without the preconditioner's objects) */
+static inline int sl_precond_band(const sl_params *p)
+{
+  if (p->prec_band != SL_INT_AUTO) return p->prec_band;
+  double s0 = p->s0, dx = (p->xmax - p->xmin) / (double)p->cells;
+  if (p->substrate == SL_SUBSTRATE_RIGID || !(s0 > 0) || !(s0 < sl_params_h0(p)) || !(dx > 0))
+    return 4;
+  /* the kernel's structure spans |x| <= 2 s0: w cells; the power of two
+   * nearest w (in ratio), or 4 where that would be wider than the cap */
+  double w = 2.0 * s0 / dx;
+  int band = 4;
+  while (band < w / M_SQRT2 && band <= SL_PRECOND_AUTO_MAX) band *= 2;
+  return band <= SL_PRECOND_AUTO_MAX ? band : 4;
+}
 
 /* Doubles of scratch the preconditioner of film F with this band uses
  * inside sl_precond_create and sl_precond_setup only (K~'s values and

@@ -60,20 +60,6 @@ struct sl_precond {
 static long lmin(long a, long b) { return a < b ? a : b; }
 static long lmax(long a, long b) { return a > b ? a : b; }
 
-int sl_precond_band(const sl_params *p)
-{
-  if (p->prec_band != SL_INT_AUTO) return p->prec_band;
-  double s0 = p->s0, dx = (p->xmax - p->xmin) / (double)p->cells;
-  if (p->substrate == SL_SUBSTRATE_RIGID || !(s0 > 0) || !(s0 < sl_params_h0(p)) || !(dx > 0))
-    return 4;
-  /* the kernel's structure spans |x| <= 2 s0: w cells; the power of two
-   * nearest w (in ratio), or 4 where that would be wider than the cap */
-  double w = 2.0 * s0 / dx;
-  int band = 4;
-  while (band < w / M_SQRT2 && band <= SL_PRECOND_AUTO_MAX) band *= 2;
-  return band <= SL_PRECOND_AUTO_MAX ? band : 4;
-}
-
 /* The matrix half bandwidth for a film and a band (as create clamps them). */
 static int half_bandwidth(const sl_film *F, int band, int *band_out, int *lw_out)
 {
