@@ -94,7 +94,7 @@ Test(precond, auto_band_covers_a_thin_layer_only)
     cr_expect_eq(sl_precond_band(&q), 4, "%ld cells", cells[i]);
   }
   /* s0 just below and above h0 */
-  p.cells = 8192; /* dx = 4.88 nm */
+  p.cells = 8192;                 /* dx = 4.88 nm */
   p.s0 = 0.99 * sl_params_h0(&p); /* 2 s0/dx = 73: beyond 32 */
   cr_expect_eq(sl_precond_band(&p), 4);
   p.s0 = 34e-9; /* 2 s0/dx = 13.9: 16 (nearer than 8 in ratio, 11.3 the boundary) */

@@ -315,13 +315,11 @@ int sl_elastic_create(sl_elastic **E, const sl_params *p, const sl_grid *g, cons
   int keep_sigf =
       e->order != 4 || e->shear == SL_WALL_SHEAR_NONLINEAR || p->curvature == SL_CURVATURE_FULL;
   double *no_sigf = NULL;
-  double **arrs[] = {&e->a,    &e->to_p, &e->fus,
-                     &e->w0,   &e->w1,   &e->w2,
-                     &e->warm, keep_sigf ? &e->sigf : &no_sigf,
-                     &e->iks0, &e->tt,   &e->rr,
-                     &e->pc,   &e->cc,   &e->p0,
-                     &e->xr,   &e->xq,   &e->kf,
-                     &e->ikf,  &e->phi};
+  double **arrs[] = {&e->a,    &e->to_p, &e->fus,  &e->w0,
+                     &e->w1,   &e->w2,   &e->warm, keep_sigf ? &e->sigf : &no_sigf,
+                     &e->iks0, &e->tt,   &e->rr,   &e->pc,
+                     &e->cc,   &e->p0,   &e->xr,   &e->xq,
+                     &e->kf,   &e->ikf,  &e->phi};
   size_t narr = sizeof arrs / sizeof arrs[0];
   if (e->shear != SL_WALL_SHEAR_NONLINEAR) narr -= 11; /* the nonlinear-shear arrays */
   for (size_t k = 0; k < narr; k++) {
@@ -422,8 +420,8 @@ void sl_elastic_destroy(sl_elastic **E)
   sl_elastic *e = *E;
   if (e->r2c) fftw_destroy_plan(e->r2c);
   if (e->c2r) fftw_destroy_plan(e->c2r);
-  double *arrs[] = {e->a,  e->to_p, e->fus, e->w0, e->w1, e->w2, e->warm, e->iks0, e->tt,
-                    e->rr, e->pc,   e->cc,  e->p0, e->xr, e->xq, e->kf,   e->ikf,  e->phi, e->sigf};
+  double *arrs[] = {e->a,  e->to_p, e->fus, e->w0, e->w1, e->w2, e->warm, e->iks0, e->tt,  e->rr,
+                    e->pc, e->cc,   e->p0,  e->xr, e->xq, e->kf, e->ikf,  e->phi,  e->sigf};
   for (size_t k = 0; k < sizeof arrs / sizeof arrs[0]; k++) fftw_free(arrs[k]);
   free(e->tw);
   if ((void *)e->fV != (void *)e->fv) fftw_free(e->fV);

@@ -81,7 +81,8 @@ static void curv_prec(sl_elastic *e, int mass, const double *r, double *z)
   long n = e->n;
   double inv2n = 1.0 / (2.0 * (double)n);
   sl_elastic_forward(e, r);
-  for (long m = 0; m < n; m++) e->w1[m] *= inv2n / ((mass ? elastic_m0(e, m) : 1.0) * (1.0 + e->a[m]));
+  for (long m = 0; m < n; m++)
+    e->w1[m] *= inv2n / ((mass ? elastic_m0(e, m) : 1.0) * (1.0 + e->a[m]));
   sl_elastic_backward(e, z);
 }
 

@@ -45,10 +45,10 @@ struct sl_precond {
    * keep nothing there), on a rigid one slices of work. */
   double *work, *own_work; /* own_work: allocated here when the caller gave none */
   double *out;
-  const double *a;  /* the elastic symbol a (NULL on a rigid substrate) */
-  int with_m0;      /* the drag's M0 (sl_elastic_m0), or none without drag */
-  double *corr;     /* n: the cosine-space correction of the last setup */
-  double mob_ref;   /* mean face mobility at the last Jacobian evaluation */
+  const double *a; /* the elastic symbol a (NULL on a rigid substrate) */
+  int with_m0;     /* the drag's M0 (sl_elastic_m0), or none without drag */
+  double *corr;    /* n: the cosine-space correction of the last setup */
+  double mob_ref;  /* mean face mobility at the last Jacobian evaluation */
   int *Ap, *Ai;
   double *Ax;
   klu_common common;
