@@ -121,7 +121,7 @@ const key_def deck_keys[] = {
      "Krylov tolerance factor (CVodeSetEpsLin)"},
     {"solver", "prec_band", K_INT_AUTO, "", REQ_NO, SL_INT_AUTO, "auto", 0, 64, 0, 0, NULL, ST_INT,
      OFF(prec_band),
-     "half bandwidth of the elastic part of the preconditioner; auto: from s0/dx (model.md §10)"},
+     "elastic half bandwidth of the preconditioner, or auto: from s0/dx (docs/model.md §10)"},
     {"solver", "max_steps", K_INT, "", REQ_NO, 100000, "100000", 1, INF, 0, 1, NULL, ST_LONG,
      OFF(max_steps), "CVODE steps allowed between two outputs"},
     {"solver", "inner_tol", K_REAL, "", REQ_NO, 1e-12, "1e-12", 1e-15, 1e-3, 0, 0, NULL, ST_DOUBLE,
