@@ -585,13 +585,13 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
   double h0 = e->h0;
   load(e, f);
   if (!dH) { /* M = M0: exact in one pass */
-    MODE_PASS(e, m, x, y, y = x * inv2n / (1.0 + h0 * fus[m]));
+    MODE_PASS(e, m, x, y, y = x * inv2n / m0_of(h0, fus, m));
     store(e, ydot);
     return 1;
   }
   int from_warm = warm && e->warm_ok;
   MODE_PASS(e, m, x, y, {
-    fh[m] = x * inv2n / (1.0 + h0 * fus[m]);
+    fh[m] = x * inv2n / m0_of(h0, fus, m);
     yh[m] = from_warm ? fh[m] - wc[m] : fh[m];
     y = m ? fus[m] * yh[m] : 0.0; /* the face series of yh */
   });
@@ -602,7 +602,7 @@ static int mass_solve(sl_elastic *e, const double *f, const double *dH, double *
     fftw_execute(e->r2c);
     double num = 0.0, den = 0.0;
     MODE_PASS(e, m, x, y, {
-      double yn = fh[m] - x * inv2n / (1.0 + h0 * fus[m]);
+      double yn = fh[m] - x * inv2n / m0_of(h0, fus, m);
       double d = yn - yh[m];
       num += d * d;
       den += yn * yn;
@@ -668,7 +668,7 @@ int sl_elastic_prec_apply(sl_elastic *e, const double *r, double *z, int with_m0
   double h0 = e->h0;
   load(e, r);
   if (with_m0) {
-    MODE_PASS(e, m, x, y, y = y0[m] = x * inv2n * (1.0 + h0 * fus[m]));
+    MODE_PASS(e, m, x, y, y = y0[m] = x * inv2n * m0_of(h0, fus, m));
     store(e, z);
   } else {
     MODE_PASS(e, m, x, y, y = y0[m] = x * inv2n * 1.0); /* fV is not used after this */

@@ -93,8 +93,10 @@ struct sl_elastic {
 };
 
 /* The M0 symbol m0_m = 1 + h0 fus_m, formed per mode (8 B/cell less than a
- * stored array; fus_0 = 0, so m0_0 = 1). */
-static inline double elastic_m0(const sl_elastic *e, long m) { return 1.0 + e->h0 * e->fus[m]; }
+ * stored array; fus_0 = 0, so m0_0 = 1).  m0_of takes h0 and fus as the
+ * hot loops hold them (locals, restrict); elastic_m0 reads them from e. */
+static inline double m0_of(double h0, const double *fus, long m) { return 1.0 + h0 * fus[m]; }
+static inline double elastic_m0(const sl_elastic *e, long m) { return m0_of(e->h0, e->fus, m); }
 
 /* The nonlinear wall shear's GMRES: Krylov dimension, and the relative
  * residual below which stagnation is accepted (elastic_shear.c). */
