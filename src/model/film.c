@@ -537,8 +537,9 @@ int sl_film_jtimes(sl_film *F, const double *v, double *Jv)
   /* the jtsetup state's face excess: the wall shear's kept copy, else F->dH
    * (free in this J v: the RHS refills it) formed from that state by the
    * flux divergence on its way */
-  const double *dHj = shear || !nl_drag ? F->dHj : F->dH;
-  flux_divergence(F, v, F->pv, nl_drag ? F->usdot : NULL, Jv, shear || !nl_drag ? NULL : F->dH);
+  double *dHo = shear || !nl_drag ? NULL : F->dH;
+  const double *dHj = dHo ? dHo : F->dHj;
+  flux_divergence(F, v, F->pv, nl_drag ? F->usdot : NULL, Jv, dHo);
   if (F->drag != SL_DRAG_OFF) {
     double *xs = NULL;
     if (shear) { /* the tau1 rate's own derivative: y_f G pv_s + v_f G pdot_s */
