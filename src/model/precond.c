@@ -264,8 +264,8 @@ int sl_precond_setup(sl_precond *P, const double *Delta, double g, int jok, int 
     double s = 0.0;
     for (long j = 1; j < n; j++) {
       double dml, dmr;
-      signed char g;
-      s += sl_film_face_mob(P->F, j, &dml, &dmr, &g); /* at y0: assemble's sl_film_faces */
+      signed char guard;
+      s += sl_film_face_mob(P->F, j, &dml, &dmr, &guard); /* at y0: assemble's sl_film_faces */
     }
     P->mob_ref = s / (double)(n - 1);
   }
