@@ -235,6 +235,18 @@ Test(hard, refinement_converges)
   for (int k = 0; k < 3; k++) result_free(&r[k]);
 }
 
+/* The solver's counts of a run of the deck text, without output. */
+static sl_solver_stats run_stats(const char *text)
+{
+  sl_params p = {0};
+  cr_assert_eq(load_text(text, &p), SL_OK, "%s", sl_error_message());
+  sl_driver_opts o = {0};
+  sl_run_info info;
+  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
+  cr_assert(info.has_stats);
+  return info.stats;
+}
+
 /* The preconditioner on a mobility varying by 1e4 (inputs/hard/thin_residual.deck's
  * physics on +-5 um, 256 cells): its local Jacobian is probed again at the
  * current state once the thickness has moved by more than SL_PRECOND_REFRESH
@@ -244,18 +256,12 @@ Test(hard, refinement_converges)
  * deterministic. */
 Test(hard, thin_residual_krylov_per_newton)
 {
-  sl_params p = {0};
-  cr_assert_eq(load_text("[film]\nh1 = 20 nm\nh2 = 400 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
-                         "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
-                         "[grid]\nxmin = -5 um\nxmax = 5 um\ncells = 256\n"
-                         "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 3\n",
-                         &p),
-               SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {0};
-  sl_run_info info;
-  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
-  cr_assert(info.has_stats);
-  const sl_solver_stats *s = &info.stats;
+  sl_solver_stats st =
+      run_stats("[film]\nh1 = 20 nm\nh2 = 400 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
+                "[substrate]\ntype = elastic\nmu = 25 kPa\ns0 = 2 um\n"
+                "[grid]\nxmin = -5 um\nxmax = 5 um\ncells = 256\n"
+                "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 3\n");
+  const sl_solver_stats *s = &st;
   double kn = (double)s->krylov_iters / (double)s->newton_iters;
   cr_expect(kn <= 2.5, "Krylov/Newton %.3f (%ld / %ld)", kn, s->krylov_iters, s->newton_iters);
   cr_expect_eq(s->krylov_conv_fails, 0, "%ld Krylov convergence failures", s->krylov_conv_fails);
@@ -267,7 +273,6 @@ Test(hard, thin_residual_krylov_per_newton)
  * (docs/model.md §10) 1.99, in fewer steps.  The counts are deterministic. */
 static double thin_layer_krylov_per_newton(const char *band, long *steps)
 {
-  sl_params p = {0};
   char text[512];
   snprintf(text, sizeof text,
            "[film]\nh1 = 120 nm\nh2 = 120 nm\ngamma = 30 mN/m\neta = 2.5e6 Pa s\n"
@@ -276,13 +281,9 @@ static double thin_layer_krylov_per_newton(const char *band, long *steps)
            "[time]\nfirst = 1 s\nlast = 1e5 s\ncount = 6\n"
            "[solver]\nrtol = 1e-10\nprec_band = %s\n",
            band);
-  cr_assert_eq(load_text(text, &p), SL_OK, "%s", sl_error_message());
-  sl_driver_opts o = {0};
-  sl_run_info info;
-  cr_assert_eq(sl_driver_run(&p, &o, &info), SL_OK, "%s", sl_error_message());
-  cr_assert(info.has_stats);
-  *steps = info.stats.steps;
-  return (double)info.stats.krylov_iters / (double)info.stats.newton_iters;
+  sl_solver_stats s = run_stats(text);
+  *steps = s.steps;
+  return (double)s.krylov_iters / (double)s.newton_iters;
 }
 
 Test(hard, thin_layer_auto_band_covers_the_layer, .timeout = 120)
