@@ -167,13 +167,10 @@ machine() { # $1 = start|end
       local busy own
       own_cpu_s
       busy=$(busy_s) own=$OWN_CPU
-      # others' CPU over the bench's wall time: the mean number of cores they kept busy
-      echo "others_cpu_s=$(awk -v b0="$BUSY0" -v b1="$busy" -v o0="$OWN0" -v o1="$own" \
-        'BEGIN { d = (b1 - b0) - (o1 - o0); printf "%.1f", (d > 0 ? d : 0) }')"
-      echo "others_load=$(awk -v b0="$BUSY0" -v b1="$busy" -v o0="$OWN0" -v o1="$own" \
-        -v w0="$WALL0" -v w1="$EPOCHREALTIME" \
-        'BEGIN { d = (b1 - b0) - (o1 - o0); printf "%.3f", (d > 0 ? d : 0) / (w1 - w0) }')"
-      echo "bench_cpu_s=$(awk -v o0="$OWN0" -v o1="$own" 'BEGIN { printf "%.1f", o1 - o0 }')"
+      # others' CPU, and over the bench's wall time the mean number of cores they kept busy
+      awk -v b0="$BUSY0" -v b1="$busy" -v o0="$OWN0" -v o1="$own" -v w0="$WALL0" \
+        -v w1="$EPOCHREALTIME" 'BEGIN { d = (b1 - b0) - (o1 - o0); if (d < 0) d = 0
+          printf "others_cpu_s=%.1f\nothers_load=%.3f\nbench_cpu_s=%.1f\n", d, d / (w1 - w0), o1 - o0 }'
       echo "date_end=$(date -u '+%Y-%m-%d %H:%M:%S UTC')"
     } >>"$WORK/machine.txt"
   fi
